@@ -1,0 +1,8 @@
+//! One file per `vdyn` subcommand.
+
+pub mod eval;
+pub mod sim;
+pub mod tire;
+
+/// An error of a subcommand, rendered by `main` as `error: ...`.
+pub type CmdError = Box<dyn std::error::Error>;
