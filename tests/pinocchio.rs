@@ -58,9 +58,15 @@ fn mass_matrix_and_forces_agree_with_pinocchio() {
         "expected at least 4 models checked against Pinocchio, got {checked}:\n{stdout}"
     );
     // The models every check relies on must be among them.
-    for name in ["pendulum.yaml", "double_pendulum.yaml", "floating_tree.yaml"] {
+    for name in [
+        "pendulum.yaml",
+        "double_pendulum.yaml",
+        "floating_tree.yaml",
+    ] {
         assert!(
-            stdout.lines().any(|l| l.contains(name) && l.contains(" ok (tol")),
+            stdout
+                .lines()
+                .any(|l| l.contains(name) && l.contains(" ok (tol")),
             "{name} was not checked against Pinocchio:\n{stdout}"
         );
     }

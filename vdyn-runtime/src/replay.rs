@@ -1,0 +1,193 @@
+//! Replay of recorded inputs: a CSV with a `t` column and one column per model input,
+//! linearly interpolated (the seed's open-loop validation feeds measured steering-wheel angle
+//! and wheel torques this way, Fig. 4). Inputs the file does not name stay 0.
+
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}:{line}: {message}")]
+    Format {
+        path: PathBuf,
+        line: u64,
+        message: String,
+    },
+}
+
+/// Recorded inputs, column `k` driving model input `inputs[k]`.
+#[derive(Debug, Clone)]
+pub struct InputReplay {
+    time: Vec<f64>,
+    /// `(model input index, samples)` per replayed column.
+    columns: Vec<(usize, Vec<f64>)>,
+}
+
+impl InputReplay {
+    /// Reads `path`; `input_names` are the model's inputs in order. A column that is neither
+    /// `t` nor an input name is an error (a misspelt input would otherwise be silently 0).
+    pub fn from_csv(path: &Path, input_names: &[&str]) -> Result<InputReplay, ReplayError> {
+        let format = |line: u64, message: String| ReplayError::Format {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let text = std::fs::read_to_string(path).map_err(|source| ReplayError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut reader = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes());
+        let header = reader
+            .headers()
+            .map_err(|e| format(1, e.to_string()))?
+            .clone();
+        // The header is the first line that is not a `#` comment.
+        let header_line = 1 + text
+            .lines()
+            .take_while(|l| l.trim_start().starts_with('#'))
+            .count() as u64;
+        let mut t_column = None;
+        let mut columns = Vec::new();
+        for (k, name) in header.iter().enumerate() {
+            // A unit in brackets after the name is allowed: `steering_wheel_angle [rad]`.
+            let bare = name.split('[').next().unwrap_or(name).trim();
+            if bare == "t" {
+                t_column = Some(k);
+            } else if let Some(i) = input_names.iter().position(|n| *n == bare) {
+                columns.push((k, i));
+            } else {
+                return Err(format(
+                    header_line,
+                    format!(
+                        "column `{bare}` is not `t` nor an input of the model (inputs: {})",
+                        input_names.join(", ")
+                    ),
+                ));
+            }
+        }
+        let t_column = t_column.ok_or_else(|| format(header_line, "no `t` column".into()))?;
+        let mut time = Vec::new();
+        let mut samples: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+        for record in reader.records() {
+            let record = record.map_err(|e| {
+                let line = e.position().map_or(0, |p| p.line());
+                format(line, e.to_string())
+            })?;
+            let line = record.position().map_or(0, |p| p.line());
+            let number = |k: usize| -> Result<f64, ReplayError> {
+                let cell = record.get(k).unwrap_or("");
+                match cell.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(format(
+                        line,
+                        format!("column `{}`: `{cell}` is not a finite number", &header[k]),
+                    )),
+                }
+            };
+            let t = number(t_column)?;
+            if let Some(&last) = time.last() {
+                if t <= last {
+                    return Err(format(
+                        line,
+                        format!("t = {t} does not increase (previous row t = {last})"),
+                    ));
+                }
+            }
+            time.push(t);
+            for (s, &(k, _)) in samples.iter_mut().zip(&columns) {
+                s.push(number(k)?);
+            }
+        }
+        if time.len() < 2 {
+            return Err(format(
+                header_line,
+                "at least two rows are needed to replay inputs".into(),
+            ));
+        }
+        Ok(InputReplay {
+            time,
+            columns: columns.into_iter().map(|(_, i)| i).zip(samples).collect(),
+        })
+    }
+
+    /// The time span the file covers.
+    pub fn span(&self) -> (f64, f64) {
+        (self.time[0], self.time[self.time.len() - 1])
+    }
+
+    /// Writes value and rate of every replayed input at `t` (held constant outside the span,
+    /// piecewise linear inside, so the rate is the segment's slope). Does not allocate.
+    pub fn sample(&self, t: f64, values: &mut [f64], rates: &mut [f64]) {
+        let n = self.time.len();
+        let (t0, t1) = self.span();
+        let (k, outside) = if t <= t0 {
+            (0, true)
+        } else if t >= t1 {
+            (n - 2, true)
+        } else {
+            // Last k with time[k] <= t.
+            (self.time.partition_point(|&tk| tk <= t) - 1, false)
+        };
+        let tc = t.clamp(t0, t1);
+        let h = self.time[k + 1] - self.time[k];
+        let w = (tc - self.time[k]) / h;
+        for (i, s) in &self.columns {
+            values[*i] = s[k] + w * (s[k + 1] - s[k]);
+            rates[*i] = if outside { 0.0 } else { (s[k + 1] - s[k]) / h };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(name: &str, text: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("vdyn-replay-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn interpolates_values_and_rates() {
+        let p = write("ok.csv", "t,b [N m],a\n0,0,1\n1,10,1\n3,30,-1\n");
+        let r = InputReplay::from_csv(&p, &["a", "b", "c"]).unwrap();
+        let (mut v, mut d) = ([0.0; 3], [0.0; 3]);
+        r.sample(2.0, &mut v, &mut d);
+        assert_eq!(v, [0.0, 20.0, 0.0]);
+        assert_eq!(d, [-1.0, 10.0, 0.0]);
+        r.sample(5.0, &mut v, &mut d);
+        assert_eq!(v, [-1.0, 30.0, 0.0]);
+        assert_eq!(d, [0.0, 0.0, 0.0]);
+        r.sample(0.5, &mut v, &mut d);
+        assert_eq!(v[1], 5.0);
+    }
+
+    #[test]
+    fn errors_name_file_and_line() {
+        let p = write("bad_col.csv", "t,steer\n0,0\n1,1\n");
+        let e = InputReplay::from_csv(&p, &["swa"]).unwrap_err().to_string();
+        assert!(e.contains("bad_col.csv:1") && e.contains("`steer`"), "{e}");
+        let p = write("bad_num.csv", "t,swa\n0,0\n1,x\n");
+        let e = InputReplay::from_csv(&p, &["swa"]).unwrap_err().to_string();
+        assert!(e.contains("bad_num.csv:3") && e.contains("`x`"), "{e}");
+        let p = write("bad_t.csv", "t,swa\n0,0\n0,1\n");
+        let e = InputReplay::from_csv(&p, &["swa"]).unwrap_err().to_string();
+        assert!(
+            e.contains("bad_t.csv:3") && e.contains("does not increase"),
+            "{e}"
+        );
+        let p = write("no_t.csv", "swa\n0\n1\n");
+        let e = InputReplay::from_csv(&p, &["swa"]).unwrap_err().to_string();
+        assert!(e.contains("no `t` column"), "{e}");
+    }
+}
