@@ -1,9 +1,39 @@
-//! Regular-grid spline tables with analytic first and second derivatives.
-//! PLACEHOLDER API: the tables helper replaces this file with the implementation.
+//! Regular-grid interpolation tables of one or two variables with analytic first and second
+//! partial derivatives (DESIGN §3, macro-joints; seed §II-D).
+//!
+//! Each output is a natural cubic spline (1-D) or the tensor product of natural cubic splines
+//! (bicubic, 2-D), fitted once at load and stored as per-cell power-basis coefficients, so an
+//! evaluation is O(1): the cell index comes from `(x - start) / step`. The interpolant is C² in
+//! each variable; its derivatives are those of the polynomial, never finite differences, so the
+//! joint Jacobians `P̄, Ω̄` built from them are smooth and consistent. Linear (and, in 2-D,
+//! bilinear) data are reproduced to round-off, with exactly zero curvature apart from round-off.
+//!
+//! **Outside the range** (DESIGN §3: "clamp, count, and report it"): the point is clamped to
+//! the nearest in-range point; the value there is returned and the first and second
+//! derivatives with respect to every clamped variable are zero (the table does not extrapolate).
+//! Each clamped evaluation increments a counter the caller reads with [`Table::clamp_count`].
+//! A point beyond an end by less than `1e-9` of a step is taken as in range (round-off in the
+//! caller's coordinate must not switch the derivative off at the last grid value).
+//!
+//! **Files** (`from_csv`): CSV with a header row whose columns are the variables then the
+//! outputs, in that order; `#` lines are comments (a provenance line at the top is good
+//! practice); rows lie on a complete regular grid in nested order, first variable slowest.
+//! A macro-joint table's columns are its coordinates, then its rheonomic signal if it has one,
+//! then `x, y, z, ax, ay, az` ([`crate::model::MACRO_TABLE_OUTPUTS`]).
 
-use std::path::Path;
+mod csv_format;
+mod error;
+mod spline;
 
-/// One regular grid axis.
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+pub use error::TableError;
+
+/// A point beyond an end of an axis by less than this fraction of a step is not clamped.
+const CLAMP_TOLERANCE: f64 = 1e-9;
+
+/// One regular grid axis: values `start + k step`, `k = 0 .. len`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
     pub name: String,
@@ -12,8 +42,15 @@ pub struct Axis {
     pub len: usize,
 }
 
-/// Value and derivatives of one output at a point. `d[i] = ∂/∂x_i`, `dd[i][j] = ∂²/∂x_i∂x_j`;
-/// entries of variables the table does not have are zero.
+impl Axis {
+    /// The last grid value.
+    pub fn end(&self) -> f64 {
+        self.start + self.step * (self.len - 1) as f64
+    }
+}
+
+/// Value and derivatives of one output at a point. `d[i] = ∂/∂x_i`, `dd[i][j] = ∂²/∂x_i∂x_j`
+/// (symmetric); entries of variables the table does not have are zero.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct TableValue {
     pub value: f64,
@@ -21,43 +58,302 @@ pub struct TableValue {
     pub dd: [[f64; 2]; 2],
 }
 
-#[derive(Debug, Clone)]
+impl TableValue {
+    const NAN: TableValue = TableValue {
+        value: f64::NAN,
+        d: [f64::NAN; 2],
+        dd: [[f64::NAN; 2]; 2],
+    };
+}
+
+/// A spline table of 1 or 2 variables and any number of outputs.
+#[derive(Debug)]
 pub struct Table {
     axes: Vec<Axis>,
     outputs: Vec<String>,
+    /// Per-cell polynomial coefficients in the cell's local coordinates `u ∈ [0, 1]²`, laid out
+    /// `[cell][output][coefficient]` (cells row-major, last axis fastest) so one evaluation of
+    /// all outputs reads one contiguous block: 4 coefficients `u^p` in 1-D, 16 `u₁^p u₂^q`
+    /// (index `4 p + q`) in 2-D.
+    coefficients: Vec<f64>,
+    /// The file the table was read from, for reports.
+    source: Option<PathBuf>,
+    /// Evaluations that were clamped since load.
+    clamped: AtomicU64,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum TableError {
-    #[error("{0}")]
-    Placeholder(String),
+impl Clone for Table {
+    fn clone(&self) -> Self {
+        Table {
+            axes: self.axes.clone(),
+            outputs: self.outputs.clone(),
+            coefficients: self.coefficients.clone(),
+            source: self.source.clone(),
+            clamped: AtomicU64::new(self.clamp_count()),
+        }
+    }
+}
+
+/// Where a coordinate falls on an axis: the cell, the local coordinate in it, whether clamped.
+#[derive(Debug, Clone, Copy)]
+struct Location {
+    cell: usize,
+    u: f64,
+    clamped: bool,
+}
+
+fn locate(axis: &Axis, x: f64) -> Location {
+    let last_cell = axis.len - 2;
+    let s = (x - axis.start) / axis.step;
+    if s < -CLAMP_TOLERANCE {
+        Location {
+            cell: 0,
+            u: 0.0,
+            clamped: true,
+        }
+    } else if s > (axis.len - 1) as f64 + CLAMP_TOLERANCE {
+        Location {
+            cell: last_cell,
+            u: 1.0,
+            clamped: true,
+        }
+    } else {
+        // A NaN `s` gives cell 0 (saturating cast) and a NaN `u`, so NaN values follow.
+        let cell = (s.floor().max(0.0) as usize).min(last_cell);
+        Location {
+            cell,
+            u: s - cell as f64,
+            clamped: false,
+        }
+    }
+}
+
+/// `[u^p]`, `[d/du u^p]`, `[d²/du² u^p]` for `p = 0..4`.
+fn powers(u: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
+    (
+        [1.0, u, u * u, u * u * u],
+        [0.0, 1.0, 2.0 * u, 3.0 * u * u],
+        [0.0, 0.0, 2.0, 6.0 * u],
+    )
 }
 
 impl Table {
+    /// Reads a table file (format in the module documentation). `variables` are the grid
+    /// variables (1 or 2), `outputs` the interpolated columns; the header must name exactly
+    /// these, in this order.
     pub fn from_csv(
-        _path: &Path,
-        _variables: &[&str],
-        _outputs: &[&str],
+        path: &Path,
+        variables: &[&str],
+        outputs: &[&str],
     ) -> Result<Table, TableError> {
-        todo!()
+        let grid = csv_format::read(path, variables, outputs)?;
+        let outputs = outputs.iter().map(|s| s.to_string()).collect();
+        let mut table = Table::from_grid(grid.axes, outputs, grid.values)?;
+        table.source = Some(path.to_path_buf());
+        Ok(table)
     }
+
+    /// Fits the splines to gridded data: `values[k]` is output `k`, row-major over the grid
+    /// (last axis fastest), `axes` 1 or 2 with at least 2 points each.
     pub fn from_grid(
         axes: Vec<Axis>,
         outputs: Vec<String>,
-        _values: Vec<Vec<f64>>,
+        values: Vec<Vec<f64>>,
     ) -> Result<Table, TableError> {
-        Ok(Table { axes, outputs })
+        if axes.is_empty() || axes.len() > 2 {
+            return Err(TableError::Shape(format!(
+                "a table has 1 or 2 axes, got {}",
+                axes.len()
+            )));
+        }
+        for axis in &axes {
+            if axis.len < 2 {
+                return Err(TableError::Shape(format!(
+                    "axis `{}` has {} point(s); a table needs at least 2 per axis",
+                    axis.name, axis.len
+                )));
+            }
+            if !(axis.start.is_finite() && axis.step.is_finite() && axis.step > 0.0)
+                || !axis.end().is_finite()
+            {
+                return Err(TableError::Shape(format!(
+                    "axis `{}`: start {} and step {} must be finite and the step positive",
+                    axis.name, axis.start, axis.step
+                )));
+            }
+        }
+        if outputs.is_empty() || outputs.len() != values.len() {
+            return Err(TableError::Shape(format!(
+                "{} output name(s) for {} value array(s); a table needs at least 1 output",
+                outputs.len(),
+                values.len()
+            )));
+        }
+        let points: usize = axes.iter().map(|a| a.len).product();
+        for (name, v) in outputs.iter().zip(&values) {
+            if v.len() != points {
+                return Err(TableError::Shape(format!(
+                    "output `{name}` has {} values, the grid has {points} points",
+                    v.len()
+                )));
+            }
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(TableError::Shape(format!(
+                    "output `{name}`: value {} at grid point {k} is not finite",
+                    v[k]
+                )));
+            }
+        }
+        let n_outputs = outputs.len();
+        let coefficients = if let [a1, a2] = axes.as_slice() {
+            let per_output: Vec<Vec<[f64; 16]>> = values
+                .iter()
+                .map(|v| spline::cells_2d(v, a1.len, a2.len))
+                .collect();
+            interleave(&per_output, n_outputs)
+        } else {
+            let per_output: Vec<Vec<[f64; 4]>> =
+                values.iter().map(|v| spline::cells_1d(v)).collect();
+            interleave(&per_output, n_outputs)
+        };
+        Ok(Table {
+            axes,
+            outputs,
+            coefficients,
+            source: None,
+            clamped: AtomicU64::new(0),
+        })
     }
+
     pub fn axes(&self) -> &[Axis] {
         &self.axes
     }
+
     pub fn outputs(&self) -> &[String] {
         &self.outputs
     }
-    pub fn eval(&self, _x: &[f64], _out: &mut [TableValue]) -> bool {
-        todo!()
+
+    /// Number of variables (1 or 2).
+    pub fn n_vars(&self) -> usize {
+        self.axes.len()
     }
+
+    /// The index of the output named `name`.
+    pub fn output_index(&self, name: &str) -> Option<usize> {
+        self.outputs.iter().position(|o| o == name)
+    }
+
+    /// The file the table was read from (`None` for `from_grid`).
+    pub fn source(&self) -> Option<&Path> {
+        self.source.as_deref()
+    }
+
+    /// `(min, max)` of variable `var`; `(NaN, NaN)` if the table has no such variable.
+    pub fn range(&self, var: usize) -> (f64, f64) {
+        self.axes
+            .get(var)
+            .map_or((f64::NAN, f64::NAN), |a| (a.start, a.end()))
+    }
+
+    /// How many evaluations were clamped (a variable outside its range) since load or the last
+    /// [`Table::reset_clamp_count`].
     pub fn clamp_count(&self) -> u64 {
-        0
+        self.clamped.load(Ordering::Relaxed)
+    }
+
+    pub fn reset_clamp_count(&self) {
+        self.clamped.store(0, Ordering::Relaxed);
+    }
+
+    /// Evaluates every output at `x` (one entry per variable) into `out[k]` for
+    /// `k < min(out.len(), outputs().len())`; returns true if `x` was clamped. Does not
+    /// allocate. A missing or NaN entry of `x` gives NaN values; an infinite one is clamped.
+    pub fn eval(&self, x: &[f64], out: &mut [TableValue]) -> bool {
+        self.eval_from(0, x, out)
+    }
+
+    /// Output `k` at `x` (see [`Table::eval`]); NaN values if there is no output `k`.
+    pub fn eval_output(&self, k: usize, x: &[f64]) -> TableValue {
+        let mut one = [TableValue::NAN];
+        self.eval_from(k, x, &mut one);
+        one[0]
+    }
+
+    /// Outputs `first..` at `x` into `out` (as many as fit); counts a clamped evaluation.
+    fn eval_from(&self, first: usize, x: &[f64], out: &mut [TableValue]) -> bool {
+        let n_outputs = self.outputs.len();
+        let first = first.min(n_outputs);
+        let coordinate = |i: usize| x.get(i).copied().unwrap_or(f64::NAN);
+        let clamped = if let [axis] = self.axes.as_slice() {
+            let at = locate(axis, coordinate(0));
+            let (p, dp, ddp) = powers(at.u);
+            let scale = if at.clamped { 0.0 } else { 1.0 / axis.step };
+            let block =
+                &self.coefficients[(at.cell * n_outputs + first) * 4..][..(n_outputs - first) * 4];
+            for (c, o) in block.chunks_exact(4).zip(out.iter_mut()) {
+                let dot = |w: &[f64; 4]| w.iter().zip(c).map(|(w, c)| w * c).sum::<f64>();
+                *o = TableValue {
+                    value: dot(&p),
+                    d: [dot(&dp) * scale, 0.0],
+                    dd: [[dot(&ddp) * scale * scale, 0.0], [0.0, 0.0]],
+                };
+            }
+            at.clamped
+        } else if let [axis1, axis2] = self.axes.as_slice() {
+            let at1 = locate(axis1, coordinate(0));
+            let at2 = locate(axis2, coordinate(1));
+            let (p1, dp1, ddp1) = powers(at1.u);
+            let (p2, dp2, ddp2) = powers(at2.u);
+            let scale1 = if at1.clamped { 0.0 } else { 1.0 / axis1.step };
+            let scale2 = if at2.clamped { 0.0 } else { 1.0 / axis2.step };
+            let cell = at1.cell * (axis2.len - 1) + at2.cell;
+            let block =
+                &self.coefficients[(cell * n_outputs + first) * 16..][..(n_outputs - first) * 16];
+            for (c, o) in block.chunks_exact(16).zip(out.iter_mut()) {
+                // c · [u₂^q], c · [d/du₂ u₂^q], c · [d²/du₂² u₂^q]: 4-vectors over p.
+                let mut row = [[0.0; 4]; 3];
+                for p in 0..4 {
+                    for q in 0..4 {
+                        let cpq = c[4 * p + q];
+                        row[0][p] += cpq * p2[q];
+                        row[1][p] += cpq * dp2[q];
+                        row[2][p] += cpq * ddp2[q];
+                    }
+                }
+                let dot =
+                    |w: &[f64; 4], r: &[f64; 4]| w.iter().zip(r).map(|(w, r)| w * r).sum::<f64>();
+                let d12 = dot(&dp1, &row[1]) * scale1 * scale2;
+                *o = TableValue {
+                    value: dot(&p1, &row[0]),
+                    d: [dot(&dp1, &row[0]) * scale1, dot(&p1, &row[1]) * scale2],
+                    dd: [
+                        [dot(&ddp1, &row[0]) * scale1 * scale1, d12],
+                        [d12, dot(&p1, &row[2]) * scale2 * scale2],
+                    ],
+                };
+            }
+            at1.clamped || at2.clamped
+        } else {
+            false
+        };
+        if clamped {
+            self.clamped.fetch_add(1, Ordering::Relaxed);
+        }
+        clamped
     }
 }
+
+/// `[cell][output][coefficient]` from per-output `[cell][coefficient]` arrays.
+fn interleave<const N: usize>(per_output: &[Vec<[f64; N]>], n_outputs: usize) -> Vec<f64> {
+    let n_cells = per_output.first().map_or(0, |v| v.len());
+    let mut out = Vec::with_capacity(n_cells * n_outputs * N);
+    for cell in 0..n_cells {
+        for output in per_output {
+            out.extend_from_slice(&output[cell]);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;
