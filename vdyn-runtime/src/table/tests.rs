@@ -225,3 +225,321 @@ fn clamping_1d_holds_the_end_value_zeroes_derivatives_and_counts() {
     assert_eq!(table.range(0), (-1.0, 1.0));
     assert!(table.range(1).0.is_nan());
 }
+
+#[test]
+fn plane_2d_is_reproduced_with_exact_derivatives_and_no_curvature() {
+    let f = |x: f64, y: f64| 0.2 + 1.5 * x - 0.7 * y;
+    let table = table_2d((-0.1, 0.02, 11), (-0.5, 0.1, 11), f);
+    let mut worst = [0.0f64; 4];
+    for x in samples(-0.1, 0.1, 41) {
+        for y in samples(-0.5, 0.5, 43) {
+            let v = table.eval_output(0, &[x, y]);
+            worst[0] = worst[0].max((v.value - f(x, y)).abs());
+            worst[1] = worst[1].max((v.d[0] - 1.5).abs().max((v.d[1] + 0.7).abs()));
+            worst[2] = worst[2].max(v.dd[0][0].abs().max(v.dd[1][1].abs()));
+            worst[3] = worst[3].max(v.dd[0][1].abs());
+            assert_eq!(v.dd[0][1], v.dd[1][0]);
+        }
+    }
+    eprintln!("plane 2-D worst errors: value, d, dd (pure), dd (mixed) = {worst:?}");
+    assert!(worst[0] < 1e-14 && worst[1] < 1e-13, "{worst:?}");
+    assert!(worst[2] == 0.0 && worst[3] < 1e-12, "{worst:?}");
+}
+
+#[test]
+fn product_xy_2d_has_the_right_mixed_derivative() {
+    let table = table_2d((-1.0, 0.25, 9), (0.5, 0.1, 6), |x, y| x * y);
+    let mut worst = [0.0f64; 3];
+    for x in samples(-1.0, 1.0, 37) {
+        for y in samples(0.5, 1.0, 23) {
+            let v = table.eval_output(0, &[x, y]);
+            worst[0] = worst[0].max((v.value - x * y).abs());
+            worst[1] = worst[1].max((v.d[0] - y).abs().max((v.d[1] - x).abs()));
+            worst[2] = worst[2].max(
+                v.dd[0][0]
+                    .abs()
+                    .max(v.dd[1][1].abs())
+                    .max((v.dd[0][1] - 1.0).abs())
+                    .max((v.dd[1][0] - 1.0).abs()),
+            );
+        }
+    }
+    eprintln!("x*y 2-D worst errors: value, d, dd = {worst:?}");
+    assert!(
+        worst[0] < 1e-14 && worst[1] < 1e-13 && worst[2] < 1e-12,
+        "{worst:?}"
+    );
+}
+
+#[test]
+fn smooth_2d_data_is_interpolated_accurately_with_analytic_derivatives() {
+    // sin x cos y on [0, π] × [-π/2, π/2]: the second derivative across each axis vanishes at
+    // its ends, so the natural end conditions are right and the error is the spline's O(h⁴).
+    use std::f64::consts::PI;
+    let (n1, n2) = (101, 101);
+    let (h1, h2) = (PI / 100.0, PI / 100.0);
+    let f = |x: f64, y: f64| x.sin() * y.cos();
+    let table = table_2d((0.0, h1, n1), (-PI / 2.0, h2, n2), f);
+    let mut worst = [0.0f64; 3];
+    for x in samples(0.0, PI, 53) {
+        for y in samples(-PI / 2.0, PI / 2.0, 47) {
+            let v = table.eval_output(0, &[x, y]);
+            let (s, c, sy, cy) = (x.sin(), x.cos(), y.sin(), y.cos());
+            worst[0] = worst[0].max((v.value - s * cy).abs());
+            let d = [c * cy, -s * sy];
+            let dd = [[-s * cy, -c * sy], [-c * sy, -s * cy]];
+            for i in 0..2 {
+                worst[1] = worst[1].max((v.d[i] - d[i]).abs());
+                for j in 0..2 {
+                    worst[2] = worst[2].max((v.dd[i][j] - dd[i][j]).abs());
+                }
+            }
+        }
+    }
+    eprintln!("sin x cos y 2-D worst errors (h = π/100): value, d, dd = {worst:?}");
+    assert!(
+        worst[0] < 1.5e-8 && worst[1] < 7e-7 && worst[2] < 2e-4,
+        "{worst:?}"
+    );
+}
+
+#[test]
+fn bicubic_is_the_tensor_product_of_natural_splines() {
+    // For separable data the tensor-product spline is the product of the 1-D splines, and for
+    // data depending on x only it is the 1-D spline of x.
+    let g = |x: f64| (2.0 * x).sin() + 0.3 * x * x;
+    let h = |y: f64| (y - 0.2).exp();
+    let (ax, ay) = ((-1.0, 0.2, 11), (0.0, 0.125, 9));
+    let gx = table_1d(ax.0, ax.1, ax.2, g);
+    let hy = table_1d(ay.0, ay.1, ay.2, h);
+    let product = table_2d(ax, ay, |x, y| g(x) * h(y));
+    let x_only = table_2d(ax, ay, |x, _| g(x));
+    for x in samples(-1.0, 1.0, 31) {
+        for y in samples(0.0, 1.0, 29) {
+            let (a, b) = (gx.eval_output(0, &[x]), hy.eval_output(0, &[y]));
+            let p = product.eval_output(0, &[x, y]);
+            let scale = 1e-12 * (1.0 + a.value.abs() * b.value.abs());
+            assert!((p.value - a.value * b.value).abs() < scale);
+            assert!((p.d[0] - a.d[0] * b.value).abs() < 10.0 * scale);
+            assert!((p.d[1] - a.value * b.d[0]).abs() < 10.0 * scale);
+            assert!((p.dd[0][0] - a.dd[0][0] * b.value).abs() < 100.0 * scale);
+            assert!((p.dd[1][1] - a.value * b.dd[0][0]).abs() < 100.0 * scale);
+            assert!((p.dd[0][1] - a.d[0] * b.d[0]).abs() < 100.0 * scale);
+            let q = x_only.eval_output(0, &[x, y]);
+            assert!((q.value - a.value).abs() < 1e-14);
+            assert!((q.d[0] - a.d[0]).abs() < 1e-13);
+            assert!((q.dd[0][0] - a.dd[0][0]).abs() < 1e-12);
+            assert_eq!((q.d[1], q.dd[0][1], q.dd[1][1]), (0.0, 0.0, 0.0));
+        }
+    }
+}
+
+#[test]
+fn second_derivatives_2d_match_differences_of_the_first() {
+    let table = table_2d((-1.0, 0.2, 11), (-0.5, 0.1, 11), |x, y| {
+        (1.3 * x + 0.4).sin() * (2.0 * y).cos() + x * y * y
+    });
+    let eps = 1e-6;
+    for x in samples(-0.99, 0.99, 17) {
+        for y in samples(-0.49, 0.49, 19) {
+            let v = table.eval_output(0, &[x, y]);
+            let at = |dx: f64, dy: f64| table.eval_output(0, &[x + dx, y + dy]);
+            let (xp, xm, yp, ym) = (at(eps, 0.0), at(-eps, 0.0), at(0.0, eps), at(0.0, -eps));
+            let fd = [
+                [
+                    (xp.d[0] - xm.d[0]) / (2.0 * eps),
+                    (xp.d[1] - xm.d[1]) / (2.0 * eps),
+                ],
+                [
+                    (yp.d[0] - ym.d[0]) / (2.0 * eps),
+                    (yp.d[1] - ym.d[1]) / (2.0 * eps),
+                ],
+            ];
+            let fd_first = [
+                (xp.value - xm.value) / (2.0 * eps),
+                (yp.value - ym.value) / (2.0 * eps),
+            ];
+            for i in 0..2 {
+                let tol = 1e-6 * (1.0 + v.d[i].abs());
+                assert!((v.d[i] - fd_first[i]).abs() < tol, "d{i} at ({x}, {y})");
+                for j in 0..2 {
+                    let tol = 1e-6 * (1.0 + v.dd[i][j].abs());
+                    assert!(
+                        (v.dd[i][j] - fd[i][j]).abs() < tol,
+                        "dd{i}{j} at ({x}, {y}): {} vs {}",
+                        v.dd[i][j],
+                        fd[i][j]
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn value_slope_and_curvature_are_continuous_across_cells_2d() {
+    let table = table_2d((0.0, 0.25, 6), (0.0, 0.5, 5), |x, y| {
+        (2.0 * x - y).sin() + x * y * y
+    });
+    let delta = 1e-7;
+    // Across the lines x = node (axis 0) and y = node (axis 1), at off-grid points along them.
+    for axis in 0..2 {
+        let (step, nodes) = if axis == 0 { (0.25, 1..5) } else { (0.5, 1..4) };
+        for k in nodes {
+            for along in samples(0.0, 1.0, 7) {
+                let node = k as f64 * step;
+                let point = |offset: f64| {
+                    if axis == 0 {
+                        [node + offset, 2.0 * along]
+                    } else {
+                        [1.25 * along, node + offset]
+                    }
+                };
+                let l = table.eval_output(0, &point(-delta));
+                let r = table.eval_output(0, &point(delta));
+                let jump = (l.value + delta * l.d[axis]) - (r.value - delta * r.d[axis]);
+                assert!(
+                    jump.abs() < 1e-12,
+                    "axis {axis} node {k}: value jump {jump}"
+                );
+                for i in 0..2 {
+                    let jump = (l.d[i] + delta * l.dd[axis][i]) - (r.d[i] - delta * r.dd[axis][i]);
+                    assert!(jump.abs() < 1e-11, "axis {axis} node {k}: d{i} jump {jump}");
+                    for j in 0..2 {
+                        let jump = l.dd[i][j] - r.dd[i][j];
+                        assert!(
+                            jump.abs() < 1e-5,
+                            "axis {axis} node {k}: dd{i}{j} jump {jump}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn clamping_2d_zeroes_only_the_clamped_variable_and_counts() {
+    let f = |x: f64, y: f64| x * x + 3.0 * x * y + y;
+    let table = table_2d((-1.0, 0.5, 5), (0.0, 0.25, 5), f);
+    let inside = table.eval_output(0, &[1.0, 0.6]);
+    let mut out = [TableValue::default()];
+    // x above its range: value at x = 1, ∂/∂x terms zero, ∂/∂y terms those at x = 1.
+    assert!(table.eval(&[1.7, 0.6], &mut out));
+    let v = out[0];
+    assert_eq!(v.value, inside.value);
+    assert_eq!(
+        (v.d[0], v.dd[0][0], v.dd[0][1], v.dd[1][0]),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+    assert_eq!((v.d[1], v.dd[1][1]), (inside.d[1], inside.dd[1][1]));
+    assert!((v.d[1] - 4.0).abs() < 1e-12);
+    // Both below.
+    assert!(table.eval(&[-3.0, -1.0], &mut out));
+    assert!((out[0].value - f(-1.0, 0.0)).abs() < 1e-13);
+    assert_eq!(out[0].d, [0.0, 0.0]);
+    assert_eq!(out[0].dd, [[0.0; 2]; 2]);
+    assert_eq!(table.clamp_count(), 2);
+    assert!(!table.eval(&[1.0, 1.0], &mut out));
+    assert!(!table.eval(&[f64::NAN, 0.5], &mut out));
+    assert!(out[0].value.is_nan());
+    assert!(table.eval(&[0.0, f64::INFINITY], &mut out));
+    assert!(out[0].value.is_finite());
+    assert_eq!(table.clamp_count(), 3);
+    assert_eq!(table.range(1), (0.0, 1.0));
+}
+
+#[test]
+fn eval_fills_every_output_and_agrees_with_eval_output() {
+    let axes = vec![
+        Axis {
+            name: "zbar".into(),
+            start: -0.1,
+            step: 0.05,
+            len: 5,
+        },
+        Axis {
+            name: "steer".into(),
+            start: -0.4,
+            step: 0.2,
+            len: 5,
+        },
+    ];
+    let names: Vec<String> = crate::model::MACRO_TABLE_OUTPUTS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let values: Vec<Vec<f64>> = (0..6)
+        .map(|k| {
+            (0..25)
+                .map(|p| ((p / 5) as f64 * 0.3 + (p % 5) as f64 * 0.7 + k as f64).sin())
+                .collect()
+        })
+        .collect();
+    let table = Table::from_grid(axes, names, values).expect("valid grid");
+    assert_eq!(table.n_vars(), 2);
+    assert_eq!(table.output_index("az"), Some(5));
+    let x = [0.013, 0.21];
+    let mut out = [TableValue::default(); 6];
+    assert!(!table.eval(&x, &mut out));
+    for (k, v) in out.iter().enumerate() {
+        assert_eq!(*v, table.eval_output(k, &x));
+    }
+    assert!(out[2] != out[3]);
+    // A short output slice gets the first outputs only.
+    let mut two = [TableValue::default(); 2];
+    table.eval(&x, &mut two);
+    assert_eq!(two, out[..2]);
+}
+
+#[test]
+fn from_grid_rejects_inconsistent_shapes() {
+    let axis = |len: usize, step: f64| Axis {
+        name: "x".into(),
+        start: 0.0,
+        step,
+        len,
+    };
+    let f = || vec!["f".to_string()];
+    let message = |r: Result<Table, TableError>| match r {
+        Err(e @ TableError::Shape(_)) => e.to_string(),
+        other => panic!("expected a shape error, got {other:?}"),
+    };
+    assert!(message(Table::from_grid(vec![], f(), vec![vec![]])).contains("1 or 2 axes"));
+    let three = vec![axis(2, 1.0), axis(2, 1.0), axis(2, 1.0)];
+    assert!(message(Table::from_grid(three, f(), vec![vec![0.0; 8]])).contains("got 3"));
+    assert!(
+        message(Table::from_grid(vec![axis(1, 1.0)], f(), vec![vec![0.0]])).contains("at least 2")
+    );
+    assert!(message(Table::from_grid(
+        vec![axis(3, 0.0)],
+        f(),
+        vec![vec![0.0; 3]]
+    ))
+    .contains("step positive"));
+    assert!(message(Table::from_grid(
+        vec![axis(3, f64::NAN)],
+        f(),
+        vec![vec![0.0; 3]]
+    ))
+    .contains("step positive"));
+    assert!(message(Table::from_grid(
+        vec![axis(3, 1.0)],
+        f(),
+        vec![vec![0.0; 4]]
+    ))
+    .contains("has 4 values, the grid has 3"));
+    assert!(
+        message(Table::from_grid(vec![axis(3, 1.0)], vec![], vec![])).contains("at least 1 output")
+    );
+    assert!(message(Table::from_grid(
+        vec![axis(3, 1.0)],
+        f(),
+        vec![vec![0.0; 3]; 2]
+    ))
+    .contains("1 output name(s) for 2"));
+    let nan = vec![vec![0.0, f64::NAN, 1.0]];
+    assert!(message(Table::from_grid(vec![axis(3, 1.0)], f(), nan)).contains("not finite"));
+    let grid2 = vec![axis(2, 1.0), axis(3, 1.0)];
+    assert!(message(Table::from_grid(grid2, f(), vec![vec![0.0; 5]])).contains("grid has 6"));
+}
