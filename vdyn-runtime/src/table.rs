@@ -173,9 +173,8 @@ impl Table {
                     axis.name, axis.len
                 )));
             }
-            if !(axis.start.is_finite() && axis.step.is_finite() && axis.step > 0.0)
-                || !axis.end().is_finite()
-            {
+            let finite = axis.start.is_finite() && axis.step.is_finite() && axis.end().is_finite();
+            if !(finite && axis.step > 0.0) {
                 return Err(TableError::Shape(format!(
                     "axis `{}`: start {} and step {} must be finite and the step positive",
                     axis.name, axis.start, axis.step

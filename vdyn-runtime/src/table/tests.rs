@@ -1,6 +1,9 @@
 //! Evaluation tests: exactness on linear data, accuracy on smooth data, derivative consistency,
 //! continuity, clamping.
 
+// Index loops over i, j mirror the ∂²/∂x_i∂x_j they check.
+#![allow(clippy::needless_range_loop)]
+
 use super::*;
 
 /// A 1-D table of `f` on `n` points from `start` with `step`.
