@@ -6,7 +6,10 @@
 //! evaluation is O(1): the cell index comes from `(x - start) / step`. The interpolant is C² in
 //! each variable; its derivatives are those of the polynomial, never finite differences, so the
 //! joint Jacobians `P̄, Ω̄` built from them are smooth and consistent. Linear (and, in 2-D,
-//! bilinear) data are reproduced to round-off, with exactly zero curvature apart from round-off.
+//! bilinear) data are reproduced to round-off, derivatives included; second differences at the
+//! data's own round-off level are taken as zero (`spline::ROUND_OFF_ULPS`), so the pure second
+//! derivatives of linear data are exactly zero. Cubic data are reproduced in the interior: the
+//! natural end condition's error decays by `2 - √3 ≈ 0.27` per node away from each end.
 //!
 //! **Outside the range** (DESIGN §3: "clamp, count, and report it"): the point is clamped to
 //! the nearest in-range point; the value there is returned and the first and second
@@ -82,6 +85,7 @@ pub struct Table {
     clamped: AtomicU64,
 }
 
+/// A clone starts with the original's clamp count and counts on its own from then.
 impl Clone for Table {
     fn clone(&self) -> Self {
         Table {

@@ -546,3 +546,59 @@ fn from_grid_rejects_inconsistent_shapes() {
     let grid2 = vec![axis(2, 1.0), axis(3, 1.0)];
     assert!(message(Table::from_grid(grid2, f(), vec![vec![0.0; 5]])).contains("grid has 6"));
 }
+
+#[test]
+fn a_linear_macro_table_behaves_like_a_prismatic_joint() {
+    // The solver checks a macro-joint with z = zbar (and az = steer) against a prismatic joint
+    // to 1e-12, so the table must give z = zbar, ∂z/∂zbar = 1 and zero second derivatives.
+    let (zbar, steer) = ((-0.1, 0.01, 21), (-0.5, 0.05, 21));
+    let mut values = vec![Vec::new(); 6];
+    for i in 0..zbar.2 {
+        for j in 0..steer.2 {
+            let z = zbar.0 + i as f64 * zbar.1;
+            let s = steer.0 + j as f64 * steer.1;
+            for (k, v) in [0.1, 0.75, z, 0.0, 0.0, s].into_iter().enumerate() {
+                values[k].push(v);
+            }
+        }
+    }
+    let axis = |name: &str, a: (f64, f64, usize)| Axis {
+        name: name.into(),
+        start: a.0,
+        step: a.1,
+        len: a.2,
+    };
+    let names = crate::model::MACRO_TABLE_OUTPUTS.map(String::from).to_vec();
+    let table = Table::from_grid(
+        vec![axis("zbar_fl", zbar), axis("steer_fl", steer)],
+        names,
+        values,
+    )
+    .expect("valid grid");
+    let mut out = [TableValue::default(); 6];
+    let mut worst = [0.0f64; 3];
+    for q in samples(-0.1, 0.1, 61) {
+        for s in samples(-0.5, 0.5, 59) {
+            assert!(!table.eval(&[q, s], &mut out));
+            worst[0] = worst[0]
+                .max((out[2].value - q).abs())
+                .max((out[5].value - s).abs());
+            worst[1] = worst[1]
+                .max((out[2].d[0] - 1.0).abs())
+                .max((out[5].d[1] - 1.0).abs())
+                .max(out[2].d[1].abs())
+                .max(out[5].d[0].abs());
+            for o in &out {
+                for row in &o.dd {
+                    worst[2] = worst[2].max(row[0].abs()).max(row[1].abs());
+                }
+            }
+            assert_eq!((out[0].value, out[0].d), (0.1, [0.0, 0.0]));
+        }
+    }
+    eprintln!("linear macro table worst errors: value, d, dd = {worst:?}");
+    assert!(
+        worst[0] < 1e-16 && worst[1] < 1e-13 && worst[2] == 0.0,
+        "{worst:?}"
+    );
+}
