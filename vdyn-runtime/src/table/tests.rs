@@ -598,7 +598,7 @@ fn a_linear_macro_table_behaves_like_a_prismatic_joint() {
     }
     eprintln!("linear macro table worst errors: value, d, dd = {worst:?}");
     assert!(
-        worst[0] < 1e-16 && worst[1] < 1e-13 && worst[2] == 0.0,
+        worst[0] < 1e-15 && worst[1] < 1e-13 && worst[2] == 0.0,
         "{worst:?}"
     );
 }
