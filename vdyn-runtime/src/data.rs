@@ -1,0 +1,336 @@
+//! The run-time workspace of the generic solver (Pinocchio's model/data split): everything a
+//! model evaluation computes, allocated once by [`Data::new`] so that `evaluate` and a time step
+//! do not allocate.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
+
+use crate::error::SolverError;
+use crate::joint::{JointMap, MAX_JOINT_DOFS};
+use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use crate::signal::InputSample;
+use crate::table::Table;
+
+/// 6 × `MAX_JOINT_DOFS` columns of body-coordinate velocities per unit joint rate (`b`, `ḃ`);
+/// only the joint's first `n` columns are used.
+pub type MotionColumns = SMatrix<f64, 6, MAX_JOINT_DOFS>;
+
+/// The state of one body after an evaluation (all global).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyState {
+    /// Frame origin `r`.
+    pub position: Vector3<f64>,
+    /// Frame rotation `A` (body to global).
+    pub rotation: Matrix3<f64>,
+    /// Centre of mass `g`.
+    pub com: Vector3<f64>,
+    /// Body coordinates `Z = [ṡ; ω]` (seed eq. 2): `ṡ` is the velocity of the body point at the
+    /// global origin.
+    pub velocity: Vector6<f64>,
+    /// `D`: the part of `Ż` not proportional to `q̈` (`Ż = Σ_path b q̈ + D`).
+    pub bias_acceleration: Vector6<f64>,
+    /// Inertia about the COM, global axes, `J = A J_local Aᵀ`.
+    pub inertia: Matrix3<f64>,
+    /// Body mass matrix `M̄` in body coordinates (DESIGN §3).
+    pub mass_matrix: Matrix6<f64>,
+    /// Body force vector `Q̄` (gravity and velocity terms).
+    pub force: Vector6<f64>,
+    /// Composite `M̂` of the subtree rooted at this body.
+    pub composite_mass: Matrix6<f64>,
+    /// Composite `Q̂ = Q̄ − M̄ D + Σ children`.
+    pub composite_force: Vector6<f64>,
+}
+
+impl BodyState {
+    fn new() -> BodyState {
+        BodyState {
+            position: Vector3::zeros(),
+            rotation: Matrix3::identity(),
+            com: Vector3::zeros(),
+            velocity: Vector6::zeros(),
+            bias_acceleration: Vector6::zeros(),
+            inertia: Matrix3::zeros(),
+            mass_matrix: Matrix6::zeros(),
+            force: Vector6::zeros(),
+            composite_mass: Matrix6::zeros(),
+            composite_force: Vector6::zeros(),
+        }
+    }
+
+    /// Angular velocity `ω`.
+    pub fn angular_velocity(&self) -> Vector3<f64> {
+        self.velocity.fixed_rows::<3>(3).into_owned()
+    }
+
+    /// Global position of a point given in the body frame.
+    pub fn point_position(&self, local: &Vector3<f64>) -> Vector3<f64> {
+        self.position + self.rotation * local
+    }
+
+    /// Velocity of the body point currently at global position `r` (`v = ṡ + ω × r`).
+    pub fn velocity_at(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        self.velocity.fixed_rows::<3>(0) + self.angular_velocity().cross(r)
+    }
+
+    /// Velocity of a point given in the body frame.
+    pub fn point_velocity(&self, local: &Vector3<f64>) -> Vector3<f64> {
+        self.velocity_at(&self.point_position(local))
+    }
+
+    /// Velocity of the frame origin, `ṙ = ṡ − r × ω`.
+    pub fn origin_velocity(&self) -> Vector3<f64> {
+        self.velocity_at(&self.position)
+    }
+}
+
+/// The kinematic quantities of one joint after an evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointState {
+    /// The joint's kinematic map (parent frame).
+    pub map: JointMap,
+    /// `b = [u + r_c × w; w]` (global, DESIGN §3).
+    pub b: MotionColumns,
+    /// `e`: body-coordinate velocity per unit rheonomic rate `δ̇`.
+    pub e: Vector6<f64>,
+    /// `ḃ`.
+    pub b_rate: MotionColumns,
+    /// `ė`.
+    pub e_rate: Vector6<f64>,
+    /// `d = ḃ q̇ + ė δ̇ + e δ̈`.
+    pub d: Vector6<f64>,
+}
+
+impl JointState {
+    fn new() -> JointState {
+        JointState {
+            map: JointMap::default(),
+            b: MotionColumns::zeros(),
+            e: Vector6::zeros(),
+            b_rate: MotionColumns::zeros(),
+            e_rate: Vector6::zeros(),
+            d: Vector6::zeros(),
+        }
+    }
+}
+
+/// Workspace of the Newton iterations (time step and settle).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct NewtonWork {
+    pub tangent: DMatrix<f64>,
+    pub pivots: Vec<usize>,
+    pub residual: DVector<f64>,
+    pub delta: DVector<f64>,
+    pub q: DVector<f64>,
+    pub qd: DVector<f64>,
+    pub qdd: DVector<f64>,
+    pub qd_star: DVector<f64>,
+    pub qdd_star: DVector<f64>,
+}
+
+impl NewtonWork {
+    fn new(nq: usize) -> NewtonWork {
+        NewtonWork {
+            tangent: DMatrix::zeros(nq, nq),
+            pivots: vec![0; nq],
+            residual: DVector::zeros(nq),
+            delta: DVector::zeros(nq),
+            q: DVector::zeros(nq),
+            qd: DVector::zeros(nq),
+            qdd: DVector::zeros(nq),
+            qd_star: DVector::zeros(nq),
+            qdd_star: DVector::zeros(nq),
+        }
+    }
+}
+
+/// Everything `evaluate` computes, with public fields for outputs and the CLI.
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Time of the last evaluation.
+    pub t: f64,
+    /// Per body, indexed like `Model::bodies`.
+    pub bodies: Vec<BodyState>,
+    /// Per joint, indexed like `Model::joints`.
+    pub joints: Vec<JointState>,
+    /// Signals `δ, δ̇, δ̈`, indexed like `Model::signals`.
+    pub signals: Vec<InputSample>,
+    /// `M` (nq × nq).
+    pub mass: DMatrix<f64>,
+    /// `Q`: gravity, force elements and velocity terms, so that `M q̈ = Q`.
+    pub forces: DVector<f64>,
+    /// `K = −∂Q/∂q` (force elements; gravity's is neglected).
+    pub stiffness: DMatrix<f64>,
+    /// `C = −∂Q/∂q̇`.
+    pub damping: DMatrix<f64>,
+    /// Table evaluations that clamped their arguments since `Data::new` (DESIGN §3: "clamp,
+    /// count, and report").
+    pub table_clamps: u64,
+    /// Workspace for point velocity Jacobians of force elements (3 × nq each).
+    pub(crate) point_jacobian_a: DMatrix<f64>,
+    pub(crate) point_jacobian_b: DMatrix<f64>,
+    /// Workspace for a length's partials `s_q` (nq).
+    pub(crate) length_partials: DVector<f64>,
+    pub(crate) newton: NewtonWork,
+}
+
+impl Data {
+    /// Allocates the workspace of `model` and checks what `Model::new` does not: table shapes,
+    /// unit axes, indices of force elements and signals, and supported element kinds.
+    pub fn new(model: &Model) -> Result<Data, SolverError> {
+        validate(model)?;
+        let nq = model.nq();
+        Ok(Data {
+            t: 0.0,
+            bodies: vec![BodyState::new(); model.bodies.len()],
+            joints: vec![JointState::new(); model.joints.len()],
+            signals: vec![InputSample::default(); model.signals.len()],
+            mass: DMatrix::zeros(nq, nq),
+            forces: DVector::zeros(nq),
+            stiffness: DMatrix::zeros(nq, nq),
+            damping: DMatrix::zeros(nq, nq),
+            table_clamps: 0,
+            point_jacobian_a: DMatrix::zeros(3, nq),
+            point_jacobian_b: DMatrix::zeros(3, nq),
+            length_partials: DVector::zeros(nq),
+            newton: NewtonWork::new(nq),
+        })
+    }
+
+    pub fn nq(&self) -> usize {
+        self.forces.len()
+    }
+}
+
+fn invalid(msg: String) -> SolverError {
+    SolverError::InvalidModel(msg)
+}
+
+fn check_table(
+    table: &Table,
+    what: &str,
+    variables: usize,
+    outputs: usize,
+) -> Result<(), SolverError> {
+    if table.axes().len() != variables || table.outputs().len() != outputs {
+        return Err(invalid(format!(
+            "{what}: the table has {} variable(s) and {} output(s), expected {variables} and {outputs}",
+            table.axes().len(),
+            table.outputs().len()
+        )));
+    }
+    Ok(())
+}
+
+fn check_unit(v: &Vector3<f64>, what: &str) -> Result<(), SolverError> {
+    if !(v.norm() - 1.0).abs().is_finite() || (v.norm() - 1.0).abs() > 1e-9 {
+        return Err(invalid(format!("{what}: axis {v:?} is not a unit vector")));
+    }
+    Ok(())
+}
+
+fn validate(model: &Model) -> Result<(), SolverError> {
+    let nq = model.nq();
+    for joint in &model.joints {
+        match &joint.kind {
+            JointKind::Free => {}
+            JointKind::Revolute { axis, .. } | JointKind::Prismatic { axis, .. } => {
+                check_unit(axis, &format!("joint `{}`", joint.name))?;
+            }
+            JointKind::Macro(m) => {
+                let what = format!("macro joint `{}`", joint.name);
+                if m.dofs == 0 || m.dofs > 2 {
+                    return Err(invalid(format!(
+                        "{what}: {} coordinates, expected 1 or 2",
+                        m.dofs
+                    )));
+                }
+                let vars = m.dofs + usize::from(m.rheonomic.is_some());
+                if vars > 2 {
+                    return Err(invalid(format!(
+                        "{what}: two coordinates and a rheonomic signal need a 3-variable table; tables have at most 2"
+                    )));
+                }
+                if let Some(s) = m.rheonomic {
+                    if s >= model.signals.len() {
+                        return Err(invalid(format!("{what}: signal index {s} out of range")));
+                    }
+                }
+                check_table(&m.table, &what, vars, MACRO_TABLE_OUTPUTS.len())?;
+                if m.table
+                    .outputs()
+                    .iter()
+                    .zip(MACRO_TABLE_OUTPUTS)
+                    .any(|(a, b)| a != b)
+                {
+                    return Err(invalid(format!(
+                        "{what}: table outputs {:?}, expected {:?}",
+                        m.table.outputs(),
+                        MACRO_TABLE_OUTPUTS
+                    )));
+                }
+            }
+        }
+    }
+    for signal in &model.signals {
+        if signal.input >= model.inputs.len() {
+            return Err(invalid(format!(
+                "signal `{}`: input index {} out of range",
+                signal.name, signal.input
+            )));
+        }
+        if let SignalMap::Table(t) = &signal.map {
+            check_table(t, &format!("signal `{}`", signal.name), 1, 1)?;
+        }
+    }
+    let check_body = |b: Option<usize>, what: &str| -> Result<(), SolverError> {
+        match b {
+            Some(b) if b >= model.bodies.len() => {
+                Err(invalid(format!("{what}: body index {b} out of range")))
+            }
+            _ => Ok(()),
+        }
+    };
+    for force in &model.forces {
+        let what = format!("force element `{}`", force.name);
+        match &force.kind {
+            ForceKind::CoordinateSpring {
+                coordinate, law, ..
+            }
+            | ForceKind::CoordinateDamper {
+                coordinate, law, ..
+            } => {
+                if *coordinate >= nq {
+                    return Err(invalid(format!(
+                        "{what}: coordinate index {coordinate} out of range"
+                    )));
+                }
+                if let Law::Table(t) = law {
+                    check_table(t, &what, 1, 1)?;
+                }
+            }
+            ForceKind::PointSpringDamper { a, b, .. } => {
+                check_body(a.body, &what)?;
+                check_body(b.body, &what)?;
+            }
+            ForceKind::WheelTorque { joint, input } => {
+                if *input >= model.inputs.len() {
+                    return Err(invalid(format!("{what}: input index {input} out of range")));
+                }
+                match model.joints.get(*joint) {
+                    Some(j) if matches!(j.kind, JointKind::Revolute { .. }) => {}
+                    _ => {
+                        return Err(invalid(format!(
+                            "{what}: joint {joint} is not a revolute spin joint"
+                        )))
+                    }
+                }
+            }
+            ForceKind::Aero { body, .. } => check_body(Some(*body), &what)?,
+            ForceKind::Tyre(_) => {
+                return Err(SolverError::Unsupported(
+                    "tyre elements come with the tyre issue",
+                ))
+            }
+        }
+    }
+    Ok(())
+}

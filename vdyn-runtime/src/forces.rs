@@ -1,0 +1,210 @@
+//! Force elements and their tangent contributions (DESIGN §3, seed eqs. 17–23): each element
+//! adds to `Q`, `K = −∂Q/∂q` and `C = −∂Q/∂q̇` of `data`. Needs a forward pass first.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::data::Data;
+use crate::error::SolverError;
+use crate::kinematics::point_jacobian;
+use crate::model::{BodyPoint, ForceKind, Law, Model};
+use crate::signal::InputSample;
+use crate::table::TableValue;
+
+/// `F(x)` and `F'(x)` of a scalar law, and whether a table clamped `x`.
+pub fn law_value(law: &Law, x: f64) -> (f64, f64, bool) {
+    match law {
+        Law::Linear { slope, offset } => (offset + slope * x, *slope, false),
+        Law::Table(table) => {
+            let mut out = [TableValue::default()];
+            let clamped = table.eval(&[x], &mut out);
+            (out[0].value, out[0].d[0], clamped)
+        }
+    }
+}
+
+/// Adds force element `index` of the model to `data.forces`, `data.stiffness`, `data.damping`.
+pub fn add_force_element(
+    model: &Model,
+    data: &mut Data,
+    index: usize,
+    q: &[f64],
+    qd: &[f64],
+    inputs: &[InputSample],
+) -> Result<(), SolverError> {
+    let force = &model.forces[index];
+    match &force.kind {
+        ForceKind::CoordinateSpring {
+            coordinate,
+            motion_ratio,
+            law,
+        } => {
+            // F = law(mr q): Q_q −= mr F, K_qq += mr² F'.
+            let c = *coordinate;
+            let (f, df, clamped) = law_value(law, motion_ratio * q[c]);
+            data.table_clamps += u64::from(clamped);
+            data.forces[c] -= motion_ratio * f;
+            data.stiffness[(c, c)] += motion_ratio * motion_ratio * df;
+        }
+        ForceKind::CoordinateDamper {
+            coordinate,
+            motion_ratio,
+            law,
+        } => {
+            // F = law(mr q̇): Q_q −= mr F, C_qq += mr² F'.
+            let c = *coordinate;
+            let (f, df, clamped) = law_value(law, motion_ratio * qd[c]);
+            data.table_clamps += u64::from(clamped);
+            data.forces[c] -= motion_ratio * f;
+            data.damping[(c, c)] += motion_ratio * motion_ratio * df;
+        }
+        ForceKind::PointSpringDamper {
+            a,
+            b,
+            stiffness,
+            damping,
+            free_length,
+        } => point_spring_damper(
+            model,
+            data,
+            &force.name,
+            a,
+            b,
+            *stiffness,
+            *damping,
+            *free_length,
+        )?,
+        ForceKind::WheelTorque { joint, input } => {
+            // A pure torque about the spin axis between the wheel and its parent: its virtual
+            // power is τ (ω_wheel − ω_parent)·ā = τ φ̇, so only the spin coordinate receives it.
+            let c = model.joints[*joint].first_coordinate;
+            data.forces[c] += inputs[*input].value;
+        }
+        ForceKind::Aero {
+            body,
+            point,
+            cd,
+            area,
+            air_density,
+        } => aero(model, data, *body, point, 0.5 * air_density * cd * area),
+        ForceKind::Tyre(_) => {
+            return Err(SolverError::Unsupported(
+                "tyre elements come with the tyre issue",
+            ))
+        }
+    }
+    Ok(())
+}
+
+/// Global position and velocity of a body (or ground) point.
+fn point_state(data: &Data, p: &BodyPoint) -> (Vector3<f64>, Vector3<f64>) {
+    match p.body {
+        Some(b) => {
+            let s = &data.bodies[b];
+            let r = s.point_position(&p.point);
+            (r, s.velocity_at(&r))
+        }
+        None => (p.point, Vector3::zeros()),
+    }
+}
+
+/// Linear spring-damper between points A and B: tension `F = k (s − s0) + c ṡ` along
+/// `u_AB`; `s_q = u_ABᵀ (J_B − J_A)` from unit velocities (seed eqs. 20–21),
+/// `Q −= s_qᵀ F`, `K += s_qᵀ k s_q` (second derivatives of `s` neglected, seed eq. 19),
+/// `C += s_qᵀ c s_q` (exact).
+#[allow(clippy::too_many_arguments)]
+fn point_spring_damper(
+    model: &Model,
+    data: &mut Data,
+    name: &str,
+    a: &BodyPoint,
+    b: &BodyPoint,
+    k: f64,
+    c: f64,
+    s0: f64,
+) -> Result<(), SolverError> {
+    let (r_a, v_a) = point_state(data, a);
+    let (r_b, v_b) = point_state(data, b);
+    let d = r_b - r_a;
+    let s = d.norm();
+    if !(s > 1e-12) {
+        return Err(SolverError::Degenerate {
+            element: name.to_string(),
+            reason: format!(
+                "its two points coincide (length {s:e}): the line of action is undefined"
+            ),
+        });
+    }
+    let u = d / s;
+    let s_dot = u.dot(&(v_b - v_a));
+    let tension = k * (s - s0) + c * s_dot;
+    point_jacobian(
+        model,
+        &data.joints,
+        a.body,
+        &r_a,
+        &mut data.point_jacobian_a,
+    );
+    point_jacobian(
+        model,
+        &data.joints,
+        b.body,
+        &r_b,
+        &mut data.point_jacobian_b,
+    );
+    let nq = data.nq();
+    for i in 0..nq {
+        let mut sq = 0.0;
+        for r in 0..3 {
+            sq += u[r] * (data.point_jacobian_b[(r, i)] - data.point_jacobian_a[(r, i)]);
+        }
+        data.length_partials[i] = sq;
+    }
+    for i in 0..nq {
+        let si = data.length_partials[i];
+        if si == 0.0 {
+            continue;
+        }
+        data.forces[i] -= si * tension;
+        for j in 0..nq {
+            let sj = data.length_partials[j];
+            data.stiffness[(i, j)] += si * k * sj;
+            data.damping[(i, j)] += si * c * sj;
+        }
+    }
+    Ok(())
+}
+
+/// Aerodynamic drag `F = −½ ρ cd A |v| v` at a body point (still air); `Q += J_Pᵀ F`,
+/// `C = −∂Q/∂q̇ = J_Pᵀ ½ρ cd A (|v| I + v vᵀ/|v|) J_P` (exact); K is neglected.
+fn aero(model: &Model, data: &mut Data, body: usize, point: &Vector3<f64>, half_rho_cd_a: f64) {
+    let state = &data.bodies[body];
+    let r = state.point_position(point);
+    let v = state.velocity_at(&r);
+    let speed = v.norm();
+    let f = -v * (half_rho_cd_a * speed);
+    let dfdv = if speed > 0.0 {
+        (Matrix3::identity() * speed + v * v.transpose() / speed) * half_rho_cd_a
+    } else {
+        Matrix3::zeros()
+    };
+    point_jacobian(
+        model,
+        &data.joints,
+        Some(body),
+        &r,
+        &mut data.point_jacobian_a,
+    );
+    let nq = data.nq();
+    let jac = &data.point_jacobian_a;
+    for i in 0..nq {
+        let ji = jac.fixed_view::<3, 1>(0, i);
+        if ji.iter().all(|x| *x == 0.0) {
+            continue;
+        }
+        data.forces[i] += ji.dot(&f);
+        let row = ji.transpose() * dfdv;
+        for j in 0..nq {
+            data.damping[(i, j)] += (row * jac.fixed_view::<3, 1>(0, j))[(0, 0)];
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! Small rotation algebra for the reference solver: skew matrices, the Cardan x-y-z rotation
+//! `R = Rx(α) Ry(β) Rz(γ)`, its rate matrix `G` (seed eq. 27) and the time derivative of `G`.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// The skew (cross-product) matrix `ã` with `ã b = a × b`.
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// The vector of the skew-symmetric part of `m` (inverse of [`skew`] on skew matrices).
+pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        0.5 * (m[(2, 1)] - m[(1, 2)]),
+        0.5 * (m[(0, 2)] - m[(2, 0)]),
+        0.5 * (m[(1, 0)] - m[(0, 1)]),
+    )
+}
+
+pub fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+pub fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+pub fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Cardan x-y-z rotation `R(θ) = Rx(α) Ry(β) Rz(γ)`, `θ = (α, β, γ)` (DESIGN §3).
+pub fn cardan_rotation(theta: &Vector3<f64>) -> Matrix3<f64> {
+    rot_x(theta.x) * rot_y(theta.y) * rot_z(theta.z)
+}
+
+/// Rate matrix of the Cardan x-y-z angles, seed eq. 27: the angular velocity of `R(θ)` in the
+/// frame `R` is expressed in (the parent frame) is `ω̄ = G(θ) θ̇`, with
+/// `G = [[1, 0, sβ], [0, cα, −sα cβ], [0, sα, cα cβ]]`. Its columns are `e_x`, `Rx(α) e_y` and
+/// `Rx(α) Ry(β) e_z`.
+pub fn cardan_rate_matrix(theta: &Vector3<f64>) -> Matrix3<f64> {
+    let (sa, ca) = theta.x.sin_cos();
+    let (sb, cb) = theta.y.sin_cos();
+    Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb)
+}
+
+/// `dG/dt = Σ_i ∂G/∂θ_i θ̇_i` for the rate matrix of seed eq. 27.
+pub fn cardan_rate_matrix_derivative(
+    theta: &Vector3<f64>,
+    theta_dot: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let (sa, ca) = theta.x.sin_cos();
+    let (sb, cb) = theta.y.sin_cos();
+    let (ad, bd) = (theta_dot.x, theta_dot.y);
+    Matrix3::new(
+        0.0,
+        0.0,
+        cb * bd,
+        0.0,
+        -sa * ad,
+        -ca * cb * ad + sa * sb * bd,
+        0.0,
+        ca * ad,
+        -sa * cb * ad - ca * sb * bd,
+    )
+}
+
+/// Rotation by `angle` about the unit `axis` (Rodrigues: `I + sin q ã + (1 − cos q) ã²`).
+pub fn axis_angle_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let a = skew(axis);
+    let (s, c) = angle.sin_cos();
+    Matrix3::identity() + a * s + a * a * (1.0 - c)
+}
+
+/// Cardan x-y-z angles `(α, β, γ)` of a rotation matrix, the inverse of [`cardan_rotation`]
+/// for `|β| < π/2`.
+pub fn cardan_angles(r: &Matrix3<f64>) -> Vector3<f64> {
+    // R = Rx Ry Rz: R[0,2] = sβ, R[1,2] = −sα cβ, R[2,2] = cα cβ, R[0,1] = −cβ sγ, R[0,0] = cβ cγ.
+    let beta = r[(0, 2)].clamp(-1.0, 1.0).asin();
+    let alpha = (-r[(1, 2)]).atan2(r[(2, 2)]);
+    let gamma = (-r[(0, 1)]).atan2(r[(0, 0)]);
+    Vector3::new(alpha, beta, gamma)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn skew_is_cross_product_and_vee_inverts_it() {
+        let a = Vector3::new(0.3, -1.2, 2.0);
+        let b = Vector3::new(-0.7, 0.4, 1.1);
+        assert!((skew(&a) * b - a.cross(&b)).norm() < 1e-15);
+        assert!((vee(&skew(&a)) - a).norm() < 1e-15);
+    }
+
+    #[test]
+    fn rate_matrix_matches_finite_differences_of_rotation() {
+        let theta = Vector3::new(0.4, -0.3, 1.1);
+        let theta_dot = Vector3::new(0.7, -1.3, 0.25);
+        let h = 1e-6;
+        let rp = cardan_rotation(&(theta + theta_dot * h));
+        let rm = cardan_rotation(&(theta - theta_dot * h));
+        let r = cardan_rotation(&theta);
+        // ω̃ = Ṙ Rᵀ (angular velocity in the parent frame)
+        let omega = vee(&((rp - rm) / (2.0 * h) * r.transpose()));
+        let g = cardan_rate_matrix(&theta);
+        assert!((omega - g * theta_dot).norm() < 1e-9);
+        let gd = cardan_rate_matrix_derivative(&theta, &theta_dot);
+        let fd = (cardan_rate_matrix(&(theta + theta_dot * h))
+            - cardan_rate_matrix(&(theta - theta_dot * h)))
+            / (2.0 * h);
+        assert!((gd - fd).norm() < 1e-8);
+    }
+
+    #[test]
+    fn axis_angle_and_cardan_round_trip() {
+        let axis = Vector3::new(1.0, 2.0, -0.5).normalize();
+        let r = axis_angle_rotation(&axis, 0.8);
+        assert!((r * axis - axis).norm() < 1e-15);
+        assert!((r * r.transpose() - Matrix3::identity()).norm() < 1e-14);
+        let theta = Vector3::new(0.2, -0.5, 2.5);
+        assert!((cardan_angles(&cardan_rotation(&theta)) - theta).norm() < 1e-13);
+        assert!((rot_x(0.3) * rot_x(-0.3) - Matrix3::identity()).norm() < 1e-15);
+    }
+}
