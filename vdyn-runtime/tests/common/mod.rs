@@ -345,3 +345,92 @@ pub fn relative_error(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
     diff / scale.max(1e-300)
 }
+
+use vdyn_runtime::table::{Axis, Table};
+
+/// A 1-D table sampled from `f` on `start + k step`, `k < len`.
+pub fn table_1d(
+    var: &str,
+    start: f64,
+    step: f64,
+    len: usize,
+    outputs: &[&str],
+    f: impl Fn(f64) -> Vec<f64>,
+) -> Table {
+    let mut values = vec![Vec::with_capacity(len); outputs.len()];
+    for k in 0..len {
+        let row = f(start + step * k as f64);
+        for (o, v) in values.iter_mut().zip(row) {
+            o.push(v);
+        }
+    }
+    Table::from_grid(
+        vec![Axis {
+            name: var.into(),
+            start,
+            step,
+            len,
+        }],
+        outputs.iter().map(|s| s.to_string()).collect(),
+        values,
+    )
+    .expect("table")
+}
+
+/// A 2-D table sampled from `f(x1, x2)` (row-major, second variable fastest).
+pub fn table_2d(
+    axes: [(&str, f64, f64, usize); 2],
+    outputs: &[&str],
+    f: impl Fn(f64, f64) -> Vec<f64>,
+) -> Table {
+    let mut values = vec![Vec::new(); outputs.len()];
+    for i in 0..axes[0].3 {
+        for j in 0..axes[1].3 {
+            let row = f(
+                axes[0].1 + axes[0].2 * i as f64,
+                axes[1].1 + axes[1].2 * j as f64,
+            );
+            for (o, v) in values.iter_mut().zip(row) {
+                o.push(v);
+            }
+        }
+    }
+    Table::from_grid(
+        axes.iter()
+            .map(|a| Axis {
+                name: a.0.into(),
+                start: a.1,
+                step: a.2,
+                len: a.3,
+            })
+            .collect(),
+        outputs.iter().map(|s| s.to_string()).collect(),
+        values,
+    )
+    .expect("table")
+}
+
+/// `−∂Q/∂x` by central differences of `q_of(x)`, column by column.
+pub fn central_jacobian(
+    x: &[f64],
+    h: f64,
+    mut q_of: impl FnMut(&[f64]) -> Vec<f64>,
+) -> DMatrix<f64> {
+    let n = x.len();
+    let m = q_of(x).len();
+    let mut jac = DMatrix::zeros(m, n);
+    let mut xs = x.to_vec();
+    for k in 0..n {
+        xs[k] = x[k] + h;
+        let plus = q_of(&xs);
+        xs[k] = x[k] - h;
+        let minus = q_of(&xs);
+        xs[k] = x[k];
+        for r in 0..m {
+            jac[(r, k)] = -(plus[r] - minus[r]) / (2.0 * h);
+        }
+    }
+    jac
+}
+
+use vdyn_runtime::nalgebra::DMatrix;

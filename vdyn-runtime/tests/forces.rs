@@ -1,0 +1,300 @@
+//! Each force element's `Q`, and its `K = −∂Q/∂q`, `C = −∂Q/∂q̇` against central finite
+//! differences of that element's `Q` (DESIGN §8).
+
+mod common;
+
+use common::{
+    central_jacobian, floating_tree, quarter_car_bodies, relative_error, table_1d, v3, Rng,
+};
+use vdyn_runtime::kinematics::{forward_positions, BodyPose};
+use vdyn_runtime::model::{ForceKind, Law, Model, TyreElement};
+use vdyn_runtime::nalgebra::DMatrix;
+use vdyn_runtime::{evaluate_force_element, Data, InputSample, SolverError};
+
+struct Element<'a> {
+    model: &'a Model,
+    index: usize,
+    inputs: Vec<InputSample>,
+}
+
+impl Element<'_> {
+    fn eval(&self, data: &mut Data, q: &[f64], qd: &[f64]) {
+        evaluate_force_element(self.model, data, 0.0, q, qd, &self.inputs, self.index)
+            .expect("evaluate");
+    }
+    fn q(&self, data: &mut Data, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        self.eval(data, q, qd);
+        data.forces.as_slice().to_vec()
+    }
+    /// Returns (K, C, K_fd, C_fd).
+    fn tangents(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let mut data = Data::new(self.model).expect("data");
+        self.eval(&mut data, q, qd);
+        let (k, c) = (data.stiffness.clone(), data.damping.clone());
+        let k_fd = central_jacobian(q, 1e-6, |x| self.q(&mut data, x, qd));
+        let c_fd = central_jacobian(qd, 1e-6, |x| self.q(&mut data, q, x));
+        (k, c, k_fd, c_fd)
+    }
+}
+
+fn assert_close(what: &str, a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> f64 {
+    let e = relative_error(a.as_slice(), b.as_slice());
+    assert!(e < tol, "{what}: relative error {e:e}\n{a}\n{b}");
+    e
+}
+
+#[test]
+fn coordinate_springs_and_dampers_linear_and_table_laws() {
+    let mut b = quarter_car_bodies();
+    b.coordinate_spring("linear_spring", 1, 0.7, 2.0e4, 150.0);
+    b.coordinate_damper("linear_damper", 1, 0.7, 1.8e3);
+    // Progressive spring and digressive damper as tables (force vs deflection / rate).
+    let spring = table_1d("x", -0.3, 0.01, 61, &["f"], |x| {
+        vec![2.0e4 * x + 4.0e5 * x * x * x]
+    });
+    let damper = table_1d("v", -2.0, 0.05, 81, &["f"], |v| {
+        vec![3.0e3 * v.signum() * (1.0 - (-2.0 * v.abs()).exp())]
+    });
+    b.force(
+        "table_spring",
+        ForceKind::CoordinateSpring {
+            coordinate: 0,
+            motion_ratio: 0.8,
+            law: Law::Table(spring),
+        },
+    );
+    b.force(
+        "table_damper",
+        ForceKind::CoordinateDamper {
+            coordinate: 0,
+            motion_ratio: 0.8,
+            law: Law::Table(damper),
+        },
+    );
+    let model = b.build();
+    let mut rng = Rng::new(5);
+    for index in 0..model.forces.len() {
+        let element = Element {
+            model: &model,
+            index,
+            inputs: vec![],
+        };
+        for _ in 0..5 {
+            let q = rng.vector(2, 0.2);
+            let qd = rng.vector(2, 1.5);
+            let (k, c, k_fd, c_fd) = element.tangents(&q, &qd);
+            assert_close("coordinate element K", &k, &k_fd, 1e-6);
+            assert_close("coordinate element C", &c, &c_fd, 1e-6);
+        }
+    }
+    // Q of the linear spring: −mr (offset + k mr q).
+    let element = Element {
+        model: &model,
+        index: 0,
+        inputs: vec![],
+    };
+    let mut data = Data::new(&model).unwrap();
+    let q = element.q(&mut data, &[0.0, 0.05], &[0.0, 0.0]);
+    assert!((q[1] + 0.7 * (150.0 + 2.0e4 * 0.7 * 0.05)).abs() < 1e-9);
+    assert_eq!(q[0], 0.0);
+}
+
+/// A floating tree with a point spring-damper between the chassis and the arm (grandchild) and
+/// one from the ground to the wheel.
+fn tree_with_links(s0: [f64; 2]) -> Model {
+    let mut b = floating_tree();
+    b.point_spring(
+        "link",
+        Some(0),
+        v3(0.3, 0.2, 0.5),
+        Some(2),
+        v3(0.4, -0.1, 0.2),
+        3.0e4,
+        1.2e3,
+        s0[0],
+    );
+    b.point_spring(
+        "ground_link",
+        None,
+        v3(1.0, -2.0, -1.0),
+        Some(3),
+        v3(0.1, 0.2, 0.3),
+        8.0e3,
+        400.0,
+        s0[1],
+    );
+    b.build()
+}
+
+/// Length of a point spring from the poses alone.
+fn spring_length(model: &Model, index: usize, q: &[f64]) -> f64 {
+    let mut poses = vec![BodyPose::default(); model.bodies.len()];
+    forward_positions(model, q, &[], &mut poses).unwrap();
+    let ForceKind::PointSpringDamper { a, b, .. } = &model.forces[index].kind else {
+        panic!("not a point spring")
+    };
+    let at = |p: &vdyn_runtime::model::BodyPoint| match p.body {
+        Some(k) => poses[k].position + poses[k].rotation * p.point,
+        None => p.point,
+    };
+    (at(b) - at(a)).norm()
+}
+
+#[test]
+fn point_spring_damper_q_k_and_c() {
+    let mut rng = Rng::new(17);
+    for _ in 0..5 {
+        let q = rng.vector(9, 0.8);
+        let qd = rng.vector(9, 1.5);
+        let probe = tree_with_links([0.0, 0.0]);
+        let s = [spring_length(&probe, 0, &q), spring_length(&probe, 1, &q)];
+        // Free lengths off the current ones so both springs carry load.
+        let model = tree_with_links([s[0] * 0.8, s[1] * 1.1]);
+        for index in 0..2 {
+            let (stiffness, damping, s0) = match &model.forces[index].kind {
+                ForceKind::PointSpringDamper {
+                    stiffness,
+                    damping,
+                    free_length,
+                    ..
+                } => (*stiffness, *damping, *free_length),
+                _ => unreachable!(),
+            };
+            let element = Element {
+                model: &model,
+                index,
+                inputs: vec![],
+            };
+            // Q = −s_qᵀ F with s_q from finite differences of the length (poses only).
+            let h = 1e-6;
+            let mut s_q = vec![0.0; 9];
+            for k in 0..9 {
+                let mut qp = q.clone();
+                qp[k] += h;
+                let mut qm = q.clone();
+                qm[k] -= h;
+                s_q[k] = (spring_length(&model, index, &qp) - spring_length(&model, index, &qm))
+                    / (2.0 * h);
+            }
+            let s_dot: f64 = s_q.iter().zip(&qd).map(|(a, b)| a * b).sum();
+            let tension = stiffness * (s[index] - s0) + damping * s_dot;
+            let expected: Vec<f64> = s_q.iter().map(|x| -x * tension).collect();
+            let mut data = Data::new(&model).unwrap();
+            let got = element.q(&mut data, &q, &qd);
+            let e = relative_error(&got, &expected);
+            assert!(e < 1e-7, "point spring Q: {e:e}");
+            // C is exact at any state.
+            let (_, c, _, c_fd) = element.tangents(&q, &qd);
+            assert_close("point spring C", &c, &c_fd, 1e-6);
+        }
+        // K is exact where the force vanishes and the velocity is zero: K neglects F ∂²s/∂q²
+        // and c ∂ṡ/∂q (seed eq. 19).
+        let model = tree_with_links(s);
+        let zero = vec![0.0; 9];
+        for index in 0..2 {
+            let element = Element {
+                model: &model,
+                index,
+                inputs: vec![],
+            };
+            let (k, _, k_fd, _) = element.tangents(&q, &zero);
+            assert_close("point spring K at F = 0", &k, &k_fd, 1e-6);
+        }
+    }
+}
+
+#[test]
+fn aero_drag_q_and_c() {
+    let mut b = floating_tree();
+    let rho_cd_a = 1.206 * 0.7 * 3.8;
+    b.force(
+        "aero",
+        ForceKind::Aero {
+            body: 0,
+            point: v3(-1.5, 0.1, 1.2),
+            cd: 0.7,
+            area: 3.8,
+            air_density: 1.206,
+        },
+    );
+    let model = b.build();
+    let element = Element {
+        model: &model,
+        index: 0,
+        inputs: vec![],
+    };
+    let mut rng = Rng::new(3);
+    for _ in 0..5 {
+        let q = rng.vector(9, 0.8);
+        let mut qd = rng.vector(9, 2.0);
+        qd[0] = 25.0; // driving forward
+        let (_, c, _, c_fd) = element.tangents(&q, &qd);
+        assert_close("aero C", &c, &c_fd, 1e-6);
+        // Q = J_Pᵀ F with the point's velocity Jacobian from finite differences of its position.
+        let mut poses = vec![BodyPose::default(); model.bodies.len()];
+        let point = |x: &[f64], poses: &mut Vec<BodyPose>| {
+            forward_positions(&model, x, &[], poses).unwrap();
+            poses[0].position + poses[0].rotation * v3(-1.5, 0.1, 1.2)
+        };
+        let h = 1e-6;
+        let mut jac = DMatrix::zeros(3, 9);
+        for k in 0..9 {
+            let mut qp = q.clone();
+            qp[k] += h;
+            let mut qm = q.clone();
+            qm[k] -= h;
+            jac.set_column(
+                k,
+                &((point(&qp, &mut poses) - point(&qm, &mut poses)) / (2.0 * h)),
+            );
+        }
+        let v = &jac * vdyn_runtime::nalgebra::DVector::from_column_slice(&qd);
+        let f = -&v * (0.5 * rho_cd_a * v.norm());
+        let expected = jac.transpose() * f;
+        let mut data = Data::new(&model).unwrap();
+        let got = element.q(&mut data, &q, &qd);
+        let e = relative_error(&got, expected.as_slice());
+        assert!(e < 1e-7, "aero Q: {e:e}");
+    }
+}
+
+#[test]
+fn wheel_torque_reaches_only_the_spin_coordinate() {
+    let mut b = floating_tree();
+    let input = b.input("drive");
+    b.force("drive", ForceKind::WheelTorque { joint: 3, input });
+    let model = b.build();
+    let element = Element {
+        model: &model,
+        index: 0,
+        inputs: vec![InputSample::constant(321.5)],
+    };
+    let mut data = Data::new(&model).unwrap();
+    let q = element.q(&mut data, &[0.1; 9], &[0.2; 9]);
+    let mut expected = vec![0.0; 9];
+    expected[8] = 321.5;
+    assert_eq!(q, expected);
+}
+
+#[test]
+fn tyre_elements_are_rejected_not_ignored() {
+    let mut b = floating_tree();
+    b.force(
+        "tyre",
+        ForceKind::Tyre(TyreElement {
+            wheel: 3,
+            spin_joint: 3,
+            tir: "tyre.tir".into(),
+            offset: v3(0.0, 0.0, 0.0),
+        }),
+    );
+    let model = b.build();
+    assert!(matches!(
+        Data::new(&model),
+        Err(SolverError::Unsupported(_))
+    ));
+}
