@@ -204,9 +204,13 @@ fn step_with(
             return Err(SolverError::Diverged {
                 t: t1,
                 iteration: iterations,
-                reason: format!(
-                    "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
-                ),
+                reason: if iterations == 1 {
+                    format!("the first Newton correction is {delta_norm:.3e}")
+                } else {
+                    format!(
+                        "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
+                    )
+                },
             });
         }
         work.q += &work.delta;
