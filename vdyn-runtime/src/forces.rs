@@ -126,7 +126,7 @@ fn point_spring_damper(
     let (r_b, v_b) = point_state(data, b);
     let d = r_b - r_a;
     let s = d.norm();
-    if !(s > 1e-12) {
+    if s.is_nan() || s <= 1e-12 {
         return Err(SolverError::Degenerate {
             element: name.to_string(),
             reason: format!(

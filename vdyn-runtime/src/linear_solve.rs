@@ -22,7 +22,7 @@ pub fn lu_factor(a: &mut DMatrix<f64>, pivots: &mut [usize]) -> Result<(), usize
                 p = r;
             }
         }
-        if !(best > threshold) {
+        if best.is_nan() || best <= threshold {
             return Err(k);
         }
         pivots[k] = p;
@@ -47,8 +47,8 @@ pub fn lu_factor(a: &mut DMatrix<f64>, pivots: &mut [usize]) -> Result<(), usize
 /// Solves `a x = b` in place (`b` becomes `x`) with the factors of [`lu_factor`].
 pub fn lu_solve(a: &DMatrix<f64>, pivots: &[usize], b: &mut DVector<f64>) {
     let n = a.nrows();
-    for k in 0..n {
-        b.swap_rows(k, pivots[k]);
+    for (k, &p) in pivots.iter().enumerate().take(n) {
+        b.swap_rows(k, p);
     }
     for r in 0..n {
         let mut s = b[r];

@@ -85,6 +85,16 @@ pub fn cardan_angles(r: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(alpha, beta, gamma)
 }
 
+/// ISO 8855 roll φ, pitch θ, yaw ψ (returned in that order) of a body rotation
+/// `A = Rz(ψ) Ry(θ) Rx(φ)` (DESIGN §3: outputs report these from `A_chassis`), `|θ| < π/2`.
+pub fn iso8855_angles(a: &Matrix3<f64>) -> Vector3<f64> {
+    // A[2,0] = −sθ, A[2,1] = cθ sφ, A[2,2] = cθ cφ, A[1,0] = cθ sψ, A[0,0] = cθ cψ.
+    let pitch = (-a[(2, 0)]).clamp(-1.0, 1.0).asin();
+    let roll = a[(2, 1)].atan2(a[(2, 2)]);
+    let yaw = a[(1, 0)].atan2(a[(0, 0)]);
+    Vector3::new(roll, pitch, yaw)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,5 +135,8 @@ mod tests {
         let theta = Vector3::new(0.2, -0.5, 2.5);
         assert!((cardan_angles(&cardan_rotation(&theta)) - theta).norm() < 1e-13);
         assert!((rot_x(0.3) * rot_x(-0.3) - Matrix3::identity()).norm() < 1e-15);
+        let (roll, pitch, yaw) = (0.05, -0.12, 2.9);
+        let a = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
+        assert!((iso8855_angles(&a) - Vector3::new(roll, pitch, yaw)).norm() < 1e-14);
     }
 }

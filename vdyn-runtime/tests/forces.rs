@@ -154,7 +154,7 @@ fn point_spring_damper_q_k_and_c() {
         let s = [spring_length(&probe, 0, &q), spring_length(&probe, 1, &q)];
         // Free lengths off the current ones so both springs carry load.
         let model = tree_with_links([s[0] * 0.8, s[1] * 1.1]);
-        for index in 0..2 {
+        for (index, &length) in s.iter().enumerate() {
             let (stiffness, damping, s0) = match &model.forces[index].kind {
                 ForceKind::PointSpringDamper {
                     stiffness,
@@ -171,7 +171,7 @@ fn point_spring_damper_q_k_and_c() {
             };
             // Q = −s_qᵀ F with s_q from finite differences of the length (poses only).
             let h = 1e-6;
-            let mut s_q = vec![0.0; 9];
+            let mut s_q = [0.0; 9];
             for k in 0..9 {
                 let mut qp = q.clone();
                 qp[k] += h;
@@ -181,7 +181,7 @@ fn point_spring_damper_q_k_and_c() {
                     / (2.0 * h);
             }
             let s_dot: f64 = s_q.iter().zip(&qd).map(|(a, b)| a * b).sum();
-            let tension = stiffness * (s[index] - s0) + damping * s_dot;
+            let tension = stiffness * (length - s0) + damping * s_dot;
             let expected: Vec<f64> = s_q.iter().map(|x| -x * tension).collect();
             let mut data = Data::new(&model).unwrap();
             let got = element.q(&mut data, &q, &qd);

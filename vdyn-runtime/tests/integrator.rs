@@ -1,4 +1,5 @@
 //! Time integration: energy conservation of a conservative model, the free-body parabola, the
+#![allow(clippy::needless_range_loop)]
 //! quarter car's static deflection (settle and integration to rest), and bad input.
 
 mod common;
