@@ -1,6 +1,6 @@
 //! Time integration: energy conservation of a conservative model, the free-body parabola, the
-#![allow(clippy::needless_range_loop)]
 //! quarter car's static deflection (settle and integration to rest), and bad input.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
