@@ -35,7 +35,7 @@ pub enum SolverError {
     #[error("force element `{element}`: {reason}")]
     Degenerate { element: String, reason: String },
     /// The static equilibrium search did not converge.
-    #[error("settle did not converge after {iterations} iterations: largest residual force {residual:.3e} on coordinate `{coordinate}` (tolerance {tolerance:.1e}){}", if reason.is_empty() { String::new() } else { format!("; {reason}") })]
+    #[error("settle did not converge after {iterations} iterations: largest residual force {residual:.3e} on coordinate `{coordinate}` (tolerance {tolerance:.1e} N or N m){}", if reason.is_empty() { String::new() } else { format!("; {reason}") })]
     SettleFailed {
         iterations: usize,
         residual: f64,

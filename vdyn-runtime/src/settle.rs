@@ -15,7 +15,9 @@ use crate::signal::InputSample;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SettleOptions {
-    /// Converged when `max |Q_free| ≤ tolerance` (N or N m).
+    /// Converged when `max |Q_free| ≤ tolerance · W`, `W = max(Σ m |g|, 1 N)` the model's
+    /// weight (so the bound is relative and reachable in floating point for a truck as for a
+    /// toy model).
     pub tolerance: f64,
     pub max_iterations: usize,
     /// Time passed to the evaluations.
@@ -25,7 +27,7 @@ pub struct SettleOptions {
 impl Default for SettleOptions {
     fn default() -> Self {
         SettleOptions {
-            tolerance: 1.0e-8,
+            tolerance: 1.0e-10,
             max_iterations: 100,
             t: 0.0,
         }
@@ -64,6 +66,8 @@ pub fn settle(
     let index: Vec<usize> = (0..nq).filter(|&k| free[k]).collect();
     let nf = index.len();
     let t = options.t;
+    let weight: f64 = model.bodies.iter().map(|b| b.mass).sum::<f64>() * model.gravity.norm();
+    let tolerance = options.tolerance * weight.max(1.0);
     let mut q = DVector::from_column_slice(q0);
     // Q over the free coordinates, its max norm and the 2-norm merit.
     let reduced = |data: &Data| DVector::from_iterator(nf, index.iter().map(|&k| data.forces[k]));
@@ -85,7 +89,7 @@ pub fn settle(
                 .get(i)
                 .map(|&k| model.coordinates[k].name.clone())
                 .unwrap_or_default(),
-            tolerance: options.tolerance,
+            tolerance,
             reason,
         }
     };
@@ -93,7 +97,7 @@ pub fn settle(
     let mut r = reduced(data);
     let mut pivots = vec![0; nf];
     for iteration in 0..options.max_iterations {
-        if worst(&r).0 <= options.tolerance {
+        if worst(&r).0 <= tolerance {
             return Ok(Settled {
                 q,
                 iterations: iteration,
@@ -148,7 +152,7 @@ pub fn settle(
             ));
         }
     }
-    if worst(&r).0 <= options.tolerance {
+    if worst(&r).0 <= tolerance {
         return Ok(Settled {
             q,
             iterations: options.max_iterations,

@@ -311,6 +311,21 @@ fn settle_holds_fixed_coordinates_and_reports_failure() {
 }
 
 #[test]
+fn singular_mass_matrix_is_reported() {
+    // A massless slider: its coordinate moves nothing with inertia.
+    let mut b = Builder::new();
+    let body = b.body("ghost", 0.0, [0.0; 3], [0.0; 6]);
+    b.prismatic("slide", None, body, v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0));
+    let model = b.build();
+    let mut data = Data::new(&model).unwrap();
+    let err = State::initial(&model, &mut data, 0.0, &[0.0], &[0.0], &[]).unwrap_err();
+    assert!(
+        matches!(&err, SolverError::Diverged { reason, .. } if reason.contains("slide_0")),
+        "{err}"
+    );
+}
+
+#[test]
 fn non_finite_input_is_an_error_and_leaves_the_state() {
     let mut b = quarter_car();
     b.input("unused");

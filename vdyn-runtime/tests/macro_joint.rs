@@ -81,6 +81,41 @@ fn linear_table_equals_prismatic_joint() {
     assert!(em < 1e-12 && eq < 1e-12, "M {em:e}, Q {eq:e}");
 }
 
+#[test]
+fn macro_table_read_from_csv_equals_prismatic_joint() {
+    // The file path the CLI uses: a CSV with the coordinate column, then x, y, z, ax, ay, az.
+    let origin = v3(0.1, -0.6, 0.05);
+    let axis = unit(0.0, 0.1, 1.0);
+    let dir = std::env::temp_dir().join(format!("vdyn-solver-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("knuckle.csv");
+    let mut text = String::from("# linear test table\nzbar,x,y,z,ax,ay,az\n");
+    for k in 0..9 {
+        let q = -0.2 + 0.05 * k as f64;
+        let p = origin + axis * q;
+        text += &format!("{q},{},{},{},0,0,0\n", p.x, p.y, p.z);
+    }
+    std::fs::write(&path, text).unwrap();
+    let table =
+        vdyn_runtime::table::Table::from_csv(&path, &["zbar"], &MACRO_TABLE_OUTPUTS).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    let tabled = vehicle_corner(macro_kind(1, false, table), None);
+    let prismatic = vehicle_corner(JointKind::Prismatic { origin, axis }, None);
+    let (mut da, mut db) = (Data::new(&tabled).unwrap(), Data::new(&prismatic).unwrap());
+    let q = [0.1, 0.2, -0.1, 0.05, -0.1, 0.4, 0.07, 1.0];
+    let qd = [10.0, 0.5, -0.2, 0.3, 0.1, -0.4, 0.8, 30.0];
+    evaluate(&tabled, &mut da, 0.0, &q, &qd, &[]).unwrap();
+    evaluate(&prismatic, &mut db, 0.0, &q, &qd, &[]).unwrap();
+    assert!(relative_error(da.mass.as_slice(), db.mass.as_slice()) < 1e-12);
+    assert!(relative_error(da.forces.as_slice(), db.forces.as_slice()) < 1e-12);
+    // Outside the table's range the joint clamps and the count says so.
+    assert_eq!(da.table_clamps, 0);
+    let mut q_out = q;
+    q_out[6] = 0.5;
+    evaluate(&tabled, &mut da, 0.0, &q_out, &qd, &[]).unwrap();
+    assert_eq!(da.table_clamps, 1);
+}
+
 /// Compares the recursion with the brute force at states whose table coordinates stay inside
 /// one grid cell over the finite-difference stencils (so the spline is one polynomial there).
 fn against_brute_force(model: &Model, label: &str, steer: Option<InputSample>, seed: u64) {
