@@ -34,6 +34,21 @@ fn prepare(
     check_len("qd", nq, qd.len())?;
     check_len("inputs", model.inputs.len(), inputs.len())?;
     check_len("data (built for another model)", nq, data.nq())?;
+    check_len(
+        "data bodies (built for another model)",
+        model.bodies.len(),
+        data.bodies.len(),
+    )?;
+    check_len(
+        "data joints (built for another model)",
+        model.joints.len(),
+        data.joints.len(),
+    )?;
+    check_len(
+        "data signals (built for another model)",
+        model.signals.len(),
+        data.signals.len(),
+    )?;
     let non_finite = |what: String| SolverError::NonFinite {
         what,
         t,
@@ -106,12 +121,6 @@ pub fn evaluate_force_element(
     inputs: &[InputSample],
     index: usize,
 ) -> Result<(), SolverError> {
-    if index >= model.forces.len() {
-        return Err(SolverError::InvalidModel(format!(
-            "force element {index} requested, the model has {}",
-            model.forces.len()
-        )));
-    }
     prepare(model, data, t, q, qd, inputs)?;
     data.forces.fill(0.0);
     data.stiffness.fill(0.0);

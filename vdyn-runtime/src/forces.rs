@@ -22,7 +22,8 @@ pub fn law_value(law: &Law, x: f64) -> (f64, f64, bool) {
     }
 }
 
-/// Adds force element `index` of the model to `data.forces`, `data.stiffness`, `data.damping`.
+/// Adds force element `index` of the model to `data.forces`, `data.stiffness`, `data.damping`
+/// (after a forward pass at `q, q̇`; `inputs` as checked by `evaluate`).
 pub fn add_force_element(
     model: &Model,
     data: &mut Data,
@@ -31,7 +32,12 @@ pub fn add_force_element(
     qd: &[f64],
     inputs: &[InputSample],
 ) -> Result<(), SolverError> {
-    let force = &model.forces[index];
+    let Some(force) = model.forces.get(index) else {
+        return Err(SolverError::InvalidModel(format!(
+            "force element {index} requested, the model has {}",
+            model.forces.len()
+        )));
+    };
     match &force.kind {
         ForceKind::CoordinateSpring {
             coordinate,

@@ -49,6 +49,20 @@ pub fn forward_positions(
             found: q.len(),
         });
     }
+    if signals.len() != model.signals.len() {
+        return Err(SolverError::Dimension {
+            what: "signals",
+            expected: model.signals.len(),
+            found: signals.len(),
+        });
+    }
+    if poses.len() != model.bodies.len() {
+        return Err(SolverError::Dimension {
+            what: "poses",
+            expected: model.bodies.len(),
+            found: poses.len(),
+        });
+    }
     let zero = [0.0; MAX_JOINT_DOFS];
     let mut clamps = 0;
     let mut map = JointMap::default();
