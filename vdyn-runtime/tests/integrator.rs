@@ -311,6 +311,55 @@ fn settle_holds_fixed_coordinates_and_reports_failure() {
 }
 
 #[test]
+fn settle_a_pendulum_whose_stiffness_neglects_gravity() {
+    // K holds only the tether's s_qᵀ k s_q; gravity's stiffness is neglected, so settle must
+    // still find Q = 0 (line search, finite-difference fallback).
+    let model = spring_pendulum(1e-3);
+    let mut data = Data::new(&model).unwrap();
+    let settled = settle(
+        &model,
+        &mut data,
+        &[0.6, 0.05, -0.4],
+        &[0.0; 3],
+        &[],
+        &[true; 3],
+        &SettleOptions::default(),
+    )
+    .unwrap();
+    evaluate(&model, &mut data, 0.0, settled.q.as_slice(), &[0.0; 3], &[]).unwrap();
+    let weight = 3.5 * 9.81;
+    assert!(
+        data.forces.amax() < 1e-9 * weight,
+        "Q at the equilibrium {}",
+        data.forces
+    );
+    println!(
+        "pendulum settle: {} iterations, residual {:.2e}",
+        settled.iterations, settled.residual_norm
+    );
+}
+
+#[test]
+fn unconverged_step_is_reported_not_an_error() {
+    let mut model = spring_pendulum(1e-2);
+    model.integrator.max_iterations = 1;
+    let mut data = Data::new(&model).unwrap();
+    let mut state = State::initial(
+        &model,
+        &mut data,
+        0.0,
+        &[0.6, 0.05, -0.4],
+        &[0.0, 0.3, 1.0],
+        &[],
+    )
+    .unwrap();
+    let report = step(&model, &mut data, &mut state, &[]).unwrap();
+    assert_eq!(report.iterations, 1);
+    assert!(!report.converged && report.delta_norm > model.integrator.tolerance);
+    assert!(report.residual_norm > 0.0 && state.t == 1e-2);
+}
+
+#[test]
 fn singular_mass_matrix_is_reported() {
     // A massless slider: its coordinate moves nothing with inertia.
     let mut b = Builder::new();
