@@ -1,0 +1,1091 @@
+//! From the file as written ([`ModelFile`]) to the runtime [`Model`]: every name resolved,
+//! every number checked, every table loaded, every mistake reported with its place.
+
+use nalgebra::Vector3;
+use serde_saphyr::{Location, Spanned};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use vdyn_runtime::model::{
+    Body, BodyId, BodyPoint, CoordinateId, Force, ForceKind, Input, InputId, IntegratorSettings,
+    Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec, Signal, SignalId, SignalMap,
+    TyreElement, MACRO_TABLE_OUTPUTS,
+};
+use vdyn_runtime::table::Table;
+
+use super::error::{ModelFileError, Place};
+use super::inertia::{check_inertia, inertia_tensor, InertiaDefect};
+use super::schema::{
+    BodyFile, BodyPointFile, ForceFile, JointFile, ModelFile, RoadFile, SignalFile, Vec3,
+};
+use super::topology::check_tree;
+
+/// The only format version this compiler reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The name that stands for the ground in `parent:` and `body:` keys.
+pub const GROUND: &str = "ground";
+
+type Result<T> = std::result::Result<T, ModelFileError>;
+
+/// The context every check needs: which file, and where its relative paths start.
+pub(crate) struct Builder<'a> {
+    pub file: &'a Path,
+    pub base_dir: &'a Path,
+}
+
+/// A name table: name -> index, for one kind of thing (bodies, inputs, ...).
+pub(crate) struct Names {
+    what: &'static str,
+    index: HashMap<String, usize>,
+    /// In definition order, for "known names: ..." hints.
+    ordered: Vec<String>,
+}
+
+impl Names {
+    pub fn get(&self, name: &str) -> Option<usize> {
+        self.index.get(name).copied()
+    }
+
+    /// "(known bodies: a, b, c)" or "(no bodies are defined)".
+    pub fn hint(&self) -> String {
+        if self.ordered.is_empty() {
+            format!("(no {}s are defined)", self.what)
+        } else {
+            format!("(known {}s: {})", self.what, self.ordered.join(", "))
+        }
+    }
+}
+
+impl<'a> Builder<'a> {
+    pub fn error(
+        &self,
+        location: Location,
+        key_path: impl Into<String>,
+        message: impl Into<String>,
+    ) -> ModelFileError {
+        ModelFileError::new(self.file, Place::new(location, key_path), message)
+    }
+
+    fn finite(&self, value: &Spanned<f64>, key_path: &str, owner: &str) -> Result<f64> {
+        if value.value.is_finite() {
+            Ok(value.value)
+        } else {
+            Err(self.error(
+                value.referenced,
+                key_path,
+                format!("{owner}: {} is not a finite number", value.value),
+            ))
+        }
+    }
+
+    fn positive(&self, value: &Spanned<f64>, key_path: &str, owner: &str) -> Result<f64> {
+        let v = self.finite(value, key_path, owner)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.error(
+                value.referenced,
+                key_path,
+                format!("{owner}: must be positive, found {v}"),
+            ))
+        }
+    }
+
+    fn non_negative(&self, value: &Spanned<f64>, key_path: &str, owner: &str) -> Result<f64> {
+        let v = self.finite(value, key_path, owner)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.error(
+                value.referenced,
+                key_path,
+                format!("{owner}: must not be negative, found {v}"),
+            ))
+        }
+    }
+
+    fn finite_array<const N: usize>(
+        &self,
+        value: &Spanned<[f64; N]>,
+        key_path: &str,
+        owner: &str,
+    ) -> Result<[f64; N]> {
+        for (i, v) in value.value.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(self.error(
+                    value.referenced,
+                    format!("{key_path}[{i}]"),
+                    format!("{owner}: {v} is not a finite number"),
+                ));
+            }
+        }
+        Ok(value.value)
+    }
+
+    fn vec3(&self, value: &Vec3, key_path: &str, owner: &str) -> Result<Vector3<f64>> {
+        Ok(Vector3::from(self.finite_array(value, key_path, owner)?))
+    }
+
+    fn vec3_or_zero(
+        &self,
+        value: &Option<Vec3>,
+        key_path: &str,
+        owner: &str,
+    ) -> Result<Vector3<f64>> {
+        match value {
+            Some(v) => self.vec3(v, key_path, owner),
+            None => Ok(Vector3::zeros()),
+        }
+    }
+
+    /// Collects the names of one list, rejecting empty, non-identifier and duplicate names.
+    /// Names become identifiers in generated code and column headers in tables, hence the
+    /// identifier rule.
+    pub fn names<'n>(
+        &self,
+        what: &'static str,
+        list: &str,
+        names: impl Iterator<Item = &'n Spanned<String>>,
+    ) -> Result<Names> {
+        let mut table = Names {
+            what,
+            index: HashMap::new(),
+            ordered: Vec::new(),
+        };
+        let mut lines: Vec<Location> = Vec::new();
+        for (i, name) in names.enumerate() {
+            let key_path = format!("{list}[{i}].name");
+            self.identifier(name, &key_path, what)?;
+            if let Some(&first) = table.index.get(&name.value) {
+                return Err(self.error(
+                    name.referenced,
+                    key_path,
+                    format!(
+                        "duplicate {what} name `{}` (first defined at line {}, {list}[{first}])",
+                        name.value,
+                        lines[first].line()
+                    ),
+                ));
+            }
+            table.index.insert(name.value.clone(), i);
+            table.ordered.push(name.value.clone());
+            lines.push(name.referenced);
+        }
+        Ok(table)
+    }
+
+    pub fn identifier(&self, name: &Spanned<String>, key_path: &str, what: &str) -> Result<()> {
+        let text = &name.value;
+        let mut chars = text.chars();
+        let ok = match chars.next() {
+            Some(c) if c.is_ascii_alphabetic() || c == '_' => {
+                chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+            }
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else if text.is_empty() {
+            Err(self.error(name.referenced, key_path, format!("a {what} needs a name")))
+        } else {
+            Err(self.error(
+                name.referenced,
+                key_path,
+                format!(
+                    "{what} name `{text}` is not an identifier (letters, digits and `_`, not \
+                     starting with a digit: names become identifiers in generated code)"
+                ),
+            ))
+        }
+    }
+
+    /// Resolves a path relative to the model file's folder.
+    fn resolve(&self, relative: &str) -> PathBuf {
+        self.base_dir.join(relative)
+    }
+
+    /// Loads a table, wrapping the loader's error (which names the CSV file and row) with
+    /// the YAML place of the `table:` key.
+    fn table(
+        &self,
+        path: &Spanned<String>,
+        key_path: &str,
+        owner: &str,
+        variables: &[&str],
+        outputs: &[&str],
+    ) -> Result<Table> {
+        let file = self.resolve(&path.value);
+        Table::from_csv(&file, variables, outputs).map_err(|e| {
+            self.error(
+                path.referenced,
+                key_path,
+                format!(
+                    "{owner}: table `{}` (expected columns {}): {e}",
+                    path.value,
+                    variables
+                        .iter()
+                        .chain(outputs)
+                        .copied()
+                        .collect::<Vec<_>>()
+                        .join(",")
+                ),
+            )
+            .with_cause(e)
+        })
+    }
+
+    /// Rejects keys that do not belong to an element's type.
+    fn allowed_keys(
+        &self,
+        present: &[(&'static str, Location)],
+        allowed: &[&str],
+        list_path: &str,
+        owner: &str,
+    ) -> Result<()> {
+        for (key, location) in present {
+            if !allowed.contains(key) {
+                return Err(self.error(
+                    *location,
+                    format!("{list_path}.{key}"),
+                    format!(
+                        "{owner}: `{key}` is not a key of this type (its keys: {})",
+                        allowed.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn required<'v, T>(
+        &self,
+        value: &'v Option<Spanned<T>>,
+        key: &str,
+        element: Location,
+        list_path: &str,
+        owner: &str,
+    ) -> Result<&'v Spanned<T>> {
+        value
+            .as_ref()
+            .ok_or_else(|| self.error(element, list_path, format!("{owner}: missing key `{key}`")))
+    }
+}
+
+/// The name resolution every section shares.
+pub(crate) struct Scope {
+    pub inputs: Names,
+    pub signals: Names,
+    pub bodies: Names,
+    pub coordinates: Names,
+}
+
+impl Scope {
+    fn body(
+        &self,
+        builder: &Builder,
+        name: &Spanned<String>,
+        key_path: &str,
+        owner: &str,
+        ground_allowed: bool,
+    ) -> Result<Option<BodyId>> {
+        if name.value == GROUND {
+            if ground_allowed {
+                return Ok(None);
+            }
+            return Err(builder.error(
+                name.referenced,
+                key_path,
+                format!("{owner}: `{GROUND}` cannot be used here, a body is needed"),
+            ));
+        }
+        match self.bodies.get(&name.value) {
+            Some(b) => Ok(Some(b)),
+            None => Err(builder.error(
+                name.referenced,
+                key_path,
+                format!(
+                    "{owner}: unknown body `{}` {}",
+                    name.value,
+                    self.bodies.hint()
+                ),
+            )),
+        }
+    }
+}
+
+pub(crate) fn build(builder: &Builder, file: ModelFile) -> Result<Model> {
+    if file.vdyn.value != FORMAT_VERSION {
+        return Err(builder.error(
+            file.vdyn.referenced,
+            "vdyn",
+            format!(
+                "unsupported format version {} (this vdyn-gen reads version {FORMAT_VERSION})",
+                file.vdyn.value
+            ),
+        ));
+    }
+    builder.identifier(&file.name, "name", "model")?;
+    let gravity = match &file.gravity {
+        Some(g) => builder.vec3(g, "gravity", "gravity")?,
+        None => Vector3::new(0.0, 0.0, -9.81),
+    };
+    let integrator = integrator(builder, &file)?;
+
+    let inputs = builder.names("input", "inputs", file.inputs.iter().map(|i| &i.value.name))?;
+    let signals = builder.names(
+        "signal",
+        "signals",
+        file.signals.iter().map(|s| &s.value.name),
+    )?;
+    let bodies = builder.names("body", "bodies", file.bodies.iter().map(|b| &b.value.name))?;
+    builder.names("joint", "joints", file.joints.iter().map(|j| &j.value.name))?;
+    builder.names("force", "forces", file.forces.iter().map(|f| &f.value.name))?;
+    if let Some(i) = bodies.get(GROUND) {
+        return Err(builder.error(
+            file.bodies[i].value.name.referenced,
+            format!("bodies[{i}].name"),
+            format!("`{GROUND}` is reserved for the ground; give the body another name"),
+        ));
+    }
+    let coordinates = coordinate_names(builder, &file.joints)?;
+    let scope = Scope {
+        inputs,
+        signals,
+        bodies,
+        coordinates,
+    };
+
+    let model_inputs: Vec<Input> = file
+        .inputs
+        .iter()
+        .map(|i| Input {
+            name: i.value.name.value.clone(),
+            unit: i
+                .value
+                .unit
+                .as_ref()
+                .map(|u| u.value.clone())
+                .unwrap_or_default(),
+        })
+        .collect();
+    let model_signals = file
+        .signals
+        .iter()
+        .enumerate()
+        .map(|(i, s)| signal(builder, &scope, i, &s.value))
+        .collect::<Result<Vec<_>>>()?;
+    let model_bodies = file
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| body(builder, i, &b.value))
+        .collect::<Result<Vec<_>>>()?;
+    if file.bodies.is_empty() {
+        return Err(builder.error(Location::UNKNOWN, "bodies", "the model has no bodies"));
+    }
+    let mut model_joints = Vec::with_capacity(file.joints.len());
+    let mut coordinate_list = Vec::new();
+    for (j, joint_file) in file.joints.iter().enumerate() {
+        let joint = joint(builder, &scope, j, joint_file, coordinate_list.len())?;
+        coordinate_list.extend(
+            joint_file
+                .value
+                .coordinates
+                .value
+                .iter()
+                .map(|c| c.value.clone()),
+        );
+        model_joints.push(joint);
+    }
+    check_tree(builder, &file, &model_joints)?;
+    // parent_joint[b] exists for every body now that the tree is checked.
+    let mut parent_joint: Vec<Option<JointId>> = vec![None; model_bodies.len()];
+    for (j, joint) in model_joints.iter().enumerate() {
+        parent_joint[joint.child] = Some(j);
+    }
+    let model_forces = file
+        .forces
+        .iter()
+        .enumerate()
+        .map(|(i, f)| force(builder, &scope, &model_joints, &parent_joint, i, f))
+        .collect::<Result<Vec<_>>>()?;
+    let road = road(builder, &file.road)?;
+
+    Model::new(
+        file.name.value.clone(),
+        gravity,
+        integrator,
+        model_inputs,
+        model_signals,
+        model_bodies,
+        model_joints,
+        coordinate_list,
+        model_forces,
+        road,
+    )
+    .map_err(|e| {
+        builder
+            .error(Location::UNKNOWN, "joints", e.to_string())
+            .with_cause(e)
+    })
+}
+
+fn integrator(builder: &Builder, file: &ModelFile) -> Result<IntegratorSettings> {
+    let mut settings = IntegratorSettings::default();
+    let Some(spanned) = &file.integrator else {
+        return Ok(settings);
+    };
+    let integrator = &spanned.value;
+    if let Some(dt) = &integrator.dt {
+        settings.dt = builder.positive(dt, "integrator.dt", "integrator")?;
+    }
+    if let Some(n) = &integrator.max_iterations {
+        if n.value == 0 {
+            return Err(builder.error(
+                n.referenced,
+                "integrator.max_iterations",
+                "integrator: at least one Newton iteration is needed",
+            ));
+        }
+        settings.max_iterations = n.value as usize;
+    }
+    if let Some(tol) = &integrator.tolerance {
+        settings.tolerance = builder.positive(tol, "integrator.tolerance", "integrator")?;
+    }
+    Ok(settings)
+}
+
+fn signal(builder: &Builder, scope: &Scope, i: usize, file: &SignalFile) -> Result<Signal> {
+    let path = format!("signals[{i}]");
+    let owner = format!("signal `{}`", file.name.value);
+    let input: InputId = scope.inputs.get(&file.from.value).ok_or_else(|| {
+        builder.error(
+            file.from.referenced,
+            format!("{path}.from"),
+            format!(
+                "{owner}: unknown input `{}` {}",
+                file.from.value,
+                scope.inputs.hint()
+            ),
+        )
+    })?;
+    let map = match (&file.gain, &file.table) {
+        (Some(gain), None) => {
+            SignalMap::Gain(builder.finite(gain, &format!("{path}.gain"), &owner)?)
+        }
+        (None, Some(table)) => SignalMap::Table(builder.table(
+            table,
+            &format!("{path}.table"),
+            &owner,
+            &[file.from.value.as_str()],
+            &[file.name.value.as_str()],
+        )?),
+        (Some(_), Some(table)) => {
+            return Err(builder.error(
+                table.referenced,
+                format!("{path}.table"),
+                format!("{owner}: give either `gain` or `table`, not both"),
+            ))
+        }
+        (None, None) => {
+            return Err(builder.error(
+                file.name.referenced,
+                path,
+                format!("{owner}: missing key `gain` or `table`"),
+            ))
+        }
+    };
+    Ok(Signal {
+        name: file.name.value.clone(),
+        input,
+        map,
+    })
+}
+
+fn body(builder: &Builder, i: usize, file: &BodyFile) -> Result<Body> {
+    let path = format!("bodies[{i}]");
+    let owner = format!("body `{}`", file.name.value);
+    let mass = builder.positive(&file.mass, &format!("{path}.mass"), &owner)?;
+    let com = builder.vec3_or_zero(&file.com, &format!("{path}.com"), &owner)?;
+    let entries = builder.finite_array(&file.inertia, &format!("{path}.inertia"), &owner)?;
+    let inertia = inertia_tensor(entries);
+    if let Err(defect) = check_inertia(&inertia) {
+        let message = match defect {
+            InertiaDefect::NotPositiveDefinite(m) => format!(
+                "{owner}: the inertia tensor is not positive definite (principal moments \
+                 {:.6e}, {:.6e}, {:.6e})",
+                m[0], m[1], m[2]
+            ),
+            InertiaDefect::TriangleInequality(m) => format!(
+                "{owner}: the inertia tensor breaks the triangle inequality: principal moment \
+                 {:.6e} exceeds the sum of the other two ({:.6e} + {:.6e}); no rigid body has \
+                 such an inertia",
+                m[2], m[0], m[1]
+            ),
+        };
+        return Err(builder.error(file.inertia.referenced, format!("{path}.inertia"), message));
+    }
+    Ok(Body {
+        name: file.name.value.clone(),
+        mass,
+        com,
+        inertia,
+    })
+}
+
+/// All coordinate names, unique across the model, in numbering order.
+fn coordinate_names(builder: &Builder, joints: &[Spanned<JointFile>]) -> Result<Names> {
+    let mut names = Names {
+        what: "coordinate",
+        index: HashMap::new(),
+        ordered: Vec::new(),
+    };
+    let mut places: Vec<String> = Vec::new();
+    for (j, joint) in joints.iter().enumerate() {
+        for (k, name) in joint.value.coordinates.value.iter().enumerate() {
+            let key_path = format!("joints[{j}].coordinates[{k}]");
+            builder.identifier(name, &key_path, "coordinate")?;
+            if let Some(&first) = names.index.get(&name.value) {
+                return Err(builder.error(
+                    name.referenced,
+                    key_path,
+                    format!(
+                        "joint `{}`: duplicate coordinate name `{}` (already a coordinate of {})",
+                        joint.value.name.value, name.value, places[first]
+                    ),
+                ));
+            }
+            names.index.insert(name.value.clone(), names.ordered.len());
+            names.ordered.push(name.value.clone());
+            places.push(format!("joint `{}`", joint.value.name.value));
+        }
+    }
+    Ok(names)
+}
+
+impl JointFile {
+    fn present_keys(&self) -> Vec<(&'static str, Location)> {
+        let mut keys = Vec::new();
+        if let Some(v) = &self.origin {
+            keys.push(("origin", v.referenced));
+        }
+        if let Some(v) = &self.axis {
+            keys.push(("axis", v.referenced));
+        }
+        if let Some(v) = &self.table {
+            keys.push(("table", v.referenced));
+        }
+        if let Some(v) = &self.rheonomic {
+            keys.push(("rheonomic", v.referenced));
+        }
+        keys
+    }
+}
+
+const JOINT_TYPES: &str = "free, revolute, prismatic, macro";
+
+fn joint(
+    builder: &Builder,
+    scope: &Scope,
+    j: usize,
+    spanned: &Spanned<JointFile>,
+    first_coordinate: CoordinateId,
+) -> Result<Joint> {
+    let file = &spanned.value;
+    let path = format!("joints[{j}]");
+    let owner = format!("joint `{}`", file.name.value);
+    const COMMON: [&str; 5] = ["name", "type", "parent", "child", "coordinates"];
+    let keys = |extra: &[&'static str]| -> Vec<&'static str> {
+        COMMON.iter().chain(extra).copied().collect()
+    };
+    let present = file.present_keys();
+    let n = file.coordinates.value.len();
+    let count_error = |expected: &str| {
+        builder.error(
+            file.coordinates.referenced,
+            format!("{path}.coordinates"),
+            format!(
+                "{owner}: a {} joint has {expected}, found {n}",
+                file.kind.value
+            ),
+        )
+    };
+    let parent = scope.body(
+        builder,
+        &file.parent,
+        &format!("{path}.parent"),
+        &owner,
+        true,
+    )?;
+    let child = scope
+        .body(
+            builder,
+            &file.child,
+            &format!("{path}.child"),
+            &owner,
+            false,
+        )?
+        .unwrap_or_default();
+    let axis_kind = |prismatic: bool| -> Result<JointKind> {
+        builder.allowed_keys(&present, &keys(&["origin", "axis"]), &path, &owner)?;
+        if n != 1 {
+            return Err(count_error("1 coordinate"));
+        }
+        let axis_file = builder.required(&file.axis, "axis", spanned.referenced, &path, &owner)?;
+        let axis_path = format!("{path}.axis");
+        let axis = builder.vec3(axis_file, &axis_path, &owner)?;
+        let norm = axis.norm();
+        if norm < 1e-12 {
+            return Err(builder.error(
+                axis_file.referenced,
+                axis_path,
+                format!("{owner}: the axis is zero; give a direction such as [0, 1, 0]"),
+            ));
+        }
+        let axis = axis / norm;
+        let origin = builder.vec3_or_zero(&file.origin, &format!("{path}.origin"), &owner)?;
+        Ok(if prismatic {
+            JointKind::Prismatic { origin, axis }
+        } else {
+            JointKind::Revolute { origin, axis }
+        })
+    };
+    let kind = match file.kind.value.as_str() {
+        "free" => {
+            builder.allowed_keys(&present, &keys(&[]), &path, &owner)?;
+            if n != 6 {
+                return Err(count_error(
+                    "6 coordinates (x, y, z, then Cardan x-y-z angles)",
+                ));
+            }
+            JointKind::Free
+        }
+        "revolute" => axis_kind(false)?,
+        "prismatic" => axis_kind(true)?,
+        "macro" => {
+            builder.allowed_keys(&present, &keys(&["table", "rheonomic"]), &path, &owner)?;
+            if !(1..=2).contains(&n) {
+                return Err(count_error("1 or 2 coordinates"));
+            }
+            let rheonomic: Option<SignalId> = match &file.rheonomic {
+                None => None,
+                Some(signal) => {
+                    if n == 2 {
+                        return Err(builder.error(
+                            signal.referenced,
+                            format!("{path}.rheonomic"),
+                            format!(
+                                "{owner}: a macro table has at most 2 variables; this joint \
+                                 has 2 coordinates and a rheonomic signal `{}`",
+                                signal.value
+                            ),
+                        ));
+                    }
+                    Some(scope.signals.get(&signal.value).ok_or_else(|| {
+                        builder.error(
+                            signal.referenced,
+                            format!("{path}.rheonomic"),
+                            format!(
+                                "{owner}: unknown signal `{}` {}",
+                                signal.value,
+                                scope.signals.hint()
+                            ),
+                        )
+                    })?)
+                }
+            };
+            let table_file =
+                builder.required(&file.table, "table", spanned.referenced, &path, &owner)?;
+            let variables: Vec<&str> = file
+                .coordinates
+                .value
+                .iter()
+                .map(|c| c.value.as_str())
+                .chain(file.rheonomic.as_ref().map(|s| s.value.as_str()))
+                .collect();
+            let table = builder.table(
+                table_file,
+                &format!("{path}.table"),
+                &owner,
+                &variables,
+                &MACRO_TABLE_OUTPUTS,
+            )?;
+            JointKind::Macro(MacroJoint {
+                dofs: n,
+                rheonomic,
+                table,
+            })
+        }
+        other => {
+            return Err(builder.error(
+                file.kind.referenced,
+                format!("{path}.type"),
+                format!("{owner}: unknown joint type `{other}` (known types: {JOINT_TYPES})"),
+            ))
+        }
+    };
+    Ok(Joint {
+        name: file.name.value.clone(),
+        parent,
+        child,
+        kind,
+        first_coordinate,
+    })
+}
+
+impl ForceFile {
+    fn present_keys(&self) -> Vec<(&'static str, Location)> {
+        fn at<T>(
+            keys: &mut Vec<(&'static str, Location)>,
+            key: &'static str,
+            v: &Option<Spanned<T>>,
+        ) {
+            if let Some(v) = v {
+                keys.push((key, v.referenced));
+            }
+        }
+        let mut keys = Vec::new();
+        at(&mut keys, "coordinate", &self.coordinate);
+        at(&mut keys, "motion_ratio", &self.motion_ratio);
+        at(&mut keys, "stiffness", &self.stiffness);
+        at(&mut keys, "preload", &self.preload);
+        at(&mut keys, "force", &self.force);
+        at(&mut keys, "damping", &self.damping);
+        at(&mut keys, "a", &self.a);
+        at(&mut keys, "b", &self.b);
+        at(&mut keys, "free_length", &self.free_length);
+        at(&mut keys, "wheel", &self.wheel);
+        at(&mut keys, "input", &self.input);
+        at(&mut keys, "body", &self.body);
+        at(&mut keys, "point", &self.point);
+        at(&mut keys, "cd", &self.cd);
+        at(&mut keys, "area", &self.area);
+        at(&mut keys, "air_density", &self.air_density);
+        at(&mut keys, "tir", &self.tir);
+        at(&mut keys, "offset", &self.offset);
+        keys
+    }
+}
+
+const FORCE_TYPES: &str =
+    "coordinate_spring, coordinate_damper, point_spring_damper, wheel_torque, aero, tyre";
+
+fn force(
+    builder: &Builder,
+    scope: &Scope,
+    joints: &[Joint],
+    parent_joint: &[Option<JointId>],
+    i: usize,
+    spanned: &Spanned<ForceFile>,
+) -> Result<Force> {
+    let file = &spanned.value;
+    let path = format!("forces[{i}]");
+    let owner = format!("force `{}`", file.name.value);
+    let present = file.present_keys();
+    let allow = |extra: &[&str]| {
+        let keys: Vec<&str> = ["name", "type"].iter().chain(extra).copied().collect();
+        builder.allowed_keys(&present, &keys, &path, &owner)
+    };
+    let missing = |key: &str| {
+        builder.error(
+            spanned.referenced,
+            path.as_str(),
+            format!("{owner}: missing key `{key}`"),
+        )
+    };
+    let key = |k: &str| format!("{path}.{k}");
+    let coordinate = || -> Result<(CoordinateId, f64)> {
+        let c = builder.required(
+            &file.coordinate,
+            "coordinate",
+            spanned.referenced,
+            &path,
+            &owner,
+        )?;
+        let id = scope.coordinates.get(&c.value).ok_or_else(|| {
+            builder.error(
+                c.referenced,
+                key("coordinate"),
+                format!(
+                    "{owner}: unknown coordinate `{}` {}",
+                    c.value,
+                    scope.coordinates.hint()
+                ),
+            )
+        })?;
+        let motion_ratio = match &file.motion_ratio {
+            None => 1.0,
+            Some(mr) => {
+                let v = builder.finite(mr, &key("motion_ratio"), &owner)?;
+                if v == 0.0 {
+                    return Err(builder.error(
+                        mr.referenced,
+                        key("motion_ratio"),
+                        format!("{owner}: a motion ratio of zero disconnects the element"),
+                    ));
+                }
+                v
+            }
+        };
+        Ok((id, motion_ratio))
+    };
+    // The revolute spin joint of a wheel body.
+    let spin_joint = |wheel: &Spanned<String>| -> Result<(BodyId, JointId)> {
+        let body = scope
+            .body(builder, wheel, &key("wheel"), &owner, false)?
+            .unwrap_or_default();
+        let j = parent_joint[body].unwrap_or_default();
+        match joints[j].kind {
+            JointKind::Revolute { .. } => Ok((body, j)),
+            _ => Err(builder.error(
+                wheel.referenced,
+                key("wheel"),
+                format!(
+                    "{owner}: the parent joint `{}` of wheel `{}` is not revolute; a wheel spins \
+                     on a revolute joint",
+                    joints[j].name, wheel.value
+                ),
+            )),
+        }
+    };
+    let table_law = |variable: &str| -> Result<Option<Law>> {
+        match &file.force {
+            None => Ok(None),
+            Some(f) => Ok(Some(Law::Table(builder.table(
+                &f.value.table,
+                &format!("{path}.force.table"),
+                &owner,
+                &[variable],
+                &["force"],
+            )?))),
+        }
+    };
+    let kind = match file.kind.value.as_str() {
+        "coordinate_spring" => {
+            allow(&[
+                "coordinate",
+                "motion_ratio",
+                "stiffness",
+                "preload",
+                "force",
+            ])?;
+            let (coordinate, motion_ratio) = coordinate()?;
+            let law = match (&file.stiffness, table_law("deflection")?) {
+                (Some(k), None) => Law::Linear {
+                    slope: builder.non_negative(k, &key("stiffness"), &owner)?,
+                    offset: match &file.preload {
+                        Some(p) => builder.finite(p, &key("preload"), &owner)?,
+                        None => 0.0,
+                    },
+                },
+                (None, Some(law)) => {
+                    if let Some(p) = &file.preload {
+                        return Err(builder.error(
+                            p.referenced,
+                            key("preload"),
+                            format!(
+                                "{owner}: `preload` goes with `stiffness`; a force table \
+                                 holds its own preload"
+                            ),
+                        ));
+                    }
+                    law
+                }
+                (Some(k), Some(_)) => {
+                    return Err(builder.error(
+                        k.referenced,
+                        key("stiffness"),
+                        format!("{owner}: give either `stiffness` or `force`, not both"),
+                    ))
+                }
+                (None, None) => return Err(missing("stiffness` or `force")),
+            };
+            ForceKind::CoordinateSpring {
+                coordinate,
+                motion_ratio,
+                law,
+            }
+        }
+        "coordinate_damper" => {
+            allow(&["coordinate", "motion_ratio", "damping", "force"])?;
+            let (coordinate, motion_ratio) = coordinate()?;
+            let law = match (&file.damping, table_law("velocity")?) {
+                (Some(c), None) => Law::Linear {
+                    slope: builder.non_negative(c, &key("damping"), &owner)?,
+                    offset: 0.0,
+                },
+                (None, Some(law)) => law,
+                (Some(c), Some(_)) => {
+                    return Err(builder.error(
+                        c.referenced,
+                        key("damping"),
+                        format!("{owner}: give either `damping` or `force`, not both"),
+                    ))
+                }
+                (None, None) => return Err(missing("damping` or `force")),
+            };
+            ForceKind::CoordinateDamper {
+                coordinate,
+                motion_ratio,
+                law,
+            }
+        }
+        "point_spring_damper" => {
+            allow(&["a", "b", "stiffness", "damping", "free_length"])?;
+            let end = |p: &Option<Spanned<BodyPointFile>>, k: &str| -> Result<BodyPoint> {
+                let p = builder.required(p, k, spanned.referenced, &path, &owner)?;
+                Ok(BodyPoint {
+                    body: scope.body(
+                        builder,
+                        &p.value.body,
+                        &key(&format!("{k}.body")),
+                        &owner,
+                        true,
+                    )?,
+                    point: builder.vec3(&p.value.point, &key(&format!("{k}.point")), &owner)?,
+                })
+            };
+            let a = end(&file.a, "a")?;
+            let b = end(&file.b, "b")?;
+            if a.body == b.body {
+                let b_file = file.b.as_ref().map(|b| b.value.body.referenced);
+                return Err(builder.error(
+                    b_file.unwrap_or(spanned.referenced),
+                    key("b.body"),
+                    format!(
+                        "{owner}: both ends are on `{}`; a spring-damper joins two different \
+                         bodies",
+                        file.a
+                            .as_ref()
+                            .map(|a| a.value.body.value.as_str())
+                            .unwrap_or("")
+                    ),
+                ));
+            }
+            let stiffness = builder.required(
+                &file.stiffness,
+                "stiffness",
+                spanned.referenced,
+                &path,
+                &owner,
+            )?;
+            let free_length = builder.required(
+                &file.free_length,
+                "free_length",
+                spanned.referenced,
+                &path,
+                &owner,
+            )?;
+            ForceKind::PointSpringDamper {
+                a,
+                b,
+                stiffness: builder.non_negative(stiffness, &key("stiffness"), &owner)?,
+                damping: match &file.damping {
+                    Some(c) => builder.non_negative(c, &key("damping"), &owner)?,
+                    None => 0.0,
+                },
+                free_length: builder.non_negative(free_length, &key("free_length"), &owner)?,
+            }
+        }
+        "wheel_torque" => {
+            allow(&["wheel", "input"])?;
+            let wheel =
+                builder.required(&file.wheel, "wheel", spanned.referenced, &path, &owner)?;
+            let input =
+                builder.required(&file.input, "input", spanned.referenced, &path, &owner)?;
+            let (_, joint) = spin_joint(wheel)?;
+            let input_id = scope.inputs.get(&input.value).ok_or_else(|| {
+                builder.error(
+                    input.referenced,
+                    key("input"),
+                    format!(
+                        "{owner}: unknown input `{}` {}",
+                        input.value,
+                        scope.inputs.hint()
+                    ),
+                )
+            })?;
+            ForceKind::WheelTorque {
+                joint,
+                input: input_id,
+            }
+        }
+        "aero" => {
+            allow(&["body", "point", "cd", "area", "air_density"])?;
+            let body = builder.required(&file.body, "body", spanned.referenced, &path, &owner)?;
+            let point =
+                builder.required(&file.point, "point", spanned.referenced, &path, &owner)?;
+            let cd = builder.required(&file.cd, "cd", spanned.referenced, &path, &owner)?;
+            let area = builder.required(&file.area, "area", spanned.referenced, &path, &owner)?;
+            ForceKind::Aero {
+                body: scope
+                    .body(builder, body, &key("body"), &owner, false)?
+                    .unwrap_or_default(),
+                point: builder.vec3(point, &key("point"), &owner)?,
+                cd: builder.non_negative(cd, &key("cd"), &owner)?,
+                area: builder.non_negative(area, &key("area"), &owner)?,
+                air_density: match &file.air_density {
+                    Some(rho) => builder.positive(rho, &key("air_density"), &owner)?,
+                    None => 1.206,
+                },
+            }
+        }
+        "tyre" => {
+            allow(&["wheel", "tir", "offset"])?;
+            let wheel =
+                builder.required(&file.wheel, "wheel", spanned.referenced, &path, &owner)?;
+            let tir = builder.required(&file.tir, "tir", spanned.referenced, &path, &owner)?;
+            let (wheel_body, joint) = spin_joint(wheel)?;
+            let tir_path = builder.resolve(&tir.value);
+            if !tir_path.is_file() {
+                return Err(builder.error(
+                    tir.referenced,
+                    key("tir"),
+                    format!(
+                        "{owner}: tyre property file `{}` not found (looked for {})",
+                        tir.value,
+                        tir_path.display()
+                    ),
+                ));
+            }
+            ForceKind::Tyre(TyreElement {
+                wheel: wheel_body,
+                spin_joint: joint,
+                tir: tir_path,
+                offset: builder.vec3_or_zero(&file.offset, &key("offset"), &owner)?,
+            })
+        }
+        other => {
+            return Err(builder.error(
+                file.kind.referenced,
+                key("type"),
+                format!("{owner}: unknown force type `{other}` (known types: {FORCE_TYPES})"),
+            ))
+        }
+    };
+    Ok(Force {
+        name: file.name.value.clone(),
+        kind,
+    })
+}
+
+fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec> {
+    let Some(spanned) = file else {
+        return Ok(RoadSpec::default());
+    };
+    let road = &spanned.value;
+    match road.kind.value.as_str() {
+        "flat" => Ok(RoadSpec::Flat {
+            mu: match &road.mu {
+                Some(mu) => builder.positive(mu, "road.mu", "road")?,
+                None => 1.0,
+            },
+        }),
+        other => Err(builder.error(
+            road.kind.referenced,
+            "road.type",
+            format!("road: unknown road type `{other}` (known types: flat)"),
+        )),
+    }
+}

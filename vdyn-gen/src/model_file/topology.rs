@@ -1,0 +1,106 @@
+//! The joints must make one tree rooted at the ground: every body is the child of exactly
+//! one joint, and following parents from any body reaches the ground (no cycles). Checked
+//! here, with the file's places, before the runtime's own `Model::new` sees the joints.
+
+use vdyn_runtime::model::{Joint, JointId};
+
+use super::build::{Builder, GROUND};
+use super::error::ModelFileError;
+use super::schema::ModelFile;
+
+pub(crate) fn check_tree(
+    builder: &Builder,
+    file: &ModelFile,
+    joints: &[Joint],
+) -> Result<(), ModelFileError> {
+    let body_name = |b: usize| file.bodies[b].value.name.value.as_str();
+    let mut parent_joint: Vec<Option<JointId>> = vec![None; file.bodies.len()];
+    for (j, joint) in joints.iter().enumerate() {
+        let joint_file = &file.joints[j].value;
+        if joint.parent == Some(joint.child) {
+            return Err(builder.error(
+                joint_file.child.referenced,
+                format!("joints[{j}].child"),
+                format!(
+                    "joint `{}` connects body `{}` to itself",
+                    joint.name,
+                    body_name(joint.child)
+                ),
+            ));
+        }
+        if let Some(first) = parent_joint[joint.child] {
+            return Err(builder.error(
+                joint_file.child.referenced,
+                format!("joints[{j}].child"),
+                format!(
+                    "body `{}` is the child of two joints, `{}` (line {}) and `{}`; every body \
+                     has exactly one parent joint",
+                    body_name(joint.child),
+                    joints[first].name,
+                    file.joints[first].value.child.referenced.line(),
+                    joint.name
+                ),
+            ));
+        }
+        parent_joint[joint.child] = Some(j);
+    }
+    if !joints.iter().any(|j| j.parent.is_none()) {
+        return Err(builder.error(
+            file.joints
+                .first()
+                .map(|j| j.referenced)
+                .unwrap_or(file.name.referenced),
+            "joints",
+            format!(
+                "no joint has `parent: {GROUND}`; the joints must form one tree rooted at the \
+                 ground"
+            ),
+        ));
+    }
+    for (b, parent) in parent_joint.iter().enumerate() {
+        if parent.is_none() {
+            return Err(builder.error(
+                file.bodies[b].value.name.referenced,
+                format!("bodies[{b}]"),
+                format!(
+                    "body `{}` has no parent joint (add a joint with `child: {}`); every body \
+                     hangs from the ground through the joint tree",
+                    body_name(b),
+                    body_name(b)
+                ),
+            ));
+        }
+    }
+    // Every body has one parent joint: walk up from each; a walk longer than the number of
+    // joints without reaching the ground is a cycle.
+    for start in 0..file.bodies.len() {
+        let mut chain: Vec<JointId> = Vec::new();
+        let mut body = start;
+        while let Some(j) = parent_joint[body] {
+            if let Some(pos) = chain.iter().position(|&k| k == j) {
+                let cycle: Vec<&str> = chain[pos..]
+                    .iter()
+                    .map(|&k| body_name(joints[k].child))
+                    .chain(std::iter::once(body_name(joints[j].child)))
+                    .collect();
+                let joint_file = &file.joints[j].value;
+                return Err(builder.error(
+                    joint_file.parent.referenced,
+                    format!("joints[{j}].parent"),
+                    format!(
+                        "joint `{}`: the joints form a cycle ({}) that never reaches the \
+                         ground; the joints must form one tree rooted at `{GROUND}`",
+                        joints[j].name,
+                        cycle.join(" <- ")
+                    ),
+                ));
+            }
+            chain.push(j);
+            match joints[j].parent {
+                Some(p) => body = p,
+                None => break,
+            }
+        }
+    }
+    Ok(())
+}

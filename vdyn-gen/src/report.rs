@@ -1,0 +1,126 @@
+//! `vdyn-gen MODEL --report`: the coordinates, the sparsity patterns as spy plots, the
+//! non-zero counts and the elimination order (DESIGN §4).
+
+use std::fmt::Write;
+
+use vdyn_runtime::model::Model;
+
+use crate::analysis::{Analysis, Pattern};
+
+/// A spy plot: `■` a structural non-zero, `·` a structural zero; rows and columns labelled
+/// by `labels` (coordinate indices).
+pub fn spy(pattern: &Pattern, labels: &[usize]) -> String {
+    let widest = labels
+        .iter()
+        .map(|l| l.to_string().len())
+        .max()
+        .unwrap_or(1);
+    let cell = widest + 1;
+    let mut out = String::new();
+    let _ = write!(out, "{:>w$} ", "", w = widest);
+    for l in labels {
+        let _ = write!(out, "{:>cell$}", l);
+    }
+    out.push('\n');
+    for (i, li) in labels.iter().enumerate() {
+        let _ = write!(out, "{:>w$} ", li, w = widest);
+        for j in 0..labels.len() {
+            let mark = if pattern.get(i, j) { '■' } else { '·' };
+            let _ = write!(out, "{:>cell$}", mark);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn section(out: &mut String, title: &str, pattern: &Pattern, labels: &[usize], note: &str) {
+    let _ = writeln!(out, "\n{title}: nnz {}{note}", pattern.nnz());
+    out.push_str(&spy(pattern, labels));
+}
+
+pub fn report(model: &Model, analysis: &Analysis) -> String {
+    let mut out = String::new();
+    let nq = analysis.nq;
+    let _ = writeln!(
+        out,
+        "model `{}`: {} bodies, {} joints, {} coordinates, {} force elements",
+        model.name,
+        model.bodies.len(),
+        model.joints.len(),
+        nq,
+        model.forces.len()
+    );
+    let _ = writeln!(out, "\ncoordinates:");
+    let _ = writeln!(out, "{:>5}  {:<16} {:<16} depth", "index", "name", "joint");
+    for (i, c) in model.coordinates.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{:>5}  {:<16} {:<16} {}",
+            i, c.name, model.joints[c.joint].name, analysis.tree.joint_depth[c.joint]
+        );
+    }
+    let _ = writeln!(out, "\nforce elements (coordinate sets):");
+    for (force, element) in model.forces.iter().zip(&analysis.elements) {
+        let tangents = match (element.stiffness, element.damping) {
+            (true, true) => "K, C",
+            (true, false) => "K",
+            (false, true) => "C",
+            (false, false) => "-",
+        };
+        let _ = writeln!(
+            out,
+            "  {:<20} {:?}  tangents: {tangents}",
+            force.name, element.coordinates
+        );
+    }
+    let natural: Vec<usize> = (0..nq).collect();
+    section(&mut out, "M (mass matrix)", &analysis.mass, &natural, "");
+    section(
+        &mut out,
+        "K (stiffness, -dQ/dq)",
+        &analysis.stiffness,
+        &natural,
+        "",
+    );
+    section(
+        &mut out,
+        "C (damping, -dQ/dqd)",
+        &analysis.damping,
+        &natural,
+        "",
+    );
+    section(
+        &mut out,
+        "T = M + dt/2 C + dt^2/4 K",
+        &analysis.tangent,
+        &natural,
+        &format!(
+            " ({} on and below the diagonal)",
+            analysis.tangent.nnz_lower()
+        ),
+    );
+    let _ = writeln!(
+        out,
+        "\nelimination order (leaves first): {:?}",
+        analysis.elimination_order
+    );
+    let _ = writeln!(
+        out,
+        "\nL (LDL^T factor of T, rows/columns in elimination order, diagonal included): nnz {}, \
+         fill-in {}",
+        analysis.factor_nnz(),
+        analysis.fill_in
+    );
+    out.push_str(&spy(&analysis.factor, &analysis.elimination_order));
+    let _ = writeln!(
+        out,
+        "\nnnz: M {}, K {}, C {}, T {}, L {} (fill-in {})",
+        analysis.mass.nnz(),
+        analysis.stiffness.nnz(),
+        analysis.damping.nnz(),
+        analysis.tangent.nnz(),
+        analysis.factor_nnz(),
+        analysis.fill_in
+    );
+    out
+}
