@@ -36,7 +36,7 @@ pub(crate) struct Builder<'a> {
 
 /// A name table: name -> index, for one kind of thing (bodies, inputs, ...).
 pub(crate) struct Names {
-    what: &'static str,
+    plural: &'static str,
     index: HashMap<String, usize>,
     /// In definition order, for "known names: ..." hints.
     ordered: Vec<String>,
@@ -50,9 +50,9 @@ impl Names {
     /// "(known bodies: a, b, c)" or "(no bodies are defined)".
     pub fn hint(&self) -> String {
         if self.ordered.is_empty() {
-            format!("(no {}s are defined)", self.what)
+            format!("(no {} are defined)", self.plural)
         } else {
-            format!("(known {}s: {})", self.what, self.ordered.join(", "))
+            format!("(known {}: {})", self.plural, self.ordered.join(", "))
         }
     }
 }
@@ -145,11 +145,11 @@ impl<'a> Builder<'a> {
     pub fn names<'n>(
         &self,
         what: &'static str,
-        list: &str,
+        list: &'static str,
         names: impl Iterator<Item = &'n Spanned<String>>,
     ) -> Result<Names> {
         let mut table = Names {
-            what,
+            plural: list,
             index: HashMap::new(),
             ordered: Vec::new(),
         };
@@ -217,21 +217,8 @@ impl<'a> Builder<'a> {
     ) -> Result<Table> {
         let file = self.resolve(&path.value);
         Table::from_csv(&file, variables, outputs).map_err(|e| {
-            self.error(
-                path.referenced,
-                key_path,
-                format!(
-                    "{owner}: table `{}` (expected columns {}): {e}",
-                    path.value,
-                    variables
-                        .iter()
-                        .chain(outputs)
-                        .copied()
-                        .collect::<Vec<_>>()
-                        .join(",")
-                ),
-            )
-            .with_cause(e)
+            self.error(path.referenced, key_path, format!("{owner}: table {e}"))
+                .with_cause(e)
         })
     }
 
@@ -514,14 +501,18 @@ fn body(builder: &Builder, i: usize, file: &BodyFile) -> Result<Body> {
         let message = match defect {
             InertiaDefect::NotPositiveDefinite(m) => format!(
                 "{owner}: the inertia tensor is not positive definite (principal moments \
-                 {:.6e}, {:.6e}, {:.6e})",
-                m[0], m[1], m[2]
+                 {}, {}, {})",
+                significant(m[0]),
+                significant(m[1]),
+                significant(m[2])
             ),
             InertiaDefect::TriangleInequality(m) => format!(
                 "{owner}: the inertia tensor breaks the triangle inequality: principal moment \
-                 {:.6e} exceeds the sum of the other two ({:.6e} + {:.6e}); no rigid body has \
-                 such an inertia",
-                m[2], m[0], m[1]
+                 {} exceeds the sum of the other two ({} + {}); no rigid body has such an \
+                 inertia",
+                significant(m[2]),
+                significant(m[0]),
+                significant(m[1])
             ),
         };
         return Err(builder.error(file.inertia.referenced, format!("{path}.inertia"), message));
@@ -534,10 +525,16 @@ fn body(builder: &Builder, i: usize, file: &BodyFile) -> Result<Body> {
     })
 }
 
+/// A number to 6 significant digits, printed plainly (`18.0036`, not `1.800362e1`).
+fn significant(x: f64) -> String {
+    let rounded: f64 = format!("{x:.5e}").parse().unwrap_or(x);
+    format!("{rounded}")
+}
+
 /// All coordinate names, unique across the model, in numbering order.
 fn coordinate_names(builder: &Builder, joints: &[Spanned<JointFile>]) -> Result<Names> {
     let mut names = Names {
-        what: "coordinate",
+        plural: "coordinates",
         index: HashMap::new(),
         ordered: Vec::new(),
     };

@@ -1,0 +1,120 @@
+//! Every model in models/ loads, with the structure its header describes.
+
+mod common;
+
+use vdyn_gen::load_model;
+use vdyn_runtime::model::{ForceKind, JointKind, Law};
+
+#[test]
+fn every_model_in_models_loads() {
+    let mut loaded = 0;
+    for entry in std::fs::read_dir(common::models_dir()).expect("models/ exists") {
+        let path = entry.expect("dir entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("yaml") {
+            continue;
+        }
+        let model = load_model(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(model.nq() > 0, "{}", path.display());
+        loaded += 1;
+    }
+    assert!(loaded >= 7, "only {loaded} models found");
+}
+
+fn model(name: &str) -> vdyn_runtime::model::Model {
+    load_model(&common::models_dir().join(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn quarter_car_has_its_numbers() {
+    let m = model("quarter_car.yaml");
+    assert_eq!(m.nq(), 2);
+    assert_eq!(m.coordinates[0].name, "z_body");
+    assert_eq!(m.coordinates[1].name, "z_wheel");
+    assert_eq!(m.bodies[0].mass, 400.0);
+    assert_eq!(m.gravity, nalgebra::Vector3::new(0.0, 0.0, -9.81));
+    match &m.forces[0].kind {
+        ForceKind::CoordinateSpring {
+            coordinate,
+            motion_ratio,
+            law: Law::Linear { slope, offset },
+        } => {
+            assert_eq!(*coordinate, 1);
+            assert_eq!(*motion_ratio, 1.0);
+            assert_eq!(*slope, 20000.0);
+            assert_eq!(*offset, 3924.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    match &m.forces[2].kind {
+        ForceKind::PointSpringDamper {
+            a, b, free_length, ..
+        } => {
+            assert_eq!(a.body, None);
+            assert_eq!(b.body, Some(1));
+            assert_eq!(*free_length, 0.321582);
+        }
+        other => panic!("{other:?}"),
+    }
+    // Static equilibrium by construction: preload = m_body g, tyre deflection = (m_b + m_w) g / k_t.
+    assert!((3924.0_f64 - 400.0 * 9.81).abs() < 1e-9);
+    assert!((0.321582_f64 - 0.3 - 440.0 * 9.81 / 200000.0).abs() < 1e-12);
+}
+
+#[test]
+fn floating_tree_inertia_keeps_off_diagonal_entries_unsigned() {
+    let m = model("floating_tree.yaml");
+    let i = m.bodies[0].inertia;
+    // [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] = [4, 6, 8, 0.3, -0.2, 0.1], tensor entries (URDF).
+    assert_eq!(i[(0, 0)], 4.0);
+    assert_eq!(i[(1, 1)], 6.0);
+    assert_eq!(i[(2, 2)], 8.0);
+    assert_eq!(i[(0, 1)], 0.3);
+    assert_eq!(i[(1, 0)], 0.3);
+    assert_eq!(i[(0, 2)], -0.2);
+    assert_eq!(i[(1, 2)], 0.1);
+    match &m.joints[1].kind {
+        JointKind::Prismatic { origin, axis } => {
+            assert_eq!(*origin, nalgebra::Vector3::new(0.8, 0.4, -0.2));
+            let raw: nalgebra::Vector3<f64> = nalgebra::Vector3::new(0.1, 0.2, 1.0);
+            assert!((*axis - raw / raw.norm()).norm() < 1e-15);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(m.joints[0].coordinates(), 0..6);
+    assert_eq!(m.joints[3].coordinates(), 8..9);
+    assert_eq!(m.coordinate_index("psi"), Some(8));
+}
+
+#[test]
+fn macro_linear_table_is_the_prismatic_line() {
+    let m = model("macro_linear.yaml");
+    let p = model("prismatic_line.yaml");
+    let JointKind::Macro(macro_joint) = &m.joints[0].kind else {
+        panic!("macro joint expected");
+    };
+    let JointKind::Prismatic { origin, axis } = &p.joints[0].kind else {
+        panic!("prismatic joint expected");
+    };
+    assert_eq!(macro_joint.dofs, 1);
+    assert_eq!(macro_joint.rheonomic, None);
+    for s in [-0.93, -0.07848, 0.0, 0.31, 0.999] {
+        let mut out = [vdyn_runtime::table::TableValue::default(); 6];
+        assert!(!macro_joint.table.eval(&[s], &mut out), "s {s} is in range");
+        let expected = origin + axis * s;
+        for k in 0..3 {
+            assert!((out[k].value - expected[k]).abs() < 1e-12, "s {s} out {k}");
+            assert!((out[k].d[0] - axis[k]).abs() < 1e-12);
+            assert!((out[3 + k].value).abs() < 1e-15);
+        }
+    }
+}
+
+#[test]
+fn defaults_apply() {
+    let m = model("double_pendulum.yaml");
+    assert_eq!(m.integrator.dt, 0.001);
+    assert_eq!(m.integrator.max_iterations, 4);
+    assert_eq!(m.integrator.tolerance, 1e-9);
+    assert_eq!(m.road, vdyn_runtime::model::RoadSpec::Flat { mu: 1.0 });
+    assert!(m.inputs.is_empty() && m.signals.is_empty() && m.forces.is_empty());
+}
