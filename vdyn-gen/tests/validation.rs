@@ -312,11 +312,20 @@ fn missing_model_file_names_the_file() {
 // ---- names ---------------------------------------------------------------------------
 
 #[test]
-fn missing_name() {
-    let yaml = replace_once(BASE, "{name: arm, mass: 5.0,", "{mass: 5.0,");
-    let (e, text) = load_error(&yaml, &[]);
-    let (line, _) = position_of(&yaml, "{mass: 5.0,");
-    assert_at_line(&e, &text, line, &["name"]);
+fn missing_names_of_every_kind() {
+    let cases = [
+        ("{name: arm, mass: 5.0,", "{mass: 5.0,"),
+        ("{name: hinge, type: revolute,", "{type: revolute,"),
+        ("{name: drag, type: aero,", "{type: aero,"),
+        ("{name: steering, unit: rad}", "{unit: rad}"),
+        ("{name: steer_gain, from: steering,", "{from: steering,"),
+    ];
+    for (from, to) in cases {
+        let yaml = replace_once(BASE, from, to);
+        let (e, text) = load_error(&yaml, &[]);
+        let (line, _) = position_of(&yaml, to);
+        assert_at_line(&e, &text, line, &["missing field `name`"]);
+    }
 }
 
 #[test]

@@ -3,7 +3,6 @@
 //! (`joints[3].axis`) and the names involved, so the message stands on its own.
 
 use serde_saphyr::Location;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// Where in the model file an error is.
@@ -124,11 +123,37 @@ fn display(file: &Path, place: &Place, message: &str) -> String {
     out
 }
 
-impl fmt::Display for Place {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line_column {
-            Some((line, column)) => write!(f, "{line}:{column} {}", self.key_path),
-            None => write!(f, "{}", self.key_path),
-        }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_leads_with_file_line_column_then_key_path() {
+        let e = ModelFileError::new(
+            Path::new("models/car.yaml"),
+            Place {
+                line_column: Some((12, 7)),
+                key_path: "joints[3].axis".into(),
+            },
+            "joint `spin`: the axis is zero",
+        );
+        assert_eq!(
+            e.to_string(),
+            "models/car.yaml:12:7: joints[3].axis: joint `spin`: the axis is zero"
+        );
+        assert_eq!((e.line(), e.column()), (Some(12), Some(7)));
+    }
+
+    #[test]
+    fn display_without_location_names_the_key_path() {
+        let e = ModelFileError::new(
+            Path::new("car.yaml"),
+            Place::key_path("joints"),
+            "a cycle through `knuckle`",
+        );
+        assert_eq!(e.to_string(), "car.yaml: joints: a cycle through `knuckle`");
+        assert_eq!(e.line(), None);
+        let unknown = Place::new(Location::UNKNOWN, "bodies[0]");
+        assert_eq!(unknown.line_column, None);
     }
 }
