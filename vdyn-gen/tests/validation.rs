@@ -1048,3 +1048,50 @@ fn signal_table_is_checked_with_its_columns() {
         &["signals[0].table", "angle"],
     );
 }
+
+// ---- robustness ----------------------------------------------------------------------------
+
+#[test]
+fn truncated_model_files_are_errors_never_panics() {
+    let scratch = Scratch::new("truncate");
+    for (name, text) in macro_files() {
+        scratch.write(name, &text);
+    }
+    // Every byte of the macro model, every third byte of the larger base model (some parser
+    // errors take milliseconds to produce).
+    for (base, name, stride) in [(BASE, "base.yaml", 3), (MACRO, "macro.yaml", 1)] {
+        let mut errors = 0;
+        let cuts = (0..base.len()).step_by(stride);
+        let n = cuts.len();
+        for cut in cuts {
+            let path = scratch.write(name, &base[..cut]);
+            match load_model(&path) {
+                Ok(_) => {}
+                Err(e) => {
+                    errors += 1;
+                    assert!(e.to_string().contains(name), "{e}");
+                }
+            }
+        }
+        // Only cuts that drop whole trailing entries of optional lists can still load.
+        assert!(errors > n * 9 / 10, "{errors} of {n}");
+    }
+}
+
+#[test]
+fn truncated_table_files_are_errors_never_panics() {
+    let scratch = Scratch::new("truncate_table");
+    for (name, text) in macro_files() {
+        scratch.write(name, &text);
+    }
+    let path = scratch.write("model.yaml", MACRO);
+    let corner = corner_csv();
+    let (line, column) = position_of(MACRO, "tables/corner.csv");
+    for cut in 0..corner.len() {
+        scratch.write("tables/corner.csv", &corner[..cut]);
+        if let Err(e) = load_model(&path) {
+            assert_eq!(e.place.line_column, Some((line, column)), "{e}");
+            assert!(e.to_string().contains("corner.csv"), "{e}");
+        }
+    }
+}
