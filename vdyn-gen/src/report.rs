@@ -114,6 +114,11 @@ pub fn report(model: &Model, analysis: &Analysis) -> String {
     out.push_str(&spy(&analysis.factor, &analysis.elimination_order));
     let _ = writeln!(
         out,
+        "\ncyclic coordinates (axisymmetric spins, only their rates matter): {:?}",
+        analysis.cyclic
+    );
+    let _ = writeln!(
+        out,
         "\nnnz: M {}, K {}, C {}, T {}, L {} (fill-in {})",
         analysis.mass.nnz(),
         analysis.stiffness.nnz(),

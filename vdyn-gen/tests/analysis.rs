@@ -162,20 +162,7 @@ fn lowest_common_ancestor_rule() {
 
 #[test]
 fn wheel_torque_is_on_the_spin_coordinate_and_has_no_tangent() {
-    let yaml = "\
-vdyn: 1
-name: wheel
-inputs: [{name: torque, unit: N m}]
-bodies:
-  - {name: hub, mass: 10, inertia: [1, 1, 1, 0, 0, 0]}
-  - {name: wheel, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
-joints:
-  - {name: lift, type: prismatic, parent: ground, child: hub, axis: [0, 0, 1], coordinates: [z]}
-  - {name: spin, type: revolute, parent: hub, child: wheel, axis: [0, 1, 0], coordinates: [phi]}
-forces:
-  - {name: drive, type: wheel_torque, wheel: wheel, input: torque}
-";
-    let a = Analysis::new(&model_str(yaml));
+    let a = Analysis::new(&model_str(WHEEL));
     assert_eq!(a.elements[0].coordinates, vec![1]);
     assert!(!a.elements[0].stiffness && !a.elements[0].damping);
     assert_eq!(a.stiffness.nnz(), 0);
@@ -320,4 +307,58 @@ fn double_pendulum_chain_is_dense_and_eliminated_tip_first() {
     assert_eq!(a.mass, pattern(&["xx", "xx"]));
     assert_eq!(a.elimination_order, vec![1, 0]);
     assert_eq!(a.fill_in, 0);
+}
+
+const WHEEL: &str = "\
+vdyn: 1
+name: wheel
+inputs: [{name: torque, unit: N m}]
+bodies:
+  - {name: hub, mass: 10, inertia: [1, 1, 1, 0, 0, 0]}
+  - {name: wheel, mass: 1, com: [0, 0.05, 0], inertia: [0.6, 1.0, 0.6, 0, 0, 0]}
+joints:
+  - {name: lift, type: prismatic, parent: ground, child: hub, axis: [0, 0, 1], coordinates: [z]}
+  - {name: spin, type: revolute, parent: hub, child: wheel, origin: [0, 0.8, 0], axis: [0, 1, 0], coordinates: [phi]}
+forces:
+  - {name: drive, type: wheel_torque, wheel: wheel, input: torque}
+";
+
+#[test]
+fn axisymmetric_wheel_spin_is_cyclic() {
+    assert_eq!(Analysis::new(&model_str(WHEEL)).cyclic, vec![1]);
+    // Each of these makes the spin angle appear in M or Q.
+    let breakers = [
+        (
+            "inertia: [0.6, 1.0, 0.6, 0, 0, 0]",
+            "inertia: [0.6, 1.0, 0.6, 0, 0.01, 0]",
+        ), // not isotropic
+        (
+            "inertia: [0.6, 1.0, 0.6, 0, 0, 0]",
+            "inertia: [0.6, 1.0, 0.5, 0, 0, 0]",
+        ), // unequal moments
+        (
+            "inertia: [0.6, 1.0, 0.6, 0, 0, 0]",
+            "inertia: [0.6, 1.0, 0.6, 0.01, 0, 0]",
+        ), // axis not principal
+        ("com: [0, 0.05, 0]", "com: [0.01, 0.05, 0]"), // COM off the axis
+    ];
+    for (from, to) in breakers {
+        let yaml = WHEEL.replace(from, to);
+        assert_eq!(
+            Analysis::new(&model_str(&yaml)).cyclic,
+            Vec::<usize>::new(),
+            "{to}"
+        );
+    }
+    let spring = format!(
+        "{WHEEL}  - {{name: s, type: point_spring_damper, a: {{body: hub, point: [0, 0, 0]}}, b: {{body: wheel, point: [0.3, 0, 0]}}, stiffness: 1, free_length: 1}}\n"
+    );
+    assert!(Analysis::new(&model_str(&spring)).cyclic.is_empty());
+    let torsion =
+        format!("{WHEEL}  - {{name: s, type: coordinate_spring, coordinate: phi, stiffness: 1}}\n");
+    assert!(Analysis::new(&model_str(&torsion)).cyclic.is_empty());
+    // The disc of floating_tree has Ixz != 0 about its y spin axis: not cyclic.
+    assert!(Analysis::new(&model("floating_tree.yaml"))
+        .cyclic
+        .is_empty());
 }

@@ -4,6 +4,7 @@
 //! deterministic: the emitters read it to touch only structural non-zeros.
 
 pub mod coupling;
+pub mod cyclic;
 pub mod elimination;
 pub mod pattern;
 pub mod tree;
@@ -39,6 +40,9 @@ pub struct Analysis {
     pub factor: Pattern,
     /// Entries of `L` below the diagonal where `P T Pᵀ` is structurally zero.
     pub fill_in: usize,
+    /// Coordinates whose value appears in no expression, only their rates (spin angles of
+    /// axisymmetric wheels), ascending.
+    pub cyclic: Vec<CoordinateId>,
 }
 
 impl Analysis {
@@ -76,6 +80,7 @@ impl Analysis {
             elimination_position,
             factor,
             fill_in,
+            cyclic: cyclic::cyclic_coordinates(model),
         }
     }
 
