@@ -357,6 +357,17 @@ fn axisymmetric_wheel_spin_is_cyclic() {
     let torsion =
         format!("{WHEEL}  - {{name: s, type: coordinate_spring, coordinate: phi, stiffness: 1}}\n");
     assert!(Analysis::new(&model_str(&torsion)).cyclic.is_empty());
+    // A tyre centred on the axis keeps the spin cyclic; one off the axis does not.
+    let scratch = common::Scratch::new("cyclic");
+    scratch.write("t.tir", "[MODEL]\n");
+    for (offset, cyclic) in [("[0, 0.1, 0]", vec![1]), ("[0.1, 0, 0]", vec![])] {
+        let yaml = format!(
+            "{WHEEL}  - {{name: t, type: tyre, wheel: wheel, tir: t.tir, offset: {offset}}}\n"
+        );
+        let path = scratch.write("m.yaml", &yaml);
+        let m = load_model(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(Analysis::new(&m).cyclic, cyclic, "offset {offset}");
+    }
     // The disc of floating_tree has Ixz != 0 about its y spin axis: not cyclic.
     assert!(Analysis::new(&model("floating_tree.yaml"))
         .cyclic

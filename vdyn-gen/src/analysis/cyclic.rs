@@ -6,7 +6,7 @@
 //! is axisymmetric about the joint axis (COM on the axis; the axis a principal axis of
 //! inertia with equal moments about every perpendicular direction), and no force element
 //! reads the pose of that body other than a tyre (which sees only the wheel centre and axis)
-//! and a wheel torque (a pure torque about the axis).
+//! with its centre on the axis, and a wheel torque (a pure torque about the axis).
 
 use vdyn_runtime::model::{CoordinateId, ForceKind, JointKind, Model};
 
@@ -42,8 +42,13 @@ pub fn cyclic_coordinates(model: &Model) -> Vec<CoordinateId> {
                 a.body == Some(body) || b.body == Some(body)
             }
             ForceKind::Aero { body: on, .. } => *on == body,
-            ForceKind::Tyre(_)
-            | ForceKind::WheelTorque { .. }
+            // A tyre centre off the axis would turn with the wheel.
+            ForceKind::Tyre(tyre) => {
+                tyre.wheel == body
+                    && tyre.offset.cross(axis).norm()
+                        > SYMMETRY_TOLERANCE * (1.0 + tyre.offset.norm())
+            }
+            ForceKind::WheelTorque { .. }
             | ForceKind::CoordinateSpring { .. }
             | ForceKind::CoordinateDamper { .. } => false,
         });
