@@ -5,6 +5,28 @@
 //! Joints, forces and the road carry a `type:` key. They are read as one flat record per
 //! kind of thing, with every key optional, and checked per type in `build`: serde's
 //! internally tagged enums would buffer the values and lose their locations.
+//!
+//! Keys (DESIGN §2; `?` optional, with its default):
+//! - top level: `vdyn` (must be 1), `name`, `gravity?` [0, 0, -9.81],
+//!   `integrator?` {`dt?` 0.001, `max_iterations?` 4, `tolerance?` 1e-9}, `inputs?`
+//!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1.
+//! - body: `name`, `mass` (> 0), `com?` [0, 0, 0], `inertia` [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]
+//!   (tensor entries about the COM, body axes).
+//! - joint: `name`, `type` (free | revolute | prismatic | macro), `parent` (a body or
+//!   `ground`), `child`, `coordinates` (free 6, revolute/prismatic 1, macro 1 or 2);
+//!   revolute/prismatic: `axis` (non-zero, normalised), `origin?` [0, 0, 0]; macro: `table`
+//!   (columns: coordinates, rheonomic signal, x, y, z, ax, ay, az), `rheonomic?` (a signal).
+//! - signal: `name`, `from` (an input), and `gain` or `table` (columns: input, signal).
+//! - force: `name`, `type`, and per type: coordinate_spring {`coordinate`, `motion_ratio?` 1,
+//!   `stiffness` + `preload?` 0, or `force: {table}` (deflection, force)}; coordinate_damper
+//!   {`coordinate`, `motion_ratio?` 1, `damping` or `force: {table}` (velocity, force)};
+//!   point_spring_damper {`a`, `b`: {`body` (or ground), `point`}, `stiffness`, `damping?` 0,
+//!   `free_length`}; wheel_torque {`wheel`, `input`}; aero {`body`, `point`, `cd`, `area`,
+//!   `air_density?` 1.206}; tyre {`wheel`, `tir`, `offset?` [0, 0, 0]}.
+//! - road: `type` (flat), `mu?` 1.
+//!
+//! Names are identifiers (letters, digits, `_`); `ground` is reserved. Paths are relative to
+//! the YAML file.
 
 use serde::Deserialize;
 use serde_saphyr::Spanned;
