@@ -1,0 +1,152 @@
+//! The YAML model file as written (DESIGN §2), before any checking: every value keeps the
+//! line and column it came from (`Spanned`), so that semantic errors (an unknown body, a zero
+//! axis) point at the offending value, not just at a key path.
+//!
+//! Joints, forces and the road carry a `type:` key. They are read as one flat record per
+//! kind of thing, with every key optional, and checked per type in `build`: serde's
+//! internally tagged enums would buffer the values and lose their locations.
+//!
+//! Keys (DESIGN §2; `?` optional, with its default):
+//! - top level: `vdyn` (must be 1), `name`, `gravity?` [0, 0, -9.81],
+//!   `integrator?` {`dt?` 0.001, `max_iterations?` 4, `tolerance?` 1e-9}, `inputs?`
+//!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1.
+//! - body: `name`, `mass` (> 0), `com?` [0, 0, 0], `inertia` [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]
+//!   (tensor entries about the COM, body axes).
+//! - joint: `name`, `type` (free | revolute | prismatic | macro), `parent` (a body or
+//!   `ground`), `child`, `coordinates` (free 6, revolute/prismatic 1, macro 1 or 2);
+//!   revolute/prismatic: `axis` (non-zero, normalised), `origin?` [0, 0, 0]; macro: `table`
+//!   (columns: coordinates, rheonomic signal, x, y, z, ax, ay, az), `rheonomic?` (a signal).
+//! - signal: `name`, `from` (an input), and `gain` or `table` (columns: input, signal).
+//! - force: `name`, `type`, and per type: coordinate_spring {`coordinate`, `motion_ratio?` 1,
+//!   `stiffness` + `preload?` 0, or `force: {table}` (deflection, force)}; coordinate_damper
+//!   {`coordinate`, `motion_ratio?` 1, `damping` or `force: {table}` (velocity, force)};
+//!   point_spring_damper {`a`, `b`: {`body` (or ground), `point`}, `stiffness`, `damping?` 0,
+//!   `free_length`}; wheel_torque {`wheel`, `input`}; aero {`body`, `point`, `cd`, `area`,
+//!   `air_density?` 1.206}; tyre {`wheel`, `tir`, `offset?` [0, 0, 0]}.
+//! - road: `type` (flat), `mu?` 1.
+//!
+//! Names are identifiers (letters, digits, `_`); `ground` is reserved. Paths are relative to
+//! the YAML file.
+
+use serde::Deserialize;
+use serde_saphyr::Spanned;
+
+pub type Vec3 = Spanned<[f64; 3]>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    pub vdyn: Spanned<u32>,
+    pub name: Spanned<String>,
+    pub gravity: Option<Vec3>,
+    pub integrator: Option<Spanned<IntegratorFile>>,
+    #[serde(default)]
+    pub inputs: Vec<Spanned<InputFile>>,
+    pub bodies: Vec<Spanned<BodyFile>>,
+    pub joints: Vec<Spanned<JointFile>>,
+    #[serde(default)]
+    pub signals: Vec<Spanned<SignalFile>>,
+    #[serde(default)]
+    pub forces: Vec<Spanned<ForceFile>>,
+    pub road: Option<Spanned<RoadFile>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorFile {
+    pub dt: Option<Spanned<f64>>,
+    pub max_iterations: Option<Spanned<u64>>,
+    pub tolerance: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputFile {
+    pub name: Spanned<String>,
+    pub unit: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyFile {
+    pub name: Spanned<String>,
+    pub mass: Spanned<f64>,
+    pub com: Option<Vec3>,
+    /// `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` about the COM, body axes.
+    pub inertia: Spanned<[f64; 6]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointFile {
+    pub name: Spanned<String>,
+    #[serde(rename = "type")]
+    pub kind: Spanned<String>,
+    pub parent: Spanned<String>,
+    pub child: Spanned<String>,
+    pub coordinates: Spanned<Vec<Spanned<String>>>,
+    pub origin: Option<Vec3>,
+    pub axis: Option<Vec3>,
+    pub table: Option<Spanned<String>>,
+    pub rheonomic: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SignalFile {
+    pub name: Spanned<String>,
+    pub from: Spanned<String>,
+    pub gain: Option<Spanned<f64>>,
+    pub table: Option<Spanned<String>>,
+}
+
+/// `force: {table: file.csv}` of a coordinate spring or damper.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceTableFile {
+    pub table: Spanned<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyPointFile {
+    pub body: Spanned<String>,
+    pub point: Vec3,
+}
+
+/// Every key of every force type; `build` checks which belong to the given `type`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceFile {
+    pub name: Spanned<String>,
+    #[serde(rename = "type")]
+    pub kind: Spanned<String>,
+    pub coordinate: Option<Spanned<String>>,
+    pub motion_ratio: Option<Spanned<f64>>,
+    pub stiffness: Option<Spanned<f64>>,
+    pub preload: Option<Spanned<f64>>,
+    pub force: Option<Spanned<ForceTableFile>>,
+    pub damping: Option<Spanned<f64>>,
+    pub a: Option<Spanned<BodyPointFile>>,
+    pub b: Option<Spanned<BodyPointFile>>,
+    pub free_length: Option<Spanned<f64>>,
+    pub wheel: Option<Spanned<String>>,
+    pub input: Option<Spanned<String>>,
+    pub body: Option<Spanned<String>>,
+    pub point: Option<Vec3>,
+    pub cd: Option<Spanned<f64>>,
+    pub area: Option<Spanned<f64>>,
+    pub air_density: Option<Spanned<f64>>,
+    pub tir: Option<Spanned<String>>,
+    pub offset: Option<Vec3>,
+}
+
+/// Every key of every road type (only `flat` so far; `mesh` and the procedural roads add
+/// their keys here and a branch in `build::road`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoadFile {
+    #[serde(rename = "type")]
+    pub kind: Spanned<String>,
+    pub mu: Option<Spanned<f64>>,
+}
