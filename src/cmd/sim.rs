@@ -1,13 +1,181 @@
-//! `vdyn sim` (PLACEHOLDER: being written).
+//! `vdyn sim MODEL --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]`:
+//! integrates a model on the generic solver (trapezoidal rule + Newton, the model's `dt`),
+//! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
+//! iterations of each step.
 
+use std::io::Write;
+use std::path::PathBuf;
+
+use vdyn_runtime::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
+use vdyn_runtime::replay::InputReplay;
+use vdyn_runtime::table::TableValue;
+use vdyn_runtime::{step, Data, InputSample, State};
+
+use super::eval::StateFile;
 use super::CmdError;
 
 #[derive(clap::Args)]
 pub struct SimArgs {
-    /// The input file.
-    pub file: std::path::PathBuf,
+    /// The model (YAML).
+    pub model: PathBuf,
+    /// Simulated time, s.
+    #[arg(long)]
+    pub duration: f64,
+    /// Inputs to replay: a CSV with a `t` column and input names (linear interpolation).
+    #[arg(long)]
+    pub inputs: Option<PathBuf>,
+    /// Initial state, as for `vdyn eval` (default: all coordinates and rates 0 at t = 0).
+    #[arg(long)]
+    pub state: Option<PathBuf>,
+    /// Output CSV (default: standard output).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
 }
 
-pub fn run(_args: &SimArgs) -> Result<(), CmdError> {
-    Err("not built yet".into())
+/// The unit of coordinate `k`: by joint kind, and for a macro-joint by whether its table
+/// moves the child frame mostly in translation or in rotation per unit of the coordinate.
+pub fn coordinate_unit(model: &Model, k: usize) -> &'static str {
+    let joint = &model.joints[model.coordinates[k].joint];
+    let local = k - joint.first_coordinate;
+    match &joint.kind {
+        JointKind::Free => {
+            if local < 3 {
+                "m"
+            } else {
+                "rad"
+            }
+        }
+        JointKind::Revolute { .. } => "rad",
+        JointKind::Prismatic { .. } => "m",
+        JointKind::Macro(m) => {
+            let x: Vec<f64> = m
+                .table
+                .axes()
+                .iter()
+                .map(|a| a.start + 0.5 * a.step * (a.len - 1) as f64)
+                .collect();
+            let mut out = [TableValue::default(); MACRO_TABLE_OUTPUTS.len()];
+            m.table.eval(&x, &mut out);
+            let norm = |r: std::ops::Range<usize>| -> f64 {
+                out[r].iter().map(|v| v.d[local] * v.d[local]).sum::<f64>()
+            };
+            if norm(3..6) > norm(0..3) {
+                "rad"
+            } else {
+                "m"
+            }
+        }
+    }
+}
+
+pub fn run(args: &SimArgs) -> Result<(), CmdError> {
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(format!(
+            "--duration must be a positive number of seconds, not {}",
+            args.duration
+        )
+        .into());
+    }
+    let model = vdyn_gen::load_model(&args.model)?;
+    let nq = model.nq();
+    let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
+    let replay = match &args.inputs {
+        Some(path) => Some(InputReplay::from_csv(path, &names)?),
+        None => None,
+    };
+    let (t0, q0, qd0) = match &args.state {
+        Some(path) => {
+            let s = StateFile::read(path, &model)?;
+            if !s.inputs.is_empty() || !s.input_rates.is_empty() {
+                return Err(format!(
+                    "{}: `vdyn sim` takes inputs from --inputs, not from the state file",
+                    path.display()
+                )
+                .into());
+            }
+            (s.t, s.q, s.qd)
+        }
+        None => (0.0, vec![0.0; nq], vec![0.0; nq]),
+    };
+    let mut values = vec![0.0; names.len()];
+    let mut rates = vec![0.0; names.len()];
+    let mut samples = vec![InputSample::constant(0.0); names.len()];
+    let mut sample_inputs = |t: f64, samples: &mut [InputSample]| {
+        if let Some(r) = &replay {
+            r.sample(t, &mut values, &mut rates);
+        }
+        for (s, (v, r)) in samples.iter_mut().zip(values.iter().zip(&rates)) {
+            *s = InputSample {
+                value: *v,
+                rate: *r,
+                accel: 0.0,
+            };
+        }
+    };
+
+    let mut data = Data::new(&model)?;
+    sample_inputs(t0, &mut samples);
+    let mut state = State::initial(&model, &mut data, t0, &q0, &qd0, &samples)?;
+
+    let sink: Box<dyn Write> = match &args.output {
+        Some(path) => {
+            Box::new(std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?)
+        }
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut csv = csv::Writer::from_writer(std::io::BufWriter::new(sink));
+    let mut header = vec!["t [s]".to_string()];
+    for (k, c) in model.coordinates.iter().enumerate() {
+        header.push(format!("{} [{}]", c.name, coordinate_unit(&model, k)));
+    }
+    for (k, c) in model.coordinates.iter().enumerate() {
+        header.push(format!(
+            "{}_rate [{}/s]",
+            c.name,
+            coordinate_unit(&model, k)
+        ));
+    }
+    header.push("newton_iterations [-]".into());
+    csv.write_record(&header)?;
+    let mut row = Vec::with_capacity(header.len());
+    // `{:?}` is the shortest representation that reads back exactly, with an exponent for
+    // very small and very large values.
+    let mut write_row = |csv: &mut csv::Writer<_>, t: f64, state: &State, iterations: usize| {
+        row.clear();
+        row.push(format!("{t:?}"));
+        row.extend(state.q.iter().map(|v| format!("{v:?}")));
+        row.extend(state.qd.iter().map(|v| format!("{v:?}")));
+        row.push(iterations.to_string());
+        csv.write_record(&row)
+    };
+    write_row(&mut csv, t0, &state, 0)?;
+
+    let dt = model.integrator.dt;
+    let steps = (args.duration / dt - 1e-9).ceil() as usize;
+    let (mut total_iterations, mut max_iterations, mut unconverged) = (0usize, 0usize, 0usize);
+    for n in 1..=steps {
+        let t = t0 + n as f64 * dt;
+        sample_inputs(t, &mut samples);
+        let report = match step(&model, &mut data, &mut state, &samples) {
+            Ok(r) => r,
+            Err(e) => {
+                csv.flush()?;
+                return Err(format!("step {n} (t = {t:.6} s): {e}").into());
+            }
+        };
+        total_iterations += report.iterations;
+        max_iterations = max_iterations.max(report.iterations);
+        unconverged += usize::from(!report.converged);
+        write_row(&mut csv, t, &state, report.iterations)?;
+    }
+    csv.flush()?;
+    eprintln!(
+        "{}: {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
+         {unconverged} steps not converged to {}; {} clamped table evaluations",
+        model.name,
+        total_iterations as f64 / steps.max(1) as f64,
+        model.integrator.tolerance,
+        data.table_clamps
+    );
+    Ok(())
 }
