@@ -3,5 +3,6 @@
 
 pub mod model;
 pub mod table;
+pub mod tyre;
 
 pub use nalgebra;

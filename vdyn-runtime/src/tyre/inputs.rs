@@ -1,0 +1,197 @@
+//! Input conditioning and the basic quantities shared by every force and moment: the limit
+//! checks and low-speed reductions of the use mode (MFeval `parseInputs`), then book
+//! 4.E1-4.E8 (normalised load and pressure, alpha*, gamma*, alpha', friction scalings).
+
+use super::params::TyreParams;
+use super::use_mode::UseMode;
+
+/// Numerical guard of the book (4.E6a), added with the sign of the quantity beside it.
+pub const EPSILON: f64 = 1e-6;
+
+/// sign() with sign(0) = +1 (the book's guards against division by zero).
+#[inline]
+pub fn sign_nonzero(x: f64) -> f64 {
+    if x < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// sign() with sign(0) = 0 (MATLAB's, where the reference uses it plainly).
+#[inline]
+pub fn sign_or_zero(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// The inputs after the use mode's checks, plus the unclipped ones some outputs use.
+#[derive(Debug, Clone, Copy)]
+pub struct Conditioned {
+    pub fz: f64,
+    /// Fz raised to FZMIN (limit checks on) for the moment equations.
+    pub fz_low_limit: f64,
+    pub kappa: f64,
+    pub alpha: f64,
+    pub gamma: f64,
+    pub phit: f64,
+    /// Forward speed of the contact centre (never clipped).
+    pub vx: f64,
+    pub p: f64,
+    /// Unclipped load (Fz < 0 set to 0), slip ratio.
+    pub u_fz: f64,
+    pub u_kappa: f64,
+    /// Below VXLOW: 1 - 0.5(1 + cos(pi Vx/VXLOW)) (smooth fade of the shifts), else 1.
+    pub reduction_smooth: f64,
+    pub low_speed: bool,
+}
+
+impl Conditioned {
+    /// MFeval `parseInputs` for steady state.
+    pub fn new(
+        params: &TyreParams,
+        mode: UseMode,
+        fz: f64,
+        kappa: f64,
+        alpha: f64,
+        gamma: f64,
+        phit: f64,
+        vx: f64,
+        p: f64,
+    ) -> Conditioned {
+        let fz = fz.max(0.0);
+        let p = if p > 0.0 {
+            p
+        } else {
+            params.operating.inflpres
+        };
+        let mut c = Conditioned {
+            fz,
+            fz_low_limit: fz,
+            kappa,
+            alpha,
+            gamma,
+            phit,
+            vx,
+            p,
+            u_fz: fz,
+            u_kappa: kappa,
+            reduction_smooth: 1.0,
+            low_speed: false,
+        };
+        if !mode.limit_checks {
+            return c;
+        }
+        let r = &params.ranges;
+        let vxlow = params.model.vxlow;
+        // Empirical in MFeval (matches TNO): turn slip seen by the contact is phit·cos(alpha).
+        c.phit = phit * alpha.cos();
+        c.low_speed = vx.abs() <= vxlow;
+        let reduction_linear = if c.low_speed { (vx / vxlow).abs() } else { 1.0 };
+        if c.low_speed {
+            c.reduction_smooth = 1.0 - 0.5 * (1.0 + (std::f64::consts::PI * vx / vxlow).cos());
+            c.phit *= reduction_linear;
+            c.kappa *= reduction_linear;
+        }
+        if vx < 0.0 {
+            c.phit = -c.phit;
+        }
+        let vsy = alpha.tan() * vx;
+        let speed_sum = vx.abs() + vsy.abs();
+        if speed_sum < vxlow {
+            c.alpha *= speed_sum / vxlow;
+        }
+        c.alpha = c.alpha.clamp(r.alpmin, r.alpmax);
+        c.gamma = c.gamma.clamp(r.cammin, r.cammax);
+        c.fz = c.fz.min(r.fzmax);
+        c.fz_low_limit = c.fz.max(r.fzmin);
+        c.p = c.p.clamp(r.presmin, r.presmax);
+        c.kappa = c.kappa.clamp(r.kpumin, r.kpumax);
+        c
+    }
+}
+
+/// Book 4.E1-4.E8 at one operating point.
+#[derive(Debug, Clone, Copy)]
+pub struct Basic {
+    /// Fz0' = LFZO·Fz0 (4.E1)
+    pub fz0_prime: f64,
+    /// (4.E2a)
+    pub dfz: f64,
+    /// (4.E2b)
+    pub dpi: f64,
+    pub alpha_star: f64,
+    pub gamma_star: f64,
+    /// cos(alpha') = Vcx/Vc' (4.E6)
+    pub cos_alpha_prime: f64,
+    /// LMUX*, LMUY* (4.E7 with LMUV = 0, road friction included)
+    pub lmux_star: f64,
+    pub lmuy_star: f64,
+    /// LMUX', LMUY' (4.E8 with A_mu = 1: equal to the starred ones, as in TNO)
+    pub lmux_prime: f64,
+    pub lmuy_prime: f64,
+}
+
+impl Basic {
+    pub fn new(params: &TyreParams, mode: UseMode, c: &Conditioned, mu_road: f64) -> Basic {
+        let fz0_prime = params.scaling.lfzo * params.vertical.fnomin; // (4.E1)
+        let dfz = (c.fz - fz0_prime) / fz0_prime; // (4.E2a)
+        let nompres = params.operating.nompres;
+        let dpi = (c.p - nompres) / nompres; // (4.E2b)
+        let (alpha_star, gamma_star) = if mode.alpha_star {
+            (c.alpha.tan() * sign_or_zero(c.vx), c.gamma.sin()) // (4.E3), (4.E4)
+        } else {
+            (c.alpha, c.gamma)
+        };
+        let vcy = c.alpha.tan() * c.vx.abs(); // (2.12), ISO sign
+        let vc = c.vx.hypot(vcy);
+        let vc_prime = vc + EPSILON * sign_nonzero(vc); // (4.E6a)
+        let cos_alpha_prime = (c.vx / vc_prime).acos().cos(); // (4.E6) as acos then cos, as the reference
+        let lmux_star = params.scaling.lmux * mu_road; // (4.E7), LMUV = 0
+        let lmuy_star = params.scaling.lmuy * mu_road;
+        const A_MU: f64 = 1.0; // TNO; the book suggests 10
+        let lmux_prime = A_MU * lmux_star / (1.0 + (A_MU - 1.0) * lmux_star); // (4.E8)
+        let lmuy_prime = A_MU * lmuy_star / (1.0 + (A_MU - 1.0) * lmuy_star);
+        Basic {
+            fz0_prime,
+            dfz,
+            dpi,
+            alpha_star,
+            gamma_star,
+            cos_alpha_prime,
+            lmux_star,
+            lmuy_star,
+            lmux_prime,
+            lmuy_prime,
+        }
+    }
+}
+
+/// The Magic Formula sine version y = D sin(C atan(Bx - E(Bx - atan Bx))) without D.
+#[inline]
+pub fn magic_sine(b: f64, c: f64, e: f64, x: f64) -> f64 {
+    let bx = b * x;
+    (c * (bx - e * (bx - bx.atan())).atan()).sin()
+}
+
+/// The cosine version cos(C atan(Bx - E(Bx - atan Bx))) (weighting functions, trail).
+#[inline]
+pub fn magic_cosine(b: f64, c: f64, e: f64, x: f64) -> f64 {
+    let bx = b * x;
+    (c * (bx - e * (bx - bx.atan())).atan()).cos()
+}
+
+/// Clip a curvature factor to <= 1 when the limit checks are on (book "(<= 1)").
+#[inline]
+pub fn limit_curvature(e: f64, mode: UseMode) -> f64 {
+    if mode.limit_checks && e > 1.0 {
+        1.0
+    } else {
+        e
+    }
+}

@@ -1,0 +1,173 @@
+//! Lateral force: pure slip Fy0 (book 4.E19-4.E30, MF 5.2 shifts from the MF-Tyre 5.2
+//! manual) and combined slip Fy = Gyk·Fy0 + SVyk (4.E58-4.E67).
+
+use super::inputs::{
+    limit_curvature, magic_cosine, magic_sine, sign_nonzero, Basic, Conditioned, EPSILON,
+};
+use super::params::TyreParams;
+use super::turn_slip::{self, Spin};
+use super::use_mode::UseMode;
+
+#[derive(Debug, Clone, Copy)]
+pub struct PureLateral {
+    pub fy0: f64,
+    /// Peak friction coefficient (4.E23)
+    pub muy: f64,
+    /// Cornering stiffness (4.E25), negative in ISO-W
+    pub kya: f64,
+    /// Camber stiffness (4.E30)
+    pub kyg0: f64,
+    pub shy: f64,
+    pub svy: f64,
+    pub by: f64,
+    /// Shape factor Cy (4.E21)
+    pub cy: f64,
+    /// Turn-slip peak reduction (1 without turn slip)
+    pub zeta2: f64,
+}
+
+/// Pure side slip at inclination `gamma_star` (the aligning moment also needs it at 0);
+/// `spin` is `Some` with turn slip.
+pub fn pure_lateral(
+    p: &TyreParams,
+    mode: UseMode,
+    c: &Conditioned,
+    b: &Basic,
+    gamma_star: f64,
+    spin: Option<&Spin>,
+) -> PureLateral {
+    let l = &p.lateral;
+    let s = &p.scaling;
+    let (fz, dfz, dpi, fz0p) = (c.fz, b.dfz, b.dpi, b.fz0_prime);
+    let (zeta2, zeta3) = match spin {
+        Some(sp) => turn_slip::lateral_zetas(p, dfz, c.alpha, sp.phi),
+        None => (1.0, 1.0),
+    };
+    // Cornering stiffness at gamma* and at 0 (4.E25)
+    let cornering_stiffness = |g: f64| {
+        l.pky1
+            * fz0p
+            * (1.0 + l.ppy1 * dpi)
+            * (1.0 - l.pky3 * g.abs())
+            * (l.pky4 * ((fz / fz0p) / ((l.pky2 + l.pky5 * g * g) * (1.0 + l.ppy2 * dpi))).atan())
+                .sin()
+            * zeta3
+            * s.lky
+    };
+    let kya = cornering_stiffness(gamma_star);
+    let svyg = fz * (l.pvy3 + l.pvy4 * dfz) * gamma_star * s.lkyc * b.lmuy_prime * zeta2; // (4.E28)
+    let kyg0 = if p.is_mf52() {
+        // MF-Tyre 5.2 manual (as MFeval)
+        let kya0 = l.pky1 * fz0p * (l.pky4 * (fz / (l.pky2 * fz0p)).atan()).sin() * s.lkyc;
+        (l.phy3 * kya0 + fz * (l.pvy3 + l.pvy4 * dfz)) * s.lkyc
+    } else {
+        fz * (l.pky6 + l.pky7 * dfz) * (1.0 + l.ppy5 * dpi) * s.lkyc // (4.E30)
+    };
+    let (zeta0, zeta4) = match spin {
+        Some(sp) => {
+            let kya0 = cornering_stiffness(0.0);
+            (
+                0.0,
+                turn_slip::zeta4(p, mode, dfz, c.vx, sp, kya, kya0, kyg0, svyg),
+            )
+        }
+        None => (1.0, 1.0),
+    };
+    let mut shy = if p.is_mf52() {
+        (l.phy1 + l.phy2 * dfz) * s.lhy + l.phy3 * gamma_star * s.lkyc
+    } else {
+        (l.phy1 + l.phy2 * dfz) * s.lhy
+            + ((kyg0 * gamma_star - svyg) / (kya + EPSILON * sign_nonzero(kya))) * zeta0
+            + zeta4
+            - 1.0 // (4.E27)
+    };
+    let mut svy = fz * (l.pvy1 + l.pvy2 * dfz) * s.lvy * b.lmuy_prime * zeta2 + svyg; // (4.E29)
+    if c.low_speed {
+        svy *= c.reduction_smooth;
+        shy *= c.reduction_smooth;
+    }
+    let alpha_y = b.alpha_star + shy; // (4.E20)
+    let cy = l.pcy1 * s.lcy; // (4.E21)
+    let muy_raw = (l.pdy1 + l.pdy2 * dfz)
+        * (1.0 + l.ppy3 * dpi + l.ppy4 * dpi * dpi)
+        * (1.0 - l.pdy3 * gamma_star * gamma_star)
+        * b.lmuy_star; // (4.E23)
+    let dy = muy_raw * fz * zeta2; // (4.E22)
+    let ey = (l.pey1 + l.pey2 * dfz)
+        * (1.0 + l.pey5 * gamma_star * gamma_star
+            - (l.pey3 + l.pey4 * gamma_star) * sign_nonzero(alpha_y))
+        * s.ley; // (4.E24)
+    let ey = limit_curvature(ey, mode);
+    let by = kya / (cy * dy + EPSILON * sign_nonzero(dy)); // (4.E26)
+    let mut fy0 = dy * magic_sine(by, cy, ey, alpha_y) + svy; // (4.E19)
+    if mode.alpha_star && c.vx < 0.0 {
+        fy0 = -fy0;
+    }
+    let muy = if fz == 0.0 { 0.0 } else { muy_raw };
+    PureLateral {
+        fy0,
+        muy,
+        kya,
+        kyg0,
+        shy,
+        svy,
+        by,
+        cy,
+        zeta2,
+    }
+}
+
+/// Combined-slip weighting Gyk (4.E59-4.E65).
+pub fn gyk(
+    p: &TyreParams,
+    mode: UseMode,
+    kappa: f64,
+    alpha_star: f64,
+    gamma_star: f64,
+    dfz: f64,
+) -> f64 {
+    let l = &p.lateral;
+    let shyk = l.rhy1 + l.rhy2 * dfz; // (4.E65)
+    let eyk = limit_curvature(l.rey1 + l.rey2 * dfz, mode); // (4.E64)
+    let cyk = l.rcy1; // (4.E63)
+    let byk = (l.rby1 + l.rby4 * gamma_star * gamma_star)
+        * (l.rby2 * (alpha_star - l.rby3)).atan().cos()
+        * p.scaling.lyka; // (4.E62)
+    let kappa_s = kappa + shyk; // (4.E61)
+    let gyk0 = magic_cosine(byk, cyk, eyk, shyk); // (4.E60)
+    magic_cosine(byk, cyk, eyk, kappa_s) / gyk0 // (4.E59)
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct CombinedLateral {
+    pub fy: f64,
+    pub gyk: f64,
+    /// kappa-induced side force (4.E66)
+    pub svyk: f64,
+}
+
+/// Combined-slip lateral force Fy = Gyk·Fy0 + SVyk (4.E58).
+pub fn combined_lateral(
+    p: &TyreParams,
+    mode: UseMode,
+    c: &Conditioned,
+    b: &Basic,
+    pure: &PureLateral,
+) -> CombinedLateral {
+    let l = &p.lateral;
+    let dvyk = pure.muy
+        * c.fz
+        * (l.rvy1 + l.rvy2 * b.dfz + l.rvy3 * b.gamma_star)
+        * (l.rvy4 * b.alpha_star).atan().cos()
+        * pure.zeta2; // (4.E67)
+    let mut svyk = dvyk * (l.rvy5 * (l.rvy6 * c.kappa).atan()).sin() * p.scaling.lvyka; // (4.E66)
+    if c.low_speed {
+        svyk *= c.reduction_smooth;
+    }
+    let g = gyk(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz);
+    CombinedLateral {
+        fy: g * pure.fy0 + svyk,
+        gyk: g,
+        svyk,
+    }
+}

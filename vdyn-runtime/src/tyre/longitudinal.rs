@@ -1,0 +1,94 @@
+//! Longitudinal force: pure slip Fx0 (book 4.E9-4.E18) and combined slip Fx = Gxa·Fx0
+//! (4.E50-4.E57).
+
+use super::inputs::{
+    limit_curvature, magic_cosine, magic_sine, sign_nonzero, sign_or_zero, Basic, Conditioned,
+    EPSILON,
+};
+use super::params::TyreParams;
+use super::use_mode::UseMode;
+
+#[derive(Debug, Clone, Copy)]
+pub struct PureLongitudinal {
+    pub fx0: f64,
+    /// Peak friction coefficient (4.E13)
+    pub mux: f64,
+    /// Slip stiffness dFx0/dkappa at kappa_x = 0 (4.E15)
+    pub kxk: f64,
+}
+
+/// Pure longitudinal slip; `zeta1` is the turn-slip peak reduction (1 without turn slip).
+pub fn pure_longitudinal(
+    p: &TyreParams,
+    mode: UseMode,
+    c: &Conditioned,
+    b: &Basic,
+    zeta1: f64,
+) -> PureLongitudinal {
+    let l = &p.longitudinal;
+    let s = &p.scaling;
+    let (fz, dfz, dpi) = (c.fz, b.dfz, b.dpi);
+    let cx = l.pcx1 * s.lcx; // (4.E11)
+    let mut mux = (l.pdx1 + l.pdx2 * dfz)
+        * (1.0 + l.ppx3 * dpi + l.ppx4 * dpi * dpi)
+        * (1.0 - l.pdx3 * c.gamma * c.gamma)
+        * b.lmux_star; // (4.E13)
+    if fz == 0.0 {
+        mux = 0.0;
+    }
+    let dx = mux * fz * zeta1; // (4.E12)
+    let kxk = fz
+        * (l.pkx1 + l.pkx2 * dfz)
+        * (l.pkx3 * dfz).exp()
+        * (1.0 + l.ppx1 * dpi + l.ppx2 * dpi * dpi)
+        * s.lkx; // (4.E15)
+    let bx = kxk / (cx * dx + EPSILON * sign_nonzero(dx)); // (4.E16)
+    let mut shx = (l.phx1 + l.phx2 * dfz) * s.lhx; // (4.E17)
+    let mut svx = fz * (l.pvx1 + l.pvx2 * dfz) * s.lvx * b.lmux_prime * zeta1; // (4.E18)
+    if c.low_speed {
+        svx *= c.reduction_smooth;
+        shx *= c.reduction_smooth;
+    }
+    let kappa_x = c.kappa + shx; // (4.E10)
+    let ex = (l.pex1 + l.pex2 * dfz + l.pex3 * dfz * dfz)
+        * (1.0 - l.pex4 * sign_or_zero(kappa_x))
+        * s.lex; // (4.E14)
+    let ex = limit_curvature(ex, mode);
+    let mut fx0 = dx * magic_sine(bx, cx, ex, kappa_x) + svx; // (4.E9)
+    if c.vx < 0.0 {
+        fx0 = -fx0; // driving backwards
+    }
+    PureLongitudinal { fx0, mux, kxk }
+}
+
+/// Combined-slip weighting Gxa (4.E51-4.E57) at the given gamma*.
+pub fn gxa(
+    p: &TyreParams,
+    mode: UseMode,
+    kappa: f64,
+    alpha_star: f64,
+    gamma_star: f64,
+    dfz: f64,
+) -> f64 {
+    let l = &p.longitudinal;
+    let cxa = l.rcx1; // (4.E55)
+    let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode); // (4.E56)
+    let shxa = l.rhx1; // (4.E57)
+    let bxa = (l.rbx1 + l.rbx3 * gamma_star * gamma_star)
+        * (l.rbx2 * kappa).atan().cos()
+        * p.scaling.lxal; // (4.E54)
+    let alpha_s = alpha_star + shxa; // (4.E53)
+    let gxa0 = magic_cosine(bxa, cxa, exa, shxa); // (4.E52)
+    magic_cosine(bxa, cxa, exa, alpha_s) / gxa0 // (4.E51)
+}
+
+/// Combined-slip longitudinal force Fx = Gxa·Fx0 (4.E50).
+pub fn combined_longitudinal(
+    p: &TyreParams,
+    mode: UseMode,
+    c: &Conditioned,
+    b: &Basic,
+    fx0: f64,
+) -> f64 {
+    gxa(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz) * fx0
+}

@@ -1,0 +1,79 @@
+//! Magic Formula tyres (DESIGN §6): the TNO/ADAMS `.tir` property file, the typed parameter set,
+//! and the steady-state Magic Formula 6.1 / 5.2 (forces, moments, radii, stiffnesses).
+//!
+//! The reference behaviour is MFeval 4.3.1 (= TNO MF-Tyre 6.1.2): Pacejka, *Tire and Vehicle
+//! Dynamics* 3rd ed. (2012) §4.3.2 with the corrections of Besselink, Schmeitz & Pacejka (2010)
+//! wherever the book and TNO differ (see `shared/data/tires/README.md`). Equation numbers in the
+//! comments: `4.Exx` = book 2012 appendix of §4.3.2, `Axx` = Besselink et al. 2010 appendix.
+//!
+//! Axes: ISO-W (TYDEX W), SI units, `Fz` a positive load.
+//!
+//! The evaluation ([`MagicFormula::steady_state`]) works on scalars only and never allocates.
+
+pub mod aligning;
+pub mod inputs;
+pub mod lateral;
+pub mod longitudinal;
+pub mod overturning;
+pub mod params;
+pub mod relaxation;
+pub mod rolling_resistance;
+pub mod steady_state;
+pub mod tir;
+pub mod turn_slip;
+pub mod units;
+pub mod use_mode;
+pub mod vertical;
+
+pub use params::{MfVersion, TyreParams, UnknownKey};
+pub use steady_state::{MagicFormula, SlipTangent, TyreInput, TyreOutput};
+pub use use_mode::UseMode;
+pub use vertical::VerticalForce;
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong reading a `.tir` file or choosing a use mode. Messages start
+/// with `file:line:` where there is a line to name.
+#[derive(Debug, thiserror::Error)]
+pub enum TyreError {
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}:{line}: {message}", path.display())]
+    Malformed {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    #[error("{}:{line}: {key} = {value:?} is not a number", path.display())]
+    NonNumeric {
+        path: PathBuf,
+        line: usize,
+        key: String,
+        value: String,
+    },
+    #[error("{}:{line}: missing required key {key} (expected in [{section}])", path.display())]
+    MissingKey {
+        path: PathBuf,
+        line: usize,
+        key: &'static str,
+        section: &'static str,
+    },
+    #[error("{}:{line}: FITTYP = {value}: unknown Magic Formula version (known: 6, 21 = MF 5.2; 61 = MF 6.1; 62 = MF 6.2)", path.display())]
+    UnknownFittyp {
+        path: PathBuf,
+        line: usize,
+        value: String,
+    },
+    #[error("{}:{line}: {key} = '{unit}': unknown unit", path.display())]
+    UnknownUnit {
+        path: PathBuf,
+        line: usize,
+        key: String,
+        unit: String,
+    },
+    #[error("use mode {0}: expected 3 digits: hundreds 1|2 (limit checks on|off), tens 1|2 (alpha* off|on), units 1|2 (turn slip off|on)")]
+    UseMode(i64),
+}

@@ -1,0 +1,231 @@
+//! The steady-state Magic Formula evaluation: forces and moments from (Fz, kappa, alpha,
+//! gamma, phit, Vx, p), as MFeval `fullSteadyState`, plus the radii, stiffnesses and
+//! relaxation lengths. Scalars only: no allocation.
+
+use super::aligning::{self, ForcesForMz};
+use super::inputs::{Basic, Conditioned};
+use super::lateral;
+use super::longitudinal;
+use super::overturning::overturning_moment;
+use super::params::TyreParams;
+use super::relaxation::relaxation;
+use super::rolling_resistance::rolling_resistance_moment;
+use super::turn_slip::{self, Spin};
+use super::use_mode::UseMode;
+use super::vertical::{self, VerticalForce};
+
+/// One operating point, ISO-W, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreInput {
+    /// Normal load (N, positive)
+    pub fz: f64,
+    /// Longitudinal slip ratio
+    pub kappa: f64,
+    /// Slip angle (rad)
+    pub alpha: f64,
+    /// Inclination angle (rad)
+    pub gamma: f64,
+    /// Turn slip (1/m)
+    pub phit: f64,
+    /// Forward speed of the wheel centre (m/s)
+    pub vx: f64,
+    /// Inflation pressure (Pa); <= 0 means INFLPRES of the file
+    pub p: f64,
+}
+
+/// All outputs of one evaluation (MFeval's columns; see the data README).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TyreOutput {
+    pub fx: f64,
+    pub fy: f64,
+    pub mz: f64,
+    pub mx: f64,
+    pub my: f64,
+    /// Pneumatic trail (m)
+    pub t: f64,
+    /// Residual aligning moment (N·m)
+    pub mzr: f64,
+    pub mux: f64,
+    pub muy: f64,
+    /// Longitudinal slip stiffness (N)
+    pub kxk: f64,
+    /// Cornering stiffness (N/rad, negative in ISO-W)
+    pub kya: f64,
+    pub sigma_kappa: f64,
+    pub sigma_alpha: f64,
+    /// Carcass longitudinal / lateral stiffness (N/m)
+    pub cx: f64,
+    pub cy: f64,
+    /// Effective rolling radius (m)
+    pub re: f64,
+    /// Wheel speed (rad/s)
+    pub omega: f64,
+    /// Vertical deflection (m)
+    pub rho: f64,
+    /// Loaded radius (m)
+    pub rl: f64,
+    pub contact_length_2a: f64,
+    pub contact_width_2b: f64,
+    /// Secant vertical stiffness Fz/rho (N/m)
+    pub cz: f64,
+}
+
+/// Partial derivatives of the combined-slip forces for tangents (central differences of
+/// [`MagicFormula::steady_state`], steps 1e-6 in kappa and alpha).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SlipTangent {
+    pub dfx_dkappa: f64,
+    pub dfx_dalpha: f64,
+    pub dfy_dkappa: f64,
+    pub dfy_dalpha: f64,
+    pub dmz_dkappa: f64,
+    pub dmz_dalpha: f64,
+}
+
+/// A Magic Formula tyre: its parameters and the road friction it runs on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MagicFormula {
+    pub params: TyreParams,
+    /// Road friction multiplier on LMUX and LMUY (1 = the surface the file was fitted on).
+    pub mu_road: f64,
+}
+
+impl MagicFormula {
+    pub fn new(params: TyreParams) -> MagicFormula {
+        MagicFormula {
+            params,
+            mu_road: 1.0,
+        }
+    }
+
+    /// Steady-state forces, moments and extras at one operating point.
+    pub fn steady_state(&self, input: &TyreInput, mode: UseMode) -> TyreOutput {
+        let p = &self.params;
+        let c = Conditioned::new(
+            p,
+            mode,
+            input.fz,
+            input.kappa,
+            input.alpha,
+            input.gamma,
+            input.phit,
+            input.vx,
+            input.p,
+        );
+        let b = Basic::new(p, mode, &c, self.mu_road);
+        // Wheel speed from Vx and kappa (the reference's iteration on Re), unclipped inputs
+        let (re, omega) = vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi);
+        let spin_state = mode.turn_slip.then(|| Spin::new(p, &c, b.dfz, omega));
+        let spin = spin_state.as_ref();
+        let zeta1 = spin.map_or(1.0, |s| turn_slip::zeta1(p, b.dfz, c.kappa, s.phi));
+
+        let pure_x = longitudinal::pure_longitudinal(p, mode, &c, &b, zeta1);
+        let pure_y = lateral::pure_lateral(p, mode, &c, &b, b.gamma_star, spin);
+        let fx = longitudinal::combined_longitudinal(p, mode, &c, &b, pure_x.fx0);
+        let lat = lateral::combined_lateral(p, mode, &c, &b, &pure_y);
+        let mx = overturning_moment(p, c.fz, c.gamma, lat.fy, b.dpi);
+        let my = rolling_resistance_moment(p, c.u_fz, c.u_kappa, c.gamma, c.vx, c.p, fx);
+        let mz = aligning::aligning_moment(
+            p,
+            mode,
+            &c,
+            &b,
+            spin,
+            ForcesForMz {
+                pure_lateral: &pure_y,
+                kxk: pure_x.kxk,
+                fx,
+                fy: lat.fy,
+                svyk: lat.svyk,
+                gyk: lat.gyk,
+            },
+        );
+
+        let r_omega = vertical::free_radius(p, omega);
+        let (rho, rl, cz) = vertical::deflection_from_load(
+            p,
+            c.fz_low_limit,
+            omega,
+            c.gamma,
+            fx,
+            lat.fy,
+            b.dpi,
+            r_omega,
+        );
+        let (a, bw) = vertical::contact_patch(p, c.u_fz, b.dpi);
+        let (cx, cy, sigma_kappa, sigma_alpha) =
+            relaxation(p, c.fz, c.gamma, c.p, pure_x.kxk, pure_y.kya);
+        let muy = if mode.limit_checks {
+            pure_y.muy.abs()
+        } else {
+            pure_y.muy
+        };
+        TyreOutput {
+            fx,
+            fy: lat.fy,
+            mz: mz.mz,
+            mx,
+            my,
+            t: mz.t,
+            mzr: mz.mzr,
+            mux: pure_x.mux,
+            muy,
+            kxk: pure_x.kxk,
+            kya: pure_y.kya,
+            sigma_kappa,
+            sigma_alpha,
+            cx,
+            cy,
+            re,
+            omega,
+            rho,
+            rl,
+            contact_length_2a: 2.0 * a,
+            contact_width_2b: 2.0 * bw,
+            cz,
+        }
+    }
+
+    /// dFx, dFy, dMz with respect to kappa and alpha at `input` (central differences).
+    pub fn slip_tangent(&self, input: &TyreInput, mode: UseMode) -> SlipTangent {
+        const H: f64 = 1e-6;
+        let at = |dk: f64, da: f64| {
+            let mut i = *input;
+            i.kappa += dk;
+            i.alpha += da;
+            self.steady_state(&i, mode)
+        };
+        let (kp, km) = (at(H, 0.0), at(-H, 0.0));
+        let (ap, am) = (at(0.0, H), at(0.0, -H));
+        let d = |plus: f64, minus: f64| (plus - minus) / (2.0 * H);
+        SlipTangent {
+            dfx_dkappa: d(kp.fx, km.fx),
+            dfx_dalpha: d(ap.fx, am.fx),
+            dfy_dkappa: d(kp.fy, km.fy),
+            dfy_dalpha: d(ap.fy, am.fy),
+            dmz_dkappa: d(kp.mz, km.mz),
+            dmz_dalpha: d(ap.mz, am.mz),
+        }
+    }
+
+    /// Normal load from the deflection (for the contact model), with dFz/drho.
+    /// `omega` wheel speed, `fx`, `fy` the current horizontal forces, `pressure` <= 0 = INFLPRES.
+    #[allow(clippy::too_many_arguments)]
+    pub fn vertical_force(
+        &self,
+        rho: f64,
+        rho_dot: f64,
+        omega: f64,
+        gamma: f64,
+        fx: f64,
+        fy: f64,
+        pressure: f64,
+    ) -> VerticalForce {
+        let pressure = if pressure > 0.0 {
+            pressure
+        } else {
+            self.params.operating.inflpres
+        };
+        vertical::vertical_force(&self.params, rho, rho_dot, omega, gamma, fx, fy, pressure)
+    }
+}
