@@ -120,7 +120,20 @@ pub fn spin_moment(
     let bdrp = kzgr0 / (cdrp * ddrp * (1.0 - epsilon_gamma));
     let drp = ddrp * (cdrp * (bdrp * r0 * phit).atan()).sin();
     let mzp90 = mzp_inf * (2.0 / std::f64::consts::PI) * (t.qcrp2 * r0 * phit.abs()).atan() * gyk; // (4.103)
-    let zeta7 = (2.0 / std::f64::consts::PI) * (mzp90 / drp.abs()).acos();
+                                                                                                   // Mzp90/|Drp| is 0/0 at phit = 0 in the reference (NaN); use its limit there,
+                                                                                                   // Mzp_inf (2/pi) QCRP2 Gyk (1 - eps_gamma)/|Kzgr0|, and keep acos's argument in [-1, 1]
+                                                                                                   // (a deliberate guard: the reference's finite results are unchanged).
+    let ratio = if drp != 0.0 {
+        mzp90 / drp.abs()
+    } else {
+        mzp_inf * (2.0 / std::f64::consts::PI) * t.qcrp2 * gyk * (1.0 - epsilon_gamma) / kzgr0.abs()
+    };
+    let ratio = if ratio.is_nan() {
+        1.0
+    } else {
+        ratio.clamp(-1.0, 1.0)
+    };
+    let zeta7 = (2.0 / std::f64::consts::PI) * ratio.acos();
     let zeta8 = 1.0 + drp;
     (zeta7, zeta8)
 }
