@@ -1,7 +1,9 @@
 //! MF 6.1 / 5.2 against MFeval 4.3.1 (shared/data/tires/reference_*_public.csv): every row,
 //! in its own use mode. Tolerances: forces 1e-6·FNOMIN; moments 1e-6·FNOMIN·R0; stiffnesses
-//! Kxk, Kya relative 1e-6 of their magnitude; lengths (t, sigma_kappa, sigma_alpha, Re) 1e-6·R0
-//! ... see `COLUMNS`. Worst errors are printed (`--nocapture`).
+//! lengths (t, Re, rho, Rl, 2a, 2b) 1e-6·R0; Kxk, Kya, sigma_kappa, sigma_alpha, Cx, Cy, Cz,
+//! omega relative 1e-6 of max(|reference|, 1); mux, muy relative 1e-5 (the CSV rounds them).
+//! NaN references (rho, Rl, Cz of PacejkaBook_Defaults: Q_FZ2 = 0) are skipped. Worst errors
+//! are printed (`--nocapture`).
 
 use std::path::PathBuf;
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
@@ -74,7 +76,8 @@ const COLUMNS: &[Column] = &[
     ("muy", |o| o.muy, 1e-5, Scale::Relative),
 ];
 
-fn check_file(stem: &str) {
+/// `expected_modes`: (use mode, number of rows) the file must hold.
+fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
     let dir = shared_data().join("tires");
     let params = TyreParams::from_file(&dir.join(format!("{stem}.tir"))).unwrap();
     let fz0 = params.vertical.fnomin;
@@ -97,9 +100,10 @@ fn check_file(stem: &str) {
     .collect();
     let outputs: Vec<usize> = COLUMNS.iter().map(|(n, ..)| col(n)).collect();
     // worst (error, tolerance, row) per column
-    let mut worst = vec![(0.0f64, 0.0f64, 0usize, 0usize); COLUMNS.len()];
+    let mut worst = vec![(0.0f64, 1.0f64, 0usize, 0usize); COLUMNS.len()];
     let mut failures = Vec::new();
     let mut rows = 0;
+    let mut mode_counts: Vec<(i64, usize)> = Vec::new();
     for (index, record) in reader.records().enumerate() {
         let record = record.unwrap();
         let v = |i: usize| -> f64 { record[i].parse().unwrap() };
@@ -115,6 +119,10 @@ fn check_file(stem: &str) {
         };
         let out = tyre.steady_state(&input, mode);
         rows += 1;
+        match mode_counts.iter_mut().find(|(m, _)| *m == mode.code()) {
+            Some((_, n)) => *n += 1,
+            None => mode_counts.push((mode.code(), 1)),
+        }
         for (k, (name, get, factor, scale)) in COLUMNS.iter().enumerate() {
             let reference = v(outputs[k]);
             if reference.is_nan() {
@@ -129,20 +137,12 @@ fn check_file(stem: &str) {
                     Scale::Relative => reference.abs().max(1.0),
                 };
             let err = (got - reference).abs();
-            let ratio = if err.is_nan() {
-                f64::INFINITY
-            } else {
-                err / tol
-            };
-            if ratio > worst[k].0 / worst[k].1.max(f64::MIN_POSITIVE) || worst[k].1 == 0.0 {
-                worst[k] = (
-                    if err.is_nan() { f64::INFINITY } else { err },
-                    tol,
-                    index + 2,
-                    mode.code() as usize,
-                );
+            let err = if err.is_nan() { f64::INFINITY } else { err };
+            let within = err <= tol;
+            if err / tol >= worst[k].0 / worst[k].1 {
+                worst[k] = (err, tol, index + 2, mode.code() as usize);
             }
-            if !(err <= tol) && failures.len() < 20 {
+            if !within && failures.len() < 20 {
                 failures.push(format!(
                     "{stem} line {} mode {}: {name} = {got} expected {reference} (err {err:.3e} > tol {tol:.3e}) input {input:?}",
                     index + 2,
@@ -166,15 +166,18 @@ fn check_file(stem: &str) {
 
 #[test]
 fn magic_formula_61_matches_mfeval() {
-    check_file("MagicFormula61_Parameters");
+    check_file(
+        "MagicFormula61_Parameters",
+        &[(111, 858), (121, 858), (212, 120)],
+    );
 }
 
 #[test]
 fn pacejka_book_defaults_match_mfeval() {
-    check_file("PacejkaBook_Defaults");
+    check_file("PacejkaBook_Defaults", &[(111, 858), (121, 858)]);
 }
 
 #[test]
 fn magic_formula_52_matches_mfeval() {
-    check_file("MagicFormula52_Parameters");
+    check_file("MagicFormula52_Parameters", &[(111, 858), (121, 858)]);
 }

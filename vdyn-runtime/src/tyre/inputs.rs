@@ -3,6 +3,7 @@
 //! 4.E1-4.E8 (normalised load and pressure, alpha*, gamma*, alpha', friction scalings).
 
 use super::params::TyreParams;
+use super::steady_state::TyreInput;
 use super::use_mode::UseMode;
 
 /// Numerical guard of the book (4.E6a), added with the sign of the quantity beside it.
@@ -53,17 +54,16 @@ pub struct Conditioned {
 
 impl Conditioned {
     /// MFeval `parseInputs` for steady state.
-    pub fn new(
-        params: &TyreParams,
-        mode: UseMode,
-        fz: f64,
-        kappa: f64,
-        alpha: f64,
-        gamma: f64,
-        phit: f64,
-        vx: f64,
-        p: f64,
-    ) -> Conditioned {
+    pub fn new(params: &TyreParams, mode: UseMode, input: &TyreInput) -> Conditioned {
+        let TyreInput {
+            fz,
+            kappa,
+            alpha,
+            gamma,
+            phit,
+            vx,
+            p,
+        } = *input;
         let fz = fz.max(0.0);
         let p = if p > 0.0 {
             p

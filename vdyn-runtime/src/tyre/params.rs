@@ -511,7 +511,7 @@ impl TyreParams {
         for e in doc.entries.iter().filter(|e| e.section == "UNITS") {
             match units.set(&e.key, &e.raw) {
                 Ok(_) => {}
-                Err(()) => {
+                Err(_) => {
                     return Err(TyreError::UnknownUnit {
                         path: path.clone(),
                         line: e.line,

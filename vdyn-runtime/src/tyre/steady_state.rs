@@ -101,17 +101,7 @@ impl MagicFormula {
     /// Steady-state forces, moments and extras at one operating point.
     pub fn steady_state(&self, input: &TyreInput, mode: UseMode) -> TyreOutput {
         let p = &self.params;
-        let c = Conditioned::new(
-            p,
-            mode,
-            input.fz,
-            input.kappa,
-            input.alpha,
-            input.gamma,
-            input.phit,
-            input.vx,
-            input.p,
-        );
+        let c = Conditioned::new(p, mode, input);
         let b = Basic::new(p, mode, &c, self.mu_road);
         // Wheel speed from Vx and kappa (the reference's iteration on Re), unclipped inputs
         let (re, omega) = vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi);

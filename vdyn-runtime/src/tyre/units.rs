@@ -30,6 +30,10 @@ pub enum Dimension {
     Inertia,
 }
 
+/// A unit name `UnitSystem::set` does not know.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnknownUnitName(pub String);
+
 /// Factors to SI of the base units of one file.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UnitSystem {
@@ -57,8 +61,8 @@ impl Default for UnitSystem {
 
 impl UnitSystem {
     /// Set the base unit `key` (LENGTH, FORCE, ANGLE, MASS, TIME, PRESSURE) from its name.
-    /// `Ok(false)`: not a unit key. `Err(())`: unit name not known.
-    pub fn set(&mut self, key: &str, unit: &str) -> Result<bool, ()> {
+    /// `Ok(false)`: not a unit key. `Err`: unit name not known.
+    pub fn set(&mut self, key: &str, unit: &str) -> Result<bool, UnknownUnitName> {
         let u = unit.trim().to_ascii_lowercase().replace([' ', '-'], "_");
         let factor = match key {
             "LENGTH" => length_factor(&u),
@@ -69,7 +73,7 @@ impl UnitSystem {
             "PRESSURE" => pressure_factor(&u),
             _ => return Ok(false),
         }
-        .ok_or(())?;
+        .ok_or_else(|| UnknownUnitName(unit.to_string()))?;
         match key {
             "LENGTH" => self.length = factor,
             "FORCE" => self.force = factor,
@@ -185,7 +189,10 @@ mod tests {
         assert_eq!(u.set("FORCE", "kN"), Ok(true));
         assert_eq!(u.set("ANGLE", "degree"), Ok(true));
         assert_eq!(u.set("FILE_TYPE", "x"), Ok(false));
-        assert_eq!(u.set("LENGTH", "furlong"), Err(()));
+        assert_eq!(
+            u.set("LENGTH", "furlong"),
+            Err(UnknownUnitName("furlong".into()))
+        );
         assert!((u.factor(Dimension::Stiffness) - 1e6).abs() < 1e-6);
         assert!((u.factor(Dimension::Pressure) - 1e9).abs() < 1e-3);
         assert!((u.factor(Dimension::Angle) - 0.017_453_292_519_943_295).abs() < 1e-18);
