@@ -1,7 +1,7 @@
 //! MF 6.1 / 5.2 against MFeval 4.3.1 (shared/data/tires/reference_*_public.csv): every row,
 //! in its own use mode. Tolerances: forces 1e-6·FNOMIN; moments 1e-6·FNOMIN·R0; stiffnesses
 //! lengths (t, Re, rho, Rl, 2a, 2b) 1e-6·R0; Kxk, Kya, sigma_kappa, sigma_alpha, Cx, Cy, Cz,
-//! omega relative 1e-6 of max(|reference|, 1); mux, muy relative 1e-5 (the CSV rounds them).
+//! omega, mux, muy relative 1e-6 of max(|reference|, 1).
 //! NaN references (rho, Rl, Cz of PacejkaBook_Defaults: Q_FZ2 = 0) are skipped. Worst errors
 //! are printed (`--nocapture`).
 
@@ -72,8 +72,8 @@ const COLUMNS: &[Column] = &[
         Scale::Length,
     ),
     ("Cz", |o| o.cz, 1e-6, Scale::Relative),
-    ("mux", |o| o.mux, 1e-5, Scale::Relative),
-    ("muy", |o| o.muy, 1e-5, Scale::Relative),
+    ("mux", |o| o.mux, 1e-6, Scale::Relative),
+    ("muy", |o| o.muy, 1e-6, Scale::Relative),
 ];
 
 /// `expected_modes`: (use mode, number of rows) the file must hold.
@@ -156,6 +156,7 @@ fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
         let (err, tol, line, mode) = worst[k];
         println!("  {name:>18}: {err:.3e}  (tol {tol:.1e}, line {line}, mode {mode})");
     }
+    assert_eq!(mode_counts, expected_modes, "{stem}: rows per use mode");
     assert!(
         failures.is_empty(),
         "{} mismatches:\n{}",

@@ -72,7 +72,12 @@ pub fn zeta4(
     }
     let kyrp0 = kyg0 / (1.0 - spin.epsilon_gamma); // (4.89)
     let bhyp = kyrp0 / (chyp * dhyp * kya0_prime); // (4.88)
-    let shyp = dhyp * magic_sine(bhyp, chyp, ehyp, r0 * spin.phi) * sign_or_zero(vx); // (4.80)
+                                                   // (4.80); at Vx = 0 DHyp = 0 and BHyp is infinite: the shift's limit is 0 (|sin| <= 1)
+    let shyp = if dhyp == 0.0 {
+        0.0
+    } else {
+        dhyp * magic_sine(bhyp, chyp, ehyp, r0 * spin.phi) * sign_or_zero(vx)
+    };
     1.0 + shyp - svyg / kya_prime // (4.84)
 }
 

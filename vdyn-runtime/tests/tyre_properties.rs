@@ -1,0 +1,223 @@
+//! Properties of the tyre model beyond the reference grid: the vertical law both ways and
+//! its stiffness, slip tangents against the model's own stiffnesses, road friction, every use
+//! mode finite (standstill included), symmetry of reversing.
+
+use std::path::PathBuf;
+use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+
+fn tyre(stem: &str) -> MagicFormula {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut candidates = Vec::new();
+    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
+        candidates.push(PathBuf::from(dir).join("tires"));
+    }
+    candidates.push(manifest.join("../../shared/data/tires"));
+    candidates.push(manifest.join("../shared/data/tires"));
+    let dir = candidates
+        .iter()
+        .find(|c| c.is_dir())
+        .unwrap_or_else(|| panic!("shared/data/tires not found; tried {candidates:?}"));
+    MagicFormula::new(TyreParams::from_file(&dir.join(format!("{stem}.tir"))).unwrap())
+}
+
+fn input(fz: f64, kappa: f64, alpha: f64, gamma: f64, phit: f64, vx: f64) -> TyreInput {
+    TyreInput {
+        fz,
+        kappa,
+        alpha,
+        gamma,
+        phit,
+        vx,
+        p: 0.0,
+    }
+}
+
+#[test]
+fn vertical_force_inverts_deflection_and_has_its_stiffness() {
+    let t = tyre("MagicFormula61_Parameters");
+    let mode = UseMode::DEFAULT;
+    for (fz, kappa, alpha) in [
+        (3000.0, 0.0, 0.0),
+        (6752.0, 0.1, -0.05),
+        (10000.0, -0.2, 0.15),
+    ] {
+        let out = t.steady_state(&input(fz, kappa, alpha, 0.0, 0.0, 16.7), mode);
+        // Fz(rho) of the contact law at the reference's deflection gives the load back.
+        let v = t.vertical_force(out.rho, 0.0, out.omega, 0.0, out.fx, out.fy, 0.0);
+        assert!((v.fz - fz).abs() < 1e-8 * fz, "{} vs {fz}", v.fz);
+        // dFz/drho against a central difference.
+        let h = 1e-7;
+        let plus = t
+            .vertical_force(out.rho + h, 0.0, out.omega, 0.0, out.fx, out.fy, 0.0)
+            .fz;
+        let minus = t
+            .vertical_force(out.rho - h, 0.0, out.omega, 0.0, out.fx, out.fy, 0.0)
+            .fz;
+        let fd = (plus - minus) / (2.0 * h);
+        assert!(
+            (v.dfz_drho - fd).abs() < 1e-6 * fd,
+            "{} vs {fd}",
+            v.dfz_drho
+        );
+        assert!(v.dfz_drho > 2.5e5 && v.dfz_drho < 4.0e5);
+    }
+    // No contact, damping, bottoming.
+    assert_eq!(
+        t.vertical_force(-0.001, 0.0, 40.0, 0.0, 0.0, 0.0, 0.0).fz,
+        0.0
+    );
+    let damped = t.vertical_force(0.02, 0.1, 40.0, 0.0, 0.0, 0.0, 0.0);
+    let still = t.vertical_force(0.02, 0.0, 40.0, 0.0, 0.0, 0.0, 0.0);
+    assert!((damped.fz - still.fz - 500.0 * 0.1).abs() < 1e-9);
+    assert_eq!(damped.dfz_drho_dot, 500.0);
+    let p = &t.params;
+    let onset = p.dimension.unloaded_radius - p.dimension.rim_radius - p.vertical.bottom_offst;
+    let below = t.vertical_force(onset - 1e-6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let above = t.vertical_force(onset + 1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    assert!(above.dfz_drho - below.dfz_drho > 0.99 * p.vertical.bottom_stiff);
+}
+
+#[test]
+fn slip_tangents_equal_slip_stiffnesses_at_zero_slip() {
+    for stem in [
+        "MagicFormula61_Parameters",
+        "MagicFormula52_Parameters",
+        "PacejkaBook_Defaults",
+    ] {
+        let t = tyre(stem);
+        let l = &t.params.longitudinal;
+        let fz0 = t.params.vertical.fnomin;
+        for mode in [111, 211] {
+            let mode = UseMode::from_code(mode).unwrap();
+            // Fx at alpha = 0: slope at kappa_x = 0, i.e. kappa = -SHx, is Kxk (4.E15).
+            let fz = 1.2 * fz0;
+            let dfz = 0.2;
+            let shx = l.phx1 + l.phx2 * dfz;
+            let at = input(fz, -shx, 0.0, 0.0, 0.0, 16.7);
+            let out = t.steady_state(&at, mode);
+            let tan = t.slip_tangent(&at, mode);
+            assert!(
+                (tan.dfx_dkappa - out.kxk).abs() < 1e-5 * out.kxk.abs(),
+                "{stem}: {} vs {}",
+                tan.dfx_dkappa,
+                out.kxk
+            );
+            // Fy at kappa = 0 and gamma = 0: slope at alpha_y = 0 is Kya (4.E25).
+            // SHy does not depend on alpha: alpha_y = 0 at alpha = -SHy (4.E20, 4.E27 at gamma = 0).
+            let lat = &t.params.lateral;
+            let alpha = -(lat.phy1 + lat.phy2 * dfz);
+            let at = input(fz, 0.0, alpha, 0.0, 0.0, 16.7);
+            let out = t.steady_state(&at, mode);
+            let tan = t.slip_tangent(&at, mode);
+            assert!(
+                (tan.dfy_dalpha - out.kya).abs() < 1e-5 * out.kya.abs(),
+                "{stem}: {} vs {}",
+                tan.dfy_dalpha,
+                out.kya
+            );
+            assert!(out.kya < 0.0, "ISO-W: cornering stiffness negative");
+        }
+    }
+}
+
+#[test]
+fn road_friction_scales_lmux_and_lmuy() {
+    let base = tyre("MagicFormula61_Parameters");
+    let mut on_ice = base.clone();
+    on_ice.mu_road = 0.3;
+    let mut scaled = base.clone();
+    scaled.params.scaling.lmux *= 0.3;
+    scaled.params.scaling.lmuy *= 0.3;
+    for (kappa, alpha) in [(0.2, 0.0), (0.0, 0.2), (0.1, -0.1)] {
+        let i = input(6000.0, kappa, alpha, 0.02, 0.0, 20.0);
+        let a = on_ice.steady_state(&i, UseMode::DEFAULT);
+        let b = scaled.steady_state(&i, UseMode::DEFAULT);
+        assert_eq!(a, b);
+        let full = base.steady_state(&i, UseMode::DEFAULT);
+        assert!(a.fx.hypot(a.fy) < 0.45 * full.fx.hypot(full.fy));
+    }
+}
+
+#[test]
+fn every_use_mode_is_finite_including_standstill() {
+    for stem in ["MagicFormula61_Parameters", "MagicFormula52_Parameters"] {
+        let t = tyre(stem);
+        for code in [111, 112, 121, 122, 211, 212, 221, 222] {
+            let mode = UseMode::from_code(code).unwrap();
+            for vx in [16.7f64, 3.0, 0.5, 0.0, -5.0] {
+                for (kappa, alpha, gamma, phit) in [
+                    (0.0, 0.0, 0.0, 0.0),
+                    (0.1, -0.1, 0.05, 0.05),
+                    (-0.3, 0.2, -0.03, -0.1),
+                ] {
+                    let out = t.steady_state(&input(5000.0, kappa, alpha, gamma, phit, vx), mode);
+                    for (name, x) in [
+                        ("Fx", out.fx),
+                        ("Fy", out.fy),
+                        ("Mz", out.mz),
+                        ("Mx", out.mx),
+                        ("My", out.my),
+                        ("Re", out.re),
+                        ("rho", out.rho),
+                    ] {
+                        assert!(x.is_finite(), "{stem} mode {code} vx {vx} ({kappa},{alpha},{gamma},{phit}): {name} = {x}");
+                    }
+                }
+            }
+        }
+        // Zero load: no force.
+        let out = t.steady_state(&input(0.0, 0.1, 0.1, 0.0, 0.0, 10.0), UseMode::DEFAULT);
+        assert!(
+            out.fx.abs() < 1e-9 && out.fy.abs() < 1e-9 && out.mz.abs() < 1e-9,
+            "{out:?}"
+        );
+    }
+}
+
+#[test]
+fn limit_checks_clip_inputs_to_the_file_ranges() {
+    let t = tyre("MagicFormula61_Parameters");
+    let r = t.params.ranges.clone();
+    let on = UseMode::from_code(111).unwrap();
+    let off = UseMode::from_code(211).unwrap();
+    // Slip angle beyond ALPMAX gives the force at ALPMAX with checks on.
+    let beyond = t.steady_state(&input(6000.0, 0.0, r.alpmax + 0.3, 0.0, 0.0, 16.7), on);
+    let at = t.steady_state(&input(6000.0, 0.0, r.alpmax, 0.0, 0.0, 16.7), on);
+    assert_eq!(beyond.fy, at.fy);
+    let unclipped = t.steady_state(&input(6000.0, 0.0, r.alpmax + 0.3, 0.0, 0.0, 16.7), off);
+    assert_ne!(unclipped.fy, at.fy);
+    // Inside the ranges the two agree.
+    let i = input(6000.0, 0.05, 0.05, 0.02, 0.0, 16.7);
+    assert_eq!(t.steady_state(&i, on).fy, t.steady_state(&i, off).fy);
+}
+
+#[test]
+fn mirrored_side_slip_mirrors_a_symmetric_tyre() {
+    // A symmetric tyre: all asymmetric coefficients of the book file are already zero except
+    // shifts; zero them and check Fy(-alpha) = -Fy(alpha), Mz(-alpha) = -Mz(alpha).
+    let mut t = tyre("PacejkaBook_Defaults");
+    let l = &mut t.params.lateral;
+    (
+        l.phy1, l.phy2, l.pvy1, l.pvy2, l.rhy1, l.rhy2, l.rvy1, l.rvy2,
+    ) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let a = &mut t.params.aligning;
+    (a.qhz1, a.qhz2, a.qdz6, a.qdz7, a.ssz1) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (kappa, alpha) in [(0.0, 0.1), (0.1, 0.05), (-0.2, 0.2)] {
+        let p = t.steady_state(
+            &input(4000.0, kappa, alpha, 0.0, 0.0, 16.7),
+            UseMode::DEFAULT,
+        );
+        let m = t.steady_state(
+            &input(4000.0, kappa, -alpha, 0.0, 0.0, 16.7),
+            UseMode::DEFAULT,
+        );
+        assert!((p.fy + m.fy).abs() < 1e-9 * p.fy.abs(), "{} {}", p.fy, m.fy);
+        assert!(
+            (p.mz + m.mz).abs() < 1e-9 * p.mz.abs().max(1.0),
+            "{} {}",
+            p.mz,
+            m.mz
+        );
+        assert!((p.fx - m.fx).abs() < 1e-9 * p.fx.abs().max(1.0));
+    }
+}
