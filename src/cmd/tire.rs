@@ -2,8 +2,8 @@
 //! tyre property file on rows of operating points (DESIGN §7).
 //!
 //! IN has a header with the columns `Fz,kappa,alpha,gamma,phit,Vx` (N, -, rad, rad, 1/m, m/s)
-//! and optionally `P` (Pa; absent, empty or 0 = INFLPRES of the file) and `use_mode`; other
-//! columns are ignored. OUT (stdout without `-o`) repeats the inputs (P as used) and adds
+//! and optionally `P` (Pa; absent, empty or 0 = INFLPRES of the file), `omega` (wheel speed,
+//! rad/s; absent or empty: from Vx and kappa) and `use_mode`; other columns are ignored. OUT (stdout without `-o`) repeats the inputs (P as used) and adds
 //! `Fx,Fy,Mz,Mx,My,t,Mzr,mux,muy,Kxk,Kya,sigma_kappa,sigma_alpha,Re,Rl,rho` and
 //! `omega,Cx,Cy,Cz,contact_length_2a,contact_width_2b`, ISO-W axes, SI units.
 //!
@@ -20,7 +20,7 @@ use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMod
 pub struct TireArgs {
     /// Tyre property file (.tir, TNO/ADAMS format; MF 5.2, 6.1 or 6.2 parameter set).
     pub file: PathBuf,
-    /// CSV of operating points: Fz,kappa,alpha,gamma,phit,Vx[,P][,use_mode].
+    /// CSV of operating points: Fz,kappa,alpha,gamma,phit,Vx[,P][,omega][,use_mode].
     #[arg(long, short = 'i')]
     pub input: PathBuf,
     /// MFeval use mode: 111 (default), 112, 121, 122, 211, 212, 221, 222.
@@ -89,6 +89,7 @@ pub fn run(args: &TireArgs) -> Result<(), CmdError> {
     }
     let pressure_column = find("P");
     let mode_column = find("use_mode");
+    let omega_column = find("omega");
 
     // Read and check every row before writing anything.
     let mut rows: Vec<(TyreInput, UseMode)> = Vec::new();
@@ -133,6 +134,10 @@ pub fn run(args: &TireArgs) -> Result<(), CmdError> {
             phit: v[4],
             vx: v[5],
             p: pressure,
+            omega: match omega_column {
+                Some(i) if !record.get(i).unwrap_or("").is_empty() => Some(number(i, "omega")?),
+                _ => None,
+            },
         };
         rows.push((input, mode));
     }

@@ -21,15 +21,7 @@ fn tyre(stem: &str) -> MagicFormula {
 }
 
 fn input(fz: f64, kappa: f64, alpha: f64, gamma: f64, phit: f64, vx: f64) -> TyreInput {
-    TyreInput {
-        fz,
-        kappa,
-        alpha,
-        gamma,
-        phit,
-        vx,
-        p: 0.0,
-    }
+    TyreInput::new(fz, kappa, alpha, gamma, phit, vx)
 }
 
 #[test]
@@ -219,5 +211,38 @@ fn mirrored_side_slip_mirrors_a_symmetric_tyre() {
             m.mz
         );
         assert!((p.fx - m.fx).abs() < 1e-9 * p.fx.abs().max(1.0));
+    }
+}
+
+#[test]
+fn given_wheel_speed_equals_the_iterated_one() {
+    for stem in ["MagicFormula61_Parameters", "MagicFormula52_Parameters"] {
+        let t = tyre(stem);
+        for code in [111, 212] {
+            let mode = UseMode::from_code(code).unwrap();
+            let free = input(5000.0, 0.08, -0.06, 0.03, 0.02, 25.0);
+            let a = t.steady_state(&free, mode);
+            let b = t.steady_state(
+                &TyreInput {
+                    omega: Some(a.omega),
+                    ..free
+                },
+                mode,
+            );
+            for (x, y) in [
+                (a.fx, b.fx),
+                (a.fy, b.fy),
+                (a.mz, b.mz),
+                (a.re, b.re),
+                (a.rho, b.rho),
+            ] {
+                assert!(
+                    (x - y).abs() <= 1e-8 * x.abs().max(1.0),
+                    "{stem} {code}: {x} vs {y}"
+                );
+            }
+            // The kinematics: Vx(1 + kappa) = omega·Re at the fixed point.
+            assert!((a.omega * a.re - 25.0 * 1.08).abs() < 1e-6);
+        }
     }
 }

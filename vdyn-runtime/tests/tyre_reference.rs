@@ -116,6 +116,7 @@ fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
             phit: v(inputs[5]),
             vx: v(inputs[6]),
             p: v(inputs[7]),
+            omega: None,
         };
         let out = tyre.steady_state(&input, mode);
         rows += 1;

@@ -258,6 +258,7 @@ fn units_are_converted_to_si() {
                     phit,
                     vx: 20.0,
                     p: 0.0,
+                    omega: None,
                 };
                 let (x, y) = (a.steady_state(&input, mode), b.steady_state(&input, mode));
                 for (u, v) in [

@@ -63,6 +63,7 @@ impl Conditioned {
             phit,
             vx,
             p,
+            ..
         } = *input;
         let fz = fz.max(0.0);
         let p = if p > 0.0 {

@@ -31,6 +31,25 @@ pub struct TyreInput {
     pub vx: f64,
     /// Inflation pressure (Pa); <= 0 means INFLPRES of the file
     pub p: f64,
+    /// Wheel spin speed (rad/s) when the caller knows it (a vehicle model does); `None`:
+    /// found from Vx and kappa by the fixed point omega = (1 + kappa)Vx/Re, as MFeval.
+    pub omega: Option<f64>,
+}
+
+impl TyreInput {
+    /// An operating point at the file's inflation pressure, wheel speed from Vx and kappa.
+    pub fn new(fz: f64, kappa: f64, alpha: f64, gamma: f64, phit: f64, vx: f64) -> TyreInput {
+        TyreInput {
+            fz,
+            kappa,
+            alpha,
+            gamma,
+            phit,
+            vx,
+            p: 0.0,
+            omega: None,
+        }
+    }
 }
 
 /// All outputs of one evaluation (MFeval's columns; see the data README).
@@ -103,8 +122,15 @@ impl MagicFormula {
         let p = &self.params;
         let c = Conditioned::new(p, mode, input);
         let b = Basic::new(p, mode, &c, self.mu_road);
-        // Wheel speed from Vx and kappa (the reference's iteration on Re), unclipped inputs
-        let (re, omega) = vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi);
+        // Wheel speed: given, or from Vx and kappa (the reference's iteration on Re)
+        let (re, omega) = match input.omega {
+            // MFeval adds eps to a given omega (keeps R_omega > 0 at omega = 0)
+            Some(omega) => (
+                vertical::effective_rolling_radius(p, c.u_fz, omega + f64::EPSILON, b.dpi),
+                omega + f64::EPSILON,
+            ),
+            None => vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi),
+        };
         let spin_state = mode.turn_slip.then(|| Spin::new(p, &c, b.dfz, omega));
         let spin = spin_state.as_ref();
         let zeta1 = spin.map_or(1.0, |s| turn_slip::zeta1(p, b.dfz, c.kappa, s.phi));
