@@ -3,7 +3,7 @@
 //! mode finite (standstill included), symmetry of reversing.
 
 use std::path::PathBuf;
-use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+use vdyn_runtime::tyre::{MagicFormula, MfVersion, TyreInput, TyreParams, UseMode};
 
 fn tyre(stem: &str) -> MagicFormula {
     let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -244,5 +244,42 @@ fn given_wheel_speed_equals_the_iterated_one() {
             // The kinematics: Vx(1 + kappa) = omega·Re at the fixed point.
             assert!((a.omega * a.re - 25.0 * 1.08).abs() < 1e-6);
         }
+    }
+}
+
+#[test]
+fn mf62_vertical_law_reduces_to_mf61_and_inverts() {
+    let t61 = tyre("MagicFormula61_Parameters");
+    let mut t62 = t61.clone();
+    t62.params.version = MfVersion::Mf62;
+    let mode = UseMode::DEFAULT;
+    // Without the 6.2 coefficients the two laws agree.
+    for fz in [2000.0, 6752.0, 12000.0] {
+        let i = input(fz, 0.05, -0.08, 0.03, 0.0, 16.7);
+        let (a, b) = (t61.steady_state(&i, mode), t62.steady_state(&i, mode));
+        assert_eq!(a.fx, b.fx);
+        assert!((a.rho - b.rho).abs() < 1e-8, "{} vs {}", a.rho, b.rho);
+        assert!((a.rl - b.rl).abs() < 1e-8);
+        let (va, vb) = (
+            t61.vertical_force(a.rho, 0.0, a.omega, 0.03, a.fx, a.fy, 0.0),
+            t62.vertical_force(a.rho, 0.0, a.omega, 0.03, a.fx, a.fy, 0.0),
+        );
+        assert!((va.fz - vb.fz).abs() < 1e-9 * va.fz);
+        assert!((va.dfz_drho - vb.dfz_drho).abs() < 1e-5 * va.dfz_drho);
+    }
+    // With camber deflection and the load-dependent lateral term: load -> deflection -> load.
+    let v = &mut t62.params.vertical;
+    (v.q_cam1, v.q_cam2, v.q_cam3, v.q_fcy2, v.q_fys1) = (0.5, 0.1, 0.2, 0.5, 0.01);
+    for (fz, gamma) in [(3000.0, 0.05), (8000.0, -0.04)] {
+        let out = t62.steady_state(&input(fz, 0.0, 0.05, gamma, 0.0, 16.7), mode);
+        // vertical_force takes the free-rolling deflection R_omega - Rl
+        let r_omega = vdyn_runtime::tyre::vertical::free_radius(&t62.params, out.omega);
+        let back_exact =
+            t62.vertical_force(r_omega - out.rl, 0.0, out.omega, gamma, out.fx, out.fy, 0.0);
+        assert!(
+            (back_exact.fz - fz).abs() < 1e-6 * t62.params.vertical.fnomin,
+            "{} vs {fz}",
+            back_exact.fz
+        );
     }
 }

@@ -24,6 +24,7 @@ pub mod turn_slip;
 pub mod units;
 pub mod use_mode;
 pub mod vertical;
+pub mod vertical_mf62;
 
 pub use params::{MfVersion, TyreParams, UnknownKey};
 pub use steady_state::{MagicFormula, SlipTangent, TyreInput, TyreOutput};

@@ -7,7 +7,7 @@ use super::inputs::{Basic, Conditioned};
 use super::lateral;
 use super::longitudinal;
 use super::overturning::overturning_moment;
-use super::params::TyreParams;
+use super::params::{MfVersion, TyreParams};
 use super::relaxation::relaxation;
 use super::rolling_resistance::rolling_resistance_moment;
 use super::turn_slip::{self, Spin};
@@ -158,9 +158,15 @@ impl MagicFormula {
         );
 
         let r_omega = vertical::free_radius(p, omega);
+        // MF 6.1/5.2 use Fz raised to FZMIN, MF 6.2 the unclipped load (as the reference)
+        let fz_for_deflection = if p.version == MfVersion::Mf62 {
+            c.u_fz
+        } else {
+            c.fz_low_limit
+        };
         let (rho, rl, cz) = vertical::deflection_from_load(
             p,
-            c.fz_low_limit,
+            fz_for_deflection,
             omega,
             c.gamma,
             fx,

@@ -2,7 +2,8 @@
 //! the load-deflection law both ways (Fz from deflection with its stiffness, for the contact;
 //! deflection from Fz, as MFeval), effective rolling radius, loaded radius, contact patch.
 
-use super::params::TyreParams;
+use super::params::{MfVersion, TyreParams};
+use super::vertical_mf62;
 
 /// Free-spinning radius R_omega = R0(Q_RE0 + Q_V1 (omega R0/V0)²) (paper eq. 1).
 pub fn free_radius(p: &TyreParams, omega: f64) -> f64 {
@@ -103,11 +104,34 @@ pub fn vertical_force(
     let v = &p.vertical;
     let r0 = p.dimension.unloaded_radius;
     let dpi = (pressure - p.operating.nompres) / p.operating.nompres;
-    let ext = external_effects(p, omega, fx, fy, dpi);
-    let q1 = q_fz1(p) + v.q_fz3 * gamma * gamma;
-    let x = rho / r0;
-    let mut fz = ext * (q1 * x + v.q_fz2 * x * x);
-    let mut k = ext * (q1 + 2.0 * v.q_fz2 * x) / r0;
+    let (mut fz, mut k) = if p.version == MfVersion::Mf62 {
+        // MF 6.2: rho is the free-rolling deflection R_omega - Rl; stiffness by a central
+        // difference (the camber terms make the closed form long)
+        let r_omega = free_radius(p, omega);
+        let load = |rho: f64| {
+            vertical_mf62::load_from_loaded_radius(
+                p,
+                r_omega - rho,
+                r_omega,
+                omega,
+                gamma,
+                fx,
+                fy,
+                dpi,
+            )
+            .0
+        };
+        let h = 1e-7 * r0;
+        (load(rho), (load(rho + h) - load(rho - h)) / (2.0 * h))
+    } else {
+        let ext = external_effects(p, omega, fx, fy, dpi);
+        let q1 = q_fz1(p) + v.q_fz3 * gamma * gamma;
+        let x = rho / r0;
+        (
+            ext * (q1 * x + v.q_fz2 * x * x),
+            ext * (q1 + 2.0 * v.q_fz2 * x) / r0,
+        )
+    };
     let bottoming = r0 - p.dimension.rim_radius - v.bottom_offst;
     if rho > bottoming {
         fz += v.bottom_stiff * (rho - bottoming);
@@ -129,7 +153,8 @@ pub fn vertical_force(
 }
 
 /// Deflection, loaded radius and secant stiffness Fz/rho for a given load (the inverse of the
-/// law above without damping and bottoming, as MFeval `calculateRhoRl61`).
+/// law above without damping and bottoming, as MFeval `calculateRhoRl61`; MF 6.2: the
+/// secant of `vertical_mf62`).
 #[allow(clippy::too_many_arguments)]
 pub fn deflection_from_load(
     p: &TyreParams,
@@ -141,6 +166,9 @@ pub fn deflection_from_load(
     dpi: f64,
     r_omega: f64,
 ) -> (f64, f64, f64) {
+    if p.version == MfVersion::Mf62 {
+        return vertical_mf62::deflection_from_load(p, fz, r_omega, omega, gamma, fx, fy, dpi);
+    }
     let v = &p.vertical;
     let r0 = p.dimension.unloaded_radius;
     let ext = external_effects(p, omega, fx, fy, dpi);
