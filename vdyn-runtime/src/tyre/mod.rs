@@ -9,6 +9,21 @@
 //! Axes: ISO-W (TYDEX W), SI units, `Fz` a positive load.
 //!
 //! The evaluation ([`MagicFormula::steady_state`]) works on scalars only and never allocates.
+//!
+//! Layout by physics: `tir` (syntax) -> `units` -> `params` (typed set, defaults, required
+//! keys); `inputs` (use-mode conditioning, 4.E1-4.E8), `longitudinal`, `lateral`, `aligning`,
+//! `overturning`, `rolling_resistance`, `turn_slip`, `vertical` (+ `vertical_mf62`),
+//! `relaxation`; `steady_state` puts them together. MF 5.2 (FITTYP 6/21) shares everything
+//! with 6.1 except where the MF-Tyre 5.2 manual differs (SHy and Kyg0 with PHY3, Mz, My,
+//! relaxation lengths, contact patch): those are `is_mf52()` branches in the file concerned.
+//! FITTYP 62 uses the 6.1 force equations (as MFeval) and the 6.2 vertical law.
+//!
+//! Deliberate differences from the reference, only where it returns NaN: the turn-slip
+//! moment at phit = 0 (0/0 in zeta7) uses its limit, and the turn-slip lateral shift at
+//! Vx = 0 is 0.
+//!
+//! Partial derivatives: [`MagicFormula::slip_tangent`] (central differences of the full
+//! combined-slip model), [`MagicFormula::vertical_force`] (analytic dFz/drho for 6.1/5.2).
 
 pub mod aligning;
 pub mod inputs;

@@ -50,11 +50,13 @@ pub struct TirDocument {
 
 impl TirDocument {
     pub fn read(path: &Path) -> Result<TirDocument, TyreError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TyreError::Io {
+        let bytes = std::fs::read(path).map_err(|source| TyreError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::parse(&text, path)
+        // Property files are ASCII, but comments written on other systems carry Latin-1
+        // bytes (°, µ): keep going, such bytes only ever sit in comments or text values.
+        Self::parse(&String::from_utf8_lossy(&bytes), path)
     }
 
     /// Parse `text`; `path` only names the file in errors.
@@ -267,6 +269,24 @@ mod tests {
         assert!(e.starts_with("t.tir:2:"), "{e}");
         let e = parse("[A]\nX =\n").unwrap_err().to_string();
         assert!(e.starts_with("t.tir:2:"), "{e}");
+    }
+
+    #[test]
+    fn crlf_and_latin1_comments() {
+        let dir = std::env::temp_dir().join(format!("vdyn_tir_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("latin1.tir");
+        std::fs::write(
+            &path,
+            b"[MODEL]\r\nFITTYP = 61 $ angle in \xb0\r\nLONGVL = 16.7\r\n",
+        )
+        .unwrap();
+        let doc = TirDocument::read(&path).unwrap();
+        assert_eq!(doc.entries.len(), 2);
+        assert_eq!(doc.entries[0].value, TirValue::Number(61.0));
+        assert_eq!(doc.entries[1].value, TirValue::Number(16.7));
+        assert_eq!(doc.entries[1].line, 3);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
