@@ -250,3 +250,65 @@ fn bad_tir_names_file_and_line() {
     assert!(!ok);
     assert!(stderr.contains("131"), "{stderr}");
 }
+
+#[test]
+fn warns_about_unknown_keys_and_applies_road_friction() {
+    let text = std::fs::read_to_string(tires_dir().join("PacejkaBook_Defaults.tir")).unwrap();
+    let tir = scratch("extra_key.tir");
+    std::fs::write(
+        &tir,
+        text.replace("[VERTICAL]\n", "[VERTICAL]\nMY_KEY = 1\n"),
+    )
+    .unwrap();
+    let line = std::fs::read_to_string(&tir)
+        .unwrap()
+        .lines()
+        .position(|l| l.starts_with("MY_KEY"))
+        .unwrap()
+        + 1;
+    let input = scratch("friction.csv");
+    std::fs::write(
+        &input,
+        "Fz,kappa,alpha,gamma,phit,Vx\n4000,0.3,0,0,0,16.7\n",
+    )
+    .unwrap();
+    let (ok, full, stderr) = run(&[tir.to_str().unwrap(), "--input", input.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert!(
+        stderr.contains(&format!("{}:{line}: unknown key MY_KEY", tir.display())),
+        "{stderr}"
+    );
+    let (ok, half, _) = run(&[
+        tir.to_str().unwrap(),
+        "--input",
+        input.to_str().unwrap(),
+        "--mu-road",
+        "0.5",
+    ]);
+    assert!(ok);
+    // --mu-road 0.5 is the file with LMUX = LMUY = 0.5.
+    let scaled = scratch("scaled.tir");
+    let scaled_text: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("LMUX ") || l.starts_with("LMUY ") {
+                format!("{} = 0.5\n", &l[..4])
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    std::fs::write(&scaled, scaled_text).unwrap();
+    let (ok, by_file, stderr) =
+        run(&[scaled.to_str().unwrap(), "--input", input.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert_eq!(half, by_file);
+    assert_ne!(half, full);
+    let (ok, _, stderr) = run(&[
+        tir.to_str().unwrap(),
+        "--input",
+        input.to_str().unwrap(),
+        "--mu-road=-1",
+    ]);
+    assert!(!ok && stderr.contains("mu-road"), "{stderr}");
+}

@@ -64,6 +64,15 @@ const OUTPUT_COLUMNS: &[OutputColumn] = &[
 
 pub fn run(args: &TireArgs) -> Result<(), CmdError> {
     let params = TyreParams::from_file(&args.file)?;
+    for key in params.unknown_keys() {
+        eprintln!(
+            "warning: {}:{}: unknown key {} in [{}] (kept, not used)",
+            args.file.display(),
+            key.line,
+            key.key,
+            key.section
+        );
+    }
     let mut tyre = MagicFormula::new(params);
     if !(args.mu_road.is_finite() && args.mu_road > 0.0) {
         return Err(format!("--mu-road {}: must be a positive number", args.mu_road).into());
