@@ -283,3 +283,51 @@ fn mf62_vertical_law_reduces_to_mf61_and_inverts() {
         );
     }
 }
+
+#[test]
+fn analytic_slip_slopes_match_central_differences() {
+    for stem in [
+        "MagicFormula61_Parameters",
+        "MagicFormula52_Parameters",
+        "PacejkaBook_Defaults",
+    ] {
+        let t = tyre(stem);
+        let fz0 = t.params.vertical.fnomin;
+        let mut worst = (0.0f64, 0.0f64);
+        for code in [111, 121, 211, 221] {
+            let mode = UseMode::from_code(code).unwrap();
+            for vx in [16.7f64, 0.6, -8.0] {
+                for fz in [0.4 * fz0, fz0, 1.6 * fz0] {
+                    for kappa in [-0.37, -0.12, -0.013, 0.0, 0.021, 0.09, 0.33] {
+                        for alpha in [-0.31, -0.07, 0.0, 0.011, 0.13, 0.27] {
+                            for gamma in [0.0, -0.04, 0.06] {
+                                if alpha == 0.0 && vx.abs() < t.params.model.vxlow {
+                                    continue; // |tan(alpha)| in the low-speed reduction: a kink
+                                }
+                                let i = input(fz, kappa, alpha, gamma, 0.0, vx);
+                                let out = t.steady_state(&i, mode);
+                                let fd = t.slip_tangent(&i, mode);
+                                let ex = (out.dfx_dkappa - fd.dfx_dkappa).abs();
+                                let ey = (out.dfy_dalpha - fd.dfy_dalpha).abs();
+                                assert!(
+                                    ex <= 1e-7 * (fz + fd.dfx_dkappa.abs()),
+                                    "{stem} {code} {i:?}: dFx/dkappa {} vs fd {}",
+                                    out.dfx_dkappa,
+                                    fd.dfx_dkappa
+                                );
+                                assert!(
+                                    ey <= 1e-7 * (fz + fd.dfy_dalpha.abs()),
+                                    "{stem} {code} {i:?}: dFy/dalpha {} vs fd {}",
+                                    out.dfy_dalpha,
+                                    fd.dfy_dalpha
+                                );
+                                worst = (worst.0.max(ex / fz), worst.1.max(ey / fz));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        println!("{stem}: worst |analytic - central difference| / Fz: dFx/dkappa {:.2e}, dFy/dalpha {:.2e}", worst.0, worst.1);
+    }
+}

@@ -50,6 +50,10 @@ pub struct Conditioned {
     /// Below VXLOW: 1 - 0.5(1 + cos(pi Vx/VXLOW)) (smooth fade of the shifts), else 1.
     pub reduction_smooth: f64,
     pub low_speed: bool,
+    /// d(kappa)/d(input kappa): 1, the low-speed reduction, or 0 where clipped.
+    pub dkappa_dinput: f64,
+    /// d(alpha)/d(input alpha): 1, the low-speed reduction's derivative, or 0 where clipped.
+    pub dalpha_dinput: f64,
 }
 
 impl Conditioned {
@@ -84,6 +88,8 @@ impl Conditioned {
             u_kappa: kappa,
             reduction_smooth: 1.0,
             low_speed: false,
+            dkappa_dinput: 1.0,
+            dalpha_dinput: 1.0,
         };
         if !mode.limit_checks {
             return c;
@@ -98,6 +104,7 @@ impl Conditioned {
             c.reduction_smooth = 1.0 - 0.5 * (1.0 + (std::f64::consts::PI * vx / vxlow).cos());
             c.phit *= reduction_linear;
             c.kappa *= reduction_linear;
+            c.dkappa_dinput = reduction_linear;
         }
         if vx < 0.0 {
             c.phit = -c.phit;
@@ -106,6 +113,14 @@ impl Conditioned {
         let speed_sum = vx.abs() + vsy.abs();
         if speed_sum < vxlow {
             c.alpha *= speed_sum / vxlow;
+            let dvsy = vx * (1.0 + alpha.tan().powi(2)); // d(vsy)/d(alpha)
+            c.dalpha_dinput = speed_sum / vxlow + alpha * sign_or_zero(vsy) * dvsy / vxlow;
+        }
+        if c.alpha < r.alpmin || c.alpha > r.alpmax {
+            c.dalpha_dinput = 0.0;
+        }
+        if c.kappa < r.kpumin || c.kappa > r.kpumax {
+            c.dkappa_dinput = 0.0;
         }
         c.alpha = c.alpha.clamp(r.alpmin, r.alpmax);
         c.gamma = c.gamma.clamp(r.cammin, r.cammax);
@@ -127,6 +142,8 @@ pub struct Basic {
     /// (4.E2b)
     pub dpi: f64,
     pub alpha_star: f64,
+    /// d(alpha*)/d(alpha) (1, or sec²(alpha)·sgn(Vx) with the book definition)
+    pub dalpha_star: f64,
     pub gamma_star: f64,
     /// cos(alpha') = Vcx/Vc' (4.E6)
     pub cos_alpha_prime: f64,
@@ -144,10 +161,15 @@ impl Basic {
         let dfz = (c.fz - fz0_prime) / fz0_prime; // (4.E2a)
         let nompres = params.operating.nompres;
         let dpi = (c.p - nompres) / nompres; // (4.E2b)
-        let (alpha_star, gamma_star) = if mode.alpha_star {
-            (c.alpha.tan() * sign_or_zero(c.vx), c.gamma.sin()) // (4.E3), (4.E4)
+        let (alpha_star, dalpha_star, gamma_star) = if mode.alpha_star {
+            let sv = sign_or_zero(c.vx);
+            (
+                c.alpha.tan() * sv,
+                (1.0 + c.alpha.tan().powi(2)) * sv,
+                c.gamma.sin(),
+            ) // (4.E3), (4.E4)
         } else {
-            (c.alpha, c.gamma)
+            (c.alpha, 1.0, c.gamma)
         };
         let vcy = c.alpha.tan() * c.vx.abs(); // (2.12), ISO sign
         let vc = c.vx.hypot(vcy);
@@ -163,6 +185,7 @@ impl Basic {
             dfz,
             dpi,
             alpha_star,
+            dalpha_star,
             gamma_star,
             cos_alpha_prime,
             lmux_star,
@@ -185,6 +208,29 @@ pub fn magic_sine(b: f64, c: f64, e: f64, x: f64) -> f64 {
 pub fn magic_cosine(b: f64, c: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
+}
+
+/// d/dx of [`magic_sine`] (E held constant).
+#[inline]
+pub fn magic_sine_dx(b: f64, c: f64, e: f64, x: f64) -> f64 {
+    let bx = b * x;
+    let phi = bx - e * (bx - bx.atan());
+    (c * phi.atan()).cos() * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)))
+}
+
+/// d/dB of [`magic_cosine`] (E held constant).
+#[inline]
+pub fn magic_cosine_db(b: f64, c: f64, e: f64, x: f64) -> f64 {
+    let bx = b * x;
+    let psi = bx - e * (bx - bx.atan());
+    -(c * psi.atan()).sin() * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)))
+}
+
+/// d/dx cos(atan(a x)) = -a² x / (1 + (a x)²)^(3/2).
+#[inline]
+pub fn cos_atan_dx(a: f64, x: f64) -> f64 {
+    let ax = a * x;
+    -a * ax / (1.0 + ax * ax).powf(1.5)
 }
 
 /// Clip a curvature factor to <= 1 when the limit checks are on (book "(<= 1)").

@@ -2,7 +2,8 @@
 //! manual) and combined slip Fy = Gyk·Fy0 + SVyk (4.E58-4.E67).
 
 use super::inputs::{
-    limit_curvature, magic_cosine, magic_sine, sign_nonzero, Basic, Conditioned, EPSILON,
+    cos_atan_dx, limit_curvature, magic_cosine, magic_cosine_db, magic_sine, magic_sine_dx,
+    sign_nonzero, Basic, Conditioned, EPSILON,
 };
 use super::params::TyreParams;
 use super::turn_slip::{self, Spin};
@@ -24,6 +25,8 @@ pub struct PureLateral {
     pub cy: f64,
     /// Turn-slip peak reduction (1 without turn slip)
     pub zeta2: f64,
+    /// dFy0/dalpha* at this slip (analytic; turn-slip factors held constant)
+    pub dfy0_dalpha_star: f64,
 }
 
 /// Pure side slip at inclination `gamma_star` (the aligning moment also needs it at 0);
@@ -100,8 +103,10 @@ pub fn pure_lateral(
     let ey = limit_curvature(ey, mode);
     let by = kya / (cy * dy + EPSILON * sign_nonzero(dy)); // (4.E26)
     let mut fy0 = dy * magic_sine(by, cy, ey, alpha_y) + svy; // (4.E19)
+    let mut dfy0_dalpha_star = dy * magic_sine_dx(by, cy, ey, alpha_y);
     if mode.alpha_star && c.vx < 0.0 {
         fy0 = -fy0;
+        dfy0_dalpha_star = -dfy0_dalpha_star;
     }
     let muy = if fz == 0.0 { 0.0 } else { muy_raw };
     PureLateral {
@@ -114,6 +119,7 @@ pub fn pure_lateral(
         by,
         cy,
         zeta2,
+        dfy0_dalpha_star,
     }
 }
 
@@ -144,6 +150,8 @@ pub struct CombinedLateral {
     pub gyk: f64,
     /// kappa-induced side force (4.E66)
     pub svyk: f64,
+    /// dFy/dalpha* (analytic; turn-slip factors held constant)
+    pub dfy_dalpha_star: f64,
 }
 
 /// Combined-slip lateral force Fy = Gyk·Fy0 + SVyk (4.E58).
@@ -160,14 +168,49 @@ pub fn combined_lateral(
         * (l.rvy1 + l.rvy2 * b.dfz + l.rvy3 * b.gamma_star)
         * (l.rvy4 * b.alpha_star).atan().cos()
         * pure.zeta2; // (4.E67)
-    let mut svyk = dvyk * (l.rvy5 * (l.rvy6 * c.kappa).atan()).sin() * p.scaling.lvyka; // (4.E66)
+    let kappa_term = (l.rvy5 * (l.rvy6 * c.kappa).atan()).sin() * p.scaling.lvyka;
+    let mut svyk = dvyk * kappa_term; // (4.E66)
+    let mut dsvyk = pure.muy
+        * c.fz
+        * (l.rvy1 + l.rvy2 * b.dfz + l.rvy3 * b.gamma_star)
+        * cos_atan_dx(l.rvy4, b.alpha_star)
+        * pure.zeta2
+        * kappa_term;
     if c.low_speed {
         svyk *= c.reduction_smooth;
+        dsvyk *= c.reduction_smooth;
     }
-    let g = gyk(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz);
+    let (g, dg) = gyk_with_slope(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz);
     CombinedLateral {
         fy: g * pure.fy0 + svyk,
         gyk: g,
         svyk,
+        dfy_dalpha_star: dg * pure.fy0 + g * pure.dfy0_dalpha_star + dsvyk,
     }
+}
+
+/// (Gyk, dGyk/dalpha*): the weighting and its slope through Byk (4.E62).
+pub fn gyk_with_slope(
+    p: &TyreParams,
+    mode: UseMode,
+    kappa: f64,
+    alpha_star: f64,
+    gamma_star: f64,
+    dfz: f64,
+) -> (f64, f64) {
+    let l = &p.lateral;
+    let shyk = l.rhy1 + l.rhy2 * dfz;
+    let eyk = limit_curvature(l.rey1 + l.rey2 * dfz, mode);
+    let cyk = l.rcy1;
+    let b1 = (l.rby1 + l.rby4 * gamma_star * gamma_star) * p.scaling.lyka;
+    let byk = b1 * (l.rby2 * (alpha_star - l.rby3)).atan().cos();
+    let dbyk = b1 * cos_atan_dx(l.rby2, alpha_star - l.rby3);
+    let kappa_s = kappa + shyk;
+    let (n, g0) = (
+        magic_cosine(byk, cyk, eyk, kappa_s),
+        magic_cosine(byk, cyk, eyk, shyk),
+    );
+    let dn = magic_cosine_db(byk, cyk, eyk, kappa_s) * dbyk;
+    let dg0 = magic_cosine_db(byk, cyk, eyk, shyk) * dbyk;
+    (n / g0, (dn * g0 - n * dg0) / (g0 * g0))
 }

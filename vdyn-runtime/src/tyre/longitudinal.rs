@@ -2,8 +2,8 @@
 //! (4.E50-4.E57).
 
 use super::inputs::{
-    limit_curvature, magic_cosine, magic_sine, sign_nonzero, sign_or_zero, Basic, Conditioned,
-    EPSILON,
+    cos_atan_dx, limit_curvature, magic_cosine, magic_cosine_db, magic_sine, magic_sine_dx,
+    sign_nonzero, sign_or_zero, Basic, Conditioned, EPSILON,
 };
 use super::params::TyreParams;
 use super::use_mode::UseMode;
@@ -15,6 +15,8 @@ pub struct PureLongitudinal {
     pub mux: f64,
     /// Slip stiffness dFx0/dkappa at kappa_x = 0 (4.E15)
     pub kxk: f64,
+    /// dFx0/dkappa at this slip (analytic; zeta1 held constant)
+    pub dfx0_dkappa: f64,
 }
 
 /// Pure longitudinal slip; `zeta1` is the turn-slip peak reduction (1 without turn slip).
@@ -55,10 +57,17 @@ pub fn pure_longitudinal(
         * s.lex; // (4.E14)
     let ex = limit_curvature(ex, mode);
     let mut fx0 = dx * magic_sine(bx, cx, ex, kappa_x) + svx; // (4.E9)
+    let mut dfx0_dkappa = dx * magic_sine_dx(bx, cx, ex, kappa_x);
     if c.vx < 0.0 {
         fx0 = -fx0; // driving backwards
+        dfx0_dkappa = -dfx0_dkappa;
     }
-    PureLongitudinal { fx0, mux, kxk }
+    PureLongitudinal {
+        fx0,
+        mux,
+        kxk,
+        dfx0_dkappa,
+    }
 }
 
 /// Combined-slip weighting Gxa (4.E51-4.E57) at the given gamma*.
@@ -91,4 +100,30 @@ pub fn combined_longitudinal(
     fx0: f64,
 ) -> f64 {
     gxa(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz) * fx0
+}
+
+/// (Gxa, dGxa/dkappa): the weighting and its slope through Bxa (4.E54).
+pub fn gxa_with_slope(
+    p: &TyreParams,
+    mode: UseMode,
+    kappa: f64,
+    alpha_star: f64,
+    gamma_star: f64,
+    dfz: f64,
+) -> (f64, f64) {
+    let l = &p.longitudinal;
+    let cxa = l.rcx1;
+    let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode);
+    let shxa = l.rhx1;
+    let b1 = (l.rbx1 + l.rbx3 * gamma_star * gamma_star) * p.scaling.lxal;
+    let bxa = b1 * (l.rbx2 * kappa).atan().cos();
+    let dbxa = b1 * cos_atan_dx(l.rbx2, kappa);
+    let alpha_s = alpha_star + shxa;
+    let (n, g0) = (
+        magic_cosine(bxa, cxa, exa, alpha_s),
+        magic_cosine(bxa, cxa, exa, shxa),
+    );
+    let dn = magic_cosine_db(bxa, cxa, exa, alpha_s) * dbxa;
+    let dg0 = magic_cosine_db(bxa, cxa, exa, shxa) * dbxa;
+    (n / g0, (dn * g0 - n * dg0) / (g0 * g0))
 }

@@ -87,6 +87,11 @@ pub struct TyreOutput {
     pub contact_width_2b: f64,
     /// Secant vertical stiffness Fz/rho (N/m)
     pub cz: f64,
+    /// dFx/dkappa of the combined-slip force (analytic; 0 where kappa is clipped; with turn
+    /// slip the zeta factors are held constant)
+    pub dfx_dkappa: f64,
+    /// dFy/dalpha of the combined-slip force (analytic, same conventions)
+    pub dfy_dalpha: f64,
 }
 
 /// Partial derivatives of the combined-slip forces for tangents (central differences of
@@ -137,7 +142,10 @@ impl MagicFormula {
 
         let pure_x = longitudinal::pure_longitudinal(p, mode, &c, &b, zeta1);
         let pure_y = lateral::pure_lateral(p, mode, &c, &b, b.gamma_star, spin);
-        let fx = longitudinal::combined_longitudinal(p, mode, &c, &b, pure_x.fx0);
+        let (gxa, dgxa) =
+            longitudinal::gxa_with_slope(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz);
+        let fx = gxa * pure_x.fx0; // (4.E50)
+        let dfx_dkappa = (dgxa * pure_x.fx0 + gxa * pure_x.dfx0_dkappa) * c.dkappa_dinput;
         let lat = lateral::combined_lateral(p, mode, &c, &b, &pure_y);
         let mx = overturning_moment(p, c.fz, c.gamma, lat.fy, b.dpi);
         let my = rolling_resistance_moment(p, c.u_fz, c.u_kappa, c.gamma, c.vx, c.p, fx);
@@ -205,6 +213,8 @@ impl MagicFormula {
             contact_length_2a: 2.0 * a,
             contact_width_2b: 2.0 * bw,
             cz,
+            dfx_dkappa,
+            dfy_dalpha: lat.dfy_dalpha_star * b.dalpha_star * c.dalpha_dinput,
         }
     }
 
