@@ -28,7 +28,7 @@ pub struct ForcesForMz<'a> {
     pub fx: f64,
     pub fy: f64,
     pub svyk: f64,
-    /// Gyk at the actual inclination (turn-slip spin moment)
+    /// Gyk at the actual inclination (Fy' of 4.E74, turn-slip spin moment)
     pub gyk: f64,
 }
 
@@ -129,8 +129,7 @@ pub fn aligning_moment(
     } else {
         // Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74); Gyk at the actual gamma* (TNO)
         let fy0_sub0 = lateral::pure_lateral(p, mode, c, b, 0.0, spin).fy0;
-        let gyk = lateral::gyk(p, mode, c.kappa, b.alpha_star, gs, dfz);
-        -t * gyk * fy0_sub0 + mzr + arm * f.fx // (4.E72), (4.E71)
+        -t * f.gyk * fy0_sub0 + mzr + arm * f.fx // (4.E72), (4.E71)
     };
     AligningMoment { mz, t, mzr }
 }

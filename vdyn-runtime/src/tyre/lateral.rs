@@ -123,27 +123,6 @@ pub fn pure_lateral(
     }
 }
 
-/// Combined-slip weighting Gyk (4.E59-4.E65).
-pub fn gyk(
-    p: &TyreParams,
-    mode: UseMode,
-    kappa: f64,
-    alpha_star: f64,
-    gamma_star: f64,
-    dfz: f64,
-) -> f64 {
-    let l = &p.lateral;
-    let shyk = l.rhy1 + l.rhy2 * dfz; // (4.E65)
-    let eyk = limit_curvature(l.rey1 + l.rey2 * dfz, mode); // (4.E64)
-    let cyk = l.rcy1; // (4.E63)
-    let byk = (l.rby1 + l.rby4 * gamma_star * gamma_star)
-        * (l.rby2 * (alpha_star - l.rby3)).atan().cos()
-        * p.scaling.lyka; // (4.E62)
-    let kappa_s = kappa + shyk; // (4.E61)
-    let gyk0 = magic_cosine(byk, cyk, eyk, shyk); // (4.E60)
-    magic_cosine(byk, cyk, eyk, kappa_s) / gyk0 // (4.E59)
-}
-
 #[derive(Debug, Clone, Copy)]
 pub struct CombinedLateral {
     pub fy: f64,
@@ -189,7 +168,7 @@ pub fn combined_lateral(
     }
 }
 
-/// (Gyk, dGyk/dalpha*): the weighting and its slope through Byk (4.E62).
+/// Combined-slip weighting Gyk (4.E59-4.E65) and its slope dGyk/dalpha* (through Byk).
 pub fn gyk_with_slope(
     p: &TyreParams,
     mode: UseMode,
@@ -199,16 +178,16 @@ pub fn gyk_with_slope(
     dfz: f64,
 ) -> (f64, f64) {
     let l = &p.lateral;
-    let shyk = l.rhy1 + l.rhy2 * dfz;
-    let eyk = limit_curvature(l.rey1 + l.rey2 * dfz, mode);
-    let cyk = l.rcy1;
+    let shyk = l.rhy1 + l.rhy2 * dfz; // (4.E65)
+    let eyk = limit_curvature(l.rey1 + l.rey2 * dfz, mode); // (4.E64)
+    let cyk = l.rcy1; // (4.E63)
     let b1 = (l.rby1 + l.rby4 * gamma_star * gamma_star) * p.scaling.lyka;
-    let byk = b1 * (l.rby2 * (alpha_star - l.rby3)).atan().cos();
+    let byk = b1 * (l.rby2 * (alpha_star - l.rby3)).atan().cos(); // (4.E62)
     let dbyk = b1 * cos_atan_dx(l.rby2, alpha_star - l.rby3);
-    let kappa_s = kappa + shyk;
+    let kappa_s = kappa + shyk; // (4.E61)
     let (n, g0) = (
-        magic_cosine(byk, cyk, eyk, kappa_s),
-        magic_cosine(byk, cyk, eyk, shyk),
+        magic_cosine(byk, cyk, eyk, kappa_s), // (4.E59) numerator
+        magic_cosine(byk, cyk, eyk, shyk),    // (4.E60)
     );
     let dn = magic_cosine_db(byk, cyk, eyk, kappa_s) * dbyk;
     let dg0 = magic_cosine_db(byk, cyk, eyk, shyk) * dbyk;

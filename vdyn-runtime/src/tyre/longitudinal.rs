@@ -70,39 +70,8 @@ pub fn pure_longitudinal(
     }
 }
 
-/// Combined-slip weighting Gxa (4.E51-4.E57) at the given gamma*.
-pub fn gxa(
-    p: &TyreParams,
-    mode: UseMode,
-    kappa: f64,
-    alpha_star: f64,
-    gamma_star: f64,
-    dfz: f64,
-) -> f64 {
-    let l = &p.longitudinal;
-    let cxa = l.rcx1; // (4.E55)
-    let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode); // (4.E56)
-    let shxa = l.rhx1; // (4.E57)
-    let bxa = (l.rbx1 + l.rbx3 * gamma_star * gamma_star)
-        * (l.rbx2 * kappa).atan().cos()
-        * p.scaling.lxal; // (4.E54)
-    let alpha_s = alpha_star + shxa; // (4.E53)
-    let gxa0 = magic_cosine(bxa, cxa, exa, shxa); // (4.E52)
-    magic_cosine(bxa, cxa, exa, alpha_s) / gxa0 // (4.E51)
-}
-
-/// Combined-slip longitudinal force Fx = Gxa·Fx0 (4.E50).
-pub fn combined_longitudinal(
-    p: &TyreParams,
-    mode: UseMode,
-    c: &Conditioned,
-    b: &Basic,
-    fx0: f64,
-) -> f64 {
-    gxa(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz) * fx0
-}
-
-/// (Gxa, dGxa/dkappa): the weighting and its slope through Bxa (4.E54).
+/// Combined-slip weighting Gxa (4.E51-4.E57) and its slope dGxa/dkappa (through Bxa);
+/// Fx = Gxa·Fx0 (4.E50).
 pub fn gxa_with_slope(
     p: &TyreParams,
     mode: UseMode,
@@ -112,16 +81,16 @@ pub fn gxa_with_slope(
     dfz: f64,
 ) -> (f64, f64) {
     let l = &p.longitudinal;
-    let cxa = l.rcx1;
-    let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode);
-    let shxa = l.rhx1;
+    let cxa = l.rcx1; // (4.E55)
+    let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode); // (4.E56)
+    let shxa = l.rhx1; // (4.E57)
     let b1 = (l.rbx1 + l.rbx3 * gamma_star * gamma_star) * p.scaling.lxal;
-    let bxa = b1 * (l.rbx2 * kappa).atan().cos();
+    let bxa = b1 * (l.rbx2 * kappa).atan().cos(); // (4.E54)
     let dbxa = b1 * cos_atan_dx(l.rbx2, kappa);
-    let alpha_s = alpha_star + shxa;
+    let alpha_s = alpha_star + shxa; // (4.E53)
     let (n, g0) = (
-        magic_cosine(bxa, cxa, exa, alpha_s),
-        magic_cosine(bxa, cxa, exa, shxa),
+        magic_cosine(bxa, cxa, exa, alpha_s), // (4.E51) numerator
+        magic_cosine(bxa, cxa, exa, shxa),    // (4.E52)
     );
     let dn = magic_cosine_db(bxa, cxa, exa, alpha_s) * dbxa;
     let dg0 = magic_cosine_db(bxa, cxa, exa, shxa) * dbxa;
