@@ -101,6 +101,7 @@ fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
     let outputs: Vec<usize> = COLUMNS.iter().map(|(n, ..)| col(n)).collect();
     // worst (error, tolerance, row) per column
     let mut worst = vec![(0.0f64, 1.0f64, 0usize, 0usize); COLUMNS.len()];
+    let mut compared = vec![0usize; COLUMNS.len()];
     let mut failures = Vec::new();
     let mut rows = 0;
     let mut mode_counts: Vec<(i64, usize)> = Vec::new();
@@ -129,6 +130,7 @@ fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
             if reference.is_nan() {
                 continue;
             }
+            compared[k] += 1;
             let got = get(&out);
             let tol = factor
                 * match scale {
@@ -155,7 +157,23 @@ fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
     println!("{stem}: {rows} rows; worst absolute error per column (tolerance, csv line, mode):");
     for (k, (name, ..)) in COLUMNS.iter().enumerate() {
         let (err, tol, line, mode) = worst[k];
-        println!("  {name:>18}: {err:.3e}  (tol {tol:.1e}, line {line}, mode {mode})");
+        if compared[k] == 0 {
+            println!("  {name:>18}: NaN in every reference row, not compared");
+        } else {
+            println!(
+                "  {name:>18}: {err:.3e}  (tol {tol:.1e}, line {line}, mode {mode}, {} rows)",
+                compared[k]
+            );
+        }
+    }
+    // Only rho, Rl, Cz may be absent (NaN), and only for the Q_FZ2 = 0 book file.
+    for (k, (name, ..)) in COLUMNS.iter().enumerate() {
+        if !matches!(*name, "rho" | "Rl" | "Cz") {
+            assert_eq!(
+                compared[k], rows,
+                "{stem}: column {name} not compared on every row"
+            );
+        }
     }
     assert_eq!(mode_counts, expected_modes, "{stem}: rows per use mode");
     assert!(
