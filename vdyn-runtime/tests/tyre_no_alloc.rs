@@ -1,0 +1,68 @@
+//! The evaluation runs inside the real-time step: it must not allocate. A counting global
+//! allocator checks `steady_state`, `slip_tangent` and `vertical_force` in every use mode.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn evaluation_does_not_allocate() {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut candidates = Vec::new();
+    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
+        candidates.push(PathBuf::from(dir).join("tires"));
+    }
+    candidates.push(manifest.join("../../shared/data/tires"));
+    candidates.push(manifest.join("../shared/data/tires"));
+    let dir = candidates
+        .iter()
+        .find(|c| c.is_dir())
+        .expect("shared/data/tires not found")
+        .clone();
+    let tyres: Vec<MagicFormula> = ["MagicFormula61_Parameters", "MagicFormula52_Parameters"]
+        .iter()
+        .map(|s| MagicFormula::new(TyreParams::from_file(&dir.join(format!("{s}.tir"))).unwrap()))
+        .collect();
+    let modes: Vec<UseMode> = [111, 112, 121, 122, 211, 212, 221, 222]
+        .iter()
+        .map(|&c| UseMode::from_code(c).unwrap())
+        .collect();
+    let mut sum = 0.0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for tyre in &tyres {
+        for &mode in &modes {
+            for k in 0..20 {
+                let kappa = -0.3 + 0.03 * k as f64;
+                let input = TyreInput {
+                    omega: if k % 2 == 0 { None } else { Some(50.0) },
+                    ..TyreInput::new(5000.0, kappa, 0.1 - 0.01 * k as f64, 0.02, 0.01, 15.0)
+                };
+                let out = tyre.steady_state(&input, mode);
+                let tangent = tyre.slip_tangent(&input, mode);
+                let vertical =
+                    tyre.vertical_force(0.015, 0.1, out.omega, 0.02, out.fx, out.fy, 0.0);
+                sum += out.fx + out.mz + tangent.dfy_dalpha + vertical.fz;
+            }
+        }
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(sum.is_finite());
+    assert_eq!(after - before, 0, "the tyre evaluation allocated");
+}
