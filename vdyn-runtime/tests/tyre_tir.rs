@@ -36,7 +36,12 @@ fn every_sample_file_parses() {
             let p = TyreParams::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
             assert!(p.vertical.fnomin > 0.0 && p.dimension.unloaded_radius > 0.0);
             // every key of the samples is a known parameter
-            assert!(p.unknown_keys().is_empty(), "{}: {:?}", path.display(), p.unknown_keys());
+            assert!(
+                p.unknown_keys().is_empty(),
+                "{}: {:?}",
+                path.display(),
+                p.unknown_keys()
+            );
             count += 1;
         }
     }
