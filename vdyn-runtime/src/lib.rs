@@ -21,6 +21,7 @@ pub mod replay;
 pub mod settle;
 pub mod signal;
 pub mod table;
+pub mod tyre;
 
 pub use data::Data;
 pub use error::SolverError;

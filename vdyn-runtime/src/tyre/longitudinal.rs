@@ -1,0 +1,98 @@
+//! Longitudinal force: pure slip Fx0 (book 4.E9-4.E18) and combined slip Fx = Gxa·Fx0
+//! (4.E50-4.E57).
+
+use super::inputs::{
+    cos_atan_dx, limit_curvature, magic_cosine, magic_cosine_db, magic_sine, magic_sine_dx,
+    sign_nonzero, sign_or_zero, Basic, Conditioned, EPSILON,
+};
+use super::params::TyreParams;
+use super::use_mode::UseMode;
+
+#[derive(Debug, Clone, Copy)]
+pub struct PureLongitudinal {
+    pub fx0: f64,
+    /// Peak friction coefficient (4.E13)
+    pub mux: f64,
+    /// Slip stiffness dFx0/dkappa at kappa_x = 0 (4.E15)
+    pub kxk: f64,
+    /// dFx0/dkappa at this slip (analytic; zeta1 held constant)
+    pub dfx0_dkappa: f64,
+}
+
+/// Pure longitudinal slip; `zeta1` is the turn-slip peak reduction (1 without turn slip).
+pub fn pure_longitudinal(
+    p: &TyreParams,
+    mode: UseMode,
+    c: &Conditioned,
+    b: &Basic,
+    zeta1: f64,
+) -> PureLongitudinal {
+    let l = &p.longitudinal;
+    let s = &p.scaling;
+    let (fz, dfz, dpi) = (c.fz, b.dfz, b.dpi);
+    let cx = l.pcx1 * s.lcx; // (4.E11)
+    let mut mux = (l.pdx1 + l.pdx2 * dfz)
+        * (1.0 + l.ppx3 * dpi + l.ppx4 * dpi * dpi)
+        * (1.0 - l.pdx3 * c.gamma * c.gamma)
+        * b.lmux_star; // (4.E13)
+    if fz == 0.0 {
+        mux = 0.0;
+    }
+    let dx = mux * fz * zeta1; // (4.E12)
+    let kxk = fz
+        * (l.pkx1 + l.pkx2 * dfz)
+        * (l.pkx3 * dfz).exp()
+        * (1.0 + l.ppx1 * dpi + l.ppx2 * dpi * dpi)
+        * s.lkx; // (4.E15)
+    let bx = kxk / (cx * dx + EPSILON * sign_nonzero(dx)); // (4.E16)
+    let mut shx = (l.phx1 + l.phx2 * dfz) * s.lhx; // (4.E17)
+    let mut svx = fz * (l.pvx1 + l.pvx2 * dfz) * s.lvx * b.lmux_prime * zeta1; // (4.E18)
+    if c.low_speed {
+        svx *= c.reduction_smooth;
+        shx *= c.reduction_smooth;
+    }
+    let kappa_x = c.kappa + shx; // (4.E10)
+    let ex = (l.pex1 + l.pex2 * dfz + l.pex3 * dfz * dfz)
+        * (1.0 - l.pex4 * sign_or_zero(kappa_x))
+        * s.lex; // (4.E14)
+    let ex = limit_curvature(ex, mode);
+    let mut fx0 = dx * magic_sine(bx, cx, ex, kappa_x) + svx; // (4.E9)
+    let mut dfx0_dkappa = dx * magic_sine_dx(bx, cx, ex, kappa_x);
+    if c.vx < 0.0 {
+        fx0 = -fx0; // driving backwards
+        dfx0_dkappa = -dfx0_dkappa;
+    }
+    PureLongitudinal {
+        fx0,
+        mux,
+        kxk,
+        dfx0_dkappa,
+    }
+}
+
+/// Combined-slip weighting Gxa (4.E51-4.E57) and its slope dGxa/dkappa (through Bxa);
+/// Fx = Gxa·Fx0 (4.E50).
+pub fn gxa_with_slope(
+    p: &TyreParams,
+    mode: UseMode,
+    kappa: f64,
+    alpha_star: f64,
+    gamma_star: f64,
+    dfz: f64,
+) -> (f64, f64) {
+    let l = &p.longitudinal;
+    let cxa = l.rcx1; // (4.E55)
+    let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode); // (4.E56)
+    let shxa = l.rhx1; // (4.E57)
+    let b1 = (l.rbx1 + l.rbx3 * gamma_star * gamma_star) * p.scaling.lxal;
+    let bxa = b1 * (l.rbx2 * kappa).atan().cos(); // (4.E54)
+    let dbxa = b1 * cos_atan_dx(l.rbx2, kappa);
+    let alpha_s = alpha_star + shxa; // (4.E53)
+    let (n, g0) = (
+        magic_cosine(bxa, cxa, exa, alpha_s), // (4.E51) numerator
+        magic_cosine(bxa, cxa, exa, shxa),    // (4.E52)
+    );
+    let dn = magic_cosine_db(bxa, cxa, exa, alpha_s) * dbxa;
+    let dg0 = magic_cosine_db(bxa, cxa, exa, shxa) * dbxa;
+    (n / g0, (dn * g0 - n * dg0) / (g0 * g0))
+}
