@@ -2,6 +2,7 @@
 //! generation: models arrive as plain data ([`model::Model`]).
 
 pub mod model;
+pub mod road;
 pub mod table;
 
 pub use nalgebra;

@@ -1,0 +1,341 @@
+//! The road a model drives on, as plain data ([`RoadConfig`]), and [`build`], which turns it
+//! into a [`Road`]. Angles in radians, lengths in metres, μ dimensionless.
+
+use std::path::PathBuf;
+
+use super::analytic::AnalyticRoad;
+use super::crg::read_crg;
+use super::crg_road::CrgSurface;
+use super::flat::FlatSurface;
+use super::friction::FrictionMap;
+use super::height_grid::read_height_grid;
+use super::mesh::MeshRoad;
+use super::procedural::{BumpSurface, CleatSurface, RampSurface, SineSurface};
+use super::{Road, RoadError};
+
+/// Triangulation spacing of analytic roads for `triangles_in_box` [m].
+pub const DEFAULT_TRIANGLE_SIZE: f64 = 0.01;
+/// Triangulation spacing of the flat road (exact at any spacing) [m].
+pub const FLAT_TRIANGLE_SIZE: f64 = 0.1;
+
+/// A rectangle `[x_min, x_max] × [y_min, y_max]` (edges included) with its own μ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionRegion {
+    pub x_min: f64,
+    pub x_max: f64,
+    pub y_min: f64,
+    pub y_max: f64,
+    pub mu: f64,
+}
+
+impl FrictionRegion {
+    pub fn rectangle(x_min: f64, x_max: f64, y_min: f64, y_max: f64, mu: f64) -> FrictionRegion {
+        FrictionRegion {
+            x_min,
+            x_max,
+            y_min,
+            y_max,
+            mu,
+        }
+    }
+
+    /// The whole road width between `x_min` and `x_max` (a split-μ strip across the road).
+    pub fn x_interval(x_min: f64, x_max: f64, mu: f64) -> FrictionRegion {
+        FrictionRegion::rectangle(x_min, x_max, f64::NEG_INFINITY, f64::INFINITY, mu)
+    }
+}
+
+/// How a height grid is interpolated between nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GridInterpolation {
+    /// C⁰, normals jump at cell edges; what OpenCRG's reference evaluator does.
+    #[default]
+    Bilinear,
+    /// Catmull-Rom bicubic, C¹ (uniform grids only).
+    Bicubic,
+}
+
+/// What replaces `*missing*` / NaN cells of an OpenCRG file.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CrgNanFill {
+    /// OpenCRG's default (C-API `grid_nan_mode` 2, "keep last"): within each cross section a
+    /// NaN takes the value of its nearest valid neighbour to the right (lower v); NaNs at the
+    /// right border take the nearest valid value to their left.
+    #[default]
+    KeepLast,
+    /// The given height (OpenCRG `grid_nan_mode` 1 with `grid_nan_offset`).
+    Value(f64),
+}
+
+/// Rigid placement of an OpenCRG road in the ground frame: the file's (x, y, z) are turned
+/// by `dphi` about z, then shifted by `(dx, dy, dz)`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CrgPlacement {
+    pub dx: f64,
+    pub dy: f64,
+    pub dz: f64,
+    pub dphi: f64,
+}
+
+/// The road surface description (DESIGN §6). Every kind has a default `mu` and friction
+/// `regions` (the last region containing a point wins); meshes also map material names to μ.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RoadConfig {
+    /// `z = height0 + x·tan(slope) + y·tan(bank)` ([`super::flat`]).
+    Flat {
+        height0: f64,
+        slope: f64,
+        bank: f64,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+    /// Linear rise of `height` over `[x0, x0 + length]` ([`super::procedural`]).
+    Ramp {
+        height0: f64,
+        x0: f64,
+        length: f64,
+        height: f64,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+    /// (1 − cos) bump of `height` over `[x0, x0 + length]`.
+    Bump {
+        height0: f64,
+        x0: f64,
+        length: f64,
+        height: f64,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+    /// Cleat across the road over `[x0, x0 + length]`, flanks of horizontal width `edge`.
+    Cleat {
+        height0: f64,
+        x0: f64,
+        length: f64,
+        height: f64,
+        edge: f64,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+    /// `amplitude·sin(2π(x − x0)/wavelength) + amplitude_y·sin(2π y/wavelength_y)`;
+    /// `wavelength_y = 0` for no lateral wave.
+    Sine {
+        height0: f64,
+        x0: f64,
+        amplitude: f64,
+        wavelength: f64,
+        amplitude_y: f64,
+        wavelength_y: f64,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+    /// Heights on an x-y grid from CSV ([`super::height_grid`]).
+    HeightGrid {
+        path: PathBuf,
+        interpolation: GridInterpolation,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+    /// Triangular mesh from Wavefront OBJ ([`super::mesh`]). `materials` maps OBJ `usemtl`
+    /// names to μ (faces of other materials get `mu`); `cell_size` of the x-y query grid
+    /// (`None`: the mean x-y extent of a triangle).
+    Mesh {
+        obj: PathBuf,
+        mu: f64,
+        materials: Vec<(String, f64)>,
+        regions: Vec<FrictionRegion>,
+        cell_size: Option<f64>,
+    },
+    /// ASAM OpenCRG file, ASCII or binary ([`super::crg`], [`super::crg_road`]).
+    Crg {
+        path: PathBuf,
+        placement: CrgPlacement,
+        nan_fill: CrgNanFill,
+        mu: f64,
+        regions: Vec<FrictionRegion>,
+        triangle_size: f64,
+    },
+}
+
+impl RoadConfig {
+    /// A level flat road of friction `mu`.
+    pub fn flat(mu: f64) -> RoadConfig {
+        RoadConfig::Flat {
+            height0: 0.0,
+            slope: 0.0,
+            bank: 0.0,
+            mu,
+            regions: Vec::new(),
+            triangle_size: FLAT_TRIANGLE_SIZE,
+        }
+    }
+
+    /// An OpenCRG road as the file places it, NaNs filled as OpenCRG does.
+    pub fn crg(path: impl Into<PathBuf>, mu: f64) -> RoadConfig {
+        RoadConfig::Crg {
+            path: path.into(),
+            placement: CrgPlacement::default(),
+            nan_fill: CrgNanFill::default(),
+            mu,
+            regions: Vec::new(),
+            triangle_size: DEFAULT_TRIANGLE_SIZE,
+        }
+    }
+
+    /// A mesh road with one μ everywhere.
+    pub fn mesh(obj: impl Into<PathBuf>, mu: f64) -> RoadConfig {
+        RoadConfig::Mesh {
+            obj: obj.into(),
+            mu,
+            materials: Vec::new(),
+            regions: Vec::new(),
+            cell_size: None,
+        }
+    }
+}
+
+impl Default for RoadConfig {
+    fn default() -> Self {
+        RoadConfig::flat(1.0)
+    }
+}
+
+/// Builds the road a configuration describes (reading its file, if any).
+pub fn build(config: &RoadConfig) -> Result<Box<dyn Road>, RoadError> {
+    Ok(match config {
+        RoadConfig::Flat {
+            height0,
+            slope,
+            bank,
+            mu,
+            regions,
+            triangle_size,
+        } => {
+            for (v, what) in [(*height0, "height0"), (*slope, "slope"), (*bank, "bank")] {
+                if !v.is_finite() {
+                    return Err(RoadError::Config(format!(
+                        "flat road {what} must be finite, got {v}"
+                    )));
+                }
+            }
+            if slope.abs() >= std::f64::consts::FRAC_PI_2
+                || bank.abs() >= std::f64::consts::FRAC_PI_2
+            {
+                return Err(RoadError::Config(
+                    "flat road slope and bank must be within ±π/2".into(),
+                ));
+            }
+            Box::new(AnalyticRoad::new(
+                FlatSurface::new(*height0, *slope, *bank),
+                FrictionMap::new(*mu, regions)?,
+                *triangle_size,
+            )?)
+        }
+        RoadConfig::Ramp {
+            height0,
+            x0,
+            length,
+            height,
+            mu,
+            regions,
+            triangle_size,
+        } => Box::new(AnalyticRoad::new(
+            RampSurface::new(*height0, *x0, *length, *height)?,
+            FrictionMap::new(*mu, regions)?,
+            *triangle_size,
+        )?),
+        RoadConfig::Bump {
+            height0,
+            x0,
+            length,
+            height,
+            mu,
+            regions,
+            triangle_size,
+        } => Box::new(AnalyticRoad::new(
+            BumpSurface::new(*height0, *x0, *length, *height)?,
+            FrictionMap::new(*mu, regions)?,
+            *triangle_size,
+        )?),
+        RoadConfig::Cleat {
+            height0,
+            x0,
+            length,
+            height,
+            edge,
+            mu,
+            regions,
+            triangle_size,
+        } => Box::new(AnalyticRoad::new(
+            CleatSurface::new(*height0, *x0, *length, *height, *edge)?,
+            FrictionMap::new(*mu, regions)?,
+            *triangle_size,
+        )?),
+        RoadConfig::Sine {
+            height0,
+            x0,
+            amplitude,
+            wavelength,
+            amplitude_y,
+            wavelength_y,
+            mu,
+            regions,
+            triangle_size,
+        } => Box::new(AnalyticRoad::new(
+            SineSurface::new(
+                *height0,
+                *x0,
+                *amplitude,
+                *wavelength,
+                *amplitude_y,
+                *wavelength_y,
+            )?,
+            FrictionMap::new(*mu, regions)?,
+            *triangle_size,
+        )?),
+        RoadConfig::HeightGrid {
+            path,
+            interpolation,
+            mu,
+            regions,
+            triangle_size,
+        } => Box::new(AnalyticRoad::new(
+            read_height_grid(path, *interpolation)?,
+            FrictionMap::new(*mu, regions)?,
+            *triangle_size,
+        )?),
+        RoadConfig::Mesh {
+            obj,
+            mu,
+            materials,
+            regions,
+            cell_size,
+        } => Box::new(MeshRoad::load(
+            obj,
+            FrictionMap::new(*mu, regions)?,
+            materials,
+            *cell_size,
+        )?),
+        RoadConfig::Crg {
+            path,
+            placement,
+            nan_fill,
+            mu,
+            regions,
+            triangle_size,
+        } => {
+            let file = read_crg(path, *nan_fill)?;
+            Box::new(AnalyticRoad::new(
+                CrgSurface::new(file, *placement).map_err(|m| RoadError::file(path, m))?,
+                FrictionMap::new(*mu, regions)?,
+                *triangle_size,
+            )?)
+        }
+    })
+}
