@@ -15,16 +15,27 @@
 //! (u, v) (the standard's evaluation).
 //!
 //! (x, y) → (u, v): the reference line is split into chunks whose heading turns less than
-//! 45°; in each the cross section is found by bisection on the sign of `(p − pᵢ)·tᵢ` with
-//! `tᵢ` the bisector tangent at node i (O(log n), no state), then u, v by projection on
-//! that segment (v > 0 left). Outside `[u_start, u_end] × [v_right, v_left]` the road is
-//! absent. Valid while |v| is below the reference line's radius of curvature.
-//! Gradient: `∇z = ∂z/∂u·t̂ + ∂z/∂v·n̂` with the segment's unit tangent t̂ and left normal n̂.
+//! 45°; in each the slab between two cross sections is found by bisection on the sign of
+//! `(p − pᵢ)·tᵢ`, `tᵢ` the bisector tangent at node i and `nᵢ` its left normal (O(log n), no
+//! state). In the slab, `p = pᵢ + t·(pᵢ₊₁ − pᵢ) + v·n̂(t)` with `n̂(t)` the normalised blend
+//! of `nᵢ` and `nᵢ₊₁` (a quadratic in t), u = u_i + t·Δu: u and v are continuous across
+//! slabs, v is the distance along the blended normal (v > 0 left). Outside
+//! `[u_start, u_end] × [v_right, v_left]` the road is absent. Valid while |v| is below the
+//! reference line's radius of curvature. Gradient: `∇z = J⁻ᵀ (Δu·∂z/∂u, ∂z/∂v)` with
+//! `J = ∂p/∂(t, v)`, exact for this map.
 
 use super::analytic::HeightField;
 use super::config::{CrgPlacement, GridInterpolation};
 use super::crg::CrgFile;
 use super::grid2d::{Axis, Grid2};
+
+/// A point located in a cross-section slab: (u, v) and the columns of ∂p/∂(t, v).
+struct Local {
+    u: f64,
+    v: f64,
+    pt: (f64, f64),
+    pv: (f64, f64),
+}
 
 #[derive(Debug, Clone)]
 pub struct CrgSurface {
@@ -201,57 +212,88 @@ impl CrgSurface {
         &self.z_ref
     }
 
-    /// (u, v) of a point given in the file's frame, with the segment index; `None` off the road.
-    pub fn uv(&self, x: f64, y: f64) -> Option<(f64, f64, usize)> {
+    /// (u, v) of a point given in the file's frame; `None` off the reference line's reach.
+    pub fn uv(&self, x: f64, y: f64) -> Option<(f64, f64)> {
+        self.locate(x, y).map(|l| (l.u, l.v))
+    }
+
+    /// The cross-section slab of (x, y) and the point's (u, v) in it, with the Jacobian that
+    /// turns (∂/∂u, ∂/∂v) into (∂/∂x, ∂/∂y).
+    fn locate(&self, x: f64, y: f64) -> Option<Local> {
         let n = self.px.len();
         let last_chunk = self.chunks.len() - 1;
         let g = |i: usize| (x - self.px[i]) * self.tx[i] + (y - self.py[i]) * self.ty[i];
-        let mut best: Option<(f64, f64, usize)> = None;
+        let mut best: Option<Local> = None;
         for (c, &(a, b)) in self.chunks.iter().enumerate() {
-            if g(a) < 0.0 && !(c == 0) {
+            let (ga, gb) = (g(a), g(b));
+            if (ga < 0.0 && c != 0) || (gb >= 0.0 && c != last_chunk) {
                 continue;
             }
-            if g(b) >= 0.0 && c != last_chunk {
-                continue;
-            }
-            // Last node i in [a, b−1] with g(i) ≥ 0 (clamped to the chunk's segments).
+            // Last node i in [a, b − 1] with g(i) ≥ 0: the slab between nodes i and i + 1.
             let (mut lo, mut hi) = (a, b);
-            if g(a) < 0.0 {
-                hi = a;
-            }
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if g(mid) >= 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
+            if ga >= 0.0 {
+                while hi - lo > 1 {
+                    let mid = (lo + hi) / 2;
+                    if g(mid) >= 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
                 }
             }
-            let i = lo.min(n - 2);
-            let (dx, dy) = (self.px[i + 1] - self.px[i], self.py[i + 1] - self.py[i]);
-            let len2 = dx * dx + dy * dy;
-            let (rx, ry) = (x - self.px[i], y - self.py[i]);
-            let t_raw = (rx * dx + ry * dy) / len2;
-            let du = self.file.u_increment;
-            // Beyond the two ends the raw parameter leaves [0, 1]: u leaves the road.
-            let t = if (i == 0 && t_raw < 0.0) || (i == n - 2 && t_raw > 1.0) {
-                t_raw
-            } else {
-                t_raw.clamp(0.0, 1.0)
-            };
-            let u = self.file.u_start + (i as f64 + t) * du;
-            let cross = (dx * ry - dy * rx) / len2.sqrt();
-            let v = if t == t_raw {
-                cross
-            } else {
-                let (fx, fy) = (rx - t * dx, ry - t * dy);
-                fx.hypot(fy).copysign(cross)
-            };
-            if best.is_none_or(|(_, bv, _)| v.abs() < bv.abs()) {
-                best = Some((u, v, i));
+            let local = self.in_slab(lo.min(n - 2), x, y);
+            if best.as_ref().is_none_or(|b| local.v.abs() < b.v.abs()) {
+                best = Some(local);
             }
         }
         best
+    }
+
+    /// Solves `p = P_i + t·d + v·N̂(t)` with `N̂(t)` the normalised blend of the two nodes'
+    /// normals, so that u and v are continuous from one slab to the next.
+    fn in_slab(&self, i: usize, x: f64, y: f64) -> Local {
+        let cross = |a: (f64, f64), b: (f64, f64)| a.0 * b.1 - a.1 * b.0;
+        let d = (self.px[i + 1] - self.px[i], self.py[i + 1] - self.py[i]);
+        let r = (x - self.px[i], y - self.py[i]);
+        let na = (-self.ty[i], self.tx[i]);
+        let nb = (-self.ty[i + 1], self.tx[i + 1]);
+        let bl = (nb.0 - na.0, nb.1 - na.1);
+        // (r − t·d) × (A + t·B) = 0.
+        let qa = -cross(d, bl);
+        let qb = cross(r, bl) - cross(d, na);
+        let qc = cross(r, na);
+        let t_lin = -qc / qb;
+        let t = if qa.abs() <= 1.0e-12 * qb.abs() {
+            t_lin
+        } else {
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc < 0.0 {
+                t_lin
+            } else {
+                let q = -0.5 * (qb + disc.sqrt().copysign(qb));
+                let (r1, r2) = (q / qa, qc / q);
+                if (r1 - t_lin).abs() < (r2 - t_lin).abs() {
+                    r1
+                } else {
+                    r2
+                }
+            }
+        };
+        let nt = (na.0 + t * bl.0, na.1 + t * bl.1);
+        let nlen = nt.0.hypot(nt.1);
+        let nh = (nt.0 / nlen, nt.1 / nlen);
+        let w = (r.0 - t * d.0, r.1 - t * d.1);
+        let v = w.0 * nh.0 + w.1 * nh.1;
+        // ∂p/∂t = d + v·N̂′(t), N̂′ = (B − N̂ (N̂·B)) / |N|; ∂p/∂v = N̂.
+        let nb_dot = nh.0 * bl.0 + nh.1 * bl.1;
+        let dn = ((bl.0 - nh.0 * nb_dot) / nlen, (bl.1 - nh.1 * nb_dot) / nlen);
+        let pt = (d.0 + v * dn.0, d.1 + v * dn.1);
+        Local {
+            u: self.file.u_start + (i as f64 + t) * self.file.u_increment,
+            v,
+            pt,
+            pv: nh,
+        }
     }
 
     /// z and (∂z/∂u, ∂z/∂v) at (u, v); `None` off the grid.
@@ -277,13 +319,14 @@ impl HeightField for CrgSurface {
         let (c, s) = (self.cos_phi, self.sin_phi);
         let (wx, wy) = (x - self.placement.dx, y - self.placement.dy);
         let (fx, fy) = (c * wx + s * wy, -s * wx + c * wy);
-        let (u, v, i) = self.uv(fx, fy)?;
-        let (z, [zu, zv]) = self.evaluate_uv(u, v)?;
-        let (dx, dy) = (self.px[i + 1] - self.px[i], self.py[i + 1] - self.py[i]);
-        let len = dx.hypot(dy);
-        let (ux, uy) = (dx / len, dy / len);
-        // File-frame gradient, then turned into the ground frame.
-        let (gx, gy) = (zu * ux - zv * uy, zu * uy + zv * ux);
+        let local = self.locate(fx, fy)?;
+        let (z, [zu, zv]) = self.evaluate_uv(local.u, local.v)?;
+        // ∇_p z = J⁻ᵀ (∂z/∂t, ∂z/∂v), J = [∂p/∂t ∂p/∂v], ∂z/∂t = Δu·∂z/∂u.
+        let zt = zu * self.file.u_increment;
+        let (pt, pv) = (local.pt, local.pv);
+        let det = pt.0 * pv.1 - pt.1 * pv.0;
+        let gx = (pv.1 * zt - pt.1 * zv) / det;
+        let gy = (-pv.0 * zt + pt.0 * zv) / det;
         Some((z + self.placement.dz, [c * gx - s * gy, s * gx + c * gy]))
     }
 }

@@ -1,0 +1,517 @@
+//! OpenCRG reader and road against the ASAM sample files in shared/data/roads.
+
+use std::path::{Path, PathBuf};
+
+use vdyn_runtime::road::analytic::{AnalyticRoad, HeightField};
+use vdyn_runtime::road::config::CrgPlacement;
+use vdyn_runtime::road::crg::{parse_crg, read_crg, CrgFile};
+use vdyn_runtime::road::crg_road::CrgSurface;
+use vdyn_runtime::road::friction::FrictionMap;
+use vdyn_runtime::road::{build, CrgNanFill, Road, RoadConfig, RoadError};
+
+/// shared/data: `$VDYN_SHARED_DATA`, else next to the repository; missing data fails the test.
+fn shared_data() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let candidates = [
+        std::env::var_os("VDYN_SHARED_DATA").map(PathBuf::from),
+        Some(manifest.join("../../shared/data")),
+        Some(manifest.join("../shared/data")),
+    ];
+    for c in candidates.into_iter().flatten() {
+        if c.join("roads").is_dir() {
+            return c;
+        }
+    }
+    panic!(
+        "shared data not found: set VDYN_SHARED_DATA or place shared/data next to the repository"
+    );
+}
+
+fn sample(name: &str) -> PathBuf {
+    shared_data().join("roads").join(name)
+}
+
+fn surface(file: CrgFile) -> CrgSurface {
+    CrgSurface::new(file, CrgPlacement::default()).unwrap()
+}
+
+/// An independent reading of the LRFI data: fixed 10-character fields, `*` fields NaN,
+/// `**unused**` zero, `channels` values per row.
+fn lrfi_rows(path: &Path, channels: usize) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let data = text.split_once("$$$$$$$$10").unwrap().1;
+    let mut values = Vec::new();
+    for line in data.lines().skip(1) {
+        let chars: Vec<char> = line.chars().collect();
+        for f in chars.chunks(10) {
+            let s: String = f.iter().collect();
+            let s = s.trim();
+            if s.is_empty() {
+                continue;
+            }
+            values.push(if s == "**unused**" {
+                0.0
+            } else if s.starts_with('*') {
+                f64::NAN
+            } else {
+                s.parse().unwrap()
+            });
+        }
+    }
+    values.chunks(channels).map(|c| c.to_vec()).collect()
+}
+
+#[test]
+fn straight_sample_heights_at_nodes_equal_the_file() {
+    let path = sample("handmade_straight.crg");
+    let file = read_crg(&path, CrgNanFill::KeepLast).unwrap();
+    assert_eq!(file.format, "LRFI");
+    assert_eq!(file.nu, 23);
+    assert_eq!(file.v, vec![-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5]);
+    assert_eq!(
+        (file.u_start, file.u_increment, file.u_end()),
+        (0.0, 1.0, 22.0)
+    );
+    assert_eq!(file.nan_cells, vec![(7, 0), (7, 6), (8, 0)]);
+    let rows = lrfi_rows(&path, 7);
+    assert_eq!(rows.len(), 23);
+    let road = AnalyticRoad::new(
+        surface(file.clone()),
+        FrictionMap::new(0.9, &[]).unwrap(),
+        0.01,
+    )
+    .unwrap();
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &expected) in row.iter().enumerate() {
+            // Fill policy: a NaN takes its right neighbour (lower v); at the right border
+            // the nearest valid value to its left.
+            let expected = if expected.is_nan() {
+                if j == 0 {
+                    *row.iter().find(|v| !v.is_nan()).unwrap()
+                } else {
+                    file.node(i, j - 1)
+                }
+            } else {
+                expected
+            };
+            assert_eq!(file.node(i, j), expected, "node ({i}, {j})");
+            // Straight reference line from (0, 0) along +x: x = u, y = v.
+            let h = road.height(i as f64, file.v[j]).unwrap();
+            assert!(
+                (h - expected).abs() < 1e-15,
+                "height at node ({i}, {j}): {h} vs {expected}"
+            );
+        }
+    }
+    assert_eq!(file.node(7, 0), 0.0111111);
+    assert_eq!(file.node(7, 6), 0.0222222);
+    assert_eq!(file.node(8, 0), 0.0111111);
+    // Bilinear between nodes: centre of cell (u 2..3, v −0.5..0).
+    let expect = 0.25 * (file.node(2, 2) + file.node(3, 2) + file.node(2, 3) + file.node(3, 3));
+    assert!((road.height(2.5, -0.25).unwrap() - expect).abs() < 1e-15);
+    // Off the road beyond the borders.
+    assert!(road.height(-0.01, 0.0).is_none());
+    assert!(road.height(22.01, 0.0).is_none());
+    assert!(road.height(5.0, 1.51).is_none());
+    assert_eq!(road.mu(5.0, 0.0), Some(0.9));
+
+    // The other fill policy.
+    let zero = read_crg(&path, CrgNanFill::Value(0.0)).unwrap();
+    assert_eq!(
+        (zero.node(7, 0), zero.node(7, 6), zero.node(8, 0)),
+        (0.0, 0.0, 0.0)
+    );
+    assert_eq!(zero.node(7, 1), 0.0111111);
+}
+
+#[test]
+fn straight_sample_normals_follow_the_height_gradient() {
+    let road = build(&RoadConfig::crg(sample("handmade_straight.crg"), 1.0)).unwrap();
+    let e = 1e-7;
+    let mut worst: f64 = 0.0;
+    for k in 0..400 {
+        // Points off the grid lines (u and v cells 1 m and 0.5 m).
+        let x = 0.35 + (k % 20) as f64 * 1.03 + 0.013 * (k / 20) as f64;
+        let y = -1.37 + 0.0061 * (k as f64 * 7.0 % 450.0);
+        let Some(s) = road.surface(x, y) else {
+            continue;
+        };
+        let gx = (road.height(x + e, y).unwrap() - road.height(x - e, y).unwrap()) / (2.0 * e);
+        let gy = (road.height(x, y + e).unwrap() - road.height(x, y - e).unwrap()) / (2.0 * e);
+        let n = nalgebra::Vector3::new(-gx, -gy, 1.0).normalize();
+        worst = worst.max((n - s.normal).norm());
+        assert!((s.normal.norm() - 1.0).abs() < 1e-14 && s.normal.z > 0.0);
+    }
+    eprintln!("straight sample: worst normal error vs finite differences {worst:.2e}");
+    assert!(worst < 1e-8, "normal vs finite differences: {worst}");
+}
+
+#[test]
+fn curved_banked_sloped_sample_reference_line_slope_and_bank() {
+    let path = sample("handmade_curved_banked_sloped.crg");
+    let file = read_crg(&path, CrgNanFill::KeepLast).unwrap();
+    assert_eq!(file.format, "LRFI");
+    assert_eq!(file.nu, 23);
+    assert_eq!(file.v, vec![-1.5, -1.25, -1.0, 0.0, 1.0, 1.25, 1.5]);
+    assert_eq!(file.nan_cells.len(), 3);
+    let rows = lrfi_rows(&path, 10);
+    assert_eq!(rows.len(), 23);
+    let phi = file.phi.clone().unwrap();
+    let bank = file.bank.clone().unwrap();
+    let slope = file.slope.clone().unwrap();
+    for i in 1..23 {
+        assert_eq!(
+            (phi[i], bank[i], slope[i]),
+            (rows[i][0], rows[i][1], rows[i][2])
+        );
+    }
+    assert_eq!(phi[0], 0.0); // START_PHI; the file's first phi is **unused**
+    let crg = surface(file.clone());
+
+    // The reference line: 22 steps of 1 m at the headings phi[i] (C-API forward rule);
+    // its arc length must equal END_U − START_U, its end heading END_PHI.
+    let (px, py) = crg.reference_line();
+    let mut length = 0.0;
+    let (mut x, mut y) = (0.0, 0.0);
+    for i in 1..23 {
+        length += (px[i] - px[i - 1]).hypot(py[i] - py[i - 1]);
+        x += phi[i].cos();
+        y += phi[i].sin();
+    }
+    let header = &file.header;
+    assert!(
+        (length - (header.end_u.unwrap() - header.start_u.unwrap())).abs() < 1e-12,
+        "length {length}"
+    );
+    assert!((px[22] - x).abs() < 1e-12 && (py[22] - y).abs() < 1e-12);
+    assert_eq!(phi[22], header.end_phi.unwrap());
+    assert!(y > 1.0, "the sample curves left: end y = {y}");
+
+    // Slope integrated into the reference line's elevation, bank added as bank·v.
+    let mut z_ref = vec![0.0; 23];
+    for i in 1..23 {
+        z_ref[i] = z_ref[i - 1] + slope[i];
+    }
+    for i in 0..23 {
+        assert!((crg.reference_z()[i] - z_ref[i]).abs() < 1e-15);
+    }
+    assert!(z_ref[22] > 1.0, "sloped: {}", z_ref[22]);
+    let road = AnalyticRoad::new(crg.clone(), FrictionMap::new(1.0, &[]).unwrap(), 0.01).unwrap();
+    let mut checked = 0;
+    for i in 0..23usize {
+        // Left normal of the node's bisector tangent.
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(22));
+        let (tx, ty) = (px[b] - px[a], py[b] - py[a]);
+        let len = tx.hypot(ty);
+        let (nx, ny) = (-ty / len, tx / len);
+        for (j, &v) in file.v.iter().enumerate() {
+            let expected = file.node(i, j) + z_ref[i] + bank[i] * v;
+            let h = road.height(px[i] + v * nx, py[i] + v * ny).unwrap();
+            assert!(
+                (h - expected).abs() < 1e-12,
+                "node ({i}, {j}): {h} vs {expected}"
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 161);
+    // Gradient: bank shows as ∂z/∂v, slope as ∂z/∂u, on the reference line mid-cell.
+    let (u, v) = (10.5, 0.5);
+    let (z, g) = crg.evaluate_uv(u, v).unwrap();
+    let s = 0.5;
+    let grid = (file.node(10, 3) + file.node(11, 3) + file.node(10, 4) + file.node(11, 4)) / 4.0;
+    let bank_u = bank[10] + s * (bank[11] - bank[10]);
+    let zr = z_ref[10] + s * (z_ref[11] - z_ref[10]);
+    assert!((z - (grid + zr + bank_u * v)).abs() < 1e-15);
+    let dgrid_dv =
+        ((file.node(10, 4) + file.node(11, 4)) - (file.node(10, 3) + file.node(11, 3))) / 2.0;
+    assert!((g[1] - (dgrid_dv + bank_u)).abs() < 1e-15);
+
+    // Normals against finite differences of the height on the curved road.
+    let e = 1e-7;
+    let mut worst: f64 = 0.0;
+    let mut n = 0;
+    for k in 0..300 {
+        let i = 1 + k % 20;
+        let v = -1.4 + 2.8 * ((k * 37 % 100) as f64 + 0.5) / 100.0;
+        let (a, b) = (i, i + 1);
+        let t = 0.31 + 0.37 * ((k % 3) as f64) / 2.0;
+        let (x, y) = (px[a] + t * (px[b] - px[a]), py[a] + t * (py[b] - py[a]));
+        let (tx, ty) = (px[b] - px[a], py[b] - py[a]);
+        let len = tx.hypot(ty);
+        let (x, y) = (x - v * ty / len, y + v * tx / len);
+        let Some(sp) = road.surface(x, y) else {
+            continue;
+        };
+        let (Some(xp), Some(xm), Some(yp), Some(ym)) = (
+            road.height(x + e, y),
+            road.height(x - e, y),
+            road.height(x, y + e),
+            road.height(x, y - e),
+        ) else {
+            continue;
+        };
+        let (gx, gy) = ((xp - xm) / (2.0 * e), (yp - ym) / (2.0 * e));
+        let normal = nalgebra::Vector3::new(-gx, -gy, 1.0).normalize();
+        worst = worst.max((normal - sp.normal).norm());
+        n += 1;
+    }
+    eprintln!(
+        "curved sample: worst normal error vs finite differences {worst:.2e} over {n} points"
+    );
+    assert!(n > 250, "{n} points checked");
+    assert!(
+        worst < 1e-7,
+        "normal vs finite differences on the curved road: {worst}"
+    );
+}
+
+#[test]
+fn belgian_block_binary_sample() {
+    let path = sample("belgian_block.crg");
+    let file = read_crg(&path, CrgNanFill::KeepLast).unwrap();
+    assert_eq!(file.format, "KRBI");
+    assert_eq!(file.nu, 1001);
+    assert_eq!(file.v.len(), 341);
+    assert!((file.v[0] + 1.7).abs() < 1e-12 && (file.v[340] - 1.7).abs() < 1e-12);
+    assert!((file.u_start - 730.0).abs() < 1e-12 && (file.u_end() - 740.0).abs() < 1e-9);
+    // The shared copy went through a CR-LF → LF conversion: 6 data bytes were lost and put
+    // back. Without the repair the phi channel and the heights are garbage from row 93 on.
+    assert_eq!(
+        file.restored_carriage_returns.len(),
+        6,
+        "{:?}",
+        file.restored_carriage_returns
+    );
+    let phi = file.phi.as_ref().unwrap();
+    assert_eq!(phi[0], file.header.start_phi.unwrap());
+    assert_eq!(
+        phi[1000],
+        file.header.end_phi.unwrap(),
+        "last phi must be the header's END_PHI"
+    );
+    for w in phi.windows(2) {
+        assert!((w[1] - w[0]).abs() < 2e-3, "phi jumps by {}", w[1] - w[0]);
+    }
+    let (lo, hi) = file
+        .z
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &z| {
+            (l.min(z), h.max(z))
+        });
+    assert!(file.z.iter().all(|z| z.is_finite()));
+    assert!(
+        hi - lo < 0.2 && lo > 1.5 && hi < 2.6,
+        "heights {lo} .. {hi}"
+    );
+    for w in file.z.chunks(341) {
+        for p in w.windows(2) {
+            assert!((p[1] - p[0]).abs() < 0.05, "lateral step {} m", p[1] - p[0]);
+        }
+    }
+    let crg = surface(file.clone());
+    // Forward integration of phi (C-API rule) lands on the header's END_X/Y.
+    let miss = crg.closure_error().unwrap();
+    eprintln!("belgian_block: restored CRs at {:?}, forward phi integration misses END_X/Y by {miss:.3e} m", file.restored_carriage_returns);
+    assert!(miss < 1e-9, "reference line misses END_X/Y by {miss} m");
+    let (px, py) = crg.reference_line();
+    assert_eq!(
+        (px[0], py[0]),
+        (file.header.start_x.unwrap(), file.header.start_y.unwrap())
+    );
+    assert_eq!(
+        (px[1000], py[1000]),
+        (file.header.end_x.unwrap(), file.header.end_y.unwrap())
+    );
+    // Heights at the reference line nodes are the centre long section.
+    let road = build(&RoadConfig::crg(&path, 1.0)).unwrap();
+    for i in [0, 1, 250, 500, 999, 1000] {
+        let h = road.height(px[i], py[i]).unwrap();
+        assert!(
+            (h - file.node(i, 170)).abs() < 1e-12,
+            "row {i}: {h} vs {}",
+            file.node(i, 170)
+        );
+    }
+    let s = road.surface(px[500] + 0.3, py[500] - 0.2).unwrap();
+    assert!(s.normal.z > 0.9 && (s.normal.norm() - 1.0).abs() < 1e-14);
+}
+
+/// handmade_straight.crg rewritten with binary data of the given format.
+fn straight_as_binary(double: bool) -> Vec<u8> {
+    let path = sample("handmade_straight.crg");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (head, _) = text.split_once("$$$$$$$$10").unwrap();
+    let code = if double { "#:KDBI" } else { "#:KRBI" };
+    let head = head.replace("#:LRFI", code);
+    let mut bytes = head.into_bytes();
+    bytes.extend_from_slice(
+        b"$$$$$$$$10$$$$$$$$20$$$$$$$$30$$$$$$$$40$$$$$$$$50$$$$$$$$60$$$$$$$$70$$$$$$$$80\n",
+    );
+    let mut data = Vec::new();
+    for row in lrfi_rows(&path, 7) {
+        for v in row {
+            if double {
+                data.extend_from_slice(&v.to_be_bytes());
+            } else {
+                data.extend_from_slice(&(v as f32).to_be_bytes());
+            }
+        }
+    }
+    while data.len() % 80 != 0 {
+        let nan = if double {
+            f64::NAN.to_be_bytes().to_vec()
+        } else {
+            f32::NAN.to_be_bytes().to_vec()
+        };
+        data.extend_from_slice(&nan);
+    }
+    bytes.extend_from_slice(&data);
+    bytes
+}
+
+#[test]
+fn binary_and_ascii_give_the_same_heights() {
+    let ascii = read_crg(&sample("handmade_straight.crg"), CrgNanFill::KeepLast).unwrap();
+    let kdbi = parse_crg(
+        Path::new("straight_kdbi.crg"),
+        &straight_as_binary(true),
+        CrgNanFill::KeepLast,
+    )
+    .unwrap();
+    let krbi = parse_crg(
+        Path::new("straight_krbi.crg"),
+        &straight_as_binary(false),
+        CrgNanFill::KeepLast,
+    )
+    .unwrap();
+    assert_eq!(kdbi.format, "KDBI");
+    assert_eq!(krbi.format, "KRBI");
+    assert_eq!(kdbi.z, ascii.z);
+    assert_eq!(kdbi.nan_cells, ascii.nan_cells);
+    assert_eq!(krbi.nan_cells, ascii.nan_cells);
+    let (a, d, r) = (surface(ascii.clone()), surface(kdbi), surface(krbi));
+    for k in 0..500 {
+        let (x, y) = (0.044 * k as f64, -1.5 + 3.0 * ((k * 13 % 97) as f64) / 96.0);
+        let ha = a.height(x, y).unwrap();
+        assert_eq!(d.height(x, y).unwrap(), ha);
+        // Single precision: half an ulp of the largest height (0.033 m).
+        assert!((r.height(x, y).unwrap() - ha).abs() < 2e-9);
+    }
+}
+
+fn expect_parse_error(result: Result<CrgFile, RoadError>, file: &str, line: usize) -> String {
+    match result {
+        Err(e @ RoadError::Parse { .. }) => {
+            let text = e.to_string();
+            assert!(text.contains(&format!("{file}:{line}:")), "{text}");
+            text
+        }
+        other => panic!("expected a parse error at {file}:{line}, got {other:?}"),
+    }
+}
+
+#[test]
+fn errors_name_the_file_and_line() {
+    let missing = read_crg(Path::new("/nonexistent/road.crg"), CrgNanFill::KeepLast).unwrap_err();
+    assert!(matches!(missing, RoadError::Io { .. }));
+    assert!(missing.to_string().contains("/nonexistent/road.crg"));
+    let via_build = build(&RoadConfig::crg("/nonexistent/road.crg", 1.0))
+        .err()
+        .unwrap();
+    assert!(via_build.to_string().contains("/nonexistent/road.crg"));
+
+    let text = std::fs::read_to_string(sample("handmade_straight.crg")).unwrap();
+    let line_of = |needle: &str| text.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    let p = Path::new("bad.crg");
+
+    let bad = text.replace(
+        "REFERENCE_LINE_INCREMENT = 1.0",
+        "REFERENCE_LINE_INCREMENT = 1.O",
+    );
+    let msg = expect_parse_error(
+        parse_crg(p, bad.as_bytes(), CrgNanFill::KeepLast),
+        "bad.crg",
+        line_of("REFERENCE_LINE_INCREMENT"),
+    );
+    assert!(msg.contains("REFERENCE_LINE_INCREMENT"), "{msg}");
+
+    let bad = text.replace(" 0.0000000 0.0000000 0.0000000 0.0111111 0.0000000 0.0000000 0.0000000\n 0.0000000 0.0000000 0.0111111 0.0111111",
+        " 0.0000000 0.0000000 0.0000000 0.01x1111 0.0000000 0.0000000 0.0000000\n 0.0000000 0.0000000 0.0111111 0.0111111");
+    assert_ne!(bad, text);
+    let line = bad.lines().position(|l| l.contains("0.01x1111")).unwrap() + 1;
+    let msg = expect_parse_error(
+        parse_crg(p, bad.as_bytes(), CrgNanFill::KeepLast),
+        "bad.crg",
+        line,
+    );
+    assert!(msg.contains(":31:"), "column of the 4th field: {msg}");
+
+    let bad = text.replace("D:long section 7,m", "D:long section 7,km");
+    expect_parse_error(
+        parse_crg(p, bad.as_bytes(), CrgNanFill::KeepLast),
+        "bad.crg",
+        line_of("D:long section 7,m"),
+    );
+
+    let bad = text.replace("D:long section 7,m", "D:reference line curvature,1/m");
+    expect_parse_error(
+        parse_crg(p, bad.as_bytes(), CrgNanFill::KeepLast),
+        "bad.crg",
+        line_of("D:long section 7,m"),
+    );
+
+    // A row missing: the header's u range no longer matches.
+    let cut = text.trim_end().rsplit_once('\n').unwrap().0.to_string() + "\n";
+    let err = parse_crg(p, cut.as_bytes(), CrgNanFill::KeepLast)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("bad.crg") && err.contains("22 data rows"),
+        "{err}"
+    );
+
+    // No separator.
+    let err = parse_crg(
+        p,
+        text.split_once("$$$$$$$$10").unwrap().0.as_bytes(),
+        CrgNanFill::KeepLast,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("bad.crg") && err.contains("$$$$"), "{err}");
+
+    // Binary data cut short by more than a record: refused, not guessed.
+    let mut bin = straight_as_binary(false);
+    bin.truncate(bin.len() - 200);
+    let err = parse_crg(Path::new("short.crg"), &bin, CrgNanFill::KeepLast)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("short.crg"), "{err}");
+}
+
+#[test]
+fn placement_moves_the_road_rigidly() {
+    let path = sample("handmade_curved_banked_sloped.crg");
+    let file = read_crg(&path, CrgNanFill::KeepLast).unwrap();
+    let base = surface(file.clone());
+    let placement = CrgPlacement {
+        dx: 100.0,
+        dy: -20.0,
+        dz: 1.5,
+        dphi: 0.7,
+    };
+    let moved = CrgSurface::new(file, placement).unwrap();
+    let (c, s) = (0.7f64.cos(), 0.7f64.sin());
+    for k in 0..200 {
+        let (x, y) = (0.5 + 0.1 * k as f64, -1.0 + 0.01 * k as f64);
+        let Some((z, g)) = base.evaluate(x, y) else {
+            continue;
+        };
+        let (wx, wy) = (100.0 + c * x - s * y, -20.0 + s * x + c * y);
+        let (zm, gm) = moved.evaluate(wx, wy).unwrap();
+        assert!((zm - z - 1.5).abs() < 1e-12);
+        let (gx, gy) = (c * g[0] - s * g[1], s * g[0] + c * g[1]);
+        assert!((gm[0] - gx).abs() < 1e-9 && (gm[1] - gy).abs() < 1e-9);
+    }
+}
