@@ -20,27 +20,25 @@ use super::RoadError;
 /// Reads a height grid CSV; errors name the file and line.
 pub fn read_height_grid(path: &Path, interpolation: GridInterpolation) -> Result<Grid2, RoadError> {
     let text = std::fs::read_to_string(path).map_err(|e| RoadError::io(path, e))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .from_reader(text.as_bytes());
     let mut ys: Option<(Vec<f64>, usize)> = None;
     let mut xs = Vec::new();
     let mut xs_lines = Vec::new();
     let mut z = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map(|p| p.line() as usize).unwrap_or(0);
-            RoadError::parse(path, line, 1, format!("CSV: {e}"))
-        })?;
-        let line = record.position().map(|p| p.line() as usize).unwrap_or(0);
-        if record.iter().all(|f| f.is_empty()) {
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let content = raw.trim_end_matches('\r');
+        if content.trim().is_empty() || content.trim_start().starts_with('#') {
             continue;
         }
-        let number = |k: usize, field: &str| -> Result<f64, RoadError> {
-            let column = 1 + record.iter().take(k).map(|f| f.len() + 1).sum::<usize>();
+        // Fields with the 1-based column where each starts.
+        let mut fields = Vec::new();
+        let mut at = 0;
+        for f in content.split(',') {
+            let lead = f.len() - f.trim_start().len();
+            fields.push((f.trim(), at + lead + 1));
+            at += f.len() + 1;
+        }
+        let number = |(field, column): (&str, usize)| -> Result<f64, RoadError> {
             field.parse::<f64>().map_err(|_| {
                 RoadError::parse(
                     path,
@@ -52,11 +50,10 @@ pub fn read_height_grid(path: &Path, interpolation: GridInterpolation) -> Result
         };
         match &ys {
             None => {
-                let values = record
+                let values = fields
                     .iter()
-                    .enumerate()
                     .skip(1)
-                    .map(|(k, f)| number(k, f))
+                    .map(|&f| number(f))
                     .collect::<Result<Vec<_>, _>>()?;
                 if values.len() < 2 {
                     return Err(RoadError::parse(
@@ -69,30 +66,26 @@ pub fn read_height_grid(path: &Path, interpolation: GridInterpolation) -> Result
                 ys = Some((values, line));
             }
             Some((y, _)) => {
-                if record.len() != y.len() + 1 {
+                if fields.len() != y.len() + 1 {
                     return Err(RoadError::parse(
                         path,
                         line,
                         1,
                         format!(
                             "{} fields, expected {} (x and one height per y)",
-                            record.len(),
+                            fields.len(),
                             y.len() + 1
                         ),
                     ));
                 }
-                for (k, f) in record.iter().enumerate() {
-                    let v = if k > 0 && f.eq_ignore_ascii_case("nan") {
+                xs.push(number(fields[0])?);
+                xs_lines.push(line);
+                for &f in &fields[1..] {
+                    z.push(if f.0.eq_ignore_ascii_case("nan") {
                         f64::NAN
                     } else {
-                        number(k, f)?
-                    };
-                    if k == 0 {
-                        xs.push(v);
-                        xs_lines.push(line);
-                    } else {
-                        z.push(v);
-                    }
+                        number(f)?
+                    });
                 }
             }
         }
