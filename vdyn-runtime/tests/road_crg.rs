@@ -188,12 +188,12 @@ fn curved_banked_sloped_sample_reference_line_slope_and_bank() {
     assert!(y > 1.0, "the sample curves left: end y = {y}");
 
     // Slope integrated into the reference line's elevation, bank added as bank·v.
-    let mut z_ref = vec![0.0; 23];
+    let mut z_ref = [0.0; 23];
     for i in 1..23 {
         z_ref[i] = z_ref[i - 1] + slope[i];
     }
-    for i in 0..23 {
-        assert!((crg.reference_z()[i] - z_ref[i]).abs() < 1e-15);
+    for (computed, expected) in crg.reference_z().iter().zip(&z_ref) {
+        assert!((computed - expected).abs() < 1e-15);
     }
     assert!(z_ref[22] > 1.0, "sloped: {}", z_ref[22]);
     let road = AnalyticRoad::new(crg.clone(), FrictionMap::new(1.0, &[]).unwrap(), 0.01).unwrap();

@@ -642,7 +642,7 @@ fn read_ascii(
                 }
             }
         }
-        if fmt.long && row_fill > 0 && row_fill % (80 / width) != 0 {
+        if fmt.long && row_fill > 0 && !row_fill.is_multiple_of(80 / width) {
             return Err(RoadError::parse(
                 path,
                 line_no,
@@ -679,7 +679,7 @@ fn read_binary(
     let padded = needed.div_ceil(80) * 80;
     // A line end after the last record is not data.
     let mut body = data;
-    if body.len() % 80 != 0 && body.len() != needed {
+    if !body.len().is_multiple_of(80) && body.len() != needed {
         if body.ends_with(b"\r\n") {
             body = &body[..body.len() - 2];
         } else if body.ends_with(b"\n") {
@@ -701,7 +701,7 @@ fn read_binary(
         }
         out
     };
-    if body.len() >= needed && (body.len() == needed || body.len() % 80 == 0) {
+    if body.len() >= needed && (body.len() == needed || body.len().is_multiple_of(80)) {
         return Ok((decode(body), Vec::new()));
     }
     let missing = padded.saturating_sub(body.len());

@@ -22,6 +22,9 @@
 //! No query allocates: point queries return values, box queries write into a caller-owned
 //! [`TriangleBuffer`] of fixed capacity.
 
+// Checks like `!(x > 0.0)` are meant to reject NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod analytic;
 pub mod config;
 pub mod crg;
