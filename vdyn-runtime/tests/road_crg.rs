@@ -471,6 +471,21 @@ fn errors_name_the_file_and_line() {
         "{err}"
     );
 
+    // An absurd u range for binary data: refused.
+    let mut bin = straight_as_binary(true);
+    let at = bin
+        .windows(24)
+        .position(|w| w.starts_with(b"REFERENCE_LINE_END_U"))
+        .unwrap();
+    bin.splice(
+        at..at + 31,
+        b"REFERENCE_LINE_END_U     = 9e30".iter().copied(),
+    );
+    let err = parse_crg(Path::new("huge.crg"), &bin, CrgNanFill::KeepLast)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("huge.crg") && err.contains("rows"), "{err}");
+
     // No separator.
     let err = parse_crg(
         p,

@@ -329,6 +329,11 @@ fn analytic_triangulation_equals_brute_force_and_lies_on_the_surface() {
         10
     );
     assert!(small.is_truncated());
+    // Unbounded or absurd boxes and points are refused, not walked.
+    let inf = Vector3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    assert_eq!(road.triangles_in_box(-inf, inf, &mut out), 0);
+    assert!(out.is_truncated());
+    assert!(road.surface(f64::NAN, 0.0).is_none() && road.height(0.0, f64::INFINITY).is_none());
     // Above the road: nothing.
     assert_eq!(
         road.triangles_in_box(

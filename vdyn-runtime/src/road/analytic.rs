@@ -7,6 +7,9 @@ use nalgebra::Vector3;
 use super::friction::FrictionMap;
 use super::{Road, RoadError, SurfacePoint, Triangle, TriangleBuffer};
 
+/// Box queries spanning more grid cells than this are refused (buffer marked truncated).
+pub const MAX_BOX_CELLS: f64 = 1.0e8;
+
 /// A single-valued road height z(x, y) with its gradient.
 pub trait HeightField: Send + Sync {
     /// `(z, [∂z/∂x, ∂z/∂y])` at (x, y); `None` off the road.
@@ -54,16 +57,22 @@ impl<F: HeightField> AnalyticRoad<F> {
 
 impl<F: HeightField> Road for AnalyticRoad<F> {
     fn surface(&self, x: f64, y: f64) -> Option<SurfacePoint> {
+        if !(x.is_finite() && y.is_finite()) {
+            return None;
+        }
         let (z, g) = self.field.evaluate(x, y)?;
         Some(SurfacePoint::from_gradient(z, g, self.friction.mu(x, y)))
     }
 
     fn height(&self, x: f64, y: f64) -> Option<f64> {
+        if !(x.is_finite() && y.is_finite()) {
+            return None;
+        }
         self.field.height(x, y)
     }
 
     fn mu(&self, x: f64, y: f64) -> Option<f64> {
-        self.field.height(x, y).map(|_| self.friction.mu(x, y))
+        self.height(x, y).map(|_| self.friction.mu(x, y))
     }
 
     fn triangles_in_box(
@@ -77,8 +86,14 @@ impl<F: HeightField> Road for AnalyticRoad<F> {
             return 0;
         }
         let h = self.triangle_size;
-        let (i0, i1) = ((min.x / h).floor() as i64, (max.x / h).floor() as i64);
-        let (j0, j1) = ((min.y / h).floor() as i64, (max.y / h).floor() as i64);
+        let (fi0, fi1) = ((min.x / h).floor(), (max.x / h).floor());
+        let (fj0, fj1) = ((min.y / h).floor(), (max.y / h).floor());
+        // A box far larger than a wheel's (or unbounded) is refused rather than walked.
+        if !((fi1 - fi0 + 1.0) * (fj1 - fj0 + 1.0) <= MAX_BOX_CELLS) {
+            out.mark_truncated();
+            return 0;
+        }
+        let (i0, i1, j0, j1) = (fi0 as i64, fi1 as i64, fj0 as i64, fj1 as i64);
         let node = |i: i64, j: i64| -> Option<Vector3<f64>> {
             let (x, y) = (i as f64 * h, j as f64 * h);
             self.field.height(x, y).map(|z| Vector3::new(x, y, z))

@@ -352,7 +352,7 @@ pub fn parse_crg(path: &Path, bytes: &[u8], nan_fill: CrgNanFill) -> Result<CrgF
                     format!("REFERENCE_LINE_END_U {end} is not beyond START_U {u_start}"),
                 ));
             }
-            Some(n.round() as usize + 1)
+            Some((n.round() as usize).saturating_add(1))
         }
         None => None,
     };
@@ -675,7 +675,10 @@ fn read_binary(
     if fmt.long {
         row_bytes = row_bytes.div_ceil(80) * 80;
     }
-    let needed = rows * row_bytes;
+    let needed = rows
+        .checked_mul(row_bytes)
+        .filter(|&n| n <= data.len().saturating_mul(2))
+        .ok_or_else(|| RoadError::file(path, format!("the header's u range asks for {rows} rows, far more than the data section holds")))?;
     let padded = needed.div_ceil(80) * 80;
     // A line end after the last record is not data.
     let mut body = data;

@@ -140,6 +140,10 @@ impl TriangleBuffer {
         true
     }
 
+    pub(crate) fn mark_truncated(&mut self) {
+        self.truncated = true;
+    }
+
     pub fn as_slice(&self) -> &[Triangle] {
         &self.triangles
     }
