@@ -86,7 +86,7 @@ fn queries_do_not_allocate() {
     let grid = dir.join("grid.csv");
     std::fs::write(&grid, "x\\y,-5,0,5\n-5,0,0.1,0\n0,0.1,0.2,0.1\n5,0,0.1,0\n").unwrap();
     let data = shared_data().join("roads");
-    let configs = vec![
+    let configs = [
         RoadConfig::flat(1.0),
         RoadConfig::Cleat {
             height0: 0.0,
