@@ -346,6 +346,23 @@ fn analytic_triangulation_equals_brute_force_and_lies_on_the_surface() {
 }
 
 #[test]
+fn shorthand_constructors_build() {
+    let cleat = build(&RoadConfig::cleat(5.0, 0.05, 0.02)).unwrap();
+    assert_eq!(cleat.height(5.025, 3.0), Some(0.02));
+    assert_eq!(cleat.height(4.9, 0.0), Some(0.0));
+    let bump = build(&RoadConfig::bump(1.0, 2.0, 0.1)).unwrap();
+    assert!((bump.height(2.0, 0.0).unwrap() - 0.1).abs() < 1e-15);
+    let ramp = build(&RoadConfig::ramp(0.0, 10.0, 1.0)).unwrap();
+    assert!((ramp.height(5.0, 0.0).unwrap() - 0.5).abs() < 1e-15);
+    let sine = build(&RoadConfig::sine(0.01, 4.0)).unwrap();
+    assert!((sine.height(1.0, 0.0).unwrap() - 0.01).abs() < 1e-15);
+    assert_eq!(
+        build(&RoadConfig::default()).unwrap().height(3.0, 4.0),
+        Some(0.0)
+    );
+}
+
+#[test]
 fn friction_regions_on_every_kind() {
     let regions = vec![
         FrictionRegion::rectangle(0.0, 5.0, 0.0, 2.0, 0.3),

@@ -13,9 +13,9 @@ use super::mesh::MeshRoad;
 use super::procedural::{BumpSurface, CleatSurface, RampSurface, SineSurface};
 use super::{Road, RoadError};
 
-/// Triangulation spacing of analytic roads for `triangles_in_box` [m].
+/// Triangulation spacing of analytic roads for `triangles_in_box` \[m\].
 pub const DEFAULT_TRIANGLE_SIZE: f64 = 0.01;
-/// Triangulation spacing of the flat road (exact at any spacing) [m].
+/// Triangulation spacing of the flat road (exact at any spacing) \[m\].
 pub const FLAT_TRIANGLE_SIZE: f64 = 0.1;
 
 /// A rectangle `[x_min, x_max] × [y_min, y_max]` (edges included) with its own μ.
@@ -173,6 +173,63 @@ impl RoadConfig {
             mu,
             regions: Vec::new(),
             triangle_size: FLAT_TRIANGLE_SIZE,
+        }
+    }
+
+    /// A level ramp of `height` over `[x0, x0 + length]`, μ = 1.
+    pub fn ramp(x0: f64, length: f64, height: f64) -> RoadConfig {
+        RoadConfig::Ramp {
+            height0: 0.0,
+            x0,
+            length,
+            height,
+            mu: 1.0,
+            regions: Vec::new(),
+            triangle_size: DEFAULT_TRIANGLE_SIZE,
+        }
+    }
+
+    /// A (1 − cos) bump of `height` over `[x0, x0 + length]` on a level road, μ = 1.
+    pub fn bump(x0: f64, length: f64, height: f64) -> RoadConfig {
+        RoadConfig::Bump {
+            height0: 0.0,
+            x0,
+            length,
+            height,
+            mu: 1.0,
+            regions: Vec::new(),
+            triangle_size: DEFAULT_TRIANGLE_SIZE,
+        }
+    }
+
+    /// A cleat of `height` over `[x0, x0 + length]` on a level road, flanks of
+    /// `min(5 mm, length/4)`, μ = 1, triangulated at `min(1 cm, edge/2)`.
+    pub fn cleat(x0: f64, length: f64, height: f64) -> RoadConfig {
+        let edge = (0.25 * length).min(0.005);
+        RoadConfig::Cleat {
+            height0: 0.0,
+            x0,
+            length,
+            height,
+            edge,
+            mu: 1.0,
+            regions: Vec::new(),
+            triangle_size: DEFAULT_TRIANGLE_SIZE.min(0.5 * edge),
+        }
+    }
+
+    /// A longitudinal sine wave `amplitude·sin(2π x/wavelength)`, μ = 1.
+    pub fn sine(amplitude: f64, wavelength: f64) -> RoadConfig {
+        RoadConfig::Sine {
+            height0: 0.0,
+            x0: 0.0,
+            amplitude,
+            wavelength,
+            amplitude_y: 0.0,
+            wavelength_y: 0.0,
+            mu: 1.0,
+            regions: Vec::new(),
+            triangle_size: DEFAULT_TRIANGLE_SIZE,
         }
     }
 

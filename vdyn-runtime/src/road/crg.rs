@@ -40,7 +40,7 @@ enum Channel {
     X,
     Y,
     U,
-    /// Long section by explicit lateral position v [m].
+    /// Long section by explicit lateral position v \[m\].
     SectionAt(f64),
     /// Long section by number (1 = rightmost).
     SectionNumber(usize),
@@ -56,9 +56,9 @@ pub struct CrgFile {
     pub u_increment: f64,
     /// Number of cross sections (rows).
     pub nu: usize,
-    /// Lateral positions of the long sections, increasing (right to left) [m].
+    /// Lateral positions of the long sections, increasing (right to left) \[m\].
     pub v: Vec<f64>,
-    /// Elevations, `z[iu * v.len() + iv]` [m], NaNs filled.
+    /// Elevations, `z[iu * v.len() + iv]` \[m\], NaNs filled.
     pub z: Vec<f64>,
     /// Indices `(iu, iv)` of the cells that were NaN in the file.
     pub nan_cells: Vec<(usize, usize)>,

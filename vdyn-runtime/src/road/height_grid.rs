@@ -2,8 +2,8 @@
 //!
 //! ```text
 //! # comment lines start with '#'
-//! x\y,  -1.0,  0.0,   1.0      <- first row: any label, then the y of each column [m]
-//! 0.0,  0.000, 0.010, 0.000    <- then one row per x [m]: x, heights z(x, y_j) [m]
+//! x\y,  -1.0,  0.0,   1.0      <- first row: any label, then the y of each column \[m\]
+//! 0.0,  0.000, 0.010, 0.000    <- then one row per x \[m\]: x, heights z(x, y_j) \[m\]
 //! 0.5,  0.002, 0.012, 0.001
 //! ```
 //!

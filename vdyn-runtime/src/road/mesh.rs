@@ -286,7 +286,7 @@ impl MeshRoad {
         self.dropped_degenerate
     }
 
-    /// Edge length of the x-y query grid's cells [m] and the grid size (nx, ny).
+    /// Edge length of the x-y query grid's cells \[m\] and the grid size (nx, ny).
     pub fn grid_shape(&self) -> (f64, usize, usize) {
         (self.grid.cell, self.grid.nx, self.grid.ny)
     }

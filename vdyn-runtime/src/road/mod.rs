@@ -50,13 +50,13 @@ pub use triangle::Triangle;
 /// The road under a point: height, unit up-facing normal, height gradient and friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfacePoint {
-    /// Road height z at (x, y) [m].
+    /// Road height z at (x, y) \[m\].
     pub height: f64,
     /// Unit normal, `normal.z > 0` (`(−∂z/∂x, −∂z/∂y, 1) / ‖·‖`).
     pub normal: Vector3<f64>,
-    /// `[∂z/∂x, ∂z/∂y]` [-].
+    /// `[∂z/∂x, ∂z/∂y]` \[-\].
     pub gradient: [f64; 2],
-    /// Friction coefficient (scales the tyre's μ: LMUX, LMUY · μ_road) [-].
+    /// Friction coefficient (scales the tyre's μ: LMUX, LMUY · μ_road) \[-\].
     pub mu: f64,
 }
 
