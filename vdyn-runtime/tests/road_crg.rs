@@ -530,3 +530,147 @@ fn placement_moves_the_road_rigidly() {
         assert!((gm[0] - gx).abs() < 1e-9 && (gm[1] - gy).abs() < 1e-9);
     }
 }
+
+/// handmade_straight.crg with its data rewritten as ASCII of the given format.
+fn straight_as_ascii(code: &str) -> String {
+    let path = sample("handmade_straight.crg");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (head, _) = text.split_once("$$$$$$$$10").unwrap();
+    let mut out = head.replace("#:LRFI", &format!("#:{code}"));
+    out += "$$$$$$$$10$$$$$$$$20$$$$$$$$30$$$$$$$$40$$$$$$$$50$$$$$$$$60$$$$$$$$70$$$$$$$$80\n";
+    let (width, long) = (
+        if code.contains('D') { 20 } else { 10 },
+        code.starts_with('L'),
+    );
+    let per_line = 80 / width;
+    let field = |v: f64| {
+        if v.is_nan() {
+            format!("{:>width$}", "*missing*")
+        } else {
+            format!("{v:>width$.prec$}", prec = if width == 20 { 15 } else { 7 })
+        }
+    };
+    let mut fields_in_line = 0;
+    for row in lrfi_rows(&path, 7) {
+        for v in row {
+            out += &field(v);
+            fields_in_line += 1;
+            if fields_in_line == per_line {
+                out.push('\n');
+                fields_in_line = 0;
+            }
+        }
+        if long && fields_in_line > 0 {
+            out.push('\n');
+            fields_in_line = 0;
+        }
+    }
+    if fields_in_line > 0 {
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn kernel_and_double_ascii_formats_read_like_lrfi() {
+    let lrfi = read_crg(&sample("handmade_straight.crg"), CrgNanFill::KeepLast).unwrap();
+    for code in ["KRFI", "LDFI", "KDFI"] {
+        let text = straight_as_ascii(code);
+        let file = parse_crg(Path::new("fmt.crg"), text.as_bytes(), CrgNanFill::KeepLast).unwrap();
+        assert_eq!(file.format, code);
+        assert_eq!(file.z, lrfi.z, "{code}");
+        assert_eq!(file.nan_cells, lrfi.nan_cells, "{code}");
+    }
+    // Modifiers would change the road: refused with the line.
+    let text = std::fs::read_to_string(sample("handmade_straight.crg")).unwrap();
+    let bad = text.replace(
+        "$ROAD_CRG                ",
+        "$ROAD_CRG_MODS\nSCALE_Z_GRID = 2.0\n$ROAD_CRG                ",
+    );
+    let line = bad
+        .lines()
+        .position(|l| l.starts_with("SCALE_Z_GRID"))
+        .unwrap()
+        + 1;
+    expect_parse_error(
+        parse_crg(Path::new("mods.crg"), bad.as_bytes(), CrgNanFill::KeepLast),
+        "mods.crg",
+        line,
+    );
+}
+
+/// A KRBI file of 5 long sections × `rows` cross sections whose values contain 0x0D 0x0A
+/// byte pairs.
+fn binary_with_crlf_pairs(rows: usize) -> (Vec<u8>, Vec<f64>) {
+    let mut head = String::from("$ROAD_CRG\nREFERENCE_LINE_START_U = 0.0\n");
+    head += &format!(
+        "REFERENCE_LINE_END_U = {}\nREFERENCE_LINE_INCREMENT = 0.5\n",
+        (rows - 1) as f64 * 0.5
+    );
+    head +=
+        "LONG_SECTION_V_RIGHT = -1.0\nLONG_SECTION_V_LEFT = 1.0\nLONG_SECTION_V_INCREMENT = 0.5\n";
+    head += "$KD_DEFINITION\n#:KRBI\nU:reference line u,m,0.0,0.5\n";
+    for k in 1..=5 {
+        head += &format!("D:long section {k},m\n");
+    }
+    head +=
+        "$\n$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$\n";
+    let mut values = Vec::new();
+    let mut data = Vec::new();
+    for i in 0..rows {
+        for j in 0..5 {
+            // Every 7th value holds the pair (0x3C0D0A11 ≈ 0.0086 m), others smooth heights.
+            let v = if (i * 5 + j) % 7 == 3 {
+                f32::from_be_bytes([0x3c, 0x0d, 0x0a, 0x11])
+            } else {
+                (0.01 * (i as f32 * 0.3).sin() + 0.002 * j as f32) + 0.02
+            };
+            values.push(v as f64);
+            data.extend_from_slice(&v.to_be_bytes());
+        }
+    }
+    while data.len() % 80 != 0 {
+        data.extend_from_slice(&f32::NAN.to_be_bytes());
+    }
+    let mut bytes = head.into_bytes();
+    bytes.extend_from_slice(&data);
+    (bytes, values)
+}
+
+#[test]
+fn binary_damaged_by_crlf_conversion_is_restored_or_refused() {
+    let (intact, values) = binary_with_crlf_pairs(40);
+    let file = parse_crg(Path::new("intact.crg"), &intact, CrgNanFill::KeepLast).unwrap();
+    assert_eq!(file.z, values);
+    assert!(file.restored_carriage_returns.is_empty());
+
+    // What a CR-LF → LF text conversion does to it.
+    let mut damaged = Vec::new();
+    let mut k = 0;
+    while k < intact.len() {
+        if intact[k] == b'\r' && intact.get(k + 1) == Some(&b'\n') {
+            k += 1;
+            continue;
+        }
+        damaged.push(intact[k]);
+        k += 1;
+    }
+    let lost = intact.len() - damaged.len();
+    assert!(lost >= 10, "{lost} pairs");
+    let file = parse_crg(Path::new("damaged.crg"), &damaged, CrgNanFill::KeepLast).unwrap();
+    assert_eq!(file.restored_carriage_returns.len(), lost);
+    assert_eq!(file.z, values, "restored data equals the original");
+
+    // Beyond repair (bytes lost elsewhere too): refused with the file named.
+    let mut worse = damaged.clone();
+    let at = worse.len() - 300;
+    worse.remove(at);
+    let err = parse_crg(Path::new("worse.crg"), &worse, CrgNanFill::KeepLast);
+    match err {
+        Err(e) => assert!(e.to_string().contains("worse.crg"), "{e}"),
+        Ok(f) => panic!(
+            "damaged beyond repair but read: {} restored",
+            f.restored_carriage_returns.len()
+        ),
+    }
+}

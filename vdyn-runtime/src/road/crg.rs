@@ -22,9 +22,10 @@
 //! Damaged binary data: a binary file that passed through a CR-LF → LF text conversion has
 //! lost the 0x0D byte of every 0x0D 0x0A pair in its data, shifting all later values. When
 //! the data section is shorter than its whole 80-byte records, contains no 0x0D 0x0A pair, and
-//! the values turn implausible (subnormal or beyond 10⁶) from some row on, the reader puts the
-//! lost bytes back before the 0x0A that restores plausibility, and reports where
-//! ([`CrgFile::restored_carriage_returns`]). If that does not restore every row it fails.
+//! the values turn implausible (of size below 10⁻⁹ or above 10⁵, not 0 or NaN) from some point
+//! on, the reader puts the lost bytes back before the 0x0A bytes that make all values
+//! plausible (a backtracking search), and reports where
+//! ([`CrgFile::restored_carriage_returns`]). If no choice does, it fails.
 
 use std::path::{Path, PathBuf};
 
@@ -732,7 +733,8 @@ fn read_binary(
     Ok((decode(&repaired), at))
 }
 
-/// A decoded value a road file can hold: NaN, zero, or a normal number below 10⁶ in size.
+/// A decoded value a road file can hold: NaN, zero, or a size between 10⁻⁹ and 10⁵ (metres
+/// or radians); values shifted by a lost byte fall outside with high probability.
 #[inline]
 fn plausible(bytes: &[u8], size: usize) -> bool {
     let v = if size == 8 {
@@ -742,11 +744,14 @@ fn plausible(bytes: &[u8], size: usize) -> bool {
     } else {
         f32::from_be_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]) as f64
     };
-    v.is_nan() || v == 0.0 || (v.abs() < 1.0e6 && v.abs() > 1.0e-20)
+    v.is_nan() || v == 0.0 || (v.abs() < 1.0e5 && v.abs() > 1.0e-9)
 }
 
-/// Re-inserts `missing` 0x0D bytes, each before the 0x0A at which the values of the data
-/// turn plausible again; `None` if that does not give plausible data throughout.
+/// Re-inserts up to `missing` 0x0D bytes, each before a 0x0A, so that every value of the
+/// data is plausible: a depth-first search over the 0x0A bytes shortly before the first
+/// implausible value, accepting an insertion when the values from it up to the next 0x0A
+/// (where the next loss may be) are plausible, backtracking otherwise. `None` if no choice
+/// makes the whole data plausible.
 fn restore_carriage_returns(
     body: &[u8],
     missing: usize,
@@ -755,52 +760,91 @@ fn restore_carriage_returns(
     nch: usize,
     size: usize,
 ) -> Option<(Vec<u8>, Vec<usize>)> {
-    let mut fixed: Vec<u8> = body.to_vec();
-    let mut at = Vec::new();
-    let values_in_row = nch * size;
-    let row_ok = |buf: &[u8], r: usize| -> bool {
-        let start = r * row_bytes;
-        if start + values_in_row > buf.len() {
-            return true; // beyond the data: judged once the bytes are there
+    struct Search {
+        total: usize,
+        rows: usize,
+        row_bytes: usize,
+        nch: usize,
+        size: usize,
+        missing: usize,
+        budget: usize,
+    }
+    impl Search {
+        fn pos(&self, q: usize) -> usize {
+            (q / self.nch) * self.row_bytes + (q % self.nch) * self.size
         }
-        (0..nch).all(|c| plausible(&buf[start + c * size..start + c * size + size], size))
+        /// Index of the value whose bytes hold (or, in row padding, follow) byte `p`.
+        fn value_at(&self, p: usize) -> usize {
+            let (r, c) = (p / self.row_bytes, (p % self.row_bytes) / self.size);
+            if c >= self.nch {
+                (r + 1) * self.nch
+            } else {
+                r * self.nch + c
+            }
+        }
+        fn value_ok(&self, buf: &[u8], q: usize) -> bool {
+            let p = self.pos(q);
+            plausible(&buf[p..p + self.size], self.size)
+        }
+        /// The first implausible value from `from` on that lies within `buf`.
+        fn first_bad(&self, buf: &[u8], from: usize) -> Option<usize> {
+            (from..self.total)
+                .take_while(|&q| self.pos(q) + self.size <= buf.len())
+                .find(|&q| !self.value_ok(buf, q))
+        }
+        fn run(&mut self, buf: &mut Vec<u8>, at: &mut Vec<usize>, from: usize) -> bool {
+            let q = match self.first_bad(buf, from) {
+                Some(q) => q,
+                None if buf.len() >= self.rows * self.row_bytes => return true,
+                // All complete values are plausible but bytes are still missing: the loss
+                // is in the incomplete tail.
+                None => (from..self.total)
+                    .find(|&q| self.pos(q) + self.size > buf.len())
+                    .unwrap_or(self.total - 1),
+            };
+            if at.len() == self.missing || self.budget == 0 {
+                return false;
+            }
+            self.budget -= 1;
+            let lo = self.pos(q.saturating_sub(2 * self.nch));
+            let hi = (self.pos(q) + self.size).min(buf.len());
+            for p in lo..hi {
+                if buf[p] != b'\n' || at.last().is_some_and(|&l| p <= l + 1) {
+                    continue;
+                }
+                buf.insert(p, b'\r');
+                let start = self.value_at(p);
+                let end = buf[p + 2..]
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map_or(buf.len(), |k| p + 2 + k);
+                let stretch_ok = (start..self.total)
+                    .take_while(|&k| self.pos(k) + self.size <= end)
+                    .all(|k| self.value_ok(buf, k));
+                if stretch_ok {
+                    at.push(p);
+                    if self.run(buf, at, start) {
+                        return true;
+                    }
+                    at.pop();
+                }
+                buf.remove(p);
+            }
+            false
+        }
+    }
+    let mut search = Search {
+        total: rows * nch,
+        rows,
+        row_bytes,
+        nch,
+        size,
+        missing,
+        budget: 100_000,
     };
-    let mut r = 0;
-    while r < rows {
-        if row_ok(&fixed, r) {
-            r += 1;
-            continue;
-        }
-        if at.len() == missing {
-            return None;
-        }
-        // The loss lies in this row or the one before: try each 0x0A there, earliest first.
-        let from = r.saturating_sub(1) * row_bytes;
-        let to = ((r + 1) * row_bytes).min(fixed.len());
-        let mut repaired = false;
-        for p in from..to {
-            if fixed[p] != b'\n' {
-                continue;
-            }
-            let mut trial = fixed.clone();
-            trial.insert(p, b'\r');
-            let check_to = (r + 3).min(rows);
-            if (r.saturating_sub(1)..check_to).all(|q| row_ok(&trial, q)) {
-                fixed = trial;
-                at.push(p);
-                repaired = true;
-                break;
-            }
-        }
-        if !repaired {
-            return None;
-        }
-        r = r.saturating_sub(1);
-    }
-    if fixed.len() < rows * row_bytes {
-        return None;
-    }
-    Some((fixed, at))
+    let mut fixed = body.to_vec();
+    let mut at = Vec::new();
+    search.run(&mut fixed, &mut at, 0).then_some((fixed, at))
 }
 
 /// Fills NaN cells per cross section ([`CrgNanFill`]); returns the cells that were NaN.
