@@ -1,5 +1,6 @@
 //! OpenCRG reader and road against the ASAM sample files in shared/data/roads.
 
+use std::f64::consts::PI as PI_F;
 use std::path::{Path, PathBuf};
 
 use vdyn_runtime::road::analytic::{AnalyticRoad, HeightField};
@@ -673,4 +674,159 @@ fn binary_damaged_by_crlf_conversion_is_restored_or_refused() {
             f.restored_carriage_returns.len()
         ),
     }
+}
+
+/// An LDFI file: header keys, channel definitions and rows of values (20-character fields).
+fn ldfi(keys: &[(&str, f64)], channels: &[&str], rows: &[Vec<f64>]) -> String {
+    let mut text = String::from("$CT\nsynthetic road\n$ROAD_CRG\n");
+    for (k, v) in keys {
+        text += &format!("{k} = {v:e}\n");
+    }
+    text += "$KD_DEFINITION\n#:LDFI\n";
+    for c in channels {
+        text += &format!("D:{c}\n");
+    }
+    text += "$\n$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$$\n";
+    for row in rows {
+        for (k, v) in row.iter().enumerate() {
+            text += &format!("{v:>20.13e}");
+            if k % 4 == 3 || k + 1 == row.len() {
+                text.push('\n');
+            }
+        }
+    }
+    text
+}
+
+#[test]
+fn u_turn_reference_line_maps_both_ways() {
+    // A half circle of 30 m (heading 0 → π) with sections at v = −2 … 2: five chunks.
+    let (nu, du) = (61usize, 0.5);
+    let rows: Vec<Vec<f64>> = (0..nu)
+        .map(|i| {
+            let phi = PI_F * i as f64 / (nu - 1) as f64;
+            let mut r = vec![phi];
+            r.extend(
+                (0..5).map(|j| 0.01 * i as f64 + 0.002 * j as f64 + 0.001 * (i as f64 * 0.7).sin()),
+            );
+            r
+        })
+        .collect();
+    let keys = [
+        ("REFERENCE_LINE_START_U", 0.0),
+        ("REFERENCE_LINE_END_U", (nu - 1) as f64 * du),
+        ("REFERENCE_LINE_INCREMENT", du),
+        ("REFERENCE_LINE_START_X", 5.0),
+        ("REFERENCE_LINE_START_Y", -3.0),
+        ("REFERENCE_LINE_START_PHI", 0.0),
+        ("LONG_SECTION_V_RIGHT", -2.0),
+        ("LONG_SECTION_V_LEFT", 2.0),
+        ("LONG_SECTION_V_INCREMENT", 1.0),
+    ];
+    let channels = [
+        "reference line phi,rad",
+        "long section 1,m",
+        "long section 2,m",
+        "long section 3,m",
+        "long section 4,m",
+        "long section 5,m",
+    ];
+    let text = ldfi(&keys, &channels, &rows);
+    let file = parse_crg(
+        Path::new("uturn.crg"),
+        text.as_bytes(),
+        CrgNanFill::KeepLast,
+    )
+    .unwrap();
+    assert_eq!(file.format, "LDFI");
+    let crg = surface(file.clone());
+    let (px, py) = crg.reference_line();
+    // Left normals of the node bisector tangents.
+    let normal = |i: usize| {
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(nu - 1));
+        let (tx, ty) = (px[b] - px[a], py[b] - py[a]);
+        let l = tx.hypot(ty);
+        (-ty / l, tx / l)
+    };
+    let mut rng = 0x1234_5678_u64;
+    let mut next = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((rng >> 11) as f64) / ((1u64 << 53) as f64)
+    };
+    let mut worst: f64 = 0.0;
+    for _ in 0..2000 {
+        let (u, v) = (next() * 30.0, -2.0 + 4.0 * next());
+        let i = ((u / du).floor() as usize).min(nu - 2);
+        let t = u / du - i as f64;
+        let (na, nb) = (normal(i), normal(i + 1));
+        let (nx, ny) = ((1.0 - t) * na.0 + t * nb.0, (1.0 - t) * na.1 + t * nb.1);
+        let l = nx.hypot(ny);
+        let x = px[i] + t * (px[i + 1] - px[i]) + v * nx / l;
+        let y = py[i] + t * (py[i + 1] - py[i]) + v * ny / l;
+        let (ub, vb) = crg.uv(x, y).unwrap();
+        worst = worst.max((ub - u).abs()).max((vb - v).abs());
+        let (z, _) = crg.evaluate(x, y).unwrap();
+        assert!((z - crg.evaluate_uv(u, v).unwrap().0).abs() < 1e-9);
+    }
+    eprintln!("U-turn: (u, v) → (x, y) → (u, v) round trip error ≤ {worst:.1e} m");
+    assert!(worst < 1e-9, "{worst}");
+    // The end point: the C-API rule p[i] = p[i−1] + Δu (cos φ[i], sin φ[i]); a half circle
+    // of radius 30/π, so the end lies across the start (to within the rule's O(Δu) shift).
+    let (mut ex, mut ey) = (5.0, -3.0);
+    for row in &rows[1..] {
+        ex += du * row[0].cos();
+        ey += du * row[0].sin();
+    }
+    assert!((px[nu - 1] - ex).abs() < 1e-12 && (py[nu - 1] - ey).abs() < 1e-12);
+    let r = 30.0 / PI_F;
+    assert!(
+        (ey - (-3.0 + 2.0 * r)).abs() < 0.01 && (ex - 5.0).abs() < du,
+        "{ex} {ey}"
+    );
+    // Points in the middle of the circle (beyond v = 2 on the inside) are off the road.
+    assert!(crg.evaluate(5.0, -3.0 + r).is_none());
+}
+
+#[test]
+fn reference_line_from_x_y_channels() {
+    let (c, s) = (0.6f64.cos(), 0.6f64.sin());
+    let rows: Vec<Vec<f64>> = (0..11)
+        .map(|i| {
+            vec![
+                1.0 + i as f64 * c,
+                2.0 + i as f64 * s,
+                0.1 * i as f64,
+                0.2 * i as f64,
+            ]
+        })
+        .collect();
+    let keys = [
+        ("REFERENCE_LINE_START_U", 0.0),
+        ("REFERENCE_LINE_END_U", 10.0),
+        ("REFERENCE_LINE_INCREMENT", 1.0),
+        ("LONG_SECTION_V_RIGHT", -1.0),
+        ("LONG_SECTION_V_LEFT", 1.0),
+        ("LONG_SECTION_V_INCREMENT", 2.0),
+    ];
+    let text = ldfi(
+        &keys,
+        &[
+            "reference line x,m",
+            "reference line y,m",
+            "long section 1,m",
+            "long section 2,m",
+        ],
+        &rows,
+    );
+    let crg =
+        surface(parse_crg(Path::new("xy.crg"), text.as_bytes(), CrgNanFill::KeepLast).unwrap());
+    // z = 0.1 u at v = −1, 0.2 u at v = +1: at u = 4, v = 0.5 → 0.4·0.25 + 0.8·0.75.
+    let (x, y) = (1.0 + 4.0 * c - 0.5 * s, 2.0 + 4.0 * s + 0.5 * c);
+    let (z, g) = crg.evaluate(x, y).unwrap();
+    assert!((z - (0.1 + 0.6)).abs() < 1e-13, "{z}");
+    // ∂z/∂u = 0.175, ∂z/∂v = 0.2 turned into x, y.
+    let (gu, gv) = (0.1 * 0.25 + 0.2 * 0.75, 0.2);
+    assert!((g[0] - (gu * c - gv * s)).abs() < 1e-12 && (g[1] - (gu * s + gv * c)).abs() < 1e-12);
 }
