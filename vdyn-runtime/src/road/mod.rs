@@ -42,8 +42,8 @@ use std::path::PathBuf;
 use nalgebra::Vector3;
 
 pub use config::{
-    build, CrgNanFill, FrictionRegion, GridInterpolation, RoadConfig, DEFAULT_TRIANGLE_SIZE,
-    FLAT_TRIANGLE_SIZE,
+    build, CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation, RoadConfig,
+    DEFAULT_TRIANGLE_SIZE, FLAT_TRIANGLE_SIZE,
 };
 pub use triangle::Triangle;
 
