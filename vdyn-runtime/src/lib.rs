@@ -18,6 +18,7 @@ pub mod mass_matrix;
 pub mod math;
 pub mod model;
 pub mod replay;
+pub mod road;
 pub mod settle;
 pub mod signal;
 pub mod table;
