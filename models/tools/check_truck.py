@@ -222,10 +222,12 @@ def main(path):
     forces = {f["name"]: f for f in model["forces"]}
     front = forces["spring_fl"]
     front_wheel_force = front["motion_ratio"] * front["_table"].at(0.0)[1]
-    want_front = P.FRONT_WHEEL_LOAD - (bodies["knuckle_fl"]["mass"] + bodies["wheel_fl"]["mass"]) * 9.81
+    unsprung_front = bodies["knuckle_fl"]["mass"] + bodies["wheel_fl"]["mass"]
+    want_front = P.FRONT_WHEEL_LOAD - unsprung_front * 9.81
     check(close(front_wheel_force, want_front, 1e-6), f"front preload {front_wheel_force}")
     rear_force = forces["spring_ra"]["_table"].at(0.0)[1]
-    want_rear = P.REAR_AXLE_LOAD - (bodies["rear_axle"]["mass"] + 2 * bodies["wheel_rl"]["mass"]) * 9.81
+    unsprung_rear = bodies["rear_axle"]["mass"] + 2 * bodies["wheel_rl"]["mass"]
+    want_rear = P.REAR_AXLE_LOAD - unsprung_rear * 9.81
     check(close(rear_force, want_rear, 1e-6), f"rear preload {rear_force}")
     for name in ("bump_fl", "bump_ra", "bump_roll_ra"):
         check(abs(forces[name]["_table"].at(0.0)[1]) < 1e-3, f"{name}: force at design")
@@ -235,7 +237,8 @@ def main(path):
 
     print(f"masses: {total:.1f} kg (test mass {P.TEST_MASS}); vehicle CoG at design "
           f"[{cog[0]:.5f}, {cog[1]:.5f}, {cog[2]:.5f}]")
-    print(f"front wheel force at z̄ = 0: {front_wheel_force:.1f} N; rear heave: {rear_force:.1f} N")
+    print(f"front wheel force at z̄ = 0: {front_wheel_force:.1f} N; "
+          f"rear heave: {rear_force:.1f} N")
     print(f"front: max |az - steer| at z̄ = 0 {worst_az:.1e} rad, mirror error {worst_mirror:.1e}")
     if failures:
         for message in failures:
@@ -246,5 +249,6 @@ def main(path):
 
 
 if __name__ == "__main__":
-    default = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "truck.yaml")
+    models = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    default = os.path.join(models, "truck.yaml")
     sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else default))

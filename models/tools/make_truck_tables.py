@@ -1,5 +1,7 @@
 """Regenerates every models/tables/truck_*.csv (deterministic, standard library only) and prints
-the summaries quoted in models/README.md. Run from anywhere: python3 models/tools/make_truck_tables.py
+the summaries quoted in models/README.md.
+
+Run from anywhere: python3 models/tools/make_truck_tables.py
 """
 
 import os

@@ -6,7 +6,7 @@ force against deflection and deflection rate), written to models/tables/:
   truck_front_damper.csv      velocity,force     one front damper at the damper (mr 0.65)
   truck_rear_spring.csv       deflection,force   both leaves in heave (z̄_ra), main + helper leaf
   truck_rear_bumpstop.csv     deflection,force   both rear stops in heave (z̄_ra)
-  truck_rear_bumpstop_roll.csv deflection,force  the rear stops in roll (ᾱ_ra, mr = stop half-track)
+  truck_rear_bumpstop_roll.csv deflection,force  rear stops in roll (ᾱ_ra, mr = stop half-track)
   truck_rear_damper.csv       velocity,force     both rear dampers in heave (z̄_ra, mr 0.95)
   truck_rear_damper_roll.csv  velocity,force     the rear dampers in roll (ᾱ_ra, mr 0.95 x 0.55)
 

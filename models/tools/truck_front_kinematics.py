@@ -266,7 +266,8 @@ def summary(zbars, steers, poses, racks):
     j0 = min(range(len(steers)), key=lambda j: abs(steers[j]))
     design = poses[i0][j0]
     lines = ["front double wishbone, left side (right mirrors), steer 0:",
-             "  zbar[mm]  camber[deg]  toe-in[deg]  track chg[mm]  x shift[mm]  caster[deg]  KPI[deg]"]
+             "  zbar[mm]  camber[deg]  toe-in[deg]  track chg[mm]  x shift[mm]  caster[deg]"
+             "  KPI[deg]"]
     for i in range(len(zbars)):
         if abs(round(zbars[i] * 1000)) % 20 != 0 or abs(zbars[i]) > 0.1001:
             continue

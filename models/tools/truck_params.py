@@ -164,24 +164,28 @@ def report():
       f"{FRONT_AXLE_TO_COG}/{WHEELBASE} = {REAR_AXLE_LOAD:.1f} N")
     p(f"front tyre load              {FRONT_WHEEL_LOAD:.1f} N  ({FRONT_WHEEL_LOAD / G:.1f} kg)")
     p(f"rear tyre load (4 tyres)     {REAR_TYRE_LOAD:.1f} N  ({REAR_TYRE_LOAD / G:.1f} kg)")
-    p(f"front wheel centre height    {TYRE_RADIUS} - {FRONT_WHEEL_LOAD:.1f}/{TYRE_VERTICAL_STIFFNESS:.0f}"
+    kz = TYRE_VERTICAL_STIFFNESS
+    p(f"front wheel centre height    {TYRE_RADIUS} - {FRONT_WHEEL_LOAD:.1f}/{kz:.0f}"
       f" = {FRONT_WHEEL_CENTRE_HEIGHT:.5f} m")
-    p(f"rear wheel centre height     {TYRE_RADIUS} - {REAR_TYRE_LOAD:.1f}/{TYRE_VERTICAL_STIFFNESS:.0f}"
+    p(f"rear wheel centre height     {TYRE_RADIUS} - {REAR_TYRE_LOAD:.1f}/{kz:.0f}"
       f" = {REAR_WHEEL_CENTRE_HEIGHT:.5f} m")
     p(f"chassis COM                  x = {CHASSIS_COM_X:.5f} m, z = {CHASSIS_COM_Z:.5f} m")
     ixx, iyy, izz = chassis_inertia()
     p(f"chassis inertia              Ixx {ixx:.0f}, Iyy {iyy:.0f}, Izz {izz:.0f} kg m²")
-    p(f"front spring preload         ({FRONT_WHEEL_LOAD:.1f} - {MASS_UNSPRUNG_FRONT_CORNER:.0f} x {G})"
+    p(f"front spring preload         ({FRONT_WHEEL_LOAD:.1f} - "
+      f"{MASS_UNSPRUNG_FRONT_CORNER:.0f} x {G})"
       f" / {FRONT_MOTION_RATIO} = {FRONT_SPRING_PRELOAD:.1f} N at the spring")
     p(f"front spring rate            {FRONT_WHEEL_RATE:.0f} / {FRONT_MOTION_RATIO}² = "
       f"{FRONT_SPRING_RATE:.0f} N/m at the spring")
     p(f"rear heave spring preload    {REAR_AXLE_LOAD:.1f} - {MASS_UNSPRUNG_REAR_AXLE:.0f} x {G} = "
       f"{REAR_SPRING_PRELOAD:.1f} N (both leaves)")
-    p(f"rear leaf roll stiffness     2 k (s/2)² = 2 x {REAR_LEAF_RATE:.0f} x ({REAR_SPRING_TRACK}/2)² = "
+    p(f"rear leaf roll stiffness     2 k (s/2)² = 2 x {REAR_LEAF_RATE:.0f} x "
+      f"({REAR_SPRING_TRACK}/2)² = "
       f"{rear_leaf_roll_stiffness():.0f} N m/rad")
     kf = FRONT_WHEEL_RATE * TRACK_FRONT**2 / 2.0
     kr = rear_leaf_roll_stiffness() + REAR_ANTI_ROLL
-    p(f"roll stiffness front/rear    {kf:.0f} / {kr:.0f} N m/rad (rear: leaves + bar {REAR_ANTI_ROLL:.0f})")
+    p(f"roll stiffness front/rear    {kf:.0f} / {kr:.0f} N m/rad "
+      f"(rear: leaves + bar {REAR_ANTI_ROLL:.0f})")
     return "\n".join(lines)
 
 

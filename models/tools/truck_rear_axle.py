@@ -71,11 +71,13 @@ def main():
     steer = (axle_frame(0, h)[5] - axle_frame(0, -h)[5]) / (2 * h)
     shift = (axle_frame(h, 0)[0] - axle_frame(-h, 0)[0]) / (2 * h)
     lateral = (axle_frame(0, h)[1] - axle_frame(0, -h)[1]) / (2 * h)
-    print("rear axle: roll steer %.3f deg axle yaw per deg roll (negative: roll understeer)" % steer)
+    print("rear axle: roll steer %.3f deg axle yaw per deg roll (negative: roll understeer)"
+          % steer)
     print("           fore-aft shift %.1f mm per 100 mm heave at design, %.1f mm at +100 mm" % (
         100 * shift, 1000 * (axle_frame(0.1, 0)[0] + P.WHEELBASE)))
-    print("           lateral shift %.1f mm per degree of roll (roll centre %.3f m above ground)" % (
-        1000 * lateral * math.radians(1), P.REAR_WHEEL_CENTRE_HEIGHT + P.REAR_ROLL_CENTRE_ABOVE_AXLE))
+    roll_centre = P.REAR_WHEEL_CENTRE_HEIGHT + P.REAR_ROLL_CENTRE_ABOVE_AXLE
+    print("           lateral shift %.1f mm per degree of roll (roll centre %.3f m above ground)"
+          % (1000 * lateral * math.radians(1), roll_centre))
 
 
 if __name__ == "__main__":
