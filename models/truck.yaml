@@ -118,7 +118,8 @@ signals:
 forces:
   # --- Front: coil-over on the lower wishbone, motion ratio 0.65 (spring travel / wheel
   # travel). Spring: 142 kN/m at the spring (60 kN/m wheel rate), +40 % from 30 mm
-  # compression; preload 15982 N at z̄ = 0 = (11025.8 N tyre load - 65 kg x 9.81) / 0.65.
+  # compression; preload 15992.6 N at z̄ = 0 = (11025.8 N tyre load - 630.6 N unsprung
+  # weight on z̄: 30 kg wheel + 35 kg knuckle x its lever 0.979, README) / 0.65.
   - {name: spring_fl, type: coordinate_spring, coordinate: zbar_fl, motion_ratio: 0.65,
      force: {table: tables/truck_front_spring.csv}}
   - {name: spring_fr, type: coordinate_spring, coordinate: zbar_fr, motion_ratio: 0.65,

@@ -222,7 +222,10 @@ def main(path):
     forces = {f["name"]: f for f in model["forces"]}
     front = forces["spring_fl"]
     front_wheel_force = front["motion_ratio"] * front["_table"].at(0.0)[1]
-    unsprung_front = bodies["knuckle_fl"]["mass"] + bodies["wheel_fl"]["mass"]
+    # the knuckle's weight acts on z̄ through its lever (truck_params.KNUCKLE_WEIGHT_LEVER)
+    unsprung_front = (bodies["knuckle_fl"]["mass"] * P.KNUCKLE_WEIGHT_LEVER
+                      + bodies["wheel_fl"]["mass"])
+    check(close(-bodies["knuckle_fl"]["com"][1], P.KNUCKLE_COM_INBOARD, 1e-12), "knuckle COM")
     want_front = P.FRONT_WHEEL_LOAD - unsprung_front * 9.81
     check(close(front_wheel_force, want_front, 1e-6), f"front preload {front_wheel_force}")
     rear_force = forces["spring_ra"]["_table"].at(0.0)[1]

@@ -154,8 +154,8 @@ def main():
     rate = lambda f, d: (f(d + h) - f(d - h)) / (2 * h)  # noqa: E731
     print("front wheel rate at design %.0f N/m, at +60 mm %.0f N/m (mr² k)" % (
         mr * mr * rate(front_spring, 0.0), mr * mr * rate(front_spring, mr * 0.06)))
-    print("front wheel force at design %.1f N (= tyre load - unsprung weight %.1f N)" % (
-        mr * front_spring(0.0), P.FRONT_WHEEL_LOAD - P.MASS_UNSPRUNG_FRONT_CORNER * P.G))
+    print("front wheel force at design %.1f N (= tyre load - unsprung weight on z̄ %.1f N)" % (
+        mr * front_spring(0.0), P.FRONT_WHEEL_LOAD - P.FRONT_UNSPRUNG_GENERALISED_WEIGHT))
     print("front bump stop: F(0) = %.2e N, F(+100 mm) = %.0f N, F(-100 mm) = %.0f N" % (
         front_bump(0.0), front_bump(0.1), front_bump(-0.1)))
     print("front damper at the damper: +0.1 m/s %.0f N, -0.1 m/s %.0f N, +1 m/s %.0f N, "

@@ -360,6 +360,16 @@ def main():
     i0 = zbars.index(min(zbars, key=abs))
     worst = max(abs(poses[i0][j][5] - steers[j]) for j in range(len(steers)))
     print("  max |az - steer| at z̄ = 0: %.2e rad" % worst)
+    i0 = zbars.index(min(zbars, key=abs))
+    j0 = steers.index(min(steers, key=abs))
+    h = 1e-5
+    up = solve_lower_angle(h, poses[i0][j0] + [0.0])[1]
+    down = solve_lower_angle(-h, poses[i0][j0] + [0.0])[1]
+    camber_rate = (up[3] - down[3]) / (2 * h)
+    print("  d ax / d zbar at design %.5f rad/m (truck_params.FRONT_CAMBER_RATE %.5f)" % (
+        camber_rate, P.FRONT_CAMBER_RATE))
+    if abs(camber_rate - P.FRONT_CAMBER_RATE) > 1e-5:
+        raise SystemExit("truck_params.FRONT_CAMBER_RATE is stale: set it to %.5f" % camber_rate)
 
 
 if __name__ == "__main__":

@@ -88,8 +88,15 @@ FRONT_SPRING_RATE = FRONT_WHEEL_RATE / FRONT_MOTION_RATIO**2  # N/m at the sprin
 FRONT_SPRING_PROGRESSION = 0.40  # +40 % rate once the spring is 30 mm into compression
 FRONT_SPRING_PROGRESSION_START = 0.030  # m of spring deflection from design
 FRONT_SPRING_PROGRESSION_WIDTH = 0.010  # m, softness of the onset (softplus scale)
-# Spring force at z̄ = 0: the static tyre load less the unsprung weight, through the lever.
-FRONT_SPRING_PRELOAD = (FRONT_WHEEL_LOAD - MASS_UNSPRUNG_FRONT_CORNER * G) / FRONT_MOTION_RATIO
+# Spring force at z̄ = 0: the static tyre load less the unsprung weight as the generalised force
+# on z̄ sees it, through the lever. The wheel's COM moves 1:1 with z̄ at zero steer; the
+# knuckle's COM sits KNUCKLE_COM_INBOARD inboard, so the camber rotation (ax rate
+# FRONT_CAMBER_RATE, checked by truck_front_kinematics.py) lowers its lever to 1 - c · rate.
+FRONT_CAMBER_RATE = 0.41061  # rad/m: d ax / d z̄ of the left knuckle at design
+KNUCKLE_WEIGHT_LEVER = 1.0 - KNUCKLE_COM_INBOARD * FRONT_CAMBER_RATE
+FRONT_UNSPRUNG_GENERALISED_WEIGHT = G * (MASS_WHEEL_FRONT
+                                         + MASS_KNUCKLE_FRONT * KNUCKLE_WEIGHT_LEVER)
+FRONT_SPRING_PRELOAD = (FRONT_WHEEL_LOAD - FRONT_UNSPRUNG_GENERALISED_WEIGHT) / FRONT_MOTION_RATIO
 
 # Front damper (coil-over, same motion ratio): digressive, rebound/bump ~ 2.3 at speed.
 FRONT_DAMPER_LOW = 10.4e3  # N s/m at the damper below the knee (ζ ≈ 0.3 at the wheel)
@@ -172,8 +179,10 @@ def report():
     p(f"chassis COM                  x = {CHASSIS_COM_X:.5f} m, z = {CHASSIS_COM_Z:.5f} m")
     ixx, iyy, izz = chassis_inertia()
     p(f"chassis inertia              Ixx {ixx:.0f}, Iyy {iyy:.0f}, Izz {izz:.0f} kg m²")
+    p(f"front unsprung weight on z̄   ({MASS_WHEEL_FRONT:.0f} + {MASS_KNUCKLE_FRONT:.0f} x "
+      f"{KNUCKLE_WEIGHT_LEVER:.5f}) x {G} = {FRONT_UNSPRUNG_GENERALISED_WEIGHT:.1f} N")
     p(f"front spring preload         ({FRONT_WHEEL_LOAD:.1f} - "
-      f"{MASS_UNSPRUNG_FRONT_CORNER:.0f} x {G})"
+      f"{FRONT_UNSPRUNG_GENERALISED_WEIGHT:.1f})"
       f" / {FRONT_MOTION_RATIO} = {FRONT_SPRING_PRELOAD:.1f} N at the spring")
     p(f"front spring rate            {FRONT_WHEEL_RATE:.0f} / {FRONT_MOTION_RATIO}² = "
       f"{FRONT_SPRING_RATE:.0f} N/m at the spring")
