@@ -1,0 +1,16 @@
+//! Maneuver metrics from sampled time histories (DESIGN §7, §8): ISO 7401 step steer, ISO 4138
+//! ramp steer, frequency response of a steering sweep, coast-down road-load fit, and the
+//! RMSE / NRMSE comparison of a simulated signal with a measured one (seed Tables 2–7).
+//!
+//! Everything here is a pure function of slices (SI units, radians, ISO 8855 signs) returning
+//! a serialisable result or a [`MetricsError`] naming the faulty signal; nothing panics on
+//! user data.
+
+mod error;
+mod signal;
+mod step_steer;
+
+pub use error::MetricsError;
+pub use step_steer::{
+    step_steer, step_steer_with, StepResponse, StepSteerMetrics, StepSteerOptions,
+};
