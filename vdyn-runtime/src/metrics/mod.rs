@@ -7,10 +7,14 @@
 //! user data.
 
 mod error;
+mod ramp_steer;
 mod signal;
 mod step_steer;
 
 pub use error::MetricsError;
+pub use ramp_steer::{
+    ramp_steer, ramp_steer_with, RampSteerMetrics, RampSteerOptions, STANDARD_GRAVITY,
+};
 pub use step_steer::{
     step_steer, step_steer_with, StepResponse, StepSteerMetrics, StepSteerOptions,
 };
