@@ -7,11 +7,16 @@
 //! user data.
 
 mod error;
+mod frequency_response;
 mod ramp_steer;
 mod signal;
 mod step_steer;
 
 pub use error::MetricsError;
+pub use frequency_response::{
+    frequency_response, frequency_response_with, FrequencyResponse, WelchOptions,
+    SAMPLING_TOLERANCE,
+};
 pub use ramp_steer::{
     ramp_steer, ramp_steer_with, RampSteerMetrics, RampSteerOptions, STANDARD_GRAVITY,
 };
