@@ -6,12 +6,14 @@
 //! a serialisable result or a [`MetricsError`] naming the faulty signal; nothing panics on
 //! user data.
 
+mod coast_down;
 mod error;
 mod frequency_response;
 mod ramp_steer;
 mod signal;
 mod step_steer;
 
+pub use coast_down::{coast_down, CoastDown, MAX_STEP, MIN_SPEED};
 pub use error::MetricsError;
 pub use frequency_response::{
     frequency_response, frequency_response_with, FrequencyResponse, WelchOptions,
