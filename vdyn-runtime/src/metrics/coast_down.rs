@@ -60,7 +60,7 @@ pub fn coast_down(t: &[f64], v: &[f64], mass_eff: f64) -> Result<CoastDown, Metr
         });
     }
     let (t, v) = (&t[..n], &v[..n]);
-    if !(v[n - 1] < v[0]) {
+    if v[n - 1] >= v[0] {
         return Err(MetricsError::NotMeasurable {
             metric: METRIC,
             reason: "the speed does not decrease over the run".into(),

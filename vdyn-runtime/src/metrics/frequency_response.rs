@@ -197,7 +197,7 @@ pub fn frequency_response_with(
     let mut phase_deg: Vec<f64> = Vec::with_capacity(bins);
     let mut coherence = Vec::with_capacity(bins);
     for k in 0..bins {
-        if !(s_xx[k] > 0.0) {
+        if s_xx[k] <= 0.0 {
             return Err(MetricsError::NotMeasurable {
                 metric: "frequency response",
                 reason: format!("the input has no energy at {} Hz", frequency[k]),
@@ -258,7 +258,7 @@ fn wrap_degrees(d: f64) -> f64 {
 
 /// First frequency where the gain is 3 dB below `gain[0]`, interpolated linearly in log f.
 fn minus_3db_bandwidth(frequency: &[f64], gain: &[f64]) -> Option<f64> {
-    if !(gain[0] > 0.0) {
+    if gain[0] <= 0.0 {
         return None;
     }
     let db: Vec<f64> = gain.iter().map(|g| 20.0 * (g / gain[0]).log10()).collect();

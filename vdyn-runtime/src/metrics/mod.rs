@@ -7,6 +7,7 @@
 //! user data.
 
 mod coast_down;
+mod compare;
 mod error;
 mod frequency_response;
 mod ramp_steer;
@@ -14,6 +15,7 @@ mod signal;
 mod step_steer;
 
 pub use coast_down::{coast_down, CoastDown, MAX_STEP, MIN_SPEED};
+pub use compare::{compare, Comparison};
 pub use error::MetricsError;
 pub use frequency_response::{
     frequency_response, frequency_response_with, FrequencyResponse, WelchOptions,
@@ -25,3 +27,35 @@ pub use ramp_steer::{
 pub use step_steer::{
     step_steer, step_steer_with, StepResponse, StepSteerMetrics, StepSteerOptions,
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_serialise_to_json_with_null_for_absent_values() {
+        let c = Comparison {
+            rmse: 0.5,
+            nrmse: None,
+            samples: 3,
+            span: [0.0, 2.0],
+        };
+        let json = serde_json::to_string(&c).expect("json");
+        assert_eq!(
+            json,
+            r#"{"rmse":0.5,"nrmse":null,"samples":3,"span":[0.0,2.0]}"#
+        );
+        let response = StepResponse {
+            initial: 0.0,
+            steady_state: 0.2,
+            gain: 0.3,
+            response_time: 0.25,
+            peak_response_time: None,
+            peak: None,
+            overshoot: 0.0,
+        };
+        let value = serde_json::to_value(response).expect("json");
+        assert_eq!(value["peak_response_time"], serde_json::Value::Null);
+        assert_eq!(value["response_time"], 0.25);
+    }
+}

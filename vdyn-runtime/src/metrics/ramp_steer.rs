@@ -122,7 +122,7 @@ pub fn ramp_steer_with(
         .max_by(|&a, &b| smoothed[a].abs().total_cmp(&smoothed[b].abs()))
         .unwrap_or(0);
     let max_lateral_acceleration = smoothed[peak].abs();
-    if !(max_lateral_acceleration > 0.0) {
+    if max_lateral_acceleration <= 0.0 {
         return Err(MetricsError::NotMeasurable {
             metric: METRIC,
             reason: "the lateral acceleration is zero throughout".into(),

@@ -136,7 +136,7 @@ pub(crate) fn fit_line(x: &[f64], y: &[f64], indices: &[usize]) -> Option<LineFi
         sxy += dx * (y[k] - y_mean);
     }
     let x_scale = indices.iter().map(|&k| x[k].abs()).fold(0.0, f64::max);
-    if !(sxx > (1e-12 * x_scale).powi(2) * n) {
+    if sxx <= (1e-12 * x_scale).powi(2) * n {
         return None;
     }
     let slope = sxy / sxx;

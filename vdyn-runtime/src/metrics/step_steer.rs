@@ -168,7 +168,7 @@ fn locate_step(
 ) -> Result<StepTimes, MetricsError> {
     let change = swa_final - swa_initial;
     let scale = swa.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if !(change.abs() > 1e-9 * scale) {
+    if change.abs() <= 1e-9 * scale {
         return Err(MetricsError::NotMeasurable {
             metric: METRIC,
             reason: "the steering-wheel angle has no step (final value equals initial)".into(),
@@ -209,7 +209,7 @@ fn step_response(
     let steady_state = mean(&x[window..]);
     let change = steady_state - initial;
     let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if !(change.abs() > 1e-9 * scale) {
+    if change.abs() <= 1e-9 * scale {
         return Err("no steady-state change after the step".into());
     }
     let normalised: Vec<f64> = x.iter().map(|v| (v - initial) / change).collect();
