@@ -5,6 +5,9 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cmd;
+// Wired into the maneuver subcommands by the lead.
+#[allow(dead_code)]
+mod plot;
 
 #[derive(Parser)]
 #[command(name = "vdyn", version, about = "Real-time multibody vehicle dynamics")]

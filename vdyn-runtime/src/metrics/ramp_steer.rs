@@ -63,6 +63,9 @@ pub struct RampSteerMetrics {
     pub understeer_gradient: f64,
     /// Understeer gradient in deg/g.
     pub understeer_gradient_deg_per_g: f64,
+    /// Steering-wheel angle of the linear fit at zero lateral acceleration (sensor or
+    /// alignment offset), rad.
+    pub swa_offset: f64,
     /// RMS residual of the `δ(a_y)` fit, rad.
     pub steer_fit_rms: f64,
     /// Maximum `|a_y|` of the smoothed signal, m/s².
@@ -165,6 +168,7 @@ pub fn ramp_steer_with(
         ackermann_gradient,
         understeer_gradient,
         understeer_gradient_deg_per_g: understeer_gradient.to_degrees() * STANDARD_GRAVITY,
+        swa_offset: steer.intercept * steering_ratio,
         steer_fit_rms: steer.rms_residual,
         max_lateral_acceleration,
         swa_at_max_lateral_acceleration: swa[peak],
@@ -240,7 +244,7 @@ mod tests {
                 assert!((m.understeer_gradient - K_US).abs() < 1e-12 * K_US.max(1.0));
                 let deg_per_g = K_US.to_degrees() * STANDARD_GRAVITY;
                 assert!((m.understeer_gradient_deg_per_g - deg_per_g).abs() < 1e-9);
-                assert!(m.steer_fit_rms < 1e-15);
+                assert!(m.steer_fit_rms < 1e-15 && m.swa_offset.abs() < 1e-15);
                 // Averaging the parabola a = A_MAX − c (δ − δp)² over ±h samples of spacing Δδ
                 // centred on its vertex (a sample here) lowers it by c Δδ² h (h + 1) / 3.
                 let h = (swa.len() / 200) as f64;
