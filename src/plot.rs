@@ -12,6 +12,14 @@ use plotters::prelude::*;
 const PANEL_HEIGHT: u32 = 300;
 const WIDTH: u32 = 1200;
 const LINE_COLOR: RGBColor = RGBColor(0, 90, 181);
+/// Line colours in order (blue, vermilion, green, black: distinguishable in colour-blind
+/// viewing and in greyscale print).
+const PALETTE: [RGBColor; 4] = [
+    LINE_COLOR,
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(0, 0, 0),
+];
 const FONT: &str = "sans-serif";
 
 #[derive(Debug, thiserror::Error)]
@@ -32,47 +40,104 @@ pub fn time_histories(
     t: &[f64],
     series: &[Series<'_>],
 ) -> Result<(), PlotError> {
+    let lines: Vec<[Line<'_>; 1]> = series
+        .iter()
+        .map(|&(label, _, y)| [Line { name: label, t, y }])
+        .collect();
+    let panels: Vec<Panel<'_>> = series
+        .iter()
+        .zip(&lines)
+        .map(|(&(label, unit, _), lines)| Panel {
+            label,
+            unit,
+            lines: lines.as_slice(),
+        })
+        .collect();
+    compared_histories(path, title, &panels)
+}
+
+/// One line of a panel, on its own time axis (a simulation and a measurement are usually
+/// sampled differently).
+#[derive(Debug, Clone, Copy)]
+pub struct Line<'a> {
+    /// Legend entry, e.g. "Simulation" or "Measured".
+    pub name: &'a str,
+    /// s.
+    pub t: &'a [f64],
+    pub y: &'a [f64],
+}
+
+/// A panel of lines of one quantity.
+#[derive(Debug, Clone, Copy)]
+pub struct Panel<'a> {
+    pub label: &'a str,
+    pub unit: &'a str,
+    pub lines: &'a [Line<'a>],
+}
+
+/// Stacked panels with several lines each over a common time axis (the union of the lines'
+/// spans): simulation against measurement, as the seed's Figs. 5–16.
+pub fn compared_histories(path: &Path, title: &str, panels: &[Panel<'_>]) -> Result<(), PlotError> {
     let input = |message: String| PlotError::Input {
         path: path.to_path_buf(),
         message,
     };
-    if series.is_empty() {
-        return Err(input("no series to plot".into()));
+    if panels.is_empty() || panels.iter().any(|p| p.lines.is_empty()) {
+        return Err(input(
+            "nothing to plot: no panel, or a panel without lines".into(),
+        ));
     }
-    check_samples(path, "t", t)?;
-    for (label, _, y) in series {
-        if y.len() != t.len() {
-            return Err(input(format!(
-                "series '{label}' has {} samples but t has {}",
-                y.len(),
-                t.len()
-            )));
+    for panel in panels {
+        for line in panel.lines {
+            check_samples(path, "t", line.t)?;
+            if line.y.len() != line.t.len() {
+                return Err(input(format!(
+                    "{} '{}' has {} samples but its time axis has {}",
+                    panel.label,
+                    line.name,
+                    line.y.len(),
+                    line.t.len()
+                )));
+            }
+            check_samples(path, line.name, line.y)?;
         }
-        check_samples(path, label, y)?;
     }
+    let times: Vec<f64> = panels
+        .iter()
+        .flat_map(|p| p.lines.iter().flat_map(|l| l.t.iter().copied()))
+        .collect();
+    let time_range = padded_range(&times, 0.0);
     let drawing = drawing_error(path);
-    let height = PANEL_HEIGHT * series.len() as u32 + 50;
+    let height = PANEL_HEIGHT * panels.len() as u32 + 50;
     let root = SVGBackend::new(path, (WIDTH, height)).into_drawing_area();
     root.fill(&WHITE).map_err(&drawing)?;
     let root = root.titled(title, (FONT, 24)).map_err(&drawing)?;
-    let time_range = padded_range(t, 0.0);
-    for (panel, (label, unit, y)) in root.split_evenly((series.len(), 1)).iter().zip(series) {
-        let mut chart = ChartBuilder::on(panel)
+    for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+        let values: Vec<f64> = panel
+            .lines
+            .iter()
+            .flat_map(|l| l.y.iter().copied())
+            .collect();
+        let y_range = padded_range(&values, 0.05);
+        let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(80)
-            .build_cartesian_2d(time_range.clone(), padded_range(y, 0.05))
+            .build_cartesian_2d(time_range.clone(), y_range)
             .map_err(&drawing)?;
         chart
             .configure_mesh()
             .x_desc("Time [s]")
-            .y_desc(format!("{label} [{unit}]"))
+            .y_desc(format!("{} [{}]", panel.label, panel.unit))
             .axis_desc_style((FONT, 18))
             .label_style((FONT, 15))
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(&drawing)?;
-        line(&mut chart, t, y, label).map_err(&drawing)?;
+        for (k, line) in panel.lines.iter().enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            draw_line(&mut chart, line.t, line.y, line.name, color).map_err(&drawing)?;
+        }
         legend(&mut chart).map_err(&drawing)?;
     }
     root.present().map_err(&drawing)
@@ -143,7 +208,7 @@ pub fn bode(
             .label_style((FONT, 15))
             .draw()
             .map_err(&drawing)?;
-        line(&mut chart, f, y, description).map_err(&drawing)?;
+        draw_line(&mut chart, f, y, description, LINE_COLOR).map_err(&drawing)?;
     }
     root.present().map_err(&drawing)
 }
@@ -252,11 +317,12 @@ type Chart<'a, 'b, X> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, plotters::coord::types::RangedCoordf64>>;
 
 /// One labelled line in `chart`.
-fn line<X>(
+fn draw_line<X>(
     chart: &mut Chart<'_, '_, X>,
     x: &[f64],
     y: &[f64],
     name: &str,
+    color: RGBColor,
 ) -> Result<(), DrawingAreaErrorKind<std::io::Error>>
 where
     X: Ranged<ValueType = f64>,
@@ -264,10 +330,10 @@ where
     chart
         .draw_series(LineSeries::new(
             x.iter().zip(y).map(|(a, b)| (*a, *b)),
-            LINE_COLOR.stroke_width(2),
+            color.stroke_width(2),
         ))?
         .label(name)
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], LINE_COLOR.stroke_width(2)));
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
     Ok(())
 }
 
@@ -337,6 +403,49 @@ mod tests {
                 "<polyline",
             ],
         );
+    }
+
+    #[test]
+    fn simulation_and_measurement_share_a_panel() {
+        let t_sim: Vec<f64> = (0..=600).map(|k| 0.005 * k as f64).collect();
+        let t_meas: Vec<f64> = (0..=150).map(|k| 0.02 * k as f64).collect();
+        let response = |t: &f64| 0.25 * (1.0 - (-t / 0.3).exp());
+        let sim: Vec<f64> = t_sim.iter().map(response).collect();
+        let meas: Vec<f64> = t_meas.iter().map(|t| 1.03 * response(t)).collect();
+        let lines = [
+            Line {
+                name: "Simulation",
+                t: &t_sim,
+                y: &sim,
+            },
+            Line {
+                name: "Measured",
+                t: &t_meas,
+                y: &meas,
+            },
+        ];
+        let panel = Panel {
+            label: "Yaw rate",
+            unit: "rad/s",
+            lines: &lines,
+        };
+        let path = output("compared");
+        compared_histories(&path, "Step steer 50 km/h, 21 deg", &[panel]).expect("plot");
+        assert_svg_with(&path, &["Simulation", "Measured", "Yaw rate [rad/s]"]);
+        let mismatched = [Line {
+            name: "Measured",
+            t: &t_meas,
+            y: &sim,
+        }];
+        let bad = Panel {
+            label: "Yaw rate",
+            unit: "rad/s",
+            lines: &mismatched,
+        };
+        assert!(matches!(
+            compared_histories(&path, "x", &[bad]),
+            Err(PlotError::Input { .. })
+        ));
     }
 
     #[test]
