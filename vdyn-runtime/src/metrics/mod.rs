@@ -5,6 +5,17 @@
 //! Everything here is a pure function of slices (SI units, radians, ISO 8855 signs) returning
 //! a serialisable result or a [`MetricsError`] naming the faulty signal; nothing panics on
 //! user data.
+//!
+//! | maneuver | function | result |
+//! |---|---|---|
+//! | step steer (ISO 7401) | [`step_steer`] `(t, swa, yaw_rate, ay)` | [`StepSteerMetrics`] |
+//! | ramp steer (ISO 4138) | [`ramp_steer`] `(swa, ay, yaw_rate?, speed, ratio, L)` | [`RampSteerMetrics`] |
+//! | sine sweep | [`frequency_response`] `(t, input, output, f0, f1, bins)` | [`FrequencyResponse`] |
+//! | coast-down | [`coast_down`] `(t, v, mass_eff)` | [`CoastDown`] |
+//! | replay `--compare` | [`compare`] `(t_sim, sim, t_meas, meas)` | [`Comparison`] |
+//!
+//! Each file's header states its definitions (windows, thresholds, fits) and the tests' measured
+//! accuracy.
 
 mod coast_down;
 mod compare;

@@ -380,6 +380,52 @@ mod tests {
     }
 
     #[test]
+    fn sensor_noise_moves_the_results_by_its_own_size() {
+        // Uniform noise (fixed linear congruential sequence) of ±0.1 deg on the steering-wheel
+        // angle, ±1.4 % of the steady yaw rate and ±0.3 % of the steady lateral acceleration,
+        // at 1 kHz: a measured record before the low-pass filtering ISO 7401 asks for.
+        let [t, swa, r, ay] = record(0.4, 1e-3);
+        let mut state: u64 = 2024;
+        let mut noise = |amplitude: f64| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            amplitude * (2.0 * ((state >> 11) as f64 / (1u64 << 53) as f64) - 1.0)
+        };
+        let noisy = |x: &[f64], amplitude: f64, noise: &mut dyn FnMut(f64) -> f64| {
+            x.iter().map(|v| v + noise(amplitude)).collect::<Vec<f64>>()
+        };
+        let swa_n = noisy(&swa, 0.1f64.to_radians(), &mut noise);
+        let r_n = noisy(&r, 0.002, &mut noise);
+        let ay_n = noisy(&ay, 0.01, &mut noise);
+        let clean = step_steer(&t, &swa, &r, &ay).expect("clean");
+        let m = step_steer(&t, &swa_n, &r_n, &ay_n).expect("noisy");
+        let peak = |m: &StepSteerMetrics| m.yaw_rate.peak_response_time.unwrap_or(f64::NAN);
+        println!(
+            "noise: yaw gain {:.1e} rel, yaw t90 {:.1e} s, peak time {:.1e} s, overshoot {:.1e}, \
+             ay t90 {:.1e} s",
+            m.yaw_rate.gain / clean.yaw_rate.gain - 1.0,
+            m.yaw_rate.response_time - clean.yaw_rate.response_time,
+            peak(&m) - peak(&clean),
+            m.yaw_rate.overshoot - clean.yaw_rate.overshoot,
+            m.lateral_acceleration.response_time - clean.lateral_acceleration.response_time,
+        );
+        assert!((m.yaw_rate.gain / clean.yaw_rate.gain - 1.0).abs() < 1e-3);
+        assert!((m.lateral_acceleration.gain / clean.lateral_acceleration.gain - 1.0).abs() < 1e-3);
+        assert!((m.t_swa_50 - clean.t_swa_50).abs() < 2e-3);
+        assert!((m.yaw_rate.response_time - clean.yaw_rate.response_time).abs() < 5e-3);
+        assert!(
+            (m.lateral_acceleration.response_time - clean.lateral_acceleration.response_time).abs()
+                < 5e-3
+        );
+        // Measured: gain 2.2e-4 relative, yaw t90 0.3 ms, ay t90 1.1 ms. The maximum of a
+        // noisy flat peak is biased up by up to the noise amplitude (overshoot +0.012) and its
+        // time scatters over the flat top (18 ms): filter measured data first.
+        assert!((m.yaw_rate.overshoot - clean.yaw_rate.overshoot).abs() < 0.02);
+        assert!((peak(&m) - peak(&clean)).abs() < 0.06);
+    }
+
+    #[test]
     fn left_and_right_steps_are_symmetric() {
         let [t, swa, r, ay] = record(0.4, 2e-3);
         let left = step_steer(&t, &swa, &r, &ay).expect("left");
