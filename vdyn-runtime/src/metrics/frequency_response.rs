@@ -414,6 +414,50 @@ mod tests {
     }
 
     #[test]
+    fn output_noise_lowers_the_coherence_not_the_gain() {
+        // H1 is unbiased by noise on the output: uniform noise of ±0.1 (the response amplitude
+        // is 0.3 at low frequency, 0.14 at 4 Hz) lowers the coherence γ², and the gain moves by
+        // a random error of the size the coherence predicts, √((1 − γ²) / (2 γ² n_d)) (Bendat &
+        // Piersol, Random Data: normalised random error of a gain estimate); a sweep passes each frequency in about one segment, n_d ≈ 1.
+        // Checked: within 3 of those standard errors at every bin.
+        let (gain, tau) = (0.3, 0.08);
+        let [t, u, y] = chirp_response(
+            DMatrix::from_element(1, 1, -1.0 / tau),
+            &[1.0 / tau],
+            &[gain],
+        );
+        let mut state: u64 = 7;
+        let noisy: Vec<f64> = y
+            .iter()
+            .map(|v| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                v + 0.2 * ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+            })
+            .collect();
+        let clean = frequency_response(&t, &u, &y, 0.1, 4.0, 20).expect("clean");
+        let r = frequency_response(&t, &u, &noisy, 0.1, 4.0, 20).expect("noisy");
+        let mut worst: f64 = 0.0;
+        for k in 0..20 {
+            let change = (r.gain[k] / clean.gain[k] - 1.0).abs();
+            let gamma2 = r.coherence[k];
+            let random_error = ((1.0 - gamma2) / (2.0 * gamma2)).sqrt();
+            worst = worst.max(change / random_error);
+            assert!(
+                change < 3.0 * random_error,
+                "{} Hz: {change} vs {random_error}",
+                r.frequency[k]
+            );
+        }
+        let lowest = r.coherence.iter().copied().fold(1.0, f64::min);
+        println!(
+            "noise: worst gain change {worst:.2} standard errors, lowest coherence {lowest:.3}"
+        );
+        assert!(lowest < 0.95 && r.coherence[0] > lowest);
+    }
+
+    #[test]
     fn phase_is_unwrapped_through_minus_180() {
         // Three first-order lags in series: the phase passes −180° near 2.2 Hz.
         let tau = 0.125;
