@@ -418,7 +418,8 @@ mod tests {
         // H1 is unbiased by noise on the output: uniform noise of ±0.1 (the response amplitude
         // is 0.3 at low frequency, 0.14 at 4 Hz) lowers the coherence γ², and the gain moves by
         // a random error of the size the coherence predicts, √((1 − γ²) / (2 γ² n_d)) (Bendat &
-        // Piersol, Random Data: normalised random error of a gain estimate); a sweep passes each frequency in about one segment, n_d ≈ 1.
+        // Piersol, Random Data: normalised random error of a gain estimate); a sweep passes
+        // each frequency in about one segment, n_d ≈ 1.
         // Checked: within 3 of those standard errors at every bin.
         let (gain, tau) = (0.3, 0.08);
         let [t, u, y] = chirp_response(
