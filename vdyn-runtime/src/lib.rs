@@ -16,6 +16,7 @@ pub mod kinematics;
 pub mod linear_solve;
 pub mod mass_matrix;
 pub mod math;
+pub mod metrics;
 pub mod model;
 pub mod replay;
 pub mod road;
