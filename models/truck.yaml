@@ -31,6 +31,10 @@ inputs:
   - {name: steering_wheel_angle, unit: rad}   # positive = steer left (ISO 8855)
   - {name: drive_torque_rl, unit: N m}        # rear-wheel drive: torque at each rear hub
   - {name: drive_torque_rr, unit: N m}
+  - {name: brake_torque_fl, unit: N m}        # signed hub torque, negative brakes forward rolling
+  - {name: brake_torque_fr, unit: N m}
+  - {name: brake_torque_rl, unit: N m}
+  - {name: brake_torque_rr, unit: N m}
 
 bodies:
   # Sprung mass = 3267 kg test mass (Table 1) - 432 kg unsprung (2 x 65 front, 302 rear).
@@ -164,10 +168,28 @@ forces:
   - {name: damper_roll_ra, type: coordinate_damper, coordinate: alpha_ra, motion_ratio: 0.5225,
      force: {table: tables/truck_rear_damper_roll.csv}}
 
-  # --- Tyres: added with the tyre issue (195/75 R16 C, unloaded radius 0.349 m, vertical
-  # stiffness 320 kN/m to keep the design ride height). They go here: tyre_fl and tyre_fr on
-  # wheel_fl / wheel_fr, and two tyre elements on each rear dual wheel (wheel_rl, wheel_rr)
-  # at offsets [0, ±0.1175, 0] (DESIGN §6: "Dual tyres: two tyre elements on one wheel").
+  # --- Tyres: 195/75 R16 C, Magic Formula 6.1 (models/tyres/truck_195_75R16C.tir, derived by
+  # models/tools/make_truck_tir.py: unloaded radius 0.349 m, 320 kN/m, cornering stiffness
+  # 1791 N/deg at the front static load, rolling resistance 0.009; Table 1). The file is a
+  # left tyre; right tyres are its mirror image. Rear duals: two tyre elements on each dual
+  # wheel, 235 mm apart (DESIGN §6).
+  - {name: tyre_fl, type: tyre, wheel: wheel_fl, tir: tyres/truck_195_75R16C.tir, side: left}
+  - {name: tyre_fr, type: tyre, wheel: wheel_fr, tir: tyres/truck_195_75R16C.tir, side: right}
+  - {name: tyre_rl_outer, type: tyre, wheel: wheel_rl, tir: tyres/truck_195_75R16C.tir,
+     offset: [0, 0.1175, 0], side: left}
+  - {name: tyre_rl_inner, type: tyre, wheel: wheel_rl, tir: tyres/truck_195_75R16C.tir,
+     offset: [0, -0.1175, 0], side: left}
+  - {name: tyre_rr_inner, type: tyre, wheel: wheel_rr, tir: tyres/truck_195_75R16C.tir,
+     offset: [0, 0.1175, 0], side: right}
+  - {name: tyre_rr_outer, type: tyre, wheel: wheel_rr, tir: tyres/truck_195_75R16C.tir,
+     offset: [0, -0.1175, 0], side: right}
+
+  # --- Brakes: a signed hub torque per wheel from the caller (a brake model outside decides
+  # it; negative slows a forward-rolling wheel).
+  - {name: brake_fl, type: wheel_torque, wheel: wheel_fl, input: brake_torque_fl}
+  - {name: brake_fr, type: wheel_torque, wheel: wheel_fr, input: brake_torque_fr}
+  - {name: brake_rl, type: wheel_torque, wheel: wheel_rl, input: brake_torque_rl}
+  - {name: brake_rr, type: wheel_torque, wheel: wheel_rr, input: brake_torque_rr}
 
   # --- Drive: rear-wheel drive, torque at each rear hub from the caller (powertrain outside).
   - {name: drive_rl, type: wheel_torque, wheel: wheel_rl, input: drive_torque_rl}

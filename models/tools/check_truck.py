@@ -42,7 +42,7 @@ FORCE_KEYS = {
     "point_spring_damper": {"name", "type", "a", "b", "stiffness", "damping", "free_length"},
     "wheel_torque": {"name", "type", "wheel", "input"},
     "aero": {"name", "type", "body", "point", "cd", "area", "air_density"},
-    "tyre": {"name", "type", "wheel", "tir", "offset"},
+    "tyre": {"name", "type", "wheel", "tir", "offset", "side", "contact", "use_mode"},
 }
 MACRO_OUTPUTS = ["x", "y", "z", "ax", "ay", "az"]
 MAX_ROWS = 1000

@@ -115,6 +115,6 @@ fn defaults_apply() {
     assert_eq!(m.integrator.dt, 0.001);
     assert_eq!(m.integrator.max_iterations, 4);
     assert_eq!(m.integrator.tolerance, 1e-9);
-    assert_eq!(m.road, vdyn_runtime::model::RoadSpec::Flat { mu: 1.0 });
+    assert_eq!(m.road, vdyn_runtime::model::RoadSpec::flat(1.0));
     assert!(m.inputs.is_empty() && m.signals.is_empty() && m.forces.is_empty());
 }

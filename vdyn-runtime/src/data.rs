@@ -6,9 +6,15 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
-use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use crate::model::{
+    ContactMethod, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS,
+};
+use crate::road::{build, Road, TriangleBuffer};
 use crate::signal::InputSample;
 use crate::table::Table;
+use crate::tyre::{MagicFormula, TyreParams};
+use crate::tyre_force::{file_side, spin_axis, TyreContactOutput, TyreSlot};
+use std::sync::Arc;
 
 /// 6 × `MAX_JOINT_DOFS` columns of body-coordinate velocities per unit joint rate (`b`, `ḃ`);
 /// only the joint's first `n` columns are used.
@@ -170,7 +176,45 @@ pub struct Data {
     /// Workspace for a length's partials `s_q` (nq).
     pub(crate) length_partials: DVector<f64>,
     pub(crate) newton: NewtonWork,
+    /// The tyre elements' Magic Formulas and last outputs, in force-element order.
+    pub tyres: Vec<TyreSlot>,
+    /// `tyre_of_force[i]`: the index in `tyres` of force element `i`, if it is a tyre.
+    pub(crate) tyre_of_force: Vec<Option<usize>>,
+    /// The road, built once from `Model::road`.
+    pub(crate) road: RoadSurface,
+    /// Triangles of the enveloping contact's box query (preallocated).
+    pub(crate) triangles: TriangleBuffer,
+    pub(crate) tyre_work: TyreWork,
 }
+
+/// The road surface the model drives on, shared by clones of the workspace.
+#[derive(Clone)]
+pub struct RoadSurface(pub Arc<dyn Road>);
+
+impl RoadSurface {
+    pub fn as_ref(&self) -> &dyn Road {
+        self.0.as_ref()
+    }
+}
+
+impl std::fmt::Debug for RoadSurface {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("RoadSurface")
+    }
+}
+
+/// Workspace of the tyre element: the coordinates on the wheel's path and the contact point's
+/// Jacobian projected on the contact axes.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct TyreWork {
+    pub coordinates: Vec<usize>,
+    pub normal: Vec<f64>,
+    pub longitudinal: Vec<f64>,
+    pub lateral: Vec<f64>,
+}
+
+/// Capacity of the enveloping contact's triangle buffer.
+pub const TRIANGLE_CAPACITY: usize = 16384;
 
 impl Data {
     /// Allocates the workspace of `model` and checks what `Model::new` does not: table shapes,
@@ -178,6 +222,23 @@ impl Data {
     pub fn new(model: &Model) -> Result<Data, SolverError> {
         validate(model)?;
         let nq = model.nq();
+        let road = build(&model.road).map_err(|e| invalid(format!("road: {e}")))?;
+        let mut tyres = Vec::new();
+        let mut tyre_of_force = vec![None; model.forces.len()];
+        for (i, force) in model.forces.iter().enumerate() {
+            if let ForceKind::Tyre(t) = &force.kind {
+                let params = TyreParams::from_file(&t.tir)
+                    .map_err(|e| invalid(format!("tyre `{}`: {e}", force.name)))?;
+                tyre_of_force[i] = Some(tyres.len());
+                let mirror = file_side(&params) != t.side;
+                tyres.push(TyreSlot {
+                    force: i,
+                    mirror,
+                    tyre: MagicFormula::new(params),
+                    output: TyreContactOutput::default(),
+                });
+            }
+        }
         Ok(Data {
             t: 0.0,
             bodies: vec![BodyState::new(); model.bodies.len()],
@@ -192,6 +253,16 @@ impl Data {
             point_jacobian_b: DMatrix::zeros(3, nq),
             length_partials: DVector::zeros(nq),
             newton: NewtonWork::new(nq),
+            tyres,
+            tyre_of_force,
+            road: RoadSurface(Arc::from(road)),
+            triangles: TriangleBuffer::with_capacity(TRIANGLE_CAPACITY),
+            tyre_work: TyreWork {
+                coordinates: Vec::with_capacity(nq),
+                normal: vec![0.0; nq],
+                longitudinal: vec![0.0; nq],
+                lateral: vec![0.0; nq],
+            },
         })
     }
 
@@ -325,10 +396,27 @@ fn validate(model: &Model) -> Result<(), SolverError> {
                 }
             }
             ForceKind::Aero { body, .. } => check_body(Some(*body), &what)?,
-            ForceKind::Tyre(_) => {
-                return Err(SolverError::Unsupported(
-                    "tyre elements come with the tyre issue",
-                ))
+            ForceKind::Tyre(t) => {
+                if t.wheel >= model.bodies.len() {
+                    return Err(invalid(format!(
+                        "{what}: body index {} out of range",
+                        t.wheel
+                    )));
+                }
+                match model.joints.get(t.spin_joint) {
+                    Some(j) if j.child == t.wheel && spin_axis(model, t).is_some() => {}
+                    _ => {
+                        return Err(invalid(format!(
+                            "{what}: joint {} is not the revolute spin joint of its wheel",
+                            t.spin_joint
+                        )))
+                    }
+                }
+                if t.contact == ContactMethod::Enveloping {
+                    return Err(SolverError::Unsupported(
+                        "enveloping tyre contact is not implemented yet",
+                    ));
+                }
             }
         }
     }

@@ -92,11 +92,7 @@ pub fn add_force_element(
             area,
             air_density,
         } => aero(model, data, *body, point, 0.5 * air_density * cd * area),
-        ForceKind::Tyre(_) => {
-            return Err(SolverError::Unsupported(
-                "tyre elements come with the tyre issue",
-            ))
-        }
+        ForceKind::Tyre(t) => crate::tyre_force::add_tyre_element(model, data, index, t, qd)?,
     }
     Ok(())
 }

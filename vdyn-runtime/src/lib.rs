@@ -5,6 +5,7 @@
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
 //! [`settle::settle`] (static equilibrium).
 
+pub mod contact;
 pub mod data;
 pub mod energy;
 pub mod error;
@@ -23,6 +24,7 @@ pub mod settle;
 pub mod signal;
 pub mod table;
 pub mod tyre;
+pub mod tyre_force;
 
 pub use data::Data;
 pub use error::SolverError;

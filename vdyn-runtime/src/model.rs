@@ -11,7 +11,9 @@
 use nalgebra::{Matrix3, Vector3};
 use std::path::PathBuf;
 
+use crate::road::RoadConfig;
 use crate::table::Table;
+use crate::tyre::UseMode;
 
 /// Index of a body in [`Model::bodies`].
 pub type BodyId = usize;
@@ -194,19 +196,39 @@ pub struct TyreElement {
     pub tir: PathBuf,
     /// Offset of the tyre's centre from the wheel frame origin, wheel frame (dual tyres).
     pub offset: Vector3<f64>,
+    /// Which side of the vehicle the tyre is mounted on: a right tyre is the mirror image of
+    /// the property file's (ADAMS `TYRESIDE`), so a symmetric vehicle has symmetric tyres.
+    pub side: TyreSide,
+    /// How the contact point, normal and penetration are found (DESIGN §6).
+    pub contact: ContactMethod,
+    /// The Magic Formula use mode (MFeval's 3-digit code, `tyre::UseMode`).
+    pub use_mode: UseMode,
 }
 
-/// Which road the model drives on (DESIGN §6); built into a road surface by `road`.
-#[derive(Debug, Clone, PartialEq)]
-pub enum RoadSpec {
-    Flat { mu: f64 },
+/// The side a tyre is mounted on. The `.tir` describes a left tyre; a right tyre evaluates the
+/// Magic Formula at (−α, −γ, −φ_t) and flips Fy, Mx, Mz (a mirror image in the x-z plane).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TyreSide {
+    #[default]
+    Left,
+    Right,
 }
 
-impl Default for RoadSpec {
-    fn default() -> Self {
-        RoadSpec::Flat { mu: 1.0 }
-    }
+/// Contact model of a tyre element (seed §II-C, DESIGN §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ContactMethod {
+    /// The road under the wheel centre, its plane and normal there.
+    #[default]
+    SinglePoint,
+    /// Schmeitz's ellipse-profiled sample points of the tyre projected on the road's
+    /// triangles; a least-squares plane gives contact point, normal and penetration.
+    Enveloping,
 }
+
+/// Which road the model drives on (DESIGN §6): the road module's description, built into a
+/// road surface by [`crate::road::build`]. File paths in it are as given (the front end makes
+/// them relative to the model file).
+pub type RoadSpec = RoadConfig;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegratorSettings {

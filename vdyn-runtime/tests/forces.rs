@@ -7,8 +7,9 @@ use common::{
     central_jacobian, floating_tree, quarter_car_bodies, relative_error, table_1d, v3, Rng,
 };
 use vdyn_runtime::kinematics::{forward_positions, BodyPose};
-use vdyn_runtime::model::{ForceKind, Law, Model, TyreElement};
+use vdyn_runtime::model::{ContactMethod, ForceKind, Law, Model, TyreElement, TyreSide};
 use vdyn_runtime::nalgebra::DMatrix;
+use vdyn_runtime::tyre::UseMode;
 use vdyn_runtime::{evaluate_force_element, Data, InputSample, SolverError};
 
 struct Element<'a> {
@@ -281,7 +282,7 @@ fn wheel_torque_reaches_only_the_spin_coordinate() {
 }
 
 #[test]
-fn tyre_elements_are_rejected_not_ignored() {
+fn tyre_element_with_a_missing_property_file_is_an_error() {
     let mut b = floating_tree();
     b.force(
         "tyre",
@@ -290,11 +291,16 @@ fn tyre_elements_are_rejected_not_ignored() {
             spin_joint: 3,
             tir: "tyre.tir".into(),
             offset: v3(0.0, 0.0, 0.0),
+            side: TyreSide::Left,
+            contact: ContactMethod::SinglePoint,
+            use_mode: UseMode::DEFAULT,
         }),
     );
     let model = b.build();
-    assert!(matches!(
-        Data::new(&model),
-        Err(SolverError::Unsupported(_))
-    ));
+    match Data::new(&model) {
+        Err(SolverError::InvalidModel(message)) => {
+            assert!(message.contains("tyre.tir"), "{message}")
+        }
+        other => panic!("expected an invalid-model error, got {other:?}"),
+    }
 }

@@ -7,11 +7,12 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use vdyn_runtime::model::{
-    Body, BodyId, BodyPoint, CoordinateId, Force, ForceKind, Input, InputId, IntegratorSettings,
-    Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec, Signal, SignalId, SignalMap,
-    TyreElement, MACRO_TABLE_OUTPUTS,
+    Body, BodyId, BodyPoint, ContactMethod, CoordinateId, Force, ForceKind, Input, InputId,
+    IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec, Signal,
+    SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
 };
 use vdyn_runtime::table::Table;
+use vdyn_runtime::tyre::UseMode;
 
 use super::error::{ModelFileError, Place};
 use super::inertia::{check_inertia, inertia_tensor, InertiaDefect};
@@ -761,6 +762,9 @@ impl ForceFile {
         at(&mut keys, "air_density", &self.air_density);
         at(&mut keys, "tir", &self.tir);
         at(&mut keys, "offset", &self.offset);
+        at(&mut keys, "side", &self.side);
+        at(&mut keys, "contact", &self.contact);
+        at(&mut keys, "use_mode", &self.use_mode);
         keys
     }
 }
@@ -1029,7 +1033,7 @@ fn force(
             }
         }
         "tyre" => {
-            allow(&["wheel", "tir", "offset"])?;
+            allow(&["wheel", "tir", "offset", "side", "contact", "use_mode"])?;
             let wheel =
                 builder.required(&file.wheel, "wheel", spanned.referenced, &path, &owner)?;
             let tir = builder.required(&file.tir, "tir", spanned.referenced, &path, &owner)?;
@@ -1051,6 +1055,42 @@ fn force(
                 spin_joint: joint,
                 tir: tir_path,
                 offset: builder.vec3_or_zero(&file.offset, &key("offset"), &owner)?,
+                side: match &file.side {
+                    None => TyreSide::Left,
+                    Some(side) => match side.value.as_str() {
+                        "left" => TyreSide::Left,
+                        "right" => TyreSide::Right,
+                        other => {
+                            return Err(builder.error(
+                                side.referenced,
+                                key("side"),
+                                format!("{owner}: unknown tyre side `{other}` (known: left, right)"),
+                            ))
+                        }
+                    },
+                },
+                contact: match &file.contact {
+                    None => ContactMethod::SinglePoint,
+                    Some(contact) => match contact.value.as_str() {
+                        "single_point" => ContactMethod::SinglePoint,
+                        "enveloping" => ContactMethod::Enveloping,
+                        other => {
+                            return Err(builder.error(
+                                contact.referenced,
+                                key("contact"),
+                                format!(
+                                    "{owner}: unknown contact method `{other}` (known: single_point, enveloping)"
+                                ),
+                            ))
+                        }
+                    },
+                },
+                use_mode: match &file.use_mode {
+                    None => TYRE_USE_MODE,
+                    Some(code) => UseMode::from_code(code.value).map_err(|e| {
+                        builder.error(code.referenced, key("use_mode"), format!("{owner}: {e}"))
+                    })?,
+                },
             })
         }
         other => {
@@ -1067,18 +1107,24 @@ fn force(
     })
 }
 
+/// The tyre element's default use mode, 211: limit checks off (the element does its own
+/// low-speed treatment), TNO alpha*, no turn slip.
+const TYRE_USE_MODE: UseMode = UseMode {
+    limit_checks: false,
+    alpha_star: false,
+    turn_slip: false,
+};
+
 fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec> {
     let Some(spanned) = file else {
         return Ok(RoadSpec::default());
     };
     let road = &spanned.value;
     match road.kind.value.as_str() {
-        "flat" => Ok(RoadSpec::Flat {
-            mu: match &road.mu {
-                Some(mu) => builder.positive(mu, "road.mu", "road")?,
-                None => 1.0,
-            },
-        }),
+        "flat" => Ok(RoadSpec::flat(match &road.mu {
+            Some(mu) => builder.positive(mu, "road.mu", "road")?,
+            None => 1.0,
+        })),
         other => Err(builder.error(
             road.kind.referenced,
             "road.type",

@@ -22,7 +22,10 @@
 //!   {`coordinate`, `motion_ratio?` 1, `damping` or `force: {table}` (velocity, force)};
 //!   point_spring_damper {`a`, `b`: {`body` (or ground), `point`}, `stiffness`, `damping?` 0,
 //!   `free_length`}; wheel_torque {`wheel`, `input`}; aero {`body`, `point`, `cd`, `area`,
-//!   `air_density?` 1.206}; tyre {`wheel`, `tir`, `offset?` [0, 0, 0]}.
+//!   `air_density?` 1.206}; tyre {`wheel`, `tir`, `offset?` [0, 0, 0],
+//!   `side?` left (left | right: a right tyre is the mirror image of the file's), `contact?`
+//!   single_point (single_point | enveloping), `use_mode?` 211 (MFeval's 3-digit code; the
+//!   element's own low-speed treatment wants the limit checks off, DESIGN §6)}.
 //! - road: `type` (flat), `mu?` 1.
 //!
 //! Names are identifiers (letters, digits, `_`); `ground` is reserved. Paths are relative to
@@ -139,6 +142,9 @@ pub struct ForceFile {
     pub air_density: Option<Spanned<f64>>,
     pub tir: Option<Spanned<String>>,
     pub offset: Option<Vec3>,
+    pub side: Option<Spanned<String>>,
+    pub contact: Option<Spanned<String>>,
+    pub use_mode: Option<Spanned<i64>>,
 }
 
 /// Every key of every road type (only `flat` so far; `mesh` and the procedural roads add

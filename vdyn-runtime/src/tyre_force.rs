@@ -1,0 +1,275 @@
+//! The tyre force element (DESIGN §3 tyre bullet, §6; seed §II-C): contact frame and point on
+//! the road, slips from the wheel's motion, Magic Formula forces and moments, applied at the
+//! contact point on the wheel body, with their tangent contributions.
+//!
+//! Slips (ISO-W, steady state): `κ = −V_sx / V̂`, `tan α = V_sy / V̂`, where `V_s` is the
+//! velocity of the wheel's material point at the contact point (spin included) and
+//! `V̂ = smooth_speed(V_x)` replaces `|V_x|` of the wheel centre: `|V_x|` above `2 v_low`,
+//! `v_low + V_x²/(4 v_low)` below (C¹, `v_low` = VXLOW of the `.tir`). So at standstill the
+//! slip forces are viscous in the slip velocities (no division by zero, no chattering), and
+//! the Magic Formula is evaluated at the positive speed `V̂`; reversing comes from the slip
+//! signs, and the rolling resistance moment is faded by `V_x / V̂` (zero at standstill, odd in
+//! `V_x`). The element evaluates the Magic Formula without its own low-speed reduction (the
+//! use mode's limit checks off by default, `UseMode` 211): that reduction would remove the
+//! slip damping that holds a vehicle at rest.
+//!
+//! Normal load from the penetration (`vertical_force`, Fx and Fy influence on the vertical
+//! stiffness left out), `ρ̇ = −n·v_P`.
+//!
+//! Generalised forces: `Q_k += J_k·F + W_k·M` with `J_k = s_k + w_k × r_P` (the contact
+//! point's velocity per unit `q̇_k`) and `W_k = w_k` the wheel's angular velocity per unit
+//! `q̇_k`; exact for the force and moment computed. Tangents (approximate, DESIGN §3):
+//! `K += k_z (n·J)(n·J)ᵀ`, `C += c_z (n·J)(n·J)ᵀ + (∂Fx/∂κ / V̂)(x·J)(x·J)ᵀ
+//! − (∂Fy/∂α cos²α / V̂)(y·J)(y·J)ᵀ`.
+
+use nalgebra::Vector3;
+
+use crate::contact::{contact_frame, single_point_plane, ContactFrame};
+use crate::data::Data;
+use crate::error::SolverError;
+use crate::model::{ContactMethod, JointKind, Model, TyreElement, TyreSide};
+use crate::tyre::{MagicFormula, TyreInput, UseMode};
+
+/// What the element computed at the last evaluation (all global, SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TyreContactOutput {
+    pub in_contact: bool,
+    pub contact_point: Vector3<f64>,
+    pub normal: Vector3<f64>,
+    /// Penetration ρ (m).
+    pub penetration: f64,
+    /// Forward speed of the wheel centre V_x and the slip velocities (m/s).
+    pub vx: f64,
+    pub vsx: f64,
+    pub vsy: f64,
+    pub kappa: f64,
+    pub alpha: f64,
+    pub gamma: f64,
+    /// Forces and moments in the contact frame (ISO-W), as applied to the wheel.
+    pub fx: f64,
+    pub fy: f64,
+    pub fz: f64,
+    pub mx: f64,
+    pub my: f64,
+    pub mz: f64,
+}
+
+/// A tyre element's run-time part: its Magic Formula, and its last output.
+#[derive(Debug, Clone)]
+pub struct TyreSlot {
+    /// Index of the element in `Model::forces`.
+    pub force: usize,
+    pub tyre: MagicFormula,
+    /// The element's side differs from the file's `TYRESIDE` (absent: left): evaluate the
+    /// mirror image.
+    pub mirror: bool,
+    pub output: TyreContactOutput,
+}
+
+/// The side a property file describes: its `TYRESIDE` (`LEFT`/`RIGHT`, any case; absent or
+/// other text: left).
+pub fn file_side(params: &crate::tyre::TyreParams) -> TyreSide {
+    let side = params
+        .text
+        .iter()
+        .find(|(k, _)| k.eq_ignore_ascii_case("TYRESIDE"))
+        .map(|(_, v)| {
+            v.trim_matches(|c| c == '\'' || c == ' ')
+                .to_ascii_uppercase()
+        });
+    match side.as_deref() {
+        Some("RIGHT") => TyreSide::Right,
+        _ => TyreSide::Left,
+    }
+}
+
+/// `|v|` made smooth and positive: `|v|` for `|v| ≥ 2 v_low`, `v_low + v²/(4 v_low)` below
+/// (value and slope continuous at `2 v_low`).
+pub fn smooth_speed(v: f64, v_low: f64) -> f64 {
+    if v.abs() >= 2.0 * v_low {
+        v.abs()
+    } else {
+        v_low + v * v / (4.0 * v_low)
+    }
+}
+
+/// The spin axis of a revolute joint in its parent's frame.
+pub(crate) fn spin_axis(model: &Model, element: &TyreElement) -> Option<Vector3<f64>> {
+    match &model.joints.get(element.spin_joint)?.kind {
+        JointKind::Revolute { axis, .. } => Some(*axis),
+        _ => None,
+    }
+}
+
+/// Adds tyre element `slot` (force `index`) to `data.forces`, `data.stiffness`,
+/// `data.damping`; needs a forward pass at `q̇`.
+pub(crate) fn add_tyre_element(
+    model: &Model,
+    data: &mut Data,
+    index: usize,
+    element: &TyreElement,
+    qd: &[f64],
+) -> Result<(), SolverError> {
+    let Some(slot) = data.tyre_of_force.get(index).copied().flatten() else {
+        return Err(SolverError::InvalidModel(format!(
+            "force element {index}: no tyre workspace (Data built for another model)"
+        )));
+    };
+    let axis_local = spin_axis(model, element).ok_or_else(|| {
+        SolverError::InvalidModel(format!(
+            "tyre `{}`: its spin joint is not revolute",
+            model.forces[index].name
+        ))
+    })?;
+    let wheel = &data.bodies[element.wheel];
+    let axis = wheel.rotation * axis_local;
+    let centre = wheel.point_position(&element.offset);
+    let tyre = &data.tyres[slot].tyre;
+    let r0 = tyre.params.dimension.unloaded_radius;
+    let plane = match element.contact {
+        ContactMethod::SinglePoint => single_point_plane(data.road.as_ref(), &centre, &axis, r0),
+        ContactMethod::Enveloping => {
+            return Err(SolverError::Unsupported(
+                "enveloping tyre contact is not implemented yet",
+            ))
+        }
+    };
+    let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
+    let Some(frame) = frame.filter(|f| f.penetration > 0.0) else {
+        data.tyres[slot].output = TyreContactOutput::default();
+        return Ok(());
+    };
+    let spin_rate = qd[model.joints[element.spin_joint].first_coordinate];
+    let (out, tangents) = tyre_forces(
+        &data.tyres[slot].tyre,
+        element.use_mode,
+        data.tyres[slot].mirror,
+        &frame,
+        wheel.velocity_at(&centre),
+        wheel.velocity_at(&frame.point),
+        wheel.angular_velocity(),
+        &axis,
+        spin_rate,
+    );
+    if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]
+        .iter()
+        .all(|x| x.is_finite())
+    {
+        return Err(SolverError::NonFinite {
+            what: format!("force of tyre `{}`", model.forces[index].name),
+            t: data.t,
+            iteration: None,
+        });
+    }
+    data.tyres[slot].output = out;
+    let force = frame.x * out.fx + frame.y * out.fy + frame.normal * out.fz;
+    let moment = frame.x * out.mx + frame.y * out.my + frame.normal * out.mz;
+    // Q, and the contact point's Jacobian projected on the contact axes, over the wheel's path.
+    let work = &mut data.tyre_work;
+    work.coordinates.clear();
+    let mut current = Some(element.wheel);
+    while let Some(b) = current {
+        let j = model.parent_joint[b];
+        let joint = &model.joints[j];
+        let columns = &data.joints[j].b;
+        for (k, c) in joint.coordinates().enumerate() {
+            let s = columns.fixed_view::<3, 1>(0, k);
+            let w = columns.fixed_view::<3, 1>(3, k).into_owned();
+            let v = s + w.cross(&frame.point);
+            data.forces[c] += v.dot(&force) + w.dot(&moment);
+            work.coordinates.push(c);
+            work.normal[c] = v.dot(&frame.normal);
+            work.longitudinal[c] = v.dot(&frame.x);
+            work.lateral[c] = v.dot(&frame.y);
+        }
+        current = joint.parent;
+    }
+    for &i in &work.coordinates {
+        for &j in &work.coordinates {
+            let nn = work.normal[i] * work.normal[j];
+            data.stiffness[(i, j)] += tangents.kz * nn;
+            data.damping[(i, j)] += tangents.cz * nn
+                + tangents.cx * work.longitudinal[i] * work.longitudinal[j]
+                + tangents.cy * work.lateral[i] * work.lateral[j];
+        }
+    }
+    Ok(())
+}
+
+/// Tangent coefficients of the element (see the module comment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TyreTangents {
+    pub kz: f64,
+    pub cz: f64,
+    pub cx: f64,
+    pub cy: f64,
+}
+
+/// Slips, then the Magic Formula's forces and moments in the contact frame.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn tyre_forces(
+    tyre: &MagicFormula,
+    mode: UseMode,
+    mirrored: bool,
+    frame: &ContactFrame,
+    centre_velocity: Vector3<f64>,
+    contact_velocity: Vector3<f64>,
+    wheel_angular_velocity: Vector3<f64>,
+    axis: &Vector3<f64>,
+    spin_rate: f64,
+) -> (TyreContactOutput, TyreTangents) {
+    let p = &tyre.params;
+    let v_low = p.model.vxlow.max(1e-3);
+    let vx = centre_velocity.dot(&frame.x);
+    let vsx = contact_velocity.dot(&frame.x);
+    let vsy = contact_velocity.dot(&frame.y);
+    let speed = smooth_speed(vx, v_low);
+    let kappa = -vsx / speed;
+    let alpha = (vsy / speed).atan();
+    let gamma = frame.gamma;
+    // Turn slip φ_t = −(ψ̇ − Ω sin γ)/V̂ with ψ̇ the carrier's yaw rate about the normal.
+    let yaw_rate = wheel_angular_velocity.dot(&frame.normal) - spin_rate * axis.dot(&frame.normal);
+    let phit = -(yaw_rate - spin_rate * gamma.sin()) / speed;
+    let rho_dot = -contact_velocity.dot(&frame.normal);
+    let vertical = tyre.vertical_force(frame.penetration, rho_dot, spin_rate, gamma, 0.0, 0.0, 0.0);
+    let mirror = if mirrored { -1.0 } else { 1.0 };
+    let input = TyreInput {
+        fz: vertical.fz,
+        kappa,
+        alpha: mirror * alpha,
+        gamma: mirror * gamma,
+        phit: mirror * phit,
+        vx: speed,
+        p: 0.0,
+        omega: Some(spin_rate),
+    };
+    let mf = tyre.steady_state(&input, mode);
+    let out = TyreContactOutput {
+        in_contact: true,
+        contact_point: frame.point,
+        normal: frame.normal,
+        penetration: frame.penetration,
+        vx,
+        vsx,
+        vsy,
+        kappa,
+        alpha,
+        gamma,
+        fx: mf.fx,
+        fy: mirror * mf.fy,
+        fz: vertical.fz,
+        mx: mirror * mf.mx,
+        // evaluated at V̂ > 0: fade and sign by V_x / V̂
+        my: mf.my * vx / speed,
+        mz: mirror * mf.mz,
+    };
+    let cos_alpha = alpha.cos();
+    let tangents = TyreTangents {
+        kz: vertical.dfz_drho,
+        cz: vertical.dfz_drho_dot,
+        cx: mf.dfx_dkappa / speed,
+        // dFy/dα of the mirrored tyre equals the file's at (−α, −γ)
+        cy: -mf.dfy_dalpha * cos_alpha * cos_alpha / speed,
+    };
+    (out, tangents)
+}
