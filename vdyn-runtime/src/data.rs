@@ -6,10 +6,8 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
-use crate::model::{
-    ContactMethod, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS,
-};
-use crate::road::{build, Road, TriangleBuffer};
+use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use crate::road::{build, Road};
 use crate::signal::InputSample;
 use crate::table::Table;
 use crate::tyre::{MagicFormula, TyreParams};
@@ -182,8 +180,6 @@ pub struct Data {
     pub(crate) tyre_of_force: Vec<Option<usize>>,
     /// The road, built once from `Model::road`.
     pub(crate) road: RoadSurface,
-    /// Triangles of the enveloping contact's box query (preallocated).
-    pub(crate) triangles: TriangleBuffer,
     pub(crate) tyre_work: TyreWork,
 }
 
@@ -212,9 +208,6 @@ pub(crate) struct TyreWork {
     pub longitudinal: Vec<f64>,
     pub lateral: Vec<f64>,
 }
-
-/// Capacity of the enveloping contact's triangle buffer.
-pub const TRIANGLE_CAPACITY: usize = 16384;
 
 impl Data {
     /// Allocates the workspace of `model` and checks what `Model::new` does not: table shapes,
@@ -256,7 +249,6 @@ impl Data {
             tyres,
             tyre_of_force,
             road: RoadSurface(Arc::from(road)),
-            triangles: TriangleBuffer::with_capacity(TRIANGLE_CAPACITY),
             tyre_work: TyreWork {
                 coordinates: Vec::with_capacity(nq),
                 normal: vec![0.0; nq],
@@ -411,11 +403,6 @@ fn validate(model: &Model) -> Result<(), SolverError> {
                             t.spin_joint
                         )))
                     }
-                }
-                if t.contact == ContactMethod::Enveloping {
-                    return Err(SolverError::Unsupported(
-                        "enveloping tyre contact is not implemented yet",
-                    ));
                 }
             }
         }

@@ -8,6 +8,7 @@
 pub mod contact;
 pub mod data;
 pub mod energy;
+pub mod enveloping;
 pub mod error;
 pub mod evaluate;
 pub mod forces;

@@ -26,6 +26,7 @@ use nalgebra::Vector3;
 
 use crate::contact::{contact_frame, single_point_plane, ContactFrame};
 use crate::data::Data;
+use crate::enveloping::enveloping_plane;
 use crate::error::SolverError;
 use crate::model::{ContactMethod, JointKind, Model, TyreElement, TyreSide};
 use crate::tyre::{MagicFormula, TyreInput, UseMode};
@@ -129,9 +130,7 @@ pub(crate) fn add_tyre_element(
     let plane = match element.contact {
         ContactMethod::SinglePoint => single_point_plane(data.road.as_ref(), &centre, &axis, r0),
         ContactMethod::Enveloping => {
-            return Err(SolverError::Unsupported(
-                "enveloping tyre contact is not implemented yet",
-            ))
+            enveloping_plane(data.road.as_ref(), &centre, &axis, &tyre.params)
         }
     };
     let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));

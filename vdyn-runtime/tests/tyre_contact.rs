@@ -1,0 +1,281 @@
+//! The tyre force element with road contact (tyre issue items 6, 7): a quarter-car-like rig
+//! (a heavy sled on a longitudinal slide, a hub on a vertical slide, a wheel on the hub) on
+//! the truck's tyre, models/tyres/truck_195_75R16C.tir.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::{v3, Builder};
+use vdyn_runtime::model::{ContactMethod, ForceKind, Model, TyreElement, TyreSide};
+use vdyn_runtime::road::RoadConfig;
+use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+use vdyn_runtime::{evaluate_force_element, step, Data, InputSample, State};
+
+const HUB_MASS: f64 = 400.0;
+const WHEEL_MASS: f64 = 20.0;
+const G: f64 = 9.81;
+
+fn tir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/tyres/truck_195_75R16C.tir")
+}
+
+/// Coordinates: 0 sled x, 1 hub z, 2 wheel spin.
+fn rig(contact: ContactMethod, road: RoadConfig) -> Model {
+    let mut b = Builder::new();
+    b.integrator.max_iterations = 30;
+    let sled = b.body(
+        "sled",
+        2000.0,
+        [0.0; 3],
+        [100.0, 100.0, 100.0, 0.0, 0.0, 0.0],
+    );
+    let hub = b.body("hub", HUB_MASS, [0.0; 3], [10.0, 10.0, 10.0, 0.0, 0.0, 0.0]);
+    let wheel = b.body(
+        "wheel",
+        WHEEL_MASS,
+        [0.0; 3],
+        [0.8, 1.2, 0.8, 0.0, 0.0, 0.0],
+    );
+    b.prismatic("slide", None, sled, v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0));
+    b.prismatic(
+        "heave",
+        Some(sled),
+        hub,
+        v3(0.0, 0.0, 0.0),
+        v3(0.0, 0.0, 1.0),
+    );
+    let spin = b.revolute(
+        "spin",
+        Some(hub),
+        wheel,
+        v3(0.0, 0.0, 0.0),
+        v3(0.0, 1.0, 0.0),
+    );
+    b.force(
+        "tyre",
+        ForceKind::Tyre(TyreElement {
+            wheel,
+            spin_joint: spin,
+            tir: tir(),
+            offset: v3(0.0, 0.0, 0.0),
+            side: TyreSide::Left,
+            contact,
+            use_mode: UseMode::from_code(211).unwrap(),
+        }),
+    );
+    let mut model = b.build();
+    model.road = road;
+    model
+}
+
+fn static_deflection() -> f64 {
+    (HUB_MASS + WHEEL_MASS) * G / 320_000.0
+}
+
+/// Q of the tyre element alone at (q, q̇).
+fn tyre_q(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Vec<f64> {
+    evaluate_force_element(model, data, 0.0, q, qd, &[], 0).unwrap();
+    data.forces.as_slice().to_vec()
+}
+
+/// A rolling state with slip: 10 m/s, 2 % drive slip, the tyre 12 mm into the road.
+fn rolling_state() -> (Vec<f64>, Vec<f64>) {
+    let rl = 0.349 - 0.012;
+    (vec![0.3, rl, 0.7], vec![10.0, -0.05, 10.0 * 1.02 / rl])
+}
+
+#[test]
+fn derived_tyre_has_table_1_cornering_stiffness_and_rolling_resistance() {
+    let tyre = MagicFormula::new(TyreParams::from_file(&tir()).unwrap());
+    let front_load = 3267.0 * G * 2.563 / 3.725 / 2.0;
+    let rear_load = 3267.0 * G * 1.162 / 3.725 / 4.0;
+    let out = tyre.steady_state(
+        &TyreInput::new(front_load, 0.0, 0.0, 0.0, 0.0, 80.0 / 3.6),
+        UseMode::DEFAULT,
+    );
+    let per_degree = -out.kya * std::f64::consts::PI / 180.0;
+    println!("cornering stiffness at {front_load:.1} N: {per_degree:.4} N/deg");
+    assert!((per_degree / 1791.0 - 1.0).abs() < 1e-3);
+    // Vehicle rolling-resistance coefficient Σ −My / (R0 Σ Fz) over the two front and four
+    // rear tyres at their static loads, at 80 km/h and 30 km/h.
+    for speed in [80.0 / 3.6, 30.0 / 3.6] {
+        let my = |fz: f64| {
+            tyre.steady_state(
+                &TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, speed),
+                UseMode::DEFAULT,
+            )
+            .my
+        };
+        let total_my = 2.0 * my(front_load) + 4.0 * my(rear_load);
+        let coefficient = -total_my / (0.349 * (2.0 * front_load + 4.0 * rear_load));
+        println!("rolling resistance coefficient at {speed:.2} m/s: {coefficient:.6}");
+        assert!((coefficient - 0.009).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn enveloping_contact_on_a_flat_road_equals_the_single_point_contact() {
+    let (q, qd) = rolling_state();
+    let single = rig(ContactMethod::SinglePoint, RoadConfig::flat(1.0));
+    let enveloping = rig(ContactMethod::Enveloping, RoadConfig::flat(1.0));
+    let a = tyre_q(&single, &mut Data::new(&single).unwrap(), &q, &qd);
+    let b = tyre_q(&enveloping, &mut Data::new(&enveloping).unwrap(), &q, &qd);
+    let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale;
+    println!(
+        "flat road: single point Q {a:?}, enveloping Q {b:?}, relative difference {worst:.3e}"
+    );
+    assert!(a[1] > 3000.0, "the tyre carries load");
+    assert!(worst < 1e-6);
+}
+
+#[test]
+fn a_flat_mesh_road_equals_the_flat_road() {
+    let dir = std::env::temp_dir().join(format!("vdyn_contact_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj = dir.join("plane.obj");
+    std::fs::write(
+        &obj,
+        "# a level square, 100 m\nv -50 -50 0\nv 50 -50 0\nv 50 50 0\nv -50 50 0\nf 1 2 3\nf 1 3 4\n",
+    )
+    .unwrap();
+    let (q, qd) = rolling_state();
+    let flat = rig(ContactMethod::SinglePoint, RoadConfig::flat(1.0));
+    let mesh = rig(ContactMethod::SinglePoint, RoadConfig::mesh(&obj, 1.0));
+    let a = tyre_q(&flat, &mut Data::new(&flat).unwrap(), &q, &qd);
+    let b = tyre_q(&mesh, &mut Data::new(&mesh).unwrap(), &q, &qd);
+    let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale;
+    println!("flat mesh vs flat road: relative difference {worst:.3e}");
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(worst < 1e-12);
+}
+
+#[test]
+fn tangents_match_finite_differences_of_q() {
+    let (q, qd) = rolling_state();
+    let model = rig(ContactMethod::SinglePoint, RoadConfig::flat(1.0));
+    let mut data = Data::new(&model).unwrap();
+    evaluate_force_element(&model, &mut data, 0.0, &q, &qd, &[], 0).unwrap();
+    let (k, c) = (data.stiffness.clone(), data.damping.clone());
+    let fd = |data: &mut Data, wrt_rate: bool, j: usize| {
+        let h = 1e-7;
+        let (mut qp, mut qdp) = (q.clone(), qd.clone());
+        let (mut qm, mut qdm) = (q.clone(), qd.clone());
+        if wrt_rate {
+            qdp[j] += h;
+            qdm[j] -= h;
+        } else {
+            qp[j] += h;
+            qm[j] -= h;
+        }
+        let plus = tyre_q(&model, data, &qp, &qdp);
+        let minus = tyre_q(&model, data, &qm, &qdm);
+        (0..3)
+            .map(|i| -(plus[i] - minus[i]) / (2.0 * h))
+            .collect::<Vec<f64>>()
+    };
+    // vertical: K_zz = k_z and C_zz = c_z, exact (up to the difference quotient)
+    let kz = fd(&mut data, false, 1);
+    let cz = fd(&mut data, true, 1);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    println!(
+        "K_zz {:.6e} (FD {:.6e}, rel {:.2e}); C_zz {:.6e} (FD {:.6e}, rel {:.2e})",
+        k[(1, 1)],
+        kz[1],
+        rel(k[(1, 1)], kz[1]),
+        c[(1, 1)],
+        cz[1],
+        rel(c[(1, 1)], cz[1])
+    );
+    assert!(rel(k[(1, 1)], kz[1]) < 1e-6);
+    assert!(rel(c[(1, 1)], cz[1]) < 1e-6);
+    // longitudinal slip damping: C over (x, spin) against the difference quotients (the
+    // element leaves out ∂κ/∂V_x · κ and the load-dependence of Fx: a few per cent)
+    let cx = fd(&mut data, true, 0);
+    let cs = fd(&mut data, true, 2);
+    let mut worst: f64 = 0.0;
+    for (j, column) in [(0, &cx), (2, &cs)] {
+        for i in [0, 2] {
+            let e = rel(c[(i, j)], column[i]);
+            println!(
+                "C[{i},{j}] {:.6e} FD {:.6e} rel {e:.2e}",
+                c[(i, j)],
+                column[i]
+            );
+            worst = worst.max(e);
+        }
+    }
+    assert!(worst < 0.05);
+}
+
+/// Runs the rig at 20 km/h over a 20 mm cleat; returns the vertical tyre force every step.
+fn cleat_run(contact: ContactMethod) -> Vec<f64> {
+    let mut road = RoadConfig::cleat(1.0, 0.1, 0.02);
+    if let RoadConfig::Cleat { edge, .. } = &mut road {
+        *edge = 0.001; // nearly square flanks
+    }
+    let model = rig(contact, road);
+    let mut data = Data::new(&model).unwrap();
+    let speed = 20.0 / 3.6;
+    let rl = 0.349 - static_deflection();
+    let q = [0.0, rl, 0.0];
+    let qd = [speed, 0.0, speed / rl];
+    let mut state = State::initial(&model, &mut data, 0.0, &q, &qd, &[]).unwrap();
+    let mut fz = Vec::new();
+    let inputs: [InputSample; 0] = [];
+    let mut worst_iterations = 0;
+    let mut unconverged = 0;
+    for _ in 0..300 {
+        let report = step(&model, &mut data, &mut state, &inputs).unwrap();
+        worst_iterations = worst_iterations.max(report.iterations);
+        unconverged += usize::from(!report.converged);
+        fz.push(data.tyres[0].output.fz);
+    }
+    println!(
+        "{contact:?}: at most {worst_iterations} Newton iterations per step, {unconverged} steps not converged"
+    );
+    // the single-point contact meets the cleat's corner as a step in the road: Newton may
+    // not settle there; the enveloping contact must
+    if contact == ContactMethod::Enveloping {
+        assert_eq!(unconverged, 0);
+    }
+    assert!(
+        state.q[0] > 1.3,
+        "the rig crossed the cleat ({} m)",
+        state.q[0]
+    );
+    fz
+}
+
+#[test]
+fn enveloping_contact_crosses_a_cleat_without_force_steps() {
+    let static_load = (HUB_MASS + WHEEL_MASS) * G;
+    let largest_jump = |fz: &[f64]| {
+        fz.windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max)
+            / static_load
+    };
+    let enveloping = cleat_run(ContactMethod::Enveloping);
+    let single = cleat_run(ContactMethod::SinglePoint);
+    let peak = enveloping.iter().fold(0.0_f64, |m, x| m.max(*x));
+    println!(
+        "cleat 20 mm at 20 km/h: largest step-to-step change of Fz / static load: enveloping {:.3}, single point {:.3}; enveloping peak {:.0} N (static {static_load:.0} N)",
+        largest_jump(&enveloping),
+        largest_jump(&single),
+        peak
+    );
+    assert!(peak > 1.3 * static_load, "the cleat must be felt");
+    assert!(largest_jump(&enveloping) < 0.2);
+    assert!(largest_jump(&single) > 0.2);
+}
