@@ -11,6 +11,7 @@ use vdyn_runtime::model::{
     IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec, Signal,
     SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
 };
+use vdyn_runtime::road::RoadConfig;
 use vdyn_runtime::table::Table;
 use vdyn_runtime::tyre::UseMode;
 
@@ -1115,20 +1116,311 @@ const TYRE_USE_MODE: UseMode = UseMode {
     turn_slip: false,
 };
 
+impl RoadFile {
+    fn present_keys(&self) -> Vec<(&'static str, Location)> {
+        fn at<T>(
+            keys: &mut Vec<(&'static str, Location)>,
+            key: &'static str,
+            v: &Option<Spanned<T>>,
+        ) {
+            if let Some(v) = v {
+                keys.push((key, v.referenced));
+            }
+        }
+        let mut keys = Vec::new();
+        at(&mut keys, "mu", &self.mu);
+        at(&mut keys, "height0", &self.height0);
+        at(&mut keys, "slope", &self.slope);
+        at(&mut keys, "bank", &self.bank);
+        at(&mut keys, "x0", &self.x0);
+        at(&mut keys, "length", &self.length);
+        at(&mut keys, "height", &self.height);
+        at(&mut keys, "edge", &self.edge);
+        at(&mut keys, "amplitude", &self.amplitude);
+        at(&mut keys, "wavelength", &self.wavelength);
+        at(&mut keys, "amplitude_y", &self.amplitude_y);
+        at(&mut keys, "wavelength_y", &self.wavelength_y);
+        at(&mut keys, "file", &self.file);
+        at(&mut keys, "interpolation", &self.interpolation);
+        at(&mut keys, "triangle_size", &self.triangle_size);
+        at(&mut keys, "cell_size", &self.cell_size);
+        at(&mut keys, "placement", &self.placement);
+        at(&mut keys, "regions", &self.regions);
+        keys
+    }
+}
+
+const ROAD_TYPES: &str = "flat, ramp, bump, cleat, sine, height_grid, mesh, crg";
+
 fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec> {
+    use vdyn_runtime::road::{
+        CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation, DEFAULT_TRIANGLE_SIZE,
+        FLAT_TRIANGLE_SIZE,
+    };
     let Some(spanned) = file else {
         return Ok(RoadSpec::default());
     };
     let road = &spanned.value;
-    match road.kind.value.as_str() {
-        "flat" => Ok(RoadSpec::flat(match &road.mu {
-            Some(mu) => builder.positive(mu, "road.mu", "road")?,
-            None => 1.0,
-        })),
-        other => Err(builder.error(
-            road.kind.referenced,
-            "road.type",
-            format!("road: unknown road type `{other}` (known types: flat)"),
-        )),
+    let owner = format!("road `{}`", road.kind.value);
+    let present = road.present_keys();
+    let allow = |extra: &[&str]| {
+        let keys: Vec<&str> = ["type", "mu", "regions"]
+            .iter()
+            .chain(extra)
+            .copied()
+            .collect();
+        builder.allowed_keys(&present, &keys, "road", &owner)
+    };
+    let key = |k: &str| format!("road.{k}");
+    let required = |value: &Option<Spanned<f64>>, k: &str| -> Result<f64> {
+        let v = builder.required(value, k, spanned.referenced, "road", &owner)?;
+        builder.finite(v, &key(k), &owner)
+    };
+    let positive = |value: &Option<Spanned<f64>>, k: &str| -> Result<f64> {
+        let v = builder.required(value, k, spanned.referenced, "road", &owner)?;
+        builder.positive(v, &key(k), &owner)
+    };
+    let optional = |value: &Option<Spanned<f64>>, k: &str, default: f64| -> Result<f64> {
+        match value {
+            Some(v) => builder.finite(v, &key(k), &owner),
+            None => Ok(default),
+        }
+    };
+    let optional_positive = |value: &Option<Spanned<f64>>, k: &str, default: f64| -> Result<f64> {
+        match value {
+            Some(v) => builder.positive(v, &key(k), &owner),
+            None => Ok(default),
+        }
+    };
+    let file_path = || -> Result<PathBuf> {
+        let f = builder.required(&road.file, "file", spanned.referenced, "road", &owner)?;
+        let path = builder.resolve(&f.value);
+        if !path.is_file() {
+            return Err(builder.error(
+                f.referenced,
+                key("file"),
+                format!(
+                    "{owner}: road file `{}` not found (looked for {})",
+                    f.value,
+                    path.display()
+                ),
+            ));
+        }
+        Ok(path)
+    };
+    let mu = optional_positive(&road.mu, "mu", 1.0)?;
+    let mut regions = Vec::new();
+    if let Some(list) = &road.regions {
+        for (i, region) in list.value.iter().enumerate() {
+            let r = &region.value;
+            let path = format!("road.regions[{i}]");
+            let bound = |v: &Option<Spanned<f64>>, k: &str, default: f64| -> Result<f64> {
+                match v {
+                    Some(v) => builder.finite(v, &format!("{path}.{k}"), &owner),
+                    None => Ok(default),
+                }
+            };
+            let (x_min, x_max) = (
+                bound(&r.x_min, "x_min", f64::NEG_INFINITY)?,
+                bound(&r.x_max, "x_max", f64::INFINITY)?,
+            );
+            let (y_min, y_max) = (
+                bound(&r.y_min, "y_min", f64::NEG_INFINITY)?,
+                bound(&r.y_max, "y_max", f64::INFINITY)?,
+            );
+            if !(x_min < x_max && y_min < y_max) {
+                return Err(builder.error(
+                    region.referenced,
+                    path,
+                    format!("{owner}: friction region {i} is empty (x {x_min} .. {x_max}, y {y_min} .. {y_max})"),
+                ));
+            }
+            regions.push(FrictionRegion::rectangle(
+                x_min,
+                x_max,
+                y_min,
+                y_max,
+                builder.positive(&r.mu, &format!("{path}.mu"), &owner)?,
+            ));
+        }
     }
+    let height0 = optional(&road.height0, "height0", 0.0)?;
+    Ok(match road.kind.value.as_str() {
+        "flat" => {
+            allow(&["height0", "slope", "bank", "triangle_size"])?;
+            RoadConfig::Flat {
+                height0,
+                slope: optional(&road.slope, "slope", 0.0)?,
+                bank: optional(&road.bank, "bank", 0.0)?,
+                mu,
+                regions,
+                triangle_size: optional_positive(
+                    &road.triangle_size,
+                    "triangle_size",
+                    FLAT_TRIANGLE_SIZE,
+                )?,
+            }
+        }
+        kind @ ("ramp" | "bump") => {
+            allow(&["height0", "x0", "length", "height", "triangle_size"])?;
+            let (x0, length, height) = (
+                required(&road.x0, "x0")?,
+                positive(&road.length, "length")?,
+                required(&road.height, "height")?,
+            );
+            let triangle_size =
+                optional_positive(&road.triangle_size, "triangle_size", DEFAULT_TRIANGLE_SIZE)?;
+            if kind == "ramp" {
+                RoadConfig::Ramp {
+                    height0,
+                    x0,
+                    length,
+                    height,
+                    mu,
+                    regions,
+                    triangle_size,
+                }
+            } else {
+                RoadConfig::Bump {
+                    height0,
+                    x0,
+                    length,
+                    height,
+                    mu,
+                    regions,
+                    triangle_size,
+                }
+            }
+        }
+        "cleat" => {
+            allow(&["height0", "x0", "length", "height", "edge", "triangle_size"])?;
+            let length = positive(&road.length, "length")?;
+            let edge = optional_positive(&road.edge, "edge", (0.25 * length).min(0.005))?;
+            if 2.0 * edge > length {
+                let at = road
+                    .edge
+                    .as_ref()
+                    .map_or(spanned.referenced, |e| e.referenced);
+                return Err(builder.error(
+                    at,
+                    key("edge"),
+                    format!("{owner}: the two flanks ({edge} m each) are longer than the cleat ({length} m)"),
+                ));
+            }
+            RoadConfig::Cleat {
+                height0,
+                x0: required(&road.x0, "x0")?,
+                length,
+                height: required(&road.height, "height")?,
+                edge,
+                mu,
+                regions,
+                triangle_size: optional_positive(
+                    &road.triangle_size,
+                    "triangle_size",
+                    DEFAULT_TRIANGLE_SIZE.min(0.5 * edge),
+                )?,
+            }
+        }
+        "sine" => {
+            allow(&[
+                "height0",
+                "x0",
+                "amplitude",
+                "wavelength",
+                "amplitude_y",
+                "wavelength_y",
+                "triangle_size",
+            ])?;
+            let wavelength_y = match &road.wavelength_y {
+                Some(w) => builder.non_negative(w, &key("wavelength_y"), &owner)?,
+                None => 0.0,
+            };
+            RoadConfig::Sine {
+                height0,
+                x0: optional(&road.x0, "x0", 0.0)?,
+                amplitude: required(&road.amplitude, "amplitude")?,
+                wavelength: positive(&road.wavelength, "wavelength")?,
+                amplitude_y: optional(&road.amplitude_y, "amplitude_y", 0.0)?,
+                wavelength_y,
+                mu,
+                regions,
+                triangle_size: optional_positive(
+                    &road.triangle_size,
+                    "triangle_size",
+                    DEFAULT_TRIANGLE_SIZE,
+                )?,
+            }
+        }
+        "height_grid" => {
+            allow(&["file", "interpolation", "triangle_size"])?;
+            let interpolation = match &road.interpolation {
+                None => GridInterpolation::Bilinear,
+                Some(i) => match i.value.as_str() {
+                    "bilinear" => GridInterpolation::Bilinear,
+                    "bicubic" => GridInterpolation::Bicubic,
+                    other => return Err(builder.error(
+                        i.referenced,
+                        key("interpolation"),
+                        format!(
+                            "{owner}: unknown interpolation `{other}` (known: bilinear, bicubic)"
+                        ),
+                    )),
+                },
+            };
+            RoadConfig::HeightGrid {
+                path: file_path()?,
+                interpolation,
+                mu,
+                regions,
+                triangle_size: optional_positive(
+                    &road.triangle_size,
+                    "triangle_size",
+                    DEFAULT_TRIANGLE_SIZE,
+                )?,
+            }
+        }
+        "mesh" => {
+            allow(&["file", "cell_size"])?;
+            RoadConfig::Mesh {
+                obj: file_path()?,
+                mu,
+                materials: Vec::new(),
+                regions,
+                cell_size: match &road.cell_size {
+                    Some(c) => Some(builder.positive(c, &key("cell_size"), &owner)?),
+                    None => None,
+                },
+            }
+        }
+        "crg" => {
+            allow(&["file", "placement", "triangle_size"])?;
+            let placement = match &road.placement {
+                Some(p) => {
+                    let [dx, dy, dz, dphi] = builder.finite_array(p, &key("placement"), &owner)?;
+                    CrgPlacement { dx, dy, dz, dphi }
+                }
+                None => CrgPlacement::default(),
+            };
+            RoadConfig::Crg {
+                path: file_path()?,
+                placement,
+                nan_fill: CrgNanFill::default(),
+                mu,
+                regions,
+                triangle_size: optional_positive(
+                    &road.triangle_size,
+                    "triangle_size",
+                    DEFAULT_TRIANGLE_SIZE,
+                )?,
+            }
+        }
+        other => {
+            return Err(builder.error(
+                road.kind.referenced,
+                "road.type",
+                format!("road: unknown road type `{other}` (known types: {ROAD_TYPES})"),
+            ))
+        }
+    })
 }

@@ -26,7 +26,17 @@
 //!   `side?` left (left | right: a right tyre is the mirror image of the file's), `contact?`
 //!   single_point (single_point | enveloping), `use_mode?` 211 (MFeval's 3-digit code; the
 //!   element's own low-speed treatment wants the limit checks off, DESIGN §6)}.
-//! - road: `type` (flat), `mu?` 1.
+//! - road: `type` and per type (lengths in m, angles in rad; `mu?` 1, `regions?` [{`x_min?`,
+//!   `x_max?`, `y_min?`, `y_max?` (open sides unbounded), `mu`}] on every type):
+//!   flat {`height0?` 0, `slope?` 0, `bank?` 0, `triangle_size?` 0.1};
+//!   ramp, bump {`x0`, `length`, `height`, `height0?` 0, `triangle_size?` 0.01};
+//!   cleat {`x0`, `length`, `height`, `edge?` min(5 mm, length/4), `height0?` 0,
+//!   `triangle_size?` min(1 cm, edge/2)};
+//!   sine {`amplitude`, `wavelength`, `x0?` 0, `amplitude_y?` 0, `wavelength_y?` 0 (none),
+//!   `height0?` 0, `triangle_size?` 0.01};
+//!   height_grid {`file` (CSV), `interpolation?` bilinear (bilinear | bicubic),
+//!   `triangle_size?` 0.01}; mesh {`file` (Wavefront OBJ), `cell_size?` (mean triangle)};
+//!   crg {`file` (OpenCRG), `placement?` [dx, dy, dz, dphi] 0, `triangle_size?` 0.01}.
 //!
 //! Names are identifiers (letters, digits, `_`); `ground` is reserved. Paths are relative to
 //! the YAML file.
@@ -147,12 +157,39 @@ pub struct ForceFile {
     pub use_mode: Option<Spanned<i64>>,
 }
 
-/// Every key of every road type (only `flat` so far; `mesh` and the procedural roads add
-/// their keys here and a branch in `build::road`).
+/// Every key of every road type; `build::road` checks which belong to the given `type`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RoadFile {
     #[serde(rename = "type")]
     pub kind: Spanned<String>,
     pub mu: Option<Spanned<f64>>,
+    pub height0: Option<Spanned<f64>>,
+    pub slope: Option<Spanned<f64>>,
+    pub bank: Option<Spanned<f64>>,
+    pub x0: Option<Spanned<f64>>,
+    pub length: Option<Spanned<f64>>,
+    pub height: Option<Spanned<f64>>,
+    pub edge: Option<Spanned<f64>>,
+    pub amplitude: Option<Spanned<f64>>,
+    pub wavelength: Option<Spanned<f64>>,
+    pub amplitude_y: Option<Spanned<f64>>,
+    pub wavelength_y: Option<Spanned<f64>>,
+    pub file: Option<Spanned<String>>,
+    pub interpolation: Option<Spanned<String>>,
+    pub triangle_size: Option<Spanned<f64>>,
+    pub cell_size: Option<Spanned<f64>>,
+    pub placement: Option<Spanned<[f64; 4]>>,
+    pub regions: Option<Spanned<Vec<Spanned<FrictionRegionFile>>>>,
+}
+
+/// A friction region: a rectangle (open sides unbounded) with its own μ.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionRegionFile {
+    pub x_min: Option<Spanned<f64>>,
+    pub x_max: Option<Spanned<f64>>,
+    pub y_min: Option<Spanned<f64>>,
+    pub y_max: Option<Spanned<f64>>,
+    pub mu: Spanned<f64>,
 }
