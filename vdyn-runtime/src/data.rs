@@ -11,7 +11,7 @@ use crate::road::{build, Road};
 use crate::signal::InputSample;
 use crate::table::Table;
 use crate::tyre::{MagicFormula, TyreParams};
-use crate::tyre_force::{file_side, spin_axis, TyreContactOutput, TyreSlot};
+use crate::tyre_force::{file_side, spin_axis, RelaxationState, TyreContactOutput, TyreSlot};
 use std::sync::Arc;
 
 /// 6 × `MAX_JOINT_DOFS` columns of body-coordinate velocities per unit joint rate (`b`, `ḃ`);
@@ -181,6 +181,9 @@ pub struct Data {
     /// The road, built once from `Model::road`.
     pub(crate) road: RoadSurface,
     pub(crate) tyre_work: TyreWork,
+    /// Set by the integrator during a step's Newton iterations: the step `dt`, so that slip
+    /// relaxation states are advanced by the trapezoidal rule (`None`: use them as they are).
+    pub(crate) step_dt: Option<f64>,
 }
 
 /// The road surface the model drives on, shared by clones of the workspace.
@@ -229,6 +232,7 @@ impl Data {
                     mirror,
                     tyre: MagicFormula::new(params),
                     output: TyreContactOutput::default(),
+                    relaxation: t.relaxation.then(RelaxationState::default),
                 });
             }
         }
@@ -249,6 +253,7 @@ impl Data {
             tyres,
             tyre_of_force,
             road: RoadSurface(Arc::from(road)),
+            step_dt: None,
             tyre_work: TyreWork {
                 coordinates: Vec::with_capacity(nq),
                 normal: vec![0.0; nq],

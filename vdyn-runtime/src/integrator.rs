@@ -122,8 +122,18 @@ pub fn step(
 ) -> Result<StepReport, SolverError> {
     // The Newton workspace lives in `data`; take it out so `evaluate` can borrow `data`.
     let mut work = std::mem::take(&mut data.newton);
+    data.step_dt = Some(model.integrator.dt);
     let result = step_with(model, data, &mut work, state, inputs);
+    data.step_dt = None;
     data.newton = work;
+    if result.is_ok() {
+        // the last evaluation was at the accepted state: its relaxation states are the step's
+        for slot in &mut data.tyres {
+            if let Some(r) = slot.relaxation.as_mut() {
+                r.commit();
+            }
+        }
+    }
     result
 }
 

@@ -203,6 +203,9 @@ pub struct TyreElement {
     pub contact: ContactMethod,
     /// The Magic Formula use mode (MFeval's 3-digit code, `tyre::UseMode`).
     pub use_mode: UseMode,
+    /// First-order slip relaxation (transient slips with the MF relaxation lengths, states
+    /// integrated inside the implicit step); `false`: steady-state slips.
+    pub relaxation: bool,
 }
 
 /// The side a tyre is mounted on. The `.tir` describes a left tyre; a right tyre evaluates the

@@ -65,6 +65,37 @@ pub struct TyreSlot {
     /// mirror image.
     pub mirror: bool,
     pub output: TyreContactOutput,
+    /// Slip relaxation states, when the element has them.
+    pub relaxation: Option<RelaxationState>,
+}
+
+/// First-order slip relaxation (Pacejka 2006 §7.2, MF-Tyre's linear transient model): the
+/// contact's longitudinal and lateral deflections `u`, `v` obey
+/// `u̇ = −V_sx − (V̂/σ_κ) u`, `v̇ = V_sy − (V̂/σ_α) v`, and the Magic Formula sees
+/// `κ' = u/σ_κ`, `tan α' = v/σ_α` (at constant speed and slip they relax to the steady-state
+/// slips over the relaxation lengths; at standstill `u`, `v` are the carcass deflections, a
+/// spring that holds the vehicle). Integrated by the trapezoidal rule inside the implicit
+/// step: for each Newton iterate `q_{n+1}` the linear update
+/// `u_{n+1} = (u_n + dt/2 u̇_n − dt/2 V_sx) / (1 + dt/2 V̂/σ_κ)` (all of `V_sx, V̂, σ` at the
+/// iterate) is exact, so when Newton converges `(q, u, v)` satisfy the trapezoidal rule of
+/// the augmented system; the states are committed only when a step is accepted. Outside a
+/// step (settle, a plain evaluation) the committed states are used as they are.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RelaxationState {
+    /// Committed deflections (m) and their rates at the start of the step.
+    pub u: f64,
+    pub v: f64,
+    pub u_rate: f64,
+    pub v_rate: f64,
+    /// The values at the last evaluated iterate of the current step.
+    pub(crate) trial: [f64; 4],
+}
+
+impl RelaxationState {
+    /// Accepts the last iterate (called by the integrator after a step converged).
+    pub(crate) fn commit(&mut self) {
+        [self.u, self.v, self.u_rate, self.v_rate] = self.trial;
+    }
 }
 
 /// The side a property file describes: its `TYRESIDE` (`LEFT`/`RIGHT`, any case; absent or
@@ -136,13 +167,20 @@ pub(crate) fn add_tyre_element(
     let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
     let Some(frame) = frame.filter(|f| f.penetration > 0.0) else {
         data.tyres[slot].output = TyreContactOutput::default();
+        if let Some(r) = data.tyres[slot].relaxation.as_mut() {
+            // off the road the contact's deflections are released
+            r.trial = [0.0; 4];
+        }
         return Ok(());
     };
     let spin_rate = qd[model.joints[element.spin_joint].first_coordinate];
+    let step_dt = data.step_dt;
+    let slot_data = &mut data.tyres[slot];
     let (out, tangents) = tyre_forces(
-        &data.tyres[slot].tyre,
+        &slot_data.tyre,
         element.use_mode,
-        data.tyres[slot].mirror,
+        slot_data.mirror,
+        slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
         &frame,
         wheel.velocity_at(&centre),
         wheel.velocity_at(&frame.point),
@@ -210,6 +248,7 @@ pub(crate) fn tyre_forces(
     tyre: &MagicFormula,
     mode: UseMode,
     mirrored: bool,
+    relaxation: Option<(&mut RelaxationState, Option<f64>)>,
     frame: &ContactFrame,
     centre_velocity: Vector3<f64>,
     contact_velocity: Vector3<f64>,
@@ -232,7 +271,7 @@ pub(crate) fn tyre_forces(
     let rho_dot = -contact_velocity.dot(&frame.normal);
     let vertical = tyre.vertical_force(frame.penetration, rho_dot, spin_rate, gamma, 0.0, 0.0, 0.0);
     let mirror = if mirrored { -1.0 } else { 1.0 };
-    let input = TyreInput {
+    let mut input = TyreInput {
         fz: vertical.fz,
         kappa,
         alpha: mirror * alpha,
@@ -242,6 +281,45 @@ pub(crate) fn tyre_forces(
         p: 0.0,
         omega: Some(spin_rate),
     };
+    // with relaxation: transient slips from the deflection states; the slip damping then
+    // reaches Q through the states: ∂u_{n+1}/∂V_sx = −(dt/2)/(1 + dt/2 V̂/σ_κ)
+    let (mut x_damping, mut y_damping) = (1.0 / speed, 1.0 / speed);
+    let (mut kappa_used, mut alpha_used) = (kappa, alpha);
+    if let Some((state, step_dt)) = relaxation {
+        let ss = tyre.steady_state(&input, mode);
+        let sigma_kappa = ss.sigma_kappa.abs().max(1e-4);
+        let sigma_alpha = ss.sigma_alpha.abs().max(1e-4);
+        let (u, v) = match step_dt {
+            Some(dt) => {
+                let h = 0.5 * dt;
+                let u = (state.u + h * state.u_rate - h * vsx) / (1.0 + h * speed / sigma_kappa);
+                let v = (state.v + h * state.v_rate + h * vsy) / (1.0 + h * speed / sigma_alpha);
+                state.trial = [
+                    u,
+                    v,
+                    -vsx - speed / sigma_kappa * u,
+                    vsy - speed / sigma_alpha * v,
+                ];
+                x_damping = h / (1.0 + h * speed / sigma_kappa) / sigma_kappa;
+                y_damping = h / (1.0 + h * speed / sigma_alpha) / sigma_alpha;
+                (u, v)
+            }
+            None => {
+                // outside a step the rates follow from the committed states (so the first
+                // step after `State::initial` starts from consistent rates)
+                state.u_rate = -vsx - speed / sigma_kappa * state.u;
+                state.v_rate = vsy - speed / sigma_alpha * state.v;
+                state.trial = [state.u, state.v, state.u_rate, state.v_rate];
+                x_damping = 0.0;
+                y_damping = 0.0;
+                (state.u, state.v)
+            }
+        };
+        kappa_used = u / sigma_kappa;
+        alpha_used = (v / sigma_alpha).atan();
+        input.kappa = kappa_used;
+        input.alpha = mirror * alpha_used;
+    }
     let mf = tyre.steady_state(&input, mode);
     let out = TyreContactOutput {
         in_contact: true,
@@ -251,8 +329,8 @@ pub(crate) fn tyre_forces(
         vx,
         vsx,
         vsy,
-        kappa,
-        alpha,
+        kappa: kappa_used,
+        alpha: alpha_used,
         gamma,
         fx: mf.fx,
         fy: mirror * mf.fy,
@@ -262,13 +340,13 @@ pub(crate) fn tyre_forces(
         my: mf.my * vx / speed,
         mz: mirror * mf.mz,
     };
-    let cos_alpha = alpha.cos();
+    let cos_alpha = alpha_used.cos();
     let tangents = TyreTangents {
         kz: vertical.dfz_drho,
         cz: vertical.dfz_drho_dot,
-        cx: mf.dfx_dkappa / speed,
+        cx: mf.dfx_dkappa * x_damping,
         // dFy/dα of the mirrored tyre equals the file's at (−α, −γ)
-        cy: -mf.dfy_dalpha * cos_alpha * cos_alpha / speed,
+        cy: -mf.dfy_dalpha * cos_alpha * cos_alpha * y_damping,
     };
     (out, tangents)
 }

@@ -294,6 +294,7 @@ fn tyre_element_with_a_missing_property_file_is_an_error() {
             side: TyreSide::Left,
             contact: ContactMethod::SinglePoint,
             use_mode: UseMode::DEFAULT,
+            relaxation: false,
         }),
     );
     let model = b.build();

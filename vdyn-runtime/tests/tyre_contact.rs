@@ -22,11 +22,22 @@ fn tir() -> PathBuf {
 
 /// Coordinates: 0 sled x, 1 hub z, 2 wheel spin.
 fn rig(contact: ContactMethod, road: RoadConfig) -> Model {
+    rig_with(contact, road, false, 1.2, 2000.0)
+}
+
+/// The rig with optional slip relaxation and the wheel's spin inertia.
+fn rig_with(
+    contact: ContactMethod,
+    road: RoadConfig,
+    relaxation: bool,
+    spin_inertia: f64,
+    sled_mass: f64,
+) -> Model {
     let mut b = Builder::new();
     b.integrator.max_iterations = 30;
     let sled = b.body(
         "sled",
-        2000.0,
+        sled_mass,
         [0.0; 3],
         [100.0, 100.0, 100.0, 0.0, 0.0, 0.0],
     );
@@ -35,7 +46,7 @@ fn rig(contact: ContactMethod, road: RoadConfig) -> Model {
         "wheel",
         WHEEL_MASS,
         [0.0; 3],
-        [0.8, 1.2, 0.8, 0.0, 0.0, 0.0],
+        [0.8, spin_inertia, 0.8, 0.0, 0.0, 0.0],
     );
     b.prismatic("slide", None, sled, v3(0.0, 0.0, 0.0), v3(1.0, 0.0, 0.0));
     b.prismatic(
@@ -62,6 +73,7 @@ fn rig(contact: ContactMethod, road: RoadConfig) -> Model {
             side: TyreSide::Left,
             contact,
             use_mode: UseMode::from_code(211).unwrap(),
+            relaxation,
         }),
     );
     let mut model = b.build();
@@ -278,4 +290,96 @@ fn enveloping_contact_crosses_a_cleat_without_force_steps() {
     assert!(peak > 1.3 * static_load, "the cleat must be felt");
     assert!(largest_jump(&enveloping) < 0.2);
     assert!(largest_jump(&single) > 0.2);
+}
+
+/// The slip κ the Magic Formula sees (transient κ' with relaxation) every step for `steps` steps, starting at 10 m/s with the wheel
+/// spinning at 3 % drive slip; a heavy wheel keeps the slip nearly constant.
+fn slip_run(relaxation: bool, steps: usize) -> (Vec<f64>, f64) {
+    // a very heavy sled and wheel: speed and slip stay constant while the force builds up
+    let model = rig_with(
+        ContactMethod::SinglePoint,
+        RoadConfig::flat(1.0),
+        relaxation,
+        1.0e6,
+        1.0e8,
+    );
+    let mut data = Data::new(&model).unwrap();
+    // start in vertical equilibrium: the tyre is stiffer at speed by (1 + Q_V2 R0 |Ω| / LONGVL)
+    let p = &data.tyres[0].tyre.params;
+    let (q_v2, r0, longvl) = (p.vertical.q_v2, p.dimension.unloaded_radius, p.model.longvl);
+    let mut rl = r0 - static_deflection();
+    for _ in 0..50 {
+        let omega = 10.0 * 1.03 / rl;
+        rl = r0 - static_deflection() / (1.0 + q_v2 * r0 / longvl * omega);
+    }
+    let q = [0.0, rl, 0.0];
+    let qd = [10.0, 0.0, 10.0 * 1.03 / rl];
+    let mut state = State::initial(&model, &mut data, 0.0, &q, &qd, &[]).unwrap();
+    let mut fx = Vec::new();
+    for _ in 0..steps {
+        let report = step(&model, &mut data, &mut state, &[]).unwrap();
+        assert!(report.converged, "{report:?}");
+        fx.push(data.tyres[0].output.kappa);
+    }
+    (fx, data.tyres[0].output.fz)
+}
+
+#[test]
+fn slip_relaxation_lags_by_the_relaxation_length() {
+    let (steady, _) = slip_run(false, 100);
+    let (relaxed, fz) = slip_run(true, 100);
+    assert!(
+        (fz / ((HUB_MASS + WHEEL_MASS) * G) - 1.0).abs() < 1e-6,
+        "{fz}"
+    );
+    let tyre = MagicFormula::new(TyreParams::from_file(&tir()).unwrap());
+    let sigma = tyre
+        .steady_state(
+            &TyreInput::new(fz, 0.03, 0.0, 0.0, 0.0, 10.0),
+            UseMode::from_code(211).unwrap(),
+        )
+        .sigma_kappa;
+    // first-order lag: κ'(t) = (1 − exp(−V t/σ)) κ (constant speed and slip)
+    let tau = sigma / 10.0;
+    let mut worst: f64 = 0.0;
+    for (n, (r, s)) in relaxed.iter().zip(&steady).enumerate() {
+        let t = (n + 1) as f64 * 1e-3;
+        let expected = 1.0 - (-t / tau).exp();
+        worst = worst.max((r / s - expected).abs());
+    }
+    println!(
+        "relaxation length {sigma:.4} m (τ = {:.2} ms at 10 m/s); κ'/κ after 1 ms {:.4}, after τ {:.4} (1 − 1/e = 0.6321); largest deviation from the first-order lag {worst:.2e}",
+        tau * 1e3,
+        relaxed[0] / steady[0],
+        relaxed[(tau / 1e-3).round() as usize - 1] / steady[(tau / 1e-3).round() as usize - 1]
+    );
+    assert!((steady[0] - 0.03).abs() < 1e-4, "{}", steady[0]);
+    assert!(worst < 1e-3);
+}
+
+#[test]
+fn relaxed_tyre_stands_still() {
+    let model = rig_with(
+        ContactMethod::SinglePoint,
+        RoadConfig::flat(1.0),
+        true,
+        1.2,
+        2000.0,
+    );
+    let mut data = Data::new(&model).unwrap();
+    let rl = 0.349 - static_deflection();
+    let mut state =
+        State::initial(&model, &mut data, 0.0, &[0.0, rl, 0.0], &[0.0; 3], &[]).unwrap();
+    for _ in 0..10_000 {
+        let report = step(&model, &mut data, &mut state, &[]).unwrap();
+        assert!(report.converged);
+    }
+    println!(
+        "relaxed rig at rest 10 s: x {:.3e} m, hub z change {:.3e} m, spin {:.3e} rad",
+        state.q[0],
+        state.q[1] - rl,
+        state.q[2]
+    );
+    assert!(state.q.iter().chain(state.qd.iter()).all(|v| v.is_finite()));
+    assert!(state.q[0].abs() < 1e-3);
 }

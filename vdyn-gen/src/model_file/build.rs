@@ -766,6 +766,7 @@ impl ForceFile {
         at(&mut keys, "side", &self.side);
         at(&mut keys, "contact", &self.contact);
         at(&mut keys, "use_mode", &self.use_mode);
+        at(&mut keys, "relaxation", &self.relaxation);
         keys
     }
 }
@@ -1034,7 +1035,15 @@ fn force(
             }
         }
         "tyre" => {
-            allow(&["wheel", "tir", "offset", "side", "contact", "use_mode"])?;
+            allow(&[
+                "wheel",
+                "tir",
+                "offset",
+                "side",
+                "contact",
+                "use_mode",
+                "relaxation",
+            ])?;
             let wheel =
                 builder.required(&file.wheel, "wheel", spanned.referenced, &path, &owner)?;
             let tir = builder.required(&file.tir, "tir", spanned.referenced, &path, &owner)?;
@@ -1092,6 +1101,7 @@ fn force(
                         builder.error(code.referenced, key("use_mode"), format!("{owner}: {e}"))
                     })?,
                 },
+                relaxation: file.relaxation.as_ref().is_some_and(|r| r.value),
             })
         }
         other => {
@@ -1359,13 +1369,15 @@ fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec>
                 Some(i) => match i.value.as_str() {
                     "bilinear" => GridInterpolation::Bilinear,
                     "bicubic" => GridInterpolation::Bicubic,
-                    other => return Err(builder.error(
-                        i.referenced,
-                        key("interpolation"),
-                        format!(
+                    other => {
+                        return Err(builder.error(
+                            i.referenced,
+                            key("interpolation"),
+                            format!(
                             "{owner}: unknown interpolation `{other}` (known: bilinear, bicubic)"
                         ),
-                    )),
+                        ))
+                    }
                 },
             };
             RoadConfig::HeightGrid {

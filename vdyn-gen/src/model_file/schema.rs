@@ -25,7 +25,8 @@
 //!   `air_density?` 1.206}; tyre {`wheel`, `tir`, `offset?` [0, 0, 0],
 //!   `side?` left (left | right: a right tyre is the mirror image of the file's), `contact?`
 //!   single_point (single_point | enveloping), `use_mode?` 211 (MFeval's 3-digit code; the
-//!   element's own low-speed treatment wants the limit checks off, DESIGN §6)}.
+//!   element's own low-speed treatment wants the limit checks off, DESIGN §6), `relaxation?`
+//!   false (first-order slip relaxation with the MF relaxation lengths)}.
 //! - road: `type` and per type (lengths in m, angles in rad; `mu?` 1, `regions?` [{`x_min?`,
 //!   `x_max?`, `y_min?`, `y_max?` (open sides unbounded), `mu`}] on every type):
 //!   flat {`height0?` 0, `slope?` 0, `bank?` 0, `triangle_size?` 0.1};
@@ -155,6 +156,7 @@ pub struct ForceFile {
     pub side: Option<Spanned<String>>,
     pub contact: Option<Spanned<String>>,
     pub use_mode: Option<Spanned<i64>>,
+    pub relaxation: Option<Spanned<bool>>,
 }
 
 /// Every key of every road type; `build::road` checks which belong to the given `type`.
