@@ -383,3 +383,100 @@ fn relaxed_tyre_stands_still() {
     assert!(state.q.iter().chain(state.qd.iter()).all(|v| v.is_finite()));
     assert!(state.q[0].abs() < 1e-3);
 }
+
+/// The rig with a hub torque on the wheel (input 0), steady or relaxed slips.
+fn torque_rig(relaxation: bool) -> Model {
+    let mut model = rig_with(
+        ContactMethod::SinglePoint,
+        RoadConfig::flat(1.0),
+        relaxation,
+        1.2,
+        2000.0,
+    );
+    model.inputs.push(vdyn_runtime::model::Input {
+        name: "torque".into(),
+        unit: "N m".into(),
+    });
+    model.forces.push(vdyn_runtime::model::Force {
+        name: "hub_torque".into(),
+        kind: ForceKind::WheelTorque { joint: 2, input: 0 },
+    });
+    model
+}
+
+/// From rest, 400 N m of drive for 2 s, then a brake torque of 600 N m against the spin
+/// (`−600 tanh(Ω/0.5 rad/s)`, applied from the last step's spin) until 6 s. Returns the sled
+/// speed and the tyre's Fx every step.
+fn start_and_stop(relaxation: bool) -> (Vec<f64>, Vec<f64>) {
+    let model = torque_rig(relaxation);
+    let mut data = Data::new(&model).unwrap();
+    let rl = 0.349 - static_deflection();
+    let mut state = State::initial(
+        &model,
+        &mut data,
+        0.0,
+        &[0.0, rl, 0.0],
+        &[0.0; 3],
+        &[InputSample::default()],
+    )
+    .unwrap();
+    let (mut speed, mut fx) = (Vec::new(), Vec::new());
+    for n in 0..6000 {
+        let torque = if n < 2000 {
+            400.0
+        } else {
+            -600.0 * (state.qd[2] / 0.5).tanh()
+        };
+        let report = step(
+            &model,
+            &mut data,
+            &mut state,
+            &[InputSample::constant(torque)],
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert!(report.converged, "step {n}: {report:?}");
+        speed.push(state.qd[0]);
+        fx.push(data.tyres[0].output.fx);
+    }
+    (speed, fx)
+}
+
+#[test]
+fn starts_from_rest_and_brakes_to_a_stop_smoothly() {
+    for relaxation in [false, true] {
+        let (speed, fx) = start_and_stop(relaxation);
+        let top = speed.iter().fold(0.0_f64, |m, v| m.max(*v));
+        let final_speed = *speed.last().unwrap();
+        // smoothness: the largest change of Fx between steps, relative to the peak
+        let peak = fx.iter().fold(0.0_f64, |m, f| m.max(f.abs()));
+        // (away from the torque steps at the start and at the drive-to-brake switch)
+        let jump = fx
+            .windows(2)
+            .enumerate()
+            .filter(|(n, _)| *n >= 200 && !(1995..2200).contains(n))
+            .map(|(n, w)| ((w[1] - w[0]).abs(), n))
+            .fold((0.0, 0), |m, x| if x.0 > m.0 { x } else { m });
+        let (jump, at) = (jump.0 / peak, jump.1);
+        // chattering: sign changes of the sled speed after it first stops under the brake
+        let stop = 2000
+            + speed[2000..]
+                .iter()
+                .position(|v| *v < 1e-3)
+                .unwrap_or(speed.len() - 2000);
+        let reversals = speed[stop.min(speed.len() - 1)..]
+            .windows(2)
+            .filter(|w| w[0].signum() != w[1].signum() && w[0].abs().max(w[1].abs()) > 1e-6)
+            .count();
+        println!(
+            "relaxation {relaxation}: top speed {top:.3} m/s, final {final_speed:.2e} m/s, stopped at step {stop}, largest Fx step {jump:.3} of the peak {peak:.0} N (step {at}), speed reversals after stopping {reversals}"
+        );
+        assert!(top > 0.9);
+        assert!(stop < 5000, "the brake stops the rig");
+        assert!(final_speed.abs() < 1e-3);
+        // steady slips are viscous at low speed: smooth. Relaxed slips make the carcass a
+        // spring at low speed, lightly damped (MF-Tyre's extra low-speed damping is not
+        // modelled): a few per cent per step while it rings after the start.
+        assert!(jump < if relaxation { 0.1 } else { 0.01 });
+        assert_eq!(reversals, 0);
+    }
+}
