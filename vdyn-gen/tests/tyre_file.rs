@@ -73,7 +73,7 @@ fn tyre_mistakes_are_located() {
         ),
     ] {
         let (model, text, _s) = load(extra);
-        let message = model.err().expect("must not load");
+        let message = model.expect_err("must not load");
         let (line, column) = position_of(&text, needle);
         assert!(
             message.contains(&format!("model.yaml:{line}:{column}: ")),

@@ -4,6 +4,9 @@
 //! takes the road plane under the wheel; the enveloping one (`enveloping.rs`) a least-squares
 //! plane through the tyre's sample points.
 
+// `!(x > 0.0)` checks are meant to reject NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use nalgebra::Vector3;
 
 use crate::road::Road;

@@ -191,7 +191,7 @@ pub struct Data {
 pub struct RoadSurface(pub Arc<dyn Road>);
 
 impl RoadSurface {
-    pub fn as_ref(&self) -> &dyn Road {
+    pub fn road(&self) -> &dyn Road {
         self.0.as_ref()
     }
 }

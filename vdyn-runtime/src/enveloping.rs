@@ -17,6 +17,9 @@
 //! through the lowest point of the unloaded tyre, then against the first pass's plane. On a
 //! level road the result is the single-point contact's plane to rounding.
 
+// `!(x > 0.0)` checks are meant to reject NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use nalgebra::Vector3;
 
 use crate::contact::RoadPlane;

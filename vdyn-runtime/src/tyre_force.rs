@@ -159,9 +159,9 @@ pub(crate) fn add_tyre_element(
     let tyre = &data.tyres[slot].tyre;
     let r0 = tyre.params.dimension.unloaded_radius;
     let plane = match element.contact {
-        ContactMethod::SinglePoint => single_point_plane(data.road.as_ref(), &centre, &axis, r0),
+        ContactMethod::SinglePoint => single_point_plane(data.road.road(), &centre, &axis, r0),
         ContactMethod::Enveloping => {
-            enveloping_plane(data.road.as_ref(), &centre, &axis, &tyre.params)
+            enveloping_plane(data.road.road(), &centre, &axis, &tyre.params)
         }
     };
     let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
