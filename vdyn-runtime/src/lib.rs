@@ -5,8 +5,10 @@
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
 //! [`settle::settle`] (static equilibrium).
 
+pub mod contact;
 pub mod data;
 pub mod energy;
+pub mod enveloping;
 pub mod error;
 pub mod evaluate;
 pub mod forces;
@@ -24,6 +26,7 @@ pub mod settle;
 pub mod signal;
 pub mod table;
 pub mod tyre;
+pub mod tyre_force;
 
 pub use data::Data;
 pub use error::SolverError;
