@@ -15,6 +15,7 @@ pub mod integrator;
 pub mod joint;
 pub mod kinematics;
 pub mod linear_solve;
+pub mod maneuver;
 pub mod mass_matrix;
 pub mod math;
 pub mod metrics;

@@ -1,0 +1,442 @@
+//! Maneuvers on the generic solver (issue item 8, DESIGN §7): each is an input program
+//! (steering-wheel angle with exact rate and acceleration), a driver (a PI speed controller
+//! on the drive torque, neutral, or recorded inputs), a stop condition, and an initial state
+//! settled at its speed ([`initial_state`]). The outputs are vehicle signals found from the
+//! model by role ([`vehicle`], [`outputs`]); each maneuver file computes its metrics.
+//!
+//! | maneuver | file | driver | ends |
+//! |---|---|---|---|
+//! | coast-down | [`coast_down`] | neutral | below 5 km/h |
+//! | step steer (ISO 7401) | [`step_steer`] | PI speed | after the hold |
+//! | ramp steer (ISO 4138) | [`ramp_steer`] | PI speed | adhesion limit |
+//! | sine sweep | [`sine_sweep`] | PI speed | end of sweep |
+//! | replay | [`replay`] | recorded inputs | end of the file |
+
+pub mod coast_down;
+pub mod initial_state;
+pub mod outputs;
+pub mod profile;
+pub mod ramp_steer;
+pub mod replay;
+pub mod sine_sweep;
+pub mod speed_control;
+pub mod step_steer;
+pub mod vehicle;
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+pub use coast_down::CoastDown;
+pub use initial_state::{settle_at_speed, InitialState};
+pub use outputs::{channels, Channel};
+pub use ramp_steer::{AdhesionLimit, RampSteer};
+pub use replay::Replay;
+pub use sine_sweep::SineSweep;
+pub use speed_control::SpeedController;
+pub use step_steer::StepSteer;
+pub use vehicle::Vehicle;
+
+use crate::data::Data;
+use crate::error::SolverError;
+use crate::integrator::{step, State};
+use crate::metrics::MetricsError;
+use crate::model::Model;
+use crate::replay::ReplayError;
+use crate::signal::{signal_sample, InputSample};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ManeuverError {
+    #[error("{name} = {value}: {requirement}")]
+    Parameter {
+        name: &'static str,
+        value: f64,
+        requirement: &'static str,
+    },
+    /// The model lacks a part the maneuver needs.
+    #[error("{0}")]
+    Vehicle(String),
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    #[error("step at t = {t:.4} s: {source}")]
+    Step { t: f64, source: SolverError },
+    #[error(transparent)]
+    Metrics(#[from] MetricsError),
+    #[error(transparent)]
+    Replay(#[from] ReplayError),
+    #[error("{}:{line}: {message}", path.display())]
+    Measurement {
+        path: PathBuf,
+        line: u64,
+        message: String,
+    },
+    #[error("no output channel `{0}`")]
+    NoChannel(String),
+}
+
+pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<(), ManeuverError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ManeuverError::Parameter {
+            name,
+            value,
+            requirement: "must be a positive finite number",
+        })
+    }
+}
+
+/// A maneuver and its parameters (SI units, radians).
+#[derive(Debug, Clone)]
+pub enum Maneuver {
+    CoastDown(CoastDown),
+    StepSteer(StepSteer),
+    RampSteer(RampSteer),
+    SineSweep(SineSweep),
+    Replay(Replay),
+}
+
+impl Maneuver {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Maneuver::CoastDown(_) => "coast-down",
+            Maneuver::StepSteer(_) => "step-steer",
+            Maneuver::RampSteer(_) => "ramp-steer",
+            Maneuver::SineSweep(_) => "sine-sweep",
+            Maneuver::Replay(_) => "replay",
+        }
+    }
+
+    /// Initial (and, held by the controller, target) speed, m/s.
+    pub fn speed(&self) -> f64 {
+        match self {
+            Maneuver::CoastDown(m) => m.speed,
+            Maneuver::StepSteer(m) => m.speed,
+            Maneuver::RampSteer(m) => m.speed,
+            Maneuver::SineSweep(m) => m.speed,
+            Maneuver::Replay(m) => m.speed,
+        }
+    }
+
+    /// Longest run, s.
+    pub fn duration(&self) -> f64 {
+        match self {
+            Maneuver::CoastDown(m) => m.max_duration,
+            Maneuver::StepSteer(m) => m.duration,
+            Maneuver::RampSteer(m) => m.max_duration,
+            Maneuver::SineSweep(m) => m.duration(),
+            Maneuver::Replay(m) => m.duration(),
+        }
+    }
+
+    fn holds_speed(&self) -> bool {
+        matches!(
+            self,
+            Maneuver::StepSteer(_) | Maneuver::RampSteer(_) | Maneuver::SineSweep(_)
+        )
+    }
+
+    /// The programmed steering-wheel angle at `t` (none for coast-down and replay).
+    pub fn steering(&self, t: f64) -> Option<InputSample> {
+        match self {
+            Maneuver::StepSteer(m) => Some(m.steering(t)),
+            Maneuver::RampSteer(m) => Some(m.steering(t)),
+            Maneuver::SineSweep(m) => Some(m.steering(t)),
+            Maneuver::CoastDown(_) | Maneuver::Replay(_) => None,
+        }
+    }
+}
+
+/// The time histories of a run and what the metrics need to know about the vehicle.
+#[derive(Debug, Clone)]
+pub struct ManeuverRun {
+    pub maneuver: &'static str,
+    pub channels: Vec<Channel>,
+    /// One column per channel, one sample per time step (including `t = 0`).
+    pub columns: Vec<Vec<f64>>,
+    /// Why the run ended.
+    pub stop_reason: String,
+    pub initial: InitialState,
+    /// Overall steering ratio `dSWA/dδ` at centre (mean over the steered knuckles).
+    pub steering_ratio: Option<f64>,
+    /// Distance along the chassis x between the steered and the other wheels' centres, m.
+    pub wheelbase: Option<f64>,
+    /// Mass plus the spin inertias over the rolling radii squared, kg.
+    pub mass_eff: f64,
+    pub steps: usize,
+    pub max_newton_iterations: usize,
+    pub unconverged_steps: usize,
+    pub table_clamps: u64,
+}
+
+impl ManeuverRun {
+    pub fn column(&self, name: &str) -> Result<&[f64], ManeuverError> {
+        self.channels
+            .iter()
+            .position(|c| c.name == name)
+            .map(|k| self.columns[k].as_slice())
+            .ok_or_else(|| ManeuverError::NoChannel(name.into()))
+    }
+}
+
+/// The metrics of a run, by maneuver (serialised as the maneuver's own object).
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum ManeuverMetrics {
+    CoastDown(coast_down::CoastDownReport),
+    StepSteer(step_steer::StepSteerReport),
+    RampSteer(ramp_steer::RampSteerReport),
+    SineSweep(sine_sweep::SineSweepReport),
+    Replay(std::collections::BTreeMap<String, crate::metrics::Comparison>),
+}
+
+/// Runs `maneuver` on `model` with the generic solver at the model's `dt`.
+pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverError> {
+    let vehicle = Vehicle::from_model(model)?;
+    let steering = match maneuver.steering(0.0) {
+        Some(_) => Some(vehicle.require_steering(maneuver.name())?),
+        None => None,
+    };
+    if maneuver.holds_speed() {
+        vehicle.require_drive(maneuver.name())?;
+    }
+    let mut data = Data::new(model)?;
+    let mut inputs = vec![InputSample::default(); model.inputs.len()];
+    let speed = maneuver.speed();
+    let initial = settle_at_speed(model, &mut data, &vehicle, speed, &inputs)?;
+    let cog = initial.cog_in_chassis;
+    let gravity = model.gravity.norm();
+
+    // Feed-forward of the road load at the settled state: the drive torque that balances
+    // −Q_x through the driven radius and each wheel's spin resistance −Q_spin through its
+    // radius (steady straight running, tyre slip neglected).
+    let driven_radius = if vehicle.driven_wheels.is_empty() {
+        1.0
+    } else {
+        vehicle
+            .driven_wheels
+            .iter()
+            .map(|&i| initial.rolling_radius[i])
+            .sum::<f64>()
+            / vehicle.driven_wheels.len() as f64
+    };
+    let [cx, ..] = vehicle.chassis_coordinates;
+    let feed_forward = driven_radius * (-data.forces[cx])
+        + vehicle
+            .wheels
+            .iter()
+            .zip(&initial.rolling_radius)
+            .map(|(w, r)| -data.forces[w.spin_coordinate] * driven_radius / r)
+            .sum::<f64>();
+    let mut controller =
+        SpeedController::new(speed, vehicle.mass, driven_radius, gravity, feed_forward);
+
+    let replay = match maneuver {
+        Maneuver::Replay(r) => Some(&r.inputs),
+        _ => None,
+    };
+    let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
+    let mut values = vec![0.0; names.len()];
+    let mut rates = vec![0.0; names.len()];
+    let mut set_inputs = |t: f64, drive: Option<f64>, inputs: &mut [InputSample]| {
+        if let Some(r) = replay {
+            r.sample(t, &mut values, &mut rates);
+            for (s, (v, d)) in inputs.iter_mut().zip(values.iter().zip(&rates)) {
+                *s = InputSample {
+                    value: *v,
+                    rate: *d,
+                    accel: 0.0,
+                };
+            }
+        }
+        if let (Some(i), Some(s)) = (steering, maneuver.steering(t)) {
+            inputs[i] = s;
+        }
+        if let Some(torque) = drive {
+            let each = torque / vehicle.drive_inputs.len() as f64;
+            for &i in &vehicle.drive_inputs {
+                inputs[i] = InputSample::constant(each);
+            }
+        }
+    };
+
+    let t0 = 0.0;
+    let drive0 = maneuver.holds_speed().then_some(feed_forward);
+    set_inputs(t0, drive0, &mut inputs);
+    let mut state = State::initial(
+        model,
+        &mut data,
+        t0,
+        initial.q.as_slice(),
+        initial.qd.as_slice(),
+        &inputs,
+    )?;
+    let channels = channels(model, &vehicle);
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); channels.len()];
+    let mut row = Vec::with_capacity(channels.len());
+    let mut push = |data: &Data, state: &State, inputs: &[InputSample], iterations: usize| {
+        row.clear();
+        outputs::push_row(
+            model, data, &vehicle, state, &cog, inputs, iterations, &mut row,
+        );
+        for (c, v) in columns.iter_mut().zip(&row) {
+            c.push(*v);
+        }
+    };
+    push(&data, &state, &inputs, 0);
+
+    let dt = model.integrator.dt;
+    let steps = (maneuver.duration() / dt - 1e-9).ceil() as usize;
+    let limit = AdhesionLimit::default();
+    let mut peak_ay: f64 = 0.0;
+    let mut stop_reason = format!("end of the maneuver at {:.3} s", steps as f64 * dt);
+    let (mut done, mut max_newton_iterations, mut unconverged_steps) = (0, 0, 0);
+    for n in 1..=steps {
+        let t = t0 + n as f64 * dt;
+        let motion = outputs::cog_motion(model, &data, &vehicle, &state, &cog);
+        let drive = if maneuver.holds_speed() {
+            Some(controller.torque(motion.velocity.x, dt))
+        } else {
+            None
+        };
+        set_inputs(t, drive, &mut inputs);
+        let report = step(model, &mut data, &mut state, &inputs)
+            .map_err(|source| ManeuverError::Step { t, source })?;
+        done = n;
+        max_newton_iterations = max_newton_iterations.max(report.iterations);
+        unconverged_steps += usize::from(!report.converged);
+        push(&data, &state, &inputs, report.iterations);
+        let m = outputs::cog_motion(model, &data, &vehicle, &state, &cog);
+        let stop = match maneuver {
+            Maneuver::CoastDown(c) if m.velocity.x < c.stop_speed => {
+                Some(format!("speed below {:.3} m/s", c.stop_speed))
+            }
+            Maneuver::RampSteer(r) if t > r.t_start => {
+                let ay = m.acceleration.y.abs();
+                peak_ay = peak_ay.max(ay);
+                let sideslip = m.velocity.y.atan2(m.velocity.x);
+                if peak_ay > limit.min_peak && ay < limit.drop_fraction * peak_ay {
+                    Some(format!(
+                        "adhesion limit: |ay| fell to {ay:.3} m/s^2 from its peak {peak_ay:.3}"
+                    ))
+                } else if sideslip.abs() > limit.max_angle || m.angles.x.abs() > limit.max_angle {
+                    Some(format!(
+                        "adhesion limit: sideslip {sideslip:.3} rad, roll {:.3} rad",
+                        m.angles.x
+                    ))
+                } else if m.velocity.x < limit.min_speed_fraction * r.speed {
+                    Some(format!("speed fell to {:.3} m/s", m.velocity.x))
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        };
+        if let Some(reason) = stop {
+            stop_reason = format!("{reason} at t = {t:.3} s");
+            break;
+        }
+    }
+
+    let (steering_ratio, wheelbase) = steering_geometry(model, &vehicle, &initial, &mut data)?;
+    let mass_eff = vehicle.mass
+        + vehicle
+            .wheels
+            .iter()
+            .zip(&initial.rolling_radius)
+            .map(|(w, r)| {
+                let j = model.bodies[w.body].inertia;
+                (w.axis.transpose() * j * w.axis)[(0, 0)] / (r * r)
+            })
+            .sum::<f64>();
+    Ok(ManeuverRun {
+        maneuver: maneuver.name(),
+        channels,
+        columns,
+        stop_reason,
+        initial,
+        steering_ratio,
+        wheelbase,
+        mass_eff,
+        steps: done,
+        max_newton_iterations,
+        unconverged_steps,
+        table_clamps: data.table_clamps,
+    })
+}
+
+/// Steering ratio at centre and wheelbase, from the model at the settled initial state.
+fn steering_geometry(
+    model: &Model,
+    vehicle: &Vehicle,
+    initial: &InitialState,
+    data: &mut Data,
+) -> Result<(Option<f64>, Option<f64>), ManeuverError> {
+    let ratio = if vehicle.steered.is_empty() {
+        None
+    } else {
+        let unit_rate = InputSample {
+            value: 0.0,
+            rate: 1.0,
+            accel: 0.0,
+        };
+        let slope: f64 = vehicle
+            .steered
+            .iter()
+            .map(|k| {
+                signal_sample(&model.signals[k.signal].map, &unit_rate)
+                    .0
+                    .rate
+            })
+            .sum::<f64>()
+            / vehicle.steered.len() as f64;
+        (slope != 0.0).then(|| 1.0 / slope)
+    };
+    let inputs = vec![InputSample::default(); model.inputs.len()];
+    crate::evaluate(
+        model,
+        data,
+        0.0,
+        initial.q.as_slice(),
+        initial.qd.as_slice(),
+        &inputs,
+    )?;
+    let chassis = &data.bodies[vehicle.chassis];
+    let (mut front, mut rear) = (Vec::new(), Vec::new());
+    for w in &vehicle.wheels {
+        let x =
+            (chassis.rotation.transpose() * (data.bodies[w.body].position - chassis.position)).x;
+        let steered = model
+            .parent_body(w.body)
+            .is_some_and(|p| vehicle.steered.iter().any(|k| k.body == p));
+        if steered {
+            front.push(x);
+        } else {
+            rear.push(x);
+        }
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let wheelbase = (!front.is_empty() && !rear.is_empty()).then(|| mean(&front) - mean(&rear));
+    Ok((ratio, wheelbase))
+}
+
+/// The metrics of `run` for `maneuver` (replay: none here, see [`replay::compare_with`]).
+pub fn metrics(
+    maneuver: &Maneuver,
+    run: &ManeuverRun,
+) -> Result<Option<ManeuverMetrics>, ManeuverError> {
+    Ok(Some(match maneuver {
+        Maneuver::CoastDown(m) => ManeuverMetrics::CoastDown(coast_down::metrics(run, m.speed)?),
+        Maneuver::StepSteer(m) => ManeuverMetrics::StepSteer(step_steer::metrics(run, m.speed)?),
+        Maneuver::RampSteer(m) => {
+            let (Some(ratio), Some(wheelbase)) = (run.steering_ratio, run.wheelbase) else {
+                return Err(ManeuverError::Vehicle(
+                    "ramp-steer metrics need steered knuckles and unsteered wheels (steering ratio and wheelbase)".into(),
+                ));
+            };
+            ManeuverMetrics::RampSteer(ramp_steer::metrics(run, m, ratio, wheelbase)?)
+        }
+        Maneuver::SineSweep(m) => ManeuverMetrics::SineSweep(sine_sweep::metrics(run, m)?),
+        Maneuver::Replay(_) => return Ok(None),
+    }))
+}

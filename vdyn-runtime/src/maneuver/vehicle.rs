@@ -1,0 +1,161 @@
+//! The roles of a model's parts in a maneuver, found from the model's structure (not by
+//! hard-coded indices):
+//! - chassis: the child of the `free` joint on the ground (exactly one);
+//! - steering input: the input named [`STEERING_INPUT`] (optional: coast-down needs none);
+//! - drive inputs: inputs of `wheel_torque` elements whose name starts with [`DRIVE_PREFIX`];
+//! - wheels: the children of revolute spin joints of tyre or wheel-torque elements, in joint
+//!   order; their spin coordinate rates are the wheel speeds;
+//! - steered knuckles: children of macro-joints with a rheonomic signal, named by the signal;
+//! - suspension: the coordinates of all macro-joints.
+
+use nalgebra::Vector3;
+
+use super::ManeuverError;
+use crate::model::{BodyId, CoordinateId, ForceKind, InputId, JointKind, Model};
+
+pub const STEERING_INPUT: &str = "steering_wheel_angle";
+pub const DRIVE_PREFIX: &str = "drive";
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wheel {
+    pub body: BodyId,
+    pub spin_coordinate: CoordinateId,
+    /// Unit spin axis in the wheel frame (= the revolute axis, which a rotation about itself
+    /// leaves unchanged).
+    pub axis: Vector3<f64>,
+    /// Indices into `Model::forces` of the tyre elements on this wheel.
+    pub tyres: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeredKnuckle {
+    pub body: BodyId,
+    /// The rheonomic signal of its macro-joint (`steer_fl`).
+    pub name: String,
+    pub signal: usize,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    pub chassis: BodyId,
+    /// The coordinates of the chassis' free joint: x, y, z, α, β, γ.
+    pub chassis_coordinates: [CoordinateId; 6],
+    pub steering_input: Option<InputId>,
+    pub drive_inputs: Vec<InputId>,
+    pub wheels: Vec<Wheel>,
+    /// Indices into `wheels` of the wheels the drive inputs act on.
+    pub driven_wheels: Vec<usize>,
+    pub steered: Vec<SteeredKnuckle>,
+    pub suspension: Vec<CoordinateId>,
+    /// Tyre elements (indices into `Model::forces`) in force order, as `Data::tyres`.
+    pub tyres: Vec<usize>,
+    pub mass: f64,
+}
+
+impl Vehicle {
+    pub fn from_model(model: &Model) -> Result<Vehicle, ManeuverError> {
+        let free: Vec<_> = model
+            .joints
+            .iter()
+            .filter(|j| j.parent.is_none() && matches!(j.kind, JointKind::Free))
+            .collect();
+        let [chassis_joint] = free.as_slice() else {
+            return Err(ManeuverError::Vehicle(format!(
+                "model `{}` has {} free joints on the ground; a vehicle has exactly one (its chassis)",
+                model.name,
+                free.len()
+            )));
+        };
+        let c0 = chassis_joint.first_coordinate;
+        let chassis_coordinates = [c0, c0 + 1, c0 + 2, c0 + 3, c0 + 4, c0 + 5];
+        let mut wheels: Vec<Wheel> = Vec::new();
+        let mut drive_inputs = Vec::new();
+        let mut tyres = Vec::new();
+        let mut driven_bodies = Vec::new();
+        for (index, force) in model.forces.iter().enumerate() {
+            let (joint, tyre) = match &force.kind {
+                ForceKind::Tyre(t) => {
+                    tyres.push(index);
+                    (t.spin_joint, Some(index))
+                }
+                ForceKind::WheelTorque { joint, input } => {
+                    if model.inputs[*input].name.starts_with(DRIVE_PREFIX)
+                        && !drive_inputs.contains(input)
+                    {
+                        drive_inputs.push(*input);
+                    }
+                    if model.inputs[*input].name.starts_with(DRIVE_PREFIX) {
+                        driven_bodies.push(model.joints[*joint].child);
+                    }
+                    (*joint, None)
+                }
+                _ => continue,
+            };
+            let j = &model.joints[joint];
+            let JointKind::Revolute { axis, .. } = &j.kind else {
+                return Err(ManeuverError::Vehicle(format!(
+                    "force `{}`: its wheel's joint `{}` is not revolute",
+                    force.name, j.name
+                )));
+            };
+            match wheels.iter_mut().find(|w| w.body == j.child) {
+                Some(w) => w.tyres.extend(tyre),
+                None => wheels.push(Wheel {
+                    body: j.child,
+                    spin_coordinate: j.first_coordinate,
+                    axis: *axis,
+                    tyres: tyre.into_iter().collect(),
+                }),
+            }
+        }
+        wheels.sort_by_key(|w| w.spin_coordinate);
+        let driven_wheels = (0..wheels.len())
+            .filter(|&i| driven_bodies.contains(&wheels[i].body))
+            .collect();
+        let mut steered = Vec::new();
+        let mut suspension = Vec::new();
+        for j in &model.joints {
+            if let JointKind::Macro(m) = &j.kind {
+                suspension.extend(j.coordinates());
+                if let Some(signal) = m.rheonomic {
+                    steered.push(SteeredKnuckle {
+                        body: j.child,
+                        name: model.signals[signal].name.clone(),
+                        signal,
+                    });
+                }
+            }
+        }
+        Ok(Vehicle {
+            chassis: chassis_joint.child,
+            chassis_coordinates,
+            steering_input: model.input_index(STEERING_INPUT),
+            drive_inputs,
+            wheels,
+            driven_wheels,
+            steered,
+            suspension,
+            tyres,
+            mass: model.bodies.iter().map(|b| b.mass).sum(),
+        })
+    }
+
+    /// The steering input, or an error naming the maneuver that needs it.
+    pub fn require_steering(&self, maneuver: &str) -> Result<InputId, ManeuverError> {
+        self.steering_input.ok_or_else(|| {
+            ManeuverError::Vehicle(format!(
+                "{maneuver} needs a model input named `{STEERING_INPUT}`"
+            ))
+        })
+    }
+
+    /// The drive inputs, or an error naming the maneuver that needs them.
+    pub fn require_drive(&self, maneuver: &str) -> Result<&[InputId], ManeuverError> {
+        if self.drive_inputs.is_empty() {
+            return Err(ManeuverError::Vehicle(format!(
+                "{maneuver} holds the speed with drive torque: the model needs `wheel_torque` elements on inputs named `{DRIVE_PREFIX}...`"
+            )));
+        }
+        Ok(&self.drive_inputs)
+    }
+}
