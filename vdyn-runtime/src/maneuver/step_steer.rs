@@ -70,6 +70,10 @@ impl StepSteer {
         let corner = CORNER_FRACTION * self.swa.abs() / r;
         let plateau = self.swa.abs() / r - corner;
         let tau = t - self.t_start;
+        if tau >= corner + plateau + corner {
+            // held (and exact: no cancellation of the two integrals' ramps)
+            return InputSample::constant(self.swa);
+        }
         // Rate profile r·(s(τ/τc) − s((τ − τc − T_p)/τc)): the rise and the mirrored fall.
         let u_up = tau / corner;
         let u_down = (tau - corner - plateau) / corner;
