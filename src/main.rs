@@ -5,8 +5,6 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cmd;
-// Wired into the maneuver subcommands by the lead.
-#[allow(dead_code)]
 mod plot;
 
 #[derive(Parser)]

@@ -1,6 +1,7 @@
 //! One file per `vdyn` subcommand.
 
 pub mod eval;
+pub mod maneuver;
 pub mod sim;
 pub mod tire;
 

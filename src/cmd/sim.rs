@@ -2,28 +2,36 @@
 //! integrates a model on the generic solver (trapezoidal rule + Newton, the model's `dt`),
 //! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
 //! iterations of each step.
+//!
+//! `vdyn sim MODEL --maneuver NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]`
+//! runs a vehicle maneuver (`vdyn_runtime::maneuver`) from settled straight running and
+//! writes the vehicle channels (`maneuver::outputs`). Options are in the units people type
+//! (`--speed` km/h, `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI.
 
 use std::io::Write;
 use std::path::PathBuf;
 
-use vdyn_runtime::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
+use vdyn_runtime::maneuver::outputs::coordinate_unit;
 use vdyn_runtime::replay::InputReplay;
-use vdyn_runtime::table::TableValue;
 use vdyn_runtime::{step, Data, InputSample, State};
 
 use super::eval::StateFile;
+use super::maneuver;
 use super::CmdError;
 
 #[derive(clap::Args)]
 pub struct SimArgs {
     /// The model (YAML).
     pub model: PathBuf,
-    /// Simulated time, s.
+    /// Simulated time, s (required without --maneuver; with it, the maneuver's length: the
+    /// whole run, or the sweep for sine-sweep, or the longest run for ramp-steer/coast-down).
     #[arg(long)]
-    pub duration: f64,
+    pub duration: Option<f64>,
     /// Inputs to replay: a CSV with a `t` column and input names (linear interpolation).
     #[arg(long)]
     pub inputs: Option<PathBuf>,
+    #[command(flatten)]
+    pub maneuver: maneuver::ManeuverArgs,
     /// Initial state, as for `vdyn eval` (default: all coordinates and rates 0 at t = 0).
     #[arg(long)]
     pub state: Option<PathBuf>,
@@ -32,49 +40,24 @@ pub struct SimArgs {
     pub output: Option<PathBuf>,
 }
 
-/// The unit of coordinate `k`: by joint kind, and for a macro-joint by whether its table
-/// moves the child frame mostly in translation or in rotation per unit of the coordinate.
-pub fn coordinate_unit(model: &Model, k: usize) -> &'static str {
-    let joint = &model.joints[model.coordinates[k].joint];
-    let local = k - joint.first_coordinate;
-    match &joint.kind {
-        JointKind::Free => {
-            if local < 3 {
-                "m"
-            } else {
-                "rad"
-            }
-        }
-        JointKind::Revolute { .. } => "rad",
-        JointKind::Prismatic { .. } => "m",
-        JointKind::Macro(m) => {
-            let x: Vec<f64> = m
-                .table
-                .axes()
-                .iter()
-                .map(|a| a.start + 0.5 * a.step * (a.len - 1) as f64)
-                .collect();
-            let mut out = [TableValue::default(); MACRO_TABLE_OUTPUTS.len()];
-            m.table.eval(&x, &mut out);
-            let norm = |r: std::ops::Range<usize>| -> f64 {
-                out[r].iter().map(|v| v.d[local] * v.d[local]).sum::<f64>()
-            };
-            if norm(3..6) > norm(0..3) {
-                "rad"
-            } else {
-                "m"
-            }
-        }
-    }
-}
-
 pub fn run(args: &SimArgs) -> Result<(), CmdError> {
-    if !(args.duration.is_finite() && args.duration > 0.0) {
-        return Err(format!(
-            "--duration must be a positive number of seconds, not {}",
-            args.duration
-        )
-        .into());
+    if args.maneuver.maneuver.is_some() {
+        if args.state.is_some() {
+            return Err(
+                "--state is for plain `vdyn sim`: a maneuver starts from its own settled state"
+                    .into(),
+            );
+        }
+        return maneuver::run(args);
+    }
+    args.maneuver.reject_without_maneuver()?;
+    let Some(duration) = args.duration else {
+        return Err("--duration is required (or run a --maneuver)".into());
+    };
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(
+            format!("--duration must be a positive number of seconds, not {duration}").into(),
+        );
     }
     let model = vdyn_gen::load_model(&args.model)?;
     let nq = model.nq();
@@ -151,7 +134,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     write_row(&mut csv, t0, &state, 0)?;
 
     let dt = model.integrator.dt;
-    let steps = (args.duration / dt - 1e-9).ceil() as usize;
+    let steps = (duration / dt - 1e-9).ceil() as usize;
     let (mut total_iterations, mut max_iterations, mut unconverged) = (0usize, 0usize, 0usize);
     for n in 1..=steps {
         let t = t0 + n as f64 * dt;
