@@ -1,0 +1,287 @@
+//! `vdyn sim --maneuver` on the truck (models/truck.yaml, on its tyres): the output CSV header,
+//! a short step steer end to end (metrics JSON, plot), mirror symmetry of the responses, the
+//! speed controller, and the CLI's option errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use vdyn_runtime::maneuver::{self, Maneuver, StepSteer};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn vdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("vdyn runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vdyn-maneuver-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn truck() -> vdyn_runtime::model::Model {
+    vdyn_gen::load_model(&repo().join("models/truck.yaml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const TRUCK_HEADER: &[&str] = &[
+    "t [s]",
+    "x [m]",
+    "y [m]",
+    "yaw [rad]",
+    "vx [m/s]",
+    "vy [m/s]",
+    "ax [m/s^2]",
+    "ay [m/s^2]",
+    "yaw_rate [rad/s]",
+    "roll [rad]",
+    "pitch [rad]",
+    "sideslip [rad]",
+    "steering_wheel_angle [rad]",
+    "steer_fl [rad]",
+    "steer_fr [rad]",
+    "wheel_fl_speed [rad/s]",
+    "wheel_fr_speed [rad/s]",
+    "wheel_rl_speed [rad/s]",
+    "wheel_rr_speed [rad/s]",
+    "tyre_fl_fx [N]",
+    "tyre_fl_fy [N]",
+    "tyre_fl_fz [N]",
+    "tyre_fr_fx [N]",
+    "tyre_fr_fy [N]",
+    "tyre_fr_fz [N]",
+    "tyre_rl_outer_fx [N]",
+    "tyre_rl_outer_fy [N]",
+    "tyre_rl_outer_fz [N]",
+    "tyre_rl_inner_fx [N]",
+    "tyre_rl_inner_fy [N]",
+    "tyre_rl_inner_fz [N]",
+    "tyre_rr_inner_fx [N]",
+    "tyre_rr_inner_fy [N]",
+    "tyre_rr_inner_fz [N]",
+    "tyre_rr_outer_fx [N]",
+    "tyre_rr_outer_fy [N]",
+    "tyre_rr_outer_fz [N]",
+    "zbar_fl [m]",
+    "zbar_fr [m]",
+    "zbar_ra [m]",
+    "alpha_ra [rad]",
+    "newton_iterations [-]",
+];
+
+#[test]
+fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
+    let dir = scratch("step");
+    let (csv, json, svg) = (dir.join("run.csv"), dir.join("m.json"), dir.join("run.svg"));
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--maneuver",
+        "step-steer",
+        "--speed",
+        "80",
+        "--swa",
+        "22",
+        "--rate",
+        "400",
+        "--duration",
+        "3.5",
+        "-o",
+        csv.to_str().unwrap(),
+        "--metrics",
+        json.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let (header, rows) = read_csv(&csv);
+    assert_eq!(header, TRUCK_HEADER);
+    assert_eq!(rows.len(), 3501);
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h.split(' ').next() == Some(name))
+            .unwrap()
+    };
+    let last = &rows[3500];
+    // 22° of steering-wheel angle, in radians in the file
+    assert!((last[col("steering_wheel_angle")] - 22f64.to_radians()).abs() < 1e-12);
+    assert!(last[col("yaw_rate")] > 0.03, "{}", last[col("yaw_rate")]);
+    assert!(last[col("ay")] > 0.5);
+    // the left front wheel (inner) steers more than the right (Ackermann), both left
+    assert!(last[col("steer_fl")] > last[col("steer_fr")] && last[col("steer_fr")] > 0.0);
+    // the speed controller holds 80 km/h to 0.1 %
+    for r in &rows {
+        assert!(
+            (r[col("vx")] - 80.0 / 3.6).abs() < 0.022,
+            "t = {}: vx = {}",
+            r[0],
+            r[col("vx")]
+        );
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["maneuver"], "step-steer");
+    let m = &v["metrics"];
+    for response in ["yaw_rate", "lateral_acceleration"] {
+        for field in ["steady_state", "gain", "response_time", "overshoot"] {
+            let x = m[response][field]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{response}.{field}"));
+            assert!(x.is_finite(), "{response}.{field} = {x}");
+        }
+        assert!(m[response]["peak_response_time"]
+            .as_f64()
+            .is_some_and(f64::is_finite));
+        assert!(m[response]["gain"].as_f64().unwrap() > 0.0);
+    }
+    // yaw-rate gain r/SWA and ay = v r in steady state
+    let r = m["yaw_rate"]["steady_state"].as_f64().unwrap();
+    let ay = m["lateral_acceleration"]["steady_state"].as_f64().unwrap();
+    assert!(
+        (ay - 80.0 / 3.6 * r).abs() < 0.01 * ay,
+        "ay {ay}, v r {}",
+        80.0 / 3.6 * r
+    );
+    assert!((v["steering_ratio"].as_f64().unwrap() - 20.0).abs() < 1e-6);
+    assert!((v["wheelbase"].as_f64().unwrap() - 3.725).abs() < 2e-3);
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.starts_with("<svg") && plot.contains("yaw_rate"));
+}
+
+#[test]
+fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
+    let model = truck();
+    let run = |swa_deg: f64| {
+        let mut s = StepSteer::new(60.0 / 3.6, swa_deg.to_radians(), 300f64.to_radians()).unwrap();
+        s.duration = 2.5;
+        maneuver::run(&model, &Maneuver::StepSteer(s)).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (left, right) = (run(30.0), run(-30.0));
+    let mut worst: f64 = 0.0;
+    // Accelerations come from q̈ = 4/dt² q + q̈* (seed eq. 11), which amplifies the Newton
+    // tolerance's rounding by 4/dt²: they are checked to 1e-8 m/s², all else to 1e-9.
+    let report = |name: &str, e: f64, worst: &mut f64| {
+        let e = if name == "ax" || name == "ay" {
+            e / 10.0
+        } else {
+            e
+        };
+        *worst = worst.max(e);
+    };
+    for name in [
+        "y",
+        "yaw",
+        "vy",
+        "ay",
+        "yaw_rate",
+        "roll",
+        "sideslip",
+        "steering_wheel_angle",
+        "alpha_ra",
+    ] {
+        for (a, b) in left
+            .column(name)
+            .unwrap()
+            .iter()
+            .zip(right.column(name).unwrap())
+        {
+            report(name, (a + b).abs(), &mut worst);
+        }
+    }
+    for name in ["x", "vx", "ax", "pitch", "zbar_ra"] {
+        for (a, b) in left
+            .column(name)
+            .unwrap()
+            .iter()
+            .zip(right.column(name).unwrap())
+        {
+            report(name, (a - b).abs(), &mut worst);
+        }
+    }
+    for (l, r) in [
+        ("steer_fl", "steer_fr"),
+        ("zbar_fl", "zbar_fr"),
+        ("tyre_fl_fz", "tyre_fr_fz"),
+    ] {
+        let sign = if l.starts_with("steer") { -1.0 } else { 1.0 };
+        for (a, b) in left.column(l).unwrap().iter().zip(right.column(r).unwrap()) {
+            let scale = if l.contains("fz") { 1e4 } else { 1.0 };
+            report(l, (a - sign * b).abs() / scale, &mut worst);
+        }
+    }
+    let peak = left
+        .column("yaw_rate")
+        .unwrap()
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(*x));
+    println!("mirrored step steer: peak yaw rate {peak:.4} rad/s, mirror error {worst:.3e} (accelerations / 10)");
+    assert!(peak > 0.05);
+    assert!(worst < 1e-9, "{worst}");
+}
+
+#[test]
+fn plain_sim_options_without_a_maneuver_and_foreign_options_are_errors() {
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--duration",
+        "1",
+        "--speed",
+        "80",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed needs --maneuver"));
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--maneuver",
+        "step-steer",
+        "--speed",
+        "80",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("needs --swa"));
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--maneuver",
+        "sine-sweep",
+        "--speed",
+        "80",
+        "--amplitude",
+        "0",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("amplitude"));
+    let out = vdyn(&[
+        "sim",
+        "models/pendulum.yaml",
+        "--maneuver",
+        "coast-down",
+        "--speed",
+        "80",
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("free joint"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
