@@ -33,10 +33,11 @@ pub struct ManeuverArgs {
     #[arg(long)]
     pub speed: Option<f64>,
     /// step-steer: steering-wheel angle, deg (positive: left).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub swa: Option<f64>,
-    /// Steering-wheel rate, deg/s (step-steer: default 400; ramp-steer: default 4).
-    #[arg(long)]
+    /// Steering-wheel rate, deg/s (step-steer: default 400; ramp-steer: default 4, negative
+    /// steers right).
+    #[arg(long, allow_negative_numbers = true)]
     pub rate: Option<f64>,
     /// sine-sweep: steering-wheel amplitude, deg.
     #[arg(long)]
