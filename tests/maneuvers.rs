@@ -285,3 +285,127 @@ fn plain_sim_options_without_a_maneuver_and_foreign_options_are_errors() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn coast_down_road_load_matches_rolling_resistance_and_drag() {
+    // 40 s of a coast-down from 100 km/h (to ~72 km/h). By hand (models/truck.yaml, its .tir):
+    // drag ½ ρ cd A = ½ 1.204 × 0.7 × 3.8 = 1.60132 N/(m/s)²; rolling resistance
+    // My = QSY1 Fz R0 (QSY7 = 1, QSY2..4 = 0) at each tyre, seen at the chassis through the
+    // loaded radius: A = QSY1 R0 Σ Fz/R with the static loads (front 11025.8 N on
+    // R = 0.349 − 11025.8/320000, rear 2499.4 N on 0.349 − 2499.4/320000, four rear tyres).
+    let dir = scratch("coast");
+    let json = dir.join("m.json");
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--maneuver",
+        "coast-down",
+        "--speed",
+        "100",
+        "--duration",
+        "40",
+        "-o",
+        dir.join("run.csv").to_str().unwrap(),
+        "--metrics",
+        json.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let m = &v["metrics"];
+    let (a, b, c) = (
+        m["a"].as_f64().unwrap(),
+        m["b"].as_f64().unwrap(),
+        m["c"].as_f64().unwrap(),
+    );
+    let drag = 0.5 * 1.204 * 0.7 * 3.8;
+    let (front, rear) = (11025.8, 2499.4);
+    let radius = |fz: f64| 0.349 - fz / 320_000.0;
+    let rolling = 0.009 * 0.349 * (2.0 * front / radius(front) + 4.0 * rear / radius(rear));
+    println!(
+        "coast-down: A {a:.3} N (hand {rolling:.3}), B {b:.4} N/(m/s), C {c:.5} (hand {drag:.5}), rmse {:.2e} m/s",
+        m["rmse"].as_f64().unwrap()
+    );
+    assert!((c - drag).abs() < 5e-3 * drag);
+    assert!((a - rolling).abs() < 5e-3 * rolling);
+    assert!(b.abs() < 0.5);
+    assert_eq!(m["speed"].as_f64().unwrap(), 100.0 / 3.6);
+}
+
+#[test]
+fn replay_compares_with_a_measurement() {
+    let dir = scratch("replay");
+    // the steering of a step steer, replayed open loop from 60 km/h with no drive torque
+    let inputs = dir.join("inputs.csv");
+    let mut text = String::from("t,steering_wheel_angle [rad]\n");
+    for k in 0..=200 {
+        let t = 0.01 * k as f64;
+        let swa = (0.4 * (t - 0.5)).clamp(0.0, 0.2);
+        text.push_str(&format!("{t},{swa}\n"));
+    }
+    std::fs::write(&inputs, text).unwrap();
+    let first = dir.join("first.csv");
+    let args = |out: &Path, extra: &[&str]| -> Output {
+        let mut a = vec![
+            "sim",
+            "models/truck.yaml",
+            "--maneuver",
+            "replay",
+            "--speed",
+            "60",
+            "--inputs",
+            inputs.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        a.extend_from_slice(extra);
+        vdyn(&a)
+    };
+    let out = args(&first, &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (header, rows) = read_csv(&first);
+    assert_eq!(header, TRUCK_HEADER);
+    assert_eq!(rows.len(), 2001);
+    // a second, identical run compared with the first: every common signal matches exactly
+    let json = dir.join("m.json");
+    let out = args(
+        &dir.join("second.csv"),
+        &[
+            "--compare",
+            first.to_str().unwrap(),
+            "--metrics",
+            json.to_str().unwrap(),
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("yaw_rate") && stdout.contains("RMSE"),
+        "{stdout}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let comparison = v["comparison"].as_object().unwrap();
+    assert_eq!(comparison.len(), TRUCK_HEADER.len() - 1);
+    for (name, c) in comparison {
+        assert_eq!(c["rmse"].as_f64().unwrap(), 0.0, "{name}");
+        assert_eq!(c["samples"].as_u64().unwrap(), 2001, "{name}");
+    }
+    let yaw_rate = rows.last().unwrap()[TRUCK_HEADER
+        .iter()
+        .position(|h| h.starts_with("yaw_rate"))
+        .unwrap()];
+    assert!(yaw_rate > 0.02, "{yaw_rate}");
+}
