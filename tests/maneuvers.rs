@@ -409,3 +409,110 @@ fn replay_compares_with_a_measurement() {
         .unwrap()];
     assert!(yaw_rate > 0.02, "{yaw_rate}");
 }
+
+#[test]
+fn ramp_understeer_gradient_predicts_the_step_steer_yaw_gain() {
+    // Linear single-track steady state (DESIGN §8): r/δ = v / (L + K_us v²). K_us from the
+    // first 30 s of an ISO 4138 ramp at 50 km/h (lateral acceleration up to ~4 m/s², the
+    // linear fit over |ay| ≤ half its maximum), against a 22° step steer at 80 km/h
+    // (ay ≈ 1.4 m/s²).
+    let model = truck();
+    let mut ramp = maneuver::RampSteer::new(50.0 / 3.6, 4f64.to_radians()).unwrap();
+    ramp.max_duration = 30.0;
+    let ramp = Maneuver::RampSteer(ramp);
+    let run = maneuver::run(&model, &ramp).unwrap_or_else(|e| panic!("{e}"));
+    let Some(maneuver::ManeuverMetrics::RampSteer(r)) = maneuver::metrics(&ramp, &run).unwrap()
+    else {
+        panic!("no ramp metrics")
+    };
+    let step = Maneuver::StepSteer(
+        StepSteer::new(80.0 / 3.6, 22f64.to_radians(), 400f64.to_radians()).unwrap(),
+    );
+    let run = maneuver::run(&model, &step).unwrap_or_else(|e| panic!("{e}"));
+    let Some(maneuver::ManeuverMetrics::StepSteer(s)) = maneuver::metrics(&step, &run).unwrap()
+    else {
+        panic!("no step metrics")
+    };
+    let v = 80.0 / 3.6;
+    let predicted = v / (r.wheelbase + r.metrics.understeer_gradient * v * v) / r.steering_ratio;
+    let measured = s.metrics.yaw_rate.gain;
+    println!(
+        "K_us {:.3} deg/g (max ay {:.2} m/s^2): predicted r/SWA {predicted:.5}, step steer {measured:.5} (1/s)",
+        r.metrics.understeer_gradient_deg_per_g, r.metrics.max_lateral_acceleration
+    );
+    assert!(r.metrics.understeer_gradient > 0.0, "the truck understeers");
+    // measured 0.45 %
+    assert!((measured - predicted).abs() < 0.015 * predicted);
+}
+
+#[test]
+fn sweep_writes_a_bode_plot_and_its_low_frequency_gain_is_the_steady_state_gain() {
+    let dir = scratch("sweep");
+    let (json, svg) = (dir.join("m.json"), dir.join("sweep.svg"));
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--maneuver",
+        "sine-sweep",
+        "--speed",
+        "80",
+        "--amplitude",
+        "10",
+        "--f0",
+        "0.1",
+        "--f1",
+        "2",
+        "--duration",
+        "40",
+        "-o",
+        dir.join("run.csv").to_str().unwrap(),
+        "--metrics",
+        json.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let fr = &v["metrics"]["yaw_rate"];
+    let gain: Vec<f64> = fr["gain"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let coherence: Vec<f64> = fr["coherence"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(gain.len(), 30);
+    assert!(coherence.iter().all(|&c| c > 0.99), "{coherence:?}");
+    // The step steer's steady-state yaw-rate gain at 80 km/h with 10° of SWA (0.1617 1/s):
+    // the H1 estimate at the sweep's lowest bin (0.1 Hz, where the phase lag is ~6°) is within
+    // 5 % of it (measured below).
+    let step = {
+        let model = truck();
+        let m = Maneuver::StepSteer(
+            StepSteer::new(80.0 / 3.6, 10f64.to_radians(), 400f64.to_radians()).unwrap(),
+        );
+        let run = maneuver::run(&model, &m).unwrap();
+        match maneuver::metrics(&m, &run).unwrap() {
+            Some(maneuver::ManeuverMetrics::StepSteer(s)) => s.metrics.yaw_rate.gain,
+            _ => panic!("no step metrics"),
+        }
+    };
+    println!(
+        "sweep gain at 0.1 Hz {:.5}, step steer {step:.5}; bandwidth {:?}",
+        gain[0], fr["bandwidth"]
+    );
+    assert!((gain[0] - step).abs() < 0.05 * step);
+    let bode = std::fs::read_to_string(dir.join("sweep_bode.svg")).unwrap();
+    assert!(bode.starts_with("<svg"));
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+}

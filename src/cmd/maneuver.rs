@@ -279,6 +279,15 @@ fn sibling(path: &Path, suffix: &str) -> PathBuf {
     path.with_file_name(format!("{stem}_{suffix}.svg"))
 }
 
+/// Time histories are drawn from at most this many samples per line (every k-th sample):
+/// a 150 s coast-down at 1 ms would otherwise make a 4 MB SVG.
+const PLOT_SAMPLES: usize = 4000;
+
+fn decimated(x: &[f64]) -> Vec<f64> {
+    let stride = x.len().div_ceil(PLOT_SAMPLES).max(1);
+    x.iter().step_by(stride).copied().collect()
+}
+
 fn write_plots(
     path: &Path,
     model: &str,
@@ -323,8 +332,7 @@ fn write_plots(
             )?;
         }
         (Maneuver::RampSteer(_), _) => {
-            let deg: Vec<f64> = run
-                .column("steering_wheel_angle")?
+            let deg: Vec<f64> = decimated(run.column("steering_wheel_angle")?)
                 .iter()
                 .map(|x| x.to_degrees())
                 .collect();
@@ -334,7 +342,7 @@ fn write_plots(
                 "Steering-wheel angle [deg]",
                 &deg,
                 "Lateral acceleration [m/s²]",
-                run.column("ay")?,
+                &decimated(run.column("ay")?),
             )?;
         }
         _ => {}
