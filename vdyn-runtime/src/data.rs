@@ -6,14 +6,12 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
-use crate::model::{
-    ContactMethod, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS,
-};
-use crate::road::{build, Road, TriangleBuffer};
+use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use crate::road::{build, Road};
 use crate::signal::InputSample;
 use crate::table::Table;
 use crate::tyre::{MagicFormula, TyreParams};
-use crate::tyre_force::{file_side, spin_axis, TyreContactOutput, TyreSlot};
+use crate::tyre_force::{file_side, spin_axis, RelaxationState, TyreContactOutput, TyreSlot};
 use std::sync::Arc;
 
 /// 6 × `MAX_JOINT_DOFS` columns of body-coordinate velocities per unit joint rate (`b`, `ḃ`);
@@ -182,9 +180,10 @@ pub struct Data {
     pub(crate) tyre_of_force: Vec<Option<usize>>,
     /// The road, built once from `Model::road`.
     pub(crate) road: RoadSurface,
-    /// Triangles of the enveloping contact's box query (preallocated).
-    pub(crate) triangles: TriangleBuffer,
     pub(crate) tyre_work: TyreWork,
+    /// Set by the integrator during a step's Newton iterations: the step `dt`, so that slip
+    /// relaxation states are advanced by the trapezoidal rule (`None`: use them as they are).
+    pub(crate) step_dt: Option<f64>,
 }
 
 /// The road surface the model drives on, shared by clones of the workspace.
@@ -213,9 +212,6 @@ pub(crate) struct TyreWork {
     pub lateral: Vec<f64>,
 }
 
-/// Capacity of the enveloping contact's triangle buffer.
-pub const TRIANGLE_CAPACITY: usize = 16384;
-
 impl Data {
     /// Allocates the workspace of `model` and checks what `Model::new` does not: table shapes,
     /// unit axes, indices of force elements and signals, and supported element kinds.
@@ -236,6 +232,7 @@ impl Data {
                     mirror,
                     tyre: MagicFormula::new(params),
                     output: TyreContactOutput::default(),
+                    relaxation: t.relaxation.then(RelaxationState::default),
                 });
             }
         }
@@ -256,7 +253,7 @@ impl Data {
             tyres,
             tyre_of_force,
             road: RoadSurface(Arc::from(road)),
-            triangles: TriangleBuffer::with_capacity(TRIANGLE_CAPACITY),
+            step_dt: None,
             tyre_work: TyreWork {
                 coordinates: Vec::with_capacity(nq),
                 normal: vec![0.0; nq],
@@ -411,11 +408,6 @@ fn validate(model: &Model) -> Result<(), SolverError> {
                             t.spin_joint
                         )))
                     }
-                }
-                if t.contact == ContactMethod::Enveloping {
-                    return Err(SolverError::Unsupported(
-                        "enveloping tyre contact is not implemented yet",
-                    ));
                 }
             }
         }
