@@ -517,3 +517,43 @@ fn sweep_writes_a_bode_plot_and_its_low_frequency_gain_is_the_steady_state_gain(
     assert!(bode.starts_with("<svg"));
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
 }
+
+#[test]
+fn ramp_steer_runs_to_the_adhesion_limit_and_plots_ay_against_swa() {
+    let dir = scratch("ramp");
+    let (json, svg) = (dir.join("m.json"), dir.join("ramp.svg"));
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "--maneuver",
+        "ramp-steer",
+        "--speed",
+        "50",
+        "--rate",
+        "8",
+        "-o",
+        dir.join("run.csv").to_str().unwrap(),
+        "--metrics",
+        json.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let stop = v["stop_reason"].as_str().unwrap();
+    let m = &v["metrics"];
+    let max_ay = m["max_lateral_acceleration"].as_f64().unwrap();
+    let k = m["understeer_gradient_deg_per_g"].as_f64().unwrap();
+    println!("ramp at 8 deg/s: {stop}; max ay {max_ay:.3} m/s^2, K_us {k:.3} deg/g");
+    assert!(stop.starts_with("adhesion limit"), "{stop}");
+    // on μ = 1 with a tall, loaded truck: below 1 g, above 0.4 g
+    assert!(max_ay > 4.0 && max_ay < 9.81, "{max_ay}");
+    assert!(k > 0.0 && k.is_finite());
+    let plot = std::fs::read_to_string(dir.join("ramp_ay_swa.svg")).unwrap();
+    assert!(plot.starts_with("<svg") && plot.contains("Steering-wheel angle [deg]"));
+}
