@@ -289,7 +289,7 @@ fn plain_sim_options_without_a_maneuver_and_foreign_options_are_errors() {
 
 #[test]
 fn coast_down_road_load_matches_rolling_resistance_and_drag() {
-    // 40 s of a coast-down from 100 km/h (to ~72 km/h). By hand (models/truck.yaml, its .tir):
+    // 40 s of a coast-down from 100 km/h (to 56 km/h). By hand (models/truck.yaml, its .tir):
     // drag ½ ρ cd A = ½ 1.204 × 0.7 × 3.8 = 1.60132 N/(m/s)²; rolling resistance
     // My = QSY1 Fz R0 (QSY7 = 1, QSY2..4 = 0) at each tyre, seen at the chassis through the
     // loaded radius: A = QSY1 R0 Σ Fz/R with the static loads (front 11025.8 N on
@@ -335,6 +335,26 @@ fn coast_down_road_load_matches_rolling_resistance_and_drag() {
     assert!((a - rolling).abs() < 5e-3 * rolling);
     assert!(b.abs() < 0.5);
     assert_eq!(m["speed"].as_f64().unwrap(), 100.0 / 3.6);
+    // The analytic curve of m_eff v̇ = −(A + C v²) with the hand A and C (DESIGN §8):
+    // v(t) = √(A/C) tan(atan(v0 √(C/A)) − √(A C) t / m_eff).
+    let mass_eff = m["mass_eff"].as_f64().unwrap();
+    let (header, rows) = read_csv(&dir.join("run.csv"));
+    let vx = header.iter().position(|h| h == "vx [m/s]").unwrap();
+    let v0 = rows[0][vx];
+    let analytic = |t: f64| {
+        (rolling / drag).sqrt()
+            * ((v0 * (drag / rolling).sqrt()).atan() - (rolling * drag).sqrt() * t / mass_eff).tan()
+    };
+    let worst = rows
+        .iter()
+        .map(|r| (r[vx] - analytic(r[0])).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "coast-down against the analytic curve: largest speed error {worst:.3e} m/s over 40 s"
+    );
+    // Measured 1.03e-2 m/s of a 12.3 m/s drop: what the run's 0.24 N larger A and 0.0007 larger C
+    // (above) accumulate over 40 s (≈ 0.6 N / 3343 kg × 40 s ≈ 7 mm/s).
+    assert!(worst < 0.02, "{worst}");
 }
 
 #[test]
