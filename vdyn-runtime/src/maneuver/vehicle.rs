@@ -1,0 +1,305 @@
+//! The roles of a model's parts in a maneuver, found from the model's structure (not by
+//! hard-coded indices):
+//! - chassis: the child of the `free` joint on the ground (exactly one);
+//! - steering input: the input named [`STEERING_INPUT`] (optional: coast-down needs none);
+//! - drive inputs: inputs of `wheel_torque` elements whose name starts with [`DRIVE_PREFIX`];
+//! - wheels: the children of revolute spin joints of tyre or wheel-torque elements, in joint
+//!   order; their spin coordinate rates are the wheel speeds;
+//! - steered knuckles: children of macro-joints with a rheonomic signal, named by the signal;
+//! - suspension: the coordinates of all macro-joints.
+
+use nalgebra::Vector3;
+
+use super::ManeuverError;
+use crate::model::{BodyId, CoordinateId, ForceKind, InputId, JointKind, Model};
+
+pub const STEERING_INPUT: &str = "steering_wheel_angle";
+pub const DRIVE_PREFIX: &str = "drive";
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wheel {
+    pub body: BodyId,
+    pub spin_coordinate: CoordinateId,
+    /// Unit spin axis in the wheel frame (= the revolute axis, which a rotation about itself
+    /// leaves unchanged).
+    pub axis: Vector3<f64>,
+    /// Indices into `Model::forces` of the tyre elements on this wheel.
+    pub tyres: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeredKnuckle {
+    pub body: BodyId,
+    /// The rheonomic signal of its macro-joint (`steer_fl`).
+    pub name: String,
+    pub signal: usize,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    pub chassis: BodyId,
+    /// The coordinates of the chassis' free joint: x, y, z, α, β, γ.
+    pub chassis_coordinates: [CoordinateId; 6],
+    pub steering_input: Option<InputId>,
+    pub drive_inputs: Vec<InputId>,
+    pub wheels: Vec<Wheel>,
+    /// Indices into `wheels` of the wheels the drive inputs act on.
+    pub driven_wheels: Vec<usize>,
+    pub steered: Vec<SteeredKnuckle>,
+    pub suspension: Vec<CoordinateId>,
+    /// Tyre elements (indices into `Model::forces`) in force order, as `Data::tyres`.
+    pub tyres: Vec<usize>,
+    pub mass: f64,
+}
+
+impl Vehicle {
+    pub fn from_model(model: &Model) -> Result<Vehicle, ManeuverError> {
+        let free: Vec<_> = model
+            .joints
+            .iter()
+            .filter(|j| j.parent.is_none() && matches!(j.kind, JointKind::Free))
+            .collect();
+        let [chassis_joint] = free.as_slice() else {
+            return Err(ManeuverError::Vehicle(format!(
+                "model `{}` has {} free joints on the ground; a vehicle has exactly one (its chassis)",
+                model.name,
+                free.len()
+            )));
+        };
+        let c0 = chassis_joint.first_coordinate;
+        let chassis_coordinates = [c0, c0 + 1, c0 + 2, c0 + 3, c0 + 4, c0 + 5];
+        let mut wheels: Vec<Wheel> = Vec::new();
+        let mut drive_inputs = Vec::new();
+        let mut tyres = Vec::new();
+        let mut driven_bodies = Vec::new();
+        for (index, force) in model.forces.iter().enumerate() {
+            let (joint, tyre) = match &force.kind {
+                ForceKind::Tyre(t) => {
+                    tyres.push(index);
+                    (t.spin_joint, Some(index))
+                }
+                ForceKind::WheelTorque { joint, input } => {
+                    if model.inputs[*input].name.starts_with(DRIVE_PREFIX)
+                        && !drive_inputs.contains(input)
+                    {
+                        drive_inputs.push(*input);
+                    }
+                    if model.inputs[*input].name.starts_with(DRIVE_PREFIX) {
+                        driven_bodies.push(model.joints[*joint].child);
+                    }
+                    (*joint, None)
+                }
+                _ => continue,
+            };
+            let j = &model.joints[joint];
+            let JointKind::Revolute { axis, .. } = &j.kind else {
+                return Err(ManeuverError::Vehicle(format!(
+                    "force `{}`: its wheel's joint `{}` is not revolute",
+                    force.name, j.name
+                )));
+            };
+            match wheels.iter_mut().find(|w| w.body == j.child) {
+                Some(w) => w.tyres.extend(tyre),
+                None => wheels.push(Wheel {
+                    body: j.child,
+                    spin_coordinate: j.first_coordinate,
+                    axis: *axis,
+                    tyres: tyre.into_iter().collect(),
+                }),
+            }
+        }
+        wheels.sort_by_key(|w| w.spin_coordinate);
+        let driven_wheels = (0..wheels.len())
+            .filter(|&i| driven_bodies.contains(&wheels[i].body))
+            .collect();
+        let mut steered = Vec::new();
+        let mut suspension = Vec::new();
+        for j in &model.joints {
+            if let JointKind::Macro(m) = &j.kind {
+                suspension.extend(j.coordinates());
+                if let Some(signal) = m.rheonomic {
+                    steered.push(SteeredKnuckle {
+                        body: j.child,
+                        name: model.signals[signal].name.clone(),
+                        signal,
+                    });
+                }
+            }
+        }
+        Ok(Vehicle {
+            chassis: chassis_joint.child,
+            chassis_coordinates,
+            steering_input: model.input_index(STEERING_INPUT),
+            drive_inputs,
+            wheels,
+            driven_wheels,
+            steered,
+            suspension,
+            tyres,
+            mass: model.bodies.iter().map(|b| b.mass).sum(),
+        })
+    }
+
+    /// The steering input, or an error naming the maneuver that needs it.
+    pub fn require_steering(&self, maneuver: &str) -> Result<InputId, ManeuverError> {
+        self.steering_input.ok_or_else(|| {
+            ManeuverError::Vehicle(format!(
+                "{maneuver} needs a model input named `{STEERING_INPUT}`"
+            ))
+        })
+    }
+
+    /// The drive inputs, or an error naming the maneuver that needs them.
+    pub fn require_drive(&self, maneuver: &str) -> Result<&[InputId], ManeuverError> {
+        if self.drive_inputs.is_empty() {
+            return Err(ManeuverError::Vehicle(format!(
+                "{maneuver} holds the speed with drive torque: the model needs `wheel_torque` elements on inputs named `{DRIVE_PREFIX}...`"
+            )));
+        }
+        Ok(&self.drive_inputs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::maneuver::{channels, run, Maneuver, StepSteer};
+    use crate::model::{Body, Force, Input, IntegratorSettings, Joint};
+    use crate::road::RoadConfig;
+    use nalgebra::Matrix3;
+
+    /// A chassis on a free joint with two wheels on revolute joints (no tyres), one driven,
+    /// one braked, in zero gravity.
+    fn toy(free_joints: usize) -> Result<Model, crate::model::ModelError> {
+        let body = |name: &str, mass: f64| Body {
+            name: name.into(),
+            mass,
+            com: Vector3::zeros(),
+            inertia: Matrix3::identity() * mass * 0.1,
+        };
+        let mut bodies = vec![
+            body("chassis", 1000.0),
+            body("wheel_r", 20.0),
+            body("wheel_l", 20.0),
+        ];
+        let spin = |parent, child, y: f64, first| Joint {
+            name: format!("spin_{child}"),
+            parent: Some(parent),
+            child,
+            kind: JointKind::Revolute {
+                origin: Vector3::new(0.0, y, 0.0),
+                axis: Vector3::y(),
+            },
+            first_coordinate: first,
+        };
+        let mut joints = vec![
+            Joint {
+                name: "chassis".into(),
+                parent: None,
+                child: 0,
+                kind: JointKind::Free,
+                first_coordinate: 0,
+            },
+            spin(0, 1, -0.8, 6),
+            spin(0, 2, 0.8, 7),
+        ];
+        if free_joints == 2 {
+            bodies.push(body("trailer", 500.0));
+            joints.push(Joint {
+                name: "trailer".into(),
+                parent: None,
+                child: 3,
+                kind: JointKind::Free,
+                first_coordinate: 8,
+            });
+        }
+        let inputs = ["steering_wheel_angle", "brake_torque_r", "drive_torque_l"]
+            .iter()
+            .map(|n| Input {
+                name: (*n).into(),
+                unit: "rad".into(),
+            })
+            .collect();
+        let torque = |name: &str, joint, input| Force {
+            name: name.into(),
+            kind: ForceKind::WheelTorque { joint, input },
+        };
+        Model::new(
+            "toy",
+            Vector3::zeros(),
+            IntegratorSettings::default(),
+            inputs,
+            Vec::new(),
+            bodies,
+            joints,
+            Vec::new(),
+            vec![torque("brake_r", 1, 1), torque("drive_l", 2, 2)],
+            RoadConfig::flat(1.0),
+        )
+    }
+
+    #[test]
+    fn roles_come_from_the_structure() {
+        let model = toy(1).unwrap();
+        let v = Vehicle::from_model(&model).unwrap();
+        assert_eq!(v.chassis, 0);
+        assert_eq!(v.chassis_coordinates, [0, 1, 2, 3, 4, 5]);
+        assert_eq!(v.steering_input, Some(0));
+        assert_eq!(v.drive_inputs, vec![2]);
+        // wheels in coordinate order; the driven one is the left (body 2, coordinate 7)
+        let bodies: Vec<_> = v
+            .wheels
+            .iter()
+            .map(|w| (w.body, w.spin_coordinate))
+            .collect();
+        assert_eq!(bodies, vec![(1, 6), (2, 7)]);
+        assert_eq!(v.driven_wheels, vec![1]);
+        assert!(v.tyres.is_empty() && v.steered.is_empty() && v.suspension.is_empty());
+        assert_eq!(v.mass, 1040.0);
+        let e = Vehicle::from_model(&toy(2).unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("2 free joints"), "{e}");
+    }
+
+    /// Without tyres or gravity nothing acts on the chassis: a step steer keeps the initial
+    /// speed exactly, the controller stays at zero torque and the steering channel is the
+    /// program's.
+    #[test]
+    fn a_step_steer_on_a_vehicle_without_tyres_keeps_its_speed() {
+        let model = toy(1).unwrap();
+        let mut step = StepSteer::new(10.0, 0.2, 1.0).unwrap();
+        step.duration = 1.5;
+        let m = Maneuver::StepSteer(step);
+        let r = run(&model, &m).unwrap();
+        let header: Vec<String> = channels(&model, &Vehicle::from_model(&model).unwrap())
+            .iter()
+            .map(|c| c.header())
+            .collect();
+        assert_eq!(header.last().unwrap(), "newton_iterations [-]");
+        // the 13 vehicle channels, no steer columns (no steered knuckles), two wheel speeds
+        assert_eq!(header.len(), 16);
+        assert_eq!(header[12], "steering_wheel_angle [rad]");
+        assert_eq!(header[13], "wheel_r_speed [rad/s]");
+        assert_eq!(header[14], "wheel_l_speed [rad/s]");
+        assert_eq!(r.steps, 1500);
+        let (t, vx, swa) = (
+            r.column("t").unwrap(),
+            r.column("vx").unwrap(),
+            r.column("steering_wheel_angle").unwrap(),
+        );
+        assert_eq!(t.len(), 1501);
+        for k in 0..t.len() {
+            assert!((vx[k] - 10.0).abs() < 1e-9, "t = {}: vx = {}", t[k], vx[k]);
+            // (the row time is the integrator's accumulated t, the program is sampled at n dt)
+            assert!((swa[k] - step.steering(t[k]).value).abs() < 1e-12);
+        }
+        assert!(r
+            .column("yaw_rate")
+            .unwrap()
+            .iter()
+            .all(|x| x.abs() < 1e-12));
+        assert!((r.column("x").unwrap()[1500] - 15.0).abs() < 1e-8);
+        assert_eq!(r.wheelbase, None);
+    }
+}
