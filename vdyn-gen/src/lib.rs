@@ -2,6 +2,7 @@
 //! kinematic tree (petgraph) -> sparsity analysis -> emitters.
 
 pub mod analysis;
+pub mod codegen;
 pub mod model_file;
 pub mod report;
 

@@ -1,6 +1,7 @@
-//! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust,c]` (DESIGN §7).
+//! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust]` (DESIGN §7): writes
+//! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -15,40 +16,94 @@ struct Cli {
     /// The model file (YAML).
     model: PathBuf,
     /// Print the coordinates, the sparsity patterns of M, K, C, T and of the LDLᵀ factor,
-    /// their non-zero counts and the elimination order.
+    /// their non-zero counts, the elimination order and the operation counts of the kernels.
     #[arg(long)]
     report: bool,
-    /// Output folder for generated code.
-    #[arg(short = 'o', long = "output", value_name = "DIR")]
-    output: Option<PathBuf>,
-    /// Languages to emit (rust, c), comma separated.
-    #[arg(long, value_delimiter = ',', value_name = "LANG")]
+    /// Output folder: the `vdyn-generated` crate (`src/<model>.rs` is written there).
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "DIR",
+        default_value = "generated"
+    )]
+    output: PathBuf,
+    /// Languages to emit, comma separated (rust; c comes with the C backend).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "LANG",
+        default_value = "rust"
+    )]
     emit: Vec<String>,
+}
+
+/// The model path as the header names it: forward slashes, as given.
+fn source_name(path: &Path) -> String {
+    path.to_string_lossy().replace('\\', "/")
+}
+
+/// Rewrites `src/lib.rs` of the output crate from the `.rs` modules present.
+fn refresh_lib(src: &Path) -> Result<(), String> {
+    let mut modules = Vec::new();
+    let entries = std::fs::read_dir(src).map_err(|e| format!("{}: {e}", src.display()))?;
+    for entry in entries {
+        let path = entry.map_err(|e| format!("{}: {e}", src.display()))?.path();
+        if path.extension().is_some_and(|e| e == "rs") {
+            if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
+                if stem != "lib" {
+                    modules.push(stem.to_string());
+                }
+            }
+        }
+    }
+    modules.sort();
+    let text = vdyn_gen::codegen::rust_printer::print_lib(&modules).map_err(|e| e.to_string())?;
+    let lib = src.join("lib.rs");
+    std::fs::write(&lib, text).map_err(|e| format!("{}: {e}", lib.display()))
+}
+
+fn run(cli: &Cli) -> Result<(), String> {
+    let model = vdyn_gen::load_model(&cli.model).map_err(|e| e.to_string())?;
+    let analysis = vdyn_gen::Analysis::new(&model);
+    let plan = vdyn_gen::codegen::plan(&model, &analysis, &source_name(&cli.model));
+    if cli.report {
+        print!("{}", vdyn_gen::report::report(&model, &analysis));
+        match &plan {
+            Ok(plan) => print!("{}", vdyn_gen::report::kernel_report(plan)),
+            Err(e) => println!("\nkernels: {e}"),
+        }
+        return Ok(());
+    }
+    let plan = plan.map_err(|e| e.to_string())?;
+    for lang in &cli.emit {
+        match lang.as_str() {
+            "rust" => {
+                let text =
+                    vdyn_gen::codegen::rust_printer::print(&plan).map_err(|e| e.to_string())?;
+                let src = cli.output.join("src");
+                std::fs::create_dir_all(&src).map_err(|e| format!("{}: {e}", src.display()))?;
+                let file = src.join(format!("{}.rs", vdyn_gen::codegen::module_name(&model)));
+                std::fs::write(&file, text).map_err(|e| format!("{}: {e}", file.display()))?;
+                refresh_lib(&src)?;
+                eprintln!("vdyn-gen: wrote {}", file.display());
+            }
+            other => {
+                return Err(format!(
+                    "--emit {other}: unknown or not yet available language (rust)"
+                ))
+            }
+        }
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let model = match vdyn_gen::load_model(&cli.model) {
-        Ok(model) => model,
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            return ExitCode::FAILURE;
+            ExitCode::FAILURE
         }
-    };
-    let emission_asked = cli.output.is_some() || !cli.emit.is_empty();
-    if cli.report {
-        let analysis = vdyn_gen::Analysis::new(&model);
-        print!("{}", vdyn_gen::report::report(&model, &analysis));
-        if emission_asked {
-            eprintln!(
-                "note: code emission comes with the compiler issue; only the report was made"
-            );
-        }
-        return ExitCode::SUCCESS;
     }
-    eprintln!(
-        "vdyn-gen: `{}` is valid; code emission comes with the compiler issue (use --report)",
-        cli.model.display()
-    );
-    ExitCode::from(2)
 }

@@ -129,3 +129,33 @@ pub fn report(model: &Model, analysis: &Analysis) -> String {
     );
     out
 }
+
+/// Scalar floating-point throughput the step-time bound assumes: one core, one operation
+/// per cycle at 4 GHz (no SIMD, no FMA): a lower bound only in that sense.
+pub const ASSUMED_FLOPS_PER_SECOND: f64 = 4.0e9;
+
+/// The operation count of every emitted kernel and the step-time bound it implies.
+pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
+    use crate::codegen::plan::Op;
+    let mut out = String::from("\nkernels (floating-point operations; sin/cos/sqrt count one):\n");
+    for k in &plan.kernels {
+        let count = |f: fn(&Op) -> bool| k.instructions.iter().filter(|op| f(op)).count();
+        let _ = writeln!(
+            out,
+            "  {:<12} {:>7} flops ({} add/sub, {} mul, {} div, {} neg, {} sin/cos, {} sqrt), {} stores, \
+             >= {:.1} ns at {:.0} Gflop/s",
+            k.name,
+            k.flops(),
+            count(|o| matches!(o, Op::Add(..) | Op::Sub(..))),
+            count(|o| matches!(o, Op::Mul(..))),
+            count(|o| matches!(o, Op::Div(..))),
+            count(|o| matches!(o, Op::Neg(..))),
+            count(|o| matches!(o, Op::Sin(..) | Op::Cos(..))),
+            count(|o| matches!(o, Op::Sqrt(..))),
+            k.stores.len(),
+            k.flops() as f64 / ASSUMED_FLOPS_PER_SECOND * 1e9,
+            ASSUMED_FLOPS_PER_SECOND / 1e9,
+        );
+    }
+    out
+}

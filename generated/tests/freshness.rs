@@ -1,0 +1,66 @@
+//! `generated/` is what vdyn-gen makes of `models/*.yaml` today (DESIGN §5): every model is
+//! regenerated in memory and compared byte for byte; a model vdyn-gen cannot compile yet must
+//! say why and have no stale module.
+
+use std::path::Path;
+
+#[test]
+fn generated_sources_are_fresh() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let models_dir = root.join("../models");
+    let mut yaml: Vec<_> = std::fs::read_dir(&models_dir)
+        .expect("models/")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    yaml.sort();
+    assert!(!yaml.is_empty());
+    let mut modules = Vec::new();
+    let mut stale = Vec::new();
+    for path in &yaml {
+        let file = path
+            .file_name()
+            .and_then(|f| f.to_str())
+            .expect("utf-8 name");
+        let model = vdyn_gen::load_model(path).unwrap_or_else(|e| panic!("{e}"));
+        let module = vdyn_gen::codegen::module_name(&model);
+        let target = root.join("src").join(format!("{module}.rs"));
+        match vdyn_gen::codegen::emit_rust(&model, &format!("models/{file}")) {
+            Ok(text) => {
+                let on_disk = std::fs::read_to_string(&target).unwrap_or_default();
+                if on_disk != text {
+                    stale.push(target.display().to_string());
+                }
+                modules.push(module);
+            }
+            Err(vdyn_gen::codegen::CodegenError::Unsupported(why)) => {
+                eprintln!("{file}: not compiled yet: {why}");
+                assert!(
+                    !target.exists(),
+                    "{} is stale: the model no longer compiles",
+                    target.display()
+                );
+            }
+            Err(e) => panic!("{file}: {e}"),
+        }
+    }
+    modules.sort();
+    let lib = vdyn_gen::codegen::rust_printer::print_lib(&modules).expect("lib.rs");
+    if std::fs::read_to_string(root.join("src/lib.rs")).unwrap_or_default() != lib {
+        stale.push("generated/src/lib.rs".into());
+    }
+    assert!(
+        stale.is_empty(),
+        "stale generated files (run `cargo run -p vdyn-gen -- models/X.yaml` from the repository root): {stale:?}"
+    );
+}
+
+/// Two emissions of one model are byte-identical.
+#[test]
+fn emission_is_deterministic() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/floating_tree.yaml");
+    let model = vdyn_gen::load_model(&path).expect("model");
+    let a = vdyn_gen::codegen::emit_rust(&model, "models/floating_tree.yaml").expect("emit");
+    let b = vdyn_gen::codegen::emit_rust(&model, "models/floating_tree.yaml").expect("emit");
+    assert_eq!(a, b);
+}

@@ -1,0 +1,133 @@
+//! Generated == generic (DESIGN §8): `M`, `Q`, `K`, `C` of every generated model against the
+//! reference solver at random states, to 1e-12 relative to each matrix's largest entry.
+
+use vdyn_runtime::model::Model;
+use vdyn_runtime::{evaluate, Data, InputSample};
+
+/// xorshift64*: deterministic states without a dependency.
+struct Random(u64);
+
+impl Random {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn load(name: &str) -> Model {
+    let path = format!("{}/../models/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    vdyn_gen::load_model(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Largest `|a − b|` over the largest `|b|` (1 when `b` is all zero).
+fn relative_error(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let diff = a
+        .iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+    diff / if scale > 0.0 { scale } else { 1.0 }
+}
+
+macro_rules! generated_equals_generic {
+    ($test:ident, $module:ident) => {
+        #[test]
+        fn $test() {
+            use vdyn_generated::$module as g;
+            let model = load(stringify!($module));
+            assert_eq!(model.nq(), g::NQ);
+            assert_eq!(model.inputs.len(), g::NI);
+            let mut data = Data::new(&model).expect("a valid model");
+            let p = g::Parameters::default();
+            let mut random = Random(0x9E37_79B9_7F4A_7C15 ^ g::NQ as u64);
+            let mut worst = [0.0_f64; 4];
+            for _ in 0..50 {
+                let q: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-1.2, 1.2));
+                let qd: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-3.0, 3.0));
+                let inputs: [InputSample; g::NI] = std::array::from_fn(|_| InputSample {
+                    value: random.uniform(-100.0, 100.0),
+                    rate: random.uniform(-10.0, 10.0),
+                    accel: random.uniform(-10.0, 10.0),
+                });
+                evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
+                let mut out = g::Matrices::default();
+                g::evaluate(&p, &q, &qd, &inputs, &mut out);
+                // nalgebra is column-major; the generated arrays are row-major.
+                let rows = |m: &[[f64; g::NQ]; g::NQ]| -> Vec<f64> {
+                    (0..g::NQ)
+                        .flat_map(|c| (0..g::NQ).map(move |r| m[r][c]))
+                        .collect()
+                };
+                let errors = [
+                    relative_error(&rows(&out.mass), data.mass.as_slice()),
+                    relative_error(&out.forces, data.forces.as_slice()),
+                    relative_error(&rows(&out.stiffness), data.stiffness.as_slice()),
+                    relative_error(&rows(&out.damping), data.damping.as_slice()),
+                ];
+                for (w, e) in worst.iter_mut().zip(errors) {
+                    *w = w.max(e);
+                }
+            }
+            eprintln!(
+                "{}: max relative error M {:.2e}, Q {:.2e}, K {:.2e}, C {:.2e}",
+                stringify!($module),
+                worst[0],
+                worst[1],
+                worst[2],
+                worst[3]
+            );
+            for (what, w) in ["M", "Q", "K", "C"].iter().zip(worst) {
+                assert!(w <= 1e-12, "{what}: relative error {w:e}");
+            }
+        }
+    };
+}
+
+generated_equals_generic!(pendulum_matrices_equal_generic, pendulum);
+generated_equals_generic!(double_pendulum_matrices_equal_generic, double_pendulum);
+generated_equals_generic!(floating_tree_matrices_equal_generic, floating_tree);
+generated_equals_generic!(prismatic_line_matrices_equal_generic, prismatic_line);
+generated_equals_generic!(spring_pendulum_matrices_equal_generic, spring_pendulum);
+generated_equals_generic!(quarter_car_matrices_equal_generic, quarter_car);
+
+/// A parameter changed in the struct changes the generated result like the model's does:
+/// a sweep needs no regeneration.
+#[test]
+fn parameters_are_loads_not_constants() {
+    use vdyn_generated::floating_tree as g;
+    let mut model = load("floating_tree");
+    let mut p = g::Parameters::default();
+    p.mass[1] *= 1.7;
+    p.inertia[0][1] *= -0.5;
+    p.inertia[0][3] *= -0.5;
+    model.bodies[1].mass *= 1.7;
+    model.bodies[0].inertia[(0, 1)] *= -0.5;
+    model.bodies[0].inertia[(1, 0)] *= -0.5;
+    let mut data = Data::new(&model).expect("a valid model");
+    let q = [0.1, -0.2, 0.3, 0.4, -0.5, 0.6, 0.05, 0.7, -0.3];
+    let qd = [0.5, 0.1, -0.2, 0.3, -0.4, 0.2, 0.1, 2.0, -1.0];
+    evaluate(&model, &mut data, 0.0, &q, &qd, &[]).expect("generic evaluation");
+    let mut out = g::Matrices::default();
+    g::evaluate(&p, &q, &qd, &[], &mut out);
+    for r in 0..g::NQ {
+        for c in 0..g::NQ {
+            let (a, b) = (out.mass[r][c], data.mass[(r, c)]);
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "M[{r}][{c}]: {a} vs {b}"
+            );
+        }
+        let (a, b) = (out.forces[r], data.forces[r]);
+        assert!(
+            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+            "Q[{r}]: {a} vs {b}"
+        );
+    }
+    // The defaults are the unchanged model: they must now disagree.
+    let mut unchanged = g::Matrices::default();
+    g::evaluate(&g::Parameters::default(), &q, &qd, &[], &mut unchanged);
+    assert!((unchanged.mass[6][6] - data.mass[(6, 6)]).abs() > 1e-3);
+}

@@ -1,0 +1,881 @@
+//! Lowering: the semi-recursive equations of the reference solver (vdyn-runtime's `joint`,
+//! `kinematics`, `mass_matrix`, `forces`) written once more over traced scalars, one to one and
+//! in the same order, so that the plan computes what the generic solver computes, touching only
+//! the structural non-zeros (DESIGN §3–5).
+
+use std::collections::BTreeMap;
+
+use nalgebra::Matrix3;
+use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap};
+
+use super::algebra::{M3, M6, V3, V6};
+use super::parameters::{identifier, FieldId, Parameters};
+use super::plan::{Kernel, Load, Op, Store, ValueId};
+use super::tracer::{trace, Sym};
+use super::CodegenError;
+
+/// The kinematic map of one joint (runtime `joint::JointMap`), traced.
+struct JointMap {
+    position: V3,
+    rotation: M3,
+    position_partials: Vec<V3>,
+    angular_partials: Vec<V3>,
+    position_partials_rate: Vec<V3>,
+    angular_partials_rate: Vec<V3>,
+    position_signal_partial: V3,
+    angular_signal_partial: V3,
+    position_signal_partial_rate: V3,
+    angular_signal_partial_rate: V3,
+}
+
+impl JointMap {
+    fn new(n: usize) -> JointMap {
+        JointMap {
+            position: V3::zeros(),
+            rotation: M3::identity(),
+            position_partials: vec![V3::zeros(); n],
+            angular_partials: vec![V3::zeros(); n],
+            position_partials_rate: vec![V3::zeros(); n],
+            angular_partials_rate: vec![V3::zeros(); n],
+            position_signal_partial: V3::zeros(),
+            angular_signal_partial: V3::zeros(),
+            position_signal_partial_rate: V3::zeros(),
+            angular_signal_partial_rate: V3::zeros(),
+        }
+    }
+}
+
+/// A signal sample `δ, δ̇, δ̈`.
+#[derive(Clone, Copy)]
+struct Sample {
+    /// `δ`: the table argument of rheonomic macro-joints (lowered with the tables).
+    #[allow(dead_code)]
+    value: Sym,
+    rate: Sym,
+    accel: Sym,
+}
+
+/// Per body after the forward pass (runtime `data::BodyState`).
+#[derive(Clone, Copy)]
+struct BodyState {
+    position: V3,
+    rotation: M3,
+    com: V3,
+    velocity: V6,
+    bias_acceleration: V6,
+    inertia: M3,
+}
+
+impl BodyState {
+    fn ground() -> BodyState {
+        BodyState {
+            position: V3::zeros(),
+            rotation: M3::identity(),
+            com: V3::zeros(),
+            velocity: V6::zeros(),
+            bias_acceleration: V6::zeros(),
+            inertia: M3::zeros(),
+        }
+    }
+
+    fn angular_velocity(&self) -> V3 {
+        self.velocity.bottom()
+    }
+
+    fn point_position(&self, local: &V3) -> V3 {
+        self.position.add(&self.rotation.mul_vec(local))
+    }
+
+    fn velocity_at(&self, r: &V3) -> V3 {
+        self.velocity.top().add(&self.angular_velocity().cross(r))
+    }
+}
+
+fn rot_x(a: Sym) -> M3 {
+    let (s, c) = (a.sin(), a.cos());
+    let (z, o) = (Sym::zero(), Sym::one());
+    M3::from_rows([[o, z, z], [z, c, -s], [z, s, c]])
+}
+
+fn rot_y(a: Sym) -> M3 {
+    let (s, c) = (a.sin(), a.cos());
+    let (z, o) = (Sym::zero(), Sym::one());
+    M3::from_rows([[c, z, s], [z, o, z], [-s, z, c]])
+}
+
+fn rot_z(a: Sym) -> M3 {
+    let (s, c) = (a.sin(), a.cos());
+    let (z, o) = (Sym::zero(), Sym::one());
+    M3::from_rows([[c, -s, z], [s, c, z], [z, z, o]])
+}
+
+/// Seed eq. 27.
+fn cardan_rate_matrix(theta: &V3) -> M3 {
+    let (sa, ca) = (theta.0[0].sin(), theta.0[0].cos());
+    let (sb, cb) = (theta.0[1].sin(), theta.0[1].cos());
+    let (z, o) = (Sym::zero(), Sym::one());
+    M3::from_rows([[o, z, sb], [z, ca, -sa * cb], [z, sa, ca * cb]])
+}
+
+fn cardan_rate_matrix_derivative(theta: &V3, theta_dot: &V3) -> M3 {
+    let (sa, ca) = (theta.0[0].sin(), theta.0[0].cos());
+    let (sb, cb) = (theta.0[1].sin(), theta.0[1].cos());
+    let (ad, bd) = (theta_dot.0[0], theta_dot.0[1]);
+    let z = Sym::zero();
+    M3::from_rows([
+        [z, z, cb * bd],
+        [z, -sa * ad, -ca * cb * ad + sa * sb * bd],
+        [z, ca * ad, -sa * cb * ad - ca * sb * bd],
+    ])
+}
+
+fn constant_vector(v: &nalgebra::Vector3<f64>) -> V3 {
+    V3::constant([v.x, v.y, v.z])
+}
+
+/// The parameter fields the lowering reads, registered once per model.
+struct ModelParameters {
+    gravity: FieldId,
+    mass: FieldId,
+    com: FieldId,
+    inertia: FieldId,
+    joint_origin: FieldId,
+    /// Per force element: its scalar constants by name.
+    force: Vec<BTreeMap<&'static str, FieldId>>,
+    /// Per signal with a gain map.
+    signal_gain: Vec<Option<FieldId>>,
+}
+
+fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
+    let g = model.gravity;
+    let gravity = p.add(
+        "gravity",
+        "Gravity (m/s², global).",
+        &[3],
+        vec![g.x, g.y, g.z],
+    );
+    let nb = model.bodies.len();
+    let mass = p.add(
+        "mass",
+        "Body masses (kg), model body order.",
+        &[nb],
+        model.bodies.iter().map(|b| b.mass).collect(),
+    );
+    let com = p.add(
+        "com",
+        "Centres of mass in the body frames (m).",
+        &[nb, 3],
+        model
+            .bodies
+            .iter()
+            .flat_map(|b| [b.com.x, b.com.y, b.com.z])
+            .collect(),
+    );
+    let inertia = p.add(
+        "inertia",
+        "Inertia tensors about the COMs, body axes (kg m²), row-major 3×3.",
+        &[nb, 9],
+        model
+            .bodies
+            .iter()
+            .flat_map(|b| {
+                let j = &b.inertia;
+                [
+                    j[(0, 0)],
+                    j[(0, 1)],
+                    j[(0, 2)],
+                    j[(1, 0)],
+                    j[(1, 1)],
+                    j[(1, 2)],
+                    j[(2, 0)],
+                    j[(2, 1)],
+                    j[(2, 2)],
+                ]
+            })
+            .collect(),
+    );
+    let joint_origin = p.add(
+        "joint_origin",
+        "Origins of the revolute and prismatic joints in their parent frames (m); zero for \
+         other kinds.",
+        &[model.joints.len(), 3],
+        model
+            .joints
+            .iter()
+            .flat_map(|j| match &j.kind {
+                JointKind::Revolute { origin, .. } | JointKind::Prismatic { origin, .. } => {
+                    [origin.x, origin.y, origin.z]
+                }
+                _ => [0.0; 3],
+            })
+            .collect(),
+    );
+    let mut force = Vec::new();
+    for f in &model.forces {
+        let mut fields = BTreeMap::new();
+        let base = identifier(&f.name);
+        let mut scalar = |p: &mut Parameters, key: &'static str, doc: &str, v: f64| {
+            fields.insert(key, p.add(&format!("{base}_{key}"), doc, &[], vec![v]));
+        };
+        match &f.kind {
+            ForceKind::CoordinateSpring {
+                motion_ratio, law, ..
+            }
+            | ForceKind::CoordinateDamper {
+                motion_ratio, law, ..
+            } => {
+                scalar(
+                    p,
+                    "motion_ratio",
+                    "Motion ratio of the element.",
+                    *motion_ratio,
+                );
+                if let Law::Linear { slope, offset } = law {
+                    scalar(p, "slope", "Slope of the linear law (N/m, N s/m).", *slope);
+                    scalar(p, "offset", "Offset of the linear law (N).", *offset);
+                }
+            }
+            ForceKind::PointSpringDamper {
+                a,
+                b,
+                stiffness,
+                damping,
+                free_length,
+            } => {
+                scalar(p, "stiffness", "Stiffness (N/m).", *stiffness);
+                scalar(p, "damping", "Damping (N s/m).", *damping);
+                scalar(p, "free_length", "Free length (m).", *free_length);
+                for (keys, point) in POINT_KEYS.iter().zip([a, b]) {
+                    for (k, key) in keys.iter().enumerate() {
+                        scalar(
+                            p,
+                            key,
+                            "Attachment point in its body's frame (m).",
+                            point.point[k],
+                        );
+                    }
+                }
+            }
+            ForceKind::Aero {
+                point,
+                cd,
+                area,
+                air_density,
+                ..
+            } => {
+                scalar(p, "cd", "Drag coefficient.", *cd);
+                scalar(p, "area", "Frontal area (m²).", *area);
+                scalar(p, "air_density", "Air density (kg/m³).", *air_density);
+                scalar(p, "point_x", "Point of action, body frame (m).", point.x);
+                scalar(p, "point_y", "Point of action, body frame (m).", point.y);
+                scalar(p, "point_z", "Point of action, body frame (m).", point.z);
+            }
+            ForceKind::WheelTorque { .. } | ForceKind::Tyre(_) => {}
+        }
+        force.push(fields);
+    }
+    let signal_gain = model
+        .signals
+        .iter()
+        .map(|s| match &s.map {
+            SignalMap::Gain(g) => Some(p.add(
+                &format!("{}_gain", identifier(&s.name)),
+                "Gain of the signal map (signal per unit input).",
+                &[],
+                vec![*g],
+            )),
+            SignalMap::Table(_) => None,
+        })
+        .collect();
+    ModelParameters {
+        gravity,
+        mass,
+        com,
+        inertia,
+        joint_origin,
+        force,
+        signal_gain,
+    }
+}
+
+/// Parameter names of the two points of a point spring-damper.
+const POINT_KEYS: [[&str; 3]; 2] = [["a_x", "a_y", "a_z"], ["b_x", "b_y", "b_z"]];
+
+/// Everything one evaluation accumulates, by coordinate pair.
+struct Accumulated {
+    forces: Vec<Sym>,
+    stiffness: BTreeMap<(usize, usize), Sym>,
+    damping: BTreeMap<(usize, usize), Sym>,
+}
+
+impl Accumulated {
+    fn add(map: &mut BTreeMap<(usize, usize), Sym>, r: usize, c: usize, v: Sym) {
+        let e = map.entry((r, c)).or_insert_with(Sym::zero);
+        *e = *e + v;
+    }
+}
+
+/// Traces `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (runtime `evaluate::evaluate`).
+pub fn evaluate_kernel(model: &Model, parameters: &mut Parameters) -> Result<Kernel, CodegenError> {
+    check_supported(model)?;
+    let mp = register_parameters(model, parameters);
+    let p = &*parameters;
+    let nq = model.nq();
+    let (instructions, stores) = trace(|| -> Result<Vec<(Store, Sym)>, CodegenError> {
+        let q: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Coordinate(i))).collect();
+        let qd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Rate(i))).collect();
+        let signals: Vec<Sample> = model
+            .signals
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let input = |order| {
+                    Sym::load(Load::Input {
+                        input: s.input,
+                        order,
+                    })
+                };
+                // δ = g u, δ̇ = g u̇, δ̈ = g ü (runtime `signal::signal_sample`, no curvature).
+                let g = mp.signal_gain[k]
+                    .map(|f| p.get(f, 0))
+                    .unwrap_or_else(Sym::zero);
+                Sample {
+                    value: g * input(0),
+                    rate: g * input(1),
+                    accel: Sym::zero() * input(1) * input(1) + g * input(2),
+                }
+            })
+            .collect();
+        let (bodies, joints) = forward_kinematics(model, p, &mp, &q, &qd, &signals);
+        let (mass, mut forces) = mass_and_forces(model, p, &mp, &bodies, &joints);
+        let mut acc = Accumulated {
+            forces: std::mem::take(&mut forces),
+            stiffness: BTreeMap::new(),
+            damping: BTreeMap::new(),
+        };
+        for (index, force) in model.forces.iter().enumerate() {
+            add_force_element(
+                model,
+                p,
+                &mp,
+                index,
+                &force.kind,
+                &bodies,
+                &joints,
+                &q,
+                &qd,
+                &mut acc,
+            );
+        }
+        let mut stores = Vec::new();
+        for r in 0..nq {
+            for c in 0..nq {
+                if let Some(v) = mass.get(&(r, c)) {
+                    stores.push((Store::Mass(r, c), *v));
+                }
+            }
+        }
+        for (r, v) in acc.forces.iter().enumerate() {
+            stores.push((Store::Force(r), *v));
+        }
+        for (&(r, c), v) in &acc.stiffness {
+            stores.push((Store::Stiffness(r, c), *v));
+        }
+        for (&(r, c), v) in &acc.damping {
+            stores.push((Store::Damping(r, c), *v));
+        }
+        Ok(stores)
+    });
+    let stores = stores?;
+    Ok(compact(
+        "evaluate",
+        "`M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): \
+         forward kinematics in a fixed body order, body mass matrices and forces, composites \
+         leaves-first, projection, force elements. Writes only the structural non-zeros.",
+        instructions,
+        stores,
+    ))
+}
+
+fn check_supported(model: &Model) -> Result<(), CodegenError> {
+    for joint in &model.joints {
+        if matches!(joint.kind, JointKind::Macro(_)) {
+            return Err(CodegenError::Unsupported(format!(
+                "joint `{}`: macro-joints (tables) are not emitted yet",
+                joint.name
+            )));
+        }
+    }
+    for signal in &model.signals {
+        if matches!(signal.map, SignalMap::Table(_)) {
+            return Err(CodegenError::Unsupported(format!(
+                "signal `{}`: table maps are not emitted yet",
+                signal.name
+            )));
+        }
+    }
+    for force in &model.forces {
+        let unsupported = match &force.kind {
+            ForceKind::CoordinateSpring { law, .. } | ForceKind::CoordinateDamper { law, .. } => {
+                matches!(law, Law::Table(_))
+            }
+            ForceKind::Tyre(_) => true,
+            _ => false,
+        };
+        if unsupported {
+            return Err(CodegenError::Unsupported(format!(
+                "force element `{}`: tables and tyres are not emitted yet",
+                force.name
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Joint `b` columns and the forward-pass results per joint.
+struct JointState {
+    b: Vec<V6>,
+}
+
+/// Runtime `joint::joint_map` for the kinds the lowering supports.
+fn joint_map(
+    kind: &JointKind,
+    joint: usize,
+    p: &Parameters,
+    mp: &ModelParameters,
+    q: &[Sym],
+    qd: &[Sym],
+) -> JointMap {
+    let mut map = JointMap::new(kind.dofs());
+    match kind {
+        JointKind::Free => {
+            let theta = V3([q[3], q[4], q[5]]);
+            let theta_dot = V3([qd[3], qd[4], qd[5]]);
+            map.position = V3([q[0], q[1], q[2]]);
+            map.rotation = rot_x(theta.0[0])
+                .mul(&rot_y(theta.0[1]))
+                .mul(&rot_z(theta.0[2]));
+            let g = cardan_rate_matrix(&theta);
+            let g_dot = cardan_rate_matrix_derivative(&theta, &theta_dot);
+            for k in 0..3 {
+                let mut e = V3::zeros();
+                e.0[k] = Sym::one();
+                map.position_partials[k] = e;
+                map.angular_partials[3 + k] = g.column(k);
+                map.angular_partials_rate[3 + k] = g_dot.column(k);
+            }
+        }
+        JointKind::Revolute { axis, .. } => {
+            // Rodrigues, I + sin q ã + (1 − cos q) ã²; the axis is topology, ã² is folded.
+            let origin = V3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
+            let a = vdyn_runtime::math::skew(axis);
+            let a2: Matrix3<f64> = a * a;
+            let am = M3::constant([0, 1, 2].map(|i| [0, 1, 2].map(|j| a[(i, j)])));
+            let a2m = M3::constant([0, 1, 2].map(|i| [0, 1, 2].map(|j| a2[(i, j)])));
+            let (s, c) = (q[0].sin(), q[0].cos());
+            map.position = origin;
+            map.rotation = M3::identity()
+                .add(&am.scale(s))
+                .add(&a2m.scale(Sym::one() - c));
+            map.angular_partials[0] = constant_vector(axis);
+        }
+        JointKind::Prismatic { axis, .. } => {
+            let origin = V3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
+            let axis = constant_vector(axis);
+            map.position = origin.add(&axis.scale(q[0]));
+            map.position_partials[0] = axis;
+        }
+        // `check_supported` refused it.
+        JointKind::Macro(_) => {}
+    }
+    map
+}
+
+/// Runtime `kinematics::forward_kinematics`.
+fn forward_kinematics(
+    model: &Model,
+    p: &Parameters,
+    mp: &ModelParameters,
+    q: &[Sym],
+    qd: &[Sym],
+    signals: &[Sample],
+) -> (Vec<BodyState>, Vec<JointState>) {
+    let mut bodies = vec![BodyState::ground(); model.bodies.len()];
+    let mut joints: Vec<JointState> = model
+        .joints
+        .iter()
+        .map(|_| JointState { b: Vec::new() })
+        .collect();
+    let ground = BodyState::ground();
+    for &j in &model.order {
+        let joint = &model.joints[j];
+        let range = joint.coordinates();
+        let n = range.len();
+        let sig = match &joint.kind {
+            JointKind::Macro(m) => m.rheonomic.map(|s| signals[s]),
+            _ => None,
+        }
+        .unwrap_or(Sample {
+            value: Sym::zero(),
+            rate: Sym::zero(),
+            accel: Sym::zero(),
+        });
+        let map = joint_map(&joint.kind, j, p, mp, &q[range.clone()], &qd[range.clone()]);
+        let parent = match joint.parent {
+            Some(b) => bodies[b],
+            None => ground,
+        };
+        let (r_p, a_p) = (parent.position, parent.rotation);
+        let omega_p = parent.angular_velocity();
+        let z_p = parent.velocity;
+        let d_p = parent.bias_acceleration;
+
+        let r_c = r_p.add(&a_p.mul_vec(&map.position));
+        let a_c = a_p.mul(&map.rotation);
+
+        // Z_c = Z_p + b q̇ + e δ̇ (seed eq. 3), b = [u + r_c × w; w].
+        let mut z_c = z_p;
+        let mut b = Vec::with_capacity(n);
+        for k in 0..n {
+            let u = a_p.mul_vec(&map.position_partials[k]);
+            let w = a_p.mul_vec(&map.angular_partials[k]);
+            let col = V6::from_parts(&u.add(&r_c.cross(&w)), &w);
+            z_c = z_c.add(&col.scale(qd[range.start + k]));
+            b.push(col);
+        }
+        let u_delta = a_p.mul_vec(&map.position_signal_partial);
+        let w_delta = a_p.mul_vec(&map.angular_signal_partial);
+        let e = V6::from_parts(&u_delta.add(&r_c.cross(&w_delta)), &w_delta);
+        z_c = z_c.add(&e.scale(sig.rate));
+
+        let omega_c = z_c.bottom();
+        let r_c_dot = z_c.top().add(&omega_c.cross(&r_c));
+
+        // ḃ = [u̇ + ṙ_c × w + r_c × ẇ; ẇ]; d = ḃ q̇ + ė δ̇ + e δ̈ (DESIGN §3).
+        let motion_rate = |u: V3, w: V3, p_rate: V3, w_rate: V3| {
+            let u_dot = omega_p.cross(&u).add(&a_p.mul_vec(&p_rate));
+            let w_dot = omega_p.cross(&w).add(&a_p.mul_vec(&w_rate));
+            let top = u_dot.add(&r_c_dot.cross(&w)).add(&r_c.cross(&w_dot));
+            V6::from_parts(&top, &w_dot)
+        };
+        let mut d = V6::zeros();
+        for k in 0..n {
+            let u = a_p.mul_vec(&map.position_partials[k]);
+            let w = a_p.mul_vec(&map.angular_partials[k]);
+            let col = motion_rate(
+                u,
+                w,
+                map.position_partials_rate[k],
+                map.angular_partials_rate[k],
+            );
+            d = d.add(&col.scale(qd[range.start + k]));
+        }
+        let e_rate = motion_rate(
+            u_delta,
+            w_delta,
+            map.position_signal_partial_rate,
+            map.angular_signal_partial_rate,
+        );
+        d = d.add(&e_rate.scale(sig.rate)).add(&e.scale(sig.accel));
+
+        let body = joint.child;
+        let com_local = V3([0, 1, 2].map(|k| p.get(mp.com, 3 * body + k)));
+        let j_local =
+            M3([0, 1, 2].map(|r| [0, 1, 2].map(|c| p.get(mp.inertia, 9 * body + 3 * r + c))));
+        bodies[body] = BodyState {
+            position: r_c,
+            rotation: a_c,
+            com: r_c.add(&a_c.mul_vec(&com_local)),
+            inertia: a_c.mul(&j_local).mul(&a_c.transpose()),
+            velocity: z_c,
+            bias_acceleration: d_p.add(&d),
+        };
+        joints[j].b = b;
+    }
+    (bodies, joints)
+}
+
+/// Runtime `mass_matrix::{body_mass_and_forces, composite_and_project}`: returns the non-zero
+/// entries of `M` (both triangles) and `Q` (gravity and velocity terms).
+fn mass_and_forces(
+    model: &Model,
+    p: &Parameters,
+    mp: &ModelParameters,
+    bodies: &[BodyState],
+    joints: &[JointState],
+) -> (BTreeMap<(usize, usize), Sym>, Vec<Sym>) {
+    let gravity = V3([0, 1, 2].map(|k| p.get(mp.gravity, k)));
+    let nb = model.bodies.len();
+    let mut composite_mass = Vec::with_capacity(nb);
+    let mut composite_force = Vec::with_capacity(nb);
+    for (b, state) in bodies.iter().enumerate() {
+        let m = p.get(mp.mass, b);
+        let g = state.com;
+        let gt = M3::skew(&g);
+        let j = state.inertia;
+        let mb = M6::from_blocks(
+            &M3::identity().scale(m),
+            &gt.neg().scale(m),
+            &gt.scale(m),
+            &j.sub(&gt.mul(&gt).scale(m)),
+        );
+        let omega = state.angular_velocity();
+        let v_g = state.velocity_at(&g);
+        let f = gravity.scale(m); // gravity at the COM
+        let n_o = g.cross(&f);
+        let centripetal = omega.cross(&v_g).scale(m);
+        let top = f.sub(&centripetal);
+        let bottom = n_o
+            .sub(&g.cross(&centripetal))
+            .sub(&omega.cross(&j.mul_vec(&omega)));
+        let force = V6::from_parts(&top, &bottom);
+        composite_force.push(force.sub(&mb.mul_vec(&state.bias_acceleration)));
+        composite_mass.push(mb);
+    }
+    for &j in model.order.iter().rev() {
+        let joint = &model.joints[j];
+        if let Some(parent) = joint.parent {
+            let (m_c, q_c) = (composite_mass[joint.child], composite_force[joint.child]);
+            composite_mass[parent] = composite_mass[parent].add(&m_c);
+            composite_force[parent] = composite_force[parent].add(&q_c);
+        }
+    }
+    let mut mass = BTreeMap::new();
+    let mut forces = vec![Sym::zero(); model.nq()];
+    for &k in &model.order {
+        let joint_k = &model.joints[k];
+        let child = joint_k.child;
+        let b_k = &joints[k].b;
+        let rk = joint_k.coordinates();
+        for (a, c) in rk.clone().enumerate() {
+            forces[c] = b_k[a].dot(&composite_force[child]);
+        }
+        // X = M̂_c(k) b_k; M_jk = b_jᵀ X for j = k and every ancestor joint of k.
+        let x: Vec<V6> = b_k
+            .iter()
+            .map(|col| composite_mass[child].mul_vec(col))
+            .collect();
+        let mut current = Some(k);
+        while let Some(j) = current {
+            let joint_j = &model.joints[j];
+            for (a, r) in joint_j.coordinates().enumerate() {
+                for (bb, c) in rk.clone().enumerate() {
+                    let v = joints[j].b[a].dot(&x[bb]);
+                    // Overwrites like the generic solver's assignment.
+                    if v.is_zero() {
+                        mass.remove(&(r, c));
+                        mass.remove(&(c, r));
+                    } else {
+                        mass.insert((r, c), v);
+                        mass.insert((c, r), v);
+                    }
+                }
+            }
+            current = joint_j.parent.map(|pb| model.parent_joint[pb]);
+        }
+    }
+    (mass, forces)
+}
+
+/// Global position and velocity of a body (or ground) point.
+fn point_state(bodies: &[BodyState], point: &BodyPoint, local: &V3) -> (V3, V3) {
+    match point.body {
+        Some(b) => {
+            let s = &bodies[b];
+            let r = s.point_position(local);
+            (r, s.velocity_at(&r))
+        }
+        None => (*local, V3::zeros()),
+    }
+}
+
+/// Runtime `kinematics::point_jacobian`: the non-zero columns of a point's velocity Jacobian.
+fn point_jacobian(
+    model: &Model,
+    joints: &[JointState],
+    body: Option<usize>,
+    r: &V3,
+) -> BTreeMap<usize, V3> {
+    let mut out = BTreeMap::new();
+    let mut current = body;
+    while let Some(b) = current {
+        let j = model.parent_joint[b];
+        let joint = &model.joints[j];
+        for (k, c) in joint.coordinates().enumerate() {
+            let col = joints[j].b[k];
+            out.insert(c, col.top().add(&col.bottom().cross(r)));
+        }
+        current = joint.parent;
+    }
+    out
+}
+
+/// Runtime `forces::add_force_element`.
+#[allow(clippy::too_many_arguments)]
+fn add_force_element(
+    model: &Model,
+    p: &Parameters,
+    mp: &ModelParameters,
+    index: usize,
+    kind: &ForceKind,
+    bodies: &[BodyState],
+    joints: &[JointState],
+    q: &[Sym],
+    qd: &[Sym],
+    acc: &mut Accumulated,
+) {
+    let field = |key: &str| p.get(mp.force[index][key], 0);
+    match kind {
+        ForceKind::CoordinateSpring { coordinate, .. } => {
+            // F = offset + slope (mr q): Q_q −= mr F, K_qq += mr² F'.
+            let c = *coordinate;
+            let mr = field("motion_ratio");
+            let (slope, offset) = (field("slope"), field("offset"));
+            let f = offset + slope * (mr * q[c]);
+            acc.forces[c] = acc.forces[c] - mr * f;
+            Accumulated::add(&mut acc.stiffness, c, c, mr * mr * slope);
+        }
+        ForceKind::CoordinateDamper { coordinate, .. } => {
+            let c = *coordinate;
+            let mr = field("motion_ratio");
+            let (slope, offset) = (field("slope"), field("offset"));
+            let f = offset + slope * (mr * qd[c]);
+            acc.forces[c] = acc.forces[c] - mr * f;
+            Accumulated::add(&mut acc.damping, c, c, mr * mr * slope);
+        }
+        ForceKind::PointSpringDamper { a, b, .. } => {
+            let k = field("stiffness");
+            let c = field("damping");
+            let s0 = field("free_length");
+            let la = V3([field("a_x"), field("a_y"), field("a_z")]);
+            let lb = V3([field("b_x"), field("b_y"), field("b_z")]);
+            let (r_a, v_a) = point_state(bodies, a, &la);
+            let (r_b, v_b) = point_state(bodies, b, &lb);
+            let d = r_b.sub(&r_a);
+            let s = d.norm();
+            // The generic solver reports a degenerate line of action; the generated step
+            // reports the non-finite result it leads to.
+            let u = V3(d.0.map(|x| x / s));
+            let s_dot = u.dot(&v_b.sub(&v_a));
+            let tension = k * (s - s0) + c * s_dot;
+            let ja = point_jacobian(model, joints, a.body, &r_a);
+            let jb = point_jacobian(model, joints, b.body, &r_b);
+            let mut sq = BTreeMap::new();
+            for i in 0..model.nq() {
+                let col = |m: &BTreeMap<usize, V3>| m.get(&i).copied().unwrap_or_else(V3::zeros);
+                let v = u.dot(&col(&jb).sub(&col(&ja)));
+                if !v.is_zero() {
+                    sq.insert(i, v);
+                }
+            }
+            for (&i, &si) in &sq {
+                acc.forces[i] = acc.forces[i] - si * tension;
+                for (&j, &sj) in &sq {
+                    Accumulated::add(&mut acc.stiffness, i, j, si * k * sj);
+                    Accumulated::add(&mut acc.damping, i, j, si * c * sj);
+                }
+            }
+        }
+        ForceKind::WheelTorque { joint, input } => {
+            let c = model.joints[*joint].first_coordinate;
+            acc.forces[c] = acc.forces[c]
+                + Sym::load(Load::Input {
+                    input: *input,
+                    order: 0,
+                });
+        }
+        ForceKind::Aero { body, .. } => {
+            let h = Sym::constant(0.5) * field("air_density") * field("cd") * field("area");
+            let local = V3([field("point_x"), field("point_y"), field("point_z")]);
+            let state = &bodies[*body];
+            let r = state.point_position(&local);
+            let v = state.velocity_at(&r);
+            let speed = v.norm();
+            let f = v.neg().scale(h * speed);
+            // dF/dv = ½ρcdA (|v| I + v vᵀ/|v|), zero at standstill.
+            let dfdv: [[Sym; 3]; 3] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let diag = if i == j { speed } else { Sym::zero() };
+                    let value = (diag + v.0[i] * v.0[j] / speed) * h;
+                    speed.select_positive(value, Sym::zero())
+                })
+            });
+            let jac = point_jacobian(model, joints, Some(*body), &r);
+            for (&i, ji) in &jac {
+                if ji.is_zero() {
+                    continue;
+                }
+                acc.forces[i] = acc.forces[i] + ji.dot(&f);
+                let row: [Sym; 3] = std::array::from_fn(|c| {
+                    ji.0[0] * dfdv[0][c] + ji.0[1] * dfdv[1][c] + ji.0[2] * dfdv[2][c]
+                });
+                for (&j, jj) in &jac {
+                    let v = row[0] * jj.0[0] + row[1] * jj.0[1] + row[2] * jj.0[2];
+                    if !v.is_zero() {
+                        Accumulated::add(&mut acc.damping, i, j, v);
+                    }
+                }
+            }
+        }
+        // `check_supported` refused it.
+        ForceKind::Tyre(_) => {}
+    }
+}
+
+/// Drops instructions no store needs and renumbers the rest (dead code of the traced
+/// equations: products with structural zeros already vanished, but partial results may not
+/// reach any output).
+fn compact(name: &str, doc: &str, instructions: Vec<Op>, stores: Vec<(Store, Sym)>) -> Kernel {
+    let mut live = vec![false; instructions.len()];
+    for (_, v) in &stores {
+        live[v.0 as usize] = true;
+    }
+    for i in (0..instructions.len()).rev() {
+        if !live[i] {
+            continue;
+        }
+        for o in operands(&instructions[i]) {
+            live[o as usize] = true;
+        }
+    }
+    let mut renumber = vec![0 as ValueId; instructions.len()];
+    let mut kept = Vec::new();
+    for (i, op) in instructions.iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        renumber[i] = kept.len() as ValueId;
+        let r = |v: ValueId| renumber[v as usize];
+        kept.push(match *op {
+            Op::Add(a, b) => Op::Add(r(a), r(b)),
+            Op::Sub(a, b) => Op::Sub(r(a), r(b)),
+            Op::Mul(a, b) => Op::Mul(r(a), r(b)),
+            Op::Div(a, b) => Op::Div(r(a), r(b)),
+            Op::Neg(a) => Op::Neg(r(a)),
+            Op::Sin(a) => Op::Sin(r(a)),
+            Op::Cos(a) => Op::Cos(r(a)),
+            Op::Sqrt(a) => Op::Sqrt(r(a)),
+            Op::SelectPositive(c, a, b) => Op::SelectPositive(r(c), r(a), r(b)),
+            other => other,
+        });
+    }
+    Kernel {
+        name: name.to_string(),
+        doc: doc.to_string(),
+        instructions: kept,
+        stores: stores
+            .into_iter()
+            .map(|(s, v)| (s, renumber[v.0 as usize]))
+            .collect(),
+    }
+}
+
+/// The operands of an instruction.
+pub fn operands(op: &Op) -> Vec<ValueId> {
+    match *op {
+        Op::Constant(_) | Op::Load(_) => vec![],
+        Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
+        Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => vec![a],
+        Op::SelectPositive(c, a, b) => vec![c, a, b],
+    }
+}

@@ -1,0 +1,82 @@
+//! The compiler's back end (DESIGN §4–5): the analysed model is lowered by tracing
+//! ([`tracer`], [`lower`]) into one straight-line [`plan::Plan`], which printers turn into
+//! source text ([`rust_printer`] now; the C printer of the next issue reads the same plan).
+
+pub mod algebra;
+pub mod lower;
+pub mod parameters;
+pub mod plan;
+pub mod rust_printer;
+pub mod tracer;
+
+use vdyn_runtime::model::Model;
+
+use crate::analysis::Analysis;
+use parameters::{identifier, Parameters};
+use plan::{IndexConstant, Plan};
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CodegenError {
+    /// A model feature the emitter does not lower yet.
+    #[error("cannot compile this model yet: {0}")]
+    Unsupported(String),
+    /// The printer produced text that does not parse (a bug in vdyn-gen).
+    #[error("internal error of the printer: {0}")]
+    Print(String),
+}
+
+/// Lowers `model` to its plan. `source` names the model file in the generated header
+/// (`models/truck.yaml`).
+pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, CodegenError> {
+    let mut parameters = Parameters::default();
+    let evaluate = lower::evaluate_kernel(model, &mut parameters)?;
+    let mut mass_pattern = Vec::new();
+    for r in 0..analysis.nq {
+        for c in 0..analysis.nq {
+            if analysis.mass.get(r, c) {
+                mass_pattern.push((r, c));
+            }
+        }
+    }
+    Ok(Plan {
+        model: model.name.clone(),
+        source: source.to_string(),
+        nq: model.nq(),
+        ni: model.inputs.len(),
+        coordinates: model
+            .coordinates
+            .iter()
+            .enumerate()
+            .map(|(value, c)| IndexConstant {
+                name: identifier(&c.name),
+                value,
+            })
+            .collect(),
+        inputs: model
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(value, i)| IndexConstant {
+                name: identifier(&i.name),
+                value,
+            })
+            .collect(),
+        parameters: parameters.fields,
+        kernels: vec![evaluate],
+        dt: model.integrator.dt,
+        max_iterations: model.integrator.max_iterations,
+        tolerance: model.integrator.tolerance,
+        mass_pattern,
+    })
+}
+
+/// The Rust module of `model` (the text of `generated/src/<model>.rs`).
+pub fn emit_rust(model: &Model, source: &str) -> Result<String, CodegenError> {
+    let analysis = Analysis::new(model);
+    rust_printer::print(&plan(model, &analysis, source)?)
+}
+
+/// The module name of a model in `generated/src/`.
+pub fn module_name(model: &Model) -> String {
+    identifier(&model.name)
+}

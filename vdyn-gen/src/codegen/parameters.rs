@@ -1,0 +1,62 @@
+//! The parameter struct of a generated model: every number of the model file that is a
+//! *parameter* (masses, COMs, inertias, gravity, joint origins, force-element constants) is a
+//! load from it, so a sweep over them needs no regeneration. What is *topology* is folded at
+//! generation time: the tree, joint kinds and axes, which force elements act where, and every
+//! parameter entry that is exactly zero in the model file (a zero offset or product of
+//! inertia is a structural zero; changing it in the struct has no effect: regenerate).
+
+use super::plan::{Load, ParameterField};
+use super::tracer::Sym;
+
+#[derive(Debug, Default)]
+pub struct Parameters {
+    pub fields: Vec<ParameterField>,
+}
+
+/// A registered field.
+#[derive(Debug, Clone, Copy)]
+pub struct FieldId(usize);
+
+impl Parameters {
+    pub fn add(&mut self, name: &str, doc: &str, shape: &[usize], values: Vec<f64>) -> FieldId {
+        debug_assert_eq!(shape.iter().product::<usize>(), values.len());
+        self.fields.push(ParameterField {
+            name: name.to_string(),
+            doc: doc.to_string(),
+            shape: shape.to_vec(),
+            values,
+        });
+        FieldId(self.fields.len() - 1)
+    }
+
+    /// Entry `flat` (row-major) of a field: a load, or the structural zero.
+    pub fn get(&self, field: FieldId, flat: usize) -> Sym {
+        let value = self.fields[field.0].values[flat];
+        if value == 0.0 {
+            Sym::zero()
+        } else {
+            Sym::load(Load::Parameter {
+                field: field.0,
+                flat,
+            })
+        }
+    }
+}
+
+/// A Rust/C identifier from a model name (`spring-FL 2` → `spring_fl_2`).
+pub fn identifier(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, '_');
+    }
+    s
+}

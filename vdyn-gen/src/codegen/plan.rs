@@ -1,0 +1,113 @@
+//! The plan: one straight-line, single-assignment list of scalar instructions per kernel, the
+//! only thing the printers see (one plan, several printers: Rust now, C next). A value is the
+//! index of the instruction that defines it; operands always precede their uses.
+
+/// Index of an instruction (and of the value it defines) in [`Kernel::instructions`].
+pub type ValueId = u32;
+
+/// What a kernel reads from outside: the state, the inputs, the parameter struct.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Load {
+    /// `q[i]`.
+    Coordinate(usize),
+    /// `q̇[i]`.
+    Rate(usize),
+    /// Input `i`: value, first or second time derivative (`order` 0, 1, 2).
+    Input { input: usize, order: u8 },
+    /// Entry `flat` (row-major) of parameter field `field` of [`Plan::parameters`].
+    Parameter { field: usize, flat: usize },
+}
+
+/// One scalar instruction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Op {
+    Constant(f64),
+    Load(Load),
+    Add(ValueId, ValueId),
+    Sub(ValueId, ValueId),
+    Mul(ValueId, ValueId),
+    Div(ValueId, ValueId),
+    Neg(ValueId),
+    Sin(ValueId),
+    Cos(ValueId),
+    Sqrt(ValueId),
+    /// `if c > 0 { a } else { b }` (both operands are computed: straight-line code).
+    SelectPositive(ValueId, ValueId, ValueId),
+}
+
+impl Op {
+    /// Floating-point operations this instruction costs (loads and constants are free; a
+    /// transcendental counts as one, as it does in the seed's operation counts).
+    pub fn flops(&self) -> usize {
+        match self {
+            Op::Constant(_) | Op::Load(_) | Op::SelectPositive(..) => 0,
+            _ => 1,
+        }
+    }
+}
+
+/// Where a kernel writes a value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Store {
+    /// `M[r][c]`.
+    Mass(usize, usize),
+    /// `Q[r]`.
+    Force(usize),
+    /// `K[r][c]`.
+    Stiffness(usize, usize),
+    /// `C[r][c]`.
+    Damping(usize, usize),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kernel {
+    pub name: String,
+    pub doc: String,
+    pub instructions: Vec<Op>,
+    /// In the order they are written.
+    pub stores: Vec<(Store, ValueId)>,
+}
+
+impl Kernel {
+    /// Floating-point operations of one call.
+    pub fn flops(&self) -> usize {
+        self.instructions.iter().map(Op::flops).sum()
+    }
+}
+
+/// One array of numbers of the parameter struct (masses, inertias, geometry, force laws):
+/// `shape` gives its dimensions (`[]` a scalar), `values` its `Default`, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterField {
+    pub name: String,
+    pub doc: String,
+    pub shape: Vec<usize>,
+    pub values: Vec<f64>,
+}
+
+/// A named index constant (`coordinate::THETA = 0`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IndexConstant {
+    pub name: String,
+    pub value: usize,
+}
+
+/// Everything a printer needs to write one model's module.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub model: String,
+    /// The YAML file the plan came from, as given on the command line (for the header).
+    pub source: String,
+    pub nq: usize,
+    pub ni: usize,
+    pub coordinates: Vec<IndexConstant>,
+    pub inputs: Vec<IndexConstant>,
+    pub parameters: Vec<ParameterField>,
+    pub kernels: Vec<Kernel>,
+    /// Integrator settings of the model file (the defaults of the generated step).
+    pub dt: f64,
+    pub max_iterations: usize,
+    pub tolerance: f64,
+    /// Structural non-zeros of `M`, `K`, `C` (row, column) the kernels write.
+    pub mass_pattern: Vec<(usize, usize)>,
+}

@@ -1,0 +1,273 @@
+//! Tracing: the lowering runs the solver's equations over [`Sym`], a scalar handle into the
+//! kernel being built. Every operation folds constants, drops exact zeros and ones and reuses
+//! an identical earlier instruction (hash-consing), so structural zeros of the topology vanish
+//! by themselves and the emitted code touches only non-zeros.
+//!
+//! The builder is thread-local: [`trace`] installs a fresh one, runs the lowering and returns
+//! the instructions. `Sym` is therefore a plain `Copy` index with operator overloading.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use super::plan::{Load, Op, ValueId};
+
+/// A scalar of the kernel being traced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Sym(pub ValueId);
+
+/// Hashable image of an [`Op`] (constants by their bits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Key {
+    Constant(u64),
+    Load(Load),
+    Binary(u8, ValueId, ValueId),
+    Unary(u8, ValueId),
+    Select(ValueId, ValueId, ValueId),
+}
+
+fn key(op: &Op) -> Key {
+    match *op {
+        // -0.0 and 0.0 are one structural zero.
+        Op::Constant(c) => Key::Constant(if c == 0.0 { 0 } else { c.to_bits() }),
+        Op::Load(l) => Key::Load(l),
+        Op::Add(a, b) => Key::Binary(0, a.min(b), a.max(b)),
+        Op::Mul(a, b) => Key::Binary(1, a.min(b), a.max(b)),
+        Op::Sub(a, b) => Key::Binary(2, a, b),
+        Op::Div(a, b) => Key::Binary(3, a, b),
+        Op::Neg(a) => Key::Unary(0, a),
+        Op::Sin(a) => Key::Unary(1, a),
+        Op::Cos(a) => Key::Unary(2, a),
+        Op::Sqrt(a) => Key::Unary(3, a),
+        Op::SelectPositive(c, a, b) => Key::Select(c, a, b),
+    }
+}
+
+#[derive(Default)]
+struct Builder {
+    instructions: Vec<Op>,
+    seen: HashMap<Key, ValueId>,
+}
+
+thread_local! {
+    static BUILDER: RefCell<Option<Builder>> = const { RefCell::new(None) };
+}
+
+fn with<R>(f: impl FnOnce(&mut Builder) -> R) -> R {
+    BUILDER.with(|b| {
+        let mut b = b.borrow_mut();
+        // `trace` installs the builder; a Sym is only made inside it.
+        let builder = b.get_or_insert_with(Builder::default);
+        f(builder)
+    })
+}
+
+/// Runs `lower` with a fresh builder and returns its instructions with what `lower` returned.
+pub fn trace<R>(lower: impl FnOnce() -> R) -> (Vec<Op>, R) {
+    let previous = BUILDER.with(|b| b.borrow_mut().replace(Builder::default()));
+    let result = lower();
+    let built = BUILDER.with(|b| std::mem::replace(&mut *b.borrow_mut(), previous));
+    (built.map(|b| b.instructions).unwrap_or_default(), result)
+}
+
+fn emit(op: Op) -> Sym {
+    with(|b| {
+        let k = key(&op);
+        if let Some(&id) = b.seen.get(&k) {
+            return Sym(id);
+        }
+        let id = b.instructions.len() as ValueId;
+        b.instructions.push(op);
+        b.seen.insert(k, id);
+        Sym(id)
+    })
+}
+
+impl Sym {
+    pub fn constant(c: f64) -> Sym {
+        emit(Op::Constant(if c == 0.0 { 0.0 } else { c }))
+    }
+
+    pub fn zero() -> Sym {
+        Sym::constant(0.0)
+    }
+
+    pub fn one() -> Sym {
+        Sym::constant(1.0)
+    }
+
+    pub fn load(l: Load) -> Sym {
+        emit(Op::Load(l))
+    }
+
+    /// The constant this value is, if it is one.
+    pub fn as_constant(self) -> Option<f64> {
+        with(|b| match b.instructions[self.0 as usize] {
+            Op::Constant(c) => Some(c),
+            _ => None,
+        })
+    }
+
+    pub fn is_zero(self) -> bool {
+        self.as_constant() == Some(0.0)
+    }
+
+    fn is_one(self) -> bool {
+        self.as_constant() == Some(1.0)
+    }
+
+    fn negated(self) -> Option<Sym> {
+        with(|b| match b.instructions[self.0 as usize] {
+            Op::Neg(a) => Some(Sym(a)),
+            _ => None,
+        })
+    }
+
+    pub fn sin(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.sin()),
+            None => emit(Op::Sin(self.0)),
+        }
+    }
+
+    pub fn cos(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.cos()),
+            None => emit(Op::Cos(self.0)),
+        }
+    }
+
+    pub fn sqrt(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.sqrt()),
+            None => emit(Op::Sqrt(self.0)),
+        }
+    }
+
+    /// `if self > 0 { a } else { b }`.
+    pub fn select_positive(self, a: Sym, b: Sym) -> Sym {
+        match self.as_constant() {
+            Some(c) => {
+                if c > 0.0 {
+                    a
+                } else {
+                    b
+                }
+            }
+            None if a == b => a,
+            None => emit(Op::SelectPositive(self.0, a.0, b.0)),
+        }
+    }
+}
+
+impl Add for Sym {
+    type Output = Sym;
+    fn add(self, rhs: Sym) -> Sym {
+        match (self.as_constant(), rhs.as_constant()) {
+            (Some(a), Some(b)) => Sym::constant(a + b),
+            (Some(z), _) if z == 0.0 => rhs,
+            (_, Some(z)) if z == 0.0 => self,
+            _ => match rhs.negated() {
+                Some(r) => self - r,
+                None => emit(Op::Add(self.0, rhs.0)),
+            },
+        }
+    }
+}
+
+impl Sub for Sym {
+    type Output = Sym;
+    fn sub(self, rhs: Sym) -> Sym {
+        match (self.as_constant(), rhs.as_constant()) {
+            (Some(a), Some(b)) => Sym::constant(a - b),
+            (_, Some(z)) if z == 0.0 => self,
+            (Some(z), _) if z == 0.0 => -rhs,
+            _ => match rhs.negated() {
+                Some(r) => self + r,
+                None => emit(Op::Sub(self.0, rhs.0)),
+            },
+        }
+    }
+}
+
+impl Mul for Sym {
+    type Output = Sym;
+    fn mul(self, rhs: Sym) -> Sym {
+        match (self.as_constant(), rhs.as_constant()) {
+            (Some(a), Some(b)) => Sym::constant(a * b),
+            (Some(z), _) | (_, Some(z)) if z == 0.0 => Sym::zero(),
+            _ if self.is_one() => rhs,
+            _ if rhs.is_one() => self,
+            (Some(m), _) if m == -1.0 => -rhs,
+            (_, Some(m)) if m == -1.0 => -self,
+            _ => emit(Op::Mul(self.0, rhs.0)),
+        }
+    }
+}
+
+impl Div for Sym {
+    type Output = Sym;
+    fn div(self, rhs: Sym) -> Sym {
+        match (self.as_constant(), rhs.as_constant()) {
+            (Some(a), Some(b)) => Sym::constant(a / b),
+            (Some(z), _) if z == 0.0 => Sym::zero(),
+            _ if rhs.is_one() => self,
+            _ => emit(Op::Div(self.0, rhs.0)),
+        }
+    }
+}
+
+impl Neg for Sym {
+    type Output = Sym;
+    fn neg(self) -> Sym {
+        if let Some(c) = self.as_constant() {
+            return Sym::constant(-c);
+        }
+        match self.negated() {
+            Some(a) => a,
+            None => emit(Op::Neg(self.0)),
+        }
+    }
+}
+
+impl Add<f64> for Sym {
+    type Output = Sym;
+    fn add(self, rhs: f64) -> Sym {
+        self + Sym::constant(rhs)
+    }
+}
+
+impl Mul<f64> for Sym {
+    type Output = Sym;
+    fn mul(self, rhs: f64) -> Sym {
+        self * Sym::constant(rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zeros_ones_and_constants_fold_and_duplicates_are_shared() {
+        let (ops, (a, b, c, d)) = trace(|| {
+            let x = Sym::load(Load::Coordinate(0));
+            let y = Sym::load(Load::Coordinate(1));
+            let zero = Sym::zero();
+            let a = x * zero + y * Sym::one(); // = y
+            let b = x * y + y * x; // x*y shared
+            let c = Sym::constant(2.0) * Sym::constant(3.0);
+            let d = x - (-y); // x + y
+            (a, b, c, d)
+        });
+        assert_eq!(ops[a.0 as usize], Op::Load(Load::Coordinate(1)));
+        let Op::Add(l, r) = ops[b.0 as usize] else {
+            panic!("expected an addition, got {:?}", ops[b.0 as usize]);
+        };
+        assert_eq!(l, r);
+        assert_eq!(ops[c.0 as usize], Op::Constant(6.0));
+        assert!(matches!(ops[d.0 as usize], Op::Add(..)));
+        // x, y, 0, 1, x*y, x*y+x*y, 2, 3, 6, -y, x+y (dead code is dropped later).
+        assert_eq!(ops.len(), 11);
+    }
+}
