@@ -10,7 +10,7 @@ use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap
 
 use super::algebra::{M3, M6, V3, V6};
 use super::parameters::{identifier, FieldId, Parameters};
-use super::plan::{Kernel, Load, Op, Store, ValueId};
+use super::plan::{Kernel, KernelKind, Load, Op, Store, ValueId};
 use super::tracer::{trace, Sym};
 use super::CodegenError;
 
@@ -389,6 +389,7 @@ pub fn evaluate_kernel(model: &Model, parameters: &mut Parameters) -> Result<Ker
     let stores = stores?;
     Ok(compact(
         "evaluate",
+        KernelKind::Evaluate,
         "`M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): \
          forward kinematics in a fixed body order, body mass matrices and forces, composites \
          leaves-first, projection, force elements. Writes only the structural non-zeros.",
@@ -825,7 +826,13 @@ fn add_force_element(
 /// Drops instructions no store needs and renumbers the rest (dead code of the traced
 /// equations: products with structural zeros already vanished, but partial results may not
 /// reach any output).
-fn compact(name: &str, doc: &str, instructions: Vec<Op>, stores: Vec<(Store, Sym)>) -> Kernel {
+pub(super) fn compact(
+    name: &str,
+    kind: KernelKind,
+    doc: &str,
+    instructions: Vec<Op>,
+    stores: Vec<(Store, Sym)>,
+) -> Kernel {
     let mut live = vec![false; instructions.len()];
     for (_, v) in &stores {
         live[v.0 as usize] = true;
@@ -861,6 +868,7 @@ fn compact(name: &str, doc: &str, instructions: Vec<Op>, stores: Vec<(Store, Sym
     }
     Kernel {
         name: name.to_string(),
+        kind,
         doc: doc.to_string(),
         instructions: kept,
         stores: stores

@@ -7,6 +7,7 @@ pub mod lower;
 pub mod parameters;
 pub mod plan;
 pub mod rust_printer;
+pub mod tangent_solve;
 pub mod tracer;
 
 use vdyn_runtime::model::Model;
@@ -30,6 +31,7 @@ pub enum CodegenError {
 pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, CodegenError> {
     let mut parameters = Parameters::default();
     let evaluate = lower::evaluate_kernel(model, &mut parameters)?;
+    let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
         for c in 0..analysis.nq {
@@ -62,7 +64,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
             })
             .collect(),
         parameters: parameters.fields,
-        kernels: vec![evaluate],
+        kernels: vec![evaluate, solve],
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,

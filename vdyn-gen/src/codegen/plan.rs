@@ -16,6 +16,23 @@ pub enum Load {
     Input { input: usize, order: u8 },
     /// Entry `flat` (row-major) of parameter field `field` of [`Plan::parameters`].
     Parameter { field: usize, flat: usize },
+    /// An entry of an evaluated matrix (the Newton correction reads `M`, `K`, `C`).
+    Matrix {
+        matrix: MatrixName,
+        row: usize,
+        column: usize,
+    },
+    /// The right-hand side of a linear solve.
+    RightHandSide(usize),
+    /// The time step `dt` (an argument: `dt = 0` makes the tangent `M`).
+    TimeStep,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MatrixName {
+    Mass,
+    Stiffness,
+    Damping,
 }
 
 /// One scalar instruction.
@@ -57,11 +74,23 @@ pub enum Store {
     Stiffness(usize, usize),
     /// `C[r][c]`.
     Damping(usize, usize),
+    /// Entry of the solution of a linear solve.
+    Solution(usize),
+}
+
+/// What a kernel reads and writes: its signature in every printer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KernelKind {
+    /// `(parameters, q, q̇, inputs) -> M, Q, K, C`.
+    Evaluate,
+    /// `(M, K, C, dt, rhs) -> (M + dt/2 C + dt²/4 K)⁻¹ rhs` by the static-pattern `LDLᵀ`.
+    TangentSolve,
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kernel {
     pub name: String,
+    pub kind: KernelKind,
     pub doc: String,
     pub instructions: Vec<Op>,
     /// In the order they are written.

@@ -1,0 +1,79 @@
+//! A generated step allocates nothing (DESIGN §5: no heap in the step): a counting global
+//! allocator, counting per thread so that parallel tests do not disturb each other.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|a| a.get())
+}
+
+#[test]
+fn floating_tree_step_does_not_allocate() {
+    use vdyn_generated::floating_tree as g;
+    let q0 = [0.0, 0.0, 1.0, 0.1, -0.2, 0.3, 0.05, 0.3, -0.2];
+    let qd0 = [1.0, 0.0, 0.5, 0.2, 0.1, -0.3, 0.0, 4.0, 0.5];
+    let mut sim = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        q0,
+        qd0,
+        &[],
+    )
+    .expect("initial");
+    // The counter itself works.
+    let before = allocations();
+    let boxed = std::hint::black_box(Box::new(1.0_f64));
+    assert_eq!(allocations(), before + 1);
+    drop(boxed);
+    let before = allocations();
+    let mut iterations = 0;
+    for _ in 0..200 {
+        iterations += sim.step(&[]).expect("step").iterations;
+    }
+    assert_eq!(allocations(), before, "a generated step allocated");
+    assert!(iterations >= 200);
+}
+
+#[test]
+fn quarter_car_step_does_not_allocate() {
+    use vdyn_generated::quarter_car as g;
+    let mut sim = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        [0.02, -0.01],
+        [0.0, 0.0],
+        &[],
+    )
+    .expect("initial");
+    let before = allocations();
+    for _ in 0..200 {
+        sim.step(&[]).expect("step");
+    }
+    assert_eq!(allocations(), before, "a generated step allocated");
+}

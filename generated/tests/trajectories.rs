@@ -1,0 +1,107 @@
+//! Generated step == generic step (DESIGN §8): whole trajectories of the trapezoidal Newton
+//! driver, the generated `Simulation::step` (static-pattern LDLᵀ) against
+//! `vdyn_runtime::step` (dense LU with pivoting), to 1e-9 on every coordinate and rate.
+
+use vdyn_runtime::model::Model;
+use vdyn_runtime::{step, Data, InputSample, State};
+
+fn load(name: &str) -> Model {
+    let path = format!("{}/../models/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    vdyn_gen::load_model(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+macro_rules! trajectory_equals_generic {
+    ($test:ident, $module:ident, $seconds:expr, $q0:expr, $qd0:expr) => {
+        #[test]
+        fn $test() {
+            use vdyn_generated::$module as g;
+            let model = load(stringify!($module));
+            let mut data = Data::new(&model).expect("a valid model");
+            let q0: [f64; g::NQ] = $q0;
+            let qd0: [f64; g::NQ] = $qd0;
+            // A wheel torque (the only input kind of these models) as a slow sine.
+            let inputs_at = |t: f64| -> [InputSample; g::NI] {
+                std::array::from_fn(|i| InputSample {
+                    value: 5.0 * (t * (1.0 + i as f64)).sin(),
+                    rate: 5.0 * (1.0 + i as f64) * (t * (1.0 + i as f64)).cos(),
+                    accel: 0.0,
+                })
+            };
+            let mut generic = State::initial(&model, &mut data, 0.0, &q0, &qd0, &inputs_at(0.0))
+                .expect("initial");
+            let mut generated = g::Simulation::new(
+                g::Parameters::default(),
+                g::Settings::default(),
+                0.0,
+                q0,
+                qd0,
+                &inputs_at(0.0),
+            )
+            .expect("initial");
+            let steps = ($seconds / model.integrator.dt).round() as usize;
+            let mut worst = 0.0_f64;
+            let mut iterations = 0;
+            for _ in 0..steps {
+                let inputs = inputs_at(generic.t + model.integrator.dt);
+                let a = step(&model, &mut data, &mut generic, &inputs).expect("generic step");
+                let b = generated.step(&inputs).expect("generated step");
+                assert_eq!(a.converged, b.converged);
+                iterations += b.iterations;
+                for k in 0..g::NQ {
+                    let scale = 1.0 + generic.q[k].abs().max(generic.qd[k].abs());
+                    let e = (generated.state.q[k] - generic.q[k])
+                        .abs()
+                        .max((generated.state.qd[k] - generic.qd[k]).abs())
+                        / scale;
+                    worst = worst.max(e);
+                }
+            }
+            eprintln!(
+                "{}: {} steps, {} Newton iterations, max error {:.2e}",
+                stringify!($module),
+                steps,
+                iterations,
+                worst
+            );
+            assert!(worst <= 1e-9, "trajectory error {worst:e}");
+            assert!((generated.state.t - generic.t).abs() < 1e-12);
+        }
+    };
+}
+
+trajectory_equals_generic!(pendulum_trajectory, pendulum, 3.0, [0.8], [0.0]);
+trajectory_equals_generic!(
+    double_pendulum_trajectory,
+    double_pendulum,
+    2.0,
+    [0.6, -0.4],
+    [0.0, 1.0]
+);
+trajectory_equals_generic!(
+    floating_tree_trajectory,
+    floating_tree,
+    2.0,
+    [0.0, 0.0, 1.0, 0.1, -0.2, 0.3, 0.05, 0.3, -0.2],
+    [1.0, 0.0, 0.5, 0.2, 0.1, -0.3, 0.0, 4.0, 0.5]
+);
+trajectory_equals_generic!(
+    prismatic_line_trajectory,
+    prismatic_line,
+    3.0,
+    [0.05],
+    [0.0]
+);
+trajectory_equals_generic!(
+    spring_pendulum_trajectory,
+    spring_pendulum,
+    3.0,
+    [0.5, 0.02],
+    [0.0, 0.1]
+);
+trajectory_equals_generic!(
+    quarter_car_trajectory,
+    quarter_car,
+    3.0,
+    [0.02, -0.01],
+    [0.0, 0.0]
+);
