@@ -209,12 +209,11 @@ impl Simulation {
     }
     /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt`
     /// (seed eqs. 9–16). On error the state is unchanged.
-    pub fn step(&mut self, inputs: &[InputSample; NI]) -> Result<StepReport, SolverError> {
-        let Settings {
-            dt,
-            max_iterations,
-            tolerance,
-        } = self.settings;
+    pub fn step(
+        &mut self,
+        inputs: &[InputSample; NI],
+    ) -> Result<StepReport, SolverError> {
+        let Settings { dt, max_iterations, tolerance } = self.settings;
         let s = self.state;
         let t1 = s.t + dt;
         let mut qd_star = [0.0; NQ];
@@ -257,7 +256,8 @@ impl Simulation {
             }
             delta_norm = inf_norm(&delta);
             let grew = iterations > 1 && delta_norm > DIVERGENCE_GROWTH * previous_delta;
-            if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE {
+            if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE
+            {
                 return Err(SolverError::Diverged {
                     t: t1,
                     iteration: iterations,

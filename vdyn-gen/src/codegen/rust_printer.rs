@@ -517,7 +517,8 @@ fn step_driver() -> TokenStream {
 pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
     let items = modules.iter().map(|m| {
         let name = format_ident!("{}", m);
-        quote!(pub mod #name;)
+        // `cargo fmt` must not touch generated modules: the freshness test compares bytes.
+        quote!(#[rustfmt::skip] pub mod #name;)
     });
     let doc = " vdyn-generated: the checked-in output of vdyn-gen for `models/*.yaml`, one module \
                per model (DESIGN §1, §5). Never edited by hand: `cargo run -p vdyn-gen -- \
