@@ -3,6 +3,8 @@
 #[rustfmt::skip]
 pub mod double_pendulum;
 #[rustfmt::skip]
+pub mod driven_cart;
+#[rustfmt::skip]
 pub mod floating_tree;
 #[rustfmt::skip]
 pub mod pendulum;

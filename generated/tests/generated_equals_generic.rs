@@ -131,3 +131,4 @@ fn parameters_are_loads_not_constants() {
     g::evaluate(&g::Parameters::default(), &q, &qd, &[], &mut unchanged);
     assert!((unchanged.mass[6][6] - data.mass[(6, 6)]).abs() > 1e-3);
 }
+generated_equals_generic!(driven_cart_matrices_equal_generic, driven_cart);

@@ -105,3 +105,10 @@ trajectory_equals_generic!(
     [0.02, -0.01],
     [0.0, 0.0]
 );
+trajectory_equals_generic!(
+    driven_cart_trajectory,
+    driven_cart,
+    3.0,
+    [0.1, 0.0],
+    [0.5, 0.0]
+);

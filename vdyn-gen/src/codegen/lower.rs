@@ -316,13 +316,27 @@ impl Accumulated {
 }
 
 /// Traces `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (runtime `evaluate::evaluate`).
-pub fn evaluate_kernel(model: &Model, parameters: &mut Parameters) -> Result<Kernel, CodegenError> {
+/// Cyclic coordinates (`cyclic`, DESIGN §4) are traced at zero: their value appears in no
+/// result, so their rotations fold to the identity and nothing is computed from them.
+pub fn evaluate_kernel(
+    model: &Model,
+    cyclic: &[usize],
+    parameters: &mut Parameters,
+) -> Result<Kernel, CodegenError> {
     check_supported(model)?;
     let mp = register_parameters(model, parameters);
     let p = &*parameters;
     let nq = model.nq();
     let (instructions, stores) = trace(|| -> Result<Vec<(Store, Sym)>, CodegenError> {
-        let q: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Coordinate(i))).collect();
+        let q: Vec<Sym> = (0..nq)
+            .map(|i| {
+                if cyclic.contains(&i) {
+                    Sym::zero()
+                } else {
+                    Sym::load(Load::Coordinate(i))
+                }
+            })
+            .collect();
         let qd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Rate(i))).collect();
         let signals: Vec<Sample> = model
             .signals

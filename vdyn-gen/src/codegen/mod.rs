@@ -30,7 +30,7 @@ pub enum CodegenError {
 /// (`models/truck.yaml`).
 pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, CodegenError> {
     let mut parameters = Parameters::default();
-    let evaluate = lower::evaluate_kernel(model, &mut parameters)?;
+    let evaluate = lower::evaluate_kernel(model, &analysis.cyclic, &mut parameters)?;
     let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
