@@ -107,7 +107,7 @@ pub mod coordinate {
 /// Indices of the inputs.
 pub mod input {}
 /// The model's numbers; `Default` is the model file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parameters {
     /// Gravity (m/s², global).
     pub gravity: [f64; 3],
@@ -2351,15 +2351,15 @@ pub fn evaluate(
     let t2210 = t2203 * t2137;
     let t2211 = t2201 * t2142;
     let t2212 = t2203 * t2142;
-    let t2215 = p.slide_spring_motion_ratio * q[6];
-    let t2216 = p.slide_spring_slope * t2215;
+    let t2214 = p.slide_spring_motion_ratio * q[6];
+    let t2216 = p.slide_spring_slope * t2214;
     let t2217 = p.slide_spring_motion_ratio * t2216;
     let t2218 = t2186 - t2217;
     let t2219 = p.slide_spring_motion_ratio * p.slide_spring_motion_ratio;
     let t2220 = t2219 * p.slide_spring_slope;
     let t2221 = t2195 + t2220;
-    let t2224 = p.slide_damper_motion_ratio * qd[6];
-    let t2225 = p.slide_damper_slope * t2224;
+    let t2223 = p.slide_damper_motion_ratio * qd[6];
+    let t2225 = p.slide_damper_slope * t2223;
     let t2226 = p.slide_damper_motion_ratio * t2225;
     let t2227 = t2218 - t2226;
     let t2228 = p.slide_damper_motion_ratio * p.slide_damper_motion_ratio;
@@ -3117,7 +3117,7 @@ pub struct State {
     pub qdd: [f64; NQ],
 }
 /// A generated model ready to step: parameters, settings, state and workspace.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,

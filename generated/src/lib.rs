@@ -7,6 +7,8 @@ pub mod driven_cart;
 #[rustfmt::skip]
 pub mod floating_tree;
 #[rustfmt::skip]
+pub mod macro_linear;
+#[rustfmt::skip]
 pub mod pendulum;
 #[rustfmt::skip]
 pub mod prismatic_line;
@@ -14,3 +16,5 @@ pub mod prismatic_line;
 pub mod quarter_car;
 #[rustfmt::skip]
 pub mod spring_pendulum;
+#[rustfmt::skip]
+pub mod steered_knuckle;

@@ -21,7 +21,7 @@ pub mod coordinate {
 /// Indices of the inputs.
 pub mod input {}
 /// The model's numbers; `Default` is the model file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parameters {
     /// Gravity (m/s², global).
     pub gravity: [f64; 3],
@@ -141,7 +141,7 @@ pub struct State {
     pub qdd: [f64; NQ],
 }
 /// A generated model ready to step: parameters, settings, state and workspace.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,

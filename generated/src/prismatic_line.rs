@@ -21,7 +21,7 @@ pub mod coordinate {
 /// Indices of the inputs.
 pub mod input {}
 /// The model's numbers; `Default` is the model file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parameters {
     /// Gravity (m/s², global).
     pub gravity: [f64; 3],
@@ -101,14 +101,14 @@ pub fn evaluate(
     let t10 = 0.6 * t8;
     let t11 = 0.8 * t9;
     let t12 = t10 + t11;
-    let t15 = p.spring_motion_ratio * q[0];
-    let t16 = p.spring_slope * t15;
+    let t14 = p.spring_motion_ratio * q[0];
+    let t16 = p.spring_slope * t14;
     let t17 = p.spring_motion_ratio * t16;
     let t18 = t7 - t17;
     let t19 = p.spring_motion_ratio * p.spring_motion_ratio;
     let t20 = t19 * p.spring_slope;
-    let t23 = p.damper_motion_ratio * qd[0];
-    let t24 = p.damper_slope * t23;
+    let t22 = p.damper_motion_ratio * qd[0];
+    let t24 = p.damper_slope * t22;
     let t25 = p.damper_motion_ratio * t24;
     let t26 = t18 - t25;
     let t27 = p.damper_motion_ratio * p.damper_motion_ratio;
@@ -159,7 +159,7 @@ pub struct State {
     pub qdd: [f64; NQ],
 }
 /// A generated model ready to step: parameters, settings, state and workspace.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,

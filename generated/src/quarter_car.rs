@@ -22,7 +22,7 @@ pub mod coordinate {
 /// Indices of the inputs.
 pub mod input {}
 /// The model's numbers; `Default` is the model file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parameters {
     /// Gravity (m/s², global).
     pub gravity: [f64; 3],
@@ -132,15 +132,15 @@ pub fn evaluate(
     let t13 = p.gravity[2] * p.mass[1];
     let t14 = p.mass[0] + p.mass[1];
     let t15 = t11 + t13;
-    let t19 = p.spring_motion_ratio * q[1];
-    let t20 = p.spring_slope * t19;
+    let t17 = p.spring_motion_ratio * q[1];
+    let t20 = p.spring_slope * t17;
     let t21 = p.spring_offset + t20;
     let t22 = p.spring_motion_ratio * t21;
     let t23 = t13 - t22;
     let t24 = p.spring_motion_ratio * p.spring_motion_ratio;
     let t25 = t24 * p.spring_slope;
-    let t28 = p.damper_motion_ratio * qd[1];
-    let t29 = p.damper_slope * t28;
+    let t27 = p.damper_motion_ratio * qd[1];
+    let t29 = p.damper_slope * t27;
     let t30 = p.damper_motion_ratio * t29;
     let t31 = t23 - t30;
     let t32 = p.damper_motion_ratio * p.damper_motion_ratio;
@@ -230,7 +230,7 @@ pub struct State {
     pub qdd: [f64; NQ],
 }
 /// A generated model ready to step: parameters, settings, state and workspace.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,

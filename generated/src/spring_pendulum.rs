@@ -22,7 +22,7 @@ pub mod coordinate {
 /// Indices of the inputs.
 pub mod input {}
 /// The model's numbers; `Default` is the model file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parameters {
     /// Gravity (m/s², global).
     pub gravity: [f64; 3],
@@ -186,14 +186,14 @@ pub fn evaluate(
     let t97 = t7 * t92;
     let t98 = t18 * t93;
     let t99 = t97 + t98;
-    let t102 = p.slide_spring_motion_ratio * q[1];
-    let t103 = p.slide_spring_slope * t102;
+    let t101 = p.slide_spring_motion_ratio * q[1];
+    let t103 = p.slide_spring_slope * t101;
     let t104 = p.slide_spring_motion_ratio * t103;
     let t105 = t91 - t104;
     let t106 = p.slide_spring_motion_ratio * p.slide_spring_motion_ratio;
     let t107 = t106 * p.slide_spring_slope;
-    let t110 = p.hinge_spring_motion_ratio * q[0];
-    let t111 = p.hinge_spring_slope * t110;
+    let t109 = p.hinge_spring_motion_ratio * q[0];
+    let t111 = p.hinge_spring_slope * t109;
     let t112 = p.hinge_spring_motion_ratio * t111;
     let t113 = t88 - t112;
     let t114 = p.hinge_spring_motion_ratio * p.hinge_spring_motion_ratio;
@@ -257,7 +257,7 @@ pub struct State {
     pub qdd: [f64; NQ],
 }
 /// A generated model ready to step: parameters, settings, state and workspace.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,

@@ -132,3 +132,5 @@ fn parameters_are_loads_not_constants() {
     assert!((unchanged.mass[6][6] - data.mass[(6, 6)]).abs() > 1e-3);
 }
 generated_equals_generic!(driven_cart_matrices_equal_generic, driven_cart);
+generated_equals_generic!(macro_linear_matrices_equal_generic, macro_linear);
+generated_equals_generic!(steered_knuckle_matrices_equal_generic, steered_knuckle);

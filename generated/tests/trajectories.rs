@@ -112,3 +112,11 @@ trajectory_equals_generic!(
     [0.1, 0.0],
     [0.5, 0.0]
 );
+trajectory_equals_generic!(macro_linear_trajectory, macro_linear, 3.0, [0.05], [0.0]);
+trajectory_equals_generic!(
+    steered_knuckle_trajectory,
+    steered_knuckle,
+    3.0,
+    [0.0, 0.02, 0.0],
+    [0.0, 0.0, 5.0]
+);

@@ -164,27 +164,7 @@ impl Table {
         outputs: Vec<String>,
         values: Vec<Vec<f64>>,
     ) -> Result<Table, TableError> {
-        if axes.is_empty() || axes.len() > 2 {
-            return Err(TableError::Shape(format!(
-                "a table has 1 or 2 axes, got {}",
-                axes.len()
-            )));
-        }
-        for axis in &axes {
-            if axis.len < 2 {
-                return Err(TableError::Shape(format!(
-                    "axis `{}` has {} point(s); a table needs at least 2 per axis",
-                    axis.name, axis.len
-                )));
-            }
-            let finite = axis.start.is_finite() && axis.step.is_finite() && axis.end().is_finite();
-            if !(finite && axis.step > 0.0) {
-                return Err(TableError::Shape(format!(
-                    "axis `{}`: start {} and step {} must be finite and the step positive",
-                    axis.name, axis.start, axis.step
-                )));
-            }
-        }
+        check_axes(&axes)?;
         if outputs.is_empty() || outputs.len() != values.len() {
             return Err(TableError::Shape(format!(
                 "{} output name(s) for {} value array(s); a table needs at least 1 output",
@@ -219,6 +199,43 @@ impl Table {
                 values.iter().map(|v| spline::cells_1d(v)).collect();
             interleave(&per_output, n_outputs)
         };
+        Ok(Table {
+            axes,
+            outputs,
+            coefficients,
+            source: None,
+            clamped: AtomicU64::new(0),
+        })
+    }
+
+    /// The fitted spline coefficients, `[cell][output][coefficient]` (cells row-major, last
+    /// axis fastest; 4 per cell and output in 1-D, 16 in 2-D): with the axes and output
+    /// names, everything [`Table::from_coefficients`] needs to rebuild this table exactly
+    /// (generated models embed them: no file is read at run time).
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// A table from coefficients laid out as [`Table::coefficients`] returns them.
+    pub fn from_coefficients(
+        axes: Vec<Axis>,
+        outputs: Vec<String>,
+        coefficients: Vec<f64>,
+    ) -> Result<Table, TableError> {
+        check_axes(&axes)?;
+        let cells: usize = axes.iter().map(|a| a.len - 1).product();
+        let per_cell = if axes.len() == 2 { 16 } else { 4 };
+        let expected = cells * per_cell * outputs.len();
+        if outputs.is_empty() || coefficients.len() != expected {
+            return Err(TableError::Shape(format!(
+                "{} coefficients for {} output(s) over {cells} cell(s), expected {expected}",
+                coefficients.len(),
+                outputs.len()
+            )));
+        }
+        if coefficients.iter().any(|c| !c.is_finite()) {
+            return Err(TableError::Shape("a coefficient is not finite".into()));
+        }
         Ok(Table {
             axes,
             outputs,
@@ -344,6 +361,32 @@ impl Table {
         }
         clamped
     }
+}
+
+/// 1 or 2 axes, each with at least 2 finite points and a positive step.
+fn check_axes(axes: &[Axis]) -> Result<(), TableError> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(TableError::Shape(format!(
+            "a table has 1 or 2 axes, got {}",
+            axes.len()
+        )));
+    }
+    for axis in axes {
+        if axis.len < 2 {
+            return Err(TableError::Shape(format!(
+                "axis `{}` has {} point(s); a table needs at least 2 per axis",
+                axis.name, axis.len
+            )));
+        }
+        let finite = axis.start.is_finite() && axis.step.is_finite() && axis.end().is_finite();
+        if !(finite && axis.step > 0.0) {
+            return Err(TableError::Shape(format!(
+                "axis `{}`: start {} and step {} must be finite and the step positive",
+                axis.name, axis.start, axis.step
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// `[cell][output][coefficient]` from per-output `[cell][coefficient]` arrays.

@@ -11,7 +11,7 @@ use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap
 use super::algebra::{M3, M6, V3, V6};
 use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{Kernel, KernelKind, Load, Op, Store, ValueId};
-use super::tracer::{trace, Sym};
+use super::tracer::{trace, Sym, TableCall};
 use super::CodegenError;
 
 /// The kinematic map of one joint (runtime `joint::JointMap`), traced.
@@ -144,6 +144,10 @@ struct ModelParameters {
     force: Vec<BTreeMap<&'static str, FieldId>>,
     /// Per signal with a gain map.
     signal_gain: Vec<Option<FieldId>>,
+    /// Index into `Parameters::tables` per joint, force element and signal that has one.
+    joint_table: Vec<Option<usize>>,
+    force_table: Vec<Option<usize>>,
+    signal_table: Vec<Option<usize>>,
 }
 
 fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
@@ -287,7 +291,51 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
             SignalMap::Table(_) => None,
         })
         .collect();
+    let joint_table = model
+        .joints
+        .iter()
+        .map(|j| match &j.kind {
+            JointKind::Macro(m) => Some(p.add_table(
+                &format!("{}_table", identifier(&j.name)),
+                "Macro-joint table: child frame origin and Cardan angles (seed §II-D).",
+                &m.table,
+            )),
+            _ => None,
+        })
+        .collect();
+    let force_table = model
+        .forces
+        .iter()
+        .map(|f| match &f.kind {
+            ForceKind::CoordinateSpring {
+                law: Law::Table(t), ..
+            }
+            | ForceKind::CoordinateDamper {
+                law: Law::Table(t), ..
+            } => Some(p.add_table(
+                &format!("{}_table", identifier(&f.name)),
+                "Force law table.",
+                t,
+            )),
+            _ => None,
+        })
+        .collect();
+    let signal_table = model
+        .signals
+        .iter()
+        .map(|s| match &s.map {
+            SignalMap::Table(t) => Some(p.add_table(
+                &format!("{}_table", identifier(&s.name)),
+                "Signal map table (signal against its input).",
+                t,
+            )),
+            SignalMap::Gain(_) => None,
+        })
+        .collect();
     ModelParameters {
+        joint_table,
+        force_table,
+        signal_table,
         gravity,
         mass,
         com,
@@ -349,14 +397,23 @@ pub fn evaluate_kernel(
                         order,
                     })
                 };
-                // δ = g u, δ̇ = g u̇, δ̈ = g ü (runtime `signal::signal_sample`, no curvature).
-                let g = mp.signal_gain[k]
-                    .map(|f| p.get(f, 0))
-                    .unwrap_or_else(Sym::zero);
+                // δ = map(u), δ̇ = map' u̇, δ̈ = map'' u̇² + map' ü (runtime `signal_sample`).
+                let (value, slope, curvature) = match mp.signal_table[k] {
+                    Some(t) => {
+                        let call = TableCall::new(t, &[input(0)]);
+                        (call.value(0), call.d(0, 0), call.dd(0, 0, 0))
+                    }
+                    None => {
+                        let g = mp.signal_gain[k]
+                            .map(|f| p.get(f, 0))
+                            .unwrap_or_else(Sym::zero);
+                        (g * input(0), g, Sym::zero())
+                    }
+                };
                 Sample {
-                    value: g * input(0),
-                    rate: g * input(1),
-                    accel: Sym::zero() * input(1) * input(1) + g * input(2),
+                    value,
+                    rate: slope * input(1),
+                    accel: curvature * input(1) * input(1) + slope * input(2),
                 }
             })
             .collect();
@@ -413,33 +470,10 @@ pub fn evaluate_kernel(
 }
 
 fn check_supported(model: &Model) -> Result<(), CodegenError> {
-    for joint in &model.joints {
-        if matches!(joint.kind, JointKind::Macro(_)) {
-            return Err(CodegenError::Unsupported(format!(
-                "joint `{}`: macro-joints (tables) are not emitted yet",
-                joint.name
-            )));
-        }
-    }
-    for signal in &model.signals {
-        if matches!(signal.map, SignalMap::Table(_)) {
-            return Err(CodegenError::Unsupported(format!(
-                "signal `{}`: table maps are not emitted yet",
-                signal.name
-            )));
-        }
-    }
     for force in &model.forces {
-        let unsupported = match &force.kind {
-            ForceKind::CoordinateSpring { law, .. } | ForceKind::CoordinateDamper { law, .. } => {
-                matches!(law, Law::Table(_))
-            }
-            ForceKind::Tyre(_) => true,
-            _ => false,
-        };
-        if unsupported {
+        if matches!(force.kind, ForceKind::Tyre(_)) {
             return Err(CodegenError::Unsupported(format!(
-                "force element `{}`: tables and tyres are not emitted yet",
+                "force element `{}`: tyres are not emitted yet",
                 force.name
             )));
         }
@@ -460,6 +494,7 @@ fn joint_map(
     mp: &ModelParameters,
     q: &[Sym],
     qd: &[Sym],
+    signal: Option<Sample>,
 ) -> JointMap {
     let mut map = JointMap::new(kind.dofs());
     match kind {
@@ -500,10 +535,76 @@ fn joint_map(
             map.position = origin.add(&axis.scale(q[0]));
             map.position_partials[0] = axis;
         }
-        // `check_supported` refused it.
-        JointKind::Macro(_) => {}
+        JointKind::Macro(m) => {
+            if let Some(t) = mp.joint_table[joint] {
+                macro_joint_map(m.dofs, t, q, qd, signal, &mut map);
+            }
+        }
     }
     map
+}
+
+/// Runtime `joint::macro_joint_map` (seed §II-D, eqs. 24–29): the table gives `r̄(q, δ)` and
+/// `θ̄(q, δ)` with analytic first and second partials over `x = (q, δ)`.
+fn macro_joint_map(
+    n: usize,
+    table: usize,
+    q: &[Sym],
+    qd: &[Sym],
+    signal: Option<Sample>,
+    map: &mut JointMap,
+) {
+    let mut x = vec![q[0]];
+    let mut xd = vec![qd[0]];
+    if n > 1 {
+        x.push(q[1]);
+        xd.push(qd[1]);
+    }
+    if let Some(s) = signal {
+        x.push(s.value);
+        xd.push(s.rate);
+    }
+    let nvar = x.len();
+    let out = TableCall::new(table, &x);
+    let position = V3([0, 1, 2].map(|k| out.value(k)));
+    let theta = V3([3, 4, 5].map(|k| out.value(k)));
+    let partial = |first: usize, i: usize| V3([0, 1, 2].map(|r| out.d(first + r, i)));
+    let partial_rate = |first: usize, i: usize| {
+        let mut v = V3::zeros();
+        for (mm, rate) in xd.iter().enumerate() {
+            v = v.add(&V3([0, 1, 2].map(|r| out.dd(first + r, i, mm))).scale(*rate));
+        }
+        v
+    };
+    let mut theta_dot = V3::zeros();
+    for (i, rate) in xd.iter().enumerate() {
+        theta_dot = theta_dot.add(&partial(3, i).scale(*rate));
+    }
+    let g = cardan_rate_matrix(&theta);
+    let g_dot = cardan_rate_matrix_derivative(&theta, &theta_dot);
+    map.position = position;
+    map.rotation = rot_x(theta.0[0])
+        .mul(&rot_y(theta.0[1]))
+        .mul(&rot_z(theta.0[2]));
+    for i in 0..nvar {
+        let pp = partial(0, i);
+        let w = g.mul_vec(&partial(3, i));
+        let p_rate = partial_rate(0, i);
+        let w_rate = g_dot
+            .mul_vec(&partial(3, i))
+            .add(&g.mul_vec(&partial_rate(3, i)));
+        if i < n {
+            map.position_partials[i] = pp;
+            map.angular_partials[i] = w;
+            map.position_partials_rate[i] = p_rate;
+            map.angular_partials_rate[i] = w_rate;
+        } else {
+            map.position_signal_partial = pp;
+            map.angular_signal_partial = w;
+            map.position_signal_partial_rate = p_rate;
+            map.angular_signal_partial_rate = w_rate;
+        }
+    }
 }
 
 /// Runtime `kinematics::forward_kinematics`.
@@ -529,13 +630,22 @@ fn forward_kinematics(
         let sig = match &joint.kind {
             JointKind::Macro(m) => m.rheonomic.map(|s| signals[s]),
             _ => None,
-        }
-        .unwrap_or(Sample {
+        };
+        let sig_or_zero = sig.unwrap_or(Sample {
             value: Sym::zero(),
             rate: Sym::zero(),
             accel: Sym::zero(),
         });
-        let map = joint_map(&joint.kind, j, p, mp, &q[range.clone()], &qd[range.clone()]);
+        let map = joint_map(
+            &joint.kind,
+            j,
+            p,
+            mp,
+            &q[range.clone()],
+            &qd[range.clone()],
+            sig,
+        );
+        let sig = sig_or_zero;
         let parent = match joint.parent {
             Some(b) => bodies[b],
             None => ground,
@@ -725,6 +835,21 @@ fn point_jacobian(
     out
 }
 
+/// Runtime `forces::law_value`: `F(x)`, `F'(x)` of force element `index`'s law.
+fn law_value(p: &Parameters, mp: &ModelParameters, index: usize, x: Sym) -> (Sym, Sym) {
+    match mp.force_table[index] {
+        Some(t) => {
+            let call = TableCall::new(t, &[x]);
+            (call.value(0), call.d(0, 0))
+        }
+        None => {
+            let slope = p.get(mp.force[index]["slope"], 0);
+            let offset = p.get(mp.force[index]["offset"], 0);
+            (offset + slope * x, slope)
+        }
+    }
+}
+
 /// Runtime `forces::add_force_element`.
 #[allow(clippy::too_many_arguments)]
 fn add_force_element(
@@ -745,18 +870,16 @@ fn add_force_element(
             // F = offset + slope (mr q): Q_q −= mr F, K_qq += mr² F'.
             let c = *coordinate;
             let mr = field("motion_ratio");
-            let (slope, offset) = (field("slope"), field("offset"));
-            let f = offset + slope * (mr * q[c]);
+            let (f, df) = law_value(p, mp, index, mr * q[c]);
             acc.forces[c] = acc.forces[c] - mr * f;
-            Accumulated::add(&mut acc.stiffness, c, c, mr * mr * slope);
+            Accumulated::add(&mut acc.stiffness, c, c, mr * mr * df);
         }
         ForceKind::CoordinateDamper { coordinate, .. } => {
             let c = *coordinate;
             let mr = field("motion_ratio");
-            let (slope, offset) = (field("slope"), field("offset"));
-            let f = offset + slope * (mr * qd[c]);
+            let (f, df) = law_value(p, mp, index, mr * qd[c]);
             acc.forces[c] = acc.forces[c] - mr * f;
-            Accumulated::add(&mut acc.damping, c, c, mr * mr * slope);
+            Accumulated::add(&mut acc.damping, c, c, mr * mr * df);
         }
         ForceKind::PointSpringDamper { a, b, .. } => {
             let k = field("stiffness");
@@ -877,6 +1000,15 @@ pub(super) fn compact(
             Op::Cos(a) => Op::Cos(r(a)),
             Op::Sqrt(a) => Op::Sqrt(r(a)),
             Op::SelectPositive(c, a, b) => Op::SelectPositive(r(c), r(a), r(b)),
+            Op::TableCall { table, arguments } => Op::TableCall {
+                table,
+                arguments: arguments.map(r),
+            },
+            Op::TableOutput { call, output, part } => Op::TableOutput {
+                call: r(call),
+                output,
+                part,
+            },
             other => other,
         });
     }
@@ -899,5 +1031,7 @@ pub fn operands(op: &Op) -> Vec<ValueId> {
         Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
         Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => vec![a],
         Op::SelectPositive(c, a, b) => vec![c, a, b],
+        Op::TableCall { arguments, .. } => arguments.to_vec(),
+        Op::TableOutput { call, .. } => vec![call],
     }
 }

@@ -64,6 +64,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
             })
             .collect(),
         parameters: parameters.fields,
+        tables: parameters.tables,
         kernels: vec![evaluate, solve],
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,

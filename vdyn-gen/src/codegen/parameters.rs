@@ -5,12 +5,14 @@
 //! parameter entry that is exactly zero in the model file (a zero offset or product of
 //! inertia is a structural zero; changing it in the struct has no effect: regenerate).
 
-use super::plan::{Load, ParameterField};
+use super::plan::{Load, ParameterField, PlanTable};
 use super::tracer::Sym;
 
 #[derive(Debug, Default)]
 pub struct Parameters {
     pub fields: Vec<ParameterField>,
+    /// Tables, embedded by their fitted coefficients.
+    pub tables: Vec<PlanTable>,
 }
 
 /// A registered field.
@@ -27,6 +29,27 @@ impl Parameters {
             values,
         });
         FieldId(self.fields.len() - 1)
+    }
+
+    /// Registers a table; returns its index.
+    pub fn add_table(
+        &mut self,
+        name: &str,
+        doc: &str,
+        table: &vdyn_runtime::table::Table,
+    ) -> usize {
+        self.tables.push(PlanTable {
+            name: name.to_string(),
+            doc: doc.to_string(),
+            axes: table
+                .axes()
+                .iter()
+                .map(|a| (a.name.clone(), a.start, a.step, a.len))
+                .collect(),
+            outputs: table.outputs().to_vec(),
+            coefficients: table.coefficients().to_vec(),
+        });
+        self.tables.len() - 1
     }
 
     /// Entry `flat` (row-major) of a field: a load, or the structural zero.

@@ -50,6 +50,20 @@ pub enum Op {
     Sqrt(ValueId),
     /// `if c > 0 { a } else { b }` (both operands are computed: straight-line code).
     SelectPositive(ValueId, ValueId, ValueId),
+    /// Evaluates every output of table `table` of [`Plan::tables`] at its `arguments`
+    /// (the first `table`'s variable count are used) by a call into vdyn-runtime; the values
+    /// and derivatives are read by [`Op::TableOutput`].
+    TableCall {
+        table: usize,
+        arguments: [ValueId; 2],
+    },
+    /// One number of a [`Op::TableCall`]: output `output`, `part` 0 the value, 1–2 `∂/∂x_i`,
+    /// 3–6 `∂²/∂x_i∂x_j` (`3 + 2 i + j`).
+    TableOutput {
+        call: ValueId,
+        output: usize,
+        part: u8,
+    },
 }
 
 impl Op {
@@ -57,7 +71,11 @@ impl Op {
     /// transcendental counts as one, as it does in the seed's operation counts).
     pub fn flops(&self) -> usize {
         match self {
-            Op::Constant(_) | Op::Load(_) | Op::SelectPositive(..) => 0,
+            Op::Constant(_)
+            | Op::Load(_)
+            | Op::SelectPositive(..)
+            | Op::TableCall { .. }
+            | Op::TableOutput { .. } => 0,
             _ => 1,
         }
     }
@@ -102,6 +120,14 @@ impl Kernel {
     pub fn flops(&self) -> usize {
         self.instructions.iter().map(Op::flops).sum()
     }
+
+    /// Table evaluations of one call (not in [`Kernel::flops`]).
+    pub fn table_calls(&self) -> usize {
+        self.instructions
+            .iter()
+            .filter(|op| matches!(op, Op::TableCall { .. }))
+            .count()
+    }
 }
 
 /// One array of numbers of the parameter struct (masses, inertias, geometry, force laws):
@@ -112,6 +138,19 @@ pub struct ParameterField {
     pub doc: String,
     pub shape: Vec<usize>,
     pub values: Vec<f64>,
+}
+
+/// A table the kernels call (macro-joint, force law, signal map), embedded by its fitted
+/// spline coefficients so the generated code reads no file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanTable {
+    /// Field of the parameter struct.
+    pub name: String,
+    pub doc: String,
+    /// `(name, start, step, len)` per variable.
+    pub axes: Vec<(String, f64, f64, usize)>,
+    pub outputs: Vec<String>,
+    pub coefficients: Vec<f64>,
 }
 
 /// A named index constant (`coordinate::THETA = 0`).
@@ -132,6 +171,7 @@ pub struct Plan {
     pub coordinates: Vec<IndexConstant>,
     pub inputs: Vec<IndexConstant>,
     pub parameters: Vec<ParameterField>,
+    pub tables: Vec<PlanTable>,
     pub kernels: Vec<Kernel>,
     /// Integrator settings of the model file (the defaults of the generated step).
     pub dt: f64,

@@ -43,6 +43,22 @@ fn operand(plan: &Plan, kernel: &Kernel, v: ValueId) -> TokenStream {
     match kernel.instructions[v as usize] {
         Op::Constant(c) => float(c),
         Op::Load(l) => load(plan, l),
+        Op::TableOutput { call, output, part } => {
+            let t = temp(call);
+            let k = Literal::usize_unsuffixed(output);
+            match part {
+                0 => quote!(#t[#k].value),
+                1 | 2 => {
+                    let i = Literal::usize_unsuffixed(usize::from(part - 1));
+                    quote!(#t[#k].d[#i])
+                }
+                _ => {
+                    let i = Literal::usize_unsuffixed(usize::from((part - 3) / 2));
+                    let j = Literal::usize_unsuffixed(usize::from((part - 3) % 2));
+                    quote!(#t[#k].dd[#i][#j])
+                }
+            }
+        }
         _ => {
             let t = temp(v);
             quote!(#t)
@@ -99,7 +115,20 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
     for (i, op) in kernel.instructions.iter().enumerate() {
         let o = |v: ValueId| operand(plan, kernel, v);
         let expr = match *op {
-            Op::Constant(_) | Op::Load(_) => continue,
+            Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } => continue,
+            Op::TableCall { table, arguments } => {
+                let t = &plan.tables[table];
+                let name = format_ident!("{}", t.name);
+                let n = Literal::usize_unsuffixed(t.outputs.len());
+                let args = arguments[..t.axes.len()].iter().map(|a| o(*a));
+                let result = temp(i as ValueId);
+                // The table counts clamped evaluations itself (DESIGN §3).
+                statements.push(quote! {
+                    let mut #result = [TableValue::default(); #n];
+                    p.#name.eval(&[#(#args),*], &mut #result);
+                });
+                continue;
+            }
             Op::Add(a, b) => {
                 let (a, b) = (o(a), o(b));
                 quote!(#a + #b)
@@ -221,6 +250,59 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         let doc = format!(" {}", f.doc);
         quote!(#[doc = #doc] pub #name: #ty,)
     });
+    let table_fields = plan.tables.iter().map(|t| {
+        let name = format_ident!("{}", t.name);
+        let doc = format!(" {}", t.doc);
+        quote!(#[doc = #doc] pub #name: Table,)
+    });
+    let table_statics = plan.tables.iter().map(|t| {
+        let name = upper_ident(&format!("{}_coefficients", t.name));
+        let n = Literal::usize_unsuffixed(t.coefficients.len());
+        let values = t.coefficients.iter().map(|c| float(*c));
+        let doc = format!(
+            " Fitted spline coefficients of `{}` (`Table::coefficients` layout).",
+            t.name
+        );
+        quote!(#[doc = #doc] static #name: [f64; #n] = [#(#values),*];)
+    });
+    let table_defaults = plan.tables.iter().map(|t| {
+        let name = format_ident!("{}", t.name);
+        let statics = upper_ident(&format!("{}_coefficients", t.name));
+        let axes = t.axes.iter().map(|(n, start, step, len)| {
+            let (start, step) = (float(*start), float(*step));
+            let len = Literal::usize_unsuffixed(*len);
+            quote!((#n, #start, #step, #len))
+        });
+        let outputs = t.outputs.iter();
+        quote!(#name: embedded_table(&[#(#axes),*], &[#(#outputs),*], &#statics),)
+    });
+    let table_helper = if plan.tables.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            /// A table from coefficients vdyn-gen fitted and embedded (no file is read).
+            fn embedded_table(
+                axes: &[(&str, f64, f64, usize)],
+                outputs: &[&str],
+                coefficients: &[f64],
+            ) -> Table {
+                let axes = axes
+                    .iter()
+                    .map(|&(name, start, step, len)| Axis { name: name.to_string(), start, step, len })
+                    .collect();
+                let outputs = outputs.iter().map(|s| s.to_string()).collect();
+                Table::from_coefficients(axes, outputs, coefficients.to_vec())
+                    .expect("vdyn-gen embeds the coefficients of a valid table")
+            }
+        }
+    };
+    let table_use = if plan.tables.is_empty() {
+        quote!()
+    } else {
+        quote!(
+            use vdyn_runtime::table::{Axis, Table, TableValue};
+        )
+    };
     let defaults = plan.parameters.iter().map(|f| {
         let name = format_ident!("{}", f.name);
         let v = field_value(&f.shape, &f.values);
@@ -270,6 +352,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         #![allow(clippy::all, clippy::pedantic, unused_parens)]
 
         use vdyn_runtime::{InputSample, SolverError, StepReport};
+        #table_use
 
         /// Number of generalised coordinates.
         pub const NQ: usize = #nq;
@@ -288,14 +371,17 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         #inputs
 
         /// The model's numbers; `Default` is the model file.
-        #[derive(Debug, Clone, PartialEq)]
-        pub struct Parameters { #(#fields)* }
+        #[derive(Debug, Clone)]
+        pub struct Parameters { #(#fields)* #(#table_fields)* }
 
         impl Default for Parameters {
             fn default() -> Self {
-                Parameters { #(#defaults)* }
+                Parameters { #(#defaults)* #(#table_defaults)* }
             }
         }
+
+        #table_helper
+        #(#table_statics)*
 
         /// `M`, `Q`, `K`, `C` of one evaluation. Entries outside the structural pattern are
         /// never written: they stay as `Default` made them, zero.
@@ -360,7 +446,7 @@ fn step_driver() -> TokenStream {
         }
 
         /// A generated model ready to step: parameters, settings, state and workspace.
-        #[derive(Debug, Clone, PartialEq)]
+        #[derive(Debug, Clone)]
         pub struct Simulation {
             pub parameters: Parameters,
             pub settings: Settings,

@@ -24,6 +24,8 @@ enum Key {
     Binary(u8, ValueId, ValueId),
     Unary(u8, ValueId),
     Select(ValueId, ValueId, ValueId),
+    TableCall(usize, [ValueId; 2]),
+    TableOutput(ValueId, usize, u8),
 }
 
 fn key(op: &Op) -> Key {
@@ -40,6 +42,8 @@ fn key(op: &Op) -> Key {
         Op::Cos(a) => Key::Unary(2, a),
         Op::Sqrt(a) => Key::Unary(3, a),
         Op::SelectPositive(c, a, b) => Key::Select(c, a, b),
+        Op::TableCall { table, arguments } => Key::TableCall(table, arguments),
+        Op::TableOutput { call, output, part } => Key::TableOutput(call, output, part),
     }
 }
 
@@ -157,6 +161,43 @@ impl Sym {
             None if a == b => a,
             None => emit(Op::SelectPositive(self.0, a.0, b.0)),
         }
+    }
+}
+
+/// The result of a table call: every output's value and derivatives.
+#[derive(Debug, Clone, Copy)]
+pub struct TableCall(Sym);
+
+impl TableCall {
+    /// Calls table `table` at `arguments` (1 or 2; a missing second is unused).
+    pub fn new(table: usize, arguments: &[Sym]) -> TableCall {
+        let second = arguments.get(1).copied().unwrap_or_else(Sym::zero);
+        TableCall(emit(Op::TableCall {
+            table,
+            arguments: [arguments[0].0, second.0],
+        }))
+    }
+
+    fn part(&self, output: usize, part: u8) -> Sym {
+        emit(Op::TableOutput {
+            call: self.0 .0,
+            output,
+            part,
+        })
+    }
+
+    pub fn value(&self, output: usize) -> Sym {
+        self.part(output, 0)
+    }
+
+    /// `∂/∂x_i` of an output.
+    pub fn d(&self, output: usize, i: usize) -> Sym {
+        self.part(output, 1 + i as u8)
+    }
+
+    /// `∂²/∂x_i∂x_j` of an output.
+    pub fn dd(&self, output: usize, i: usize, j: usize) -> Sym {
+        self.part(output, 3 + 2 * i as u8 + j as u8)
     }
 }
 

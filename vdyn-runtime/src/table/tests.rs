@@ -602,3 +602,35 @@ fn a_linear_macro_table_behaves_like_a_prismatic_joint() {
         "{worst:?}"
     );
 }
+
+#[test]
+fn a_table_rebuilt_from_its_coefficients_evaluates_identically() {
+    let axes = vec![
+        Axis {
+            name: "a".into(),
+            start: -1.0,
+            step: 0.5,
+            len: 5,
+        },
+        Axis {
+            name: "b".into(),
+            start: 0.0,
+            step: 1.0,
+            len: 3,
+        },
+    ];
+    let values: Vec<f64> = (0..15).map(|k| ((k * 7 % 11) as f64).sin()).collect();
+    let table =
+        Table::from_grid(axes.clone(), vec!["y".into()], vec![values]).expect("a valid grid");
+    let copy = Table::from_coefficients(
+        axes.clone(),
+        vec!["y".into()],
+        table.coefficients().to_vec(),
+    )
+    .expect("valid coefficients");
+    for x in [[-0.9, 0.2], [0.3, 1.7], [0.99, 1.99], [5.0, -3.0]] {
+        assert_eq!(table.eval_output(0, &x), copy.eval_output(0, &x));
+    }
+    let short = table.coefficients()[1..].to_vec();
+    assert!(Table::from_coefficients(axes, vec!["y".into()], short).is_err());
+}
