@@ -157,5 +157,37 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
             ASSUMED_FLOPS_PER_SECOND / 1e9,
         );
     }
+    let step = step_flops(plan);
+    let _ = writeln!(
+        out,
+        "  step (max_iterations {}): {} flops, >= {:.2} us at {:.0} Gflop/s{}",
+        plan.max_iterations,
+        step,
+        step as f64 / ASSUMED_FLOPS_PER_SECOND * 1e6,
+        ASSUMED_FLOPS_PER_SECOND / 1e9,
+        match plan.kernels.iter().map(|k| k.table_calls()).sum::<usize>() {
+            0 => String::new(),
+            n => format!(" (plus {n} table evaluation(s) per evaluate)"),
+        }
+    );
     out
+}
+
+/// Operations of the generated Newton step at `max_iterations` iterations, counted as the
+/// driver is written (the printers share it): predictor 19 per coordinate; per iteration the
+/// trapezoidal rates (7 per coordinate), `evaluate`, the residual (3 per entry of `M`, 2 per
+/// coordinate, 2), the right-hand side and the update (2 per coordinate) and `tangent_solve`;
+/// then the rates, `evaluate` and the residual once more at the accepted `q`.
+pub fn step_flops(plan: &crate::codegen::plan::Plan) -> usize {
+    let kernel = |name: &str| {
+        plan.kernels
+            .iter()
+            .find(|k| k.name == name)
+            .map_or(0, |k| k.flops())
+    };
+    let nq = plan.nq;
+    let residual = 3 * plan.mass_pattern.len() + 2 * nq + 2;
+    let rates = 7 * nq;
+    let iteration = rates + kernel("evaluate") + residual + 2 * nq + kernel("tangent_solve");
+    19 * nq + plan.max_iterations * iteration + rates + kernel("evaluate") + residual
 }
