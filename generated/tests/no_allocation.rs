@@ -77,3 +77,35 @@ fn quarter_car_step_does_not_allocate() {
     }
     assert_eq!(allocations(), before, "a generated step allocated");
 }
+
+/// Table calls (macro-joint, signal map, force laws) do not allocate either.
+#[test]
+fn steered_knuckle_step_with_tables_does_not_allocate() {
+    use vdyn_generated::steered_knuckle as g;
+    let inputs = [
+        vdyn_runtime::InputSample {
+            value: 2.0,
+            rate: 1.0,
+            accel: 0.0,
+        },
+        vdyn_runtime::InputSample {
+            value: 10.0,
+            rate: 0.0,
+            accel: 0.0,
+        },
+    ];
+    let mut sim = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        [0.0, 0.02, 0.0],
+        [0.0, 0.0, 5.0],
+        &inputs,
+    )
+    .expect("initial");
+    let before = allocations();
+    for _ in 0..200 {
+        sim.step(&inputs).expect("step");
+    }
+    assert_eq!(allocations(), before, "a generated step allocated");
+}

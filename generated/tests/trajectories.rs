@@ -120,3 +120,55 @@ trajectory_equals_generic!(
     [0.0, 0.02, 0.0],
     [0.0, 0.0, 5.0]
 );
+
+/// Both solvers behind the model trait: a driver written against `Dynamics` runs either.
+#[test]
+fn generic_and_generated_run_behind_the_model_trait() {
+    use vdyn_generated::spring_pendulum as g;
+    use vdyn_runtime::{Dynamics, GenericSimulation};
+    let (q0, qd0) = ([0.5, 0.02], [0.0, 0.1]);
+    let mut solvers: Vec<Box<dyn Dynamics>> = vec![
+        Box::new(
+            GenericSimulation::new(load("spring_pendulum"), 0.0, &q0, &qd0, &[]).expect("generic"),
+        ),
+        Box::new(
+            g::Simulation::new(
+                g::Parameters::default(),
+                g::Settings::default(),
+                0.0,
+                q0,
+                qd0,
+                &[],
+            )
+            .expect("generated"),
+        ),
+    ];
+    for solver in solvers.iter_mut() {
+        for _ in 0..500 {
+            solver.step(&[]).expect("step");
+        }
+        assert!(
+            solver.step(&[InputSample::default()]).is_err(),
+            "wrong input count accepted"
+        );
+    }
+    assert!((solvers[0].time() - 0.5).abs() < 1e-12);
+    let mut matrices = [[0.0; 4], [0.0; 4]];
+    let mut forces = [[0.0; 2], [0.0; 2]];
+    for (k, solver) in solvers.iter().enumerate() {
+        let (mut kk, mut cc) = ([0.0; 4], [0.0; 4]);
+        solver
+            .matrices(&mut matrices[k], &mut forces[k], &mut kk, &mut cc)
+            .expect("buffers of the right size");
+        assert!(solver
+            .matrices(&mut [0.0; 3], &mut forces[k].clone(), &mut kk, &mut cc)
+            .is_err());
+    }
+    for i in 0..2 {
+        assert!((solvers[0].q()[i] - solvers[1].q()[i]).abs() < 1e-9);
+        assert!((forces[0][i] - forces[1][i]).abs() < 1e-9 * (1.0 + forces[0][i].abs()));
+    }
+    for i in 0..4 {
+        assert!((matrices[0][i] - matrices[1][i]).abs() < 1e-9);
+    }
+}

@@ -6,6 +6,7 @@
 //! [`settle::settle`] (static equilibrium).
 
 pub mod data;
+pub mod dynamics;
 pub mod energy;
 pub mod error;
 pub mod evaluate;
@@ -24,6 +25,7 @@ pub mod table;
 pub mod tyre;
 
 pub use data::Data;
+pub use dynamics::{Dynamics, GenericSimulation};
 pub use error::SolverError;
 pub use evaluate::{evaluate, evaluate_force_element};
 pub use integrator::{step, State, StepReport};

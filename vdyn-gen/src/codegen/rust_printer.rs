@@ -351,6 +351,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         #![doc = #model_doc]
         #![allow(clippy::all, clippy::pedantic, unused_parens)]
 
+        use vdyn_runtime::dynamics::{check_matrix_buffers, Dynamics};
         use vdyn_runtime::{InputSample, SolverError, StepReport};
         #table_use
 
@@ -594,6 +595,62 @@ fn step_driver() -> TokenStream {
                 }
                 self.state = State { t: t1, q, qd, qdd };
                 Ok(StepReport { iterations, converged, residual_norm, delta_norm })
+            }
+        }
+
+        impl Dynamics for Simulation {
+            fn nq(&self) -> usize {
+                NQ
+            }
+
+            fn ni(&self) -> usize {
+                NI
+            }
+
+            fn time(&self) -> f64 {
+                self.state.t
+            }
+
+            fn q(&self) -> &[f64] {
+                &self.state.q
+            }
+
+            fn qd(&self) -> &[f64] {
+                &self.state.qd
+            }
+
+            fn qdd(&self) -> &[f64] {
+                &self.state.qdd
+            }
+
+            fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
+                let inputs: &[InputSample; NI] =
+                    inputs.try_into().map_err(|_| SolverError::Dimension {
+                        what: "inputs",
+                        expected: NI,
+                        found: inputs.len(),
+                    })?;
+                Simulation::step(self, inputs)
+            }
+
+            fn matrices(
+                &self,
+                mass: &mut [f64],
+                forces: &mut [f64],
+                stiffness: &mut [f64],
+                damping: &mut [f64],
+            ) -> Result<(), SolverError> {
+                check_matrix_buffers(NQ, mass, forces, stiffness, damping)?;
+                let m = &self.matrices;
+                for r in 0..NQ {
+                    forces[r] = m.forces[r];
+                    for c in 0..NQ {
+                        mass[r * NQ + c] = m.mass[r][c];
+                        stiffness[r * NQ + c] = m.stiffness[r][c];
+                        damping[r * NQ + c] = m.damping[r][c];
+                    }
+                }
+                Ok(())
             }
         }
     }

@@ -1,0 +1,131 @@
+//! The model trait (DESIGN §5): what every simulated model offers, the generic solver over a
+//! [`Model`] ([`GenericSimulation`]) and every generated model (`vdyn-generated`'s
+//! `Simulation`) alike, so drivers, maneuvers and tests run either.
+
+use crate::data::Data;
+use crate::error::SolverError;
+use crate::integrator::{step, State, StepReport};
+use crate::model::Model;
+use crate::signal::InputSample;
+
+pub trait Dynamics {
+    /// Number of generalised coordinates.
+    fn nq(&self) -> usize;
+    /// Number of inputs a step takes.
+    fn ni(&self) -> usize;
+    /// Time of the current state.
+    fn time(&self) -> f64;
+    fn q(&self) -> &[f64];
+    fn qd(&self) -> &[f64];
+    fn qdd(&self) -> &[f64];
+    /// One trapezoidal step with the inputs sampled at `t + dt`; on error the state is
+    /// unchanged.
+    fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError>;
+    /// `M`, `K`, `C` (row-major, nq × nq) and `Q` of the last evaluation (at the current
+    /// state after a step) into caller buffers.
+    fn matrices(
+        &self,
+        mass: &mut [f64],
+        forces: &mut [f64],
+        stiffness: &mut [f64],
+        damping: &mut [f64],
+    ) -> Result<(), SolverError>;
+}
+
+/// Checks the lengths of the buffers of [`Dynamics::matrices`].
+pub fn check_matrix_buffers(
+    nq: usize,
+    mass: &[f64],
+    forces: &[f64],
+    stiffness: &[f64],
+    damping: &[f64],
+) -> Result<(), SolverError> {
+    for (what, len, expected) in [
+        ("mass buffer", mass.len(), nq * nq),
+        ("forces buffer", forces.len(), nq),
+        ("stiffness buffer", stiffness.len(), nq * nq),
+        ("damping buffer", damping.len(), nq * nq),
+    ] {
+        if len != expected {
+            return Err(SolverError::Dimension {
+                what,
+                expected,
+                found: len,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The generic (reference) solver as a [`Dynamics`]: model, workspace and state.
+#[derive(Debug, Clone)]
+pub struct GenericSimulation {
+    pub model: Model,
+    pub data: Data,
+    pub state: State,
+}
+
+impl GenericSimulation {
+    /// The model at `t, q, q̇` with `q̈₀` from `M q̈ = Q`.
+    pub fn new(
+        model: Model,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<GenericSimulation, SolverError> {
+        let mut data = Data::new(&model)?;
+        let state = State::initial(&model, &mut data, t, q, qd, inputs)?;
+        Ok(GenericSimulation { model, data, state })
+    }
+}
+
+impl Dynamics for GenericSimulation {
+    fn nq(&self) -> usize {
+        self.model.nq()
+    }
+
+    fn ni(&self) -> usize {
+        self.model.inputs.len()
+    }
+
+    fn time(&self) -> f64 {
+        self.state.t
+    }
+
+    fn q(&self) -> &[f64] {
+        self.state.q.as_slice()
+    }
+
+    fn qd(&self) -> &[f64] {
+        self.state.qd.as_slice()
+    }
+
+    fn qdd(&self) -> &[f64] {
+        self.state.qdd.as_slice()
+    }
+
+    fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
+        step(&self.model, &mut self.data, &mut self.state, inputs)
+    }
+
+    fn matrices(
+        &self,
+        mass: &mut [f64],
+        forces: &mut [f64],
+        stiffness: &mut [f64],
+        damping: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let nq = self.nq();
+        check_matrix_buffers(nq, mass, forces, stiffness, damping)?;
+        for r in 0..nq {
+            forces[r] = self.data.forces[r];
+            for c in 0..nq {
+                mass[r * nq + c] = self.data.mass[(r, c)];
+                stiffness[r * nq + c] = self.data.stiffness[(r, c)];
+                damping[r * nq + c] = self.data.damping[(r, c)];
+            }
+        }
+        Ok(())
+    }
+}
