@@ -1,4 +1,4 @@
-# Driven cart: a cart on a prismatic x rail with a wheel spinning about y, a drive torque
+# Driven cart: a cart on a prismatic rail sloping down along x with a wheel spinning about y, a drive torque
 # input on the wheel, aerodynamic drag on the cart and a tether (point spring-damper) to the
 # ground. Used for: generated == generic with inputs, the drag's |v| (sqrt) and standstill
 # branch, a wheel torque, a ground-to-body point element.
@@ -19,7 +19,7 @@ bodies:
     inertia: [0.04, 0.07, 0.04, 0, 0, 0]
 joints:
   - {name: rail, type: prismatic, parent: ground, child: cart,
-     origin: [0, 0, 0.3], axis: [1, 0, 0], coordinates: [x]}
+     origin: [0, 0, 0.3], axis: [1, 0, -0.2], coordinates: [x]}
   - {name: axle, type: revolute, parent: cart, child: wheel,
      origin: [0.4, 0.0, -0.1], axis: [0, 1, 0], coordinates: [phi]}
 forces:

@@ -3298,6 +3298,9 @@ impl Dynamics for Simulation {
             })?;
         Simulation::step(self, inputs)
     }
+    fn table_clamps(&self) -> u64 {
+        0
+    }
     fn matrices(
         &self,
         mass: &mut [f64],

@@ -18,3 +18,280 @@ pub mod quarter_car;
 pub mod spring_pendulum;
 #[rustfmt::skip]
 pub mod steered_knuckle;
+pub use registry::{simulation, source};
+/// Generated models by module name.
+#[rustfmt::skip]
+mod registry {
+    use vdyn_runtime::{Dynamics, InputSample, SolverError};
+    /// The emitted text of a model's module (`None`: not generated), for freshness checks.
+    pub fn source(module: &str) -> Option<&'static str> {
+        match module {
+            "double_pendulum" => Some(include_str!("double_pendulum.rs")),
+            "driven_cart" => Some(include_str!("driven_cart.rs")),
+            "floating_tree" => Some(include_str!("floating_tree.rs")),
+            "macro_linear" => Some(include_str!("macro_linear.rs")),
+            "pendulum" => Some(include_str!("pendulum.rs")),
+            "prismatic_line" => Some(include_str!("prismatic_line.rs")),
+            "quarter_car" => Some(include_str!("quarter_car.rs")),
+            "spring_pendulum" => Some(include_str!("spring_pendulum.rs")),
+            "steered_knuckle" => Some(include_str!("steered_knuckle.rs")),
+            _ => None,
+        }
+    }
+    /// A generated model with its default parameters and settings at `t, q, q̇`
+    /// (`None`: no module of that name).
+    pub fn simulation(
+        module: &str,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+        match module {
+            "double_pendulum" => {
+                use super::double_pendulum as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "driven_cart" => {
+                use super::driven_cart as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "floating_tree" => {
+                use super::floating_tree as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "macro_linear" => {
+                use super::macro_linear as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "pendulum" => {
+                use super::pendulum as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "prismatic_line" => {
+                use super::prismatic_line as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "quarter_car" => {
+                use super::quarter_car as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "spring_pendulum" => {
+                use super::spring_pendulum as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "steered_knuckle" => {
+                use super::steered_knuckle as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            _ => None,
+        }
+    }
+}

@@ -1242,6 +1242,9 @@ impl Dynamics for Simulation {
             })?;
         Simulation::step(self, inputs)
     }
+    fn table_clamps(&self) -> u64 {
+        0 + self.parameters.line_table.clamp_count()
+    }
     fn matrices(
         &self,
         mass: &mut [f64],

@@ -13516,6 +13516,12 @@ impl Dynamics for Simulation {
             })?;
         Simulation::step(self, inputs)
     }
+    fn table_clamps(&self) -> u64 {
+        0 + self.parameters.susp_fl_table.clamp_count()
+            + self.parameters.spring_fl_table.clamp_count()
+            + self.parameters.damper_fl_table.clamp_count()
+            + self.parameters.steer_fl_table.clamp_count()
+    }
     fn matrices(
         &self,
         mass: &mut [f64],

@@ -1,5 +1,7 @@
-//! `vdyn sim MODEL --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]`:
-//! integrates a model on the generic solver (trapezoidal rule + Newton, the model's `dt`),
+//! `vdyn sim MODEL --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]
+//! [--solver generated|generic]`: integrates a model (trapezoidal rule + Newton, the model's
+//! `dt`) on its generated code when `vdyn-generated` holds an up-to-date module for it (the
+//! default), else on the generic solver,
 //! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
 //! iterations of each step.
 
@@ -9,7 +11,7 @@ use std::path::PathBuf;
 use vdyn_runtime::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
 use vdyn_runtime::replay::InputReplay;
 use vdyn_runtime::table::TableValue;
-use vdyn_runtime::{step, Data, InputSample, State};
+use vdyn_runtime::{Dynamics, GenericSimulation, InputSample};
 
 use super::eval::StateFile;
 use super::CmdError;
@@ -30,6 +32,37 @@ pub struct SimArgs {
     /// Output CSV (default: standard output).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// `generated` (the default when vdyn-generated has an up-to-date module for MODEL) or
+    /// `generic` (the reference solver).
+    #[arg(long, value_enum)]
+    pub solver: Option<Solver>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Solver {
+    Generated,
+    Generic,
+}
+
+/// Whether `vdyn-generated` holds a module for `model` that is what vdyn-gen makes of the
+/// model file today (the header line, which names the path, aside). `Err` says why not.
+fn generated_module(model: &Model) -> Result<String, String> {
+    let module = vdyn_gen::codegen::module_name(model);
+    let Some(checked_in) = vdyn_generated::source(&module) else {
+        return Err(format!("vdyn-generated has no module `{module}`"));
+    };
+    let fresh = vdyn_gen::codegen::emit_rust(model, "").map_err(|e| e.to_string())?;
+    let body = |s: &str| {
+        s.split_once('\n')
+            .map(|(_, b)| b.to_string())
+            .unwrap_or_default()
+    };
+    if body(&fresh) != body(checked_in) {
+        return Err(format!(
+            "generated/src/{module}.rs is stale (regenerate with `cargo run -p vdyn-gen -- MODEL` and rebuild)"
+        ));
+    }
+    Ok(module)
 }
 
 /// The unit of coordinate `k`: by joint kind, and for a macro-joint by whether its table
@@ -113,9 +146,30 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         }
     };
 
-    let mut data = Data::new(&model)?;
     sample_inputs(t0, &mut samples);
-    let mut state = State::initial(&model, &mut data, t0, &q0, &qd0, &samples)?;
+    let generated = generated_module(&model);
+    let use_generated = match (args.solver, &generated) {
+        (Some(Solver::Generic), _) => false,
+        (Some(Solver::Generated), Err(why)) => {
+            return Err(format!("--solver generated: {why}").into())
+        }
+        (_, Ok(_)) => true,
+        (None, Err(why)) => {
+            eprintln!("note: using the generic solver: {why}");
+            false
+        }
+    };
+    let mut solver: Box<dyn Dynamics> = match (&generated, use_generated) {
+        (Ok(module), true) => vdyn_generated::simulation(module, t0, &q0, &qd0, &samples)
+            .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??,
+        _ => Box::new(GenericSimulation::new(
+            model.clone(),
+            t0,
+            &q0,
+            &qd0,
+            &samples,
+        )?),
+    };
 
     let sink: Box<dyn Write> = match &args.output {
         Some(path) => {
@@ -140,15 +194,16 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     let mut row = Vec::with_capacity(header.len());
     // `{:?}` is the shortest representation that reads back exactly, with an exponent for
     // very small and very large values.
-    let mut write_row = |csv: &mut csv::Writer<_>, t: f64, state: &State, iterations: usize| {
-        row.clear();
-        row.push(format!("{t:?}"));
-        row.extend(state.q.iter().map(|v| format!("{v:?}")));
-        row.extend(state.qd.iter().map(|v| format!("{v:?}")));
-        row.push(iterations.to_string());
-        csv.write_record(&row)
-    };
-    write_row(&mut csv, t0, &state, 0)?;
+    let mut write_row =
+        |csv: &mut csv::Writer<_>, t: f64, state: &dyn Dynamics, iterations: usize| {
+            row.clear();
+            row.push(format!("{t:?}"));
+            row.extend(state.q().iter().map(|v| format!("{v:?}")));
+            row.extend(state.qd().iter().map(|v| format!("{v:?}")));
+            row.push(iterations.to_string());
+            csv.write_record(&row)
+        };
+    write_row(&mut csv, t0, solver.as_ref(), 0)?;
 
     let dt = model.integrator.dt;
     let steps = (args.duration / dt - 1e-9).ceil() as usize;
@@ -156,7 +211,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     for n in 1..=steps {
         let t = t0 + n as f64 * dt;
         sample_inputs(t, &mut samples);
-        let report = match step(&model, &mut data, &mut state, &samples) {
+        let report = match solver.step(&samples) {
             Ok(r) => r,
             Err(e) => {
                 csv.flush()?;
@@ -166,16 +221,17 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         total_iterations += report.iterations;
         max_iterations = max_iterations.max(report.iterations);
         unconverged += usize::from(!report.converged);
-        write_row(&mut csv, t, &state, report.iterations)?;
+        write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
     }
     csv.flush()?;
     eprintln!(
-        "{}: {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
+        "{} ({} solver): {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
          {unconverged} steps not converged to {}; {} clamped table evaluations",
         model.name,
+        if use_generated { "generated" } else { "generic" },
         total_iterations as f64 / steps.max(1) as f64,
         model.integrator.tolerance,
-        data.table_clamps
+        solver.table_clamps()
     );
     Ok(())
 }

@@ -21,6 +21,8 @@ pub trait Dynamics {
     /// One trapezoidal step with the inputs sampled at `t + dt`; on error the state is
     /// unchanged.
     fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError>;
+    /// Table evaluations that clamped their arguments so far (DESIGN §3: clamp, count, report).
+    fn table_clamps(&self) -> u64;
     /// `M`, `K`, `C` (row-major, nq × nq) and `Q` of the last evaluation (at the current
     /// state after a step) into caller buffers.
     fn matrices(
@@ -107,6 +109,10 @@ impl Dynamics for GenericSimulation {
 
     fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
         step(&self.model, &mut self.data, &mut self.state, inputs)
+    }
+
+    fn table_clamps(&self) -> u64 {
+        self.data.table_clamps
     }
 
     fn matrices(

@@ -346,7 +346,12 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
             }
         }
     });
-    let driver = step_driver();
+    let table_names: Vec<Ident> = plan
+        .tables
+        .iter()
+        .map(|t| format_ident!("{}", t.name))
+        .collect();
+    let driver = step_driver(&table_names);
     let tokens = quote! {
         #![doc = #model_doc]
         #![allow(clippy::all, clippy::pedantic, unused_parens)]
@@ -421,7 +426,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
 /// The trapezoidal Newton step over the kernels: the algorithm of
 /// `vdyn_runtime::integrator::step` (predictor, residual, tangent solve, update, the stop and
 /// divergence rules, one extra evaluation at the accepted `q`), without heap or panics.
-fn step_driver() -> TokenStream {
+fn step_driver(table_names: &[Ident]) -> TokenStream {
     quote! {
         /// Integrator settings (`Default`: the model file's).
         #[derive(Debug, Clone, Copy, PartialEq)]
@@ -633,6 +638,10 @@ fn step_driver() -> TokenStream {
                 Simulation::step(self, inputs)
             }
 
+            fn table_clamps(&self) -> u64 {
+                0 #(+ self.parameters.#table_names.clamp_count())*
+            }
+
             fn matrices(
                 &self,
                 mass: &mut [f64],
@@ -666,9 +675,59 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
     let doc = " vdyn-generated: the checked-in output of vdyn-gen for `models/*.yaml`, one module \
                per model (DESIGN §1, §5). Never edited by hand: `cargo run -p vdyn-gen -- \
                models/X.yaml` rewrites `src/x.rs` and this file.";
+    let sources = modules.iter().map(|m| {
+        let file = format!("{m}.rs");
+        quote!(#m => Some(include_str!(#file)),)
+    });
+    let simulations = modules.iter().map(|m| {
+        let name = format_ident!("{}", m);
+        quote! {
+            #m => {
+                use super::#name as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (q.try_into(), qd.try_into(), inputs.try_into()) else {
+                    return Some(Err(SolverError::Dimension { what: "state or inputs", expected: g::NQ, found: q.len() }));
+                };
+                Some(
+                    g::Simulation::new(g::Parameters::default(), g::Settings::default(), t, q, qd, inputs)
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+        }
+    });
     let tokens = quote! {
         #![doc = #doc]
         #(#items)*
+
+        pub use registry::{simulation, source};
+
+        /// Generated models by module name.
+        #[rustfmt::skip]
+        mod registry {
+        use vdyn_runtime::{Dynamics, InputSample, SolverError};
+
+        /// The emitted text of a model's module (`None`: not generated), for freshness checks.
+        pub fn source(module: &str) -> Option<&'static str> {
+            match module {
+                #(#sources)*
+                _ => None,
+            }
+        }
+
+        /// A generated model with its default parameters and settings at `t, q, q̇`
+        /// (`None`: no module of that name).
+        pub fn simulation(
+            module: &str,
+            t: f64,
+            q: &[f64],
+            qd: &[f64],
+            inputs: &[InputSample],
+        ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+            match module {
+                #(#simulations)*
+                _ => None,
+            }
+        }
+        }
     };
     let file: syn::File = syn::parse2(tokens)
         .map_err(|e| CodegenError::Print(format!("the emitted tokens do not parse: {e}")))?;

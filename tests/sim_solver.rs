@@ -1,0 +1,98 @@
+//! `vdyn sim --solver generated|generic`: the generated code is the default when its module
+//! is up to date, agrees with the generic solver to 1e-9, and a stale module is never used.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn sim(model: &Path, extra: &[&str], out: &Path) -> (bool, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .arg("sim")
+        .arg(model)
+        .args(["--duration", "1.5", "-o"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("vdyn runs");
+    (
+        output.status.success(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+fn rows(path: &Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .expect("csv")
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect()
+}
+
+#[test]
+fn generated_is_the_default_and_equals_generic() {
+    let dir = std::env::temp_dir().join(format!("vdyn-sim-solver-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let inputs = dir.join("inputs.csv");
+    std::fs::write(
+        &inputs,
+        "t,steering_wheel_angle,drive_torque\n0,0,0\n0.2,0,0\n0.5,3.0,20\n1.5,3.0,20\n",
+    )
+    .expect("inputs");
+    let state = dir.join("state.json");
+    std::fs::write(
+        &state,
+        r#"{"t": 0.0, "q": [0.0, 0.02, 0.0], "qd": [0.0, 0.0, 5.0]}"#,
+    )
+    .expect("state");
+    let model = repo().join("models/steered_knuckle.yaml");
+    let args = [
+        "--inputs",
+        inputs.to_str().unwrap(),
+        "--state",
+        state.to_str().unwrap(),
+    ];
+    let (a, b) = (dir.join("default.csv"), dir.join("generic.csv"));
+    let (ok, err) = sim(&model, &args, &a);
+    assert!(ok, "{err}");
+    assert!(err.contains("(generated solver)"), "{err}");
+    let mut generic_args = args.to_vec();
+    generic_args.extend(["--solver", "generic"]);
+    let (ok, err) = sim(&model, &generic_args, &b);
+    assert!(ok, "{err}");
+    assert!(err.contains("(generic solver)"), "{err}");
+    let (ra, rb) = (rows(&a), rows(&b));
+    assert_eq!(ra.len(), rb.len());
+    assert_eq!(ra.len(), 1501);
+    let mut worst = 0.0_f64;
+    for (x, y) in ra.iter().zip(&rb) {
+        for (u, v) in x.iter().zip(y) {
+            worst = worst.max((u - v).abs() / (1.0 + v.abs()));
+        }
+    }
+    assert!(worst <= 1e-9, "generated vs generic: {worst:e}");
+
+    // A model file changed since generation: the generated module is stale.
+    let text = std::fs::read_to_string(&model).expect("model");
+    let tables = repo().join("models/tables");
+    let changed = text
+        .replace("inertia: [60, 120, 150", "inertia: [61, 120, 150")
+        .replace("tables/", &format!("{}/", tables.display()));
+    let stale = dir.join("steered_knuckle.yaml");
+    std::fs::write(&stale, changed).expect("stale model");
+    let (ok, err) = sim(&stale, &args, &dir.join("stale.csv"));
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("stale") && err.contains("(generic solver)"),
+        "{err}"
+    );
+    let mut forced = args.to_vec();
+    forced.extend(["--solver", "generated"]);
+    let (ok, err) = sim(&stale, &forced, &dir.join("forced.csv"));
+    assert!(!ok);
+    assert!(err.contains("stale"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
