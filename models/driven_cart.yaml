@@ -1,6 +1,6 @@
-# Driven cart: a cart on a prismatic rail sloping down along x with a wheel spinning about y, a drive torque
-# input on the wheel, aerodynamic drag on the cart and a tether (point spring-damper) to the
-# ground. Used for: generated == generic with inputs, the drag's |v| (sqrt) and standstill
+# Driven cart: a cart on a prismatic rail sloping down along x with a wheel spinning about y,
+# a drive torque input on the wheel, aerodynamic drag on the cart and a tether (point
+# spring-damper) to the ground. Used for: generated == generic with inputs, the drag's |v| (sqrt) and standstill
 # branch, a wheel torque, a ground-to-body point element.
 vdyn: 1
 name: driven_cart
