@@ -199,22 +199,24 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 10 floating-point operations.
+/// 12 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
-    let t2 = m.mass[0][1] / m.mass[1][1];
-    let t4 = t2 * t2;
-    let t5 = t4 * m.mass[1][1];
-    let t6 = m.mass[0][0] - t5;
-    let t9 = t2 * rhs[1];
-    let t10 = rhs[0] - t9;
-    let t11 = rhs[1] / m.mass[1][1];
-    let t12 = t10 / t6;
-    let t13 = t2 * t12;
-    let t14 = t11 - t13;
-    x[1] = t14;
-    x[0] = t12;
+    let t2 = 1.0 / m.mass[1][1];
+    let t4 = m.mass[0][1] * t2;
+    let t6 = t4 * t4;
+    let t7 = t6 * m.mass[1][1];
+    let t8 = m.mass[0][0] - t7;
+    let t9 = 1.0 / t8;
+    let t12 = t4 * rhs[1];
+    let t13 = rhs[0] - t12;
+    let t14 = rhs[1] * t2;
+    let t15 = t13 * t9;
+    let t16 = t4 * t15;
+    let t17 = t14 - t16;
+    x[1] = t17;
+    x[0] = t15;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

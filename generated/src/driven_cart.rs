@@ -283,29 +283,31 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 17 floating-point operations.
+/// 19 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
     let t2 = dt * 0.5;
     let t3 = dt * dt;
     let t5 = t3 * 0.25;
-    let t8 = m.mass[0][1] / m.mass[1][1];
-    let t12 = t2 * m.damping[0][0];
-    let t13 = t5 * m.stiffness[0][0];
-    let t14 = t12 + t13;
-    let t15 = m.mass[0][0] + t14;
-    let t16 = t8 * t8;
-    let t17 = t16 * m.mass[1][1];
-    let t18 = t15 - t17;
-    let t21 = t8 * rhs[1];
-    let t22 = rhs[0] - t21;
-    let t23 = rhs[1] / m.mass[1][1];
-    let t24 = t22 / t18;
-    let t25 = t8 * t24;
-    let t26 = t23 - t25;
-    x[1] = t26;
-    x[0] = t24;
+    let t8 = 1.0 / m.mass[1][1];
+    let t10 = m.mass[0][1] * t8;
+    let t14 = t2 * m.damping[0][0];
+    let t15 = t5 * m.stiffness[0][0];
+    let t16 = t14 + t15;
+    let t17 = m.mass[0][0] + t16;
+    let t18 = t10 * t10;
+    let t19 = t18 * m.mass[1][1];
+    let t20 = t17 - t19;
+    let t21 = 1.0 / t20;
+    let t24 = t10 * rhs[1];
+    let t25 = rhs[0] - t24;
+    let t26 = rhs[1] * t8;
+    let t27 = t25 * t21;
+    let t28 = t10 * t27;
+    let t29 = t26 - t28;
+    x[1] = t29;
+    x[0] = t27;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1023,7 +1023,7 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 8 floating-point operations.
+/// 9 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
@@ -1034,8 +1034,9 @@ pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) 
     let t10 = t5 * m.stiffness[0][0];
     let t11 = t9 + t10;
     let t12 = m.mass[0][0] + t11;
-    let t14 = rhs[0] / t12;
-    x[0] = t14;
+    let t14 = 1.0 / t12;
+    let t16 = rhs[0] * t14;
+    x[0] = t16;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -110,12 +110,13 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 1 floating-point operations.
+/// 2 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
-    let t2 = rhs[0] / m.mass[0][0];
-    x[0] = t2;
+    let t2 = 1.0 / m.mass[0][0];
+    let t4 = rhs[0] * t2;
+    x[0] = t4;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -174,7 +174,7 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 25 floating-point operations.
+/// 27 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
@@ -185,26 +185,28 @@ pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) 
     let t10 = t5 * m.stiffness[1][1];
     let t11 = t9 + t10;
     let t12 = m.mass[1][1] + t11;
-    let t16 = t2 * m.damping[0][1];
-    let t17 = t5 * m.stiffness[0][1];
-    let t18 = t16 + t17;
-    let t19 = m.mass[0][1] + t18;
-    let t20 = t19 / t12;
-    let t24 = t2 * m.damping[0][0];
-    let t25 = t5 * m.stiffness[0][0];
-    let t26 = t24 + t25;
-    let t27 = m.mass[0][0] + t26;
-    let t28 = t20 * t20;
-    let t29 = t28 * t12;
-    let t30 = t27 - t29;
-    let t33 = t20 * rhs[1];
-    let t34 = rhs[0] - t33;
-    let t35 = rhs[1] / t12;
-    let t36 = t34 / t30;
-    let t37 = t20 * t36;
-    let t38 = t35 - t37;
-    x[1] = t38;
-    x[0] = t36;
+    let t14 = 1.0 / t12;
+    let t18 = t2 * m.damping[0][1];
+    let t19 = t5 * m.stiffness[0][1];
+    let t20 = t18 + t19;
+    let t21 = m.mass[0][1] + t20;
+    let t22 = t21 * t14;
+    let t26 = t2 * m.damping[0][0];
+    let t27 = t5 * m.stiffness[0][0];
+    let t28 = t26 + t27;
+    let t29 = m.mass[0][0] + t28;
+    let t30 = t22 * t22;
+    let t31 = t30 * t12;
+    let t32 = t29 - t31;
+    let t33 = 1.0 / t32;
+    let t36 = t22 * rhs[1];
+    let t37 = rhs[0] - t36;
+    let t38 = rhs[1] * t14;
+    let t39 = t37 * t33;
+    let t40 = t22 * t39;
+    let t41 = t38 - t40;
+    x[1] = t41;
+    x[0] = t39;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

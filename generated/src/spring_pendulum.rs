@@ -210,7 +210,7 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 16 floating-point operations.
+/// 18 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
@@ -218,20 +218,22 @@ pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) 
     let t3 = t1 * 0.25;
     let t6 = t3 * m.stiffness[1][1];
     let t7 = m.mass[1][1] + t6;
-    let t9 = m.mass[0][1] / t7;
-    let t12 = t3 * m.stiffness[0][0];
-    let t13 = m.mass[0][0] + t12;
-    let t14 = t9 * t9;
-    let t15 = t14 * t7;
-    let t16 = t13 - t15;
-    let t19 = t9 * rhs[1];
-    let t20 = rhs[0] - t19;
-    let t21 = rhs[1] / t7;
-    let t22 = t20 / t16;
-    let t23 = t9 * t22;
-    let t24 = t21 - t23;
-    x[1] = t24;
-    x[0] = t22;
+    let t9 = 1.0 / t7;
+    let t11 = m.mass[0][1] * t9;
+    let t14 = t3 * m.stiffness[0][0];
+    let t15 = m.mass[0][0] + t14;
+    let t16 = t11 * t11;
+    let t17 = t16 * t7;
+    let t18 = t15 - t17;
+    let t19 = 1.0 / t18;
+    let t22 = t11 * rhs[1];
+    let t23 = rhs[0] - t22;
+    let t24 = rhs[1] * t9;
+    let t25 = t23 * t19;
+    let t26 = t11 * t25;
+    let t27 = t24 - t26;
+    x[1] = t27;
+    x[0] = t25;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13246,7 +13246,7 @@ pub fn evaluate(
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
-/// 57 floating-point operations.
+/// 60 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
@@ -13257,59 +13257,62 @@ pub fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) 
     let t10 = t5 * m.stiffness[2][2];
     let t11 = t9 + t10;
     let t12 = m.mass[2][2] + t11;
-    let t16 = t2 * m.damping[1][2];
-    let t17 = t5 * m.stiffness[1][2];
-    let t18 = t16 + t17;
-    let t19 = m.mass[1][2] + t18;
-    let t20 = t19 / t12;
-    let t24 = t2 * m.damping[0][2];
-    let t25 = t5 * m.stiffness[0][2];
-    let t26 = t24 + t25;
-    let t27 = m.mass[0][2] + t26;
-    let t28 = t27 / t12;
-    let t32 = t2 * m.damping[1][1];
-    let t33 = t5 * m.stiffness[1][1];
-    let t34 = t32 + t33;
-    let t35 = m.mass[1][1] + t34;
-    let t36 = t20 * t20;
-    let t37 = t36 * t12;
-    let t38 = t35 - t37;
-    let t42 = t2 * m.damping[0][1];
-    let t43 = t5 * m.stiffness[0][1];
-    let t44 = t42 + t43;
-    let t45 = m.mass[0][1] + t44;
-    let t46 = t28 * t20;
-    let t47 = t46 * t12;
-    let t48 = t45 - t47;
-    let t49 = t48 / t38;
-    let t53 = t2 * m.damping[0][0];
-    let t54 = t5 * m.stiffness[0][0];
-    let t55 = t53 + t54;
-    let t56 = m.mass[0][0] + t55;
-    let t57 = t28 * t28;
-    let t58 = t57 * t12;
-    let t59 = t56 - t58;
-    let t60 = t49 * t49;
-    let t61 = t60 * t38;
+    let t14 = 1.0 / t12;
+    let t18 = t2 * m.damping[1][2];
+    let t19 = t5 * m.stiffness[1][2];
+    let t20 = t18 + t19;
+    let t21 = m.mass[1][2] + t20;
+    let t22 = t21 * t14;
+    let t26 = t2 * m.damping[0][2];
+    let t27 = t5 * m.stiffness[0][2];
+    let t28 = t26 + t27;
+    let t29 = m.mass[0][2] + t28;
+    let t30 = t29 * t14;
+    let t34 = t2 * m.damping[1][1];
+    let t35 = t5 * m.stiffness[1][1];
+    let t36 = t34 + t35;
+    let t37 = m.mass[1][1] + t36;
+    let t38 = t22 * t22;
+    let t39 = t38 * t12;
+    let t40 = t37 - t39;
+    let t41 = 1.0 / t40;
+    let t45 = t2 * m.damping[0][1];
+    let t46 = t5 * m.stiffness[0][1];
+    let t47 = t45 + t46;
+    let t48 = m.mass[0][1] + t47;
+    let t49 = t30 * t22;
+    let t50 = t49 * t12;
+    let t51 = t48 - t50;
+    let t52 = t51 * t41;
+    let t56 = t2 * m.damping[0][0];
+    let t57 = t5 * m.stiffness[0][0];
+    let t58 = t56 + t57;
+    let t59 = m.mass[0][0] + t58;
+    let t60 = t30 * t30;
+    let t61 = t60 * t12;
     let t62 = t59 - t61;
-    let t66 = t20 * rhs[2];
-    let t67 = rhs[1] - t66;
-    let t68 = t28 * rhs[2];
-    let t69 = rhs[0] - t68;
-    let t70 = t49 * t67;
-    let t71 = t69 - t70;
-    let t72 = rhs[2] / t12;
-    let t73 = t67 / t38;
-    let t74 = t71 / t62;
-    let t75 = t49 * t74;
-    let t76 = t73 - t75;
-    let t77 = t20 * t76;
-    let t78 = t72 - t77;
-    let t79 = t28 * t74;
-    let t80 = t78 - t79;
-    x[2] = t80;
-    x[1] = t76;
-    x[0] = t74;
+    let t63 = t52 * t52;
+    let t64 = t63 * t40;
+    let t65 = t62 - t64;
+    let t66 = 1.0 / t65;
+    let t70 = t22 * rhs[2];
+    let t71 = rhs[1] - t70;
+    let t72 = t30 * rhs[2];
+    let t73 = rhs[0] - t72;
+    let t74 = t52 * t71;
+    let t75 = t73 - t74;
+    let t76 = rhs[2] * t14;
+    let t77 = t71 * t41;
+    let t78 = t75 * t66;
+    let t79 = t52 * t78;
+    let t80 = t77 - t79;
+    let t81 = t22 * t80;
+    let t82 = t76 - t81;
+    let t83 = t30 * t78;
+    let t84 = t82 - t83;
+    x[2] = t84;
+    x[1] = t80;
+    x[0] = t78;
 }
 /// Integrator settings (`Default`: the model file's).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -55,6 +55,8 @@ pub fn tangent_solve_kernel(
         };
         let mut l: BTreeMap<(usize, usize), Sym> = BTreeMap::new();
         let mut d = vec![Sym::zero(); n];
+        // One division per pivot; the columns of L and the diagonal solve multiply by it.
+        let mut d_inv = vec![Sym::zero(); n];
         let lget = |l: &BTreeMap<(usize, usize), Sym>, i: usize, j: usize| {
             l.get(&(i, j)).copied().unwrap_or_else(Sym::zero)
         };
@@ -65,12 +67,13 @@ pub fn tangent_solve_kernel(
                 djj = djj - ljk * ljk * d[k];
             }
             d[j] = djj;
+            d_inv[j] = Sym::one() / djj;
             for i in j + 1..n {
                 let mut s = a(i, j);
                 for k in 0..j {
                     s = s - lget(&l, i, k) * lget(&l, j, k) * d[k];
                 }
-                let lij = s / djj;
+                let lij = s * d_inv[j];
                 if !lij.is_zero() {
                     l.insert((i, j), lij);
                 }
@@ -86,7 +89,7 @@ pub fn tangent_solve_kernel(
             }
         }
         for i in 0..n {
-            y[i] = y[i] / d[i];
+            y[i] = y[i] * d_inv[i];
         }
         for i in (0..n).rev() {
             for k in i + 1..n {
