@@ -13,7 +13,9 @@ use super::tracer::{trace, Sym};
 use super::CodegenError;
 use crate::analysis::Analysis;
 
-/// `evaluate` is the kernel whose stores are the matrices' structural non-zeros.
+/// `evaluate` is the kernel whose stores are the matrices' structural non-zeros. The loops
+/// index `L`, `D` and `y` by elimination position, as the equations do.
+#[allow(clippy::needless_range_loop)]
 pub fn tangent_solve_kernel(
     analysis: &Analysis,
     evaluate: &Kernel,

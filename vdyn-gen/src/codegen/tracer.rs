@@ -74,6 +74,8 @@ pub fn trace<R>(lower: impl FnOnce() -> R) -> (Vec<Op>, R) {
     (built.map(|b| b.instructions).unwrap_or_default(), result)
 }
 
+// The algebraic rewrites below compare floats with `==` in guards on purpose: `0.0` also
+// matches `-0.0`, which is what a structural zero means.
 fn emit(op: Op) -> Sym {
     with(|b| {
         let k = key(&op);
@@ -201,6 +203,7 @@ impl TableCall {
     }
 }
 
+#[allow(clippy::redundant_guards)]
 impl Add for Sym {
     type Output = Sym;
     fn add(self, rhs: Sym) -> Sym {
@@ -216,6 +219,7 @@ impl Add for Sym {
     }
 }
 
+#[allow(clippy::redundant_guards)]
 impl Sub for Sym {
     type Output = Sym;
     fn sub(self, rhs: Sym) -> Sym {
@@ -231,6 +235,7 @@ impl Sub for Sym {
     }
 }
 
+#[allow(clippy::redundant_guards)]
 impl Mul for Sym {
     type Output = Sym;
     fn mul(self, rhs: Sym) -> Sym {
@@ -246,6 +251,7 @@ impl Mul for Sym {
     }
 }
 
+#[allow(clippy::redundant_guards)]
 impl Div for Sym {
     type Output = Sym;
     fn div(self, rhs: Sym) -> Sym {
