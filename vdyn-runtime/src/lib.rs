@@ -7,6 +7,7 @@
 
 pub mod contact;
 pub mod data;
+pub mod dynamics;
 pub mod energy;
 pub mod enveloping;
 pub mod error;
@@ -30,6 +31,7 @@ pub mod tyre;
 pub mod tyre_force;
 
 pub use data::Data;
+pub use dynamics::{Dynamics, GenericSimulation};
 pub use error::SolverError;
 pub use evaluate::{evaluate, evaluate_force_element};
 pub use integrator::{step, State, StepReport};

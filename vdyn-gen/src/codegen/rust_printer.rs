@@ -1,0 +1,738 @@
+//! The Rust printer: a [`Plan`] to one formatted module (syn/quote tokens, prettyplease).
+//! A printer only: every decision was made in the plan. Deterministic: the same plan gives
+//! the same bytes.
+
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+
+use super::plan::{Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, Store, ValueId};
+use super::CodegenError;
+
+/// A finite `f64` as tokens (`-` and an unsuffixed literal that round-trips).
+fn float(v: f64) -> TokenStream {
+    let lit = Literal::f64_unsuffixed(v.abs());
+    if v.is_sign_negative() && v != 0.0 {
+        quote!(-#lit)
+    } else {
+        quote!(#lit)
+    }
+}
+
+fn temp(v: ValueId) -> Ident {
+    format_ident!("t{}", v)
+}
+
+fn upper_ident(name: &str) -> Ident {
+    Ident::new(&name.to_ascii_uppercase(), Span::call_site())
+}
+
+fn index_path(field: &ParameterField, flat: usize) -> TokenStream {
+    let mut idx = Vec::new();
+    let mut rest = flat;
+    for (d, _) in field.shape.iter().enumerate() {
+        let stride: usize = field.shape[d + 1..].iter().product();
+        idx.push(Literal::usize_unsuffixed(rest / stride));
+        rest %= stride;
+    }
+    let name = format_ident!("{}", field.name);
+    quote!(p.#name #([#idx])*)
+}
+
+/// The expression of an operand: constants and loads inline, computed values by name.
+fn operand(plan: &Plan, kernel: &Kernel, v: ValueId) -> TokenStream {
+    match kernel.instructions[v as usize] {
+        Op::Constant(c) => float(c),
+        Op::Load(l) => load(plan, l),
+        Op::TableOutput { call, output, part } => {
+            let t = temp(call);
+            let k = Literal::usize_unsuffixed(output);
+            match part {
+                0 => quote!(#t[#k].value),
+                1 | 2 => {
+                    let i = Literal::usize_unsuffixed(usize::from(part - 1));
+                    quote!(#t[#k].d[#i])
+                }
+                _ => {
+                    let i = Literal::usize_unsuffixed(usize::from((part - 3) / 2));
+                    let j = Literal::usize_unsuffixed(usize::from((part - 3) % 2));
+                    quote!(#t[#k].dd[#i][#j])
+                }
+            }
+        }
+        _ => {
+            let t = temp(v);
+            quote!(#t)
+        }
+    }
+}
+
+fn load(plan: &Plan, l: Load) -> TokenStream {
+    match l {
+        Load::Coordinate(i) => {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(q[#i])
+        }
+        Load::Rate(i) => {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(qd[#i])
+        }
+        Load::Input { input, order } => {
+            let i = Literal::usize_unsuffixed(input);
+            let member = match order {
+                0 => format_ident!("value"),
+                1 => format_ident!("rate"),
+                _ => format_ident!("accel"),
+            };
+            quote!(inputs[#i].#member)
+        }
+        Load::Parameter { field, flat } => index_path(&plan.parameters[field], flat),
+        Load::Matrix {
+            matrix,
+            row,
+            column,
+        } => {
+            let name = match matrix {
+                MatrixName::Mass => format_ident!("mass"),
+                MatrixName::Stiffness => format_ident!("stiffness"),
+                MatrixName::Damping => format_ident!("damping"),
+            };
+            let (r, c) = (
+                Literal::usize_unsuffixed(row),
+                Literal::usize_unsuffixed(column),
+            );
+            quote!(m.#name[#r][#c])
+        }
+        Load::RightHandSide(i) => {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(rhs[#i])
+        }
+        Load::TimeStep => quote!(dt),
+    }
+}
+
+fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
+    let mut statements = Vec::new();
+    for (i, op) in kernel.instructions.iter().enumerate() {
+        let o = |v: ValueId| operand(plan, kernel, v);
+        let expr = match *op {
+            Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } => continue,
+            Op::TableCall { table, arguments } => {
+                let t = &plan.tables[table];
+                let name = format_ident!("{}", t.name);
+                let n = Literal::usize_unsuffixed(t.outputs.len());
+                let args = arguments[..t.axes.len()].iter().map(|a| o(*a));
+                let result = temp(i as ValueId);
+                // The table counts clamped evaluations itself (DESIGN §3).
+                statements.push(quote! {
+                    let mut #result = [TableValue::default(); #n];
+                    p.#name.eval(&[#(#args),*], &mut #result);
+                });
+                continue;
+            }
+            Op::Add(a, b) => {
+                let (a, b) = (o(a), o(b));
+                quote!(#a + #b)
+            }
+            Op::Sub(a, b) => {
+                let (a, b) = (o(a), o(b));
+                quote!(#a - #b)
+            }
+            Op::Mul(a, b) => {
+                let (a, b) = (o(a), o(b));
+                quote!(#a * #b)
+            }
+            Op::Div(a, b) => {
+                let (a, b) = (o(a), o(b));
+                quote!(#a / #b)
+            }
+            Op::Neg(a) => {
+                let a = o(a);
+                quote!(-#a)
+            }
+            Op::Sin(a) => {
+                let a = o(a);
+                quote!(#a.sin())
+            }
+            Op::Cos(a) => {
+                let a = o(a);
+                quote!(#a.cos())
+            }
+            Op::Sqrt(a) => {
+                let a = o(a);
+                quote!(#a.sqrt())
+            }
+            Op::SelectPositive(c, a, b) => {
+                let (c, a, b) = (o(c), o(a), o(b));
+                quote!(if #c > 0.0 { #a } else { #b })
+            }
+        };
+        let t = temp(i as ValueId);
+        statements.push(quote!(let #t = #expr;));
+    }
+    for (store, v) in &kernel.stores {
+        let value = operand(plan, kernel, *v);
+        let target = match *store {
+            Store::Mass(r, c) => index2(quote!(mass), r, c),
+            Store::Stiffness(r, c) => index2(quote!(stiffness), r, c),
+            Store::Damping(r, c) => index2(quote!(damping), r, c),
+            Store::Force(r) => {
+                let r = Literal::usize_unsuffixed(r);
+                quote!(out.forces[#r])
+            }
+            Store::Solution(r) => {
+                let r = Literal::usize_unsuffixed(r);
+                quote!(x[#r])
+            }
+        };
+        statements.push(quote!(#target = #value;));
+    }
+    quote!(#(#statements)*)
+}
+
+fn index2(name: TokenStream, r: usize, c: usize) -> TokenStream {
+    let (r, c) = (Literal::usize_unsuffixed(r), Literal::usize_unsuffixed(c));
+    quote!(out.#name[#r][#c])
+}
+
+fn field_type(shape: &[usize]) -> TokenStream {
+    let mut ty = quote!(f64);
+    for &n in shape.iter().rev() {
+        let n = Literal::usize_unsuffixed(n);
+        ty = quote!([#ty; #n]);
+    }
+    ty
+}
+
+fn field_value(shape: &[usize], values: &[f64]) -> TokenStream {
+    match shape.split_first() {
+        None => float(values[0]),
+        Some((&n, rest)) => {
+            let stride: usize = rest.iter().product();
+            let items = (0..n).map(|i| field_value(rest, &values[i * stride..(i + 1) * stride]));
+            quote!([#(#items),*])
+        }
+    }
+}
+
+fn index_module(name: &str, doc: &str, constants: &[super::plan::IndexConstant]) -> TokenStream {
+    let module = format_ident!("{}", name);
+    let items = constants.iter().map(|c| {
+        let n = upper_ident(&c.name);
+        let v = Literal::usize_unsuffixed(c.value);
+        quote!(pub const #n: usize = #v;)
+    });
+    quote! {
+        #[doc = #doc]
+        pub mod #module { #(#items)* }
+    }
+}
+
+/// The module text of one plan.
+pub fn print(plan: &Plan) -> Result<String, CodegenError> {
+    let nq = Literal::usize_unsuffixed(plan.nq);
+    let ni = Literal::usize_unsuffixed(plan.ni);
+    let model_doc = format!(
+        " The `{}` model, compiled by vdyn-gen (DESIGN §5): straight-line kernels over \
+         fixed-size arrays, no heap, no panics. Parameters are loads from [`Parameters`] \
+         (a sweep needs no regeneration); entries that are exactly zero in the model file are \
+         structural and folded.",
+        plan.model
+    );
+    let coordinates = index_module(
+        "coordinate",
+        " Indices of the generalised coordinates in `q`.",
+        &plan.coordinates,
+    );
+    let inputs = index_module("input", " Indices of the inputs.", &plan.inputs);
+    let fields = plan.parameters.iter().map(|f| {
+        let name = format_ident!("{}", f.name);
+        let ty = field_type(&f.shape);
+        let doc = format!(" {}", f.doc);
+        quote!(#[doc = #doc] pub #name: #ty,)
+    });
+    let table_fields = plan.tables.iter().map(|t| {
+        let name = format_ident!("{}", t.name);
+        let doc = format!(" {}", t.doc);
+        quote!(#[doc = #doc] pub #name: Table,)
+    });
+    let table_statics = plan.tables.iter().map(|t| {
+        let name = upper_ident(&format!("{}_coefficients", t.name));
+        let n = Literal::usize_unsuffixed(t.coefficients.len());
+        let values = t.coefficients.iter().map(|c| float(*c));
+        let doc = format!(
+            " Fitted spline coefficients of `{}` (`Table::coefficients` layout).",
+            t.name
+        );
+        quote!(#[doc = #doc] static #name: [f64; #n] = [#(#values),*];)
+    });
+    let table_defaults = plan.tables.iter().map(|t| {
+        let name = format_ident!("{}", t.name);
+        let statics = upper_ident(&format!("{}_coefficients", t.name));
+        let axes = t.axes.iter().map(|(n, start, step, len)| {
+            let (start, step) = (float(*start), float(*step));
+            let len = Literal::usize_unsuffixed(*len);
+            quote!((#n, #start, #step, #len))
+        });
+        let outputs = t.outputs.iter();
+        quote!(#name: embedded_table(&[#(#axes),*], &[#(#outputs),*], &#statics),)
+    });
+    let table_helper = if plan.tables.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            /// A table from coefficients vdyn-gen fitted and embedded (no file is read).
+            fn embedded_table(
+                axes: &[(&str, f64, f64, usize)],
+                outputs: &[&str],
+                coefficients: &[f64],
+            ) -> Table {
+                let axes = axes
+                    .iter()
+                    .map(|&(name, start, step, len)| Axis { name: name.to_string(), start, step, len })
+                    .collect();
+                let outputs = outputs.iter().map(|s| s.to_string()).collect();
+                Table::from_coefficients(axes, outputs, coefficients.to_vec())
+                    .expect("vdyn-gen embeds the coefficients of a valid table")
+            }
+        }
+    };
+    let table_use = if plan.tables.is_empty() {
+        quote!()
+    } else {
+        quote!(
+            use vdyn_runtime::table::{Axis, Table, TableValue};
+        )
+    };
+    let defaults = plan.parameters.iter().map(|f| {
+        let name = format_ident!("{}", f.name);
+        let v = field_value(&f.shape, &f.values);
+        quote!(#name: #v,)
+    });
+    let pattern = plan.mass_pattern.iter().map(|&(r, c)| {
+        let (r, c) = (Literal::usize_unsuffixed(r), Literal::usize_unsuffixed(c));
+        quote!((#r, #c))
+    });
+    let npattern = Literal::usize_unsuffixed(plan.mass_pattern.len());
+    let (dt, tol) = (float(plan.dt), float(plan.tolerance));
+    let max_it = Literal::usize_unsuffixed(plan.max_iterations);
+    let kernels = plan.kernels.iter().map(|k| {
+        let name = format_ident!("{}", k.name);
+        let doc = format!(" {}", k.doc);
+        let flops = format!(" {} floating-point operations.", k.flops());
+        let body = kernel_body(plan, k);
+        let arguments = match k.kind {
+            KernelKind::Evaluate => quote! {
+                p: &Parameters,
+                q: &[f64; NQ],
+                qd: &[f64; NQ],
+                inputs: &[InputSample; NI],
+                out: &mut Matrices,
+            },
+            KernelKind::TangentSolve => quote! {
+                m: &Matrices,
+                dt: f64,
+                rhs: &[f64; NQ],
+                x: &mut [f64; NQ],
+            },
+        };
+        quote! {
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #flops]
+            #[allow(unused_variables)]
+            #[inline(never)]
+            pub fn #name(#arguments) {
+                #body
+            }
+        }
+    });
+    let table_names: Vec<Ident> = plan
+        .tables
+        .iter()
+        .map(|t| format_ident!("{}", t.name))
+        .collect();
+    let driver = step_driver(&table_names);
+    let tokens = quote! {
+        #![doc = #model_doc]
+        #![allow(clippy::all, clippy::pedantic, unused_parens)]
+
+        use vdyn_runtime::dynamics::{check_matrix_buffers, Dynamics};
+        use vdyn_runtime::{InputSample, SolverError, StepReport};
+        #table_use
+
+        /// Number of generalised coordinates.
+        pub const NQ: usize = #nq;
+        /// Number of inputs.
+        pub const NI: usize = #ni;
+        /// Time step of the model file (s).
+        pub const DT: f64 = #dt;
+        /// Newton iteration bound of the model file.
+        pub const MAX_ITERATIONS: usize = #max_it;
+        /// Newton tolerance on `‖Δq‖∞` of the model file.
+        pub const TOLERANCE: f64 = #tol;
+        /// Structural non-zeros of `M` (row, column), both triangles.
+        pub const MASS_PATTERN: [(usize, usize); #npattern] = [#(#pattern),*];
+
+        #coordinates
+        #inputs
+
+        /// The model's numbers; `Default` is the model file.
+        #[derive(Debug, Clone)]
+        pub struct Parameters { #(#fields)* #(#table_fields)* }
+
+        impl Default for Parameters {
+            fn default() -> Self {
+                Parameters { #(#defaults)* #(#table_defaults)* }
+            }
+        }
+
+        #table_helper
+        #(#table_statics)*
+
+        /// `M`, `Q`, `K`, `C` of one evaluation. Entries outside the structural pattern are
+        /// never written: they stay as `Default` made them, zero.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct Matrices {
+            pub mass: [[f64; NQ]; NQ],
+            pub forces: [f64; NQ],
+            pub stiffness: [[f64; NQ]; NQ],
+            pub damping: [[f64; NQ]; NQ],
+        }
+
+        impl Default for Matrices {
+            fn default() -> Self {
+                Matrices {
+                    mass: [[0.0; NQ]; NQ],
+                    forces: [0.0; NQ],
+                    stiffness: [[0.0; NQ]; NQ],
+                    damping: [[0.0; NQ]; NQ],
+                }
+            }
+        }
+
+        #(#kernels)*
+
+        #driver
+    };
+    let file: syn::File = syn::parse2(tokens)
+        .map_err(|e| CodegenError::Print(format!("the emitted tokens do not parse: {e}")))?;
+    let body = prettyplease::unparse(&file);
+    Ok(format!(
+        "// @generated by vdyn-gen from {} — do not edit\n{}",
+        plan.source, body
+    ))
+}
+
+/// The trapezoidal Newton step over the kernels: the algorithm of
+/// `vdyn_runtime::integrator::step` (predictor, residual, tangent solve, update, the stop and
+/// divergence rules, one extra evaluation at the accepted `q`), without heap or panics.
+fn step_driver(table_names: &[Ident]) -> TokenStream {
+    quote! {
+        /// Integrator settings (`Default`: the model file's).
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Settings {
+            pub dt: f64,
+            pub max_iterations: usize,
+            pub tolerance: f64,
+        }
+
+        impl Default for Settings {
+            fn default() -> Self {
+                Settings { dt: DT, max_iterations: MAX_ITERATIONS, tolerance: TOLERANCE }
+            }
+        }
+
+        /// The integrator state at time `t`.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct State {
+            pub t: f64,
+            pub q: [f64; NQ],
+            pub qd: [f64; NQ],
+            pub qdd: [f64; NQ],
+        }
+
+        /// A generated model ready to step: parameters, settings, state and workspace.
+        #[derive(Debug, Clone)]
+        pub struct Simulation {
+            pub parameters: Parameters,
+            pub settings: Settings,
+            pub state: State,
+            /// The matrices of the last evaluation (at the accepted state after a step).
+            pub matrices: Matrices,
+        }
+
+        /// Divergence rules of the generic driver (`vdyn_runtime::integrator`).
+        const DIVERGENCE_ABSOLUTE: f64 = 1.0e3;
+        const DIVERGENCE_GROWTH: f64 = 10.0;
+        const DIVERGENCE_HUGE: f64 = 1.0e8;
+
+        fn inf_norm(v: &[f64; NQ]) -> f64 {
+            v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+        }
+
+        fn non_finite(what: &str, k: usize, t: f64, iteration: Option<usize>) -> SolverError {
+            SolverError::NonFinite {
+                what: format!("{what} of coordinate {k}"),
+                t,
+                iteration,
+            }
+        }
+
+        fn first_non_finite(v: &[f64; NQ]) -> Option<usize> {
+            v.iter().position(|x| !x.is_finite())
+        }
+
+        impl Simulation {
+            /// The state at `t, q, q̇` with `q̈₀` from `M q̈ = Q` (DESIGN §3).
+            pub fn new(
+                parameters: Parameters,
+                settings: Settings,
+                t: f64,
+                q: [f64; NQ],
+                qd: [f64; NQ],
+                inputs: &[InputSample; NI],
+            ) -> Result<Simulation, SolverError> {
+                for k in 0..NQ {
+                    if !(q[k].is_finite() && qd[k].is_finite()) {
+                        return Err(non_finite("initial state", k, t, None));
+                    }
+                }
+                let mut matrices = Matrices::default();
+                evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+                let mut qdd = [0.0; NQ];
+                tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
+                if let Some(k) = first_non_finite(&qdd) {
+                    return Err(non_finite("initial acceleration", k, t, None));
+                }
+                Ok(Simulation {
+                    parameters,
+                    settings,
+                    state: State { t, q, qd, qdd },
+                    matrices,
+                })
+            }
+
+            /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
+            fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
+                let h = self.settings.dt * self.settings.dt / 4.0;
+                *f = [0.0; NQ];
+                for &(r, c) in MASS_PATTERN.iter() {
+                    f[r] += h * qdd[c] * self.matrices.mass[r][c];
+                }
+                for r in 0..NQ {
+                    f[r] += -h * self.matrices.forces[r];
+                }
+                inf_norm(f)
+            }
+
+            /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt`
+            /// (seed eqs. 9–16). On error the state is unchanged.
+            pub fn step(&mut self, inputs: &[InputSample; NI]) -> Result<StepReport, SolverError> {
+                let Settings { dt, max_iterations, tolerance } = self.settings;
+                let s = self.state;
+                let t1 = s.t + dt;
+                let mut qd_star = [0.0; NQ];
+                let mut qdd_star = [0.0; NQ];
+                let mut q = [0.0; NQ];
+                for i in 0..NQ {
+                    // q̇* = −(2/dt q_n + q̇_n), q̈* = −(4/dt² q_n + 4/dt q̇_n + q̈_n) (eqs. 10, 12)
+                    qd_star[i] = -(2.0 / dt * s.q[i] + s.qd[i]);
+                    qdd_star[i] = -(4.0 / (dt * dt) * s.q[i] + 4.0 / dt * s.qd[i] + s.qdd[i]);
+                    q[i] = s.q[i] + dt * s.qd[i] + 0.5 * dt * dt * s.qdd[i];
+                }
+                let mut qd = [0.0; NQ];
+                let mut qdd = [0.0; NQ];
+                let rates = |q: &[f64; NQ], qd: &mut [f64; NQ], qdd: &mut [f64; NQ]| {
+                    for i in 0..NQ {
+                        qd[i] = 2.0 / dt * q[i] + qd_star[i];
+                        qdd[i] = 4.0 / (dt * dt) * q[i] + qdd_star[i];
+                    }
+                };
+                let mut f = [0.0; NQ];
+                let mut delta = [0.0; NQ];
+                let mut iterations = 0;
+                let mut converged = false;
+                let mut delta_norm = f64::INFINITY;
+                let mut previous_delta = f64::INFINITY;
+                while iterations < max_iterations {
+                    rates(&q, &mut qd, &mut qdd);
+                    if let Some(k) = first_non_finite(&q) {
+                        return Err(non_finite("position", k, t1, Some(iterations)));
+                    }
+                    evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+                    if let Some(k) = first_non_finite(&self.matrices.forces) {
+                        return Err(non_finite("generalised force", k, t1, Some(iterations)));
+                    }
+                    self.residual(&qdd, &mut f);
+                    let rhs = f.map(|x| -x);
+                    tangent_solve(&self.matrices, dt, &rhs, &mut delta);
+                    iterations += 1;
+                    if let Some(k) = first_non_finite(&delta) {
+                        return Err(non_finite("Newton correction", k, t1, Some(iterations)));
+                    }
+                    delta_norm = inf_norm(&delta);
+                    let grew = iterations > 1 && delta_norm > DIVERGENCE_GROWTH * previous_delta;
+                    if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE {
+                        return Err(SolverError::Diverged {
+                            t: t1,
+                            iteration: iterations,
+                            reason: format!(
+                                "the Newton correction is {delta_norm:.3e} (previous {previous_delta:.3e})"
+                            ),
+                        });
+                    }
+                    for i in 0..NQ {
+                        q[i] += delta[i];
+                    }
+                    previous_delta = delta_norm;
+                    if delta_norm < tolerance {
+                        converged = true;
+                        break;
+                    }
+                }
+                rates(&q, &mut qd, &mut qdd);
+                evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+                let residual_norm = self.residual(&qdd, &mut f);
+                for (v, label) in [(&q, "position"), (&qd, "rate"), (&qdd, "acceleration")] {
+                    if let Some(k) = first_non_finite(v) {
+                        return Err(non_finite(label, k, t1, Some(iterations)));
+                    }
+                }
+                self.state = State { t: t1, q, qd, qdd };
+                Ok(StepReport { iterations, converged, residual_norm, delta_norm })
+            }
+        }
+
+        impl Dynamics for Simulation {
+            fn nq(&self) -> usize {
+                NQ
+            }
+
+            fn ni(&self) -> usize {
+                NI
+            }
+
+            fn time(&self) -> f64 {
+                self.state.t
+            }
+
+            fn q(&self) -> &[f64] {
+                &self.state.q
+            }
+
+            fn qd(&self) -> &[f64] {
+                &self.state.qd
+            }
+
+            fn qdd(&self) -> &[f64] {
+                &self.state.qdd
+            }
+
+            fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
+                let inputs: &[InputSample; NI] =
+                    inputs.try_into().map_err(|_| SolverError::Dimension {
+                        what: "inputs",
+                        expected: NI,
+                        found: inputs.len(),
+                    })?;
+                Simulation::step(self, inputs)
+            }
+
+            fn table_clamps(&self) -> u64 {
+                0 #(+ self.parameters.#table_names.clamp_count())*
+            }
+
+            fn matrices(
+                &self,
+                mass: &mut [f64],
+                forces: &mut [f64],
+                stiffness: &mut [f64],
+                damping: &mut [f64],
+            ) -> Result<(), SolverError> {
+                check_matrix_buffers(NQ, mass, forces, stiffness, damping)?;
+                let m = &self.matrices;
+                for r in 0..NQ {
+                    forces[r] = m.forces[r];
+                    for c in 0..NQ {
+                        mass[r * NQ + c] = m.mass[r][c];
+                        stiffness[r * NQ + c] = m.stiffness[r][c];
+                        damping[r * NQ + c] = m.damping[r][c];
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// `generated/src/lib.rs` for the given module names (sorted by the caller).
+pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
+    let items = modules.iter().map(|m| {
+        let name = format_ident!("{}", m);
+        // `cargo fmt` must not touch generated modules: the freshness test compares bytes.
+        quote!(#[rustfmt::skip] pub mod #name;)
+    });
+    let doc = " vdyn-generated: the checked-in output of vdyn-gen for `models/*.yaml`, one module \
+               per model (DESIGN §1, §5). Never edited by hand: `cargo run -p vdyn-gen -- \
+               models/X.yaml` rewrites `src/x.rs` and this file.";
+    let sources = modules.iter().map(|m| {
+        let file = format!("{m}.rs");
+        quote!(#m => Some(include_str!(#file)),)
+    });
+    let simulations = modules.iter().map(|m| {
+        let name = format_ident!("{}", m);
+        quote! {
+            #m => {
+                use super::#name as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (q.try_into(), qd.try_into(), inputs.try_into()) else {
+                    return Some(Err(SolverError::Dimension { what: "state or inputs", expected: g::NQ, found: q.len() }));
+                };
+                Some(
+                    g::Simulation::new(g::Parameters::default(), g::Settings::default(), t, q, qd, inputs)
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+        }
+    });
+    let tokens = quote! {
+        #![doc = #doc]
+        #(#items)*
+
+        pub use registry::{simulation, source};
+
+        /// Generated models by module name.
+        #[rustfmt::skip]
+        mod registry {
+        use vdyn_runtime::{Dynamics, InputSample, SolverError};
+
+        /// The emitted text of a model's module (`None`: not generated), for freshness checks.
+        pub fn source(module: &str) -> Option<&'static str> {
+            match module {
+                #(#sources)*
+                _ => None,
+            }
+        }
+
+        /// A generated model with its default parameters and settings at `t, q, q̇`
+        /// (`None`: no module of that name).
+        pub fn simulation(
+            module: &str,
+            t: f64,
+            q: &[f64],
+            qd: &[f64],
+            inputs: &[InputSample],
+        ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+            match module {
+                #(#simulations)*
+                _ => None,
+            }
+        }
+        }
+    };
+    let file: syn::File = syn::parse2(tokens)
+        .map_err(|e| CodegenError::Print(format!("the emitted tokens do not parse: {e}")))?;
+    Ok(format!(
+        "// @generated by vdyn-gen — do not edit\n{}",
+        prettyplease::unparse(&file)
+    ))
+}
