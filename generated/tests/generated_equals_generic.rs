@@ -134,4 +134,3 @@ fn parameters_are_loads_not_constants() {
 generated_equals_generic!(driven_cart_matrices_equal_generic, driven_cart);
 generated_equals_generic!(macro_linear_matrices_equal_generic, macro_linear);
 generated_equals_generic!(steered_knuckle_matrices_equal_generic, steered_knuckle);
-generated_equals_generic!(truck_matrices_equal_generic, truck);

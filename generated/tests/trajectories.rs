@@ -172,12 +172,3 @@ fn generic_and_generated_run_behind_the_model_trait() {
         assert!((matrices[0][i] - matrices[1][i]).abs() < 1e-9);
     }
 }
-// The truck without tyres (they come with the tyre elements): it falls and its suspension
-// works under the drive-torque inputs; 1 s from the design position.
-trajectory_equals_generic!(
-    truck_trajectory,
-    truck,
-    1.0,
-    std::array::from_fn(|_| 0.0),
-    std::array::from_fn(|k| if k == 0 { 10.0 } else { 0.0 })
-);

@@ -14,8 +14,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use vdyn_runtime::maneuver::outputs::coordinate_unit;
-use vdyn_runtime::replay::InputReplay;
 use vdyn_runtime::model::Model;
+use vdyn_runtime::replay::InputReplay;
 use vdyn_runtime::{Dynamics, GenericSimulation, InputSample};
 
 use super::eval::StateFile;
