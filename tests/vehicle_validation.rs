@@ -107,7 +107,7 @@ fn coast_down_matches_the_road_load_ode_from_the_models_parameters() {
     // each tyre's settled load (a dual wheel: the mean over its tyres).
     let mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
     let mut spin_terms = Vec::new();
-    for w in model.bodies.iter().enumerate().map(|(b, _)| b) {
+    for w in 0..model.bodies.len() {
         let on_wheel: Vec<&TyreAtRest> = tyres.iter().filter(|r| r.element.wheel == w).collect();
         if on_wheel.is_empty() {
             continue;
