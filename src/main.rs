@@ -1,5 +1,6 @@
 //! `vdyn`: run vehicle models. `vdyn eval` prints a model's matrices at a state, `vdyn sim`
-//! integrates it, `vdyn tire` evaluates a tyre property file.
+//! integrates it, `vdyn tire` evaluates a tyre property file, `vdyn bench` times the generic
+//! and the generated step.
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -16,6 +17,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Time the generic and the generated step of a model (µs per step, ratio, real-time factor).
+    Bench(cmd::bench::BenchArgs),
     /// Print M, Q, K and C of a model at a given state, as JSON.
     Eval(cmd::eval::EvalArgs),
     /// Simulate a model and write a CSV of its coordinates.
@@ -27,6 +30,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Bench(args) => cmd::bench::run(args),
         Command::Eval(args) => cmd::eval::run(args),
         Command::Sim(args) => cmd::sim::run(args),
         Command::Tire(args) => cmd::tire::run(args),

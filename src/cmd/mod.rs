@@ -1,5 +1,6 @@
 //! One file per `vdyn` subcommand.
 
+pub mod bench;
 pub mod eval;
 pub mod maneuver;
 pub mod sim;

@@ -55,7 +55,7 @@ pub enum Solver {
 
 /// Whether `vdyn-generated` holds a module for `model` that is what vdyn-gen makes of the
 /// model file today (the header line, which names the path, aside). `Err` says why not.
-fn generated_module(model: &Model) -> Result<String, String> {
+pub(crate) fn generated_module(model: &Model) -> Result<String, String> {
     let module = vdyn_gen::codegen::module_name(model);
     let Some(checked_in) = vdyn_generated::source(&module) else {
         return Err(format!("vdyn-generated has no module `{module}`"));

@@ -1,0 +1,271 @@
+//! `vdyn bench MODEL [--steps N] [--warmup W] [--state FILE] [--json]`: times, in one run, the
+//! generic solver's step and the generated step (both through `Dynamics`) from the same
+//! initial state, and prints µs per step (median, mean, worst), their ratio, the real-time
+//! factor and the Newton iterations per step.
+//!
+//! A vehicle (a model with a free chassis and tyres) starts settled in straight running at
+//! 80 km/h (`maneuver::initial_state::settle_at_speed`) and coasts with every input at zero;
+//! any other model starts from the zero state or `--state FILE` (as `vdyn sim`).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use vdyn_runtime::maneuver::initial_state::settle_at_speed;
+use vdyn_runtime::maneuver::vehicle::Vehicle;
+use vdyn_runtime::model::Model;
+use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
+
+use super::eval::StateFile;
+use super::sim::generated_module;
+use super::CmdError;
+
+/// The benchmark speed of a vehicle, km/h (the settled straight run).
+pub const VEHICLE_SPEED_KMH: f64 = 80.0;
+
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// The model (YAML).
+    pub model: PathBuf,
+    /// Timed steps of each solver.
+    #[arg(long, default_value_t = 10_000)]
+    pub steps: usize,
+    /// Untimed steps before timing (caches, branch predictors, CPU clock).
+    #[arg(long, default_value_t = 200)]
+    pub warmup: usize,
+    /// Initial state of a model that is not a vehicle, as for `vdyn eval` (default: zero).
+    #[arg(long)]
+    pub state: Option<PathBuf>,
+    /// One line of JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Timings of one solver over the timed steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepTimes {
+    pub median_us: f64,
+    pub mean_us: f64,
+    pub worst_us: f64,
+    pub mean_iterations: f64,
+    pub max_iterations: usize,
+    /// Steps whose Newton iteration stopped at `max_iterations` without converging.
+    pub unconverged: usize,
+}
+
+/// Runs `warmup` untimed then `steps` timed steps of `solver` with constant `inputs`.
+fn time_steps(
+    solver: &mut dyn Dynamics,
+    inputs: &[InputSample],
+    warmup: usize,
+    steps: usize,
+    what: &str,
+) -> Result<StepTimes, CmdError> {
+    for n in 1..=warmup {
+        solver
+            .step(inputs)
+            .map_err(|e| format!("{what} solver, warm-up step {n}: {e}"))?;
+    }
+    // Preallocated so the timed loop does not allocate.
+    let mut nanos = vec![0.0f64; steps];
+    let mut iterations = vec![0usize; steps];
+    let mut unconverged = 0;
+    for n in 0..steps {
+        let start = Instant::now();
+        let report = solver.step(inputs);
+        let elapsed = start.elapsed();
+        let report = report.map_err(|e| format!("{what} solver, timed step {}: {e}", n + 1))?;
+        nanos[n] = elapsed.as_nanos() as f64;
+        iterations[n] = report.iterations;
+        unconverged += usize::from(!report.converged);
+    }
+    let mean_us = nanos.iter().sum::<f64>() / steps as f64 * 1e-3;
+    let worst_us = nanos.iter().copied().fold(0.0, f64::max) * 1e-3;
+    nanos.sort_by(f64::total_cmp);
+    let median_us = if steps % 2 == 1 {
+        nanos[steps / 2]
+    } else {
+        0.5 * (nanos[steps / 2 - 1] + nanos[steps / 2])
+    } * 1e-3;
+    Ok(StepTimes {
+        median_us,
+        mean_us,
+        worst_us,
+        mean_iterations: iterations.iter().sum::<usize>() as f64 / steps as f64,
+        max_iterations: iterations.iter().copied().max().unwrap_or(0),
+        unconverged,
+    })
+}
+
+/// The benchmark's initial state: `(t, q, q̇, description)`.
+fn initial_state(
+    model: &Model,
+    args: &BenchArgs,
+    inputs: &[InputSample],
+) -> Result<(f64, Vec<f64>, Vec<f64>, String), CmdError> {
+    let vehicle = Vehicle::from_model(model)
+        .ok()
+        .filter(|v| !v.tyres.is_empty());
+    match (vehicle, &args.state) {
+        (Some(_), Some(path)) => Err(format!(
+            "{}: --state is for models that are not vehicles; `{}` is benchmarked settled at {VEHICLE_SPEED_KMH} km/h",
+            path.display(),
+            model.name
+        )
+        .into()),
+        (Some(vehicle), None) => {
+            let mut data = Data::new(model)?;
+            let settled =
+                settle_at_speed(model, &mut data, &vehicle, VEHICLE_SPEED_KMH / 3.6, inputs)?;
+            Ok((
+                0.0,
+                settled.q.as_slice().to_vec(),
+                settled.qd.as_slice().to_vec(),
+                format!("settled straight at {VEHICLE_SPEED_KMH} km/h, coasting"),
+            ))
+        }
+        (None, Some(path)) => {
+            let s = StateFile::read(path, model)?;
+            if !s.inputs.is_empty() || !s.input_rates.is_empty() {
+                return Err(format!(
+                    "{}: `vdyn bench` holds every input at zero; the state file may not set inputs",
+                    path.display()
+                )
+                .into());
+            }
+            Ok((s.t, s.q, s.qd, format!("state {}", path.display())))
+        }
+        (None, None) => {
+            let nq = model.nq();
+            Ok((0.0, vec![0.0; nq], vec![0.0; nq], "zero state".into()))
+        }
+    }
+}
+
+/// The `--json` line: the fields first (`generated_us`, `ratio`: `null` without an
+/// up-to-date generated module; `realtime_factor`, `worst_us`: of the generated step, else of
+/// the generic one), then the detail.
+#[derive(serde::Serialize)]
+struct BenchReport<'a> {
+    model: &'a str,
+    steps: usize,
+    generic_us: f64,
+    generated_us: Option<f64>,
+    ratio: Option<f64>,
+    realtime_factor: f64,
+    worst_us: f64,
+    dt: f64,
+    warmup: usize,
+    generic_mean_us: f64,
+    generated_mean_us: Option<f64>,
+    generic_worst_us: f64,
+    generated_worst_us: Option<f64>,
+    generic_iterations_mean: f64,
+    generic_iterations_max: usize,
+    generated_iterations_mean: Option<f64>,
+    generated_iterations_max: Option<usize>,
+}
+
+pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
+    if args.steps == 0 {
+        return Err("--steps must be at least 1".into());
+    }
+    let model = vdyn_gen::load_model(&args.model)?;
+    let inputs = vec![InputSample::constant(0.0); model.inputs.len()];
+    let (t0, q0, qd0, start) = initial_state(&model, args, &inputs)?;
+    let dt = model.integrator.dt;
+
+    let mut generic = GenericSimulation::new(model.clone(), t0, &q0, &qd0, &inputs)?;
+    let generic_times = time_steps(&mut generic, &inputs, args.warmup, args.steps, "generic")?;
+
+    let generated_times = match generated_module(&model) {
+        Ok(module) => {
+            let mut solver = vdyn_generated::simulation(&module, t0, &q0, &qd0, &inputs)
+                .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??;
+            Some(time_steps(
+                solver.as_mut(),
+                &inputs,
+                args.warmup,
+                args.steps,
+                "generated",
+            )?)
+        }
+        Err(why) => {
+            eprintln!("note: generic solver only: {why}");
+            None
+        }
+    };
+
+    let fastest = generated_times.as_ref().unwrap_or(&generic_times);
+    let ratio = generated_times
+        .as_ref()
+        .map(|g| generic_times.median_us / g.median_us);
+    // Real time: one step of simulated `dt` over the wall time of the step.
+    let realtime_factor = dt * 1e6 / fastest.median_us;
+
+    if args.json {
+        let g = generated_times.as_ref();
+        let report = BenchReport {
+            model: &model.name,
+            steps: args.steps,
+            generic_us: generic_times.median_us,
+            generated_us: g.map(|t| t.median_us),
+            ratio,
+            realtime_factor,
+            worst_us: fastest.worst_us,
+            dt,
+            warmup: args.warmup,
+            generic_mean_us: generic_times.mean_us,
+            generated_mean_us: g.map(|t| t.mean_us),
+            generic_worst_us: generic_times.worst_us,
+            generated_worst_us: g.map(|t| t.worst_us),
+            generic_iterations_mean: generic_times.mean_iterations,
+            generic_iterations_max: generic_times.max_iterations,
+            generated_iterations_mean: g.map(|t| t.mean_iterations),
+            generated_iterations_max: g.map(|t| t.max_iterations),
+        };
+        let line = serde_json::to_string(&report)?;
+        println!("{line}");
+        return Ok(());
+    }
+
+    println!(
+        "{}: {} timed steps of {} ms after {} warm-up, {start}",
+        model.name,
+        args.steps,
+        dt * 1e3,
+        args.warmup
+    );
+    println!(
+        "{:<10} {:>12} {:>12} {:>12} {:>14} {:>10} {:>12}",
+        "solver",
+        "median [µs]",
+        "mean [µs]",
+        "worst [µs]",
+        "Newton mean",
+        "Newton max",
+        "unconverged"
+    );
+    let row = |name: &str, t: &StepTimes| {
+        println!(
+            "{name:<10} {:>12.3} {:>12.3} {:>12.3} {:>14.3} {:>10} {:>12}",
+            t.median_us, t.mean_us, t.worst_us, t.mean_iterations, t.max_iterations, t.unconverged
+        )
+    };
+    row("generic", &generic_times);
+    match &generated_times {
+        Some(g) => row("generated", g),
+        None => println!("{:<10} (no up-to-date generated module)", "generated"),
+    }
+    if let Some(r) = ratio {
+        println!("ratio generic/generated (median): {r:.2}");
+    }
+    println!(
+        "real-time factor ({} median, dt / step): {realtime_factor:.1}",
+        if generated_times.is_some() {
+            "generated"
+        } else {
+            "generic"
+        }
+    );
+    Ok(())
+}
