@@ -15,6 +15,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use vdyn_runtime::linear_solve::{lu_factor, lu_solve};
+use vdyn_runtime::maneuver::initial_state::settle_at_speed;
+use vdyn_runtime::maneuver::vehicle::Vehicle;
 use vdyn_runtime::model::Model;
 use vdyn_runtime::nalgebra::{DMatrix, DVector};
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
@@ -53,6 +55,20 @@ fn bench_state(nq: usize) -> (Vec<f64>, Vec<f64>) {
     (q, qd)
 }
 
+/// The step bench's initial state: a vehicle (free chassis and tyres) settled in straight
+/// running at 80 km/h, as `vdyn bench`; any other model at [`bench_state`].
+fn step_state(model: &Model, inputs: &[InputSample]) -> (Vec<f64>, Vec<f64>) {
+    match Vehicle::from_model(model) {
+        Ok(vehicle) if !vehicle.tyres.is_empty() => {
+            let mut data = Data::new(model).expect("workspace");
+            let s = settle_at_speed(model, &mut data, &vehicle, 80.0 / 3.6, inputs)
+                .expect("settled state");
+            (s.q.as_slice().to_vec(), s.qd.as_slice().to_vec())
+        }
+        _ => bench_state(model.nq()),
+    }
+}
+
 /// Times `iters` steps of fresh simulations made by `make`, `STEPS_PER_RUN` at a time.
 fn time_steps(
     iters: u64,
@@ -77,9 +93,8 @@ fn time_steps(
 fn step(c: &mut Criterion) {
     for &name in MODELS {
         let model = load(name);
-        let nq = model.nq();
         let inputs = vec![InputSample::constant(0.0); model.inputs.len()];
-        let (q, qd) = bench_state(nq);
+        let (q, qd) = step_state(&model, &inputs);
         let mut group = c.benchmark_group(format!("step/{name}"));
         let generic = || -> Box<dyn Dynamics> {
             Box::new(
