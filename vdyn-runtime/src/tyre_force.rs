@@ -133,6 +133,138 @@ pub(crate) fn spin_axis(model: &Model, element: &TyreElement) -> Option<Vector3<
     }
 }
 
+/// What the generated code and the generic solver hand to [`evaluate_tyre`] besides the
+/// wheel's motion: the element's fixed set-up (topology and geometry of the model file).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreSetup {
+    /// Evaluate the mirror image of the property file's tyre (element side ≠ `TYRESIDE`).
+    pub mirror: bool,
+    pub use_mode: UseMode,
+    pub contact: ContactMethod,
+    /// Offset of the tyre's centre from the wheel frame origin, wheel frame (m).
+    pub offset: Vector3<f64>,
+    /// The spin joint's axis as the generic solver uses it: rotated by the wheel's rotation
+    /// to the global spin axis.
+    pub spin_axis: Vector3<f64>,
+}
+
+/// The wheel body's kinematic quantities (all global, the semi-recursive body state of
+/// `Data::bodies`): frame origin and rotation, `ṡ` (velocity of the body point at the global
+/// origin) and `ω`, and the spin joint's rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelKinematics {
+    pub position: Vector3<f64>,
+    pub rotation: nalgebra::Matrix3<f64>,
+    pub velocity: Vector3<f64>,
+    pub angular_velocity: Vector3<f64>,
+    pub spin_rate: f64,
+}
+
+/// One tyre element evaluated: force and moment (global) applied at the contact point on the
+/// wheel, the contact frame, and the tangent coefficients for `K`, `C` (module comment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreEvaluation {
+    pub output: TyreContactOutput,
+    pub force: Vector3<f64>,
+    pub moment: Vector3<f64>,
+    /// Contact point, longitudinal, lateral and normal axes (global).
+    pub point: Vector3<f64>,
+    pub x: Vector3<f64>,
+    pub y: Vector3<f64>,
+    pub normal: Vector3<f64>,
+    pub tangents: TyreTangents,
+}
+
+/// Number of values [`tyre_call`] returns.
+pub const TYRE_CALL_OUTPUTS: usize = 22;
+/// Number of arguments [`tyre_call`] takes.
+pub const TYRE_CALL_ARGUMENTS: usize = 19;
+
+/// Evaluates one tyre element from its wheel's motion (the one implementation: the generic
+/// solver and the generated code both call it). `None`: no contact (off the road or ρ ≤ 0).
+/// Allocation-free.
+pub fn evaluate_tyre(
+    tyre: &MagicFormula,
+    setup: &TyreSetup,
+    road: &dyn crate::road::Road,
+    wheel: &WheelKinematics,
+    relaxation: Option<(&mut RelaxationState, Option<f64>)>,
+) -> Option<TyreEvaluation> {
+    let axis = wheel.rotation * setup.spin_axis;
+    let centre = wheel.position + wheel.rotation * setup.offset;
+    let r0 = tyre.params.dimension.unloaded_radius;
+    let plane = match setup.contact {
+        ContactMethod::SinglePoint => single_point_plane(road, &centre, &axis, r0),
+        ContactMethod::Enveloping => enveloping_plane(road, &centre, &axis, &tyre.params),
+    };
+    let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
+    let Some(frame) = frame.filter(|f| f.penetration > 0.0) else {
+        if let Some((r, _)) = relaxation {
+            // off the road the contact's deflections are released
+            r.trial = [0.0; 4];
+        }
+        return None;
+    };
+    // `ṡ + ω × r`, as `BodyState::velocity_at`
+    let velocity_at = |r: &Vector3<f64>| wheel.velocity + wheel.angular_velocity.cross(r);
+    let (out, tangents) = tyre_forces(
+        tyre,
+        setup.use_mode,
+        setup.mirror,
+        relaxation,
+        &frame,
+        velocity_at(&centre),
+        velocity_at(&frame.point),
+        wheel.angular_velocity,
+        &axis,
+        wheel.spin_rate,
+    );
+    let force = frame.x * out.fx + frame.y * out.fy + frame.normal * out.fz;
+    let moment = frame.x * out.mx + frame.y * out.my + frame.normal * out.mz;
+    Some(TyreEvaluation {
+        output: out,
+        force,
+        moment,
+        point: frame.point,
+        x: frame.x,
+        y: frame.y,
+        normal: frame.normal,
+        tangents,
+    })
+}
+
+/// [`evaluate_tyre`] over flat arrays, for generated code (steady-state slips only).
+/// `wheel`: rotation (row-major, 9), position (3), `ṡ` (3), `ω` (3), spin rate. Returns
+/// force (3), moment (3), contact point (3), normal (3), x axis (3), y axis (3), `k_z`,
+/// `c_z`, `c_x`, `c_y`; all zero without contact.
+pub fn tyre_call(
+    tyre: &MagicFormula,
+    setup: &TyreSetup,
+    road: &dyn crate::road::Road,
+    wheel: &[f64; TYRE_CALL_ARGUMENTS],
+) -> [f64; TYRE_CALL_OUTPUTS] {
+    let v3 = |i: usize| Vector3::new(wheel[i], wheel[i + 1], wheel[i + 2]);
+    let kinematics = WheelKinematics {
+        rotation: nalgebra::Matrix3::from_row_slice(&wheel[..9]),
+        position: v3(9),
+        velocity: v3(12),
+        angular_velocity: v3(15),
+        spin_rate: wheel[18],
+    };
+    let mut out = [0.0; TYRE_CALL_OUTPUTS];
+    if let Some(e) = evaluate_tyre(tyre, setup, road, &kinematics, None) {
+        for (k, v) in [e.force, e.moment, e.point, e.normal, e.x, e.y]
+            .iter()
+            .enumerate()
+        {
+            out[3 * k..3 * k + 3].copy_from_slice(v.as_slice());
+        }
+        let t = e.tangents;
+        out[18..].copy_from_slice(&[t.kz, t.cz, t.cx, t.cy]);
+    }
+    out
+}
+
 /// Adds tyre element `slot` (force `index`) to `data.forces`, `data.stiffness`,
 /// `data.damping`; needs a forward pass at `q̇`.
 pub(crate) fn add_tyre_element(
@@ -147,47 +279,41 @@ pub(crate) fn add_tyre_element(
             "force element {index}: no tyre workspace (Data built for another model)"
         )));
     };
-    let axis_local = spin_axis(model, element).ok_or_else(|| {
+    let spin_axis = spin_axis(model, element).ok_or_else(|| {
         SolverError::InvalidModel(format!(
             "tyre `{}`: its spin joint is not revolute",
             model.forces[index].name
         ))
     })?;
     let wheel = &data.bodies[element.wheel];
-    let axis = wheel.rotation * axis_local;
-    let centre = wheel.point_position(&element.offset);
-    let tyre = &data.tyres[slot].tyre;
-    let r0 = tyre.params.dimension.unloaded_radius;
-    let plane = match element.contact {
-        ContactMethod::SinglePoint => single_point_plane(data.road.road(), &centre, &axis, r0),
-        ContactMethod::Enveloping => {
-            enveloping_plane(data.road.road(), &centre, &axis, &tyre.params)
-        }
+    let kinematics = WheelKinematics {
+        position: wheel.position,
+        rotation: wheel.rotation,
+        velocity: wheel.velocity.fixed_rows::<3>(0).into_owned(),
+        angular_velocity: wheel.angular_velocity(),
+        spin_rate: qd[model.joints[element.spin_joint].first_coordinate],
     };
-    let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
-    let Some(frame) = frame.filter(|f| f.penetration > 0.0) else {
-        data.tyres[slot].output = TyreContactOutput::default();
-        if let Some(r) = data.tyres[slot].relaxation.as_mut() {
-            // off the road the contact's deflections are released
-            r.trial = [0.0; 4];
-        }
-        return Ok(());
-    };
-    let spin_rate = qd[model.joints[element.spin_joint].first_coordinate];
     let step_dt = data.step_dt;
     let slot_data = &mut data.tyres[slot];
-    let (out, tangents) = tyre_forces(
+    let setup = TyreSetup {
+        mirror: slot_data.mirror,
+        use_mode: element.use_mode,
+        contact: element.contact,
+        offset: element.offset,
+        spin_axis,
+    };
+    let evaluation = evaluate_tyre(
         &slot_data.tyre,
-        element.use_mode,
-        slot_data.mirror,
+        &setup,
+        data.road.road(),
+        &kinematics,
         slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
-        &frame,
-        wheel.velocity_at(&centre),
-        wheel.velocity_at(&frame.point),
-        wheel.angular_velocity(),
-        &axis,
-        spin_rate,
     );
+    let Some(e) = evaluation else {
+        data.tyres[slot].output = TyreContactOutput::default();
+        return Ok(());
+    };
+    let out = e.output;
     if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]
         .iter()
         .all(|x| x.is_finite())
@@ -199,8 +325,7 @@ pub(crate) fn add_tyre_element(
         });
     }
     data.tyres[slot].output = out;
-    let force = frame.x * out.fx + frame.y * out.fy + frame.normal * out.fz;
-    let moment = frame.x * out.mx + frame.y * out.my + frame.normal * out.mz;
+    let (force, moment, tangents) = (e.force, e.moment, e.tangents);
     // Q, and the contact point's Jacobian projected on the contact axes, over the wheel's path.
     let work = &mut data.tyre_work;
     work.coordinates.clear();
@@ -212,12 +337,12 @@ pub(crate) fn add_tyre_element(
         for (k, c) in joint.coordinates().enumerate() {
             let s = columns.fixed_view::<3, 1>(0, k);
             let w = columns.fixed_view::<3, 1>(3, k).into_owned();
-            let v = s + w.cross(&frame.point);
+            let v = s + w.cross(&e.point);
             data.forces[c] += v.dot(&force) + w.dot(&moment);
             work.coordinates.push(c);
-            work.normal[c] = v.dot(&frame.normal);
-            work.longitudinal[c] = v.dot(&frame.x);
-            work.lateral[c] = v.dot(&frame.y);
+            work.normal[c] = v.dot(&e.normal);
+            work.longitudinal[c] = v.dot(&e.x);
+            work.lateral[c] = v.dot(&e.y);
         }
         current = joint.parent;
     }
@@ -235,7 +360,7 @@ pub(crate) fn add_tyre_element(
 
 /// Tangent coefficients of the element (see the module comment).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct TyreTangents {
+pub struct TyreTangents {
     pub kz: f64,
     pub cz: f64,
     pub cx: f64,

@@ -6,12 +6,19 @@
 use std::collections::BTreeMap;
 
 use nalgebra::Matrix3;
-use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap};
+use vdyn_runtime::model::{
+    BodyPoint, ContactMethod, ForceKind, JointKind, Law, Model, SignalMap, TyreElement,
+};
+use vdyn_runtime::road::config::RoadConfig;
+use vdyn_runtime::tyre::TyreParams;
+use vdyn_runtime::tyre_force::file_side;
 
 use super::algebra::{M3, M6, V3, V6};
 use super::parameters::{identifier, FieldId, Parameters};
-use super::plan::{Kernel, KernelKind, Load, Op, Store, ValueId};
-use super::tracer::{trace, Sym, TableCall};
+use super::plan::{
+    Kernel, KernelKind, Load, Op, PlanRoad, PlanTyre, Store, TyreFile, ValueId, TYRE_ARGUMENTS,
+};
+use super::tracer::{trace, Sym, TableCall, TyreCall};
 use super::CodegenError;
 
 /// The kinematic map of one joint (runtime `joint::JointMap`), traced.
@@ -371,7 +378,7 @@ pub fn evaluate_kernel(
     cyclic: &[usize],
     parameters: &mut Parameters,
 ) -> Result<Kernel, CodegenError> {
-    check_supported(model)?;
+    let tyre_of_force = register_tyres(model, parameters)?;
     let mp = register_parameters(model, parameters);
     let p = &*parameters;
     let nq = model.nq();
@@ -437,6 +444,9 @@ pub fn evaluate_kernel(
                 &qd,
                 &mut acc,
             );
+            if let (ForceKind::Tyre(t), Some(tyre)) = (&force.kind, tyre_of_force[index]) {
+                add_tyre_element(model, t, tyre, &bodies, &joints, &qd, &mut acc);
+            }
         }
         let mut stores = Vec::new();
         for r in 0..nq {
@@ -469,16 +479,91 @@ pub fn evaluate_kernel(
     ))
 }
 
-fn check_supported(model: &Model) -> Result<(), CodegenError> {
-    for force in &model.forces {
-        if matches!(force.kind, ForceKind::Tyre(_)) {
-            return Err(CodegenError::Unsupported(format!(
-                "force element `{}`: tyres are not emitted yet",
-                force.name
-            )));
+/// Registers the tyre elements (their `.tir` text embedded, parsed here once to decide the
+/// mirror image as `Data::new` does) and the road; returns the tyre index per force element.
+/// Refuses what is not lowered: slip relaxation, enveloping contact, roads other than flat.
+fn register_tyres(
+    model: &Model,
+    parameters: &mut Parameters,
+) -> Result<Vec<Option<usize>>, CodegenError> {
+    let mut of_force = vec![None; model.forces.len()];
+    for (index, force) in model.forces.iter().enumerate() {
+        let ForceKind::Tyre(t) = &force.kind else {
+            continue;
+        };
+        let unsupported = |what: &str| {
+            CodegenError::Unsupported(format!("tyre `{}`: {what} is not emitted yet", force.name))
+        };
+        if t.relaxation {
+            return Err(unsupported("slip relaxation (`relaxation: true`)"));
+        }
+        if t.contact != ContactMethod::SinglePoint {
+            return Err(unsupported("enveloping contact"));
+        }
+        let spin_axis = match &model.joints[t.spin_joint].kind {
+            JointKind::Revolute { axis, .. } => *axis,
+            _ => return Err(unsupported("a spin joint that is not revolute")),
+        };
+        let bytes = std::fs::read(&t.tir).map_err(|e| {
+            CodegenError::Tyre(format!(
+                "tyre `{}`: cannot read {}: {e}",
+                force.name,
+                t.tir.display()
+            ))
+        })?;
+        // as `TirDocument::read`: Latin-1 bytes of comments are replaced
+        let text = String::from_utf8_lossy(&bytes).into_owned();
+        let name = t
+            .tir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let params = TyreParams::from_str(&text, std::path::Path::new(&name))
+            .map_err(|e| CodegenError::Tyre(format!("tyre `{}`: {e}", force.name)))?;
+        let file = match parameters.tyre_files.iter().position(|f| f.text == text) {
+            Some(i) => i,
+            None => {
+                parameters.tyre_files.push(TyreFile { name, text });
+                parameters.tyre_files.len() - 1
+            }
+        };
+        of_force[index] = Some(parameters.tyres.len());
+        parameters.tyres.push(PlanTyre {
+            name: identifier(&force.name),
+            doc: format!("Magic Formula of tyre `{}`.", force.name),
+            file,
+            mirror: file_side(&params) != t.side,
+            use_mode: t.use_mode.code(),
+            offset: [t.offset.x, t.offset.y, t.offset.z],
+            spin_axis: [spin_axis.x, spin_axis.y, spin_axis.z],
+        });
+    }
+    if !parameters.tyres.is_empty() {
+        match &model.road {
+            RoadConfig::Flat {
+                height0,
+                slope,
+                bank,
+                mu,
+                regions,
+                triangle_size,
+            } if regions.is_empty() => {
+                parameters.road = Some(PlanRoad {
+                    height0: *height0,
+                    slope: *slope,
+                    bank: *bank,
+                    mu: *mu,
+                    triangle_size: *triangle_size,
+                });
+            }
+            _ => {
+                return Err(CodegenError::Unsupported(
+                    "road: only a flat road without friction regions is emitted yet".to_string(),
+                ))
+            }
         }
     }
-    Ok(())
+    Ok(of_force)
 }
 
 /// Joint `b` columns and the forward-pass results per joint.
@@ -960,6 +1045,81 @@ fn add_force_element(
     }
 }
 
+/// Runtime `tyre_force::add_tyre_element`: the wheel's kinematics into the runtime call,
+/// then `Q += J·F + W·M` and `K`, `C` over the contact point's Jacobian, same formulas.
+fn add_tyre_element(
+    model: &Model,
+    element: &TyreElement,
+    tyre: usize,
+    bodies: &[BodyState],
+    joints: &[JointState],
+    qd: &[Sym],
+    acc: &mut Accumulated,
+) {
+    let wheel = &bodies[element.wheel];
+    let rotation = wheel.rotation.0;
+    let (position, s, omega) = (
+        wheel.position.0,
+        wheel.velocity.top().0,
+        wheel.angular_velocity().0,
+    );
+    let spin_rate = qd[model.joints[element.spin_joint].first_coordinate];
+    let mut arguments = [Sym::zero(); TYRE_ARGUMENTS];
+    for r in 0..3 {
+        for c in 0..3 {
+            arguments[3 * r + c] = rotation[r][c];
+        }
+        arguments[9 + r] = position[r];
+        arguments[12 + r] = s[r];
+        arguments[15 + r] = omega[r];
+    }
+    arguments[18] = spin_rate;
+    let call = TyreCall::new(tyre, arguments);
+    let v3 = |first: u8| {
+        V3([
+            call.output(first),
+            call.output(first + 1),
+            call.output(first + 2),
+        ])
+    };
+    let (force, moment, point) = (v3(0), v3(3), v3(6));
+    let (normal, x, y) = (v3(9), v3(12), v3(15));
+    let (kz, cz, cx, cy) = (
+        call.output(18),
+        call.output(19),
+        call.output(20),
+        call.output(21),
+    );
+    // (coordinate, n·J, x·J, y·J) over the wheel's path, in the runtime's order
+    let mut path = Vec::new();
+    let mut current = Some(element.wheel);
+    while let Some(b) = current {
+        let j = model.parent_joint[b];
+        let joint = &model.joints[j];
+        for (k, c) in joint.coordinates().enumerate() {
+            let col = joints[j].b[k];
+            let w = col.bottom();
+            let v = col.top().add(&w.cross(&point));
+            acc.forces[c] = acc.forces[c] + (v.dot(&force) + w.dot(&moment));
+            path.push((c, v.dot(&normal), v.dot(&x), v.dot(&y)));
+        }
+        current = joint.parent;
+    }
+    for &(i, ni, xi, yi) in &path {
+        for &(j, nj, xj, yj) in &path {
+            let nn = ni * nj;
+            let k = kz * nn;
+            if !k.is_zero() {
+                Accumulated::add(&mut acc.stiffness, i, j, k);
+            }
+            let c = cz * nn + cx * xi * xj + cy * yi * yj;
+            if !c.is_zero() {
+                Accumulated::add(&mut acc.damping, i, j, c);
+            }
+        }
+    }
+}
+
 /// Drops instructions no store needs and renumbers the rest (dead code of the traced
 /// equations: products with structural zeros already vanished, but partial results may not
 /// reach any output).
@@ -1009,6 +1169,14 @@ pub(super) fn compact(
                 output,
                 part,
             },
+            Op::TyreCall { tyre, arguments } => Op::TyreCall {
+                tyre,
+                arguments: arguments.map(r),
+            },
+            Op::TyreOutput { call, output } => Op::TyreOutput {
+                call: r(call),
+                output,
+            },
             other => other,
         });
     }
@@ -1032,6 +1200,7 @@ pub fn operands(op: &Op) -> Vec<ValueId> {
         Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => vec![a],
         Op::SelectPositive(c, a, b) => vec![c, a, b],
         Op::TableCall { arguments, .. } => arguments.to_vec(),
-        Op::TableOutput { call, .. } => vec![call],
+        Op::TableOutput { call, .. } | Op::TyreOutput { call, .. } => vec![call],
+        Op::TyreCall { arguments, .. } => arguments.to_vec(),
     }
 }

@@ -21,6 +21,9 @@ pub enum CodegenError {
     /// A model feature the emitter does not lower yet.
     #[error("cannot compile this model yet: {0}")]
     Unsupported(String),
+    /// A tyre property file could not be read or parsed at generation time.
+    #[error("{0}")]
+    Tyre(String),
     /// The printer produced text that does not parse (a bug in vdyn-gen).
     #[error("internal error of the printer: {0}")]
     Print(String),
@@ -65,6 +68,9 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
             .collect(),
         parameters: parameters.fields,
         tables: parameters.tables,
+        tyres: parameters.tyres,
+        tyre_files: parameters.tyre_files,
+        road: parameters.road,
         kernels: vec![evaluate, solve],
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,

@@ -5,7 +5,7 @@
 //! parameter entry that is exactly zero in the model file (a zero offset or product of
 //! inertia is a structural zero; changing it in the struct has no effect: regenerate).
 
-use super::plan::{Load, ParameterField, PlanTable};
+use super::plan::{Load, ParameterField, PlanRoad, PlanTable, PlanTyre, TyreFile};
 use super::tracer::Sym;
 
 #[derive(Debug, Default)]
@@ -13,6 +13,10 @@ pub struct Parameters {
     pub fields: Vec<ParameterField>,
     /// Tables, embedded by their fitted coefficients.
     pub tables: Vec<PlanTable>,
+    /// Tyre elements, their embedded property files and the road.
+    pub tyres: Vec<PlanTyre>,
+    pub tyre_files: Vec<TyreFile>,
+    pub road: Option<PlanRoad>,
 }
 
 /// A registered field.

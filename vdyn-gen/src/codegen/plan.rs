@@ -64,7 +64,23 @@ pub enum Op {
         output: usize,
         part: u8,
     },
+    /// Evaluates tyre element `tyre` of [`Plan::tyres`] by a call into vdyn-runtime
+    /// (`tyre_force::tyre_call`, the generic solver's implementation) at the wheel's
+    /// rotation (row-major), frame origin, `ṡ`, `ω` and spin rate; the results are read by
+    /// [`Op::TyreOutput`].
+    TyreCall {
+        tyre: usize,
+        arguments: [ValueId; TYRE_ARGUMENTS],
+    },
+    /// Result `output` of a [`Op::TyreCall`] (the order of `tyre_force::tyre_call`).
+    TyreOutput {
+        call: ValueId,
+        output: u8,
+    },
 }
+
+/// Arguments of a tyre call (`vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS`).
+pub const TYRE_ARGUMENTS: usize = vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS;
 
 impl Op {
     /// Floating-point operations this instruction costs (loads and constants are free; a
@@ -75,7 +91,9 @@ impl Op {
             | Op::Load(_)
             | Op::SelectPositive(..)
             | Op::TableCall { .. }
-            | Op::TableOutput { .. } => 0,
+            | Op::TableOutput { .. }
+            | Op::TyreCall { .. }
+            | Op::TyreOutput { .. } => 0,
             _ => 1,
         }
     }
@@ -128,6 +146,14 @@ impl Kernel {
             .filter(|op| matches!(op, Op::TableCall { .. }))
             .count()
     }
+
+    /// Tyre evaluations of one call (not in [`Kernel::flops`]).
+    pub fn tyre_calls(&self) -> usize {
+        self.instructions
+            .iter()
+            .filter(|op| matches!(op, Op::TyreCall { .. }))
+            .count()
+    }
 }
 
 /// One array of numbers of the parameter struct (masses, inertias, geometry, force laws):
@@ -153,6 +179,39 @@ pub struct PlanTable {
     pub coefficients: Vec<f64>,
 }
 
+/// A tyre element the kernels call: its Magic Formula parsed at `Default` from the embedded
+/// property file text (start-up, not step), and its fixed set-up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanTyre {
+    /// Field of the parameter struct (`<field>` the Magic Formula, `<field>_setup` the rest).
+    pub name: String,
+    pub doc: String,
+    /// Index in [`Plan::tyre_files`].
+    pub file: usize,
+    pub mirror: bool,
+    /// MFeval's 3-digit use-mode code.
+    pub use_mode: i64,
+    pub offset: [f64; 3],
+    pub spin_axis: [f64; 3],
+}
+
+/// An embedded `.tir` property file: its name (errors only) and text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TyreFile {
+    pub name: String,
+    pub text: String,
+}
+
+/// The road the tyres run on, built at `Default` (flat roads only, DESIGN §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanRoad {
+    pub height0: f64,
+    pub slope: f64,
+    pub bank: f64,
+    pub mu: f64,
+    pub triangle_size: f64,
+}
+
 /// A named index constant (`coordinate::THETA = 0`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IndexConstant {
@@ -172,6 +231,10 @@ pub struct Plan {
     pub inputs: Vec<IndexConstant>,
     pub parameters: Vec<ParameterField>,
     pub tables: Vec<PlanTable>,
+    pub tyres: Vec<PlanTyre>,
+    pub tyre_files: Vec<TyreFile>,
+    /// `Some` when the model has tyres.
+    pub road: Option<PlanRoad>,
     pub kernels: Vec<Kernel>,
     /// Integrator settings of the model file (the defaults of the generated step).
     pub dt: f64,

@@ -59,6 +59,11 @@ fn operand(plan: &Plan, kernel: &Kernel, v: ValueId) -> TokenStream {
                 }
             }
         }
+        Op::TyreOutput { call, output } => {
+            let t = temp(call);
+            let k = Literal::usize_unsuffixed(usize::from(output));
+            quote!(#t[#k])
+        }
         _ => {
             let t = temp(v);
             quote!(#t)
@@ -115,7 +120,20 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
     for (i, op) in kernel.instructions.iter().enumerate() {
         let o = |v: ValueId| operand(plan, kernel, v);
         let expr = match *op {
-            Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } => continue,
+            Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } | Op::TyreOutput { .. } => {
+                continue
+            }
+            Op::TyreCall { tyre, arguments } => {
+                let name = format_ident!("{}", plan.tyres[tyre].name);
+                let setup = format_ident!("{}_setup", plan.tyres[tyre].name);
+                let args = arguments.iter().map(|a| o(*a));
+                let result = temp(i as ValueId);
+                // Off the road the call returns zeros (DESIGN §6).
+                statements.push(quote! {
+                    let #result = tyre_call(&p.#name, &p.#setup, p.road.road(), &[#(#args),*]);
+                });
+                continue;
+            }
             Op::TableCall { table, arguments } => {
                 let t = &plan.tables[table];
                 let name = format_ident!("{}", t.name);
@@ -303,6 +321,90 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
             use vdyn_runtime::table::{Axis, Table, TableValue};
         )
     };
+    let tyre_fields = plan.tyres.iter().map(|t| {
+        let name = format_ident!("{}", t.name);
+        let setup = format_ident!("{}_setup", t.name);
+        let doc = format!(" {}", t.doc);
+        let setup_doc = format!(
+            " Side, use mode, contact method and geometry of `{}`.",
+            t.name
+        );
+        quote! {
+            #[doc = #doc] pub #name: MagicFormula,
+            #[doc = #setup_doc] pub #setup: TyreSetup,
+        }
+    });
+    let tyre_statics = plan.tyre_files.iter().enumerate().map(|(k, f)| {
+        let name = upper_ident(&format!("tyre_file_{k}"));
+        let doc = format!(
+            " The property file `{}`, embedded (parsed at `Default`).",
+            f.name
+        );
+        let text = &f.text;
+        quote!(#[doc = #doc] static #name: &str = #text;)
+    });
+    let tyre_defaults = plan.tyres.iter().map(|t| {
+        let name = format_ident!("{}", t.name);
+        let setup = format_ident!("{}_setup", t.name);
+        let file = upper_ident(&format!("tyre_file_{}", t.file));
+        let file_name = &plan.tyre_files[t.file].name;
+        let mirror = t.mirror;
+        let code = Literal::i64_unsuffixed(t.use_mode);
+        let [ox, oy, oz] = t.offset.map(float);
+        let [ax, ay, az] = t.spin_axis.map(float);
+        quote! {
+            #name: embedded_tyre(#file, #file_name),
+            #setup: TyreSetup {
+                mirror: #mirror,
+                use_mode: UseMode::from_code(#code).expect("vdyn-gen embeds a valid use mode"),
+                contact: ContactMethod::SinglePoint,
+                offset: Vector3::new(#ox, #oy, #oz),
+                spin_axis: Vector3::new(#ax, #ay, #az),
+            },
+        }
+    });
+    let (road_field, road_default, tyre_helper, tyre_use) = match &plan.road {
+        None => (quote!(), quote!(), quote!(), quote!()),
+        Some(r) => {
+            let (h, s, b, mu, ts) = (
+                float(r.height0),
+                float(r.slope),
+                float(r.bank),
+                float(r.mu),
+                float(r.triangle_size),
+            );
+            (
+                quote!(#[doc = " The road the tyres run on (flat)."] pub road: RoadSurface,),
+                quote! {
+                    road: RoadSurface(std::sync::Arc::from(
+                        build(&RoadConfig::Flat {
+                            height0: #h, slope: #s, bank: #b, mu: #mu,
+                            regions: Vec::new(), triangle_size: #ts,
+                        })
+                        .expect("vdyn-gen embeds a valid flat road"),
+                    )),
+                },
+                quote! {
+                    /// A Magic Formula from embedded `.tir` text: parsed once at `Default`
+                    /// (start-up; the step reads no file and parses nothing). vdyn-gen parsed
+                    /// the same text when it generated this module.
+                    fn embedded_tyre(text: &str, name: &str) -> MagicFormula {
+                        let params = TyreParams::from_str(text, std::path::Path::new(name))
+                            .expect("vdyn-gen embeds a property file it has parsed");
+                        MagicFormula::new(params)
+                    }
+                },
+                quote! {
+                    use vdyn_runtime::data::RoadSurface;
+                    use vdyn_runtime::model::ContactMethod;
+                    use vdyn_runtime::nalgebra::Vector3;
+                    use vdyn_runtime::road::{build, RoadConfig};
+                    use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
+                    use vdyn_runtime::tyre_force::{tyre_call, TyreSetup};
+                },
+            )
+        }
+    };
     let defaults = plan.parameters.iter().map(|f| {
         let name = format_ident!("{}", f.name);
         let v = field_value(&f.shape, &f.values);
@@ -359,6 +461,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         use vdyn_runtime::dynamics::{check_matrix_buffers, Dynamics};
         use vdyn_runtime::{InputSample, SolverError, StepReport};
         #table_use
+        #tyre_use
 
         /// Number of generalised coordinates.
         pub const NQ: usize = #nq;
@@ -378,16 +481,18 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
 
         /// The model's numbers; `Default` is the model file.
         #[derive(Debug, Clone)]
-        pub struct Parameters { #(#fields)* #(#table_fields)* }
+        pub struct Parameters { #(#fields)* #(#table_fields)* #(#tyre_fields)* #road_field }
 
         impl Default for Parameters {
             fn default() -> Self {
-                Parameters { #(#defaults)* #(#table_defaults)* }
+                Parameters { #(#defaults)* #(#table_defaults)* #(#tyre_defaults)* #road_default }
             }
         }
 
         #table_helper
         #(#table_statics)*
+        #tyre_helper
+        #(#tyre_statics)*
 
         /// `M`, `Q`, `K`, `C` of one evaluation. Entries outside the structural pattern are
         /// never written: they stay as `Default` made them, zero.

@@ -10,7 +10,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::plan::{Load, Op, ValueId};
+use super::plan::{Load, Op, ValueId, TYRE_ARGUMENTS};
 
 /// A scalar of the kernel being traced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -26,6 +26,8 @@ enum Key {
     Select(ValueId, ValueId, ValueId),
     TableCall(usize, [ValueId; 2]),
     TableOutput(ValueId, usize, u8),
+    TyreCall(usize, [ValueId; TYRE_ARGUMENTS]),
+    TyreOutput(ValueId, u8),
 }
 
 fn key(op: &Op) -> Key {
@@ -44,6 +46,8 @@ fn key(op: &Op) -> Key {
         Op::SelectPositive(c, a, b) => Key::Select(c, a, b),
         Op::TableCall { table, arguments } => Key::TableCall(table, arguments),
         Op::TableOutput { call, output, part } => Key::TableOutput(call, output, part),
+        Op::TyreCall { tyre, arguments } => Key::TyreCall(tyre, arguments),
+        Op::TyreOutput { call, output } => Key::TyreOutput(call, output),
     }
 }
 
@@ -163,6 +167,27 @@ impl Sym {
             None if a == b => a,
             None => emit(Op::SelectPositive(self.0, a.0, b.0)),
         }
+    }
+}
+
+/// The result of a tyre call (`vdyn_runtime::tyre_force::tyre_call`).
+#[derive(Debug, Clone, Copy)]
+pub struct TyreCall(Sym);
+
+impl TyreCall {
+    pub fn new(tyre: usize, arguments: [Sym; TYRE_ARGUMENTS]) -> TyreCall {
+        TyreCall(emit(Op::TyreCall {
+            tyre,
+            arguments: arguments.map(|a| a.0),
+        }))
+    }
+
+    /// Result `output` (`tyre_call`'s order).
+    pub fn output(&self, output: u8) -> Sym {
+        emit(Op::TyreOutput {
+            call: self.0 .0,
+            output,
+        })
     }
 }
 
