@@ -18,6 +18,8 @@ pub mod quarter_car;
 pub mod spring_pendulum;
 #[rustfmt::skip]
 pub mod steered_knuckle;
+#[rustfmt::skip]
+pub mod truck;
 pub use registry::{simulation, source};
 /// Generated models by module name.
 #[rustfmt::skip]
@@ -35,6 +37,7 @@ mod registry {
             "quarter_car" => Some(include_str!("quarter_car.rs")),
             "spring_pendulum" => Some(include_str!("spring_pendulum.rs")),
             "steered_knuckle" => Some(include_str!("steered_knuckle.rs")),
+            "truck" => Some(include_str!("truck.rs")),
             _ => None,
         }
     }
@@ -266,6 +269,33 @@ mod registry {
             }
             "steered_knuckle" => {
                 use super::steered_knuckle as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "truck" => {
+                use super::truck as g;
                 let (Ok(q), Ok(qd), Ok(inputs)) = (
                     q.try_into(),
                     qd.try_into(),

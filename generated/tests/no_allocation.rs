@@ -109,3 +109,29 @@ fn steered_knuckle_step_with_tables_does_not_allocate() {
     }
     assert_eq!(allocations(), before, "a generated step allocated");
 }
+
+#[test]
+fn truck_step_with_tyres_does_not_allocate() {
+    use vdyn_generated::truck as g;
+    use vdyn_generated::truck::coordinate as c;
+    let inputs = [vdyn_runtime::InputSample::default(); g::NI];
+    let mut qd = [0.0; g::NQ];
+    qd[c::X] = 22.22;
+    for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
+        qd[k] = 22.22 / 0.335;
+    }
+    let mut sim = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        [0.0; g::NQ],
+        qd,
+        &inputs,
+    )
+    .expect("initial");
+    let before = allocations();
+    for _ in 0..200 {
+        sim.step(&inputs).expect("step");
+    }
+    assert_eq!(allocations(), before, "a generated step allocated");
+}

@@ -172,3 +172,55 @@ fn generic_and_generated_run_behind_the_model_trait() {
         assert!((matrices[0][i] - matrices[1][i]).abs() < 1e-9);
     }
 }
+
+/// The truck on its six tyres: 2 s straight at 80 km/h from the design pose (wheels rolling
+/// at v / 0.335 m), no inputs; it settles on its suspension while the tyres' slips relax.
+#[test]
+fn truck_with_tyres_trajectory() {
+    use vdyn_generated::truck as g;
+    use vdyn_generated::truck::coordinate as c;
+    let model = load("truck");
+    let mut data = Data::new(&model).expect("a valid model");
+    let q0 = [0.0; g::NQ];
+    let mut qd0 = [0.0; g::NQ];
+    qd0[c::X] = 22.22;
+    for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
+        qd0[k] = 22.22 / 0.335;
+    }
+    let inputs = [InputSample::default(); g::NI];
+    let mut generic = State::initial(&model, &mut data, 0.0, &q0, &qd0, &inputs).expect("initial");
+    let mut generated = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        q0,
+        qd0,
+        &inputs,
+    )
+    .expect("initial");
+    let steps = (2.0 / model.integrator.dt).round() as usize;
+    let mut worst = 0.0_f64;
+    for _ in 0..steps {
+        let a = step(&model, &mut data, &mut generic, &inputs).expect("generic step");
+        let b = generated.step(&inputs).expect("generated step");
+        assert_eq!(a.converged, b.converged);
+        for k in 0..g::NQ {
+            let scale = 1.0 + generic.q[k].abs().max(generic.qd[k].abs());
+            let e = (generated.state.q[k] - generic.q[k])
+                .abs()
+                .max((generated.state.qd[k] - generic.qd[k]).abs())
+                / scale;
+            worst = worst.max(e);
+        }
+    }
+    assert!(
+        data.tyres.iter().all(|t| t.output.in_contact),
+        "all tyres on the road"
+    );
+    eprintln!(
+        "truck with tyres: {steps} steps, x = {:.3} m, z = {:.4} m, max error {worst:.2e}",
+        generic.q[c::X],
+        generic.q[c::Z]
+    );
+    assert!(worst <= 1e-9, "trajectory error {worst:e}");
+}
