@@ -165,9 +165,16 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
         step,
         step as f64 / ASSUMED_FLOPS_PER_SECOND * 1e6,
         ASSUMED_FLOPS_PER_SECOND / 1e9,
-        match plan.kernels.iter().map(|k| k.table_calls()).sum::<usize>() {
-            0 => String::new(),
-            n => format!(" (plus {n} table evaluation(s) per evaluate)"),
+        {
+            let tables: usize = plan.kernels.iter().map(|k| k.table_calls()).sum();
+            let tyres: usize = plan.kernels.iter().map(|k| k.tyre_calls()).sum();
+            match (tables, tyres) {
+                (0, 0) => String::new(),
+                (n, 0) => format!(" (plus {n} table evaluation(s) per evaluate)"),
+                (n, t) => {
+                    format!(" (plus {n} table evaluation(s) and {t} tyre call(s) per evaluate)")
+                }
+            }
         }
     );
     out
