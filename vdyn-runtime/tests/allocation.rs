@@ -3,29 +3,13 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use common::{floating_tree, table_2d, v3};
 use vdyn_runtime::model::{JointKind, MacroJoint, SignalMap, MACRO_TABLE_OUTPUTS};
 use vdyn_runtime::{evaluate, step, Data, InputSample, State};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations;
 
 #[test]
 fn evaluate_and_step_do_not_allocate() {
@@ -99,12 +83,12 @@ fn evaluate_and_step_do_not_allocate() {
         InputSample::constant(100.0),
     ];
     let mut state = State::initial(&model, &mut data, 0.0, &q, &qd, &inputs).unwrap();
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).unwrap();
     for _ in 0..10 {
         step(&model, &mut data, &mut state, &inputs).unwrap();
     }
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     assert_eq!(
         after - before,
         0,

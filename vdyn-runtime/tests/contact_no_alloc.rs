@@ -4,9 +4,7 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::{v3, Builder};
 use vdyn_runtime::model::{ContactMethod, ForceKind, TyreElement, TyreSide};
@@ -14,22 +12,9 @@ use vdyn_runtime::road::RoadConfig;
 use vdyn_runtime::tyre::UseMode;
 use vdyn_runtime::{step, Data, State};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations;
 
 #[test]
 fn step_with_tyres_does_not_allocate() {
@@ -96,11 +81,11 @@ fn step_with_tyres_does_not_allocate() {
     let q = [0.9, rl, 0.0];
     let qd = [8.0, 0.0, 8.0 * 1.02 / rl];
     let mut state = State::initial(&model, &mut data, 0.0, &q, &qd, &[]).unwrap();
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     for _ in 0..50 {
         step(&model, &mut data, &mut state, &[]).unwrap();
     }
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     assert!(data
         .tyres
         .iter()

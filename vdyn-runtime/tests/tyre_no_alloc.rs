@@ -1,26 +1,12 @@
 //! The evaluation runs inside the real-time step: it must not allocate. A counting global
 //! allocator checks `steady_state`, `slip_tangent` and `vertical_force` in every use mode.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations;
 
 #[test]
 fn evaluation_does_not_allocate() {
@@ -45,7 +31,7 @@ fn evaluation_does_not_allocate() {
         .map(|&c| UseMode::from_code(c).unwrap())
         .collect();
     let mut sum = 0.0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for tyre in &tyres {
         for &mode in &modes {
             for k in 0..20 {
@@ -62,7 +48,7 @@ fn evaluation_does_not_allocate() {
             }
         }
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(sum.is_finite());
     assert_eq!(after - before, 0, "the tyre evaluation allocated");
 }
