@@ -131,7 +131,12 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     };
 
     sample_inputs(t0, &mut samples);
-    let generated = generated_module(&model);
+    // The freshness check regenerates the module in memory (about 0.7 s for the truck): only
+    // when the generated solver may be used.
+    let generated = match args.solver {
+        Some(Solver::Generic) => Err("--solver generic".to_string()),
+        _ => generated_module(&model),
+    };
     let use_generated = match (args.solver, &generated) {
         (Some(Solver::Generic), _) => false,
         (Some(Solver::Generated), Err(why)) => {
