@@ -1,0 +1,142 @@
+/* Regular-grid spline tables of 1 or 2 variables with analytic first and second partial
+ * derivatives: the C twin of vdyn-runtime/src/table.rs (`Table::eval`), evaluated from the
+ * per-cell power-basis coefficients of `Table::coefficients()` (natural cubic spline in 1-D,
+ * bicubic tensor-product spline in 2-D). Same clamping rule: a point beyond an end of an axis
+ * by more than 1e-9 of a step is clamped to the end, its value taken there and the
+ * derivatives with respect to that variable set to zero. Same operation order as the Rust
+ * code, so results agree to round-off (usually bit for bit). */
+
+#include "vdyn_runtime.h"
+
+#include <math.h>
+
+/* A point beyond an end of an axis by less than this fraction of a step is not clamped
+ * (table.rs CLAMP_TOLERANCE). */
+#define VDYN_TABLE_CLAMP_TOLERANCE 1e-9
+
+/* Where a coordinate falls on an axis: the cell, the local coordinate in it, whether clamped. */
+typedef struct {
+    long cell;
+    double u;
+    int clamped;
+} vdyn_table_location;
+
+static vdyn_table_location vdyn_table_locate(double start, double step, int len, double x)
+{
+    vdyn_table_location at;
+    long last_cell = (long)len - 2;
+    double s = (x - start) / step;
+    if (s < -VDYN_TABLE_CLAMP_TOLERANCE) {
+        at.cell = 0;
+        at.u = 0.0;
+        at.clamped = 1;
+    } else if (s > (double)(len - 1) + VDYN_TABLE_CLAMP_TOLERANCE) {
+        at.cell = last_cell;
+        at.u = 1.0;
+        at.clamped = 1;
+    } else {
+        /* A NaN `s` gives cell 0 (fmax drops the NaN) and a NaN `u`, so NaN values follow. */
+        double f = fmax(floor(s), 0.0);
+        at.cell = f < (double)last_cell ? (long)f : last_cell;
+        at.u = s - (double)at.cell;
+        at.clamped = 0;
+    }
+    return at;
+}
+
+/* [u^p], [d/du u^p], [d²/du² u^p] for p = 0..3 */
+static void vdyn_table_powers(double u, double p[4], double dp[4], double ddp[4])
+{
+    p[0] = 1.0;
+    p[1] = u;
+    p[2] = u * u;
+    p[3] = u * u * u;
+    dp[0] = 0.0;
+    dp[1] = 1.0;
+    dp[2] = 2.0 * u;
+    dp[3] = 3.0 * u * u;
+    ddp[0] = 0.0;
+    ddp[1] = 0.0;
+    ddp[2] = 2.0;
+    ddp[3] = 6.0 * u;
+}
+
+static double vdyn_dot4(const double w[4], const double *c)
+{
+    return w[0] * c[0] + w[1] * c[1] + w[2] * c[2] + w[3] * c[3];
+}
+
+static void vdyn_table_nan(vdyn_table_value *o)
+{
+    o->value = NAN;
+    o->d[0] = o->d[1] = NAN;
+    o->dd[0][0] = o->dd[0][1] = o->dd[1][0] = o->dd[1][1] = NAN;
+}
+
+int vdyn_table_eval(const vdyn_table *t, const double *x, vdyn_table_value *out)
+{
+    int k;
+    double p1[4], dp1[4], ddp1[4];
+    if (t->nvars == 1) {
+        vdyn_table_location at = vdyn_table_locate(t->start[0], t->step[0], t->len[0], x[0]);
+        double scale = at.clamped ? 0.0 : 1.0 / t->step[0];
+        const double *block = t->coefficients + at.cell * (long)t->noutputs * 4;
+        vdyn_table_powers(at.u, p1, dp1, ddp1);
+        for (k = 0; k < t->noutputs; ++k) {
+            const double *c = block + 4 * k;
+            vdyn_table_value *o = out + k;
+            o->value = vdyn_dot4(p1, c);
+            o->d[0] = vdyn_dot4(dp1, c) * scale;
+            o->d[1] = 0.0;
+            o->dd[0][0] = vdyn_dot4(ddp1, c) * scale * scale;
+            o->dd[0][1] = 0.0;
+            o->dd[1][0] = 0.0;
+            o->dd[1][1] = 0.0;
+        }
+        return at.clamped;
+    }
+    if (t->nvars == 2) {
+        double p2[4], dp2[4], ddp2[4];
+        vdyn_table_location at1 = vdyn_table_locate(t->start[0], t->step[0], t->len[0], x[0]);
+        vdyn_table_location at2 = vdyn_table_locate(t->start[1], t->step[1], t->len[1], x[1]);
+        double scale1 = at1.clamped ? 0.0 : 1.0 / t->step[0];
+        double scale2 = at2.clamped ? 0.0 : 1.0 / t->step[1];
+        long cell = at1.cell * ((long)t->len[1] - 1) + at2.cell;
+        const double *block = t->coefficients + cell * (long)t->noutputs * 16;
+        vdyn_table_powers(at1.u, p1, dp1, ddp1);
+        vdyn_table_powers(at2.u, p2, dp2, ddp2);
+        for (k = 0; k < t->noutputs; ++k) {
+            const double *c = block + 16 * k;
+            vdyn_table_value *o = out + k;
+            /* c · [u₂^q], c · [d/du₂ u₂^q], c · [d²/du₂² u₂^q]: 4-vectors over p */
+            double row[3][4];
+            double d12;
+            int p, q;
+            for (p = 0; p < 4; ++p) {
+                row[0][p] = 0.0;
+                row[1][p] = 0.0;
+                row[2][p] = 0.0;
+                for (q = 0; q < 4; ++q) {
+                    double cpq = c[4 * p + q];
+                    row[0][p] += cpq * p2[q];
+                    row[1][p] += cpq * dp2[q];
+                    row[2][p] += cpq * ddp2[q];
+                }
+            }
+            d12 = vdyn_dot4(dp1, row[1]) * scale1 * scale2;
+            o->value = vdyn_dot4(p1, row[0]);
+            o->d[0] = vdyn_dot4(dp1, row[0]) * scale1;
+            o->d[1] = vdyn_dot4(p1, row[1]) * scale2;
+            o->dd[0][0] = vdyn_dot4(ddp1, row[0]) * scale1 * scale1;
+            o->dd[0][1] = d12;
+            o->dd[1][0] = d12;
+            o->dd[1][1] = vdyn_dot4(p1, row[2]) * scale2 * scale2;
+        }
+        return at1.clamped || at2.clamped;
+    }
+    /* not a table of 1 or 2 variables (vdyn-gen never writes one): NaN, not clamped */
+    for (k = 0; k < t->noutputs; ++k) {
+        vdyn_table_nan(out + k);
+    }
+    return 0;
+}
