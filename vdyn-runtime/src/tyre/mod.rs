@@ -26,6 +26,7 @@
 //! combined-slip model), [`MagicFormula::vertical_force`] (analytic dFz/drho for 6.1/5.2).
 
 pub mod aligning;
+pub mod c_fields;
 pub mod inputs;
 pub mod lateral;
 pub mod longitudinal;

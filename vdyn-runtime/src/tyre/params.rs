@@ -32,6 +32,11 @@ macro_rules! parameter_group {
         impl $name {
             /// The property-file keys of this group and their dimensions.
             pub const KEYS: &'static [(&'static str, Dimension)] = &[ $( ($key, Dimension::$dim), )* ];
+            /// `(field name, value)` of every parameter, in declaration order (the members of
+            /// the C runtime's `vdyn_mf`; see `MagicFormula::c_fields`).
+            pub fn fields(&self) -> impl Iterator<Item = (&'static str, f64)> {
+                [ $( (stringify!($field), self.$field), )* ].into_iter()
+            }
             fn slot(&mut self, key: &str) -> Option<&mut f64> {
                 match key {
                     $( $key => Some(&mut self.$field), )*

@@ -1,0 +1,918 @@
+//! The C runtime (`vdyn-runtime/c`) against the Rust runtime, in-process: the C is compiled
+//! into a shared library with the `cc` crate's compiler under
+//! `-std=c99 -Wall -Wextra -Werror -pedantic -O2` and loaded with dlopen
+//! (`support/c_library.rs`), then both are evaluated at the same inputs. Worst errors are
+//! printed (`--nocapture`).
+//!
+//! Tolerances: tables (every table of models/*.yaml and random ones, inside and outside their
+//! range) value, ∂ and ∂² to 1e-13 relative.
+
+#[path = "support/c_library.rs"]
+mod c_library;
+
+use std::ffi::c_int;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use c_library::CLibrary;
+use vdyn_runtime::table::{Axis, Table, TableValue};
+
+/// The C runtime, built once per test process.
+fn runtime() -> &'static CLibrary {
+    static LIBRARY: OnceLock<CLibrary> = OnceLock::new();
+    LIBRARY.get_or_init(|| {
+        CLibrary::build("vdyn_c_runtime", &c_library::runtime_sources(), &[])
+            .unwrap_or_else(|e| panic!("{e}"))
+    })
+}
+
+/// Deterministic pseudo-random numbers (SplitMix64).
+struct Random(u64);
+
+impl Random {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [a, b).
+    fn uniform(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+}
+
+/// Largest |c - r| / max(|r|, floor) seen, with where.
+#[derive(Debug, Default)]
+struct Worst {
+    error: f64,
+    at: String,
+}
+
+impl Worst {
+    fn record(&mut self, c: f64, r: f64, floor: f64, at: impl FnOnce() -> String) {
+        let error = if c == r || (c.is_nan() && r.is_nan()) {
+            0.0
+        } else {
+            (c - r).abs() / r.abs().max(floor)
+        };
+        let error = if error.is_nan() { f64::INFINITY } else { error };
+        if error > self.error {
+            self.error = error;
+            self.at = at();
+        }
+    }
+}
+
+// ---- Tables ------------------------------------------------------------------------------
+
+/// `vdyn_table` of vdyn_runtime.h.
+#[repr(C)]
+struct CTable {
+    nvars: c_int,
+    noutputs: c_int,
+    start: [f64; 2],
+    step: [f64; 2],
+    len: [c_int; 2],
+    coefficients: *const f64,
+}
+
+/// `vdyn_table_value` of vdyn_runtime.h: the same layout as the Rust `TableValue`.
+#[repr(C)]
+#[derive(Clone, Copy, Default)]
+struct CTableValue {
+    value: f64,
+    d: [f64; 2],
+    dd: [[f64; 2]; 2],
+}
+
+type TableEval = unsafe extern "C" fn(*const CTable, *const f64, *mut CTableValue) -> c_int;
+
+fn c_table(table: &Table) -> CTable {
+    let axes = table.axes();
+    let axis = |i: usize| {
+        axes.get(i)
+            .map_or((0.0, 0.0, 0), |a| (a.start, a.step, a.len))
+    };
+    let (a0, a1) = (axis(0), axis(1));
+    CTable {
+        nvars: axes.len() as c_int,
+        noutputs: table.outputs().len() as c_int,
+        start: [a0.0, a1.0],
+        step: [a0.1, a1.1],
+        len: [a0.2 as c_int, a1.2 as c_int],
+        coefficients: table.coefficients().as_ptr(),
+    }
+}
+
+/// Compares C and Rust on `table` at `points`; returns the worst relative error.
+fn compare_table(name: &str, table: &Table, points: &[[f64; 2]], worst: &mut Worst) {
+    let eval: TableEval = unsafe { runtime().symbol("vdyn_table_eval") };
+    let ct = c_table(table);
+    let n = table.outputs().len();
+    let mut rust = vec![TableValue::default(); n];
+    let mut c = vec![CTableValue::default(); n];
+    // magnitude floors per quantity: the largest |.| over the points (relative to the table)
+    for x in points {
+        let x = &x[..table.n_vars()];
+        let rust_clamped = table.eval(x, &mut rust);
+        let c_clamped = unsafe { eval(&ct, x.as_ptr(), c.as_mut_ptr()) };
+        assert_eq!(rust_clamped, c_clamped != 0, "{name} at {x:?}: clamp flag");
+        for k in 0..n {
+            let (r, cv) = (rust[k], c[k]);
+            let pairs = [
+                (cv.value, r.value),
+                (cv.d[0], r.d[0]),
+                (cv.d[1], r.d[1]),
+                (cv.dd[0][0], r.dd[0][0]),
+                (cv.dd[0][1], r.dd[0][1]),
+                (cv.dd[1][0], r.dd[1][0]),
+                (cv.dd[1][1], r.dd[1][1]),
+            ];
+            for (j, (cj, rj)) in pairs.into_iter().enumerate() {
+                worst.record(cj, rj, 1e-300, || {
+                    format!("{name} output {k} quantity {j} at {x:?}: C {cj:e}, Rust {rj:e}")
+                });
+            }
+        }
+    }
+}
+
+/// Points over `table`'s range and 20 % beyond it, plus every grid node and the ends
+/// exactly, and a NaN.
+fn table_points(table: &Table, random: &mut Random, count: usize) -> Vec<[f64; 2]> {
+    let range = |i: usize| {
+        let (a, b) = table.range(i);
+        if a.is_nan() {
+            (0.0, 0.0)
+        } else {
+            (a, b)
+        }
+    };
+    let (r0, r1) = (range(0), range(1));
+    let widen = |(a, b): (f64, f64), t: f64| a + (b - a) * t;
+    let mut points: Vec<[f64; 2]> = (0..count)
+        .map(|_| {
+            [
+                widen(r0, random.uniform(-0.2, 1.2)),
+                widen(r1, random.uniform(-0.2, 1.2)),
+            ]
+        })
+        .collect();
+    let axes = table.axes();
+    let node = |i: usize, k: usize| axes.get(i).map_or(0.0, |a| a.start + a.step * k as f64);
+    for _ in 0..count / 4 {
+        let k0 = random.below(axes[0].len);
+        let k1 = axes.get(1).map_or(0, |a| random.below(a.len));
+        points.push([node(0, k0), node(1, k1)]);
+    }
+    points.push([r0.0, r1.0]);
+    points.push([r0.1, r1.1]);
+    points.push([f64::NAN, r1.0]);
+    points.push([f64::INFINITY, f64::NEG_INFINITY]);
+    points
+}
+
+/// The table files the models name (`table: tables/...` in models/*.yaml).
+fn model_table_files() -> Vec<PathBuf> {
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(&models).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "yaml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        // YAML comments (`# ...`) may say "table:" too
+        let code: String = text
+            .lines()
+            .map(|l| l.split('#').next().unwrap_or(""))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for piece in code.split("table:").skip(1) {
+            let name: String = piece
+                .trim_start()
+                .chars()
+                .take_while(|c| !matches!(c, '}' | ',' | ' ' | '\n'))
+                .collect();
+            let file = models.join(name.trim());
+            if name.ends_with(".csv") && !files.contains(&file) {
+                files.push(file);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// A table file read with its leading 2 (else 1) columns as the variables: macro-joint tables
+/// have 1 or 2 coordinates (plus a rheonomic signal), force laws and signal maps 1.
+fn read_model_table(path: &Path) -> Table {
+    let text = std::fs::read_to_string(path).unwrap();
+    let header = text
+        .lines()
+        .find(|l| !l.trim_start().starts_with('#') && !l.trim().is_empty())
+        .unwrap();
+    let columns: Vec<&str> = header.split(',').map(|c| c.trim()).collect();
+    for vars in [2, 1] {
+        if columns.len() > vars {
+            if let Ok(t) = Table::from_csv(path, &columns[..vars], &columns[vars..]) {
+                return t;
+            }
+        }
+    }
+    panic!("{}: not a table of 1 or 2 variables", path.display());
+}
+
+#[test]
+fn c_tables_of_the_models_equal_rust() {
+    let files = model_table_files();
+    assert!(files.len() >= 15, "found only {} table files", files.len());
+    let mut random = Random(1);
+    let mut worst = Worst::default();
+    let mut two_d = 0;
+    for file in &files {
+        let table = read_model_table(file);
+        two_d += usize::from(table.n_vars() == 2);
+        let points = table_points(&table, &mut random, 2000);
+        compare_table(&file.display().to_string(), &table, &points, &mut worst);
+    }
+    assert!(two_d >= 3, "only {two_d} 2-D tables");
+    println!(
+        "model tables ({}): worst relative error {:e} ({})",
+        files.len(),
+        worst.error,
+        worst.at
+    );
+    assert!(worst.error <= 1e-13, "{worst:?}");
+}
+
+#[test]
+fn c_random_tables_equal_rust() {
+    let mut random = Random(7);
+    let mut worst = Worst::default();
+    for case in 0..60 {
+        let vars = 1 + case % 2;
+        let axes: Vec<Axis> = (0..vars)
+            .map(|i| Axis {
+                name: format!("x{i}"),
+                start: random.uniform(-5.0, 5.0),
+                step: random.uniform(0.01, 2.0),
+                len: 2 + random.below(12),
+            })
+            .collect();
+        let points: usize = axes.iter().map(|a| a.len).product();
+        let outputs = 1 + random.below(6);
+        let values = (0..outputs)
+            .map(|_| {
+                let scale = 10f64.powf(random.uniform(-3.0, 4.0));
+                (0..points)
+                    .map(|_| scale * random.uniform(-1.0, 1.0))
+                    .collect()
+            })
+            .collect();
+        let names = (0..outputs).map(|k| format!("y{k}")).collect();
+        let table = Table::from_grid(axes, names, values).unwrap();
+        let points = table_points(&table, &mut random, 400);
+        compare_table(&format!("random table {case}"), &table, &points, &mut worst);
+    }
+    println!(
+        "random tables: worst relative error {:e} ({})",
+        worst.error, worst.at
+    );
+    assert!(worst.error <= 1e-13, "{worst:?}");
+}
+
+// ---- Magic Formula -----------------------------------------------------------------------
+
+use vdyn_runtime::model::ContactMethod;
+use vdyn_runtime::nalgebra::Vector3;
+use vdyn_runtime::road::{build, RoadConfig};
+use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
+use vdyn_runtime::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS, TYRE_CALL_OUTPUTS};
+
+/// The shared data folder (as tests/tyre_reference.rs): $VDYN_SHARED_DATA, else the first
+/// `shared/data` above the crate. Fails (never skips) when none exists.
+fn shared_data() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut candidates = Vec::new();
+    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
+        candidates.push(PathBuf::from(dir));
+    }
+    for up in [
+        "../../shared/data",
+        "../shared/data",
+        "../../../shared/data",
+    ] {
+        candidates.push(manifest.join(up));
+    }
+    candidates
+        .into_iter()
+        .find(|c| c.join("tires").is_dir())
+        .expect("shared data not found (set VDYN_SHARED_DATA)")
+}
+
+/// The shared reference tyres (stem) and the truck's.
+fn tyre_files() -> Vec<PathBuf> {
+    let tires = shared_data().join("tires");
+    let mut files: Vec<PathBuf> = [
+        "MagicFormula61_Parameters",
+        "MagicFormula52_Parameters",
+        "PacejkaBook_Defaults",
+    ]
+    .iter()
+    .map(|s| tires.join(format!("{s}.tir")))
+    .collect();
+    files.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/tyres/truck_195_75R16C.tir"));
+    files
+}
+
+fn load_tyre(path: &Path) -> MagicFormula {
+    MagicFormula::new(TyreParams::from_file(path).unwrap_or_else(|e| panic!("{e}")))
+}
+
+/// A `vdyn_mf` as the C sees it: `c_fields()` values in declaration order (the layout test
+/// checks that the struct is exactly these doubles, in this order, without padding).
+fn c_mf(tyre: &MagicFormula) -> Vec<f64> {
+    tyre.c_fields().iter().map(|(_, v)| *v).collect()
+}
+
+/// `vdyn_use_mode`
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct CUseMode {
+    limit_checks: c_int,
+    alpha_star: c_int,
+    turn_slip: c_int,
+}
+
+impl From<UseMode> for CUseMode {
+    fn from(m: UseMode) -> Self {
+        CUseMode {
+            limit_checks: m.limit_checks.into(),
+            alpha_star: m.alpha_star.into(),
+            turn_slip: m.turn_slip.into(),
+        }
+    }
+}
+
+/// `vdyn_tyre_input`
+#[repr(C)]
+struct CTyreInput {
+    fz: f64,
+    kappa: f64,
+    alpha: f64,
+    gamma: f64,
+    phit: f64,
+    vx: f64,
+    p: f64,
+    omega_given: c_int,
+    omega: f64,
+}
+
+/// `vdyn_tyre_output`: 24 doubles in `TyreOutput`'s order.
+const OUTPUT_NAMES: [&str; 24] = [
+    "fx",
+    "fy",
+    "mz",
+    "mx",
+    "my",
+    "t",
+    "mzr",
+    "mux",
+    "muy",
+    "kxk",
+    "kya",
+    "sigma_kappa",
+    "sigma_alpha",
+    "cx",
+    "cy",
+    "re",
+    "omega",
+    "rho",
+    "rl",
+    "contact_length_2a",
+    "contact_width_2b",
+    "cz",
+    "dfx_dkappa",
+    "dfy_dalpha",
+];
+
+fn output_values(o: &TyreOutput) -> [f64; 24] {
+    [
+        o.fx,
+        o.fy,
+        o.mz,
+        o.mx,
+        o.my,
+        o.t,
+        o.mzr,
+        o.mux,
+        o.muy,
+        o.kxk,
+        o.kya,
+        o.sigma_kappa,
+        o.sigma_alpha,
+        o.cx,
+        o.cy,
+        o.re,
+        o.omega,
+        o.rho,
+        o.rl,
+        o.contact_length_2a,
+        o.contact_width_2b,
+        o.cz,
+        o.dfx_dkappa,
+        o.dfy_dalpha,
+    ]
+}
+
+/// The magnitude each output is compared relative to (|reference| when larger): FNOMIN for
+/// forces and force-per-slip, FNOMIN·R0 for moments, R0 for lengths, 1 otherwise.
+fn output_scales(tyre: &MagicFormula) -> [f64; 24] {
+    let fz0 = tyre.params.vertical.fnomin;
+    let r0 = tyre.params.dimension.unloaded_radius;
+    let m = fz0 * r0;
+    [
+        fz0, fz0, m, m, m, r0, m, 1.0, 1.0, fz0, fz0, r0, r0, 1.0, 1.0, r0, 1.0, r0, r0, r0, r0,
+        1.0, fz0, fz0,
+    ]
+}
+
+type SteadyState = unsafe extern "C" fn(*const f64, CUseMode, *const CTyreInput, *mut [f64; 24]);
+
+fn c_steady_state(mf: &[f64], mode: UseMode, input: &TyreInput) -> [f64; 24] {
+    let f: SteadyState = unsafe { runtime().symbol("vdyn_mf_steady_state") };
+    let c_input = CTyreInput {
+        fz: input.fz,
+        kappa: input.kappa,
+        alpha: input.alpha,
+        gamma: input.gamma,
+        phit: input.phit,
+        vx: input.vx,
+        p: input.p,
+        omega_given: input.omega.is_some().into(),
+        omega: input.omega.unwrap_or(0.0),
+    };
+    let mut out = [f64::NAN; 24];
+    unsafe { f(mf.as_ptr(), mode.into(), &c_input, &mut out) };
+    out
+}
+
+/// Worst error per output over many evaluations.
+struct OutputErrors {
+    worst: Vec<Worst>,
+}
+
+impl OutputErrors {
+    fn new(n: usize) -> Self {
+        OutputErrors {
+            worst: (0..n).map(|_| Worst::default()).collect(),
+        }
+    }
+    fn record(&mut self, c: &[f64], r: &[f64], scales: &[f64], at: &dyn Fn() -> String) {
+        for k in 0..r.len() {
+            self.worst[k].record(c[k], r[k], scales[k], at);
+        }
+    }
+    fn max(&self) -> f64 {
+        self.worst.iter().map(|w| w.error).fold(0.0, f64::max)
+    }
+    fn report(&self, what: &str, names: &[&str]) {
+        let (k, w) = self
+            .worst
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.error.total_cmp(&b.1.error))
+            .unwrap();
+        println!(
+            "{what}: worst relative error {:e} in {} ({})",
+            w.error, names[k], w.at
+        );
+    }
+}
+
+fn mode_of(code: i64) -> UseMode {
+    UseMode::from_code(code).unwrap()
+}
+
+#[test]
+fn c_steady_state_equals_rust_at_every_reference_row() {
+    let tires = shared_data().join("tires");
+    let mut all = 0.0f64;
+    for stem in [
+        "MagicFormula61_Parameters",
+        "MagicFormula52_Parameters",
+        "PacejkaBook_Defaults",
+    ] {
+        let tyre = load_tyre(&tires.join(format!("{stem}.tir")));
+        let mf = c_mf(&tyre);
+        let scales = output_scales(&tyre);
+        let mut reader =
+            csv::Reader::from_path(tires.join(format!("reference_{stem}_public.csv"))).unwrap();
+        let headers = reader.headers().unwrap().clone();
+        let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+        let columns: Vec<usize> = [
+            "use_mode", "Fz", "kappa", "alpha", "gamma", "phit", "Vx", "P",
+        ]
+        .iter()
+        .map(|n| col(n))
+        .collect();
+        let mut errors = OutputErrors::new(24);
+        let mut rows = 0;
+        for record in reader.records() {
+            let record = record.unwrap();
+            let v = |i: usize| -> f64 { record[columns[i]].parse().unwrap() };
+            let mode = mode_of(v(0) as i64);
+            let input = TyreInput {
+                p: v(7),
+                ..TyreInput::new(v(1), v(2), v(3), v(4), v(5), v(6))
+            };
+            let rust = output_values(&tyre.steady_state(&input, mode));
+            let c = c_steady_state(&mf, mode, &input);
+            errors.record(&c, &rust, &scales, &|| {
+                format!("row {rows}, {input:?}, {mode:?}")
+            });
+            rows += 1;
+        }
+        assert!(rows > 1000, "{stem}: {rows} rows");
+        errors.report(&format!("{stem}: {rows} reference rows"), &OUTPUT_NAMES);
+        all = all.max(errors.max());
+    }
+    assert!(all <= 1e-12, "worst {all:e}");
+}
+
+/// A random operating point: loads from 0 (and negative) to 2.5 FNOMIN, slips beyond the
+/// ranges, speeds through zero, the file's and other pressures, wheel speed given or not.
+fn random_input(random: &mut Random, tyre: &MagicFormula) -> TyreInput {
+    let fz0 = tyre.params.vertical.fnomin;
+    let nompres = tyre.params.operating.nompres;
+    let r0 = tyre.params.dimension.unloaded_radius;
+    let pick = |random: &mut Random, special: &[f64], a: f64, b: f64| {
+        if random.below(8) == 0 {
+            special[random.below(special.len())]
+        } else {
+            random.uniform(a, b)
+        }
+    };
+    let fz = pick(random, &[0.0, -100.0, 1e-3], 0.0, 2.5 * fz0);
+    let kappa = pick(random, &[0.0, -1.0, 2.0, -2.0], -1.2, 1.2);
+    let alpha = pick(random, &[0.0, 1.7, -1.7], -0.6, 0.6);
+    let gamma = pick(random, &[0.0, 0.3, -0.3], -0.15, 0.15);
+    let phit = pick(random, &[0.0], -0.5, 0.5);
+    let vx = pick(random, &[0.0, 0.3, -0.3, 1.0, -1.0], -30.0, 45.0);
+    let p = pick(random, &[0.0, -1.0], 0.7 * nompres, 1.3 * nompres);
+    let omega = match random.below(3) {
+        0 => None,
+        1 => Some((1.0 + kappa) * vx / (0.97 * r0)),
+        _ => Some(random.uniform(-150.0, 150.0)),
+    };
+    TyreInput {
+        fz,
+        kappa,
+        alpha,
+        gamma,
+        phit,
+        vx,
+        p,
+        omega,
+    }
+}
+
+const USE_MODES: [i64; 8] = [111, 112, 121, 122, 211, 212, 221, 222];
+
+#[test]
+fn c_steady_state_equals_rust_at_random_inputs_in_every_use_mode() {
+    let mut random = Random(11);
+    let mut all = 0.0f64;
+    for file in tyre_files() {
+        let mut tyre = load_tyre(&file);
+        let mut errors = OutputErrors::new(24);
+        let scales = output_scales(&tyre);
+        for sample in 0..4000 {
+            // road friction through mu_road on some samples
+            tyre.mu_road = if sample % 5 == 0 {
+                random.uniform(0.2, 1.2)
+            } else {
+                1.0
+            };
+            let mf = c_mf(&tyre);
+            let mode = mode_of(USE_MODES[sample % USE_MODES.len()]);
+            let input = random_input(&mut random, &tyre);
+            let rust = output_values(&tyre.steady_state(&input, mode));
+            let c = c_steady_state(&mf, mode, &input);
+            errors.record(&c, &rust, &scales, &|| {
+                format!("{input:?}, {mode:?}, mu_road {}", tyre.mu_road)
+            });
+        }
+        errors.report(
+            &format!(
+                "{}: 4000 random inputs",
+                file.file_name().unwrap().to_string_lossy()
+            ),
+            &OUTPUT_NAMES,
+        );
+        all = all.max(errors.max());
+    }
+    assert!(all <= 1e-12, "worst {all:e}");
+}
+
+// ---- vdyn_mf layout --------------------------------------------------------------------
+
+/// A C literal for `value` (`{:?}` of a finite f64 is an exact decimal literal).
+fn c_literal(value: f64) -> String {
+    if value.is_nan() {
+        "NAN".into()
+    } else if value.is_infinite() {
+        if value > 0.0 { "INFINITY" } else { "-INFINITY" }.into()
+    } else {
+        format!("{value:?}")
+    }
+}
+
+/// `c_fields()` written as designated initialisers (as vdyn-gen writes them) compile under
+/// -Werror, every member lands at its list position (offsetof) with nothing else in the struct
+/// (sizeof), and the struct's bytes round-trip the values.
+#[test]
+fn c_fields_initialise_vdyn_mf_member_for_member() {
+    for (k, file) in tyre_files().iter().enumerate() {
+        let mut tyre = load_tyre(file);
+        tyre.mu_road = 0.85;
+        let fields = tyre.c_fields();
+        let mut source = String::from(
+            "#include \"vdyn_runtime.h\"\n#include <math.h>\n#include <stddef.h>\n\
+             #include <string.h>\n\nstatic const vdyn_mf tyre = {\n",
+        );
+        for (name, value) in &fields {
+            source += &format!("    .{name} = {},\n", c_literal(*value));
+        }
+        source += "};\n\nint vdyn_test_layout_errors(void);\nint vdyn_test_layout_errors(void)\n{\n    int errors = 0;\n";
+        for (i, (name, _)) in fields.iter().enumerate() {
+            source +=
+                &format!("    errors += offsetof(vdyn_mf, {name}) != {i} * sizeof(double);\n");
+        }
+        source += &format!(
+            "    errors += sizeof(vdyn_mf) != {} * sizeof(double);\n    return errors;\n}}\n\n",
+            fields.len()
+        );
+        source += "void vdyn_test_values(double *out);\nvoid vdyn_test_values(double *out)\n{\n    memcpy(out, &tyre, sizeof tyre);\n}\n";
+        let path = c_library::scratch_dir().join(format!("mf_layout_{k}-{}.c", std::process::id()));
+        std::fs::write(&path, source).unwrap();
+        let library = CLibrary::build(&format!("mf_layout_{k}"), &[path], &[])
+            .unwrap_or_else(|e| panic!("{e}"));
+        let errors: unsafe extern "C" fn() -> c_int =
+            unsafe { library.symbol("vdyn_test_layout_errors") };
+        assert_eq!(unsafe { errors() }, 0, "{}: layout", file.display());
+        let values: unsafe extern "C" fn(*mut f64) = unsafe { library.symbol("vdyn_test_values") };
+        let mut out = vec![f64::NAN; fields.len()];
+        unsafe { values(out.as_mut_ptr()) };
+        for ((name, value), c) in fields.iter().zip(&out) {
+            assert_eq!(value.to_bits(), c.to_bits(), "{}: {name}", file.display());
+        }
+    }
+}
+
+// ---- The tyre force element ------------------------------------------------------------
+
+/// `vdyn_tyre_setup`
+#[repr(C)]
+struct CTyreSetup {
+    mirror: c_int,
+    use_mode: c_int,
+    contact: c_int,
+    offset: [f64; 3],
+    spin_axis: [f64; 3],
+}
+
+/// `vdyn_flat_road`
+#[repr(C)]
+struct CFlatRoad {
+    height0: f64,
+    slope: f64,
+    bank: f64,
+    mu: f64,
+}
+
+type TyreCall = unsafe extern "C" fn(
+    *const f64,
+    *const CTyreSetup,
+    *const CFlatRoad,
+    *const [f64; TYRE_CALL_ARGUMENTS],
+    *mut [f64; TYRE_CALL_OUTPUTS],
+);
+
+const CALL_OUTPUT_NAMES: [&str; TYRE_CALL_OUTPUTS] = [
+    "Fx", "Fy", "Fz", "Mx", "My", "Mz", "Px", "Py", "Pz", "nx", "ny", "nz", "xx", "xy", "xz", "yx",
+    "yy", "yz", "kz", "cz", "cx", "cy",
+];
+
+/// Rotation matrix (row-major) of roll φ, pitch θ, yaw ψ (z-y-x).
+fn rotation(roll: f64, pitch: f64, yaw: f64) -> [f64; 9] {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    let (sy, cy) = yaw.sin_cos();
+    [
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    ]
+}
+
+#[test]
+fn c_tyre_call_equals_rust_at_random_wheel_states() {
+    let call: TyreCall = unsafe { runtime().symbol("vdyn_tyre_call") };
+    let mut random = Random(23);
+    let mut all = 0.0f64;
+    for file in tyre_files() {
+        let tyre = load_tyre(&file);
+        let mf = c_mf(&tyre);
+        let fz0 = tyre.params.vertical.fnomin;
+        let r0 = tyre.params.dimension.unloaded_radius;
+        let mut scales = [1.0; TYRE_CALL_OUTPUTS];
+        scales[..3].fill(fz0);
+        scales[3..6].fill(fz0 * r0);
+        let mut errors = OutputErrors::new(TYRE_CALL_OUTPUTS);
+        let (mut contacts, samples) = (0, 3000);
+        for sample in 0..samples {
+            let (height0, slope, bank) = if sample % 3 == 0 {
+                (0.0, 0.0, 0.0)
+            } else {
+                (
+                    random.uniform(-0.5, 0.5),
+                    random.uniform(-0.15, 0.15),
+                    random.uniform(-0.1, 0.1),
+                )
+            };
+            let mu = random.uniform(0.3, 1.2);
+            let road = build(&RoadConfig::Flat {
+                height0,
+                slope,
+                bank,
+                mu,
+                regions: Vec::new(),
+                triangle_size: 0.1,
+            })
+            .unwrap();
+            let c_road = CFlatRoad {
+                height0,
+                slope,
+                bank,
+                mu,
+            };
+            let code = USE_MODES[random.below(USE_MODES.len())];
+            let offset = if sample % 2 == 0 {
+                Vector3::zeros()
+            } else {
+                Vector3::new(
+                    0.0,
+                    random.uniform(-0.15, 0.15),
+                    random.uniform(-0.01, 0.01),
+                )
+            };
+            let spin_axis = if sample % 4 == 0 {
+                Vector3::new(
+                    random.uniform(-0.05, 0.05),
+                    1.0,
+                    random.uniform(-0.05, 0.05),
+                )
+                .normalize()
+            } else {
+                Vector3::y()
+            };
+            let setup = TyreSetup {
+                mirror: random.below(2) == 1,
+                use_mode: mode_of(code),
+                contact: ContactMethod::SinglePoint,
+                offset,
+                spin_axis,
+            };
+            let c_setup = CTyreSetup {
+                mirror: setup.mirror.into(),
+                use_mode: code as c_int,
+                contact: 0,
+                offset: offset.into(),
+                spin_axis: spin_axis.into(),
+            };
+            // wheel state: centre near the road with penetrations from -2 cm to 8 cm
+            let r = rotation(
+                random.uniform(-0.12, 0.12),
+                random.uniform(-3.2, 3.2),
+                random.uniform(-3.2, 3.2),
+            );
+            let (x, y) = (random.uniform(-50.0, 50.0), random.uniform(-20.0, 20.0));
+            let ground = height0 + x * slope.tan() + y * bank.tan();
+            let z = ground + r0 - random.uniform(-0.02, 0.08);
+            let speed = if random.below(6) == 0 {
+                random.uniform(-0.5, 0.5)
+            } else {
+                random.uniform(-35.0, 35.0)
+            };
+            let spin =
+                speed / (0.97 * r0) * (1.0 + random.uniform(-0.3, 0.3)) + random.uniform(-1.0, 1.0);
+            let mut wheel = [0.0; TYRE_CALL_ARGUMENTS];
+            wheel[..9].copy_from_slice(&r);
+            wheel[9..12].copy_from_slice(&[x, y, z]);
+            // ṡ = v_O - ω × O for a centre velocity of about `speed` along x
+            let omega = [
+                random.uniform(-0.5, 0.5),
+                random.uniform(-0.5, 0.5) + spin * r[4],
+                random.uniform(-0.8, 0.8),
+            ];
+            let v = [speed, random.uniform(-2.0, 2.0), random.uniform(-0.5, 0.5)];
+            let o = [x, y, z];
+            let w_cross_o = [
+                omega[1] * o[2] - omega[2] * o[1],
+                omega[2] * o[0] - omega[0] * o[2],
+                omega[0] * o[1] - omega[1] * o[0],
+            ];
+            for i in 0..3 {
+                wheel[12 + i] = v[i] - w_cross_o[i];
+                wheel[15 + i] = omega[i];
+            }
+            wheel[18] = spin;
+            let rust = tyre_call(&tyre, &setup, road.as_ref(), &wheel);
+            let mut c = [f64::NAN; TYRE_CALL_OUTPUTS];
+            unsafe { call(mf.as_ptr(), &c_setup, &c_road, &wheel, &mut c) };
+            contacts += usize::from(rust[2] != 0.0);
+            if rust.iter().all(|v| *v == 0.0) {
+                assert!(c.iter().all(|v| *v == 0.0), "no contact in Rust, C {c:?}");
+            }
+            errors.record(&c, &rust, &scales, &|| {
+                format!("sample {sample}: wheel {wheel:?}")
+            });
+        }
+        assert!(
+            contacts > samples / 2 && contacts < samples,
+            "{contacts} of {samples} in contact"
+        );
+        errors.report(
+            &format!(
+                "{}: tyre_call at {samples} wheel states ({contacts} in contact)",
+                file.file_name().unwrap().to_string_lossy()
+            ),
+            &CALL_OUTPUT_NAMES,
+        );
+        all = all.max(errors.max());
+    }
+    assert!(all <= 1e-12, "worst {all:e}");
+}
+
+// ---- Build hygiene -----------------------------------------------------------------------
+
+/// Each file of the C runtime compiles alone with exactly
+/// `-std=c99 -Wall -Wextra -Werror -pedantic -O2`; the objects define no writable data (no
+/// globals or static variables: `nm` types B, C, D, G, S, V) and call no allocator.
+#[test]
+fn c_runtime_compiles_clean_without_globals_or_allocation() {
+    let dir = c_library::scratch_dir().join(format!("objects-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sources = c_library::runtime_sources();
+    assert!(sources.len() >= 10, "{sources:?}");
+    for source in &sources {
+        let object = dir.join(source.file_stem().unwrap()).with_extension("o");
+        let mut command = c_library::compiler_command();
+        command
+            .args(c_library::STRICT_FLAGS)
+            .arg("-c")
+            .arg(source)
+            .arg("-o")
+            .arg(&object);
+        c_library::run(command).unwrap_or_else(|e| panic!("{e}"));
+        let output = std::process::Command::new("nm")
+            .arg(&object)
+            .output()
+            .expect("nm (binutils)");
+        assert!(output.status.success());
+        for line in String::from_utf8_lossy(&output.stdout).lines() {
+            let fields: Vec<&str> = line.split_whitespace().collect();
+            let (kind, name) = match fields.as_slice() {
+                [_, kind, name] | [kind, name] => (*kind, *name),
+                _ => continue,
+            };
+            assert!(
+                !matches!(
+                    kind,
+                    "B" | "b" | "C" | "D" | "d" | "G" | "g" | "S" | "s" | "V"
+                ),
+                "{}: writable data symbol {name} ({kind})",
+                source.display()
+            );
+            assert!(
+                !(kind == "U"
+                    && matches!(name, "malloc" | "calloc" | "realloc" | "free" | "alloca")),
+                "{}: calls {name}",
+                source.display()
+            );
+        }
+    }
+}
