@@ -1,6 +1,6 @@
 /* Tyre–road contact geometry (vdyn-runtime/src/contact.rs; seed §II-C): the ISO-W contact
  * frame, contact point, loaded radius and penetration from the wheel centre, the spin axis and
- * a road plane; the single-point contact plane on the flat road. */
+ * a road plane; the single-point contact plane on the flat and the mesh road. */
 
 #include "vdyn_runtime.h"
 
@@ -65,13 +65,17 @@ int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], do
     return 1;
 }
 
-/* The flat road's plane under (x, y), as `single_point_plane`'s query */
-static int vdyn_flat_plane_at(const vdyn_flat_road *road, double x, double y,
-                              vdyn_road_plane *out)
+/* A road's surface under (x, y), the layer nearest below z where it has several */
+typedef int (*vdyn_surface_query)(const void *road, double x, double y, double z,
+                                  vdyn_surface_point *out);
+
+/* The road plane under (x, y), as `single_point_plane`'s query */
+static int vdyn_plane_at(vdyn_surface_query query, const void *road, double x, double y,
+                         double z, vdyn_road_plane *out)
 {
     vdyn_surface_point s;
     int i;
-    if (!vdyn_flat_road_surface(road, x, y, &s)) {
+    if (!query(road, x, y, z, &s)) {
         return 0;
     }
     out->point[0] = x;
@@ -84,21 +88,48 @@ static int vdyn_flat_plane_at(const vdyn_flat_road *road, double x, double y,
     return 1;
 }
 
-/* The road is queried under the wheel centre, then once more under the contact point found
- * with that plane (on a plane both give the same plane up to round-off). */
-int vdyn_flat_single_point_plane(const vdyn_flat_road *road, const double centre[3],
-                                 const double axis[3], double r0, vdyn_road_plane *out)
+/* `contact::single_point_plane`: the road is queried under the wheel centre, then once more
+ * under the contact point found with that plane (on a plane both give the same plane up to
+ * round-off; on a curved road the second is the better estimate). */
+static int vdyn_single_point_plane(vdyn_surface_query query, const void *road,
+                                   const double centre[3], const double axis[3], double r0,
+                                   vdyn_road_plane *out)
 {
     vdyn_road_plane first, second;
     vdyn_contact_frame frame;
-    if (!vdyn_flat_plane_at(road, centre[0], centre[1], &first)) {
+    if (!vdyn_plane_at(query, road, centre[0], centre[1], centre[2], &first)) {
         return 0;
     }
     if (vdyn_contact_frame_on_plane(centre, axis, r0, &first, &frame) &&
-        vdyn_flat_plane_at(road, frame.point[0], frame.point[1], &second)) {
+        vdyn_plane_at(query, road, frame.point[0], frame.point[1], centre[2], &second)) {
         *out = second;
     } else {
         *out = first;
     }
     return 1;
+}
+
+static int vdyn_flat_query(const void *road, double x, double y, double z,
+                           vdyn_surface_point *out)
+{
+    (void)z; /* one layer */
+    return vdyn_flat_road_surface((const vdyn_flat_road *)road, x, y, out);
+}
+
+static int vdyn_mesh_query(const void *road, double x, double y, double z,
+                           vdyn_surface_point *out)
+{
+    return vdyn_mesh_road_surface_near((const vdyn_mesh_road *)road, x, y, z, out);
+}
+
+int vdyn_flat_single_point_plane(const vdyn_flat_road *road, const double centre[3],
+                                 const double axis[3], double r0, vdyn_road_plane *out)
+{
+    return vdyn_single_point_plane(vdyn_flat_query, road, centre, axis, r0, out);
+}
+
+int vdyn_mesh_single_point_plane(const vdyn_mesh_road *road, const double centre[3],
+                                 const double axis[3], double r0, vdyn_road_plane *out)
+{
+    return vdyn_single_point_plane(vdyn_mesh_query, road, centre, axis, r0, out);
 }

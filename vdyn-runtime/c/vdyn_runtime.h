@@ -162,6 +162,44 @@ typedef struct {
 int vdyn_flat_road_surface(const vdyn_flat_road *road, double x, double y,
                            vdyn_surface_point *out);
 
+/* A friction region (Rust `FrictionRegion`): the rectangle [x_min, x_max] × [y_min, y_max],
+ * edges included, with its own mu. */
+typedef struct {
+    double x_min, x_max, y_min, y_max, mu;
+} vdyn_friction_region;
+
+/* A triangular-mesh road (Rust `MeshRoad`, filled from `MeshRoad::c_data()`; every array
+ * embedded as static const data). Triangle t: vertices[9t .. 9t+8] (3 vertices × xyz),
+ * normals[3t .. 3t+2] (unit, up-facing), mu[t] (its material's mu), bounds[6t .. 6t+5]
+ * (x_min, x_max, y_min, y_max, z_min, z_max), vertical[t] (1: a vertical face, never a
+ * height). The x-y query grid: nx × ny square cells of edge `cell` from (x0, y0); cell
+ * c = j nx + i lists the triangles cell_items[cell_start[c] .. cell_start[c+1] - 1]
+ * (unsigned int: 32 bits). Friction regions are painted in order over the face's mu. */
+typedef struct {
+    int ntriangles;
+    const double *vertices;
+    const double *normals;
+    const double *mu;
+    const double *bounds;
+    const unsigned char *vertical;
+    double x0, y0, cell;
+    int nx, ny;
+    const unsigned int *cell_start;
+    const unsigned int *cell_items;
+    int nregions;
+    const vdyn_friction_region *regions;
+} vdyn_mesh_road;
+
+/* The highest face on the vertical ray at (x, y) (Rust `MeshRoad::surface`); returns 1, or 0
+ * off the mesh. */
+int vdyn_mesh_road_surface(const vdyn_mesh_road *road, double x, double y,
+                           vdyn_surface_point *out);
+
+/* The face nearest below z on the vertical ray at (x, y), else the nearest above (bridges,
+ * tunnels; Rust `MeshRoad::surface_near`); returns 1, or 0 off the mesh. */
+int vdyn_mesh_road_surface_near(const vdyn_mesh_road *road, double x, double y, double z,
+                                vdyn_surface_point *out);
+
 /* An effective road plane under a tyre: a point, the unit up normal, friction (Rust
  * `RoadPlane`). */
 typedef struct {
@@ -185,6 +223,12 @@ int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], do
 /* Single-point contact plane on the flat road (Rust `contact::single_point_plane`); returns 1,
  * or 0 off the road. */
 int vdyn_flat_single_point_plane(const vdyn_flat_road *road, const double centre[3],
+                                 const double axis[3], double r0, vdyn_road_plane *out);
+
+/* Single-point contact plane on a mesh road (the road under the wheel centre, nearest below
+ * the centre's height, then under the contact point found with that plane); returns 1, or 0
+ * off the road. */
+int vdyn_mesh_single_point_plane(const vdyn_mesh_road *road, const double centre[3],
                                  const double axis[3], double r0, vdyn_road_plane *out);
 
 /* ---- The tyre force element (vdyn_runtime::tyre_force::tyre_call) ----------------------- */
@@ -219,6 +263,11 @@ typedef struct {
 void vdyn_tyre_call(const vdyn_mf *mf, const vdyn_tyre_setup *setup, const vdyn_flat_road *road,
                     const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
                     double out[VDYN_TYRE_CALL_OUTPUTS]);
+
+/* vdyn_tyre_call on a mesh road (Rust `tyre_call` with a `MeshRoad`). */
+void vdyn_tyre_call_mesh(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
+                         const vdyn_mesh_road *road, const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
+                         double out[VDYN_TYRE_CALL_OUTPUTS]);
 
 #ifdef __cplusplus
 }

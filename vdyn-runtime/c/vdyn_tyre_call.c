@@ -42,9 +42,27 @@ static double vdyn_smooth_speed(double v, double v_low)
     return v_low + v * v / (4.0 * v_low);
 }
 
-void vdyn_tyre_call(const vdyn_mf *mf, const vdyn_tyre_setup *setup, const vdyn_flat_road *road,
-                    const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
-                    double out[VDYN_TYRE_CALL_OUTPUTS])
+/* The contact plane under a wheel on one kind of road */
+typedef int (*vdyn_plane_query)(const void *road, const double centre[3], const double axis[3],
+                                double r0, vdyn_road_plane *out);
+
+static int vdyn_flat_plane(const void *road, const double centre[3], const double axis[3],
+                           double r0, vdyn_road_plane *out)
+{
+    return vdyn_flat_single_point_plane((const vdyn_flat_road *)road, centre, axis, r0, out);
+}
+
+static int vdyn_mesh_plane(const void *road, const double centre[3], const double axis[3],
+                           double r0, vdyn_road_plane *out)
+{
+    return vdyn_mesh_single_point_plane((const vdyn_mesh_road *)road, centre, axis, r0, out);
+}
+
+/* `evaluate_tyre` + `tyre_forces` (no relaxation) + `tyre_call`'s packing */
+static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
+                              vdyn_plane_query plane_under, const void *road,
+                              const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
+                              double out[VDYN_TYRE_CALL_OUTPUTS])
 {
     const double *rotation = wheel, *position = wheel + 9, *velocity = wheel + 12;
     const double *angular_velocity = wheel + 15;
@@ -74,7 +92,7 @@ void vdyn_tyre_call(const vdyn_mf *mf, const vdyn_tyre_setup *setup, const vdyn_
     for (i = 0; i < 3; ++i) {
         centre[i] = position[i] + offset[i];
     }
-    if (!vdyn_flat_single_point_plane(road, centre, axis, mf->unloaded_radius, &plane) ||
+    if (!plane_under(road, centre, axis, mf->unloaded_radius, &plane) ||
         !vdyn_contact_frame_on_plane(centre, axis, mf->unloaded_radius, &plane, &frame) ||
         !(frame.penetration > 0.0)) {
         return; /* no contact: all zero */
@@ -128,4 +146,18 @@ void vdyn_tyre_call(const vdyn_mf *mf, const vdyn_tyre_setup *setup, const vdyn_
     out[20] = ss.dfx_dkappa * damping;
     /* dFy/dα of the mirrored tyre equals the file's at (−α, −γ) */
     out[21] = -ss.dfy_dalpha * cos_alpha * cos_alpha * damping;
+}
+
+void vdyn_tyre_call(const vdyn_mf *mf, const vdyn_tyre_setup *setup, const vdyn_flat_road *road,
+                    const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
+                    double out[VDYN_TYRE_CALL_OUTPUTS])
+{
+    vdyn_tyre_element(mf, setup, vdyn_flat_plane, road, wheel, out);
+}
+
+void vdyn_tyre_call_mesh(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
+                         const vdyn_mesh_road *road, const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
+                         double out[VDYN_TYRE_CALL_OUTPUTS])
+{
+    vdyn_tyre_element(mf, setup, vdyn_mesh_plane, road, wheel, out);
 }

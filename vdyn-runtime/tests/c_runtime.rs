@@ -5,7 +5,11 @@
 //! printed (`--nocapture`).
 //!
 //! Tolerances: tables (every table of models/*.yaml and random ones, inside and outside their
-//! range) value, ∂ and ∂² to 1e-13 relative.
+//! range) value, ∂ and ∂² to 1e-13 relative; the Magic Formula steady state (every row of the
+//! three reference CSVs, random inputs in every use mode) and `tyre_call` (random wheel states
+//! on flat and mesh roads), all outputs to 1e-12 relative of max(|Rust|, scale) with scale
+//! FNOMIN for forces, FNOMIN·R0 for moments, R0 for lengths, 1 otherwise; mesh-road point
+//! queries to 1e-13.
 
 #[path = "support/c_library.rs"]
 mod c_library;
@@ -915,4 +919,288 @@ fn c_runtime_compiles_clean_without_globals_or_allocation() {
             );
         }
     }
+}
+
+// ---- Mesh road -------------------------------------------------------------------------
+
+use vdyn_runtime::road::friction::FrictionMap;
+use vdyn_runtime::road::mesh::{MeshRoad, MeshRoadData};
+use vdyn_runtime::road::{FrictionRegion, Road};
+
+/// `vdyn_mesh_road`, pointing into a `MeshRoadData` (which must outlive it).
+#[repr(C)]
+struct CMeshRoad {
+    ntriangles: c_int,
+    vertices: *const f64,
+    normals: *const f64,
+    mu: *const f64,
+    bounds: *const f64,
+    vertical: *const u8,
+    x0: f64,
+    y0: f64,
+    cell: f64,
+    nx: c_int,
+    ny: c_int,
+    cell_start: *const u32,
+    cell_items: *const u32,
+    nregions: c_int,
+    regions: *const [f64; 5],
+}
+
+fn c_mesh(data: &MeshRoadData) -> CMeshRoad {
+    CMeshRoad {
+        ntriangles: data.mu.len() as c_int,
+        vertices: data.vertices.as_ptr(),
+        normals: data.normals.as_ptr(),
+        mu: data.mu.as_ptr(),
+        bounds: data.bounds.as_ptr(),
+        vertical: data.vertical.as_ptr(),
+        x0: data.x0,
+        y0: data.y0,
+        cell: data.cell,
+        nx: data.nx as c_int,
+        ny: data.ny as c_int,
+        cell_start: data.cell_start.as_ptr(),
+        cell_items: data.cell_items.as_ptr(),
+        nregions: data.regions.len() as c_int,
+        regions: data.regions.as_ptr(),
+    }
+}
+
+/// `vdyn_surface_point`
+#[repr(C)]
+#[derive(Default)]
+struct CSurfacePoint {
+    height: f64,
+    normal: [f64; 3],
+    gradient: [f64; 2],
+    mu: f64,
+}
+
+/// A test mesh: a bumpy jittered grid over [-10, 30] × [-6, 6] (two materials, each quad
+/// split along a random diagonal), a bridge deck at z = 4 over x ∈ [5, 9] and a vertical wall
+/// at x = 20; an ice region over it all. Returns the OBJ text.
+fn test_mesh_obj(random: &mut Random) -> String {
+    use std::fmt::Write;
+    let (nx, ny) = (81, 25);
+    let (x0, x1, y0, y1) = (-10.0, 30.0, -6.0, 6.0);
+    let (hx, hy) = ((x1 - x0) / (nx - 1) as f64, (y1 - y0) / (ny - 1) as f64);
+    let mut text = String::from("# c_runtime test mesh\no road\n");
+    for j in 0..ny {
+        for i in 0..nx {
+            let interior = i > 0 && j > 0 && i + 1 < nx && j + 1 < ny;
+            let (dx, dy) = if interior {
+                (
+                    random.uniform(-0.3, 0.3) * hx,
+                    random.uniform(-0.3, 0.3) * hy,
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            let (x, y): (f64, f64) = (x0 + i as f64 * hx + dx, y0 + j as f64 * hy + dy);
+            let z = 0.05 * (0.7 * x).sin() * (0.9 * y).cos() + 0.01 * x;
+            writeln!(text, "v {x:?} {y:?} {z:?}").unwrap();
+        }
+    }
+    let id = |i: usize, j: usize| j * nx + i + 1;
+    for j in 0..ny - 1 {
+        text += if j < ny / 2 {
+            "usemtl asphalt\n"
+        } else {
+            "usemtl gravel\n"
+        };
+        for i in 0..nx - 1 {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            if random.below(2) == 0 {
+                writeln!(text, "f {a} {b} {c}\nf {a} {c} {d}").unwrap();
+            } else {
+                writeln!(text, "f {a} {b} {d}\nf {b} {c} {d}").unwrap();
+            }
+        }
+    }
+    let n = nx * ny;
+    text += "v 5 -6 4\nv 9 -6 4.2\nv 9 6 4.2\nv 5 6 4\nv 20 -6 0\nv 20 6 0\nv 20 6 3\n";
+    text += "usemtl deck\n";
+    writeln!(
+        text,
+        "f {} {} {}\nf {} {} {}",
+        n + 1,
+        n + 2,
+        n + 3,
+        n + 1,
+        n + 3,
+        n + 4
+    )
+    .unwrap();
+    writeln!(text, "f {} {} {}", n + 5, n + 6, n + 7).unwrap();
+    text
+}
+
+fn test_mesh(random: &mut Random) -> MeshRoad {
+    let path = c_library::scratch_dir().join(format!("mesh-{}.obj", std::process::id()));
+    std::fs::write(&path, test_mesh_obj(random)).unwrap();
+    let friction = FrictionMap::new(
+        1.0,
+        &[
+            FrictionRegion::rectangle(0.0, 3.0, -6.0, 6.0, 0.2),
+            FrictionRegion::rectangle(2.0, 4.0, -1.0, 1.0, 0.05),
+        ],
+    )
+    .unwrap();
+    let materials = vec![("asphalt".to_string(), 0.95), ("deck".to_string(), 0.7)];
+    MeshRoad::load(&path, friction, &materials, None).unwrap()
+}
+
+#[test]
+fn c_mesh_road_point_queries_equal_rust() {
+    type Surface = unsafe extern "C" fn(*const CMeshRoad, f64, f64, *mut CSurfacePoint) -> c_int;
+    type SurfaceNear =
+        unsafe extern "C" fn(*const CMeshRoad, f64, f64, f64, *mut CSurfacePoint) -> c_int;
+    let surface: Surface = unsafe { runtime().symbol("vdyn_mesh_road_surface") };
+    let surface_near: SurfaceNear = unsafe { runtime().symbol("vdyn_mesh_road_surface_near") };
+    let mut random = Random(31);
+    let mesh = test_mesh(&mut random);
+    let data = mesh.c_data();
+    let c_road = c_mesh(&data);
+    let mut worst = Worst::default();
+    let (mut found, samples) = (0, 20000);
+    for sample in 0..samples {
+        // random points, 10 % off the mesh, and every 10th exactly on a vertex
+        let (x, y) = if sample % 10 == 0 {
+            let t = random.below(data.mu.len());
+            let v = 9 * t + 3 * random.below(3);
+            (data.vertices[v], data.vertices[v + 1])
+        } else {
+            (random.uniform(-12.0, 32.0), random.uniform(-6.6, 6.6))
+        };
+        let z = random.uniform(-1.0, 6.0);
+        let rust = [mesh.surface(x, y), mesh.surface_near(x, y, z)];
+        let mut c = [CSurfacePoint::default(), CSurfacePoint::default()];
+        let hit = unsafe {
+            [
+                surface(&c_road, x, y, &mut c[0]),
+                surface_near(&c_road, x, y, z, &mut c[1]),
+            ]
+        };
+        for k in 0..2 {
+            assert_eq!(
+                rust[k].is_some(),
+                hit[k] != 0,
+                "query {k} at ({x}, {y}, {z})"
+            );
+            if let Some(r) = rust[k] {
+                found += 1;
+                let ck = &c[k];
+                let pairs = [
+                    (ck.height, r.height),
+                    (ck.normal[0], r.normal.x),
+                    (ck.normal[1], r.normal.y),
+                    (ck.normal[2], r.normal.z),
+                    (ck.gradient[0], r.gradient[0]),
+                    (ck.gradient[1], r.gradient[1]),
+                    (ck.mu, r.mu),
+                ];
+                for (cv, rv) in pairs {
+                    worst.record(cv, rv, 1.0, || format!("query {k} at ({x}, {y}, {z})"));
+                }
+            }
+        }
+    }
+    assert!(found > samples, "only {found} hits");
+    println!(
+        "mesh road ({} triangles): {found} surfaces, worst error {:e} ({})",
+        data.mu.len(),
+        worst.error,
+        worst.at
+    );
+    assert!(worst.error <= 1e-13, "{worst:?}");
+}
+
+#[test]
+fn c_tyre_call_on_a_mesh_road_equals_rust() {
+    type TyreCallMesh = unsafe extern "C" fn(
+        *const f64,
+        *const CTyreSetup,
+        *const CMeshRoad,
+        *const [f64; TYRE_CALL_ARGUMENTS],
+        *mut [f64; TYRE_CALL_OUTPUTS],
+    );
+    let call: TyreCallMesh = unsafe { runtime().symbol("vdyn_tyre_call_mesh") };
+    let mut random = Random(37);
+    let mesh = test_mesh(&mut random);
+    let data = mesh.c_data();
+    let c_road = c_mesh(&data);
+    let tyre = load_tyre(&tyre_files()[3]);
+    let mf = c_mf(&tyre);
+    let (fz0, r0) = (
+        tyre.params.vertical.fnomin,
+        tyre.params.dimension.unloaded_radius,
+    );
+    let mut scales = [1.0; TYRE_CALL_OUTPUTS];
+    scales[..3].fill(fz0);
+    scales[3..6].fill(fz0 * r0);
+    let mut errors = OutputErrors::new(TYRE_CALL_OUTPUTS);
+    let (mut contacts, samples) = (0, 3000);
+    for sample in 0..samples {
+        let setup = TyreSetup {
+            mirror: sample % 2 == 1,
+            use_mode: mode_of(211),
+            contact: ContactMethod::SinglePoint,
+            offset: Vector3::zeros(),
+            spin_axis: Vector3::y(),
+        };
+        let c_setup = CTyreSetup {
+            mirror: setup.mirror.into(),
+            use_mode: 211,
+            contact: 0,
+            offset: [0.0; 3],
+            spin_axis: [0.0, 1.0, 0.0],
+        };
+        let r = rotation(
+            random.uniform(-0.1, 0.1),
+            random.uniform(-3.2, 3.2),
+            random.uniform(-3.2, 3.2),
+        );
+        let (x, y) = (random.uniform(-11.0, 31.0), random.uniform(-6.5, 6.5));
+        // on the ground layer, or on the bridge deck
+        let ground = match mesh.surface_near(x, y, 1.0) {
+            Some(s) if sample % 5 != 0 => s.height,
+            _ => mesh.height(x, y).unwrap_or(0.0),
+        };
+        let z = ground + r0 - random.uniform(-0.02, 0.06);
+        let speed = random.uniform(-30.0, 30.0);
+        let mut wheel = [0.0; TYRE_CALL_ARGUMENTS];
+        wheel[..9].copy_from_slice(&r);
+        wheel[9..12].copy_from_slice(&[x, y, z]);
+        let omega = [
+            random.uniform(-0.3, 0.3),
+            speed / r0,
+            random.uniform(-0.5, 0.5),
+        ];
+        let v = [speed, random.uniform(-1.5, 1.5), random.uniform(-0.3, 0.3)];
+        let o = [x, y, z];
+        let w_cross_o = [
+            omega[1] * o[2] - omega[2] * o[1],
+            omega[2] * o[0] - omega[0] * o[2],
+            omega[0] * o[1] - omega[1] * o[0],
+        ];
+        for i in 0..3 {
+            wheel[12 + i] = v[i] - w_cross_o[i];
+            wheel[15 + i] = omega[i];
+        }
+        wheel[18] = speed / r0 * random.uniform(0.8, 1.2);
+        let rust = tyre_call(&tyre, &setup, &mesh, &wheel);
+        let mut c = [f64::NAN; TYRE_CALL_OUTPUTS];
+        unsafe { call(mf.as_ptr(), &c_setup, &c_road, &wheel, &mut c) };
+        contacts += usize::from(rust[2] != 0.0);
+        errors.record(&c, &rust, &scales, &|| {
+            format!("sample {sample}: wheel {wheel:?}")
+        });
+    }
+    assert!(contacts > samples / 2, "{contacts} of {samples} in contact");
+    errors.report(
+        &format!("mesh road: tyre_call at {samples} wheel states ({contacts} in contact)"),
+        &CALL_OUTPUT_NAMES,
+    );
+    assert!(errors.max() <= 1e-12, "worst {:e}", errors.max());
 }

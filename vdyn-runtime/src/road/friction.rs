@@ -37,6 +37,11 @@ impl FrictionMap {
         self.default_mu
     }
 
+    /// The regions, in painting order (the last containing a point wins).
+    pub fn regions(&self) -> &[FrictionRegion] {
+        &self.regions
+    }
+
     /// μ at (x, y): the last region containing the point (edges included), else `base`
     /// (the default μ, or a mesh material's μ).
     #[inline]

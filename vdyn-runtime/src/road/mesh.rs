@@ -21,6 +21,29 @@ use super::{Road, RoadError, SurfacePoint, TriangleBuffer};
 /// x-y bounding box of a triangle: `[x_min, x_max, y_min, y_max, z_min, z_max]`.
 type Bounds = [f64; 6];
 
+/// A mesh road as flat arrays, for the C runtime's `vdyn_mesh_road` ([`MeshRoad::c_data`]):
+/// per triangle `t`, `vertices[9t..9t+9]` (3 vertices × xyz), `normals[3t..3t+3]` (unit, up),
+/// `mu[t]` (its material's μ), `bounds[6t..6t+6]` (x, y, z min/max), `vertical[t]`; the x-y
+/// query grid of `nx × ny` cells of size `cell` from `(x0, y0)`, cell `c = j nx + i` listing
+/// triangles `cell_items[cell_start[c]..cell_start[c+1]]`; friction regions
+/// `[x_min, x_max, y_min, y_max, mu]`, the last containing a point winning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshRoadData {
+    pub vertices: Vec<f64>,
+    pub normals: Vec<f64>,
+    pub mu: Vec<f64>,
+    pub bounds: Vec<f64>,
+    pub vertical: Vec<u8>,
+    pub x0: f64,
+    pub y0: f64,
+    pub cell: f64,
+    pub nx: usize,
+    pub ny: usize,
+    pub cell_start: Vec<u32>,
+    pub cell_items: Vec<u32>,
+    pub regions: Vec<[f64; 5]>,
+}
+
 #[derive(Debug, Clone)]
 pub struct MeshRoad {
     path: PathBuf,
@@ -289,6 +312,41 @@ impl MeshRoad {
     /// Edge length of the x-y query grid's cells \[m\] and the grid size (nx, ny).
     pub fn grid_shape(&self) -> (f64, usize, usize) {
         (self.grid.cell, self.grid.nx, self.grid.ny)
+    }
+
+    /// Everything the C runtime's `vdyn_mesh_road` holds (`vdyn-runtime/c/vdyn_road_mesh.c`),
+    /// as flat arrays a generated file embeds: the faces, their bounds, the query grid and
+    /// the friction regions.
+    pub fn c_data(&self) -> MeshRoadData {
+        let g = &self.grid;
+        MeshRoadData {
+            vertices: self
+                .triangles
+                .iter()
+                .flat_map(|t| t.vertices.iter().flat_map(|v| [v.x, v.y, v.z]))
+                .collect(),
+            normals: self
+                .triangles
+                .iter()
+                .flat_map(|t| [t.normal.x, t.normal.y, t.normal.z])
+                .collect(),
+            mu: self.triangles.iter().map(|t| t.mu).collect(),
+            bounds: self.bounds.iter().flatten().copied().collect(),
+            vertical: self.vertical.iter().map(|&v| u8::from(v)).collect(),
+            x0: g.x0,
+            y0: g.y0,
+            cell: g.cell,
+            nx: g.nx,
+            ny: g.ny,
+            cell_start: g.start.clone(),
+            cell_items: g.items.clone(),
+            regions: self
+                .friction
+                .regions()
+                .iter()
+                .map(|r| [r.x_min, r.x_max, r.y_min, r.y_max, r.mu])
+                .collect(),
+        }
     }
 
     /// How many triangles a point query at (x, y) tests.
