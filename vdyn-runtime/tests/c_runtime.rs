@@ -339,6 +339,42 @@ fn load_tyre(path: &Path) -> MagicFormula {
     MagicFormula::new(TyreParams::from_file(path).unwrap_or_else(|e| panic!("{e}")))
 }
 
+/// An MF 6.2 tyre (none of the files is one): the MF 6.1 file read as FITTYP 62, with the 6.2
+/// vertical law's camber (Q_CAM1-3), asymmetry (Q_FYS1-3) and lateral-force (Q_FCY, Q_FCY2)
+/// terms, and Q_FCX, Q_V1, Q_V2, PFZ1 non-zero so that every term of both vertical laws counts.
+fn mf62_tyre() -> MagicFormula {
+    let mut tyre = load_tyre(&tyre_files()[0]);
+    let p = &mut tyre.params;
+    p.version = vdyn_runtime::tyre::MfVersion::Mf62;
+    p.fittyp = 62;
+    let v = &mut p.vertical;
+    (v.q_cam1, v.q_cam2, v.q_cam3) = (0.8, 0.3, 0.05);
+    (v.q_fys1, v.q_fys2, v.q_fys3) = (0.02, -0.01, 0.005);
+    (v.q_fcx, v.q_fcy, v.q_fcy2) = (0.1, 0.15, 0.5);
+    (v.q_v1, v.q_v2, v.pfz1) = (2e-4, 0.04, 0.7);
+    tyre
+}
+
+/// The test tyres: the files, the MF 6.2 variant, and the truck with the vertical terms of
+/// `mf62_tyre` (speed, Fx, Fy, camber and pressure dependence of the 6.1 law).
+fn test_tyres() -> Vec<(String, MagicFormula)> {
+    let mut tyres: Vec<(String, MagicFormula)> = tyre_files()
+        .iter()
+        .map(|f| {
+            (
+                f.file_name().unwrap().to_string_lossy().into_owned(),
+                load_tyre(f),
+            )
+        })
+        .collect();
+    tyres.push(("MF 6.2 variant".into(), mf62_tyre()));
+    let mut stiffened = load_tyre(&tyre_files()[3]);
+    let v = &mut stiffened.params.vertical;
+    (v.q_fcx, v.q_fcy, v.q_v1, v.q_v2, v.pfz1, v.q_fz3) = (0.1, 0.15, 2e-4, 0.04, 0.7, 0.4);
+    tyres.push(("truck with vertical terms".into(), stiffened));
+    tyres
+}
+
 /// A `vdyn_mf` as the C sees it: `c_fields()` values in declaration order (the layout test
 /// checks that the struct is exactly these doubles, in this order, without padding).
 fn c_mf(tyre: &MagicFormula) -> Vec<f64> {
@@ -593,8 +629,7 @@ const USE_MODES: [i64; 8] = [111, 112, 121, 122, 211, 212, 221, 222];
 fn c_steady_state_equals_rust_at_random_inputs_in_every_use_mode() {
     let mut random = Random(11);
     let mut all = 0.0f64;
-    for file in tyre_files() {
-        let mut tyre = load_tyre(&file);
+    for (name, mut tyre) in test_tyres() {
         let mut errors = OutputErrors::new(24);
         let scales = output_scales(&tyre);
         for sample in 0..4000 {
@@ -613,13 +648,7 @@ fn c_steady_state_equals_rust_at_random_inputs_in_every_use_mode() {
                 format!("{input:?}, {mode:?}, mu_road {}", tyre.mu_road)
             });
         }
-        errors.report(
-            &format!(
-                "{}: 4000 random inputs",
-                file.file_name().unwrap().to_string_lossy()
-            ),
-            &OUTPUT_NAMES,
-        );
+        errors.report(&format!("{name}: 4000 random inputs"), &OUTPUT_NAMES);
         all = all.max(errors.max());
     }
     assert!(all <= 1e-12, "worst {all:e}");
@@ -737,8 +766,7 @@ fn c_tyre_call_equals_rust_at_random_wheel_states() {
     let call: TyreCall = unsafe { runtime().symbol("vdyn_tyre_call") };
     let mut random = Random(23);
     let mut all = 0.0f64;
-    for file in tyre_files() {
-        let tyre = load_tyre(&file);
+    for (name, tyre) in test_tyres() {
         let mf = c_mf(&tyre);
         let fz0 = tyre.params.vertical.fnomin;
         let r0 = tyre.params.dimension.unloaded_radius;
@@ -808,14 +836,21 @@ fn c_tyre_call_equals_rust_at_random_wheel_states() {
                 spin_axis: spin_axis.into(),
             };
             // wheel state: centre near the road with penetrations from -2 cm to 8 cm
-            let r = rotation(
-                random.uniform(-0.12, 0.12),
-                random.uniform(-3.2, 3.2),
-                random.uniform(-3.2, 3.2),
-            );
+            // every 50th wheel lies flat (spin axis along the normal: no contact frame),
+            // every 50th (others) has its centre below the road
+            let roll = if sample % 50 == 7 {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                random.uniform(-0.12, 0.12)
+            };
+            let r = rotation(roll, random.uniform(-3.2, 3.2), random.uniform(-3.2, 3.2));
             let (x, y) = (random.uniform(-50.0, 50.0), random.uniform(-20.0, 20.0));
             let ground = height0 + x * slope.tan() + y * bank.tan();
-            let z = ground + r0 - random.uniform(-0.02, 0.08);
+            let z = if sample % 50 == 13 {
+                ground - random.uniform(0.0, 0.5)
+            } else {
+                ground + r0 - random.uniform(-0.02, 0.08)
+            };
             let speed = if random.below(6) == 0 {
                 random.uniform(-0.5, 0.5)
             } else {
@@ -860,10 +895,7 @@ fn c_tyre_call_equals_rust_at_random_wheel_states() {
             "{contacts} of {samples} in contact"
         );
         errors.report(
-            &format!(
-                "{}: tyre_call at {samples} wheel states ({contacts} in contact)",
-                file.file_name().unwrap().to_string_lossy()
-            ),
+            &format!("{name}: tyre_call at {samples} wheel states ({contacts} in contact)"),
             &CALL_OUTPUT_NAMES,
         );
         all = all.max(errors.max());
@@ -1203,4 +1235,93 @@ fn c_tyre_call_on_a_mesh_road_equals_rust() {
         &CALL_OUTPUT_NAMES,
     );
     assert!(errors.max() <= 1e-12, "worst {:e}", errors.max());
+}
+
+/// `vdyn_vertical_force`
+#[repr(C)]
+struct CVerticalForce {
+    fz: f64,
+    dfz_drho: f64,
+    dfz_drho_dot: f64,
+}
+
+#[test]
+fn c_vertical_force_equals_rust() {
+    type VerticalForce =
+        unsafe extern "C" fn(*const f64, f64, f64, f64, f64, f64, f64, f64) -> CVerticalForce;
+    let f: VerticalForce = unsafe { runtime().symbol("vdyn_mf_vertical_force") };
+    let mut random = Random(41);
+    let mut all = 0.0f64;
+    for (name, tyre) in test_tyres() {
+        let mf = c_mf(&tyre);
+        let p = &tyre.params;
+        let (fz0, r0) = (p.vertical.fnomin, p.dimension.unloaded_radius);
+        // deflections up to beyond bottoming (R0 - rim - offset)
+        let bottoming = r0 - p.dimension.rim_radius - p.vertical.bottom_offst;
+        let mut errors = OutputErrors::new(3);
+        let scales = [fz0, p.vertical.vertical_stiffness, 1.0];
+        for _ in 0..5000 {
+            let rho = random.uniform(-0.01, 1.2 * bottoming);
+            let rho_dot = random.uniform(-3.0, 3.0);
+            let omega = random.uniform(-150.0, 150.0);
+            let gamma = random.uniform(-0.15, 0.15);
+            let fx = random.uniform(-1.5, 1.5) * fz0;
+            let fy = random.uniform(-1.5, 1.5) * fz0;
+            let pressure = if random.below(4) == 0 {
+                0.0
+            } else {
+                random.uniform(0.7, 1.3) * p.operating.nompres
+            };
+            let r = tyre.vertical_force(rho, rho_dot, omega, gamma, fx, fy, pressure);
+            let c = unsafe { f(mf.as_ptr(), rho, rho_dot, omega, gamma, fx, fy, pressure) };
+            errors.record(
+                &[c.fz, c.dfz_drho, c.dfz_drho_dot],
+                &[r.fz, r.dfz_drho, r.dfz_drho_dot],
+                &scales,
+                &|| format!("rho {rho}, rho_dot {rho_dot}, omega {omega}, gamma {gamma}, Fx {fx}, Fy {fy}, p {pressure}"),
+            );
+        }
+        errors.report(
+            &format!("{name}: vertical force"),
+            &["Fz", "dFz/drho", "dFz/drho_dot"],
+        );
+        all = all.max(errors.max());
+    }
+    assert!(all <= 1e-12, "worst {all:e}");
+}
+
+/// An invalid use mode or the enveloping contact (not in C) give NaN, never a silent zero.
+#[test]
+fn c_tyre_call_rejects_what_it_cannot_evaluate() {
+    let call: TyreCall = unsafe { runtime().symbol("vdyn_tyre_call") };
+    let tyre = load_tyre(&tyre_files()[3]);
+    let mf = c_mf(&tyre);
+    let road = CFlatRoad {
+        height0: 0.0,
+        slope: 0.0,
+        bank: 0.0,
+        mu: 1.0,
+    };
+    let mut wheel = [0.0; TYRE_CALL_ARGUMENTS];
+    wheel[..9].copy_from_slice(&rotation(0.0, 0.0, 0.0));
+    wheel[11] = tyre.params.dimension.unloaded_radius - 0.02;
+    for (use_mode, contact) in [(211, 0), (311, 0), (213, 0), (11, 0), (211, 1)] {
+        let setup = CTyreSetup {
+            mirror: 0,
+            use_mode,
+            contact,
+            offset: [0.0; 3],
+            spin_axis: [0.0, 1.0, 0.0],
+        };
+        let mut out = [0.0; TYRE_CALL_OUTPUTS];
+        unsafe { call(mf.as_ptr(), &setup, &road, &wheel, &mut out) };
+        if (use_mode, contact) == (211, 0) {
+            assert!(out[2] > 0.0 && out.iter().all(|v| v.is_finite()), "{out:?}");
+        } else {
+            assert!(
+                out.iter().all(|v| v.is_nan()),
+                "{use_mode}/{contact}: {out:?}"
+            );
+        }
+    }
 }
