@@ -906,8 +906,9 @@ fn c_tyre_call_equals_rust_at_random_wheel_states() {
 // ---- Build hygiene -----------------------------------------------------------------------
 
 /// Each file of the C runtime compiles alone with exactly
-/// `-std=c99 -Wall -Wextra -Werror -pedantic -O2`; the objects define no writable data (no
-/// globals or static variables: `nm` types B, C, D, G, S, V) and call no allocator.
+/// `-std=c99 -Wall -Wextra -Werror -pedantic -O2`, and without a VLA (`-Wvla -Werror`); the
+/// objects define no writable data (no globals or static variables: `nm` types B, C, D, G, S,
+/// V) and call no allocator.
 #[test]
 fn c_runtime_compiles_clean_without_globals_or_allocation() {
     let dir = c_library::scratch_dir().join(format!("objects-{}", std::process::id()));
@@ -923,6 +924,12 @@ fn c_runtime_compiles_clean_without_globals_or_allocation() {
             .arg(source)
             .arg("-o")
             .arg(&object);
+        c_library::run(command).unwrap_or_else(|e| panic!("{e}"));
+        // C99 allows variable-length arrays; the runtime has none (fixed stack use)
+        let mut command = c_library::compiler_command();
+        command
+            .args(["-std=c99", "-Wvla", "-Werror", "-fsyntax-only"])
+            .arg(source);
         c_library::run(command).unwrap_or_else(|e| panic!("{e}"));
         let output = std::process::Command::new("nm")
             .arg(&object)
