@@ -695,8 +695,9 @@ fn c_fields_initialise_vdyn_mf_member_for_member() {
         source += "void vdyn_test_values(double *out);\nvoid vdyn_test_values(double *out)\n{\n    memcpy(out, &tyre, sizeof tyre);\n}\n";
         let path = c_library::scratch_dir().join(format!("mf_layout_{k}-{}.c", std::process::id()));
         std::fs::write(&path, source).unwrap();
-        let library = CLibrary::build(&format!("mf_layout_{k}"), &[path], &[])
+        let library = CLibrary::build(&format!("mf_layout_{k}"), std::slice::from_ref(&path), &[])
             .unwrap_or_else(|e| panic!("{e}"));
+        std::fs::remove_file(&path).unwrap();
         let errors: unsafe extern "C" fn() -> c_int =
             unsafe { library.symbol("vdyn_test_layout_errors") };
         assert_eq!(unsafe { errors() }, 0, "{}: layout", file.display());
@@ -936,6 +937,7 @@ fn c_runtime_compiles_clean_without_globals_or_allocation() {
             .output()
             .expect("nm (binutils)");
         assert!(output.status.success());
+        std::fs::remove_file(&object).unwrap();
         for line in String::from_utf8_lossy(&output.stdout).lines() {
             let fields: Vec<&str> = line.split_whitespace().collect();
             let (kind, name) = match fields.as_slice() {
@@ -958,6 +960,7 @@ fn c_runtime_compiles_clean_without_globals_or_allocation() {
             );
         }
     }
+    std::fs::remove_dir(&dir).unwrap();
 }
 
 // ---- Mesh road -------------------------------------------------------------------------
@@ -1075,8 +1078,10 @@ fn test_mesh_obj(random: &mut Random) -> String {
     text
 }
 
-fn test_mesh(random: &mut Random) -> MeshRoad {
-    let path = c_library::scratch_dir().join(format!("mesh-{}.obj", std::process::id()));
+/// The test mesh read as a `MeshRoad`; `name` makes its scratch file unique (tests run in
+/// parallel).
+fn test_mesh(random: &mut Random, name: &str) -> MeshRoad {
+    let path = c_library::scratch_dir().join(format!("{name}-{}.obj", std::process::id()));
     std::fs::write(&path, test_mesh_obj(random)).unwrap();
     let friction = FrictionMap::new(
         1.0,
@@ -1087,7 +1092,9 @@ fn test_mesh(random: &mut Random) -> MeshRoad {
     )
     .unwrap();
     let materials = vec![("asphalt".to_string(), 0.95), ("deck".to_string(), 0.7)];
-    MeshRoad::load(&path, friction, &materials, None).unwrap()
+    let mesh = MeshRoad::load(&path, friction, &materials, None).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    mesh
 }
 
 #[test]
@@ -1098,7 +1105,7 @@ fn c_mesh_road_point_queries_equal_rust() {
     let surface: Surface = unsafe { runtime().symbol("vdyn_mesh_road_surface") };
     let surface_near: SurfaceNear = unsafe { runtime().symbol("vdyn_mesh_road_surface_near") };
     let mut random = Random(31);
-    let mesh = test_mesh(&mut random);
+    let mesh = test_mesh(&mut random, "mesh_queries");
     let data = mesh.c_data();
     let c_road = c_mesh(&data);
     let mut worst = Worst::default();
@@ -1166,7 +1173,7 @@ fn c_tyre_call_on_a_mesh_road_equals_rust() {
     );
     let call: TyreCallMesh = unsafe { runtime().symbol("vdyn_tyre_call_mesh") };
     let mut random = Random(37);
-    let mesh = test_mesh(&mut random);
+    let mesh = test_mesh(&mut random, "mesh_tyre_call");
     let data = mesh.c_data();
     let c_road = c_mesh(&data);
     let tyre = load_tyre(&tyre_files()[3]);

@@ -7,7 +7,7 @@
 //! The library is compiled with the runtime's own warning policy,
 //! `-std=c99 -Wall -Wextra -Werror -pedantic -O2`, plus `-fPIC -shared`, into
 //! `CARGO_TARGET_TMPDIR` under a name unique to the process (a loaded library is never
-//! overwritten), and stays loaded until the test process ends.
+//! overwritten), loaded, and its file removed (it stays mapped until the process ends).
 
 #![allow(dead_code)]
 
@@ -132,6 +132,9 @@ impl CLibrary {
                 message.to_string_lossy()
             ));
         }
+        // a loaded library stays mapped: its file is not needed any more (and is not left
+        // behind in the scratch directory)
+        let _ = std::fs::remove_file(&path);
         Ok(CLibrary { handle, path })
     }
 
