@@ -53,6 +53,8 @@ const TRUCK_HEADER: &[&str] = &[
     "pitch [rad]",
     "sideslip [rad]",
     "steering_wheel_angle [rad]",
+    "ax_imu [m/s^2]",
+    "ay_imu [m/s^2]",
     "steer_fl [rad]",
     "steer_fr [rad]",
     "wheel_fl_speed [rad/s]",
@@ -62,21 +64,27 @@ const TRUCK_HEADER: &[&str] = &[
     "tyre_fl_fx [N]",
     "tyre_fl_fy [N]",
     "tyre_fl_fz [N]",
+    "tyre_fl_mz [N m]",
     "tyre_fr_fx [N]",
     "tyre_fr_fy [N]",
     "tyre_fr_fz [N]",
+    "tyre_fr_mz [N m]",
     "tyre_rl_outer_fx [N]",
     "tyre_rl_outer_fy [N]",
     "tyre_rl_outer_fz [N]",
+    "tyre_rl_outer_mz [N m]",
     "tyre_rl_inner_fx [N]",
     "tyre_rl_inner_fy [N]",
     "tyre_rl_inner_fz [N]",
+    "tyre_rl_inner_mz [N m]",
     "tyre_rr_inner_fx [N]",
     "tyre_rr_inner_fy [N]",
     "tyre_rr_inner_fz [N]",
+    "tyre_rr_inner_mz [N m]",
     "tyre_rr_outer_fx [N]",
     "tyre_rr_outer_fy [N]",
     "tyre_rr_outer_fz [N]",
+    "tyre_rr_outer_mz [N m]",
     "zbar_fl [m]",
     "zbar_fr [m]",
     "zbar_ra [m]",
@@ -165,6 +173,37 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     assert!(plot.starts_with("<svg") && plot.contains("yaw_rate"));
 }
 
+/// The channel a mirror image (about the vehicle's x–z plane) maps `name` to, and the sign:
+/// left and right swap (`_fl` ↔ `_fr`, `_rl` ↔ `_rr`); lateral positions, speeds,
+/// accelerations and forces, yaw and roll angles and rates, steer angles and aligning
+/// moments change sign.
+fn mirror_of(name: &str) -> (String, f64) {
+    let partner = name
+        .replace("_fl", "_FR")
+        .replace("_fr", "_fl")
+        .replace("_FR", "_fr")
+        .replace("_rl", "_RR")
+        .replace("_rr", "_rl")
+        .replace("_RR", "_rr");
+    let odd = [
+        "y",
+        "yaw",
+        "vy",
+        "ay",
+        "ay_imu",
+        "yaw_rate",
+        "roll",
+        "sideslip",
+        "steering_wheel_angle",
+        "alpha_ra",
+    ]
+    .contains(&name)
+        || name.starts_with("steer_")
+        || name.ends_with("_fy")
+        || name.ends_with("_mz");
+    (partner, if odd { -1.0 } else { 1.0 })
+}
+
 #[test]
 fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
     let model = truck();
@@ -174,57 +213,23 @@ fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
         maneuver::run(&model, &Maneuver::StepSteer(s)).unwrap_or_else(|e| panic!("{e}"))
     };
     let (left, right) = (run(30.0), run(-30.0));
-    let mut worst: f64 = 0.0;
-    // Accelerations come from q̈ = 4/dt² q + q̈* (seed eq. 11), which amplifies differences
-    // within the Newton tolerance by 4/dt²: they are checked to 1e-7 m/s² (measured 6e-8 with
-    // the relaxed tyres of the contact branch, 1e-9 before), all else to 1e-9.
-    let report = |name: &str, e: f64, worst: &mut f64| {
-        let e = if name == "ax" || name == "ay" {
-            e / 100.0
-        } else {
-            e
-        };
-        *worst = worst.max(e);
-    };
-    for name in [
-        "y",
-        "yaw",
-        "vy",
-        "ay",
-        "yaw_rate",
-        "roll",
-        "sideslip",
-        "steering_wheel_angle",
-        "alpha_ra",
-    ] {
-        for (a, b) in left
-            .column(name)
-            .unwrap()
-            .iter()
-            .zip(right.column(name).unwrap())
-        {
-            report(name, (a + b).abs(), &mut worst);
-        }
-    }
-    for name in ["x", "vx", "ax", "pitch", "zbar_ra"] {
-        for (a, b) in left
-            .column(name)
-            .unwrap()
-            .iter()
-            .zip(right.column(name).unwrap())
-        {
-            report(name, (a - b).abs(), &mut worst);
-        }
-    }
-    for (l, r) in [
-        ("steer_fl", "steer_fr"),
-        ("zbar_fl", "zbar_fr"),
-        ("tyre_fl_fz", "tyre_fr_fz"),
-    ] {
-        let sign = if l.starts_with("steer") { -1.0 } else { 1.0 };
-        for (a, b) in left.column(l).unwrap().iter().zip(right.column(r).unwrap()) {
-            let scale = if l.contains("fz") { 1e4 } else { 1.0 };
-            report(l, (a - sign * b).abs() / scale, &mut worst);
+    // Every channel against its mirror partner, |a − s b| / (1 + |b|) on every row (the
+    // accelerations are solved from M q̈ = Q at the accepted state, so they mirror as well as
+    // the state does).
+    let mut worst = (String::new(), 0.0_f64);
+    for channel in &left.channels {
+        let (partner, sign) = mirror_of(&channel.name);
+        let (a, b) = (
+            left.column(&channel.name).unwrap(),
+            right
+                .column(&partner)
+                .unwrap_or_else(|e| panic!("{}: {e}", channel.name)),
+        );
+        for (a, b) in a.iter().zip(b) {
+            let e = (a - sign * b).abs() / (1.0 + b.abs());
+            if e > worst.1 {
+                worst = (channel.name.clone(), e);
+            }
         }
     }
     let peak = left
@@ -232,9 +237,14 @@ fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
         .unwrap()
         .iter()
         .fold(0.0_f64, |m, x| m.max(*x));
-    println!("mirrored step steer: peak yaw rate {peak:.4} rad/s, mirror error {worst:.3e} (accelerations / 100)");
+    println!(
+        "mirrored step steer: {} channels, peak yaw rate {peak:.4} rad/s, largest mirror error {:.3e} ({})",
+        left.channels.len(),
+        worst.1,
+        worst.0
+    );
     assert!(peak > 0.05);
-    assert!(worst < 1e-9, "{worst}");
+    assert!(worst.1 < 1e-9, "{worst:?}");
 }
 
 #[test]

@@ -11,7 +11,7 @@ use vdyn_runtime::maneuver::{
 };
 use vdyn_runtime::replay::InputReplay;
 
-use super::sim::SimArgs;
+use super::sim::{choose_solver, SimArgs};
 use super::CmdError;
 use crate::plot;
 
@@ -192,12 +192,16 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     let model = vdyn_gen::load_model(&args.model)?;
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
     let maneuver = maneuver_from_args(args, &names)?;
-    let run = maneuver::run(&model, &maneuver)?;
+    let solver = choose_solver(args.solver, &model)?;
+    let run = maneuver::run_with(&model, &maneuver, |t, q, qd, inputs| {
+        solver.simulation(&model, t, q, qd, inputs)
+    })?;
     write_csv(args.output.as_deref(), &run)?;
     eprintln!(
-        "{} {}: {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} clamped table evaluations",
+        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} clamped table evaluations",
         model.name,
         run.maneuver,
+        solver.name(),
         run.steps,
         model.integrator.dt,
         run.stop_reason,
@@ -230,6 +234,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         let json = serde_json::json!({
             "maneuver": run.maneuver,
             "model": model.name,
+            "solver": solver.name(),
             "stop_reason": run.stop_reason,
             "steps": run.steps,
             "max_newton_iterations": run.max_newton_iterations,

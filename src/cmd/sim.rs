@@ -5,9 +5,10 @@
 //! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
 //! iterations of each step.
 //!
-//! `vdyn sim MODEL --maneuver NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]`
-//! runs a vehicle maneuver (`vdyn_runtime::maneuver`) from settled straight running and
-//! writes the vehicle channels (`maneuver::outputs`). Options are in the units people type
+//! `vdyn sim MODEL --maneuver NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]
+//! [--solver generated|generic]` runs a vehicle maneuver (`vdyn_runtime::maneuver`) from
+//! settled straight running (settled by the generic solver, then stepped by the chosen one)
+//! and writes the vehicle channels (`maneuver::outputs`). Options are in the units people type
 //! (`--speed` km/h, `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI.
 
 use std::io::Write;
@@ -16,7 +17,7 @@ use std::path::PathBuf;
 use vdyn_runtime::maneuver::outputs::coordinate_unit;
 use vdyn_runtime::model::Model;
 use vdyn_runtime::replay::InputReplay;
-use vdyn_runtime::{Dynamics, GenericSimulation, InputSample};
+use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError};
 
 use super::eval::StateFile;
 use super::maneuver;
@@ -72,6 +73,65 @@ pub(crate) fn generated_module(model: &Model) -> Result<String, String> {
         ));
     }
     Ok(module)
+}
+
+/// The solver a run uses: the generated module `module`, or the generic solver.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum SolverChoice {
+    Generated { module: String },
+    Generic,
+}
+
+impl SolverChoice {
+    pub(crate) fn name(&self) -> &'static str {
+        match self {
+            SolverChoice::Generated { .. } => "generated",
+            SolverChoice::Generic => "generic",
+        }
+    }
+
+    /// The chosen solver of `model` at `t, q, q̇` with the inputs at `t`.
+    pub(crate) fn simulation(
+        &self,
+        model: &Model,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<Box<dyn Dynamics>, SolverError> {
+        match self {
+            SolverChoice::Generated { module } => {
+                vdyn_generated::simulation(module, t, q, qd, inputs).unwrap_or_else(|| {
+                    Err(SolverError::InvalidModel(format!(
+                        "vdyn-generated has no module `{module}`"
+                    )))
+                })
+            }
+            SolverChoice::Generic => GenericSimulation::new(model.clone(), t, q, qd, inputs)
+                .map(|s| Box::new(s) as Box<dyn Dynamics>),
+        }
+    }
+}
+
+/// `--solver`: `generated` (an error when the module is missing or stale), `generic`, or by
+/// default generated when the module is up to date (else generic, with a note on stderr).
+pub(crate) fn choose_solver(
+    requested: Option<Solver>,
+    model: &Model,
+) -> Result<SolverChoice, CmdError> {
+    // The freshness check regenerates the module in memory (about 0.7 s for the truck): only
+    // when the generated solver may be used.
+    if requested == Some(Solver::Generic) {
+        return Ok(SolverChoice::Generic);
+    }
+    match (requested, generated_module(model)) {
+        (_, Ok(module)) => Ok(SolverChoice::Generated { module }),
+        (Some(Solver::Generated), Err(why)) => Err(format!("--solver generated: {why}").into()),
+        (_, Err(why)) => {
+            eprintln!("note: using the generic solver: {why}");
+            Ok(SolverChoice::Generic)
+        }
+    }
 }
 
 pub fn run(args: &SimArgs) -> Result<(), CmdError> {
@@ -131,34 +191,8 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     };
 
     sample_inputs(t0, &mut samples);
-    // The freshness check regenerates the module in memory (about 0.7 s for the truck): only
-    // when the generated solver may be used.
-    let generated = match args.solver {
-        Some(Solver::Generic) => Err("--solver generic".to_string()),
-        _ => generated_module(&model),
-    };
-    let use_generated = match (args.solver, &generated) {
-        (Some(Solver::Generic), _) => false,
-        (Some(Solver::Generated), Err(why)) => {
-            return Err(format!("--solver generated: {why}").into())
-        }
-        (_, Ok(_)) => true,
-        (None, Err(why)) => {
-            eprintln!("note: using the generic solver: {why}");
-            false
-        }
-    };
-    let mut solver: Box<dyn Dynamics> = match (&generated, use_generated) {
-        (Ok(module), true) => vdyn_generated::simulation(module, t0, &q0, &qd0, &samples)
-            .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??,
-        _ => Box::new(GenericSimulation::new(
-            model.clone(),
-            t0,
-            &q0,
-            &qd0,
-            &samples,
-        )?),
-    };
+    let choice = choose_solver(args.solver, &model)?;
+    let mut solver = choice.simulation(&model, t0, &q0, &qd0, &samples)?;
 
     let sink: Box<dyn Write> = match &args.output {
         Some(path) => {
@@ -217,7 +251,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         "{} ({} solver): {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
          {unconverged} steps not converged to {}; {} clamped table evaluations",
         model.name,
-        if use_generated { "generated" } else { "generic" },
+        choice.name(),
         total_iterations as f64 / steps.max(1) as f64,
         model.integrator.tolerance,
         solver.table_clamps()

@@ -7,6 +7,7 @@ use crate::error::SolverError;
 use crate::integrator::{step, State, StepReport};
 use crate::model::Model;
 use crate::signal::InputSample;
+use crate::tyre_force::RelaxationState;
 
 pub trait Dynamics {
     /// Number of generalised coordinates.
@@ -32,6 +33,13 @@ pub trait Dynamics {
         stiffness: &mut [f64],
         damping: &mut [f64],
     ) -> Result<(), SolverError>;
+    /// The committed slip-relaxation states of tyre element `tyre` (an index into
+    /// `Data::tyres`) at the current state, for whoever evaluates the reference model there
+    /// (the maneuver outputs). `None`: the element has none, or the solver keeps none
+    /// (generated models: vdyn-gen does not lower relaxation).
+    fn relaxation_state(&self, _tyre: usize) -> Option<RelaxationState> {
+        None
+    }
 }
 
 /// Checks the lengths of the buffers of [`Dynamics::matrices`].
@@ -133,5 +141,9 @@ impl Dynamics for GenericSimulation {
             }
         }
         Ok(())
+    }
+
+    fn relaxation_state(&self, tyre: usize) -> Option<RelaxationState> {
+        self.data.tyres.get(tyre)?.relaxation
     }
 }

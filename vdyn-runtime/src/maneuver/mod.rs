@@ -1,8 +1,11 @@
-//! Maneuvers on the generic solver (issue item 8, DESIGN §7): each is an input program
-//! (steering-wheel angle with exact rate and acceleration), a driver (a PI speed controller
-//! on the drive torque, neutral, or recorded inputs), a stop condition, and an initial state
-//! settled at its speed ([`initial_state`]). The outputs are vehicle signals found from the
-//! model by role ([`vehicle`], [`outputs`]); each maneuver file computes its metrics.
+//! Maneuvers on any solver of a model (issue 3 item 8, issue 4 item 3, DESIGN §7): each is an
+//! input program (steering-wheel angle with exact rate and acceleration), a driver (a PI
+//! speed controller on the drive torque, neutral, or recorded inputs), a stop condition, and
+//! an initial state settled at its speed by the generic solver ([`initial_state`]). Any
+//! [`Dynamics`] (the generic solver, a generated model) then steps from the settled state
+//! ([`run_with`]; [`run`] is the generic one). The outputs are vehicle signals found from the
+//! model by role ([`vehicle`]) and computed by the reference model at each accepted state
+//! ([`outputs`]); each maneuver file computes its metrics.
 //!
 //! | maneuver | file | driver | ends |
 //! |---|---|---|---|
@@ -29,7 +32,7 @@ use serde::Serialize;
 
 pub use coast_down::CoastDown;
 pub use initial_state::{settle_at_speed, InitialState};
-pub use outputs::{channels, Channel};
+pub use outputs::{channels, Channel, Motion, OutputStage};
 pub use ramp_steer::{AdhesionLimit, RampSteer};
 pub use replay::Replay;
 pub use sine_sweep::SineSweep;
@@ -38,8 +41,8 @@ pub use step_steer::StepSteer;
 pub use vehicle::Vehicle;
 
 use crate::data::Data;
+use crate::dynamics::{Dynamics, GenericSimulation};
 use crate::error::SolverError;
-use crate::integrator::{step, State};
 use crate::metrics::MetricsError;
 use crate::model::Model;
 use crate::replay::ReplayError;
@@ -192,6 +195,26 @@ pub enum ManeuverMetrics {
 
 /// Runs `maneuver` on `model` with the generic solver at the model's `dt`.
 pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverError> {
+    run_with(model, maneuver, |t, q, qd, inputs| {
+        GenericSimulation::new(model.clone(), t, q, qd, inputs)
+            .map(|s| Box::new(s) as Box<dyn Dynamics>)
+    })
+}
+
+/// Runs `maneuver` on `model` with the solver `make_solver` returns for the settled state
+/// `(t, q, q̇)` and the inputs at `t` (a [`GenericSimulation`], or a generated model of the
+/// same `model`). Settling is generic ([`settle_at_speed`]); the solver then steps from the
+/// settled state, and the outputs are computed from the reference model at each accepted
+/// state ([`OutputStage`]), so any two solvers of the same model give the same channels to
+/// their agreement in `q, q̇`.
+pub fn run_with<F>(
+    model: &Model,
+    maneuver: &Maneuver,
+    make_solver: F,
+) -> Result<ManeuverRun, ManeuverError>
+where
+    F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
+{
     let vehicle = Vehicle::from_model(model)?;
     let steering = match maneuver.steering(0.0) {
         Some(_) => Some(vehicle.require_steering(maneuver.name())?),
@@ -204,12 +227,12 @@ pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverEr
     let mut inputs = vec![InputSample::default(); model.inputs.len()];
     let speed = maneuver.speed();
     let initial = settle_at_speed(model, &mut data, &vehicle, speed, &inputs)?;
-    let cog = initial.cog_in_chassis;
     let gravity = model.gravity.norm();
 
-    // Feed-forward of the road load at the settled state: the drive torque that balances
-    // −Q_x through the driven radius and each wheel's spin resistance −Q_spin through its
-    // radius (steady straight running, tyre slip neglected).
+    // Feed-forward of the road load at the settled state (`data` holds the settle's last
+    // evaluation there): the drive torque that balances −Q_x through the driven radius and
+    // each wheel's spin resistance −Q_spin through its radius (steady straight running, tyre
+    // slip neglected).
     let driven_radius = if vehicle.driven_wheels.is_empty() {
         1.0
     } else {
@@ -228,117 +251,39 @@ pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverEr
             .zip(&initial.rolling_radius)
             .map(|(w, r)| -data.forces[w.spin_coordinate] * driven_radius / r)
             .sum::<f64>();
-    let mut controller =
+    let controller =
         SpeedController::new(speed, vehicle.mass, driven_radius, gravity, feed_forward);
 
-    let replay = match maneuver {
-        Maneuver::Replay(r) => Some(&r.inputs),
-        _ => None,
-    };
-    let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
-    let mut values = vec![0.0; names.len()];
-    let mut rates = vec![0.0; names.len()];
-    let mut set_inputs = |t: f64, drive: Option<f64>, inputs: &mut [InputSample]| {
-        if let Some(r) = replay {
-            r.sample(t, &mut values, &mut rates);
-            for (s, (v, d)) in inputs.iter_mut().zip(values.iter().zip(&rates)) {
-                *s = InputSample {
-                    value: *v,
-                    rate: *d,
-                    accel: 0.0,
-                };
-            }
-        }
-        if let (Some(i), Some(s)) = (steering, maneuver.steering(t)) {
-            inputs[i] = s;
-        }
-        if let Some(torque) = drive {
-            let each = torque / vehicle.drive_inputs.len() as f64;
-            for &i in &vehicle.drive_inputs {
-                inputs[i] = InputSample::constant(each);
-            }
-        }
-    };
-
     let t0 = 0.0;
-    let drive0 = maneuver.holds_speed().then_some(feed_forward);
-    set_inputs(t0, drive0, &mut inputs);
-    let mut state = State::initial(
-        model,
-        &mut data,
+    let mut program = InputProgram::new(model, maneuver, &vehicle, steering);
+    program.set(
         t0,
-        initial.q.as_slice(),
-        initial.qd.as_slice(),
-        &inputs,
-    )?;
-    let channels = channels(model, &vehicle);
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); channels.len()];
-    let mut row = Vec::with_capacity(channels.len());
-    let mut push = |data: &Data, state: &State, inputs: &[InputSample], iterations: usize| {
-        row.clear();
-        outputs::push_row(
-            model, data, &vehicle, state, &cog, inputs, iterations, &mut row,
-        );
-        for (c, v) in columns.iter_mut().zip(&row) {
-            c.push(*v);
-        }
-    };
-    push(&data, &state, &inputs, 0);
-
-    let dt = model.integrator.dt;
-    let steps = (maneuver.duration() / dt - 1e-9).ceil() as usize;
-    let limit = AdhesionLimit::default();
-    let mut peak_ay: f64 = 0.0;
-    let mut stop_reason = format!("end of the maneuver at {:.3} s", steps as f64 * dt);
-    let (mut done, mut max_newton_iterations, mut unconverged_steps) = (0, 0, 0);
-    for n in 1..=steps {
-        let t = t0 + n as f64 * dt;
-        let motion = outputs::cog_motion(model, &data, &vehicle, &state, &cog);
-        let drive = if maneuver.holds_speed() {
-            Some(controller.torque(motion.velocity.x, dt))
-        } else {
-            None
-        };
-        set_inputs(t, drive, &mut inputs);
-        let report = step(model, &mut data, &mut state, &inputs)
-            .map_err(|source| ManeuverError::Step { t, source })?;
-        done = n;
-        max_newton_iterations = max_newton_iterations.max(report.iterations);
-        unconverged_steps += usize::from(!report.converged);
-        push(&data, &state, &inputs, report.iterations);
-        let m = outputs::cog_motion(model, &data, &vehicle, &state, &cog);
-        let stop = match maneuver {
-            Maneuver::CoastDown(c) if m.velocity.x < c.stop_speed => {
-                Some(format!("speed below {:.3} m/s", c.stop_speed))
-            }
-            Maneuver::RampSteer(r) if t > r.t_start => {
-                let ay = m.acceleration.y.abs();
-                peak_ay = peak_ay.max(ay);
-                let sideslip = m.velocity.y.atan2(m.velocity.x);
-                if peak_ay > limit.min_peak && ay < limit.drop_fraction * peak_ay {
-                    Some(format!(
-                        "adhesion limit: |ay| fell to {ay:.3} m/s^2 from its peak {peak_ay:.3}"
-                    ))
-                } else if sideslip.abs() > limit.max_angle || m.angles.x.abs() > limit.max_angle {
-                    Some(format!(
-                        "adhesion limit: sideslip {sideslip:.3} rad, roll {:.3} rad",
-                        m.angles.x
-                    ))
-                } else if m.velocity.x < limit.min_speed_fraction * r.speed {
-                    Some(format!("speed fell to {:.3} m/s", m.velocity.x))
-                } else {
-                    None
-                }
-            }
-            _ => None,
-        };
-        if let Some(reason) = stop {
-            stop_reason = format!("{reason} at t = {t:.3} s");
-            break;
-        }
+        maneuver.holds_speed().then_some(feed_forward),
+        &mut inputs,
+    );
+    let mut solver = make_solver(t0, initial.q.as_slice(), initial.qd.as_slice(), &inputs)?;
+    if solver.nq() != model.nq() || solver.ni() != model.inputs.len() {
+        return Err(ManeuverError::Vehicle(format!(
+            "the solver has {} coordinates and {} inputs, model `{}` {} and {}",
+            solver.nq(),
+            solver.ni(),
+            model.name,
+            model.nq(),
+            model.inputs.len()
+        )));
     }
-
+    let settle_clamps = data.table_clamps;
     let (steering_ratio, wheelbase) = steering_geometry(model, &vehicle, &initial, &mut data)?;
+    let mut drive = Drive {
+        model,
+        maneuver,
+        vehicle: &vehicle,
+        cog: initial.cog_in_chassis,
+        controller,
+        program,
+        inputs,
+    };
+    let record = drive.run(solver.as_mut())?;
     let mass_eff = vehicle.mass
         + vehicle
             .wheels
@@ -351,18 +296,177 @@ pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverEr
             .sum::<f64>();
     Ok(ManeuverRun {
         maneuver: maneuver.name(),
-        channels,
-        columns,
-        stop_reason,
+        channels: record.channels,
+        columns: record.columns,
+        stop_reason: record.stop_reason,
         initial,
         steering_ratio,
         wheelbase,
         mass_eff,
-        steps: done,
-        max_newton_iterations,
-        unconverged_steps,
-        table_clamps: data.table_clamps,
+        steps: record.steps,
+        max_newton_iterations: record.max_newton_iterations,
+        unconverged_steps: record.unconverged_steps,
+        table_clamps: settle_clamps + solver.table_clamps(),
     })
+}
+
+/// The inputs a maneuver feeds at `t`: the recorded ones (replay), the programmed steering
+/// and the controller's drive torque, split evenly over the drive inputs.
+struct InputProgram<'a> {
+    maneuver: &'a Maneuver,
+    vehicle: &'a Vehicle,
+    steering: Option<usize>,
+    values: Vec<f64>,
+    rates: Vec<f64>,
+}
+
+impl<'a> InputProgram<'a> {
+    fn new(
+        model: &Model,
+        maneuver: &'a Maneuver,
+        vehicle: &'a Vehicle,
+        steering: Option<usize>,
+    ) -> InputProgram<'a> {
+        InputProgram {
+            maneuver,
+            vehicle,
+            steering,
+            values: vec![0.0; model.inputs.len()],
+            rates: vec![0.0; model.inputs.len()],
+        }
+    }
+
+    fn set(&mut self, t: f64, drive: Option<f64>, inputs: &mut [InputSample]) {
+        if let Maneuver::Replay(r) = self.maneuver {
+            r.inputs.sample(t, &mut self.values, &mut self.rates);
+            for (s, (v, d)) in inputs.iter_mut().zip(self.values.iter().zip(&self.rates)) {
+                *s = InputSample {
+                    value: *v,
+                    rate: *d,
+                    accel: 0.0,
+                };
+            }
+        }
+        if let (Some(i), Some(s)) = (self.steering, self.maneuver.steering(t)) {
+            inputs[i] = s;
+        }
+        if let Some(torque) = drive {
+            let each = torque / self.vehicle.drive_inputs.len() as f64;
+            for &i in &self.vehicle.drive_inputs {
+                inputs[i] = InputSample::constant(each);
+            }
+        }
+    }
+}
+
+/// The loop of a maneuver on one solver, from its initial state.
+struct Drive<'a> {
+    model: &'a Model,
+    maneuver: &'a Maneuver,
+    vehicle: &'a Vehicle,
+    /// The CoG point the outputs report, in the chassis frame.
+    cog: nalgebra::Vector3<f64>,
+    controller: SpeedController,
+    program: InputProgram<'a>,
+    /// The inputs of the solver's current state.
+    inputs: Vec<InputSample>,
+}
+
+/// What [`Drive::run`] records.
+struct Record {
+    channels: Vec<Channel>,
+    columns: Vec<Vec<f64>>,
+    stop_reason: String,
+    steps: usize,
+    max_newton_iterations: usize,
+    unconverged_steps: usize,
+}
+
+impl Drive<'_> {
+    fn run(&mut self, solver: &mut dyn Dynamics) -> Result<Record, ManeuverError> {
+        let (model, maneuver, vehicle) = (self.model, self.maneuver, self.vehicle);
+        let channels = channels(model, vehicle);
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); channels.len()];
+        let mut row = Vec::with_capacity(channels.len());
+        let mut stage = OutputStage::new(model)?;
+        let t0 = solver.time();
+        let mut record_row = |stage: &OutputStage, inputs: &[InputSample], iterations: usize| {
+            row.clear();
+            stage.push_row(model, vehicle, &self.cog, inputs, iterations, &mut row);
+            for (c, v) in columns.iter_mut().zip(&row) {
+                c.push(*v);
+            }
+        };
+        stage.evaluate(model, solver, &self.inputs)?;
+        record_row(&stage, &self.inputs, 0);
+
+        let dt = model.integrator.dt;
+        let steps = (maneuver.duration() / dt - 1e-9).ceil() as usize;
+        let limit = AdhesionLimit::default();
+        let mut peak_ay: f64 = 0.0;
+        let mut stop_reason = format!("end of the maneuver at {:.3} s", steps as f64 * dt);
+        let (mut done, mut max_newton_iterations, mut unconverged_steps) = (0, 0, 0);
+        let mut motion = stage.motion(model, vehicle, &self.cog);
+        for n in 1..=steps {
+            let t = t0 + n as f64 * dt;
+            let drive = if maneuver.holds_speed() {
+                Some(self.controller.torque(motion.velocity.x, dt))
+            } else {
+                None
+            };
+            self.program.set(t, drive, &mut self.inputs);
+            let report = solver
+                .step(&self.inputs)
+                .map_err(|source| ManeuverError::Step { t, source })?;
+            done = n;
+            max_newton_iterations = max_newton_iterations.max(report.iterations);
+            unconverged_steps += usize::from(!report.converged);
+            stage
+                .evaluate(model, solver, &self.inputs)
+                .map_err(|source| ManeuverError::Step { t, source })?;
+            record_row(&stage, &self.inputs, report.iterations);
+            motion = stage.motion(model, vehicle, &self.cog);
+            let m = &motion;
+            let stop = match maneuver {
+                Maneuver::CoastDown(c) if m.velocity.x < c.stop_speed => {
+                    Some(format!("speed below {:.3} m/s", c.stop_speed))
+                }
+                Maneuver::RampSteer(r) if t > r.t_start => {
+                    let ay = m.acceleration.y.abs();
+                    peak_ay = peak_ay.max(ay);
+                    let sideslip = m.velocity.y.atan2(m.velocity.x);
+                    if peak_ay > limit.min_peak && ay < limit.drop_fraction * peak_ay {
+                        Some(format!(
+                            "adhesion limit: |ay| fell to {ay:.3} m/s^2 from its peak {peak_ay:.3}"
+                        ))
+                    } else if sideslip.abs() > limit.max_angle || m.angles.x.abs() > limit.max_angle
+                    {
+                        Some(format!(
+                            "adhesion limit: sideslip {sideslip:.3} rad, roll {:.3} rad",
+                            m.angles.x
+                        ))
+                    } else if m.velocity.x < limit.min_speed_fraction * r.speed {
+                        Some(format!("speed fell to {:.3} m/s", m.velocity.x))
+                    } else {
+                        None
+                    }
+                }
+                _ => None,
+            };
+            if let Some(reason) = stop {
+                stop_reason = format!("{reason} at t = {t:.3} s");
+                break;
+            }
+        }
+        Ok(Record {
+            channels,
+            columns,
+            stop_reason,
+            steps: done,
+            max_newton_iterations,
+            unconverged_steps,
+        })
+    }
 }
 
 /// Steering ratio at centre and wheelbase, from the model at the settled initial state.

@@ -1,24 +1,42 @@
-//! The output channels of a maneuver, computed from the model generically by role
-//! ([`Vehicle`]), SI units:
-//! - `x, y`: position of the CoG point (the whole vehicle's centre of mass at the settled
-//!   initial state, fixed in the chassis: an IMU at the CoG) on the ground plane;
-//! - `vx, vy, ax, ay`: velocity and acceleration of that point in vehicle axes (ISO 8855
-//!   intermediate axes: x forward along the chassis' heading, y left, z vertical), the
-//!   acceleration from `q̈` by [`point_acceleration`] (kinematic, no gravity component);
-//! - `yaw, roll, pitch`: ISO 8855 angles of the chassis rotation ([`iso8855_angles`]);
-//!   `yaw_rate`: vertical component of the chassis angular velocity;
-//!   `sideslip = atan2(vy, vx)`;
-//! - `steering_wheel_angle`: the steering input; `steer_*`: yaw of each steered knuckle
-//!   relative to the chassis (the road-wheel steer angle including bump steer);
-//! - `<wheel>_speed`: spin coordinate rates; `<tyre>_fx/_fy/_fz`: tyre forces in the contact
-//!   frame (ISO-W); the macro-joint coordinates (suspension travel); `newton_iterations`.
+//! The output channels of a maneuver and the stage that computes them (SI units, radians,
+//! ISO 8855 axes: x forward, y left, z up).
+//!
+//! The outputs stage ([`OutputStage`]) evaluates the reference model (generic
+//! [`crate::evaluate`] on its own [`Data`]) at the accepted state `(t, q, q̇, inputs)` of
+//! whichever solver stepped ([`Dynamics`]: generic or generated), and solves `M q̈ = Q` there
+//! for the accelerations. It never reads a solver's workspace: the Newton step does not
+//! evaluate at the accepted state (COMMON interface 1), and a generated solver has no `Data`.
+//! The accelerations are therefore the model's exact ones at the accepted state, not the
+//! trapezoidal `q̈ = 4/dt² q + q̈*`, which carries the Newton tolerance amplified by 4/dt².
+//!
+//! | channel | unit | definition |
+//! |---|---|---|
+//! | `t` | s | the solver's time |
+//! | `x, y` | m | ground-plane position of the CoG point: the whole vehicle's centre of mass at the settled initial state, fixed in the chassis (an IMU at the CoG) |
+//! | `yaw` | rad | ISO 8855 yaw ψ of the chassis ([`iso8855_angles`]) |
+//! | `vx, vy` | m/s | velocity of the CoG point in the intermediate axes (x along the chassis heading, y left, z vertical) |
+//! | `ax, ay` | m/s² | kinematic acceleration of the CoG point in the intermediate axes, from the exact `q̈` ([`point_acceleration`]); no gravity component |
+//! | `ax_imu, ay_imu` | m/s² | what an accelerometer at the CoG point, fixed to the chassis, reads: the specific force `a − g` (g the model's gravity vector, (0, 0, −9.81)) along the chassis x and y axes. At rest on a level road both are 0; with body roll φ or pitch θ (or on a slope) they see gravity: for a pure roll φ (positive: left side up, as in a left turn) `ay_imu = ay cos φ + (az + g) sin φ`, so in a steady left turn `ay_imu > ay` |
+//! | `yaw_rate` | rad/s | vertical (global z) component of the chassis angular velocity |
+//! | `roll, pitch` | rad | ISO 8855 roll φ and pitch θ of the chassis |
+//! | `sideslip` | rad | `atan2(vy, vx)` at the CoG point |
+//! | `steering_wheel_angle` | rad | the steering input (positive: left) |
+//! | `steer_*` | rad | yaw of each steered knuckle relative to the chassis (road-wheel steer, including bump steer) |
+//! | `<wheel>_speed` | rad/s | spin coordinate rates |
+//! | `<tyre>_fx, _fy, _fz` | N | tyre force on the wheel in its contact frame (ISO-W / TYDEX W: x along the wheel heading in the road plane, z the road normal up, y left) |
+//! | `<tyre>_mz` | N m | aligning moment on the wheel about the contact-frame z axis (ISO-W; the Magic Formula's Mz: positive turns the wheel left) |
+//! | macro-joint coordinates | m or rad | suspension travel per corner ([`coordinate_unit`]) |
+//! | `newton_iterations` | - | Newton iterations of the step that produced the row (0 for the initial row) |
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::vehicle::Vehicle;
 use crate::data::Data;
-use crate::integrator::State;
+use crate::dynamics::Dynamics;
+use crate::error::SolverError;
+use crate::evaluate::evaluate;
 use crate::kinematics::point_acceleration;
+use crate::linear_solve::{lu_factor, lu_solve};
 use crate::math::{iso8855_angles, rot_z};
 use crate::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
 use crate::signal::InputSample;
@@ -61,6 +79,8 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<Channel> {
         ("pitch", "rad"),
         ("sideslip", "rad"),
         ("steering_wheel_angle", "rad"),
+        ("ax_imu", "m/s^2"),
+        ("ay_imu", "m/s^2"),
     ]
     .iter()
     .map(|&(n, u)| Channel::new(n, u))
@@ -75,10 +95,10 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<Channel> {
         ));
     }
     for &f in &vehicle.tyres {
-        for axis in ["fx", "fy", "fz"] {
+        for (axis, unit) in [("fx", "N"), ("fy", "N"), ("fz", "N"), ("mz", "N m")] {
             c.push(Channel::new(
                 format!("{}_{axis}", model.forces[f].name),
-                "N",
+                unit,
             ));
         }
     }
@@ -92,7 +112,7 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<Channel> {
     c
 }
 
-/// The vehicle-axes quantities of the CoG point after an evaluation at `state`.
+/// The vehicle-axes quantities of the CoG point at the stage's state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
     pub position: Vector3<f64>,
@@ -101,79 +121,175 @@ pub struct Motion {
     /// Velocity and acceleration in vehicle (intermediate) axes.
     pub velocity: Vector3<f64>,
     pub acceleration: Vector3<f64>,
+    /// Specific force `a − g` in chassis axes (what an accelerometer fixed there reads).
+    pub specific_force: Vector3<f64>,
     pub yaw_rate: f64,
 }
 
-/// Motion of the CoG point `cog` (chassis frame); `data` must hold the evaluation at `state`.
-pub fn cog_motion(
-    model: &Model,
-    data: &Data,
-    vehicle: &Vehicle,
-    state: &State,
-    cog: &Vector3<f64>,
-) -> Motion {
-    let chassis = &data.bodies[vehicle.chassis];
-    let angles = iso8855_angles(&chassis.rotation);
-    let to_vehicle: Matrix3<f64> = rot_z(angles.z).transpose();
-    let position = chassis.point_position(cog);
-    let velocity = to_vehicle * chassis.point_velocity(cog);
-    let acceleration =
-        to_vehicle * point_acceleration(model, data, vehicle.chassis, cog, state.qdd.as_slice());
-    Motion {
-        position,
-        angles,
-        velocity,
-        acceleration,
-        yaw_rate: chassis.angular_velocity().z,
-    }
+/// The outputs stage: the reference model evaluated at a solver's accepted state, with the
+/// accelerations solved from `M q̈ = Q` there (module docs).
+#[derive(Debug, Clone)]
+pub struct OutputStage {
+    data: Data,
+    q: DVector<f64>,
+    qd: DVector<f64>,
+    /// `q̈` from `M q̈ = Q` at `(t, q, q̇)`.
+    qdd: DVector<f64>,
+    /// LU factors of `M`, and its pivots.
+    mass_factors: DMatrix<f64>,
+    pivots: Vec<usize>,
 }
 
-/// Appends one row of [`channels`] to `row`; `data` must hold the evaluation at `state`.
-#[allow(clippy::too_many_arguments)]
-pub fn push_row(
-    model: &Model,
-    data: &Data,
-    vehicle: &Vehicle,
-    state: &State,
-    cog: &Vector3<f64>,
-    inputs: &[InputSample],
-    newton_iterations: usize,
-    row: &mut Vec<f64>,
-) {
-    let m = cog_motion(model, data, vehicle, state, cog);
-    let chassis_rotation = data.bodies[vehicle.chassis].rotation;
-    row.extend([
-        state.t,
-        m.position.x,
-        m.position.y,
-        m.angles.z,
-        m.velocity.x,
-        m.velocity.y,
-        m.acceleration.x,
-        m.acceleration.y,
-        m.yaw_rate,
-        m.angles.x,
-        m.angles.y,
-        m.velocity.y.atan2(m.velocity.x),
-        vehicle.steering_input.map_or(0.0, |i| inputs[i].value),
-    ]);
-    for k in &vehicle.steered {
-        let relative = chassis_rotation.transpose() * data.bodies[k.body].rotation;
-        row.push(iso8855_angles(&relative).z);
+impl OutputStage {
+    pub fn new(model: &Model) -> Result<OutputStage, SolverError> {
+        let nq = model.nq();
+        Ok(OutputStage {
+            data: Data::new(model)?,
+            q: DVector::zeros(nq),
+            qd: DVector::zeros(nq),
+            qdd: DVector::zeros(nq),
+            mass_factors: DMatrix::zeros(nq, nq),
+            pivots: vec![0; nq],
+        })
     }
-    for w in &vehicle.wheels {
-        row.push(state.qd[w.spin_coordinate]);
+
+    /// Evaluates `model` at the current state of `solver` with `inputs` (the inputs its last
+    /// step was sampled with) and solves `M q̈ = Q` there. Relaxed tyres take the solver's
+    /// committed relaxation states, so their forces are the solver's.
+    pub fn evaluate(
+        &mut self,
+        model: &Model,
+        solver: &dyn Dynamics,
+        inputs: &[InputSample],
+    ) -> Result<(), SolverError> {
+        let nq = model.nq();
+        if solver.nq() != nq {
+            return Err(SolverError::Dimension {
+                what: "solver state",
+                expected: nq,
+                found: solver.nq(),
+            });
+        }
+        for (k, slot) in self.data.tyres.iter_mut().enumerate() {
+            if let Some(r) = slot.relaxation.as_mut() {
+                *r = solver.relaxation_state(k).ok_or_else(|| {
+                    SolverError::InvalidModel(format!(
+                        "tyre `{}` relaxes its slips but the solver keeps no relaxation states",
+                        model.forces[slot.force].name
+                    ))
+                })?;
+            }
+        }
+        let t = solver.time();
+        self.q.copy_from_slice(solver.q());
+        self.qd.copy_from_slice(solver.qd());
+        evaluate(
+            model,
+            &mut self.data,
+            t,
+            self.q.as_slice(),
+            self.qd.as_slice(),
+            inputs,
+        )?;
+        self.mass_factors.copy_from(&self.data.mass);
+        lu_factor(&mut self.mass_factors, &mut self.pivots).map_err(|k| SolverError::Diverged {
+            t,
+            iteration: 0,
+            reason: format!(
+                "the mass matrix is singular (no pivot in the column of `{}`)",
+                model.coordinates[k].name
+            ),
+        })?;
+        self.qdd.copy_from(&self.data.forces);
+        lu_solve(&self.mass_factors, &self.pivots, &mut self.qdd);
+        if let Some(k) = self.qdd.iter().position(|x| !x.is_finite()) {
+            return Err(SolverError::NonFinite {
+                what: format!("acceleration of `{}`", model.coordinates[k].name),
+                t,
+                iteration: None,
+            });
+        }
+        Ok(())
     }
-    for &f in &vehicle.tyres {
-        match data.tyres.iter().find(|s| s.force == f) {
-            Some(s) => row.extend([s.output.fx, s.output.fy, s.output.fz]),
-            None => row.extend([f64::NAN; 3]),
+
+    /// The evaluation of the last [`OutputStage::evaluate`].
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// `q̈` from `M q̈ = Q` at the last evaluated state.
+    pub fn qdd(&self) -> &[f64] {
+        self.qdd.as_slice()
+    }
+
+    /// Motion of the CoG point `cog` (chassis frame).
+    pub fn motion(&self, model: &Model, vehicle: &Vehicle, cog: &Vector3<f64>) -> Motion {
+        let chassis = &self.data.bodies[vehicle.chassis];
+        let angles = iso8855_angles(&chassis.rotation);
+        let to_vehicle: Matrix3<f64> = rot_z(angles.z).transpose();
+        let position = chassis.point_position(cog);
+        let velocity = to_vehicle * chassis.point_velocity(cog);
+        let acceleration =
+            point_acceleration(model, &self.data, vehicle.chassis, cog, self.qdd.as_slice());
+        Motion {
+            position,
+            angles,
+            velocity,
+            acceleration: to_vehicle * acceleration,
+            specific_force: chassis.rotation.transpose() * (acceleration - model.gravity),
+            yaw_rate: chassis.angular_velocity().z,
         }
     }
-    for &k in &vehicle.suspension {
-        row.push(state.q[k]);
+
+    /// Appends one row of [`channels`] at the last evaluated state to `row`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push_row(
+        &self,
+        model: &Model,
+        vehicle: &Vehicle,
+        cog: &Vector3<f64>,
+        inputs: &[InputSample],
+        newton_iterations: usize,
+        row: &mut Vec<f64>,
+    ) {
+        let data = &self.data;
+        let m = self.motion(model, vehicle, cog);
+        let chassis_rotation = data.bodies[vehicle.chassis].rotation;
+        row.extend([
+            data.t,
+            m.position.x,
+            m.position.y,
+            m.angles.z,
+            m.velocity.x,
+            m.velocity.y,
+            m.acceleration.x,
+            m.acceleration.y,
+            m.yaw_rate,
+            m.angles.x,
+            m.angles.y,
+            m.velocity.y.atan2(m.velocity.x),
+            vehicle.steering_input.map_or(0.0, |i| inputs[i].value),
+            m.specific_force.x,
+            m.specific_force.y,
+        ]);
+        for k in &vehicle.steered {
+            let relative = chassis_rotation.transpose() * data.bodies[k.body].rotation;
+            row.push(iso8855_angles(&relative).z);
+        }
+        for w in &vehicle.wheels {
+            row.push(self.qd[w.spin_coordinate]);
+        }
+        for &f in &vehicle.tyres {
+            match data.tyres.iter().find(|s| s.force == f) {
+                Some(s) => row.extend([s.output.fx, s.output.fy, s.output.fz, s.output.mz]),
+                None => row.extend([f64::NAN; 4]),
+            }
+        }
+        for &k in &vehicle.suspension {
+            row.push(self.q[k]);
+        }
+        row.push(newton_iterations as f64);
     }
-    row.push(newton_iterations as f64);
 }
 
 /// The unit of coordinate `k`: by joint kind, and for a macro-joint by whether its table
