@@ -23,7 +23,11 @@ use std::path::PathBuf;
 use vdyn_generated::truck;
 use vdyn_runtime::maneuver::{self, sine_sweep, Maneuver, ManeuverRun, SineSweep, StepSteer};
 use vdyn_runtime::model::Model;
-use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError, StepReport};
+use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError};
+
+#[path = "support/perturbed.rs"]
+mod perturbed;
+use perturbed::Perturbed;
 
 fn truck_model() -> Model {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/truck.yaml");
@@ -80,54 +84,6 @@ fn differences(generated: &ManeuverRun, generic: &ManeuverRun) -> Vec<(String, f
     worst
 }
 
-/// The generic solver with every input value scaled by `1 + ε` at each step: a
-/// rounding-level difference injected at every step.
-struct Perturbed {
-    inner: GenericSimulation,
-    inputs: Vec<InputSample>,
-}
-
-impl Dynamics for Perturbed {
-    fn nq(&self) -> usize {
-        self.inner.nq()
-    }
-    fn ni(&self) -> usize {
-        self.inner.ni()
-    }
-    fn time(&self) -> f64 {
-        self.inner.time()
-    }
-    fn q(&self) -> &[f64] {
-        self.inner.q()
-    }
-    fn qd(&self) -> &[f64] {
-        self.inner.qd()
-    }
-    fn qdd(&self) -> &[f64] {
-        self.inner.qdd()
-    }
-    fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
-        self.inputs.clear();
-        self.inputs.extend(inputs.iter().map(|s| InputSample {
-            value: s.value * (1.0 + f64::EPSILON),
-            ..*s
-        }));
-        self.inner.step(&self.inputs)
-    }
-    fn table_clamps(&self) -> u64 {
-        self.inner.table_clamps()
-    }
-    fn matrices(
-        &self,
-        mass: &mut [f64],
-        forces: &mut [f64],
-        stiffness: &mut [f64],
-        damping: &mut [f64],
-    ) -> Result<(), SolverError> {
-        self.inner.matrices(mass, forces, stiffness, damping)
-    }
-}
-
 /// Channels whose generated − generic error must be below 1e-9 whatever the floor: the
 /// vehicle's position, attitude, speeds, steer angles and suspension travel.
 const KINEMATIC: &[&str] = &[
@@ -163,10 +119,7 @@ fn check(name: &str, model: &Model, m: &Maneuver) {
     .unwrap_or_else(|e| panic!("generated {name}: {e}"));
     let perturbed = maneuver::run_with(model, m, |t, q, qd, inputs| {
         let inner = GenericSimulation::new(model.clone(), t, q, qd, inputs)?;
-        Ok(Box::new(Perturbed {
-            inner,
-            inputs: Vec::new(),
-        }) as Box<dyn Dynamics>)
+        Ok(Box::new(Perturbed::new(inner)) as Box<dyn Dynamics>)
     })
     .unwrap_or_else(|e| panic!("perturbed generic {name}: {e}"));
     assert_eq!(fast.stop_reason, generic.stop_reason);
