@@ -138,6 +138,22 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     assert!((last[col("steering_wheel_angle")] - 22f64.to_radians()).abs() < 1e-12);
     assert!(last[col("yaw_rate")] > 0.03, "{}", last[col("yaw_rate")]);
     assert!(last[col("ay")] > 0.5);
+    // The accelerometer channels: the specific force (ax, ay, az + g) of the intermediate
+    // axes seen along the chassis axes of yaw–pitch–roll (θ, φ): ax_imu = ax cos θ − g sin θ,
+    // ay_imu = ax sin θ sin φ + ay cos φ + g cos θ sin φ (az ≈ 0 in the steady turn). The
+    // truck rolls out of the left turn (φ > 0), so the accelerometer reads more than ay.
+    let (roll, pitch, ax, ay) = (
+        last[col("roll")],
+        last[col("pitch")],
+        last[col("ax")],
+        last[col("ay")],
+    );
+    let g = 9.81;
+    assert!(roll > 0.0 && last[col("ay_imu")] > ay, "roll {roll}");
+    let ay_imu = ax * pitch.sin() * roll.sin() + ay * roll.cos() + g * pitch.cos() * roll.sin();
+    assert!((last[col("ay_imu")] - ay_imu).abs() < 2e-3, "{ay_imu}");
+    let ax_imu = ax * pitch.cos() - g * pitch.sin();
+    assert!((last[col("ax_imu")] - ax_imu).abs() < 2e-3, "{ax_imu}");
     // the left front wheel (inner) steers more than the right (Ackermann), both left
     assert!(last[col("steer_fl")] > last[col("steer_fr")] && last[col("steer_fr")] > 0.0);
     // the speed controller holds 80 km/h to 0.1 %

@@ -277,11 +277,13 @@ mod tests {
             .map(|c| c.header())
             .collect();
         assert_eq!(header.last().unwrap(), "newton_iterations [-]");
-        // the 13 vehicle channels, no steer columns (no steered knuckles), two wheel speeds
-        assert_eq!(header.len(), 16);
+        // the 15 vehicle channels, no steer columns (no steered knuckles), two wheel speeds
+        assert_eq!(header.len(), 18);
         assert_eq!(header[12], "steering_wheel_angle [rad]");
-        assert_eq!(header[13], "wheel_r_speed [rad/s]");
-        assert_eq!(header[14], "wheel_l_speed [rad/s]");
+        assert_eq!(header[13], "ax_imu [m/s^2]");
+        assert_eq!(header[14], "ay_imu [m/s^2]");
+        assert_eq!(header[15], "wheel_r_speed [rad/s]");
+        assert_eq!(header[16], "wheel_l_speed [rad/s]");
         assert_eq!(r.steps, 1500);
         let (t, vx, swa) = (
             r.column("t").unwrap(),
