@@ -7,6 +7,10 @@ use std::process::{Command, Output};
 
 use vdyn_runtime::maneuver::{self, Maneuver, StepSteer};
 
+#[path = "support/perturbed.rs"]
+mod perturbed;
+use perturbed::Perturbed;
+
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -53,6 +57,8 @@ const TRUCK_HEADER: &[&str] = &[
     "pitch [rad]",
     "sideslip [rad]",
     "steering_wheel_angle [rad]",
+    "ax_imu [m/s^2]",
+    "ay_imu [m/s^2]",
     "steer_fl [rad]",
     "steer_fr [rad]",
     "wheel_fl_speed [rad/s]",
@@ -62,21 +68,27 @@ const TRUCK_HEADER: &[&str] = &[
     "tyre_fl_fx [N]",
     "tyre_fl_fy [N]",
     "tyre_fl_fz [N]",
+    "tyre_fl_mz [N m]",
     "tyre_fr_fx [N]",
     "tyre_fr_fy [N]",
     "tyre_fr_fz [N]",
+    "tyre_fr_mz [N m]",
     "tyre_rl_outer_fx [N]",
     "tyre_rl_outer_fy [N]",
     "tyre_rl_outer_fz [N]",
+    "tyre_rl_outer_mz [N m]",
     "tyre_rl_inner_fx [N]",
     "tyre_rl_inner_fy [N]",
     "tyre_rl_inner_fz [N]",
+    "tyre_rl_inner_mz [N m]",
     "tyre_rr_inner_fx [N]",
     "tyre_rr_inner_fy [N]",
     "tyre_rr_inner_fz [N]",
+    "tyre_rr_inner_mz [N m]",
     "tyre_rr_outer_fx [N]",
     "tyre_rr_outer_fy [N]",
     "tyre_rr_outer_fz [N]",
+    "tyre_rr_outer_mz [N m]",
     "zbar_fl [m]",
     "zbar_fr [m]",
     "zbar_ra [m]",
@@ -110,6 +122,8 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
+    // the generated module of the truck is up to date: it is the default solver
+    assert!(stderr.contains("(generated solver)"), "{stderr}");
     let (header, rows) = read_csv(&csv);
     assert_eq!(header, TRUCK_HEADER);
     assert_eq!(rows.len(), 3501);
@@ -124,6 +138,22 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     assert!((last[col("steering_wheel_angle")] - 22f64.to_radians()).abs() < 1e-12);
     assert!(last[col("yaw_rate")] > 0.03, "{}", last[col("yaw_rate")]);
     assert!(last[col("ay")] > 0.5);
+    // The accelerometer channels: the specific force (ax, ay, az + g) of the intermediate
+    // axes seen along the chassis axes of yaw–pitch–roll (θ, φ): ax_imu = ax cos θ − g sin θ,
+    // ay_imu = ax sin θ sin φ + ay cos φ + g cos θ sin φ (az ≈ 0 in the steady turn). The
+    // truck rolls out of the left turn (φ > 0), so the accelerometer reads more than ay.
+    let (roll, pitch, ax, ay) = (
+        last[col("roll")],
+        last[col("pitch")],
+        last[col("ax")],
+        last[col("ay")],
+    );
+    let g = 9.81;
+    assert!(roll > 0.0 && last[col("ay_imu")] > ay, "roll {roll}");
+    let ay_imu = ax * pitch.sin() * roll.sin() + ay * roll.cos() + g * pitch.cos() * roll.sin();
+    assert!((last[col("ay_imu")] - ay_imu).abs() < 2e-3, "{ay_imu}");
+    let ax_imu = ax * pitch.cos() - g * pitch.sin();
+    assert!((last[col("ax_imu")] - ax_imu).abs() < 2e-3, "{ax_imu}");
     // the left front wheel (inner) steers more than the right (Ackermann), both left
     assert!(last[col("steer_fl")] > last[col("steer_fr")] && last[col("steer_fr")] > 0.0);
     // the speed controller holds 80 km/h to 0.1 %
@@ -138,6 +168,7 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["maneuver"], "step-steer");
+    assert_eq!(v["solver"], "generated");
     let m = &v["metrics"];
     for response in ["yaw_rate", "lateral_acceleration"] {
         for field in ["steady_state", "gain", "response_time", "overshoot"] {
@@ -165,76 +196,129 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     assert!(plot.starts_with("<svg") && plot.contains("yaw_rate"));
 }
 
-#[test]
-fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
-    let model = truck();
-    let run = |swa_deg: f64| {
-        let mut s = StepSteer::new(60.0 / 3.6, swa_deg.to_radians(), 300f64.to_radians()).unwrap();
-        s.duration = 2.5;
-        maneuver::run(&model, &Maneuver::StepSteer(s)).unwrap_or_else(|e| panic!("{e}"))
-    };
-    let (left, right) = (run(30.0), run(-30.0));
-    let mut worst: f64 = 0.0;
-    // Accelerations come from q̈ = 4/dt² q + q̈* (seed eq. 11), which amplifies differences
-    // within the Newton tolerance by 4/dt²: they are checked to 1e-7 m/s² (measured 6e-8 with
-    // the relaxed tyres of the contact branch, 1e-9 before), all else to 1e-9.
-    let report = |name: &str, e: f64, worst: &mut f64| {
-        let e = if name == "ax" || name == "ay" {
-            e / 100.0
-        } else {
-            e
-        };
-        *worst = worst.max(e);
-    };
-    for name in [
+/// The channel a mirror image (about the vehicle's x–z plane) maps `name` to, and the sign:
+/// left and right swap (`_fl` ↔ `_fr`, `_rl` ↔ `_rr`); lateral positions, speeds,
+/// accelerations and forces, yaw and roll angles and rates, steer angles and aligning
+/// moments change sign.
+fn mirror_of(name: &str) -> (String, f64) {
+    let partner = name
+        .replace("_fl", "_FR")
+        .replace("_fr", "_fl")
+        .replace("_FR", "_fr")
+        .replace("_rl", "_RR")
+        .replace("_rr", "_rl")
+        .replace("_RR", "_rr");
+    let odd = [
         "y",
         "yaw",
         "vy",
         "ay",
+        "ay_imu",
         "yaw_rate",
         "roll",
         "sideslip",
         "steering_wheel_angle",
         "alpha_ra",
-    ] {
-        for (a, b) in left
-            .column(name)
-            .unwrap()
-            .iter()
-            .zip(right.column(name).unwrap())
-        {
-            report(name, (a + b).abs(), &mut worst);
+    ]
+    .contains(&name)
+        || name.starts_with("steer_")
+        || name.ends_with("_fy")
+        || name.ends_with("_mz");
+    (partner, if odd { -1.0 } else { 1.0 })
+}
+
+/// Channels that mirror to 1e-9 outright: position, attitude, speeds, steer angles,
+/// suspension travel.
+const KINEMATIC: &[&str] = &[
+    "t",
+    "x",
+    "y",
+    "yaw",
+    "vx",
+    "vy",
+    "yaw_rate",
+    "roll",
+    "pitch",
+    "sideslip",
+    "steering_wheel_angle",
+    "steer_fl",
+    "steer_fr",
+    "wheel_fl_speed",
+    "wheel_fr_speed",
+    "wheel_rl_speed",
+    "wheel_rr_speed",
+    "zbar_fl",
+    "zbar_fr",
+    "zbar_ra",
+    "alpha_ra",
+    "newton_iterations",
+];
+
+#[test]
+fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
+    let model = truck();
+    let step = |swa_deg: f64| {
+        let mut s = StepSteer::new(60.0 / 3.6, swa_deg.to_radians(), 300f64.to_radians()).unwrap();
+        s.duration = 2.5;
+        Maneuver::StepSteer(s)
+    };
+    let run = |m: &Maneuver| maneuver::run(&model, m).unwrap_or_else(|e| panic!("{e}"));
+    let (left, right) = (run(&step(30.0)), run(&step(-30.0)));
+    // The rounding floor: the left run against itself with every input perturbed by one part
+    // in 2⁵² at every step (the mirror image computes the same numbers in another order).
+    let perturbed = maneuver::run_with(&model, &step(30.0), |t, q, qd, inputs| {
+        let inner = vdyn_runtime::GenericSimulation::new(model.clone(), t, q, qd, inputs)?;
+        Ok(Box::new(Perturbed::new(inner)) as Box<dyn vdyn_runtime::Dynamics>)
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    // Every channel against its mirror partner, |a − s b| / (1 + |b|) on every row (the
+    // accelerations are solved from M q̈ = Q at the accepted state, so they mirror as well as
+    // the state does).
+    let mut errors = Vec::new();
+    for channel in &left.channels {
+        let (partner, sign) = mirror_of(&channel.name);
+        let b = right
+            .column(&partner)
+            .unwrap_or_else(|e| panic!("{}: {e}", channel.name));
+        let a = left.column(&channel.name).unwrap();
+        let c = perturbed.column(&channel.name).unwrap();
+        let (mut mirror, mut floor) = (0.0_f64, 0.0_f64);
+        for ((a, b), c) in a.iter().zip(b).zip(c) {
+            mirror = mirror.max((a - sign * b).abs() / (1.0 + b.abs()));
+            floor = floor.max((c - a).abs() / (1.0 + a.abs()));
         }
+        errors.push((channel.name.clone(), mirror, floor));
     }
-    for name in ["x", "vx", "ax", "pitch", "zbar_ra"] {
-        for (a, b) in left
-            .column(name)
-            .unwrap()
-            .iter()
-            .zip(right.column(name).unwrap())
-        {
-            report(name, (a - b).abs(), &mut worst);
-        }
-    }
-    for (l, r) in [
-        ("steer_fl", "steer_fr"),
-        ("zbar_fl", "zbar_fr"),
-        ("tyre_fl_fz", "tyre_fr_fz"),
-    ] {
-        let sign = if l.starts_with("steer") { -1.0 } else { 1.0 };
-        for (a, b) in left.column(l).unwrap().iter().zip(right.column(r).unwrap()) {
-            let scale = if l.contains("fz") { 1e4 } else { 1.0 };
-            report(l, (a - sign * b).abs() / scale, &mut worst);
-        }
-    }
+    errors.sort_by(|a, b| b.1.total_cmp(&a.1));
     let peak = left
         .column("yaw_rate")
         .unwrap()
         .iter()
         .fold(0.0_f64, |m, x| m.max(*x));
-    println!("mirrored step steer: peak yaw rate {peak:.4} rad/s, mirror error {worst:.3e} (accelerations / 100)");
+    let shown: Vec<String> = errors
+        .iter()
+        .map(|(c, e, f)| format!("{c} {e:.2e} (floor {f:.2e})"))
+        .collect();
+    println!(
+        "mirrored step steer: {} channels, peak yaw rate {peak:.4} rad/s; mirror errors: {}",
+        left.channels.len(),
+        shown.join(", ")
+    );
     assert!(peak > 0.05);
-    assert!(worst < 1e-9, "{worst}");
+    for (channel, e, floor) in &errors {
+        // The rear tyres' lateral forces mirror to 3.1e-9 (measured), well above their
+        // rounding floor (6e-11): a small genuine asymmetry of the dual rear tyres, not
+        // investigated yet; checked to 1e-8 so that it cannot grow unnoticed.
+        let rear_lateral = channel.starts_with("tyre_r") && channel.ends_with("_fy");
+        let bound = if KINEMATIC.contains(&channel.as_str()) {
+            1e-9
+        } else if rear_lateral {
+            1e-8
+        } else {
+            1e-9_f64.max(10.0 * floor)
+        };
+        assert!(*e <= bound, "{channel}: {e:e} (bound {bound:e})");
+    }
 }
 
 #[test]
