@@ -35,6 +35,8 @@ pub struct ContactFrame {
     pub normal: Vector3<f64>,
     /// Inclination angle γ (ISO-W): `sin γ = a·n`.
     pub gamma: f64,
+    /// sin γ = a·n (clamped to [−1, 1]).
+    pub sin_gamma: f64,
     /// Loaded radius: wheel centre to contact point, in the wheel plane.
     pub loaded_radius: f64,
     /// Penetration `ρ = R0 − R_l` (> 0 in contact).
@@ -67,12 +69,14 @@ pub fn contact_frame(
     }
     // centre + R_l d lies on the plane: n·(c − p0) + R_l n·d = 0, n·d = −cos γ.
     let loaded_radius = height / cos_gamma;
+    let sin_gamma = axis.dot(&n).clamp(-1.0, 1.0);
     Some(ContactFrame {
         point: centre + d * loaded_radius,
         x,
         y,
         normal: n,
-        gamma: axis.dot(&n).clamp(-1.0, 1.0).asin(),
+        gamma: sin_gamma.asin(),
+        sin_gamma,
         loaded_radius,
         penetration: r0 - loaded_radius,
         mu: plane.mu,
@@ -137,6 +141,7 @@ mod tests {
         assert!(axis.dot(&(f.point - c)).abs() < 1e-15);
         assert!(((f.point - c).norm() - f.loaded_radius).abs() < 1e-15);
         assert!((f.gamma.sin() - axis.dot(&plane.normal)).abs() < 1e-15);
+        assert!((f.sin_gamma - f.gamma.sin()).abs() < 1e-16);
         assert!(f.x.dot(&plane.normal).abs() < 1e-15 && f.y.dot(&plane.normal).abs() < 1e-15);
     }
 }

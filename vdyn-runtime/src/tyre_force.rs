@@ -388,11 +388,12 @@ pub(crate) fn tyre_forces(
     let vsy = contact_velocity.dot(&frame.y);
     let speed = smooth_speed(vx, v_low);
     let kappa = -vsx / speed;
-    let alpha = (vsy / speed).atan();
+    let tan_alpha = vsy / speed;
+    let alpha = tan_alpha.atan();
     let gamma = frame.gamma;
     // Turn slip φ_t = −(ψ̇ − Ω sin γ)/V̂ with ψ̇ the carrier's yaw rate about the normal.
     let yaw_rate = wheel_angular_velocity.dot(&frame.normal) - spin_rate * axis.dot(&frame.normal);
-    let phit = -(yaw_rate - spin_rate * gamma.sin()) / speed;
+    let phit = -(yaw_rate - spin_rate * frame.sin_gamma) / speed;
     let rho_dot = -contact_velocity.dot(&frame.normal);
     let vertical = tyre.vertical_force(frame.penetration, rho_dot, spin_rate, gamma, 0.0, 0.0, 0.0);
     let mirror = if mirrored { -1.0 } else { 1.0 };
@@ -445,7 +446,7 @@ pub(crate) fn tyre_forces(
         input.kappa = kappa_used;
         input.alpha = mirror * alpha_used;
     }
-    let mf = tyre.steady_state(&input, mode);
+    let mf = tyre.forces(&input, mode);
     let out = TyreContactOutput {
         in_contact: true,
         contact_point: frame.point,
@@ -465,13 +466,18 @@ pub(crate) fn tyre_forces(
         my: mf.my * vx / speed,
         mz: mirror * mf.mz,
     };
-    let cos_alpha = alpha_used.cos();
+    // cos²α; with the steady-state slip α = atan(V_sy/V̂) that is 1/(1 + tan²α)
+    let cos2_alpha = if alpha_used == alpha {
+        1.0 / (1.0 + tan_alpha * tan_alpha)
+    } else {
+        alpha_used.cos().powi(2)
+    };
     let tangents = TyreTangents {
         kz: vertical.dfz_drho,
         cz: vertical.dfz_drho_dot,
         cx: mf.dfx_dkappa * x_damping,
         // dFy/dα of the mirrored tyre equals the file's at (−α, −γ)
-        cy: -mf.dfy_dalpha * cos_alpha * cos_alpha * y_damping,
+        cy: -mf.dfy_dalpha * cos2_alpha * y_damping,
     };
     (out, tangents)
 }

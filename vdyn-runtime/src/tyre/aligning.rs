@@ -4,7 +4,8 @@
 //! Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74). MF 5.2: Mz = -t(Fy - SVyk) + Mzr + s·Fx.
 
 use super::inputs::{
-    limit_curvature, magic_cosine, sign_nonzero, sign_or_zero, Basic, Conditioned, EPSILON,
+    cos_c_atan, limit_curvature, magic_cosine, sign_nonzero, sign_or_zero, Basic, Conditioned,
+    EPSILON,
 };
 use super::lateral::{self, PureLateral};
 use super::params::TyreParams;
@@ -118,7 +119,7 @@ pub fn aligning_moment(
     let arm = r0
         * (a.ssz1 + a.ssz2 * (f.fy / p.vertical.fnomin) + (a.ssz3 + a.ssz4 * dfz) * gamma)
         * s.ls; // (A56)
-    let mut mzr = dr * (cr * (br * alpha_r_eq).atan()).cos(); // (4.E75)
+    let mut mzr = dr * cos_c_atan(cr, br * alpha_r_eq); // (4.E75)
     let mut t = dt * magic_cosine(bt, ct, et, alpha_t_eq) * b.cos_alpha_prime * s.lfzo; // (4.E73)
     if c.low_speed {
         t *= c.reduction_smooth;
@@ -127,8 +128,13 @@ pub fn aligning_moment(
     let mz = if p.is_mf52() {
         -t * (f.fy - f.svyk) + mzr + arm * f.fx
     } else {
-        // Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74); Gyk at the actual gamma* (TNO)
-        let fy0_sub0 = lateral::pure_lateral(p, mode, c, b, 0.0, spin).fy0;
+        // Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74); Gyk at the actual gamma* (TNO). At
+        // gamma* = 0 that is the pure-slip force already computed.
+        let fy0_sub0 = if gs == 0.0 {
+            pl.fy0
+        } else {
+            lateral::pure_lateral(p, mode, c, b, 0.0, spin, false).fy0
+        };
         -t * f.gyk * fy0_sub0 + mzr + arm * f.fx // (4.E72), (4.E71)
     };
     AligningMoment { mz, t, mzr }

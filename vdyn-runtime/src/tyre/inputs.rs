@@ -109,11 +109,12 @@ impl Conditioned {
         if vx < 0.0 {
             c.phit = -c.phit;
         }
-        let vsy = alpha.tan() * vx;
+        let tan_alpha = alpha.tan();
+        let vsy = tan_alpha * vx;
         let speed_sum = vx.abs() + vsy.abs();
         if speed_sum < vxlow {
             c.alpha *= speed_sum / vxlow;
-            let dvsy = vx * (1.0 + alpha.tan().powi(2)); // d(vsy)/d(alpha)
+            let dvsy = vx * (1.0 + tan_alpha * tan_alpha); // d(vsy)/d(alpha)
             c.dalpha_dinput = speed_sum / vxlow + alpha * sign_or_zero(vsy) * dvsy / vxlow;
         }
         if c.alpha < r.alpmin || c.alpha > r.alpmax {
@@ -161,20 +162,23 @@ impl Basic {
         let dfz = (c.fz - fz0_prime) / fz0_prime; // (4.E2a)
         let nompres = params.operating.nompres;
         let dpi = (c.p - nompres) / nompres; // (4.E2b)
+        let tan_alpha = c.alpha.tan();
         let (alpha_star, dalpha_star, gamma_star) = if mode.alpha_star {
             let sv = sign_or_zero(c.vx);
             (
-                c.alpha.tan() * sv,
-                (1.0 + c.alpha.tan().powi(2)) * sv,
+                tan_alpha * sv,
+                (1.0 + tan_alpha * tan_alpha) * sv,
                 c.gamma.sin(),
             ) // (4.E3), (4.E4)
         } else {
             (c.alpha, 1.0, c.gamma)
         };
-        let vcy = c.alpha.tan() * c.vx.abs(); // (2.12), ISO sign
-        let vc = c.vx.hypot(vcy);
+        let vcy = tan_alpha * c.vx.abs(); // (2.12), ISO sign
+        let vc = (c.vx * c.vx + vcy * vcy).sqrt();
         let vc_prime = vc + EPSILON * sign_nonzero(vc); // (4.E6a)
-        let cos_alpha_prime = (c.vx / vc_prime).acos().cos(); // (4.E6) as acos then cos, as the reference
+                                                        // (4.E6): the reference takes cos(acos(Vcx/Vc')); the ratio is in [-1, 1] (Vc' > |Vcx|),
+                                                        // so that is the ratio itself
+        let cos_alpha_prime = c.vx / vc_prime;
         let lmux_star = params.scaling.lmux * mu_road; // (4.E7), LMUV = 0
         let lmuy_star = params.scaling.lmuy * mu_road;
         const A_MU: f64 = 1.0; // TNO; the book suggests 10
@@ -210,27 +214,47 @@ pub fn magic_cosine(b: f64, c: f64, e: f64, x: f64) -> f64 {
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
 }
 
-/// d/dx of [`magic_sine`] (E held constant).
+/// [`magic_sine`] and its slope d/dx (E held constant) together: the two atan and the
+/// angle are shared, sin and cos of the one angle.
 #[inline]
-pub fn magic_sine_dx(b: f64, c: f64, e: f64, x: f64) -> f64 {
+pub fn magic_sine_with_slope(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
     let bx = b * x;
     let phi = bx - e * (bx - bx.atan());
-    (c * phi.atan()).cos() * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)))
+    let (sine, cosine) = (c * phi.atan()).sin_cos();
+    let slope = cosine * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)));
+    (sine, slope)
 }
 
-/// d/dB of [`magic_cosine`] (E held constant).
+/// [`magic_cosine`] and its slope d/dB (E held constant) together, as
+/// [`magic_sine_with_slope`].
 #[inline]
-pub fn magic_cosine_db(b: f64, c: f64, e: f64, x: f64) -> f64 {
+pub fn magic_cosine_with_slope(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
     let bx = b * x;
     let psi = bx - e * (bx - bx.atan());
-    -(c * psi.atan()).sin() * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)))
+    let (sine, cosine) = (c * psi.atan()).sin_cos();
+    let slope = -sine * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)));
+    (cosine, slope)
 }
 
-/// d/dx cos(atan(a x)) = -a² x / (1 + (a x)²)^(3/2).
+/// cos(atan(a x)) = 1/√(1 + (a x)²) (an identity: no transcendental) and its slope
+/// d/dx = −a² x / (1 + (a x)²)^(3/2).
 #[inline]
-pub fn cos_atan_dx(a: f64, x: f64) -> f64 {
+pub fn cos_atan_with_slope(a: f64, x: f64) -> (f64, f64) {
     let ax = a * x;
-    -a * ax / (1.0 + ax * ax).powf(1.5)
+    let root = (1.0 + ax * ax).sqrt();
+    let cosine = 1.0 / root;
+    (cosine, -a * ax * cosine * cosine * cosine)
+}
+
+/// cos(C atan x); for C = 1 (the residual moment without turn slip) the identity
+/// 1/√(1 + x²).
+#[inline]
+pub fn cos_c_atan(c: f64, x: f64) -> f64 {
+    if c == 1.0 {
+        1.0 / (1.0 + x * x).sqrt()
+    } else {
+        (c * x.atan()).cos()
+    }
 }
 
 /// Clip a curvature factor to <= 1 when the limit checks are on (book "(<= 1)").

@@ -2,8 +2,8 @@
 //! manual) and combined slip Fy = Gyk·Fy0 + SVyk (4.E58-4.E67).
 
 use super::inputs::{
-    cos_atan_dx, limit_curvature, magic_cosine, magic_cosine_db, magic_sine, magic_sine_dx,
-    sign_nonzero, Basic, Conditioned, EPSILON,
+    cos_atan_with_slope, limit_curvature, magic_cosine_with_slope, magic_sine,
+    magic_sine_with_slope, sign_nonzero, Basic, Conditioned, EPSILON,
 };
 use super::params::TyreParams;
 use super::turn_slip::{self, Spin};
@@ -25,12 +25,13 @@ pub struct PureLateral {
     pub cy: f64,
     /// Turn-slip peak reduction (1 without turn slip)
     pub zeta2: f64,
-    /// dFy0/dalpha* at this slip (analytic; turn-slip factors held constant)
+    /// dFy0/dalpha* at this slip (analytic; turn-slip factors held constant); 0 when not
+    /// asked for
     pub dfy0_dalpha_star: f64,
 }
 
 /// Pure side slip at inclination `gamma_star` (the aligning moment also needs it at 0);
-/// `spin` is `Some` with turn slip.
+/// `spin` is `Some` with turn slip; `with_slope`: compute `dfy0_dalpha_star` too.
 pub fn pure_lateral(
     p: &TyreParams,
     mode: UseMode,
@@ -38,6 +39,7 @@ pub fn pure_lateral(
     b: &Basic,
     gamma_star: f64,
     spin: Option<&Spin>,
+    with_slope: bool,
 ) -> PureLateral {
     let l = &p.lateral;
     let s = &p.scaling;
@@ -102,8 +104,13 @@ pub fn pure_lateral(
         * s.ley; // (4.E24)
     let ey = limit_curvature(ey, mode);
     let by = kya / (cy * dy + EPSILON * sign_nonzero(dy)); // (4.E26)
-    let mut fy0 = dy * magic_sine(by, cy, ey, alpha_y) + svy; // (4.E19)
-    let mut dfy0_dalpha_star = dy * magic_sine_dx(by, cy, ey, alpha_y);
+    let (sine, slope) = if with_slope {
+        magic_sine_with_slope(by, cy, ey, alpha_y)
+    } else {
+        (magic_sine(by, cy, ey, alpha_y), 0.0)
+    };
+    let mut fy0 = dy * sine + svy; // (4.E19)
+    let mut dfy0_dalpha_star = dy * slope;
     if mode.alpha_star && c.vx < 0.0 {
         fy0 = -fy0;
         dfy0_dalpha_star = -dfy0_dalpha_star;
@@ -142,19 +149,12 @@ pub fn combined_lateral(
     pure: &PureLateral,
 ) -> CombinedLateral {
     let l = &p.lateral;
-    let dvyk = pure.muy
-        * c.fz
-        * (l.rvy1 + l.rvy2 * b.dfz + l.rvy3 * b.gamma_star)
-        * (l.rvy4 * b.alpha_star).atan().cos()
-        * pure.zeta2; // (4.E67)
+    let (cos_atan, dcos_atan) = cos_atan_with_slope(l.rvy4, b.alpha_star);
+    let peak = pure.muy * c.fz * (l.rvy1 + l.rvy2 * b.dfz + l.rvy3 * b.gamma_star);
+    let dvyk = peak * cos_atan * pure.zeta2; // (4.E67)
     let kappa_term = (l.rvy5 * (l.rvy6 * c.kappa).atan()).sin() * p.scaling.lvyka;
     let mut svyk = dvyk * kappa_term; // (4.E66)
-    let mut dsvyk = pure.muy
-        * c.fz
-        * (l.rvy1 + l.rvy2 * b.dfz + l.rvy3 * b.gamma_star)
-        * cos_atan_dx(l.rvy4, b.alpha_star)
-        * pure.zeta2
-        * kappa_term;
+    let mut dsvyk = peak * dcos_atan * pure.zeta2 * kappa_term;
     if c.low_speed {
         svyk *= c.reduction_smooth;
         dsvyk *= c.reduction_smooth;
@@ -182,14 +182,12 @@ pub fn gyk_with_slope(
     let eyk = limit_curvature(l.rey1 + l.rey2 * dfz, mode); // (4.E64)
     let cyk = l.rcy1; // (4.E63)
     let b1 = (l.rby1 + l.rby4 * gamma_star * gamma_star) * p.scaling.lyka;
-    let byk = b1 * (l.rby2 * (alpha_star - l.rby3)).atan().cos(); // (4.E62)
-    let dbyk = b1 * cos_atan_dx(l.rby2, alpha_star - l.rby3);
+    let (cos_atan, dcos_atan) = cos_atan_with_slope(l.rby2, alpha_star - l.rby3);
+    let byk = b1 * cos_atan; // (4.E62)
+    let dbyk = b1 * dcos_atan;
     let kappa_s = kappa + shyk; // (4.E61)
-    let (n, g0) = (
-        magic_cosine(byk, cyk, eyk, kappa_s), // (4.E59) numerator
-        magic_cosine(byk, cyk, eyk, shyk),    // (4.E60)
-    );
-    let dn = magic_cosine_db(byk, cyk, eyk, kappa_s) * dbyk;
-    let dg0 = magic_cosine_db(byk, cyk, eyk, shyk) * dbyk;
+    let (n, dn_db) = magic_cosine_with_slope(byk, cyk, eyk, kappa_s); // (4.E59) numerator
+    let (g0, dg0_db) = magic_cosine_with_slope(byk, cyk, eyk, shyk); // (4.E60)
+    let (dn, dg0) = (dn_db * dbyk, dg0_db * dbyk);
     (n / g0, (dn * g0 - n * dg0) / (g0 * g0))
 }

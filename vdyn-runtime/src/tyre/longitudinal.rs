@@ -2,7 +2,7 @@
 //! (4.E50-4.E57).
 
 use super::inputs::{
-    cos_atan_dx, limit_curvature, magic_cosine, magic_cosine_db, magic_sine, magic_sine_dx,
+    cos_atan_with_slope, limit_curvature, magic_cosine_with_slope, magic_sine_with_slope,
     sign_nonzero, sign_or_zero, Basic, Conditioned, EPSILON,
 };
 use super::params::TyreParams;
@@ -56,8 +56,9 @@ pub fn pure_longitudinal(
         * (1.0 - l.pex4 * sign_or_zero(kappa_x))
         * s.lex; // (4.E14)
     let ex = limit_curvature(ex, mode);
-    let mut fx0 = dx * magic_sine(bx, cx, ex, kappa_x) + svx; // (4.E9)
-    let mut dfx0_dkappa = dx * magic_sine_dx(bx, cx, ex, kappa_x);
+    let (sine, slope) = magic_sine_with_slope(bx, cx, ex, kappa_x);
+    let mut fx0 = dx * sine + svx; // (4.E9)
+    let mut dfx0_dkappa = dx * slope;
     if c.vx < 0.0 {
         fx0 = -fx0; // driving backwards
         dfx0_dkappa = -dfx0_dkappa;
@@ -85,14 +86,12 @@ pub fn gxa_with_slope(
     let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode); // (4.E56)
     let shxa = l.rhx1; // (4.E57)
     let b1 = (l.rbx1 + l.rbx3 * gamma_star * gamma_star) * p.scaling.lxal;
-    let bxa = b1 * (l.rbx2 * kappa).atan().cos(); // (4.E54)
-    let dbxa = b1 * cos_atan_dx(l.rbx2, kappa);
+    let (cos_atan, dcos_atan) = cos_atan_with_slope(l.rbx2, kappa);
+    let bxa = b1 * cos_atan; // (4.E54)
+    let dbxa = b1 * dcos_atan;
     let alpha_s = alpha_star + shxa; // (4.E53)
-    let (n, g0) = (
-        magic_cosine(bxa, cxa, exa, alpha_s), // (4.E51) numerator
-        magic_cosine(bxa, cxa, exa, shxa),    // (4.E52)
-    );
-    let dn = magic_cosine_db(bxa, cxa, exa, alpha_s) * dbxa;
-    let dg0 = magic_cosine_db(bxa, cxa, exa, shxa) * dbxa;
+    let (n, dn_db) = magic_cosine_with_slope(bxa, cxa, exa, alpha_s); // (4.E51) numerator
+    let (g0, dg0_db) = magic_cosine_with_slope(bxa, cxa, exa, shxa); // (4.E52)
+    let (dn, dg0) = (dn_db * dbxa, dg0_db * dbxa);
     (n / g0, (dn * g0 - n * dg0) / (g0 * g0))
 }

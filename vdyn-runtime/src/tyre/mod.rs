@@ -8,7 +8,8 @@
 //!
 //! Axes: ISO-W (TYDEX W), SI units, `Fz` a positive load.
 //!
-//! The evaluation ([`MagicFormula::steady_state`]) works on scalars only and never allocates.
+//! The evaluation ([`MagicFormula::steady_state`]; the forces and moments alone,
+//! [`MagicFormula::forces`]) works on scalars only and never allocates.
 //!
 //! Layout by physics: `tir` (syntax) -> `units` -> `params` (typed set, defaults, required
 //! keys); `inputs` (use-mode conditioning, 4.E1-4.E8), `longitudinal`, `lateral`, `aligning`,
@@ -42,7 +43,7 @@ pub mod vertical;
 pub mod vertical_mf62;
 
 pub use params::{MfVersion, TyreParams, UnknownKey};
-pub use steady_state::{MagicFormula, SlipTangent, TyreInput, TyreOutput};
+pub use steady_state::{MagicFormula, SlipTangent, TyreForces, TyreInput, TyreOutput};
 pub use use_mode::UseMode;
 pub use vertical::VerticalForce;
 

@@ -35,7 +35,7 @@ pub fn rolling_resistance_moment(
                 + r.qsy3 * vr.abs()
                 + r.qsy4 * vr.powi(4)
                 + (r.qsy5 + r.qsy6 * fz / fz0) * gamma * gamma)
-            * ((fz / fz0).powf(r.qsy7) * (pressure / p.operating.nompres).powf(r.qsy8))
+            * (power(fz / fz0, r.qsy7) * power(pressure / p.operating.nompres, r.qsy8))
         // (A48)
     };
     if vx < 0.0 {
@@ -56,4 +56,17 @@ pub fn rolling_resistance_moment(
         my = 0.0;
     }
     my
+}
+
+/// x^e; the exponents 0 and 1 (files without the load or pressure dependence) exactly,
+/// without `powf`.
+#[inline]
+fn power(x: f64, e: f64) -> f64 {
+    if e == 0.0 {
+        1.0
+    } else if e == 1.0 {
+        x
+    } else {
+        x.powf(e)
+    }
 }

@@ -94,6 +94,26 @@ pub struct TyreOutput {
     pub dfy_dalpha: f64,
 }
 
+/// The forces and moments of one evaluation ([`MagicFormula::forces`]): the fields of
+/// [`TyreOutput`] of the same names, with the same values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TyreForces {
+    pub fx: f64,
+    pub fy: f64,
+    pub mz: f64,
+    pub mx: f64,
+    pub my: f64,
+    pub t: f64,
+    pub mzr: f64,
+    pub mux: f64,
+    pub muy: f64,
+    pub kxk: f64,
+    pub kya: f64,
+    pub omega: f64,
+    pub dfx_dkappa: f64,
+    pub dfy_dalpha: f64,
+}
+
 /// Partial derivatives of the combined-slip forces for tangents (central differences of
 /// [`MagicFormula::steady_state`], steps 1e-6 in kappa and alpha).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -136,34 +156,7 @@ impl MagicFormula {
             ),
             None => vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi),
         };
-        let spin_state = mode.turn_slip.then(|| Spin::new(p, &c, b.dfz, omega));
-        let spin = spin_state.as_ref();
-        let zeta1 = spin.map_or(1.0, |s| turn_slip::zeta1(p, b.dfz, c.kappa, s.phi));
-
-        let pure_x = longitudinal::pure_longitudinal(p, mode, &c, &b, zeta1);
-        let pure_y = lateral::pure_lateral(p, mode, &c, &b, b.gamma_star, spin);
-        let (gxa, dgxa) =
-            longitudinal::gxa_with_slope(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz);
-        let fx = gxa * pure_x.fx0; // (4.E50)
-        let dfx_dkappa = (dgxa * pure_x.fx0 + gxa * pure_x.dfx0_dkappa) * c.dkappa_dinput;
-        let lat = lateral::combined_lateral(p, mode, &c, &b, &pure_y);
-        let mx = overturning_moment(p, c.fz, c.gamma, lat.fy, b.dpi);
-        let my = rolling_resistance_moment(p, c.u_fz, c.u_kappa, c.gamma, c.vx, c.p, fx);
-        let mz = aligning::aligning_moment(
-            p,
-            mode,
-            &c,
-            &b,
-            spin,
-            ForcesForMz {
-                pure_lateral: &pure_y,
-                kxk: pure_x.kxk,
-                fx,
-                fy: lat.fy,
-                svyk: lat.svyk,
-                gyk: lat.gyk,
-            },
-        );
+        let f = self.forces_at(mode, &c, &b, omega);
 
         let r_omega = vertical::free_radius(p, omega);
         // MF 6.1/5.2 use Fz raised to FZMIN, MF 6.2 the unclipped load (as the reference)
@@ -177,31 +170,25 @@ impl MagicFormula {
             fz_for_deflection,
             omega,
             c.gamma,
-            fx,
-            lat.fy,
+            f.fx,
+            f.fy,
             b.dpi,
             r_omega,
         );
         let (a, bw) = vertical::contact_patch(p, c.u_fz, b.dpi);
-        let (cx, cy, sigma_kappa, sigma_alpha) =
-            relaxation(p, c.fz, c.gamma, c.p, pure_x.kxk, pure_y.kya);
-        let muy = if mode.limit_checks {
-            pure_y.muy.abs()
-        } else {
-            pure_y.muy
-        };
+        let (cx, cy, sigma_kappa, sigma_alpha) = relaxation(p, c.fz, c.gamma, c.p, f.kxk, f.kya);
         TyreOutput {
-            fx,
-            fy: lat.fy,
-            mz: mz.mz,
-            mx,
-            my,
-            t: mz.t,
-            mzr: mz.mzr,
-            mux: pure_x.mux,
-            muy,
-            kxk: pure_x.kxk,
-            kya: pure_y.kya,
+            fx: f.fx,
+            fy: f.fy,
+            mz: f.mz,
+            mx: f.mx,
+            my: f.my,
+            t: f.t,
+            mzr: f.mzr,
+            mux: f.mux,
+            muy: f.muy,
+            kxk: f.kxk,
+            kya: f.kya,
             sigma_kappa,
             sigma_alpha,
             cx,
@@ -213,6 +200,76 @@ impl MagicFormula {
             contact_length_2a: 2.0 * a,
             contact_width_2b: 2.0 * bw,
             cz,
+            dfx_dkappa: f.dfx_dkappa,
+            dfy_dalpha: f.dfy_dalpha,
+        }
+    }
+
+    /// The forces, moments and slip slopes of [`MagicFormula::steady_state`] alone (what a
+    /// vehicle model needs at every evaluation): the same numbers, without the radii,
+    /// contact patch, carcass stiffnesses and relaxation lengths (and, when the wheel speed
+    /// is given, without the effective rolling radius).
+    pub fn forces(&self, input: &TyreInput, mode: UseMode) -> TyreForces {
+        let p = &self.params;
+        let c = Conditioned::new(p, mode, input);
+        let b = Basic::new(p, mode, &c, self.mu_road);
+        let omega = match input.omega {
+            Some(omega) => omega + f64::EPSILON, // as in `steady_state`
+            None => vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi).1,
+        };
+        self.forces_at(mode, &c, &b, omega)
+    }
+
+    /// Forces and moments from the conditioned inputs, the basic quantities and the wheel
+    /// speed `omega`.
+    fn forces_at(&self, mode: UseMode, c: &Conditioned, b: &Basic, omega: f64) -> TyreForces {
+        let p = &self.params;
+        let spin_state = mode.turn_slip.then(|| Spin::new(p, c, b.dfz, omega));
+        let spin = spin_state.as_ref();
+        let zeta1 = spin.map_or(1.0, |s| turn_slip::zeta1(p, b.dfz, c.kappa, s.phi));
+
+        let pure_x = longitudinal::pure_longitudinal(p, mode, c, b, zeta1);
+        let pure_y = lateral::pure_lateral(p, mode, c, b, b.gamma_star, spin, true);
+        let (gxa, dgxa) =
+            longitudinal::gxa_with_slope(p, mode, c.kappa, b.alpha_star, b.gamma_star, b.dfz);
+        let fx = gxa * pure_x.fx0; // (4.E50)
+        let dfx_dkappa = (dgxa * pure_x.fx0 + gxa * pure_x.dfx0_dkappa) * c.dkappa_dinput;
+        let lat = lateral::combined_lateral(p, mode, c, b, &pure_y);
+        let mx = overturning_moment(p, c.fz, c.gamma, lat.fy, b.dpi);
+        let my = rolling_resistance_moment(p, c.u_fz, c.u_kappa, c.gamma, c.vx, c.p, fx);
+        let mz = aligning::aligning_moment(
+            p,
+            mode,
+            c,
+            b,
+            spin,
+            ForcesForMz {
+                pure_lateral: &pure_y,
+                kxk: pure_x.kxk,
+                fx,
+                fy: lat.fy,
+                svyk: lat.svyk,
+                gyk: lat.gyk,
+            },
+        );
+        let muy = if mode.limit_checks {
+            pure_y.muy.abs()
+        } else {
+            pure_y.muy
+        };
+        TyreForces {
+            fx,
+            fy: lat.fy,
+            mz: mz.mz,
+            mx,
+            my,
+            t: mz.t,
+            mzr: mz.mzr,
+            mux: pure_x.mux,
+            muy,
+            kxk: pure_x.kxk,
+            kya: pure_y.kya,
+            omega,
             dfx_dkappa,
             dfy_dalpha: lat.dfy_dalpha_star * b.dalpha_star * c.dalpha_dinput,
         }
