@@ -331,3 +331,59 @@ fn analytic_slip_slopes_match_central_differences() {
         println!("{stem}: worst |analytic - central difference| / Fz: dFx/dkappa {:.2e}, dFy/dalpha {:.2e}", worst.0, worst.1);
     }
 }
+
+#[test]
+fn forces_alone_equal_the_full_steady_state() {
+    for stem in [
+        "MagicFormula61_Parameters",
+        "MagicFormula52_Parameters",
+        "PacejkaBook_Defaults",
+    ] {
+        let t = tyre(stem);
+        for code in [111, 112, 121, 122, 211, 212, 221, 222] {
+            let mode = UseMode::from_code(code).unwrap();
+            for k in 0..60 {
+                let x = k as f64;
+                let mut i = input(
+                    500.0 + 150.0 * x,
+                    0.3 * (0.37 * x).sin(),
+                    0.25 * (0.23 * x).cos(),
+                    if k % 3 == 0 {
+                        0.0
+                    } else {
+                        0.08 * (0.11 * x).sin()
+                    },
+                    0.05 * (0.05 * x).sin(),
+                    if k % 7 == 0 { 0.5 } else { 3.0 + 0.4 * x },
+                );
+                if k % 2 == 1 {
+                    i.omega = Some(20.0 + 0.9 * x);
+                }
+                let full = t.steady_state(&i, mode);
+                let f = t.forces(&i, mode);
+                let pairs = [
+                    (f.fx, full.fx),
+                    (f.fy, full.fy),
+                    (f.mz, full.mz),
+                    (f.mx, full.mx),
+                    (f.my, full.my),
+                    (f.t, full.t),
+                    (f.mzr, full.mzr),
+                    (f.mux, full.mux),
+                    (f.muy, full.muy),
+                    (f.kxk, full.kxk),
+                    (f.kya, full.kya),
+                    (f.omega, full.omega),
+                    (f.dfx_dkappa, full.dfx_dkappa),
+                    (f.dfy_dalpha, full.dfy_dalpha),
+                ];
+                for (n, (a, b)) in pairs.iter().enumerate() {
+                    assert!(
+                        a.to_bits() == b.to_bits(),
+                        "{stem} mode {code} point {k} field {n}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+}

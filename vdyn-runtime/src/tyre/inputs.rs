@@ -266,3 +266,73 @@ pub fn limit_curvature(e: f64, mode: UseMode) -> f64 {
         e
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // The readable forms the fused functions replace: each quantity on its own.
+    fn magic_sine_dx(b: f64, c: f64, e: f64, x: f64) -> f64 {
+        let bx = b * x;
+        let phi = bx - e * (bx - bx.atan());
+        (c * phi.atan()).cos() * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)))
+    }
+
+    fn magic_cosine_db(b: f64, c: f64, e: f64, x: f64) -> f64 {
+        let bx = b * x;
+        let psi = bx - e * (bx - bx.atan());
+        -(c * psi.atan()).sin() * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)))
+    }
+
+    const SHAPES: [(f64, f64, f64); 4] = [
+        (10.0, 1.6, 0.3),
+        (-16.0, 0.94, -1.27),
+        (25.0, 1.0, 0.0),
+        (3.0, 2.7, 0.9),
+    ];
+
+    #[test]
+    fn fused_magic_formula_equals_its_separate_terms() {
+        for (b, c, e) in SHAPES {
+            for k in -20..=20 {
+                let x = 0.013 * k as f64;
+                let (sine, dsine) = magic_sine_with_slope(b, c, e, x);
+                assert_eq!(sine, magic_sine(b, c, e, x));
+                assert_eq!(dsine, magic_sine_dx(b, c, e, x));
+                let (cosine, dcosine) = magic_cosine_with_slope(b, c, e, x);
+                assert_eq!(cosine, magic_cosine(b, c, e, x));
+                assert_eq!(dcosine, magic_cosine_db(b, c, e, x));
+            }
+        }
+    }
+
+    #[test]
+    fn slopes_match_central_differences() {
+        let h = 1e-6;
+        for (b, c, e) in SHAPES {
+            for k in -20..=20 {
+                let x = 0.013 * k as f64 + 0.001;
+                let fd = (magic_sine(b, c, e, x + h) - magic_sine(b, c, e, x - h)) / (2.0 * h);
+                assert!((magic_sine_with_slope(b, c, e, x).1 - fd).abs() < 1e-6 * (1.0 + fd.abs()));
+                let fd = (magic_cosine(b + h, c, e, x) - magic_cosine(b - h, c, e, x)) / (2.0 * h);
+                let slope = magic_cosine_with_slope(b, c, e, x).1;
+                assert!((slope - fd).abs() < 1e-7 * (1.0 + fd.abs()), "{slope} {fd}");
+                let a = b;
+                let (cosine, slope) = cos_atan_with_slope(a, x);
+                assert!((cosine - (a * x).atan().cos()).abs() < 1e-15);
+                let fd = ((a * (x + h)).atan().cos() - (a * (x - h)).atan().cos()) / (2.0 * h);
+                assert!((slope - fd).abs() < 1e-7 * (1.0 + fd.abs()), "{slope} {fd}");
+            }
+        }
+    }
+
+    #[test]
+    fn cos_c_atan_is_cos_of_c_atan() {
+        for c in [1.0, 0.93, 1.2] {
+            for k in -20..=20 {
+                let x = 0.37 * k as f64;
+                assert!((cos_c_atan(c, x) - (c * x.atan()).cos()).abs() < 1e-15);
+            }
+        }
+    }
+}
