@@ -44,6 +44,42 @@ pub struct ContactFrame {
     pub mu: f64,
 }
 
+/// The wheel plane against the road plane: heading x_W, the in-plane direction d from the
+/// centre towards the road and the loaded radius (what both the contact frame and the
+/// contact point alone need).
+struct WheelPlaneContact {
+    x: Vector3<f64>,
+    d: Vector3<f64>,
+    loaded_radius: f64,
+}
+
+fn wheel_plane_contact(
+    centre: &Vector3<f64>,
+    axis: &Vector3<f64>,
+    plane: &RoadPlane,
+) -> Option<WheelPlaneContact> {
+    let n = plane.normal;
+    let heading = axis.cross(&n);
+    let cos_gamma = heading.norm(); // |a × n| = cos γ
+    if !(cos_gamma > 1e-6) {
+        return None;
+    }
+    let inverse_cos_gamma = 1.0 / cos_gamma;
+    let x = heading * inverse_cos_gamma;
+    // In-plane direction from the centre towards the road: d = a × x_W = −(n − (n·a) a)/cos γ.
+    let d = axis.cross(&x);
+    let height = n.dot(&(centre - plane.point)); // centre above the plane, along n
+    if !(height > 0.0) {
+        return None;
+    }
+    // centre + R_l d lies on the plane: n·(c − p0) + R_l n·d = 0, n·d = −cos γ.
+    Some(WheelPlaneContact {
+        x,
+        d,
+        loaded_radius: height * inverse_cos_gamma,
+    })
+}
+
 /// The contact frame of a tyre of unloaded radius `r0` with centre `centre` and unit spin axis
 /// `axis` on the road plane `plane`. `None` when the wheel plane is parallel to the road (the
 /// wheel lies flat) or the centre is below the plane (no defined contact).
@@ -54,31 +90,17 @@ pub fn contact_frame(
     plane: &RoadPlane,
 ) -> Option<ContactFrame> {
     let n = plane.normal;
-    let heading = axis.cross(&n);
-    let cos_gamma = heading.norm(); // |a × n| = cos γ
-    if !(cos_gamma > 1e-6) {
-        return None;
-    }
-    let x = heading / cos_gamma;
-    let y = n.cross(&x);
-    // In-plane direction from the centre towards the road: d = a × x_W = −(n − (n·a) a)/cos γ.
-    let d = axis.cross(&x);
-    let height = n.dot(&(centre - plane.point)); // centre above the plane, along n
-    if !(height > 0.0) {
-        return None;
-    }
-    // centre + R_l d lies on the plane: n·(c − p0) + R_l n·d = 0, n·d = −cos γ.
-    let loaded_radius = height / cos_gamma;
+    let w = wheel_plane_contact(centre, axis, plane)?;
     let sin_gamma = axis.dot(&n).clamp(-1.0, 1.0);
     Some(ContactFrame {
-        point: centre + d * loaded_radius,
-        x,
-        y,
+        point: centre + w.d * w.loaded_radius,
+        x: w.x,
+        y: n.cross(&w.x),
         normal: n,
         gamma: sin_gamma.asin(),
         sin_gamma,
-        loaded_radius,
-        penetration: r0 - loaded_radius,
+        loaded_radius: w.loaded_radius,
+        penetration: r0 - w.loaded_radius,
         mu: plane.mu,
     })
 }
@@ -90,7 +112,6 @@ pub fn single_point_plane(
     road: &dyn Road,
     centre: &Vector3<f64>,
     axis: &Vector3<f64>,
-    r0: f64,
 ) -> Option<RoadPlane> {
     let at = |x: f64, y: f64| {
         road.surface_near(x, y, centre.z).map(|s| RoadPlane {
@@ -100,8 +121,11 @@ pub fn single_point_plane(
         })
     };
     let first = at(centre.x, centre.y)?;
-    match contact_frame(centre, axis, r0, &first) {
-        Some(frame) => at(frame.point.x, frame.point.y).or(Some(first)),
+    match wheel_plane_contact(centre, axis, &first) {
+        Some(w) => {
+            let point = centre + w.d * w.loaded_radius;
+            at(point.x, point.y).or(Some(first))
+        }
         None => Some(first),
     }
 }

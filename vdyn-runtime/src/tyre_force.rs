@@ -194,7 +194,7 @@ pub fn evaluate_tyre(
     let centre = wheel.position + wheel.rotation * setup.offset;
     let r0 = tyre.params.dimension.unloaded_radius;
     let plane = match setup.contact {
-        ContactMethod::SinglePoint => single_point_plane(road, &centre, &axis, r0),
+        ContactMethod::SinglePoint => single_point_plane(road, &centre, &axis),
         ContactMethod::Enveloping => enveloping_plane(road, &centre, &axis, &tyre.params),
     };
     let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
