@@ -173,11 +173,11 @@ impl Basic {
         } else {
             (c.alpha, 1.0, c.gamma)
         };
+        // (4.E6): the reference takes cos(acos(Vcx/Vc')); Vc' > |Vcx|, so the ratio is in
+        // [-1, 1] and cos(acos(.)) is the ratio itself
         let vcy = tan_alpha * c.vx.abs(); // (2.12), ISO sign
         let vc = (c.vx * c.vx + vcy * vcy).sqrt();
         let vc_prime = vc + EPSILON * sign_nonzero(vc); // (4.E6a)
-                                                        // (4.E6): the reference takes cos(acos(Vcx/Vc')); the ratio is in [-1, 1] (Vc' > |Vcx|),
-                                                        // so that is the ratio itself
         let cos_alpha_prime = c.vx / vc_prime;
         let lmux_star = params.scaling.lmux * mu_road; // (4.E7), LMUV = 0
         let lmuy_star = params.scaling.lmuy * mu_road;
