@@ -35,11 +35,49 @@ pub struct ContactFrame {
     pub normal: Vector3<f64>,
     /// Inclination angle γ (ISO-W): `sin γ = a·n`.
     pub gamma: f64,
+    /// sin γ = a·n (clamped to [−1, 1]).
+    pub sin_gamma: f64,
     /// Loaded radius: wheel centre to contact point, in the wheel plane.
     pub loaded_radius: f64,
     /// Penetration `ρ = R0 − R_l` (> 0 in contact).
     pub penetration: f64,
     pub mu: f64,
+}
+
+/// The wheel plane against the road plane: heading x_W, the in-plane direction d from the
+/// centre towards the road and the loaded radius (what both the contact frame and the
+/// contact point alone need).
+struct WheelPlaneContact {
+    x: Vector3<f64>,
+    d: Vector3<f64>,
+    loaded_radius: f64,
+}
+
+fn wheel_plane_contact(
+    centre: &Vector3<f64>,
+    axis: &Vector3<f64>,
+    plane: &RoadPlane,
+) -> Option<WheelPlaneContact> {
+    let n = plane.normal;
+    let heading = axis.cross(&n);
+    let cos_gamma = heading.norm(); // |a × n| = cos γ
+    if !(cos_gamma > 1e-6) {
+        return None;
+    }
+    let inverse_cos_gamma = 1.0 / cos_gamma;
+    let x = heading * inverse_cos_gamma;
+    // In-plane direction from the centre towards the road: d = a × x_W = −(n − (n·a) a)/cos γ.
+    let d = axis.cross(&x);
+    let height = n.dot(&(centre - plane.point)); // centre above the plane, along n
+    if !(height > 0.0) {
+        return None;
+    }
+    // centre + R_l d lies on the plane: n·(c − p0) + R_l n·d = 0, n·d = −cos γ.
+    Some(WheelPlaneContact {
+        x,
+        d,
+        loaded_radius: height * inverse_cos_gamma,
+    })
 }
 
 /// The contact frame of a tyre of unloaded radius `r0` with centre `centre` and unit spin axis
@@ -52,29 +90,17 @@ pub fn contact_frame(
     plane: &RoadPlane,
 ) -> Option<ContactFrame> {
     let n = plane.normal;
-    let heading = axis.cross(&n);
-    let cos_gamma = heading.norm(); // |a × n| = cos γ
-    if !(cos_gamma > 1e-6) {
-        return None;
-    }
-    let x = heading / cos_gamma;
-    let y = n.cross(&x);
-    // In-plane direction from the centre towards the road: d = a × x_W = −(n − (n·a) a)/cos γ.
-    let d = axis.cross(&x);
-    let height = n.dot(&(centre - plane.point)); // centre above the plane, along n
-    if !(height > 0.0) {
-        return None;
-    }
-    // centre + R_l d lies on the plane: n·(c − p0) + R_l n·d = 0, n·d = −cos γ.
-    let loaded_radius = height / cos_gamma;
+    let w = wheel_plane_contact(centre, axis, plane)?;
+    let sin_gamma = axis.dot(&n).clamp(-1.0, 1.0);
     Some(ContactFrame {
-        point: centre + d * loaded_radius,
-        x,
-        y,
+        point: centre + w.d * w.loaded_radius,
+        x: w.x,
+        y: n.cross(&w.x),
         normal: n,
-        gamma: axis.dot(&n).clamp(-1.0, 1.0).asin(),
-        loaded_radius,
-        penetration: r0 - loaded_radius,
+        gamma: sin_gamma.asin(),
+        sin_gamma,
+        loaded_radius: w.loaded_radius,
+        penetration: r0 - w.loaded_radius,
         mu: plane.mu,
     })
 }
@@ -86,7 +112,6 @@ pub fn single_point_plane(
     road: &dyn Road,
     centre: &Vector3<f64>,
     axis: &Vector3<f64>,
-    r0: f64,
 ) -> Option<RoadPlane> {
     let at = |x: f64, y: f64| {
         road.surface_near(x, y, centre.z).map(|s| RoadPlane {
@@ -96,8 +121,11 @@ pub fn single_point_plane(
         })
     };
     let first = at(centre.x, centre.y)?;
-    match contact_frame(centre, axis, r0, &first) {
-        Some(frame) => at(frame.point.x, frame.point.y).or(Some(first)),
+    match wheel_plane_contact(centre, axis, &first) {
+        Some(w) => {
+            let point = centre + w.d * w.loaded_radius;
+            at(point.x, point.y).or(Some(first))
+        }
         None => Some(first),
     }
 }
@@ -137,6 +165,7 @@ mod tests {
         assert!(axis.dot(&(f.point - c)).abs() < 1e-15);
         assert!(((f.point - c).norm() - f.loaded_radius).abs() < 1e-15);
         assert!((f.gamma.sin() - axis.dot(&plane.normal)).abs() < 1e-15);
+        assert!((f.sin_gamma - f.gamma.sin()).abs() < 1e-16);
         assert!(f.x.dot(&plane.normal).abs() < 1e-15 && f.y.dot(&plane.normal).abs() < 1e-15);
     }
 }
