@@ -9,6 +9,13 @@
 void vdyn_mf_steady_state(const vdyn_mf *p, vdyn_use_mode mode, const vdyn_tyre_input *input,
                           vdyn_tyre_output *out)
 {
+    vdyn_mf_steady_state_on_road(p, mode, input, 1.0, out);
+}
+
+void vdyn_mf_steady_state_on_road(const vdyn_mf *p, vdyn_use_mode mode,
+                                  const vdyn_tyre_input *input, double road_mu,
+                                  vdyn_tyre_output *out)
+{
     vdyn_mf_conditioned c;
     vdyn_mf_basic b;
     vdyn_mf_spin spin_state;
@@ -21,7 +28,7 @@ void vdyn_mf_steady_state(const vdyn_mf *p, vdyn_use_mode mode, const vdyn_tyre_
     double re, omega, zeta1 = 1.0, gxa, dgxa, fx, dfx_dkappa, mx, my, r_omega;
     double fz_for_deflection, rho, rl, cz, a, bw, cx, cy, sigma_kappa, sigma_alpha;
     vdyn_mf_condition(p, mode, input, &c);
-    vdyn_mf_basic_quantities(p, mode, &c, p->mu_road, &b);
+    vdyn_mf_basic_quantities(p, mode, &c, p->mu_road * road_mu, &b);
     /* Wheel speed: given (MFeval adds eps: keeps R_omega > 0 at omega = 0), or from Vx and
      * kappa (the reference's iteration on Re) */
     if (input->omega_given) {

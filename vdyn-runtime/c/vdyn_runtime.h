@@ -131,6 +131,13 @@ typedef struct {
 void vdyn_mf_steady_state(const vdyn_mf *mf, vdyn_use_mode mode, const vdyn_tyre_input *input,
                           vdyn_tyre_output *out);
 
+/* vdyn_mf_steady_state on a road whose friction is road_mu times that of the surface the
+ * file was fitted on (Rust `MagicFormula::forces_on_road`): LMUX*, LMUY* get
+ * mu_road * road_mu (4.E7); road_mu = 1 is vdyn_mf_steady_state. */
+void vdyn_mf_steady_state_on_road(const vdyn_mf *mf, vdyn_use_mode mode,
+                                  const vdyn_tyre_input *input, double road_mu,
+                                  vdyn_tyre_output *out);
+
 /* Normal load from the deflection, with dFz/drho and dFz/drho_dot (Rust
  * `MagicFormula::vertical_force`); pressure <= 0 means INFLPRES. */
 typedef struct {

@@ -126,7 +126,8 @@ static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
     input.omega_given = 1;
     input.omega = spin_rate;
     damping = 1.0 / speed;
-    vdyn_mf_steady_state(mf, mode, &input, &ss);
+    /* the road's friction at the contact (friction regions) scales the tyre's (4.E7) */
+    vdyn_mf_steady_state_on_road(mf, mode, &input, frame.mu, &ss);
     ss.fy = mirror * ss.fy;
     ss.mx = mirror * ss.mx;
     /* evaluated at V̂ > 0: fade and sign by V_x / V̂ */

@@ -446,7 +446,8 @@ pub(crate) fn tyre_forces(
         input.kappa = kappa_used;
         input.alpha = mirror * alpha_used;
     }
-    let mf = tyre.forces(&input, mode);
+    // the road's friction at the contact (friction regions) scales the tyre's (4.E7)
+    let mf = tyre.forces_on_road(&input, mode, frame.mu);
     let out = TyreContactOutput {
         in_contact: true,
         contact_point: frame.point,

@@ -387,3 +387,79 @@ fn forces_alone_equal_the_full_steady_state() {
         }
     }
 }
+
+/// A wheel at 20 m/s over the point (x, 0) of a flat road, 25 mm into it, slipping
+/// sideways and braking: the 19 arguments of `tyre_call` (identity rotation: the spin axis
+/// is y).
+fn slipping_wheel(x: f64, r0: f64) -> [f64; vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS] {
+    let mut wheel = [0.0; vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS];
+    wheel[0] = 1.0;
+    wheel[4] = 1.0;
+    wheel[8] = 1.0;
+    let z = r0 - 0.025;
+    wheel[9..12].copy_from_slice(&[x, 0.0, z]);
+    // ṡ = v_O − ω × O with v_O = (20, 1.5, 0), ω = (0, spin, 0)
+    let spin = 0.9 * 20.0 / r0;
+    wheel[12..15].copy_from_slice(&[20.0 - spin * z, 1.5, spin * x]);
+    wheel[15..18].copy_from_slice(&[0.0, spin, 0.0]);
+    wheel[18] = spin;
+    wheel
+}
+
+#[test]
+fn a_friction_region_of_the_road_scales_the_tyre_forces_as_the_tyre_road_friction() {
+    use vdyn_runtime::model::ContactMethod;
+    use vdyn_runtime::nalgebra::Vector3;
+    use vdyn_runtime::road::{build, FrictionRegion, RoadConfig};
+    use vdyn_runtime::tyre_force::{tyre_call, TyreSetup};
+    let base = tyre("MagicFormula61_Parameters");
+    let r0 = base.params.dimension.unloaded_radius;
+    // x < 0: the fitted surface (mu 1); x > 0: a wet patch (mu 0.4)
+    let road = build(&RoadConfig::Flat {
+        height0: 0.0,
+        slope: 0.0,
+        bank: 0.0,
+        mu: 1.0,
+        regions: vec![FrictionRegion {
+            x_min: 0.0,
+            x_max: 100.0,
+            y_min: -10.0,
+            y_max: 10.0,
+            mu: 0.4,
+        }],
+        triangle_size: 0.1,
+    })
+    .unwrap();
+    let setup = TyreSetup {
+        mirror: false,
+        use_mode: UseMode::DEFAULT,
+        contact: ContactMethod::SinglePoint,
+        offset: Vector3::zeros(),
+        spin_axis: Vector3::y(),
+    };
+    let mut wet_tyre = base.clone();
+    wet_tyre.mu_road = 0.4;
+    let dry = tyre_call(&base, &setup, road.as_ref(), &slipping_wheel(-5.0, r0));
+    let wet = tyre_call(&base, &setup, road.as_ref(), &slipping_wheel(5.0, r0));
+    let wet_by_tyre = tyre_call(&wet_tyre, &setup, road.as_ref(), &slipping_wheel(-5.0, r0));
+    // the region's friction is the tyre's road friction: same forces and moments
+    for k in 0..6 {
+        assert!(
+            (wet[k] - wet_by_tyre[k]).abs() <= 1e-9 * (1.0 + wet_by_tyre[k].abs()),
+            "output {k}: region {} vs tyre mu_road {}",
+            wet[k],
+            wet_by_tyre[k]
+        );
+    }
+    // and it takes grip away: the horizontal force drops with the friction
+    let horizontal = |o: &[f64]| o[0].hypot(o[1]);
+    assert!(horizontal(&dry) > 1000.0, "dry {dry:?}");
+    assert!(
+        horizontal(&wet) < 0.5 * horizontal(&dry),
+        "wet {} vs dry {}",
+        horizontal(&wet),
+        horizontal(&dry)
+    );
+    // the vertical load is the road's geometry, not its friction
+    assert!((wet[2] - dry[2]).abs() < 1e-9 * dry[2].abs());
+}

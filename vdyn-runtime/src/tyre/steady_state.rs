@@ -210,9 +210,16 @@ impl MagicFormula {
     /// contact patch, carcass stiffnesses and relaxation lengths (and, when the wheel speed
     /// is given, without the effective rolling radius).
     pub fn forces(&self, input: &TyreInput, mode: UseMode) -> TyreForces {
+        self.forces_on_road(input, mode, 1.0)
+    }
+
+    /// [`MagicFormula::forces`] on a road whose friction is `road_mu` times that of the
+    /// surface the file was fitted on (a friction region of the road): LMUX* and LMUY* get
+    /// `mu_road · road_mu` (4.E7). `road_mu = 1` gives exactly [`MagicFormula::forces`].
+    pub fn forces_on_road(&self, input: &TyreInput, mode: UseMode, road_mu: f64) -> TyreForces {
         let p = &self.params;
         let c = Conditioned::new(p, mode, input);
-        let b = Basic::new(p, mode, &c, self.mu_road);
+        let b = Basic::new(p, mode, &c, self.mu_road * road_mu);
         let omega = match input.omega {
             Some(omega) => omega + f64::EPSILON, // as in `steady_state`
             None => vertical::rolling_radius_and_speed(p, c.u_fz, c.u_kappa, c.vx, b.dpi).1,
