@@ -238,7 +238,8 @@ pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,
     pub state: State,
-    /// The matrices of the last evaluation (at the accepted state after a step).
+    /// The matrices of the last evaluation: after a step the last Newton iterate's (one
+    /// correction before the accepted state), after `Dynamics::evaluate` the state's.
     pub matrices: Matrices,
 }
 /// Divergence rules of the generic driver (`vdyn_runtime::integrator`).
@@ -330,6 +331,7 @@ impl Simulation {
         let mut converged = false;
         let mut delta_norm = f64::INFINITY;
         let mut previous_delta = f64::INFINITY;
+        let mut residual_norm = f64::INFINITY;
         while iterations < max_iterations {
             rates(&q, &mut qd, &mut qdd);
             if let Some(k) = first_non_finite(&q) {
@@ -339,7 +341,7 @@ impl Simulation {
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
-            self.residual(&qdd, &mut f);
+            residual_norm = self.residual(&qdd, &mut f);
             let rhs = f.map(|x| -x);
             tangent_solve(&self.matrices, dt, &rhs, &mut delta);
             iterations += 1;
@@ -368,8 +370,6 @@ impl Simulation {
             }
         }
         rates(&q, &mut qd, &mut qdd);
-        evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
-        let residual_norm = self.residual(&qdd, &mut f);
         for (v, label) in [(&q, "position"), (&qd, "rate"), (&qdd, "acceleration")] {
             if let Some(k) = first_non_finite(v) {
                 return Err(non_finite(label, k, t1, Some(iterations)));
@@ -415,6 +415,23 @@ impl Dynamics for Simulation {
     }
     fn table_clamps(&self) -> u64 {
         0
+    }
+    fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
+        let inputs: &[InputSample; NI] = inputs
+            .try_into()
+            .map_err(|_| SolverError::Dimension {
+                what: "inputs",
+                expected: NI,
+                found: inputs.len(),
+            })?;
+        evaluate(
+            &self.parameters,
+            &self.state.q,
+            &self.state.qd,
+            inputs,
+            &mut self.matrices,
+        );
+        Ok(())
     }
     fn matrices(
         &self,

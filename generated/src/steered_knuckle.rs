@@ -13344,7 +13344,8 @@ pub struct Simulation {
     pub parameters: Parameters,
     pub settings: Settings,
     pub state: State,
-    /// The matrices of the last evaluation (at the accepted state after a step).
+    /// The matrices of the last evaluation: after a step the last Newton iterate's (one
+    /// correction before the accepted state), after `Dynamics::evaluate` the state's.
     pub matrices: Matrices,
 }
 /// Divergence rules of the generic driver (`vdyn_runtime::integrator`).
@@ -13436,6 +13437,7 @@ impl Simulation {
         let mut converged = false;
         let mut delta_norm = f64::INFINITY;
         let mut previous_delta = f64::INFINITY;
+        let mut residual_norm = f64::INFINITY;
         while iterations < max_iterations {
             rates(&q, &mut qd, &mut qdd);
             if let Some(k) = first_non_finite(&q) {
@@ -13445,7 +13447,7 @@ impl Simulation {
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
-            self.residual(&qdd, &mut f);
+            residual_norm = self.residual(&qdd, &mut f);
             let rhs = f.map(|x| -x);
             tangent_solve(&self.matrices, dt, &rhs, &mut delta);
             iterations += 1;
@@ -13474,8 +13476,6 @@ impl Simulation {
             }
         }
         rates(&q, &mut qd, &mut qdd);
-        evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
-        let residual_norm = self.residual(&qdd, &mut f);
         for (v, label) in [(&q, "position"), (&qd, "rate"), (&qdd, "acceleration")] {
             if let Some(k) = first_non_finite(v) {
                 return Err(non_finite(label, k, t1, Some(iterations)));
@@ -13524,6 +13524,23 @@ impl Dynamics for Simulation {
             + self.parameters.spring_fl_table.clamp_count()
             + self.parameters.damper_fl_table.clamp_count()
             + self.parameters.steer_fl_table.clamp_count()
+    }
+    fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
+        let inputs: &[InputSample; NI] = inputs
+            .try_into()
+            .map_err(|_| SolverError::Dimension {
+                what: "inputs",
+                expected: NI,
+                found: inputs.len(),
+            })?;
+        evaluate(
+            &self.parameters,
+            &self.state.q,
+            &self.state.qd,
+            inputs,
+            &mut self.matrices,
+        );
+        Ok(())
     }
     fn matrices(
         &self,

@@ -155,7 +155,10 @@ fn generic_and_generated_run_behind_the_model_trait() {
     assert!((solvers[0].time() - 0.5).abs() < 1e-12);
     let mut matrices = [[0.0; 4], [0.0; 4]];
     let mut forces = [[0.0; 2], [0.0; 2]];
-    for (k, solver) in solvers.iter().enumerate() {
+    for (k, solver) in solvers.iter_mut().enumerate() {
+        // a step leaves its last iterate's matrices: evaluate at the accepted state
+        solver.evaluate(&[]).expect("evaluate");
+        assert!(solver.evaluate(&[InputSample::default()]).is_err());
         let (mut kk, mut cc) = ([0.0; 4], [0.0; 4]);
         solver
             .matrices(&mut matrices[k], &mut forces[k], &mut kk, &mut cc)

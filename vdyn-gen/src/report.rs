@@ -184,7 +184,7 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
 /// driver is written (the printers share it): predictor 19 per coordinate; per iteration the
 /// trapezoidal rates (7 per coordinate), `evaluate`, the residual (3 per entry of `M`, 2 per
 /// coordinate, 2), the right-hand side and the update (2 per coordinate) and `tangent_solve`;
-/// then the rates, `evaluate` and the residual once more at the accepted `q`.
+/// then the rates at the accepted `q` (no evaluation there: COMMON decided interface 1).
 pub fn step_flops(plan: &crate::codegen::plan::Plan) -> usize {
     let kernel = |name: &str| {
         plan.kernels
@@ -196,5 +196,5 @@ pub fn step_flops(plan: &crate::codegen::plan::Plan) -> usize {
     let residual = 3 * plan.mass_pattern.len() + 2 * nq + 2;
     let rates = 7 * nq;
     let iteration = rates + kernel("evaluate") + residual + 2 * nq + kernel("tangent_solve");
-    19 * nq + plan.max_iterations * iteration + rates + kernel("evaluate") + residual
+    19 * nq + plan.max_iterations * iteration + rates
 }

@@ -23,8 +23,14 @@ pub trait Dynamics {
     fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError>;
     /// Table evaluations that clamped their arguments so far (DESIGN §3: clamp, count, report).
     fn table_clamps(&self) -> u64;
-    /// `M`, `K`, `C` (row-major, nq × nq) and `Q` of the last evaluation (at the current
-    /// state after a step) into caller buffers.
+    /// Evaluates `M`, `Q`, `K`, `C` (and the tyre outputs) at the current state with `inputs`
+    /// sampled at [`Dynamics::time`]. A step does not leave its matrices at the accepted state
+    /// (COMMON decided interface 1): call this before [`Dynamics::matrices`] when they are
+    /// needed there.
+    fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError>;
+    /// `M`, `K`, `C` (row-major, nq × nq) and `Q` of the last evaluation into caller buffers.
+    /// After [`Dynamics::step`] that is the last Newton iterate (one correction, below the
+    /// tolerance, before the accepted state); after [`Dynamics::evaluate`] the current state.
     fn matrices(
         &self,
         mass: &mut [f64],
@@ -113,6 +119,17 @@ impl Dynamics for GenericSimulation {
 
     fn table_clamps(&self) -> u64 {
         self.data.table_clamps
+    }
+
+    fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
+        crate::evaluate::evaluate(
+            &self.model,
+            &mut self.data,
+            self.state.t,
+            self.state.q.as_slice(),
+            self.state.qd.as_slice(),
+            inputs,
+        )
     }
 
     fn matrices(

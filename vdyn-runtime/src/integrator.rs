@@ -66,7 +66,8 @@ pub struct StepReport {
     pub iterations: usize,
     /// `‖Δq‖∞ < tolerance` was reached within `max_iterations`.
     pub converged: bool,
-    /// `‖f‖∞` at the accepted `q_{n+1}`.
+    /// `‖f‖∞` at the last evaluated iterate (the one before the last correction: the step does
+    /// not evaluate at the accepted `q_{n+1}`).
     pub residual_norm: f64,
     /// `‖Δq‖∞` of the last Newton correction.
     pub delta_norm: f64,
@@ -114,6 +115,13 @@ fn residual(data: &Data, work: &mut NewtonWork, dt: f64) -> f64 {
 /// Advances `state` by one step `model.integrator.dt` with the inputs sampled at `t + dt`.
 /// On error `state` is unchanged (never a NaN state); `data` then holds the failed iterate.
 /// Not converging within `max_iterations` is reported, not an error (a real-time bound).
+///
+/// Per iteration: evaluate at `q_k`, residual, tangent solve, `q_{k+1} = q_k + Δq`, stop when
+/// `‖Δq‖∞ < tol`. There is no evaluation at the accepted `q_{n+1}` (COMMON decided interface
+/// 1): after a step `data` (M, Q, K, C, body states, tyre outputs) holds the evaluation at the
+/// last iterate `q_k`, one correction (smaller than the tolerance when converged) before the
+/// accepted state. Whoever needs them at the accepted state calls
+/// [`evaluate`](crate::evaluate()) there (the maneuver outputs do).
 pub fn step(
     model: &Model,
     data: &mut Data,
@@ -127,7 +135,10 @@ pub fn step(
     data.step_dt = None;
     data.newton = work;
     if result.is_ok() {
-        // the last evaluation was at the accepted state: its relaxation states are the step's
+        // Slip relaxation states are committed from the last evaluated iterate `q_k` (the
+        // accepted `q_{n+1}` differs from it by the last correction, below the Newton
+        // tolerance when converged): the linear trapezoidal update of the states was solved
+        // at `q_k`, so `(q_k, u, v)` satisfy the augmented trapezoidal rule to the tolerance.
         for slot in &mut data.tyres {
             if let Some(r) = slot.relaxation.as_mut() {
                 r.commit();
@@ -165,6 +176,7 @@ fn step_with(
     }
     let mut iterations = 0;
     let mut converged = false;
+    let mut residual_norm = f64::INFINITY;
     let mut delta_norm = f64::INFINITY;
     let mut previous_delta = f64::INFINITY;
     while iterations < settings.max_iterations {
@@ -178,7 +190,7 @@ fn step_with(
             inputs,
         )
         .map_err(|e| at_iteration(e, iterations))?;
-        residual(data, work, dt);
+        residual_norm = residual(data, work, dt);
         // T = M + dt/2 C + dt²/4 K (seed eq. 16)
         work.tangent.copy_from(&data.mass);
         for ((t, c), k) in work
@@ -230,18 +242,9 @@ fn step_with(
             break;
         }
     }
-    // Leave `data` consistent with the accepted state and report its residual.
+    // No evaluation at the accepted state (COMMON decided interface 1): `q̇`, `q̈` there are the
+    // trapezoidal ones; `data` holds the last iterate's evaluation.
     trapezoidal_rates(work, dt);
-    evaluate(
-        model,
-        data,
-        t1,
-        work.q.as_slice(),
-        work.qd.as_slice(),
-        inputs,
-    )
-    .map_err(|e| at_iteration(e, iterations))?;
-    let residual_norm = residual(data, work, dt);
     for (v, label) in [
         (&work.q, "position"),
         (&work.qd, "rate"),

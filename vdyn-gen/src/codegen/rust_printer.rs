@@ -530,7 +530,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
 
 /// The trapezoidal Newton step over the kernels: the algorithm of
 /// `vdyn_runtime::integrator::step` (predictor, residual, tangent solve, update, the stop and
-/// divergence rules, one extra evaluation at the accepted `q`), without heap or panics.
+/// divergence rules; no evaluation at the accepted `q`), without heap or panics.
 fn step_driver(table_names: &[Ident]) -> TokenStream {
     quote! {
         /// Integrator settings (`Default`: the model file's).
@@ -562,7 +562,8 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
             pub parameters: Parameters,
             pub settings: Settings,
             pub state: State,
-            /// The matrices of the last evaluation (at the accepted state after a step).
+            /// The matrices of the last evaluation: after a step the last Newton iterate's (one
+            /// correction before the accepted state), after `Dynamics::evaluate` the state's.
             pub matrices: Matrices,
         }
 
@@ -659,6 +660,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                 let mut converged = false;
                 let mut delta_norm = f64::INFINITY;
                 let mut previous_delta = f64::INFINITY;
+                let mut residual_norm = f64::INFINITY;
                 while iterations < max_iterations {
                     rates(&q, &mut qd, &mut qdd);
                     if let Some(k) = first_non_finite(&q) {
@@ -668,7 +670,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                     if let Some(k) = first_non_finite(&self.matrices.forces) {
                         return Err(non_finite("generalised force", k, t1, Some(iterations)));
                     }
-                    self.residual(&qdd, &mut f);
+                    residual_norm = self.residual(&qdd, &mut f);
                     let rhs = f.map(|x| -x);
                     tangent_solve(&self.matrices, dt, &rhs, &mut delta);
                     iterations += 1;
@@ -695,9 +697,9 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                         break;
                     }
                 }
+                // No evaluation at the accepted `q` (the trapezoidal `q̇`, `q̈` are the step's):
+                // `matrices` hold the last iterate's.
                 rates(&q, &mut qd, &mut qdd);
-                evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
-                let residual_norm = self.residual(&qdd, &mut f);
                 for (v, label) in [(&q, "position"), (&qd, "rate"), (&qdd, "acceleration")] {
                     if let Some(k) = first_non_finite(v) {
                         return Err(non_finite(label, k, t1, Some(iterations)));
@@ -745,6 +747,17 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
 
             fn table_clamps(&self) -> u64 {
                 0 #(+ self.parameters.#table_names.clamp_count())*
+            }
+
+            fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
+                let inputs: &[InputSample; NI] =
+                    inputs.try_into().map_err(|_| SolverError::Dimension {
+                        what: "inputs",
+                        expected: NI,
+                        found: inputs.len(),
+                    })?;
+                evaluate(&self.parameters, &self.state.q, &self.state.qd, inputs, &mut self.matrices);
+                Ok(())
             }
 
             fn matrices(

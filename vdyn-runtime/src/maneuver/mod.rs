@@ -302,6 +302,16 @@ pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverEr
         set_inputs(t, drive, &mut inputs);
         let report = step(model, &mut data, &mut state, &inputs)
             .map_err(|source| ManeuverError::Step { t, source })?;
+        // the step leaves `data` at its last iterate: the outputs are at the accepted state
+        crate::evaluate(
+            model,
+            &mut data,
+            state.t,
+            state.q.as_slice(),
+            state.qd.as_slice(),
+            &inputs,
+        )
+        .map_err(|source| ManeuverError::Step { t, source })?;
         done = n;
         max_newton_iterations = max_newton_iterations.max(report.iterations);
         unconverged_steps += usize::from(!report.converged);
