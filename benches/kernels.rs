@@ -163,6 +163,7 @@ macro_rules! kernels {
             })
         });
         let p = g::Parameters::default();
+        let pre = g::precomputed(&p);
         let q_fixed: [f64; g::NQ] = q.as_slice().try_into().expect("nq");
         let qd_fixed: [f64; g::NQ] = qd.as_slice().try_into().expect("nq");
         let inputs_fixed: [InputSample; g::NI] = [InputSample::constant(0.0); g::NI];
@@ -171,6 +172,7 @@ macro_rules! kernels {
             b.iter(|| {
                 g::evaluate(
                     &p,
+                    &pre,
                     black_box(&q_fixed),
                     black_box(&qd_fixed),
                     &inputs_fixed,

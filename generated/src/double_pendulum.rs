@@ -69,13 +69,36 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 2;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 2 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t2 = p.gravity[2] * p.mass[0];
+    let t4 = p.gravity[2] * p.mass[1];
+    pre[0] = t2;
+    pre[1] = t4;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 109 floating-point operations.
+/// 107 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
@@ -115,87 +138,85 @@ pub fn evaluate(
     let t41 = t26 * p.com[1][2];
     let t42 = t19 + t40;
     let t43 = t20 + t41;
-    let t46 = -t13;
-    let t47 = -t12;
-    let t48 = t46 * t13;
-    let t49 = t47 * t12;
-    let t50 = t48 + t49;
-    let t51 = t50 * p.mass[0];
-    let t52 = p.inertia[0][4] - t51;
-    let t53 = qd[0] * t13;
-    let t54 = qd[0] * t12;
-    let t55 = -t54;
-    let t56 = p.gravity[2] * p.mass[0];
-    let t57 = t12 * t56;
-    let t58 = -t57;
-    let t59 = qd[0] * t55;
-    let t60 = qd[0] * t53;
-    let t61 = -t60;
-    let t62 = t59 * p.mass[0];
-    let t63 = t61 * p.mass[0];
-    let t64 = t13 * t62;
-    let t65 = t12 * t63;
-    let t66 = t64 - t65;
-    let t67 = t58 - t66;
-    let t69 = -t43;
-    let t70 = -t42;
-    let t71 = t43 * p.mass[1];
-    let t72 = t70 * p.mass[1];
-    let t73 = t69 * t43;
-    let t74 = t70 * t42;
-    let t75 = t73 + t74;
-    let t76 = t75 * p.mass[1];
-    let t77 = p.inertia[1][4] - t76;
-    let t78 = t30 * t43;
-    let t79 = t30 * t42;
-    let t80 = t28 + t78;
-    let t81 = t29 - t79;
-    let t82 = p.gravity[2] * p.mass[1];
-    let t83 = t42 * t82;
-    let t84 = -t83;
-    let t85 = t30 * t81;
-    let t86 = t30 * t80;
-    let t87 = -t86;
-    let t88 = t85 * p.mass[1];
-    let t89 = t87 * p.mass[1];
-    let t90 = -t88;
-    let t91 = t82 - t89;
-    let t92 = t43 * t88;
-    let t93 = t42 * t89;
-    let t94 = t92 - t93;
-    let t95 = t84 - t94;
-    let t96 = p.mass[1] * t36;
-    let t97 = p.mass[1] * t37;
-    let t98 = t71 * t36;
-    let t99 = t72 * t37;
-    let t100 = t98 + t99;
+    let t45 = -t13;
+    let t46 = -t12;
+    let t47 = t45 * t13;
+    let t48 = t46 * t12;
+    let t49 = t47 + t48;
+    let t50 = t49 * p.mass[0];
+    let t51 = p.inertia[0][4] - t50;
+    let t52 = qd[0] * t13;
+    let t53 = qd[0] * t12;
+    let t54 = -t53;
+    let t56 = t12 * pre[0];
+    let t57 = -t56;
+    let t58 = qd[0] * t54;
+    let t59 = qd[0] * t52;
+    let t60 = -t59;
+    let t61 = t58 * p.mass[0];
+    let t62 = t60 * p.mass[0];
+    let t63 = t13 * t61;
+    let t64 = t12 * t62;
+    let t65 = t63 - t64;
+    let t66 = t57 - t65;
+    let t68 = -t43;
+    let t69 = -t42;
+    let t70 = t43 * p.mass[1];
+    let t71 = t69 * p.mass[1];
+    let t72 = t68 * t43;
+    let t73 = t69 * t42;
+    let t74 = t72 + t73;
+    let t75 = t74 * p.mass[1];
+    let t76 = p.inertia[1][4] - t75;
+    let t77 = t30 * t43;
+    let t78 = t30 * t42;
+    let t79 = t28 + t77;
+    let t80 = t29 - t78;
+    let t82 = t42 * pre[1];
+    let t83 = -t82;
+    let t84 = t30 * t80;
+    let t85 = t30 * t79;
+    let t86 = -t85;
+    let t87 = t84 * p.mass[1];
+    let t88 = t86 * p.mass[1];
+    let t89 = -t87;
+    let t90 = pre[1] - t88;
+    let t91 = t43 * t87;
+    let t92 = t42 * t88;
+    let t93 = t91 - t92;
+    let t94 = t83 - t93;
+    let t95 = p.mass[1] * t36;
+    let t96 = p.mass[1] * t37;
+    let t97 = t70 * t36;
+    let t98 = t71 * t37;
+    let t99 = t97 + t98;
+    let t100 = t89 - t95;
     let t101 = t90 - t96;
-    let t102 = t91 - t97;
-    let t103 = t95 - t100;
-    let t104 = t52 + t77;
-    let t105 = t67 + t103;
-    let t106 = t27 * t101;
-    let t107 = t19 * t102;
-    let t108 = t106 + t107;
-    let t109 = t108 + t103;
-    let t110 = p.mass[1] * t27;
-    let t111 = t110 + t71;
-    let t112 = p.mass[1] * t19;
-    let t113 = t112 + t72;
-    let t114 = t71 * t27;
-    let t115 = t72 * t19;
-    let t116 = t114 + t115;
-    let t117 = t116 + t77;
-    let t118 = t27 * t111;
-    let t119 = t19 * t113;
-    let t120 = t118 + t119;
-    let t121 = t120 + t117;
-    out.mass[0][0] = t104;
-    out.mass[0][1] = t117;
-    out.mass[1][0] = t117;
-    out.mass[1][1] = t121;
-    out.forces[0] = t105;
-    out.forces[1] = t109;
+    let t102 = t94 - t99;
+    let t103 = t51 + t76;
+    let t104 = t66 + t102;
+    let t105 = t27 * t100;
+    let t106 = t19 * t101;
+    let t107 = t105 + t106;
+    let t108 = t107 + t102;
+    let t109 = p.mass[1] * t27;
+    let t110 = t109 + t70;
+    let t111 = p.mass[1] * t19;
+    let t112 = t111 + t71;
+    let t113 = t70 * t27;
+    let t114 = t71 * t19;
+    let t115 = t113 + t114;
+    let t116 = t115 + t76;
+    let t117 = t27 * t110;
+    let t118 = t19 * t112;
+    let t119 = t117 + t118;
+    let t120 = t119 + t116;
+    out.mass[0][0] = t103;
+    out.mass[0][1] = t116;
+    out.mass[1][0] = t116;
+    out.mass[1][1] = t120;
+    out.forces[0] = t104;
+    out.forces[1] = t108;
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -245,7 +266,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -284,8 +308,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -293,10 +318,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -347,7 +384,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -436,6 +480,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

@@ -116,13 +116,50 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 5;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 13 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t4 = p.gravity[2] * p.mass[0];
+    let t6 = p.gravity[2] * p.mass[1];
+    let t7 = p.mass[0] + p.mass[1];
+    let t8 = t7 * 0.9805806756909201;
+    let t9 = t7 * -0.19611613513818402;
+    let t10 = 0.9805806756909201 * t8;
+    let t11 = -0.19611613513818402 * t9;
+    let t12 = t10 + t11;
+    let t15 = 0.5 * p.drag_air_density;
+    let t17 = t15 * p.drag_cd;
+    let t19 = t17 * p.drag_area;
+    let t21 = -p.tether_a_y;
+    let t22 = t21 * t21;
+    pre[0] = t4;
+    pre[1] = t6;
+    pre[2] = t12;
+    pre[3] = t19;
+    pre[4] = t22;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 141 floating-point operations.
+/// 128 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
@@ -146,140 +183,127 @@ pub fn evaluate(
     let t24 = -t23;
     let t25 = t24 * qd[1];
     let t26 = t22 * qd[1];
-    let t30 = p.gravity[2] * p.mass[0];
-    let t32 = -t14;
-    let t33 = t15 * p.mass[1];
-    let t34 = t16 * p.mass[1];
-    let t35 = t14 * p.mass[1];
-    let t36 = t32 * p.mass[1];
-    let t37 = t16 * t15;
-    let t38 = t32 * t14;
-    let t39 = t37 + t38;
-    let t40 = t39 * p.mass[1];
-    let t41 = p.inertia[1][4] - t40;
-    let t42 = p.gravity[2] * p.mass[1];
-    let t43 = t14 * t42;
-    let t44 = -t43;
-    let t45 = qd[1] * t23;
-    let t46 = -t26;
-    let t47 = t45 * p.mass[1];
-    let t48 = t46 * p.mass[1];
-    let t49 = -t47;
-    let t50 = t42 - t48;
-    let t51 = t15 * t47;
-    let t52 = t14 * t48;
-    let t53 = t51 - t52;
-    let t54 = t44 - t53;
-    let t55 = p.mass[1] * t25;
-    let t56 = p.mass[1] * t26;
-    let t57 = t33 * t25;
-    let t58 = t36 * t26;
-    let t59 = t57 + t58;
-    let t60 = t49 - t55;
-    let t61 = t50 - t56;
-    let t62 = t54 - t59;
-    let t63 = p.mass[0] + p.mass[1];
-    let t64 = t30 + t61;
-    let t65 = 0.9805806756909201 * t60;
-    let t66 = -0.19611613513818402 * t64;
-    let t67 = t65 + t66;
-    let t68 = t63 * 0.9805806756909201;
-    let t69 = t63 * -0.19611613513818402;
-    let t70 = 0.9805806756909201 * t68;
-    let t71 = -0.19611613513818402 * t69;
-    let t72 = t70 + t71;
-    let t73 = t16 * t60;
-    let t74 = t14 * t61;
-    let t75 = t73 + t74;
-    let t76 = t75 + t62;
-    let t77 = t34 + t33;
-    let t78 = t35 + t36;
-    let t79 = t33 * t16;
-    let t80 = t36 * t14;
-    let t81 = t79 + t80;
-    let t82 = t81 + t41;
-    let t83 = t16 * t77;
-    let t84 = t14 * t78;
-    let t85 = t83 + t84;
-    let t86 = t85 + t82;
-    let t87 = 0.9805806756909201 * t77;
-    let t88 = -0.19611613513818402 * t78;
-    let t89 = t87 + t88;
-    let t91 = t76 + inputs[0].value;
-    let t94 = 0.5 * p.drag_air_density;
-    let t96 = t94 * p.drag_cd;
-    let t98 = t96 * p.drag_area;
-    let t99 = t10 * t10;
-    let t100 = t11 * t11;
-    let t101 = t99 + t100;
-    let t102 = t101.sqrt();
-    let t103 = -t10;
-    let t104 = -t11;
-    let t105 = t98 * t102;
-    let t106 = t103 * t105;
-    let t107 = t104 * t105;
-    let t108 = t99 / t102;
-    let t109 = t102 + t108;
-    let t110 = t109 * t98;
-    let t111 = if t102 > 0.0 { t110 } else { 0.0 };
-    let t112 = t10 * t11;
-    let t113 = t112 / t102;
-    let t114 = t113 * t98;
-    let t115 = if t102 > 0.0 { t114 } else { 0.0 };
-    let t116 = t100 / t102;
-    let t117 = t102 + t116;
-    let t118 = t117 * t98;
-    let t119 = if t102 > 0.0 { t118 } else { 0.0 };
-    let t120 = 0.9805806756909201 * t106;
-    let t121 = -0.19611613513818402 * t107;
-    let t122 = t120 + t121;
-    let t123 = t67 + t122;
-    let t124 = 0.9805806756909201 * t111;
-    let t125 = -0.19611613513818402 * t115;
-    let t126 = t124 + t125;
-    let t127 = 0.9805806756909201 * t115;
-    let t128 = -0.19611613513818402 * t119;
-    let t129 = t127 + t128;
-    let t130 = t126 * 0.9805806756909201;
-    let t131 = t129 * -0.19611613513818402;
-    let t132 = t130 + t131;
-    let t140 = t9 + p.tether_b_z;
-    let t141 = t7 - p.tether_a_x;
-    let t142 = -p.tether_a_y;
-    let t143 = t140 - p.tether_a_z;
-    let t144 = t141 * t141;
-    let t145 = t142 * t142;
+    let t30 = -t14;
+    let t31 = t15 * p.mass[1];
+    let t32 = t16 * p.mass[1];
+    let t33 = t14 * p.mass[1];
+    let t34 = t30 * p.mass[1];
+    let t35 = t16 * t15;
+    let t36 = t30 * t14;
+    let t37 = t35 + t36;
+    let t38 = t37 * p.mass[1];
+    let t39 = p.inertia[1][4] - t38;
+    let t41 = t14 * pre[1];
+    let t42 = -t41;
+    let t43 = qd[1] * t23;
+    let t44 = -t26;
+    let t45 = t43 * p.mass[1];
+    let t46 = t44 * p.mass[1];
+    let t47 = -t45;
+    let t48 = pre[1] - t46;
+    let t49 = t15 * t45;
+    let t50 = t14 * t46;
+    let t51 = t49 - t50;
+    let t52 = t42 - t51;
+    let t53 = p.mass[1] * t25;
+    let t54 = p.mass[1] * t26;
+    let t55 = t31 * t25;
+    let t56 = t34 * t26;
+    let t57 = t55 + t56;
+    let t58 = t47 - t53;
+    let t59 = t48 - t54;
+    let t60 = t52 - t57;
+    let t61 = pre[0] + t59;
+    let t62 = 0.9805806756909201 * t58;
+    let t63 = -0.19611613513818402 * t61;
+    let t64 = t62 + t63;
+    let t66 = t16 * t58;
+    let t67 = t14 * t59;
+    let t68 = t66 + t67;
+    let t69 = t68 + t60;
+    let t70 = t32 + t31;
+    let t71 = t33 + t34;
+    let t72 = t31 * t16;
+    let t73 = t34 * t14;
+    let t74 = t72 + t73;
+    let t75 = t74 + t39;
+    let t76 = t16 * t70;
+    let t77 = t14 * t71;
+    let t78 = t76 + t77;
+    let t79 = t78 + t75;
+    let t80 = 0.9805806756909201 * t70;
+    let t81 = -0.19611613513818402 * t71;
+    let t82 = t80 + t81;
+    let t84 = t69 + inputs[0].value;
+    let t86 = t10 * t10;
+    let t87 = t11 * t11;
+    let t88 = t86 + t87;
+    let t89 = t88.sqrt();
+    let t90 = -t10;
+    let t91 = -t11;
+    let t92 = pre[3] * t89;
+    let t93 = t90 * t92;
+    let t94 = t91 * t92;
+    let t95 = t86 / t89;
+    let t96 = t89 + t95;
+    let t97 = t96 * pre[3];
+    let t98 = if t89 > 0.0 { t97 } else { 0.0 };
+    let t99 = t10 * t11;
+    let t100 = t99 / t89;
+    let t101 = t100 * pre[3];
+    let t102 = if t89 > 0.0 { t101 } else { 0.0 };
+    let t103 = t87 / t89;
+    let t104 = t89 + t103;
+    let t105 = t104 * pre[3];
+    let t106 = if t89 > 0.0 { t105 } else { 0.0 };
+    let t107 = 0.9805806756909201 * t93;
+    let t108 = -0.19611613513818402 * t94;
+    let t109 = t107 + t108;
+    let t110 = t64 + t109;
+    let t111 = 0.9805806756909201 * t98;
+    let t112 = -0.19611613513818402 * t102;
+    let t113 = t111 + t112;
+    let t114 = 0.9805806756909201 * t102;
+    let t115 = -0.19611613513818402 * t106;
+    let t116 = t114 + t115;
+    let t117 = t113 * 0.9805806756909201;
+    let t118 = t116 * -0.19611613513818402;
+    let t119 = t117 + t118;
+    let t126 = t9 + p.tether_b_z;
+    let t127 = t7 - p.tether_a_x;
+    let t128 = t126 - p.tether_a_z;
+    let t129 = t127 * t127;
+    let t131 = t129 + pre[4];
+    let t132 = t128 * t128;
+    let t133 = t131 + t132;
+    let t134 = t133.sqrt();
+    let t135 = t127 / t134;
+    let t136 = t128 / t134;
+    let t137 = t135 * t10;
+    let t138 = t136 * t11;
+    let t139 = t137 + t138;
+    let t140 = t134 - p.tether_free_length;
+    let t141 = p.tether_stiffness * t140;
+    let t142 = p.tether_damping * t139;
+    let t143 = t141 + t142;
+    let t144 = t135 * 0.9805806756909201;
+    let t145 = t136 * -0.19611613513818402;
     let t146 = t144 + t145;
-    let t147 = t143 * t143;
-    let t148 = t146 + t147;
-    let t149 = t148.sqrt();
-    let t150 = t141 / t149;
-    let t151 = t143 / t149;
-    let t152 = t150 * t10;
-    let t153 = t151 * t11;
-    let t154 = t152 + t153;
-    let t155 = t149 - p.tether_free_length;
-    let t156 = p.tether_stiffness * t155;
-    let t157 = p.tether_damping * t154;
-    let t158 = t156 + t157;
-    let t159 = t150 * 0.9805806756909201;
-    let t160 = t151 * -0.19611613513818402;
-    let t161 = t159 + t160;
-    let t162 = t161 * t158;
-    let t163 = t123 - t162;
-    let t164 = t161 * p.tether_stiffness;
-    let t165 = t164 * t161;
-    let t166 = t161 * p.tether_damping;
-    let t167 = t166 * t161;
-    let t168 = t132 + t167;
-    out.mass[0][0] = t72;
-    out.mass[0][1] = t89;
-    out.mass[1][0] = t89;
-    out.mass[1][1] = t86;
-    out.forces[0] = t163;
-    out.forces[1] = t91;
-    out.stiffness[0][0] = t165;
-    out.damping[0][0] = t168;
+    let t147 = t146 * t143;
+    let t148 = t110 - t147;
+    let t149 = t146 * p.tether_stiffness;
+    let t150 = t149 * t146;
+    let t151 = t146 * p.tether_damping;
+    let t152 = t151 * t146;
+    let t153 = t119 + t152;
+    out.mass[0][0] = pre[2];
+    out.mass[0][1] = t82;
+    out.mass[1][0] = t82;
+    out.mass[1][1] = t79;
+    out.forces[0] = t148;
+    out.forces[1] = t84;
+    out.stiffness[0][0] = t150;
+    out.damping[0][0] = t153;
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -336,7 +360,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -375,8 +402,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -384,10 +412,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -438,7 +478,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -527,6 +574,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

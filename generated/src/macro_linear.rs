@@ -593,13 +593,40 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 3;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 5 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t2 = p.gravity[2] * p.mass[0];
+    let t5 = p.spring_motion_ratio * p.spring_motion_ratio;
+    let t6 = t5 * p.spring_slope;
+    let t9 = p.damper_motion_ratio * p.damper_motion_ratio;
+    let t10 = t9 * p.damper_slope;
+    pre[0] = t2;
+    pre[1] = t6;
+    pre[2] = t10;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 409 floating-point operations.
+/// 404 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
@@ -795,231 +822,226 @@ pub fn evaluate(
     let t210 = t208 + t209;
     let t211 = t167 * t21;
     let t212 = t210 + t211;
-    let t215 = -t3[2].value;
-    let t216 = -t3[0].value;
-    let t217 = -t3[1].value;
-    let t218 = t3[2].value * p.mass[0];
-    let t219 = t217 * p.mass[0];
-    let t220 = t215 * p.mass[0];
-    let t221 = t3[0].value * p.mass[0];
-    let t222 = t3[1].value * p.mass[0];
-    let t223 = t216 * p.mass[0];
-    let t224 = t215 * t3[2].value;
-    let t225 = t3[1].value * t217;
-    let t226 = t224 + t225;
-    let t227 = t3[1].value * t3[0].value;
+    let t214 = -t3[2].value;
+    let t215 = -t3[0].value;
+    let t216 = -t3[1].value;
+    let t217 = t3[2].value * p.mass[0];
+    let t218 = t216 * p.mass[0];
+    let t219 = t214 * p.mass[0];
+    let t220 = t3[0].value * p.mass[0];
+    let t221 = t3[1].value * p.mass[0];
+    let t222 = t215 * p.mass[0];
+    let t223 = t214 * t3[2].value;
+    let t224 = t3[1].value * t216;
+    let t225 = t223 + t224;
+    let t226 = t3[1].value * t3[0].value;
+    let t227 = t214 * t215;
     let t228 = t215 * t216;
-    let t229 = t216 * t217;
-    let t230 = t216 * t3[0].value;
-    let t231 = t224 + t230;
-    let t232 = t3[2].value * t3[1].value;
-    let t233 = t3[0].value * t3[2].value;
-    let t234 = t217 * t215;
-    let t235 = t225 + t230;
+    let t229 = t215 * t3[0].value;
+    let t230 = t223 + t229;
+    let t231 = t3[2].value * t3[1].value;
+    let t232 = t3[0].value * t3[2].value;
+    let t233 = t216 * t214;
+    let t234 = t224 + t229;
+    let t235 = t225 * p.mass[0];
     let t236 = t226 * p.mass[0];
     let t237 = t227 * p.mass[0];
     let t238 = t228 * p.mass[0];
-    let t239 = t229 * p.mass[0];
+    let t239 = t230 * p.mass[0];
     let t240 = t231 * p.mass[0];
     let t241 = t232 * p.mass[0];
     let t242 = t233 * p.mass[0];
     let t243 = t234 * p.mass[0];
-    let t244 = t235 * p.mass[0];
-    let t245 = t172 - t236;
-    let t246 = t177 - t237;
-    let t247 = t182 - t238;
-    let t248 = t187 - t239;
-    let t249 = t192 - t240;
-    let t250 = t197 - t241;
-    let t251 = t202 - t242;
-    let t252 = t207 - t243;
-    let t253 = t212 - t244;
-    let t254 = p.gravity[2] * p.mass[0];
-    let t255 = t3[1].value * t254;
-    let t256 = t3[0].value * t254;
-    let t257 = -t256;
-    let t258 = t112 * t125;
-    let t259 = t113 * t124;
-    let t260 = t258 - t259;
-    let t261 = t113 * t123;
-    let t262 = t111 * t125;
-    let t263 = t261 - t262;
-    let t264 = t111 * t124;
-    let t265 = t112 * t123;
-    let t266 = t264 - t265;
-    let t267 = t260 * p.mass[0];
-    let t268 = t263 * p.mass[0];
-    let t269 = t266 * p.mass[0];
+    let t244 = t172 - t235;
+    let t245 = t177 - t236;
+    let t246 = t182 - t237;
+    let t247 = t187 - t238;
+    let t248 = t192 - t239;
+    let t249 = t197 - t240;
+    let t250 = t202 - t241;
+    let t251 = t207 - t242;
+    let t252 = t212 - t243;
+    let t254 = t3[1].value * pre[0];
+    let t255 = t3[0].value * pre[0];
+    let t256 = -t255;
+    let t257 = t112 * t125;
+    let t258 = t113 * t124;
+    let t259 = t257 - t258;
+    let t260 = t113 * t123;
+    let t261 = t111 * t125;
+    let t262 = t260 - t261;
+    let t263 = t111 * t124;
+    let t264 = t112 * t123;
+    let t265 = t263 - t264;
+    let t266 = t259 * p.mass[0];
+    let t267 = t262 * p.mass[0];
+    let t268 = t265 * p.mass[0];
+    let t269 = -t266;
     let t270 = -t267;
-    let t271 = -t268;
-    let t272 = t254 - t269;
-    let t273 = t3[1].value * t269;
-    let t274 = t3[2].value * t268;
-    let t275 = t273 - t274;
-    let t276 = t3[2].value * t267;
-    let t277 = t3[0].value * t269;
-    let t278 = t276 - t277;
-    let t279 = t3[0].value * t268;
-    let t280 = t3[1].value * t267;
-    let t281 = t279 - t280;
-    let t282 = t255 - t275;
-    let t283 = t257 - t278;
-    let t284 = -t281;
-    let t285 = t172 * t111;
-    let t286 = t177 * t112;
-    let t287 = t285 + t286;
-    let t288 = t182 * t113;
-    let t289 = t287 + t288;
-    let t290 = t187 * t111;
-    let t291 = t192 * t112;
-    let t292 = t290 + t291;
-    let t293 = t197 * t113;
-    let t294 = t292 + t293;
-    let t295 = t202 * t111;
-    let t296 = t207 * t112;
-    let t297 = t295 + t296;
-    let t298 = t212 * t113;
-    let t299 = t297 + t298;
-    let t300 = t112 * t299;
-    let t301 = t113 * t294;
-    let t302 = t300 - t301;
-    let t303 = t113 * t289;
-    let t304 = t111 * t299;
-    let t305 = t303 - t304;
-    let t306 = t111 * t294;
-    let t307 = t112 * t289;
-    let t308 = t306 - t307;
-    let t309 = t282 - t302;
-    let t310 = t283 - t305;
-    let t311 = t284 - t308;
-    let t312 = p.mass[0] * t150;
-    let t313 = t218 * t154;
-    let t314 = t312 + t313;
-    let t315 = t219 * t155;
-    let t316 = t314 + t315;
-    let t317 = p.mass[0] * t151;
-    let t318 = t220 * t153;
-    let t319 = t317 + t318;
-    let t320 = t221 * t155;
-    let t321 = t319 + t320;
-    let t322 = p.mass[0] * t152;
-    let t323 = t222 * t153;
-    let t324 = t322 + t323;
-    let t325 = t223 * t154;
-    let t326 = t324 + t325;
-    let t327 = t220 * t151;
-    let t328 = t222 * t152;
-    let t329 = t327 + t328;
-    let t330 = t245 * t153;
-    let t331 = t329 + t330;
-    let t332 = t246 * t154;
-    let t333 = t331 + t332;
-    let t334 = t247 * t155;
-    let t335 = t333 + t334;
-    let t336 = t218 * t150;
-    let t337 = t223 * t152;
-    let t338 = t336 + t337;
-    let t339 = t248 * t153;
-    let t340 = t338 + t339;
-    let t341 = t249 * t154;
-    let t342 = t340 + t341;
-    let t343 = t250 * t155;
-    let t344 = t342 + t343;
-    let t345 = t219 * t150;
-    let t346 = t221 * t151;
-    let t347 = t345 + t346;
-    let t348 = t251 * t153;
-    let t349 = t347 + t348;
-    let t350 = t252 * t154;
-    let t351 = t349 + t350;
-    let t352 = t253 * t155;
-    let t353 = t351 + t352;
-    let t354 = t270 - t316;
-    let t355 = t271 - t321;
-    let t356 = t272 - t326;
-    let t357 = t309 - t335;
-    let t358 = t310 - t344;
-    let t359 = t311 - t353;
-    let t360 = t105 * t354;
-    let t361 = t106 * t355;
-    let t362 = t360 + t361;
-    let t363 = t107 * t356;
-    let t364 = t362 + t363;
-    let t365 = t59 * t357;
-    let t366 = t364 + t365;
-    let t367 = t62 * t358;
-    let t368 = t366 + t367;
-    let t369 = t65 * t359;
-    let t370 = t368 + t369;
-    let t371 = p.mass[0] * t105;
-    let t372 = t218 * t62;
-    let t373 = t371 + t372;
-    let t374 = t219 * t65;
-    let t375 = t373 + t374;
-    let t376 = p.mass[0] * t106;
-    let t377 = t220 * t59;
-    let t378 = t376 + t377;
-    let t379 = t221 * t65;
-    let t380 = t378 + t379;
-    let t381 = p.mass[0] * t107;
-    let t382 = t222 * t59;
-    let t383 = t381 + t382;
-    let t384 = t223 * t62;
-    let t385 = t383 + t384;
-    let t386 = t220 * t106;
-    let t387 = t222 * t107;
-    let t388 = t386 + t387;
-    let t389 = t245 * t59;
-    let t390 = t388 + t389;
-    let t391 = t246 * t62;
-    let t392 = t390 + t391;
-    let t393 = t247 * t65;
-    let t394 = t392 + t393;
-    let t395 = t218 * t105;
-    let t396 = t223 * t107;
-    let t397 = t395 + t396;
-    let t398 = t248 * t59;
-    let t399 = t397 + t398;
-    let t400 = t249 * t62;
-    let t401 = t399 + t400;
-    let t402 = t250 * t65;
-    let t403 = t401 + t402;
-    let t404 = t219 * t105;
-    let t405 = t221 * t106;
-    let t406 = t404 + t405;
-    let t407 = t251 * t59;
-    let t408 = t406 + t407;
-    let t409 = t252 * t62;
-    let t410 = t408 + t409;
-    let t411 = t253 * t65;
-    let t412 = t410 + t411;
-    let t413 = t105 * t375;
-    let t414 = t106 * t380;
-    let t415 = t413 + t414;
-    let t416 = t107 * t385;
-    let t417 = t415 + t416;
-    let t418 = t59 * t394;
-    let t419 = t417 + t418;
-    let t420 = t62 * t403;
-    let t421 = t419 + t420;
-    let t422 = t65 * t412;
-    let t423 = t421 + t422;
-    let t425 = p.spring_motion_ratio * q[0];
-    let t427 = p.spring_slope * t425;
-    let t428 = p.spring_motion_ratio * t427;
-    let t429 = t370 - t428;
-    let t430 = p.spring_motion_ratio * p.spring_motion_ratio;
-    let t431 = t430 * p.spring_slope;
-    let t433 = p.damper_motion_ratio * qd[0];
-    let t435 = p.damper_slope * t433;
-    let t436 = p.damper_motion_ratio * t435;
-    let t437 = t429 - t436;
-    let t438 = p.damper_motion_ratio * p.damper_motion_ratio;
-    let t439 = t438 * p.damper_slope;
-    out.mass[0][0] = t423;
-    out.forces[0] = t437;
-    out.stiffness[0][0] = t431;
-    out.damping[0][0] = t439;
+    let t271 = pre[0] - t268;
+    let t272 = t3[1].value * t268;
+    let t273 = t3[2].value * t267;
+    let t274 = t272 - t273;
+    let t275 = t3[2].value * t266;
+    let t276 = t3[0].value * t268;
+    let t277 = t275 - t276;
+    let t278 = t3[0].value * t267;
+    let t279 = t3[1].value * t266;
+    let t280 = t278 - t279;
+    let t281 = t254 - t274;
+    let t282 = t256 - t277;
+    let t283 = -t280;
+    let t284 = t172 * t111;
+    let t285 = t177 * t112;
+    let t286 = t284 + t285;
+    let t287 = t182 * t113;
+    let t288 = t286 + t287;
+    let t289 = t187 * t111;
+    let t290 = t192 * t112;
+    let t291 = t289 + t290;
+    let t292 = t197 * t113;
+    let t293 = t291 + t292;
+    let t294 = t202 * t111;
+    let t295 = t207 * t112;
+    let t296 = t294 + t295;
+    let t297 = t212 * t113;
+    let t298 = t296 + t297;
+    let t299 = t112 * t298;
+    let t300 = t113 * t293;
+    let t301 = t299 - t300;
+    let t302 = t113 * t288;
+    let t303 = t111 * t298;
+    let t304 = t302 - t303;
+    let t305 = t111 * t293;
+    let t306 = t112 * t288;
+    let t307 = t305 - t306;
+    let t308 = t281 - t301;
+    let t309 = t282 - t304;
+    let t310 = t283 - t307;
+    let t311 = p.mass[0] * t150;
+    let t312 = t217 * t154;
+    let t313 = t311 + t312;
+    let t314 = t218 * t155;
+    let t315 = t313 + t314;
+    let t316 = p.mass[0] * t151;
+    let t317 = t219 * t153;
+    let t318 = t316 + t317;
+    let t319 = t220 * t155;
+    let t320 = t318 + t319;
+    let t321 = p.mass[0] * t152;
+    let t322 = t221 * t153;
+    let t323 = t321 + t322;
+    let t324 = t222 * t154;
+    let t325 = t323 + t324;
+    let t326 = t219 * t151;
+    let t327 = t221 * t152;
+    let t328 = t326 + t327;
+    let t329 = t244 * t153;
+    let t330 = t328 + t329;
+    let t331 = t245 * t154;
+    let t332 = t330 + t331;
+    let t333 = t246 * t155;
+    let t334 = t332 + t333;
+    let t335 = t217 * t150;
+    let t336 = t222 * t152;
+    let t337 = t335 + t336;
+    let t338 = t247 * t153;
+    let t339 = t337 + t338;
+    let t340 = t248 * t154;
+    let t341 = t339 + t340;
+    let t342 = t249 * t155;
+    let t343 = t341 + t342;
+    let t344 = t218 * t150;
+    let t345 = t220 * t151;
+    let t346 = t344 + t345;
+    let t347 = t250 * t153;
+    let t348 = t346 + t347;
+    let t349 = t251 * t154;
+    let t350 = t348 + t349;
+    let t351 = t252 * t155;
+    let t352 = t350 + t351;
+    let t353 = t269 - t315;
+    let t354 = t270 - t320;
+    let t355 = t271 - t325;
+    let t356 = t308 - t334;
+    let t357 = t309 - t343;
+    let t358 = t310 - t352;
+    let t359 = t105 * t353;
+    let t360 = t106 * t354;
+    let t361 = t359 + t360;
+    let t362 = t107 * t355;
+    let t363 = t361 + t362;
+    let t364 = t59 * t356;
+    let t365 = t363 + t364;
+    let t366 = t62 * t357;
+    let t367 = t365 + t366;
+    let t368 = t65 * t358;
+    let t369 = t367 + t368;
+    let t370 = p.mass[0] * t105;
+    let t371 = t217 * t62;
+    let t372 = t370 + t371;
+    let t373 = t218 * t65;
+    let t374 = t372 + t373;
+    let t375 = p.mass[0] * t106;
+    let t376 = t219 * t59;
+    let t377 = t375 + t376;
+    let t378 = t220 * t65;
+    let t379 = t377 + t378;
+    let t380 = p.mass[0] * t107;
+    let t381 = t221 * t59;
+    let t382 = t380 + t381;
+    let t383 = t222 * t62;
+    let t384 = t382 + t383;
+    let t385 = t219 * t106;
+    let t386 = t221 * t107;
+    let t387 = t385 + t386;
+    let t388 = t244 * t59;
+    let t389 = t387 + t388;
+    let t390 = t245 * t62;
+    let t391 = t389 + t390;
+    let t392 = t246 * t65;
+    let t393 = t391 + t392;
+    let t394 = t217 * t105;
+    let t395 = t222 * t107;
+    let t396 = t394 + t395;
+    let t397 = t247 * t59;
+    let t398 = t396 + t397;
+    let t399 = t248 * t62;
+    let t400 = t398 + t399;
+    let t401 = t249 * t65;
+    let t402 = t400 + t401;
+    let t403 = t218 * t105;
+    let t404 = t220 * t106;
+    let t405 = t403 + t404;
+    let t406 = t250 * t59;
+    let t407 = t405 + t406;
+    let t408 = t251 * t62;
+    let t409 = t407 + t408;
+    let t410 = t252 * t65;
+    let t411 = t409 + t410;
+    let t412 = t105 * t374;
+    let t413 = t106 * t379;
+    let t414 = t412 + t413;
+    let t415 = t107 * t384;
+    let t416 = t414 + t415;
+    let t417 = t59 * t393;
+    let t418 = t416 + t417;
+    let t419 = t62 * t402;
+    let t420 = t418 + t419;
+    let t421 = t65 * t411;
+    let t422 = t420 + t421;
+    let t424 = p.spring_motion_ratio * q[0];
+    let t426 = p.spring_slope * t424;
+    let t427 = p.spring_motion_ratio * t426;
+    let t428 = t369 - t427;
+    let t431 = p.damper_motion_ratio * qd[0];
+    let t433 = p.damper_slope * t431;
+    let t434 = p.damper_motion_ratio * t433;
+    let t435 = t428 - t434;
+    out.mass[0][0] = t422;
+    out.forces[0] = t435;
+    out.stiffness[0][0] = pre[1];
+    out.damping[0][0] = pre[2];
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -1065,7 +1087,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -1104,8 +1129,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -1113,10 +1139,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -1167,7 +1205,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -1256,6 +1301,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

@@ -65,13 +65,34 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 1;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 1 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t2 = p.gravity[2] * p.mass[0];
+    pre[0] = t2;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 28 floating-point operations.
+/// 27 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
@@ -83,30 +104,29 @@ pub fn evaluate(
     let t6 = 1.0 - t5;
     let t9 = t3 * p.com[0][2];
     let t10 = t6 * p.com[0][2];
-    let t13 = -t10;
-    let t14 = -t9;
-    let t15 = t13 * t10;
-    let t16 = t14 * t9;
-    let t17 = t15 + t16;
-    let t18 = t17 * p.mass[0];
-    let t19 = p.inertia[0][4] - t18;
-    let t20 = qd[0] * t10;
-    let t21 = qd[0] * t9;
-    let t22 = -t21;
-    let t23 = p.gravity[2] * p.mass[0];
-    let t24 = t9 * t23;
-    let t25 = -t24;
-    let t26 = qd[0] * t22;
-    let t27 = qd[0] * t20;
-    let t28 = -t27;
-    let t29 = t26 * p.mass[0];
-    let t30 = t28 * p.mass[0];
-    let t31 = t10 * t29;
-    let t32 = t9 * t30;
-    let t33 = t31 - t32;
-    let t34 = t25 - t33;
-    out.mass[0][0] = t19;
-    out.forces[0] = t34;
+    let t12 = -t10;
+    let t13 = -t9;
+    let t14 = t12 * t10;
+    let t15 = t13 * t9;
+    let t16 = t14 + t15;
+    let t17 = t16 * p.mass[0];
+    let t18 = p.inertia[0][4] - t17;
+    let t19 = qd[0] * t10;
+    let t20 = qd[0] * t9;
+    let t21 = -t20;
+    let t23 = t9 * pre[0];
+    let t24 = -t23;
+    let t25 = qd[0] * t21;
+    let t26 = qd[0] * t19;
+    let t27 = -t26;
+    let t28 = t25 * p.mass[0];
+    let t29 = t27 * p.mass[0];
+    let t30 = t10 * t28;
+    let t31 = t9 * t29;
+    let t32 = t30 - t31;
+    let t33 = t24 - t32;
+    out.mass[0][0] = t18;
+    out.forces[0] = t33;
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -145,7 +165,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -184,8 +207,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -193,10 +217,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -247,7 +283,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -336,6 +379,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

@@ -83,41 +83,64 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 4;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 11 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t4 = p.gravity[2] * p.mass[0];
+    let t5 = 0.8 * t4;
+    let t6 = p.mass[0] * 0.6;
+    let t7 = p.mass[0] * 0.8;
+    let t8 = 0.6 * t6;
+    let t9 = 0.8 * t7;
+    let t10 = t8 + t9;
+    let t13 = p.spring_motion_ratio * p.spring_motion_ratio;
+    let t14 = t13 * p.spring_slope;
+    let t17 = p.damper_motion_ratio * p.damper_motion_ratio;
+    let t18 = t17 * p.damper_slope;
+    pre[0] = t5;
+    pre[1] = t10;
+    pre[2] = t14;
+    pre[3] = t18;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 19 floating-point operations.
+/// 8 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
     out: &mut Matrices,
 ) {
-    let t6 = p.gravity[2] * p.mass[0];
-    let t7 = 0.8 * t6;
-    let t8 = p.mass[0] * 0.6;
-    let t9 = p.mass[0] * 0.8;
-    let t10 = 0.6 * t8;
-    let t11 = 0.8 * t9;
-    let t12 = t10 + t11;
-    let t14 = p.spring_motion_ratio * q[0];
-    let t16 = p.spring_slope * t14;
-    let t17 = p.spring_motion_ratio * t16;
-    let t18 = t7 - t17;
-    let t19 = p.spring_motion_ratio * p.spring_motion_ratio;
-    let t20 = t19 * p.spring_slope;
-    let t22 = p.damper_motion_ratio * qd[0];
-    let t24 = p.damper_slope * t22;
-    let t25 = p.damper_motion_ratio * t24;
-    let t26 = t18 - t25;
-    let t27 = p.damper_motion_ratio * p.damper_motion_ratio;
-    let t28 = t27 * p.damper_slope;
-    out.mass[0][0] = t12;
-    out.forces[0] = t26;
-    out.stiffness[0][0] = t20;
-    out.damping[0][0] = t28;
+    let t5 = p.spring_motion_ratio * q[0];
+    let t7 = p.spring_slope * t5;
+    let t8 = p.spring_motion_ratio * t7;
+    let t9 = pre[0] - t8;
+    let t12 = p.damper_motion_ratio * qd[0];
+    let t14 = p.damper_slope * t12;
+    let t15 = p.damper_motion_ratio * t14;
+    let t16 = t9 - t15;
+    out.mass[0][0] = pre[1];
+    out.forces[0] = t16;
+    out.stiffness[0][0] = pre[2];
+    out.damping[0][0] = pre[3];
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -163,7 +186,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -202,8 +228,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -211,10 +238,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -265,7 +304,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -354,6 +400,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

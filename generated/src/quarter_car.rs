@@ -114,13 +114,45 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 5;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 8 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t2 = p.gravity[2] * p.mass[0];
+    let t4 = p.gravity[2] * p.mass[1];
+    let t5 = p.mass[0] + p.mass[1];
+    let t6 = t2 + t4;
+    let t9 = p.spring_motion_ratio * p.spring_motion_ratio;
+    let t10 = t9 * p.spring_slope;
+    let t13 = p.damper_motion_ratio * p.damper_motion_ratio;
+    let t14 = t13 * p.damper_slope;
+    pre[0] = t4;
+    pre[1] = t5;
+    pre[2] = t6;
+    pre[3] = t10;
+    pre[4] = t14;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 31 floating-point operations.
+/// 23 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
@@ -129,48 +161,40 @@ pub fn evaluate(
     let t5 = p.joint_origin[0][2] + q[0];
     let t7 = p.joint_origin[1][2] + q[1];
     let t8 = t5 + t7;
-    let t11 = p.gravity[2] * p.mass[0];
-    let t13 = p.gravity[2] * p.mass[1];
-    let t14 = p.mass[0] + p.mass[1];
-    let t15 = t11 + t13;
-    let t17 = p.spring_motion_ratio * q[1];
-    let t20 = p.spring_slope * t17;
-    let t21 = p.spring_offset + t20;
-    let t22 = p.spring_motion_ratio * t21;
-    let t23 = t13 - t22;
-    let t24 = p.spring_motion_ratio * p.spring_motion_ratio;
-    let t25 = t24 * p.spring_slope;
-    let t27 = p.damper_motion_ratio * qd[1];
-    let t29 = p.damper_slope * t27;
-    let t30 = p.damper_motion_ratio * t29;
-    let t31 = t23 - t30;
-    let t32 = p.damper_motion_ratio * p.damper_motion_ratio;
-    let t33 = t32 * p.damper_slope;
-    let t36 = t8 * t8;
-    let t37 = t36.sqrt();
-    let t38 = t8 / t37;
-    let t39 = t37 - p.tyre_free_length;
-    let t40 = p.tyre_stiffness * t39;
-    let t41 = t38 * t40;
-    let t42 = t15 - t41;
-    let t43 = t38 * p.tyre_stiffness;
-    let t44 = t43 * t38;
-    let t45 = t31 - t41;
-    let t46 = t25 + t44;
-    out.mass[0][0] = t14;
+    let t14 = p.spring_motion_ratio * q[1];
+    let t17 = p.spring_slope * t14;
+    let t18 = p.spring_offset + t17;
+    let t19 = p.spring_motion_ratio * t18;
+    let t20 = pre[0] - t19;
+    let t23 = p.damper_motion_ratio * qd[1];
+    let t25 = p.damper_slope * t23;
+    let t26 = p.damper_motion_ratio * t25;
+    let t27 = t20 - t26;
+    let t31 = t8 * t8;
+    let t32 = t31.sqrt();
+    let t33 = t8 / t32;
+    let t34 = t32 - p.tyre_free_length;
+    let t35 = p.tyre_stiffness * t34;
+    let t36 = t33 * t35;
+    let t37 = pre[2] - t36;
+    let t38 = t33 * p.tyre_stiffness;
+    let t39 = t38 * t33;
+    let t40 = t27 - t36;
+    let t41 = pre[3] + t39;
+    out.mass[0][0] = pre[1];
     out.mass[0][1] = p.mass[1];
     out.mass[1][0] = p.mass[1];
     out.mass[1][1] = p.mass[1];
-    out.forces[0] = t42;
-    out.forces[1] = t45;
-    out.stiffness[0][0] = t44;
-    out.stiffness[0][1] = t44;
-    out.stiffness[1][0] = t44;
-    out.stiffness[1][1] = t46;
+    out.forces[0] = t37;
+    out.forces[1] = t40;
+    out.stiffness[0][0] = t39;
+    out.stiffness[0][1] = t39;
+    out.stiffness[1][0] = t39;
+    out.stiffness[1][1] = t41;
     out.damping[0][0] = 0.0;
     out.damping[0][1] = 0.0;
     out.damping[1][0] = 0.0;
-    out.damping[1][1] = t33;
+    out.damping[1][1] = pre[4];
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -235,7 +259,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -274,8 +301,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -283,10 +311,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -337,7 +377,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -426,6 +473,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

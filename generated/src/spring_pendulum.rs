@@ -87,13 +87,42 @@ impl Default for Matrices {
         }
     }
 }
+/// Number of parameter-only values `precompute` computes once per parameter set.
+pub const NPRECOMPUTED: usize = 4;
+/// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+/// joint origins; constant blocks), from `precompute`.
+pub type Precomputed = [f64; NPRECOMPUTED];
+/// `precompute` into a new array.
+pub fn precomputed(p: &Parameters) -> Precomputed {
+    let mut pre = [0.0; NPRECOMPUTED];
+    precompute(p, &mut pre);
+    pre
+}
+/// The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`).
+///
+/// 6 floating-point operations.
+#[allow(unused_variables)]
+#[inline(never)]
+pub fn precompute(p: &Parameters, pre: &mut Precomputed) {
+    let t2 = p.gravity[2] * p.mass[0];
+    let t4 = p.gravity[2] * p.mass[1];
+    let t7 = p.slide_spring_motion_ratio * p.slide_spring_motion_ratio;
+    let t8 = t7 * p.slide_spring_slope;
+    let t11 = p.hinge_spring_motion_ratio * p.hinge_spring_motion_ratio;
+    let t12 = t11 * p.hinge_spring_slope;
+    pre[0] = t2;
+    pre[1] = t4;
+    pre[2] = t8;
+    pre[3] = t12;
+}
 /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros.
 ///
-/// 100 floating-point operations.
+/// 94 floating-point operations.
 #[allow(unused_variables)]
 #[inline(never)]
 pub fn evaluate(
     p: &Parameters,
+    pre: &Precomputed,
     q: &[f64; NQ],
     qd: &[f64; NQ],
     inputs: &[InputSample; NI],
@@ -121,92 +150,86 @@ pub fn evaluate(
     let t27 = -t26;
     let t28 = t25 * qd[1];
     let t29 = t27 * qd[1];
-    let t33 = -t13;
-    let t34 = -t12;
-    let t35 = t33 * t13;
-    let t36 = t34 * t12;
-    let t37 = t35 + t36;
-    let t38 = t37 * p.mass[0];
-    let t39 = p.inertia[0][4] - t38;
-    let t40 = qd[0] * t13;
-    let t41 = qd[0] * t12;
-    let t42 = -t41;
-    let t43 = p.gravity[2] * p.mass[0];
-    let t44 = t12 * t43;
-    let t45 = -t44;
-    let t46 = qd[0] * t42;
-    let t47 = qd[0] * t40;
-    let t48 = -t47;
-    let t49 = t46 * p.mass[0];
-    let t50 = t48 * p.mass[0];
-    let t51 = t13 * t49;
-    let t52 = t12 * t50;
-    let t53 = t51 - t52;
-    let t54 = t45 - t53;
-    let t56 = -t17;
-    let t57 = -t16;
-    let t58 = t17 * p.mass[1];
-    let t59 = t57 * p.mass[1];
-    let t60 = t56 * t17;
-    let t61 = t57 * t16;
-    let t62 = t60 + t61;
-    let t63 = t62 * p.mass[1];
-    let t64 = p.inertia[1][4] - t63;
-    let t65 = p.gravity[2] * p.mass[1];
-    let t66 = t16 * t65;
-    let t67 = -t66;
-    let t68 = qd[0] * t24;
-    let t69 = qd[0] * t23;
-    let t70 = -t69;
-    let t71 = t68 * p.mass[1];
-    let t72 = t70 * p.mass[1];
-    let t73 = -t71;
-    let t74 = t65 - t72;
-    let t75 = t17 * t71;
-    let t76 = t16 * t72;
-    let t77 = t75 - t76;
-    let t78 = t67 - t77;
-    let t79 = p.mass[1] * t28;
-    let t80 = p.mass[1] * t29;
-    let t81 = t58 * t28;
-    let t82 = t59 * t29;
-    let t83 = t81 + t82;
+    let t32 = -t13;
+    let t33 = -t12;
+    let t34 = t32 * t13;
+    let t35 = t33 * t12;
+    let t36 = t34 + t35;
+    let t37 = t36 * p.mass[0];
+    let t38 = p.inertia[0][4] - t37;
+    let t39 = qd[0] * t13;
+    let t40 = qd[0] * t12;
+    let t41 = -t40;
+    let t43 = t12 * pre[0];
+    let t44 = -t43;
+    let t45 = qd[0] * t41;
+    let t46 = qd[0] * t39;
+    let t47 = -t46;
+    let t48 = t45 * p.mass[0];
+    let t49 = t47 * p.mass[0];
+    let t50 = t13 * t48;
+    let t51 = t12 * t49;
+    let t52 = t50 - t51;
+    let t53 = t44 - t52;
+    let t55 = -t17;
+    let t56 = -t16;
+    let t57 = t17 * p.mass[1];
+    let t58 = t56 * p.mass[1];
+    let t59 = t55 * t17;
+    let t60 = t56 * t16;
+    let t61 = t59 + t60;
+    let t62 = t61 * p.mass[1];
+    let t63 = p.inertia[1][4] - t62;
+    let t65 = t16 * pre[1];
+    let t66 = -t65;
+    let t67 = qd[0] * t24;
+    let t68 = qd[0] * t23;
+    let t69 = -t68;
+    let t70 = t67 * p.mass[1];
+    let t71 = t69 * p.mass[1];
+    let t72 = -t70;
+    let t73 = pre[1] - t71;
+    let t74 = t17 * t70;
+    let t75 = t16 * t71;
+    let t76 = t74 - t75;
+    let t77 = t66 - t76;
+    let t78 = p.mass[1] * t28;
+    let t79 = p.mass[1] * t29;
+    let t80 = t57 * t28;
+    let t81 = t58 * t29;
+    let t82 = t80 + t81;
+    let t83 = t72 - t78;
     let t84 = t73 - t79;
-    let t85 = t74 - t80;
-    let t86 = t78 - t83;
-    let t87 = t39 + t64;
-    let t88 = t54 + t86;
-    let t89 = t7 * t84;
-    let t90 = t18 * t85;
-    let t91 = t89 + t90;
-    let t92 = p.mass[1] * t7;
-    let t93 = p.mass[1] * t18;
-    let t94 = t58 * t7;
-    let t95 = t59 * t18;
-    let t96 = t94 + t95;
-    let t97 = t7 * t92;
-    let t98 = t18 * t93;
-    let t99 = t97 + t98;
-    let t101 = p.slide_spring_motion_ratio * q[1];
-    let t103 = p.slide_spring_slope * t101;
-    let t104 = p.slide_spring_motion_ratio * t103;
-    let t105 = t91 - t104;
-    let t106 = p.slide_spring_motion_ratio * p.slide_spring_motion_ratio;
-    let t107 = t106 * p.slide_spring_slope;
-    let t109 = p.hinge_spring_motion_ratio * q[0];
-    let t111 = p.hinge_spring_slope * t109;
-    let t112 = p.hinge_spring_motion_ratio * t111;
-    let t113 = t88 - t112;
-    let t114 = p.hinge_spring_motion_ratio * p.hinge_spring_motion_ratio;
-    let t115 = t114 * p.hinge_spring_slope;
-    out.mass[0][0] = t87;
-    out.mass[0][1] = t96;
-    out.mass[1][0] = t96;
-    out.mass[1][1] = t99;
-    out.forces[0] = t113;
-    out.forces[1] = t105;
-    out.stiffness[0][0] = t115;
-    out.stiffness[1][1] = t107;
+    let t85 = t77 - t82;
+    let t86 = t38 + t63;
+    let t87 = t53 + t85;
+    let t88 = t7 * t83;
+    let t89 = t18 * t84;
+    let t90 = t88 + t89;
+    let t91 = p.mass[1] * t7;
+    let t92 = p.mass[1] * t18;
+    let t93 = t57 * t7;
+    let t94 = t58 * t18;
+    let t95 = t93 + t94;
+    let t96 = t7 * t91;
+    let t97 = t18 * t92;
+    let t98 = t96 + t97;
+    let t100 = p.slide_spring_motion_ratio * q[1];
+    let t102 = p.slide_spring_slope * t100;
+    let t103 = p.slide_spring_motion_ratio * t102;
+    let t104 = t90 - t103;
+    let t107 = p.hinge_spring_motion_ratio * q[0];
+    let t109 = p.hinge_spring_slope * t107;
+    let t110 = p.hinge_spring_motion_ratio * t109;
+    let t111 = t87 - t110;
+    out.mass[0][0] = t86;
+    out.mass[0][1] = t95;
+    out.mass[1][0] = t95;
+    out.mass[1][1] = t98;
+    out.forces[0] = t111;
+    out.forces[1] = t104;
+    out.stiffness[0][0] = pre[3];
+    out.stiffness[1][1] = pre[2];
 }
 /// Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`.
 ///
@@ -262,7 +285,10 @@ pub struct State {
 /// A generated model ready to step: parameters, settings, state and workspace.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    pub parameters: Parameters,
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: Parameters,
+    /// `precompute(parameters)`.
+    precomputed: Precomputed,
     pub settings: Settings,
     pub state: State,
     /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -301,8 +327,9 @@ impl Simulation {
                 return Err(non_finite("initial state", k, t, None));
             }
         }
+        let precomputed = precomputed(&parameters);
         let mut matrices = Matrices::default();
-        evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+        evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
         let mut qdd = [0.0; NQ];
         tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
@@ -310,10 +337,22 @@ impl Simulation {
         }
         Ok(Simulation {
             parameters,
+            precomputed,
             settings,
             state: State { t, q, qd, qdd },
             matrices,
         })
+    }
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: Parameters) {
+        self.precomputed = precomputed(&parameters);
+        self.parameters = parameters;
     }
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
     fn residual(&self, qdd: &[f64; NQ], f: &mut [f64; NQ]) -> f64 {
@@ -364,7 +403,14 @@ impl Simulation {
             if let Some(k) = first_non_finite(&q) {
                 return Err(non_finite("position", k, t1, Some(iterations)));
             }
-            evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+            evaluate(
+                &self.parameters,
+                &self.precomputed,
+                &q,
+                &qd,
+                inputs,
+                &mut self.matrices,
+            );
             if let Some(k) = first_non_finite(&self.matrices.forces) {
                 return Err(non_finite("generalised force", k, t1, Some(iterations)));
             }
@@ -453,6 +499,7 @@ impl Dynamics for Simulation {
             })?;
         evaluate(
             &self.parameters,
+            &self.precomputed,
             &self.state.q,
             &self.state.qd,
             inputs,

@@ -54,7 +54,7 @@ macro_rules! generated_equals_generic {
                 });
                 evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
                 let mut out = g::Matrices::default();
-                g::evaluate(&p, &q, &qd, &inputs, &mut out);
+                g::evaluate(&p, &g::precomputed(&p), &q, &qd, &inputs, &mut out);
                 // nalgebra is column-major; the generated arrays are row-major.
                 let rows = |m: &[[f64; g::NQ]; g::NQ]| -> Vec<f64> {
                     (0..g::NQ)
@@ -111,7 +111,7 @@ fn parameters_are_loads_not_constants() {
     let qd = [0.5, 0.1, -0.2, 0.3, -0.4, 0.2, 0.1, 2.0, -1.0];
     evaluate(&model, &mut data, 0.0, &q, &qd, &[]).expect("generic evaluation");
     let mut out = g::Matrices::default();
-    g::evaluate(&p, &q, &qd, &[], &mut out);
+    g::evaluate(&p, &g::precomputed(&p), &q, &qd, &[], &mut out);
     for r in 0..g::NQ {
         for c in 0..g::NQ {
             let (a, b) = (out.mass[r][c], data.mass[(r, c)]);
@@ -128,8 +128,25 @@ fn parameters_are_loads_not_constants() {
     }
     // The defaults are the unchanged model: they must now disagree.
     let mut unchanged = g::Matrices::default();
-    g::evaluate(&g::Parameters::default(), &q, &qd, &[], &mut unchanged);
+    let defaults = g::Parameters::default();
+    g::evaluate(
+        &defaults,
+        &g::precomputed(&defaults),
+        &q,
+        &qd,
+        &[],
+        &mut unchanged,
+    );
     assert!((unchanged.mass[6][6] - data.mass[(6, 6)]).abs() > 1e-3);
+    // `set_parameters` recomputes the parameter-only values: the simulation then evaluates
+    // exactly what the kernels give with the new parameters.
+    let mut sim =
+        g::Simulation::new(defaults, g::Settings::default(), 0.0, q, qd, &[]).expect("initial");
+    assert_eq!(sim.matrices, unchanged);
+    sim.set_parameters(p.clone());
+    vdyn_runtime::Dynamics::evaluate(&mut sim, &[]).expect("evaluate");
+    assert_eq!(sim.matrices, out);
+    assert_eq!(sim.parameters().mass, p.mass);
 }
 generated_equals_generic!(driven_cart_matrices_equal_generic, driven_cart);
 generated_equals_generic!(macro_linear_matrices_equal_generic, macro_linear);
@@ -177,7 +194,7 @@ fn truck_with_tyres_matrices_equal_generic() {
         evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
         contacts += data.tyres.iter().filter(|t| t.output.in_contact).count();
         let mut out = g::Matrices::default();
-        g::evaluate(&p, &q, &qd, &inputs, &mut out);
+        g::evaluate(&p, &g::precomputed(&p), &q, &qd, &inputs, &mut out);
         let rows = |m: &[[f64; g::NQ]; g::NQ]| -> Vec<f64> {
             (0..g::NQ)
                 .flat_map(|c| (0..g::NQ).map(move |r| m[r][c]))

@@ -6,6 +6,7 @@ pub mod algebra;
 pub mod lower;
 pub mod parameters;
 pub mod plan;
+pub mod precompute;
 pub mod rust_printer;
 pub mod tangent_solve;
 pub mod tracer;
@@ -35,6 +36,8 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
     let mut parameters = Parameters::default();
     let evaluate = lower::evaluate_kernel(model, &analysis.cyclic, &mut parameters)?;
     let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
+    let (precompute, evaluate) = precompute::hoist_parameter_work(&evaluate);
+    let precomputed = precompute.stores.len();
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
         for c in 0..analysis.nq {
@@ -71,7 +74,8 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         tyres: parameters.tyres,
         tyre_files: parameters.tyre_files,
         road: parameters.road,
-        kernels: vec![evaluate, solve],
+        kernels: vec![precompute, evaluate, solve],
+        precomputed,
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,

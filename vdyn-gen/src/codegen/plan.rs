@@ -26,6 +26,10 @@ pub enum Load {
     RightHandSide(usize),
     /// The time step `dt` (an argument: `dt = 0` makes the tangent `M`).
     TimeStep,
+    /// Entry `i` of the precomputed array (`precomputed[i]`, length [`Plan::precomputed`]):
+    /// a parameter-only value the [`KernelKind::Precompute`] kernel stored
+    /// ([`Store::Precomputed`]) when the parameters were set.
+    Precomputed(usize),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -112,12 +116,20 @@ pub enum Store {
     Damping(usize, usize),
     /// Entry of the solution of a linear solve.
     Solution(usize),
+    /// `precomputed[i]` (written by the [`KernelKind::Precompute`] kernel only).
+    Precomputed(usize),
 }
 
 /// What a kernel reads and writes: its signature in every printer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum KernelKind {
-    /// `(parameters, q, q̇, inputs) -> M, Q, K, C`.
+    /// `(parameters) -> precomputed[Plan::precomputed]`: the parameter-only values of the
+    /// evaluate kernel (`m·com`, inertia sums, constant blocks), run once per parameter set
+    /// (when the simulation is built and when its parameters are replaced), never per step.
+    /// Its loads are parameters and constants, its stores [`Store::Precomputed`].
+    Precompute,
+    /// `(parameters, precomputed, q, q̇, inputs) -> M, Q, K, C`; reads the precompute kernel's
+    /// results through [`Load::Precomputed`].
     Evaluate,
     /// `(M, K, C, dt, rhs) -> (M + dt/2 C + dt²/4 K)⁻¹ rhs` by the static-pattern `LDLᵀ`.
     TangentSolve,
@@ -235,7 +247,12 @@ pub struct Plan {
     pub tyre_files: Vec<TyreFile>,
     /// `Some` when the model has tyres.
     pub road: Option<PlanRoad>,
+    /// In call order: `precompute` (kind [`KernelKind::Precompute`]), `evaluate`,
+    /// `tangent_solve`.
     pub kernels: Vec<Kernel>,
+    /// Length of the precomputed array (the stores of the precompute kernel; 0 when nothing
+    /// depends on parameters only: printers still declare the array, with length 0).
+    pub precomputed: usize,
     /// Integrator settings of the model file (the defaults of the generated step).
     pub dt: f64,
     pub max_iterations: usize,

@@ -112,6 +112,10 @@ fn load(plan: &Plan, l: Load) -> TokenStream {
             quote!(rhs[#i])
         }
         Load::TimeStep => quote!(dt),
+        Load::Precomputed(i) => {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(pre[#i])
+        }
     }
 }
 
@@ -200,6 +204,10 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
             Store::Solution(r) => {
                 let r = Literal::usize_unsuffixed(r);
                 quote!(x[#r])
+            }
+            Store::Precomputed(i) => {
+                let i = Literal::usize_unsuffixed(i);
+                quote!(pre[#i])
             }
         };
         statements.push(quote!(#target = #value;));
@@ -415,6 +423,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         quote!((#r, #c))
     });
     let npattern = Literal::usize_unsuffixed(plan.mass_pattern.len());
+    let nprecomputed = Literal::usize_unsuffixed(plan.precomputed);
     let (dt, tol) = (float(plan.dt), float(plan.tolerance));
     let max_it = Literal::usize_unsuffixed(plan.max_iterations);
     let kernels = plan.kernels.iter().map(|k| {
@@ -423,8 +432,13 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         let flops = format!(" {} floating-point operations.", k.flops());
         let body = kernel_body(plan, k);
         let arguments = match k.kind {
+            KernelKind::Precompute => quote! {
+                p: &Parameters,
+                pre: &mut Precomputed,
+            },
             KernelKind::Evaluate => quote! {
                 p: &Parameters,
+                pre: &Precomputed,
                 q: &[f64; NQ],
                 qd: &[f64; NQ],
                 inputs: &[InputSample; NI],
@@ -515,6 +529,20 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
             }
         }
 
+        /// Number of parameter-only values `precompute` computes once per parameter set.
+        pub const NPRECOMPUTED: usize = #nprecomputed;
+
+        /// The parameter-only values of `evaluate` (products of masses, COMs, inertias,
+        /// joint origins; constant blocks), from `precompute`.
+        pub type Precomputed = [f64; NPRECOMPUTED];
+
+        /// `precompute` into a new array.
+        pub fn precomputed(p: &Parameters) -> Precomputed {
+            let mut pre = [0.0; NPRECOMPUTED];
+            precompute(p, &mut pre);
+            pre
+        }
+
         #(#kernels)*
 
         #driver
@@ -559,7 +587,10 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
         /// A generated model ready to step: parameters, settings, state and workspace.
         #[derive(Debug, Clone)]
         pub struct Simulation {
-            pub parameters: Parameters,
+            /// Private: `set_parameters` keeps `precomputed` in step with them.
+            parameters: Parameters,
+            /// `precompute(parameters)`.
+            precomputed: Precomputed,
             pub settings: Settings,
             pub state: State,
             /// The matrices of the last evaluation: after a step the last Newton iterate's (one
@@ -603,8 +634,9 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                         return Err(non_finite("initial state", k, t, None));
                     }
                 }
+                let precomputed = precomputed(&parameters);
                 let mut matrices = Matrices::default();
-                evaluate(&parameters, &q, &qd, inputs, &mut matrices);
+                evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
                 let mut qdd = [0.0; NQ];
                 tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
                 if let Some(k) = first_non_finite(&qdd) {
@@ -612,10 +644,24 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                 }
                 Ok(Simulation {
                     parameters,
+                    precomputed,
                     settings,
                     state: State { t, q, qd, qdd },
                     matrices,
                 })
+            }
+
+            /// The parameters the simulation runs with.
+            pub fn parameters(&self) -> &Parameters {
+                &self.parameters
+            }
+
+            /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+            /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+            /// `Simulation` for a consistent initial acceleration).
+            pub fn set_parameters(&mut self, parameters: Parameters) {
+                self.precomputed = precomputed(&parameters);
+                self.parameters = parameters;
             }
 
             /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15); returns `‖f‖∞`.
@@ -666,7 +712,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                     if let Some(k) = first_non_finite(&q) {
                         return Err(non_finite("position", k, t1, Some(iterations)));
                     }
-                    evaluate(&self.parameters, &q, &qd, inputs, &mut self.matrices);
+                    evaluate(&self.parameters, &self.precomputed, &q, &qd, inputs, &mut self.matrices);
                     if let Some(k) = first_non_finite(&self.matrices.forces) {
                         return Err(non_finite("generalised force", k, t1, Some(iterations)));
                     }
@@ -756,7 +802,14 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                         expected: NI,
                         found: inputs.len(),
                     })?;
-                evaluate(&self.parameters, &self.state.q, &self.state.qd, inputs, &mut self.matrices);
+                evaluate(
+                    &self.parameters,
+                    &self.precomputed,
+                    &self.state.q,
+                    &self.state.qd,
+                    inputs,
+                    &mut self.matrices,
+                );
                 Ok(())
             }
 
