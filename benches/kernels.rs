@@ -144,8 +144,9 @@ macro_rules! kernels {
         let name = stringify!($module);
         let model = load(name);
         let dt = model.integrator.dt;
-        let (q, qd) = bench_state(g::NQ);
         let inputs = vec![InputSample::constant(0.0); g::NI];
+        // a vehicle settled at 80 km/h (tyres in contact), any other model at `bench_state`
+        let (q, qd) = step_state(&model, &inputs);
         let mut data = Data::new(&model).expect("workspace");
 
         let mut group = $c.benchmark_group(format!("evaluate/{name}"));
@@ -207,8 +208,7 @@ fn kernels(c: &mut Criterion) {
     kernels!(c, floating_tree);
     kernels!(c, steered_knuckle);
     kernels!(c, quarter_car);
-    // The truck: add `kernels!(c, truck);` once `generated/src/truck.rs` exists (its steps are
-    // benched automatically through the registry).
+    kernels!(c, truck);
 }
 
 fn tyre(c: &mut Criterion) {

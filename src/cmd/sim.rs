@@ -54,19 +54,16 @@ pub enum Solver {
 }
 
 /// Whether `vdyn-generated` holds a module for `model` that is what vdyn-gen makes of the
-/// model file today (the header line, which names the path, aside). `Err` says why not.
+/// model file today: the plan fingerprint in the module's header equals that of the model's
+/// plan as lowered now (vdyn-gen's version, kernels, parameters, table coefficients, tyre
+/// files; no printing, so ~0.1 s on the truck). `Err` says why not.
 pub(crate) fn generated_module(model: &Model) -> Result<String, String> {
     let module = vdyn_gen::codegen::module_name(model);
     let Some(checked_in) = vdyn_generated::source(&module) else {
         return Err(format!("vdyn-generated has no module `{module}`"));
     };
-    let fresh = vdyn_gen::codegen::emit_rust(model, "").map_err(|e| e.to_string())?;
-    let body = |s: &str| {
-        s.split_once('\n')
-            .map(|(_, b)| b.to_string())
-            .unwrap_or_default()
-    };
-    if body(&fresh) != body(checked_in) {
+    let fresh = vdyn_gen::codegen::fingerprint(model).map_err(|e| e.to_string())?;
+    if vdyn_gen::codegen::header_fingerprint(checked_in) != Some(fresh) {
         return Err(format!(
             "generated/src/{module}.rs is stale (regenerate with `cargo run -p vdyn-gen -- MODEL` and rebuild)"
         ));

@@ -89,6 +89,23 @@ pub fn emit_rust(model: &Model, source: &str) -> Result<String, CodegenError> {
     rust_printer::print(&plan(model, &analysis, source)?)
 }
 
+/// The fingerprint [`Plan::fingerprint`] of `model`'s plan, as the emitted module's header
+/// prints it (`// vdyn-gen plan fingerprint: <16 hex digits>`, its second line).
+pub fn fingerprint(model: &Model) -> Result<u64, CodegenError> {
+    let analysis = Analysis::new(model);
+    Ok(plan(model, &analysis, "")?.fingerprint())
+}
+
+/// The fingerprint in the header of an emitted module's text (`None`: no such line).
+pub fn header_fingerprint(module_text: &str) -> Option<u64> {
+    let line = module_text.lines().nth(1)?;
+    let hex = line.strip_prefix(FINGERPRINT_PREFIX)?;
+    u64::from_str_radix(hex.get(..16)?, 16).ok()
+}
+
+/// The start of the header's second line.
+pub const FINGERPRINT_PREFIX: &str = "// vdyn-gen plan fingerprint: ";
+
 /// The module name of a model in `generated/src/`.
 pub fn module_name(model: &Model) -> String {
     identifier(&model.name)

@@ -231,6 +231,37 @@ pub struct IndexConstant {
     pub value: usize,
 }
 
+impl Plan {
+    /// 64-bit FNV-1a hash of everything the printed module is made of: vdyn-gen's version
+    /// and the whole plan (kernels, parameters, tables' coefficients, tyre file texts, road,
+    /// settings) except [`Plan::source`], the path as given on the command line. Printed in
+    /// the module's header so that `vdyn sim` can tell a stale module from a fresh one by
+    /// lowering the model (no printing: ~0.1 s on the truck instead of ~1 s); the freshness
+    /// test still compares whole texts.
+    pub fn fingerprint(&self) -> u64 {
+        struct Fnv(u64);
+        impl std::fmt::Write for Fnv {
+            fn write_str(&mut self, s: &str) -> std::fmt::Result {
+                for b in s.bytes() {
+                    self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+                }
+                Ok(())
+            }
+        }
+        let mut hash = Fnv(0xcbf2_9ce4_8422_2325);
+        let unnamed = Plan {
+            source: String::new(),
+            ..self.clone()
+        };
+        // `{:?}` prints every f64 so that it reads back exactly: equal text, equal plan.
+        let _ = std::fmt::Write::write_fmt(
+            &mut hash,
+            format_args!("vdyn-gen {}\n{unnamed:?}", env!("CARGO_PKG_VERSION")),
+        );
+        hash.0
+    }
+}
+
 /// Everything a printer needs to write one model's module.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
