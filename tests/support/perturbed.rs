@@ -49,6 +49,9 @@ impl Dynamics for Perturbed {
     fn table_clamps(&self) -> u64 {
         self.inner.table_clamps()
     }
+    fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
+        self.inner.evaluate(inputs)
+    }
     fn matrices(
         &self,
         mass: &mut [f64],

@@ -6,6 +6,7 @@ pub mod algebra;
 pub mod lower;
 pub mod parameters;
 pub mod plan;
+pub mod precompute;
 pub mod rust_printer;
 pub mod tangent_solve;
 pub mod tracer;
@@ -35,6 +36,8 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
     let mut parameters = Parameters::default();
     let evaluate = lower::evaluate_kernel(model, &analysis.cyclic, &mut parameters)?;
     let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
+    let (precompute, evaluate) = precompute::hoist_parameter_work(&evaluate);
+    let precomputed = precompute.stores.len();
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
         for c in 0..analysis.nq {
@@ -71,7 +74,8 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         tyres: parameters.tyres,
         tyre_files: parameters.tyre_files,
         road: parameters.road,
-        kernels: vec![evaluate, solve],
+        kernels: vec![precompute, evaluate, solve],
+        precomputed,
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,
@@ -84,6 +88,23 @@ pub fn emit_rust(model: &Model, source: &str) -> Result<String, CodegenError> {
     let analysis = Analysis::new(model);
     rust_printer::print(&plan(model, &analysis, source)?)
 }
+
+/// The fingerprint [`Plan::fingerprint`] of `model`'s plan, as the emitted module's header
+/// prints it (`// vdyn-gen plan fingerprint: <16 hex digits>`, its second line).
+pub fn fingerprint(model: &Model) -> Result<u64, CodegenError> {
+    let analysis = Analysis::new(model);
+    Ok(plan(model, &analysis, "")?.fingerprint())
+}
+
+/// The fingerprint in the header of an emitted module's text (`None`: no such line).
+pub fn header_fingerprint(module_text: &str) -> Option<u64> {
+    let line = module_text.lines().nth(1)?;
+    let hex = line.strip_prefix(FINGERPRINT_PREFIX)?;
+    u64::from_str_radix(hex.get(..16)?, 16).ok()
+}
+
+/// The start of the header's second line.
+pub const FINGERPRINT_PREFIX: &str = "// vdyn-gen plan fingerprint: ";
 
 /// The module name of a model in `generated/src/`.
 pub fn module_name(model: &Model) -> String {
