@@ -106,8 +106,12 @@ const KINEMATIC: &[&str] = &[
     "zbar_fr",
     "zbar_ra",
     "alpha_ra",
-    "newton_iterations",
 ];
+
+/// Steps whose Newton iteration count may differ between the solvers: a count flips where
+/// ‖Δq‖∞ lands within rounding of the tolerance, which two solvers that round differently
+/// cannot avoid on a long run; more than this fraction of steps would be a real difference.
+const ITERATION_FLIPS: f64 = 1e-3;
 
 /// Runs `m` on the generated and the generic solver of `model` (and on the perturbed generic
 /// one for the rounding floor) and checks every channel.
@@ -138,7 +142,20 @@ fn check(name: &str, model: &Model, m: &Maneuver) {
         worst.len(),
         shown.join(", ")
     );
+    let (a, b) = (
+        fast.column("newton_iterations").unwrap(),
+        generic.column("newton_iterations").unwrap(),
+    );
+    let flips = a.iter().zip(b).filter(|(x, y)| x != y).count();
+    assert!(
+        flips as f64 <= ITERATION_FLIPS * a.len() as f64,
+        "{name}: Newton iteration counts differ on {flips} of {} steps",
+        a.len()
+    );
     for (channel, e) in &worst {
+        if channel == "newton_iterations" {
+            continue; // checked above: counts, not values
+        }
         let bound = if KINEMATIC.contains(&channel.as_str()) {
             1e-9
         } else {
