@@ -21,23 +21,28 @@ static void vdyn_cross3(const double a[3], const double b[3], double out[3])
     out[2] = z;
 }
 
-int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], double r0,
-                                const vdyn_road_plane *plane, vdyn_contact_frame *out)
+/* `wheel_plane_contact`: the wheel plane against the road plane: heading x_W, the in-plane
+ * direction d from the centre towards the road and the loaded radius (what both the contact
+ * frame and the contact point alone need); returns 0 when the wheel lies flat or its centre
+ * is not above the plane. */
+static int vdyn_wheel_plane_contact(const double centre[3], const double axis[3],
+                                    const vdyn_road_plane *plane, double x[3], double d[3],
+                                    double *loaded_radius)
 {
     const double *n = plane->normal;
-    double heading[3], d[3], relative[3], cos_gamma, height, loaded_radius, sin_gamma;
+    double heading[3], relative[3], cos_gamma, inverse_cos_gamma, height;
     int i;
     vdyn_cross3(axis, n, heading);
     cos_gamma = sqrt(vdyn_dot3(heading, heading)); /* |a × n| = cos γ */
     if (!(cos_gamma > 1e-6)) {
         return 0;
     }
+    inverse_cos_gamma = 1.0 / cos_gamma;
     for (i = 0; i < 3; ++i) {
-        out->x[i] = heading[i] / cos_gamma;
+        x[i] = heading[i] * inverse_cos_gamma;
     }
-    vdyn_cross3(n, out->x, out->y);
     /* In-plane direction from the centre towards the road: d = a × x_W. */
-    vdyn_cross3(axis, out->x, d);
+    vdyn_cross3(axis, x, d);
     for (i = 0; i < 3; ++i) {
         relative[i] = centre[i] - plane->point[i];
     }
@@ -46,10 +51,18 @@ int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], do
         return 0;
     }
     /* centre + R_l d lies on the plane: n·(c − p0) + R_l n·d = 0, n·d = −cos γ. */
-    loaded_radius = height / cos_gamma;
-    for (i = 0; i < 3; ++i) {
-        out->point[i] = centre[i] + d[i] * loaded_radius;
-        out->normal[i] = n[i];
+    *loaded_radius = height * inverse_cos_gamma;
+    return 1;
+}
+
+int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], double r0,
+                                const vdyn_road_plane *plane, vdyn_contact_frame *out)
+{
+    const double *n = plane->normal;
+    double d[3], loaded_radius, sin_gamma;
+    int i;
+    if (!vdyn_wheel_plane_contact(centre, axis, plane, out->x, d, &loaded_radius)) {
+        return 0;
     }
     sin_gamma = vdyn_dot3(axis, n);
     if (sin_gamma < -1.0) {
@@ -58,7 +71,13 @@ int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], do
     if (sin_gamma > 1.0) {
         sin_gamma = 1.0;
     }
+    for (i = 0; i < 3; ++i) {
+        out->point[i] = centre[i] + d[i] * loaded_radius;
+        out->normal[i] = n[i];
+    }
+    vdyn_cross3(n, out->x, out->y);
     out->gamma = asin(sin_gamma);
+    out->sin_gamma = sin_gamma;
     out->loaded_radius = loaded_radius;
     out->penetration = r0 - loaded_radius;
     out->mu = plane->mu;
@@ -92,16 +111,23 @@ static int vdyn_plane_at(vdyn_surface_query query, const void *road, double x, d
  * under the contact point found with that plane (on a plane both give the same plane up to
  * round-off; on a curved road the second is the better estimate). */
 static int vdyn_single_point_plane(vdyn_surface_query query, const void *road,
-                                   const double centre[3], const double axis[3], double r0,
+                                   const double centre[3], const double axis[3],
                                    vdyn_road_plane *out)
 {
     vdyn_road_plane first, second;
-    vdyn_contact_frame frame;
+    double x[3], d[3], loaded_radius, point[3];
+    int i;
     if (!vdyn_plane_at(query, road, centre[0], centre[1], centre[2], &first)) {
         return 0;
     }
-    if (vdyn_contact_frame_on_plane(centre, axis, r0, &first, &frame) &&
-        vdyn_plane_at(query, road, frame.point[0], frame.point[1], centre[2], &second)) {
+    if (!vdyn_wheel_plane_contact(centre, axis, &first, x, d, &loaded_radius)) {
+        *out = first;
+        return 1;
+    }
+    for (i = 0; i < 3; ++i) {
+        point[i] = centre[i] + d[i] * loaded_radius;
+    }
+    if (vdyn_plane_at(query, road, point[0], point[1], centre[2], &second)) {
         *out = second;
     } else {
         *out = first;
@@ -123,13 +149,13 @@ static int vdyn_mesh_query(const void *road, double x, double y, double z,
 }
 
 int vdyn_flat_single_point_plane(const vdyn_flat_road *road, const double centre[3],
-                                 const double axis[3], double r0, vdyn_road_plane *out)
+                                 const double axis[3], vdyn_road_plane *out)
 {
-    return vdyn_single_point_plane(vdyn_flat_query, road, centre, axis, r0, out);
+    return vdyn_single_point_plane(vdyn_flat_query, road, centre, axis, out);
 }
 
 int vdyn_mesh_single_point_plane(const vdyn_mesh_road *road, const double centre[3],
-                                 const double axis[3], double r0, vdyn_road_plane *out)
+                                 const double axis[3], vdyn_road_plane *out)
 {
-    return vdyn_single_point_plane(vdyn_mesh_query, road, centre, axis, r0, out);
+    return vdyn_single_point_plane(vdyn_mesh_query, road, centre, axis, out);
 }

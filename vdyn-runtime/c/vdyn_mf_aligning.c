@@ -64,7 +64,7 @@ vdyn_mf_aligning vdyn_mf_aligning_moment(const vdyn_mf *p, vdyn_use_mode mode,
     alpha_t_eq = atan(sqrt(tan_t * tan_t + kk)) * vdyn_sign_or_zero(alpha_t); /* (A55) */
     arm = r0 * (p->ssz1 + p->ssz2 * (f->fy / p->fnomin) + (p->ssz3 + p->ssz4 * dfz) * gamma) *
           p->ls;                                     /* (A56) */
-    mzr = dr * cos(cr * atan(br * alpha_r_eq)); /* (4.E75) */
+    mzr = dr * vdyn_cos_c_atan(cr, br * alpha_r_eq); /* (4.E75) */
     t = dt * vdyn_magic_cosine(bt, ct, et, alpha_t_eq) * b->cos_alpha_prime * p->lfzo; /* (4.E73) */
     if (c->low_speed) {
         t *= c->reduction_smooth;
@@ -73,8 +73,10 @@ vdyn_mf_aligning vdyn_mf_aligning_moment(const vdyn_mf *p, vdyn_use_mode mode,
     if (vdyn_mf_is_mf52(p)) {
         out.mz = -t * (f->fy - f->svyk) + mzr + arm * f->fx;
     } else {
-        /* Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74); Gyk at the actual gamma* (TNO) */
-        double fy0_sub0 = vdyn_mf_pure_lateral_force(p, mode, c, b, 0.0, spin).fy0;
+        /* Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74); Gyk at the actual gamma* (TNO). At
+         * gamma* = 0 that is the pure-slip force already computed. */
+        double fy0_sub0 =
+            gs == 0.0 ? pl->fy0 : vdyn_mf_pure_lateral_force(p, mode, c, b, 0.0, spin, 0).fy0;
         out.mz = -t * f->gyk * fy0_sub0 + mzr + arm * f->fx; /* (4.E72), (4.E71) */
     }
     out.t = t;

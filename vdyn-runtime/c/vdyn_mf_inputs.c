@@ -28,7 +28,7 @@ void vdyn_mf_condition(const vdyn_mf *p, vdyn_use_mode mode, const vdyn_tyre_inp
     double fz = fmax(input->fz, 0.0);
     double pressure = input->p > 0.0 ? input->p : p->inflpres;
     double alpha = input->alpha, vx = input->vx;
-    double vxlow, reduction_linear, vsy, speed_sum;
+    double vxlow, reduction_linear, tan_alpha, vsy, speed_sum;
     c->fz = fz;
     c->fz_low_limit = fz;
     c->kappa = input->kappa;
@@ -60,10 +60,10 @@ void vdyn_mf_condition(const vdyn_mf *p, vdyn_use_mode mode, const vdyn_tyre_inp
     if (vx < 0.0) {
         c->phit = -c->phit;
     }
-    vsy = tan(alpha) * vx;
+    tan_alpha = tan(alpha);
+    vsy = tan_alpha * vx;
     speed_sum = fabs(vx) + fabs(vsy);
     if (speed_sum < vxlow) {
-        double tan_alpha = tan(alpha);
         double dvsy = vx * (1.0 + tan_alpha * tan_alpha); /* d(vsy)/d(alpha) */
         c->alpha *= speed_sum / vxlow;
         c->dalpha_dinput = speed_sum / vxlow + alpha * vdyn_sign_or_zero(vsy) * dvsy / vxlow;
@@ -86,13 +86,13 @@ void vdyn_mf_basic_quantities(const vdyn_mf *p, vdyn_use_mode mode,
                               const vdyn_mf_conditioned *c, double mu_road, vdyn_mf_basic *b)
 {
     const double a_mu = 1.0; /* TNO; the book suggests 10 */
-    double vcy, vc, vc_prime;
+    double tan_alpha, vcy, vc, vc_prime;
     b->fz0_prime = p->lfzo * p->fnomin;               /* (4.E1) */
     b->dfz = (c->fz - b->fz0_prime) / b->fz0_prime;   /* (4.E2a) */
     b->dpi = (c->p - p->nompres) / p->nompres;        /* (4.E2b) */
+    tan_alpha = tan(c->alpha);
     if (mode.alpha_star) {
         double sv = vdyn_sign_or_zero(c->vx);
-        double tan_alpha = tan(c->alpha);
         b->alpha_star = tan_alpha * sv;                 /* (4.E3) */
         b->dalpha_star = (1.0 + tan_alpha * tan_alpha) * sv;
         b->gamma_star = sin(c->gamma);                  /* (4.E4) */
@@ -101,10 +101,12 @@ void vdyn_mf_basic_quantities(const vdyn_mf *p, vdyn_use_mode mode,
         b->dalpha_star = 1.0;
         b->gamma_star = c->gamma;
     }
-    vcy = tan(c->alpha) * fabs(c->vx); /* (2.12), ISO sign */
-    vc = hypot(c->vx, vcy);
+    /* (4.E6): the reference takes cos(acos(Vcx/Vc')); Vc' > |Vcx|, so the ratio is in [-1, 1]
+     * and cos(acos(.)) is the ratio itself */
+    vcy = tan_alpha * fabs(c->vx); /* (2.12), ISO sign */
+    vc = sqrt(c->vx * c->vx + vcy * vcy);
     vc_prime = vc + VDYN_MF_EPSILON * vdyn_sign_nonzero(vc); /* (4.E6a) */
-    b->cos_alpha_prime = cos(acos(c->vx / vc_prime));     /* (4.E6) as the reference */
+    b->cos_alpha_prime = c->vx / vc_prime;
     b->lmux_star = p->lmux * mu_road; /* (4.E7), LMUV = 0 */
     b->lmuy_star = p->lmuy * mu_road;
     b->lmux_prime = a_mu * b->lmux_star / (1.0 + (a_mu - 1.0) * b->lmux_star); /* (4.E8) */

@@ -94,27 +94,50 @@ static inline double vdyn_magic_cosine(double b, double c, double e, double x)
     return cos(c * atan(bx - e * (bx - atan(bx))));
 }
 
-/* d/dx of vdyn_magic_sine (E held constant) */
-static inline double vdyn_magic_sine_dx(double b, double c, double e, double x)
+/* vdyn_magic_sine and its slope d/dx (E held constant) together: the two atan and the angle
+ * are shared, sin and cos of the one angle (Rust `magic_sine_with_slope`) */
+static inline void vdyn_magic_sine_with_slope(double b, double c, double e, double x,
+                                              double *sine, double *slope)
 {
     double bx = b * x;
     double phi = bx - e * (bx - atan(bx));
-    return cos(c * atan(phi)) * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)));
+    double angle = c * atan(phi);
+    double cosine = cos(angle);
+    *sine = sin(angle);
+    *slope = cosine * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)));
 }
 
-/* d/dB of vdyn_magic_cosine (E held constant) */
-static inline double vdyn_magic_cosine_db(double b, double c, double e, double x)
+/* vdyn_magic_cosine and its slope d/dB (E held constant) together (Rust
+ * `magic_cosine_with_slope`) */
+static inline void vdyn_magic_cosine_with_slope(double b, double c, double e, double x,
+                                                double *cosine, double *slope)
 {
     double bx = b * x;
     double psi = bx - e * (bx - atan(bx));
-    return -sin(c * atan(psi)) * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)));
+    double angle = c * atan(psi);
+    double sine = sin(angle);
+    *cosine = cos(angle);
+    *slope = -sine * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)));
 }
 
-/* d/dx cos(atan(a x)) = -a² x / (1 + (a x)²)^(3/2) */
-static inline double vdyn_cos_atan_dx(double a, double x)
+/* cos(atan(a x)) = 1/sqrt(1 + (a x)^2) and its slope d/dx = -a^2 x / (1 + (a x)^2)^(3/2)
+ * (Rust `cos_atan_with_slope`) */
+static inline void vdyn_cos_atan_with_slope(double a, double x, double *cosine, double *slope)
 {
     double ax = a * x;
-    return -a * ax / pow(1.0 + ax * ax, 1.5);
+    double root = sqrt(1.0 + ax * ax);
+    double c = 1.0 / root;
+    *cosine = c;
+    *slope = -a * ax * c * c * c;
+}
+
+/* cos(C atan x); for C = 1 the identity 1/sqrt(1 + x^2) (Rust `cos_c_atan`) */
+static inline double vdyn_cos_c_atan(double c, double x)
+{
+    if (c == 1.0) {
+        return 1.0 / sqrt(1.0 + x * x);
+    }
+    return cos(c * atan(x));
 }
 
 /* Clip a curvature factor to <= 1 when the limit checks are on */
@@ -167,11 +190,11 @@ typedef struct {
     double fy, gyk, svyk, dfy_dalpha_star;
 } vdyn_mf_combined_lateral;
 
-/* `spin` NULL without turn slip */
+/* `spin` NULL without turn slip; with_slope: compute dfy0_dalpha_star too (else 0) */
 vdyn_mf_pure_lateral vdyn_mf_pure_lateral_force(const vdyn_mf *p, vdyn_use_mode mode,
                                                 const vdyn_mf_conditioned *c,
                                                 const vdyn_mf_basic *b, double gamma_star,
-                                                const vdyn_mf_spin *spin);
+                                                const vdyn_mf_spin *spin, int with_slope);
 vdyn_mf_combined_lateral vdyn_mf_combined_lateral_force(const vdyn_mf *p, vdyn_use_mode mode,
                                                         const vdyn_mf_conditioned *c,
                                                         const vdyn_mf_basic *b,

@@ -16,12 +16,13 @@ static double vdyn_mf_cornering_stiffness(const vdyn_mf *p, double fz, double dp
 vdyn_mf_pure_lateral vdyn_mf_pure_lateral_force(const vdyn_mf *p, vdyn_use_mode mode,
                                                 const vdyn_mf_conditioned *c,
                                                 const vdyn_mf_basic *b, double gamma_star,
-                                                const vdyn_mf_spin *spin)
+                                                const vdyn_mf_spin *spin, int with_slope)
 {
     vdyn_mf_pure_lateral out;
     double fz = c->fz, dfz = b->dfz, dpi = b->dpi, fz0p = b->fz0_prime;
     double zeta2 = 1.0, zeta3 = 1.0, zeta0 = 1.0, zeta4 = 1.0;
-    double kya, svyg, kyg0, shy, svy, alpha_y, cy, muy_raw, dy, ey, by, fy0, dfy0_dalpha_star;
+    double kya, svyg, kyg0, shy, svy, alpha_y, cy, muy_raw, dy, ey, by, sine, slope, fy0;
+    double dfy0_dalpha_star;
     if (spin) {
         vdyn_mf_lateral_zetas(p, dfz, c->alpha, spin->phi, &zeta2, &zeta3);
     }
@@ -63,8 +64,14 @@ vdyn_mf_pure_lateral vdyn_mf_pure_lateral_force(const vdyn_mf *p, vdyn_use_mode 
          p->ley; /* (4.E24) */
     ey = vdyn_limit_curvature(ey, mode);
     by = kya / (cy * dy + VDYN_MF_EPSILON * vdyn_sign_nonzero(dy)); /* (4.E26) */
-    fy0 = dy * vdyn_magic_sine(by, cy, ey, alpha_y) + svy;           /* (4.E19) */
-    dfy0_dalpha_star = dy * vdyn_magic_sine_dx(by, cy, ey, alpha_y);
+    if (with_slope) {
+        vdyn_magic_sine_with_slope(by, cy, ey, alpha_y, &sine, &slope);
+    } else {
+        sine = vdyn_magic_sine(by, cy, ey, alpha_y);
+        slope = 0.0;
+    }
+    fy0 = dy * sine + svy; /* (4.E19) */
+    dfy0_dalpha_star = dy * slope;
     if (mode.alpha_star && c->vx < 0.0) {
         fy0 = -fy0;
         dfy0_dalpha_star = -dfy0_dalpha_star;
@@ -88,13 +95,13 @@ vdyn_mf_combined_lateral vdyn_mf_combined_lateral_force(const vdyn_mf *p, vdyn_u
                                                         const vdyn_mf_pure_lateral *pure)
 {
     vdyn_mf_combined_lateral out;
-    double dvyk = pure->muy * c->fz * (p->rvy1 + p->rvy2 * b->dfz + p->rvy3 * b->gamma_star) *
-                  cos(atan(p->rvy4 * b->alpha_star)) * pure->zeta2; /* (4.E67) */
-    double kappa_term = sin(p->rvy5 * atan(p->rvy6 * c->kappa)) * p->lvyka;
-    double svyk = dvyk * kappa_term; /* (4.E66) */
-    double dsvyk = pure->muy * c->fz * (p->rvy1 + p->rvy2 * b->dfz + p->rvy3 * b->gamma_star) *
-                   vdyn_cos_atan_dx(p->rvy4, b->alpha_star) * pure->zeta2 * kappa_term;
-    double g, dg;
+    double cos_atan, dcos_atan, peak, dvyk, kappa_term, svyk, dsvyk, g, dg;
+    vdyn_cos_atan_with_slope(p->rvy4, b->alpha_star, &cos_atan, &dcos_atan);
+    peak = pure->muy * c->fz * (p->rvy1 + p->rvy2 * b->dfz + p->rvy3 * b->gamma_star);
+    dvyk = peak * cos_atan * pure->zeta2; /* (4.E67) */
+    kappa_term = sin(p->rvy5 * atan(p->rvy6 * c->kappa)) * p->lvyka;
+    svyk = dvyk * kappa_term; /* (4.E66) */
+    dsvyk = peak * dcos_atan * pure->zeta2 * kappa_term;
     if (c->low_speed) {
         svyk *= c->reduction_smooth;
         dsvyk *= c->reduction_smooth;
@@ -115,13 +122,15 @@ void vdyn_mf_gyk_with_slope(const vdyn_mf *p, vdyn_use_mode mode, double kappa,
     double eyk = vdyn_limit_curvature(p->rey1 + p->rey2 * dfz, mode); /* (4.E64) */
     double cyk = p->rcy1;                                            /* (4.E63) */
     double b1 = (p->rby1 + p->rby4 * gamma_star * gamma_star) * p->lyka;
-    double byk = b1 * cos(atan(p->rby2 * (alpha_star - p->rby3))); /* (4.E62) */
-    double dbyk = b1 * vdyn_cos_atan_dx(p->rby2, alpha_star - p->rby3);
-    double kappa_s = kappa + shyk;                          /* (4.E61) */
-    double n = vdyn_magic_cosine(byk, cyk, eyk, kappa_s);   /* (4.E59) numerator */
-    double g0 = vdyn_magic_cosine(byk, cyk, eyk, shyk);     /* (4.E60) */
-    double dn = vdyn_magic_cosine_db(byk, cyk, eyk, kappa_s) * dbyk;
-    double dg0 = vdyn_magic_cosine_db(byk, cyk, eyk, shyk) * dbyk;
+    double kappa_s = kappa + shyk; /* (4.E61) */
+    double cos_atan, dcos_atan, byk, dbyk, n, dn_db, g0, dg0_db, dn, dg0;
+    vdyn_cos_atan_with_slope(p->rby2, alpha_star - p->rby3, &cos_atan, &dcos_atan);
+    byk = b1 * cos_atan; /* (4.E62) */
+    dbyk = b1 * dcos_atan;
+    vdyn_magic_cosine_with_slope(byk, cyk, eyk, kappa_s, &n, &dn_db); /* (4.E59) numerator */
+    vdyn_magic_cosine_with_slope(byk, cyk, eyk, shyk, &g0, &dg0_db);  /* (4.E60) */
+    dn = dn_db * dbyk;
+    dg0 = dg0_db * dbyk;
     *gyk = n / g0;
     *dgyk = (dn * g0 - n * dg0) / (g0 * g0);
 }

@@ -12,7 +12,7 @@ vdyn_mf_pure_longitudinal vdyn_mf_pure_longitudinal_force(const vdyn_mf *p, vdyn
     double cx = p->pcx1 * p->lcx; /* (4.E11) */
     double mux = (p->pdx1 + p->pdx2 * dfz) * (1.0 + p->ppx3 * dpi + p->ppx4 * dpi * dpi) *
                  (1.0 - p->pdx3 * c->gamma * c->gamma) * b->lmux_star; /* (4.E13) */
-    double dx, kxk, bx, shx, svx, kappa_x, ex, fx0, dfx0_dkappa;
+    double dx, kxk, bx, shx, svx, kappa_x, ex, sine, slope, fx0, dfx0_dkappa;
     if (fz == 0.0) {
         mux = 0.0;
     }
@@ -30,8 +30,9 @@ vdyn_mf_pure_longitudinal vdyn_mf_pure_longitudinal_force(const vdyn_mf *p, vdyn
     ex = (p->pex1 + p->pex2 * dfz + p->pex3 * dfz * dfz) *
          (1.0 - p->pex4 * vdyn_sign_or_zero(kappa_x)) * p->lex; /* (4.E14) */
     ex = vdyn_limit_curvature(ex, mode);
-    fx0 = dx * vdyn_magic_sine(bx, cx, ex, kappa_x) + svx; /* (4.E9) */
-    dfx0_dkappa = dx * vdyn_magic_sine_dx(bx, cx, ex, kappa_x);
+    vdyn_magic_sine_with_slope(bx, cx, ex, kappa_x, &sine, &slope);
+    fx0 = dx * sine + svx; /* (4.E9) */
+    dfx0_dkappa = dx * slope;
     if (c->vx < 0.0) {
         fx0 = -fx0; /* driving backwards */
         dfx0_dkappa = -dfx0_dkappa;
@@ -51,13 +52,15 @@ void vdyn_mf_gxa_with_slope(const vdyn_mf *p, vdyn_use_mode mode, double kappa,
     double exa = vdyn_limit_curvature(p->rex1 + p->rex2 * dfz, mode); /* (4.E56) */
     double shxa = p->rhx1;                                          /* (4.E57) */
     double b1 = (p->rbx1 + p->rbx3 * gamma_star * gamma_star) * p->lxal;
-    double bxa = b1 * cos(atan(p->rbx2 * kappa)); /* (4.E54) */
-    double dbxa = b1 * vdyn_cos_atan_dx(p->rbx2, kappa);
     double alpha_s = alpha_star + shxa; /* (4.E53) */
-    double n = vdyn_magic_cosine(bxa, cxa, exa, alpha_s); /* (4.E51) numerator */
-    double g0 = vdyn_magic_cosine(bxa, cxa, exa, shxa);   /* (4.E52) */
-    double dn = vdyn_magic_cosine_db(bxa, cxa, exa, alpha_s) * dbxa;
-    double dg0 = vdyn_magic_cosine_db(bxa, cxa, exa, shxa) * dbxa;
+    double cos_atan, dcos_atan, bxa, dbxa, n, dn_db, g0, dg0_db, dn, dg0;
+    vdyn_cos_atan_with_slope(p->rbx2, kappa, &cos_atan, &dcos_atan);
+    bxa = b1 * cos_atan; /* (4.E54) */
+    dbxa = b1 * dcos_atan;
+    vdyn_magic_cosine_with_slope(bxa, cxa, exa, alpha_s, &n, &dn_db); /* (4.E51) numerator */
+    vdyn_magic_cosine_with_slope(bxa, cxa, exa, shxa, &g0, &dg0_db);  /* (4.E52) */
+    dn = dn_db * dbxa;
+    dg0 = dg0_db * dbxa;
     *gxa = n / g0;
     *dgxa = (dn * g0 - n * dg0) / (g0 * g0);
 }

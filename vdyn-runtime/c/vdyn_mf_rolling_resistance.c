@@ -4,6 +4,19 @@
 
 #include "vdyn_mf_internal.h"
 
+/* x^e; the exponents 0 and 1 (files without the load or pressure dependence) exactly, without
+ * pow (Rust `power`) */
+static double vdyn_power(double x, double e)
+{
+    if (e == 0.0) {
+        return 1.0;
+    }
+    if (e == 1.0) {
+        return x;
+    }
+    return pow(x, e);
+}
+
 double vdyn_mf_rolling_resistance_moment(const vdyn_mf *p, double fz, double kappa, double gamma,
                                          double vx, double pressure, double fx)
 {
@@ -23,7 +36,7 @@ double vdyn_mf_rolling_resistance_moment(const vdyn_mf *p, double fz, double kap
         my = -r0 * fz0 * p->lmy *
              (p->qsy1 + p->qsy2 * fx / fz0 + p->qsy3 * fabs(vr) + p->qsy4 * vr4 +
               (p->qsy5 + p->qsy6 * fz / fz0) * gamma * gamma) *
-             (pow(fz / fz0, p->qsy7) * pow(pressure / p->nompres, p->qsy8)); /* (A48) */
+             (vdyn_power(fz / fz0, p->qsy7) * vdyn_power(pressure / p->nompres, p->qsy8)); /* (A48) */
     }
     if (vx < 0.0) {
         my = -my;

@@ -132,11 +132,30 @@ void vdyn_mf_steady_state(const vdyn_mf *mf, vdyn_use_mode mode, const vdyn_tyre
                           vdyn_tyre_output *out);
 
 /* vdyn_mf_steady_state on a road whose friction is road_mu times that of the surface the
- * file was fitted on (Rust `MagicFormula::forces_on_road`): LMUX*, LMUY* get
- * mu_road * road_mu (4.E7); road_mu = 1 is vdyn_mf_steady_state. */
+ * file was fitted on: LMUX*, LMUY* get mu_road * road_mu (4.E7); road_mu = 1 is
+ * vdyn_mf_steady_state. Its forces are those of vdyn_mf_forces_on_road. */
 void vdyn_mf_steady_state_on_road(const vdyn_mf *mf, vdyn_use_mode mode,
                                   const vdyn_tyre_input *input, double road_mu,
                                   vdyn_tyre_output *out);
+
+/* The forces, moments and slip slopes of one evaluation alone (Rust `TyreForces`: the members
+ * of vdyn_tyre_output of the same names, with the same values). */
+typedef struct {
+    double fx, fy, mz, mx, my;
+    double t, mzr, mux, muy, kxk, kya, omega;
+    double dfx_dkappa, dfy_dalpha;
+} vdyn_tyre_forces;
+
+/* What a vehicle model needs at every evaluation (Rust `MagicFormula::forces`): the numbers
+ * of vdyn_mf_steady_state without the radii, contact patch, carcass stiffnesses and
+ * relaxation lengths. */
+void vdyn_mf_forces(const vdyn_mf *mf, vdyn_use_mode mode, const vdyn_tyre_input *input,
+                    vdyn_tyre_forces *out);
+
+/* vdyn_mf_forces on a road of friction road_mu (Rust `MagicFormula::forces_on_road`):
+ * LMUX*, LMUY* get mu_road * road_mu (4.E7); road_mu = 1 is vdyn_mf_forces. */
+void vdyn_mf_forces_on_road(const vdyn_mf *mf, vdyn_use_mode mode, const vdyn_tyre_input *input,
+                            double road_mu, vdyn_tyre_forces *out);
 
 /* Normal load from the deflection, with dFz/drho and dFz/drho_dot (Rust
  * `MagicFormula::vertical_force`); pressure <= 0 means INFLPRES. */
@@ -218,7 +237,7 @@ typedef struct {
 /* The ISO-W contact frame of one tyre (Rust `ContactFrame`). */
 typedef struct {
     double point[3], x[3], y[3], normal[3];
-    double gamma, loaded_radius, penetration, mu;
+    double gamma, sin_gamma, loaded_radius, penetration, mu;
 } vdyn_contact_frame;
 
 /* Contact frame of a tyre of unloaded radius r0, centre `centre`, unit spin axis `axis` on
@@ -230,13 +249,13 @@ int vdyn_contact_frame_on_plane(const double centre[3], const double axis[3], do
 /* Single-point contact plane on the flat road (Rust `contact::single_point_plane`); returns 1,
  * or 0 off the road. */
 int vdyn_flat_single_point_plane(const vdyn_flat_road *road, const double centre[3],
-                                 const double axis[3], double r0, vdyn_road_plane *out);
+                                 const double axis[3], vdyn_road_plane *out);
 
 /* Single-point contact plane on a mesh road (the road under the wheel centre, nearest below
  * the centre's height, then under the contact point found with that plane); returns 1, or 0
  * off the road. */
 int vdyn_mesh_single_point_plane(const vdyn_mesh_road *road, const double centre[3],
-                                 const double axis[3], double r0, vdyn_road_plane *out);
+                                 const double axis[3], vdyn_road_plane *out);
 
 /* ---- The tyre force element (vdyn_runtime::tyre_force::tyre_call) ----------------------- */
 

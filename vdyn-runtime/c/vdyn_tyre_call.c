@@ -44,18 +44,18 @@ static double vdyn_smooth_speed(double v, double v_low)
 
 /* The contact plane under a wheel on one kind of road */
 typedef int (*vdyn_plane_query)(const void *road, const double centre[3], const double axis[3],
-                                double r0, vdyn_road_plane *out);
+                                vdyn_road_plane *out);
 
 static int vdyn_flat_plane(const void *road, const double centre[3], const double axis[3],
-                           double r0, vdyn_road_plane *out)
+                           vdyn_road_plane *out)
 {
-    return vdyn_flat_single_point_plane((const vdyn_flat_road *)road, centre, axis, r0, out);
+    return vdyn_flat_single_point_plane((const vdyn_flat_road *)road, centre, axis, out);
 }
 
 static int vdyn_mesh_plane(const void *road, const double centre[3], const double axis[3],
-                           double r0, vdyn_road_plane *out)
+                           vdyn_road_plane *out)
 {
-    return vdyn_mesh_single_point_plane((const vdyn_mesh_road *)road, centre, axis, r0, out);
+    return vdyn_mesh_single_point_plane((const vdyn_mesh_road *)road, centre, axis, out);
 }
 
 /* `evaluate_tyre` + `tyre_forces` (no relaxation) + `tyre_call`'s packing */
@@ -68,14 +68,14 @@ static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
     const double *angular_velocity = wheel + 15;
     double spin_rate = wheel[18];
     double axis[3], centre[3], offset[3], centre_velocity[3], contact_velocity[3];
-    double v_low, vx, vsx, vsy, speed, kappa, alpha, gamma, yaw_rate, phit, rho_dot, mirror;
-    double my, cos_alpha, damping;
+    double v_low, vx, vsx, vsy, speed, kappa, tan_alpha, alpha, gamma, yaw_rate, phit, rho_dot;
+    double mirror, my, cos2_alpha, damping;
     vdyn_use_mode mode;
     vdyn_road_plane plane;
     vdyn_contact_frame frame;
     vdyn_vertical_force vertical;
     vdyn_tyre_input input;
-    vdyn_tyre_output ss;
+    vdyn_tyre_forces ss;
     int i;
     for (i = 0; i < VDYN_TYRE_CALL_OUTPUTS; ++i) {
         out[i] = 0.0;
@@ -92,7 +92,7 @@ static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
     for (i = 0; i < 3; ++i) {
         centre[i] = position[i] + offset[i];
     }
-    if (!plane_under(road, centre, axis, mf->unloaded_radius, &plane) ||
+    if (!plane_under(road, centre, axis, &plane) ||
         !vdyn_contact_frame_on_plane(centre, axis, mf->unloaded_radius, &plane, &frame) ||
         !(frame.penetration > 0.0)) {
         return; /* no contact: all zero */
@@ -107,11 +107,12 @@ static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
     vsy = vdyn_dot(contact_velocity, frame.y);
     speed = vdyn_smooth_speed(vx, v_low);
     kappa = -vsx / speed;
-    alpha = atan(vsy / speed);
+    tan_alpha = vsy / speed;
+    alpha = atan(tan_alpha);
     gamma = frame.gamma;
     /* Turn slip φ_t = −(ψ̇ − Ω sin γ)/V̂ with ψ̇ the carrier's yaw rate about the normal. */
     yaw_rate = vdyn_dot(angular_velocity, frame.normal) - spin_rate * vdyn_dot(axis, frame.normal);
-    phit = -(yaw_rate - spin_rate * sin(gamma)) / speed;
+    phit = -(yaw_rate - spin_rate * frame.sin_gamma) / speed;
     rho_dot = -vdyn_dot(contact_velocity, frame.normal);
     vertical = vdyn_mf_vertical_force(mf, frame.penetration, rho_dot, spin_rate, gamma, 0.0, 0.0,
                                       0.0);
@@ -127,7 +128,7 @@ static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
     input.omega = spin_rate;
     damping = 1.0 / speed;
     /* the road's friction at the contact (friction regions) scales the tyre's (4.E7) */
-    vdyn_mf_steady_state_on_road(mf, mode, &input, frame.mu, &ss);
+    vdyn_mf_forces_on_road(mf, mode, &input, frame.mu, &ss);
     ss.fy = mirror * ss.fy;
     ss.mx = mirror * ss.mx;
     /* evaluated at V̂ > 0: fade and sign by V_x / V̂ */
@@ -141,12 +142,14 @@ static void vdyn_tyre_element(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
         out[12 + i] = frame.x[i];
         out[15 + i] = frame.y[i];
     }
-    cos_alpha = cos(alpha);
+    /* cos²α; with the steady-state slip α = atan(V_sy/V̂) that is 1/(1 + tan²α) (the C has
+     * no relaxation: α is always the steady-state slip) */
+    cos2_alpha = 1.0 / (1.0 + tan_alpha * tan_alpha);
     out[18] = vertical.dfz_drho;
     out[19] = vertical.dfz_drho_dot;
     out[20] = ss.dfx_dkappa * damping;
     /* dFy/dα of the mirrored tyre equals the file's at (−α, −γ) */
-    out[21] = -ss.dfy_dalpha * cos_alpha * cos_alpha * damping;
+    out[21] = -ss.dfy_dalpha * cos2_alpha * damping;
 }
 
 void vdyn_tyre_call(const vdyn_mf *mf, const vdyn_tyre_setup *setup, const vdyn_flat_road *road,

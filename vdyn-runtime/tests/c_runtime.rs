@@ -296,7 +296,7 @@ fn c_random_tables_equal_rust() {
 use vdyn_runtime::model::ContactMethod;
 use vdyn_runtime::nalgebra::Vector3;
 use vdyn_runtime::road::{build, RoadConfig};
-use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
+use vdyn_runtime::tyre::{MagicFormula, TyreForces, TyreInput, TyreOutput, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS, TYRE_CALL_OUTPUTS};
 
 /// The shared data folder (as tests/tyre_reference.rs): $VDYN_SHARED_DATA, else the first
@@ -649,6 +649,112 @@ fn c_steady_state_equals_rust_at_random_inputs_in_every_use_mode() {
             });
         }
         errors.report(&format!("{name}: 4000 random inputs"), &OUTPUT_NAMES);
+        all = all.max(errors.max());
+    }
+    assert!(all <= 1e-12, "worst {all:e}");
+}
+
+/// `vdyn_tyre_forces`: the 14 outputs of Rust `TyreForces`, in declaration order.
+fn forces_values(f: &TyreForces) -> [f64; 14] {
+    [
+        f.fx,
+        f.fy,
+        f.mz,
+        f.mx,
+        f.my,
+        f.t,
+        f.mzr,
+        f.mux,
+        f.muy,
+        f.kxk,
+        f.kya,
+        f.omega,
+        f.dfx_dkappa,
+        f.dfy_dalpha,
+    ]
+}
+
+const FORCES_NAMES: [&str; 14] = [
+    "fx",
+    "fy",
+    "mz",
+    "mx",
+    "my",
+    "t",
+    "mzr",
+    "mux",
+    "muy",
+    "kxk",
+    "kya",
+    "omega",
+    "dfx_dkappa",
+    "dfy_dalpha",
+];
+
+type ForcesOnRoad =
+    unsafe extern "C" fn(*const f64, CUseMode, *const CTyreInput, f64, *mut [f64; 14]);
+type SteadyStateOnRoad =
+    unsafe extern "C" fn(*const f64, CUseMode, *const CTyreInput, f64, *mut [f64; 24]);
+
+/// `vdyn_mf_forces_on_road` (the forces-only path `vdyn_tyre_call` takes) equals Rust
+/// `MagicFormula::forces_on_road`, and `vdyn_mf_steady_state_on_road` gives the same forces,
+/// at random inputs, use modes and road frictions.
+#[test]
+fn c_forces_on_road_equal_rust_in_every_use_mode() {
+    let forces: ForcesOnRoad = unsafe { runtime().symbol("vdyn_mf_forces_on_road") };
+    let steady: SteadyStateOnRoad = unsafe { runtime().symbol("vdyn_mf_steady_state_on_road") };
+    let mut random = Random(29);
+    let mut all = 0.0f64;
+    for (name, tyre) in test_tyres() {
+        let mf = c_mf(&tyre);
+        let full = output_scales(&tyre);
+        // TyreForces members in TyreOutput: fx..kya are 0..10, omega 16, the slopes 22, 23
+        let picks = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 16, 22, 23];
+        let scales: Vec<f64> = picks.iter().map(|&k| full[k]).collect();
+        let mut errors = OutputErrors::new(14);
+        for sample in 0..2000 {
+            let road_mu = if sample % 4 == 0 {
+                1.0
+            } else {
+                random.uniform(0.2, 1.3)
+            };
+            let mode = mode_of(USE_MODES[sample % USE_MODES.len()]);
+            let input = random_input(&mut random, &tyre);
+            let rust = forces_values(&tyre.forces_on_road(&input, mode, road_mu));
+            let c_input = CTyreInput {
+                fz: input.fz,
+                kappa: input.kappa,
+                alpha: input.alpha,
+                gamma: input.gamma,
+                phit: input.phit,
+                vx: input.vx,
+                p: input.p,
+                omega_given: input.omega.is_some().into(),
+                omega: input.omega.unwrap_or(0.0),
+            };
+            let mut c = [f64::NAN; 14];
+            let mut c_full = [f64::NAN; 24];
+            unsafe {
+                forces(mf.as_ptr(), mode.into(), &c_input, road_mu, &mut c);
+                steady(mf.as_ptr(), mode.into(), &c_input, road_mu, &mut c_full);
+            }
+            for (k, &j) in picks.iter().enumerate() {
+                assert!(
+                    c[k].to_bits() == c_full[j].to_bits() || (c[k].is_nan() && c_full[j].is_nan()),
+                    "{name}: {} {} vs steady state {} at {input:?}",
+                    FORCES_NAMES[k],
+                    c[k],
+                    c_full[j]
+                );
+            }
+            errors.record(&c, &rust, &scales, &|| {
+                format!("{input:?}, {mode:?}, road mu {road_mu}")
+            });
+        }
+        errors.report(
+            &format!("{name}: forces_on_road at 2000 inputs"),
+            &FORCES_NAMES,
+        );
         all = all.max(errors.max());
     }
     assert!(all <= 1e-12, "worst {all:e}");
@@ -1302,6 +1408,114 @@ fn c_vertical_force_equals_rust() {
         all = all.max(errors.max());
     }
     assert!(all <= 1e-12, "worst {all:e}");
+}
+
+/// Road friction reaches the forces the same way in C and Rust: a Rust flat road of μ = 1
+/// with a friction region of μ_r under the wheel, a Rust flat road of μ = μ_r and the C flat
+/// road of μ = μ_r give the same `tyre_call` outputs, and the forces do change with μ_r.
+#[test]
+fn c_tyre_call_on_a_low_friction_flat_road_equals_rust() {
+    let call: TyreCall = unsafe { runtime().symbol("vdyn_tyre_call") };
+    let tyre = load_tyre(&tyre_files()[3]);
+    let mf = c_mf(&tyre);
+    let fz0 = tyre.params.vertical.fnomin;
+    let r0 = tyre.params.dimension.unloaded_radius;
+    // rolling at 20 m/s, braking (spin below free rolling), side slip, 3 cm penetration
+    let mut wheel = [0.0; TYRE_CALL_ARGUMENTS];
+    wheel[..9].copy_from_slice(&rotation(0.03, 0.0, 0.08));
+    wheel[9..12].copy_from_slice(&[4.0, -1.0, r0 - 0.03]);
+    let omega = [0.0, -0.9 * 20.0 / r0, 0.1];
+    let o = [4.0, -1.0, r0 - 0.03];
+    let w_cross_o = [
+        omega[1] * o[2] - omega[2] * o[1],
+        omega[2] * o[0] - omega[0] * o[2],
+        omega[0] * o[1] - omega[1] * o[0],
+    ];
+    let v = [20.0, 0.0, 0.0];
+    for i in 0..3 {
+        wheel[12 + i] = v[i] - w_cross_o[i];
+        wheel[15 + i] = omega[i];
+    }
+    wheel[18] = 0.9 * 20.0 / r0;
+    let mut previous_fx = None;
+    for road_mu in [1.0, 0.8, 0.5, 0.3] {
+        let flat = |mu: f64, regions: Vec<FrictionRegion>| {
+            build(&RoadConfig::Flat {
+                height0: 0.0,
+                slope: 0.0,
+                bank: 0.0,
+                mu,
+                regions,
+                triangle_size: 0.1,
+            })
+            .unwrap()
+        };
+        let with_region = flat(
+            1.0,
+            vec![FrictionRegion::rectangle(0.0, 10.0, -5.0, 5.0, road_mu)],
+        );
+        let uniform = flat(road_mu, Vec::new());
+        let c_road = CFlatRoad {
+            height0: 0.0,
+            slope: 0.0,
+            bank: 0.0,
+            mu: road_mu,
+        };
+        for (code, mirror) in [(211, false), (211, true), (121, false), (222, true)] {
+            let setup = TyreSetup {
+                mirror,
+                use_mode: mode_of(code),
+                contact: ContactMethod::SinglePoint,
+                offset: Vector3::zeros(),
+                spin_axis: Vector3::y(),
+            };
+            let c_setup = CTyreSetup {
+                mirror: mirror.into(),
+                use_mode: code as c_int,
+                contact: 0,
+                offset: [0.0; 3],
+                spin_axis: [0.0, 1.0, 0.0],
+            };
+            let rust_region = tyre_call(&tyre, &setup, with_region.as_ref(), &wheel);
+            let rust = tyre_call(&tyre, &setup, uniform.as_ref(), &wheel);
+            let mut c = [f64::NAN; TYRE_CALL_OUTPUTS];
+            unsafe { call(mf.as_ptr(), &c_setup, &c_road, &wheel, &mut c) };
+            assert!(rust[2] > 0.0, "in contact: {rust:?}");
+            for k in 0..TYRE_CALL_OUTPUTS {
+                assert_eq!(
+                    rust_region[k], rust[k],
+                    "{} region vs road mu",
+                    CALL_OUTPUT_NAMES[k]
+                );
+                let scale = if k < 3 {
+                    fz0
+                } else if k < 6 {
+                    fz0 * r0
+                } else {
+                    1.0
+                };
+                let error = (c[k] - rust[k]).abs() / scale.max(rust[k].abs());
+                assert!(
+                    error <= 1e-12,
+                    "mu {road_mu}, {code}: {} C {} Rust {}",
+                    CALL_OUTPUT_NAMES[k],
+                    c[k],
+                    rust[k]
+                );
+            }
+            if (code, mirror) == (211, false) {
+                // braking at 10 % slip: |Fx| falls with the road's friction
+                if let Some(fx) = previous_fx {
+                    assert!(
+                        rust[0].abs() < 0.95 * f64::abs(fx),
+                        "mu {road_mu}: {} {fx}",
+                        rust[0]
+                    );
+                }
+                previous_fx = Some(rust[0]);
+            }
+        }
+    }
 }
 
 /// An invalid use mode or the enveloping contact (not in C) give NaN, never a silent zero.
