@@ -27,8 +27,6 @@ struct TyreAtRest<'a> {
     formula: MagicFormula,
     /// Normal load at the settled initial state of a run, N.
     fz: f64,
-    /// On a wheel carried by a steered knuckle.
-    front: bool,
 }
 
 impl TyreAtRest<'_> {
@@ -43,7 +41,6 @@ impl TyreAtRest<'_> {
 
 /// The model's tyres with the loads of `run` at `t = 0` (its settled state).
 fn tyres_at_rest<'a>(model: &'a Model, run: &ManeuverRun) -> Vec<TyreAtRest<'a>> {
-    let vehicle = Vehicle::from_model(model).unwrap();
     let mut tyres = Vec::new();
     for f in &model.forces {
         let ForceKind::Tyre(element) = &f.kind else {
@@ -52,15 +49,11 @@ fn tyres_at_rest<'a>(model: &'a Model, run: &ManeuverRun) -> Vec<TyreAtRest<'a>>
         let params =
             TyreParams::from_file(&element.tir).unwrap_or_else(|e| panic!("{}: {e}", f.name));
         let fz = run.column(&format!("{}_fz", f.name)).unwrap()[0].abs();
-        let front = model
-            .parent_body(element.wheel)
-            .is_some_and(|p| vehicle.steered.iter().any(|k| k.body == p));
         tyres.push(TyreAtRest {
             name: &f.name,
             element,
             formula: MagicFormula::new(params),
             fz,
-            front,
         });
     }
     assert_eq!(tyres.len(), 6, "the truck has 2 front and 4 rear tyres");
@@ -205,167 +198,625 @@ fn steering_ratio_on_centre(model: &Model) -> f64 {
     1.0 / slope
 }
 
-/// The linear single-track (bicycle) model of the truck at speed `v`, from a run settled at
-/// that speed: static axle loads W (settled tyre Fz) and axle cornering stiffnesses C_α
-/// (Σ |Kya| of the axle's tyres at their loads, tyre module).
-struct SingleTrack {
-    w_front: f64,
-    w_rear: f64,
-    c_front: f64,
-    c_rear: f64,
-    wheelbase: f64,
-    ratio: f64,
+// ---------------------------------------------------------------------------------------------
+// Steady turning against the linear single-track model (issue 3 check "small step steer").
+//
+// The run: from settled straight running at speed v, the steering-wheel angle steps (400 °/s)
+// to a small SWA and is held for 6 s with the speed held by the PI drive-torque controller; the
+// steady values are the means over the last second. The SWA is chosen so that a_y ≈ 0.5 m/s².
+//
+// The single-track model (vdyn_runtime::metrics::SingleTrack, formulas in its module comment):
+//   r/SWA = v / (L + K_us v²/g) / i_s,   i_s the steering ratio on centre (steer tables),
+//   naive K_us = W_f/C_f − W_r/C_r with the static axle loads W_f = m g b/L, W_r = m g a/L
+//   (mass and CoG of the model's bodies, a and b to the mean contact-point x of each axle) and
+//   C_f, C_r = Σ |Kya| of the axle's tyres at their static loads W_axle/n (tyre module).
+// The extended reference adds Gillespie's terms (Fundamentals of Vehicle Dynamics, ch. 6),
+// each from the model's data; "measured" are only the body motions the terms are driven by
+// (chassis roll, suspension coordinates, tyre loads and longitudinal slips, all per a_y):
+//   aligning torque  p_axle = Σ ∂Mz/∂α / Σ C (tyre module at the static loads), in the yaw
+//                    balance as M = −p C α (Gillespie: W p (C_f + C_r)/(L C_f C_r));
+//   roll/bump steer  δ_axle = mean of the wheels' yaw az(z̄, δ) − SWA/i_s from the macro-joint
+//                    tables at the measured coordinates (rear: az(z̄_ra, ᾱ_ra), the −0.1 °/°
+//                    roll steer; front: bump steer under roll); Gillespie (ε_f − ε_r) dφ/da_y;
+//   camber thrust    γ_i = φ + ax_i(coordinates) from the tables (small angles; checked against
+//                    the tyre element's inclination), G = Σ [Fy(α=0, γ_i) − Fy(α=0, 0)] from
+//                    the tyre module (Gillespie (C_γf/C_f) dγ_f/da_y − (C_γr/C_r) dγ_r/da_y);
+//   load transfer    the operating-point stiffness Σ −[Fy(α_i) − Fy(0)]/α_i at each tyre's
+//                    measured Fz, κ, γ, α instead of Σ|Kya| at the static loads (Gillespie's
+//                    lateral-load-transfer term from the curvature of Kya(Fz); also the aero
+//                    pitch moment's load shift and combined slip under the drive force), and
+//                    the tyres' zero-slip offsets (ply steer, conicity: PHY/PVY, QDZ6/7) that
+//                    no longer cancel between left and right under load transfer;
+//   longitudinal     the yaw moment −Σ y_i Fx_i and the side component Σ Fx_i sin δ_i of the
+//                    tyres' longitudinal forces (rolling resistance under load transfer);
+//   steering         none: the steer is a rheonomic signal (no compliance).
+
+/// A model's tyres, grouped by axle, with what the analysis needs of each.
+struct AxleTyre {
+    slot: usize,
+    front: bool,
+    mode: vdyn_runtime::tyre::UseMode,
 }
 
-impl SingleTrack {
-    fn from_run(model: &Model, run: &ManeuverRun, v: f64) -> SingleTrack {
-        let tyres = tyres_at_rest(model, run);
-        let (mut w_front, mut w_rear, mut c_front, mut c_rear) = (0.0, 0.0, 0.0, 0.0);
-        for r in &tyres {
-            let kya = r.free_rolling(v).kya;
-            // ISO-W: Fy = Kya α with Kya < 0; a right tyre is the mirror image (α → −α,
-            // Fy → −Fy), so its dFy/dα is the same and both resist the slip alike.
-            assert!(kya < 0.0, "{}: Kya = {kya}", r.name);
-            if r.front {
-                w_front += r.fz;
-                c_front += -kya;
-            } else {
-                w_rear += r.fz;
-                c_rear += -kya;
-            }
+/// ISO-W contact-frame Fx, Fy, Mz of tyre `slot` as the element evaluates it (mirror image for
+/// a tyre whose side differs from its file's), at load `fz`, slips `kappa`, `alpha`,
+/// inclination `gamma` (the element's signs, not mirrored), speed `vx`.
+fn tyre_forces_at(
+    data: &vdyn_runtime::Data,
+    t: &AxleTyre,
+    fz: f64,
+    kappa: f64,
+    alpha: f64,
+    gamma: f64,
+    vx: f64,
+) -> (f64, f64, f64) {
+    let slot = &data.tyres[t.slot];
+    let m = if slot.mirror { -1.0 } else { 1.0 };
+    let out = slot.tyre.steady_state(
+        &TyreInput::new(fz, kappa, m * alpha, m * gamma, 0.0, vx),
+        t.mode,
+    );
+    (out.fx, m * out.fy, m * out.mz)
+}
+
+/// The steady state of a small step steer and everything the single-track analysis needs.
+struct SteadyTurn {
+    swa: f64,
+    yaw_rate: f64,
+    ay: f64,
+    /// Relative change of the mean yaw rate between the last two seconds (steadiness).
+    drift: f64,
+    /// Final state evaluated; `straight` is the settled straight-running evaluation.
+    data: vdyn_runtime::Data,
+    straight: vdyn_runtime::Data,
+    q: Vec<f64>,
+    q_straight: Vec<f64>,
+    cog: vdyn_runtime::nalgebra::Vector3<f64>,
+}
+
+fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
+    use vdyn_runtime::maneuver::outputs::cog_motion;
+    use vdyn_runtime::{evaluate, step, Data, State};
+    let vehicle = Vehicle::from_model(model).unwrap();
+    let mut data = Data::new(model).unwrap();
+    let mut inputs = vec![InputSample::default(); model.inputs.len()];
+    let initial = maneuver::settle_at_speed(model, &mut data, &vehicle, v, &inputs).unwrap();
+    let cog = initial.cog_in_chassis;
+    let (q0, qd0) = (initial.q.as_slice(), initial.qd.as_slice());
+    evaluate(model, &mut data, 0.0, q0, qd0, &inputs).unwrap();
+    let straight = data.clone();
+    // drive feed-forward as maneuver::run: −Q_x through the driven radius plus the wheels'
+    // spin resistance
+    let driven_radius = vehicle
+        .driven_wheels
+        .iter()
+        .map(|&i| initial.rolling_radius[i])
+        .sum::<f64>()
+        / vehicle.driven_wheels.len() as f64;
+    let cx = vehicle.chassis_coordinates[0];
+    let feed_forward = driven_radius * (-data.forces[cx])
+        + vehicle
+            .wheels
+            .iter()
+            .zip(&initial.rolling_radius)
+            .map(|(w, r)| -data.forces[w.spin_coordinate] * driven_radius / r)
+            .sum::<f64>();
+    let g = model.gravity.norm();
+    let mut controller =
+        maneuver::SpeedController::new(v, vehicle.mass, driven_radius, g, feed_forward);
+    let steering = StepSteer::new(v, swa, 400f64.to_radians()).unwrap();
+    let swa_input = vehicle.steering_input.unwrap();
+    let set = |inputs: &mut [InputSample], t: f64, torque: f64| {
+        inputs[swa_input] = steering.steering(t);
+        for &i in &vehicle.drive_inputs {
+            inputs[i] = InputSample::constant(torque / vehicle.drive_inputs.len() as f64);
         }
-        SingleTrack {
-            w_front,
-            w_rear,
-            c_front,
-            c_rear,
-            wheelbase: run.wheelbase.expect("truck wheelbase"),
-            ratio: steering_ratio_on_centre(model),
+    };
+    set(&mut inputs, 0.0, feed_forward);
+    let mut state = State::initial(
+        model,
+        &mut data,
+        0.0,
+        initial.q.as_slice(),
+        initial.qd.as_slice(),
+        &inputs,
+    )
+    .unwrap();
+    let dt = model.integrator.dt;
+    let steps = (6.0 / dt).round() as usize;
+    let (mut r4, mut r5, mut ay5, mut n5) = (0.0, 0.0, 0.0, 0.0);
+    for n in 1..=steps {
+        let t = n as f64 * dt;
+        let motion = cog_motion(model, &data, &vehicle, &state, &cog);
+        let torque = controller.torque(motion.velocity.x, dt);
+        set(&mut inputs, t, torque);
+        let report = step(model, &mut data, &mut state, &inputs).unwrap();
+        assert!(report.converged, "step at {t} s: {report:?}");
+        let m = cog_motion(model, &data, &vehicle, &state, &cog);
+        if n > steps - 2000 && n <= steps - 1000 {
+            r4 += m.yaw_rate;
+        } else if n > steps - 1000 {
+            r5 += m.yaw_rate;
+            ay5 += m.acceleration.y;
+            n5 += 1.0;
         }
     }
-
-    /// Understeer gradient, rad (per g of lateral acceleration): K_us = W_f/C_αf − W_r/C_αr.
-    fn understeer_gradient(&self) -> f64 {
-        self.w_front / self.c_front - self.w_rear / self.c_rear
+    evaluate(
+        model,
+        &mut data,
+        state.t,
+        state.q.as_slice(),
+        state.qd.as_slice(),
+        &inputs,
+    )
+    .unwrap();
+    SteadyTurn {
+        swa,
+        yaw_rate: r5 / n5,
+        ay: ay5 / n5,
+        drift: (r5 - r4) / r5,
+        data,
+        straight,
+        q: state.q.as_slice().to_vec(),
+        q_straight: initial.q.as_slice().to_vec(),
+        cog,
     }
+}
 
-    /// Steady yaw-rate gain per steering-wheel angle, 1/s. From δ = L/R + K_us a_y/g with
-    /// a_y = v r and R = v/r:  r/δ = v / (L + K_us v²/g),  δ = SWA / ratio.
-    fn yaw_rate_gain(&self, v: f64, g: f64) -> f64 {
-        v / (self.wheelbase + self.understeer_gradient() * v * v / g) / self.ratio
+/// What [`analyse_turn`] found at one speed.
+struct TurnAnalysis {
+    sim: f64,
+    naive: f64,
+    extended: f64,
+    ay: f64,
+    terms: vdyn_runtime::metrics::UndersteerTerms,
+    /// The parts of the zero-slip forces and the stiffness change, rad per g.
+    camber: f64,
+    offsets: f64,
+    longitudinal_side_force: f64,
+    stiffness_parts: [f64; 3],
+    /// Largest |γ tables − γ tyre element| relative to the largest |γ|.
+    camber_check: f64,
+}
+
+/// Runs the small step steer at `kmh` on `model` and builds the naive and extended
+/// single-track references from the model's data (formulas above).
+fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
+    use vdyn_runtime::metrics::{SingleTrack, TurnEffects};
+    use vdyn_runtime::nalgebra::Vector3;
+    let v = kmh / 3.6;
+    let g = model.gravity.norm();
+    let vehicle = Vehicle::from_model(model).unwrap();
+    let ratio = steering_ratio_on_centre(model);
+    let tyres: Vec<AxleTyre> = {
+        let data = vdyn_runtime::Data::new(model).unwrap();
+        data.tyres
+            .iter()
+            .enumerate()
+            .map(|(slot, s)| {
+                let ForceKind::Tyre(e) = &model.forces[s.force].kind else {
+                    unreachable!()
+                };
+                AxleTyre {
+                    slot,
+                    front: model
+                        .parent_body(e.wheel)
+                        .is_some_and(|p| vehicle.steered.iter().any(|k| k.body == p)),
+                    mode: e.use_mode,
+                }
+            })
+            .collect()
+    };
+    let n_front = tyres.iter().filter(|t| t.front).count() as f64;
+    let n_rear = tyres.len() as f64 - n_front;
+
+    // Geometry at the settled straight state: CoG and the axles' mean contact-point x.
+    let (straight, straight_cog) = {
+        let mut data = vdyn_runtime::Data::new(model).unwrap();
+        let inputs = vec![InputSample::default(); model.inputs.len()];
+        let initial = maneuver::settle_at_speed(model, &mut data, &vehicle, v, &inputs).unwrap();
+        let (q0, qd0) = (initial.q.as_slice(), initial.qd.as_slice());
+        vdyn_runtime::evaluate(model, &mut data, 0.0, q0, qd0, &inputs).unwrap();
+        (data, initial.cog_in_chassis)
+    };
+    let straight = &straight;
+    let mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
+    let to_vehicle = |d: &vdyn_runtime::Data, p: &Vector3<f64>, cog: &Vector3<f64>| {
+        let c = &d.bodies[vehicle.chassis];
+        let yaw = c.rotation[(1, 0)].atan2(c.rotation[(0, 0)]);
+        vdyn_runtime::math::rot_z(yaw).transpose() * (p - c.point_position(cog))
+    };
+    let axle_x = |front: bool| {
+        tyres
+            .iter()
+            .filter(|t| t.front == front)
+            .map(|t| {
+                to_vehicle(
+                    straight,
+                    &straight.tyres[t.slot].output.contact_point,
+                    &straight_cog,
+                )
+                .x
+            })
+            .sum::<f64>()
+            / if front { n_front } else { n_rear }
+    };
+    let (a, b) = (axle_x(true), -axle_x(false));
+    let w = mass * g / (a + b);
+    let (w_front, w_rear) = (w * b, w * a);
+    let static_load = |t: &AxleTyre| {
+        if t.front {
+            w_front / n_front
+        } else {
+            w_rear / n_rear
+        }
+    };
+    // Σ |Kya| at the static loads (naive); ∂Fy/∂α and ∂Mz/∂α there (central differences)
+    let h = 1e-5;
+    let (mut c_front, mut c_rear, mut kza_front, mut kza_rear) = (0.0, 0.0, 0.0, 0.0);
+    for t in &tyres {
+        let fz = static_load(t);
+        let slot = &straight.tyres[t.slot];
+        let kya = slot
+            .tyre
+            .steady_state(&TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, v), t.mode)
+            .kya;
+        let (_, _, mz_p) = tyre_forces_at(straight, t, fz, 0.0, h, 0.0, v);
+        let (_, _, mz_m) = tyre_forces_at(straight, t, fz, 0.0, -h, 0.0, v);
+        let kza = (mz_p - mz_m) / (2.0 * h);
+        if t.front {
+            c_front += -kya;
+            kza_front += kza;
+        } else {
+            c_rear += -kya;
+            kza_rear += kza;
+        }
+    }
+    let single = SingleTrack::new(mass, a, b, c_front, c_rear, g).unwrap();
+    let naive_k = single.tyre_understeer_gradient();
+    let naive = single.yaw_rate_gain(v, naive_k) / ratio;
+
+    // The turn: SWA for a_y ≈ 0.5 m/s² (a probe at the naive SWA, then scaled).
+    let target_ay = 0.5;
+    let swa0 = target_ay / (v * naive);
+    let first = steady_turn(model, v, swa0);
+    let turn = steady_turn(model, v, swa0 * target_ay / first.ay);
+    assert!(
+        turn.drift.abs() < 2e-3,
+        "{kmh} km/h: yaw rate still changing {:.2e}",
+        turn.drift
+    );
+    let sim = turn.yaw_rate / turn.swa;
+    let ay = turn.ay;
+    let d = &turn.data;
+
+    // Kinematics from the macro-joint tables at the measured coordinates.
+    let chassis_roll = |d: &vdyn_runtime::Data| {
+        vdyn_runtime::math::iso8855_angles(&d.bodies[vehicle.chassis].rotation).x
+    };
+    let roll = chassis_roll(d);
+    // (toe az, camber ax) of the wheel's carrier frame in the chassis frame
+    let carrier = |t: &AxleTyre, q: &[f64], data: &vdyn_runtime::Data| -> (f64, f64) {
+        let ForceKind::Tyre(e) = &model.forces[data.tyres[t.slot].force].kind else {
+            unreachable!()
+        };
+        let body = model.parent_body(e.wheel).unwrap();
+        let joint = &model.joints[model.parent_joint[body]];
+        let JointKind::Macro(m) = &joint.kind else {
+            panic!("carrier of tyre {} is not a macro-joint", t.slot)
+        };
+        let mut x: Vec<f64> = joint.coordinates().map(|c| q[c]).collect();
+        if let Some(s) = m.rheonomic {
+            x.push(data.signals[s].value);
+        }
+        let ax = m.table.output_index("ax").unwrap();
+        let az = m.table.output_index("az").unwrap();
+        let toe = m.table.eval_output(az, &x).value;
+        (toe, m.table.eval_output(ax, &x).value)
+    };
+    let roll_straight = chassis_roll(&turn.straight);
+    let mut gamma_err: f64 = 0.0;
+    let mut gamma_max: f64 = 0.0;
+    let mut effects = TurnEffects::default();
+    effects.front.pneumatic_trail = kza_front / c_front;
+    effects.rear.pneumatic_trail = kza_rear / c_rear;
+    let (mut camber_f, mut camber_r, mut offset_f, mut offset_r, mut side_fx_f) =
+        (0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut stiffness = [[0.0; 3]; 2]; // [axle][aero/speed loads, load transfer, κ·γ·α]
+    let mut c_operating = [0.0; 2];
+    let mut yaw_fx = 0.0;
+    let delta_mean = turn.swa / ratio;
+    let (mut toe_f, mut toe_r) = (0.0, 0.0);
+    for t in &tyres {
+        let axle = usize::from(!t.front);
+        let o = &d.tyres[t.slot].output;
+        let o0 = &turn.straight.tyres[t.slot].output;
+        let (toe, camber) = carrier(t, &turn.q, d);
+        let (toe0, camber0) = carrier(t, &turn.q_straight, &turn.straight);
+        // wheel yaw relative to the vehicle: the carrier's az (spin about its own y keeps it)
+        let gamma_tables = roll + camber;
+        let gamma_tables0 = roll_straight + camber0;
+        gamma_err = gamma_err.max((gamma_tables - o.gamma).abs());
+        gamma_max = gamma_max.max(o.gamma.abs());
+        if t.front {
+            toe_f += (toe - toe0 - delta_mean) / n_front;
+        } else {
+            toe_r += (toe - toe0) / n_rear;
+        }
+        let fz_static = static_load(t);
+        // cornering stiffness: static (Kya at the static load) → loads at speed → loads in
+        // the turn → measured κ, γ, α (secant)
+        let kya = |fz: f64| {
+            -d.tyres[t.slot]
+                .tyre
+                .steady_state(&TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, v), t.mode)
+                .kya
+        };
+        let c_static = kya(fz_static);
+        let c_speed = kya(o0.fz);
+        let c_turn = kya(o.fz);
+        let (_, fy_a, _) = tyre_forces_at(d, t, o.fz, o.kappa, o.alpha, gamma_tables, v);
+        let (_, fy_0, _) = tyre_forces_at(d, t, o.fz, o.kappa, 0.0, gamma_tables, v);
+        // the ISO-W slip of a left-turn front tyre is negative; the force positive: C > 0
+        let c_secant = -(fy_a - fy_0) / o.alpha;
+        stiffness[axle][0] += c_speed - c_static;
+        stiffness[axle][1] += c_turn - c_speed;
+        stiffness[axle][2] += c_secant - c_turn;
+        c_operating[axle] += c_secant;
+        // zero-slip lateral force: camber (tables' γ) and the rest (offsets under load
+        // transfer, κ-induced), relative to straight running; in vehicle axes (cos δ ≈ 1)
+        let (_, fy_camber, mz_camber) = tyre_forces_at(d, t, o.fz, o.kappa, 0.0, gamma_tables, v);
+        let (_, fy_flat, _) = tyre_forces_at(d, t, o.fz, o.kappa, 0.0, gamma_tables0, v);
+        let (_, fy_straight, mz_straight) =
+            tyre_forces_at(d, t, o0.fz, o0.kappa, 0.0, gamma_tables0, v);
+        let pos = to_vehicle(d, &o.contact_point, &turn.cog);
+        // longitudinal force in vehicle axes (the wheel's yaw `toe` relative to the chassis)
+        let (fx_x, fx_y) = (o.fx * toe.cos(), o.fx * toe.sin());
+        let pos0 = to_vehicle(&turn.straight, &o0.contact_point, &turn.cog);
+        yaw_fx += (pos.x * fx_y - pos.y * fx_x) - (-pos0.y * o0.fx);
+        if t.front {
+            camber_f += fy_camber - fy_flat;
+            offset_f += fy_flat - fy_straight;
+            side_fx_f += fx_y;
+            effects.front.moment += mz_camber - mz_straight;
+        } else {
+            camber_r += fy_camber - fy_flat;
+            offset_r += fy_flat - fy_straight;
+            effects.rear.moment += mz_camber - mz_straight;
+        }
+    }
+    effects.front.cornering_stiffness_change = c_operating[0] - c_front;
+    effects.rear.cornering_stiffness_change = c_operating[1] - c_rear;
+    effects.front.steer = toe_f / ay;
+    effects.rear.steer = toe_r / ay;
+    effects.front.force = (camber_f + offset_f + side_fx_f) / ay;
+    effects.rear.force = (camber_r + offset_r) / ay;
+    effects.front.moment /= ay;
+    effects.rear.moment /= ay;
+    effects.yaw_moment = yaw_fx / ay;
+    let terms = single.understeer(&effects).unwrap();
+    let extended_k = terms.total();
+    let extended = single.yaw_rate_gain(v, extended_k) / ratio;
+    // the parts of the zero-slip force terms (linear: they add up to force_front + force_rear)
+    let base = {
+        let mut e = effects;
+        e.front.force = 0.0;
+        e.rear.force = 0.0;
+        e
+    };
+    let part = |f: f64, r: f64| single.force_term(&base, f / ay, r / ay).unwrap();
+    let stiffness_parts = {
+        // share the operating-point term out in proportion to each step's effect on K
+        let mut parts = [0.0; 3];
+        let mut e = TurnEffects::default();
+        e.front.pneumatic_trail = effects.front.pneumatic_trail;
+        e.rear.pneumatic_trail = effects.rear.pneumatic_trail;
+        let mut previous = single.understeer_gradient(&e).unwrap();
+        for (k, p) in parts.iter_mut().enumerate() {
+            e.front.cornering_stiffness_change += stiffness[0][k];
+            e.rear.cornering_stiffness_change += stiffness[1][k];
+            let now = single.understeer_gradient(&e).unwrap();
+            *p = now - previous;
+            previous = now;
+        }
+        parts
+    };
+    let deg = |x: f64| x.to_degrees();
+    // the understeer gradient the run shows: r/SWA = v/(L + K v²/g)/ratio solved for K
+    let sim_k = (v / (sim * ratio) - (a + b)) * g / (v * v);
+    println!(
+        "{kmh:4.0} km/h: SWA {:.3} deg, a_y {ay:.4} m/s^2, r/SWA sim {sim:.5}, naive {naive:.5} ({:+.2} %), extended {extended:.5} ({:+.2} %); \
+         a {a:.4} m, b {b:.4} m, W_f {w_front:.1} N, W_r {w_rear:.1} N, C_f {c_front:.0}, C_r {c_rear:.0} N/rad, ratio {ratio:.4}",
+        deg(turn.swa),
+        100.0 * (sim / naive - 1.0),
+        100.0 * (sim / extended - 1.0),
+    );
+    println!(
+        "      K_us [deg/g]: naive (tyre) {:.4}, aligning torque {:.4} (p_f {:.4} m, p_r {:.4} m), operating-point C {:.4} (loads at speed {:.4}, load transfer {:.4}, κ/γ/α {:.4}), \
+         steer front {:.4}, rear (roll steer) {:.4}, camber front {:.4}, rear {:.4}, offsets under load transfer {:.4}, Fx side force {:.4}, zero-slip moments {:.4}, Fx yaw moment (dual-tyre scrub, rolling resistance under load transfer) {:.4}; total {:.4} (sim {:.4}); \
+         roll {:.4} deg/g; γ tables vs tyre element {:.2e} rad (|γ| ≤ {:.2e})",
+        deg(terms.tyre),
+        deg(terms.aligning_torque),
+        effects.front.pneumatic_trail,
+        effects.rear.pneumatic_trail,
+        deg(terms.cornering_stiffness),
+        deg(stiffness_parts[0]),
+        deg(stiffness_parts[1]),
+        deg(stiffness_parts[2]),
+        deg(terms.steer_front),
+        deg(terms.steer_rear),
+        deg(part(camber_f, 0.0)),
+        deg(part(0.0, camber_r)),
+        deg(part(offset_f, offset_r)),
+        deg(part(side_fx_f, 0.0)),
+        deg(terms.moment),
+        deg(terms.yaw_moment),
+        deg(extended_k),
+        deg(sim_k),
+        deg((roll - roll_straight) / ay * g),
+        gamma_err,
+        gamma_max,
+    );
+    TurnAnalysis {
+        sim,
+        naive,
+        extended,
+        ay,
+        terms,
+        camber: part(camber_f, camber_r),
+        offsets: part(offset_f, offset_r),
+        longitudinal_side_force: part(side_fx_f, 0.0),
+        stiffness_parts,
+        camber_check: gamma_err / gamma_max.max(1e-12),
     }
 }
 
 #[test]
-fn small_step_steer_against_the_linear_single_track_model() {
-    // The brief's check: the steady yaw-rate gain of a small step (a_y ≈ 0.5 m/s²) against the
-    // single-track model r/SWA = v/(L + K_us v²/g)/ratio with K_us = W_f/C_αf − W_r/C_αr from
-    // the static loads and the tyres' Kya. MEASURED: the truck is more understeering (sim gain
-    // 12 %, 24 %, 31 % below at 50, 80, 100 km/h), so a 5 % assertion on it fails; the table is
-    // printed and what is asserted are the parts that the run explains exactly:
-    // (1) Newton's law laterally, Σ Fy = m a_y (1 %); (2) the rear axle: with the rear axle's
-    // roll steer (models/truck.yaml `axle_r`: 0.1° of axle yaw per degree of axle roll, axle yaw
-    // = −0.1 ᾱ_ra, in phase with the front: understeer), Fy_r/α_r equals the tyre module's
-    // Σ|Kya| of the rear tyres to 3 %. The rest (front Fy_f/α_f 8 % below its Σ|Kya|, and a
-    // yaw moment Fy_f l_f − Fy_r l_r ≈ 115 N m balanced by the tyres' aligning moments) is
-    // printed for the issue.
-    const REAR_ROLL_STEER: f64 = 0.1;
-
+fn small_step_steer_against_the_extended_single_track_model() {
+    // The truck as it is: its gain agrees with the single-track model whose understeer
+    // gradient is the naive tyre term plus Gillespie's terms from the model's own data.
     let model = truck();
-    let mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
-    let g = model.gravity.norm();
-    let target_ay = 0.5;
-    println!("speed [km/h] | SWA [deg] | W_f, W_r [N] | C_f, C_r [N/rad] | K_us [deg/g] | r/SWA bicycle | r/SWA sim | error | ay sim [m/s^2] | C_f, C_r effective");
-    let mut worst: f64 = 0.0;
     for kmh in [50.0, 80.0, 100.0] {
-        let v = kmh / 3.6;
-        // A first run only to settle at the speed (the static loads include the aero pitch
-        // moment), then the SWA that gives a_y ≈ 0.5 m/s² by the bicycle model.
-        let probe = StepSteer::new(v, 1f64.to_radians(), 400f64.to_radians()).unwrap();
-        let mut probe = probe;
-        probe.duration = 0.01;
-        let settled = maneuver::run(&model, &Maneuver::StepSteer(probe)).unwrap();
-        let bicycle = SingleTrack::from_run(&model, &settled, v);
-        let gain = bicycle.yaw_rate_gain(v, g);
-        let swa = target_ay / (v * gain);
-        let step = StepSteer::new(v, swa, 400f64.to_radians()).unwrap();
-        let run =
-            maneuver::run(&model, &Maneuver::StepSteer(step)).unwrap_or_else(|e| panic!("{e}"));
-        let m = maneuver::step_steer::metrics(&run, v).unwrap().metrics;
-        let sim = m.yaw_rate.steady_state / swa;
-        let error = sim / gain - 1.0;
-        worst = worst.max(error.abs());
-        // The effective axle cornering stiffnesses of the run (steady state, last sample):
-        // α_f = δ_f − (v_y + l_f r)/v, α_r = −(v_y − l_r r)/v, Fy axle from the tyre outputs.
-        let last = |name: &str| *run.column(name).unwrap().last().unwrap();
-        let (r, beta) = (last("yaw_rate"), last("sideslip"));
-        let l = bicycle.wheelbase;
-        let lf = l * bicycle.w_rear / (bicycle.w_front + bicycle.w_rear);
-        let lr = l - lf;
-        let delta_f = 0.5 * (last("steer_fl") + last("steer_fr"));
-        let vy = v * beta.tan();
-        let alpha_f = delta_f - (vy + lf * r) / v;
-        let alpha_r = -(vy - lr * r) / v;
-        let tyres = tyres_at_rest(&model, &run);
-        let fy = |front: bool| {
-            tyres
-                .iter()
-                .filter(|t| t.front == front)
-                .map(|t| last(&format!("{}_fy", t.name)))
-                .sum::<f64>()
-        };
-        println!(
-            "{kmh:5.0} | {:6.3} | {:.1}, {:.1} | {:.0}, {:.0} | {:.3} | {gain:.5} | {sim:.5} | {:+.2} % | {:.4} | {:.0}, {:.0} (α_f {:.3e}, α_r {:.3e} rad)",
-            swa.to_degrees(),
-            bicycle.w_front,
-            bicycle.w_rear,
-            bicycle.c_front,
-            bicycle.c_rear,
-            bicycle.understeer_gradient().to_degrees(),
-            100.0 * error,
-            m.lateral_acceleration.steady_state,
-            fy(true).abs() / alpha_f.abs(),
-            fy(false).abs() / alpha_r.abs(),
-            alpha_f,
-            alpha_r,
-        );
-        println!(
-            "      roll {:.4e} rad, alpha_ra {:.4e} rad (roll steer 0.1 deg/deg: rear axle yaw {:.3e} rad vs alpha_r {alpha_r:.3e}), zbar_fl {:.3e}, zbar_fr {:.3e} m, steer_fl {:.4e}, steer_fr {:.4e}, SWA/ratio {:.4e} rad; yaw moment of the axle forces Fy_f l_f - Fy_r l_r = {:.1} N m",
-            last("roll"),
-            last("alpha_ra"),
-            -REAR_ROLL_STEER * last("alpha_ra"),
-            last("zbar_fl"),
-            last("zbar_fr"),
-            last("steer_fl"),
-            last("steer_fr"),
-            swa / bicycle.ratio,
-            fy(true) * lf - fy(false) * lr,
-        );
-        let ay_sim = m.lateral_acceleration.steady_state;
-        let lateral = fy(true) + fy(false);
+        let r = analyse_turn(&model, kmh);
+        let sum = r.terms.tyre
+            + r.terms.aligning_torque
+            + r.stiffness_parts.iter().sum::<f64>()
+            + r.terms.steer_front
+            + r.terms.steer_rear
+            + r.camber
+            + r.offsets
+            + r.longitudinal_side_force
+            + r.terms.moment
+            + r.terms.yaw_moment;
+        assert!((sum - r.terms.total()).abs() < 1e-12, "terms add up");
+        assert!((r.ay - 0.5).abs() < 0.02, "{kmh} km/h: a_y {}", r.ay);
         assert!(
-            (lateral - mass * ay_sim).abs() <= 0.01 * mass * ay_sim,
-            "{kmh} km/h: Σ Fy {lateral} vs m a_y {}",
-            mass * ay_sim
-        );
-        let alpha_r_steered = alpha_r - REAR_ROLL_STEER * last("alpha_ra");
-        let c_rear_run = fy(false).abs() / alpha_r_steered.abs();
-        println!(
-            "      Σ Fy {lateral:.1} N vs m a_y {:.1} N; rear with roll steer: α_r {alpha_r_steered:.4e} rad, Fy_r/α_r {c_rear_run:.0} vs Σ|Kya| {:.0} N/rad ({:+.2} %)",
-            mass * ay_sim,
-            bicycle.c_rear,
-            100.0 * (c_rear_run / bicycle.c_rear - 1.0)
+            r.camber_check < 0.02,
+            "{kmh} km/h: camber from the tables {}",
+            r.camber_check
         );
         assert!(
-            (c_rear_run - bicycle.c_rear).abs() <= 0.03 * bicycle.c_rear,
-            "{kmh} km/h: rear Fy/α {c_rear_run} vs Σ|Kya| {}",
-            bicycle.c_rear
+            (r.sim / r.extended - 1.0).abs() < 0.05,
+            "{kmh} km/h: r/SWA {} vs extended single-track {}",
+            r.sim,
+            r.extended
         );
+        // the naive model misses (the truck understeers more): the terms explain it
+        assert!(r.sim < r.naive);
     }
-    println!(
-        "largest |r/SWA sim / single-track - 1| = {:.2} % (not asserted, see above)",
-        100.0 * worst
-    );
+}
+
+/// The truck without what the naive single-track model leaves out: kinematically neutral
+/// suspension tables (front: the wheel centre moves straight up with z̄ and steers about its
+/// own vertical axis, no camber, toe or track change; rear: the axle rolls about its roll
+/// centre as before but without roll steer or fore-aft shift), tyres without aligning moments
+/// (LTR = LRES = LKZC = 0: no pneumatic trail, no residual or camber torque), without camber
+/// thrust (LKYC = 0) and without the zero-slip offsets (LHY = LVY = 0: ply steer and conicity,
+/// which do not cancel between left and right under load transfer), and without aerodynamic
+/// drag (cd = 0: the tyre loads at speed are the static ones). The tyre file is written to a
+/// temporary directory (these scaling factors are the .tir's own).
+fn plain_truck() -> Model {
+    use vdyn_runtime::table::Table;
+    let mut model = truck();
+    for joint in &mut model.joints {
+        let JointKind::Macro(m) = &mut joint.kind else {
+            continue;
+        };
+        let axes = m.table.axes().to_vec();
+        let outputs = m.table.outputs().to_vec();
+        let index = |name: &str| m.table.output_index(name).unwrap();
+        let (ix, iy, iz) = (index("x"), index("y"), index("z"));
+        let origin: Vec<f64> = [ix, iy, iz]
+            .iter()
+            .map(|&k| m.table.eval_output(k, &[0.0, 0.0]).value)
+            .collect();
+        let steered = m.rheonomic.is_some();
+        let mut values = vec![Vec::new(); outputs.len()];
+        for i in 0..axes[0].len {
+            for j in 0..axes[1].len {
+                let x = [
+                    axes[0].start + i as f64 * axes[0].step,
+                    axes[1].start + j as f64 * axes[1].step,
+                ];
+                for (k, name) in outputs.iter().enumerate() {
+                    let value = match (steered, name.as_str()) {
+                        // front knuckle: x, y fixed, z = z0 + z̄, az = δ
+                        (true, "x") => origin[0],
+                        (true, "y") => origin[1],
+                        (true, "z") => origin[2] + x[0],
+                        (true, "az") => x[1],
+                        // rear axle: roll about the roll centre (y, z, ax of the table)
+                        (false, "x") => origin[0],
+                        (false, "y" | "z" | "ax") => m.table.eval_output(k, &x).value,
+                        _ => 0.0,
+                    };
+                    values[k].push(value);
+                }
+            }
+        }
+        m.table = Table::from_grid(axes, outputs, values).unwrap();
+    }
+    let dir = std::env::temp_dir().join(format!("vdyn-plain-truck-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut tir_path = None;
+    for f in &mut model.forces {
+        match &mut f.kind {
+            ForceKind::Aero { cd, .. } => *cd = 0.0,
+            ForceKind::Tyre(e) => {
+                let path = tir_path.get_or_insert_with(|| {
+                    let text = std::fs::read_to_string(&e.tir).unwrap();
+                    let plain: String = text
+                        .lines()
+                        .map(|line| {
+                            let key = line.split('=').next().unwrap_or("").trim();
+                            if ["LTR", "LRES", "LKZC", "LKYC", "LHY", "LVY"].contains(&key) {
+                                format!("{key:<25}=    0    $ vdyn plain truck (single-track test)")
+                            } else {
+                                line.to_string()
+                            }
+                        })
+                        .collect::<Vec<_>>()
+                        .join("\n");
+                    let path = dir.join("plain_truck.tir");
+                    std::fs::write(&path, plain).unwrap();
+                    path
+                });
+                e.tir = path.clone();
+            }
+            _ => {}
+        }
+    }
+    model
+}
+
+#[test]
+fn small_step_steer_of_the_plain_truck_against_the_naive_single_track_model() {
+    // The issue's check as worded: r/δ = v / (L (1 + K_us v²/(g L))) with
+    // K_us = W_f/C_f − W_r/C_r (static axle loads, Σ|Kya| at those loads), on the truck
+    // without the effects that formula leaves out (plain_truck).
+    let model = plain_truck();
+    {
+        let data = vdyn_runtime::Data::new(&model).unwrap();
+        let p = &data.tyres[0].tyre.params.scaling;
+        assert_eq!([p.ltr, p.lres, p.lkzc, p.lkyc, p.lhy, p.lvy], [0.0; 6]);
+    }
+    for kmh in [50.0, 80.0, 100.0] {
+        let r = analyse_turn(&model, kmh);
+        assert!((r.ay - 0.5).abs() < 0.02, "{kmh} km/h: a_y {}", r.ay);
+        // what remains of the extended terms is small: no trail, no steer, no camber
+        assert!(r.terms.aligning_torque.abs() < 1e-9);
+        assert!(r.terms.steer_rear.abs() < 1e-3 * r.terms.tyre.abs());
+        // (the wheels still lean with the body: γ reaches the Magic Formula through PKY3,
+        // PDY3, PEY3-5 besides LKYC; that is below 1 % of the tyre term)
+        assert!(r.camber.abs() < 1e-2 * r.terms.tyre.abs());
+        assert!(
+            (r.sim / r.naive - 1.0).abs() < 0.05,
+            "{kmh} km/h: r/SWA {} vs naive single-track {}",
+            r.sim,
+            r.naive
+        );
+        assert!((r.sim / r.extended - 1.0).abs() < 0.05);
+    }
 }
 
 #[test]

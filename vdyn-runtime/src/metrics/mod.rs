@@ -13,6 +13,7 @@
 //! | sine sweep | [`frequency_response`] `(t, input, output, f0, f1, bins)` | [`FrequencyResponse`] |
 //! | coast-down | [`coast_down`] `(t, v, mass_eff)` | [`CoastDown`] |
 //! | replay `--compare` | [`compare`] `(t_sim, sim, t_meas, meas)` | [`Comparison`] |
+//! | steady turning | [`SingleTrack`] (linear single-track model, understeer terms) | [`UndersteerTerms`] |
 //!
 //! Each file's header states its definitions (windows, thresholds, fits) and the tests' measured
 //! accuracy.
@@ -23,6 +24,7 @@ mod error;
 mod frequency_response;
 mod ramp_steer;
 mod signal;
+mod single_track;
 mod step_steer;
 
 pub use coast_down::{coast_down, CoastDown, MAX_STEP, MIN_SPEED};
@@ -34,6 +36,10 @@ pub use frequency_response::{
 };
 pub use ramp_steer::{
     ramp_steer, ramp_steer_with, RampSteerMetrics, RampSteerOptions, STANDARD_GRAVITY,
+};
+pub use single_track::{
+    gillespie_aligning_torque, gillespie_camber, gillespie_roll_steer, AxleEffects, SingleTrack,
+    TurnEffects, UndersteerTerms,
 };
 pub use step_steer::{
     step_steer, step_steer_with, StepResponse, StepSteerMetrics, StepSteerOptions,
