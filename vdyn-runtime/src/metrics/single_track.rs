@@ -401,10 +401,10 @@ mod tests {
         let b = m.force_term(&e, -20.0, 8.0).unwrap();
         assert!((b - 2.0 * a).abs() < 1e-14);
         // a steady turn satisfies both equilibria: check by substitution
-        let (cf, cr) = (205_000.0 - 900.0, 240_000.0 - 2500.0);
-        let lever = 3.725 + 0.02 - 0.035;
-        let s = 3267.0 - (-30.0) - 12.0;
-        let t = -(1.162 * -30.0 - 2.563 * 12.0 + -8.0 + 3.0 + -4.0);
+        let (cf, cr): (f64, f64) = (205_000.0 - 900.0, 240_000.0 - 2500.0);
+        let lever: f64 = 3.725 + 0.02 - 0.035;
+        let s: f64 = 3267.0 - (-30.0) - 12.0;
+        let t: f64 = -(1.162 * -30.0 - 2.563 * 12.0 + -8.0 + 3.0 + -4.0);
         let (x, y) = ((2.563 + 0.02) * s + t, (1.162 - 0.035) * s - t);
         let (ff, fr) = (x / lever - 30.0, y / lever + 12.0);
         assert!((ff + fr - 3267.0).abs() < 1e-9);
