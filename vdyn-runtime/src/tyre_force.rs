@@ -440,8 +440,15 @@ pub(crate) fn tyre_forces(
                 (state.u, state.v)
             }
         };
-        kappa_used = u / sigma_kappa;
-        alpha_used = (v / sigma_alpha).atan();
+        // low-speed damping in parallel with the carcass spring (tyre::relaxation)
+        let (damping_x, damping_y) =
+            crate::tyre::relaxation::low_speed_damping(p, vx, v_low, ss.cx, ss.cy);
+        let kxk = ss.kxk.abs().max(1e-6);
+        let kya = ss.kya.abs().max(1e-6);
+        x_damping += damping_x / kxk;
+        y_damping += damping_y / kya;
+        kappa_used = u / sigma_kappa - damping_x / kxk * vsx;
+        alpha_used = (v / sigma_alpha + damping_y / kya * vsy).atan();
         input.kappa = kappa_used;
         input.alpha = mirror * alpha_used;
     }

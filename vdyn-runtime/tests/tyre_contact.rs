@@ -467,16 +467,23 @@ fn starts_from_rest_and_brakes_to_a_stop_smoothly() {
             .windows(2)
             .filter(|w| w[0].signum() != w[1].signum() && w[0].abs().max(w[1].abs()) > 1e-6)
             .count();
+        // chattering of the force at standstill: sign changes of Fx after the stop (above
+        // 0.1 % of the peak)
+        let fx_reversals = fx[stop.min(fx.len() - 1)..]
+            .windows(2)
+            .filter(|w| w[0].signum() != w[1].signum() && w[0].abs().max(w[1].abs()) > 1e-3 * peak)
+            .count();
         println!(
-            "relaxation {relaxation}: top speed {top:.3} m/s, final {final_speed:.2e} m/s, stopped at step {stop}, largest Fx step {jump:.3} of the peak {peak:.0} N (step {at}), speed reversals after stopping {reversals}"
+            "relaxation {relaxation}: top speed {top:.3} m/s, final {final_speed:.2e} m/s, stopped at step {stop}, largest Fx step {jump:.4} of the peak {peak:.0} N (step {at}), speed reversals after stopping {reversals}, Fx sign changes {fx_reversals}"
         );
         assert!(top > 0.9);
         assert!(stop < 5000, "the brake stops the rig");
         assert!(final_speed.abs() < 1e-3);
-        // steady slips are viscous at low speed: smooth. Relaxed slips make the carcass a
-        // spring at low speed, lightly damped (MF-Tyre's extra low-speed damping is not
-        // modelled): a few per cent per step while it rings after the start.
-        assert!(jump < if relaxation { 0.1 } else { 0.01 });
+        // steady slips are viscous at low speed; relaxed slips make the carcass a spring at
+        // low speed, damped in parallel by the low-speed damping (tyre::relaxation): both
+        // smooth to 1 % of the peak per step
+        assert!(jump < 0.01, "{jump}");
         assert_eq!(reversals, 0);
+        assert_eq!(fx_reversals, 0);
     }
 }

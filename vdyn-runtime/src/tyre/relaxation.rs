@@ -40,3 +40,27 @@ pub fn relaxation(
         (cx, cy, (kxk / cx).abs(), (kya / cy).abs()) // (19)
     }
 }
+
+/// Low-speed damping of the first-order relaxation model, N s/m (longitudinal, lateral).
+///
+/// At low speed the relaxation model `u̇ = −V_sx − (V/σ) u` is the carcass spring `F = C u`
+/// in series with the damper `C σ/V`, which vanishes with V: the wheel's spin (and the
+/// vehicle) ring on the carcass spring. Pacejka (*Tyre and Vehicle Dynamics*, 2nd ed. 2006,
+/// ch. 7, the single-contact-point transient model at low speed) adds a damping force on the
+/// slip velocity, in parallel with the spring, that fades out with speed; written on the
+/// transient slips: `κ'' = κ' − (k_Vlow/C_Fκ) V_sx`, `tan α'' = tan α' + (k_Vlow/C_Fα) V_sy`,
+/// `k_Vlow = ½ k_Vlow0 (1 + cos(π V_x/V_low))` for `|V_x| ≤ V_low`, 0 above.
+/// Here `k_Vlow0 = DAMP_VLOW · C` per direction (MF-Tyre's `[STRUCTURAL]` key: the low-speed
+/// damping as a fraction of the carcass stiffness, seconds) and `V_low = 2 VXLOW`, the band in
+/// which the element's speed `V̂ = smooth_speed(V_x, VXLOW)` differs from `|V_x|` (with
+/// `V_low = VXLOW` the damping is gone at the top of that band, where `C σ/V̂` is still
+/// small against the spin mode: `vdyn-runtime/tests/tyre_contact.rs` rings there).
+pub fn low_speed_damping(p: &TyreParams, vx: f64, vxlow: f64, cx: f64, cy: f64) -> (f64, f64) {
+    let v_low = 2.0 * vxlow;
+    if !(vx.abs() < v_low) {
+        return (0.0, 0.0);
+    }
+    let fade = 0.5 * (1.0 + (std::f64::consts::PI * vx / v_low).cos());
+    let d = p.structural.damp_vlow * fade;
+    (d * cx.abs(), d * cy.abs())
+}
