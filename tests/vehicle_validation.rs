@@ -917,3 +917,207 @@ fn seed_step_steer_cases_and_newton_iterations_of_every_maneuver() {
         assert!(max_it as usize == run.max_newton_iterations && mean_it >= 1.0);
     }
 }
+
+/// The truck with first-order slip relaxation on every tyre (models/truck.yaml keeps it off:
+/// the generated truck module refuses relaxation states, vdyn-gen codegen/lower.rs).
+fn relaxed_truck() -> Model {
+    let mut model = truck();
+    for f in &mut model.forces {
+        if let ForceKind::Tyre(e) = &mut f.kind {
+            e.relaxation = true;
+        }
+    }
+    model
+}
+
+#[test]
+fn relaxed_truck_at_standstill_for_10_s() {
+    use vdyn_runtime::{step, Data, State};
+    let model = relaxed_truck();
+    let vehicle = Vehicle::from_model(&model).unwrap();
+    let mut data = Data::new(&model).unwrap();
+    let inputs = vec![InputSample::default(); model.inputs.len()];
+    let initial = maneuver::settle_at_speed(&model, &mut data, &vehicle, 0.0, &inputs).unwrap();
+    let mut state = State::initial(
+        &model,
+        &mut data,
+        0.0,
+        initial.q.as_slice(),
+        initial.qd.as_slice(),
+        &inputs,
+    )
+    .unwrap();
+    let q0 = state.q.clone();
+    let (mut worst_drift, mut max_iterations) = (0.0_f64, 0);
+    for _ in 0..10_000 {
+        let report = step(&model, &mut data, &mut state, &inputs).unwrap();
+        assert!(report.converged, "{report:?}");
+        max_iterations = max_iterations.max(report.iterations);
+        assert!(state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite()));
+        let [cx, cy, ..] = vehicle.chassis_coordinates;
+        worst_drift = worst_drift.max((state.q[cx] - q0[cx]).hypot(state.q[cy] - q0[cy]));
+    }
+    let relaxed: Vec<String> = data
+        .tyres
+        .iter()
+        .map(|t| {
+            t.relaxation
+                .map(|r| format!("({:.2e}, {:.2e})", r.u, r.v))
+                .unwrap()
+        })
+        .collect();
+    println!(
+        "relaxed truck at rest 10 s: largest horizontal drift of the chassis {worst_drift:.3e} m, Newton iterations max {max_iterations}, contact deflections (u, v) [m] {}",
+        relaxed.join(" ")
+    );
+    assert!(worst_drift < 1e-4, "{worst_drift}");
+}
+
+/// Start from rest and brake to a stop (below): top speed, final speed, largest per-step Fx
+/// change relative to the peak |Fx| and its time, Fx sign changes after the stop.
+struct StartStop {
+    top: f64,
+    final_speed: f64,
+    jump: f64,
+    at: f64,
+    reversals: usize,
+}
+
+fn start_and_stop(model: &Model, label: &str) -> StartStop {
+    // From rest: 600 N m on each rear hub for 3 s (ramped in over 0.3 s), then every wheel
+    // braked with −900 tanh(Ω/0.5 rad/s) N m (ramped in over 0.3 s; Ω from the last step) to
+    // a stop and 3 s at rest. Per step, every tyre's Fx changes by less than 1 % of the
+    // largest |Fx| of the run; after the stop no tyre's Fx changes sign (above 0.1 % of it).
+    use vdyn_runtime::{step, Data, State};
+    let vehicle = Vehicle::from_model(model).unwrap();
+    let mut data = Data::new(model).unwrap();
+    let mut inputs = vec![InputSample::default(); model.inputs.len()];
+    let initial = maneuver::settle_at_speed(model, &mut data, &vehicle, 0.0, &inputs).unwrap();
+    let mut state = State::initial(
+        model,
+        &mut data,
+        0.0,
+        initial.q.as_slice(),
+        initial.qd.as_slice(),
+        &inputs,
+    )
+    .unwrap();
+    let input = |name: &str| model.inputs.iter().position(|i| i.name == name).unwrap();
+    let drive = [input("drive_torque_rl"), input("drive_torque_rr")];
+    let brakes: Vec<(usize, usize)> = vehicle
+        .wheels
+        .iter()
+        .map(|w| {
+            let side = model.bodies[w.body].name.trim_start_matches("wheel_");
+            (input(&format!("brake_torque_{side}")), w.spin_coordinate)
+        })
+        .collect();
+    let dt = model.integrator.dt;
+    let cx = vehicle.chassis_coordinates[0];
+    let (mut speed, mut fx): (Vec<f64>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
+    let mut max_iterations = 0;
+    for n in 1..=9000 {
+        let t = n as f64 * dt;
+        // C¹ ramps over 0.3 s (a brake apply time), so that the inputs are smooth
+        let ramp = |t0: f64| {
+            let u = ((t - t0) / 0.3).clamp(0.0, 1.0);
+            0.5 * (1.0 - (std::f64::consts::PI * u).cos())
+        };
+        for &i in &drive {
+            inputs[i] = InputSample::constant(600.0 * (ramp(0.0) - ramp(3.0)));
+        }
+        for &(i, spin) in &brakes {
+            inputs[i] = InputSample::constant(-900.0 * ramp(3.0) * (state.qd[spin] / 0.5).tanh());
+        }
+        let report =
+            step(&model, &mut data, &mut state, &inputs).unwrap_or_else(|e| panic!("t = {t}: {e}"));
+        assert!(report.converged, "t = {t}: {report:?}");
+        max_iterations = max_iterations.max(report.iterations);
+        speed.push(state.qd[cx]);
+        fx.push(data.tyres.iter().map(|s| s.output.fx).collect());
+    }
+    let top = speed.iter().fold(0.0_f64, |m, v| m.max(*v));
+    let peak = fx.iter().flatten().fold(0.0_f64, |m, f| m.max(f.abs()));
+    let (mut jump, mut at) = (0.0_f64, 0);
+    for (n, w) in fx.windows(2).enumerate() {
+        for (a, b) in w[0].iter().zip(&w[1]) {
+            if (b - a).abs() > jump {
+                (jump, at) = ((b - a).abs(), n + 1);
+            }
+        }
+    }
+    let stop = 3000 + speed[3000..].iter().position(|v| *v < 1e-3).unwrap();
+    let reversals: usize = (0..fx[0].len())
+        .map(|k| {
+            fx[stop..]
+                .windows(2)
+                .filter(|w| {
+                    w[0][k].signum() != w[1][k].signum()
+                        && w[0][k].abs().max(w[1][k].abs()) > 1e-3 * peak
+                })
+                .count()
+        })
+        .sum();
+    let final_speed = *speed.last().unwrap();
+    println!(
+        "{label} start/stop: top speed {top:.3} m/s, stopped at {:.3} s, final speed {final_speed:.2e} m/s, largest per-step Fx change {:.4} of the peak {peak:.0} N (at {:.3} s), Fx sign changes after the stop {reversals}, Newton iterations max {max_iterations}",
+        stop as f64 * dt,
+        jump / peak,
+        at as f64 * dt,
+    );
+    StartStop {
+        top,
+        final_speed,
+        jump: jump / peak,
+        at: at as f64 * dt,
+        reversals,
+    }
+}
+
+#[test]
+fn relaxed_truck_starts_from_rest_and_brakes_to_a_stop_smoothly() {
+    let relaxed = start_and_stop(&relaxed_truck(), "relaxed truck");
+    assert!(relaxed.top > 2.5);
+    assert!(relaxed.final_speed.abs() < 1e-3);
+    assert!(relaxed.jump < 0.01, "{} at {} s", relaxed.jump, relaxed.at);
+    assert_eq!(relaxed.reversals, 0);
+    // the same without the low-speed damping (DAMP_VLOW = 0 in a copy of the .tir): the
+    // largest step is the brake law's own (its tanh near Ω = 0), but Fx chatters at rest
+    let mut undamped = relaxed_truck();
+    let dir = std::env::temp_dir().join(format!("vdyn-undamped-truck-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in &mut undamped.forces {
+        if let ForceKind::Tyre(e) = &mut f.kind {
+            let text = std::fs::read_to_string(&e.tir).unwrap();
+            let path = dir.join("undamped.tir");
+            let edited: Vec<String> = text
+                .lines()
+                .map(|l| {
+                    if l.split('=').next().unwrap_or("").trim() == "DAMP_VLOW" {
+                        "DAMP_VLOW                =    0".to_string()
+                    } else {
+                        l.to_string()
+                    }
+                })
+                .collect();
+            std::fs::write(&path, edited.join("\n")).unwrap();
+            e.tir = path;
+        }
+    }
+    let undamped = start_and_stop(&undamped, "relaxed truck, DAMP_VLOW = 0");
+    assert!(undamped.reversals > 0);
+}
+
+#[test]
+fn relaxed_truck_small_step_steer_against_the_extended_single_track_model() {
+    // With slip relaxation the steady state is the same (the transient slips relax to the
+    // steady ones): the step steer at 80 km/h meets the extended reference as the truck does.
+    let r = analyse_turn(&relaxed_truck(), 80.0);
+    assert!((r.ay - 0.5).abs() < 0.02, "a_y {}", r.ay);
+    assert!(
+        (r.sim / r.extended - 1.0).abs() < 0.05,
+        "r/SWA {} vs extended single-track {}",
+        r.sim,
+        r.extended
+    );
+}
