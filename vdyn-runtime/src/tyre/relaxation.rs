@@ -64,3 +64,39 @@ pub fn low_speed_damping(p: &TyreParams, vx: f64, vxlow: f64, cx: f64, cy: f64) 
     let d = p.structural.damp_vlow * fade;
     (d * cx.abs(), d * cy.abs())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn truck_tyre() -> TyreParams {
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/tyres/truck_195_75R16C.tir");
+        TyreParams::from_file(&path).unwrap()
+    }
+
+    #[test]
+    fn low_speed_damping_is_damp_vlow_times_stiffness_at_rest_and_fades_out_smoothly() {
+        let p = truck_tyre();
+        let (cx, cy) = (391_219.8, 189_871.8);
+        let vxlow = p.model.vxlow;
+        let damp = p.structural.damp_vlow;
+        assert_eq!(damp, 0.001);
+        let (dx, dy) = low_speed_damping(&p, 0.0, vxlow, cx, cy);
+        assert!((dx - damp * cx).abs() < 1e-9 && (dy - damp * cy).abs() < 1e-9);
+        // half at VXLOW, gone at 2 VXLOW and above, even in V_x
+        let (hx, _) = low_speed_damping(&p, vxlow, vxlow, cx, cy);
+        assert!((hx - 0.5 * damp * cx).abs() < 1e-9);
+        for v in [2.0 * vxlow, 3.0, 30.0, -2.0 * vxlow, f64::INFINITY] {
+            assert_eq!(low_speed_damping(&p, v, vxlow, cx, cy), (0.0, 0.0), "{v}");
+        }
+        let (nx, ny) = low_speed_damping(&p, -0.7, vxlow, cx, cy);
+        assert_eq!((nx, ny), low_speed_damping(&p, 0.7, vxlow, cx, cy));
+        assert_eq!(low_speed_damping(&p, f64::NAN, vxlow, cx, cy), (0.0, 0.0));
+        // C¹ at the band's edge: the slope just inside tends to zero
+        let v = 2.0 * vxlow * (1.0 - 1e-4);
+        let (ex, _) = low_speed_damping(&p, v, vxlow, cx, cy);
+        assert!(ex < 1e-7 * damp * cx, "{ex}");
+    }
+}
