@@ -525,6 +525,7 @@ fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
     let mut stiffness = [[0.0; 3]; 2]; // [axle][aero/speed loads, load transfer, κ·γ·α]
     let mut c_operating = [0.0; 2];
     let mut yaw_fx = 0.0;
+    let mut yaw_fx_rear = 0.0;
     let delta_mean = turn.swa / ratio;
     let (mut toe_f, mut toe_r) = (0.0, 0.0);
     for t in &tyres {
@@ -573,7 +574,11 @@ fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
         // longitudinal force in vehicle axes (the wheel's yaw `toe` relative to the chassis)
         let (fx_x, fx_y) = (o.fx * toe.cos(), o.fx * toe.sin());
         let pos0 = to_vehicle(&turn.straight, &o0.contact_point, &turn.cog);
-        yaw_fx += (pos.x * fx_y - pos.y * fx_x) - (-pos0.y * o0.fx);
+        let yaw_of_fx = (pos.x * fx_y - pos.y * fx_x) - (-pos0.y * o0.fx);
+        yaw_fx += yaw_of_fx;
+        if !t.front {
+            yaw_fx_rear += yaw_of_fx;
+        }
         if t.front {
             camber_f += fy_camber - fy_flat;
             offset_f += fy_flat - fy_straight;
@@ -633,7 +638,7 @@ fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
     );
     println!(
         "      K_us [deg/g]: naive (tyre) {:.4}, aligning torque {:.4} (p_f {:.4} m, p_r {:.4} m), operating-point C {:.4} (loads at speed {:.4}, load transfer {:.4}, κ/γ/α {:.4}), \
-         steer front {:.4}, rear (roll steer) {:.4}, camber front {:.4}, rear {:.4}, offsets under load transfer {:.4}, Fx side force {:.4}, zero-slip moments {:.4}, Fx yaw moment (dual-tyre scrub, rolling resistance under load transfer) {:.4}; total {:.4} (sim {:.4}); \
+         steer front {:.4}, rear (roll steer) {:.4}, camber front {:.4}, rear {:.4}, offsets under load transfer {:.4}, Fx side force {:.4}, zero-slip moments {:.4}, Fx yaw moment {:.4} (of which the rear duals' {:.1} %); total {:.4} (sim {:.4}); \
          roll {:.4} deg/g; γ tables vs tyre element {:.2e} rad (|γ| ≤ {:.2e})",
         deg(terms.tyre),
         deg(terms.aligning_torque),
@@ -651,6 +656,7 @@ fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
         deg(part(side_fx_f, 0.0)),
         deg(terms.moment),
         deg(terms.yaw_moment),
+        100.0 * yaw_fx_rear / yaw_fx,
         deg(extended_k),
         deg(sim_k),
         deg((roll - roll_straight) / ay * g),
@@ -695,8 +701,9 @@ fn small_step_steer_against_the_extended_single_track_model() {
             "{kmh} km/h: camber from the tables {}",
             r.camber_check
         );
+        // (the issue asks for 5 %; the reference explains the run to 0.2 %)
         assert!(
-            (r.sim / r.extended - 1.0).abs() < 0.05,
+            (r.sim / r.extended - 1.0).abs() < 0.01,
             "{kmh} km/h: r/SWA {} vs extended single-track {}",
             r.sim,
             r.extended
@@ -815,7 +822,8 @@ fn small_step_steer_of_the_plain_truck_against_the_naive_single_track_model() {
             r.sim,
             r.naive
         );
-        assert!((r.sim / r.extended - 1.0).abs() < 0.05);
+        // and what it misses is attributed
+        assert!((r.sim / r.extended - 1.0).abs() < 0.01);
     }
 }
 
@@ -1030,7 +1038,7 @@ fn start_and_stop(model: &Model, label: &str) -> StartStop {
             inputs[i] = InputSample::constant(-900.0 * ramp(3.0) * (state.qd[spin] / 0.5).tanh());
         }
         let report =
-            step(&model, &mut data, &mut state, &inputs).unwrap_or_else(|e| panic!("t = {t}: {e}"));
+            step(model, &mut data, &mut state, &inputs).unwrap_or_else(|e| panic!("t = {t}: {e}"));
         assert!(report.converged, "t = {t}: {report:?}");
         max_iterations = max_iterations.max(report.iterations);
         speed.push(state.qd[cx]);

@@ -57,7 +57,8 @@ pub fn relaxation(
 /// small against the spin mode: `vdyn-runtime/tests/tyre_contact.rs` rings there).
 pub fn low_speed_damping(p: &TyreParams, vx: f64, vxlow: f64, cx: f64, cy: f64) -> (f64, f64) {
     let v_low = 2.0 * vxlow;
-    if !(vx.abs() < v_low) {
+    // (a NaN speed gives no damping)
+    if vx.is_nan() || vx.abs() >= v_low {
         return (0.0, 0.0);
     }
     let fade = 0.5 * (1.0 + (std::f64::consts::PI * vx / v_low).cos());
