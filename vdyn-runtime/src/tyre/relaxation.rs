@@ -40,3 +40,64 @@ pub fn relaxation(
         (cx, cy, (kxk / cx).abs(), (kya / cy).abs()) // (19)
     }
 }
+
+/// Low-speed damping of the first-order relaxation model, N s/m (longitudinal, lateral).
+///
+/// At low speed the relaxation model `u̇ = −V_sx − (V/σ) u` is the carcass spring `F = C u`
+/// in series with the damper `C σ/V`, which vanishes with V: the wheel's spin (and the
+/// vehicle) ring on the carcass spring. Pacejka (*Tyre and Vehicle Dynamics*, 2nd ed. 2006,
+/// ch. 7, the single-contact-point transient model at low speed) adds a damping force on the
+/// slip velocity, in parallel with the spring, that fades out with speed; written on the
+/// transient slips: `κ'' = κ' − (k_Vlow/C_Fκ) V_sx`, `tan α'' = tan α' + (k_Vlow/C_Fα) V_sy`,
+/// `k_Vlow = ½ k_Vlow0 (1 + cos(π V_x/V_low))` for `|V_x| ≤ V_low`, 0 above.
+/// Here `k_Vlow0 = DAMP_VLOW · C` per direction (MF-Tyre's `[STRUCTURAL]` key: the low-speed
+/// damping as a fraction of the carcass stiffness, seconds) and `V_low = 2 VXLOW`, the band in
+/// which the element's speed `V̂ = smooth_speed(V_x, VXLOW)` differs from `|V_x|` (with
+/// `V_low = VXLOW` the damping is gone at the top of that band, where `C σ/V̂` is still
+/// small against the spin mode: `vdyn-runtime/tests/tyre_contact.rs` rings there).
+pub fn low_speed_damping(p: &TyreParams, vx: f64, vxlow: f64, cx: f64, cy: f64) -> (f64, f64) {
+    let v_low = 2.0 * vxlow;
+    // (a NaN speed gives no damping)
+    if vx.is_nan() || vx.abs() >= v_low {
+        return (0.0, 0.0);
+    }
+    let fade = 0.5 * (1.0 + (std::f64::consts::PI * vx / v_low).cos());
+    let d = p.structural.damp_vlow * fade;
+    (d * cx.abs(), d * cy.abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn truck_tyre() -> TyreParams {
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/tyres/truck_195_75R16C.tir");
+        TyreParams::from_file(&path).unwrap()
+    }
+
+    #[test]
+    fn low_speed_damping_is_damp_vlow_times_stiffness_at_rest_and_fades_out_smoothly() {
+        let p = truck_tyre();
+        let (cx, cy) = (391_219.8, 189_871.8);
+        let vxlow = p.model.vxlow;
+        let damp = p.structural.damp_vlow;
+        assert_eq!(damp, 0.001);
+        let (dx, dy) = low_speed_damping(&p, 0.0, vxlow, cx, cy);
+        assert!((dx - damp * cx).abs() < 1e-9 && (dy - damp * cy).abs() < 1e-9);
+        // half at VXLOW, gone at 2 VXLOW and above, even in V_x
+        let (hx, _) = low_speed_damping(&p, vxlow, vxlow, cx, cy);
+        assert!((hx - 0.5 * damp * cx).abs() < 1e-9);
+        for v in [2.0 * vxlow, 3.0, 30.0, -2.0 * vxlow, f64::INFINITY] {
+            assert_eq!(low_speed_damping(&p, v, vxlow, cx, cy), (0.0, 0.0), "{v}");
+        }
+        let (nx, ny) = low_speed_damping(&p, -0.7, vxlow, cx, cy);
+        assert_eq!((nx, ny), low_speed_damping(&p, 0.7, vxlow, cx, cy));
+        assert_eq!(low_speed_damping(&p, f64::NAN, vxlow, cx, cy), (0.0, 0.0));
+        // C¹ at the band's edge: the slope just inside tends to zero
+        let v = 2.0 * vxlow * (1.0 - 1e-4);
+        let (ex, _) = low_speed_damping(&p, v, vxlow, cx, cy);
+        assert!(ex < 1e-7 * damp * cx, "{ex}");
+    }
+}
