@@ -1,5 +1,6 @@
-//! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust]` (DESIGN §7): writes
-//! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`.
+//! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust,c]` (DESIGN §7): writes
+//! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`, and/or
+//! `DIR/c/<model>.h` and `DIR/c/<model>.c`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -27,7 +28,8 @@ struct Cli {
         default_value = "generated"
     )]
     output: PathBuf,
-    /// Languages to emit, comma separated (rust; c comes with the C backend).
+    /// Languages to emit, comma separated: rust (`DIR/src/<model>.rs`), c (`DIR/c/<model>.h`
+    /// and `.c`).
     #[arg(
         long,
         value_delimiter = ',',
@@ -87,11 +89,18 @@ fn run(cli: &Cli) -> Result<(), String> {
                 refresh_lib(&src)?;
                 eprintln!("vdyn-gen: wrote {}", file.display());
             }
-            other => {
-                return Err(format!(
-                    "--emit {other}: unknown or not yet available language (rust)"
-                ))
+            "c" => {
+                let text = vdyn_gen::codegen::c_printer::print(&plan).map_err(|e| e.to_string())?;
+                let dir = cli.output.join("c");
+                std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                let stem = vdyn_gen::codegen::module_name(&model);
+                for (ext, body) in [("h", &text.header), ("c", &text.source)] {
+                    let file = dir.join(format!("{stem}.{ext}"));
+                    std::fs::write(&file, body).map_err(|e| format!("{}: {e}", file.display()))?;
+                    eprintln!("vdyn-gen: wrote {}", file.display());
+                }
             }
+            other => return Err(format!("--emit {other}: unknown language (rust, c)")),
         }
     }
     Ok(())

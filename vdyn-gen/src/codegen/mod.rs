@@ -3,6 +3,7 @@
 //! source text ([`rust_printer`] now; the C printer of the next issue reads the same plan).
 
 pub mod algebra;
+pub mod c_printer;
 pub mod lower;
 pub mod parameters;
 pub mod plan;
@@ -14,7 +15,7 @@ use vdyn_runtime::model::Model;
 
 use crate::analysis::Analysis;
 use parameters::{identifier, Parameters};
-use plan::{IndexConstant, Plan};
+use plan::{IndexConstant, Plan, PlanVehicle, PlanWheel};
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CodegenError {
@@ -76,13 +77,65 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,
         mass_pattern,
+        vehicle: vehicle_roles(model)?,
     })
+}
+
+/// The vehicle roles of `model` (`None`: not a free chassis on tyres). The wheels' design
+/// heights come from one generic evaluation at `q = 0` (as `settle_at_speed` starts).
+fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
+    use vdyn_runtime::maneuver::Vehicle;
+    let Ok(vehicle) = Vehicle::from_model(model) else {
+        return Ok(None);
+    };
+    if vehicle.tyres.is_empty() {
+        return Ok(None);
+    }
+    let nq = model.nq();
+    let failed = |e: vdyn_runtime::SolverError| {
+        CodegenError::Unsupported(format!("the vehicle's design position: {e}"))
+    };
+    let mut data = vdyn_runtime::Data::new(model).map_err(failed)?;
+    let inputs = vec![vdyn_runtime::InputSample::default(); model.inputs.len()];
+    let zeros = vec![0.0; nq];
+    vdyn_runtime::evaluate(model, &mut data, 0.0, &zeros, &zeros, &inputs).map_err(failed)?;
+    let [_, _, cz, ca, cb, _] = vehicle.chassis_coordinates;
+    let mut settled = vec![cz, ca, cb];
+    settled.extend(vehicle.suspension.iter().copied());
+    let wheels = vehicle
+        .wheels
+        .iter()
+        .map(|w| {
+            let h = data.bodies[w.body].position.z;
+            PlanWheel {
+                spin_coordinate: w.spin_coordinate,
+                tyres: w
+                    .tyres
+                    .iter()
+                    .filter_map(|f| vehicle.tyres.iter().position(|t| t == f))
+                    .collect(),
+                design_height: if h > 0.0 { h } else { 1.0 },
+            }
+        })
+        .collect();
+    Ok(Some(PlanVehicle {
+        forward: vehicle.chassis_coordinates[0],
+        settled,
+        wheels,
+        weight: model.bodies.iter().map(|b| b.mass).sum::<f64>() * model.gravity.norm(),
+    }))
 }
 
 /// The Rust module of `model` (the text of `generated/src/<model>.rs`).
 pub fn emit_rust(model: &Model, source: &str) -> Result<String, CodegenError> {
     let analysis = Analysis::new(model);
     rust_printer::print(&plan(model, &analysis, source)?)
+}
+
+/// The C header and source of `model` (`generated/c/<model>.h`, `.c`).
+pub fn emit_c(model: &Model, source: &str) -> Result<c_printer::CSources, CodegenError> {
+    let analysis = Analysis::new(model);
+    c_printer::print(&plan(model, &analysis, source)?)
 }
 
 /// The module name of a model in `generated/src/`.

@@ -212,6 +212,31 @@ pub struct PlanRoad {
     pub triangle_size: f64,
 }
 
+/// The roles of a vehicle's parts (a free chassis on tyres), found at generation time by
+/// `vdyn_runtime::maneuver::Vehicle::from_model`: what a printer's initialiser needs to settle
+/// the vehicle at speed as `maneuver::settle_at_speed` does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanVehicle {
+    /// The chassis' forward coordinate (its free joint's x).
+    pub forward: usize,
+    /// The settled coordinates: chassis z, roll, pitch, then every macro-joint coordinate.
+    pub settled: Vec<usize>,
+    pub wheels: Vec<PlanWheel>,
+    /// `Σ m |g|` of the model file (N): the scale of the settle tolerance.
+    pub weight: f64,
+}
+
+/// One wheel of a [`PlanVehicle`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanWheel {
+    pub spin_coordinate: usize,
+    /// Indices into [`Plan::tyres`] of its tyre elements.
+    pub tyres: Vec<usize>,
+    /// Height of its frame origin at `q = 0` (m; 1 when not above the ground): the first guess
+    /// of its rolling radius.
+    pub design_height: f64,
+}
+
 /// A named index constant (`coordinate::THETA = 0`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IndexConstant {
@@ -242,4 +267,6 @@ pub struct Plan {
     pub tolerance: f64,
     /// Structural non-zeros of `M`, `K`, `C` (row, column) the kernels write.
     pub mass_pattern: Vec<(usize, usize)>,
+    /// `Some` for a vehicle (a free chassis with tyres).
+    pub vehicle: Option<PlanVehicle>,
 }

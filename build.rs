@@ -1,0 +1,227 @@
+//! Builds the generated C models (`generated/c/*.c`) and the C runtime they call
+//! (`vdyn-runtime/c/*.c`) into one static library for `vdyn bench` and the C-vs-Rust tests,
+//! and writes their Rust FFI declarations (`$OUT_DIR/c_models.rs`) from the headers'
+//! `#define`s. The package has no library target, so the link line reaches every target
+//! (the binary and `tests/*.rs`).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// `#define <UP>_<what> n` of a generated header.
+fn define(header: &str, up: &str, what: &str) -> usize {
+    let key = format!("#define {up}_{what} ");
+    header
+        .lines()
+        .find_map(|l| l.strip_prefix(&key))
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("generated header of `{up}` lacks `{key}`"))
+}
+
+fn sorted_files(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == ext))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+fn main() {
+    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets it"));
+    let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets it"));
+    let models_dir = root.join("generated/c");
+    let runtime_dir = root.join("vdyn-runtime/c");
+    println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=generated/c");
+    println!("cargo:rerun-if-changed=vdyn-runtime/c");
+
+    let mut shim = String::from(
+        "/* Sizes of the generated parameter structs, for the Rust side (build.rs). */\n\
+         #include <stddef.h>\n",
+    );
+    let mut bindings = String::from(
+        "// Written by build.rs from generated/c/*.h: FFI declarations of the generated C models.\n\
+         use std::os::raw::{c_int, c_ulong};\n\
+         use vdyn_runtime::InputSample;\n\n\
+         /// What a C step returned (`<m>_status`).\n\
+         #[repr(C)]\n#[derive(Debug, Clone, Copy, PartialEq)]\n\
+         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64 }\n\n\
+         /// One generated C model behind a uniform interface (the bench and the tests).\n\
+         pub trait CModel {\n\
+         \x20   fn nq(&self) -> usize;\n\
+         \x20   fn ni(&self) -> usize;\n\
+         \x20   /// `<m>_init`: returns its code.\n\
+         \x20   fn init(&mut self, inputs: &[InputSample], speed: f64) -> i32;\n\
+         \x20   fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &[f64]);\n\
+         \x20   /// `<m>_step` with the inputs at `t + dt`.\n\
+         \x20   fn step(&mut self, inputs: &[InputSample]) -> Status;\n\
+         \x20   fn time(&self) -> f64;\n\
+         \x20   fn q(&self) -> &[f64];\n\
+         \x20   fn qd(&self) -> &[f64];\n\
+         \x20   fn qdd(&self) -> &[f64];\n\
+         \x20   /// `<m>_evaluate` at `q, q̇`: `(M, Q, K, C)` row-major.\n\
+         \x20   fn evaluate(&self, q: &[f64], qd: &[f64], inputs: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);\n\
+         }\n\n",
+    );
+    let mut registry = String::new();
+    let mut names = Vec::new();
+    for header_path in sorted_files(&models_dir, "h") {
+        let stem = header_path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .expect("utf-8 file name")
+            .to_string();
+        let header = std::fs::read_to_string(&header_path).expect("readable header");
+        let up = stem.to_ascii_uppercase();
+        let (nq, ni, nt) = (
+            define(&header, &up, "NQ"),
+            define(&header, &up, "NI"),
+            define(&header, &up, "NT"),
+        );
+        let _ = writeln!(
+            shim,
+            "#include \"{stem}.h\"\nsize_t vdyn_c_{stem}_params_size(void);\n\
+             size_t vdyn_c_{stem}_params_size(void) {{ return sizeof({stem}_params); }}"
+        );
+        let tyres = if nt > 0 {
+            format!(
+                "pub tyre_wheel: [[f64; {}]; {nt}], pub tyre_out: [[f64; {}]; {nt}],",
+                19, 22
+            )
+        } else {
+            String::new()
+        };
+        let ni1 = ni.max(1);
+        let _ = write!(
+            bindings,
+            r#"#[allow(dead_code)]
+pub mod {stem} {{
+    use super::*;
+    pub const NQ: usize = {nq};
+    pub const NI: usize = {ni};
+    #[repr(C)]
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct State {{ pub t: f64, pub q: [f64; NQ], pub qd: [f64; NQ], pub qdd: [f64; NQ], pub table_clamps: c_ulong }}
+    #[repr(C)]
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Inputs {{ pub value: [f64; {ni1}], pub rate: [f64; {ni1}], pub accel: [f64; {ni1}] }}
+    #[repr(C)]
+    pub struct Outputs {{ pub y: [f64; 1] }}
+    #[repr(C)]
+    #[derive(Debug, Clone, Copy)]
+    pub struct Matrices {{ pub mass: [[f64; NQ]; NQ], pub forces: [f64; NQ], pub stiffness: [[f64; NQ]; NQ], pub damping: [[f64; NQ]; NQ], {tyres} }}
+    extern "C" {{
+        fn {stem}_default_params(p: *mut u64);
+        fn {stem}_init(s: *mut State, p: *const u64, i: *const Inputs, speed: f64) -> c_int;
+        fn {stem}_step(s: *mut State, p: *const u64, i: *const Inputs, o: *mut Outputs) -> Status;
+        fn {stem}_evaluate(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
+        fn vdyn_c_{stem}_params_size() -> usize;
+    }}
+    /// The C parameter struct, filled by `<m>_default_params`, in an 8-byte aligned buffer.
+    pub fn default_params() -> Vec<u64> {{
+        // SAFETY: the buffer holds `sizeof(<m>_params)` bytes, 8-byte aligned.
+        unsafe {{
+            let mut p = vec![0u64; vdyn_c_{stem}_params_size().div_ceil(8)];
+            {stem}_default_params(p.as_mut_ptr());
+            p
+        }}
+    }}
+    pub fn inputs(samples: &[InputSample]) -> Inputs {{
+        let mut i = Inputs {{ value: [0.0; {ni1}], rate: [0.0; {ni1}], accel: [0.0; {ni1}] }};
+        for (k, s) in samples.iter().enumerate().take(NI) {{
+            i.value[k] = s.value;
+            i.rate[k] = s.rate;
+            i.accel[k] = s.accel;
+        }}
+        i
+    }}
+    /// The C model with its default parameters and a zero state.
+    pub struct Model {{ pub params: Vec<u64>, pub state: State }}
+    impl Model {{
+        pub fn new() -> Model {{
+            Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0 }} }}
+        }}
+    }}
+    impl CModel for Model {{
+        fn nq(&self) -> usize {{ NQ }}
+        fn ni(&self) -> usize {{ NI }}
+        fn init(&mut self, samples: &[InputSample], speed: f64) -> i32 {{
+            let i = inputs(samples);
+            // SAFETY: pointers to live structs of the declared layouts.
+            unsafe {{ {stem}_init(&mut self.state, self.params.as_ptr(), &i, speed) }}
+        }}
+        fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &[f64]) {{
+            self.state.t = t;
+            self.state.q.copy_from_slice(q);
+            self.state.qd.copy_from_slice(qd);
+            self.state.qdd.copy_from_slice(qdd);
+        }}
+        fn step(&mut self, samples: &[InputSample]) -> Status {{
+            let i = inputs(samples);
+            // SAFETY: as in `init`; outputs may be NULL.
+            unsafe {{ {stem}_step(&mut self.state, self.params.as_ptr(), &i, std::ptr::null_mut()) }}
+        }}
+        fn time(&self) -> f64 {{ self.state.t }}
+        fn q(&self) -> &[f64] {{ &self.state.q }}
+        fn qd(&self) -> &[f64] {{ &self.state.qd }}
+        fn qdd(&self) -> &[f64] {{ &self.state.qdd }}
+        fn evaluate(&self, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
+            let i = inputs(samples);
+            let (mut a, mut b) = ([0.0; NQ], [0.0; NQ]);
+            a.copy_from_slice(q);
+            b.copy_from_slice(qd);
+            // SAFETY: all-zero bytes are a valid `Matrices` (plain doubles).
+            let mut m: Matrices = unsafe {{ std::mem::zeroed() }};
+            let mut clamps: c_ulong = 0;
+            // SAFETY: as in `init`.
+            unsafe {{ {stem}_evaluate(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
+            let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
+            (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
+        }}
+    }}
+}}
+
+"#
+        );
+        let _ = writeln!(
+            registry,
+            "        \"{stem}\" => Some(Box::new({stem}::Model::new())),"
+        );
+        names.push(stem);
+    }
+    let _ = write!(
+        bindings,
+        "/// Module names of the models that have generated C.\n\
+         #[allow(dead_code)]\npub const MODELS: &[&str] = &[{}];\n\n\
+         /// A generated C model by module name, default parameters, zero state.\n\
+         #[allow(dead_code)]\npub fn model(name: &str) -> Option<Box<dyn CModel>> {{\n    match name {{\n{registry}        _ => None,\n    }}\n}}\n",
+        names
+            .iter()
+            .map(|n| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let shim_path = out.join("c_shim.c");
+    std::fs::write(&shim_path, shim).expect("write the shim");
+    std::fs::write(out.join("c_models.rs"), bindings).expect("write the bindings");
+
+    let mut build = cc::Build::new();
+    build
+        .files(sorted_files(&models_dir, "c"))
+        .files(sorted_files(&runtime_dir, "c"))
+        .file(&shim_path)
+        .include(&models_dir)
+        .include(&runtime_dir)
+        .flag("-std=c99")
+        // Rust never contracts a * b + c into an FMA: neither may the C (same bits).
+        .flag_if_supported("-ffp-contract=off")
+        .opt_level(2)
+        .debug(false)
+        .warnings(false);
+    build.compile("vdyn_c_models");
+    println!("cargo:rustc-link-lib=m");
+}
