@@ -68,6 +68,7 @@ fn main() {
          }\n\n",
     );
     let mut registry = String::new();
+    let mut sources = String::new();
     let mut names = Vec::new();
     for header_path in sorted_files(&models_dir, "h") {
         let stem = header_path
@@ -191,6 +192,11 @@ pub mod {stem} {{
             registry,
             "        \"{stem}\" => Some(Box::new({stem}::Model::new())),"
         );
+        let _ = writeln!(
+            sources,
+            "        \"{stem}\" => Some(include_str!({:?})),",
+            models_dir.join(format!("{stem}.c")).display().to_string()
+        );
         names.push(stem);
     }
     let _ = write!(
@@ -198,7 +204,9 @@ pub mod {stem} {{
         "/// Module names of the models that have generated C.\n\
          #[allow(dead_code)]\npub const MODELS: &[&str] = &[{}];\n\n\
          /// A generated C model by module name, default parameters, zero state.\n\
-         #[allow(dead_code)]\npub fn model(name: &str) -> Option<Box<dyn CModel>> {{\n    match name {{\n{registry}        _ => None,\n    }}\n}}\n",
+         #[allow(dead_code)]\npub fn model(name: &str) -> Option<Box<dyn CModel>> {{\n    match name {{\n{registry}        _ => None,\n    }}\n}}\n\n\
+         /// The `.c` text a model was built from (freshness checks).\n\
+         #[allow(dead_code)]\npub fn source(name: &str) -> Option<&'static str> {{\n    match name {{\n{sources}        _ => None,\n    }}\n}}\n",
         names
             .iter()
             .map(|n| format!("\"{n}\""))

@@ -46,6 +46,16 @@ fn floating_tree_generic_and_generated() {
         "{v}"
     );
     assert!(v["generic_iterations_max"].as_u64().is_some_and(|n| n >= 1));
+    // The generated C step, timed in the same run from the same state: same iterations.
+    let c = positive(&v, "c_us");
+    let c_ratio = positive(&v, "c_ratio");
+    assert!((c_ratio - generated / c).abs() <= 1e-12 * c_ratio);
+    positive(&v, "c_mean_us");
+    assert!(positive(&v, "c_worst_us") >= c);
+    assert_eq!(
+        v["c_iterations_mean"], v["generated_iterations_mean"],
+        "{v}"
+    );
 }
 
 #[test]
@@ -63,4 +73,9 @@ fn model_without_generated_module_reports_generic_only() {
         positive(&v, "generated_us");
         positive(&v, "ratio");
     }
+    positive(&v, "c_us");
+    assert_eq!(
+        v["c_iterations_mean"], v["generated_iterations_mean"],
+        "{v}"
+    );
 }

@@ -21,6 +21,18 @@ void double_pendulum_default_params(double_pendulum_params *p)
     *p = default_parameters;
 }
 
+const char *double_pendulum_coordinate_name(int k)
+{
+    static const char names[2][7] = {"theta1", "theta2"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
+const char *double_pendulum_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

@@ -110,6 +110,10 @@ int double_pendulum_init(double_pendulum_state *state, const double_pendulum_par
  * below p->tolerance). outputs may be NULL. */
 double_pendulum_status double_pendulum_step(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double_pendulum_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *double_pendulum_coordinate_name(int k);
+const char *double_pendulum_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (109 floating-point operations) */
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
 

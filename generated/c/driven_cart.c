@@ -36,6 +36,18 @@ void driven_cart_default_params(driven_cart_params *p)
     *p = default_parameters;
 }
 
+const char *driven_cart_coordinate_name(int k)
+{
+    static const char names[2][4] = {"x", "phi"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
+const char *driven_cart_input_name(int k)
+{
+    static const char names[1][13] = {"drive_torque"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
 void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

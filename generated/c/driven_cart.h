@@ -126,6 +126,10 @@ int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, cons
  * below p->tolerance). outputs may be NULL. */
 driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *driven_cart_coordinate_name(int k);
+const char *driven_cart_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (141 floating-point operations) */
 void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
 

@@ -36,6 +36,18 @@ void floating_tree_default_params(floating_tree_params *p)
     *p = default_parameters;
 }
 
+const char *floating_tree_coordinate_name(int k)
+{
+    static const char names[9][6] = {"x", "y", "z", "alpha", "beta", "gamma", "s", "phi", "psi"};
+    return k >= 0 && k < 9 ? names[k] : NULL;
+}
+
+const char *floating_tree_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

@@ -132,6 +132,10 @@ int floating_tree_init(floating_tree_state *state, const floating_tree_params *p
  * below p->tolerance). outputs may be NULL. */
 floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *floating_tree_coordinate_name(int k);
+const char *floating_tree_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (2143 floating-point operations) */
 void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
 

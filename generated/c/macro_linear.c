@@ -152,6 +152,18 @@ void macro_linear_default_params(macro_linear_params *p)
     *p = default_parameters;
 }
 
+const char *macro_linear_coordinate_name(int k)
+{
+    static const char names[1][2] = {"s"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
+const char *macro_linear_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

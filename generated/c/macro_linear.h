@@ -118,6 +118,10 @@ int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, c
  * below p->tolerance). outputs may be NULL. */
 macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *macro_linear_coordinate_name(int k);
+const char *macro_linear_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (409 floating-point operations) */
 void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
 

@@ -21,6 +21,18 @@ void pendulum_default_params(pendulum_params *p)
     *p = default_parameters;
 }
 
+const char *pendulum_coordinate_name(int k)
+{
+    static const char names[1][6] = {"theta"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
+const char *pendulum_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

@@ -109,6 +109,10 @@ int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulu
  * below p->tolerance). outputs may be NULL. */
 pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *pendulum_coordinate_name(int k);
+const char *pendulum_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (28 floating-point operations) */
 void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
 

@@ -27,6 +27,18 @@ void prismatic_line_default_params(prismatic_line_params *p)
     *p = default_parameters;
 }
 
+const char *prismatic_line_coordinate_name(int k)
+{
+    static const char names[1][2] = {"s"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
+const char *prismatic_line_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

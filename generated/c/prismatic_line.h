@@ -115,6 +115,10 @@ int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params
  * below p->tolerance). outputs may be NULL. */
 prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *prismatic_line_coordinate_name(int k);
+const char *prismatic_line_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (19 floating-point operations) */
 void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
 

@@ -36,6 +36,18 @@ void quarter_car_default_params(quarter_car_params *p)
     *p = default_parameters;
 }
 
+const char *quarter_car_coordinate_name(int k)
+{
+    static const char names[2][8] = {"z_body", "z_wheel"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
+const char *quarter_car_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

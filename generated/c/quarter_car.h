@@ -125,6 +125,10 @@ int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, cons
  * below p->tolerance). outputs may be NULL. */
 quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *quarter_car_coordinate_name(int k);
+const char *quarter_car_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (31 floating-point operations) */
 void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
 

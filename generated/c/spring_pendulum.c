@@ -27,6 +27,18 @@ void spring_pendulum_default_params(spring_pendulum_params *p)
     *p = default_parameters;
 }
 
+const char *spring_pendulum_coordinate_name(int k)
+{
+    static const char names[2][6] = {"theta", "r"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
+const char *spring_pendulum_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

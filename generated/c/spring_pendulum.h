@@ -116,6 +116,10 @@ int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_par
  * below p->tolerance). outputs may be NULL. */
 spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *spring_pendulum_coordinate_name(int k);
+const char *spring_pendulum_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (100 floating-point operations) */
 void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
 

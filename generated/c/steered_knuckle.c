@@ -3044,6 +3044,18 @@ void steered_knuckle_default_params(steered_knuckle_params *p)
     *p = default_parameters;
 }
 
+const char *steered_knuckle_coordinate_name(int k)
+{
+    static const char names[3][5] = {"z", "zbar", "phi"};
+    return k >= 0 && k < 3 ? names[k] : NULL;
+}
+
+const char *steered_knuckle_input_name(int k)
+{
+    static const char names[2][21] = {"steering_wheel_angle", "drive_torque"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
 void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps)
 {
     (void)p;

@@ -130,6 +130,10 @@ int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_par
  * below p->tolerance). outputs may be NULL. */
 steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs);
 
+/* The model file's name of coordinate k / input k (NULL out of range). */
+const char *steered_knuckle_coordinate_name(int k);
+const char *steered_knuckle_input_name(int k);
+
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (1048 floating-point operations) */
 void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
 

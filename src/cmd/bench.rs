@@ -1,7 +1,8 @@
 //! `vdyn bench MODEL [--steps N] [--warmup W] [--state FILE] [--json]`: times, in one run, the
-//! generic solver's step and the generated step (both through `Dynamics`) from the same
-//! initial state, and prints µs per step (median, mean, worst), their ratio, the real-time
-//! factor and the Newton iterations per step.
+//! generic solver's step, the generated Rust step (both through `Dynamics`) and the generated
+//! C step (`<m>_step`, linked by build.rs from generated/c) from the same initial state, and
+//! prints µs per step (median, mean, worst), their ratio, the real-time factor and the Newton
+//! iterations per step.
 //!
 //! A vehicle (a model with a free chassis and tyres) starts settled in straight running at
 //! 80 km/h (`maneuver::initial_state::settle_at_speed`) and coasts with every input at zero;
@@ -60,10 +61,28 @@ fn time_steps(
     steps: usize,
     what: &str,
 ) -> Result<StepTimes, CmdError> {
+    time_step_calls(
+        || {
+            solver
+                .step(inputs)
+                .map(|r| (r.iterations, r.converged))
+                .map_err(|e| e.to_string())
+        },
+        warmup,
+        steps,
+        what,
+    )
+}
+
+/// Times `step` (one step: Newton iterations and convergence, or the error).
+fn time_step_calls(
+    mut step: impl FnMut() -> Result<(usize, bool), String>,
+    warmup: usize,
+    steps: usize,
+    what: &str,
+) -> Result<StepTimes, CmdError> {
     for n in 1..=warmup {
-        solver
-            .step(inputs)
-            .map_err(|e| format!("{what} solver, warm-up step {n}: {e}"))?;
+        step().map_err(|e| format!("{what} solver, warm-up step {n}: {e}"))?;
     }
     // Preallocated so the timed loop does not allocate.
     let mut nanos = vec![0.0f64; steps];
@@ -71,12 +90,13 @@ fn time_steps(
     let mut unconverged = 0;
     for n in 0..steps {
         let start = Instant::now();
-        let report = solver.step(inputs);
+        let report = step();
         let elapsed = start.elapsed();
-        let report = report.map_err(|e| format!("{what} solver, timed step {}: {e}", n + 1))?;
+        let (used, converged) =
+            report.map_err(|e| format!("{what} solver, timed step {}: {e}", n + 1))?;
         nanos[n] = elapsed.as_nanos() as f64;
-        iterations[n] = report.iterations;
-        unconverged += usize::from(!report.converged);
+        iterations[n] = used;
+        unconverged += usize::from(!converged);
     }
     let mean_us = nanos.iter().sum::<f64>() / steps as f64 * 1e-3;
     let worst_us = nanos.iter().copied().fold(0.0, f64::max) * 1e-3;
@@ -94,6 +114,51 @@ fn time_steps(
         max_iterations: iterations.iter().copied().max().unwrap_or(0),
         unconverged,
     })
+}
+
+/// The generated C of `model` linked into this binary, when it is what `vdyn-gen --emit c`
+/// makes of the model today (header line aside); else why not.
+fn c_model(model: &Model) -> Result<Box<dyn crate::c_models::CModel>, String> {
+    let module = vdyn_gen::codegen::module_name(model);
+    let linked = crate::c_models::source(&module)
+        .ok_or_else(|| format!("no generated C for `{module}` in this build"))?;
+    let fresh =
+        vdyn_gen::codegen::emit_c(model, "").map_err(|e| format!("the model has no C: {e}"))?;
+    let body = |s: &str| {
+        s.split_once('\n')
+            .map(|(_, rest)| rest.to_string())
+            .unwrap_or_default()
+    };
+    if body(linked) != body(&fresh.source) {
+        return Err(format!(
+            "generated/c/{module}.c is stale (run `vdyn-gen MODEL --emit c` and rebuild)"
+        ));
+    }
+    crate::c_models::model(&module).ok_or_else(|| format!("no C model `{module}`"))
+}
+
+/// Runs the C step from `(t, q, q̇, q̈)`.
+fn time_c_steps(
+    c: &mut dyn crate::c_models::CModel,
+    start: (f64, &[f64], &[f64], &[f64]),
+    inputs: &[InputSample],
+    warmup: usize,
+    steps: usize,
+) -> Result<StepTimes, CmdError> {
+    let (t, q, qd, qdd) = start;
+    c.set_state(t, q, qd, qdd);
+    time_step_calls(
+        || {
+            let status = c.step(inputs);
+            match status.code {
+                0 | 1 => Ok((status.iterations as usize, status.code == 0)),
+                code => Err(format!("C step status {code} ({status:?})")),
+            }
+        },
+        warmup,
+        steps,
+        "generated C",
+    )
 }
 
 /// The benchmark's initial state: `(t, q, q̇, description)`.
@@ -163,6 +228,13 @@ struct BenchReport<'a> {
     generic_iterations_max: usize,
     generated_iterations_mean: Option<f64>,
     generated_iterations_max: Option<usize>,
+    /// The generated C step (`null` without up-to-date C).
+    c_us: Option<f64>,
+    c_mean_us: Option<f64>,
+    c_worst_us: Option<f64>,
+    c_iterations_mean: Option<f64>,
+    /// Generated Rust median over generated C median.
+    c_ratio: Option<f64>,
 }
 
 pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
@@ -175,6 +247,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     let dt = model.integrator.dt;
 
     let mut generic = GenericSimulation::new(model.clone(), t0, &q0, &qd0, &inputs)?;
+    // Every solver starts from this state (q̈₀ from M q̈ = Q).
+    let qdd0 = generic.qdd().to_vec();
     let generic_times = time_steps(&mut generic, &inputs, args.warmup, args.steps, "generic")?;
 
     let generated_times = match generated_module(&model) {
@@ -193,6 +267,24 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
             eprintln!("note: generic solver only: {why}");
             None
         }
+    };
+
+    let c_times = match c_model(&model) {
+        Ok(mut c) => Some(time_c_steps(
+            c.as_mut(),
+            (t0, &q0, &qd0, &qdd0),
+            &inputs,
+            args.warmup,
+            args.steps,
+        )?),
+        Err(why) => {
+            eprintln!("note: no generated C step: {why}");
+            None
+        }
+    };
+    let c_ratio = match (&generated_times, &c_times) {
+        (Some(g), Some(c)) => Some(g.median_us / c.median_us),
+        _ => None,
     };
 
     let fastest = generated_times.as_ref().unwrap_or(&generic_times);
@@ -222,6 +314,11 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
             generic_iterations_max: generic_times.max_iterations,
             generated_iterations_mean: g.map(|t| t.mean_iterations),
             generated_iterations_max: g.map(|t| t.max_iterations),
+            c_us: c_times.as_ref().map(|t| t.median_us),
+            c_mean_us: c_times.as_ref().map(|t| t.mean_us),
+            c_worst_us: c_times.as_ref().map(|t| t.worst_us),
+            c_iterations_mean: c_times.as_ref().map(|t| t.mean_iterations),
+            c_ratio,
         };
         let line = serde_json::to_string(&report)?;
         println!("{line}");
@@ -236,7 +333,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
         args.warmup
     );
     println!(
-        "{:<10} {:>12} {:>12} {:>12} {:>14} {:>10} {:>12}",
+        "{:<12} {:>12} {:>12} {:>12} {:>14} {:>10} {:>12}",
         "solver",
         "median [µs]",
         "mean [µs]",
@@ -247,17 +344,24 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     );
     let row = |name: &str, t: &StepTimes| {
         println!(
-            "{name:<10} {:>12.3} {:>12.3} {:>12.3} {:>14.3} {:>10} {:>12}",
+            "{name:<12} {:>12.3} {:>12.3} {:>12.3} {:>14.3} {:>10} {:>12}",
             t.median_us, t.mean_us, t.worst_us, t.mean_iterations, t.max_iterations, t.unconverged
         )
     };
     row("generic", &generic_times);
     match &generated_times {
         Some(g) => row("generated", g),
-        None => println!("{:<10} (no up-to-date generated module)", "generated"),
+        None => println!("{:<12} (no up-to-date generated module)", "generated"),
+    }
+    match &c_times {
+        Some(c) => row("generated C", c),
+        None => println!("{:<12} (no up-to-date generated C)", "generated C"),
     }
     if let Some(r) = ratio {
         println!("ratio generic/generated (median): {r:.2}");
+    }
+    if let Some(r) = c_ratio {
+        println!("ratio generated Rust/generated C (median): {r:.2}");
     }
     println!(
         "real-time factor ({} median, dt / step): {realtime_factor:.1}",

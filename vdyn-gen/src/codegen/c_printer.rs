@@ -480,6 +480,11 @@ fn header(plan: &Plan, names: &Names) -> String {
          {p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, \
          {p}_outputs *outputs);\n\n"
     );
+    let _ = write!(
+        h,
+        "/* The model file's name of coordinate k / input k (NULL out of range). */\n\
+         const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\n"
+    );
     for k in &plan.kernels {
         let (signature, _) = kernel_signature(names, k);
         let _ = writeln!(
@@ -590,9 +595,14 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
 fn tyre_initialiser(text: &str, name: &str) -> Result<String, CodegenError> {
     let params = vdyn_runtime::tyre::TyreParams::from_str(text, std::path::Path::new(name))
         .map_err(|e| CodegenError::Tyre(format!("{name}: {e}")))?;
-    let _ = vdyn_runtime::tyre::MagicFormula::new(params);
-    Err(CodegenError::Unsupported(
-        "tyres in C: the vdyn_mf initialiser needs MagicFormula::c_fields (c-runtime)".into(),
+    let fields: Vec<String> = vdyn_runtime::tyre::MagicFormula::new(params)
+        .c_fields()
+        .into_iter()
+        .map(|(member, value)| format!(".{member} = {}", float(value)))
+        .collect();
+    Ok(format!(
+        "{{\n        {}\n    }}",
+        fields.join(",\n        ")
     ))
 }
 
@@ -1125,6 +1135,26 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
     )
 }
 
+/// `<m>_coordinate_name`, `<m>_input_name`: fixed-width character arrays (read-only data, no
+/// pointer table).
+fn name_tables(plan: &Plan, names: &Names) -> String {
+    let p = &names.prefix;
+    let mut s = String::new();
+    for (what, list) in [("coordinate", &plan.coordinates), ("input", &plan.inputs)] {
+        let width = list.iter().map(|c| c.name.len() + 1).max().unwrap_or(1);
+        let entries: Vec<String> = list.iter().map(|c| format!("\"{}\"", c.name)).collect();
+        let _ = write!(
+            s,
+            "const char *{p}_{what}_name(int k)\n{{\n    static const char names[{}][{width}] = {{{}}};\n    \
+             return k >= 0 && k < {} ? names[k] : NULL;\n}}\n\n",
+            list.len().max(1),
+            if entries.is_empty() { "\"\"".to_string() } else { entries.join(", ") },
+            list.len(),
+        );
+    }
+    s
+}
+
 fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     let p = &names.prefix;
     let mut s = String::new();
@@ -1138,6 +1168,7 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         "#include \"{p}.h\"\n\n#include <float.h>\n#include <math.h>\n#include <string.h>\n"
     );
     s.push_str(&default_params(plan, names)?);
+    s.push_str(&name_tables(plan, names));
     for k in &plan.kernels {
         let (signature, arguments) = kernel_signature(names, k);
         let _ = writeln!(s, "{signature}\n{{");

@@ -1,0 +1,405 @@
+//! The generated C (generated/c, built with the C runtime by build.rs and called through FFI)
+//! against the generated Rust (DESIGN §8: "generated C equals generated Rust the same way"):
+//! matrices and one step from random states to 1e-12 relative, 10 s input programmes to 1e-9,
+//! the truck's C initialiser against `maneuver::settle_at_speed` to 1e-6, and every file
+//! compiled with the strict flags of the issue.
+
+include!(concat!(env!("OUT_DIR"), "/c_models.rs"));
+
+use std::path::{Path, PathBuf};
+
+use vdyn_runtime::maneuver::initial_state::settle_at_speed;
+use vdyn_runtime::maneuver::vehicle::Vehicle;
+use vdyn_runtime::{Data, Dynamics};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn model_file(module: &str) -> vdyn_runtime::model::Model {
+    vdyn_gen::load_model(&root().join(format!("models/{module}.yaml"))).expect("model")
+}
+
+/// xorshift64*: reproducible pseudo-random numbers in [-1, 1].
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        2.0 * (bits as f64 / (1u64 << 53) as f64) - 1.0
+    }
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / (1.0 + b.abs())
+}
+
+fn worst(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| relative(*x, *y))
+        .fold(0.0, f64::max)
+}
+
+fn rust_model(
+    module: &str,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    inputs: &[InputSample],
+) -> Box<dyn Dynamics> {
+    vdyn_generated::simulation(module, t, q, qd, inputs)
+        .unwrap_or_else(|| panic!("no generated Rust module `{module}`"))
+        .unwrap_or_else(|e| panic!("{module}: {e}"))
+}
+
+/// The truck settled straight at `speed` by the Rust maneuver code.
+fn truck_settled(speed: f64) -> (Vec<f64>, Vec<f64>) {
+    let model = model_file("truck");
+    let vehicle = Vehicle::from_model(&model).expect("vehicle");
+    let mut data = Data::new(&model).expect("data");
+    let inputs = vec![InputSample::default(); model.inputs.len()];
+    let s = settle_at_speed(&model, &mut data, &vehicle, speed, &inputs).expect("settle");
+    (s.q.as_slice().to_vec(), s.qd.as_slice().to_vec())
+}
+
+/// The truck settled at 80 km/h, computed once.
+fn truck_at_80() -> &'static (Vec<f64>, Vec<f64>) {
+    static SETTLED: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
+    SETTLED.get_or_init(|| truck_settled(80.0 / 3.6))
+}
+
+/// A random state of `module` (the truck: around its settled 80 km/h state, in contact).
+fn random_state(module: &str, nq: usize, rng: &mut Random) -> (Vec<f64>, Vec<f64>) {
+    if module == "truck" {
+        let (mut q, mut qd) = truck_at_80().clone();
+        for k in 0..nq {
+            q[k] += 2e-3 * rng.next();
+            qd[k] += 0.05 * rng.next();
+        }
+        (q, qd)
+    } else {
+        (
+            (0..nq).map(|_| 0.5 * rng.next()).collect(),
+            (0..nq).map(|_| rng.next()).collect(),
+        )
+    }
+}
+
+#[test]
+fn every_generated_rust_module_has_its_c_twin() {
+    for module in ["pendulum", "floating_tree", "steered_knuckle", "truck"] {
+        assert!(MODELS.contains(&module), "no C for {module}: {MODELS:?}");
+    }
+}
+
+#[test]
+fn matrices_and_one_step_from_random_states_equal_generated_rust() {
+    let mut rng = Random(0x9E37_79B9_7F4A_7C15);
+    for &module in MODELS {
+        let model = model_file(module);
+        let mut data = Data::new(&model).expect("data");
+        let mut c = model_c(module);
+        let (nq, ni) = (c.nq(), c.ni());
+        let (mut matrices, mut states) = (0.0_f64, 0.0_f64);
+        let mut iterations = 0;
+        for _ in 0..20 {
+            let (q, qd) = random_state(module, nq, &mut rng);
+            let inputs: Vec<InputSample> = (0..ni)
+                .map(|_| InputSample {
+                    value: rng.next(),
+                    rate: rng.next(),
+                    accel: rng.next(),
+                })
+                .collect();
+            // C evaluate against the generic solver (the Rust module equals it to 1e-17).
+            vdyn_runtime::evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("evaluate");
+            let (m, f, k, d) = c.evaluate(&q, &qd, &inputs);
+            let scale = |v: &[f64]| v.iter().fold(1.0_f64, |s, x| s.max(x.abs()));
+            let generic = |x: &vdyn_runtime::nalgebra::DMatrix<f64>| -> Vec<f64> {
+                (0..nq)
+                    .flat_map(|r| (0..nq).map(move |c| (r, c)))
+                    .map(|(r, c)| x[(r, c)])
+                    .collect()
+            };
+            for (mine, theirs) in [
+                (m, generic(&data.mass)),
+                (f, data.forces.as_slice().to_vec()),
+                (k, generic(&data.stiffness)),
+                (d, generic(&data.damping)),
+            ] {
+                let s = scale(&theirs);
+                let e = mine
+                    .iter()
+                    .zip(&theirs)
+                    .map(|(a, b)| (a - b).abs() / s)
+                    .fold(0.0, f64::max);
+                matrices = matrices.max(e);
+            }
+            // One step from the same state (q̈ from the Rust module's M q̈ = Q).
+            let mut rust = rust_model(module, 0.0, &q, &qd, &inputs);
+            c.set_state(0.0, &q, &qd, rust.qdd());
+            let report = rust.step(&inputs).expect("rust step");
+            let status = c.step(&inputs);
+            assert_eq!(
+                status.code,
+                if report.converged { 0 } else { 1 },
+                "{module}"
+            );
+            assert_eq!(status.iterations as usize, report.iterations, "{module}");
+            iterations += report.iterations;
+            for (a, b) in [
+                (c.q(), rust.q()),
+                (c.qd(), rust.qd()),
+                (c.qdd(), rust.qdd()),
+            ] {
+                states = states.max(worst(a, b));
+            }
+        }
+        eprintln!(
+            "{module}: M,Q,K,C C vs generic {matrices:.1e}, one step q,qd,qdd C vs Rust {states:.1e} ({iterations} Newton iterations)"
+        );
+        assert!(matrices <= 1e-12, "{module}: matrices {matrices:e}");
+        assert!(states <= 1e-12, "{module}: step {states:e}");
+    }
+}
+
+fn model_c(module: &str) -> Box<dyn CModel> {
+    model(module).unwrap_or_else(|| panic!("no C model `{module}`"))
+}
+
+/// Runs `steps` steps of C and Rust side by side from the same state; max relative error of
+/// (q, q̇) and of q̈.
+fn programme(
+    module: &str,
+    q0: &[f64],
+    qd0: &[f64],
+    steps: usize,
+    inputs_at: impl Fn(f64) -> Vec<InputSample>,
+) -> (f64, f64) {
+    let mut rust = rust_model(module, 0.0, q0, qd0, &inputs_at(0.0));
+    let mut c = model_c(module);
+    c.set_state(0.0, q0, qd0, rust.qdd());
+    let dt = model_file(module).integrator.dt;
+    let (mut states, mut accelerations) = (0.0_f64, 0.0_f64);
+    for n in 0..steps {
+        let inputs = inputs_at(rust.time() + dt);
+        rust.step(&inputs)
+            .unwrap_or_else(|e| panic!("{module}: Rust step {n}: {e}"));
+        let status = c.step(&inputs);
+        assert!(status.code <= 1, "{module}: C step {n}: {status:?}");
+        states = states
+            .max(worst(c.q(), rust.q()))
+            .max(worst(c.qd(), rust.qd()));
+        accelerations = accelerations.max(worst(c.qdd(), rust.qdd()));
+    }
+    assert!((c.time() - rust.time()).abs() < 1e-12);
+    (states, accelerations)
+}
+
+/// Steering-wheel ramp to `amplitude` in 0.2 s at t = 1 s.
+fn step_steer(t: f64, amplitude: f64) -> InputSample {
+    let (value, rate) = if t < 1.0 {
+        (0.0, 0.0)
+    } else if t < 1.2 {
+        (amplitude * (t - 1.0) / 0.2, amplitude / 0.2)
+    } else {
+        (amplitude, 0.0)
+    };
+    InputSample {
+        value,
+        rate,
+        accel: 0.0,
+    }
+}
+
+/// A sine sweep of `amplitude`, 0.2 → 2 Hz over 10 s: phase 2π (0.2 t + 0.09 t²).
+fn sine_sweep(t: f64, amplitude: f64) -> InputSample {
+    let phase = 2.0 * std::f64::consts::PI * (0.2 * t + 0.09 * t * t);
+    let omega = 2.0 * std::f64::consts::PI * (0.2 + 0.18 * t);
+    InputSample {
+        value: amplitude * phase.sin(),
+        rate: amplitude * omega * phase.cos(),
+        accel: -amplitude * omega * omega * phase.sin()
+            + amplitude * 2.0 * std::f64::consts::PI * 0.18 * phase.cos(),
+    }
+}
+
+fn torque(t: f64) -> InputSample {
+    InputSample {
+        value: 20.0 * (0.5 * t).sin(),
+        rate: 10.0 * (0.5 * t).cos(),
+        accel: -5.0 * (0.5 * t).sin(),
+    }
+}
+
+/// q̈ = 4/dt² q + …: Newton's 1e-9 tolerance on Δq allows it 4/dt² times more than q (as
+/// generated/tests/maneuvers.rs), so q̈ is held to 1e-6.
+fn check(what: &str, (states, accelerations): (f64, f64)) {
+    eprintln!("{what}: max error C vs Rust q, qd {states:.2e}, qdd {accelerations:.2e}");
+    assert!(states <= 1e-9, "{what}: q, qd {states:e}");
+    assert!(accelerations <= 1e-6, "{what}: qdd {accelerations:e}");
+}
+
+#[test]
+fn steered_knuckle_10_s_step_steer_and_sine_sweep() {
+    let (q0, qd0) = ([0.0, 0.02, 0.0], [0.0, 0.0, 5.0]);
+    check(
+        "steered_knuckle step steer",
+        programme("steered_knuckle", &q0, &qd0, 10_000, |t| {
+            vec![step_steer(t, 2.0), torque(t)]
+        }),
+    );
+    check(
+        "steered_knuckle sine sweep",
+        programme("steered_knuckle", &q0, &qd0, 10_000, |t| {
+            vec![sine_sweep(t, 1.5), torque(t)]
+        }),
+    );
+}
+
+#[test]
+fn driven_cart_10_s_drive_programme() {
+    let nq = model_file("driven_cart").nq();
+    check(
+        "driven_cart drive torque",
+        programme("driven_cart", &vec![0.0; nq], &vec![0.0; nq], 10_000, |t| {
+            vec![torque(t)]
+        }),
+    );
+}
+
+/// The truck from its settled 80 km/h state: a steering-wheel step (0.4 rad) and a sine sweep
+/// (±0.4 rad, 0.2 → 2 Hz), other inputs zero.
+#[test]
+fn truck_10_s_step_steer_and_sine_sweep_from_80_kmh() {
+    let model = model_file("truck");
+    let steer = model
+        .inputs
+        .iter()
+        .position(|i| i.name == "steering_wheel_angle")
+        .expect("steering input");
+    let ni = model.inputs.len();
+    let (q0, qd0) = truck_at_80().clone();
+    let with = |s: InputSample| {
+        let mut v = vec![InputSample::default(); ni];
+        v[steer] = s;
+        v
+    };
+    check(
+        "truck step steer",
+        programme("truck", &q0, &qd0, 10_000, |t| with(step_steer(t, 0.4))),
+    );
+    check(
+        "truck sine sweep",
+        programme("truck", &q0, &qd0, 10_000, |t| with(sine_sweep(t, 0.4))),
+    );
+}
+
+/// `truck_init` (the C settle at speed) equals `settle_at_speed`, and q̈ the Rust module's.
+#[test]
+fn truck_init_settles_as_settle_at_speed() {
+    let model = model_file("truck");
+    let inputs = vec![InputSample::default(); model.inputs.len()];
+    for speed in [80.0 / 3.6, 0.0] {
+        let (q, qd) = truck_settled(speed);
+        let mut c = model_c("truck");
+        assert_eq!(c.init(&inputs, speed), 0, "truck_init at {speed} m/s");
+        let rust = rust_model("truck", 0.0, &q, &qd, &inputs);
+        let (eq, eqd, eqdd) = (
+            worst(c.q(), &q),
+            worst(c.qd(), &qd),
+            worst(c.qdd(), rust.qdd()),
+        );
+        eprintln!("truck_init at {speed:.3} m/s vs settle_at_speed: q {eq:.1e}, qd {eqd:.1e}, qdd {eqdd:.1e}");
+        assert!(eq <= 1e-6 && eqd <= 1e-6, "q {eq:e}, qd {eqd:e}");
+        assert!(eqdd <= 1e-6, "qdd {eqdd:e}");
+        assert_eq!(c.time(), 0.0);
+    }
+}
+
+/// A model that is not a vehicle starts at rest at q = 0 with q̈ from M q̈ = Q.
+#[test]
+fn init_of_other_models_is_rest_at_zero() {
+    for module in ["floating_tree", "double_pendulum"] {
+        let mut c = model_c(module);
+        let nq = c.nq();
+        let zeros = vec![0.0; nq];
+        assert_eq!(c.init(&[], 3.0), 0);
+        let rust = rust_model(module, 0.0, &zeros, &zeros, &[]);
+        assert_eq!(c.q(), &zeros[..]);
+        assert_eq!(c.qd(), &zeros[..]);
+        assert!(worst(c.qdd(), rust.qdd()) <= 1e-12, "{module}");
+    }
+}
+
+fn c_sources(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("C folder")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "c"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Every generated file compiles with exactly `cc -std=c99 -Wall -Wextra -Werror -pedantic -O2`.
+#[test]
+fn generated_c_is_clean_under_strict_flags() {
+    let scratch = std::env::temp_dir().join(format!("vdyn-c-strict-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).expect("scratch");
+    let files = c_sources(&root().join("generated/c"));
+    assert!(!files.is_empty());
+    let out = std::process::Command::new("cc")
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O2",
+            "-c",
+        ])
+        .arg("-I")
+        .arg(root().join("generated/c"))
+        .arg("-I")
+        .arg(root().join("vdyn-runtime/c"))
+        .args(&files)
+        .current_dir(&scratch)
+        .output()
+        .expect("run cc");
+    assert!(
+        out.status.success() && out.stderr.is_empty(),
+        "cc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Reentrant and heap-free: no writable data (nm kinds B, D: .bss, .data) and no allocator.
+    let objects: Vec<PathBuf> = files
+        .iter()
+        .map(|f| scratch.join(f.with_extension("o").file_name().expect("name")))
+        .collect();
+    let nm = std::process::Command::new("nm")
+        .args(&objects)
+        .output()
+        .expect("run nm");
+    let symbols = String::from_utf8_lossy(&nm.stdout).into_owned();
+    let _ = std::fs::remove_dir_all(&scratch);
+    assert!(nm.status.success(), "nm failed");
+    for line in symbols.lines() {
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        if let [.., kind, name] = fields.as_slice() {
+            assert!(
+                !matches!(*kind, "B" | "b" | "D" | "d" | "C"),
+                "writable global `{name}` in the generated C"
+            );
+            assert!(
+                !matches!(*name, "malloc" | "calloc" | "realloc" | "free"),
+                "the generated C calls `{name}`"
+            );
+        }
+    }
+}
