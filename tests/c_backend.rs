@@ -106,8 +106,11 @@ fn matrices_and_one_step_from_random_states_equal_generated_rust() {
         let mut c = model_c(module);
         let (nq, ni) = (c.nq(), c.ni());
         let (mut matrices, mut states) = (0.0_f64, 0.0_f64);
-        let mut iterations = 0;
-        for _ in 0..20 {
+        let (mut iterations, mut compared) = (0, 0);
+        for _ in 0..200 {
+            if compared == 20 {
+                break;
+            }
             let (q, qd) = random_state(module, nq, &mut rng);
             let inputs: Vec<InputSample> = (0..ni)
                 .map(|_| InputSample {
@@ -140,8 +143,13 @@ fn matrices_and_one_step_from_random_states_equal_generated_rust() {
                     .fold(0.0, f64::max);
                 matrices = matrices.max(e);
             }
-            // One step from the same state (q̈ from the Rust module's M q̈ = Q).
-            let mut rust = rust_model(module, 0.0, &q, &qd, &inputs);
+            // One step from the same state (q̈ from the Rust module's M q̈ = Q). A random state
+            // outside a macro-joint table's range can have a singular M: draw another.
+            let Some(Ok(mut rust)) = vdyn_generated::simulation(module, 0.0, &q, &qd, &inputs)
+            else {
+                continue;
+            };
+            compared += 1;
             c.set_state(0.0, &q, &qd, rust.qdd());
             let report = rust.step(&inputs).expect("rust step");
             let status = c.step(&inputs);
@@ -160,6 +168,7 @@ fn matrices_and_one_step_from_random_states_equal_generated_rust() {
                 states = states.max(worst(a, b));
             }
         }
+        assert_eq!(compared, 20, "{module}: too few regular random states");
         eprintln!(
             "{module}: M,Q,K,C C vs generic {matrices:.1e}, one step q,qd,qdd C vs Rust {states:.1e} ({iterations} Newton iterations)"
         );
@@ -377,11 +386,30 @@ fn generated_c_is_clean_under_strict_flags() {
         "cc: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // Reentrant and heap-free: no writable data (nm kinds B, D: .bss, .data) and no allocator.
+    // Reentrant and heap-free: no writable data (sections .data and .bss empty; constant
+    // tables holding pointers live in .data.rel.ro, read-only after relocation) and no allocator.
     let objects: Vec<PathBuf> = files
         .iter()
         .map(|f| scratch.join(f.with_extension("o").file_name().expect("name")))
         .collect();
+    let sections = std::process::Command::new("size")
+        .arg("-A")
+        .args(&objects)
+        .output()
+        .expect("run size");
+    assert!(sections.status.success(), "size failed");
+    for line in String::from_utf8_lossy(&sections.stdout).lines() {
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        if let [name, bytes, ..] = fields.as_slice() {
+            let writable = *name == ".data"
+                || *name == ".bss"
+                || (name.starts_with(".data.") && !name.starts_with(".data.rel.ro"))
+                || name.starts_with(".bss.");
+            if writable {
+                assert_eq!(*bytes, "0", "writable section {name} in the generated C");
+            }
+        }
+    }
     let nm = std::process::Command::new("nm")
         .args(&objects)
         .output()
@@ -393,8 +421,8 @@ fn generated_c_is_clean_under_strict_flags() {
         let fields: Vec<&str> = line.split_whitespace().collect();
         if let [.., kind, name] = fields.as_slice() {
             assert!(
-                !matches!(*kind, "B" | "b" | "D" | "d" | "C"),
-                "writable global `{name}` in the generated C"
+                !matches!(*kind, "B" | "b" | "C"),
+                "zero-initialised global `{name}` in the generated C"
             );
             assert!(
                 !matches!(*name, "malloc" | "calloc" | "realloc" | "free"),
