@@ -108,6 +108,7 @@ fn load(plan: &Plan, l: Load) -> String {
         } => format!("m->{}[{row}][{column}]", matrix_member(matrix)),
         Load::RightHandSide(i) => format!("rhs[{i}]"),
         Load::TimeStep => "dt".into(),
+        Load::Precomputed(i) => format!("p->precomputed[{i}]"),
     }
 }
 
@@ -171,6 +172,15 @@ fn use_counts(kernel: &Kernel) -> Vec<usize> {
 fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'static str]) {
     let nq = names.macro_("NQ");
     match kernel.kind {
+        KernelKind::Precompute => (
+            format!(
+                "void {}_{}({} *p)",
+                names.prefix,
+                kernel.name,
+                names.ty("params")
+            ),
+            &["p"],
+        ),
         KernelKind::Evaluate => (
             format!(
                 "void {}_{}(const {} *p, const double q[{nq}], const double qd[{nq}], \
@@ -200,7 +210,7 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
 fn keeps_tyre_calls(kind: KernelKind) -> bool {
     match kind {
         KernelKind::Evaluate => true,
-        KernelKind::TangentSolve => false,
+        KernelKind::Precompute | KernelKind::TangentSolve => false,
     }
 }
 
@@ -277,6 +287,7 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
             Store::Damping(r, c) => format!("out->damping[{r}][{c}]"),
             Store::Force(r) => format!("out->forces[{r}]"),
             Store::Solution(r) => format!("x[{r}]"),
+            Store::Precomputed(i) => format!("p->precomputed[{i}]"),
         };
         let _ = writeln!(s, "    {target} = {};", o(*v));
     }
@@ -420,6 +431,12 @@ fn header(plan: &Plan, names: &Names) -> String {
             "    vdyn_flat_road road; /* the road the tyres run on (flat) */"
         );
     }
+    let _ = writeln!(
+        h,
+        "    /* Parameter-only values of the kernels ({p}_precompute writes them: call it after\n     \
+         * changing any member above; {p}_default_params does). */\n    double precomputed[{}];",
+        plan.precomputed.max(1)
+    );
     let _ = writeln!(h, "}} {p}_params;\n");
     let nq = format!("{up}_NQ");
     let _ = write!(
@@ -471,7 +488,8 @@ fn header(plan: &Plan, names: &Names) -> String {
     };
     let _ = write!(
         h,
-        "/* Fills *p with the numbers of the model file. */\nvoid {p}_default_params({p}_params *p);\n\n\
+        "/* Fills *p with the numbers of the model file (and its precomputed values). */\n\
+         void {p}_default_params({p}_params *p);\n\n\
          /* The initial state at t = 0: {init_doc} */\n\
          int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed);\n\n\
          /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the\n \
@@ -585,7 +603,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     }
     let _ = writeln!(
         s,
-        "}};\n\nvoid {p}_default_params({p}_params *p)\n{{\n    *p = default_parameters;\n}}\n"
+        "}};\n\nvoid {p}_default_params({p}_params *p)\n{{\n    *p = default_parameters;\n    {p}_precompute(p);\n}}\n"
     );
     Ok(s)
 }
