@@ -19,6 +19,7 @@ static const double_pendulum_params default_parameters = {
 void double_pendulum_default_params(double_pendulum_params *p)
 {
     *p = default_parameters;
+    double_pendulum_precompute(p);
 }
 
 const char *double_pendulum_coordinate_name(int k)
@@ -31,6 +32,15 @@ const char *double_pendulum_input_name(int k)
 {
     static const char names[1][1] = {""};
     return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
+void double_pendulum_precompute(double_pendulum_params *p)
+{
+    (void)p;
+    const double t2 = p->gravity[2] * p->mass[0];
+    const double t4 = p->gravity[2] * p->mass[1];
+    p->precomputed[0] = t2;
+    p->precomputed[1] = t4;
 }
 
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
@@ -75,87 +85,85 @@ void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DO
     const double t41 = t26 * p->com[1][2];
     const double t42 = t19 + t40;
     const double t43 = t20 + t41;
-    const double t46 = -t13;
-    const double t47 = -t12;
-    const double t48 = t46 * t13;
-    const double t49 = t47 * t12;
-    const double t50 = t48 + t49;
-    const double t51 = t50 * p->mass[0];
-    const double t52 = p->inertia[0][4] - t51;
-    const double t53 = qd[0] * t13;
-    const double t54 = qd[0] * t12;
-    const double t55 = -t54;
-    const double t56 = p->gravity[2] * p->mass[0];
-    const double t57 = t12 * t56;
-    const double t58 = -t57;
-    const double t59 = qd[0] * t55;
-    const double t60 = qd[0] * t53;
-    const double t61 = -t60;
-    const double t62 = t59 * p->mass[0];
-    const double t63 = t61 * p->mass[0];
-    const double t64 = t13 * t62;
-    const double t65 = t12 * t63;
-    const double t66 = t64 - t65;
-    const double t67 = t58 - t66;
-    const double t69 = -t43;
-    const double t70 = -t42;
-    const double t71 = t43 * p->mass[1];
-    const double t72 = t70 * p->mass[1];
-    const double t73 = t69 * t43;
-    const double t74 = t70 * t42;
-    const double t75 = t73 + t74;
-    const double t76 = t75 * p->mass[1];
-    const double t77 = p->inertia[1][4] - t76;
-    const double t78 = t30 * t43;
-    const double t79 = t30 * t42;
-    const double t80 = t28 + t78;
-    const double t81 = t29 - t79;
-    const double t82 = p->gravity[2] * p->mass[1];
-    const double t83 = t42 * t82;
-    const double t84 = -t83;
-    const double t85 = t30 * t81;
-    const double t86 = t30 * t80;
-    const double t87 = -t86;
-    const double t88 = t85 * p->mass[1];
-    const double t89 = t87 * p->mass[1];
-    const double t90 = -t88;
-    const double t91 = t82 - t89;
-    const double t92 = t43 * t88;
-    const double t93 = t42 * t89;
-    const double t94 = t92 - t93;
-    const double t95 = t84 - t94;
-    const double t96 = p->mass[1] * t36;
-    const double t97 = p->mass[1] * t37;
-    const double t98 = t71 * t36;
-    const double t99 = t72 * t37;
-    const double t100 = t98 + t99;
+    const double t45 = -t13;
+    const double t46 = -t12;
+    const double t47 = t45 * t13;
+    const double t48 = t46 * t12;
+    const double t49 = t47 + t48;
+    const double t50 = t49 * p->mass[0];
+    const double t51 = p->inertia[0][4] - t50;
+    const double t52 = qd[0] * t13;
+    const double t53 = qd[0] * t12;
+    const double t54 = -t53;
+    const double t56 = t12 * p->precomputed[0];
+    const double t57 = -t56;
+    const double t58 = qd[0] * t54;
+    const double t59 = qd[0] * t52;
+    const double t60 = -t59;
+    const double t61 = t58 * p->mass[0];
+    const double t62 = t60 * p->mass[0];
+    const double t63 = t13 * t61;
+    const double t64 = t12 * t62;
+    const double t65 = t63 - t64;
+    const double t66 = t57 - t65;
+    const double t68 = -t43;
+    const double t69 = -t42;
+    const double t70 = t43 * p->mass[1];
+    const double t71 = t69 * p->mass[1];
+    const double t72 = t68 * t43;
+    const double t73 = t69 * t42;
+    const double t74 = t72 + t73;
+    const double t75 = t74 * p->mass[1];
+    const double t76 = p->inertia[1][4] - t75;
+    const double t77 = t30 * t43;
+    const double t78 = t30 * t42;
+    const double t79 = t28 + t77;
+    const double t80 = t29 - t78;
+    const double t82 = t42 * p->precomputed[1];
+    const double t83 = -t82;
+    const double t84 = t30 * t80;
+    const double t85 = t30 * t79;
+    const double t86 = -t85;
+    const double t87 = t84 * p->mass[1];
+    const double t88 = t86 * p->mass[1];
+    const double t89 = -t87;
+    const double t90 = p->precomputed[1] - t88;
+    const double t91 = t43 * t87;
+    const double t92 = t42 * t88;
+    const double t93 = t91 - t92;
+    const double t94 = t83 - t93;
+    const double t95 = p->mass[1] * t36;
+    const double t96 = p->mass[1] * t37;
+    const double t97 = t70 * t36;
+    const double t98 = t71 * t37;
+    const double t99 = t97 + t98;
+    const double t100 = t89 - t95;
     const double t101 = t90 - t96;
-    const double t102 = t91 - t97;
-    const double t103 = t95 - t100;
-    const double t104 = t52 + t77;
-    const double t105 = t67 + t103;
-    const double t106 = t27 * t101;
-    const double t107 = t19 * t102;
-    const double t108 = t106 + t107;
-    const double t109 = t108 + t103;
-    const double t110 = p->mass[1] * t27;
-    const double t111 = t110 + t71;
-    const double t112 = p->mass[1] * t19;
-    const double t113 = t112 + t72;
-    const double t114 = t71 * t27;
-    const double t115 = t72 * t19;
-    const double t116 = t114 + t115;
-    const double t117 = t116 + t77;
-    const double t118 = t27 * t111;
-    const double t119 = t19 * t113;
-    const double t120 = t118 + t119;
-    const double t121 = t120 + t117;
-    out->mass[0][0] = t104;
-    out->mass[0][1] = t117;
-    out->mass[1][0] = t117;
-    out->mass[1][1] = t121;
-    out->forces[0] = t105;
-    out->forces[1] = t109;
+    const double t102 = t94 - t99;
+    const double t103 = t51 + t76;
+    const double t104 = t66 + t102;
+    const double t105 = t27 * t100;
+    const double t106 = t19 * t101;
+    const double t107 = t105 + t106;
+    const double t108 = t107 + t102;
+    const double t109 = p->mass[1] * t27;
+    const double t110 = t109 + t70;
+    const double t111 = p->mass[1] * t19;
+    const double t112 = t111 + t71;
+    const double t113 = t70 * t27;
+    const double t114 = t71 * t19;
+    const double t115 = t113 + t114;
+    const double t116 = t115 + t76;
+    const double t117 = t27 * t110;
+    const double t118 = t19 * t112;
+    const double t119 = t117 + t118;
+    const double t120 = t119 + t116;
+    out->mass[0][0] = t103;
+    out->mass[0][1] = t116;
+    out->mass[1][0] = t116;
+    out->mass[1][1] = t120;
+    out->forces[0] = t104;
+    out->forces[1] = t108;
 }
 
 void double_pendulum_tangent_solve(const double_pendulum_matrices *m, double dt, const double rhs[DOUBLE_PENDULUM_NQ], double x[DOUBLE_PENDULUM_NQ])

@@ -58,6 +58,9 @@ typedef struct {
     double com[2][3]; /* Centres of mass in the body frames (m). */
     double inertia[2][9]; /* Inertia tensors about the COMs, body axes (kg m²), row-major 3×3. */
     double joint_origin[2][3]; /* Origins of the revolute and prismatic joints in their parent frames (m); zero for other kinds. */
+    /* Parameter-only values of the kernels (double_pendulum_precompute writes them: call it after
+     * changing any member above; double_pendulum_default_params does). */
+    double precomputed[2];
 } double_pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -98,7 +101,7 @@ typedef struct {
     double damping[DOUBLE_PENDULUM_NQ][DOUBLE_PENDULUM_NQ];
 } double_pendulum_matrices;
 
-/* Fills *p with the numbers of the model file. */
+/* Fills *p with the numbers of the model file (and its precomputed values). */
 void double_pendulum_default_params(double_pendulum_params *p);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
@@ -114,7 +117,10 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
 const char *double_pendulum_coordinate_name(int k);
 const char *double_pendulum_input_name(int k);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (109 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (2 floating-point operations) */
+void double_pendulum_precompute(double_pendulum_params *p);
+
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (107 floating-point operations) */
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (12 floating-point operations) */

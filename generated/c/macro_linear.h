@@ -66,6 +66,9 @@ typedef struct {
     double damper_slope; /* Slope of the linear law (N/m, N s/m). */
     double damper_offset; /* Offset of the linear law (N). */
     vdyn_table line_table; /* Macro-joint table: child frame origin and Cardan angles (seed §II-D). */
+    /* Parameter-only values of the kernels (macro_linear_precompute writes them: call it after
+     * changing any member above; macro_linear_default_params does). */
+    double precomputed[3];
 } macro_linear_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -106,7 +109,7 @@ typedef struct {
     double damping[MACRO_LINEAR_NQ][MACRO_LINEAR_NQ];
 } macro_linear_matrices;
 
-/* Fills *p with the numbers of the model file. */
+/* Fills *p with the numbers of the model file (and its precomputed values). */
 void macro_linear_default_params(macro_linear_params *p);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
@@ -122,7 +125,10 @@ macro_linear_status macro_linear_step(macro_linear_state *state, const macro_lin
 const char *macro_linear_coordinate_name(int k);
 const char *macro_linear_input_name(int k);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (409 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (5 floating-point operations) */
+void macro_linear_precompute(macro_linear_params *p);
+
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (404 floating-point operations) */
 void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (9 floating-point operations) */

@@ -19,6 +19,7 @@ static const pendulum_params default_parameters = {
 void pendulum_default_params(pendulum_params *p)
 {
     *p = default_parameters;
+    pendulum_precompute(p);
 }
 
 const char *pendulum_coordinate_name(int k)
@@ -31,6 +32,13 @@ const char *pendulum_input_name(int k)
 {
     static const char names[1][1] = {""};
     return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
+void pendulum_precompute(pendulum_params *p)
+{
+    (void)p;
+    const double t2 = p->gravity[2] * p->mass[0];
+    p->precomputed[0] = t2;
 }
 
 void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
@@ -47,30 +55,29 @@ void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], co
     const double t6 = 1.0 - t5;
     const double t9 = t3 * p->com[0][2];
     const double t10 = t6 * p->com[0][2];
-    const double t13 = -t10;
-    const double t14 = -t9;
-    const double t15 = t13 * t10;
-    const double t16 = t14 * t9;
-    const double t17 = t15 + t16;
-    const double t18 = t17 * p->mass[0];
-    const double t19 = p->inertia[0][4] - t18;
-    const double t20 = qd[0] * t10;
-    const double t21 = qd[0] * t9;
-    const double t22 = -t21;
-    const double t23 = p->gravity[2] * p->mass[0];
-    const double t24 = t9 * t23;
-    const double t25 = -t24;
-    const double t26 = qd[0] * t22;
-    const double t27 = qd[0] * t20;
-    const double t28 = -t27;
-    const double t29 = t26 * p->mass[0];
-    const double t30 = t28 * p->mass[0];
-    const double t31 = t10 * t29;
-    const double t32 = t9 * t30;
-    const double t33 = t31 - t32;
-    const double t34 = t25 - t33;
-    out->mass[0][0] = t19;
-    out->forces[0] = t34;
+    const double t12 = -t10;
+    const double t13 = -t9;
+    const double t14 = t12 * t10;
+    const double t15 = t13 * t9;
+    const double t16 = t14 + t15;
+    const double t17 = t16 * p->mass[0];
+    const double t18 = p->inertia[0][4] - t17;
+    const double t19 = qd[0] * t10;
+    const double t20 = qd[0] * t9;
+    const double t21 = -t20;
+    const double t23 = t9 * p->precomputed[0];
+    const double t24 = -t23;
+    const double t25 = qd[0] * t21;
+    const double t26 = qd[0] * t19;
+    const double t27 = -t26;
+    const double t28 = t25 * p->mass[0];
+    const double t29 = t27 * p->mass[0];
+    const double t30 = t10 * t28;
+    const double t31 = t9 * t29;
+    const double t32 = t30 - t31;
+    const double t33 = t24 - t32;
+    out->mass[0][0] = t18;
+    out->forces[0] = t33;
 }
 
 void pendulum_tangent_solve(const pendulum_matrices *m, double dt, const double rhs[PENDULUM_NQ], double x[PENDULUM_NQ])

@@ -57,6 +57,9 @@ typedef struct {
     double com[1][3]; /* Centres of mass in the body frames (m). */
     double inertia[1][9]; /* Inertia tensors about the COMs, body axes (kg m²), row-major 3×3. */
     double joint_origin[1][3]; /* Origins of the revolute and prismatic joints in their parent frames (m); zero for other kinds. */
+    /* Parameter-only values of the kernels (pendulum_precompute writes them: call it after
+     * changing any member above; pendulum_default_params does). */
+    double precomputed[1];
 } pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -97,7 +100,7 @@ typedef struct {
     double damping[PENDULUM_NQ][PENDULUM_NQ];
 } pendulum_matrices;
 
-/* Fills *p with the numbers of the model file. */
+/* Fills *p with the numbers of the model file (and its precomputed values). */
 void pendulum_default_params(pendulum_params *p);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
@@ -113,7 +116,10 @@ pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, c
 const char *pendulum_coordinate_name(int k);
 const char *pendulum_input_name(int k);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (28 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (1 floating-point operations) */
+void pendulum_precompute(pendulum_params *p);
+
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (27 floating-point operations) */
 void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (2 floating-point operations) */

@@ -25,6 +25,7 @@ static const prismatic_line_params default_parameters = {
 void prismatic_line_default_params(prismatic_line_params *p)
 {
     *p = default_parameters;
+    prismatic_line_precompute(p);
 }
 
 const char *prismatic_line_coordinate_name(int k)
@@ -39,6 +40,26 @@ const char *prismatic_line_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+void prismatic_line_precompute(prismatic_line_params *p)
+{
+    (void)p;
+    const double t4 = p->gravity[2] * p->mass[0];
+    const double t5 = 0.8 * t4;
+    const double t6 = p->mass[0] * 0.6;
+    const double t7 = p->mass[0] * 0.8;
+    const double t8 = 0.6 * t6;
+    const double t9 = 0.8 * t7;
+    const double t10 = t8 + t9;
+    const double t13 = p->spring_motion_ratio * p->spring_motion_ratio;
+    const double t14 = t13 * p->spring_slope;
+    const double t17 = p->damper_motion_ratio * p->damper_motion_ratio;
+    const double t18 = t17 * p->damper_slope;
+    p->precomputed[0] = t5;
+    p->precomputed[1] = t10;
+    p->precomputed[2] = t14;
+    p->precomputed[3] = t18;
+}
+
 void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
 {
     (void)p;
@@ -47,29 +68,18 @@ void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRIS
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t6 = p->gravity[2] * p->mass[0];
-    const double t7 = 0.8 * t6;
-    const double t8 = p->mass[0] * 0.6;
-    const double t9 = p->mass[0] * 0.8;
-    const double t10 = 0.6 * t8;
-    const double t11 = 0.8 * t9;
-    const double t12 = t10 + t11;
-    const double t14 = p->spring_motion_ratio * q[0];
-    const double t16 = p->spring_slope * t14;
-    const double t17 = p->spring_motion_ratio * t16;
-    const double t18 = t7 - t17;
-    const double t19 = p->spring_motion_ratio * p->spring_motion_ratio;
-    const double t20 = t19 * p->spring_slope;
-    const double t22 = p->damper_motion_ratio * qd[0];
-    const double t24 = p->damper_slope * t22;
-    const double t25 = p->damper_motion_ratio * t24;
-    const double t26 = t18 - t25;
-    const double t27 = p->damper_motion_ratio * p->damper_motion_ratio;
-    const double t28 = t27 * p->damper_slope;
-    out->mass[0][0] = t12;
-    out->forces[0] = t26;
-    out->stiffness[0][0] = t20;
-    out->damping[0][0] = t28;
+    const double t5 = p->spring_motion_ratio * q[0];
+    const double t7 = p->spring_slope * t5;
+    const double t8 = p->spring_motion_ratio * t7;
+    const double t9 = p->precomputed[0] - t8;
+    const double t12 = p->damper_motion_ratio * qd[0];
+    const double t14 = p->damper_slope * t12;
+    const double t15 = p->damper_motion_ratio * t14;
+    const double t16 = t9 - t15;
+    out->mass[0][0] = p->precomputed[1];
+    out->forces[0] = t16;
+    out->stiffness[0][0] = p->precomputed[2];
+    out->damping[0][0] = p->precomputed[3];
 }
 
 void prismatic_line_tangent_solve(const prismatic_line_matrices *m, double dt, const double rhs[PRISMATIC_LINE_NQ], double x[PRISMATIC_LINE_NQ])

@@ -63,6 +63,9 @@ typedef struct {
     double damper_motion_ratio; /* Motion ratio of the element. */
     double damper_slope; /* Slope of the linear law (N/m, N s/m). */
     double damper_offset; /* Offset of the linear law (N). */
+    /* Parameter-only values of the kernels (prismatic_line_precompute writes them: call it after
+     * changing any member above; prismatic_line_default_params does). */
+    double precomputed[4];
 } prismatic_line_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -103,7 +106,7 @@ typedef struct {
     double damping[PRISMATIC_LINE_NQ][PRISMATIC_LINE_NQ];
 } prismatic_line_matrices;
 
-/* Fills *p with the numbers of the model file. */
+/* Fills *p with the numbers of the model file (and its precomputed values). */
 void prismatic_line_default_params(prismatic_line_params *p);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
@@ -119,7 +122,10 @@ prismatic_line_status prismatic_line_step(prismatic_line_state *state, const pri
 const char *prismatic_line_coordinate_name(int k);
 const char *prismatic_line_input_name(int k);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (19 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (11 floating-point operations) */
+void prismatic_line_precompute(prismatic_line_params *p);
+
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (8 floating-point operations) */
 void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (9 floating-point operations) */

@@ -34,6 +34,7 @@ static const quarter_car_params default_parameters = {
 void quarter_car_default_params(quarter_car_params *p)
 {
     *p = default_parameters;
+    quarter_car_precompute(p);
 }
 
 const char *quarter_car_coordinate_name(int k)
@@ -48,6 +49,24 @@ const char *quarter_car_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+void quarter_car_precompute(quarter_car_params *p)
+{
+    (void)p;
+    const double t2 = p->gravity[2] * p->mass[0];
+    const double t4 = p->gravity[2] * p->mass[1];
+    const double t5 = p->mass[0] + p->mass[1];
+    const double t6 = t2 + t4;
+    const double t9 = p->spring_motion_ratio * p->spring_motion_ratio;
+    const double t10 = t9 * p->spring_slope;
+    const double t13 = p->damper_motion_ratio * p->damper_motion_ratio;
+    const double t14 = t13 * p->damper_slope;
+    p->precomputed[0] = t4;
+    p->precomputed[1] = t5;
+    p->precomputed[2] = t6;
+    p->precomputed[3] = t10;
+    p->precomputed[4] = t14;
+}
+
 void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
 {
     (void)p;
@@ -59,48 +78,40 @@ void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CA
     const double t5 = p->joint_origin[0][2] + q[0];
     const double t7 = p->joint_origin[1][2] + q[1];
     const double t8 = t5 + t7;
-    const double t11 = p->gravity[2] * p->mass[0];
-    const double t13 = p->gravity[2] * p->mass[1];
-    const double t14 = p->mass[0] + p->mass[1];
-    const double t15 = t11 + t13;
-    const double t17 = p->spring_motion_ratio * q[1];
-    const double t20 = p->spring_slope * t17;
-    const double t21 = p->spring_offset + t20;
-    const double t22 = p->spring_motion_ratio * t21;
-    const double t23 = t13 - t22;
-    const double t24 = p->spring_motion_ratio * p->spring_motion_ratio;
-    const double t25 = t24 * p->spring_slope;
-    const double t27 = p->damper_motion_ratio * qd[1];
-    const double t29 = p->damper_slope * t27;
-    const double t30 = p->damper_motion_ratio * t29;
-    const double t31 = t23 - t30;
-    const double t32 = p->damper_motion_ratio * p->damper_motion_ratio;
-    const double t33 = t32 * p->damper_slope;
-    const double t36 = t8 * t8;
-    const double t37 = sqrt(t36);
-    const double t38 = t8 / t37;
-    const double t39 = t37 - p->tyre_free_length;
-    const double t40 = p->tyre_stiffness * t39;
-    const double t41 = t38 * t40;
-    const double t42 = t15 - t41;
-    const double t43 = t38 * p->tyre_stiffness;
-    const double t44 = t43 * t38;
-    const double t45 = t31 - t41;
-    const double t46 = t25 + t44;
-    out->mass[0][0] = t14;
+    const double t14 = p->spring_motion_ratio * q[1];
+    const double t17 = p->spring_slope * t14;
+    const double t18 = p->spring_offset + t17;
+    const double t19 = p->spring_motion_ratio * t18;
+    const double t20 = p->precomputed[0] - t19;
+    const double t23 = p->damper_motion_ratio * qd[1];
+    const double t25 = p->damper_slope * t23;
+    const double t26 = p->damper_motion_ratio * t25;
+    const double t27 = t20 - t26;
+    const double t31 = t8 * t8;
+    const double t32 = sqrt(t31);
+    const double t33 = t8 / t32;
+    const double t34 = t32 - p->tyre_free_length;
+    const double t35 = p->tyre_stiffness * t34;
+    const double t36 = t33 * t35;
+    const double t37 = p->precomputed[2] - t36;
+    const double t38 = t33 * p->tyre_stiffness;
+    const double t39 = t38 * t33;
+    const double t40 = t27 - t36;
+    const double t41 = p->precomputed[3] + t39;
+    out->mass[0][0] = p->precomputed[1];
     out->mass[0][1] = p->mass[1];
     out->mass[1][0] = p->mass[1];
     out->mass[1][1] = p->mass[1];
-    out->forces[0] = t42;
-    out->forces[1] = t45;
-    out->stiffness[0][0] = t44;
-    out->stiffness[0][1] = t44;
-    out->stiffness[1][0] = t44;
-    out->stiffness[1][1] = t46;
+    out->forces[0] = t37;
+    out->forces[1] = t40;
+    out->stiffness[0][0] = t39;
+    out->stiffness[0][1] = t39;
+    out->stiffness[1][0] = t39;
+    out->stiffness[1][1] = t41;
     out->damping[0][0] = 0.0;
     out->damping[0][1] = 0.0;
     out->damping[1][0] = 0.0;
-    out->damping[1][1] = t33;
+    out->damping[1][1] = p->precomputed[4];
 }
 
 void quarter_car_tangent_solve(const quarter_car_matrices *m, double dt, const double rhs[QUARTER_CAR_NQ], double x[QUARTER_CAR_NQ])

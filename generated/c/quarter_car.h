@@ -73,6 +73,9 @@ typedef struct {
     double tyre_b_x; /* Attachment point in its body's frame (m). */
     double tyre_b_y; /* Attachment point in its body's frame (m). */
     double tyre_b_z; /* Attachment point in its body's frame (m). */
+    /* Parameter-only values of the kernels (quarter_car_precompute writes them: call it after
+     * changing any member above; quarter_car_default_params does). */
+    double precomputed[5];
 } quarter_car_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -113,7 +116,7 @@ typedef struct {
     double damping[QUARTER_CAR_NQ][QUARTER_CAR_NQ];
 } quarter_car_matrices;
 
-/* Fills *p with the numbers of the model file. */
+/* Fills *p with the numbers of the model file (and its precomputed values). */
 void quarter_car_default_params(quarter_car_params *p);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
@@ -129,7 +132,10 @@ quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_
 const char *quarter_car_coordinate_name(int k);
 const char *quarter_car_input_name(int k);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (31 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (8 floating-point operations) */
+void quarter_car_precompute(quarter_car_params *p);
+
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (23 floating-point operations) */
 void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (27 floating-point operations) */
