@@ -275,8 +275,8 @@ struct SteadyTurn {
 }
 
 fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
-    use vdyn_runtime::maneuver::outputs::cog_motion;
-    use vdyn_runtime::{evaluate, step, Data, State};
+    use vdyn_runtime::maneuver::outputs::OutputStage;
+    use vdyn_runtime::{evaluate, Data, Dynamics, GenericSimulation};
     let vehicle = Vehicle::from_model(model).unwrap();
     let mut data = Data::new(model).unwrap();
     let mut inputs = vec![InputSample::default(); model.inputs.len()];
@@ -313,26 +313,29 @@ fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
         }
     };
     set(&mut inputs, 0.0, feed_forward);
-    let mut state = State::initial(
-        model,
-        &mut data,
+    let mut sim = GenericSimulation::new(
+        model.clone(),
         0.0,
         initial.q.as_slice(),
         initial.qd.as_slice(),
         &inputs,
     )
     .unwrap();
+    // outputs at the accepted state (a step leaves its workspace at the last iterate)
+    let mut outputs = OutputStage::new(model).unwrap();
+    outputs.evaluate(model, &sim, &inputs).unwrap();
     let dt = model.integrator.dt;
     let steps = (6.0 / dt).round() as usize;
     let (mut r4, mut r5, mut ay5, mut n5) = (0.0, 0.0, 0.0, 0.0);
     for n in 1..=steps {
         let t = n as f64 * dt;
-        let motion = cog_motion(model, &data, &vehicle, &state, &cog);
+        let motion = outputs.motion(model, &vehicle, &cog);
         let torque = controller.torque(motion.velocity.x, dt);
         set(&mut inputs, t, torque);
-        let report = step(model, &mut data, &mut state, &inputs).unwrap();
+        let report = sim.step(&inputs).unwrap();
         assert!(report.converged, "step at {t} s: {report:?}");
-        let m = cog_motion(model, &data, &vehicle, &state, &cog);
+        outputs.evaluate(model, &sim, &inputs).unwrap();
+        let m = outputs.motion(model, &vehicle, &cog);
         if n > steps - 2000 && n <= steps - 1000 {
             r4 += m.yaw_rate;
         } else if n > steps - 1000 {
@@ -341,15 +344,7 @@ fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
             n5 += 1.0;
         }
     }
-    evaluate(
-        model,
-        &mut data,
-        state.t,
-        state.q.as_slice(),
-        state.qd.as_slice(),
-        &inputs,
-    )
-    .unwrap();
+    let data = outputs.data().clone();
     SteadyTurn {
         swa,
         yaw_rate: r5 / n5,
@@ -357,7 +352,7 @@ fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
         drift: (r5 - r4) / r5,
         data,
         straight,
-        q: state.q.as_slice().to_vec(),
+        q: sim.q().to_vec(),
         q_straight: initial.q.as_slice().to_vec(),
         cog,
     }
