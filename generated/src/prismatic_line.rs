@@ -9,6 +9,12 @@ pub const NQ: usize = 1;
 pub const NI: usize = 0;
 /// Time step of the model file (s).
 pub const DT: f64 = 0.001;
+/// Number of output channels of [`outputs`].
+pub const NO: usize = 0;
+/// Names of the output channels (ISO 8855 signals of the maneuver CSV).
+pub const OUTPUT_NAMES: [&str; NO] = [];
+/// SI units of the output channels.
+pub const OUTPUT_UNITS: [&str; NO] = [];
 /// Newton iteration bound of the model file.
 pub const MAX_ITERATIONS: usize = 4;
 /// Newton tolerance on `‖Δq‖∞` of the model file.
@@ -21,6 +27,8 @@ pub mod coordinate {
 }
 /// Indices of the inputs.
 pub mod input {}
+/// Indices of the output channels of [`outputs`] (empty: the model is not a vehicle).
+pub mod output {}
 /// The model's numbers; `Default` is the model file.
 #[derive(Debug, Clone)]
 pub struct Parameters {

@@ -10,6 +10,12 @@ pub const NQ: usize = 3;
 pub const NI: usize = 2;
 /// Time step of the model file (s).
 pub const DT: f64 = 0.001;
+/// Number of output channels of [`outputs`].
+pub const NO: usize = 0;
+/// Names of the output channels (ISO 8855 signals of the maneuver CSV).
+pub const OUTPUT_NAMES: [&str; NO] = [];
+/// SI units of the output channels.
+pub const OUTPUT_UNITS: [&str; NO] = [];
 /// Newton iteration bound of the model file.
 pub const MAX_ITERATIONS: usize = 4;
 /// Newton tolerance on `‖Δq‖∞` of the model file.
@@ -37,6 +43,8 @@ pub mod input {
     pub const STEERING_WHEEL_ANGLE: usize = 0;
     pub const DRIVE_TORQUE: usize = 1;
 }
+/// Indices of the output channels of [`outputs`] (empty: the model is not a vehicle).
+pub mod output {}
 /// The model's numbers; `Default` is the model file.
 #[derive(Debug, Clone)]
 pub struct Parameters {

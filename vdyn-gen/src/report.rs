@@ -166,8 +166,14 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
         step as f64 / ASSUMED_FLOPS_PER_SECOND * 1e6,
         ASSUMED_FLOPS_PER_SECOND / 1e9,
         {
-            let tables: usize = plan.kernels.iter().map(|k| k.table_calls()).sum();
-            let tyres: usize = plan.kernels.iter().map(|k| k.tyre_calls()).sum();
+            // the step's kernels (the outputs kernel is called by the user, not by the step)
+            let step_kernels = || {
+                plan.kernels
+                    .iter()
+                    .filter(|k| k.kind != crate::codegen::plan::KernelKind::Outputs)
+            };
+            let tables: usize = step_kernels().map(|k| k.table_calls()).sum();
+            let tyres: usize = step_kernels().map(|k| k.tyre_calls()).sum();
             match (tables, tyres) {
                 (0, 0) => String::new(),
                 (n, 0) => format!(" (plus {n} table evaluation(s) per evaluate)"),

@@ -64,13 +64,13 @@ struct Sample {
 
 /// Per body after the forward pass (runtime `data::BodyState`).
 #[derive(Clone, Copy)]
-struct BodyState {
-    position: V3,
-    rotation: M3,
-    com: V3,
-    velocity: V6,
-    bias_acceleration: V6,
-    inertia: M3,
+pub(super) struct BodyState {
+    pub position: V3,
+    pub rotation: M3,
+    pub com: V3,
+    pub velocity: V6,
+    pub bias_acceleration: V6,
+    pub inertia: M3,
 }
 
 impl BodyState {
@@ -85,15 +85,15 @@ impl BodyState {
         }
     }
 
-    fn angular_velocity(&self) -> V3 {
+    pub fn angular_velocity(&self) -> V3 {
         self.velocity.bottom()
     }
 
-    fn point_position(&self, local: &V3) -> V3 {
+    pub fn point_position(&self, local: &V3) -> V3 {
         self.position.add(&self.rotation.mul_vec(local))
     }
 
-    fn velocity_at(&self, r: &V3) -> V3 {
+    pub fn velocity_at(&self, r: &V3) -> V3 {
         self.velocity.top().add(&self.angular_velocity().cross(r))
     }
 }
@@ -110,7 +110,7 @@ fn rot_y(a: Sym) -> M3 {
     M3::from_rows([[c, z, s], [z, o, z], [-s, z, c]])
 }
 
-fn rot_z(a: Sym) -> M3 {
+pub(super) fn rot_z(a: Sym) -> M3 {
     let (s, c) = (a.sin(), a.cos());
     let (z, o) = (Sym::zero(), Sym::one());
     M3::from_rows([[c, -s, z], [s, c, z], [z, z, o]])
@@ -370,62 +370,115 @@ impl Accumulated {
     }
 }
 
+/// The parameter fields and tyres of a model, registered once for all its kernels.
+pub struct Registered {
+    parameters: ModelParameters,
+    /// The index in `Parameters::tyres` per force element that is a tyre.
+    tyre_of_force: Vec<Option<usize>>,
+}
+
+impl Registered {
+    pub(super) fn tyre_of_force(&self, force: usize) -> Option<usize> {
+        self.tyre_of_force.get(force).copied().flatten()
+    }
+}
+
+/// Registers every parameter field, table and tyre the kernels of `model` read.
+pub fn register(model: &Model, parameters: &mut Parameters) -> Result<Registered, CodegenError> {
+    let tyre_of_force = register_tyres(model, parameters)?;
+    Ok(Registered {
+        parameters: register_parameters(model, parameters),
+        tyre_of_force,
+    })
+}
+
+/// The traced state after the forward pass: `q` (cyclic coordinates at zero), `q̇` and every
+/// body's kinematics (runtime `Data` after `forward_kinematics`). Call inside [`trace`].
+pub(super) struct ForwardPass {
+    pub q: Vec<Sym>,
+    pub qd: Vec<Sym>,
+    pub bodies: Vec<BodyState>,
+    pub joints: Vec<JointState>,
+}
+
+pub(super) fn forward_pass(
+    model: &Model,
+    cyclic: &[usize],
+    p: &Parameters,
+    registered: &Registered,
+) -> ForwardPass {
+    let mp = &registered.parameters;
+    let nq = model.nq();
+    let q: Vec<Sym> = (0..nq)
+        .map(|i| {
+            if cyclic.contains(&i) {
+                Sym::zero()
+            } else {
+                Sym::load(Load::Coordinate(i))
+            }
+        })
+        .collect();
+    let qd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Rate(i))).collect();
+    let signals: Vec<Sample> = model
+        .signals
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let input = |order| {
+                Sym::load(Load::Input {
+                    input: s.input,
+                    order,
+                })
+            };
+            // δ = map(u), δ̇ = map' u̇, δ̈ = map'' u̇² + map' ü (runtime `signal_sample`).
+            let (value, slope, curvature) = match mp.signal_table[k] {
+                Some(t) => {
+                    let call = TableCall::new(t, &[input(0)]);
+                    (call.value(0), call.d(0, 0), call.dd(0, 0, 0))
+                }
+                None => {
+                    let g = mp.signal_gain[k]
+                        .map(|f| p.get(f, 0))
+                        .unwrap_or_else(Sym::zero);
+                    (g * input(0), g, Sym::zero())
+                }
+            };
+            Sample {
+                value,
+                rate: slope * input(1),
+                accel: curvature * input(1) * input(1) + slope * input(2),
+            }
+        })
+        .collect();
+    let (bodies, joints) = forward_kinematics(model, p, mp, &q, &qd, &signals);
+    ForwardPass {
+        q,
+        qd,
+        bodies,
+        joints,
+    }
+}
+
 /// Traces `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (runtime `evaluate::evaluate`).
 /// Cyclic coordinates (`cyclic`, DESIGN §4) are traced at zero: their value appears in no
 /// result, so their rotations fold to the identity and nothing is computed from them.
 pub fn evaluate_kernel(
     model: &Model,
     cyclic: &[usize],
-    parameters: &mut Parameters,
+    p: &Parameters,
+    registered: &Registered,
 ) -> Result<Kernel, CodegenError> {
-    let tyre_of_force = register_tyres(model, parameters)?;
-    let mp = register_parameters(model, parameters);
-    let p = &*parameters;
+    let mp = &registered.parameters;
+    let tyre_of_force = &registered.tyre_of_force;
     let nq = model.nq();
     let (instructions, stores) = trace(|| -> Result<Vec<(Store, Sym)>, CodegenError> {
-        let q: Vec<Sym> = (0..nq)
-            .map(|i| {
-                if cyclic.contains(&i) {
-                    Sym::zero()
-                } else {
-                    Sym::load(Load::Coordinate(i))
-                }
-            })
-            .collect();
-        let qd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Rate(i))).collect();
-        let signals: Vec<Sample> = model
-            .signals
-            .iter()
-            .enumerate()
-            .map(|(k, s)| {
-                let input = |order| {
-                    Sym::load(Load::Input {
-                        input: s.input,
-                        order,
-                    })
-                };
-                // δ = map(u), δ̇ = map' u̇, δ̈ = map'' u̇² + map' ü (runtime `signal_sample`).
-                let (value, slope, curvature) = match mp.signal_table[k] {
-                    Some(t) => {
-                        let call = TableCall::new(t, &[input(0)]);
-                        (call.value(0), call.d(0, 0), call.dd(0, 0, 0))
-                    }
-                    None => {
-                        let g = mp.signal_gain[k]
-                            .map(|f| p.get(f, 0))
-                            .unwrap_or_else(Sym::zero);
-                        (g * input(0), g, Sym::zero())
-                    }
-                };
-                Sample {
-                    value,
-                    rate: slope * input(1),
-                    accel: curvature * input(1) * input(1) + slope * input(2),
-                }
-            })
-            .collect();
-        let (bodies, joints) = forward_kinematics(model, p, &mp, &q, &qd, &signals);
-        let (mass, mut forces) = mass_and_forces(model, p, &mp, &bodies, &joints);
+        let ForwardPass {
+            q,
+            qd,
+            bodies,
+            joints,
+        } = forward_pass(model, cyclic, p, registered);
+        let (mass, mut forces) = mass_and_forces(model, p, mp, &bodies, &joints);
         let mut acc = Accumulated {
             forces: std::mem::take(&mut forces),
             stiffness: BTreeMap::new(),
@@ -435,7 +488,7 @@ pub fn evaluate_kernel(
             add_force_element(
                 model,
                 p,
-                &mp,
+                mp,
                 index,
                 &force.kind,
                 &bodies,
@@ -567,8 +620,8 @@ fn register_tyres(
 }
 
 /// Joint `b` columns and the forward-pass results per joint.
-struct JointState {
-    b: Vec<V6>,
+pub(super) struct JointState {
+    pub b: Vec<V6>,
 }
 
 /// Runtime `joint::joint_map` for the kinds the lowering supports.
@@ -1045,17 +1098,14 @@ fn add_force_element(
     }
 }
 
-/// Runtime `tyre_force::add_tyre_element`: the wheel's kinematics into the runtime call,
-/// then `Q += J·F + W·M` and `K`, `C` over the contact point's Jacobian, same formulas.
-fn add_tyre_element(
+/// The runtime tyre call of tyre `tyre` (element `element`) at the traced wheel state.
+pub(super) fn wheel_tyre_call(
     model: &Model,
     element: &TyreElement,
     tyre: usize,
     bodies: &[BodyState],
-    joints: &[JointState],
     qd: &[Sym],
-    acc: &mut Accumulated,
-) {
+) -> TyreCall {
     let wheel = &bodies[element.wheel];
     let rotation = wheel.rotation.0;
     let (position, s, omega) = (
@@ -1074,7 +1124,21 @@ fn add_tyre_element(
         arguments[15 + r] = omega[r];
     }
     arguments[18] = spin_rate;
-    let call = TyreCall::new(tyre, arguments);
+    TyreCall::new(tyre, arguments)
+}
+
+/// Runtime `tyre_force::add_tyre_element`: the wheel's kinematics into the runtime call,
+/// then `Q += J·F + W·M` and `K`, `C` over the contact point's Jacobian, same formulas.
+fn add_tyre_element(
+    model: &Model,
+    element: &TyreElement,
+    tyre: usize,
+    bodies: &[BodyState],
+    joints: &[JointState],
+    qd: &[Sym],
+    acc: &mut Accumulated,
+) {
+    let call = wheel_tyre_call(model, element, tyre, bodies, qd);
     let v3 = |first: u8| {
         V3([
             call.output(first),
@@ -1155,6 +1219,7 @@ pub(super) fn compact(
             Op::Sub(a, b) => Op::Sub(r(a), r(b)),
             Op::Mul(a, b) => Op::Mul(r(a), r(b)),
             Op::Div(a, b) => Op::Div(r(a), r(b)),
+            Op::Atan2(a, b) => Op::Atan2(r(a), r(b)),
             Op::Neg(a) => Op::Neg(r(a)),
             Op::Sin(a) => Op::Sin(r(a)),
             Op::Cos(a) => Op::Cos(r(a)),
@@ -1196,7 +1261,9 @@ pub(super) fn compact(
 pub fn operands(op: &Op) -> Vec<ValueId> {
     match *op {
         Op::Constant(_) | Op::Load(_) => vec![],
-        Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
+        Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Atan2(a, b) => {
+            vec![a, b]
+        }
         Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => vec![a],
         Op::SelectPositive(c, a, b) => vec![c, a, b],
         Op::TableCall { arguments, .. } => arguments.to_vec(),

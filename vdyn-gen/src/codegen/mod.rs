@@ -4,6 +4,7 @@
 
 pub mod algebra;
 pub mod lower;
+pub mod lower_outputs;
 pub mod parameters;
 pub mod plan;
 pub mod rust_printer;
@@ -33,8 +34,21 @@ pub enum CodegenError {
 /// (`models/truck.yaml`).
 pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, CodegenError> {
     let mut parameters = Parameters::default();
-    let evaluate = lower::evaluate_kernel(model, &analysis.cyclic, &mut parameters)?;
+    let registered = lower::register(model, &mut parameters)?;
+    let evaluate = lower::evaluate_kernel(model, &analysis.cyclic, &parameters, &registered)?;
     let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
+    let mut kernels = vec![evaluate, solve];
+    let mut outputs = Vec::new();
+    if let Some(vehicle) = lower_outputs::vehicle(model) {
+        kernels.push(lower_outputs::outputs_kernel(
+            model,
+            &vehicle,
+            &analysis.cyclic,
+            &mut parameters,
+            &registered,
+        )?);
+        outputs = lower_outputs::channels(model, &vehicle);
+    }
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
         for c in 0..analysis.nq {
@@ -66,12 +80,13 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
                 value,
             })
             .collect(),
+        outputs,
         parameters: parameters.fields,
         tables: parameters.tables,
         tyres: parameters.tyres,
         tyre_files: parameters.tyre_files,
         road: parameters.road,
-        kernels: vec![evaluate, solve],
+        kernels,
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,

@@ -70,6 +70,17 @@ impl Parameters {
     }
 }
 
+impl Parameters {
+    /// Entry `flat` of a field as a load even when it is zero: a parameter a user is meant to
+    /// set (the CoG point of the outputs, which is zero in `y` on a symmetric vehicle).
+    pub fn load(&self, field: FieldId, flat: usize) -> Sym {
+        Sym::load(Load::Parameter {
+            field: field.0,
+            flat,
+        })
+    }
+}
+
 /// A Rust/C identifier from a model name (`spring-FL 2` → `spring_fl_2`).
 pub fn identifier(name: &str) -> String {
     let mut s: String = name

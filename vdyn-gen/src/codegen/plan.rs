@@ -12,6 +12,8 @@ pub enum Load {
     Coordinate(usize),
     /// `q̇[i]`.
     Rate(usize),
+    /// `q̈[i]` (the outputs kernel: the caller decides which accelerations).
+    Acceleration(usize),
     /// Input `i`: value, first or second time derivative (`order` 0, 1, 2).
     Input { input: usize, order: u8 },
     /// Entry `flat` (row-major) of parameter field `field` of [`Plan::parameters`].
@@ -48,6 +50,8 @@ pub enum Op {
     Sin(ValueId),
     Cos(ValueId),
     Sqrt(ValueId),
+    /// `atan2(y, x)`, the angle of `(x, y)` in `(-π, π]` (C `atan2`, Rust `y.atan2(x)`).
+    Atan2(ValueId, ValueId),
     /// `if c > 0 { a } else { b }` (both operands are computed: straight-line code).
     SelectPositive(ValueId, ValueId, ValueId),
     /// Evaluates every output of table `table` of [`Plan::tables`] at its `arguments`
@@ -112,6 +116,8 @@ pub enum Store {
     Damping(usize, usize),
     /// Entry of the solution of a linear solve.
     Solution(usize),
+    /// Output channel `i` of [`Plan::outputs`].
+    Output(usize),
 }
 
 /// What a kernel reads and writes: its signature in every printer.
@@ -121,6 +127,8 @@ pub enum KernelKind {
     Evaluate,
     /// `(M, K, C, dt, rhs) -> (M + dt/2 C + dt²/4 K)⁻¹ rhs` by the static-pattern `LDLᵀ`.
     TangentSolve,
+    /// `(parameters, q, q̇, q̈, inputs) -> outputs`: the vehicle channels of [`Plan::outputs`].
+    Outputs,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -212,6 +220,13 @@ pub struct PlanRoad {
     pub triangle_size: f64,
 }
 
+/// An output channel of the outputs kernel: name and SI unit (`vx`, `m/s`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutputChannel {
+    pub name: String,
+    pub unit: String,
+}
+
 /// A named index constant (`coordinate::THETA = 0`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IndexConstant {
@@ -229,6 +244,9 @@ pub struct Plan {
     pub ni: usize,
     pub coordinates: Vec<IndexConstant>,
     pub inputs: Vec<IndexConstant>,
+    /// Channels of the [`KernelKind::Outputs`] kernel, in `Store::Output` order (empty when
+    /// the model is not a vehicle and has no such kernel).
+    pub outputs: Vec<OutputChannel>,
     pub parameters: Vec<ParameterField>,
     pub tables: Vec<PlanTable>,
     pub tyres: Vec<PlanTyre>,

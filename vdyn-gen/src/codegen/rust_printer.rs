@@ -81,6 +81,10 @@ fn load(plan: &Plan, l: Load) -> TokenStream {
             let i = Literal::usize_unsuffixed(i);
             quote!(qd[#i])
         }
+        Load::Acceleration(i) => {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(qdd[#i])
+        }
         Load::Input { input, order } => {
             let i = Literal::usize_unsuffixed(input);
             let member = match order {
@@ -179,6 +183,10 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
                 let a = o(a);
                 quote!(#a.sqrt())
             }
+            Op::Atan2(y, x) => {
+                let (y, x) = (o(y), o(x));
+                quote!(#y.atan2(#x))
+            }
             Op::SelectPositive(c, a, b) => {
                 let (c, a, b) = (o(c), o(a), o(b));
                 quote!(if #c > 0.0 { #a } else { #b })
@@ -200,6 +208,10 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
             Store::Solution(r) => {
                 let r = Literal::usize_unsuffixed(r);
                 quote!(x[#r])
+            }
+            Store::Output(r) => {
+                let r = Literal::usize_unsuffixed(r);
+                quote!(out[#r])
             }
         };
         statements.push(quote!(#target = #value;));
@@ -262,6 +274,23 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         &plan.coordinates,
     );
     let inputs = index_module("input", " Indices of the inputs.", &plan.inputs);
+    let no = Literal::usize_unsuffixed(plan.outputs.len());
+    let output_constants: Vec<super::plan::IndexConstant> = plan
+        .outputs
+        .iter()
+        .enumerate()
+        .map(|(value, c)| super::plan::IndexConstant {
+            name: super::parameters::identifier(&c.name),
+            value,
+        })
+        .collect();
+    let output_module = index_module(
+        "output",
+        " Indices of the output channels of [`outputs`] (empty: the model is not a vehicle).",
+        &output_constants,
+    );
+    let output_names = plan.outputs.iter().map(|c| &c.name);
+    let output_units = plan.outputs.iter().map(|c| &c.unit);
     let fields = plan.parameters.iter().map(|f| {
         let name = format_ident!("{}", f.name);
         let ty = field_type(&f.shape);
@@ -436,6 +465,14 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
                 rhs: &[f64; NQ],
                 x: &mut [f64; NQ],
             },
+            KernelKind::Outputs => quote! {
+                p: &Parameters,
+                q: &[f64; NQ],
+                qd: &[f64; NQ],
+                qdd: &[f64; NQ],
+                inputs: &[InputSample; NI],
+                out: &mut [f64; NO],
+            },
         };
         quote! {
             #[doc = #doc]
@@ -469,6 +506,12 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         pub const NI: usize = #ni;
         /// Time step of the model file (s).
         pub const DT: f64 = #dt;
+        /// Number of output channels of [`outputs`].
+        pub const NO: usize = #no;
+        /// Names of the output channels (ISO 8855 signals of the maneuver CSV).
+        pub const OUTPUT_NAMES: [&str; NO] = [#(#output_names),*];
+        /// SI units of the output channels.
+        pub const OUTPUT_UNITS: [&str; NO] = [#(#output_units),*];
         /// Newton iteration bound of the model file.
         pub const MAX_ITERATIONS: usize = #max_it;
         /// Newton tolerance on `‖Δq‖∞` of the model file.
@@ -478,6 +521,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
 
         #coordinates
         #inputs
+        #output_module
 
         /// The model's numbers; `Default` is the model file.
         #[derive(Debug, Clone)]

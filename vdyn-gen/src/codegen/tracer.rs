@@ -39,6 +39,7 @@ fn key(op: &Op) -> Key {
         Op::Mul(a, b) => Key::Binary(1, a.min(b), a.max(b)),
         Op::Sub(a, b) => Key::Binary(2, a, b),
         Op::Div(a, b) => Key::Binary(3, a, b),
+        Op::Atan2(a, b) => Key::Binary(4, a, b),
         Op::Neg(a) => Key::Unary(0, a),
         Op::Sin(a) => Key::Unary(1, a),
         Op::Cos(a) => Key::Unary(2, a),
@@ -151,6 +152,14 @@ impl Sym {
         match self.as_constant() {
             Some(c) => Sym::constant(c.sqrt()),
             None => emit(Op::Sqrt(self.0)),
+        }
+    }
+
+    /// `atan2(self, x)`: the angle of the point `(x, self)`.
+    pub fn atan2(self, x: Sym) -> Sym {
+        match (self.as_constant(), x.as_constant()) {
+            (Some(y), Some(x)) => Sym::constant(y.atan2(x)),
+            _ => emit(Op::Atan2(self.0, x.0)),
         }
     }
 

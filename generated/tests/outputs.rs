@@ -1,0 +1,240 @@
+//! The generated outputs kernel == the generic maneuver channels
+//! (`vdyn_runtime::maneuver::outputs::push_row`, and each tyre's `mz` from its contact output)
+//! on the truck: at random states around straight running and along a generic step-steer run,
+//! every channel to 1e-12 relative (`|Δ| ≤ 1e-12 max(1, |value|)`).
+
+use nalgebra::DVector;
+use vdyn_generated::truck as g;
+use vdyn_runtime::maneuver::outputs::push_row;
+use vdyn_runtime::maneuver::{channels, settle_at_speed, Vehicle};
+use vdyn_runtime::model::Model;
+use vdyn_runtime::{evaluate, step, Data, InputSample, State};
+
+struct Random(u64);
+
+impl Random {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn truck() -> Model {
+    let path = format!("{}/../models/truck.yaml", env!("CARGO_MANIFEST_DIR"));
+    vdyn_gen::load_model(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The generic channels at `state` in the generated channel order (`push_row` without `t`
+/// and `newton_iterations`, `<tyre>_mz` after each tyre's forces), evaluated there.
+fn generic_channels(
+    model: &Model,
+    data: &mut Data,
+    vehicle: &Vehicle,
+    state: &State,
+    cog: &nalgebra::Vector3<f64>,
+    inputs: &[InputSample],
+) -> Vec<f64> {
+    evaluate(
+        model,
+        data,
+        state.t,
+        state.q.as_slice(),
+        state.qd.as_slice(),
+        inputs,
+    )
+    .expect("generic evaluation");
+    let mut row = Vec::new();
+    push_row(model, data, vehicle, state, cog, inputs, 0, &mut row);
+    let names: Vec<String> = channels(model, vehicle)
+        .into_iter()
+        .map(|c| c.name)
+        .collect();
+    let mut out = Vec::new();
+    for (name, v) in names.iter().zip(&row) {
+        if name == "t" || name == "newton_iterations" {
+            continue;
+        }
+        out.push(*v);
+        if let Some(tyre) = name.strip_suffix("_fz") {
+            let force = model.forces.iter().position(|f| f.name == tyre).unwrap();
+            let slot = data.tyres.iter().find(|s| s.force == force).unwrap();
+            out.push(slot.output.mz);
+        }
+    }
+    out
+}
+
+fn generated_channels(p: &g::Parameters, state: &State, inputs: &[InputSample]) -> [f64; g::NO] {
+    let a = |v: &DVector<f64>| -> [f64; g::NQ] { v.as_slice().try_into().unwrap() };
+    let inputs: [InputSample; g::NI] = inputs.try_into().unwrap();
+    let mut out = [0.0; g::NO];
+    g::outputs(
+        p,
+        &a(&state.q),
+        &a(&state.qd),
+        &a(&state.qdd),
+        &inputs,
+        &mut out,
+    );
+    out
+}
+
+/// Largest `|a − b| / max(1, |b|)` and the channel where it is.
+fn worst(a: &[f64], b: &[f64]) -> (f64, usize) {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .map(|(k, (x, y))| ((x - y).abs() / y.abs().max(1.0), k))
+        .fold((0.0, 0), |m, e| if e.0 > m.0 { e } else { m })
+}
+
+#[test]
+fn channel_names_and_units_are_the_maneuver_csv_ones_plus_mz() {
+    let model = truck();
+    let vehicle = Vehicle::from_model(&model).unwrap();
+    let mut expected = Vec::new();
+    for c in channels(&model, &vehicle) {
+        if c.name == "t" || c.name == "newton_iterations" {
+            continue;
+        }
+        let tyre = c.name.strip_suffix("_fz").map(str::to_string);
+        expected.push((c.name, c.unit));
+        if let Some(t) = tyre {
+            expected.push((format!("{t}_mz"), "N m".to_string()));
+        }
+    }
+    let generated: Vec<(String, String)> = g::OUTPUT_NAMES
+        .iter()
+        .zip(g::OUTPUT_UNITS)
+        .map(|(n, u)| (n.to_string(), u.to_string()))
+        .collect();
+    assert_eq!(generated, expected);
+    assert_eq!(g::output::AY, 6);
+    assert_eq!(g::OUTPUT_NAMES[g::output::TYRE_FL_MZ], "tyre_fl_mz");
+}
+
+#[test]
+fn generated_outputs_equal_the_generic_channels_at_random_states() {
+    let model = truck();
+    let vehicle = Vehicle::from_model(&model).unwrap();
+    let mut data = Data::new(&model).unwrap();
+    let zero = vec![InputSample::default(); model.inputs.len()];
+    let settled = settle_at_speed(&model, &mut data, &vehicle, 80.0 / 3.6, &zero).unwrap();
+    let cog = settled.cog_in_chassis;
+    let mut p = g::Parameters::default();
+    // a CoG off the design one: the field is a parameter, not folded
+    p.cog = [cog.x + 0.1, cog.y - 0.05, cog.z + 0.02];
+    let cog = nalgebra::Vector3::from(p.cog);
+    let mut random = Random(0x5DEE_CE66_D1CE_4E5B);
+    let (mut max, mut in_contact) = ((0.0_f64, 0), 0);
+    for _ in 0..40 {
+        let mut q = settled.q.clone();
+        let mut qd = settled.qd.clone();
+        for k in 0..g::NQ {
+            q[k] += random.uniform(-0.02, 0.02);
+            qd[k] += random.uniform(-0.5, 0.5);
+        }
+        q[5] = random.uniform(-3.0, 3.0); // any heading
+        let qdd = DVector::from_fn(g::NQ, |_, _| random.uniform(-5.0, 5.0));
+        let inputs: Vec<InputSample> = (0..g::NI)
+            .map(|i| InputSample {
+                value: random.uniform(-0.5, 0.5) * if i == 0 { 1.0 } else { 500.0 },
+                rate: random.uniform(-2.0, 2.0),
+                accel: random.uniform(-5.0, 5.0),
+            })
+            .collect();
+        let state = State { t: 0.0, q, qd, qdd };
+        let generic = generic_channels(&model, &mut data, &vehicle, &state, &cog, &inputs);
+        let generated = generated_channels(&p, &state, &inputs);
+        in_contact += data.tyres.iter().filter(|s| s.output.in_contact).count();
+        let e = worst(&generated, &generic);
+        assert!(
+            e.0 < 1e-12,
+            "channel {} ({}): generated {} generic {}",
+            e.1,
+            g::OUTPUT_NAMES[e.1],
+            generated[e.1],
+            generic[e.1]
+        );
+        if e.0 > max.0 {
+            max = e;
+        }
+    }
+    assert!(
+        in_contact > 40 * 4,
+        "the states must load the tyres ({in_contact} contacts)"
+    );
+    eprintln!(
+        "outputs at random states: max error {:.2e} ({}), {in_contact}/240 tyres in contact",
+        max.0,
+        g::OUTPUT_NAMES[max.1]
+    );
+}
+
+#[test]
+fn generated_outputs_equal_the_generic_channels_along_a_step_steer() {
+    let model = truck();
+    let vehicle = Vehicle::from_model(&model).unwrap();
+    let mut data = Data::new(&model).unwrap();
+    let mut inputs = vec![InputSample::default(); model.inputs.len()];
+    let settled = settle_at_speed(&model, &mut data, &vehicle, 80.0 / 3.6, &inputs).unwrap();
+    let cog = settled.cog_in_chassis;
+    let mut p = g::Parameters::default();
+    p.cog = [cog.x, cog.y, cog.z];
+    let mut state = State::initial(
+        &model,
+        &mut data,
+        0.0,
+        settled.q.as_slice(),
+        settled.qd.as_slice(),
+        &inputs,
+    )
+    .unwrap();
+    let steer = vehicle.steering_input.unwrap();
+    let mut max = (0.0_f64, 0);
+    let mut peak_ay = 0.0_f64;
+    for n in 1..=1500 {
+        let t = n as f64 * 1e-3;
+        // ramp to 1.5 rad at the steering wheel in 0.3 s from t = 0.1 s, then hold
+        let (value, rate) = if t < 0.1 {
+            (0.0, 0.0)
+        } else if t < 0.4 {
+            (5.0 * (t - 0.1), 5.0)
+        } else {
+            (1.5, 0.0)
+        };
+        inputs[steer] = InputSample {
+            value,
+            rate,
+            accel: 0.0,
+        };
+        step(&model, &mut data, &mut state, &inputs).unwrap();
+        if n % 10 != 0 {
+            continue;
+        }
+        let generic = generic_channels(&model, &mut data, &vehicle, &state, &cog, &inputs);
+        let generated = generated_channels(&p, &state, &inputs);
+        peak_ay = peak_ay.max(generated[g::output::AY].abs());
+        let e = worst(&generated, &generic);
+        assert!(
+            e.0 < 1e-12,
+            "t = {t}: channel {}: generated {} generic {}",
+            g::OUTPUT_NAMES[e.1],
+            generated[e.1],
+            generic[e.1]
+        );
+        if e.0 > max.0 {
+            max = e;
+        }
+    }
+    assert!(peak_ay > 2.0, "the run must corner (peak ay {peak_ay})");
+    eprintln!(
+        "outputs along a step steer: max error {:.2e} ({}), peak ay {peak_ay:.2} m/s^2",
+        max.0,
+        g::OUTPUT_NAMES[max.1]
+    );
+}
