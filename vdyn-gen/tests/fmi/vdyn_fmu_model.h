@@ -1,0 +1,46 @@
+/* The wrapper's model binding for the tiny fixture (vdyn-gen writes this file per model). */
+#include <stddef.h>
+#include "tiny.h"
+
+#define VDYN_FMU_GUID "{00000000-0000-0000-0000-000000000001}"
+#define VDYN_FMU_NI TINY_NI
+#define VDYN_FMU_NO TINY_NO
+#define VDYN_FMU_DT 0.001
+#define VDYN_FMU_NPARAMETERS 3
+#define VDYN_FMU_INITIAL_SPEED 0.25
+
+typedef tiny_params vdyn_fmu_params;
+typedef tiny_state vdyn_fmu_state;
+typedef tiny_inputs vdyn_fmu_inputs;
+typedef tiny_outputs vdyn_fmu_outputs;
+typedef tiny_status vdyn_fmu_status;
+
+static void vdyn_fmu_default_params(vdyn_fmu_params *p) { tiny_default_params(p); }
+
+static int vdyn_fmu_start(vdyn_fmu_state *s, const vdyn_fmu_params *p, const vdyn_fmu_inputs *u,
+                          double speed)
+{
+    return tiny_init(s, p, u, speed);
+}
+
+static vdyn_fmu_status vdyn_fmu_step(vdyn_fmu_state *s, const vdyn_fmu_params *p,
+                                     const vdyn_fmu_inputs *u, vdyn_fmu_outputs *y)
+{
+    return tiny_step(s, p, u, y);
+}
+
+static void vdyn_fmu_outputs_at(const vdyn_fmu_state *s, const vdyn_fmu_params *p,
+                                const vdyn_fmu_inputs *u, vdyn_fmu_outputs *y)
+{
+    tiny_outputs_at(s, p, u, y);
+}
+
+static double *vdyn_fmu_parameter(vdyn_fmu_params *p, unsigned int k)
+{
+    switch (k) {
+    case 0: return &p->mass[0];
+    case 1: return &p->stiffness;
+    case 2: return &p->damping;
+    default: return NULL;
+    }
+}
