@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod codegen;
+pub mod fmu;
 pub mod model_file;
 pub mod report;
 
