@@ -11,10 +11,11 @@
 //!   by the system C compiler (`$CC` or `cc`);
 //! - `sources/`: every C file of the binary.
 //!
-//! The start state is the vehicle settled in straight running at the initial speed (the
-//! generic `maneuver::settle_at_speed`, as `vdyn sim --maneuver` starts), computed here and
-//! embedded; the CoG parameters start at the settled CoG, so the FMU's channels are the
-//! maneuver CSV's. A different initial speed starts from the generated `<model>_init`.
+//! The start state is the vehicle settled in straight running at the `initial_speed`
+//! parameter by the generated `<model>_init` (as `maneuver::settle_at_speed`, which
+//! `vdyn sim --maneuver` starts from); the CoG parameters start at the CoG of that settled
+//! state at the default speed (computed here with the generic solver), so the FMU's channels
+//! are the maneuver CSV's.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -48,6 +49,100 @@ const HEADERS: [(&str, &str); 3] = [
     ),
 ];
 const HEADERS_LICENSE: &str = include_str!("../fmi/headers/LICENSE.txt");
+
+/// The C runtime (`vdyn-runtime/c`, COMMON interface 2), embedded likewise.
+pub const C_RUNTIME: [(&str, &str); 17] = [
+    (
+        "vdyn_runtime.h",
+        include_str!("../../vdyn-runtime/c/vdyn_runtime.h"),
+    ),
+    (
+        "vdyn_mf_internal.h",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_internal.h"),
+    ),
+    (
+        "vdyn_contact.c",
+        include_str!("../../vdyn-runtime/c/vdyn_contact.c"),
+    ),
+    (
+        "vdyn_mf_aligning.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_aligning.c"),
+    ),
+    (
+        "vdyn_mf_inputs.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_inputs.c"),
+    ),
+    (
+        "vdyn_mf_lateral.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_lateral.c"),
+    ),
+    (
+        "vdyn_mf_longitudinal.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_longitudinal.c"),
+    ),
+    (
+        "vdyn_mf_overturning.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_overturning.c"),
+    ),
+    (
+        "vdyn_mf_relaxation.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_relaxation.c"),
+    ),
+    (
+        "vdyn_mf_rolling_resistance.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_rolling_resistance.c"),
+    ),
+    (
+        "vdyn_mf_steady_state.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_steady_state.c"),
+    ),
+    (
+        "vdyn_mf_turn_slip.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_turn_slip.c"),
+    ),
+    (
+        "vdyn_mf_vertical.c",
+        include_str!("../../vdyn-runtime/c/vdyn_mf_vertical.c"),
+    ),
+    (
+        "vdyn_road_flat.c",
+        include_str!("../../vdyn-runtime/c/vdyn_road_flat.c"),
+    ),
+    (
+        "vdyn_road_mesh.c",
+        include_str!("../../vdyn-runtime/c/vdyn_road_mesh.c"),
+    ),
+    (
+        "vdyn_table.c",
+        include_str!("../../vdyn-runtime/c/vdyn_table.c"),
+    ),
+    (
+        "vdyn_tyre_call.c",
+        include_str!("../../vdyn-runtime/c/vdyn_tyre_call.c"),
+    ),
+];
+
+/// Builds `out_dir/<model>.fmu` for `model` compiled to `plan` (the generated C, the C
+/// runtime, the wrapper), its start state settled at `speed`.
+pub fn write_fmu(
+    model: &Model,
+    plan: &Plan,
+    speed: f64,
+    out_dir: &Path,
+) -> Result<PathBuf, FmuError> {
+    let spec = spec(model, plan, speed)?;
+    let c = crate::codegen::c_printer::print(plan).map_err(|e| FmuError::Model(e.to_string()))?;
+    let mut sources: Vec<(String, String)> = vec![
+        (format!("{}.h", spec.model), c.header),
+        (format!("{}.c", spec.model), c.source),
+    ];
+    sources.extend(
+        C_RUNTIME
+            .iter()
+            .map(|(n, t)| (n.to_string(), t.to_string())),
+    );
+    build(&spec, &sources, out_dir)
+}
 
 /// Value references of the wrapper (`fmi2_wrapper.c`).
 pub const VR_OUTPUT: u32 = 1000;
@@ -105,9 +200,6 @@ pub struct FmuSpec {
     pub outputs: Vec<(String, String)>,
     pub parameters: Vec<TunableParameter>,
     pub initial_speed: f64,
-    /// The settled start state at `initial_speed`.
-    pub q0: Vec<f64>,
-    pub qd0: Vec<f64>,
 }
 
 /// The C lvalue of entry `flat` of a plan parameter field (`p->mass[3]`, `p->com[1][2]`).
@@ -335,8 +427,6 @@ pub fn spec(model: &Model, plan: &Plan, speed: f64) -> Result<FmuSpec, FmuError>
         outputs,
         parameters,
         initial_speed: speed,
-        q0: settled.q.iter().copied().collect(),
-        qd0: settled.qd.iter().copied().collect(),
     })
 }
 
@@ -514,8 +604,7 @@ pub fn model_description(spec: &FmuSpec) -> String {
         &mut w,
         "initial_speed",
         VR_INITIAL_SPEED,
-        "Forward speed of the start state (m/s); at the default the FMU starts from the state \
-         vdyn-gen settled in straight running.",
+        "Forward speed of the start state (m/s): the vehicle settled in straight running.",
         &[
             ("causality", "parameter"),
             ("variability", "fixed"),
@@ -595,15 +684,6 @@ pub fn binding_header(spec: &FmuSpec) -> String {
     for t in ["params", "state", "inputs", "outputs", "status"] {
         let _ = writeln!(h, "typedef {m}_{t} vdyn_fmu_{t};");
     }
-    let list = |v: &[f64]| v.iter().map(|x| real(*x)).collect::<Vec<_>>().join(", ");
-    let _ = writeln!(
-        h,
-        "\n/* The start state settled in straight running at VDYN_FMU_INITIAL_SPEED. */\n\
-         static const double vdyn_fmu_settled_q[{big}_NQ] = {{{}}};\n\
-         static const double vdyn_fmu_settled_qd[{big}_NQ] = {{{}}};\n",
-        list(&spec.q0),
-        list(&spec.qd0)
-    );
     let _ = writeln!(
         h,
         "static double *vdyn_fmu_parameter(vdyn_fmu_params *p, unsigned int k)\n{{\n    switch (k) {{"
@@ -625,9 +705,6 @@ pub fn binding_header(spec: &FmuSpec) -> String {
         h,
         "static int vdyn_fmu_start(vdyn_fmu_state *s, const vdyn_fmu_params *p,\n\
          \x20                         const vdyn_fmu_inputs *u, double speed)\n{{\n\
-         \x20   if (speed == VDYN_FMU_INITIAL_SPEED) {{\n\
-         \x20       return {m}_init_state(s, p, u, vdyn_fmu_settled_q, vdyn_fmu_settled_qd);\n\
-         \x20   }}\n\
          \x20   return {m}_init(s, p, u, speed);\n}}\n"
     );
     let _ = writeln!(
@@ -640,7 +717,8 @@ pub fn binding_header(spec: &FmuSpec) -> String {
         h,
         "static void vdyn_fmu_outputs_at(const vdyn_fmu_state *s, const vdyn_fmu_params *p,\n\
          \x20                               const vdyn_fmu_inputs *u, vdyn_fmu_outputs *y)\n{{\n\
-         \x20   {m}_outputs(p, s->q, s->qd, s->qdd, u, y);\n}}"
+         \x20   unsigned long clamps = 0;\n\
+         \x20   {m}_compute_outputs(p, s->q, s->qd, s->qdd, u, y->y, &clamps);\n}}"
     );
     h
 }

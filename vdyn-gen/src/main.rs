@@ -1,5 +1,6 @@
-//! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust]` (DESIGN §7): writes
-//! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`.
+//! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust,c] [--fmu]` (DESIGN §7): writes
+//! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`, and/or
+//! `DIR/c/<model>.h` and `DIR/c/<model>.c`, and/or `DIR/<model>.fmu` (`vdyn_gen::fmu`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -27,14 +28,14 @@ struct Cli {
         default_value = "generated"
     )]
     output: PathBuf,
-    /// Languages to emit, comma separated (rust; c comes with the C backend).
-    #[arg(
-        long,
-        value_delimiter = ',',
-        value_name = "LANG",
-        default_value = "rust"
-    )]
-    emit: Vec<String>,
+    /// Languages to emit, comma separated: rust (`DIR/src/<model>.rs`), c (`DIR/c/<model>.h`
+    /// and `.c`). Default: rust, or nothing with --fmu.
+    #[arg(long, value_delimiter = ',', value_name = "LANG")]
+    emit: Option<Vec<String>>,
+    /// Also build `DIR/<model>.fmu`: an FMI 2.0 co-simulation FMU of a vehicle model (the
+    /// generated C, the C runtime and the FMI wrapper, compiled by `$CC` or `cc`).
+    #[arg(long)]
+    fmu: bool,
 }
 
 /// The model path as the header names it: forward slashes, as given.
@@ -75,7 +76,12 @@ fn run(cli: &Cli) -> Result<(), String> {
         return Ok(());
     }
     let plan = plan.map_err(|e| e.to_string())?;
-    for lang in &cli.emit {
+    let default = if cli.fmu {
+        vec![]
+    } else {
+        vec!["rust".to_string()]
+    };
+    for lang in cli.emit.as_ref().unwrap_or(&default) {
         match lang.as_str() {
             "rust" => {
                 let text =
@@ -87,12 +93,25 @@ fn run(cli: &Cli) -> Result<(), String> {
                 refresh_lib(&src)?;
                 eprintln!("vdyn-gen: wrote {}", file.display());
             }
-            other => {
-                return Err(format!(
-                    "--emit {other}: unknown or not yet available language (rust)"
-                ))
+            "c" => {
+                let text = vdyn_gen::codegen::c_printer::print(&plan).map_err(|e| e.to_string())?;
+                let dir = cli.output.join("c");
+                std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                let stem = vdyn_gen::codegen::module_name(&model);
+                for (ext, body) in [("h", &text.header), ("c", &text.source)] {
+                    let file = dir.join(format!("{stem}.{ext}"));
+                    std::fs::write(&file, body).map_err(|e| format!("{}: {e}", file.display()))?;
+                    eprintln!("vdyn-gen: wrote {}", file.display());
+                }
             }
+            other => return Err(format!("--emit {other}: unknown language (rust, c)")),
         }
+    }
+    if cli.fmu {
+        let fmu =
+            vdyn_gen::fmu::write_fmu(&model, &plan, vdyn_gen::fmu::DEFAULT_SPEED, &cli.output)
+                .map_err(|e| e.to_string())?;
+        eprintln!("vdyn-gen: wrote {}", fmu.display());
     }
     Ok(())
 }
