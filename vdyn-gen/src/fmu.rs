@@ -197,7 +197,10 @@ pub struct FmuSpec {
     pub guid: String,
     pub dt: f64,
     pub inputs: Vec<(String, String)>,
-    pub outputs: Vec<(String, String)>,
+    /// Name, unit and index in the outputs kernel of each output variable: the kernel's
+    /// channels except those named like an input (the steering-wheel angle echoes its input;
+    /// FMI names are unique).
+    pub outputs: Vec<(String, String, u32)>,
     pub parameters: Vec<TunableParameter>,
     pub initial_speed: f64,
 }
@@ -407,14 +410,19 @@ pub fn spec(model: &Model, plan: &Plan, speed: f64) -> Result<FmuSpec, FmuError>
         .iter()
         .map(|i| (i.name.clone(), i.unit.clone()))
         .collect();
-    let outputs: Vec<(String, String)> = plan
+    let outputs: Vec<(String, String, u32)> = plan
         .outputs
         .iter()
-        .map(|o| (o.name.clone(), o.unit.clone()))
+        .enumerate()
+        .filter(|(_, o)| !inputs.iter().any(|(n, _)| *n == o.name))
+        .map(|(k, o)| (o.name.clone(), o.unit.clone(), k as u32))
         .collect();
     let mut identity = format!("{}\n{}\n", plan.model, plan.source);
-    for (n, u) in inputs.iter().chain(&outputs) {
+    for (n, u) in &inputs {
         let _ = writeln!(identity, "{n} [{u}]");
+    }
+    for (n, u, k) in &outputs {
+        let _ = writeln!(identity, "{n} [{u}] {k}");
     }
     for p in &parameters {
         let _ = writeln!(identity, "{} = {:e}", p.name, p.start);
@@ -520,8 +528,8 @@ pub fn model_description(spec: &FmuSpec) -> String {
     let mut units: Vec<&str> = spec
         .inputs
         .iter()
-        .chain(&spec.outputs)
         .map(|(_, u)| u.as_str())
+        .chain(spec.outputs.iter().map(|(_, u, _)| u.as_str()))
         .chain(spec.parameters.iter().filter_map(|p| p.unit.as_deref()))
         .chain(["m/s"])
         .filter(|u| fmi_unit(u).is_some())
@@ -585,11 +593,11 @@ pub fn model_description(spec: &FmuSpec) -> String {
             Some(0.0),
         );
     }
-    for (k, (name, unit)) in spec.outputs.iter().enumerate() {
+    for (name, unit, k) in &spec.outputs {
         variable(
             &mut w,
             name,
-            VR_OUTPUT + k as u32,
+            VR_OUTPUT + k,
             "Vehicle channel (ISO 8855, the maneuver CSV's).",
             &[
                 ("causality", "output"),

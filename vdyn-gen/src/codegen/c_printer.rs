@@ -624,10 +624,13 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
 fn tyre_initialiser(text: &str, name: &str) -> Result<String, CodegenError> {
     let params = vdyn_runtime::tyre::TyreParams::from_str(text, std::path::Path::new(name))
         .map_err(|e| CodegenError::Tyre(format!("{name}: {e}")))?;
-    let _ = vdyn_runtime::tyre::MagicFormula::new(params);
-    Err(CodegenError::Unsupported(
-        "tyres in C: the vdyn_mf initialiser needs MagicFormula::c_fields (c-runtime)".into(),
-    ))
+    let mf = vdyn_runtime::tyre::MagicFormula::new(params);
+    let fields: Vec<String> = mf
+        .c_fields()
+        .iter()
+        .map(|(name, value)| format!(".{name} = {}", float(*value)))
+        .collect();
+    Ok(format!("{{{}}}", fields.join(", ")))
 }
 
 /// The Newton step (interface 1 of the helpers' contract: no evaluation at the accepted
