@@ -25,6 +25,34 @@ static const spring_pendulum_params default_parameters = {
 void spring_pendulum_default_params(spring_pendulum_params *p)
 {
     *p = default_parameters;
+    spring_pendulum_precompute(p);
+}
+
+const char *spring_pendulum_coordinate_name(int k)
+{
+    static const char names[2][6] = {"theta", "r"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
+const char *spring_pendulum_input_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
+void spring_pendulum_precompute(spring_pendulum_params *p)
+{
+    (void)p;
+    const double t2 = p->gravity[2] * p->mass[0];
+    const double t4 = p->gravity[2] * p->mass[1];
+    const double t7 = p->slide_spring_motion_ratio * p->slide_spring_motion_ratio;
+    const double t8 = t7 * p->slide_spring_slope;
+    const double t11 = p->hinge_spring_motion_ratio * p->hinge_spring_motion_ratio;
+    const double t12 = t11 * p->hinge_spring_slope;
+    p->precomputed[0] = t2;
+    p->precomputed[1] = t4;
+    p->precomputed[2] = t8;
+    p->precomputed[3] = t12;
 }
 
 void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
@@ -57,92 +85,86 @@ void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SP
     const double t27 = -t26;
     const double t28 = t25 * qd[1];
     const double t29 = t27 * qd[1];
-    const double t33 = -t13;
-    const double t34 = -t12;
-    const double t35 = t33 * t13;
-    const double t36 = t34 * t12;
-    const double t37 = t35 + t36;
-    const double t38 = t37 * p->mass[0];
-    const double t39 = p->inertia[0][4] - t38;
-    const double t40 = qd[0] * t13;
-    const double t41 = qd[0] * t12;
-    const double t42 = -t41;
-    const double t43 = p->gravity[2] * p->mass[0];
-    const double t44 = t12 * t43;
-    const double t45 = -t44;
-    const double t46 = qd[0] * t42;
-    const double t47 = qd[0] * t40;
-    const double t48 = -t47;
-    const double t49 = t46 * p->mass[0];
-    const double t50 = t48 * p->mass[0];
-    const double t51 = t13 * t49;
-    const double t52 = t12 * t50;
-    const double t53 = t51 - t52;
-    const double t54 = t45 - t53;
-    const double t56 = -t17;
-    const double t57 = -t16;
-    const double t58 = t17 * p->mass[1];
-    const double t59 = t57 * p->mass[1];
-    const double t60 = t56 * t17;
-    const double t61 = t57 * t16;
-    const double t62 = t60 + t61;
-    const double t63 = t62 * p->mass[1];
-    const double t64 = p->inertia[1][4] - t63;
-    const double t65 = p->gravity[2] * p->mass[1];
-    const double t66 = t16 * t65;
-    const double t67 = -t66;
-    const double t68 = qd[0] * t24;
-    const double t69 = qd[0] * t23;
-    const double t70 = -t69;
-    const double t71 = t68 * p->mass[1];
-    const double t72 = t70 * p->mass[1];
-    const double t73 = -t71;
-    const double t74 = t65 - t72;
-    const double t75 = t17 * t71;
-    const double t76 = t16 * t72;
-    const double t77 = t75 - t76;
-    const double t78 = t67 - t77;
-    const double t79 = p->mass[1] * t28;
-    const double t80 = p->mass[1] * t29;
-    const double t81 = t58 * t28;
-    const double t82 = t59 * t29;
-    const double t83 = t81 + t82;
+    const double t32 = -t13;
+    const double t33 = -t12;
+    const double t34 = t32 * t13;
+    const double t35 = t33 * t12;
+    const double t36 = t34 + t35;
+    const double t37 = t36 * p->mass[0];
+    const double t38 = p->inertia[0][4] - t37;
+    const double t39 = qd[0] * t13;
+    const double t40 = qd[0] * t12;
+    const double t41 = -t40;
+    const double t43 = t12 * p->precomputed[0];
+    const double t44 = -t43;
+    const double t45 = qd[0] * t41;
+    const double t46 = qd[0] * t39;
+    const double t47 = -t46;
+    const double t48 = t45 * p->mass[0];
+    const double t49 = t47 * p->mass[0];
+    const double t50 = t13 * t48;
+    const double t51 = t12 * t49;
+    const double t52 = t50 - t51;
+    const double t53 = t44 - t52;
+    const double t55 = -t17;
+    const double t56 = -t16;
+    const double t57 = t17 * p->mass[1];
+    const double t58 = t56 * p->mass[1];
+    const double t59 = t55 * t17;
+    const double t60 = t56 * t16;
+    const double t61 = t59 + t60;
+    const double t62 = t61 * p->mass[1];
+    const double t63 = p->inertia[1][4] - t62;
+    const double t65 = t16 * p->precomputed[1];
+    const double t66 = -t65;
+    const double t67 = qd[0] * t24;
+    const double t68 = qd[0] * t23;
+    const double t69 = -t68;
+    const double t70 = t67 * p->mass[1];
+    const double t71 = t69 * p->mass[1];
+    const double t72 = -t70;
+    const double t73 = p->precomputed[1] - t71;
+    const double t74 = t17 * t70;
+    const double t75 = t16 * t71;
+    const double t76 = t74 - t75;
+    const double t77 = t66 - t76;
+    const double t78 = p->mass[1] * t28;
+    const double t79 = p->mass[1] * t29;
+    const double t80 = t57 * t28;
+    const double t81 = t58 * t29;
+    const double t82 = t80 + t81;
+    const double t83 = t72 - t78;
     const double t84 = t73 - t79;
-    const double t85 = t74 - t80;
-    const double t86 = t78 - t83;
-    const double t87 = t39 + t64;
-    const double t88 = t54 + t86;
-    const double t89 = t7 * t84;
-    const double t90 = t18 * t85;
-    const double t91 = t89 + t90;
-    const double t92 = p->mass[1] * t7;
-    const double t93 = p->mass[1] * t18;
-    const double t94 = t58 * t7;
-    const double t95 = t59 * t18;
-    const double t96 = t94 + t95;
-    const double t97 = t7 * t92;
-    const double t98 = t18 * t93;
-    const double t99 = t97 + t98;
-    const double t101 = p->slide_spring_motion_ratio * q[1];
-    const double t103 = p->slide_spring_slope * t101;
-    const double t104 = p->slide_spring_motion_ratio * t103;
-    const double t105 = t91 - t104;
-    const double t106 = p->slide_spring_motion_ratio * p->slide_spring_motion_ratio;
-    const double t107 = t106 * p->slide_spring_slope;
-    const double t109 = p->hinge_spring_motion_ratio * q[0];
-    const double t111 = p->hinge_spring_slope * t109;
-    const double t112 = p->hinge_spring_motion_ratio * t111;
-    const double t113 = t88 - t112;
-    const double t114 = p->hinge_spring_motion_ratio * p->hinge_spring_motion_ratio;
-    const double t115 = t114 * p->hinge_spring_slope;
-    out->mass[0][0] = t87;
-    out->mass[0][1] = t96;
-    out->mass[1][0] = t96;
-    out->mass[1][1] = t99;
-    out->forces[0] = t113;
-    out->forces[1] = t105;
-    out->stiffness[0][0] = t115;
-    out->stiffness[1][1] = t107;
+    const double t85 = t77 - t82;
+    const double t86 = t38 + t63;
+    const double t87 = t53 + t85;
+    const double t88 = t7 * t83;
+    const double t89 = t18 * t84;
+    const double t90 = t88 + t89;
+    const double t91 = p->mass[1] * t7;
+    const double t92 = p->mass[1] * t18;
+    const double t93 = t57 * t7;
+    const double t94 = t58 * t18;
+    const double t95 = t93 + t94;
+    const double t96 = t7 * t91;
+    const double t97 = t18 * t92;
+    const double t98 = t96 + t97;
+    const double t100 = p->slide_spring_motion_ratio * q[1];
+    const double t102 = p->slide_spring_slope * t100;
+    const double t103 = p->slide_spring_motion_ratio * t102;
+    const double t104 = t90 - t103;
+    const double t107 = p->hinge_spring_motion_ratio * q[0];
+    const double t109 = p->hinge_spring_slope * t107;
+    const double t110 = p->hinge_spring_motion_ratio * t109;
+    const double t111 = t87 - t110;
+    out->mass[0][0] = t86;
+    out->mass[0][1] = t95;
+    out->mass[1][0] = t95;
+    out->mass[1][1] = t98;
+    out->forces[0] = t111;
+    out->forces[1] = t104;
+    out->stiffness[0][0] = p->precomputed[3];
+    out->stiffness[1][1] = p->precomputed[2];
 }
 
 void spring_pendulum_tangent_solve(const spring_pendulum_matrices *m, double dt, const double rhs[SPRING_PENDULUM_NQ], double x[SPRING_PENDULUM_NQ])

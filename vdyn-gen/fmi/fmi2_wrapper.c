@@ -7,6 +7,7 @@
  *   vdyn_fmu_default_params(p), vdyn_fmu_start(s, p, u, speed) (the state at t = 0),
  *   vdyn_fmu_step(s, p, u, y), vdyn_fmu_outputs_at(s, p, u, y),
  *   vdyn_fmu_parameter(p, k) (address of tunable parameter k, NULL when none),
+ *   vdyn_fmu_parameters_changed(p) (re-derives what the model precomputes from them),
  *   VDYN_FMU_INITIAL_SPEED (start value of the initial-speed parameter).
  *
  * Value references: inputs 0 .. NI-1, outputs 1000 + k, the initial speed 2000, tunable
@@ -288,6 +289,7 @@ fmi2Status fmi2SetReal(fmi2Component component, const fmi2ValueReference vr[], s
 {
     vdyn_fmu_instance *c = (vdyn_fmu_instance *)component;
     size_t k;
+    int parameters = 0;
     if (c == NULL || (nvr > 0 && (vr == NULL || value == NULL))) {
         return fmi2Error;
     }
@@ -310,6 +312,10 @@ fmi2Status fmi2SetReal(fmi2Component component, const fmi2ValueReference vr[], s
             return fail(c, "fmi2SetReal: the value is not finite");
         }
         *a = value[k];
+        parameters |= vr[k] >= VR_PARAMETER;
+    }
+    if (parameters) {
+        vdyn_fmu_parameters_changed(&c->s.params);
     }
     return fmi2OK;
 }
@@ -497,6 +503,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component component, const fmi2Byte seria
             *a = in.parameters[k];
         }
     }
+    vdyn_fmu_parameters_changed(&s->params);
     s->state = in.state;
     memcpy(s->input, in.input, sizeof s->input);
     memcpy(s->input_rate, in.input_rate, sizeof s->input_rate);

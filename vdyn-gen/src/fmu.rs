@@ -708,7 +708,12 @@ pub fn binding_header(spec: &FmuSpec) -> String {
     for (k, p) in spec.parameters.iter().enumerate() {
         let _ = writeln!(h, "    *vdyn_fmu_parameter(p, {k}) = {};", real(p.start));
     }
-    let _ = writeln!(h, "}}\n");
+    let _ = writeln!(h, "    {m}_precompute(p);\n}}\n");
+    let _ = writeln!(
+        h,
+        "/* The parameter-only values the model hoists out of its step, after a change. */\n\
+         static void vdyn_fmu_parameters_changed(vdyn_fmu_params *p)\n{{\n    {m}_precompute(p);\n}}\n"
+    );
     let _ = writeln!(
         h,
         "static int vdyn_fmu_start(vdyn_fmu_state *s, const vdyn_fmu_params *p,\n\

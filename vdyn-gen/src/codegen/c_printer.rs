@@ -109,6 +109,7 @@ fn load(plan: &Plan, l: Load) -> String {
         } => format!("m->{}[{row}][{column}]", matrix_member(matrix)),
         Load::RightHandSide(i) => format!("rhs[{i}]"),
         Load::TimeStep => "dt".into(),
+        Load::Precomputed(i) => format!("p->precomputed[{i}]"),
     }
 }
 
@@ -172,6 +173,15 @@ fn use_counts(kernel: &Kernel) -> Vec<usize> {
 fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'static str]) {
     let nq = names.macro_("NQ");
     match kernel.kind {
+        KernelKind::Precompute => (
+            format!(
+                "void {}_{}({} *p)",
+                names.prefix,
+                kernel.name,
+                names.ty("params")
+            ),
+            &["p"],
+        ),
         KernelKind::Evaluate => (
             format!(
                 "void {}_{}(const {} *p, const double q[{nq}], const double qd[{nq}], \
@@ -215,7 +225,7 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
 fn keeps_tyre_calls(kind: KernelKind) -> bool {
     match kind {
         KernelKind::Evaluate => true,
-        KernelKind::TangentSolve | KernelKind::Outputs => false,
+        KernelKind::Precompute | KernelKind::TangentSolve | KernelKind::Outputs => false,
     }
 }
 
@@ -294,6 +304,7 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
             Store::Force(r) => format!("out->forces[{r}]"),
             Store::Solution(r) => format!("x[{r}]"),
             Store::Output(r) => format!("y[{r}]"),
+            Store::Precomputed(i) => format!("p->precomputed[{i}]"),
         };
         let _ = writeln!(s, "    {target} = {};", o(*v));
     }
@@ -453,6 +464,12 @@ fn header(plan: &Plan, names: &Names) -> String {
             "    vdyn_flat_road road; /* the road the tyres run on (flat) */"
         );
     }
+    let _ = writeln!(
+        h,
+        "    /* Parameter-only values of the kernels ({p}_precompute writes them: call it after\n     \
+         * changing any member above; {p}_default_params does). */\n    double precomputed[{}];",
+        plan.precomputed.max(1)
+    );
     let _ = writeln!(h, "}} {p}_params;\n");
     let nq = format!("{up}_NQ");
     let _ = write!(
@@ -505,7 +522,8 @@ fn header(plan: &Plan, names: &Names) -> String {
     };
     let _ = write!(
         h,
-        "/* Fills *p with the numbers of the model file. */\nvoid {p}_default_params({p}_params *p);\n\n\
+        "/* Fills *p with the numbers of the model file (and its precomputed values). */\n\
+         void {p}_default_params({p}_params *p);\n\n\
          /* The initial state at t = 0: {init_doc} */\n\
          int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed);\n\n\
          /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the\n \
@@ -513,6 +531,11 @@ fn header(plan: &Plan, names: &Names) -> String {
          * below p->tolerance). outputs may be NULL. */\n\
          {p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, \
          {p}_outputs *outputs);\n\n"
+    );
+    let _ = write!(
+        h,
+        "/* The model file's name of coordinate k / input k (NULL out of range). */\n\
+         const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\n"
     );
     for k in &plan.kernels {
         let (signature, _) = kernel_signature(names, k);
@@ -614,7 +637,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     }
     let _ = writeln!(
         s,
-        "}};\n\nvoid {p}_default_params({p}_params *p)\n{{\n    *p = default_parameters;\n}}\n"
+        "}};\n\nvoid {p}_default_params({p}_params *p)\n{{\n    *p = default_parameters;\n    {p}_precompute(p);\n}}\n"
     );
     Ok(s)
 }
@@ -624,13 +647,15 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
 fn tyre_initialiser(text: &str, name: &str) -> Result<String, CodegenError> {
     let params = vdyn_runtime::tyre::TyreParams::from_str(text, std::path::Path::new(name))
         .map_err(|e| CodegenError::Tyre(format!("{name}: {e}")))?;
-    let mf = vdyn_runtime::tyre::MagicFormula::new(params);
-    let fields: Vec<String> = mf
+    let fields: Vec<String> = vdyn_runtime::tyre::MagicFormula::new(params)
         .c_fields()
-        .iter()
-        .map(|(name, value)| format!(".{name} = {}", float(*value)))
+        .into_iter()
+        .map(|(member, value)| format!(".{member} = {}", float(value)))
         .collect();
-    Ok(format!("{{{}}}", fields.join(", ")))
+    Ok(format!(
+        "{{\n        {}\n    }}",
+        fields.join(",\n        ")
+    ))
 }
 
 /// The Newton step (interface 1 of the helpers' contract: no evaluation at the accepted
@@ -1171,6 +1196,26 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
     )
 }
 
+/// `<m>_coordinate_name`, `<m>_input_name`: fixed-width character arrays (read-only data, no
+/// pointer table).
+fn name_tables(plan: &Plan, names: &Names) -> String {
+    let p = &names.prefix;
+    let mut s = String::new();
+    for (what, list) in [("coordinate", &plan.coordinates), ("input", &plan.inputs)] {
+        let width = list.iter().map(|c| c.name.len() + 1).max().unwrap_or(1);
+        let entries: Vec<String> = list.iter().map(|c| format!("\"{}\"", c.name)).collect();
+        let _ = write!(
+            s,
+            "const char *{p}_{what}_name(int k)\n{{\n    static const char names[{}][{width}] = {{{}}};\n    \
+             return k >= 0 && k < {} ? names[k] : NULL;\n}}\n\n",
+            list.len().max(1),
+            if entries.is_empty() { "\"\"".to_string() } else { entries.join(", ") },
+            list.len(),
+        );
+    }
+    s
+}
+
 fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     let p = &names.prefix;
     let mut s = String::new();
@@ -1184,6 +1229,7 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         "#include \"{p}.h\"\n\n#include <float.h>\n#include <math.h>\n#include <string.h>\n"
     );
     s.push_str(&default_params(plan, names)?);
+    s.push_str(&name_tables(plan, names));
     for k in &plan.kernels {
         let (signature, arguments) = kernel_signature(names, k);
         let _ = writeln!(s, "{signature}\n{{");

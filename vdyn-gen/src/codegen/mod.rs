@@ -8,6 +8,7 @@ pub mod lower;
 pub mod lower_outputs;
 pub mod parameters;
 pub mod plan;
+pub mod precompute;
 pub mod rust_printer;
 pub mod tangent_solve;
 pub mod tracer;
@@ -38,7 +39,9 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
     let registered = lower::register(model, &mut parameters)?;
     let evaluate = lower::evaluate_kernel(model, &analysis.cyclic, &parameters, &registered)?;
     let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
-    let mut kernels = vec![evaluate, solve];
+    let (precompute, evaluate) = precompute::hoist_parameter_work(&evaluate);
+    let precomputed = precompute.stores.len();
+    let mut kernels = vec![precompute, evaluate, solve];
     let mut outputs = Vec::new();
     if let Some(vehicle) = lower_outputs::vehicle(model) {
         kernels.push(lower_outputs::outputs_kernel(
@@ -88,6 +91,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         tyre_files: parameters.tyre_files,
         road: parameters.road,
         kernels,
+        precomputed,
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,
@@ -152,6 +156,23 @@ pub fn emit_c(model: &Model, source: &str) -> Result<c_printer::CSources, Codege
     let analysis = Analysis::new(model);
     c_printer::print(&plan(model, &analysis, source)?)
 }
+
+/// The fingerprint [`Plan::fingerprint`] of `model`'s plan, as the emitted module's header
+/// prints it (`// vdyn-gen plan fingerprint: <16 hex digits>`, its second line).
+pub fn fingerprint(model: &Model) -> Result<u64, CodegenError> {
+    let analysis = Analysis::new(model);
+    Ok(plan(model, &analysis, "")?.fingerprint())
+}
+
+/// The fingerprint in the header of an emitted module's text (`None`: no such line).
+pub fn header_fingerprint(module_text: &str) -> Option<u64> {
+    let line = module_text.lines().nth(1)?;
+    let hex = line.strip_prefix(FINGERPRINT_PREFIX)?;
+    u64::from_str_radix(hex.get(..16)?, 16).ok()
+}
+
+/// The start of the header's second line.
+pub const FINGERPRINT_PREFIX: &str = "// vdyn-gen plan fingerprint: ";
 
 /// The module name of a model in `generated/src/`.
 pub fn module_name(model: &Model) -> String {

@@ -28,6 +28,10 @@ pub enum Load {
     RightHandSide(usize),
     /// The time step `dt` (an argument: `dt = 0` makes the tangent `M`).
     TimeStep,
+    /// Entry `i` of the precomputed array (`precomputed[i]`, length [`Plan::precomputed`]):
+    /// a parameter-only value the [`KernelKind::Precompute`] kernel stored
+    /// ([`Store::Precomputed`]) when the parameters were set.
+    Precomputed(usize),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -118,12 +122,20 @@ pub enum Store {
     Solution(usize),
     /// Output channel `i` of [`Plan::outputs`].
     Output(usize),
+    /// `precomputed[i]` (written by the [`KernelKind::Precompute`] kernel only).
+    Precomputed(usize),
 }
 
 /// What a kernel reads and writes: its signature in every printer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum KernelKind {
-    /// `(parameters, q, q̇, inputs) -> M, Q, K, C`.
+    /// `(parameters) -> precomputed[Plan::precomputed]`: the parameter-only values of the
+    /// evaluate kernel (`m·com`, inertia sums, constant blocks), run once per parameter set
+    /// (when the simulation is built and when its parameters are replaced), never per step.
+    /// Its loads are parameters and constants, its stores [`Store::Precomputed`].
+    Precompute,
+    /// `(parameters, precomputed, q, q̇, inputs) -> M, Q, K, C`; reads the precompute kernel's
+    /// results through [`Load::Precomputed`].
     Evaluate,
     /// `(M, K, C, dt, rhs) -> (M + dt/2 C + dt²/4 K)⁻¹ rhs` by the static-pattern `LDLᵀ`.
     TangentSolve,
@@ -259,6 +271,37 @@ pub struct IndexConstant {
     pub value: usize,
 }
 
+impl Plan {
+    /// 64-bit FNV-1a hash of everything the printed module is made of: vdyn-gen's version
+    /// and the whole plan (kernels, parameters, tables' coefficients, tyre file texts, road,
+    /// settings) except [`Plan::source`], the path as given on the command line. Printed in
+    /// the module's header so that `vdyn sim` can tell a stale module from a fresh one by
+    /// lowering the model (no printing: ~0.1 s on the truck instead of ~1 s); the freshness
+    /// test still compares whole texts.
+    pub fn fingerprint(&self) -> u64 {
+        struct Fnv(u64);
+        impl std::fmt::Write for Fnv {
+            fn write_str(&mut self, s: &str) -> std::fmt::Result {
+                for b in s.bytes() {
+                    self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+                }
+                Ok(())
+            }
+        }
+        let mut hash = Fnv(0xcbf2_9ce4_8422_2325);
+        let unnamed = Plan {
+            source: String::new(),
+            ..self.clone()
+        };
+        // `{:?}` prints every f64 so that it reads back exactly: equal text, equal plan.
+        let _ = std::fmt::Write::write_fmt(
+            &mut hash,
+            format_args!("vdyn-gen {}\n{unnamed:?}", env!("CARGO_PKG_VERSION")),
+        );
+        hash.0
+    }
+}
+
 /// Everything a printer needs to write one model's module.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
@@ -278,7 +321,12 @@ pub struct Plan {
     pub tyre_files: Vec<TyreFile>,
     /// `Some` when the model has tyres.
     pub road: Option<PlanRoad>,
+    /// In call order: `precompute` (kind [`KernelKind::Precompute`]), `evaluate`,
+    /// `tangent_solve`.
     pub kernels: Vec<Kernel>,
+    /// Length of the precomputed array (the stores of the precompute kernel; 0 when nothing
+    /// depends on parameters only: printers still declare the array, with length 0).
+    pub precomputed: usize,
     /// Integrator settings of the model file (the defaults of the generated step).
     pub dt: f64,
     pub max_iterations: usize,

@@ -17,6 +17,9 @@ typedef tiny_status vdyn_fmu_status;
 
 static void vdyn_fmu_default_params(vdyn_fmu_params *p) { tiny_default_params(p); }
 
+/* The fixture precomputes nothing. */
+static void vdyn_fmu_parameters_changed(vdyn_fmu_params *p) { (void)p; }
+
 static int vdyn_fmu_start(vdyn_fmu_state *s, const vdyn_fmu_params *p, const vdyn_fmu_inputs *u,
                           double speed)
 {
