@@ -27,7 +27,7 @@ extern "C" {
 /* Number of generalised coordinates, inputs, outputs and tyre elements. */
 #define TRUCK_NQ 14
 #define TRUCK_NI 7
-#define TRUCK_NO 0
+#define TRUCK_NO 46
 #define TRUCK_NT 6
 
 /* Integrator settings of the model file (the defaults of truck_params). */
@@ -59,6 +59,54 @@ extern "C" {
 #define TRUCK_INPUT_BRAKE_TORQUE_FR 4
 #define TRUCK_INPUT_BRAKE_TORQUE_RL 5
 #define TRUCK_INPUT_BRAKE_TORQUE_RR 6
+
+/* Indices of the output channels in truck_outputs.y (ISO 8855 signals of the maneuver CSV, SI units). */
+#define TRUCK_OUTPUT_X 0 /* m */
+#define TRUCK_OUTPUT_Y 1 /* m */
+#define TRUCK_OUTPUT_YAW 2 /* rad */
+#define TRUCK_OUTPUT_VX 3 /* m/s */
+#define TRUCK_OUTPUT_VY 4 /* m/s */
+#define TRUCK_OUTPUT_AX 5 /* m/s^2 */
+#define TRUCK_OUTPUT_AY 6 /* m/s^2 */
+#define TRUCK_OUTPUT_YAW_RATE 7 /* rad/s */
+#define TRUCK_OUTPUT_ROLL 8 /* rad */
+#define TRUCK_OUTPUT_PITCH 9 /* rad */
+#define TRUCK_OUTPUT_SIDESLIP 10 /* rad */
+#define TRUCK_OUTPUT_STEERING_WHEEL_ANGLE 11 /* rad */
+#define TRUCK_OUTPUT_STEER_FL 12 /* rad */
+#define TRUCK_OUTPUT_STEER_FR 13 /* rad */
+#define TRUCK_OUTPUT_WHEEL_FL_SPEED 14 /* rad/s */
+#define TRUCK_OUTPUT_WHEEL_FR_SPEED 15 /* rad/s */
+#define TRUCK_OUTPUT_WHEEL_RL_SPEED 16 /* rad/s */
+#define TRUCK_OUTPUT_WHEEL_RR_SPEED 17 /* rad/s */
+#define TRUCK_OUTPUT_TYRE_FL_FX 18 /* N */
+#define TRUCK_OUTPUT_TYRE_FL_FY 19 /* N */
+#define TRUCK_OUTPUT_TYRE_FL_FZ 20 /* N */
+#define TRUCK_OUTPUT_TYRE_FL_MZ 21 /* N m */
+#define TRUCK_OUTPUT_TYRE_FR_FX 22 /* N */
+#define TRUCK_OUTPUT_TYRE_FR_FY 23 /* N */
+#define TRUCK_OUTPUT_TYRE_FR_FZ 24 /* N */
+#define TRUCK_OUTPUT_TYRE_FR_MZ 25 /* N m */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_FX 26 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_FY 27 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_FZ 28 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_MZ 29 /* N m */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_FX 30 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_FY 31 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_FZ 32 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_MZ 33 /* N m */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_FX 34 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_FY 35 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_FZ 36 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_MZ 37 /* N m */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_FX 38 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_FY 39 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_FZ 40 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_MZ 41 /* N m */
+#define TRUCK_OUTPUT_ZBAR_FL 42 /* m */
+#define TRUCK_OUTPUT_ZBAR_FR 43 /* m */
+#define TRUCK_OUTPUT_ZBAR_RA 44 /* m */
+#define TRUCK_OUTPUT_ALPHA_RA 45 /* rad */
 
 /* Step status codes. */
 #define TRUCK_CONVERGED 0
@@ -102,6 +150,7 @@ typedef struct {
     double aero_point_x; /* Point of action, body frame (m). */
     double aero_point_y; /* Point of action, body frame (m). */
     double aero_point_z; /* Point of action, body frame (m). */
+    double cog[3]; /* The CoG point of the outputs, fixed in the chassis frame (m): default the whole vehicle's centre of mass at the design pose; the maneuver drivers use the settled one. */
     vdyn_table susp_fl_table; /* Macro-joint table: child frame origin and Cardan angles (seed §II-D). */
     vdyn_table susp_fr_table; /* Macro-joint table: child frame origin and Cardan angles (seed §II-D). */
     vdyn_table axle_r_table; /* Macro-joint table: child frame origin and Cardan angles (seed §II-D). */
@@ -155,7 +204,7 @@ typedef struct {
 
 /* Output channels (TRUCK_NO of them; one unused entry while there are none). */
 typedef struct {
-    double y[1];
+    double y[46];
 } truck_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
@@ -203,6 +252,9 @@ void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const doubl
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (1475 floating-point operations) */
 void truck_tangent_solve(const truck_matrices *m, double dt, const double rhs[TRUCK_NQ], double x[TRUCK_NQ]);
+
+/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
+void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }
