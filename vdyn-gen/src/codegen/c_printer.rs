@@ -92,6 +92,7 @@ fn load(plan: &Plan, l: Load) -> String {
     match l {
         Load::Coordinate(i) => format!("q[{i}]"),
         Load::Rate(i) => format!("qd[{i}]"),
+        Load::Acceleration(i) => format!("qdd[{i}]"),
         Load::Input { input, order } => {
             let member = match order {
                 0 => "value",
@@ -147,7 +148,7 @@ fn use_counts(kernel: &Kernel) -> Vec<usize> {
     for op in &kernel.instructions {
         match *op {
             Op::Constant(_) | Op::Load(_) => {}
-            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Atan2(a, b) => {
                 count(a);
                 count(b);
             }
@@ -202,6 +203,20 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
             ),
             &["m", "dt", "rhs", "x"],
         ),
+        // `<m>_compute_outputs`: `<m>_outputs` is the outputs struct.
+        KernelKind::Outputs => (
+            format!(
+                "void {}_compute_{}(const {} *p, const double q[{nq}], const double qd[{nq}], \
+                 const double qdd[{nq}], const {} *inputs, double y[{}], \
+                 unsigned long *table_clamps)",
+                names.prefix,
+                kernel.name,
+                names.ty("params"),
+                names.ty("inputs"),
+                names.macro_("NO"),
+            ),
+            &["p", "q", "qd", "qdd", "inputs", "y", "table_clamps"],
+        ),
     }
 }
 
@@ -210,7 +225,7 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
 fn keeps_tyre_calls(kind: KernelKind) -> bool {
     match kind {
         KernelKind::Evaluate => true,
-        KernelKind::Precompute | KernelKind::TangentSolve => false,
+        KernelKind::Precompute | KernelKind::TangentSolve | KernelKind::Outputs => false,
     }
 }
 
@@ -273,6 +288,7 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
             Op::Sin(a) => format!("sin({})", o(a)),
             Op::Cos(a) => format!("cos({})", o(a)),
             Op::Sqrt(a) => format!("sqrt({})", o(a)),
+            Op::Atan2(y, x) => format!("atan2({}, {})", o(y), o(x)),
             Op::SelectPositive(c, a, b) => format!("{} > 0.0 ? {} : {}", o(c), o(a), o(b)),
         };
         let _ = writeln!(s, "    const double t{i} = {expr};");
@@ -287,6 +303,7 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
             Store::Damping(r, c) => format!("out->damping[{r}][{c}]"),
             Store::Force(r) => format!("out->forces[{r}]"),
             Store::Solution(r) => format!("x[{r}]"),
+            Store::Output(r) => format!("y[{r}]"),
             Store::Precomputed(i) => format!("p->precomputed[{i}]"),
         };
         let _ = writeln!(s, "    {target} = {};", o(*v));
@@ -358,11 +375,12 @@ fn header(plan: &Plan, names: &Names) -> String {
         h,
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n\
          /* Number of generalised coordinates, inputs, outputs and tyre elements. */\n\
-         #define {up}_NQ {}\n#define {up}_NI {}\n#define {up}_NO 0\n#define {up}_NT {nt}\n\n\
+         #define {up}_NQ {}\n#define {up}_NI {}\n#define {up}_NO {}\n#define {up}_NT {nt}\n\n\
          /* Integrator settings of the model file (the defaults of {p}_params). */\n\
          #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n\n",
         plan.nq,
         plan.ni,
+        plan.outputs.len(),
         float(plan.dt),
         plan.max_iterations,
         float(plan.tolerance),
@@ -387,6 +405,21 @@ fn header(plan: &Plan, names: &Names) -> String {
             c.name.to_ascii_uppercase(),
             c.value
         );
+    }
+    if !plan.outputs.is_empty() {
+        let _ = writeln!(
+            h,
+            "\n/* Indices of the output channels in {p}_outputs.y (ISO 8855 signals of the \
+             maneuver CSV, SI units). */"
+        );
+        for (k, c) in plan.outputs.iter().enumerate() {
+            let _ = writeln!(
+                h,
+                "#define {up}_OUTPUT_{} {k} /* {} */",
+                super::parameters::identifier(&c.name).to_ascii_uppercase(),
+                comment(&c.unit)
+            );
+        }
     }
     let _ = write!(
         h,
@@ -449,10 +482,11 @@ fn header(plan: &Plan, names: &Names) -> String {
          typedef struct {{\n    double value[{ni}];\n    double rate[{ni}];\n    \
          double accel[{ni}];\n}} {p}_inputs;\n\n\
          /* Output channels ({up}_NO of them; one unused entry while there are none). */\n\
-         typedef struct {{\n    double y[1];\n}} {p}_outputs;\n\n\
+         typedef struct {{\n    double y[{no}];\n}} {p}_outputs;\n\n\
          /* What a step did: code (above), Newton iterations used, last correction max norm. */\n\
          typedef struct {{\n    int code;\n    int iterations;\n    double delta_norm;\n}} {p}_status;\n\n",
         ni = plan.ni.max(1),
+        no = plan.outputs.len().max(1),
     );
     let _ = write!(
         h,
@@ -770,13 +804,22 @@ static void residual(const {p}_matrices *m, double dt, const double qdd[{up}_NQ]
     memcpy(state->qd, qd, sizeof qd);
     memcpy(state->qdd, qdd, sizeof qdd);
     state->table_clamps = clamps;
-    status.code = converged ? {up}_CONVERGED : {up}_NOT_CONVERGED;
+{fill_outputs}    status.code = converged ? {up}_CONVERGED : {up}_NOT_CONVERGED;
     return status;
 }}
 
 "#,
         npattern = plan.mass_pattern.len(),
         pattern = pattern.join(", "),
+        fill_outputs = if plan.outputs.is_empty() {
+            String::new()
+        } else {
+            // The channels at the accepted state with its trapezoidal accelerations.
+            format!(
+                "    if (outputs != NULL) {{\n        {p}_compute_outputs(p, state->q, state->qd, \
+                 state->qdd, inputs, outputs->y, &state->table_clamps);\n    }}\n"
+            )
+        },
     );
     s
 }

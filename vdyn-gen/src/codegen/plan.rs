@@ -12,6 +12,8 @@ pub enum Load {
     Coordinate(usize),
     /// `q̇[i]`.
     Rate(usize),
+    /// `q̈[i]` (the outputs kernel: the caller decides which accelerations).
+    Acceleration(usize),
     /// Input `i`: value, first or second time derivative (`order` 0, 1, 2).
     Input { input: usize, order: u8 },
     /// Entry `flat` (row-major) of parameter field `field` of [`Plan::parameters`].
@@ -52,6 +54,8 @@ pub enum Op {
     Sin(ValueId),
     Cos(ValueId),
     Sqrt(ValueId),
+    /// `atan2(y, x)`, the angle of `(x, y)` in `(-π, π]` (C `atan2`, Rust `y.atan2(x)`).
+    Atan2(ValueId, ValueId),
     /// `if c > 0 { a } else { b }` (both operands are computed: straight-line code).
     SelectPositive(ValueId, ValueId, ValueId),
     /// Evaluates every output of table `table` of [`Plan::tables`] at its `arguments`
@@ -116,6 +120,8 @@ pub enum Store {
     Damping(usize, usize),
     /// Entry of the solution of a linear solve.
     Solution(usize),
+    /// Output channel `i` of [`Plan::outputs`].
+    Output(usize),
     /// `precomputed[i]` (written by the [`KernelKind::Precompute`] kernel only).
     Precomputed(usize),
 }
@@ -133,6 +139,8 @@ pub enum KernelKind {
     Evaluate,
     /// `(M, K, C, dt, rhs) -> (M + dt/2 C + dt²/4 K)⁻¹ rhs` by the static-pattern `LDLᵀ`.
     TangentSolve,
+    /// `(parameters, q, q̇, q̈, inputs) -> outputs`: the vehicle channels of [`Plan::outputs`].
+    Outputs,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -224,6 +232,13 @@ pub struct PlanRoad {
     pub triangle_size: f64,
 }
 
+/// An output channel of the outputs kernel: name and SI unit (`vx`, `m/s`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutputChannel {
+    pub name: String,
+    pub unit: String,
+}
+
 /// The roles of a vehicle's parts (a free chassis on tyres), found at generation time by
 /// `vdyn_runtime::maneuver::Vehicle::from_model`: what a printer's initialiser needs to settle
 /// the vehicle at speed as `maneuver::settle_at_speed` does.
@@ -297,6 +312,9 @@ pub struct Plan {
     pub ni: usize,
     pub coordinates: Vec<IndexConstant>,
     pub inputs: Vec<IndexConstant>,
+    /// Channels of the [`KernelKind::Outputs`] kernel, in `Store::Output` order (empty when
+    /// the model is not a vehicle and has no such kernel).
+    pub outputs: Vec<OutputChannel>,
     pub parameters: Vec<ParameterField>,
     pub tables: Vec<PlanTable>,
     pub tyres: Vec<PlanTyre>,
