@@ -27,7 +27,7 @@ extern "C" {
 /* Number of generalised coordinates, inputs, outputs and tyre elements. */
 #define TRUCK_NQ 14
 #define TRUCK_NI 7
-#define TRUCK_NO 46
+#define TRUCK_NO 48
 #define TRUCK_NT 6
 
 /* Integrator settings of the model file (the defaults of truck_params). */
@@ -73,40 +73,42 @@ extern "C" {
 #define TRUCK_OUTPUT_PITCH 9 /* rad */
 #define TRUCK_OUTPUT_SIDESLIP 10 /* rad */
 #define TRUCK_OUTPUT_STEERING_WHEEL_ANGLE 11 /* rad */
-#define TRUCK_OUTPUT_STEER_FL 12 /* rad */
-#define TRUCK_OUTPUT_STEER_FR 13 /* rad */
-#define TRUCK_OUTPUT_WHEEL_FL_SPEED 14 /* rad/s */
-#define TRUCK_OUTPUT_WHEEL_FR_SPEED 15 /* rad/s */
-#define TRUCK_OUTPUT_WHEEL_RL_SPEED 16 /* rad/s */
-#define TRUCK_OUTPUT_WHEEL_RR_SPEED 17 /* rad/s */
-#define TRUCK_OUTPUT_TYRE_FL_FX 18 /* N */
-#define TRUCK_OUTPUT_TYRE_FL_FY 19 /* N */
-#define TRUCK_OUTPUT_TYRE_FL_FZ 20 /* N */
-#define TRUCK_OUTPUT_TYRE_FL_MZ 21 /* N m */
-#define TRUCK_OUTPUT_TYRE_FR_FX 22 /* N */
-#define TRUCK_OUTPUT_TYRE_FR_FY 23 /* N */
-#define TRUCK_OUTPUT_TYRE_FR_FZ 24 /* N */
-#define TRUCK_OUTPUT_TYRE_FR_MZ 25 /* N m */
-#define TRUCK_OUTPUT_TYRE_RL_OUTER_FX 26 /* N */
-#define TRUCK_OUTPUT_TYRE_RL_OUTER_FY 27 /* N */
-#define TRUCK_OUTPUT_TYRE_RL_OUTER_FZ 28 /* N */
-#define TRUCK_OUTPUT_TYRE_RL_OUTER_MZ 29 /* N m */
-#define TRUCK_OUTPUT_TYRE_RL_INNER_FX 30 /* N */
-#define TRUCK_OUTPUT_TYRE_RL_INNER_FY 31 /* N */
-#define TRUCK_OUTPUT_TYRE_RL_INNER_FZ 32 /* N */
-#define TRUCK_OUTPUT_TYRE_RL_INNER_MZ 33 /* N m */
-#define TRUCK_OUTPUT_TYRE_RR_INNER_FX 34 /* N */
-#define TRUCK_OUTPUT_TYRE_RR_INNER_FY 35 /* N */
-#define TRUCK_OUTPUT_TYRE_RR_INNER_FZ 36 /* N */
-#define TRUCK_OUTPUT_TYRE_RR_INNER_MZ 37 /* N m */
-#define TRUCK_OUTPUT_TYRE_RR_OUTER_FX 38 /* N */
-#define TRUCK_OUTPUT_TYRE_RR_OUTER_FY 39 /* N */
-#define TRUCK_OUTPUT_TYRE_RR_OUTER_FZ 40 /* N */
-#define TRUCK_OUTPUT_TYRE_RR_OUTER_MZ 41 /* N m */
-#define TRUCK_OUTPUT_ZBAR_FL 42 /* m */
-#define TRUCK_OUTPUT_ZBAR_FR 43 /* m */
-#define TRUCK_OUTPUT_ZBAR_RA 44 /* m */
-#define TRUCK_OUTPUT_ALPHA_RA 45 /* rad */
+#define TRUCK_OUTPUT_AX_IMU 12 /* m/s^2 */
+#define TRUCK_OUTPUT_AY_IMU 13 /* m/s^2 */
+#define TRUCK_OUTPUT_STEER_FL 14 /* rad */
+#define TRUCK_OUTPUT_STEER_FR 15 /* rad */
+#define TRUCK_OUTPUT_WHEEL_FL_SPEED 16 /* rad/s */
+#define TRUCK_OUTPUT_WHEEL_FR_SPEED 17 /* rad/s */
+#define TRUCK_OUTPUT_WHEEL_RL_SPEED 18 /* rad/s */
+#define TRUCK_OUTPUT_WHEEL_RR_SPEED 19 /* rad/s */
+#define TRUCK_OUTPUT_TYRE_FL_FX 20 /* N */
+#define TRUCK_OUTPUT_TYRE_FL_FY 21 /* N */
+#define TRUCK_OUTPUT_TYRE_FL_FZ 22 /* N */
+#define TRUCK_OUTPUT_TYRE_FL_MZ 23 /* N m */
+#define TRUCK_OUTPUT_TYRE_FR_FX 24 /* N */
+#define TRUCK_OUTPUT_TYRE_FR_FY 25 /* N */
+#define TRUCK_OUTPUT_TYRE_FR_FZ 26 /* N */
+#define TRUCK_OUTPUT_TYRE_FR_MZ 27 /* N m */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_FX 28 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_FY 29 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_FZ 30 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_OUTER_MZ 31 /* N m */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_FX 32 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_FY 33 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_FZ 34 /* N */
+#define TRUCK_OUTPUT_TYRE_RL_INNER_MZ 35 /* N m */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_FX 36 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_FY 37 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_FZ 38 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_INNER_MZ 39 /* N m */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_FX 40 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_FY 41 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_FZ 42 /* N */
+#define TRUCK_OUTPUT_TYRE_RR_OUTER_MZ 43 /* N m */
+#define TRUCK_OUTPUT_ZBAR_FL 44 /* m */
+#define TRUCK_OUTPUT_ZBAR_FR 45 /* m */
+#define TRUCK_OUTPUT_ZBAR_RA 46 /* m */
+#define TRUCK_OUTPUT_ALPHA_RA 47 /* rad */
 
 /* Step status codes. */
 #define TRUCK_CONVERGED 0
@@ -204,7 +206,7 @@ typedef struct {
 
 /* Output channels (TRUCK_NO of them; one unused entry while there are none). */
 typedef struct {
-    double y[46];
+    double y[48];
 } truck_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
@@ -253,7 +255,7 @@ void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const doubl
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (1475 floating-point operations) */
 void truck_tangent_solve(const truck_matrices *m, double dt, const double rhs[TRUCK_NQ], double x[TRUCK_NQ]);
 
-/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
+/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1149 floating-point operations) */
 void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_clamps);
 
 #ifdef __cplusplus

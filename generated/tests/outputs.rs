@@ -1,14 +1,13 @@
 //! The generated outputs kernel == the generic maneuver channels
-//! (`vdyn_runtime::maneuver::outputs::push_row`, and each tyre's `mz` from its contact output)
-//! on the truck: at random states around straight running and along a generic step-steer run,
+//! (`vdyn_runtime::maneuver::outputs::OutputStage::push_row`, accelerations from `M q̈ = Q`
+//! at the state, which the generated kernel is given) on the truck: at random states around straight running and along a generic step-steer run,
 //! every channel to 1e-12 relative (`|Δ| ≤ 1e-12 max(1, |value|)`).
 
-use nalgebra::DVector;
 use vdyn_generated::truck as g;
-use vdyn_runtime::maneuver::outputs::push_row;
+use vdyn_runtime::maneuver::outputs::OutputStage;
 use vdyn_runtime::maneuver::{channels, settle_at_speed, Vehicle};
 use vdyn_runtime::model::Model;
-use vdyn_runtime::{evaluate, step, Data, InputSample, State};
+use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
 
 struct Random(u64);
 
@@ -27,55 +26,48 @@ fn truck() -> Model {
     vdyn_gen::load_model(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// The generic channels at `state` in the generated channel order (`push_row` without `t`
-/// and `newton_iterations`, `<tyre>_mz` after each tyre's forces), evaluated there.
+/// The generic channels at the solver's state in the generated channel order (`push_row`
+/// without `t` and `newton_iterations`), evaluated there by the outputs stage.
 fn generic_channels(
     model: &Model,
-    data: &mut Data,
+    stage: &mut OutputStage,
+    solver: &dyn Dynamics,
     vehicle: &Vehicle,
-    state: &State,
     cog: &nalgebra::Vector3<f64>,
     inputs: &[InputSample],
 ) -> Vec<f64> {
-    evaluate(
-        model,
-        data,
-        state.t,
-        state.q.as_slice(),
-        state.qd.as_slice(),
-        inputs,
-    )
-    .expect("generic evaluation");
+    stage
+        .evaluate(model, solver, inputs)
+        .expect("generic evaluation");
     let mut row = Vec::new();
-    push_row(model, data, vehicle, state, cog, inputs, 0, &mut row);
+    stage.push_row(model, vehicle, cog, inputs, 0, &mut row);
     let names: Vec<String> = channels(model, vehicle)
         .into_iter()
         .map(|c| c.name)
         .collect();
-    let mut out = Vec::new();
-    for (name, v) in names.iter().zip(&row) {
-        if name == "t" || name == "newton_iterations" {
-            continue;
-        }
-        out.push(*v);
-        if let Some(tyre) = name.strip_suffix("_fz") {
-            let force = model.forces.iter().position(|f| f.name == tyre).unwrap();
-            let slot = data.tyres.iter().find(|s| s.force == force).unwrap();
-            out.push(slot.output.mz);
-        }
-    }
-    out
+    names
+        .iter()
+        .zip(&row)
+        .filter(|(name, _)| *name != "t" && *name != "newton_iterations")
+        .map(|(_, v)| *v)
+        .collect()
 }
 
-fn generated_channels(p: &g::Parameters, state: &State, inputs: &[InputSample]) -> [f64; g::NO] {
-    let a = |v: &DVector<f64>| -> [f64; g::NQ] { v.as_slice().try_into().unwrap() };
+/// The generated outputs at the solver's state with the accelerations `qdd`.
+fn generated_channels(
+    p: &g::Parameters,
+    solver: &dyn Dynamics,
+    qdd: &[f64],
+    inputs: &[InputSample],
+) -> [f64; g::NO] {
+    let a = |v: &[f64]| -> [f64; g::NQ] { v.try_into().unwrap() };
     let inputs: [InputSample; g::NI] = inputs.try_into().unwrap();
     let mut out = [0.0; g::NO];
     g::outputs(
         p,
-        &a(&state.q),
-        &a(&state.qd),
-        &a(&state.qdd),
+        &a(solver.q()),
+        &a(solver.qd()),
+        &a(qdd),
         &inputs,
         &mut out,
     );
@@ -101,11 +93,7 @@ fn channel_names_and_units_are_the_maneuver_csv_ones_plus_mz() {
         if c.name == "t" || c.name == "newton_iterations" {
             continue;
         }
-        let tyre = c.name.strip_suffix("_fz").map(str::to_string);
         expected.push((c.name, c.unit));
-        if let Some(t) = tyre {
-            expected.push((format!("{t}_mz"), "N m".to_string()));
-        }
     }
     let generated: Vec<(String, String)> = g::OUTPUT_NAMES
         .iter()
@@ -130,6 +118,7 @@ fn generated_outputs_equal_the_generic_channels_at_random_states() {
     p.cog = [cog.x + 0.1, cog.y - 0.05, cog.z + 0.02];
     let cog = nalgebra::Vector3::from(p.cog);
     let mut random = Random(0x5DEE_CE66_D1CE_4E5B);
+    let mut stage = OutputStage::new(&model).unwrap();
     let (mut max, mut in_contact) = ((0.0_f64, 0), 0);
     for _ in 0..40 {
         let mut q = settled.q.clone();
@@ -139,7 +128,6 @@ fn generated_outputs_equal_the_generic_channels_at_random_states() {
             qd[k] += random.uniform(-0.5, 0.5);
         }
         q[5] = random.uniform(-3.0, 3.0); // any heading
-        let qdd = DVector::from_fn(g::NQ, |_, _| random.uniform(-5.0, 5.0));
         let inputs: Vec<InputSample> = (0..g::NI)
             .map(|i| InputSample {
                 value: random.uniform(-0.5, 0.5) * if i == 0 { 1.0 } else { 500.0 },
@@ -147,10 +135,17 @@ fn generated_outputs_equal_the_generic_channels_at_random_states() {
                 accel: random.uniform(-5.0, 5.0),
             })
             .collect();
-        let state = State { t: 0.0, q, qd, qdd };
-        let generic = generic_channels(&model, &mut data, &vehicle, &state, &cog, &inputs);
-        let generated = generated_channels(&p, &state, &inputs);
-        in_contact += data.tyres.iter().filter(|s| s.output.in_contact).count();
+        // q̈ from M q̈ = Q at the state (the outputs stage's and the generated kernel's)
+        let sim = GenericSimulation::new(model.clone(), 0.0, q.as_slice(), qd.as_slice(), &inputs)
+            .unwrap();
+        let generic = generic_channels(&model, &mut stage, &sim, &vehicle, &cog, &inputs);
+        let generated = generated_channels(&p, &sim, stage.qdd(), &inputs);
+        in_contact += stage
+            .data()
+            .tyres
+            .iter()
+            .filter(|s| s.output.in_contact)
+            .count();
         let e = worst(&generated, &generic);
         assert!(
             e.0 < 1e-12,
@@ -185,15 +180,15 @@ fn generated_outputs_equal_the_generic_channels_along_a_step_steer() {
     let cog = settled.cog_in_chassis;
     let mut p = g::Parameters::default();
     p.cog = [cog.x, cog.y, cog.z];
-    let mut state = State::initial(
-        &model,
-        &mut data,
+    let mut sim = GenericSimulation::new(
+        model.clone(),
         0.0,
         settled.q.as_slice(),
         settled.qd.as_slice(),
         &inputs,
     )
     .unwrap();
+    let mut stage = OutputStage::new(&model).unwrap();
     let steer = vehicle.steering_input.unwrap();
     let mut max = (0.0_f64, 0);
     let mut peak_ay = 0.0_f64;
@@ -212,12 +207,12 @@ fn generated_outputs_equal_the_generic_channels_along_a_step_steer() {
             rate,
             accel: 0.0,
         };
-        step(&model, &mut data, &mut state, &inputs).unwrap();
+        sim.step(&inputs).unwrap();
         if n % 10 != 0 {
             continue;
         }
-        let generic = generic_channels(&model, &mut data, &vehicle, &state, &cog, &inputs);
-        let generated = generated_channels(&p, &state, &inputs);
+        let generic = generic_channels(&model, &mut stage, &sim, &vehicle, &cog, &inputs);
+        let generated = generated_channels(&p, &sim, stage.qdd(), &inputs);
         peak_ay = peak_ay.max(generated[g::output::AY].abs());
         let e = worst(&generated, &generic);
         assert!(

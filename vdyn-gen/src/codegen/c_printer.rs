@@ -814,10 +814,19 @@ static void residual(const {p}_matrices *m, double dt, const double qdd[{up}_NQ]
         fill_outputs = if plan.outputs.is_empty() {
             String::new()
         } else {
-            // The channels at the accepted state with its trapezoidal accelerations.
+            // The channels at the accepted state with q̈ from M q̈ = Q there, as the
+            // maneuver outputs (`vdyn_runtime::maneuver::outputs::OutputStage`); the
+            // outputs' table lookups are not counted as the step's clamps.
             format!(
-                "    if (outputs != NULL) {{\n        {p}_compute_outputs(p, state->q, state->qd, \
-                 state->qdd, inputs, outputs->y, &state->table_clamps);\n    }}\n"
+                "    if (outputs != NULL) {{\n        \
+                 /* the channels at the accepted state, q̈ from M q̈ = Q there (as the maneuver \
+                 outputs) */\n        \
+                 double qdd_exact[{up}_NQ];\n        \
+                 unsigned long output_clamps = 0;\n        \
+                 {p}_evaluate(p, state->q, state->qd, inputs, &m, &output_clamps);\n        \
+                 {p}_tangent_solve(&m, 0.0, m.forces, qdd_exact);\n        \
+                 {p}_compute_outputs(p, state->q, state->qd, qdd_exact, inputs, outputs->y, \
+                 &output_clamps);\n    }}\n"
             )
         },
     );

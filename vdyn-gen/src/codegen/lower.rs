@@ -381,6 +381,11 @@ impl Registered {
     pub(super) fn tyre_of_force(&self, force: usize) -> Option<usize> {
         self.tyre_of_force.get(force).copied().flatten()
     }
+
+    /// The gravity field of the parameter struct.
+    pub(super) fn gravity(&self) -> crate::codegen::parameters::FieldId {
+        self.parameters.gravity
+    }
 }
 
 /// Registers every parameter field, table and tyre the kernels of `model` read.

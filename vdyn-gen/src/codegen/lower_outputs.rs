@@ -52,6 +52,8 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<OutputChannel> {
         ("pitch", "rad"),
         ("sideslip", "rad"),
         ("steering_wheel_angle", "rad"),
+        ("ax_imu", "m/s^2"),
+        ("ay_imu", "m/s^2"),
     ]
     .iter()
     .map(|&(n, u)| channel(n.to_string(), u))
@@ -193,6 +195,14 @@ pub fn outputs_kernel(
                 .steering_input
                 .map_or_else(Sym::zero, |i| Sym::load(Load::Input { input: i, order: 0 })),
         ];
+        // outputs::Motion::specific_force: what an accelerometer fixed to the chassis at the
+        // CoG point reads, Rᵀ (a − g), chassis axes
+        let gravity = V3([0, 1, 2].map(|k| p.get(registered.gravity(), k)));
+        let specific_force = chassis
+            .rotation
+            .transpose()
+            .mul_vec(&a_global.sub(&gravity));
+        values.extend([specific_force.0[0], specific_force.0[1]]);
         for k in &vehicle.steered {
             let relative = chassis
                 .rotation
