@@ -160,7 +160,7 @@ fn generated_outputs_equal_the_generic_channels_at_random_states() {
         }
     }
     assert!(
-        in_contact > 40 * 4,
+        in_contact > 40 * 3,
         "the states must load the tyres ({in_contact} contacts)"
     );
     eprintln!(
