@@ -12,7 +12,6 @@
 
 use nalgebra::Vector3;
 use vdyn_runtime::data::Data;
-use vdyn_runtime::maneuver::outputs::coordinate_unit;
 use vdyn_runtime::maneuver::vehicle::Vehicle;
 use vdyn_runtime::model::{ForceKind, Model};
 use vdyn_runtime::signal::InputSample;
@@ -32,53 +31,19 @@ pub fn vehicle(model: &Model) -> Option<Vehicle> {
 }
 
 /// The channels of the outputs kernel, in store order: those of
-/// `vdyn_runtime::maneuver::outputs::channels` without `t` and `newton_iterations` (which
-/// belong to the step, not to the state), with `<tyre>_mz` after each tyre's forces.
+/// `vdyn_runtime::maneuver::outputs::channels` (the maneuver CSV) without `t` and
+/// `newton_iterations`, which belong to the step, not to the state. Taken from the runtime's
+/// list so the two cannot drift apart; [`outputs_kernel`] stores the values in that order
+/// (generated/tests/outputs.rs checks them channel by channel against the runtime's).
 pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<OutputChannel> {
-    let channel = |name: String, unit: &str| OutputChannel {
-        name,
-        unit: unit.to_string(),
-    };
-    let mut c: Vec<OutputChannel> = [
-        ("x", "m"),
-        ("y", "m"),
-        ("yaw", "rad"),
-        ("vx", "m/s"),
-        ("vy", "m/s"),
-        ("ax", "m/s^2"),
-        ("ay", "m/s^2"),
-        ("yaw_rate", "rad/s"),
-        ("roll", "rad"),
-        ("pitch", "rad"),
-        ("sideslip", "rad"),
-        ("steering_wheel_angle", "rad"),
-        ("ax_imu", "m/s^2"),
-        ("ay_imu", "m/s^2"),
-    ]
-    .iter()
-    .map(|&(n, u)| channel(n.to_string(), u))
-    .collect();
-    for k in &vehicle.steered {
-        c.push(channel(k.name.clone(), "rad"));
-    }
-    for w in &vehicle.wheels {
-        c.push(channel(
-            format!("{}_speed", model.bodies[w.body].name),
-            "rad/s",
-        ));
-    }
-    for &f in &vehicle.tyres {
-        for (axis, unit) in [("fx", "N"), ("fy", "N"), ("fz", "N"), ("mz", "N m")] {
-            c.push(channel(format!("{}_{axis}", model.forces[f].name), unit));
-        }
-    }
-    for &k in &vehicle.suspension {
-        c.push(channel(
-            model.coordinates[k].name.clone(),
-            coordinate_unit(model, k),
-        ));
-    }
-    c
+    vdyn_runtime::maneuver::outputs::channels(model, vehicle)
+        .into_iter()
+        .filter(|c| c.name != "t" && c.name != "newton_iterations")
+        .map(|c| OutputChannel {
+            name: c.name,
+            unit: c.unit,
+        })
+        .collect()
 }
 
 /// The whole vehicle's centre of mass at the design pose (`q = q̇ = 0`, inputs zero) in the
