@@ -1,6 +1,7 @@
 //! examples/c: `make` builds the HiL loop against generated/c/truck.c and vdyn-runtime/c with
 //! the strict C99 flags, and a 1.5 s run (step steer at 1 s from 80 km/h) prints its step-time
-//! summary and writes the CSV of the state (no timing is asserted).
+//! summary and writes the CSV of the state; `host_jitter` (the same loop without the model)
+//! runs for 0.2 s and prints its latency and gap summary (no timing is asserted).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -38,6 +39,24 @@ fn example_builds_and_runs_a_short_step_steer() {
     assert!(stdout.contains("1500 steps of 1 ms"), "{stdout}");
     for field in ["mean", "99th percentile", "max"] {
         assert!(stdout.contains(field), "{stdout}");
+    }
+    for field in ["wake-up latency mean", "missed deadlines"] {
+        assert!(stdout.contains(field), "{stdout}");
+    }
+    let jitter = Command::new(scratch.join("host_jitter"))
+        .args(["--seconds", "0.2", "--spin-us", "10"])
+        .output()
+        .expect("run host_jitter");
+    let jitter_out = String::from_utf8_lossy(&jitter.stdout).into_owned();
+    assert!(jitter.status.success(), "{jitter_out}");
+    eprintln!("{jitter_out}");
+    for field in [
+        "200 periods of 1 ms",
+        "wake-up latency mean",
+        "largest gap in the spins",
+        "gaps over 50 us",
+    ] {
+        assert!(jitter_out.contains(field), "{jitter_out}");
     }
     let text = std::fs::read_to_string(&csv).expect("csv");
     let _ = std::fs::remove_dir_all(&scratch);

@@ -64,10 +64,10 @@ int main(int argc, char **argv)
     truck_state state;
     truck_inputs inputs;
     truck_outputs outputs;
-    double *step_us, *rows;
+    double *step_us, *wake_us, *rows;
     const int columns = 2 + 2 * TRUCK_NQ + 1;
     struct timespec deadline, before, after;
-    double sum = 0.0;
+    double sum = 0.0, wake_sum = 0.0;
 
     for (a = 1; a < argc; ++a) {
         if (strcmp(argv[a], "--seconds") == 0 && a + 1 < argc) {
@@ -92,8 +92,9 @@ int main(int argc, char **argv)
     }
     steps = (long)(duration / params.dt + 0.5);
     step_us = malloc(sizeof(double) * (size_t)(steps > 0 ? steps : 1));
+    wake_us = malloc(sizeof(double) * (size_t)(steps > 0 ? steps : 1));
     rows = malloc(sizeof(double) * (size_t)columns * (size_t)(steps > 0 ? steps : 1));
-    if (step_us == NULL || rows == NULL) {
+    if (step_us == NULL || wake_us == NULL || rows == NULL) {
         fprintf(stderr, "out of memory\n");
         return 1;
     }
@@ -123,6 +124,7 @@ int main(int argc, char **argv)
             return 1;
         }
         step_us[n] = 1e6 * seconds_between(&before, &after);
+        wake_us[n] = 1e6 * seconds_between(&deadline, &before); /* includes the input update */
         if (seconds_between(&deadline, &after) > 1e-9 * (double)period_ns) {
             ++missed; /* the step ended after the next period's deadline */
         }
@@ -160,16 +162,21 @@ int main(int argc, char **argv)
 
     for (n = 0; n < steps; ++n) {
         sum += step_us[n];
+        wake_sum += wake_us[n];
     }
     qsort(step_us, (size_t)steps, sizeof(double), compare_doubles);
+    qsort(wake_us, (size_t)steps, sizeof(double), compare_doubles);
     if (steps > 0) {
         const long p99 = (long)(0.99 * (double)(steps - 1) + 0.5);
         printf("truck_hil: %ld steps of 1 ms (%s): step time mean %.2f us, 99th percentile %.2f us, "
-               "max %.2f us; missed deadlines %ld; final yaw rate %.6f rad/s\n",
+               "max %.2f us; wake-up latency mean %.2f us, 99th percentile %.2f us, max %.2f us; "
+               "missed deadlines %ld; final yaw rate %.6f rad/s\n",
                steps, busy ? "busy wait" : "clock_nanosleep", sum / (double)steps, step_us[p99],
-               step_us[steps - 1], missed, state.qd[TRUCK_Q_GAMMA]);
+               step_us[steps - 1], wake_sum / (double)steps, wake_us[p99], wake_us[steps - 1],
+               missed, state.qd[TRUCK_Q_GAMMA]);
     }
     free(step_us);
+    free(wake_us);
     free(rows);
     return 0;
 }
