@@ -52,6 +52,7 @@ fn floating_tree_generic_and_generated() {
     assert!((c_ratio - generated / c).abs() <= 1e-12 * c_ratio);
     positive(&v, "c_mean_us");
     assert!(positive(&v, "c_worst_us") >= c);
+    assert!(positive(&v, "c_p999_us") >= c);
     assert_eq!(
         v["c_iterations_mean"], v["generated_iterations_mean"],
         "{v}"
@@ -59,23 +60,27 @@ fn floating_tree_generic_and_generated() {
 }
 
 #[test]
-fn model_without_generated_module_reports_generic_only() {
-    // The truck has tyres, which the code generator does not emit yet; once its module is
-    // generated the fields fill in and this test checks them as for floating_tree.
+fn truck_three_solvers_with_tail_statistics() {
     let v = bench_json("models/truck.yaml", 20);
     assert_eq!(v["model"], "truck");
     positive(&v, "generic_us");
+    let generated = positive(&v, "generated_us");
+    positive(&v, "ratio");
     positive(&v, "realtime_factor");
-    positive(&v, "worst_us");
-    if v["generated_us"].is_null() {
-        assert!(v["ratio"].is_null(), "{v}");
-    } else {
-        positive(&v, "generated_us");
-        positive(&v, "ratio");
-    }
+    let worst = positive(&v, "worst_us");
     positive(&v, "c_us");
     assert_eq!(
         v["c_iterations_mean"], v["generated_iterations_mean"],
         "{v}"
     );
+    // 20 steps in the default 5 rounds; the tail statistics are order statistics of the
+    // same samples: median <= p99.9 <= worst.
+    assert_eq!(v["rounds"], 5, "{v}");
+    let p999 = positive(&v, "generated_p999_us");
+    assert!(generated <= p999 && p999 <= worst, "{v}");
+    for field in ["generic_p999_us", "c_p999_us"] {
+        positive(&v, field);
+    }
+    let over = v["over_3x_median"].as_u64().expect("a count");
+    assert!(over <= 20, "{v}");
 }

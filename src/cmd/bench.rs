@@ -1,8 +1,9 @@
 //! `vdyn bench MODEL [--steps N] [--warmup W] [--state FILE] [--json]`: times, in one run, the
 //! generic solver's step, the generated Rust step (both through `Dynamics`) and the generated
 //! C step (`<m>_step`, linked by build.rs from generated/c) from the same initial state, and
-//! prints µs per step (median, mean, worst), their ratio, the real-time factor and the Newton
-//! iterations per step.
+//! prints µs per step (median, mean, 99th and 99.9th percentiles, worst, steps over 3× the
+//! median), their ratio, the real-time factor and the Newton iterations per step. The timed
+//! steps are taken in rounds (`--rounds`), the solvers in turn in each round.
 //!
 //! A vehicle (a model with a free chassis and tyres) starts settled in straight running at
 //! 80 km/h (`maneuver::initial_state::settle_at_speed`) and coasts with every input at zero;
@@ -36,6 +37,10 @@ pub struct BenchArgs {
     /// Initial state of a model that is not a vehicle, as for `vdyn eval` (default: zero).
     #[arg(long)]
     pub state: Option<PathBuf>,
+    /// The timed steps are split into this many rounds, each solver timed in turn in every
+    /// round (after its warm-up), so that load changes during the run reach all alike.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: usize,
     /// One line of JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -46,74 +51,133 @@ pub struct BenchArgs {
 pub struct StepTimes {
     pub median_us: f64,
     pub mean_us: f64,
+    /// 99th and 99.9th percentiles of the step time.
+    pub p99_us: f64,
+    pub p999_us: f64,
     pub worst_us: f64,
+    /// Steps that took more than 3 times the median (issue 4's worst-step bound).
+    pub over_3x_median: usize,
     pub mean_iterations: f64,
     pub max_iterations: usize,
     /// Steps whose Newton iteration stopped at `max_iterations` without converging.
     pub unconverged: usize,
 }
 
-/// Runs `warmup` untimed then `steps` timed steps of `solver` with constant `inputs`.
-fn time_steps(
-    solver: &mut dyn Dynamics,
-    inputs: &[InputSample],
-    warmup: usize,
-    steps: usize,
-    what: &str,
-) -> Result<StepTimes, CmdError> {
-    time_step_calls(
-        || {
-            solver
-                .step(inputs)
-                .map(|r| (r.iterations, r.converged))
-                .map_err(|e| e.to_string())
-        },
-        warmup,
-        steps,
-        what,
-    )
+/// The step times and Newton iterations of one solver, collected over the rounds.
+struct Samples {
+    what: &'static str,
+    nanos: Vec<f64>,
+    iterations: Vec<usize>,
+    unconverged: usize,
 }
 
-/// Times `step` (one step: Newton iterations and convergence, or the error).
-fn time_step_calls(
-    mut step: impl FnMut() -> Result<(usize, bool), String>,
-    warmup: usize,
-    steps: usize,
-    what: &str,
-) -> Result<StepTimes, CmdError> {
-    for n in 1..=warmup {
-        step().map_err(|e| format!("{what} solver, warm-up step {n}: {e}"))?;
+impl Samples {
+    /// Room for `steps` timed steps, so that the timed loop does not allocate.
+    fn new(what: &'static str, steps: usize) -> Samples {
+        Samples {
+            what,
+            nanos: Vec::with_capacity(steps),
+            iterations: Vec::with_capacity(steps),
+            unconverged: 0,
+        }
     }
-    // Preallocated so the timed loop does not allocate.
-    let mut nanos = vec![0.0f64; steps];
-    let mut iterations = vec![0usize; steps];
-    let mut unconverged = 0;
-    for n in 0..steps {
-        let start = Instant::now();
-        let report = step();
-        let elapsed = start.elapsed();
-        let (used, converged) =
-            report.map_err(|e| format!("{what} solver, timed step {}: {e}", n + 1))?;
-        nanos[n] = elapsed.as_nanos() as f64;
-        iterations[n] = used;
-        unconverged += usize::from(!converged);
+
+    /// Runs `warmup` untimed then `steps` timed calls of `step` (one step: Newton iterations
+    /// and convergence, or the error).
+    fn run(
+        &mut self,
+        mut step: impl FnMut() -> Result<(usize, bool), String>,
+        warmup: usize,
+        steps: usize,
+    ) -> Result<(), CmdError> {
+        for n in 1..=warmup {
+            step().map_err(|e| format!("{} solver, warm-up step {n}: {e}", self.what))?;
+        }
+        for _ in 0..steps {
+            let start = Instant::now();
+            let report = step();
+            let elapsed = start.elapsed();
+            let (used, converged) = report.map_err(|e| {
+                format!(
+                    "{} solver, timed step {}: {e}",
+                    self.what,
+                    self.nanos.len() + 1
+                )
+            })?;
+            self.nanos.push(elapsed.as_nanos() as f64);
+            self.iterations.push(used);
+            self.unconverged += usize::from(!converged);
+        }
+        Ok(())
     }
-    let mean_us = nanos.iter().sum::<f64>() / steps as f64 * 1e-3;
-    let worst_us = nanos.iter().copied().fold(0.0, f64::max) * 1e-3;
-    nanos.sort_by(f64::total_cmp);
-    let median_us = if steps % 2 == 1 {
-        nanos[steps / 2]
-    } else {
-        0.5 * (nanos[steps / 2 - 1] + nanos[steps / 2])
-    } * 1e-3;
-    Ok(StepTimes {
-        median_us,
-        mean_us,
-        worst_us,
-        mean_iterations: iterations.iter().sum::<usize>() as f64 / steps as f64,
-        max_iterations: iterations.iter().copied().max().unwrap_or(0),
-        unconverged,
-    })
+
+    fn times(mut self) -> StepTimes {
+        let steps = self.nanos.len().max(1);
+        let mean_us = self.nanos.iter().sum::<f64>() / steps as f64 * 1e-3;
+        self.nanos.sort_by(f64::total_cmp);
+        let at = |fraction: f64| {
+            self.nanos
+                .get(((steps - 1) as f64 * fraction).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+                * 1e-3
+        };
+        let median_us = if steps % 2 == 1 {
+            at(0.5)
+        } else {
+            0.5 * (self.nanos[steps / 2 - 1] + self.nanos[steps / 2]) * 1e-3
+        };
+        StepTimes {
+            median_us,
+            mean_us,
+            p99_us: at(0.99),
+            p999_us: at(0.999),
+            worst_us: self.nanos.last().copied().unwrap_or(0.0) * 1e-3,
+            over_3x_median: self
+                .nanos
+                .iter()
+                .filter(|&&n| n * 1e-3 > 3.0 * median_us)
+                .count(),
+            mean_iterations: self.iterations.iter().sum::<usize>() as f64 / steps as f64,
+            max_iterations: self.iterations.iter().copied().max().unwrap_or(0),
+            unconverged: self.unconverged,
+        }
+    }
+}
+
+/// One step of a solver through `Dynamics`.
+fn dynamics_step<'a>(
+    solver: &'a mut dyn Dynamics,
+    inputs: &'a [InputSample],
+) -> impl FnMut() -> Result<(usize, bool), String> + 'a {
+    move || {
+        solver
+            .step(inputs)
+            .map(|r| (r.iterations, r.converged))
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// One step of the generated C.
+fn c_step<'a>(
+    c: &'a mut dyn crate::c_models::CModel,
+    inputs: &'a [InputSample],
+) -> impl FnMut() -> Result<(usize, bool), String> + 'a {
+    move || {
+        let status = c.step(inputs);
+        match status.code {
+            0 | 1 => Ok((status.iterations as usize, status.code == 0)),
+            code => Err(format!("C step status {code} ({status:?})")),
+        }
+    }
+}
+
+/// The timed steps split into `rounds` rounds of (nearly) equal size.
+fn round_sizes(steps: usize, rounds: usize) -> Vec<usize> {
+    let rounds = rounds.clamp(1, steps.max(1));
+    (0..rounds)
+        .map(|r| steps / rounds + usize::from(r < steps % rounds))
+        .collect()
 }
 
 /// The generated C of `model` linked into this binary, when it is what `vdyn-gen --emit c`
@@ -135,30 +199,6 @@ fn c_model(model: &Model) -> Result<Box<dyn crate::c_models::CModel>, String> {
         ));
     }
     crate::c_models::model(&module).ok_or_else(|| format!("no C model `{module}`"))
-}
-
-/// Runs the C step from `(t, q, q̇, q̈)`.
-fn time_c_steps(
-    c: &mut dyn crate::c_models::CModel,
-    start: (f64, &[f64], &[f64], &[f64]),
-    inputs: &[InputSample],
-    warmup: usize,
-    steps: usize,
-) -> Result<StepTimes, CmdError> {
-    let (t, q, qd, qdd) = start;
-    c.set_state(t, q, qd, qdd);
-    time_step_calls(
-        || {
-            let status = c.step(inputs);
-            match status.code {
-                0 | 1 => Ok((status.iterations as usize, status.code == 0)),
-                code => Err(format!("C step status {code} ({status:?})")),
-            }
-        },
-        warmup,
-        steps,
-        "generated C",
-    )
 }
 
 /// The benchmark's initial state: `(t, q, q̇, description)`.
@@ -224,6 +264,12 @@ struct BenchReport<'a> {
     generated_mean_us: Option<f64>,
     generic_worst_us: f64,
     generated_worst_us: Option<f64>,
+    generic_p999_us: f64,
+    generated_p999_us: Option<f64>,
+    c_p999_us: Option<f64>,
+    /// Steps of the generated step (else generic) over 3× its median.
+    over_3x_median: usize,
+    rounds: usize,
     generic_iterations_mean: f64,
     generic_iterations_max: usize,
     generated_iterations_mean: Option<f64>,
@@ -249,39 +295,45 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     let mut generic = GenericSimulation::new(model.clone(), t0, &q0, &qd0, &inputs)?;
     // Every solver starts from this state (q̈₀ from M q̈ = Q).
     let qdd0 = generic.qdd().to_vec();
-    let generic_times = time_steps(&mut generic, &inputs, args.warmup, args.steps, "generic")?;
-
-    let generated_times = match generated_module(&model) {
-        Ok(module) => {
-            let mut solver = vdyn_generated::simulation(&module, t0, &q0, &qd0, &inputs)
-                .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??;
-            Some(time_steps(
-                solver.as_mut(),
-                &inputs,
-                args.warmup,
-                args.steps,
-                "generated",
-            )?)
-        }
+    let mut generated = match generated_module(&model) {
+        Ok(module) => Some(
+            vdyn_generated::simulation(&module, t0, &q0, &qd0, &inputs)
+                .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??,
+        ),
         Err(why) => {
             eprintln!("note: generic solver only: {why}");
             None
         }
     };
-
-    let c_times = match c_model(&model) {
-        Ok(mut c) => Some(time_c_steps(
-            c.as_mut(),
-            (t0, &q0, &qd0, &qdd0),
-            &inputs,
-            args.warmup,
-            args.steps,
-        )?),
+    let mut c = match c_model(&model) {
+        Ok(mut c) => {
+            c.set_state(t0, &q0, &qd0, &qdd0);
+            Some(c)
+        }
         Err(why) => {
             eprintln!("note: no generated C step: {why}");
             None
         }
     };
+
+    // Round-robin over the solvers, each round a warm-up and a share of the timed steps per
+    // solver: a change of the machine's load during the run then reaches every solver alike.
+    let mut generic_samples = Samples::new("generic", args.steps);
+    let mut generated_samples = Samples::new("generated", args.steps);
+    let mut c_samples = Samples::new("generated C", args.steps);
+    for steps in round_sizes(args.steps, args.rounds) {
+        generic_samples.run(dynamics_step(&mut generic, &inputs), args.warmup, steps)?;
+        if let Some(solver) = generated.as_mut() {
+            generated_samples.run(dynamics_step(solver.as_mut(), &inputs), args.warmup, steps)?;
+        }
+        if let Some(c) = c.as_mut() {
+            c_samples.run(c_step(c.as_mut(), &inputs), args.warmup, steps)?;
+        }
+    }
+    let generic_times = generic_samples.times();
+    let generated_times = generated.is_some().then(|| generated_samples.times());
+    let c_times = c.is_some().then(|| c_samples.times());
+
     let c_ratio = match (&generated_times, &c_times) {
         (Some(g), Some(c)) => Some(g.median_us / c.median_us),
         _ => None,
@@ -310,6 +362,11 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
             generated_mean_us: g.map(|t| t.mean_us),
             generic_worst_us: generic_times.worst_us,
             generated_worst_us: g.map(|t| t.worst_us),
+            generic_p999_us: generic_times.p999_us,
+            generated_p999_us: g.map(|t| t.p999_us),
+            c_p999_us: c_times.as_ref().map(|t| t.p999_us),
+            over_3x_median: fastest.over_3x_median,
+            rounds: round_sizes(args.steps, args.rounds).len(),
             generic_iterations_mean: generic_times.mean_iterations,
             generic_iterations_max: generic_times.max_iterations,
             generated_iterations_mean: g.map(|t| t.mean_iterations),
@@ -326,26 +383,38 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     }
 
     println!(
-        "{}: {} timed steps of {} ms after {} warm-up, {start}",
+        "{}: {} timed steps of {} ms in {} rounds, {} warm-up steps per round, {start}",
         model.name,
         args.steps,
         dt * 1e3,
+        round_sizes(args.steps, args.rounds).len(),
         args.warmup
     );
     println!(
-        "{:<12} {:>12} {:>12} {:>12} {:>14} {:>10} {:>12}",
+        "{:<12} {:>11} {:>10} {:>10} {:>10} {:>11} {:>9} {:>11} {:>10} {:>11}",
         "solver",
         "median [µs]",
         "mean [µs]",
+        "p99 [µs]",
+        "p99.9 [µs]",
         "worst [µs]",
+        "> 3×med",
         "Newton mean",
         "Newton max",
         "unconverged"
     );
     let row = |name: &str, t: &StepTimes| {
         println!(
-            "{name:<12} {:>12.3} {:>12.3} {:>12.3} {:>14.3} {:>10} {:>12}",
-            t.median_us, t.mean_us, t.worst_us, t.mean_iterations, t.max_iterations, t.unconverged
+            "{name:<12} {:>11.3} {:>10.3} {:>10.3} {:>10.3} {:>11.3} {:>9} {:>11.3} {:>10} {:>11}",
+            t.median_us,
+            t.mean_us,
+            t.p99_us,
+            t.p999_us,
+            t.worst_us,
+            t.over_3x_median,
+            t.mean_iterations,
+            t.max_iterations,
+            t.unconverged
         )
     };
     row("generic", &generic_times);
