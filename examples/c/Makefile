@@ -12,7 +12,7 @@ ARGS ?=
 GENERATED := $(ROOT)/generated/c
 RUNTIME := $(ROOT)/vdyn-runtime/c
 SOURCES := main.c $(GENERATED)/truck.c $(sort $(wildcard $(RUNTIME)/*.c))
-HEADERS := $(GENERATED)/truck.h $(wildcard $(RUNTIME)/*.h)
+HEADERS := fixed_period.h $(GENERATED)/truck.h $(wildcard $(RUNTIME)/*.h)
 
 all: $(BUILD)/truck_hil $(BUILD)/host_jitter
 
@@ -20,7 +20,7 @@ $(BUILD)/truck_hil: $(SOURCES) $(HEADERS)
 	mkdir -p $(BUILD)
 	$(CC) $(CFLAGS) -I$(GENERATED) -I$(RUNTIME) $(SOURCES) -lm -o $@
 
-$(BUILD)/host_jitter: host_jitter.c
+$(BUILD)/host_jitter: host_jitter.c fixed_period.h
 	mkdir -p $(BUILD)
 	$(CC) $(CFLAGS) host_jitter.c -o $@
 

@@ -20,25 +20,7 @@
 #include <string.h>
 #include <time.h>
 
-static double seconds_between(const struct timespec *a, const struct timespec *b)
-{
-    return (double)(b->tv_sec - a->tv_sec) + 1e-9 * (double)(b->tv_nsec - a->tv_nsec);
-}
-
-static void add_nanoseconds(struct timespec *t, long ns)
-{
-    t->tv_nsec += ns;
-    while (t->tv_nsec >= 1000000000L) {
-        t->tv_nsec -= 1000000000L;
-        t->tv_sec += 1;
-    }
-}
-
-static int compare_doubles(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
+#include "fixed_period.h"
 
 int main(int argc, char **argv)
 {
@@ -72,15 +54,7 @@ int main(int argc, char **argv)
     for (n = 0; n < periods; ++n) {
         struct timespec start, previous, now;
         add_nanoseconds(&deadline, period_ns);
-        if (busy) {
-            do {
-                clock_gettime(CLOCK_MONOTONIC, &now);
-            } while (seconds_between(&now, &deadline) > 0.0);
-        } else {
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, NULL) != 0) {
-                /* interrupted by a signal: wait again for the same deadline */
-            }
-        }
+        wait_for_deadline(&deadline, busy);
         clock_gettime(CLOCK_MONOTONIC, &start);
         latency_us[n] = 1e6 * seconds_between(&deadline, &start);
         /* the "step": a spin that only reads the clock; every long gap is stolen time */

@@ -14,27 +14,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "fixed_period.h"
+
 #include "truck.h"
-
-static double seconds_between(const struct timespec *a, const struct timespec *b)
-{
-    return (double)(b->tv_sec - a->tv_sec) + 1e-9 * (double)(b->tv_nsec - a->tv_nsec);
-}
-
-static void add_nanoseconds(struct timespec *t, long ns)
-{
-    t->tv_nsec += ns;
-    while (t->tv_nsec >= 1000000000L) {
-        t->tv_nsec -= 1000000000L;
-        t->tv_sec += 1;
-    }
-}
-
-static int compare_doubles(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Steering-wheel angle, rate and acceleration at t: a 0.2 s ramp to `amplitude` at 1 s. */
 static void step_steer(double t, double amplitude, truck_inputs *in)
@@ -104,16 +86,7 @@ int main(int argc, char **argv)
         truck_status status;
         double *row = rows + n * columns;
         add_nanoseconds(&deadline, period_ns);
-        if (busy) {
-            struct timespec now;
-            do {
-                clock_gettime(CLOCK_MONOTONIC, &now);
-            } while (seconds_between(&now, &deadline) > 0.0);
-        } else {
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, NULL) != 0) {
-                /* interrupted by a signal: wait again for the same deadline */
-            }
-        }
+        wait_for_deadline(&deadline, busy);
         /* inputs at the end of the step (t + dt), as the integrator samples them */
         step_steer(state.t + params.dt, steer, &inputs);
         clock_gettime(CLOCK_MONOTONIC, &before);
