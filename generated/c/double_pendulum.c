@@ -188,6 +188,176 @@ void double_pendulum_tangent_solve(const double_pendulum_matrices *m, double dt,
     x[0] = t15;
 }
 
+void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t3 = sin(q[0]);
+    const double t4 = cos(q[0]);
+    const double t5 = -t3;
+    const double t6 = 1.0 - t4;
+    const double t7 = 1.0 - t6;
+    const double t10 = t3 * p->com[0][2];
+    const double t11 = t7 * p->com[0][2];
+    const double t13 = sin(q[1]);
+    const double t14 = cos(q[1]);
+    const double t15 = 1.0 - t14;
+    const double t16 = 1.0 - t15;
+    const double t17 = t3 * p->joint_origin[1][2];
+    const double t18 = t7 * p->joint_origin[1][2];
+    const double t19 = t7 * t16;
+    const double t20 = t7 * t13;
+    const double t21 = t3 * t16;
+    const double t22 = t20 + t21;
+    const double t23 = t5 * t13;
+    const double t24 = t23 + t19;
+    const double t25 = -t18;
+    const double t28 = t22 * p->com[1][2];
+    const double t29 = t24 * p->com[1][2];
+    const double t30 = t17 + t28;
+    const double t31 = t18 + t29;
+    const double t33 = -t11;
+    const double t34 = -t10;
+    const double t35 = t33 * t11;
+    const double t36 = t34 * t10;
+    const double t37 = t35 + t36;
+    const double t38 = t37 * p->mass[0];
+    const double t39 = p->inertia[0][4] - t38;
+    const double t41 = -t31;
+    const double t42 = -t30;
+    const double t43 = t31 * p->mass[1];
+    const double t44 = t42 * p->mass[1];
+    const double t45 = t41 * t31;
+    const double t46 = t42 * t30;
+    const double t47 = t45 + t46;
+    const double t48 = t47 * p->mass[1];
+    const double t49 = p->inertia[1][4] - t48;
+    const double t50 = t39 + t49;
+    const double t51 = p->mass[1] * t25;
+    const double t52 = t51 + t43;
+    const double t53 = p->mass[1] * t17;
+    const double t54 = t53 + t44;
+    const double t55 = t43 * t25;
+    const double t56 = t44 * t17;
+    const double t57 = t55 + t56;
+    const double t58 = t57 + t49;
+    const double t59 = t25 * t52;
+    const double t60 = t17 * t54;
+    const double t61 = t59 + t60;
+    const double t62 = t61 + t58;
+    out->mass[0][0] = t50;
+    out->mass[0][1] = t58;
+    out->mass[1][0] = t58;
+    out->mass[1][1] = t62;
+}
+
+void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t5 = sin(q[0]);
+    const double t6 = cos(q[0]);
+    const double t7 = -t5;
+    const double t8 = 1.0 - t6;
+    const double t9 = 1.0 - t8;
+    const double t11 = t5 * p->com[0][2];
+    const double t12 = t9 * p->com[0][2];
+    const double t14 = sin(q[1]);
+    const double t15 = cos(q[1]);
+    const double t16 = 1.0 - t15;
+    const double t17 = 1.0 - t16;
+    const double t18 = t5 * p->joint_origin[1][2];
+    const double t19 = t9 * p->joint_origin[1][2];
+    const double t20 = t9 * t17;
+    const double t21 = t9 * t14;
+    const double t22 = t5 * t17;
+    const double t23 = t21 + t22;
+    const double t24 = t7 * t14;
+    const double t25 = t24 + t20;
+    const double t26 = -t19;
+    const double t27 = t26 * qd[1];
+    const double t28 = t18 * qd[1];
+    const double t29 = qd[0] + qd[1];
+    const double t30 = t29 * t19;
+    const double t31 = t29 * t18;
+    const double t32 = t27 + t30;
+    const double t33 = t28 - t31;
+    const double t34 = -t33;
+    const double t35 = t34 * qd[1];
+    const double t36 = t32 * qd[1];
+    const double t38 = t23 * p->com[1][2];
+    const double t39 = t25 * p->com[1][2];
+    const double t40 = t18 + t38;
+    const double t41 = t19 + t39;
+    const double t43 = qd[0] * t12;
+    const double t44 = qd[0] * t11;
+    const double t45 = -t44;
+    const double t47 = t11 * p->precomputed[0];
+    const double t48 = -t47;
+    const double t49 = qd[0] * t45;
+    const double t50 = qd[0] * t43;
+    const double t51 = -t50;
+    const double t52 = t49 * p->mass[0];
+    const double t53 = t51 * p->mass[0];
+    const double t54 = t12 * t52;
+    const double t55 = t11 * t53;
+    const double t56 = t54 - t55;
+    const double t57 = t48 - t56;
+    const double t59 = -t40;
+    const double t60 = t41 * p->mass[1];
+    const double t61 = t59 * p->mass[1];
+    const double t62 = t29 * t41;
+    const double t63 = t29 * t40;
+    const double t64 = t27 + t62;
+    const double t65 = t28 - t63;
+    const double t67 = t40 * p->precomputed[1];
+    const double t68 = -t67;
+    const double t69 = t29 * t65;
+    const double t70 = t29 * t64;
+    const double t71 = -t70;
+    const double t72 = t69 * p->mass[1];
+    const double t73 = t71 * p->mass[1];
+    const double t74 = -t72;
+    const double t75 = p->precomputed[1] - t73;
+    const double t76 = t41 * t72;
+    const double t77 = t40 * t73;
+    const double t78 = t76 - t77;
+    const double t79 = t68 - t78;
+    const double t80 = p->mass[1] * t35;
+    const double t81 = p->mass[1] * t36;
+    const double t82 = t60 * t35;
+    const double t83 = t61 * t36;
+    const double t84 = t82 + t83;
+    const double t85 = t74 - t80;
+    const double t86 = t75 - t81;
+    const double t87 = t79 - t84;
+    const double t88 = t57 + t87;
+    const double t89 = t26 * t85;
+    const double t90 = t18 * t86;
+    const double t91 = t89 + t90;
+    const double t92 = t91 + t87;
+    out->forces[0] = t88;
+    out->forces[1] = t92;
+}
+
+void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+}
+
 /* Structural non-zeros of M (row, column), both triangles. */
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 

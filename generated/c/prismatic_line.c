@@ -100,6 +100,48 @@ void prismatic_line_tangent_solve(const prismatic_line_matrices *m, double dt, c
     x[0] = t16;
 }
 
+void prismatic_line_mass_matrix(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    out->mass[0][0] = p->precomputed[1];
+}
+
+void prismatic_line_generalized_forces(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t4 = p->spring_motion_ratio * q[0];
+    const double t6 = p->spring_slope * t4;
+    const double t7 = p->spring_motion_ratio * t6;
+    const double t8 = p->precomputed[0] - t7;
+    const double t10 = p->damper_motion_ratio * qd[0];
+    const double t12 = p->damper_slope * t10;
+    const double t13 = p->damper_motion_ratio * t12;
+    const double t14 = t8 - t13;
+    out->forces[0] = t14;
+}
+
+void prismatic_line_tangent_matrices(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    out->stiffness[0][0] = p->precomputed[2];
+    out->damping[0][0] = p->precomputed[3];
+}
+
 /* Structural non-zeros of M (row, column), both triangles. */
 static const int mass_pattern[1][2] = {{0, 0}};
 

@@ -122,6 +122,11 @@ prismatic_line_status prismatic_line_step(prismatic_line_state *state, const pri
 const char *prismatic_line_coordinate_name(int k);
 const char *prismatic_line_input_name(int k);
 
+/* The kernels. prismatic_line_default_params calls prismatic_line_precompute; prismatic_line_step calls
+ * prismatic_line_evaluate and prismatic_line_tangent_solve. prismatic_line_mass_matrix, prismatic_line_generalized_forces and
+ * prismatic_line_tangent_matrices each compute a part of prismatic_line_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (11 floating-point operations) */
 void prismatic_line_precompute(prismatic_line_params *p);
 
@@ -130,6 +135,15 @@ void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRIS
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (9 floating-point operations) */
 void prismatic_line_tangent_solve(const prismatic_line_matrices *m, double dt, const double rhs[PRISMATIC_LINE_NQ], double x[PRISMATIC_LINE_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void prismatic_line_mass_matrix(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (8 floating-point operations) */
+void prismatic_line_generalized_forces(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void prismatic_line_tangent_matrices(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

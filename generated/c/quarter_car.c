@@ -151,6 +151,79 @@ void quarter_car_tangent_solve(const quarter_car_matrices *m, double dt, const d
     x[0] = t39;
 }
 
+void quarter_car_mass_matrix(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    out->mass[0][0] = p->precomputed[1];
+    out->mass[0][1] = p->mass[1];
+    out->mass[1][0] = p->mass[1];
+    out->mass[1][1] = p->mass[1];
+}
+
+void quarter_car_generalized_forces(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t4 = p->joint_origin[0][2] + q[0];
+    const double t6 = p->joint_origin[1][2] + q[1];
+    const double t7 = t4 + t6;
+    const double t11 = p->spring_motion_ratio * q[1];
+    const double t14 = p->spring_slope * t11;
+    const double t15 = p->spring_offset + t14;
+    const double t16 = p->spring_motion_ratio * t15;
+    const double t17 = p->precomputed[0] - t16;
+    const double t19 = p->damper_motion_ratio * qd[1];
+    const double t21 = p->damper_slope * t19;
+    const double t22 = p->damper_motion_ratio * t21;
+    const double t23 = t17 - t22;
+    const double t26 = t7 * t7;
+    const double t27 = sqrt(t26);
+    const double t28 = t7 / t27;
+    const double t29 = t27 - p->tyre_free_length;
+    const double t30 = p->tyre_stiffness * t29;
+    const double t31 = t28 * t30;
+    const double t32 = p->precomputed[2] - t31;
+    const double t33 = t23 - t31;
+    out->forces[0] = t32;
+    out->forces[1] = t33;
+}
+
+void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t4 = p->joint_origin[0][2] + q[0];
+    const double t6 = p->joint_origin[1][2] + q[1];
+    const double t7 = t4 + t6;
+    const double t11 = t7 * t7;
+    const double t12 = sqrt(t11);
+    const double t13 = t7 / t12;
+    const double t14 = t13 * p->tyre_stiffness;
+    const double t15 = t14 * t13;
+    const double t16 = p->precomputed[3] + t15;
+    out->stiffness[0][0] = t15;
+    out->stiffness[0][1] = t15;
+    out->stiffness[1][0] = t15;
+    out->stiffness[1][1] = t16;
+    out->damping[0][0] = 0.0;
+    out->damping[0][1] = 0.0;
+    out->damping[1][0] = 0.0;
+    out->damping[1][1] = p->precomputed[4];
+}
+
 /* Structural non-zeros of M (row, column), both triangles. */
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 

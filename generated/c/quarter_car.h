@@ -132,6 +132,11 @@ quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_
 const char *quarter_car_coordinate_name(int k);
 const char *quarter_car_input_name(int k);
 
+/* The kernels. quarter_car_default_params calls quarter_car_precompute; quarter_car_step calls
+ * quarter_car_evaluate and quarter_car_tangent_solve. quarter_car_mass_matrix, quarter_car_generalized_forces and
+ * quarter_car_tangent_matrices each compute a part of quarter_car_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (8 floating-point operations) */
 void quarter_car_precompute(quarter_car_params *p);
 
@@ -140,6 +145,15 @@ void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CA
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (27 floating-point operations) */
 void quarter_car_tangent_solve(const quarter_car_matrices *m, double dt, const double rhs[QUARTER_CAR_NQ], double x[QUARTER_CAR_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void quarter_car_mass_matrix(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (20 floating-point operations) */
+void quarter_car_generalized_forces(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (9 floating-point operations) */
+void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

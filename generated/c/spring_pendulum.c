@@ -195,6 +195,152 @@ void spring_pendulum_tangent_solve(const spring_pendulum_matrices *m, double dt,
     x[0] = t25;
 }
 
+void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t3 = sin(q[0]);
+    const double t4 = cos(q[0]);
+    const double t5 = -t3;
+    const double t6 = 1.0 - t4;
+    const double t7 = 1.0 - t6;
+    const double t10 = t3 * p->com[0][2];
+    const double t11 = t7 * p->com[0][2];
+    const double t13 = p->joint_origin[1][2] - q[1];
+    const double t14 = t3 * t13;
+    const double t15 = t7 * t13;
+    const double t16 = -t7;
+    const double t19 = -t11;
+    const double t20 = -t10;
+    const double t21 = t19 * t11;
+    const double t22 = t20 * t10;
+    const double t23 = t21 + t22;
+    const double t24 = t23 * p->mass[0];
+    const double t25 = p->inertia[0][4] - t24;
+    const double t27 = -t15;
+    const double t28 = -t14;
+    const double t29 = t15 * p->mass[1];
+    const double t30 = t28 * p->mass[1];
+    const double t31 = t27 * t15;
+    const double t32 = t28 * t14;
+    const double t33 = t31 + t32;
+    const double t34 = t33 * p->mass[1];
+    const double t35 = p->inertia[1][4] - t34;
+    const double t36 = t25 + t35;
+    const double t37 = p->mass[1] * t5;
+    const double t38 = p->mass[1] * t16;
+    const double t39 = t29 * t5;
+    const double t40 = t30 * t16;
+    const double t41 = t39 + t40;
+    const double t42 = t5 * t37;
+    const double t43 = t16 * t38;
+    const double t44 = t42 + t43;
+    out->mass[0][0] = t36;
+    out->mass[0][1] = t41;
+    out->mass[1][0] = t41;
+    out->mass[1][1] = t44;
+}
+
+void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    const double t5 = sin(q[0]);
+    const double t6 = cos(q[0]);
+    const double t7 = -t5;
+    const double t8 = 1.0 - t6;
+    const double t9 = 1.0 - t8;
+    const double t11 = t5 * p->com[0][2];
+    const double t12 = t9 * p->com[0][2];
+    const double t14 = p->joint_origin[1][2] - q[1];
+    const double t15 = t5 * t14;
+    const double t16 = t9 * t14;
+    const double t17 = -t9;
+    const double t18 = t7 * qd[1];
+    const double t19 = t17 * qd[1];
+    const double t20 = qd[0] * t16;
+    const double t21 = qd[0] * t15;
+    const double t22 = t18 + t20;
+    const double t23 = t19 - t21;
+    const double t24 = qd[0] * t17;
+    const double t25 = qd[0] * t7;
+    const double t26 = -t25;
+    const double t27 = t24 * qd[1];
+    const double t28 = t26 * qd[1];
+    const double t30 = qd[0] * t12;
+    const double t31 = qd[0] * t11;
+    const double t32 = -t31;
+    const double t34 = t11 * p->precomputed[0];
+    const double t35 = -t34;
+    const double t36 = qd[0] * t32;
+    const double t37 = qd[0] * t30;
+    const double t38 = -t37;
+    const double t39 = t36 * p->mass[0];
+    const double t40 = t38 * p->mass[0];
+    const double t41 = t12 * t39;
+    const double t42 = t11 * t40;
+    const double t43 = t41 - t42;
+    const double t44 = t35 - t43;
+    const double t46 = -t15;
+    const double t47 = t16 * p->mass[1];
+    const double t48 = t46 * p->mass[1];
+    const double t50 = t15 * p->precomputed[1];
+    const double t51 = -t50;
+    const double t52 = qd[0] * t23;
+    const double t53 = qd[0] * t22;
+    const double t54 = -t53;
+    const double t55 = t52 * p->mass[1];
+    const double t56 = t54 * p->mass[1];
+    const double t57 = -t55;
+    const double t58 = p->precomputed[1] - t56;
+    const double t59 = t16 * t55;
+    const double t60 = t15 * t56;
+    const double t61 = t59 - t60;
+    const double t62 = t51 - t61;
+    const double t63 = p->mass[1] * t27;
+    const double t64 = p->mass[1] * t28;
+    const double t65 = t47 * t27;
+    const double t66 = t48 * t28;
+    const double t67 = t65 + t66;
+    const double t68 = t57 - t63;
+    const double t69 = t58 - t64;
+    const double t70 = t62 - t67;
+    const double t71 = t44 + t70;
+    const double t72 = t7 * t68;
+    const double t73 = t17 * t69;
+    const double t74 = t72 + t73;
+    const double t76 = p->slide_spring_motion_ratio * q[1];
+    const double t78 = p->slide_spring_slope * t76;
+    const double t79 = p->slide_spring_motion_ratio * t78;
+    const double t80 = t74 - t79;
+    const double t82 = p->hinge_spring_motion_ratio * q[0];
+    const double t84 = p->hinge_spring_slope * t82;
+    const double t85 = p->hinge_spring_motion_ratio * t84;
+    const double t86 = t71 - t85;
+    out->forces[0] = t86;
+    out->forces[1] = t80;
+}
+
+void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+{
+    (void)p;
+    (void)q;
+    (void)qd;
+    (void)inputs;
+    (void)out;
+    (void)table_clamps;
+    out->stiffness[0][0] = p->precomputed[3];
+    out->stiffness[1][1] = p->precomputed[2];
+}
+
 /* Structural non-zeros of M (row, column), both triangles. */
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 

@@ -1,5 +1,7 @@
 //! Generated == generic (DESIGN §8): `M`, `Q`, `K`, `C` of every generated model against the
-//! reference solver at random states, to 1e-12 relative to each matrix's largest entry.
+//! reference solver at random states, to 1e-12 relative to each matrix's largest entry; and
+//! each stage kernel (`mass_matrix`, `generalized_forces`, `tangent_matrices`) against the
+//! generated `evaluate` at the same states, bit for bit.
 
 use vdyn_runtime::model::Model;
 use vdyn_runtime::{evaluate, Data, InputSample};
@@ -15,6 +17,59 @@ impl Random {
         let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
         lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
     }
+}
+
+/// A random state of a small model: `q` in ±1.2, `q̇` in ±3, inputs ±100 (rates and
+/// accelerations ±10).
+fn random_state<const NQ: usize, const NI: usize>(
+    random: &mut Random,
+) -> ([f64; NQ], [f64; NQ], [InputSample; NI]) {
+    let q: [f64; NQ] = std::array::from_fn(|_| random.uniform(-1.2, 1.2));
+    let qd: [f64; NQ] = std::array::from_fn(|_| random.uniform(-3.0, 3.0));
+    let inputs: [InputSample; NI] = std::array::from_fn(|_| InputSample {
+        value: random.uniform(-100.0, 100.0),
+        rate: random.uniform(-10.0, 10.0),
+        accel: random.uniform(-10.0, 10.0),
+    });
+    (q, qd, inputs)
+}
+
+/// A random state of the truck near the design pose (which sits on the tyres' static
+/// deflection) at 80 km/h ± 2 m/s, wheels rolling with some slip.
+fn truck_state(
+    random: &mut Random,
+) -> (
+    [f64; vdyn_generated::truck::NQ],
+    [f64; vdyn_generated::truck::NQ],
+    [InputSample; vdyn_generated::truck::NI],
+) {
+    use vdyn_generated::truck as g;
+    use vdyn_generated::truck::coordinate as c;
+    let mut q: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.01, 0.01));
+    q[c::X] = random.uniform(-5.0, 5.0);
+    q[c::Y] = random.uniform(-1.0, 1.0);
+    q[c::GAMMA] = random.uniform(-0.3, 0.3);
+    for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
+        q[k] = random.uniform(-3.0, 3.0);
+    }
+    let v = 22.22 + random.uniform(-2.0, 2.0);
+    let mut qd: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.1, 0.1));
+    // body-fixed forward speed in global axes (yaw γ), some side slip
+    qd[c::X] = v * q[c::GAMMA].cos() + random.uniform(-0.5, 0.5);
+    qd[c::Y] = v * q[c::GAMMA].sin() + random.uniform(-0.5, 0.5);
+    for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
+        qd[k] = v / 0.335 * (1.0 + random.uniform(-0.05, 0.05));
+    }
+    let inputs: [InputSample; g::NI] = std::array::from_fn(|i| InputSample {
+        value: if i == 0 {
+            random.uniform(-1.0, 1.0)
+        } else {
+            random.uniform(-200.0, 200.0)
+        },
+        rate: random.uniform(-1.0, 1.0),
+        accel: random.uniform(-1.0, 1.0),
+    });
+    (q, qd, inputs)
 }
 
 fn load(name: &str) -> Model {
@@ -45,13 +100,8 @@ macro_rules! generated_equals_generic {
             let mut random = Random(0x9E37_79B9_7F4A_7C15 ^ g::NQ as u64);
             let mut worst = [0.0_f64; 4];
             for _ in 0..50 {
-                let q: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-1.2, 1.2));
-                let qd: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-3.0, 3.0));
-                let inputs: [InputSample; g::NI] = std::array::from_fn(|_| InputSample {
-                    value: random.uniform(-100.0, 100.0),
-                    rate: random.uniform(-10.0, 10.0),
-                    accel: random.uniform(-10.0, 10.0),
-                });
+                let (q, qd, inputs): ([f64; g::NQ], [f64; g::NQ], [InputSample; g::NI]) =
+                    random_state(&mut random);
                 evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
                 let mut out = g::Matrices::default();
                 g::evaluate(&p, &g::precomputed(&p), &q, &qd, &inputs, &mut out);
@@ -152,14 +202,11 @@ generated_equals_generic!(driven_cart_matrices_equal_generic, driven_cart);
 generated_equals_generic!(macro_linear_matrices_equal_generic, macro_linear);
 generated_equals_generic!(steered_knuckle_matrices_equal_generic, steered_knuckle);
 
-/// The truck with its six tyres in contact: random states near the design pose (which sits on
-/// the tyres' static deflection) at 80 km/h ± 2 m/s, wheels rolling with some slip. The tyre
-/// elements are runtime calls (`tyre_force::tyre_call`) in the generated code, the same
+/// The truck with its six tyres in contact at [`truck_state`]s. The tyre elements are runtime calls (`tyre_force::tyre_call`) in the generated code, the same
 /// implementation as the generic element; the projection is traced.
 #[test]
 fn truck_with_tyres_matrices_equal_generic() {
     use vdyn_generated::truck as g;
-    use vdyn_generated::truck::coordinate as c;
     let model = load("truck");
     let mut data = Data::new(&model).expect("a valid model");
     let p = g::Parameters::default();
@@ -167,30 +214,7 @@ fn truck_with_tyres_matrices_equal_generic() {
     let mut worst = [0.0_f64; 4];
     let mut contacts = 0;
     for _ in 0..50 {
-        let mut q: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.01, 0.01));
-        q[c::X] = random.uniform(-5.0, 5.0);
-        q[c::Y] = random.uniform(-1.0, 1.0);
-        q[c::GAMMA] = random.uniform(-0.3, 0.3);
-        for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
-            q[k] = random.uniform(-3.0, 3.0);
-        }
-        let v = 22.22 + random.uniform(-2.0, 2.0);
-        let mut qd: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.1, 0.1));
-        // body-fixed forward speed in global axes (yaw γ), some side slip
-        qd[c::X] = v * q[c::GAMMA].cos() + random.uniform(-0.5, 0.5);
-        qd[c::Y] = v * q[c::GAMMA].sin() + random.uniform(-0.5, 0.5);
-        for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
-            qd[k] = v / 0.335 * (1.0 + random.uniform(-0.05, 0.05));
-        }
-        let inputs: [InputSample; g::NI] = std::array::from_fn(|i| InputSample {
-            value: if i == 0 {
-                random.uniform(-1.0, 1.0)
-            } else {
-                random.uniform(-200.0, 200.0)
-            },
-            rate: random.uniform(-1.0, 1.0),
-            accel: random.uniform(-1.0, 1.0),
-        });
+        let (q, qd, inputs) = truck_state(&mut random);
         evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
         contacts += data.tyres.iter().filter(|t| t.output.in_contact).count();
         let mut out = g::Matrices::default();
@@ -219,3 +243,112 @@ fn truck_with_tyres_matrices_equal_generic() {
         assert!(w <= 1e-12, "{what}: relative error {w:e}");
     }
 }
+
+/// Each stage kernel at 50 random states (`$draw`): the entries it owns are bit-identical to
+/// `evaluate`'s, every other entry of the matrices keeps what it held before the call.
+macro_rules! stages_equal_evaluate {
+    ($test:ident, $module:ident, $draw:ident) => {
+        #[test]
+        fn $test() {
+            use vdyn_generated::$module as g;
+            let p = g::Parameters::default();
+            let pre = g::precomputed(&p);
+            let mut random = Random(0xD1B5_4A32_D192_ED03 ^ g::NQ as u64);
+            // A NaN with a payload no kernel computes: an entry holding it was not written.
+            let sentinel = f64::from_bits(0x7FF8_0000_DEAD_BEEF);
+            let untouched = || g::Matrices {
+                mass: [[sentinel; g::NQ]; g::NQ],
+                forces: [sentinel; g::NQ],
+                stiffness: [[sentinel; g::NQ]; g::NQ],
+                damping: [[sentinel; g::NQ]; g::NQ],
+            };
+            let bits = |m: &g::Matrices| -> Vec<u64> {
+                m.mass
+                    .iter()
+                    .flatten()
+                    .chain(&m.forces)
+                    .chain(m.stiffness.iter().flatten())
+                    .chain(m.damping.iter().flatten())
+                    .map(|x| x.to_bits())
+                    .collect()
+            };
+            let mut written = [0_usize; 3];
+            for _ in 0..50 {
+                let (q, qd, inputs): ([f64; g::NQ], [f64; g::NQ], [InputSample; g::NI]) =
+                    $draw(&mut random);
+                let mut full = untouched();
+                g::evaluate(&p, &pre, &q, &qd, &inputs, &mut full);
+                let mut expected = [untouched(), untouched(), untouched()];
+                expected[0].mass = full.mass;
+                expected[1].forces = full.forces;
+                expected[2].stiffness = full.stiffness;
+                expected[2].damping = full.damping;
+                let mut stages = [untouched(), untouched(), untouched()];
+                g::mass_matrix(&p, &pre, &q, &qd, &inputs, &mut stages[0]);
+                g::generalized_forces(&p, &pre, &q, &qd, &inputs, &mut stages[1]);
+                g::tangent_matrices(&p, &pre, &q, &qd, &inputs, &mut stages[2]);
+                let none = bits(&untouched());
+                for (k, name) in ["mass_matrix", "generalized_forces", "tangent_matrices"]
+                    .iter()
+                    .enumerate()
+                {
+                    let (got, want) = (bits(&stages[k]), bits(&expected[k]));
+                    if let Some(i) = (0..got.len()).find(|&i| got[i] != want[i]) {
+                        panic!(
+                            "{}::{name}: entry {i} (M, Q, K, C flattened) is {:e}, evaluate {:e}",
+                            stringify!($module),
+                            f64::from_bits(got[i]),
+                            f64::from_bits(want[i])
+                        );
+                    }
+                    written[k] += got.iter().zip(&none).filter(|(a, b)| a != b).count();
+                }
+            }
+            eprintln!(
+                "{}: stage kernels bit-identical to evaluate at 50 states ({} M, {} Q, {} K+C \
+                 entries written in all)",
+                stringify!($module),
+                written[0],
+                written[1],
+                written[2]
+            );
+            // every model has a mass matrix and forces: the comparison is not vacuous
+            assert!(written[0] > 0 && written[1] > 0, "{written:?}");
+        }
+    };
+}
+
+stages_equal_evaluate!(pendulum_stages_equal_evaluate, pendulum, random_state);
+stages_equal_evaluate!(
+    double_pendulum_stages_equal_evaluate,
+    double_pendulum,
+    random_state
+);
+stages_equal_evaluate!(
+    spring_pendulum_stages_equal_evaluate,
+    spring_pendulum,
+    random_state
+);
+stages_equal_evaluate!(
+    prismatic_line_stages_equal_evaluate,
+    prismatic_line,
+    random_state
+);
+stages_equal_evaluate!(
+    macro_linear_stages_equal_evaluate,
+    macro_linear,
+    random_state
+);
+stages_equal_evaluate!(driven_cart_stages_equal_evaluate, driven_cart, random_state);
+stages_equal_evaluate!(quarter_car_stages_equal_evaluate, quarter_car, random_state);
+stages_equal_evaluate!(
+    floating_tree_stages_equal_evaluate,
+    floating_tree,
+    random_state
+);
+stages_equal_evaluate!(
+    steered_knuckle_stages_equal_evaluate,
+    steered_knuckle,
+    random_state
+);
+stages_equal_evaluate!(truck_stages_equal_evaluate, truck, truck_state);

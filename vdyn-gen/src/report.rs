@@ -166,11 +166,16 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
         step as f64 / ASSUMED_FLOPS_PER_SECOND * 1e6,
         ASSUMED_FLOPS_PER_SECOND / 1e9,
         {
-            // the step's kernels (the outputs kernel is called by the user, not by the step)
+            // the step's kernels (the outputs and stage kernels are called by the user, not by
+            // the step)
             let step_kernels = || {
-                plan.kernels
-                    .iter()
-                    .filter(|k| k.kind != crate::codegen::plan::KernelKind::Outputs)
+                plan.kernels.iter().filter(|k| {
+                    !matches!(
+                        k.kind,
+                        crate::codegen::plan::KernelKind::Outputs
+                            | crate::codegen::plan::KernelKind::Stage(_)
+                    )
+                })
             };
             let tables: usize = step_kernels().map(|k| k.table_calls()).sum();
             let tyres: usize = step_kernels().map(|k| k.tyre_calls()).sum();

@@ -182,7 +182,8 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
             ),
             &["p"],
         ),
-        KernelKind::Evaluate => (
+        // `<m>_mass_matrix` etc.: a subset of `<m>_evaluate`'s entries, same signature
+        KernelKind::Evaluate | KernelKind::Stage(_) => (
             format!(
                 "void {}_{}(const {} *p, const double q[{nq}], const double qd[{nq}], \
                  const {} *inputs, {} *out, unsigned long *table_clamps)",
@@ -221,11 +222,15 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
 }
 
 /// Where a kernel kind keeps the arguments and results of its tyre calls: an evaluation
-/// leaves them in the matrices struct (the initialiser reads the contact there).
+/// leaves them in the matrices struct (the initialiser reads the contact there); a stage
+/// kernel leaves every member it does not own untouched.
 fn keeps_tyre_calls(kind: KernelKind) -> bool {
     match kind {
         KernelKind::Evaluate => true,
-        KernelKind::Precompute | KernelKind::TangentSolve | KernelKind::Outputs => false,
+        KernelKind::Precompute
+        | KernelKind::TangentSolve
+        | KernelKind::Outputs
+        | KernelKind::Stage(_) => false,
     }
 }
 
@@ -536,6 +541,13 @@ fn header(plan: &Plan, names: &Names) -> String {
         h,
         "/* The model file's name of coordinate k / input k (NULL out of range). */\n\
          const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\n"
+    );
+    let _ = writeln!(
+        h,
+        "/* The kernels. {p}_default_params calls {p}_precompute; {p}_step calls\n \
+         * {p}_evaluate and {p}_tangent_solve. {p}_mass_matrix, {p}_generalized_forces and\n \
+         * {p}_tangent_matrices each compute a part of {p}_evaluate's entries (bit-identical),\n \
+         * for benchmarks. */\n"
     );
     for k in &plan.kernels {
         let (signature, _) = kernel_signature(names, k);

@@ -10,6 +10,7 @@ pub mod parameters;
 pub mod plan;
 pub mod precompute;
 pub mod rust_printer;
+pub mod stage;
 pub mod tangent_solve;
 pub mod tracer;
 
@@ -41,6 +42,11 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
     let solve = tangent_solve::tangent_solve_kernel(analysis, &evaluate)?;
     let (precompute, evaluate) = precompute::hoist_parameter_work(&evaluate);
     let precomputed = precompute.stores.len();
+    // `M` only, `Q` only, `K`+`C` only: `evaluate` cut down, for the per-kernel benchmarks.
+    let stages: Vec<_> = plan::Stage::ALL
+        .iter()
+        .map(|&s| stage::stage_kernel(&evaluate, s))
+        .collect();
     let mut kernels = vec![precompute, evaluate, solve];
     let mut outputs = Vec::new();
     if let Some(vehicle) = lower_outputs::vehicle(model) {
@@ -53,6 +59,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         )?);
         outputs = lower_outputs::channels(model, &vehicle);
     }
+    kernels.extend(stages);
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
         for c in 0..analysis.nq {

@@ -141,6 +141,49 @@ pub enum KernelKind {
     TangentSolve,
     /// `(parameters, q, q̇, q̈, inputs) -> outputs`: the vehicle channels of [`Plan::outputs`].
     Outputs,
+    /// The evaluate kernel's signature, restricted to the stores of one [`Stage`]: the same
+    /// instructions in the same order, minus those the stage's stores do not need (dead-code
+    /// elimination), so its entries are bit-identical to `evaluate`'s; the other members of
+    /// the matrices are left untouched. Not called by the step (per-kernel benchmarks).
+    Stage(Stage),
+}
+
+/// A part of the evaluate kernel that can be run alone (issue 4: per-kernel benchmarks).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// `M` (and the kinematics it needs).
+    MassMatrix,
+    /// `Q` (gravity, velocity terms, force elements, tyres).
+    GeneralizedForces,
+    /// `K` and `C`.
+    TangentMatrices,
+}
+
+impl Stage {
+    /// In the order the plan holds them.
+    pub const ALL: [Stage; 3] = [
+        Stage::MassMatrix,
+        Stage::GeneralizedForces,
+        Stage::TangentMatrices,
+    ];
+
+    /// The kernel's name (Rust `fn`, C `<m>_<name>`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::MassMatrix => "mass_matrix",
+            Stage::GeneralizedForces => "generalized_forces",
+            Stage::TangentMatrices => "tangent_matrices",
+        }
+    }
+
+    /// Whether the stage keeps this store of the evaluate kernel.
+    pub fn owns(self, store: Store) -> bool {
+        match self {
+            Stage::MassMatrix => matches!(store, Store::Mass(..)),
+            Stage::GeneralizedForces => matches!(store, Store::Force(_)),
+            Stage::TangentMatrices => matches!(store, Store::Stiffness(..) | Store::Damping(..)),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -322,7 +365,8 @@ pub struct Plan {
     /// `Some` when the model has tyres.
     pub road: Option<PlanRoad>,
     /// In call order: `precompute` (kind [`KernelKind::Precompute`]), `evaluate`,
-    /// `tangent_solve`.
+    /// `tangent_solve`; then `outputs` (a vehicle) and the [`KernelKind::Stage`] kernels
+    /// `mass_matrix`, `generalized_forces`, `tangent_matrices` (not called by the step).
     pub kernels: Vec<Kernel>,
     /// Length of the precomputed array (the stores of the precompute kernel; 0 when nothing
     /// depends on parameters only: printers still declare the array, with length 0).

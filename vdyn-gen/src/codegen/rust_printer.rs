@@ -466,7 +466,8 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
                 p: &Parameters,
                 pre: &mut Precomputed,
             },
-            KernelKind::Evaluate => quote! {
+            // a stage kernel writes a subset of `evaluate`'s entries: same signature
+            KernelKind::Evaluate | KernelKind::Stage(_) => quote! {
                 p: &Parameters,
                 pre: &Precomputed,
                 q: &[f64; NQ],
