@@ -65,6 +65,9 @@ fn main() {
          \x20   fn qdd(&self) -> &[f64];\n\
          \x20   /// `<m>_evaluate` at `q, q̇`: `(M, Q, K, C)` row-major.\n\
          \x20   fn evaluate(&self, q: &[f64], qd: &[f64], inputs: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);\n\
+         \x20   /// Stage kernel `stage` (0 `<m>_mass_matrix`, 1 `<m>_generalized_forces`, 2 `<m>_tangent_matrices`)\n\
+         \x20   /// into zeroed matrices: `(M, Q, K, C)` row-major.\n\
+         \x20   fn stage(&self, stage: usize, q: &[f64], qd: &[f64], inputs: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);\n\
          }\n\n",
     );
     let mut registry = String::new();
@@ -120,6 +123,9 @@ pub mod {stem} {{
         fn {stem}_init(s: *mut State, p: *const u64, i: *const Inputs, speed: f64) -> c_int;
         fn {stem}_step(s: *mut State, p: *const u64, i: *const Inputs, o: *mut Outputs) -> Status;
         fn {stem}_evaluate(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
+        fn {stem}_mass_matrix(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
+        fn {stem}_generalized_forces(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
+        fn {stem}_tangent_matrices(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
         fn vdyn_c_{stem}_params_size() -> usize;
     }}
     /// The C parameter struct, filled by `<m>_default_params`, in an 8-byte aligned buffer.
@@ -180,6 +186,21 @@ pub mod {stem} {{
             let mut clamps: c_ulong = 0;
             // SAFETY: as in `init`.
             unsafe {{ {stem}_evaluate(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
+            let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
+            (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
+        }}
+        fn stage(&self, stage: usize, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
+            type Kernel = unsafe extern "C" fn(*const u64, *const f64, *const f64, *const Inputs, *mut Matrices, *mut c_ulong);
+            let kernel: Kernel = [{stem}_mass_matrix as Kernel, {stem}_generalized_forces as Kernel, {stem}_tangent_matrices as Kernel][stage];
+            let i = inputs(samples);
+            let (mut a, mut b) = ([0.0; NQ], [0.0; NQ]);
+            a.copy_from_slice(q);
+            b.copy_from_slice(qd);
+            // SAFETY: all-zero bytes are a valid `Matrices` (plain doubles).
+            let mut m: Matrices = unsafe {{ std::mem::zeroed() }};
+            let mut clamps: c_ulong = 0;
+            // SAFETY: as in `init`.
+            unsafe {{ kernel(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
             let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
             (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
         }}

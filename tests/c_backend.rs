@@ -177,6 +177,103 @@ fn matrices_and_one_step_from_random_states_equal_generated_rust() {
     }
 }
 
+/// `fn rust_stage(module, stage, q, q̇, inputs)`: the generated Rust stage kernel `stage`
+/// (0 `mass_matrix`, 1 `generalized_forces`, 2 `tangent_matrices`) into zeroed matrices,
+/// `(M, Q, K, C)` row-major, as `CModel::stage`.
+macro_rules! rust_stage {
+    ($($module:ident),*) => {
+        fn rust_stage(
+            module: &str,
+            stage: usize,
+            q: &[f64],
+            qd: &[f64],
+            inputs: &[InputSample],
+        ) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+            match module {
+                $(stringify!($module) => {
+                    use vdyn_generated::$module as g;
+                    type Kernel = fn(
+                        &g::Parameters,
+                        &g::Precomputed,
+                        &[f64; g::NQ],
+                        &[f64; g::NQ],
+                        &[InputSample; g::NI],
+                        &mut g::Matrices,
+                    );
+                    let kernels: [Kernel; 3] =
+                        [g::mass_matrix, g::generalized_forces, g::tangent_matrices];
+                    let p = g::Parameters::default();
+                    let mut out = g::Matrices::default();
+                    kernels[stage](
+                        &p,
+                        &g::precomputed(&p),
+                        q.try_into().expect("nq"),
+                        qd.try_into().expect("nq"),
+                        inputs.try_into().expect("ni"),
+                        &mut out,
+                    );
+                    let flat = |x: &[[f64; g::NQ]; g::NQ]| x.iter().flatten().copied().collect();
+                    (flat(&out.mass), out.forces.to_vec(), flat(&out.stiffness), flat(&out.damping))
+                })*
+                _ => panic!("no generated Rust module `{module}`"),
+            }
+        }
+    };
+}
+
+rust_stage!(
+    double_pendulum,
+    driven_cart,
+    floating_tree,
+    macro_linear,
+    pendulum,
+    prismatic_line,
+    quarter_car,
+    spring_pendulum,
+    steered_knuckle,
+    truck
+);
+
+/// The C stage kernels (`<m>_mass_matrix`, `<m>_generalized_forces`, `<m>_tangent_matrices`)
+/// equal the Rust ones bit for bit at random states, and leave what they do not own zero.
+#[test]
+fn stage_kernels_equal_generated_rust() {
+    let mut rng = Random(0x2545_F491_4F6C_DD1D);
+    for &module in MODELS {
+        let c = model_c(module);
+        let (nq, ni) = (c.nq(), c.ni());
+        for _ in 0..20 {
+            let (q, qd) = random_state(module, nq, &mut rng);
+            let inputs: Vec<InputSample> = (0..ni)
+                .map(|_| InputSample {
+                    value: rng.next(),
+                    rate: rng.next(),
+                    accel: rng.next(),
+                })
+                .collect();
+            for stage in 0..3 {
+                let (cm, cf, ck, cd) = c.stage(stage, &q, &qd, &inputs);
+                let (rm, rf, rk, rd) = rust_stage(module, stage, &q, &qd, &inputs);
+                for (what, a, b) in [("M", cm, rm), ("Q", cf, rf), ("K", ck, rk), ("C", cd, rd)] {
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&a), bits(&b), "{module} stage {stage}: {what}");
+                    let owned = match stage {
+                        0 => what == "M",
+                        1 => what == "Q",
+                        _ => what == "K" || what == "C",
+                    };
+                    if !owned {
+                        assert!(
+                            a.iter().all(|x| *x == 0.0),
+                            "{module} stage {stage} wrote {what}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
 fn model_c(module: &str) -> Box<dyn CModel> {
     model(module).unwrap_or_else(|| panic!("no C model `{module}`"))
 }
