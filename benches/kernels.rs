@@ -1,25 +1,43 @@
-//! Criterion benchmarks, generic vs generated, per kernel and per step (compiler issue item 5).
-//!
-//! The generated API fuses forward kinematics, `M`, `Q`, `K` and `C` into one `evaluate`
-//! kernel (one straight-line plan, CSE across them), so the kernels benched are what both
-//! sides expose: `evaluate` (kinematics + M, Q, K, C), the tangent `T = M + dt/2 C + dt²/4 K`
-//! factorisation and solve (generic: dense LU with pivoting; generated: static LDLᵀ), one
-//! whole step, and the Magic Formula steady state alone (`vdyn_runtime::tyre`).
+//! Criterion benchmarks, generic vs generated, per kernel and per step (compiler issue item 5;
+//! issue 4: "the speed-up of each kernel").
 //!
 //! `cargo bench --bench kernels [-- FILTER]`. Not built by `cargo test` (bench targets are only
-//! built with `--benches`/`--all-targets`).
+//! built with `--benches`/`--all-targets`). Vehicles are benched at their settled straight
+//! 80 km/h state (tyres in contact), other models at `bench_state`. Groups, `<kernel>/<model>`
+//! with ids `generic` and `generated` where both sides have the kernel:
+//!
+//! | group | generic (`vdyn_runtime`) | generated (`vdyn_generated::<model>`) |
+//! |---|---|---|
+//! | `kinematics` | `evaluate::prepare`: argument checks, signals, forward kinematics | — (fused into each kernel below) |
+//! | `mass_matrix` | `mass_matrix_and_inertial_forces`: `M` **and** the inertial part of `Q` (gravity, velocity terms; the backward pass computes both), after `prepare` | `mass_matrix`: `M` only, with the kinematics it needs |
+//! | `force_elements` | `force_elements`: `Q`, `K`, `C` of every force element, tyres included, after `prepare` | — |
+//! | `generalized_forces` | — | `generalized_forces`: all of `Q` (inertial, elements, tyre calls) with its kinematics |
+//! | `tangent_matrices` | — | `tangent_matrices`: `K`, `C` (tyre calls included) with their kinematics |
+//! | `tyres` | the tyre elements alone (`add_force_element` on each: contact, Magic Formula, projection on `Q`, `K`, `C`), after `prepare` | `generated_calls`: the runtime `tyre_call`s `evaluate` makes, at the arguments it passes (the projection is straight-line code, in the kernels above) |
+//! | `evaluate` | `evaluate`: all of the above | `evaluate`: the one fused kernel the step calls |
+//! | `tangent_solve` | the factorisation: `T = M + dt/2 C + dt²/4 K`, dense LU with pivoting, solve | `tangent_solve`: static-pattern `LDLᵀ` and solves |
+//! | `step` (every model) | `integrator::step` | the generated Newton step |
+//! | `tyre` | Magic Formula steady state and slip tangent alone (`vdyn_runtime::tyre`) | — |
+//!
+//! The generated stage kernels each repeat the kinematics they need (they are `evaluate` cut
+//! down by dead-code elimination), so `mass_matrix + generalized_forces + tangent_matrices` is
+//! more than `evaluate`; the generic `kinematics` is not in its `mass_matrix`/`force_elements`.
 
 use std::hint::black_box;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use vdyn_runtime::evaluate::{force_elements, mass_matrix_and_inertial_forces, prepare};
+use vdyn_runtime::forces::add_force_element;
 use vdyn_runtime::linear_solve::{lu_factor, lu_solve};
 use vdyn_runtime::maneuver::initial_state::settle_at_speed;
 use vdyn_runtime::maneuver::vehicle::Vehicle;
+use vdyn_runtime::model::ForceKind;
 use vdyn_runtime::model::Model;
 use vdyn_runtime::nalgebra::{DMatrix, DVector};
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+use vdyn_runtime::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS};
 use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
 
 /// Every model file; the step bench runs the generated side for each one `vdyn-generated`
@@ -137,7 +155,35 @@ fn generic_tangent_solve(
     lu_solve(tangent, pivots, rhs);
 }
 
-/// `evaluate` and `tangent_solve`, generic vs generated, for a model with a generated module.
+/// The wheel state tyre element `index` hands to `tyre_call` (rotation row-major, frame
+/// origin, `ṡ`, `ω`, spin rate: the arguments the generated `evaluate` traces), from the
+/// generic forward pass in `data`.
+fn tyre_arguments(
+    model: &Model,
+    data: &Data,
+    qd: &[f64],
+    index: usize,
+) -> [f64; TYRE_CALL_ARGUMENTS] {
+    let ForceKind::Tyre(t) = &model.forces[index].kind else {
+        panic!("force element {index} is not a tyre");
+    };
+    let wheel = &data.bodies[t.wheel];
+    let (omega, s) = (wheel.angular_velocity(), wheel.velocity.fixed_rows::<3>(0));
+    let mut a = [0.0; TYRE_CALL_ARGUMENTS];
+    for r in 0..3 {
+        for c in 0..3 {
+            a[3 * r + c] = wheel.rotation[(r, c)];
+        }
+        a[9 + r] = wheel.position[r];
+        a[12 + r] = s[r];
+        a[15 + r] = omega[r];
+    }
+    a[18] = qd[model.joints[t.spin_joint].first_coordinate];
+    a
+}
+
+/// The per-kernel groups of the table at the top (all but `tyres`) for a model with a
+/// generated module.
 macro_rules! kernels {
     ($c:expr, $module:ident) => {{
         use vdyn_generated::$module as g;
@@ -148,6 +194,82 @@ macro_rules! kernels {
         // a vehicle settled at 80 km/h (tyres in contact), any other model at `bench_state`
         let (q, qd) = step_state(&model, &inputs);
         let mut data = Data::new(&model).expect("workspace");
+        let p = g::Parameters::default();
+        let pre = g::precomputed(&p);
+        let q_fixed: [f64; g::NQ] = q.as_slice().try_into().expect("nq");
+        let qd_fixed: [f64; g::NQ] = qd.as_slice().try_into().expect("nq");
+        let inputs_fixed: [InputSample; g::NI] = [InputSample::constant(0.0); g::NI];
+        let mut out = g::Matrices::default();
+
+        let mut group = $c.benchmark_group(format!("kinematics/{name}"));
+        group.bench_function("generic", |b| {
+            b.iter(|| {
+                prepare(&model, &mut data, 0.0, black_box(&q), black_box(&qd), &inputs)
+                    .expect("prepare")
+            })
+        });
+        group.finish();
+        // the stages below run on this forward pass (as `evaluate` does)
+        prepare(&model, &mut data, 0.0, &q, &qd, &inputs).expect("prepare");
+
+        let mut group = $c.benchmark_group(format!("mass_matrix/{name}"));
+        // generic: M and the inertial part of Q (one backward pass computes both)
+        group.bench_function("generic", |b| {
+            b.iter(|| mass_matrix_and_inertial_forces(&model, black_box(&mut data)))
+        });
+        group.bench_function("generated", |b| {
+            b.iter(|| {
+                g::mass_matrix(
+                    &p,
+                    &pre,
+                    black_box(&q_fixed),
+                    black_box(&qd_fixed),
+                    &inputs_fixed,
+                    &mut out,
+                )
+            })
+        });
+        group.finish();
+
+        // Q, K, C of the elements (Q accumulates over the iterations: the cost does not depend on it)
+        let mut group = $c.benchmark_group(format!("force_elements/{name}"));
+        group.bench_function("generic", |b| {
+            b.iter(|| {
+                force_elements(&model, black_box(&mut data), &q, &qd, &inputs)
+                    .expect("force elements")
+            })
+        });
+        group.finish();
+
+        let mut group = $c.benchmark_group(format!("generalized_forces/{name}"));
+        group.bench_function("generated", |b| {
+            b.iter(|| {
+                g::generalized_forces(
+                    &p,
+                    &pre,
+                    black_box(&q_fixed),
+                    black_box(&qd_fixed),
+                    &inputs_fixed,
+                    &mut out,
+                )
+            })
+        });
+        group.finish();
+
+        let mut group = $c.benchmark_group(format!("tangent_matrices/{name}"));
+        group.bench_function("generated", |b| {
+            b.iter(|| {
+                g::tangent_matrices(
+                    &p,
+                    &pre,
+                    black_box(&q_fixed),
+                    black_box(&qd_fixed),
+                    &inputs_fixed,
+                    &mut out,
+                )
+            })
+        });
+        group.finish();
 
         let mut group = $c.benchmark_group(format!("evaluate/{name}"));
         group.bench_function("generic", |b| {
@@ -163,12 +285,6 @@ macro_rules! kernels {
                 .expect("evaluate")
             })
         });
-        let p = g::Parameters::default();
-        let pre = g::precomputed(&p);
-        let q_fixed: [f64; g::NQ] = q.as_slice().try_into().expect("nq");
-        let qd_fixed: [f64; g::NQ] = qd.as_slice().try_into().expect("nq");
-        let inputs_fixed: [InputSample; g::NI] = [InputSample::constant(0.0); g::NI];
-        let mut out = g::Matrices::default();
         group.bench_function("generated", |b| {
             b.iter(|| {
                 g::evaluate(
@@ -203,12 +319,87 @@ macro_rules! kernels {
     }};
 }
 
+/// The `tyres` group of a model with tyres and a generated module; `[(field, setup field),
+/// ...]` names the generated `Parameters`' tyre fields in force-element order (checked against
+/// the model).
+macro_rules! tyres {
+    ($c:expr, $module:ident, [$(($tyre:ident, $setup:ident)),+]) => {{
+        use vdyn_generated::$module as g;
+        let name = stringify!($module);
+        let model = load(name);
+        let inputs = vec![InputSample::constant(0.0); g::NI];
+        let (q, qd) = step_state(&model, &inputs);
+        let mut data = Data::new(&model).expect("workspace");
+        let p = g::Parameters::default();
+        // the tyre elements run on this forward pass (as `evaluate` does)
+        prepare(&model, &mut data, 0.0, &q, &qd, &inputs).expect("prepare");
+        let tyre_elements: Vec<usize> = (0..model.forces.len())
+            .filter(|&i| matches!(model.forces[i].kind, ForceKind::Tyre(_)))
+            .collect();
+        let tyre_fields: &[&str] = &[$(stringify!($tyre)),*];
+        assert_eq!(
+            tyre_fields,
+            tyre_elements
+                .iter()
+                .map(|&i| vdyn_gen::codegen::parameters::identifier(&model.forces[i].name))
+                .collect::<Vec<_>>(),
+            "{name}: the tyre fields of the generated parameters, in force-element order"
+        );
+        let mut group = $c.benchmark_group(format!("tyres/{name}"));
+        group.bench_function("generic", |b| {
+            b.iter(|| {
+                for &i in &tyre_elements {
+                    add_force_element(&model, black_box(&mut data), i, &q, &qd, &inputs)
+                        .expect("tyre element");
+                }
+            })
+        });
+        // the arguments the generated evaluate passes, from the same forward pass; each
+        // call's normal force equals the generic element's F_z (the arguments are right)
+        vdyn_runtime::evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("evaluate");
+        let arguments: Vec<[f64; TYRE_CALL_ARGUMENTS]> = tyre_elements
+            .iter()
+            .map(|&i| tyre_arguments(&model, &data, &qd, i))
+            .collect();
+        let tyres: &[(&MagicFormula, &TyreSetup)] = &[$((&p.$tyre, &p.$setup)),*];
+        for (k, ((tyre, setup), wheel)) in tyres.iter().zip(&arguments).enumerate() {
+            let r = tyre_call(tyre, setup, p.road.road(), wheel);
+            let fz = r[0] * r[9] + r[1] * r[10] + r[2] * r[11];
+            let generic = data.tyres[k].output.fz;
+            assert!(
+                generic > 0.0 && (fz - generic).abs() <= 1e-9 * generic,
+                "{name}: tyre {k}: F_z {fz} from the call, {generic} generic"
+            );
+        }
+        group.bench_function("generated_calls", |b| {
+            b.iter(|| {
+                for ((tyre, setup), wheel) in tyres.iter().zip(&arguments) {
+                    black_box(tyre_call(tyre, setup, p.road.road(), black_box(wheel)));
+                }
+            })
+        });
+        group.finish();
+    }};
+}
+
 fn kernels(c: &mut Criterion) {
     kernels!(c, pendulum);
     kernels!(c, floating_tree);
     kernels!(c, steered_knuckle);
     kernels!(c, quarter_car);
     kernels!(c, truck);
+    tyres!(
+        c,
+        truck,
+        [
+            (tyre_fl, tyre_fl_setup),
+            (tyre_fr, tyre_fr_setup),
+            (tyre_rl_outer, tyre_rl_outer_setup),
+            (tyre_rl_inner, tyre_rl_inner_setup),
+            (tyre_rr_inner, tyre_rr_inner_setup),
+            (tyre_rr_outer, tyre_rr_outer_setup)
+        ]
+    );
 }
 
 fn tyre(c: &mut Criterion) {

@@ -20,8 +20,10 @@ fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), So
     Ok(())
 }
 
-/// Checks the arguments, samples the signals and runs the forward pass.
-fn prepare(
+/// The kinematics stage of [`evaluate`]: checks the arguments, samples the signals and runs
+/// the forward pass (body poses and velocities into `data.bodies`). Public so that the
+/// per-kernel benchmarks can time it alone; [`evaluate`] calls exactly this.
+pub fn prepare(
     model: &Model,
     data: &mut Data,
     t: f64,
@@ -100,14 +102,34 @@ pub fn evaluate(
     inputs: &[InputSample],
 ) -> Result<(), SolverError> {
     prepare(model, data, t, q, qd, inputs)?;
+    mass_matrix_and_inertial_forces(model, data);
+    force_elements(model, data, q, qd, inputs)?;
+    check_finite(model, data, t)
+}
+
+/// The backward pass of [`evaluate`] (after [`prepare`]): `M` into `data.mass` and the
+/// inertial part of `Q` (gravity, velocity terms: seed eqs. 5–8) into `data.forces`,
+/// overwriting both.
+pub fn mass_matrix_and_inertial_forces(model: &Model, data: &mut Data) {
     body_mass_and_forces(model, data);
     composite_and_project(model, data);
+}
+
+/// The force-element stage of [`evaluate`] (after [`prepare`] at the same `q, q̇`): zeroes `K`
+/// and `C`, then adds every force element (springs, dampers, tables, tyres) to `Q`, `K`, `C`.
+pub fn force_elements(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    inputs: &[InputSample],
+) -> Result<(), SolverError> {
     data.stiffness.fill(0.0);
     data.damping.fill(0.0);
     for index in 0..model.forces.len() {
         add_force_element(model, data, index, q, qd, inputs)?;
     }
-    check_finite(model, data, t)
+    Ok(())
 }
 
 /// Like [`evaluate`] but `data.forces`, `data.stiffness`, `data.damping` hold only force element
