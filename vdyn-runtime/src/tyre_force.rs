@@ -92,8 +92,9 @@ pub struct RelaxationState {
 }
 
 impl RelaxationState {
-    /// Accepts the last iterate (called by the integrator after a step converged).
-    pub(crate) fn commit(&mut self) {
+    /// Accepts the last iterate (called by the integrator, generic or generated, after a
+    /// step converged).
+    pub fn commit(&mut self) {
         [self.u, self.v, self.u_rate, self.v_rate] = self.trial;
     }
 }
@@ -243,6 +244,33 @@ pub fn tyre_call(
     road: &dyn crate::road::Road,
     wheel: &[f64; TYRE_CALL_ARGUMENTS],
 ) -> [f64; TYRE_CALL_OUTPUTS] {
+    flat_tyre_call(tyre, setup, road, wheel, None)
+}
+
+/// [`tyre_call`] of a tyre with slip relaxation, for generated code: the element's
+/// `relaxation` states and `step_dt` exactly as the generic solver hands them to
+/// [`evaluate_tyre`] (`Some(dt)` inside a step's Newton iterations: the trial values are
+/// advanced from the committed ones, commit them with [`RelaxationState::commit`] when the
+/// step is accepted; `None` outside a step: the committed states are used and their rates
+/// refreshed).
+pub fn tyre_call_relaxed(
+    tyre: &MagicFormula,
+    setup: &TyreSetup,
+    road: &dyn crate::road::Road,
+    wheel: &[f64; TYRE_CALL_ARGUMENTS],
+    relaxation: &mut RelaxationState,
+    step_dt: Option<f64>,
+) -> [f64; TYRE_CALL_OUTPUTS] {
+    flat_tyre_call(tyre, setup, road, wheel, Some((relaxation, step_dt)))
+}
+
+fn flat_tyre_call(
+    tyre: &MagicFormula,
+    setup: &TyreSetup,
+    road: &dyn crate::road::Road,
+    wheel: &[f64; TYRE_CALL_ARGUMENTS],
+    relaxation: Option<(&mut RelaxationState, Option<f64>)>,
+) -> [f64; TYRE_CALL_OUTPUTS] {
     let v3 = |i: usize| Vector3::new(wheel[i], wheel[i + 1], wheel[i + 2]);
     let kinematics = WheelKinematics {
         rotation: nalgebra::Matrix3::from_row_slice(&wheel[..9]),
@@ -252,7 +280,7 @@ pub fn tyre_call(
         spin_rate: wheel[18],
     };
     let mut out = [0.0; TYRE_CALL_OUTPUTS];
-    if let Some(e) = evaluate_tyre(tyre, setup, road, &kinematics, None) {
+    if let Some(e) = evaluate_tyre(tyre, setup, road, &kinematics, relaxation) {
         for (k, v) in [e.force, e.moment, e.point, e.normal, e.x, e.y]
             .iter()
             .enumerate()

@@ -830,3 +830,24 @@ fn reference_line_from_x_y_channels() {
     let (gu, gv) = (0.1 * 0.25 + 0.2 * 0.75, 0.2);
     assert!((g[0] - (gu * c - gv * s)).abs() < 1e-12 && (g[1] - (gu * s + gv * c)).abs() < 1e-12);
 }
+
+/// `build_embedded` (generated code: the file's bytes compiled in) answers as `build` (the
+/// file read) on a curved, banked, sloped CRG road.
+#[test]
+fn crg_road_from_embedded_bytes_equals_the_file() {
+    let path = sample("handmade_curved_banked_sloped.crg");
+    let bytes = std::fs::read(&path).unwrap();
+    let config = vdyn_runtime::road::RoadConfig::crg(&path, 0.8);
+    let read = vdyn_runtime::road::build(&config).unwrap();
+    let embedded = vdyn_runtime::road::build_embedded(&config, &bytes).unwrap();
+    let mut on_road = 0;
+    for i in 0..40 {
+        for j in -4..=4 {
+            let (x, y) = (0.5 * f64::from(i), 0.4 * f64::from(j));
+            let a = read.surface(x, y);
+            assert_eq!(a, embedded.surface(x, y), "at ({x}, {y})");
+            on_road += usize::from(a.is_some());
+        }
+    }
+    assert!(on_road > 40, "{on_road} points on the road");
+}

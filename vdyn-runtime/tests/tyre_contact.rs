@@ -487,3 +487,79 @@ fn starts_from_rest_and_brakes_to_a_stop_smoothly() {
         assert_eq!(fx_reversals, 0);
     }
 }
+
+/// `tyre_call_relaxed` (generated code) is `evaluate_tyre` with relaxation states (the generic
+/// element): same outputs, same trial and committed states, inside and outside a step.
+#[test]
+fn relaxed_tyre_call_equals_the_element_with_states() {
+    use vdyn_runtime::nalgebra::{Matrix3, Vector3};
+    use vdyn_runtime::tyre_force::{
+        evaluate_tyre, tyre_call, tyre_call_relaxed, RelaxationState, TyreSetup, WheelKinematics,
+    };
+    let tyre = MagicFormula::new(TyreParams::from_file(&tir()).unwrap());
+    let road = vdyn_runtime::road::build(&RoadConfig::cleat(0.2, 0.05, 0.02)).unwrap();
+    let setup = TyreSetup {
+        mirror: false,
+        use_mode: UseMode::default(),
+        contact: ContactMethod::Enveloping,
+        offset: Vector3::zeros(),
+        spin_axis: Vector3::y(),
+    };
+    // rolling at 11 m/s with 3 % brake slip and a small side slip, 25 mm deflection
+    let r0 = tyre.params.dimension.unloaded_radius;
+    let (vx, omega) = (11.0, 11.0 * 0.97 / (r0 - 0.025));
+    let centre = Vector3::new(-1.0, 0.0, r0 - 0.025);
+    let angular_velocity = Vector3::new(0.0, omega, 0.0);
+    let wheel = WheelKinematics {
+        position: centre,
+        rotation: Matrix3::identity(),
+        // `ṡ`: the velocity of the body point at the global origin
+        velocity: Vector3::new(vx, 0.3, 0.0) - angular_velocity.cross(&centre),
+        angular_velocity,
+        spin_rate: omega,
+    };
+    let mut flat = [0.0; 19];
+    flat[..9].copy_from_slice(wheel.rotation.transpose().as_slice());
+    flat[9..12].copy_from_slice(wheel.position.as_slice());
+    flat[12..15].copy_from_slice(wheel.velocity.as_slice());
+    flat[15..18].copy_from_slice(wheel.angular_velocity.as_slice());
+    flat[18] = omega;
+    let (mut generic, mut generated) = (RelaxationState::default(), RelaxationState::default());
+    for step_dt in [None, Some(1.0e-3), Some(1.0e-3), None] {
+        for _ in 0..3 {
+            let e = evaluate_tyre(
+                &tyre,
+                &setup,
+                road.as_ref(),
+                &wheel,
+                Some((&mut generic, step_dt)),
+            )
+            .expect("in contact");
+            let out =
+                tyre_call_relaxed(&tyre, &setup, road.as_ref(), &flat, &mut generated, step_dt);
+            assert_eq!(&out[..3], e.force.as_slice());
+            assert_eq!(&out[3..6], e.moment.as_slice());
+            assert_eq!(
+                &out[18..],
+                &[e.tangents.kz, e.tangents.cz, e.tangents.cx, e.tangents.cy]
+            );
+            assert_eq!(generic, generated);
+            if step_dt.is_some() {
+                generic.commit();
+                generated.commit();
+            }
+        }
+    }
+    assert!(generated.u < 0.0 && generated.v > 0.0, "{generated:?}");
+    // undeflected (u = v = 0) the relaxed tyre has no slip force yet; the steady one has
+    let steady = tyre_call(&tyre, &setup, road.as_ref(), &flat);
+    let mut fresh = RelaxationState::default();
+    let relaxed = tyre_call_relaxed(&tyre, &setup, road.as_ref(), &flat, &mut fresh, None);
+    assert!(steady[0] < -5.0e3, "steady Fx {}", steady[0]);
+    assert!(
+        relaxed[0].abs() < 0.05 * steady[0].abs(),
+        "{} vs {}",
+        relaxed[0],
+        steady[0]
+    );
+}

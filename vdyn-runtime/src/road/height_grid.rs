@@ -20,6 +20,16 @@ use super::RoadError;
 /// Reads a height grid CSV; errors name the file and line.
 pub fn read_height_grid(path: &Path, interpolation: GridInterpolation) -> Result<Grid2, RoadError> {
     let text = std::fs::read_to_string(path).map_err(|e| RoadError::io(path, e))?;
+    parse_height_grid(path, &text, interpolation)
+}
+
+/// Parses height grid CSV text (`path` only names the source in errors: generated code
+/// embeds the file's text and reads no file).
+pub fn parse_height_grid(
+    path: &Path,
+    text: &str,
+    interpolation: GridInterpolation,
+) -> Result<Grid2, RoadError> {
     let mut ys: Option<(Vec<f64>, usize)> = None;
     let mut xs = Vec::new();
     let mut xs_lines = Vec::new();

@@ -199,6 +199,18 @@ impl MeshRoad {
         cell_size: Option<f64>,
     ) -> Result<MeshRoad, RoadError> {
         let text = std::fs::read_to_string(path).map_err(|e| RoadError::io(path, e))?;
+        MeshRoad::from_text(path, &text, friction, materials, cell_size)
+    }
+
+    /// Builds the mesh from OBJ text (`path` only names the source in errors and is what
+    /// [`MeshRoad::path`] returns: generated code embeds the file's text and reads no file).
+    pub fn from_text(
+        path: &Path,
+        text: &str,
+        friction: FrictionMap,
+        materials: &[(String, f64)],
+        cell_size: Option<f64>,
+    ) -> Result<MeshRoad, RoadError> {
         for (name, mu) in materials {
             check_mu(*mu, &format!("mesh material `{name}`"))?;
         }
@@ -235,7 +247,7 @@ impl MeshRoad {
             ..Default::default()
         };
         let (models, mats) = tobj::load_obj_buf(&mut source.as_bytes(), &options, |_| library())
-            .map_err(|e| obj_error(path, &text, e))?;
+            .map_err(|e| obj_error(path, text, e))?;
         let mats = mats.unwrap_or_default();
         let mut triangles = Vec::new();
         let mut dropped = 0;

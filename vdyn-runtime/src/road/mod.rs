@@ -42,8 +42,8 @@ use std::path::PathBuf;
 use nalgebra::Vector3;
 
 pub use config::{
-    build, CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation, RoadConfig,
-    DEFAULT_TRIANGLE_SIZE, FLAT_TRIANGLE_SIZE,
+    build, build_embedded, road_file, CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation,
+    RoadConfig, DEFAULT_TRIANGLE_SIZE, FLAT_TRIANGLE_SIZE,
 };
 pub use triangle::Triangle;
 
