@@ -20,6 +20,8 @@ pub mod spring_pendulum;
 pub mod steered_knuckle;
 #[rustfmt::skip]
 pub mod truck;
+#[rustfmt::skip]
+pub mod tyre_rig;
 pub use registry::{simulation, source};
 /// Generated models by module name.
 #[rustfmt::skip]
@@ -38,6 +40,7 @@ mod registry {
             "spring_pendulum" => Some(include_str!("spring_pendulum.rs")),
             "steered_knuckle" => Some(include_str!("steered_knuckle.rs")),
             "truck" => Some(include_str!("truck.rs")),
+            "tyre_rig" => Some(include_str!("tyre_rig.rs")),
             _ => None,
         }
     }
@@ -296,6 +299,33 @@ mod registry {
             }
             "truck" => {
                 use super::truck as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "tyre_rig" => {
+                use super::tyre_rig as g;
                 let (Ok(q), Ok(qd), Ok(inputs)) = (
                     q.try_into(),
                     qd.try_into(),

@@ -25,7 +25,9 @@ fn generated_sources_are_fresh() {
         let model = vdyn_gen::load_model(path).unwrap_or_else(|e| panic!("{e}"));
         let module = vdyn_gen::codegen::module_name(&model);
         let target = root.join("src").join(format!("{module}.rs"));
-        match vdyn_gen::codegen::emit_rust(&model, &format!("models/{file}")) {
+        // road files are embedded relative to the module's folder
+        match vdyn_gen::codegen::emit_rust_in(&model, &format!("models/{file}"), &root.join("src"))
+        {
             Ok(text) => {
                 let on_disk = std::fs::read_to_string(&target).unwrap_or_default();
                 if on_disk != text {
@@ -45,6 +47,9 @@ fn generated_sources_are_fresh() {
         }
     }
     modules.sort();
+    // every tyre feature and road kind reaches the generated Rust (enveloping contact, slip
+    // relaxation, a cleat road)
+    assert!(modules.iter().any(|m| m == "tyre_rig"), "{modules:?}");
     let lib = vdyn_gen::codegen::rust_printer::print_lib(&modules).expect("lib.rs");
     if std::fs::read_to_string(root.join("src/lib.rs")).unwrap_or_default() != lib {
         stale.push("generated/src/lib.rs".into());

@@ -15,6 +15,7 @@ fn generated_c_sources_are_fresh() {
     yaml.sort();
     let mut expected_files = Vec::new();
     let mut stale = Vec::new();
+    let mut refused = Vec::new();
     for path in &yaml {
         let file = path.file_name().and_then(|f| f.to_str()).expect("utf-8");
         let model = vdyn_gen::load_model(path).unwrap_or_else(|e| panic!("{e}"));
@@ -32,6 +33,7 @@ fn generated_c_sources_are_fresh() {
             }
             Err(vdyn_gen::codegen::CodegenError::Unsupported(why)) => {
                 eprintln!("{file}: no C yet: {why}");
+                refused.push((stem.clone(), why));
                 for target in &targets {
                     assert!(!target.exists(), "{} is stale", target.display());
                 }
@@ -46,6 +48,19 @@ fn generated_c_sources_are_fresh() {
                 .and_then(|e| e.file_name().to_str().map(str::to_string))
         })
         .collect();
+    // the C runtime lacks what the tyre rig uses: the refusal names the feature
+    let rig = refused
+        .iter()
+        .find(|(m, _)| m == "tyre_rig")
+        .map(|(_, why)| why.as_str());
+    assert_eq!(
+        rig,
+        Some(
+            "tyre `tyre` has slip relaxation: the C runtime has single-point tyre contact \
+             without slip relaxation on a flat road without friction regions (use the \
+             generated Rust)"
+        )
+    );
     on_disk.sort();
     expected_files.sort();
     assert_eq!(on_disk, expected_files, "files in generated/c");

@@ -84,10 +84,10 @@ fn run(cli: &Cli) -> Result<(), String> {
     for lang in cli.emit.as_ref().unwrap_or(&default) {
         match lang.as_str() {
             "rust" => {
-                let text =
-                    vdyn_gen::codegen::rust_printer::print(&plan).map_err(|e| e.to_string())?;
                 let src = cli.output.join("src");
                 std::fs::create_dir_all(&src).map_err(|e| format!("{}: {e}", src.display()))?;
+                let text = vdyn_gen::codegen::rust_printer::print_in(&plan, Some(&src))
+                    .map_err(|e| e.to_string())?;
                 let file = src.join(format!("{}.rs", vdyn_gen::codegen::module_name(&model)));
                 std::fs::write(&file, text).map_err(|e| format!("{}: {e}", file.display()))?;
                 refresh_lib(&src)?;

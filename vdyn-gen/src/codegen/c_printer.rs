@@ -625,14 +625,22 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
             v(t.spin_axis)
         );
     }
-    if let Some(r) = &plan.road {
+    // `print` refused every other road (`c_runtime_supports`)
+    if let Some(vdyn_runtime::road::RoadConfig::Flat {
+        height0,
+        slope,
+        bank,
+        mu,
+        ..
+    }) = plan.road.as_ref().map(|r| &r.config)
+    {
         let _ = writeln!(
             s,
             "    .road = {{.height0 = {}, .slope = {}, .bank = {}, .mu = {}}},",
-            float(r.height0),
-            float(r.slope),
-            float(r.bank),
-            float(r.mu)
+            float(*height0),
+            float(*slope),
+            float(*bank),
+            float(*mu)
         );
     }
     let _ = writeln!(
@@ -1256,8 +1264,47 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     Ok(s)
 }
 
+/// What the C runtime (vdyn-runtime/c) lacks of the plan's tyres and road, refused by name
+/// rather than emitted wrong: it has single-point contact without slip relaxation, and the
+/// printer emits the flat road (`vdyn_flat_road`) only.
+fn c_runtime_supports(plan: &Plan) -> Result<(), CodegenError> {
+    let lacks = |what: String| {
+        Err(CodegenError::Unsupported(format!(
+            "{what}: the C runtime has single-point tyre contact without slip relaxation on \
+             a flat road without friction regions (use the generated Rust)"
+        )))
+    };
+    for t in &plan.tyres {
+        if t.relaxation.is_some() {
+            return lacks(format!("tyre `{}` has slip relaxation", t.name));
+        }
+        if t.contact != vdyn_runtime::model::ContactMethod::SinglePoint {
+            return lacks(format!("tyre `{}` has enveloping contact", t.name));
+        }
+    }
+    use vdyn_runtime::road::RoadConfig;
+    match plan.road.as_ref().map(|r| &r.config) {
+        None => Ok(()),
+        Some(RoadConfig::Flat { regions, .. }) if regions.is_empty() => Ok(()),
+        Some(RoadConfig::Flat { .. }) => lacks("the flat road has friction regions".into()),
+        Some(other) => {
+            let kind = match other {
+                RoadConfig::Ramp { .. } => "ramp",
+                RoadConfig::Bump { .. } => "bump",
+                RoadConfig::Cleat { .. } => "cleat",
+                RoadConfig::Sine { .. } => "sine",
+                RoadConfig::HeightGrid { .. } => "height grid",
+                RoadConfig::Mesh { .. } => "mesh",
+                _ => "OpenCRG",
+            };
+            lacks(format!("the road ({kind}) is not flat"))
+        }
+    }
+}
+
 /// The header and source text of one plan.
 pub fn print(plan: &Plan) -> Result<CSources, CodegenError> {
+    c_runtime_supports(plan)?;
     if plan.vehicle.is_some() && plan.tyres.is_empty() {
         return Err(CodegenError::Print(
             "a vehicle plan without tyres (the initialiser needs them)".into(),

@@ -6,9 +6,7 @@
 use std::collections::BTreeMap;
 
 use nalgebra::Matrix3;
-use vdyn_runtime::model::{
-    BodyPoint, ContactMethod, ForceKind, JointKind, Law, Model, SignalMap, TyreElement,
-};
+use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
 use vdyn_runtime::road::config::RoadConfig;
 use vdyn_runtime::tyre::TyreParams;
 use vdyn_runtime::tyre_force::file_side;
@@ -16,7 +14,8 @@ use vdyn_runtime::tyre_force::file_side;
 use super::algebra::{M3, M6, V3, V6};
 use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{
-    Kernel, KernelKind, Load, Op, PlanRoad, PlanTyre, Store, TyreFile, ValueId, TYRE_ARGUMENTS,
+    Kernel, KernelKind, Load, Op, PlanRoad, PlanRoadFile, PlanTyre, Store, TyreFile, ValueId,
+    TYRE_ARGUMENTS,
 };
 use super::tracer::{trace, Sym, TableCall, TyreCall};
 use super::CodegenError;
@@ -538,13 +537,15 @@ pub fn evaluate_kernel(
 }
 
 /// Registers the tyre elements (their `.tir` text embedded, parsed here once to decide the
-/// mirror image as `Data::new` does) and the road; returns the tyre index per force element.
-/// Refuses what is not lowered: slip relaxation, enveloping contact, roads other than flat.
+/// mirror image as `Data::new` does; contact method and slip relaxation passed to the runtime
+/// call) and the road (every kind, built here once so a bad road fails at generation);
+/// returns the tyre index per force element. Refuses a spin joint that is not revolute.
 fn register_tyres(
     model: &Model,
     parameters: &mut Parameters,
 ) -> Result<Vec<Option<usize>>, CodegenError> {
     let mut of_force = vec![None; model.forces.len()];
+    let mut relaxed = 0;
     for (index, force) in model.forces.iter().enumerate() {
         let ForceKind::Tyre(t) = &force.kind else {
             continue;
@@ -552,12 +553,6 @@ fn register_tyres(
         let unsupported = |what: &str| {
             CodegenError::Unsupported(format!("tyre `{}`: {what} is not emitted yet", force.name))
         };
-        if t.relaxation {
-            return Err(unsupported("slip relaxation (`relaxation: true`)"));
-        }
-        if t.contact != ContactMethod::SinglePoint {
-            return Err(unsupported("enveloping contact"));
-        }
         let spin_axis = match &model.joints[t.spin_joint].kind {
             JointKind::Revolute { axis, .. } => *axis,
             _ => return Err(unsupported("a spin joint that is not revolute")),
@@ -592,36 +587,56 @@ fn register_tyres(
             file,
             mirror: file_side(&params) != t.side,
             use_mode: t.use_mode.code(),
+            contact: t.contact,
             offset: [t.offset.x, t.offset.y, t.offset.z],
             spin_axis: [spin_axis.x, spin_axis.y, spin_axis.z],
+            relaxation: t.relaxation.then_some(relaxed),
         });
+        relaxed += usize::from(t.relaxation);
     }
     if !parameters.tyres.is_empty() {
-        match &model.road {
-            RoadConfig::Flat {
-                height0,
-                slope,
-                bank,
-                mu,
-                regions,
-                triangle_size,
-            } if regions.is_empty() => {
-                parameters.road = Some(PlanRoad {
-                    height0: *height0,
-                    slope: *slope,
-                    bank: *bank,
-                    mu: *mu,
-                    triangle_size: *triangle_size,
-                });
-            }
-            _ => {
-                return Err(CodegenError::Unsupported(
-                    "road: only a flat road without friction regions is emitted yet".to_string(),
-                ))
-            }
-        }
+        parameters.road = Some(plan_road(&model.road)?);
     }
     Ok(of_force)
+}
+
+/// The model's road for the plan: built once from its file's bytes as the generated module
+/// will build it (`road::build_embedded`), so a bad road fails here, not at `Default`.
+fn plan_road(config: &RoadConfig) -> Result<PlanRoad, CodegenError> {
+    let road_error = |e: &dyn std::fmt::Display| CodegenError::Road(format!("road: {e}"));
+    let Some(path) = vdyn_runtime::road::road_file(config) else {
+        vdyn_runtime::road::build(config).map_err(|e| road_error(&e))?;
+        return Ok(PlanRoad {
+            config: config.clone(),
+            file: None,
+        });
+    };
+    let bytes = std::fs::read(path)
+        .map_err(|e| road_error(&format_args!("cannot read {}: {e}", path.display())))?;
+    // the module's road names its file, not where it lay when generated
+    let name = std::path::PathBuf::from(path.file_name().unwrap_or_default());
+    let mut embedded = config.clone();
+    match &mut embedded {
+        RoadConfig::HeightGrid { path, .. } | RoadConfig::Crg { path, .. } => *path = name,
+        RoadConfig::Mesh { obj, .. } => *obj = name,
+        _ => {}
+    }
+    vdyn_runtime::road::build_embedded(&embedded, &bytes).map_err(|e| road_error(&e))?;
+    Ok(PlanRoad {
+        config: embedded,
+        file: Some(PlanRoadFile {
+            path: path.to_path_buf(),
+            len: bytes.len(),
+            digest: fnv1a(&bytes),
+        }),
+    })
+}
+
+/// 64-bit FNV-1a of `bytes` (the road file's part of the plan fingerprint).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// Joint `b` columns and the forward-pass results per joint.

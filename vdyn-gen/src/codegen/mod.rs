@@ -27,6 +27,9 @@ pub enum CodegenError {
     /// A tyre property file could not be read or parsed at generation time.
     #[error("{0}")]
     Tyre(String),
+    /// The model's road could not be read or built at generation time.
+    #[error("{0}")]
+    Road(String),
     /// The printer produced text that does not parse (a bug in vdyn-gen).
     #[error("internal error of the printer: {0}")]
     Print(String),
@@ -145,10 +148,22 @@ fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
     }))
 }
 
-/// The Rust module of `model` (the text of `generated/src/<model>.rs`).
+/// The Rust module of `model` (the text of `generated/src/<model>.rs`; a road file is
+/// refused: see [`emit_rust_in`]).
 pub fn emit_rust(model: &Model, source: &str) -> Result<String, CodegenError> {
     let analysis = Analysis::new(model);
     rust_printer::print(&plan(model, &analysis, source)?)
+}
+
+/// The Rust module of `model` to be written into the folder `module_dir` (a road file is
+/// embedded by a path relative to it).
+pub fn emit_rust_in(
+    model: &Model,
+    source: &str,
+    module_dir: &std::path::Path,
+) -> Result<String, CodegenError> {
+    let analysis = Analysis::new(model);
+    rust_printer::print_in(&plan(model, &analysis, source)?, Some(module_dir))
 }
 
 /// The C header and source of `model` (`generated/c/<model>.h`, `.c`).

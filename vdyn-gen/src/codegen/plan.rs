@@ -211,8 +211,13 @@ pub struct PlanTyre {
     pub mirror: bool,
     /// MFeval's 3-digit use-mode code.
     pub use_mode: i64,
+    /// Single-point or enveloping contact (the runtime call does either).
+    pub contact: vdyn_runtime::model::ContactMethod,
     pub offset: [f64; 3],
     pub spin_axis: [f64; 3],
+    /// `Some(k)`: the tyre has slip relaxation, its states are entry `k` of the generated
+    /// state's relaxation array ([`Plan::relaxation_states`] long).
+    pub relaxation: Option<usize>,
 }
 
 /// An embedded `.tir` property file: its name (errors only) and text.
@@ -222,14 +227,28 @@ pub struct TyreFile {
     pub text: String,
 }
 
-/// The road the tyres run on, built at `Default` (flat roads only, DESIGN §6).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The road the tyres run on (DESIGN §6), built at `Default` from the model's road:
+/// procedural kinds from their numbers, file kinds (height grid CSV, OBJ mesh, OpenCRG) from
+/// the file's bytes embedded in the module (no file is read at run time).
+#[derive(Debug, Clone, PartialEq)]
 pub struct PlanRoad {
-    pub height0: f64,
-    pub slope: f64,
-    pub bank: f64,
-    pub mu: f64,
-    pub triangle_size: f64,
+    /// The model's road; a file kind's path is reduced to the file name (it only names the
+    /// source in errors of `road::build_embedded`).
+    pub config: vdyn_runtime::road::RoadConfig,
+    /// The file of a file kind.
+    pub file: Option<PlanRoadFile>,
+}
+
+/// The file of a [`PlanRoad`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanRoadFile {
+    /// The file as the loaded model names it: the Rust printer points `include_bytes!` at it
+    /// (relative to the module). Not part of [`Plan::fingerprint`] (machine-dependent).
+    pub path: std::path::PathBuf,
+    /// Length and 64-bit FNV-1a hash of its bytes: part of the fingerprint, so a changed road
+    /// file makes the module stale.
+    pub len: usize,
+    pub digest: u64,
 }
 
 /// An output channel of the outputs kernel: name and SI unit (`vx`, `m/s`).
@@ -264,6 +283,14 @@ pub struct PlanWheel {
     pub design_height: f64,
 }
 
+impl Plan {
+    /// Number of tyres with slip relaxation (the length of the generated state's relaxation
+    /// array).
+    pub fn relaxation_states(&self) -> usize {
+        self.tyres.iter().filter(|t| t.relaxation.is_some()).count()
+    }
+}
+
 /// A named index constant (`coordinate::THETA = 0`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IndexConstant {
@@ -289,10 +316,14 @@ impl Plan {
             }
         }
         let mut hash = Fnv(0xcbf2_9ce4_8422_2325);
-        let unnamed = Plan {
+        let mut unnamed = Plan {
             source: String::new(),
             ..self.clone()
         };
+        // the road file counts by its contents (length, digest), not where it lies
+        if let Some(file) = unnamed.road.as_mut().and_then(|r| r.file.as_mut()) {
+            file.path = std::path::PathBuf::new();
+        }
         // `{:?}` prints every f64 so that it reads back exactly: equal text, equal plan.
         let _ = std::fmt::Write::write_fmt(
             &mut hash,

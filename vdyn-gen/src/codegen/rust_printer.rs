@@ -5,6 +5,11 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
+use std::path::Path;
+
+use vdyn_runtime::model::ContactMethod;
+use vdyn_runtime::road::{CrgNanFill, FrictionRegion, GridInterpolation, RoadConfig};
+
 use super::plan::{Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, Store, ValueId};
 use super::CodegenError;
 
@@ -15,6 +20,15 @@ fn float(v: f64) -> TokenStream {
         quote!(-#lit)
     } else {
         quote!(#lit)
+    }
+}
+
+/// An `f64` that may be infinite (friction regions across the whole road).
+fn float_or_infinity(v: f64) -> TokenStream {
+    match v {
+        f64::INFINITY => quote!(f64::INFINITY),
+        f64::NEG_INFINITY => quote!(f64::NEG_INFINITY),
+        _ => float(v),
     }
 }
 
@@ -136,10 +150,29 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
                 let setup = format_ident!("{}_setup", plan.tyres[tyre].name);
                 let args = arguments.iter().map(|a| o(*a));
                 let result = temp(i as ValueId);
-                // Off the road the call returns zeros (DESIGN §6).
-                statements.push(quote! {
-                    let #result = tyre_call(&p.#name, &p.#setup, p.road.road(), &[#(#args),*]);
-                });
+                // Off the road the call returns zeros (DESIGN §6). A relaxed tyre advances its
+                // states inside a step (`step_dt`), as the generic element does; other
+                // kernels (outputs) evaluate at the committed states on a copy.
+                let call = match (plan.tyres[tyre].relaxation, kernel.kind) {
+                    (None, _) => {
+                        quote!(tyre_call(&p.#name, &p.#setup, p.road.road(), &[#(#args),*]))
+                    }
+                    (Some(k), KernelKind::Evaluate) => {
+                        let k = Literal::usize_unsuffixed(k);
+                        quote!(tyre_call_relaxed(
+                            &p.#name, &p.#setup, p.road.road(), &[#(#args),*],
+                            &mut relaxation[#k], step_dt,
+                        ))
+                    }
+                    (Some(k), _) => {
+                        let k = Literal::usize_unsuffixed(k);
+                        quote!(tyre_call_relaxed(
+                            &p.#name, &p.#setup, p.road.road(), &[#(#args),*],
+                            &mut { relaxation[#k] }, None,
+                        ))
+                    }
+                };
+                statements.push(quote!(let #result = #call;));
                 continue;
             }
             Op::TableCall { table, arguments } => {
@@ -265,8 +298,246 @@ fn index_module(name: &str, doc: &str, constants: &[super::plan::IndexConstant])
     }
 }
 
-/// The module text of one plan.
+/// A road configuration as a Rust literal, and its kind's name (for docs and messages).
+fn road_config(config: &RoadConfig) -> (&'static str, TokenStream) {
+    let regions = |regions: &[FrictionRegion]| {
+        if regions.is_empty() {
+            return quote!(Vec::new());
+        }
+        let items = regions.iter().map(|r| {
+            let [x0, x1, y0, y1, mu] =
+                [r.x_min, r.x_max, r.y_min, r.y_max, r.mu].map(float_or_infinity);
+            quote! {
+                vdyn_runtime::road::FrictionRegion {
+                    x_min: #x0, x_max: #x1, y_min: #y0, y_max: #y1, mu: #mu,
+                }
+            }
+        });
+        quote!(vec![#(#items),*])
+    };
+    let path = |p: &std::path::Path| {
+        let name = p.to_string_lossy().into_owned();
+        quote!(std::path::PathBuf::from(#name))
+    };
+    match config {
+        RoadConfig::Flat {
+            height0,
+            slope,
+            bank,
+            mu,
+            regions: r,
+            triangle_size,
+        } => {
+            let [h, s, b, mu, ts] = [*height0, *slope, *bank, *mu, *triangle_size].map(float);
+            let r = regions(r);
+            (
+                "flat",
+                quote!(RoadConfig::Flat {
+                    height0: #h, slope: #s, bank: #b, mu: #mu,
+                    regions: #r, triangle_size: #ts,
+                }),
+            )
+        }
+        RoadConfig::Ramp {
+            height0,
+            x0,
+            length,
+            height,
+            mu,
+            regions: r,
+            triangle_size,
+        }
+        | RoadConfig::Bump {
+            height0,
+            x0,
+            length,
+            height,
+            mu,
+            regions: r,
+            triangle_size,
+        } => {
+            let [h0, x0, l, h, mu, ts] =
+                [*height0, *x0, *length, *height, *mu, *triangle_size].map(float);
+            let r = regions(r);
+            let (kind, variant) = match config {
+                RoadConfig::Ramp { .. } => ("ramp", quote!(Ramp)),
+                _ => ("bump", quote!(Bump)),
+            };
+            (
+                kind,
+                quote!(RoadConfig::#variant {
+                    height0: #h0, x0: #x0, length: #l, height: #h, mu: #mu,
+                    regions: #r, triangle_size: #ts,
+                }),
+            )
+        }
+        RoadConfig::Cleat {
+            height0,
+            x0,
+            length,
+            height,
+            edge,
+            mu,
+            regions: r,
+            triangle_size,
+        } => {
+            let [h0, x0, l, h, e, mu, ts] =
+                [*height0, *x0, *length, *height, *edge, *mu, *triangle_size].map(float);
+            let r = regions(r);
+            (
+                "cleat",
+                quote!(RoadConfig::Cleat {
+                    height0: #h0, x0: #x0, length: #l, height: #h, edge: #e, mu: #mu,
+                    regions: #r, triangle_size: #ts,
+                }),
+            )
+        }
+        RoadConfig::Sine {
+            height0,
+            x0,
+            amplitude,
+            wavelength,
+            amplitude_y,
+            wavelength_y,
+            mu,
+            regions: r,
+            triangle_size,
+        } => {
+            let [h0, x0, a, w, ay, wy, mu, ts] = [
+                *height0,
+                *x0,
+                *amplitude,
+                *wavelength,
+                *amplitude_y,
+                *wavelength_y,
+                *mu,
+                *triangle_size,
+            ]
+            .map(float);
+            let r = regions(r);
+            (
+                "sine",
+                quote!(RoadConfig::Sine {
+                    height0: #h0, x0: #x0, amplitude: #a, wavelength: #w,
+                    amplitude_y: #ay, wavelength_y: #wy, mu: #mu,
+                    regions: #r, triangle_size: #ts,
+                }),
+            )
+        }
+        RoadConfig::HeightGrid {
+            path: p,
+            interpolation,
+            mu,
+            regions: r,
+            triangle_size,
+        } => {
+            let p = path(p);
+            let interpolation = match interpolation {
+                GridInterpolation::Bilinear => quote!(Bilinear),
+                GridInterpolation::Bicubic => quote!(Bicubic),
+            };
+            let [mu, ts] = [*mu, *triangle_size].map(float);
+            let r = regions(r);
+            (
+                "height grid",
+                quote!(RoadConfig::HeightGrid {
+                    path: #p,
+                    interpolation: vdyn_runtime::road::GridInterpolation::#interpolation,
+                    mu: #mu, regions: #r, triangle_size: #ts,
+                }),
+            )
+        }
+        RoadConfig::Mesh {
+            obj,
+            mu,
+            materials,
+            regions: r,
+            cell_size,
+        } => {
+            let p = path(obj);
+            let mu = float(*mu);
+            let materials = materials.iter().map(|(n, m)| {
+                let m = float(*m);
+                quote!((#n.to_string(), #m))
+            });
+            let cell = match cell_size {
+                Some(c) => {
+                    let c = float(*c);
+                    quote!(Some(#c))
+                }
+                None => quote!(None),
+            };
+            let r = regions(r);
+            (
+                "mesh",
+                quote!(RoadConfig::Mesh {
+                    obj: #p, mu: #mu, materials: vec![#(#materials),*],
+                    regions: #r, cell_size: #cell,
+                }),
+            )
+        }
+        RoadConfig::Crg {
+            path: p,
+            placement,
+            nan_fill,
+            mu,
+            regions: r,
+            triangle_size,
+        } => {
+            let p = path(p);
+            let [dx, dy, dz, dphi] =
+                [placement.dx, placement.dy, placement.dz, placement.dphi].map(float);
+            let fill = match nan_fill {
+                CrgNanFill::KeepLast => quote!(vdyn_runtime::road::CrgNanFill::KeepLast),
+                CrgNanFill::Value(v) => {
+                    let v = float(*v);
+                    quote!(vdyn_runtime::road::CrgNanFill::Value(#v))
+                }
+            };
+            let [mu, ts] = [*mu, *triangle_size].map(float);
+            let r = regions(r);
+            (
+                "OpenCRG",
+                quote!(RoadConfig::Crg {
+                    path: #p,
+                    placement: vdyn_runtime::road::CrgPlacement {
+                        dx: #dx, dy: #dy, dz: #dz, dphi: #dphi,
+                    },
+                    nan_fill: #fill, mu: #mu, regions: #r, triangle_size: #ts,
+                }),
+            )
+        }
+    }
+}
+
+/// `file` relative to the folder `dir` (both made absolute first), with forward slashes: the
+/// `include_bytes!` path of a road file in a module written to `dir`.
+pub fn relative_path(dir: &Path, file: &Path) -> Result<String, CodegenError> {
+    let absolute = |p: &Path| {
+        p.canonicalize()
+            .map_err(|e| CodegenError::Road(format!("road: {}: {e}", p.display())))
+    };
+    let (dir, file) = (absolute(dir)?, absolute(file)?);
+    let (d, f): (Vec<_>, Vec<_>) = (dir.components().collect(), file.components().collect());
+    let common = d.iter().zip(&f).take_while(|(a, b)| a == b).count();
+    let mut parts: Vec<String> = vec!["..".to_string(); d.len() - common];
+    parts.extend(
+        f[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    Ok(parts.join("/"))
+}
+
+/// The module text of one plan whose road (if any) has no file; see [`print_in`].
 pub fn print(plan: &Plan) -> Result<String, CodegenError> {
+    print_in(plan, None)
+}
+
+/// The module text of one plan, to be written into the folder `module_dir`
+/// (`generated/src`): a road file is embedded by `include_bytes!` relative to it (required
+/// when the road has a file).
+pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, CodegenError> {
     let nq = Literal::usize_unsuffixed(plan.nq);
     let ni = Literal::usize_unsuffixed(plan.ni);
     let model_doc = format!(
@@ -390,37 +661,67 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         let code = Literal::i64_unsuffixed(t.use_mode);
         let [ox, oy, oz] = t.offset.map(float);
         let [ax, ay, az] = t.spin_axis.map(float);
+        let contact = match t.contact {
+            ContactMethod::SinglePoint => quote!(ContactMethod::SinglePoint),
+            ContactMethod::Enveloping => quote!(ContactMethod::Enveloping),
+        };
         quote! {
             #name: embedded_tyre(#file, #file_name),
             #setup: TyreSetup {
                 mirror: #mirror,
                 use_mode: UseMode::from_code(#code).expect("vdyn-gen embeds a valid use mode"),
-                contact: ContactMethod::SinglePoint,
+                contact: #contact,
                 offset: Vector3::new(#ox, #oy, #oz),
                 spin_axis: Vector3::new(#ax, #ay, #az),
             },
         }
     });
+    let relaxed = plan.relaxation_states();
     let (road_field, road_default, tyre_helper, tyre_use) = match &plan.road {
         None => (quote!(), quote!(), quote!(), quote!()),
         Some(r) => {
-            let (h, s, b, mu, ts) = (
-                float(r.height0),
-                float(r.slope),
-                float(r.bank),
-                float(r.mu),
-                float(r.triangle_size),
-            );
+            let (kind, config) = road_config(&r.config);
+            let road_doc =
+                format!(" The road the tyres run on ({kind}); `Simulation::set_road` swaps it.");
+            let road = match &r.file {
+                None => {
+                    let expect = format!("vdyn-gen embeds a valid {kind} road");
+                    quote!(build(&#config).expect(#expect))
+                }
+                Some(file) => {
+                    let dir = module_dir.ok_or_else(|| {
+                        CodegenError::Print(
+                            "a road file is embedded relative to the module: print with the \
+                             module's folder"
+                                .into(),
+                        )
+                    })?;
+                    let include = relative_path(dir, &file.path)?;
+                    let expect = format!("vdyn-gen embeds a {kind} road file it has built");
+                    quote! {
+                        vdyn_runtime::road::build_embedded(&#config, include_bytes!(#include))
+                            .expect(#expect)
+                    }
+                }
+            };
+            let road_use = match &r.file {
+                None => quote!(
+                    use vdyn_runtime::road::{build, RoadConfig};
+                ),
+                Some(_) => quote!(
+                    use vdyn_runtime::road::RoadConfig;
+                ),
+            };
+            let steady = plan.tyres.iter().any(|t| t.relaxation.is_none());
+            let calls = match (steady, relaxed > 0) {
+                (true, false) => quote!(tyre_call, TyreSetup),
+                (false, true) => quote!(tyre_call_relaxed, RelaxationState, TyreSetup),
+                _ => quote!(tyre_call, tyre_call_relaxed, RelaxationState, TyreSetup),
+            };
             (
-                quote!(#[doc = " The road the tyres run on (flat)."] pub road: RoadSurface,),
+                quote!(#[doc = #road_doc] pub road: RoadSurface,),
                 quote! {
-                    road: RoadSurface(std::sync::Arc::from(
-                        build(&RoadConfig::Flat {
-                            height0: #h, slope: #s, bank: #b, mu: #mu,
-                            regions: Vec::new(), triangle_size: #ts,
-                        })
-                        .expect("vdyn-gen embeds a valid flat road"),
-                    )),
+                    road: RoadSurface(std::sync::Arc::from(#road)),
                 },
                 quote! {
                     /// A Magic Formula from embedded `.tir` text: parsed once at `Default`
@@ -436,9 +737,9 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
                     use vdyn_runtime::data::RoadSurface;
                     use vdyn_runtime::model::ContactMethod;
                     use vdyn_runtime::nalgebra::Vector3;
-                    use vdyn_runtime::road::{build, RoadConfig};
+                    #road_use
                     use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
-                    use vdyn_runtime::tyre_force::{tyre_call, TyreSetup};
+                    use vdyn_runtime::tyre_force::{#calls};
                 },
             )
         }
@@ -456,6 +757,16 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
     let nprecomputed = Literal::usize_unsuffixed(plan.precomputed);
     let (dt, tol) = (float(plan.dt), float(plan.tolerance));
     let max_it = Literal::usize_unsuffixed(plan.max_iterations);
+    // Slip relaxation states (tyres that have them): evaluate advances them inside a step
+    // (`step_dt`), the outputs kernel reads the committed ones.
+    let (evaluate_relaxation, outputs_relaxation) = if relaxed > 0 {
+        (
+            quote!(relaxation: &mut [RelaxationState; NR], step_dt: Option<f64>,),
+            quote!(relaxation: &[RelaxationState; NR],),
+        )
+    } else {
+        (quote!(), quote!())
+    };
     let kernels = plan.kernels.iter().map(|k| {
         let name = format_ident!("{}", k.name);
         let doc = format!(" {}", k.doc);
@@ -473,6 +784,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
                 qd: &[f64; NQ],
                 inputs: &[InputSample; NI],
                 out: &mut Matrices,
+                #evaluate_relaxation
             },
             KernelKind::TangentSolve => quote! {
                 m: &Matrices,
@@ -487,6 +799,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
                 qdd: &[f64; NQ],
                 inputs: &[InputSample; NI],
                 out: &mut [f64; NO],
+                #outputs_relaxation
             },
         };
         quote! {
@@ -505,7 +818,16 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         .iter()
         .map(|t| format_ident!("{}", t.name))
         .collect();
-    let driver = step_driver(&table_names);
+    let nr_constant = if relaxed > 0 {
+        let n = Literal::usize_unsuffixed(relaxed);
+        quote! {
+            /// Number of tyres with slip relaxation (the states in [`State::relaxation`]).
+            pub const NR: usize = #n;
+        }
+    } else {
+        quote!()
+    };
+    let driver = step_driver(&table_names, &driver_relaxation(plan), plan.road.is_some());
     let tokens = quote! {
         #![doc = #model_doc]
         #![allow(clippy::all, clippy::pedantic, unused_parens)]
@@ -527,6 +849,7 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
         pub const OUTPUT_NAMES: [&str; NO] = [#(#output_names),*];
         /// SI units of the output channels.
         pub const OUTPUT_UNITS: [&str; NO] = [#(#output_units),*];
+        #nr_constant
         /// Newton iteration bound of the model file.
         pub const MAX_ITERATIONS: usize = #max_it;
         /// Newton tolerance on `‖Δq‖∞` of the model file.
@@ -609,7 +932,28 @@ pub fn print(plan: &Plan) -> Result<String, CodegenError> {
 /// The trapezoidal Newton step over the kernels: the algorithm of
 /// `vdyn_runtime::integrator::step` (predictor, residual, tangent solve, update, the stop and
 /// divergence rules; no evaluation at the accepted `q`), without heap or panics.
-fn step_driver(table_names: &[Ident]) -> TokenStream {
+fn step_driver(table_names: &[Ident], r: &DriverRelaxation, road: bool) -> TokenStream {
+    let DriverRelaxation {
+        state_field,
+        state_init,
+        new_states,
+        new_arguments,
+        step_states,
+        step_arguments,
+        step_commit,
+        evaluate_arguments,
+        relaxation_state,
+    } = r;
+    let set_road = if road {
+        quote! {
+            /// Replaces the road (a road is data: no regeneration). The state is kept.
+            pub fn set_road(&mut self, road: RoadSurface) {
+                self.parameters.road = road;
+            }
+        }
+    } else {
+        quote!()
+    };
     quote! {
         /// Integrator settings (`Default`: the model file's).
         #[derive(Debug, Clone, Copy, PartialEq)]
@@ -632,6 +976,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
             pub q: [f64; NQ],
             pub qd: [f64; NQ],
             pub qdd: [f64; NQ],
+            #state_field
         }
 
         /// A generated model ready to step: parameters, settings, state and workspace.
@@ -686,7 +1031,8 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                 }
                 let precomputed = precomputed(&parameters);
                 let mut matrices = Matrices::default();
-                evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices);
+                #new_states
+                evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices #new_arguments);
                 let mut qdd = [0.0; NQ];
                 tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
                 if let Some(k) = first_non_finite(&qdd) {
@@ -696,7 +1042,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                     parameters,
                     precomputed,
                     settings,
-                    state: State { t, q, qd, qdd },
+                    state: State { t, q, qd, qdd #state_init },
                     matrices,
                 })
             }
@@ -713,6 +1059,8 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                 self.precomputed = precomputed(&parameters);
                 self.parameters = parameters;
             }
+
+            #set_road
 
             /// `−f = −dt²/4 (M q̈ − Q)` (seed eq. 15), the Newton right-hand side, over the
             /// structural pattern of `M`; returns `‖f‖∞`.
@@ -754,6 +1102,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                 };
                 let mut rhs = [0.0; NQ];
                 let mut delta = [0.0; NQ];
+                #step_states
                 let mut iterations = 0;
                 let mut converged = false;
                 let mut delta_norm = f64::INFINITY;
@@ -764,7 +1113,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                     if let Some(k) = first_non_finite(&q) {
                         return Err(non_finite("position", k, t1, Some(iterations)));
                     }
-                    evaluate(&self.parameters, &self.precomputed, &q, &qd, inputs, &mut self.matrices);
+                    evaluate(&self.parameters, &self.precomputed, &q, &qd, inputs, &mut self.matrices #step_arguments);
                     if let Some(k) = first_non_finite(&self.matrices.forces) {
                         return Err(non_finite("generalised force", k, t1, Some(iterations)));
                     }
@@ -802,7 +1151,8 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                         return Err(non_finite(label, k, t1, Some(iterations)));
                     }
                 }
-                self.state = State { t: t1, q, qd, qdd };
+                #step_commit
+                self.state = State { t: t1, q, qd, qdd #state_init };
                 Ok(StepReport { iterations, converged, residual_norm, delta_norm })
             }
         }
@@ -860,6 +1210,7 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                     &self.state.qd,
                     inputs,
                     &mut self.matrices,
+                    #evaluate_arguments
                 );
                 Ok(())
             }
@@ -883,7 +1234,75 @@ fn step_driver(table_names: &[Ident]) -> TokenStream {
                 }
                 Ok(())
             }
+
+            #relaxation_state
         }
+    }
+}
+
+/// The slip-relaxation parts of the step template (all empty without relaxed tyres).
+struct DriverRelaxation {
+    state_field: TokenStream,
+    state_init: TokenStream,
+    new_states: TokenStream,
+    new_arguments: TokenStream,
+    step_states: TokenStream,
+    step_arguments: TokenStream,
+    step_commit: TokenStream,
+    evaluate_arguments: TokenStream,
+    relaxation_state: TokenStream,
+}
+
+/// As the generic solver (`vdyn_runtime::integrator::step`): the states start undeflected,
+/// every evaluation outside a step uses the committed ones (refreshing their rates), a step's
+/// Newton iterations advance trial values from the committed ones, and an accepted step
+/// commits the last iterate's.
+fn driver_relaxation(plan: &Plan) -> DriverRelaxation {
+    if plan.relaxation_states() == 0 {
+        let e = quote!();
+        return DriverRelaxation {
+            state_field: e.clone(),
+            state_init: e.clone(),
+            new_states: e.clone(),
+            new_arguments: e.clone(),
+            step_states: e.clone(),
+            step_arguments: e.clone(),
+            step_commit: e.clone(),
+            evaluate_arguments: e.clone(),
+            relaxation_state: e,
+        };
+    }
+    let arms = plan.tyres.iter().enumerate().filter_map(|(i, t)| {
+        let (i, k) = (
+            Literal::usize_unsuffixed(i),
+            Literal::usize_unsuffixed(t.relaxation?),
+        );
+        Some(quote!(#i => Some(self.state.relaxation[#k]),))
+    });
+    DriverRelaxation {
+        state_field: quote! {
+            /// Committed slip-relaxation states of the relaxed tyres (`Plan` order).
+            pub relaxation: [RelaxationState; NR],
+        },
+        state_init: quote!(, relaxation),
+        new_states: quote!(let mut relaxation = [RelaxationState::default(); NR];),
+        new_arguments: quote!(, &mut relaxation, None),
+        step_states: quote!(let mut relaxation = s.relaxation;),
+        step_arguments: quote!(, &mut relaxation, Some(dt)),
+        step_commit: quote! {
+            for r in relaxation.iter_mut() {
+                r.commit();
+            }
+        },
+        evaluate_arguments: quote!(&mut self.state.relaxation, None,),
+        relaxation_state: quote! {
+            fn relaxation_state(&self, tyre: usize) -> Option<RelaxationState> {
+                match tyre {
+                    #(#arms)*
+                    _ => None,
+                }
+            }
+        },
     }
 }
 

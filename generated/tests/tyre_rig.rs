@@ -1,0 +1,116 @@
+//! The tyre rig (models/tyre_rig.yaml: the truck's tyre with enveloping contact and slip
+//! relaxation rolling over a 20 mm x 50 mm cleat at 40 km/h): generated == generic over 2 s
+//! on every coordinate and rate (relative 1e-9, the maneuver tests' measure), on `M`, `Q`,
+//! `K`, `C` through `Dynamics::evaluate` (the tyre forces: `Q` is gravity and the tyre) and
+//! on the committed relaxation states (`Dynamics::relaxation_state`).
+
+use vdyn_generated::tyre_rig as g;
+use vdyn_runtime::dynamics::{Dynamics, GenericSimulation};
+use vdyn_runtime::InputSample;
+
+const SPEED: f64 = 40.0 / 3.6;
+/// Loaded radius at q = 0 (the model file).
+const LOADED_RADIUS: f64 = 0.3361;
+
+fn load() -> vdyn_runtime::model::Model {
+    let path = format!("{}/../models/tyre_rig.yaml", env!("CARGO_MANIFEST_DIR"));
+    vdyn_gen::load_model(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// `|a − b| / (1 + |b|)`, the largest over the entries.
+fn relative(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
+        .fold(0.0, f64::max)
+}
+
+/// M, Q, K, C of the last evaluation, row-major, concatenated.
+fn matrices(d: &dyn Dynamics) -> (Vec<f64>, Vec<f64>) {
+    let n = d.nq();
+    let (mut m, mut q, mut k, mut c) = (
+        vec![0.0; n * n],
+        vec![0.0; n],
+        vec![0.0; n * n],
+        vec![0.0; n * n],
+    );
+    d.matrices(&mut m, &mut q, &mut k, &mut c).expect("buffers");
+    m.extend(k);
+    m.extend(c);
+    (q, m)
+}
+
+#[test]
+fn tyre_rig_over_a_cleat_generated_equals_generic() {
+    let model = load();
+    let dt = model.integrator.dt;
+    let inputs: [InputSample; g::NI] = [];
+    let q0 = [0.0; g::NQ];
+    let qd0 = [SPEED, 0.0, SPEED / LOADED_RADIUS];
+    let mut generic = GenericSimulation::new(model, 0.0, &q0, &qd0, &inputs).expect("generic");
+    let mut generated = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        q0,
+        qd0,
+        &inputs,
+    )
+    .expect("generated");
+    let (mut state_error, mut force_error, mut tangent_error, mut relaxation_error) =
+        (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    let (mut iterations, mut peak_force, mut evaluations) = (0, 0.0_f64, 0);
+    let steps = (2.0 / dt).round() as usize;
+    for n in 1..=steps {
+        let a = generic.step(&inputs).expect("generic step");
+        let b = Dynamics::step(&mut generated, &inputs).expect("generated step");
+        assert_eq!(a.converged, b.converged, "step {n}");
+        iterations += b.iterations;
+        for (x, y) in [(generated.q(), generic.q()), (generated.qd(), generic.qd())] {
+            state_error = state_error.max(relative(x, y));
+        }
+        let (r, s) = (
+            generic.relaxation_state(0).expect("generic states"),
+            generated.relaxation_state(0).expect("generated states"),
+        );
+        relaxation_error = relaxation_error.max(relative(
+            &[s.u, s.v, s.u_rate, s.v_rate],
+            &[r.u, r.v, r.u_rate, r.v_rate],
+        ));
+        // the tyre forces at the accepted state, every 10 ms and across the cleat every step
+        // (the evaluation refreshes the committed rates on both sides alike)
+        let x = generic.q()[g::coordinate::X];
+        if n % 10 == 0 || (1.6..2.5).contains(&x) {
+            generic.evaluate(&inputs).expect("generic evaluate");
+            generated.evaluate(&inputs).expect("generated evaluate");
+            let ((qa, ta), (qb, tb)) = (matrices(&generic), matrices(&generated));
+            force_error = force_error.max(relative(&qb, &qa));
+            tangent_error = tangent_error.max(relative(&tb, &ta));
+            peak_force = peak_force.max(generic.data.tyres[0].output.fz);
+            evaluations += 1;
+        }
+    }
+    // the corner and the wheel rest on the tyre (the carriage runs on its slide)
+    let static_load = 420.0 * 9.81;
+    eprintln!(
+        "tyre_rig: {steps} steps, {iterations} Newton iterations, x = {:.3} m; max relative \
+         error q, q̇ {state_error:.2e}, relaxation states {relaxation_error:.2e}, \
+         M/K/C {tangent_error:.2e}, Q {force_error:.2e} ({evaluations} evaluations); peak Fz \
+         {peak_force:.0} N",
+        generic.q()[g::coordinate::X]
+    );
+    assert!(state_error <= 1e-9, "q, q̇ error {state_error:e}");
+    assert!(
+        relaxation_error <= 1e-9,
+        "relaxation error {relaxation_error:e}"
+    );
+    assert!(force_error <= 1e-9, "Q error {force_error:e}");
+    assert!(tangent_error <= 1e-9, "M, K, C error {tangent_error:e}");
+    assert!((generated.time() - generic.time()).abs() < 1e-12);
+    // the run is what it claims: across the cleat at about 40 km/h, the cleat felt
+    assert!(generic.q()[g::coordinate::X] > 20.0);
+    assert!(
+        peak_force > 1.3 * static_load,
+        "the cleat must be felt: {peak_force} N"
+    );
+}
