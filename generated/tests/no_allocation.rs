@@ -135,3 +135,25 @@ fn truck_step_with_tyres_does_not_allocate() {
     }
     assert_eq!(allocations(), before, "a generated step allocated");
 }
+
+/// Enveloping contact, slip relaxation states and the cleat road: 200 steps across the cleat.
+#[test]
+fn tyre_rig_step_does_not_allocate() {
+    use vdyn_generated::tyre_rig as g;
+    let speed = 40.0 / 3.6;
+    let mut sim = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        [1.9, 0.0, 0.0],
+        [speed, 0.0, speed / 0.3361],
+        &[],
+    )
+    .expect("initial");
+    let before = allocations();
+    for _ in 0..200 {
+        sim.step(&[]).expect("step");
+    }
+    assert_eq!(allocations(), before, "a generated step allocated");
+    assert!(sim.state.q[g::coordinate::X] > 2.1, "crossed the cleat");
+}

@@ -114,3 +114,50 @@ fn tyre_rig_over_a_cleat_generated_equals_generic() {
         "the cleat must be felt: {peak_force} N"
     );
 }
+
+/// `Simulation::set_road` (a road is data): the generated rig moved onto a flat road with a
+/// low-friction strip runs as the generic rig built on that road.
+#[test]
+fn set_road_swaps_the_road_without_regeneration() {
+    use vdyn_runtime::road::{build, FrictionRegion, RoadConfig};
+    let mut road = RoadConfig::flat(1.0);
+    if let RoadConfig::Flat { regions, .. } = &mut road {
+        regions.push(FrictionRegion::x_interval(0.3, 1.0, 0.2));
+    }
+    let mut model = load();
+    model.road = road.clone();
+    let inputs: [InputSample; g::NI] = [];
+    // braking slip so that the friction strip matters
+    let (q0, qd0) = ([0.0; g::NQ], [SPEED, 0.0, 0.9 * SPEED / LOADED_RADIUS]);
+    let mut generic = GenericSimulation::new(model, 0.0, &q0, &qd0, &inputs).expect("generic");
+    let mut generated = g::Simulation::new(
+        g::Parameters::default(),
+        g::Settings::default(),
+        0.0,
+        q0,
+        qd0,
+        &inputs,
+    )
+    .expect("generated");
+    generated.set_road(vdyn_runtime::data::RoadSurface(std::sync::Arc::from(
+        build(&road).expect("road"),
+    )));
+    // the initial q̈ came from the cleat road, flat at x = 0 with μ = 1 as the new one there
+    // (to round-off: the two surfaces compute the same height differently)
+    assert!(relative(generic.qdd(), generated.qdd()) < 1e-12);
+    let mut worst = 0.0_f64;
+    for _ in 0..150 {
+        generic.step(&inputs).expect("generic step");
+        Dynamics::step(&mut generated, &inputs).expect("generated step");
+        worst = worst.max(relative(generated.q(), generic.q()));
+        worst = worst.max(relative(generated.qd(), generic.qd()));
+    }
+    eprintln!("set_road: 150 steps over a μ = 0.2 strip, max relative error {worst:.2e}");
+    assert!(worst <= 1e-9, "{worst:e}");
+    // the strip was felt: the spin rate recovered differently from the μ = 1 road
+    let mut reference = GenericSimulation::new(load(), 0.0, &q0, &qd0, &inputs).expect("generic");
+    for _ in 0..150 {
+        reference.step(&inputs).expect("step");
+    }
+    assert!((reference.qd()[2] - generic.qd()[2]).abs() > 1e-3);
+}
