@@ -92,7 +92,10 @@ fn crg_road_is_embedded_relative_to_the_module_and_refused_in_c() {
         Err(CodegenError::Print(_))
     ));
     // C: the relaxation is refused first; without it and enveloping, the road
-    let refused = c_printer::print(&p).err().expect("refused").to_string();
+    let Err(refused) = c_printer::print(&p) else {
+        panic!("C refuses relaxation")
+    };
+    let refused = refused.to_string();
     assert!(
         refused.contains("tyre `tyre` has slip relaxation"),
         "{refused}"
@@ -102,7 +105,10 @@ fn crg_road_is_embedded_relative_to_the_module_and_refused_in_c() {
         &rig_yaml("road: {type: crg, file: roads/straight.crg, mu: 0.9}", true),
     )
     .expect("plan");
-    let refused = c_printer::print(&plain).err().expect("refused").to_string();
+    let Err(refused) = c_printer::print(&plain) else {
+        panic!("C refuses the CRG road")
+    };
+    let refused = refused.to_string();
     assert!(
         refused.contains("the road (OpenCRG) is not flat"),
         "{refused}"
@@ -136,9 +142,9 @@ fn fingerprint_follows_the_road_file_contents() {
     assert_ne!(fingerprint(&a, &obj("0.02")), first);
     // an unreadable road fails at generation, naming the file
     a.write("road.obj", "v 0 0 0\nf 1 2 3\n");
-    let e = plan_of(&a, &rig_yaml("road: {type: mesh, file: road.obj}", false))
-        .err()
-        .expect("a bad mesh");
+    let Err(e) = plan_of(&a, &rig_yaml("road: {type: mesh, file: road.obj}", false)) else {
+        panic!("a bad mesh is refused")
+    };
     assert!(
         matches!(&e, CodegenError::Road(m) if m.contains("road.obj")),
         "{e}"
