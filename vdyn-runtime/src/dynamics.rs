@@ -41,8 +41,8 @@ pub trait Dynamics {
     ) -> Result<(), SolverError>;
     /// The committed slip-relaxation states of tyre element `tyre` (an index into
     /// `Data::tyres`) at the current state, for whoever evaluates the reference model there
-    /// (the maneuver outputs). `None`: the element has none, or the solver keeps none
-    /// (generated models: vdyn-gen does not lower relaxation).
+    /// (the maneuver outputs). `None`: the element has none (generated models keep them in
+    /// their `State::relaxation`, by the same tyre index).
     fn relaxation_state(&self, _tyre: usize) -> Option<RelaxationState> {
         None
     }
