@@ -73,6 +73,12 @@ fn run(cli: &Cli) -> Result<(), String> {
             Ok(plan) => print!("{}", vdyn_gen::report::kernel_report(plan)),
             Err(e) => println!("\nkernels: {e}"),
         }
+        if plan.is_ok() {
+            match vdyn_gen::report::stage_report(&model, &analysis) {
+                Ok(text) => print!("{text}"),
+                Err(e) => println!("\nstages: {e}"),
+            }
+        }
         return Ok(());
     }
     let plan = plan.map_err(|e| e.to_string())?;

@@ -204,3 +204,126 @@ pub fn step_flops(plan: &crate::codegen::plan::Plan) -> usize {
     let iteration = rates + kernel("evaluate") + residual + 2 * nq + kernel("tangent_solve");
     19 * nq + plan.max_iterations * iteration + rates
 }
+
+/// Where the evaluate kernel's operations come from: every live instruction (one a store
+/// needs) attributed to the stage of the lowering that created it (`tracer::stage`), summed
+/// per category (kinematics parts, mass matrix, velocity terms of `Q`, force elements, tyre
+/// arguments and projections) with the items of each category. Counted before parameter
+/// work moves to `precompute` (so the total is `evaluate` + `precompute`).
+pub fn stage_report(
+    model: &Model,
+    analysis: &Analysis,
+) -> Result<String, crate::codegen::CodegenError> {
+    use crate::codegen::lower::{operands, register, trace_evaluate};
+    use crate::codegen::parameters::Parameters;
+    use crate::codegen::plan::Op;
+    let mut parameters = Parameters::default();
+    let registered = register(model, &mut parameters)?;
+    let traced = trace_evaluate(model, &analysis.cyclic, &parameters, &registered)?;
+    let ops = &traced.instructions;
+    let mut live = vec![false; ops.len()];
+    for (_, v) in &traced.stores {
+        live[v.0 as usize] = true;
+    }
+    for i in (0..ops.len()).rev() {
+        if live[i] {
+            for o in operands(&ops[i]) {
+                live[o as usize] = true;
+            }
+        }
+    }
+    // [flops, add/sub, mul, neg, other] per category and per (category, item)
+    type Counts = [usize; 5];
+    let mut categories: Vec<(String, Counts, Vec<(String, Counts)>)> = Vec::new();
+    let mut unmarked: Counts = [0; 5];
+    let ends = traced
+        .stages
+        .iter()
+        .skip(1)
+        .map(|s| s.1)
+        .chain(std::iter::once(ops.len()));
+    let count = |range: std::ops::Range<usize>, into: &mut Counts| {
+        for i in range.filter(|&i| live[i]) {
+            let op = &ops[i];
+            into[0] += op.flops();
+            let slot = match op {
+                Op::Add(..) | Op::Sub(..) => 1,
+                Op::Mul(..) => 2,
+                Op::Neg(..) => 3,
+                _ if op.flops() > 0 => 4,
+                _ => continue,
+            };
+            into[slot] += 1;
+        }
+    };
+    count(
+        0..traced.stages.first().map_or(ops.len(), |s| s.1),
+        &mut unmarked,
+    );
+    for ((name, start), end) in traced.stages.iter().zip(ends) {
+        let (category, item) = name.split_once(" | ").unwrap_or((name.as_str(), ""));
+        let mut c: Counts = [0; 5];
+        count(*start..end, &mut c);
+        let at = match categories.iter().position(|e| e.0 == category) {
+            Some(at) => at,
+            None => {
+                categories.push((category.to_string(), [0; 5], Vec::new()));
+                categories.len() - 1
+            }
+        };
+        let entry = &mut categories[at];
+        for k in 0..5 {
+            entry.1[k] += c[k];
+        }
+        match entry.2.iter_mut().find(|e| e.0 == item) {
+            Some(e) => (0..5).for_each(|k| e.1[k] += c[k]),
+            None => entry.2.push((item.to_string(), c)),
+        }
+    }
+    let total: usize = categories.iter().map(|c| c.1[0]).sum::<usize>() + unmarked[0];
+    let mut out = String::from(
+        "\nevaluate operations by stage of the lowering (live instructions, before precompute; \
+         flops = add/sub + mul + neg + other):\n",
+    );
+    let _ = writeln!(
+        out,
+        "  {:<38} {:>6} {:>6} {:>7} {:>6} {:>5} {:>6}",
+        "stage", "flops", "share", "add/sub", "mul", "neg", "other"
+    );
+    let line = |out: &mut String, name: &str, c: &Counts| {
+        let _ = writeln!(
+            out,
+            "  {:<38} {:>6} {:>5.1}% {:>7} {:>6} {:>5} {:>6}",
+            name,
+            c[0],
+            100.0 * c[0] as f64 / total.max(1) as f64,
+            c[1],
+            c[2],
+            c[3],
+            c[4]
+        );
+    };
+    let mut order: Vec<usize> = (0..categories.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(categories[i].1[0]));
+    for i in order {
+        let (name, counts, items) = &categories[i];
+        if counts[0] == 0 {
+            continue;
+        }
+        line(&mut out, name, counts);
+        let mut items: Vec<&(String, Counts)> = items.iter().filter(|e| e.1[0] > 0).collect();
+        items.sort_by_key(|e| std::cmp::Reverse(e.1[0]));
+        if items.len() > 1 || items.first().is_some_and(|e| e.0 != "all") {
+            let list: Vec<String> = items
+                .iter()
+                .map(|e| format!("{} {}", e.0, e.1[0]))
+                .collect();
+            let _ = writeln!(out, "      {}", list.join(", "));
+        }
+    }
+    if unmarked[0] > 0 {
+        line(&mut out, "(before the first stage)", &unmarked);
+    }
+    let _ = writeln!(out, "  {:<38} {:>6}", "total", total);
+    Ok(out)
+}

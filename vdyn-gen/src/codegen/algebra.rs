@@ -126,6 +126,23 @@ impl M3 {
         M3([[z, -w, y], [w, z, -x], [-y, x, z]])
     }
 
+    /// `A J Aᵀ` of a symmetric `J` (an inertia tensor into another frame): the upper
+    /// triangle summed as the full product sums it, `Σ_k (A J)_ik A_jk`, and mirrored, so the
+    /// result is exactly symmetric and its lower triangle costs nothing (the full product's
+    /// lower triangle `Σ_k (A J)_jk A_ik` equals it to round-off only).
+    pub fn congruence_symmetric(a: &M3, j: &M3) -> M3 {
+        let aj = a.mul(j);
+        let mut out = M3::zeros();
+        for r in 0..3 {
+            for c in r..3 {
+                let v = aj.0[r][0] * a.0[c][0] + aj.0[r][1] * a.0[c][1] + aj.0[r][2] * a.0[c][2];
+                out.0[r][c] = v;
+                out.0[c][r] = v;
+            }
+        }
+        out
+    }
+
     pub fn column(&self, c: usize) -> V3 {
         V3([self.0[0][c], self.0[1][c], self.0[2][c]])
     }

@@ -18,7 +18,7 @@ use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{
     Kernel, KernelKind, Load, Op, PlanRoad, PlanTyre, Store, TyreFile, ValueId, TYRE_ARGUMENTS,
 };
-use super::tracer::{trace, Sym, TableCall, TyreCall};
+use super::tracer::{stage, trace_stages, Sym, TableCall, TyreCall};
 use super::CodegenError;
 
 /// The kinematic map of one joint (runtime `joint::JointMap`), traced.
@@ -368,6 +368,18 @@ impl Accumulated {
         let e = map.entry((r, c)).or_insert_with(Sym::zero);
         *e = *e + v;
     }
+
+    /// Adds `v`, the `(r, c)` entry (`r ≤ c`) of a symmetric contribution, to `(r, c)` and
+    /// to its mirror `(c, r)`: the lower triangle is not computed again. When every earlier
+    /// contribution was symmetric too, both sums are the same instructions (hash-consing),
+    /// so `K`, `C` cost one triangle. The generic solver computes `(c, r)` with its operands
+    /// swapped: equal to round-off (`(s_r k) s_c` vs `(s_c k) s_r`), not bit for bit.
+    fn add_symmetric(map: &mut BTreeMap<(usize, usize), Sym>, r: usize, c: usize, v: Sym) {
+        Accumulated::add(map, r, c, v);
+        if r != c {
+            Accumulated::add(map, c, r, v);
+        }
+    }
 }
 
 /// The parameter fields and tyres of a model, registered once for all its kernels.
@@ -424,6 +436,7 @@ pub(super) fn forward_pass(
         })
         .collect();
     let qd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Rate(i))).collect();
+    stage("signals | all");
     let signals: Vec<Sample> = model
         .signals
         .iter()
@@ -473,68 +486,93 @@ pub fn evaluate_kernel(
     p: &Parameters,
     registered: &Registered,
 ) -> Result<Kernel, CodegenError> {
-    let mp = &registered.parameters;
-    let tyre_of_force = &registered.tyre_of_force;
-    let nq = model.nq();
-    let (instructions, stores) = trace(|| -> Result<Vec<(Store, Sym)>, CodegenError> {
-        let ForwardPass {
-            q,
-            qd,
-            bodies,
-            joints,
-        } = forward_pass(model, cyclic, p, registered);
-        let (mass, mut forces) = mass_and_forces(model, p, mp, &bodies, &joints);
-        let mut acc = Accumulated {
-            forces: std::mem::take(&mut forces),
-            stiffness: BTreeMap::new(),
-            damping: BTreeMap::new(),
-        };
-        for (index, force) in model.forces.iter().enumerate() {
-            add_force_element(
-                model,
-                p,
-                mp,
-                index,
-                &force.kind,
-                &bodies,
-                &joints,
-                &q,
-                &qd,
-                &mut acc,
-            );
-            if let (ForceKind::Tyre(t), Some(tyre)) = (&force.kind, tyre_of_force[index]) {
-                add_tyre_element(model, t, tyre, &bodies, &joints, &qd, &mut acc);
-            }
-        }
-        let mut stores = Vec::new();
-        for r in 0..nq {
-            for c in 0..nq {
-                if let Some(v) = mass.get(&(r, c)) {
-                    stores.push((Store::Mass(r, c), *v));
-                }
-            }
-        }
-        for (r, v) in acc.forces.iter().enumerate() {
-            stores.push((Store::Force(r), *v));
-        }
-        for (&(r, c), v) in &acc.stiffness {
-            stores.push((Store::Stiffness(r, c), *v));
-        }
-        for (&(r, c), v) in &acc.damping {
-            stores.push((Store::Damping(r, c), *v));
-        }
-        Ok(stores)
-    });
-    let stores = stores?;
+    let traced = trace_evaluate(model, cyclic, p, registered)?;
     Ok(compact(
         "evaluate",
         KernelKind::Evaluate,
         "`M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): \
          forward kinematics in a fixed body order, body mass matrices and forces, composites \
          leaves-first, projection, force elements. Writes only the structural non-zeros.",
-        instructions,
-        stores,
+        traced.instructions,
+        traced.stores,
     ))
+}
+
+/// The evaluate kernel as traced, before dead-code elimination: its instructions, the
+/// stages of the lowering that created them (`"category | item"`, [`stage`]) and its stores.
+pub struct TracedEvaluate {
+    pub instructions: Vec<Op>,
+    pub stages: Vec<(String, usize)>,
+    pub stores: Vec<(Store, Sym)>,
+}
+
+/// Traces the evaluate kernel (see [`evaluate_kernel`]) with its stages marked.
+pub fn trace_evaluate(
+    model: &Model,
+    cyclic: &[usize],
+    p: &Parameters,
+    registered: &Registered,
+) -> Result<TracedEvaluate, CodegenError> {
+    let mp = &registered.parameters;
+    let tyre_of_force = &registered.tyre_of_force;
+    let nq = model.nq();
+    let (instructions, stages, stores) =
+        trace_stages(|| -> Result<Vec<(Store, Sym)>, CodegenError> {
+            let ForwardPass {
+                q,
+                qd,
+                bodies,
+                joints,
+            } = forward_pass(model, cyclic, p, registered);
+            let (mass, mut forces) = mass_and_forces(model, p, mp, &bodies, &joints);
+            let mut acc = Accumulated {
+                forces: std::mem::take(&mut forces),
+                stiffness: BTreeMap::new(),
+                damping: BTreeMap::new(),
+            };
+            for (index, force) in model.forces.iter().enumerate() {
+                stage(format!("force element Q | {}", force.name));
+                add_force_element(
+                    model,
+                    p,
+                    mp,
+                    index,
+                    &force.kind,
+                    &bodies,
+                    &joints,
+                    &q,
+                    &qd,
+                    &mut acc,
+                );
+                if let (ForceKind::Tyre(t), Some(tyre)) = (&force.kind, tyre_of_force[index]) {
+                    add_tyre_element(model, &force.name, t, tyre, &bodies, &joints, &qd, &mut acc);
+                }
+            }
+            stage("stores | all");
+            let mut stores = Vec::new();
+            for r in 0..nq {
+                for c in 0..nq {
+                    if let Some(v) = mass.get(&(r, c)) {
+                        stores.push((Store::Mass(r, c), *v));
+                    }
+                }
+            }
+            for (r, v) in acc.forces.iter().enumerate() {
+                stores.push((Store::Force(r), *v));
+            }
+            for (&(r, c), v) in &acc.stiffness {
+                stores.push((Store::Stiffness(r, c), *v));
+            }
+            for (&(r, c), v) in &acc.damping {
+                stores.push((Store::Damping(r, c), *v));
+            }
+            Ok(stores)
+        });
+    Ok(TracedEvaluate {
+        instructions,
+        stages,
+        stores: stores?,
+    })
 }
 
 /// Registers the tyre elements (their `.tir` text embedded, parsed here once to decide the
@@ -768,6 +806,7 @@ fn forward_kinematics(
     let ground = BodyState::ground();
     for &j in &model.order {
         let joint = &model.joints[j];
+        stage(format!("kinematics: joint map | {}", joint.name));
         let range = joint.coordinates();
         let n = range.len();
         let sig = match &joint.kind {
@@ -798,8 +837,10 @@ fn forward_kinematics(
         let z_p = parent.velocity;
         let d_p = parent.bias_acceleration;
 
+        stage(format!("kinematics: frame r, A | {}", joint.name));
         let r_c = r_p.add(&a_p.mul_vec(&map.position));
         let a_c = a_p.mul(&map.rotation);
+        stage(format!("kinematics: b columns, velocity | {}", joint.name));
 
         // Z_c = Z_p + b q̇ + e δ̇ (seed eq. 3), b = [u + r_c × w; w].
         let mut z_c = z_p;
@@ -826,6 +867,7 @@ fn forward_kinematics(
             let top = u_dot.add(&r_c_dot.cross(&w)).add(&r_c.cross(&w_dot));
             V6::from_parts(&top, &w_dot)
         };
+        stage(format!("kinematics: bias acceleration d | {}", joint.name));
         let mut d = V6::zeros();
         for k in 0..n {
             let u = a_p.mul_vec(&map.position_partials[k]);
@@ -847,6 +889,7 @@ fn forward_kinematics(
         d = d.add(&e_rate.scale(sig.rate)).add(&e.scale(sig.accel));
 
         let body = joint.child;
+        stage(format!("kinematics: com, inertia | {}", joint.name));
         let com_local = V3([0, 1, 2].map(|k| p.get(mp.com, 3 * body + k)));
         let j_local =
             M3([0, 1, 2].map(|r| [0, 1, 2].map(|c| p.get(mp.inertia, 9 * body + 3 * r + c))));
@@ -854,7 +897,8 @@ fn forward_kinematics(
             position: r_c,
             rotation: a_c,
             com: r_c.add(&a_c.mul_vec(&com_local)),
-            inertia: a_c.mul(&j_local).mul(&a_c.transpose()),
+            // symmetric: one triangle, and the composite inertias stay symmetric instructions
+            inertia: M3::congruence_symmetric(&a_c, &j_local),
             velocity: z_c,
             bias_acceleration: d_p.add(&d),
         };
@@ -877,6 +921,7 @@ fn mass_and_forces(
     let mut composite_mass = Vec::with_capacity(nb);
     let mut composite_force = Vec::with_capacity(nb);
     for (b, state) in bodies.iter().enumerate() {
+        stage(format!("mass: body blocks | {}", model.bodies[b].name));
         let m = p.get(mp.mass, b);
         let g = state.com;
         let gt = M3::skew(&g);
@@ -887,6 +932,10 @@ fn mass_and_forces(
             &gt.scale(m),
             &j.sub(&gt.mul(&gt).scale(m)),
         );
+        stage(format!(
+            "Q: body gravity, velocity terms | {}",
+            model.bodies[b].name
+        ));
         let omega = state.angular_velocity();
         let v_g = state.velocity_at(&g);
         let f = gravity.scale(m); // gravity at the COM
@@ -897,12 +946,14 @@ fn mass_and_forces(
             .sub(&g.cross(&centripetal))
             .sub(&omega.cross(&j.mul_vec(&omega)));
         let force = V6::from_parts(&top, &bottom);
+        stage(format!("Q: body M_b d | {}", model.bodies[b].name));
         composite_force.push(force.sub(&mb.mul_vec(&state.bias_acceleration)));
         composite_mass.push(mb);
     }
     for &j in model.order.iter().rev() {
         let joint = &model.joints[j];
         if let Some(parent) = joint.parent {
+            stage(format!("composites | {}", joint.name));
             let (m_c, q_c) = (composite_mass[joint.child], composite_force[joint.child]);
             composite_mass[parent] = composite_mass[parent].add(&m_c);
             composite_force[parent] = composite_force[parent].add(&q_c);
@@ -915,9 +966,11 @@ fn mass_and_forces(
         let child = joint_k.child;
         let b_k = &joints[k].b;
         let rk = joint_k.coordinates();
+        stage(format!("Q: projection b·F | {}", joint_k.name));
         for (a, c) in rk.clone().enumerate() {
             forces[c] = b_k[a].dot(&composite_force[child]);
         }
+        stage(format!("mass: projection | {}", joint_k.name));
         // X = M̂_c(k) b_k; M_jk = b_jᵀ X for j = k and every ancestor joint of k.
         let x: Vec<V6> = b_k
             .iter()
@@ -1050,10 +1103,12 @@ fn add_force_element(
                 }
             }
             for (&i, &si) in &sq {
+                stage(format!("force element K, C | {}", model.forces[index].name));
                 acc.forces[i] = acc.forces[i] - si * tension;
-                for (&j, &sj) in &sq {
-                    Accumulated::add(&mut acc.stiffness, i, j, si * k * sj);
-                    Accumulated::add(&mut acc.damping, i, j, si * c * sj);
+                // k s sᵀ, c s sᵀ: the upper triangle (row-major operands, as the runtime's)
+                for (&j, &sj) in sq.range(i..) {
+                    Accumulated::add_symmetric(&mut acc.stiffness, i, j, si * k * sj);
+                    Accumulated::add_symmetric(&mut acc.damping, i, j, si * c * sj);
                 }
             }
         }
@@ -1082,6 +1137,7 @@ fn add_force_element(
                 })
             });
             let jac = point_jacobian(model, joints, Some(*body), &r);
+            stage(format!("force element K, C | {}", model.forces[index].name));
             for (&i, ji) in &jac {
                 if ji.is_zero() {
                     continue;
@@ -1090,10 +1146,11 @@ fn add_force_element(
                 let row: [Sym; 3] = std::array::from_fn(|c| {
                     ji.0[0] * dfdv[0][c] + ji.0[1] * dfdv[1][c] + ji.0[2] * dfdv[2][c]
                 });
-                for (&j, jj) in &jac {
+                // Jᵀ (dF/dv) J is symmetric: the upper triangle, row i's operands as the runtime's
+                for (&j, jj) in jac.range(i..) {
                     let v = row[0] * jj.0[0] + row[1] * jj.0[1] + row[2] * jj.0[2];
                     if !v.is_zero() {
-                        Accumulated::add(&mut acc.damping, i, j, v);
+                        Accumulated::add_symmetric(&mut acc.damping, i, j, v);
                     }
                 }
             }
@@ -1134,8 +1191,10 @@ pub(super) fn wheel_tyre_call(
 
 /// Runtime `tyre_force::add_tyre_element`: the wheel's kinematics into the runtime call,
 /// then `Q += J·F + W·M` and `K`, `C` over the contact point's Jacobian, same formulas.
+#[allow(clippy::too_many_arguments)]
 fn add_tyre_element(
     model: &Model,
+    name: &str,
     element: &TyreElement,
     tyre: usize,
     bodies: &[BodyState],
@@ -1143,7 +1202,9 @@ fn add_tyre_element(
     qd: &[Sym],
     acc: &mut Accumulated,
 ) {
+    stage(format!("tyre: arguments | {}", name));
     let call = wheel_tyre_call(model, element, tyre, bodies, qd);
+    stage(format!("tyre: Q projection | {}", name));
     let v3 = |first: u8| {
         V3([
             call.output(first),
@@ -1174,16 +1235,24 @@ fn add_tyre_element(
         }
         current = joint.parent;
     }
+    stage(format!("tyre: K, C | {}", name));
+    // K, C are symmetric rank-1 sums: the entries with row ≤ column (coordinate order), the
+    // runtime's operand order for that row and column, mirrored. `kz (nᵢ nⱼ)` is symmetric
+    // as it stands (bit-equal to the runtime's both ways); `cx xᵢ xⱼ` is `(cx xᵢ) xⱼ`, one
+    // `cx xᵢ` per coordinate (hash-consing) and one product per entry of the triangle.
     for &(i, ni, xi, yi) in &path {
         for &(j, nj, xj, yj) in &path {
+            if i > j {
+                continue;
+            }
             let nn = ni * nj;
             let k = kz * nn;
             if !k.is_zero() {
-                Accumulated::add(&mut acc.stiffness, i, j, k);
+                Accumulated::add_symmetric(&mut acc.stiffness, i, j, k);
             }
             let c = cz * nn + cx * xi * xj + cy * yi * yj;
             if !c.is_zero() {
-                Accumulated::add(&mut acc.damping, i, j, c);
+                Accumulated::add_symmetric(&mut acc.damping, i, j, c);
             }
         }
     }

@@ -56,6 +56,8 @@ fn key(op: &Op) -> Key {
 struct Builder {
     instructions: Vec<Op>,
     seen: HashMap<Key, ValueId>,
+    /// `(stage name, first instruction)` in the order [`stage`] was called.
+    stages: Vec<(String, usize)>,
 }
 
 thread_local! {
@@ -73,10 +75,28 @@ fn with<R>(f: impl FnOnce(&mut Builder) -> R) -> R {
 
 /// Runs `lower` with a fresh builder and returns its instructions with what `lower` returned.
 pub fn trace<R>(lower: impl FnOnce() -> R) -> (Vec<Op>, R) {
+    let (instructions, _, result) = trace_stages(lower);
+    (instructions, result)
+}
+
+/// [`trace`], also returning the stages `lower` marked with [`stage`]: `(name, first
+/// instruction)`, in order; a stage owns the instructions up to the next stage's first.
+pub fn trace_stages<R>(lower: impl FnOnce() -> R) -> (Vec<Op>, Vec<(String, usize)>, R) {
     let previous = BUILDER.with(|b| b.borrow_mut().replace(Builder::default()));
     let result = lower();
     let built = BUILDER.with(|b| std::mem::replace(&mut *b.borrow_mut(), previous));
-    (built.map(|b| b.instructions).unwrap_or_default(), result)
+    let built = built.unwrap_or_default();
+    (built.instructions, built.stages, result)
+}
+
+/// Marks the start of a stage of the lowering (kinematics of a joint, a force element, ...):
+/// the instructions created from here on are attributed to it (the op-count report; an
+/// instruction reused by hash-consing stays with the stage that created it).
+pub fn stage(name: impl Into<String>) {
+    with(|b| {
+        let at = b.instructions.len();
+        b.stages.push((name.into(), at));
+    })
 }
 
 // The algebraic rewrites below compare floats with `==` in guards on purpose: `0.0` also
@@ -245,9 +265,12 @@ impl Add for Sym {
             (Some(a), Some(b)) => Sym::constant(a + b),
             (Some(z), _) if z == 0.0 => rhs,
             (_, Some(z)) if z == 0.0 => self,
-            _ => match rhs.negated() {
-                Some(r) => self - r,
-                None => emit(Op::Add(self.0, rhs.0)),
+            // a + (-b) = a - b; (-a) + b = b - a (exact, the sign of a zero result included:
+            // x + (-x) and x - x are both +0 under round-to-nearest)
+            _ => match (rhs.negated(), self.negated()) {
+                (Some(r), _) => self - r,
+                (None, Some(l)) => rhs - l,
+                (None, None) => emit(Op::Add(self.0, rhs.0)),
             },
         }
     }
@@ -280,7 +303,15 @@ impl Mul for Sym {
             _ if rhs.is_one() => self,
             (Some(m), _) if m == -1.0 => -rhs,
             (_, Some(m)) if m == -1.0 => -self,
-            _ => emit(Op::Mul(self.0, rhs.0)),
+            // (-a) b = -(a b), a (-b) = -(a b), (-a)(-b) = a b: IEEE products round the
+            // magnitude and take the sign apart, so these are exact (zeros' signs included).
+            // The negation moves outwards, where an addition or subtraction absorbs it.
+            _ => match (self.negated(), rhs.negated()) {
+                (None, None) => emit(Op::Mul(self.0, rhs.0)),
+                (Some(a), None) => -(a * rhs),
+                (None, Some(b)) => -(self * b),
+                (Some(a), Some(b)) => a * b,
+            },
         }
     }
 }
@@ -293,7 +324,13 @@ impl Div for Sym {
             (Some(a), Some(b)) => Sym::constant(a / b),
             (Some(z), _) if z == 0.0 => Sym::zero(),
             _ if rhs.is_one() => self,
-            _ => emit(Op::Div(self.0, rhs.0)),
+            // as for products: (-a)/b = a/(-b) = -(a/b), (-a)/(-b) = a/b exactly
+            _ => match (self.negated(), rhs.negated()) {
+                (None, None) => emit(Op::Div(self.0, rhs.0)),
+                (Some(a), None) => -(a / rhs),
+                (None, Some(b)) => -(self / b),
+                (Some(a), Some(b)) => a / b,
+            },
         }
     }
 }
@@ -350,5 +387,119 @@ mod tests {
         assert!(matches!(ops[d.0 as usize], Op::Add(..)));
         // x, y, 0, 1, x*y, x*y+x*y, 2, 3, 6, -y, x+y (dead code is dropped later).
         assert_eq!(ops.len(), 11);
+    }
+
+    /// Operands the negation rewrites must hold for bit for bit: signed zeros, subnormals,
+    /// infinities, values whose sum or product rounds.
+    fn samples() -> Vec<f64> {
+        vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            -0.3,
+            1.0 / 3.0,
+            -2.5e-310,
+            f64::MIN_POSITIVE,
+            1e308,
+            -7.25e-5,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            std::f64::consts::PI,
+        ]
+    }
+
+    /// `f64` evaluation of a traced expression over the loads `Coordinate(0)`, `Coordinate(1)`.
+    fn evaluate(ops: &[Op], at: Sym, a: f64, b: f64) -> f64 {
+        let mut v: Vec<f64> = Vec::with_capacity(ops.len());
+        for op in ops {
+            let x: f64 = match *op {
+                Op::Constant(c) => c,
+                Op::Load(Load::Coordinate(0)) => a,
+                Op::Load(Load::Coordinate(1)) => b,
+                Op::Add(l, r) => v[l as usize] + v[r as usize],
+                Op::Sub(l, r) => v[l as usize] - v[r as usize],
+                Op::Mul(l, r) => v[l as usize] * v[r as usize],
+                Op::Div(l, r) => v[l as usize] / v[r as usize],
+                Op::Neg(x) => -v[x as usize],
+                ref other => panic!("not in these tests: {other:?}"),
+            };
+            v.push(x);
+        }
+        v[at.0 as usize]
+    }
+
+    /// Traces `build` over two loads and checks, at every pair of samples, that the traced
+    /// (rewritten) expression equals `reference` bit for bit (NaN: any NaN); returns the ops.
+    fn check_exact(
+        build: impl FnOnce(Sym, Sym) -> Sym,
+        reference: impl Fn(f64, f64) -> f64,
+    ) -> (Vec<Op>, Sym) {
+        let (ops, at) = trace(|| {
+            build(
+                Sym::load(Load::Coordinate(0)),
+                Sym::load(Load::Coordinate(1)),
+            )
+        });
+        for &a in &samples() {
+            for &b in &samples() {
+                let (got, want) = (evaluate(&ops, at, a, b), reference(a, b));
+                assert!(
+                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                    "a = {a:e}, b = {b:e}: rewritten {got:e}, as written {want:e}"
+                );
+            }
+        }
+        (ops, at)
+    }
+
+    fn live_negations(ops: &[Op], at: Sym) -> usize {
+        let mut live = vec![false; ops.len()];
+        live[at.0 as usize] = true;
+        for i in (0..ops.len()).rev() {
+            if live[i] {
+                for o in crate::codegen::lower::operands(&ops[i]) {
+                    live[o as usize] = true;
+                }
+            }
+        }
+        (0..ops.len())
+            .filter(|&i| live[i] && matches!(ops[i], Op::Neg(_)))
+            .count()
+    }
+
+    #[test]
+    fn negated_left_operand_of_a_sum_becomes_a_difference() {
+        let (ops, at) = check_exact(|a, b| -a + b, |a, b| -a + b);
+        assert!(matches!(ops[at.0 as usize], Op::Sub(..)));
+        assert_eq!(live_negations(&ops, at), 0);
+    }
+
+    #[test]
+    fn negations_leave_products_and_are_absorbed_by_the_sum() {
+        // (-a) b + a: one subtraction of one product, no negation left
+        let (ops, at) = check_exact(|a, b| (-a) * b + a, |a, b| (-a) * b + a);
+        assert!(matches!(ops[at.0 as usize], Op::Sub(..)));
+        assert_eq!(live_negations(&ops, at), 0);
+        let (ops, at) = check_exact(|a, b| b + a * (-b), |a, b| b + a * (-b));
+        assert_eq!(live_negations(&ops, at), 0);
+        // (-a)(-b) = a b
+        let (ops, at) = check_exact(|a, b| (-a) * (-b), |a, b| (-a) * (-b));
+        assert!(matches!(ops[at.0 as usize], Op::Mul(..)));
+        assert_eq!(live_negations(&ops, at), 0);
+        // alone, the negation stays (moved outwards)
+        let (ops, at) = check_exact(|a, b| (-a) * b, |a, b| (-a) * b);
+        assert!(matches!(ops[at.0 as usize], Op::Neg(..)));
+    }
+
+    #[test]
+    fn negations_leave_quotients() {
+        let (ops, at) = check_exact(|a, b| b - (-a) / b, |a, b| b - (-a) / b);
+        assert!(matches!(ops[at.0 as usize], Op::Add(..)));
+        assert_eq!(live_negations(&ops, at), 0);
+        let (_, _) = check_exact(|a, b| a / (-b), |a, b| a / (-b));
+        let (ops, at) = check_exact(|a, b| (-a) / (-b), |a, b| (-a) / (-b));
+        assert!(matches!(ops[at.0 as usize], Op::Div(..)));
     }
 }
