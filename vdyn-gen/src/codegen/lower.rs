@@ -868,25 +868,34 @@ fn forward_kinematics(
             V6::from_parts(&top, &w_dot)
         };
         stage(format!("kinematics: bias acceleration d | {}", joint.name));
-        let mut d = V6::zeros();
-        for k in 0..n {
-            let u = a_p.mul_vec(&map.position_partials[k]);
-            let w = a_p.mul_vec(&map.angular_partials[k]);
-            let col = motion_rate(
-                u,
-                w,
-                map.position_partials_rate[k],
-                map.angular_partials_rate[k],
-            );
-            d = d.add(&col.scale(qd[range.start + k]));
+        // `motion_rate` is linear in its arguments, so Σ_k ḃ_k q̇_k + ė δ̇ is `motion_rate` of
+        // the rate-weighted sums: one set of cross products per joint instead of one per
+        // column (the runtime sums per column: equal to round-off, not bit for bit).
+        let mut weighted = [V3::zeros(); 4];
+        let columns = (0..n)
+            .map(|k| {
+                (
+                    qd[range.start + k],
+                    a_p.mul_vec(&map.position_partials[k]),
+                    a_p.mul_vec(&map.angular_partials[k]),
+                    map.position_partials_rate[k],
+                    map.angular_partials_rate[k],
+                )
+            })
+            .chain(std::iter::once((
+                sig.rate,
+                u_delta,
+                w_delta,
+                map.position_signal_partial_rate,
+                map.angular_signal_partial_rate,
+            )));
+        for (rate, u, w, p_rate, w_rate) in columns {
+            for (sum, v) in weighted.iter_mut().zip([u, w, p_rate, w_rate]) {
+                *sum = sum.add(&v.scale(rate));
+            }
         }
-        let e_rate = motion_rate(
-            u_delta,
-            w_delta,
-            map.position_signal_partial_rate,
-            map.angular_signal_partial_rate,
-        );
-        d = d.add(&e_rate.scale(sig.rate)).add(&e.scale(sig.accel));
+        let [u, w, p_rate, w_rate] = weighted;
+        let d = motion_rate(u, w, p_rate, w_rate).add(&e.scale(sig.accel));
 
         let body = joint.child;
         stage(format!("kinematics: com, inertia | {}", joint.name));
