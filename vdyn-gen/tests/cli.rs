@@ -125,3 +125,32 @@ fn report_lists_the_operation_counts_of_the_kernels() {
     assert!(out.contains("tangent_solve"), "{out}");
     assert!(out.contains("step (max_iterations"), "{out}");
 }
+
+/// The stage table attributes every operation of `evaluate` (and of the `precompute` kernel
+/// its parameter work moved to) to a stage of the lowering: its total is their sum.
+#[test]
+fn report_attributes_the_evaluate_operations_to_stages() {
+    let path = common::models_dir().join("floating_tree.yaml");
+    let (code, out, err) = vdyn_gen(&[path.to_str().unwrap(), "--report"]);
+    assert_eq!(code, 0, "{err}");
+    let flops_of = |line_start: &str| -> usize {
+        let line = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(line_start))
+            .unwrap_or_else(|| panic!("no `{line_start}` line in {out}"));
+        line.split_whitespace()
+            .nth(1)
+            .and_then(|w| w.parse().ok())
+            .unwrap_or_else(|| panic!("no count in `{line}`"))
+    };
+    assert!(out.contains("evaluate operations by stage"), "{out}");
+    assert!(out.contains("mass: projection"), "{out}");
+    assert!(out.contains("kinematics: b columns, velocity"), "{out}");
+    let total = flops_of("total ");
+    assert!(total > 0);
+    assert_eq!(
+        total,
+        flops_of("evaluate ") + flops_of("precompute "),
+        "{out}"
+    );
+}
