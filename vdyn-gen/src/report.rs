@@ -234,7 +234,8 @@ pub fn stage_report(
     }
     // [flops, add/sub, mul, neg, other] per category and per (category, item)
     type Counts = [usize; 5];
-    let mut categories: Vec<(String, Counts, Vec<(String, Counts)>)> = Vec::new();
+    type Category = (String, Counts, Vec<(String, Counts)>);
+    let mut categories: Vec<Category> = Vec::new();
     let mut unmarked: Counts = [0; 5];
     let ends = traced
         .stages
@@ -272,8 +273,8 @@ pub fn stage_report(
             }
         };
         let entry = &mut categories[at];
-        for k in 0..5 {
-            entry.1[k] += c[k];
+        for (sum, x) in entry.1.iter_mut().zip(c) {
+            *sum += x;
         }
         match entry.2.iter_mut().find(|e| e.0 == item) {
             Some(e) => (0..5).for_each(|k| e.1[k] += c[k]),

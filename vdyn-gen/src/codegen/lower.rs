@@ -945,18 +945,25 @@ fn mass_and_forces(
             "Q: body gravity, velocity terms | {}",
             model.bodies[b].name
         ));
+        // F_b − M_b d in one pass (the runtime forms F_b and M_b d apart, then subtracts):
+        // with M_b = [m I, −m g̃; m g̃, J − m g̃g̃], F_b = [m γ − m ω×v_g; g×(m γ − m ω×v_g) −
+        // ω×Jω] and d = [d_s; d_ω], the difference is [m a; g×(m a) − (ω×Jω + J d_ω)] with
+        // a = (g×d_ω − d_s) + (γ − ω×v_g). Equal to round-off, not bit for bit.
         let omega = state.angular_velocity();
         let v_g = state.velocity_at(&g);
-        let f = gravity.scale(m); // gravity at the COM
-        let n_o = g.cross(&f);
-        let centripetal = omega.cross(&v_g).scale(m);
-        let top = f.sub(&centripetal);
-        let bottom = n_o
-            .sub(&g.cross(&centripetal))
-            .sub(&omega.cross(&j.mul_vec(&omega)));
-        let force = V6::from_parts(&top, &bottom);
-        stage(format!("Q: body M_b d | {}", model.bodies[b].name));
-        composite_force.push(force.sub(&mb.mul_vec(&state.bias_acceleration)));
+        let (d_s, d_omega) = (
+            state.bias_acceleration.top(),
+            state.bias_acceleration.bottom(),
+        );
+        let a = g
+            .cross(&d_omega)
+            .sub(&d_s)
+            .add(&gravity.sub(&omega.cross(&v_g)));
+        let top = a.scale(m);
+        let bottom = g
+            .cross(&top)
+            .sub(&omega.cross(&j.mul_vec(&omega)).add(&j.mul_vec(&d_omega)));
+        composite_force.push(V6::from_parts(&top, &bottom));
         composite_mass.push(mb);
     }
     for &j in model.order.iter().rev() {
