@@ -60,7 +60,7 @@ typedef struct {
     double joint_origin[2][3]; /* Origins of the revolute and prismatic joints in their parent frames (m); zero for other kinds. */
     /* Parameter-only values of the kernels (double_pendulum_precompute writes them: call it after
      * changing any member above; double_pendulum_default_params does). */
-    double precomputed[2];
+    double precomputed[1];
 } double_pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -117,10 +117,10 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
 const char *double_pendulum_coordinate_name(int k);
 const char *double_pendulum_input_name(int k);
 
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (2 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (0 floating-point operations) */
 void double_pendulum_precompute(double_pendulum_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (100 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (88 floating-point operations) */
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (12 floating-point operations) */

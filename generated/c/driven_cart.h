@@ -76,7 +76,7 @@ typedef struct {
     double tether_b_z; /* Attachment point in its body's frame (m). */
     /* Parameter-only values of the kernels (driven_cart_precompute writes them: call it after
      * changing any member above; driven_cart_default_params does). */
-    double precomputed[5];
+    double precomputed[4];
 } driven_cart_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -133,10 +133,10 @@ driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_
 const char *driven_cart_coordinate_name(int k);
 const char *driven_cart_input_name(int k);
 
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (12 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (11 floating-point operations) */
 void driven_cart_precompute(driven_cart_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (119 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (109 floating-point operations) */
 void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (19 floating-point operations) */

@@ -82,7 +82,7 @@ typedef struct {
     double slide_damper_offset; /* Offset of the linear law (N). */
     /* Parameter-only values of the kernels (floating_tree_precompute writes them: call it after
      * changing any member above; floating_tree_default_params does). */
-    double precomputed[8];
+    double precomputed[4];
 } floating_tree_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -139,10 +139,10 @@ floating_tree_status floating_tree_step(floating_tree_state *state, const floati
 const char *floating_tree_coordinate_name(int k);
 const char *floating_tree_input_name(int k);
 
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (11 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (7 floating-point operations) */
 void floating_tree_precompute(floating_tree_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (1949 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (1857 floating-point operations) */
 void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (591 floating-point operations) */

@@ -37,8 +37,6 @@ const char *pendulum_input_name(int k)
 void pendulum_precompute(pendulum_params *p)
 {
     (void)p;
-    const double t2 = p->gravity[2] * p->mass[0];
-    p->precomputed[0] = t2;
 }
 
 void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
@@ -55,26 +53,24 @@ void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], co
     const double t6 = 1.0 - t5;
     const double t9 = t3 * p->com[0][2];
     const double t10 = t6 * p->com[0][2];
-    const double t12 = t10 * t10;
-    const double t13 = -t12;
-    const double t14 = t9 * t9;
-    const double t15 = t13 - t14;
-    const double t16 = t15 * p->mass[0];
-    const double t17 = p->inertia[0][4] - t16;
-    const double t18 = qd[0] * t10;
-    const double t19 = qd[0] * t9;
-    const double t21 = t9 * p->precomputed[0];
-    const double t22 = -t21;
-    const double t23 = qd[0] * t19;
-    const double t24 = qd[0] * t18;
+    const double t13 = t10 * t10;
+    const double t14 = -t13;
+    const double t15 = t9 * t9;
+    const double t16 = t14 - t15;
+    const double t17 = t16 * p->mass[0];
+    const double t18 = p->inertia[0][4] - t17;
+    const double t19 = qd[0] * t10;
+    const double t20 = qd[0] * t9;
+    const double t21 = qd[0] * t20;
+    const double t22 = qd[0] * t19;
+    const double t23 = p->gravity[2] + t22;
+    const double t24 = t21 * p->mass[0];
     const double t25 = t23 * p->mass[0];
-    const double t26 = t24 * p->mass[0];
-    const double t27 = t10 * t25;
-    const double t28 = t9 * t26;
-    const double t29 = t28 - t27;
-    const double t30 = t22 - t29;
-    out->mass[0][0] = t17;
-    out->forces[0] = t30;
+    const double t26 = t10 * t24;
+    const double t27 = t9 * t25;
+    const double t28 = t26 - t27;
+    out->mass[0][0] = t18;
+    out->forces[0] = t28;
 }
 
 void pendulum_tangent_solve(const pendulum_matrices *m, double dt, const double rhs[PENDULUM_NQ], double x[PENDULUM_NQ])

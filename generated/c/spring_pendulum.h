@@ -66,7 +66,7 @@ typedef struct {
     double hinge_spring_offset; /* Offset of the linear law (N). */
     /* Parameter-only values of the kernels (spring_pendulum_precompute writes them: call it after
      * changing any member above; spring_pendulum_default_params does). */
-    double precomputed[4];
+    double precomputed[2];
 } spring_pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -123,10 +123,10 @@ spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const 
 const char *spring_pendulum_coordinate_name(int k);
 const char *spring_pendulum_input_name(int k);
 
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (6 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (4 floating-point operations) */
 void spring_pendulum_precompute(spring_pendulum_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (86 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (74 floating-point operations) */
 void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (18 floating-point operations) */

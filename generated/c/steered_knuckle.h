@@ -80,7 +80,7 @@ typedef struct {
     vdyn_table steer_fl_table; /* Signal map table (signal against its input). */
     /* Parameter-only values of the kernels (steered_knuckle_precompute writes them: call it after
      * changing any member above; steered_knuckle_default_params does). */
-    double precomputed[7];
+    double precomputed[5];
 } steered_knuckle_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -137,10 +137,10 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
 const char *steered_knuckle_coordinate_name(int k);
 const char *steered_knuckle_input_name(int k);
 
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (7 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (5 floating-point operations) */
 void steered_knuckle_precompute(steered_knuckle_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (944 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (898 floating-point operations) */
 void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (60 floating-point operations) */

@@ -184,7 +184,7 @@ typedef struct {
     vdyn_flat_road road; /* the road the tyres run on (flat) */
     /* Parameter-only values of the kernels (truck_precompute writes them: call it after
      * changing any member above; truck_default_params does). */
-    double precomputed[25];
+    double precomputed[17];
 } truck_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -246,10 +246,10 @@ truck_status truck_step(truck_state *state, const truck_params *p, const truck_i
 const char *truck_coordinate_name(int k);
 const char *truck_input_name(int k);
 
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (34 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (26 floating-point operations) */
 void truck_precompute(truck_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (7863 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (7679 floating-point operations) */
 void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (1475 floating-point operations) */
