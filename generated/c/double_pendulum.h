@@ -60,7 +60,7 @@ typedef struct {
     double joint_origin[2][3]; /* Origins of the revolute and prismatic joints in their parent frames (m); zero for other kinds. */
     /* Parameter-only values of the kernels (double_pendulum_precompute writes them: call it after
      * changing any member above; double_pendulum_default_params does). */
-    double precomputed[2];
+    double precomputed[1];
 } double_pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -117,28 +117,14 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
 const char *double_pendulum_coordinate_name(int k);
 const char *double_pendulum_input_name(int k);
 
-/* The kernels. double_pendulum_default_params calls double_pendulum_precompute; double_pendulum_step calls
- * double_pendulum_evaluate and double_pendulum_tangent_solve. double_pendulum_mass_matrix, double_pendulum_generalized_forces and
- * double_pendulum_tangent_matrices each compute a part of double_pendulum_evaluate's entries (bit-identical),
- * for benchmarks. */
-
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (2 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (0 floating-point operations) */
 void double_pendulum_precompute(double_pendulum_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (107 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (88 floating-point operations) */
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (12 floating-point operations) */
 void double_pendulum_tangent_solve(const double_pendulum_matrices *m, double dt, const double rhs[DOUBLE_PENDULUM_NQ], double x[DOUBLE_PENDULUM_NQ]);
-
-/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (53 floating-point operations) */
-void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
-
-/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (81 floating-point operations) */
-void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
-
-/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

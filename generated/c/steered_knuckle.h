@@ -80,7 +80,7 @@ typedef struct {
     vdyn_table steer_fl_table; /* Signal map table (signal against its input). */
     /* Parameter-only values of the kernels (steered_knuckle_precompute writes them: call it after
      * changing any member above; steered_knuckle_default_params does). */
-    double precomputed[7];
+    double precomputed[5];
 } steered_knuckle_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -137,28 +137,14 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
 const char *steered_knuckle_coordinate_name(int k);
 const char *steered_knuckle_input_name(int k);
 
-/* The kernels. steered_knuckle_default_params calls steered_knuckle_precompute; steered_knuckle_step calls
- * steered_knuckle_evaluate and steered_knuckle_tangent_solve. steered_knuckle_mass_matrix, steered_knuckle_generalized_forces and
- * steered_knuckle_tangent_matrices each compute a part of steered_knuckle_evaluate's entries (bit-identical),
- * for benchmarks. */
-
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (7 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (5 floating-point operations) */
 void steered_knuckle_precompute(steered_knuckle_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (1041 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (898 floating-point operations) */
 void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (60 floating-point operations) */
 void steered_knuckle_tangent_solve(const steered_knuckle_matrices *m, double dt, const double rhs[STEERED_KNUCKLE_NQ], double x[STEERED_KNUCKLE_NQ]);
-
-/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (417 floating-point operations) */
-void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
-
-/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (881 floating-point operations) */
-void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
-
-/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (113 floating-point operations) */
-void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

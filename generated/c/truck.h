@@ -184,7 +184,7 @@ typedef struct {
     vdyn_flat_road road; /* the road the tyres run on (flat) */
     /* Parameter-only values of the kernels (truck_precompute writes them: call it after
      * changing any member above; truck_default_params does). */
-    double precomputed[25];
+    double precomputed[17];
 } truck_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations. */
@@ -246,31 +246,17 @@ truck_status truck_step(truck_state *state, const truck_params *p, const truck_i
 const char *truck_coordinate_name(int k);
 const char *truck_input_name(int k);
 
-/* The kernels. truck_default_params calls truck_precompute; truck_step calls
- * truck_evaluate and truck_tangent_solve. truck_mass_matrix, truck_generalized_forces and
- * truck_tangent_matrices each compute a part of truck_evaluate's entries (bit-identical),
- * for benchmarks. */
-
-/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (34 floating-point operations) */
+/* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (26 floating-point operations) */
 void truck_precompute(truck_params *p);
 
-/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (9311 floating-point operations) */
+/* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (7679 floating-point operations) */
 void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (1475 floating-point operations) */
 void truck_tangent_solve(const truck_matrices *m, double dt, const double rhs[TRUCK_NQ], double x[TRUCK_NQ]);
 
-/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1149 floating-point operations) */
+/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
 void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_clamps);
-
-/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (2270 floating-point operations) */
-void truck_mass_matrix(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
-
-/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (4613 floating-point operations) */
-void truck_generalized_forces(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
-
-/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (4957 floating-point operations) */
-void truck_tangent_matrices(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }
