@@ -42,6 +42,16 @@ typedef struct {
  * counts clamps. A NaN coordinate gives NaN values. */
 int vdyn_table_eval(const vdyn_table *t, const double *x, vdyn_table_value *out);
 
+/* Bit `p` of a part mask selects part p of an output: 0 the value, 1 + i d[i], 3 + 2i + j
+ * dd[i][j] (the numbering of the plan's table outputs). */
+#define VDYN_TABLE_ALL_PARTS 0x7f
+
+/* Only the parts of each output that parts[k] selects, into out[k] for k = 0 .. noutputs-1
+ * (Rust `Table::eval_parts`): every number computed has the bits vdyn_table_eval gives it;
+ * the others are not written. Returns 1 when clamped, as vdyn_table_eval. */
+int vdyn_table_eval_parts(const vdyn_table *t, const double *x, const unsigned char *parts,
+                          vdyn_table_value *out);
+
 /* ---- Magic Formula tyre (vdyn_runtime::tyre) --------------------------------------------- */
 
 /* Every numeric parameter of a Magic Formula tyre, SI (the .tir's [UNITS] already applied):

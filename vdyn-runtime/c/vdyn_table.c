@@ -140,3 +140,105 @@ int vdyn_table_eval(const vdyn_table *t, const double *x, vdyn_table_value *out)
     }
     return 0;
 }
+
+/* Part bits of vdyn_table_eval_parts (Rust table/parts.rs). */
+#define VDYN_PART_VALUE 0x01
+#define VDYN_PART_D0 0x02
+#define VDYN_PART_D1 0x04
+#define VDYN_PART_DD00 0x08
+#define VDYN_PART_DD01 0x10
+#define VDYN_PART_DD10 0x20
+#define VDYN_PART_DD11 0x40
+
+/* r[p] = c · w over q, accumulated as vdyn_table_eval accumulates its rows */
+static void vdyn_table_row(const double *c, const double w[4], double r[4])
+{
+    int p, q;
+    for (p = 0; p < 4; ++p) {
+        r[p] = 0.0;
+        for (q = 0; q < 4; ++q) {
+            r[p] += c[4 * p + q] * w[q];
+        }
+    }
+}
+
+/* vdyn_table_eval restricted to the parts asked for: the same operations in the same order for
+ * every number it writes (bit-identical results); in 2-D the rows over d/du2 and d²/du2² are
+ * formed only for the parts that need them. */
+int vdyn_table_eval_parts(const vdyn_table *t, const double *x, const unsigned char *parts,
+                          vdyn_table_value *out)
+{
+    int k;
+    double p1[4], dp1[4], ddp1[4];
+    if (t->nvars == 1) {
+        vdyn_table_location at = vdyn_table_locate(t->start[0], t->step[0], t->len[0], x[0]);
+        double scale = at.clamped ? 0.0 : 1.0 / t->step[0];
+        const double *block = t->coefficients + at.cell * (long)t->noutputs * 4;
+        vdyn_table_powers(at.u, p1, dp1, ddp1);
+        for (k = 0; k < t->noutputs; ++k) {
+            const double *c = block + 4 * k;
+            vdyn_table_value *o = out + k;
+            unsigned mask = parts[k];
+            if (mask & VDYN_PART_VALUE) o->value = vdyn_dot4(p1, c);
+            if (mask & VDYN_PART_D0) o->d[0] = vdyn_dot4(dp1, c) * scale;
+            if (mask & VDYN_PART_D1) o->d[1] = 0.0;
+            if (mask & VDYN_PART_DD00) o->dd[0][0] = vdyn_dot4(ddp1, c) * scale * scale;
+            if (mask & VDYN_PART_DD01) o->dd[0][1] = 0.0;
+            if (mask & VDYN_PART_DD10) o->dd[1][0] = 0.0;
+            if (mask & VDYN_PART_DD11) o->dd[1][1] = 0.0;
+        }
+        return at.clamped;
+    }
+    if (t->nvars == 2) {
+        double p2[4], dp2[4], ddp2[4];
+        vdyn_table_location at1 = vdyn_table_locate(t->start[0], t->step[0], t->len[0], x[0]);
+        vdyn_table_location at2 = vdyn_table_locate(t->start[1], t->step[1], t->len[1], x[1]);
+        double scale1 = at1.clamped ? 0.0 : 1.0 / t->step[0];
+        double scale2 = at2.clamped ? 0.0 : 1.0 / t->step[1];
+        long cell = at1.cell * ((long)t->len[1] - 1) + at2.cell;
+        const double *block = t->coefficients + cell * (long)t->noutputs * 16;
+        vdyn_table_powers(at1.u, p1, dp1, ddp1);
+        vdyn_table_powers(at2.u, p2, dp2, ddp2);
+        for (k = 0; k < t->noutputs; ++k) {
+            const double *c = block + 16 * k;
+            vdyn_table_value *o = out + k;
+            unsigned mask = parts[k];
+            double row[4];
+            if (mask & (VDYN_PART_VALUE | VDYN_PART_D0 | VDYN_PART_DD00)) {
+                vdyn_table_row(c, p2, row);
+                if (mask & VDYN_PART_VALUE) o->value = vdyn_dot4(p1, row);
+                if (mask & VDYN_PART_D0) o->d[0] = vdyn_dot4(dp1, row) * scale1;
+                if (mask & VDYN_PART_DD00) o->dd[0][0] = vdyn_dot4(ddp1, row) * scale1 * scale1;
+            }
+            if (mask & (VDYN_PART_D1 | VDYN_PART_DD01 | VDYN_PART_DD10)) {
+                vdyn_table_row(c, dp2, row);
+                if (mask & VDYN_PART_D1) o->d[1] = vdyn_dot4(p1, row) * scale2;
+                if (mask & (VDYN_PART_DD01 | VDYN_PART_DD10)) {
+                    double d12 = vdyn_dot4(dp1, row) * scale1 * scale2;
+                    if (mask & VDYN_PART_DD01) o->dd[0][1] = d12;
+                    if (mask & VDYN_PART_DD10) o->dd[1][0] = d12;
+                }
+            }
+            if (mask & VDYN_PART_DD11) {
+                vdyn_table_row(c, ddp2, row);
+                o->dd[1][1] = vdyn_dot4(p1, row) * scale2 * scale2;
+            }
+        }
+        return at1.clamped || at2.clamped;
+    }
+    /* not a table of 1 or 2 variables: NaN in the parts asked for, not clamped */
+    for (k = 0; k < t->noutputs; ++k) {
+        vdyn_table_value nan;
+        vdyn_table_value *o = out + k;
+        unsigned mask = parts[k];
+        vdyn_table_nan(&nan);
+        if (mask & VDYN_PART_VALUE) o->value = nan.value;
+        if (mask & VDYN_PART_D0) o->d[0] = nan.d[0];
+        if (mask & VDYN_PART_D1) o->d[1] = nan.d[1];
+        if (mask & VDYN_PART_DD00) o->dd[0][0] = nan.dd[0][0];
+        if (mask & VDYN_PART_DD01) o->dd[0][1] = nan.dd[0][1];
+        if (mask & VDYN_PART_DD10) o->dd[1][0] = nan.dd[1][0];
+        if (mask & VDYN_PART_DD11) o->dd[1][1] = nan.dd[1][1];
+    }
+    return 0;
+}

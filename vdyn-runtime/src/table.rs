@@ -18,6 +18,9 @@
 //! A point beyond an end by less than `1e-9` of a step is taken as in range (round-off in the
 //! caller's coordinate must not switch the derivative off at the last grid value).
 //!
+//! **Partial evaluation** ([`Table::eval_parts`], `parts.rs`): generated code asks only for the
+//! outputs and parts its plan reads; each number it gets is bit-identical to [`Table::eval`]'s.
+//!
 //! **Files** (`from_csv`): CSV with a header row whose columns are the variables then the
 //! outputs, in that order; `#` lines are comments (a provenance line at the top is good
 //! practice); rows lie on a complete regular grid in nested order, first variable slowest.
@@ -26,12 +29,14 @@
 
 mod csv_format;
 mod error;
+mod parts;
 mod spline;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 pub use error::TableError;
+pub use parts::{part_bit, varying_parts, ALL_PARTS};
 
 /// A point beyond an end of an axis by less than this fraction of a step is not clamped.
 const CLAMP_TOLERANCE: f64 = 1e-9;

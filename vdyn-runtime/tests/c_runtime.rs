@@ -291,6 +291,114 @@ fn c_random_tables_equal_rust() {
     assert!(worst.error <= 1e-13, "{worst:?}");
 }
 
+type TableEvalParts =
+    unsafe extern "C" fn(*const CTable, *const f64, *const u8, *mut CTableValue) -> c_int;
+
+fn c_value_parts(v: &CTableValue) -> [f64; 7] {
+    [
+        v.value, v.d[0], v.d[1], v.dd[0][0], v.dd[0][1], v.dd[1][0], v.dd[1][1],
+    ]
+}
+
+/// `vdyn_table_eval_parts` on random tables (1-D and 2-D, 1 to 6 outputs, in and out of range,
+/// NaN and infinite points) with random per-output part masks: every number asked for has the
+/// bits of `vdyn_table_eval`'s and of Rust `Table::eval_parts`' (which equals Rust `eval`), every
+/// other is left as it was, and the clamp flag agrees.
+#[test]
+fn c_partial_table_evaluation_equals_the_full_one_bit_for_bit() {
+    let eval: TableEval = unsafe { runtime().symbol("vdyn_table_eval") };
+    let eval_parts: TableEvalParts = unsafe { runtime().symbol("vdyn_table_eval_parts") };
+    let sentinel = CTableValue {
+        value: 1234.5,
+        d: [-7.25, 3.5],
+        dd: [[0.125, -9.0], [42.0, -0.5]],
+    };
+    let mut random = Random(23);
+    let mut compared = 0usize;
+    for case in 0..60 {
+        let vars = 1 + case % 2;
+        let axes: Vec<Axis> = (0..vars)
+            .map(|i| Axis {
+                name: format!("x{i}"),
+                start: random.uniform(-5.0, 5.0),
+                step: random.uniform(0.01, 2.0),
+                len: 2 + random.below(12),
+            })
+            .collect();
+        let grid: usize = axes.iter().map(|a| a.len).product();
+        let outputs = 1 + random.below(6);
+        let values = (0..outputs)
+            .map(|_| {
+                let scale = 10f64.powf(random.uniform(-3.0, 4.0));
+                (0..grid)
+                    .map(|_| scale * random.uniform(-1.0, 1.0))
+                    .collect()
+            })
+            .collect();
+        let names = (0..outputs).map(|k| format!("y{k}")).collect();
+        let table = Table::from_grid(axes, names, values).unwrap();
+        let ct = c_table(&table);
+        let mut full = vec![CTableValue::default(); outputs];
+        let mut partial = vec![sentinel; outputs];
+        let mut rust = vec![TableValue::default(); outputs];
+        for x in table_points(&table, &mut random, 300) {
+            let x = &x[..vars];
+            let masks: Vec<u8> = (0..outputs)
+                .map(|_| match random.below(8) {
+                    0 => 0,
+                    1 => 0x7f,
+                    _ => (random.next_u64() & 0x7f) as u8,
+                })
+                .collect();
+            partial.fill(sentinel);
+            rust.fill(TableValue {
+                value: sentinel.value,
+                d: sentinel.d,
+                dd: sentinel.dd,
+            });
+            let c_full = unsafe { eval(&ct, x.as_ptr(), full.as_mut_ptr()) };
+            let c_partial =
+                unsafe { eval_parts(&ct, x.as_ptr(), masks.as_ptr(), partial.as_mut_ptr()) };
+            let rust_partial = table.eval_parts(x, &masks, &mut rust);
+            assert_eq!(c_full, c_partial, "case {case} at {x:?}: clamp flag");
+            assert_eq!(
+                rust_partial,
+                c_partial != 0,
+                "case {case} at {x:?}: clamp flag"
+            );
+            for k in 0..outputs {
+                let f = c_value_parts(&full[k]);
+                let p = c_value_parts(&partial[k]);
+                let s = c_value_parts(&sentinel);
+                let r = c_value_parts(&CTableValue {
+                    value: rust[k].value,
+                    d: rust[k].d,
+                    dd: rust[k].dd,
+                });
+                for part in 0..7 {
+                    let expected = if masks[k] & (1 << part) != 0 {
+                        compared += 1;
+                        f[part]
+                    } else {
+                        s[part]
+                    };
+                    assert_eq!(
+                        (p[part].to_bits(), r[part].to_bits()),
+                        (expected.to_bits(), expected.to_bits()),
+                        "case {case}, output {k}, part {part}, mask {:#04x}, at {x:?}: C {:e}, \
+                         Rust {:e}, expected {expected:e}",
+                        masks[k],
+                        p[part],
+                        r[part]
+                    );
+                }
+            }
+        }
+    }
+    println!("partial table evaluation: {compared} numbers bit-identical to the full one");
+    assert!(compared > 50_000, "only {compared} numbers compared");
+}
+
 // ---- Magic Formula -----------------------------------------------------------------------
 
 use vdyn_runtime::model::ContactMethod;
