@@ -4052,14 +4052,16 @@ void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[ST
     const double t1035 = p->spring_fl_motion_ratio * q[1];
     const double x1036[1] = {t1035};
     vdyn_table_value t1036[1];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->spring_fl_table, x1036, t1036);
+    static const unsigned char parts1036[1] = {0x03};
+    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x1036, parts1036, t1036);
     const double t1039 = p->spring_fl_motion_ratio * t1036[0].value;
     const double t1040 = t905 - t1039;
     const double t1042 = p->precomputed[5] * t1036[0].d[0];
     const double t1044 = p->damper_fl_motion_ratio * qd[1];
     const double x1045[1] = {t1044};
     vdyn_table_value t1045[1];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->damper_fl_table, x1045, t1045);
+    static const unsigned char parts1045[1] = {0x03};
+    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x1045, parts1045, t1045);
     const double t1048 = p->damper_fl_motion_ratio * t1045[0].value;
     const double t1049 = t1040 - t1048;
     const double t1051 = p->precomputed[6] * t1045[0].d[0];

@@ -13,6 +13,7 @@ use super::plan::{
     Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, PlanVehicle, Store, ValueId,
     TYRE_ARGUMENTS,
 };
+use super::table_parts;
 use super::CodegenError;
 
 /// Number of results of a tyre call (`vdyn_runtime::tyre_force::TYRE_CALL_OUTPUTS`).
@@ -238,7 +239,11 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
             Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } | Op::TyreOutput { .. } => {
                 continue
             }
-            Op::TableCall { table, arguments } => {
+            Op::TableCall {
+                table,
+                arguments,
+                parts,
+            } => {
                 let t = &plan.tables[table];
                 let args: Vec<String> = arguments[..t.axes.len()].iter().map(|a| o(*a)).collect();
                 let _ = writeln!(
@@ -248,12 +253,31 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
                     args.join(", ")
                 );
                 let _ = writeln!(s, "    vdyn_table_value t{i}[{}];", t.outputs.len());
-                // The caller's state counts the clamped evaluations (DESIGN §3).
-                let _ = writeln!(
-                    s,
-                    "    *table_clamps += (unsigned long)vdyn_table_eval(&p->{}, x{i}, t{i});",
-                    t.name
-                );
+                // The caller's state counts the clamped evaluations (DESIGN §3). Only the
+                // parts the kernel reads (bit-identical to the full evaluation's).
+                if table_parts::reads_everything(parts, t.outputs.len(), t.axes.len()) {
+                    let _ = writeln!(
+                        s,
+                        "    *table_clamps += (unsigned long)vdyn_table_eval(&p->{}, x{i}, t{i});",
+                        t.name
+                    );
+                } else {
+                    let masks: Vec<String> = (0..t.outputs.len())
+                        .map(|k| format!("{:#04x}", parts.output(k)))
+                        .collect();
+                    let _ = writeln!(
+                        s,
+                        "    static const unsigned char parts{i}[{}] = {{{}}};",
+                        masks.len(),
+                        masks.join(", ")
+                    );
+                    let _ = writeln!(
+                        s,
+                        "    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->{}, x{i}, \
+                         parts{i}, t{i});",
+                        t.name
+                    );
+                }
                 continue;
             }
             Op::TyreCall { tyre, arguments } => {

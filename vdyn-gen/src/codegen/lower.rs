@@ -1230,9 +1230,14 @@ pub(super) fn compact(
             Op::Cos(a) => Op::Cos(r(a)),
             Op::Sqrt(a) => Op::Sqrt(r(a)),
             Op::SelectPositive(c, a, b) => Op::SelectPositive(r(c), r(a), r(b)),
-            Op::TableCall { table, arguments } => Op::TableCall {
+            Op::TableCall {
+                table,
+                arguments,
+                parts,
+            } => Op::TableCall {
                 table,
                 arguments: arguments.map(r),
+                parts,
             },
             Op::TableOutput { call, output, part } => Op::TableOutput {
                 call: r(call),

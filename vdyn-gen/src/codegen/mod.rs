@@ -10,6 +10,7 @@ pub mod parameters;
 pub mod plan;
 pub mod precompute;
 pub mod rust_printer;
+pub mod table_parts;
 pub mod tangent_solve;
 pub mod tracer;
 
@@ -52,6 +53,9 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
             &registered,
         )?);
         outputs = lower_outputs::channels(model, &vehicle);
+    }
+    for kernel in &mut kernels {
+        table_parts::mark_used_parts(kernel);
     }
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {

@@ -58,12 +58,14 @@ pub enum Op {
     Atan2(ValueId, ValueId),
     /// `if c > 0 { a } else { b }` (both operands are computed: straight-line code).
     SelectPositive(ValueId, ValueId, ValueId),
-    /// Evaluates every output of table `table` of [`Plan::tables`] at its `arguments`
+    /// Evaluates the outputs of table `table` of [`Plan::tables`] at its `arguments`
     /// (the first `table`'s variable count are used) by a call into vdyn-runtime; the values
-    /// and derivatives are read by [`Op::TableOutput`].
+    /// and derivatives are read by [`Op::TableOutput`]. `parts`: the numbers the kernel reads
+    /// (set after dead-code elimination, `table_parts::mark_used_parts`; all until then).
     TableCall {
         table: usize,
         arguments: [ValueId; 2],
+        parts: TableParts,
     },
     /// One number of a [`Op::TableCall`]: output `output`, `part` 0 the value, 1–2 `∂/∂x_i`,
     /// 3–6 `∂²/∂x_i∂x_j` (`3 + 2 i + j`).
@@ -85,6 +87,35 @@ pub enum Op {
         call: ValueId,
         output: u8,
     },
+}
+
+/// Which numbers of a [`Op::TableCall`] its kernel reads: bit `7 k + part` for output `k`
+/// (`part` as in [`Op::TableOutput`]), for outputs `k < TableParts::OUTPUTS` (plan tables have
+/// at most 6, `MACRO_TABLE_OUTPUTS`); later outputs always count as fully read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct TableParts(pub u64);
+
+impl TableParts {
+    /// Outputs a mask can tell apart.
+    pub const OUTPUTS: usize = 9;
+    /// Every part of every output (the full evaluation).
+    pub const ALL: TableParts = TableParts(u64::MAX);
+    pub const NONE: TableParts = TableParts(0);
+
+    pub fn insert(&mut self, output: usize, part: u8) {
+        if output < Self::OUTPUTS && part < 7 {
+            self.0 |= 1 << (7 * output + usize::from(part));
+        }
+    }
+
+    /// The part mask of output `output` (bit `part`, as `vdyn_runtime::table::part_bit`).
+    pub fn output(self, output: usize) -> u8 {
+        if output < Self::OUTPUTS {
+            ((self.0 >> (7 * output)) & 0x7f) as u8
+        } else {
+            0x7f
+        }
+    }
 }
 
 /// Arguments of a tyre call (`vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS`).

@@ -115,7 +115,7 @@ pub fn hoist_parameter_work(evaluate: &Kernel) -> (Kernel, Kernel) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::codegen::plan::Store;
+    use crate::codegen::plan::{Store, TableParts};
 
     /// `Q0 = (m·g)·q0 + m·g`, `M00 = m·m`: `m·g` and `m·m` are hoisted, the product with
     /// `q0` stays; the kernels' flops add up to the original's.
@@ -189,6 +189,7 @@ mod tests {
                 Op::TableCall {
                     table: 0,
                     arguments: [0, 0],
+                    parts: TableParts::ALL,
                 },
                 Op::TableOutput {
                     call: 1,

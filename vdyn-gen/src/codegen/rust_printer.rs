@@ -6,6 +6,7 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use super::plan::{Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, Store, ValueId};
+use super::table_parts;
 use super::CodegenError;
 
 /// A finite `f64` as tokens (`-` and an unsuffixed literal that round-trips).
@@ -142,16 +143,28 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
                 });
                 continue;
             }
-            Op::TableCall { table, arguments } => {
+            Op::TableCall {
+                table,
+                arguments,
+                parts,
+            } => {
                 let t = &plan.tables[table];
                 let name = format_ident!("{}", t.name);
                 let n = Literal::usize_unsuffixed(t.outputs.len());
                 let args = arguments[..t.axes.len()].iter().map(|a| o(*a));
                 let result = temp(i as ValueId);
-                // The table counts clamped evaluations itself (DESIGN §3).
+                // The table counts clamped evaluations itself (DESIGN §3). Only the parts the
+                // kernel reads (bit-identical to the full evaluation's).
+                let call = if table_parts::reads_everything(parts, t.outputs.len(), t.axes.len()) {
+                    quote!(p.#name.eval(&[#(#args),*], &mut #result);)
+                } else {
+                    let masks =
+                        (0..t.outputs.len()).map(|k| Literal::u8_unsuffixed(parts.output(k)));
+                    quote!(p.#name.eval_parts(&[#(#args),*], &[#(#masks),*], &mut #result);)
+                };
                 statements.push(quote! {
                     let mut #result = [TableValue::default(); #n];
-                    p.#name.eval(&[#(#args),*], &mut #result);
+                    #call
                 });
                 continue;
             }

@@ -10,7 +10,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::plan::{Load, Op, ValueId, TYRE_ARGUMENTS};
+use super::plan::{Load, Op, TableParts, ValueId, TYRE_ARGUMENTS};
 
 /// A scalar of the kernel being traced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -45,7 +45,9 @@ fn key(op: &Op) -> Key {
         Op::Cos(a) => Key::Unary(2, a),
         Op::Sqrt(a) => Key::Unary(3, a),
         Op::SelectPositive(c, a, b) => Key::Select(c, a, b),
-        Op::TableCall { table, arguments } => Key::TableCall(table, arguments),
+        Op::TableCall {
+            table, arguments, ..
+        } => Key::TableCall(table, arguments),
         Op::TableOutput { call, output, part } => Key::TableOutput(call, output, part),
         Op::TyreCall { tyre, arguments } => Key::TyreCall(tyre, arguments),
         Op::TyreOutput { call, output } => Key::TyreOutput(call, output),
@@ -211,6 +213,7 @@ impl TableCall {
         TableCall(emit(Op::TableCall {
             table,
             arguments: [arguments[0].0, second.0],
+            parts: TableParts::ALL,
         }))
     }
 
