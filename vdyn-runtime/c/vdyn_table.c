@@ -150,21 +150,9 @@ int vdyn_table_eval(const vdyn_table *t, const double *x, vdyn_table_value *out)
 #define VDYN_PART_DD10 0x20
 #define VDYN_PART_DD11 0x40
 
-/* r[p] = c · w over q, accumulated as vdyn_table_eval accumulates its rows */
-static void vdyn_table_row(const double *c, const double w[4], double r[4])
-{
-    int p, q;
-    for (p = 0; p < 4; ++p) {
-        r[p] = 0.0;
-        for (q = 0; q < 4; ++q) {
-            r[p] += c[4 * p + q] * w[q];
-        }
-    }
-}
-
 /* vdyn_table_eval restricted to the parts asked for: the same operations in the same order for
- * every number it writes (bit-identical results); in 2-D the rows over d/du2 and d²/du2² are
- * formed only for the parts that need them. */
+ * every number it writes (bit-identical results); the dot products of unread parts are skipped
+ * and, in 2-D, the row over d²/du2² unless dd[1][1] is read. */
 int vdyn_table_eval_parts(const vdyn_table *t, const double *x, const unsigned char *parts,
                           vdyn_table_value *out)
 {
@@ -203,26 +191,38 @@ int vdyn_table_eval_parts(const vdyn_table *t, const double *x, const unsigned c
             const double *c = block + 16 * k;
             vdyn_table_value *o = out + k;
             unsigned mask = parts[k];
-            double row[4];
-            if (mask & (VDYN_PART_VALUE | VDYN_PART_D0 | VDYN_PART_DD00)) {
-                vdyn_table_row(c, p2, row);
-                if (mask & VDYN_PART_VALUE) o->value = vdyn_dot4(p1, row);
-                if (mask & VDYN_PART_D0) o->d[0] = vdyn_dot4(dp1, row) * scale1;
-                if (mask & VDYN_PART_DD00) o->dd[0][0] = vdyn_dot4(ddp1, row) * scale1 * scale1;
-            }
-            if (mask & (VDYN_PART_D1 | VDYN_PART_DD01 | VDYN_PART_DD10)) {
-                vdyn_table_row(c, dp2, row);
-                if (mask & VDYN_PART_D1) o->d[1] = vdyn_dot4(p1, row) * scale2;
-                if (mask & (VDYN_PART_DD01 | VDYN_PART_DD10)) {
-                    double d12 = vdyn_dot4(dp1, row) * scale1 * scale2;
-                    if (mask & VDYN_PART_DD01) o->dd[0][1] = d12;
-                    if (mask & VDYN_PART_DD10) o->dd[1][0] = d12;
+            /* the rows of vdyn_table_eval over [u2^q] and [d/du2 u2^q], in one pass over c as
+             * there (cheaper than skipping either: the loop stays branch-free and unrolled);
+             * the row over [d²/du2² u2^q] only for dd[1][1] */
+            double row[3][4];
+            int p, q;
+            for (p = 0; p < 4; ++p) {
+                row[0][p] = 0.0;
+                row[1][p] = 0.0;
+                for (q = 0; q < 4; ++q) {
+                    double cpq = c[4 * p + q];
+                    row[0][p] += cpq * p2[q];
+                    row[1][p] += cpq * dp2[q];
                 }
             }
             if (mask & VDYN_PART_DD11) {
-                vdyn_table_row(c, ddp2, row);
-                o->dd[1][1] = vdyn_dot4(p1, row) * scale2 * scale2;
+                for (p = 0; p < 4; ++p) {
+                    row[2][p] = 0.0;
+                    for (q = 0; q < 4; ++q) {
+                        row[2][p] += c[4 * p + q] * ddp2[q];
+                    }
+                }
             }
+            if (mask & VDYN_PART_VALUE) o->value = vdyn_dot4(p1, row[0]);
+            if (mask & VDYN_PART_D0) o->d[0] = vdyn_dot4(dp1, row[0]) * scale1;
+            if (mask & VDYN_PART_DD00) o->dd[0][0] = vdyn_dot4(ddp1, row[0]) * scale1 * scale1;
+            if (mask & VDYN_PART_D1) o->d[1] = vdyn_dot4(p1, row[1]) * scale2;
+            if (mask & (VDYN_PART_DD01 | VDYN_PART_DD10)) {
+                double d12 = vdyn_dot4(dp1, row[1]) * scale1 * scale2;
+                if (mask & VDYN_PART_DD01) o->dd[0][1] = d12;
+                if (mask & VDYN_PART_DD10) o->dd[1][0] = d12;
+            }
+            if (mask & VDYN_PART_DD11) o->dd[1][1] = vdyn_dot4(p1, row[2]) * scale2 * scale2;
         }
         return at1.clamped || at2.clamped;
     }

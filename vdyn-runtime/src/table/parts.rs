@@ -6,8 +6,9 @@
 //! Every number computed here is computed by exactly the floating-point operations of
 //! [`Table::eval`], in the same order (the same cell location, powers, rows and dot products),
 //! so it is bit-identical to the full evaluation's; the work for numbers nobody reads is
-//! skipped: in 2-D, the rows `c · [d/du₂ u₂^q]` and `c · [d²/du₂² u₂^q]` (16 multiply-adds
-//! each) are formed only when a part needing them is asked for.
+//! skipped: the dot products of unread parts and, in 2-D, the row `c · [d²/du₂² u₂^q]`
+//! (16 multiply-adds) unless `∂²/∂x₁²` is read. (Skipping the other rows too was measured
+//! slower in C: the conditional loop is no longer unrolled; callgrind, truck outputs kernel.)
 
 use std::sync::atomic::Ordering;
 
@@ -90,49 +91,50 @@ impl Table {
             let cell = at1.cell * (axis2.len - 1) + at2.cell;
             let block = &self.coefficients[cell * n_outputs * 16..][..n_outputs * 16];
             for ((c, o), &mask) in block.chunks_exact(16).zip(out.iter_mut()).zip(parts) {
-                // The rows of `Table::eval` over p, each with its own weights over q:
-                // `[u₂^q]` for the value, ∂/∂x₀ and ∂²/∂x₀², `[d/du₂ u₂^q]` for ∂/∂x₁ and
-                // ∂²/∂x₀∂x₁, `[d²/du₂² u₂^q]` for ∂²/∂x₁².
-                let row = |w: &[f64; 4]| {
-                    let mut r = [0.0; 4];
-                    for (p, rp) in r.iter_mut().enumerate() {
-                        for q in 0..4 {
-                            *rp += c[4 * p + q] * w[q];
-                        }
-                    }
-                    r
-                };
-                let dot =
-                    |w: &[f64; 4], r: &[f64; 4]| w.iter().zip(r).map(|(w, r)| w * r).sum::<f64>();
-                if mask & (VALUE | D0 | DD00) != 0 {
-                    let row0 = row(&p2);
-                    if mask & VALUE != 0 {
-                        o.value = dot(&p1, &row0);
-                    }
-                    if mask & D0 != 0 {
-                        o.d[0] = dot(&dp1, &row0) * scale1;
-                    }
-                    if mask & DD00 != 0 {
-                        o.dd[0][0] = dot(&ddp1, &row0) * scale1 * scale1;
-                    }
-                }
-                if mask & (D1 | DD01 | DD10) != 0 {
-                    let row1 = row(&dp2);
-                    if mask & D1 != 0 {
-                        o.d[1] = dot(&p1, &row1) * scale2;
-                    }
-                    if mask & (DD01 | DD10) != 0 {
-                        let d12 = dot(&dp1, &row1) * scale1 * scale2;
-                        if mask & DD01 != 0 {
-                            o.dd[0][1] = d12;
-                        }
-                        if mask & DD10 != 0 {
-                            o.dd[1][0] = d12;
-                        }
+                // The rows of `Table::eval` over p: `c · [u₂^q]` (value, ∂/∂x₀, ∂²/∂x₀²) and
+                // `c · [d/du₂ u₂^q]` (∂/∂x₁, ∂²/∂x₀∂x₁) in one pass over `c`, as there (cheaper
+                // than skipping either: the loop stays branch-free), `c · [d²/du₂² u₂^q]` only
+                // for ∂²/∂x₁².
+                let mut row = [[0.0; 4]; 3];
+                for p in 0..4 {
+                    for q in 0..4 {
+                        let cpq = c[4 * p + q];
+                        row[0][p] += cpq * p2[q];
+                        row[1][p] += cpq * dp2[q];
                     }
                 }
                 if mask & DD11 != 0 {
-                    o.dd[1][1] = dot(&p1, &row(&ddp2)) * scale2 * scale2;
+                    for p in 0..4 {
+                        for q in 0..4 {
+                            row[2][p] += c[4 * p + q] * ddp2[q];
+                        }
+                    }
+                }
+                let dot =
+                    |w: &[f64; 4], r: &[f64; 4]| w.iter().zip(r).map(|(w, r)| w * r).sum::<f64>();
+                if mask & VALUE != 0 {
+                    o.value = dot(&p1, &row[0]);
+                }
+                if mask & D0 != 0 {
+                    o.d[0] = dot(&dp1, &row[0]) * scale1;
+                }
+                if mask & DD00 != 0 {
+                    o.dd[0][0] = dot(&ddp1, &row[0]) * scale1 * scale1;
+                }
+                if mask & D1 != 0 {
+                    o.d[1] = dot(&p1, &row[1]) * scale2;
+                }
+                if mask & (DD01 | DD10) != 0 {
+                    let d12 = dot(&dp1, &row[1]) * scale1 * scale2;
+                    if mask & DD01 != 0 {
+                        o.dd[0][1] = d12;
+                    }
+                    if mask & DD10 != 0 {
+                        o.dd[1][0] = d12;
+                    }
+                }
+                if mask & DD11 != 0 {
+                    o.dd[1][1] = dot(&p1, &row[2]) * scale2 * scale2;
                 }
             }
             at1.clamped || at2.clamped
