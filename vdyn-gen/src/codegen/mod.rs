@@ -11,6 +11,7 @@ pub mod plan;
 pub mod precompute;
 pub mod rust_printer;
 pub mod stage;
+pub mod table_parts;
 pub mod tangent_solve;
 pub mod tracer;
 
@@ -63,6 +64,10 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         outputs = lower_outputs::channels(model, &vehicle);
     }
     kernels.extend(stages);
+    // Each kernel's table calls compute what that kernel reads (the stage kernels their own).
+    for kernel in &mut kernels {
+        table_parts::mark_used_parts(kernel);
+    }
     let mut mass_pattern = Vec::new();
     for r in 0..analysis.nq {
         for c in 0..analysis.nq {
