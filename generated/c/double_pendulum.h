@@ -117,6 +117,11 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
 const char *double_pendulum_coordinate_name(int k);
 const char *double_pendulum_input_name(int k);
 
+/* The kernels. double_pendulum_default_params calls double_pendulum_precompute; double_pendulum_step calls
+ * double_pendulum_evaluate and double_pendulum_tangent_solve. double_pendulum_mass_matrix, double_pendulum_generalized_forces and
+ * double_pendulum_tangent_matrices each compute a part of double_pendulum_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (0 floating-point operations) */
 void double_pendulum_precompute(double_pendulum_params *p);
 
@@ -125,6 +130,15 @@ void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DO
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (12 floating-point operations) */
 void double_pendulum_tangent_solve(const double_pendulum_matrices *m, double dt, const double rhs[DOUBLE_PENDULUM_NQ], double x[DOUBLE_PENDULUM_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (50 floating-point operations) */
+void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (60 floating-point operations) */
+void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

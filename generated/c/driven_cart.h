@@ -133,6 +133,11 @@ driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_
 const char *driven_cart_coordinate_name(int k);
 const char *driven_cart_input_name(int k);
 
+/* The kernels. driven_cart_default_params calls driven_cart_precompute; driven_cart_step calls
+ * driven_cart_evaluate and driven_cart_tangent_solve. driven_cart_mass_matrix, driven_cart_generalized_forces and
+ * driven_cart_tangent_matrices each compute a part of driven_cart_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (11 floating-point operations) */
 void driven_cart_precompute(driven_cart_params *p);
 
@@ -141,6 +146,15 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (19 floating-point operations) */
 void driven_cart_tangent_solve(const driven_cart_matrices *m, double dt, const double rhs[DRIVEN_CART_NQ], double x[DRIVEN_CART_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (27 floating-point operations) */
+void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (64 floating-point operations) */
+void driven_cart_generalized_forces(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (45 floating-point operations) */
+void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

@@ -139,6 +139,11 @@ floating_tree_status floating_tree_step(floating_tree_state *state, const floati
 const char *floating_tree_coordinate_name(int k);
 const char *floating_tree_input_name(int k);
 
+/* The kernels. floating_tree_default_params calls floating_tree_precompute; floating_tree_step calls
+ * floating_tree_evaluate and floating_tree_tangent_solve. floating_tree_mass_matrix, floating_tree_generalized_forces and
+ * floating_tree_tangent_matrices each compute a part of floating_tree_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (7 floating-point operations) */
 void floating_tree_precompute(floating_tree_params *p);
 
@@ -147,6 +152,15 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (591 floating-point operations) */
 void floating_tree_tangent_solve(const floating_tree_matrices *m, double dt, const double rhs[FLOATING_TREE_NQ], double x[FLOATING_TREE_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (988 floating-point operations) */
+void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (1332 floating-point operations) */
+void floating_tree_generalized_forces(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (323 floating-point operations) */
+void floating_tree_tangent_matrices(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

@@ -125,6 +125,11 @@ macro_linear_status macro_linear_step(macro_linear_state *state, const macro_lin
 const char *macro_linear_coordinate_name(int k);
 const char *macro_linear_input_name(int k);
 
+/* The kernels. macro_linear_default_params calls macro_linear_precompute; macro_linear_step calls
+ * macro_linear_evaluate and macro_linear_tangent_solve. macro_linear_mass_matrix, macro_linear_generalized_forces and
+ * macro_linear_tangent_matrices each compute a part of macro_linear_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (4 floating-point operations) */
 void macro_linear_precompute(macro_linear_params *p);
 
@@ -133,6 +138,15 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (9 floating-point operations) */
 void macro_linear_tangent_solve(const macro_linear_matrices *m, double dt, const double rhs[MACRO_LINEAR_NQ], double x[MACRO_LINEAR_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (162 floating-point operations) */
+void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (253 floating-point operations) */
+void macro_linear_generalized_forces(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void macro_linear_tangent_matrices(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

@@ -98,14 +98,13 @@ void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ],
     const double t5 = 1.0 - t4;
     const double t8 = t2 * p->com[0][2];
     const double t9 = t5 * p->com[0][2];
-    const double t11 = -t9;
-    const double t12 = -t8;
-    const double t13 = t11 * t9;
-    const double t14 = t12 * t8;
-    const double t15 = t13 + t14;
-    const double t16 = t15 * p->mass[0];
-    const double t17 = p->inertia[0][4] - t16;
-    out->mass[0][0] = t17;
+    const double t11 = t9 * t9;
+    const double t12 = -t11;
+    const double t13 = t8 * t8;
+    const double t14 = t12 - t13;
+    const double t15 = t14 * p->mass[0];
+    const double t16 = p->inertia[0][4] - t15;
+    out->mass[0][0] = t16;
 }
 
 void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
@@ -122,21 +121,17 @@ void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDUL
     const double t6 = 1.0 - t5;
     const double t8 = t3 * p->com[0][2];
     const double t9 = t6 * p->com[0][2];
-    const double t11 = qd[0] * t9;
-    const double t12 = qd[0] * t8;
-    const double t13 = -t12;
-    const double t15 = t8 * p->precomputed[0];
-    const double t16 = -t15;
-    const double t17 = qd[0] * t13;
-    const double t18 = qd[0] * t11;
-    const double t19 = -t18;
-    const double t20 = t17 * p->mass[0];
-    const double t21 = t19 * p->mass[0];
-    const double t22 = t9 * t20;
-    const double t23 = t8 * t21;
-    const double t24 = t22 - t23;
-    const double t25 = t16 - t24;
-    out->forces[0] = t25;
+    const double t12 = qd[0] * t9;
+    const double t13 = qd[0] * t8;
+    const double t14 = qd[0] * t13;
+    const double t15 = qd[0] * t12;
+    const double t16 = p->gravity[2] + t15;
+    const double t17 = t14 * p->mass[0];
+    const double t18 = t16 * p->mass[0];
+    const double t19 = t9 * t17;
+    const double t20 = t8 * t18;
+    const double t21 = t19 - t20;
+    out->forces[0] = t21;
 }
 
 void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)

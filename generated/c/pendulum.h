@@ -116,6 +116,11 @@ pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, c
 const char *pendulum_coordinate_name(int k);
 const char *pendulum_input_name(int k);
 
+/* The kernels. pendulum_default_params calls pendulum_precompute; pendulum_step calls
+ * pendulum_evaluate and pendulum_tangent_solve. pendulum_mass_matrix, pendulum_generalized_forces and
+ * pendulum_tangent_matrices each compute a part of pendulum_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (0 floating-point operations) */
 void pendulum_precompute(pendulum_params *p);
 
@@ -124,6 +129,15 @@ void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], co
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (2 floating-point operations) */
 void pendulum_tangent_solve(const pendulum_matrices *m, double dt, const double rhs[PENDULUM_NQ], double x[PENDULUM_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (12 floating-point operations) */
+void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (16 floating-point operations) */
+void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

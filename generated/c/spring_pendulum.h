@@ -123,6 +123,11 @@ spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const 
 const char *spring_pendulum_coordinate_name(int k);
 const char *spring_pendulum_input_name(int k);
 
+/* The kernels. spring_pendulum_default_params calls spring_pendulum_precompute; spring_pendulum_step calls
+ * spring_pendulum_evaluate and spring_pendulum_tangent_solve. spring_pendulum_mass_matrix, spring_pendulum_generalized_forces and
+ * spring_pendulum_tangent_matrices each compute a part of spring_pendulum_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (4 floating-point operations) */
 void spring_pendulum_precompute(spring_pendulum_params *p);
 
@@ -131,6 +136,15 @@ void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SP
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (18 floating-point operations) */
 void spring_pendulum_tangent_solve(const spring_pendulum_matrices *m, double dt, const double rhs[SPRING_PENDULUM_NQ], double x[SPRING_PENDULUM_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (32 floating-point operations) */
+void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (51 floating-point operations) */
+void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
+void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

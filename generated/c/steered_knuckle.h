@@ -137,6 +137,11 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
 const char *steered_knuckle_coordinate_name(int k);
 const char *steered_knuckle_input_name(int k);
 
+/* The kernels. steered_knuckle_default_params calls steered_knuckle_precompute; steered_knuckle_step calls
+ * steered_knuckle_evaluate and steered_knuckle_tangent_solve. steered_knuckle_mass_matrix, steered_knuckle_generalized_forces and
+ * steered_knuckle_tangent_matrices each compute a part of steered_knuckle_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (5 floating-point operations) */
 void steered_knuckle_precompute(steered_knuckle_params *p);
 
@@ -145,6 +150,15 @@ void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[ST
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (60 floating-point operations) */
 void steered_knuckle_tangent_solve(const steered_knuckle_matrices *m, double dt, const double rhs[STEERED_KNUCKLE_NQ], double x[STEERED_KNUCKLE_NQ]);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (358 floating-point operations) */
+void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (694 floating-point operations) */
+void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (106 floating-point operations) */
+void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }

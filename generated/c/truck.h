@@ -246,6 +246,11 @@ truck_status truck_step(truck_state *state, const truck_params *p, const truck_i
 const char *truck_coordinate_name(int k);
 const char *truck_input_name(int k);
 
+/* The kernels. truck_default_params calls truck_precompute; truck_step calls
+ * truck_evaluate and truck_tangent_solve. truck_mass_matrix, truck_generalized_forces and
+ * truck_tangent_matrices each compute a part of truck_evaluate's entries (bit-identical),
+ * for benchmarks. */
+
 /* The parameter-only values of `evaluate`, computed once per parameter set (`Simulation::new`, `Simulation::set_parameters`). (26 floating-point operations) */
 void truck_precompute(truck_params *p);
 
@@ -257,6 +262,15 @@ void truck_tangent_solve(const truck_matrices *m, double dt, const double rhs[TR
 
 /* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
 void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_clamps);
+
+/* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (2024 floating-point operations) */
+void truck_mass_matrix(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
+
+/* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (3741 floating-point operations) */
+void truck_generalized_forces(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
+
+/* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (3998 floating-point operations) */
+void truck_tangent_matrices(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
 
 #ifdef __cplusplus
 }
