@@ -1,6 +1,6 @@
 # Tyre rig: the truck's tyre (models/tyres/truck_195_75R16C.tir, Magic Formula 6.1) with
-# enveloping contact and slip relaxation, rolling free over a cleat: a seed/ISO-like cleat
-# test (ISO 8349-style: a 20 mm x 50 mm cleat across the road, crossed at 40 km/h).
+# enveloping contact and slip relaxation, rolling free over a cleat: the cleat test used to
+# check enveloping tyre models (a 20 mm x 50 mm cleat across the road, crossed at 40 km/h).
 # A heavy carriage (2000 kg, so the speed stays nearly constant) on a prismatic x joint from
 # the ground, a corner mass (400 kg) free vertically on it, and the wheel (20 kg, spin
 # inertia 1.2 kg m²) spinning about y. At q = 0 the wheel centre is at the loaded radius
