@@ -200,6 +200,25 @@ macro_rules! kernels {
         let qd_fixed: [f64; g::NQ] = qd.as_slice().try_into().expect("nq");
         let inputs_fixed: [InputSample; g::NI] = [InputSample::constant(0.0); g::NI];
         let mut out = g::Matrices::default();
+        // one generated kernel of `evaluate`'s signature, at the bench state
+        type Kernel = fn(
+            &g::Parameters,
+            &g::Precomputed,
+            &[f64; g::NQ],
+            &[f64; g::NQ],
+            &[InputSample; g::NI],
+            &mut g::Matrices,
+        );
+        let mut run = |kernel: Kernel| {
+            kernel(
+                &p,
+                &pre,
+                black_box(&q_fixed),
+                black_box(&qd_fixed),
+                &inputs_fixed,
+                &mut out,
+            )
+        };
 
         let mut group = $c.benchmark_group(format!("kinematics/{name}"));
         group.bench_function("generic", |b| {
@@ -218,16 +237,7 @@ macro_rules! kernels {
             b.iter(|| mass_matrix_and_inertial_forces(&model, black_box(&mut data)))
         });
         group.bench_function("generated", |b| {
-            b.iter(|| {
-                g::mass_matrix(
-                    &p,
-                    &pre,
-                    black_box(&q_fixed),
-                    black_box(&qd_fixed),
-                    &inputs_fixed,
-                    &mut out,
-                )
-            })
+            b.iter(|| run(g::mass_matrix))
         });
         group.finish();
 
@@ -243,31 +253,13 @@ macro_rules! kernels {
 
         let mut group = $c.benchmark_group(format!("generalized_forces/{name}"));
         group.bench_function("generated", |b| {
-            b.iter(|| {
-                g::generalized_forces(
-                    &p,
-                    &pre,
-                    black_box(&q_fixed),
-                    black_box(&qd_fixed),
-                    &inputs_fixed,
-                    &mut out,
-                )
-            })
+            b.iter(|| run(g::generalized_forces))
         });
         group.finish();
 
         let mut group = $c.benchmark_group(format!("tangent_matrices/{name}"));
         group.bench_function("generated", |b| {
-            b.iter(|| {
-                g::tangent_matrices(
-                    &p,
-                    &pre,
-                    black_box(&q_fixed),
-                    black_box(&qd_fixed),
-                    &inputs_fixed,
-                    &mut out,
-                )
-            })
+            b.iter(|| run(g::tangent_matrices))
         });
         group.finish();
 
@@ -286,16 +278,7 @@ macro_rules! kernels {
             })
         });
         group.bench_function("generated", |b| {
-            b.iter(|| {
-                g::evaluate(
-                    &p,
-                    &pre,
-                    black_box(&q_fixed),
-                    black_box(&qd_fixed),
-                    &inputs_fixed,
-                    &mut out,
-                )
-            })
+            b.iter(|| run(g::evaluate))
         });
         group.finish();
 
