@@ -148,9 +148,25 @@ pub mod {stem} {{
     }}
     /// The C model with its default parameters and a zero state.
     pub struct Model {{ pub params: Vec<u64>, pub state: State }}
+    /// A kernel of `<m>_evaluate`'s signature (evaluate and the stage kernels).
+    type Kernel = unsafe extern "C" fn(*const u64, *const f64, *const f64, *const Inputs, *mut Matrices, *mut c_ulong);
     impl Model {{
         pub fn new() -> Model {{
             Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0 }} }}
+        }}
+        /// `kernel` at (q, q̇, inputs) into zeroed matrices: M, Q, K, C row-major.
+        fn run_kernel(&self, kernel: Kernel, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
+            let i = inputs(samples);
+            let (mut a, mut b) = ([0.0; NQ], [0.0; NQ]);
+            a.copy_from_slice(q);
+            b.copy_from_slice(qd);
+            // SAFETY: all-zero bytes are a valid `Matrices` (plain doubles).
+            let mut m: Matrices = unsafe {{ std::mem::zeroed() }};
+            let mut clamps: c_ulong = 0;
+            // SAFETY: pointers to live structs of the declared layouts.
+            unsafe {{ kernel(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
+            let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
+            (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
         }}
     }}
     impl CModel for Model {{
@@ -177,32 +193,10 @@ pub mod {stem} {{
         fn qd(&self) -> &[f64] {{ &self.state.qd }}
         fn qdd(&self) -> &[f64] {{ &self.state.qdd }}
         fn evaluate(&self, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
-            let i = inputs(samples);
-            let (mut a, mut b) = ([0.0; NQ], [0.0; NQ]);
-            a.copy_from_slice(q);
-            b.copy_from_slice(qd);
-            // SAFETY: all-zero bytes are a valid `Matrices` (plain doubles).
-            let mut m: Matrices = unsafe {{ std::mem::zeroed() }};
-            let mut clamps: c_ulong = 0;
-            // SAFETY: as in `init`.
-            unsafe {{ {stem}_evaluate(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
-            let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
-            (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
+            self.run_kernel({stem}_evaluate, q, qd, samples)
         }}
         fn stage(&self, stage: usize, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
-            type Kernel = unsafe extern "C" fn(*const u64, *const f64, *const f64, *const Inputs, *mut Matrices, *mut c_ulong);
-            let kernel: Kernel = [{stem}_mass_matrix as Kernel, {stem}_generalized_forces as Kernel, {stem}_tangent_matrices as Kernel][stage];
-            let i = inputs(samples);
-            let (mut a, mut b) = ([0.0; NQ], [0.0; NQ]);
-            a.copy_from_slice(q);
-            b.copy_from_slice(qd);
-            // SAFETY: all-zero bytes are a valid `Matrices` (plain doubles).
-            let mut m: Matrices = unsafe {{ std::mem::zeroed() }};
-            let mut clamps: c_ulong = 0;
-            // SAFETY: as in `init`.
-            unsafe {{ kernel(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
-            let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
-            (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
+            self.run_kernel([{stem}_mass_matrix as Kernel, {stem}_generalized_forces as Kernel, {stem}_tangent_matrices as Kernel][stage], q, qd, samples)
         }}
     }}
 }}
