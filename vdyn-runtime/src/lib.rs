@@ -24,6 +24,7 @@ pub mod metrics;
 pub mod model;
 pub mod replay;
 pub mod road;
+pub mod scalar;
 pub mod settle;
 pub mod signal;
 pub mod table;
@@ -35,6 +36,7 @@ pub use dynamics::{Dynamics, GenericSimulation};
 pub use error::SolverError;
 pub use evaluate::{evaluate, evaluate_force_element};
 pub use integrator::{step, State, StepReport};
+pub use scalar::Scalar;
 pub use settle::{settle, SettleOptions, Settled};
 pub use signal::InputSample;
 

@@ -1,0 +1,207 @@
+//! The scalar the formulation is written over (Pinocchio's way: its algorithms are templated on
+//! `Scalar`, and its code generation runs the same code over a symbolic type).
+//!
+//! Every equation of the model (joints, kinematics, mass matrix, force elements, tyres, outputs)
+//! is one function generic over `S: Scalar`. The generic solver runs it with `f64`; the
+//! compiler runs it with its traced scalar (`vdyn-gen`'s `Sym`), which records each operation
+//! into the plan instead of computing it, folding constants and exact zeros on the way.
+//!
+//! What the trait offers is what both can do: arithmetic (also with plain `f64` constants on
+//! the right), the transcendental functions the formulation and the Magic Formula use, and
+//! *selects* in place of branches on values (`if x > 0 { a } else { b }` is
+//! `x.select_positive(a, b)`): a traced scalar has no value to branch on, so a branch on a
+//! value must be a select, and both arms are computed. Branches on the *structure* of a model
+//! (which joint kind, whether a switch in a `.tir` file is on) stay ordinary `if`s on `f64`
+//! model data or on [`Scalar::as_constant`].
+
+use std::fmt::Debug;
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A real scalar of the formulation: `f64`, or the compiler's traced scalar.
+pub trait Scalar:
+    Copy
+    + Debug
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+{
+    /// A constant known when the code is written (or traced).
+    fn constant(c: f64) -> Self;
+
+    fn zero() -> Self {
+        Self::constant(0.0)
+    }
+
+    fn one() -> Self {
+        Self::constant(1.0)
+    }
+
+    /// The value, when it is known now: always for `f64`; for a traced scalar only when it has
+    /// folded to a constant. For decisions on structure (skip an exact zero), never on values
+    /// that vary at run time.
+    fn as_constant(self) -> Option<f64>;
+
+    /// `true` when the value is known to be exactly zero (`0.0` or `-0.0`).
+    fn is_zero(self) -> bool {
+        self.as_constant() == Some(0.0)
+    }
+
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn tan(self) -> Self;
+    fn atan(self) -> Self;
+    /// `atan2(self, x)`: the angle of the point `(x, self)`.
+    fn atan2(self, x: Self) -> Self;
+    fn sqrt(self) -> Self;
+    fn exp(self) -> Self;
+    fn ln(self) -> Self;
+    fn abs(self) -> Self;
+    /// `self^e`.
+    fn powf(self, e: Self) -> Self;
+
+    /// `if self > 0 { a } else { b }`, both arms evaluated (`NaN` selects `b`).
+    fn select_positive(self, a: Self, b: Self) -> Self;
+
+    /// `if self < other { a } else { b }`.
+    fn select_less(self, other: Self, a: Self, b: Self) -> Self {
+        (other - self).select_positive(a, b)
+    }
+
+    /// The larger of two values (`f64::max` for finite values).
+    fn max(self, other: Self) -> Self {
+        (self - other).select_positive(self, other)
+    }
+
+    /// The smaller of two values (`f64::min` for finite values).
+    fn min(self, other: Self) -> Self {
+        (other - self).select_positive(self, other)
+    }
+
+    /// `self · self`.
+    fn squared(self) -> Self {
+        self * self
+    }
+}
+
+impl Scalar for f64 {
+    #[inline(always)]
+    fn constant(c: f64) -> f64 {
+        c
+    }
+
+    #[inline(always)]
+    fn as_constant(self) -> Option<f64> {
+        Some(self)
+    }
+
+    #[inline(always)]
+    fn sin(self) -> f64 {
+        f64::sin(self)
+    }
+
+    #[inline(always)]
+    fn cos(self) -> f64 {
+        f64::cos(self)
+    }
+
+    #[inline(always)]
+    fn tan(self) -> f64 {
+        f64::tan(self)
+    }
+
+    #[inline(always)]
+    fn atan(self) -> f64 {
+        f64::atan(self)
+    }
+
+    #[inline(always)]
+    fn atan2(self, x: f64) -> f64 {
+        f64::atan2(self, x)
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+
+    #[inline(always)]
+    fn exp(self) -> f64 {
+        f64::exp(self)
+    }
+
+    #[inline(always)]
+    fn ln(self) -> f64 {
+        f64::ln(self)
+    }
+
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+
+    #[inline(always)]
+    fn powf(self, e: f64) -> f64 {
+        f64::powf(self, e)
+    }
+
+    #[inline(always)]
+    fn select_positive(self, a: f64, b: f64) -> f64 {
+        if self > 0.0 {
+            a
+        } else {
+            b
+        }
+    }
+
+    // f64 keeps its own comparisons (the default through a difference is the same for finite
+    // values; these also agree for infinities).
+    #[inline(always)]
+    fn select_less(self, other: f64, a: f64, b: f64) -> f64 {
+        if self < other {
+            a
+        } else {
+            b
+        }
+    }
+
+    #[inline(always)]
+    fn max(self, other: f64) -> f64 {
+        f64::max(self, other)
+    }
+
+    #[inline(always)]
+    fn min(self, other: f64) -> f64 {
+        f64::min(self, other)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Scalar;
+
+    fn generic_polynomial<S: Scalar>(x: S) -> S {
+        (x * 2.0 + 1.0) * x - S::constant(3.0)
+    }
+
+    #[test]
+    fn f64_runs_generic_code_as_plain_arithmetic() {
+        assert_eq!(generic_polynomial(2.0_f64), 7.0);
+        assert_eq!(Scalar::max(2.0_f64, -1.0), 2.0);
+        assert_eq!(Scalar::min(2.0_f64, -1.0), -1.0);
+        assert_eq!(1.0_f64.select_less(2.0, 10.0, 20.0), 10.0);
+        assert_eq!((-1.0_f64).select_positive(10.0, 20.0), 20.0);
+        assert_eq!(f64::NAN.select_positive(10.0, 20.0), 20.0);
+        assert!(0.0_f64.is_zero() && (-0.0_f64).is_zero() && !1e-300_f64.is_zero());
+    }
+}
