@@ -70,12 +70,47 @@ pub trait Scalar:
     /// `self^e`.
     fn powf(self, e: Self) -> Self;
 
+    /// `acos(self)` for `self` in [-1, 1] (the Magic Formula's turn-slip moment shape).
+    fn acos(self) -> Self {
+        ((Self::one() - self) * (Self::one() + self))
+            .sqrt()
+            .atan2(self)
+    }
+
+    /// √(self² + other²) (the speed of a tyre's contact centre; `f64::hypot` on `f64`).
+    fn hypot(self, other: Self) -> Self {
+        (self * self + other * other).sqrt()
+    }
+
+    /// `log10(self)` (the MF 5.2 contact-length default).
+    fn log10(self) -> Self {
+        self.ln() / std::f64::consts::LN_10
+    }
+
+    /// The real cube root (the MF 6.1 contact width).
+    fn cbrt(self) -> Self {
+        let root = self.abs().powf(Self::constant(1.0 / 3.0));
+        self.select_less(Self::zero(), -root, root)
+    }
+
     /// `if self > 0 { a } else { b }`, both arms evaluated (`NaN` selects `b`).
     fn select_positive(self, a: Self, b: Self) -> Self;
 
     /// `if self < other { a } else { b }`.
     fn select_less(self, other: Self, a: Self, b: Self) -> Self {
         (other - self).select_positive(a, b)
+    }
+
+    /// [`Scalar::select_less`] with the arms computed on demand: `f64` computes only the arm
+    /// it takes (an expensive arm of a rarely taken branch costs nothing), a traced scalar
+    /// both.
+    fn select_less_with(
+        self,
+        other: Self,
+        a: impl FnOnce() -> Self,
+        b: impl FnOnce() -> Self,
+    ) -> Self {
+        self.select_less(other, a(), b())
     }
 
     /// The larger of two values (`f64::max` for finite values).
@@ -156,6 +191,26 @@ impl Scalar for f64 {
     }
 
     #[inline(always)]
+    fn acos(self) -> f64 {
+        f64::acos(self)
+    }
+
+    #[inline(always)]
+    fn hypot(self, other: f64) -> f64 {
+        f64::hypot(self, other)
+    }
+
+    #[inline(always)]
+    fn log10(self) -> f64 {
+        f64::log10(self)
+    }
+
+    #[inline(always)]
+    fn cbrt(self) -> f64 {
+        f64::cbrt(self)
+    }
+
+    #[inline(always)]
     fn select_positive(self, a: f64, b: f64) -> f64 {
         if self > 0.0 {
             a
@@ -172,6 +227,15 @@ impl Scalar for f64 {
             a
         } else {
             b
+        }
+    }
+
+    #[inline(always)]
+    fn select_less_with(self, other: f64, a: impl FnOnce() -> f64, b: impl FnOnce() -> f64) -> f64 {
+        if self < other {
+            a()
+        } else {
+            b()
         }
     }
 
@@ -200,6 +264,10 @@ mod tests {
         assert_eq!(Scalar::max(2.0_f64, -1.0), 2.0);
         assert_eq!(Scalar::min(2.0_f64, -1.0), -1.0);
         assert_eq!(1.0_f64.select_less(2.0, 10.0, 20.0), 10.0);
+        assert_eq!(
+            3.0_f64.select_less_with(2.0, || unreachable!(), || 20.0),
+            20.0
+        );
         assert_eq!((-1.0_f64).select_positive(10.0, 20.0), 20.0);
         assert_eq!(f64::NAN.select_positive(10.0, 20.0), 20.0);
         assert!(0.0_f64.is_zero() && (-0.0_f64).is_zero() && !1e-300_f64.is_zero());

@@ -11,72 +11,71 @@ use super::lateral::{self, PureLateral};
 use super::params::TyreParams;
 use super::turn_slip::{self, Spin};
 use super::use_mode::UseMode;
+use crate::scalar::Scalar;
+use std::f64::consts::PI;
 
 #[derive(Debug, Clone, Copy)]
-pub struct AligningMoment {
-    pub mz: f64,
+pub struct AligningMoment<S = f64> {
+    pub mz: S,
     /// Pneumatic trail (4.E73)
-    pub t: f64,
+    pub t: S,
     /// Residual moment (4.E75)
-    pub mzr: f64,
+    pub mzr: S,
 }
 
 /// Everything Mz needs from the forces.
 #[derive(Debug, Clone, Copy)]
-pub struct ForcesForMz<'a> {
-    pub pure_lateral: &'a PureLateral,
-    pub kxk: f64,
-    pub fx: f64,
-    pub fy: f64,
-    pub svyk: f64,
+pub struct ForcesForMz<'a, S = f64> {
+    pub pure_lateral: &'a PureLateral<S>,
+    pub kxk: S,
+    pub fx: S,
+    pub fy: S,
+    pub svyk: S,
     /// Gyk at the actual inclination (Fy' of 4.E74, turn-slip spin moment)
-    pub gyk: f64,
+    pub gyk: S,
 }
 
-pub fn aligning_moment(
-    p: &TyreParams,
+pub fn aligning_moment<S: Scalar>(
+    p: &TyreParams<S>,
     mode: UseMode,
-    c: &Conditioned,
-    b: &Basic,
-    spin: Option<&Spin>,
-    f: ForcesForMz<'_>,
-) -> AligningMoment {
+    c: &Conditioned<S>,
+    b: &Basic<S>,
+    spin: Option<&Spin<S>>,
+    f: ForcesForMz<'_, S>,
+) -> AligningMoment<S> {
     let a = &p.aligning;
     let s = &p.scaling;
     let r0 = p.dimension.unloaded_radius;
     let (dfz, dpi, gamma, gs) = (b.dfz, b.dpi, c.gamma, b.gamma_star);
+    let one = S::one();
     let fz = if mode.limit_checks {
-        if c.fz <= 0.0 {
-            0.0
-        } else {
-            c.fz_low_limit
-        }
+        // FZMIN-raised load, 0 without load (fz >= 0)
+        c.fz.select_positive(c.fz_low_limit, S::zero())
     } else {
         c.fz
     };
     let pl = f.pure_lateral;
     // Trail (4.E33-4.E44)
     let sht = a.qhz1 + a.qhz2 * dfz + (a.qhz3 + a.qhz4 * dfz) * gs; // (4.E35)
-    let kya_prime = pl.kya + EPSILON * sign_nonzero(pl.kya); // (4.E39)
+    let kya_prime = pl.kya + sign_nonzero(pl.kya) * EPSILON; // (4.E39)
     let shf = pl.shy + pl.svy / kya_prime; // (4.E38)
     let alpha_r = b.alpha_star + shf; // (4.E37)
     let alpha_t = b.alpha_star + sht; // (4.E34)
-    let zeta5 = spin.map_or(1.0, |sp| turn_slip::zeta5(p, sp.phi));
+    let zeta5 = spin.map_or(one, |sp| turn_slip::zeta5(p, sp.phi));
     let dt = (a.qdz1 + a.qdz2 * dfz)
-        * (1.0 - a.ppz1 * dpi)
-        * (1.0 + a.qdz3 * gamma + a.qdz4 * gamma * gamma)
+        * (one - a.ppz1 * dpi)
+        * (one + a.qdz3 * gamma + a.qdz4 * gamma * gamma)
         * fz
         * (r0 / b.fz0_prime)
         * s.ltr
         * zeta5; // (A60)
     let bt = (a.qbz1 + a.qbz2 * dfz + a.qbz3 * dfz * dfz)
-        * (1.0 + a.qbz4 * gamma + a.qbz5 * gamma.abs())
+        * (one + a.qbz4 * gamma + a.qbz5 * gamma.abs())
         * s.lky
         / b.lmuy_star; // (A58)
     let ct = a.qcz1; // (4.E41)
     let et = (a.qez1 + a.qez2 * dfz + a.qez3 * dfz * dfz)
-        * (1.0
-            + (a.qez4 + a.qez5 * gs) * (2.0 / std::f64::consts::PI) * (bt * ct * alpha_t).atan()); // (4.E44)
+        * (one + (a.qez4 + a.qez5 * gs) * (2.0 / PI) * (bt * ct * alpha_t).atan()); // (4.E44)
     let et = limit_curvature(et, mode);
     // Residual moment (4.E45-4.E47) with the turn-slip factors
     let (zeta0, zeta2, zeta6, zeta7, zeta8) = match spin {
@@ -92,14 +91,14 @@ pub fn aligning_moment(
                 f.gyk,
                 sp.epsilon_gamma,
             );
-            (0.0, pl.zeta2, turn_slip::zeta6(p, sp.phi), z7, z8)
+            (S::zero(), pl.zeta2, turn_slip::zeta6(p, sp.phi), z7, z8)
         }
-        None => (1.0, 1.0, 1.0, 1.0, 1.0),
+        None => (one, one, one, one, one),
     };
     let dr = fz
         * r0
         * ((a.qdz6 + a.qdz7 * dfz) * s.lres * zeta2
-            + ((a.qdz8 + a.qdz9 * dfz) * (1.0 + a.ppz2 * dpi)
+            + ((a.qdz8 + a.qdz9 * dfz) * (one + a.ppz2 * dpi)
                 + (a.qdz10 + a.qdz11 * dfz) * gs.abs())
                 * gs
                 * s.lkzc
@@ -114,26 +113,25 @@ pub fn aligning_moment(
                     // Combined slip (4.E71-4.E78, A54-A56)
     let k_ratio = f.kxk / kya_prime;
     let kk = k_ratio * k_ratio * c.kappa * c.kappa;
-    let alpha_r_eq = (alpha_r.tan().powi(2) + kk).sqrt().atan() * sign_or_zero(alpha_r); // (A54)
-    let alpha_t_eq = (alpha_t.tan().powi(2) + kk).sqrt().atan() * sign_or_zero(alpha_t); // (A55)
+    let alpha_r_eq = (alpha_r.tan().squared() + kk).sqrt().atan() * sign_or_zero(alpha_r); // (A54)
+    let alpha_t_eq = (alpha_t.tan().squared() + kk).sqrt().atan() * sign_or_zero(alpha_t); // (A55)
     let arm = r0
         * (a.ssz1 + a.ssz2 * (f.fy / p.vertical.fnomin) + (a.ssz3 + a.ssz4 * dfz) * gamma)
         * s.ls; // (A56)
-    let mut mzr = dr * cos_c_atan(cr, br * alpha_r_eq); // (4.E75)
-    let mut t = dt * magic_cosine(bt, ct, et, alpha_t_eq) * b.cos_alpha_prime * s.lfzo; // (4.E73)
-    if c.low_speed {
-        t *= c.reduction_smooth;
-        mzr *= c.reduction_smooth;
-    }
+                // (4.E75), (4.E73), fading at low speed (reduction_smooth is 1 above it)
+    let mzr = dr * cos_c_atan(cr, br * alpha_r_eq) * c.reduction_smooth;
+    let t =
+        dt * magic_cosine(bt, ct, et, alpha_t_eq) * b.cos_alpha_prime * s.lfzo * c.reduction_smooth;
     let mz = if p.is_mf52() {
         -t * (f.fy - f.svyk) + mzr + arm * f.fx
     } else {
         // Fy' = Gyk·Fy0 with Fy0 at gamma = 0 (4.E74); Gyk at the actual gamma* (TNO). At
-        // gamma* = 0 that is the pure-slip force already computed.
-        let fy0_sub0 = if gs == 0.0 {
+        // gamma* = 0 that is the pure-slip force already computed (known when gamma* is a
+        // constant: always for f64, where this is only a saving).
+        let fy0_sub0 = if gs.is_zero() {
             pl.fy0
         } else {
-            lateral::pure_lateral(p, mode, c, b, 0.0, spin, false).fy0
+            lateral::pure_lateral(p, mode, c, b, S::zero(), spin, false).fy0
         };
         -t * f.gyk * fy0_sub0 + mzr + arm * f.fx // (4.E72), (4.E71)
     };

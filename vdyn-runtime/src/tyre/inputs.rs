@@ -5,60 +5,62 @@
 use super::params::TyreParams;
 use super::steady_state::TyreInput;
 use super::use_mode::UseMode;
+use crate::scalar::Scalar;
+use std::f64::consts::PI;
 
 /// Numerical guard of the book (4.E6a), added with the sign of the quantity beside it.
 pub const EPSILON: f64 = 1e-6;
 
 /// sign() with sign(0) = +1 (the book's guards against division by zero).
 #[inline]
-pub fn sign_nonzero(x: f64) -> f64 {
-    if x < 0.0 {
-        -1.0
-    } else {
-        1.0
-    }
+pub fn sign_nonzero<S: Scalar>(x: S) -> S {
+    x.select_less(S::zero(), S::constant(-1.0), S::one())
 }
 
 /// sign() with sign(0) = 0 (MATLAB's, where the reference uses it plainly).
 #[inline]
-pub fn sign_or_zero(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
+pub fn sign_or_zero<S: Scalar>(x: S) -> S {
+    x.select_positive(
+        S::one(),
+        x.select_less(S::zero(), S::constant(-1.0), S::zero()),
+    )
+}
+
+/// `f64::clamp` as selects: `lo` below `lo`, `hi` above `hi`, else `x` (NaN stays NaN, and
+/// bounds in the wrong order do not panic).
+#[inline]
+pub fn clamp<S: Scalar>(x: S, lo: S, hi: S) -> S {
+    x.select_less(lo, lo, hi.select_less(x, hi, x))
 }
 
 /// The inputs after the use mode's checks, plus the unclipped ones some outputs use.
 #[derive(Debug, Clone, Copy)]
-pub struct Conditioned {
-    pub fz: f64,
+pub struct Conditioned<S = f64> {
+    pub fz: S,
     /// Fz raised to FZMIN (limit checks on) for the moment equations.
-    pub fz_low_limit: f64,
-    pub kappa: f64,
-    pub alpha: f64,
-    pub gamma: f64,
-    pub phit: f64,
+    pub fz_low_limit: S,
+    pub kappa: S,
+    pub alpha: S,
+    pub gamma: S,
+    pub phit: S,
     /// Forward speed of the contact centre (never clipped).
-    pub vx: f64,
-    pub p: f64,
+    pub vx: S,
+    pub p: S,
     /// Unclipped load (Fz < 0 set to 0), slip ratio.
-    pub u_fz: f64,
-    pub u_kappa: f64,
-    /// Below VXLOW: 1 - 0.5(1 + cos(pi Vx/VXLOW)) (smooth fade of the shifts), else 1.
-    pub reduction_smooth: f64,
-    pub low_speed: bool,
+    pub u_fz: S,
+    pub u_kappa: S,
+    /// Below VXLOW (limit checks on): 1 - 0.5(1 + cos(pi Vx/VXLOW)), the smooth fade of the
+    /// shifts; else exactly 1 (the shifts are multiplied by it either way).
+    pub reduction_smooth: S,
     /// d(kappa)/d(input kappa): 1, the low-speed reduction, or 0 where clipped.
-    pub dkappa_dinput: f64,
+    pub dkappa_dinput: S,
     /// d(alpha)/d(input alpha): 1, the low-speed reduction's derivative, or 0 where clipped.
-    pub dalpha_dinput: f64,
+    pub dalpha_dinput: S,
 }
 
-impl Conditioned {
+impl<S: Scalar> Conditioned<S> {
     /// MFeval `parseInputs` for steady state.
-    pub fn new(params: &TyreParams, mode: UseMode, input: &TyreInput) -> Conditioned {
+    pub fn new(params: &TyreParams<S>, mode: UseMode, input: &TyreInput<S>) -> Conditioned<S> {
         let TyreInput {
             fz,
             kappa,
@@ -69,12 +71,8 @@ impl Conditioned {
             p,
             ..
         } = *input;
-        let fz = fz.max(0.0);
-        let p = if p > 0.0 {
-            p
-        } else {
-            params.operating.inflpres
-        };
+        let fz = fz.max(S::zero());
+        let p = p.select_positive(p, params.operating.inflpres);
         let mut c = Conditioned {
             fz,
             fz_low_limit: fz,
@@ -86,10 +84,9 @@ impl Conditioned {
             p,
             u_fz: fz,
             u_kappa: kappa,
-            reduction_smooth: 1.0,
-            low_speed: false,
-            dkappa_dinput: 1.0,
-            dalpha_dinput: 1.0,
+            reduction_smooth: S::one(),
+            dkappa_dinput: S::one(),
+            dalpha_dinput: S::one(),
         };
         if !mode.limit_checks {
             return c;
@@ -98,66 +95,66 @@ impl Conditioned {
         let vxlow = params.model.vxlow;
         // Empirical in MFeval (matches TNO): turn slip seen by the contact is phit·cos(alpha).
         c.phit = phit * alpha.cos();
-        c.low_speed = vx.abs() <= vxlow;
-        let reduction_linear = if c.low_speed { (vx / vxlow).abs() } else { 1.0 };
-        if c.low_speed {
-            c.reduction_smooth = 1.0 - 0.5 * (1.0 + (std::f64::consts::PI * vx / vxlow).cos());
-            c.phit *= reduction_linear;
-            c.kappa *= reduction_linear;
-            c.dkappa_dinput = reduction_linear;
-        }
-        if vx < 0.0 {
-            c.phit = -c.phit;
-        }
+        // Low speed, |Vx| <= VXLOW: kappa and phit scale with |Vx|/VXLOW, the shifts fade
+        // (elsewhere both factors are exactly 1)
+        let reduction_linear = vxlow.select_less(vx.abs(), S::one(), (vx / vxlow).abs());
+        c.reduction_smooth = vxlow.select_less_with(vx.abs(), S::one, || {
+            S::one() - (S::one() + (vx * PI / vxlow).cos()) * 0.5
+        });
+        c.phit *= reduction_linear;
+        c.kappa *= reduction_linear;
+        c.dkappa_dinput = reduction_linear;
+        c.phit = vx.select_less(S::zero(), -c.phit, c.phit);
         let tan_alpha = alpha.tan();
         let vsy = tan_alpha * vx;
         let speed_sum = vx.abs() + vsy.abs();
-        if speed_sum < vxlow {
-            c.alpha *= speed_sum / vxlow;
-            let dvsy = vx * (1.0 + tan_alpha * tan_alpha); // d(vsy)/d(alpha)
-            c.dalpha_dinput = speed_sum / vxlow + alpha * sign_or_zero(vsy) * dvsy / vxlow;
-        }
-        if c.alpha < r.alpmin || c.alpha > r.alpmax {
-            c.dalpha_dinput = 0.0;
-        }
-        if c.kappa < r.kpumin || c.kappa > r.kpumax {
-            c.dkappa_dinput = 0.0;
-        }
-        c.alpha = c.alpha.clamp(r.alpmin, r.alpmax);
-        c.gamma = c.gamma.clamp(r.cammin, r.cammax);
+        let dvsy = vx * (S::one() + tan_alpha * tan_alpha); // d(vsy)/d(alpha)
+        c.dalpha_dinput = speed_sum.select_less(
+            vxlow,
+            speed_sum / vxlow + alpha * sign_or_zero(vsy) * dvsy / vxlow,
+            c.dalpha_dinput,
+        );
+        c.alpha = speed_sum.select_less(vxlow, c.alpha * (speed_sum / vxlow), c.alpha);
+        let zero_outside = |x: S, lo: S, hi: S, slope: S| {
+            x.select_less(lo, S::zero(), hi.select_less(x, S::zero(), slope))
+        };
+        c.dalpha_dinput = zero_outside(c.alpha, r.alpmin, r.alpmax, c.dalpha_dinput);
+        c.dkappa_dinput = zero_outside(c.kappa, r.kpumin, r.kpumax, c.dkappa_dinput);
+        c.alpha = clamp(c.alpha, r.alpmin, r.alpmax);
+        c.gamma = clamp(c.gamma, r.cammin, r.cammax);
         c.fz = c.fz.min(r.fzmax);
         c.fz_low_limit = c.fz.max(r.fzmin);
-        c.p = c.p.clamp(r.presmin, r.presmax);
-        c.kappa = c.kappa.clamp(r.kpumin, r.kpumax);
+        c.p = clamp(c.p, r.presmin, r.presmax);
+        c.kappa = clamp(c.kappa, r.kpumin, r.kpumax);
         c
     }
 }
 
 /// Book 4.E1-4.E8 at one operating point.
 #[derive(Debug, Clone, Copy)]
-pub struct Basic {
+pub struct Basic<S = f64> {
     /// Fz0' = LFZO·Fz0 (4.E1)
-    pub fz0_prime: f64,
+    pub fz0_prime: S,
     /// (4.E2a)
-    pub dfz: f64,
+    pub dfz: S,
     /// (4.E2b)
-    pub dpi: f64,
-    pub alpha_star: f64,
+    pub dpi: S,
+    pub alpha_star: S,
     /// d(alpha*)/d(alpha) (1, or sec²(alpha)·sgn(Vx) with the book definition)
-    pub dalpha_star: f64,
-    pub gamma_star: f64,
+    pub dalpha_star: S,
+    pub gamma_star: S,
     /// cos(alpha') = Vcx/Vc' (4.E6)
-    pub cos_alpha_prime: f64,
+    pub cos_alpha_prime: S,
     /// LMUX*, LMUY* (4.E7 with LMUV = 0, road friction included)
-    pub lmux_star: f64,
-    pub lmuy_star: f64,
+    pub lmux_star: S,
+    pub lmuy_star: S,
     /// LMUX', LMUY' (4.E8 with A_mu = 1: equal to the starred ones, as in TNO)
-    pub lmux_prime: f64,
-    pub lmuy_prime: f64,
+    pub lmux_prime: S,
+    pub lmuy_prime: S,
 }
 
-impl Basic {
-    pub fn new(params: &TyreParams, mode: UseMode, c: &Conditioned, mu_road: f64) -> Basic {
+impl<S: Scalar> Basic<S> {
+    pub fn new(params: &TyreParams<S>, mode: UseMode, c: &Conditioned<S>, mu_road: S) -> Basic<S> {
         let fz0_prime = params.scaling.lfzo * params.vertical.fnomin; // (4.E1)
         let dfz = (c.fz - fz0_prime) / fz0_prime; // (4.E2a)
         let nompres = params.operating.nompres;
@@ -167,23 +164,23 @@ impl Basic {
             let sv = sign_or_zero(c.vx);
             (
                 tan_alpha * sv,
-                (1.0 + tan_alpha * tan_alpha) * sv,
+                (S::one() + tan_alpha * tan_alpha) * sv,
                 c.gamma.sin(),
             ) // (4.E3), (4.E4)
         } else {
-            (c.alpha, 1.0, c.gamma)
+            (c.alpha, S::one(), c.gamma)
         };
         // (4.E6): the reference takes cos(acos(Vcx/Vc')); Vc' > |Vcx|, so the ratio is in
         // [-1, 1] and cos(acos(.)) is the ratio itself
         let vcy = tan_alpha * c.vx.abs(); // (2.12), ISO sign
         let vc = (c.vx * c.vx + vcy * vcy).sqrt();
-        let vc_prime = vc + EPSILON * sign_nonzero(vc); // (4.E6a)
+        let vc_prime = vc + sign_nonzero(vc) * EPSILON; // (4.E6a)
         let cos_alpha_prime = c.vx / vc_prime;
         let lmux_star = params.scaling.lmux * mu_road; // (4.E7), LMUV = 0
         let lmuy_star = params.scaling.lmuy * mu_road;
         const A_MU: f64 = 1.0; // TNO; the book suggests 10
-        let lmux_prime = A_MU * lmux_star / (1.0 + (A_MU - 1.0) * lmux_star); // (4.E8)
-        let lmuy_prime = A_MU * lmuy_star / (1.0 + (A_MU - 1.0) * lmuy_star);
+        let lmux_prime = lmux_star * A_MU / (lmux_star * (A_MU - 1.0) + 1.0); // (4.E8)
+        let lmuy_prime = lmuy_star * A_MU / (lmuy_star * (A_MU - 1.0) + 1.0);
         Basic {
             fz0_prime,
             dfz,
@@ -202,14 +199,14 @@ impl Basic {
 
 /// The Magic Formula sine version y = D sin(C atan(Bx - E(Bx - atan Bx))) without D.
 #[inline]
-pub fn magic_sine(b: f64, c: f64, e: f64, x: f64) -> f64 {
+pub fn magic_sine<S: Scalar>(b: S, c: S, e: S, x: S) -> S {
     let bx = b * x;
     (c * (bx - e * (bx - bx.atan())).atan()).sin()
 }
 
 /// The cosine version cos(C atan(Bx - E(Bx - atan Bx))) (weighting functions, trail).
 #[inline]
-pub fn magic_cosine(b: f64, c: f64, e: f64, x: f64) -> f64 {
+pub fn magic_cosine<S: Scalar>(b: S, c: S, e: S, x: S) -> S {
     let bx = b * x;
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
 }
@@ -217,41 +214,43 @@ pub fn magic_cosine(b: f64, c: f64, e: f64, x: f64) -> f64 {
 /// [`magic_sine`] and its slope d/dx (E held constant) together: the two atan and the
 /// angle are shared, sin and cos of the one angle.
 #[inline]
-pub fn magic_sine_with_slope(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
+pub fn magic_sine_with_slope<S: Scalar>(b: S, c: S, e: S, x: S) -> (S, S) {
     let bx = b * x;
     let phi = bx - e * (bx - bx.atan());
-    let (sine, cosine) = (c * phi.atan()).sin_cos();
-    let slope = cosine * c / (1.0 + phi * phi) * (b - e * (b - b / (1.0 + bx * bx)));
+    let angle = c * phi.atan();
+    let (sine, cosine) = (angle.sin(), angle.cos());
+    let slope = cosine * c / (S::one() + phi * phi) * (b - e * (b - b / (S::one() + bx * bx)));
     (sine, slope)
 }
 
 /// [`magic_cosine`] and its slope d/dB (E held constant) together, as
 /// [`magic_sine_with_slope`].
 #[inline]
-pub fn magic_cosine_with_slope(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
+pub fn magic_cosine_with_slope<S: Scalar>(b: S, c: S, e: S, x: S) -> (S, S) {
     let bx = b * x;
     let psi = bx - e * (bx - bx.atan());
-    let (sine, cosine) = (c * psi.atan()).sin_cos();
-    let slope = -sine * c / (1.0 + psi * psi) * (x - e * (x - x / (1.0 + bx * bx)));
+    let angle = c * psi.atan();
+    let (sine, cosine) = (angle.sin(), angle.cos());
+    let slope = -sine * c / (S::one() + psi * psi) * (x - e * (x - x / (S::one() + bx * bx)));
     (cosine, slope)
 }
 
 /// cos(atan(a x)) = 1/√(1 + (a x)²) (an identity: no transcendental) and its slope
 /// d/dx = −a² x / (1 + (a x)²)^(3/2).
 #[inline]
-pub fn cos_atan_with_slope(a: f64, x: f64) -> (f64, f64) {
+pub fn cos_atan_with_slope<S: Scalar>(a: S, x: S) -> (S, S) {
     let ax = a * x;
-    let root = (1.0 + ax * ax).sqrt();
-    let cosine = 1.0 / root;
+    let root = (S::one() + ax * ax).sqrt();
+    let cosine = S::one() / root;
     (cosine, -a * ax * cosine * cosine * cosine)
 }
 
-/// cos(C atan x); for C = 1 (the residual moment without turn slip) the identity
-/// 1/√(1 + x²).
+/// cos(C atan x); for C = 1 (the residual moment without turn slip: a constant, so a
+/// branch on structure) the identity 1/√(1 + x²).
 #[inline]
-pub fn cos_c_atan(c: f64, x: f64) -> f64 {
-    if c == 1.0 {
-        1.0 / (1.0 + x * x).sqrt()
+pub fn cos_c_atan<S: Scalar>(c: S, x: S) -> S {
+    if c.as_constant() == Some(1.0) {
+        S::one() / (S::one() + x * x).sqrt()
     } else {
         (c * x.atan()).cos()
     }
@@ -259,9 +258,9 @@ pub fn cos_c_atan(c: f64, x: f64) -> f64 {
 
 /// Clip a curvature factor to <= 1 when the limit checks are on (book "(<= 1)").
 #[inline]
-pub fn limit_curvature(e: f64, mode: UseMode) -> f64 {
-    if mode.limit_checks && e > 1.0 {
-        1.0
+pub fn limit_curvature<S: Scalar>(e: S, mode: UseMode) -> S {
+    if mode.limit_checks {
+        S::one().select_less(e, S::one(), e)
     } else {
         e
     }

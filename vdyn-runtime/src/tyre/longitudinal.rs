@@ -7,80 +7,75 @@ use super::inputs::{
 };
 use super::params::TyreParams;
 use super::use_mode::UseMode;
+use crate::scalar::Scalar;
 
 #[derive(Debug, Clone, Copy)]
-pub struct PureLongitudinal {
-    pub fx0: f64,
+pub struct PureLongitudinal<S = f64> {
+    pub fx0: S,
     /// Peak friction coefficient (4.E13)
-    pub mux: f64,
+    pub mux: S,
     /// Slip stiffness dFx0/dkappa at kappa_x = 0 (4.E15)
-    pub kxk: f64,
+    pub kxk: S,
     /// dFx0/dkappa at this slip (analytic; zeta1 held constant)
-    pub dfx0_dkappa: f64,
+    pub dfx0_dkappa: S,
 }
 
 /// Pure longitudinal slip; `zeta1` is the turn-slip peak reduction (1 without turn slip).
-pub fn pure_longitudinal(
-    p: &TyreParams,
+pub fn pure_longitudinal<S: Scalar>(
+    p: &TyreParams<S>,
     mode: UseMode,
-    c: &Conditioned,
-    b: &Basic,
-    zeta1: f64,
-) -> PureLongitudinal {
+    c: &Conditioned<S>,
+    b: &Basic<S>,
+    zeta1: S,
+) -> PureLongitudinal<S> {
     let l = &p.longitudinal;
     let s = &p.scaling;
     let (fz, dfz, dpi) = (c.fz, b.dfz, b.dpi);
+    let one = S::one();
     let cx = l.pcx1 * s.lcx; // (4.E11)
-    let mut mux = (l.pdx1 + l.pdx2 * dfz)
-        * (1.0 + l.ppx3 * dpi + l.ppx4 * dpi * dpi)
-        * (1.0 - l.pdx3 * c.gamma * c.gamma)
+    let mux = (l.pdx1 + l.pdx2 * dfz)
+        * (one + l.ppx3 * dpi + l.ppx4 * dpi * dpi)
+        * (one - l.pdx3 * c.gamma * c.gamma)
         * b.lmux_star; // (4.E13)
-    if fz == 0.0 {
-        mux = 0.0;
-    }
+    let mux = fz.select_positive(mux, S::zero()); // 0 without load (fz >= 0)
     let dx = mux * fz * zeta1; // (4.E12)
     let kxk = fz
         * (l.pkx1 + l.pkx2 * dfz)
         * (l.pkx3 * dfz).exp()
-        * (1.0 + l.ppx1 * dpi + l.ppx2 * dpi * dpi)
+        * (one + l.ppx1 * dpi + l.ppx2 * dpi * dpi)
         * s.lkx; // (4.E15)
-    let bx = kxk / (cx * dx + EPSILON * sign_nonzero(dx)); // (4.E16)
-    let mut shx = (l.phx1 + l.phx2 * dfz) * s.lhx; // (4.E17)
-    let mut svx = fz * (l.pvx1 + l.pvx2 * dfz) * s.lvx * b.lmux_prime * zeta1; // (4.E18)
-    if c.low_speed {
-        svx *= c.reduction_smooth;
-        shx *= c.reduction_smooth;
-    }
+    let bx = kxk / (cx * dx + sign_nonzero(dx) * EPSILON); // (4.E16)
+                                                           // the shifts fade at low speed (reduction_smooth is 1 above it)
+    let shx = (l.phx1 + l.phx2 * dfz) * s.lhx * c.reduction_smooth; // (4.E17)
+    let svx = fz * (l.pvx1 + l.pvx2 * dfz) * s.lvx * b.lmux_prime * zeta1 * c.reduction_smooth; // (4.E18)
     let kappa_x = c.kappa + shx; // (4.E10)
     let ex = (l.pex1 + l.pex2 * dfz + l.pex3 * dfz * dfz)
-        * (1.0 - l.pex4 * sign_or_zero(kappa_x))
+        * (one - l.pex4 * sign_or_zero(kappa_x))
         * s.lex; // (4.E14)
     let ex = limit_curvature(ex, mode);
     let (sine, slope) = magic_sine_with_slope(bx, cx, ex, kappa_x);
-    let mut fx0 = dx * sine + svx; // (4.E9)
-    let mut dfx0_dkappa = dx * slope;
-    if c.vx < 0.0 {
-        fx0 = -fx0; // driving backwards
-        dfx0_dkappa = -dfx0_dkappa;
-    }
+    let fx0 = dx * sine + svx; // (4.E9)
+    let dfx0_dkappa = dx * slope;
+    // driving backwards
+    let backwards = |x: S| c.vx.select_less(S::zero(), -x, x);
     PureLongitudinal {
-        fx0,
+        fx0: backwards(fx0),
         mux,
         kxk,
-        dfx0_dkappa,
+        dfx0_dkappa: backwards(dfx0_dkappa),
     }
 }
 
 /// Combined-slip weighting Gxa (4.E51-4.E57) and its slope dGxa/dkappa (through Bxa);
 /// Fx = Gxa·Fx0 (4.E50).
-pub fn gxa_with_slope(
-    p: &TyreParams,
+pub fn gxa_with_slope<S: Scalar>(
+    p: &TyreParams<S>,
     mode: UseMode,
-    kappa: f64,
-    alpha_star: f64,
-    gamma_star: f64,
-    dfz: f64,
-) -> (f64, f64) {
+    kappa: S,
+    alpha_star: S,
+    gamma_star: S,
+    dfz: S,
+) -> (S, S) {
     let l = &p.longitudinal;
     let cxa = l.rcx1; // (4.E55)
     let exa = limit_curvature(l.rex1 + l.rex2 * dfz, mode); // (4.E56)

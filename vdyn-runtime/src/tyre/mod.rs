@@ -23,6 +23,23 @@
 //! moment at phit = 0 (0/0 in zeta7) uses its limit, and the turn-slip lateral shift at
 //! Vx = 0 is 0.
 //!
+//! Written once over the scalar (`crate::scalar`): every equation is a function generic over
+//! `S: Scalar`, run with `f64` by the generic solver and `vdyn tyre`, and with the compiler's
+//! traced scalar to put the Magic Formula into the generated plan. The coefficients are read
+//! as `S` values from `TyreParams<S>` ([`TyreParams::map_coefficients`]: `TyreParams` itself
+//! is the `f64` set as read). Two kinds of branch:
+//! - on *values* (signs, |Vx| against VXLOW, the low-speed fades, clamps to the validity
+//!   ranges, max/min): `Scalar` selects (`select_positive`, `select_less`, `max`, `min`,
+//!   `abs`), so a traced scalar follows them and both arms are computed. A fade is a factor
+//!   that is exactly 1 outside its band, so multiplying by it unconditionally is exact on f64.
+//!   The two iterations (rolling radius, MF 6.2 deflection) stop at convergence on f64 and
+//!   on a traced scalar run to their cap with selects that keep the converged iterate;
+//! - on *structure* (the use mode, MF 5.2 vs 6.x, a coefficient that is exactly zero or one,
+//!   whether the wheel speed is given): plain `if`s, on `UseMode`, `TyreParams::version` and
+//!   `Scalar::is_zero` / `as_constant` of a coefficient. On f64 that is the coefficient's
+//!   value; a tracer gives exact zeros as constants (and the others as run-time parameters),
+//!   so these branches fold at trace time and their terms vanish.
+//!
 //! Partial derivatives: [`MagicFormula::slip_tangent`] (central differences of the full
 //! combined-slip model), [`MagicFormula::vertical_force`] (analytic dFz/drho for 6.1/5.2).
 
@@ -42,6 +59,9 @@ pub mod units;
 pub mod use_mode;
 pub mod vertical;
 pub mod vertical_mf62;
+
+#[cfg(test)]
+mod opaque_scalar_tests;
 
 pub use params::{MfVersion, TyreParams, UnknownKey};
 pub use steady_state::{MagicFormula, SlipTangent, TyreForces, TyreInput, TyreOutput};

@@ -13,16 +13,17 @@ use super::units::{Dimension, UnitSystem};
 use super::TyreError;
 use std::path::Path;
 
-/// Declares one parameter group: a struct of `f64` fields, its defaults, its keys and their
-/// dimensions.
+/// Declares one parameter group: a struct of scalar fields (`f64` as read from the file, or
+/// the scalar the Magic Formula runs on), its defaults, its keys and their dimensions, and
+/// [`map`](Model::map) to build the group in another scalar.
 macro_rules! parameter_group {
     ($(#[$meta:meta])* $name:ident {
         $( $(#[$fmeta:meta])* $field:ident : $key:literal = $default:expr, $dim:ident; )*
     }) => {
         $(#[$meta])*
         #[derive(Debug, Clone, PartialEq)]
-        pub struct $name {
-            $( $(#[$fmeta])* #[doc = $key] pub $field: f64, )*
+        pub struct $name<S = f64> {
+            $( $(#[$fmeta])* #[doc = $key] pub $field: S, )*
         }
         impl Default for $name {
             fn default() -> Self {
@@ -36,6 +37,11 @@ macro_rules! parameter_group {
             /// the C runtime's `vdyn_mf`; see `MagicFormula::c_fields`).
             pub fn fields(&self) -> impl Iterator<Item = (&'static str, f64)> {
                 [ $( (stringify!($field), self.$field), )* ].into_iter()
+            }
+            /// The group in the scalar `T`: `coefficient(key, value)` gives each field from its
+            /// `.tir` key and SI value (see [`TyreParams::map_coefficients`]).
+            pub fn map<T>(&self, coefficient: &mut impl FnMut(&'static str, f64) -> T) -> $name<T> {
+                $name { $( $field: coefficient($key, self.$field), )* }
             }
             fn slot(&mut self, key: &str) -> Option<&mut f64> {
                 match key {
@@ -453,26 +459,28 @@ const TEXT_KEYS: &[&str] = &[
     "FUNCTION_NAME",
 ];
 
-/// The full parameter set of one tyre, in SI.
+/// The full parameter set of one tyre, in SI: as read, `TyreParams` (= `TyreParams<f64>`);
+/// the coefficients in the scalar the Magic Formula runs on, `TyreParams<S>`
+/// ([`TyreParams::map_coefficients`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct TyreParams {
+pub struct TyreParams<S = f64> {
     pub version: MfVersion,
     pub fittyp: i64,
-    pub model: Model,
-    pub dimension: Dimensions,
-    pub operating: OperatingConditions,
-    pub inertia: Inertia,
-    pub vertical: Vertical,
-    pub structural: Structural,
-    pub contact_patch: ContactPatch,
-    pub ranges: Ranges,
-    pub scaling: Scaling,
-    pub longitudinal: Longitudinal,
-    pub overturning: Overturning,
-    pub lateral: Lateral,
-    pub rolling: Rolling,
-    pub aligning: Aligning,
-    pub turn_slip: TurnSlip,
+    pub model: Model<S>,
+    pub dimension: Dimensions<S>,
+    pub operating: OperatingConditions<S>,
+    pub inertia: Inertia<S>,
+    pub vertical: Vertical<S>,
+    pub structural: Structural<S>,
+    pub contact_patch: ContactPatch<S>,
+    pub ranges: Ranges<S>,
+    pub scaling: Scaling<S>,
+    pub longitudinal: Longitudinal<S>,
+    pub overturning: Overturning<S>,
+    pub lateral: Lateral<S>,
+    pub rolling: Rolling<S>,
+    pub aligning: Aligning<S>,
+    pub turn_slip: TurnSlip<S>,
     /// Text-valued keys (FILE_TYPE, TYRESIDE, ...) as written.
     pub text: Vec<(String, String)>,
     /// Table sections (MF 5.2 `[SHAPE]`) as `(section, rows)`.
@@ -632,8 +640,40 @@ impl TyreParams {
             .map(|(_, v)| v.as_str())
     }
 
-    pub fn is_mf52(&self) -> bool {
-        self.version == MfVersion::Mf52
+    /// The parameter set with every coefficient in the scalar `S`: `coefficient(key, value)`
+    /// gives each from its `.tir` key (`"PKY1"`) and SI value. `|_, v| v` is a copy; a tracer
+    /// gives an exact zero as `S::constant(0.0)` (its terms then fold: the Magic Formula's
+    /// branches on structure test `Scalar::is_zero` / `as_constant` of a coefficient) and any
+    /// other value as a run-time parameter of the generated code, keyed by the `.tir` key.
+    /// Text keys, tables, units and unknown keys are copied.
+    pub fn map_coefficients<S>(
+        &self,
+        mut coefficient: impl FnMut(&'static str, f64) -> S,
+    ) -> TyreParams<S> {
+        let c = &mut coefficient;
+        TyreParams {
+            version: self.version,
+            fittyp: self.fittyp,
+            model: self.model.map(c),
+            dimension: self.dimension.map(c),
+            operating: self.operating.map(c),
+            inertia: self.inertia.map(c),
+            vertical: self.vertical.map(c),
+            structural: self.structural.map(c),
+            contact_patch: self.contact_patch.map(c),
+            ranges: self.ranges.map(c),
+            scaling: self.scaling.map(c),
+            longitudinal: self.longitudinal.map(c),
+            overturning: self.overturning.map(c),
+            lateral: self.lateral.map(c),
+            rolling: self.rolling.map(c),
+            aligning: self.aligning.map(c),
+            turn_slip: self.turn_slip.map(c),
+            text: self.text.clone(),
+            tables: self.tables.clone(),
+            units: self.units.clone(),
+            unknown: self.unknown.clone(),
+        }
     }
 
     /// The field for `key` and its dimension.
@@ -681,6 +721,13 @@ impl TyreParams {
         .flat_map(|keys| keys.iter())
         .find(|(k, _)| *k == key)
         .map(|(_, d)| *d)
+    }
+}
+
+impl<S> TyreParams<S> {
+    /// MF 5.2 (FITTYP 6 or 21): a branch on structure.
+    pub fn is_mf52(&self) -> bool {
+        self.version == MfVersion::Mf52
     }
 }
 

@@ -2,27 +2,30 @@
 //! Besselink et al. 2010 eqs. 17-19; MF 5.2 PTX1-3 / PTY1-2 (MF-Tyre 5.2 manual).
 
 use super::params::TyreParams;
+use crate::scalar::Scalar;
+use std::f64::consts::PI;
 
 /// (Cx, Cy, sigma_kappa, sigma_alpha) at load `fz`, inclination `gamma`, pressure `pressure`.
-pub fn relaxation(
-    p: &TyreParams,
-    fz: f64,
-    gamma: f64,
-    pressure: f64,
-    kxk: f64,
-    kya: f64,
-) -> (f64, f64, f64, f64) {
+pub fn relaxation<S: Scalar>(
+    p: &TyreParams<S>,
+    fz: S,
+    gamma: S,
+    pressure: S,
+    kxk: S,
+    kya: S,
+) -> (S, S, S, S) {
     let st = &p.structural;
+    let one = S::one();
     let fz0 = p.vertical.fnomin;
     let fz0_prime = p.scaling.lfzo * fz0;
     let dfz = (fz - fz0_prime) / fz0_prime;
     let dpi = (pressure - p.operating.nompres) / p.operating.nompres;
     let cx = st.longitudinal_stiffness
-        * (1.0 + st.pcfx1 * dfz + st.pcfx2 * dfz * dfz)
-        * (1.0 + st.pcfx3 * dpi); // (17)
+        * (one + st.pcfx1 * dfz + st.pcfx2 * dfz * dfz)
+        * (one + st.pcfx3 * dpi); // (17)
     let cy = st.lateral_stiffness
-        * (1.0 + st.pcfy1 * dfz + st.pcfy2 * dfz * dfz)
-        * (1.0 + st.pcfy3 * dpi); // (18)
+        * (one + st.pcfy1 * dfz + st.pcfy2 * dfz * dfz)
+        * (one + st.pcfy3 * dpi); // (18)
     if p.is_mf52() {
         let l = &p.longitudinal;
         let r0 = p.dimension.unloaded_radius;
@@ -30,8 +33,8 @@ pub fn relaxation(
             (l.ptx1 + l.ptx2 * dfz) * (-l.ptx3 * dfz).exp() * p.scaling.lsgkp * r0 * fz / fz0;
         let lat = &p.lateral;
         let sigma_alpha = lat.pty1
-            * (2.0 * (fz / (lat.pty2 * fz0_prime)).atan()).sin()
-            * (1.0 - lat.pky3 * gamma.abs())
+            * ((fz / (lat.pty2 * fz0_prime)).atan() * 2.0).sin()
+            * (one - lat.pky3 * gamma.abs())
             * r0
             * p.scaling.lfzo
             * p.scaling.lsgal;
@@ -55,15 +58,16 @@ pub fn relaxation(
 /// which the element's speed `V̂ = smooth_speed(V_x, VXLOW)` differs from `|V_x|` (with
 /// `V_low = VXLOW` the damping is gone at the top of that band, where `C σ/V̂` is still
 /// small against the spin mode: `vdyn-runtime/tests/tyre_contact.rs` rings there).
-pub fn low_speed_damping(p: &TyreParams, vx: f64, vxlow: f64, cx: f64, cy: f64) -> (f64, f64) {
-    let v_low = 2.0 * vxlow;
-    // (a NaN speed gives no damping)
-    if vx.is_nan() || vx.abs() >= v_low {
-        return (0.0, 0.0);
-    }
-    let fade = 0.5 * (1.0 + (std::f64::consts::PI * vx / v_low).cos());
-    let d = p.structural.damp_vlow * fade;
-    (d * cx.abs(), d * cy.abs())
+pub fn low_speed_damping<S: Scalar>(p: &TyreParams<S>, vx: S, vxlow: S, cx: S, cy: S) -> (S, S) {
+    let v_low = vxlow * 2.0;
+    // inside the band only (a NaN speed gives no damping)
+    let in_band = |damping: S| vx.abs().select_less(v_low, damping, S::zero());
+    let d = vx.abs().select_less_with(
+        v_low,
+        || p.structural.damp_vlow * ((S::one() + (vx * PI / v_low).cos()) * 0.5),
+        S::zero,
+    );
+    (in_band(d * cx.abs()), in_band(d * cy.abs()))
 }
 
 #[cfg(test)]

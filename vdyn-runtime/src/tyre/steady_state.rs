@@ -1,6 +1,11 @@
 //! The steady-state Magic Formula evaluation: forces and moments from (Fz, kappa, alpha,
 //! gamma, phit, Vx, p), as MFeval `fullSteadyState`, plus the radii, stiffnesses and
 //! relaxation lengths. Scalars only: no allocation.
+//!
+//! Generic over the scalar: `MagicFormula` (= `MagicFormula<f64>`) is the tyre the generic
+//! solver and `vdyn tyre` evaluate; `MagicFormula<S>` with
+//! `params: TyreParams::map_coefficients(..)` and `TyreInput<S>` is the same code over a traced
+//! scalar (see the module documentation of `tyre`).
 
 use super::aligning::{self, ForcesForMz};
 use super::inputs::{Basic, Conditioned};
@@ -13,27 +18,28 @@ use super::rolling_resistance::rolling_resistance_moment;
 use super::turn_slip::{self, Spin};
 use super::use_mode::UseMode;
 use super::vertical::{self, VerticalForce};
+use crate::scalar::Scalar;
 
 /// One operating point, ISO-W, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TyreInput {
+pub struct TyreInput<S = f64> {
     /// Normal load (N, positive)
-    pub fz: f64,
+    pub fz: S,
     /// Longitudinal slip ratio
-    pub kappa: f64,
+    pub kappa: S,
     /// Slip angle (rad)
-    pub alpha: f64,
+    pub alpha: S,
     /// Inclination angle (rad)
-    pub gamma: f64,
+    pub gamma: S,
     /// Turn slip (1/m)
-    pub phit: f64,
+    pub phit: S,
     /// Forward speed of the wheel centre (m/s)
-    pub vx: f64,
+    pub vx: S,
     /// Inflation pressure (Pa); <= 0 means INFLPRES of the file
-    pub p: f64,
+    pub p: S,
     /// Wheel spin speed (rad/s) when the caller knows it (a vehicle model does); `None`:
     /// found from Vx and kappa by the fixed point omega = (1 + kappa)Vx/Re, as MFeval.
-    pub omega: Option<f64>,
+    pub omega: Option<S>,
 }
 
 impl TyreInput {
@@ -54,96 +60,97 @@ impl TyreInput {
 
 /// All outputs of one evaluation (MFeval's columns; see the data README).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TyreOutput {
-    pub fx: f64,
-    pub fy: f64,
-    pub mz: f64,
-    pub mx: f64,
-    pub my: f64,
+pub struct TyreOutput<S = f64> {
+    pub fx: S,
+    pub fy: S,
+    pub mz: S,
+    pub mx: S,
+    pub my: S,
     /// Pneumatic trail (m)
-    pub t: f64,
+    pub t: S,
     /// Residual aligning moment (N·m)
-    pub mzr: f64,
-    pub mux: f64,
-    pub muy: f64,
+    pub mzr: S,
+    pub mux: S,
+    pub muy: S,
     /// Longitudinal slip stiffness (N)
-    pub kxk: f64,
+    pub kxk: S,
     /// Cornering stiffness (N/rad, negative in ISO-W)
-    pub kya: f64,
-    pub sigma_kappa: f64,
-    pub sigma_alpha: f64,
+    pub kya: S,
+    pub sigma_kappa: S,
+    pub sigma_alpha: S,
     /// Carcass longitudinal / lateral stiffness (N/m)
-    pub cx: f64,
-    pub cy: f64,
+    pub cx: S,
+    pub cy: S,
     /// Effective rolling radius (m)
-    pub re: f64,
+    pub re: S,
     /// Wheel speed (rad/s)
-    pub omega: f64,
+    pub omega: S,
     /// Vertical deflection (m)
-    pub rho: f64,
+    pub rho: S,
     /// Loaded radius (m)
-    pub rl: f64,
-    pub contact_length_2a: f64,
-    pub contact_width_2b: f64,
+    pub rl: S,
+    pub contact_length_2a: S,
+    pub contact_width_2b: S,
     /// Secant vertical stiffness Fz/rho (N/m)
-    pub cz: f64,
+    pub cz: S,
     /// dFx/dkappa of the combined-slip force (analytic; 0 where kappa is clipped; with turn
     /// slip the zeta factors are held constant)
-    pub dfx_dkappa: f64,
+    pub dfx_dkappa: S,
     /// dFy/dalpha of the combined-slip force (analytic, same conventions)
-    pub dfy_dalpha: f64,
+    pub dfy_dalpha: S,
 }
 
 /// The forces and moments of one evaluation ([`MagicFormula::forces`]): the fields of
 /// [`TyreOutput`] of the same names, with the same values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TyreForces {
-    pub fx: f64,
-    pub fy: f64,
-    pub mz: f64,
-    pub mx: f64,
-    pub my: f64,
-    pub t: f64,
-    pub mzr: f64,
-    pub mux: f64,
-    pub muy: f64,
-    pub kxk: f64,
-    pub kya: f64,
-    pub omega: f64,
-    pub dfx_dkappa: f64,
-    pub dfy_dalpha: f64,
+pub struct TyreForces<S = f64> {
+    pub fx: S,
+    pub fy: S,
+    pub mz: S,
+    pub mx: S,
+    pub my: S,
+    pub t: S,
+    pub mzr: S,
+    pub mux: S,
+    pub muy: S,
+    pub kxk: S,
+    pub kya: S,
+    pub omega: S,
+    pub dfx_dkappa: S,
+    pub dfy_dalpha: S,
 }
 
 /// Partial derivatives of the combined-slip forces for tangents (central differences of
 /// [`MagicFormula::steady_state`], steps 1e-6 in kappa and alpha).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SlipTangent {
-    pub dfx_dkappa: f64,
-    pub dfx_dalpha: f64,
-    pub dfy_dkappa: f64,
-    pub dfy_dalpha: f64,
-    pub dmz_dkappa: f64,
-    pub dmz_dalpha: f64,
+pub struct SlipTangent<S = f64> {
+    pub dfx_dkappa: S,
+    pub dfx_dalpha: S,
+    pub dfy_dkappa: S,
+    pub dfy_dalpha: S,
+    pub dmz_dkappa: S,
+    pub dmz_dalpha: S,
 }
 
 /// A Magic Formula tyre: its parameters and the road friction it runs on.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MagicFormula {
-    pub params: TyreParams,
+pub struct MagicFormula<S = f64> {
+    pub params: TyreParams<S>,
     /// Road friction multiplier on LMUX and LMUY (1 = the surface the file was fitted on).
-    pub mu_road: f64,
+    pub mu_road: S,
 }
 
-impl MagicFormula {
-    pub fn new(params: TyreParams) -> MagicFormula {
+impl<S: Scalar> MagicFormula<S> {
+    pub fn new(params: TyreParams<S>) -> MagicFormula<S> {
         MagicFormula {
             params,
-            mu_road: 1.0,
+            mu_road: S::one(),
         }
     }
 
     /// Steady-state forces, moments and extras at one operating point.
-    pub fn steady_state(&self, input: &TyreInput, mode: UseMode) -> TyreOutput {
+    #[inline]
+    pub fn steady_state(&self, input: &TyreInput<S>, mode: UseMode) -> TyreOutput<S> {
         let p = &self.params;
         let c = Conditioned::new(p, mode, input);
         let b = Basic::new(p, mode, &c, self.mu_road);
@@ -197,8 +204,8 @@ impl MagicFormula {
             omega,
             rho,
             rl,
-            contact_length_2a: 2.0 * a,
-            contact_width_2b: 2.0 * bw,
+            contact_length_2a: a * 2.0,
+            contact_width_2b: bw * 2.0,
             cz,
             dfx_dkappa: f.dfx_dkappa,
             dfy_dalpha: f.dfy_dalpha,
@@ -209,14 +216,16 @@ impl MagicFormula {
     /// vehicle model needs at every evaluation): the same numbers, without the radii,
     /// contact patch, carcass stiffnesses and relaxation lengths (and, when the wheel speed
     /// is given, without the effective rolling radius).
-    pub fn forces(&self, input: &TyreInput, mode: UseMode) -> TyreForces {
-        self.forces_on_road(input, mode, 1.0)
+    #[inline]
+    pub fn forces(&self, input: &TyreInput<S>, mode: UseMode) -> TyreForces<S> {
+        self.forces_on_road(input, mode, S::one())
     }
 
     /// [`MagicFormula::forces`] on a road whose friction is `road_mu` times that of the
     /// surface the file was fitted on (a friction region of the road): LMUX* and LMUY* get
     /// `mu_road · road_mu` (4.E7). `road_mu = 1` gives exactly [`MagicFormula::forces`].
-    pub fn forces_on_road(&self, input: &TyreInput, mode: UseMode, road_mu: f64) -> TyreForces {
+    #[inline]
+    pub fn forces_on_road(&self, input: &TyreInput<S>, mode: UseMode, road_mu: S) -> TyreForces<S> {
         let p = &self.params;
         let c = Conditioned::new(p, mode, input);
         let b = Basic::new(p, mode, &c, self.mu_road * road_mu);
@@ -229,11 +238,18 @@ impl MagicFormula {
 
     /// Forces and moments from the conditioned inputs, the basic quantities and the wheel
     /// speed `omega`.
-    fn forces_at(&self, mode: UseMode, c: &Conditioned, b: &Basic, omega: f64) -> TyreForces {
+    #[inline]
+    fn forces_at(
+        &self,
+        mode: UseMode,
+        c: &Conditioned<S>,
+        b: &Basic<S>,
+        omega: S,
+    ) -> TyreForces<S> {
         let p = &self.params;
         let spin_state = mode.turn_slip.then(|| Spin::new(p, c, b.dfz, omega));
         let spin = spin_state.as_ref();
-        let zeta1 = spin.map_or(1.0, |s| turn_slip::zeta1(p, b.dfz, c.kappa, s.phi));
+        let zeta1 = spin.map_or(S::one(), |s| turn_slip::zeta1(p, b.dfz, c.kappa, s.phi));
 
         let pure_x = longitudinal::pure_longitudinal(p, mode, c, b, zeta1);
         let pure_y = lateral::pure_lateral(p, mode, c, b, b.gamma_star, spin, true);
@@ -283,17 +299,17 @@ impl MagicFormula {
     }
 
     /// dFx, dFy, dMz with respect to kappa and alpha at `input` (central differences).
-    pub fn slip_tangent(&self, input: &TyreInput, mode: UseMode) -> SlipTangent {
+    pub fn slip_tangent(&self, input: &TyreInput<S>, mode: UseMode) -> SlipTangent<S> {
         const H: f64 = 1e-6;
         let at = |dk: f64, da: f64| {
             let mut i = *input;
-            i.kappa += dk;
-            i.alpha += da;
+            i.kappa = i.kappa + dk;
+            i.alpha = i.alpha + da;
             self.steady_state(&i, mode)
         };
         let (kp, km) = (at(H, 0.0), at(-H, 0.0));
         let (ap, am) = (at(0.0, H), at(0.0, -H));
-        let d = |plus: f64, minus: f64| (plus - minus) / (2.0 * H);
+        let d = |plus: S, minus: S| (plus - minus) / (2.0 * H);
         SlipTangent {
             dfx_dkappa: d(kp.fx, km.fx),
             dfx_dalpha: d(ap.fx, am.fx),
@@ -307,21 +323,18 @@ impl MagicFormula {
     /// Normal load from the deflection (for the contact model), with dFz/drho.
     /// `omega` wheel speed, `fx`, `fy` the current horizontal forces, `pressure` <= 0 = INFLPRES.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn vertical_force(
         &self,
-        rho: f64,
-        rho_dot: f64,
-        omega: f64,
-        gamma: f64,
-        fx: f64,
-        fy: f64,
-        pressure: f64,
-    ) -> VerticalForce {
-        let pressure = if pressure > 0.0 {
-            pressure
-        } else {
-            self.params.operating.inflpres
-        };
+        rho: S,
+        rho_dot: S,
+        omega: S,
+        gamma: S,
+        fx: S,
+        fy: S,
+        pressure: S,
+    ) -> VerticalForce<S> {
+        let pressure = pressure.select_positive(pressure, self.params.operating.inflpres);
         vertical::vertical_force(&self.params, rho, rho_dot, omega, gamma, fx, fy, pressure)
     }
 }
