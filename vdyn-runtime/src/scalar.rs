@@ -272,4 +272,113 @@ mod tests {
         assert_eq!(f64::NAN.select_positive(10.0, 20.0), 20.0);
         assert!(0.0_f64.is_zero() && (-0.0_f64).is_zero() && !1e-300_f64.is_zero());
     }
+
+    /// A scalar with only the required methods: the provided ones run their defaults (what a
+    /// traced scalar gets unless it overrides them).
+    #[derive(Debug, Clone, Copy)]
+    struct Minimal(f64);
+
+    macro_rules! minimal_op {
+        ($tr:ident, $f:ident, $atr:ident, $af:ident, $op:tt) => {
+            impl std::ops::$tr for Minimal {
+                type Output = Minimal;
+                fn $f(self, o: Minimal) -> Minimal {
+                    Minimal(self.0 $op o.0)
+                }
+            }
+            impl std::ops::$tr<f64> for Minimal {
+                type Output = Minimal;
+                fn $f(self, o: f64) -> Minimal {
+                    Minimal(self.0 $op o)
+                }
+            }
+            impl std::ops::$atr for Minimal {
+                fn $af(&mut self, o: Minimal) {
+                    self.0 = self.0 $op o.0;
+                }
+            }
+        };
+    }
+    minimal_op!(Add, add, AddAssign, add_assign, +);
+    minimal_op!(Sub, sub, SubAssign, sub_assign, -);
+    minimal_op!(Mul, mul, MulAssign, mul_assign, *);
+    minimal_op!(Div, div, DivAssign, div_assign, /);
+
+    impl std::ops::Neg for Minimal {
+        type Output = Minimal;
+        fn neg(self) -> Minimal {
+            Minimal(-self.0)
+        }
+    }
+
+    impl Scalar for Minimal {
+        fn constant(c: f64) -> Minimal {
+            Minimal(c)
+        }
+        fn as_constant(self) -> Option<f64> {
+            Some(self.0)
+        }
+        fn sin(self) -> Minimal {
+            Minimal(self.0.sin())
+        }
+        fn cos(self) -> Minimal {
+            Minimal(self.0.cos())
+        }
+        fn tan(self) -> Minimal {
+            Minimal(self.0.tan())
+        }
+        fn atan(self) -> Minimal {
+            Minimal(self.0.atan())
+        }
+        fn atan2(self, x: Minimal) -> Minimal {
+            Minimal(self.0.atan2(x.0))
+        }
+        fn sqrt(self) -> Minimal {
+            Minimal(self.0.sqrt())
+        }
+        fn exp(self) -> Minimal {
+            Minimal(self.0.exp())
+        }
+        fn ln(self) -> Minimal {
+            Minimal(self.0.ln())
+        }
+        fn abs(self) -> Minimal {
+            Minimal(self.0.abs())
+        }
+        fn powf(self, e: Minimal) -> Minimal {
+            Minimal(self.0.powf(e.0))
+        }
+        fn select_positive(self, a: Minimal, b: Minimal) -> Minimal {
+            if self.0 > 0.0 {
+                a
+            } else {
+                b
+            }
+        }
+    }
+
+    #[test]
+    fn provided_functions_agree_with_libm() {
+        let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * b.abs().max(1.0);
+        for k in -20..=20 {
+            let x = k as f64 / 20.0;
+            assert!(close(Minimal(x).acos().0, x.acos()), "acos {x}");
+            let y = 7.3 * x;
+            assert!(close(Minimal(y).cbrt().0, y.cbrt()), "cbrt {y}");
+            assert!(
+                close(Minimal(y).hypot(Minimal(2.5)).0, y.hypot(2.5)),
+                "hypot {y}"
+            );
+            let z = 10f64.powf(3.0 * x);
+            assert!(close(Minimal(z).log10().0, z.log10()), "log10 {z}");
+            assert_eq!(
+                Minimal(y)
+                    .select_less_with(Minimal(0.0), || Minimal(1.0), || Minimal(2.0))
+                    .0,
+                if y < 0.0 { 1.0 } else { 2.0 }
+            );
+            assert_eq!(Minimal(y).max(Minimal(x)).0, y.max(x));
+            assert_eq!(Minimal(y).min(Minimal(x)).0, y.min(x));
+        }
+    }
 }
