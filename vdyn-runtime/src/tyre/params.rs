@@ -671,7 +671,7 @@ impl TyreParams {
             turn_slip: self.turn_slip.map(c),
             text: self.text.clone(),
             tables: self.tables.clone(),
-            units: self.units.clone(),
+            units: self.units,
             unknown: self.unknown.clone(),
         }
     }

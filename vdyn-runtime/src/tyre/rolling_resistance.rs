@@ -61,8 +61,8 @@ pub fn rolling_resistance_moment<S: Scalar>(
 #[inline]
 fn power<S: Scalar>(x: S, e: S) -> S {
     match e.as_constant() {
-        Some(e) if e == 0.0 => S::one(),
-        Some(e) if e == 1.0 => x,
+        Some(0.0) => S::one(),
+        Some(1.0) => x,
         _ => x.powf(e),
     }
 }

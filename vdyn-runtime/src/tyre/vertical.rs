@@ -45,8 +45,11 @@ pub fn rolling_radius_and_speed<S: Scalar>(
     let mut omega = S::zero();
     for _ in 0..100 {
         let change = (re_old - re).abs();
-        if matches!(change.as_constant(), Some(c) if !(c > TOLERANCE)) {
-            break;
+        // known (f64): stop when converged (or NaN), as the reference's `while`
+        if let Some(c) = change.as_constant() {
+            if c.is_nan() || c <= TOLERANCE {
+                break;
+            }
         }
         let iterating = |new: S, old: S| S::constant(TOLERANCE).select_less(change, new, old);
         let omega_new = (kappa * vx + vx) / re; // book (2.5)
