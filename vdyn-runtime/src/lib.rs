@@ -28,6 +28,7 @@ pub mod scalar;
 pub mod settle;
 pub mod signal;
 pub mod table;
+pub mod table_data;
 pub mod tyre;
 pub mod tyre_force;
 
