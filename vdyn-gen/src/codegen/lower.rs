@@ -486,13 +486,14 @@ pub fn evaluate_kernel(
     registered: &Registered,
 ) -> Result<Kernel, CodegenError> {
     let traced = trace_evaluate(model, cyclic, p, registered)?;
-    Ok(compact(
+    Ok(compact_staged(
         "evaluate",
         KernelKind::Evaluate,
         "`M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): \
          forward kinematics in a fixed body order, body mass matrices and forces, composites \
          leaves-first, projection, force elements. Writes only the structural non-zeros.",
         traced.instructions,
+        &traced.stages,
         traced.stores,
     ))
 }
@@ -1299,6 +1300,19 @@ pub(super) fn compact(
     instructions: Vec<Op>,
     stores: Vec<(Store, Sym)>,
 ) -> Kernel {
+    compact_staged(name, kind, doc, instructions, &[], stores)
+}
+
+/// [`compact`], carrying the stage marks `(name, first instruction)` of `instructions` over to
+/// the kept instructions ([`Kernel::stages`], the printers' comments).
+pub(super) fn compact_staged(
+    name: &str,
+    kind: KernelKind,
+    doc: &str,
+    instructions: Vec<Op>,
+    stages: &[(String, usize)],
+    stores: Vec<(Store, Sym)>,
+) -> Kernel {
     let mut live = vec![false; instructions.len()];
     for (_, v) in &stores {
         live[v.0 as usize] = true;
@@ -1364,6 +1378,7 @@ pub(super) fn compact(
             .into_iter()
             .map(|(s, v)| (s, renumber[v.0 as usize]))
             .collect(),
+        stages: super::plan::carry_stages(stages.iter().map(|(n, s)| (n.as_str(), *s)), &live),
     }
 }
 

@@ -225,6 +225,42 @@ pub struct Kernel {
     pub instructions: Vec<Op>,
     /// In the order they are written.
     pub stores: Vec<(Store, ValueId)>,
+    /// The stages of the lowering its instructions came from (`tracer::stage`: `"category |
+    /// item"`, the first instruction of the stage), in instruction order; a stage owns the
+    /// instructions up to the next one's first. The printers print them as comments at the
+    /// stage boundaries (empty for kernels traced without stages).
+    pub stages: Vec<(String, ValueId)>,
+}
+
+/// The stage marks `(name, first instruction)` of a kernel's instructions carried over to
+/// the instructions `kept` of them (dead-code elimination, in order): a mark moves to the
+/// first kept instruction at or after it; marks left without a kept instruction of their own
+/// are dropped.
+pub fn carry_stages<'a>(
+    stages: impl IntoIterator<Item = (&'a str, usize)>,
+    kept: &[bool],
+) -> Vec<(String, ValueId)> {
+    let mut before = Vec::with_capacity(kept.len() + 1);
+    let mut n: ValueId = 0;
+    for &k in kept {
+        before.push(n);
+        n += ValueId::from(k);
+    }
+    before.push(n);
+    let mut carried: Vec<(String, ValueId)> = Vec::new();
+    for (name, start) in stages {
+        let at = before[start.min(kept.len())];
+        // an earlier mark at the same place owns nothing
+        if carried.last().is_some_and(|(_, a)| *a == at) {
+            carried.pop();
+        }
+        carried.push((name.to_string(), at));
+    }
+    // a trailing mark owns nothing
+    if carried.last().is_some_and(|(_, a)| *a == n) {
+        carried.pop();
+    }
+    carried
 }
 
 impl Kernel {

@@ -7,7 +7,7 @@
 //! same operands in the same order, so results are bit-identical to the unhoisted kernel.
 //! Table and tyre calls stay in the evaluate kernel (they count clamps and read the state).
 
-use super::lower::{compact, operands};
+use super::lower::{compact_staged, operands};
 use super::plan::{Kernel, KernelKind, Load, Op, Store};
 use super::tracer::Sym;
 
@@ -82,12 +82,19 @@ pub fn hoist_parameter_work(evaluate: &Kernel) -> (Kernel, Kernel) {
             }
         })
         .collect();
-    let precompute = compact(
+    // both kernels keep `evaluate`'s instruction indices until `compact`: its stage marks
+    let stages: Vec<(String, usize)> = evaluate
+        .stages
+        .iter()
+        .map(|(n, s)| (n.clone(), *s as usize))
+        .collect();
+    let precompute = compact_staged(
         "precompute",
         KernelKind::Precompute,
         "The parameter-only values of `evaluate`, computed once per parameter set \
          (`Simulation::new`, `Simulation::set_parameters`).",
         precompute_ops,
+        &stages,
         precompute_stores,
     );
     let evaluate_ops: Vec<Op> = ops
@@ -102,11 +109,12 @@ pub fn hoist_parameter_work(evaluate: &Kernel) -> (Kernel, Kernel) {
         })
         .collect();
     let evaluate_stores = evaluate.stores.iter().map(|&(s, v)| (s, Sym(v))).collect();
-    let evaluate = compact(
+    let evaluate = compact_staged(
         &evaluate.name,
         evaluate.kind,
         &evaluate.doc,
         evaluate_ops,
+        &stages,
         evaluate_stores,
     );
     (precompute, evaluate)
@@ -144,8 +152,18 @@ mod tests {
                 (Store::Mass(0, 0), 6),
                 (Store::Force(1), 9),
             ],
+            stages: vec![("gravity | m".into(), 0), ("mass | m".into(), 6)],
         };
         let (pre, eval) = hoist_parameter_work(&kernel);
+        // the stage marks follow the instructions into both kernels
+        assert_eq!(
+            eval.stages,
+            vec![("gravity | m".to_string(), 0), ("mass | m".to_string(), 4)]
+        );
+        assert_eq!(
+            pre.stages,
+            vec![("gravity | m".to_string(), 0), ("mass | m".to_string(), 3)]
+        );
         assert_eq!(
             pre.stores.iter().map(|s| s.0).collect::<Vec<_>>(),
             vec![
@@ -198,6 +216,7 @@ mod tests {
                 },
             ],
             stores: vec![(Store::Force(0), 2)],
+            stages: Vec::new(),
         };
         let (pre, eval) = hoist_parameter_work(&kernel);
         assert!(pre.stores.is_empty() && pre.instructions.is_empty());

@@ -6,7 +6,7 @@
 //! `Q`, the positions and rotations for `M`) stays in it. They read the same precomputed array
 //! and write into the same matrices; entries a stage does not own are left untouched.
 
-use super::lower::compact;
+use super::lower::compact_staged;
 use super::plan::{Kernel, KernelKind, Stage};
 use super::tracer::Sym;
 
@@ -30,11 +30,17 @@ pub fn stage_kernel(evaluate: &Kernel, stage: Stage) -> Kernel {
          `out` is left untouched. Not called by the step (per-kernel benchmarks).",
         evaluate.name
     );
-    compact(
+    let stages: Vec<(String, usize)> = evaluate
+        .stages
+        .iter()
+        .map(|(n, s)| (n.clone(), *s as usize))
+        .collect();
+    compact_staged(
         stage.name(),
         KernelKind::Stage(stage),
         &doc,
         evaluate.instructions.clone(),
+        &stages,
         stores,
     )
 }
@@ -70,6 +76,11 @@ mod tests {
                 (Store::Stiffness(0, 0), 7),
                 (Store::Damping(0, 0), 8),
             ],
+            stages: vec![
+                ("kinematics | q0".into(), 0),
+                ("mass | body".into(), 3),
+                ("forces | g".into(), 4),
+            ],
         };
         let mass = stage_kernel(&evaluate, Stage::MassMatrix);
         assert_eq!(mass.name, "mass_matrix");
@@ -84,6 +95,14 @@ mod tests {
             ]
         );
         assert_eq!(mass.stores, vec![(Store::Mass(0, 0), 3)]);
+        // the force stage owns nothing of `M`: its mark is dropped
+        assert_eq!(
+            mass.stages,
+            vec![
+                ("kinematics | q0".to_string(), 0),
+                ("mass | body".to_string(), 3)
+            ]
+        );
         let forces = stage_kernel(&evaluate, Stage::GeneralizedForces);
         assert_eq!(forces.flops(), 2, "cos, mul");
         assert_eq!(forces.stores, vec![(Store::Force(0), 3)]);

@@ -43,6 +43,7 @@ mod tests {
             doc: String::new(),
             instructions,
             stores: vec![],
+            stages: Vec::new(),
         }
     }
 
