@@ -17,6 +17,16 @@ fn define(header: &str, up: &str, what: &str) -> usize {
         .unwrap_or_else(|| panic!("generated header of `{up}` lacks `{key}`"))
 }
 
+/// `#define <UP>_FINGERPRINT 0x<16 hex digits>ULL` of a generated header.
+fn fingerprint(header: &str, up: &str) -> u64 {
+    let key = format!("#define {up}_FINGERPRINT 0x");
+    header
+        .lines()
+        .find_map(|l| l.strip_prefix(&key))
+        .and_then(|v| u64::from_str_radix(v.trim().strip_suffix("ULL")?, 16).ok())
+        .unwrap_or_else(|| panic!("generated header of `{up}` lacks `{key}…ULL`"))
+}
+
 fn sorted_files(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map(|entries| {
@@ -71,7 +81,7 @@ fn main() {
          }\n\n",
     );
     let mut registry = String::new();
-    let mut sources = String::new();
+    let mut fingerprints = String::new();
     let mut names = Vec::new();
     for header_path in sorted_files(&models_dir, "h") {
         let stem = header_path
@@ -208,9 +218,9 @@ pub mod {stem} {{
             "        \"{stem}\" => Some(Box::new({stem}::Model::new())),"
         );
         let _ = writeln!(
-            sources,
-            "        \"{stem}\" => Some(include_str!({:?})),",
-            models_dir.join(format!("{stem}.c")).display().to_string()
+            fingerprints,
+            "        \"{stem}\" => Some(0x{:016x}),",
+            fingerprint(&header, &up)
         );
         names.push(stem);
     }
@@ -220,8 +230,9 @@ pub mod {stem} {{
          #[allow(dead_code)]\npub const MODELS: &[&str] = &[{}];\n\n\
          /// A generated C model by module name, default parameters, zero state.\n\
          #[allow(dead_code)]\npub fn model(name: &str) -> Option<Box<dyn CModel>> {{\n    match name {{\n{registry}        _ => None,\n    }}\n}}\n\n\
-         /// The `.c` text a model was built from (freshness checks).\n\
-         #[allow(dead_code)]\npub fn source(name: &str) -> Option<&'static str> {{\n    match name {{\n{sources}        _ => None,\n    }}\n}}\n",
+         /// The plan fingerprint a model's C was generated from (`<MODEL>_FINGERPRINT`), for\n\
+         /// freshness checks.\n\
+         #[allow(dead_code)]\npub fn fingerprint(name: &str) -> Option<u64> {{\n    match name {{\n{fingerprints}        _ => None,\n    }}\n}}\n",
         names
             .iter()
             .map(|n| format!("\"{n}\""))

@@ -124,7 +124,7 @@ fn step(c: &mut Criterion) {
             b.iter_custom(|iters| time_steps(iters, &generic, &inputs))
         });
         let module = vdyn_gen::codegen::module_name(&model);
-        if vdyn_generated::source(&module).is_some() {
+        if vdyn_generated::fingerprint(&module).is_some() {
             let generated = || -> Box<dyn Dynamics> {
                 vdyn_generated::simulation(&module, 0.0, &q, &qd, &inputs)
                     .expect("module")

@@ -30,6 +30,11 @@ fn harness_is_clean_under_address_and_undefined_behaviour_sanitizers() {
         "truck",
     ]
     .map(|m| generated.join(format!("{m}.c")));
+    // the coefficients of the models' tables (steered_knuckle, truck)
+    let data: Vec<PathBuf> = ["steered_knuckle", "truck"]
+        .iter()
+        .map(|m| generated.join(format!("{m}_data.c")))
+        .collect();
     let build = Command::new("gcc")
         .args(["-std=c99", "-O1", "-g1", "-fno-omit-frame-pointer"])
         .args(["-fsanitize=address,undefined", "-fno-sanitize-recover=all"])
@@ -39,6 +44,7 @@ fn harness_is_clean_under_address_and_undefined_behaviour_sanitizers() {
         .arg(&runtime)
         .arg(root.join("tests/c/sanitize_harness.c"))
         .args(models)
+        .args(&data)
         .args(c_files(&runtime))
         .arg("-lm")
         .arg("-o")

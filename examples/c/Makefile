@@ -11,7 +11,7 @@ CFLAGS ?= -std=c99 -Wall -Wextra -Werror -pedantic -O2
 ARGS ?=
 GENERATED := $(ROOT)/generated/c
 RUNTIME := $(ROOT)/vdyn-runtime/c
-SOURCES := main.c $(GENERATED)/truck.c $(sort $(wildcard $(RUNTIME)/*.c))
+SOURCES := main.c $(GENERATED)/truck.c $(GENERATED)/truck_data.c $(sort $(wildcard $(RUNTIME)/*.c))
 HEADERS := fixed_period.h $(GENERATED)/truck.h $(wildcard $(RUNTIME)/*.h)
 
 all: $(BUILD)/truck_hil $(BUILD)/host_jitter

@@ -1,6 +1,7 @@
 //! `generated/c/` is what `vdyn-gen --emit c` makes of `models/*.yaml` today: every model is
-//! printed as C in memory and compared byte for byte with its `.h` and `.c`; a model vdyn-gen
-//! cannot compile must say why and have no stale files; no other file is in the folder.
+//! printed as C in memory and compared byte for byte with its `.h`, `.c` and `_data.c`; a
+//! model vdyn-gen cannot compile must say why and have no stale files; no other file is in
+//! the folder.
 
 use std::path::Path;
 
@@ -20,16 +21,32 @@ fn generated_c_sources_are_fresh() {
         let file = path.file_name().and_then(|f| f.to_str()).expect("utf-8");
         let model = vdyn_gen::load_model(path).unwrap_or_else(|e| panic!("{e}"));
         let stem = vdyn_gen::codegen::module_name(&model);
-        let targets = ["h", "c"].map(|ext| root.join("c").join(format!("{stem}.{ext}")));
+        let data_name = vdyn_gen::codegen::c_printer::data_file(&stem);
+        let targets = [
+            root.join("c").join(format!("{stem}.h")),
+            root.join("c").join(format!("{stem}.c")),
+            root.join("c").join(&data_name),
+        ];
         match vdyn_gen::codegen::emit_c(&model, &format!("models/{file}")) {
             Ok(sources) => {
-                for (target, text) in targets.iter().zip([&sources.header, &sources.source]) {
+                let texts = [
+                    Some(&sources.header),
+                    Some(&sources.source),
+                    sources.data.as_ref(),
+                ];
+                for (target, text) in targets.iter().zip(texts) {
+                    let Some(text) = text else { continue };
                     if std::fs::read_to_string(target).unwrap_or_default() != *text {
                         stale.push(target.display().to_string());
                     }
+                    expected_files.push(
+                        target
+                            .file_name()
+                            .and_then(|n| n.to_str())
+                            .expect("utf-8")
+                            .to_string(),
+                    );
                 }
-                expected_files.push(format!("{stem}.h"));
-                expected_files.push(format!("{stem}.c"));
             }
             Err(vdyn_gen::codegen::CodegenError::Unsupported(why)) => {
                 eprintln!("{file}: no C yet: {why}");

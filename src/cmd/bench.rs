@@ -181,19 +181,15 @@ fn round_sizes(steps: usize, rounds: usize) -> Vec<usize> {
 }
 
 /// The generated C of `model` linked into this binary, when it is what `vdyn-gen --emit c`
-/// makes of the model today (header line aside); else why not.
+/// makes of the model today (its `<MODEL>_FINGERPRINT` is the plan's as lowered now); else
+/// why not.
 fn c_model(model: &Model) -> Result<Box<dyn crate::c_models::CModel>, String> {
     let module = vdyn_gen::codegen::module_name(model);
-    let linked = crate::c_models::source(&module)
+    let linked = crate::c_models::fingerprint(&module)
         .ok_or_else(|| format!("no generated C for `{module}` in this build"))?;
     let fresh =
-        vdyn_gen::codegen::emit_c(model, "").map_err(|e| format!("the model has no C: {e}"))?;
-    let body = |s: &str| {
-        s.split_once('\n')
-            .map(|(_, rest)| rest.to_string())
-            .unwrap_or_default()
-    };
-    if body(linked) != body(&fresh.source) {
+        vdyn_gen::codegen::fingerprint(model).map_err(|e| format!("the model has no C: {e}"))?;
+    if linked != fresh {
         return Err(format!(
             "generated/c/{module}.c is stale (run `vdyn-gen MODEL --emit c` and rebuild)"
         ));

@@ -55,16 +55,16 @@ pub enum Solver {
 }
 
 /// Whether `vdyn-generated` holds a module for `model` that is what vdyn-gen makes of the
-/// model file today: the plan fingerprint in the module's header equals that of the model's
-/// plan as lowered now (vdyn-gen's version, kernels, parameters, table coefficients, tyre
-/// files; no printing, so ~0.1 s on the truck). `Err` says why not.
+/// model file today: the module's `FINGERPRINT` equals that of the model's plan as lowered
+/// now (vdyn-gen's version, kernels, parameters, table coefficients, tyre files; no printing,
+/// so ~0.1 s on the truck). `Err` says why not.
 pub(crate) fn generated_module(model: &Model) -> Result<String, String> {
     let module = vdyn_gen::codegen::module_name(model);
-    let Some(checked_in) = vdyn_generated::source(&module) else {
+    let Some(checked_in) = vdyn_generated::fingerprint(&module) else {
         return Err(format!("vdyn-generated has no module `{module}`"));
     };
     let fresh = vdyn_gen::codegen::fingerprint(model).map_err(|e| e.to_string())?;
-    if vdyn_gen::codegen::header_fingerprint(checked_in) != Some(fresh) {
+    if checked_in != fresh {
         return Err(format!(
             "generated/src/{module}.rs is stale (regenerate with `cargo run -p vdyn-gen -- MODEL` and rebuild)"
         ));

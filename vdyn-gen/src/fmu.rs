@@ -136,6 +136,10 @@ pub fn write_fmu(
         (format!("{}.h", spec.model), c.header),
         (format!("{}.c", spec.model), c.source),
     ];
+    if let Some(data) = c.data {
+        // the tables' coefficients the kernels' file declares `extern`
+        sources.push((crate::codegen::c_printer::data_file(&spec.model), data));
+    }
     sources.extend(
         C_RUNTIME
             .iter()

@@ -44,6 +44,23 @@ fn source_name(path: &Path) -> String {
 }
 
 /// Rewrites `src/lib.rs` of the output crate from the `.rs` modules present.
+/// Writes a data file that goes with a module, or removes a stale one when the model has no
+/// such data (any more).
+fn write_or_remove(file: &Path, bytes: Option<&[u8]>) -> Result<(), String> {
+    match bytes {
+        Some(bytes) => {
+            std::fs::write(file, bytes).map_err(|e| format!("{}: {e}", file.display()))?;
+            eprintln!("vdyn-gen: wrote {}", file.display());
+        }
+        None if file.exists() => {
+            std::fs::remove_file(file).map_err(|e| format!("{}: {e}", file.display()))?;
+            eprintln!("vdyn-gen: removed {}", file.display());
+        }
+        None => {}
+    }
+    Ok(())
+}
+
 fn refresh_lib(src: &Path) -> Result<(), String> {
     let mut modules = Vec::new();
     let entries = std::fs::read_dir(src).map_err(|e| format!("{}: {e}", src.display()))?;
@@ -92,12 +109,16 @@ fn run(cli: &Cli) -> Result<(), String> {
             "rust" => {
                 let src = cli.output.join("src");
                 std::fs::create_dir_all(&src).map_err(|e| format!("{}: {e}", src.display()))?;
-                let text = vdyn_gen::codegen::rust_printer::print_in(&plan, Some(&src))
+                let sources = vdyn_gen::codegen::rust_printer::print_in(&plan, Some(&src))
                     .map_err(|e| e.to_string())?;
-                let file = src.join(format!("{}.rs", vdyn_gen::codegen::module_name(&model)));
-                std::fs::write(&file, text).map_err(|e| format!("{}: {e}", file.display()))?;
-                refresh_lib(&src)?;
+                let module = vdyn_gen::codegen::module_name(&model);
+                let file = src.join(format!("{module}.rs"));
+                std::fs::write(&file, sources.module)
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
                 eprintln!("vdyn-gen: wrote {}", file.display());
+                let tables = src.join(vdyn_gen::codegen::rust_printer::tables_file(&module));
+                write_or_remove(&tables, sources.tables.as_deref())?;
+                refresh_lib(&src)?;
             }
             "c" => {
                 let text = vdyn_gen::codegen::c_printer::print(&plan).map_err(|e| e.to_string())?;
@@ -109,6 +130,8 @@ fn run(cli: &Cli) -> Result<(), String> {
                     std::fs::write(&file, body).map_err(|e| format!("{}: {e}", file.display()))?;
                     eprintln!("vdyn-gen: wrote {}", file.display());
                 }
+                let data = dir.join(vdyn_gen::codegen::c_printer::data_file(&stem));
+                write_or_remove(&data, text.data.as_ref().map(|d| d.as_bytes()))?;
             }
             other => return Err(format!("--emit {other}: unknown language (rust, c)")),
         }

@@ -75,7 +75,9 @@ fn crg_road_is_embedded_relative_to_the_module_and_refused_in_c() {
         vdyn_runtime::road::RoadConfig::Crg { path, .. } if path == &PathBuf::from("straight.crg")));
     let src = scratch.dir.join("generated/src");
     std::fs::create_dir_all(&src).unwrap();
-    let text = rust_printer::print_in(&p, Some(&src)).expect("module");
+    let text = rust_printer::print_in(&p, Some(&src))
+        .expect("module")
+        .module;
     assert!(
         text.contains(r#"include_bytes!("../../roads/straight.crg")"#),
         "{}",

@@ -1,7 +1,10 @@
-//! The C99 printer: a [`Plan`] to `<model>.h` and `<model>.c` (DESIGN §5). A printer only:
+//! The C99 printer: a [`Plan`] to `<model>.h`, `<model>.c` and, for a model with tables,
+//! `<model>_data.c` (their coefficients as `const double` arrays, out of the kernels' file)
+//! (DESIGN §5). Kernels index the state by the header's `<MODEL>_Q_*` and `<MODEL>_INPUT_*`
+//! macros and carry the lowering's stage names as comments. A printer only:
 //! every decision was made in the plan, and the step and initialiser are fixed templates (the
 //! algorithms of the Rust printer's step and of `maneuver::settle_at_speed`). Reentrant (all
-//! state in caller structs), no malloc, no mutable globals (static const data only), no VLAs;
+//! state in caller structs), no malloc, no mutable globals (const data only), no VLAs;
 //! clean under `cc -std=c99 -Wall -Wextra -Werror -pedantic`. Deterministic: the same plan
 //! gives the same bytes. Numbers are printed in Rust's shortest round-trip form, which C's
 //! correctly rounded decimal conversion reads back to the same `double`.
@@ -19,13 +22,26 @@ use super::CodegenError;
 /// Number of results of a tyre call (`vdyn_runtime::tyre_force::TYRE_CALL_OUTPUTS`).
 const TYRE_OUTPUTS: usize = vdyn_runtime::tyre_force::TYRE_CALL_OUTPUTS;
 
-/// The two files of one model.
+/// The files of one model.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CSources {
     /// `<model>.h`.
     pub header: String,
     /// `<model>.c`.
     pub source: String,
+    /// `<model>_data.c` ([`data_file`]): the tables' fitted spline coefficients as
+    /// `const double` arrays the kernels' file declares `extern` (`None`: no tables).
+    pub data: Option<String>,
+}
+
+/// The name of a model's C data file: `truck_data.c`.
+pub fn data_file(prefix: &str) -> String {
+    format!("{prefix}_data.c")
+}
+
+/// The external name of a table's coefficient array (`truck_susp_fl_table_coefficients`).
+fn coefficients_symbol(prefix: &str, table: &str) -> String {
+    format!("{prefix}_{table}_coefficients")
 }
 
 /// A finite or non-finite `double` literal that reads back to `v` exactly.
@@ -89,18 +105,31 @@ fn parameter_access(field: &ParameterField, flat: usize) -> String {
     s
 }
 
+/// `TRUCK_Q_ALPHA`: the header's index macro of coordinate `i` (its model name).
+fn coordinate(plan: &Plan, i: usize) -> String {
+    format!(
+        "{}_Q_{}",
+        identifier(&plan.model).to_ascii_uppercase(),
+        plan.coordinates[i].name.to_ascii_uppercase()
+    )
+}
+
 fn load(plan: &Plan, l: Load) -> String {
     match l {
-        Load::Coordinate(i) => format!("q[{i}]"),
-        Load::Rate(i) => format!("qd[{i}]"),
-        Load::Acceleration(i) => format!("qdd[{i}]"),
+        Load::Coordinate(i) => format!("q[{}]", coordinate(plan, i)),
+        Load::Rate(i) => format!("qd[{}]", coordinate(plan, i)),
+        Load::Acceleration(i) => format!("qdd[{}]", coordinate(plan, i)),
         Load::Input { input, order } => {
             let member = match order {
                 0 => "value",
                 1 => "rate",
                 _ => "accel",
             };
-            format!("inputs->{member}[{input}]")
+            format!(
+                "inputs->{member}[{}_INPUT_{}]",
+                identifier(&plan.model).to_ascii_uppercase(),
+                plan.inputs[input].name.to_ascii_uppercase()
+            )
         }
         Load::Parameter { field, flat } => parameter_access(&plan.parameters[field], flat),
         Load::Matrix {
@@ -239,7 +268,12 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
     let mut s = String::new();
     let uses = use_counts(kernel);
     let o = |v: ValueId| operand(plan, kernel, v);
+    let mut stages = super::rust_printer::StageCursor::default();
     for (i, op) in kernel.instructions.iter().enumerate() {
+        if let Some(name) = stages.first_statement(kernel, i, op) {
+            // the stage's name as `vdyn-gen --report` lists it
+            let _ = writeln!(s, "    /* {} */", comment(&name.replace(['\n', '\r'], " ")));
+        }
         let expr = match *op {
             Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } | Op::TyreOutput { .. } => {
                 continue
@@ -405,11 +439,15 @@ fn header(plan: &Plan, names: &Names) -> String {
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n\
          /* Number of generalised coordinates, inputs, outputs and tyre elements. */\n\
          #define {up}_NQ {}\n#define {up}_NI {}\n#define {up}_NO {}\n#define {up}_NT {nt}\n\n\
+         /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these\n \
+         * files are made of), as the generated Rust module's FINGERPRINT. */\n\
+         #define {up}_FINGERPRINT 0x{:016x}ULL\n\n\
          /* Integrator settings of the model file (the defaults of {p}_params). */\n\
          #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n\n",
         plan.nq,
         plan.ni,
         plan.outputs.len(),
+        plan.fingerprint(),
         float(plan.dt),
         plan.max_iterations,
         float(plan.tolerance),
@@ -592,20 +630,23 @@ fn header(plan: &Plan, names: &Names) -> String {
 fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     let p = &names.prefix;
     let mut s = String::new();
+    if !plan.tables.is_empty() {
+        let _ = writeln!(
+            s,
+            "/* Fitted spline coefficients of the tables (Table::coefficients layout), in {}. */",
+            data_file(p)
+        );
+    }
     for t in &plan.tables {
         let _ = writeln!(
             s,
-            "/* Fitted spline coefficients of `{}` (Table::coefficients layout). */\n\
-             static const double {}_coefficients[{}] = {{",
-            t.name,
-            t.name,
+            "extern const double {}[{}];",
+            coefficients_symbol(p, &t.name),
             t.coefficients.len()
         );
-        for chunk in t.coefficients.chunks(4) {
-            let line: Vec<String> = chunk.iter().map(|c| float(*c)).collect();
-            let _ = writeln!(s, "    {},", line.join(", "));
-        }
-        let _ = writeln!(s, "}};\n");
+    }
+    if !plan.tables.is_empty() {
+        s.push('\n');
     }
     let _ = writeln!(s, "static const {p}_params default_parameters = {{");
     let _ = writeln!(
@@ -629,7 +670,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         let _ = writeln!(
             s,
             "    .{} = {{.nvars = {}, .noutputs = {}, .start = {{{}, {}}}, .step = {{{}, {}}}, \
-             .len = {{{}, {}}}, .coefficients = {}_coefficients}},",
+             .len = {{{}, {}}}, .coefficients = {}}},",
             t.name,
             t.axes.len(),
             t.outputs.len(),
@@ -639,7 +680,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
             b.1,
             a.2,
             b.2,
-            t.name
+            coefficients_symbol(p, &t.name)
         );
     }
     for t in &plan.tyres {
@@ -1350,5 +1391,39 @@ pub fn print(plan: &Plan) -> Result<CSources, CodegenError> {
     Ok(CSources {
         header: header(plan, &names),
         source: source(plan, &names)?,
+        data: data(plan, &names),
     })
+}
+
+/// `<model>_data.c`: every table's coefficients as one `const double` array (read-only data,
+/// external so the kernels' file can point its `vdyn_table`s at them), eight shortest
+/// round-trip numbers a line.
+fn data(plan: &Plan, names: &Names) -> Option<String> {
+    if plan.tables.is_empty() {
+        return None;
+    }
+    let p = &names.prefix;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "/* @generated by vdyn-gen from {} — do not edit */\n\
+         /* The fitted spline coefficients of the tables of {p}.c (Table::coefficients layout),\n \
+         * out of the kernels' file; {p}_default_params points the tables at them. */",
+        plan.source
+    );
+    for t in &plan.tables {
+        let symbol = coefficients_symbol(p, &t.name);
+        let n = t.coefficients.len();
+        let _ = writeln!(
+            s,
+            "\n/* `{}` */\nextern const double {symbol}[{n}];\nconst double {symbol}[{n}] = {{",
+            comment(&t.name)
+        );
+        for chunk in t.coefficients.chunks(8) {
+            let line: Vec<String> = chunk.iter().map(|c| float(*c)).collect();
+            let _ = writeln!(s, "{},", line.join(", "));
+        }
+        let _ = writeln!(s, "}};");
+    }
+    Some(s)
 }

@@ -160,9 +160,9 @@ fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
     }))
 }
 
-/// The Rust module of `model` (the text of `generated/src/<model>.rs`; a road file is
-/// refused: see [`emit_rust_in`]).
-pub fn emit_rust(model: &Model, source: &str) -> Result<String, CodegenError> {
+/// The Rust module of `model` (`generated/src/<model>.rs` and its table data file; a road
+/// file is refused: see [`emit_rust_in`]).
+pub fn emit_rust(model: &Model, source: &str) -> Result<rust_printer::RustSources, CodegenError> {
     let analysis = Analysis::new(model);
     rust_printer::print(&plan(model, &analysis, source)?)
 }
@@ -173,33 +173,32 @@ pub fn emit_rust_in(
     model: &Model,
     source: &str,
     module_dir: &std::path::Path,
-) -> Result<String, CodegenError> {
+) -> Result<rust_printer::RustSources, CodegenError> {
     let analysis = Analysis::new(model);
     rust_printer::print_in(&plan(model, &analysis, source)?, Some(module_dir))
 }
 
-/// The C header and source of `model` (`generated/c/<model>.h`, `.c`).
+/// The C header, source and table data of `model` (`generated/c/<model>.h`, `.c`,
+/// `_data.c`).
 pub fn emit_c(model: &Model, source: &str) -> Result<c_printer::CSources, CodegenError> {
     let analysis = Analysis::new(model);
     c_printer::print(&plan(model, &analysis, source)?)
 }
 
-/// The fingerprint [`Plan::fingerprint`] of `model`'s plan, as the emitted module's header
-/// prints it (`// vdyn-gen plan fingerprint: <16 hex digits>`, its second line).
+/// The fingerprint [`Plan::fingerprint`] of `model`'s plan, as the emitted module's
+/// `FINGERPRINT` constant (Rust) and `<MODEL>_FINGERPRINT` macro (C) hold it.
 pub fn fingerprint(model: &Model) -> Result<u64, CodegenError> {
     let analysis = Analysis::new(model);
     Ok(plan(model, &analysis, "")?.fingerprint())
 }
 
-/// The fingerprint in the header of an emitted module's text (`None`: no such line).
-pub fn header_fingerprint(module_text: &str) -> Option<u64> {
-    let line = module_text.lines().nth(1)?;
-    let hex = line.strip_prefix(FINGERPRINT_PREFIX)?;
-    u64::from_str_radix(hex.get(..16)?, 16).ok()
+/// The `FINGERPRINT` constant in an emitted Rust module's text (`None`: no such line).
+pub fn module_fingerprint(module_text: &str) -> Option<u64> {
+    module_text.lines().find_map(|line| {
+        let hex = line.strip_prefix("pub const FINGERPRINT: u64 = 0x")?;
+        u64::from_str_radix(hex.strip_suffix(';')?, 16).ok()
+    })
 }
-
-/// The start of the header's second line.
-pub const FINGERPRINT_PREFIX: &str = "// vdyn-gen plan fingerprint: ";
 
 /// The module name of a model in `generated/src/`.
 pub fn module_name(model: &Model) -> String {

@@ -1,6 +1,9 @@
-//! The Rust printer: a [`Plan`] to one formatted module (syn/quote tokens, prettyplease).
-//! A printer only: every decision was made in the plan. Deterministic: the same plan gives
-//! the same bytes.
+//! The Rust printer: a [`Plan`] to one formatted module (syn/quote tokens, prettyplease) and
+//! its table data file (the tables' coefficients, `vdyn_runtime::table_data`, embedded by
+//! `include_bytes!`: the module's text holds code, not numbers). Kernels index the state by
+//! the `coordinate::*` and `input::*` constants and carry the lowering's stage names as
+//! comments. A printer only: every decision was made in the plan. Deterministic: the same
+//! plan gives the same bytes.
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -86,28 +89,34 @@ fn operand(plan: &Plan, kernel: &Kernel, v: ValueId) -> TokenStream {
     }
 }
 
+/// `coordinate::ALPHA`: the index constant of coordinate `i` (its model name).
+fn coordinate(plan: &Plan, i: usize) -> TokenStream {
+    let name = upper_ident(&plan.coordinates[i].name);
+    quote!(coordinate::#name)
+}
+
 fn load(plan: &Plan, l: Load) -> TokenStream {
     match l {
         Load::Coordinate(i) => {
-            let i = Literal::usize_unsuffixed(i);
+            let i = coordinate(plan, i);
             quote!(q[#i])
         }
         Load::Rate(i) => {
-            let i = Literal::usize_unsuffixed(i);
+            let i = coordinate(plan, i);
             quote!(qd[#i])
         }
         Load::Acceleration(i) => {
-            let i = Literal::usize_unsuffixed(i);
+            let i = coordinate(plan, i);
             quote!(qdd[#i])
         }
         Load::Input { input, order } => {
-            let i = Literal::usize_unsuffixed(input);
+            let i = upper_ident(&plan.inputs[input].name);
             let member = match order {
                 0 => format_ident!("value"),
                 1 => format_ident!("rate"),
                 _ => format_ident!("accel"),
             };
-            quote!(inputs[#i].#member)
+            quote!(inputs[input::#i].#member)
         }
         Load::Parameter { field, flat } => index_path(&plan.parameters[field], flat),
         Load::Matrix {
@@ -138,10 +147,50 @@ fn load(plan: &Plan, l: Load) -> TokenStream {
     }
 }
 
-fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
+/// The macro a stage comment is printed as until [`stage_comments`] turns it into a comment
+/// (tokens carry no comments): `vdyn_stage_comment!(k);`, `k` the index into the comments.
+const STAGE_MARKER: &str = "vdyn_stage_comment!(";
+
+/// The stage comment statement `k` (see [`STAGE_MARKER`]).
+fn stage_marker(k: usize) -> TokenStream {
+    let k = Literal::usize_unsuffixed(k);
+    quote!(vdyn_stage_comment!(#k);)
+}
+
+/// The printed text with every stage marker line replaced by its comment (same indentation):
+/// `// kinematics: frame r, A | susp_fl`, the stage's name as `vdyn-gen --report` lists it.
+fn stage_comments(text: &str, comments: &[String]) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        let comment = trimmed
+            .strip_prefix(STAGE_MARKER)
+            .and_then(|rest| rest.strip_suffix(");\n"))
+            .and_then(|k| k.parse::<usize>().ok())
+            .and_then(|k| comments.get(k));
+        match comment {
+            Some(c) => {
+                out.push_str(&line[..line.len() - trimmed.len()]);
+                out.push_str("// ");
+                out.push_str(c);
+                out.push('\n');
+            }
+            None => out.push_str(line),
+        }
+    }
+    out
+}
+
+/// The statements of a kernel; the stage comments it marks are appended to `comments`.
+fn kernel_body(plan: &Plan, kernel: &Kernel, comments: &mut Vec<String>) -> TokenStream {
     let mut statements = Vec::new();
+    let mut stages = StageCursor::default();
     for (i, op) in kernel.instructions.iter().enumerate() {
         let o = |v: ValueId| operand(plan, kernel, v);
+        if let Some(name) = stages.first_statement(kernel, i, op) {
+            statements.push(stage_marker(comments.len()));
+            comments.push(one_line(name));
+        }
         let expr = match *op {
             Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } | Op::TyreOutput { .. } => {
                 continue
@@ -271,6 +320,46 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
         statements.push(quote!(#target = #value;));
     }
     quote!(#(#statements)*)
+}
+
+/// Where a printer is in a kernel's stage marks ([`Kernel::stages`]).
+#[derive(Default)]
+pub(super) struct StageCursor {
+    /// Marks passed.
+    next: usize,
+    /// The stage of the current instruction, and the last one commented.
+    current: Option<usize>,
+    commented: Option<usize>,
+}
+
+impl StageCursor {
+    /// The name of instruction `i`'s stage if `op` is the first printed statement of it
+    /// (constants, loads and call results are printed inline: no statement of their own).
+    pub(super) fn first_statement<'k>(
+        &mut self,
+        kernel: &'k Kernel,
+        i: usize,
+        op: &Op,
+    ) -> Option<&'k str> {
+        while self.next < kernel.stages.len() && kernel.stages[self.next].1 as usize <= i {
+            self.current = Some(self.next);
+            self.next += 1;
+        }
+        let inline = matches!(
+            op,
+            Op::Constant(_) | Op::Load(_) | Op::TableOutput { .. } | Op::TyreOutput { .. }
+        );
+        if inline || self.current == self.commented {
+            return None;
+        }
+        self.commented = self.current;
+        self.current.map(|k| kernel.stages[k].0.as_str())
+    }
+}
+
+/// A name as one line of a comment.
+fn one_line(name: &str) -> String {
+    name.replace(['\n', '\r'], " ")
 }
 
 fn index2(name: TokenStream, r: usize, c: usize) -> TokenStream {
@@ -542,17 +631,22 @@ pub fn relative_path(dir: &Path, file: &Path) -> Result<String, CodegenError> {
     Ok(parts.join("/"))
 }
 
-/// The module text of one plan whose road (if any) has no file; see [`print_in`].
-pub fn print(plan: &Plan) -> Result<String, CodegenError> {
+/// The module of one plan whose road (if any) has no file; see [`print_in`].
+pub fn print(plan: &Plan) -> Result<RustSources, CodegenError> {
     print_in(plan, None)
 }
 
-/// The module text of one plan, to be written into the folder `module_dir`
-/// (`generated/src`): a road file is embedded by `include_bytes!` relative to it (required
-/// when the road has a file).
-pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, CodegenError> {
+/// The module of one plan, to be written into the folder `module_dir` (`generated/src`): a
+/// road file is embedded by `include_bytes!` relative to it (required when the road has a
+/// file), the table data file ([`RustSources::tables`]) is written next to the module.
+pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, CodegenError> {
     let nq = Literal::usize_unsuffixed(plan.nq);
     let ni = Literal::usize_unsuffixed(plan.ni);
+    let fingerprint =
+        syn::LitInt::new(&format!("0x{:016x}", plan.fingerprint()), Span::call_site());
+    let fingerprint_doc = " The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything \
+                           the module and its table data are made of): what `vdyn sim` compares with \
+                           the model file's lowered now.";
     let model_doc = format!(
         " The `{}` model, compiled by vdyn-gen (DESIGN §5): straight-line kernels over \
          fixed-size arrays, no heap, no panics. Parameters are loads from [`Parameters`] \
@@ -595,26 +689,47 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, Codege
         let doc = format!(" {}", t.doc);
         quote!(#[doc = #doc] pub #name: Table,)
     });
-    let table_statics = plan.tables.iter().map(|t| {
-        let name = upper_ident(&format!("{}_coefficients", t.name));
-        let n = Literal::usize_unsuffixed(t.coefficients.len());
-        let values = t.coefficients.iter().map(|c| float(*c));
+    let table_statics = if plan.tables.is_empty() {
+        quote!()
+    } else {
+        let file = tables_file(&super::parameters::identifier(&plan.model));
         let doc = format!(
-            " Fitted spline coefficients of `{}` (`Table::coefficients` layout).",
-            t.name
+            " The fitted spline coefficients of the tables, in field order: `{file}`, written \
+             by vdyn-gen with this module (layout: `vdyn_runtime::table_data`)."
         );
-        quote!(#[doc = #doc] static #name: [f64; #n] = [#(#values),*];)
-    });
-    let table_defaults = plan.tables.iter().map(|t| {
+        let n = Literal::usize_unsuffixed(plan.tables.len());
+        let lengths = plan
+            .tables
+            .iter()
+            .map(|t| Literal::usize_unsuffixed(t.coefficients.len()));
+        quote! {
+            #[doc = #doc]
+            static TABLE_DATA: &[u8] = include_bytes!(#file);
+            /// Coefficients of each table in [`TABLE_DATA`] (`Table::coefficients` layout).
+            const TABLE_LENGTHS: [usize; #n] = [#(#lengths),*];
+        }
+    };
+    let table_decode = if plan.tables.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            // decoded here, when the parameters are built, never on the step path
+            let mut coefficients = vdyn_runtime::table_data::decode(TABLE_DATA, &TABLE_LENGTHS)
+                .expect("vdyn-gen writes the table data with its module");
+        }
+    };
+    let table_defaults = plan.tables.iter().enumerate().map(|(k, t)| {
         let name = format_ident!("{}", t.name);
-        let statics = upper_ident(&format!("{}_coefficients", t.name));
+        let k = Literal::usize_unsuffixed(k);
         let axes = t.axes.iter().map(|(n, start, step, len)| {
             let (start, step) = (float(*start), float(*step));
             let len = Literal::usize_unsuffixed(*len);
             quote!((#n, #start, #step, #len))
         });
         let outputs = t.outputs.iter();
-        quote!(#name: embedded_table(&[#(#axes),*], &[#(#outputs),*], &#statics),)
+        quote!(#name: embedded_table(
+            &[#(#axes),*], &[#(#outputs),*], std::mem::take(&mut coefficients[#k]),
+        ),)
     });
     let table_helper = if plan.tables.is_empty() {
         quote!()
@@ -624,14 +739,14 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, Codege
             fn embedded_table(
                 axes: &[(&str, f64, f64, usize)],
                 outputs: &[&str],
-                coefficients: &[f64],
+                coefficients: Vec<f64>,
             ) -> Table {
                 let axes = axes
                     .iter()
                     .map(|&(name, start, step, len)| Axis { name: name.to_string(), start, step, len })
                     .collect();
                 let outputs = outputs.iter().map(|s| s.to_string()).collect();
-                Table::from_coefficients(axes, outputs, coefficients.to_vec())
+                Table::from_coefficients(axes, outputs, coefficients)
                     .expect("vdyn-gen embeds the coefficients of a valid table")
             }
         }
@@ -780,53 +895,58 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, Codege
     } else {
         (quote!(), quote!())
     };
-    let kernels = plan.kernels.iter().map(|k| {
-        let name = format_ident!("{}", k.name);
-        let doc = format!(" {}", k.doc);
-        let flops = format!(" {} floating-point operations.", k.flops());
-        let body = kernel_body(plan, k);
-        let arguments = match k.kind {
-            KernelKind::Precompute => quote! {
-                p: &Parameters,
-                pre: &mut Precomputed,
-            },
-            // a stage kernel writes a subset of `evaluate`'s entries: same signature
-            KernelKind::Evaluate | KernelKind::Stage(_) => quote! {
-                p: &Parameters,
-                pre: &Precomputed,
-                q: &[f64; NQ],
-                qd: &[f64; NQ],
-                inputs: &[InputSample; NI],
-                out: &mut Matrices,
-                #evaluate_relaxation
-            },
-            KernelKind::TangentSolve => quote! {
-                m: &Matrices,
-                dt: f64,
-                rhs: &[f64; NQ],
-                x: &mut [f64; NQ],
-            },
-            KernelKind::Outputs => quote! {
-                p: &Parameters,
-                q: &[f64; NQ],
-                qd: &[f64; NQ],
-                qdd: &[f64; NQ],
-                inputs: &[InputSample; NI],
-                out: &mut [f64; NO],
-                #outputs_relaxation
-            },
-        };
-        quote! {
-            #[doc = #doc]
-            #[doc = ""]
-            #[doc = #flops]
-            #[allow(unused_variables)]
-            #[inline(never)]
-            pub fn #name(#arguments) {
-                #body
+    let mut comments = Vec::new();
+    let kernels: Vec<TokenStream> = plan
+        .kernels
+        .iter()
+        .map(|k| {
+            let name = format_ident!("{}", k.name);
+            let doc = format!(" {}", k.doc);
+            let flops = format!(" {} floating-point operations.", k.flops());
+            let body = kernel_body(plan, k, &mut comments);
+            let arguments = match k.kind {
+                KernelKind::Precompute => quote! {
+                    p: &Parameters,
+                    pre: &mut Precomputed,
+                },
+                // a stage kernel writes a subset of `evaluate`'s entries: same signature
+                KernelKind::Evaluate | KernelKind::Stage(_) => quote! {
+                    p: &Parameters,
+                    pre: &Precomputed,
+                    q: &[f64; NQ],
+                    qd: &[f64; NQ],
+                    inputs: &[InputSample; NI],
+                    out: &mut Matrices,
+                    #evaluate_relaxation
+                },
+                KernelKind::TangentSolve => quote! {
+                    m: &Matrices,
+                    dt: f64,
+                    rhs: &[f64; NQ],
+                    x: &mut [f64; NQ],
+                },
+                KernelKind::Outputs => quote! {
+                    p: &Parameters,
+                    q: &[f64; NQ],
+                    qd: &[f64; NQ],
+                    qdd: &[f64; NQ],
+                    inputs: &[InputSample; NI],
+                    out: &mut [f64; NO],
+                    #outputs_relaxation
+                },
+            };
+            quote! {
+                #[doc = #doc]
+                #[doc = ""]
+                #[doc = #flops]
+                #[allow(unused_variables)]
+                #[inline(never)]
+                pub fn #name(#arguments) {
+                    #body
+                }
             }
-        }
-    });
+        })
+        .collect();
     let table_names: Vec<Ident> = plan
         .tables
         .iter()
@@ -851,6 +971,8 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, Codege
         #table_use
         #tyre_use
 
+        #[doc = #fingerprint_doc]
+        pub const FINGERPRINT: u64 = #fingerprint;
         /// Number of generalised coordinates.
         pub const NQ: usize = #nq;
         /// Number of inputs.
@@ -883,12 +1005,13 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, Codege
 
         impl Default for Parameters {
             fn default() -> Self {
+                #table_decode
                 Parameters { #(#defaults)* #(#table_defaults)* #(#tyre_defaults)* #road_default }
             }
         }
 
         #table_helper
-        #(#table_statics)*
+        #table_statics
         #tyre_helper
         #(#tyre_statics)*
 
@@ -933,14 +1056,37 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<String, Codege
     };
     let file: syn::File = syn::parse2(tokens)
         .map_err(|e| CodegenError::Print(format!("the emitted tokens do not parse: {e}")))?;
-    let body = prettyplease::unparse(&file);
-    Ok(format!(
-        "// @generated by vdyn-gen from {} — do not edit\n{}{:016x} (what `vdyn sim` compares)\n{}",
-        plan.source,
-        super::FINGERPRINT_PREFIX,
-        plan.fingerprint(),
-        body
-    ))
+    let body = stage_comments(&prettyplease::unparse(&file), &comments);
+    let tables = (!plan.tables.is_empty()).then(|| {
+        let coefficients: Vec<&[f64]> = plan
+            .tables
+            .iter()
+            .map(|t| t.coefficients.as_slice())
+            .collect();
+        vdyn_runtime::table_data::encode(&coefficients)
+    });
+    Ok(RustSources {
+        module: format!(
+            "// @generated by vdyn-gen from {} — do not edit\n{body}",
+            plan.source
+        ),
+        tables,
+    })
+}
+
+/// The files of one model's Rust module.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RustSources {
+    /// `<module>.rs`.
+    pub module: String,
+    /// `<module>.tables.bin` ([`tables_file`]), the tables' coefficients the module embeds by
+    /// `include_bytes!` (layout: `vdyn_runtime::table_data`); `None` when it has no tables.
+    pub tables: Option<Vec<u8>>,
+}
+
+/// The name of a module's table data file, next to it: `truck.tables.bin`.
+pub fn tables_file(module: &str) -> String {
+    format!("{module}.tables.bin")
 }
 
 /// The trapezoidal Newton step over the kernels: the algorithm of
@@ -1329,10 +1475,11 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
     });
     let doc = " vdyn-generated: the checked-in output of vdyn-gen for `models/*.yaml`, one module \
                per model (DESIGN §1, §5). Never edited by hand: `cargo run -p vdyn-gen -- \
-               models/X.yaml` rewrites `src/x.rs` and this file.";
-    let sources = modules.iter().map(|m| {
-        let file = format!("{m}.rs");
-        quote!(#m => Some(include_str!(#file)),)
+               models/X.yaml` rewrites `src/x.rs`, its table data file `src/x.tables.bin` \
+               (when the model has tables) and this file.";
+    let fingerprints = modules.iter().map(|m| {
+        let name = format_ident!("{}", m);
+        quote!(#m => Some(super::#name::FINGERPRINT),)
     });
     let simulations = modules.iter().map(|m| {
         let name = format_ident!("{}", m);
@@ -1353,17 +1500,18 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
         #![doc = #doc]
         #(#items)*
 
-        pub use registry::{simulation, source};
+        pub use registry::{fingerprint, simulation};
 
         /// Generated models by module name.
         #[rustfmt::skip]
         mod registry {
         use vdyn_runtime::{Dynamics, InputSample, SolverError};
 
-        /// The emitted text of a model's module (`None`: not generated), for freshness checks.
-        pub fn source(module: &str) -> Option<&'static str> {
+        /// The plan fingerprint a model's module was generated from (`FINGERPRINT`; `None`: not
+        /// generated), for freshness checks.
+        pub fn fingerprint(module: &str) -> Option<u64> {
             match module {
-                #(#sources)*
+                #(#fingerprints)*
                 _ => None,
             }
         }
