@@ -47,16 +47,20 @@ void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DO
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t5 = sin(q[0]);
-    const double t6 = cos(q[0]);
+    /* kinematics: joint map | shoulder */
+    const double t5 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
+    const double t6 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t7 = 1.0 - t6;
     const double t8 = 1.0 - t7;
+    /* kinematics: com, inertia | shoulder */
     const double t11 = t5 * p->com[0][2];
     const double t12 = t8 * p->com[0][2];
-    const double t14 = sin(q[1]);
-    const double t15 = cos(q[1]);
+    /* kinematics: joint map | elbow */
+    const double t14 = sin(q[DOUBLE_PENDULUM_Q_THETA2]);
+    const double t15 = cos(q[DOUBLE_PENDULUM_Q_THETA2]);
     const double t16 = 1.0 - t15;
     const double t17 = 1.0 - t16;
+    /* kinematics: frame r, A | elbow */
     const double t18 = t5 * p->joint_origin[1][2];
     const double t19 = t8 * p->joint_origin[1][2];
     const double t20 = t8 * t17;
@@ -65,35 +69,41 @@ void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DO
     const double t23 = t8 * t14;
     const double t24 = t5 * t17;
     const double t25 = t23 + t24;
-    const double t26 = t19 * qd[1];
-    const double t27 = t18 * qd[1];
-    const double t28 = qd[0] + qd[1];
+    /* kinematics: b columns, velocity | elbow */
+    const double t26 = t19 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    const double t27 = t18 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    const double t28 = qd[DOUBLE_PENDULUM_Q_THETA1] + qd[DOUBLE_PENDULUM_Q_THETA2];
     const double t29 = t28 * t19;
     const double t30 = t28 * t18;
     const double t31 = t29 - t26;
     const double t32 = t27 - t30;
-    const double t33 = t32 * qd[1];
-    const double t34 = t31 * qd[1];
+    /* kinematics: bias acceleration d | elbow */
+    const double t33 = t32 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    const double t34 = t31 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    /* kinematics: com, inertia | elbow */
     const double t37 = t25 * p->com[1][2];
     const double t38 = t22 * p->com[1][2];
     const double t39 = t18 + t37;
     const double t40 = t19 + t38;
+    /* mass: body blocks | upper */
     const double t43 = t12 * t12;
     const double t44 = -t43;
     const double t45 = t11 * t11;
     const double t46 = t44 - t45;
     const double t47 = t46 * p->mass[0];
     const double t48 = p->inertia[0][4] - t47;
-    const double t49 = qd[0] * t12;
-    const double t50 = qd[0] * t11;
-    const double t51 = qd[0] * t50;
-    const double t52 = qd[0] * t49;
+    /* Q: body gravity, velocity terms | upper */
+    const double t49 = qd[DOUBLE_PENDULUM_Q_THETA1] * t12;
+    const double t50 = qd[DOUBLE_PENDULUM_Q_THETA1] * t11;
+    const double t51 = qd[DOUBLE_PENDULUM_Q_THETA1] * t50;
+    const double t52 = qd[DOUBLE_PENDULUM_Q_THETA1] * t49;
     const double t53 = p->gravity[2] + t52;
     const double t54 = t51 * p->mass[0];
     const double t55 = t53 * p->mass[0];
     const double t56 = t12 * t54;
     const double t57 = t11 * t55;
     const double t58 = t56 - t57;
+    /* mass: body blocks | lower */
     const double t60 = t40 * p->mass[1];
     const double t61 = t39 * p->mass[1];
     const double t62 = t40 * t40;
@@ -102,6 +112,7 @@ void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DO
     const double t65 = t63 - t64;
     const double t66 = t65 * p->mass[1];
     const double t67 = p->inertia[1][4] - t66;
+    /* Q: body gravity, velocity terms | lower */
     const double t68 = t28 * t40;
     const double t69 = t28 * t39;
     const double t70 = t68 - t26;
@@ -116,12 +127,15 @@ void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DO
     const double t79 = t40 * t77;
     const double t80 = t39 * t78;
     const double t81 = t79 - t80;
+    /* composites | elbow */
     const double t82 = t48 + t67;
     const double t83 = t58 + t81;
+    /* Q: projection b·F | elbow */
     const double t84 = t19 * t77;
     const double t85 = t18 * t78;
     const double t86 = t85 - t84;
     const double t87 = t86 + t81;
+    /* mass: projection | elbow */
     const double t88 = p->mass[1] * t19;
     const double t89 = t60 - t88;
     const double t90 = p->mass[1] * t18;
@@ -173,16 +187,20 @@ void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t3 = sin(q[0]);
-    const double t4 = cos(q[0]);
+    /* kinematics: joint map | shoulder */
+    const double t3 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
+    const double t4 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t5 = 1.0 - t4;
     const double t6 = 1.0 - t5;
+    /* kinematics: com, inertia | shoulder */
     const double t9 = t3 * p->com[0][2];
     const double t10 = t6 * p->com[0][2];
-    const double t12 = sin(q[1]);
-    const double t13 = cos(q[1]);
+    /* kinematics: joint map | elbow */
+    const double t12 = sin(q[DOUBLE_PENDULUM_Q_THETA2]);
+    const double t13 = cos(q[DOUBLE_PENDULUM_Q_THETA2]);
     const double t14 = 1.0 - t13;
     const double t15 = 1.0 - t14;
+    /* kinematics: frame r, A | elbow */
     const double t16 = t3 * p->joint_origin[1][2];
     const double t17 = t6 * p->joint_origin[1][2];
     const double t18 = t6 * t15;
@@ -191,16 +209,19 @@ void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q
     const double t21 = t6 * t12;
     const double t22 = t3 * t15;
     const double t23 = t21 + t22;
+    /* kinematics: com, inertia | elbow */
     const double t26 = t23 * p->com[1][2];
     const double t27 = t20 * p->com[1][2];
     const double t28 = t16 + t26;
     const double t29 = t17 + t27;
+    /* mass: body blocks | upper */
     const double t31 = t10 * t10;
     const double t32 = -t31;
     const double t33 = t9 * t9;
     const double t34 = t32 - t33;
     const double t35 = t34 * p->mass[0];
     const double t36 = p->inertia[0][4] - t35;
+    /* mass: body blocks | lower */
     const double t38 = t29 * p->mass[1];
     const double t39 = t28 * p->mass[1];
     const double t40 = t29 * t29;
@@ -209,7 +230,9 @@ void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q
     const double t43 = t41 - t42;
     const double t44 = t43 * p->mass[1];
     const double t45 = p->inertia[1][4] - t44;
+    /* composites | elbow */
     const double t46 = t36 + t45;
+    /* mass: projection | elbow */
     const double t47 = p->mass[1] * t17;
     const double t48 = t38 - t47;
     const double t49 = p->mass[1] * t16;
@@ -237,16 +260,20 @@ void double_pendulum_generalized_forces(const double_pendulum_params *p, const d
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t5 = sin(q[0]);
-    const double t6 = cos(q[0]);
+    /* kinematics: joint map | shoulder */
+    const double t5 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
+    const double t6 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t7 = 1.0 - t6;
     const double t8 = 1.0 - t7;
+    /* kinematics: com, inertia | shoulder */
     const double t10 = t5 * p->com[0][2];
     const double t11 = t8 * p->com[0][2];
-    const double t13 = sin(q[1]);
-    const double t14 = cos(q[1]);
+    /* kinematics: joint map | elbow */
+    const double t13 = sin(q[DOUBLE_PENDULUM_Q_THETA2]);
+    const double t14 = cos(q[DOUBLE_PENDULUM_Q_THETA2]);
     const double t15 = 1.0 - t14;
     const double t16 = 1.0 - t15;
+    /* kinematics: frame r, A | elbow */
     const double t17 = t5 * p->joint_origin[1][2];
     const double t18 = t8 * p->joint_origin[1][2];
     const double t19 = t8 * t16;
@@ -255,29 +282,34 @@ void double_pendulum_generalized_forces(const double_pendulum_params *p, const d
     const double t22 = t8 * t13;
     const double t23 = t5 * t16;
     const double t24 = t22 + t23;
-    const double t25 = t18 * qd[1];
-    const double t26 = t17 * qd[1];
-    const double t27 = qd[0] + qd[1];
+    /* kinematics: b columns, velocity | elbow */
+    const double t25 = t18 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    const double t26 = t17 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    const double t27 = qd[DOUBLE_PENDULUM_Q_THETA1] + qd[DOUBLE_PENDULUM_Q_THETA2];
     const double t28 = t27 * t18;
     const double t29 = t27 * t17;
     const double t30 = t28 - t25;
     const double t31 = t26 - t29;
-    const double t32 = t31 * qd[1];
-    const double t33 = t30 * qd[1];
+    /* kinematics: bias acceleration d | elbow */
+    const double t32 = t31 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    const double t33 = t30 * qd[DOUBLE_PENDULUM_Q_THETA2];
+    /* kinematics: com, inertia | elbow */
     const double t35 = t24 * p->com[1][2];
     const double t36 = t21 * p->com[1][2];
     const double t37 = t17 + t35;
     const double t38 = t18 + t36;
-    const double t41 = qd[0] * t11;
-    const double t42 = qd[0] * t10;
-    const double t43 = qd[0] * t42;
-    const double t44 = qd[0] * t41;
+    /* Q: body gravity, velocity terms | upper */
+    const double t41 = qd[DOUBLE_PENDULUM_Q_THETA1] * t11;
+    const double t42 = qd[DOUBLE_PENDULUM_Q_THETA1] * t10;
+    const double t43 = qd[DOUBLE_PENDULUM_Q_THETA1] * t42;
+    const double t44 = qd[DOUBLE_PENDULUM_Q_THETA1] * t41;
     const double t45 = p->gravity[2] + t44;
     const double t46 = t43 * p->mass[0];
     const double t47 = t45 * p->mass[0];
     const double t48 = t11 * t46;
     const double t49 = t10 * t47;
     const double t50 = t48 - t49;
+    /* Q: body gravity, velocity terms | lower */
     const double t52 = t27 * t38;
     const double t53 = t27 * t37;
     const double t54 = t52 - t25;
@@ -292,7 +324,9 @@ void double_pendulum_generalized_forces(const double_pendulum_params *p, const d
     const double t63 = t38 * t61;
     const double t64 = t37 * t62;
     const double t65 = t63 - t64;
+    /* composites | elbow */
     const double t66 = t50 + t65;
+    /* Q: projection b·F | elbow */
     const double t67 = t18 * t61;
     const double t68 = t17 * t62;
     const double t69 = t68 - t67;

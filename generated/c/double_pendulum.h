@@ -28,6 +28,10 @@ extern "C" {
 #define DOUBLE_PENDULUM_NO 0
 #define DOUBLE_PENDULUM_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define DOUBLE_PENDULUM_FINGERPRINT 0x6a92866573361cd0ULL
+
 /* Integrator settings of the model file (the defaults of double_pendulum_params). */
 #define DOUBLE_PENDULUM_DT 0.001
 #define DOUBLE_PENDULUM_MAX_ITERATIONS 4

@@ -52,16 +52,21 @@ const char *driven_cart_input_name(int k)
 void driven_cart_precompute(driven_cart_params *p)
 {
     (void)p;
+    /* Q: body gravity, velocity terms | cart */
     const double t4 = p->gravity[2] * p->mass[0];
+    /* composites | axle */
     const double t6 = p->mass[0] + p->mass[1];
+    /* mass: projection | rail */
     const double t7 = t6 * 0.9805806756909201;
     const double t8 = t6 * (-0.19611613513818402);
     const double t9 = 0.9805806756909201 * t7;
     const double t10 = (-0.19611613513818402) * t8;
     const double t11 = t9 + t10;
+    /* force element Q | drag */
     const double t14 = 0.5 * p->drag_air_density;
     const double t16 = t14 * p->drag_cd;
     const double t18 = t16 * p->drag_area;
+    /* force element Q | tether */
     const double t20 = p->tether_a_y * p->tether_a_y;
     p->precomputed[0] = t4;
     p->precomputed[1] = t11;
@@ -77,21 +82,27 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t7 = 0.9805806756909201 * q[0];
-    const double t8 = (-0.19611613513818402) * q[0];
+    /* kinematics: joint map | rail */
+    const double t7 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
+    const double t8 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
     const double t9 = p->joint_origin[0][2] + t8;
-    const double t10 = 0.9805806756909201 * qd[0];
-    const double t11 = (-0.19611613513818402) * qd[0];
+    /* kinematics: b columns, velocity | rail */
+    const double t10 = 0.9805806756909201 * qd[DRIVEN_CART_Q_X];
+    const double t11 = (-0.19611613513818402) * qd[DRIVEN_CART_Q_X];
+    /* kinematics: frame r, A | axle */
     const double t14 = t7 + p->joint_origin[1][0];
     const double t15 = t9 + p->joint_origin[1][2];
-    const double t16 = t15 * qd[1];
-    const double t17 = t14 * qd[1];
+    /* kinematics: b columns, velocity | axle */
+    const double t16 = t15 * qd[DRIVEN_CART_Q_PHI];
+    const double t17 = t14 * qd[DRIVEN_CART_Q_PHI];
     const double t18 = t10 - t16;
     const double t19 = t11 + t17;
     const double t20 = t18 + t16;
     const double t21 = t19 - t17;
-    const double t22 = t21 * qd[1];
-    const double t23 = t20 * qd[1];
+    /* kinematics: bias acceleration d | axle */
+    const double t22 = t21 * qd[DRIVEN_CART_Q_PHI];
+    const double t23 = t20 * qd[DRIVEN_CART_Q_PHI];
+    /* mass: body blocks | wheel */
     const double t28 = t15 * p->mass[1];
     const double t29 = t14 * p->mass[1];
     const double t30 = t15 * t15;
@@ -100,6 +111,7 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     const double t33 = t31 - t32;
     const double t34 = t33 * p->mass[1];
     const double t35 = p->inertia[1][4] - t34;
+    /* Q: body gravity, velocity terms | wheel */
     const double t36 = p->gravity[2] + t23;
     const double t37 = t22 - t22;
     const double t38 = t36 - t23;
@@ -108,12 +120,16 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     const double t41 = t15 * t39;
     const double t42 = t14 * t40;
     const double t43 = t41 - t42;
+    /* composites | axle */
     const double t44 = p->precomputed[0] + t40;
+    /* Q: projection b·F | rail */
     const double t45 = 0.9805806756909201 * t39;
     const double t46 = (-0.19611613513818402) * t44;
     const double t47 = t45 + t46;
+    /* Q: projection b·F | axle */
     const double t49 = t42 - t41;
     const double t50 = t49 + t43;
+    /* mass: projection | axle */
     const double t51 = t28 - t28;
     const double t52 = t29 - t29;
     const double t53 = t28 * t15;
@@ -128,7 +144,9 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     const double t62 = 0.9805806756909201 * t51;
     const double t63 = (-0.19611613513818402) * t52;
     const double t64 = t62 + t63;
-    const double t66 = t50 + inputs->value[0];
+    /* force element Q | drive */
+    const double t66 = t50 + inputs->value[DRIVEN_CART_INPUT_DRIVE_TORQUE];
+    /* force element Q | drag */
     const double t68 = t10 * t10;
     const double t69 = t11 * t11;
     const double t70 = t68 + t69;
@@ -148,6 +166,7 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     const double t84 = t71 + t83;
     const double t85 = t84 * p->precomputed[2];
     const double t86 = t71 > 0.0 ? t85 : 0.0;
+    /* force element K, C | drag */
     const double t87 = 0.9805806756909201 * t73;
     const double t88 = -t87;
     const double t89 = (-0.19611613513818402) * t74;
@@ -162,6 +181,7 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     const double t98 = t94 * 0.9805806756909201;
     const double t99 = t97 * (-0.19611613513818402);
     const double t100 = t98 + t99;
+    /* force element Q | tether */
     const double t107 = t9 + p->tether_b_z;
     const double t108 = t7 - p->tether_a_x;
     const double t109 = t107 - p->tether_a_z;
@@ -182,6 +202,7 @@ void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CAR
     const double t125 = t116 * 0.9805806756909201;
     const double t126 = t117 * (-0.19611613513818402);
     const double t127 = t125 + t126;
+    /* force element K, C | tether */
     const double t128 = t127 * t124;
     const double t129 = t91 - t128;
     const double t130 = t127 * p->tether_stiffness;
@@ -236,11 +257,14 @@ void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t4 = 0.9805806756909201 * q[0];
-    const double t5 = (-0.19611613513818402) * q[0];
+    /* kinematics: joint map | rail */
+    const double t4 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
+    const double t5 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
     const double t6 = p->joint_origin[0][2] + t5;
+    /* kinematics: frame r, A | axle */
     const double t9 = t4 + p->joint_origin[1][0];
     const double t10 = t6 + p->joint_origin[1][2];
+    /* mass: body blocks | wheel */
     const double t13 = t10 * p->mass[1];
     const double t14 = t9 * p->mass[1];
     const double t15 = t10 * t10;
@@ -249,6 +273,7 @@ void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_
     const double t18 = t16 - t17;
     const double t19 = t18 * p->mass[1];
     const double t20 = p->inertia[1][4] - t19;
+    /* mass: projection | axle */
     const double t22 = t13 - t13;
     const double t23 = t14 - t14;
     const double t24 = t13 * t10;
@@ -277,21 +302,27 @@ void driven_cart_generalized_forces(const driven_cart_params *p, const double q[
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t6 = 0.9805806756909201 * q[0];
-    const double t7 = (-0.19611613513818402) * q[0];
+    /* kinematics: joint map | rail */
+    const double t6 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
+    const double t7 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
     const double t8 = p->joint_origin[0][2] + t7;
-    const double t9 = 0.9805806756909201 * qd[0];
-    const double t10 = (-0.19611613513818402) * qd[0];
+    /* kinematics: b columns, velocity | rail */
+    const double t9 = 0.9805806756909201 * qd[DRIVEN_CART_Q_X];
+    const double t10 = (-0.19611613513818402) * qd[DRIVEN_CART_Q_X];
+    /* kinematics: frame r, A | axle */
     const double t13 = t6 + p->joint_origin[1][0];
     const double t14 = t8 + p->joint_origin[1][2];
-    const double t15 = t14 * qd[1];
-    const double t16 = t13 * qd[1];
+    /* kinematics: b columns, velocity | axle */
+    const double t15 = t14 * qd[DRIVEN_CART_Q_PHI];
+    const double t16 = t13 * qd[DRIVEN_CART_Q_PHI];
     const double t17 = t9 - t15;
     const double t18 = t10 + t16;
     const double t19 = t17 + t15;
     const double t20 = t18 - t16;
-    const double t21 = t20 * qd[1];
-    const double t22 = t19 * qd[1];
+    /* kinematics: bias acceleration d | axle */
+    const double t21 = t20 * qd[DRIVEN_CART_Q_PHI];
+    const double t22 = t19 * qd[DRIVEN_CART_Q_PHI];
+    /* Q: body gravity, velocity terms | wheel */
     const double t26 = p->gravity[2] + t22;
     const double t27 = t21 - t21;
     const double t28 = t26 - t22;
@@ -300,13 +331,18 @@ void driven_cart_generalized_forces(const driven_cart_params *p, const double q[
     const double t31 = t14 * t29;
     const double t32 = t13 * t30;
     const double t33 = t31 - t32;
+    /* composites | axle */
     const double t34 = p->precomputed[0] + t30;
+    /* Q: projection b·F | rail */
     const double t35 = 0.9805806756909201 * t29;
     const double t36 = (-0.19611613513818402) * t34;
     const double t37 = t35 + t36;
+    /* Q: projection b·F | axle */
     const double t38 = t32 - t31;
     const double t39 = t38 + t33;
-    const double t41 = t39 + inputs->value[0];
+    /* force element Q | drive */
+    const double t41 = t39 + inputs->value[DRIVEN_CART_INPUT_DRIVE_TORQUE];
+    /* force element Q | drag */
     const double t43 = t9 * t9;
     const double t44 = t10 * t10;
     const double t45 = t43 + t44;
@@ -314,11 +350,13 @@ void driven_cart_generalized_forces(const driven_cart_params *p, const double q[
     const double t47 = p->precomputed[2] * t46;
     const double t48 = t9 * t47;
     const double t49 = t10 * t47;
+    /* force element K, C | drag */
     const double t50 = 0.9805806756909201 * t48;
     const double t51 = -t50;
     const double t52 = (-0.19611613513818402) * t49;
     const double t53 = t51 - t52;
     const double t54 = t37 + t53;
+    /* force element Q | tether */
     const double t61 = t8 + p->tether_b_z;
     const double t62 = t6 - p->tether_a_x;
     const double t63 = t61 - p->tether_a_z;
@@ -339,6 +377,7 @@ void driven_cart_generalized_forces(const driven_cart_params *p, const double q[
     const double t79 = t70 * 0.9805806756909201;
     const double t80 = t71 * (-0.19611613513818402);
     const double t81 = t79 + t80;
+    /* force element K, C | tether */
     const double t82 = t81 * t78;
     const double t83 = t54 - t82;
     out->forces[0] = t83;
@@ -353,11 +392,14 @@ void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DR
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t6 = 0.9805806756909201 * q[0];
-    const double t7 = (-0.19611613513818402) * q[0];
+    /* kinematics: joint map | rail */
+    const double t6 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
+    const double t7 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
     const double t8 = p->joint_origin[0][2] + t7;
-    const double t9 = 0.9805806756909201 * qd[0];
-    const double t10 = (-0.19611613513818402) * qd[0];
+    /* kinematics: b columns, velocity | rail */
+    const double t9 = 0.9805806756909201 * qd[DRIVEN_CART_Q_X];
+    const double t10 = (-0.19611613513818402) * qd[DRIVEN_CART_Q_X];
+    /* force element Q | drag */
     const double t12 = t9 * t9;
     const double t13 = t10 * t10;
     const double t14 = t12 + t13;
@@ -374,6 +416,7 @@ void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DR
     const double t25 = t15 + t24;
     const double t26 = t25 * p->precomputed[2];
     const double t27 = t15 > 0.0 ? t26 : 0.0;
+    /* force element K, C | drag */
     const double t28 = 0.9805806756909201 * t19;
     const double t29 = (-0.19611613513818402) * t23;
     const double t30 = t28 + t29;
@@ -383,6 +426,7 @@ void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DR
     const double t34 = t30 * 0.9805806756909201;
     const double t35 = t33 * (-0.19611613513818402);
     const double t36 = t34 + t35;
+    /* force element Q | tether */
     const double t42 = t8 + p->tether_b_z;
     const double t43 = t6 - p->tether_a_x;
     const double t44 = t42 - p->tether_a_z;
@@ -396,6 +440,7 @@ void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DR
     const double t53 = t51 * 0.9805806756909201;
     const double t54 = t52 * (-0.19611613513818402);
     const double t55 = t53 + t54;
+    /* force element K, C | tether */
     const double t56 = t55 * p->tether_stiffness;
     const double t57 = t56 * t55;
     const double t58 = t55 * p->tether_damping;

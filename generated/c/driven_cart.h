@@ -28,6 +28,10 @@ extern "C" {
 #define DRIVEN_CART_NO 0
 #define DRIVEN_CART_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define DRIVEN_CART_FINGERPRINT 0xc196f72abbb14e10ULL
+
 /* Integrator settings of the model file (the defaults of driven_cart_params). */
 #define DRIVEN_CART_DT 0.001
 #define DRIVEN_CART_MAX_ITERATIONS 4

@@ -52,11 +52,16 @@ const char *floating_tree_input_name(int k)
 void floating_tree_precompute(floating_tree_params *p)
 {
     (void)p;
+    /* composites | spin */
     const double t4 = p->mass[1] + p->mass[2];
+    /* composites | hinge */
     const double t5 = p->mass[0] + p->mass[3];
+    /* composites | slide */
     const double t6 = t5 + t4;
+    /* force element Q | slide_spring */
     const double t9 = p->slide_spring_motion_ratio * p->slide_spring_motion_ratio;
     const double t10 = t9 * p->slide_spring_slope;
+    /* force element Q | slide_damper */
     const double t13 = p->slide_damper_motion_ratio * p->slide_damper_motion_ratio;
     const double t14 = t13 * p->slide_damper_slope;
     p->precomputed[0] = t4;
@@ -73,16 +78,17 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t19 = sin(q[3]);
-    const double t20 = cos(q[3]);
-    const double t21 = sin(q[4]);
-    const double t22 = cos(q[4]);
+    /* kinematics: joint map | float */
+    const double t19 = sin(q[FLOATING_TREE_Q_ALPHA]);
+    const double t20 = cos(q[FLOATING_TREE_Q_ALPHA]);
+    const double t21 = sin(q[FLOATING_TREE_Q_BETA]);
+    const double t22 = cos(q[FLOATING_TREE_Q_BETA]);
     const double t23 = t19 * t21;
     const double t24 = t19 * t22;
     const double t25 = t20 * t21;
     const double t26 = t20 * t22;
-    const double t27 = sin(q[5]);
-    const double t28 = cos(q[5]);
+    const double t27 = sin(q[FLOATING_TREE_Q_GAMMA]);
+    const double t28 = cos(q[FLOATING_TREE_Q_GAMMA]);
     const double t29 = t22 * t28;
     const double t30 = t22 * t27;
     const double t31 = t23 * t28;
@@ -97,72 +103,74 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t40 = t25 * t27;
     const double t41 = t19 * t28;
     const double t42 = t40 + t41;
-    const double t43 = t22 * qd[4];
-    const double t44 = t19 * qd[3];
-    const double t45 = t26 * qd[3];
-    const double t46 = t23 * qd[4];
+    const double t43 = t22 * qd[FLOATING_TREE_Q_BETA];
+    const double t44 = t19 * qd[FLOATING_TREE_Q_ALPHA];
+    const double t45 = t26 * qd[FLOATING_TREE_Q_ALPHA];
+    const double t46 = t23 * qd[FLOATING_TREE_Q_BETA];
     const double t47 = t46 - t45;
-    const double t48 = t20 * qd[3];
-    const double t49 = t24 * qd[3];
+    const double t48 = t20 * qd[FLOATING_TREE_Q_ALPHA];
+    const double t49 = t24 * qd[FLOATING_TREE_Q_ALPHA];
     const double t50 = -t49;
-    const double t51 = t25 * qd[4];
+    const double t51 = t25 * qd[FLOATING_TREE_Q_BETA];
     const double t52 = t50 - t51;
-    const double t53 = q[2] * qd[3];
-    const double t54 = q[1] * qd[3];
-    const double t55 = qd[1] + t53;
-    const double t56 = qd[2] - t54;
-    const double t57 = q[1] * t19;
-    const double t58 = q[2] * t20;
+    /* kinematics: b columns, velocity | float */
+    const double t53 = q[FLOATING_TREE_Q_Z] * qd[FLOATING_TREE_Q_ALPHA];
+    const double t54 = q[FLOATING_TREE_Q_Y] * qd[FLOATING_TREE_Q_ALPHA];
+    const double t55 = qd[FLOATING_TREE_Q_Y] + t53;
+    const double t56 = qd[FLOATING_TREE_Q_Z] - t54;
+    const double t57 = q[FLOATING_TREE_Q_Y] * t19;
+    const double t58 = q[FLOATING_TREE_Q_Z] * t20;
     const double t59 = t57 - t58;
-    const double t60 = q[0] * t19;
-    const double t61 = q[0] * t20;
-    const double t62 = t59 * qd[4];
-    const double t63 = t60 * qd[4];
-    const double t64 = t61 * qd[4];
-    const double t65 = t20 * qd[4];
-    const double t66 = t19 * qd[4];
-    const double t67 = qd[0] + t62;
+    const double t60 = q[FLOATING_TREE_Q_X] * t19;
+    const double t61 = q[FLOATING_TREE_Q_X] * t20;
+    const double t62 = t59 * qd[FLOATING_TREE_Q_BETA];
+    const double t63 = t60 * qd[FLOATING_TREE_Q_BETA];
+    const double t64 = t61 * qd[FLOATING_TREE_Q_BETA];
+    const double t65 = t20 * qd[FLOATING_TREE_Q_BETA];
+    const double t66 = t19 * qd[FLOATING_TREE_Q_BETA];
+    const double t67 = qd[FLOATING_TREE_Q_X] + t62;
     const double t68 = t55 - t63;
     const double t69 = t56 + t64;
-    const double t70 = q[1] * t26;
-    const double t71 = q[2] * t24;
+    const double t70 = q[FLOATING_TREE_Q_Y] * t26;
+    const double t71 = q[FLOATING_TREE_Q_Z] * t24;
     const double t72 = t70 + t71;
-    const double t73 = q[2] * t21;
-    const double t74 = q[0] * t26;
+    const double t73 = q[FLOATING_TREE_Q_Z] * t21;
+    const double t74 = q[FLOATING_TREE_Q_X] * t26;
     const double t75 = t73 - t74;
-    const double t76 = q[0] * t24;
+    const double t76 = q[FLOATING_TREE_Q_X] * t24;
     const double t77 = -t76;
-    const double t78 = q[1] * t21;
+    const double t78 = q[FLOATING_TREE_Q_Y] * t21;
     const double t79 = t77 - t78;
-    const double t80 = t72 * qd[5];
-    const double t81 = t75 * qd[5];
-    const double t82 = t79 * qd[5];
-    const double t83 = t21 * qd[5];
-    const double t84 = t24 * qd[5];
-    const double t85 = t26 * qd[5];
+    const double t80 = t72 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t81 = t75 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t82 = t79 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t83 = t21 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t84 = t24 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t85 = t26 * qd[FLOATING_TREE_Q_GAMMA];
     const double t86 = t67 + t80;
     const double t87 = t68 + t81;
     const double t88 = t69 + t82;
-    const double t89 = qd[3] + t83;
+    const double t89 = qd[FLOATING_TREE_Q_ALPHA] + t83;
     const double t90 = t65 - t84;
     const double t91 = t66 + t85;
-    const double t92 = t90 * q[2];
-    const double t93 = t91 * q[1];
+    const double t92 = t90 * q[FLOATING_TREE_Q_Z];
+    const double t93 = t91 * q[FLOATING_TREE_Q_Y];
     const double t94 = t92 - t93;
-    const double t95 = t91 * q[0];
-    const double t96 = t89 * q[2];
+    const double t95 = t91 * q[FLOATING_TREE_Q_X];
+    const double t96 = t89 * q[FLOATING_TREE_Q_Z];
     const double t97 = t95 - t96;
-    const double t98 = t89 * q[1];
-    const double t99 = t90 * q[0];
+    const double t98 = t89 * q[FLOATING_TREE_Q_Y];
+    const double t99 = t90 * q[FLOATING_TREE_Q_X];
     const double t100 = t98 - t99;
     const double t101 = t86 + t94;
     const double t102 = t87 + t97;
     const double t103 = t88 + t100;
-    const double t104 = t44 * qd[4];
-    const double t105 = t48 * qd[4];
-    const double t106 = t43 * qd[5];
-    const double t107 = t47 * qd[5];
-    const double t108 = t52 * qd[5];
+    /* kinematics: bias acceleration d | float */
+    const double t104 = t44 * qd[FLOATING_TREE_Q_BETA];
+    const double t105 = t48 * qd[FLOATING_TREE_Q_BETA];
+    const double t106 = t43 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t107 = t47 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t108 = t52 * qd[FLOATING_TREE_Q_GAMMA];
     const double t109 = t107 - t104;
     const double t110 = t105 + t108;
     const double t111 = t102 * t91;
@@ -174,18 +182,19 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t117 = t101 * t90;
     const double t118 = t102 * t89;
     const double t119 = t117 - t118;
-    const double t120 = q[1] * t110;
-    const double t121 = q[2] * t109;
+    const double t120 = q[FLOATING_TREE_Q_Y] * t110;
+    const double t121 = q[FLOATING_TREE_Q_Z] * t109;
     const double t122 = t120 - t121;
-    const double t123 = q[2] * t106;
-    const double t124 = q[0] * t110;
+    const double t123 = q[FLOATING_TREE_Q_Z] * t106;
+    const double t124 = q[FLOATING_TREE_Q_X] * t110;
     const double t125 = t123 - t124;
-    const double t126 = q[0] * t109;
-    const double t127 = q[1] * t106;
+    const double t126 = q[FLOATING_TREE_Q_X] * t109;
+    const double t127 = q[FLOATING_TREE_Q_Y] * t106;
     const double t128 = t126 - t127;
     const double t129 = t113 + t122;
     const double t130 = t116 + t125;
     const double t131 = t119 + t128;
+    /* kinematics: com, inertia | float */
     const double t144 = t29 * p->com[0][0];
     const double t145 = t30 * p->com[0][1];
     const double t146 = t144 - t145;
@@ -201,9 +210,9 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t156 = t154 + t155;
     const double t157 = t26 * p->com[0][2];
     const double t158 = t156 + t157;
-    const double t159 = q[0] + t148;
-    const double t160 = q[1] + t153;
-    const double t161 = q[2] + t158;
+    const double t159 = q[FLOATING_TREE_Q_X] + t148;
+    const double t160 = q[FLOATING_TREE_Q_Y] + t153;
+    const double t161 = q[FLOATING_TREE_Q_Z] + t158;
     const double t162 = t29 * p->inertia[0][0];
     const double t163 = t30 * p->inertia[0][3];
     const double t164 = t162 - t163;
@@ -279,12 +288,14 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t234 = t232 + t233;
     const double t235 = t206 * t26;
     const double t236 = t234 + t235;
-    const double t243 = 0.09759000729485331 * q[6];
-    const double t244 = 0.19518001458970663 * q[6];
-    const double t245 = 0.9759000729485331 * q[6];
+    /* kinematics: joint map | slide */
+    const double t243 = 0.09759000729485331 * q[FLOATING_TREE_Q_S];
+    const double t244 = 0.19518001458970663 * q[FLOATING_TREE_Q_S];
+    const double t245 = 0.9759000729485331 * q[FLOATING_TREE_Q_S];
     const double t246 = p->joint_origin[1][0] + t243;
     const double t247 = p->joint_origin[1][1] + t244;
     const double t248 = p->joint_origin[1][2] + t245;
+    /* kinematics: frame r, A | slide */
     const double t249 = t29 * t246;
     const double t250 = t30 * t247;
     const double t251 = t249 - t250;
@@ -300,9 +311,10 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t261 = t259 + t260;
     const double t262 = t26 * t248;
     const double t263 = t261 + t262;
-    const double t264 = q[0] + t253;
-    const double t265 = q[1] + t258;
-    const double t266 = q[2] + t263;
+    const double t264 = q[FLOATING_TREE_Q_X] + t253;
+    const double t265 = q[FLOATING_TREE_Q_Y] + t258;
+    const double t266 = q[FLOATING_TREE_Q_Z] + t263;
+    /* kinematics: b columns, velocity | slide */
     const double t267 = t29 * 0.09759000729485331;
     const double t268 = t30 * 0.19518001458970663;
     const double t269 = t267 - t268;
@@ -318,12 +330,13 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t279 = t277 + t278;
     const double t280 = t26 * 0.9759000729485331;
     const double t281 = t279 + t280;
-    const double t282 = t271 * qd[6];
-    const double t283 = t276 * qd[6];
-    const double t284 = t281 * qd[6];
+    const double t282 = t271 * qd[FLOATING_TREE_Q_S];
+    const double t283 = t276 * qd[FLOATING_TREE_Q_S];
+    const double t284 = t281 * qd[FLOATING_TREE_Q_S];
     const double t285 = t86 + t282;
     const double t286 = t87 + t283;
     const double t287 = t88 + t284;
+    /* kinematics: bias acceleration d | slide */
     const double t288 = t90 * t284;
     const double t289 = t91 * t283;
     const double t290 = t288 - t289;
@@ -333,6 +346,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t294 = t89 * t283;
     const double t295 = t90 * t282;
     const double t296 = t294 - t295;
+    /* kinematics: com, inertia | slide */
     const double t306 = t29 * p->com[1][0];
     const double t307 = t21 * p->com[1][2];
     const double t308 = t306 + t307;
@@ -411,8 +425,9 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t381 = t129 + t290;
     const double t382 = t130 + t293;
     const double t383 = t131 + t296;
-    const double t395 = sin(q[8]);
-    const double t396 = cos(q[8]);
+    /* kinematics: joint map | hinge */
+    const double t395 = sin(q[FLOATING_TREE_Q_PSI]);
+    const double t396 = cos(q[FLOATING_TREE_Q_PSI]);
     const double t397 = (-0.19611613513818402) * t395;
     const double t398 = 0.19611613513818402 * t395;
     const double t399 = (-0.9805806756909201) * t395;
@@ -425,6 +440,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t406 = 1.0 + t402;
     const double t407 = 1.0 + t404;
     const double t408 = 1.0 + t405;
+    /* kinematics: frame r, A | hinge */
     const double t409 = t29 * p->joint_origin[3][0];
     const double t410 = t30 * p->joint_origin[3][1];
     const double t411 = t409 - t410;
@@ -440,9 +456,9 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t421 = t419 + t420;
     const double t422 = t26 * p->joint_origin[3][2];
     const double t423 = t421 + t422;
-    const double t424 = q[0] + t413;
-    const double t425 = q[1] + t418;
-    const double t426 = q[2] + t423;
+    const double t424 = q[FLOATING_TREE_Q_X] + t413;
+    const double t425 = q[FLOATING_TREE_Q_Y] + t418;
+    const double t426 = q[FLOATING_TREE_Q_Z] + t423;
     const double t427 = t29 * t406;
     const double t428 = t30 * t398;
     const double t429 = t427 - t428;
@@ -488,6 +504,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t469 = t467 + t468;
     const double t470 = t26 * t408;
     const double t471 = t469 + t470;
+    /* kinematics: b columns, velocity | hinge */
     const double t472 = t29 * 0.9805806756909201;
     const double t473 = t21 * 0.19611613513818402;
     const double t474 = t472 + t473;
@@ -506,12 +523,12 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t487 = t424 * t477;
     const double t488 = t425 * t474;
     const double t489 = t487 - t488;
-    const double t490 = t483 * qd[8];
-    const double t491 = t486 * qd[8];
-    const double t492 = t489 * qd[8];
-    const double t493 = t474 * qd[8];
-    const double t494 = t477 * qd[8];
-    const double t495 = t480 * qd[8];
+    const double t490 = t483 * qd[FLOATING_TREE_Q_PSI];
+    const double t491 = t486 * qd[FLOATING_TREE_Q_PSI];
+    const double t492 = t489 * qd[FLOATING_TREE_Q_PSI];
+    const double t493 = t474 * qd[FLOATING_TREE_Q_PSI];
+    const double t494 = t477 * qd[FLOATING_TREE_Q_PSI];
+    const double t495 = t480 * qd[FLOATING_TREE_Q_PSI];
     const double t496 = t86 + t490;
     const double t497 = t87 + t491;
     const double t498 = t88 + t492;
@@ -530,6 +547,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t511 = t496 + t504;
     const double t512 = t497 + t507;
     const double t513 = t498 + t510;
+    /* kinematics: bias acceleration d | hinge */
     const double t514 = t90 * t495;
     const double t515 = t91 * t494;
     const double t516 = t514 - t515;
@@ -560,6 +578,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t541 = t525 + t534;
     const double t542 = t528 + t537;
     const double t543 = t531 + t540;
+    /* kinematics: com, inertia | hinge */
     const double t552 = t436 * p->com[3][1];
     const double t553 = t451 * p->com[3][1];
     const double t554 = t466 * p->com[3][1];
@@ -635,10 +654,12 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t624 = t106 + t516;
     const double t625 = t109 + t519;
     const double t626 = t110 + t522;
-    const double t629 = sin(q[7]);
-    const double t630 = cos(q[7]);
+    /* kinematics: joint map | spin */
+    const double t629 = sin(q[FLOATING_TREE_Q_PHI]);
+    const double t630 = cos(q[FLOATING_TREE_Q_PHI]);
     const double t631 = 1.0 - t630;
     const double t632 = 1.0 - t631;
+    /* kinematics: frame r, A | spin */
     const double t633 = t30 * p->joint_origin[2][1];
     const double t634 = t21 * p->joint_origin[2][2];
     const double t635 = t634 - t633;
@@ -669,6 +690,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t660 = t39 * t629;
     const double t661 = t26 * t632;
     const double t662 = t660 + t661;
+    /* kinematics: b columns, velocity | spin */
     const double t663 = t643 * t42;
     const double t664 = t644 * t36;
     const double t665 = t663 - t664;
@@ -679,12 +701,12 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t670 = t642 * t36;
     const double t671 = t643 * t30;
     const double t672 = t670 + t671;
-    const double t673 = t665 * qd[7];
-    const double t674 = t669 * qd[7];
-    const double t675 = t672 * qd[7];
-    const double t676 = t30 * qd[7];
-    const double t677 = t36 * qd[7];
-    const double t678 = t42 * qd[7];
+    const double t673 = t665 * qd[FLOATING_TREE_Q_PHI];
+    const double t674 = t669 * qd[FLOATING_TREE_Q_PHI];
+    const double t675 = t672 * qd[FLOATING_TREE_Q_PHI];
+    const double t676 = t30 * qd[FLOATING_TREE_Q_PHI];
+    const double t677 = t36 * qd[FLOATING_TREE_Q_PHI];
+    const double t678 = t42 * qd[FLOATING_TREE_Q_PHI];
     const double t679 = t285 + t673;
     const double t680 = t286 + t674;
     const double t681 = t287 + t675;
@@ -703,6 +725,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t694 = t679 + t687;
     const double t695 = t680 + t690;
     const double t696 = t681 + t693;
+    /* kinematics: bias acceleration d | spin */
     const double t697 = t90 * t678;
     const double t698 = t91 * t677;
     const double t699 = t697 - t698;
@@ -735,6 +758,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t726 = t709 + t719;
     const double t727 = t713 + t722;
     const double t728 = t716 + t725;
+    /* kinematics: com, inertia | spin */
     const double t734 = t647 * p->inertia[2][0];
     const double t735 = t650 * p->inertia[2][6];
     const double t736 = t734 + t735;
@@ -792,6 +816,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t788 = t106 + t699;
     const double t789 = t109 + t703;
     const double t790 = t110 + t706;
+    /* mass: body blocks | base */
     const double t793 = t161 * p->mass[0];
     const double t794 = t160 * p->mass[0];
     const double t795 = -t794;
@@ -821,6 +846,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t819 = t226 - t813;
     const double t820 = t231 - t814;
     const double t821 = t236 - t815;
+    /* Q: body gravity, velocity terms | base */
     const double t822 = t90 * t161;
     const double t823 = t91 * t160;
     const double t824 = t822 - t823;
@@ -915,6 +941,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t913 = t864 - t910;
     const double t914 = t867 - t911;
     const double t915 = t870 - t912;
+    /* mass: body blocks | slider */
     const double t917 = t317 * p->mass[1];
     const double t918 = t316 * p->mass[1];
     const double t919 = -t918;
@@ -944,6 +971,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t943 = t370 - t937;
     const double t944 = t375 - t938;
     const double t945 = t380 - t939;
+    /* Q: body gravity, velocity terms | slider */
     const double t946 = t90 * t317;
     const double t947 = t91 * t316;
     const double t948 = t946 - t947;
@@ -1038,6 +1066,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1037 = t988 - t1034;
     const double t1038 = t991 - t1035;
     const double t1039 = t994 - t1036;
+    /* mass: body blocks | disc */
     const double t1041 = t644 * p->mass[2];
     const double t1042 = t643 * p->mass[2];
     const double t1043 = t642 * p->mass[2];
@@ -1064,6 +1093,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1064 = t774 - t1058;
     const double t1065 = t779 - t1059;
     const double t1066 = t784 - t1060;
+    /* Q: body gravity, velocity terms | disc */
     const double t1067 = t643 * t790;
     const double t1068 = t644 * t789;
     const double t1069 = t1067 - t1068;
@@ -1146,6 +1176,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1146 = t1097 - t1143;
     const double t1147 = t1100 - t1144;
     const double t1148 = t1103 - t1145;
+    /* mass: body blocks | arm */
     const double t1150 = t557 * p->mass[3];
     const double t1151 = t556 * p->mass[3];
     const double t1152 = t555 * p->mass[3];
@@ -1172,6 +1203,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1173 = t610 - t1167;
     const double t1174 = t615 - t1168;
     const double t1175 = t620 - t1169;
+    /* Q: body gravity, velocity terms | arm */
     const double t1176 = t500 * t557;
     const double t1177 = t501 * t556;
     const double t1178 = t1176 - t1177;
@@ -1266,6 +1298,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1267 = t1218 - t1264;
     const double t1268 = t1221 - t1265;
     const double t1269 = t1224 - t1266;
+    /* composites | spin */
     const double t1271 = t917 + t1041;
     const double t1272 = t919 - t1042;
     const double t1273 = t920 - t1041;
@@ -1284,6 +1317,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1286 = t1037 + t1146;
     const double t1287 = t1038 + t1147;
     const double t1288 = t1039 + t1148;
+    /* composites | hinge */
     const double t1289 = t793 + t1150;
     const double t1290 = t795 - t1151;
     const double t1291 = t796 - t1150;
@@ -1302,6 +1336,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1304 = t913 + t1267;
     const double t1305 = t914 + t1268;
     const double t1306 = t915 + t1269;
+    /* composites | slide */
     const double t1308 = t1289 + t1271;
     const double t1309 = t1290 + t1272;
     const double t1310 = t1291 + t1273;
@@ -1320,8 +1355,9 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1323 = t1304 + t1286;
     const double t1324 = t1305 + t1287;
     const double t1325 = t1306 + t1288;
-    const double t1326 = q[2] * t1321;
-    const double t1327 = q[1] * t1322;
+    /* Q: projection b·F | float */
+    const double t1326 = q[FLOATING_TREE_Q_Z] * t1321;
+    const double t1327 = q[FLOATING_TREE_Q_Y] * t1322;
     const double t1328 = t1326 - t1327;
     const double t1329 = t1328 + t1323;
     const double t1330 = t59 * t1320;
@@ -1344,17 +1380,18 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1347 = t1345 - t1346;
     const double t1348 = t26 * t1325;
     const double t1349 = t1347 + t1348;
-    const double t1350 = p->precomputed[1] * q[2];
+    /* mass: projection | float */
+    const double t1350 = p->precomputed[1] * q[FLOATING_TREE_Q_Z];
     const double t1351 = t1350 + t1310;
-    const double t1352 = p->precomputed[1] * q[1];
+    const double t1352 = p->precomputed[1] * q[FLOATING_TREE_Q_Y];
     const double t1353 = t1312 - t1352;
-    const double t1354 = t1310 * q[2];
-    const double t1355 = t1312 * q[1];
+    const double t1354 = t1310 * q[FLOATING_TREE_Q_Z];
+    const double t1355 = t1312 * q[FLOATING_TREE_Q_Y];
     const double t1356 = t1354 - t1355;
     const double t1357 = t1356 + t1314;
-    const double t1358 = t1313 * q[1];
+    const double t1358 = t1313 * q[FLOATING_TREE_Q_Y];
     const double t1359 = t1315 - t1358;
-    const double t1360 = t1311 * q[2];
+    const double t1360 = t1311 * q[FLOATING_TREE_Q_Z];
     const double t1361 = t1360 + t1316;
     const double t1362 = p->precomputed[1] * t59;
     const double t1363 = t1308 * t20;
@@ -1430,8 +1467,8 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1433 = t1431 - t1432;
     const double t1434 = t1319 * t26;
     const double t1435 = t1433 + t1434;
-    const double t1436 = q[2] * t1351;
-    const double t1437 = q[1] * t1353;
+    const double t1436 = q[FLOATING_TREE_Q_Z] * t1351;
+    const double t1437 = q[FLOATING_TREE_Q_Y] * t1353;
     const double t1438 = t1436 - t1437;
     const double t1439 = t1438 + t1357;
     const double t1440 = t60 * t1351;
@@ -1481,11 +1518,13 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1484 = t1482 - t1483;
     const double t1485 = t26 * t1435;
     const double t1486 = t1484 + t1485;
+    /* Q: projection b·F | slide */
     const double t1487 = t271 * t1283;
     const double t1488 = t276 * t1284;
     const double t1489 = t1487 + t1488;
     const double t1490 = t281 * t1285;
     const double t1491 = t1489 + t1490;
+    /* mass: projection | slide */
     const double t1492 = p->precomputed[0] * t271;
     const double t1493 = p->precomputed[0] * t276;
     const double t1494 = p->precomputed[0] * t281;
@@ -1503,8 +1542,8 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1506 = t1504 + t1505;
     const double t1507 = t281 * t1494;
     const double t1508 = t1506 + t1507;
-    const double t1509 = q[2] * t1493;
-    const double t1510 = q[1] * t1494;
+    const double t1509 = q[FLOATING_TREE_Q_Z] * t1493;
+    const double t1510 = q[FLOATING_TREE_Q_Y] * t1494;
     const double t1511 = t1509 - t1510;
     const double t1512 = t1511 + t1497;
     const double t1513 = t59 * t1492;
@@ -1527,6 +1566,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1530 = t1528 - t1529;
     const double t1531 = t26 * t1503;
     const double t1532 = t1530 + t1531;
+    /* Q: projection b·F | hinge */
     const double t1533 = t483 * t1213;
     const double t1534 = t486 * t1214;
     const double t1535 = t1533 + t1534;
@@ -1538,6 +1578,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1541 = t1539 + t1540;
     const double t1542 = t480 * t1269;
     const double t1543 = t1541 + t1542;
+    /* mass: projection | hinge */
     const double t1544 = p->mass[3] * t483;
     const double t1545 = t1150 * t477;
     const double t1546 = t1544 + t1545;
@@ -1591,8 +1632,8 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1594 = t1592 + t1593;
     const double t1595 = t480 * t1585;
     const double t1596 = t1594 + t1595;
-    const double t1597 = q[2] * t1553;
-    const double t1598 = q[1] * t1558;
+    const double t1597 = q[FLOATING_TREE_Q_Z] * t1553;
+    const double t1598 = q[FLOATING_TREE_Q_Y] * t1558;
     const double t1599 = t1597 - t1598;
     const double t1600 = t1599 + t1567;
     const double t1601 = t59 * t1548;
@@ -1615,6 +1656,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1618 = t1616 - t1617;
     const double t1619 = t26 * t1585;
     const double t1620 = t1618 + t1619;
+    /* Q: projection b·F | spin */
     const double t1621 = t665 * t1092;
     const double t1622 = t669 * t1093;
     const double t1623 = t1621 + t1622;
@@ -1626,6 +1668,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1629 = t1627 + t1628;
     const double t1630 = t42 * t1148;
     const double t1631 = t1629 + t1630;
+    /* mass: projection | spin */
     const double t1632 = p->mass[2] * t665;
     const double t1633 = t1041 * t36;
     const double t1634 = t1632 + t1633;
@@ -1684,8 +1727,8 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1687 = t1685 + t1686;
     const double t1688 = t281 * t1646;
     const double t1689 = t1687 + t1688;
-    const double t1690 = q[2] * t1641;
-    const double t1691 = q[1] * t1646;
+    const double t1690 = q[FLOATING_TREE_Q_Z] * t1641;
+    const double t1691 = q[FLOATING_TREE_Q_Y] * t1646;
     const double t1692 = t1690 - t1691;
     const double t1693 = t1692 + t1655;
     const double t1694 = t59 * t1636;
@@ -1708,6 +1751,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1711 = t1709 - t1710;
     const double t1712 = t26 * t1673;
     const double t1713 = t1711 + t1712;
+    /* force element Q | link */
     const double t1721 = t30 * p->link_a_y;
     const double t1722 = t21 * p->link_a_z;
     const double t1723 = t1722 - t1721;
@@ -1780,8 +1824,8 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1790 = p->link_stiffness * t1789;
     const double t1791 = p->link_damping * t1788;
     const double t1792 = t1790 + t1791;
-    const double t1793 = q[2] - t1732;
-    const double t1794 = t1731 - q[1];
+    const double t1793 = q[FLOATING_TREE_Q_Z] - t1732;
+    const double t1794 = t1731 - q[FLOATING_TREE_Q_Y];
     const double t1795 = t20 * t1732;
     const double t1796 = t19 * t1731;
     const double t1797 = t1795 - t1796;
@@ -1815,8 +1859,8 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1825 = t483 + t1818;
     const double t1826 = t486 + t1821;
     const double t1827 = t489 + t1824;
-    const double t1828 = q[2] - t1756;
-    const double t1829 = t1755 - q[1];
+    const double t1828 = q[FLOATING_TREE_Q_Z] - t1756;
+    const double t1829 = t1755 - q[FLOATING_TREE_Q_Y];
     const double t1830 = t20 * t1756;
     const double t1831 = t19 * t1755;
     const double t1832 = t1830 - t1831;
@@ -1870,6 +1914,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1880 = t1878 + t1879;
     const double t1881 = t1780 * t1827;
     const double t1882 = t1880 + t1881;
+    /* force element K, C | link */
     const double t1883 = t1855 * t1792;
     const double t1884 = t1329 - t1883;
     const double t1885 = t1855 * p->link_stiffness;
@@ -1884,6 +1929,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1894 = t1887 * t1877;
     const double t1895 = t1885 * t1882;
     const double t1896 = t1887 * t1882;
+    /* force element K, C | link */
     const double t1897 = t1863 * t1792;
     const double t1898 = t1338 - t1897;
     const double t1899 = t1863 * p->link_stiffness;
@@ -1896,6 +1942,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1906 = t1901 * t1877;
     const double t1907 = t1899 * t1882;
     const double t1908 = t1901 * t1882;
+    /* force element K, C | link */
     const double t1909 = t1871 * t1792;
     const double t1910 = t1349 - t1909;
     const double t1911 = t1871 * p->link_stiffness;
@@ -1906,6 +1953,7 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1916 = t1913 * t1877;
     const double t1917 = t1911 * t1882;
     const double t1918 = t1913 * t1882;
+    /* force element K, C | link */
     const double t1919 = t1877 * t1792;
     const double t1920 = t1491 - t1919;
     const double t1921 = t1877 * p->link_stiffness;
@@ -1914,18 +1962,21 @@ void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATI
     const double t1924 = t1923 * t1877;
     const double t1925 = t1921 * t1882;
     const double t1926 = t1923 * t1882;
+    /* force element K, C | link */
     const double t1927 = t1882 * t1792;
     const double t1928 = t1543 - t1927;
     const double t1929 = t1882 * p->link_stiffness;
     const double t1930 = t1929 * t1882;
     const double t1931 = t1882 * p->link_damping;
     const double t1932 = t1931 * t1882;
-    const double t1934 = p->slide_spring_motion_ratio * q[6];
+    /* force element Q | slide_spring */
+    const double t1934 = p->slide_spring_motion_ratio * q[FLOATING_TREE_Q_S];
     const double t1936 = p->slide_spring_slope * t1934;
     const double t1937 = p->slide_spring_motion_ratio * t1936;
     const double t1938 = t1920 - t1937;
     const double t1940 = t1922 + p->precomputed[2];
-    const double t1942 = p->slide_damper_motion_ratio * qd[6];
+    /* force element Q | slide_damper */
+    const double t1942 = p->slide_damper_motion_ratio * qd[FLOATING_TREE_Q_S];
     const double t1944 = p->slide_damper_slope * t1942;
     const double t1945 = p->slide_damper_motion_ratio * t1944;
     const double t1946 = t1938 - t1945;
@@ -2676,16 +2727,17 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t10 = sin(q[3]);
-    const double t11 = cos(q[3]);
-    const double t12 = sin(q[4]);
-    const double t13 = cos(q[4]);
+    /* kinematics: joint map | float */
+    const double t10 = sin(q[FLOATING_TREE_Q_ALPHA]);
+    const double t11 = cos(q[FLOATING_TREE_Q_ALPHA]);
+    const double t12 = sin(q[FLOATING_TREE_Q_BETA]);
+    const double t13 = cos(q[FLOATING_TREE_Q_BETA]);
     const double t14 = t10 * t12;
     const double t15 = t10 * t13;
     const double t16 = t11 * t12;
     const double t17 = t11 * t13;
-    const double t18 = sin(q[5]);
-    const double t19 = cos(q[5]);
+    const double t18 = sin(q[FLOATING_TREE_Q_GAMMA]);
+    const double t19 = cos(q[FLOATING_TREE_Q_GAMMA]);
     const double t20 = t13 * t19;
     const double t21 = t13 * t18;
     const double t22 = t14 * t19;
@@ -2700,21 +2752,23 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t31 = t16 * t18;
     const double t32 = t10 * t19;
     const double t33 = t31 + t32;
-    const double t34 = q[1] * t10;
-    const double t35 = q[2] * t11;
+    /* kinematics: b columns, velocity | float */
+    const double t34 = q[FLOATING_TREE_Q_Y] * t10;
+    const double t35 = q[FLOATING_TREE_Q_Z] * t11;
     const double t36 = t34 - t35;
-    const double t37 = q[0] * t10;
-    const double t38 = q[0] * t11;
-    const double t39 = q[1] * t17;
-    const double t40 = q[2] * t15;
+    const double t37 = q[FLOATING_TREE_Q_X] * t10;
+    const double t38 = q[FLOATING_TREE_Q_X] * t11;
+    const double t39 = q[FLOATING_TREE_Q_Y] * t17;
+    const double t40 = q[FLOATING_TREE_Q_Z] * t15;
     const double t41 = t39 + t40;
-    const double t42 = q[2] * t12;
-    const double t43 = q[0] * t17;
+    const double t42 = q[FLOATING_TREE_Q_Z] * t12;
+    const double t43 = q[FLOATING_TREE_Q_X] * t17;
     const double t44 = t42 - t43;
-    const double t45 = q[0] * t15;
+    const double t45 = q[FLOATING_TREE_Q_X] * t15;
     const double t46 = -t45;
-    const double t47 = q[1] * t12;
+    const double t47 = q[FLOATING_TREE_Q_Y] * t12;
     const double t48 = t46 - t47;
+    /* kinematics: com, inertia | float */
     const double t61 = t20 * p->com[0][0];
     const double t62 = t21 * p->com[0][1];
     const double t63 = t61 - t62;
@@ -2730,9 +2784,9 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t73 = t71 + t72;
     const double t74 = t17 * p->com[0][2];
     const double t75 = t73 + t74;
-    const double t76 = q[0] + t65;
-    const double t77 = q[1] + t70;
-    const double t78 = q[2] + t75;
+    const double t76 = q[FLOATING_TREE_Q_X] + t65;
+    const double t77 = q[FLOATING_TREE_Q_Y] + t70;
+    const double t78 = q[FLOATING_TREE_Q_Z] + t75;
     const double t79 = t20 * p->inertia[0][0];
     const double t80 = t21 * p->inertia[0][3];
     const double t81 = t79 - t80;
@@ -2808,12 +2862,14 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t151 = t149 + t150;
     const double t152 = t123 * t17;
     const double t153 = t151 + t152;
-    const double t160 = 0.09759000729485331 * q[6];
-    const double t161 = 0.19518001458970663 * q[6];
-    const double t162 = 0.9759000729485331 * q[6];
+    /* kinematics: joint map | slide */
+    const double t160 = 0.09759000729485331 * q[FLOATING_TREE_Q_S];
+    const double t161 = 0.19518001458970663 * q[FLOATING_TREE_Q_S];
+    const double t162 = 0.9759000729485331 * q[FLOATING_TREE_Q_S];
     const double t163 = p->joint_origin[1][0] + t160;
     const double t164 = p->joint_origin[1][1] + t161;
     const double t165 = p->joint_origin[1][2] + t162;
+    /* kinematics: frame r, A | slide */
     const double t166 = t20 * t163;
     const double t167 = t21 * t164;
     const double t168 = t166 - t167;
@@ -2829,9 +2885,10 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t178 = t176 + t177;
     const double t179 = t17 * t165;
     const double t180 = t178 + t179;
-    const double t181 = q[0] + t170;
-    const double t182 = q[1] + t175;
-    const double t183 = q[2] + t180;
+    const double t181 = q[FLOATING_TREE_Q_X] + t170;
+    const double t182 = q[FLOATING_TREE_Q_Y] + t175;
+    const double t183 = q[FLOATING_TREE_Q_Z] + t180;
+    /* kinematics: b columns, velocity | slide */
     const double t184 = t20 * 0.09759000729485331;
     const double t185 = t21 * 0.19518001458970663;
     const double t186 = t184 - t185;
@@ -2847,6 +2904,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t196 = t194 + t195;
     const double t197 = t17 * 0.9759000729485331;
     const double t198 = t196 + t197;
+    /* kinematics: com, inertia | slide */
     const double t208 = t20 * p->com[1][0];
     const double t209 = t12 * p->com[1][2];
     const double t210 = t208 + t209;
@@ -2922,8 +2980,9 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t280 = t278 + t279;
     const double t281 = t252 * t17;
     const double t282 = t280 + t281;
-    const double t294 = sin(q[8]);
-    const double t295 = cos(q[8]);
+    /* kinematics: joint map | hinge */
+    const double t294 = sin(q[FLOATING_TREE_Q_PSI]);
+    const double t295 = cos(q[FLOATING_TREE_Q_PSI]);
     const double t296 = (-0.19611613513818402) * t294;
     const double t297 = 0.19611613513818402 * t294;
     const double t298 = (-0.9805806756909201) * t294;
@@ -2936,6 +2995,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t305 = 1.0 + t301;
     const double t306 = 1.0 + t303;
     const double t307 = 1.0 + t304;
+    /* kinematics: frame r, A | hinge */
     const double t308 = t20 * p->joint_origin[3][0];
     const double t309 = t21 * p->joint_origin[3][1];
     const double t310 = t308 - t309;
@@ -2951,9 +3011,9 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t320 = t318 + t319;
     const double t321 = t17 * p->joint_origin[3][2];
     const double t322 = t320 + t321;
-    const double t323 = q[0] + t312;
-    const double t324 = q[1] + t317;
-    const double t325 = q[2] + t322;
+    const double t323 = q[FLOATING_TREE_Q_X] + t312;
+    const double t324 = q[FLOATING_TREE_Q_Y] + t317;
+    const double t325 = q[FLOATING_TREE_Q_Z] + t322;
     const double t326 = t20 * t305;
     const double t327 = t21 * t297;
     const double t328 = t326 - t327;
@@ -2999,6 +3059,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t368 = t366 + t367;
     const double t369 = t17 * t307;
     const double t370 = t368 + t369;
+    /* kinematics: b columns, velocity | hinge */
     const double t371 = t20 * 0.9805806756909201;
     const double t372 = t12 * 0.19611613513818402;
     const double t373 = t371 + t372;
@@ -3017,6 +3078,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t386 = t323 * t376;
     const double t387 = t324 * t373;
     const double t388 = t386 - t387;
+    /* kinematics: com, inertia | hinge */
     const double t397 = t335 * p->com[3][1];
     const double t398 = t350 * p->com[3][1];
     const double t399 = t365 * p->com[3][1];
@@ -3086,10 +3148,12 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t463 = t461 + t462;
     const double t464 = t435 * t370;
     const double t465 = t463 + t464;
-    const double t468 = sin(q[7]);
-    const double t469 = cos(q[7]);
+    /* kinematics: joint map | spin */
+    const double t468 = sin(q[FLOATING_TREE_Q_PHI]);
+    const double t469 = cos(q[FLOATING_TREE_Q_PHI]);
     const double t470 = 1.0 - t469;
     const double t471 = 1.0 - t470;
+    /* kinematics: frame r, A | spin */
     const double t472 = t21 * p->joint_origin[2][1];
     const double t473 = t12 * p->joint_origin[2][2];
     const double t474 = t473 - t472;
@@ -3120,6 +3184,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t499 = t30 * t468;
     const double t500 = t17 * t471;
     const double t501 = t499 + t500;
+    /* kinematics: b columns, velocity | spin */
     const double t502 = t482 * t33;
     const double t503 = t483 * t27;
     const double t504 = t502 - t503;
@@ -3130,6 +3195,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t509 = t481 * t27;
     const double t510 = t482 * t21;
     const double t511 = t509 + t510;
+    /* kinematics: com, inertia | spin */
     const double t517 = t486 * p->inertia[2][0];
     const double t518 = t489 * p->inertia[2][6];
     const double t519 = t517 + t518;
@@ -3181,6 +3247,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t565 = t563 + t564;
     const double t566 = t537 * t501;
     const double t567 = t565 + t566;
+    /* mass: body blocks | base */
     const double t569 = t78 * p->mass[0];
     const double t570 = t77 * p->mass[0];
     const double t571 = -t570;
@@ -3210,6 +3277,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t595 = t143 - t589;
     const double t596 = t148 - t590;
     const double t597 = t153 - t591;
+    /* mass: body blocks | slider */
     const double t599 = t219 * p->mass[1];
     const double t600 = t218 * p->mass[1];
     const double t601 = -t600;
@@ -3239,6 +3307,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t625 = t272 - t619;
     const double t626 = t277 - t620;
     const double t627 = t282 - t621;
+    /* mass: body blocks | disc */
     const double t629 = t483 * p->mass[2];
     const double t630 = t482 * p->mass[2];
     const double t631 = t481 * p->mass[2];
@@ -3265,6 +3334,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t652 = t557 - t646;
     const double t653 = t562 - t647;
     const double t654 = t567 - t648;
+    /* mass: body blocks | arm */
     const double t656 = t402 * p->mass[3];
     const double t657 = t401 * p->mass[3];
     const double t658 = t400 * p->mass[3];
@@ -3291,6 +3361,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t679 = t455 - t673;
     const double t680 = t460 - t674;
     const double t681 = t465 - t675;
+    /* composites | spin */
     const double t683 = t599 + t629;
     const double t684 = t601 - t630;
     const double t685 = t602 - t629;
@@ -3303,6 +3374,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t692 = t625 + t652;
     const double t693 = t626 + t653;
     const double t694 = t627 + t654;
+    /* composites | hinge */
     const double t695 = t569 + t656;
     const double t696 = t571 - t657;
     const double t697 = t572 - t656;
@@ -3315,6 +3387,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t704 = t595 + t679;
     const double t705 = t596 + t680;
     const double t706 = t597 + t681;
+    /* composites | slide */
     const double t708 = t695 + t683;
     const double t709 = t696 + t684;
     const double t710 = t697 + t685;
@@ -3327,17 +3400,18 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t717 = t704 + t692;
     const double t718 = t705 + t693;
     const double t719 = t706 + t694;
-    const double t720 = p->precomputed[1] * q[2];
+    /* mass: projection | float */
+    const double t720 = p->precomputed[1] * q[FLOATING_TREE_Q_Z];
     const double t721 = t720 + t710;
-    const double t722 = p->precomputed[1] * q[1];
+    const double t722 = p->precomputed[1] * q[FLOATING_TREE_Q_Y];
     const double t723 = t712 - t722;
-    const double t724 = t710 * q[2];
-    const double t725 = t712 * q[1];
+    const double t724 = t710 * q[FLOATING_TREE_Q_Z];
+    const double t725 = t712 * q[FLOATING_TREE_Q_Y];
     const double t726 = t724 - t725;
     const double t727 = t726 + t714;
-    const double t728 = t713 * q[1];
+    const double t728 = t713 * q[FLOATING_TREE_Q_Y];
     const double t729 = t715 - t728;
-    const double t730 = t711 * q[2];
+    const double t730 = t711 * q[FLOATING_TREE_Q_Z];
     const double t731 = t730 + t716;
     const double t732 = p->precomputed[1] * t36;
     const double t733 = t708 * t11;
@@ -3413,8 +3487,8 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t803 = t801 - t802;
     const double t804 = t719 * t17;
     const double t805 = t803 + t804;
-    const double t806 = q[2] * t721;
-    const double t807 = q[1] * t723;
+    const double t806 = q[FLOATING_TREE_Q_Z] * t721;
+    const double t807 = q[FLOATING_TREE_Q_Y] * t723;
     const double t808 = t806 - t807;
     const double t809 = t808 + t727;
     const double t810 = t37 * t721;
@@ -3464,6 +3538,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t854 = t852 - t853;
     const double t855 = t17 * t805;
     const double t856 = t854 + t855;
+    /* mass: projection | slide */
     const double t857 = p->precomputed[0] * t188;
     const double t858 = p->precomputed[0] * t193;
     const double t859 = p->precomputed[0] * t198;
@@ -3481,8 +3556,8 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t871 = t869 + t870;
     const double t872 = t198 * t859;
     const double t873 = t871 + t872;
-    const double t874 = q[2] * t858;
-    const double t875 = q[1] * t859;
+    const double t874 = q[FLOATING_TREE_Q_Z] * t858;
+    const double t875 = q[FLOATING_TREE_Q_Y] * t859;
     const double t876 = t874 - t875;
     const double t877 = t876 + t862;
     const double t878 = t36 * t857;
@@ -3505,6 +3580,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t895 = t893 - t894;
     const double t896 = t17 * t868;
     const double t897 = t895 + t896;
+    /* mass: projection | hinge */
     const double t898 = p->mass[3] * t382;
     const double t899 = t656 * t376;
     const double t900 = t898 + t899;
@@ -3558,8 +3634,8 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t948 = t946 + t947;
     const double t949 = t379 * t939;
     const double t950 = t948 + t949;
-    const double t951 = q[2] * t907;
-    const double t952 = q[1] * t912;
+    const double t951 = q[FLOATING_TREE_Q_Z] * t907;
+    const double t952 = q[FLOATING_TREE_Q_Y] * t912;
     const double t953 = t951 - t952;
     const double t954 = t953 + t921;
     const double t955 = t36 * t902;
@@ -3582,6 +3658,7 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t972 = t970 - t971;
     const double t973 = t17 * t939;
     const double t974 = t972 + t973;
+    /* mass: projection | spin */
     const double t975 = p->mass[2] * t504;
     const double t976 = t629 * t27;
     const double t977 = t975 + t976;
@@ -3640,8 +3717,8 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     const double t1030 = t1028 + t1029;
     const double t1031 = t198 * t989;
     const double t1032 = t1030 + t1031;
-    const double t1033 = q[2] * t984;
-    const double t1034 = q[1] * t989;
+    const double t1033 = q[FLOATING_TREE_Q_Z] * t984;
+    const double t1034 = q[FLOATING_TREE_Q_Y] * t989;
     const double t1035 = t1033 - t1034;
     const double t1036 = t1035 + t998;
     const double t1037 = t36 * t979;
@@ -3743,16 +3820,17 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t19 = sin(q[3]);
-    const double t20 = cos(q[3]);
-    const double t21 = sin(q[4]);
-    const double t22 = cos(q[4]);
+    /* kinematics: joint map | float */
+    const double t19 = sin(q[FLOATING_TREE_Q_ALPHA]);
+    const double t20 = cos(q[FLOATING_TREE_Q_ALPHA]);
+    const double t21 = sin(q[FLOATING_TREE_Q_BETA]);
+    const double t22 = cos(q[FLOATING_TREE_Q_BETA]);
     const double t23 = t19 * t21;
     const double t24 = t19 * t22;
     const double t25 = t20 * t21;
     const double t26 = t20 * t22;
-    const double t27 = sin(q[5]);
-    const double t28 = cos(q[5]);
+    const double t27 = sin(q[FLOATING_TREE_Q_GAMMA]);
+    const double t28 = cos(q[FLOATING_TREE_Q_GAMMA]);
     const double t29 = t22 * t28;
     const double t30 = t22 * t27;
     const double t31 = t23 * t28;
@@ -3767,72 +3845,74 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t40 = t25 * t27;
     const double t41 = t19 * t28;
     const double t42 = t40 + t41;
-    const double t43 = t22 * qd[4];
-    const double t44 = t19 * qd[3];
-    const double t45 = t26 * qd[3];
-    const double t46 = t23 * qd[4];
+    const double t43 = t22 * qd[FLOATING_TREE_Q_BETA];
+    const double t44 = t19 * qd[FLOATING_TREE_Q_ALPHA];
+    const double t45 = t26 * qd[FLOATING_TREE_Q_ALPHA];
+    const double t46 = t23 * qd[FLOATING_TREE_Q_BETA];
     const double t47 = t46 - t45;
-    const double t48 = t20 * qd[3];
-    const double t49 = t24 * qd[3];
+    const double t48 = t20 * qd[FLOATING_TREE_Q_ALPHA];
+    const double t49 = t24 * qd[FLOATING_TREE_Q_ALPHA];
     const double t50 = -t49;
-    const double t51 = t25 * qd[4];
+    const double t51 = t25 * qd[FLOATING_TREE_Q_BETA];
     const double t52 = t50 - t51;
-    const double t53 = q[2] * qd[3];
-    const double t54 = q[1] * qd[3];
-    const double t55 = qd[1] + t53;
-    const double t56 = qd[2] - t54;
-    const double t57 = q[1] * t19;
-    const double t58 = q[2] * t20;
+    /* kinematics: b columns, velocity | float */
+    const double t53 = q[FLOATING_TREE_Q_Z] * qd[FLOATING_TREE_Q_ALPHA];
+    const double t54 = q[FLOATING_TREE_Q_Y] * qd[FLOATING_TREE_Q_ALPHA];
+    const double t55 = qd[FLOATING_TREE_Q_Y] + t53;
+    const double t56 = qd[FLOATING_TREE_Q_Z] - t54;
+    const double t57 = q[FLOATING_TREE_Q_Y] * t19;
+    const double t58 = q[FLOATING_TREE_Q_Z] * t20;
     const double t59 = t57 - t58;
-    const double t60 = q[0] * t19;
-    const double t61 = q[0] * t20;
-    const double t62 = t59 * qd[4];
-    const double t63 = t60 * qd[4];
-    const double t64 = t61 * qd[4];
-    const double t65 = t20 * qd[4];
-    const double t66 = t19 * qd[4];
-    const double t67 = qd[0] + t62;
+    const double t60 = q[FLOATING_TREE_Q_X] * t19;
+    const double t61 = q[FLOATING_TREE_Q_X] * t20;
+    const double t62 = t59 * qd[FLOATING_TREE_Q_BETA];
+    const double t63 = t60 * qd[FLOATING_TREE_Q_BETA];
+    const double t64 = t61 * qd[FLOATING_TREE_Q_BETA];
+    const double t65 = t20 * qd[FLOATING_TREE_Q_BETA];
+    const double t66 = t19 * qd[FLOATING_TREE_Q_BETA];
+    const double t67 = qd[FLOATING_TREE_Q_X] + t62;
     const double t68 = t55 - t63;
     const double t69 = t56 + t64;
-    const double t70 = q[1] * t26;
-    const double t71 = q[2] * t24;
+    const double t70 = q[FLOATING_TREE_Q_Y] * t26;
+    const double t71 = q[FLOATING_TREE_Q_Z] * t24;
     const double t72 = t70 + t71;
-    const double t73 = q[2] * t21;
-    const double t74 = q[0] * t26;
+    const double t73 = q[FLOATING_TREE_Q_Z] * t21;
+    const double t74 = q[FLOATING_TREE_Q_X] * t26;
     const double t75 = t73 - t74;
-    const double t76 = q[0] * t24;
+    const double t76 = q[FLOATING_TREE_Q_X] * t24;
     const double t77 = -t76;
-    const double t78 = q[1] * t21;
+    const double t78 = q[FLOATING_TREE_Q_Y] * t21;
     const double t79 = t77 - t78;
-    const double t80 = t72 * qd[5];
-    const double t81 = t75 * qd[5];
-    const double t82 = t79 * qd[5];
-    const double t83 = t21 * qd[5];
-    const double t84 = t24 * qd[5];
-    const double t85 = t26 * qd[5];
+    const double t80 = t72 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t81 = t75 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t82 = t79 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t83 = t21 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t84 = t24 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t85 = t26 * qd[FLOATING_TREE_Q_GAMMA];
     const double t86 = t67 + t80;
     const double t87 = t68 + t81;
     const double t88 = t69 + t82;
-    const double t89 = qd[3] + t83;
+    const double t89 = qd[FLOATING_TREE_Q_ALPHA] + t83;
     const double t90 = t65 - t84;
     const double t91 = t66 + t85;
-    const double t92 = t90 * q[2];
-    const double t93 = t91 * q[1];
+    const double t92 = t90 * q[FLOATING_TREE_Q_Z];
+    const double t93 = t91 * q[FLOATING_TREE_Q_Y];
     const double t94 = t92 - t93;
-    const double t95 = t91 * q[0];
-    const double t96 = t89 * q[2];
+    const double t95 = t91 * q[FLOATING_TREE_Q_X];
+    const double t96 = t89 * q[FLOATING_TREE_Q_Z];
     const double t97 = t95 - t96;
-    const double t98 = t89 * q[1];
-    const double t99 = t90 * q[0];
+    const double t98 = t89 * q[FLOATING_TREE_Q_Y];
+    const double t99 = t90 * q[FLOATING_TREE_Q_X];
     const double t100 = t98 - t99;
     const double t101 = t86 + t94;
     const double t102 = t87 + t97;
     const double t103 = t88 + t100;
-    const double t104 = t44 * qd[4];
-    const double t105 = t48 * qd[4];
-    const double t106 = t43 * qd[5];
-    const double t107 = t47 * qd[5];
-    const double t108 = t52 * qd[5];
+    /* kinematics: bias acceleration d | float */
+    const double t104 = t44 * qd[FLOATING_TREE_Q_BETA];
+    const double t105 = t48 * qd[FLOATING_TREE_Q_BETA];
+    const double t106 = t43 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t107 = t47 * qd[FLOATING_TREE_Q_GAMMA];
+    const double t108 = t52 * qd[FLOATING_TREE_Q_GAMMA];
     const double t109 = t107 - t104;
     const double t110 = t105 + t108;
     const double t111 = t102 * t91;
@@ -3844,18 +3924,19 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t117 = t101 * t90;
     const double t118 = t102 * t89;
     const double t119 = t117 - t118;
-    const double t120 = q[1] * t110;
-    const double t121 = q[2] * t109;
+    const double t120 = q[FLOATING_TREE_Q_Y] * t110;
+    const double t121 = q[FLOATING_TREE_Q_Z] * t109;
     const double t122 = t120 - t121;
-    const double t123 = q[2] * t106;
-    const double t124 = q[0] * t110;
+    const double t123 = q[FLOATING_TREE_Q_Z] * t106;
+    const double t124 = q[FLOATING_TREE_Q_X] * t110;
     const double t125 = t123 - t124;
-    const double t126 = q[0] * t109;
-    const double t127 = q[1] * t106;
+    const double t126 = q[FLOATING_TREE_Q_X] * t109;
+    const double t127 = q[FLOATING_TREE_Q_Y] * t106;
     const double t128 = t126 - t127;
     const double t129 = t113 + t122;
     const double t130 = t116 + t125;
     const double t131 = t119 + t128;
+    /* kinematics: com, inertia | float */
     const double t144 = t29 * p->com[0][0];
     const double t145 = t30 * p->com[0][1];
     const double t146 = t144 - t145;
@@ -3871,9 +3952,9 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t156 = t154 + t155;
     const double t157 = t26 * p->com[0][2];
     const double t158 = t156 + t157;
-    const double t159 = q[0] + t148;
-    const double t160 = q[1] + t153;
-    const double t161 = q[2] + t158;
+    const double t159 = q[FLOATING_TREE_Q_X] + t148;
+    const double t160 = q[FLOATING_TREE_Q_Y] + t153;
+    const double t161 = q[FLOATING_TREE_Q_Z] + t158;
     const double t162 = t29 * p->inertia[0][0];
     const double t163 = t30 * p->inertia[0][3];
     const double t164 = t162 - t163;
@@ -3949,12 +4030,14 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t234 = t232 + t233;
     const double t235 = t206 * t26;
     const double t236 = t234 + t235;
-    const double t243 = 0.09759000729485331 * q[6];
-    const double t244 = 0.19518001458970663 * q[6];
-    const double t245 = 0.9759000729485331 * q[6];
+    /* kinematics: joint map | slide */
+    const double t243 = 0.09759000729485331 * q[FLOATING_TREE_Q_S];
+    const double t244 = 0.19518001458970663 * q[FLOATING_TREE_Q_S];
+    const double t245 = 0.9759000729485331 * q[FLOATING_TREE_Q_S];
     const double t246 = p->joint_origin[1][0] + t243;
     const double t247 = p->joint_origin[1][1] + t244;
     const double t248 = p->joint_origin[1][2] + t245;
+    /* kinematics: frame r, A | slide */
     const double t249 = t29 * t246;
     const double t250 = t30 * t247;
     const double t251 = t249 - t250;
@@ -3970,9 +4053,10 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t261 = t259 + t260;
     const double t262 = t26 * t248;
     const double t263 = t261 + t262;
-    const double t264 = q[0] + t253;
-    const double t265 = q[1] + t258;
-    const double t266 = q[2] + t263;
+    const double t264 = q[FLOATING_TREE_Q_X] + t253;
+    const double t265 = q[FLOATING_TREE_Q_Y] + t258;
+    const double t266 = q[FLOATING_TREE_Q_Z] + t263;
+    /* kinematics: b columns, velocity | slide */
     const double t267 = t29 * 0.09759000729485331;
     const double t268 = t30 * 0.19518001458970663;
     const double t269 = t267 - t268;
@@ -3988,12 +4072,13 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t279 = t277 + t278;
     const double t280 = t26 * 0.9759000729485331;
     const double t281 = t279 + t280;
-    const double t282 = t271 * qd[6];
-    const double t283 = t276 * qd[6];
-    const double t284 = t281 * qd[6];
+    const double t282 = t271 * qd[FLOATING_TREE_Q_S];
+    const double t283 = t276 * qd[FLOATING_TREE_Q_S];
+    const double t284 = t281 * qd[FLOATING_TREE_Q_S];
     const double t285 = t86 + t282;
     const double t286 = t87 + t283;
     const double t287 = t88 + t284;
+    /* kinematics: bias acceleration d | slide */
     const double t288 = t90 * t284;
     const double t289 = t91 * t283;
     const double t290 = t288 - t289;
@@ -4003,6 +4088,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t294 = t89 * t283;
     const double t295 = t90 * t282;
     const double t296 = t294 - t295;
+    /* kinematics: com, inertia | slide */
     const double t306 = t29 * p->com[1][0];
     const double t307 = t21 * p->com[1][2];
     const double t308 = t306 + t307;
@@ -4081,8 +4167,9 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t381 = t129 + t290;
     const double t382 = t130 + t293;
     const double t383 = t131 + t296;
-    const double t395 = sin(q[8]);
-    const double t396 = cos(q[8]);
+    /* kinematics: joint map | hinge */
+    const double t395 = sin(q[FLOATING_TREE_Q_PSI]);
+    const double t396 = cos(q[FLOATING_TREE_Q_PSI]);
     const double t397 = (-0.19611613513818402) * t395;
     const double t398 = 0.19611613513818402 * t395;
     const double t399 = (-0.9805806756909201) * t395;
@@ -4095,6 +4182,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t406 = 1.0 + t402;
     const double t407 = 1.0 + t404;
     const double t408 = 1.0 + t405;
+    /* kinematics: frame r, A | hinge */
     const double t409 = t29 * p->joint_origin[3][0];
     const double t410 = t30 * p->joint_origin[3][1];
     const double t411 = t409 - t410;
@@ -4110,9 +4198,9 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t421 = t419 + t420;
     const double t422 = t26 * p->joint_origin[3][2];
     const double t423 = t421 + t422;
-    const double t424 = q[0] + t413;
-    const double t425 = q[1] + t418;
-    const double t426 = q[2] + t423;
+    const double t424 = q[FLOATING_TREE_Q_X] + t413;
+    const double t425 = q[FLOATING_TREE_Q_Y] + t418;
+    const double t426 = q[FLOATING_TREE_Q_Z] + t423;
     const double t427 = t29 * t406;
     const double t428 = t30 * t398;
     const double t429 = t427 - t428;
@@ -4158,6 +4246,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t469 = t467 + t468;
     const double t470 = t26 * t408;
     const double t471 = t469 + t470;
+    /* kinematics: b columns, velocity | hinge */
     const double t472 = t29 * 0.9805806756909201;
     const double t473 = t21 * 0.19611613513818402;
     const double t474 = t472 + t473;
@@ -4176,12 +4265,12 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t487 = t424 * t477;
     const double t488 = t425 * t474;
     const double t489 = t487 - t488;
-    const double t490 = t483 * qd[8];
-    const double t491 = t486 * qd[8];
-    const double t492 = t489 * qd[8];
-    const double t493 = t474 * qd[8];
-    const double t494 = t477 * qd[8];
-    const double t495 = t480 * qd[8];
+    const double t490 = t483 * qd[FLOATING_TREE_Q_PSI];
+    const double t491 = t486 * qd[FLOATING_TREE_Q_PSI];
+    const double t492 = t489 * qd[FLOATING_TREE_Q_PSI];
+    const double t493 = t474 * qd[FLOATING_TREE_Q_PSI];
+    const double t494 = t477 * qd[FLOATING_TREE_Q_PSI];
+    const double t495 = t480 * qd[FLOATING_TREE_Q_PSI];
     const double t496 = t86 + t490;
     const double t497 = t87 + t491;
     const double t498 = t88 + t492;
@@ -4200,6 +4289,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t511 = t496 + t504;
     const double t512 = t497 + t507;
     const double t513 = t498 + t510;
+    /* kinematics: bias acceleration d | hinge */
     const double t514 = t90 * t495;
     const double t515 = t91 * t494;
     const double t516 = t514 - t515;
@@ -4230,6 +4320,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t541 = t525 + t534;
     const double t542 = t528 + t537;
     const double t543 = t531 + t540;
+    /* kinematics: com, inertia | hinge */
     const double t552 = t436 * p->com[3][1];
     const double t553 = t451 * p->com[3][1];
     const double t554 = t466 * p->com[3][1];
@@ -4305,10 +4396,12 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t624 = t106 + t516;
     const double t625 = t109 + t519;
     const double t626 = t110 + t522;
-    const double t629 = sin(q[7]);
-    const double t630 = cos(q[7]);
+    /* kinematics: joint map | spin */
+    const double t629 = sin(q[FLOATING_TREE_Q_PHI]);
+    const double t630 = cos(q[FLOATING_TREE_Q_PHI]);
     const double t631 = 1.0 - t630;
     const double t632 = 1.0 - t631;
+    /* kinematics: frame r, A | spin */
     const double t633 = t30 * p->joint_origin[2][1];
     const double t634 = t21 * p->joint_origin[2][2];
     const double t635 = t634 - t633;
@@ -4339,6 +4432,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t660 = t39 * t629;
     const double t661 = t26 * t632;
     const double t662 = t660 + t661;
+    /* kinematics: b columns, velocity | spin */
     const double t663 = t643 * t42;
     const double t664 = t644 * t36;
     const double t665 = t663 - t664;
@@ -4349,12 +4443,12 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t670 = t642 * t36;
     const double t671 = t643 * t30;
     const double t672 = t670 + t671;
-    const double t673 = t665 * qd[7];
-    const double t674 = t669 * qd[7];
-    const double t675 = t672 * qd[7];
-    const double t676 = t30 * qd[7];
-    const double t677 = t36 * qd[7];
-    const double t678 = t42 * qd[7];
+    const double t673 = t665 * qd[FLOATING_TREE_Q_PHI];
+    const double t674 = t669 * qd[FLOATING_TREE_Q_PHI];
+    const double t675 = t672 * qd[FLOATING_TREE_Q_PHI];
+    const double t676 = t30 * qd[FLOATING_TREE_Q_PHI];
+    const double t677 = t36 * qd[FLOATING_TREE_Q_PHI];
+    const double t678 = t42 * qd[FLOATING_TREE_Q_PHI];
     const double t679 = t285 + t673;
     const double t680 = t286 + t674;
     const double t681 = t287 + t675;
@@ -4373,6 +4467,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t694 = t679 + t687;
     const double t695 = t680 + t690;
     const double t696 = t681 + t693;
+    /* kinematics: bias acceleration d | spin */
     const double t697 = t90 * t678;
     const double t698 = t91 * t677;
     const double t699 = t697 - t698;
@@ -4405,6 +4500,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t726 = t709 + t719;
     const double t727 = t713 + t722;
     const double t728 = t716 + t725;
+    /* kinematics: com, inertia | spin */
     const double t734 = t647 * p->inertia[2][0];
     const double t735 = t650 * p->inertia[2][6];
     const double t736 = t734 + t735;
@@ -4462,6 +4558,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t788 = t106 + t699;
     const double t789 = t109 + t703;
     const double t790 = t110 + t706;
+    /* Q: body gravity, velocity terms | base */
     const double t793 = t90 * t161;
     const double t794 = t91 * t160;
     const double t795 = t793 - t794;
@@ -4556,6 +4653,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t884 = t835 - t881;
     const double t885 = t838 - t882;
     const double t886 = t841 - t883;
+    /* Q: body gravity, velocity terms | slider */
     const double t888 = t90 * t317;
     const double t889 = t91 * t316;
     const double t890 = t888 - t889;
@@ -4650,6 +4748,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t979 = t930 - t976;
     const double t980 = t933 - t977;
     const double t981 = t936 - t978;
+    /* Q: body gravity, velocity terms | disc */
     const double t983 = t643 * t790;
     const double t984 = t644 * t789;
     const double t985 = t983 - t984;
@@ -4732,6 +4831,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1062 = t1013 - t1059;
     const double t1063 = t1016 - t1060;
     const double t1064 = t1019 - t1061;
+    /* Q: body gravity, velocity terms | arm */
     const double t1066 = t500 * t557;
     const double t1067 = t501 * t556;
     const double t1068 = t1066 - t1067;
@@ -4826,26 +4926,30 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1157 = t1108 - t1154;
     const double t1158 = t1111 - t1155;
     const double t1159 = t1114 - t1156;
+    /* composites | spin */
     const double t1160 = t925 + t1008;
     const double t1161 = t926 + t1009;
     const double t1162 = t927 + t1010;
     const double t1163 = t979 + t1062;
     const double t1164 = t980 + t1063;
     const double t1165 = t981 + t1064;
+    /* composites | hinge */
     const double t1166 = t830 + t1103;
     const double t1167 = t831 + t1104;
     const double t1168 = t832 + t1105;
     const double t1169 = t884 + t1157;
     const double t1170 = t885 + t1158;
     const double t1171 = t886 + t1159;
+    /* composites | slide */
     const double t1172 = t1166 + t1160;
     const double t1173 = t1167 + t1161;
     const double t1174 = t1168 + t1162;
     const double t1175 = t1169 + t1163;
     const double t1176 = t1170 + t1164;
     const double t1177 = t1171 + t1165;
-    const double t1178 = q[2] * t1173;
-    const double t1179 = q[1] * t1174;
+    /* Q: projection b·F | float */
+    const double t1178 = q[FLOATING_TREE_Q_Z] * t1173;
+    const double t1179 = q[FLOATING_TREE_Q_Y] * t1174;
     const double t1180 = t1178 - t1179;
     const double t1181 = t1180 + t1175;
     const double t1182 = t59 * t1172;
@@ -4868,11 +4972,13 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1199 = t1197 - t1198;
     const double t1200 = t26 * t1177;
     const double t1201 = t1199 + t1200;
+    /* Q: projection b·F | slide */
     const double t1202 = t271 * t1160;
     const double t1203 = t276 * t1161;
     const double t1204 = t1202 + t1203;
     const double t1205 = t281 * t1162;
     const double t1206 = t1204 + t1205;
+    /* Q: projection b·F | hinge */
     const double t1207 = t483 * t1103;
     const double t1208 = t486 * t1104;
     const double t1209 = t1207 + t1208;
@@ -4884,6 +4990,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1215 = t1213 + t1214;
     const double t1216 = t480 * t1159;
     const double t1217 = t1215 + t1216;
+    /* Q: projection b·F | spin */
     const double t1218 = t665 * t1008;
     const double t1219 = t669 * t1009;
     const double t1220 = t1218 + t1219;
@@ -4895,6 +5002,7 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1226 = t1224 + t1225;
     const double t1227 = t42 * t1064;
     const double t1228 = t1226 + t1227;
+    /* force element Q | link */
     const double t1236 = t30 * p->link_a_y;
     const double t1237 = t21 * p->link_a_z;
     const double t1238 = t1237 - t1236;
@@ -4967,8 +5075,8 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1305 = p->link_stiffness * t1304;
     const double t1306 = p->link_damping * t1303;
     const double t1307 = t1305 + t1306;
-    const double t1308 = q[2] - t1247;
-    const double t1309 = t1246 - q[1];
+    const double t1308 = q[FLOATING_TREE_Q_Z] - t1247;
+    const double t1309 = t1246 - q[FLOATING_TREE_Q_Y];
     const double t1310 = t20 * t1247;
     const double t1311 = t19 * t1246;
     const double t1312 = t1310 - t1311;
@@ -5002,8 +5110,8 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1340 = t483 + t1333;
     const double t1341 = t486 + t1336;
     const double t1342 = t489 + t1339;
-    const double t1343 = q[2] - t1271;
-    const double t1344 = t1270 - q[1];
+    const double t1343 = q[FLOATING_TREE_Q_Z] - t1271;
+    const double t1344 = t1270 - q[FLOATING_TREE_Q_Y];
     const double t1345 = t20 * t1271;
     const double t1346 = t19 * t1270;
     const double t1347 = t1345 - t1346;
@@ -5057,21 +5165,28 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     const double t1395 = t1393 + t1394;
     const double t1396 = t1295 * t1342;
     const double t1397 = t1395 + t1396;
+    /* force element K, C | link */
     const double t1398 = t1370 * t1307;
     const double t1399 = t1181 - t1398;
+    /* force element K, C | link */
     const double t1400 = t1378 * t1307;
     const double t1401 = t1190 - t1400;
+    /* force element K, C | link */
     const double t1402 = t1386 * t1307;
     const double t1403 = t1201 - t1402;
+    /* force element K, C | link */
     const double t1404 = t1392 * t1307;
     const double t1405 = t1206 - t1404;
+    /* force element K, C | link */
     const double t1406 = t1397 * t1307;
     const double t1407 = t1217 - t1406;
-    const double t1409 = p->slide_spring_motion_ratio * q[6];
+    /* force element Q | slide_spring */
+    const double t1409 = p->slide_spring_motion_ratio * q[FLOATING_TREE_Q_S];
     const double t1411 = p->slide_spring_slope * t1409;
     const double t1412 = p->slide_spring_motion_ratio * t1411;
     const double t1413 = t1405 - t1412;
-    const double t1415 = p->slide_damper_motion_ratio * qd[6];
+    /* force element Q | slide_damper */
+    const double t1415 = p->slide_damper_motion_ratio * qd[FLOATING_TREE_Q_S];
     const double t1417 = p->slide_damper_slope * t1415;
     const double t1418 = p->slide_damper_motion_ratio * t1417;
     const double t1419 = t1413 - t1418;
@@ -5094,16 +5209,17 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t9 = sin(q[3]);
-    const double t10 = cos(q[3]);
-    const double t11 = sin(q[4]);
-    const double t12 = cos(q[4]);
+    /* kinematics: joint map | float */
+    const double t9 = sin(q[FLOATING_TREE_Q_ALPHA]);
+    const double t10 = cos(q[FLOATING_TREE_Q_ALPHA]);
+    const double t11 = sin(q[FLOATING_TREE_Q_BETA]);
+    const double t12 = cos(q[FLOATING_TREE_Q_BETA]);
     const double t13 = t9 * t11;
     const double t14 = t9 * t12;
     const double t15 = t10 * t11;
     const double t16 = t10 * t12;
-    const double t17 = sin(q[5]);
-    const double t18 = cos(q[5]);
+    const double t17 = sin(q[FLOATING_TREE_Q_GAMMA]);
+    const double t18 = cos(q[FLOATING_TREE_Q_GAMMA]);
     const double t19 = t12 * t18;
     const double t20 = t12 * t17;
     const double t21 = t13 * t18;
@@ -5118,27 +5234,30 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t30 = t15 * t17;
     const double t31 = t9 * t18;
     const double t32 = t30 + t31;
-    const double t33 = q[1] * t9;
-    const double t34 = q[2] * t10;
+    /* kinematics: b columns, velocity | float */
+    const double t33 = q[FLOATING_TREE_Q_Y] * t9;
+    const double t34 = q[FLOATING_TREE_Q_Z] * t10;
     const double t35 = t33 - t34;
-    const double t36 = q[0] * t9;
-    const double t37 = q[0] * t10;
-    const double t38 = q[1] * t16;
-    const double t39 = q[2] * t14;
+    const double t36 = q[FLOATING_TREE_Q_X] * t9;
+    const double t37 = q[FLOATING_TREE_Q_X] * t10;
+    const double t38 = q[FLOATING_TREE_Q_Y] * t16;
+    const double t39 = q[FLOATING_TREE_Q_Z] * t14;
     const double t40 = t38 + t39;
-    const double t41 = q[2] * t11;
-    const double t42 = q[0] * t16;
+    const double t41 = q[FLOATING_TREE_Q_Z] * t11;
+    const double t42 = q[FLOATING_TREE_Q_X] * t16;
     const double t43 = t41 - t42;
-    const double t44 = q[0] * t14;
+    const double t44 = q[FLOATING_TREE_Q_X] * t14;
     const double t45 = -t44;
-    const double t46 = q[1] * t11;
+    const double t46 = q[FLOATING_TREE_Q_Y] * t11;
     const double t47 = t45 - t46;
-    const double t54 = 0.09759000729485331 * q[6];
-    const double t55 = 0.19518001458970663 * q[6];
-    const double t56 = 0.9759000729485331 * q[6];
+    /* kinematics: joint map | slide */
+    const double t54 = 0.09759000729485331 * q[FLOATING_TREE_Q_S];
+    const double t55 = 0.19518001458970663 * q[FLOATING_TREE_Q_S];
+    const double t56 = 0.9759000729485331 * q[FLOATING_TREE_Q_S];
     const double t57 = p->joint_origin[1][0] + t54;
     const double t58 = p->joint_origin[1][1] + t55;
     const double t59 = p->joint_origin[1][2] + t56;
+    /* kinematics: frame r, A | slide */
     const double t60 = t19 * t57;
     const double t61 = t20 * t58;
     const double t62 = t60 - t61;
@@ -5154,9 +5273,10 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t72 = t70 + t71;
     const double t73 = t16 * t59;
     const double t74 = t72 + t73;
-    const double t75 = q[0] + t64;
-    const double t76 = q[1] + t69;
-    const double t77 = q[2] + t74;
+    const double t75 = q[FLOATING_TREE_Q_X] + t64;
+    const double t76 = q[FLOATING_TREE_Q_Y] + t69;
+    const double t77 = q[FLOATING_TREE_Q_Z] + t74;
+    /* kinematics: b columns, velocity | slide */
     const double t78 = t19 * 0.09759000729485331;
     const double t79 = t20 * 0.19518001458970663;
     const double t80 = t78 - t79;
@@ -5172,8 +5292,9 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t90 = t88 + t89;
     const double t91 = t16 * 0.9759000729485331;
     const double t92 = t90 + t91;
-    const double t102 = sin(q[8]);
-    const double t103 = cos(q[8]);
+    /* kinematics: joint map | hinge */
+    const double t102 = sin(q[FLOATING_TREE_Q_PSI]);
+    const double t103 = cos(q[FLOATING_TREE_Q_PSI]);
     const double t104 = (-0.19611613513818402) * t102;
     const double t105 = 0.19611613513818402 * t102;
     const double t106 = 0.9805806756909201 * t102;
@@ -5183,6 +5304,7 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t110 = (-0.9999999999999999) * t107;
     const double t111 = 1.0 + t108;
     const double t112 = 1.0 + t110;
+    /* kinematics: frame r, A | hinge */
     const double t113 = t19 * p->joint_origin[3][0];
     const double t114 = t20 * p->joint_origin[3][1];
     const double t115 = t113 - t114;
@@ -5198,9 +5320,9 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t125 = t123 + t124;
     const double t126 = t16 * p->joint_origin[3][2];
     const double t127 = t125 + t126;
-    const double t128 = q[0] + t117;
-    const double t129 = q[1] + t122;
-    const double t130 = q[2] + t127;
+    const double t128 = q[FLOATING_TREE_Q_X] + t117;
+    const double t129 = q[FLOATING_TREE_Q_Y] + t122;
+    const double t130 = q[FLOATING_TREE_Q_Z] + t127;
     const double t131 = t19 * t111;
     const double t132 = t20 * t105;
     const double t133 = t131 - t132;
@@ -5231,6 +5353,7 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t158 = t156 + t157;
     const double t159 = t16 * t106;
     const double t160 = t158 + t159;
+    /* kinematics: b columns, velocity | hinge */
     const double t161 = t19 * 0.9805806756909201;
     const double t162 = t11 * 0.19611613513818402;
     const double t163 = t161 + t162;
@@ -5249,6 +5372,7 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t176 = t128 * t166;
     const double t177 = t129 * t163;
     const double t178 = t176 - t177;
+    /* force element Q | link */
     const double t185 = t20 * p->link_a_y;
     const double t186 = t11 * p->link_a_z;
     const double t187 = t186 - t185;
@@ -5285,8 +5409,8 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t218 = t209 / t217;
     const double t219 = t210 / t217;
     const double t220 = t211 / t217;
-    const double t221 = q[2] - t196;
-    const double t222 = t195 - q[1];
+    const double t221 = q[FLOATING_TREE_Q_Z] - t196;
+    const double t222 = t195 - q[FLOATING_TREE_Q_Y];
     const double t223 = t10 * t196;
     const double t224 = t9 * t195;
     const double t225 = t223 - t224;
@@ -5320,8 +5444,8 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t253 = t172 + t246;
     const double t254 = t175 + t249;
     const double t255 = t178 + t252;
-    const double t256 = q[2] - t208;
-    const double t257 = t207 - q[1];
+    const double t256 = q[FLOATING_TREE_Q_Z] - t208;
+    const double t257 = t207 - q[FLOATING_TREE_Q_Y];
     const double t258 = t10 * t208;
     const double t259 = t9 * t207;
     const double t260 = t258 - t259;
@@ -5375,6 +5499,7 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t308 = t306 + t307;
     const double t309 = t220 * t255;
     const double t310 = t308 + t309;
+    /* force element K, C | link */
     const double t311 = t283 * p->link_stiffness;
     const double t312 = t311 * t283;
     const double t313 = t283 * p->link_damping;
@@ -5387,6 +5512,7 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t320 = t313 * t305;
     const double t321 = t311 * t310;
     const double t322 = t313 * t310;
+    /* force element K, C | link */
     const double t323 = t291 * p->link_stiffness;
     const double t324 = t323 * t291;
     const double t325 = t291 * p->link_damping;
@@ -5397,6 +5523,7 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t330 = t325 * t305;
     const double t331 = t323 * t310;
     const double t332 = t325 * t310;
+    /* force element K, C | link */
     const double t333 = t299 * p->link_stiffness;
     const double t334 = t333 * t299;
     const double t335 = t299 * p->link_damping;
@@ -5405,17 +5532,21 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
     const double t338 = t335 * t305;
     const double t339 = t333 * t310;
     const double t340 = t335 * t310;
+    /* force element K, C | link */
     const double t341 = t305 * p->link_stiffness;
     const double t342 = t341 * t305;
     const double t343 = t305 * p->link_damping;
     const double t344 = t343 * t305;
     const double t345 = t341 * t310;
     const double t346 = t343 * t310;
+    /* force element K, C | link */
     const double t347 = t310 * p->link_stiffness;
     const double t348 = t347 * t310;
     const double t349 = t310 * p->link_damping;
     const double t350 = t349 * t310;
+    /* force element Q | slide_spring */
     const double t352 = t342 + p->precomputed[2];
+    /* force element Q | slide_damper */
     const double t354 = t344 + p->precomputed[3];
     out->stiffness[3][3] = t312;
     out->stiffness[3][4] = t315;

@@ -28,6 +28,10 @@ extern "C" {
 #define FLOATING_TREE_NO 0
 #define FLOATING_TREE_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define FLOATING_TREE_FINGERPRINT 0xe4ede03d806d89b1ULL
+
 /* Integrator settings of the model file (the defaults of floating_tree_params). */
 #define FLOATING_TREE_DT 0.001
 #define FLOATING_TREE_MAX_ITERATIONS 4

@@ -5,129 +5,8 @@
 #include <math.h>
 #include <string.h>
 
-/* Fitted spline coefficients of `line_table` (Table::coefficients layout). */
-static const double line_table_coefficients[480] = {
-    -0.6, 0.05999999999999994, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.8, 0.08000000000000007, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.54, 0.06000000000000005, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.72, 0.07999999999999996, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.48, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.64, 0.07999999999999996, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.42, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.56, 0.08000000000000007, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.36, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.48, 0.07999999999999996, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.3, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.4, 0.08000000000000002, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.24, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.32, 0.08000000000000002, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.18, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.24, 0.07999999999999999, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.12, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.16, 0.08, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.06, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    -0.08, 0.08, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.08, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.06, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.08, 0.08, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.12, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.16, 0.07999999999999999, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.18, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.24, 0.08000000000000002, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.24, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.32, 0.08000000000000002, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.3, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.4, 0.07999999999999996, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.36, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.48, 0.08000000000000007, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.42, 0.06, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.56, 0.07999999999999996, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.48, 0.06000000000000005, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.64, 0.07999999999999996, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.54, 0.05999999999999994, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.72, 0.08000000000000007, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, 0.0,
-};
+/* Fitted spline coefficients of the tables (Table::coefficients layout), in macro_linear_data.c. */
+extern const double macro_linear_line_table_coefficients[480];
 
 static const macro_linear_params default_parameters = {
     .dt = 0.001,
@@ -144,7 +23,7 @@ static const macro_linear_params default_parameters = {
     .damper_motion_ratio = 1.0,
     .damper_slope = 20.0,
     .damper_offset = 0.0,
-    .line_table = {.nvars = 1, .noutputs = 6, .start = {-1.0, 0.0}, .step = {0.1, 1.0}, .len = {21, 1}, .coefficients = line_table_coefficients},
+    .line_table = {.nvars = 1, .noutputs = 6, .start = {-1.0, 0.0}, .step = {0.1, 1.0}, .len = {21, 1}, .coefficients = macro_linear_line_table_coefficients},
 };
 
 void macro_linear_default_params(macro_linear_params *p)
@@ -168,8 +47,10 @@ const char *macro_linear_input_name(int k)
 void macro_linear_precompute(macro_linear_params *p)
 {
     (void)p;
+    /* force element Q | spring */
     const double t2 = p->spring_motion_ratio * p->spring_motion_ratio;
     const double t3 = t2 * p->spring_slope;
+    /* force element Q | damper */
     const double t6 = p->damper_motion_ratio * p->damper_motion_ratio;
     const double t7 = t6 * p->damper_slope;
     p->precomputed[0] = t3;
@@ -184,11 +65,12 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double x3[1] = {q[0]};
+    /* kinematics: joint map | line */
+    const double x3[1] = {q[MACRO_LINEAR_Q_S]};
     vdyn_table_value t3[6];
     *table_clamps += (unsigned long)vdyn_table_eval(&p->line_table, x3, t3);
-    const double t13 = t3[3].d[0] * qd[0];
-    const double t14 = t3[4].d[0] * qd[0];
+    const double t13 = t3[3].d[0] * qd[MACRO_LINEAR_Q_S];
+    const double t14 = t3[4].d[0] * qd[MACRO_LINEAR_Q_S];
     const double t15 = sin(t3[3].value);
     const double t16 = cos(t3[3].value);
     const double t17 = sin(t3[4].value);
@@ -231,9 +113,9 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t57 = t15 * t3[4].d[0];
     const double t58 = t20 * t3[5].d[0];
     const double t59 = t57 + t58;
-    const double t63 = t3[0].dd[0][0] * qd[0];
-    const double t64 = t3[1].dd[0][0] * qd[0];
-    const double t65 = t3[2].dd[0][0] * qd[0];
+    const double t63 = t3[0].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t64 = t3[1].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t65 = t3[2].dd[0][0] * qd[MACRO_LINEAR_Q_S];
     const double t66 = t21 * t3[5].d[0];
     const double t67 = t22 * t3[4].d[0];
     const double t68 = t26 * t3[5].d[0];
@@ -241,9 +123,9 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t70 = t27 * t3[4].d[0];
     const double t71 = t32 * t3[5].d[0];
     const double t72 = t70 + t71;
-    const double t76 = t3[3].dd[0][0] * qd[0];
-    const double t77 = t3[4].dd[0][0] * qd[0];
-    const double t78 = t3[5].dd[0][0] * qd[0];
+    const double t76 = t3[3].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t77 = t3[4].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t78 = t3[5].dd[0][0] * qd[MACRO_LINEAR_Q_S];
     const double t79 = t17 * t78;
     const double t80 = t76 + t79;
     const double t81 = t16 * t77;
@@ -255,6 +137,7 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t87 = t66 + t80;
     const double t88 = t69 + t83;
     const double t89 = t72 + t86;
+    /* kinematics: b columns, velocity | line */
     const double t90 = t3[1].value * t59;
     const double t91 = t3[2].value * t56;
     const double t92 = t90 - t91;
@@ -267,12 +150,12 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t99 = t3[0].d[0] + t92;
     const double t100 = t3[1].d[0] + t95;
     const double t101 = t3[2].d[0] + t98;
-    const double t102 = t99 * qd[0];
-    const double t103 = t100 * qd[0];
-    const double t104 = t101 * qd[0];
-    const double t105 = t53 * qd[0];
-    const double t106 = t56 * qd[0];
-    const double t107 = t59 * qd[0];
+    const double t102 = t99 * qd[MACRO_LINEAR_Q_S];
+    const double t103 = t100 * qd[MACRO_LINEAR_Q_S];
+    const double t104 = t101 * qd[MACRO_LINEAR_Q_S];
+    const double t105 = t53 * qd[MACRO_LINEAR_Q_S];
+    const double t106 = t56 * qd[MACRO_LINEAR_Q_S];
+    const double t107 = t59 * qd[MACRO_LINEAR_Q_S];
     const double t108 = t106 * t3[2].value;
     const double t109 = t107 * t3[1].value;
     const double t110 = t108 - t109;
@@ -285,12 +168,13 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t117 = t102 + t110;
     const double t118 = t103 + t113;
     const double t119 = t104 + t116;
-    const double t120 = t63 * qd[0];
-    const double t121 = t64 * qd[0];
-    const double t122 = t65 * qd[0];
-    const double t123 = t87 * qd[0];
-    const double t124 = t88 * qd[0];
-    const double t125 = t89 * qd[0];
+    /* kinematics: bias acceleration d | line */
+    const double t120 = t63 * qd[MACRO_LINEAR_Q_S];
+    const double t121 = t64 * qd[MACRO_LINEAR_Q_S];
+    const double t122 = t65 * qd[MACRO_LINEAR_Q_S];
+    const double t123 = t87 * qd[MACRO_LINEAR_Q_S];
+    const double t124 = t88 * qd[MACRO_LINEAR_Q_S];
+    const double t125 = t89 * qd[MACRO_LINEAR_Q_S];
     const double t126 = t118 * t107;
     const double t127 = t119 * t106;
     const double t128 = t126 - t127;
@@ -315,6 +199,7 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t147 = t135 + t140;
     const double t148 = t136 + t143;
     const double t149 = t137 + t146;
+    /* kinematics: com, inertia | line */
     const double t153 = t35 * p->inertia[0][0];
     const double t154 = t36 * p->inertia[0][4];
     const double t155 = t17 * p->inertia[0][8];
@@ -354,6 +239,7 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t189 = t187 + t188;
     const double t190 = t161 * t20;
     const double t191 = t189 + t190;
+    /* mass: body blocks | block */
     const double t194 = t3[2].value * p->mass[0];
     const double t195 = t3[1].value * p->mass[0];
     const double t196 = t3[0].value * p->mass[0];
@@ -380,6 +266,7 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t217 = t181 - t211;
     const double t218 = t186 - t212;
     const double t219 = t191 - t213;
+    /* Q: body gravity, velocity terms | block */
     const double t220 = t140 - t147;
     const double t221 = t143 - t148;
     const double t222 = t146 - t149;
@@ -447,6 +334,7 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t284 = t235 - t281;
     const double t285 = t238 - t282;
     const double t286 = t241 - t283;
+    /* Q: projection b·F | line */
     const double t287 = t99 * t230;
     const double t288 = t100 * t231;
     const double t289 = t287 + t288;
@@ -458,6 +346,7 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t295 = t293 + t294;
     const double t296 = t59 * t286;
     const double t297 = t295 + t296;
+    /* mass: projection | line */
     const double t298 = p->mass[0] * t99;
     const double t299 = t194 * t56;
     const double t300 = t298 + t299;
@@ -511,11 +400,13 @@ void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LI
     const double t348 = t346 + t347;
     const double t349 = t59 * t339;
     const double t350 = t348 + t349;
-    const double t352 = p->spring_motion_ratio * q[0];
+    /* force element Q | spring */
+    const double t352 = p->spring_motion_ratio * q[MACRO_LINEAR_Q_S];
     const double t354 = p->spring_slope * t352;
     const double t355 = p->spring_motion_ratio * t354;
     const double t356 = t297 - t355;
-    const double t359 = p->damper_motion_ratio * qd[0];
+    /* force element Q | damper */
+    const double t359 = p->damper_motion_ratio * qd[MACRO_LINEAR_Q_S];
     const double t361 = p->damper_slope * t359;
     const double t362 = p->damper_motion_ratio * t361;
     const double t363 = t356 - t362;
@@ -551,7 +442,8 @@ void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double x2[1] = {q[0]};
+    /* kinematics: joint map | line */
+    const double x2[1] = {q[MACRO_LINEAR_Q_S]};
     vdyn_table_value t2[6];
     static const unsigned char parts2[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
     *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->line_table, x2, parts2, t2);
@@ -587,6 +479,7 @@ void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO
     const double t44 = t12 * t2[4].d[0];
     const double t45 = t17 * t2[5].d[0];
     const double t46 = t44 + t45;
+    /* kinematics: b columns, velocity | line */
     const double t47 = t2[1].value * t46;
     const double t48 = t2[2].value * t43;
     const double t49 = t47 - t48;
@@ -599,6 +492,7 @@ void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO
     const double t56 = t2[0].d[0] + t49;
     const double t57 = t2[1].d[0] + t52;
     const double t58 = t2[2].d[0] + t55;
+    /* kinematics: com, inertia | line */
     const double t62 = t22 * p->inertia[0][0];
     const double t63 = t23 * p->inertia[0][4];
     const double t64 = t14 * p->inertia[0][8];
@@ -638,6 +532,7 @@ void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO
     const double t98 = t96 + t97;
     const double t99 = t70 * t17;
     const double t100 = t98 + t99;
+    /* mass: body blocks | block */
     const double t102 = t2[2].value * p->mass[0];
     const double t103 = t2[1].value * p->mass[0];
     const double t104 = t2[0].value * p->mass[0];
@@ -664,6 +559,7 @@ void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO
     const double t125 = t90 - t119;
     const double t126 = t95 - t120;
     const double t127 = t100 - t121;
+    /* mass: projection | line */
     const double t128 = p->mass[0] * t56;
     const double t129 = t102 * t43;
     const double t130 = t128 + t129;
@@ -728,11 +624,12 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double x3[1] = {q[0]};
+    /* kinematics: joint map | line */
+    const double x3[1] = {q[MACRO_LINEAR_Q_S]};
     vdyn_table_value t3[6];
     *table_clamps += (unsigned long)vdyn_table_eval(&p->line_table, x3, t3);
-    const double t13 = t3[3].d[0] * qd[0];
-    const double t14 = t3[4].d[0] * qd[0];
+    const double t13 = t3[3].d[0] * qd[MACRO_LINEAR_Q_S];
+    const double t14 = t3[4].d[0] * qd[MACRO_LINEAR_Q_S];
     const double t15 = sin(t3[3].value);
     const double t16 = cos(t3[3].value);
     const double t17 = sin(t3[4].value);
@@ -775,9 +672,9 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t57 = t15 * t3[4].d[0];
     const double t58 = t20 * t3[5].d[0];
     const double t59 = t57 + t58;
-    const double t63 = t3[0].dd[0][0] * qd[0];
-    const double t64 = t3[1].dd[0][0] * qd[0];
-    const double t65 = t3[2].dd[0][0] * qd[0];
+    const double t63 = t3[0].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t64 = t3[1].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t65 = t3[2].dd[0][0] * qd[MACRO_LINEAR_Q_S];
     const double t66 = t21 * t3[5].d[0];
     const double t67 = t22 * t3[4].d[0];
     const double t68 = t26 * t3[5].d[0];
@@ -785,9 +682,9 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t70 = t27 * t3[4].d[0];
     const double t71 = t32 * t3[5].d[0];
     const double t72 = t70 + t71;
-    const double t76 = t3[3].dd[0][0] * qd[0];
-    const double t77 = t3[4].dd[0][0] * qd[0];
-    const double t78 = t3[5].dd[0][0] * qd[0];
+    const double t76 = t3[3].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t77 = t3[4].dd[0][0] * qd[MACRO_LINEAR_Q_S];
+    const double t78 = t3[5].dd[0][0] * qd[MACRO_LINEAR_Q_S];
     const double t79 = t17 * t78;
     const double t80 = t76 + t79;
     const double t81 = t16 * t77;
@@ -799,6 +696,7 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t87 = t66 + t80;
     const double t88 = t69 + t83;
     const double t89 = t72 + t86;
+    /* kinematics: b columns, velocity | line */
     const double t90 = t3[1].value * t59;
     const double t91 = t3[2].value * t56;
     const double t92 = t90 - t91;
@@ -811,12 +709,12 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t99 = t3[0].d[0] + t92;
     const double t100 = t3[1].d[0] + t95;
     const double t101 = t3[2].d[0] + t98;
-    const double t102 = t99 * qd[0];
-    const double t103 = t100 * qd[0];
-    const double t104 = t101 * qd[0];
-    const double t105 = t53 * qd[0];
-    const double t106 = t56 * qd[0];
-    const double t107 = t59 * qd[0];
+    const double t102 = t99 * qd[MACRO_LINEAR_Q_S];
+    const double t103 = t100 * qd[MACRO_LINEAR_Q_S];
+    const double t104 = t101 * qd[MACRO_LINEAR_Q_S];
+    const double t105 = t53 * qd[MACRO_LINEAR_Q_S];
+    const double t106 = t56 * qd[MACRO_LINEAR_Q_S];
+    const double t107 = t59 * qd[MACRO_LINEAR_Q_S];
     const double t108 = t106 * t3[2].value;
     const double t109 = t107 * t3[1].value;
     const double t110 = t108 - t109;
@@ -829,12 +727,13 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t117 = t102 + t110;
     const double t118 = t103 + t113;
     const double t119 = t104 + t116;
-    const double t120 = t63 * qd[0];
-    const double t121 = t64 * qd[0];
-    const double t122 = t65 * qd[0];
-    const double t123 = t87 * qd[0];
-    const double t124 = t88 * qd[0];
-    const double t125 = t89 * qd[0];
+    /* kinematics: bias acceleration d | line */
+    const double t120 = t63 * qd[MACRO_LINEAR_Q_S];
+    const double t121 = t64 * qd[MACRO_LINEAR_Q_S];
+    const double t122 = t65 * qd[MACRO_LINEAR_Q_S];
+    const double t123 = t87 * qd[MACRO_LINEAR_Q_S];
+    const double t124 = t88 * qd[MACRO_LINEAR_Q_S];
+    const double t125 = t89 * qd[MACRO_LINEAR_Q_S];
     const double t126 = t118 * t107;
     const double t127 = t119 * t106;
     const double t128 = t126 - t127;
@@ -859,6 +758,7 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t147 = t135 + t140;
     const double t148 = t136 + t143;
     const double t149 = t137 + t146;
+    /* kinematics: com, inertia | line */
     const double t153 = t35 * p->inertia[0][0];
     const double t154 = t36 * p->inertia[0][4];
     const double t155 = t17 * p->inertia[0][8];
@@ -898,6 +798,7 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t189 = t187 + t188;
     const double t190 = t161 * t20;
     const double t191 = t189 + t190;
+    /* Q: body gravity, velocity terms | block */
     const double t194 = t140 - t147;
     const double t195 = t143 - t148;
     const double t196 = t146 - t149;
@@ -965,6 +866,7 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t258 = t209 - t255;
     const double t259 = t212 - t256;
     const double t260 = t215 - t257;
+    /* Q: projection b·F | line */
     const double t261 = t99 * t204;
     const double t262 = t100 * t205;
     const double t263 = t261 + t262;
@@ -976,11 +878,13 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     const double t269 = t267 + t268;
     const double t270 = t59 * t260;
     const double t271 = t269 + t270;
-    const double t273 = p->spring_motion_ratio * q[0];
+    /* force element Q | spring */
+    const double t273 = p->spring_motion_ratio * q[MACRO_LINEAR_Q_S];
     const double t275 = p->spring_slope * t273;
     const double t276 = p->spring_motion_ratio * t275;
     const double t277 = t271 - t276;
-    const double t279 = p->damper_motion_ratio * qd[0];
+    /* force element Q | damper */
+    const double t279 = p->damper_motion_ratio * qd[MACRO_LINEAR_Q_S];
     const double t281 = p->damper_slope * t279;
     const double t282 = p->damper_motion_ratio * t281;
     const double t283 = t277 - t282;

@@ -30,6 +30,10 @@ extern "C" {
 #define MACRO_LINEAR_NO 0
 #define MACRO_LINEAR_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define MACRO_LINEAR_FINGERPRINT 0x2de1a2d20398f477ULL
+
 /* Integrator settings of the model file (the defaults of macro_linear_params). */
 #define MACRO_LINEAR_DT 0.001
 #define MACRO_LINEAR_MAX_ITERATIONS 4

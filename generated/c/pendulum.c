@@ -47,22 +47,26 @@ void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], co
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t3 = sin(q[0]);
-    const double t4 = cos(q[0]);
+    /* kinematics: joint map | hinge */
+    const double t3 = sin(q[PENDULUM_Q_THETA]);
+    const double t4 = cos(q[PENDULUM_Q_THETA]);
     const double t5 = 1.0 - t4;
     const double t6 = 1.0 - t5;
+    /* kinematics: com, inertia | hinge */
     const double t9 = t3 * p->com[0][2];
     const double t10 = t6 * p->com[0][2];
+    /* mass: body blocks | bob */
     const double t13 = t10 * t10;
     const double t14 = -t13;
     const double t15 = t9 * t9;
     const double t16 = t14 - t15;
     const double t17 = t16 * p->mass[0];
     const double t18 = p->inertia[0][4] - t17;
-    const double t19 = qd[0] * t10;
-    const double t20 = qd[0] * t9;
-    const double t21 = qd[0] * t20;
-    const double t22 = qd[0] * t19;
+    /* Q: body gravity, velocity terms | bob */
+    const double t19 = qd[PENDULUM_Q_THETA] * t10;
+    const double t20 = qd[PENDULUM_Q_THETA] * t9;
+    const double t21 = qd[PENDULUM_Q_THETA] * t20;
+    const double t22 = qd[PENDULUM_Q_THETA] * t19;
     const double t23 = p->gravity[2] + t22;
     const double t24 = t21 * p->mass[0];
     const double t25 = t23 * p->mass[0];
@@ -92,12 +96,15 @@ void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ],
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t2 = sin(q[0]);
-    const double t3 = cos(q[0]);
+    /* kinematics: joint map | hinge */
+    const double t2 = sin(q[PENDULUM_Q_THETA]);
+    const double t3 = cos(q[PENDULUM_Q_THETA]);
     const double t4 = 1.0 - t3;
     const double t5 = 1.0 - t4;
+    /* kinematics: com, inertia | hinge */
     const double t8 = t2 * p->com[0][2];
     const double t9 = t5 * p->com[0][2];
+    /* mass: body blocks | bob */
     const double t11 = t9 * t9;
     const double t12 = -t11;
     const double t13 = t8 * t8;
@@ -115,16 +122,19 @@ void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDUL
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t3 = sin(q[0]);
-    const double t4 = cos(q[0]);
+    /* kinematics: joint map | hinge */
+    const double t3 = sin(q[PENDULUM_Q_THETA]);
+    const double t4 = cos(q[PENDULUM_Q_THETA]);
     const double t5 = 1.0 - t4;
     const double t6 = 1.0 - t5;
+    /* kinematics: com, inertia | hinge */
     const double t8 = t3 * p->com[0][2];
     const double t9 = t6 * p->com[0][2];
-    const double t12 = qd[0] * t9;
-    const double t13 = qd[0] * t8;
-    const double t14 = qd[0] * t13;
-    const double t15 = qd[0] * t12;
+    /* Q: body gravity, velocity terms | bob */
+    const double t12 = qd[PENDULUM_Q_THETA] * t9;
+    const double t13 = qd[PENDULUM_Q_THETA] * t8;
+    const double t14 = qd[PENDULUM_Q_THETA] * t13;
+    const double t15 = qd[PENDULUM_Q_THETA] * t12;
     const double t16 = p->gravity[2] + t15;
     const double t17 = t14 * p->mass[0];
     const double t18 = t16 * p->mass[0];

@@ -28,6 +28,10 @@ extern "C" {
 #define PENDULUM_NO 0
 #define PENDULUM_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define PENDULUM_FINGERPRINT 0xcf76b3df53dfbbe0ULL
+
 /* Integrator settings of the model file (the defaults of pendulum_params). */
 #define PENDULUM_DT 0.001
 #define PENDULUM_MAX_ITERATIONS 4

@@ -43,15 +43,20 @@ const char *prismatic_line_input_name(int k)
 void prismatic_line_precompute(prismatic_line_params *p)
 {
     (void)p;
+    /* Q: body gravity, velocity terms | block */
     const double t4 = p->gravity[2] * p->mass[0];
+    /* Q: projection b·F | line */
     const double t5 = 0.8 * t4;
+    /* mass: projection | line */
     const double t6 = p->mass[0] * 0.6;
     const double t7 = p->mass[0] * 0.8;
     const double t8 = 0.6 * t6;
     const double t9 = 0.8 * t7;
     const double t10 = t8 + t9;
+    /* force element Q | spring */
     const double t13 = p->spring_motion_ratio * p->spring_motion_ratio;
     const double t14 = t13 * p->spring_slope;
+    /* force element Q | damper */
     const double t17 = p->damper_motion_ratio * p->damper_motion_ratio;
     const double t18 = t17 * p->damper_slope;
     p->precomputed[0] = t5;
@@ -68,11 +73,13 @@ void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRIS
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t5 = p->spring_motion_ratio * q[0];
+    /* force element Q | spring */
+    const double t5 = p->spring_motion_ratio * q[PRISMATIC_LINE_Q_S];
     const double t7 = p->spring_slope * t5;
     const double t8 = p->spring_motion_ratio * t7;
     const double t9 = p->precomputed[0] - t8;
-    const double t12 = p->damper_motion_ratio * qd[0];
+    /* force element Q | damper */
+    const double t12 = p->damper_motion_ratio * qd[PRISMATIC_LINE_Q_S];
     const double t14 = p->damper_slope * t12;
     const double t15 = p->damper_motion_ratio * t14;
     const double t16 = t9 - t15;
@@ -119,11 +126,13 @@ void prismatic_line_generalized_forces(const prismatic_line_params *p, const dou
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t4 = p->spring_motion_ratio * q[0];
+    /* force element Q | spring */
+    const double t4 = p->spring_motion_ratio * q[PRISMATIC_LINE_Q_S];
     const double t6 = p->spring_slope * t4;
     const double t7 = p->spring_motion_ratio * t6;
     const double t8 = p->precomputed[0] - t7;
-    const double t10 = p->damper_motion_ratio * qd[0];
+    /* force element Q | damper */
+    const double t10 = p->damper_motion_ratio * qd[PRISMATIC_LINE_Q_S];
     const double t12 = p->damper_slope * t10;
     const double t13 = p->damper_motion_ratio * t12;
     const double t14 = t8 - t13;

@@ -28,6 +28,10 @@ extern "C" {
 #define PRISMATIC_LINE_NO 0
 #define PRISMATIC_LINE_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define PRISMATIC_LINE_FINGERPRINT 0xd676943e5d04dfd9ULL
+
 /* Integrator settings of the model file (the defaults of prismatic_line_params). */
 #define PRISMATIC_LINE_DT 0.001
 #define PRISMATIC_LINE_MAX_ITERATIONS 4

@@ -52,12 +52,17 @@ const char *quarter_car_input_name(int k)
 void quarter_car_precompute(quarter_car_params *p)
 {
     (void)p;
+    /* Q: body gravity, velocity terms | body */
     const double t2 = p->gravity[2] * p->mass[0];
+    /* Q: body gravity, velocity terms | wheel */
     const double t4 = p->gravity[2] * p->mass[1];
+    /* composites | suspension */
     const double t5 = p->mass[0] + p->mass[1];
     const double t6 = t2 + t4;
+    /* force element Q | spring */
     const double t9 = p->spring_motion_ratio * p->spring_motion_ratio;
     const double t10 = t9 * p->spring_slope;
+    /* force element Q | damper */
     const double t13 = p->damper_motion_ratio * p->damper_motion_ratio;
     const double t14 = t13 * p->damper_slope;
     p->precomputed[0] = t4;
@@ -75,27 +80,36 @@ void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CA
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t5 = p->joint_origin[0][2] + q[0];
-    const double t7 = p->joint_origin[1][2] + q[1];
+    /* kinematics: joint map | heave */
+    const double t5 = p->joint_origin[0][2] + q[QUARTER_CAR_Q_Z_BODY];
+    /* kinematics: joint map | suspension */
+    const double t7 = p->joint_origin[1][2] + q[QUARTER_CAR_Q_Z_WHEEL];
+    /* kinematics: frame r, A | suspension */
     const double t8 = t5 + t7;
+    /* mass: body blocks | wheel */
     const double t10 = t8 * t8;
-    const double t15 = p->spring_motion_ratio * q[1];
+    /* force element Q | spring */
+    const double t15 = p->spring_motion_ratio * q[QUARTER_CAR_Q_Z_WHEEL];
     const double t18 = p->spring_slope * t15;
     const double t19 = p->spring_offset + t18;
     const double t20 = p->spring_motion_ratio * t19;
     const double t21 = p->precomputed[0] - t20;
-    const double t24 = p->damper_motion_ratio * qd[1];
+    /* force element Q | damper */
+    const double t24 = p->damper_motion_ratio * qd[QUARTER_CAR_Q_Z_WHEEL];
     const double t26 = p->damper_slope * t24;
     const double t27 = p->damper_motion_ratio * t26;
     const double t28 = t21 - t27;
+    /* force element Q | tyre */
     const double t32 = sqrt(t10);
     const double t33 = t8 / t32;
     const double t34 = t32 - p->tyre_free_length;
     const double t35 = p->tyre_stiffness * t34;
+    /* force element K, C | tyre */
     const double t36 = t33 * t35;
     const double t37 = p->precomputed[2] - t36;
     const double t38 = t33 * p->tyre_stiffness;
     const double t39 = t38 * t33;
+    /* force element K, C | tyre */
     const double t40 = t28 - t36;
     const double t41 = p->precomputed[3] + t39;
     out->mass[0][0] = p->precomputed[1];
@@ -173,25 +187,34 @@ void quarter_car_generalized_forces(const quarter_car_params *p, const double q[
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t4 = p->joint_origin[0][2] + q[0];
-    const double t6 = p->joint_origin[1][2] + q[1];
+    /* kinematics: joint map | heave */
+    const double t4 = p->joint_origin[0][2] + q[QUARTER_CAR_Q_Z_BODY];
+    /* kinematics: joint map | suspension */
+    const double t6 = p->joint_origin[1][2] + q[QUARTER_CAR_Q_Z_WHEEL];
+    /* kinematics: frame r, A | suspension */
     const double t7 = t4 + t6;
+    /* mass: body blocks | wheel */
     const double t8 = t7 * t7;
-    const double t12 = p->spring_motion_ratio * q[1];
+    /* force element Q | spring */
+    const double t12 = p->spring_motion_ratio * q[QUARTER_CAR_Q_Z_WHEEL];
     const double t15 = p->spring_slope * t12;
     const double t16 = p->spring_offset + t15;
     const double t17 = p->spring_motion_ratio * t16;
     const double t18 = p->precomputed[0] - t17;
-    const double t20 = p->damper_motion_ratio * qd[1];
+    /* force element Q | damper */
+    const double t20 = p->damper_motion_ratio * qd[QUARTER_CAR_Q_Z_WHEEL];
     const double t22 = p->damper_slope * t20;
     const double t23 = p->damper_motion_ratio * t22;
     const double t24 = t18 - t23;
+    /* force element Q | tyre */
     const double t27 = sqrt(t8);
     const double t28 = t7 / t27;
     const double t29 = t27 - p->tyre_free_length;
     const double t30 = p->tyre_stiffness * t29;
+    /* force element K, C | tyre */
     const double t31 = t28 * t30;
     const double t32 = p->precomputed[2] - t31;
+    /* force element K, C | tyre */
     const double t33 = t24 - t31;
     out->forces[0] = t32;
     out->forces[1] = t33;
@@ -205,14 +228,21 @@ void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QU
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t4 = p->joint_origin[0][2] + q[0];
-    const double t6 = p->joint_origin[1][2] + q[1];
+    /* kinematics: joint map | heave */
+    const double t4 = p->joint_origin[0][2] + q[QUARTER_CAR_Q_Z_BODY];
+    /* kinematics: joint map | suspension */
+    const double t6 = p->joint_origin[1][2] + q[QUARTER_CAR_Q_Z_WHEEL];
+    /* kinematics: frame r, A | suspension */
     const double t7 = t4 + t6;
+    /* mass: body blocks | wheel */
     const double t8 = t7 * t7;
+    /* force element Q | tyre */
     const double t12 = sqrt(t8);
     const double t13 = t7 / t12;
+    /* force element K, C | tyre */
     const double t14 = t13 * p->tyre_stiffness;
     const double t15 = t14 * t13;
+    /* force element K, C | tyre */
     const double t16 = p->precomputed[3] + t15;
     out->stiffness[0][0] = t15;
     out->stiffness[0][1] = t15;

@@ -28,6 +28,10 @@ extern "C" {
 #define QUARTER_CAR_NO 0
 #define QUARTER_CAR_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define QUARTER_CAR_FINGERPRINT 0x9c7a15b107b2f1d3ULL
+
 /* Integrator settings of the model file (the defaults of quarter_car_params). */
 #define QUARTER_CAR_DT 0.001
 #define QUARTER_CAR_MAX_ITERATIONS 4

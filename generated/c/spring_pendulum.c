@@ -43,8 +43,10 @@ const char *spring_pendulum_input_name(int k)
 void spring_pendulum_precompute(spring_pendulum_params *p)
 {
     (void)p;
+    /* force element Q | slide_spring */
     const double t2 = p->slide_spring_motion_ratio * p->slide_spring_motion_ratio;
     const double t3 = t2 * p->slide_spring_slope;
+    /* force element Q | hinge_spring */
     const double t6 = p->hinge_spring_motion_ratio * p->hinge_spring_motion_ratio;
     const double t7 = t6 * p->hinge_spring_slope;
     p->precomputed[0] = t3;
@@ -59,40 +61,49 @@ void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SP
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t5 = sin(q[0]);
-    const double t6 = cos(q[0]);
+    /* kinematics: joint map | hinge */
+    const double t5 = sin(q[SPRING_PENDULUM_Q_THETA]);
+    const double t6 = cos(q[SPRING_PENDULUM_Q_THETA]);
     const double t7 = 1.0 - t6;
     const double t8 = 1.0 - t7;
+    /* kinematics: com, inertia | hinge */
     const double t11 = t5 * p->com[0][2];
     const double t12 = t8 * p->com[0][2];
-    const double t14 = p->joint_origin[1][2] - q[1];
+    /* kinematics: joint map | slide */
+    const double t14 = p->joint_origin[1][2] - q[SPRING_PENDULUM_Q_R];
+    /* kinematics: frame r, A | slide */
     const double t15 = t5 * t14;
     const double t16 = t8 * t14;
-    const double t17 = t5 * qd[1];
-    const double t18 = t8 * qd[1];
+    /* kinematics: b columns, velocity | slide */
+    const double t17 = t5 * qd[SPRING_PENDULUM_Q_R];
+    const double t18 = t8 * qd[SPRING_PENDULUM_Q_R];
     const double t19 = -t18;
-    const double t20 = qd[0] * t16;
-    const double t21 = qd[0] * t15;
+    const double t20 = qd[SPRING_PENDULUM_Q_THETA] * t16;
+    const double t21 = qd[SPRING_PENDULUM_Q_THETA] * t15;
     const double t22 = t20 - t17;
     const double t23 = t19 - t21;
-    const double t24 = qd[0] * t18;
-    const double t25 = qd[0] * t17;
+    /* kinematics: bias acceleration d | slide */
+    const double t24 = qd[SPRING_PENDULUM_Q_THETA] * t18;
+    const double t25 = qd[SPRING_PENDULUM_Q_THETA] * t17;
+    /* mass: body blocks | arm */
     const double t29 = t12 * t12;
     const double t30 = -t29;
     const double t31 = t11 * t11;
     const double t32 = t30 - t31;
     const double t33 = t32 * p->mass[0];
     const double t34 = p->inertia[0][4] - t33;
-    const double t35 = qd[0] * t12;
-    const double t36 = qd[0] * t11;
-    const double t37 = qd[0] * t36;
-    const double t38 = qd[0] * t35;
+    /* Q: body gravity, velocity terms | arm */
+    const double t35 = qd[SPRING_PENDULUM_Q_THETA] * t12;
+    const double t36 = qd[SPRING_PENDULUM_Q_THETA] * t11;
+    const double t37 = qd[SPRING_PENDULUM_Q_THETA] * t36;
+    const double t38 = qd[SPRING_PENDULUM_Q_THETA] * t35;
     const double t39 = p->gravity[2] + t38;
     const double t40 = t37 * p->mass[0];
     const double t41 = t39 * p->mass[0];
     const double t42 = t12 * t40;
     const double t43 = t11 * t41;
     const double t44 = t42 - t43;
+    /* mass: body blocks | bob */
     const double t46 = t16 * p->mass[1];
     const double t47 = t15 * p->mass[1];
     const double t48 = t16 * t16;
@@ -101,8 +112,9 @@ void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SP
     const double t51 = t49 - t50;
     const double t52 = t51 * p->mass[1];
     const double t53 = p->inertia[1][4] - t52;
-    const double t54 = qd[0] * t23;
-    const double t55 = qd[0] * t22;
+    /* Q: body gravity, velocity terms | bob */
+    const double t54 = qd[SPRING_PENDULUM_Q_THETA] * t23;
+    const double t55 = qd[SPRING_PENDULUM_Q_THETA] * t22;
     const double t56 = p->gravity[2] + t55;
     const double t57 = t24 - t54;
     const double t58 = t56 - t25;
@@ -111,12 +123,15 @@ void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SP
     const double t61 = t16 * t59;
     const double t62 = t15 * t60;
     const double t63 = t61 - t62;
+    /* composites | slide */
     const double t64 = t34 + t53;
     const double t65 = t44 + t63;
+    /* Q: projection b·F | slide */
     const double t66 = t5 * t59;
     const double t67 = -t66;
     const double t68 = t8 * t60;
     const double t69 = t67 - t68;
+    /* mass: projection | slide */
     const double t70 = p->mass[1] * t5;
     const double t71 = p->mass[1] * t8;
     const double t72 = t46 * t5;
@@ -125,11 +140,13 @@ void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SP
     const double t75 = t5 * t70;
     const double t76 = t8 * t71;
     const double t77 = t75 + t76;
-    const double t79 = p->slide_spring_motion_ratio * q[1];
+    /* force element Q | slide_spring */
+    const double t79 = p->slide_spring_motion_ratio * q[SPRING_PENDULUM_Q_R];
     const double t81 = p->slide_spring_slope * t79;
     const double t82 = p->slide_spring_motion_ratio * t81;
     const double t83 = t69 - t82;
-    const double t86 = p->hinge_spring_motion_ratio * q[0];
+    /* force element Q | hinge_spring */
+    const double t86 = p->hinge_spring_motion_ratio * q[SPRING_PENDULUM_Q_THETA];
     const double t88 = p->hinge_spring_slope * t86;
     const double t89 = p->hinge_spring_motion_ratio * t88;
     const double t90 = t65 - t89;
@@ -179,21 +196,27 @@ void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t3 = sin(q[0]);
-    const double t4 = cos(q[0]);
+    /* kinematics: joint map | hinge */
+    const double t3 = sin(q[SPRING_PENDULUM_Q_THETA]);
+    const double t4 = cos(q[SPRING_PENDULUM_Q_THETA]);
     const double t5 = 1.0 - t4;
     const double t6 = 1.0 - t5;
+    /* kinematics: com, inertia | hinge */
     const double t9 = t3 * p->com[0][2];
     const double t10 = t6 * p->com[0][2];
-    const double t12 = p->joint_origin[1][2] - q[1];
+    /* kinematics: joint map | slide */
+    const double t12 = p->joint_origin[1][2] - q[SPRING_PENDULUM_Q_R];
+    /* kinematics: frame r, A | slide */
     const double t13 = t3 * t12;
     const double t14 = t6 * t12;
+    /* mass: body blocks | arm */
     const double t17 = t10 * t10;
     const double t18 = -t17;
     const double t19 = t9 * t9;
     const double t20 = t18 - t19;
     const double t21 = t20 * p->mass[0];
     const double t22 = p->inertia[0][4] - t21;
+    /* mass: body blocks | bob */
     const double t24 = t14 * p->mass[1];
     const double t25 = t13 * p->mass[1];
     const double t26 = t14 * t14;
@@ -202,7 +225,9 @@ void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q
     const double t29 = t27 - t28;
     const double t30 = t29 * p->mass[1];
     const double t31 = p->inertia[1][4] - t30;
+    /* composites | slide */
     const double t32 = t22 + t31;
+    /* mass: projection | slide */
     const double t33 = p->mass[1] * t3;
     const double t34 = p->mass[1] * t6;
     const double t35 = t24 * t3;
@@ -225,36 +250,44 @@ void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const d
     (void)inputs;
     (void)out;
     (void)table_clamps;
-    const double t5 = sin(q[0]);
-    const double t6 = cos(q[0]);
+    /* kinematics: joint map | hinge */
+    const double t5 = sin(q[SPRING_PENDULUM_Q_THETA]);
+    const double t6 = cos(q[SPRING_PENDULUM_Q_THETA]);
     const double t7 = 1.0 - t6;
     const double t8 = 1.0 - t7;
+    /* kinematics: com, inertia | hinge */
     const double t10 = t5 * p->com[0][2];
     const double t11 = t8 * p->com[0][2];
-    const double t13 = p->joint_origin[1][2] - q[1];
+    /* kinematics: joint map | slide */
+    const double t13 = p->joint_origin[1][2] - q[SPRING_PENDULUM_Q_R];
+    /* kinematics: frame r, A | slide */
     const double t14 = t5 * t13;
     const double t15 = t8 * t13;
-    const double t16 = t5 * qd[1];
-    const double t17 = t8 * qd[1];
+    /* kinematics: b columns, velocity | slide */
+    const double t16 = t5 * qd[SPRING_PENDULUM_Q_R];
+    const double t17 = t8 * qd[SPRING_PENDULUM_Q_R];
     const double t18 = -t17;
-    const double t19 = qd[0] * t15;
-    const double t20 = qd[0] * t14;
+    const double t19 = qd[SPRING_PENDULUM_Q_THETA] * t15;
+    const double t20 = qd[SPRING_PENDULUM_Q_THETA] * t14;
     const double t21 = t19 - t16;
     const double t22 = t18 - t20;
-    const double t23 = qd[0] * t17;
-    const double t24 = qd[0] * t16;
-    const double t27 = qd[0] * t11;
-    const double t28 = qd[0] * t10;
-    const double t29 = qd[0] * t28;
-    const double t30 = qd[0] * t27;
+    /* kinematics: bias acceleration d | slide */
+    const double t23 = qd[SPRING_PENDULUM_Q_THETA] * t17;
+    const double t24 = qd[SPRING_PENDULUM_Q_THETA] * t16;
+    /* Q: body gravity, velocity terms | arm */
+    const double t27 = qd[SPRING_PENDULUM_Q_THETA] * t11;
+    const double t28 = qd[SPRING_PENDULUM_Q_THETA] * t10;
+    const double t29 = qd[SPRING_PENDULUM_Q_THETA] * t28;
+    const double t30 = qd[SPRING_PENDULUM_Q_THETA] * t27;
     const double t31 = p->gravity[2] + t30;
     const double t32 = t29 * p->mass[0];
     const double t33 = t31 * p->mass[0];
     const double t34 = t11 * t32;
     const double t35 = t10 * t33;
     const double t36 = t34 - t35;
-    const double t38 = qd[0] * t22;
-    const double t39 = qd[0] * t21;
+    /* Q: body gravity, velocity terms | bob */
+    const double t38 = qd[SPRING_PENDULUM_Q_THETA] * t22;
+    const double t39 = qd[SPRING_PENDULUM_Q_THETA] * t21;
     const double t40 = p->gravity[2] + t39;
     const double t41 = t23 - t38;
     const double t42 = t40 - t24;
@@ -263,16 +296,20 @@ void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const d
     const double t45 = t15 * t43;
     const double t46 = t14 * t44;
     const double t47 = t45 - t46;
+    /* composites | slide */
     const double t48 = t36 + t47;
+    /* Q: projection b·F | slide */
     const double t49 = t5 * t43;
     const double t50 = -t49;
     const double t51 = t8 * t44;
     const double t52 = t50 - t51;
-    const double t54 = p->slide_spring_motion_ratio * q[1];
+    /* force element Q | slide_spring */
+    const double t54 = p->slide_spring_motion_ratio * q[SPRING_PENDULUM_Q_R];
     const double t56 = p->slide_spring_slope * t54;
     const double t57 = p->slide_spring_motion_ratio * t56;
     const double t58 = t52 - t57;
-    const double t60 = p->hinge_spring_motion_ratio * q[0];
+    /* force element Q | hinge_spring */
+    const double t60 = p->hinge_spring_motion_ratio * q[SPRING_PENDULUM_Q_THETA];
     const double t62 = p->hinge_spring_slope * t60;
     const double t63 = p->hinge_spring_motion_ratio * t62;
     const double t64 = t48 - t63;

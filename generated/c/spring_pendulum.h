@@ -28,6 +28,10 @@ extern "C" {
 #define SPRING_PENDULUM_NO 0
 #define SPRING_PENDULUM_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define SPRING_PENDULUM_FINGERPRINT 0x3804ca78b0acec40ULL
+
 /* Integrator settings of the model file (the defaults of spring_pendulum_params). */
 #define SPRING_PENDULUM_DT 0.001
 #define SPRING_PENDULUM_MAX_ITERATIONS 4

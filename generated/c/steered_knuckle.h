@@ -30,6 +30,10 @@ extern "C" {
 #define STEERED_KNUCKLE_NO 0
 #define STEERED_KNUCKLE_NT 0
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define STEERED_KNUCKLE_FINGERPRINT 0x04961d3cebb1ba42ULL
+
 /* Integrator settings of the model file (the defaults of steered_knuckle_params). */
 #define STEERED_KNUCKLE_DT 0.001
 #define STEERED_KNUCKLE_MAX_ITERATIONS 4

@@ -30,6 +30,10 @@ extern "C" {
 #define TRUCK_NO 48
 #define TRUCK_NT 6
 
+/* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
+ * files are made of), as the generated Rust module's FINGERPRINT. */
+#define TRUCK_FINGERPRINT 0xa0c5e39bd622de88ULL
+
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
 #define TRUCK_MAX_ITERATIONS 6
