@@ -9,12 +9,12 @@
 
 use nalgebra::{DVector, Vector3};
 
-use super::vehicle::Vehicle;
-use super::ManeuverError;
 use crate::data::Data;
+use crate::error::SolverError;
 use crate::model::Model;
 use crate::settle::{settle, SettleOptions};
 use crate::signal::InputSample;
+use crate::vehicle::Vehicle;
 
 /// Fixed-point passes of the free-rolling spin rates (each a settle); the change of `ω` after
 /// the second is below 1e-12 relative for the truck (the loaded radius barely moves).
@@ -40,7 +40,7 @@ pub fn settle_at_speed(
     vehicle: &Vehicle,
     speed: f64,
     inputs: &[InputSample],
-) -> Result<InitialState, ManeuverError> {
+) -> Result<InitialState, SolverError> {
     let nq = model.nq();
     let q = DVector::zeros(nq);
     let mut qd = DVector::zeros(nq);

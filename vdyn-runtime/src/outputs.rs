@@ -30,7 +30,6 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use super::vehicle::Vehicle;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
 use crate::error::SolverError;
@@ -41,6 +40,7 @@ use crate::math::{iso8855_angles, rot_z};
 use crate::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
 use crate::signal::InputSample;
 use crate::table::TableValue;
+use crate::vehicle::Vehicle;
 
 /// A column: name and SI unit (written `name [unit]`).
 #[derive(Debug, Clone, PartialEq, Eq)]

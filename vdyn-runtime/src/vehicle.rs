@@ -10,8 +10,13 @@
 
 use nalgebra::Vector3;
 
-use super::ManeuverError;
 use crate::model::{BodyId, CoordinateId, ForceKind, InputId, JointKind, Model};
+
+/// The model lacks a part a role needs (no chassis, a wheel joint that is not revolute, no
+/// steering or drive input for a maneuver that needs it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct VehicleError(pub String);
 
 pub const STEERING_INPUT: &str = "steering_wheel_angle";
 pub const DRIVE_PREFIX: &str = "drive";
@@ -53,14 +58,14 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    pub fn from_model(model: &Model) -> Result<Vehicle, ManeuverError> {
+    pub fn from_model(model: &Model) -> Result<Vehicle, VehicleError> {
         let free: Vec<_> = model
             .joints
             .iter()
             .filter(|j| j.parent.is_none() && matches!(j.kind, JointKind::Free))
             .collect();
         let [chassis_joint] = free.as_slice() else {
-            return Err(ManeuverError::Vehicle(format!(
+            return Err(VehicleError(format!(
                 "model `{}` has {} free joints on the ground; a vehicle has exactly one (its chassis)",
                 model.name,
                 free.len()
@@ -93,7 +98,7 @@ impl Vehicle {
             };
             let j = &model.joints[joint];
             let JointKind::Revolute { axis, .. } = &j.kind else {
-                return Err(ManeuverError::Vehicle(format!(
+                return Err(VehicleError(format!(
                     "force `{}`: its wheel's joint `{}` is not revolute",
                     force.name, j.name
                 )));
@@ -141,18 +146,18 @@ impl Vehicle {
     }
 
     /// The steering input, or an error naming the maneuver that needs it.
-    pub fn require_steering(&self, maneuver: &str) -> Result<InputId, ManeuverError> {
+    pub fn require_steering(&self, maneuver: &str) -> Result<InputId, VehicleError> {
         self.steering_input.ok_or_else(|| {
-            ManeuverError::Vehicle(format!(
+            VehicleError(format!(
                 "{maneuver} needs a model input named `{STEERING_INPUT}`"
             ))
         })
     }
 
     /// The drive inputs, or an error naming the maneuver that needs them.
-    pub fn require_drive(&self, maneuver: &str) -> Result<&[InputId], ManeuverError> {
+    pub fn require_drive(&self, maneuver: &str) -> Result<&[InputId], VehicleError> {
         if self.drive_inputs.is_empty() {
-            return Err(ManeuverError::Vehicle(format!(
+            return Err(VehicleError(format!(
                 "{maneuver} holds the speed with drive torque: the model needs `wheel_torque` elements on inputs named `{DRIVE_PREFIX}...`"
             )));
         }
@@ -163,7 +168,6 @@ impl Vehicle {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::maneuver::{channels, run, Maneuver, StepSteer};
     use crate::model::{Body, Force, Input, IntegratorSettings, Joint};
     use crate::road::RoadConfig;
     use nalgebra::Matrix3;
@@ -260,48 +264,5 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("2 free joints"), "{e}");
-    }
-
-    /// Without tyres or gravity nothing acts on the chassis: a step steer keeps the initial
-    /// speed exactly, the controller stays at zero torque and the steering channel is the
-    /// program's.
-    #[test]
-    fn a_step_steer_on_a_vehicle_without_tyres_keeps_its_speed() {
-        let model = toy(1).unwrap();
-        let mut step = StepSteer::new(10.0, 0.2, 1.0).unwrap();
-        step.duration = 1.5;
-        let m = Maneuver::StepSteer(step);
-        let r = run(&model, &m).unwrap();
-        let header: Vec<String> = channels(&model, &Vehicle::from_model(&model).unwrap())
-            .iter()
-            .map(|c| c.header())
-            .collect();
-        assert_eq!(header.last().unwrap(), "newton_iterations [-]");
-        // the 15 vehicle channels, no steer columns (no steered knuckles), two wheel speeds
-        assert_eq!(header.len(), 18);
-        assert_eq!(header[12], "steering_wheel_angle [rad]");
-        assert_eq!(header[13], "ax_imu [m/s^2]");
-        assert_eq!(header[14], "ay_imu [m/s^2]");
-        assert_eq!(header[15], "wheel_r_speed [rad/s]");
-        assert_eq!(header[16], "wheel_l_speed [rad/s]");
-        assert_eq!(r.steps, 1500);
-        let (t, vx, swa) = (
-            r.column("t").unwrap(),
-            r.column("vx").unwrap(),
-            r.column("steering_wheel_angle").unwrap(),
-        );
-        assert_eq!(t.len(), 1501);
-        for k in 0..t.len() {
-            assert!((vx[k] - 10.0).abs() < 1e-9, "t = {}: vx = {}", t[k], vx[k]);
-            // (the row time is the integrator's accumulated t, the program is sampled at n dt)
-            assert!((swa[k] - step.steering(t[k]).value).abs() < 1e-12);
-        }
-        assert!(r
-            .column("yaw_rate")
-            .unwrap()
-            .iter()
-            .all(|x| x.abs() < 1e-12));
-        assert!((r.column("x").unwrap()[1500] - 15.0).abs() < 1e-8);
-        assert_eq!(r.wheelbase, None);
     }
 }
