@@ -6,9 +6,10 @@ use nalgebra::{Matrix3, Vector3};
 use crate::data::Data;
 use crate::error::SolverError;
 use crate::kinematics::point_jacobian;
-use crate::model::{BodyPoint, ForceKind, Law, Model};
+use crate::model::{BodyPoint, ForceKind, Law, Model, TyreElement};
 use crate::signal::InputSample;
 use crate::table::TableValue;
+use crate::tyre_force::{evaluate_tyre, spin_axis, TyreContactOutput, TyreSetup, WheelKinematics};
 
 /// `F(x)` and `F'(x)` of a scalar law, and whether a table clamped `x`.
 pub fn law_value(law: &Law, x: f64) -> (f64, f64, bool) {
@@ -92,7 +93,7 @@ pub fn add_force_element(
             area,
             air_density,
         } => aero(model, data, *body, point, 0.5 * air_density * cd * area),
-        ForceKind::Tyre(t) => crate::tyre_force::add_tyre_element(model, data, index, t, qd)?,
+        ForceKind::Tyre(t) => add_tyre_element(model, data, index, t, qd)?,
     }
     Ok(())
 }
@@ -209,4 +210,98 @@ fn aero(model: &Model, data: &mut Data, body: usize, point: &Vector3<f64>, half_
             data.damping[(i, j)] += (row * jac.fixed_view::<3, 1>(0, j))[(0, 0)];
         }
     }
+}
+
+/// Adds tyre element `slot` (force `index`) to `data.forces`, `data.stiffness`,
+/// `data.damping` (`Q`, `K`, `C` as in the module comment of [`crate::tyre_force`], which
+/// evaluates the contact and knows no workspace); needs a forward pass at `q̇`.
+fn add_tyre_element(
+    model: &Model,
+    data: &mut Data,
+    index: usize,
+    element: &TyreElement,
+    qd: &[f64],
+) -> Result<(), SolverError> {
+    let Some(slot) = data.tyre_of_force.get(index).copied().flatten() else {
+        return Err(SolverError::InvalidModel(format!(
+            "force element {index}: no tyre workspace (Data built for another model)"
+        )));
+    };
+    let spin_axis = spin_axis(model, element).ok_or_else(|| {
+        SolverError::InvalidModel(format!(
+            "tyre `{}`: its spin joint is not revolute",
+            model.forces[index].name
+        ))
+    })?;
+    let wheel = &data.bodies[element.wheel];
+    let kinematics = WheelKinematics {
+        position: wheel.position,
+        rotation: wheel.rotation,
+        velocity: wheel.velocity.fixed_rows::<3>(0).into_owned(),
+        angular_velocity: wheel.angular_velocity(),
+        spin_rate: qd[model.joints[element.spin_joint].first_coordinate],
+    };
+    let step_dt = data.step_dt;
+    let slot_data = &mut data.tyres[slot];
+    let setup = TyreSetup {
+        mirror: slot_data.mirror,
+        use_mode: element.use_mode,
+        contact: element.contact,
+        offset: element.offset,
+        spin_axis,
+    };
+    let evaluation = evaluate_tyre(
+        &slot_data.tyre,
+        &setup,
+        data.road.road(),
+        &kinematics,
+        slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
+    );
+    let Some(e) = evaluation else {
+        data.tyres[slot].output = TyreContactOutput::default();
+        return Ok(());
+    };
+    let out = e.output;
+    if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]
+        .iter()
+        .all(|x| x.is_finite())
+    {
+        return Err(SolverError::NonFinite {
+            what: format!("force of tyre `{}`", model.forces[index].name),
+            t: data.t,
+            iteration: None,
+        });
+    }
+    data.tyres[slot].output = out;
+    let (force, moment, tangents) = (e.force, e.moment, e.tangents);
+    // Q, and the contact point's Jacobian projected on the contact axes, over the wheel's path.
+    let work = &mut data.tyre_work;
+    work.coordinates.clear();
+    let mut current = Some(element.wheel);
+    while let Some(b) = current {
+        let j = model.parent_joint[b];
+        let joint = &model.joints[j];
+        let columns = &data.joints[j].b;
+        for (k, c) in joint.coordinates().enumerate() {
+            let s = columns.fixed_view::<3, 1>(0, k);
+            let w = columns.fixed_view::<3, 1>(3, k).into_owned();
+            let v = s + w.cross(&e.point);
+            data.forces[c] += v.dot(&force) + w.dot(&moment);
+            work.coordinates.push(c);
+            work.normal[c] = v.dot(&e.normal);
+            work.longitudinal[c] = v.dot(&e.x);
+            work.lateral[c] = v.dot(&e.y);
+        }
+        current = joint.parent;
+    }
+    for &i in &work.coordinates {
+        for &j in &work.coordinates {
+            let nn = work.normal[i] * work.normal[j];
+            data.stiffness[(i, j)] += tangents.kz * nn;
+            data.damping[(i, j)] += tangents.cz * nn
+                + tangents.cx * work.longitudinal[i] * work.longitudinal[j]
+                + tangents.cy * work.lateral[i] * work.lateral[j];
+        }
+    }
+    Ok(())
 }

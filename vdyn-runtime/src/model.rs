@@ -99,8 +99,9 @@ pub struct MacroJoint {
     pub table: Table,
 }
 
-/// The names of a macro table's output columns, in order.
-pub const MACRO_TABLE_OUTPUTS: [&str; 6] = ["x", "y", "z", "ax", "ay", "az"];
+/// Defined with the tables (a macro table is a table with these columns), named here too because
+/// a macro joint of the model reads them.
+pub use crate::table::MACRO_TABLE_OUTPUTS;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coordinate {

@@ -38,6 +38,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub use error::TableError;
 pub use parts::{part_bit, varying_parts, ALL_PARTS};
 
+/// The names of a macro table's output columns, in order: origin and Cardan x-y-z angles of a
+/// macro-joint's child frame in its parent frame (`model::MacroJoint`).
+pub const MACRO_TABLE_OUTPUTS: [&str; 6] = ["x", "y", "z", "ax", "ay", "az"];
+
 /// A point beyond an end of an axis by less than this fraction of a step is not clamped.
 const CLAMP_TOLERANCE: f64 = 1e-9;
 

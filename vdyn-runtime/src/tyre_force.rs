@@ -25,9 +25,7 @@
 use nalgebra::Vector3;
 
 use crate::contact::{contact_frame, single_point_plane, ContactFrame};
-use crate::data::Data;
 use crate::enveloping::enveloping_plane;
-use crate::error::SolverError;
 use crate::model::{ContactMethod, JointKind, Model, TyreElement, TyreSide};
 use crate::tyre::{MagicFormula, TyreInput, UseMode};
 
@@ -291,99 +289,6 @@ fn flat_tyre_call(
         out[18..].copy_from_slice(&[t.kz, t.cz, t.cx, t.cy]);
     }
     out
-}
-
-/// Adds tyre element `slot` (force `index`) to `data.forces`, `data.stiffness`,
-/// `data.damping`; needs a forward pass at `q̇`.
-pub(crate) fn add_tyre_element(
-    model: &Model,
-    data: &mut Data,
-    index: usize,
-    element: &TyreElement,
-    qd: &[f64],
-) -> Result<(), SolverError> {
-    let Some(slot) = data.tyre_of_force.get(index).copied().flatten() else {
-        return Err(SolverError::InvalidModel(format!(
-            "force element {index}: no tyre workspace (Data built for another model)"
-        )));
-    };
-    let spin_axis = spin_axis(model, element).ok_or_else(|| {
-        SolverError::InvalidModel(format!(
-            "tyre `{}`: its spin joint is not revolute",
-            model.forces[index].name
-        ))
-    })?;
-    let wheel = &data.bodies[element.wheel];
-    let kinematics = WheelKinematics {
-        position: wheel.position,
-        rotation: wheel.rotation,
-        velocity: wheel.velocity.fixed_rows::<3>(0).into_owned(),
-        angular_velocity: wheel.angular_velocity(),
-        spin_rate: qd[model.joints[element.spin_joint].first_coordinate],
-    };
-    let step_dt = data.step_dt;
-    let slot_data = &mut data.tyres[slot];
-    let setup = TyreSetup {
-        mirror: slot_data.mirror,
-        use_mode: element.use_mode,
-        contact: element.contact,
-        offset: element.offset,
-        spin_axis,
-    };
-    let evaluation = evaluate_tyre(
-        &slot_data.tyre,
-        &setup,
-        data.road.road(),
-        &kinematics,
-        slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
-    );
-    let Some(e) = evaluation else {
-        data.tyres[slot].output = TyreContactOutput::default();
-        return Ok(());
-    };
-    let out = e.output;
-    if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]
-        .iter()
-        .all(|x| x.is_finite())
-    {
-        return Err(SolverError::NonFinite {
-            what: format!("force of tyre `{}`", model.forces[index].name),
-            t: data.t,
-            iteration: None,
-        });
-    }
-    data.tyres[slot].output = out;
-    let (force, moment, tangents) = (e.force, e.moment, e.tangents);
-    // Q, and the contact point's Jacobian projected on the contact axes, over the wheel's path.
-    let work = &mut data.tyre_work;
-    work.coordinates.clear();
-    let mut current = Some(element.wheel);
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        let columns = &data.joints[j].b;
-        for (k, c) in joint.coordinates().enumerate() {
-            let s = columns.fixed_view::<3, 1>(0, k);
-            let w = columns.fixed_view::<3, 1>(3, k).into_owned();
-            let v = s + w.cross(&e.point);
-            data.forces[c] += v.dot(&force) + w.dot(&moment);
-            work.coordinates.push(c);
-            work.normal[c] = v.dot(&e.normal);
-            work.longitudinal[c] = v.dot(&e.x);
-            work.lateral[c] = v.dot(&e.y);
-        }
-        current = joint.parent;
-    }
-    for &i in &work.coordinates {
-        for &j in &work.coordinates {
-            let nn = work.normal[i] * work.normal[j];
-            data.stiffness[(i, j)] += tangents.kz * nn;
-            data.damping[(i, j)] += tangents.cz * nn
-                + tangents.cx * work.longitudinal[i] * work.longitudinal[j]
-                + tangents.cy * work.lateral[i] * work.lateral[j];
-        }
-    }
-    Ok(())
 }
 
 /// Tangent coefficients of the element (see the module comment).

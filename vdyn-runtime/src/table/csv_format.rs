@@ -358,7 +358,7 @@ mod tests {
     use std::path::PathBuf;
 
     use super::super::{Table, TableError, TableValue};
-    use crate::model::MACRO_TABLE_OUTPUTS;
+    use crate::table::MACRO_TABLE_OUTPUTS;
 
     /// Writes `text` to a fresh file `name` in this process's test folder.
     fn write(name: &str, text: &str) -> PathBuf {

@@ -468,7 +468,7 @@ fn eval_fills_every_output_and_agrees_with_eval_output() {
             len: 5,
         },
     ];
-    let names: Vec<String> = crate::model::MACRO_TABLE_OUTPUTS
+    let names: Vec<String> = crate::table::MACRO_TABLE_OUTPUTS
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -568,7 +568,7 @@ fn a_linear_macro_table_behaves_like_a_prismatic_joint() {
         step: a.1,
         len: a.2,
     };
-    let names = crate::model::MACRO_TABLE_OUTPUTS.map(String::from).to_vec();
+    let names = crate::table::MACRO_TABLE_OUTPUTS.map(String::from).to_vec();
     let table = Table::from_grid(
         vec![axis("zbar_fl", zbar), axis("steer_fl", steer)],
         names,
