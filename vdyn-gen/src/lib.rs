@@ -4,8 +4,8 @@
 pub mod analysis;
 pub mod codegen;
 pub mod fmu;
-pub mod model_file;
 pub mod report;
 
 pub use analysis::Analysis;
-pub use model_file::{load_model, load_model_str, ModelFileError, Place};
+// The model-file loader is its own crate (vdyn-model), re-exported for the compiler's callers.
+pub use vdyn_model::{self as model_file, load_model, load_model_str, ModelFileError, Place};

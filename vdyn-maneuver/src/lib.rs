@@ -1,11 +1,12 @@
-//! Maneuvers on any solver of a model (issue 3 item 8, issue 4 item 3, DESIGN §7): each is an
-//! input program (steering-wheel angle with exact rate and acceleration), a driver (a PI
-//! speed controller on the drive torque, neutral, or recorded inputs), a stop condition, and
-//! an initial state settled at its speed by the generic solver ([`initial_state`]). Any
-//! [`Dynamics`] (the generic solver, a generated model) then steps from the settled state
-//! ([`run_with`]; [`run`] is the generic one). The outputs are vehicle signals found from the
-//! model by role ([`vehicle`]) and computed by the reference model at each accepted state
-//! ([`outputs`]); each maneuver file computes its metrics.
+//! vdyn-maneuver: maneuvers on any solver of a model, and their metrics (issue 3 item 8,
+//! issue 4 item 3, DESIGN §7). Each maneuver is an input program (steering-wheel angle with
+//! exact rate and acceleration), a driver (a PI speed controller on the drive torque, neutral,
+//! or recorded inputs, [`input_replay`]), a stop condition, and an initial state settled at
+//! its speed by the generic solver ([`vdyn_runtime::initial_state`]). Any [`Dynamics`] (the
+//! generic solver, a generated model) then steps from the settled state ([`run_with`]; [`run`]
+//! is the generic one). The outputs are vehicle signals found from the model by role
+//! ([`vdyn_runtime::vehicle`]) and computed by the reference model at each accepted state
+//! ([`vdyn_runtime::outputs`]); each maneuver file computes its metrics ([`metrics`]).
 //!
 //! | maneuver | file | driver | ends |
 //! |---|---|---|---|
@@ -16,37 +17,38 @@
 //! | replay | [`replay`] | recorded inputs | end of the file |
 
 pub mod coast_down;
-pub mod initial_state;
-pub mod outputs;
+pub mod input_replay;
+pub mod metrics;
 pub mod profile;
 pub mod ramp_steer;
 pub mod replay;
 pub mod sine_sweep;
 pub mod speed_control;
 pub mod step_steer;
-pub mod vehicle;
 
 use std::path::PathBuf;
 
 use serde::Serialize;
 
 pub use coast_down::CoastDown;
-pub use initial_state::{settle_at_speed, InitialState};
-pub use outputs::{channels, Channel, Motion, OutputStage};
 pub use ramp_steer::{AdhesionLimit, RampSteer};
 pub use replay::Replay;
 pub use sine_sweep::SineSweep;
 pub use speed_control::SpeedController;
 pub use step_steer::StepSteer;
-pub use vehicle::Vehicle;
+// The runtime's parts a maneuver's caller handles: its initial state, output channels and the
+// vehicle's roles.
+pub use vdyn_runtime::initial_state::{settle_at_speed, InitialState};
+pub use vdyn_runtime::outputs::{channels, Channel, Motion, OutputStage};
+pub use vdyn_runtime::vehicle::{Vehicle, VehicleError};
 
-use crate::data::Data;
-use crate::dynamics::{Dynamics, GenericSimulation};
-use crate::error::SolverError;
+use crate::input_replay::ReplayError;
 use crate::metrics::MetricsError;
-use crate::model::Model;
-use crate::replay::ReplayError;
-use crate::signal::{signal_sample, InputSample};
+use vdyn_runtime::data::Data;
+use vdyn_runtime::dynamics::{Dynamics, GenericSimulation};
+use vdyn_runtime::error::SolverError;
+use vdyn_runtime::model::Model;
+use vdyn_runtime::signal::{signal_sample, InputSample};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ManeuverError {
@@ -75,6 +77,12 @@ pub enum ManeuverError {
     },
     #[error("no output channel `{0}`")]
     NoChannel(String),
+}
+
+impl From<VehicleError> for ManeuverError {
+    fn from(e: VehicleError) -> ManeuverError {
+        ManeuverError::Vehicle(e.0)
+    }
 }
 
 pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<(), ManeuverError> {
@@ -497,7 +505,7 @@ fn steering_geometry(
         (slope != 0.0).then(|| 1.0 / slope)
     };
     let inputs = vec![InputSample::default(); model.inputs.len()];
-    crate::evaluate(
+    vdyn_runtime::evaluate(
         model,
         data,
         0.0,

@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::{ManeuverError, ManeuverRun};
+use crate::input_replay::InputReplay;
 use crate::metrics::{compare, Comparison};
-use crate::replay::InputReplay;
 
 #[derive(Debug, Clone)]
 pub struct Replay {

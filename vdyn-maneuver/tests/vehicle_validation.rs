@@ -4,20 +4,20 @@
 //! stiffness from the tyre module at the static loads), and the seed's step-steer cases
 //! (Parra et al. 2020, Tables 3–5) with the Newton iteration counts of every maneuver.
 //!
-//! Run in release: `cargo test --release --test vehicle_validation -- --nocapture`.
+//! Run in release: `cargo test --release -p vdyn-maneuver --test vehicle_validation -- --nocapture`.
 
 use std::path::PathBuf;
 
-use vdyn_runtime::maneuver::{
-    self, CoastDown, Maneuver, ManeuverRun, RampSteer, SineSweep, StepSteer, Vehicle,
+use vdyn_maneuver::{
+    self as maneuver, CoastDown, Maneuver, ManeuverRun, RampSteer, SineSweep, StepSteer, Vehicle,
 };
 use vdyn_runtime::model::{ForceKind, JointKind, Model, TyreElement};
 use vdyn_runtime::signal::{signal_sample, InputSample};
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams};
 
 fn truck() -> Model {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/truck.yaml");
-    vdyn_gen::load_model(&path).unwrap_or_else(|e| panic!("{e}"))
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/truck.yaml");
+    vdyn_model::load_model(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// A tyre element of the model with its Magic Formula and its settled load.
@@ -205,7 +205,7 @@ fn steering_ratio_on_centre(model: &Model) -> f64 {
 // to a small SWA and is held for 6 s with the speed held by the PI drive-torque controller; the
 // steady values are the means over the last second. The SWA is chosen so that a_y ≈ 0.5 m/s².
 //
-// The single-track model (vdyn_runtime::metrics::SingleTrack, formulas in its module comment):
+// The single-track model (vdyn_maneuver::metrics::SingleTrack, formulas in its module comment):
 //   r/SWA = v / (L + K_us v²/g) / i_s,   i_s the steering ratio on centre (steer tables),
 //   naive K_us = W_f/C_f − W_r/C_r with the static axle loads W_f = m g b/L, W_r = m g a/L
 //   (mass and CoG of the model's bodies, a and b to the mean contact-point x of each axle) and
@@ -275,7 +275,7 @@ struct SteadyTurn {
 }
 
 fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
-    use vdyn_runtime::maneuver::outputs::OutputStage;
+    use vdyn_runtime::outputs::OutputStage;
     use vdyn_runtime::{evaluate, Data, Dynamics, GenericSimulation};
     let vehicle = Vehicle::from_model(model).unwrap();
     let mut data = Data::new(model).unwrap();
@@ -364,7 +364,7 @@ struct TurnAnalysis {
     naive: f64,
     extended: f64,
     ay: f64,
-    terms: vdyn_runtime::metrics::UndersteerTerms,
+    terms: vdyn_maneuver::metrics::UndersteerTerms,
     /// The parts of the zero-slip forces and the stiffness change, rad per g.
     camber: f64,
     offsets: f64,
@@ -377,7 +377,7 @@ struct TurnAnalysis {
 /// Runs the small step steer at `kmh` on `model` and builds the naive and extended
 /// single-track references from the model's data (formulas above).
 fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
-    use vdyn_runtime::metrics::{SingleTrack, TurnEffects};
+    use vdyn_maneuver::metrics::{SingleTrack, TurnEffects};
     use vdyn_runtime::nalgebra::Vector3;
     let v = kmh / 3.6;
     let g = model.gravity.norm();

@@ -1,5 +1,7 @@
-//! The YAML model file (DESIGN §2): reading it ([`schema`]), checking it and building the
-//! runtime model ([`build`]), and its errors ([`error`]).
+//! vdyn-model: the YAML model file (DESIGN §2): reading it ([`schema`]), checking it and
+//! building the runtime model ([`build`]), and its errors with file:line:column ([`error`]).
+//! [`load_model`] is what `vdyn eval`, `vdyn sim` and the compiler (`vdyn-gen`) call to read
+//! a model; it needs only `vdyn-runtime`, so reading YAML does not link the compiler.
 
 pub mod build;
 pub mod error;
