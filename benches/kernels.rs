@@ -30,14 +30,14 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use vdyn_runtime::evaluate::{force_elements, mass_matrix_and_inertial_forces, prepare};
 use vdyn_runtime::forces::add_force_element;
+use vdyn_runtime::initial_state::settle_at_speed;
 use vdyn_runtime::linear_solve::{lu_factor, lu_solve};
-use vdyn_runtime::maneuver::initial_state::settle_at_speed;
-use vdyn_runtime::maneuver::vehicle::Vehicle;
 use vdyn_runtime::model::ForceKind;
 use vdyn_runtime::model::Model;
 use vdyn_runtime::nalgebra::{DMatrix, DVector};
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS};
+use vdyn_runtime::vehicle::Vehicle;
 use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
 
 /// Every model file; the step bench runs the generated side for each one `vdyn-generated`
@@ -63,7 +63,7 @@ fn load(name: &str) -> Model {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("models")
         .join(format!("{name}.yaml"));
-    vdyn_gen::load_model(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    vdyn_model::load_model(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// A state away from the design position, the same for both sides.

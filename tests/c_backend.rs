@@ -8,8 +8,8 @@ include!(concat!(env!("OUT_DIR"), "/c_models.rs"));
 
 use std::path::{Path, PathBuf};
 
-use vdyn_runtime::maneuver::initial_state::settle_at_speed;
-use vdyn_runtime::maneuver::vehicle::Vehicle;
+use vdyn_runtime::initial_state::settle_at_speed;
+use vdyn_runtime::vehicle::Vehicle;
 use vdyn_runtime::{Data, Dynamics};
 
 fn root() -> PathBuf {

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use vdyn_runtime::maneuver::{self, Maneuver, StepSteer};
+use vdyn_maneuver::{self as maneuver, Maneuver, StepSteer};
 
 #[path = "support/perturbed.rs"]
 mod perturbed;

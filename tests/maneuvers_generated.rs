@@ -21,7 +21,7 @@
 use std::path::PathBuf;
 
 use vdyn_generated::truck;
-use vdyn_runtime::maneuver::{self, sine_sweep, Maneuver, ManeuverRun, SineSweep, StepSteer};
+use vdyn_maneuver::{self as maneuver, sine_sweep, Maneuver, ManeuverRun, SineSweep, StepSteer};
 use vdyn_runtime::model::Model;
 use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError};
 

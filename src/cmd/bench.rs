@@ -6,15 +6,15 @@
 //! steps are taken in rounds (`--rounds`), the solvers in turn in each round.
 //!
 //! A vehicle (a model with a free chassis and tyres) starts settled in straight running at
-//! 80 km/h (`maneuver::initial_state::settle_at_speed`) and coasts with every input at zero;
+//! 80 km/h (`vdyn_runtime::initial_state::settle_at_speed`) and coasts with every input at zero;
 //! any other model starts from the zero state or `--state FILE` (as `vdyn sim`).
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use vdyn_runtime::maneuver::initial_state::settle_at_speed;
-use vdyn_runtime::maneuver::vehicle::Vehicle;
+use vdyn_runtime::initial_state::settle_at_speed;
 use vdyn_runtime::model::Model;
+use vdyn_runtime::vehicle::Vehicle;
 use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
 
 use super::eval::StateFile;
@@ -287,7 +287,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     if args.steps == 0 {
         return Err("--steps must be at least 1".into());
     }
-    let model = vdyn_gen::load_model(&args.model)?;
+    let model = vdyn_model::load_model(&args.model)?;
     let inputs = vec![InputSample::constant(0.0); model.inputs.len()];
     let (t0, q0, qd0, start) = initial_state(&model, args, &inputs)?;
     let dt = model.integrator.dt;

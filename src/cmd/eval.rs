@@ -115,7 +115,7 @@ fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 pub fn run(args: &EvalArgs) -> Result<(), CmdError> {
-    let model = vdyn_gen::load_model(&args.model)?;
+    let model = vdyn_model::load_model(&args.model)?;
     let state = StateFile::read(&args.state, &model)?;
     let inputs = state.input_samples(&model);
     let mut data = Data::new(&model)?;

@@ -5,11 +5,11 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use vdyn_runtime::maneuver::{
-    self, ramp_steer, replay, sine_sweep, step_steer, CoastDown, Maneuver, ManeuverRun, RampSteer,
-    Replay, SineSweep, StepSteer,
+use vdyn_maneuver::input_replay::InputReplay;
+use vdyn_maneuver::{
+    self as maneuver, ramp_steer, replay, sine_sweep, step_steer, CoastDown, Maneuver, ManeuverRun,
+    RampSteer, Replay, SineSweep, StepSteer,
 };
-use vdyn_runtime::replay::InputReplay;
 
 use super::sim::{choose_solver, SimArgs};
 use super::CmdError;
@@ -189,7 +189,7 @@ pub fn maneuver_from_args(args: &SimArgs, input_names: &[&str]) -> Result<Maneuv
 }
 
 pub fn run(args: &SimArgs) -> Result<(), CmdError> {
-    let model = vdyn_gen::load_model(&args.model)?;
+    let model = vdyn_model::load_model(&args.model)?;
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
     let maneuver = maneuver_from_args(args, &names)?;
     let solver = choose_solver(args.solver, &model)?;

@@ -6,17 +6,17 @@
 //! iterations of each step.
 //!
 //! `vdyn sim MODEL --maneuver NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]
-//! [--solver generated|generic]` runs a vehicle maneuver (`vdyn_runtime::maneuver`) from
+//! [--solver generated|generic]` runs a vehicle maneuver (`vdyn_maneuver`) from
 //! settled straight running (settled by the generic solver, then stepped by the chosen one)
-//! and writes the vehicle channels (`maneuver::outputs`). Options are in the units people type
+//! and writes the vehicle channels (`vdyn_runtime::outputs`). Options are in the units people type
 //! (`--speed` km/h, `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI.
 
 use std::io::Write;
 use std::path::PathBuf;
 
-use vdyn_runtime::maneuver::outputs::coordinate_unit;
+use vdyn_maneuver::input_replay::InputReplay;
 use vdyn_runtime::model::Model;
-use vdyn_runtime::replay::InputReplay;
+use vdyn_runtime::outputs::coordinate_unit;
 use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError};
 
 use super::eval::StateFile;
@@ -150,7 +150,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
             format!("--duration must be a positive number of seconds, not {duration}").into(),
         );
     }
-    let model = vdyn_gen::load_model(&args.model)?;
+    let model = vdyn_model::load_model(&args.model)?;
     let nq = model.nq();
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
     let replay = match &args.inputs {

@@ -25,9 +25,10 @@ use std::process::Command;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use vdyn_runtime::data::Data;
-use vdyn_runtime::maneuver::{settle_at_speed, Vehicle};
+use vdyn_runtime::initial_state::settle_at_speed;
 use vdyn_runtime::model::{ForceKind, Law, Model};
 use vdyn_runtime::signal::InputSample;
+use vdyn_runtime::vehicle::Vehicle;
 
 use crate::codegen::parameters::identifier;
 use crate::codegen::plan::{Plan, PlanTyre};

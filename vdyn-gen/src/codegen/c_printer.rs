@@ -1242,7 +1242,7 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
         },
         heights = heights.join(", "),
         weight = float(vehicle.weight.max(1.0)),
-        passes = vdyn_runtime::maneuver::initial_state::ROLLING_PASSES,
+        passes = vdyn_runtime::initial_state::ROLLING_PASSES,
         setups = setups.join(", "),
         low_speeds = low_speeds.join(", "),
         nargs = TYRE_ARGUMENTS,

@@ -12,9 +12,9 @@
 
 use nalgebra::Vector3;
 use vdyn_runtime::data::Data;
-use vdyn_runtime::maneuver::vehicle::Vehicle;
 use vdyn_runtime::model::{ForceKind, Model};
 use vdyn_runtime::signal::InputSample;
+use vdyn_runtime::vehicle::Vehicle;
 
 use super::algebra::{M3, V3};
 use super::lower::{compact, forward_pass, rot_z, wheel_tyre_call, BodyState, Registered};
@@ -36,7 +36,7 @@ pub fn vehicle(model: &Model) -> Option<Vehicle> {
 /// list so the two cannot drift apart; [`outputs_kernel`] stores the values in that order
 /// (generated/tests/outputs.rs checks them channel by channel against the runtime's).
 pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<OutputChannel> {
-    vdyn_runtime::maneuver::outputs::channels(model, vehicle)
+    vdyn_runtime::outputs::channels(model, vehicle)
         .into_iter()
         .filter(|c| c.name != "t" && c.name != "newton_iterations")
         .map(|c| OutputChannel {

@@ -118,7 +118,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
 /// The vehicle roles of `model` (`None`: not a free chassis on tyres). The wheels' design
 /// heights come from one generic evaluation at `q = 0` (as `settle_at_speed` starts).
 fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
-    use vdyn_runtime::maneuver::Vehicle;
+    use vdyn_runtime::vehicle::Vehicle;
     let Ok(vehicle) = Vehicle::from_model(model) else {
         return Ok(None);
     };
