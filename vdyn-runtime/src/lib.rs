@@ -1,6 +1,12 @@
 //! vdyn-runtime: what every vdyn model links against. It knows nothing of YAML or of code
 //! generation: models arrive as plain data ([`model::Model`]).
 //!
+//! What generated code links: tables ([`table`]), tyres ([`tyre`], the contact element
+//! [`tyre_force`]), roads ([`road`], [`contact`], [`enveloping`]), the [`Dynamics`] interface
+//! and its [`StepReport`]. The vehicle's roles ([`vehicle`]), its settled initial state
+//! ([`initial_state`]) and the output channels ([`outputs`]) are physics the compiler,
+//! `vdyn bench` and the maneuvers (crate `vdyn-maneuver`) share.
+//!
 //! The generic (reference) solver: [`data::Data`] (workspace), [`evaluate::evaluate`]
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
 //! [`settle::settle`] (static equilibrium).
