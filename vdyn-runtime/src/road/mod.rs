@@ -26,6 +26,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analytic;
+pub mod build;
 pub mod config;
 pub mod crg;
 pub mod crg_road;
@@ -41,9 +42,10 @@ use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
+pub use build::{build, build_embedded};
 pub use config::{
-    build, build_embedded, road_file, CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation,
-    RoadConfig, DEFAULT_TRIANGLE_SIZE, FLAT_TRIANGLE_SIZE,
+    road_file, CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation, RoadConfig,
+    DEFAULT_TRIANGLE_SIZE, FLAT_TRIANGLE_SIZE,
 };
 pub use triangle::Triangle;
 
