@@ -25,8 +25,7 @@ use super::topology::check_tree;
 /// The only format version this compiler reads.
 pub const FORMAT_VERSION: u32 = 1;
 
-/// The name that stands for the ground in `parent:` and `body:` keys.
-pub const GROUND: &str = "ground";
+pub use super::schema::GROUND;
 
 type Result<T> = std::result::Result<T, ModelFileError>;
 
@@ -387,7 +386,7 @@ pub(crate) fn build(builder: &Builder, file: ModelFile) -> Result<Model> {
         );
         model_joints.push(joint);
     }
-    check_tree(builder, &file, &model_joints)?;
+    check_tree(builder.file, &file, &model_joints)?;
     // parent_joint[b] exists for every body now that the tree is checked.
     let mut parent_joint: Vec<Option<JointId>> = vec![None; model_bodies.len()];
     for (j, joint) in model_joints.iter().enumerate() {

@@ -45,6 +45,9 @@
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
+/// The name that stands for the ground in `parent:` and `body:` keys.
+pub const GROUND: &str = "ground";
+
 pub type Vec3 = Spanned<[f64; 3]>;
 
 #[derive(Debug, Deserialize)]

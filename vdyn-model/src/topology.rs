@@ -2,23 +2,29 @@
 //! one joint, and following parents from any body reaches the ground (no cycles). Checked
 //! here, with the file's places, before the runtime's own `Model::new` sees the joints.
 
+use std::path::Path;
+
+use serde_saphyr::Location;
 use vdyn_runtime::model::{Joint, JointId};
 
-use super::build::{Builder, GROUND};
-use super::error::ModelFileError;
-use super::schema::ModelFile;
+use super::error::{ModelFileError, Place};
+use super::schema::{ModelFile, GROUND};
 
+/// Checks the tree of `joints` (built from `file`, read from `path`).
 pub(crate) fn check_tree(
-    builder: &Builder,
+    path: &Path,
     file: &ModelFile,
     joints: &[Joint],
 ) -> Result<(), ModelFileError> {
+    let error = |location: Location, key_path: String, message: String| {
+        ModelFileError::new(path, Place::new(location, key_path), message)
+    };
     let body_name = |b: usize| file.bodies[b].value.name.value.as_str();
     let mut parent_joint: Vec<Option<JointId>> = vec![None; file.bodies.len()];
     for (j, joint) in joints.iter().enumerate() {
         let joint_file = &file.joints[j].value;
         if joint.parent == Some(joint.child) {
-            return Err(builder.error(
+            return Err(error(
                 joint_file.child.referenced,
                 format!("joints[{j}].child"),
                 format!(
@@ -29,7 +35,7 @@ pub(crate) fn check_tree(
             ));
         }
         if let Some(first) = parent_joint[joint.child] {
-            return Err(builder.error(
+            return Err(error(
                 joint_file.child.referenced,
                 format!("joints[{j}].child"),
                 format!(
@@ -45,12 +51,12 @@ pub(crate) fn check_tree(
         parent_joint[joint.child] = Some(j);
     }
     if !joints.iter().any(|j| j.parent.is_none()) {
-        return Err(builder.error(
+        return Err(error(
             file.joints
                 .first()
                 .map(|j| j.referenced)
                 .unwrap_or(file.name.referenced),
-            "joints",
+            "joints".into(),
             format!(
                 "no joint has `parent: {GROUND}`; the joints must form one tree rooted at the \
                  ground"
@@ -59,7 +65,7 @@ pub(crate) fn check_tree(
     }
     for (b, parent) in parent_joint.iter().enumerate() {
         if parent.is_none() {
-            return Err(builder.error(
+            return Err(error(
                 file.bodies[b].value.name.referenced,
                 format!("bodies[{b}]"),
                 format!(
@@ -84,7 +90,7 @@ pub(crate) fn check_tree(
                     .chain(std::iter::once(body_name(joints[j].child)))
                     .collect();
                 let joint_file = &file.joints[j].value;
-                return Err(builder.error(
+                return Err(error(
                     joint_file.parent.referenced,
                     format!("joints[{j}].parent"),
                     format!(
