@@ -1,6 +1,12 @@
 //! vdyn-runtime: what every vdyn model links against. It knows nothing of YAML or of code
 //! generation: models arrive as plain data ([`model::Model`]).
 //!
+//! What generated code links: tables ([`table`]), tyres ([`tyre`], the contact element
+//! [`tyre_force`]), roads ([`road`], [`contact`], [`enveloping`]), the [`Dynamics`] interface
+//! and its [`StepReport`]. The vehicle's roles ([`vehicle`]), its settled initial state
+//! ([`initial_state`]) and the output channels ([`outputs`]) are physics the compiler,
+//! `vdyn bench` and the maneuvers (crate `vdyn-maneuver`) share.
+//!
 //! The generic (reference) solver: [`data::Data`] (workspace), [`evaluate::evaluate`]
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
 //! [`settle::settle`] (static equilibrium).
@@ -13,16 +19,15 @@ pub mod enveloping;
 pub mod error;
 pub mod evaluate;
 pub mod forces;
+pub mod initial_state;
 pub mod integrator;
 pub mod joint;
 pub mod kinematics;
 pub mod linear_solve;
-pub mod maneuver;
 pub mod mass_matrix;
 pub mod math;
-pub mod metrics;
 pub mod model;
-pub mod replay;
+pub mod outputs;
 pub mod road;
 pub mod scalar;
 pub mod settle;
@@ -31,6 +36,7 @@ pub mod table;
 pub mod table_data;
 pub mod tyre;
 pub mod tyre_force;
+pub mod vehicle;
 
 pub use data::Data;
 pub use dynamics::{Dynamics, GenericSimulation};
