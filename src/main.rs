@@ -1,6 +1,8 @@
 //! `vdyn`: run vehicle models. `vdyn eval` prints a model's matrices at a state, `vdyn sim`
 //! integrates it, `vdyn tire` evaluates a tyre property file, `vdyn bench` times the generic
 //! and the generated step.
+//!
+//! `DESIGN §N` in this crate's comments means section N of docs/DESIGN.md.
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -4,21 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "support/data.rs"]
+mod data;
+
+/// The MFeval example tyres and reference outputs, data/tyres.
 fn tires_dir() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut candidates = Vec::new();
-    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
-        candidates.push(PathBuf::from(dir).join("tires"));
-    }
-    candidates.push(manifest.join("../shared/data/tires"));
-    candidates.push(manifest.join("../../shared/data/tires"));
-    candidates
-        .iter()
-        .find(|c| c.is_dir())
-        .cloned()
-        .unwrap_or_else(|| {
-            panic!("shared/data/tires not found; tried {candidates:?} (set VDYN_SHARED_DATA)")
-        })
+    data::data_path("tyres")
 }
 
 fn scratch(name: &str) -> PathBuf {

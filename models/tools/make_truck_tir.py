@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Derives the truck's tyre (models/tyres/truck_195_75R16C.tir) from the shared MF 6.1
-example file ../shared/data/tires/MagicFormula61_Parameters.tir (the tyre issue, item 7).
+"""Derives the truck's tyre (models/tyres/truck_195_75R16C.tir) from the MFeval MF 6.1
+example file data/tyres/MagicFormula61_Parameters.tir of this repository (the tyre issue,
+item 7; provenance and licence in data/tyres/README.md).
 
 Changes, each for a stated reason (everything else is the source file's):
 - UNLOADED_RADIUS 0.349 m: Table 1 of the seed (195/75 R16 C); RIM_RADIUS 0.2032 m (16 in).
@@ -21,7 +22,7 @@ import os
 import re
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.path.normpath(os.path.join(HERE, "../../../shared/data/tires/MagicFormula61_Parameters.tir"))
+SOURCE = os.path.normpath(os.path.join(HERE, "../../data/tyres/MagicFormula61_Parameters.tir"))
 TARGET = os.path.normpath(os.path.join(HERE, "../tyres/truck_195_75R16C.tir"))
 
 FRONT_STATIC_LOAD = 3267 * 9.81 * 2.563 / 3.725 / 2  # N, models/README.md "Static loads"
@@ -71,6 +72,9 @@ def main():
     missing = set(changes) - done
     if missing:
         raise SystemExit("keys not found in the source: %s" % sorted(missing))
+    # The header names the source as it was named when the file was first derived (a folder
+    # outside the repository, now data/tyres/); it is kept verbatim so that the output stays
+    # byte-identical and the generated modules' fingerprint of the tyre file does not change.
     header = (
         "$ vdyn: derived by models/tools/make_truck_tir.py from "
         "shared/data/tires/MagicFormula61_Parameters.tir for the seed's truck (Table 1); "

@@ -1,5 +1,8 @@
 //! vdyn-gen: the compiler. YAML model -> validated [`vdyn_runtime::model::Model`] ->
 //! kinematic tree (petgraph) -> sparsity analysis -> emitters.
+//!
+//! `DESIGN §N` in this crate's comments means section N of docs/DESIGN.md; `seed eq. N` an
+//! equation of Parra et al., IEEE Access 8 (2020).
 
 pub mod analysis;
 pub mod codegen;

@@ -8,25 +8,9 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{models_dir, Scratch};
+use common::{data_path, models_dir, Scratch};
 use vdyn_gen::codegen::{c_printer, plan, rust_printer, CodegenError};
 use vdyn_gen::Analysis;
-
-/// shared/data: `$VDYN_SHARED_DATA`, else next to the repository.
-fn shared_data() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    [
-        std::env::var_os("VDYN_SHARED_DATA").map(PathBuf::from),
-        Some(manifest.join("../../shared/data")),
-        Some(manifest.join("../shared/data")),
-    ]
-    .into_iter()
-    .flatten()
-    .find(|c| c.join("roads").is_dir())
-    .expect(
-        "shared data not found: set VDYN_SHARED_DATA or place shared/data next to the repository",
-    )
-}
 
 /// The tyre rig's YAML on `road` (the tyre file by absolute path), single point contact and
 /// no relaxation when `plain`.
@@ -57,7 +41,7 @@ fn plan_of(scratch: &Scratch, yaml: &str) -> Result<vdyn_gen::codegen::plan::Pla
 
 #[test]
 fn crg_road_is_embedded_relative_to_the_module_and_refused_in_c() {
-    let crg = std::fs::read(shared_data().join("roads/handmade_straight.crg")).expect("crg");
+    let crg = std::fs::read(data_path("roads/handmade_straight.crg")).expect("crg");
     let scratch = Scratch::new("crg-road");
     let file = scratch.dir.join("roads/straight.crg");
     std::fs::create_dir_all(file.parent().unwrap()).unwrap();

@@ -4,6 +4,9 @@
 //! The generic (reference) solver: [`data::Data`] (workspace), [`evaluate::evaluate`]
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
 //! [`settle::settle`] (static equilibrium).
+//!
+//! `DESIGN §N` in this crate's comments means section N of docs/DESIGN.md; `seed eq. N` an
+//! equation of Parra et al., IEEE Access 8 (2020).
 
 pub mod contact;
 pub mod data;

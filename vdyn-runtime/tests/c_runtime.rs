@@ -13,6 +13,9 @@
 
 #[path = "support/c_library.rs"]
 mod c_library;
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
 
 use std::ffi::c_int;
 use std::path::{Path, PathBuf};
@@ -407,30 +410,9 @@ use vdyn_runtime::road::{build, RoadConfig};
 use vdyn_runtime::tyre::{MagicFormula, TyreForces, TyreInput, TyreOutput, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS, TYRE_CALL_OUTPUTS};
 
-/// The shared data folder (as tests/tyre_reference.rs): $VDYN_SHARED_DATA, else the first
-/// `shared/data` above the crate. Fails (never skips) when none exists.
-fn shared_data() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut candidates = Vec::new();
-    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
-        candidates.push(PathBuf::from(dir));
-    }
-    for up in [
-        "../../shared/data",
-        "../shared/data",
-        "../../../shared/data",
-    ] {
-        candidates.push(manifest.join(up));
-    }
-    candidates
-        .into_iter()
-        .find(|c| c.join("tires").is_dir())
-        .expect("shared data not found (set VDYN_SHARED_DATA)")
-}
-
-/// The shared reference tyres (stem) and the truck's.
+/// The MFeval example tyres (data/tyres) and the truck's.
 fn tyre_files() -> Vec<PathBuf> {
-    let tires = shared_data().join("tires");
+    let tires = data_path("tyres");
     let mut files: Vec<PathBuf> = [
         "MagicFormula61_Parameters",
         "MagicFormula52_Parameters",
@@ -650,7 +632,7 @@ fn mode_of(code: i64) -> UseMode {
 
 #[test]
 fn c_steady_state_equals_rust_at_every_reference_row() {
-    let tires = shared_data().join("tires");
+    let tires = data_path("tyres");
     let mut all = 0.0f64;
     for stem in [
         "MagicFormula61_Parameters",

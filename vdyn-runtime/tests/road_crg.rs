@@ -1,4 +1,4 @@
-//! OpenCRG reader and road against the ASAM sample files in shared/data/roads.
+//! OpenCRG reader and road against the ASAM sample files in data/roads.
 
 use std::f64::consts::PI as PI_F;
 use std::path::{Path, PathBuf};
@@ -10,26 +10,12 @@ use vdyn_runtime::road::crg_road::CrgSurface;
 use vdyn_runtime::road::friction::FrictionMap;
 use vdyn_runtime::road::{build, CrgNanFill, Road, RoadConfig, RoadError};
 
-/// shared/data: `$VDYN_SHARED_DATA`, else next to the repository; missing data fails the test.
-fn shared_data() -> PathBuf {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let candidates = [
-        std::env::var_os("VDYN_SHARED_DATA").map(PathBuf::from),
-        Some(manifest.join("../../shared/data")),
-        Some(manifest.join("../shared/data")),
-    ];
-    for c in candidates.into_iter().flatten() {
-        if c.join("roads").is_dir() {
-            return c;
-        }
-    }
-    panic!(
-        "shared data not found: set VDYN_SHARED_DATA or place shared/data next to the repository"
-    );
-}
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
 
 fn sample(name: &str) -> PathBuf {
-    shared_data().join("roads").join(name)
+    data_path(&format!("roads/{name}"))
 }
 
 fn surface(file: CrgFile) -> CrgSurface {
@@ -276,7 +262,7 @@ fn belgian_block_binary_sample() {
     assert_eq!(file.v.len(), 341);
     assert!((file.v[0] + 1.7).abs() < 1e-12 && (file.v[340] - 1.7).abs() < 1e-12);
     assert!((file.u_start - 730.0).abs() < 1e-12 && (file.u_end() - 740.0).abs() < 1e-9);
-    // The shared copy went through a CR-LF → LF conversion: 6 data bytes were lost and put
+    // The upstream copy went through a CR-LF → LF conversion: 6 data bytes were lost and put
     // back. Without the repair the phi channel and the heights are garbage from row 93 on.
     assert_eq!(
         file.restored_carriage_returns.len(),

@@ -1,31 +1,15 @@
 //! Road queries do not allocate: a counting global allocator watches this thread while every
 //! road kind answers point and box queries.
 
-use std::path::{Path, PathBuf};
-
 use nalgebra::Vector3;
 use vdyn_runtime::road::{build, Road, RoadConfig, TriangleBuffer};
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations;
-
-fn shared_data() -> PathBuf {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let candidates = [
-        std::env::var_os("VDYN_SHARED_DATA").map(PathBuf::from),
-        Some(manifest.join("../../shared/data")),
-        Some(manifest.join("../shared/data")),
-    ];
-    for c in candidates.into_iter().flatten() {
-        if c.join("roads").is_dir() {
-            return c;
-        }
-    }
-    panic!(
-        "shared data not found: set VDYN_SHARED_DATA or place shared/data next to the repository"
-    );
-}
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
 
 #[test]
 fn queries_do_not_allocate() {
@@ -60,7 +44,7 @@ fn queries_do_not_allocate() {
     std::fs::write(&obj, text).unwrap();
     let grid = dir.join("grid.csv");
     std::fs::write(&grid, "x\\y,-5,0,5\n-5,0,0.1,0\n0,0.1,0.2,0.1\n5,0,0.1,0\n").unwrap();
-    let data = shared_data().join("roads");
+    let data = data_path("roads");
     let configs = [
         RoadConfig::flat(1.0),
         RoadConfig::Cleat {

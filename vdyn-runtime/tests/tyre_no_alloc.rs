@@ -1,27 +1,18 @@
 //! The evaluation runs inside the real-time step: it must not allocate. A counting global
 //! allocator checks `steady_state`, `slip_tangent` and `vertical_force` in every use mode.
 
-use std::path::PathBuf;
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations;
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
 
 #[test]
 fn evaluation_does_not_allocate() {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut candidates = Vec::new();
-    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
-        candidates.push(PathBuf::from(dir).join("tires"));
-    }
-    candidates.push(manifest.join("../../shared/data/tires"));
-    candidates.push(manifest.join("../shared/data/tires"));
-    let dir = candidates
-        .iter()
-        .find(|c| c.is_dir())
-        .expect("shared/data/tires not found")
-        .clone();
+    let dir = data_path("tyres");
     let tyres: Vec<MagicFormula> = ["MagicFormula61_Parameters", "MagicFormula52_Parameters"]
         .iter()
         .map(|s| MagicFormula::new(TyreParams::from_file(&dir.join(format!("{s}.tir"))).unwrap()))

@@ -2,21 +2,13 @@
 //! its stiffness, slip tangents against the model's own stiffnesses, road friction, every use
 //! mode finite (standstill included), symmetry of reversing.
 
-use std::path::PathBuf;
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
 use vdyn_runtime::tyre::{MagicFormula, MfVersion, TyreInput, TyreParams, UseMode};
 
 fn tyre(stem: &str) -> MagicFormula {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut candidates = Vec::new();
-    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
-        candidates.push(PathBuf::from(dir).join("tires"));
-    }
-    candidates.push(manifest.join("../../shared/data/tires"));
-    candidates.push(manifest.join("../shared/data/tires"));
-    let dir = candidates
-        .iter()
-        .find(|c| c.is_dir())
-        .unwrap_or_else(|| panic!("shared/data/tires not found; tried {candidates:?}"));
+    let dir = data_path("tyres");
     MagicFormula::new(TyreParams::from_file(&dir.join(format!("{stem}.tir"))).unwrap())
 }
 

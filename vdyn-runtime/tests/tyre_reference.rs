@@ -1,31 +1,14 @@
-//! MF 6.1 / 5.2 against MFeval 4.3.1 (shared/data/tires/reference_*_public.csv): every row,
+//! MF 6.1 / 5.2 against MFeval 4.3.1 (data/tyres/reference_*_public.csv): every row,
 //! in its own use mode. Tolerances: forces 1e-6·FNOMIN; moments 1e-6·FNOMIN·R0; stiffnesses
 //! lengths (t, Re, rho, Rl, 2a, 2b) 1e-6·R0; Kxk, Kya, sigma_kappa, sigma_alpha, Cx, Cy, Cz,
 //! omega, mux, muy relative 1e-6 of max(|reference|, 1).
 //! NaN references (rho, Rl, Cz of PacejkaBook_Defaults: Q_FZ2 = 0) are skipped. Worst errors
 //! are printed (`--nocapture`).
 
-use std::path::PathBuf;
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
-
-/// The shared data folder: $VDYN_SHARED_DATA, then <manifest>/../../shared/data, then
-/// <manifest>/../shared/data. Fails (never skips) when none exists.
-fn shared_data() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut candidates = Vec::new();
-    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
-        candidates.push(PathBuf::from(dir));
-    }
-    candidates.push(manifest.join("../../shared/data"));
-    candidates.push(manifest.join("../shared/data"));
-    candidates.push(manifest.join("../../../shared/data"));
-    for c in &candidates {
-        if c.join("tires").is_dir() {
-            return c.clone();
-        }
-    }
-    panic!("shared data not found; tried {candidates:?} (set VDYN_SHARED_DATA)");
-}
 
 #[derive(Clone, Copy)]
 enum Scale {
@@ -78,7 +61,7 @@ const COLUMNS: &[Column] = &[
 
 /// `expected_modes`: (use mode, number of rows) the file must hold.
 fn check_file(stem: &str, expected_modes: &[(i64, usize)]) {
-    let dir = shared_data().join("tires");
+    let dir = data_path("tyres");
     let params = TyreParams::from_file(&dir.join(format!("{stem}.tir"))).unwrap();
     let fz0 = params.vertical.fnomin;
     let r0 = params.dimension.unloaded_radius;

@@ -5,22 +5,13 @@ use std::path::{Path, PathBuf};
 use vdyn_runtime::tyre::units::{Dimension, UnitSystem};
 use vdyn_runtime::tyre::{MagicFormula, MfVersion, TyreInput, TyreParams, UseMode};
 
+#[path = "support/data.rs"]
+mod data;
+use data::data_path;
+
+/// The MFeval example tyres, data/tyres.
 fn tires_dir() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut candidates = Vec::new();
-    if let Ok(dir) = std::env::var("VDYN_SHARED_DATA") {
-        candidates.push(PathBuf::from(dir).join("tires"));
-    }
-    candidates.push(manifest.join("../../shared/data/tires"));
-    candidates.push(manifest.join("../shared/data/tires"));
-    candidates.push(manifest.join("../../../shared/data/tires"));
-    candidates
-        .iter()
-        .find(|c| c.is_dir())
-        .cloned()
-        .unwrap_or_else(|| {
-            panic!("shared/data/tires not found; tried {candidates:?} (set VDYN_SHARED_DATA)")
-        })
+    data_path("tyres")
 }
 
 fn sample(name: &str) -> String {

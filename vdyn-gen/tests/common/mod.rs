@@ -42,6 +42,21 @@ pub fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../models")
 }
 
+/// `data/<relative>` of the repository (third-party tyres, roads, tracks; provenance in
+/// data/README.md): read from the checkout, never from outside it; a missing file fails the
+/// test, it never skips.
+pub fn data_path(relative: &str) -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../data")
+        .join(relative);
+    assert!(
+        path.exists(),
+        "{} is missing: the repository's data/ folder is incomplete (see data/README.md)",
+        path.display()
+    );
+    path
+}
+
 /// 1-based line and column where `needle` first starts in `text` (it may span lines).
 pub fn position_of(text: &str, needle: &str) -> (u64, u64) {
     let Some(offset) = text.find(needle) else {
