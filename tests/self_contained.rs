@@ -1,8 +1,8 @@
 //! The repository is self-contained (issue 10, item 6): a user's clone has nothing beside it,
-//! so no test, source or tool may read a folder outside the repository (the workplace's
-//! `../shared`), the data they read is in `data/` with its provenance and licence, and CI runs
-//! exactly the README's test command. `.ci/run` proves the first on a clone in an empty
-//! temporary folder; this test catches a regression without CI.
+//! so no test, source or tool may read a folder outside the repository (such as the
+//! workplace's `shared` folder beside the checkout), the data they read is in `data/` with its
+//! provenance and licence, and CI runs exactly the README's test command. `.ci/run` proves the
+//! first on a clone in an empty temporary folder; this test catches a regression without CI.
 
 use std::path::{Path, PathBuf};
 
