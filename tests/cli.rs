@@ -2,7 +2,10 @@
 //! motions, input replay, and errors that name the file.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+
+#[path = "support/data.rs"]
+mod data;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -12,6 +15,20 @@ fn vdyn(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_vdyn"))
         .args(args)
         .current_dir(repo())
+        .output()
+        .expect("vdyn runs")
+}
+
+/// `vdyn args...` writing into a pipe whose reader has already gone (a `| head` that has
+/// exited): every write to standard output fails with a broken pipe.
+fn vdyn_into_closed_pipe(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .args(args)
+        .current_dir(repo())
+        .stdout(writer)
+        .stderr(Stdio::piped())
         .output()
         .expect("vdyn runs")
 }
@@ -189,6 +206,7 @@ fn sim_writes_units_and_settles_the_quarter_car() {
     let out = vdyn(&[
         "sim",
         "models/quarter_car.yaml",
+        "free",
         "--duration",
         "6",
         "--state",
@@ -242,6 +260,7 @@ fn sim_replays_inputs_into_a_wheel_torque() {
     let out = vdyn(&[
         "sim",
         &model,
+        "free",
         "--duration",
         "2",
         "--inputs",
@@ -263,7 +282,7 @@ fn sim_replays_inputs_into_a_wheel_torque() {
     }
 
     let bad = write(&dir, "bad.csv", "t,torq\n0,0\n1,1\n");
-    let out = vdyn(&["sim", &model, "--duration", "1", "--inputs", &bad]);
+    let out = vdyn(&["sim", &model, "free", "--duration", "1", "--inputs", &bad]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success() && err.contains("bad.csv:1") && err.contains("`torq`"),
@@ -289,6 +308,7 @@ fn sim_reports_a_diverging_model_instead_of_writing_nans() {
     let out = vdyn(&[
         "sim",
         &model,
+        "free",
         "--duration",
         "100",
         "-o",
@@ -299,4 +319,116 @@ fn sim_reports_a_diverging_model_instead_of_writing_nans() {
     assert!(err.contains("step 1 "), "{err}");
     let text = std::fs::read_to_string(&out_csv).unwrap();
     assert!(!text.to_lowercase().contains("nan"), "{text}");
+}
+
+#[test]
+fn output_into_a_closed_pipe_ends_quietly() {
+    let dir = scratch("closed-pipe");
+    let state = write(
+        &dir,
+        "s.json",
+        r#"{"t": 0, "q": [0.5], "qd": [0], "inputs": {}}"#,
+    );
+    let slips = write(
+        &dir,
+        "slips.csv",
+        "Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.02,0,0,16.7\n5000,0.1,0,0,0,16.7\n",
+    );
+    let tir = data::data_path("tyres/MagicFormula61_Parameters.tir");
+    let runs: [Vec<&str>; 5] = [
+        vec!["eval", "models/pendulum.yaml", "--state", &state],
+        vec!["sim", "models/pendulum.yaml", "free", "--duration", "2"],
+        vec!["tyre", tir.to_str().unwrap(), "--input", &slips],
+        vec!["bench", "models/pendulum.yaml", "--steps", "50", "--json"],
+        vec!["bench", "models/pendulum.yaml", "--steps", "50"],
+    ];
+    for args in &runs {
+        let out = vdyn_into_closed_pipe(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe") && !err.contains("error"),
+            "{args:?}: {err}"
+        );
+        assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+    }
+}
+
+#[test]
+fn impossible_combinations_are_usage_errors_with_exit_status_2() {
+    for args in [
+        // a maneuver's option with another maneuver
+        &[
+            "sim",
+            "models/truck.yaml",
+            "coast-down",
+            "--speed",
+            "80",
+            "--swa",
+            "22",
+        ][..],
+        // inputs are replayed by `replay` and `free`, not by a step steer
+        &[
+            "sim",
+            "models/truck.yaml",
+            "step-steer",
+            "--speed",
+            "80",
+            "--swa",
+            "22",
+            "--inputs",
+            "in.csv",
+        ][..],
+        // a maneuver starts from its own settled state
+        &[
+            "sim",
+            "models/truck.yaml",
+            "ramp-steer",
+            "--speed",
+            "50",
+            "--state",
+            "s.json",
+        ][..],
+        // a required option missing
+        &["sim", "models/truck.yaml", "step-steer", "--swa", "22"][..],
+        &["sim", "models/pendulum.yaml", "free"][..],
+        // no run at all
+        &["sim", "models/pendulum.yaml"][..],
+        // the old spelling
+        &[
+            "sim",
+            "models/truck.yaml",
+            "--maneuver",
+            "step-steer",
+            "--speed",
+            "80",
+        ][..],
+    ] {
+        let out = vdyn(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("Usage:"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn every_maneuver_option_names_its_unit() {
+    for (run, units) in [
+        ("coast-down", &["km/h", "s"][..]),
+        ("step-steer", &["km/h", "deg", "deg/s", "s"][..]),
+        ("ramp-steer", &["km/h", "deg/s"][..]),
+        ("sine-sweep", &["km/h", "deg", "Hz"][..]),
+        ("replay", &["km/h"][..]),
+        ("free", &["s"][..]),
+    ] {
+        let out = vdyn(&["sim", "models/truck.yaml", run, "--help"]);
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{run}");
+        for unit in units {
+            assert!(
+                help.contains(&format!(", {unit}")),
+                "{run}: no {unit} in\n{help}"
+            );
+        }
+    }
 }

@@ -3,7 +3,7 @@
 //! checks of `fmpy validate`) and simulates it through FMPy's FMI 2.0 co-simulation API with a
 //! steering ramp (5 ms communication steps, inputs with their derivatives, an FMU state saved,
 //! restored and serialised halfway), and every output channel is compared with
-//! `vdyn sim --maneuver replay` on the same input file to 1e-6 (`|Δ| ≤ 1e-6 max(1, |value|)`).
+//! `vdyn sim MODEL replay` on the same input file to 1e-6 (`|Δ| ≤ 1e-6 max(1, |value|)`).
 //! The Python environment (with fmpy) is made by `tests/python-env.sh`; without it the test
 //! fails.
 
@@ -70,7 +70,7 @@ fn the_truck_fmu_validates_in_fmpy_and_reproduces_vdyn_sim() {
     let out = Command::new(env!("CARGO_BIN_EXE_vdyn"))
         .arg("sim")
         .arg(&model_path)
-        .args(["--maneuver", "replay", "--speed", "80", "--inputs"])
+        .args(["replay", "--speed", "80", "--inputs"])
         .arg(&inputs)
         .arg("-o")
         .arg(&sim)

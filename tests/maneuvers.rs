@@ -1,4 +1,4 @@
-//! `vdyn sim --maneuver` on the truck (models/truck.yaml, on its tyres): the output CSV header,
+//! `vdyn sim MODEL <maneuver>` on the truck (models/truck.yaml, on its tyres): the output CSV header,
 //! a short step steer end to end (metrics JSON, plot), mirror symmetry of the responses, the
 //! speed controller, and the CLI's option errors.
 
@@ -103,7 +103,6 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     let out = vdyn(&[
         "sim",
         "models/truck.yaml",
-        "--maneuver",
         "step-steer",
         "--speed",
         "80",
@@ -322,31 +321,28 @@ fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
 }
 
 #[test]
-fn plain_sim_options_without_a_maneuver_and_foreign_options_are_errors() {
+fn options_a_run_does_not_take_or_lacks_are_usage_errors() {
+    // clap itself rejects them: exit status 2 and the run's usage line.
+    let usage_error = |out: &Output, flag: &str| {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(flag) && err.contains("Usage:"), "{err}");
+    };
     let out = vdyn(&[
         "sim",
         "models/truck.yaml",
+        "free",
         "--duration",
         "1",
         "--speed",
         "80",
     ]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed needs --maneuver"));
+    usage_error(&out, "--speed");
+    let out = vdyn(&["sim", "models/truck.yaml", "step-steer", "--speed", "80"]);
+    usage_error(&out, "--swa");
     let out = vdyn(&[
         "sim",
         "models/truck.yaml",
-        "--maneuver",
-        "step-steer",
-        "--speed",
-        "80",
-    ]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("needs --swa"));
-    let out = vdyn(&[
-        "sim",
-        "models/truck.yaml",
-        "--maneuver",
         "sine-sweep",
         "--speed",
         "80",
@@ -355,14 +351,7 @@ fn plain_sim_options_without_a_maneuver_and_foreign_options_are_errors() {
     ]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("amplitude"));
-    let out = vdyn(&[
-        "sim",
-        "models/pendulum.yaml",
-        "--maneuver",
-        "coast-down",
-        "--speed",
-        "80",
-    ]);
+    let out = vdyn(&["sim", "models/pendulum.yaml", "coast-down", "--speed", "80"]);
     assert!(!out.status.success());
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("free joint"),
@@ -383,7 +372,6 @@ fn coast_down_road_load_matches_rolling_resistance_and_drag() {
     let out = vdyn(&[
         "sim",
         "models/truck.yaml",
-        "--maneuver",
         "coast-down",
         "--speed",
         "100",
@@ -458,7 +446,6 @@ fn replay_compares_with_a_measurement() {
         let mut a = vec![
             "sim",
             "models/truck.yaml",
-            "--maneuver",
             "replay",
             "--speed",
             "60",
@@ -557,7 +544,6 @@ fn sweep_writes_a_bode_plot_and_its_low_frequency_gain_is_the_steady_state_gain(
     let out = vdyn(&[
         "sim",
         "models/truck.yaml",
-        "--maneuver",
         "sine-sweep",
         "--speed",
         "80",
@@ -629,7 +615,6 @@ fn ramp_steer_runs_to_the_adhesion_limit_and_plots_ay_against_swa() {
     let out = vdyn(&[
         "sim",
         "models/truck.yaml",
-        "--maneuver",
         "ramp-steer",
         "--speed",
         "50",

@@ -12,7 +12,7 @@ fn sim(model: &Path, extra: &[&str], out: &Path) -> (bool, String) {
     let output = Command::new(env!("CARGO_BIN_EXE_vdyn"))
         .arg("sim")
         .arg(model)
-        .args(["--duration", "1.5", "-o"])
+        .args(["free", "--duration", "1.5", "-o"])
         .arg(out)
         .args(extra)
         .output()

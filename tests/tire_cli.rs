@@ -1,5 +1,5 @@
-//! `vdyn tire` end to end: rows of the MFeval reference files in, the same forces out; bad
-//! CSV and bad .tir files named with their line.
+//! `vdyn tyre` (alias `vdyn tire`) end to end: rows of the MFeval reference files in, the same
+//! forces out; bad CSV and bad .tir files named with their line.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -44,8 +44,13 @@ fn get<'a>(row: &'a [(String, String)], key: &str) -> &'a str {
 }
 
 fn run(args: &[&str]) -> (bool, String, String) {
+    run_as("tyre", args)
+}
+
+/// `vdyn <spelling> args...`: success, stdout, stderr.
+fn run_as(spelling: &str, args: &[&str]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_vdyn"))
-        .arg("tire")
+        .arg(spelling)
         .args(args)
         .output()
         .unwrap();
@@ -302,4 +307,25 @@ fn warns_about_unknown_keys_and_applies_road_friction() {
         "--mu-road=-1",
     ]);
     assert!(!ok && stderr.contains("mu-road"), "{stderr}");
+}
+
+#[test]
+fn tire_is_an_alias_of_tyre() {
+    let input = scratch("alias.csv");
+    std::fs::write(
+        &input,
+        "Fz,kappa,alpha,gamma,phit,Vx\n4000,0.05,0.02,0,0,16.7\n",
+    )
+    .unwrap();
+    let tir = tires_dir().join("MagicFormula61_Parameters.tir");
+    let args = [tir.to_str().unwrap(), "--input", input.to_str().unwrap()];
+    let (ok, tyre, err) = run_as("tyre", &args);
+    assert!(ok, "{err}");
+    let (ok, tire, err) = run_as("tire", &args);
+    assert!(ok, "{err}");
+    assert_eq!(tyre, tire);
+    assert!(
+        tyre.starts_with("Fz,kappa,alpha") && tyre.lines().count() == 2,
+        "{tyre}"
+    );
 }

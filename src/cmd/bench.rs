@@ -9,6 +9,7 @@
 //! 80 km/h (`maneuver::initial_state::settle_at_speed`) and coasts with every input at zero;
 //! any other model starts from the zero state or `--state FILE` (as `vdyn sim`).
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -346,6 +347,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     // Real time: one step of simulated `dt` over the wall time of the step.
     let realtime_factor = dt * 1e6 / fastest.median_us;
 
+    let mut out = std::io::stdout().lock();
     if args.json {
         let g = generated_times.as_ref();
         let report = BenchReport {
@@ -378,19 +380,21 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
             c_ratio,
         };
         let line = serde_json::to_string(&report)?;
-        println!("{line}");
+        writeln!(out, "{line}")?;
         return Ok(());
     }
 
-    println!(
+    writeln!(
+        out,
         "{}: {} timed steps of {} ms in {} rounds, {} warm-up steps per round, {start}",
         model.name,
         args.steps,
         dt * 1e3,
         round_sizes(args.steps, args.rounds).len(),
         args.warmup
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "{:<12} {:>11} {:>10} {:>10} {:>10} {:>11} {:>9} {:>11} {:>10} {:>11}",
         "solver",
         "median [µs]",
@@ -402,9 +406,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
         "Newton mean",
         "Newton max",
         "unconverged"
-    );
-    let row = |name: &str, t: &StepTimes| {
-        println!(
+    )?;
+    let row = |out: &mut std::io::StdoutLock, name: &str, t: &StepTimes| {
+        writeln!(
+            out,
             "{name:<12} {:>11.3} {:>10.3} {:>10.3} {:>10.3} {:>11.3} {:>9} {:>11.3} {:>10} {:>11}",
             t.median_us,
             t.mean_us,
@@ -417,28 +422,29 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
             t.unconverged
         )
     };
-    row("generic", &generic_times);
+    row(&mut out, "generic", &generic_times)?;
     match &generated_times {
-        Some(g) => row("generated", g),
-        None => println!("{:<12} (no up-to-date generated module)", "generated"),
+        Some(g) => row(&mut out, "generated", g)?,
+        None => writeln!(out, "{:<12} (no up-to-date generated module)", "generated")?,
     }
     match &c_times {
-        Some(c) => row("generated C", c),
-        None => println!("{:<12} (no up-to-date generated C)", "generated C"),
+        Some(c) => row(&mut out, "generated C", c)?,
+        None => writeln!(out, "{:<12} (no up-to-date generated C)", "generated C")?,
     }
     if let Some(r) = ratio {
-        println!("ratio generic/generated (median): {r:.2}");
+        writeln!(out, "ratio generic/generated (median): {r:.2}")?;
     }
     if let Some(r) = c_ratio {
-        println!("ratio generated Rust/generated C (median): {r:.2}");
+        writeln!(out, "ratio generated Rust/generated C (median): {r:.2}")?;
     }
-    println!(
+    writeln!(
+        out,
         "real-time factor ({} median, dt / step): {realtime_factor:.1}",
         if generated_times.is_some() {
             "generated"
         } else {
             "generic"
         }
-    );
+    )?;
     Ok(())
 }

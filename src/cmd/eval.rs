@@ -3,6 +3,7 @@
 //! equations of motion are `M q̈ = Q`.
 
 use std::collections::BTreeMap;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -127,6 +128,7 @@ pub fn run(args: &EvalArgs) -> Result<(), CmdError> {
         stiffness: rows(&data.stiffness),
         damping: rows(&data.damping),
     };
-    println!("{}", serde_json::to_string(&out)?);
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{}", serde_json::to_string(&out)?)?;
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! The maneuver part of `vdyn sim` (`--maneuver NAME`): option parsing with unit conversion
+//! The maneuver part of `vdyn sim` (`vdyn sim MODEL NAME`): option parsing with unit conversion
 //! (km/h, deg, deg/s on the command line; SI in the library and in files), the output CSV,
 //! the metrics JSON and the plots.
 
@@ -15,104 +15,150 @@ use super::sim::{choose_solver, SimArgs};
 use super::CmdError;
 use crate::plot;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ManeuverName {
-    CoastDown,
-    StepSteer,
-    RampSteer,
-    SineSweep,
-    Replay,
+/// The maneuvers of `vdyn sim MODEL NAME`, each from settled straight running, each with only
+/// the options it takes: clap rejects any other (exit 2, with the usage).
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum ManeuverCommand {
+    /// Neutral coast-down from --speed to 5 km/h (road-load coefficients A, B, C).
+    CoastDown(CoastDownArgs),
+    /// ISO 7401 step steer at constant speed (yaw-rate gain, response times, overshoot).
+    StepSteer(StepSteerArgs),
+    /// ISO 4138 ramp steer at constant speed to the adhesion limit (understeer gradient).
+    RampSteer(RampSteerArgs),
+    /// Steering-wheel sine sweep at constant speed (H1 gain and phase, -3 dB bandwidth).
+    SineSweep(SineSweepArgs),
+    /// Measured inputs replayed from settled straight running at --speed.
+    Replay(ReplayArgs),
 }
 
+/// The files every maneuver can write besides the CSV.
 #[derive(Debug, Clone, Default, clap::Args)]
-pub struct ManeuverArgs {
-    /// Run a maneuver from settled straight running.
-    #[arg(long, value_enum)]
-    pub maneuver: Option<ManeuverName>,
-    /// Speed, km/h (initial speed; held by the speed controller in the steer maneuvers).
-    #[arg(long)]
-    pub speed: Option<f64>,
-    /// step-steer: steering-wheel angle, deg (positive: left).
-    #[arg(long, allow_negative_numbers = true)]
-    pub swa: Option<f64>,
-    /// Steering-wheel rate, deg/s (step-steer: default 400; ramp-steer: default 4, negative
-    /// steers right).
-    #[arg(long, allow_negative_numbers = true)]
-    pub rate: Option<f64>,
-    /// sine-sweep: steering-wheel amplitude, deg.
-    #[arg(long)]
-    pub amplitude: Option<f64>,
-    /// sine-sweep: start frequency, Hz (default 0.1).
-    #[arg(long)]
-    pub f0: Option<f64>,
-    /// sine-sweep: end frequency, Hz (default 4).
-    #[arg(long)]
-    pub f1: Option<f64>,
-    /// replay: a measurement to compare with (RMSE, NRMSE of every common signal).
-    #[arg(long)]
-    pub compare: Option<PathBuf>,
+pub struct ManeuverFiles {
     /// SVG plot of the time histories (sine-sweep adds `<stem>_bode.svg`, ramp-steer
     /// `<stem>_ay_swa.svg`).
-    #[arg(long)]
+    #[arg(long, value_name = "OUT.svg")]
     pub plot: Option<PathBuf>,
     /// Metrics JSON.
-    #[arg(long)]
+    #[arg(long, value_name = "OUT.json")]
     pub metrics: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct CoastDownArgs {
+    /// Initial speed, km/h.
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Longest run, s (default: until 5 km/h or the library's limit).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct StepSteerArgs {
+    /// Speed, km/h (initial, then held by the speed controller).
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Steering-wheel angle of the step, deg (positive: left).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub swa: f64,
+    /// Steering-wheel rate of the step, deg/s.
+    #[arg(long, value_name = "DEG/S", default_value_t = step_steer::DEFAULT_RATE_DEG_S)]
+    pub rate: f64,
+    /// Length of the run, s.
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct RampSteerArgs {
+    /// Speed, km/h (initial, then held by the speed controller).
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Steering-wheel rate, deg/s (negative steers right).
+    #[arg(
+        long,
+        value_name = "DEG/S",
+        allow_negative_numbers = true,
+        default_value_t = ramp_steer::DEFAULT_RATE_DEG_S
+    )]
+    pub rate: f64,
+    /// Longest run, s (default: to the adhesion limit or the library's limit).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct SineSweepArgs {
+    /// Speed, km/h (initial, then held by the speed controller).
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Steering-wheel amplitude, deg.
+    #[arg(long, value_name = "DEG")]
+    pub amplitude: f64,
+    /// Start frequency, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = sine_sweep::DEFAULT_F0)]
+    pub f0: f64,
+    /// End frequency, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = sine_sweep::DEFAULT_F1)]
+    pub f1: f64,
+    /// Length of the sweep, s.
+    #[arg(long, value_name = "S", default_value_t = sine_sweep::DEFAULT_SWEEP_DURATION)]
+    pub duration: f64,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReplayArgs {
+    /// The inputs: a CSV with a `t` column (s) and input names (SI; linear interpolation).
+    /// The run lasts as long as the file.
+    #[arg(long, value_name = "IN.csv")]
+    pub inputs: PathBuf,
+    /// Speed of the settled straight running the replay starts from, km/h.
+    #[arg(long, value_name = "KM/H", default_value_t = 0.0)]
+    pub speed: f64,
+    /// A measurement to compare with (RMSE, NRMSE of every common signal).
+    #[arg(long, value_name = "MEASURED.csv")]
+    pub compare: Option<PathBuf>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
 }
 
 const KMH: f64 = 1.0 / 3.6;
 
-impl ManeuverArgs {
-    /// Plain `vdyn sim` takes none of the maneuver options.
-    pub fn reject_without_maneuver(&self) -> Result<(), CmdError> {
-        let given = [
-            ("--speed", self.speed.is_some()),
-            ("--swa", self.swa.is_some()),
-            ("--rate", self.rate.is_some()),
-            ("--amplitude", self.amplitude.is_some()),
-            ("--f0", self.f0.is_some()),
-            ("--f1", self.f1.is_some()),
-            ("--compare", self.compare.is_some()),
-            ("--plot", self.plot.is_some()),
-            ("--metrics", self.metrics.is_some()),
-        ];
-        match given.iter().find(|(_, g)| *g) {
-            Some((flag, _)) => Err(format!("{flag} needs --maneuver").into()),
-            None => Ok(()),
+impl ManeuverCommand {
+    /// The plot and metrics files asked for.
+    pub fn files(&self) -> &ManeuverFiles {
+        match self {
+            ManeuverCommand::CoastDown(a) => &a.files,
+            ManeuverCommand::StepSteer(a) => &a.files,
+            ManeuverCommand::RampSteer(a) => &a.files,
+            ManeuverCommand::SineSweep(a) => &a.files,
+            ManeuverCommand::Replay(a) => &a.files,
         }
     }
-}
 
-fn required(value: Option<f64>, flag: &str, maneuver: &str) -> Result<f64, CmdError> {
-    value.ok_or_else(|| format!("--maneuver {maneuver} needs {flag}").into())
-}
-
-fn unused(args: &SimArgs, flags: &[&str], maneuver: &str) -> Result<(), CmdError> {
-    let m = &args.maneuver;
-    let given = [
-        ("--swa", m.swa.is_some()),
-        ("--rate", m.rate.is_some()),
-        ("--amplitude", m.amplitude.is_some()),
-        ("--f0", m.f0.is_some()),
-        ("--f1", m.f1.is_some()),
-        ("--compare", m.compare.is_some()),
-        ("--inputs", args.inputs.is_some()),
-    ];
-    for (flag, is_given) in given {
-        if is_given && !flags.contains(&flag) {
-            return Err(format!("--maneuver {maneuver} does not take {flag}").into());
+    /// The measurement to compare with (replay only).
+    pub fn compare(&self) -> Option<&Path> {
+        match self {
+            ManeuverCommand::Replay(a) => a.compare.as_deref(),
+            _ => None,
         }
     }
-    Ok(())
 }
 
 /// The maneuver the options describe, in SI units. `input_names` are the model's inputs
 /// (for replay).
-pub fn maneuver_from_args(args: &SimArgs, input_names: &[&str]) -> Result<Maneuver, CmdError> {
-    let m = &args.maneuver;
-    let Some(name) = m.maneuver else {
-        return Err("no --maneuver".into());
-    };
+pub fn maneuver_from_args(
+    command: &ManeuverCommand,
+    input_names: &[&str],
+) -> Result<Maneuver, CmdError> {
     let deg = std::f64::consts::PI / 180.0;
     let positive_duration = |d: f64| -> Result<f64, CmdError> {
         if d.is_finite() && d > 0.0 {
@@ -121,77 +167,52 @@ pub fn maneuver_from_args(args: &SimArgs, input_names: &[&str]) -> Result<Maneuv
             Err(format!("--duration must be a positive number of seconds, not {d}").into())
         }
     };
-    let maneuver = match name {
-        ManeuverName::CoastDown => {
-            unused(args, &[], "coast-down")?;
-            let mut c = CoastDown::new(required(m.speed, "--speed", "coast-down")? * KMH)?;
-            if let Some(d) = args.duration {
+    let maneuver = match command {
+        ManeuverCommand::CoastDown(a) => {
+            let mut c = CoastDown::new(a.speed * KMH)?;
+            if let Some(d) = a.duration {
                 c.max_duration = positive_duration(d)?;
             }
             Maneuver::CoastDown(c)
         }
-        ManeuverName::StepSteer => {
-            unused(args, &["--swa", "--rate"], "step-steer")?;
-            let mut s = StepSteer::new(
-                required(m.speed, "--speed", "step-steer")? * KMH,
-                required(m.swa, "--swa", "step-steer")? * deg,
-                m.rate.unwrap_or(step_steer::DEFAULT_RATE_DEG_S) * deg,
-            )?;
-            if let Some(d) = args.duration {
+        ManeuverCommand::StepSteer(a) => {
+            let mut s = StepSteer::new(a.speed * KMH, a.swa * deg, a.rate * deg)?;
+            if let Some(d) = a.duration {
                 s.duration = positive_duration(d)?;
             }
             Maneuver::StepSteer(s)
         }
-        ManeuverName::RampSteer => {
-            unused(args, &["--rate"], "ramp-steer")?;
-            let mut r = RampSteer::new(
-                required(m.speed, "--speed", "ramp-steer")? * KMH,
-                m.rate.unwrap_or(ramp_steer::DEFAULT_RATE_DEG_S) * deg,
-            )?;
-            if let Some(d) = args.duration {
+        ManeuverCommand::RampSteer(a) => {
+            let mut r = RampSteer::new(a.speed * KMH, a.rate * deg)?;
+            if let Some(d) = a.duration {
                 r.max_duration = positive_duration(d)?;
             }
             Maneuver::RampSteer(r)
         }
-        ManeuverName::SineSweep => {
-            unused(args, &["--amplitude", "--f0", "--f1"], "sine-sweep")?;
-            let sweep = match args.duration {
-                Some(d) => positive_duration(d)?,
-                None => sine_sweep::DEFAULT_SWEEP_DURATION,
-            };
-            Maneuver::SineSweep(SineSweep::new(
-                required(m.speed, "--speed", "sine-sweep")? * KMH,
-                required(m.amplitude, "--amplitude", "sine-sweep")? * deg,
-                m.f0.unwrap_or(sine_sweep::DEFAULT_F0),
-                m.f1.unwrap_or(sine_sweep::DEFAULT_F1),
-                sweep,
-            )?)
-        }
-        ManeuverName::Replay => {
-            unused(args, &["--compare", "--inputs"], "replay")?;
-            if args.duration.is_some() {
-                return Err("--maneuver replay runs over its --inputs file: no --duration".into());
-            }
-            let Some(path) = &args.inputs else {
-                return Err("--maneuver replay needs --inputs".into());
-            };
-            let speed = m.speed.unwrap_or(0.0);
-            if !(speed.is_finite() && speed >= 0.0) {
-                return Err(format!("--speed must be a speed in km/h ≥ 0, not {speed}").into());
+        ManeuverCommand::SineSweep(a) => Maneuver::SineSweep(SineSweep::new(
+            a.speed * KMH,
+            a.amplitude * deg,
+            a.f0,
+            a.f1,
+            positive_duration(a.duration)?,
+        )?),
+        ManeuverCommand::Replay(a) => {
+            if !(a.speed.is_finite() && a.speed >= 0.0) {
+                return Err(format!("--speed must be a speed in km/h ≥ 0, not {}", a.speed).into());
             }
             Maneuver::Replay(Replay {
-                speed: speed * KMH,
-                inputs: InputReplay::from_csv(path, input_names)?,
+                speed: a.speed * KMH,
+                inputs: InputReplay::from_csv(&a.inputs, input_names)?,
             })
         }
     };
     Ok(maneuver)
 }
 
-pub fn run(args: &SimArgs) -> Result<(), CmdError> {
+pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     let model = vdyn_gen::load_model(&args.model)?;
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
-    let maneuver = maneuver_from_args(args, &names)?;
+    let maneuver = maneuver_from_args(command, &names)?;
     let solver = choose_solver(args.solver, &model)?;
     let run = maneuver::run_with(&model, &maneuver, |t, q, qd, inputs| {
         solver.simulation(&model, t, q, qd, inputs)
@@ -210,7 +231,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         run.table_clamps
     );
     let metrics = maneuver::metrics(&maneuver, &run)?;
-    let comparison = match &args.maneuver.compare {
+    let comparison = match command.compare() {
         Some(path) => {
             let c = replay::compare_with(&run, path)?;
             let mut table = String::from("signal                  RMSE           NRMSE\n");
@@ -222,7 +243,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
             }
             // The CSV goes to standard output when there is no -o.
             if args.output.is_some() {
-                print!("{table}");
+                std::io::stdout().lock().write_all(table.as_bytes())?;
             } else {
                 eprint!("{table}");
             }
@@ -230,7 +251,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         }
         None => None,
     };
-    if let Some(path) = &args.maneuver.metrics {
+    if let Some(path) = &command.files().metrics {
         let json = serde_json::json!({
             "maneuver": run.maneuver,
             "model": model.name,
@@ -249,7 +270,7 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
         let text = serde_json::to_string_pretty(&json)?;
         std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    if let Some(path) = &args.maneuver.plot {
+    if let Some(path) = &command.files().plot {
         write_plots(path, &model.name, &maneuver, &run, metrics.as_ref())?;
     }
     Ok(())
@@ -358,6 +379,7 @@ fn write_plots(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cmd::sim::SimRun;
     use clap::Parser;
 
     #[derive(Parser)]
@@ -366,9 +388,16 @@ mod tests {
         sim: SimArgs,
     }
 
+    fn parse_cli(args: &[&str]) -> Result<Cli, clap::Error> {
+        Cli::try_parse_from(std::iter::once("vdyn").chain(args.iter().copied()))
+    }
+
     fn parse(args: &[&str]) -> Result<Maneuver, CmdError> {
-        let cli = Cli::try_parse_from(std::iter::once("vdyn").chain(args.iter().copied()))?;
-        maneuver_from_args(&cli.sim, &["steering_wheel_angle"])
+        let cli = parse_cli(args)?;
+        let SimRun::Maneuver(command) = &cli.sim.run else {
+            return Err("not a maneuver".into());
+        };
+        maneuver_from_args(command, &["steering_wheel_angle"])
     }
 
     #[test]
@@ -376,7 +405,6 @@ mod tests {
         let deg = std::f64::consts::PI / 180.0;
         let Maneuver::StepSteer(s) = parse(&[
             "m.yaml",
-            "--maneuver",
             "step-steer",
             "--speed",
             "80",
@@ -391,29 +419,20 @@ mod tests {
         assert_eq!(s.speed, 80.0 / 3.6);
         assert_eq!(s.swa, 22.0 * deg);
         assert_eq!(s.rate, 400.0 * deg);
-        let Maneuver::StepSteer(d) = parse(&[
-            "m.yaml",
-            "--maneuver",
-            "step-steer",
-            "--speed",
-            "80",
-            "--swa",
-            "-5",
-        ])
-        .unwrap() else {
+        let Maneuver::StepSteer(d) =
+            parse(&["m.yaml", "step-steer", "--speed", "80", "--swa", "-5"]).unwrap()
+        else {
             panic!()
         };
         assert_eq!(d.rate, step_steer::DEFAULT_RATE_DEG_S * deg);
         assert_eq!(d.swa, -5.0 * deg);
-        let Maneuver::RampSteer(r) =
-            parse(&["m.yaml", "--maneuver", "ramp-steer", "--speed", "50"]).unwrap()
+        let Maneuver::RampSteer(r) = parse(&["m.yaml", "ramp-steer", "--speed", "50"]).unwrap()
         else {
             panic!()
         };
         assert_eq!((r.speed, r.rate), (50.0 / 3.6, 4.0 * deg));
         let Maneuver::SineSweep(w) = parse(&[
             "m.yaml",
-            "--maneuver",
             "sine-sweep",
             "--speed",
             "80",
@@ -429,8 +448,7 @@ mod tests {
             (w.amplitude, w.f0, w.f1, w.sweep_duration),
             (20.0 * deg, 0.1, 4.0, 30.0)
         );
-        let Maneuver::CoastDown(c) =
-            parse(&["m.yaml", "--maneuver", "coast-down", "--speed", "100"]).unwrap()
+        let Maneuver::CoastDown(c) = parse(&["m.yaml", "coast-down", "--speed", "100"]).unwrap()
         else {
             panic!()
         };
@@ -439,25 +457,90 @@ mod tests {
     }
 
     #[test]
-    fn missing_or_foreign_options_are_errors() {
-        let e = parse(&["m.yaml", "--maneuver", "step-steer", "--speed", "80"]).unwrap_err();
-        assert!(e.to_string().contains("needs --swa"), "{e}");
+    fn output_and_solver_go_before_or_after_the_run() {
+        for args in [
+            &[
+                "m.yaml",
+                "-o",
+                "x.csv",
+                "--solver",
+                "generic",
+                "coast-down",
+                "--speed",
+                "9",
+            ][..],
+            &[
+                "m.yaml",
+                "coast-down",
+                "--speed",
+                "9",
+                "-o",
+                "x.csv",
+                "--solver",
+                "generic",
+            ][..],
+        ] {
+            let cli = parse_cli(args).unwrap();
+            assert_eq!(
+                cli.sim.output.as_deref(),
+                Some(Path::new("x.csv")),
+                "{args:?}"
+            );
+            assert_eq!(cli.sim.solver, Some(crate::cmd::sim::Solver::Generic));
+        }
+    }
+
+    #[test]
+    fn missing_or_foreign_options_are_usage_errors() {
+        use clap::error::ErrorKind;
+        let kind = |args: &[&str]| parse_cli(args).err().map(|e| e.kind());
+        assert_eq!(
+            kind(&["m.yaml", "step-steer", "--speed", "80"]),
+            Some(ErrorKind::MissingRequiredArgument)
+        );
+        assert_eq!(
+            kind(&["m.yaml", "coast-down", "--speed", "80", "--swa", "3"]),
+            Some(ErrorKind::UnknownArgument)
+        );
+        assert_eq!(
+            kind(&[
+                "m.yaml",
+                "step-steer",
+                "--speed",
+                "80",
+                "--swa",
+                "3",
+                "--inputs",
+                "a.csv"
+            ]),
+            Some(ErrorKind::UnknownArgument)
+        );
+        assert_eq!(
+            kind(&["m.yaml", "replay"]),
+            Some(ErrorKind::MissingRequiredArgument)
+        );
+        assert_eq!(
+            kind(&["m.yaml", "free"]),
+            Some(ErrorKind::MissingRequiredArgument)
+        );
+        assert_eq!(
+            kind(&[
+                "m.yaml",
+                "step-steer",
+                "--speed",
+                "80",
+                "--swa",
+                "3",
+                "--state",
+                "s.json"
+            ]),
+            Some(ErrorKind::UnknownArgument)
+        );
+        // The old spelling is gone: a maneuver is named by its subcommand.
+        assert!(parse_cli(&["m.yaml", "--maneuver", "coast-down", "--speed", "80"]).is_err());
+        // Values the library refuses are still named.
         let e = parse(&[
             "m.yaml",
-            "--maneuver",
-            "coast-down",
-            "--speed",
-            "80",
-            "--swa",
-            "3",
-        ])
-        .unwrap_err();
-        assert!(e.to_string().contains("does not take --swa"), "{e}");
-        let e = parse(&["m.yaml", "--maneuver", "replay"]).unwrap_err();
-        assert!(e.to_string().contains("needs --inputs"), "{e}");
-        let e = parse(&[
-            "m.yaml",
-            "--maneuver",
             "sine-sweep",
             "--speed",
             "80",

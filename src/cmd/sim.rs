@@ -1,15 +1,18 @@
-//! `vdyn sim MODEL --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]
+//! `vdyn sim MODEL free --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]
 //! [--solver generated|generic]`: integrates a model (trapezoidal rule + Newton, the model's
 //! `dt`) on its generated code when `vdyn-generated` holds an up-to-date module for it (the
 //! default), else on the generic solver,
 //! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
 //! iterations of each step.
 //!
-//! `vdyn sim MODEL --maneuver NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]
-//! [--solver generated|generic]` runs a vehicle maneuver (`vdyn_runtime::maneuver`) from
-//! settled straight running (settled by the generic solver, then stepped by the chosen one)
-//! and writes the vehicle channels (`maneuver::outputs`). Options are in the units people type
-//! (`--speed` km/h, `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI.
+//! `vdyn sim MODEL NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]
+//! [--solver generated|generic]` runs the vehicle maneuver NAME (`coast-down`, `step-steer`,
+//! `ramp-steer`, `sine-sweep`, `replay`: `vdyn_runtime::maneuver`) from settled straight running
+//! (settled by the generic solver, then stepped by the chosen one) and writes the vehicle
+//! channels (`maneuver::outputs`). Options are in the units people type (`--speed` km/h,
+//! `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI. Each run mode is
+//! a clap subcommand with only its own options, so clap rejects an option the mode does not
+//! take (`--swa` with coast-down, `--inputs` with step-steer) with a usage message, exit 2.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -24,28 +27,42 @@ use super::maneuver;
 use super::CmdError;
 
 #[derive(clap::Args)]
+#[command(subcommand_value_name = "RUN", subcommand_help_heading = "Runs")]
 pub struct SimArgs {
     /// The model (YAML).
     pub model: PathBuf,
-    /// Simulated time, s (required without --maneuver; with it, the maneuver's length: the
-    /// whole run, or the sweep for sine-sweep, or the longest run for ramp-steer/coast-down).
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// Inputs to replay: a CSV with a `t` column and input names (linear interpolation).
-    #[arg(long)]
-    pub inputs: Option<PathBuf>,
-    #[command(flatten)]
-    pub maneuver: maneuver::ManeuverArgs,
-    /// Initial state, as for `vdyn eval` (default: all coordinates and rates 0 at t = 0).
-    #[arg(long)]
-    pub state: Option<PathBuf>,
-    /// Output CSV (default: standard output).
-    #[arg(short = 'o', long = "output")]
+    /// Output CSV (default: standard output); before or after RUN.
+    #[arg(short = 'o', long = "output", global = true, value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
     /// `generated` (the default when vdyn-generated has an up-to-date module for MODEL) or
-    /// `generic` (the reference solver).
-    #[arg(long, value_enum)]
+    /// `generic` (the reference solver); before or after RUN.
+    #[arg(long, value_enum, global = true)]
     pub solver: Option<Solver>,
+    /// What to run: a free run or a maneuver.
+    #[command(subcommand)]
+    pub run: SimRun,
+}
+
+#[derive(clap::Subcommand)]
+pub enum SimRun {
+    /// Integrate from a state (default: zero) for --duration, replaying inputs from a CSV.
+    Free(FreeArgs),
+    #[command(flatten)]
+    Maneuver(maneuver::ManeuverCommand),
+}
+
+#[derive(clap::Args)]
+pub struct FreeArgs {
+    /// Simulated time, s.
+    #[arg(long, value_name = "S")]
+    pub duration: f64,
+    /// Inputs to replay: a CSV with a `t` column (s) and input names (SI; linear
+    /// interpolation); inputs not in it are 0.
+    #[arg(long, value_name = "IN.csv")]
+    pub inputs: Option<PathBuf>,
+    /// Initial state, as for `vdyn eval` (default: all coordinates and rates 0 at t = 0).
+    #[arg(long, value_name = "STATE.json")]
+    pub state: Option<PathBuf>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,19 +149,15 @@ pub(crate) fn choose_solver(
 }
 
 pub fn run(args: &SimArgs) -> Result<(), CmdError> {
-    if args.maneuver.maneuver.is_some() {
-        if args.state.is_some() {
-            return Err(
-                "--state is for plain `vdyn sim`: a maneuver starts from its own settled state"
-                    .into(),
-            );
-        }
-        return maneuver::run(args);
+    match &args.run {
+        SimRun::Free(free) => free_run(args, free),
+        SimRun::Maneuver(command) => maneuver::run(args, command),
     }
-    args.maneuver.reject_without_maneuver()?;
-    let Some(duration) = args.duration else {
-        return Err("--duration is required (or run a --maneuver)".into());
-    };
+}
+
+/// `vdyn sim MODEL free`: the model's own coordinates from a given state.
+fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
+    let duration = free.duration;
     if !(duration.is_finite() && duration > 0.0) {
         return Err(
             format!("--duration must be a positive number of seconds, not {duration}").into(),
@@ -153,11 +166,11 @@ pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     let model = vdyn_gen::load_model(&args.model)?;
     let nq = model.nq();
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
-    let replay = match &args.inputs {
+    let replay = match &free.inputs {
         Some(path) => Some(InputReplay::from_csv(path, &names)?),
         None => None,
     };
-    let (t0, q0, qd0) = match &args.state {
+    let (t0, q0, qd0) = match &free.state {
         Some(path) => {
             let s = StateFile::read(path, &model)?;
             if !s.inputs.is_empty() || !s.input_rates.is_empty() {

@@ -1,5 +1,5 @@
-//! `vdyn tire FILE.tir --input IN.csv [--use-mode N] [-o OUT.csv]`: evaluate a Magic Formula
-//! tyre property file on rows of operating points (DESIGN §7).
+//! `vdyn tyre FILE.tir --input IN.csv [--use-mode N] [-o OUT.csv]` (`vdyn tire` is an alias):
+//! evaluate a Magic Formula tyre property file on rows of operating points (DESIGN §7).
 //!
 //! IN has a header with the columns `Fz,kappa,alpha,gamma,phit,Vx` (N, -, rad, rad, 1/m, m/s)
 //! and optionally `P` (Pa; absent, empty or 0 = INFLPRES of the file), `omega` (wheel speed,
@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
 
 #[derive(clap::Args)]
-pub struct TireArgs {
+pub struct TyreArgs {
     /// Tyre property file (.tir, TNO/ADAMS format; MF 5.2, 6.1 or 6.2 parameter set).
     pub file: PathBuf,
     /// CSV of operating points: Fz,kappa,alpha,gamma,phit,Vx[,P][,omega][,use_mode].
@@ -62,7 +62,7 @@ const OUTPUT_COLUMNS: &[OutputColumn] = &[
     ("contact_width_2b", |o| o.contact_width_2b),
 ];
 
-pub fn run(args: &TireArgs) -> Result<(), CmdError> {
+pub fn run(args: &TyreArgs) -> Result<(), CmdError> {
     let params = TyreParams::from_file(&args.file)?;
     for key in params.unknown_keys() {
         eprintln!(

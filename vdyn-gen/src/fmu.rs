@@ -13,7 +13,7 @@
 //!
 //! The start state is the vehicle settled in straight running at the `initial_speed`
 //! parameter by the generated `<model>_init` (as `maneuver::settle_at_speed`, which
-//! `vdyn sim --maneuver` starts from); the CoG parameters start at the CoG of that settled
+//! `vdyn sim MODEL <maneuver>` starts from); the CoG parameters start at the CoG of that settled
 //! state at the default speed (computed here with the generic solver), so the FMU's channels
 //! are the maneuver CSV's.
 

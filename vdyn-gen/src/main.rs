@@ -2,6 +2,7 @@
 //! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`, and/or
 //! `DIR/c/<model>.h` and `DIR/c/<model>.c`, and/or `DIR/<model>.fmu` (`vdyn_gen::fmu`).
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -38,6 +39,21 @@ struct Cli {
     fmu: bool,
 }
 
+/// Writes `text` to standard output through a handle (`print!` panics on a closed pipe). A
+/// closed pipe (`vdyn-gen MODEL --report | head`) is a clean end: the reader has what it wanted.
+fn write_stdout(text: &str) -> Result<(), String> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("standard output: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// The model path as the header names it: forward slashes, as given.
 fn source_name(path: &Path) -> String {
     path.to_string_lossy().replace('\\', "/")
@@ -68,18 +84,18 @@ fn run(cli: &Cli) -> Result<(), String> {
     let analysis = vdyn_gen::Analysis::new(&model);
     let plan = vdyn_gen::codegen::plan(&model, &analysis, &source_name(&cli.model));
     if cli.report {
-        print!("{}", vdyn_gen::report::report(&model, &analysis));
+        let mut text = vdyn_gen::report::report(&model, &analysis);
         match &plan {
-            Ok(plan) => print!("{}", vdyn_gen::report::kernel_report(plan)),
-            Err(e) => println!("\nkernels: {e}"),
+            Ok(plan) => text += &vdyn_gen::report::kernel_report(plan),
+            Err(e) => text += &format!("\nkernels: {e}\n"),
         }
         if plan.is_ok() {
             match vdyn_gen::report::stage_report(&model, &analysis) {
-                Ok(text) => print!("{text}"),
-                Err(e) => println!("\nstages: {e}"),
+                Ok(stages) => text += &stages,
+                Err(e) => text += &format!("\nstages: {e}\n"),
             }
         }
-        return Ok(());
+        return write_stdout(&text);
     }
     let plan = plan.map_err(|e| e.to_string())?;
     let default = if cli.fmu {

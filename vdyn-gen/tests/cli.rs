@@ -2,7 +2,7 @@
 
 mod common;
 
-use std::process::Command;
+use std::process::{Command, Stdio};
 
 fn vdyn_gen(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_vdyn-gen"))
@@ -153,4 +153,25 @@ fn report_attributes_the_evaluate_operations_to_stages() {
         flops_of("evaluate ") + flops_of("precompute "),
         "{out}"
     );
+}
+
+#[test]
+fn report_into_a_closed_pipe_ends_quietly() {
+    // `vdyn-gen models/truck.yaml --report | head -1`: the reader is gone after one line, so
+    // the writes fail with a broken pipe; that is a clean end, not a panic.
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let path = common::models_dir().join("truck.yaml");
+    let out = Command::new(env!("CARGO_BIN_EXE_vdyn-gen"))
+        .args([path.to_str().unwrap(), "--report"])
+        .stdout(writer)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("run vdyn-gen");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !err.contains("panicked") && !err.contains("Broken pipe"),
+        "{err}"
+    );
+    assert_eq!(out.status.code(), Some(0), "{err}");
 }
