@@ -1,15 +1,18 @@
-//! Time integration (DESIGN §3, seed eqs. 9–16): the implicit trapezoidal rule with a fixed step
-//! and Newton–Raphson on the tangent `T = M + dt/2 C + dt²/4 K`; and `settle`, the static
-//! equilibrium search.
+//! Time integration of the generic solver (DESIGN §3, seed eqs. 9–16): the implicit trapezoidal
+//! rule with a fixed step and Newton–Raphson on the tangent `T = M + dt/2 C + dt²/4 K`, by the
+//! one step driver every model shares ([`crate::step_driver::trapezoidal_step`]) over the dense
+//! evaluation and an LU of the tangent.
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 use crate::data::{Data, NewtonWork};
 use crate::error::SolverError;
 use crate::evaluate::evaluate;
-use crate::linear_solve::{lu_factor, lu_solve};
+use crate::linear_solve::{lu_factor, lu_solve, lu_solve_slice};
 use crate::model::Model;
 use crate::signal::InputSample;
+pub use crate::step_driver::StepReport;
+use crate::step_driver::{trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem};
 
 /// The integrator state at time `t`.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,31 +62,6 @@ impl State {
     }
 }
 
-/// What one time step did.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepReport {
-    /// Newton iterations (tangent solves) used.
-    pub iterations: usize,
-    /// `‖Δq‖∞ < tolerance` was reached within `max_iterations`.
-    pub converged: bool,
-    /// `‖f‖∞` at the last evaluated iterate (the one before the last correction: the step does
-    /// not evaluate at the accepted `q_{n+1}`).
-    pub residual_norm: f64,
-    /// `‖Δq‖∞` of the last Newton correction.
-    pub delta_norm: f64,
-}
-
-/// A Newton correction larger than this (m or rad) that also grew over the previous one by
-/// [`DIVERGENCE_GROWTH`] means the iteration is running away.
-const DIVERGENCE_ABSOLUTE: f64 = 1.0e3;
-const DIVERGENCE_GROWTH: f64 = 10.0;
-/// A Newton correction larger than this (m or rad) is a runaway whatever came before.
-const DIVERGENCE_HUGE: f64 = 1.0e8;
-
-fn inf_norm(v: &DVector<f64>) -> f64 {
-    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
-}
-
 fn at_iteration(e: SolverError, iteration: usize) -> SolverError {
     match e {
         SolverError::NonFinite { what, t, .. } => SolverError::NonFinite {
@@ -95,21 +73,62 @@ fn at_iteration(e: SolverError, iteration: usize) -> SolverError {
     }
 }
 
-/// `q̇ = 2/dt q + q̇*`, `q̈ = 4/dt² q + q̈*` (seed eqs. 9, 11) at the trial `work.q`.
-fn trapezoidal_rates(work: &mut NewtonWork, dt: f64) {
-    let n = work.q.len();
-    for i in 0..n {
-        work.qd[i] = 2.0 / dt * work.q[i] + work.qd_star[i];
-        work.qdd[i] = 4.0 / (dt * dt) * work.q[i] + work.qdd_star[i];
-    }
+/// The generic solver as the step driver sees it: dense `M`, `K`, `C` from
+/// [`evaluate`](crate::evaluate()), the tangent assembled densely and factorised by LU.
+struct GenericNewton<'a> {
+    model: &'a Model,
+    data: &'a mut Data,
+    inputs: &'a [InputSample],
+    tangent: &'a mut DMatrix<f64>,
+    pivots: &'a mut [usize],
 }
 
-/// `f = dt²/4 (M q̈ − Q)` (seed eq. 15) into `work.residual`; returns `‖f‖∞`.
-fn residual(data: &Data, work: &mut NewtonWork, dt: f64) -> f64 {
-    let h = dt * dt / 4.0;
-    work.residual.gemv(h, &data.mass, &work.qdd, 0.0);
-    work.residual.axpy(-h, &data.forces, 1.0);
-    inf_norm(&work.residual)
+impl NewtonSystem for GenericNewton<'_> {
+    fn evaluate(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        iteration: usize,
+    ) -> Result<(), SolverError> {
+        evaluate(self.model, self.data, t, q, qd, self.inputs)
+            .map_err(|e| at_iteration(e, iteration))
+    }
+
+    /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15), dense.
+    fn residual(&self, dt: f64, qdd: &[f64], f: &mut [f64]) {
+        let h = dt * dt / 4.0;
+        let n = f.len();
+        let qdd = DVectorView::from_slice(qdd, n);
+        let mut f = DVectorViewMut::from_slice(f, n);
+        f.gemv(h, &self.data.mass, &qdd, 0.0);
+        f.axpy(-h, &self.data.forces, 1.0);
+    }
+
+    fn tangent_solve(&mut self, dt: f64, rhs: &[f64], delta: &mut [f64]) -> Result<(), usize> {
+        // T = M + dt/2 C + dt²/4 K (seed eq. 16)
+        self.tangent.copy_from(&self.data.mass);
+        for ((t, c), k) in self
+            .tangent
+            .iter_mut()
+            .zip(self.data.damping.iter())
+            .zip(self.data.stiffness.iter())
+        {
+            *t += dt / 2.0 * c + dt * dt / 4.0 * k;
+        }
+        lu_factor(self.tangent, self.pivots)?;
+        delta.copy_from_slice(rhs);
+        lu_solve_slice(self.tangent, self.pivots, delta);
+        Ok(())
+    }
+
+    fn coordinate_label(&self, k: usize) -> String {
+        self.model
+            .coordinates
+            .get(k)
+            .map(|c| format!("`{}`", c.name))
+            .unwrap_or_default()
+    }
 }
 
 /// Advances `state` by one step `model.integrator.dt` with the inputs sampled at `t + dt`.
@@ -156,8 +175,6 @@ fn step_with(
     inputs: &[InputSample],
 ) -> Result<StepReport, SolverError> {
     let settings = model.integrator;
-    let dt = settings.dt;
-    let t1 = state.t + dt;
     let nq = model.nq();
     if state.q.len() != nq || state.qd.len() != nq || state.qdd.len() != nq {
         return Err(SolverError::Dimension {
@@ -166,106 +183,50 @@ fn step_with(
             found: state.q.len(),
         });
     }
-    for i in 0..nq {
-        let (q, qd, qdd) = (state.q[i], state.qd[i], state.qdd[i]);
-        // q̇* = −(2/dt q_n + q̇_n), q̈* = −(4/dt² q_n + 4/dt q̇_n + q̈_n) (seed eqs. 10, 12)
-        work.qd_star[i] = -(2.0 / dt * q + qd);
-        work.qdd_star[i] = -(4.0 / (dt * dt) * q + 4.0 / dt * qd + qdd);
-        // Predictor: a constant-acceleration extrapolation.
-        work.q[i] = q + dt * qd + 0.5 * dt * dt * qdd;
-    }
-    let mut iterations = 0;
-    let mut converged = false;
-    let mut residual_norm = f64::INFINITY;
-    let mut delta_norm = f64::INFINITY;
-    let mut previous_delta = f64::INFINITY;
-    while iterations < settings.max_iterations {
-        trapezoidal_rates(work, dt);
-        evaluate(
-            model,
-            data,
-            t1,
-            work.q.as_slice(),
-            work.qd.as_slice(),
-            inputs,
-        )
-        .map_err(|e| at_iteration(e, iterations))?;
-        residual_norm = residual(data, work, dt);
-        // T = M + dt/2 C + dt²/4 K (seed eq. 16)
-        work.tangent.copy_from(&data.mass);
-        for ((t, c), k) in work
-            .tangent
-            .iter_mut()
-            .zip(data.damping.iter())
-            .zip(data.stiffness.iter())
-        {
-            *t += dt / 2.0 * c + dt * dt / 4.0 * k;
-        }
-        lu_factor(&mut work.tangent, &mut work.pivots).map_err(|k| SolverError::Diverged {
-            t: t1,
-            iteration: iterations,
-            reason: format!(
-                "singular tangent (no pivot in the column of `{}`)",
-                model.coordinates[k].name
-            ),
-        })?;
-        work.delta.copy_from(&work.residual);
-        work.delta.neg_mut();
-        lu_solve(&work.tangent, &work.pivots, &mut work.delta);
-        iterations += 1;
-        if let Some(k) = work.delta.iter().position(|x| !x.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("Newton correction of `{}`", model.coordinates[k].name),
-                t: t1,
-                iteration: Some(iterations),
-            });
-        }
-        delta_norm = inf_norm(&work.delta);
-        let grew = iterations > 1 && delta_norm > DIVERGENCE_GROWTH * previous_delta;
-        if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE {
-            return Err(SolverError::Diverged {
-                t: t1,
-                iteration: iterations,
-                reason: if iterations == 1 {
-                    format!("the first Newton correction is {delta_norm:.3e}")
-                } else {
-                    format!(
-                        "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
-                    )
-                },
-            });
-        }
-        work.q += &work.delta;
-        previous_delta = delta_norm;
-        if delta_norm < settings.tolerance {
-            converged = true;
-            break;
-        }
-    }
-    // No evaluation at the accepted state (COMMON decided interface 1): `q̇`, `q̈` there are the
-    // trapezoidal ones; `data` holds the last iterate's evaluation.
-    trapezoidal_rates(work, dt);
-    for (v, label) in [
-        (&work.q, "position"),
-        (&work.qd, "rate"),
-        (&work.qdd, "acceleration"),
-    ] {
-        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("{label} of `{}`", model.coordinates[k].name),
-                t: t1,
-                iteration: Some(iterations),
-            });
-        }
-    }
-    state.t = t1;
-    state.q.copy_from(&work.q);
-    state.qd.copy_from(&work.qd);
-    state.qdd.copy_from(&work.qdd);
-    Ok(StepReport {
-        iterations,
-        converged,
-        residual_norm,
-        delta_norm,
-    })
+    let NewtonWork {
+        tangent,
+        pivots,
+        residual,
+        rhs,
+        delta,
+        q,
+        qd,
+        qdd,
+        qd_star,
+        qdd_star,
+    } = work;
+    let mut system = GenericNewton {
+        model,
+        data,
+        inputs,
+        tangent,
+        pivots,
+    };
+    let report = trapezoidal_step(
+        &mut system,
+        NewtonSettings {
+            dt: settings.dt,
+            max_iterations: settings.max_iterations,
+            tolerance: settings.tolerance,
+        },
+        state.t,
+        state.q.as_slice(),
+        state.qd.as_slice(),
+        state.qdd.as_slice(),
+        NewtonBuffers {
+            q: q.as_mut_slice(),
+            qd: qd.as_mut_slice(),
+            qdd: qdd.as_mut_slice(),
+            qd_star: qd_star.as_mut_slice(),
+            qdd_star: qdd_star.as_mut_slice(),
+            residual: residual.as_mut_slice(),
+            rhs: rhs.as_mut_slice(),
+            delta: delta.as_mut_slice(),
+        },
+    )?;
+    state.t += settings.dt;
+    state.q.copy_from(q);
+    state.qd.copy_from(qd);
+    state.qdd.copy_from(qdd);
+    Ok(report)
 }

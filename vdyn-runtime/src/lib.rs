@@ -27,6 +27,7 @@ pub mod road;
 pub mod scalar;
 pub mod settle;
 pub mod signal;
+pub mod step_driver;
 pub mod table;
 pub mod tyre;
 pub mod tyre_force;

@@ -46,9 +46,14 @@ pub fn lu_factor(a: &mut DMatrix<f64>, pivots: &mut [usize]) -> Result<(), usize
 
 /// Solves `a x = b` in place (`b` becomes `x`) with the factors of [`lu_factor`].
 pub fn lu_solve(a: &DMatrix<f64>, pivots: &[usize], b: &mut DVector<f64>) {
+    lu_solve_slice(a, pivots, b.as_mut_slice());
+}
+
+/// [`lu_solve`] over a slice of `a.nrows()` numbers (the step driver's buffers).
+pub fn lu_solve_slice(a: &DMatrix<f64>, pivots: &[usize], b: &mut [f64]) {
     let n = a.nrows();
     for (k, &p) in pivots.iter().enumerate().take(n) {
-        b.swap_rows(k, p);
+        b.swap(k, p);
     }
     for r in 0..n {
         let mut s = b[r];

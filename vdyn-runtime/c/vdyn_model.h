@@ -1,0 +1,182 @@
+/* vdyn C runtime: the fixed algorithms of every generated model, written once (DESIGN §3, §5):
+ * the trapezoidal Newton step (seed eqs. 9-16), the static settle and the initial state of a
+ * vehicle, over a model descriptor the C printer fills with the model's sizes, structural
+ * data and kernels. A generated `<model>.c` holds kernels, data, its descriptor and thin named
+ * wrappers (`truck_step` calls `vdyn_step(&truck_model, ...)`).
+ *
+ * The algorithms are those of the Rust runtime (`vdyn_runtime::step_driver::trapezoidal_step`,
+ * `vdyn_runtime::settle`, `maneuver::settle_at_speed`) with the same floating-point
+ * operations in the same order, so a generated C model and its generated Rust module step
+ * bit for bit alike (compile with -ffp-contract=off, as Rust never contracts a * b + c).
+ *
+ * C99, reentrant, no malloc (the caller passes the model's matrices struct and a workspace of
+ * the sizes below: every array lives on the caller's stack), no mutable globals, no VLAs. */
+
+#ifndef VDYN_MODEL_H
+#define VDYN_MODEL_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Step and init status codes (a generated header's <M>_CONVERGED ... are these numbers). */
+#define VDYN_CONVERGED 0
+#define VDYN_NOT_CONVERGED 1 /* max iterations reached; the state advanced */
+#define VDYN_NON_FINITE 2    /* the state is unchanged */
+#define VDYN_DIVERGED 3      /* the state is unchanged */
+#define VDYN_SETTLE_FAILED 4 /* init: the static settle of a vehicle did not converge */
+
+/* What a step did: code (above), Newton iterations used, the last correction's max norm. */
+typedef struct {
+    int code;
+    int iterations;
+    double delta_norm;
+} vdyn_status;
+
+/* The model's kernels behind the model-independent pointer types (the generated wrappers cast
+ * to the model's structs): `params` a `<m>_params`, `inputs` a `<m>_inputs`, `matrices` a
+ * `<m>_matrices`. */
+typedef void (*vdyn_evaluate_kernel)(const void *params, const double *q, const double *qd,
+                                     const void *inputs, void *matrices,
+                                     unsigned long *table_clamps);
+typedef void (*vdyn_tangent_solve_kernel)(const void *matrices, double dt, const double *rhs,
+                                          double *x);
+typedef void (*vdyn_outputs_kernel)(const void *params, const double *q, const double *qd,
+                                    const double *qdd, const void *inputs, double *y,
+                                    unsigned long *table_clamps);
+
+/* One generated model: what the fixed algorithms need of it (static const in `<m>.c`). */
+typedef struct {
+    int nq; /* generalised coordinates */
+    /* Structural non-zeros of M as (row, column) pairs, both triangles: the residual sums
+     * over them (the generated Rust's MASS_PATTERN, same order). */
+    int npattern;
+    const int (*mass_pattern)[2];
+    /* The `<m>_matrices` struct: its size and where M (nq x nq, row-major), Q (nq), K and the
+     * tyre-call records are (offsetof). */
+    size_t matrices_size;
+    size_t mass_offset, forces_offset, stiffness_offset;
+    size_t tyre_wheel_offset, tyre_out_offset; /* 0 without tyres */
+    /* M, Q, K, C at (q, qd): the entries of the structural pattern. */
+    vdyn_evaluate_kernel evaluate;
+    /* x = (M + dt/2 C + dt^2/4 K)^-1 rhs (seed eq. 16) by the static-pattern LDL^T; dt = 0
+     * solves M x = rhs. */
+    vdyn_tangent_solve_kernel tangent_solve;
+    /* The output channels (NULL: the model has none). */
+    vdyn_outputs_kernel outputs;
+} vdyn_model_desc;
+
+/* The integrator settings (a `<m>_params`' dt, max_iterations, tolerance). */
+typedef struct {
+    double dt;
+    int max_iterations;
+    double tolerance; /* on the max norm of the Newton correction */
+} vdyn_step_settings;
+
+/* The caller's integrator state (a `<m>_state`'s members). */
+typedef struct {
+    double *t;
+    double *q, *qd, *qdd; /* nq each */
+    unsigned long *table_clamps;
+} vdyn_state_ref;
+
+/* Doubles of workspace vdyn_step needs. */
+#define VDYN_STEP_WORK(nq) (9 * (nq))
+
+/* One trapezoidal step of settings->dt with the inputs at t + dt (seed eqs. 9-16): predictor
+ * q = q_n + dt qd_n + dt^2/2 qdd_n, then per iteration evaluate at q, f = dt^2/4 (M qdd - Q),
+ * tangent solve T delta = -f, q += delta, stop when max|delta| < tolerance; no evaluation at
+ * the accepted q. Divergence: |delta| > 1e3 having grown tenfold, or > 1e8. On NON_FINITE and
+ * DIVERGED the state is unchanged. With `y` non-NULL (and outputs in the model) the channels
+ * at the accepted state, qdd from M qdd = Q there, go to y (their table clamps not counted).
+ * `matrices`: a `<m>_matrices` (zeroed here); `work`: VDYN_STEP_WORK(nq) doubles. */
+vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *settings,
+                      vdyn_state_ref state, const void *params, const void *inputs,
+                      void *matrices, double *work, double *y);
+
+/* qdd from M qdd = Q at the state's q, qd (DESIGN §3), evaluating into `matrices` (not zeroed
+ * here); VDYN_CONVERGED, or VDYN_NON_FINITE. */
+int vdyn_initial_acceleration(const vdyn_model_desc *model, vdyn_state_ref state,
+                              const void *params, const void *inputs, void *matrices);
+
+/* t = 0, q = qd = 0, qdd from M qdd = Q, no clamps: the initial state of a model that is not
+ * a vehicle. `matrices`: a `<m>_matrices` (zeroed here). */
+int vdyn_init_at_rest(const vdyn_model_desc *model, vdyn_state_ref state, const void *params,
+                      const void *inputs, void *matrices);
+
+/* The coordinates a static settle brings to equilibrium Q_k = 0, k = settled[0 .. nf-1]. */
+typedef struct {
+    int nf;
+    const int *settled;
+    double tolerance; /* on max |Q_k| (N or N m): 1e-10 of the model's weight */
+    int max_iterations;
+} vdyn_settle_desc;
+
+/* Doubles and ints of workspace vdyn_settle needs. */
+#define VDYN_SETTLE_WORK(nq, nf) ((nq) + 5 * (nf) + 2 * (nf) * (nf))
+#define VDYN_SETTLE_IWORK(nf) (nf)
+
+/* Static equilibrium Q = 0 of the settled coordinates at held velocities qd and inputs
+ * (vdyn_runtime::settle): Newton with K as Jacobian (K delta = Q), a backtracking line search
+ * on |Q|_2 (Armijo 1e-4, 30 halvings), and a central-difference Jacobian where K is singular
+ * or gives no descent. q is updated in place; on return `matrices` holds the evaluation at q.
+ * VDYN_CONVERGED, or VDYN_SETTLE_FAILED. */
+int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, const void *params,
+                double *q, const double *qd, const void *inputs, unsigned long *table_clamps,
+                void *matrices, double *work, int *iwork);
+
+/* The roles of a vehicle's coordinates and wheels, found at generation time
+ * (maneuver::Vehicle::from_model). */
+typedef struct {
+    int forward;          /* the chassis' forward coordinate: qd = speed */
+    vdyn_settle_desc settle;
+    int nw;               /* wheels */
+    const int *wheel_spin;        /* nw: each wheel's spin coordinate */
+    const int *wheel_first_tyre;  /* nw + 1: wheel w's tyres are wheel_tyres[first[w] .. first[w+1]-1] */
+    const int *wheel_tyres;       /* tyre element indices (the matrices' tyre-call records) */
+    const double *wheel_design_height; /* nw: frame origin heights at q = 0, first radii (m) */
+    int rolling_passes; /* fixed-point passes of the spin rates (ROLLING_PASSES) */
+} vdyn_vehicle_desc;
+
+/* What the initialiser reads of the parameters' tyres, per tyre element (in the model's tyre
+ * order): the wheel-frame offset of the wheel centre (vdyn_tyre_setup.offset) and the
+ * low-speed bound VXLOW (vdyn_mf.vxlow). */
+typedef struct {
+    const double *const *offset; /* 3 doubles each */
+    const double *low_speed;
+} vdyn_tyre_view;
+
+/* Doubles and ints of workspace vdyn_init_vehicle needs. */
+#define VDYN_INIT_WORK(nq, nf, nw) (VDYN_SETTLE_WORK(nq, nf) + (nw))
+#define VDYN_INIT_IWORK(nf) VDYN_SETTLE_IWORK(nf)
+
+/* A vehicle settled at `speed` (m/s), as vdyn's maneuvers start (maneuver::settle_at_speed):
+ * t = 0, q = 0, the forward rate `speed`, every wheel free rolling (spin rates by the fixed
+ * point omega <- V_x / R, R = (V_x - V_sx) / omega, between static settles of the settled
+ * coordinates), qdd from M qdd = Q. VDYN_CONVERGED, VDYN_NON_FINITE or VDYN_SETTLE_FAILED.
+ * `matrices`: a `<m>_matrices` (zeroed here); work / iwork: VDYN_INIT_WORK / VDYN_INIT_IWORK. */
+int vdyn_init_vehicle(const vdyn_model_desc *model, const vdyn_vehicle_desc *vehicle,
+                      vdyn_tyre_view tyres, vdyn_state_ref state, const void *params,
+                      const void *inputs, double speed, void *matrices, double *work,
+                      int *iwork);
+
+/* ---- Small dense linear algebra (vdyn_runtime::linear_solve) ----------------------------- */
+
+/* P a = L U in place, partial pivoting, a n x n row-major; pivots[k] the row swapped with row k
+ * at step k. 0 when regular, 1 when a pivot is below n eps max|a| (lu_factor's Err). */
+int vdyn_lu_factor(int n, double *a, int *pivots);
+
+/* Solves a x = b in place (b becomes x) with the factors of vdyn_lu_factor. */
+void vdyn_lu_solve(int n, const double *a, const int *pivots, double *b);
+
+/* max |v_i|, and 1 when every v_i is finite. */
+double vdyn_inf_norm(const double *v, int n);
+int vdyn_all_finite(const double *v, int n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VDYN_MODEL_H */

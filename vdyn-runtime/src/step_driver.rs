@@ -1,0 +1,274 @@
+//! The trapezoidal Newton step (DESIGN §3, seed eqs. 9–16), written once for every model: the
+//! generic solver (dense `M`, `K`, `C` and LU, [`crate::integrator::step`]) and every generated
+//! module (straight-line kernels and the static-pattern `LDLᵀ`) implement [`NewtonSystem`] and
+//! call [`trapezoidal_step`]. The C twin is `c/vdyn_step.c` (`vdyn_step`): the same
+//! floating-point operations in the same order, so a generated C model and its generated Rust
+//! module step bit for bit alike.
+//!
+//! No allocation and no panics on the step path: the caller lends the buffers
+//! ([`NewtonBuffers`]); messages are formatted only on the error path.
+
+use crate::error::SolverError;
+
+/// What one time step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// Newton iterations (tangent solves) used.
+    pub iterations: usize,
+    /// `‖Δq‖∞ < tolerance` was reached within `max_iterations`.
+    pub converged: bool,
+    /// `‖f‖∞` at the last evaluated iterate (the one before the last correction: the step does
+    /// not evaluate at the accepted `q_{n+1}`).
+    pub residual_norm: f64,
+    /// `‖Δq‖∞` of the last Newton correction.
+    pub delta_norm: f64,
+}
+
+/// The integrator settings a step runs with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSettings {
+    /// Time step (s).
+    pub dt: f64,
+    /// Newton iteration bound (a real-time bound: running out is reported, not an error).
+    pub max_iterations: usize,
+    /// Stop when `‖Δq‖∞` falls below it (m or rad).
+    pub tolerance: f64,
+}
+
+/// A Newton correction larger than this (m or rad) that also grew over the previous one by
+/// [`DIVERGENCE_GROWTH`] means the iteration is running away.
+pub const DIVERGENCE_ABSOLUTE: f64 = 1.0e3;
+/// See [`DIVERGENCE_ABSOLUTE`].
+pub const DIVERGENCE_GROWTH: f64 = 10.0;
+/// A Newton correction larger than this (m or rad) is a runaway whatever came before.
+pub const DIVERGENCE_HUGE: f64 = 1.0e8;
+
+/// A model as the trapezoidal Newton step sees it: `M`, `Q`, `K`, `C` at a trial state, the
+/// residual and the tangent solve. Implemented by the generic solver and by every generated
+/// module (over its kernels).
+pub trait NewtonSystem {
+    /// Evaluates `M`, `Q`, `K`, `C` at the trial `(t, q, q̇)` of Newton iteration `iteration`
+    /// (0-based); non-finite positions or forces are errors (named with `iteration`).
+    fn evaluate(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        iteration: usize,
+    ) -> Result<(), SolverError>;
+
+    /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15) of the last evaluation.
+    fn residual(&self, dt: f64, qdd: &[f64], f: &mut [f64]);
+
+    /// Solves `T Δ = rhs`, `T = M + dt/2 C + dt²/4 K` (seed eq. 16) of the last evaluation;
+    /// `Err(k)`: no usable pivot in column `k` (singular).
+    fn tangent_solve(&mut self, dt: f64, rhs: &[f64], delta: &mut [f64]) -> Result<(), usize>;
+
+    /// Coordinate `k` as error messages name it (`` `phi` ``, `` `coordinate::PHI` ``).
+    fn coordinate_label(&self, k: usize) -> String;
+}
+
+/// The step's working vectors, `nq` each, lent by the caller. On success `q`, `qd`, `qdd`
+/// hold the accepted state.
+#[derive(Debug)]
+pub struct NewtonBuffers<'a> {
+    pub q: &'a mut [f64],
+    pub qd: &'a mut [f64],
+    pub qdd: &'a mut [f64],
+    pub qd_star: &'a mut [f64],
+    pub qdd_star: &'a mut [f64],
+    pub residual: &'a mut [f64],
+    pub rhs: &'a mut [f64],
+    pub delta: &'a mut [f64],
+}
+
+impl<'a> NewtonBuffers<'a> {
+    /// The buffers in eight fixed-size arrays (a generated module's stack workspace), in the
+    /// order of the fields.
+    pub fn from_arrays<const N: usize>(work: &'a mut [[f64; N]; 8]) -> NewtonBuffers<'a> {
+        let [q, qd, qdd, qd_star, qdd_star, residual, rhs, delta] = work;
+        NewtonBuffers {
+            q,
+            qd,
+            qdd,
+            qd_star,
+            qdd_star,
+            residual,
+            rhs,
+            delta,
+        }
+    }
+
+    fn lengths(&self) -> [usize; 8] {
+        [
+            self.q.len(),
+            self.qd.len(),
+            self.qdd.len(),
+            self.qd_star.len(),
+            self.qdd_star.len(),
+            self.residual.len(),
+            self.rhs.len(),
+            self.delta.len(),
+        ]
+    }
+}
+
+/// `‖v‖∞`.
+pub fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+}
+
+/// `f = dt²/4 (M q̈ − Q)` (seed eq. 15) summed over the structural non-zeros `pattern` of `M`
+/// (row, column), in the pattern's order: a generated module's [`NewtonSystem::residual`].
+pub fn residual_over_pattern<const N: usize>(
+    pattern: &[(usize, usize)],
+    mass: &[[f64; N]; N],
+    forces: &[f64; N],
+    dt: f64,
+    qdd: &[f64],
+    f: &mut [f64],
+) {
+    let h = dt * dt / 4.0;
+    f.fill(0.0);
+    for &(r, c) in pattern {
+        let m = mass.get(r).and_then(|row| row.get(c));
+        if let (Some(fr), Some(&a), Some(&m)) = (f.get_mut(r), qdd.get(c), m) {
+            *fr += h * a * m;
+        }
+    }
+    for (fr, &q) in f.iter_mut().zip(forces.iter()) {
+        *fr += -h * q;
+    }
+}
+
+/// `q̇ = 2/dt q + q̇*`, `q̈ = 4/dt² q + q̈*` (seed eqs. 9, 11) at the trial `q`.
+fn trapezoidal_rates(w: &mut NewtonBuffers<'_>, dt: f64) {
+    for i in 0..w.q.len() {
+        w.qd[i] = 2.0 / dt * w.q[i] + w.qd_star[i];
+        w.qdd[i] = 4.0 / (dt * dt) * w.q[i] + w.qdd_star[i];
+    }
+}
+
+/// One trapezoidal step of `settings.dt` from the state `(t, q_n, q̇_n, q̈_n)`, the system's
+/// inputs sampled at `t + dt` (seed eqs. 9–16). On success the accepted state (at `t + dt`)
+/// is in `work.q`, `work.qd`, `work.qdd`; on error the caller keeps its state (never a NaN
+/// state). Not converging within `max_iterations` is reported, not an error.
+///
+/// Per iteration: evaluate at `q_k`, residual, tangent solve, `q_{k+1} = q_k + Δq`, stop when
+/// `‖Δq‖∞ < tol`. There is no evaluation at the accepted `q_{n+1}` (COMMON decided interface
+/// 1): afterwards the system holds the evaluation at the last iterate `q_k`, one correction
+/// (smaller than the tolerance when converged) before the accepted state.
+pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
+    system: &mut S,
+    settings: NewtonSettings,
+    t: f64,
+    q_n: &[f64],
+    qd_n: &[f64],
+    qdd_n: &[f64],
+    mut work: NewtonBuffers<'_>,
+) -> Result<StepReport, SolverError> {
+    let nq = q_n.len();
+    let lengths = work.lengths();
+    if qd_n.len() != nq || qdd_n.len() != nq || lengths.iter().any(|&n| n != nq) {
+        return Err(SolverError::Dimension {
+            what: "state",
+            expected: nq,
+            found: [qd_n.len(), qdd_n.len()]
+                .into_iter()
+                .chain(lengths)
+                .find(|&n| n != nq)
+                .unwrap_or(nq),
+        });
+    }
+    let NewtonSettings {
+        dt,
+        max_iterations,
+        tolerance,
+    } = settings;
+    let t1 = t + dt;
+    for i in 0..nq {
+        let (q, qd, qdd) = (q_n[i], qd_n[i], qdd_n[i]);
+        // q̇* = −(2/dt q_n + q̇_n), q̈* = −(4/dt² q_n + 4/dt q̇_n + q̈_n) (seed eqs. 10, 12)
+        work.qd_star[i] = -(2.0 / dt * q + qd);
+        work.qdd_star[i] = -(4.0 / (dt * dt) * q + 4.0 / dt * qd + qdd);
+        // Predictor: a constant-acceleration extrapolation.
+        work.q[i] = q + dt * qd + 0.5 * dt * dt * qdd;
+    }
+    let mut iterations = 0;
+    let mut converged = false;
+    let mut residual_norm = f64::INFINITY;
+    let mut delta_norm = f64::INFINITY;
+    let mut previous_delta = f64::INFINITY;
+    while iterations < max_iterations {
+        trapezoidal_rates(&mut work, dt);
+        system.evaluate(t1, work.q, work.qd, iterations)?;
+        system.residual(dt, work.qdd, work.residual);
+        residual_norm = inf_norm(work.residual);
+        for (r, f) in work.rhs.iter_mut().zip(work.residual.iter()) {
+            *r = -f;
+        }
+        // T Δq = −f (seed eq. 16)
+        system
+            .tangent_solve(dt, work.rhs, work.delta)
+            .map_err(|k| SolverError::Diverged {
+                t: t1,
+                iteration: iterations,
+                reason: format!(
+                    "singular tangent (no pivot in the column of {})",
+                    system.coordinate_label(k)
+                ),
+            })?;
+        iterations += 1;
+        if let Some(k) = work.delta.iter().position(|x| !x.is_finite()) {
+            return Err(SolverError::NonFinite {
+                what: format!("Newton correction of {}", system.coordinate_label(k)),
+                t: t1,
+                iteration: Some(iterations),
+            });
+        }
+        delta_norm = inf_norm(work.delta);
+        let grew = iterations > 1 && delta_norm > DIVERGENCE_GROWTH * previous_delta;
+        if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE {
+            return Err(SolverError::Diverged {
+                t: t1,
+                iteration: iterations,
+                reason: if iterations == 1 {
+                    format!("the first Newton correction is {delta_norm:.3e}")
+                } else {
+                    format!(
+                        "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
+                    )
+                },
+            });
+        }
+        for (q, d) in work.q.iter_mut().zip(work.delta.iter()) {
+            *q += d;
+        }
+        previous_delta = delta_norm;
+        if delta_norm < tolerance {
+            converged = true;
+            break;
+        }
+    }
+    // No evaluation at the accepted state: its q̇, q̈ are the trapezoidal ones.
+    trapezoidal_rates(&mut work, dt);
+    for (v, label) in [
+        (&*work.q, "position"),
+        (&*work.qd, "rate"),
+        (&*work.qdd, "acceleration"),
+    ] {
+        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            return Err(SolverError::NonFinite {
+                what: format!("{label} of {}", system.coordinate_label(k)),
+                t: t1,
+                iteration: Some(iterations),
+            });
+        }
+    }
+    Ok(StepReport {
+        iterations,
+        converged,
+        residual_norm,
+        delta_norm,
+    })
+}
