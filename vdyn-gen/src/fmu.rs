@@ -51,10 +51,14 @@ const HEADERS: [(&str, &str); 3] = [
 const HEADERS_LICENSE: &str = include_str!("../fmi/headers/LICENSE.txt");
 
 /// The C runtime (`vdyn-runtime/c`, COMMON interface 2), embedded likewise.
-pub const C_RUNTIME: [(&str, &str); 17] = [
+pub const C_RUNTIME: [(&str, &str); 21] = [
     (
         "vdyn_runtime.h",
         include_str!("../../vdyn-runtime/c/vdyn_runtime.h"),
+    ),
+    (
+        "vdyn_model.h",
+        include_str!("../../vdyn-runtime/c/vdyn_model.h"),
     ),
     (
         "vdyn_mf_internal.h",
@@ -63,6 +67,10 @@ pub const C_RUNTIME: [(&str, &str); 17] = [
     (
         "vdyn_contact.c",
         include_str!("../../vdyn-runtime/c/vdyn_contact.c"),
+    ),
+    (
+        "vdyn_init.c",
+        include_str!("../../vdyn-runtime/c/vdyn_init.c"),
     ),
     (
         "vdyn_mf_aligning.c",
@@ -111,6 +119,14 @@ pub const C_RUNTIME: [(&str, &str); 17] = [
     (
         "vdyn_road_mesh.c",
         include_str!("../../vdyn-runtime/c/vdyn_road_mesh.c"),
+    ),
+    (
+        "vdyn_settle.c",
+        include_str!("../../vdyn-runtime/c/vdyn_settle.c"),
+    ),
+    (
+        "vdyn_step.c",
+        include_str!("../../vdyn-runtime/c/vdyn_step.c"),
     ),
     (
         "vdyn_table.c",

@@ -73,6 +73,37 @@ pub fn check_matrix_buffers(
     Ok(())
 }
 
+/// A generated module's `M`, `K`, `C` (`from`, in that order) and `Q` into the row-major
+/// buffers of [`Dynamics::matrices`], their lengths checked.
+pub fn copy_matrices<const N: usize>(
+    from: [&[[f64; N]; N]; 3],
+    forces_from: &[f64; N],
+    mass: &mut [f64],
+    forces: &mut [f64],
+    stiffness: &mut [f64],
+    damping: &mut [f64],
+) -> Result<(), SolverError> {
+    check_matrix_buffers(N, mass, forces, stiffness, damping)?;
+    forces.copy_from_slice(forces_from);
+    for (to, from) in [mass, stiffness, damping].into_iter().zip(from) {
+        for (row, from) in to.chunks_exact_mut(N.max(1)).zip(from) {
+            row.copy_from_slice(from);
+        }
+    }
+    Ok(())
+}
+
+/// The inputs of [`Dynamics::step`] as a generated module's fixed-size array.
+pub fn fixed_inputs<const N: usize>(
+    inputs: &[InputSample],
+) -> Result<&[InputSample; N], SolverError> {
+    inputs.try_into().map_err(|_| SolverError::Dimension {
+        what: "inputs",
+        expected: N,
+        found: inputs.len(),
+    })
+}
+
 /// The generic (reference) solver as a [`Dynamics`]: model, workspace and state.
 #[derive(Debug, Clone)]
 pub struct GenericSimulation {

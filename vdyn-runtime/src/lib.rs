@@ -3,7 +3,9 @@
 //!
 //! The generic (reference) solver: [`data::Data`] (workspace), [`evaluate::evaluate`]
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
-//! [`settle::settle`] (static equilibrium).
+//! [`settle::settle`] (static equilibrium). The Newton step itself is written once, in
+//! [`step_driver::trapezoidal_step`], for the generic solver and every generated module (its C
+//! twin is `c/vdyn_step.c`).
 
 pub mod contact;
 pub mod data;

@@ -1,6 +1,9 @@
 //! The C99 printer: a [`Plan`] to `<model>.h` and `<model>.c` (DESIGN §5). A printer only:
-//! every decision was made in the plan, and the step and initialiser are fixed templates (the
-//! algorithms of the Rust printer's step and of `maneuver::settle_at_speed`). Reentrant (all
+//! every decision was made in the plan. It prints kernels, data and a model descriptor
+//! (`vdyn_model_desc`); the step, settle and initial state are written once in C in
+//! `vdyn-runtime/c` (`vdyn_step.c`, `vdyn_settle.c`, `vdyn_init.c`: the algorithms of
+//! `vdyn_runtime::step_driver` and `maneuver::settle_at_speed`), called by thin named
+//! wrappers (`truck_step` calls `vdyn_step(&model_desc, ...)`). Reentrant (all
 //! state in caller structs), no malloc, no mutable globals (static const data only), no VLAs;
 //! clean under `cc -std=c99 -Wall -Wextra -Werror -pedantic`. Deterministic: the same plan
 //! gives the same bytes. Numbers are printed in Rust's shortest round-trip form, which C's
@@ -378,7 +381,8 @@ fn header(plan: &Plan, names: &Names) -> String {
         r#"/*
  * The `{model}` model compiled to C99 by vdyn-gen (DESIGN §5): straight-line kernels over
  * fixed-size arrays. Reentrant: all state lives in the caller's structs; no malloc, no
- * mutable globals. Link with vdyn-runtime/c when the model has tables or tyres.
+ * mutable globals. Link with vdyn-runtime/c: the step, settle and initial state are its
+ * vdyn_step.c, vdyn_settle.c and vdyn_init.c over this model's descriptor.
  *
  * Use:
  *   {p}_params params;   {p}_state state;   {p}_inputs inputs = {{{{0}}}};
@@ -397,9 +401,12 @@ fn header(plan: &Plan, names: &Names) -> String {
 "#,
         model = plan.model,
     );
+    // the fixed algorithms (step, settle, initial state) are the runtime's, over a descriptor
+    let _ = writeln!(h, "#include \"vdyn_model.h\"");
     if !plan.tables.is_empty() || !plan.tyres.is_empty() {
-        let _ = writeln!(h, "#include \"vdyn_runtime.h\"\n");
+        let _ = writeln!(h, "#include \"vdyn_runtime.h\"");
     }
+    let _ = writeln!(h);
     let _ = write!(
         h,
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n\
@@ -513,7 +520,7 @@ fn header(plan: &Plan, names: &Names) -> String {
          /* Output channels ({up}_NO of them; one unused entry while there are none). */\n\
          typedef struct {{\n    double y[{no}];\n}} {p}_outputs;\n\n\
          /* What a step did: code (above), Newton iterations used, last correction max norm. */\n\
-         typedef struct {{\n    int code;\n    int iterations;\n    double delta_norm;\n}} {p}_status;\n\n",
+         typedef vdyn_status {p}_status;\n\n",
         ni = plan.ni.max(1),
         no = plan.outputs.len().max(1),
     );
@@ -702,9 +709,10 @@ fn tyre_initialiser(text: &str, name: &str) -> Result<String, CodegenError> {
     ))
 }
 
-/// The Newton step (interface 1 of the helpers' contract: no evaluation at the accepted
-/// state) and its helpers: the algorithm of the Rust printer's `step_driver`.
-fn step_driver(plan: &Plan, names: &Names) -> String {
+/// The model descriptor the fixed algorithms of the C runtime run over (`vdyn_model.h`:
+/// `vdyn_step.c`, `vdyn_settle.c`, `vdyn_init.c`), the adapters from its model-independent
+/// kernel types to this model's kernels, and the named step wrapper.
+fn model_descriptor(plan: &Plan, names: &Names) -> String {
     let p = &names.prefix;
     let up = &names.upper;
     let pattern: Vec<String> = plan
@@ -712,198 +720,111 @@ fn step_driver(plan: &Plan, names: &Names) -> String {
         .iter()
         .map(|(r, c)| format!("{{{r}, {c}}}"))
         .collect();
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        r#"/* Structural non-zeros of M (row, column), both triangles. */
+    let has_outputs = !plan.outputs.is_empty();
+    let tyre_offsets = if plan.tyres.is_empty() {
+        "0".to_string()
+    } else {
+        format!("offsetof({p}_matrices, tyre_wheel)")
+    };
+    let tyre_out_offset = if plan.tyres.is_empty() {
+        "0".to_string()
+    } else {
+        format!("offsetof({p}_matrices, tyre_out)")
+    };
+    let outputs_adapter = if has_outputs {
+        format!(
+            r#"
+static void outputs_kernel(const void *p, const double *q, const double *qd, const double *qdd,
+                           const void *inputs, double *y, unsigned long *table_clamps)
+{{
+    {p}_compute_outputs((const {p}_params *)p, q, qd, qdd, (const {p}_inputs *)inputs, y, table_clamps);
+}}
+"#
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        r#"/* ---- The fixed algorithms (vdyn-runtime/c vdyn_model.h) over this model ---- */
+
+/* Structural non-zeros of M (row, column), both triangles. */
 static const int mass_pattern[{npattern}][2] = {{{pattern}}};
 
-/* Divergence rules of the generic driver (vdyn_runtime::integrator). */
-static const double divergence_absolute = 1.0e3;
-static const double divergence_growth = 10.0;
-static const double divergence_huge = 1.0e8;
-
-static double inf_norm(const double v[{up}_NQ])
+static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
+                            void *m, unsigned long *table_clamps)
 {{
-    double m = 0.0;
-    int i;
-    for (i = 0; i < {up}_NQ; ++i) {{
-        m = fabs(v[i]) > m ? fabs(v[i]) : m;
-    }}
-    return m;
+    {p}_evaluate((const {p}_params *)p, q, qd, (const {p}_inputs *)inputs, ({p}_matrices *)m, table_clamps);
 }}
 
-static int all_finite(const double *v, int n)
+static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
 {{
-    int i;
-    for (i = 0; i < n; ++i) {{
-        if (!isfinite(v[i])) {{
-            return 0;
-        }}
-    }}
-    return 1;
+    {p}_tangent_solve((const {p}_matrices *)m, dt, rhs, x);
 }}
+{outputs_adapter}
+static const vdyn_model_desc model_desc = {{
+    .nq = {up}_NQ,
+    .npattern = {npattern},
+    .mass_pattern = mass_pattern,
+    .matrices_size = sizeof({p}_matrices),
+    .mass_offset = offsetof({p}_matrices, mass),
+    .forces_offset = offsetof({p}_matrices, forces),
+    .stiffness_offset = offsetof({p}_matrices, stiffness),
+    .tyre_wheel_offset = {tyre_offsets},
+    .tyre_out_offset = {tyre_out_offset},
+    .evaluate = evaluate_kernel,
+    .tangent_solve = tangent_solve_kernel,
+    .outputs = {outputs},
+}};
 
-/* qdd from M qdd = Q at the state's q, qd (DESIGN §3); 0, or NON_FINITE. */
-static int initial_acceleration({p}_state *s, const {p}_params *p, const {p}_inputs *inputs,
-                                {p}_matrices *m)
+static vdyn_state_ref state_ref({p}_state *s)
 {{
-    {p}_evaluate(p, s->q, s->qd, inputs, m, &s->table_clamps);
-    {p}_tangent_solve(m, 0.0, m->forces, s->qdd);
-    return all_finite(s->qdd, {up}_NQ) ? {up}_CONVERGED : {up}_NON_FINITE;
-}}
-
-/* f = dt^2/4 (M qdd - Q) (seed eq. 15), over the mass pattern. */
-static void residual(const {p}_matrices *m, double dt, const double qdd[{up}_NQ],
-                     double f[{up}_NQ])
-{{
-    const double h = dt * dt / 4.0;
-    int k, r;
-    for (r = 0; r < {up}_NQ; ++r) {{
-        f[r] = 0.0;
-    }}
-    for (k = 0; k < {npattern}; ++k) {{
-        const int row = mass_pattern[k][0];
-        const int column = mass_pattern[k][1];
-        f[row] += h * qdd[column] * m->mass[row][column];
-    }}
-    for (r = 0; r < {up}_NQ; ++r) {{
-        f[r] += -h * m->forces[r];
-    }}
+    vdyn_state_ref r;
+    r.t = &s->t;
+    r.q = s->q;
+    r.qd = s->qd;
+    r.qdd = s->qdd;
+    r.table_clamps = &s->table_clamps;
+    return r;
 }}
 
 {p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, {p}_outputs *outputs)
 {{
-    const double dt = p->dt;
-    const double t1 = state->t + dt;
-    double qd_star[{up}_NQ], qdd_star[{up}_NQ], q[{up}_NQ], qd[{up}_NQ], qdd[{up}_NQ];
-    double f[{up}_NQ], rhs[{up}_NQ], delta[{up}_NQ];
-    double previous_delta = HUGE_VAL;
-    unsigned long clamps = state->table_clamps;
+    const vdyn_step_settings settings = {{p->dt, p->max_iterations, p->tolerance}};
     {p}_matrices m;
-    {p}_status status;
-    int i, converged = 0;
-    (void)outputs;
-    memset(&m, 0, sizeof m);
-    status.code = {up}_CONVERGED;
-    status.iterations = 0;
-    status.delta_norm = HUGE_VAL;
-    for (i = 0; i < {up}_NQ; ++i) {{
-        /* qd* = -(2/dt q_n + qd_n), qdd* = -(4/dt^2 q_n + 4/dt qd_n + qdd_n) (seed eqs. 10, 12) */
-        qd_star[i] = -(2.0 / dt * state->q[i] + state->qd[i]);
-        qdd_star[i] = -(4.0 / (dt * dt) * state->q[i] + 4.0 / dt * state->qd[i] + state->qdd[i]);
-        q[i] = state->q[i] + dt * state->qd[i] + 0.5 * dt * dt * state->qdd[i];
-    }}
-    while (status.iterations < p->max_iterations) {{
-        for (i = 0; i < {up}_NQ; ++i) {{
-            qd[i] = 2.0 / dt * q[i] + qd_star[i];
-            qdd[i] = 4.0 / (dt * dt) * q[i] + qdd_star[i];
-        }}
-        if (!all_finite(q, {up}_NQ)) {{
-            status.code = {up}_NON_FINITE;
-            return status;
-        }}
-        {p}_evaluate(p, q, qd, inputs, &m, &clamps);
-        if (!all_finite(m.forces, {up}_NQ)) {{
-            status.code = {up}_NON_FINITE;
-            return status;
-        }}
-        residual(&m, dt, qdd, f);
-        for (i = 0; i < {up}_NQ; ++i) {{
-            rhs[i] = -f[i];
-        }}
-        {p}_tangent_solve(&m, dt, rhs, delta);
-        status.iterations += 1;
-        if (!all_finite(delta, {up}_NQ)) {{
-            status.code = {up}_NON_FINITE;
-            return status;
-        }}
-        status.delta_norm = inf_norm(delta);
-        {{
-            const int grew = status.iterations > 1 && status.delta_norm > divergence_growth * previous_delta;
-            if ((status.delta_norm > divergence_absolute && grew) || status.delta_norm > divergence_huge) {{
-                status.code = {up}_DIVERGED;
-                return status;
-            }}
-        }}
-        for (i = 0; i < {up}_NQ; ++i) {{
-            q[i] += delta[i];
-        }}
-        previous_delta = status.delta_norm;
-        if (status.delta_norm < p->tolerance) {{
-            converged = 1;
-            break;
-        }}
-    }}
-    for (i = 0; i < {up}_NQ; ++i) {{
-        qd[i] = 2.0 / dt * q[i] + qd_star[i];
-        qdd[i] = 4.0 / (dt * dt) * q[i] + qdd_star[i];
-    }}
-    if (!(all_finite(q, {up}_NQ) && all_finite(qd, {up}_NQ) && all_finite(qdd, {up}_NQ))) {{
-        status.code = {up}_NON_FINITE;
-        return status;
-    }}
-    state->t = t1;
-    memcpy(state->q, q, sizeof q);
-    memcpy(state->qd, qd, sizeof qd);
-    memcpy(state->qdd, qdd, sizeof qdd);
-    state->table_clamps = clamps;
-{fill_outputs}    status.code = converged ? {up}_CONVERGED : {up}_NOT_CONVERGED;
-    return status;
+    double work[VDYN_STEP_WORK({up}_NQ)];
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
+                     outputs != NULL ? outputs->y : NULL);
 }}
 
 "#,
         npattern = plan.mass_pattern.len(),
         pattern = pattern.join(", "),
-        fill_outputs = if plan.outputs.is_empty() {
-            String::new()
+        outputs = if has_outputs {
+            "outputs_kernel"
         } else {
-            // The channels at the accepted state with q̈ from M q̈ = Q there, as the
-            // maneuver outputs (`vdyn_runtime::maneuver::outputs::OutputStage`); the
-            // outputs' table lookups are not counted as the step's clamps.
-            format!(
-                "    if (outputs != NULL) {{\n        \
-                 /* the channels at the accepted state, q̈ from M q̈ = Q there (as the maneuver \
-                 outputs) */\n        \
-                 double qdd_exact[{up}_NQ];\n        \
-                 unsigned long output_clamps = 0;\n        \
-                 {p}_evaluate(p, state->q, state->qd, inputs, &m, &output_clamps);\n        \
-                 {p}_tangent_solve(&m, 0.0, m.forces, qdd_exact);\n        \
-                 {p}_compute_outputs(p, state->q, state->qd, qdd_exact, inputs, outputs->y, \
-                 &output_clamps);\n    }}\n"
-            )
+            "NULL"
         },
-    );
-    s
+    )
 }
 
-/// `<m>_init` of a model that is not a vehicle: at rest at `q = 0`.
+/// `<m>_init` of a model that is not a vehicle: at rest at `q = 0` (`vdyn_init_at_rest`).
 fn init_at_rest(names: &Names) -> String {
     let p = &names.prefix;
-    let up = &names.upper;
     format!(
         r#"int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed)
 {{
     {p}_matrices m;
-    int i;
     (void)speed;
-    memset(&m, 0, sizeof m);
-    state->t = 0.0;
-    state->table_clamps = 0;
-    for (i = 0; i < {up}_NQ; ++i) {{
-        state->q[i] = 0.0;
-        state->qd[i] = 0.0;
-    }}
-    return initial_acceleration(state, p, inputs, &m);
+    return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }}
 "#
     )
 }
 
-/// `<m>_init` of a vehicle: `maneuver::settle_at_speed` (free-rolling spin rates by the
-/// fixed point `ω ← ω V_x / (V_x − V_sx)` between static settles of chassis z, roll, pitch and
-/// the suspension; the settle is `vdyn_runtime::settle`: Newton with `K`, a backtracking line
-/// search and a central-difference Jacobian where `K` gives no descent).
+/// `<m>_init` of a vehicle: the vehicle's roles for `vdyn_init_vehicle`
+/// (`maneuver::settle_at_speed`: free-rolling spin rates by the fixed point
+/// `ω ← ω V_x / (V_x − V_sx)` between static settles of chassis z, roll, pitch and the
+/// suspension; the settle is `vdyn_runtime::settle`).
 fn init_vehicle(plan: &Plan, vehicle: &PlanVehicle, names: &Names) -> String {
     let p = &names.prefix;
     let up = &names.upper;
@@ -926,10 +847,10 @@ fn init_vehicle(plan: &Plan, vehicle: &PlanVehicle, names: &Names) -> String {
         .iter()
         .map(|w| float(w.design_height))
         .collect();
-    let setups: Vec<String> = plan
+    let offsets: Vec<String> = plan
         .tyres
         .iter()
-        .map(|t| format!("&p->{}_setup", t.name))
+        .map(|t| format!("p->{}_setup.offset", t.name))
         .collect();
     let low_speeds: Vec<String> = plan
         .tyres
@@ -940,293 +861,39 @@ fn init_vehicle(plan: &Plan, vehicle: &PlanVehicle, names: &Names) -> String {
         r#"/* The vehicle's roles, found at generation time (maneuver::Vehicle::from_model). */
 #define {up}_NF {nf}
 #define {up}_NW {nw}
-static const int forward_coordinate = {forward};
 static const int settled_coordinates[{up}_NF] = {{{settled}}};
 static const int wheel_spin[{up}_NW] = {{{spins}}};
 static const int wheel_first_tyre[{up}_NW + 1] = {{{first}}};
 static const int wheel_tyres[{ntyres}] = {{{tyres}}};
 /* Frame origin heights of the wheels at q = 0: first guesses of the rolling radii (m). */
 static const double wheel_design_height[{up}_NW] = {{{heights}}};
-/* Settle tolerance: 1e-10 of the model's weight (N), as vdyn_runtime::SettleOptions. */
-static const double settle_tolerance = 1.0e-10 * {weight};
-static const int settle_max_iterations = 100;
-/* Fixed-point passes of the free-rolling spin rates (maneuver::initial_state::ROLLING_PASSES). */
-static const int rolling_passes = {passes};
 
-static void reduced_forces(const {p}_matrices *m, double r[{up}_NF])
-{{
-    int a;
-    for (a = 0; a < {up}_NF; ++a) {{
-        r[a] = m->forces[settled_coordinates[a]];
-    }}
-}}
-
-static double max_norm(const double r[{up}_NF])
-{{
-    double w = 0.0;
-    int a;
-    for (a = 0; a < {up}_NF; ++a) {{
-        w = fabs(r[a]) > w ? fabs(r[a]) : w;
-    }}
-    return w;
-}}
-
-static double two_norm(const double r[{up}_NF])
-{{
-    double s = 0.0;
-    int a;
-    for (a = 0; a < {up}_NF; ++a) {{
-        s += r[a] * r[a];
-    }}
-    return sqrt(s);
-}}
-
-/* P a = L U in place, partial pivoting (vdyn_runtime::linear_solve::lu_factor); 0 when
- * regular, 1 when a pivot is below n eps max|a|. */
-static int lu_factor(double a[{up}_NF][{up}_NF], int pivots[{up}_NF])
-{{
-    double scale = 0.0, threshold;
-    int i, j, k;
-    for (i = 0; i < {up}_NF; ++i) {{
-        for (j = 0; j < {up}_NF; ++j) {{
-            scale = fabs(a[i][j]) > scale ? fabs(a[i][j]) : scale;
-        }}
-    }}
-    threshold = scale * (double){up}_NF * DBL_EPSILON;
-    for (k = 0; k < {up}_NF; ++k) {{
-        int best_row = k;
-        double best = fabs(a[k][k]);
-        for (i = k + 1; i < {up}_NF; ++i) {{
-            if (fabs(a[i][k]) > best) {{
-                best = fabs(a[i][k]);
-                best_row = i;
-            }}
-        }}
-        if (isnan(best) || best <= threshold) {{
-            return 1;
-        }}
-        pivots[k] = best_row;
-        if (best_row != k) {{
-            for (j = 0; j < {up}_NF; ++j) {{
-                const double swap = a[k][j];
-                a[k][j] = a[best_row][j];
-                a[best_row][j] = swap;
-            }}
-        }}
-        for (i = k + 1; i < {up}_NF; ++i) {{
-            const double l = a[i][k] / a[k][k];
-            a[i][k] = l;
-            if (l != 0.0) {{
-                for (j = k + 1; j < {up}_NF; ++j) {{
-                    a[i][j] -= l * a[k][j];
-                }}
-            }}
-        }}
-    }}
-    return 0;
-}}
-
-static void lu_solve(double a[{up}_NF][{up}_NF], const int pivots[{up}_NF], double b[{up}_NF])
-{{
-    int r, c;
-    for (r = 0; r < {up}_NF; ++r) {{
-        const double swap = b[r];
-        b[r] = b[pivots[r]];
-        b[pivots[r]] = swap;
-    }}
-    for (r = 0; r < {up}_NF; ++r) {{
-        double s = b[r];
-        for (c = 0; c < r; ++c) {{
-            s -= a[r][c] * b[c];
-        }}
-        b[r] = s;
-    }}
-    for (r = {up}_NF - 1; r >= 0; --r) {{
-        double s = b[r];
-        for (c = r + 1; c < {up}_NF; ++c) {{
-            s -= a[r][c] * b[c];
-        }}
-        b[r] = s / a[r][r];
-    }}
-}}
-
-/* -dQ/dq over the settled coordinates by central differences (the fallback Jacobian). */
-static void finite_difference_stiffness(const {p}_params *p, const double q[{up}_NQ],
-                                        const double qd[{up}_NQ], const {p}_inputs *inputs,
-                                        unsigned long *clamps, {p}_matrices *m,
-                                        double jac[{up}_NF][{up}_NF])
-{{
-    double trial[{up}_NQ], plus[{up}_NF], minus[{up}_NF];
-    int a, b;
-    memcpy(trial, q, sizeof trial);
-    for (b = 0; b < {up}_NF; ++b) {{
-        const int k = settled_coordinates[b];
-        const double h = 1e-6 * (1.0 + fabs(q[k]));
-        trial[k] = q[k] + h;
-        {p}_evaluate(p, trial, qd, inputs, m, clamps);
-        reduced_forces(m, plus);
-        trial[k] = q[k] - h;
-        {p}_evaluate(p, trial, qd, inputs, m, clamps);
-        reduced_forces(m, minus);
-        for (a = 0; a < {up}_NF; ++a) {{
-            jac[a][b] = -(plus[a] - minus[a]) / (2.0 * h);
-        }}
-        trial[k] = q[k];
-    }}
-}}
-
-/* Static equilibrium Q = 0 of the settled coordinates at held velocities (vdyn_runtime::settle).
- * On return m holds the evaluation at q. 0, or SETTLE_FAILED. */
-static int settle(const {p}_params *p, double q[{up}_NQ], const double qd[{up}_NQ],
-                  const {p}_inputs *inputs, unsigned long *clamps, {p}_matrices *m)
-{{
-    double r[{up}_NF], trial_r[{up}_NF], delta[{up}_NF], jac[{up}_NF][{up}_NF];
-    double trial[{up}_NQ];
-    int pivots[{up}_NF];
-    int iteration, a, b;
-    {p}_evaluate(p, q, qd, inputs, m, clamps);
-    reduced_forces(m, r);
-    for (iteration = 0; iteration < settle_max_iterations; ++iteration) {{
-        const double merit = two_norm(r);
-        double stiffness[{up}_NF][{up}_NF];
-        int use_fd, accepted = 0;
-        if (max_norm(r) <= settle_tolerance) {{
-            return {up}_CONVERGED;
-        }}
-        for (a = 0; a < {up}_NF; ++a) {{
-            for (b = 0; b < {up}_NF; ++b) {{
-                stiffness[a][b] = m->stiffness[settled_coordinates[a]][settled_coordinates[b]];
-            }}
-        }}
-        for (use_fd = 0; use_fd < 2 && !accepted; ++use_fd) {{
-            double alpha = 1.0;
-            int search;
-            if (use_fd) {{
-                finite_difference_stiffness(p, q, qd, inputs, clamps, m, jac);
-            }} else {{
-                memcpy(jac, stiffness, sizeof jac);
-            }}
-            if (lu_factor(jac, pivots) != 0) {{
-                continue;
-            }}
-            /* K delta = Q (Newton on Q = 0 with dQ/dq = -K) */
-            memcpy(delta, r, sizeof delta);
-            lu_solve(jac, pivots, delta);
-            if (!all_finite(delta, {up}_NF)) {{
-                continue;
-            }}
-            for (search = 0; search < 30; ++search) {{
-                memcpy(trial, q, sizeof trial);
-                for (a = 0; a < {up}_NF; ++a) {{
-                    trial[settled_coordinates[a]] += alpha * delta[a];
-                }}
-                {p}_evaluate(p, trial, qd, inputs, m, clamps);
-                if (all_finite(m->forces, {up}_NQ)) {{
-                    reduced_forces(m, trial_r);
-                    if (two_norm(trial_r) < (1.0 - 1e-4 * alpha) * merit) {{
-                        memcpy(q, trial, sizeof trial);
-                        memcpy(r, trial_r, sizeof r);
-                        accepted = 1;
-                        break;
-                    }}
-                }}
-                alpha *= 0.5;
-            }}
-        }}
-        if (!accepted) {{
-            {p}_evaluate(p, q, qd, inputs, m, clamps);
-            return {up}_SETTLE_FAILED;
-        }}
-    }}
-    return max_norm(r) <= settle_tolerance ? {up}_CONVERGED : {up}_SETTLE_FAILED;
-}}
-
-static double dot3(const double *a, const double *b)
-{{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}}
-
-/* The velocity of the wheel's material point at r (global): sdot + w x r. */
-static void velocity_at(const double wheel[{nargs}], const double r[3], double v[3])
-{{
-    const double *sdot = wheel + 12;
-    const double *w = wheel + 15;
-    v[0] = sdot[0] + (w[1] * r[2] - w[2] * r[1]);
-    v[1] = sdot[1] + (w[2] * r[0] - w[0] * r[2]);
-    v[2] = sdot[2] + (w[0] * r[1] - w[1] * r[0]);
-}}
+static const vdyn_vehicle_desc vehicle_desc = {{
+    .forward = {forward},
+    /* settle tolerance: 1e-10 of the model's weight (N), as vdyn_runtime::SettleOptions */
+    .settle = {{.nf = {up}_NF, .settled = settled_coordinates, .tolerance = 1.0e-10 * {weight},
+                .max_iterations = 100}},
+    .nw = {up}_NW,
+    .wheel_spin = wheel_spin,
+    .wheel_first_tyre = wheel_first_tyre,
+    .wheel_tyres = wheel_tyres,
+    .wheel_design_height = wheel_design_height,
+    /* maneuver::initial_state::ROLLING_PASSES */
+    .rolling_passes = {passes},
+}};
 
 int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed)
 {{
-    const vdyn_tyre_setup *setups[{up}_NT] = {{{setups}}};
-    const double low_speed[{up}_NT] = {{{low_speeds}}};
-    double radius[{up}_NW];
+    const double *const offsets[{up}_NT] = {{{offsets}}};
+    const double low_speeds[{up}_NT] = {{{low_speeds}}};
+    vdyn_tyre_view tyres;
     {p}_matrices m;
-    int i, w, pass;
-    const int passes = speed == 0.0 ? 1 : rolling_passes;
-    memset(&m, 0, sizeof m);
-    state->t = 0.0;
-    state->table_clamps = 0;
-    for (i = 0; i < {up}_NQ; ++i) {{
-        state->q[i] = 0.0;
-        state->qd[i] = 0.0;
-    }}
-    state->qd[forward_coordinate] = speed;
-    for (w = 0; w < {up}_NW; ++w) {{
-        radius[w] = wheel_design_height[w];
-    }}
-    for (pass = 0; pass < passes; ++pass) {{
-        for (w = 0; w < {up}_NW; ++w) {{
-            state->qd[wheel_spin[w]] = speed / radius[w];
-        }}
-        if (settle(p, state->q, state->qd, inputs, &state->table_clamps, &m) != {up}_CONVERGED) {{
-            return {up}_SETTLE_FAILED;
-        }}
-        if (speed == 0.0) {{
-            break;
-        }}
-        for (w = 0; w < {up}_NW; ++w) {{
-            /* omega_new = V_x / R with R = (V_x - V_sx) / omega, means over the wheel's tyres in
-             * contact (the contact point's slip velocity V_sx = (sdot + w x P) . x) */
-            double vx = 0.0, rolling = 0.0, n = 0.0;
-            const double omega = state->qd[wheel_spin[w]];
-            int j;
-            for (j = wheel_first_tyre[w]; j < wheel_first_tyre[w + 1]; ++j) {{
-                const int k = wheel_tyres[j];
-                const double *wheel = m.tyre_wheel[k];
-                const double *out = m.tyre_out[k];
-                const double *rotation = wheel;
-                const double *offset = setups[k]->offset;
-                const double v_low = low_speed[k] > 1e-3 ? low_speed[k] : 1e-3;
-                double centre[3], v_centre[3], v_contact[3], vx_centre, speed_k;
-                int c;
-                if (dot3(out + 9, out + 9) == 0.0) {{
-                    continue; /* not in contact: the call returned zeros */
-                }}
-                for (c = 0; c < 3; ++c) {{
-                    centre[c] = wheel[9 + c] + dot3(rotation + 3 * c, offset);
-                }}
-                velocity_at(wheel, centre, v_centre);
-                velocity_at(wheel, out + 6, v_contact);
-                vx_centre = dot3(v_centre, out + 12);
-                /* vdyn_runtime::tyre_force::smooth_speed */
-                speed_k = fabs(vx_centre) >= 2.0 * v_low ? fabs(vx_centre)
-                                                          : v_low + vx_centre * vx_centre / (4.0 * v_low);
-                vx += speed_k;
-                rolling += speed_k - dot3(v_contact, out + 12);
-                n += 1.0;
-            }}
-            if (n == 0.0) {{
-                continue;
-            }}
-            vx /= n;
-            rolling /= n;
-            if (fabs(rolling) > 0.0 && omega != 0.0) {{
-                radius[w] = speed / (omega * vx / rolling);
-            }}
-        }}
-    }}
-    return initial_acceleration(state, p, inputs, &m);
+    double work[VDYN_INIT_WORK({up}_NQ, {up}_NF, {up}_NW)];
+    int iwork[VDYN_INIT_IWORK({up}_NF)];
+    tyres.offset = offsets;
+    tyres.low_speed = low_speeds;
+    return vdyn_init_vehicle(&model_desc, &vehicle_desc, tyres, state_ref(state), p, inputs,
+                             speed, &m, work, iwork);
 }}
 "#,
         nf = vehicle.settled.len(),
@@ -1243,9 +910,8 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
         heights = heights.join(", "),
         weight = float(vehicle.weight.max(1.0)),
         passes = vdyn_runtime::maneuver::initial_state::ROLLING_PASSES,
-        setups = setups.join(", "),
+        offsets = offsets.join(", "),
         low_speeds = low_speeds.join(", "),
-        nargs = TYRE_ARGUMENTS,
     )
 }
 
@@ -1279,7 +945,7 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     );
     let _ = writeln!(
         s,
-        "#include \"{p}.h\"\n\n#include <float.h>\n#include <math.h>\n#include <string.h>\n"
+        "#include \"{p}.h\"\n\n#include <math.h>\n#include <stddef.h>\n#include <string.h>\n"
     );
     s.push_str(&default_params(plan, names)?);
     s.push_str(&name_tables(plan, names));
@@ -1292,7 +958,7 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         s.push_str(&kernel_body(plan, k));
         let _ = writeln!(s, "}}\n");
     }
-    s.push_str(&step_driver(plan, names));
+    s.push_str(&model_descriptor(plan, names));
     match &plan.vehicle {
         Some(v) => s.push_str(&init_vehicle(plan, v, names)),
         None => s.push_str(&init_at_rest(names)),
