@@ -2,7 +2,8 @@
 /*
  * The `double_pendulum` model compiled to C99 by vdyn-gen (DESIGN §5): straight-line kernels over
  * fixed-size arrays. Reentrant: all state lives in the caller's structs; no malloc, no
- * mutable globals. Link with vdyn-runtime/c when the model has tables or tyres.
+ * mutable globals. Link with vdyn-runtime/c: the step, settle and initial state are its
+ * vdyn_step.c, vdyn_settle.c and vdyn_init.c over this model's descriptor.
  *
  * Use:
  *   double_pendulum_params params;   double_pendulum_state state;   double_pendulum_inputs inputs = {{0}};
@@ -17,6 +18,8 @@
  */
 #ifndef VDYN_GENERATED_DOUBLE_PENDULUM_H
 #define VDYN_GENERATED_DOUBLE_PENDULUM_H
+
+#include "vdyn_model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -86,11 +89,7 @@ typedef struct {
 } double_pendulum_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
-typedef struct {
-    int code;
-    int iterations;
-    double delta_norm;
-} double_pendulum_status;
+typedef vdyn_status double_pendulum_status;
 
 /* M, Q, K, C of one evaluation (entries outside the structural pattern are never
  * written: zero them before the first evaluation). */

@@ -2,7 +2,8 @@
 /*
  * The `floating_tree` model compiled to C99 by vdyn-gen (DESIGN §5): straight-line kernels over
  * fixed-size arrays. Reentrant: all state lives in the caller's structs; no malloc, no
- * mutable globals. Link with vdyn-runtime/c when the model has tables or tyres.
+ * mutable globals. Link with vdyn-runtime/c: the step, settle and initial state are its
+ * vdyn_step.c, vdyn_settle.c and vdyn_init.c over this model's descriptor.
  *
  * Use:
  *   floating_tree_params params;   floating_tree_state state;   floating_tree_inputs inputs = {{0}};
@@ -17,6 +18,8 @@
  */
 #ifndef VDYN_GENERATED_FLOATING_TREE_H
 #define VDYN_GENERATED_FLOATING_TREE_H
+
+#include "vdyn_model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -108,11 +111,7 @@ typedef struct {
 } floating_tree_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
-typedef struct {
-    int code;
-    int iterations;
-    double delta_norm;
-} floating_tree_status;
+typedef vdyn_status floating_tree_status;
 
 /* M, Q, K, C of one evaluation (entries outside the structural pattern are never
  * written: zero them before the first evaluation). */

@@ -2,7 +2,8 @@
 /*
  * The `prismatic_line` model compiled to C99 by vdyn-gen (DESIGN §5): straight-line kernels over
  * fixed-size arrays. Reentrant: all state lives in the caller's structs; no malloc, no
- * mutable globals. Link with vdyn-runtime/c when the model has tables or tyres.
+ * mutable globals. Link with vdyn-runtime/c: the step, settle and initial state are its
+ * vdyn_step.c, vdyn_settle.c and vdyn_init.c over this model's descriptor.
  *
  * Use:
  *   prismatic_line_params params;   prismatic_line_state state;   prismatic_line_inputs inputs = {{0}};
@@ -17,6 +18,8 @@
  */
 #ifndef VDYN_GENERATED_PRISMATIC_LINE_H
 #define VDYN_GENERATED_PRISMATIC_LINE_H
+
+#include "vdyn_model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -91,11 +94,7 @@ typedef struct {
 } prismatic_line_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
-typedef struct {
-    int code;
-    int iterations;
-    double delta_norm;
-} prismatic_line_status;
+typedef vdyn_status prismatic_line_status;
 
 /* M, Q, K, C of one evaluation (entries outside the structural pattern are never
  * written: zero them before the first evaluation). */

@@ -2,7 +2,8 @@
 /*
  * The `steered_knuckle` model compiled to C99 by vdyn-gen (DESIGN §5): straight-line kernels over
  * fixed-size arrays. Reentrant: all state lives in the caller's structs; no malloc, no
- * mutable globals. Link with vdyn-runtime/c when the model has tables or tyres.
+ * mutable globals. Link with vdyn-runtime/c: the step, settle and initial state are its
+ * vdyn_step.c, vdyn_settle.c and vdyn_init.c over this model's descriptor.
  *
  * Use:
  *   steered_knuckle_params params;   steered_knuckle_state state;   steered_knuckle_inputs inputs = {{0}};
@@ -18,6 +19,7 @@
 #ifndef VDYN_GENERATED_STEERED_KNUCKLE_H
 #define VDYN_GENERATED_STEERED_KNUCKLE_H
 
+#include "vdyn_model.h"
 #include "vdyn_runtime.h"
 
 #ifdef __cplusplus
@@ -106,11 +108,7 @@ typedef struct {
 } steered_knuckle_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
-typedef struct {
-    int code;
-    int iterations;
-    double delta_norm;
-} steered_knuckle_status;
+typedef vdyn_status steered_knuckle_status;
 
 /* M, Q, K, C of one evaluation (entries outside the structural pattern are never
  * written: zero them before the first evaluation). */

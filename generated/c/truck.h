@@ -2,7 +2,8 @@
 /*
  * The `truck` model compiled to C99 by vdyn-gen (DESIGN §5): straight-line kernels over
  * fixed-size arrays. Reentrant: all state lives in the caller's structs; no malloc, no
- * mutable globals. Link with vdyn-runtime/c when the model has tables or tyres.
+ * mutable globals. Link with vdyn-runtime/c: the step, settle and initial state are its
+ * vdyn_step.c, vdyn_settle.c and vdyn_init.c over this model's descriptor.
  *
  * Use:
  *   truck_params params;   truck_state state;   truck_inputs inputs = {{0}};
@@ -18,6 +19,7 @@
 #ifndef VDYN_GENERATED_TRUCK_H
 #define VDYN_GENERATED_TRUCK_H
 
+#include "vdyn_model.h"
 #include "vdyn_runtime.h"
 
 #ifdef __cplusplus
@@ -210,11 +212,7 @@ typedef struct {
 } truck_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
-typedef struct {
-    int code;
-    int iterations;
-    double delta_norm;
-} truck_status;
+typedef vdyn_status truck_status;
 
 /* M, Q, K, C of one evaluation (entries outside the structural pattern are never
  * written: zero them before the first evaluation), and the arguments and results of the

@@ -2,7 +2,10 @@
 // vdyn-gen plan fingerprint: 5297a083963e252a (what `vdyn sim` compares)
 //! The `pendulum` model, compiled by vdyn-gen (DESIGN §5): straight-line kernels over fixed-size arrays, no heap, no panics. Parameters are loads from [`Parameters`] (a sweep needs no regeneration); entries that are exactly zero in the model file are structural and folded.
 #![allow(clippy::all, clippy::pedantic, unused_parens)]
-use vdyn_runtime::dynamics::{check_matrix_buffers, Dynamics};
+use vdyn_runtime::dynamics::{copy_matrices, fixed_inputs, Dynamics};
+use vdyn_runtime::step_driver::{
+    residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
+};
 use vdyn_runtime::{InputSample, SolverError, StepReport};
 /// Number of generalised coordinates.
 pub const NQ: usize = 1;
@@ -249,13 +252,6 @@ pub struct Simulation {
     /// correction before the accepted state), after `Dynamics::evaluate` the state's.
     pub matrices: Matrices,
 }
-/// Divergence rules of the generic driver (`vdyn_runtime::integrator`).
-const DIVERGENCE_ABSOLUTE: f64 = 1.0e3;
-const DIVERGENCE_GROWTH: f64 = 10.0;
-const DIVERGENCE_HUGE: f64 = 1.0e8;
-fn inf_norm(v: &[f64; NQ]) -> f64 {
-    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
-}
 fn non_finite(what: &str, k: usize, t: f64, iteration: Option<usize>) -> SolverError {
     SolverError::NonFinite {
         what: format!("{what} of `coordinate::{}`", COORDINATE_NAMES[k]),
@@ -308,108 +304,99 @@ impl Simulation {
         self.precomputed = precomputed(&parameters);
         self.parameters = parameters;
     }
-    /// `−f = −dt²/4 (M q̈ − Q)` (seed eq. 15), the Newton right-hand side, over the
-    /// structural pattern of `M`; returns `‖f‖∞`.
-    fn negative_residual(&self, qdd: &[f64; NQ], minus_f: &mut [f64; NQ]) -> f64 {
-        let h = self.settings.dt * self.settings.dt / 4.0;
-        let mut f = [0.0; NQ];
-        for &(r, c) in MASS_PATTERN.iter() {
-            f[r] += h * qdd[c] * self.matrices.mass[r][c];
-        }
-        for r in 0..NQ {
-            f[r] += -h * self.matrices.forces[r];
-            minus_f[r] = -f[r];
-        }
-        inf_norm(&f)
-    }
     /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt`
-    /// (seed eqs. 9–16). On error the state is unchanged.
+    /// (seed eqs. 9–16; `vdyn_runtime::step_driver::trapezoidal_step`). On error the
+    /// state is unchanged.
     pub fn step(
         &mut self,
         inputs: &[InputSample; NI],
     ) -> Result<StepReport, SolverError> {
-        let Settings { dt, max_iterations, tolerance } = self.settings;
         let s = self.state;
-        let t1 = s.t + dt;
-        let mut qd_star = [0.0; NQ];
-        let mut qdd_star = [0.0; NQ];
-        let mut q = [0.0; NQ];
-        for i in 0..NQ {
-            qd_star[i] = -(2.0 / dt * s.q[i] + s.qd[i]);
-            qdd_star[i] = -(4.0 / (dt * dt) * s.q[i] + 4.0 / dt * s.qd[i] + s.qdd[i]);
-            q[i] = s.q[i] + dt * s.qd[i] + 0.5 * dt * dt * s.qdd[i];
-        }
-        let mut qd = [0.0; NQ];
-        let mut qdd = [0.0; NQ];
-        let rates = |q: &[f64; NQ], qd: &mut [f64; NQ], qdd: &mut [f64; NQ]| {
-            for i in 0..NQ {
-                qd[i] = 2.0 / dt * q[i] + qd_star[i];
-                qdd[i] = 4.0 / (dt * dt) * q[i] + qdd_star[i];
-            }
-        };
-        let mut rhs = [0.0; NQ];
-        let mut delta = [0.0; NQ];
-        let mut iterations = 0;
-        let mut converged = false;
-        let mut delta_norm = f64::INFINITY;
-        let mut previous_delta = f64::INFINITY;
-        let mut residual_norm = f64::INFINITY;
-        while iterations < max_iterations {
-            rates(&q, &mut qd, &mut qdd);
-            if let Some(k) = first_non_finite(&q) {
-                return Err(non_finite("position", k, t1, Some(iterations)));
-            }
-            evaluate(
-                &self.parameters,
-                &self.precomputed,
-                &q,
-                &qd,
+        let Settings { dt, max_iterations, tolerance } = self.settings;
+        let mut work = [[0.0; NQ]; 8];
+        let report = trapezoidal_step(
+            &mut Newton {
+                parameters: &self.parameters,
+                precomputed: &self.precomputed,
                 inputs,
-                &mut self.matrices,
-            );
-            if let Some(k) = first_non_finite(&self.matrices.forces) {
-                return Err(non_finite("generalised force", k, t1, Some(iterations)));
-            }
-            residual_norm = self.negative_residual(&qdd, &mut rhs);
-            tangent_solve(&self.matrices, dt, &rhs, &mut delta);
-            iterations += 1;
-            if let Some(k) = first_non_finite(&delta) {
-                return Err(non_finite("Newton correction", k, t1, Some(iterations)));
-            }
-            delta_norm = inf_norm(&delta);
-            let grew = iterations > 1 && delta_norm > DIVERGENCE_GROWTH * previous_delta;
-            if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE
-            {
-                return Err(SolverError::Diverged {
-                    t: t1,
-                    iteration: iterations,
-                    reason: format!(
-                        "the Newton correction is {delta_norm:.3e} (previous {previous_delta:.3e})"
-                    ),
-                });
-            }
-            for i in 0..NQ {
-                q[i] += delta[i];
-            }
-            previous_delta = delta_norm;
-            if delta_norm < tolerance {
-                converged = true;
-                break;
-            }
+                matrices: &mut self.matrices,
+            },
+            NewtonSettings {
+                dt,
+                max_iterations,
+                tolerance,
+            },
+            s.t,
+            &s.q,
+            &s.qd,
+            &s.qdd,
+            NewtonBuffers::from_arrays(&mut work),
+        )?;
+        let [q, qd, qdd, ..] = work;
+        self.state = State { t: s.t + dt, q, qd, qdd };
+        Ok(report)
+    }
+}
+/// The model during one step's Newton iterations, as the step driver sees it: the
+/// kernels at the step's inputs.
+struct Newton<'a> {
+    parameters: &'a Parameters,
+    precomputed: &'a Precomputed,
+    inputs: &'a [InputSample; NI],
+    matrices: &'a mut Matrices,
+}
+impl NewtonSystem for Newton<'_> {
+    fn evaluate(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        iteration: usize,
+    ) -> Result<(), SolverError> {
+        let (Ok(q), Ok(qd)) = (<&[f64; NQ]>::try_from(q), <&[f64; NQ]>::try_from(qd))
+        else {
+            return Err(SolverError::Dimension {
+                what: "state",
+                expected: NQ,
+                found: q.len(),
+            });
+        };
+        if let Some(k) = first_non_finite(q) {
+            return Err(non_finite("position", k, t, Some(iteration)));
         }
-        rates(&q, &mut qd, &mut qdd);
-        for (v, label) in [(&q, "position"), (&qd, "rate"), (&qdd, "acceleration")] {
-            if let Some(k) = first_non_finite(v) {
-                return Err(non_finite(label, k, t1, Some(iterations)));
-            }
+        evaluate(self.parameters, self.precomputed, q, qd, self.inputs, self.matrices);
+        if let Some(k) = first_non_finite(&self.matrices.forces) {
+            return Err(non_finite("generalised force", k, t, Some(iteration)));
         }
-        self.state = State { t: t1, q, qd, qdd };
-        Ok(StepReport {
-            iterations,
-            converged,
-            residual_norm,
-            delta_norm,
-        })
+        Ok(())
+    }
+    fn residual(&self, dt: f64, qdd: &[f64], f: &mut [f64]) {
+        residual_over_pattern(
+            &MASS_PATTERN,
+            &self.matrices.mass,
+            &self.matrices.forces,
+            dt,
+            qdd,
+            f,
+        );
+    }
+    fn tangent_solve(
+        &mut self,
+        dt: f64,
+        rhs: &[f64],
+        delta: &mut [f64],
+    ) -> Result<(), usize> {
+        let (Ok(rhs), Ok(delta)) = (
+            <&[f64; NQ]>::try_from(rhs),
+            <&mut [f64; NQ]>::try_from(delta),
+        ) else {
+            return Err(0);
+        };
+        tangent_solve(self.matrices, dt, rhs, delta);
+        Ok(())
+    }
+    fn coordinate_label(&self, k: usize) -> String {
+        format!("`coordinate::{}`", COORDINATE_NAMES.get(k).copied().unwrap_or_default())
     }
 }
 impl Dynamics for Simulation {
@@ -432,26 +419,13 @@ impl Dynamics for Simulation {
         &self.state.qdd
     }
     fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
-        let inputs: &[InputSample; NI] = inputs
-            .try_into()
-            .map_err(|_| SolverError::Dimension {
-                what: "inputs",
-                expected: NI,
-                found: inputs.len(),
-            })?;
-        Simulation::step(self, inputs)
+        Simulation::step(self, fixed_inputs::<NI>(inputs)?)
     }
     fn table_clamps(&self) -> u64 {
         0
     }
     fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
-        let inputs: &[InputSample; NI] = inputs
-            .try_into()
-            .map_err(|_| SolverError::Dimension {
-                what: "inputs",
-                expected: NI,
-                found: inputs.len(),
-            })?;
+        let inputs = fixed_inputs::<NI>(inputs)?;
         evaluate(
             &self.parameters,
             &self.precomputed,
@@ -469,16 +443,14 @@ impl Dynamics for Simulation {
         stiffness: &mut [f64],
         damping: &mut [f64],
     ) -> Result<(), SolverError> {
-        check_matrix_buffers(NQ, mass, forces, stiffness, damping)?;
         let m = &self.matrices;
-        for r in 0..NQ {
-            forces[r] = m.forces[r];
-            for c in 0..NQ {
-                mass[r * NQ + c] = m.mass[r][c];
-                stiffness[r * NQ + c] = m.stiffness[r][c];
-                damping[r * NQ + c] = m.damping[r][c];
-            }
-        }
-        Ok(())
+        copy_matrices(
+            [&m.mass, &m.stiffness, &m.damping],
+            &m.forces,
+            mass,
+            forces,
+            stiffness,
+            damping,
+        )
     }
 }
