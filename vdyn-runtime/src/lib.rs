@@ -9,7 +9,9 @@
 //!
 //! The generic (reference) solver: [`data::Data`] (workspace), [`evaluate::evaluate`]
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
-//! [`settle::settle`] (static equilibrium).
+//! [`settle::settle`] (static equilibrium). The Newton step itself is written once, in
+//! [`step_driver::trapezoidal_step`], for the generic solver and every generated module (its C
+//! twin is `c/vdyn_step.c`).
 //!
 //! `DESIGN §N` in this crate's comments means section N of docs/DESIGN.md; `seed eq. N` an
 //! equation of Parra et al., IEEE Access 8 (2020).
@@ -35,6 +37,7 @@ pub mod road;
 pub mod scalar;
 pub mod settle;
 pub mod signal;
+pub mod step_driver;
 pub mod table;
 pub mod table_data;
 pub mod tyre;
