@@ -142,7 +142,7 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
         let count = |f: fn(&Op) -> bool| k.instructions.iter().filter(|op| f(op)).count();
         let _ = writeln!(
             out,
-            "  {:<12} {:>7} flops ({} add/sub, {} mul, {} div, {} neg, {} sin/cos, {} sqrt), {} stores, \
+            "  {:<12} {:>7} flops ({} add/sub, {} mul, {} div, {} neg, {} sin/cos, {} sqrt{}), {} stores, \
              >= {:.1} ns at {:.0} Gflop/s",
             k.name,
             k.flops(),
@@ -152,6 +152,17 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
             count(|o| matches!(o, Op::Neg(..))),
             count(|o| matches!(o, Op::Sin(..) | Op::Cos(..))),
             count(|o| matches!(o, Op::Sqrt(..))),
+            // the functions the Magic Formula adds, named only where a kernel has them (the
+            // kernels of today's models keep their line)
+            match count(|o| {
+                matches!(
+                    o,
+                    Op::Tan(..) | Op::Atan(..) | Op::Exp(..) | Op::Ln(..) | Op::Abs(..) | Op::Powf(..)
+                )
+            }) {
+                0 => String::new(),
+                n => format!(", {n} tan/atan/exp/ln/abs/pow"),
+            },
             k.stores.len(),
             k.flops() as f64 / ASSUMED_FLOPS_PER_SECOND * 1e9,
             ASSUMED_FLOPS_PER_SECOND / 1e9,

@@ -6,6 +6,7 @@
 //! [`settle::settle`] (static equilibrium).
 
 pub mod contact;
+pub mod context;
 pub mod data;
 pub mod dynamics;
 pub mod energy;
@@ -27,6 +28,7 @@ pub mod road;
 pub mod scalar;
 pub mod settle;
 pub mod signal;
+pub mod spatial;
 pub mod table;
 pub mod tyre;
 pub mod tyre_force;

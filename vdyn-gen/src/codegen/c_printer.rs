@@ -149,11 +149,24 @@ fn use_counts(kernel: &Kernel) -> Vec<usize> {
     for op in &kernel.instructions {
         match *op {
             Op::Constant(_) | Op::Load(_) => {}
-            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Atan2(a, b) => {
+            Op::Add(a, b)
+            | Op::Sub(a, b)
+            | Op::Mul(a, b)
+            | Op::Div(a, b)
+            | Op::Atan2(a, b)
+            | Op::Powf(a, b) => {
                 count(a);
                 count(b);
             }
-            Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => count(a),
+            Op::Neg(a)
+            | Op::Sin(a)
+            | Op::Cos(a)
+            | Op::Sqrt(a)
+            | Op::Tan(a)
+            | Op::Atan(a)
+            | Op::Exp(a)
+            | Op::Ln(a)
+            | Op::Abs(a) => count(a),
             Op::SelectPositive(c, a, b) => {
                 count(c);
                 count(a);
@@ -318,6 +331,12 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
             Op::Cos(a) => format!("cos({})", o(a)),
             Op::Sqrt(a) => format!("sqrt({})", o(a)),
             Op::Atan2(y, x) => format!("atan2({}, {})", o(y), o(x)),
+            Op::Tan(a) => format!("tan({})", o(a)),
+            Op::Atan(a) => format!("atan({})", o(a)),
+            Op::Exp(a) => format!("exp({})", o(a)),
+            Op::Ln(a) => format!("log({})", o(a)),
+            Op::Abs(a) => format!("fabs({})", o(a)),
+            Op::Powf(a, e) => format!("pow({}, {})", o(a), o(e)),
             Op::SelectPositive(c, a, b) => format!("{} > 0.0 ? {} : {}", o(c), o(a), o(b)),
         };
         let _ = writeln!(s, "    const double t{i} = {expr};");

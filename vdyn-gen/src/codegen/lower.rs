@@ -11,7 +11,6 @@ use vdyn_runtime::road::config::RoadConfig;
 use vdyn_runtime::tyre::TyreParams;
 use vdyn_runtime::tyre_force::file_side;
 
-use super::algebra::{M3, M6, V3, V6};
 use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{
     Kernel, KernelKind, Load, Op, PlanRoad, PlanRoadFile, PlanTyre, Store, TyreFile, ValueId,
@@ -19,6 +18,13 @@ use super::plan::{
 };
 use super::tracer::{stage, trace_stages, Sym, TableCall, TyreCall};
 use super::CodegenError;
+use vdyn_runtime::spatial::{Mat3, Mat6, Vec3, Vec6};
+
+/// The formulation's algebra over traced scalars.
+pub(super) type V3 = Vec3<Sym>;
+pub(super) type M3 = Mat3<Sym>;
+pub(super) type V6 = Vec6<Sym>;
+pub(super) type M6 = Mat6<Sym>;
 
 /// The kinematic map of one joint (runtime `joint::JointMap`), traced.
 struct JointMap {
@@ -695,9 +701,9 @@ fn joint_map(
     let mut map = JointMap::new(kind.dofs());
     match kind {
         JointKind::Free => {
-            let theta = V3([q[3], q[4], q[5]]);
-            let theta_dot = V3([qd[3], qd[4], qd[5]]);
-            map.position = V3([q[0], q[1], q[2]]);
+            let theta = Vec3([q[3], q[4], q[5]]);
+            let theta_dot = Vec3([qd[3], qd[4], qd[5]]);
+            map.position = Vec3([q[0], q[1], q[2]]);
             map.rotation = rot_x(theta.0[0])
                 .mul(&rot_y(theta.0[1]))
                 .mul(&rot_z(theta.0[2]));
@@ -713,7 +719,7 @@ fn joint_map(
         }
         JointKind::Revolute { axis, .. } => {
             // Rodrigues, I + sin q ã + (1 − cos q) ã²; the axis is topology, ã² is folded.
-            let origin = V3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
+            let origin = Vec3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
             let a = vdyn_runtime::math::skew(axis);
             let a2: Matrix3<f64> = a * a;
             let am = M3::constant([0, 1, 2].map(|i| [0, 1, 2].map(|j| a[(i, j)])));
@@ -726,7 +732,7 @@ fn joint_map(
             map.angular_partials[0] = constant_vector(axis);
         }
         JointKind::Prismatic { axis, .. } => {
-            let origin = V3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
+            let origin = Vec3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
             let axis = constant_vector(axis);
             map.position = origin.add(&axis.scale(q[0]));
             map.position_partials[0] = axis;
@@ -762,13 +768,13 @@ fn macro_joint_map(
     }
     let nvar = x.len();
     let out = TableCall::new(table, &x);
-    let position = V3([0, 1, 2].map(|k| out.value(k)));
-    let theta = V3([3, 4, 5].map(|k| out.value(k)));
-    let partial = |first: usize, i: usize| V3([0, 1, 2].map(|r| out.d(first + r, i)));
+    let position = Vec3([0, 1, 2].map(|k| out.value(k)));
+    let theta = Vec3([3, 4, 5].map(|k| out.value(k)));
+    let partial = |first: usize, i: usize| Vec3([0, 1, 2].map(|r| out.d(first + r, i)));
     let partial_rate = |first: usize, i: usize| {
         let mut v = V3::zeros();
         for (mm, rate) in xd.iter().enumerate() {
-            v = v.add(&V3([0, 1, 2].map(|r| out.dd(first + r, i, mm))).scale(*rate));
+            v = v.add(&Vec3([0, 1, 2].map(|r| out.dd(first + r, i, mm))).scale(*rate));
         }
         v
     };
@@ -914,9 +920,9 @@ fn forward_kinematics(
 
         let body = joint.child;
         stage(format!("kinematics: com, inertia | {}", joint.name));
-        let com_local = V3([0, 1, 2].map(|k| p.get(mp.com, 3 * body + k)));
+        let com_local = Vec3([0, 1, 2].map(|k| p.get(mp.com, 3 * body + k)));
         let j_local =
-            M3([0, 1, 2].map(|r| [0, 1, 2].map(|c| p.get(mp.inertia, 9 * body + 3 * r + c))));
+            Mat3([0, 1, 2].map(|r| [0, 1, 2].map(|c| p.get(mp.inertia, 9 * body + 3 * r + c))));
         bodies[body] = BodyState {
             position: r_c,
             rotation: a_c,
@@ -940,7 +946,7 @@ fn mass_and_forces(
     bodies: &[BodyState],
     joints: &[JointState],
 ) -> (BTreeMap<(usize, usize), Sym>, Vec<Sym>) {
-    let gravity = V3([0, 1, 2].map(|k| p.get(mp.gravity, k)));
+    let gravity = Vec3([0, 1, 2].map(|k| p.get(mp.gravity, k)));
     let nb = model.bodies.len();
     let mut composite_mass = Vec::with_capacity(nb);
     let mut composite_force = Vec::with_capacity(nb);
@@ -1112,15 +1118,15 @@ fn add_force_element(
             let k = field("stiffness");
             let c = field("damping");
             let s0 = field("free_length");
-            let la = V3([field("a_x"), field("a_y"), field("a_z")]);
-            let lb = V3([field("b_x"), field("b_y"), field("b_z")]);
+            let la = Vec3([field("a_x"), field("a_y"), field("a_z")]);
+            let lb = Vec3([field("b_x"), field("b_y"), field("b_z")]);
             let (r_a, v_a) = point_state(bodies, a, &la);
             let (r_b, v_b) = point_state(bodies, b, &lb);
             let d = r_b.sub(&r_a);
             let s = d.norm();
             // The generic solver reports a degenerate line of action; the generated step
             // reports the non-finite result it leads to.
-            let u = V3(d.0.map(|x| x / s));
+            let u = Vec3(d.0.map(|x| x / s));
             let s_dot = u.dot(&v_b.sub(&v_a));
             let tension = k * (s - s0) + c * s_dot;
             let ja = point_jacobian(model, joints, a.body, &r_a);
@@ -1153,7 +1159,7 @@ fn add_force_element(
         }
         ForceKind::Aero { body, .. } => {
             let h = Sym::constant(0.5) * field("air_density") * field("cd") * field("area");
-            let local = V3([field("point_x"), field("point_y"), field("point_z")]);
+            let local = Vec3([field("point_x"), field("point_y"), field("point_z")]);
             let state = &bodies[*body];
             let r = state.point_position(&local);
             let v = state.velocity_at(&r);
@@ -1237,7 +1243,7 @@ fn add_tyre_element(
     let call = wheel_tyre_call(model, element, tyre, bodies, qd);
     stage(format!("tyre: Q projection | {}", name));
     let v3 = |first: u8| {
-        V3([
+        Vec3([
             call.output(first),
             call.output(first + 1),
             call.output(first + 2),
@@ -1329,6 +1335,12 @@ pub(super) fn compact(
             Op::Sin(a) => Op::Sin(r(a)),
             Op::Cos(a) => Op::Cos(r(a)),
             Op::Sqrt(a) => Op::Sqrt(r(a)),
+            Op::Tan(a) => Op::Tan(r(a)),
+            Op::Atan(a) => Op::Atan(r(a)),
+            Op::Exp(a) => Op::Exp(r(a)),
+            Op::Ln(a) => Op::Ln(r(a)),
+            Op::Abs(a) => Op::Abs(r(a)),
+            Op::Powf(a, b) => Op::Powf(r(a), r(b)),
             Op::SelectPositive(c, a, b) => Op::SelectPositive(r(c), r(a), r(b)),
             Op::TableCall {
                 table,
@@ -1371,10 +1383,21 @@ pub(super) fn compact(
 pub fn operands(op: &Op) -> Vec<ValueId> {
     match *op {
         Op::Constant(_) | Op::Load(_) => vec![],
-        Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Atan2(a, b) => {
-            vec![a, b]
-        }
-        Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Sqrt(a) => vec![a],
+        Op::Add(a, b)
+        | Op::Sub(a, b)
+        | Op::Mul(a, b)
+        | Op::Div(a, b)
+        | Op::Atan2(a, b)
+        | Op::Powf(a, b) => vec![a, b],
+        Op::Neg(a)
+        | Op::Sin(a)
+        | Op::Cos(a)
+        | Op::Sqrt(a)
+        | Op::Tan(a)
+        | Op::Atan(a)
+        | Op::Exp(a)
+        | Op::Ln(a)
+        | Op::Abs(a) => vec![a],
         Op::SelectPositive(c, a, b) => vec![c, a, b],
         Op::TableCall { arguments, .. } => arguments.to_vec(),
         Op::TableOutput { call, .. } | Op::TyreOutput { call, .. } => vec![call],

@@ -16,12 +16,13 @@ use vdyn_runtime::maneuver::vehicle::Vehicle;
 use vdyn_runtime::model::{ForceKind, Model};
 use vdyn_runtime::signal::InputSample;
 
-use super::algebra::{M3, V3};
 use super::lower::{compact, forward_pass, rot_z, wheel_tyre_call, BodyState, Registered};
+use super::lower::{M3, V3};
 use super::parameters::Parameters;
 use super::plan::{Kernel, KernelKind, Load, OutputChannel, Store};
 use super::tracer::{trace, Sym};
 use super::CodegenError;
+use vdyn_runtime::spatial::Vec3;
 
 /// The vehicle of `model` when it has one the outputs describe: a free chassis and tyres.
 pub fn vehicle(model: &Model) -> Option<Vehicle> {
@@ -83,7 +84,7 @@ fn iso8855_angles(a: &M3) -> V3 {
     let pitch = (-a[2][0]).atan2((a[2][1] * a[2][1] + a[2][2] * a[2][2]).sqrt());
     let roll = a[2][1].atan2(a[2][2]);
     let yaw = a[1][0].atan2(a[0][0]);
-    V3([roll, pitch, yaw])
+    Vec3([roll, pitch, yaw])
 }
 
 /// Runtime `kinematics::body_acceleration`: `Ż = Σ_path b q̈ + D`, top `s̈`, bottom `ω̇`.
@@ -93,7 +94,7 @@ fn body_acceleration(
     joints: &[super::lower::JointState],
     body: usize,
     qdd: &[Sym],
-) -> super::algebra::V6 {
+) -> super::lower::V6 {
     let mut acc = bodies[body].bias_acceleration;
     let mut current = Some(body);
     while let Some(b) = current {
@@ -129,7 +130,7 @@ pub fn outputs_kernel(
     let (instructions, stores) = trace(|| {
         let pass = forward_pass(model, cyclic, p, registered);
         let qdd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Acceleration(i))).collect();
-        let cog = V3([0, 1, 2].map(|k| p.load(cog_field, k)));
+        let cog = Vec3([0, 1, 2].map(|k| p.load(cog_field, k)));
         let chassis = &pass.bodies[vehicle.chassis];
         // outputs::cog_motion
         let angles = iso8855_angles(&chassis.rotation);
@@ -162,7 +163,7 @@ pub fn outputs_kernel(
         ];
         // outputs::Motion::specific_force: what an accelerometer fixed to the chassis at the
         // CoG point reads, Rᵀ (a − g), chassis axes
-        let gravity = V3([0, 1, 2].map(|k| p.get(registered.gravity(), k)));
+        let gravity = Vec3([0, 1, 2].map(|k| p.get(registered.gravity(), k)));
         let specific_force = chassis
             .rotation
             .transpose()
@@ -189,7 +190,7 @@ pub fn outputs_kernel(
             // global with the frame's axes (zeros off the road).
             let call = wheel_tyre_call(model, element, tyre, &pass.bodies, &pass.qd);
             let v3 = |first: u8| {
-                V3([
+                Vec3([
                     call.output(first),
                     call.output(first + 1),
                     call.output(first + 2),

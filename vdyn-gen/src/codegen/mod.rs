@@ -2,7 +2,6 @@
 //! ([`tracer`], [`lower`]) into one straight-line [`plan::Plan`], which printers turn into
 //! source text ([`rust_printer`] now; the C printer of the next issue reads the same plan).
 
-pub mod algebra;
 pub mod c_printer;
 pub mod lower;
 pub mod lower_outputs;

@@ -54,6 +54,14 @@ pub enum Op {
     Sin(ValueId),
     Cos(ValueId),
     Sqrt(ValueId),
+    Tan(ValueId),
+    Atan(ValueId),
+    Exp(ValueId),
+    /// The natural logarithm.
+    Ln(ValueId),
+    Abs(ValueId),
+    /// `base^exponent` (C `pow`, Rust `base.powf(exponent)`).
+    Powf(ValueId, ValueId),
     /// `atan2(y, x)`, the angle of `(x, y)` in `(-π, π]` (C `atan2`, Rust `y.atan2(x)`).
     Atan2(ValueId, ValueId),
     /// `if c > 0 { a } else { b }` (both operands are computed: straight-line code).

@@ -237,6 +237,30 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> TokenStream {
                 let (y, x) = (o(y), o(x));
                 quote!(#y.atan2(#x))
             }
+            Op::Tan(a) => {
+                let a = o(a);
+                quote!(#a.tan())
+            }
+            Op::Atan(a) => {
+                let a = o(a);
+                quote!(#a.atan())
+            }
+            Op::Exp(a) => {
+                let a = o(a);
+                quote!(#a.exp())
+            }
+            Op::Ln(a) => {
+                let a = o(a);
+                quote!(#a.ln())
+            }
+            Op::Abs(a) => {
+                let a = o(a);
+                quote!(#a.abs())
+            }
+            Op::Powf(a, e) => {
+                let (a, e) = (o(a), o(e));
+                quote!(#a.powf(#e))
+            }
             Op::SelectPositive(c, a, b) => {
                 let (c, a, b) = (o(c), o(a), o(b));
                 quote!(if #c > 0.0 { #a } else { #b })

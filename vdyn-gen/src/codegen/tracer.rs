@@ -8,7 +8,9 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+use vdyn_runtime::scalar::Scalar;
 
 use super::plan::{Load, Op, TableParts, ValueId, TYRE_ARGUMENTS};
 
@@ -40,10 +42,16 @@ fn key(op: &Op) -> Key {
         Op::Sub(a, b) => Key::Binary(2, a, b),
         Op::Div(a, b) => Key::Binary(3, a, b),
         Op::Atan2(a, b) => Key::Binary(4, a, b),
+        Op::Powf(a, b) => Key::Binary(5, a, b),
         Op::Neg(a) => Key::Unary(0, a),
         Op::Sin(a) => Key::Unary(1, a),
         Op::Cos(a) => Key::Unary(2, a),
         Op::Sqrt(a) => Key::Unary(3, a),
+        Op::Tan(a) => Key::Unary(4, a),
+        Op::Atan(a) => Key::Unary(5, a),
+        Op::Exp(a) => Key::Unary(6, a),
+        Op::Ln(a) => Key::Unary(7, a),
+        Op::Abs(a) => Key::Unary(8, a),
         Op::SelectPositive(c, a, b) => Key::Select(c, a, b),
         Op::TableCall {
             table, arguments, ..
@@ -174,6 +182,62 @@ impl Sym {
         match self.as_constant() {
             Some(c) => Sym::constant(c.sqrt()),
             None => emit(Op::Sqrt(self.0)),
+        }
+    }
+
+    pub fn tan(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.tan()),
+            None => emit(Op::Tan(self.0)),
+        }
+    }
+
+    pub fn atan(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.atan()),
+            None => emit(Op::Atan(self.0)),
+        }
+    }
+
+    pub fn exp(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.exp()),
+            None => emit(Op::Exp(self.0)),
+        }
+    }
+
+    /// The natural logarithm.
+    pub fn ln(self) -> Sym {
+        match self.as_constant() {
+            Some(c) => Sym::constant(c.ln()),
+            None => emit(Op::Ln(self.0)),
+        }
+    }
+
+    /// `|self|`; `|−a| = |a|` and `||a|| = |a|` exactly (the sign bit is cleared).
+    pub fn abs(self) -> Sym {
+        if let Some(c) = self.as_constant() {
+            return Sym::constant(c.abs());
+        }
+        if let Some(a) = self.negated() {
+            return a.abs();
+        }
+        let is_abs = with(|b| matches!(b.instructions[self.0 as usize], Op::Abs(_)));
+        if is_abs {
+            self
+        } else {
+            emit(Op::Abs(self.0))
+        }
+    }
+
+    /// `self^e`. `x^1 = x` and `x^0 = 1` for every `x` (NaN included: C `pow` and Rust
+    /// `powf` define both), so those fold.
+    pub fn powf(self, e: Sym) -> Sym {
+        match (self.as_constant(), e.as_constant()) {
+            (Some(a), Some(b)) => Sym::constant(a.powf(b)),
+            (_, Some(one)) if one == 1.0 => self,
+            (_, Some(z)) if z == 0.0 => Sym::one(),
+            _ => emit(Op::Powf(self.0, e.0)),
         }
     }
 
@@ -365,6 +429,100 @@ impl Mul<f64> for Sym {
     }
 }
 
+impl Sub<f64> for Sym {
+    type Output = Sym;
+    fn sub(self, rhs: f64) -> Sym {
+        self - Sym::constant(rhs)
+    }
+}
+
+impl Div<f64> for Sym {
+    type Output = Sym;
+    fn div(self, rhs: f64) -> Sym {
+        self / Sym::constant(rhs)
+    }
+}
+
+impl AddAssign for Sym {
+    fn add_assign(&mut self, rhs: Sym) {
+        *self = *self + rhs;
+    }
+}
+
+impl SubAssign for Sym {
+    fn sub_assign(&mut self, rhs: Sym) {
+        *self = *self - rhs;
+    }
+}
+
+impl MulAssign for Sym {
+    fn mul_assign(&mut self, rhs: Sym) {
+        *self = *self * rhs;
+    }
+}
+
+impl DivAssign for Sym {
+    fn div_assign(&mut self, rhs: Sym) {
+        *self = *self / rhs;
+    }
+}
+
+/// The traced scalar runs the formulation (`vdyn_runtime`'s generic code) into the plan: each
+/// operation is recorded, folded and shared as above.
+impl Scalar for Sym {
+    fn constant(c: f64) -> Sym {
+        Sym::constant(c)
+    }
+
+    fn as_constant(self) -> Option<f64> {
+        Sym::as_constant(self)
+    }
+
+    fn sin(self) -> Sym {
+        Sym::sin(self)
+    }
+
+    fn cos(self) -> Sym {
+        Sym::cos(self)
+    }
+
+    fn tan(self) -> Sym {
+        Sym::tan(self)
+    }
+
+    fn atan(self) -> Sym {
+        Sym::atan(self)
+    }
+
+    fn atan2(self, x: Sym) -> Sym {
+        Sym::atan2(self, x)
+    }
+
+    fn sqrt(self) -> Sym {
+        Sym::sqrt(self)
+    }
+
+    fn exp(self) -> Sym {
+        Sym::exp(self)
+    }
+
+    fn ln(self) -> Sym {
+        Sym::ln(self)
+    }
+
+    fn abs(self) -> Sym {
+        Sym::abs(self)
+    }
+
+    fn powf(self, e: Sym) -> Sym {
+        Sym::powf(self, e)
+    }
+
+    fn select_positive(self, a: Sym, b: Sym) -> Sym {
+        Sym::select_positive(self, a, b)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -426,6 +584,23 @@ mod tests {
                 Op::Mul(l, r) => v[l as usize] * v[r as usize],
                 Op::Div(l, r) => v[l as usize] / v[r as usize],
                 Op::Neg(x) => -v[x as usize],
+                Op::Tan(x) => v[x as usize].tan(),
+                Op::Atan(x) => v[x as usize].atan(),
+                Op::Exp(x) => v[x as usize].exp(),
+                Op::Ln(x) => v[x as usize].ln(),
+                Op::Abs(x) => v[x as usize].abs(),
+                Op::Powf(x, e) => v[x as usize].powf(v[e as usize]),
+                Op::Sin(x) => v[x as usize].sin(),
+                Op::Cos(x) => v[x as usize].cos(),
+                Op::Sqrt(x) => v[x as usize].sqrt(),
+                Op::Atan2(y, x) => v[y as usize].atan2(v[x as usize]),
+                Op::SelectPositive(c, a, b) => {
+                    if v[c as usize] > 0.0 {
+                        v[a as usize]
+                    } else {
+                        v[b as usize]
+                    }
+                }
                 ref other => panic!("not in these tests: {other:?}"),
             };
             v.push(x);
@@ -504,5 +679,86 @@ mod tests {
         let (_, _) = check_exact(|a, b| a / (-b), |a, b| a / (-b));
         let (ops, at) = check_exact(|a, b| (-a) / (-b), |a, b| (-a) / (-b));
         assert!(matches!(ops[at.0 as usize], Op::Div(..)));
+    }
+
+    /// Generic code (over `Scalar`) traced: the result equals the same code run with `f64`
+    /// bit for bit at every sample, and constants fold through every new function.
+    fn generic_functions<S: Scalar>(a: S, b: S) -> S {
+        let t = a.tan() + b.atan() - (a * 0.25).exp();
+        let l = (b.abs() + 1.0).ln();
+        let p = (a.abs() + 0.5).powf(b * 0.5);
+        // (`max`/`min` are left out: f64's are IEEE's, which ignore a NaN operand)
+        (t - l).select_positive(t + l * p - a.atan2(b), p) / 2.0 - a.sqrt().abs()
+    }
+
+    #[test]
+    fn sym_runs_generic_code_as_f64_does() {
+        let (ops, _) = check_exact(generic_functions::<Sym>, generic_functions::<f64>);
+        for op in [
+            Op::Tan(0),
+            Op::Atan(1),
+            Op::Exp(0),
+            Op::Ln(0),
+            Op::Abs(1),
+            Op::Powf(0, 0),
+        ] {
+            assert!(
+                ops.iter()
+                    .any(|o| std::mem::discriminant(o) == std::mem::discriminant(&op)),
+                "{op:?} was not traced"
+            );
+        }
+    }
+
+    #[test]
+    fn new_functions_fold_constants_and_identities() {
+        let (ops, r) = trace(|| {
+            let c = Sym::constant(0.3);
+            let x = Sym::load(Load::Coordinate(0));
+            (
+                [
+                    c.tan(),
+                    c.atan(),
+                    c.exp(),
+                    c.ln(),
+                    (-c).abs(),
+                    c.powf(Sym::constant(2.5)),
+                ],
+                [
+                    x.powf(Sym::one()),
+                    x.powf(Sym::zero()),
+                    (-x).abs(),
+                    x.abs().abs(),
+                    x.abs(),
+                ],
+            )
+        });
+        let (folded, identities) = r;
+        let want = [
+            0.3f64.tan(),
+            0.3f64.atan(),
+            0.3f64.exp(),
+            0.3f64.ln(),
+            0.3,
+            0.3f64.powf(2.5),
+        ];
+        for (s, w) in folded.iter().zip(want) {
+            assert_eq!(s.as_constant_in(&ops), Some(w));
+        }
+        let [p1, p0, abs_neg, abs_abs, abs] = identities;
+        assert_eq!(ops[p1.0 as usize], Op::Load(Load::Coordinate(0)));
+        assert_eq!(ops[p0.0 as usize], Op::Constant(1.0));
+        assert_eq!(abs_neg, abs);
+        assert_eq!(abs_abs, abs);
+        assert!(matches!(ops[abs.0 as usize], Op::Abs(_)));
+    }
+
+    impl Sym {
+        fn as_constant_in(self, ops: &[Op]) -> Option<f64> {
+            match ops[self.0 as usize] {
+                Op::Constant(c) => Some(c),
+                _ => None,
+            }
+        }
     }
 }
