@@ -13,6 +13,7 @@ use std::cell::Cell;
 
 use crate::model::{ForceKind, JointKind, Law, Model, SignalMap};
 use crate::scalar::Scalar;
+use crate::signal::InputSample;
 use crate::spatial::{Mat3, Vec3};
 use crate::table::{Table, TableValue};
 
@@ -127,6 +128,8 @@ impl ForceConstant {
 pub trait Context<S: Scalar> {
     type Table: TableOutputs<S>;
 
+    /// Input `input`'s value, rate or acceleration (`order` 0, 1, 2).
+    fn input(&self, input: usize, order: u8) -> S;
     /// Gravity component `k` (global).
     fn gravity(&self, k: usize) -> S;
     fn mass(&self, body: usize) -> S;
@@ -167,14 +170,17 @@ pub trait Context<S: Scalar> {
 /// evaluations counted.
 pub struct ModelValues<'a> {
     pub model: &'a Model,
+    /// One sample per `Model::inputs` (empty where the formulation reads no inputs).
+    pub inputs: &'a [InputSample],
     /// Table evaluations that clamped their arguments.
     pub clamps: Cell<u64>,
 }
 
 impl<'a> ModelValues<'a> {
-    pub fn new(model: &'a Model) -> ModelValues<'a> {
+    pub fn new(model: &'a Model, inputs: &'a [InputSample]) -> ModelValues<'a> {
         ModelValues {
             model,
+            inputs,
             clamps: Cell::new(0),
         }
     }
@@ -204,6 +210,15 @@ impl TableOutputs<f64> for [TableValue; 6] {
 
 impl Context<f64> for ModelValues<'_> {
     type Table = [TableValue; 6];
+
+    fn input(&self, input: usize, order: u8) -> f64 {
+        let s = &self.inputs[input];
+        match order {
+            0 => s.value,
+            1 => s.rate,
+            _ => s.accel,
+        }
+    }
 
     fn gravity(&self, k: usize) -> f64 {
         self.model.gravity[k]

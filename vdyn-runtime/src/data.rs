@@ -2,13 +2,15 @@
 //! model evaluation computes, allocated once by [`Data::new`] so that `evaluate` and a time step
 //! do not allocate.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
+use crate::kinematics::{BodyKinematics, JointKinematics};
 use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
 use crate::road::{build, Road};
 use crate::signal::InputSample;
+use crate::spatial::{Mat6, Vec6};
 use crate::table::Table;
 use crate::tyre::{MagicFormula, TyreParams};
 use crate::tyre_force::{file_side, spin_axis, RelaxationState, TyreContactOutput, TyreSlot};
@@ -18,7 +20,8 @@ use std::sync::Arc;
 /// only the joint's first `n` columns are used.
 pub type MotionColumns = SMatrix<f64, 6, MAX_JOINT_DOFS>;
 
-/// The state of one body after an evaluation (all global).
+/// The state of one body after an evaluation (all global; the forward pass's
+/// [`BodyKinematics`] in nalgebra types for the force elements, outputs and callers).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyState {
     /// Frame origin `r`.
@@ -34,14 +37,6 @@ pub struct BodyState {
     pub bias_acceleration: Vector6<f64>,
     /// Inertia about the COM, global axes, `J = A J_local Aᵀ`.
     pub inertia: Matrix3<f64>,
-    /// Body mass matrix `M̄` in body coordinates (DESIGN §3).
-    pub mass_matrix: Matrix6<f64>,
-    /// Body force vector `Q̄` (gravity and velocity terms).
-    pub force: Vector6<f64>,
-    /// Composite `M̂` of the subtree rooted at this body.
-    pub composite_mass: Matrix6<f64>,
-    /// Composite `Q̂ = Q̄ − M̄ D + Σ children`.
-    pub composite_force: Vector6<f64>,
 }
 
 impl BodyState {
@@ -53,10 +48,6 @@ impl BodyState {
             velocity: Vector6::zeros(),
             bias_acceleration: Vector6::zeros(),
             inertia: Matrix3::zeros(),
-            mass_matrix: Matrix6::zeros(),
-            force: Vector6::zeros(),
-            composite_mass: Matrix6::zeros(),
-            composite_force: Vector6::zeros(),
         }
     }
 
@@ -90,15 +81,11 @@ impl BodyState {
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointState {
     /// The joint's kinematic map (parent frame).
-    pub map: JointMap,
+    pub map: JointMap<f64>,
     /// `b = [u + r_c × w; w]` (global, DESIGN §3).
     pub b: MotionColumns,
     /// `e`: body-coordinate velocity per unit rheonomic rate `δ̇`.
     pub e: Vector6<f64>,
-    /// `ḃ`.
-    pub b_rate: MotionColumns,
-    /// `ė`.
-    pub e_rate: Vector6<f64>,
     /// `d = ḃ q̇ + ė δ̇ + e δ̈`.
     pub d: Vector6<f64>,
 }
@@ -109,8 +96,6 @@ impl JointState {
             map: JointMap::default(),
             b: MotionColumns::zeros(),
             e: Vector6::zeros(),
-            b_rate: MotionColumns::zeros(),
-            e_rate: Vector6::zeros(),
             d: Vector6::zeros(),
         }
     }
@@ -168,6 +153,12 @@ pub struct Data {
     /// Table evaluations that clamped their arguments since `Data::new` (DESIGN §3: "clamp,
     /// count, and report").
     pub table_clamps: u64,
+    /// The forward pass's results per body and joint (the generic formulation's state).
+    pub(crate) body_kinematics: Vec<BodyKinematics<f64>>,
+    pub(crate) joint_kinematics: Vec<JointKinematics<f64>>,
+    /// Composite `M̂` and `Q̂ = Q̄ − M̄ D + Σ children` per body (backward pass).
+    pub(crate) composite_mass: Vec<Mat6<f64>>,
+    pub(crate) composite_force: Vec<Vec6<f64>>,
     /// Workspace for point velocity Jacobians of force elements (3 × nq each).
     pub(crate) point_jacobian_a: DMatrix<f64>,
     pub(crate) point_jacobian_b: DMatrix<f64>,
@@ -246,6 +237,10 @@ impl Data {
             stiffness: DMatrix::zeros(nq, nq),
             damping: DMatrix::zeros(nq, nq),
             table_clamps: 0,
+            body_kinematics: vec![BodyKinematics::ground(); model.bodies.len()],
+            joint_kinematics: vec![JointKinematics::new(); model.joints.len()],
+            composite_mass: vec![Mat6::zeros(); model.bodies.len()],
+            composite_force: vec![Vec6::zeros(); model.bodies.len()],
             point_jacobian_a: DMatrix::zeros(3, nq),
             point_jacobian_b: DMatrix::zeros(3, nq),
             length_partials: DVector::zeros(nq),

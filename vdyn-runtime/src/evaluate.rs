@@ -1,13 +1,14 @@
 //! One evaluation of the equations of motion `M q̈ = Q` with their tangents `K`, `C` at a
 //! given `t, q, q̇` and inputs: signals, forward pass, backward pass, force elements.
 
+use crate::context::ModelValues;
 use crate::data::Data;
 use crate::error::SolverError;
 use crate::forces::add_force_element;
-use crate::kinematics::forward_kinematics;
-use crate::mass_matrix::{body_mass_and_forces, composite_and_project};
+use crate::kinematics::forward_kinematics_f64;
+use crate::mass_matrix::backward_pass_f64;
 use crate::model::Model;
-use crate::signal::{signal_sample, InputSample};
+use crate::signal::{signal, InputSample};
 
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), SolverError> {
     if expected != found {
@@ -80,12 +81,12 @@ pub fn prepare(
         }
     }
     data.t = t;
-    for (k, signal) in model.signals.iter().enumerate() {
-        let (sample, clamped) = signal_sample(&signal.map, &inputs[signal.input]);
-        data.signals[k] = sample;
-        data.table_clamps += u64::from(clamped);
+    let ctx = ModelValues::new(model, inputs);
+    for k in 0..model.signals.len() {
+        data.signals[k] = signal(&ctx, model, k);
     }
-    forward_kinematics(model, data, q, qd);
+    data.table_clamps += ctx.clamps.get();
+    forward_kinematics_f64(model, data, q, qd);
     Ok(())
 }
 
@@ -111,8 +112,7 @@ pub fn evaluate(
 /// inertial part of `Q` (gravity, velocity terms: seed eqs. 5–8) into `data.forces`,
 /// overwriting both.
 pub fn mass_matrix_and_inertial_forces(model: &Model, data: &mut Data) {
-    body_mass_and_forces(model, data);
-    composite_and_project(model, data);
+    backward_pass_f64(model, data);
 }
 
 /// The force-element stage of [`evaluate`] (after [`prepare`] at the same `q, q̇`): zeroes `K`

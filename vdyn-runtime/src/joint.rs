@@ -1,112 +1,174 @@
-//! Joints as kinematic maps (DESIGN §3): every joint kind supplies the child frame in the parent
-//! frame, `p̄(q, δ)` and `Ā(q, δ)`, the partial velocities `P̄ = ∂p̄/∂q` and `Ω̄` (relative angular
-//! velocity per unit `q̇`, parent frame), their rheonomic counterparts per unit `δ̇`, and the time
-//! derivatives of all of these (for `ḃ`, `ė`). The kinematics pass then treats every kind alike.
+//! Joints as kinematic maps (DESIGN §3; seed eqs. 3–4 give the velocity and acceleration
+//! transfer `b`, `ḃ` the maps feed, eq. 27 the Cardan rate matrix): every joint kind supplies
+//! the child frame in the parent frame, `p̄(q, δ)` and `Ā(q, δ)`, the partial velocities
+//! `P̄ = ∂p̄/∂q` and `Ω̄` (relative angular velocity per unit `q̇`, parent frame), their
+//! rheonomic counterparts per unit `δ̇`, and the time derivatives of all of these (for `ḃ`,
+//! `ė`). The kinematics pass then treats every kind alike.
+//!
+//! Written once over the scalar: the generic solver runs it with `f64`, the compiler with its
+//! traced scalar (joint kinds and axes are structure: the traced rotation of a revolute joint
+//! folds its constant `ã`, `ã²`).
 
-use nalgebra::{Matrix3, SMatrix, Vector3};
-
-use crate::math::{
-    axis_angle_rotation, cardan_rate_matrix, cardan_rate_matrix_derivative, cardan_rotation,
-};
-use crate::model::{JointKind, MacroJoint};
-use crate::signal::InputSample;
-use crate::table::TableValue;
+use crate::context::{Context, TableOutputs};
+use crate::math::skew;
+use crate::model::JointKind;
+use crate::scalar::Scalar;
+use crate::signal::Sample;
+use crate::spatial::{Mat3, Vec3};
 
 /// The most coordinates a joint has (the free joint).
 pub const MAX_JOINT_DOFS: usize = 6;
 
-/// 3 × `MAX_JOINT_DOFS`; only the joint's first `n` columns are used.
-pub type JointColumns = SMatrix<f64, 3, MAX_JOINT_DOFS>;
-
-/// The kinematic map of one joint at one state, all in the parent body's frame.
+/// The kinematic map of one joint at one state, all in the parent body's frame. Of the
+/// column arrays only the joint's first `n` columns are used.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointMap {
+pub struct JointMap<S> {
     /// Child frame origin `p̄`.
-    pub position: Vector3<f64>,
+    pub position: Vec3<S>,
     /// Child frame rotation `Ā` (child to parent).
-    pub rotation: Matrix3<f64>,
+    pub rotation: Mat3<S>,
     /// `P̄ = ∂p̄/∂q`.
-    pub position_partials: JointColumns,
+    pub position_partials: [Vec3<S>; MAX_JOINT_DOFS],
     /// `Ω̄`: relative angular velocity per unit `q̇_k`.
-    pub angular_partials: JointColumns,
-    /// `∂p̄/∂δ` (zero without a rheonomic signal).
-    pub position_signal_partial: Vector3<f64>,
-    /// Relative angular velocity per unit `δ̇`.
-    pub angular_signal_partial: Vector3<f64>,
+    pub angular_partials: [Vec3<S>; MAX_JOINT_DOFS],
     /// `dP̄/dt`.
-    pub position_partials_rate: JointColumns,
+    pub position_partials_rate: [Vec3<S>; MAX_JOINT_DOFS],
     /// `dΩ̄/dt`.
-    pub angular_partials_rate: JointColumns,
+    pub angular_partials_rate: [Vec3<S>; MAX_JOINT_DOFS],
+    /// `∂p̄/∂δ` (zero without a rheonomic signal).
+    pub position_signal_partial: Vec3<S>,
+    /// Relative angular velocity per unit `δ̇`.
+    pub angular_signal_partial: Vec3<S>,
     /// `d/dt ∂p̄/∂δ`.
-    pub position_signal_partial_rate: Vector3<f64>,
+    pub position_signal_partial_rate: Vec3<S>,
     /// `d/dt` of the angular velocity per unit `δ̇`.
-    pub angular_signal_partial_rate: Vector3<f64>,
+    pub angular_signal_partial_rate: Vec3<S>,
 }
 
-impl Default for JointMap {
-    fn default() -> Self {
+impl<S: Scalar> JointMap<S> {
+    /// The identity map with zero partials.
+    pub fn new() -> JointMap<S> {
+        let zeros = Vec3::zeros();
         JointMap {
-            position: Vector3::zeros(),
-            rotation: Matrix3::identity(),
-            position_partials: JointColumns::zeros(),
-            angular_partials: JointColumns::zeros(),
-            position_signal_partial: Vector3::zeros(),
-            angular_signal_partial: Vector3::zeros(),
-            position_partials_rate: JointColumns::zeros(),
-            angular_partials_rate: JointColumns::zeros(),
-            position_signal_partial_rate: Vector3::zeros(),
-            angular_signal_partial_rate: Vector3::zeros(),
+            position: zeros,
+            rotation: Mat3::identity(),
+            position_partials: [zeros; MAX_JOINT_DOFS],
+            angular_partials: [zeros; MAX_JOINT_DOFS],
+            position_partials_rate: [zeros; MAX_JOINT_DOFS],
+            angular_partials_rate: [zeros; MAX_JOINT_DOFS],
+            position_signal_partial: zeros,
+            angular_signal_partial: zeros,
+            position_signal_partial_rate: zeros,
+            angular_signal_partial_rate: zeros,
         }
     }
 }
 
-/// Evaluates the kinematic map of a joint at coordinates `q`, rates `qd` (both of length
-/// `kind.dofs()`) and, for a rheonomic macro-joint, its signal sample. Returns whether a table
-/// clamped its arguments (the caller counts it). The model must have passed `Data::new`'s checks
-/// (table dimensions).
-pub fn joint_map(
+impl Default for JointMap<f64> {
+    fn default() -> Self {
+        JointMap::new()
+    }
+}
+
+pub fn rot_x<S: Scalar>(a: S) -> Mat3<S> {
+    let (s, c) = (a.sin(), a.cos());
+    let (z, o) = (S::zero(), S::one());
+    Mat3::from_rows([[o, z, z], [z, c, -s], [z, s, c]])
+}
+
+pub fn rot_y<S: Scalar>(a: S) -> Mat3<S> {
+    let (s, c) = (a.sin(), a.cos());
+    let (z, o) = (S::zero(), S::one());
+    Mat3::from_rows([[c, z, s], [z, o, z], [-s, z, c]])
+}
+
+pub fn rot_z<S: Scalar>(a: S) -> Mat3<S> {
+    let (s, c) = (a.sin(), a.cos());
+    let (z, o) = (S::zero(), S::one());
+    Mat3::from_rows([[c, -s, z], [s, c, z], [z, z, o]])
+}
+
+/// Cardan x-y-z rotation `R(θ) = Rx(α) Ry(β) Rz(γ)`, `θ = (α, β, γ)` (DESIGN §3).
+pub fn cardan_rotation<S: Scalar>(theta: &Vec3<S>) -> Mat3<S> {
+    rot_x(theta.0[0])
+        .mul(&rot_y(theta.0[1]))
+        .mul(&rot_z(theta.0[2]))
+}
+
+/// Rate matrix of the Cardan x-y-z angles, seed eq. 27: `ω̄ = G(θ) θ̇` with
+/// `G = [[1, 0, sβ], [0, cα, −sα cβ], [0, sα, cα cβ]]`.
+pub fn cardan_rate_matrix<S: Scalar>(theta: &Vec3<S>) -> Mat3<S> {
+    let (sa, ca) = (theta.0[0].sin(), theta.0[0].cos());
+    let (sb, cb) = (theta.0[1].sin(), theta.0[1].cos());
+    let (z, o) = (S::zero(), S::one());
+    Mat3::from_rows([[o, z, sb], [z, ca, -sa * cb], [z, sa, ca * cb]])
+}
+
+/// `dG/dt = Σ_i ∂G/∂θ_i θ̇_i` for the rate matrix of seed eq. 27.
+pub fn cardan_rate_matrix_derivative<S: Scalar>(theta: &Vec3<S>, theta_dot: &Vec3<S>) -> Mat3<S> {
+    let (sa, ca) = (theta.0[0].sin(), theta.0[0].cos());
+    let (sb, cb) = (theta.0[1].sin(), theta.0[1].cos());
+    let (ad, bd) = (theta_dot.0[0], theta_dot.0[1]);
+    let z = S::zero();
+    Mat3::from_rows([
+        [z, z, cb * bd],
+        [z, -sa * ad, -ca * cb * ad + sa * sb * bd],
+        [z, ca * ad, -sa * cb * ad - ca * sb * bd],
+    ])
+}
+
+/// The kinematic map of joint `joint` (of kind `kind`) at coordinates `q`, rates `qd` (both
+/// of length `kind.dofs()`) and, for a rheonomic macro-joint, its signal sample. The model
+/// must have passed `Data::new`'s checks (table dimensions).
+pub fn joint_map<S: Scalar, C: Context<S>>(
+    ctx: &C,
     kind: &JointKind,
-    q: &[f64],
-    qd: &[f64],
-    signal: Option<&InputSample>,
-    map: &mut JointMap,
-) -> bool {
-    *map = JointMap::default();
+    joint: usize,
+    q: &[S],
+    qd: &[S],
+    signal: Option<Sample<S>>,
+) -> JointMap<S> {
+    let mut map = JointMap::new();
     match kind {
         JointKind::Free => {
             // p̄ = (x, y, z), Ā = R(α, β, γ), P̄ = [I 0], Ω̄ = [0 G] (DESIGN §3 table, seed eq. 27).
-            let theta = Vector3::new(q[3], q[4], q[5]);
-            let theta_dot = Vector3::new(qd[3], qd[4], qd[5]);
-            map.position = Vector3::new(q[0], q[1], q[2]);
+            let theta = Vec3([q[3], q[4], q[5]]);
+            let theta_dot = Vec3([qd[3], qd[4], qd[5]]);
+            map.position = Vec3([q[0], q[1], q[2]]);
             map.rotation = cardan_rotation(&theta);
             let g = cardan_rate_matrix(&theta);
             let g_dot = cardan_rate_matrix_derivative(&theta, &theta_dot);
             for k in 0..3 {
-                map.position_partials[(k, k)] = 1.0;
+                let mut e = Vec3::zeros();
+                e.0[k] = S::one();
+                map.position_partials[k] = e;
+                map.angular_partials[3 + k] = g.column(k);
+                map.angular_partials_rate[3 + k] = g_dot.column(k);
             }
-            map.angular_partials
-                .fixed_view_mut::<3, 3>(0, 3)
-                .copy_from(&g);
-            map.angular_partials_rate
-                .fixed_view_mut::<3, 3>(0, 3)
-                .copy_from(&g_dot);
-            false
         }
-        JointKind::Revolute { origin, axis } => {
-            // p̄ = p̄₀, Ā = Rot(ā, q), P̄ = 0, Ω̄ = ā: all rates vanish.
-            map.position = *origin;
-            map.rotation = axis_angle_rotation(axis, q[0]);
-            map.angular_partials.set_column(0, axis);
-            false
+        JointKind::Revolute { axis, .. } => {
+            // p̄ = p̄₀, Ā = Rot(ā, q) = I + sin q ã + (1 − cos q) ã² (Rodrigues), P̄ = 0, Ω̄ = ā:
+            // all rates vanish. The axis is structure: ã, ã² are constants.
+            let origin = Vec3([0, 1, 2].map(|k| ctx.joint_origin(joint, k)));
+            let a = skew(axis);
+            let (am, a2m) = (Mat3::from_f64(&a), Mat3::from_f64(&(a * a)));
+            let (s, c) = (q[0].sin(), q[0].cos());
+            map.position = origin;
+            map.rotation = Mat3::identity()
+                .add(&am.scale(s))
+                .add(&a2m.scale(S::one() - c));
+            map.angular_partials[0] = Vec3::from_f64(axis);
         }
-        JointKind::Prismatic { origin, axis } => {
+        JointKind::Prismatic { axis, .. } => {
             // p̄ = p̄₀ + ā q, Ā = I, P̄ = ā, Ω̄ = 0.
-            map.position = origin + axis * q[0];
-            map.position_partials.set_column(0, axis);
-            false
+            let origin = Vec3([0, 1, 2].map(|k| ctx.joint_origin(joint, k)));
+            let axis = Vec3::from_f64(axis);
+            map.position = origin.add(&axis.scale(q[0]));
+            map.position_partials[0] = axis;
         }
-        JointKind::Macro(m) => macro_joint_map(m, q, qd, signal, map),
+        JointKind::Macro(m) => macro_joint_map(ctx, m.dofs, joint, q, qd, signal, &mut map),
     }
+    map
 }
 
 /// The macro-joint (seed §II-D, eqs. 24–29): the table gives `r̄(q, δ)` and the Cardan angles
@@ -115,114 +177,170 @@ pub fn joint_map(
 /// `d/dt ∂r̄/∂x_i = Σ_m ∂²r̄/∂x_i∂x_m ẋ_m`,
 /// `d/dt (G ∂θ̄/∂x_i) = Ġ ∂θ̄/∂x_i + G Σ_m ∂²θ̄/∂x_i∂x_m ẋ_m`, `Ġ = Σ ∂G/∂θ̄ θ̄̇`,
 /// over the table variables `x = (q, δ)`.
-fn macro_joint_map(
-    m: &MacroJoint,
-    q: &[f64],
-    qd: &[f64],
-    signal: Option<&InputSample>,
-    map: &mut JointMap,
-) -> bool {
-    let n = m.dofs;
+fn macro_joint_map<S: Scalar, C: Context<S>>(
+    ctx: &C,
+    n: usize,
+    joint: usize,
+    q: &[S],
+    qd: &[S],
+    signal: Option<Sample<S>>,
+    map: &mut JointMap<S>,
+) {
     // Table variables: the coordinates in order, then the signal.
-    let mut x = [0.0; 2];
-    let mut xd = [0.0; 2];
-    x[..n].copy_from_slice(&q[..n]);
-    xd[..n].copy_from_slice(&qd[..n]);
-    let mut nvar = n;
+    let mut x = [q[0]; 2];
+    let mut xd = [qd[0]; 2];
+    if n > 1 {
+        x[1] = q[1];
+        xd[1] = qd[1];
+    }
+    let mut nvar = n.min(2);
     if let Some(s) = signal {
-        x[n] = s.value;
-        xd[n] = s.rate;
+        x[nvar] = s.value;
+        xd[nvar] = s.rate;
         nvar += 1;
     }
-    let mut out = [TableValue::default(); 6];
-    let clamped = m.table.eval(&x[..nvar], &mut out);
-
-    let position = Vector3::new(out[0].value, out[1].value, out[2].value);
-    let theta = Vector3::new(out[3].value, out[4].value, out[5].value);
+    let (x, xd) = (&x[..nvar], &xd[..nvar]);
+    let out = ctx.joint_table(joint, x);
+    let position = Vec3([0, 1, 2].map(|k| out.value(k)));
+    let theta = Vec3([3, 4, 5].map(|k| out.value(k)));
     // ∂(·)/∂x_i and d/dt ∂(·)/∂x_i of the three outputs starting at `first`.
-    let partial = |first: usize, i: usize| {
-        Vector3::new(out[first].d[i], out[first + 1].d[i], out[first + 2].d[i])
-    };
+    let partial = |first: usize, i: usize| Vec3([0, 1, 2].map(|r| out.d(first + r, i)));
     let partial_rate = |first: usize, i: usize| {
-        let mut v = Vector3::zeros();
-        for (mm, rate) in xd.iter().enumerate().take(nvar) {
-            v += Vector3::new(
-                out[first].dd[i][mm],
-                out[first + 1].dd[i][mm],
-                out[first + 2].dd[i][mm],
-            ) * *rate;
+        let mut v = Vec3::zeros();
+        for (mm, rate) in xd.iter().enumerate() {
+            v = v.add(&Vec3([0, 1, 2].map(|r| out.dd(first + r, i, mm))).scale(*rate));
         }
         v
     };
-    let mut theta_dot = Vector3::zeros();
-    for (i, rate) in xd.iter().enumerate().take(nvar) {
-        theta_dot += partial(3, i) * *rate;
+    let mut theta_dot = Vec3::zeros();
+    for (i, rate) in xd.iter().enumerate() {
+        theta_dot = theta_dot.add(&partial(3, i).scale(*rate));
     }
     let g = cardan_rate_matrix(&theta);
     let g_dot = cardan_rate_matrix_derivative(&theta, &theta_dot);
-
     map.position = position;
     map.rotation = cardan_rotation(&theta);
     for i in 0..nvar {
-        let p = partial(0, i);
-        let w = g * partial(3, i);
+        let pp = partial(0, i);
+        let w = g.mul_vec(&partial(3, i));
         let p_rate = partial_rate(0, i);
-        let w_rate = g_dot * partial(3, i) + g * partial_rate(3, i);
+        let w_rate = g_dot
+            .mul_vec(&partial(3, i))
+            .add(&g.mul_vec(&partial_rate(3, i)));
         if i < n {
-            map.position_partials.set_column(i, &p);
-            map.angular_partials.set_column(i, &w);
-            map.position_partials_rate.set_column(i, &p_rate);
-            map.angular_partials_rate.set_column(i, &w_rate);
+            map.position_partials[i] = pp;
+            map.angular_partials[i] = w;
+            map.position_partials_rate[i] = p_rate;
+            map.angular_partials_rate[i] = w_rate;
         } else {
-            map.position_signal_partial = p;
+            map.position_signal_partial = pp;
             map.angular_signal_partial = w;
             map.position_signal_partial_rate = p_rate;
             map.angular_signal_partial_rate = w_rate;
         }
     }
-    clamped
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::vee;
+    use nalgebra::Vector3;
+
+    /// A context with one joint origin and no other numbers (the kinds tested here read none).
+    struct Origin(Vector3<f64>);
+
+    impl Context<f64> for Origin {
+        type Table = [crate::table::TableValue; 6];
+        fn input(&self, _: usize, _: u8) -> f64 {
+            unreachable!()
+        }
+        fn gravity(&self, _: usize) -> f64 {
+            unreachable!()
+        }
+        fn mass(&self, _: usize) -> f64 {
+            unreachable!()
+        }
+        fn com(&self, _: usize, _: usize) -> f64 {
+            unreachable!()
+        }
+        fn inertia(&self, _: usize, _: usize, _: usize) -> f64 {
+            unreachable!()
+        }
+        fn joint_origin(&self, _: usize, k: usize) -> f64 {
+            self.0[k]
+        }
+        fn signal_gain(&self, _: usize) -> f64 {
+            unreachable!()
+        }
+        fn force_constant(&self, _: usize, _: crate::context::ForceConstant) -> f64 {
+            unreachable!()
+        }
+        fn joint_table(&self, _: usize, _: &[f64]) -> Self::Table {
+            unreachable!()
+        }
+        fn signal_table(&self, _: usize, _: f64) -> Self::Table {
+            unreachable!()
+        }
+        fn force_table(&self, _: usize, _: f64) -> Self::Table {
+            unreachable!()
+        }
+    }
+
+    fn map_of(kind: &JointKind, q: &[f64], qd: &[f64]) -> JointMap<f64> {
+        let origin = match kind {
+            JointKind::Revolute { origin, .. } | JointKind::Prismatic { origin, .. } => *origin,
+            _ => Vector3::zeros(),
+        };
+        joint_map(&Origin(origin), kind, 0, q, qd, None)
+    }
+
+    /// `Σ_k columns[k] qd[k]`.
+    fn times(columns: &[Vec3<f64>; MAX_JOINT_DOFS], qd: &[f64]) -> Vector3<f64> {
+        columns
+            .iter()
+            .zip(qd)
+            .map(|(c, r)| c.to_nalgebra() * *r)
+            .sum()
+    }
 
     /// Finite differences of p̄, Ā along q̇ check P̄, Ω̄ and their rates for the free joint.
     #[test]
     fn free_joint_partials_match_finite_differences() {
         let q = [0.1, -0.2, 0.3, 0.4, -0.6, 1.2];
         let qd = [0.5, 0.2, -0.1, 0.9, -0.4, 0.3];
-        let mut map = JointMap::default();
-        joint_map(&JointKind::Free, &q, &qd, None, &mut map);
+        let map = map_of(&JointKind::Free, &q, &qd);
         let h = 1e-6;
         let shifted = |s: f64| {
             let qs: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + s * b).collect();
-            let mut m = JointMap::default();
-            joint_map(&JointKind::Free, &qs, &qd, None, &mut m);
-            m
+            map_of(&JointKind::Free, &qs, &qd)
         };
         let (mp, mm) = (shifted(h), shifted(-h));
-        let v = (mp.position - mm.position) / (2.0 * h);
-        let w = vee(&((mp.rotation - mm.rotation) / (2.0 * h) * map.rotation.transpose()));
-        let qdv = nalgebra::SVector::<f64, 6>::from_column_slice(&qd);
-        assert!((map.position_partials * qdv - v).norm() < 1e-9);
-        assert!((map.angular_partials * qdv - w).norm() < 1e-9);
-        let rate = (mp.angular_partials - mm.angular_partials) / (2.0 * h);
-        assert!((map.angular_partials_rate - rate).norm() < 1e-8);
+        let v = (mp.position.to_nalgebra() - mm.position.to_nalgebra()) / (2.0 * h);
+        let w = vee(
+            &((mp.rotation.to_nalgebra() - mm.rotation.to_nalgebra()) / (2.0 * h)
+                * map.rotation.to_nalgebra().transpose()),
+        );
+        assert!((times(&map.position_partials, &qd) - v).norm() < 1e-9);
+        assert!((times(&map.angular_partials, &qd) - w).norm() < 1e-9);
+        let mut rate_error = 0.0_f64;
+        for k in 0..MAX_JOINT_DOFS {
+            let rate = (mp.angular_partials[k].to_nalgebra()
+                - mm.angular_partials[k].to_nalgebra())
+                / (2.0 * h);
+            rate_error += (map.angular_partials_rate[k].to_nalgebra() - rate).norm_squared();
+        }
+        assert!(rate_error.sqrt() < 1e-8);
     }
 
     #[test]
     fn revolute_rotates_about_its_axis() {
         let axis = Vector3::new(0.0, 0.6, 0.8);
-        let kind = JointKind::Revolute {
-            origin: Vector3::new(1.0, 2.0, 3.0),
-            axis,
-        };
-        let mut map = JointMap::default();
-        joint_map(&kind, &[0.7], &[1.0], None, &mut map);
-        assert!((map.rotation * axis - axis).norm() < 1e-15);
-        assert_eq!(map.position, Vector3::new(1.0, 2.0, 3.0));
-        assert_eq!(map.angular_partials.column(0).into_owned(), axis);
+        let origin = Vector3::new(1.0, 2.0, 3.0);
+        let kind = JointKind::Revolute { origin, axis };
+        let map = map_of(&kind, &[0.7], &[1.0]);
+        assert!((map.rotation.to_nalgebra() * axis - axis).norm() < 1e-15);
+        assert_eq!(map.position.to_nalgebra(), origin);
+        assert_eq!(map.angular_partials[0].to_nalgebra(), axis);
     }
 }

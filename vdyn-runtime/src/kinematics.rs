@@ -1,13 +1,18 @@
 //! Forward pass of the semi-recursive formulation (DESIGN §3, seed eqs. 3–6), root to leaves:
-//! body poses, `b`, `e`, body coordinates `Z`, and `D_c = D_p + d`.
+//! body poses, `b`, `e`, body coordinates `Z`, and `D_c = D_p + d`. Written once over the
+//! scalar ([`forward_kinematics`]): the generic solver runs it with `f64`, the compiler traces
+//! it into the plan.
 
 use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
-use crate::data::{BodyState, Data, JointState};
+use crate::context::{Context, ModelValues};
+use crate::data::{Data, JointState};
 use crate::error::SolverError;
 use crate::joint::{joint_map, JointMap, MAX_JOINT_DOFS};
 use crate::model::{BodyId, JointKind, Model};
-use crate::signal::InputSample;
+use crate::scalar::Scalar;
+use crate::signal::{InputSample, Sample};
+use crate::spatial::{Mat3, Vec3, Vec6};
 
 /// Pose of a body frame: origin and rotation (global).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,11 +30,193 @@ impl Default for BodyPose {
     }
 }
 
-/// The signal a joint is driven by, if any.
-fn joint_signal<'a>(kind: &JointKind, signals: &'a [InputSample]) -> Option<&'a InputSample> {
-    match kind {
-        JointKind::Macro(m) => m.rheonomic.and_then(|s| signals.get(s)),
-        _ => None,
+/// The state of one body after the forward pass (all global), over the scalar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyKinematics<S> {
+    /// Frame origin `r`.
+    pub position: Vec3<S>,
+    /// Frame rotation `A` (body to global).
+    pub rotation: Mat3<S>,
+    /// Centre of mass `g`.
+    pub com: Vec3<S>,
+    /// Body coordinates `Z = [ṡ; ω]` (seed eq. 2).
+    pub velocity: Vec6<S>,
+    /// `D`: the part of `Ż` not proportional to `q̈` (`Ż = Σ_path b q̈ + D`).
+    pub bias_acceleration: Vec6<S>,
+    /// Inertia about the COM, global axes, `J = A J_local Aᵀ`.
+    pub inertia: Mat3<S>,
+}
+
+impl<S: Scalar> BodyKinematics<S> {
+    /// Ground: the global frame at rest.
+    pub fn ground() -> BodyKinematics<S> {
+        BodyKinematics {
+            position: Vec3::zeros(),
+            rotation: Mat3::identity(),
+            com: Vec3::zeros(),
+            velocity: Vec6::zeros(),
+            bias_acceleration: Vec6::zeros(),
+            inertia: Mat3::zeros(),
+        }
+    }
+
+    /// Angular velocity `ω`.
+    pub fn angular_velocity(&self) -> Vec3<S> {
+        self.velocity.bottom()
+    }
+
+    /// Global position of a point given in the body frame.
+    pub fn point_position(&self, local: &Vec3<S>) -> Vec3<S> {
+        self.position.add(&self.rotation.mul_vec(local))
+    }
+
+    /// Velocity of the body point currently at global position `r` (`v = ṡ + ω × r`).
+    pub fn velocity_at(&self, r: &Vec3<S>) -> Vec3<S> {
+        self.velocity.top().add(&self.angular_velocity().cross(r))
+    }
+}
+
+/// The kinematic quantities of one joint after the forward pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointKinematics<S> {
+    /// The joint's kinematic map (parent frame).
+    pub map: JointMap<S>,
+    /// `b = [u + r_c × w; w]` (global, seed eq. 3); the joint's first `n` columns.
+    pub b: [Vec6<S>; MAX_JOINT_DOFS],
+    /// `e`: body-coordinate velocity per unit rheonomic rate `δ̇`.
+    pub e: Vec6<S>,
+    /// `d = ḃ q̇ + ė δ̇ + e δ̈` (seed eq. 4).
+    pub d: Vec6<S>,
+}
+
+impl<S: Scalar> JointKinematics<S> {
+    pub fn new() -> JointKinematics<S> {
+        JointKinematics {
+            map: JointMap::new(),
+            b: [Vec6::zeros(); MAX_JOINT_DOFS],
+            e: Vec6::zeros(),
+            d: Vec6::zeros(),
+        }
+    }
+}
+
+/// The forward pass (seed eqs. 3–6), root to leaves, at `q, q̇` and the signal samples: every
+/// body's pose, `Z` and `D`, every joint's `b`, `e`, `d`. `bodies`, `joints` are indexed like
+/// the model's.
+pub fn forward_kinematics<S: Scalar, C: Context<S>>(
+    model: &Model,
+    ctx: &C,
+    q: &[S],
+    qd: &[S],
+    signals: &[Sample<S>],
+    bodies: &mut [BodyKinematics<S>],
+    joints: &mut [JointKinematics<S>],
+) {
+    let ground = BodyKinematics::ground();
+    for &j in &model.order {
+        let joint = &model.joints[j];
+        ctx.stage("kinematics: joint map", &joint.name);
+        let range = joint.coordinates();
+        let n = range.len();
+        let signal = match &joint.kind {
+            JointKind::Macro(m) => m.rheonomic.map(|s| signals[s]),
+            _ => None,
+        };
+        let map = joint_map(
+            ctx,
+            &joint.kind,
+            j,
+            &q[range.clone()],
+            &qd[range.clone()],
+            signal,
+        );
+        let sig = signal.unwrap_or_else(Sample::zero);
+        let parent = match joint.parent {
+            Some(b) => bodies[b],
+            None => ground,
+        };
+        let (r_p, a_p) = (parent.position, parent.rotation);
+        let omega_p = parent.angular_velocity();
+        let z_p = parent.velocity;
+        let d_p = parent.bias_acceleration;
+
+        ctx.stage("kinematics: frame r, A", &joint.name);
+        let r_c = r_p.add(&a_p.mul_vec(&map.position));
+        let a_c = a_p.mul(&map.rotation);
+        ctx.stage("kinematics: b columns, velocity", &joint.name);
+
+        // Z_c = Z_p + b q̇ + e δ̇ (seed eq. 3), b = [u + r_c × w; w], u = A_p P̄, w = A_p Ω̄.
+        let mut z_c = z_p;
+        let mut b = [Vec6::zeros(); MAX_JOINT_DOFS];
+        let mut u = [Vec3::zeros(); MAX_JOINT_DOFS];
+        let mut w = [Vec3::zeros(); MAX_JOINT_DOFS];
+        for k in 0..n {
+            u[k] = a_p.mul_vec(&map.position_partials[k]);
+            w[k] = a_p.mul_vec(&map.angular_partials[k]);
+            b[k] = Vec6::from_parts(&u[k].add(&r_c.cross(&w[k])), &w[k]);
+            z_c = z_c.add(&b[k].scale(qd[range.start + k]));
+        }
+        let u_delta = a_p.mul_vec(&map.position_signal_partial);
+        let w_delta = a_p.mul_vec(&map.angular_signal_partial);
+        let e = Vec6::from_parts(&u_delta.add(&r_c.cross(&w_delta)), &w_delta);
+        z_c = z_c.add(&e.scale(sig.rate));
+
+        // ṙ_c from the body coordinates: ṙ = ṡ − r × ω.
+        let omega_c = z_c.bottom();
+        let r_c_dot = z_c.top().add(&omega_c.cross(&r_c));
+
+        // ḃ = [u̇ + ṙ_c × w + r_c × ẇ; ẇ], u̇ = ω_p × u + A_p dP̄/dt, ẇ = ω_p × w + A_p dΩ̄/dt;
+        // d = ḃ q̇ + ė δ̇ + e δ̈ (seed eq. 4, DESIGN §3).
+        let motion_rate = |u: Vec3<S>, w: Vec3<S>, p_rate: Vec3<S>, w_rate: Vec3<S>| {
+            let u_dot = omega_p.cross(&u).add(&a_p.mul_vec(&p_rate));
+            let w_dot = omega_p.cross(&w).add(&a_p.mul_vec(&w_rate));
+            let top = u_dot.add(&r_c_dot.cross(&w)).add(&r_c.cross(&w_dot));
+            Vec6::from_parts(&top, &w_dot)
+        };
+        ctx.stage("kinematics: bias acceleration d", &joint.name);
+        // `motion_rate` is linear in its arguments, so Σ_k ḃ_k q̇_k + ė δ̇ is `motion_rate` of
+        // the rate-weighted sums: one set of cross products per joint instead of one per
+        // column.
+        let mut weighted = [Vec3::zeros(); 4];
+        let columns = (0..n)
+            .map(|k| {
+                (
+                    qd[range.start + k],
+                    u[k],
+                    w[k],
+                    map.position_partials_rate[k],
+                    map.angular_partials_rate[k],
+                )
+            })
+            .chain(std::iter::once((
+                sig.rate,
+                u_delta,
+                w_delta,
+                map.position_signal_partial_rate,
+                map.angular_signal_partial_rate,
+            )));
+        for (rate, u, w, p_rate, w_rate) in columns {
+            for (sum, v) in weighted.iter_mut().zip([u, w, p_rate, w_rate]) {
+                *sum = sum.add(&v.scale(rate));
+            }
+        }
+        let [u_sum, w_sum, p_rate_sum, w_rate_sum] = weighted;
+        let d = motion_rate(u_sum, w_sum, p_rate_sum, w_rate_sum).add(&e.scale(sig.accel));
+
+        let body = joint.child;
+        ctx.stage("kinematics: com, inertia", &joint.name);
+        let com_local = ctx.com_vector(body);
+        let j_local = ctx.inertia_matrix(body);
+        bodies[body] = BodyKinematics {
+            position: r_c,
+            rotation: a_c,
+            com: r_c.add(&a_c.mul_vec(&com_local)),
+            // symmetric: one triangle, and the composite inertias stay symmetric
+            inertia: Mat3::congruence_symmetric(&a_c, &j_local),
+            velocity: z_c,
+            bias_acceleration: d_p.add(&d), // D_c = D_p + d (seed eq. 4)
+        };
+        joints[j] = JointKinematics { map, b, e, d };
     }
 }
 
@@ -64,8 +251,7 @@ pub fn forward_positions(
         });
     }
     let zero = [0.0; MAX_JOINT_DOFS];
-    let mut clamps = 0;
-    let mut map = JointMap::default();
+    let ctx = ModelValues::new(model, &[]);
     for &j in &model.order {
         let joint = &model.joints[j];
         let range = joint.coordinates();
@@ -74,126 +260,46 @@ pub fn forward_positions(
             JointKind::Macro(m) => m.rheonomic.map(|s| InputSample::constant(signals[s])),
             _ => None,
         };
-        clamps += u64::from(joint_map(
-            &joint.kind,
-            &q[range],
-            &zero[..n],
-            sample.as_ref(),
-            &mut map,
-        ));
+        let map = joint_map(&ctx, &joint.kind, j, &q[range], &zero[..n], sample);
         let parent = joint.parent.map(|p| poses[p]).unwrap_or_default();
         poses[joint.child] = BodyPose {
-            position: parent.position + parent.rotation * map.position,
-            rotation: parent.rotation * map.rotation,
+            position: parent.position + parent.rotation * map.position.to_nalgebra(),
+            rotation: parent.rotation * map.rotation.to_nalgebra(),
         };
     }
-    Ok(clamps)
+    Ok(ctx.clamps.get())
 }
 
-/// The forward pass at `q, q̇` with `data.signals` already set: fills the pose, `Z` and `D` of
-/// every body and `b, e, ḃ, ė, d` of every joint.
-pub(crate) fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
-    let ground = BodyState {
-        position: Vector3::zeros(),
-        rotation: Matrix3::identity(),
-        com: Vector3::zeros(),
-        velocity: Vector6::zeros(),
-        bias_acceleration: Vector6::zeros(),
-        inertia: Matrix3::zeros(),
-        mass_matrix: Default::default(),
-        force: Vector6::zeros(),
-        composite_mass: Default::default(),
-        composite_force: Vector6::zeros(),
-    };
-    for &j in &model.order {
-        let joint = &model.joints[j];
-        let range = joint.coordinates();
-        let n = range.len();
-        let signal = joint_signal(&joint.kind, &data.signals).copied();
-        let js: &mut JointState = &mut data.joints[j];
-        data.table_clamps += u64::from(joint_map(
-            &joint.kind,
-            &q[range.clone()],
-            &qd[range.clone()],
-            signal.as_ref(),
-            &mut js.map,
-        ));
-        let parent = match joint.parent {
-            Some(p) => &data.bodies[p],
-            None => &ground,
-        };
-        let (r_p, a_p) = (parent.position, parent.rotation);
-        let omega_p = parent.angular_velocity();
-        let z_p = parent.velocity;
-        let d_p = parent.bias_acceleration;
-        let map = &js.map;
-
-        let r_c = r_p + a_p * map.position;
-        let a_c = a_p * map.rotation;
-        let sig = signal.unwrap_or_default();
-
-        // Z_c = Z_p + b q̇ + e δ̇ (seed eq. 3), b = [u + r_c × w; w], u = A_p P̄, w = A_p Ω̄.
-        let mut z_c = z_p;
-        for k in 0..n {
-            let u = a_p * map.position_partials.column(k);
-            let w = a_p * map.angular_partials.column(k);
-            let col = Vector6::from_iterator((u + r_c.cross(&w)).iter().chain(w.iter()).copied());
-            js.b.set_column(k, &col);
-            z_c += col * qd[range.start + k];
+/// The forward pass of the generic solver at `q, q̇` with `data.signals` already set:
+/// [`forward_kinematics`] in `f64`, its results kept in `data` (the generic state for the
+/// backward pass, the poses, velocities, `b`, `e`, `d` for the force elements and outputs).
+pub(crate) fn forward_kinematics_f64(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
+    let ctx = ModelValues::new(model, &[]);
+    forward_kinematics(
+        model,
+        &ctx,
+        q,
+        qd,
+        &data.signals,
+        &mut data.body_kinematics,
+        &mut data.joint_kinematics,
+    );
+    data.table_clamps += ctx.clamps.get();
+    for (state, k) in data.bodies.iter_mut().zip(&data.body_kinematics) {
+        state.position = k.position.to_nalgebra();
+        state.rotation = k.rotation.to_nalgebra();
+        state.com = k.com.to_nalgebra();
+        state.velocity = k.velocity.to_nalgebra();
+        state.bias_acceleration = k.bias_acceleration.to_nalgebra();
+        state.inertia = k.inertia.to_nalgebra();
+    }
+    for (js, k) in data.joints.iter_mut().zip(&data.joint_kinematics) {
+        js.map = k.map;
+        for (c, col) in k.b.iter().enumerate() {
+            js.b.set_column(c, &col.to_nalgebra());
         }
-        let u_delta = a_p * map.position_signal_partial;
-        let w_delta = a_p * map.angular_signal_partial;
-        js.e = Vector6::from_iterator(
-            (u_delta + r_c.cross(&w_delta))
-                .iter()
-                .chain(w_delta.iter())
-                .copied(),
-        );
-        z_c += js.e * sig.rate;
-
-        // ṙ_c from the body coordinates: ṙ = ṡ − r × ω.
-        let omega_c = z_c.fixed_rows::<3>(3).into_owned();
-        let r_c_dot = z_c.fixed_rows::<3>(0) + omega_c.cross(&r_c);
-
-        // ḃ = [u̇ + ṙ_c × w + r_c × ẇ; ẇ], u̇ = ω_p × u + A_p dP̄/dt, ẇ = ω_p × w + A_p dΩ̄/dt;
-        // d = ḃ q̇ + ė δ̇ + e δ̈ (DESIGN §3).
-        let motion_rate =
-            |u: Vector3<f64>, w: Vector3<f64>, p_rate: Vector3<f64>, w_rate: Vector3<f64>| {
-                let u_dot = omega_p.cross(&u) + a_p * p_rate;
-                let w_dot = omega_p.cross(&w) + a_p * w_rate;
-                let top = u_dot + r_c_dot.cross(&w) + r_c.cross(&w_dot);
-                Vector6::from_iterator(top.iter().chain(w_dot.iter()).copied())
-            };
-        let mut d = Vector6::zeros();
-        for k in 0..n {
-            let u = a_p * map.position_partials.column(k);
-            let w = a_p * map.angular_partials.column(k);
-            let col = motion_rate(
-                u,
-                w,
-                map.position_partials_rate.column(k).into_owned(),
-                map.angular_partials_rate.column(k).into_owned(),
-            );
-            js.b_rate.set_column(k, &col);
-            d += col * qd[range.start + k];
-        }
-        js.e_rate = motion_rate(
-            u_delta,
-            w_delta,
-            map.position_signal_partial_rate,
-            map.angular_signal_partial_rate,
-        );
-        d += js.e_rate * sig.rate + js.e * sig.accel;
-        js.d = d;
-
-        let body = &model.bodies[joint.child];
-        let child = &mut data.bodies[joint.child];
-        child.position = r_c;
-        child.rotation = a_c;
-        child.com = r_c + a_c * body.com;
-        child.inertia = a_c * body.inertia * a_c.transpose();
-        child.velocity = z_c;
-        child.bias_acceleration = d_p + d; // D_c = D_p + d
+        js.e = k.e.to_nalgebra();
+        js.d = k.d.to_nalgebra();
     }
 }
 

@@ -167,8 +167,8 @@ fn screw_table_matches_brute_force() {
     )
     .unwrap();
     let map = &data.joints[1].map;
-    assert!((map.position_partials.column(0) - v3(pitch, 0.0, 0.0)).norm() < 1e-12);
-    assert!((map.angular_partials.column(0) - v3(1.0, 0.0, 0.0)).norm() < 1e-12);
+    assert!((map.position_partials[0].to_nalgebra() - v3(pitch, 0.0, 0.0)).norm() < 1e-12);
+    assert!((map.angular_partials[0].to_nalgebra() - v3(1.0, 0.0, 0.0)).norm() < 1e-12);
 }
 
 #[test]

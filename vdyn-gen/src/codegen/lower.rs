@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::Matrix3;
 use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
 use vdyn_runtime::road::config::RoadConfig;
 use vdyn_runtime::tyre::TyreParams;
@@ -18,6 +17,10 @@ use super::plan::{
 };
 use super::tracer::{stage, trace_stages, Sym, TableCall, TyreCall};
 use super::CodegenError;
+use vdyn_runtime::context::{Context, ForceConstant, TableOutputs};
+use vdyn_runtime::kinematics::{forward_kinematics, BodyKinematics, JointKinematics};
+use vdyn_runtime::mass_matrix::{body_mass_and_forces, composite_and_project};
+use vdyn_runtime::signal::{signal, Sample};
 use vdyn_runtime::spatial::{Mat3, Mat6, Vec3, Vec6};
 
 /// The formulation's algebra over traced scalars.
@@ -25,124 +28,92 @@ pub(super) type V3 = Vec3<Sym>;
 pub(super) type M3 = Mat3<Sym>;
 pub(super) type V6 = Vec6<Sym>;
 pub(super) type M6 = Mat6<Sym>;
+/// Per body and joint after the traced forward pass.
+pub(super) type BodyState = BodyKinematics<Sym>;
+pub(super) type JointState = JointKinematics<Sym>;
+pub(super) use vdyn_runtime::joint::rot_z;
 
-/// The kinematic map of one joint (runtime `joint::JointMap`), traced.
-struct JointMap {
-    position: V3,
-    rotation: M3,
-    position_partials: Vec<V3>,
-    angular_partials: Vec<V3>,
-    position_partials_rate: Vec<V3>,
-    angular_partials_rate: Vec<V3>,
-    position_signal_partial: V3,
-    angular_signal_partial: V3,
-    position_signal_partial_rate: V3,
-    angular_signal_partial_rate: V3,
+/// The formulation's context over traced scalars: the model's numbers are loads from the
+/// parameter struct (a structural zero stays a constant), its tables calls into the runtime.
+pub(super) struct Traced<'a> {
+    p: &'a Parameters,
+    mp: &'a ModelParameters,
 }
 
-impl JointMap {
-    fn new(n: usize) -> JointMap {
-        JointMap {
-            position: V3::zeros(),
-            rotation: M3::identity(),
-            position_partials: vec![V3::zeros(); n],
-            angular_partials: vec![V3::zeros(); n],
-            position_partials_rate: vec![V3::zeros(); n],
-            angular_partials_rate: vec![V3::zeros(); n],
-            position_signal_partial: V3::zeros(),
-            angular_signal_partial: V3::zeros(),
-            position_signal_partial_rate: V3::zeros(),
-            angular_signal_partial_rate: V3::zeros(),
+impl TableOutputs<Sym> for TableCall {
+    fn value(&self, output: usize) -> Sym {
+        TableCall::value(self, output)
+    }
+
+    fn d(&self, output: usize, i: usize) -> Sym {
+        TableCall::d(self, output, i)
+    }
+
+    fn dd(&self, output: usize, i: usize, j: usize) -> Sym {
+        TableCall::dd(self, output, i, j)
+    }
+}
+
+/// A table registered for every macro-joint, table law and table map (`register_parameters`).
+fn registered_table(table: Option<usize>) -> usize {
+    table.expect("register_parameters registers a table for every element with a table")
+}
+
+impl Context<Sym> for Traced<'_> {
+    type Table = TableCall;
+
+    fn input(&self, input: usize, order: u8) -> Sym {
+        Sym::load(Load::Input { input, order })
+    }
+
+    fn gravity(&self, k: usize) -> Sym {
+        self.p.get(self.mp.gravity, k)
+    }
+
+    fn mass(&self, body: usize) -> Sym {
+        self.p.get(self.mp.mass, body)
+    }
+
+    fn com(&self, body: usize, k: usize) -> Sym {
+        self.p.get(self.mp.com, 3 * body + k)
+    }
+
+    fn inertia(&self, body: usize, r: usize, c: usize) -> Sym {
+        self.p.get(self.mp.inertia, 9 * body + 3 * r + c)
+    }
+
+    fn joint_origin(&self, joint: usize, k: usize) -> Sym {
+        self.p.get(self.mp.joint_origin, 3 * joint + k)
+    }
+
+    fn signal_gain(&self, signal: usize) -> Sym {
+        self.mp.signal_gain[signal]
+            .map(|f| self.p.get(f, 0))
+            .unwrap_or_else(Sym::zero)
+    }
+
+    fn force_constant(&self, force: usize, constant: ForceConstant) -> Sym {
+        match self.mp.force[force].get(constant.key()) {
+            Some(&f) => self.p.get(f, 0),
+            None => Sym::zero(),
         }
     }
-}
 
-/// A signal sample `δ, δ̇, δ̈`.
-#[derive(Clone, Copy)]
-struct Sample {
-    /// `δ`: the table argument of rheonomic macro-joints (lowered with the tables).
-    #[allow(dead_code)]
-    value: Sym,
-    rate: Sym,
-    accel: Sym,
-}
-
-/// Per body after the forward pass (runtime `data::BodyState`).
-#[derive(Clone, Copy)]
-pub(super) struct BodyState {
-    pub position: V3,
-    pub rotation: M3,
-    pub com: V3,
-    pub velocity: V6,
-    pub bias_acceleration: V6,
-    pub inertia: M3,
-}
-
-impl BodyState {
-    fn ground() -> BodyState {
-        BodyState {
-            position: V3::zeros(),
-            rotation: M3::identity(),
-            com: V3::zeros(),
-            velocity: V6::zeros(),
-            bias_acceleration: V6::zeros(),
-            inertia: M3::zeros(),
-        }
+    fn joint_table(&self, joint: usize, x: &[Sym]) -> TableCall {
+        TableCall::new(registered_table(self.mp.joint_table[joint]), x)
     }
 
-    pub fn angular_velocity(&self) -> V3 {
-        self.velocity.bottom()
+    fn signal_table(&self, signal: usize, x: Sym) -> TableCall {
+        TableCall::new(registered_table(self.mp.signal_table[signal]), &[x])
     }
 
-    pub fn point_position(&self, local: &V3) -> V3 {
-        self.position.add(&self.rotation.mul_vec(local))
+    fn force_table(&self, force: usize, x: Sym) -> TableCall {
+        TableCall::new(registered_table(self.mp.force_table[force]), &[x])
     }
 
-    pub fn velocity_at(&self, r: &V3) -> V3 {
-        self.velocity.top().add(&self.angular_velocity().cross(r))
+    fn stage(&self, category: &str, item: &str) {
+        stage(format!("{category} | {item}"));
     }
-}
-
-fn rot_x(a: Sym) -> M3 {
-    let (s, c) = (a.sin(), a.cos());
-    let (z, o) = (Sym::zero(), Sym::one());
-    M3::from_rows([[o, z, z], [z, c, -s], [z, s, c]])
-}
-
-fn rot_y(a: Sym) -> M3 {
-    let (s, c) = (a.sin(), a.cos());
-    let (z, o) = (Sym::zero(), Sym::one());
-    M3::from_rows([[c, z, s], [z, o, z], [-s, z, c]])
-}
-
-pub(super) fn rot_z(a: Sym) -> M3 {
-    let (s, c) = (a.sin(), a.cos());
-    let (z, o) = (Sym::zero(), Sym::one());
-    M3::from_rows([[c, -s, z], [s, c, z], [z, z, o]])
-}
-
-/// Seed eq. 27.
-fn cardan_rate_matrix(theta: &V3) -> M3 {
-    let (sa, ca) = (theta.0[0].sin(), theta.0[0].cos());
-    let (sb, cb) = (theta.0[1].sin(), theta.0[1].cos());
-    let (z, o) = (Sym::zero(), Sym::one());
-    M3::from_rows([[o, z, sb], [z, ca, -sa * cb], [z, sa, ca * cb]])
-}
-
-fn cardan_rate_matrix_derivative(theta: &V3, theta_dot: &V3) -> M3 {
-    let (sa, ca) = (theta.0[0].sin(), theta.0[0].cos());
-    let (sb, cb) = (theta.0[1].sin(), theta.0[1].cos());
-    let (ad, bd) = (theta_dot.0[0], theta_dot.0[1]);
-    let z = Sym::zero();
-    M3::from_rows([
-        [z, z, cb * bd],
-        [z, -sa * ad, -ca * cb * ad + sa * sb * bd],
-        [z, ca * ad, -sa * cb * ad - ca * sb * bd],
-    ])
-}
-
-fn constant_vector(v: &nalgebra::Vector3<f64>) -> V3 {
-    V3::constant([v.x, v.y, v.z])
 }
 
 /// The parameter fields the lowering reads, registered once per model.
@@ -429,7 +400,10 @@ pub(super) fn forward_pass(
     p: &Parameters,
     registered: &Registered,
 ) -> ForwardPass {
-    let mp = &registered.parameters;
+    let ctx = Traced {
+        p,
+        mp: &registered.parameters,
+    };
     let nq = model.nq();
     let q: Vec<Sym> = (0..nq)
         .map(|i| {
@@ -442,44 +416,59 @@ pub(super) fn forward_pass(
         .collect();
     let qd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Rate(i))).collect();
     stage("signals | all");
-    let signals: Vec<Sample> = model
-        .signals
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let input = |order| {
-                Sym::load(Load::Input {
-                    input: s.input,
-                    order,
-                })
-            };
-            // δ = map(u), δ̇ = map' u̇, δ̈ = map'' u̇² + map' ü (runtime `signal_sample`).
-            let (value, slope, curvature) = match mp.signal_table[k] {
-                Some(t) => {
-                    let call = TableCall::new(t, &[input(0)]);
-                    (call.value(0), call.d(0, 0), call.dd(0, 0, 0))
-                }
-                None => {
-                    let g = mp.signal_gain[k]
-                        .map(|f| p.get(f, 0))
-                        .unwrap_or_else(Sym::zero);
-                    (g * input(0), g, Sym::zero())
-                }
-            };
-            Sample {
-                value,
-                rate: slope * input(1),
-                accel: curvature * input(1) * input(1) + slope * input(2),
-            }
-        })
+    let signals: Vec<Sample<Sym>> = (0..model.signals.len())
+        .map(|k| signal(&ctx, model, k))
         .collect();
-    let (bodies, joints) = forward_kinematics(model, p, mp, &q, &qd, &signals);
+    let mut bodies = vec![BodyState::ground(); model.bodies.len()];
+    let mut joints = vec![JointState::new(); model.joints.len()];
+    forward_kinematics(model, &ctx, &q, &qd, &signals, &mut bodies, &mut joints);
     ForwardPass {
         q,
         qd,
         bodies,
         joints,
     }
+}
+
+/// `M` (its non-zero entries, both triangles) and `Q` (gravity and velocity terms) by the
+/// formulation's backward pass (`vdyn_runtime::mass_matrix`, seed eqs. 5–8), traced.
+fn mass_and_forces(
+    model: &Model,
+    ctx: &Traced,
+    bodies: &[BodyState],
+    joints: &[JointState],
+) -> (BTreeMap<(usize, usize), Sym>, Vec<Sym>) {
+    let nb = model.bodies.len();
+    let mut composite_mass = vec![M6::zeros(); nb];
+    let mut composite_force = vec![V6::zeros(); nb];
+    body_mass_and_forces(
+        model,
+        ctx,
+        bodies,
+        &mut composite_mass,
+        &mut composite_force,
+    );
+    let mut mass = BTreeMap::new();
+    let mut forces = vec![Sym::zero(); model.nq()];
+    composite_and_project(
+        model,
+        ctx,
+        joints,
+        &mut composite_mass,
+        &mut composite_force,
+        &mut forces,
+        |r, c, v| {
+            // overwrites like the generic solver's assignment; a structural zero is no entry
+            if v.is_zero() {
+                mass.remove(&(r, c));
+                mass.remove(&(c, r));
+            } else {
+                mass.insert((r, c), v);
+                mass.insert((c, r), v);
+            }
+        },
+    );
+    (mass, forces)
 }
 
 /// Traces `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (runtime `evaluate::evaluate`).
@@ -529,7 +518,8 @@ pub fn trace_evaluate(
                 bodies,
                 joints,
             } = forward_pass(model, cyclic, p, registered);
-            let (mass, mut forces) = mass_and_forces(model, p, mp, &bodies, &joints);
+            let ctx = Traced { p, mp };
+            let (mass, mut forces) = mass_and_forces(model, &ctx, &bodies, &joints);
             let mut acc = Accumulated {
                 forces: std::mem::take(&mut forces),
                 stiffness: BTreeMap::new(),
@@ -681,358 +671,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
-}
-
-/// Joint `b` columns and the forward-pass results per joint.
-pub(super) struct JointState {
-    pub b: Vec<V6>,
-}
-
-/// Runtime `joint::joint_map` for the kinds the lowering supports.
-fn joint_map(
-    kind: &JointKind,
-    joint: usize,
-    p: &Parameters,
-    mp: &ModelParameters,
-    q: &[Sym],
-    qd: &[Sym],
-    signal: Option<Sample>,
-) -> JointMap {
-    let mut map = JointMap::new(kind.dofs());
-    match kind {
-        JointKind::Free => {
-            let theta = Vec3([q[3], q[4], q[5]]);
-            let theta_dot = Vec3([qd[3], qd[4], qd[5]]);
-            map.position = Vec3([q[0], q[1], q[2]]);
-            map.rotation = rot_x(theta.0[0])
-                .mul(&rot_y(theta.0[1]))
-                .mul(&rot_z(theta.0[2]));
-            let g = cardan_rate_matrix(&theta);
-            let g_dot = cardan_rate_matrix_derivative(&theta, &theta_dot);
-            for k in 0..3 {
-                let mut e = V3::zeros();
-                e.0[k] = Sym::one();
-                map.position_partials[k] = e;
-                map.angular_partials[3 + k] = g.column(k);
-                map.angular_partials_rate[3 + k] = g_dot.column(k);
-            }
-        }
-        JointKind::Revolute { axis, .. } => {
-            // Rodrigues, I + sin q ã + (1 − cos q) ã²; the axis is topology, ã² is folded.
-            let origin = Vec3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
-            let a = vdyn_runtime::math::skew(axis);
-            let a2: Matrix3<f64> = a * a;
-            let am = M3::constant([0, 1, 2].map(|i| [0, 1, 2].map(|j| a[(i, j)])));
-            let a2m = M3::constant([0, 1, 2].map(|i| [0, 1, 2].map(|j| a2[(i, j)])));
-            let (s, c) = (q[0].sin(), q[0].cos());
-            map.position = origin;
-            map.rotation = M3::identity()
-                .add(&am.scale(s))
-                .add(&a2m.scale(Sym::one() - c));
-            map.angular_partials[0] = constant_vector(axis);
-        }
-        JointKind::Prismatic { axis, .. } => {
-            let origin = Vec3([0, 1, 2].map(|k| p.get(mp.joint_origin, 3 * joint + k)));
-            let axis = constant_vector(axis);
-            map.position = origin.add(&axis.scale(q[0]));
-            map.position_partials[0] = axis;
-        }
-        JointKind::Macro(m) => {
-            if let Some(t) = mp.joint_table[joint] {
-                macro_joint_map(m.dofs, t, q, qd, signal, &mut map);
-            }
-        }
-    }
-    map
-}
-
-/// Runtime `joint::macro_joint_map` (seed §II-D, eqs. 24–29): the table gives `r̄(q, δ)` and
-/// `θ̄(q, δ)` with analytic first and second partials over `x = (q, δ)`.
-fn macro_joint_map(
-    n: usize,
-    table: usize,
-    q: &[Sym],
-    qd: &[Sym],
-    signal: Option<Sample>,
-    map: &mut JointMap,
-) {
-    let mut x = vec![q[0]];
-    let mut xd = vec![qd[0]];
-    if n > 1 {
-        x.push(q[1]);
-        xd.push(qd[1]);
-    }
-    if let Some(s) = signal {
-        x.push(s.value);
-        xd.push(s.rate);
-    }
-    let nvar = x.len();
-    let out = TableCall::new(table, &x);
-    let position = Vec3([0, 1, 2].map(|k| out.value(k)));
-    let theta = Vec3([3, 4, 5].map(|k| out.value(k)));
-    let partial = |first: usize, i: usize| Vec3([0, 1, 2].map(|r| out.d(first + r, i)));
-    let partial_rate = |first: usize, i: usize| {
-        let mut v = V3::zeros();
-        for (mm, rate) in xd.iter().enumerate() {
-            v = v.add(&Vec3([0, 1, 2].map(|r| out.dd(first + r, i, mm))).scale(*rate));
-        }
-        v
-    };
-    let mut theta_dot = V3::zeros();
-    for (i, rate) in xd.iter().enumerate() {
-        theta_dot = theta_dot.add(&partial(3, i).scale(*rate));
-    }
-    let g = cardan_rate_matrix(&theta);
-    let g_dot = cardan_rate_matrix_derivative(&theta, &theta_dot);
-    map.position = position;
-    map.rotation = rot_x(theta.0[0])
-        .mul(&rot_y(theta.0[1]))
-        .mul(&rot_z(theta.0[2]));
-    for i in 0..nvar {
-        let pp = partial(0, i);
-        let w = g.mul_vec(&partial(3, i));
-        let p_rate = partial_rate(0, i);
-        let w_rate = g_dot
-            .mul_vec(&partial(3, i))
-            .add(&g.mul_vec(&partial_rate(3, i)));
-        if i < n {
-            map.position_partials[i] = pp;
-            map.angular_partials[i] = w;
-            map.position_partials_rate[i] = p_rate;
-            map.angular_partials_rate[i] = w_rate;
-        } else {
-            map.position_signal_partial = pp;
-            map.angular_signal_partial = w;
-            map.position_signal_partial_rate = p_rate;
-            map.angular_signal_partial_rate = w_rate;
-        }
-    }
-}
-
-/// Runtime `kinematics::forward_kinematics`.
-fn forward_kinematics(
-    model: &Model,
-    p: &Parameters,
-    mp: &ModelParameters,
-    q: &[Sym],
-    qd: &[Sym],
-    signals: &[Sample],
-) -> (Vec<BodyState>, Vec<JointState>) {
-    let mut bodies = vec![BodyState::ground(); model.bodies.len()];
-    let mut joints: Vec<JointState> = model
-        .joints
-        .iter()
-        .map(|_| JointState { b: Vec::new() })
-        .collect();
-    let ground = BodyState::ground();
-    for &j in &model.order {
-        let joint = &model.joints[j];
-        stage(format!("kinematics: joint map | {}", joint.name));
-        let range = joint.coordinates();
-        let n = range.len();
-        let sig = match &joint.kind {
-            JointKind::Macro(m) => m.rheonomic.map(|s| signals[s]),
-            _ => None,
-        };
-        let sig_or_zero = sig.unwrap_or(Sample {
-            value: Sym::zero(),
-            rate: Sym::zero(),
-            accel: Sym::zero(),
-        });
-        let map = joint_map(
-            &joint.kind,
-            j,
-            p,
-            mp,
-            &q[range.clone()],
-            &qd[range.clone()],
-            sig,
-        );
-        let sig = sig_or_zero;
-        let parent = match joint.parent {
-            Some(b) => bodies[b],
-            None => ground,
-        };
-        let (r_p, a_p) = (parent.position, parent.rotation);
-        let omega_p = parent.angular_velocity();
-        let z_p = parent.velocity;
-        let d_p = parent.bias_acceleration;
-
-        stage(format!("kinematics: frame r, A | {}", joint.name));
-        let r_c = r_p.add(&a_p.mul_vec(&map.position));
-        let a_c = a_p.mul(&map.rotation);
-        stage(format!("kinematics: b columns, velocity | {}", joint.name));
-
-        // Z_c = Z_p + b q̇ + e δ̇ (seed eq. 3), b = [u + r_c × w; w].
-        let mut z_c = z_p;
-        let mut b = Vec::with_capacity(n);
-        for k in 0..n {
-            let u = a_p.mul_vec(&map.position_partials[k]);
-            let w = a_p.mul_vec(&map.angular_partials[k]);
-            let col = V6::from_parts(&u.add(&r_c.cross(&w)), &w);
-            z_c = z_c.add(&col.scale(qd[range.start + k]));
-            b.push(col);
-        }
-        let u_delta = a_p.mul_vec(&map.position_signal_partial);
-        let w_delta = a_p.mul_vec(&map.angular_signal_partial);
-        let e = V6::from_parts(&u_delta.add(&r_c.cross(&w_delta)), &w_delta);
-        z_c = z_c.add(&e.scale(sig.rate));
-
-        let omega_c = z_c.bottom();
-        let r_c_dot = z_c.top().add(&omega_c.cross(&r_c));
-
-        // ḃ = [u̇ + ṙ_c × w + r_c × ẇ; ẇ]; d = ḃ q̇ + ė δ̇ + e δ̈ (DESIGN §3).
-        let motion_rate = |u: V3, w: V3, p_rate: V3, w_rate: V3| {
-            let u_dot = omega_p.cross(&u).add(&a_p.mul_vec(&p_rate));
-            let w_dot = omega_p.cross(&w).add(&a_p.mul_vec(&w_rate));
-            let top = u_dot.add(&r_c_dot.cross(&w)).add(&r_c.cross(&w_dot));
-            V6::from_parts(&top, &w_dot)
-        };
-        stage(format!("kinematics: bias acceleration d | {}", joint.name));
-        // `motion_rate` is linear in its arguments, so Σ_k ḃ_k q̇_k + ė δ̇ is `motion_rate` of
-        // the rate-weighted sums: one set of cross products per joint instead of one per
-        // column (the runtime sums per column: equal to round-off, not bit for bit).
-        let mut weighted = [V3::zeros(); 4];
-        let columns = (0..n)
-            .map(|k| {
-                (
-                    qd[range.start + k],
-                    a_p.mul_vec(&map.position_partials[k]),
-                    a_p.mul_vec(&map.angular_partials[k]),
-                    map.position_partials_rate[k],
-                    map.angular_partials_rate[k],
-                )
-            })
-            .chain(std::iter::once((
-                sig.rate,
-                u_delta,
-                w_delta,
-                map.position_signal_partial_rate,
-                map.angular_signal_partial_rate,
-            )));
-        for (rate, u, w, p_rate, w_rate) in columns {
-            for (sum, v) in weighted.iter_mut().zip([u, w, p_rate, w_rate]) {
-                *sum = sum.add(&v.scale(rate));
-            }
-        }
-        let [u, w, p_rate, w_rate] = weighted;
-        let d = motion_rate(u, w, p_rate, w_rate).add(&e.scale(sig.accel));
-
-        let body = joint.child;
-        stage(format!("kinematics: com, inertia | {}", joint.name));
-        let com_local = Vec3([0, 1, 2].map(|k| p.get(mp.com, 3 * body + k)));
-        let j_local =
-            Mat3([0, 1, 2].map(|r| [0, 1, 2].map(|c| p.get(mp.inertia, 9 * body + 3 * r + c))));
-        bodies[body] = BodyState {
-            position: r_c,
-            rotation: a_c,
-            com: r_c.add(&a_c.mul_vec(&com_local)),
-            // symmetric: one triangle, and the composite inertias stay symmetric instructions
-            inertia: M3::congruence_symmetric(&a_c, &j_local),
-            velocity: z_c,
-            bias_acceleration: d_p.add(&d),
-        };
-        joints[j].b = b;
-    }
-    (bodies, joints)
-}
-
-/// Runtime `mass_matrix::{body_mass_and_forces, composite_and_project}`: returns the non-zero
-/// entries of `M` (both triangles) and `Q` (gravity and velocity terms).
-fn mass_and_forces(
-    model: &Model,
-    p: &Parameters,
-    mp: &ModelParameters,
-    bodies: &[BodyState],
-    joints: &[JointState],
-) -> (BTreeMap<(usize, usize), Sym>, Vec<Sym>) {
-    let gravity = Vec3([0, 1, 2].map(|k| p.get(mp.gravity, k)));
-    let nb = model.bodies.len();
-    let mut composite_mass = Vec::with_capacity(nb);
-    let mut composite_force = Vec::with_capacity(nb);
-    for (b, state) in bodies.iter().enumerate() {
-        stage(format!("mass: body blocks | {}", model.bodies[b].name));
-        let m = p.get(mp.mass, b);
-        let g = state.com;
-        let gt = M3::skew(&g);
-        let j = state.inertia;
-        let mb = M6::from_blocks(
-            &M3::identity().scale(m),
-            &gt.neg().scale(m),
-            &gt.scale(m),
-            &j.sub(&gt.mul(&gt).scale(m)),
-        );
-        stage(format!(
-            "Q: body gravity, velocity terms | {}",
-            model.bodies[b].name
-        ));
-        // F_b − M_b d in one pass (the runtime forms F_b and M_b d apart, then subtracts):
-        // with M_b = [m I, −m g̃; m g̃, J − m g̃g̃], F_b = [m γ − m ω×v_g; g×(m γ − m ω×v_g) −
-        // ω×Jω] and d = [d_s; d_ω], the difference is [m a; g×(m a) − (ω×Jω + J d_ω)] with
-        // a = (g×d_ω − d_s) + (γ − ω×v_g). Equal to round-off, not bit for bit.
-        let omega = state.angular_velocity();
-        let v_g = state.velocity_at(&g);
-        let (d_s, d_omega) = (
-            state.bias_acceleration.top(),
-            state.bias_acceleration.bottom(),
-        );
-        let a = g
-            .cross(&d_omega)
-            .sub(&d_s)
-            .add(&gravity.sub(&omega.cross(&v_g)));
-        let top = a.scale(m);
-        let bottom = g
-            .cross(&top)
-            .sub(&omega.cross(&j.mul_vec(&omega)).add(&j.mul_vec(&d_omega)));
-        composite_force.push(V6::from_parts(&top, &bottom));
-        composite_mass.push(mb);
-    }
-    for &j in model.order.iter().rev() {
-        let joint = &model.joints[j];
-        if let Some(parent) = joint.parent {
-            stage(format!("composites | {}", joint.name));
-            let (m_c, q_c) = (composite_mass[joint.child], composite_force[joint.child]);
-            composite_mass[parent] = composite_mass[parent].add(&m_c);
-            composite_force[parent] = composite_force[parent].add(&q_c);
-        }
-    }
-    let mut mass = BTreeMap::new();
-    let mut forces = vec![Sym::zero(); model.nq()];
-    for &k in &model.order {
-        let joint_k = &model.joints[k];
-        let child = joint_k.child;
-        let b_k = &joints[k].b;
-        let rk = joint_k.coordinates();
-        stage(format!("Q: projection b·F | {}", joint_k.name));
-        for (a, c) in rk.clone().enumerate() {
-            forces[c] = b_k[a].dot(&composite_force[child]);
-        }
-        stage(format!("mass: projection | {}", joint_k.name));
-        // X = M̂_c(k) b_k; M_jk = b_jᵀ X for j = k and every ancestor joint of k.
-        let x: Vec<V6> = b_k
-            .iter()
-            .map(|col| composite_mass[child].mul_vec(col))
-            .collect();
-        let mut current = Some(k);
-        while let Some(j) = current {
-            let joint_j = &model.joints[j];
-            for (a, r) in joint_j.coordinates().enumerate() {
-                for (bb, c) in rk.clone().enumerate() {
-                    let v = joints[j].b[a].dot(&x[bb]);
-                    // Overwrites like the generic solver's assignment.
-                    if v.is_zero() {
-                        mass.remove(&(r, c));
-                        mass.remove(&(c, r));
-                    } else {
-                        mass.insert((r, c), v);
-                        mass.insert((c, r), v);
-                    }
-                }
-            }
-            current = joint_j.parent.map(|pb| model.parent_joint[pb]);
-        }
-    }
-    (mass, forces)
 }
 
 /// Global position and velocity of a body (or ground) point.
