@@ -5,6 +5,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
+use crate::forces::ForceWork;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
 use crate::kinematics::{BodyKinematics, JointKinematics};
 use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
@@ -159,11 +160,8 @@ pub struct Data {
     /// Composite `M̂` and `Q̂ = Q̄ − M̄ D + Σ children` per body (backward pass).
     pub(crate) composite_mass: Vec<Mat6<f64>>,
     pub(crate) composite_force: Vec<Vec6<f64>>,
-    /// Workspace for point velocity Jacobians of force elements (3 × nq each).
-    pub(crate) point_jacobian_a: DMatrix<f64>,
-    pub(crate) point_jacobian_b: DMatrix<f64>,
-    /// Workspace for a length's partials `s_q` (nq).
-    pub(crate) length_partials: DVector<f64>,
+    /// Workspace of the force elements (point Jacobians, a length's partials).
+    pub(crate) force_work: ForceWork<f64>,
     pub(crate) newton: NewtonWork,
     /// The tyre elements' Magic Formulas and last outputs, in force-element order.
     pub tyres: Vec<TyreSlot>,
@@ -193,14 +191,11 @@ impl std::fmt::Debug for RoadSurface {
     }
 }
 
-/// Workspace of the tyre element: the coordinates on the wheel's path and the contact point's
-/// Jacobian projected on the contact axes.
+/// Workspace of the tyre element: per coordinate on the wheel's path, the contact point's
+/// Jacobian projected on the contact axes (`tyre_force::project_tyre`).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct TyreWork {
-    pub coordinates: Vec<usize>,
-    pub normal: Vec<f64>,
-    pub longitudinal: Vec<f64>,
-    pub lateral: Vec<f64>,
+    pub path: Vec<(usize, f64, f64, f64)>,
 }
 
 impl Data {
@@ -241,19 +236,14 @@ impl Data {
             joint_kinematics: vec![JointKinematics::new(); model.joints.len()],
             composite_mass: vec![Mat6::zeros(); model.bodies.len()],
             composite_force: vec![Vec6::zeros(); model.bodies.len()],
-            point_jacobian_a: DMatrix::zeros(3, nq),
-            point_jacobian_b: DMatrix::zeros(3, nq),
-            length_partials: DVector::zeros(nq),
+            force_work: ForceWork::new(nq),
             newton: NewtonWork::new(nq),
             tyres,
             tyre_of_force,
             road: RoadSurface(Arc::from(road)),
             step_dt: None,
             tyre_work: TyreWork {
-                coordinates: Vec::with_capacity(nq),
-                normal: vec![0.0; nq],
-                longitudinal: vec![0.0; nq],
-                lateral: vec![0.0; nq],
+                path: Vec::with_capacity(nq),
             },
         })
     }

@@ -95,6 +95,17 @@ pub fn cardan_rotation<S: Scalar>(theta: &Vec3<S>) -> Mat3<S> {
         .mul(&rot_z(theta.0[2]))
 }
 
+/// Rotation by `angle` about the unit `axis` (Rodrigues: `I + sin q ã + (1 − cos q) ã²`). The
+/// axis is structure: `ã`, `ã²` are constants.
+pub fn axis_angle_rotation<S: Scalar>(axis: &nalgebra::Vector3<f64>, angle: S) -> Mat3<S> {
+    let a = skew(axis);
+    let (am, a2m) = (Mat3::from_f64(&a), Mat3::from_f64(&(a * a)));
+    let (s, c) = (angle.sin(), angle.cos());
+    Mat3::identity()
+        .add(&am.scale(s))
+        .add(&a2m.scale(S::one() - c))
+}
+
 /// Rate matrix of the Cardan x-y-z angles, seed eq. 27: `ω̄ = G(θ) θ̇` with
 /// `G = [[1, 0, sβ], [0, cα, −sα cβ], [0, sα, cα cβ]]`.
 pub fn cardan_rate_matrix<S: Scalar>(theta: &Vec3<S>) -> Mat3<S> {
@@ -147,16 +158,10 @@ pub fn joint_map<S: Scalar, C: Context<S>>(
             }
         }
         JointKind::Revolute { axis, .. } => {
-            // p̄ = p̄₀, Ā = Rot(ā, q) = I + sin q ã + (1 − cos q) ã² (Rodrigues), P̄ = 0, Ω̄ = ā:
-            // all rates vanish. The axis is structure: ã, ã² are constants.
+            // p̄ = p̄₀, Ā = Rot(ā, q), P̄ = 0, Ω̄ = ā: all rates vanish.
             let origin = Vec3([0, 1, 2].map(|k| ctx.joint_origin(joint, k)));
-            let a = skew(axis);
-            let (am, a2m) = (Mat3::from_f64(&a), Mat3::from_f64(&(a * a)));
-            let (s, c) = (q[0].sin(), q[0].cos());
             map.position = origin;
-            map.rotation = Mat3::identity()
-                .add(&am.scale(s))
-                .add(&a2m.scale(S::one() - c));
+            map.rotation = axis_angle_rotation(axis, q[0]);
             map.angular_partials[0] = Vec3::from_f64(axis);
         }
         JointKind::Prismatic { axis, .. } => {

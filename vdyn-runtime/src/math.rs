@@ -3,6 +3,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::joint;
+use crate::spatial::Vec3;
+
 /// The skew (cross-product) matrix `ã` with `ã b = a × b`.
 pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
@@ -17,62 +20,43 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
+// The rotations and the rate matrix of seed eq. 27 in nalgebra types: the formulation's
+// generic functions (`joint.rs`) run with f64.
+
 pub fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    joint::rot_x(a).to_nalgebra()
 }
 
 pub fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    joint::rot_y(a).to_nalgebra()
 }
 
 pub fn rot_z(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    joint::rot_z(a).to_nalgebra()
 }
 
 /// Cardan x-y-z rotation `R(θ) = Rx(α) Ry(β) Rz(γ)`, `θ = (α, β, γ)` (DESIGN §3).
 pub fn cardan_rotation(theta: &Vector3<f64>) -> Matrix3<f64> {
-    rot_x(theta.x) * rot_y(theta.y) * rot_z(theta.z)
+    joint::cardan_rotation(&Vec3::from_f64(theta)).to_nalgebra()
 }
 
-/// Rate matrix of the Cardan x-y-z angles, seed eq. 27: the angular velocity of `R(θ)` in the
-/// frame `R` is expressed in (the parent frame) is `ω̄ = G(θ) θ̇`, with
-/// `G = [[1, 0, sβ], [0, cα, −sα cβ], [0, sα, cα cβ]]`. Its columns are `e_x`, `Rx(α) e_y` and
-/// `Rx(α) Ry(β) e_z`.
+/// Rate matrix of the Cardan x-y-z angles, seed eq. 27 (`joint::cardan_rate_matrix`).
 pub fn cardan_rate_matrix(theta: &Vector3<f64>) -> Matrix3<f64> {
-    let (sa, ca) = theta.x.sin_cos();
-    let (sb, cb) = theta.y.sin_cos();
-    Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb)
+    joint::cardan_rate_matrix(&Vec3::from_f64(theta)).to_nalgebra()
 }
 
-/// `dG/dt = Σ_i ∂G/∂θ_i θ̇_i` for the rate matrix of seed eq. 27.
+/// `dG/dt` (`joint::cardan_rate_matrix_derivative`).
 pub fn cardan_rate_matrix_derivative(
     theta: &Vector3<f64>,
     theta_dot: &Vector3<f64>,
 ) -> Matrix3<f64> {
-    let (sa, ca) = theta.x.sin_cos();
-    let (sb, cb) = theta.y.sin_cos();
-    let (ad, bd) = (theta_dot.x, theta_dot.y);
-    Matrix3::new(
-        0.0,
-        0.0,
-        cb * bd,
-        0.0,
-        -sa * ad,
-        -ca * cb * ad + sa * sb * bd,
-        0.0,
-        ca * ad,
-        -sa * cb * ad - ca * sb * bd,
-    )
+    joint::cardan_rate_matrix_derivative(&Vec3::from_f64(theta), &Vec3::from_f64(theta_dot))
+        .to_nalgebra()
 }
 
-/// Rotation by `angle` about the unit `axis` (Rodrigues: `I + sin q ã + (1 − cos q) ã²`).
+/// Rotation by `angle` about the unit `axis` (`joint::axis_angle_rotation`).
 pub fn axis_angle_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let a = skew(axis);
-    let (s, c) = angle.sin_cos();
-    Matrix3::identity() + a * s + a * a * (1.0 - c)
+    joint::axis_angle_rotation(axis, angle).to_nalgebra()
 }
 
 /// Cardan x-y-z angles `(α, β, γ)` of a rotation matrix, the inverse of [`cardan_rotation`]

@@ -25,10 +25,15 @@
 use nalgebra::Vector3;
 
 use crate::contact::{contact_frame, single_point_plane, ContactFrame};
+use crate::context::{Context, ModelValues};
 use crate::data::Data;
 use crate::enveloping::enveloping_plane;
 use crate::error::SolverError;
+use crate::forces::{add_symmetric, Accumulator, DataMatrices, Tangent};
+use crate::kinematics::JointKinematics;
 use crate::model::{ContactMethod, JointKind, Model, TyreElement, TyreSide};
+use crate::scalar::Scalar;
+use crate::spatial::Vec3;
 use crate::tyre::{MagicFormula, TyreInput, UseMode};
 
 /// What the element computed at the last evaluation (all global, SI).
@@ -353,37 +358,103 @@ pub(crate) fn add_tyre_element(
         });
     }
     data.tyres[slot].output = out;
-    let (force, moment, tangents) = (e.force, e.moment, e.tangents);
-    // Q, and the contact point's Jacobian projected on the contact axes, over the wheel's path.
-    let work = &mut data.tyre_work;
-    work.coordinates.clear();
-    let mut current = Some(element.wheel);
+    let t = e.tangents;
+    let result = TyreResult {
+        force: Vec3::from_f64(&e.force),
+        moment: Vec3::from_f64(&e.moment),
+        point: Vec3::from_f64(&e.point),
+        normal: Vec3::from_f64(&e.normal),
+        x: Vec3::from_f64(&e.x),
+        y: Vec3::from_f64(&e.y),
+        kz: t.kz,
+        cz: t.cz,
+        cx: t.cx,
+        cy: t.cy,
+    };
+    let ctx = ModelValues::new(model, &[]);
+    let mut acc = DataMatrices {
+        forces: &mut data.forces,
+        stiffness: &mut data.stiffness,
+        damping: &mut data.damping,
+    };
+    project_tyre(
+        model,
+        &ctx,
+        &model.forces[index].name,
+        element.wheel,
+        &data.joint_kinematics,
+        &result,
+        &mut data.tyre_work.path,
+        &mut acc,
+    );
+    Ok(())
+}
+
+/// What the projection of a tyre element reads of its evaluation: force and moment (global)
+/// applied at the contact point on the wheel, the contact axes and the tangent coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreResult<S> {
+    pub force: Vec3<S>,
+    pub moment: Vec3<S>,
+    pub point: Vec3<S>,
+    pub normal: Vec3<S>,
+    pub x: Vec3<S>,
+    pub y: Vec3<S>,
+    pub kz: S,
+    pub cz: S,
+    pub cx: S,
+    pub cy: S,
+}
+
+/// The tyre element's generalised forces and tangents (module comment), over the wheel's
+/// path: `Q_k += J_k·F + W_k·M`, `J_k = s_k + w_k × r_P`, `W_k = w_k`; `K += k_z (n·J)(n·J)ᵀ`,
+/// `C += c_z (n·J)(n·J)ᵀ + c_x (x·J)(x·J)ᵀ + c_y (y·J)(y·J)ᵀ`, symmetric rank-1 sums formed
+/// on the entries with row ≤ column and mirrored. `path` is scratch (capacity nq).
+#[allow(clippy::too_many_arguments)]
+pub fn project_tyre<S: Scalar, C: Context<S>, A: Accumulator<S>>(
+    model: &Model,
+    ctx: &C,
+    name: &str,
+    wheel: usize,
+    joints: &[JointKinematics<S>],
+    e: &TyreResult<S>,
+    path: &mut Vec<(usize, S, S, S)>,
+    acc: &mut A,
+) {
+    // (coordinate, n·J, x·J, y·J) over the wheel's path
+    path.clear();
+    let mut current = Some(wheel);
     while let Some(b) = current {
         let j = model.parent_joint[b];
         let joint = &model.joints[j];
-        let columns = &data.joints[j].b;
         for (k, c) in joint.coordinates().enumerate() {
-            let s = columns.fixed_view::<3, 1>(0, k);
-            let w = columns.fixed_view::<3, 1>(3, k).into_owned();
-            let v = s + w.cross(&e.point);
-            data.forces[c] += v.dot(&force) + w.dot(&moment);
-            work.coordinates.push(c);
-            work.normal[c] = v.dot(&e.normal);
-            work.longitudinal[c] = v.dot(&e.x);
-            work.lateral[c] = v.dot(&e.y);
+            let col = joints[j].b[k];
+            let w = col.bottom();
+            let v = col.top().add(&w.cross(&e.point));
+            let q = acc.force(c);
+            *q = *q + (v.dot(&e.force) + w.dot(&e.moment));
+            path.push((c, v.dot(&e.normal), v.dot(&e.x), v.dot(&e.y)));
         }
         current = joint.parent;
     }
-    for &i in &work.coordinates {
-        for &j in &work.coordinates {
-            let nn = work.normal[i] * work.normal[j];
-            data.stiffness[(i, j)] += tangents.kz * nn;
-            data.damping[(i, j)] += tangents.cz * nn
-                + tangents.cx * work.longitudinal[i] * work.longitudinal[j]
-                + tangents.cy * work.lateral[i] * work.lateral[j];
+    ctx.stage("tyre: K, C", name);
+    // `k_z (nᵢ nⱼ)` is symmetric as it stands; `c_x xᵢ xⱼ` is `(c_x xᵢ) xⱼ`.
+    for &(i, ni, xi, yi) in path.iter() {
+        for &(j, nj, xj, yj) in path.iter() {
+            if i > j {
+                continue;
+            }
+            let nn = ni * nj;
+            let k = e.kz * nn;
+            if !k.is_zero() {
+                add_symmetric(acc, Tangent::Stiffness, i, j, k);
+            }
+            let c = e.cz * nn + e.cx * xi * xj + e.cy * yi * yj;
+            if !c.is_zero() {
+                add_symmetric(acc, Tangent::Damping, i, j, c);
+            }
         }
     }
-    Ok(())
 }
 
 /// Tangent coefficients of the element (see the module comment).

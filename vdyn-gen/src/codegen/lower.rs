@@ -5,10 +5,10 @@
 
 use std::collections::BTreeMap;
 
-use vdyn_runtime::model::{BodyPoint, ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
+use vdyn_runtime::model::{ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
 use vdyn_runtime::road::config::RoadConfig;
 use vdyn_runtime::tyre::TyreParams;
-use vdyn_runtime::tyre_force::file_side;
+use vdyn_runtime::tyre_force::{file_side, project_tyre, TyreResult};
 
 use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{
@@ -18,6 +18,7 @@ use super::plan::{
 use super::tracer::{stage, trace_stages, Sym, TableCall, TyreCall};
 use super::CodegenError;
 use vdyn_runtime::context::{Context, ForceConstant, TableOutputs};
+use vdyn_runtime::forces::{force_element, Accumulator, ForceWork};
 use vdyn_runtime::kinematics::{forward_kinematics, BodyKinematics, JointKinematics};
 use vdyn_runtime::mass_matrix::{body_mass_and_forces, composite_and_project};
 use vdyn_runtime::signal::{signal, Sample};
@@ -339,22 +340,19 @@ struct Accumulated {
     damping: BTreeMap<(usize, usize), Sym>,
 }
 
-impl Accumulated {
-    fn add(map: &mut BTreeMap<(usize, usize), Sym>, r: usize, c: usize, v: Sym) {
-        let e = map.entry((r, c)).or_insert_with(Sym::zero);
-        *e = *e + v;
+/// The plan's sparse `Q`, `K`, `C` as the force elements' accumulator: an entry exists once
+/// an element adds to it.
+impl Accumulator<Sym> for Accumulated {
+    fn force(&mut self, i: usize) -> &mut Sym {
+        &mut self.forces[i]
     }
 
-    /// Adds `v`, the `(r, c)` entry (`r ≤ c`) of a symmetric contribution, to `(r, c)` and
-    /// to its mirror `(c, r)`: the lower triangle is not computed again. When every earlier
-    /// contribution was symmetric too, both sums are the same instructions (hash-consing),
-    /// so `K`, `C` cost one triangle. The generic solver computes `(c, r)` with its operands
-    /// swapped: equal to round-off (`(s_r k) s_c` vs `(s_c k) s_r`), not bit for bit.
-    fn add_symmetric(map: &mut BTreeMap<(usize, usize), Sym>, r: usize, c: usize, v: Sym) {
-        Accumulated::add(map, r, c, v);
-        if r != c {
-            Accumulated::add(map, c, r, v);
-        }
+    fn stiffness(&mut self, r: usize, c: usize) -> &mut Sym {
+        self.stiffness.entry((r, c)).or_insert_with(Sym::zero)
+    }
+
+    fn damping(&mut self, r: usize, c: usize) -> &mut Sym {
+        self.damping.entry((r, c)).or_insert_with(Sym::zero)
     }
 }
 
@@ -525,22 +523,25 @@ pub fn trace_evaluate(
                 stiffness: BTreeMap::new(),
                 damping: BTreeMap::new(),
             };
+            let mut work = ForceWork::new(nq);
             for (index, force) in model.forces.iter().enumerate() {
                 stage(format!("force element Q | {}", force.name));
-                add_force_element(
-                    model,
-                    p,
-                    mp,
-                    index,
-                    &force.kind,
-                    &bodies,
-                    &joints,
-                    &q,
-                    &qd,
-                    &mut acc,
-                );
+                force_element(
+                    model, &ctx, index, &bodies, &joints, &q, &qd, &mut work, &mut acc,
+                )
+                .map_err(|e| CodegenError::Unsupported(e.to_string()))?;
                 if let (ForceKind::Tyre(t), Some(tyre)) = (&force.kind, tyre_of_force[index]) {
-                    add_tyre_element(model, &force.name, t, tyre, &bodies, &joints, &qd, &mut acc);
+                    add_tyre_element(
+                        model,
+                        &ctx,
+                        &force.name,
+                        t,
+                        tyre,
+                        &bodies,
+                        &joints,
+                        &qd,
+                        &mut acc,
+                    );
                 }
             }
             stage("stores | all");
@@ -673,168 +674,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Global position and velocity of a body (or ground) point.
-fn point_state(bodies: &[BodyState], point: &BodyPoint, local: &V3) -> (V3, V3) {
-    match point.body {
-        Some(b) => {
-            let s = &bodies[b];
-            let r = s.point_position(local);
-            (r, s.velocity_at(&r))
-        }
-        None => (*local, V3::zeros()),
-    }
-}
-
-/// Runtime `kinematics::point_jacobian`: the non-zero columns of a point's velocity Jacobian.
-fn point_jacobian(
-    model: &Model,
-    joints: &[JointState],
-    body: Option<usize>,
-    r: &V3,
-) -> BTreeMap<usize, V3> {
-    let mut out = BTreeMap::new();
-    let mut current = body;
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        for (k, c) in joint.coordinates().enumerate() {
-            let col = joints[j].b[k];
-            out.insert(c, col.top().add(&col.bottom().cross(r)));
-        }
-        current = joint.parent;
-    }
-    out
-}
-
-/// Runtime `forces::law_value`: `F(x)`, `F'(x)` of force element `index`'s law.
-fn law_value(p: &Parameters, mp: &ModelParameters, index: usize, x: Sym) -> (Sym, Sym) {
-    match mp.force_table[index] {
-        Some(t) => {
-            let call = TableCall::new(t, &[x]);
-            (call.value(0), call.d(0, 0))
-        }
-        None => {
-            let slope = p.get(mp.force[index]["slope"], 0);
-            let offset = p.get(mp.force[index]["offset"], 0);
-            (offset + slope * x, slope)
-        }
-    }
-}
-
-/// Runtime `forces::add_force_element`.
-#[allow(clippy::too_many_arguments)]
-fn add_force_element(
-    model: &Model,
-    p: &Parameters,
-    mp: &ModelParameters,
-    index: usize,
-    kind: &ForceKind,
-    bodies: &[BodyState],
-    joints: &[JointState],
-    q: &[Sym],
-    qd: &[Sym],
-    acc: &mut Accumulated,
-) {
-    let field = |key: &str| p.get(mp.force[index][key], 0);
-    match kind {
-        ForceKind::CoordinateSpring { coordinate, .. } => {
-            // F = offset + slope (mr q): Q_q −= mr F, K_qq += mr² F'.
-            let c = *coordinate;
-            let mr = field("motion_ratio");
-            let (f, df) = law_value(p, mp, index, mr * q[c]);
-            acc.forces[c] = acc.forces[c] - mr * f;
-            Accumulated::add(&mut acc.stiffness, c, c, mr * mr * df);
-        }
-        ForceKind::CoordinateDamper { coordinate, .. } => {
-            let c = *coordinate;
-            let mr = field("motion_ratio");
-            let (f, df) = law_value(p, mp, index, mr * qd[c]);
-            acc.forces[c] = acc.forces[c] - mr * f;
-            Accumulated::add(&mut acc.damping, c, c, mr * mr * df);
-        }
-        ForceKind::PointSpringDamper { a, b, .. } => {
-            let k = field("stiffness");
-            let c = field("damping");
-            let s0 = field("free_length");
-            let la = Vec3([field("a_x"), field("a_y"), field("a_z")]);
-            let lb = Vec3([field("b_x"), field("b_y"), field("b_z")]);
-            let (r_a, v_a) = point_state(bodies, a, &la);
-            let (r_b, v_b) = point_state(bodies, b, &lb);
-            let d = r_b.sub(&r_a);
-            let s = d.norm();
-            // The generic solver reports a degenerate line of action; the generated step
-            // reports the non-finite result it leads to.
-            let u = Vec3(d.0.map(|x| x / s));
-            let s_dot = u.dot(&v_b.sub(&v_a));
-            let tension = k * (s - s0) + c * s_dot;
-            let ja = point_jacobian(model, joints, a.body, &r_a);
-            let jb = point_jacobian(model, joints, b.body, &r_b);
-            let mut sq = BTreeMap::new();
-            for i in 0..model.nq() {
-                let col = |m: &BTreeMap<usize, V3>| m.get(&i).copied().unwrap_or_else(V3::zeros);
-                let v = u.dot(&col(&jb).sub(&col(&ja)));
-                if !v.is_zero() {
-                    sq.insert(i, v);
-                }
-            }
-            for (&i, &si) in &sq {
-                stage(format!("force element K, C | {}", model.forces[index].name));
-                acc.forces[i] = acc.forces[i] - si * tension;
-                // k s sᵀ, c s sᵀ: the upper triangle (row-major operands, as the runtime's)
-                for (&j, &sj) in sq.range(i..) {
-                    Accumulated::add_symmetric(&mut acc.stiffness, i, j, si * k * sj);
-                    Accumulated::add_symmetric(&mut acc.damping, i, j, si * c * sj);
-                }
-            }
-        }
-        ForceKind::WheelTorque { joint, input } => {
-            let c = model.joints[*joint].first_coordinate;
-            acc.forces[c] = acc.forces[c]
-                + Sym::load(Load::Input {
-                    input: *input,
-                    order: 0,
-                });
-        }
-        ForceKind::Aero { body, .. } => {
-            let h = Sym::constant(0.5) * field("air_density") * field("cd") * field("area");
-            let local = Vec3([field("point_x"), field("point_y"), field("point_z")]);
-            let state = &bodies[*body];
-            let r = state.point_position(&local);
-            let v = state.velocity_at(&r);
-            let speed = v.norm();
-            let f = v.neg().scale(h * speed);
-            // dF/dv = ½ρcdA (|v| I + v vᵀ/|v|), zero at standstill.
-            let dfdv: [[Sym; 3]; 3] = std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    let diag = if i == j { speed } else { Sym::zero() };
-                    let value = (diag + v.0[i] * v.0[j] / speed) * h;
-                    speed.select_positive(value, Sym::zero())
-                })
-            });
-            let jac = point_jacobian(model, joints, Some(*body), &r);
-            stage(format!("force element K, C | {}", model.forces[index].name));
-            for (&i, ji) in &jac {
-                if ji.is_zero() {
-                    continue;
-                }
-                acc.forces[i] = acc.forces[i] + ji.dot(&f);
-                let row: [Sym; 3] = std::array::from_fn(|c| {
-                    ji.0[0] * dfdv[0][c] + ji.0[1] * dfdv[1][c] + ji.0[2] * dfdv[2][c]
-                });
-                // Jᵀ (dF/dv) J is symmetric: the upper triangle, row i's operands as the runtime's
-                for (&j, jj) in jac.range(i..) {
-                    let v = row[0] * jj.0[0] + row[1] * jj.0[1] + row[2] * jj.0[2];
-                    if !v.is_zero() {
-                        Accumulated::add_symmetric(&mut acc.damping, i, j, v);
-                    }
-                }
-            }
-        }
-        // `check_supported` refused it.
-        ForceKind::Tyre(_) => {}
-    }
-}
-
 /// The runtime tyre call of tyre `tyre` (element `element`) at the traced wheel state.
 pub(super) fn wheel_tyre_call(
     model: &Model,
@@ -864,11 +703,12 @@ pub(super) fn wheel_tyre_call(
     TyreCall::new(tyre, arguments)
 }
 
-/// Runtime `tyre_force::add_tyre_element`: the wheel's kinematics into the runtime call,
-/// then `Q += J·F + W·M` and `K`, `C` over the contact point's Jacobian, same formulas.
+/// The tyre element: the wheel's kinematics into the runtime call (the Magic Formula stays
+/// an opaque call), then the formulation's projection (`tyre_force::project_tyre`).
 #[allow(clippy::too_many_arguments)]
 fn add_tyre_element(
     model: &Model,
+    ctx: &Traced,
     name: &str,
     element: &TyreElement,
     tyre: usize,
@@ -889,48 +729,29 @@ fn add_tyre_element(
     };
     let (force, moment, point) = (v3(0), v3(3), v3(6));
     let (normal, x, y) = (v3(9), v3(12), v3(15));
-    let (kz, cz, cx, cy) = (
-        call.output(18),
-        call.output(19),
-        call.output(20),
-        call.output(21),
-    );
-    // (coordinate, n·J, x·J, y·J) over the wheel's path, in the runtime's order
+    let result = TyreResult {
+        force,
+        moment,
+        point,
+        normal,
+        x,
+        y,
+        kz: call.output(18),
+        cz: call.output(19),
+        cx: call.output(20),
+        cy: call.output(21),
+    };
     let mut path = Vec::new();
-    let mut current = Some(element.wheel);
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        for (k, c) in joint.coordinates().enumerate() {
-            let col = joints[j].b[k];
-            let w = col.bottom();
-            let v = col.top().add(&w.cross(&point));
-            acc.forces[c] = acc.forces[c] + (v.dot(&force) + w.dot(&moment));
-            path.push((c, v.dot(&normal), v.dot(&x), v.dot(&y)));
-        }
-        current = joint.parent;
-    }
-    stage(format!("tyre: K, C | {}", name));
-    // K, C are symmetric rank-1 sums: the entries with row ≤ column (coordinate order), the
-    // runtime's operand order for that row and column, mirrored. `kz (nᵢ nⱼ)` is symmetric
-    // as it stands (bit-equal to the runtime's both ways); `cx xᵢ xⱼ` is `(cx xᵢ) xⱼ`, one
-    // `cx xᵢ` per coordinate (hash-consing) and one product per entry of the triangle.
-    for &(i, ni, xi, yi) in &path {
-        for &(j, nj, xj, yj) in &path {
-            if i > j {
-                continue;
-            }
-            let nn = ni * nj;
-            let k = kz * nn;
-            if !k.is_zero() {
-                Accumulated::add_symmetric(&mut acc.stiffness, i, j, k);
-            }
-            let c = cz * nn + cx * xi * xj + cy * yi * yj;
-            if !c.is_zero() {
-                Accumulated::add_symmetric(&mut acc.damping, i, j, c);
-            }
-        }
-    }
+    project_tyre(
+        model,
+        ctx,
+        name,
+        element.wheel,
+        joints,
+        &result,
+        &mut path,
+        acc,
+    );
 }
 
 /// Drops instructions no store needs and renumbers the rest (dead code of the traced
