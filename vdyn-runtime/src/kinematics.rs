@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
 use crate::context::{Context, ModelValues};
-use crate::data::{Data, JointState};
+use crate::data::Data;
 use crate::error::SolverError;
 use crate::joint::{joint_map, JointMap, MAX_JOINT_DOFS};
 use crate::model::{BodyId, JointKind, Model};
@@ -87,6 +87,12 @@ pub struct JointKinematics<S> {
     pub e: Vec6<S>,
     /// `d = ḃ q̇ + ė δ̇ + e δ̈` (seed eq. 4).
     pub d: Vec6<S>,
+}
+
+impl<S: Scalar> Default for JointKinematics<S> {
+    fn default() -> Self {
+        JointKinematics::new()
+    }
 }
 
 impl<S: Scalar> JointKinematics<S> {
@@ -304,8 +310,10 @@ pub(crate) fn forward_kinematics_f64(model: &Model, data: &mut Data, q: &[f64], 
 }
 
 /// The velocity Jacobian of a point fixed in `body` (at global position `r`): column `k` is the
-/// point's velocity for `q̇_k = 1`, all other rates and signal rates zero (seed eq. 20). Only the
-/// coordinates on the body's path are non-zero. `out` is 3 × nq. Needs a forward pass.
+/// point's velocity for `q̇_k = 1`, all other rates and signal rates zero (seed eq. 20;
+/// `forces::point_jacobian`, the one the force elements use). Only the coordinates on the
+/// body's path are non-zero. `out` is 3 × nq. Needs a forward pass. Allocates (a checking
+/// and output function, not on the step path).
 pub fn point_velocity_jacobian(
     model: &Model,
     data: &Data,
@@ -313,30 +321,16 @@ pub fn point_velocity_jacobian(
     r: &Vector3<f64>,
     out: &mut DMatrix<f64>,
 ) {
-    point_jacobian(model, &data.joints, body, r, out)
-}
-
-pub(crate) fn point_jacobian(
-    model: &Model,
-    joints: &[JointState],
-    body: Option<BodyId>,
-    r: &Vector3<f64>,
-    out: &mut DMatrix<f64>,
-) {
-    out.fill(0.0);
-    let mut current = body;
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        let bj = &joints[j].b;
-        for (k, c) in joint.coordinates().enumerate() {
-            // v = ṡ + ω × r for the unit-rate body coordinates b_k.
-            let s = bj.fixed_view::<3, 1>(0, k);
-            let w = bj.fixed_view::<3, 1>(3, k);
-            let v = s + w.cross(r);
-            out.fixed_view_mut::<3, 1>(0, c).copy_from(&v);
-        }
-        current = joint.parent;
+    let mut columns = vec![Vec3::zeros(); model.nq()];
+    crate::forces::point_jacobian(
+        model,
+        &data.joint_kinematics,
+        body,
+        &Vec3::from_f64(r),
+        &mut columns,
+    );
+    for (c, v) in columns.iter().enumerate() {
+        out.fixed_view_mut::<3, 1>(0, c).copy_from(&v.to_nalgebra());
     }
 }
 

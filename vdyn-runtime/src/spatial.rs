@@ -218,7 +218,7 @@ impl<S: Scalar> Vec6<S> {
     pub fn dot(&self, o: &Self) -> S {
         let mut acc = S::zero();
         for i in 0..6 {
-            acc = acc + self.0[i] * o.0[i];
+            acc += self.0[i] * o.0[i];
         }
         acc
     }
@@ -259,7 +259,7 @@ impl<S: Scalar> Mat6<S> {
         Vec6(std::array::from_fn(|i| {
             let mut acc = S::zero();
             for k in 0..6 {
-                acc = acc + self.0[i][k] * v.0[k];
+                acc += self.0[i][k] * v.0[k];
             }
             acc
         }))

@@ -432,7 +432,7 @@ pub fn project_tyre<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             let w = col.bottom();
             let v = col.top().add(&w.cross(&e.point));
             let q = acc.force(c);
-            *q = *q + (v.dot(&e.force) + w.dot(&e.moment));
+            *q += v.dot(&e.force) + w.dot(&e.moment);
             path.push((c, v.dot(&e.normal), v.dot(&e.x), v.dot(&e.y)));
         }
         current = joint.parent;

@@ -66,14 +66,14 @@ pub fn tangent_solve_kernel(
             let mut djj = a(j, j);
             for k in 0..j {
                 let ljk = lget(&l, j, k);
-                djj = djj - ljk * ljk * d[k];
+                djj -= ljk * ljk * d[k];
             }
             d[j] = djj;
             d_inv[j] = Sym::one() / djj;
             for i in j + 1..n {
                 let mut s = a(i, j);
                 for k in 0..j {
-                    s = s - lget(&l, i, k) * lget(&l, j, k) * d[k];
+                    s -= lget(&l, i, k) * lget(&l, j, k) * d[k];
                 }
                 let lij = s * d_inv[j];
                 if !lij.is_zero() {
@@ -87,15 +87,17 @@ pub fn tangent_solve_kernel(
             .collect();
         for i in 0..n {
             for k in 0..i {
-                y[i] = y[i] - lget(&l, i, k) * y[k];
+                let t = lget(&l, i, k) * y[k];
+                y[i] -= t;
             }
         }
         for i in 0..n {
-            y[i] = y[i] * d_inv[i];
+            y[i] *= d_inv[i];
         }
         for i in (0..n).rev() {
             for k in i + 1..n {
-                y[i] = y[i] - lget(&l, k, i) * y[k];
+                let t = lget(&l, k, i) * y[k];
+                y[i] -= t;
             }
         }
         let stores: Vec<(Store, Sym)> = (0..n).map(|i| (Store::Solution(order[i]), y[i])).collect();

@@ -230,6 +230,7 @@ impl Sym {
         }
     }
 
+    #[allow(clippy::redundant_guards)]
     /// `self^e`. `x^1 = x` and `x^0 = 1` for every `x` (NaN included: C `pow` and Rust
     /// `powf` define both), so those fold.
     pub fn powf(self, e: Sym) -> Sym {

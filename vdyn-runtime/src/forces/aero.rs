@@ -47,7 +47,7 @@ pub fn aero<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             continue;
         }
         let e = acc.force(i);
-        *e = *e + ji.dot(&f);
+        *e += ji.dot(&f);
         let row: [S; 3] = std::array::from_fn(|c| {
             ji.0[0] * dfdv[0][c] + ji.0[1] * dfdv[1][c] + ji.0[2] * dfdv[2][c]
         });

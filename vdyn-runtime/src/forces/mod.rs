@@ -44,7 +44,7 @@ pub fn add<S: Scalar, A: Accumulator<S>>(acc: &mut A, m: Tangent, r: usize, c: u
         Tangent::Stiffness => acc.stiffness(r, c),
         Tangent::Damping => acc.damping(r, c),
     };
-    *e = *e + v;
+    *e += v;
 }
 
 /// Adds `v`, the `(r, c)` entry (`r ≤ c`) of a symmetric contribution, to `(r, c)` and to its
@@ -160,7 +160,7 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             let mr = ctx.force_constant(index, ForceConstant::MotionRatio);
             let (f, df) = law_value(ctx, law, index, mr * q[c]);
             let e = acc.force(c);
-            *e = *e - mr * f;
+            *e -= mr * f;
             add(acc, Tangent::Stiffness, c, c, mr * mr * df);
         }
         ForceKind::CoordinateDamper {
@@ -171,7 +171,7 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             let mr = ctx.force_constant(index, ForceConstant::MotionRatio);
             let (f, df) = law_value(ctx, law, index, mr * qd[c]);
             let e = acc.force(c);
-            *e = *e - mr * f;
+            *e -= mr * f;
             add(acc, Tangent::Damping, c, c, mr * mr * df);
         }
         ForceKind::PointSpringDamper { a, b, .. } => {
@@ -182,7 +182,7 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             // power is τ (ω_wheel − ω_parent)·ā = τ φ̇, so only the spin coordinate receives it.
             let c = model.joints[*joint].first_coordinate;
             let e = acc.force(c);
-            *e = *e + ctx.input(*input, 0);
+            *e += ctx.input(*input, 0);
         }
         ForceKind::Aero { body, .. } => aero(model, ctx, index, *body, bodies, joints, work, acc),
         ForceKind::Tyre(_) => {}

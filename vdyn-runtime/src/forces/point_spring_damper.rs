@@ -61,7 +61,7 @@ pub fn point_spring_damper<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         }
         ctx.stage("force element K, C", &model.forces[index].name);
         let e = acc.force(i);
-        *e = *e - si * tension;
+        *e -= si * tension;
         // k s sᵀ, c s sᵀ: the upper triangle, mirrored
         for (j, &sj) in sq.iter().enumerate().skip(i) {
             if sj.is_zero() {
