@@ -17,6 +17,7 @@
 //! equation of Parra et al., IEEE Access 8 (2020).
 
 pub mod contact;
+pub mod context;
 pub mod data;
 pub mod dynamics;
 pub mod energy;
@@ -37,6 +38,7 @@ pub mod road;
 pub mod scalar;
 pub mod settle;
 pub mod signal;
+pub mod spatial;
 pub mod step_driver;
 pub mod table;
 pub mod table_data;
