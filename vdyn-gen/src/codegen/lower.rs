@@ -1,7 +1,8 @@
-//! Lowering: the semi-recursive equations of the reference solver (vdyn-runtime's `joint`,
-//! `kinematics`, `mass_matrix`, `forces`) written once more over traced scalars, one to one and
-//! in the same order, so that the plan computes what the generic solver computes, touching only
-//! the structural non-zeros (DESIGN §3–5).
+//! Lowering: a driver that runs the formulation of vdyn-runtime (`joint`, `kinematics`,
+//! `mass_matrix`, `forces`, `tyre_force::project_tyre`, written once over the scalar) with the
+//! traced scalar [`Sym`] and a tracing [`Context`](vdyn_runtime::context::Context) (parameter
+//! loads, table and tyre calls), so that the plan computes what the generic solver computes,
+//! touching only the structural non-zeros (DESIGN §3–5).
 
 use std::collections::BTreeMap;
 
