@@ -28,8 +28,8 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use vdyn_runtime::evaluate::add_force_element;
 use vdyn_runtime::evaluate::{force_elements, mass_matrix_and_inertial_forces, prepare};
-use vdyn_runtime::forces::add_force_element;
 use vdyn_runtime::initial_state::settle_at_speed;
 use vdyn_runtime::linear_solve::{lu_factor, lu_solve};
 use vdyn_runtime::model::ForceKind;

@@ -7,11 +7,11 @@ use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 use crate::error::SolverError;
 use crate::forces::ForceWork;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
-use crate::kinematics::{BodyKinematics, JointKinematics};
-use crate::model::{ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
+use crate::model::{BodyId, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
 use crate::road::{build, Road};
 use crate::signal::InputSample;
-use crate::spatial::{Mat6, Vec6};
+use crate::spatial::{Mat6, Vec3, Vec6};
 use crate::table::Table;
 use crate::tyre::{MagicFormula, TyreParams};
 use crate::tyre_force::{file_side, spin_axis, RelaxationState, TyreContactOutput, TyreSlot};
@@ -194,7 +194,7 @@ impl std::fmt::Debug for RoadSurface {
 }
 
 /// Workspace of the tyre element: per coordinate on the wheel's path, the contact point's
-/// Jacobian projected on the contact axes (`tyre_force::project_tyre`).
+/// Jacobian projected on the contact axes (`forces::project_tyre`).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct TyreWork {
     pub path: Vec<(usize, f64, f64, f64)>,
@@ -400,4 +400,60 @@ fn validate(model: &Model) -> Result<(), SolverError> {
         }
     }
     Ok(())
+}
+
+/// The velocity Jacobian of a point fixed in `body` (at global position `r`): column `k` is the
+/// point's velocity for `q̇_k = 1`, all other rates and signal rates zero (seed eq. 20;
+/// `kinematics::point_jacobian`, the one the force elements use). Only the coordinates on the
+/// body's path are non-zero. `out` is 3 × nq. Needs a forward pass. Allocates (a checking
+/// and output function, not on the step path).
+pub fn point_velocity_jacobian(
+    model: &Model,
+    data: &Data,
+    body: Option<BodyId>,
+    r: &Vector3<f64>,
+    out: &mut DMatrix<f64>,
+) {
+    let mut columns = vec![Vec3::zeros(); model.nq()];
+    point_jacobian(
+        model,
+        &data.joint_kinematics,
+        body,
+        &Vec3::from_f64(r),
+        &mut columns,
+    );
+    for (c, v) in columns.iter().enumerate() {
+        out.fixed_view_mut::<3, 1>(0, c).copy_from(&v.to_nalgebra());
+    }
+}
+
+/// Body-coordinate accelerations `Ż = [s̈; ω̇] = Σ_path b q̈ + D` of `body` for accelerations `qdd`.
+pub fn body_acceleration(model: &Model, data: &Data, body: BodyId, qdd: &[f64]) -> Vector6<f64> {
+    let mut acc = data.bodies[body].bias_acceleration;
+    let mut current = Some(body);
+    while let Some(b) = current {
+        let j = model.parent_joint[b];
+        let joint = &model.joints[j];
+        for (k, c) in joint.coordinates().enumerate() {
+            acc += data.joints[j].b.column(k) * qdd[c];
+        }
+        current = joint.parent;
+    }
+    acc
+}
+
+/// Acceleration of a point given in the frame of `body`:
+/// `a_P = s̈ + ω̇ × r_P + ω × v_P` (DESIGN §3).
+pub fn point_acceleration(
+    model: &Model,
+    data: &Data,
+    body: BodyId,
+    local: &Vector3<f64>,
+    qdd: &[f64],
+) -> Vector3<f64> {
+    let state = &data.bodies[body];
+    let r = state.point_position(local);
+    let acc = body_acceleration(model, data, body, qdd);
+    let omega = state.angular_velocity();
+    acc.fixed_rows::<3>(0) + acc.fixed_rows::<3>(3).cross(&r) + omega.cross(&state.velocity_at(&r))
 }

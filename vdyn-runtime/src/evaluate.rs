@@ -4,11 +4,13 @@
 use crate::context::ModelValues;
 use crate::data::Data;
 use crate::error::SolverError;
-use crate::forces::add_force_element;
-use crate::kinematics::forward_kinematics_f64;
+use crate::forces::{force_element, project_tyre, Accumulator, TyreResult};
+use crate::kinematics::forward_kinematics;
 use crate::mass_matrix::backward_pass_f64;
-use crate::model::Model;
+use crate::model::{ForceKind, Model, TyreElement};
 use crate::signal::{signal, InputSample};
+use crate::spatial::Vec3;
+use crate::tyre_force::{evaluate_tyre, spin_axis, TyreContactOutput, TyreSetup, WheelKinematics};
 
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), SolverError> {
     if expected != found {
@@ -178,5 +180,191 @@ fn check_finite(model: &Model, data: &Data, t: f64) -> Result<(), SolverError> {
             }
         }
     }
+    Ok(())
+}
+
+/// The forward pass of the generic solver at `q, q̇` with `data.signals` already set:
+/// [`forward_kinematics`] in `f64`, its results kept in `data` (the generic state for the
+/// backward pass, the poses, velocities, `b`, `e`, `d` for the force elements and outputs).
+pub(crate) fn forward_kinematics_f64(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
+    let ctx = ModelValues::new(model, &[]);
+    forward_kinematics(
+        model,
+        &ctx,
+        q,
+        qd,
+        &data.signals,
+        &mut data.body_kinematics,
+        &mut data.joint_kinematics,
+    );
+    data.table_clamps += ctx.clamps.get();
+    for (state, k) in data.bodies.iter_mut().zip(&data.body_kinematics) {
+        state.position = k.position.to_nalgebra();
+        state.rotation = k.rotation.to_nalgebra();
+        state.com = k.com.to_nalgebra();
+        state.velocity = k.velocity.to_nalgebra();
+        state.bias_acceleration = k.bias_acceleration.to_nalgebra();
+        state.inertia = k.inertia.to_nalgebra();
+    }
+    for (js, k) in data.joints.iter_mut().zip(&data.joint_kinematics) {
+        js.map = k.map;
+        for (c, col) in k.b.iter().enumerate() {
+            js.b.set_column(c, &col.to_nalgebra());
+        }
+        js.e = k.e.to_nalgebra();
+        js.d = k.d.to_nalgebra();
+    }
+}
+
+/// The generic solver's matrices as an [`Accumulator`].
+struct DataMatrices<'a> {
+    pub forces: &'a mut nalgebra::DVector<f64>,
+    pub stiffness: &'a mut nalgebra::DMatrix<f64>,
+    pub damping: &'a mut nalgebra::DMatrix<f64>,
+}
+
+impl Accumulator<f64> for DataMatrices<'_> {
+    fn force(&mut self, i: usize) -> &mut f64 {
+        &mut self.forces[i]
+    }
+
+    fn stiffness(&mut self, r: usize, c: usize) -> &mut f64 {
+        &mut self.stiffness[(r, c)]
+    }
+
+    fn damping(&mut self, r: usize, c: usize) -> &mut f64 {
+        &mut self.damping[(r, c)]
+    }
+}
+
+/// Adds force element `index` of the model to `data.forces`, `data.stiffness`, `data.damping`
+/// (after a forward pass at `q, q̇`; `inputs` as checked by `evaluate`).
+pub fn add_force_element(
+    model: &Model,
+    data: &mut Data,
+    index: usize,
+    q: &[f64],
+    qd: &[f64],
+    inputs: &[InputSample],
+) -> Result<(), SolverError> {
+    let Some(force) = model.forces.get(index) else {
+        return Err(SolverError::InvalidModel(format!(
+            "force element {index} requested, the model has {}",
+            model.forces.len()
+        )));
+    };
+    if let ForceKind::Tyre(t) = &force.kind {
+        return add_tyre_element(model, data, index, t, qd);
+    }
+    let ctx = ModelValues::new(model, inputs);
+    let mut acc = DataMatrices {
+        forces: &mut data.forces,
+        stiffness: &mut data.stiffness,
+        damping: &mut data.damping,
+    };
+    let result = force_element(
+        model,
+        &ctx,
+        index,
+        &data.body_kinematics,
+        &data.joint_kinematics,
+        q,
+        qd,
+        &mut data.force_work,
+        &mut acc,
+    );
+    data.table_clamps += ctx.clamps.get();
+    result
+}
+
+/// Adds tyre element `slot` (force `index`) to `data.forces`, `data.stiffness`,
+/// `data.damping`; needs a forward pass at `q̇`.
+fn add_tyre_element(
+    model: &Model,
+    data: &mut Data,
+    index: usize,
+    element: &TyreElement,
+    qd: &[f64],
+) -> Result<(), SolverError> {
+    let Some(slot) = data.tyre_of_force.get(index).copied().flatten() else {
+        return Err(SolverError::InvalidModel(format!(
+            "force element {index}: no tyre workspace (Data built for another model)"
+        )));
+    };
+    let spin_axis = spin_axis(model, element).ok_or_else(|| {
+        SolverError::InvalidModel(format!(
+            "tyre `{}`: its spin joint is not revolute",
+            model.forces[index].name
+        ))
+    })?;
+    let wheel = &data.bodies[element.wheel];
+    let kinematics = WheelKinematics {
+        position: wheel.position,
+        rotation: wheel.rotation,
+        velocity: wheel.velocity.fixed_rows::<3>(0).into_owned(),
+        angular_velocity: wheel.angular_velocity(),
+        spin_rate: qd[model.joints[element.spin_joint].first_coordinate],
+    };
+    let step_dt = data.step_dt;
+    let slot_data = &mut data.tyres[slot];
+    let setup = TyreSetup {
+        mirror: slot_data.mirror,
+        use_mode: element.use_mode,
+        contact: element.contact,
+        offset: element.offset,
+        spin_axis,
+    };
+    let evaluation = evaluate_tyre(
+        &slot_data.tyre,
+        &setup,
+        data.road.road(),
+        &kinematics,
+        slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
+    );
+    let Some(e) = evaluation else {
+        data.tyres[slot].output = TyreContactOutput::default();
+        return Ok(());
+    };
+    let out = e.output;
+    if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]
+        .iter()
+        .all(|x| x.is_finite())
+    {
+        return Err(SolverError::NonFinite {
+            what: format!("force of tyre `{}`", model.forces[index].name),
+            t: data.t,
+            iteration: None,
+        });
+    }
+    data.tyres[slot].output = out;
+    let t = e.tangents;
+    let result = TyreResult {
+        force: Vec3::from_f64(&e.force),
+        moment: Vec3::from_f64(&e.moment),
+        point: Vec3::from_f64(&e.point),
+        normal: Vec3::from_f64(&e.normal),
+        x: Vec3::from_f64(&e.x),
+        y: Vec3::from_f64(&e.y),
+        kz: t.kz,
+        cz: t.cz,
+        cx: t.cx,
+        cy: t.cy,
+    };
+    let ctx = ModelValues::new(model, &[]);
+    let mut acc = DataMatrices {
+        forces: &mut data.forces,
+        stiffness: &mut data.stiffness,
+        damping: &mut data.damping,
+    };
+    project_tyre(
+        model,
+        &ctx,
+        &model.forces[index].name,
+        element.wheel,
+        &data.joint_kinematics,
+        &result,
+        &mut data.tyre_work.path,
+        &mut acc,
+    );
     Ok(())
 }

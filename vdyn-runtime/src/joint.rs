@@ -10,11 +10,10 @@
 //! folds its constant `ã`, `ã²`).
 
 use crate::context::{Context, TableOutputs};
-use crate::math::skew;
 use crate::model::JointKind;
 use crate::scalar::Scalar;
 use crate::signal::Sample;
-use crate::spatial::{Mat3, Vec3};
+use crate::spatial::{skew, Mat3, Vec3};
 
 /// The most coordinates a joint has (the free joint).
 pub const MAX_JOINT_DOFS: usize = 6;
@@ -249,7 +248,7 @@ fn macro_joint_map<S: Scalar, C: Context<S>>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::vee;
+    use crate::spatial::vee;
     use nalgebra::Vector3;
 
     /// A context with one joint origin and no other numbers (the kinds tested here read none).

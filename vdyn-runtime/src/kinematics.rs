@@ -3,13 +3,12 @@
 //! scalar ([`forward_kinematics`]): the generic solver runs it with `f64`, the compiler traces
 //! it into the plan.
 
-use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::context::{Context, ModelValues};
-use crate::data::Data;
 use crate::error::SolverError;
 use crate::joint::{joint_map, JointMap, MAX_JOINT_DOFS};
-use crate::model::{BodyId, JointKind, Model};
+use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
 use crate::signal::{InputSample, Sample};
 use crate::spatial::{Mat3, Vec3, Vec6};
@@ -276,91 +275,25 @@ pub fn forward_positions(
     Ok(ctx.clamps.get())
 }
 
-/// The forward pass of the generic solver at `q, q̇` with `data.signals` already set:
-/// [`forward_kinematics`] in `f64`, its results kept in `data` (the generic state for the
-/// backward pass, the poses, velocities, `b`, `e`, `d` for the force elements and outputs).
-pub(crate) fn forward_kinematics_f64(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
-    let ctx = ModelValues::new(model, &[]);
-    forward_kinematics(
-        model,
-        &ctx,
-        q,
-        qd,
-        &data.signals,
-        &mut data.body_kinematics,
-        &mut data.joint_kinematics,
-    );
-    data.table_clamps += ctx.clamps.get();
-    for (state, k) in data.bodies.iter_mut().zip(&data.body_kinematics) {
-        state.position = k.position.to_nalgebra();
-        state.rotation = k.rotation.to_nalgebra();
-        state.com = k.com.to_nalgebra();
-        state.velocity = k.velocity.to_nalgebra();
-        state.bias_acceleration = k.bias_acceleration.to_nalgebra();
-        state.inertia = k.inertia.to_nalgebra();
-    }
-    for (js, k) in data.joints.iter_mut().zip(&data.joint_kinematics) {
-        js.map = k.map;
-        for (c, col) in k.b.iter().enumerate() {
-            js.b.set_column(c, &col.to_nalgebra());
-        }
-        js.e = k.e.to_nalgebra();
-        js.d = k.d.to_nalgebra();
-    }
-}
-
-/// The velocity Jacobian of a point fixed in `body` (at global position `r`): column `k` is the
-/// point's velocity for `q̇_k = 1`, all other rates and signal rates zero (seed eq. 20;
-/// `forces::point_jacobian`, the one the force elements use). Only the coordinates on the
-/// body's path are non-zero. `out` is 3 × nq. Needs a forward pass. Allocates (a checking
-/// and output function, not on the step path).
-pub fn point_velocity_jacobian(
+/// The velocity Jacobian of a point fixed in `body` at global position `r` (seed eq. 20):
+/// column `k` is the point's velocity for `q̇_k = 1`, `v = ṡ + ω × r` of the unit-rate body
+/// coordinates `b_k`; zero for the coordinates off the body's path. `out` has nq columns.
+pub fn point_jacobian<S: Scalar>(
     model: &Model,
-    data: &Data,
-    body: Option<BodyId>,
-    r: &Vector3<f64>,
-    out: &mut DMatrix<f64>,
+    joints: &[JointKinematics<S>],
+    body: Option<usize>,
+    r: &Vec3<S>,
+    out: &mut [Vec3<S>],
 ) {
-    let mut columns = vec![Vec3::zeros(); model.nq()];
-    crate::forces::point_jacobian(
-        model,
-        &data.joint_kinematics,
-        body,
-        &Vec3::from_f64(r),
-        &mut columns,
-    );
-    for (c, v) in columns.iter().enumerate() {
-        out.fixed_view_mut::<3, 1>(0, c).copy_from(&v.to_nalgebra());
-    }
-}
-
-/// Body-coordinate accelerations `Ż = [s̈; ω̇] = Σ_path b q̈ + D` of `body` for accelerations `qdd`.
-pub fn body_acceleration(model: &Model, data: &Data, body: BodyId, qdd: &[f64]) -> Vector6<f64> {
-    let mut acc = data.bodies[body].bias_acceleration;
-    let mut current = Some(body);
+    out.fill(Vec3::zeros());
+    let mut current = body;
     while let Some(b) = current {
         let j = model.parent_joint[b];
         let joint = &model.joints[j];
         for (k, c) in joint.coordinates().enumerate() {
-            acc += data.joints[j].b.column(k) * qdd[c];
+            let col = joints[j].b[k];
+            out[c] = col.top().add(&col.bottom().cross(r));
         }
         current = joint.parent;
     }
-    acc
-}
-
-/// Acceleration of a point given in the frame of `body`:
-/// `a_P = s̈ + ω̇ × r_P + ω × v_P` (DESIGN §3).
-pub fn point_acceleration(
-    model: &Model,
-    data: &Data,
-    body: BodyId,
-    local: &Vector3<f64>,
-    qdd: &[f64],
-) -> Vector3<f64> {
-    let state = &data.bodies[body];
-    let r = state.point_position(local);
-    let acc = body_acceleration(model, data, body, qdd);
-    let omega = state.angular_velocity();
-    acc.fixed_rows::<3>(0) + acc.fixed_rows::<3>(3).cross(&r) + omega.cross(&state.velocity_at(&r))
 }

@@ -5,20 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::joint;
 use crate::spatial::Vec3;
-
-/// The skew (cross-product) matrix `ã` with `ã b = a × b`.
-pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
-}
-
-/// The vector of the skew-symmetric part of `m` (inverse of [`skew`] on skew matrices).
-pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(
-        0.5 * (m[(2, 1)] - m[(1, 2)]),
-        0.5 * (m[(0, 2)] - m[(2, 0)]),
-        0.5 * (m[(1, 0)] - m[(0, 1)]),
-    )
-}
+pub use crate::spatial::{skew, vee};
 
 // The rotations and the rate matrix of seed eq. 27 in nalgebra types: the formulation's
 // generic functions (`joint.rs`) run with f64.

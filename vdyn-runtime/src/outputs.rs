@@ -30,11 +30,10 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use crate::data::Data;
+use crate::data::{point_acceleration, Data};
 use crate::dynamics::Dynamics;
 use crate::error::SolverError;
 use crate::evaluate::evaluate;
-use crate::kinematics::point_acceleration;
 use crate::linear_solve::{lu_factor, lu_solve};
 use crate::math::{iso8855_angles, rot_z};
 use crate::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};

@@ -2,41 +2,10 @@
 //! `δ = map(u)` carries them through its map (chain rule), so rheonomic joints get `δ, δ̇, δ̈`.
 
 use crate::context::{Context, TableOutputs};
+pub use crate::context::{InputSample, Sample};
 use crate::model::{Model, SignalMap};
 use crate::scalar::Scalar;
 use crate::table::TableValue;
-
-/// One input (or signal) at one instant: value, first and second time derivative.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Sample<S> {
-    pub value: S,
-    pub rate: S,
-    pub accel: S,
-}
-
-/// An input sample of the generic solver.
-pub type InputSample = Sample<f64>;
-
-impl<S: Scalar> Sample<S> {
-    pub fn zero() -> Sample<S> {
-        Sample {
-            value: S::zero(),
-            rate: S::zero(),
-            accel: S::zero(),
-        }
-    }
-}
-
-impl Sample<f64> {
-    /// A constant input.
-    pub fn constant(value: f64) -> InputSample {
-        InputSample {
-            value,
-            rate: 0.0,
-            accel: 0.0,
-        }
-    }
-}
 
 /// `δ = map(u)` with its first and second derivative `map'(u)`, `map''(u)`: a gain `g` gives
 /// `(g u, g, 0)`, a table its value and analytic derivatives. `gain`, `table` and `u` are read

@@ -10,6 +10,20 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::scalar::Scalar;
 
+/// The skew (cross-product) matrix `ã` with `ã b = a × b`.
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// The vector of the skew-symmetric part of `m` (inverse of [`skew`] on skew matrices).
+pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        0.5 * (m[(2, 1)] - m[(1, 2)]),
+        0.5 * (m[(0, 2)] - m[(2, 0)]),
+        0.5 * (m[(1, 0)] - m[(0, 1)]),
+    )
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Vec3<S>(pub [S; 3]);
 

@@ -21,19 +21,16 @@
 //! `q̇_k`; exact for the force and moment computed. Tangents (approximate, DESIGN §3):
 //! `K += k_z (n·J)(n·J)ᵀ`, `C += c_z (n·J)(n·J)ᵀ + (∂Fx/∂κ / V̂)(x·J)(x·J)ᵀ
 //! − (∂Fy/∂α cos²α / V̂)(y·J)(y·J)ᵀ`.
+//!
+//! This module is the contact evaluation alone (it knows neither the coordinates nor the
+//! solver's workspace): the projection on `Q`, `K`, `C` is `forces::project_tyre`, the
+//! generic solver's f64 element `evaluate::add_tyre_element`.
 
 use nalgebra::Vector3;
 
 use crate::contact::{contact_frame, single_point_plane, ContactFrame};
-use crate::context::{Context, ModelValues};
-use crate::data::Data;
 use crate::enveloping::enveloping_plane;
-use crate::error::SolverError;
-use crate::forces::{add_symmetric, Accumulator, DataMatrices, Tangent};
-use crate::kinematics::JointKinematics;
 use crate::model::{ContactMethod, JointKind, Model, TyreElement, TyreSide};
-use crate::scalar::Scalar;
-use crate::spatial::Vec3;
 use crate::tyre::{MagicFormula, TyreInput, UseMode};
 
 /// What the element computed at the last evaluation (all global, SI).
@@ -296,165 +293,6 @@ fn flat_tyre_call(
         out[18..].copy_from_slice(&[t.kz, t.cz, t.cx, t.cy]);
     }
     out
-}
-
-/// Adds tyre element `slot` (force `index`) to `data.forces`, `data.stiffness`,
-/// `data.damping`; needs a forward pass at `q̇`.
-pub(crate) fn add_tyre_element(
-    model: &Model,
-    data: &mut Data,
-    index: usize,
-    element: &TyreElement,
-    qd: &[f64],
-) -> Result<(), SolverError> {
-    let Some(slot) = data.tyre_of_force.get(index).copied().flatten() else {
-        return Err(SolverError::InvalidModel(format!(
-            "force element {index}: no tyre workspace (Data built for another model)"
-        )));
-    };
-    let spin_axis = spin_axis(model, element).ok_or_else(|| {
-        SolverError::InvalidModel(format!(
-            "tyre `{}`: its spin joint is not revolute",
-            model.forces[index].name
-        ))
-    })?;
-    let wheel = &data.bodies[element.wheel];
-    let kinematics = WheelKinematics {
-        position: wheel.position,
-        rotation: wheel.rotation,
-        velocity: wheel.velocity.fixed_rows::<3>(0).into_owned(),
-        angular_velocity: wheel.angular_velocity(),
-        spin_rate: qd[model.joints[element.spin_joint].first_coordinate],
-    };
-    let step_dt = data.step_dt;
-    let slot_data = &mut data.tyres[slot];
-    let setup = TyreSetup {
-        mirror: slot_data.mirror,
-        use_mode: element.use_mode,
-        contact: element.contact,
-        offset: element.offset,
-        spin_axis,
-    };
-    let evaluation = evaluate_tyre(
-        &slot_data.tyre,
-        &setup,
-        data.road.road(),
-        &kinematics,
-        slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
-    );
-    let Some(e) = evaluation else {
-        data.tyres[slot].output = TyreContactOutput::default();
-        return Ok(());
-    };
-    let out = e.output;
-    if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]
-        .iter()
-        .all(|x| x.is_finite())
-    {
-        return Err(SolverError::NonFinite {
-            what: format!("force of tyre `{}`", model.forces[index].name),
-            t: data.t,
-            iteration: None,
-        });
-    }
-    data.tyres[slot].output = out;
-    let t = e.tangents;
-    let result = TyreResult {
-        force: Vec3::from_f64(&e.force),
-        moment: Vec3::from_f64(&e.moment),
-        point: Vec3::from_f64(&e.point),
-        normal: Vec3::from_f64(&e.normal),
-        x: Vec3::from_f64(&e.x),
-        y: Vec3::from_f64(&e.y),
-        kz: t.kz,
-        cz: t.cz,
-        cx: t.cx,
-        cy: t.cy,
-    };
-    let ctx = ModelValues::new(model, &[]);
-    let mut acc = DataMatrices {
-        forces: &mut data.forces,
-        stiffness: &mut data.stiffness,
-        damping: &mut data.damping,
-    };
-    project_tyre(
-        model,
-        &ctx,
-        &model.forces[index].name,
-        element.wheel,
-        &data.joint_kinematics,
-        &result,
-        &mut data.tyre_work.path,
-        &mut acc,
-    );
-    Ok(())
-}
-
-/// What the projection of a tyre element reads of its evaluation: force and moment (global)
-/// applied at the contact point on the wheel, the contact axes and the tangent coefficients.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TyreResult<S> {
-    pub force: Vec3<S>,
-    pub moment: Vec3<S>,
-    pub point: Vec3<S>,
-    pub normal: Vec3<S>,
-    pub x: Vec3<S>,
-    pub y: Vec3<S>,
-    pub kz: S,
-    pub cz: S,
-    pub cx: S,
-    pub cy: S,
-}
-
-/// The tyre element's generalised forces and tangents (module comment), over the wheel's
-/// path: `Q_k += J_k·F + W_k·M`, `J_k = s_k + w_k × r_P`, `W_k = w_k`; `K += k_z (n·J)(n·J)ᵀ`,
-/// `C += c_z (n·J)(n·J)ᵀ + c_x (x·J)(x·J)ᵀ + c_y (y·J)(y·J)ᵀ`, symmetric rank-1 sums formed
-/// on the entries with row ≤ column and mirrored. `path` is scratch (capacity nq).
-#[allow(clippy::too_many_arguments)]
-pub fn project_tyre<S: Scalar, C: Context<S>, A: Accumulator<S>>(
-    model: &Model,
-    ctx: &C,
-    name: &str,
-    wheel: usize,
-    joints: &[JointKinematics<S>],
-    e: &TyreResult<S>,
-    path: &mut Vec<(usize, S, S, S)>,
-    acc: &mut A,
-) {
-    // (coordinate, n·J, x·J, y·J) over the wheel's path
-    path.clear();
-    let mut current = Some(wheel);
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        for (k, c) in joint.coordinates().enumerate() {
-            let col = joints[j].b[k];
-            let w = col.bottom();
-            let v = col.top().add(&w.cross(&e.point));
-            let q = acc.force(c);
-            *q += v.dot(&e.force) + w.dot(&e.moment);
-            path.push((c, v.dot(&e.normal), v.dot(&e.x), v.dot(&e.y)));
-        }
-        current = joint.parent;
-    }
-    ctx.stage("tyre: K, C", name);
-    // `k_z (nᵢ nⱼ)` is symmetric as it stands; `c_x xᵢ xⱼ` is `(c_x xᵢ) xⱼ`.
-    for &(i, ni, xi, yi) in path.iter() {
-        for &(j, nj, xj, yj) in path.iter() {
-            if i > j {
-                continue;
-            }
-            let nn = ni * nj;
-            let k = e.kz * nn;
-            if !k.is_zero() {
-                add_symmetric(acc, Tangent::Stiffness, i, j, k);
-            }
-            let c = e.cz * nn + e.cx * xi * xj + e.cy * yi * yj;
-            if !c.is_zero() {
-                add_symmetric(acc, Tangent::Damping, i, j, c);
-            }
-        }
-    }
 }
 
 /// Tangent coefficients of the element (see the module comment).

@@ -4,9 +4,8 @@
 mod common;
 
 use common::{floating_tree, relative_error, v3, Rng};
-use vdyn_runtime::kinematics::{
-    forward_positions, point_acceleration, point_velocity_jacobian, BodyPose,
-};
+use vdyn_runtime::data::{point_acceleration, point_velocity_jacobian};
+use vdyn_runtime::kinematics::{forward_positions, BodyPose};
 use vdyn_runtime::nalgebra::{DMatrix, DVector, Vector3};
 use vdyn_runtime::{evaluate, Data};
 

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use vdyn_runtime::model::{ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
 use vdyn_runtime::road::config::RoadConfig;
 use vdyn_runtime::tyre::TyreParams;
-use vdyn_runtime::tyre_force::{file_side, project_tyre, TyreResult};
+use vdyn_runtime::tyre_force::file_side;
 
 use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{
@@ -18,7 +18,7 @@ use super::plan::{
 use super::tracer::{stage, trace_stages, Sym, TableCall, TyreCall};
 use super::CodegenError;
 use vdyn_runtime::context::{Context, ForceConstant, TableOutputs};
-use vdyn_runtime::forces::{force_element, Accumulator, ForceWork};
+use vdyn_runtime::forces::{force_element, project_tyre, Accumulator, ForceWork, TyreResult};
 use vdyn_runtime::kinematics::{forward_kinematics, BodyKinematics, JointKinematics};
 use vdyn_runtime::mass_matrix::{body_mass_and_forces, composite_and_project};
 use vdyn_runtime::signal::{signal, Sample};

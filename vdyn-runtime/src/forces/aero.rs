@@ -2,9 +2,9 @@
 //! `C = −∂Q/∂q̇ = J_Pᵀ ½ρ cd A (|v| I + v vᵀ/|v|) J_P` (exact, zero at standstill); `K` is
 //! neglected (seed eqs. 20, 22).
 
-use super::{add_symmetric, point_jacobian, Accumulator, ForceWork, Tangent};
+use super::{add_symmetric, Accumulator, ForceWork, Tangent};
 use crate::context::{Context, ForceConstant};
-use crate::kinematics::{BodyKinematics, JointKinematics};
+use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;

@@ -1,25 +1,25 @@
 //! Force elements and their tangent contributions (DESIGN §3, seed eqs. 17–23): each element
 //! adds to `Q`, `K = −∂Q/∂q` and `C = −∂Q/∂q̇`. Needs a forward pass first.
 //!
-//! Written once over the scalar: [`add_force_element`] runs with `f64` in the generic solver
-//! (into `Data`'s dense matrices) and with the compiler's traced scalar (into the plan's
+//! Written once over the scalar: [`force_element`] runs with `f64` in the generic solver
+//! (`evaluate::add_force_element`, into `Data`'s dense matrices) and with the compiler's traced scalar (into the plan's
 //! sparse entries) through an [`Accumulator`]. Which element acts on which coordinates is
 //! structure; symmetric contributions are formed on one triangle (`r ≤ c`) and mirrored.
 
 mod aero;
 mod point_spring_damper;
+mod tyre;
 
 use crate::context::{Context, ForceConstant, TableOutputs};
-use crate::data::Data;
 use crate::error::SolverError;
 use crate::kinematics::{BodyKinematics, JointKinematics};
 use crate::model::{ForceKind, Law, Model};
 use crate::scalar::Scalar;
-use crate::signal::InputSample;
 use crate::spatial::Vec3;
 
 pub use aero::aero;
 pub use point_spring_damper::point_spring_damper;
+pub use tyre::{project_tyre, TyreResult};
 
 /// Where force elements add to `Q`, `K`, `C`.
 pub trait Accumulator<S> {
@@ -98,29 +98,6 @@ pub fn point_state<S: Scalar>(
     }
 }
 
-/// The velocity Jacobian of a point fixed in `body` at global position `r` (seed eq. 20):
-/// column `k` is the point's velocity for `q̇_k = 1`, `v = ṡ + ω × r` of the unit-rate body
-/// coordinates `b_k`; zero for the coordinates off the body's path. `out` has nq columns.
-pub fn point_jacobian<S: Scalar>(
-    model: &Model,
-    joints: &[JointKinematics<S>],
-    body: Option<usize>,
-    r: &Vec3<S>,
-    out: &mut [Vec3<S>],
-) {
-    out.fill(Vec3::zeros());
-    let mut current = body;
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        for (k, c) in joint.coordinates().enumerate() {
-            let col = joints[j].b[k];
-            out[c] = col.top().add(&col.bottom().cross(r));
-        }
-        current = joint.parent;
-    }
-}
-
 /// `F(x)` and `F'(x)` of force element `index`'s scalar law (linear or a table).
 pub fn law_value<S: Scalar, C: Context<S>>(ctx: &C, law: &Law, index: usize, x: S) -> (S, S) {
     match law {
@@ -188,65 +165,4 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         ForceKind::Tyre(_) => {}
     }
     Ok(())
-}
-
-/// The generic solver's matrices as an [`Accumulator`].
-pub(crate) struct DataMatrices<'a> {
-    pub forces: &'a mut nalgebra::DVector<f64>,
-    pub stiffness: &'a mut nalgebra::DMatrix<f64>,
-    pub damping: &'a mut nalgebra::DMatrix<f64>,
-}
-
-impl Accumulator<f64> for DataMatrices<'_> {
-    fn force(&mut self, i: usize) -> &mut f64 {
-        &mut self.forces[i]
-    }
-
-    fn stiffness(&mut self, r: usize, c: usize) -> &mut f64 {
-        &mut self.stiffness[(r, c)]
-    }
-
-    fn damping(&mut self, r: usize, c: usize) -> &mut f64 {
-        &mut self.damping[(r, c)]
-    }
-}
-
-/// Adds force element `index` of the model to `data.forces`, `data.stiffness`, `data.damping`
-/// (after a forward pass at `q, q̇`; `inputs` as checked by `evaluate`).
-pub fn add_force_element(
-    model: &Model,
-    data: &mut Data,
-    index: usize,
-    q: &[f64],
-    qd: &[f64],
-    inputs: &[InputSample],
-) -> Result<(), SolverError> {
-    let Some(force) = model.forces.get(index) else {
-        return Err(SolverError::InvalidModel(format!(
-            "force element {index} requested, the model has {}",
-            model.forces.len()
-        )));
-    };
-    if let ForceKind::Tyre(t) = &force.kind {
-        return crate::tyre_force::add_tyre_element(model, data, index, t, qd);
-    }
-    let ctx = crate::context::ModelValues::new(model, inputs);
-    let mut acc = DataMatrices {
-        forces: &mut data.forces,
-        stiffness: &mut data.stiffness,
-        damping: &mut data.damping,
-    };
-    let result = force_element(
-        model,
-        &ctx,
-        index,
-        &data.body_kinematics,
-        &data.joint_kinematics,
-        q,
-        qd,
-        &mut data.force_work,
-        &mut acc,
-    );
-    data.table_clamps += ctx.clamps.get();
-    result
 }

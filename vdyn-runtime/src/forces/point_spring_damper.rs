@@ -3,10 +3,10 @@
 //! the points (seed eqs. 20–21), `Q −= s_qᵀ F`, `K += s_qᵀ k s_q` (second derivatives of `s`
 //! neglected, seed eq. 19), `C += s_qᵀ c s_q` (exact).
 
-use super::{add_symmetric, point_jacobian, point_state, Accumulator, ForceWork, Tangent};
+use super::{add_symmetric, point_state, Accumulator, ForceWork, Tangent};
 use crate::context::{Context, ForceConstant};
 use crate::error::SolverError;
-use crate::kinematics::{BodyKinematics, JointKinematics};
+use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
 use crate::model::{BodyPoint, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;

@@ -3,10 +3,47 @@
 //! 4.E1-4.E8 (normalised load and pressure, alpha*, gamma*, alpha', friction scalings).
 
 use super::params::TyreParams;
-use super::steady_state::TyreInput;
 use super::use_mode::UseMode;
 use crate::scalar::Scalar;
 use std::f64::consts::PI;
+
+/// One operating point, ISO-W, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreInput<S = f64> {
+    /// Normal load (N, positive)
+    pub fz: S,
+    /// Longitudinal slip ratio
+    pub kappa: S,
+    /// Slip angle (rad)
+    pub alpha: S,
+    /// Inclination angle (rad)
+    pub gamma: S,
+    /// Turn slip (1/m)
+    pub phit: S,
+    /// Forward speed of the wheel centre (m/s)
+    pub vx: S,
+    /// Inflation pressure (Pa); <= 0 means INFLPRES of the file
+    pub p: S,
+    /// Wheel spin speed (rad/s) when the caller knows it (a vehicle model does); `None`:
+    /// found from Vx and kappa by the fixed point omega = (1 + kappa)Vx/Re, as MFeval.
+    pub omega: Option<S>,
+}
+
+impl TyreInput {
+    /// An operating point at the file's inflation pressure, wheel speed from Vx and kappa.
+    pub fn new(fz: f64, kappa: f64, alpha: f64, gamma: f64, phit: f64, vx: f64) -> TyreInput {
+        TyreInput {
+            fz,
+            kappa,
+            alpha,
+            gamma,
+            phit,
+            vx,
+            p: 0.0,
+            omega: None,
+        }
+    }
+}
 
 /// Numerical guard of the book (4.E6a), added with the sign of the quantity beside it.
 pub const EPSILON: f64 = 1e-6;

@@ -63,8 +63,9 @@ pub mod vertical_mf62;
 #[cfg(test)]
 mod opaque_scalar_tests;
 
+pub use inputs::TyreInput;
 pub use params::{MfVersion, TyreParams, UnknownKey};
-pub use steady_state::{MagicFormula, SlipTangent, TyreForces, TyreInput, TyreOutput};
+pub use steady_state::{MagicFormula, SlipTangent, TyreForces, TyreOutput};
 pub use use_mode::UseMode;
 pub use vertical::VerticalForce;
 

@@ -11,6 +11,7 @@
 use super::tir::{TirDocument, TirValue};
 use super::units::{Dimension, UnitSystem};
 use super::TyreError;
+use crate::scalar::Scalar;
 use std::path::Path;
 
 /// Declares one parameter group: a struct of scalar fields (`f64` as read from the file, or
@@ -747,4 +748,11 @@ fn non_numeric(path: &Path, e: &super::tir::TirEntry) -> TyreError {
         key: e.key.clone(),
         value: e.raw.clone(),
     }
+}
+
+/// Q_FZ1 from the vertical stiffness at nominal load (paper eq. 4).
+pub fn q_fz1<S: Scalar>(p: &TyreParams<S>) -> S {
+    let v = &p.vertical;
+    ((v.vertical_stiffness * p.dimension.unloaded_radius / v.fnomin).squared() - v.q_fz2 * 4.0)
+        .sqrt()
 }

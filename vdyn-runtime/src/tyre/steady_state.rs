@@ -8,7 +8,7 @@
 //! scalar (see the module documentation of `tyre`).
 
 use super::aligning::{self, ForcesForMz};
-use super::inputs::{Basic, Conditioned};
+use super::inputs::{Basic, Conditioned, TyreInput};
 use super::lateral;
 use super::longitudinal;
 use super::overturning::overturning_moment;
@@ -19,44 +19,6 @@ use super::turn_slip::{self, Spin};
 use super::use_mode::UseMode;
 use super::vertical::{self, VerticalForce};
 use crate::scalar::Scalar;
-
-/// One operating point, ISO-W, SI.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TyreInput<S = f64> {
-    /// Normal load (N, positive)
-    pub fz: S,
-    /// Longitudinal slip ratio
-    pub kappa: S,
-    /// Slip angle (rad)
-    pub alpha: S,
-    /// Inclination angle (rad)
-    pub gamma: S,
-    /// Turn slip (1/m)
-    pub phit: S,
-    /// Forward speed of the wheel centre (m/s)
-    pub vx: S,
-    /// Inflation pressure (Pa); <= 0 means INFLPRES of the file
-    pub p: S,
-    /// Wheel spin speed (rad/s) when the caller knows it (a vehicle model does); `None`:
-    /// found from Vx and kappa by the fixed point omega = (1 + kappa)Vx/Re, as MFeval.
-    pub omega: Option<S>,
-}
-
-impl TyreInput {
-    /// An operating point at the file's inflation pressure, wheel speed from Vx and kappa.
-    pub fn new(fz: f64, kappa: f64, alpha: f64, gamma: f64, phit: f64, vx: f64) -> TyreInput {
-        TyreInput {
-            fz,
-            kappa,
-            alpha,
-            gamma,
-            phit,
-            vx,
-            p: 0.0,
-            omega: None,
-        }
-    }
-}
 
 /// All outputs of one evaluation (MFeval's columns; see the data README).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -2,7 +2,7 @@
 //! the load-deflection law both ways (Fz from deflection with its stiffness, for the contact;
 //! deflection from Fz, as MFeval), effective rolling radius, loaded radius, contact patch.
 
-use super::params::{MfVersion, TyreParams};
+use super::params::{q_fz1, MfVersion, TyreParams};
 use super::vertical_mf62;
 use crate::scalar::Scalar;
 
@@ -59,13 +59,6 @@ pub fn rolling_radius_and_speed<S: Scalar>(
         re = iterating(re_new, re);
     }
     (re, omega)
-}
-
-/// Q_FZ1 from the vertical stiffness at nominal load (paper eq. 4).
-pub fn q_fz1<S: Scalar>(p: &TyreParams<S>) -> S {
-    let v = &p.vertical;
-    ((v.vertical_stiffness * p.dimension.unloaded_radius / v.fnomin).squared() - v.q_fz2 * 4.0)
-        .sqrt()
 }
 
 /// The factor of the load-deflection law that does not depend on the deflection:

@@ -3,8 +3,7 @@
 //! asymmetry (Q_FYS1-3) and the deflection-dependent lateral-force term (Q_FCY2). With those
 //! coefficients zero it is the 6.1 law. Its inverse (load given) is MFeval's secant on Rl.
 
-use super::params::TyreParams;
-use super::vertical::q_fz1;
+use super::params::{q_fz1, TyreParams};
 use crate::scalar::Scalar;
 
 /// (Fz, rho_z) for the loaded radius `rl`; `r_omega` the free-spinning radius.
