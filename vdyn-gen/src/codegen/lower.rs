@@ -705,7 +705,7 @@ pub(super) fn wheel_tyre_call(
 }
 
 /// The tyre element: the wheel's kinematics into the runtime call (the Magic Formula stays
-/// an opaque call), then the formulation's projection (`tyre_force::project_tyre`).
+/// an opaque call), then the formulation's projection (`forces::project_tyre`).
 #[allow(clippy::too_many_arguments)]
 fn add_tyre_element(
     model: &Model,

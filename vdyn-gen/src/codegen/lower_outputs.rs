@@ -87,7 +87,7 @@ fn iso8855_angles(a: &M3) -> V3 {
     Vec3([roll, pitch, yaw])
 }
 
-/// Runtime `kinematics::body_acceleration`: `Ż = Σ_path b q̈ + D`, top `s̈`, bottom `ω̇`.
+/// Runtime `data::body_acceleration`: `Ż = Σ_path b q̈ + D`, top `s̈`, bottom `ω̇`.
 fn body_acceleration(
     model: &Model,
     bodies: &[BodyState],
@@ -137,7 +137,7 @@ pub fn outputs_kernel(
         let to_vehicle = rot_z(angles.0[2]).transpose();
         let position = chassis.point_position(&cog);
         let velocity = to_vehicle.mul_vec(&chassis.velocity_at(&position));
-        // kinematics::point_acceleration: s̈ + ω̇ × r + ω × v(r)
+        // data::point_acceleration: s̈ + ω̇ × r + ω × v(r)
         let acc = body_acceleration(model, &pass.bodies, &pass.joints, vehicle.chassis, &qdd);
         let omega = chassis.angular_velocity();
         let a_global = acc
