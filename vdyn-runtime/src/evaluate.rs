@@ -1,5 +1,12 @@
 //! One evaluation of the equations of motion `M q̈ = Q` with their tangents `K`, `C` at a
 //! given `t, q, q̇` and inputs: signals, forward pass, backward pass, force elements.
+//!
+//! This is where the generic solver runs the formulation (written once over the scalar in
+//! `joint`, `kinematics`, `mass_matrix`, `forces`) with `f64` into its workspace [`Data`]: the
+//! forward pass into `Data`'s bodies and joints, each force element into `data.forces`,
+//! `data.stiffness`, `data.damping`, the tyre element through the runtime tyre evaluation
+//! (`tyre_force`) and its projection (`forces::project_tyre`). The physics modules themselves
+//! know nothing of `Data`.
 
 use crate::context::ModelValues;
 use crate::data::Data;
