@@ -14,6 +14,7 @@
 
 use std::fmt::Write;
 
+use super::lower::operands;
 use super::parameters::identifier;
 use super::plan::{
     Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, PlanVehicle, Store, ValueId,
@@ -179,35 +180,7 @@ fn use_counts(kernel: &Kernel) -> Vec<usize> {
     let mut uses = vec![0; kernel.instructions.len()];
     let mut count = |v: ValueId| uses[v as usize] += 1;
     for op in &kernel.instructions {
-        match *op {
-            Op::Constant(_) | Op::Load(_) => {}
-            Op::Add(a, b)
-            | Op::Sub(a, b)
-            | Op::Mul(a, b)
-            | Op::Div(a, b)
-            | Op::Atan2(a, b)
-            | Op::Powf(a, b) => {
-                count(a);
-                count(b);
-            }
-            Op::Neg(a)
-            | Op::Sin(a)
-            | Op::Cos(a)
-            | Op::Sqrt(a)
-            | Op::Tan(a)
-            | Op::Atan(a)
-            | Op::Exp(a)
-            | Op::Ln(a)
-            | Op::Abs(a) => count(a),
-            Op::SelectPositive(c, a, b) => {
-                count(c);
-                count(a);
-                count(b);
-            }
-            Op::TableCall { arguments, .. } => arguments.iter().for_each(|a| count(*a)),
-            Op::TableOutput { call, .. } | Op::TyreOutput { call, .. } => count(call),
-            Op::TyreCall { arguments, .. } => arguments.iter().for_each(|a| count(*a)),
-        }
+        operands(op).into_iter().for_each(&mut count);
     }
     for (_, v) in &kernel.stores {
         count(*v);
