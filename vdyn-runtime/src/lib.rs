@@ -11,11 +11,13 @@
 //! (`M`, `Q`, `K`, `C`), [`integrator::step`] (trapezoidal rule + Newton) and
 //! [`settle::settle`] (static equilibrium). The Newton step itself is written once, in
 //! [`step_driver::trapezoidal_step`], for the generic solver and every generated module (its C
-//! twin is `c/vdyn_step.c`).
+//! twin is `c/vdyn_step.c`); the simulation around a generated module's kernels (settings,
+//! state, step, `Dynamics`) is written once too, generic over the model, in [`compiled`].
 //!
 //! `DESIGN §N` in this crate's comments means section N of docs/DESIGN.md; `seed eq. N` an
 //! equation of Parra et al., IEEE Access 8 (2020).
 
+pub mod compiled;
 pub mod contact;
 pub mod context;
 pub mod data;

@@ -1,0 +1,477 @@
+//! The simulation around a generated module's kernels, written once for every model (DESIGN
+//! §5): settings, state, [`Simulation::new`] (`q̈₀` from `M q̈ = Q`), the trapezoidal step (the
+//! one Newton driver, [`trapezoidal_step`], over the kernels as a [`NewtonSystem`]) and
+//! [`Dynamics`]. A generated module implements [`CompiledModel`] and [`CompiledKernels`] (and
+//! [`CompiledRoad`] when it has a road) for its marker type `Model` in a few lines that forward
+//! to its kernels, and names the types here by aliases:
+//!
+//! ```ignore
+//! pub type Settings = vdyn_runtime::compiled::Settings<Model>;
+//! pub type State = vdyn_runtime::compiled::State<NQ, NR>;
+//! pub type Simulation = vdyn_runtime::compiled::Simulation<Model, NQ, NI, NR>;
+//! ```
+//!
+//! so that `truck::Simulation::new(truck::Parameters::default(), truck::Settings::default(),
+//! t, q, qd, &inputs)` and `sim.state.q` read as if the module had written them.
+//!
+//! The sizes (`NQ` coordinates, `NI` inputs, `NR` slip-relaxation states) are const generic
+//! parameters rather than associated constants because stable Rust cannot write
+//! `[f64; M::NQ]`; what needs no size (the parameters, the model file's integrator settings) is
+//! in [`CompiledModel`], so that `Settings::default()` can be the model file's.
+//!
+//! No allocation and no panics on the step path (fixed-size arrays on the stack; messages are
+//! formatted only on the error path). On error the state is unchanged.
+
+use std::fmt::Debug;
+use std::marker::PhantomData;
+
+use crate::data::RoadSurface;
+use crate::dynamics::{copy_matrices, fixed_inputs, Dynamics};
+use crate::error::SolverError;
+use crate::signal::InputSample;
+use crate::step_driver::{
+    residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
+    StepReport,
+};
+use crate::tyre_force::RelaxationState;
+
+/// What of a generated model needs no state size: its parameters, their parameter-only values
+/// and the model file's integrator settings.
+pub trait CompiledModel {
+    /// The model's numbers (the module's `Parameters`; `Default`: the model file's).
+    type Parameters: Debug + Clone;
+    /// The parameter-only values of `evaluate` (the module's `Precomputed`).
+    type Precomputed: Debug + Clone;
+    /// Time step of the model file (s).
+    const DT: f64;
+    /// Newton iteration bound of the model file.
+    const MAX_ITERATIONS: usize;
+    /// Newton tolerance on `‖Δq‖∞` of the model file.
+    const TOLERANCE: f64;
+    /// `precompute(parameters)` into a new value.
+    fn precomputed(parameters: &Self::Parameters) -> Self::Precomputed;
+    /// Evaluations of the parameters' tables that clamped their arguments so far (DESIGN §3:
+    /// clamp, count, report); 0 without tables.
+    fn table_clamps(_parameters: &Self::Parameters) -> u64 {
+        0
+    }
+}
+
+/// A generated model's kernels over `NQ` coordinates, `NI` inputs and `NR` slip-relaxation
+/// states (tyres that have them).
+pub trait CompiledKernels<const NQ: usize, const NI: usize, const NR: usize>:
+    CompiledModel
+{
+    /// The names of the module's `coordinate` constants by index (for error messages).
+    const COORDINATE_NAMES: [&'static str; NQ];
+    /// Structural non-zeros of `M` (row, column), both triangles.
+    const MASS_PATTERN: &'static [(usize, usize)];
+    /// For each tyre element (the index of [`Dynamics::relaxation_state`]), where its states
+    /// are in [`State::relaxation`] (`None`: steady-state slip).
+    const TYRE_RELAXATION: &'static [Option<usize>] = &[];
+    /// `M`, `Q`, `K`, `C` at `q, q̇` and the inputs into `out` (structural non-zeros only).
+    /// Relaxed tyres advance their trial states in `relaxation` over `step_dt` inside a step
+    /// (`Some`) and use them as they are outside one (`None`).
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate(
+        parameters: &Self::Parameters,
+        precomputed: &Self::Precomputed,
+        q: &[f64; NQ],
+        qd: &[f64; NQ],
+        inputs: &[InputSample; NI],
+        out: &mut Matrices<NQ>,
+        relaxation: &mut [RelaxationState; NR],
+        step_dt: Option<f64>,
+    );
+    /// Solves `T x = rhs`, `T = M + dt/2 C + dt²/4 K` (seed eq. 16) of `m`.
+    fn tangent_solve(m: &Matrices<NQ>, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]);
+}
+
+/// A generated model whose parameters carry the road its tyres run on
+/// ([`Simulation::set_road`]).
+pub trait CompiledRoad: CompiledModel {
+    /// The road of `parameters`.
+    fn road(parameters: &mut Self::Parameters) -> &mut RoadSurface;
+}
+
+/// `M`, `Q`, `K`, `C` of one evaluation. Entries outside the structural pattern are never
+/// written: they stay as `Default` made them, zero.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Matrices<const NQ: usize> {
+    pub mass: [[f64; NQ]; NQ],
+    pub forces: [f64; NQ],
+    pub stiffness: [[f64; NQ]; NQ],
+    pub damping: [[f64; NQ]; NQ],
+}
+
+// Not derived: `[T; N]: Default` stops at N = 32.
+impl<const NQ: usize> Default for Matrices<NQ> {
+    fn default() -> Self {
+        Matrices {
+            mass: [[0.0; NQ]; NQ],
+            forces: [0.0; NQ],
+            stiffness: [[0.0; NQ]; NQ],
+            damping: [[0.0; NQ]; NQ],
+        }
+    }
+}
+
+/// Integrator settings (`Default`: the model file's, `M`'s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings<M> {
+    /// Time step (s).
+    pub dt: f64,
+    /// Newton iteration bound (a real-time bound: running out is reported, not an error).
+    pub max_iterations: usize,
+    /// Stop when `‖Δq‖∞` falls below it (m or rad).
+    pub tolerance: f64,
+    /// Whose model file `Default` reads.
+    model: PhantomData<fn() -> M>,
+}
+
+impl<M: CompiledModel> Default for Settings<M> {
+    fn default() -> Self {
+        Settings {
+            dt: M::DT,
+            max_iterations: M::MAX_ITERATIONS,
+            tolerance: M::TOLERANCE,
+            model: PhantomData,
+        }
+    }
+}
+
+/// The integrator state at time `t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State<const NQ: usize, const NR: usize> {
+    pub t: f64,
+    pub q: [f64; NQ],
+    pub qd: [f64; NQ],
+    pub qdd: [f64; NQ],
+    /// Committed slip-relaxation states of the relaxed tyres (`Plan` order; empty without).
+    pub relaxation: [RelaxationState; NR],
+}
+
+/// A generated model ready to step: parameters, settings, state and workspace.
+#[derive(Debug, Clone)]
+pub struct Simulation<M: CompiledModel, const NQ: usize, const NI: usize, const NR: usize> {
+    /// Private: `set_parameters` keeps `precomputed` in step with them.
+    parameters: M::Parameters,
+    /// `precompute(parameters)`.
+    precomputed: M::Precomputed,
+    pub settings: Settings<M>,
+    pub state: State<NQ, NR>,
+    /// The matrices of the last evaluation: after a step the last Newton iterate's (one
+    /// correction before the accepted state), after `Dynamics::evaluate` the state's.
+    pub matrices: Matrices<NQ>,
+}
+
+/// A non-finite `what` of coordinate `k`, named by its `coordinate::` constant.
+fn non_finite<const NQ: usize>(
+    names: &[&str; NQ],
+    what: &str,
+    k: usize,
+    t: f64,
+    iteration: Option<usize>,
+) -> SolverError {
+    SolverError::NonFinite {
+        what: format!(
+            "{what} of `coordinate::{}`",
+            names.get(k).copied().unwrap_or_default()
+        ),
+        t,
+        iteration,
+    }
+}
+
+fn first_non_finite<const NQ: usize>(v: &[f64; NQ]) -> Option<usize> {
+    v.iter().position(|x| !x.is_finite())
+}
+
+impl<M, const NQ: usize, const NI: usize, const NR: usize> Simulation<M, NQ, NI, NR>
+where
+    M: CompiledKernels<NQ, NI, NR>,
+{
+    /// The state at `t, q, q̇` with `q̈₀` from `M q̈ = Q` (DESIGN §3); the relaxation states
+    /// start undeflected.
+    pub fn new(
+        parameters: M::Parameters,
+        settings: Settings<M>,
+        t: f64,
+        q: [f64; NQ],
+        qd: [f64; NQ],
+        inputs: &[InputSample; NI],
+    ) -> Result<Self, SolverError> {
+        let names = &M::COORDINATE_NAMES;
+        for k in 0..NQ {
+            if !(q[k].is_finite() && qd[k].is_finite()) {
+                return Err(non_finite(names, "initial state", k, t, None));
+            }
+        }
+        let precomputed = M::precomputed(&parameters);
+        let mut matrices = Matrices::default();
+        let mut relaxation = [RelaxationState::default(); NR];
+        M::evaluate(
+            &parameters,
+            &precomputed,
+            &q,
+            &qd,
+            inputs,
+            &mut matrices,
+            &mut relaxation,
+            None,
+        );
+        let mut qdd = [0.0; NQ];
+        M::tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
+        if let Some(k) = first_non_finite(&qdd) {
+            return Err(non_finite(names, "initial acceleration", k, t, None));
+        }
+        Ok(Simulation {
+            parameters,
+            precomputed,
+            settings,
+            state: State {
+                t,
+                q,
+                qd,
+                qdd,
+                relaxation,
+            },
+            matrices,
+        })
+    }
+
+    /// The parameters the simulation runs with.
+    pub fn parameters(&self) -> &M::Parameters {
+        &self.parameters
+    }
+
+    /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
+    /// parameter-only values. The state is kept as it is (`q̈` included: build a new
+    /// `Simulation` for a consistent initial acceleration).
+    pub fn set_parameters(&mut self, parameters: M::Parameters) {
+        self.precomputed = M::precomputed(&parameters);
+        self.parameters = parameters;
+    }
+
+    /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt` (seed eqs.
+    /// 9–16; [`trapezoidal_step`]). On error the state is unchanged.
+    pub fn step(&mut self, inputs: &[InputSample; NI]) -> Result<StepReport, SolverError> {
+        let s = self.state;
+        let Settings {
+            dt,
+            max_iterations,
+            tolerance,
+            ..
+        } = self.settings;
+        let mut work = [[0.0; NQ]; 8];
+        // trial states, advanced from the committed ones by every Newton iteration
+        let mut relaxation = s.relaxation;
+        let report = trapezoidal_step(
+            &mut Newton::<M, NQ, NI, NR> {
+                parameters: &self.parameters,
+                precomputed: &self.precomputed,
+                inputs,
+                matrices: &mut self.matrices,
+                relaxation: &mut relaxation,
+                dt,
+            },
+            NewtonSettings {
+                dt,
+                max_iterations,
+                tolerance,
+            },
+            s.t,
+            &s.q,
+            &s.qd,
+            &s.qdd,
+            NewtonBuffers::from_arrays(&mut work),
+        )?;
+        // No evaluation at the accepted `q` (the trapezoidal `q̇`, `q̈` are the step's):
+        // `matrices` hold the last iterate's; an accepted step commits its relaxation states.
+        for r in relaxation.iter_mut() {
+            r.commit();
+        }
+        let [q, qd, qdd, ..] = work;
+        self.state = State {
+            t: s.t + dt,
+            q,
+            qd,
+            qdd,
+            relaxation,
+        };
+        Ok(report)
+    }
+}
+
+impl<M, const NQ: usize, const NI: usize, const NR: usize> Simulation<M, NQ, NI, NR>
+where
+    M: CompiledKernels<NQ, NI, NR> + CompiledRoad,
+{
+    /// Replaces the road (a road is data: no regeneration). The state is kept.
+    pub fn set_road(&mut self, road: RoadSurface) {
+        *M::road(&mut self.parameters) = road;
+    }
+}
+
+/// The model during one step's Newton iterations, as the step driver sees it: the kernels at
+/// the step's inputs.
+struct Newton<'a, M: CompiledModel, const NQ: usize, const NI: usize, const NR: usize> {
+    parameters: &'a M::Parameters,
+    precomputed: &'a M::Precomputed,
+    inputs: &'a [InputSample; NI],
+    matrices: &'a mut Matrices<NQ>,
+    /// Trial slip-relaxation states, advanced from the committed ones over `dt`.
+    relaxation: &'a mut [RelaxationState; NR],
+    dt: f64,
+}
+
+impl<M, const NQ: usize, const NI: usize, const NR: usize> NewtonSystem
+    for Newton<'_, M, NQ, NI, NR>
+where
+    M: CompiledKernels<NQ, NI, NR>,
+{
+    fn evaluate(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        iteration: usize,
+    ) -> Result<(), SolverError> {
+        let (Ok(q), Ok(qd)) = (<&[f64; NQ]>::try_from(q), <&[f64; NQ]>::try_from(qd)) else {
+            return Err(SolverError::Dimension {
+                what: "state",
+                expected: NQ,
+                found: q.len(),
+            });
+        };
+        let names = &M::COORDINATE_NAMES;
+        if let Some(k) = first_non_finite(q) {
+            return Err(non_finite(names, "position", k, t, Some(iteration)));
+        }
+        M::evaluate(
+            self.parameters,
+            self.precomputed,
+            q,
+            qd,
+            self.inputs,
+            self.matrices,
+            self.relaxation,
+            Some(self.dt),
+        );
+        if let Some(k) = first_non_finite(&self.matrices.forces) {
+            return Err(non_finite(
+                names,
+                "generalised force",
+                k,
+                t,
+                Some(iteration),
+            ));
+        }
+        Ok(())
+    }
+
+    fn residual(&self, dt: f64, qdd: &[f64], f: &mut [f64]) {
+        residual_over_pattern(
+            M::MASS_PATTERN,
+            &self.matrices.mass,
+            &self.matrices.forces,
+            dt,
+            qdd,
+            f,
+        );
+    }
+
+    fn tangent_solve(&mut self, dt: f64, rhs: &[f64], delta: &mut [f64]) -> Result<(), usize> {
+        // the driver lends buffers of NQ numbers: the conversions do not fail
+        let (Ok(rhs), Ok(delta)) = (
+            <&[f64; NQ]>::try_from(rhs),
+            <&mut [f64; NQ]>::try_from(delta),
+        ) else {
+            return Err(0);
+        };
+        M::tangent_solve(self.matrices, dt, rhs, delta);
+        Ok(())
+    }
+
+    fn coordinate_label(&self, k: usize) -> String {
+        format!(
+            "`coordinate::{}`",
+            M::COORDINATE_NAMES.get(k).copied().unwrap_or_default()
+        )
+    }
+}
+
+impl<M, const NQ: usize, const NI: usize, const NR: usize> Dynamics for Simulation<M, NQ, NI, NR>
+where
+    M: CompiledKernels<NQ, NI, NR>,
+{
+    fn nq(&self) -> usize {
+        NQ
+    }
+
+    fn ni(&self) -> usize {
+        NI
+    }
+
+    fn time(&self) -> f64 {
+        self.state.t
+    }
+
+    fn q(&self) -> &[f64] {
+        &self.state.q
+    }
+
+    fn qd(&self) -> &[f64] {
+        &self.state.qd
+    }
+
+    fn qdd(&self) -> &[f64] {
+        &self.state.qdd
+    }
+
+    fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
+        Simulation::step(self, fixed_inputs::<NI>(inputs)?)
+    }
+
+    fn table_clamps(&self) -> u64 {
+        M::table_clamps(&self.parameters)
+    }
+
+    fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
+        let inputs = fixed_inputs::<NI>(inputs)?;
+        M::evaluate(
+            &self.parameters,
+            &self.precomputed,
+            &self.state.q,
+            &self.state.qd,
+            inputs,
+            &mut self.matrices,
+            &mut self.state.relaxation,
+            None,
+        );
+        Ok(())
+    }
+
+    fn matrices(
+        &self,
+        mass: &mut [f64],
+        forces: &mut [f64],
+        stiffness: &mut [f64],
+        damping: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let m = &self.matrices;
+        copy_matrices(
+            [&m.mass, &m.stiffness, &m.damping],
+            &m.forces,
+            mass,
+            forces,
+            stiffness,
+            damping,
+        )
+    }
+
+    fn relaxation_state(&self, tyre: usize) -> Option<RelaxationState> {
+        let k = (*M::TYRE_RELAXATION.get(tyre)?)?;
+        self.state.relaxation.get(k).copied()
+    }
+}

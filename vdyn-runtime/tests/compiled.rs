@@ -1,0 +1,178 @@
+//! The generic simulation of `vdyn_runtime::compiled` on its own, over a hand-written
+//! one-coordinate model (a mass on a spring and damper, driven by a force input) in the shape
+//! vdyn-gen prints: the closed form of the trapezoidal rule, the model file's settings, the
+//! error messages and the state kept on error, `set_parameters`, the `Dynamics` impl.
+
+use vdyn_runtime::compiled::{CompiledKernels, CompiledModel, Matrices, Settings, Simulation};
+use vdyn_runtime::tyre_force::RelaxationState;
+use vdyn_runtime::{Dynamics, InputSample, SolverError};
+
+#[derive(Debug, Clone)]
+struct Parameters {
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct Oscillator;
+
+impl CompiledModel for Oscillator {
+    type Parameters = Parameters;
+    /// `k/m`, parameter-only (so that `set_parameters` must refresh it).
+    type Precomputed = [f64; 1];
+    const DT: f64 = 0.01;
+    const MAX_ITERATIONS: usize = 5;
+    const TOLERANCE: f64 = 1e-12;
+
+    fn precomputed(p: &Parameters) -> [f64; 1] {
+        [p.stiffness / p.mass]
+    }
+}
+
+impl CompiledKernels<1, 1, 0> for Oscillator {
+    const COORDINATE_NAMES: [&'static str; 1] = ["X"];
+    const MASS_PATTERN: &'static [(usize, usize)] = &[(0, 0)];
+
+    // m ẍ = −k x − c ẋ + u
+    fn evaluate(
+        p: &Parameters,
+        pre: &[f64; 1],
+        q: &[f64; 1],
+        qd: &[f64; 1],
+        inputs: &[InputSample; 1],
+        out: &mut Matrices<1>,
+        _relaxation: &mut [RelaxationState; 0],
+        _step_dt: Option<f64>,
+    ) {
+        let k = pre[0] * p.mass;
+        out.mass[0][0] = p.mass;
+        out.forces[0] = -k * q[0] - p.damping * qd[0] + inputs[0].value;
+        out.stiffness[0][0] = k;
+        out.damping[0][0] = p.damping;
+    }
+
+    fn tangent_solve(m: &Matrices<1>, dt: f64, rhs: &[f64; 1], x: &mut [f64; 1]) {
+        let t = m.mass[0][0] + dt / 2.0 * m.damping[0][0] + dt * dt / 4.0 * m.stiffness[0][0];
+        x[0] = rhs[0] / t;
+    }
+}
+
+type Sim = Simulation<Oscillator, 1, 1, 0>;
+
+fn undamped() -> Parameters {
+    Parameters {
+        mass: 2.0,
+        stiffness: 50.0,
+        damping: 0.0,
+    }
+}
+
+const FREE: [InputSample; 1] = [InputSample {
+    value: 0.0,
+    rate: 0.0,
+    accel: 0.0,
+}];
+
+#[test]
+fn settings_default_to_the_model_file() {
+    let s = Settings::<Oscillator>::default();
+    assert_eq!((s.dt, s.max_iterations, s.tolerance), (0.01, 5, 1e-12));
+}
+
+/// The trapezoidal rule on `m ẍ + k x = 0` turns the state `(x, ẋ/ω)` by
+/// `θ = 2 atan(ω dt / 2)` per step: from rest at `x₀`, `x_n = x₀ cos(n θ)`.
+#[test]
+fn undamped_steps_follow_the_closed_form_of_the_trapezoidal_rule() {
+    let p = undamped();
+    let omega = (p.stiffness / p.mass).sqrt();
+    let mut sim = Sim::new(p, Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
+    assert!((sim.state.qdd[0] + omega * omega * 0.1).abs() < 1e-15);
+    let theta = 2.0 * (omega * Oscillator::DT / 2.0).atan();
+    let mut worst = 0.0_f64;
+    for n in 1..=2000 {
+        let report = sim.step(&FREE).expect("step");
+        assert!(report.converged, "step {n}: {report:?}");
+        let expected = 0.1 * (n as f64 * theta).cos();
+        worst = worst.max((sim.state.q[0] - expected).abs());
+    }
+    assert!((sim.state.t - 20.0).abs() < 1e-9);
+    assert!(worst < 1e-12, "largest error {worst:e}");
+}
+
+#[test]
+fn a_non_finite_force_names_the_coordinate_and_keeps_the_state() {
+    let mut sim =
+        Sim::new(undamped(), Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
+    sim.step(&FREE).expect("step");
+    let before = sim.state;
+    let bad = [InputSample::constant(f64::NAN)];
+    let Err(SolverError::NonFinite {
+        what, iteration, ..
+    }) = sim.step(&bad)
+    else {
+        panic!("a NaN force must be an error");
+    };
+    assert_eq!(what, "generalised force of `coordinate::X`");
+    assert_eq!(iteration, Some(0));
+    assert_eq!(sim.state, before);
+    let Err(SolverError::NonFinite { what, .. }) = Sim::new(
+        undamped(),
+        Settings::default(),
+        0.0,
+        [f64::INFINITY],
+        [0.0],
+        &FREE,
+    ) else {
+        panic!("a non-finite initial state must be an error");
+    };
+    assert_eq!(what, "initial state of `coordinate::X`");
+}
+
+#[test]
+fn set_parameters_recomputes_the_parameter_only_values() {
+    let mut sim =
+        Sim::new(undamped(), Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
+    assert_eq!(sim.matrices.forces[0], -5.0);
+    sim.set_parameters(Parameters {
+        stiffness: 80.0,
+        ..undamped()
+    });
+    assert_eq!(sim.parameters().stiffness, 80.0);
+    Dynamics::evaluate(&mut sim, &FREE).expect("evaluate");
+    assert_eq!(sim.matrices.forces[0], -8.0);
+    assert_eq!(sim.matrices.stiffness[0][0], 80.0);
+}
+
+#[test]
+fn dynamics_checks_the_inputs_and_copies_the_matrices() {
+    let p = Parameters {
+        damping: 3.0,
+        ..undamped()
+    };
+    let mut sim: Box<dyn Dynamics> =
+        Box::new(Sim::new(p, Settings::default(), 0.0, [0.1], [0.2], &FREE).expect("initial"));
+    assert_eq!((sim.nq(), sim.ni()), (1, 1));
+    assert!(matches!(
+        sim.step(&[]),
+        Err(SolverError::Dimension {
+            what: "inputs",
+            expected: 1,
+            found: 0
+        })
+    ));
+    assert_eq!(sim.time(), 0.0);
+    sim.step(&[InputSample::constant(1.0)]).expect("step");
+    assert_eq!(sim.time(), 0.01);
+    sim.evaluate(&[InputSample::constant(1.0)])
+        .expect("evaluate");
+    let (mut m, mut f, mut k, mut c) = ([0.0], [0.0], [0.0], [0.0]);
+    sim.matrices(&mut m, &mut f, &mut k, &mut c)
+        .expect("buffers");
+    let (x, v) = (sim.q()[0], sim.qd()[0]);
+    assert_eq!((m, k, c), ([2.0], [50.0], [3.0]));
+    assert_eq!(f[0], -50.0 * x - 3.0 * v + 1.0);
+    assert!(sim.matrices(&mut [], &mut f, &mut k, &mut c).is_err());
+    assert_eq!(sim.table_clamps(), 0);
+    assert_eq!(sim.relaxation_state(0), None);
+}
