@@ -52,11 +52,10 @@ fn generated(
     let inputs: &[InputSample; truck::NI] = inputs
         .try_into()
         .map_err(|_| dimension("inputs", inputs.len()))?;
-    let settings = truck::Settings {
-        dt: model.integrator.dt,
-        max_iterations: model.integrator.max_iterations,
-        tolerance: model.integrator.tolerance,
-    };
+    let mut settings = truck::Settings::default();
+    settings.dt = model.integrator.dt;
+    settings.max_iterations = model.integrator.max_iterations;
+    settings.tolerance = model.integrator.tolerance;
     assert_eq!(settings.dt, truck::Settings::default().dt);
     let s = truck::Simulation::new(truck::Parameters::default(), settings, t, q, qd, inputs)?;
     Ok(Box::new(s))

@@ -69,7 +69,8 @@ fn crg_road_is_embedded_relative_to_the_module_and_refused_in_c() {
             .filter(|l| l.contains("include_bytes"))
             .collect::<String>()
     );
-    assert!(text.contains("pub fn set_road(&mut self, road: RoadSurface)"));
+    // the road is a parameter: `Simulation::set_road` (vdyn_runtime::compiled) swaps it
+    assert!(text.contains("impl vdyn_runtime::compiled::CompiledRoad for Model"));
     assert!(text.contains("tyre_call_relaxed("));
     assert!(text.contains("contact: ContactMethod::Enveloping"));
     // without the module's folder there is no relative path to print

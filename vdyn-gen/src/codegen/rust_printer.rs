@@ -867,8 +867,8 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
             let steady = plan.tyres.iter().any(|t| t.relaxation.is_none());
             let calls = match (steady, relaxed > 0) {
                 (true, false) => quote!(tyre_call, TyreSetup),
-                (false, true) => quote!(tyre_call_relaxed, RelaxationState, TyreSetup),
-                _ => quote!(tyre_call, tyre_call_relaxed, RelaxationState, TyreSetup),
+                (false, true) => quote!(tyre_call_relaxed, TyreSetup),
+                _ => quote!(tyre_call, tyre_call_relaxed, TyreSetup),
             };
             (
                 quote!(#[doc = #road_doc] pub road: RoadSurface,),
@@ -976,25 +976,15 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
         .iter()
         .map(|t| format_ident!("{}", t.name))
         .collect();
-    let nr_constant = if relaxed > 0 {
-        let n = Literal::usize_unsuffixed(relaxed);
-        quote! {
-            /// Number of tyres with slip relaxation (the states in [`State::relaxation`]).
-            pub const NR: usize = #n;
-        }
-    } else {
-        quote!()
-    };
-    let driver = step_driver(&table_names, &driver_relaxation(plan), plan.road.is_some());
+    let nr = Literal::usize_unsuffixed(relaxed);
+    let impls = model_impls(plan, &table_names);
     let tokens = quote! {
         #![doc = #model_doc]
         #![allow(clippy::all, clippy::pedantic, unused_parens)]
 
-        use vdyn_runtime::dynamics::{copy_matrices, fixed_inputs, Dynamics};
-        use vdyn_runtime::step_driver::{
-            residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
-        };
-        use vdyn_runtime::{InputSample, SolverError, StepReport};
+        use vdyn_runtime::compiled::{CompiledKernels, CompiledModel};
+        use vdyn_runtime::tyre_force::RelaxationState;
+        use vdyn_runtime::InputSample;
         #table_use
         #tyre_use
 
@@ -1012,7 +1002,8 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
         pub const OUTPUT_NAMES: [&str; NO] = [#(#output_names),*];
         /// SI units of the output channels.
         pub const OUTPUT_UNITS: [&str; NO] = [#(#output_units),*];
-        #nr_constant
+        /// Number of tyres with slip relaxation (the states in `State::relaxation`).
+        pub const NR: usize = #nr;
         /// Newton iteration bound of the model file.
         pub const MAX_ITERATIONS: usize = #max_it;
         /// Newton tolerance on `‖Δq‖∞` of the model file.
@@ -1044,24 +1035,7 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
 
         /// `M`, `Q`, `K`, `C` of one evaluation. Entries outside the structural pattern are
         /// never written: they stay as `Default` made them, zero.
-        #[derive(Debug, Clone, PartialEq)]
-        pub struct Matrices {
-            pub mass: [[f64; NQ]; NQ],
-            pub forces: [f64; NQ],
-            pub stiffness: [[f64; NQ]; NQ],
-            pub damping: [[f64; NQ]; NQ],
-        }
-
-        impl Default for Matrices {
-            fn default() -> Self {
-                Matrices {
-                    mass: [[0.0; NQ]; NQ],
-                    forces: [0.0; NQ],
-                    stiffness: [[0.0; NQ]; NQ],
-                    damping: [[0.0; NQ]; NQ],
-                }
-            }
-        }
+        pub type Matrices = vdyn_runtime::compiled::Matrices<NQ>;
 
         /// Number of parameter-only values `precompute` computes once per parameter set.
         pub const NPRECOMPUTED: usize = #nprecomputed;
@@ -1079,7 +1053,7 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
 
         #(#kernels)*
 
-        #driver
+        #impls
     };
     let file: syn::File = syn::parse2(tokens)
         .map_err(|e| CodegenError::Print(format!("the emitted tokens do not parse: {e}")))?;
@@ -1116,344 +1090,113 @@ pub fn tables_file(module: &str) -> String {
     format!("{module}.tables.bin")
 }
 
-/// The simulation around the kernels: settings, state, `Simulation::new` (`q̈₀` from
-/// `M q̈ = Q`), the step (the runtime's one trapezoidal Newton driver,
-/// `vdyn_runtime::step_driver::trapezoidal_step`, over a small `NewtonSystem` impl of the
-/// kernels) and `Dynamics`.
-fn step_driver(table_names: &[Ident], r: &DriverRelaxation, road: bool) -> TokenStream {
-    let DriverRelaxation {
-        state_field,
-        state_init,
-        new_states,
-        new_arguments,
-        step_states,
-        newton_field,
-        newton_init,
-        newton_arguments,
-        step_commit,
-        evaluate_arguments,
-        relaxation_state,
-    } = r;
-    let set_road = if road {
+/// The module's side of the runtime's generic simulation (`vdyn_runtime::compiled`): the
+/// marker type `Model` implementing `CompiledModel`, `CompiledKernels` (and `CompiledRoad`
+/// with a road) by forwarding to the kernels, and the aliases `Settings`, `State`,
+/// `Simulation`. The step itself (the runtime's one trapezoidal Newton driver,
+/// `vdyn_runtime::step_driver::trapezoidal_step`), `Simulation::new` and `Dynamics` are
+/// written once there.
+fn model_impls(plan: &Plan, table_names: &[Ident]) -> TokenStream {
+    let table_clamps = if table_names.is_empty() {
+        quote!()
+    } else {
         quote! {
-            /// Replaces the road (a road is data: no regeneration). The state is kept.
-            pub fn set_road(&mut self, road: RoadSurface) {
-                self.parameters.road = road;
+            fn table_clamps(p: &Parameters) -> u64 {
+                0 #(+ p.#table_names.clamp_count())*
+            }
+        }
+    };
+    let relaxed = plan.relaxation_states() > 0;
+    let (relaxation, step_dt, evaluate_call) = if relaxed {
+        (
+            quote!(relaxation),
+            quote!(step_dt),
+            quote!(evaluate(p, pre, q, qd, inputs, out, relaxation, step_dt)),
+        )
+    } else {
+        (
+            quote!(_relaxation),
+            quote!(_step_dt),
+            quote!(evaluate(p, pre, q, qd, inputs, out)),
+        )
+    };
+    let tyre_relaxation = if relaxed {
+        let slots = plan.tyres.iter().map(|t| match t.relaxation {
+            Some(k) => {
+                let k = Literal::usize_unsuffixed(k);
+                quote!(Some(#k))
+            }
+            None => quote!(None),
+        });
+        quote!(const TYRE_RELAXATION: &'static [Option<usize>] = &[#(#slots),*];)
+    } else {
+        quote!()
+    };
+    let road = if plan.road.is_some() {
+        quote! {
+            impl vdyn_runtime::compiled::CompiledRoad for Model {
+                fn road(p: &mut Parameters) -> &mut RoadSurface {
+                    &mut p.road
+                }
             }
         }
     } else {
         quote!()
     };
     quote! {
-        /// Integrator settings (`Default`: the model file's).
-        #[derive(Debug, Clone, Copy, PartialEq)]
-        pub struct Settings {
-            pub dt: f64,
-            pub max_iterations: usize,
-            pub tolerance: f64,
+        /// This model for the runtime's generic simulation (`vdyn_runtime::compiled`): what
+        /// differs between models, forwarded to the kernels above.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+        pub struct Model;
+
+        impl CompiledModel for Model {
+            type Parameters = Parameters;
+            type Precomputed = Precomputed;
+            const DT: f64 = DT;
+            const MAX_ITERATIONS: usize = MAX_ITERATIONS;
+            const TOLERANCE: f64 = TOLERANCE;
+
+            fn precomputed(p: &Parameters) -> Precomputed {
+                precomputed(p)
+            }
+
+            #table_clamps
         }
 
-        impl Default for Settings {
-            fn default() -> Self {
-                Settings { dt: DT, max_iterations: MAX_ITERATIONS, tolerance: TOLERANCE }
+        impl CompiledKernels<NQ, NI, NR> for Model {
+            const COORDINATE_NAMES: [&'static str; NQ] = COORDINATE_NAMES;
+            const MASS_PATTERN: &'static [(usize, usize)] = &MASS_PATTERN;
+            #tyre_relaxation
+
+            fn evaluate(
+                p: &Parameters,
+                pre: &Precomputed,
+                q: &[f64; NQ],
+                qd: &[f64; NQ],
+                inputs: &[InputSample; NI],
+                out: &mut Matrices,
+                #relaxation: &mut [RelaxationState; NR],
+                #step_dt: Option<f64>,
+            ) {
+                #evaluate_call
+            }
+
+            fn tangent_solve(m: &Matrices, dt: f64, rhs: &[f64; NQ], x: &mut [f64; NQ]) {
+                tangent_solve(m, dt, rhs, x)
             }
         }
+
+        #road
+
+        /// Integrator settings (`Default`: the model file's).
+        pub type Settings = vdyn_runtime::compiled::Settings<Model>;
 
         /// The integrator state at time `t`.
-        #[derive(Debug, Clone, Copy, PartialEq)]
-        pub struct State {
-            pub t: f64,
-            pub q: [f64; NQ],
-            pub qd: [f64; NQ],
-            pub qdd: [f64; NQ],
-            #state_field
-        }
+        pub type State = vdyn_runtime::compiled::State<NQ, NR>;
 
-        /// A generated model ready to step: parameters, settings, state and workspace.
-        #[derive(Debug, Clone)]
-        pub struct Simulation {
-            /// Private: `set_parameters` keeps `precomputed` in step with them.
-            parameters: Parameters,
-            /// `precompute(parameters)`.
-            precomputed: Precomputed,
-            pub settings: Settings,
-            pub state: State,
-            /// The matrices of the last evaluation: after a step the last Newton iterate's (one
-            /// correction before the accepted state), after `Dynamics::evaluate` the state's.
-            pub matrices: Matrices,
-        }
-
-        fn non_finite(what: &str, k: usize, t: f64, iteration: Option<usize>) -> SolverError {
-            SolverError::NonFinite {
-                what: format!("{what} of `coordinate::{}`", COORDINATE_NAMES[k]),
-                t,
-                iteration,
-            }
-        }
-
-        fn first_non_finite(v: &[f64; NQ]) -> Option<usize> {
-            v.iter().position(|x| !x.is_finite())
-        }
-
-        impl Simulation {
-            /// The state at `t, q, q̇` with `q̈₀` from `M q̈ = Q` (DESIGN §3).
-            pub fn new(
-                parameters: Parameters,
-                settings: Settings,
-                t: f64,
-                q: [f64; NQ],
-                qd: [f64; NQ],
-                inputs: &[InputSample; NI],
-            ) -> Result<Simulation, SolverError> {
-                for k in 0..NQ {
-                    if !(q[k].is_finite() && qd[k].is_finite()) {
-                        return Err(non_finite("initial state", k, t, None));
-                    }
-                }
-                let precomputed = precomputed(&parameters);
-                let mut matrices = Matrices::default();
-                #new_states
-                evaluate(&parameters, &precomputed, &q, &qd, inputs, &mut matrices #new_arguments);
-                let mut qdd = [0.0; NQ];
-                tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
-                if let Some(k) = first_non_finite(&qdd) {
-                    return Err(non_finite("initial acceleration", k, t, None));
-                }
-                Ok(Simulation {
-                    parameters,
-                    precomputed,
-                    settings,
-                    state: State { t, q, qd, qdd #state_init },
-                    matrices,
-                })
-            }
-
-            /// The parameters the simulation runs with.
-            pub fn parameters(&self) -> &Parameters {
-                &self.parameters
-            }
-
-            /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
-            /// parameter-only values. The state is kept as it is (`q̈` included: build a new
-            /// `Simulation` for a consistent initial acceleration).
-            pub fn set_parameters(&mut self, parameters: Parameters) {
-                self.precomputed = precomputed(&parameters);
-                self.parameters = parameters;
-            }
-
-            #set_road
-
-            /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt`
-            /// (seed eqs. 9–16; `vdyn_runtime::step_driver::trapezoidal_step`). On error the
-            /// state is unchanged.
-            pub fn step(&mut self, inputs: &[InputSample; NI]) -> Result<StepReport, SolverError> {
-                let s = self.state;
-                let Settings { dt, max_iterations, tolerance } = self.settings;
-                let mut work = [[0.0; NQ]; 8];
-                #step_states
-                let report = trapezoidal_step(
-                    &mut Newton {
-                        parameters: &self.parameters,
-                        precomputed: &self.precomputed,
-                        inputs,
-                        matrices: &mut self.matrices,
-                        #newton_init
-                    },
-                    NewtonSettings { dt, max_iterations, tolerance },
-                    s.t,
-                    &s.q,
-                    &s.qd,
-                    &s.qdd,
-                    NewtonBuffers::from_arrays(&mut work),
-                )?;
-                // No evaluation at the accepted `q` (the trapezoidal `q̇`, `q̈` are the step's):
-                // `matrices` hold the last iterate's.
-                #step_commit
-                let [q, qd, qdd, ..] = work;
-                self.state = State { t: s.t + dt, q, qd, qdd #state_init };
-                Ok(report)
-            }
-        }
-
-        /// The model during one step's Newton iterations, as the step driver sees it: the
-        /// kernels at the step's inputs.
-        struct Newton<'a> {
-            parameters: &'a Parameters,
-            precomputed: &'a Precomputed,
-            inputs: &'a [InputSample; NI],
-            matrices: &'a mut Matrices,
-            #newton_field
-        }
-
-        impl NewtonSystem for Newton<'_> {
-            fn evaluate(&mut self, t: f64, q: &[f64], qd: &[f64], iteration: usize) -> Result<(), SolverError> {
-                let (Ok(q), Ok(qd)) = (<&[f64; NQ]>::try_from(q), <&[f64; NQ]>::try_from(qd)) else {
-                    return Err(SolverError::Dimension { what: "state", expected: NQ, found: q.len() });
-                };
-                if let Some(k) = first_non_finite(q) {
-                    return Err(non_finite("position", k, t, Some(iteration)));
-                }
-                evaluate(self.parameters, self.precomputed, q, qd, self.inputs, self.matrices #newton_arguments);
-                if let Some(k) = first_non_finite(&self.matrices.forces) {
-                    return Err(non_finite("generalised force", k, t, Some(iteration)));
-                }
-                Ok(())
-            }
-
-            fn residual(&self, dt: f64, qdd: &[f64], f: &mut [f64]) {
-                residual_over_pattern(&MASS_PATTERN, &self.matrices.mass, &self.matrices.forces, dt, qdd, f);
-            }
-
-            fn tangent_solve(&mut self, dt: f64, rhs: &[f64], delta: &mut [f64]) -> Result<(), usize> {
-                // the driver lends buffers of NQ numbers: the conversions do not fail
-                let (Ok(rhs), Ok(delta)) = (<&[f64; NQ]>::try_from(rhs), <&mut [f64; NQ]>::try_from(delta)) else {
-                    return Err(0);
-                };
-                tangent_solve(self.matrices, dt, rhs, delta);
-                Ok(())
-            }
-
-            fn coordinate_label(&self, k: usize) -> String {
-                format!("`coordinate::{}`", COORDINATE_NAMES.get(k).copied().unwrap_or_default())
-            }
-        }
-
-        impl Dynamics for Simulation {
-            fn nq(&self) -> usize {
-                NQ
-            }
-
-            fn ni(&self) -> usize {
-                NI
-            }
-
-            fn time(&self) -> f64 {
-                self.state.t
-            }
-
-            fn q(&self) -> &[f64] {
-                &self.state.q
-            }
-
-            fn qd(&self) -> &[f64] {
-                &self.state.qd
-            }
-
-            fn qdd(&self) -> &[f64] {
-                &self.state.qdd
-            }
-
-            fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError> {
-                Simulation::step(self, fixed_inputs::<NI>(inputs)?)
-            }
-
-            fn table_clamps(&self) -> u64 {
-                0 #(+ self.parameters.#table_names.clamp_count())*
-            }
-
-            fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
-                let inputs = fixed_inputs::<NI>(inputs)?;
-                evaluate(
-                    &self.parameters,
-                    &self.precomputed,
-                    &self.state.q,
-                    &self.state.qd,
-                    inputs,
-                    &mut self.matrices,
-                    #evaluate_arguments
-                );
-                Ok(())
-            }
-
-            fn matrices(
-                &self,
-                mass: &mut [f64],
-                forces: &mut [f64],
-                stiffness: &mut [f64],
-                damping: &mut [f64],
-            ) -> Result<(), SolverError> {
-                let m = &self.matrices;
-                copy_matrices([&m.mass, &m.stiffness, &m.damping], &m.forces, mass, forces, stiffness, damping)
-            }
-
-            #relaxation_state
-        }
-    }
-}
-
-/// The slip-relaxation parts of the step template (all empty without relaxed tyres).
-struct DriverRelaxation {
-    state_field: TokenStream,
-    state_init: TokenStream,
-    new_states: TokenStream,
-    new_arguments: TokenStream,
-    step_states: TokenStream,
-    newton_field: TokenStream,
-    newton_init: TokenStream,
-    newton_arguments: TokenStream,
-    step_commit: TokenStream,
-    evaluate_arguments: TokenStream,
-    relaxation_state: TokenStream,
-}
-
-/// As the generic solver (`vdyn_runtime::integrator::step`): the states start undeflected,
-/// every evaluation outside a step uses the committed ones (refreshing their rates), a step's
-/// Newton iterations advance trial values from the committed ones, and an accepted step
-/// commits the last iterate's.
-fn driver_relaxation(plan: &Plan) -> DriverRelaxation {
-    if plan.relaxation_states() == 0 {
-        let e = quote!();
-        return DriverRelaxation {
-            state_field: e.clone(),
-            state_init: e.clone(),
-            new_states: e.clone(),
-            new_arguments: e.clone(),
-            step_states: e.clone(),
-            newton_field: e.clone(),
-            newton_init: e.clone(),
-            newton_arguments: e.clone(),
-            step_commit: e.clone(),
-            evaluate_arguments: e.clone(),
-            relaxation_state: e,
-        };
-    }
-    let arms = plan.tyres.iter().enumerate().filter_map(|(i, t)| {
-        let (i, k) = (
-            Literal::usize_unsuffixed(i),
-            Literal::usize_unsuffixed(t.relaxation?),
-        );
-        Some(quote!(#i => Some(self.state.relaxation[#k]),))
-    });
-    DriverRelaxation {
-        state_field: quote! {
-            /// Committed slip-relaxation states of the relaxed tyres (`Plan` order).
-            pub relaxation: [RelaxationState; NR],
-        },
-        state_init: quote!(, relaxation),
-        new_states: quote!(let mut relaxation = [RelaxationState::default(); NR];),
-        new_arguments: quote!(, &mut relaxation, None),
-        step_states: quote!(let mut relaxation = s.relaxation;),
-        newton_field: quote! {
-            /// Trial slip-relaxation states, advanced from the committed ones over `dt`.
-            relaxation: &'a mut [RelaxationState; NR],
-            dt: f64,
-        },
-        newton_init: quote!(relaxation: &mut relaxation, dt,),
-        newton_arguments: quote!(, self.relaxation, Some(self.dt)),
-        step_commit: quote! {
-            for r in relaxation.iter_mut() {
-                r.commit();
-            }
-        },
-        evaluate_arguments: quote!(&mut self.state.relaxation, None,),
-        relaxation_state: quote! {
-            fn relaxation_state(&self, tyre: usize) -> Option<RelaxationState> {
-                match tyre {
-                    #(#arms)*
-                    _ => None,
-                }
-            }
-        },
+        /// The model ready to step: parameters, settings, state and workspace
+        /// (`Simulation::new`, `step`, `set_parameters`, the `Dynamics` impl).
+        pub type Simulation = vdyn_runtime::compiled::Simulation<Model, NQ, NI, NR>;
     }
 }
 
