@@ -5,7 +5,7 @@
 //! [`CompiledRoad`] when it has a road) for its marker type `Model` in a few lines that forward
 //! to its kernels, and names the types here by aliases:
 //!
-//! ```ignore
+//! ```text
 //! pub type Settings = vdyn_runtime::compiled::Settings<Model>;
 //! pub type State = vdyn_runtime::compiled::State<NQ, NR>;
 //! pub type Simulation = vdyn_runtime::compiled::Simulation<Model, NQ, NI, NR>;
