@@ -56,7 +56,7 @@ fn main() {
     let mut bindings = String::from(
         "// Written by build.rs from generated/c/*.h: FFI declarations of the generated C models.\n\
          use std::os::raw::{c_int, c_ulong};\n\
-         use vdyn_runtime::InputSample;\n\n\
+         use vdyn_formulation::InputSample;\n\n\
          /// What a C step returned (`<m>_status`).\n\
          #[repr(C)]\n#[derive(Debug, Clone, Copy, PartialEq)]\n\
          pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64 }\n\n\

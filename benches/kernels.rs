@@ -6,7 +6,7 @@
 //! 80 km/h state (tyres in contact), other models at `bench_state`. Groups, `<kernel>/<model>`
 //! with ids `generic` and `generated` where both sides have the kernel:
 //!
-//! | group | generic (`vdyn_runtime`) | generated (`vdyn_generated::<model>`) |
+//! | group | generic (`vdyn_formulation`) | generated (`vdyn_generated::<model>`) |
 //! |---|---|---|
 //! | `kinematics` | `evaluate::prepare`: argument checks, signals, forward kinematics | — (fused into each kernel below) |
 //! | `mass_matrix` | `mass_matrix_and_inertial_forces`: `M` **and** the inertial part of `Q` (gravity, velocity terms; the backward pass computes both), after `prepare` | `mass_matrix`: `M` only, with the kinematics it needs |
@@ -17,7 +17,7 @@
 //! | `evaluate` | `evaluate`: all of the above | `evaluate`: the one fused kernel the step calls |
 //! | `tangent_solve` | the factorisation: `T = M + dt/2 C + dt²/4 K`, dense LU with pivoting, solve | `tangent_solve`: static-pattern `LDLᵀ` and solves |
 //! | `step` (every model) | `integrator::step` | the generated Newton step |
-//! | `tyre` | Magic Formula steady state and slip tangent alone (`vdyn_runtime::tyre`) | — |
+//! | `tyre` | Magic Formula steady state and slip tangent alone (`vdyn_formulation::tyre`) | — |
 //!
 //! The generated stage kernels each repeat the kinematics they need (they are `evaluate` cut
 //! down by dead-code elimination), so `mass_matrix + generalized_forces + tangent_matrices` is
@@ -28,17 +28,17 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use vdyn_runtime::evaluate::add_force_element;
-use vdyn_runtime::evaluate::{force_elements, mass_matrix_and_inertial_forces, prepare};
-use vdyn_runtime::initial_state::settle_at_speed;
-use vdyn_runtime::linear_solve::{lu_factor, lu_solve};
-use vdyn_runtime::model::ForceKind;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::nalgebra::{DMatrix, DVector};
-use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
-use vdyn_runtime::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS};
-use vdyn_runtime::vehicle::Vehicle;
-use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
+use vdyn_formulation::evaluate::add_force_element;
+use vdyn_formulation::evaluate::{force_elements, mass_matrix_and_inertial_forces, prepare};
+use vdyn_formulation::initial_state::settle_at_speed;
+use vdyn_formulation::linear_solve::{lu_factor, lu_solve};
+use vdyn_formulation::model::ForceKind;
+use vdyn_formulation::model::Model;
+use vdyn_formulation::nalgebra::{DMatrix, DVector};
+use vdyn_formulation::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+use vdyn_formulation::tyre_force::{tyre_call, TyreSetup, TYRE_CALL_ARGUMENTS};
+use vdyn_formulation::vehicle::Vehicle;
+use vdyn_formulation::{Data, Dynamics, GenericSimulation, InputSample};
 
 /// Every model file; the step bench runs the generated side for each one `vdyn-generated`
 /// holds a module of (the truck included once its module is generated).
@@ -266,7 +266,7 @@ macro_rules! kernels {
         let mut group = $c.benchmark_group(format!("evaluate/{name}"));
         group.bench_function("generic", |b| {
             b.iter(|| {
-                vdyn_runtime::evaluate(
+                vdyn_formulation::evaluate(
                     &model,
                     &mut data,
                     0.0,
@@ -339,7 +339,7 @@ macro_rules! tyres {
         });
         // the arguments the generated evaluate passes, from the same forward pass; each
         // call's normal force equals the generic element's F_z (the arguments are right)
-        vdyn_runtime::evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("evaluate");
+        vdyn_formulation::evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("evaluate");
         let arguments: Vec<[f64; TYRE_CALL_ARGUMENTS]> = tyre_elements
             .iter()
             .map(|&i| tyre_arguments(&model, &data, &qd, i))

@@ -8,15 +8,15 @@ include!(concat!(env!("OUT_DIR"), "/c_models.rs"));
 
 use std::path::{Path, PathBuf};
 
-use vdyn_runtime::initial_state::settle_at_speed;
-use vdyn_runtime::vehicle::Vehicle;
-use vdyn_runtime::{Data, Dynamics};
+use vdyn_formulation::initial_state::settle_at_speed;
+use vdyn_formulation::vehicle::Vehicle;
+use vdyn_formulation::{Data, Dynamics};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn model_file(module: &str) -> vdyn_runtime::model::Model {
+fn model_file(module: &str) -> vdyn_formulation::model::Model {
     vdyn_gen::load_model(&root().join(format!("models/{module}.yaml"))).expect("model")
 }
 
@@ -120,10 +120,10 @@ fn matrices_and_one_step_from_random_states_equal_generated_rust() {
                 })
                 .collect();
             // C evaluate against the generic solver (the Rust module equals it to 1e-17).
-            vdyn_runtime::evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("evaluate");
+            vdyn_formulation::evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("evaluate");
             let (m, f, k, d) = c.evaluate(&q, &qd, &inputs);
             let scale = |v: &[f64]| v.iter().fold(1.0_f64, |s, x| s.max(x.abs()));
-            let generic = |x: &vdyn_runtime::nalgebra::DMatrix<f64>| -> Vec<f64> {
+            let generic = |x: &vdyn_formulation::nalgebra::DMatrix<f64>| -> Vec<f64> {
                 (0..nq)
                     .flat_map(|r| (0..nq).map(move |c| (r, c)))
                     .map(|(r, c)| x[(r, c)])

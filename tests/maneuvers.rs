@@ -39,7 +39,7 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-fn truck() -> vdyn_runtime::model::Model {
+fn truck() -> vdyn_formulation::model::Model {
     vdyn_gen::load_model(&repo().join("models/truck.yaml")).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -266,8 +266,8 @@ fn mirrored_steering_wheel_angle_gives_mirrored_responses() {
     // The rounding floor: the left run against itself with every input perturbed by one part
     // in 2⁵² at every step (the mirror image computes the same numbers in another order).
     let perturbed = maneuver::run_with(&model, &step(30.0), |t, q, qd, inputs| {
-        let inner = vdyn_runtime::GenericSimulation::new(model.clone(), t, q, qd, inputs)?;
-        Ok(Box::new(Perturbed::new(inner)) as Box<dyn vdyn_runtime::Dynamics>)
+        let inner = vdyn_formulation::GenericSimulation::new(model.clone(), t, q, qd, inputs)?;
+        Ok(Box::new(Perturbed::new(inner)) as Box<dyn vdyn_formulation::Dynamics>)
     })
     .unwrap_or_else(|e| panic!("{e}"));
     // Every channel against its mirror partner, |a − s b| / (1 + |b|) on every row (the

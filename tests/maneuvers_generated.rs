@@ -20,10 +20,10 @@
 
 use std::path::PathBuf;
 
+use vdyn_formulation::model::Model;
+use vdyn_formulation::{Dynamics, GenericSimulation, InputSample, SolverError};
 use vdyn_generated::truck;
 use vdyn_maneuver::{self as maneuver, sine_sweep, Maneuver, ManeuverRun, SineSweep, StepSteer};
-use vdyn_runtime::model::Model;
-use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError};
 
 #[path = "support/perturbed.rs"]
 mod perturbed;

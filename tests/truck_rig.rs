@@ -6,9 +6,9 @@
 
 use std::path::PathBuf;
 
-use vdyn_runtime::model::{BodyPoint, Force, ForceKind, Model};
-use vdyn_runtime::nalgebra::{DMatrix, Vector3};
-use vdyn_runtime::{evaluate, settle, Data, InputSample, SettleOptions};
+use vdyn_formulation::model::{BodyPoint, Force, ForceKind, Model};
+use vdyn_formulation::nalgebra::{DMatrix, Vector3};
+use vdyn_formulation::{evaluate, settle, Data, InputSample, SettleOptions};
 
 fn truck() -> Model {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/truck.yaml");

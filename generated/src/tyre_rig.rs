@@ -6,9 +6,9 @@ use vdyn_runtime::step_driver::{
     residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
 };
 use vdyn_runtime::{InputSample, SolverError, StepReport};
-use vdyn_runtime::data::RoadSurface;
-use vdyn_runtime::model::ContactMethod;
+use vdyn_runtime::contact::ContactMethod;
 use vdyn_runtime::nalgebra::Vector3;
+use vdyn_runtime::road::RoadSurface;
 use vdyn_runtime::road::{build, RoadConfig};
 use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call_relaxed, RelaxationState, TyreSetup};

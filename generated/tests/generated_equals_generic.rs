@@ -3,8 +3,8 @@
 //! each stage kernel (`mass_matrix`, `generalized_forces`, `tangent_matrices`) against the
 //! generated `evaluate` at the same states, bit for bit.
 
-use vdyn_runtime::model::Model;
-use vdyn_runtime::{evaluate, Data, InputSample};
+use vdyn_formulation::model::Model;
+use vdyn_formulation::{evaluate, Data, InputSample};
 
 /// xorshift64*: deterministic states without a dependency.
 struct Random(u64);
@@ -194,7 +194,7 @@ fn parameters_are_loads_not_constants() {
         g::Simulation::new(defaults, g::Settings::default(), 0.0, q, qd, &[]).expect("initial");
     assert_eq!(sim.matrices, unchanged);
     sim.set_parameters(p.clone());
-    vdyn_runtime::Dynamics::evaluate(&mut sim, &[]).expect("evaluate");
+    vdyn_formulation::Dynamics::evaluate(&mut sim, &[]).expect("evaluate");
     assert_eq!(sim.matrices, out);
     assert_eq!(sim.parameters().mass, p.mass);
 }

@@ -3,8 +3,8 @@
 //! 2 rad in 0.2 s at t = 1 s) and a sine sweep (±1.5 rad, 0.2 → 2 Hz), with a drive torque.
 //! The vehicle-level maneuvers on the truck follow with its tyres.
 
+use vdyn_formulation::{step, Data, InputSample, State};
 use vdyn_generated::steered_knuckle as g;
-use vdyn_runtime::{step, Data, InputSample, State};
 
 /// Max relative error of (q, q̇) and, separately, of q̈ (q̈ = 4/dt² q + …: Newton's 1e-9
 /// tolerance on Δq allows it 4/dt² times more).

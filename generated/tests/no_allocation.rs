@@ -83,12 +83,12 @@ fn quarter_car_step_does_not_allocate() {
 fn steered_knuckle_step_with_tables_does_not_allocate() {
     use vdyn_generated::steered_knuckle as g;
     let inputs = [
-        vdyn_runtime::InputSample {
+        vdyn_formulation::InputSample {
             value: 2.0,
             rate: 1.0,
             accel: 0.0,
         },
-        vdyn_runtime::InputSample {
+        vdyn_formulation::InputSample {
             value: 10.0,
             rate: 0.0,
             accel: 0.0,
@@ -114,7 +114,7 @@ fn steered_knuckle_step_with_tables_does_not_allocate() {
 fn truck_step_with_tyres_does_not_allocate() {
     use vdyn_generated::truck as g;
     use vdyn_generated::truck::coordinate as c;
-    let inputs = [vdyn_runtime::InputSample::default(); g::NI];
+    let inputs = [vdyn_formulation::InputSample::default(); g::NI];
     let mut qd = [0.0; g::NQ];
     qd[c::X] = 22.22;
     for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {

@@ -1,14 +1,14 @@
 //! The generated outputs kernel == the generic maneuver channels
-//! (`vdyn_runtime::outputs::OutputStage::push_row`, accelerations from `M q̈ = Q`
+//! (`vdyn_formulation::outputs::OutputStage::push_row`, accelerations from `M q̈ = Q`
 //! at the state, which the generated kernel is given) on the truck: at random states around straight running and along a generic step-steer run,
 //! every channel to 1e-12 relative (`|Δ| ≤ 1e-12 max(1, |value|)`).
 
+use vdyn_formulation::initial_state::settle_at_speed;
+use vdyn_formulation::model::Model;
+use vdyn_formulation::outputs::{channels, OutputStage};
+use vdyn_formulation::vehicle::Vehicle;
+use vdyn_formulation::{Data, Dynamics, GenericSimulation, InputSample};
 use vdyn_generated::truck as g;
-use vdyn_runtime::initial_state::settle_at_speed;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::outputs::{channels, OutputStage};
-use vdyn_runtime::vehicle::Vehicle;
-use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
 
 struct Random(u64);
 

@@ -1,9 +1,9 @@
 //! Generated step == generic step (DESIGN §8): whole trajectories of the trapezoidal Newton
 //! driver, the generated `Simulation::step` (static-pattern LDLᵀ) against
-//! `vdyn_runtime::step` (dense LU with pivoting), to 1e-9 on every coordinate and rate.
+//! `vdyn_formulation::step` (dense LU with pivoting), to 1e-9 on every coordinate and rate.
 
-use vdyn_runtime::model::Model;
-use vdyn_runtime::{step, Data, InputSample, State};
+use vdyn_formulation::model::Model;
+use vdyn_formulation::{step, Data, InputSample, State};
 
 fn load(name: &str) -> Model {
     let path = format!("{}/../models/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
@@ -124,8 +124,8 @@ trajectory_equals_generic!(
 /// Both solvers behind the model trait: a driver written against `Dynamics` runs either.
 #[test]
 fn generic_and_generated_run_behind_the_model_trait() {
+    use vdyn_formulation::{Dynamics, GenericSimulation};
     use vdyn_generated::spring_pendulum as g;
-    use vdyn_runtime::{Dynamics, GenericSimulation};
     let (q0, qd0) = ([0.5, 0.02], [0.0, 0.1]);
     let mut solvers: Vec<Box<dyn Dynamics>> = vec![
         Box::new(

@@ -4,15 +4,15 @@
 //! `K`, `C` through `Dynamics::evaluate` (the tyre forces: `Q` is gravity and the tyre) and
 //! on the committed relaxation states (`Dynamics::relaxation_state`).
 
+use vdyn_formulation::dynamics::{Dynamics, GenericSimulation};
+use vdyn_formulation::InputSample;
 use vdyn_generated::tyre_rig as g;
-use vdyn_runtime::dynamics::{Dynamics, GenericSimulation};
-use vdyn_runtime::InputSample;
 
 const SPEED: f64 = 40.0 / 3.6;
 /// Loaded radius at q = 0 (the model file).
 const LOADED_RADIUS: f64 = 0.3361;
 
-fn load() -> vdyn_runtime::model::Model {
+fn load() -> vdyn_formulation::model::Model {
     let path = format!("{}/../models/tyre_rig.yaml", env!("CARGO_MANIFEST_DIR"));
     vdyn_gen::load_model(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
@@ -119,7 +119,7 @@ fn tyre_rig_over_a_cleat_generated_equals_generic() {
 /// low-friction strip runs as the generic rig built on that road.
 #[test]
 fn set_road_swaps_the_road_without_regeneration() {
-    use vdyn_runtime::road::{build, FrictionRegion, RoadConfig};
+    use vdyn_formulation::road::{build, FrictionRegion, RoadConfig};
     let mut road = RoadConfig::flat(1.0);
     if let RoadConfig::Flat { regions, .. } = &mut road {
         regions.push(FrictionRegion::x_interval(0.3, 1.0, 0.2));
@@ -139,7 +139,7 @@ fn set_road_swaps_the_road_without_regeneration() {
         &inputs,
     )
     .expect("generated");
-    generated.set_road(vdyn_runtime::data::RoadSurface(std::sync::Arc::from(
+    generated.set_road(vdyn_formulation::data::RoadSurface(std::sync::Arc::from(
         build(&road).expect("road"),
     )));
     // the initial q̈ came from the cleat road, flat at x = 0 with μ = 1 as the new one there

@@ -6,17 +6,17 @@
 //! steps are taken in rounds (`--rounds`), the solvers in turn in each round.
 //!
 //! A vehicle (a model with a free chassis and tyres) starts settled in straight running at
-//! 80 km/h (`vdyn_runtime::initial_state::settle_at_speed`) and coasts with every input at zero;
+//! 80 km/h (`vdyn_formulation::initial_state::settle_at_speed`) and coasts with every input at zero;
 //! any other model starts from the zero state or `--state FILE` (as `vdyn sim`).
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use vdyn_runtime::initial_state::settle_at_speed;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::vehicle::Vehicle;
-use vdyn_runtime::{Data, Dynamics, GenericSimulation, InputSample};
+use vdyn_formulation::initial_state::settle_at_speed;
+use vdyn_formulation::model::Model;
+use vdyn_formulation::vehicle::Vehicle;
+use vdyn_formulation::{Data, Dynamics, GenericSimulation, InputSample};
 
 use super::eval::StateFile;
 use super::sim::generated_module;

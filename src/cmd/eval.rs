@@ -7,8 +7,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use vdyn_runtime::model::Model;
-use vdyn_runtime::{evaluate, Data, InputSample};
+use vdyn_formulation::model::Model;
+use vdyn_formulation::{evaluate, Data, InputSample};
 
 use super::CmdError;
 

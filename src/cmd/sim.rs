@@ -9,7 +9,7 @@
 //! [--solver generated|generic]` runs the vehicle maneuver NAME (`coast-down`, `step-steer`,
 //! `ramp-steer`, `sine-sweep`, `replay`: `vdyn_maneuver`) from settled straight running
 //! (settled by the generic solver, then stepped by the chosen one) and writes the vehicle
-//! channels (`vdyn_runtime::outputs`). Options are in the units people type (`--speed` km/h,
+//! channels (`vdyn_formulation::outputs`). Options are in the units people type (`--speed` km/h,
 //! `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI. Each run mode is
 //! a clap subcommand with only its own options, so clap rejects an option the mode does not
 //! take (`--swa` with coast-down, `--inputs` with step-steer) with a usage message, exit 2.
@@ -17,10 +17,10 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use vdyn_formulation::model::Model;
+use vdyn_formulation::outputs::coordinate_unit;
+use vdyn_formulation::{Dynamics, GenericSimulation, InputSample, SolverError};
 use vdyn_maneuver::input_replay::InputReplay;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::outputs::coordinate_unit;
-use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError};
 
 use super::eval::StateFile;
 use super::maneuver;

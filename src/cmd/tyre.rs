@@ -7,14 +7,14 @@
 //! `Fx,Fy,Mz,Mx,My,t,Mzr,mux,muy,Kxk,Kya,sigma_kappa,sigma_alpha,Re,Rl,rho` and
 //! `omega,Cx,Cy,Cz,contact_length_2a,contact_width_2b`, ISO-W axes, SI units.
 //!
-//! Use mode (MFeval's 3 digits, see `vdyn_runtime::tyre::UseMode`): `--use-mode` if given,
+//! Use mode (MFeval's 3 digits, see `vdyn_formulation::tyre::UseMode`): `--use-mode` if given,
 //! else the row's `use_mode` column if present, else 111. The `.tir` file's own USE_MODE key
 //! is ADAMS' switch (which forces are computed) and is not mapped.
 
 use super::CmdError;
 use std::io::Write;
 use std::path::PathBuf;
-use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
+use vdyn_formulation::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams, UseMode};
 
 #[derive(clap::Args)]
 pub struct TyreArgs {

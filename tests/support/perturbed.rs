@@ -1,7 +1,7 @@
 //! A rounding-level perturbation of the generic solver, for the rounding floor of a
 //! trajectory comparison (tests/maneuvers_generated.rs, tests/maneuvers.rs).
 
-use vdyn_runtime::{Dynamics, GenericSimulation, InputSample, SolverError, StepReport};
+use vdyn_formulation::{Dynamics, GenericSimulation, InputSample, SolverError, StepReport};
 
 /// The generic solver with every input value scaled by `1 + ε` at each step: a
 /// rounding-level difference injected at every step.

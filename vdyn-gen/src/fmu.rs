@@ -24,11 +24,11 @@ use std::process::Command;
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use vdyn_runtime::data::Data;
-use vdyn_runtime::initial_state::settle_at_speed;
-use vdyn_runtime::model::{ForceKind, Law, Model};
-use vdyn_runtime::signal::InputSample;
-use vdyn_runtime::vehicle::Vehicle;
+use vdyn_formulation::data::Data;
+use vdyn_formulation::initial_state::settle_at_speed;
+use vdyn_formulation::model::{ForceKind, Law, Model};
+use vdyn_formulation::signal::InputSample;
+use vdyn_formulation::vehicle::Vehicle;
 
 use crate::codegen::parameters::identifier;
 use crate::codegen::plan::{Plan, PlanTyre};
@@ -369,13 +369,16 @@ fn tunable_parameters(
     Ok(out)
 }
 
-fn tyre_params(plan: &Plan, tyre: &PlanTyre) -> Result<vdyn_runtime::tyre::TyreParams, FmuError> {
+fn tyre_params(
+    plan: &Plan,
+    tyre: &PlanTyre,
+) -> Result<vdyn_formulation::tyre::TyreParams, FmuError> {
     let file = &plan.tyre_files[tyre.file];
-    vdyn_runtime::tyre::TyreParams::from_str(&file.text, Path::new(&file.name))
+    vdyn_formulation::tyre::TyreParams::from_str(&file.text, Path::new(&file.name))
         .map_err(|e| FmuError::Model(format!("tyre `{}`: {e}", tyre.name)))
 }
 
-fn scaling(p: &vdyn_runtime::tyre::TyreParams, key: &str) -> f64 {
+fn scaling(p: &vdyn_formulation::tyre::TyreParams, key: &str) -> f64 {
     let s = &p.scaling;
     match key {
         "lmux" => s.lmux,

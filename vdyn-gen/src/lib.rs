@@ -1,4 +1,4 @@
-//! vdyn-gen: the compiler. YAML model -> validated [`vdyn_runtime::model::Model`] ->
+//! vdyn-gen: the compiler. YAML model -> validated [`vdyn_formulation::model::Model`] ->
 //! kinematic tree (petgraph) -> sparsity analysis -> emitters.
 //!
 //! `DESIGN §N` in this crate's comments means section N of docs/DESIGN.md; `seed eq. N` an

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use vdyn_runtime::model::Model;
+use vdyn_formulation::model::Model;
 
 use crate::analysis::{Analysis, Pattern};
 

@@ -7,9 +7,9 @@ mod common;
 
 use std::path::Path;
 
+use vdyn_formulation::model::Model;
 use vdyn_gen::analysis::{Analysis, Pattern};
 use vdyn_gen::{load_model, load_model_str};
-use vdyn_runtime::model::Model;
 
 fn model(name: &str) -> Model {
     load_model(&common::models_dir().join(name)).unwrap_or_else(|e| panic!("{e}"))

@@ -5,7 +5,12 @@
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
-fn load(name: &str) -> (vdyn_runtime::model::Model, vdyn_gen::codegen::plan::Plan) {
+fn load(
+    name: &str,
+) -> (
+    vdyn_formulation::model::Model,
+    vdyn_gen::codegen::plan::Plan,
+) {
     let path = format!("{}/../models/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
     let model = vdyn_gen::load_model(std::path::Path::new(&path)).unwrap();
     let analysis = vdyn_gen::Analysis::new(&model);

@@ -56,7 +56,7 @@ fn crg_road_is_embedded_relative_to_the_module_and_refused_in_c() {
     assert_eq!(embedded.len, crg.len());
     // the module's road names the file only
     assert!(matches!(&road.config,
-        vdyn_runtime::road::RoadConfig::Crg { path, .. } if path == &PathBuf::from("straight.crg")));
+        vdyn_formulation::road::RoadConfig::Crg { path, .. } if path == &PathBuf::from("straight.crg")));
     let src = scratch.dir.join("generated/src");
     std::fs::create_dir_all(&src).unwrap();
     let text = rust_printer::print_in(&p, Some(&src))

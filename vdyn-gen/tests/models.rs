@@ -2,8 +2,8 @@
 
 mod common;
 
+use vdyn_formulation::model::{ForceKind, JointKind, Law};
 use vdyn_gen::load_model;
-use vdyn_runtime::model::{ForceKind, JointKind, Law};
 
 #[test]
 fn every_model_in_models_loads() {
@@ -20,7 +20,7 @@ fn every_model_in_models_loads() {
     assert!(loaded >= 7, "only {loaded} models found");
 }
 
-fn model(name: &str) -> vdyn_runtime::model::Model {
+fn model(name: &str) -> vdyn_formulation::model::Model {
     load_model(&common::models_dir().join(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -98,7 +98,7 @@ fn macro_linear_table_is_the_prismatic_line() {
     assert_eq!(macro_joint.dofs, 1);
     assert_eq!(macro_joint.rheonomic, None);
     for s in [-0.93, -0.07848, 0.0, 0.31, 0.999] {
-        let mut out = [vdyn_runtime::table::TableValue::default(); 6];
+        let mut out = [vdyn_formulation::table::TableValue::default(); 6];
         assert!(!macro_joint.table.eval(&[s], &mut out), "s {s} is in range");
         let expected = origin + axis * s;
         for k in 0..3 {
@@ -115,6 +115,6 @@ fn defaults_apply() {
     assert_eq!(m.integrator.dt, 0.001);
     assert_eq!(m.integrator.max_iterations, 4);
     assert_eq!(m.integrator.tolerance, 1e-9);
-    assert_eq!(m.road, vdyn_runtime::model::RoadSpec::flat(1.0));
+    assert_eq!(m.road, vdyn_formulation::model::RoadSpec::flat(1.0));
     assert!(m.inputs.is_empty() && m.signals.is_empty() && m.forces.is_empty());
 }

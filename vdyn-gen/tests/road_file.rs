@@ -4,10 +4,10 @@
 mod common;
 
 use common::{position_of, Scratch};
+use vdyn_formulation::model::Model;
+use vdyn_formulation::road::{CrgPlacement, FrictionRegion, GridInterpolation, RoadConfig};
+use vdyn_formulation::Data;
 use vdyn_gen::load_model;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::road::{CrgPlacement, FrictionRegion, GridInterpolation, RoadConfig};
-use vdyn_runtime::Data;
 
 const MODEL: &str = "\
 vdyn: 1
@@ -78,7 +78,7 @@ fn flat_road_with_slope_bank_and_friction_regions() {
                     0.5
                 ),
             ],
-            triangle_size: vdyn_runtime::road::FLAT_TRIANGLE_SIZE,
+            triangle_size: vdyn_formulation::road::FLAT_TRIANGLE_SIZE,
         }
     );
     assert_eq!(road("{type: flat}"), RoadConfig::flat(1.0));

@@ -4,9 +4,9 @@
 
 use std::path::PathBuf;
 
+use vdyn_formulation::model::Model;
+use vdyn_formulation::{settle, step, Data, InputSample, SettleOptions, State};
 use vdyn_gen::load_model;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::{settle, step, Data, InputSample, SettleOptions, State};
 
 const G: f64 = 9.81;
 const TEST_MASS: f64 = 3267.0;

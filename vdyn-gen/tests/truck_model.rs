@@ -4,9 +4,9 @@
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
+use vdyn_formulation::model::{ForceKind, JointKind, Law, Model, SignalMap};
+use vdyn_formulation::table::{Table, TableValue};
 use vdyn_gen::{load_model, Analysis};
-use vdyn_runtime::model::{ForceKind, JointKind, Law, Model, SignalMap};
-use vdyn_runtime::table::{Table, TableValue};
 
 const G: f64 = 9.81;
 const TEST_MASS: f64 = 3267.0;

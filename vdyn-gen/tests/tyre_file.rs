@@ -3,9 +3,9 @@
 mod common;
 
 use common::{models_dir, position_of, Scratch};
+use vdyn_formulation::model::{ContactMethod, ForceKind, TyreSide};
+use vdyn_formulation::tyre::UseMode;
 use vdyn_gen::load_model;
-use vdyn_runtime::model::{ContactMethod, ForceKind, TyreSide};
-use vdyn_runtime::tyre::UseMode;
 
 fn yaml(tyre: &str) -> String {
     format!(
@@ -24,7 +24,13 @@ forces:
     )
 }
 
-fn load(tyre: &str) -> (Result<vdyn_runtime::model::Model, String>, String, Scratch) {
+fn load(
+    tyre: &str,
+) -> (
+    Result<vdyn_formulation::model::Model, String>,
+    String,
+    Scratch,
+) {
     let scratch = Scratch::new("tyre");
     let tir = std::fs::read_to_string(models_dir().join("tyres/truck_195_75R16C.tir")).unwrap();
     scratch.write("t.tir", &tir);

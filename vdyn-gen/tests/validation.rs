@@ -4,8 +4,8 @@
 mod common;
 
 use common::{position_of, Scratch};
+use vdyn_formulation::model::ForceKind;
 use vdyn_gen::{load_model, ModelFileError};
-use vdyn_runtime::model::ForceKind;
 
 /// A valid model using every joint kind but macro and most force kinds; the cases below
 /// break it one mistake at a time.

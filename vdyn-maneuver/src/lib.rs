@@ -2,11 +2,11 @@
 //! issue 4 item 3, DESIGN §7). Each maneuver is an input program (steering-wheel angle with
 //! exact rate and acceleration), a driver (a PI speed controller on the drive torque, neutral,
 //! or recorded inputs, [`input_replay`]), a stop condition, and an initial state settled at
-//! its speed by the generic solver ([`vdyn_runtime::initial_state`]). Any [`Dynamics`] (the
+//! its speed by the generic solver ([`vdyn_formulation::initial_state`]). Any [`Dynamics`] (the
 //! generic solver, a generated model) then steps from the settled state ([`run_with`]; [`run`]
 //! is the generic one). The outputs are vehicle signals found from the model by role
-//! ([`vdyn_runtime::vehicle`]) and computed by the reference model at each accepted state
-//! ([`vdyn_runtime::outputs`]); each maneuver file computes its metrics ([`metrics`]).
+//! ([`vdyn_formulation::vehicle`]) and computed by the reference model at each accepted state
+//! ([`vdyn_formulation::outputs`]); each maneuver file computes its metrics ([`metrics`]).
 //!
 //! | maneuver | file | driver | ends |
 //! |---|---|---|---|
@@ -38,17 +38,17 @@ pub use speed_control::SpeedController;
 pub use step_steer::StepSteer;
 // The runtime's parts a maneuver's caller handles: its initial state, output channels and the
 // vehicle's roles.
-pub use vdyn_runtime::initial_state::{settle_at_speed, InitialState};
-pub use vdyn_runtime::outputs::{channels, Channel, Motion, OutputStage};
-pub use vdyn_runtime::vehicle::{Vehicle, VehicleError};
+pub use vdyn_formulation::initial_state::{settle_at_speed, InitialState};
+pub use vdyn_formulation::outputs::{channels, Channel, Motion, OutputStage};
+pub use vdyn_formulation::vehicle::{Vehicle, VehicleError};
 
 use crate::input_replay::ReplayError;
 use crate::metrics::MetricsError;
-use vdyn_runtime::data::Data;
-use vdyn_runtime::dynamics::{Dynamics, GenericSimulation};
-use vdyn_runtime::error::SolverError;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::signal::{signal_sample, InputSample};
+use vdyn_formulation::data::Data;
+use vdyn_formulation::dynamics::{Dynamics, GenericSimulation};
+use vdyn_formulation::error::SolverError;
+use vdyn_formulation::model::Model;
+use vdyn_formulation::signal::{signal_sample, InputSample};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ManeuverError {
@@ -505,7 +505,7 @@ fn steering_geometry(
         (slope != 0.0).then(|| 1.0 / slope)
     };
     let inputs = vec![InputSample::default(); model.inputs.len()];
-    vdyn_runtime::evaluate(
+    vdyn_formulation::evaluate(
         model,
         data,
         0.0,

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::profile::{smoothstep, smoothstep_integral};
 use super::{check_positive, ManeuverError, ManeuverRun};
 use crate::metrics::{ramp_steer, RampSteerMetrics};
-use vdyn_runtime::signal::InputSample;
+use vdyn_formulation::signal::InputSample;
 
 /// Duration of the smoothstep corner at the start of the ramp, s.
 pub const START_CORNER: f64 = 0.5;

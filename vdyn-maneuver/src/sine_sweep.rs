@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::profile::smoothstep;
 use super::{check_positive, ManeuverError, ManeuverRun};
 use crate::metrics::{frequency_response, FrequencyResponse};
-use vdyn_runtime::signal::InputSample;
+use vdyn_formulation::signal::InputSample;
 
 /// The amplitude fades in over this many periods of `f0`.
 pub const FADE_PERIODS: f64 = 0.5;

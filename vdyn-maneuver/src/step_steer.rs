@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::profile::{smoothstep, smoothstep_integral};
 use super::{check_positive, ManeuverError, ManeuverRun};
 use crate::metrics::{step_steer, StepSteerMetrics};
-use vdyn_runtime::signal::InputSample;
+use vdyn_formulation::signal::InputSample;
 
 /// Each corner of the rate profile lasts this fraction of the nominal ramp time `swa / rate`.
 pub const CORNER_FRACTION: f64 = 0.2;

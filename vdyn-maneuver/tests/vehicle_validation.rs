@@ -8,12 +8,12 @@
 
 use std::path::PathBuf;
 
+use vdyn_formulation::model::{ForceKind, JointKind, Model, TyreElement};
+use vdyn_formulation::signal::{signal_sample, InputSample};
+use vdyn_formulation::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams};
 use vdyn_maneuver::{
     self as maneuver, CoastDown, Maneuver, ManeuverRun, RampSteer, SineSweep, StepSteer, Vehicle,
 };
-use vdyn_runtime::model::{ForceKind, JointKind, Model, TyreElement};
-use vdyn_runtime::signal::{signal_sample, InputSample};
-use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreOutput, TyreParams};
 
 fn truck() -> Model {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/truck.yaml");
@@ -235,14 +235,14 @@ fn steering_ratio_on_centre(model: &Model) -> f64 {
 struct AxleTyre {
     slot: usize,
     front: bool,
-    mode: vdyn_runtime::tyre::UseMode,
+    mode: vdyn_formulation::tyre::UseMode,
 }
 
 /// ISO-W contact-frame Fx, Fy, Mz of tyre `slot` as the element evaluates it (mirror image for
 /// a tyre whose side differs from its file's), at load `fz`, slips `kappa`, `alpha`,
 /// inclination `gamma` (the element's signs, not mirrored), speed `vx`.
 fn tyre_forces_at(
-    data: &vdyn_runtime::Data,
+    data: &vdyn_formulation::Data,
     t: &AxleTyre,
     fz: f64,
     kappa: f64,
@@ -267,16 +267,16 @@ struct SteadyTurn {
     /// Relative change of the mean yaw rate between the last two seconds (steadiness).
     drift: f64,
     /// Final state evaluated; `straight` is the settled straight-running evaluation.
-    data: vdyn_runtime::Data,
-    straight: vdyn_runtime::Data,
+    data: vdyn_formulation::Data,
+    straight: vdyn_formulation::Data,
     q: Vec<f64>,
     q_straight: Vec<f64>,
-    cog: vdyn_runtime::nalgebra::Vector3<f64>,
+    cog: vdyn_formulation::nalgebra::Vector3<f64>,
 }
 
 fn steady_turn(model: &Model, v: f64, swa: f64) -> SteadyTurn {
-    use vdyn_runtime::outputs::OutputStage;
-    use vdyn_runtime::{evaluate, Data, Dynamics, GenericSimulation};
+    use vdyn_formulation::outputs::OutputStage;
+    use vdyn_formulation::{evaluate, Data, Dynamics, GenericSimulation};
     let vehicle = Vehicle::from_model(model).unwrap();
     let mut data = Data::new(model).unwrap();
     let mut inputs = vec![InputSample::default(); model.inputs.len()];
@@ -377,14 +377,14 @@ struct TurnAnalysis {
 /// Runs the small step steer at `kmh` on `model` and builds the naive and extended
 /// single-track references from the model's data (formulas above).
 fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
+    use vdyn_formulation::nalgebra::Vector3;
     use vdyn_maneuver::metrics::{SingleTrack, TurnEffects};
-    use vdyn_runtime::nalgebra::Vector3;
     let v = kmh / 3.6;
     let g = model.gravity.norm();
     let vehicle = Vehicle::from_model(model).unwrap();
     let ratio = steering_ratio_on_centre(model);
     let tyres: Vec<AxleTyre> = {
-        let data = vdyn_runtime::Data::new(model).unwrap();
+        let data = vdyn_formulation::Data::new(model).unwrap();
         data.tyres
             .iter()
             .enumerate()
@@ -407,19 +407,19 @@ fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
 
     // Geometry at the settled straight state: CoG and the axles' mean contact-point x.
     let (straight, straight_cog) = {
-        let mut data = vdyn_runtime::Data::new(model).unwrap();
+        let mut data = vdyn_formulation::Data::new(model).unwrap();
         let inputs = vec![InputSample::default(); model.inputs.len()];
         let initial = maneuver::settle_at_speed(model, &mut data, &vehicle, v, &inputs).unwrap();
         let (q0, qd0) = (initial.q.as_slice(), initial.qd.as_slice());
-        vdyn_runtime::evaluate(model, &mut data, 0.0, q0, qd0, &inputs).unwrap();
+        vdyn_formulation::evaluate(model, &mut data, 0.0, q0, qd0, &inputs).unwrap();
         (data, initial.cog_in_chassis)
     };
     let straight = &straight;
     let mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
-    let to_vehicle = |d: &vdyn_runtime::Data, p: &Vector3<f64>, cog: &Vector3<f64>| {
+    let to_vehicle = |d: &vdyn_formulation::Data, p: &Vector3<f64>, cog: &Vector3<f64>| {
         let c = &d.bodies[vehicle.chassis];
         let yaw = c.rotation[(1, 0)].atan2(c.rotation[(0, 0)]);
-        vdyn_runtime::math::rot_z(yaw).transpose() * (p - c.point_position(cog))
+        vdyn_formulation::math::rot_z(yaw).transpose() * (p - c.point_position(cog))
     };
     let axle_x = |front: bool| {
         tyres
@@ -486,12 +486,12 @@ fn analyse_turn(model: &Model, kmh: f64) -> TurnAnalysis {
     let d = &turn.data;
 
     // Kinematics from the macro-joint tables at the measured coordinates.
-    let chassis_roll = |d: &vdyn_runtime::Data| {
-        vdyn_runtime::math::iso8855_angles(&d.bodies[vehicle.chassis].rotation).x
+    let chassis_roll = |d: &vdyn_formulation::Data| {
+        vdyn_formulation::math::iso8855_angles(&d.bodies[vehicle.chassis].rotation).x
     };
     let roll = chassis_roll(d);
     // (toe az, camber ax) of the wheel's carrier frame in the chassis frame
-    let carrier = |t: &AxleTyre, q: &[f64], data: &vdyn_runtime::Data| -> (f64, f64) {
+    let carrier = |t: &AxleTyre, q: &[f64], data: &vdyn_formulation::Data| -> (f64, f64) {
         let ForceKind::Tyre(e) = &model.forces[data.tyres[t.slot].force].kind else {
             unreachable!()
         };
@@ -718,7 +718,7 @@ fn small_step_steer_against_the_extended_single_track_model() {
 /// drag (cd = 0: the tyre loads at speed are the static ones). The tyre file is written to a
 /// temporary directory (these scaling factors are the .tir's own).
 fn plain_truck() -> Model {
-    use vdyn_runtime::table::Table;
+    use vdyn_formulation::table::Table;
     let mut model = truck();
     for joint in &mut model.joints {
         let JointKind::Macro(m) = &mut joint.kind else {
@@ -798,7 +798,7 @@ fn small_step_steer_of_the_plain_truck_against_the_naive_single_track_model() {
     // without the effects that formula leaves out (plain_truck).
     let model = plain_truck();
     {
-        let data = vdyn_runtime::Data::new(&model).unwrap();
+        let data = vdyn_formulation::Data::new(&model).unwrap();
         let p = &data.tyres[0].tyre.params.scaling;
         assert_eq!([p.ltr, p.lres, p.lkzc, p.lkyc, p.lhy, p.lvy], [0.0; 6]);
     }
@@ -935,7 +935,7 @@ fn relaxed_truck() -> Model {
 
 #[test]
 fn relaxed_truck_at_standstill_for_10_s() {
-    use vdyn_runtime::{step, Data, State};
+    use vdyn_formulation::{step, Data, State};
     let model = relaxed_truck();
     let vehicle = Vehicle::from_model(&model).unwrap();
     let mut data = Data::new(&model).unwrap();
@@ -991,7 +991,7 @@ fn start_and_stop(model: &Model, label: &str) -> StartStop {
     // braked with −900 tanh(Ω/0.5 rad/s) N m (ramped in over 0.3 s; Ω from the last step) to
     // a stop and 3 s at rest. Per step, every tyre's Fx changes by less than 1 % of the
     // largest |Fx| of the run; after the stop no tyre's Fx changes sign (above 0.1 % of it).
-    use vdyn_runtime::{step, Data, State};
+    use vdyn_formulation::{step, Data, State};
     let vehicle = Vehicle::from_model(model).unwrap();
     let mut data = Data::new(model).unwrap();
     let mut inputs = vec![InputSample::default(); model.inputs.len()];

@@ -2,14 +2,14 @@
 //! keeps its speed exactly and the output header is the vehicle's channels.
 
 use nalgebra::{Matrix3, Vector3};
-use vdyn_maneuver::{channels, run, Maneuver, StepSteer, Vehicle};
-use vdyn_runtime::model::{
+use vdyn_formulation::model::{
     Body, Force, ForceKind, Input, IntegratorSettings, Joint, JointKind, Model, ModelError,
 };
-use vdyn_runtime::road::RoadConfig;
+use vdyn_formulation::road::RoadConfig;
+use vdyn_maneuver::{channels, run, Maneuver, StepSteer, Vehicle};
 
 /// A chassis on a free joint with two wheels on revolute joints (no tyres), one driven,
-/// one braked, in zero gravity (the fixture of `vdyn_runtime::vehicle`'s tests, with one free
+/// one braked, in zero gravity (the fixture of `vdyn_formulation::vehicle`'s tests, with one free
 /// joint).
 fn toy() -> Result<Model, ModelError> {
     let body = |name: &str, mass: f64| Body {

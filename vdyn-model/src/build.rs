@@ -6,14 +6,14 @@ use serde_saphyr::{Location, Spanned};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use vdyn_runtime::model::{
+use vdyn_formulation::model::{
     Body, BodyId, BodyPoint, ContactMethod, CoordinateId, Force, ForceKind, Input, InputId,
     IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec, Signal,
     SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
 };
-use vdyn_runtime::road::RoadConfig;
-use vdyn_runtime::table::Table;
-use vdyn_runtime::tyre::UseMode;
+use vdyn_formulation::road::RoadConfig;
+use vdyn_formulation::table::Table;
+use vdyn_formulation::tyre::UseMode;
 
 use super::error::{ModelFileError, Place};
 use super::inertia::{check_inertia, inertia_tensor, InertiaDefect};
@@ -1162,7 +1162,7 @@ impl RoadFile {
 const ROAD_TYPES: &str = "flat, ramp, bump, cleat, sine, height_grid, mesh, crg";
 
 fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec> {
-    use vdyn_runtime::road::{
+    use vdyn_formulation::road::{
         CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation, DEFAULT_TRIANGLE_SIZE,
         FLAT_TRIANGLE_SIZE,
     };

@@ -41,9 +41,9 @@ pub enum Cause {
     #[error(transparent)]
     Io(#[from] std::io::Error),
     #[error(transparent)]
-    Table(#[from] vdyn_runtime::table::TableError),
+    Table(#[from] vdyn_formulation::table::TableError),
     #[error(transparent)]
-    Model(#[from] vdyn_runtime::model::ModelError),
+    Model(#[from] vdyn_formulation::model::ModelError),
 }
 
 /// An error in a model file: `file:line:column: key.path: message`, or

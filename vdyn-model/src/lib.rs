@@ -1,7 +1,7 @@
 //! vdyn-model: the YAML model file (DESIGN §2): reading it ([`schema`]), checking it and
 //! building the runtime model ([`build`]), and its errors with file:line:column ([`error`]).
 //! [`load_model`] is what `vdyn eval`, `vdyn sim` and the compiler (`vdyn-gen`) call to read
-//! a model; it needs only `vdyn-runtime`, so reading YAML does not link the compiler.
+//! a model; it needs only `vdyn-formulation`, so reading YAML does not link the compiler.
 
 pub mod build;
 pub mod error;
@@ -11,7 +11,7 @@ mod topology;
 
 use std::path::Path;
 
-use vdyn_runtime::model::Model;
+use vdyn_formulation::model::Model;
 
 pub use error::{ModelFileError, Place};
 

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use serde_saphyr::Location;
-use vdyn_runtime::model::{Joint, JointId};
+use vdyn_formulation::model::{Joint, JointId};
 
 use super::error::{ModelFileError, Place};
 use super::schema::{ModelFile, GROUND};

@@ -11,6 +11,17 @@ use nalgebra::Vector3;
 
 use crate::road::Road;
 
+/// Contact model of a tyre element (seed §II-C, DESIGN §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ContactMethod {
+    /// The road under the wheel centre, its plane and normal there.
+    #[default]
+    SinglePoint,
+    /// Schmeitz's ellipse-profiled sample points of the tyre projected on the road's
+    /// triangles; a least-squares plane gives contact point, normal and penetration.
+    Enveloping,
+}
+
 /// An effective road plane under a tyre.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoadPlane {

@@ -1,9 +1,9 @@
 //! The trapezoidal Newton step (DESIGN §3, seed eqs. 9–16), written once for every model: the
-//! generic solver (dense `M`, `K`, `C` and LU, [`crate::integrator::step`]) and every generated
-//! module (straight-line kernels and the static-pattern `LDLᵀ`) implement [`NewtonSystem`] and
-//! call [`trapezoidal_step`]. The C twin is `c/vdyn_step.c` (`vdyn_step`): the same
-//! floating-point operations in the same order, so a generated C model and its generated Rust
-//! module step bit for bit alike.
+//! generic solver (dense `M`, `K`, `C` and LU, `vdyn_formulation::integrator::step`) and every
+//! generated module (straight-line kernels and the static-pattern `LDLᵀ`) implement
+//! [`NewtonSystem`] and call [`trapezoidal_step`]. The C twin is `c/vdyn_step.c` (`vdyn_step`):
+//! the same floating-point operations in the same order, so a generated C model and its
+//! generated Rust module step bit for bit alike.
 //!
 //! No allocation and no panics on the step path: the caller lends the buffers
 //! ([`NewtonBuffers`]); messages are formatted only on the error path.

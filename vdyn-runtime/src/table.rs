@@ -25,7 +25,7 @@
 //! outputs, in that order; `#` lines are comments (a provenance line at the top is good
 //! practice); rows lie on a complete regular grid in nested order, first variable slowest.
 //! A macro-joint table's columns are its coordinates, then its rheonomic signal if it has one,
-//! then `x, y, z, ax, ay, az` ([`crate::model::MACRO_TABLE_OUTPUTS`]).
+//! then `x, y, z, ax, ay, az` ([`MACRO_TABLE_OUTPUTS`]).
 
 mod csv_format;
 mod error;

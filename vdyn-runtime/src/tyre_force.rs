@@ -28,9 +28,8 @@
 
 use nalgebra::Vector3;
 
-use crate::contact::{contact_frame, single_point_plane, ContactFrame};
+use crate::contact::{contact_frame, single_point_plane, ContactFrame, ContactMethod};
 use crate::enveloping::enveloping_plane;
-use crate::model::{ContactMethod, JointKind, Model, TyreElement, TyreSide};
 use crate::tyre::{MagicFormula, TyreInput, UseMode};
 
 /// What the element computed at the last evaluation (all global, SI).
@@ -101,6 +100,15 @@ impl RelaxationState {
     }
 }
 
+/// The side a tyre is mounted on. The `.tir` describes a left tyre; a right tyre evaluates the
+/// Magic Formula at (−α, −γ, −φ_t) and flips Fy, Mx, Mz (a mirror image in the x-z plane).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TyreSide {
+    #[default]
+    Left,
+    Right,
+}
+
 /// The side a property file describes: its `TYRESIDE` (`LEFT`/`RIGHT`, any case; absent or
 /// other text: left).
 pub fn file_side(params: &crate::tyre::TyreParams) -> TyreSide {
@@ -125,14 +133,6 @@ pub fn smooth_speed(v: f64, v_low: f64) -> f64 {
         v.abs()
     } else {
         v_low + v * v / (4.0 * v_low)
-    }
-}
-
-/// The spin axis of a revolute joint in its parent's frame.
-pub(crate) fn spin_axis(model: &Model, element: &TyreElement) -> Option<Vector3<f64>> {
-    match &model.joints.get(element.spin_joint)?.kind {
-        JointKind::Revolute { axis, .. } => Some(*axis),
-        _ => None,
     }
 }
 

@@ -404,7 +404,7 @@ fn c_partial_table_evaluation_equals_the_full_one_bit_for_bit() {
 
 // ---- Magic Formula -----------------------------------------------------------------------
 
-use vdyn_runtime::model::ContactMethod;
+use vdyn_runtime::contact::ContactMethod;
 use vdyn_runtime::nalgebra::Vector3;
 use vdyn_runtime::road::{build, RoadConfig};
 use vdyn_runtime::tyre::{MagicFormula, TyreForces, TyreInput, TyreOutput, TyreParams, UseMode};

@@ -1,6 +1,7 @@
 //! One direction of dependence (issue 10): no import cycles between the top-level modules of
-//! vdyn-runtime, nor between the sibling modules of a directory module (`tyre/`, `forces/`,
-//! `road/`, `table/`). Reads the crate's source and builds the graph of `crate::…` and
+//! vdyn-runtime and of vdyn-formulation, nor between the sibling modules of a directory module
+//! (`tyre/`, `road/`, `table/` in the runtime, `forces/` in the formulation), and the runtime
+//! names nothing of the formulation. Reads the crate's source and builds the graph of `crate::…` and
 //! `super::…` paths (comments stripped; `use` groups `crate::{a, b}` expanded; names re-exported
 //! by `lib.rs` or a directory's `mod.rs` resolved to the module defining them). A name defined
 //! in a directory's `mod.rs` itself belongs to the parent, not to a sibling.
@@ -199,8 +200,15 @@ fn cycles(graph: &Graph) -> Vec<String> {
         .collect()
 }
 
+/// `src/` of the runtime (this crate) and of the formulation beside it. In the formulation,
+/// `crate::x` of a module re-exported from the runtime (`pub use vdyn_runtime::{…}` in its
+/// lib.rs) is an edge into the other crate, which cannot close a cycle, and is left out.
 fn src_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
+}
+
+fn formulation_src_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../vdyn-formulation/src")
 }
 
 fn read(path: &Path) -> String {
@@ -272,17 +280,54 @@ fn directory_graph(src: &Path, dir: &str) -> Graph {
 #[test]
 fn top_level_modules_have_no_import_cycles() {
     let graph = top_level_graph(&src_dir());
+    // the graph is really built: the tyre contact element depends on the contact geometry
+    assert!(graph["tyre_force"].contains_key("contact"), "{graph:#?}");
+    let found = cycles(&graph);
+    assert!(found.is_empty(), "vdyn-runtime: {}", found.join("\n"));
+
+    let graph = top_level_graph(&formulation_src_dir());
     // the graph is really built: the generic solver's workspace depends on the kinematics
     assert!(graph["data"].contains_key("kinematics"), "{graph:#?}");
+    // and leaves out the runtime's modules (`crate::tyre_force` in data.rs)
+    assert!(!graph.contains_key("tyre_force"), "{graph:#?}");
+    assert!(!graph["data"].contains_key("tyre_force"), "{graph:#?}");
     let found = cycles(&graph);
+    assert!(found.is_empty(), "vdyn-formulation: {}", found.join("\n"));
+}
+
+#[test]
+fn the_runtime_names_nothing_of_the_formulation() {
+    // Cargo already refuses the dependency (the formulation depends on the runtime); this keeps
+    // comments and doc links from pointing into it as `crate::` paths that no longer exist.
+    let (formulation_mods, _) = declarations(&read(&formulation_src_dir().join("lib.rs")));
+    let (runtime_mods, _) = declarations(&read(&src_dir().join("lib.rs")));
+    assert!(formulation_mods.contains("model") && runtime_mods.contains("tyre"));
+    let mut files = Vec::new();
+    rust_files(&src_dir(), &mut files);
+    let mut found = Vec::new();
+    for file in files {
+        let text = fs::read_to_string(&file).unwrap();
+        for name in first_segments(&text, "crate::") {
+            if formulation_mods.contains(&name) && !runtime_mods.contains(&name) {
+                found.push(format!("{}: crate::{name}", file.display()));
+            }
+        }
+        if text.contains("use vdyn_formulation") {
+            found.push(format!("{}: uses vdyn_formulation", file.display()));
+        }
+    }
     assert!(found.is_empty(), "{}", found.join("\n"));
 }
 
 #[test]
 fn directory_modules_have_no_import_cycles() {
-    let src = src_dir();
     let mut found = Vec::new();
-    for dir in ["tyre", "forces", "road", "table"] {
+    for (src, dir) in [
+        (src_dir(), "tyre"),
+        (formulation_src_dir(), "forces"),
+        (src_dir(), "road"),
+        (src_dir(), "table"),
+    ] {
         let graph = directory_graph(&src, dir);
         if dir == "tyre" {
             // the graph is really built: the steady state reads the parameters

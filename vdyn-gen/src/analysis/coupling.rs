@@ -2,7 +2,7 @@
 //! of the mass matrix (ancestor relation) and of the stiffness and damping tangents (union
 //! of `set × set` over the elements).
 
-use vdyn_runtime::model::{CoordinateId, ForceKind, Model};
+use vdyn_formulation::model::{CoordinateId, ForceKind, Model};
 
 use super::pattern::Pattern;
 use super::tree::KinematicTree;

@@ -8,7 +8,7 @@
 //! reads the pose of that body other than a tyre (which sees only the wheel centre and axis)
 //! with its centre on the axis, and a wheel torque (a pure torque about the axis).
 
-use vdyn_runtime::model::{CoordinateId, ForceKind, JointKind, Model};
+use vdyn_formulation::model::{CoordinateId, ForceKind, JointKind, Model};
 
 /// Relative tolerance on the symmetry conditions, in units of the body's inertia trace (or
 /// of the COM offset's scale, 1 m).

@@ -4,7 +4,7 @@
 //! are already coupled to each other. Fill comes only from force elements that couple
 //! branches.
 
-use vdyn_runtime::model::CoordinateId;
+use vdyn_formulation::model::CoordinateId;
 
 use super::pattern::Pattern;
 use super::tree::KinematicTree;

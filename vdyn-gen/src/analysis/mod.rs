@@ -9,7 +9,7 @@ pub mod elimination;
 pub mod pattern;
 pub mod tree;
 
-use vdyn_runtime::model::{CoordinateId, Model};
+use vdyn_formulation::model::{CoordinateId, Model};
 
 pub use coupling::ElementSparsity;
 pub use pattern::Pattern;

@@ -1,7 +1,7 @@
 //! Structural sparsity patterns (DESIGN §4): which entries of an `nq × nq` matrix can be
 //! non-zero for some state and some parameter values.
 
-use vdyn_runtime::model::CoordinateId;
+use vdyn_formulation::model::CoordinateId;
 
 /// A boolean `n × n` pattern, row-major.
 #[derive(Debug, Clone, PartialEq, Eq)]

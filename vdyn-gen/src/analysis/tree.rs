@@ -6,7 +6,7 @@ use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::{Bfs, EdgeRef};
 use petgraph::Direction;
 
-use vdyn_runtime::model::{BodyId, CoordinateId, JointId, Model};
+use vdyn_formulation::model::{BodyId, CoordinateId, JointId, Model};
 
 /// A node of the tree.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

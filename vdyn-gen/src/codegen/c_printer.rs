@@ -4,7 +4,7 @@
 //! macros and carry the lowering's stage names as comments. A printer only: every decision was
 //! made in the plan. It prints kernels, data and a model descriptor (`vdyn_model_desc`); the
 //! step, settle and initial state are written once in C in `vdyn-runtime/c` (`vdyn_step.c`,
-//! `vdyn_settle.c`, `vdyn_init.c`: the algorithms of `vdyn_runtime::step_driver` and
+//! `vdyn_settle.c`, `vdyn_init.c`: the algorithms of `vdyn_formulation::step_driver` and
 //! `initial_state::settle_at_speed`), called by thin named wrappers (`truck_step` calls
 //! `vdyn_step(&model_desc, ...)`). Reentrant (all
 //! state in caller structs), no malloc, no mutable globals (const data only), no VLAs;
@@ -23,8 +23,8 @@ use super::plan::{
 use super::table_parts;
 use super::CodegenError;
 
-/// Number of results of a tyre call (`vdyn_runtime::tyre_force::TYRE_CALL_OUTPUTS`).
-const TYRE_OUTPUTS: usize = vdyn_runtime::tyre_force::TYRE_CALL_OUTPUTS;
+/// Number of results of a tyre call (`vdyn_formulation::tyre_force::TYRE_CALL_OUTPUTS`).
+const TYRE_OUTPUTS: usize = vdyn_formulation::tyre_force::TYRE_CALL_OUTPUTS;
 
 /// The files of one model.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -702,7 +702,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         );
     }
     // `print` refused every other road (`c_runtime_supports`)
-    if let Some(vdyn_runtime::road::RoadConfig::Flat {
+    if let Some(vdyn_formulation::road::RoadConfig::Flat {
         height0,
         slope,
         bank,
@@ -729,9 +729,9 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
 /// The `vdyn_mf` initialiser of an embedded property file: the numbers
 /// `MagicFormula::c_fields` lists (the text was parsed when the plan was made).
 fn tyre_initialiser(text: &str, name: &str) -> Result<String, CodegenError> {
-    let params = vdyn_runtime::tyre::TyreParams::from_str(text, std::path::Path::new(name))
+    let params = vdyn_formulation::tyre::TyreParams::from_str(text, std::path::Path::new(name))
         .map_err(|e| CodegenError::Tyre(format!("{name}: {e}")))?;
-    let fields: Vec<String> = vdyn_runtime::tyre::MagicFormula::new(params)
+    let fields: Vec<String> = vdyn_formulation::tyre::MagicFormula::new(params)
         .c_fields()
         .into_iter()
         .map(|(member, value)| format!(".{member} = {}", float(value)))
@@ -857,7 +857,7 @@ fn init_at_rest(names: &Names) -> String {
 /// `<m>_init` of a vehicle: the vehicle's roles for `vdyn_init_vehicle`
 /// (`maneuver::settle_at_speed`: free-rolling spin rates by the fixed point
 /// `ω ← ω V_x / (V_x − V_sx)` between static settles of chassis z, roll, pitch and the
-/// suspension; the settle is `vdyn_runtime::settle`).
+/// suspension; the settle is `vdyn_formulation::settle`).
 fn init_vehicle(plan: &Plan, vehicle: &PlanVehicle, names: &Names) -> String {
     let p = &names.prefix;
     let up = &names.upper;
@@ -942,7 +942,7 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
         },
         heights = heights.join(", "),
         weight = float(vehicle.weight.max(1.0)),
-        passes = vdyn_runtime::initial_state::ROLLING_PASSES,
+        passes = vdyn_formulation::initial_state::ROLLING_PASSES,
         offsets = offsets.join(", "),
         low_speeds = low_speeds.join(", "),
     )
@@ -1013,11 +1013,11 @@ fn c_runtime_supports(plan: &Plan) -> Result<(), CodegenError> {
         if t.relaxation.is_some() {
             return lacks(format!("tyre `{}` has slip relaxation", t.name));
         }
-        if t.contact != vdyn_runtime::model::ContactMethod::SinglePoint {
+        if t.contact != vdyn_formulation::model::ContactMethod::SinglePoint {
             return lacks(format!("tyre `{}` has enveloping contact", t.name));
         }
     }
-    use vdyn_runtime::road::RoadConfig;
+    use vdyn_formulation::road::RoadConfig;
     match plan.road.as_ref().map(|r| &r.config) {
         None => Ok(()),
         Some(RoadConfig::Flat { regions, .. }) if regions.is_empty() => Ok(()),

@@ -1,15 +1,15 @@
-//! Lowering: a driver that runs the formulation of vdyn-runtime (`joint`, `kinematics`,
+//! Lowering: a driver that runs the formulation of vdyn-formulation (`joint`, `kinematics`,
 //! `mass_matrix`, `forces`, `tyre_force::project_tyre`, written once over the scalar) with the
-//! traced scalar [`Sym`] and a tracing [`Context`](vdyn_runtime::context::Context) (parameter
+//! traced scalar [`Sym`] and a tracing [`Context`](vdyn_formulation::context::Context) (parameter
 //! loads, table and tyre calls), so that the plan computes what the generic solver computes,
 //! touching only the structural non-zeros (DESIGN §3–5).
 
 use std::collections::BTreeMap;
 
-use vdyn_runtime::model::{ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
-use vdyn_runtime::road::config::RoadConfig;
-use vdyn_runtime::tyre::TyreParams;
-use vdyn_runtime::tyre_force::file_side;
+use vdyn_formulation::model::{ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
+use vdyn_formulation::road::config::RoadConfig;
+use vdyn_formulation::tyre::TyreParams;
+use vdyn_formulation::tyre_force::file_side;
 
 use super::parameters::{identifier, FieldId, Parameters};
 use super::plan::{
@@ -18,12 +18,12 @@ use super::plan::{
 };
 use super::tracer::{stage, trace_stages, Sym, TableCall, TyreCall};
 use super::CodegenError;
-use vdyn_runtime::context::{Context, ForceConstant, TableOutputs};
-use vdyn_runtime::forces::{force_element, project_tyre, Accumulator, ForceWork, TyreResult};
-use vdyn_runtime::kinematics::{forward_kinematics, BodyKinematics, JointKinematics};
-use vdyn_runtime::mass_matrix::{body_mass_and_forces, composite_and_project};
-use vdyn_runtime::signal::{signal, Sample};
-use vdyn_runtime::spatial::{Mat3, Mat6, Vec3, Vec6};
+use vdyn_formulation::context::{Context, ForceConstant, TableOutputs};
+use vdyn_formulation::forces::{force_element, project_tyre, Accumulator, ForceWork, TyreResult};
+use vdyn_formulation::kinematics::{forward_kinematics, BodyKinematics, JointKinematics};
+use vdyn_formulation::mass_matrix::{body_mass_and_forces, composite_and_project};
+use vdyn_formulation::signal::{signal, Sample};
+use vdyn_formulation::spatial::{Mat3, Mat6, Vec3, Vec6};
 
 /// The formulation's algebra over traced scalars.
 pub(super) type V3 = Vec3<Sym>;
@@ -33,7 +33,7 @@ pub(super) type M6 = Mat6<Sym>;
 /// Per body and joint after the traced forward pass.
 pub(super) type BodyState = BodyKinematics<Sym>;
 pub(super) type JointState = JointKinematics<Sym>;
-pub(super) use vdyn_runtime::joint::rot_z;
+pub(super) use vdyn_formulation::joint::rot_z;
 
 /// The formulation's context over traced scalars: the model's numbers are loads from the
 /// parameter struct (a structural zero stays a constant), its tables calls into the runtime.
@@ -430,7 +430,7 @@ pub(super) fn forward_pass(
 }
 
 /// `M` (its non-zero entries, both triangles) and `Q` (gravity and velocity terms) by the
-/// formulation's backward pass (`vdyn_runtime::mass_matrix`, seed eqs. 5–8), traced.
+/// formulation's backward pass (`vdyn_formulation::mass_matrix`, seed eqs. 5–8), traced.
 fn mass_and_forces(
     model: &Model,
     ctx: &Traced,
@@ -641,8 +641,8 @@ fn register_tyres(
 /// will build it (`road::build_embedded`), so a bad road fails here, not at `Default`.
 fn plan_road(config: &RoadConfig) -> Result<PlanRoad, CodegenError> {
     let road_error = |e: &dyn std::fmt::Display| CodegenError::Road(format!("road: {e}"));
-    let Some(path) = vdyn_runtime::road::road_file(config) else {
-        vdyn_runtime::road::build(config).map_err(|e| road_error(&e))?;
+    let Some(path) = vdyn_formulation::road::road_file(config) else {
+        vdyn_formulation::road::build(config).map_err(|e| road_error(&e))?;
         return Ok(PlanRoad {
             config: config.clone(),
             file: None,
@@ -658,7 +658,7 @@ fn plan_road(config: &RoadConfig) -> Result<PlanRoad, CodegenError> {
         RoadConfig::Mesh { obj, .. } => *obj = name,
         _ => {}
     }
-    vdyn_runtime::road::build_embedded(&embedded, &bytes).map_err(|e| road_error(&e))?;
+    vdyn_formulation::road::build_embedded(&embedded, &bytes).map_err(|e| road_error(&e))?;
     Ok(PlanRoad {
         config: embedded,
         file: Some(PlanRoadFile {

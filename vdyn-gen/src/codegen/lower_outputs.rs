@@ -1,7 +1,7 @@
 //! The outputs kernel: the ISO 8855 vehicle channels of a maneuver CSV
-//! (`vdyn_runtime::maneuver::outputs`), traced over [`Sym`] from the same formulas and in the
+//! (`vdyn_formulation::maneuver::outputs`), traced over [`Sym`] from the same formulas and in the
 //! same order, for models with a vehicle (a free chassis and tyres; roles from
-//! `vdyn_runtime::maneuver::vehicle::Vehicle::from_model`). It reads `q`, `q̇`, `q̈` (the caller
+//! `vdyn_formulation::maneuver::vehicle::Vehicle::from_model`). It reads `q`, `q̇`, `q̈` (the caller
 //! decides which accelerations: the step's trapezoidal ones in the maneuver drivers) and the
 //! inputs, and makes its own tyre calls at that state.
 //!
@@ -11,10 +11,10 @@
 //! field to `InitialState::cog_in_chassis` to reproduce their columns.
 
 use nalgebra::Vector3;
-use vdyn_runtime::data::Data;
-use vdyn_runtime::model::{ForceKind, Model};
-use vdyn_runtime::signal::InputSample;
-use vdyn_runtime::vehicle::Vehicle;
+use vdyn_formulation::data::Data;
+use vdyn_formulation::model::{ForceKind, Model};
+use vdyn_formulation::signal::InputSample;
+use vdyn_formulation::vehicle::Vehicle;
 
 use super::lower::{compact, forward_pass, rot_z, wheel_tyre_call, BodyState, Registered};
 use super::lower::{M3, V3};
@@ -22,7 +22,7 @@ use super::parameters::Parameters;
 use super::plan::{Kernel, KernelKind, Load, OutputChannel, Store};
 use super::tracer::{trace, Sym};
 use super::CodegenError;
-use vdyn_runtime::spatial::Vec3;
+use vdyn_formulation::spatial::Vec3;
 
 /// The vehicle of `model` when it has one the outputs describe: a free chassis and tyres.
 pub fn vehicle(model: &Model) -> Option<Vehicle> {
@@ -32,12 +32,12 @@ pub fn vehicle(model: &Model) -> Option<Vehicle> {
 }
 
 /// The channels of the outputs kernel, in store order: those of
-/// `vdyn_runtime::maneuver::outputs::channels` (the maneuver CSV) without `t` and
+/// `vdyn_formulation::maneuver::outputs::channels` (the maneuver CSV) without `t` and
 /// `newton_iterations`, which belong to the step, not to the state. Taken from the runtime's
 /// list so the two cannot drift apart; [`outputs_kernel`] stores the values in that order
 /// (generated/tests/outputs.rs checks them channel by channel against the runtime's).
 pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<OutputChannel> {
-    vdyn_runtime::outputs::channels(model, vehicle)
+    vdyn_formulation::outputs::channels(model, vehicle)
         .into_iter()
         .filter(|c| c.name != "t" && c.name != "newton_iterations")
         .map(|c| OutputChannel {
@@ -50,13 +50,13 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<OutputChannel> {
 /// The whole vehicle's centre of mass at the design pose (`q = q̇ = 0`, inputs zero) in the
 /// chassis frame, by the generic kinematics (as `settle_at_speed` computes it when settled).
 pub fn design_cog(model: &Model, vehicle: &Vehicle) -> Result<Vector3<f64>, CodegenError> {
-    let fail = |e: vdyn_runtime::SolverError| {
+    let fail = |e: vdyn_formulation::SolverError| {
         CodegenError::Unsupported(format!("outputs: the design pose does not evaluate: {e}"))
     };
     let mut data = Data::new(model).map_err(fail)?;
     let nq = model.nq();
     let inputs = vec![InputSample::default(); model.inputs.len()];
-    vdyn_runtime::evaluate(
+    vdyn_formulation::evaluate(
         model,
         &mut data,
         0.0,

@@ -14,7 +14,7 @@ pub mod table_parts;
 pub mod tangent_solve;
 pub mod tracer;
 
-use vdyn_runtime::model::Model;
+use vdyn_formulation::model::Model;
 
 use crate::analysis::Analysis;
 use parameters::{identifier, Parameters};
@@ -117,7 +117,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
 /// The vehicle roles of `model` (`None`: not a free chassis on tyres). The wheels' design
 /// heights come from one generic evaluation at `q = 0` (as `settle_at_speed` starts).
 fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
-    use vdyn_runtime::vehicle::Vehicle;
+    use vdyn_formulation::vehicle::Vehicle;
     let Ok(vehicle) = Vehicle::from_model(model) else {
         return Ok(None);
     };
@@ -125,13 +125,13 @@ fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
         return Ok(None);
     }
     let nq = model.nq();
-    let failed = |e: vdyn_runtime::SolverError| {
+    let failed = |e: vdyn_formulation::SolverError| {
         CodegenError::Unsupported(format!("the vehicle's design position: {e}"))
     };
-    let mut data = vdyn_runtime::Data::new(model).map_err(failed)?;
-    let inputs = vec![vdyn_runtime::InputSample::default(); model.inputs.len()];
+    let mut data = vdyn_formulation::Data::new(model).map_err(failed)?;
+    let inputs = vec![vdyn_formulation::InputSample::default(); model.inputs.len()];
     let zeros = vec![0.0; nq];
-    vdyn_runtime::evaluate(model, &mut data, 0.0, &zeros, &zeros, &inputs).map_err(failed)?;
+    vdyn_formulation::evaluate(model, &mut data, 0.0, &zeros, &zeros, &inputs).map_err(failed)?;
     let [_, _, cz, ca, cb, _] = vehicle.chassis_coordinates;
     let mut settled = vec![cz, ca, cb];
     settled.extend(vehicle.suspension.iter().copied());

@@ -40,7 +40,7 @@ impl Parameters {
         &mut self,
         name: &str,
         doc: &str,
-        table: &vdyn_runtime::table::Table,
+        table: &vdyn_formulation::table::Table,
     ) -> usize {
         self.tables.push(PlanTable {
             name: name.to_string(),

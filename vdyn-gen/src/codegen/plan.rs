@@ -116,7 +116,7 @@ impl TableParts {
         }
     }
 
-    /// The part mask of output `output` (bit `part`, as `vdyn_runtime::table::part_bit`).
+    /// The part mask of output `output` (bit `part`, as `vdyn_formulation::table::part_bit`).
     pub fn output(self, output: usize) -> u8 {
         if output < Self::OUTPUTS {
             ((self.0 >> (7 * output)) & 0x7f) as u8
@@ -126,8 +126,8 @@ impl TableParts {
     }
 }
 
-/// Arguments of a tyre call (`vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS`).
-pub const TYRE_ARGUMENTS: usize = vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS;
+/// Arguments of a tyre call (`vdyn_formulation::tyre_force::TYRE_CALL_ARGUMENTS`).
+pub const TYRE_ARGUMENTS: usize = vdyn_formulation::tyre_force::TYRE_CALL_ARGUMENTS;
 
 impl Op {
     /// Floating-point operations this instruction costs (loads and constants are free; a
@@ -330,7 +330,7 @@ pub struct PlanTyre {
     /// MFeval's 3-digit use-mode code.
     pub use_mode: i64,
     /// Single-point or enveloping contact (the runtime call does either).
-    pub contact: vdyn_runtime::model::ContactMethod,
+    pub contact: vdyn_formulation::model::ContactMethod,
     pub offset: [f64; 3],
     pub spin_axis: [f64; 3],
     /// `Some(k)`: the tyre has slip relaxation, its states are entry `k` of the generated
@@ -352,7 +352,7 @@ pub struct TyreFile {
 pub struct PlanRoad {
     /// The model's road; a file kind's path is reduced to the file name (it only names the
     /// source in errors of `road::build_embedded`).
-    pub config: vdyn_runtime::road::RoadConfig,
+    pub config: vdyn_formulation::road::RoadConfig,
     /// The file of a file kind.
     pub file: Option<PlanRoadFile>,
 }
@@ -377,7 +377,7 @@ pub struct OutputChannel {
 }
 
 /// The roles of a vehicle's parts (a free chassis on tyres), found at generation time by
-/// `vdyn_runtime::maneuver::Vehicle::from_model`: what a printer's initialiser needs to settle
+/// `vdyn_formulation::maneuver::Vehicle::from_model`: what a printer's initialiser needs to settle
 /// the vehicle at speed as `maneuver::settle_at_speed` does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanVehicle {

@@ -10,7 +10,7 @@ use quote::{format_ident, quote};
 
 use std::path::Path;
 
-use vdyn_runtime::model::ContactMethod;
+use vdyn_runtime::contact::ContactMethod;
 use vdyn_runtime::road::{CrgNanFill, FrictionRegion, GridInterpolation, RoadConfig};
 
 use super::plan::{Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, Store, ValueId};
@@ -886,9 +886,9 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
                     }
                 },
                 quote! {
-                    use vdyn_runtime::data::RoadSurface;
-                    use vdyn_runtime::model::ContactMethod;
+                    use vdyn_runtime::contact::ContactMethod;
                     use vdyn_runtime::nalgebra::Vector3;
+                    use vdyn_runtime::road::RoadSurface;
                     #road_use
                     use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
                     use vdyn_runtime::tyre_force::{#calls};
@@ -1396,7 +1396,7 @@ struct DriverRelaxation {
     relaxation_state: TokenStream,
 }
 
-/// As the generic solver (`vdyn_runtime::integrator::step`): the states start undeflected,
+/// As the generic solver (`vdyn_formulation::integrator::step`): the states start undeflected,
 /// every evaluation outside a step uses the committed ones (refreshing their rates), a step's
 /// Newton iterations advance trial values from the committed ones, and an accepted step
 /// commits the last iterate's.

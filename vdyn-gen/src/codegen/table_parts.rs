@@ -27,7 +27,7 @@ pub fn mark_used_parts(kernel: &mut Kernel) {
 /// Whether a call reading `parts` of a table with `n_outputs` outputs over `n_vars` variables
 /// needs every number the full evaluation computes (then printers call the full evaluation).
 pub fn reads_everything(parts: TableParts, n_outputs: usize, n_vars: usize) -> bool {
-    let varying = vdyn_runtime::table::varying_parts(n_vars);
+    let varying = vdyn_formulation::table::varying_parts(n_vars);
     (0..n_outputs).all(|k| parts.output(k) & varying == varying)
 }
 

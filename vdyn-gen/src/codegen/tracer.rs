@@ -10,7 +10,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-use vdyn_runtime::scalar::Scalar;
+use vdyn_formulation::scalar::Scalar;
 
 use super::plan::{Load, Op, TableParts, ValueId, TYRE_ARGUMENTS};
 
@@ -266,7 +266,7 @@ impl Sym {
     }
 }
 
-/// The result of a tyre call (`vdyn_runtime::tyre_force::tyre_call`).
+/// The result of a tyre call (`vdyn_formulation::tyre_force::tyre_call`).
 #[derive(Debug, Clone, Copy)]
 pub struct TyreCall(Sym);
 
@@ -468,7 +468,7 @@ impl DivAssign for Sym {
     }
 }
 
-/// The traced scalar runs the formulation (`vdyn_runtime`'s generic code) into the plan: each
+/// The traced scalar runs the formulation (`vdyn_formulation`'s generic code) into the plan: each
 /// operation is recorded, folded and shared as above.
 impl Scalar for Sym {
     fn constant(c: f64) -> Sym {

@@ -39,6 +39,7 @@ pub mod procedural;
 pub mod triangle;
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 
@@ -106,6 +107,22 @@ pub trait Road: Send + Sync {
         max: Vector3<f64>,
         out: &mut TriangleBuffer,
     ) -> usize;
+}
+
+/// The road surface the model drives on, shared by clones of the workspace.
+#[derive(Clone)]
+pub struct RoadSurface(pub Arc<dyn Road>);
+
+impl RoadSurface {
+    pub fn road(&self) -> &dyn Road {
+        self.0.as_ref()
+    }
+}
+
+impl std::fmt::Debug for RoadSurface {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("RoadSurface")
+    }
 }
 
 /// Caller-owned, fixed-capacity storage for the triangles of a box query. It allocates once,

@@ -2,10 +2,10 @@
 //! its stiffness, slip tangents against the model's own stiffnesses, road friction, every use
 //! mode finite (standstill included), symmetry of reversing.
 
-#[path = "support/data.rs"]
+#[path = "../../vdyn-runtime/tests/support/data.rs"]
 mod data;
 use data::data_path;
-use vdyn_runtime::tyre::{MagicFormula, MfVersion, TyreInput, TyreParams, UseMode};
+use vdyn_formulation::tyre::{MagicFormula, MfVersion, TyreInput, TyreParams, UseMode};
 
 fn tyre(stem: &str) -> MagicFormula {
     let dir = data_path("tyres");
@@ -265,7 +265,7 @@ fn mf62_vertical_law_reduces_to_mf61_and_inverts() {
     for (fz, gamma) in [(3000.0, 0.05), (8000.0, -0.04)] {
         let out = t62.steady_state(&input(fz, 0.0, 0.05, gamma, 0.0, 16.7), mode);
         // vertical_force takes the free-rolling deflection R_omega - Rl
-        let r_omega = vdyn_runtime::tyre::vertical::free_radius(&t62.params, out.omega);
+        let r_omega = vdyn_formulation::tyre::vertical::free_radius(&t62.params, out.omega);
         let back_exact =
             t62.vertical_force(r_omega - out.rl, 0.0, out.omega, gamma, out.fx, out.fy, 0.0);
         assert!(
@@ -383,8 +383,8 @@ fn forces_alone_equal_the_full_steady_state() {
 /// A wheel at 20 m/s over the point (x, 0) of a flat road, 25 mm into it, slipping
 /// sideways and braking: the 19 arguments of `tyre_call` (identity rotation: the spin axis
 /// is y).
-fn slipping_wheel(x: f64, r0: f64) -> [f64; vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS] {
-    let mut wheel = [0.0; vdyn_runtime::tyre_force::TYRE_CALL_ARGUMENTS];
+fn slipping_wheel(x: f64, r0: f64) -> [f64; vdyn_formulation::tyre_force::TYRE_CALL_ARGUMENTS] {
+    let mut wheel = [0.0; vdyn_formulation::tyre_force::TYRE_CALL_ARGUMENTS];
     wheel[0] = 1.0;
     wheel[4] = 1.0;
     wheel[8] = 1.0;
@@ -400,10 +400,10 @@ fn slipping_wheel(x: f64, r0: f64) -> [f64; vdyn_runtime::tyre_force::TYRE_CALL_
 
 #[test]
 fn a_friction_region_of_the_road_scales_the_tyre_forces_as_the_tyre_road_friction() {
-    use vdyn_runtime::model::ContactMethod;
-    use vdyn_runtime::nalgebra::Vector3;
-    use vdyn_runtime::road::{build, FrictionRegion, RoadConfig};
-    use vdyn_runtime::tyre_force::{tyre_call, TyreSetup};
+    use vdyn_formulation::model::ContactMethod;
+    use vdyn_formulation::nalgebra::Vector3;
+    use vdyn_formulation::road::{build, FrictionRegion, RoadConfig};
+    use vdyn_formulation::tyre_force::{tyre_call, TyreSetup};
     let base = tyre("MagicFormula61_Parameters");
     let r0 = base.params.dimension.unloaded_radius;
     // x < 0: the fitted surface (mu 1); x > 0: a wet patch (mu 0.4)

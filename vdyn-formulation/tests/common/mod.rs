@@ -3,11 +3,11 @@
 
 pub mod brute_force;
 
-use vdyn_runtime::model::{
+use vdyn_formulation::model::{
     Body, BodyId, BodyPoint, Force, ForceKind, Input, InputId, IntegratorSettings, Joint, JointId,
     JointKind, Law, Model, RoadSpec, Signal, SignalId, SignalMap,
 };
-use vdyn_runtime::nalgebra::{Matrix3, Vector3};
+use vdyn_formulation::nalgebra::{Matrix3, Vector3};
 
 pub fn v3(x: f64, y: f64, z: f64) -> Vector3<f64> {
     Vector3::new(x, y, z)
@@ -269,7 +269,12 @@ pub fn floating_tree() -> Builder {
         [0.0, 0.02, 0.0],
         [0.9, 1.6, 0.9, 0.0, 0.01, 0.0],
     );
-    b.joint("root", None, chassis, vdyn_runtime::model::JointKind::Free);
+    b.joint(
+        "root",
+        None,
+        chassis,
+        vdyn_formulation::model::JointKind::Free,
+    );
     b.prismatic(
         "slide",
         Some(chassis),
@@ -346,7 +351,7 @@ pub fn relative_error(a: &[f64], b: &[f64]) -> f64 {
     diff / scale.max(1e-300)
 }
 
-use vdyn_runtime::table::{Axis, Table};
+use vdyn_formulation::table::{Axis, Table};
 
 /// A 1-D table sampled from `f` on `start + k step`, `k < len`.
 pub fn table_1d(
@@ -433,4 +438,4 @@ pub fn central_jacobian(
     jac
 }
 
-use vdyn_runtime::nalgebra::DMatrix;
+use vdyn_formulation::nalgebra::DMatrix;

@@ -4,10 +4,10 @@
 mod common;
 
 use common::{floating_tree, table_2d, v3};
-use vdyn_runtime::model::{JointKind, MacroJoint, SignalMap, MACRO_TABLE_OUTPUTS};
-use vdyn_runtime::{evaluate, step, Data, InputSample, State};
+use vdyn_formulation::model::{JointKind, MacroJoint, SignalMap, MACRO_TABLE_OUTPUTS};
+use vdyn_formulation::{evaluate, step, Data, InputSample, State};
 
-#[path = "support/counting_allocator.rs"]
+#[path = "../../vdyn-runtime/tests/support/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations;
 
@@ -53,14 +53,14 @@ fn evaluate_and_step_do_not_allocate() {
     );
     b.force(
         "drive",
-        vdyn_runtime::model::ForceKind::WheelTorque {
+        vdyn_formulation::model::ForceKind::WheelTorque {
             joint: 3,
             input: torque,
         },
     );
     b.force(
         "aero",
-        vdyn_runtime::model::ForceKind::Aero {
+        vdyn_formulation::model::ForceKind::Aero {
             body: 0,
             point: v3(-1.5, 0.0, 1.2),
             cd: 0.7,

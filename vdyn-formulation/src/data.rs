@@ -8,13 +8,15 @@ use crate::error::SolverError;
 use crate::forces::ForceWork;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
 use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
-use crate::model::{BodyId, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
-use crate::road::{build, Road};
+use crate::model::{
+    BodyId, ForceKind, JointKind, Law, Model, SignalMap, TyreElement, MACRO_TABLE_OUTPUTS,
+};
+use crate::road::build;
 use crate::signal::InputSample;
 use crate::spatial::{Mat6, Vec3, Vec6};
 use crate::table::Table;
 use crate::tyre::{MagicFormula, TyreParams};
-use crate::tyre_force::{file_side, spin_axis, RelaxationState, TyreContactOutput, TyreSlot};
+use crate::tyre_force::{file_side, RelaxationState, TyreContactOutput, TyreSlot};
 use std::sync::Arc;
 
 /// 6 × `MAX_JOINT_DOFS` columns of body-coordinate velocities per unit joint rate (`b`, `ḃ`);
@@ -177,21 +179,7 @@ pub struct Data {
     pub(crate) step_dt: Option<f64>,
 }
 
-/// The road surface the model drives on, shared by clones of the workspace.
-#[derive(Clone)]
-pub struct RoadSurface(pub Arc<dyn Road>);
-
-impl RoadSurface {
-    pub fn road(&self) -> &dyn Road {
-        self.0.as_ref()
-    }
-}
-
-impl std::fmt::Debug for RoadSurface {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("RoadSurface")
-    }
-}
+pub use vdyn_runtime::road::RoadSurface;
 
 /// Workspace of the tyre element: per coordinate on the wheel's path, the contact point's
 /// Jacobian projected on the contact axes (`forces::project_tyre`).
@@ -252,6 +240,14 @@ impl Data {
 
     pub fn nq(&self) -> usize {
         self.forces.len()
+    }
+}
+
+/// The spin axis of a revolute joint in its parent's frame.
+pub(crate) fn spin_axis(model: &Model, element: &TyreElement) -> Option<Vector3<f64>> {
+    match &model.joints.get(element.spin_joint)?.kind {
+        JointKind::Revolute { axis, .. } => Some(*axis),
+        _ => None,
     }
 }
 

@@ -5,9 +5,9 @@ mod common;
 
 use common::brute_force::brute_force;
 use common::{relative_error, table_1d, table_2d, unit, v3, Builder, Rng};
-use vdyn_runtime::model::{JointKind, MacroJoint, Model, SignalMap, MACRO_TABLE_OUTPUTS};
-use vdyn_runtime::signal::signal_sample;
-use vdyn_runtime::{evaluate, Data, InputSample};
+use vdyn_formulation::model::{JointKind, MacroJoint, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use vdyn_formulation::signal::signal_sample;
+use vdyn_formulation::{evaluate, Data, InputSample};
 
 /// Chassis on a free joint, a knuckle on `knuckle_joint`, a wheel spinning on the knuckle.
 fn vehicle_corner(knuckle_joint: JointKind, steer: Option<SignalMap>) -> Model {
@@ -46,7 +46,7 @@ fn vehicle_corner(knuckle_joint: JointKind, steer: Option<SignalMap>) -> Model {
     b.build()
 }
 
-fn macro_kind(dofs: usize, rheonomic: bool, table: vdyn_runtime::table::Table) -> JointKind {
+fn macro_kind(dofs: usize, rheonomic: bool, table: vdyn_formulation::table::Table) -> JointKind {
     JointKind::Macro(MacroJoint {
         dofs,
         rheonomic: rheonomic.then_some(0),
@@ -97,7 +97,7 @@ fn macro_table_read_from_csv_equals_prismatic_joint() {
     }
     std::fs::write(&path, text).unwrap();
     let table =
-        vdyn_runtime::table::Table::from_csv(&path, &["zbar"], &MACRO_TABLE_OUTPUTS).unwrap();
+        vdyn_formulation::table::Table::from_csv(&path, &["zbar"], &MACRO_TABLE_OUTPUTS).unwrap();
     std::fs::remove_dir_all(&dir).ok();
     let tabled = vehicle_corner(macro_kind(1, false, table), None);
     let prismatic = vehicle_corner(JointKind::Prismatic { origin, axis }, None);

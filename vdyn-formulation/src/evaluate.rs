@@ -9,7 +9,7 @@
 //! know nothing of `Data`.
 
 use crate::context::ModelValues;
-use crate::data::Data;
+use crate::data::{spin_axis, Data};
 use crate::error::SolverError;
 use crate::forces::{force_element, project_tyre, Accumulator, TyreResult};
 use crate::kinematics::forward_kinematics;
@@ -17,7 +17,7 @@ use crate::mass_matrix::backward_pass_f64;
 use crate::model::{ForceKind, Model, TyreElement};
 use crate::signal::{signal, InputSample};
 use crate::spatial::Vec3;
-use crate::tyre_force::{evaluate_tyre, spin_axis, TyreContactOutput, TyreSetup, WheelKinematics};
+use crate::tyre_force::{evaluate_tyre, TyreContactOutput, TyreSetup, WheelKinematics};
 
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), SolverError> {
     if expected != found {

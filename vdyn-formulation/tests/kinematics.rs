@@ -4,10 +4,10 @@
 mod common;
 
 use common::{floating_tree, relative_error, v3, Rng};
-use vdyn_runtime::data::{point_acceleration, point_velocity_jacobian};
-use vdyn_runtime::kinematics::{forward_positions, BodyPose};
-use vdyn_runtime::nalgebra::{DMatrix, DVector, Vector3};
-use vdyn_runtime::{evaluate, Data};
+use vdyn_formulation::data::{point_acceleration, point_velocity_jacobian};
+use vdyn_formulation::kinematics::{forward_positions, BodyPose};
+use vdyn_formulation::nalgebra::{DMatrix, DVector, Vector3};
+use vdyn_formulation::{evaluate, Data};
 
 #[test]
 fn point_velocity_acceleration_and_jacobian() {

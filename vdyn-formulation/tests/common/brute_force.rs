@@ -2,11 +2,11 @@
 //! only the pose function `forward_positions` is used; every Jacobian, velocity and bias
 //! acceleration comes from 6th-order central differences of poses.
 
-use vdyn_runtime::kinematics::{forward_positions, BodyPose};
-use vdyn_runtime::math::vee;
-use vdyn_runtime::model::Model;
-use vdyn_runtime::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use vdyn_runtime::InputSample;
+use vdyn_formulation::kinematics::{forward_positions, BodyPose};
+use vdyn_formulation::math::vee;
+use vdyn_formulation::model::Model;
+use vdyn_formulation::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use vdyn_formulation::InputSample;
 
 /// 6th-order central weights for the first derivative at offsets −3..3 (times 1/h).
 const FIRST: [f64; 7] = [

@@ -16,37 +16,7 @@ use crate::scalar::Scalar;
 use crate::spatial::{Mat3, Vec3};
 use crate::table::{Table, TableValue};
 
-/// One input (or signal) at one instant: value, first and second time derivative.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Sample<S> {
-    pub value: S,
-    pub rate: S,
-    pub accel: S,
-}
-
-/// An input sample of the generic solver.
-pub type InputSample = Sample<f64>;
-
-impl<S: Scalar> Sample<S> {
-    pub fn zero() -> Sample<S> {
-        Sample {
-            value: S::zero(),
-            rate: S::zero(),
-            accel: S::zero(),
-        }
-    }
-}
-
-impl Sample<f64> {
-    /// A constant input.
-    pub fn constant(value: f64) -> InputSample {
-        InputSample {
-            value,
-            rate: 0.0,
-            accel: 0.0,
-        }
-    }
-}
+pub use vdyn_runtime::sample::{InputSample, Sample};
 
 /// The outputs of one table evaluation: value and analytic partials over the table variables.
 pub trait TableOutputs<S> {

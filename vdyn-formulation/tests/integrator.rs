@@ -5,9 +5,11 @@
 mod common;
 
 use common::{quarter_car, unit, v3, Builder, QC_K_SUSPENSION, QC_K_TYRE, QC_SPRUNG, QC_UNSPRUNG};
-use vdyn_runtime::energy::{kinetic_energy, potential_energy};
-use vdyn_runtime::model::{IntegratorSettings, JointKind, Model};
-use vdyn_runtime::{evaluate, settle, step, Data, InputSample, SettleOptions, SolverError, State};
+use vdyn_formulation::energy::{kinetic_energy, potential_energy};
+use vdyn_formulation::model::{IntegratorSettings, JointKind, Model};
+use vdyn_formulation::{
+    evaluate, settle, step, Data, InputSample, SettleOptions, SolverError, State,
+};
 
 fn tight(b: &mut Builder, dt: f64) {
     b.integrator = IntegratorSettings {

@@ -7,12 +7,12 @@ mod common;
 use std::path::PathBuf;
 
 use common::{v3, Builder};
-use vdyn_runtime::model::{ContactMethod, ForceKind, TyreElement, TyreSide};
-use vdyn_runtime::road::RoadConfig;
-use vdyn_runtime::tyre::UseMode;
-use vdyn_runtime::{step, Data, State};
+use vdyn_formulation::model::{ContactMethod, ForceKind, TyreElement, TyreSide};
+use vdyn_formulation::road::RoadConfig;
+use vdyn_formulation::tyre::UseMode;
+use vdyn_formulation::{step, Data, State};
 
-#[path = "support/counting_allocator.rs"]
+#[path = "../../vdyn-runtime/tests/support/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations;
 

@@ -6,11 +6,11 @@ mod common;
 use common::{
     central_jacobian, floating_tree, quarter_car_bodies, relative_error, table_1d, v3, Rng,
 };
-use vdyn_runtime::kinematics::{forward_positions, BodyPose};
-use vdyn_runtime::model::{ContactMethod, ForceKind, Law, Model, TyreElement, TyreSide};
-use vdyn_runtime::nalgebra::DMatrix;
-use vdyn_runtime::tyre::UseMode;
-use vdyn_runtime::{evaluate_force_element, Data, InputSample, SolverError};
+use vdyn_formulation::kinematics::{forward_positions, BodyPose};
+use vdyn_formulation::model::{ContactMethod, ForceKind, Law, Model, TyreElement, TyreSide};
+use vdyn_formulation::nalgebra::DMatrix;
+use vdyn_formulation::tyre::UseMode;
+use vdyn_formulation::{evaluate_force_element, Data, InputSample, SolverError};
 
 struct Element<'a> {
     model: &'a Model,
@@ -138,7 +138,7 @@ fn spring_length(model: &Model, index: usize, q: &[f64]) -> f64 {
     let ForceKind::PointSpringDamper { a, b, .. } = &model.forces[index].kind else {
         panic!("not a point spring")
     };
-    let at = |p: &vdyn_runtime::model::BodyPoint| match p.body {
+    let at = |p: &vdyn_formulation::model::BodyPoint| match p.body {
         Some(k) => poses[k].position + poses[k].rotation * p.point,
         None => p.point,
     };
@@ -253,7 +253,7 @@ fn aero_drag_q_and_c() {
                 &((point(&qp, &mut poses) - point(&qm, &mut poses)) / (2.0 * h)),
             );
         }
-        let v = &jac * vdyn_runtime::nalgebra::DVector::from_column_slice(&qd);
+        let v = &jac * vdyn_formulation::nalgebra::DVector::from_column_slice(&qd);
         let f = -&v * (0.5 * rho_cd_a * v.norm());
         let expected = jac.transpose() * f;
         let mut data = Data::new(&model).unwrap();

@@ -209,25 +209,9 @@ pub struct TyreElement {
     pub relaxation: bool,
 }
 
-/// The side a tyre is mounted on. The `.tir` describes a left tyre; a right tyre evaluates the
-/// Magic Formula at (−α, −γ, −φ_t) and flips Fy, Mx, Mz (a mirror image in the x-z plane).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TyreSide {
-    #[default]
-    Left,
-    Right,
-}
+pub use vdyn_runtime::tyre_force::TyreSide;
 
-/// Contact model of a tyre element (seed §II-C, DESIGN §6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ContactMethod {
-    /// The road under the wheel centre, its plane and normal there.
-    #[default]
-    SinglePoint,
-    /// Schmeitz's ellipse-profiled sample points of the tyre projected on the road's
-    /// triangles; a least-squares plane gives contact point, normal and penetration.
-    Enveloping,
-}
+pub use vdyn_runtime::contact::ContactMethod;
 
 /// Which road the model drives on (DESIGN §6): the road module's description, built into a
 /// road surface by [`crate::road::build`]. File paths in it are as given (the front end makes

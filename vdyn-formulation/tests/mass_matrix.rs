@@ -4,9 +4,9 @@ mod common;
 
 use common::brute_force::brute_force;
 use common::{double_pendulum, floating_tree, quarter_car_bodies, relative_error, Rng};
-use vdyn_runtime::model::Model;
-use vdyn_runtime::nalgebra::DMatrix;
-use vdyn_runtime::{evaluate, Data, InputSample};
+use vdyn_formulation::model::Model;
+use vdyn_formulation::nalgebra::DMatrix;
+use vdyn_formulation::{evaluate, Data, InputSample};
 
 fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
     let nq = model.nq();

@@ -7,10 +7,10 @@ mod common;
 use std::path::PathBuf;
 
 use common::{v3, Builder};
-use vdyn_runtime::model::{ContactMethod, ForceKind, Model, TyreElement, TyreSide};
-use vdyn_runtime::road::RoadConfig;
-use vdyn_runtime::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
-use vdyn_runtime::{evaluate_force_element, step, Data, InputSample, State};
+use vdyn_formulation::model::{ContactMethod, ForceKind, Model, TyreElement, TyreSide};
+use vdyn_formulation::road::RoadConfig;
+use vdyn_formulation::tyre::{MagicFormula, TyreInput, TyreParams, UseMode};
+use vdyn_formulation::{evaluate_force_element, step, Data, InputSample, State};
 
 const HUB_MASS: f64 = 400.0;
 const WHEEL_MASS: f64 = 20.0;
@@ -393,11 +393,11 @@ fn torque_rig(relaxation: bool) -> Model {
         1.2,
         2000.0,
     );
-    model.inputs.push(vdyn_runtime::model::Input {
+    model.inputs.push(vdyn_formulation::model::Input {
         name: "torque".into(),
         unit: "N m".into(),
     });
-    model.forces.push(vdyn_runtime::model::Force {
+    model.forces.push(vdyn_formulation::model::Force {
         name: "hub_torque".into(),
         kind: ForceKind::WheelTorque { joint: 2, input: 0 },
     });
@@ -492,12 +492,12 @@ fn starts_from_rest_and_brakes_to_a_stop_smoothly() {
 /// element): same outputs, same trial and committed states, inside and outside a step.
 #[test]
 fn relaxed_tyre_call_equals_the_element_with_states() {
-    use vdyn_runtime::nalgebra::{Matrix3, Vector3};
-    use vdyn_runtime::tyre_force::{
+    use vdyn_formulation::nalgebra::{Matrix3, Vector3};
+    use vdyn_formulation::tyre_force::{
         evaluate_tyre, tyre_call, tyre_call_relaxed, RelaxationState, TyreSetup, WheelKinematics,
     };
     let tyre = MagicFormula::new(TyreParams::from_file(&tir()).unwrap());
-    let road = vdyn_runtime::road::build(&RoadConfig::cleat(0.2, 0.05, 0.02)).unwrap();
+    let road = vdyn_formulation::road::build(&RoadConfig::cleat(0.2, 0.05, 0.02)).unwrap();
     let setup = TyreSetup {
         mirror: false,
         use_mode: UseMode::default(),
