@@ -4,9 +4,9 @@
 use vdyn_runtime::compiled::{CompiledKernels, CompiledModel};
 use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
-use vdyn_runtime::data::RoadSurface;
-use vdyn_runtime::model::ContactMethod;
+use vdyn_runtime::contact::ContactMethod;
 use vdyn_runtime::nalgebra::Vector3;
+use vdyn_runtime::road::RoadSurface;
 use vdyn_runtime::road::{build, RoadConfig};
 use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call_relaxed, TyreSetup};

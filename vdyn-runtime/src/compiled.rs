@@ -25,10 +25,10 @@
 use std::fmt::Debug;
 use std::marker::PhantomData;
 
-use crate::data::RoadSurface;
+use crate::road::RoadSurface;
 use crate::dynamics::{copy_matrices, fixed_inputs, Dynamics};
 use crate::error::SolverError;
-use crate::signal::InputSample;
+use crate::sample::InputSample;
 use crate::step_driver::{
     residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
     StepReport,
