@@ -5,9 +5,9 @@
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
-use crate::forces::ForceWork;
+use crate::forces::{ForceWork, TyreResult};
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
-use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
+use crate::kinematics::{self, point_jacobian, BodyKinematics, JointKinematics};
 use crate::model::{BodyId, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
 use crate::road::{build, Road};
 use crate::signal::InputSample;
@@ -169,6 +169,10 @@ pub struct Data {
     pub tyres: Vec<TyreSlot>,
     /// `tyre_of_force[i]`: the index in `tyres` of force element `i`, if it is a tyre.
     pub(crate) tyre_of_force: Vec<Option<usize>>,
+    /// Per tyre (as `tyres`): force, moment, contact point and axes (global) of its last
+    /// evaluation as the projection read them (`None`: not in contact); the output channels
+    /// read them (`vehicle_outputs::tyre_contact_forces`).
+    pub(crate) tyre_results: Vec<Option<TyreResult<f64>>>,
     /// The road, built once from `Model::road`.
     pub(crate) road: RoadSurface,
     pub(crate) tyre_work: TyreWork,
@@ -224,6 +228,7 @@ impl Data {
                 });
             }
         }
+        let tyre_results = vec![None; tyres.len()];
         Ok(Data {
             t: 0.0,
             bodies: vec![BodyState::new(); model.bodies.len()],
@@ -242,6 +247,7 @@ impl Data {
             newton: NewtonWork::new(nq),
             tyres,
             tyre_of_force,
+            tyre_results,
             road: RoadSurface(Arc::from(road)),
             step_dt: None,
             tyre_work: TyreWork {
@@ -427,23 +433,21 @@ pub fn point_velocity_jacobian(
     }
 }
 
-/// Body-coordinate accelerations `Ż = [s̈; ω̇] = Σ_path b q̈ + D` of `body` for accelerations `qdd`.
+/// Body-coordinate accelerations `Ż = [s̈; ω̇] = Σ_path b q̈ + D` of `body` for accelerations `qdd`
+/// (`kinematics::body_acceleration` on the forward pass kept in `data`).
 pub fn body_acceleration(model: &Model, data: &Data, body: BodyId, qdd: &[f64]) -> Vector6<f64> {
-    let mut acc = data.bodies[body].bias_acceleration;
-    let mut current = Some(body);
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        for (k, c) in joint.coordinates().enumerate() {
-            acc += data.joints[j].b.column(k) * qdd[c];
-        }
-        current = joint.parent;
-    }
-    acc
+    kinematics::body_acceleration(
+        model,
+        &data.body_kinematics,
+        &data.joint_kinematics,
+        body,
+        qdd,
+    )
+    .to_nalgebra()
 }
 
 /// Acceleration of a point given in the frame of `body`:
-/// `a_P = s̈ + ω̇ × r_P + ω × v_P` (DESIGN §3).
+/// `a_P = s̈ + ω̇ × r_P + ω × v_P` (`kinematics::point_acceleration`).
 pub fn point_acceleration(
     model: &Model,
     data: &Data,
@@ -451,9 +455,8 @@ pub fn point_acceleration(
     local: &Vector3<f64>,
     qdd: &[f64],
 ) -> Vector3<f64> {
-    let state = &data.bodies[body];
-    let r = state.point_position(local);
-    let acc = body_acceleration(model, data, body, qdd);
-    let omega = state.angular_velocity();
-    acc.fixed_rows::<3>(0) + acc.fixed_rows::<3>(3).cross(&r) + omega.cross(&state.velocity_at(&r))
+    let bodies = &data.body_kinematics;
+    let r = bodies[body].point_position(&Vec3::from_f64(local));
+    kinematics::point_acceleration(model, bodies, &data.joint_kinematics, body, &r, qdd)
+        .to_nalgebra()
 }

@@ -330,6 +330,7 @@ fn add_tyre_element(
     );
     let Some(e) = evaluation else {
         data.tyres[slot].output = TyreContactOutput::default();
+        data.tyre_results[slot] = None;
         return Ok(());
     };
     let out = e.output;
@@ -357,6 +358,7 @@ fn add_tyre_element(
         cx: t.cx,
         cy: t.cy,
     };
+    data.tyre_results[slot] = Some(result);
     let ctx = ModelValues::new(model, &[]);
     let mut acc = DataMatrices {
         forces: &mut data.forces,

@@ -297,3 +297,42 @@ pub fn point_jacobian<S: Scalar>(
         current = joint.parent;
     }
 }
+
+/// Body-coordinate accelerations `Ż = [s̈; ω̇] = Σ_path b q̈ + D` of `body` for accelerations
+/// `qdd` (seed eqs. 3–4: `D` the forward pass's bias acceleration).
+pub fn body_acceleration<S: Scalar>(
+    model: &Model,
+    bodies: &[BodyKinematics<S>],
+    joints: &[JointKinematics<S>],
+    body: usize,
+    qdd: &[S],
+) -> Vec6<S> {
+    let mut acc = bodies[body].bias_acceleration;
+    let mut current = Some(body);
+    while let Some(b) = current {
+        let j = model.parent_joint[b];
+        let joint = &model.joints[j];
+        for (k, c) in joint.coordinates().enumerate() {
+            acc = acc.add(&joints[j].b[k].scale(qdd[c]));
+        }
+        current = joint.parent;
+    }
+    acc
+}
+
+/// Acceleration of the point of `body` at global position `r` for accelerations `qdd`:
+/// `a_P = s̈ + ω̇ × r + ω × v_P` (DESIGN §3, [`body_acceleration`] for `s̈`, `ω̇`).
+pub fn point_acceleration<S: Scalar>(
+    model: &Model,
+    bodies: &[BodyKinematics<S>],
+    joints: &[JointKinematics<S>],
+    body: usize,
+    r: &Vec3<S>,
+    qdd: &[S],
+) -> Vec3<S> {
+    let state = &bodies[body];
+    let acc = body_acceleration(model, bodies, joints, body, qdd);
+    acc.top()
+        .add(&acc.bottom().cross(r))
+        .add(&state.angular_velocity().cross(&state.velocity_at(r)))
+}

@@ -45,6 +45,7 @@ pub mod table_data;
 pub mod tyre;
 pub mod tyre_force;
 pub mod vehicle;
+pub mod vehicle_outputs;
 
 pub use data::Data;
 pub use dynamics::{Dynamics, GenericSimulation};

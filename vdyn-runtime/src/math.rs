@@ -4,8 +4,8 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::joint;
-use crate::spatial::Vec3;
 pub use crate::spatial::{skew, vee};
+use crate::spatial::{Mat3, Vec3};
 
 // The rotations and the rate matrix of seed eq. 27 in nalgebra types: the formulation's
 // generic functions (`joint.rs`) run with f64.
@@ -58,12 +58,9 @@ pub fn cardan_angles(r: &Matrix3<f64>) -> Vector3<f64> {
 
 /// ISO 8855 roll φ, pitch θ, yaw ψ (returned in that order) of a body rotation
 /// `A = Rz(ψ) Ry(θ) Rx(φ)` (DESIGN §3: outputs report these from `A_chassis`), `|θ| < π/2`.
+/// (`vehicle_outputs::iso8855_angles`).
 pub fn iso8855_angles(a: &Matrix3<f64>) -> Vector3<f64> {
-    // A[2,0] = −sθ, A[2,1] = cθ sφ, A[2,2] = cθ cφ, A[1,0] = cθ sψ, A[0,0] = cθ cψ.
-    let pitch = (-a[(2, 0)]).clamp(-1.0, 1.0).asin();
-    let roll = a[(2, 1)].atan2(a[(2, 2)]);
-    let yaw = a[(1, 0)].atan2(a[(0, 0)]);
-    Vector3::new(roll, pitch, yaw)
+    crate::vehicle_outputs::iso8855_angles(&Mat3::from_f64(a)).to_nalgebra()
 }
 
 #[cfg(test)]

@@ -13,9 +13,9 @@
 //! |---|---|---|
 //! | `t` | s | the solver's time |
 //! | `x, y` | m | ground-plane position of the CoG point: the whole vehicle's centre of mass at the settled initial state, fixed in the chassis (an IMU at the CoG) |
-//! | `yaw` | rad | ISO 8855 yaw ψ of the chassis ([`iso8855_angles`]) |
+//! | `yaw` | rad | ISO 8855 yaw ψ of the chassis ([`crate::vehicle_outputs::iso8855_angles`]) |
 //! | `vx, vy` | m/s | velocity of the CoG point in the intermediate axes (x along the chassis heading, y left, z vertical) |
-//! | `ax, ay` | m/s² | kinematic acceleration of the CoG point in the intermediate axes, from the exact `q̈` ([`point_acceleration`]); no gravity component |
+//! | `ax, ay` | m/s² | kinematic acceleration of the CoG point in the intermediate axes, from the exact `q̈` ([`crate::kinematics::point_acceleration`]); no gravity component |
 //! | `ax_imu, ay_imu` | m/s² | what an accelerometer at the CoG point, fixed to the chassis, reads: the specific force `a − g` (g the model's gravity vector, (0, 0, −9.81)) along the chassis x and y axes. At rest on a level road both are 0; with body roll φ or pitch θ (or on a slope) they see gravity: for a pure roll φ (positive: left side up, as in a left turn) `ay_imu = ay cos φ + (az + g) sin φ`, so in a steady left turn `ay_imu > ay` |
 //! | `yaw_rate` | rad/s | vertical (global z) component of the chassis angular velocity |
 //! | `roll, pitch` | rad | ISO 8855 roll φ and pitch θ of the chassis |
@@ -28,18 +28,20 @@
 //! | macro-joint coordinates | m or rad | suspension travel per corner ([`coordinate_unit`]) |
 //! | `newton_iterations` | - | Newton iterations of the step that produced the row (0 for the initial row) |
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::data::{point_acceleration, Data};
+use crate::context::ModelValues;
+use crate::data::Data;
 use crate::dynamics::Dynamics;
 use crate::error::SolverError;
 use crate::evaluate::evaluate;
 use crate::linear_solve::{lu_factor, lu_solve};
-use crate::math::{iso8855_angles, rot_z};
 use crate::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
 use crate::signal::InputSample;
+use crate::spatial::Vec3;
 use crate::table::TableValue;
 use crate::vehicle::Vehicle;
+use crate::vehicle_outputs::{cog_motion, vehicle_channels, VehicleState};
 
 /// A column: name and SI unit (written `name [unit]`).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -221,26 +223,40 @@ impl OutputStage {
         self.qdd.as_slice()
     }
 
-    /// Motion of the CoG point `cog` (chassis frame).
-    pub fn motion(&self, model: &Model, vehicle: &Vehicle, cog: &Vector3<f64>) -> Motion {
-        let chassis = &self.data.bodies[vehicle.chassis];
-        let angles = iso8855_angles(&chassis.rotation);
-        let to_vehicle: Matrix3<f64> = rot_z(angles.z).transpose();
-        let position = chassis.point_position(cog);
-        let velocity = to_vehicle * chassis.point_velocity(cog);
-        let acceleration =
-            point_acceleration(model, &self.data, vehicle.chassis, cog, self.qdd.as_slice());
-        Motion {
-            position,
-            angles,
-            velocity,
-            acceleration: to_vehicle * acceleration,
-            specific_force: chassis.rotation.transpose() * (acceleration - model.gravity),
-            yaw_rate: chassis.angular_velocity().z,
+    /// The state of the last evaluation, as the channels read it.
+    fn vehicle_state(&self) -> VehicleState<'_, f64> {
+        VehicleState {
+            bodies: &self.data.body_kinematics,
+            joints: &self.data.joint_kinematics,
+            q: self.q.as_slice(),
+            qd: self.qd.as_slice(),
+            qdd: self.qdd.as_slice(),
         }
     }
 
-    /// Appends one row of [`channels`] at the last evaluated state to `row`.
+    /// Motion of the CoG point `cog` (chassis frame): `vehicle_outputs::cog_motion`.
+    pub fn motion(&self, model: &Model, vehicle: &Vehicle, cog: &Vector3<f64>) -> Motion {
+        let ctx = ModelValues::new(model, &[]);
+        let m = cog_motion(
+            model,
+            &ctx,
+            vehicle,
+            &self.vehicle_state(),
+            &Vec3::from_f64(cog),
+        );
+        Motion {
+            position: m.position.to_nalgebra(),
+            angles: m.angles.to_nalgebra(),
+            velocity: m.velocity.to_nalgebra(),
+            acceleration: m.acceleration.to_nalgebra(),
+            specific_force: m.specific_force.to_nalgebra(),
+            yaw_rate: m.yaw_rate,
+        }
+    }
+
+    /// Appends one row of [`channels`] at the last evaluated state to `row`: `t`, the state's
+    /// channels (`vehicle_outputs::vehicle_channels`, the function the compiler traces into
+    /// the outputs kernel), `newton_iterations`.
     #[allow(clippy::too_many_arguments)]
     pub fn push_row(
         &self,
@@ -252,41 +268,17 @@ impl OutputStage {
         row: &mut Vec<f64>,
     ) {
         let data = &self.data;
-        let m = self.motion(model, vehicle, cog);
-        let chassis_rotation = data.bodies[vehicle.chassis].rotation;
-        row.extend([
-            data.t,
-            m.position.x,
-            m.position.y,
-            m.angles.z,
-            m.velocity.x,
-            m.velocity.y,
-            m.acceleration.x,
-            m.acceleration.y,
-            m.yaw_rate,
-            m.angles.x,
-            m.angles.y,
-            m.velocity.y.atan2(m.velocity.x),
-            vehicle.steering_input.map_or(0.0, |i| inputs[i].value),
-            m.specific_force.x,
-            m.specific_force.y,
-        ]);
-        for k in &vehicle.steered {
-            let relative = chassis_rotation.transpose() * data.bodies[k.body].rotation;
-            row.push(iso8855_angles(&relative).z);
-        }
-        for w in &vehicle.wheels {
-            row.push(self.qd[w.spin_coordinate]);
-        }
-        for &f in &vehicle.tyres {
-            match data.tyres.iter().find(|s| s.force == f) {
-                Some(s) => row.extend([s.output.fx, s.output.fy, s.output.fz, s.output.mz]),
-                None => row.extend([f64::NAN; 4]),
-            }
-        }
-        for &k in &vehicle.suspension {
-            row.push(self.q[k]);
-        }
+        row.push(data.t);
+        let ctx = ModelValues::new(model, inputs);
+        vehicle_channels(
+            model,
+            &ctx,
+            vehicle,
+            &self.vehicle_state(),
+            &Vec3::from_f64(cog),
+            |f| data.tyre_of_force[f].and_then(|slot| data.tyre_results[slot]),
+            row,
+        );
         row.push(newton_iterations as f64);
     }
 }

@@ -23,17 +23,14 @@ use vdyn_runtime::forces::{force_element, project_tyre, Accumulator, ForceWork, 
 use vdyn_runtime::kinematics::{forward_kinematics, BodyKinematics, JointKinematics};
 use vdyn_runtime::mass_matrix::{body_mass_and_forces, composite_and_project};
 use vdyn_runtime::signal::{signal, Sample};
-use vdyn_runtime::spatial::{Mat3, Mat6, Vec3, Vec6};
+use vdyn_runtime::spatial::{Mat6, Vec3, Vec6};
 
 /// The formulation's algebra over traced scalars.
-pub(super) type V3 = Vec3<Sym>;
-pub(super) type M3 = Mat3<Sym>;
 pub(super) type V6 = Vec6<Sym>;
 pub(super) type M6 = Mat6<Sym>;
 /// Per body and joint after the traced forward pass.
 pub(super) type BodyState = BodyKinematics<Sym>;
 pub(super) type JointState = JointKinematics<Sym>;
-pub(super) use vdyn_runtime::joint::rot_z;
 
 /// The formulation's context over traced scalars: the model's numbers are loads from the
 /// parameter struct (a structural zero stays a constant), its tables calls into the runtime.
@@ -369,9 +366,12 @@ impl Registered {
         self.tyre_of_force.get(force).copied().flatten()
     }
 
-    /// The gravity field of the parameter struct.
-    pub(super) fn gravity(&self) -> crate::codegen::parameters::FieldId {
-        self.parameters.gravity
+    /// The formulation's context over traced scalars, reading the parameter struct `p`.
+    pub(super) fn context<'a>(&'a self, p: &'a Parameters) -> Traced<'a> {
+        Traced {
+            p,
+            mp: &self.parameters,
+        }
     }
 }
 
@@ -705,6 +705,30 @@ pub(super) fn wheel_tyre_call(
     TyreCall::new(tyre, arguments)
 }
 
+/// What the formulation reads of a runtime tyre call (`tyre_force::tyre_call`'s outputs: force,
+/// moment, contact point, normal, x and y axes, all global, then `k_z, c_z, c_x, c_y`).
+pub(super) fn tyre_result(call: &TyreCall) -> TyreResult<Sym> {
+    let v3 = |first: u8| {
+        Vec3([
+            call.output(first),
+            call.output(first + 1),
+            call.output(first + 2),
+        ])
+    };
+    TyreResult {
+        force: v3(0),
+        moment: v3(3),
+        point: v3(6),
+        normal: v3(9),
+        x: v3(12),
+        y: v3(15),
+        kz: call.output(18),
+        cz: call.output(19),
+        cx: call.output(20),
+        cy: call.output(21),
+    }
+}
+
 /// The tyre element: the wheel's kinematics into the runtime call (the Magic Formula stays
 /// an opaque call), then the formulation's projection (`forces::project_tyre`).
 #[allow(clippy::too_many_arguments)]
@@ -722,27 +746,7 @@ fn add_tyre_element(
     stage(format!("tyre: arguments | {}", name));
     let call = wheel_tyre_call(model, element, tyre, bodies, qd);
     stage(format!("tyre: Q projection | {}", name));
-    let v3 = |first: u8| {
-        Vec3([
-            call.output(first),
-            call.output(first + 1),
-            call.output(first + 2),
-        ])
-    };
-    let (force, moment, point) = (v3(0), v3(3), v3(6));
-    let (normal, x, y) = (v3(9), v3(12), v3(15));
-    let result = TyreResult {
-        force,
-        moment,
-        point,
-        normal,
-        x,
-        y,
-        kz: call.output(18),
-        cz: call.output(19),
-        cx: call.output(20),
-        cy: call.output(21),
-    };
+    let result = tyre_result(&call);
     let mut path = Vec::new();
     project_tyre(
         model,

@@ -16,13 +16,13 @@ use vdyn_runtime::model::{ForceKind, Model};
 use vdyn_runtime::signal::InputSample;
 use vdyn_runtime::vehicle::Vehicle;
 
-use super::lower::{compact, forward_pass, rot_z, wheel_tyre_call, BodyState, Registered};
-use super::lower::{M3, V3};
+use super::lower::{compact, forward_pass, tyre_result, wheel_tyre_call, Registered};
 use super::parameters::Parameters;
 use super::plan::{Kernel, KernelKind, Load, OutputChannel, Store};
 use super::tracer::{trace, Sym};
 use super::CodegenError;
 use vdyn_runtime::spatial::Vec3;
+use vdyn_runtime::vehicle_outputs::{vehicle_channels, VehicleState};
 
 /// The vehicle of `model` when it has one the outputs describe: a free chassis and tyres.
 pub fn vehicle(model: &Model) -> Option<Vehicle> {
@@ -76,38 +76,6 @@ pub fn design_cog(model: &Model, vehicle: &Vehicle) -> Result<Vector3<f64>, Code
     Ok(chassis.rotation.transpose() * (cog - chassis.position))
 }
 
-/// ISO 8855 roll, pitch, yaw of a rotation `A = Rz(ψ) Ry(θ) Rx(φ)` (runtime
-/// `math::iso8855_angles`); `θ = atan2(−A₂₀, √(A₂₁² + A₂₂²))`, equal to its `asin(−A₂₀)` for
-/// `|θ| < π/2` without a clamp.
-fn iso8855_angles(a: &M3) -> V3 {
-    let a = a.0;
-    let pitch = (-a[2][0]).atan2((a[2][1] * a[2][1] + a[2][2] * a[2][2]).sqrt());
-    let roll = a[2][1].atan2(a[2][2]);
-    let yaw = a[1][0].atan2(a[0][0]);
-    Vec3([roll, pitch, yaw])
-}
-
-/// Runtime `data::body_acceleration`: `Ż = Σ_path b q̈ + D`, top `s̈`, bottom `ω̇`.
-fn body_acceleration(
-    model: &Model,
-    bodies: &[BodyState],
-    joints: &[super::lower::JointState],
-    body: usize,
-    qdd: &[Sym],
-) -> super::lower::V6 {
-    let mut acc = bodies[body].bias_acceleration;
-    let mut current = Some(body);
-    while let Some(b) = current {
-        let j = model.parent_joint[b];
-        let joint = &model.joints[j];
-        for (k, c) in joint.coordinates().enumerate() {
-            acc = acc.add(&joints[j].b[k].scale(qdd[c]));
-        }
-        current = joint.parent;
-    }
-    acc
-}
-
 /// Traces the outputs kernel of `model` (the channels of [`channels`]). Registers the `cog`
 /// parameter field.
 pub fn outputs_kernel(
@@ -129,85 +97,28 @@ pub fn outputs_kernel(
     let nq = model.nq();
     let (instructions, stores) = trace(|| {
         let pass = forward_pass(model, cyclic, p, registered);
+        let ctx = registered.context(p);
         let qdd: Vec<Sym> = (0..nq).map(|i| Sym::load(Load::Acceleration(i))).collect();
+        let state = VehicleState {
+            bodies: &pass.bodies,
+            joints: &pass.joints,
+            q: &pass.q,
+            qd: &pass.qd,
+            qdd: &qdd,
+        };
         let cog = Vec3([0, 1, 2].map(|k| p.load(cog_field, k)));
-        let chassis = &pass.bodies[vehicle.chassis];
-        // outputs::cog_motion
-        let angles = iso8855_angles(&chassis.rotation);
-        let to_vehicle = rot_z(angles.0[2]).transpose();
-        let position = chassis.point_position(&cog);
-        let velocity = to_vehicle.mul_vec(&chassis.velocity_at(&position));
-        // data::point_acceleration: s̈ + ω̇ × r + ω × v(r)
-        let acc = body_acceleration(model, &pass.bodies, &pass.joints, vehicle.chassis, &qdd);
-        let omega = chassis.angular_velocity();
-        let a_global = acc
-            .top()
-            .add(&acc.bottom().cross(&position))
-            .add(&omega.cross(&chassis.velocity_at(&position)));
-        let acceleration = to_vehicle.mul_vec(&a_global);
-        let mut values = vec![
-            position.0[0],
-            position.0[1],
-            angles.0[2],
-            velocity.0[0],
-            velocity.0[1],
-            acceleration.0[0],
-            acceleration.0[1],
-            omega.0[2],
-            angles.0[0],
-            angles.0[1],
-            velocity.0[1].atan2(velocity.0[0]),
-            vehicle
-                .steering_input
-                .map_or_else(Sym::zero, |i| Sym::load(Load::Input { input: i, order: 0 })),
-        ];
-        // outputs::Motion::specific_force: what an accelerometer fixed to the chassis at the
-        // CoG point reads, Rᵀ (a − g), chassis axes
-        let gravity = Vec3([0, 1, 2].map(|k| p.get(registered.gravity(), k)));
-        let specific_force = chassis
-            .rotation
-            .transpose()
-            .mul_vec(&a_global.sub(&gravity));
-        values.extend([specific_force.0[0], specific_force.0[1]]);
-        for k in &vehicle.steered {
-            let relative = chassis
-                .rotation
-                .transpose()
-                .mul(&pass.bodies[k.body].rotation);
-            values.push(iso8855_angles(&relative).0[2]);
-        }
-        for w in &vehicle.wheels {
-            values.push(pass.qd[w.spin_coordinate]);
-        }
-        for &f in &vehicle.tyres {
+        // The tyre results as the evaluate kernel's tyre element reads them: the runtime
+        // call's global force, moment, contact point and axes (zeros off the road).
+        let tyre = |f: usize| {
             let ForceKind::Tyre(element) = &model.forces[f].kind else {
-                continue;
+                return None;
             };
-            let Some(tyre) = registered.tyre_of_force(f) else {
-                continue;
-            };
-            // Force and moment in the contact frame (ISO-W): the runtime call returns them
-            // global with the frame's axes (zeros off the road).
+            let tyre = registered.tyre_of_force(f)?;
             let call = wheel_tyre_call(model, element, tyre, &pass.bodies, &pass.qd);
-            let v3 = |first: u8| {
-                Vec3([
-                    call.output(first),
-                    call.output(first + 1),
-                    call.output(first + 2),
-                ])
-            };
-            let (force, moment) = (v3(0), v3(3));
-            let (normal, x, y) = (v3(9), v3(12), v3(15));
-            values.extend([
-                force.dot(&x),
-                force.dot(&y),
-                force.dot(&normal),
-                moment.dot(&normal),
-            ]);
-        }
-        for &k in &vehicle.suspension {
-            values.push(pass.q[k]);
-        }
+            Some(tyre_result(&call))
+        };
+        let mut values = Vec::new();
+        vehicle_channels(model, &ctx, vehicle, &state, &cog, tyre, &mut values);
         values
             .into_iter()
             .enumerate()
