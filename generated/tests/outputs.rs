@@ -1,7 +1,9 @@
 //! The generated outputs kernel == the generic maneuver channels
 //! (`vdyn_runtime::outputs::OutputStage::push_row`, accelerations from `M q̈ = Q`
-//! at the state, which the generated kernel is given) on the truck: at random states around straight running and along a generic step-steer run,
-//! every channel to 1e-12 relative (`|Δ| ≤ 1e-12 max(1, |value|)`).
+//! at the state, which the generated kernel is given) on the truck: at random states around
+//! straight running and along a generic step-steer run, every channel bit for bit (both run
+//! `vdyn_runtime::vehicle_outputs::vehicle_channels`, the generic stage with `f64`, the kernel
+//! as traced; a difference is the tracer's or the printer's).
 
 use vdyn_generated::truck as g;
 use vdyn_runtime::initial_state::settle_at_speed;
@@ -75,14 +77,10 @@ fn generated_channels(
     out
 }
 
-/// Largest `|a − b| / max(1, |b|)` and the channel where it is.
-fn worst(a: &[f64], b: &[f64]) -> (f64, usize) {
+/// The first channel where `a` and `b` differ (`NaN` differs from everything), if any.
+fn first_difference(a: &[f64], b: &[f64]) -> Option<usize> {
     assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .enumerate()
-        .map(|(k, (x, y))| ((x - y).abs() / y.abs().max(1.0), k))
-        .fold((0.0, 0), |m, e| if e.0 > m.0 { e } else { m })
+    a.iter().zip(b).position(|(x, y)| x != y)
 }
 
 #[test]
@@ -120,7 +118,7 @@ fn generated_outputs_equal_the_generic_channels_at_random_states() {
     let cog = nalgebra::Vector3::from(p.cog);
     let mut random = Random(0x5DEE_CE66_D1CE_4E5B);
     let mut stage = OutputStage::new(&model).unwrap();
-    let (mut max, mut in_contact) = ((0.0_f64, 0), 0);
+    let mut in_contact = 0;
     for _ in 0..40 {
         let mut q = settled.q.clone();
         let mut qd = settled.qd.clone();
@@ -147,28 +145,20 @@ fn generated_outputs_equal_the_generic_channels_at_random_states() {
             .iter()
             .filter(|s| s.output.in_contact)
             .count();
-        let e = worst(&generated, &generic);
-        assert!(
-            e.0 < 1e-12,
-            "channel {} ({}): generated {} generic {}",
-            e.1,
-            g::OUTPUT_NAMES[e.1],
-            generated[e.1],
-            generic[e.1]
-        );
-        if e.0 > max.0 {
-            max = e;
+        if let Some(k) = first_difference(&generated, &generic) {
+            panic!(
+                "channel {k} ({}): generated {:e} generic {:e}",
+                g::OUTPUT_NAMES[k],
+                generated[k],
+                generic[k]
+            );
         }
     }
     assert!(
         in_contact > 40 * 3,
         "the states must load the tyres ({in_contact} contacts)"
     );
-    eprintln!(
-        "outputs at random states: max error {:.2e} ({}), {in_contact}/240 tyres in contact",
-        max.0,
-        g::OUTPUT_NAMES[max.1]
-    );
+    eprintln!("outputs at random states: bit for bit, {in_contact}/240 tyres in contact");
 }
 
 #[test]
@@ -191,7 +181,6 @@ fn generated_outputs_equal_the_generic_channels_along_a_step_steer() {
     .unwrap();
     let mut stage = OutputStage::new(&model).unwrap();
     let steer = vehicle.steering_input.unwrap();
-    let mut max = (0.0_f64, 0);
     let mut peak_ay = 0.0_f64;
     for n in 1..=1500 {
         let t = n as f64 * 1e-3;
@@ -215,22 +204,15 @@ fn generated_outputs_equal_the_generic_channels_along_a_step_steer() {
         let generic = generic_channels(&model, &mut stage, &sim, &vehicle, &cog, &inputs);
         let generated = generated_channels(&p, &sim, stage.qdd(), &inputs);
         peak_ay = peak_ay.max(generated[g::output::AY].abs());
-        let e = worst(&generated, &generic);
-        assert!(
-            e.0 < 1e-12,
-            "t = {t}: channel {}: generated {} generic {}",
-            g::OUTPUT_NAMES[e.1],
-            generated[e.1],
-            generic[e.1]
-        );
-        if e.0 > max.0 {
-            max = e;
+        if let Some(k) = first_difference(&generated, &generic) {
+            panic!(
+                "t = {t}: channel {}: generated {:e} generic {:e}",
+                g::OUTPUT_NAMES[k],
+                generated[k],
+                generic[k]
+            );
         }
     }
     assert!(peak_ay > 2.0, "the run must corner (peak ay {peak_ay})");
-    eprintln!(
-        "outputs along a step steer: max error {:.2e} ({}), peak ay {peak_ay:.2} m/s^2",
-        max.0,
-        g::OUTPUT_NAMES[max.1]
-    );
+    eprintln!("outputs along a step steer: bit for bit, peak ay {peak_ay:.2} m/s^2");
 }

@@ -112,6 +112,18 @@ pub fn settle_at_speed(
         }
     }
     crate::evaluate(model, data, 0.0, q.as_slice(), qd.as_slice(), inputs)?;
+    Ok(InitialState {
+        q,
+        qd,
+        rolling_radius,
+        cog_in_chassis: cog_in_chassis(model, data, vehicle),
+        settle_iterations,
+    })
+}
+
+/// The whole vehicle's centre of mass at the last evaluated state of `data`, in the chassis
+/// frame: `Aᵀ (Σ m_b g_b / Σ m_b − r)` (`A`, `r` the chassis pose, `g_b` the body COMs).
+pub fn cog_in_chassis(model: &Model, data: &Data, vehicle: &Vehicle) -> Vector3<f64> {
     let chassis = &data.bodies[vehicle.chassis];
     let total: f64 = model.bodies.iter().map(|b| b.mass).sum();
     let cog = data
@@ -120,12 +132,5 @@ pub fn settle_at_speed(
         .zip(&model.bodies)
         .fold(Vector3::zeros(), |acc, (s, b)| acc + s.com * b.mass)
         / total;
-    let cog_in_chassis = chassis.rotation.transpose() * (cog - chassis.position);
-    Ok(InitialState {
-        q,
-        qd,
-        rolling_radius,
-        cog_in_chassis,
-        settle_iterations,
-    })
+    chassis.rotation.transpose() * (cog - chassis.position)
 }

@@ -9,6 +9,10 @@
 //! The accelerations are therefore the model's exact ones at the accepted state, not the
 //! trapezoidal `q̈ = 4/dt² q + q̈*`, which carries the Newton tolerance amplified by 4/dt².
 //!
+//! The channel values are computed by [`crate::vehicle_outputs`], written once over the
+//! scalar: the stage runs it with `f64` on its forward pass, the compiler traces it into the
+//! plan's outputs kernel.
+//!
 //! | channel | unit | definition |
 //! |---|---|---|
 //! | `t` | s | the solver's time |

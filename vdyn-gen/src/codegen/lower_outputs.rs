@@ -1,9 +1,10 @@
 //! The outputs kernel: the ISO 8855 vehicle channels of a maneuver CSV
-//! (`vdyn_runtime::maneuver::outputs`), traced over [`Sym`] from the same formulas and in the
-//! same order, for models with a vehicle (a free chassis and tyres; roles from
-//! `vdyn_runtime::maneuver::vehicle::Vehicle::from_model`). It reads `q`, `q̇`, `q̈` (the caller
-//! decides which accelerations: the step's trapezoidal ones in the maneuver drivers) and the
-//! inputs, and makes its own tyre calls at that state.
+//! (`vdyn_runtime::outputs`), for models with a vehicle (a free chassis and tyres; roles from
+//! `vdyn_runtime::vehicle::Vehicle::from_model`). A driver: it traces the formulation's
+//! `vdyn_runtime::vehicle_outputs::vehicle_channels` (the function the generic outputs stage
+//! runs with `f64`) over [`Sym`] on the traced forward pass and stores the values. The kernel
+//! reads `q`, `q̇`, `q̈` (the caller decides which accelerations: the step's trapezoidal ones
+//! in the maneuver drivers) and the inputs, and makes its own tyre calls at that state.
 //!
 //! The CoG point, fixed in the chassis (an IMU at the CoG), is the parameter field `cog`; its
 //! default is the whole vehicle's centre of mass at the design pose (`q = 0`), computed here
@@ -12,6 +13,7 @@
 
 use nalgebra::Vector3;
 use vdyn_runtime::data::Data;
+use vdyn_runtime::initial_state::cog_in_chassis;
 use vdyn_runtime::model::{ForceKind, Model};
 use vdyn_runtime::signal::InputSample;
 use vdyn_runtime::vehicle::Vehicle;
@@ -48,7 +50,7 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<OutputChannel> {
 }
 
 /// The whole vehicle's centre of mass at the design pose (`q = q̇ = 0`, inputs zero) in the
-/// chassis frame, by the generic kinematics (as `settle_at_speed` computes it when settled).
+/// chassis frame (`initial_state::cog_in_chassis`, as `settle_at_speed` reports it when settled).
 pub fn design_cog(model: &Model, vehicle: &Vehicle) -> Result<Vector3<f64>, CodegenError> {
     let fail = |e: vdyn_runtime::SolverError| {
         CodegenError::Unsupported(format!("outputs: the design pose does not evaluate: {e}"))
@@ -65,15 +67,7 @@ pub fn design_cog(model: &Model, vehicle: &Vehicle) -> Result<Vector3<f64>, Code
         &inputs,
     )
     .map_err(fail)?;
-    let total: f64 = model.bodies.iter().map(|b| b.mass).sum();
-    let cog = data
-        .bodies
-        .iter()
-        .zip(&model.bodies)
-        .fold(Vector3::zeros(), |acc, (s, b)| acc + s.com * b.mass)
-        / total;
-    let chassis = &data.bodies[vehicle.chassis];
-    Ok(chassis.rotation.transpose() * (cog - chassis.position))
+    Ok(cog_in_chassis(model, &data, vehicle))
 }
 
 /// Traces the outputs kernel of `model` (the channels of [`channels`]). Registers the `cog`
