@@ -34,7 +34,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define TRUCK_FINGERPRINT 0x2b6e4f3aa7716503ULL
+#define TRUCK_FINGERPRINT 0x6eb7657173de71ecULL
 
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
@@ -262,7 +262,7 @@ void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const doubl
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (1475 floating-point operations) */
 void truck_tangent_solve(const truck_matrices *m, double dt, const double rhs[TRUCK_NQ], double x[TRUCK_NQ]);
 
-/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
+/* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_runtime::vehicle_outputs::vehicle_channels`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
 void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_clamps);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (2024 floating-point operations) */

@@ -34,7 +34,7 @@ pub fn vehicle(model: &Model) -> Option<Vehicle> {
 }
 
 /// The channels of the outputs kernel, in store order: those of
-/// `vdyn_runtime::maneuver::outputs::channels` (the maneuver CSV) without `t` and
+/// `vdyn_runtime::outputs::channels` (the maneuver CSV) without `t` and
 /// `newton_iterations`, which belong to the step, not to the state. Taken from the runtime's
 /// list so the two cannot drift apart; [`outputs_kernel`] stores the values in that order
 /// (generated/tests/outputs.rs checks them channel by channel against the runtime's).
@@ -123,9 +123,9 @@ pub fn outputs_kernel(
         "outputs",
         KernelKind::Outputs,
         "The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, \
-         `vdyn_runtime::maneuver::outputs`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` \
-         in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact \
-         frame, suspension travel.",
+         `vdyn_runtime::vehicle_outputs::vehicle_channels`) at `q, q̇, q̈` and the inputs: \
+         the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, \
+         tyre forces in the contact frame, suspension travel.",
         instructions,
         stores,
     ))
