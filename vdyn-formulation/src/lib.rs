@@ -44,6 +44,7 @@ pub mod settle;
 pub mod signal;
 pub mod spatial;
 pub mod vehicle;
+pub mod vehicle_outputs;
 
 pub use data::Data;
 pub use dynamics::{Dynamics, GenericSimulation};
