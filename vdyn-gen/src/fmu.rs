@@ -26,7 +26,7 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use vdyn_runtime::data::Data;
 use vdyn_runtime::initial_state::settle_at_speed;
-use vdyn_runtime::model::{ForceKind, Law, Model};
+use vdyn_runtime::model::Model;
 use vdyn_runtime::signal::InputSample;
 use vdyn_runtime::vehicle::Vehicle;
 
@@ -299,54 +299,22 @@ fn tunable_parameters(
     }
     for force in &model.forces {
         let base = identifier(&force.name);
-        match &force.kind {
-            ForceKind::CoordinateSpring {
-                law: Law::Linear { .. },
-                ..
-            } => push(
-                format!("{base}_slope"),
-                format!(
-                    "Rate of the linear spring `{}` (N/m or N m/rad).",
-                    force.name
-                ),
-                "",
-                &format!("{base}_slope"),
-                0,
-                None,
-            ),
-            ForceKind::CoordinateDamper {
-                law: Law::Linear { .. },
-                ..
-            } => push(
-                format!("{base}_slope"),
-                format!(
-                    "Rate of the linear damper `{}` (N s/m or N m s/rad).",
-                    force.name
-                ),
-                "",
-                &format!("{base}_slope"),
-                0,
-                None,
-            ),
-            ForceKind::PointSpringDamper { .. } => {
-                push(
-                    format!("{base}_stiffness"),
-                    format!("Stiffness of `{}`.", force.name),
-                    "N/m",
-                    &format!("{base}_stiffness"),
-                    0,
-                    None,
-                );
-                push(
-                    format!("{base}_damping"),
-                    format!("Damping of `{}`.", force.name),
-                    "N s/m",
-                    &format!("{base}_damping"),
-                    0,
-                    None,
-                );
+        // the element's one list of constants (its formulation file's `constants`)
+        let mut tunables = Vec::new();
+        force.kind.constants(&mut |c| {
+            if let Some(t) = c.tunable {
+                tunables.push((c.constant.key(), t));
             }
-            _ => {}
+        });
+        for (key, t) in tunables {
+            push(
+                format!("{base}_{key}"),
+                format!("{} `{}`{}.", t.what, force.name, t.note),
+                t.unit,
+                &format!("{base}_{key}"),
+                0,
+                None,
+            );
         }
     }
     for tyre in &plan.tyres {

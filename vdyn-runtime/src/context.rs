@@ -11,7 +11,7 @@
 
 use std::cell::Cell;
 
-use crate::model::{ForceKind, JointKind, Law, Model, SignalMap};
+use crate::model::{JointKind, Model, SignalMap};
 use crate::scalar::Scalar;
 use crate::spatial::{Mat3, Vec3};
 use crate::table::{Table, TableValue};
@@ -57,101 +57,16 @@ pub trait TableOutputs<S> {
     fn dd(&self, output: usize, i: usize, j: usize) -> S;
 }
 
-/// A scalar constant of a force element (its name in the generated parameter struct is the
-/// element's name and [`ForceConstant::key`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum ForceConstant {
-    MotionRatio,
-    /// Slope of a linear law.
-    Slope,
-    /// Offset of a linear law.
-    Offset,
-    Stiffness,
-    Damping,
-    FreeLength,
-    /// Coordinate `k` of the first attachment point of a point spring-damper (body frame).
-    PointA(usize),
-    /// Coordinate `k` of the second attachment point.
-    PointB(usize),
-    DragCoefficient,
-    FrontalArea,
-    AirDensity,
-    /// Coordinate `k` of the aerodynamic point of action (body frame).
-    AeroPoint(usize),
-}
+/// A scalar constant of a force element, named by its key: the generated parameter struct
+/// calls it `{element}_{key}`. Each element's formulation file declares its keys and lists its
+/// constants (`forces::ElementConstant`, the one list the f64 context, the plan's parameters
+/// and the FMU's tunables are read from); the formulation reads them by key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ForceConstant(pub &'static str);
 
 impl ForceConstant {
     pub fn key(self) -> &'static str {
-        use ForceConstant::*;
-        match self {
-            MotionRatio => "motion_ratio",
-            Slope => "slope",
-            Offset => "offset",
-            Stiffness => "stiffness",
-            Damping => "damping",
-            FreeLength => "free_length",
-            PointA(k) => ["a_x", "a_y", "a_z"][k],
-            PointB(k) => ["b_x", "b_y", "b_z"][k],
-            DragCoefficient => "cd",
-            FrontalArea => "area",
-            AirDensity => "air_density",
-            AeroPoint(k) => ["point_x", "point_y", "point_z"][k],
-        }
-    }
-
-    /// The constant's value in the model, if the element has it.
-    pub fn value(self, kind: &ForceKind) -> Option<f64> {
-        use ForceConstant::*;
-        match (kind, self) {
-            (
-                ForceKind::CoordinateSpring {
-                    motion_ratio, law, ..
-                }
-                | ForceKind::CoordinateDamper {
-                    motion_ratio, law, ..
-                },
-                c,
-            ) => match (c, law) {
-                (MotionRatio, _) => Some(*motion_ratio),
-                (Slope, Law::Linear { slope, .. }) => Some(*slope),
-                (Offset, Law::Linear { offset, .. }) => Some(*offset),
-                _ => None,
-            },
-            (
-                ForceKind::PointSpringDamper {
-                    a,
-                    b,
-                    stiffness,
-                    damping,
-                    free_length,
-                },
-                c,
-            ) => match c {
-                Stiffness => Some(*stiffness),
-                Damping => Some(*damping),
-                FreeLength => Some(*free_length),
-                PointA(k) => Some(a.point[k]),
-                PointB(k) => Some(b.point[k]),
-                _ => None,
-            },
-            (
-                ForceKind::Aero {
-                    point,
-                    cd,
-                    area,
-                    air_density,
-                    ..
-                },
-                c,
-            ) => match c {
-                DragCoefficient => Some(*cd),
-                FrontalArea => Some(*area),
-                AirDensity => Some(*air_density),
-                AeroPoint(k) => Some(point[k]),
-                _ => None,
-            },
-            _ => None,
-        }
+        self.0
     }
 }
 
@@ -282,8 +197,9 @@ impl Context<f64> for ModelValues<'_> {
     }
 
     fn force_constant(&self, force: usize, constant: ForceConstant) -> f64 {
-        constant
-            .value(&self.model.forces[force].kind)
+        self.model.forces[force]
+            .kind
+            .constant(constant)
             .unwrap_or(0.0)
     }
 
@@ -302,14 +218,9 @@ impl Context<f64> for ModelValues<'_> {
     }
 
     fn force_table(&self, force: usize, x: f64) -> [TableValue; 6] {
-        match &self.model.forces[force].kind {
-            ForceKind::CoordinateSpring {
-                law: Law::Table(t), ..
-            }
-            | ForceKind::CoordinateDamper {
-                law: Law::Table(t), ..
-            } => self.eval(t, &[x]),
-            _ => [TableValue::default(); 6],
+        match self.model.forces[force].kind.law_table() {
+            Some(t) => self.eval(t, &[x]),
+            None => [TableValue::default(); 6],
         }
     }
 }

@@ -6,9 +6,10 @@ use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
 use crate::error::SolverError;
 use crate::forces::ForceWork;
+use crate::forces::Points;
 use crate::joint::{JointMap, MAX_JOINT_DOFS};
 use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
-use crate::model::{BodyId, ForceKind, JointKind, Law, Model, SignalMap, MACRO_TABLE_OUTPUTS};
+use crate::model::{BodyId, ForceKind, JointKind, Model, SignalMap, MACRO_TABLE_OUTPUTS};
 use crate::road::{build, Road};
 use crate::signal::InputSample;
 use crate::spatial::{Mat6, Vec3, Vec6};
@@ -346,26 +347,8 @@ fn validate(model: &Model) -> Result<(), SolverError> {
     };
     for force in &model.forces {
         let what = format!("force element `{}`", force.name);
+        // the kinds that refer to inputs and joints
         match &force.kind {
-            ForceKind::CoordinateSpring {
-                coordinate, law, ..
-            }
-            | ForceKind::CoordinateDamper {
-                coordinate, law, ..
-            } => {
-                if *coordinate >= nq {
-                    return Err(invalid(format!(
-                        "{what}: coordinate index {coordinate} out of range"
-                    )));
-                }
-                if let Law::Table(t) = law {
-                    check_table(t, &what, 1, 1)?;
-                }
-            }
-            ForceKind::PointSpringDamper { a, b, .. } => {
-                check_body(a.body, &what)?;
-                check_body(b.body, &what)?;
-            }
             ForceKind::WheelTorque { joint, input } => {
                 if *input >= model.inputs.len() {
                     return Err(invalid(format!("{what}: input index {input} out of range")));
@@ -379,7 +362,6 @@ fn validate(model: &Model) -> Result<(), SolverError> {
                     }
                 }
             }
-            ForceKind::Aero { body, .. } => check_body(Some(*body), &what)?,
             ForceKind::Tyre(t) => {
                 if t.wheel >= model.bodies.len() {
                     return Err(invalid(format!(
@@ -397,6 +379,28 @@ fn validate(model: &Model) -> Result<(), SolverError> {
                     }
                 }
             }
+            _ => {}
+        }
+        // what every kind reads (its formulation file's `dependencies`) must exist (after the
+        // joints checked above: a wheel torque's coordinates are its joint's)
+        let reads = force.kind.dependencies(model);
+        for &coordinate in &reads.coordinates {
+            if coordinate >= nq {
+                return Err(invalid(format!(
+                    "{what}: coordinate index {coordinate} out of range"
+                )));
+            }
+        }
+        match reads.points {
+            Points::None => {}
+            Points::On { body, .. } => check_body(Some(body), &what)?,
+            Points::Between(a, b) => {
+                check_body(a, &what)?;
+                check_body(b, &what)?;
+            }
+        }
+        if let Some(t) = force.kind.law_table() {
+            check_table(t, &what, 1, 1)?;
         }
     }
     Ok(())

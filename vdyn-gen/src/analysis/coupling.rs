@@ -2,6 +2,7 @@
 //! of the mass matrix (ancestor relation) and of the stiffness and damping tangents (union
 //! of `set × set` over the elements).
 
+use vdyn_runtime::forces::Points;
 use vdyn_runtime::model::{CoordinateId, ForceKind, Model};
 
 use super::pattern::Pattern;
@@ -18,44 +19,42 @@ pub struct ElementSparsity {
     pub damping: bool,
 }
 
-/// The coordinate set of one element:
-/// - point-to-point between bodies a and b: the coordinates on the tree path from their
-///   lowest common ancestor down to a and down to b (moving the common ancestor moves both
-///   points together and cannot change the distance);
-/// - tyre: `path(wheel)`; aero: `path(body)`;
-/// - coordinate spring or damper: its coordinate; wheel torque: the spin coordinate.
+/// The coordinate set of one element, from what it reads (its formulation file's
+/// `dependencies`):
+/// - the coordinates it reads directly (coordinate spring or damper, anti-roll bar, the spin
+///   coordinate of a wheel torque);
+/// - a point on a body (tyre, aero): `path(body)`;
+/// - two points on bodies a and b: the coordinates on the tree path from their lowest common
+///   ancestor down to a and down to b (moving the common ancestor moves both points together
+///   and cannot change the distance).
 ///
 /// The tangent flags are structural: a point spring-damper contributes to `C` even with zero
 /// damping, because the damping is a parameter that a sweep may change without regenerating
 /// the code. A wheel torque is an input, independent of `q` and `q̇`: no tangent. Aero drag
 /// depends on the velocity and, through the body's pose, on the position: both tangents.
 pub fn element_sparsity(model: &Model, tree: &KinematicTree, kind: &ForceKind) -> ElementSparsity {
-    let (coordinates, stiffness, damping) = match kind {
-        ForceKind::CoordinateSpring { coordinate, .. } => (vec![*coordinate], true, false),
-        ForceKind::CoordinateDamper { coordinate, .. } => (vec![*coordinate], false, true),
-        ForceKind::PointSpringDamper { a, b, .. } => {
-            let lca = tree.lowest_common_ancestor(a.body, b.body);
+    let reads = kind.dependencies(model);
+    let mut coordinates = reads.coordinates;
+    match reads.points {
+        Points::None => {}
+        Points::On { body, .. } => coordinates.extend(tree.path(Some(body))),
+        Points::Between(a, b) => {
+            let lca = tree.lowest_common_ancestor(a, b);
             let above: Vec<CoordinateId> = tree.path(lca);
-            let mut set: Vec<CoordinateId> = tree
-                .path(a.body)
-                .into_iter()
-                .chain(tree.path(b.body))
-                .filter(|c| !above.contains(c))
-                .collect();
-            set.sort_unstable();
-            set.dedup();
-            (set, true, true)
+            coordinates.extend(
+                tree.path(a)
+                    .into_iter()
+                    .chain(tree.path(b))
+                    .filter(|c| !above.contains(c)),
+            );
         }
-        ForceKind::WheelTorque { joint, .. } => {
-            (model.joints[*joint].coordinates().collect(), false, false)
-        }
-        ForceKind::Aero { body, .. } => (tree.path(Some(*body)), true, true),
-        ForceKind::Tyre(tyre) => (tree.path(Some(tyre.wheel)), true, true),
-    };
+    }
+    coordinates.sort_unstable();
+    coordinates.dedup();
     ElementSparsity {
         coordinates,
-        stiffness,
-        damping,
+        stiffness: reads.stiffness,
+        damping: reads.damping,
     }
 }
 

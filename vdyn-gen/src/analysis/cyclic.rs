@@ -5,10 +5,12 @@
 //! A revolute coordinate is cyclic when its child body is a leaf (nothing hangs from it),
 //! is axisymmetric about the joint axis (COM on the axis; the axis a principal axis of
 //! inertia with equal moments about every perpendicular direction), and no force element
-//! reads the pose of that body other than a tyre (which sees only the wheel centre and axis)
-//! with its centre on the axis, and a wheel torque (a pure torque about the axis).
+//! reads the pose of that body other than through a point on the axis (a tyre sees only the
+//! wheel centre and axis), nor the spin angle itself (a wheel torque is a pure torque about
+//! the axis; a damper reads only the rate): what an element reads is its `dependencies`.
 
-use vdyn_runtime::model::{CoordinateId, ForceKind, JointKind, Model};
+use vdyn_runtime::forces::Points;
+use vdyn_runtime::model::{CoordinateId, JointKind, Model};
 
 /// Relative tolerance on the symmetry conditions, in units of the body's inertia trace (or
 /// of the COM offset's scale, 1 m).
@@ -37,29 +39,24 @@ pub fn cyclic_coordinates(model: &Model) -> Vec<CoordinateId> {
         let projector = nalgebra::Matrix3::identity() - axis * axis.transpose();
         let model_tensor = axis * axis.transpose() * axial + projector * perpendicular;
         let isotropic = (b.inertia - model_tensor).norm() <= SYMMETRY_TOLERANCE * scale;
-        let read_by_force = model.forces.iter().any(|f| match &f.kind {
-            ForceKind::PointSpringDamper { a, b, .. } => {
-                a.body == Some(body) || b.body == Some(body)
-            }
-            ForceKind::Aero { body: on, .. } => *on == body,
-            // A tyre centre off the axis would turn with the wheel.
-            ForceKind::Tyre(tyre) => {
-                tyre.wheel == body
-                    && tyre.offset.cross(axis).norm()
-                        > SYMMETRY_TOLERANCE * (1.0 + tyre.offset.norm())
-            }
-            ForceKind::WheelTorque { .. }
-            | ForceKind::CoordinateSpring { .. }
-            | ForceKind::CoordinateDamper { .. } => false,
+        let coordinates = joint.coordinates();
+        let read_by_force = model.forces.iter().any(|f| {
+            let reads = f.kind.dependencies(model);
+            // A coordinate law on the spin angle itself (not only its rate) puts the angle in Q.
+            let on_angle = reads.coordinate_values
+                && reads.coordinates.iter().any(|c| coordinates.contains(c));
+            let on_pose = match reads.points {
+                Points::None => false,
+                Points::Between(a, b) => a == Some(body) || b == Some(body),
+                // A point off the axis (a tyre centre, an aero point) would turn with the wheel.
+                Points::On { body: on, point } => {
+                    on == body
+                        && point.cross(axis).norm() > SYMMETRY_TOLERANCE * (1.0 + point.norm())
+                }
+            };
+            on_angle || on_pose
         });
-        let coordinate_force = model.forces.iter().any(|f| match &f.kind {
-            // A spring on the spin angle itself makes the angle appear in Q.
-            ForceKind::CoordinateSpring { coordinate, .. } => {
-                joint.coordinates().contains(coordinate)
-            }
-            _ => false,
-        });
-        if com_on_axis && axis_principal && isotropic && !read_by_force && !coordinate_force {
+        if com_on_axis && axis_principal && isotropic && !read_by_force {
             cyclic.extend(model.joints[j].coordinates());
         }
     }

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use vdyn_runtime::model::{ForceKind, JointKind, Law, Model, SignalMap, TyreElement};
+use vdyn_runtime::model::{ForceKind, JointKind, Model, SignalMap, TyreElement};
 use vdyn_runtime::road::config::RoadConfig;
 use vdyn_runtime::tyre::TyreParams;
 use vdyn_runtime::tyre_force::file_side;
@@ -206,61 +206,9 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
         let mut scalar = |p: &mut Parameters, key: &'static str, doc: &str, v: f64| {
             fields.insert(key, p.add(&format!("{base}_{key}"), doc, &[], vec![v]));
         };
-        match &f.kind {
-            ForceKind::CoordinateSpring {
-                motion_ratio, law, ..
-            }
-            | ForceKind::CoordinateDamper {
-                motion_ratio, law, ..
-            } => {
-                scalar(
-                    p,
-                    "motion_ratio",
-                    "Motion ratio of the element.",
-                    *motion_ratio,
-                );
-                if let Law::Linear { slope, offset } = law {
-                    scalar(p, "slope", "Slope of the linear law (N/m, N s/m).", *slope);
-                    scalar(p, "offset", "Offset of the linear law (N).", *offset);
-                }
-            }
-            ForceKind::PointSpringDamper {
-                a,
-                b,
-                stiffness,
-                damping,
-                free_length,
-            } => {
-                scalar(p, "stiffness", "Stiffness (N/m).", *stiffness);
-                scalar(p, "damping", "Damping (N s/m).", *damping);
-                scalar(p, "free_length", "Free length (m).", *free_length);
-                for (keys, point) in POINT_KEYS.iter().zip([a, b]) {
-                    for (k, key) in keys.iter().enumerate() {
-                        scalar(
-                            p,
-                            key,
-                            "Attachment point in its body's frame (m).",
-                            point.point[k],
-                        );
-                    }
-                }
-            }
-            ForceKind::Aero {
-                point,
-                cd,
-                area,
-                air_density,
-                ..
-            } => {
-                scalar(p, "cd", "Drag coefficient.", *cd);
-                scalar(p, "area", "Frontal area (m²).", *area);
-                scalar(p, "air_density", "Air density (kg/m³).", *air_density);
-                scalar(p, "point_x", "Point of action, body frame (m).", point.x);
-                scalar(p, "point_y", "Point of action, body frame (m).", point.y);
-                scalar(p, "point_z", "Point of action, body frame (m).", point.z);
-            }
-            ForceKind::WheelTorque { .. } | ForceKind::Tyre(_) => {}
-        }
+        // the element's one list of constants (its formulation file's `constants`)
+        f.kind
+            .constants(&mut |c| scalar(p, c.constant.key(), c.doc, c.value));
         force.push(fields);
     }
     let signal_gain = model
@@ -291,18 +239,14 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
     let force_table = model
         .forces
         .iter()
-        .map(|f| match &f.kind {
-            ForceKind::CoordinateSpring {
-                law: Law::Table(t), ..
-            }
-            | ForceKind::CoordinateDamper {
-                law: Law::Table(t), ..
-            } => Some(p.add_table(
-                &format!("{}_table", identifier(&f.name)),
-                "Force law table.",
-                t,
-            )),
-            _ => None,
+        .map(|f| {
+            f.kind.law_table().map(|t| {
+                p.add_table(
+                    &format!("{}_table", identifier(&f.name)),
+                    "Force law table.",
+                    t,
+                )
+            })
         })
         .collect();
     let signal_table = model
@@ -332,7 +276,6 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
 }
 
 /// Parameter names of the two points of a point spring-damper.
-const POINT_KEYS: [[&str; 3]; 2] = [["a_x", "a_y", "a_z"], ["b_x", "b_y", "b_z"]];
 
 /// Everything one evaluation accumulates, by coordinate pair.
 struct Accumulated {

@@ -2,12 +2,72 @@
 //! `C = −∂Q/∂q̇ = J_Pᵀ ½ρ cd A (|v| I + v vᵀ/|v|) J_P` (exact, zero at standstill); `K` is
 //! neglected (seed eqs. 20, 22).
 
-use super::{add_symmetric, Accumulator, ForceWork, Tangent};
+use nalgebra::Vector3;
+
+use super::{
+    add_symmetric, Accumulator, Dependencies, ElementConstant, ForceWork, Points, Tangent,
+};
 use crate::context::{Context, ForceConstant};
 use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+
+const DRAG_COEFFICIENT: ForceConstant = ForceConstant("cd");
+const FRONTAL_AREA: ForceConstant = ForceConstant("area");
+const AIR_DENSITY: ForceConstant = ForceConstant("air_density");
+/// The point of action in the body frame.
+const POINT: [ForceConstant; 3] = [
+    ForceConstant("point_x"),
+    ForceConstant("point_y"),
+    ForceConstant("point_z"),
+];
+
+pub(super) fn constants(
+    point: &Vector3<f64>,
+    cd: f64,
+    area: f64,
+    air_density: f64,
+    visit: &mut dyn FnMut(ElementConstant),
+) {
+    visit(ElementConstant::fixed(
+        DRAG_COEFFICIENT,
+        cd,
+        "Drag coefficient.",
+    ));
+    visit(ElementConstant::fixed(
+        FRONTAL_AREA,
+        area,
+        "Frontal area (m²).",
+    ));
+    visit(ElementConstant::fixed(
+        AIR_DENSITY,
+        air_density,
+        "Air density (kg/m³).",
+    ));
+    for (key, x) in POINT.into_iter().zip(point.iter()) {
+        visit(ElementConstant::fixed(
+            key,
+            *x,
+            "Point of action, body frame (m).",
+        ));
+    }
+}
+
+/// Reads the velocity of its point (so, through the pose, its position too): both tangents
+/// on the body's path.
+pub(super) fn dependencies(body: usize, point: &Vector3<f64>) -> Dependencies {
+    Dependencies {
+        coordinates: Vec::new(),
+        coordinate_values: false,
+        points: Points::On {
+            body,
+            point: *point,
+        },
+        stiffness: true,
+        damping: true,
+    }
+}
 
 #[allow(clippy::too_many_arguments)]
 pub fn aero<S: Scalar, C: Context<S>, A: Accumulator<S>>(
@@ -22,10 +82,10 @@ pub fn aero<S: Scalar, C: Context<S>, A: Accumulator<S>>(
 ) {
     let constant = |c| ctx.force_constant(index, c);
     let h = S::constant(0.5)
-        * constant(ForceConstant::AirDensity)
-        * constant(ForceConstant::DragCoefficient)
-        * constant(ForceConstant::FrontalArea);
-    let local = Vec3([0, 1, 2].map(|k| constant(ForceConstant::AeroPoint(k))));
+        * constant(AIR_DENSITY)
+        * constant(DRAG_COEFFICIENT)
+        * constant(FRONTAL_AREA);
+    let local = Vec3(POINT.map(constant));
     let state = &bodies[body];
     let r = state.point_position(&local);
     let v = state.velocity_at(&r);

@@ -5,17 +5,28 @@
 //! (`evaluate::add_force_element`, into `Data`'s dense matrices) and with the compiler's traced scalar (into the plan's
 //! sparse entries) through an [`Accumulator`]. Which element acts on which coordinates is
 //! structure; symmetric contributions are formed on one triangle (`r ≤ c`) and mirrored.
+//!
+//! Everything the rest of the workspace knows about an element kind comes from here, through
+//! the methods on [`ForceKind`]: its force law ([`force_element`]), its scalar constants
+//! ([`ForceKind::constants`]: the one list the f64 context reads values from and the compiler
+//! registers as plan parameters and FMU tunables) and what of the state it reads
+//! ([`ForceKind::dependencies`]: the K/C sparsity and the cyclic-coordinate analysis). Each
+//! kind's facts live in its formulation file next to its force law, so adding a kind is the
+//! loader entry, one file here (and its arms below), and tests.
 
 mod aero;
 mod point_spring_damper;
 mod tyre;
 
+use nalgebra::Vector3;
+
 use crate::context::{Context, ForceConstant, TableOutputs};
 use crate::error::SolverError;
 use crate::kinematics::{BodyKinematics, JointKinematics};
-use crate::model::{ForceKind, Law, Model};
+use crate::model::{BodyId, CoordinateId, ForceKind, Law, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+use crate::table::Table;
 
 pub use aero::aero;
 pub use point_spring_damper::point_spring_damper;
@@ -98,6 +109,201 @@ pub fn point_state<S: Scalar>(
     }
 }
 
+/// One scalar constant of a force element: the key the formulation reads it by, its value in
+/// the model, the doc string of its generated parameter, and whether (and how) the FMU
+/// exposes it as a tunable parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementConstant {
+    pub constant: ForceConstant,
+    pub value: f64,
+    /// Doc of the generated parameter field (with its unit).
+    pub doc: &'static str,
+    pub tunable: Option<Tunable>,
+}
+
+/// How the FMU describes a tunable constant: "`{what}` `{element}`{note}.", with `unit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Tunable {
+    pub what: &'static str,
+    pub note: &'static str,
+    /// Empty: no unit declared (the element's rate may be linear or angular).
+    pub unit: &'static str,
+}
+
+impl ElementConstant {
+    /// A constant that is not tunable in the FMU.
+    pub const fn fixed(constant: ForceConstant, value: f64, doc: &'static str) -> ElementConstant {
+        ElementConstant {
+            constant,
+            value,
+            doc,
+            tunable: None,
+        }
+    }
+
+    pub const fn tunable(self, what: &'static str, note: &'static str, unit: &'static str) -> Self {
+        ElementConstant {
+            tunable: Some(Tunable { what, note, unit }),
+            ..self
+        }
+    }
+}
+
+/// What of the state a force element reads (DESIGN §4): the coordinates its `Q` depends on
+/// drive the structural patterns of `K` and `C`; whether it reads a wheel's pose decides
+/// whether the wheel's spin angle is cyclic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dependencies {
+    /// Coordinates the element reads and acts on directly (a coordinate law, a bar, a torque).
+    pub coordinates: Vec<CoordinateId>,
+    /// Whether its `Q` depends on the values of `coordinates` (a spring, a bar), not only on
+    /// their rates (a damper) or on neither (a torque).
+    pub coordinate_values: bool,
+    /// Body points it reads through the kinematics.
+    pub points: Points,
+    /// Contributes to `K = -∂Q/∂q` (structurally: a zero rate that a sweep may change counts).
+    pub stiffness: bool,
+    /// Contributes to `C = -∂Q/∂q̇`.
+    pub damping: bool,
+}
+
+/// The body points a force element reads.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Points {
+    None,
+    /// Position and velocity of `point` (body frame) of `body` and the body's axes through it
+    /// (aero, a tyre centre): every coordinate on the body's path; a spin about an axis through
+    /// the point leaves what it reads unchanged.
+    On {
+        body: BodyId,
+        point: Vector3<f64>,
+    },
+    /// Two points on two bodies (either may be the ground), read through their distance: only
+    /// the coordinates below the bodies' lowest common ancestor change it.
+    Between(Option<BodyId>, Option<BodyId>),
+}
+
+impl ForceKind {
+    /// Visits the element's scalar constants in order (the order of the generated parameters).
+    /// Does not allocate (the f64 context looks constants up on the step path).
+    pub fn constants(&self, visit: &mut dyn FnMut(ElementConstant)) {
+        match self {
+            ForceKind::CoordinateSpring {
+                motion_ratio, law, ..
+            } => coordinate_law_constants(*motion_ratio, law, SPRING_RATE, visit),
+            ForceKind::CoordinateDamper {
+                motion_ratio, law, ..
+            } => coordinate_law_constants(*motion_ratio, law, DAMPER_RATE, visit),
+            ForceKind::PointSpringDamper {
+                a,
+                b,
+                stiffness,
+                damping,
+                free_length,
+            } => point_spring_damper::constants(a, b, *stiffness, *damping, *free_length, visit),
+            ForceKind::Aero {
+                point,
+                cd,
+                area,
+                air_density,
+                ..
+            } => aero::constants(point, *cd, *area, *air_density, visit),
+            ForceKind::WheelTorque { .. } | ForceKind::Tyre(_) => {}
+        }
+    }
+
+    /// The value of constant `constant`, if the element has it.
+    pub fn constant(&self, constant: ForceConstant) -> Option<f64> {
+        let mut found = None;
+        self.constants(&mut |c| {
+            if c.constant == constant {
+                found = Some(c.value);
+            }
+        });
+        found
+    }
+
+    /// The table of a table law (one variable, one output), if the element has one.
+    pub fn law_table(&self) -> Option<&Table> {
+        match self {
+            ForceKind::CoordinateSpring {
+                law: Law::Table(t), ..
+            }
+            | ForceKind::CoordinateDamper {
+                law: Law::Table(t), ..
+            } => Some(t),
+            _ => None,
+        }
+    }
+
+    /// What of the state the element reads (its module's `dependencies`).
+    pub fn dependencies(&self, model: &Model) -> Dependencies {
+        let direct =
+            |coordinates: Vec<CoordinateId>, values: bool, k: bool, c: bool| Dependencies {
+                coordinates,
+                coordinate_values: values,
+                points: Points::None,
+                stiffness: k,
+                damping: c,
+            };
+        match self {
+            ForceKind::CoordinateSpring { coordinate, .. } => {
+                direct(vec![*coordinate], true, true, false)
+            }
+            // reads the rate only: the coordinate itself may stay cyclic
+            ForceKind::CoordinateDamper { coordinate, .. } => {
+                direct(vec![*coordinate], false, false, true)
+            }
+            // a pure torque about the spin axis: acts on the spin coordinate, reads nothing
+            ForceKind::WheelTorque { joint, .. } => direct(
+                model.joints[*joint].coordinates().collect(),
+                false,
+                false,
+                false,
+            ),
+            ForceKind::PointSpringDamper { a, b, .. } => point_spring_damper::dependencies(a, b),
+            ForceKind::Aero { body, point, .. } => aero::dependencies(*body, point),
+            ForceKind::Tyre(t) => tyre::dependencies(t),
+        }
+    }
+}
+
+/// The constants of a coordinate spring or damper: motion ratio, and slope and offset of a
+/// linear law (the FMU tunes the slope, described as `rate`).
+fn coordinate_law_constants(
+    motion_ratio: f64,
+    law: &Law,
+    rate: (&'static str, &'static str),
+    visit: &mut dyn FnMut(ElementConstant),
+) {
+    visit(ElementConstant::fixed(
+        MOTION_RATIO,
+        motion_ratio,
+        "Motion ratio of the element.",
+    ));
+    if let Law::Linear { slope, offset } = law {
+        visit(
+            ElementConstant::fixed(SLOPE, *slope, "Slope of the linear law (N/m, N s/m).")
+                .tunable(rate.0, rate.1, ""),
+        );
+        visit(ElementConstant::fixed(
+            OFFSET,
+            *offset,
+            "Offset of the linear law (N).",
+        ));
+    }
+}
+
+const SPRING_RATE: (&str, &str) = ("Rate of the linear spring", " (N/m or N m/rad)");
+const DAMPER_RATE: (&str, &str) = ("Rate of the linear damper", " (N s/m or N m s/rad)");
+
+/// Bar-end (or spring) travel per unit coordinate of a coordinate spring or damper.
+pub const MOTION_RATIO: ForceConstant = ForceConstant("motion_ratio");
+/// Slope of a linear law.
+pub const SLOPE: ForceConstant = ForceConstant("slope");
+/// Offset of a linear law.
+pub const OFFSET: ForceConstant = ForceConstant("offset");
+
 /// `F(x)` and `F'(x)` of force element `index`'s scalar law (linear or a table).
 pub fn law_value<S: Scalar, C: Context<S>>(ctx: &C, law: &Law, index: usize, x: S) -> (S, S) {
     match law {
@@ -106,8 +312,8 @@ pub fn law_value<S: Scalar, C: Context<S>>(ctx: &C, law: &Law, index: usize, x: 
             (t.value(0), t.d(0, 0))
         }
         Law::Linear { .. } => {
-            let slope = ctx.force_constant(index, ForceConstant::Slope);
-            let offset = ctx.force_constant(index, ForceConstant::Offset);
+            let slope = ctx.force_constant(index, SLOPE);
+            let offset = ctx.force_constant(index, OFFSET);
             (offset + slope * x, slope)
         }
     }
@@ -134,7 +340,7 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         } => {
             // F = law(mr q): Q_q −= mr F, K_qq += mr² F'.
             let c = *coordinate;
-            let mr = ctx.force_constant(index, ForceConstant::MotionRatio);
+            let mr = ctx.force_constant(index, MOTION_RATIO);
             let (f, df) = law_value(ctx, law, index, mr * q[c]);
             let e = acc.force(c);
             *e -= mr * f;
@@ -145,7 +351,7 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         } => {
             // F = law(mr q̇): Q_q −= mr F, C_qq += mr² F'.
             let c = *coordinate;
-            let mr = ctx.force_constant(index, ForceConstant::MotionRatio);
+            let mr = ctx.force_constant(index, MOTION_RATIO);
             let (f, df) = law_value(ctx, law, index, mr * qd[c]);
             let e = acc.force(c);
             *e -= mr * f;

@@ -3,13 +3,82 @@
 //! the points (seed eqs. 20–21), `Q −= s_qᵀ F`, `K += s_qᵀ k s_q` (second derivatives of `s`
 //! neglected, seed eq. 19), `C += s_qᵀ c s_q` (exact).
 
-use super::{add_symmetric, point_state, Accumulator, ForceWork, Tangent};
+use super::{
+    add_symmetric, point_state, Accumulator, Dependencies, ElementConstant, ForceWork, Points,
+    Tangent,
+};
 use crate::context::{Context, ForceConstant};
 use crate::error::SolverError;
 use crate::kinematics::{point_jacobian, BodyKinematics, JointKinematics};
 use crate::model::{BodyPoint, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+
+const STIFFNESS: ForceConstant = ForceConstant("stiffness");
+const DAMPING: ForceConstant = ForceConstant("damping");
+const FREE_LENGTH: ForceConstant = ForceConstant("free_length");
+/// The attachment points in their bodies' frames.
+const POINT_A: [ForceConstant; 3] = [
+    ForceConstant("a_x"),
+    ForceConstant("a_y"),
+    ForceConstant("a_z"),
+];
+const POINT_B: [ForceConstant; 3] = [
+    ForceConstant("b_x"),
+    ForceConstant("b_y"),
+    ForceConstant("b_z"),
+];
+
+/// Stiffness, damping, free length, then the two attachment points.
+pub(super) fn constants(
+    a: &BodyPoint,
+    b: &BodyPoint,
+    stiffness: f64,
+    damping: f64,
+    free_length: f64,
+    visit: &mut dyn FnMut(ElementConstant),
+) {
+    visit(
+        ElementConstant::fixed(STIFFNESS, stiffness, "Stiffness (N/m).").tunable(
+            "Stiffness of",
+            "",
+            "N/m",
+        ),
+    );
+    visit(
+        ElementConstant::fixed(DAMPING, damping, "Damping (N s/m).").tunable(
+            "Damping of",
+            "",
+            "N s/m",
+        ),
+    );
+    visit(ElementConstant::fixed(
+        FREE_LENGTH,
+        free_length,
+        "Free length (m).",
+    ));
+    for (keys, point) in [(POINT_A, a), (POINT_B, b)] {
+        for (key, x) in keys.into_iter().zip(point.point.iter()) {
+            visit(ElementConstant::fixed(
+                key,
+                *x,
+                "Attachment point in its body's frame (m).",
+            ));
+        }
+    }
+}
+
+/// Reads the distance of its two points (and its rate): both tangents, on the coordinates
+/// below the bodies' lowest common ancestor.
+pub(super) fn dependencies(a: &BodyPoint, b: &BodyPoint) -> Dependencies {
+    Dependencies {
+        coordinates: Vec::new(),
+        coordinate_values: false,
+        points: Points::Between(a.body, b.body),
+        stiffness: true,
+        damping: true,
+    }
+}
 
 #[allow(clippy::too_many_arguments)]
 pub fn point_spring_damper<S: Scalar, C: Context<S>, A: Accumulator<S>>(
@@ -23,11 +92,11 @@ pub fn point_spring_damper<S: Scalar, C: Context<S>, A: Accumulator<S>>(
     work: &mut ForceWork<S>,
     acc: &mut A,
 ) -> Result<(), SolverError> {
-    let k = ctx.force_constant(index, ForceConstant::Stiffness);
-    let c = ctx.force_constant(index, ForceConstant::Damping);
-    let s0 = ctx.force_constant(index, ForceConstant::FreeLength);
-    let la = Vec3([0, 1, 2].map(|i| ctx.force_constant(index, ForceConstant::PointA(i))));
-    let lb = Vec3([0, 1, 2].map(|i| ctx.force_constant(index, ForceConstant::PointB(i))));
+    let k = ctx.force_constant(index, STIFFNESS);
+    let c = ctx.force_constant(index, DAMPING);
+    let s0 = ctx.force_constant(index, FREE_LENGTH);
+    let la = Vec3(POINT_A.map(|key| ctx.force_constant(index, key)));
+    let lb = Vec3(POINT_B.map(|key| ctx.force_constant(index, key)));
     let (r_a, v_a) = point_state(bodies, a.body, &la);
     let (r_b, v_b) = point_state(bodies, b.body, &lb);
     let d = r_b.sub(&r_a);

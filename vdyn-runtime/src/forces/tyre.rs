@@ -2,10 +2,10 @@
 //! evaluation, which knows nothing of the coordinates, is `tyre_force`). Written once over the
 //! scalar: the generic solver runs it with `f64`, the compiler traces it.
 
-use super::{add_symmetric, Accumulator, Tangent};
+use super::{add_symmetric, Accumulator, Dependencies, Points, Tangent};
 use crate::context::Context;
 use crate::kinematics::JointKinematics;
-use crate::model::Model;
+use crate::model::{Model, TyreElement};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 
@@ -23,6 +23,21 @@ pub struct TyreResult<S> {
     pub cz: S,
     pub cx: S,
     pub cy: S,
+}
+
+/// Reads the wheel's centre (the tyre's, at `offset`), its axes and velocity: both tangents on
+/// the wheel's path; a centre on the spin axis sees nothing of the spin angle.
+pub(super) fn dependencies(t: &TyreElement) -> Dependencies {
+    Dependencies {
+        coordinates: Vec::new(),
+        coordinate_values: false,
+        points: Points::On {
+            body: t.wheel,
+            point: t.offset,
+        },
+        stiffness: true,
+        damping: true,
+    }
 }
 
 /// The tyre element's generalised forces and tangents (`tyre_force`'s module comment), over the wheel's
