@@ -15,6 +15,8 @@ pub mod prismatic_line;
 #[rustfmt::skip]
 pub mod quarter_car;
 #[rustfmt::skip]
+pub mod roll_bar_axle;
+#[rustfmt::skip]
 pub mod spring_pendulum;
 #[rustfmt::skip]
 pub mod steered_knuckle;
@@ -38,6 +40,7 @@ mod registry {
             "pendulum" => Some(super::pendulum::FINGERPRINT),
             "prismatic_line" => Some(super::prismatic_line::FINGERPRINT),
             "quarter_car" => Some(super::quarter_car::FINGERPRINT),
+            "roll_bar_axle" => Some(super::roll_bar_axle::FINGERPRINT),
             "spring_pendulum" => Some(super::spring_pendulum::FINGERPRINT),
             "steered_knuckle" => Some(super::steered_knuckle::FINGERPRINT),
             "truck" => Some(super::truck::FINGERPRINT),
@@ -219,6 +222,33 @@ mod registry {
             }
             "quarter_car" => {
                 use super::quarter_car as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                Some(
+                    g::Simulation::new(
+                            g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "roll_bar_axle" => {
+                use super::roll_bar_axle as g;
                 let (Ok(q), Ok(qd), Ok(inputs)) = (
                     q.try_into(),
                     qd.try_into(),

@@ -118,3 +118,52 @@ fn defaults_apply() {
     assert_eq!(m.road, vdyn_runtime::model::RoadSpec::flat(1.0));
     assert!(m.inputs.is_empty() && m.signals.is_empty() && m.forces.is_empty());
 }
+
+#[test]
+fn roll_bar_axle_bar_adds_the_closed_form_roll_stiffness() {
+    let m = model("roll_bar_axle.yaml");
+    assert_eq!(m.nq(), 3);
+    let bar = m.forces.iter().find(|f| f.name == "bar").expect("bar");
+    let ForceKind::AntiRollBar(b) = &bar.kind else {
+        panic!("bar is not an anti-roll bar: {:?}", bar.kind)
+    };
+    let (l, r) = (m.coordinate_index("z_l"), m.coordinate_index("z_r"));
+    assert_eq!(b.coordinates, [l.unwrap(), r.unwrap()]);
+    assert_eq!((b.stiffness, b.damping), (12000.0, 40.0));
+    assert_eq!((b.lever_arms, b.motion_ratios), ([0.25; 2], [0.9; 2]));
+    // Roll stiffness at the pivot with the wheel travels in equilibrium (static condensation
+    // of K over z_l, z_r at q = 0). Rolling by φ moves each wheel centre by ±t φ (t = 0.8 m
+    // from the roll axis), resisted by the tyre k_t in series with the suspension against
+    // opposite travel: k_s alone without the bar, k_a = k_s + 2 k_bar r² with it
+    // (models/README.md). The bar adds 2 t² (k_t k_a / (k_t + k_a) − k_t k_s / (k_t + k_s));
+    // gravity and the tyres' own terms cancel in the difference.
+    let condensed = |model: &vdyn_runtime::model::Model| {
+        let mut data = vdyn_runtime::Data::new(model).expect("data");
+        vdyn_runtime::evaluate(model, &mut data, 0.0, &[0.0; 3], &[0.0; 3], &[]).expect("evaluate");
+        let k = &data.stiffness;
+        let kww = k.view((1, 1), (2, 2)).into_owned();
+        let kwp = k.view((1, 0), (2, 1)).into_owned();
+        let kpw = k.view((0, 1), (1, 2)).into_owned();
+        k[(0, 0)] - (kpw * kww.try_inverse().expect("regular") * kwp)[(0, 0)]
+    };
+    let with_bar = condensed(&m);
+    let mut without = m.clone();
+    for f in &mut without.forces {
+        if let ForceKind::AntiRollBar(b) = &mut f.kind {
+            b.stiffness = 0.0;
+        }
+    }
+    let without_bar = condensed(&without);
+    let (k_t, k_s, t) = (250000.0, 30000.0, 0.8);
+    let k_a = k_s + 2.0 * 12000.0 * (0.9_f64 / 0.25).powi(2);
+    let series = |a: f64, b: f64| a * b / (a + b);
+    let expected = 2.0 * t * t * (series(k_t, k_a) - series(k_t, k_s));
+    let added = with_bar - without_bar;
+    eprintln!(
+        "roll stiffness {without_bar:.1} N m/rad, bar adds {added:.1} (closed form {expected:.1})"
+    );
+    assert!(
+        (added - expected).abs() <= 1e-9 * expected,
+        "bar adds {added}, closed form {expected}"
+    );
+}

@@ -1095,3 +1095,75 @@ fn truncated_table_files_are_errors_never_panics() {
         }
     }
 }
+
+// ---- anti-roll bar ------------------------------------------------------------------------
+
+/// BASE with an anti-roll bar between the suspension travel and the arm's hinge.
+fn with_bar(bar: &str) -> String {
+    replace_once(BASE, "road: {type", &format!("{bar}\nroad: {{type"))
+}
+
+const BAR: &str = "  - {name: roll_bar, type: anti_roll_bar, stiffness: 800.0, damping: 3.0,
+     left: {coordinate: zs, lever_arm: 0.2}, right: {coordinate: psi, lever_arm: 0.3, motion_ratio: 0.5}}";
+
+#[test]
+fn anti_roll_bar_loads() {
+    let scratch = Scratch::new("bar");
+    let path = scratch.write("model.yaml", &with_bar(BAR));
+    let model = load_model(&path).unwrap_or_else(|e| panic!("{e}"));
+    let ForceKind::AntiRollBar(bar) = &model.forces[5].kind else {
+        panic!("{:?}", model.forces[5].kind)
+    };
+    assert_eq!(bar.coordinates, [6, 8]);
+    assert_eq!((bar.stiffness, bar.damping), (800.0, 3.0));
+    assert_eq!(bar.lever_arms, [0.2, 0.3]);
+    assert_eq!(bar.motion_ratios, [1.0, 0.5]);
+}
+
+#[test]
+fn anti_roll_bar_unknown_coordinate_is_located() {
+    let yaml = with_bar(&replace_once(BAR, "coordinate: psi", "coordinate: zeta"));
+    let (e, text) = load_error(&yaml, &[]);
+    assert_at(&e, &text, &yaml, "zeta", &["roll_bar", "zeta", "zs", "psi"]);
+}
+
+#[test]
+fn anti_roll_bar_on_one_coordinate_twice_is_an_error() {
+    let yaml = with_bar(&replace_once(BAR, "coordinate: psi", "coordinate: zs "));
+    let (e, text) = load_error(&yaml, &[]);
+    assert_at(
+        &e,
+        &text,
+        &yaml,
+        "zs , lever_arm: 0.3",
+        &["roll_bar", "zs", "two different"],
+    );
+}
+
+#[test]
+fn anti_roll_bar_negative_stiffness_is_located() {
+    let yaml = with_bar(&replace_once(BAR, "stiffness: 800.0", "stiffness: -800.0"));
+    let (e, text) = load_error(&yaml, &[]);
+    assert_at(&e, &text, &yaml, "-800.0", &["roll_bar", "stiffness"]);
+}
+
+#[test]
+fn anti_roll_bar_zero_lever_arm_and_missing_side_are_errors() {
+    let yaml = with_bar(&replace_once(BAR, "lever_arm: 0.2", "lever_arm: 0.0"));
+    let (e, text) = load_error(&yaml, &[]);
+    assert_at(&e, &text, &yaml, "0.0}, right", &["roll_bar", "lever_arm"]);
+    let yaml = with_bar(&replace_once(
+        BAR,
+        ", right: {coordinate: psi, lever_arm: 0.3, motion_ratio: 0.5}",
+        "",
+    ));
+    let (_, text) = load_error(&yaml, &[]);
+    assert!(
+        text.contains("right") && text.contains("roll_bar"),
+        "{text}"
+    );
+    // a key of another element type is refused
+    let yaml = with_bar(&replace_once(BAR, "damping: 3.0", "free_length: 3.0"));
+    let (e, text) = load_error(&yaml, &[]);
+    assert_at(&e, &text, &yaml, "3.0,\n     left", &["free_length"]);
+}

@@ -7,9 +7,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use vdyn_runtime::model::{
-    Body, BodyId, BodyPoint, ContactMethod, CoordinateId, Force, ForceKind, Input, InputId,
-    IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec, Signal,
-    SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
+    AntiRollBar, Body, BodyId, BodyPoint, ContactMethod, CoordinateId, Force, ForceKind, Input,
+    InputId, IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec,
+    Signal, SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
 };
 use vdyn_runtime::road::RoadConfig;
 use vdyn_runtime::table::Table;
@@ -18,7 +18,8 @@ use vdyn_runtime::tyre::UseMode;
 use super::error::{ModelFileError, Place};
 use super::inertia::{check_inertia, inertia_tensor, InertiaDefect};
 use super::schema::{
-    BodyFile, BodyPointFile, ForceFile, JointFile, ModelFile, RoadFile, SignalFile, Vec3,
+    BarSideFile, BodyFile, BodyPointFile, ForceFile, JointFile, ModelFile, RoadFile, SignalFile,
+    Vec3,
 };
 use super::topology::check_tree;
 
@@ -766,12 +767,14 @@ impl ForceFile {
         at(&mut keys, "contact", &self.contact);
         at(&mut keys, "use_mode", &self.use_mode);
         at(&mut keys, "relaxation", &self.relaxation);
+        at(&mut keys, "left", &self.left);
+        at(&mut keys, "right", &self.right);
         keys
     }
 }
 
-const FORCE_TYPES: &str =
-    "coordinate_spring, coordinate_damper, point_spring_damper, wheel_torque, aero, tyre";
+const FORCE_TYPES: &str = "coordinate_spring, coordinate_damper, point_spring_damper, \
+     wheel_torque, aero, tyre, anti_roll_bar";
 
 fn force(
     builder: &Builder,
@@ -1103,6 +1106,85 @@ fn force(
                 relaxation: file.relaxation.as_ref().is_some_and(|r| r.value),
             })
         }
+        "anti_roll_bar" => {
+            allow(&["stiffness", "damping", "left", "right"])?;
+            let side = |name: &str| -> Result<(CoordinateId, f64, f64, Location)> {
+                let side = builder.required(
+                    if name == "left" {
+                        &file.left
+                    } else {
+                        &file.right
+                    },
+                    name,
+                    spanned.referenced,
+                    &path,
+                    &owner,
+                )?;
+                let c = &side.value.coordinate;
+                let id = scope.coordinates.get(&c.value).ok_or_else(|| {
+                    builder.error(
+                        c.referenced,
+                        key(&format!("{name}.coordinate")),
+                        format!(
+                            "{owner}: unknown coordinate `{}` {}",
+                            c.value,
+                            scope.coordinates.hint()
+                        ),
+                    )
+                })?;
+                let lever_arm = builder.positive(
+                    &side.value.lever_arm,
+                    &key(&format!("{name}.lever_arm")),
+                    &owner,
+                )?;
+                let motion_ratio = match &side.value.motion_ratio {
+                    None => 1.0,
+                    Some(mr) => {
+                        let k = key(&format!("{name}.motion_ratio"));
+                        let v = builder.finite(mr, &k, &owner)?;
+                        if v == 0.0 {
+                            return Err(builder.error(
+                                mr.referenced,
+                                k,
+                                format!("{owner}: a motion ratio of zero disconnects the side"),
+                            ));
+                        }
+                        v
+                    }
+                };
+                Ok((id, lever_arm, motion_ratio, c.referenced))
+            };
+            let (left, lever_left, ratio_left, _) = side("left")?;
+            let (right, lever_right, ratio_right, at_right) = side("right")?;
+            if left == right {
+                return Err(builder.error(
+                    at_right,
+                    key("right.coordinate"),
+                    format!(
+                        "{owner}: both sides are on coordinate `{}`; a bar couples two \
+                         different coordinates",
+                        scope_name(&file.right)
+                    ),
+                ));
+            }
+            let stiffness = builder.required(
+                &file.stiffness,
+                "stiffness",
+                spanned.referenced,
+                &path,
+                &owner,
+            )?;
+            ForceKind::AntiRollBar(AntiRollBar {
+                coordinates: [left, right],
+                stiffness: builder.non_negative(stiffness, &key("stiffness"), &owner)?,
+                damping: match &file.damping {
+                    Some(c) => builder.non_negative(c, &key("damping"), &owner)?,
+                    None => 0.0,
+                },
+                lever_arms: [lever_left, lever_right],
+                motion_ratios: [ratio_left, ratio_right],
+            })
+        }
         other => {
             return Err(builder.error(
                 file.kind.referenced,
@@ -1115,6 +1197,13 @@ fn force(
         name: file.name.value.clone(),
         kind,
     })
+}
+
+/// The coordinate named by a bar side, as written.
+fn scope_name(side: &Option<Spanned<BarSideFile>>) -> &str {
+    side.as_ref()
+        .map(|s| s.value.coordinate.value.as_str())
+        .unwrap_or("")
 }
 
 /// The tyre element's default use mode, 211: limit checks off (the element does its own

@@ -26,7 +26,10 @@
 //!   `side?` left (left | right: a right tyre is the mirror image of the file's), `contact?`
 //!   single_point (single_point | enveloping), `use_mode?` 211 (MFeval's 3-digit code; the
 //!   element's own low-speed treatment wants the limit checks off, DESIGN §6), `relaxation?`
-//!   false (first-order slip relaxation with the MF relaxation lengths)}.
+//!   false (first-order slip relaxation with the MF relaxation lengths)}; anti_roll_bar
+//!   {`stiffness` (N m/rad, torsional rate of the bar), `damping?` 0 (N m s/rad), `left`,
+//!   `right`: {`coordinate`, `lever_arm` (m, > 0), `motion_ratio?` 1 (bar-end travel per unit
+//!   coordinate)}, two different coordinates}.
 //! - road: `type` and per type (lengths in m, angles in rad; `mu?` 1, `regions?` [{`x_min?`,
 //!   `x_max?`, `y_min?`, `y_max?` (open sides unbounded), `mu`}] on every type):
 //!   flat {`height0?` 0, `slope?` 0, `bank?` 0, `triangle_size?` 0.1};
@@ -131,6 +134,16 @@ pub struct BodyPointFile {
     pub point: Vec3,
 }
 
+/// One side of an anti-roll bar: the coordinate its drop link follows, the lever arm
+/// length (m) and the bar-end travel per unit coordinate.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarSideFile {
+    pub coordinate: Spanned<String>,
+    pub lever_arm: Spanned<f64>,
+    pub motion_ratio: Option<Spanned<f64>>,
+}
+
 /// Every key of every force type; `build` checks which belong to the given `type`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -160,6 +173,8 @@ pub struct ForceFile {
     pub contact: Option<Spanned<String>>,
     pub use_mode: Option<Spanned<i64>>,
     pub relaxation: Option<Spanned<bool>>,
+    pub left: Option<Spanned<BarSideFile>>,
+    pub right: Option<Spanned<BarSideFile>>,
 }
 
 /// Every key of every road type; `build::road` checks which belong to the given `type`.

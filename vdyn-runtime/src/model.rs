@@ -186,6 +186,24 @@ pub enum ForceKind {
     },
     /// A tyre on a wheel body (implemented with the tyre issue).
     Tyre(TyreElement),
+    /// A torsion bar coupling two coordinates (`forces::anti_roll_bar`).
+    AntiRollBar(AntiRollBar),
+}
+
+/// An anti-roll bar between two coordinates, left then right: the bar twists by
+/// `θ = r_l q_l − r_r q_r`, `r = motion_ratio / lever_arm`, and resists with `k θ + c θ̇`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AntiRollBar {
+    /// Two different coordinates, left then right.
+    pub coordinates: [CoordinateId; 2],
+    /// Torsional rate of the bar (N m/rad).
+    pub stiffness: f64,
+    /// Torsional damping of the bar (N m s/rad).
+    pub damping: f64,
+    /// Length of each side's lever arm (m), > 0.
+    pub lever_arms: [f64; 2],
+    /// Bar-end travel per unit of each side's coordinate.
+    pub motion_ratios: [f64; 2],
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -7,7 +7,9 @@ use common::{
     central_jacobian, floating_tree, quarter_car_bodies, relative_error, table_1d, v3, Rng,
 };
 use vdyn_runtime::kinematics::{forward_positions, BodyPose};
-use vdyn_runtime::model::{ContactMethod, ForceKind, Law, Model, TyreElement, TyreSide};
+use vdyn_runtime::model::{
+    AntiRollBar, ContactMethod, ForceKind, Law, Model, TyreElement, TyreSide,
+};
 use vdyn_runtime::nalgebra::DMatrix;
 use vdyn_runtime::tyre::UseMode;
 use vdyn_runtime::{evaluate_force_element, Data, InputSample, SolverError};
@@ -102,6 +104,96 @@ fn coordinate_springs_and_dampers_linear_and_table_laws() {
     let q = element.q(&mut data, &[0.0, 0.05], &[0.0, 0.0]);
     assert!((q[1] + 0.7 * (150.0 + 2.0e4 * 0.7 * 0.05)).abs() < 1e-9);
     assert_eq!(q[0], 0.0);
+}
+
+fn bar(coordinates: [usize; 2], k: f64, c: f64, arms: [f64; 2], ratios: [f64; 2]) -> ForceKind {
+    ForceKind::AntiRollBar(AntiRollBar {
+        coordinates,
+        stiffness: k,
+        damping: c,
+        lever_arms: arms,
+        motion_ratios: ratios,
+    })
+}
+
+#[test]
+fn anti_roll_bar_k_and_c_against_central_differences() {
+    // Any two coordinates of any model: the quarter car's two, and a prismatic and a revolute
+    // coordinate deep in the floating tree (listed right before left), asymmetric sides.
+    let mut quarter = quarter_car_bodies();
+    quarter.force("bar", bar([0, 1], 1.2e4, 40.0, [0.25, 0.25], [0.9, 0.9]));
+    let mut tree = floating_tree();
+    tree.force("bar", bar([8, 6], 3.0e3, 25.0, [0.2, 0.35], [0.8, -1.1]));
+    let mut rng = Rng::new(17);
+    for model in [quarter.build(), tree.build()] {
+        let nq = model.nq();
+        let element = Element {
+            model: &model,
+            index: 0,
+            inputs: vec![],
+        };
+        for _ in 0..5 {
+            let q = rng.vector(nq, 0.2);
+            let qd = rng.vector(nq, 1.5);
+            let (k, c, k_fd, c_fd) = element.tangents(&q, &qd);
+            assert_close("anti-roll bar K", &k, &k_fd, 1e-6);
+            assert_close("anti-roll bar C", &c, &c_fd, 1e-6);
+            // the cross-coupling terms are there, and nothing outside the two coordinates
+            let ForceKind::AntiRollBar(b) = &model.forces[0].kind else {
+                unreachable!()
+            };
+            let [l, r] = b.coordinates;
+            assert!(k[(l, r)] < 0.0 || b.motion_ratios[0] * b.motion_ratios[1] < 0.0);
+            assert!(k[(l, r)] != 0.0 && c[(r, l)] != 0.0);
+            let outside = (0..nq)
+                .flat_map(|i| (0..nq).map(move |j| (i, j)))
+                .filter(|&(i, j)| ![l, r].contains(&i) || ![l, r].contains(&j));
+            for (i, j) in outside {
+                assert_eq!((k[(i, j)], c[(i, j)]), (0.0, 0.0), "({i}, {j})");
+            }
+        }
+    }
+}
+
+#[test]
+fn anti_roll_bar_resists_opposite_travel_only() {
+    // r = m / L = 0.9 / 0.25 = 3.6 rad/m, k = 12 kN m/rad.
+    let (k, r) = (1.2e4, 0.9 / 0.25);
+    let mut b = quarter_car_bodies();
+    b.force("bar", bar([0, 1], k, 0.0, [0.25, 0.25], [0.9, 0.9]));
+    let model = b.build();
+    let element = Element {
+        model: &model,
+        index: 0,
+        inputs: vec![],
+    };
+    let mut data = Data::new(&model).unwrap();
+    // an equal lift of both sides does not twist the bar
+    let q = element.q(&mut data, &[0.04, 0.04], &[0.3, 0.3]);
+    assert_eq!(q, vec![0.0, 0.0]);
+    // opposite travel ±x: each side is pushed back by 2 k r² x
+    let x = 0.03;
+    let q = element.q(&mut data, &[x, -x], &[0.0, 0.0]);
+    let expected = 2.0 * k * r * r * x;
+    assert!((q[0] + expected).abs() < 1e-9 * expected, "{q:?}");
+    assert!((q[1] - expected).abs() < 1e-9 * expected, "{q:?}");
+    // one side moved, the other held: k r² x on each, equal and opposite
+    let q = element.q(&mut data, &[x, 0.0], &[0.0, 0.0]);
+    assert!((q[0] + k * r * r * x).abs() < 1e-9 * expected, "{q:?}");
+    assert!((q[1] - k * r * r * x).abs() < 1e-9 * expected, "{q:?}");
+    // an unequal motion ratio: equal bar-end turns r_l q_l = r_r q_r do not twist it either
+    let mut b = quarter_car_bodies();
+    b.force("bar", bar([0, 1], k, 30.0, [0.25, 0.3], [0.9, 0.6]));
+    let model = b.build();
+    let element = Element {
+        model: &model,
+        index: 0,
+        inputs: vec![],
+    };
+    let mut data = Data::new(&model).unwrap();
+    let (rl, rr) = (0.9 / 0.25, 0.6 / 0.3);
+    let q = element.q(&mut data, &[0.02, 0.02 * rl / rr], &[0.1, 0.1 * rl / rr]);
+    assert!(q.iter().all(|f| f.abs() < 1e-9), "{q:?}");
 }
 
 /// A floating tree with a point spring-damper between the chassis and the arm (grandchild) and

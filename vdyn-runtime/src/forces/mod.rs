@@ -15,6 +15,7 @@
 //! loader entry, one file here (and its arms below), and tests.
 
 mod aero;
+mod anti_roll_bar;
 mod point_spring_damper;
 mod tyre;
 
@@ -29,6 +30,7 @@ use crate::spatial::Vec3;
 use crate::table::Table;
 
 pub use aero::aero;
+pub use anti_roll_bar::anti_roll_bar;
 pub use point_spring_damper::point_spring_damper;
 pub use tyre::{project_tyre, TyreResult};
 
@@ -208,6 +210,7 @@ impl ForceKind {
                 air_density,
                 ..
             } => aero::constants(point, *cd, *area, *air_density, visit),
+            ForceKind::AntiRollBar(bar) => anti_roll_bar::constants(bar, visit),
             ForceKind::WheelTorque { .. } | ForceKind::Tyre(_) => {}
         }
     }
@@ -264,6 +267,7 @@ impl ForceKind {
             ForceKind::PointSpringDamper { a, b, .. } => point_spring_damper::dependencies(a, b),
             ForceKind::Aero { body, point, .. } => aero::dependencies(*body, point),
             ForceKind::Tyre(t) => tyre::dependencies(t),
+            ForceKind::AntiRollBar(bar) => anti_roll_bar::dependencies(bar),
         }
     }
 }
@@ -368,6 +372,7 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             *e += ctx.input(*input, 0);
         }
         ForceKind::Aero { body, .. } => aero(model, ctx, index, *body, bodies, joints, work, acc),
+        ForceKind::AntiRollBar(bar) => anti_roll_bar(ctx, index, bar.coordinates, q, qd, acc),
         ForceKind::Tyre(_) => {}
     }
     Ok(())
