@@ -229,6 +229,7 @@ rust_stage!(
     pendulum,
     prismatic_line,
     quarter_car,
+    roll_bar_axle,
     spring_pendulum,
     steered_knuckle,
     truck

@@ -275,8 +275,6 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
     }
 }
 
-/// Parameter names of the two points of a point spring-damper.
-
 /// Everything one evaluation accumulates, by coordinate pair.
 struct Accumulated {
     forces: Vec<Sym>,
