@@ -5,7 +5,7 @@
  * wrappers (`truck_step` calls `vdyn_step(&truck_model, ...)`).
  *
  * The algorithms are those of the Rust runtime (`vdyn_runtime::step_driver::trapezoidal_step`,
- * `vdyn_runtime::settle`, `maneuver::settle_at_speed`) with the same floating-point
+ * `vdyn_formulation::settle`, `maneuver::settle_at_speed`) with the same floating-point
  * operations in the same order, so a generated C model and its generated Rust module step
  * bit for bit alike (compile with -ffp-contract=off, as Rust never contracts a * b + c).
  *
@@ -119,7 +119,7 @@ typedef struct {
 #define VDYN_SETTLE_IWORK(nf) (nf)
 
 /* Static equilibrium Q = 0 of the settled coordinates at held velocities qd and inputs
- * (vdyn_runtime::settle): Newton with K as Jacobian (K delta = Q), a backtracking line search
+ * (vdyn_formulation::settle): Newton with K as Jacobian (K delta = Q), a backtracking line search
  * on |Q|_2 (Armijo 1e-4, 30 halvings), and a central-difference Jacobian where K is singular
  * or gives no descent. q is updated in place; on return `matrices` holds the evaluation at q.
  * VDYN_CONVERGED, or VDYN_SETTLE_FAILED. */

@@ -1,5 +1,5 @@
 /* Static equilibrium (DESIGN §3 "settle") and the dense LU it factors with: the algorithms of
- * vdyn_runtime::settle and vdyn_runtime::linear_solve, same operations in the same order
+ * vdyn_formulation::settle and vdyn_runtime::linear_solve, same operations in the same order
  * (vdyn_model.h). */
 #include "vdyn_model.h"
 

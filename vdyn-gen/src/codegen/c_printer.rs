@@ -903,7 +903,7 @@ static const double wheel_design_height[{up}_NW] = {{{heights}}};
 
 static const vdyn_vehicle_desc vehicle_desc = {{
     .forward = {forward},
-    /* settle tolerance: 1e-10 of the model's weight (N), as vdyn_runtime::SettleOptions */
+    /* settle tolerance: 1e-10 of the model's weight (N), as vdyn_formulation::SettleOptions */
     .settle = {{.nf = {up}_NF, .settled = settled_coordinates, .tolerance = 1.0e-10 * {weight},
                 .max_iterations = 100}},
     .nw = {up}_NW,
