@@ -77,13 +77,19 @@ pub(crate) fn check_tree(
             ));
         }
     }
-    // Every body has one parent joint: walk up from each; a walk longer than the number of
-    // joints without reaching the ground is a cycle.
+    // Every body has one parent joint: walk up from each; meeting a body twice on one walk
+    // without reaching the ground is a cycle. A walk stops at a body an earlier walk showed to
+    // reach the ground, so all walks together take O(bodies) steps (a 2000-body chain took
+    // 1.4 s when every walk went to the ground and searched its chain: fuzzing the reader).
+    let mut reaches_ground = vec![false; file.bodies.len()];
+    let mut walked_from = vec![usize::MAX; file.bodies.len()];
     for start in 0..file.bodies.len() {
         let mut chain: Vec<JointId> = Vec::new();
         let mut body = start;
-        while let Some(j) = parent_joint[body] {
-            if let Some(pos) = chain.iter().position(|&k| k == j) {
+        while !reaches_ground[body] {
+            let Some(j) = parent_joint[body] else { break };
+            if walked_from[body] == start {
+                let pos = chain.iter().position(|&k| k == j).unwrap_or(0);
                 let cycle: Vec<&str> = chain[pos..]
                     .iter()
                     .map(|&k| body_name(joints[k].child))
@@ -101,11 +107,15 @@ pub(crate) fn check_tree(
                     ),
                 ));
             }
+            walked_from[body] = start;
             chain.push(j);
             match joints[j].parent {
                 Some(p) => body = p,
                 None => break,
             }
+        }
+        for &j in &chain {
+            reaches_ground[joints[j].child] = true;
         }
     }
     Ok(())

@@ -154,3 +154,33 @@ fn alias_expansion_claiming_a_gigabyte_is_refused() {
     assert!(largest < 1 << 24, "{largest}-byte allocation ({err})");
     check_input(&model_reader(), text.as_bytes()).unwrap();
 }
+
+/// The tree check walks each body up once (found by the 1 MB chain above, which took 1.4 s
+/// when every walk went to the ground): a cycle behind a body that reaches the ground is still
+/// found, and named from where the walk entered it.
+#[test]
+fn joint_cycle_found_by_the_linear_tree_walk() {
+    let body = |n: &str| {
+        format!("  - {{name: {n}, mass: 1, com: [0, 0, 0], inertia: [1, 1, 1, 0, 0, 0]}}\n")
+    };
+    let joint = |n: &str, p: &str, c: &str| {
+        format!("  - {{name: {n}, type: revolute, parent: {p}, child: {c}, origin: [0, 0, 0], axis: [0, 1, 0], coordinates: [q_{n}]}}\n")
+    };
+    let text = format!(
+        "vdyn: 1\nname: cyclic\ngravity: [0, 0, -9.81]\n\
+         integrator: {{dt: 0.001, max_iterations: 4, tolerance: 1.0e-9}}\nbodies:\n{}{}{}{}joints:\n{}{}{}{}",
+        body("a"),
+        body("b"),
+        body("c"),
+        body("d"),
+        joint("ja", "ground", "a"),
+        joint("jb", "a", "b"),
+        joint("jc", "d", "c"),
+        joint("jd", "c", "d"),
+    );
+    let err = read_model(text.as_bytes()).unwrap_err();
+    assert!(
+        err.contains("joints[2].parent: joint `jc`") && err.contains("form a cycle (c <- d <- c)"),
+        "{err}"
+    );
+}
