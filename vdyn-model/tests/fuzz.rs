@@ -184,3 +184,28 @@ fn joint_cycle_found_by_the_linear_tree_walk() {
         "{err}"
     );
 }
+
+/// A model naming a device as its table or tyre file (`/dev/zero`, endless) gets an error
+/// at once instead of reading until memory runs out.
+#[cfg(unix)]
+#[test]
+fn model_naming_a_device_as_a_file_is_refused() {
+    for (model, file) in [
+        ("macro_linear", "tables/macro_linear.csv"),
+        ("tyre_rig", "tyres/truck_195_75R16C.tir"),
+    ] {
+        let text = std::fs::read_to_string(models_dir().join(format!("{model}.yaml"))).unwrap();
+        assert!(text.contains(file));
+        let text = text.replace(file, "/dev/zero");
+        let (outcome, largest) = largest_allocation(|| read_model(text.as_bytes()));
+        let err = outcome.unwrap_err();
+        // The model loader refuses a tyre path that is not a file itself; a table reaches the
+        // table reader, which refuses it.
+        assert!(
+            err.contains("/dev/zero")
+                && (err.contains("not a regular file") || err.contains("not found")),
+            "{err}"
+        );
+        assert!(largest < 1 << 24, "{largest}-byte allocation");
+    }
+}

@@ -24,6 +24,7 @@ pub mod energy;
 pub mod enveloping;
 pub mod error;
 pub mod evaluate;
+pub mod files;
 pub mod forces;
 pub mod initial_state;
 pub mod integrator;

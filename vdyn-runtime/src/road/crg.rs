@@ -127,7 +127,7 @@ struct Format {
 
 /// Reads an OpenCRG file; errors name the file and, in the header and ASCII data, the line.
 pub fn read_crg(path: &Path, nan_fill: CrgNanFill) -> Result<CrgFile, RoadError> {
-    let bytes = std::fs::read(path).map_err(|e| RoadError::io(path, e))?;
+    let bytes = crate::files::read_bytes(path).map_err(|e| RoadError::io(path, e))?;
     parse_crg(path, &bytes, nan_fill)
 }
 

@@ -19,7 +19,7 @@ use super::RoadError;
 
 /// Reads a height grid CSV; errors name the file and line.
 pub fn read_height_grid(path: &Path, interpolation: GridInterpolation) -> Result<Grid2, RoadError> {
-    let text = std::fs::read_to_string(path).map_err(|e| RoadError::io(path, e))?;
+    let text = crate::files::read_text(path).map_err(|e| RoadError::io(path, e))?;
     parse_height_grid(path, &text, interpolation)
 }
 

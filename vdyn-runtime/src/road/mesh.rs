@@ -198,7 +198,7 @@ impl MeshRoad {
         materials: &[(String, f64)],
         cell_size: Option<f64>,
     ) -> Result<MeshRoad, RoadError> {
-        let text = std::fs::read_to_string(path).map_err(|e| RoadError::io(path, e))?;
+        let text = crate::files::read_text(path).map_err(|e| RoadError::io(path, e))?;
         MeshRoad::from_text(path, &text, friction, materials, cell_size)
     }
 

@@ -108,7 +108,7 @@ fn csv_error(path: &Path, lines: &DataLines, err: csv::Error, columns: &[String]
 
 /// The header (checked against `columns`) and every data row, parsed to finite numbers.
 fn read_rows(path: &Path, columns: &[String]) -> Result<Vec<Row>, TableError> {
-    let file_text = std::fs::read_to_string(path).map_err(|source| TableError::Io {
+    let file_text = crate::files::read_text(path).map_err(|source| TableError::Io {
         path: path.to_path_buf(),
         source,
     })?;

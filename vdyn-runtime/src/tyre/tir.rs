@@ -50,7 +50,7 @@ pub struct TirDocument {
 
 impl TirDocument {
     pub fn read(path: &Path) -> Result<TirDocument, TyreError> {
-        let bytes = std::fs::read(path).map_err(|source| TyreError::Io {
+        let bytes = crate::files::read_bytes(path).map_err(|source| TyreError::Io {
             path: path.to_path_buf(),
             source,
         })?;

@@ -44,6 +44,23 @@ pub struct LargestAllocation;
 
 thread_local! {
     static LARGEST: Cell<usize> = const { Cell::new(0) };
+    /// Whether this thread is in a reader under [`check_input`], which reports a panic itself.
+    static READING: Cell<bool> = const { Cell::new(false) };
+}
+
+/// A panic of a reader is caught and reported by [`check_input`]: the panic hook stays quiet
+/// for it (shrinking would print hundreds of backtraces), and only for it, so the other tests
+/// of the binary keep their messages.
+fn quiet_panics_while_reading() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !READING.with(Cell::get) {
+                default(info)
+            }
+        }));
+    });
 }
 
 unsafe impl GlobalAlloc for LargestAllocation {
@@ -281,10 +298,13 @@ pub struct Reader<'a> {
 /// Checks one input: no panic, within [`TIME_BOUND`], no allocation above
 /// [`allocation_bound`]. `Ok(accepted)`: whether the reader accepted the input.
 pub fn check_input(reader: &Reader, input: &[u8]) -> Result<bool, String> {
+    quiet_panics_while_reading();
     let start = Instant::now();
+    READING.with(|r| r.set(true));
     let (outcome, largest) = largest_allocation(|| {
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (reader.read)(input)))
     });
+    READING.with(|r| r.set(false));
     let elapsed = start.elapsed();
     let outcome = match outcome {
         Ok(read) => read,
@@ -330,10 +350,6 @@ fn failures_dir() -> PathBuf {
 /// inputs read. Panics with the minimal failing input (also written to
 /// `target/fuzz-failures/`).
 pub fn fuzz(reader: &Reader, cases: u32) -> u64 {
-    // A panicking reader is caught and reported by `check_input`: keep the hook quiet so the
-    // shrinking does not print hundreds of backtraces.
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
     let cases = env_u64("VDYN_FUZZ_CASES").map_or(cases, |n| n as u32);
     let seed = env_u64("VDYN_FUZZ_SEED").unwrap_or(0x7664_796e); // "vdyn"
     let config = Config {
@@ -361,7 +377,6 @@ pub fn fuzz(reader: &Reader, cases: u32) -> u64 {
         accepted.set(accepted.get() + ok as u64);
         Ok(())
     });
-    std::panic::set_hook(hook);
     if let Err(e) = result {
         let detail = match &e {
             TestError::Fail(reason, (seed, mutations)) => {
