@@ -387,6 +387,16 @@ fn fuzz_regressions_replay() {
 #[test]
 fn one_megabyte_inputs_within_the_time_bound() {
     const MB: usize = 1 << 20;
+    let check = |reader: Reader, input: &[u8]| {
+        let start = std::time::Instant::now();
+        check_input(&reader, input).unwrap();
+        eprintln!(
+            "{}: {} bytes in {:.1?}",
+            reader.name,
+            input.len(),
+            start.elapsed()
+        );
+    };
     let tir =
         std::fs::read_to_string(repo().join("data/tyres/MagicFormula52_Parameters.tir")).unwrap();
     // A long table section appended to a real file.
@@ -396,7 +406,7 @@ fn one_megabyte_inputs_within_the_time_bound() {
         "",
         MB,
     );
-    check_input(&tir_reader(), &big_tir).unwrap();
+    check(tir_reader(), &big_tir);
 
     let mut rows = String::from("x,y\n");
     let mut k = 0;
@@ -404,19 +414,43 @@ fn one_megabyte_inputs_within_the_time_bound() {
         writeln!(rows, "{},{}", k, (k as f64 * 0.01).sin()).unwrap();
         k += 1;
     }
-    check_input(&csv_reader(), rows.as_bytes()).unwrap();
+    check(csv_reader(), rows.as_bytes());
 
     let obj = grid_obj(130, 0.1);
     assert!(obj.len() > MB / 2, "{} bytes", obj.len());
-    check_input(&obj_reader(), obj.as_bytes()).unwrap();
+    check(obj_reader(), obj.as_bytes());
 
     // belgian_block.crg is a real 1.4 MB binary road.
     let crg = std::fs::read(repo().join("data/roads/belgian_block.crg")).unwrap();
-    check_input(&crg_reader(), &crg).unwrap();
-    // and ~1 MB of ASCII rows of a handmade one
+    check(crg_reader(), &crg);
+    // and handmade_straight.crg (ASCII `LRFI`) made 16000 rows long, about 1 MB.
     let straight =
         std::fs::read_to_string(repo().join("data/roads/handmade_straight.crg")).unwrap();
-    check_input(&crg_reader(), straight.as_bytes()).unwrap();
+    let (head, data) = straight.split_at(straight.find("\n$$$$").unwrap() + 1);
+    let (separator, data) = data.split_at(data.find('\n').unwrap() + 1);
+    let rows = 16000;
+    let head = head
+        .replace(
+            "REFERENCE_LINE_END_U     = 22.0",
+            &format!("REFERENCE_LINE_END_U = {}", rows - 1),
+        )
+        .replace(
+            "REFERENCE_LINE_END_X     = 22.0",
+            &format!("REFERENCE_LINE_END_X = {}", rows - 1),
+        );
+    let mut long = head + separator;
+    for line in data
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .cycle()
+        .take(rows)
+    {
+        long.push_str(line);
+        long.push('\n');
+    }
+    assert!(long.len() > 1_000_000, "{} bytes", long.len());
+    read_crg(long.as_bytes()).unwrap();
+    check(crg_reader(), long.as_bytes());
 }
 
 // ---------------------------------------------------------------- claims of a gigabyte

@@ -598,7 +598,7 @@ fn read_ascii(
         if line.trim().is_empty() {
             continue;
         }
-        if expected_rows.is_some_and(|n| values.len() >= n * nch) && row_fill == 0 {
+        if expected_rows.is_some_and(|n| values.len() >= n.saturating_mul(nch)) && row_fill == 0 {
             // Kernel padding after the last row.
             break;
         }
