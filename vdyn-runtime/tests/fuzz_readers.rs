@@ -487,3 +487,12 @@ fn obj_face_claiming_a_billion_vertices_is_refused() {
     assert!(outcome.is_err());
     assert!(largest < 1 << 20, "{largest}-byte allocation");
 }
+
+/// A face whose relative normal index reaches before the first normal (found by fuzzing: tobj
+/// multiplied the wrapped index, an overflow panic in a debug build and a refused file in
+/// release) reads: the road uses positions only. Kept input: fuzz_regressions/obj/.
+#[test]
+fn obj_relative_normal_index_before_the_first_normal_reads() {
+    let text = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nf 1/-7/-5 2/-7/-5 3/-7/-5\n";
+    read_obj(text).unwrap();
+}

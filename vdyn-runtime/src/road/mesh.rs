@@ -240,10 +240,13 @@ impl MeshRoad {
             }
             Ok((mats, map))
         };
-        let source = format!("mtllib vdyn-road-materials\n{text}");
+        let source = format!("mtllib vdyn-road-materials\n{}", face_positions_only(text));
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: false,
+            // Points and lines are no surface (tobj would make degenerate triangles of them).
+            ignore_points: true,
+            ignore_lines: true,
             ..Default::default()
         };
         let (models, mats) = tobj::load_obj_buf(&mut source.as_bytes(), &options, |_| library())
@@ -494,6 +497,29 @@ impl Road for MeshRoad {
 }
 
 /// A tobj error with the file and, where a simple scan finds it, the offending line.
+/// `text` with each face's vertices reduced to their position index (`f 1/2/3 …` → `f 1 …`),
+/// line for line. A road uses no texture coordinates or normals, and tobj 4.0.5 turns a
+/// relative (negative) texture or normal index reaching before the first one into a wrapped
+/// `usize` that overflows (a panic in a debug build, an arbitrary normal in release): found
+/// by fuzzing, kept in tests/fuzz_regressions/obj/.
+fn face_positions_only(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("f") {
+            out.push('f');
+            for word in words {
+                out.push(' ');
+                out.push_str(word.split('/').next().unwrap_or(""));
+            }
+            out.push('\n');
+        } else {
+            out.push_str(line);
+        }
+    }
+    out
+}
+
 fn obj_error(path: &Path, text: &str, error: tobj::LoadError) -> RoadError {
     match first_bad_obj_line(text) {
         Some((line, why)) => RoadError::parse(path, line, 1, format!("{error}: {why}")),

@@ -28,8 +28,14 @@ use proptest::sample::Index;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestError, TestRunner};
 
 /// A reader must finish any input up to 1 MB within this time: longer is a hang (a
-/// correctness bound with a wide margin, not a speed measurement).
-pub const TIME_BOUND: Duration = Duration::from_secs(1);
+/// correctness bound with a wide margin, not a speed measurement). The bound is for optimised
+/// code (`--release`, as the tests run); an unoptimised build, run to find the arithmetic
+/// overflows that panic only there, gets ten times more.
+pub const TIME_BOUND: Duration = if cfg!(debug_assertions) {
+    Duration::from_secs(10)
+} else {
+    Duration::from_secs(1)
+};
 
 /// The largest single allocation a reader may make for an input of `len` bytes: the data it
 /// holds grows with the file, a claim in a header must not.
@@ -46,6 +52,8 @@ thread_local! {
     static LARGEST: Cell<usize> = const { Cell::new(0) };
     /// Whether this thread is in a reader under [`check_input`], which reports a panic itself.
     static READING: Cell<bool> = const { Cell::new(false) };
+    /// Where the reader of this thread last panicked.
+    static PANIC_LOCATION: Cell<Option<&'static str>> = const { Cell::new(None) };
 }
 
 /// A panic of a reader is caught and reported by [`check_input`]: the panic hook stays quiet
@@ -56,7 +64,13 @@ fn quiet_panics_while_reading() {
     ONCE.call_once(|| {
         let default = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
-            if !READING.with(Cell::get) {
+            if READING.with(Cell::get) {
+                let at = info
+                    .location()
+                    .map(|l| format!("{}:{}:{}", l.file(), l.line(), l.column()));
+                // Leaked: a handful of panics per failing test, shrinking included.
+                PANIC_LOCATION.with(|p| p.set(at.map(|s| &*Box::leak(s.into_boxed_str()))));
+            } else {
                 default(info)
             }
         }));
@@ -314,7 +328,8 @@ pub fn check_input(reader: &Reader, input: &[u8]) -> Result<bool, String> {
                 .cloned()
                 .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
                 .unwrap_or_default();
-            return Err(format!("{}: panicked: {message}", reader.name));
+            let at = PANIC_LOCATION.with(Cell::take).unwrap_or("?");
+            return Err(format!("{}: panicked: {message} at {at}", reader.name));
         }
     };
     if elapsed > TIME_BOUND {
