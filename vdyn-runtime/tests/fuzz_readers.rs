@@ -496,3 +496,12 @@ fn obj_relative_normal_index_before_the_first_normal_reads() {
     let text = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nf 1/-7/-5 2/-7/-5 3/-7/-5\n";
     read_obj(text).unwrap();
 }
+
+/// Triangles at x = ±1e308 make the mesh's span infinite: the query grid's cell count
+/// overflowed (found by a targeted input after the fuzzing campaign; a panic in a debug
+/// build; it only wrapped in release). The mesh reads, as one grid cell.
+#[test]
+fn obj_triangles_at_opposite_ends_of_the_f64_range_read() {
+    let text = b"v -1e308 0 0\nv -1e308 1 0\nv -1e308 0 1\nv 1e308 0 0\nv 1e308 1 0\nv 1e308 1 1\nf 1 2 3\nf 4 5 6\n";
+    read_obj(text).unwrap();
+}

@@ -144,8 +144,10 @@ impl CellGrid {
         // Keep the grid within a few cells per triangle (memory), whatever the cell asked for.
         let max_cells = 4 * n + 16;
         loop {
-            let nx = (((hi[0] - lo[0]) / cell).floor() as usize + 1).max(1);
-            let ny = (((hi[1] - lo[1]) / cell).floor() as usize + 1).max(1);
+            // Saturating: triangles near ±1e308 make the span infinite (found by fuzzing; the
+            // `+ 1` overflowed); the loop then grows the cell until the grid is one cell.
+            let nx = (((hi[0] - lo[0]) / cell).floor() as usize).saturating_add(1);
+            let ny = (((hi[1] - lo[1]) / cell).floor() as usize).saturating_add(1);
             if nx.saturating_mul(ny) <= max_cells {
                 let mut grid = CellGrid {
                     x0: lo[0],
