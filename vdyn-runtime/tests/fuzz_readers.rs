@@ -160,6 +160,8 @@ const OBJ_TOKENS: &[&str] = &[
     "v -1e308 0 1e308\n",
     "v nan nan nan\n",
     "v 1e-300 1e-300 0\n",
+    "v 1e308 0 0\nv 1e308 1 0\nv 1e308 0 1\nf -1 -2 -3\n",
+    "v -1e308 0 0\nv -1e308 1 0\nv -1e308 0 1\nf -1 -2 -3\n",
     "v 1 2\n",
     "vt 0 0\n",
     "vn 0 0 1\n",
