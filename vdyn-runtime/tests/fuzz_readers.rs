@@ -461,9 +461,14 @@ fn one_megabyte_inputs_within_the_time_bound() {
 /// the rows are allocated: binary (rows × record size known up front) and ASCII.
 #[test]
 fn crg_header_claiming_a_gigabyte_is_refused_before_allocating() {
-    for format in ["KRBI", "KDBI", "LRFI", "KRFI"] {
+    // 1e7 m by 0.01 m: 10⁹ rows; 1e300 m: a row count past usize (the ASCII reader's
+    // `rows × channels` overflowed, a panic in a debug build: now saturating).
+    let claims = ["KRBI", "KDBI", "LRFI", "KRFI"]
+        .into_iter()
+        .flat_map(|f| [(f, "1e7"), (f, "1e300")]);
+    for (format, end_u) in claims {
         let text = format!(
-            "$ROAD_CRG\nREFERENCE_LINE_START_U = 0\nREFERENCE_LINE_END_U = 1e7\n\
+            "$ROAD_CRG\nREFERENCE_LINE_START_U = 0\nREFERENCE_LINE_END_U = {end_u}\n\
              REFERENCE_LINE_INCREMENT = 0.01\nLONG_SECTION_V_RIGHT = -1\n\
              LONG_SECTION_V_INCREMENT = 1\n$\n$KD_DEFINITION\n#:{format}\n\
              D:long section 1,m\nD:long section 2,m\nD:long section 3,m\n$\n$$$$\n"
