@@ -249,7 +249,6 @@ impl MeshRoad {
             // Points and lines are no surface (tobj would make degenerate triangles of them).
             ignore_points: true,
             ignore_lines: true,
-            ..Default::default()
         };
         let (models, mats) = tobj::load_obj_buf(&mut source.as_bytes(), &options, |_| library())
             .map_err(|e| obj_error(path, text, e))?;
