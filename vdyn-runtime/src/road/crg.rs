@@ -127,7 +127,7 @@ struct Format {
 
 /// Reads an OpenCRG file; errors name the file and, in the header and ASCII data, the line.
 pub fn read_crg(path: &Path, nan_fill: CrgNanFill) -> Result<CrgFile, RoadError> {
-    let bytes = std::fs::read(path).map_err(|e| RoadError::io(path, e))?;
+    let bytes = crate::files::read_bytes(path).map_err(|e| RoadError::io(path, e))?;
     parse_crg(path, &bytes, nan_fill)
 }
 
@@ -598,7 +598,7 @@ fn read_ascii(
         if line.trim().is_empty() {
             continue;
         }
-        if expected_rows.is_some_and(|n| values.len() >= n * nch) && row_fill == 0 {
+        if expected_rows.is_some_and(|n| values.len() >= n.saturating_mul(nch)) && row_fill == 0 {
             // Kernel padding after the last row.
             break;
         }

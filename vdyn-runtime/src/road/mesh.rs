@@ -144,8 +144,10 @@ impl CellGrid {
         // Keep the grid within a few cells per triangle (memory), whatever the cell asked for.
         let max_cells = 4 * n + 16;
         loop {
-            let nx = (((hi[0] - lo[0]) / cell).floor() as usize + 1).max(1);
-            let ny = (((hi[1] - lo[1]) / cell).floor() as usize + 1).max(1);
+            // Saturating: triangles near ±1e308 make the span infinite (found by fuzzing; the
+            // `+ 1` overflowed); the loop then grows the cell until the grid is one cell.
+            let nx = (((hi[0] - lo[0]) / cell).floor() as usize).saturating_add(1);
+            let ny = (((hi[1] - lo[1]) / cell).floor() as usize).saturating_add(1);
             if nx.saturating_mul(ny) <= max_cells {
                 let mut grid = CellGrid {
                     x0: lo[0],
@@ -198,7 +200,7 @@ impl MeshRoad {
         materials: &[(String, f64)],
         cell_size: Option<f64>,
     ) -> Result<MeshRoad, RoadError> {
-        let text = std::fs::read_to_string(path).map_err(|e| RoadError::io(path, e))?;
+        let text = crate::files::read_text(path).map_err(|e| RoadError::io(path, e))?;
         MeshRoad::from_text(path, &text, friction, materials, cell_size)
     }
 
@@ -240,11 +242,13 @@ impl MeshRoad {
             }
             Ok((mats, map))
         };
-        let source = format!("mtllib vdyn-road-materials\n{text}");
+        let source = format!("mtllib vdyn-road-materials\n{}", face_positions_only(text));
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: false,
-            ..Default::default()
+            // Points and lines are no surface (tobj would make degenerate triangles of them).
+            ignore_points: true,
+            ignore_lines: true,
         };
         let (models, mats) = tobj::load_obj_buf(&mut source.as_bytes(), &options, |_| library())
             .map_err(|e| obj_error(path, text, e))?;
@@ -494,6 +498,29 @@ impl Road for MeshRoad {
 }
 
 /// A tobj error with the file and, where a simple scan finds it, the offending line.
+/// `text` with each face's vertices reduced to their position index (`f 1/2/3 …` → `f 1 …`),
+/// line for line. A road uses no texture coordinates or normals, and tobj 4.0.5 turns a
+/// relative (negative) texture or normal index reaching before the first one into a wrapped
+/// `usize` that overflows (a panic in a debug build, an arbitrary normal in release): found
+/// by fuzzing, kept in tests/fuzz_regressions/obj/.
+fn face_positions_only(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("f") {
+            out.push('f');
+            for word in words {
+                out.push(' ');
+                out.push_str(word.split('/').next().unwrap_or(""));
+            }
+            out.push('\n');
+        } else {
+            out.push_str(line);
+        }
+    }
+    out
+}
+
 fn obj_error(path: &Path, text: &str, error: tobj::LoadError) -> RoadError {
     match first_bad_obj_line(text) {
         Some((line, why)) => RoadError::parse(path, line, 1, format!("{error}: {why}")),
