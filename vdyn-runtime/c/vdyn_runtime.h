@@ -29,17 +29,25 @@ typedef struct {
  * `coefficients` in the layout of Rust `Table::coefficients()`: [cell][output][coefficient],
  * cells row-major (last axis fastest), 4 power-basis coefficients u^p per cell and output in
  * 1-D, 16 (u1^p u2^q at index 4p + q) in 2-D; u in [0, 1] the local coordinate of the cell. */
+/* `extrapolate`: what the table does outside its range (Rust `table::Extrapolation`; 0, the
+ * default of a designated initializer, is linear). */
+#define VDYN_TABLE_LINEAR 0
+#define VDYN_TABLE_CLAMP 1
+#define VDYN_TABLE_ERROR 2
 typedef struct {
     int nvars, noutputs;
     double start[2], step[2];
     int len[2];
     const double *coefficients;
+    int extrapolate;
 } vdyn_table;
 
 /* Every output at x (nvars values) into out[0 .. noutputs-1] (Rust `Table::eval`). Returns 1
- * when a coordinate was clamped to its range (beyond an end by more than 1e-9 of a step: the
- * value at the end, zero derivatives with respect to the clamped variable), else 0; the caller
- * counts clamps. A NaN coordinate gives NaN values. */
+ * when a coordinate was outside its range (beyond an end by more than 1e-9 of a step), else 0;
+ * the caller counts these range exits. Outside, the table extrapolates linearly from the edge
+ * value and slope (zero second derivative), or with VDYN_TABLE_CLAMP holds the value at the end
+ * with zero derivatives with respect to the clamped variable. A NaN coordinate gives NaN
+ * values. */
 int vdyn_table_eval(const vdyn_table *t, const double *x, vdyn_table_value *out);
 
 /* Bit `p` of a part mask selects part p of an output: 0 the value, 1 + i d[i], 3 + 2i + j
@@ -48,7 +56,7 @@ int vdyn_table_eval(const vdyn_table *t, const double *x, vdyn_table_value *out)
 
 /* Only the parts of each output that parts[k] selects, into out[k] for k = 0 .. noutputs-1
  * (Rust `Table::eval_parts`): every number computed has the bits vdyn_table_eval gives it;
- * the others are not written. Returns 1 when clamped, as vdyn_table_eval. */
+ * the others are not written. Returns 1 when outside, as vdyn_table_eval. */
 int vdyn_table_eval_parts(const vdyn_table *t, const double *x, const unsigned char *parts,
                           vdyn_table_value *out);
 

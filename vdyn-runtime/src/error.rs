@@ -34,6 +34,17 @@ pub enum SolverError {
     /// A geometric degeneracy in a force element (e.g. the two points of a spring coincide).
     #[error("force element `{element}`: {reason}")]
     Degenerate { element: String, reason: String },
+    /// A table whose model option is `extrapolate: error` was evaluated outside its range
+    /// (DESIGN §3): `table` names its element, `variable` the coordinate or signal.
+    #[error("table of `{table}` evaluated outside its range at t = {t}: {variable} = {value} (range {min} .. {max}; the model asks `extrapolate: error`)")]
+    TableRange {
+        table: String,
+        variable: String,
+        value: f64,
+        min: f64,
+        max: f64,
+        t: f64,
+    },
     /// The static equilibrium search did not converge.
     #[error("settle did not converge after {iterations} iterations: largest residual force {residual:.3e} on coordinate `{coordinate}` (tolerance {tolerance:.1e} N or N m){}", if reason.is_empty() { String::new() } else { format!("; {reason}") })]
     SettleFailed {

@@ -11,12 +11,20 @@
 //! derivatives of linear data are exactly zero. Cubic data are reproduced in the interior: the
 //! natural end condition's error decays by `2 - √3 ≈ 0.27` per node away from each end.
 //!
-//! **Outside the range** (DESIGN §3: "clamp, count, and report it"): the point is clamped to
-//! the nearest in-range point; the value there is returned and the first and second
-//! derivatives with respect to every clamped variable are zero (the table does not extrapolate).
-//! Each clamped evaluation increments a counter the caller reads with [`Table::clamp_count`].
-//! A point beyond an end by less than `1e-9` of a step is taken as in range (round-off in the
-//! caller's coordinate must not switch the derivative off at the last grid value).
+//! **Outside the range** (DESIGN §3, [`Extrapolation`]): by default a table continues linearly
+//! from its boundary value and boundary slope (C¹ extrapolation): in the edge cell's local
+//! coordinate the cubic basis `u^p` of every variable beyond its range is replaced by its
+//! tangent line at the edge, `e^p + p e^(p-1) (u - e)` (`e` = 0 or 1), so value and first
+//! derivatives are continuous across the boundary and the second derivative with respect to
+//! that variable is zero beyond it (a 2-D table beyond both ranges is bilinear in the corner).
+//! A macro-joint thus keeps the Jacobian columns it has at the edge and `M` its rank. Per table
+//! the model may ask instead for `clamp` (the value at the nearest in-range point, zero
+//! derivatives with respect to the clamped variables: the behaviour before issue 11) or `error`
+//! (extrapolate as `linear` so the numbers stay finite, and record the first point outside,
+//! [`Table::range_violation`], which the step turns into `SolverError::TableRange`).
+//! Every evaluation outside the range increments a counter the caller reads with
+//! [`Table::range_exits`]. A point beyond an end by less than `1e-9` of a step is taken as in
+//! range (round-off in the caller's coordinate must not count as an exit).
 //!
 //! **Partial evaluation** ([`Table::eval_parts`], `parts.rs`): generated code asks only for the
 //! outputs and parts its plan reads; each number it gets is bit-identical to [`Table::eval`]'s.
@@ -33,17 +41,62 @@ mod parts;
 mod spline;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 pub use error::TableError;
+
+use crate::error::SolverError;
 pub use parts::{part_bit, varying_parts, ALL_PARTS};
 
 /// The names of a macro table's output columns, in order: origin and Cardan x-y-z angles of a
 /// macro-joint's child frame in its parent frame (`model::MacroJoint`).
 pub const MACRO_TABLE_OUTPUTS: [&str; 6] = ["x", "y", "z", "ax", "ay", "az"];
 
-/// A point beyond an end of an axis by less than this fraction of a step is not clamped.
+/// A point beyond an end of an axis by less than this fraction of a step is in range.
 const CLAMP_TOLERANCE: f64 = 1e-9;
+
+/// What a table does at a point outside its range (model option `extrapolate`, DESIGN §3).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Extrapolation {
+    /// Continue linearly from the boundary value and slope (C¹; zero second derivative).
+    #[default]
+    Linear,
+    /// Hold the value at the nearest in-range point, zero derivatives across the edge. Refused
+    /// on macro-joint tables by the loader: zero Jacobian columns make `M` singular.
+    Clamp,
+    /// As `Linear`, and record the first point outside: the step stops with
+    /// `SolverError::TableRange`.
+    Error,
+}
+
+impl Extrapolation {
+    /// The model-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Extrapolation::Linear => "linear",
+            Extrapolation::Clamp => "clamp",
+            Extrapolation::Error => "error",
+        }
+    }
+
+    /// The C runtime's `VDYN_TABLE_*` code (vdyn_runtime.h).
+    pub fn c_code(self) -> i32 {
+        match self {
+            Extrapolation::Linear => 0,
+            Extrapolation::Clamp => 1,
+            Extrapolation::Error => 2,
+        }
+    }
+}
+
+/// The first point outside the range a table with [`Extrapolation::Error`] was evaluated at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeViolation {
+    /// The index of the variable outside its range.
+    pub variable: usize,
+    /// Its value.
+    pub value: f64,
+}
 
 /// One regular grid axis: values `start + k step`, `k = 0 .. len`.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,11 +143,17 @@ pub struct Table {
     coefficients: Vec<f64>,
     /// The file the table was read from, for reports.
     source: Option<PathBuf>,
-    /// Evaluations that were clamped since load.
+    /// What the table does outside its range.
+    extrapolation: Extrapolation,
+    /// Evaluations outside the range since load.
     clamped: AtomicU64,
+    /// `Error` mode: 1 + the variable of the first point outside (0: none), and its value's
+    /// bits in `violation_value`.
+    violation_variable: AtomicUsize,
+    violation_value: AtomicU64,
 }
 
-/// A clone starts with the original's clamp count and counts on its own from then.
+/// A clone starts with the original's counter and violation and counts on its own from then.
 impl Clone for Table {
     fn clone(&self) -> Self {
         Table {
@@ -102,33 +161,49 @@ impl Clone for Table {
             outputs: self.outputs.clone(),
             coefficients: self.coefficients.clone(),
             source: self.source.clone(),
-            clamped: AtomicU64::new(self.clamp_count()),
+            extrapolation: self.extrapolation,
+            clamped: AtomicU64::new(self.range_exits()),
+            violation_variable: AtomicUsize::new(self.violation_variable.load(Ordering::Relaxed)),
+            violation_value: AtomicU64::new(self.violation_value.load(Ordering::Relaxed)),
         }
     }
 }
 
-/// Where a coordinate falls on an axis: the cell, the local coordinate in it, whether clamped.
+/// Where a coordinate falls on an axis: the cell, the local coordinate in it (beyond `[0, 1]`
+/// outside the range, exactly the edge when clamped), and the edge it is beyond, if any.
 #[derive(Debug, Clone, Copy)]
 struct Location {
     cell: usize,
     u: f64,
-    clamped: bool,
+    outside: Option<Edge>,
 }
 
-fn locate(axis: &Axis, x: f64) -> Location {
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Edge {
+    Low,
+    High,
+}
+
+fn locate(axis: &Axis, x: f64, clamp: bool) -> Location {
     let last_cell = axis.len - 2;
     let s = (x - axis.start) / axis.step;
+    // An infinite point has no tangent-line value: unless clamped it is treated as NaN.
+    let s = if s.is_infinite() && !clamp {
+        f64::NAN
+    } else {
+        s
+    };
     if s < -CLAMP_TOLERANCE {
         Location {
             cell: 0,
-            u: 0.0,
-            clamped: true,
+            u: if clamp { 0.0 } else { s },
+            outside: Some(Edge::Low),
         }
     } else if s > (axis.len - 1) as f64 + CLAMP_TOLERANCE {
         Location {
             cell: last_cell,
-            u: 1.0,
-            clamped: true,
+            u: if clamp { 1.0 } else { s - last_cell as f64 },
+            outside: Some(Edge::High),
         }
     } else {
         // A NaN `s` gives cell 0 (saturating cast) and a NaN `u`, so NaN values follow.
@@ -136,18 +211,38 @@ fn locate(axis: &Axis, x: f64) -> Location {
         Location {
             cell,
             u: s - cell as f64,
-            clamped: false,
+            outside: None,
         }
     }
 }
 
-/// `[u^p]`, `[d/du u^p]`, `[d²/du² u^p]` for `p = 0..4`.
-fn powers(u: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
-    (
-        [1.0, u, u * u, u * u * u],
-        [0.0, 1.0, 2.0 * u, 3.0 * u * u],
-        [0.0, 0.0, 2.0, 6.0 * u],
-    )
+/// `[u^p]`, `[d/du u^p]`, `[d²/du² u^p]` for `p = 0..4` in range or clamped; beyond an edge
+/// `e` (linear extrapolation) the tangent lines `e^p + p e^(p-1) (u - e)`, their slopes and
+/// zero: at `e = 0` `[1, u, 0, 0]`, at `e = 1` `[1, u, 2u - 1, 3u - 2]`.
+fn powers(at: &Location, clamp: bool) -> ([f64; 4], [f64; 4], [f64; 4]) {
+    let u = at.u;
+    match at.outside {
+        Some(Edge::Low) if !clamp => ([1.0, u, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0; 4]),
+        Some(Edge::High) if !clamp => (
+            [1.0, u, 2.0 * u - 1.0, 3.0 * u - 2.0],
+            [0.0, 1.0, 2.0, 3.0],
+            [0.0; 4],
+        ),
+        _ => (
+            [1.0, u, u * u, u * u * u],
+            [0.0, 1.0, 2.0 * u, 3.0 * u * u],
+            [0.0, 0.0, 2.0, 6.0 * u],
+        ),
+    }
+}
+
+/// The derivative scale `1/h` of an axis: zero across a clamped edge.
+fn slope_scale(axis: &Axis, at: &Location, clamp: bool) -> f64 {
+    if clamp && at.outside.is_some() {
+        0.0
+    } else {
+        1.0 / axis.step
+    }
 }
 
 impl Table {
@@ -213,7 +308,10 @@ impl Table {
             outputs,
             coefficients,
             source: None,
+            extrapolation: Extrapolation::Linear,
             clamped: AtomicU64::new(0),
+            violation_variable: AtomicUsize::new(0),
+            violation_value: AtomicU64::new(0),
         })
     }
 
@@ -250,7 +348,10 @@ impl Table {
             outputs,
             coefficients,
             source: None,
+            extrapolation: Extrapolation::Linear,
             clamped: AtomicU64::new(0),
+            violation_variable: AtomicUsize::new(0),
+            violation_value: AtomicU64::new(0),
         })
     }
 
@@ -284,19 +385,81 @@ impl Table {
             .map_or((f64::NAN, f64::NAN), |a| (a.start, a.end()))
     }
 
-    /// How many evaluations were clamped (a variable outside its range) since load or the last
-    /// [`Table::reset_clamp_count`].
-    pub fn clamp_count(&self) -> u64 {
+    /// This table with another behaviour outside its range.
+    pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Table {
+        self.extrapolation = extrapolation;
+        self
+    }
+
+    pub fn extrapolation(&self) -> Extrapolation {
+        self.extrapolation
+    }
+
+    /// How many evaluations had a variable outside its range since load or the last
+    /// [`Table::reset_clamp_count`] (whatever the [`Extrapolation`]).
+    pub fn range_exits(&self) -> u64 {
         self.clamped.load(Ordering::Relaxed)
     }
 
+    /// [`Table::range_exits`] (the name from when tables always clamped).
+    pub fn clamp_count(&self) -> u64 {
+        self.range_exits()
+    }
+
+    /// Resets the counter of [`Table::range_exits`] and the recorded [`Table::range_violation`].
     pub fn reset_clamp_count(&self) {
         self.clamped.store(0, Ordering::Relaxed);
+        self.violation_variable.store(0, Ordering::Relaxed);
+    }
+
+    /// With [`Extrapolation::Error`]: the first point outside the range since load or the last
+    /// reset; `None` in the other modes.
+    pub fn range_violation(&self) -> Option<RangeViolation> {
+        match self.violation_variable.load(Ordering::Relaxed) {
+            0 => None,
+            k => Some(RangeViolation {
+                variable: k - 1,
+                value: f64::from_bits(self.violation_value.load(Ordering::Relaxed)),
+            }),
+        }
+    }
+
+    /// With [`Extrapolation::Error`] and a recorded [`Table::range_violation`]: the step's
+    /// error, naming the table by its element and the variable by its axis.
+    pub fn range_error(&self, element: &str, t: f64) -> Option<SolverError> {
+        let violation = self.range_violation()?;
+        let (min, max) = self.range(violation.variable);
+        Some(SolverError::TableRange {
+            table: element.to_string(),
+            variable: self
+                .axes
+                .get(violation.variable)
+                .map_or_else(String::new, |a| a.name.clone()),
+            value: violation.value,
+            min,
+            max,
+            t,
+        })
+    }
+
+    /// Counts an evaluation outside the range; in `Error` mode records the first such point.
+    fn count_exit(&self, variable: usize, value: f64) {
+        self.clamped.fetch_add(1, Ordering::Relaxed);
+        if self.extrapolation == Extrapolation::Error
+            && self
+                .violation_variable
+                .compare_exchange(0, variable + 1, Ordering::Relaxed, Ordering::Relaxed)
+                .is_ok()
+        {
+            self.violation_value
+                .store(value.to_bits(), Ordering::Relaxed);
+        }
     }
 
     /// Evaluates every output at `x` (one entry per variable) into `out[k]` for
-    /// `k < min(out.len(), outputs().len())`; returns true if `x` was clamped. Does not
-    /// allocate. A missing or NaN entry of `x` gives NaN values; an infinite one is clamped.
+    /// `k < min(out.len(), outputs().len())`; returns true if `x` was outside the range
+    /// (counted). Does not allocate. A missing or NaN entry of `x` gives NaN values (not
+    /// counted), so does an infinite one unless the table clamps (then it is clamped).
     pub fn eval(&self, x: &[f64], out: &mut [TableValue]) -> bool {
         self.eval_from(0, x, out)
     }
@@ -308,15 +471,16 @@ impl Table {
         one[0]
     }
 
-    /// Outputs `first..` at `x` into `out` (as many as fit); counts a clamped evaluation.
+    /// Outputs `first..` at `x` into `out` (as many as fit); counts an evaluation outside the range.
     fn eval_from(&self, first: usize, x: &[f64], out: &mut [TableValue]) -> bool {
         let n_outputs = self.outputs.len();
         let first = first.min(n_outputs);
         let coordinate = |i: usize| x.get(i).copied().unwrap_or(f64::NAN);
+        let clamp = self.extrapolation == Extrapolation::Clamp;
         let clamped = if let [axis] = self.axes.as_slice() {
-            let at = locate(axis, coordinate(0));
-            let (p, dp, ddp) = powers(at.u);
-            let scale = if at.clamped { 0.0 } else { 1.0 / axis.step };
+            let at = locate(axis, coordinate(0), clamp);
+            let (p, dp, ddp) = powers(&at, clamp);
+            let scale = slope_scale(axis, &at, clamp);
             let block =
                 &self.coefficients[(at.cell * n_outputs + first) * 4..][..(n_outputs - first) * 4];
             for (c, o) in block.chunks_exact(4).zip(out.iter_mut()) {
@@ -327,14 +491,14 @@ impl Table {
                     dd: [[dot(&ddp) * scale * scale, 0.0], [0.0, 0.0]],
                 };
             }
-            at.clamped
+            at.outside.map(|_| 0)
         } else if let [axis1, axis2] = self.axes.as_slice() {
-            let at1 = locate(axis1, coordinate(0));
-            let at2 = locate(axis2, coordinate(1));
-            let (p1, dp1, ddp1) = powers(at1.u);
-            let (p2, dp2, ddp2) = powers(at2.u);
-            let scale1 = if at1.clamped { 0.0 } else { 1.0 / axis1.step };
-            let scale2 = if at2.clamped { 0.0 } else { 1.0 / axis2.step };
+            let at1 = locate(axis1, coordinate(0), clamp);
+            let at2 = locate(axis2, coordinate(1), clamp);
+            let (p1, dp1, ddp1) = powers(&at1, clamp);
+            let (p2, dp2, ddp2) = powers(&at2, clamp);
+            let scale1 = slope_scale(axis1, &at1, clamp);
+            let scale2 = slope_scale(axis2, &at2, clamp);
             let cell = at1.cell * (axis2.len - 1) + at2.cell;
             let block =
                 &self.coefficients[(cell * n_outputs + first) * 16..][..(n_outputs - first) * 16];
@@ -361,14 +525,14 @@ impl Table {
                     ],
                 };
             }
-            at1.clamped || at2.clamped
+            at1.outside.map(|_| 0).or(at2.outside.map(|_| 1))
         } else {
-            false
+            None
         };
-        if clamped {
-            self.clamped.fetch_add(1, Ordering::Relaxed);
+        if let Some(variable) = clamped {
+            self.count_exit(variable, coordinate(variable));
         }
-        clamped
+        clamped.is_some()
     }
 }
 

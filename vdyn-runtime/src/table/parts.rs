@@ -10,9 +10,7 @@
 //! (16 multiply-adds) unless `∂²/∂x₁²` is read. (Skipping the other rows too was measured
 //! slower in C: the conditional loop is no longer unrolled; callgrind, truck outputs kernel.)
 
-use std::sync::atomic::Ordering;
-
-use super::{locate, powers, Table, TableValue};
+use super::{locate, powers, slope_scale, Extrapolation, Table, TableValue};
 
 /// Bit of part `part` in a part mask: `part` 0 the value, `1 + i` the first derivative
 /// `∂/∂x_i`, `3 + 2 i + j` the second derivative `∂²/∂x_i∂x_j` (the numbering of
@@ -46,15 +44,16 @@ impl Table {
     /// Evaluates, at `x`, part `p` of output `k` where bit `p` of `parts[k]` is set (bits as
     /// [`part_bit`]), for `k < min(parts.len(), out.len(), outputs().len())`, into `out[k]`;
     /// every other number of `out` is left as it was. Each computed number equals the one
-    /// [`Table::eval`] computes bit for bit. Returns true if `x` was clamped and counts it,
+    /// [`Table::eval`] computes bit for bit. Returns true if `x` was outside the range and counts it,
     /// as [`Table::eval`] does (even if no part is asked for). Does not allocate.
     pub fn eval_parts(&self, x: &[f64], parts: &[u8], out: &mut [TableValue]) -> bool {
         let n_outputs = self.outputs.len();
         let coordinate = |i: usize| x.get(i).copied().unwrap_or(f64::NAN);
+        let clamp = self.extrapolation == Extrapolation::Clamp;
         let clamped = if let [axis] = self.axes.as_slice() {
-            let at = locate(axis, coordinate(0));
-            let (p, dp, ddp) = powers(at.u);
-            let scale = if at.clamped { 0.0 } else { 1.0 / axis.step };
+            let at = locate(axis, coordinate(0), clamp);
+            let (p, dp, ddp) = powers(&at, clamp);
+            let scale = slope_scale(axis, &at, clamp);
             let block = &self.coefficients[at.cell * n_outputs * 4..][..n_outputs * 4];
             for ((c, o), &mask) in block.chunks_exact(4).zip(out.iter_mut()).zip(parts) {
                 let dot = |w: &[f64; 4]| w.iter().zip(c).map(|(w, c)| w * c).sum::<f64>();
@@ -80,14 +79,14 @@ impl Table {
                     o.dd[1][1] = 0.0;
                 }
             }
-            at.clamped
+            at.outside.map(|_| 0)
         } else if let [axis1, axis2] = self.axes.as_slice() {
-            let at1 = locate(axis1, coordinate(0));
-            let at2 = locate(axis2, coordinate(1));
-            let (p1, dp1, ddp1) = powers(at1.u);
-            let (p2, dp2, ddp2) = powers(at2.u);
-            let scale1 = if at1.clamped { 0.0 } else { 1.0 / axis1.step };
-            let scale2 = if at2.clamped { 0.0 } else { 1.0 / axis2.step };
+            let at1 = locate(axis1, coordinate(0), clamp);
+            let at2 = locate(axis2, coordinate(1), clamp);
+            let (p1, dp1, ddp1) = powers(&at1, clamp);
+            let (p2, dp2, ddp2) = powers(&at2, clamp);
+            let scale1 = slope_scale(axis1, &at1, clamp);
+            let scale2 = slope_scale(axis2, &at2, clamp);
             let cell = at1.cell * (axis2.len - 1) + at2.cell;
             let block = &self.coefficients[cell * n_outputs * 16..][..n_outputs * 16];
             for ((c, o), &mask) in block.chunks_exact(16).zip(out.iter_mut()).zip(parts) {
@@ -137,14 +136,14 @@ impl Table {
                     o.dd[1][1] = dot(&p1, &row[2]) * scale2 * scale2;
                 }
             }
-            at1.clamped || at2.clamped
+            at1.outside.map(|_| 0).or(at2.outside.map(|_| 1))
         } else {
-            false
+            None
         };
-        if clamped {
-            self.clamped.fetch_add(1, Ordering::Relaxed);
+        if let Some(variable) = clamped {
+            self.count_exit(variable, coordinate(variable));
         }
-        clamped
+        clamped.is_some()
     }
 }
 
@@ -191,7 +190,15 @@ mod tests {
             })
             .collect();
         let names = (0..outputs).map(|k| format!("y{k}")).collect();
-        Table::from_grid(axes, names, values).expect("a valid grid")
+        // Every behaviour outside the range: the point set reaches 20 % beyond it.
+        let extrapolation = [
+            Extrapolation::Linear,
+            Extrapolation::Clamp,
+            Extrapolation::Error,
+        ][random.below(3)];
+        Table::from_grid(axes, names, values)
+            .expect("a valid grid")
+            .with_extrapolation(extrapolation)
     }
 
     /// A point over the table's range and 20 % beyond it; now and then a grid end exactly,

@@ -1,5 +1,5 @@
 //! Evaluation tests: exactness on linear data, accuracy on smooth data, derivative consistency,
-//! continuity, clamping.
+//! continuity, linear extrapolation (C¹) beyond the range, clamping, the `error` mode.
 
 // Index loops over i, j mirror the ∂²/∂x_i∂x_j they check.
 #![allow(clippy::needless_range_loop)]
@@ -190,7 +190,7 @@ fn value_slope_and_curvature_are_continuous_across_cells_1d() {
 #[test]
 fn clamping_1d_holds_the_end_value_zeroes_derivatives_and_counts() {
     let f = |x: f64| 1.0 + x + x * x;
-    let table = table_1d(-1.0, 0.5, 5, f);
+    let table = table_1d(-1.0, 0.5, 5, f).with_extrapolation(Extrapolation::Clamp);
     let inside = table.eval_output(0, &[0.3]);
     assert_eq!(table.clamp_count(), 0);
     assert!(inside.d[0] != 0.0);
@@ -424,7 +424,8 @@ fn value_slope_and_curvature_are_continuous_across_cells_2d() {
 #[test]
 fn clamping_2d_zeroes_only_the_clamped_variable_and_counts() {
     let f = |x: f64, y: f64| x * x + 3.0 * x * y + y;
-    let table = table_2d((-1.0, 0.5, 5), (0.0, 0.25, 5), f);
+    let table =
+        table_2d((-1.0, 0.5, 5), (0.0, 0.25, 5), f).with_extrapolation(Extrapolation::Clamp);
     let inside = table.eval_output(0, &[1.0, 0.6]);
     let mut out = [TableValue::default()];
     // x above its range: value at x = 1, ∂/∂x terms zero, ∂/∂y terms those at x = 1.
@@ -633,4 +634,165 @@ fn a_table_rebuilt_from_its_coefficients_evaluates_identically() {
     }
     let short = table.coefficients()[1..].to_vec();
     assert!(Table::from_coefficients(axes, vec!["y".into()], short).is_err());
+}
+
+/// Value and first derivatives of the 1-D table just inside and just outside `edge`.
+fn across_1d(table: &Table, edge: f64, outward: f64) -> (TableValue, TableValue) {
+    let h = 1e-7;
+    (
+        table.eval_output(0, &[edge - outward * h]),
+        table.eval_output(0, &[edge + outward * h]),
+    )
+}
+
+#[test]
+fn linear_extrapolation_1d_continues_value_and_slope_with_zero_curvature() {
+    // Curved data: the slope at each end is far from zero and the curvature is not.
+    let f = |x: f64| (2.0 * x).sin() + 0.3 * x * x * x + x;
+    let table = table_1d(-1.0, 0.1, 21, f);
+    assert_eq!(table.extrapolation(), Extrapolation::Linear);
+    for (edge, outward) in [(-1.0, -1.0), (1.0, 1.0)] {
+        let at_edge = table.eval_output(0, &[edge]);
+        assert!(at_edge.d[0].abs() > 0.5, "slope {} at {edge}", at_edge.d[0]);
+        // C¹ across the edge: over 2e-7 the value moves by slope × 2e-7 and the slope by
+        // at most a round-off (the natural spline's curvature is zero at its ends).
+        let (inside, outside) = across_1d(&table, edge, outward);
+        let jump = outside.value - inside.value - at_edge.d[0] * 2e-7 * outward;
+        assert!(jump.abs() < 1e-12, "value jump {jump} at {edge}");
+        assert!(
+            (outside.d[0] - inside.d[0]).abs() < 1e-6,
+            "slope jump at {edge}: {} vs {}",
+            inside.d[0],
+            outside.d[0]
+        );
+        // Beyond: the tangent line at the edge, zero curvature.
+        for distance in [0.05, 0.3, 4.0] {
+            let x = edge + outward * distance;
+            let mut out = [TableValue::default()];
+            assert!(table.eval(&[x], &mut out));
+            let line = at_edge.value + at_edge.d[0] * (x - edge);
+            assert!(
+                (out[0].value - line).abs() < 1e-12 * (1.0 + line.abs()),
+                "{} vs {line} at {x}",
+                out[0].value
+            );
+            assert!((out[0].d[0] - at_edge.d[0]).abs() < 1e-12);
+            assert_eq!(out[0].dd[0][0], 0.0);
+        }
+    }
+    // An infinite point has no tangent line: NaN, not counted (the solver catches it).
+    let mut out = [TableValue::default()];
+    assert!(!table.eval(&[f64::INFINITY], &mut out));
+    assert!(out[0].value.is_nan());
+    assert_eq!(table.range_exits(), 6 + 2);
+    assert_eq!(table.range_violation(), None);
+}
+
+/// Central differences of value → first derivatives and of first → second derivatives.
+fn check_derivatives_2d(table: &Table, x: [f64; 2], tolerance: f64) {
+    let h = 1e-6;
+    let at = table.eval_output(0, &x);
+    for i in 0..2 {
+        let mut plus = x;
+        let mut minus = x;
+        plus[i] += h;
+        minus[i] -= h;
+        let (p, m) = (table.eval_output(0, &plus), table.eval_output(0, &minus));
+        let d = (p.value - m.value) / (2.0 * h);
+        assert!(
+            (d - at.d[i]).abs() < tolerance,
+            "∂/∂x{i} at {x:?}: {d} vs {}",
+            at.d[i]
+        );
+        for j in 0..2 {
+            let dd = (p.d[j] - m.d[j]) / (2.0 * h);
+            assert!(
+                (dd - at.dd[i][j]).abs() < tolerance,
+                "∂²/∂x{i}∂x{j} at {x:?}: {dd} vs {}",
+                at.dd[i][j]
+            );
+        }
+    }
+}
+
+#[test]
+fn linear_extrapolation_2d_is_c1_across_edges_and_corners_and_linear_beyond() {
+    let f = |x: f64, y: f64| (x + 0.5 * y).sin() + x * x * y;
+    let table = table_2d((-1.0, 0.25, 9), (0.0, 0.25, 5), f);
+    // x beyond its upper end, y inside: linear in x with the edge's slope, which still varies
+    // with y; ∂²/∂x² is zero, the mixed and ∂²/∂y² terms are the extrapolant's own.
+    let edge = table.eval_output(0, &[1.0, 0.6]);
+    let beyond = table.eval_output(0, &[1.5, 0.6]);
+    assert!((beyond.value - (edge.value + 0.5 * edge.d[0])).abs() < 1e-12);
+    assert!((beyond.d[0] - edge.d[0]).abs() < 1e-12);
+    assert!((beyond.d[1] - (edge.d[1] + 0.5 * edge.dd[0][1])).abs() < 1e-12);
+    assert_eq!(beyond.dd[0][0], 0.0);
+    assert!((beyond.dd[0][1] - edge.dd[0][1]).abs() < 1e-12);
+    // Derivatives are those of the extrapolant (finite differences), outside and in corners.
+    for x in [
+        [1.5, 0.6],
+        [-1.7, 0.3],
+        [0.2, 1.4],
+        [0.2, -0.5],
+        [1.3, 1.2],
+        [-1.4, -0.3],
+    ] {
+        check_derivatives_2d(&table, x, 1e-6);
+    }
+    // Both beyond (a corner): bilinear, so both pure second derivatives vanish.
+    let corner = table.eval_output(0, &[1.3, 1.2]);
+    assert_eq!((corner.dd[0][0], corner.dd[1][1]), (0.0, 0.0));
+    // C¹ across every edge and at a corner: value and first derivatives continuous.
+    let h = 1e-8;
+    for (inside, outside) in [
+        ([1.0 - h, 0.6], [1.0 + h, 0.6]),
+        ([-1.0 + h, 0.6], [-1.0 - h, 0.6]),
+        ([0.3, 1.0 - h], [0.3, 1.0 + h]),
+        ([0.3, h], [0.3, -h]),
+        ([1.0 - h, 1.0 - h], [1.0 + h, 1.0 + h]),
+        ([1.2, 1.0 - h], [1.2, 1.0 + h]),
+    ] {
+        let (a, b) = (
+            table.eval_output(0, &inside),
+            table.eval_output(0, &outside),
+        );
+        assert!((a.value - b.value).abs() < 1e-7, "{inside:?}");
+        for i in 0..2 {
+            assert!(
+                (a.d[i] - b.d[i]).abs() < 1e-6,
+                "∂/∂x{i} jumps across {inside:?} → {outside:?}: {} vs {}",
+                a.d[i],
+                b.d[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn error_mode_extrapolates_and_records_the_first_point_outside() {
+    let f = |x: f64| x * x;
+    let linear = table_1d(-1.0, 0.5, 5, f);
+    let table = table_1d(-1.0, 0.5, 5, f).with_extrapolation(Extrapolation::Error);
+    assert!(!table.eval(&[0.5], &mut [TableValue::default()]));
+    assert_eq!(table.range_violation(), None);
+    for x in [1.25, -3.0] {
+        assert_eq!(table.eval_output(0, &[x]), linear.eval_output(0, &[x]));
+    }
+    assert_eq!(
+        table.range_violation(),
+        Some(RangeViolation {
+            variable: 0,
+            value: 1.25
+        })
+    );
+    assert_eq!(table.range_exits(), 2);
+    let copy = table.clone();
+    table.reset_clamp_count();
+    assert_eq!((table.range_exits(), table.range_violation()), (0, None));
+    assert_eq!(copy.range_violation().map(|v| v.value), Some(1.25));
+    // The second variable of a 2-D table is named by its index.
+    let t2 = table_2d((0.0, 1.0, 3), (0.0, 1.0, 3), |x, y| x + y)
+        .with_extrapolation(Extrapolation::Error);
+    t2.eval_output(0, &[1.0, 2.5]);
+    assert_eq!(t2.range_violation().map(|v| v.variable), Some(1));
 }
