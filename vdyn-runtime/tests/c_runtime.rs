@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use c_library::CLibrary;
-use vdyn_runtime::table::{Axis, Table, TableValue};
+use vdyn_runtime::table::{Axis, Extrapolation, Table, TableValue};
 
 /// The C runtime, built once per test process.
 fn runtime() -> &'static CLibrary {
@@ -86,6 +86,7 @@ struct CTable {
     step: [f64; 2],
     len: [c_int; 2],
     coefficients: *const f64,
+    extrapolate: c_int,
 }
 
 /// `vdyn_table_value` of vdyn_runtime.h: the same layout as the Rust `TableValue`.
@@ -113,6 +114,7 @@ fn c_table(table: &Table) -> CTable {
         step: [a0.1, a1.1],
         len: [a0.2 as c_int, a1.2 as c_int],
         coefficients: table.coefficients().as_ptr(),
+        extrapolate: table.extrapolation().c_code(),
     }
 }
 
@@ -258,6 +260,71 @@ fn c_tables_of_the_models_equal_rust() {
     assert!(worst.error <= 1e-13, "{worst:?}");
 }
 
+/// Every behaviour outside the range (`extrapolate:`), cycled over the random tables.
+const MODES: [Extrapolation; 3] = [
+    Extrapolation::Linear,
+    Extrapolation::Clamp,
+    Extrapolation::Error,
+];
+
+/// Beyond the range, in every mode, C and Rust agree bit for bit (values, derivatives, the
+/// range-exit flag) on the models' tables, at points up to a whole range beyond either end
+/// of either variable and in the corners.
+#[test]
+fn c_tables_beyond_their_range_equal_rust_bit_for_bit() {
+    let eval: TableEval = unsafe { runtime().symbol("vdyn_table_eval") };
+    let mut compared = 0usize;
+    for file in model_table_files() {
+        for mode in MODES {
+            let table = read_model_table(&file).with_extrapolation(mode);
+            let ct = c_table(&table);
+            let n = table.outputs().len();
+            let mut rust = vec![TableValue::default(); n];
+            let mut c = vec![CTableValue::default(); n];
+            let at = |i: usize, t: f64| {
+                let (a, b) = table.range(i);
+                if a.is_nan() {
+                    0.0
+                } else {
+                    a + (b - a) * t
+                }
+            };
+            let fractions = [-1.0, -0.25, -1e-3, 0.37, 1.0 + 1e-3, 1.25, 2.0];
+            for t0 in fractions {
+                for t1 in fractions {
+                    let point = [at(0, t0), at(1, t1)];
+                    let x = &point[..table.n_vars()];
+                    let rust_outside = table.eval(x, &mut rust);
+                    let c_outside = unsafe { eval(&ct, x.as_ptr(), c.as_mut_ptr()) };
+                    let name = file.display();
+                    assert_eq!(rust_outside, c_outside != 0, "{name} {mode:?} at {x:?}");
+                    for k in 0..n {
+                        let r = c_value_parts(&CTableValue {
+                            value: rust[k].value,
+                            d: rust[k].d,
+                            dd: rust[k].dd,
+                        });
+                        let cv = c_value_parts(&c[k]);
+                        for part in 0..7 {
+                            assert!(r[part].is_finite(), "{name} {mode:?} at {x:?}: not finite");
+                            assert_eq!(
+                                cv[part].to_bits(),
+                                r[part].to_bits(),
+                                "{name} {mode:?} output {k} part {part} at {x:?}: C {:e}, Rust {:e}",
+                                cv[part],
+                                r[part]
+                            );
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!("{compared} numbers beyond the tables' ranges, C == Rust bit for bit");
+    assert!(compared > 10_000, "only {compared} numbers compared");
+}
+
 #[test]
 fn c_random_tables_equal_rust() {
     let mut random = Random(7);
@@ -283,7 +350,9 @@ fn c_random_tables_equal_rust() {
             })
             .collect();
         let names = (0..outputs).map(|k| format!("y{k}")).collect();
-        let table = Table::from_grid(axes, names, values).unwrap();
+        let table = Table::from_grid(axes, names, values)
+            .unwrap()
+            .with_extrapolation(MODES[case % 3]);
         let points = table_points(&table, &mut random, 400);
         compare_table(&format!("random table {case}"), &table, &points, &mut worst);
     }
@@ -339,7 +408,9 @@ fn c_partial_table_evaluation_equals_the_full_one_bit_for_bit() {
             })
             .collect();
         let names = (0..outputs).map(|k| format!("y{k}")).collect();
-        let table = Table::from_grid(axes, names, values).unwrap();
+        let table = Table::from_grid(axes, names, values)
+            .unwrap()
+            .with_extrapolation(MODES[case % 3]);
         let ct = c_table(&table);
         let mut full = vec![CTableValue::default(); outputs];
         let mut partial = vec![sentinel; outputs];
