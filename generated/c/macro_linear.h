@@ -34,7 +34,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define MACRO_LINEAR_FINGERPRINT 0x2de1a2d20398f477ULL
+#define MACRO_LINEAR_FINGERPRINT 0x300ef29027673d72ULL
 
 /* Integrator settings of the model file (the defaults of macro_linear_params). */
 #define MACRO_LINEAR_DT 0.001

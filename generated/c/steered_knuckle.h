@@ -34,7 +34,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define STEERED_KNUCKLE_FINGERPRINT 0x04961d3cebb1ba42ULL
+#define STEERED_KNUCKLE_FINGERPRINT 0xee2aade5b0c72904ULL
 
 /* Integrator settings of the model file (the defaults of steered_knuckle_params). */
 #define STEERED_KNUCKLE_DT 0.001

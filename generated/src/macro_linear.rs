@@ -6,7 +6,7 @@ use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
 use vdyn_runtime::table::{Axis, Table, TableValue};
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0x2de1a2d20398f477;
+pub const FINGERPRINT: u64 = 0x300ef29027673d72;
 /// Number of generalised coordinates.
 pub const NQ: usize = 1;
 /// Number of inputs.
@@ -1016,6 +1016,9 @@ impl CompiledModel for Model {
     }
     fn table_clamps(p: &Parameters) -> u64 {
         0 + p.line_table.clamp_count()
+    }
+    fn for_each_table(p: &Parameters, visit: &mut dyn FnMut(&'static str, &Table)) {
+        visit("line", &p.line_table);
     }
 }
 impl CompiledKernels<NQ, NI, NR> for Model {

@@ -6,7 +6,7 @@ use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
 use vdyn_runtime::table::{Axis, Table, TableValue};
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0x04961d3cebb1ba42;
+pub const FINGERPRINT: u64 = 0xee2aade5b0c72904;
 /// Number of generalised coordinates.
 pub const NQ: usize = 3;
 /// Number of inputs.
@@ -2579,6 +2579,12 @@ impl CompiledModel for Model {
     fn table_clamps(p: &Parameters) -> u64 {
         0 + p.susp_fl_table.clamp_count() + p.spring_fl_table.clamp_count()
             + p.damper_fl_table.clamp_count() + p.steer_fl_table.clamp_count()
+    }
+    fn for_each_table(p: &Parameters, visit: &mut dyn FnMut(&'static str, &Table)) {
+        visit("susp_fl", &p.susp_fl_table);
+        visit("spring_fl", &p.spring_fl_table);
+        visit("damper_fl", &p.damper_fl_table);
+        visit("steer_fl", &p.steer_fl_table);
     }
 }
 impl CompiledKernels<NQ, NI, NR> for Model {

@@ -49,6 +49,10 @@ impl Dynamics for Perturbed {
     fn table_clamps(&self) -> u64 {
         self.inner.table_clamps()
     }
+
+    fn table_range_exits(&self) -> Vec<(String, u64)> {
+        self.inner.table_range_exits()
+    }
     fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
         self.inner.evaluate(inputs)
     }

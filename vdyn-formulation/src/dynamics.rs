@@ -66,6 +66,13 @@ impl Dynamics for GenericSimulation {
         self.data.table_clamps
     }
 
+    fn table_range_exits(&self) -> Vec<(String, u64)> {
+        let mut exits = Vec::new();
+        self.model
+            .for_each_table(|name, table| exits.push((name.to_string(), table.range_exits())));
+        exits
+    }
+
     fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
         crate::evaluate::evaluate(
             &self.model,

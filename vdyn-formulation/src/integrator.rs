@@ -223,7 +223,12 @@ fn step_with(
             rhs: rhs.as_mut_slice(),
             delta: delta.as_mut_slice(),
         },
-    )?;
+    );
+    // A table asked to stop outside its range stops the step, whatever Newton did.
+    if let Some(error) = model.table_range_error(state.t + settings.dt) {
+        return Err(error);
+    }
+    let report = report?;
     state.t += settings.dt;
     state.q.copy_from(q);
     state.qd.copy_from(qd);

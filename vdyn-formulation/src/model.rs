@@ -397,6 +397,43 @@ impl Model {
         self.coordinates.len()
     }
 
+    /// Visits every table with the name of its element, in model order (macro-joints, force
+    /// laws, signal maps): the names and order of the generated modules' `for_each_table`.
+    pub fn for_each_table(&self, mut visit: impl FnMut(&str, &Table)) {
+        for joint in &self.joints {
+            if let JointKind::Macro(m) = &joint.kind {
+                visit(&joint.name, &m.table);
+            }
+        }
+        for force in &self.forces {
+            if let ForceKind::CoordinateSpring {
+                law: Law::Table(t), ..
+            }
+            | ForceKind::CoordinateDamper {
+                law: Law::Table(t), ..
+            } = &force.kind
+            {
+                visit(&force.name, t);
+            }
+        }
+        for signal in &self.signals {
+            if let SignalMap::Table(t) = &signal.map {
+                visit(&signal.name, t);
+            }
+        }
+    }
+
+    /// The error of the first table with `extrapolate: error` evaluated outside its range.
+    pub fn table_range_error(&self, t: f64) -> Option<crate::error::SolverError> {
+        let mut error = None;
+        self.for_each_table(|name, table| {
+            if error.is_none() {
+                error = table.range_error(name, t);
+            }
+        });
+        error
+    }
+
     pub fn body_index(&self, name: &str) -> Option<BodyId> {
         self.bodies.iter().position(|b| b.name == name)
     }

@@ -12,7 +12,7 @@ use vdyn_formulation::model::{
     SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
 };
 use vdyn_formulation::road::RoadConfig;
-use vdyn_formulation::table::Table;
+use vdyn_formulation::table::{Extrapolation, Table};
 use vdyn_formulation::tyre::UseMode;
 
 use super::error::{ModelFileError, Place};
@@ -207,7 +207,8 @@ impl<'a> Builder<'a> {
     }
 
     /// Loads a table, wrapping the loader's error (which names the CSV file and row) with
-    /// the YAML place of the `table:` key.
+    /// the YAML place of the `table:` key, and gives it the behaviour outside its range of
+    /// the sibling `extrapolate:` key (`extrapolate_path`).
     fn table(
         &self,
         path: &Spanned<String>,
@@ -215,12 +216,38 @@ impl<'a> Builder<'a> {
         owner: &str,
         variables: &[&str],
         outputs: &[&str],
+        extrapolate: (&Option<Spanned<String>>, &str),
     ) -> Result<Table> {
+        let extrapolation = self.extrapolation(extrapolate.0, extrapolate.1, owner)?;
         let file = self.resolve(&path.value);
-        Table::from_csv(&file, variables, outputs).map_err(|e| {
-            self.error(path.referenced, key_path, format!("{owner}: table {e}"))
-                .with_cause(e)
-        })
+        Table::from_csv(&file, variables, outputs)
+            .map(|t| t.with_extrapolation(extrapolation))
+            .map_err(|e| {
+                self.error(path.referenced, key_path, format!("{owner}: table {e}"))
+                    .with_cause(e)
+            })
+    }
+
+    /// `extrapolate: linear | clamp | error` (DESIGN §3); absent: linear.
+    fn extrapolation(
+        &self,
+        value: &Option<Spanned<String>>,
+        key_path: &str,
+        owner: &str,
+    ) -> Result<Extrapolation> {
+        let Some(value) = value else {
+            return Ok(Extrapolation::Linear);
+        };
+        match value.value.as_str() {
+            "linear" => Ok(Extrapolation::Linear),
+            "clamp" => Ok(Extrapolation::Clamp),
+            "error" => Ok(Extrapolation::Error),
+            other => Err(self.error(
+                value.referenced,
+                key_path,
+                format!("{owner}: unknown extrapolation `{other}` (one of: linear, clamp, error)"),
+            )),
+        }
     }
 
     /// Rejects keys that do not belong to an element's type.
@@ -468,6 +495,7 @@ fn signal(builder: &Builder, scope: &Scope, i: usize, file: &SignalFile) -> Resu
             &owner,
             &[file.from.value.as_str()],
             &[file.name.value.as_str()],
+            (&file.extrapolate, &format!("{path}.extrapolate")),
         )?),
         (Some(_), Some(table)) => {
             return Err(builder.error(
@@ -577,6 +605,9 @@ impl JointFile {
         if let Some(v) = &self.rheonomic {
             keys.push(("rheonomic", v.referenced));
         }
+        if let Some(v) = &self.extrapolate {
+            keys.push(("extrapolate", v.referenced));
+        }
         keys
     }
 }
@@ -662,7 +693,12 @@ fn joint(
         "revolute" => axis_kind(false)?,
         "prismatic" => axis_kind(true)?,
         "macro" => {
-            builder.allowed_keys(&present, &keys(&["table", "rheonomic"]), &path, &owner)?;
+            builder.allowed_keys(
+                &present,
+                &keys(&["table", "rheonomic", "extrapolate"]),
+                &path,
+                &owner,
+            )?;
             if !(1..=2).contains(&n) {
                 return Err(count_error("1 or 2 coordinates"));
             }
@@ -702,12 +738,31 @@ fn joint(
                 .map(|c| c.value.as_str())
                 .chain(file.rheonomic.as_ref().map(|s| s.value.as_str()))
                 .collect();
+            // A clamped macro-joint table has zero slopes beyond its range: the joint's columns
+            // of the Jacobians, hence of `M`, vanish and `M` is singular. Keeping the edge
+            // slope with a held value instead would make the velocity `P̄ q̇` disagree with the
+            // position, which the formulation's kinematics assume consistent: refuse it.
+            if let Some(mode) = &file.extrapolate {
+                if mode.value == "clamp" {
+                    return Err(builder.error(
+                        mode.referenced,
+                        format!("{path}.extrapolate"),
+                        format!(
+                            "{owner}: `extrapolate: clamp` is refused on a macro-joint table: \
+                             clamped, the table's slopes are zero beyond its range, the \
+                             joint's columns of the mass matrix vanish and it is singular; use \
+                             `linear` (the default, C¹ continuation) or `error` (stop the run)"
+                        ),
+                    ));
+                }
+            }
             let table = builder.table(
                 table_file,
                 &format!("{path}.table"),
                 &owner,
                 &variables,
                 &MACRO_TABLE_OUTPUTS,
+                (&file.extrapolate, &format!("{path}.extrapolate")),
             )?;
             JointKind::Macro(MacroJoint {
                 dofs: n,
@@ -860,6 +915,7 @@ fn force(
                 &owner,
                 &[variable],
                 &["force"],
+                (&f.value.extrapolate, &format!("{path}.force.extrapolate")),
             )?))),
         }
     };

@@ -105,6 +105,9 @@ pub struct JointFile {
     pub origin: Option<Vec3>,
     pub axis: Option<Vec3>,
     pub table: Option<Spanned<String>>,
+    /// Outside the table's range: `linear` (default) or `error` (`clamp` is refused on a
+    /// macro-joint table: it would make the mass matrix singular).
+    pub extrapolate: Option<Spanned<String>>,
     pub rheonomic: Option<Spanned<String>>,
 }
 
@@ -115,6 +118,8 @@ pub struct SignalFile {
     pub from: Spanned<String>,
     pub gain: Option<Spanned<f64>>,
     pub table: Option<Spanned<String>>,
+    /// Outside the table's range: `linear` (default), `clamp` or `error`.
+    pub extrapolate: Option<Spanned<String>>,
 }
 
 /// `force: {table: file.csv}` of a coordinate spring or damper.
@@ -122,6 +127,8 @@ pub struct SignalFile {
 #[serde(deny_unknown_fields)]
 pub struct ForceTableFile {
     pub table: Spanned<String>,
+    /// Outside the table's range: `linear` (default), `clamp` or `error`.
+    pub extrapolate: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

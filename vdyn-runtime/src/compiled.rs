@@ -25,14 +25,15 @@
 use std::fmt::Debug;
 use std::marker::PhantomData;
 
-use crate::road::RoadSurface;
 use crate::dynamics::{copy_matrices, fixed_inputs, Dynamics};
 use crate::error::SolverError;
+use crate::road::RoadSurface;
 use crate::sample::InputSample;
 use crate::step_driver::{
     residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
     StepReport,
 };
+use crate::table::Table;
 use crate::tyre_force::RelaxationState;
 
 /// What of a generated model needs no state size: its parameters, their parameter-only values
@@ -55,6 +56,25 @@ pub trait CompiledModel {
     fn table_clamps(_parameters: &Self::Parameters) -> u64 {
         0
     }
+    /// Visits every table of the parameters with the name of its element (model order:
+    /// macro-joints, forces, signals); nothing without tables.
+    fn for_each_table(
+        _parameters: &Self::Parameters,
+        _visit: &mut dyn FnMut(&'static str, &Table),
+    ) {
+    }
+}
+
+/// The error of the first table with `extrapolate: error` that was evaluated outside its
+/// range (DESIGN §3), if any.
+fn table_range_error<M: CompiledModel>(parameters: &M::Parameters, t: f64) -> Option<SolverError> {
+    let mut error = None;
+    M::for_each_table(parameters, &mut |name, table| {
+        if error.is_none() {
+            error = table.range_error(name, t);
+        }
+    });
+    error
 }
 
 /// A generated model's kernels over `NQ` coordinates, `NI` inputs and `NR` slip-relaxation
@@ -285,7 +305,12 @@ where
             &s.qd,
             &s.qdd,
             NewtonBuffers::from_arrays(&mut work),
-        )?;
+        );
+        // A table asked to stop outside its range stops the step, whatever Newton did.
+        if let Some(error) = table_range_error::<M>(&self.parameters, s.t + dt) {
+            return Err(error);
+        }
+        let report = report?;
         // No evaluation at the accepted `q` (the trapezoidal `q̇`, `q̈` are the step's):
         // `matrices` hold the last iterate's; an accepted step commits its relaxation states.
         for r in relaxation.iter_mut() {
@@ -435,6 +460,14 @@ where
 
     fn table_clamps(&self) -> u64 {
         M::table_clamps(&self.parameters)
+    }
+
+    fn table_range_exits(&self) -> Vec<(String, u64)> {
+        let mut exits = Vec::new();
+        M::for_each_table(&self.parameters, &mut |name, table| {
+            exits.push((name.to_string(), table.range_exits()));
+        });
+        exits
     }
 
     fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {

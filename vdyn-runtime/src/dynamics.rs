@@ -20,8 +20,11 @@ pub trait Dynamics {
     /// One trapezoidal step with the inputs sampled at `t + dt`; on error the state is
     /// unchanged.
     fn step(&mut self, inputs: &[InputSample]) -> Result<StepReport, SolverError>;
-    /// Table evaluations that clamped their arguments so far (DESIGN §3: clamp, count, report).
+    /// Table evaluations outside their range so far, all tables (DESIGN §3: count, report).
     fn table_clamps(&self) -> u64;
+    /// Per table, named by its element (macro-joint, force or signal; model order: joints,
+    /// forces, signals), the evaluations outside its range so far. For reports, not the step.
+    fn table_range_exits(&self) -> Vec<(String, u64)>;
     /// Evaluates `M`, `Q`, `K`, `C` (and the tyre outputs) at the current state with `inputs`
     /// sampled at [`Dynamics::time`]. A step does not leave its matrices at the accepted state
     /// (COMMON decided interface 1): call this before [`Dynamics::matrices`] when they are

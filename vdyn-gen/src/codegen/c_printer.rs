@@ -669,7 +669,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         let _ = writeln!(
             s,
             "    .{} = {{.nvars = {}, .noutputs = {}, .start = {{{}, {}}}, .step = {{{}, {}}}, \
-             .len = {{{}, {}}}, .coefficients = {}}},",
+             .len = {{{}, {}}}, .coefficients = {}{}}},",
             t.name,
             t.axes.len(),
             t.outputs.len(),
@@ -679,7 +679,14 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
             b.1,
             a.2,
             b.2,
-            coefficients_symbol(p, &t.name)
+            coefficients_symbol(p, &t.name),
+            // the model option `extrapolate` (DESIGN §3); 0, linear, when not written
+            match t.extrapolation {
+                vdyn_runtime::table::Extrapolation::Linear => "",
+                vdyn_runtime::table::Extrapolation::Clamp => ", .extrapolate = VDYN_TABLE_CLAMP",
+                // refused by `c_runtime_supports`; the code is there for the day it is not
+                vdyn_runtime::table::Extrapolation::Error => ", .extrapolate = VDYN_TABLE_ERROR",
+            }
         );
     }
     for t in &plan.tyres {
@@ -1009,6 +1016,19 @@ fn c_runtime_supports(plan: &Plan) -> Result<(), CodegenError> {
              a flat road without friction regions (use the generated Rust)"
         )))
     };
+    // The C step has one counter of range exits for all tables and no per-table stop: a
+    // table that must stop the run outside its range is refused rather than run on.
+    if let Some(t) = plan
+        .tables
+        .iter()
+        .find(|t| t.extrapolation == vdyn_runtime::table::Extrapolation::Error)
+    {
+        return Err(CodegenError::Unsupported(format!(
+            "the table of `{}` has `extrapolate: error`: the C runtime counts range exits but \
+             cannot stop on them yet (use the generated Rust, or `linear`)",
+            t.element
+        )));
+    }
     for t in &plan.tyres {
         if t.relaxation.is_some() {
             return lacks(format!("tyre `{}` has slip relaxation", t.name));

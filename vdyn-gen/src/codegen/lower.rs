@@ -282,6 +282,7 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
         .map(|j| match &j.kind {
             JointKind::Macro(m) => Some(p.add_table(
                 &format!("{}_table", identifier(&j.name)),
+                &j.name,
                 "Macro-joint table: child frame origin and Cardan angles (seed §II-D).",
                 &m.table,
             )),
@@ -299,6 +300,7 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
                 law: Law::Table(t), ..
             } => Some(p.add_table(
                 &format!("{}_table", identifier(&f.name)),
+                &f.name,
                 "Force law table.",
                 t,
             )),
@@ -311,6 +313,7 @@ fn register_parameters(model: &Model, p: &mut Parameters) -> ModelParameters {
         .map(|s| match &s.map {
             SignalMap::Table(t) => Some(p.add_table(
                 &format!("{}_table", identifier(&s.name)),
+                &s.name,
                 "Signal map table (signal against its input).",
                 t,
             )),

@@ -39,11 +39,14 @@ impl Parameters {
     pub fn add_table(
         &mut self,
         name: &str,
+        element: &str,
         doc: &str,
         table: &vdyn_formulation::table::Table,
     ) -> usize {
         self.tables.push(PlanTable {
             name: name.to_string(),
+            element: element.to_string(),
+            extrapolation: table.extrapolation(),
             doc: doc.to_string(),
             axes: table
                 .axes()

@@ -310,6 +310,11 @@ pub struct ParameterField {
 pub struct PlanTable {
     /// Field of the parameter struct.
     pub name: String,
+    /// The model element (macro-joint, force, signal) the table belongs to: its name in
+    /// reports of range exits (`for_each_table`).
+    pub element: String,
+    /// What the table does outside its range (model option `extrapolate`).
+    pub extrapolation: vdyn_formulation::table::Extrapolation,
     pub doc: String,
     /// `(name, start, step, len)` per variable.
     pub axes: Vec<(String, f64, f64, usize)>,

@@ -12,6 +12,7 @@ use std::path::Path;
 
 use vdyn_runtime::contact::ContactMethod;
 use vdyn_runtime::road::{CrgNanFill, FrictionRegion, GridInterpolation, RoadConfig};
+use vdyn_runtime::table::Extrapolation;
 
 use super::plan::{Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, Store, ValueId};
 use super::table_parts;
@@ -751,9 +752,15 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
             quote!((#n, #start, #step, #len))
         });
         let outputs = t.outputs.iter();
+        // the model option `extrapolate` (DESIGN §3), printed only when not the default
+        let extrapolation = match t.extrapolation {
+            Extrapolation::Linear => quote!(),
+            Extrapolation::Clamp => quote!(.with_extrapolation(Extrapolation::Clamp)),
+            Extrapolation::Error => quote!(.with_extrapolation(Extrapolation::Error)),
+        };
         quote!(#name: embedded_table(
             &[#(#axes),*], &[#(#outputs),*], std::mem::take(&mut coefficients[#k]),
-        ),)
+        )#extrapolation,)
     });
     let table_helper = if plan.tables.is_empty() {
         quote!()
@@ -778,8 +785,13 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
     let table_use = if plan.tables.is_empty() {
         quote!()
     } else {
+        let extrapolation = plan
+            .tables
+            .iter()
+            .any(|t| t.extrapolation != Extrapolation::Linear)
+            .then(|| quote!(Extrapolation,));
         quote!(
-            use vdyn_runtime::table::{Axis, Table, TableValue};
+            use vdyn_runtime::table::{Axis, #extrapolation Table, TableValue};
         )
     };
     let tyre_fields = plan.tyres.iter().map(|t| {
@@ -1100,9 +1112,14 @@ fn model_impls(plan: &Plan, table_names: &[Ident]) -> TokenStream {
     let table_clamps = if table_names.is_empty() {
         quote!()
     } else {
+        let elements = plan.tables.iter().map(|t| t.element.as_str());
         quote! {
             fn table_clamps(p: &Parameters) -> u64 {
                 0 #(+ p.#table_names.clamp_count())*
+            }
+
+            fn for_each_table(p: &Parameters, visit: &mut dyn FnMut(&'static str, &Table)) {
+                #(visit(#elements, &p.#table_names);)*
             }
         }
     };
