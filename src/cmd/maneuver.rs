@@ -219,7 +219,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     })?;
     write_csv(args.output.as_deref(), &run)?;
     eprintln!(
-        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} clamped table evaluations",
+        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} table evaluations outside their range{}",
         model.name,
         run.maneuver,
         solver.name(),
@@ -228,7 +228,8 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
         run.stop_reason,
         run.max_newton_iterations,
         run.unconverged_steps,
-        run.table_clamps
+        run.table_clamps,
+        crate::cmd::sim::range_exits_summary(&run.table_range_exits)
     );
     let metrics = maneuver::metrics(&maneuver, &run)?;
     let comparison = match command.compare() {
@@ -261,6 +262,11 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "max_newton_iterations": run.max_newton_iterations,
             "unconverged_steps": run.unconverged_steps,
             "table_clamps": run.table_clamps,
+            "table_range_exits": run
+                .table_range_exits
+                .iter()
+                .map(|(name, n)| (name.clone(), serde_json::json!(n)))
+                .collect::<serde_json::Map<_, _>>(),
             "steering_ratio": run.steering_ratio,
             "wheelbase": run.wheelbase,
             "mass_eff": run.mass_eff,

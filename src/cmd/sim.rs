@@ -259,12 +259,28 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
     csv.flush()?;
     eprintln!(
         "{} ({} solver): {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
-         {unconverged} steps not converged to {}; {} clamped table evaluations",
+         {unconverged} steps not converged to {}; {} table evaluations outside their range{}",
         model.name,
         choice.name(),
         total_iterations as f64 / steps.max(1) as f64,
         model.integrator.tolerance,
-        solver.table_clamps()
+        solver.table_clamps(),
+        range_exits_summary(&solver.table_range_exits())
     );
     Ok(())
+}
+
+/// ` (front_left: 12, steer_left: 3)`: the tables that were left, by element, with their
+/// counts of evaluations outside the range (DESIGN §3); empty when none was.
+pub fn range_exits_summary(exits: &[(String, u64)]) -> String {
+    let left: Vec<String> = exits
+        .iter()
+        .filter(|(_, n)| *n > 0)
+        .map(|(name, n)| format!("{name}: {n}"))
+        .collect();
+    if left.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", left.join(", "))
+    }
 }

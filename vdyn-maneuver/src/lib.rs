@@ -177,7 +177,10 @@ pub struct ManeuverRun {
     pub steps: usize,
     pub max_newton_iterations: usize,
     pub unconverged_steps: usize,
+    /// Table evaluations outside their range, all tables, settle included (DESIGN §3).
     pub table_clamps: u64,
+    /// Per table, by its element's name: evaluations outside its range during the run.
+    pub table_range_exits: Vec<(String, u64)>,
 }
 
 impl ManeuverRun {
@@ -315,6 +318,7 @@ where
         max_newton_iterations: record.max_newton_iterations,
         unconverged_steps: record.unconverged_steps,
         table_clamps: settle_clamps + solver.table_clamps(),
+        table_range_exits: solver.table_range_exits(),
     })
 }
 
