@@ -108,12 +108,70 @@ fn macro_table_read_from_csv_equals_prismatic_joint() {
     evaluate(&prismatic, &mut db, 0.0, &q, &qd, &[]).unwrap();
     assert!(relative_error(da.mass.as_slice(), db.mass.as_slice()) < 1e-12);
     assert!(relative_error(da.forces.as_slice(), db.forces.as_slice()) < 1e-12);
-    // Outside the table's range the joint clamps and the count says so.
+    // Outside the table's range the joint continues the line (DESIGN §3) and the count says so.
     assert_eq!(da.table_clamps, 0);
     let mut q_out = q;
     q_out[6] = 0.5;
     evaluate(&tabled, &mut da, 0.0, &q_out, &qd, &[]).unwrap();
     assert_eq!(da.table_clamps, 1);
+}
+
+/// Smallest and largest eigenvalue of the (symmetric) mass matrix at `q`.
+fn mass_eigenvalue_range(model: &Model, q: &[f64]) -> (f64, f64) {
+    let mut data = Data::new(model).unwrap();
+    let qd = vec![0.0; model.nq()];
+    evaluate(model, &mut data, 0.0, q, &qd, &[]).unwrap();
+    let eigen = data.mass.clone().symmetric_eigen().eigenvalues;
+    (eigen.min(), eigen.max())
+}
+
+/// A macro-joint driven beyond its table (a curved knuckle path: travel, camber, toe) keeps
+/// `M` positive definite with linear extrapolation, its smallest eigenvalue close to the one at
+/// the edge; with the clamped table of before issue 11 the joint's column of `M` vanishes and
+/// `M` is singular (the truck's "no pivot in the column of `alpha_ra`"), which is why the
+/// loader refuses `clamp` on macro-joint tables.
+#[test]
+fn macro_joint_beyond_its_table_keeps_the_mass_matrix_positive_definite() {
+    let curved = || {
+        table_1d("zbar", -0.1, 0.01, 21, &MACRO_TABLE_OUTPUTS, |z| {
+            vec![
+                0.02 + 0.4 * z * z,
+                0.7 - 0.1 * z,
+                -0.3 + z,
+                0.3 * z,
+                0.0,
+                -0.05 * z,
+            ]
+        })
+    };
+    let linear = vehicle_corner(macro_kind(1, false, curved()), None);
+    let clamped = vehicle_corner(
+        macro_kind(
+            1,
+            false,
+            curved().with_extrapolation(vdyn_formulation::table::Extrapolation::Clamp),
+        ),
+        None,
+    );
+    let mut q = [0.0, 0.0, 0.3, 0.02, -0.01, 0.1, 0.0, 0.4];
+    q[6] = 0.1;
+    let (edge_min, edge_max) = mass_eigenvalue_range(&linear, &q);
+    for zbar in [0.105, 0.2, 0.5, -0.3] {
+        q[6] = zbar;
+        let (min, max) = mass_eigenvalue_range(&linear, &q);
+        println!(
+            "z̄ = {zbar}: eig(M) in [{min:.4e}, {max:.4e}] (edge [{edge_min:.4e}, {edge_max:.4e}])"
+        );
+        assert!(
+            min > 0.2 * edge_min && min > 1e-6 * max,
+            "z̄ = {zbar}: smallest eigenvalue {min:e} (edge {edge_min:e})"
+        );
+        let (clamped_min, clamped_max) = mass_eigenvalue_range(&clamped, &q);
+        assert!(
+            clamped_min.abs() < 1e-12 * clamped_max,
+            "z̄ = {zbar}: clamped table, smallest eigenvalue {clamped_min:e}"
+        );
+    }
 }
 
 /// Compares the recursion with the brute force at states whose table coordinates stay inside
