@@ -113,6 +113,15 @@ trajectory_equals_generic!(
     [0.5, 0.0]
 );
 trajectory_equals_generic!(macro_linear_trajectory, macro_linear, 3.0, [0.05], [0.0]);
+// Pushed from s = 0.9 at 10 m/s: the block leaves its table's range [-1, 1] (to s ≈ 1.3) and
+// both solvers continue the table linearly (DESIGN §3), with the same numbers.
+trajectory_equals_generic!(
+    macro_linear_beyond_its_table_trajectory,
+    macro_linear,
+    1.0,
+    [0.9],
+    [10.0]
+);
 trajectory_equals_generic!(
     steered_knuckle_trajectory,
     steered_knuckle,

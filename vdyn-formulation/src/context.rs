@@ -5,7 +5,7 @@
 //! The structure (joint kinds, axes, the tree, which element acts where) stays plain `f64`
 //! model data, so a traced evaluation folds it. The numbers come through [`Context`]: the
 //! generic solver's [`ModelValues`] returns the model's `f64`s and evaluates the runtime
-//! tables (counting clamped evaluations, DESIGN §3 "clamp, count, and report"); the compiler's
+//! tables (counting evaluations outside their range, DESIGN §3); the compiler's
 //! context returns parameter loads and emits table calls into the plan. One function of the
 //! formulation therefore serves both, read in the same order.
 
@@ -167,13 +167,13 @@ pub trait Context<S: Scalar> {
     }
 }
 
-/// The generic solver's context: the model's own numbers, the runtime tables evaluated, clamped
-/// evaluations counted.
+/// The generic solver's context: the model's own numbers, the runtime tables evaluated, their
+/// evaluations outside the range counted.
 pub struct ModelValues<'a> {
     pub model: &'a Model,
     /// One sample per `Model::inputs` (empty where the formulation reads no inputs).
     pub inputs: &'a [InputSample],
-    /// Table evaluations that clamped their arguments.
+    /// Table evaluations outside their range (extrapolated or clamped, DESIGN §3).
     pub clamps: Cell<u64>,
 }
 

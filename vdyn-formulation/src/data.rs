@@ -155,8 +155,8 @@ pub struct Data {
     pub stiffness: DMatrix<f64>,
     /// `C = −∂Q/∂q̇`.
     pub damping: DMatrix<f64>,
-    /// Table evaluations that clamped their arguments since `Data::new` (DESIGN §3: "clamp,
-    /// count, and report").
+    /// Table evaluations outside their range since `Data::new` (DESIGN §3: count and report;
+    /// per table: `Table::range_exits`).
     pub table_clamps: u64,
     /// The forward pass's results per body and joint (the generic formulation's state).
     pub(crate) body_kinematics: Vec<BodyKinematics<f64>>,

@@ -226,7 +226,7 @@ pub fn forward_kinematics<S: Scalar, C: Context<S>>(
 }
 
 /// Positions only: the pose of every body at coordinates `q` and signal values `signals`
-/// (`r_c = r_p + A_p p̄`, `A_c = A_p Ā`). Returns the number of clamped table evaluations.
+/// (`r_c = r_p + A_p p̄`, `A_c = A_p Ā`). Returns the number of table evaluations outside their range.
 /// This is the forward kinematics the brute-force checks differentiate.
 pub fn forward_positions(
     model: &Model,

@@ -57,7 +57,7 @@ pub fn signal<S: Scalar, C: Context<S>>(ctx: &C, model: &Model, k: usize) -> Sam
 }
 
 /// `δ = map(u)`, `δ̇ = map'(u) u̇`, `δ̈ = map''(u) u̇² + map'(u) ü` of one map in `f64`. Returns the
-/// sample and whether a table map clamped its argument.
+/// sample and whether a table map was evaluated outside its range.
 pub fn signal_sample(map: &SignalMap, input: &InputSample) -> (InputSample, bool) {
     let mut clamped = false;
     let mapped = signal_map(
