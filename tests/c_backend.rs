@@ -234,6 +234,46 @@ rust_stage!(
     truck
 );
 
+/// Beyond their tables' ranges (macro-joint coordinates a whole range outside, DESIGN §3:
+/// linear extrapolation) the C stage kernels still equal the Rust ones bit for bit.
+#[test]
+fn stage_kernels_beyond_the_tables_equal_generated_rust() {
+    let mut rng = Random(0x51_7CC1_B727_220A);
+    for module in ["macro_linear", "steered_knuckle"] {
+        let c = model_c(module);
+        let (nq, ni) = (c.nq(), c.ni());
+        for _ in 0..20 {
+            let q: Vec<f64> = (0..nq)
+                .map(|_| {
+                    let x = rng.next();
+                    x.signum() * 1.5 + 2.0 * x
+                })
+                .collect();
+            let qd: Vec<f64> = (0..nq).map(|_| rng.next()).collect();
+            let inputs: Vec<InputSample> = (0..ni)
+                .map(|_| InputSample {
+                    value: 20.0 * rng.next(),
+                    rate: rng.next(),
+                    accel: rng.next(),
+                })
+                .collect();
+            for stage in 0..3 {
+                let (cm, cf, ck, cd) = c.stage(stage, &q, &qd, &inputs);
+                let (rm, rf, rk, rd) = rust_stage(module, stage, &q, &qd, &inputs);
+                for (what, a, b) in [("M", cm, rm), ("Q", cf, rf), ("K", ck, rk), ("C", cd, rd)] {
+                    assert!(a.iter().all(|x| x.is_finite()), "{module} {what} at {q:?}");
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(
+                        bits(&a),
+                        bits(&b),
+                        "{module} stage {stage}: {what} at {q:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// The C stage kernels (`<m>_mass_matrix`, `<m>_generalized_forces`, `<m>_tangent_matrices`)
 /// equal the Rust ones bit for bit at random states, and leave what they do not own zero.
 #[test]
