@@ -10,7 +10,9 @@ mod fuzz_support;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use fuzz_support::{check_input, check_regressions, fuzz, grow, largest_allocation, Reader};
+use fuzz_support::{
+    check_input, check_regressions, fuzz, grow, largest_allocation, thread_cpu_time, Reader,
+};
 use vdyn_runtime::road::config::{CrgNanFill, CrgPlacement};
 use vdyn_runtime::road::crg::parse_crg;
 use vdyn_runtime::road::crg_road::CrgSurface;
@@ -362,7 +364,11 @@ fn harness_finds_a_hanging_reader() {
         dictionary: &[],
         read: &|bytes| {
             if bytes == b"NaN" {
-                std::thread::sleep(std::time::Duration::from_millis(1100));
+                // A computational hang: spins past the CPU-time bound.
+                let start = thread_cpu_time();
+                while thread_cpu_time() - start < std::time::Duration::from_millis(1100) {
+                    std::hint::black_box(0u64);
+                }
             }
             Ok(())
         },

@@ -310,7 +310,7 @@ pub const WALL_BOUND: Duration = Duration::from_secs(10 * TIME_BOUND.as_secs());
 
 /// CPU time consumed by the calling thread (POSIX `CLOCK_THREAD_CPUTIME_ID`).
 #[cfg(unix)]
-fn thread_cpu_time() -> Duration {
+pub fn thread_cpu_time() -> Duration {
     let mut t = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,
@@ -323,7 +323,7 @@ fn thread_cpu_time() -> Duration {
 
 /// Where the thread clock is not available, wall time (stricter under load).
 #[cfg(not(unix))]
-fn thread_cpu_time() -> Duration {
+pub fn thread_cpu_time() -> Duration {
     use std::sync::OnceLock;
     static START: OnceLock<Instant> = OnceLock::new();
     START.get_or_init(Instant::now).elapsed()
