@@ -117,6 +117,13 @@ pub(crate) struct NewtonWork {
     pub qdd: DVector<f64>,
     pub qd_star: DVector<f64>,
     pub qdd_star: DVector<f64>,
+    /// The state at the start of a substep (step recovery).
+    pub substep_q: DVector<f64>,
+    pub substep_qd: DVector<f64>,
+    pub substep_qdd: DVector<f64>,
+    /// The committed slip-relaxation states at the start of a step, in `Data::tyres` order
+    /// (restored when a level of substeps fails); sized by `Data::new`.
+    pub relaxation_start: Vec<Option<RelaxationState>>,
 }
 
 impl NewtonWork {
@@ -132,6 +139,10 @@ impl NewtonWork {
             qdd: DVector::zeros(nq),
             qd_star: DVector::zeros(nq),
             qdd_star: DVector::zeros(nq),
+            substep_q: DVector::zeros(nq),
+            substep_qd: DVector::zeros(nq),
+            substep_qdd: DVector::zeros(nq),
+            relaxation_start: Vec::new(),
         }
     }
 }
@@ -227,7 +238,10 @@ impl Data {
             composite_mass: vec![Mat6::zeros(); model.bodies.len()],
             composite_force: vec![Vec6::zeros(); model.bodies.len()],
             force_work: ForceWork::new(nq),
-            newton: NewtonWork::new(nq),
+            newton: NewtonWork {
+                relaxation_start: tyres.iter().map(|t| t.relaxation).collect(),
+                ..NewtonWork::new(nq)
+            },
             tyres,
             tyre_of_force,
             road: RoadSurface(Arc::from(road)),

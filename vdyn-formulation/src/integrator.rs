@@ -1,7 +1,7 @@
 //! Time integration of the generic solver (DESIGN §3, seed eqs. 9–16): the implicit trapezoidal
 //! rule with a fixed step and Newton–Raphson on the tangent `T = M + dt/2 C + dt²/4 K`, by the
-//! one step driver every model shares ([`crate::step_driver::trapezoidal_step`]) over the dense
-//! evaluation and an LU of the tangent.
+//! one step driver every model shares, with its step recovery
+//! ([`crate::step_driver::recovering_step`]), over the dense evaluation and an LU of the tangent.
 
 use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
@@ -12,7 +12,7 @@ use crate::linear_solve::{lu_factor, lu_solve, lu_solve_slice};
 use crate::model::Model;
 use crate::signal::InputSample;
 pub use crate::step_driver::StepReport;
-use crate::step_driver::{trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem};
+use crate::step_driver::{recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem};
 
 /// The integrator state at time `t`.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,6 +81,8 @@ struct GenericNewton<'a> {
     inputs: &'a [InputSample],
     tangent: &'a mut DMatrix<f64>,
     pivots: &'a mut [usize],
+    /// The committed slip-relaxation states at the start of the step (`Data::tyres` order).
+    relaxation_start: &'a mut [Option<vdyn_runtime::tyre_force::RelaxationState>],
 }
 
 impl NewtonSystem for GenericNewton<'_> {
@@ -129,11 +131,35 @@ impl NewtonSystem for GenericNewton<'_> {
             .map(|c| format!("`{}`", c.name))
             .unwrap_or_default()
     }
+
+    fn begin_step(&mut self, dt: f64) {
+        self.data.step_dt = Some(dt);
+    }
+
+    fn accept_step(&mut self) {
+        // Slip relaxation states are committed from the last evaluated iterate `q_k` (the
+        // accepted `q_{n+1}` differs from it by the last correction, below the Newton
+        // tolerance when converged): the linear trapezoidal update of the states was solved
+        // at `q_k`, so `(q_k, u, v)` satisfy the augmented trapezoidal rule to the tolerance.
+        for slot in &mut self.data.tyres {
+            if let Some(r) = slot.relaxation.as_mut() {
+                r.commit();
+            }
+        }
+    }
+
+    fn restore_step(&mut self) {
+        for (slot, start) in self.data.tyres.iter_mut().zip(self.relaxation_start.iter()) {
+            slot.relaxation = *start;
+        }
+    }
 }
 
-/// Advances `state` by one step `model.integrator.dt` with the inputs sampled at `t + dt`.
-/// On error `state` is unchanged (never a NaN state); `data` then holds the failed iterate.
-/// Not converging within `max_iterations` is reported, not an error (a real-time bound).
+/// Advances `state` by one step `model.integrator.dt` with the inputs sampled at `t + dt`,
+/// recovered by substeps when it fails (`integrator.max_halvings`, DESIGN §5).
+/// On error `state` and the committed relaxation states are unchanged (never a NaN state);
+/// `data` then holds the failed iterate. Not converging within `max_iterations`, also after
+/// the halvings, is reported, not an error (a real-time bound).
 ///
 /// Per iteration: evaluate at `q_k`, residual, tangent solve, `q_{k+1} = q_k + Δq`, stop when
 /// `‖Δq‖∞ < tol`. There is no evaluation at the accepted `q_{n+1}` (COMMON decided interface
@@ -149,21 +175,16 @@ pub fn step(
 ) -> Result<StepReport, SolverError> {
     // The Newton workspace lives in `data`; take it out so `evaluate` can borrow `data`.
     let mut work = std::mem::take(&mut data.newton);
-    data.step_dt = Some(model.integrator.dt);
     let result = step_with(model, data, &mut work, state, inputs);
     data.step_dt = None;
-    data.newton = work;
-    if result.is_ok() {
-        // Slip relaxation states are committed from the last evaluated iterate `q_k` (the
-        // accepted `q_{n+1}` differs from it by the last correction, below the Newton
-        // tolerance when converged): the linear trapezoidal update of the states was solved
-        // at `q_k`, so `(q_k, u, v)` satisfy the augmented trapezoidal rule to the tolerance.
-        for slot in &mut data.tyres {
-            if let Some(r) = slot.relaxation.as_mut() {
-                r.commit();
-            }
+    if result.is_err() {
+        // the committed relaxation states of the step's start (accepted substeps of a failed
+        // recovery may have advanced them)
+        for (slot, start) in data.tyres.iter_mut().zip(work.relaxation_start.iter()) {
+            slot.relaxation = *start;
         }
     }
+    data.newton = work;
     result
 }
 
@@ -194,20 +215,30 @@ fn step_with(
         qdd,
         qd_star,
         qdd_star,
+        substep_q,
+        substep_qd,
+        substep_qdd,
+        relaxation_start,
     } = work;
+    // no allocation: `relaxation_start` has one entry per tyre (`Data::new`)
+    for (start, slot) in relaxation_start.iter_mut().zip(data.tyres.iter()) {
+        *start = slot.relaxation;
+    }
     let mut system = GenericNewton {
         model,
         data,
         inputs,
         tangent,
         pivots,
+        relaxation_start,
     };
-    let report = trapezoidal_step(
+    let report = recovering_step(
         &mut system,
         NewtonSettings {
             dt: settings.dt,
             max_iterations: settings.max_iterations,
             tolerance: settings.tolerance,
+            max_halvings: settings.max_halvings,
         },
         state.t,
         state.q.as_slice(),
@@ -222,6 +253,9 @@ fn step_with(
             residual: residual.as_mut_slice(),
             rhs: rhs.as_mut_slice(),
             delta: delta.as_mut_slice(),
+            substep_q: substep_q.as_mut_slice(),
+            substep_qd: substep_qd.as_mut_slice(),
+            substep_qdd: substep_qdd.as_mut_slice(),
         },
     )?;
     state.t += settings.dt;

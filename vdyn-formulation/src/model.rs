@@ -223,6 +223,8 @@ pub struct IntegratorSettings {
     pub dt: f64,
     pub max_iterations: usize,
     pub tolerance: f64,
+    /// Step recovery: halvings of `dt` a failed step may be retried with (DESIGN §5).
+    pub max_halvings: usize,
 }
 
 impl Default for IntegratorSettings {
@@ -231,6 +233,7 @@ impl Default for IntegratorSettings {
             dt: 1.0e-3,
             max_iterations: 4,
             tolerance: 1.0e-9,
+            max_halvings: vdyn_runtime::step_driver::DEFAULT_MAX_HALVINGS,
         }
     }
 }

@@ -608,7 +608,8 @@ fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoin
                       "number of iterations (the step is kept, as the Rust drivers do)");
                 warned = 1;
             }
-        } else if (status.code != 0) {
+        } else if (status.code != 0 && status.code != 5) {
+            /* 5: recovered by substeps, the step advanced (DESIGN §5) */
             s->mode = MODE_ERROR;
             return fail(c, status.code == 2 ? "fmi2DoStep: the step is not finite"
                                             : "fmi2DoStep: the Newton iteration diverged");

@@ -441,6 +441,21 @@ fn integrator(builder: &Builder, file: &ModelFile) -> Result<IntegratorSettings>
     if let Some(tol) = &integrator.tolerance {
         settings.tolerance = builder.positive(tol, "integrator.tolerance", "integrator")?;
     }
+    if let Some(n) = &integrator.max_halvings {
+        let limit = vdyn_formulation::step_driver::MAX_HALVINGS_LIMIT;
+        if n.value > limit as u64 {
+            return Err(builder.error(
+                n.referenced,
+                "integrator.max_halvings",
+                format!(
+                    "integrator: max_halvings {} is more than {limit} (dt/2^{limit} is far below \
+                     any time scale of a vehicle; 0 turns step recovery off)",
+                    n.value
+                ),
+            ));
+        }
+        settings.max_halvings = n.value as usize;
+    }
     Ok(settings)
 }
 

@@ -74,6 +74,7 @@ pub struct IntegratorFile {
     pub dt: Option<Spanned<f64>>,
     pub max_iterations: Option<Spanned<u64>>,
     pub tolerance: Option<Spanned<f64>>,
+    pub max_halvings: Option<Spanned<u64>>,
 }
 
 #[derive(Debug, Deserialize)]

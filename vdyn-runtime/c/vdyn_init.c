@@ -44,6 +44,9 @@ int vdyn_init_vehicle(const vdyn_model_desc *model, const vdyn_vehicle_desc *veh
     memset(matrices, 0, model->matrices_size);
     *state.t = 0.0;
     *state.table_clamps = 0;
+    if (state.recovered_steps != NULL) {
+        *state.recovered_steps = 0;
+    }
     for (i = 0; i < nq; ++i) {
         state.q[i] = 0.0;
         state.qd[i] = 0.0;

@@ -27,12 +27,21 @@ extern "C" {
 #define VDYN_NON_FINITE 2    /* the state is unchanged */
 #define VDYN_DIVERGED 3      /* the state is unchanged */
 #define VDYN_SETTLE_FAILED 4 /* init: the static settle of a vehicle did not converge */
+#define VDYN_RECOVERED 5     /* the full step failed, `substeps` substeps converged; the state
+                              * advanced (step recovery, DESIGN §5) */
 
-/* What a step did: code (above), Newton iterations used, the last correction's max norm. */
+/* Step recovery halvings beyond this are not tried (vdyn_runtime::step_driver::
+ * MAX_HALVINGS_LIMIT; the model reader refuses more). */
+#define VDYN_MAX_HALVINGS_LIMIT 16
+
+/* What a step did: code (above), Newton iterations used (of the accepted solve(s), summed over
+ * the substeps), the last correction's max norm, the substeps the step was solved in (1, or
+ * 2^h when h halvings recovered it). */
 typedef struct {
     int code;
     int iterations;
     double delta_norm;
+    int substeps;
 } vdyn_status;
 
 /* The model's kernels behind the model-independent pointer types (the generated wrappers cast
@@ -68,11 +77,12 @@ typedef struct {
     vdyn_outputs_kernel outputs;
 } vdyn_model_desc;
 
-/* The integrator settings (a `<m>_params`' dt, max_iterations, tolerance). */
+/* The integrator settings (a `<m>_params`' dt, max_iterations, tolerance, max_halvings). */
 typedef struct {
     double dt;
     int max_iterations;
     double tolerance; /* on the max norm of the Newton correction */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
 } vdyn_step_settings;
 
 /* The caller's integrator state (a `<m>_state`'s members). */
@@ -80,16 +90,22 @@ typedef struct {
     double *t;
     double *q, *qd, *qdd; /* nq each */
     unsigned long *table_clamps;
+    unsigned long *recovered_steps; /* steps recovered by substeps (NULL: not counted) */
 } vdyn_state_ref;
 
 /* Doubles of workspace vdyn_step needs. */
-#define VDYN_STEP_WORK(nq) (9 * (nq))
+#define VDYN_STEP_WORK(nq) (12 * (nq))
 
 /* One trapezoidal step of settings->dt with the inputs at t + dt (seed eqs. 9-16): predictor
  * q = q_n + dt qd_n + dt^2/2 qdd_n, then per iteration evaluate at q, f = dt^2/4 (M qdd - Q),
  * tangent solve T delta = -f, q += delta, stop when max|delta| < tolerance; no evaluation at
- * the accepted q. Divergence: |delta| > 1e3 having grown tenfold, or > 1e8. On NON_FINITE and
- * DIVERGED the state is unchanged. With `y` non-NULL (and outputs in the model) the channels
+ * the accepted q. Divergence: |delta| > 1e3 having grown tenfold, or > 1e8.
+ * Step recovery (vdyn_runtime::step_driver::recovering_step): when the step does not converge
+ * (NOT_CONVERGED, NON_FINITE, DIVERGED) it is solved again as 2, 4, ... 2^max_halvings equal
+ * substeps, the inputs held at the step's; the first level whose substeps all converge is
+ * accepted (RECOVERED, *recovered_steps incremented). Not recovered: the full step's code, as
+ * without recovery (NOT_CONVERGED keeps its unconverged state). On NON_FINITE and DIVERGED
+ * the state is unchanged. With `y` non-NULL (and outputs in the model) the channels
  * at the accepted state, qdd from M qdd = Q there, go to y (their table clamps not counted).
  * `matrices`: a `<m>_matrices` (zeroed here); `work`: VDYN_STEP_WORK(nq) doubles. */
 vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *settings,

@@ -53,6 +53,9 @@ int vdyn_init_at_rest(const vdyn_model_desc *model, vdyn_state_ref state, const 
     memset(matrices, 0, model->matrices_size);
     *state.t = 0.0;
     *state.table_clamps = 0;
+    if (state.recovered_steps != NULL) {
+        *state.recovered_steps = 0;
+    }
     for (i = 0; i < model->nq; ++i) {
         state.q[i] = 0.0;
         state.qd[i] = 0.0;
@@ -93,41 +96,40 @@ static void trapezoidal_rates(int nq, double dt, const double *q, const double *
     }
 }
 
-vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *settings,
-                      vdyn_state_ref state, const void *params, const void *inputs,
-                      void *matrices, double *work, double *y)
+/* One trapezoidal solve of dt from (t, q_n, qd_n, qdd_n) (vdyn_runtime::step_driver::
+ * trapezoidal_step): the accepted state in q, qd, qdd of `work`; the step's table clamps added
+ * to *clamps. Returns CONVERGED, NOT_CONVERGED (q, qd, qdd hold the last iterate's state),
+ * NON_FINITE or DIVERGED; *iterations and *delta_norm as the status reports them. */
+static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterations,
+                        double tolerance, double t, const double *q_n, const double *qd_n,
+                        const double *qdd_n, const void *params, const void *inputs,
+                        void *matrices, double *work, unsigned long *clamps, int *iterations,
+                        double *delta_norm)
 {
     const int nq = model->nq;
-    const double dt = settings->dt;
-    const double t1 = *state.t + dt;
     double *qd_star = work, *qdd_star = work + nq, *q = work + 2 * nq, *qd = work + 3 * nq;
     double *qdd = work + 4 * nq, *f = work + 5 * nq, *rhs = work + 6 * nq;
-    double *delta = work + 7 * nq, *qdd_exact = work + 8 * nq;
+    double *delta = work + 7 * nq;
     double previous_delta = HUGE_VAL;
-    unsigned long clamps = *state.table_clamps;
-    vdyn_status status;
     int i, converged = 0;
-    memset(matrices, 0, model->matrices_size);
-    status.code = VDYN_CONVERGED;
-    status.iterations = 0;
-    status.delta_norm = HUGE_VAL;
+    (void)t; /* the kernels do not read the time: the inputs carry it */
+    *iterations = 0;
+    *delta_norm = HUGE_VAL;
     for (i = 0; i < nq; ++i) {
         /* q̇* = −(2/dt q_n + q̇_n), q̈* = −(4/dt² q_n + 4/dt q̇_n + q̈_n) (seed eqs. 10, 12);
          * the predictor is a constant-acceleration extrapolation */
-        qd_star[i] = -(2.0 / dt * state.q[i] + state.qd[i]);
-        qdd_star[i] = -(4.0 / (dt * dt) * state.q[i] + 4.0 / dt * state.qd[i] + state.qdd[i]);
-        q[i] = state.q[i] + dt * state.qd[i] + 0.5 * dt * dt * state.qdd[i];
+        qd_star[i] = -(2.0 / dt * q_n[i] + qd_n[i]);
+        qdd_star[i] = -(4.0 / (dt * dt) * q_n[i] + 4.0 / dt * qd_n[i] + qdd_n[i]);
+        q[i] = q_n[i] + dt * qd_n[i] + 0.5 * dt * dt * qdd_n[i];
     }
-    while (status.iterations < settings->max_iterations) {
+    while (*iterations < max_iterations) {
         trapezoidal_rates(nq, dt, q, qd_star, qdd_star, qd, qdd);
         if (!vdyn_all_finite(q, nq)) {
-            status.code = VDYN_NON_FINITE;
-            return status;
+            return VDYN_NON_FINITE;
         }
-        model->evaluate(params, q, qd, inputs, matrices, &clamps);
+        model->evaluate(params, q, qd, inputs, matrices, clamps);
         if (!vdyn_all_finite(member(matrices, model->forces_offset), nq)) {
-            status.code = VDYN_NON_FINITE;
-            return status;
+            return VDYN_NON_FINITE;
         }
         residual(model, matrices, dt, qdd, f);
         for (i = 0; i < nq; ++i) {
@@ -135,26 +137,22 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
         }
         /* T Δq = −f, T = M + dt/2 C + dt²/4 K (seed eq. 16) */
         model->tangent_solve(matrices, dt, rhs, delta);
-        status.iterations += 1;
+        *iterations += 1;
         if (!vdyn_all_finite(delta, nq)) {
-            status.code = VDYN_NON_FINITE;
-            return status;
+            return VDYN_NON_FINITE;
         }
-        status.delta_norm = vdyn_inf_norm(delta, nq);
+        *delta_norm = vdyn_inf_norm(delta, nq);
         {
-            const int grew =
-                status.iterations > 1 && status.delta_norm > divergence_growth * previous_delta;
-            if ((status.delta_norm > divergence_absolute && grew) ||
-                status.delta_norm > divergence_huge) {
-                status.code = VDYN_DIVERGED;
-                return status;
+            const int grew = *iterations > 1 && *delta_norm > divergence_growth * previous_delta;
+            if ((*delta_norm > divergence_absolute && grew) || *delta_norm > divergence_huge) {
+                return VDYN_DIVERGED;
             }
         }
         for (i = 0; i < nq; ++i) {
             q[i] += delta[i];
         }
-        previous_delta = status.delta_norm;
-        if (status.delta_norm < settings->tolerance) {
+        previous_delta = *delta_norm;
+        if (*delta_norm < tolerance) {
             converged = 1;
             break;
         }
@@ -162,14 +160,104 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
     /* No evaluation at the accepted q: its q̇, q̈ are the trapezoidal ones. */
     trapezoidal_rates(nq, dt, q, qd_star, qdd_star, qd, qdd);
     if (!(vdyn_all_finite(q, nq) && vdyn_all_finite(qd, nq) && vdyn_all_finite(qdd, nq))) {
-        status.code = VDYN_NON_FINITE;
+        return VDYN_NON_FINITE;
+    }
+    return converged ? VDYN_CONVERGED : VDYN_NOT_CONVERGED;
+}
+
+/* The step as 2^halvings substeps of dt / 2^halvings from the state (step recovery,
+ * vdyn_runtime::step_driver::recovering_step): 1 when every substep converged (the accepted
+ * state in q, qd, qdd of `work`, the summed iterations in *iterations), 0 when one failed. */
+static int substeps(const vdyn_model_desc *model, const vdyn_step_settings *settings,
+                    int halvings, vdyn_state_ref state, const void *params, const void *inputs,
+                    void *matrices, double *work, unsigned long *clamps, int *iterations,
+                    double *delta_norm)
+{
+    const int nq = model->nq;
+    const int count = 1 << halvings;
+    /* dt / 2^h is exact in binary floating point */
+    const double h = settings->dt / (double)count;
+    double *q = work + 2 * nq, *qd = work + 3 * nq, *qdd = work + 4 * nq;
+    double *substep_q = work + 9 * nq, *substep_qd = work + 10 * nq;
+    double *substep_qdd = work + 11 * nq;
+    int k, used;
+    memcpy(substep_q, state.q, (size_t)nq * sizeof *q);
+    memcpy(substep_qd, state.qd, (size_t)nq * sizeof *q);
+    memcpy(substep_qdd, state.qdd, (size_t)nq * sizeof *q);
+    *iterations = 0;
+    for (k = 0; k < count; ++k) {
+        const double t_k = *state.t + (double)k * h;
+        if (newton_solve(model, h, settings->max_iterations, settings->tolerance, t_k, substep_q,
+                         substep_qd, substep_qdd, params, inputs, matrices, work, clamps, &used,
+                         delta_norm) != VDYN_CONVERGED) {
+            return 0;
+        }
+        *iterations += used;
+        memcpy(substep_q, q, (size_t)nq * sizeof *q);
+        memcpy(substep_qd, qd, (size_t)nq * sizeof *q);
+        memcpy(substep_qdd, qdd, (size_t)nq * sizeof *q);
+    }
+    return 1;
+}
+
+vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *settings,
+                      vdyn_state_ref state, const void *params, const void *inputs,
+                      void *matrices, double *work, double *y)
+{
+    const int nq = model->nq;
+    const double *q = work + 2 * nq, *qd = work + 3 * nq, *qdd = work + 4 * nq;
+    double *qdd_exact = work + 8 * nq;
+    /* the clamps of every solve the step made, counted when the step is accepted (the Rust
+     * tables count every evaluation) */
+    unsigned long clamps = *state.table_clamps;
+    const int max_halvings = settings->max_halvings < VDYN_MAX_HALVINGS_LIMIT
+                                 ? settings->max_halvings
+                                 : VDYN_MAX_HALVINGS_LIMIT;
+    vdyn_status status;
+    int full, halvings, full_iterations;
+    double full_delta_norm;
+    memset(matrices, 0, model->matrices_size);
+    status.substeps = 1;
+    full = newton_solve(model, settings->dt, settings->max_iterations, settings->tolerance,
+                        *state.t, state.q, state.qd, state.qdd, params, inputs, matrices, work,
+                        &clamps, &status.iterations, &status.delta_norm);
+    status.code = full;
+    full_iterations = status.iterations;
+    full_delta_norm = status.delta_norm;
+    if (full != VDYN_CONVERGED && max_halvings > 0) {
+        /* Step recovery (DESIGN §5): 2, 4, ... 2^max_halvings substeps, the inputs held */
+        for (halvings = 1; halvings <= max_halvings; ++halvings) {
+            if (substeps(model, settings, halvings, state, params, inputs, matrices, work,
+                         &clamps, &status.iterations, &status.delta_norm)) {
+                status.code = VDYN_RECOVERED;
+                status.substeps = 1 << halvings;
+                break;
+            }
+        }
+        if (status.code != VDYN_RECOVERED && full == VDYN_NOT_CONVERGED) {
+            /* not recovered: the full step's unconverged state, solved again (bit for bit) */
+            status.code =
+                newton_solve(model, settings->dt, settings->max_iterations, settings->tolerance,
+                             *state.t, state.q, state.qd, state.qdd, params, inputs, matrices,
+                             work, &clamps, &status.iterations, &status.delta_norm);
+        } else if (status.code != VDYN_RECOVERED) {
+            /* not recovered: the full step's error (the state unchanged) */
+            status.code = full;
+            status.iterations = full_iterations;
+            status.delta_norm = full_delta_norm;
+        }
+    }
+    if (status.code == VDYN_NON_FINITE || status.code == VDYN_DIVERGED) {
         return status;
     }
-    *state.t = t1;
+    *state.t = *state.t + settings->dt;
     memcpy(state.q, q, (size_t)nq * sizeof *q);
     memcpy(state.qd, qd, (size_t)nq * sizeof *qd);
     memcpy(state.qdd, qdd, (size_t)nq * sizeof *qdd);
     *state.table_clamps = clamps;
+    if (status.code == VDYN_RECOVERED && state.recovered_steps != NULL) {
+        *state.recovered_steps += 1;
+    }
     if (y != NULL && model->outputs != NULL) {
         /* the channels at the accepted state, q̈ from M q̈ = Q there (as the maneuver
          * outputs); their table lookups are not the step's clamps */
@@ -178,6 +266,5 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
         model->tangent_solve(matrices, 0.0, member(matrices, model->forces_offset), qdd_exact);
         model->outputs(params, state.q, state.qd, qdd_exact, inputs, y, &output_clamps);
     }
-    status.code = converged ? VDYN_CONVERGED : VDYN_NOT_CONVERGED;
     return status;
 }

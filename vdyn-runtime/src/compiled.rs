@@ -1,6 +1,6 @@
 //! The simulation around a generated module's kernels, written once for every model (DESIGN
 //! §5): settings, state, [`Simulation::new`] (`q̈₀` from `M q̈ = Q`), the trapezoidal step (the
-//! one Newton driver, [`trapezoidal_step`], over the kernels as a [`NewtonSystem`]) and
+//! one Newton driver with step recovery, [`recovering_step`], over the kernels as a [`NewtonSystem`]) and
 //! [`Dynamics`]. A generated module implements [`CompiledModel`] and [`CompiledKernels`] (and
 //! [`CompiledRoad`] when it has a road) for its marker type `Model` in a few lines that forward
 //! to its kernels, and names the types here by aliases:
@@ -25,13 +25,13 @@
 use std::fmt::Debug;
 use std::marker::PhantomData;
 
-use crate::road::RoadSurface;
 use crate::dynamics::{copy_matrices, fixed_inputs, Dynamics};
 use crate::error::SolverError;
+use crate::road::RoadSurface;
 use crate::sample::InputSample;
 use crate::step_driver::{
-    residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
-    StepReport,
+    recovering_step, residual_over_pattern, NewtonBuffers, NewtonSettings, NewtonSystem,
+    StepReport, NEWTON_BUFFERS,
 };
 use crate::tyre_force::RelaxationState;
 
@@ -48,6 +48,8 @@ pub trait CompiledModel {
     const MAX_ITERATIONS: usize;
     /// Newton tolerance on `‖Δq‖∞` of the model file.
     const TOLERANCE: f64;
+    /// Step recovery: halvings of a failed step of the model file (DESIGN §5).
+    const MAX_HALVINGS: usize;
     /// `precompute(parameters)` into a new value.
     fn precomputed(parameters: &Self::Parameters) -> Self::Precomputed;
     /// Evaluations of the parameters' tables that clamped their arguments so far (DESIGN §3:
@@ -125,6 +127,9 @@ pub struct Settings<M> {
     pub max_iterations: usize,
     /// Stop when `‖Δq‖∞` falls below it (m or rad).
     pub tolerance: f64,
+    /// Step recovery: how many times a failed step is retried with `dt` halved (0: never;
+    /// [`recovering_step`]).
+    pub max_halvings: usize,
     /// Whose model file `Default` reads.
     model: PhantomData<fn() -> M>,
 }
@@ -135,6 +140,7 @@ impl<M: CompiledModel> Default for Settings<M> {
             dt: M::DT,
             max_iterations: M::MAX_ITERATIONS,
             tolerance: M::TOLERANCE,
+            max_halvings: M::MAX_HALVINGS,
             model: PhantomData,
         }
     }
@@ -254,31 +260,36 @@ where
     }
 
     /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt` (seed eqs.
-    /// 9–16; [`trapezoidal_step`]). On error the state is unchanged.
+    /// 9–16), recovered by substeps when it fails ([`recovering_step`]). On error the state is
+    /// unchanged.
     pub fn step(&mut self, inputs: &[InputSample; NI]) -> Result<StepReport, SolverError> {
         let s = self.state;
         let Settings {
             dt,
             max_iterations,
             tolerance,
+            max_halvings,
             ..
         } = self.settings;
-        let mut work = [[0.0; NQ]; 8];
-        // trial states, advanced from the committed ones by every Newton iteration
+        let mut work = [[0.0; NQ]; NEWTON_BUFFERS];
+        // trial states, advanced from the committed ones by every Newton iteration and
+        // committed by every accepted (sub)step
         let mut relaxation = s.relaxation;
-        let report = trapezoidal_step(
+        let report = recovering_step(
             &mut Newton::<M, NQ, NI, NR> {
                 parameters: &self.parameters,
                 precomputed: &self.precomputed,
                 inputs,
                 matrices: &mut self.matrices,
                 relaxation: &mut relaxation,
+                start: s.relaxation,
                 dt,
             },
             NewtonSettings {
                 dt,
                 max_iterations,
                 tolerance,
+                max_halvings,
             },
             s.t,
             &s.q,
@@ -287,10 +298,8 @@ where
             NewtonBuffers::from_arrays(&mut work),
         )?;
         // No evaluation at the accepted `q` (the trapezoidal `q̇`, `q̈` are the step's):
-        // `matrices` hold the last iterate's; an accepted step commits its relaxation states.
-        for r in relaxation.iter_mut() {
-            r.commit();
-        }
+        // `matrices` hold the last iterate's; the accepted (sub)steps committed their
+        // relaxation states (`Newton::accept_step`).
         let [q, qd, qdd, ..] = work;
         self.state = State {
             t: s.t + dt,
@@ -322,6 +331,9 @@ struct Newton<'a, M: CompiledModel, const NQ: usize, const NI: usize, const NR: 
     matrices: &'a mut Matrices<NQ>,
     /// Trial slip-relaxation states, advanced from the committed ones over `dt`.
     relaxation: &'a mut [RelaxationState; NR],
+    /// The committed states at the start of the step (restored when substeps fail).
+    start: [RelaxationState; NR],
+    /// The (sub)step being solved.
     dt: f64,
 }
 
@@ -398,6 +410,20 @@ where
             "`coordinate::{}`",
             M::COORDINATE_NAMES.get(k).copied().unwrap_or_default()
         )
+    }
+
+    fn begin_step(&mut self, dt: f64) {
+        self.dt = dt;
+    }
+
+    fn accept_step(&mut self) {
+        for r in self.relaxation.iter_mut() {
+            r.commit();
+        }
+    }
+
+    fn restore_step(&mut self) {
+        *self.relaxation = self.start;
     }
 }
 

@@ -22,6 +22,16 @@ pub struct StepReport {
     pub residual_norm: f64,
     /// `‖Δq‖∞` of the last Newton correction.
     pub delta_norm: f64,
+    /// Substeps the step was solved in: 1, or `2^h` when the full step failed and `h`
+    /// halvings of `dt` recovered it ([`recovering_step`], DESIGN §5).
+    pub substeps: usize,
+}
+
+impl StepReport {
+    /// The full step failed and was recovered by substeps.
+    pub fn recovered(&self) -> bool {
+        self.substeps > 1
+    }
 }
 
 /// The integrator settings a step runs with.
@@ -33,7 +43,18 @@ pub struct NewtonSettings {
     pub max_iterations: usize,
     /// Stop when `‖Δq‖∞` falls below it (m or rad).
     pub tolerance: f64,
+    /// Step recovery: how many times a failed step may be retried with `dt` halved
+    /// ([`recovering_step`]; 0: no recovery).
+    pub max_halvings: usize,
 }
+
+/// Halvings of a failed step a model file gets unless it says otherwise (`integrator:
+/// max_halvings`): down to `dt/16`, at most `1 + 2 + … + 16 = 31` step solves.
+pub const DEFAULT_MAX_HALVINGS: usize = 4;
+
+/// More halvings than this are refused by the model reader: `2^h` substeps must count in a
+/// `usize` and a C `int`, and `dt/2^16` is far below any physical time scale of a vehicle.
+pub const MAX_HALVINGS_LIMIT: usize = 16;
 
 /// A Newton correction larger than this (m or rad) that also grew over the previous one by
 /// [`DIVERGENCE_GROWTH`] means the iteration is running away.
@@ -66,10 +87,22 @@ pub trait NewtonSystem {
 
     /// Coordinate `k` as error messages name it (`` `phi` ``, `` `coordinate::PHI` ``).
     fn coordinate_label(&self, k: usize) -> String;
+
+    /// A (sub)step of `dt` starts from the committed internal states (slip relaxation): their
+    /// trial values advance over this `dt`. Called by [`recovering_step`] before each solve.
+    fn begin_step(&mut self, _dt: f64) {}
+
+    /// The (sub)step just solved is accepted: commit the internal states' trial values.
+    fn accept_step(&mut self) {}
+
+    /// A recovery attempt failed part way: return the committed internal states to those at
+    /// the start of the whole step.
+    fn restore_step(&mut self) {}
 }
 
 /// The step's working vectors, `nq` each, lent by the caller. On success `q`, `qd`, `qdd`
-/// hold the accepted state.
+/// hold the accepted state; `substep_q`, `substep_qd`, `substep_qdd` hold the state at the
+/// start of a substep ([`recovering_step`]).
 #[derive(Debug)]
 pub struct NewtonBuffers<'a> {
     pub q: &'a mut [f64],
@@ -80,13 +113,19 @@ pub struct NewtonBuffers<'a> {
     pub residual: &'a mut [f64],
     pub rhs: &'a mut [f64],
     pub delta: &'a mut [f64],
+    pub substep_q: &'a mut [f64],
+    pub substep_qd: &'a mut [f64],
+    pub substep_qdd: &'a mut [f64],
 }
 
 impl<'a> NewtonBuffers<'a> {
-    /// The buffers in eight fixed-size arrays (a generated module's stack workspace), in the
-    /// order of the fields.
-    pub fn from_arrays<const N: usize>(work: &'a mut [[f64; N]; 8]) -> NewtonBuffers<'a> {
-        let [q, qd, qdd, qd_star, qdd_star, residual, rhs, delta] = work;
+    /// The buffers in [`NEWTON_BUFFERS`] fixed-size arrays (a generated module's stack
+    /// workspace), in the order of the fields.
+    pub fn from_arrays<const N: usize>(
+        work: &'a mut [[f64; N]; NEWTON_BUFFERS],
+    ) -> NewtonBuffers<'a> {
+        let [q, qd, qdd, qd_star, qdd_star, residual, rhs, delta, substep_q, substep_qd, substep_qdd] =
+            work;
         NewtonBuffers {
             q,
             qd,
@@ -96,9 +135,31 @@ impl<'a> NewtonBuffers<'a> {
             residual,
             rhs,
             delta,
+            substep_q,
+            substep_qd,
+            substep_qdd,
         }
     }
 
+    /// The same buffers, reborrowed (one solve of [`recovering_step`]).
+    fn reborrow(&mut self) -> NewtonBuffers<'_> {
+        NewtonBuffers {
+            q: &mut *self.q,
+            qd: &mut *self.qd,
+            qdd: &mut *self.qdd,
+            qd_star: &mut *self.qd_star,
+            qdd_star: &mut *self.qdd_star,
+            residual: &mut *self.residual,
+            rhs: &mut *self.rhs,
+            delta: &mut *self.delta,
+            substep_q: &mut *self.substep_q,
+            substep_qd: &mut *self.substep_qd,
+            substep_qdd: &mut *self.substep_qdd,
+        }
+    }
+
+    /// The lengths of the one-step buffers (`substep_*` excluded: [`trapezoidal_step`] does
+    /// not use them).
     fn lengths(&self) -> [usize; 8] {
         [
             self.q.len(),
@@ -112,6 +173,9 @@ impl<'a> NewtonBuffers<'a> {
         ]
     }
 }
+
+/// The number of `nq`-vectors in [`NewtonBuffers`].
+pub const NEWTON_BUFFERS: usize = 11;
 
 /// `‖v‖∞`.
 pub fn inf_norm(v: &[f64]) -> f64 {
@@ -184,6 +248,7 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
         dt,
         max_iterations,
         tolerance,
+        ..
     } = settings;
     let t1 = t + dt;
     for i in 0..nq {
@@ -270,5 +335,144 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
         converged,
         residual_norm,
         delta_norm,
+        substeps: 1,
+    })
+}
+
+/// One step of `settings.dt` with step recovery (DESIGN §5): the trapezoidal step
+/// ([`trapezoidal_step`]); when it fails — Newton not converged within `max_iterations`, a
+/// singular tangent, a runaway or non-finite correction — the step is solved again as 2, 4,
+/// … `2^max_halvings` equal substeps, each a trapezoidal step of `dt/2^h` from the previous
+/// one's accepted state, until every substep of one level converges. The system's inputs are
+/// held at the step's (sampled at `t + dt`) for every substep: a step stays a function of the
+/// committed state and this step's inputs only (no input history to keep or restore), the
+/// zero-order hold of the newest sample a HiL rig's I/O gives. Deterministic: the same state
+/// and inputs take the same path.
+///
+/// A step the halvings do not recover ends as it did without recovery: the full step's error
+/// (the caller's state unchanged), or the full step's unconverged result (`converged: false`,
+/// solved again from the same state: bit for bit the first attempt). The report's
+/// `iterations` are those of the accepted solve(s) (summed over the substeps), its norms the
+/// last substep's, `substeps` how many there were.
+///
+/// [`NewtonSystem::begin_step`] precedes every solve, [`NewtonSystem::accept_step`] follows
+/// every accepted one (the last included), [`NewtonSystem::restore_step`] follows a level of
+/// substeps that failed. The C twin is `vdyn_step` in `c/vdyn_step.c`.
+pub fn recovering_step<S: NewtonSystem + ?Sized>(
+    system: &mut S,
+    settings: NewtonSettings,
+    t: f64,
+    q_n: &[f64],
+    qd_n: &[f64],
+    qdd_n: &[f64],
+    mut work: NewtonBuffers<'_>,
+) -> Result<StepReport, SolverError> {
+    system.begin_step(settings.dt);
+    let full = trapezoidal_step(system, settings, t, q_n, qd_n, qdd_n, work.reborrow());
+    match &full {
+        Ok(report) if report.converged || settings.max_halvings == 0 => {
+            system.accept_step();
+            return full;
+        }
+        Err(SolverError::Dimension { .. }) => return full,
+        Err(_) if settings.max_halvings == 0 => return full,
+        _ => {}
+    }
+    let nq = q_n.len();
+    for (what, n) in [
+        ("substep", work.substep_q.len()),
+        ("substep", work.substep_qd.len()),
+        ("substep", work.substep_qdd.len()),
+    ] {
+        if n != nq {
+            return Err(SolverError::Dimension {
+                what,
+                expected: nq,
+                found: n,
+            });
+        }
+    }
+    for halvings in 1..=settings.max_halvings.min(MAX_HALVINGS_LIMIT) {
+        if let Some(report) = substeps(system, settings, halvings, t, q_n, qd_n, qdd_n, &mut work) {
+            return Ok(report);
+        }
+        system.restore_step();
+    }
+    // Not recovered: what the step did without recovery.
+    full?;
+    system.begin_step(settings.dt);
+    let report = trapezoidal_step(system, settings, t, q_n, qd_n, qdd_n, work.reborrow())?;
+    system.accept_step();
+    Ok(report)
+}
+
+/// The step of `settings.dt` as `2^halvings` substeps (see [`recovering_step`]); `None` when
+/// one of them fails (the caller's state and `q_n` untouched, the system's committed internal
+/// states advanced by the accepted substeps: the caller restores them).
+#[allow(clippy::too_many_arguments)]
+fn substeps<S: NewtonSystem + ?Sized>(
+    system: &mut S,
+    settings: NewtonSettings,
+    halvings: usize,
+    t: f64,
+    q_n: &[f64],
+    qd_n: &[f64],
+    qdd_n: &[f64],
+    work: &mut NewtonBuffers<'_>,
+) -> Option<StepReport> {
+    let count = 1_usize << halvings;
+    // dt / 2^h is exact in binary floating point.
+    let h = settings.dt / count as f64;
+    let sub = NewtonSettings { dt: h, ..settings };
+    work.substep_q.copy_from_slice(q_n);
+    work.substep_qd.copy_from_slice(qd_n);
+    work.substep_qdd.copy_from_slice(qdd_n);
+    let mut iterations = 0;
+    let mut last = None;
+    for k in 0..count {
+        let NewtonBuffers {
+            q,
+            qd,
+            qdd,
+            qd_star,
+            qdd_star,
+            residual,
+            rhs,
+            delta,
+            substep_q,
+            substep_qd,
+            substep_qdd,
+        } = &mut *work;
+        system.begin_step(h);
+        let one = NewtonBuffers {
+            q,
+            qd,
+            qdd,
+            qd_star,
+            qdd_star,
+            residual,
+            rhs,
+            delta,
+            substep_q: &mut [],
+            substep_qd: &mut [],
+            substep_qdd: &mut [],
+        };
+        let t_k = t + k as f64 * h;
+        match trapezoidal_step(system, sub, t_k, substep_q, substep_qd, substep_qdd, one) {
+            Ok(report) if report.converged => {
+                system.accept_step();
+                iterations += report.iterations;
+                last = Some(report);
+                substep_q.copy_from_slice(q);
+                substep_qd.copy_from_slice(qd);
+                substep_qdd.copy_from_slice(qdd);
+            }
+            _ => return None,
+        }
+    }
+    last.map(|report| StepReport {
+        iterations,
+        substeps: count,
+        ..report
     })
 }

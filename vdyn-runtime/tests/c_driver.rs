@@ -48,6 +48,7 @@ struct Status {
     code: c_int,
     iterations: c_int,
     delta_norm: f64,
+    substeps: c_int,
 }
 
 const CONVERGED: c_int = 0;
@@ -55,6 +56,7 @@ const NOT_CONVERGED: c_int = 1;
 const NON_FINITE: c_int = 2;
 const DIVERGED: c_int = 3;
 const SETTLE_FAILED: c_int = 4;
+const RECOVERED: c_int = 5;
 
 type Step = unsafe extern "C" fn(
     *const Params,
@@ -65,6 +67,16 @@ type Step = unsafe extern "C" fn(
     *mut [f64; 4],
     *mut c_ulong,
     *mut f64,
+) -> Status;
+type StepRecovering = unsafe extern "C" fn(
+    *const Params,
+    f64,
+    c_int,
+    f64,
+    c_int,
+    c_int,
+    *mut [f64; 4],
+    *mut c_ulong,
 ) -> Status;
 type InitAtRest = unsafe extern "C" fn(*const Params, *mut [f64; 4], *mut c_ulong) -> c_int;
 type Settle = unsafe extern "C" fn(*const Params, *mut f64, f64, f64, c_int, *mut f64) -> c_int;
@@ -406,7 +418,9 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
 
 #[test]
 fn the_c_step_is_the_rust_step_driver_bit_for_bit() {
-    use vdyn_runtime::step_driver::{trapezoidal_step, NewtonBuffers, NewtonSettings};
+    use vdyn_runtime::step_driver::{
+        trapezoidal_step, NewtonBuffers, NewtonSettings, NEWTON_BUFFERS,
+    };
     let p = Params {
         cubic: 1.0e8,
         force: 100.0,
@@ -433,13 +447,14 @@ fn the_c_step_is_the_rust_step_driver_bit_for_bit() {
             &mut c_state,
             None,
         );
-        let mut work = [[0.0; 1]; 8];
+        let mut work = [[0.0; 1]; NEWTON_BUFFERS];
         let report = trapezoidal_step(
             &mut rust,
             NewtonSettings {
                 dt,
                 max_iterations,
                 tolerance,
+                max_halvings: 0,
             },
             rust_state[0],
             &[rust_state[1]],
@@ -462,4 +477,137 @@ fn the_c_step_is_the_rust_step_driver_bit_for_bit() {
     }
     assert!(iterations > 1200, "nonlinear: {iterations} iterations");
     assert!(unconverged > 0, "no step ran out of iterations");
+}
+
+/// One C step with step recovery (`oscillator_step_recovering`); `recovered` counts.
+fn step_recovering(
+    p: &Params,
+    (dt, max_iterations, tolerance): (f64, usize, f64),
+    max_halvings: usize,
+    runaway: bool,
+    state: &mut [f64; 4],
+    recovered: &mut c_ulong,
+) -> Status {
+    let f: StepRecovering = unsafe { library().symbol("oscillator_step_recovering") };
+    // SAFETY: pointers to live values of the declared layouts.
+    unsafe {
+        f(
+            p,
+            dt,
+            max_iterations as c_int,
+            tolerance,
+            max_halvings as c_int,
+            c_int::from(runaway),
+            state,
+            recovered,
+        )
+    }
+}
+
+#[test]
+fn the_c_step_recovers_as_the_rust_step_driver_bit_for_bit() {
+    use vdyn_runtime::step_driver::{
+        recovering_step, NewtonBuffers, NewtonSettings, NEWTON_BUFFERS,
+    };
+    let p = Params {
+        cubic: 1.0e8,
+        force: 100.0,
+        ..linear()
+    };
+    // a large step for the stiff cubic spring and few iterations: many steps need substeps
+    let (dt, max_iterations, tolerance) = (2e-2, 3, 1e-12);
+    let (mut c_state, _) = init_at_rest(&p);
+    let mut rust = RustOscillator {
+        p,
+        mass: [[0.0]],
+        forces: [0.0],
+        stiffness: 0.0,
+    };
+    let mut rust_state = c_state;
+    let mut recovered: c_ulong = 0;
+    let mut by_substeps = [0usize; 5];
+    for n in 0..500 {
+        let status = step_recovering(
+            &p,
+            (dt, max_iterations, tolerance),
+            4,
+            false,
+            &mut c_state,
+            &mut recovered,
+        );
+        let mut work = [[0.0; 1]; NEWTON_BUFFERS];
+        let report = recovering_step(
+            &mut rust,
+            NewtonSettings {
+                dt,
+                max_iterations,
+                tolerance,
+                max_halvings: 4,
+            },
+            rust_state[0],
+            &[rust_state[1]],
+            &[rust_state[2]],
+            &[rust_state[3]],
+            NewtonBuffers::from_arrays(&mut work),
+        )
+        .expect("a regular step");
+        rust_state = [rust_state[0] + dt, work[0][0], work[1][0], work[2][0]];
+        let expected = match (report.converged, report.recovered()) {
+            (true, false) => CONVERGED,
+            (true, true) => RECOVERED,
+            (false, _) => NOT_CONVERGED,
+        };
+        assert_eq!(status.code, expected, "step {n}: {report:?}");
+        assert_eq!(status.substeps as usize, report.substeps, "step {n}");
+        assert_eq!(status.iterations as usize, report.iterations, "step {n}");
+        assert_eq!(status.delta_norm.to_bits(), report.delta_norm.to_bits());
+        assert_eq!(
+            c_state.map(f64::to_bits),
+            rust_state.map(f64::to_bits),
+            "step {n}"
+        );
+        by_substeps[report.substeps.trailing_zeros() as usize] += 1;
+    }
+    assert_eq!(
+        recovered as usize,
+        by_substeps[1..].iter().sum::<usize>(),
+        "{by_substeps:?}"
+    );
+    assert!(by_substeps[0] > 0 && by_substeps[1] > 0, "{by_substeps:?}");
+    assert!(
+        by_substeps[2..].iter().sum::<usize>() > 0,
+        "{by_substeps:?}"
+    );
+}
+
+#[test]
+fn a_step_the_halvings_do_not_recover_fails_as_before_and_keeps_the_state() {
+    let p = linear();
+    let settings = (1e-3, 20, 1e-12);
+    let (state, _) = init_at_rest(&p);
+    let state = [state[0], 0.01, 0.2, state[3]];
+    // the runaway tangent diverges at every substep: DIVERGED, as without recovery
+    let mut recovered: c_ulong = 0;
+    let (mut with, mut without) = (state, state);
+    let a = step_recovering(&p, settings, 4, true, &mut with, &mut recovered);
+    let b = step_recovering(&p, settings, 0, true, &mut without, &mut recovered);
+    assert_eq!(a, b);
+    assert_eq!(a.code, DIVERGED);
+    assert_eq!(
+        (with.map(f64::to_bits), recovered),
+        (state.map(f64::to_bits), 0)
+    );
+    // a NaN force beyond q = 0: NON_FINITE at every level
+    let nan = Params {
+        nan_beyond: 0.0,
+        ..linear()
+    };
+    let (mut with, mut without) = (state, state);
+    let a = step_recovering(&nan, settings, 4, false, &mut with, &mut recovered);
+    let b = step_recovering(&nan, settings, 0, false, &mut without, &mut recovered);
+    assert_eq!((a, a.code), (b, NON_FINITE));
+    assert_eq!(
+        (with.map(f64::to_bits), recovered),
+        (state.map(f64::to_bits), 0)
+    );
 }

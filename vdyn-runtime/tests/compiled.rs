@@ -24,6 +24,7 @@ impl CompiledModel for Oscillator {
     const DT: f64 = 0.01;
     const MAX_ITERATIONS: usize = 5;
     const TOLERANCE: f64 = 1e-12;
+    const MAX_HALVINGS: usize = 4;
 
     fn precomputed(p: &Parameters) -> [f64; 1] {
         [p.stiffness / p.mass]
@@ -77,7 +78,10 @@ const FREE: [InputSample; 1] = [InputSample {
 #[test]
 fn settings_default_to_the_model_file() {
     let s = Settings::<Oscillator>::default();
-    assert_eq!((s.dt, s.max_iterations, s.tolerance), (0.01, 5, 1e-12));
+    assert_eq!(
+        (s.dt, s.max_iterations, s.tolerance, s.max_halvings),
+        (0.01, 5, 1e-12, 4)
+    );
 }
 
 /// The trapezoidal rule on `m ẍ + k x = 0` turns the state `(x, ẋ/ω)` by
@@ -175,4 +179,166 @@ fn dynamics_checks_the_inputs_and_copies_the_matrices() {
     assert!(sim.matrices(&mut [], &mut f, &mut k, &mut c).is_err());
     assert_eq!(sim.table_clamps(), 0);
     assert_eq!(sim.relaxation_state(0), None);
+}
+
+/// A stiff hardening spring `m ẍ = −k x − k₃ x³ + u` (the cubic makes Newton need more
+/// iterations the larger the step), for step recovery.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct Hardening;
+
+impl CompiledModel for Hardening {
+    /// `[m, k, k₃]`.
+    type Parameters = [f64; 3];
+    type Precomputed = ();
+    const DT: f64 = 0.01;
+    // tight on purpose: the full step often runs out of iterations, its halves do not
+    const MAX_ITERATIONS: usize = 3;
+    const TOLERANCE: f64 = 1e-12;
+    const MAX_HALVINGS: usize = 4;
+
+    fn precomputed(_: &[f64; 3]) {}
+}
+
+impl CompiledKernels<1, 1, 0> for Hardening {
+    const COORDINATE_NAMES: [&'static str; 1] = ["X"];
+    const MASS_PATTERN: &'static [(usize, usize)] = &[(0, 0)];
+
+    fn evaluate(
+        &[m, k, k3]: &[f64; 3],
+        _: &(),
+        q: &[f64; 1],
+        _qd: &[f64; 1],
+        inputs: &[InputSample; 1],
+        out: &mut Matrices<1>,
+        _relaxation: &mut [RelaxationState; 0],
+        _step_dt: Option<f64>,
+    ) {
+        let x = q[0];
+        out.mass[0][0] = m;
+        out.forces[0] = -k * x - k3 * x * x * x + inputs[0].value;
+        out.stiffness[0][0] = k + 3.0 * k3 * x * x;
+    }
+
+    fn tangent_solve(m: &Matrices<1>, dt: f64, rhs: &[f64; 1], x: &mut [f64; 1]) {
+        x[0] = rhs[0] / (m.mass[0][0] + dt * dt / 4.0 * m.stiffness[0][0]);
+    }
+}
+
+type Stiff = Simulation<Hardening, 1, 1, 0>;
+
+const HARDENING: [f64; 3] = [1.0, 100.0, 1.0e8];
+
+fn stiff(max_halvings: usize) -> Stiff {
+    let mut settings = Settings::default();
+    settings.max_halvings = max_halvings;
+    Stiff::new(HARDENING, settings, 0.0, [0.02], [0.0], &FREE).expect("initial")
+}
+
+/// The force input of step `n`: a ramp, so that the inputs a substep sees matter.
+fn force(n: usize) -> [InputSample; 1] {
+    [InputSample::constant(50.0 * n as f64)]
+}
+
+fn bits(sim: &Stiff) -> [u64; 3] {
+    [sim.state.q[0], sim.state.qd[0], sim.state.qdd[0]].map(f64::to_bits)
+}
+
+#[test]
+fn a_failed_step_is_recovered_by_the_substeps_done_by_hand() {
+    let mut sim = stiff(4);
+    let mut recovered = [0usize; 5];
+    for n in 1..=300 {
+        let before = sim.clone();
+        let report = sim.step(&force(n)).expect("step");
+        assert!(report.converged, "step {n}: {report:?}");
+        let h = report.substeps.trailing_zeros() as usize;
+        assert_eq!(report.substeps, 1 << h, "step {n}");
+        recovered[h] += 1;
+        assert_eq!(report.recovered(), h > 0);
+        if h == 0 {
+            continue;
+        }
+        // the full step and every coarser level fail without recovery ...
+        for coarser in 0..h {
+            let mut one = before.clone();
+            one.settings.dt = Hardening::DT / f64::from(1 << coarser);
+            one.settings.max_halvings = 0;
+            let mut failed = false;
+            for _ in 0..1 << coarser {
+                failed |= !one.step(&force(n)).expect("no error").converged;
+            }
+            assert!(failed, "step {n}: level {coarser} converges");
+        }
+        // ... and 2^h substeps by hand, the step's inputs held, are the recovered step
+        let mut by_hand = before.clone();
+        by_hand.settings.dt = Hardening::DT / report.substeps as f64;
+        by_hand.settings.max_halvings = 0;
+        for _ in 0..report.substeps {
+            assert!(by_hand.step(&force(n)).expect("substep").converged);
+        }
+        assert_eq!(bits(&by_hand), bits(&sim), "step {n}");
+        assert_eq!(sim.state.t, before.state.t + Hardening::DT);
+    }
+    // the cases this test is about all occur
+    assert!(recovered[0] > 0, "{recovered:?}");
+    assert!(recovered[1] > 0, "{recovered:?}");
+    assert!(recovered[2] > 0, "{recovered:?}");
+}
+
+#[test]
+fn beyond_the_halvings_a_step_ends_as_without_recovery() {
+    // a step that needs two halvings, with one allowed: the unconverged full step
+    let mut sim = stiff(4);
+    let n = (1..=300)
+        .find(|&n| {
+            let before = sim.clone();
+            let report = sim.step(&force(n)).expect("step");
+            if report.substeps == 4 {
+                sim = before;
+                true
+            } else {
+                false
+            }
+        })
+        .expect("a step that needs two halvings");
+    let (mut one, mut none) = (sim.clone(), sim.clone());
+    one.settings.max_halvings = 1;
+    none.settings.max_halvings = 0;
+    let with_one = one.step(&force(n)).expect("kept, as without recovery");
+    let without = none.step(&force(n)).expect("kept");
+    assert!(!with_one.converged && !without.converged);
+    assert_eq!(with_one, without);
+    assert_eq!(bits(&one), bits(&none));
+    // an error at every level: the full step's error, the state unchanged
+    let before = sim.state;
+    let bad = [InputSample::constant(f64::NAN)];
+    let recovering = sim.step(&bad).expect_err("a NaN force");
+    assert_eq!(sim.state, before);
+    none = sim.clone();
+    none.settings.max_halvings = 0;
+    let without = none.step(&bad).expect_err("a NaN force");
+    assert_eq!(recovering.to_string(), without.to_string());
+    assert_eq!(
+        recovering.to_string(),
+        format!(
+            "non-finite generalised force of `coordinate::X` at t = {} (Newton iteration 0)",
+            before.t + Hardening::DT
+        )
+    );
+}
+
+#[test]
+fn recovered_runs_are_deterministic() {
+    let run = || {
+        let mut sim = stiff(4);
+        let mut trace = Vec::new();
+        for n in 1..=300 {
+            let report = sim.step(&force(n)).expect("step");
+            trace.push((report.substeps, report.iterations, bits(&sim)));
+        }
+        trace
+    };
+    let (a, b) = (run(), run());
+    assert!(a.iter().any(|&(substeps, ..)| substeps > 1));
+    assert_eq!(a, b);
 }

@@ -442,7 +442,7 @@ fn header(plan: &Plan, names: &Names) -> String {
          * files are made of), as the generated Rust module's FINGERPRINT. */\n\
          #define {up}_FINGERPRINT 0x{:016x}ULL\n\n\
          /* Integrator settings of the model file (the defaults of {p}_params). */\n\
-         #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n\n",
+         #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n         #define {up}_MAX_HALVINGS {}\n\n",
         plan.nq,
         plan.ni,
         plan.outputs.len(),
@@ -450,6 +450,7 @@ fn header(plan: &Plan, names: &Names) -> String {
         float(plan.dt),
         plan.max_iterations,
         float(plan.tolerance),
+        plan.max_halvings,
     );
     let _ = writeln!(
         h,
@@ -492,7 +493,7 @@ fn header(plan: &Plan, names: &Names) -> String {
         "\n/* Step status codes. */\n#define {up}_CONVERGED 0\n#define {up}_NOT_CONVERGED 1\n\
          #define {up}_NON_FINITE 2\n#define {up}_DIVERGED 3\n\
          /* {p}_init: the static settle of a vehicle did not converge. */\n\
-         #define {up}_SETTLE_FAILED 4\n\n"
+         #define {up}_SETTLE_FAILED 4\n         /* The full step failed and was recovered by substeps (status.substeps); the state\n          * advanced (step recovery, DESIGN §5). */\n         #define {up}_RECOVERED 5\n\n"
     );
     let _ = writeln!(
         h,
@@ -502,7 +503,7 @@ fn header(plan: &Plan, names: &Names) -> String {
     let _ = writeln!(
         h,
         "    double dt; /* time step (s) */\n    int max_iterations; /* Newton iteration bound */\n    \
-         double tolerance; /* Newton tolerance on the max norm of the correction */"
+         double tolerance; /* Newton tolerance on the max norm of the correction */\n             int max_halvings; /* step recovery: halvings of a failed step (0: none) */"
     );
     for f in &plan.parameters {
         let _ = writeln!(
@@ -540,9 +541,11 @@ fn header(plan: &Plan, names: &Names) -> String {
     let nq = format!("{up}_NQ");
     let _ = write!(
         h,
-        "/* The integrator state at time t; table_clamps counts clamped table evaluations. */\n\
+        "/* The integrator state at time t; table_clamps counts clamped table evaluations,\n \
+         * recovered_steps the steps recovered by substeps. */\n\
          typedef struct {{\n    double t;\n    double q[{nq}];\n    double qd[{nq}];\n    \
-         double qdd[{nq}];\n    unsigned long table_clamps;\n}} {p}_state;\n\n\
+         double qdd[{nq}];\n    unsigned long table_clamps;\n    \
+         unsigned long recovered_steps;\n}} {p}_state;\n\n\
          /* Input values and their first and second time derivatives (a model without inputs\n \
          * keeps one unused entry: C has no empty arrays). */\n\
          typedef struct {{\n    double value[{ni}];\n    double rate[{ni}];\n    \
@@ -594,7 +597,8 @@ fn header(plan: &Plan, names: &Names) -> String {
          int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed);\n\n\
          /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the\n \
          * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is\n \
-         * below p->tolerance). outputs may be NULL. */\n\
+         * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings\n \
+         * substeps ({up}_RECOVERED). outputs may be NULL. */\n\
          {p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, \
          {p}_outputs *outputs);\n\n"
     );
@@ -650,10 +654,11 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     let _ = writeln!(s, "static const {p}_params default_parameters = {{");
     let _ = writeln!(
         s,
-        "    .dt = {},\n    .max_iterations = {},\n    .tolerance = {},",
+        "    .dt = {},\n    .max_iterations = {},\n    .tolerance = {},\n    .max_halvings = {},",
         float(plan.dt),
         plan.max_iterations,
-        float(plan.tolerance)
+        float(plan.tolerance),
+        plan.max_halvings
     );
     for f in &plan.parameters {
         let _ = writeln!(s, "    .{} = {},", f.name, initialiser(&f.shape, &f.values));
@@ -817,12 +822,13 @@ static vdyn_state_ref state_ref({p}_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }}
 
 {p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, {p}_outputs *outputs)
 {{
-    const vdyn_step_settings settings = {{p->dt, p->max_iterations, p->tolerance}};
+    const vdyn_step_settings settings = {{p->dt, p->max_iterations, p->tolerance, p->max_halvings}};
     {p}_matrices m;
     double work[VDYN_STEP_WORK({up}_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -109,6 +109,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
         dt: model.integrator.dt,
         max_iterations: model.integrator.max_iterations,
         tolerance: model.integrator.tolerance,
+        max_halvings: model.integrator.max_halvings,
         mass_pattern,
         vehicle: vehicle_roles(model)?,
     })

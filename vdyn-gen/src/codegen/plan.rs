@@ -481,6 +481,8 @@ pub struct Plan {
     pub dt: f64,
     pub max_iterations: usize,
     pub tolerance: f64,
+    /// Step recovery: halvings of a failed step (DESIGN §5).
+    pub max_halvings: usize,
     /// Structural non-zeros of `M`, `K`, `C` (row, column) the kernels write.
     pub mass_pattern: Vec<(usize, usize)>,
     /// `Some` for a vehicle (a free chassis with tyres).

@@ -909,6 +909,7 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
     let nprecomputed = Literal::usize_unsuffixed(plan.precomputed);
     let (dt, tol) = (float(plan.dt), float(plan.tolerance));
     let max_it = Literal::usize_unsuffixed(plan.max_iterations);
+    let max_halvings = Literal::usize_unsuffixed(plan.max_halvings);
     // Slip relaxation states (tyres that have them): evaluate advances them inside a step
     // (`step_dt`), the outputs kernel reads the committed ones.
     let (evaluate_relaxation, outputs_relaxation) = if relaxed > 0 {
@@ -1008,6 +1009,8 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
         pub const MAX_ITERATIONS: usize = #max_it;
         /// Newton tolerance on `‖Δq‖∞` of the model file.
         pub const TOLERANCE: f64 = #tol;
+        /// Step recovery of the model file: halvings of `dt` a failed step is retried with.
+        pub const MAX_HALVINGS: usize = #max_halvings;
         /// Structural non-zeros of `M` (row, column), both triangles.
         pub const MASS_PATTERN: [(usize, usize); #npattern] = [#(#pattern),*];
 
@@ -1155,6 +1158,7 @@ fn model_impls(plan: &Plan, table_names: &[Ident]) -> TokenStream {
             const DT: f64 = DT;
             const MAX_ITERATIONS: usize = MAX_ITERATIONS;
             const TOLERANCE: f64 = TOLERANCE;
+            const MAX_HALVINGS: usize = MAX_HALVINGS;
 
             fn precomputed(p: &Parameters) -> Precomputed {
                 precomputed(p)

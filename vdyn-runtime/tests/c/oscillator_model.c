@@ -105,7 +105,8 @@ vdyn_status oscillator_step(const oscillator_params *p, double dt, int max_itera
                             double tolerance, int use_runaway, double state[4],
                             unsigned long *clamps, double *y)
 {
-    const vdyn_step_settings settings = {dt, max_iterations, tolerance};
+    /* no step recovery: the one-step solve (oscillator_step_recovering has it) */
+    const vdyn_step_settings settings = {dt, max_iterations, tolerance, 0};
     vdyn_state_ref s;
     oscillator_matrices m;
     double work[VDYN_STEP_WORK(1)];
@@ -114,7 +115,35 @@ vdyn_status oscillator_step(const oscillator_params *p, double dt, int max_itera
     s.qd = &state[2];
     s.qdd = &state[3];
     s.table_clamps = clamps;
+    s.recovered_steps = NULL;
     return vdyn_step(use_runaway ? &runaway : &oscillator, &settings, s, p, NULL, &m, work, y);
+}
+
+/* oscillator_step with step recovery: up to max_halvings halvings, *recovered counts the
+ * recovered steps. */
+vdyn_status oscillator_step_recovering(const oscillator_params *p, double dt, int max_iterations,
+                                       double tolerance, int max_halvings, int use_runaway,
+                                       double state[4], unsigned long *recovered);
+vdyn_status oscillator_step_recovering(const oscillator_params *p, double dt, int max_iterations,
+                                       double tolerance, int max_halvings, int use_runaway,
+                                       double state[4], unsigned long *recovered)
+{
+    vdyn_step_settings settings;
+    vdyn_state_ref s;
+    oscillator_matrices m;
+    double work[VDYN_STEP_WORK(1)];
+    unsigned long clamps = 0;
+    settings.dt = dt;
+    settings.max_iterations = max_iterations;
+    settings.tolerance = tolerance;
+    settings.max_halvings = max_halvings;
+    s.t = &state[0];
+    s.q = &state[1];
+    s.qd = &state[2];
+    s.qdd = &state[3];
+    s.table_clamps = &clamps;
+    s.recovered_steps = recovered;
+    return vdyn_step(use_runaway ? &runaway : &oscillator, &settings, s, p, NULL, &m, work, NULL);
 }
 
 int oscillator_init_at_rest(const oscillator_params *p, double state[4], unsigned long *clamps);
@@ -127,6 +156,7 @@ int oscillator_init_at_rest(const oscillator_params *p, double state[4], unsigne
     s.qd = &state[2];
     s.qdd = &state[3];
     s.table_clamps = clamps;
+    s.recovered_steps = NULL;
     return vdyn_init_at_rest(&oscillator, s, p, NULL, &m);
 }
 
