@@ -219,7 +219,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     })?;
     write_csv(args.output.as_deref(), &run)?;
     eprintln!(
-        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} clamped table evaluations",
+        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} steps recovered by substeps, {} clamped table evaluations",
         model.name,
         run.maneuver,
         solver.name(),
@@ -228,6 +228,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
         run.stop_reason,
         run.max_newton_iterations,
         run.unconverged_steps,
+        run.recovered_steps,
         run.table_clamps
     );
     let metrics = maneuver::metrics(&maneuver, &run)?;
@@ -260,6 +261,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "steps": run.steps,
             "max_newton_iterations": run.max_newton_iterations,
             "unconverged_steps": run.unconverged_steps,
+            "recovered_steps": run.recovered_steps,
             "table_clamps": run.table_clamps,
             "steering_ratio": run.steering_ratio,
             "wheelbase": run.wheelbase,

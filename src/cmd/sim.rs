@@ -241,6 +241,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
     let dt = model.integrator.dt;
     let steps = (duration / dt - 1e-9).ceil() as usize;
     let (mut total_iterations, mut max_iterations, mut unconverged) = (0usize, 0usize, 0usize);
+    let mut recovered = 0usize;
     for n in 1..=steps {
         let t = t0 + n as f64 * dt;
         sample_inputs(t, &mut samples);
@@ -254,12 +255,14 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         total_iterations += report.iterations;
         max_iterations = max_iterations.max(report.iterations);
         unconverged += usize::from(!report.converged);
+        recovered += usize::from(report.recovered());
         write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
     }
     csv.flush()?;
     eprintln!(
         "{} ({} solver): {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
-         {unconverged} steps not converged to {}; {} clamped table evaluations",
+         {unconverged} steps not converged to {}; {recovered} steps recovered by substeps; \
+         {} clamped table evaluations",
         model.name,
         choice.name(),
         total_iterations as f64 / steps.max(1) as f64,

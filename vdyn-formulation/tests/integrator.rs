@@ -16,6 +16,7 @@ fn tight(b: &mut Builder, dt: f64) {
         dt,
         max_iterations: 30,
         tolerance: 1e-12,
+        ..IntegratorSettings::default()
     };
 }
 
@@ -438,6 +439,7 @@ fn diverging_step_is_an_error_and_leaves_the_state() {
         dt: 10.0,
         max_iterations: 50,
         tolerance: 1e-12,
+        ..IntegratorSettings::default()
     };
     let arm = b.body(
         "arm",

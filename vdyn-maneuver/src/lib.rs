@@ -177,6 +177,8 @@ pub struct ManeuverRun {
     pub steps: usize,
     pub max_newton_iterations: usize,
     pub unconverged_steps: usize,
+    /// Steps whose full solve failed and that substeps recovered (DESIGN §5).
+    pub recovered_steps: usize,
     pub table_clamps: u64,
 }
 
@@ -314,6 +316,7 @@ where
         steps: record.steps,
         max_newton_iterations: record.max_newton_iterations,
         unconverged_steps: record.unconverged_steps,
+        recovered_steps: record.recovered_steps,
         table_clamps: settle_clamps + solver.table_clamps(),
     })
 }
@@ -388,6 +391,7 @@ struct Record {
     steps: usize,
     max_newton_iterations: usize,
     unconverged_steps: usize,
+    recovered_steps: usize,
 }
 
 impl Drive<'_> {
@@ -414,6 +418,7 @@ impl Drive<'_> {
         let mut peak_ay: f64 = 0.0;
         let mut stop_reason = format!("end of the maneuver at {:.3} s", steps as f64 * dt);
         let (mut done, mut max_newton_iterations, mut unconverged_steps) = (0, 0, 0);
+        let mut recovered_steps = 0;
         let mut motion = stage.motion(model, vehicle, &self.cog);
         for n in 1..=steps {
             let t = t0 + n as f64 * dt;
@@ -429,6 +434,7 @@ impl Drive<'_> {
             done = n;
             max_newton_iterations = max_newton_iterations.max(report.iterations);
             unconverged_steps += usize::from(!report.converged);
+            recovered_steps += usize::from(report.recovered());
             stage
                 .evaluate(model, solver, &self.inputs)
                 .map_err(|source| ManeuverError::Step { t, source })?;
@@ -473,6 +479,7 @@ impl Drive<'_> {
             steps: done,
             max_newton_iterations,
             unconverged_steps,
+            recovered_steps,
         })
     }
 }

@@ -46,3 +46,41 @@ pub fn load_model_str(
     };
     build::build(&builder, file)
 }
+
+#[cfg(test)]
+mod integrator_tests {
+    use super::*;
+
+    fn with_integrator(integrator: &str) -> Result<Model, ModelFileError> {
+        let text = format!(
+            "vdyn: 1\nname: pendulum\nintegrator: {integrator}\n\
+             bodies:\n  - {{name: b, mass: 1.0, com: [0, 0, -1], inertia: [0.1, 0.1, 0.1, 0, 0, 0]}}\n\
+             joints:\n  - {{name: j, type: revolute, parent: ground, child: b, axis: [0, 1, 0], coordinates: [q]}}\n"
+        );
+        load_model_str(&text, Path::new("pendulum.yaml"), Path::new("."))
+    }
+
+    #[test]
+    fn max_halvings_is_read_defaulted_and_bounded() {
+        let model = with_integrator("{max_halvings: 2}").expect("a valid model");
+        assert_eq!(model.integrator.max_halvings, 2);
+        let model = with_integrator("{max_iterations: 5}").expect("a valid model");
+        assert_eq!(
+            model.integrator.max_halvings,
+            vdyn_formulation::step_driver::DEFAULT_MAX_HALVINGS
+        );
+        assert_eq!(
+            with_integrator("{max_halvings: 0}")
+                .expect("recovery off")
+                .integrator
+                .max_halvings,
+            0
+        );
+        let e = with_integrator("{dt: 0.001, max_halvings: 17}").expect_err("too many");
+        assert_eq!(
+            e.to_string(),
+            "pendulum.yaml:3:42: integrator.max_halvings: integrator: max_halvings 17 is more \
+             than 16 (dt/2^16 is far below any time scale of a vehicle; 0 turns step recovery off)"
+        );
+    }
+}

@@ -8,7 +8,8 @@
 //!
 //! Keys (DESIGN §2; `?` optional, with its default):
 //! - top level: `vdyn` (must be 1), `name`, `gravity?` [0, 0, -9.81],
-//!   `integrator?` {`dt?` 0.001, `max_iterations?` 4, `tolerance?` 1e-9}, `inputs?`
+//!   `integrator?` {`dt?` 0.001, `max_iterations?` 4, `tolerance?` 1e-9, `max_halvings?` 4
+//!   (step recovery, at most 16; 0: off)}, `inputs?`
 //!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1.
 //! - body: `name`, `mass` (> 0), `com?` [0, 0, 0], `inertia` [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]
 //!   (tensor entries about the COM, body axes).
