@@ -59,7 +59,7 @@ fn main() {
          use vdyn_formulation::InputSample;\n\n\
          /// What a C step returned (`<m>_status`).\n\
          #[repr(C)]\n#[derive(Debug, Clone, Copy, PartialEq)]\n\
-         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64 }\n\n\
+         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64, pub substeps: c_int }\n\n\
          /// One generated C model behind a uniform interface (the bench and the tests).\n\
          pub trait CModel {\n\
          \x20   fn nq(&self) -> usize;\n\
@@ -119,7 +119,7 @@ pub mod {stem} {{
     pub const NI: usize = {ni};
     #[repr(C)]
     #[derive(Debug, Clone, Copy, PartialEq)]
-    pub struct State {{ pub t: f64, pub q: [f64; NQ], pub qd: [f64; NQ], pub qdd: [f64; NQ], pub table_clamps: c_ulong }}
+    pub struct State {{ pub t: f64, pub q: [f64; NQ], pub qd: [f64; NQ], pub qdd: [f64; NQ], pub table_clamps: c_ulong, pub recovered_steps: c_ulong }}
     #[repr(C)]
     #[derive(Debug, Clone, Copy, PartialEq)]
     pub struct Inputs {{ pub value: [f64; {ni1}], pub rate: [f64; {ni1}], pub accel: [f64; {ni1}] }}
@@ -162,7 +162,7 @@ pub mod {stem} {{
     type Kernel = unsafe extern "C" fn(*const u64, *const f64, *const f64, *const Inputs, *mut Matrices, *mut c_ulong);
     impl Model {{
         pub fn new() -> Model {{
-            Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0 }} }}
+            Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0, recovered_steps: 0 }} }}
         }}
         /// `kernel` at (q, q̇, inputs) into zeroed matrices: M, Q, K, C row-major.
         fn run_kernel(&self, kernel: Kernel, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{

@@ -59,6 +59,27 @@ fn floating_tree_step_does_not_allocate() {
     assert!(iterations >= 200);
 }
 
+/// Step recovery (substeps after a full step that did not converge) does not allocate either.
+#[test]
+fn recovered_steps_do_not_allocate() {
+    use vdyn_generated::floating_tree as g;
+    let q0 = [0.0, 0.0, 1.0, 0.1, -0.2, 0.3, 0.05, 0.3, -0.2];
+    let qd0 = [1.0, 0.0, 0.5, 0.2, 0.1, -0.3, 0.0, 4.0, 0.5];
+    let mut settings = g::Settings::default();
+    // a long step and a tight iteration bound: many full steps fail, their substeps converge
+    settings.dt *= 8.0;
+    settings.max_iterations = 3;
+    let mut sim =
+        g::Simulation::new(g::Parameters::default(), settings, 0.0, q0, qd0, &[]).expect("initial");
+    let before = allocations();
+    let mut recovered = 0;
+    for _ in 0..200 {
+        recovered += usize::from(sim.step(&[]).expect("step").recovered());
+    }
+    assert_eq!(allocations(), before, "a recovered step allocated");
+    assert!(recovered > 0, "no step was recovered");
+}
+
 #[test]
 fn quarter_car_step_does_not_allocate() {
     use vdyn_generated::quarter_car as g;

@@ -161,3 +161,55 @@ fn set_road_swaps_the_road_without_regeneration() {
     }
     assert!((reference.qd()[2] - generic.qd()[2]).abs() > 1e-3);
 }
+
+/// Step recovery with slip relaxation: the rig over the cleat with a tight iteration bound
+/// (the full steps across the cleat fail, their substeps converge) steps alike generated and
+/// generic: the same substeps per step, q, q̇ and the committed relaxation states to 1e-9.
+#[test]
+fn recovered_steps_over_the_cleat_generated_equals_generic() {
+    const MAX_ITERATIONS: usize = 2;
+    let mut model = load();
+    model.integrator.max_iterations = MAX_ITERATIONS;
+    let dt = model.integrator.dt;
+    let inputs: [InputSample; g::NI] = [];
+    let q0 = [0.0; g::NQ];
+    let qd0 = [SPEED, 0.0, SPEED / LOADED_RADIUS];
+    let mut generic = GenericSimulation::new(model, 0.0, &q0, &qd0, &inputs).expect("generic");
+    let mut settings = g::Settings::default();
+    settings.max_iterations = MAX_ITERATIONS;
+    let mut generated =
+        g::Simulation::new(g::Parameters::default(), settings, 0.0, q0, qd0, &inputs)
+            .expect("generated");
+    let (mut state_error, mut relaxation_error, mut recovered) = (0.0_f64, 0.0_f64, 0);
+    for n in 1..=(2.0 / dt).round() as usize {
+        let a = generic.step(&inputs).expect("generic step");
+        let b = Dynamics::step(&mut generated, &inputs).expect("generated step");
+        assert_eq!(
+            (a.converged, a.substeps),
+            (b.converged, b.substeps),
+            "step {n}"
+        );
+        recovered += usize::from(b.recovered());
+        for (x, y) in [(generated.q(), generic.q()), (generated.qd(), generic.qd())] {
+            state_error = state_error.max(relative(x, y));
+        }
+        let (r, s) = (
+            generic.relaxation_state(0).expect("generic states"),
+            generated.relaxation_state(0).expect("generated states"),
+        );
+        relaxation_error = relaxation_error.max(relative(
+            &[s.u, s.v, s.u_rate, s.v_rate],
+            &[r.u, r.v, r.u_rate, r.v_rate],
+        ));
+    }
+    eprintln!(
+        "tyre_rig, {MAX_ITERATIONS} iterations: {recovered} steps recovered; max relative error \
+         q, q̇ {state_error:.2e}, relaxation states {relaxation_error:.2e}"
+    );
+    assert!(recovered > 0, "no step needed substeps");
+    assert!(state_error <= 1e-9, "q, q̇ error {state_error:e}");
+    assert!(
+        relaxation_error <= 1e-9,
+        "relaxation error {relaxation_error:e}"
+    );
+}

@@ -473,3 +473,56 @@ fn diverging_step_is_an_error_and_leaves_the_state() {
     );
     assert_eq!(state, before);
 }
+
+/// Step recovery in the generic solver: a step whose full solve does not converge is the
+/// substeps done by hand (the model's `dt` halved, no recovery), bit for bit.
+#[test]
+fn a_failed_step_is_recovered_by_the_substeps_done_by_hand() {
+    let mut model = spring_pendulum(4e-2);
+    model.integrator.max_iterations = 4;
+    let mut data = Data::new(&model).unwrap();
+    let mut state = State::initial(
+        &model,
+        &mut data,
+        0.0,
+        &[0.6, 0.05, -0.4],
+        &[0.0, 0.3, 1.0],
+        &[],
+    )
+    .unwrap();
+    let mut recovered = [0usize; 5];
+    for n in 1..=200 {
+        let before = state.clone();
+        let report = step(&model, &mut data, &mut state, &[]).unwrap();
+        assert!(report.converged, "step {n}: {report:?}");
+        let h = report.substeps.trailing_zeros() as usize;
+        recovered[h] += 1;
+        if h == 0 {
+            continue;
+        }
+        let mut by_hand_model = model.clone();
+        by_hand_model.integrator.dt = model.integrator.dt / report.substeps as f64;
+        by_hand_model.integrator.max_halvings = 0;
+        let mut by_hand = before.clone();
+        let mut hand_data = Data::new(&by_hand_model).unwrap();
+        for _ in 0..report.substeps {
+            let r = step(&by_hand_model, &mut hand_data, &mut by_hand, &[]).unwrap();
+            assert!(r.converged, "step {n}");
+        }
+        for (a, b) in [
+            (&by_hand.q, &state.q),
+            (&by_hand.qd, &state.qd),
+            (&by_hand.qdd, &state.qdd),
+        ] {
+            let (a, b): (Vec<u64>, Vec<u64>) = (
+                a.iter().map(|x| x.to_bits()).collect(),
+                b.iter().map(|x| x.to_bits()).collect(),
+            );
+            assert_eq!(a, b, "step {n}");
+        }
+    }
+    assert!(
+        recovered[0] > 0 && recovered[1..].iter().sum::<usize>() > 0,
+        "{recovered:?}"
+    );
+}
