@@ -9,6 +9,7 @@ static const double_pendulum_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {1.0, 1.0},
     .com = {{0.0, 0.0, -0.5}, {0.0, 0.0, -0.5}},
@@ -384,12 +385,13 @@ static vdyn_state_ref state_ref(double_pendulum_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 double_pendulum_status double_pendulum_step(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double_pendulum_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     double_pendulum_matrices m;
     double work[VDYN_STEP_WORK(DOUBLE_PENDULUM_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

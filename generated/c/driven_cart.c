@@ -9,6 +9,7 @@ static const driven_cart_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {20.0, 2.0},
     .com = {{0.1, 0.0, 0.2}, {0.0, 0.0, 0.0}},
@@ -489,12 +490,13 @@ static vdyn_state_ref state_ref(driven_cart_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     driven_cart_matrices m;
     double work[VDYN_STEP_WORK(DRIVEN_CART_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

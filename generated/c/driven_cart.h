@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define DRIVEN_CART_FINGERPRINT 0xc196f72abbb14e10ULL
+#define DRIVEN_CART_FINGERPRINT 0x9561764464a0f66dULL
 
 /* Integrator settings of the model file (the defaults of driven_cart_params). */
 #define DRIVEN_CART_DT 0.001
 #define DRIVEN_CART_MAX_ITERATIONS 4
 #define DRIVEN_CART_TOLERANCE 1e-9
+         #define DRIVEN_CART_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define DRIVEN_CART_Q_X 0
@@ -54,6 +55,9 @@ extern "C" {
 #define DRIVEN_CART_DIVERGED 3
 /* driven_cart_init: the static settle of a vehicle did not converge. */
 #define DRIVEN_CART_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define DRIVEN_CART_RECOVERED 5
 
 /* The model's numbers; driven_cart_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -61,6 +65,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[2]; /* Body masses (kg), model body order. */
     double com[2][3]; /* Centres of mass in the body frames (m). */
@@ -86,13 +91,15 @@ typedef struct {
     double precomputed[4];
 } driven_cart_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[DRIVEN_CART_NQ];
     double qd[DRIVEN_CART_NQ];
     double qdd[DRIVEN_CART_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } driven_cart_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -129,7 +136,8 @@ int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, cons
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (DRIVEN_CART_RECOVERED). outputs may be NULL. */
 driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

@@ -9,6 +9,7 @@ static const floating_tree_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {50.0, 5.0, 2.0, 3.0},
     .com = {{0.1, -0.05, 0.2}, {0.02, 0.0, -0.1}, {0.0, 0.0, 0.0}, {0.0, -0.3, 0.0}},
@@ -5639,12 +5640,13 @@ static vdyn_state_ref state_ref(floating_tree_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     floating_tree_matrices m;
     double work[VDYN_STEP_WORK(FLOATING_TREE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define FLOATING_TREE_FINGERPRINT 0xe4ede03d806d89b1ULL
+#define FLOATING_TREE_FINGERPRINT 0x300f740ada49e904ULL
 
 /* Integrator settings of the model file (the defaults of floating_tree_params). */
 #define FLOATING_TREE_DT 0.001
 #define FLOATING_TREE_MAX_ITERATIONS 4
 #define FLOATING_TREE_TOLERANCE 1e-9
+         #define FLOATING_TREE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define FLOATING_TREE_Q_X 0
@@ -60,6 +61,9 @@ extern "C" {
 #define FLOATING_TREE_DIVERGED 3
 /* floating_tree_init: the static settle of a vehicle did not converge. */
 #define FLOATING_TREE_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define FLOATING_TREE_RECOVERED 5
 
 /* The model's numbers; floating_tree_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -67,6 +71,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[4]; /* Body masses (kg), model body order. */
     double com[4][3]; /* Centres of mass in the body frames (m). */
@@ -92,13 +97,15 @@ typedef struct {
     double precomputed[4];
 } floating_tree_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[FLOATING_TREE_NQ];
     double qd[FLOATING_TREE_NQ];
     double qdd[FLOATING_TREE_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } floating_tree_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -135,7 +142,8 @@ int floating_tree_init(floating_tree_state *state, const floating_tree_params *p
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (FLOATING_TREE_RECOVERED). outputs may be NULL. */
 floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

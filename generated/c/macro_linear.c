@@ -12,6 +12,7 @@ static const macro_linear_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {10.0},
     .com = {{0.0, 0.0, 0.0}},
@@ -942,12 +943,13 @@ static vdyn_state_ref state_ref(macro_linear_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     macro_linear_matrices m;
     double work[VDYN_STEP_WORK(MACRO_LINEAR_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -34,12 +34,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define MACRO_LINEAR_FINGERPRINT 0x2de1a2d20398f477ULL
+#define MACRO_LINEAR_FINGERPRINT 0xcee7132f460ab3f6ULL
 
 /* Integrator settings of the model file (the defaults of macro_linear_params). */
 #define MACRO_LINEAR_DT 0.001
 #define MACRO_LINEAR_MAX_ITERATIONS 4
 #define MACRO_LINEAR_TOLERANCE 1e-9
+         #define MACRO_LINEAR_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define MACRO_LINEAR_Q_S 0
@@ -53,6 +54,9 @@ extern "C" {
 #define MACRO_LINEAR_DIVERGED 3
 /* macro_linear_init: the static settle of a vehicle did not converge. */
 #define MACRO_LINEAR_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define MACRO_LINEAR_RECOVERED 5
 
 /* The model's numbers; macro_linear_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -60,6 +64,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[1]; /* Body masses (kg), model body order. */
     double com[1][3]; /* Centres of mass in the body frames (m). */
@@ -77,13 +82,15 @@ typedef struct {
     double precomputed[2];
 } macro_linear_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[MACRO_LINEAR_NQ];
     double qd[MACRO_LINEAR_NQ];
     double qdd[MACRO_LINEAR_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } macro_linear_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -120,7 +127,8 @@ int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, c
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (MACRO_LINEAR_RECOVERED). outputs may be NULL. */
 macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

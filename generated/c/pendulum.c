@@ -9,6 +9,7 @@ static const pendulum_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {1.0},
     .com = {{0.0, 0.0, -1.0}},
@@ -193,12 +194,13 @@ static vdyn_state_ref state_ref(pendulum_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     pendulum_matrices m;
     double work[VDYN_STEP_WORK(PENDULUM_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define PENDULUM_FINGERPRINT 0xcf76b3df53dfbbe0ULL
+#define PENDULUM_FINGERPRINT 0xa13070da5726febbULL
 
 /* Integrator settings of the model file (the defaults of pendulum_params). */
 #define PENDULUM_DT 0.001
 #define PENDULUM_MAX_ITERATIONS 4
 #define PENDULUM_TOLERANCE 1e-9
+         #define PENDULUM_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define PENDULUM_Q_THETA 0
@@ -52,6 +53,9 @@ extern "C" {
 #define PENDULUM_DIVERGED 3
 /* pendulum_init: the static settle of a vehicle did not converge. */
 #define PENDULUM_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define PENDULUM_RECOVERED 5
 
 /* The model's numbers; pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -59,6 +63,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[1]; /* Body masses (kg), model body order. */
     double com[1][3]; /* Centres of mass in the body frames (m). */
@@ -69,13 +74,15 @@ typedef struct {
     double precomputed[1];
 } pendulum_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[PENDULUM_NQ];
     double qd[PENDULUM_NQ];
     double qdd[PENDULUM_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } pendulum_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -112,7 +119,8 @@ int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulu
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (PENDULUM_RECOVERED). outputs may be NULL. */
 pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

@@ -9,6 +9,7 @@ static const prismatic_line_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {10.0},
     .com = {{0.0, 0.0, 0.0}},
@@ -190,12 +191,13 @@ static vdyn_state_ref state_ref(prismatic_line_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     prismatic_line_matrices m;
     double work[VDYN_STEP_WORK(PRISMATIC_LINE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define PRISMATIC_LINE_FINGERPRINT 0xd676943e5d04dfd9ULL
+#define PRISMATIC_LINE_FINGERPRINT 0x738bd4fd949d8464ULL
 
 /* Integrator settings of the model file (the defaults of prismatic_line_params). */
 #define PRISMATIC_LINE_DT 0.001
 #define PRISMATIC_LINE_MAX_ITERATIONS 4
 #define PRISMATIC_LINE_TOLERANCE 1e-9
+         #define PRISMATIC_LINE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define PRISMATIC_LINE_Q_S 0
@@ -52,6 +53,9 @@ extern "C" {
 #define PRISMATIC_LINE_DIVERGED 3
 /* prismatic_line_init: the static settle of a vehicle did not converge. */
 #define PRISMATIC_LINE_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define PRISMATIC_LINE_RECOVERED 5
 
 /* The model's numbers; prismatic_line_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -59,6 +63,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[1]; /* Body masses (kg), model body order. */
     double com[1][3]; /* Centres of mass in the body frames (m). */
@@ -75,13 +80,15 @@ typedef struct {
     double precomputed[4];
 } prismatic_line_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[PRISMATIC_LINE_NQ];
     double qd[PRISMATIC_LINE_NQ];
     double qdd[PRISMATIC_LINE_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } prismatic_line_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -118,7 +125,8 @@ int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (PRISMATIC_LINE_RECOVERED). outputs may be NULL. */
 prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

@@ -9,6 +9,7 @@ static const quarter_car_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {400.0, 40.0},
     .com = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}},
@@ -293,12 +294,13 @@ static vdyn_state_ref state_ref(quarter_car_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     quarter_car_matrices m;
     double work[VDYN_STEP_WORK(QUARTER_CAR_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define QUARTER_CAR_FINGERPRINT 0x9c7a15b107b2f1d3ULL
+#define QUARTER_CAR_FINGERPRINT 0x2e892552a7eca6c8ULL
 
 /* Integrator settings of the model file (the defaults of quarter_car_params). */
 #define QUARTER_CAR_DT 0.001
 #define QUARTER_CAR_MAX_ITERATIONS 4
 #define QUARTER_CAR_TOLERANCE 1e-9
+         #define QUARTER_CAR_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define QUARTER_CAR_Q_Z_BODY 0
@@ -53,6 +54,9 @@ extern "C" {
 #define QUARTER_CAR_DIVERGED 3
 /* quarter_car_init: the static settle of a vehicle did not converge. */
 #define QUARTER_CAR_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define QUARTER_CAR_RECOVERED 5
 
 /* The model's numbers; quarter_car_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -60,6 +64,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[2]; /* Body masses (kg), model body order. */
     double com[2][3]; /* Centres of mass in the body frames (m). */
@@ -85,13 +90,15 @@ typedef struct {
     double precomputed[5];
 } quarter_car_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[QUARTER_CAR_NQ];
     double qd[QUARTER_CAR_NQ];
     double qdd[QUARTER_CAR_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } quarter_car_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -128,7 +135,8 @@ int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, cons
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (QUARTER_CAR_RECOVERED). outputs may be NULL. */
 quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

@@ -9,6 +9,7 @@ static const spring_pendulum_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {0.5, 1.0},
     .com = {{0.0, 0.0, -0.25}, {0.0, 0.0, 0.0}},
@@ -368,12 +369,13 @@ static vdyn_state_ref state_ref(spring_pendulum_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     spring_pendulum_matrices m;
     double work[VDYN_STEP_WORK(SPRING_PENDULUM_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define SPRING_PENDULUM_FINGERPRINT 0x3804ca78b0acec40ULL
+#define SPRING_PENDULUM_FINGERPRINT 0xcb217ec7cd8847fdULL
 
 /* Integrator settings of the model file (the defaults of spring_pendulum_params). */
 #define SPRING_PENDULUM_DT 0.001
 #define SPRING_PENDULUM_MAX_ITERATIONS 4
 #define SPRING_PENDULUM_TOLERANCE 1e-9
+         #define SPRING_PENDULUM_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define SPRING_PENDULUM_Q_THETA 0
@@ -53,6 +54,9 @@ extern "C" {
 #define SPRING_PENDULUM_DIVERGED 3
 /* spring_pendulum_init: the static settle of a vehicle did not converge. */
 #define SPRING_PENDULUM_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define SPRING_PENDULUM_RECOVERED 5
 
 /* The model's numbers; spring_pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -60,6 +64,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[2]; /* Body masses (kg), model body order. */
     double com[2][3]; /* Centres of mass in the body frames (m). */
@@ -76,13 +81,15 @@ typedef struct {
     double precomputed[2];
 } spring_pendulum_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[SPRING_PENDULUM_NQ];
     double qd[SPRING_PENDULUM_NQ];
     double qdd[SPRING_PENDULUM_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } spring_pendulum_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -119,7 +126,8 @@ int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_par
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (SPRING_PENDULUM_RECOVERED). outputs may be NULL. */
 spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

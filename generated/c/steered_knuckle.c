@@ -15,6 +15,7 @@ static const steered_knuckle_params default_parameters = {
     .dt = 0.001,
     .max_iterations = 4,
     .tolerance = 1e-9,
+    .max_halvings = 4,
     .gravity = {0.0, 0.0, -9.81},
     .mass = {300.0, 15.0, 20.0},
     .com = {{0.0, 0.0, 0.1}, {0.0, 0.05, 0.0}, {0.0, 0.0, 0.0}},
@@ -2476,12 +2477,13 @@ static vdyn_state_ref state_ref(steered_knuckle_state *s)
     r.qd = s->qd;
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
+    r.recovered_steps = &s->recovered_steps;
     return r;
 }
 
 steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs)
 {
-    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance};
+    const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     steered_knuckle_matrices m;
     double work[VDYN_STEP_WORK(STEERED_KNUCKLE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,

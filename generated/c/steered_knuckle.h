@@ -34,12 +34,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define STEERED_KNUCKLE_FINGERPRINT 0x04961d3cebb1ba42ULL
+#define STEERED_KNUCKLE_FINGERPRINT 0x27f3bb3c4de71f6dULL
 
 /* Integrator settings of the model file (the defaults of steered_knuckle_params). */
 #define STEERED_KNUCKLE_DT 0.001
 #define STEERED_KNUCKLE_MAX_ITERATIONS 4
 #define STEERED_KNUCKLE_TOLERANCE 1e-9
+         #define STEERED_KNUCKLE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define STEERED_KNUCKLE_Q_Z 0
@@ -57,6 +58,9 @@ extern "C" {
 #define STEERED_KNUCKLE_DIVERGED 3
 /* steered_knuckle_init: the static settle of a vehicle did not converge. */
 #define STEERED_KNUCKLE_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define STEERED_KNUCKLE_RECOVERED 5
 
 /* The model's numbers; steered_knuckle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -64,6 +68,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[3]; /* Body masses (kg), model body order. */
     double com[3][3]; /* Centres of mass in the body frames (m). */
@@ -89,13 +94,15 @@ typedef struct {
     double precomputed[5];
 } steered_knuckle_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[STEERED_KNUCKLE_NQ];
     double qd[STEERED_KNUCKLE_NQ];
     double qdd[STEERED_KNUCKLE_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } steered_knuckle_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -132,7 +139,8 @@ int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_par
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (STEERED_KNUCKLE_RECOVERED). outputs may be NULL. */
 steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

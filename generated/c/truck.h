@@ -34,12 +34,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define TRUCK_FINGERPRINT 0xa0c5e39bd622de88ULL
+#define TRUCK_FINGERPRINT 0x6b69e5ff341dfa2bULL
 
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
 #define TRUCK_MAX_ITERATIONS 6
 #define TRUCK_TOLERANCE 1e-9
+         #define TRUCK_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define TRUCK_Q_X 0
@@ -123,6 +124,9 @@ extern "C" {
 #define TRUCK_DIVERGED 3
 /* truck_init: the static settle of a vehicle did not converge. */
 #define TRUCK_SETTLE_FAILED 4
+         /* The full step failed and was recovered by substeps (status.substeps); the state
+          * advanced (step recovery, DESIGN §5). */
+         #define TRUCK_RECOVERED 5
 
 /* The model's numbers; truck_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -130,6 +134,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[8]; /* Body masses (kg), model body order. */
     double com[8][3]; /* Centres of mass in the body frames (m). */
@@ -193,13 +198,15 @@ typedef struct {
     double precomputed[17];
 } truck_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[TRUCK_NQ];
     double qd[TRUCK_NQ];
     double qdd[TRUCK_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } truck_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -241,7 +248,8 @@ int truck_init(truck_state *state, const truck_params *p, const truck_inputs *in
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (TRUCK_RECOVERED). outputs may be NULL. */
 truck_status truck_step(truck_state *state, const truck_params *p, const truck_inputs *inputs, truck_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

@@ -5,7 +5,7 @@ use vdyn_runtime::compiled::{CompiledKernels, CompiledModel};
 use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0xe4ede03d806d89b1;
+pub const FINGERPRINT: u64 = 0x300f740ada49e904;
 /// Number of generalised coordinates.
 pub const NQ: usize = 9;
 /// Number of inputs.
@@ -24,6 +24,8 @@ pub const NR: usize = 0;
 pub const MAX_ITERATIONS: usize = 4;
 /// Newton tolerance on `‖Δq‖∞` of the model file.
 pub const TOLERANCE: f64 = 0.000000001;
+/// Step recovery of the model file: halvings of `dt` a failed step is retried with.
+pub const MAX_HALVINGS: usize = 4;
 /// Structural non-zeros of `M` (row, column), both triangles.
 pub const MASS_PATTERN: [(usize, usize); 77] = [
     (0, 0),
@@ -5809,6 +5811,7 @@ impl CompiledModel for Model {
     const DT: f64 = DT;
     const MAX_ITERATIONS: usize = MAX_ITERATIONS;
     const TOLERANCE: f64 = TOLERANCE;
+    const MAX_HALVINGS: usize = MAX_HALVINGS;
     fn precomputed(p: &Parameters) -> Precomputed {
         precomputed(p)
     }

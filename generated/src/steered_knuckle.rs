@@ -6,7 +6,7 @@ use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
 use vdyn_runtime::table::{Axis, Table, TableValue};
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0x04961d3cebb1ba42;
+pub const FINGERPRINT: u64 = 0x27f3bb3c4de71f6d;
 /// Number of generalised coordinates.
 pub const NQ: usize = 3;
 /// Number of inputs.
@@ -25,6 +25,8 @@ pub const NR: usize = 0;
 pub const MAX_ITERATIONS: usize = 4;
 /// Newton tolerance on `‖Δq‖∞` of the model file.
 pub const TOLERANCE: f64 = 0.000000001;
+/// Step recovery of the model file: halvings of `dt` a failed step is retried with.
+pub const MAX_HALVINGS: usize = 4;
 /// Structural non-zeros of `M` (row, column), both triangles.
 pub const MASS_PATTERN: [(usize, usize); 9] = [
     (0, 0),
@@ -2573,6 +2575,7 @@ impl CompiledModel for Model {
     const DT: f64 = DT;
     const MAX_ITERATIONS: usize = MAX_ITERATIONS;
     const TOLERANCE: f64 = TOLERANCE;
+    const MAX_HALVINGS: usize = MAX_HALVINGS;
     fn precomputed(p: &Parameters) -> Precomputed {
         precomputed(p)
     }

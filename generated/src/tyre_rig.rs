@@ -11,7 +11,7 @@ use vdyn_runtime::road::{build, RoadConfig};
 use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call_relaxed, TyreSetup};
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0xce79939e44c6413d;
+pub const FINGERPRINT: u64 = 0xd8fab794b272fef4;
 /// Number of generalised coordinates.
 pub const NQ: usize = 3;
 /// Number of inputs.
@@ -30,6 +30,8 @@ pub const NR: usize = 1;
 pub const MAX_ITERATIONS: usize = 30;
 /// Newton tolerance on `‖Δq‖∞` of the model file.
 pub const TOLERANCE: f64 = 0.000000001;
+/// Step recovery of the model file: halvings of `dt` a failed step is retried with.
+pub const MAX_HALVINGS: usize = 4;
 /// Structural non-zeros of `M` (row, column), both triangles.
 pub const MASS_PATTERN: [(usize, usize); 9] = [
     (0, 0),
@@ -687,6 +689,7 @@ impl CompiledModel for Model {
     const DT: f64 = DT;
     const MAX_ITERATIONS: usize = MAX_ITERATIONS;
     const TOLERANCE: f64 = TOLERANCE;
+    const MAX_HALVINGS: usize = MAX_HALVINGS;
     fn precomputed(p: &Parameters) -> Precomputed {
         precomputed(p)
     }
