@@ -39,7 +39,7 @@ extern "C" {
 #define DOUBLE_PENDULUM_DT 0.001
 #define DOUBLE_PENDULUM_MAX_ITERATIONS 4
 #define DOUBLE_PENDULUM_TOLERANCE 1e-9
-         #define DOUBLE_PENDULUM_MAX_HALVINGS 4
+#define DOUBLE_PENDULUM_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define DOUBLE_PENDULUM_Q_THETA1 0
@@ -54,9 +54,9 @@ extern "C" {
 #define DOUBLE_PENDULUM_DIVERGED 3
 /* double_pendulum_init: the static settle of a vehicle did not converge. */
 #define DOUBLE_PENDULUM_SETTLE_FAILED 4
-         /* The full step failed and was recovered by substeps (status.substeps); the state
-          * advanced (step recovery, DESIGN §5). */
-         #define DOUBLE_PENDULUM_RECOVERED 5
+/* The full step failed and was recovered by substeps (status.substeps); the state
+ * advanced (step recovery, DESIGN §5). */
+#define DOUBLE_PENDULUM_RECOVERED 5
 
 /* The model's numbers; double_pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -64,7 +64,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
-             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[2]; /* Body masses (kg), model body order. */
     double com[2][3]; /* Centres of mass in the body frames (m). */

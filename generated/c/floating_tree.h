@@ -39,7 +39,7 @@ extern "C" {
 #define FLOATING_TREE_DT 0.001
 #define FLOATING_TREE_MAX_ITERATIONS 4
 #define FLOATING_TREE_TOLERANCE 1e-9
-         #define FLOATING_TREE_MAX_HALVINGS 4
+#define FLOATING_TREE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define FLOATING_TREE_Q_X 0
@@ -61,9 +61,9 @@ extern "C" {
 #define FLOATING_TREE_DIVERGED 3
 /* floating_tree_init: the static settle of a vehicle did not converge. */
 #define FLOATING_TREE_SETTLE_FAILED 4
-         /* The full step failed and was recovered by substeps (status.substeps); the state
-          * advanced (step recovery, DESIGN §5). */
-         #define FLOATING_TREE_RECOVERED 5
+/* The full step failed and was recovered by substeps (status.substeps); the state
+ * advanced (step recovery, DESIGN §5). */
+#define FLOATING_TREE_RECOVERED 5
 
 /* The model's numbers; floating_tree_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -71,7 +71,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
-             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[4]; /* Body masses (kg), model body order. */
     double com[4][3]; /* Centres of mass in the body frames (m). */

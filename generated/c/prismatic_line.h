@@ -39,7 +39,7 @@ extern "C" {
 #define PRISMATIC_LINE_DT 0.001
 #define PRISMATIC_LINE_MAX_ITERATIONS 4
 #define PRISMATIC_LINE_TOLERANCE 1e-9
-         #define PRISMATIC_LINE_MAX_HALVINGS 4
+#define PRISMATIC_LINE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define PRISMATIC_LINE_Q_S 0
@@ -53,9 +53,9 @@ extern "C" {
 #define PRISMATIC_LINE_DIVERGED 3
 /* prismatic_line_init: the static settle of a vehicle did not converge. */
 #define PRISMATIC_LINE_SETTLE_FAILED 4
-         /* The full step failed and was recovered by substeps (status.substeps); the state
-          * advanced (step recovery, DESIGN §5). */
-         #define PRISMATIC_LINE_RECOVERED 5
+/* The full step failed and was recovered by substeps (status.substeps); the state
+ * advanced (step recovery, DESIGN §5). */
+#define PRISMATIC_LINE_RECOVERED 5
 
 /* The model's numbers; prismatic_line_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -63,7 +63,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
-             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[1]; /* Body masses (kg), model body order. */
     double com[1][3]; /* Centres of mass in the body frames (m). */

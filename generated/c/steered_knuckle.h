@@ -40,7 +40,7 @@ extern "C" {
 #define STEERED_KNUCKLE_DT 0.001
 #define STEERED_KNUCKLE_MAX_ITERATIONS 4
 #define STEERED_KNUCKLE_TOLERANCE 1e-9
-         #define STEERED_KNUCKLE_MAX_HALVINGS 4
+#define STEERED_KNUCKLE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define STEERED_KNUCKLE_Q_Z 0
@@ -58,9 +58,9 @@ extern "C" {
 #define STEERED_KNUCKLE_DIVERGED 3
 /* steered_knuckle_init: the static settle of a vehicle did not converge. */
 #define STEERED_KNUCKLE_SETTLE_FAILED 4
-         /* The full step failed and was recovered by substeps (status.substeps); the state
-          * advanced (step recovery, DESIGN §5). */
-         #define STEERED_KNUCKLE_RECOVERED 5
+/* The full step failed and was recovered by substeps (status.substeps); the state
+ * advanced (step recovery, DESIGN §5). */
+#define STEERED_KNUCKLE_RECOVERED 5
 
 /* The model's numbers; steered_knuckle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -68,7 +68,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
-             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[3]; /* Body masses (kg), model body order. */
     double com[3][3]; /* Centres of mass in the body frames (m). */

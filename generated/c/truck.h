@@ -40,7 +40,7 @@ extern "C" {
 #define TRUCK_DT 0.001
 #define TRUCK_MAX_ITERATIONS 6
 #define TRUCK_TOLERANCE 1e-9
-         #define TRUCK_MAX_HALVINGS 4
+#define TRUCK_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define TRUCK_Q_X 0
@@ -124,9 +124,9 @@ extern "C" {
 #define TRUCK_DIVERGED 3
 /* truck_init: the static settle of a vehicle did not converge. */
 #define TRUCK_SETTLE_FAILED 4
-         /* The full step failed and was recovered by substeps (status.substeps); the state
-          * advanced (step recovery, DESIGN §5). */
-         #define TRUCK_RECOVERED 5
+/* The full step failed and was recovered by substeps (status.substeps); the state
+ * advanced (step recovery, DESIGN §5). */
+#define TRUCK_RECOVERED 5
 
 /* The model's numbers; truck_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -134,7 +134,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
-             int max_halvings; /* step recovery: halvings of a failed step (0: none) */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[8]; /* Body masses (kg), model body order. */
     double com[8][3]; /* Centres of mass in the body frames (m). */

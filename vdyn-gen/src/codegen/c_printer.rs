@@ -442,7 +442,8 @@ fn header(plan: &Plan, names: &Names) -> String {
          * files are made of), as the generated Rust module's FINGERPRINT. */\n\
          #define {up}_FINGERPRINT 0x{:016x}ULL\n\n\
          /* Integrator settings of the model file (the defaults of {p}_params). */\n\
-         #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n         #define {up}_MAX_HALVINGS {}\n\n",
+         #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n\
+         #define {up}_MAX_HALVINGS {}\n\n",
         plan.nq,
         plan.ni,
         plan.outputs.len(),
@@ -493,7 +494,10 @@ fn header(plan: &Plan, names: &Names) -> String {
         "\n/* Step status codes. */\n#define {up}_CONVERGED 0\n#define {up}_NOT_CONVERGED 1\n\
          #define {up}_NON_FINITE 2\n#define {up}_DIVERGED 3\n\
          /* {p}_init: the static settle of a vehicle did not converge. */\n\
-         #define {up}_SETTLE_FAILED 4\n         /* The full step failed and was recovered by substeps (status.substeps); the state\n          * advanced (step recovery, DESIGN §5). */\n         #define {up}_RECOVERED 5\n\n"
+         #define {up}_SETTLE_FAILED 4\n\
+         /* The full step failed and was recovered by substeps (status.substeps); the state\n \
+         * advanced (step recovery, DESIGN §5). */\n\
+         #define {up}_RECOVERED 5\n\n"
     );
     let _ = writeln!(
         h,
@@ -503,7 +507,8 @@ fn header(plan: &Plan, names: &Names) -> String {
     let _ = writeln!(
         h,
         "    double dt; /* time step (s) */\n    int max_iterations; /* Newton iteration bound */\n    \
-         double tolerance; /* Newton tolerance on the max norm of the correction */\n             int max_halvings; /* step recovery: halvings of a failed step (0: none) */"
+         double tolerance; /* Newton tolerance on the max norm of the correction */\n    \
+         int max_halvings; /* step recovery: halvings of a failed step (0: none) */"
     );
     for f in &plan.parameters {
         let _ = writeln!(
