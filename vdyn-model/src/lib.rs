@@ -79,7 +79,7 @@ mod integrator_tests {
         let e = with_integrator("{dt: 0.001, max_halvings: 17}").expect_err("too many");
         assert_eq!(
             e.to_string(),
-            "pendulum.yaml:3:42: integrator.max_halvings: integrator: max_halvings 17 is more \
+            "pendulum.yaml:3:39: integrator.max_halvings: integrator: max_halvings 17 is more \
              than 16 (dt/2^16 is far below any time scale of a vehicle; 0 turns step recovery off)"
         );
     }
