@@ -478,7 +478,8 @@ fn diverging_step_is_an_error_and_leaves_the_state() {
 /// substeps done by hand (the model's `dt` halved, no recovery), bit for bit.
 #[test]
 fn a_failed_step_is_recovered_by_the_substeps_done_by_hand() {
-    let mut model = spring_pendulum(4e-2);
+    // tolerance 1e-12 and 4 iterations: some full steps converge, others need substeps
+    let mut model = spring_pendulum(1e-2);
     model.integrator.max_iterations = 4;
     let mut data = Data::new(&model).unwrap();
     let mut state = State::initial(
