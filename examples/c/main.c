@@ -92,7 +92,8 @@ int main(int argc, char **argv)
         clock_gettime(CLOCK_MONOTONIC, &before);
         status = truck_step(&state, &params, &inputs, &outputs);
         clock_gettime(CLOCK_MONOTONIC, &after);
-        if (status.code > TRUCK_NOT_CONVERGED) {
+        /* RECOVERED (substeps) and NOT_CONVERGED advanced the state: the loop goes on */
+        if (status.code == TRUCK_NON_FINITE || status.code == TRUCK_DIVERGED) {
             fprintf(stderr, "step %ld at t = %.3f s failed: code %d\n", n, state.t, status.code);
             return 1;
         }

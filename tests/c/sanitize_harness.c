@@ -31,7 +31,7 @@ static int run_truck(int steps)
         const double t = s.t + p.dt;
         in.value[TRUCK_INPUT_STEERING_WHEEL_ANGLE] = t < 0.5 ? 0.0 : 0.4;
         status = truck_step(&s, &p, &in, n % 2 ? &out : NULL);
-        if (status.code > TRUCK_NOT_CONVERGED) {
+        if (status.code == TRUCK_NON_FINITE || status.code == TRUCK_DIVERGED) {
             fprintf(stderr, "truck step %d: code %d\n", n, status.code);
             return 1;
         }
@@ -57,7 +57,8 @@ static int run_knuckle(int steps)
         in.value[0] = 1.5 * sin(2.0 * t);
         in.rate[0] = 3.0 * cos(2.0 * t);
         in.accel[0] = -6.0 * sin(2.0 * t);
-        if (steered_knuckle_step(&s, &p, &in, NULL).code > STEERED_KNUCKLE_NOT_CONVERGED) {
+        const int code = steered_knuckle_step(&s, &p, &in, NULL).code;
+        if (code == STEERED_KNUCKLE_NON_FINITE || code == STEERED_KNUCKLE_DIVERGED) {
             fprintf(stderr, "steered_knuckle step %d failed\n", n);
             return 1;
         }
@@ -79,7 +80,8 @@ static int run_knuckle(int steps)
             return 1;                                                                           \
         }                                                                                       \
         for (n = 0; n < (steps); ++n) {                                                         \
-            if (m##_step(&s, &p, &in, NULL).code > M##_NOT_CONVERGED) {                         \
+            const int code = m##_step(&s, &p, &in, NULL).code;                                  \
+            if (code == M##_NON_FINITE || code == M##_DIVERGED) {                               \
                 fprintf(stderr, #m " step %d failed\n", n);                                     \
                 return 1;                                                                       \
             }                                                                                   \
