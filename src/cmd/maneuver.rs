@@ -219,7 +219,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     })?;
     write_csv(args.output.as_deref(), &run)?;
     eprintln!(
-        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} table evaluations outside their range{}",
+        "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} steps recovered by substeps, {} table evaluations outside their range{}",
         model.name,
         run.maneuver,
         solver.name(),
@@ -228,6 +228,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
         run.stop_reason,
         run.max_newton_iterations,
         run.unconverged_steps,
+        run.recovered_steps,
         run.table_clamps,
         crate::cmd::sim::range_exits_summary(&run.table_range_exits)
     );
@@ -261,6 +262,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "steps": run.steps,
             "max_newton_iterations": run.max_newton_iterations,
             "unconverged_steps": run.unconverged_steps,
+            "recovered_steps": run.recovered_steps,
             "table_clamps": run.table_clamps,
             "table_range_exits": run
                 .table_range_exits
