@@ -11,7 +11,7 @@ use vdyn_maneuver::{
     RampSteer, Replay, SineSweep, StepSteer,
 };
 
-use super::sim::{choose_solver, SimArgs};
+use super::sim::{choose_solver, write_json, SimArgs};
 use super::CmdError;
 use crate::plot;
 
@@ -214,10 +214,39 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
     let maneuver = maneuver_from_args(command, &names)?;
     let solver = choose_solver(args.solver, &model)?;
-    let run = maneuver::run_with(&model, &maneuver, |t, q, qd, inputs| {
-        solver.simulation(&model, t, q, qd, inputs)
-    })?;
-    write_csv(args.output.as_deref(), &run)?;
+    // The rows stream to the CSV as the run goes: a failure leaves them on disk, with the
+    // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
+    // says why and when the run stopped.
+    let mut sink = csv_sink(args.output.as_deref())?;
+    let run = match maneuver::run_streaming(
+        &model,
+        &maneuver,
+        |t, q, qd, inputs| solver.simulation(&model, t, q, qd, inputs),
+        &mut sink,
+    ) {
+        Ok(run) => run,
+        Err(e) => {
+            if let Some(path) = &command.files().metrics {
+                let json = serde_json::json!({
+                    "maneuver": maneuver.name(),
+                    "model": model.name,
+                    "solver": solver.name(),
+                    "stop_reason": e.stop_reason(),
+                    "t_stop": e.t_stop(),
+                    "failed": true,
+                    "steps": match &e {
+                        maneuver::ManeuverError::Step { step, .. } => step - 1,
+                        _ => 0,
+                    },
+                    "diagnostics": e.diagnostics(),
+                    "metrics": null,
+                });
+                write_json(path, &json)?;
+            }
+            return Err(e.into());
+        }
+    };
+    drop(sink);
     eprintln!(
         "{} {} ({} solver): {} steps of {} s ({}), at most {} Newton iterations per step, {} steps not converged, {} clamped table evaluations",
         model.name,
@@ -257,6 +286,8 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "model": model.name,
             "solver": solver.name(),
             "stop_reason": run.stop_reason,
+            "t_stop": run.column("t")?.last().copied().unwrap_or(0.0),
+            "failed": false,
             "steps": run.steps,
             "max_newton_iterations": run.max_newton_iterations,
             "unconverged_steps": run.unconverged_steps,
@@ -267,8 +298,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "metrics": metrics,
             "comparison": comparison,
         });
-        let text = serde_json::to_string_pretty(&json)?;
-        std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+        write_json(path, &json)?;
     }
     if let Some(path) = &command.files().plot {
         write_plots(path, &model.name, &maneuver, &run, metrics.as_ref())?;
@@ -276,25 +306,18 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     Ok(())
 }
 
-/// The CSV: `name [unit]` headers, one row per step, `{:?}` numbers (shortest exact).
-fn write_csv(path: Option<&Path>, run: &ManeuverRun) -> Result<(), CmdError> {
+/// The CSV the rows stream into (`name [unit]` headers, one row per step, `{:?}` numbers):
+/// the file `path`, else standard output.
+fn csv_sink(
+    path: Option<&Path>,
+) -> Result<maneuver::CsvSink<std::io::BufWriter<Box<dyn Write>>>, CmdError> {
     let sink: Box<dyn Write> = match path {
         Some(path) => {
             Box::new(std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?)
         }
         None => Box::new(std::io::stdout().lock()),
     };
-    let mut csv = csv::Writer::from_writer(std::io::BufWriter::new(sink));
-    csv.write_record(run.channels.iter().map(|c| c.header()))?;
-    let rows = run.columns.first().map_or(0, Vec::len);
-    let mut row: Vec<String> = Vec::with_capacity(run.channels.len());
-    for i in 0..rows {
-        row.clear();
-        row.extend(run.columns.iter().map(|c| format!("{:?}", c[i])));
-        csv.write_record(&row)?;
-    }
-    csv.flush()?;
-    Ok(())
+    Ok(maneuver::CsvSink::new(std::io::BufWriter::new(sink)))
 }
 
 /// A sibling of `path` with `suffix` added to its stem (`run.svg` → `run_bode.svg`).

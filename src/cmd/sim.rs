@@ -63,6 +63,10 @@ pub struct FreeArgs {
     /// Initial state, as for `vdyn eval` (default: all coordinates and rates 0 at t = 0).
     #[arg(long, value_name = "STATE.json")]
     pub state: Option<PathBuf>,
+    /// Run summary JSON (steps, Newton iterations; on failure the stop reason, time and the
+    /// failing step's diagnostics).
+    #[arg(long, value_name = "OUT.json")]
+    pub metrics: Option<PathBuf>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -247,7 +251,27 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         let report = match solver.step(&samples) {
             Ok(r) => r,
             Err(e) => {
+                // The rows before the failure are on disk, then the stop reason as a `#`
+                // comment line (vdyn_maneuver::sink).
+                let reason = format!("step {n}: {e}");
                 csv.flush()?;
+                csv.get_mut()
+                    .write_all(vdyn_maneuver::sink::stop_comment(&reason, t).as_bytes())?;
+                csv.flush()?;
+                if let Some(path) = &free.metrics {
+                    write_json(
+                        path,
+                        &serde_json::json!({
+                            "model": model.name,
+                            "solver": choice.name(),
+                            "stop_reason": reason,
+                            "t_stop": t,
+                            "failed": true,
+                            "steps": n - 1,
+                            "diagnostics": vdyn_maneuver::StepDiagnostics::of(&e),
+                        }),
+                    )?;
+                }
                 return Err(format!("step {n} (t = {t:.6} s): {e}").into());
             }
         };
@@ -257,6 +281,22 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
     }
     csv.flush()?;
+    if let Some(path) = &free.metrics {
+        write_json(
+            path,
+            &serde_json::json!({
+                "model": model.name,
+                "solver": choice.name(),
+                "stop_reason": format!("end of the run at {:.3} s", t0 + steps as f64 * dt),
+                "t_stop": t0 + steps as f64 * dt,
+                "failed": false,
+                "steps": steps,
+                "max_newton_iterations": max_iterations,
+                "unconverged_steps": unconverged,
+                "table_clamps": solver.table_clamps(),
+            }),
+        )?;
+    }
     eprintln!(
         "{} ({} solver): {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
          {unconverged} steps not converged to {}; {} clamped table evaluations",
@@ -267,4 +307,9 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         solver.table_clamps()
     );
     Ok(())
+}
+
+pub(crate) fn write_json(path: &std::path::Path, json: &serde_json::Value) -> Result<(), CmdError> {
+    let text = serde_json::to_string_pretty(json)?;
+    std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()).into())
 }

@@ -43,6 +43,8 @@ impl State {
                 "the mass matrix is singular (no pivot in the column of `{}`)",
                 model.coordinates[k].name
             ),
+            residual_norm: None,
+            coordinate: Some(model.coordinates[k].name.clone()),
         })?;
         let mut qdd = data.forces.clone();
         lu_solve(&work.tangent, &work.pivots, &mut qdd);

@@ -198,6 +198,8 @@ impl OutputStage {
                 "the mass matrix is singular (no pivot in the column of `{}`)",
                 model.coordinates[k].name
             ),
+            residual_norm: None,
+            coordinate: Some(model.coordinates[k].name.clone()),
         })?;
         self.qdd.copy_from(&self.data.forces);
         lu_solve(&self.mass_factors, &self.pivots, &mut self.qdd);

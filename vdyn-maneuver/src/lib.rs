@@ -23,6 +23,7 @@ pub mod profile;
 pub mod ramp_steer;
 pub mod replay;
 pub mod sine_sweep;
+pub mod sink;
 pub mod speed_control;
 pub mod step_steer;
 
@@ -34,6 +35,7 @@ pub use coast_down::CoastDown;
 pub use ramp_steer::{AdhesionLimit, RampSteer};
 pub use replay::Replay;
 pub use sine_sweep::SineSweep;
+pub use sink::{CsvSink, RowSink, StepDiagnostics};
 pub use speed_control::SpeedController;
 pub use step_steer::StepSteer;
 // The runtime's parts a maneuver's caller handles: its initial state, output channels and the
@@ -63,8 +65,16 @@ pub enum ManeuverError {
     Vehicle(String),
     #[error(transparent)]
     Solver(#[from] SolverError),
-    #[error("step at t = {t:.4} s: {source}")]
-    Step { t: f64, source: SolverError },
+    /// Step `step` (to time `t`) failed; the rows of the states before it were recorded.
+    #[error("step {step} at t = {t:.4} s: {source}")]
+    Step {
+        step: usize,
+        t: f64,
+        source: SolverError,
+    },
+    /// The row sink could not take a row (a full disk, a closed pipe).
+    #[error("writing the rows: {0}")]
+    Sink(#[from] std::io::Error),
     #[error(transparent)]
     Metrics(#[from] MetricsError),
     #[error(transparent)]
@@ -77,6 +87,36 @@ pub enum ManeuverError {
     },
     #[error("no output channel `{0}`")]
     NoChannel(String),
+}
+
+impl ManeuverError {
+    /// The time the run stopped at: the failing step's for a step failure, else the start
+    /// (the failure came before any step).
+    pub fn t_stop(&self) -> f64 {
+        match self {
+            ManeuverError::Step { t, .. } => *t,
+            _ => 0.0,
+        }
+    }
+
+    /// The diagnostics of the solver failure behind this error, if it is one.
+    pub fn diagnostics(&self) -> Option<StepDiagnostics> {
+        match self {
+            ManeuverError::Step { source, .. } | ManeuverError::Solver(source) => {
+                Some(StepDiagnostics::of(source))
+            }
+            _ => None,
+        }
+    }
+
+    /// The reason this error stopped a run, for the CSV's comment line and the metrics
+    /// (without the step and time, which are reported alongside).
+    pub fn stop_reason(&self) -> String {
+        match self {
+            ManeuverError::Step { step, source, .. } => format!("step {step}: {source}"),
+            other => other.to_string(),
+        }
+    }
 }
 
 impl From<VehicleError> for ManeuverError {
@@ -209,16 +249,57 @@ pub fn run(model: &Model, maneuver: &Maneuver) -> Result<ManeuverRun, ManeuverEr
     })
 }
 
+/// [`run_streaming`] keeping the rows in memory only ([`ManeuverRun::columns`]).
+pub fn run_with<F>(
+    model: &Model,
+    maneuver: &Maneuver,
+    make_solver: F,
+) -> Result<ManeuverRun, ManeuverError>
+where
+    F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
+{
+    run_streaming(model, maneuver, make_solver, &mut sink::Discard)
+}
+
+/// Runs `maneuver` on `model`, pushing each row into `sink` as it is computed (and keeping
+/// it in [`ManeuverRun::columns`] for the metrics). On any failure the sink is told the
+/// reason and time ([`RowSink::stopped`]) after the rows of the states before it, then the
+/// error is returned: a failed run leaves its rows 0..N−1 in the sink.
+pub fn run_streaming<F>(
+    model: &Model,
+    maneuver: &Maneuver,
+    make_solver: F,
+    sink: &mut dyn RowSink,
+) -> Result<ManeuverRun, ManeuverError>
+where
+    F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
+{
+    match run_into(model, maneuver, make_solver, sink) {
+        Ok(run) => {
+            sink.finish()?;
+            Ok(run)
+        }
+        Err(e) => {
+            // The sink's own failure is not worth a second try at writing to it.
+            if !matches!(e, ManeuverError::Sink(_)) {
+                sink.stopped(&e.stop_reason(), e.t_stop())?;
+            }
+            Err(e)
+        }
+    }
+}
+
 /// Runs `maneuver` on `model` with the solver `make_solver` returns for the settled state
 /// `(t, q, q̇)` and the inputs at `t` (a [`GenericSimulation`], or a generated model of the
 /// same `model`). Settling is generic ([`settle_at_speed`]); the solver then steps from the
 /// settled state, and the outputs are computed from the reference model at each accepted
 /// state ([`OutputStage`]), so any two solvers of the same model give the same channels to
 /// their agreement in `q, q̇`.
-pub fn run_with<F>(
+fn run_into<F>(
     model: &Model,
     maneuver: &Maneuver,
     make_solver: F,
+    sink: &mut dyn RowSink,
 ) -> Result<ManeuverRun, ManeuverError>
 where
     F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
@@ -291,7 +372,7 @@ where
         program,
         inputs,
     };
-    let record = drive.run(solver.as_mut())?;
+    let record = drive.run(solver.as_mut(), sink)?;
     let mass_eff = vehicle.mass
         + vehicle
             .wheels
@@ -391,22 +472,31 @@ struct Record {
 }
 
 impl Drive<'_> {
-    fn run(&mut self, solver: &mut dyn Dynamics) -> Result<Record, ManeuverError> {
+    fn run(
+        &mut self,
+        solver: &mut dyn Dynamics,
+        sink: &mut dyn RowSink,
+    ) -> Result<Record, ManeuverError> {
         let (model, maneuver, vehicle) = (self.model, self.maneuver, self.vehicle);
         let channels = channels(model, vehicle);
         let mut columns: Vec<Vec<f64>> = vec![Vec::new(); channels.len()];
         let mut row = Vec::with_capacity(channels.len());
         let mut stage = OutputStage::new(model)?;
         let t0 = solver.time();
-        let mut record_row = |stage: &OutputStage, inputs: &[InputSample], iterations: usize| {
+        sink.begin(&channels)?;
+        let mut record_row = |stage: &OutputStage,
+                              inputs: &[InputSample],
+                              iterations: usize|
+         -> std::io::Result<()> {
             row.clear();
             stage.push_row(model, vehicle, &self.cog, inputs, iterations, &mut row);
             for (c, v) in columns.iter_mut().zip(&row) {
                 c.push(*v);
             }
+            sink.row(&row)
         };
         stage.evaluate(model, solver, &self.inputs)?;
-        record_row(&stage, &self.inputs, 0);
+        record_row(&stage, &self.inputs, 0)?;
 
         let dt = model.integrator.dt;
         let steps = (maneuver.duration() / dt - 1e-9).ceil() as usize;
@@ -425,14 +515,14 @@ impl Drive<'_> {
             self.program.set(t, drive, &mut self.inputs);
             let report = solver
                 .step(&self.inputs)
-                .map_err(|source| ManeuverError::Step { t, source })?;
+                .map_err(|source| ManeuverError::Step { step: n, t, source })?;
             done = n;
             max_newton_iterations = max_newton_iterations.max(report.iterations);
             unconverged_steps += usize::from(!report.converged);
             stage
                 .evaluate(model, solver, &self.inputs)
-                .map_err(|source| ManeuverError::Step { t, source })?;
-            record_row(&stage, &self.inputs, report.iterations);
+                .map_err(|source| ManeuverError::Step { step: n, t, source })?;
+            record_row(&stage, &self.inputs, report.iterations)?;
             motion = stage.motion(model, vehicle, &self.cog);
             let m = &motion;
             let stop = match maneuver {

@@ -24,12 +24,20 @@ pub enum SolverError {
         t: f64,
         iteration: Option<usize>,
     },
-    /// The Newton iteration of a time step ran away or met a singular tangent.
+    /// The Newton iteration of a time step ran away or met a singular tangent (or the mass
+    /// matrix of an initial or output evaluation is singular). The typed diagnostics are what
+    /// a run's metrics report about its failing step (`vdyn sim --metrics`).
     #[error("Newton diverged at t = {t}, iteration {iteration}: {reason}")]
     Diverged {
         t: f64,
         iteration: usize,
         reason: String,
+        /// `‖f‖∞` of the last residual evaluated, N or N m (none when the failure came before
+        /// any residual, e.g. a singular mass matrix outside a step).
+        residual_norm: Option<f64>,
+        /// The coordinate named by the failure: the column without a pivot, or the one with
+        /// the largest Newton correction when the iteration ran away.
+        coordinate: Option<String>,
     },
     /// A geometric degeneracy in a force element (e.g. the two points of a spring coincide).
     #[error("force element `{element}`: {reason}")]

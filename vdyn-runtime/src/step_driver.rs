@@ -118,6 +118,22 @@ pub fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
+/// The coordinate's plain name from a [`NewtonSystem::coordinate_label`] (`` `x` `` or
+/// `` `coordinate::x` ``), so both solvers name it alike in a failure's diagnostics.
+fn coordinate_name(label: &str) -> String {
+    let name = label.trim_matches('`');
+    name.strip_prefix("coordinate::")
+        .unwrap_or(name)
+        .to_string()
+}
+
+/// The index of the entry of largest magnitude (0 for an empty vector).
+fn largest_entry(v: &[f64]) -> usize {
+    (0..v.len())
+        .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
+        .unwrap_or(0)
+}
+
 /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15) summed over the structural non-zeros `pattern` of `M`
 /// (row, column), in the pattern's order: a generated module's [`NewtonSystem::residual`].
 pub fn residual_over_pattern<const N: usize>(
@@ -217,6 +233,8 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
                     "singular tangent (no pivot in the column of {})",
                     system.coordinate_label(k)
                 ),
+                residual_norm: Some(residual_norm),
+                coordinate: Some(coordinate_name(&system.coordinate_label(k))),
             })?;
         iterations += 1;
         if let Some(k) = work.delta.iter().position(|x| !x.is_finite()) {
@@ -239,6 +257,10 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
                         "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
                     )
                 },
+                residual_norm: Some(residual_norm),
+                coordinate: Some(coordinate_name(
+                    &system.coordinate_label(largest_entry(work.delta)),
+                )),
             });
         }
         for (q, d) in work.q.iter_mut().zip(work.delta.iter()) {

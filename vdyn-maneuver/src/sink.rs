@@ -1,0 +1,261 @@
+//! Where a run's rows go as it goes (issue 11 item 2, "no lost runs"). A maneuver pushes every
+//! row into a [`RowSink`] at each accepted state, so a run that fails at step `N` has already
+//! handed over the rows of the states before it; the sink is then told why and when the run
+//! stopped. [`CsvSink`] streams them to a CSV (buffered); [`ManeuverRun::columns`] keeps them
+//! in memory for the metrics and for library users who want the rows back.
+//!
+//! The CSV convention: a header of `name [unit]`, one row per accepted state, numbers as
+//! `{:?}` (the shortest text that reads back exactly). A run that failed ends with one comment
+//! line `# stopped: <reason> at t = <t> s` after its last complete row; a finished run has no
+//! comment line. Readers skip it with `comment='#'` (pandas `read_csv(..., comment='#')`,
+//! the `csv` crate's `ReaderBuilder::comment(Some(b'#'))`, which `replay --inputs` and
+//! `--compare` use).
+//!
+//! [`ManeuverRun::columns`]: crate::ManeuverRun::columns
+
+use std::io::Write;
+
+use serde::Serialize;
+use vdyn_formulation::error::SolverError;
+use vdyn_formulation::outputs::Channel;
+
+/// Receives a run's rows as they are computed.
+pub trait RowSink {
+    /// Once, before the first row: the channels in column order.
+    fn begin(&mut self, channels: &[Channel]) -> std::io::Result<()>;
+    /// One accepted state: a value per channel, in the order of [`RowSink::begin`].
+    fn row(&mut self, values: &[f64]) -> std::io::Result<()>;
+    /// The run failed at `t` (s) for `reason` after the rows already pushed; the sink records
+    /// it and makes the rows durable.
+    fn stopped(&mut self, reason: &str, t: f64) -> std::io::Result<()>;
+    /// The run ended normally: make the rows durable.
+    fn finish(&mut self) -> std::io::Result<()>;
+}
+
+/// A sink that drops the rows (the run still keeps them in [`crate::ManeuverRun::columns`]).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Discard;
+
+impl RowSink for Discard {
+    fn begin(&mut self, _: &[Channel]) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn row(&mut self, _: &[f64]) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn stopped(&mut self, _: &str, _: f64) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The comment line that ends the CSV of a failed run (one line: line breaks in `reason`
+/// become spaces).
+pub fn stop_comment(reason: &str, t: f64) -> String {
+    let one_line: String = reason
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect();
+    format!("# stopped: {one_line} at t = {t:.6} s\n")
+}
+
+/// Rows streamed to a CSV through `csv::Writer`'s buffer: the file grows while the run goes,
+/// and a failure leaves its rows plus the [`stop_comment`] on disk.
+pub struct CsvSink<W: Write> {
+    csv: csv::Writer<W>,
+    text: Vec<String>,
+}
+
+impl CsvSink<std::io::BufWriter<std::fs::File>> {
+    /// A sink writing to a new file at `path` (truncated if it exists).
+    pub fn create(path: &std::path::Path) -> std::io::Result<Self> {
+        Ok(CsvSink::new(std::io::BufWriter::new(
+            std::fs::File::create(path)?,
+        )))
+    }
+}
+
+impl<W: Write> CsvSink<W> {
+    pub fn new(writer: W) -> CsvSink<W> {
+        CsvSink {
+            csv: csv::Writer::from_writer(writer),
+            text: Vec::new(),
+        }
+    }
+
+    /// The writer, after flushing the rows into it.
+    pub fn into_inner(self) -> std::io::Result<W> {
+        self.csv.into_inner().map_err(|e| e.into_error())
+    }
+
+    /// A header row of any names (`vdyn sim free` writes coordinates, not channels).
+    pub fn header<I, S>(&mut self, names: I) -> std::io::Result<()>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<[u8]>,
+    {
+        self.csv.write_record(names).map_err(csv_io)
+    }
+
+    /// A row of cells already formatted.
+    pub fn record<I, S>(&mut self, cells: I) -> std::io::Result<()>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<[u8]>,
+    {
+        self.csv.write_record(cells).map_err(csv_io)
+    }
+}
+
+impl<W: Write> RowSink for CsvSink<W> {
+    fn begin(&mut self, channels: &[Channel]) -> std::io::Result<()> {
+        self.header(channels.iter().map(Channel::header))
+    }
+
+    fn row(&mut self, values: &[f64]) -> std::io::Result<()> {
+        // `{:?}`: the shortest representation that reads back exactly.
+        self.text.clear();
+        self.text.extend(values.iter().map(|v| format!("{v:?}")));
+        self.csv.write_record(&self.text).map_err(csv_io)
+    }
+
+    fn stopped(&mut self, reason: &str, t: f64) -> std::io::Result<()> {
+        // The comment goes after the last complete row: flush the CSV buffer first.
+        self.csv.flush()?;
+        let w = self.csv.get_mut();
+        w.write_all(stop_comment(reason, t).as_bytes())?;
+        w.flush()
+    }
+
+    fn finish(&mut self) -> std::io::Result<()> {
+        self.csv.flush()
+    }
+}
+
+fn csv_io(e: csv::Error) -> std::io::Error {
+    match e.into_kind() {
+        csv::ErrorKind::Io(io) => io,
+        other => std::io::Error::other(format!("{other:?}")),
+    }
+}
+
+/// What a failed step says about itself, for the metrics JSON: the typed fields of the
+/// [`SolverError`] (Newton iterations, `‖f‖∞`, the coordinate named).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct StepDiagnostics {
+    /// `diverged`, `non_finite`, or another [`SolverError`] kind.
+    pub kind: &'static str,
+    /// Newton iterations done in the failing step.
+    pub iterations: Option<usize>,
+    /// `‖f‖∞` of the last residual evaluated, N or N m.
+    pub residual_norm: Option<f64>,
+    /// The coordinate the failure names.
+    pub coordinate: Option<String>,
+    /// For a non-finite value: which quantity.
+    pub what: Option<String>,
+}
+
+impl StepDiagnostics {
+    pub fn of(error: &SolverError) -> StepDiagnostics {
+        match error {
+            SolverError::Diverged {
+                iteration,
+                residual_norm,
+                coordinate,
+                ..
+            } => StepDiagnostics {
+                kind: "diverged",
+                iterations: Some(*iteration),
+                // A non-finite norm is not a JSON number: report none.
+                residual_norm: residual_norm.filter(|r| r.is_finite()),
+                coordinate: coordinate.clone(),
+                what: None,
+            },
+            SolverError::NonFinite {
+                what, iteration, ..
+            } => StepDiagnostics {
+                kind: "non_finite",
+                iterations: *iteration,
+                what: Some(what.clone()),
+                ..StepDiagnostics::default()
+            },
+            SolverError::Degenerate { element, .. } => StepDiagnostics {
+                kind: "degenerate",
+                what: Some(element.clone()),
+                ..StepDiagnostics::default()
+            },
+            SolverError::SettleFailed {
+                iterations,
+                residual,
+                coordinate,
+                ..
+            } => StepDiagnostics {
+                kind: "settle_failed",
+                iterations: Some(*iterations),
+                residual_norm: Some(*residual).filter(|r| r.is_finite()),
+                coordinate: Some(coordinate.clone()),
+                what: None,
+            },
+            SolverError::Unsupported(_) => StepDiagnostics {
+                kind: "unsupported",
+                ..StepDiagnostics::default()
+            },
+            SolverError::InvalidModel(_) => StepDiagnostics {
+                kind: "invalid_model",
+                ..StepDiagnostics::default()
+            },
+            SolverError::Dimension { what, .. } => StepDiagnostics {
+                kind: "dimension",
+                what: Some((*what).to_string()),
+                ..StepDiagnostics::default()
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_run_ends_with_one_comment_line_after_its_rows() {
+        let mut sink = CsvSink::new(Vec::new());
+        sink.header(["t [s]", "x [m]"]).unwrap();
+        sink.row(&[0.0, 1.5]).unwrap();
+        sink.row(&[0.001, 1e-20]).unwrap();
+        sink.stopped("Newton diverged\nat step 2", 0.002).unwrap();
+        let text = String::from_utf8(sink.into_inner().unwrap()).unwrap();
+        assert_eq!(
+            text,
+            "t [s],x [m]\n0.0,1.5\n0.001,1e-20\n# stopped: Newton diverged at step 2 at t = 0.002000 s\n"
+        );
+        // A reader with `#` comments sees the rows only.
+        let mut r = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        assert_eq!(r.records().count(), 2);
+    }
+
+    #[test]
+    fn diagnostics_carry_the_typed_fields_of_a_divergence() {
+        let e = SolverError::Diverged {
+            t: 4.6,
+            iteration: 3,
+            reason: "singular".into(),
+            residual_norm: Some(12.5),
+            coordinate: Some("alpha_ra".into()),
+        };
+        let d = StepDiagnostics::of(&e);
+        assert_eq!(
+            (
+                d.kind,
+                d.iterations,
+                d.residual_norm,
+                d.coordinate.as_deref()
+            ),
+            ("diverged", Some(3), Some(12.5), Some("alpha_ra"))
+        );
+    }
+}
