@@ -21,6 +21,7 @@ use vdyn_formulation::model::Model;
 use vdyn_formulation::outputs::coordinate_unit;
 use vdyn_formulation::{Dynamics, GenericSimulation, InputSample, SolverError};
 use vdyn_maneuver::input_replay::InputReplay;
+use vdyn_maneuver::{CsvSink, RowSink};
 
 use super::eval::StateFile;
 use super::maneuver;
@@ -214,7 +215,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         }
         None => Box::new(std::io::stdout().lock()),
     };
-    let mut csv = csv::Writer::from_writer(std::io::BufWriter::new(sink));
+    let mut csv = CsvSink::new(std::io::BufWriter::new(sink));
     let mut header = vec!["t [s]".to_string()];
     for (k, c) in model.coordinates.iter().enumerate() {
         header.push(format!("{} [{}]", c.name, coordinate_unit(&model, k)));
@@ -227,19 +228,18 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         ));
     }
     header.push("newton_iterations [-]".into());
-    csv.write_record(&header)?;
+    csv.header(&header)?;
     let mut row = Vec::with_capacity(header.len());
     // `{:?}` is the shortest representation that reads back exactly, with an exponent for
     // very small and very large values.
-    let mut write_row =
-        |csv: &mut csv::Writer<_>, t: f64, state: &dyn Dynamics, iterations: usize| {
-            row.clear();
-            row.push(format!("{t:?}"));
-            row.extend(state.q().iter().map(|v| format!("{v:?}")));
-            row.extend(state.qd().iter().map(|v| format!("{v:?}")));
-            row.push(iterations.to_string());
-            csv.write_record(&row)
-        };
+    let mut write_row = |csv: &mut CsvSink<_>, t: f64, state: &dyn Dynamics, iterations: usize| {
+        row.clear();
+        row.push(format!("{t:?}"));
+        row.extend(state.q().iter().map(|v| format!("{v:?}")));
+        row.extend(state.qd().iter().map(|v| format!("{v:?}")));
+        row.push(iterations.to_string());
+        csv.record(&row)
+    };
     write_row(&mut csv, t0, solver.as_ref(), 0)?;
 
     let dt = model.integrator.dt;
@@ -251,13 +251,11 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         let report = match solver.step(&samples) {
             Ok(r) => r,
             Err(e) => {
+                let e = vdyn_maneuver::sink::with_model_coordinate(&model, e);
                 // The rows before the failure are on disk, then the stop reason as a `#`
                 // comment line (vdyn_maneuver::sink).
                 let reason = format!("step {n}: {e}");
-                csv.flush()?;
-                csv.get_mut()
-                    .write_all(vdyn_maneuver::sink::stop_comment(&reason, t).as_bytes())?;
-                csv.flush()?;
+                csv.stopped(&reason, t)?;
                 if let Some(path) = &free.metrics {
                     write_json(
                         path,
@@ -280,7 +278,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         unconverged += usize::from(!report.converged);
         write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
     }
-    csv.flush()?;
+    csv.finish()?;
     if let Some(path) = &free.metrics {
         write_json(
             path,

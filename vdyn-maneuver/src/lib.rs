@@ -515,13 +515,21 @@ impl Drive<'_> {
             self.program.set(t, drive, &mut self.inputs);
             let report = solver
                 .step(&self.inputs)
-                .map_err(|source| ManeuverError::Step { step: n, t, source })?;
+                .map_err(|source| ManeuverError::Step {
+                    step: n,
+                    t,
+                    source: sink::with_model_coordinate(model, source),
+                })?;
             done = n;
             max_newton_iterations = max_newton_iterations.max(report.iterations);
             unconverged_steps += usize::from(!report.converged);
             stage
                 .evaluate(model, solver, &self.inputs)
-                .map_err(|source| ManeuverError::Step { step: n, t, source })?;
+                .map_err(|source| ManeuverError::Step {
+                    step: n,
+                    t,
+                    source: sink::with_model_coordinate(model, source),
+                })?;
             record_row(&stage, &self.inputs, report.iterations)?;
             motion = stage.motion(model, vehicle, &self.cog);
             let m = &motion;

@@ -17,6 +17,7 @@ use std::io::Write;
 
 use serde::Serialize;
 use vdyn_formulation::error::SolverError;
+use vdyn_formulation::model::Model;
 use vdyn_formulation::outputs::Channel;
 
 /// Receives a run's rows as they are computed.
@@ -64,7 +65,10 @@ pub fn stop_comment(reason: &str, t: f64) -> String {
 /// Rows streamed to a CSV through `csv::Writer`'s buffer: the file grows while the run goes,
 /// and a failure leaves its rows plus the [`stop_comment`] on disk.
 pub struct CsvSink<W: Write> {
-    csv: csv::Writer<W>,
+    /// The CSV writer while rows come; after [`RowSink::stopped`] the bare writer, which has
+    /// the comment line (`csv::Writer` writes records only).
+    csv: Option<csv::Writer<W>>,
+    bare: Option<W>,
     text: Vec<String>,
 }
 
@@ -80,14 +84,25 @@ impl CsvSink<std::io::BufWriter<std::fs::File>> {
 impl<W: Write> CsvSink<W> {
     pub fn new(writer: W) -> CsvSink<W> {
         CsvSink {
-            csv: csv::Writer::from_writer(writer),
+            csv: Some(csv::Writer::from_writer(writer)),
+            bare: None,
             text: Vec::new(),
         }
     }
 
     /// The writer, after flushing the rows into it.
     pub fn into_inner(self) -> std::io::Result<W> {
-        self.csv.into_inner().map_err(|e| e.into_error())
+        match (self.csv, self.bare) {
+            (Some(csv), _) => csv.into_inner().map_err(|e| e.into_error()),
+            (None, Some(w)) => Ok(w),
+            (None, None) => Err(lost()),
+        }
+    }
+
+    fn writer(&mut self) -> std::io::Result<&mut csv::Writer<W>> {
+        self.csv
+            .as_mut()
+            .ok_or_else(|| std::io::Error::other("a row after the run stopped"))
     }
 
     /// A header row of any names (`vdyn sim free` writes coordinates, not channels).
@@ -96,7 +111,7 @@ impl<W: Write> CsvSink<W> {
         I: IntoIterator<Item = S>,
         S: AsRef<[u8]>,
     {
-        self.csv.write_record(names).map_err(csv_io)
+        self.writer()?.write_record(names).map_err(csv_io)
     }
 
     /// A row of cells already formatted.
@@ -105,7 +120,7 @@ impl<W: Write> CsvSink<W> {
         I: IntoIterator<Item = S>,
         S: AsRef<[u8]>,
     {
-        self.csv.write_record(cells).map_err(csv_io)
+        self.writer()?.write_record(cells).map_err(csv_io)
     }
 }
 
@@ -116,22 +131,41 @@ impl<W: Write> RowSink for CsvSink<W> {
 
     fn row(&mut self, values: &[f64]) -> std::io::Result<()> {
         // `{:?}`: the shortest representation that reads back exactly.
-        self.text.clear();
-        self.text.extend(values.iter().map(|v| format!("{v:?}")));
-        self.csv.write_record(&self.text).map_err(csv_io)
+        let mut text = std::mem::take(&mut self.text);
+        text.clear();
+        text.extend(values.iter().map(|v| format!("{v:?}")));
+        let written = self.writer()?.write_record(&text).map_err(csv_io);
+        self.text = text;
+        written
     }
 
     fn stopped(&mut self, reason: &str, t: f64) -> std::io::Result<()> {
-        // The comment goes after the last complete row: flush the CSV buffer first.
-        self.csv.flush()?;
-        let w = self.csv.get_mut();
-        w.write_all(stop_comment(reason, t).as_bytes())?;
-        w.flush()
+        // The comment goes after the last complete row: the CSV writer hands over its
+        // writer with every row in it.
+        let mut w = match (self.csv.take(), self.bare.take()) {
+            (Some(csv), _) => csv.into_inner().map_err(|e| e.into_error())?,
+            (None, Some(w)) => w,
+            (None, None) => return Err(lost()),
+        };
+        let written = w
+            .write_all(stop_comment(reason, t).as_bytes())
+            .and_then(|()| w.flush());
+        self.bare = Some(w);
+        written
     }
 
     fn finish(&mut self) -> std::io::Result<()> {
-        self.csv.flush()
+        match (&mut self.csv, &mut self.bare) {
+            (Some(csv), _) => csv.flush(),
+            (None, Some(w)) => w.flush(),
+            (None, None) => Err(lost()),
+        }
     }
+}
+
+/// The writer went with a failed flush (reported then).
+fn lost() -> std::io::Error {
+    std::io::Error::other("the CSV writer was lost in an earlier write error")
 }
 
 fn csv_io(e: csv::Error) -> std::io::Error {
@@ -212,6 +246,41 @@ impl StepDiagnostics {
                 ..StepDiagnostics::default()
             },
         }
+    }
+}
+
+/// `error` with the coordinate it names spelled as in `model`: a generated module names its
+/// coordinates by their Rust constants (`PHI_FL` for `phi_fl`), the generic solver by the
+/// model's names; diagnostics of either solver name the model's coordinate.
+pub fn with_model_coordinate(model: &Model, error: SolverError) -> SolverError {
+    match error {
+        SolverError::Diverged {
+            t,
+            iteration,
+            reason,
+            residual_norm,
+            coordinate: Some(name),
+        } => {
+            let named = model
+                .coordinates
+                .iter()
+                .find(|c| c.name == name)
+                .or_else(|| {
+                    model
+                        .coordinates
+                        .iter()
+                        .find(|c| c.name.to_ascii_uppercase() == name)
+                })
+                .map_or(name, |c| c.name.clone());
+            SolverError::Diverged {
+                t,
+                iteration,
+                reason,
+                residual_norm,
+                coordinate: Some(named),
+            }
+        }
+        other => other,
     }
 }
 
