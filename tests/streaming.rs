@@ -214,7 +214,7 @@ fn a_finished_maneuver_csv_is_its_columns_as_before_and_readers_skip_the_comment
         "--swa",
         "22",
         "--duration",
-        "0.1",
+        "3",
         "--solver",
         "generic",
         "-o",
@@ -232,7 +232,7 @@ fn a_finished_maneuver_csv_is_its_columns_as_before_and_readers_skip_the_comment
     // As the CLI converts its options: km/h times 1/3.6, degrees times π/180.
     let deg = std::f64::consts::PI / 180.0;
     let mut step = StepSteer::new(80.0 * (1.0 / 3.6), 22.0 * deg, 400.0 * deg).unwrap();
-    step.duration = 0.1;
+    step.duration = 3.0;
     let run = maneuver::run(&model, &Maneuver::StepSteer(step)).unwrap();
     let mut csv = csv::Writer::from_writer(Vec::new());
     csv.write_record(run.channels.iter().map(|c| c.header()))

@@ -109,8 +109,8 @@ impl ManeuverError {
         }
     }
 
-    /// The reason this error stopped a run, for the CSV's comment line and the metrics
-    /// (without the step and time, which are reported alongside).
+    /// The reason this error stopped a run, for the CSV's comment line and the metrics: the
+    /// failing step's number and the solver's message (the time is reported alongside).
     pub fn stop_reason(&self) -> String {
         match self {
             ManeuverError::Step { step, source, .. } => format!("step {step}: {source}"),
