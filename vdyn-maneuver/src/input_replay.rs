@@ -173,6 +173,18 @@ mod tests {
     }
 
     #[test]
+    fn a_file_that_ends_with_the_stop_comment_of_a_failed_run_is_read() {
+        // vdyn_maneuver::sink: a failed run's CSV ends with `# stopped: ...`.
+        let text = format!(
+            "t,a\n0,0\n1,2\n{}",
+            crate::sink::stop_comment("step 2: Newton diverged, iteration 1", 2.0)
+        );
+        let p = write("stopped.csv", &text);
+        let r = InputReplay::from_csv(&p, &["a"]).unwrap();
+        assert_eq!(r.span(), (0.0, 1.0));
+    }
+
+    #[test]
     fn errors_name_file_and_line() {
         let p = write("bad_col.csv", "t,steer\n0,0\n1,1\n");
         let e = InputReplay::from_csv(&p, &["swa"]).unwrap_err().to_string();
