@@ -21,19 +21,16 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn generic(
+/// The generic solver of `model` at a settled state.
+fn generic_solver(
     model: &Model,
-) -> impl FnOnce(
-    f64,
-    &[f64],
-    &[f64],
-    &[vdyn_formulation::InputSample],
-) -> Result<Box<dyn vdyn_formulation::Dynamics>, vdyn_formulation::SolverError>
-       + '_ {
-    move |t, q, qd, inputs| {
-        vdyn_formulation::GenericSimulation::new(model.clone(), t, q, qd, inputs)
-            .map(|s| Box::new(s) as Box<dyn vdyn_formulation::Dynamics>)
-    }
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    inputs: &[vdyn_formulation::InputSample],
+) -> Result<Box<dyn vdyn_formulation::Dynamics>, vdyn_formulation::SolverError> {
+    vdyn_formulation::GenericSimulation::new(model.clone(), t, q, qd, inputs)
+        .map(|s| Box::new(s) as Box<dyn vdyn_formulation::Dynamics>)
 }
 
 /// A [`CsvSink`] on a file that notes the file's size on disk when row `probe` arrives.
@@ -81,7 +78,7 @@ fn rows_reach_the_disk_while_the_run_goes() {
     let run = maneuver::run_streaming(
         &model,
         &Maneuver::StepSteer(step),
-        generic(&model),
+        |t, q, qd, i| generic_solver(&model, t, q, qd, i),
         &mut sink,
     )
     .unwrap_or_else(|e| panic!("{e}"));
@@ -119,7 +116,7 @@ fn a_finished_run_streams_the_csv_its_columns_make() {
     let run = maneuver::run_streaming(
         &model,
         &Maneuver::StepSteer(step),
-        generic(&model),
+        |t, q, qd, i| generic_solver(&model, t, q, qd, i),
         &mut sink,
     )
     .unwrap();
@@ -152,8 +149,13 @@ fn a_failing_run_leaves_the_rows_before_the_failure_and_the_reason() {
         inputs: InputReplay::from_csv(&spike, &names).unwrap(),
     });
     let mut sink = CsvSink::new(Vec::new());
-    let err = maneuver::run_streaming(&model, &replay, generic(&model), &mut sink)
-        .expect_err("the spike makes Newton diverge");
+    let err = maneuver::run_streaming(
+        &model,
+        &replay,
+        |t, q, qd, i| generic_solver(&model, t, q, qd, i),
+        &mut sink,
+    )
+    .expect_err("the spike makes Newton diverge");
     let maneuver::ManeuverError::Step { step, t, source } = &err else {
         panic!("not a step failure: {err}")
     };
