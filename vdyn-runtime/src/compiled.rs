@@ -25,9 +25,9 @@
 use std::fmt::Debug;
 use std::marker::PhantomData;
 
+use crate::road::RoadSurface;
 use crate::dynamics::{copy_matrices, fixed_inputs, Dynamics};
 use crate::error::SolverError;
-use crate::road::RoadSurface;
 use crate::sample::InputSample;
 use crate::step_driver::{
     residual_over_pattern, trapezoidal_step, NewtonBuffers, NewtonSettings, NewtonSystem,
