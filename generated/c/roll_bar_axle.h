@@ -33,12 +33,13 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define ROLL_BAR_AXLE_FINGERPRINT 0x7dff7aa76129dbbcULL
+#define ROLL_BAR_AXLE_FINGERPRINT 0x248e7aa05d36789fULL
 
 /* Integrator settings of the model file (the defaults of roll_bar_axle_params). */
 #define ROLL_BAR_AXLE_DT 0.001
 #define ROLL_BAR_AXLE_MAX_ITERATIONS 4
 #define ROLL_BAR_AXLE_TOLERANCE 1e-9
+#define ROLL_BAR_AXLE_MAX_HALVINGS 4
 
 /* Indices of the generalised coordinates in q, qd, qdd. */
 #define ROLL_BAR_AXLE_Q_PHI 0
@@ -54,6 +55,9 @@ extern "C" {
 #define ROLL_BAR_AXLE_DIVERGED 3
 /* roll_bar_axle_init: the static settle of a vehicle did not converge. */
 #define ROLL_BAR_AXLE_SETTLE_FAILED 4
+/* The full step failed and was recovered by substeps (status.substeps); the state
+ * advanced (step recovery, DESIGN §5). */
+#define ROLL_BAR_AXLE_RECOVERED 5
 
 /* The model's numbers; roll_bar_axle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -61,6 +65,7 @@ typedef struct {
     double dt; /* time step (s) */
     int max_iterations; /* Newton iteration bound */
     double tolerance; /* Newton tolerance on the max norm of the correction */
+    int max_halvings; /* step recovery: halvings of a failed step (0: none) */
     double gravity[3]; /* Gravity (m/s², global). */
     double mass[3]; /* Body masses (kg), model body order. */
     double com[3][3]; /* Centres of mass in the body frames (m). */
@@ -107,13 +112,15 @@ typedef struct {
     double precomputed[13];
 } roll_bar_axle_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations. */
+/* The integrator state at time t; table_clamps counts clamped table evaluations,
+ * recovered_steps the steps recovered by substeps. */
 typedef struct {
     double t;
     double q[ROLL_BAR_AXLE_NQ];
     double qd[ROLL_BAR_AXLE_NQ];
     double qdd[ROLL_BAR_AXLE_NQ];
     unsigned long table_clamps;
+    unsigned long recovered_steps;
 } roll_bar_axle_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -150,7 +157,8 @@ int roll_bar_axle_init(roll_bar_axle_state *state, const roll_bar_axle_params *p
 
 /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the
  * residual with the static-pattern LDL^T tangent; stop when the correction's max norm is
- * below p->tolerance). outputs may be NULL. */
+ * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
+ * substeps (ROLL_BAR_AXLE_RECOVERED). outputs may be NULL. */
 roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, roll_bar_axle_outputs *outputs);
 
 /* The model file's name of coordinate k / input k (NULL out of range). */

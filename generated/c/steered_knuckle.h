@@ -34,7 +34,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define STEERED_KNUCKLE_FINGERPRINT 0x27f3bb3c4de71f6dULL
+#define STEERED_KNUCKLE_FINGERPRINT 0x0f1410db7cb90d1bULL
 
 /* Integrator settings of the model file (the defaults of steered_knuckle_params). */
 #define STEERED_KNUCKLE_DT 0.001

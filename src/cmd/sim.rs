@@ -21,6 +21,7 @@ use vdyn_formulation::model::Model;
 use vdyn_formulation::outputs::coordinate_unit;
 use vdyn_formulation::{Dynamics, GenericSimulation, InputSample, SolverError};
 use vdyn_maneuver::input_replay::InputReplay;
+use vdyn_maneuver::{CsvSink, RowSink};
 
 use super::eval::StateFile;
 use super::maneuver;
@@ -63,6 +64,10 @@ pub struct FreeArgs {
     /// Initial state, as for `vdyn eval` (default: all coordinates and rates 0 at t = 0).
     #[arg(long, value_name = "STATE.json")]
     pub state: Option<PathBuf>,
+    /// Run summary JSON (steps, Newton iterations; on failure the stop reason, time and the
+    /// failing step's diagnostics).
+    #[arg(long, value_name = "OUT.json")]
+    pub metrics: Option<PathBuf>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -210,7 +215,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         }
         None => Box::new(std::io::stdout().lock()),
     };
-    let mut csv = csv::Writer::from_writer(std::io::BufWriter::new(sink));
+    let mut csv = CsvSink::new(std::io::BufWriter::new(sink));
     let mut header = vec!["t [s]".to_string()];
     for (k, c) in model.coordinates.iter().enumerate() {
         header.push(format!("{} [{}]", c.name, coordinate_unit(&model, k)));
@@ -223,19 +228,18 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         ));
     }
     header.push("newton_iterations [-]".into());
-    csv.write_record(&header)?;
+    csv.header(&header)?;
     let mut row = Vec::with_capacity(header.len());
     // `{:?}` is the shortest representation that reads back exactly, with an exponent for
     // very small and very large values.
-    let mut write_row =
-        |csv: &mut csv::Writer<_>, t: f64, state: &dyn Dynamics, iterations: usize| {
-            row.clear();
-            row.push(format!("{t:?}"));
-            row.extend(state.q().iter().map(|v| format!("{v:?}")));
-            row.extend(state.qd().iter().map(|v| format!("{v:?}")));
-            row.push(iterations.to_string());
-            csv.write_record(&row)
-        };
+    let mut write_row = |csv: &mut CsvSink<_>, t: f64, state: &dyn Dynamics, iterations: usize| {
+        row.clear();
+        row.push(format!("{t:?}"));
+        row.extend(state.q().iter().map(|v| format!("{v:?}")));
+        row.extend(state.qd().iter().map(|v| format!("{v:?}")));
+        row.push(iterations.to_string());
+        csv.record(&row)
+    };
     write_row(&mut csv, t0, solver.as_ref(), 0)?;
 
     let dt = model.integrator.dt;
@@ -248,7 +252,25 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         let report = match solver.step(&samples) {
             Ok(r) => r,
             Err(e) => {
-                csv.flush()?;
+                let e = vdyn_maneuver::sink::with_model_coordinate(&model, e);
+                // The rows before the failure are on disk, then the stop reason as a `#`
+                // comment line (vdyn_maneuver::sink).
+                let reason = format!("step {n}: {e}");
+                csv.stopped(&reason, t)?;
+                if let Some(path) = &free.metrics {
+                    write_json(
+                        path,
+                        &serde_json::json!({
+                            "model": model.name,
+                            "solver": choice.name(),
+                            "stop_reason": reason,
+                            "t_stop": t,
+                            "failed": true,
+                            "steps": n - 1,
+                            "diagnostics": vdyn_maneuver::StepDiagnostics::of(&e),
+                        }),
+                    )?;
+                }
                 return Err(format!("step {n} (t = {t:.6} s): {e}").into());
             }
         };
@@ -258,7 +280,23 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         recovered += usize::from(report.recovered());
         write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
     }
-    csv.flush()?;
+    csv.finish()?;
+    if let Some(path) = &free.metrics {
+        write_json(
+            path,
+            &serde_json::json!({
+                "model": model.name,
+                "solver": choice.name(),
+                "stop_reason": format!("end of the run at {:.3} s", t0 + steps as f64 * dt),
+                "t_stop": t0 + steps as f64 * dt,
+                "failed": false,
+                "steps": steps,
+                "max_newton_iterations": max_iterations,
+                "unconverged_steps": unconverged,
+                "table_clamps": solver.table_clamps(),
+            }),
+        )?;
+    }
     eprintln!(
         "{} ({} solver): {steps} steps of {dt} s, Newton iterations per step: mean {:.2}, max {max_iterations}; \
          {unconverged} steps not converged to {}; {recovered} steps recovered by substeps; \
@@ -286,4 +324,9 @@ pub fn range_exits_summary(exits: &[(String, u64)]) -> String {
     } else {
         format!(" ({})", left.join(", "))
     }
+}
+
+pub(crate) fn write_json(path: &std::path::Path, json: &serde_json::Value) -> Result<(), CmdError> {
+    let text = serde_json::to_string_pretty(json)?;
+    std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()).into())
 }
