@@ -23,6 +23,40 @@ pub struct State {
     pub qdd: DVector<f64>,
 }
 
+/// `q̈` from `M q̈ = Q` at the last evaluation (DESIGN §3): the initial acceleration of a run
+/// and the accelerations of the output channels. `qdd` holds `Q` on entry; `factors` and
+/// `pivots` are the LU workspace. `what` names the quantity in a non-finite error.
+pub fn accelerations(
+    model: &Model,
+    mass: &DMatrix<f64>,
+    factors: &mut DMatrix<f64>,
+    pivots: &mut [usize],
+    t: f64,
+    what: &str,
+    qdd: &mut DVector<f64>,
+) -> Result<(), SolverError> {
+    factors.copy_from(mass);
+    lu_factor(factors, pivots).map_err(|k| SolverError::Diverged {
+        t,
+        iteration: 0,
+        reason: format!(
+            "the mass matrix is singular (no pivot in the column of `{}`)",
+            model.coordinates[k].name
+        ),
+        residual_norm: None,
+        coordinate: Some(model.coordinates[k].name.clone()),
+    })?;
+    lu_solve(factors, pivots, qdd);
+    if let Some(k) = qdd.iter().position(|x| !x.is_finite()) {
+        return Err(SolverError::NonFinite {
+            what: format!("{what} of `{}`", model.coordinates[k].name),
+            t,
+            iteration: None,
+        });
+    }
+    Ok(())
+}
+
 impl State {
     /// The state at `t, q, q̇` with `q̈₀` from `M q̈ = Q` (DESIGN §3).
     pub fn initial(
@@ -34,27 +68,17 @@ impl State {
         inputs: &[InputSample],
     ) -> Result<State, SolverError> {
         evaluate(model, data, t, q, qd, inputs)?;
-        let work = &mut data.newton;
-        work.tangent.copy_from(&data.mass);
-        lu_factor(&mut work.tangent, &mut work.pivots).map_err(|k| SolverError::Diverged {
-            t,
-            iteration: 0,
-            reason: format!(
-                "the mass matrix is singular (no pivot in the column of `{}`)",
-                model.coordinates[k].name
-            ),
-            residual_norm: None,
-            coordinate: Some(model.coordinates[k].name.clone()),
-        })?;
         let mut qdd = data.forces.clone();
-        lu_solve(&work.tangent, &work.pivots, &mut qdd);
-        if let Some(k) = qdd.iter().position(|x| !x.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("initial acceleration of `{}`", model.coordinates[k].name),
-                t,
-                iteration: None,
-            });
-        }
+        let work = &mut data.newton;
+        accelerations(
+            model,
+            &data.mass,
+            &mut work.tangent,
+            &mut work.pivots,
+            t,
+            "initial acceleration",
+            &mut qdd,
+        )?;
         Ok(State {
             t,
             q: DVector::from_column_slice(q),

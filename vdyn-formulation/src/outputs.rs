@@ -39,7 +39,7 @@ use crate::data::Data;
 use crate::dynamics::Dynamics;
 use crate::error::SolverError;
 use crate::evaluate::evaluate;
-use crate::linear_solve::{lu_factor, lu_solve};
+use crate::integrator::accelerations;
 use crate::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
 use crate::signal::InputSample;
 use crate::spatial::Vec3;
@@ -196,26 +196,16 @@ impl OutputStage {
             self.qd.as_slice(),
             inputs,
         )?;
-        self.mass_factors.copy_from(&self.data.mass);
-        lu_factor(&mut self.mass_factors, &mut self.pivots).map_err(|k| SolverError::Diverged {
-            t,
-            iteration: 0,
-            reason: format!(
-                "the mass matrix is singular (no pivot in the column of `{}`)",
-                model.coordinates[k].name
-            ),
-            residual_norm: None,
-            coordinate: Some(model.coordinates[k].name.clone()),
-        })?;
         self.qdd.copy_from(&self.data.forces);
-        lu_solve(&self.mass_factors, &self.pivots, &mut self.qdd);
-        if let Some(k) = self.qdd.iter().position(|x| !x.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("acceleration of `{}`", model.coordinates[k].name),
-                t,
-                iteration: None,
-            });
-        }
+        accelerations(
+            model,
+            &self.data.mass,
+            &mut self.mass_factors,
+            &mut self.pivots,
+            t,
+            "acceleration",
+            &mut self.qdd,
+        )?;
         Ok(())
     }
 
