@@ -17,7 +17,9 @@ use crate::mass_matrix::backward_pass_f64;
 use crate::model::{ForceKind, Model, TyreElement};
 use crate::signal::{signal, InputSample};
 use crate::spatial::Vec3;
-use crate::tyre_force::{evaluate_tyre, TyreContactOutput, TyreSetup, WheelKinematics};
+use crate::tyre_force::{
+    evaluate_tyre_contact, ContactLoss, TyreContactOutput, TyreSetup, WheelKinematics,
+};
 
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), SolverError> {
     if expected != found {
@@ -321,17 +323,25 @@ fn add_tyre_element(
         offset: element.offset,
         spin_axis,
     };
-    let evaluation = evaluate_tyre(
+    let evaluation = evaluate_tyre_contact(
         &slot_data.tyre,
         &setup,
         data.road.road(),
         &kinematics,
         slot_data.relaxation.as_mut().map(|r| (r, step_dt)),
     );
-    let Some(e) = evaluation else {
-        data.tyres[slot].output = TyreContactOutput::default();
-        data.tyre_results[slot] = None;
-        return Ok(());
+    let e = match evaluation {
+        Ok(e) => e,
+        Err(loss) => {
+            // Zero forces either way; off the road is kept so the events can tell it from a
+            // lifted wheel (vdyn_runtime::events).
+            data.tyres[slot].output = TyreContactOutput {
+                off_road: loss == ContactLoss::OffRoad,
+                ..TyreContactOutput::default()
+            };
+            data.tyre_results[slot] = None;
+            return Ok(());
+        }
     };
     let out = e.output;
     if ![out.fx, out.fy, out.fz, out.mx, out.my, out.mz]

@@ -269,6 +269,8 @@ pub struct Model {
     pub coordinates: Vec<Coordinate>,
     pub forces: Vec<Force>,
     pub road: RoadSpec,
+    /// The thresholds of the vehicle events (`events:` in the model file, DESIGN §2, §7).
+    pub events: vdyn_runtime::events::EventLimits,
     /// Joints in topological order (every parent's joint before its children's).
     pub order: Vec<JointId>,
     /// `parent_joint[b]`: the joint whose child is body `b`.
@@ -408,6 +410,7 @@ impl Model {
             coordinates,
             forces,
             road,
+            events: vdyn_runtime::events::EventLimits::default(),
             order,
             parent_joint,
         })

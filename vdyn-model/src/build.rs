@@ -6,6 +6,7 @@ use serde_saphyr::{Location, Spanned};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+use vdyn_formulation::events::EventLimits;
 use vdyn_formulation::model::{
     AntiRollBar, Body, BodyId, BodyPoint, ContactMethod, CoordinateId, Force, ForceKind, Input,
     InputId, IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec,
@@ -427,8 +428,9 @@ pub(crate) fn build(builder: &Builder, file: ModelFile) -> Result<Model> {
         .map(|(i, f)| force(builder, &scope, &model_joints, &parent_joint, i, f))
         .collect::<Result<Vec<_>>>()?;
     let road = road(builder, &file.road)?;
+    let events = events(builder, &file)?;
 
-    Model::new(
+    let mut model = Model::new(
         file.name.value.clone(),
         gravity,
         integrator,
@@ -444,7 +446,40 @@ pub(crate) fn build(builder: &Builder, file: ModelFile) -> Result<Model> {
         builder
             .error(Location::UNKNOWN, "joints", e.to_string())
             .with_cause(e)
-    })
+    })?;
+    model.events = events;
+    Ok(model)
+}
+
+/// `events:`: the thresholds of the vehicle events (angles in degrees in the file).
+fn events(builder: &Builder, file: &ModelFile) -> Result<EventLimits> {
+    let mut limits = EventLimits::default();
+    let Some(spanned) = &file.events else {
+        return Ok(limits);
+    };
+    let events = &spanned.value;
+    let angle = |value: &Spanned<f64>, key: &str| -> Result<f64> {
+        let deg = builder.positive(value, key, "events")?;
+        if deg < 180.0 {
+            Ok(deg.to_radians())
+        } else {
+            Err(builder.error(
+                value.referenced,
+                key,
+                format!("events: an angle in degrees below 180, found {deg}"),
+            ))
+        }
+    };
+    if let Some(a) = &events.rollover_angle_deg {
+        limits.rollover_angle = angle(a, "events.rollover_angle_deg")?;
+    }
+    if let Some(a) = &events.spin_out_angle_deg {
+        limits.spin_out_angle = angle(a, "events.spin_out_angle_deg")?;
+    }
+    if let Some(t) = &events.wheel_lift_time {
+        limits.wheel_lift_time = builder.positive(t, "events.wheel_lift_time", "events")?;
+    }
+    Ok(limits)
 }
 
 fn integrator(builder: &Builder, file: &ModelFile) -> Result<IntegratorSettings> {

@@ -84,3 +84,41 @@ mod integrator_tests {
         );
     }
 }
+
+#[cfg(test)]
+mod events_tests {
+    use super::*;
+
+    fn with_events(events: &str) -> Result<Model, ModelFileError> {
+        let text = format!(
+            "vdyn: 1\nname: pendulum\nevents: {events}\n\
+             bodies:\n  - {{name: b, mass: 1.0, com: [0, 0, -1], inertia: [0.1, 0.1, 0.1, 0, 0, 0]}}\n\
+             joints:\n  - {{name: j, type: revolute, parent: ground, child: b, axis: [0, 1, 0], coordinates: [q]}}\n"
+        );
+        load_model_str(&text, Path::new("pendulum.yaml"), Path::new("."))
+    }
+
+    #[test]
+    fn event_thresholds_are_read_in_degrees_defaulted_and_checked() {
+        let model = with_events("{rollover_angle_deg: 30, wheel_lift_time: 0.1}").expect("valid");
+        assert!((model.events.rollover_angle - 30f64.to_radians()).abs() < 1e-15);
+        assert_eq!(model.events.wheel_lift_time, 0.1);
+        assert!((model.events.spin_out_angle - 30f64.to_radians()).abs() < 1e-15);
+        let model = with_events("{spin_out_angle_deg: 60}").expect("valid");
+        assert!((model.events.rollover_angle - 45f64.to_radians()).abs() < 1e-15);
+        let e = with_events("{rollover_angle_deg: 200}").expect_err("too large");
+        assert_eq!(
+            e.to_string(),
+            "pendulum.yaml:3:30: events.rollover_angle_deg: events: an angle in degrees below \
+             180, found 200"
+        );
+        let e = with_events("{spin_out_angle_deg: 30, wheel_lift_time: -1}").expect_err("neg");
+        assert!(
+            e.to_string()
+                .starts_with("pendulum.yaml:3:51: events.wheel_lift_time: events: must be positive"),
+            "{e}"
+        );
+        let e = with_events("{roll: 3}").expect_err("unknown key");
+        assert!(e.to_string().starts_with("pendulum.yaml:3:"), "{e}");
+    }
+}

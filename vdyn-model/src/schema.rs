@@ -10,7 +10,9 @@
 //! - top level: `vdyn` (must be 1), `name`, `gravity?` [0, 0, -9.81],
 //!   `integrator?` {`dt?` 0.001, `max_iterations?` 4, `tolerance?` 1e-9, `max_halvings?` 4
 //!   (step recovery, at most 16; 0: off)}, `inputs?`
-//!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1.
+//!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1,
+//!   `events?` {`rollover_angle_deg?` 45, `spin_out_angle_deg?` 30 (both in (0, 180)),
+//!   `wheel_lift_time?` 0.05 (s, > 0)} (the vehicle events' thresholds).
 //! - body: `name`, `mass` (> 0), `com?` [0, 0, 0], `inertia` [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]
 //!   (tensor entries about the COM, body axes).
 //! - joint: `name`, `type` (free | revolute | prismatic | macro), `parent` (a body or
@@ -70,6 +72,16 @@ pub struct ModelFile {
     #[serde(default)]
     pub forces: Vec<Spanned<ForceFile>>,
     pub road: Option<Spanned<RoadFile>>,
+    pub events: Option<Spanned<EventsFile>>,
+}
+
+/// `events:` (the thresholds of the vehicle events, DESIGN §7).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventsFile {
+    pub rollover_angle_deg: Option<Spanned<f64>>,
+    pub spin_out_angle_deg: Option<Spanned<f64>>,
+    pub wheel_lift_time: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -24,6 +24,7 @@ pub mod contact;
 pub mod dynamics;
 pub mod enveloping;
 pub mod error;
+pub mod events;
 pub mod files;
 pub mod linear_solve;
 pub mod road;

@@ -36,6 +36,8 @@ use crate::tyre::{MagicFormula, TyreInput, UseMode};
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TyreContactOutput {
     pub in_contact: bool,
+    /// No contact because the road has no surface under the tyre ([`ContactLoss::OffRoad`]).
+    pub off_road: bool,
     pub contact_point: Vector3<f64>,
     pub normal: Vector3<f64>,
     /// Penetration ρ (m).
@@ -183,6 +185,17 @@ pub const TYRE_CALL_OUTPUTS: usize = 22;
 /// Number of arguments [`tyre_call`] takes.
 pub const TYRE_CALL_ARGUMENTS: usize = 19;
 
+/// Why a tyre has no contact (its forces are all zero either way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactLoss {
+    /// The road has no surface under the tyre: off a mesh road, outside a CRG road's extent
+    /// (the vehicle event `off_road`, `crate::events`).
+    OffRoad,
+    /// A road under it, but no penetration (the wheel in the air, lying flat, or its centre
+    /// below the road plane).
+    Separated,
+}
+
 /// Evaluates one tyre element from its wheel's motion (the one implementation: the generic
 /// solver and the generated code both call it). `None`: no contact (off the road or ρ ≤ 0).
 /// Allocation-free.
@@ -193,6 +206,17 @@ pub fn evaluate_tyre(
     wheel: &WheelKinematics,
     relaxation: Option<(&mut RelaxationState, Option<f64>)>,
 ) -> Option<TyreEvaluation> {
+    evaluate_tyre_contact(tyre, setup, road, wheel, relaxation).ok()
+}
+
+/// [`evaluate_tyre`], saying why there is no contact ([`ContactLoss`]).
+pub fn evaluate_tyre_contact(
+    tyre: &MagicFormula,
+    setup: &TyreSetup,
+    road: &dyn crate::road::Road,
+    wheel: &WheelKinematics,
+    relaxation: Option<(&mut RelaxationState, Option<f64>)>,
+) -> Result<TyreEvaluation, ContactLoss> {
     let axis = wheel.rotation * setup.spin_axis;
     let centre = wheel.position + wheel.rotation * setup.offset;
     let r0 = tyre.params.dimension.unloaded_radius;
@@ -200,13 +224,18 @@ pub fn evaluate_tyre(
         ContactMethod::SinglePoint => single_point_plane(road, &centre, &axis),
         ContactMethod::Enveloping => enveloping_plane(road, &centre, &axis, &tyre.params),
     };
+    let loss = if plane.is_none() {
+        ContactLoss::OffRoad
+    } else {
+        ContactLoss::Separated
+    };
     let frame = plane.and_then(|p| contact_frame(&centre, &axis, r0, &p));
     let Some(frame) = frame.filter(|f| f.penetration > 0.0) else {
         if let Some((r, _)) = relaxation {
             // off the road the contact's deflections are released
             r.trial = [0.0; 4];
         }
-        return None;
+        return Err(loss);
     };
     // `ṡ + ω × r`, as `BodyState::velocity_at`
     let velocity_at = |r: &Vector3<f64>| wheel.velocity + wheel.angular_velocity.cross(r);
@@ -224,7 +253,7 @@ pub fn evaluate_tyre(
     );
     let force = frame.x * out.fx + frame.y * out.fy + frame.normal * out.fz;
     let moment = frame.x * out.mx + frame.y * out.my + frame.normal * out.mz;
-    Some(TyreEvaluation {
+    Ok(TyreEvaluation {
         output: out,
         force,
         moment,
@@ -394,6 +423,7 @@ pub(crate) fn tyre_forces(
     let mf = tyre.forces_on_road(&input, mode, frame.mu);
     let out = TyreContactOutput {
         in_contact: true,
+        off_road: false,
         contact_point: frame.point,
         normal: frame.normal,
         penetration: frame.penetration,
