@@ -218,11 +218,12 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
     // says why and when the run stopped.
     let mut sink = csv_sink(args.output.as_deref())?;
-    let run = match maneuver::run_streaming(
+    let run = match maneuver::run_streaming_stopping(
         &model,
         &maneuver,
         |t, q, qd, inputs| solver.simulation(&model, t, q, qd, inputs),
         &mut sink,
+        args.stop_on.unwrap_or_default(),
     ) {
         Ok(run) => run,
         Err(e) => {
@@ -261,7 +262,19 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
         run.table_clamps,
         crate::cmd::sim::range_exits_summary(&run.table_range_exits)
     );
-    let metrics = maneuver::metrics(&maneuver, &run)?;
+    for e in &run.events {
+        eprintln!("  {}", e.line());
+    }
+    if let Some(stop) = &run.event_stop {
+        eprintln!("stopped at the event: {}", stop.reason());
+    }
+    // A run that ended at an event may be too short for its maneuver's metrics: then they
+    // are null and the JSON says why.
+    let (metrics, metrics_error) = match maneuver::metrics(&maneuver, &run) {
+        Ok(m) => (m, None),
+        Err(e) if run.event_stop.is_some() => (None, Some(e.to_string())),
+        Err(e) => return Err(e.into()),
+    };
     let comparison = match command.compare() {
         Some(path) => {
             let c = replay::compare_with(&run, path)?;
@@ -303,7 +316,10 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "steering_ratio": run.steering_ratio,
             "wheelbase": run.wheelbase,
             "mass_eff": run.mass_eff,
+            "events": run.events,
+            "stopped_at_event": run.event_stop.as_ref().map(|s| s.kind.name()),
             "metrics": metrics,
+            "metrics_error": metrics_error,
             "comparison": comparison,
         });
         write_json(path, &json)?;

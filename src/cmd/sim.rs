@@ -39,6 +39,14 @@ pub struct SimArgs {
     /// `generic` (the reference solver); before or after RUN.
     #[arg(long, value_enum, global = true)]
     pub solver: Option<Solver>,
+    /// The vehicle events that end the run: a comma-separated list of `rollover`,
+    /// `spin_out`, `wheel_lift`, `off_road`, or `none` (default: rollover). A run that ends at
+    /// a requested event is a successful run that ended early: exit status 0, its rows up to
+    /// the event and a `# stopped: <event> at t = … s` line in the CSV, `"failed": false` and
+    /// the event in the metrics' `stop_reason`. Near the singularity of the chassis' Cardan
+    /// angles (|β| > 85°) every run stops, named `cardan_singularity`, also with `none`.
+    #[arg(long, global = true, value_name = "EVENTS", value_parser = parse_stop_on)]
+    pub stop_on: Option<vdyn_maneuver::StopOn>,
     /// What to run: a free run or a maneuver.
     #[command(subcommand)]
     pub run: SimRun,
@@ -68,6 +76,10 @@ pub struct FreeArgs {
     /// failing step's diagnostics).
     #[arg(long, value_name = "OUT.json")]
     pub metrics: Option<PathBuf>,
+}
+
+fn parse_stop_on(text: &str) -> Result<vdyn_maneuver::StopOn, String> {
+    vdyn_maneuver::StopOn::parse(text)
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -241,6 +253,13 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         csv.record(&row)
     };
     write_row(&mut csv, t0, solver.as_ref(), 0)?;
+    // A vehicle's events, from the reference model at each accepted state (as in maneuvers).
+    let mut events = FreeRunEvents::new(&model)?;
+    if let Some(ev) = &mut events {
+        ev.observe(&model, solver.as_ref(), &samples)?;
+    }
+    let stop_on = args.stop_on.unwrap_or_default();
+    let mut event_stop = None;
 
     let dt = model.integrator.dt;
     let steps = (duration / dt - 1e-9).ceil() as usize;
@@ -279,17 +298,37 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         unconverged += usize::from(!report.converged);
         recovered += usize::from(report.recovered());
         write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
+        if let Some(ev) = &mut events {
+            let flags = ev.observe(&model, solver.as_ref(), &samples)?;
+            if let Some(stop) = ev.monitor.stop(flags, stop_on, t) {
+                event_stop = Some((n, stop));
+                break;
+            }
+        }
     }
-    csv.finish()?;
+    let (steps, t_stop, stop_reason) = match &event_stop {
+        Some((n, stop)) => {
+            csv.stopped(stop.kind.name(), stop.t)?;
+            (*n, stop.t, stop.reason())
+        }
+        None => {
+            csv.finish()?;
+            let t = t0 + steps as f64 * dt;
+            (steps, t, format!("end of the run at {t:.3} s"))
+        }
+    };
+    let reports = events.as_ref().map(|e| e.monitor.reports());
     if let Some(path) = &free.metrics {
         write_json(
             path,
             &serde_json::json!({
                 "model": model.name,
                 "solver": choice.name(),
-                "stop_reason": format!("end of the run at {:.3} s", t0 + steps as f64 * dt),
-                "t_stop": t0 + steps as f64 * dt,
+                "stop_reason": stop_reason,
+                "t_stop": t_stop,
                 "failed": false,
+                "events": reports,
+                "stopped_at_event": event_stop.as_ref().map(|(_, s)| s.kind.name()),
                 "steps": steps,
                 "max_newton_iterations": max_iterations,
                 "unconverged_steps": unconverged,
@@ -308,7 +347,49 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         solver.table_clamps(),
         range_exits_summary(&solver.table_range_exits())
     );
+    for e in reports.iter().flatten() {
+        eprintln!("  {}", e.line());
+    }
+    if let Some((_, stop)) = &event_stop {
+        eprintln!("stopped at the event: {}", stop.reason());
+    }
     Ok(())
+}
+
+/// The vehicle events of a free run: the output stage (the reference model at the solver's
+/// accepted state) and the detector; `None` when the model is no vehicle.
+struct FreeRunEvents {
+    vehicle: vdyn_maneuver::Vehicle,
+    stage: vdyn_maneuver::OutputStage,
+    monitor: vdyn_maneuver::events::EventMonitor,
+    /// The CoG point of the sideslip: the chassis' centre of mass (a free run has no settled
+    /// state to take the whole vehicle's from).
+    cog: nalgebra::Vector3<f64>,
+}
+
+impl FreeRunEvents {
+    fn new(model: &Model) -> Result<Option<FreeRunEvents>, CmdError> {
+        let Ok(vehicle) = vdyn_maneuver::Vehicle::from_model(model) else {
+            return Ok(None);
+        };
+        Ok(Some(FreeRunEvents {
+            stage: vdyn_maneuver::OutputStage::new(model)?,
+            monitor: vdyn_maneuver::events::EventMonitor::new(model, &vehicle),
+            cog: model.bodies[vehicle.chassis].com,
+            vehicle,
+        }))
+    }
+
+    fn observe(
+        &mut self,
+        model: &Model,
+        solver: &dyn Dynamics,
+        inputs: &[InputSample],
+    ) -> Result<u32, CmdError> {
+        self.stage.evaluate(model, solver, inputs)?;
+        let motion = self.stage.motion(model, &self.vehicle, &self.cog);
+        Ok(self.monitor.observe(&self.stage, &motion))
+    }
 }
 
 /// ` (front_left: 12, steer_left: 3)`: the tables that were left, by element, with their

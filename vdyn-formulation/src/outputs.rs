@@ -214,6 +214,11 @@ impl OutputStage {
         &self.data
     }
 
+    /// The coordinates of the last evaluated state.
+    pub fn q(&self) -> &[f64] {
+        self.q.as_slice()
+    }
+
     /// `q̈` from `M q̈ = Q` at the last evaluated state.
     pub fn qdd(&self) -> &[f64] {
         self.qdd.as_slice()

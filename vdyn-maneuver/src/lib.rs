@@ -17,6 +17,7 @@
 //! | replay | [`replay`] | recorded inputs | end of the file |
 
 pub mod coast_down;
+pub mod events;
 pub mod input_replay;
 pub mod metrics;
 pub mod profile;
@@ -32,6 +33,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 pub use coast_down::CoastDown;
+pub use events::{EventReport, EventStop, StopOn};
 pub use ramp_steer::{AdhesionLimit, RampSteer};
 pub use replay::Replay;
 pub use sine_sweep::SineSweep;
@@ -223,6 +225,10 @@ pub struct ManeuverRun {
     pub table_clamps: u64,
     /// Per table, by its element's name: evaluations outside its range during the run.
     pub table_range_exits: Vec<(String, u64)>,
+    /// The vehicle events of the run, in the order they started ([`events`]).
+    pub events: Vec<EventReport>,
+    /// The event that ended the run early (a successful run: `stop_reason` says which).
+    pub event_stop: Option<EventStop>,
 }
 
 impl ManeuverRun {
@@ -279,9 +285,28 @@ pub fn run_streaming<F>(
 where
     F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
 {
-    match run_into(model, maneuver, make_solver, sink) {
+    run_streaming_stopping(model, maneuver, make_solver, sink, StopOn::default())
+}
+
+/// [`run_streaming`] ending at the first event `stop_on` names: a run that ends there is a
+/// successful one, its rows up to and including the state of the event in the sink, then the
+/// sink's stop comment (`# stopped: rollover at t = … s`).
+pub fn run_streaming_stopping<F>(
+    model: &Model,
+    maneuver: &Maneuver,
+    make_solver: F,
+    sink: &mut dyn RowSink,
+    stop_on: StopOn,
+) -> Result<ManeuverRun, ManeuverError>
+where
+    F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
+{
+    match run_into(model, maneuver, make_solver, sink, stop_on) {
         Ok(run) => {
-            sink.finish()?;
+            match &run.event_stop {
+                Some(stop) => sink.stopped(stop.kind.name(), stop.t)?,
+                None => sink.finish()?,
+            }
             Ok(run)
         }
         Err(e) => {
@@ -305,6 +330,7 @@ fn run_into<F>(
     maneuver: &Maneuver,
     make_solver: F,
     sink: &mut dyn RowSink,
+    stop_on: StopOn,
 ) -> Result<ManeuverRun, ManeuverError>
 where
     F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
@@ -376,6 +402,7 @@ where
         controller,
         program,
         inputs,
+        stop_on,
     };
     let record = drive.run(solver.as_mut(), sink)?;
     let mass_eff = vehicle.mass
@@ -403,6 +430,8 @@ where
         recovered_steps: record.recovered_steps,
         table_clamps: settle_clamps + solver.table_clamps(),
         table_range_exits: solver.table_range_exits(),
+        events: record.events,
+        event_stop: record.event_stop,
     })
 }
 
@@ -466,6 +495,7 @@ struct Drive<'a> {
     program: InputProgram<'a>,
     /// The inputs of the solver's current state.
     inputs: Vec<InputSample>,
+    stop_on: StopOn,
 }
 
 /// What [`Drive::run`] records.
@@ -477,6 +507,8 @@ struct Record {
     max_newton_iterations: usize,
     unconverged_steps: usize,
     recovered_steps: usize,
+    events: Vec<EventReport>,
+    event_stop: Option<EventStop>,
 }
 
 impl Drive<'_> {
@@ -514,6 +546,9 @@ impl Drive<'_> {
         let (mut done, mut max_newton_iterations, mut unconverged_steps) = (0, 0, 0);
         let mut recovered_steps = 0;
         let mut motion = stage.motion(model, vehicle, &self.cog);
+        let mut monitor = events::EventMonitor::new(model, vehicle);
+        monitor.observe(&stage, &motion);
+        let mut event_stop = None;
         for n in 1..=steps {
             let t = t0 + n as f64 * dt;
             let drive = if maneuver.holds_speed() {
@@ -542,6 +577,12 @@ impl Drive<'_> {
                 })?;
             record_row(&stage, &self.inputs, report.iterations)?;
             motion = stage.motion(model, vehicle, &self.cog);
+            let flags = monitor.observe(&stage, &motion);
+            if let Some(stop) = monitor.stop(flags, self.stop_on, t) {
+                stop_reason = stop.reason();
+                event_stop = Some(stop);
+                break;
+            }
             let m = &motion;
             let stop = match maneuver {
                 Maneuver::CoastDown(c) if m.velocity.x < c.stop_speed => {
@@ -582,6 +623,8 @@ impl Drive<'_> {
             max_newton_iterations,
             unconverged_steps,
             recovered_steps,
+            events: monitor.reports(),
+            event_stop,
         })
     }
 }

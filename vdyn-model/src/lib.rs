@@ -114,8 +114,9 @@ mod events_tests {
         );
         let e = with_events("{spin_out_angle_deg: 30, wheel_lift_time: -1}").expect_err("neg");
         assert!(
-            e.to_string()
-                .starts_with("pendulum.yaml:3:51: events.wheel_lift_time: events: must be positive"),
+            e.to_string().starts_with(
+                "pendulum.yaml:3:51: events.wheel_lift_time: events: must be positive"
+            ),
             "{e}"
         );
         let e = with_events("{roll: 3}").expect_err("unknown key");

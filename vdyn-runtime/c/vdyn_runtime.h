@@ -313,6 +313,50 @@ void vdyn_tyre_call_mesh(const vdyn_mf *mf, const vdyn_tyre_setup *setup,
                          const vdyn_mesh_road *road, const double wheel[VDYN_TYRE_CALL_ARGUMENTS],
                          double out[VDYN_TYRE_CALL_OUTPUTS]);
 
+/* ---- Vehicle events (vdyn_events.c; Rust `events.rs` `EventDetector::update`) ---- */
+
+/* Flag bits of vdyn_events_update (Rust `events::EVENT_*`). */
+#define VDYN_EVENT_WHEEL_LIFT 1u          /* some tyre lifted (Fz = 0 longer than the lift time) */
+#define VDYN_EVENT_ROLLOVER 2u            /* |roll| > rollover_angle, or one side's tyres all lifted */
+#define VDYN_EVENT_SPIN_OUT 4u            /* |sideslip| > spin_out_angle at speed */
+#define VDYN_EVENT_OFF_ROAD 8u            /* some tyre's contact found no road */
+#define VDYN_EVENT_CARDAN_SINGULARITY 16u /* |chassis beta| > cardan_limit: stop */
+/* At most this many tyres (the bits of the per-tyre masks). */
+#define VDYN_EVENTS_MAX_TYRES 32
+
+/* The thresholds (radians, seconds, m/s; Rust `EventLimits`). Defaults: 45 deg, 30 deg, 2 m/s,
+ * 0.05 s, 85 deg. */
+typedef struct {
+    double rollover_angle;
+    double spin_out_angle;
+    double spin_out_min_speed;
+    double wheel_lift_time;
+    double cardan_limit;
+} vdyn_event_limits;
+
+/* The detector's state (zero it, or call vdyn_events_init, before the first update): per tyre
+ * the time its Fz became 0 (unloaded bit set while it stays 0), the tyres lifted and off the
+ * road (bit k: tyre k), the flags of the last update. */
+typedef struct {
+    double unloaded_since[VDYN_EVENTS_MAX_TYRES];
+    unsigned long unloaded;
+    unsigned long lifted;
+    unsigned long off_road;
+    unsigned flags;
+} vdyn_events;
+
+void vdyn_events_init(vdyn_events *e);
+void vdyn_event_limits_default(vdyn_event_limits *l);
+
+/* One accepted state at time t: roll and sideslip (rad) and ground speed (m/s) of the CoG
+ * point, beta the chassis' middle Cardan angle (state q of the free joint's 5th coordinate),
+ * fz[k] the normal load of tyre k (N; the outputs' <tyre>_FZ), left[k] 1 for a left tyre,
+ * off_road[k] nonzero when its contact found no road (NULL: all on the road). Returns the
+ * flags that hold now (VDYN_EVENT_*); e->lifted, e->off_road say which tyres. */
+unsigned vdyn_events_update(vdyn_events *e, const vdyn_event_limits *l, int ntyres,
+                            const int *left, double t, double roll, double sideslip, double speed,
+                            double beta, const double *fz, const unsigned char *off_road);
+
 #ifdef __cplusplus
 }
 #endif

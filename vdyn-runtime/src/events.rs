@@ -34,8 +34,10 @@ pub const EVENT_CARDAN_SINGULARITY: u32 = 1 << 4;
 /// per-tyre masks).
 pub const MAX_TYRES: usize = 32;
 
-/// The thresholds (SI: radians, seconds, m/s).
+/// The thresholds (SI: radians, seconds, m/s). `repr(C)`: the layout of the C twin's
+/// `vdyn_event_limits`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
 pub struct EventLimits {
     /// |roll| beyond this is a rollover (model key `events.rollover_angle_deg`, default 45°).
     pub rollover_angle: f64,
@@ -118,8 +120,9 @@ impl EventKind {
 }
 
 /// One event: its kind, the tyre (index into the detector's tyres) for per-tyre kinds, when
-/// it started and ended (`None`: still going when the run ended), and the signed value that
-/// crossed the threshold at the start (roll or sideslip, rad; 0 for the others).
+/// it started and ended (`None`: still going when the run ended), and the signed value at
+/// the start (rad: roll for a rollover, sideslip for a spin-out, β for the singularity; 0
+/// for the per-tyre kinds).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Event {
     pub kind: EventKind,
@@ -287,13 +290,8 @@ impl EventDetector {
                 0.0,
             );
         }
-        let roll_value = if s.roll.abs() > l.rollover_angle {
-            s.roll
-        } else {
-            0.0
-        };
         for (slot, (on, kind, value)) in [
-            (rollover, EventKind::Rollover, roll_value),
+            (rollover, EventKind::Rollover, s.roll),
             (spin_out, EventKind::SpinOut, s.sideslip),
             (singular, EventKind::CardanSingularity, s.cardan_beta),
         ]
