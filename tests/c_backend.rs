@@ -595,7 +595,7 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
             s: *mut truck::State,
             p: *const u64,
             i: *const truck::Inputs,
-            o: *mut f64,
+            o: *mut truck::Outputs,
         ) -> Status;
         fn vdyn_events_init(e: *mut CEvents);
         fn vdyn_event_limits_default(l: *mut EventLimits);
@@ -659,8 +659,15 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
         let t = n as f64 * dt;
         inputs[steer] = step_steer(t, 270f64.to_radians());
         let i = truck::inputs(&inputs);
-        // SAFETY: as above; `y` holds TRUCK_NO outputs.
-        let status = unsafe { truck_step(&mut c.state, c.params.as_ptr(), &i, y.as_mut_ptr()) };
+        // SAFETY: as above; `y` holds TRUCK_NO outputs (`truck_outputs` is their array).
+        let status = unsafe {
+            truck_step(
+                &mut c.state,
+                c.params.as_ptr(),
+                &i,
+                y.as_mut_ptr().cast::<truck::Outputs>(),
+            )
+        };
         assert!(
             status.code <= 1 || status.code == 5,
             "C step {n}: {status:?}"
