@@ -26,7 +26,8 @@ use std::fmt::Debug;
 use std::marker::PhantomData;
 
 use crate::dynamics::{copy_matrices, fixed_inputs, Dynamics};
-use crate::error::SolverError;
+use crate::error::{Name, NonFiniteQuantity, SolverError};
+use crate::physical::{first_body_defect, first_non_finite_input};
 use crate::road::RoadSurface;
 use crate::sample::InputSample;
 use crate::step_driver::{
@@ -51,8 +52,18 @@ pub trait CompiledModel {
     const TOLERANCE: f64;
     /// Step recovery: halvings of a failed step of the model file (DESIGN §5).
     const MAX_HALVINGS: usize;
+    /// The model file's body names, body order (errors name a body by them).
+    const BODY_NAMES: &'static [&'static str] = &[];
+    /// The model file's input names, input order (errors name an input by them).
+    const INPUT_NAMES: &'static [&'static str] = &[];
     /// `precompute(parameters)` into a new value.
     fn precomputed(parameters: &Self::Parameters) -> Self::Precomputed;
+    /// The bodies' masses (kg) and inertias about their COMs (row-major, kg m²) in
+    /// `parameters`, body order: what [`Simulation::new`] and [`Simulation::set_parameters`]
+    /// check ([`crate::physical::body_defect`]). None by default.
+    fn bodies(_parameters: &Self::Parameters) -> (&[f64], &[[f64; 9]]) {
+        (&[], &[])
+    }
     /// Evaluations of the parameters' tables that clamped their arguments so far (DESIGN §3:
     /// clamp, count, report); 0 without tables.
     fn table_clamps(_parameters: &Self::Parameters) -> u64 {
@@ -77,6 +88,38 @@ fn table_range_error<M: CompiledModel>(parameters: &M::Parameters, t: f64) -> Op
         }
     });
     error
+}
+
+/// The error of the first body of `parameters` whose mass or inertia is not a rigid body's.
+fn parameter_error<M: CompiledModel>(parameters: &M::Parameters) -> Result<(), SolverError> {
+    let (masses, inertias) = M::bodies(parameters);
+    match first_body_defect(masses, inertias) {
+        None => Ok(()),
+        Some((index, defect)) => Err(SolverError::InvalidParameter {
+            index,
+            name: Name::Borrowed(M::BODY_NAMES.get(index).copied().unwrap_or("?")),
+            defect,
+        }),
+    }
+}
+
+/// The error of the first non-finite input of a step to `t` (no allocation: the names are
+/// the module's `&'static str`).
+fn input_error<M: CompiledModel>(inputs: &[InputSample], t: f64) -> Result<(), SolverError> {
+    match first_non_finite_input(inputs) {
+        None => Ok(()),
+        Some(index) => {
+            let s = inputs.get(index).copied().unwrap_or_default();
+            Err(SolverError::NonFiniteInput {
+                index,
+                name: Name::Borrowed(M::INPUT_NAMES.get(index).copied().unwrap_or("?")),
+                value: s.value,
+                rate: s.rate,
+                accel: s.accel,
+                t,
+            })
+        }
+    }
 }
 
 /// A generated model's kernels over `NQ` coordinates, `NI` inputs and `NR` slip-relaxation
@@ -191,22 +234,39 @@ pub struct Simulation<M: CompiledModel, const NQ: usize, const NI: usize, const 
     pub matrices: Matrices<NQ>,
 }
 
-/// A non-finite `what` of coordinate `k`, named by its `coordinate::` constant.
+/// A non-finite `quantity` of coordinate `k`, named by its `coordinate::` constant (no
+/// allocation).
 fn non_finite<const NQ: usize>(
-    names: &[&str; NQ],
-    what: &str,
+    names: [&'static str; NQ],
+    quantity: NonFiniteQuantity,
     k: usize,
     t: f64,
     iteration: Option<usize>,
 ) -> SolverError {
     SolverError::NonFinite {
-        what: format!(
-            "{what} of `coordinate::{}`",
-            names.get(k).copied().unwrap_or_default()
-        ),
+        quantity,
+        coordinate: Some(Name::Borrowed(names.get(k).copied().unwrap_or("?"))),
+        element: None,
         t,
         iteration,
     }
+}
+
+/// The first coordinate whose position, rate or acceleration in `state` is not finite.
+fn state_error<const NQ: usize, const NR: usize>(
+    names: [&'static str; NQ],
+    state: &State<NQ, NR>,
+) -> Result<(), SolverError> {
+    for (v, quantity) in [
+        (&state.q, NonFiniteQuantity::Position),
+        (&state.qd, NonFiniteQuantity::Rate),
+        (&state.qdd, NonFiniteQuantity::Acceleration),
+    ] {
+        if let Some(k) = first_non_finite(v) {
+            return Err(non_finite(names, quantity, k, state.t, None));
+        }
+    }
+    Ok(())
 }
 
 fn first_non_finite<const NQ: usize>(v: &[f64; NQ]) -> Option<usize> {
@@ -218,7 +278,8 @@ where
     M: CompiledKernels<NQ, NI, NR>,
 {
     /// The state at `t, q, q̇` with `q̈₀` from `M q̈ = Q` (DESIGN §3); the relaxation states
-    /// start undeflected.
+    /// start undeflected. Refuses non-finite state entries or inputs and bodies whose mass or
+    /// inertia is not physical ([`SolverError::InvalidParameter`]).
     pub fn new(
         parameters: M::Parameters,
         settings: Settings<M>,
@@ -227,12 +288,17 @@ where
         qd: [f64; NQ],
         inputs: &[InputSample; NI],
     ) -> Result<Self, SolverError> {
-        let names = &M::COORDINATE_NAMES;
-        for k in 0..NQ {
-            if !(q[k].is_finite() && qd[k].is_finite()) {
-                return Err(non_finite(names, "initial state", k, t, None));
+        let names = M::COORDINATE_NAMES;
+        for (v, quantity) in [
+            (&q, NonFiniteQuantity::Position),
+            (&qd, NonFiniteQuantity::Rate),
+        ] {
+            if let Some(k) = first_non_finite(v) {
+                return Err(non_finite(names, quantity, k, t, None));
             }
         }
+        parameter_error::<M>(&parameters)?;
+        input_error::<M>(inputs, t)?;
         let precomputed = M::precomputed(&parameters);
         let mut matrices = Matrices::default();
         let mut relaxation = [RelaxationState::default(); NR];
@@ -249,7 +315,13 @@ where
         let mut qdd = [0.0; NQ];
         M::tangent_solve(&matrices, 0.0, &matrices.forces, &mut qdd);
         if let Some(k) = first_non_finite(&qdd) {
-            return Err(non_finite(names, "initial acceleration", k, t, None));
+            return Err(non_finite(
+                names,
+                NonFiniteQuantity::InitialAcceleration,
+                k,
+                t,
+                None,
+            ));
         }
         Ok(Simulation {
             parameters,
@@ -273,17 +345,25 @@ where
 
     /// Replaces the parameters (a sweep needs no regeneration) and recomputes their
     /// parameter-only values. The state is kept as it is (`q̈` included: build a new
-    /// `Simulation` for a consistent initial acceleration).
-    pub fn set_parameters(&mut self, parameters: M::Parameters) {
+    /// `Simulation` for a consistent initial acceleration). A body whose mass is not positive
+    /// or whose inertia is not a rigid body's (not positive definite, or breaking the triangle
+    /// inequality) is refused with [`SolverError::InvalidParameter`]: the parameters in use
+    /// stay as they were.
+    pub fn set_parameters(&mut self, parameters: M::Parameters) -> Result<(), SolverError> {
+        parameter_error::<M>(&parameters)?;
         self.precomputed = M::precomputed(&parameters);
         self.parameters = parameters;
+        Ok(())
     }
 
     /// One trapezoidal step of `settings.dt` with the inputs sampled at `t + dt` (seed eqs.
     /// 9–16), recovered by substeps when it fails ([`recovering_step`]). On error the state is
-    /// unchanged.
+    /// unchanged. A non-finite input ([`SolverError::NonFiniteInput`]) or a non-finite entry
+    /// of the state (set through the public `state`) is refused before anything is evaluated.
     pub fn step(&mut self, inputs: &[InputSample; NI]) -> Result<StepReport, SolverError> {
         let s = self.state;
+        input_error::<M>(inputs, s.t + self.settings.dt)?;
+        state_error(M::COORDINATE_NAMES, &s)?;
         let Settings {
             dt,
             max_iterations,
@@ -381,9 +461,15 @@ where
                 found: q.len(),
             });
         };
-        let names = &M::COORDINATE_NAMES;
+        let names = M::COORDINATE_NAMES;
         if let Some(k) = first_non_finite(q) {
-            return Err(non_finite(names, "position", k, t, Some(iteration)));
+            return Err(non_finite(
+                names,
+                NonFiniteQuantity::Position,
+                k,
+                t,
+                Some(iteration),
+            ));
         }
         M::evaluate(
             self.parameters,
@@ -398,7 +484,7 @@ where
         if let Some(k) = first_non_finite(&self.matrices.forces) {
             return Err(non_finite(
                 names,
-                "generalised force",
+                NonFiniteQuantity::GeneralisedForce,
                 k,
                 t,
                 Some(iteration),
@@ -435,6 +521,10 @@ where
             "`coordinate::{}`",
             M::COORDINATE_NAMES.get(k).copied().unwrap_or_default()
         )
+    }
+
+    fn coordinate(&self, k: usize) -> Name {
+        Name::Borrowed(M::COORDINATE_NAMES.get(k).copied().unwrap_or("?"))
     }
 
     fn begin_step(&mut self, dt: f64) {

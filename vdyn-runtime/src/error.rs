@@ -1,5 +1,65 @@
 //! Errors of the generic solver (evaluation, time step, settle).
 
+use std::borrow::Cow;
+
+pub use crate::physical::BodyDefect;
+
+/// A coordinate, input, body or element name in an error: borrowed from a generated module's
+/// `&'static str` tables (no allocation on the step path), owned for the generic solver's
+/// model names.
+pub type Name = Cow<'static, str>;
+
+/// What turned non-finite ([`SolverError::NonFinite`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NonFiniteQuantity {
+    Time,
+    /// A position `q` (a trial iterate inside a step, or the state given).
+    Position,
+    /// A rate `q̇`.
+    Rate,
+    /// An acceleration `q̈`.
+    Acceleration,
+    /// `q̈₀` from `M q̈ = Q` at the initial state (or at an output evaluation).
+    InitialAcceleration,
+    /// A generalised force `Q`.
+    GeneralisedForce,
+    /// An entry of `M` (its row's coordinate named).
+    MassMatrix,
+    /// An entry of `K`.
+    Stiffness,
+    /// An entry of `C`.
+    Damping,
+    /// A Newton correction `Δq`.
+    NewtonCorrection,
+    /// The forces and moments of a tyre element.
+    TyreForce,
+}
+
+impl NonFiniteQuantity {
+    /// The quantity as diagnostics name it (`position`, `generalised force`).
+    pub fn label(self) -> &'static str {
+        match self {
+            NonFiniteQuantity::Time => "time",
+            NonFiniteQuantity::Position => "position",
+            NonFiniteQuantity::Rate => "rate",
+            NonFiniteQuantity::Acceleration => "acceleration",
+            NonFiniteQuantity::InitialAcceleration => "initial acceleration",
+            NonFiniteQuantity::GeneralisedForce => "generalised force",
+            NonFiniteQuantity::MassMatrix => "entry of M",
+            NonFiniteQuantity::Stiffness => "entry of K",
+            NonFiniteQuantity::Damping => "entry of C",
+            NonFiniteQuantity::NewtonCorrection => "Newton correction",
+            NonFiniteQuantity::TyreForce => "tyre force",
+        }
+    }
+}
+
+impl std::fmt::Display for NonFiniteQuantity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
 /// Everything that can go wrong when evaluating or stepping a model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolverError {
@@ -16,13 +76,48 @@ pub enum SolverError {
         expected: usize,
         found: usize,
     },
-    /// A NaN or infinity in an input or a computed quantity; `what` names it (coordinate,
-    /// body, matrix entry), `iteration` is the Newton iteration when it happened in a step.
-    #[error("non-finite {what} at t = {t}{}", iteration.map(|i| format!(" (Newton iteration {i})")).unwrap_or_default())]
+    /// A NaN or infinity in a state or a computed quantity. Typed, so that a failure's
+    /// diagnostics name what and where without parsing a message, and cheap to make on the
+    /// step path: the generated modules' names are `&'static str` (no allocation), the message
+    /// is formatted only when the error is rendered.
+    #[error("non-finite {quantity}{}{} at t = {t}{}",
+        coordinate.as_ref().map(|c| format!(" of `{c}`")).unwrap_or_default(),
+        element.as_ref().map(|e| format!(" of element `{e}`")).unwrap_or_default(),
+        iteration.map(|i| format!(" (Newton iteration {i})")).unwrap_or_default())]
     NonFinite {
-        what: String,
+        /// Which quantity turned non-finite.
+        quantity: NonFiniteQuantity,
+        /// The coordinate it belongs to (the row of a matrix entry), as the solver names it:
+        /// the model's name (generic solver) or the `coordinate::` constant (generated).
+        coordinate: Option<Name>,
+        /// The force element it belongs to (a tyre's forces), when it is an element's.
+        element: Option<Name>,
         t: f64,
+        /// The Newton iteration, when it happened inside a step.
         iteration: Option<usize>,
+    },
+    /// A step's input is NaN or infinite (its value, rate or second derivative): the step is
+    /// refused before anything is evaluated, the state stays as it was.
+    #[error("input `{name}` (input {index}) is not finite at t = {t}: value {value}, rate {rate}, acceleration {accel}")]
+    NonFiniteInput {
+        /// The input's index in the model's inputs.
+        index: usize,
+        /// Its name (the model's, or the generated `input::` constant).
+        name: Name,
+        value: f64,
+        rate: f64,
+        accel: f64,
+        t: f64,
+    },
+    /// A body's mass or inertia set through the API (or the FMU) is not physical: refused,
+    /// the parameters in use stay as they were ([`crate::physical::body_defect`]).
+    #[error("body `{name}` (body {index}): {defect}")]
+    InvalidParameter {
+        /// The body's index in the model's bodies.
+        index: usize,
+        /// Its name.
+        name: Name,
+        defect: BodyDefect,
     },
     /// The Newton iteration of a time step ran away or met a singular tangent (or the mass
     /// matrix of an initial or output evaluation is singular). The typed diagnostics are what

@@ -26,6 +26,7 @@ pub mod enveloping;
 pub mod error;
 pub mod files;
 pub mod linear_solve;
+pub mod physical;
 pub mod road;
 pub mod sample;
 pub mod scalar;

@@ -8,7 +8,7 @@
 //! No allocation and no panics on the step path: the caller lends the buffers
 //! ([`NewtonBuffers`]); messages are formatted only on the error path.
 
-use crate::error::SolverError;
+use crate::error::{Name, NonFiniteQuantity, SolverError};
 
 /// What one time step did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,6 +87,12 @@ pub trait NewtonSystem {
 
     /// Coordinate `k` as error messages name it (`` `phi` ``, `` `coordinate::PHI` ``).
     fn coordinate_label(&self, k: usize) -> String;
+
+    /// Coordinate `k`'s plain name for a typed error ([`SolverError::NonFinite`]); a generated
+    /// module lends its `&'static str` (no allocation).
+    fn coordinate(&self, k: usize) -> Name {
+        Name::Owned(coordinate_name(&self.coordinate_label(k)))
+    }
 
     /// A (sub)step of `dt` starts from the committed internal states (slip relaxation): their
     /// trial values advance over this `dt`. Called by [`recovering_step`] before each solve.
@@ -304,7 +310,9 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
         iterations += 1;
         if let Some(k) = work.delta.iter().position(|x| !x.is_finite()) {
             return Err(SolverError::NonFinite {
-                what: format!("Newton correction of {}", system.coordinate_label(k)),
+                quantity: NonFiniteQuantity::NewtonCorrection,
+                coordinate: Some(system.coordinate(k)),
+                element: None,
                 t: t1,
                 iteration: Some(iterations),
             });
@@ -339,14 +347,16 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
     }
     // No evaluation at the accepted state: its q̇, q̈ are the trapezoidal ones.
     trapezoidal_rates(&mut work, dt);
-    for (v, label) in [
-        (&*work.q, "position"),
-        (&*work.qd, "rate"),
-        (&*work.qdd, "acceleration"),
+    for (v, quantity) in [
+        (&*work.q, NonFiniteQuantity::Position),
+        (&*work.qd, NonFiniteQuantity::Rate),
+        (&*work.qdd, NonFiniteQuantity::Acceleration),
     ] {
         if let Some(k) = v.iter().position(|x| !x.is_finite()) {
             return Err(SolverError::NonFinite {
-                what: format!("{label} of {}", system.coordinate_label(k)),
+                quantity,
+                coordinate: Some(system.coordinate(k)),
+                element: None,
                 t: t1,
                 iteration: Some(iterations),
             });

@@ -372,7 +372,9 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
         let (q, qd) = (q[0], qd[0]);
         if !q.is_finite() {
             return Err(vdyn_runtime::SolverError::NonFinite {
-                what: "position".into(),
+                quantity: vdyn_runtime::error::NonFiniteQuantity::Position,
+                coordinate: Some("x".into()),
+                element: None,
                 t,
                 iteration: Some(iteration),
             });
@@ -386,7 +388,9 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
         self.stiffness = p.stiffness_scale * (p.stiffness + 3.0 * p.cubic * q * q);
         if !self.forces[0].is_finite() {
             return Err(vdyn_runtime::SolverError::NonFinite {
-                what: "force".into(),
+                quantity: vdyn_runtime::error::NonFiniteQuantity::GeneralisedForce,
+                coordinate: Some("x".into()),
+                element: None,
                 t,
                 iteration: Some(iteration),
             });

@@ -4,12 +4,15 @@
 //! error messages and the state kept on error, `set_parameters`, the `Dynamics` impl.
 
 use vdyn_runtime::compiled::{CompiledKernels, CompiledModel, Matrices, Settings, Simulation};
+use vdyn_runtime::error::NonFiniteQuantity;
 use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::{Dynamics, InputSample, SolverError};
 
 #[derive(Debug, Clone)]
 struct Parameters {
-    mass: f64,
+    mass: [f64; 1],
+    /// The body's inertia (not read by the kernels: the set_parameters check's)
+    inertia: [[f64; 9]; 1],
     stiffness: f64,
     damping: f64,
 }
@@ -25,9 +28,15 @@ impl CompiledModel for Oscillator {
     const MAX_ITERATIONS: usize = 5;
     const TOLERANCE: f64 = 1e-12;
     const MAX_HALVINGS: usize = 4;
+    const BODY_NAMES: &'static [&'static str] = &["block"];
+    const INPUT_NAMES: &'static [&'static str] = &["force"];
 
     fn precomputed(p: &Parameters) -> [f64; 1] {
-        [p.stiffness / p.mass]
+        [p.stiffness / p.mass[0]]
+    }
+
+    fn bodies(p: &Parameters) -> (&[f64], &[[f64; 9]]) {
+        (&p.mass, &p.inertia)
     }
 }
 
@@ -46,8 +55,8 @@ impl CompiledKernels<1, 1, 0> for Oscillator {
         _relaxation: &mut [RelaxationState; 0],
         _step_dt: Option<f64>,
     ) {
-        let k = pre[0] * p.mass;
-        out.mass[0][0] = p.mass;
+        let k = pre[0] * p.mass[0];
+        out.mass[0][0] = p.mass[0];
         out.forces[0] = -k * q[0] - p.damping * qd[0] + inputs[0].value;
         out.stiffness[0][0] = k;
         out.damping[0][0] = p.damping;
@@ -63,7 +72,8 @@ type Sim = Simulation<Oscillator, 1, 1, 0>;
 
 fn undamped() -> Parameters {
     Parameters {
-        mass: 2.0,
+        mass: [2.0],
+        inertia: [[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]],
         stiffness: 50.0,
         damping: 0.0,
     }
@@ -89,7 +99,7 @@ fn settings_default_to_the_model_file() {
 #[test]
 fn undamped_steps_follow_the_closed_form_of_the_trapezoidal_rule() {
     let p = undamped();
-    let omega = (p.stiffness / p.mass).sqrt();
+    let omega = (p.stiffness / p.mass[0]).sqrt();
     let mut sim = Sim::new(p, Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
     assert!((sim.state.qdd[0] + omega * omega * 0.1).abs() < 1e-15);
     let theta = 2.0 * (omega * Oscillator::DT / 2.0).atan();
@@ -105,32 +115,172 @@ fn undamped_steps_follow_the_closed_form_of_the_trapezoidal_rule() {
 }
 
 #[test]
+fn a_non_finite_input_is_refused_by_name_before_the_step() {
+    let mut sim =
+        Sim::new(undamped(), Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
+    sim.step(&FREE).expect("step");
+    let before = sim.state;
+    for bad in [
+        InputSample::constant(f64::NAN),
+        InputSample {
+            rate: f64::INFINITY,
+            ..FREE[0]
+        },
+    ] {
+        let err = sim.step(&[bad]).unwrap_err();
+        let SolverError::NonFiniteInput { index, name, .. } = &err else {
+            panic!("a non-finite input must be refused: {err}");
+        };
+        assert_eq!((*index, name.as_ref()), (0, "force"));
+        assert!(err.to_string().contains("input `force`"), "{err}");
+        assert_eq!(sim.state, before);
+    }
+    let Err(SolverError::NonFiniteInput { .. }) = Sim::new(
+        undamped(),
+        Settings::default(),
+        0.0,
+        [0.1],
+        [0.0],
+        &[InputSample::constant(f64::NEG_INFINITY)],
+    ) else {
+        panic!("a non-finite initial input must be an error");
+    };
+    // the run goes on from the last good state with good inputs
+    sim.step(&FREE).expect("step after the refused one");
+    assert!(sim.state.t > before.t);
+}
+
+#[test]
 fn a_non_finite_force_names_the_coordinate_and_keeps_the_state() {
     let mut sim =
         Sim::new(undamped(), Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
     sim.step(&FREE).expect("step");
     let before = sim.state;
-    let bad = [InputSample::constant(f64::NAN)];
-    let Err(SolverError::NonFinite {
-        what, iteration, ..
-    }) = sim.step(&bad)
+    // a stiffness that makes the spring force blow up (not a body parameter: accepted)
+    sim.set_parameters(Parameters {
+        stiffness: f64::INFINITY,
+        ..undamped()
+    })
+    .expect("a stiffness is not checked");
+    let err = sim.step(&FREE).unwrap_err();
+    let SolverError::NonFinite {
+        quantity,
+        coordinate,
+        iteration,
+        ..
+    } = &err
     else {
-        panic!("a NaN force must be an error");
+        panic!("an infinite force must be an error: {err}");
     };
-    assert_eq!(what, "generalised force of `coordinate::X`");
-    assert_eq!(iteration, Some(0));
+    assert_eq!(*quantity, NonFiniteQuantity::GeneralisedForce);
+    assert_eq!(coordinate.as_deref(), Some("X"));
+    assert_eq!(*iteration, Some(0));
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "non-finite generalised force of `X` at t = {} (Newton iteration 0)",
+            before.t + Oscillator::DT
+        )
+    );
     assert_eq!(sim.state, before);
-    let Err(SolverError::NonFinite { what, .. }) = Sim::new(
+    let Err(SolverError::NonFinite {
+        quantity,
+        coordinate,
+        ..
+    }) = Sim::new(
         undamped(),
         Settings::default(),
         0.0,
         [f64::INFINITY],
         [0.0],
         &FREE,
-    ) else {
+    )
+    else {
         panic!("a non-finite initial state must be an error");
     };
-    assert_eq!(what, "initial state of `coordinate::X`");
+    assert_eq!(
+        (quantity, coordinate.as_deref()),
+        (NonFiniteQuantity::Position, Some("X"))
+    );
+}
+
+#[test]
+fn a_state_made_non_finite_is_refused_at_the_step() {
+    let mut sim =
+        Sim::new(undamped(), Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
+    sim.state.qd[0] = f64::NAN;
+    let before = sim.state;
+    let Err(SolverError::NonFinite {
+        quantity,
+        coordinate,
+        iteration: None,
+        ..
+    }) = sim.step(&FREE)
+    else {
+        panic!("a NaN rate must be refused");
+    };
+    assert_eq!(
+        (quantity, coordinate.as_deref()),
+        (NonFiniteQuantity::Rate, Some("X"))
+    );
+    assert_eq!(sim.state.t, before.t);
+}
+
+#[test]
+fn set_parameters_refuses_unphysical_masses_and_inertias_and_keeps_the_old_ones() {
+    let mut sim =
+        Sim::new(undamped(), Settings::default(), 0.0, [0.1], [0.0], &FREE).expect("initial");
+    for (mass, inertia, defect) in [
+        (
+            -1.0,
+            [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            "mass -1 kg is not positive",
+        ),
+        (
+            0.0,
+            [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            "mass 0 kg is not positive",
+        ),
+        (
+            2.0,
+            [-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            "not positive definite",
+        ),
+        (
+            2.0,
+            [3.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            "triangle inequality",
+        ),
+    ] {
+        let err = sim
+            .set_parameters(Parameters {
+                mass: [mass],
+                inertia: [inertia],
+                ..undamped()
+            })
+            .unwrap_err();
+        let SolverError::InvalidParameter { index: 0, name, .. } = &err else {
+            panic!("{err}");
+        };
+        assert_eq!(name, "block");
+        assert!(err.to_string().contains(defect), "{err}");
+        assert_eq!(sim.parameters().mass, [2.0]);
+        sim.step(&FREE).expect("the old parameters still step");
+        assert!(sim.state.q[0].is_finite());
+    }
+    let Err(SolverError::InvalidParameter { .. }) = Sim::new(
+        Parameters {
+            mass: [-1.0],
+            ..undamped()
+        },
+        Settings::default(),
+        0.0,
+        [0.1],
+        [0.0],
+        &FREE,
+    ) else {
+        panic!("a negative mass must be refused at the start");
+    };
 }
 
 #[test]
@@ -141,7 +291,8 @@ fn set_parameters_recomputes_the_parameter_only_values() {
     sim.set_parameters(Parameters {
         stiffness: 80.0,
         ..undamped()
-    });
+    })
+    .expect("physical parameters");
     assert_eq!(sim.parameters().stiffness, 80.0);
     Dynamics::evaluate(&mut sim, &FREE).expect("evaluate");
     assert_eq!(sim.matrices.forces[0], -8.0);
@@ -311,7 +462,10 @@ fn beyond_the_halvings_a_step_ends_as_without_recovery() {
     assert_eq!(bits(&one), bits(&none));
     // an error at every level: the full step's error, the state unchanged
     let before = sim.state;
-    let bad = [InputSample::constant(f64::NAN)];
+    // a NaN stiffness makes the force NaN at every level (an input would be refused before)
+    sim.set_parameters([1.0, f64::NAN, 1.0e8])
+        .expect("no body parameters to check");
+    let bad = force(n);
     let recovering = sim.step(&bad).expect_err("a NaN force");
     assert_eq!(sim.state, before);
     none = sim.clone();
@@ -321,7 +475,7 @@ fn beyond_the_halvings_a_step_ends_as_without_recovery() {
     assert_eq!(
         recovering.to_string(),
         format!(
-            "non-finite generalised force of `coordinate::X` at t = {} (Newton iteration 0)",
+            "non-finite generalised force of `X` at t = {} (Newton iteration 0)",
             before.t + Hardening::DT
         )
     );

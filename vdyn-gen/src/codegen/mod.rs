@@ -98,6 +98,7 @@ pub fn plan(model: &Model, analysis: &Analysis, source: &str) -> Result<Plan, Co
                 value,
             })
             .collect(),
+        bodies: model.bodies.iter().map(|b| b.name.clone()).collect(),
         outputs,
         parameters: parameters.fields,
         tables: parameters.tables,

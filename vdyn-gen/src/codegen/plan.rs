@@ -466,6 +466,9 @@ pub struct Plan {
     pub ni: usize,
     pub coordinates: Vec<IndexConstant>,
     pub inputs: Vec<IndexConstant>,
+    /// The model file's body names, in body order (the `mass` and `inertia` parameters' order;
+    /// for the run-time check of masses and inertias set through the API).
+    pub bodies: Vec<String>,
     /// Channels of the [`KernelKind::Outputs`] kernel, in `Store::Output` order (empty when
     /// the model is not a vehicle and has no such kernel).
     pub outputs: Vec<OutputChannel>,
