@@ -5,7 +5,7 @@ pub use vdyn_runtime::dynamics::*;
 
 use crate::data::Data;
 use crate::error::SolverError;
-use crate::integrator::{step, State, StepReport};
+use crate::integrator::{body_error, check_body, step, State, StepReport};
 use crate::model::Model;
 use crate::signal::InputSample;
 use crate::tyre_force::RelaxationState;
@@ -19,7 +19,8 @@ pub struct GenericSimulation {
 }
 
 impl GenericSimulation {
-    /// The model at `t, q, q̇` with `q̈₀` from `M q̈ = Q`.
+    /// The model at `t, q, q̇` with `q̈₀` from `M q̈ = Q`. Refuses bodies whose mass or inertia
+    /// is not a rigid body's ([`SolverError::InvalidParameter`]), non-finite inputs and states.
     pub fn new(
         model: Model,
         t: f64,
@@ -27,9 +28,40 @@ impl GenericSimulation {
         qd: &[f64],
         inputs: &[InputSample],
     ) -> Result<GenericSimulation, SolverError> {
+        body_error(&model)?;
         let mut data = Data::new(&model)?;
         let state = State::initial(&model, &mut data, t, q, qd, inputs)?;
         Ok(GenericSimulation { model, data, state })
+    }
+
+    /// Sets body `body`'s mass (kg) and inertia about its COM (body axes, kg m²), refusing
+    /// numbers that are not a rigid body's ([`crate::physical::body_defect`]: mass not
+    /// positive, inertia not symmetric, not positive definite or breaking the triangle
+    /// inequality) with [`SolverError::InvalidParameter`]; the body is then left as it was.
+    /// The state is kept (as `Simulation::set_parameters` of a generated module). A body
+    /// changed through the public `model` instead is checked at the next step.
+    pub fn set_body(
+        &mut self,
+        body: usize,
+        mass: f64,
+        inertia: nalgebra::Matrix3<f64>,
+    ) -> Result<(), SolverError> {
+        let Some(b) = self.model.bodies.get(body) else {
+            return Err(SolverError::Dimension {
+                what: "body index",
+                expected: self.model.bodies.len(),
+                found: body,
+            });
+        };
+        let trial = crate::model::Body {
+            name: b.name.clone(),
+            mass,
+            com: b.com,
+            inertia,
+        };
+        check_body(body, &trial, crate::physical::body_defect)?;
+        self.model.bodies[body] = trial;
+        Ok(())
     }
 }
 

@@ -10,7 +10,8 @@
 
 use crate::context::ModelValues;
 use crate::data::{spin_axis, Data};
-use crate::error::SolverError;
+use crate::error::{Name, NonFiniteQuantity, SolverError};
+use crate::integrator::input_error;
 use crate::forces::{force_element, project_tyre, Accumulator, TyreResult};
 use crate::kinematics::forward_kinematics;
 use crate::mass_matrix::backward_pass_f64;
@@ -61,34 +62,25 @@ pub fn prepare(
         model.signals.len(),
         data.signals.len(),
     )?;
-    let non_finite = |what: String| SolverError::NonFinite {
-        what,
+    let non_finite = |quantity, coordinate: Option<usize>| SolverError::NonFinite {
+        quantity,
+        coordinate: coordinate.map(|k| Name::Owned(model.coordinates[k].name.clone())),
+        element: None,
         t,
         iteration: None,
     };
     if !t.is_finite() {
-        return Err(non_finite("time".into()));
+        return Err(non_finite(NonFiniteQuantity::Time, None));
     }
-    for (k, c) in model.coordinates.iter().enumerate() {
+    for k in 0..nq {
         if !q[k].is_finite() {
-            return Err(non_finite(format!(
-                "coordinate `{}` (q[{k}] = {})",
-                c.name, q[k]
-            )));
+            return Err(non_finite(NonFiniteQuantity::Position, Some(k)));
         }
         if !qd[k].is_finite() {
-            return Err(non_finite(format!(
-                "rate of coordinate `{}` (qd[{k}] = {})",
-                c.name, qd[k]
-            )));
+            return Err(non_finite(NonFiniteQuantity::Rate, Some(k)));
         }
     }
-    for (i, input) in model.inputs.iter().enumerate() {
-        let s = &inputs[i];
-        if !(s.value.is_finite() && s.rate.is_finite() && s.accel.is_finite()) {
-            return Err(non_finite(format!("input `{}` ({s:?})", input.name)));
-        }
-    }
+    input_error(model, inputs, t)?;
     data.t = t;
     let ctx = ModelValues::new(model, inputs);
     for k in 0..model.signals.len() {
@@ -161,28 +153,26 @@ pub fn evaluate_force_element(
 }
 
 fn check_finite(model: &Model, data: &Data, t: f64) -> Result<(), SolverError> {
-    let name = |k: usize| &model.coordinates[k].name;
+    let non_finite = |quantity, r: usize| SolverError::NonFinite {
+        quantity,
+        coordinate: Some(Name::Owned(model.coordinates[r].name.clone())),
+        element: None,
+        t,
+        iteration: None,
+    };
     let nq = model.nq();
     for r in 0..nq {
         if !data.forces[r].is_finite() {
-            return Err(SolverError::NonFinite {
-                what: format!("generalised force Q of `{}`", name(r)),
-                t,
-                iteration: None,
-            });
+            return Err(non_finite(NonFiniteQuantity::GeneralisedForce, r));
         }
         for c in 0..nq {
-            for (matrix, label) in [
-                (&data.mass, "M"),
-                (&data.stiffness, "K"),
-                (&data.damping, "C"),
+            for (matrix, quantity) in [
+                (&data.mass, NonFiniteQuantity::MassMatrix),
+                (&data.stiffness, NonFiniteQuantity::Stiffness),
+                (&data.damping, NonFiniteQuantity::Damping),
             ] {
                 if !matrix[(r, c)].is_finite() {
-                    return Err(SolverError::NonFinite {
-                        what: format!("{label}[`{}`, `{}`]", name(r), name(c)),
-                        t,
-                        iteration: None,
-                    });
+                    return Err(non_finite(quantity, r));
                 }
             }
         }
@@ -339,7 +329,9 @@ fn add_tyre_element(
         .all(|x| x.is_finite())
     {
         return Err(SolverError::NonFinite {
-            what: format!("force of tyre `{}`", model.forces[index].name),
+            quantity: NonFiniteQuantity::TyreForce,
+            coordinate: None,
+            element: Some(Name::Owned(model.forces[index].name.clone())),
             t: data.t,
             iteration: None,
         });

@@ -6,7 +6,8 @@
 use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 use crate::data::{Data, NewtonWork};
-use crate::error::SolverError;
+use crate::error::{Name, NonFiniteQuantity, SolverError};
+use crate::physical::{definiteness_defect, first_non_finite_input, BodyDefect};
 use crate::evaluate::evaluate;
 use crate::linear_solve::{lu_factor, lu_solve, lu_solve_slice};
 use crate::model::Model;
@@ -25,14 +26,14 @@ pub struct State {
 
 /// `q̈` from `M q̈ = Q` at the last evaluation (DESIGN §3): the initial acceleration of a run
 /// and the accelerations of the output channels. `qdd` holds `Q` on entry; `factors` and
-/// `pivots` are the LU workspace. `what` names the quantity in a non-finite error.
+/// `pivots` are the LU workspace. `quantity` names it in a non-finite error.
 pub fn accelerations(
     model: &Model,
     mass: &DMatrix<f64>,
     factors: &mut DMatrix<f64>,
     pivots: &mut [usize],
     t: f64,
-    what: &str,
+    quantity: NonFiniteQuantity,
     qdd: &mut DVector<f64>,
 ) -> Result<(), SolverError> {
     factors.copy_from(mass);
@@ -49,7 +50,9 @@ pub fn accelerations(
     lu_solve(factors, pivots, qdd);
     if let Some(k) = qdd.iter().position(|x| !x.is_finite()) {
         return Err(SolverError::NonFinite {
-            what: format!("{what} of `{}`", model.coordinates[k].name),
+            quantity,
+            coordinate: Some(Name::Owned(model.coordinates[k].name.clone())),
+            element: None,
             t,
             iteration: None,
         });
@@ -76,7 +79,7 @@ impl State {
             &mut work.tangent,
             &mut work.pivots,
             t,
-            "initial acceleration",
+            NonFiniteQuantity::InitialAcceleration,
             &mut qdd,
         )?;
         Ok(State {
@@ -90,12 +93,85 @@ impl State {
 
 fn at_iteration(e: SolverError, iteration: usize) -> SolverError {
     match e {
-        SolverError::NonFinite { what, t, .. } => SolverError::NonFinite {
-            what,
+        SolverError::NonFinite {
+            quantity,
+            coordinate,
+            element,
+            t,
+            ..
+        } => SolverError::NonFinite {
+            quantity,
+            coordinate,
+            element,
             t,
             iteration: Some(iteration),
         },
         other => other,
+    }
+}
+
+/// The first body of `model` whose mass is not positive or whose inertia is not a rigid
+/// body's ([`crate::physical::body_defect`]): the model file's numbers passed the reader's
+/// checks, these are for numbers set later through the API (`model.bodies` is public;
+/// [`crate::dynamics::GenericSimulation::set_body`]).
+pub fn body_error(model: &Model) -> Result<(), SolverError> {
+    for (index, body) in model.bodies.iter().enumerate() {
+        check_body(index, body, definiteness_defect)?;
+    }
+    Ok(())
+}
+
+/// Body `index` of a model checked by `defect` ([`crate::physical::body_defect`] for a
+/// setter, [`definiteness_defect`] for a step).
+pub fn check_body(
+    index: usize,
+    body: &crate::model::Body,
+    defect: fn(f64, &[f64; 9]) -> Option<BodyDefect>,
+) -> Result<(), SolverError> {
+    {
+        let i = &body.inertia;
+        let inertia = [
+            i[(0, 0)],
+            i[(0, 1)],
+            i[(0, 2)],
+            i[(1, 0)],
+            i[(1, 1)],
+            i[(1, 2)],
+            i[(2, 0)],
+            i[(2, 1)],
+            i[(2, 2)],
+        ];
+        if let Some(defect) = defect(body.mass, &inertia) {
+            return Err(SolverError::InvalidParameter {
+                index,
+                name: Name::Owned(body.name.clone()),
+                defect,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A step's inputs, checked before anything is evaluated: the first non-finite one, by name.
+pub fn input_error(model: &Model, inputs: &[InputSample], t: f64) -> Result<(), SolverError> {
+    match first_non_finite_input(inputs) {
+        None => Ok(()),
+        Some(index) => {
+            let s = inputs[index];
+            Err(SolverError::NonFiniteInput {
+                index,
+                name: Name::Owned(
+                    model
+                        .inputs
+                        .get(index)
+                        .map_or_else(|| "?".to_string(), |i| i.name.clone()),
+                ),
+                value: s.value,
+                rate: s.rate,
+                accel: s.accel,
+                t,
+            })
+        }
     }
 }
 
@@ -158,6 +234,16 @@ impl NewtonSystem for GenericNewton<'_> {
             .unwrap_or_default()
     }
 
+    fn coordinate(&self, k: usize) -> Name {
+        Name::Owned(
+            self.model
+                .coordinates
+                .get(k)
+                .map(|c| c.name.clone())
+                .unwrap_or_default(),
+        )
+    }
+
     fn begin_step(&mut self, dt: f64) {
         self.data.step_dt = Some(dt);
     }
@@ -183,6 +269,9 @@ impl NewtonSystem for GenericNewton<'_> {
 
 /// Advances `state` by one step `model.integrator.dt` with the inputs sampled at `t + dt`,
 /// recovered by substeps when it fails (`integrator.max_halvings`, DESIGN §5).
+/// Refused before anything is evaluated: a non-finite input ([`SolverError::NonFiniteInput`]),
+/// a non-finite entry of `state` ([`SolverError::NonFinite`], no iteration) and a body whose
+/// mass or inertia is not physical ([`SolverError::InvalidParameter`]).
 /// On error `state` and the committed relaxation states are unchanged (never a NaN state);
 /// `data` then holds the failed iterate. Not converging within `max_iterations`, also after
 /// the halvings, is reported, not an error (a real-time bound).
@@ -230,6 +319,23 @@ fn step_with(
             found: state.q.len(),
         });
     }
+    input_error(model, inputs, state.t + settings.dt)?;
+    for (v, quantity) in [
+        (&state.q, NonFiniteQuantity::Position),
+        (&state.qd, NonFiniteQuantity::Rate),
+        (&state.qdd, NonFiniteQuantity::Acceleration),
+    ] {
+        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            return Err(SolverError::NonFinite {
+                quantity,
+                coordinate: Some(Name::Owned(model.coordinates[k].name.clone())),
+                element: None,
+                t: state.t,
+                iteration: None,
+            });
+        }
+    }
+    body_error(model)?;
     let NewtonWork {
         tangent,
         pivots,

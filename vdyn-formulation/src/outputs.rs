@@ -37,7 +37,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use crate::context::ModelValues;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
-use crate::error::SolverError;
+use crate::error::{NonFiniteQuantity, SolverError};
 use crate::evaluate::evaluate;
 use crate::integrator::accelerations;
 use crate::model::{JointKind, Model, MACRO_TABLE_OUTPUTS};
@@ -203,7 +203,7 @@ impl OutputStage {
             &mut self.mass_factors,
             &mut self.pivots,
             t,
-            "acceleration",
+            NonFiniteQuantity::Acceleration,
             &mut self.qdd,
         )?;
         Ok(())

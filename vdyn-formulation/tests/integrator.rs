@@ -5,6 +5,7 @@
 mod common;
 
 use common::{quarter_car, unit, v3, Builder, QC_K_SUSPENSION, QC_K_TYRE, QC_SPRUNG, QC_UNSPRUNG};
+use vdyn_formulation::error::NonFiniteQuantity;
 use vdyn_formulation::energy::{kinetic_energy, potential_energy};
 use vdyn_formulation::model::{IntegratorSettings, JointKind, Model};
 use vdyn_formulation::{
@@ -393,7 +394,7 @@ fn non_finite_input_is_an_error_and_leaves_the_state() {
     )
     .unwrap_err();
     assert!(
-        matches!(&err, SolverError::NonFinite { what, .. } if what.contains("tyre_0")),
+        matches!(&err, SolverError::NonFinite { quantity: NonFiniteQuantity::Position, coordinate: Some(c), .. } if c == "tyre_0"),
         "{err}"
     );
     let mut state = State::initial(
@@ -414,11 +415,12 @@ fn non_finite_input_is_an_error_and_leaves_the_state() {
     let err = step(&model, &mut data, &mut state, &bad).unwrap_err();
     assert!(
         matches!(
-            err,
-            SolverError::NonFinite {
-                iteration: Some(0),
+            &err,
+            SolverError::NonFiniteInput {
+                index: 0,
+                name,
                 ..
-            }
+            } if name == "unused"
         ),
         "{err}"
     );

@@ -56,6 +56,15 @@ pub fn first_non_finite_input(inputs: &[InputSample]) -> Option<usize> {
 /// model reader allows `1e-9 tr(I)` of rounding in the moments (`vdyn-model`'s
 /// `check_inertia`); `S` is shifted by as much.
 pub fn body_defect(mass: f64, inertia: &[f64; 9]) -> Option<BodyDefect> {
+    definiteness_defect(mass, inertia).or_else(|| triangle_defect(inertia))
+}
+
+/// The part of [`body_defect`] without which the equations of motion mean nothing: finite
+/// numbers, a positive mass, a symmetric positive definite inertia (`M` positive definite).
+/// What the generic solver's step checks of a model whose public `bodies` may have been
+/// changed by hand (the triangle inequality is a setter's check: a hand-built test model
+/// may break it and still step).
+pub fn definiteness_defect(mass: f64, inertia: &[f64; 9]) -> Option<BodyDefect> {
     if !(mass.is_finite() && inertia.iter().all(|x| x.is_finite())) {
         return Some(BodyDefect::NonFinite);
     }
@@ -63,50 +72,50 @@ pub fn body_defect(mass: f64, inertia: &[f64; 9]) -> Option<BodyDefect> {
         return Some(BodyDefect::MassNotPositive { mass });
     }
     let i = |r: usize, c: usize| inertia[3 * r + c];
-    let trace = i(0, 0) + i(1, 1) + i(2, 2);
-    let scale = trace.abs() + 1.0e-300;
+    let scale = (i(0, 0) + i(1, 1) + i(2, 2)).abs() + 1.0e-300;
     for (a, b) in [(0, 1), (0, 2), (1, 2)] {
         if (i(a, b) - i(b, a)).abs() > 1.0e-12 * scale {
             return Some(BodyDefect::InertiaNotSymmetric);
         }
     }
-    let minor2 =
-        |m: &dyn Fn(usize, usize) -> f64, a: usize, b: usize| m(a, a) * m(b, b) - m(a, b) * m(b, a);
-    let det = |m: &dyn Fn(usize, usize) -> f64| {
-        m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
-            - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
-            + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))
-    };
     if !(i(0, 0) > 0.0 && minor2(&i, 0, 1) > 0.0 && det(&i) > 0.0) {
         return Some(BodyDefect::InertiaNotPositiveDefinite);
     }
+    None
+}
+
+/// The principal minor of rows and columns `a`, `b` of `m`.
+fn minor2(m: &dyn Fn(usize, usize) -> f64, a: usize, b: usize) -> f64 {
+    m(a, a) * m(b, b) - m(a, b) * m(b, a)
+}
+
+fn det(m: &dyn Fn(usize, usize) -> f64) -> f64 {
+    m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
+        - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
+        + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))
+}
+
+/// The triangle inequality of [`body_defect`] (for a symmetric positive definite inertia).
+fn triangle_defect(inertia: &[f64; 9]) -> Option<BodyDefect> {
+    let i = |r: usize, c: usize| inertia[3 * r + c];
+    let trace = i(0, 0) + i(1, 1) + i(2, 2);
+    let scale = trace.abs() + 1.0e-300;
     let shift = 0.5 * trace + 1.0e-9 * trace;
     let s = |r: usize, c: usize| if r == c { shift - i(r, c) } else { -i(r, c) };
-    let principal_minors = [
-        s(0, 0),
-        s(1, 1),
-        s(2, 2),
-        minor2(&s, 0, 1),
-        minor2(&s, 0, 2),
-        minor2(&s, 1, 2),
-        det(&s),
+    // every principal minor of S ≥ 0, each against its rounding (order trace^k)
+    let minors = [
+        (s(0, 0), scale),
+        (s(1, 1), scale),
+        (s(2, 2), scale),
+        (minor2(&s, 0, 1), scale * scale),
+        (minor2(&s, 0, 2), scale * scale),
+        (minor2(&s, 1, 2), scale * scale),
+        (det(&s), scale * scale * scale),
     ];
-    // minors are of order trace^k: compare with their rounding
-    let rounding = [
-        scale,
-        scale,
-        scale,
-        scale * scale,
-        scale * scale,
-        scale * scale,
-    ];
-    for (k, m) in principal_minors.iter().enumerate() {
-        let tolerance = 1.0e-12 * rounding.get(k).copied().unwrap_or(scale * scale * scale);
-        if *m < -tolerance {
-            return Some(BodyDefect::TriangleInequality);
-        }
-    }
-    None
+    minors
+        .iter()
+        .any(|&(m, order)| m < -1.0e-12 * order)
+        .then_some(BodyDefect::TriangleInequality)
 }
 
 /// The first body (index and defect) of `masses` and `inertias` that is not a rigid body's.
