@@ -59,7 +59,7 @@ fn main() {
          use vdyn_formulation::InputSample;\n\n\
          /// What a C step returned (`<m>_status`).\n\
          #[repr(C)]\n#[derive(Debug, Clone, Copy, PartialEq)]\n\
-         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64, pub substeps: c_int }\n\n\
+         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64, pub substeps: c_int, pub index: c_int }\n\n\
          /// One generated C model behind a uniform interface (the bench and the tests).\n\
          pub trait CModel {\n\
          \x20   fn nq(&self) -> usize;\n\

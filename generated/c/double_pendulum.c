@@ -35,9 +35,17 @@ const char *double_pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *double_pendulum_body_name(int k)
+{
+    static const char names[2][6] = {"upper", "lower"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
 void double_pendulum_precompute(double_pendulum_params *p)
 {
     (void)p;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(2, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
@@ -394,6 +402,12 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     double_pendulum_matrices m;
     double work[VDYN_STEP_WORK(DOUBLE_PENDULUM_NQ)];
+    double_pendulum_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, DOUBLE_PENDULUM_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -401,6 +415,11 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
 int double_pendulum_init(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double speed)
 {
     double_pendulum_matrices m;
+    double_pendulum_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, DOUBLE_PENDULUM_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   double_pendulum_status s = double_pendulum_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: DOUBLE_PENDULUM_CONVERGED 0, DOUBLE_PENDULUM_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   DOUBLE_PENDULUM_NON_FINITE 2, DOUBLE_PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   DOUBLE_PENDULUM_NON_FINITE 2, DOUBLE_PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged), DOUBLE_PENDULUM_RECOVERED 5,
+ *   DOUBLE_PENDULUM_BAD_INPUT 6 (a non-finite input, s.index), DOUBLE_PENDULUM_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call double_pendulum_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define DOUBLE_PENDULUM_FINGERPRINT 0x8f4c6ac958e760adULL
+#define DOUBLE_PENDULUM_FINGERPRINT 0xeaef159ce0f69bdcULL
 
 /* Integrator settings of the model file (the defaults of double_pendulum_params). */
 #define DOUBLE_PENDULUM_DT 0.001
@@ -57,6 +61,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define DOUBLE_PENDULUM_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define DOUBLE_PENDULUM_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define DOUBLE_PENDULUM_BAD_PARAMETER 7
 
 /* The model's numbers; double_pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -73,6 +82,10 @@ typedef struct {
     /* Parameter-only values of the kernels (double_pendulum_precompute writes them: call it after
      * changing any member above; double_pendulum_default_params does). */
     double precomputed[1];
+    /* double_pendulum_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): double_pendulum_step and double_pendulum_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } double_pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -124,9 +137,10 @@ int double_pendulum_init(double_pendulum_state *state, const double_pendulum_par
  * substeps (DOUBLE_PENDULUM_RECOVERED). outputs may be NULL. */
 double_pendulum_status double_pendulum_step(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double_pendulum_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *double_pendulum_coordinate_name(int k);
 const char *double_pendulum_input_name(int k);
+const char *double_pendulum_body_name(int k);
 
 /* The kernels. double_pendulum_default_params calls double_pendulum_precompute; double_pendulum_step calls
  * double_pendulum_evaluate and double_pendulum_tangent_solve. double_pendulum_mass_matrix, double_pendulum_generalized_forces and

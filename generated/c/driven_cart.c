@@ -50,6 +50,12 @@ const char *driven_cart_input_name(int k)
     return k >= 0 && k < 1 ? names[k] : NULL;
 }
 
+const char *driven_cart_body_name(int k)
+{
+    static const char names[2][6] = {"cart", "wheel"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
 void driven_cart_precompute(driven_cart_params *p)
 {
     (void)p;
@@ -73,6 +79,8 @@ void driven_cart_precompute(driven_cart_params *p)
     p->precomputed[1] = t11;
     p->precomputed[2] = t18;
     p->precomputed[3] = t20;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(2, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps)
@@ -499,6 +507,12 @@ driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     driven_cart_matrices m;
     double work[VDYN_STEP_WORK(DRIVEN_CART_NQ)];
+    driven_cart_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, DRIVEN_CART_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -506,6 +520,11 @@ driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_
 int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, double speed)
 {
     driven_cart_matrices m;
+    driven_cart_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, DRIVEN_CART_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

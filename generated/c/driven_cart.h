@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   driven_cart_status s = driven_cart_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: DRIVEN_CART_CONVERGED 0, DRIVEN_CART_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   DRIVEN_CART_NON_FINITE 2, DRIVEN_CART_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   DRIVEN_CART_NON_FINITE 2, DRIVEN_CART_DIVERGED 3 (on 2 and 3 the state is unchanged), DRIVEN_CART_RECOVERED 5,
+ *   DRIVEN_CART_BAD_INPUT 6 (a non-finite input, s.index), DRIVEN_CART_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call driven_cart_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define DRIVEN_CART_FINGERPRINT 0x9561764464a0f66dULL
+#define DRIVEN_CART_FINGERPRINT 0x4244fab3c9904078ULL
 
 /* Integrator settings of the model file (the defaults of driven_cart_params). */
 #define DRIVEN_CART_DT 0.001
@@ -58,6 +62,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define DRIVEN_CART_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define DRIVEN_CART_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define DRIVEN_CART_BAD_PARAMETER 7
 
 /* The model's numbers; driven_cart_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -89,6 +98,10 @@ typedef struct {
     /* Parameter-only values of the kernels (driven_cart_precompute writes them: call it after
      * changing any member above; driven_cart_default_params does). */
     double precomputed[4];
+    /* driven_cart_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): driven_cart_step and driven_cart_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } driven_cart_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -140,9 +153,10 @@ int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, cons
  * substeps (DRIVEN_CART_RECOVERED). outputs may be NULL. */
 driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *driven_cart_coordinate_name(int k);
 const char *driven_cart_input_name(int k);
+const char *driven_cart_body_name(int k);
 
 /* The kernels. driven_cart_default_params calls driven_cart_precompute; driven_cart_step calls
  * driven_cart_evaluate and driven_cart_tangent_solve. driven_cart_mass_matrix, driven_cart_generalized_forces and

@@ -50,6 +50,12 @@ const char *floating_tree_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *floating_tree_body_name(int k)
+{
+    static const char names[4][7] = {"base", "slider", "disc", "arm"};
+    return k >= 0 && k < 4 ? names[k] : NULL;
+}
+
 void floating_tree_precompute(floating_tree_params *p)
 {
     (void)p;
@@ -69,6 +75,8 @@ void floating_tree_precompute(floating_tree_params *p)
     p->precomputed[1] = t6;
     p->precomputed[2] = t10;
     p->precomputed[3] = t14;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(4, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps)
@@ -5649,6 +5657,12 @@ floating_tree_status floating_tree_step(floating_tree_state *state, const floati
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     floating_tree_matrices m;
     double work[VDYN_STEP_WORK(FLOATING_TREE_NQ)];
+    floating_tree_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, FLOATING_TREE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -5656,6 +5670,11 @@ floating_tree_status floating_tree_step(floating_tree_state *state, const floati
 int floating_tree_init(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, double speed)
 {
     floating_tree_matrices m;
+    floating_tree_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, FLOATING_TREE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   floating_tree_status s = floating_tree_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: FLOATING_TREE_CONVERGED 0, FLOATING_TREE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   FLOATING_TREE_NON_FINITE 2, FLOATING_TREE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   FLOATING_TREE_NON_FINITE 2, FLOATING_TREE_DIVERGED 3 (on 2 and 3 the state is unchanged), FLOATING_TREE_RECOVERED 5,
+ *   FLOATING_TREE_BAD_INPUT 6 (a non-finite input, s.index), FLOATING_TREE_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call floating_tree_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define FLOATING_TREE_FINGERPRINT 0x300f740ada49e904ULL
+#define FLOATING_TREE_FINGERPRINT 0x2c0582b2d3bbcfdbULL
 
 /* Integrator settings of the model file (the defaults of floating_tree_params). */
 #define FLOATING_TREE_DT 0.001
@@ -64,6 +68,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define FLOATING_TREE_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define FLOATING_TREE_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define FLOATING_TREE_BAD_PARAMETER 7
 
 /* The model's numbers; floating_tree_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -95,6 +104,10 @@ typedef struct {
     /* Parameter-only values of the kernels (floating_tree_precompute writes them: call it after
      * changing any member above; floating_tree_default_params does). */
     double precomputed[4];
+    /* floating_tree_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): floating_tree_step and floating_tree_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } floating_tree_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -146,9 +159,10 @@ int floating_tree_init(floating_tree_state *state, const floating_tree_params *p
  * substeps (FLOATING_TREE_RECOVERED). outputs may be NULL. */
 floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *floating_tree_coordinate_name(int k);
 const char *floating_tree_input_name(int k);
+const char *floating_tree_body_name(int k);
 
 /* The kernels. floating_tree_default_params calls floating_tree_precompute; floating_tree_step calls
  * floating_tree_evaluate and floating_tree_tangent_solve. floating_tree_mass_matrix, floating_tree_generalized_forces and

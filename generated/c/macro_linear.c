@@ -45,6 +45,12 @@ const char *macro_linear_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *macro_linear_body_name(int k)
+{
+    static const char names[1][6] = {"block"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
 void macro_linear_precompute(macro_linear_params *p)
 {
     (void)p;
@@ -56,6 +62,8 @@ void macro_linear_precompute(macro_linear_params *p)
     const double t7 = t6 * p->damper_slope;
     p->precomputed[0] = t3;
     p->precomputed[1] = t7;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(1, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps)
@@ -952,6 +960,12 @@ macro_linear_status macro_linear_step(macro_linear_state *state, const macro_lin
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     macro_linear_matrices m;
     double work[VDYN_STEP_WORK(MACRO_LINEAR_NQ)];
+    macro_linear_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, MACRO_LINEAR_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -959,6 +973,11 @@ macro_linear_status macro_linear_step(macro_linear_state *state, const macro_lin
 int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, double speed)
 {
     macro_linear_matrices m;
+    macro_linear_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, MACRO_LINEAR_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

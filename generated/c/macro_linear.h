@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   macro_linear_status s = macro_linear_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: MACRO_LINEAR_CONVERGED 0, MACRO_LINEAR_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   MACRO_LINEAR_NON_FINITE 2, MACRO_LINEAR_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   MACRO_LINEAR_NON_FINITE 2, MACRO_LINEAR_DIVERGED 3 (on 2 and 3 the state is unchanged), MACRO_LINEAR_RECOVERED 5,
+ *   MACRO_LINEAR_BAD_INPUT 6 (a non-finite input, s.index), MACRO_LINEAR_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call macro_linear_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -34,7 +38,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define MACRO_LINEAR_FINGERPRINT 0x780b3915d48544e1ULL
+#define MACRO_LINEAR_FINGERPRINT 0x3b0e2cf0b2839e80ULL
 
 /* Integrator settings of the model file (the defaults of macro_linear_params). */
 #define MACRO_LINEAR_DT 0.001
@@ -57,6 +61,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define MACRO_LINEAR_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define MACRO_LINEAR_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define MACRO_LINEAR_BAD_PARAMETER 7
 
 /* The model's numbers; macro_linear_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -80,6 +89,10 @@ typedef struct {
     /* Parameter-only values of the kernels (macro_linear_precompute writes them: call it after
      * changing any member above; macro_linear_default_params does). */
     double precomputed[2];
+    /* macro_linear_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): macro_linear_step and macro_linear_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } macro_linear_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -131,9 +144,10 @@ int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, c
  * substeps (MACRO_LINEAR_RECOVERED). outputs may be NULL. */
 macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *macro_linear_coordinate_name(int k);
 const char *macro_linear_input_name(int k);
+const char *macro_linear_body_name(int k);
 
 /* The kernels. macro_linear_default_params calls macro_linear_precompute; macro_linear_step calls
  * macro_linear_evaluate and macro_linear_tangent_solve. macro_linear_mass_matrix, macro_linear_generalized_forces and

@@ -35,9 +35,17 @@ const char *pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *pendulum_body_name(int k)
+{
+    static const char names[1][4] = {"bob"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
 void pendulum_precompute(pendulum_params *p)
 {
     (void)p;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(1, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
@@ -203,6 +211,12 @@ pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, c
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     pendulum_matrices m;
     double work[VDYN_STEP_WORK(PENDULUM_NQ)];
+    pendulum_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, PENDULUM_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -210,6 +224,11 @@ pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, c
 int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, double speed)
 {
     pendulum_matrices m;
+    pendulum_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, PENDULUM_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   pendulum_status s = pendulum_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: PENDULUM_CONVERGED 0, PENDULUM_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   PENDULUM_NON_FINITE 2, PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   PENDULUM_NON_FINITE 2, PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged), PENDULUM_RECOVERED 5,
+ *   PENDULUM_BAD_INPUT 6 (a non-finite input, s.index), PENDULUM_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call pendulum_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define PENDULUM_FINGERPRINT 0xa13070da5726febbULL
+#define PENDULUM_FINGERPRINT 0xddd75fc9711c8360ULL
 
 /* Integrator settings of the model file (the defaults of pendulum_params). */
 #define PENDULUM_DT 0.001
@@ -56,6 +60,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define PENDULUM_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define PENDULUM_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define PENDULUM_BAD_PARAMETER 7
 
 /* The model's numbers; pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -72,6 +81,10 @@ typedef struct {
     /* Parameter-only values of the kernels (pendulum_precompute writes them: call it after
      * changing any member above; pendulum_default_params does). */
     double precomputed[1];
+    /* pendulum_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): pendulum_step and pendulum_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -123,9 +136,10 @@ int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulu
  * substeps (PENDULUM_RECOVERED). outputs may be NULL. */
 pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *pendulum_coordinate_name(int k);
 const char *pendulum_input_name(int k);
+const char *pendulum_body_name(int k);
 
 /* The kernels. pendulum_default_params calls pendulum_precompute; pendulum_step calls
  * pendulum_evaluate and pendulum_tangent_solve. pendulum_mass_matrix, pendulum_generalized_forces and

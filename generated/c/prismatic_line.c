@@ -41,6 +41,12 @@ const char *prismatic_line_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *prismatic_line_body_name(int k)
+{
+    static const char names[1][6] = {"block"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
 void prismatic_line_precompute(prismatic_line_params *p)
 {
     (void)p;
@@ -64,6 +70,8 @@ void prismatic_line_precompute(prismatic_line_params *p)
     p->precomputed[1] = t10;
     p->precomputed[2] = t14;
     p->precomputed[3] = t18;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(1, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
@@ -200,6 +208,12 @@ prismatic_line_status prismatic_line_step(prismatic_line_state *state, const pri
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     prismatic_line_matrices m;
     double work[VDYN_STEP_WORK(PRISMATIC_LINE_NQ)];
+    prismatic_line_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, PRISMATIC_LINE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -207,6 +221,11 @@ prismatic_line_status prismatic_line_step(prismatic_line_state *state, const pri
 int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, double speed)
 {
     prismatic_line_matrices m;
+    prismatic_line_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, PRISMATIC_LINE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

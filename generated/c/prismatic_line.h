@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   prismatic_line_status s = prismatic_line_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: PRISMATIC_LINE_CONVERGED 0, PRISMATIC_LINE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   PRISMATIC_LINE_NON_FINITE 2, PRISMATIC_LINE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   PRISMATIC_LINE_NON_FINITE 2, PRISMATIC_LINE_DIVERGED 3 (on 2 and 3 the state is unchanged), PRISMATIC_LINE_RECOVERED 5,
+ *   PRISMATIC_LINE_BAD_INPUT 6 (a non-finite input, s.index), PRISMATIC_LINE_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call prismatic_line_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define PRISMATIC_LINE_FINGERPRINT 0x738bd4fd949d8464ULL
+#define PRISMATIC_LINE_FINGERPRINT 0xca6012d14efd91a7ULL
 
 /* Integrator settings of the model file (the defaults of prismatic_line_params). */
 #define PRISMATIC_LINE_DT 0.001
@@ -56,6 +60,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define PRISMATIC_LINE_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define PRISMATIC_LINE_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define PRISMATIC_LINE_BAD_PARAMETER 7
 
 /* The model's numbers; prismatic_line_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -78,6 +87,10 @@ typedef struct {
     /* Parameter-only values of the kernels (prismatic_line_precompute writes them: call it after
      * changing any member above; prismatic_line_default_params does). */
     double precomputed[4];
+    /* prismatic_line_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): prismatic_line_step and prismatic_line_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } prismatic_line_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -129,9 +142,10 @@ int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params
  * substeps (PRISMATIC_LINE_RECOVERED). outputs may be NULL. */
 prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *prismatic_line_coordinate_name(int k);
 const char *prismatic_line_input_name(int k);
+const char *prismatic_line_body_name(int k);
 
 /* The kernels. prismatic_line_default_params calls prismatic_line_precompute; prismatic_line_step calls
  * prismatic_line_evaluate and prismatic_line_tangent_solve. prismatic_line_mass_matrix, prismatic_line_generalized_forces and

@@ -50,6 +50,12 @@ const char *quarter_car_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *quarter_car_body_name(int k)
+{
+    static const char names[2][6] = {"body", "wheel"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
 void quarter_car_precompute(quarter_car_params *p)
 {
     (void)p;
@@ -71,6 +77,8 @@ void quarter_car_precompute(quarter_car_params *p)
     p->precomputed[2] = t6;
     p->precomputed[3] = t10;
     p->precomputed[4] = t14;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(2, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
@@ -303,6 +311,12 @@ quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     quarter_car_matrices m;
     double work[VDYN_STEP_WORK(QUARTER_CAR_NQ)];
+    quarter_car_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, QUARTER_CAR_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -310,6 +324,11 @@ quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_
 int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, double speed)
 {
     quarter_car_matrices m;
+    quarter_car_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, QUARTER_CAR_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   quarter_car_status s = quarter_car_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: QUARTER_CAR_CONVERGED 0, QUARTER_CAR_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   QUARTER_CAR_NON_FINITE 2, QUARTER_CAR_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   QUARTER_CAR_NON_FINITE 2, QUARTER_CAR_DIVERGED 3 (on 2 and 3 the state is unchanged), QUARTER_CAR_RECOVERED 5,
+ *   QUARTER_CAR_BAD_INPUT 6 (a non-finite input, s.index), QUARTER_CAR_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call quarter_car_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define QUARTER_CAR_FINGERPRINT 0x2e892552a7eca6c8ULL
+#define QUARTER_CAR_FINGERPRINT 0x6ae85114c03224ebULL
 
 /* Integrator settings of the model file (the defaults of quarter_car_params). */
 #define QUARTER_CAR_DT 0.001
@@ -57,6 +61,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define QUARTER_CAR_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define QUARTER_CAR_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define QUARTER_CAR_BAD_PARAMETER 7
 
 /* The model's numbers; quarter_car_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -88,6 +97,10 @@ typedef struct {
     /* Parameter-only values of the kernels (quarter_car_precompute writes them: call it after
      * changing any member above; quarter_car_default_params does). */
     double precomputed[5];
+    /* quarter_car_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): quarter_car_step and quarter_car_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } quarter_car_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -139,9 +152,10 @@ int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, cons
  * substeps (QUARTER_CAR_RECOVERED). outputs may be NULL. */
 quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *quarter_car_coordinate_name(int k);
 const char *quarter_car_input_name(int k);
+const char *quarter_car_body_name(int k);
 
 /* The kernels. quarter_car_default_params calls quarter_car_precompute; quarter_car_step calls
  * quarter_car_evaluate and quarter_car_tangent_solve. quarter_car_mass_matrix, quarter_car_generalized_forces and

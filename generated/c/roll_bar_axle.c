@@ -71,6 +71,12 @@ const char *roll_bar_axle_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *roll_bar_axle_body_name(int k)
+{
+    static const char names[3][8] = {"chassis", "wheel_l", "wheel_r"};
+    return k >= 0 && k < 3 ? names[k] : NULL;
+}
+
 void roll_bar_axle_precompute(roll_bar_axle_params *p)
 {
     (void)p;
@@ -127,6 +133,8 @@ void roll_bar_axle_precompute(roll_bar_axle_params *p)
     p->precomputed[10] = t45;
     p->precomputed[11] = t47;
     p->precomputed[12] = t49;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(3, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void roll_bar_axle_evaluate(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps)
@@ -909,6 +917,12 @@ roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_b
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     roll_bar_axle_matrices m;
     double work[VDYN_STEP_WORK(ROLL_BAR_AXLE_NQ)];
+    roll_bar_axle_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, ROLL_BAR_AXLE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -916,6 +930,11 @@ roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_b
 int roll_bar_axle_init(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, double speed)
 {
     roll_bar_axle_matrices m;
+    roll_bar_axle_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, ROLL_BAR_AXLE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   roll_bar_axle_status s = roll_bar_axle_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: ROLL_BAR_AXLE_CONVERGED 0, ROLL_BAR_AXLE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   ROLL_BAR_AXLE_NON_FINITE 2, ROLL_BAR_AXLE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   ROLL_BAR_AXLE_NON_FINITE 2, ROLL_BAR_AXLE_DIVERGED 3 (on 2 and 3 the state is unchanged), ROLL_BAR_AXLE_RECOVERED 5,
+ *   ROLL_BAR_AXLE_BAD_INPUT 6 (a non-finite input, s.index), ROLL_BAR_AXLE_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call roll_bar_axle_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define ROLL_BAR_AXLE_FINGERPRINT 0x248e7aa05d36789fULL
+#define ROLL_BAR_AXLE_FINGERPRINT 0x563044f85fefa7cfULL
 
 /* Integrator settings of the model file (the defaults of roll_bar_axle_params). */
 #define ROLL_BAR_AXLE_DT 0.001
@@ -58,6 +62,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define ROLL_BAR_AXLE_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define ROLL_BAR_AXLE_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define ROLL_BAR_AXLE_BAD_PARAMETER 7
 
 /* The model's numbers; roll_bar_axle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -110,6 +119,10 @@ typedef struct {
     /* Parameter-only values of the kernels (roll_bar_axle_precompute writes them: call it after
      * changing any member above; roll_bar_axle_default_params does). */
     double precomputed[13];
+    /* roll_bar_axle_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): roll_bar_axle_step and roll_bar_axle_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } roll_bar_axle_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -161,9 +174,10 @@ int roll_bar_axle_init(roll_bar_axle_state *state, const roll_bar_axle_params *p
  * substeps (ROLL_BAR_AXLE_RECOVERED). outputs may be NULL. */
 roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, roll_bar_axle_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *roll_bar_axle_coordinate_name(int k);
 const char *roll_bar_axle_input_name(int k);
+const char *roll_bar_axle_body_name(int k);
 
 /* The kernels. roll_bar_axle_default_params calls roll_bar_axle_precompute; roll_bar_axle_step calls
  * roll_bar_axle_evaluate and roll_bar_axle_tangent_solve. roll_bar_axle_mass_matrix, roll_bar_axle_generalized_forces and

@@ -41,6 +41,12 @@ const char *spring_pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *spring_pendulum_body_name(int k)
+{
+    static const char names[2][4] = {"arm", "bob"};
+    return k >= 0 && k < 2 ? names[k] : NULL;
+}
+
 void spring_pendulum_precompute(spring_pendulum_params *p)
 {
     (void)p;
@@ -52,6 +58,8 @@ void spring_pendulum_precompute(spring_pendulum_params *p)
     const double t7 = t6 * p->hinge_spring_slope;
     p->precomputed[0] = t3;
     p->precomputed[1] = t7;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(2, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
@@ -378,6 +386,12 @@ spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const 
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     spring_pendulum_matrices m;
     double work[VDYN_STEP_WORK(SPRING_PENDULUM_NQ)];
+    spring_pendulum_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, SPRING_PENDULUM_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -385,6 +399,11 @@ spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const 
 int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, double speed)
 {
     spring_pendulum_matrices m;
+    spring_pendulum_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, SPRING_PENDULUM_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

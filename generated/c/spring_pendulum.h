@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   spring_pendulum_status s = spring_pendulum_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: SPRING_PENDULUM_CONVERGED 0, SPRING_PENDULUM_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   SPRING_PENDULUM_NON_FINITE 2, SPRING_PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   SPRING_PENDULUM_NON_FINITE 2, SPRING_PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged), SPRING_PENDULUM_RECOVERED 5,
+ *   SPRING_PENDULUM_BAD_INPUT 6 (a non-finite input, s.index), SPRING_PENDULUM_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call spring_pendulum_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -33,7 +37,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define SPRING_PENDULUM_FINGERPRINT 0xcb217ec7cd8847fdULL
+#define SPRING_PENDULUM_FINGERPRINT 0x5093d12d7ea8bb7cULL
 
 /* Integrator settings of the model file (the defaults of spring_pendulum_params). */
 #define SPRING_PENDULUM_DT 0.001
@@ -57,6 +61,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define SPRING_PENDULUM_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define SPRING_PENDULUM_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define SPRING_PENDULUM_BAD_PARAMETER 7
 
 /* The model's numbers; spring_pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -79,6 +88,10 @@ typedef struct {
     /* Parameter-only values of the kernels (spring_pendulum_precompute writes them: call it after
      * changing any member above; spring_pendulum_default_params does). */
     double precomputed[2];
+    /* spring_pendulum_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): spring_pendulum_step and spring_pendulum_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } spring_pendulum_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -130,9 +143,10 @@ int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_par
  * substeps (SPRING_PENDULUM_RECOVERED). outputs may be NULL. */
 spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *spring_pendulum_coordinate_name(int k);
 const char *spring_pendulum_input_name(int k);
+const char *spring_pendulum_body_name(int k);
 
 /* The kernels. spring_pendulum_default_params calls spring_pendulum_precompute; spring_pendulum_step calls
  * spring_pendulum_evaluate and spring_pendulum_tangent_solve. spring_pendulum_mass_matrix, spring_pendulum_generalized_forces and

@@ -56,6 +56,12 @@ const char *steered_knuckle_input_name(int k)
     return k >= 0 && k < 2 ? names[k] : NULL;
 }
 
+const char *steered_knuckle_body_name(int k)
+{
+    static const char names[3][8] = {"chassis", "knuckle", "wheel"};
+    return k >= 0 && k < 3 ? names[k] : NULL;
+}
+
 void steered_knuckle_precompute(steered_knuckle_params *p)
 {
     (void)p;
@@ -74,6 +80,8 @@ void steered_knuckle_precompute(steered_knuckle_params *p)
     p->precomputed[2] = t6;
     p->precomputed[3] = t8;
     p->precomputed[4] = t10;
+    /* bodies set through the struct: a rigid body's mass and inertia? */
+    p->invalid_body = vdyn_first_body_defect(3, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
 void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps)
@@ -2486,6 +2494,12 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
     steered_knuckle_matrices m;
     double work[VDYN_STEP_WORK(STEERED_KNUCKLE_NQ)];
+    steered_knuckle_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, STEERED_KNUCKLE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused;
+    }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }
@@ -2493,6 +2507,11 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
 int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, double speed)
 {
     steered_knuckle_matrices m;
+    steered_knuckle_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, STEERED_KNUCKLE_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {
+        return refused.code;
+    }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }

@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   steered_knuckle_status s = steered_knuckle_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: STEERED_KNUCKLE_CONVERGED 0, STEERED_KNUCKLE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   STEERED_KNUCKLE_NON_FINITE 2, STEERED_KNUCKLE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   STEERED_KNUCKLE_NON_FINITE 2, STEERED_KNUCKLE_DIVERGED 3 (on 2 and 3 the state is unchanged), STEERED_KNUCKLE_RECOVERED 5,
+ *   STEERED_KNUCKLE_BAD_INPUT 6 (a non-finite input, s.index), STEERED_KNUCKLE_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call steered_knuckle_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -34,7 +38,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define STEERED_KNUCKLE_FINGERPRINT 0x0f1410db7cb90d1bULL
+#define STEERED_KNUCKLE_FINGERPRINT 0xadde2809678fad81ULL
 
 /* Integrator settings of the model file (the defaults of steered_knuckle_params). */
 #define STEERED_KNUCKLE_DT 0.001
@@ -61,6 +65,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define STEERED_KNUCKLE_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define STEERED_KNUCKLE_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define STEERED_KNUCKLE_BAD_PARAMETER 7
 
 /* The model's numbers; steered_knuckle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -92,6 +101,10 @@ typedef struct {
     /* Parameter-only values of the kernels (steered_knuckle_precompute writes them: call it after
      * changing any member above; steered_knuckle_default_params does). */
     double precomputed[5];
+    /* steered_knuckle_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): steered_knuckle_step and steered_knuckle_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } steered_knuckle_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -143,9 +156,10 @@ int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_par
  * substeps (STEERED_KNUCKLE_RECOVERED). outputs may be NULL. */
 steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *steered_knuckle_coordinate_name(int k);
 const char *steered_knuckle_input_name(int k);
+const char *steered_knuckle_body_name(int k);
 
 /* The kernels. steered_knuckle_default_params calls steered_knuckle_precompute; steered_knuckle_step calls
  * steered_knuckle_evaluate and steered_knuckle_tangent_solve. steered_knuckle_mass_matrix, steered_knuckle_generalized_forces and

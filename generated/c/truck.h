@@ -12,7 +12,11 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   truck_status s = truck_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: TRUCK_CONVERGED 0, TRUCK_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   TRUCK_NON_FINITE 2, TRUCK_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   TRUCK_NON_FINITE 2, TRUCK_DIVERGED 3 (on 2 and 3 the state is unchanged), TRUCK_RECOVERED 5,
+ *   TRUCK_BAD_INPUT 6 (a non-finite input, s.index), TRUCK_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call truck_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -34,7 +38,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define TRUCK_FINGERPRINT 0x186a9e53314da019ULL
+#define TRUCK_FINGERPRINT 0x1543724399f1b4caULL
 
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
@@ -127,6 +131,11 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define TRUCK_RECOVERED 5
+/* A non-finite input (status.index: which); the step did not start. */
+#define TRUCK_BAD_INPUT 6
+/* A body's mass or inertia is not a rigid body's (status.index: which body; the
+ * params' invalid_body, body_defect); the step did not start. */
+#define TRUCK_BAD_PARAMETER 7
 
 /* The model's numbers; truck_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -196,6 +205,10 @@ typedef struct {
     /* Parameter-only values of the kernels (truck_precompute writes them: call it after
      * changing any member above; truck_default_params does). */
     double precomputed[17];
+    /* truck_precompute: -1, or the first body whose mass or inertia is not a rigid body's
+     * (vdyn_first_body_defect): truck_step and truck_init refuse to run with BAD_PARAMETER. */
+    int invalid_body;
+    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } truck_params;
 
 /* The integrator state at time t; table_clamps counts clamped table evaluations,
@@ -252,9 +265,10 @@ int truck_init(truck_state *state, const truck_params *p, const truck_inputs *in
  * substeps (TRUCK_RECOVERED). outputs may be NULL. */
 truck_status truck_step(truck_state *state, const truck_params *p, const truck_inputs *inputs, truck_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k (NULL out of range). */
 const char *truck_coordinate_name(int k);
 const char *truck_input_name(int k);
+const char *truck_body_name(int k);
 
 /* The kernels. truck_default_params calls truck_precompute; truck_step calls
  * truck_evaluate and truck_tangent_solve. truck_mass_matrix, truck_generalized_forces and

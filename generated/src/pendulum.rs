@@ -5,7 +5,7 @@ use vdyn_runtime::compiled::{CompiledKernels, CompiledModel};
 use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0xa13070da5726febb;
+pub const FINGERPRINT: u64 = 0xddd75fc9711c8360;
 /// Number of generalised coordinates.
 pub const NQ: usize = 1;
 /// Number of inputs.
@@ -34,6 +34,12 @@ pub mod coordinate {
 }
 /// The names of `coordinate`'s constants by index (for error messages).
 pub const COORDINATE_NAMES: [&str; NQ] = ["THETA"];
+/// The model file's input names by index (for error messages).
+pub const INPUT_NAMES: [&str; NI] = [];
+/// Number of bodies (the entries of `Parameters::mass` and `Parameters::inertia`).
+pub const NB: usize = 1;
+/// The model file's body names by index (for error messages).
+pub const BODY_NAMES: [&str; NB] = ["bob"];
 /// Indices of the inputs.
 pub mod input {}
 /// Indices of the output channels of [`outputs`] (empty: the model is not a vehicle).
@@ -223,8 +229,13 @@ impl CompiledModel for Model {
     const MAX_ITERATIONS: usize = MAX_ITERATIONS;
     const TOLERANCE: f64 = TOLERANCE;
     const MAX_HALVINGS: usize = MAX_HALVINGS;
+    const BODY_NAMES: &'static [&'static str] = &BODY_NAMES;
+    const INPUT_NAMES: &'static [&'static str] = &INPUT_NAMES;
     fn precomputed(p: &Parameters) -> Precomputed {
         precomputed(p)
+    }
+    fn bodies(p: &Parameters) -> (&[f64], &[[f64; 9]]) {
+        (&p.mass, &p.inertia)
     }
 }
 impl CompiledKernels<NQ, NI, NR> for Model {

@@ -6,7 +6,7 @@ use vdyn_runtime::tyre_force::RelaxationState;
 use vdyn_runtime::InputSample;
 use vdyn_runtime::table::{Axis, Table, TableValue};
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0x0f1410db7cb90d1b;
+pub const FINGERPRINT: u64 = 0xadde2809678fad81;
 /// Number of generalised coordinates.
 pub const NQ: usize = 3;
 /// Number of inputs.
@@ -47,6 +47,12 @@ pub mod coordinate {
 }
 /// The names of `coordinate`'s constants by index (for error messages).
 pub const COORDINATE_NAMES: [&str; NQ] = ["Z", "ZBAR", "PHI"];
+/// The model file's input names by index (for error messages).
+pub const INPUT_NAMES: [&str; NI] = ["steering_wheel_angle", "drive_torque"];
+/// Number of bodies (the entries of `Parameters::mass` and `Parameters::inertia`).
+pub const NB: usize = 3;
+/// The model file's body names by index (for error messages).
+pub const BODY_NAMES: [&str; NB] = ["chassis", "knuckle", "wheel"];
 /// Indices of the inputs.
 pub mod input {
     pub const STEERING_WHEEL_ANGLE: usize = 0;
@@ -2576,8 +2582,13 @@ impl CompiledModel for Model {
     const MAX_ITERATIONS: usize = MAX_ITERATIONS;
     const TOLERANCE: f64 = TOLERANCE;
     const MAX_HALVINGS: usize = MAX_HALVINGS;
+    const BODY_NAMES: &'static [&'static str] = &BODY_NAMES;
+    const INPUT_NAMES: &'static [&'static str] = &INPUT_NAMES;
     fn precomputed(p: &Parameters) -> Precomputed {
         precomputed(p)
+    }
+    fn bodies(p: &Parameters) -> (&[f64], &[[f64; 9]]) {
+        (&p.mass, &p.inertia)
     }
     fn table_clamps(p: &Parameters) -> u64 {
         0 + p.susp_fl_table.clamp_count() + p.spring_fl_table.clamp_count()

@@ -11,7 +11,7 @@ use vdyn_runtime::road::{build, RoadConfig};
 use vdyn_runtime::tyre::{MagicFormula, TyreParams, UseMode};
 use vdyn_runtime::tyre_force::{tyre_call_relaxed, TyreSetup};
 /// The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything the module and its table data are made of): what `vdyn sim` compares with the model file's lowered now.
-pub const FINGERPRINT: u64 = 0xd8fab794b272fef4;
+pub const FINGERPRINT: u64 = 0xabdcb0ff673a3b22;
 /// Number of generalised coordinates.
 pub const NQ: usize = 3;
 /// Number of inputs.
@@ -52,6 +52,12 @@ pub mod coordinate {
 }
 /// The names of `coordinate`'s constants by index (for error messages).
 pub const COORDINATE_NAMES: [&str; NQ] = ["X", "Z", "PHI"];
+/// The model file's input names by index (for error messages).
+pub const INPUT_NAMES: [&str; NI] = [];
+/// Number of bodies (the entries of `Parameters::mass` and `Parameters::inertia`).
+pub const NB: usize = 3;
+/// The model file's body names by index (for error messages).
+pub const BODY_NAMES: [&str; NB] = ["carriage", "corner", "wheel"];
 /// Indices of the inputs.
 pub mod input {}
 /// Indices of the output channels of [`outputs`] (empty: the model is not a vehicle).
@@ -690,8 +696,13 @@ impl CompiledModel for Model {
     const MAX_ITERATIONS: usize = MAX_ITERATIONS;
     const TOLERANCE: f64 = TOLERANCE;
     const MAX_HALVINGS: usize = MAX_HALVINGS;
+    const BODY_NAMES: &'static [&'static str] = &BODY_NAMES;
+    const INPUT_NAMES: &'static [&'static str] = &INPUT_NAMES;
     fn precomputed(p: &Parameters) -> Precomputed {
         precomputed(p)
+    }
+    fn bodies(p: &Parameters) -> (&[f64], &[[f64; 9]]) {
+        (&p.mass, &p.inertia)
     }
 }
 impl CompiledKernels<NQ, NI, NR> for Model {

@@ -11,8 +11,8 @@
 use crate::context::ModelValues;
 use crate::data::{spin_axis, Data};
 use crate::error::{Name, NonFiniteQuantity, SolverError};
-use crate::integrator::input_error;
 use crate::forces::{force_element, project_tyre, Accumulator, TyreResult};
+use crate::integrator::input_error;
 use crate::kinematics::forward_kinematics;
 use crate::mass_matrix::backward_pass_f64;
 use crate::model::{ForceKind, Model, TyreElement};

@@ -7,10 +7,10 @@ use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 use crate::data::{Data, NewtonWork};
 use crate::error::{Name, NonFiniteQuantity, SolverError};
-use crate::physical::{definiteness_defect, first_non_finite_input, BodyDefect};
 use crate::evaluate::evaluate;
 use crate::linear_solve::{lu_factor, lu_solve, lu_solve_slice};
 use crate::model::Model;
+use crate::physical::{definiteness_defect, first_non_finite_input, BodyDefect};
 use crate::signal::InputSample;
 pub use crate::step_driver::StepReport;
 use crate::step_driver::{recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem};

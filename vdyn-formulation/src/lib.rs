@@ -22,8 +22,8 @@
 //! equation of Parra et al., IEEE Access 8 (2020).
 
 pub use vdyn_runtime::{
-    contact, enveloping, error, linear_solve, physical, road, sample, scalar, step_driver, table, table_data,
-    tyre, tyre_force,
+    contact, enveloping, error, linear_solve, physical, road, sample, scalar, step_driver, table,
+    table_data, tyre, tyre_force,
 };
 
 pub mod context;

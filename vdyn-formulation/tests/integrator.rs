@@ -5,8 +5,8 @@
 mod common;
 
 use common::{quarter_car, unit, v3, Builder, QC_K_SUSPENSION, QC_K_TYRE, QC_SPRUNG, QC_UNSPRUNG};
-use vdyn_formulation::error::NonFiniteQuantity;
 use vdyn_formulation::energy::{kinetic_energy, potential_energy};
+use vdyn_formulation::error::NonFiniteQuantity;
 use vdyn_formulation::model::{IntegratorSettings, JointKind, Model};
 use vdyn_formulation::{
     evaluate, settle, step, Data, InputSample, SettleOptions, SolverError, State,

@@ -8,7 +8,20 @@
  *   vdyn_fmu_step(s, p, u, y), vdyn_fmu_outputs_at(s, p, u, y),
  *   vdyn_fmu_parameter(p, k) (address of tunable parameter k, NULL when none),
  *   vdyn_fmu_parameters_changed(p) (re-derives what the model precomputes from them),
+ *   vdyn_fmu_invalid_body(p, &defect) (after parameters_changed: -1, or the first body whose
+ *   mass or inertia is not a rigid body's, its VDYN_BODY_* defect in `defect`),
+ *   vdyn_fmu_parameter_name(k), vdyn_fmu_input_name(k), vdyn_fmu_body_name(k),
+ *   vdyn_fmu_coordinate_name(k) (names for log messages, NULL out of range),
+ *   vdyn_fmu_status_index(&status) (the input, body or coordinate a step status names),
  *   VDYN_FMU_INITIAL_SPEED (start value of the initial-speed parameter).
+ *
+ * Bad numbers at run time (DESIGN §5): fmi2SetReal refuses a non-finite value and a parameter
+ * set that makes a body's mass or inertia unphysical, as a whole (nothing of the call is
+ * applied), with fmi2Error and a message naming the variable through the logger; the instance
+ * stays usable. A step that fails (non-finite, diverged, refused) returns fmi2Error with a
+ * message naming the coordinate or input; the state and the outputs stay at the last good
+ * internal step (fmi2GetReal, fmi2GetRealStatus(fmi2LastSuccessfulTime) read them), and as
+ * FMI 2.0 asks after fmi2Error, the instance steps again after fmi2SetFMUstate or fmi2Reset.
  *
  * Value references: inputs 0 .. NI-1, outputs 1000 + k, the initial speed 2000, tunable
  * parameters 2001 + k (the order of modelDescription.xml, which vdyn-gen writes alongside).
@@ -22,6 +35,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "fmi2Functions.h"
@@ -75,6 +89,40 @@ static fmi2Status fail(vdyn_fmu_instance *c, const char *message)
 {
     log_message(c, fmi2Error, "logStatusError", message);
     return fmi2Error;
+}
+
+/* A name for a log message: never NULL, never a '%' (the message is the format). */
+static const char *printable(const char *name)
+{
+    return name != NULL && strchr(name, '%') == NULL ? name : "?";
+}
+
+/* The VDYN_BODY_* defect (vdyn_model.h) in words. */
+static const char *body_defect_text(int defect)
+{
+    switch (defect) {
+    case 1: return "its mass or an inertia entry is not finite";
+    case 2: return "its mass is not positive";
+    case 3: return "its inertia tensor is not symmetric";
+    case 4: return "its inertia tensor is not positive definite";
+    case 5: return "its inertia tensor breaks the triangle inequality";
+    default: return "its mass properties are not a rigid body's";
+    }
+}
+
+/* The name of the Real with value reference `vr` (an input or a tunable parameter). */
+static const char *real_name(fmi2ValueReference vr)
+{
+    if (vr < (fmi2ValueReference)VDYN_FMU_NI) {
+        return printable(vdyn_fmu_input_name((int)vr));
+    }
+    if (vr == VR_INITIAL_SPEED) {
+        return "initial_speed";
+    }
+    if (vr >= VR_PARAMETER && vr < VR_PARAMETER + (fmi2ValueReference)VDYN_FMU_NPARAMETERS) {
+        return printable(vdyn_fmu_parameter_name((int)(vr - VR_PARAMETER)));
+    }
+    return "?";
 }
 
 /* The model inputs at `tau` within the step from the communication point `t`. */
@@ -289,33 +337,64 @@ fmi2Status fmi2SetReal(fmi2Component component, const fmi2ValueReference vr[], s
 {
     vdyn_fmu_instance *c = (vdyn_fmu_instance *)component;
     size_t k;
-    int parameters = 0;
+    int parameters = 0, body, defect = 0;
+    char message[256];
     if (c == NULL || (nvr > 0 && (vr == NULL || value == NULL))) {
         return fmi2Error;
     }
     if (c->s.mode == MODE_ERROR || c->s.mode == MODE_TERMINATED) {
         return fail(c, "fmi2SetReal: the instance is terminated or in error");
     }
+    /* every value checked before any is applied: a refused call changes nothing */
     for (k = 0; k < nvr; ++k) {
-        double *a;
         if (vr[k] >= VR_OUTPUT && vr[k] < VR_INITIAL_SPEED) {
             return fail(c, "fmi2SetReal: outputs cannot be set");
         }
         if (vr[k] == VR_INITIAL_SPEED && c->s.mode == MODE_STEP) {
             return fail(c, "fmi2SetReal: the initial speed is fixed after initialization");
         }
-        a = real_address(&c->s, vr[k]);
-        if (a == NULL) {
+        if (real_address(&c->s, vr[k]) == NULL) {
             return fail(c, "fmi2SetReal: unknown value reference");
         }
         if (!isfinite(value[k])) {
-            return fail(c, "fmi2SetReal: the value is not finite");
+            snprintf(message, sizeof message,
+                     "fmi2SetReal: `%s` (value reference %u) is not finite; nothing of the call "
+                     "is applied",
+                     real_name(vr[k]), (unsigned int)vr[k]);
+            return fail(c, message);
         }
-        *a = value[k];
         parameters |= vr[k] >= VR_PARAMETER;
     }
-    if (parameters) {
-        vdyn_fmu_parameters_changed(&c->s.params);
+    if (!parameters) {
+        for (k = 0; k < nvr; ++k) {
+            *real_address(&c->s, vr[k]) = value[k];
+        }
+        return fmi2OK;
+    }
+    {
+        /* parameters: applied to a copy, checked (masses and inertias), then kept */
+        vdyn_fmu_params trial = c->s.params;
+        vdyn_fmu_snapshot *s = &c->s;
+        for (k = 0; k < nvr; ++k) {
+            if (vr[k] >= VR_PARAMETER) {
+                *vdyn_fmu_parameter(&trial, vr[k] - VR_PARAMETER) = value[k];
+            }
+        }
+        vdyn_fmu_parameters_changed(&trial);
+        body = vdyn_fmu_invalid_body(&trial, &defect);
+        if (body >= 0) {
+            snprintf(message, sizeof message,
+                     "fmi2SetReal: body `%s` (body %d): %s; nothing of the call is applied, the "
+                     "parameters in use are kept",
+                     printable(vdyn_fmu_body_name(body)), body, body_defect_text(defect));
+            return fail(c, message);
+        }
+        s->params = trial;
+        for (k = 0; k < nvr; ++k) {
+            if (vr[k] < VR_PARAMETER) {
+                *real_address(s, vr[k]) = value[k];
+            }
+        }
     }
     return fmi2OK;
 }
@@ -609,10 +688,29 @@ fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoin
                 warned = 1;
             }
         } else if (status.code != 0 && status.code != 5) {
-            /* 5: recovered by substeps, the step advanced (DESIGN §5) */
+            /* 5: recovered by substeps, the step advanced (DESIGN §5). Otherwise the state and
+             * the outputs stay at the last good internal step (the model's step does not
+             * touch them on error); FMI 2.0: after fmi2Error only fmi2SetFMUstate or
+             * fmi2Reset make the instance step again. */
+            char message[320];
+            const int index = vdyn_fmu_status_index(&status);
+            const char *what =
+                status.code == 2   ? "a non-finite value of coordinate"
+                : status.code == 6 ? "a non-finite extrapolated input"
+                : status.code == 7 ? "an unphysical mass or inertia of body"
+                                   : "the Newton iteration diverged";
+            const char *name = status.code == 2   ? vdyn_fmu_coordinate_name(index)
+                               : status.code == 6 ? vdyn_fmu_input_name(index)
+                               : status.code == 7 ? vdyn_fmu_body_name(index)
+                                                  : NULL;
+            snprintf(message, sizeof message,
+                     "fmi2DoStep: the step to t = %.9g failed (status %d): %s%s%s%s; the state "
+                     "and the outputs stay at the last good step, t = %.9g (fmi2SetFMUstate or "
+                     "fmi2Reset to go on)",
+                     s->state.t + VDYN_FMU_DT, status.code, what, name != NULL ? " `" : "",
+                     name != NULL ? printable(name) : "", name != NULL ? "`" : "", s->state.t);
             s->mode = MODE_ERROR;
-            return fail(c, status.code == 2 ? "fmi2DoStep: the step is not finite"
-                                            : "fmi2DoStep: the Newton iteration diverged");
+            return fail(c, message);
         }
     }
     /* Derivatives hold for one step; the next communication point sets them anew. */

@@ -52,7 +52,7 @@ const HEADERS: [(&str, &str); 3] = [
 const HEADERS_LICENSE: &str = include_str!("../fmi/headers/LICENSE.txt");
 
 /// The C runtime (`vdyn-runtime/c`, COMMON interface 2), embedded likewise.
-pub const C_RUNTIME: [(&str, &str); 21] = [
+pub const C_RUNTIME: [(&str, &str); 22] = [
     (
         "vdyn_runtime.h",
         include_str!("../../vdyn-runtime/c/vdyn_runtime.h"),
@@ -64,6 +64,10 @@ pub const C_RUNTIME: [(&str, &str); 21] = [
     (
         "vdyn_mf_internal.h",
         include_str!("../../vdyn-runtime/c/vdyn_mf_internal.h"),
+    ),
+    (
+        "vdyn_check.c",
+        include_str!("../../vdyn-runtime/c/vdyn_check.c"),
     ),
     (
         "vdyn_contact.c",
@@ -692,6 +696,26 @@ pub fn binding_header(spec: &FmuSpec) -> String {
         let _ = writeln!(h, "    case {k}: return &{};", p.c_lvalue);
     }
     let _ = writeln!(h, "    default: return NULL;\n    }}\n}}\n");
+    let _ = writeln!(
+        h,
+        "/* The modelDescription name of tunable parameter k (log messages). */\n\
+         static const char *vdyn_fmu_parameter_name(int k)\n{{\n    switch (k) {{"
+    );
+    for (k, p) in spec.parameters.iter().enumerate() {
+        let _ = writeln!(h, "    case {k}: return {:?};", p.name);
+    }
+    let _ = writeln!(h, "    default: return NULL;\n    }}\n}}\n");
+    let _ = writeln!(
+        h,
+        "/* Names of inputs, bodies and coordinates (log messages), the status' index, and the\n \
+         * bodies' check of {m}_precompute (bad numbers at run time, DESIGN §5). */\n\
+         static const char *vdyn_fmu_input_name(int k) {{ return {m}_input_name(k); }}\n\
+         static const char *vdyn_fmu_body_name(int k) {{ return {m}_body_name(k); }}\n\
+         static const char *vdyn_fmu_coordinate_name(int k) {{ return {m}_coordinate_name(k); }}\n\
+         static int vdyn_fmu_status_index(const vdyn_fmu_status *s) {{ return s->index; }}\n\
+         static int vdyn_fmu_invalid_body(const vdyn_fmu_params *p, int *defect)\n{{\n    \
+         *defect = p->body_defect;\n    return p->invalid_body;\n}}\n"
+    );
     let _ = writeln!(
         h,
         "/* The model file's parameters with the modelDescription start values. */\n\

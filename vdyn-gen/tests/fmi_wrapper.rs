@@ -4,7 +4,10 @@
 //! as an importer would: every required co-simulation export, input extrapolation over
 //! multi-step `fmi2DoStep`s equal (bit for bit) to the model called directly, refusal of
 //! steps that are not multiples of the internal step, FMU state get/set and serialisation
-//! round trips, and every allocation freed through the callbacks.
+//! round trips, bad numbers at run time (a NaN input, a negative or zero mass, an infinite
+//! damping refused by name with nothing applied; a step that blows up fails naming the
+//! coordinate, the state and outputs at the last good step, the instance usable again after
+//! fmi2SetFMUstate), and every allocation freed through the callbacks.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -86,5 +89,15 @@ fn the_wrapper_drives_a_model_with_the_generated_api_as_an_importer_expects() {
         stdout.contains("multiple of the model's internal step"),
         "{stdout}"
     );
+    // Bad numbers at run time: each refusal named what it refused, through the logger.
+    for message in [
+        "fmi2SetReal: `force` (value reference 0) is not finite; nothing of the call is applied",
+        "fmi2SetReal: body `block` (body 0): its mass is not positive",
+        "fmi2SetReal: `damping` (value reference 2003) is not finite",
+        "failed (status 2): a non-finite value of coordinate `x`; the state and the outputs \
+         stay at the last good step",
+    ] {
+        assert!(stdout.contains(message), "no log `{message}` in:\n{stdout}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -29,6 +29,22 @@ extern "C" {
 #define VDYN_SETTLE_FAILED 4 /* init: the static settle of a vehicle did not converge */
 #define VDYN_RECOVERED 5     /* the full step failed, `substeps` substeps converged; the state
                               * advanced (step recovery, DESIGN §5) */
+#define VDYN_BAD_INPUT 6     /* an input's value, rate or acceleration is NaN or infinite
+                              * (status.index: which input); the step did not start, the
+                              * state is unchanged */
+#define VDYN_BAD_PARAMETER 7 /* a body's mass or inertia is not a rigid body's (status.index:
+                              * which body, as <m>_precompute found it: the params' invalid_body
+                              * and body_defect); the step did not start, the state is
+                              * unchanged */
+
+/* What is wrong with a body's mass properties (vdyn_body_defect; the numbers of
+ * vdyn_runtime::physical::BodyDefect::code). */
+#define VDYN_BODY_OK 0
+#define VDYN_BODY_NON_FINITE 1
+#define VDYN_BODY_MASS_NOT_POSITIVE 2
+#define VDYN_BODY_INERTIA_NOT_SYMMETRIC 3
+#define VDYN_BODY_INERTIA_NOT_POSITIVE_DEFINITE 4
+#define VDYN_BODY_TRIANGLE_INEQUALITY 5
 
 /* Step recovery halvings beyond this are not tried (vdyn_runtime::step_driver::
  * MAX_HALVINGS_LIMIT; the model reader refuses more). */
@@ -36,12 +52,15 @@ extern "C" {
 
 /* What a step did: code (above), Newton iterations used (of the accepted solve(s), summed over
  * the substeps), the last correction's max norm, the substeps the step was solved in (1, or
- * 2^h when h halvings recovered it). */
+ * 2^h when h halvings recovered it; 0 when the step was refused), and what the code names:
+ * the input (BAD_INPUT), the body (BAD_PARAMETER) or the coordinate that turned non-finite
+ * (NON_FINITE), -1 otherwise. */
 typedef struct {
     int code;
     int iterations;
     double delta_norm;
     int substeps;
+    int index;
 } vdyn_status;
 
 /* The model's kernels behind the model-independent pointer types (the generated wrappers cast
@@ -190,6 +209,31 @@ void vdyn_lu_solve(int n, const double *a, const int *pivots, double *b);
 /* max |v_i|, and 1 when every v_i is finite. */
 double vdyn_inf_norm(const double *v, int n);
 int vdyn_all_finite(const double *v, int n);
+
+/* ---- Run-time checks of user numbers (vdyn_check.c; vdyn_runtime::physical) -------------- */
+
+/* The first i with v_i NaN or infinite, -1 when none. */
+int vdyn_first_non_finite(const double *v, int n);
+
+/* The first input whose value, rate or acceleration is not finite, -1 when none. */
+int vdyn_first_non_finite_input(int ni, const double *value, const double *rate,
+                                const double *accel);
+
+/* VDYN_BODY_OK, or what is wrong with a body of mass `mass` (kg) and inertia about its COM
+ * `inertia` (row-major 3 x 3, kg m^2): not finite, mass not positive, inertia not symmetric,
+ * not positive definite (leading minors), or breaking the triangle inequality of the principal
+ * moments (S = tr(I)/2 1 - I not positive semidefinite). */
+int vdyn_body_defect(double mass, const double inertia[9]);
+
+/* The first of nb bodies with a defect (its VDYN_BODY_* in *defect), -1 when none; inertia
+ * holds nb row-major 3 x 3 tensors one after the other. */
+int vdyn_first_body_defect(int nb, const double *mass, const double *inertia, int *defect);
+
+/* The entry check of a generated <m>_step / <m>_init: 1 and *status filled (code BAD_PARAMETER
+ * when invalid_body >= 0, else BAD_INPUT for the first non-finite input; index, no iterations,
+ * substeps 0) when the step must not start; 0 when it may. No evaluation, no allocation. */
+int vdyn_refuse_step(int invalid_body, int ni, const double *value, const double *rate,
+                     const double *accel, vdyn_status *status);
 
 #ifdef __cplusplus
 }

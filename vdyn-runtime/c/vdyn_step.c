@@ -96,15 +96,30 @@ static void trapezoidal_rates(int nq, double dt, const double *q, const double *
     }
 }
 
+/* The coordinate of the first non-finite entry of any of the vectors (n each; b, c may be
+ * NULL), -1 when none. */
+static int non_finite_coordinate(const double *a, const double *b, const double *c, int n)
+{
+    int k = vdyn_first_non_finite(a, n);
+    if (k < 0 && b != NULL) {
+        k = vdyn_first_non_finite(b, n);
+    }
+    if (k < 0 && c != NULL) {
+        k = vdyn_first_non_finite(c, n);
+    }
+    return k;
+}
+
 /* One trapezoidal solve of dt from (t, q_n, qd_n, qdd_n) (vdyn_runtime::step_driver::
  * trapezoidal_step): the accepted state in q, qd, qdd of `work`; the step's table clamps added
  * to *clamps. Returns CONVERGED, NOT_CONVERGED (q, qd, qdd hold the last iterate's state),
- * NON_FINITE or DIVERGED; *iterations and *delta_norm as the status reports them. */
+ * NON_FINITE (*culprit: the coordinate) or DIVERGED; *iterations and *delta_norm as the
+ * status reports them. */
 static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterations,
                         double tolerance, double t, const double *q_n, const double *qd_n,
                         const double *qdd_n, const void *params, const void *inputs,
                         void *matrices, double *work, unsigned long *clamps, int *iterations,
-                        double *delta_norm)
+                        double *delta_norm, int *culprit)
 {
     const int nq = model->nq;
     double *qd_star = work, *qdd_star = work + nq, *q = work + 2 * nq, *qd = work + 3 * nq;
@@ -124,11 +139,12 @@ static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterati
     }
     while (*iterations < max_iterations) {
         trapezoidal_rates(nq, dt, q, qd_star, qdd_star, qd, qdd);
-        if (!vdyn_all_finite(q, nq)) {
+        if ((*culprit = vdyn_first_non_finite(q, nq)) >= 0) {
             return VDYN_NON_FINITE;
         }
         model->evaluate(params, q, qd, inputs, matrices, clamps);
-        if (!vdyn_all_finite(member(matrices, model->forces_offset), nq)) {
+        if ((*culprit = vdyn_first_non_finite(member(matrices, model->forces_offset), nq)) >=
+            0) {
             return VDYN_NON_FINITE;
         }
         residual(model, matrices, dt, qdd, f);
@@ -138,7 +154,7 @@ static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterati
         /* T Δq = −f, T = M + dt/2 C + dt²/4 K (seed eq. 16) */
         model->tangent_solve(matrices, dt, rhs, delta);
         *iterations += 1;
-        if (!vdyn_all_finite(delta, nq)) {
+        if ((*culprit = vdyn_first_non_finite(delta, nq)) >= 0) {
             return VDYN_NON_FINITE;
         }
         *delta_norm = vdyn_inf_norm(delta, nq);
@@ -159,7 +175,7 @@ static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterati
     }
     /* No evaluation at the accepted q: its q̇, q̈ are the trapezoidal ones. */
     trapezoidal_rates(nq, dt, q, qd_star, qdd_star, qd, qdd);
-    if (!(vdyn_all_finite(q, nq) && vdyn_all_finite(qd, nq) && vdyn_all_finite(qdd, nq))) {
+    if ((*culprit = non_finite_coordinate(q, qd, qdd, nq)) >= 0) {
         return VDYN_NON_FINITE;
     }
     return converged ? VDYN_CONVERGED : VDYN_NOT_CONVERGED;
@@ -180,7 +196,7 @@ static int substeps(const vdyn_model_desc *model, const vdyn_step_settings *sett
     double *q = work + 2 * nq, *qd = work + 3 * nq, *qdd = work + 4 * nq;
     double *substep_q = work + 9 * nq, *substep_qd = work + 10 * nq;
     double *substep_qdd = work + 11 * nq;
-    int k, used;
+    int k, used, culprit;
     memcpy(substep_q, state.q, (size_t)nq * sizeof *q);
     memcpy(substep_qd, state.qd, (size_t)nq * sizeof *q);
     memcpy(substep_qdd, state.qdd, (size_t)nq * sizeof *q);
@@ -189,7 +205,7 @@ static int substeps(const vdyn_model_desc *model, const vdyn_step_settings *sett
         const double t_k = *state.t + (double)k * h;
         if (newton_solve(model, h, settings->max_iterations, settings->tolerance, t_k, substep_q,
                          substep_qd, substep_qdd, params, inputs, matrices, work, clamps, &used,
-                         delta_norm) != VDYN_CONVERGED) {
+                         delta_norm, &culprit) != VDYN_CONVERGED) {
             return 0;
         }
         *iterations += used;
@@ -214,13 +230,24 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
                                  ? settings->max_halvings
                                  : VDYN_MAX_HALVINGS_LIMIT;
     vdyn_status status;
-    int full, halvings, full_iterations;
+    int full, halvings, full_iterations, culprit = -1, full_culprit;
     double full_delta_norm;
     memset(matrices, 0, model->matrices_size);
     status.substeps = 1;
+    status.index = -1;
+    /* a state made non-finite by its owner: refused (NON_FINITE naming the coordinate), as
+     * the Rust Simulation::step refuses it */
+    if ((status.index = non_finite_coordinate(state.q, state.qd, state.qdd, nq)) >= 0) {
+        status.code = VDYN_NON_FINITE;
+        status.iterations = 0;
+        status.delta_norm = 0.0;
+        status.substeps = 0;
+        return status;
+    }
     full = newton_solve(model, settings->dt, settings->max_iterations, settings->tolerance,
                         *state.t, state.q, state.qd, state.qdd, params, inputs, matrices, work,
-                        &clamps, &status.iterations, &status.delta_norm);
+                        &clamps, &status.iterations, &status.delta_norm, &culprit);
+    full_culprit = culprit;
     status.code = full;
     full_iterations = status.iterations;
     full_delta_norm = status.delta_norm;
@@ -239,7 +266,7 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
             status.code =
                 newton_solve(model, settings->dt, settings->max_iterations, settings->tolerance,
                              *state.t, state.q, state.qd, state.qdd, params, inputs, matrices,
-                             work, &clamps, &status.iterations, &status.delta_norm);
+                             work, &clamps, &status.iterations, &status.delta_norm, &culprit);
         } else if (status.code != VDYN_RECOVERED) {
             /* not recovered: the full step's error (the state unchanged) */
             status.code = full;
@@ -248,6 +275,7 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
         }
     }
     if (status.code == VDYN_NON_FINITE || status.code == VDYN_DIVERGED) {
+        status.index = status.code == VDYN_NON_FINITE ? full_culprit : -1;
         return status;
     }
     *state.t = *state.t + settings->dt;

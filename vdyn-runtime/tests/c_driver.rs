@@ -49,6 +49,8 @@ struct Status {
     iterations: c_int,
     delta_norm: f64,
     substeps: c_int,
+    /// The input, body or coordinate the code names (-1: none).
+    index: c_int,
 }
 
 const CONVERGED: c_int = 0;

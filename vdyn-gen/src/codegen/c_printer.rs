@@ -417,7 +417,11 @@ fn header(plan: &Plan, names: &Names) -> String {
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   {p}_status s = {p}_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: {up}_CONVERGED 0, {up}_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   {up}_NON_FINITE 2, {up}_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   {up}_NON_FINITE 2, {up}_DIVERGED 3 (on 2 and 3 the state is unchanged), {up}_RECOVERED 5,
+ *   {up}_BAD_INPUT 6 (a non-finite input, s.index), {up}_BAD_PARAMETER 7 (a body's mass or
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   After changing any member of params call {p}_precompute(&params): it also checks the
+ *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -497,7 +501,12 @@ fn header(plan: &Plan, names: &Names) -> String {
          #define {up}_SETTLE_FAILED 4\n\
          /* The full step failed and was recovered by substeps (status.substeps); the state\n \
          * advanced (step recovery, DESIGN §5). */\n\
-         #define {up}_RECOVERED 5\n\n"
+         #define {up}_RECOVERED 5\n\
+         /* A non-finite input (status.index: which); the step did not start. */\n\
+         #define {up}_BAD_INPUT 6\n\
+         /* A body's mass or inertia is not a rigid body's (status.index: which body; the\n \
+         * params' invalid_body, body_defect); the step did not start. */\n\
+         #define {up}_BAD_PARAMETER 7\n\n"
     );
     let _ = writeln!(
         h,
@@ -539,7 +548,10 @@ fn header(plan: &Plan, names: &Names) -> String {
     let _ = writeln!(
         h,
         "    /* Parameter-only values of the kernels ({p}_precompute writes them: call it after\n     \
-         * changing any member above; {p}_default_params does). */\n    double precomputed[{}];",
+         * changing any member above; {p}_default_params does). */\n    double precomputed[{}];\n    \
+         /* {p}_precompute: -1, or the first body whose mass or inertia is not a rigid body's\n     \
+         * (vdyn_first_body_defect): {p}_step and {p}_init refuse to run with BAD_PARAMETER. */\n    \
+         int invalid_body;\n    int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */",
         plan.precomputed.max(1)
     );
     let _ = writeln!(h, "}} {p}_params;\n");
@@ -609,8 +621,9 @@ fn header(plan: &Plan, names: &Names) -> String {
     );
     let _ = write!(
         h,
-        "/* The model file's name of coordinate k / input k (NULL out of range). */\n\
-         const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\n"
+        "/* The model file's name of coordinate k / input k / body k (NULL out of range). */\n\
+         const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\
+         const char *{p}_body_name(int k);\n\n"
     );
     let _ = writeln!(
         h,
@@ -843,6 +856,12 @@ static vdyn_state_ref state_ref({p}_state *s)
     const vdyn_step_settings settings = {{p->dt, p->max_iterations, p->tolerance, p->max_halvings}};
     {p}_matrices m;
     double work[VDYN_STEP_WORK({up}_NQ)];
+    {p}_status refused;
+    /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
+    if (vdyn_refuse_step(p->invalid_body, {up}_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {{
+        return refused;
+    }}
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
 }}
@@ -861,11 +880,17 @@ static vdyn_state_ref state_ref({p}_state *s)
 /// `<m>_init` of a model that is not a vehicle: at rest at `q = 0` (`vdyn_init_at_rest`).
 fn init_at_rest(names: &Names) -> String {
     let p = &names.prefix;
+    let up = &names.upper;
     format!(
         r#"int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed)
 {{
     {p}_matrices m;
+    {p}_status refused;
     (void)speed;
+    if (vdyn_refuse_step(p->invalid_body, {up}_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {{
+        return refused.code;
+    }}
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
 }}
 "#
@@ -941,6 +966,11 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
     {p}_matrices m;
     double work[VDYN_INIT_WORK({up}_NQ, {up}_NF, {up}_NW)];
     int iwork[VDYN_INIT_IWORK({up}_NF)];
+    {p}_status refused;
+    if (vdyn_refuse_step(p->invalid_body, {up}_NI, inputs->value, inputs->rate, inputs->accel,
+                         &refused)) {{
+        return refused.code;
+    }}
     tyres.offset = offsets;
     tyres.low_speed = low_speeds;
     return vdyn_init_vehicle(&model_desc, &vehicle_desc, tyres, state_ref(state), p, inputs,
@@ -983,6 +1013,16 @@ fn name_tables(plan: &Plan, names: &Names) -> String {
             list.len(),
         );
     }
+    let width = plan.bodies.iter().map(|b| b.len() + 1).max().unwrap_or(1);
+    let entries: Vec<String> = plan.bodies.iter().map(|b| format!("{b:?}")).collect();
+    let _ = write!(
+        s,
+        "const char *{p}_body_name(int k)\n{{\n    static const char names[{}][{width}] = {{{}}};\n    \
+         return k >= 0 && k < {} ? names[k] : NULL;\n}}\n\n",
+        plan.bodies.len().max(1),
+        if entries.is_empty() { "\"\"".to_string() } else { entries.join(", ") },
+        plan.bodies.len(),
+    );
     s
 }
 
@@ -1007,6 +1047,23 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
             let _ = writeln!(s, "    (void){a};");
         }
         s.push_str(&kernel_body(plan, k));
+        if k.kind == KernelKind::Precompute {
+            // the run-time check of the bodies set through the struct (DESIGN §5)
+            let _ = writeln!(
+                s,
+                "    /* bodies set through the struct: a rigid body's mass and inertia? */"
+            );
+            if plan.bodies.is_empty() {
+                let _ = writeln!(s, "    p->invalid_body = -1;\n    p->body_defect = 0;");
+            } else {
+                let _ = writeln!(
+                    s,
+                    "    p->invalid_body = vdyn_first_body_defect({}, p->mass, &p->inertia[0][0], \
+                     &p->body_defect);",
+                    plan.bodies.len()
+                );
+            }
+        }
         let _ = writeln!(s, "}}\n");
     }
     s.push_str(&model_descriptor(plan, names));

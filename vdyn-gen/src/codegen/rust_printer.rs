@@ -703,6 +703,9 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
     let output_names = plan.outputs.iter().map(|c| &c.name);
     let output_units = plan.outputs.iter().map(|c| &c.unit);
     let coordinate_names = plan.coordinates.iter().map(|c| c.name.to_ascii_uppercase());
+    let input_names = plan.inputs.iter().map(|c| c.name.as_str());
+    let body_names = plan.bodies.iter().map(String::as_str);
+    let nb = Literal::usize_unsuffixed(plan.bodies.len());
     let fields = plan.parameters.iter().map(|f| {
         let name = format_ident!("{}", f.name);
         let ty = field_type(&f.shape);
@@ -1029,6 +1032,12 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
         #coordinates
         /// The names of `coordinate`'s constants by index (for error messages).
         pub const COORDINATE_NAMES: [&str; NQ] = [#(#coordinate_names),*];
+        /// The model file's input names by index (for error messages).
+        pub const INPUT_NAMES: [&str; NI] = [#(#input_names),*];
+        /// Number of bodies (the entries of `Parameters::mass` and `Parameters::inertia`).
+        pub const NB: usize = #nb;
+        /// The model file's body names by index (for error messages).
+        pub const BODY_NAMES: [&str; NB] = [#(#body_names),*];
         #inputs
         #output_module
 
@@ -1176,9 +1185,15 @@ fn model_impls(plan: &Plan, table_names: &[Ident]) -> TokenStream {
             const MAX_ITERATIONS: usize = MAX_ITERATIONS;
             const TOLERANCE: f64 = TOLERANCE;
             const MAX_HALVINGS: usize = MAX_HALVINGS;
+            const BODY_NAMES: &'static [&'static str] = &BODY_NAMES;
+            const INPUT_NAMES: &'static [&'static str] = &INPUT_NAMES;
 
             fn precomputed(p: &Parameters) -> Precomputed {
                 precomputed(p)
+            }
+
+            fn bodies(p: &Parameters) -> (&[f64], &[[f64; 9]]) {
+                (&p.mass, &p.inertia)
             }
 
             #table_clamps

@@ -12,6 +12,8 @@
 
 static int failures = 0;
 static size_t live_allocations = 0;
+/* The last message the FMU logged (bad numbers are reported through the logger). */
+static char last_message[1024];
 
 #define CHECK(cond, ...)                                                                     \
     do {                                                                                     \
@@ -28,6 +30,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 {
     (void)env;
     printf("log [%s] %d %s: %s\n", name, (int)status, category, message);
+    snprintf(last_message, sizeof last_message, "%s", message);
 }
 
 static void *allocate(size_t n, size_t size)
@@ -167,6 +170,60 @@ int main(int argc, char **argv)
             free(bytes);
             CHECK(fmi2FreeFMUstate(c, &saved) == fmi2OK && saved == NULL, "free state");
             CHECK(fmi2FreeFMUstate(c, &restored) == fmi2OK, "free state");
+        }
+        /* bad numbers at run time (DESIGN §5): refused with fmi2Error and a message naming the
+         * variable, nothing applied, the instance usable; a step that blows up: fmi2Error
+         * naming the coordinate, the state and outputs at the last good step */
+        {
+            fmi2ValueReference vr_m = 2001, vr_c = 2003, vr_kc[2] = {2002, 2003};
+            double t_good, t_after, before[3], after[3], mass, bad, pair[2];
+            fmi2FMUstate good = NULL;
+            CHECK(fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t_good) == fmi2OK, "time");
+            bad = NAN;
+            CHECK(fmi2SetReal(c, &vr_u, 1, &bad) == fmi2Error, "a NaN input is refused");
+            CHECK(strstr(last_message, "`force`") != NULL, "the input is named: %s",
+                  last_message);
+            bad = -1.0;
+            CHECK(fmi2SetReal(c, &vr_m, 1, &bad) == fmi2Error, "a negative mass is refused");
+            CHECK(strstr(last_message, "body `block`") != NULL &&
+                      strstr(last_message, "not positive") != NULL,
+                  "the body is named: %s", last_message);
+            bad = 0.0;
+            CHECK(fmi2SetReal(c, &vr_m, 1, &bad) == fmi2Error, "a zero mass is refused");
+            /* a call with a good and a bad value applies neither */
+            pair[0] = 99.0;
+            pair[1] = INFINITY;
+            CHECK(fmi2SetReal(c, vr_kc, 2, pair) == fmi2Error, "an infinite damping");
+            CHECK(strstr(last_message, "`damping`") != NULL, "named: %s", last_message);
+            CHECK(fmi2GetReal(c, &vr_m, 1, &mass) == fmi2OK && mass == 2.0, "mass kept %g",
+                  mass);
+            CHECK(fmi2GetReal(c, &vr_k, 1, &k_value) == fmi2OK && k_value == 80.0,
+                  "stiffness kept %g", k_value);
+            CHECK(fmi2GetReal(c, &vr_c, 1, &bad) == fmi2OK && bad == 0.5, "damping kept");
+            CHECK(fmi2DoStep(c, t_good, 0.01, fmi2True) == fmi2OK, "usable after refusals");
+            CHECK(fmi2GetFMUstate(c, &good) == fmi2OK, "save the good state");
+            /* a stiffness and a force that overflow the step: the state turns non-finite */
+            CHECK(fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t_good) == fmi2OK, "time");
+            CHECK(fmi2GetReal(c, vr_x, 3, before) == fmi2OK, "outputs before");
+            k_value = before[0] >= 0.0 ? 1.0e308 : -1.0e308;
+            bad = -1.79e308;
+            CHECK(fmi2SetReal(c, &vr_k, 1, &k_value) == fmi2OK, "a huge stiffness is finite");
+            CHECK(fmi2SetReal(c, &vr_u, 1, &bad) == fmi2OK, "a huge force is finite");
+            CHECK(fmi2DoStep(c, t_good, 0.01, fmi2True) == fmi2Error, "the blow-up is an error");
+            CHECK(strstr(last_message, "coordinate `x`") != NULL, "coordinate named: %s",
+                  last_message);
+            CHECK(fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t_after) == fmi2OK &&
+                      t_after == t_good,
+                  "the last good step: %g vs %g", t_after, t_good);
+            CHECK(fmi2GetReal(c, vr_x, 3, after) == fmi2OK &&
+                      memcmp(before, after, sizeof before) == 0 && isfinite(after[0]) &&
+                      isfinite(after[1]),
+                  "the outputs stay at the last good step");
+            CHECK(fmi2DoStep(c, t_good, 0.01, fmi2True) == fmi2Error, "no step after fmi2Error");
+            CHECK(fmi2SetFMUstate(c, good) == fmi2OK, "restore the good state");
+            CHECK(fmi2DoStep(c, t_good, 0.01, fmi2True) == fmi2OK, "usable after restoring");
+            CHECK(fmi2GetReal(c, vr_x, 3, after) == fmi2OK && isfinite(after[0]), "finite");
+            CHECK(fmi2FreeFMUstate(c, &good) == fmi2OK, "free state");
         }
         CHECK(fmi2Terminate(c) == fmi2OK, "terminate");
         CHECK(fmi2DoStep(c, 0.0, 0.001, fmi2True) == fmi2Error, "no step after terminate");

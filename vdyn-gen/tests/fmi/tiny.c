@@ -31,7 +31,7 @@ int tiny_init(tiny_state *s, const tiny_params *p, const tiny_inputs *u, double 
 
 tiny_status tiny_step(tiny_state *s, const tiny_params *p, const tiny_inputs *u, tiny_outputs *y)
 {
-    tiny_status st = {0, 1, 0.0};
+    tiny_status st = {0, 1, 0.0, -1};
     const double h = DT, m = p->mass[0], k = p->stiffness, c = p->damping;
     /* q1 = q + h qd + h²/4 (qdd + qdd1), qd1 = qd + h/2 (qdd + qdd1), m qdd1 = u − k q1 − c qd1 */
     double a = m + c * h / 2.0 + k * h * h / 4.0;
@@ -42,6 +42,7 @@ tiny_status tiny_step(tiny_state *s, const tiny_params *p, const tiny_inputs *u,
     double qd1 = s->qd[0] + h / 2.0 * (s->qdd[0] + qdd1);
     if (!(isfinite(q1) && isfinite(qd1))) {
         st.code = 2;
+        st.index = 0;
         return st;
     }
     s->t += h;

@@ -18,7 +18,7 @@ typedef struct { double mass[1]; double stiffness; double damping; } tiny_params
 typedef struct { double t, q[TINY_NQ], qd[TINY_NQ], qdd[TINY_NQ]; unsigned long table_clamps; } tiny_state;
 typedef struct { double value[TINY_NI], rate[TINY_NI], accel[TINY_NI]; } tiny_inputs;
 typedef struct { double y[TINY_NO]; } tiny_outputs;
-typedef struct { int code; int iterations; double delta_norm; } tiny_status;
+typedef struct { int code; int iterations; double delta_norm; int index; } tiny_status;
 
 void tiny_default_params(tiny_params *p);
 int tiny_init(tiny_state *s, const tiny_params *p, const tiny_inputs *u, double speed);

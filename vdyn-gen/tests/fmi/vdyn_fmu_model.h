@@ -1,4 +1,5 @@
 /* The wrapper's model binding for the tiny fixture (vdyn-gen writes this file per model). */
+#include <math.h>
 #include <stddef.h>
 #include "tiny.h"
 
@@ -37,6 +38,24 @@ static void vdyn_fmu_outputs_at(const vdyn_fmu_state *s, const vdyn_fmu_params *
 {
     tiny_outputs_at(s, p, u, y);
 }
+
+/* The fixture's one body is a point mass: only its mass is checked. */
+static int vdyn_fmu_invalid_body(const vdyn_fmu_params *p, int *defect)
+{
+    *defect = isfinite(p->mass[0]) ? 2 : 1;
+    return isfinite(p->mass[0]) && p->mass[0] > 0.0 ? -1 : 0;
+}
+
+static const char *vdyn_fmu_parameter_name(int k)
+{
+    static const char *const names[3] = {"mass_block", "stiffness", "damping"};
+    return k >= 0 && k < 3 ? names[k] : NULL;
+}
+
+static const char *vdyn_fmu_input_name(int k) { return k == 0 ? "force" : NULL; }
+static const char *vdyn_fmu_body_name(int k) { return k == 0 ? "block" : NULL; }
+static const char *vdyn_fmu_coordinate_name(int k) { return k == 0 ? "x" : NULL; }
+static int vdyn_fmu_status_index(const vdyn_fmu_status *s) { return s->index; }
 
 static double *vdyn_fmu_parameter(vdyn_fmu_params *p, unsigned int k)
 {
