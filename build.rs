@@ -78,6 +78,13 @@ fn main() {
          \x20   /// Stage kernel `stage` (0 `<m>_mass_matrix`, 1 `<m>_generalized_forces`, 2 `<m>_tangent_matrices`)\n\
          \x20   /// into zeroed matrices: `(M, Q, K, C)` row-major.\n\
          \x20   fn stage(&self, stage: usize, q: &[f64], qd: &[f64], inputs: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);\n\
+         \x20   /// Body `b`'s mass and inertia written into the parameter struct, then `<m>_precompute`\n\
+         \x20   /// (which checks them): `(invalid_body, body_defect)` of the struct afterwards.\n\
+         \x20   fn set_body(&mut self, b: usize, mass: f64, inertia: &[f64; 9]) -> (i32, i32);\n\
+         \x20   /// Body `b`'s mass and inertia in the parameter struct.\n\
+         \x20   fn body(&self, b: usize) -> (f64, [f64; 9]);\n\
+         \x20   /// Gravity written into the parameter struct, then `<m>_precompute`.\n\
+         \x20   fn set_gravity(&mut self, g: [f64; 3]);\n\
          }\n\n",
     );
     let mut registry = String::new();
@@ -99,7 +106,17 @@ fn main() {
         let _ = writeln!(
             shim,
             "#include \"{stem}.h\"\nsize_t vdyn_c_{stem}_params_size(void);\n\
-             size_t vdyn_c_{stem}_params_size(void) {{ return sizeof({stem}_params); }}"
+             size_t vdyn_c_{stem}_params_size(void) {{ return sizeof({stem}_params); }}\n\
+             double *vdyn_c_{stem}_mass({stem}_params *p);\n\
+             double *vdyn_c_{stem}_mass({stem}_params *p) {{ return p->mass; }}\n\
+             double *vdyn_c_{stem}_inertia({stem}_params *p);\n\
+             double *vdyn_c_{stem}_inertia({stem}_params *p) {{ return &p->inertia[0][0]; }}\n\
+             int *vdyn_c_{stem}_invalid_body({stem}_params *p);\n\
+             int *vdyn_c_{stem}_invalid_body({stem}_params *p) {{ return &p->invalid_body; }}\n\
+             int *vdyn_c_{stem}_body_defect({stem}_params *p);\n\
+             int *vdyn_c_{stem}_body_defect({stem}_params *p) {{ return &p->body_defect; }}\n\
+             double *vdyn_c_{stem}_gravity({stem}_params *p);\n\
+             double *vdyn_c_{stem}_gravity({stem}_params *p) {{ return p->gravity; }}"
         );
         let tyres = if nt > 0 {
             format!(
@@ -137,6 +154,12 @@ pub mod {stem} {{
         fn {stem}_generalized_forces(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
         fn {stem}_tangent_matrices(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
         fn vdyn_c_{stem}_params_size() -> usize;
+        fn {stem}_precompute(p: *mut u64);
+        fn vdyn_c_{stem}_mass(p: *mut u64) -> *mut f64;
+        fn vdyn_c_{stem}_inertia(p: *mut u64) -> *mut f64;
+        fn vdyn_c_{stem}_invalid_body(p: *mut u64) -> *mut c_int;
+        fn vdyn_c_{stem}_body_defect(p: *mut u64) -> *mut c_int;
+        fn vdyn_c_{stem}_gravity(p: *mut u64) -> *mut f64;
     }}
     /// The C parameter struct, filled by `<m>_default_params`, in an 8-byte aligned buffer.
     pub fn default_params() -> Vec<u64> {{
@@ -207,6 +230,33 @@ pub mod {stem} {{
         }}
         fn stage(&self, stage: usize, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
             self.run_kernel([{stem}_mass_matrix as Kernel, {stem}_generalized_forces as Kernel, {stem}_tangent_matrices as Kernel][stage], q, qd, samples)
+        }}
+        fn set_body(&mut self, b: usize, mass: f64, inertia: &[f64; 9]) -> (i32, i32) {{
+            let p = self.params.as_mut_ptr();
+            // SAFETY: the struct's `mass[NB]` and `inertia[NB][9]`; the caller's b < NB.
+            unsafe {{
+                *vdyn_c_{stem}_mass(p).add(b) = mass;
+                std::ptr::copy_nonoverlapping(inertia.as_ptr(), vdyn_c_{stem}_inertia(p).add(9 * b), 9);
+                {stem}_precompute(p);
+                (*vdyn_c_{stem}_invalid_body(p), *vdyn_c_{stem}_body_defect(p))
+            }}
+        }}
+        fn body(&self, b: usize) -> (f64, [f64; 9]) {{
+            let p = self.params.as_ptr() as *mut u64;
+            let mut inertia = [0.0; 9];
+            // SAFETY: as in `set_body`; read only.
+            unsafe {{
+                std::ptr::copy_nonoverlapping(vdyn_c_{stem}_inertia(p).add(9 * b), inertia.as_mut_ptr(), 9);
+                (*vdyn_c_{stem}_mass(p).add(b), inertia)
+            }}
+        }}
+        fn set_gravity(&mut self, g: [f64; 3]) {{
+            let p = self.params.as_mut_ptr();
+            // SAFETY: the struct's `gravity[3]`.
+            unsafe {{
+                std::ptr::copy_nonoverlapping(g.as_ptr(), vdyn_c_{stem}_gravity(p), 3);
+                {stem}_precompute(p);
+            }}
         }}
     }}
 }}

@@ -4,6 +4,8 @@
 //! steering ramp (5 ms communication steps, inputs with their derivatives, an FMU state saved,
 //! restored and serialised halfway), and every output channel is compared with
 //! `vdyn sim MODEL replay` on the same input file to 1e-6 (`|Δ| ≤ 1e-6 max(1, |value|)`).
+//! Then `tests/fmu_bad_numbers.py` feeds the same FMU bad numbers (a NaN steering angle, an
+//! infinite torque, a chassis mass of −1 and 0, a tyre scaling that overflows the forces).
 //! The Python environment (with fmpy) is made by `tests/python-env.sh`; without it the test
 //! fails.
 
@@ -154,5 +156,21 @@ fn the_truck_fmu_validates_in_fmpy_and_reproduces_vdyn_sim() {
         worst.1,
         worst.2
     );
+
+    // Bad numbers at run time (issue 11 item 5): refused by name through the FMI logger, the
+    // FMU at its last good step and usable again (tests/fmu_bad_numbers.py).
+    let out = Command::new(python())
+        .arg(repo().join("tests/fmu_bad_numbers.py"))
+        .arg(&fmu)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    eprintln!("{stdout}");
+    assert!(
+        out.status.success(),
+        "fmu_bad_numbers.py failed:\n{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("bad numbers: 0 failure(s)"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }

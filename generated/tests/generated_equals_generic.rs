@@ -194,7 +194,7 @@ fn parameters_are_loads_not_constants() {
     let mut sim =
         g::Simulation::new(defaults, g::Settings::default(), 0.0, q, qd, &[]).expect("initial");
     assert_eq!(sim.matrices, unchanged);
-    sim.set_parameters(p.clone());
+    sim.set_parameters(p.clone()).expect("physical parameters");
     vdyn_formulation::Dynamics::evaluate(&mut sim, &[]).expect("evaluate");
     assert_eq!(sim.matrices, out);
     assert_eq!(sim.parameters().mass, p.mass);

@@ -179,15 +179,17 @@ fn csv_io(e: csv::Error) -> std::io::Error {
 /// [`SolverError`] (Newton iterations, `‖f‖∞`, the coordinate named).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct StepDiagnostics {
-    /// `diverged`, `non_finite`, or another [`SolverError`] kind.
+    /// `diverged`, `non_finite`, `non_finite_input`, `invalid_parameter`, or another
+    /// [`SolverError`] kind.
     pub kind: &'static str,
     /// Newton iterations done in the failing step.
     pub iterations: Option<usize>,
     /// `‖f‖∞` of the last residual evaluated, N or N m.
     pub residual_norm: Option<f64>,
-    /// The coordinate the failure names.
+    /// The coordinate the failure names (a non-finite value's coordinate, the matrix row).
     pub coordinate: Option<String>,
-    /// For a non-finite value: which quantity.
+    /// For a non-finite value: which quantity (`position`, `generalised force`, `tyre force`
+    /// …); the input, body or element named otherwise.
     pub what: Option<String>,
 }
 
@@ -208,11 +210,29 @@ impl StepDiagnostics {
                 what: None,
             },
             SolverError::NonFinite {
-                what, iteration, ..
+                quantity,
+                coordinate,
+                element,
+                iteration,
+                ..
             } => StepDiagnostics {
                 kind: "non_finite",
                 iterations: *iteration,
-                what: Some(what.clone()),
+                coordinate: coordinate.as_ref().map(|c| c.to_string()),
+                what: Some(match element {
+                    Some(e) => format!("{quantity} of `{e}`"),
+                    None => quantity.label().to_string(),
+                }),
+                ..StepDiagnostics::default()
+            },
+            SolverError::NonFiniteInput { name, .. } => StepDiagnostics {
+                kind: "non_finite_input",
+                what: Some(format!("input `{name}`")),
+                ..StepDiagnostics::default()
+            },
+            SolverError::InvalidParameter { name, defect, .. } => StepDiagnostics {
+                kind: "invalid_parameter",
+                what: Some(format!("body `{name}`: {defect}")),
                 ..StepDiagnostics::default()
             },
             SolverError::Degenerate { element, .. } => StepDiagnostics {
@@ -261,33 +281,46 @@ impl StepDiagnostics {
 /// coordinates by their Rust constants (`PHI_FL` for `phi_fl`), the generic solver by the
 /// model's names; diagnostics of either solver name the model's coordinate.
 pub fn with_model_coordinate(model: &Model, error: SolverError) -> SolverError {
+    let model_name = |name: String| {
+        model
+            .coordinates
+            .iter()
+            .find(|c| c.name == name)
+            .or_else(|| {
+                model
+                    .coordinates
+                    .iter()
+                    .find(|c| c.name.to_ascii_uppercase() == name)
+            })
+            .map_or(name, |c| c.name.clone())
+    };
     match error {
+        SolverError::NonFinite {
+            quantity,
+            coordinate: Some(name),
+            element,
+            t,
+            iteration,
+        } => SolverError::NonFinite {
+            quantity,
+            coordinate: Some(model_name(name.into_owned()).into()),
+            element,
+            t,
+            iteration,
+        },
         SolverError::Diverged {
             t,
             iteration,
             reason,
             residual_norm,
             coordinate: Some(name),
-        } => {
-            let named = model
-                .coordinates
-                .iter()
-                .find(|c| c.name == name)
-                .or_else(|| {
-                    model
-                        .coordinates
-                        .iter()
-                        .find(|c| c.name.to_ascii_uppercase() == name)
-                })
-                .map_or(name, |c| c.name.clone());
-            SolverError::Diverged {
-                t,
-                iteration,
-                reason,
-                residual_norm,
-                coordinate: Some(named),
-            }
-        }
+        } => SolverError::Diverged {
+            t,
+            iteration,
+            reason,
+            residual_norm,
+            coordinate: Some(model_name(name)),
+        },
         other => other,
     }
 }
@@ -333,6 +366,64 @@ mod tests {
                 d.coordinate.as_deref()
             ),
             ("diverged", Some(3), Some(12.5), Some("alpha_ra"))
+        );
+    }
+
+    #[test]
+    fn diagnostics_of_bad_numbers_name_the_coordinate_input_or_body() {
+        use vdyn_formulation::error::NonFiniteQuantity;
+        use vdyn_formulation::physical::BodyDefect;
+        let e = SolverError::NonFinite {
+            quantity: NonFiniteQuantity::GeneralisedForce,
+            coordinate: Some("Z_WHEEL".into()),
+            element: None,
+            t: 0.5,
+            iteration: Some(1),
+        };
+        let d = StepDiagnostics::of(&e);
+        assert_eq!(
+            (d.kind, d.iterations, d.coordinate.as_deref(), d.what.as_deref()),
+            (
+                "non_finite",
+                Some(1),
+                Some("Z_WHEEL"),
+                Some("generalised force")
+            )
+        );
+        let e = SolverError::NonFinite {
+            quantity: NonFiniteQuantity::TyreForce,
+            coordinate: None,
+            element: Some("tyre_fl".into()),
+            t: 0.5,
+            iteration: None,
+        };
+        let d = StepDiagnostics::of(&e);
+        assert_eq!(d.what.as_deref(), Some("tyre force of `tyre_fl`"));
+        let e = SolverError::NonFiniteInput {
+            index: 0,
+            name: "steering_wheel_angle".into(),
+            value: f64::NAN,
+            rate: 0.0,
+            accel: 0.0,
+            t: 1.0,
+        };
+        let d = StepDiagnostics::of(&e);
+        assert_eq!(
+            (d.kind, d.what.as_deref()),
+            ("non_finite_input", Some("input `steering_wheel_angle`"))
+        );
+        let e = SolverError::InvalidParameter {
+            index: 0,
+            name: "chassis".into(),
+            defect: BodyDefect::MassNotPositive { mass: -1.0 },
+        };
+        let d = StepDiagnostics::of(&e);
+        assert_eq!(
+            (d.kind, d.what.as_deref()),
+            (
+                "invalid_parameter",
+                Some("body `chassis`: its mass -1 kg is not positive")
+            )
         );
     }
 }
