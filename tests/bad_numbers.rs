@@ -118,15 +118,20 @@ fn refused_state(what: &str, e: &SolverError, quantity: NonFiniteQuantity, coord
 #[test]
 fn generic_solver_refuses_bad_numbers_by_name_and_keeps_the_last_good_state() {
     let model = model_file("steered_knuckle");
-    let mut sim = GenericSimulation::new(model.clone(), 0.0, &[0.0; 3], &[0.0; 3], &good_inputs(0.0))
-        .expect("start");
+    let mut sim =
+        GenericSimulation::new(model.clone(), 0.0, &[0.0; 3], &[0.0; 3], &good_inputs(0.0))
+            .expect("start");
     refuses_non_finite_inputs(&mut sim, "generic");
 
     // masses and inertias through the API: refused, the body unchanged, the run going on
     let body = model.bodies[0].clone();
     let diag = |a: f64, b: f64, c: f64| Matrix3::from_diagonal(&Vector3::new(a, b, c));
     for (mass, inertia, defect) in [
-        (-1.0, body.inertia, BodyDefect::MassNotPositive { mass: -1.0 }),
+        (
+            -1.0,
+            body.inertia,
+            BodyDefect::MassNotPositive { mass: -1.0 },
+        ),
         (0.0, body.inertia, BodyDefect::MassNotPositive { mass: 0.0 }),
         (
             body.mass,
@@ -292,7 +297,8 @@ fn the_generated_truck_refuses_a_nan_steering_angle_and_a_negative_chassis_mass(
     let vehicle = Vehicle::from_model(&model).expect("vehicle");
     let mut data = vdyn_formulation::Data::new(&model).expect("data");
     let inputs = [InputSample::default(); truck::NI];
-    let settled = settle_at_speed(&model, &mut data, &vehicle, 80.0 / 3.6, &inputs).expect("settle");
+    let settled =
+        settle_at_speed(&model, &mut data, &vehicle, 80.0 / 3.6, &inputs).expect("settle");
     let (mut q, mut qd) = ([0.0; truck::NQ], [0.0; truck::NQ]);
     q.copy_from_slice(settled.q.as_slice());
     qd.copy_from_slice(settled.qd.as_slice());
@@ -363,7 +369,10 @@ fn generated_c_refuses_bad_numbers_with_status_codes_naming_them() {
     ] {
         let before = c_snapshot(c.as_ref());
         let s = c.step(&with(input, sample, c.time() + 0.001));
-        assert_eq!((s.code, s.index, s.iterations), (C_BAD_INPUT, input as i32, 0));
+        assert_eq!(
+            (s.code, s.index, s.iterations),
+            (C_BAD_INPUT, input as i32, 0)
+        );
         assert_eq!(c_snapshot(c.as_ref()), before);
     }
     c_run(c.as_mut());
@@ -372,9 +381,24 @@ fn generated_c_refuses_bad_numbers_with_status_codes_naming_them() {
     for (body, m, i, defect) in [
         (0, -1.0, inertia, 2),
         (0, 0.0, inertia, 2),
-        (0, mass, [60.0, 0.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, -150.0], 4),
-        (0, mass, [60.0, 0.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, 200.0], 5),
-        (0, mass, [60.0, 1.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, 150.0], 3),
+        (
+            0,
+            mass,
+            [60.0, 0.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, -150.0],
+            4,
+        ),
+        (
+            0,
+            mass,
+            [60.0, 0.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, 200.0],
+            5,
+        ),
+        (
+            0,
+            mass,
+            [60.0, 1.0, 0.0, 0.0, 120.0, 0.0, 0.0, 0.0, 150.0],
+            3,
+        ),
     ] {
         assert_eq!(c.set_body(body, m, &i), (body as i32, defect));
         let before = c_snapshot(c.as_ref());

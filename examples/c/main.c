@@ -93,8 +93,11 @@ int main(int argc, char **argv)
         status = truck_step(&state, &params, &inputs, &outputs);
         clock_gettime(CLOCK_MONOTONIC, &after);
         /* RECOVERED (substeps) and NOT_CONVERGED advanced the state: the loop goes on */
-        if (status.code == TRUCK_NON_FINITE || status.code == TRUCK_DIVERGED) {
-            fprintf(stderr, "step %ld at t = %.3f s failed: code %d\n", n, state.t, status.code);
+        if (status.code == TRUCK_NON_FINITE || status.code == TRUCK_DIVERGED ||
+            status.code == TRUCK_BAD_INPUT || status.code == TRUCK_BAD_PARAMETER) {
+            /* the state stays at the last good step; index: the coordinate, input or body */
+            fprintf(stderr, "step %ld at t = %.3f s failed: code %d (index %d)\n", n, state.t,
+                    status.code, status.index);
             return 1;
         }
         step_us[n] = 1e6 * seconds_between(&before, &after);

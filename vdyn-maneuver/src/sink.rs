@@ -382,7 +382,12 @@ mod tests {
         };
         let d = StepDiagnostics::of(&e);
         assert_eq!(
-            (d.kind, d.iterations, d.coordinate.as_deref(), d.what.as_deref()),
+            (
+                d.kind,
+                d.iterations,
+                d.coordinate.as_deref(),
+                d.what.as_deref()
+            ),
             (
                 "non_finite",
                 Some(1),
