@@ -57,7 +57,7 @@ def main():
     torque = next(v for v in inputs if "torque" in v.name or v.name.startswith("drive"))
     mass = next(v for v in md.modelVariables if v.causality == "parameter" and v.name.startswith("mass_"))
     lmuy = next(v for v in md.modelVariables if v.name.endswith("_lmuy"))
-    step = md.defaultExperiment.stepSize * 5
+    step = float(md.defaultExperiment.stepSize) * 5
 
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = fmi2CallbackLoggerTYPE(logger)
