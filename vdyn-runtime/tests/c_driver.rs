@@ -49,6 +49,8 @@ struct Status {
     iterations: c_int,
     delta_norm: f64,
     substeps: c_int,
+    /// The input, body or coordinate the code names (-1: none).
+    index: c_int,
 }
 
 const CONVERGED: c_int = 0;
@@ -372,7 +374,9 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
         let (q, qd) = (q[0], qd[0]);
         if !q.is_finite() {
             return Err(vdyn_runtime::SolverError::NonFinite {
-                what: "position".into(),
+                quantity: vdyn_runtime::error::NonFiniteQuantity::Position,
+                coordinate: Some("x".into()),
+                element: None,
                 t,
                 iteration: Some(iteration),
             });
@@ -386,7 +390,9 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
         self.stiffness = p.stiffness_scale * (p.stiffness + 3.0 * p.cubic * q * q);
         if !self.forces[0].is_finite() {
             return Err(vdyn_runtime::SolverError::NonFinite {
-                what: "force".into(),
+                quantity: vdyn_runtime::error::NonFiniteQuantity::GeneralisedForce,
+                coordinate: Some("x".into()),
+                element: None,
                 t,
                 iteration: Some(iteration),
             });
