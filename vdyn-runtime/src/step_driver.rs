@@ -229,6 +229,93 @@ fn trapezoidal_rates(w: &mut NewtonBuffers<'_>, dt: f64) {
     }
 }
 
+/// Why one trapezoidal solve failed, in typed fields: rendered into a [`SolverError`] (its
+/// message formatted, its coordinate named) only when the step fails, so an attempt that step
+/// recovery discards allocates nothing ([`recovering_step`]; no allocation on the step path).
+#[derive(Debug, Clone, PartialEq)]
+enum SolveFailure {
+    /// The tangent has no usable pivot in `column`.
+    Singular {
+        t: f64,
+        iteration: usize,
+        residual_norm: f64,
+        column: usize,
+    },
+    /// The Newton correction ran away; `column` has its largest entry.
+    Runaway {
+        t: f64,
+        iteration: usize,
+        delta_norm: f64,
+        previous_delta: f64,
+        residual_norm: f64,
+        column: usize,
+    },
+    /// A non-finite `what` (`Newton correction`, `position`, `rate`, `acceleration`) of
+    /// coordinate `column`.
+    NonFinite {
+        what: &'static str,
+        column: usize,
+        t: f64,
+        iteration: usize,
+    },
+    /// The system's own error (its evaluation, the buffers' lengths), as it gave it.
+    System(SolverError),
+}
+
+impl SolveFailure {
+    /// The error the caller sees (the messages [`trapezoidal_step`] has always given).
+    fn render<S: NewtonSystem + ?Sized>(self, system: &S) -> SolverError {
+        match self {
+            SolveFailure::Singular {
+                t,
+                iteration,
+                residual_norm,
+                column,
+            } => {
+                let label = system.coordinate_label(column);
+                SolverError::Diverged {
+                    t,
+                    iteration,
+                    reason: format!("singular tangent (no pivot in the column of {label})"),
+                    residual_norm: Some(residual_norm),
+                    coordinate: Some(coordinate_name(&label)),
+                }
+            }
+            SolveFailure::Runaway {
+                t,
+                iteration,
+                delta_norm,
+                previous_delta,
+                residual_norm,
+                column,
+            } => SolverError::Diverged {
+                t,
+                iteration,
+                reason: if iteration == 1 {
+                    format!("the first Newton correction is {delta_norm:.3e}")
+                } else {
+                    format!(
+                        "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
+                    )
+                },
+                residual_norm: Some(residual_norm),
+                coordinate: Some(coordinate_name(&system.coordinate_label(column))),
+            },
+            SolveFailure::NonFinite {
+                what,
+                column,
+                t,
+                iteration,
+            } => SolverError::NonFinite {
+                what: format!("{what} of {}", system.coordinate_label(column)),
+                t,
+                iteration: Some(iteration),
+            },
+            SolveFailure::System(error) => error,
+        }
+    }
+}
+
 /// One trapezoidal step of `settings.dt` from the state `(t, q_n, q̇_n, q̈_n)`, the system's
 /// inputs sampled at `t + dt` (seed eqs. 9–16). On success the accepted state (at `t + dt`)
 /// is in `work.q`, `work.qd`, `work.qdd`; on error the caller keeps its state (never a NaN
@@ -245,12 +332,25 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
     q_n: &[f64],
     qd_n: &[f64],
     qdd_n: &[f64],
-    mut work: NewtonBuffers<'_>,
+    work: NewtonBuffers<'_>,
 ) -> Result<StepReport, SolverError> {
+    solve(system, settings, t, q_n, qd_n, qdd_n, work).map_err(|f| f.render(system))
+}
+
+/// [`trapezoidal_step`] with its failure typed, not yet rendered.
+fn solve<S: NewtonSystem + ?Sized>(
+    system: &mut S,
+    settings: NewtonSettings,
+    t: f64,
+    q_n: &[f64],
+    qd_n: &[f64],
+    qdd_n: &[f64],
+    mut work: NewtonBuffers<'_>,
+) -> Result<StepReport, SolveFailure> {
     let nq = q_n.len();
     let lengths = work.lengths();
     if qd_n.len() != nq || qdd_n.len() != nq || lengths.iter().any(|&n| n != nq) {
-        return Err(SolverError::Dimension {
+        return Err(SolveFailure::System(SolverError::Dimension {
             what: "state",
             expected: nq,
             found: [qd_n.len(), qdd_n.len()]
@@ -258,7 +358,7 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
                 .chain(lengths)
                 .find(|&n| n != nq)
                 .unwrap_or(nq),
-        });
+        }));
     }
     let NewtonSettings {
         dt,
@@ -282,7 +382,9 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
     let mut previous_delta = f64::INFINITY;
     while iterations < max_iterations {
         trapezoidal_rates(&mut work, dt);
-        system.evaluate(t1, work.q, work.qd, iterations)?;
+        system
+            .evaluate(t1, work.q, work.qd, iterations)
+            .map_err(SolveFailure::System)?;
         system.residual(dt, work.qdd, work.residual);
         residual_norm = inf_norm(work.residual);
         for (r, f) in work.rhs.iter_mut().zip(work.residual.iter()) {
@@ -291,41 +393,31 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
         // T Δq = −f (seed eq. 16)
         system
             .tangent_solve(dt, work.rhs, work.delta)
-            .map_err(|k| SolverError::Diverged {
+            .map_err(|column| SolveFailure::Singular {
                 t: t1,
                 iteration: iterations,
-                reason: format!(
-                    "singular tangent (no pivot in the column of {})",
-                    system.coordinate_label(k)
-                ),
-                residual_norm: Some(residual_norm),
-                coordinate: Some(coordinate_name(&system.coordinate_label(k))),
+                residual_norm,
+                column,
             })?;
         iterations += 1;
-        if let Some(k) = work.delta.iter().position(|x| !x.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("Newton correction of {}", system.coordinate_label(k)),
+        if let Some(column) = work.delta.iter().position(|x| !x.is_finite()) {
+            return Err(SolveFailure::NonFinite {
+                what: "Newton correction",
+                column,
                 t: t1,
-                iteration: Some(iterations),
+                iteration: iterations,
             });
         }
         delta_norm = inf_norm(work.delta);
         let grew = iterations > 1 && delta_norm > DIVERGENCE_GROWTH * previous_delta;
         if (delta_norm > DIVERGENCE_ABSOLUTE && grew) || delta_norm > DIVERGENCE_HUGE {
-            return Err(SolverError::Diverged {
+            return Err(SolveFailure::Runaway {
                 t: t1,
                 iteration: iterations,
-                reason: if iterations == 1 {
-                    format!("the first Newton correction is {delta_norm:.3e}")
-                } else {
-                    format!(
-                        "the Newton correction grew to {delta_norm:.3e} (previous {previous_delta:.3e})"
-                    )
-                },
-                residual_norm: Some(residual_norm),
-                coordinate: Some(coordinate_name(
-                    &system.coordinate_label(largest_entry(work.delta)),
-                )),
+                delta_norm,
+                previous_delta,
+                residual_norm,
+                column: largest_entry(work.delta),
             });
         }
         for (q, d) in work.q.iter_mut().zip(work.delta.iter()) {
@@ -344,11 +436,12 @@ pub fn trapezoidal_step<S: NewtonSystem + ?Sized>(
         (&*work.qd, "rate"),
         (&*work.qdd, "acceleration"),
     ] {
-        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: format!("{label} of {}", system.coordinate_label(k)),
+        if let Some(column) = v.iter().position(|x| !x.is_finite()) {
+            return Err(SolveFailure::NonFinite {
+                what: label,
+                column,
                 t: t1,
-                iteration: Some(iterations),
+                iteration: iterations,
             });
         }
     }
@@ -390,15 +483,21 @@ pub fn recovering_step<S: NewtonSystem + ?Sized>(
     mut work: NewtonBuffers<'_>,
 ) -> Result<StepReport, SolverError> {
     system.begin_step(settings.dt);
-    let full = trapezoidal_step(system, settings, t, q_n, qd_n, qdd_n, work.reborrow());
-    match &full {
-        Ok(report) if report.converged || settings.max_halvings == 0 => {
-            system.accept_step();
-            return full;
-        }
-        Err(SolverError::Dimension { .. }) => return full,
-        Err(_) if settings.max_halvings == 0 => return full,
-        _ => {}
+    // the full step's failure stays typed (not formatted) until the step fails
+    let full = solve(system, settings, t, q_n, qd_n, qdd_n, work.reborrow());
+    let done = match &full {
+        Ok(report) => report.converged || settings.max_halvings == 0,
+        Err(SolveFailure::System(SolverError::Dimension { .. })) => true,
+        Err(_) => settings.max_halvings == 0,
+    };
+    if done {
+        return match full {
+            Ok(report) => {
+                system.accept_step();
+                Ok(report)
+            }
+            Err(failure) => Err(failure.render(system)),
+        };
     }
     let nq = q_n.len();
     for (what, n) in [
@@ -421,7 +520,9 @@ pub fn recovering_step<S: NewtonSystem + ?Sized>(
         system.restore_step();
     }
     // Not recovered: what the step did without recovery.
-    full?;
+    if let Err(failure) = full {
+        return Err(failure.render(system));
+    }
     system.begin_step(settings.dt);
     let report = trapezoidal_step(system, settings, t, q_n, qd_n, qdd_n, work.reborrow())?;
     system.accept_step();
@@ -480,7 +581,8 @@ fn substeps<S: NewtonSystem + ?Sized>(
             substep_qdd: &mut [],
         };
         let t_k = t + k as f64 * h;
-        match trapezoidal_step(system, sub, t_k, substep_q, substep_qd, substep_qdd, one) {
+        // a failed substep's typed failure is dropped unrendered: nothing allocated
+        match solve(system, sub, t_k, substep_q, substep_qd, substep_qdd, one) {
             Ok(report) if report.converged => {
                 system.accept_step();
                 iterations += report.iterations;
