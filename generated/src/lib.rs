@@ -59,328 +59,38 @@ mod registry {
     ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
         match module {
             "double_pendulum" => {
-                use super::double_pendulum as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::double_pendulum::Simulation::from_slices(t, q, qd, inputs))
             }
             "driven_cart" => {
-                use super::driven_cart as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::driven_cart::Simulation::from_slices(t, q, qd, inputs))
             }
             "floating_tree" => {
-                use super::floating_tree as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::floating_tree::Simulation::from_slices(t, q, qd, inputs))
             }
             "macro_linear" => {
-                use super::macro_linear as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::macro_linear::Simulation::from_slices(t, q, qd, inputs))
             }
             "pendulum" => {
-                use super::pendulum as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::pendulum::Simulation::from_slices(t, q, qd, inputs))
             }
             "prismatic_line" => {
-                use super::prismatic_line as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::prismatic_line::Simulation::from_slices(t, q, qd, inputs))
             }
             "quarter_car" => {
-                use super::quarter_car as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::quarter_car::Simulation::from_slices(t, q, qd, inputs))
             }
             "roll_bar_axle" => {
-                use super::roll_bar_axle as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::roll_bar_axle::Simulation::from_slices(t, q, qd, inputs))
             }
             "spring_pendulum" => {
-                use super::spring_pendulum as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::spring_pendulum::Simulation::from_slices(t, q, qd, inputs))
             }
             "steered_knuckle" => {
-                use super::steered_knuckle as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::steered_knuckle::Simulation::from_slices(t, q, qd, inputs))
             }
-            "truck" => {
-                use super::truck as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
-            }
+            "truck" => Some(super::truck::Simulation::from_slices(t, q, qd, inputs)),
             "tyre_rig" => {
-                use super::tyre_rig as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                Some(
-                    g::Simulation::new(
-                            g::Parameters::default(),
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
+                Some(super::tyre_rig::Simulation::from_slices(t, q, qd, inputs))
             }
             _ => None,
         }

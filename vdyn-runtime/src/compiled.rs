@@ -266,6 +266,38 @@ where
         })
     }
 
+    /// [`Simulation::new`] with the model file's parameters and settings from slices, boxed
+    /// as a [`Dynamics`] (the registry of `vdyn-generated`: one line per model); a slice of
+    /// the wrong length is a `Dimension` error.
+    pub fn from_slices(
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<Box<dyn Dynamics>, SolverError>
+    where
+        M: 'static,
+        M::Parameters: Default + 'static,
+        M::Precomputed: 'static,
+    {
+        let state = |what: &'static str, v: &[f64]| -> Result<[f64; NQ], SolverError> {
+            v.try_into().map_err(|_| SolverError::Dimension {
+                what,
+                expected: NQ,
+                found: v.len(),
+            })
+        };
+        let simulation = Self::new(
+            M::Parameters::default(),
+            Settings::default(),
+            t,
+            state("q", q)?,
+            state("qd", qd)?,
+            fixed_inputs::<NI>(inputs)?,
+        )?;
+        Ok(Box::new(simulation))
+    }
+
     /// The parameters the simulation runs with.
     pub fn parameters(&self) -> &M::Parameters {
         &self.parameters

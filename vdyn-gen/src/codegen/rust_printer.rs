@@ -1236,20 +1236,11 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
         let name = format_ident!("{}", m);
         quote!(#m => Some(super::#name::FINGERPRINT),)
     });
+    // one line per model: the slices-to-arrays conversion is written once in the runtime
+    // (`vdyn_runtime::compiled::Simulation::from_slices`)
     let simulations = modules.iter().map(|m| {
         let name = format_ident!("{}", m);
-        quote! {
-            #m => {
-                use super::#name as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (q.try_into(), qd.try_into(), inputs.try_into()) else {
-                    return Some(Err(SolverError::Dimension { what: "state or inputs", expected: g::NQ, found: q.len() }));
-                };
-                Some(
-                    g::Simulation::new(g::Parameters::default(), g::Settings::default(), t, q, qd, inputs)
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
-                )
-            }
-        }
+        quote!(#m => Some(super::#name::Simulation::from_slices(t, q, qd, inputs)),)
     });
     let tokens = quote! {
         #![doc = #doc]
