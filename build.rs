@@ -55,11 +55,14 @@ fn main() {
     );
     let mut bindings = String::from(
         "// Written by build.rs from generated/c/*.h: FFI declarations of the generated C models.\n\
-         use std::os::raw::{c_int, c_ulong};\n\
+         use std::os::raw::{c_char, c_int, c_ulong};\n\
          use vdyn_formulation::InputSample;\n\n\
          /// What a C step returned (`<m>_status`).\n\
          #[repr(C)]\n#[derive(Debug, Clone, Copy, PartialEq)]\n\
-         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64, pub substeps: c_int }\n\n\
+         pub struct Status { pub code: c_int, pub iterations: c_int, pub delta_norm: f64, pub substeps: c_int, pub table: c_int }\n\n\
+         /// The C runtime's `vdyn_table` (vdyn_runtime.h), to read or set a table's mode.\n\
+         #[repr(C)]\n#[derive(Debug)]\n\
+         pub struct Table { pub nvars: c_int, pub noutputs: c_int, pub start: [f64; 2], pub step: [f64; 2], pub len: [c_int; 2], pub coefficients: *const f64, pub extrapolate: c_int }\n\n\
          /// One generated C model behind a uniform interface (the bench and the tests).\n\
          pub trait CModel {\n\
          \x20   fn nq(&self) -> usize;\n\
@@ -78,6 +81,12 @@ fn main() {
          \x20   /// Stage kernel `stage` (0 `<m>_mass_matrix`, 1 `<m>_generalized_forces`, 2 `<m>_tangent_matrices`)\n\
          \x20   /// into zeroed matrices: `(M, Q, K, C)` row-major.\n\
          \x20   fn stage(&self, stage: usize, q: &[f64], qd: &[f64], inputs: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);\n\
+         \x20   /// Per table (`<m>_table_name`, plan order), `state.table_exits`.\n\
+         \x20   fn table_exits(&self) -> Vec<(String, u64)>;\n\
+         \x20   /// `state.table_clamps`: the sum of the per-table exits.\n\
+         \x20   fn table_clamps(&self) -> u64;\n\
+         \x20   /// Sets the `extrapolate` mode of table `k` in the parameters (`<m>_table`); false: no such table.\n\
+         \x20   fn set_extrapolate(&mut self, k: usize, mode: i32) -> bool;\n\
          }\n\n",
     );
     let mut registry = String::new();
@@ -91,10 +100,11 @@ fn main() {
             .to_string();
         let header = std::fs::read_to_string(&header_path).expect("readable header");
         let up = stem.to_ascii_uppercase();
-        let (nq, ni, nt) = (
+        let (nq, ni, nt, ntables) = (
             define(&header, &up, "NQ"),
             define(&header, &up, "NI"),
             define(&header, &up, "NT"),
+            define(&header, &up, "N_TABLES"),
         );
         let _ = writeln!(
             shim,
@@ -110,6 +120,7 @@ fn main() {
             String::new()
         };
         let ni1 = ni.max(1);
+        let ntables1 = ntables.max(1);
         let _ = write!(
             bindings,
             r#"#[allow(dead_code)]
@@ -119,7 +130,8 @@ pub mod {stem} {{
     pub const NI: usize = {ni};
     #[repr(C)]
     #[derive(Debug, Clone, Copy, PartialEq)]
-    pub struct State {{ pub t: f64, pub q: [f64; NQ], pub qd: [f64; NQ], pub qdd: [f64; NQ], pub table_clamps: c_ulong, pub recovered_steps: c_ulong }}
+    pub struct State {{ pub t: f64, pub q: [f64; NQ], pub qd: [f64; NQ], pub qdd: [f64; NQ], pub table_clamps: c_ulong, pub recovered_steps: c_ulong, pub table_exits: [c_ulong; {ntables1}] }}
+    pub const N_TABLES: usize = {ntables};
     #[repr(C)]
     #[derive(Debug, Clone, Copy, PartialEq)]
     pub struct Inputs {{ pub value: [f64; {ni1}], pub rate: [f64; {ni1}], pub accel: [f64; {ni1}] }}
@@ -136,6 +148,8 @@ pub mod {stem} {{
         fn {stem}_mass_matrix(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
         fn {stem}_generalized_forces(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
         fn {stem}_tangent_matrices(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
+        fn {stem}_table_name(k: c_int) -> *const c_char;
+        fn {stem}_table(p: *mut u64, k: c_int) -> *mut Table;
         fn vdyn_c_{stem}_params_size() -> usize;
     }}
     /// The C parameter struct, filled by `<m>_default_params`, in an 8-byte aligned buffer.
@@ -162,7 +176,7 @@ pub mod {stem} {{
     type Kernel = unsafe extern "C" fn(*const u64, *const f64, *const f64, *const Inputs, *mut Matrices, *mut c_ulong);
     impl Model {{
         pub fn new() -> Model {{
-            Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0, recovered_steps: 0 }} }}
+            Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0, recovered_steps: 0, table_exits: [0; {ntables1}] }} }}
         }}
         /// `kernel` at (q, q̇, inputs) into zeroed matrices: M, Q, K, C row-major.
         fn run_kernel(&self, kernel: Kernel, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
@@ -172,9 +186,9 @@ pub mod {stem} {{
             b.copy_from_slice(qd);
             // SAFETY: all-zero bytes are a valid `Matrices` (plain doubles).
             let mut m: Matrices = unsafe {{ std::mem::zeroed() }};
-            let mut clamps: c_ulong = 0;
+            let mut exits: [c_ulong; {ntables1}] = [0; {ntables1}];
             // SAFETY: pointers to live structs of the declared layouts.
-            unsafe {{ kernel(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, &mut clamps) }};
+            unsafe {{ kernel(self.params.as_ptr(), a.as_ptr(), b.as_ptr(), &i, &mut m, exits.as_mut_ptr()) }};
             let flat = |x: &[[f64; NQ]; NQ]| x.iter().flatten().copied().collect::<Vec<f64>>();
             (flat(&m.mass), m.forces.to_vec(), flat(&m.stiffness), flat(&m.damping))
         }}
@@ -207,6 +221,28 @@ pub mod {stem} {{
         }}
         fn stage(&self, stage: usize, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
             self.run_kernel([{stem}_mass_matrix as Kernel, {stem}_generalized_forces as Kernel, {stem}_tangent_matrices as Kernel][stage], q, qd, samples)
+        }}
+        fn table_exits(&self) -> Vec<(String, u64)> {{
+            (0..N_TABLES)
+                .map(|k| {{
+                    // SAFETY: k < N_TABLES: a static NUL-terminated name.
+                    let name = unsafe {{ std::ffi::CStr::from_ptr({stem}_table_name(k as c_int)) }};
+                    (name.to_string_lossy().into_owned(), self.state.table_exits[k] as u64)
+                }})
+                .collect()
+        }}
+        fn table_clamps(&self) -> u64 {{ self.state.table_clamps as u64 }}
+        fn set_extrapolate(&mut self, k: usize, mode: i32) -> bool {{
+            // SAFETY: the parameter buffer is a live `<m>_params`; NULL out of range.
+            let table = unsafe {{ {stem}_table(self.params.as_mut_ptr(), k as c_int) }};
+            // SAFETY: non-NULL: a `vdyn_table` inside the parameters.
+            match unsafe {{ table.as_mut() }} {{
+                Some(t) => {{
+                    t.extrapolate = mode;
+                    true
+                }}
+                None => false,
+            }}
         }}
     }}
 }}

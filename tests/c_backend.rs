@@ -569,3 +569,166 @@ fn generated_c_is_clean_under_strict_flags() {
         }
     }
 }
+
+/// The steered knuckle's inputs for the range tests: a steering-wheel step to 10 rad at 1 s,
+/// beyond the steering table (±8 rad) and, through its ±0.645 rad output, beyond the knuckle
+/// table's steer axis (±0.5 rad); the drive torque programme.
+fn steer_beyond_the_tables(t: f64) -> Vec<InputSample> {
+    vec![step_steer(t, 10.0), torque(t)]
+}
+
+/// Per-table range counters (DESIGN §3): on the same run the C state's `table_exits` equal
+/// the Rust tables' `range_exits`, table by table and by element name, and the C total is
+/// their sum.
+#[test]
+fn per_table_range_exits_equal_generated_rust() {
+    for (module, q0, qd0, steps, inputs_at) in [
+        (
+            "steered_knuckle",
+            vec![0.0, 0.02, 0.0],
+            vec![0.0, 0.0, 5.0],
+            3000,
+            &steer_beyond_the_tables as &dyn Fn(f64) -> Vec<InputSample>,
+        ),
+        // from beyond its table's upper end (s = 1) at speed: out and back in
+        ("macro_linear", vec![1.2], vec![3.0], 2000, &|_| vec![]),
+    ] {
+        let mut rust = rust_model(module, 0.0, &q0, &qd0, &inputs_at(0.0));
+        // the Rust tables counted the initial evaluation; the C state starts at zero
+        let start = rust.table_range_exits();
+        let mut c = model_c(module);
+        c.set_state(0.0, &q0, &qd0, rust.qdd());
+        let dt = model_file(module).integrator.dt;
+        for n in 0..steps {
+            let inputs = inputs_at(rust.time() + dt);
+            rust.step(&inputs)
+                .unwrap_or_else(|e| panic!("{module}: Rust step {n}: {e}"));
+            let status = c.step(&inputs);
+            assert!(
+                matches!(status.code, 0 | 1 | 5),
+                "{module}: C step {n}: {status:?}"
+            );
+        }
+        let rust_exits: Vec<(String, u64)> = rust
+            .table_range_exits()
+            .into_iter()
+            .zip(&start)
+            .map(|((name, n), (_, n0))| (name, n - n0))
+            .collect();
+        let c_exits = c.table_exits();
+        eprintln!("{module}: range exits per table C {c_exits:?}, Rust {rust_exits:?}");
+        assert_eq!(c_exits, rust_exits, "{module}");
+        assert!(
+            c_exits.iter().filter(|(_, n)| *n > 0).count() >= 1,
+            "{module}: no table was left ({c_exits:?})"
+        );
+        assert_eq!(
+            c.table_clamps(),
+            c_exits.iter().map(|(_, n)| n).sum::<u64>(),
+            "{module}: the total is the sum"
+        );
+    }
+}
+
+/// `extrapolate: error` in C (DESIGN §3): the steered knuckle's steering map `steer_fl` set to
+/// stop outside its range, in the C parameters (`<m>_table`) and in the Rust ones. Both stop at
+/// the same step, C with VDYN_TABLE_RANGE naming the table (`<m>_table_name`), Rust with
+/// `SolverError::TableRange`; the state stays at the last good step, equal in both; a further
+/// step stops again (the exit is recorded until the next init).
+#[test]
+fn an_error_table_stops_the_c_step_as_the_rust_step() {
+    use vdyn_formulation::error::SolverError;
+    use vdyn_formulation::table::Extrapolation;
+    use vdyn_generated::steered_knuckle as g;
+    const TABLE_RANGE: i32 = 7;
+    let (q0, qd0) = ([0.0, 0.02, 0.0], [0.0, 0.0, 5.0]);
+    let mut p = g::Parameters::default();
+    p.steer_fl_table = p
+        .steer_fl_table
+        .clone()
+        .with_extrapolation(Extrapolation::Error);
+    let inputs0: [InputSample; g::NI] = steer_beyond_the_tables(0.0).try_into().expect("ni");
+    let mut rust =
+        g::Simulation::new(p, g::Settings::default(), 0.0, q0, qd0, &inputs0).expect("initial");
+    let mut c = model_c("steered_knuckle");
+    let names: Vec<String> = c.table_exits().into_iter().map(|(n, _)| n).collect();
+    let k = names
+        .iter()
+        .position(|n| n == "steer_fl")
+        .expect("the steering map among the C tables");
+    assert!(c.set_extrapolate(k, 2), "VDYN_TABLE_ERROR on table {k}");
+    assert!(!c.set_extrapolate(names.len(), 2), "no table past the last");
+    c.set_state(0.0, &q0, &qd0, &rust.state.qdd);
+    let dt = g::Settings::default().dt;
+    let mut stopped = None;
+    for n in 0..3000 {
+        let inputs: [InputSample; g::NI] = steer_beyond_the_tables(rust.state.t + dt)
+            .try_into()
+            .expect("ni");
+        let before = (c.time(), c.q().to_vec(), c.qd().to_vec(), c.qdd().to_vec());
+        let rust_result = rust.step(&inputs);
+        let status = c.step(&inputs);
+        match rust_result {
+            Ok(_) => {
+                assert!(
+                    matches!(status.code, 0 | 1 | 5),
+                    "step {n}: C {status:?}, Rust went on"
+                );
+                assert_eq!(status.table, -1, "step {n}");
+            }
+            Err(SolverError::TableRange {
+                table, variable, ..
+            }) => {
+                assert_eq!(status.code, TABLE_RANGE, "step {n}: {status:?}");
+                assert_eq!(status.table as usize, k, "step {n}");
+                assert_eq!(names[k], table, "the C and Rust names of the table");
+                assert_eq!(variable, "steering_wheel_angle");
+                // the state stays at the last good step, in both
+                assert_eq!(
+                    (c.time(), c.q().to_vec(), c.qd().to_vec(), c.qdd().to_vec()),
+                    before,
+                    "C state changed"
+                );
+                assert_eq!(rust.state.t, before.0);
+                assert!(worst(&rust.state.q, &before.1) <= 1e-12);
+                assert!(worst(&rust.state.qd, &before.2) <= 1e-12);
+                stopped = Some(n);
+                break;
+            }
+            Err(e) => panic!("step {n}: Rust {e}"),
+        }
+    }
+    let n = stopped.expect("the steering map was left: the run must stop");
+    // the ramp passes 8 rad at 1.16 s
+    assert!((1100..1200).contains(&n), "stopped at step {n}");
+    let exits: Vec<u64> = c.table_exits().into_iter().map(|(_, e)| e).collect();
+    assert!(exits[k] > 0);
+    // sticky: the next step stops again, state unchanged, in both
+    let inputs: [InputSample; g::NI] = steer_beyond_the_tables(rust.state.t + dt)
+        .try_into()
+        .expect("ni");
+    let t = c.time();
+    assert_eq!(c.step(&inputs).code, TABLE_RANGE);
+    assert_eq!(c.time(), t);
+    assert!(matches!(
+        rust.step(&inputs),
+        Err(SolverError::TableRange { .. })
+    ));
+    // the C counters equal the Rust tables' (less the Rust initial evaluation's, none here)
+    let rust_exits: Vec<u64> = vdyn_formulation::Dynamics::table_range_exits(&rust)
+        .into_iter()
+        .map(|(_, e)| e)
+        .collect();
+    assert_eq!(
+        c.table_exits()
+            .into_iter()
+            .map(|(_, e)| e)
+            .collect::<Vec<_>>(),
+        rust_exits
+    );
+    // an init (steering at zero: in range) resets the counters, and with them the stop
+    assert_eq!(c.init(&steer_beyond_the_tables(0.0), 0.0), 0);
+    assert_eq!(c.table_clamps(), 0);
+    let status = c.step(&steer_beyond_the_tables(dt));
+    assert!(matches!(status.code, 0 | 1 | 5), "{status:?}");
+}

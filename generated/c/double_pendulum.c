@@ -35,19 +35,25 @@ const char *double_pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *double_pendulum_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void double_pendulum_precompute(double_pendulum_params *p)
 {
     (void)p;
 }
 
-void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | shoulder */
     const double t5 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t6 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
@@ -180,14 +186,14 @@ void double_pendulum_tangent_solve(const double_pendulum_matrices *m, double dt,
     x[0] = t15;
 }
 
-void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | shoulder */
     const double t3 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t4 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
@@ -253,14 +259,14 @@ void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q
     out->mass[1][1] = t59;
 }
 
-void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | shoulder */
     const double t5 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t6 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
@@ -336,14 +342,14 @@ void double_pendulum_generalized_forces(const double_pendulum_params *p, const d
     out->forces[1] = t70;
 }
 
-void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
 }
 
 /* ---- The fixed algorithms (vdyn-runtime/c vdyn_model.h) over this model ---- */
@@ -352,9 +358,9 @@ void double_pendulum_tangent_matrices(const double_pendulum_params *p, const dou
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    double_pendulum_evaluate((const double_pendulum_params *)p, q, qd, (const double_pendulum_inputs *)inputs, (double_pendulum_matrices *)m, table_clamps);
+    double_pendulum_evaluate((const double_pendulum_params *)p, q, qd, (const double_pendulum_inputs *)inputs, (double_pendulum_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -375,6 +381,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(double_pendulum_state *s)
@@ -386,6 +394,7 @@ static vdyn_state_ref state_ref(double_pendulum_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -396,6 +405,13 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
     double work[VDYN_STEP_WORK(DOUBLE_PENDULUM_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *double_pendulum_table(double_pendulum_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int double_pendulum_init(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double speed)

@@ -50,6 +50,12 @@ const char *driven_cart_input_name(int k)
     return k >= 0 && k < 1 ? names[k] : NULL;
 }
 
+const char *driven_cart_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void driven_cart_precompute(driven_cart_params *p)
 {
     (void)p;
@@ -75,14 +81,14 @@ void driven_cart_precompute(driven_cart_params *p)
     p->precomputed[3] = t20;
 }
 
-void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps)
+void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | rail */
     const double t7 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
     const double t8 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
@@ -250,14 +256,14 @@ void driven_cart_tangent_solve(const driven_cart_matrices *m, double dt, const d
     x[0] = t27;
 }
 
-void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps)
+void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | rail */
     const double t4 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
     const double t5 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
@@ -295,14 +301,14 @@ void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_
     out->mass[1][1] = t32;
 }
 
-void driven_cart_generalized_forces(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps)
+void driven_cart_generalized_forces(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | rail */
     const double t6 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
     const double t7 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
@@ -385,14 +391,14 @@ void driven_cart_generalized_forces(const driven_cart_params *p, const double q[
     out->forces[1] = t41;
 }
 
-void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps)
+void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | rail */
     const double t6 = 0.9805806756909201 * q[DRIVEN_CART_Q_X];
     const double t7 = (-0.19611613513818402) * q[DRIVEN_CART_Q_X];
@@ -457,9 +463,9 @@ void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DR
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    driven_cart_evaluate((const driven_cart_params *)p, q, qd, (const driven_cart_inputs *)inputs, (driven_cart_matrices *)m, table_clamps);
+    driven_cart_evaluate((const driven_cart_params *)p, q, qd, (const driven_cart_inputs *)inputs, (driven_cart_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -480,6 +486,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(driven_cart_state *s)
@@ -491,6 +499,7 @@ static vdyn_state_ref state_ref(driven_cart_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -501,6 +510,13 @@ driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_
     double work[VDYN_STEP_WORK(DRIVEN_CART_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *driven_cart_table(driven_cart_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, double speed)

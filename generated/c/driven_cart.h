@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   driven_cart_status s = driven_cart_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: DRIVEN_CART_CONVERGED 0, DRIVEN_CART_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   DRIVEN_CART_NON_FINITE 2, DRIVEN_CART_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   DRIVEN_CART_NON_FINITE 2, DRIVEN_CART_DIVERGED 3, DRIVEN_CART_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: driven_cart_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (DRIVEN_CART_N_TABLES
+ *   tables, driven_cart_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_DRIVEN_CART_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define DRIVEN_CART_NI 1
 #define DRIVEN_CART_NO 0
 #define DRIVEN_CART_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define DRIVEN_CART_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -58,6 +65,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define DRIVEN_CART_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define DRIVEN_CART_TABLE_RANGE 7
 
 /* The model's numbers; driven_cart_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -91,8 +101,10 @@ typedef struct {
     double precomputed[4];
 } driven_cart_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[DRIVEN_CART_NQ];
@@ -100,6 +112,7 @@ typedef struct {
     double qdd[DRIVEN_CART_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } driven_cart_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -140,9 +153,15 @@ int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, cons
  * substeps (DRIVEN_CART_RECOVERED). outputs may be NULL. */
 driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *driven_cart_coordinate_name(int k);
 const char *driven_cart_input_name(int k);
+const char *driven_cart_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *driven_cart_table(driven_cart_params *p, int k);
 
 /* The kernels. driven_cart_default_params calls driven_cart_precompute; driven_cart_step calls
  * driven_cart_evaluate and driven_cart_tangent_solve. driven_cart_mass_matrix, driven_cart_generalized_forces and
@@ -153,19 +172,19 @@ const char *driven_cart_input_name(int k);
 void driven_cart_precompute(driven_cart_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (109 floating-point operations) */
-void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
+void driven_cart_evaluate(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (19 floating-point operations) */
 void driven_cart_tangent_solve(const driven_cart_matrices *m, double dt, const double rhs[DRIVEN_CART_NQ], double x[DRIVEN_CART_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (27 floating-point operations) */
-void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
+void driven_cart_mass_matrix(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (64 floating-point operations) */
-void driven_cart_generalized_forces(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
+void driven_cart_generalized_forces(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (45 floating-point operations) */
-void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_clamps);
+void driven_cart_tangent_matrices(const driven_cart_params *p, const double q[DRIVEN_CART_NQ], const double qd[DRIVEN_CART_NQ], const driven_cart_inputs *inputs, driven_cart_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

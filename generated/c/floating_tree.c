@@ -50,6 +50,12 @@ const char *floating_tree_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *floating_tree_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void floating_tree_precompute(floating_tree_params *p)
 {
     (void)p;
@@ -71,14 +77,14 @@ void floating_tree_precompute(floating_tree_params *p)
     p->precomputed[3] = t14;
 }
 
-void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps)
+void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | float */
     const double t19 = sin(q[FLOATING_TREE_Q_ALPHA]);
     const double t20 = cos(q[FLOATING_TREE_Q_ALPHA]);
@@ -2720,14 +2726,14 @@ void floating_tree_tangent_solve(const floating_tree_matrices *m, double dt, con
     x[5] = t602;
 }
 
-void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps)
+void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | float */
     const double t10 = sin(q[FLOATING_TREE_Q_ALPHA]);
     const double t11 = cos(q[FLOATING_TREE_Q_ALPHA]);
@@ -3813,14 +3819,14 @@ void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLO
     out->mass[8][8] = t950;
 }
 
-void floating_tree_generalized_forces(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps)
+void floating_tree_generalized_forces(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | float */
     const double t19 = sin(q[FLOATING_TREE_Q_ALPHA]);
     const double t20 = cos(q[FLOATING_TREE_Q_ALPHA]);
@@ -5202,14 +5208,14 @@ void floating_tree_generalized_forces(const floating_tree_params *p, const doubl
     out->forces[8] = t1407;
 }
 
-void floating_tree_tangent_matrices(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps)
+void floating_tree_tangent_matrices(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | float */
     const double t9 = sin(q[FLOATING_TREE_Q_ALPHA]);
     const double t10 = cos(q[FLOATING_TREE_Q_ALPHA]);
@@ -5607,9 +5613,9 @@ void floating_tree_tangent_matrices(const floating_tree_params *p, const double 
 static const int mass_pattern[77][2] = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}, {0, 6}, {0, 7}, {0, 8}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {2, 0}, {2, 1}, {2, 2}, {2, 3}, {2, 4}, {2, 5}, {2, 6}, {2, 7}, {2, 8}, {3, 0}, {3, 1}, {3, 2}, {3, 3}, {3, 4}, {3, 5}, {3, 6}, {3, 7}, {3, 8}, {4, 0}, {4, 1}, {4, 2}, {4, 3}, {4, 4}, {4, 5}, {4, 6}, {4, 7}, {4, 8}, {5, 0}, {5, 1}, {5, 2}, {5, 3}, {5, 4}, {5, 5}, {5, 6}, {5, 7}, {5, 8}, {6, 0}, {6, 1}, {6, 2}, {6, 3}, {6, 4}, {6, 5}, {6, 6}, {6, 7}, {7, 0}, {7, 1}, {7, 2}, {7, 3}, {7, 4}, {7, 5}, {7, 6}, {7, 7}, {8, 0}, {8, 1}, {8, 2}, {8, 3}, {8, 4}, {8, 5}, {8, 8}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    floating_tree_evaluate((const floating_tree_params *)p, q, qd, (const floating_tree_inputs *)inputs, (floating_tree_matrices *)m, table_clamps);
+    floating_tree_evaluate((const floating_tree_params *)p, q, qd, (const floating_tree_inputs *)inputs, (floating_tree_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -5630,6 +5636,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(floating_tree_state *s)
@@ -5641,6 +5649,7 @@ static vdyn_state_ref state_ref(floating_tree_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -5651,6 +5660,13 @@ floating_tree_status floating_tree_step(floating_tree_state *state, const floati
     double work[VDYN_STEP_WORK(FLOATING_TREE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *floating_tree_table(floating_tree_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int floating_tree_init(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, double speed)

@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   floating_tree_status s = floating_tree_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: FLOATING_TREE_CONVERGED 0, FLOATING_TREE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   FLOATING_TREE_NON_FINITE 2, FLOATING_TREE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   FLOATING_TREE_NON_FINITE 2, FLOATING_TREE_DIVERGED 3, FLOATING_TREE_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: floating_tree_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (FLOATING_TREE_N_TABLES
+ *   tables, floating_tree_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_FLOATING_TREE_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define FLOATING_TREE_NI 0
 #define FLOATING_TREE_NO 0
 #define FLOATING_TREE_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define FLOATING_TREE_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -64,6 +71,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define FLOATING_TREE_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define FLOATING_TREE_TABLE_RANGE 7
 
 /* The model's numbers; floating_tree_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -97,8 +107,10 @@ typedef struct {
     double precomputed[4];
 } floating_tree_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[FLOATING_TREE_NQ];
@@ -106,6 +118,7 @@ typedef struct {
     double qdd[FLOATING_TREE_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } floating_tree_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -146,9 +159,15 @@ int floating_tree_init(floating_tree_state *state, const floating_tree_params *p
  * substeps (FLOATING_TREE_RECOVERED). outputs may be NULL. */
 floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *floating_tree_coordinate_name(int k);
 const char *floating_tree_input_name(int k);
+const char *floating_tree_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *floating_tree_table(floating_tree_params *p, int k);
 
 /* The kernels. floating_tree_default_params calls floating_tree_precompute; floating_tree_step calls
  * floating_tree_evaluate and floating_tree_tangent_solve. floating_tree_mass_matrix, floating_tree_generalized_forces and
@@ -159,19 +178,19 @@ const char *floating_tree_input_name(int k);
 void floating_tree_precompute(floating_tree_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (1857 floating-point operations) */
-void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
+void floating_tree_evaluate(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (591 floating-point operations) */
 void floating_tree_tangent_solve(const floating_tree_matrices *m, double dt, const double rhs[FLOATING_TREE_NQ], double x[FLOATING_TREE_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (988 floating-point operations) */
-void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
+void floating_tree_mass_matrix(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (1332 floating-point operations) */
-void floating_tree_generalized_forces(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
+void floating_tree_generalized_forces(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (323 floating-point operations) */
-void floating_tree_tangent_matrices(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_clamps);
+void floating_tree_tangent_matrices(const floating_tree_params *p, const double q[FLOATING_TREE_NQ], const double qd[FLOATING_TREE_NQ], const floating_tree_inputs *inputs, floating_tree_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

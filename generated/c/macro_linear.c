@@ -45,6 +45,12 @@ const char *macro_linear_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *macro_linear_table_name(int k)
+{
+    static const char names[1][5] = {"line"};
+    return k >= 0 && k < 1 ? names[k] : NULL;
+}
+
 void macro_linear_precompute(macro_linear_params *p)
 {
     (void)p;
@@ -58,18 +64,18 @@ void macro_linear_precompute(macro_linear_params *p)
     p->precomputed[1] = t7;
 }
 
-void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps)
+void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | line */
     const double x3[1] = {q[MACRO_LINEAR_Q_S]};
     vdyn_table_value t3[6];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->line_table, x3, t3);
+    table_exits[0] += (unsigned long)vdyn_table_eval(&p->line_table, x3, t3);
     const double t13 = t3[3].d[0] * qd[MACRO_LINEAR_Q_S];
     const double t14 = t3[4].d[0] * qd[MACRO_LINEAR_Q_S];
     const double t15 = sin(t3[3].value);
@@ -435,19 +441,19 @@ void macro_linear_tangent_solve(const macro_linear_matrices *m, double dt, const
     x[0] = t16;
 }
 
-void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps)
+void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | line */
     const double x2[1] = {q[MACRO_LINEAR_Q_S]};
     vdyn_table_value t2[6];
     static const unsigned char parts2[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->line_table, x2, parts2, t2);
+    table_exits[0] += (unsigned long)vdyn_table_eval_parts(&p->line_table, x2, parts2, t2);
     const double t12 = sin(t2[3].value);
     const double t13 = cos(t2[3].value);
     const double t14 = sin(t2[4].value);
@@ -617,18 +623,18 @@ void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO
     out->mass[0][0] = t180;
 }
 
-void macro_linear_generalized_forces(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps)
+void macro_linear_generalized_forces(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | line */
     const double x3[1] = {q[MACRO_LINEAR_Q_S]};
     vdyn_table_value t3[6];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->line_table, x3, t3);
+    table_exits[0] += (unsigned long)vdyn_table_eval(&p->line_table, x3, t3);
     const double t13 = t3[3].d[0] * qd[MACRO_LINEAR_Q_S];
     const double t14 = t3[4].d[0] * qd[MACRO_LINEAR_Q_S];
     const double t15 = sin(t3[3].value);
@@ -892,14 +898,14 @@ void macro_linear_generalized_forces(const macro_linear_params *p, const double 
     out->forces[0] = t283;
 }
 
-void macro_linear_tangent_matrices(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps)
+void macro_linear_tangent_matrices(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     out->stiffness[0][0] = p->precomputed[0];
     out->damping[0][0] = p->precomputed[1];
 }
@@ -910,15 +916,18 @@ void macro_linear_tangent_matrices(const macro_linear_params *p, const double q[
 static const int mass_pattern[1][2] = {{0, 0}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    macro_linear_evaluate((const macro_linear_params *)p, q, qd, (const macro_linear_inputs *)inputs, (macro_linear_matrices *)m, table_clamps);
+    macro_linear_evaluate((const macro_linear_params *)p, q, qd, (const macro_linear_inputs *)inputs, (macro_linear_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
 {
     macro_linear_tangent_solve((const macro_linear_matrices *)m, dt, rhs, x);
 }
+
+/* The tables' places in macro_linear_params (plan order, as macro_linear_table_name). */
+static const size_t table_offsets[1] = {offsetof(macro_linear_params, line_table)};
 
 static const vdyn_model_desc model_desc = {
     .nq = MACRO_LINEAR_NQ,
@@ -933,6 +942,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 1,
+    .table_offsets = table_offsets,
 };
 
 static vdyn_state_ref state_ref(macro_linear_state *s)
@@ -944,6 +955,7 @@ static vdyn_state_ref state_ref(macro_linear_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -954,6 +966,13 @@ macro_linear_status macro_linear_step(macro_linear_state *state, const macro_lin
     double work[VDYN_STEP_WORK(MACRO_LINEAR_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *macro_linear_table(macro_linear_params *p, int k)
+{
+    return k >= 0 && k < 1
+               ? (vdyn_table *)(void *)((char *)p + table_offsets[k])
+               : NULL;
 }
 
 int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, double speed)

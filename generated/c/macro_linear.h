@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   macro_linear_status s = macro_linear_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: MACRO_LINEAR_CONVERGED 0, MACRO_LINEAR_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   MACRO_LINEAR_NON_FINITE 2, MACRO_LINEAR_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   MACRO_LINEAR_NON_FINITE 2, MACRO_LINEAR_DIVERGED 3, MACRO_LINEAR_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: macro_linear_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (MACRO_LINEAR_N_TABLES
+ *   tables, macro_linear_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -31,6 +34,9 @@ extern "C" {
 #define MACRO_LINEAR_NI 0
 #define MACRO_LINEAR_NO 0
 #define MACRO_LINEAR_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define MACRO_LINEAR_N_TABLES 1
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -57,6 +63,12 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define MACRO_LINEAR_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define MACRO_LINEAR_TABLE_RANGE 7
+
+/* Indices of the tables in state.table_exits and status.table, by element. */
+#define MACRO_LINEAR_TABLE_LINE 0
 
 /* The model's numbers; macro_linear_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -82,8 +94,10 @@ typedef struct {
     double precomputed[2];
 } macro_linear_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[MACRO_LINEAR_NQ];
@@ -91,6 +105,7 @@ typedef struct {
     double qdd[MACRO_LINEAR_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } macro_linear_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -131,9 +146,15 @@ int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, c
  * substeps (MACRO_LINEAR_RECOVERED). outputs may be NULL. */
 macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *macro_linear_coordinate_name(int k);
 const char *macro_linear_input_name(int k);
+const char *macro_linear_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *macro_linear_table(macro_linear_params *p, int k);
 
 /* The kernels. macro_linear_default_params calls macro_linear_precompute; macro_linear_step calls
  * macro_linear_evaluate and macro_linear_tangent_solve. macro_linear_mass_matrix, macro_linear_generalized_forces and
@@ -144,19 +165,19 @@ const char *macro_linear_input_name(int k);
 void macro_linear_precompute(macro_linear_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (332 floating-point operations) */
-void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
+void macro_linear_evaluate(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (9 floating-point operations) */
 void macro_linear_tangent_solve(const macro_linear_matrices *m, double dt, const double rhs[MACRO_LINEAR_NQ], double x[MACRO_LINEAR_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (162 floating-point operations) */
-void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
+void macro_linear_mass_matrix(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (253 floating-point operations) */
-void macro_linear_generalized_forces(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
+void macro_linear_generalized_forces(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void macro_linear_tangent_matrices(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_clamps);
+void macro_linear_tangent_matrices(const macro_linear_params *p, const double q[MACRO_LINEAR_NQ], const double qd[MACRO_LINEAR_NQ], const macro_linear_inputs *inputs, macro_linear_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

@@ -35,19 +35,25 @@ const char *pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *pendulum_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void pendulum_precompute(pendulum_params *p)
 {
     (void)p;
 }
 
-void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
+void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | hinge */
     const double t3 = sin(q[PENDULUM_Q_THETA]);
     const double t4 = cos(q[PENDULUM_Q_THETA]);
@@ -89,14 +95,14 @@ void pendulum_tangent_solve(const pendulum_matrices *m, double dt, const double 
     x[0] = t4;
 }
 
-void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
+void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | hinge */
     const double t2 = sin(q[PENDULUM_Q_THETA]);
     const double t3 = cos(q[PENDULUM_Q_THETA]);
@@ -115,14 +121,14 @@ void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ],
     out->mass[0][0] = t16;
 }
 
-void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
+void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | hinge */
     const double t3 = sin(q[PENDULUM_Q_THETA]);
     const double t4 = cos(q[PENDULUM_Q_THETA]);
@@ -145,14 +151,14 @@ void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDUL
     out->forces[0] = t21;
 }
 
-void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps)
+void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
 }
 
 /* ---- The fixed algorithms (vdyn-runtime/c vdyn_model.h) over this model ---- */
@@ -161,9 +167,9 @@ void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM
 static const int mass_pattern[1][2] = {{0, 0}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    pendulum_evaluate((const pendulum_params *)p, q, qd, (const pendulum_inputs *)inputs, (pendulum_matrices *)m, table_clamps);
+    pendulum_evaluate((const pendulum_params *)p, q, qd, (const pendulum_inputs *)inputs, (pendulum_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -184,6 +190,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(pendulum_state *s)
@@ -195,6 +203,7 @@ static vdyn_state_ref state_ref(pendulum_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -205,6 +214,13 @@ pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, c
     double work[VDYN_STEP_WORK(PENDULUM_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *pendulum_table(pendulum_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, double speed)

@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   pendulum_status s = pendulum_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: PENDULUM_CONVERGED 0, PENDULUM_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   PENDULUM_NON_FINITE 2, PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   PENDULUM_NON_FINITE 2, PENDULUM_DIVERGED 3, PENDULUM_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: pendulum_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (PENDULUM_N_TABLES
+ *   tables, pendulum_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_PENDULUM_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define PENDULUM_NI 0
 #define PENDULUM_NO 0
 #define PENDULUM_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define PENDULUM_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -56,6 +63,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define PENDULUM_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define PENDULUM_TABLE_RANGE 7
 
 /* The model's numbers; pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -74,8 +84,10 @@ typedef struct {
     double precomputed[1];
 } pendulum_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[PENDULUM_NQ];
@@ -83,6 +95,7 @@ typedef struct {
     double qdd[PENDULUM_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } pendulum_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -123,9 +136,15 @@ int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulu
  * substeps (PENDULUM_RECOVERED). outputs may be NULL. */
 pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *pendulum_coordinate_name(int k);
 const char *pendulum_input_name(int k);
+const char *pendulum_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *pendulum_table(pendulum_params *p, int k);
 
 /* The kernels. pendulum_default_params calls pendulum_precompute; pendulum_step calls
  * pendulum_evaluate and pendulum_tangent_solve. pendulum_mass_matrix, pendulum_generalized_forces and
@@ -136,19 +155,19 @@ const char *pendulum_input_name(int k);
 void pendulum_precompute(pendulum_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (22 floating-point operations) */
-void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
+void pendulum_evaluate(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (2 floating-point operations) */
 void pendulum_tangent_solve(const pendulum_matrices *m, double dt, const double rhs[PENDULUM_NQ], double x[PENDULUM_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (12 floating-point operations) */
-void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
+void pendulum_mass_matrix(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (16 floating-point operations) */
-void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
+void pendulum_generalized_forces(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_clamps);
+void pendulum_tangent_matrices(const pendulum_params *p, const double q[PENDULUM_NQ], const double qd[PENDULUM_NQ], const pendulum_inputs *inputs, pendulum_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

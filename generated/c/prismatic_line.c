@@ -41,6 +41,12 @@ const char *prismatic_line_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *prismatic_line_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void prismatic_line_precompute(prismatic_line_params *p)
 {
     (void)p;
@@ -66,14 +72,14 @@ void prismatic_line_precompute(prismatic_line_params *p)
     p->precomputed[3] = t18;
 }
 
-void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* force element Q | spring */
     const double t5 = p->spring_motion_ratio * q[PRISMATIC_LINE_Q_S];
     const double t7 = p->spring_slope * t5;
@@ -108,25 +114,25 @@ void prismatic_line_tangent_solve(const prismatic_line_matrices *m, double dt, c
     x[0] = t16;
 }
 
-void prismatic_line_mass_matrix(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+void prismatic_line_mass_matrix(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     out->mass[0][0] = p->precomputed[1];
 }
 
-void prismatic_line_generalized_forces(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+void prismatic_line_generalized_forces(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* force element Q | spring */
     const double t4 = p->spring_motion_ratio * q[PRISMATIC_LINE_Q_S];
     const double t6 = p->spring_slope * t4;
@@ -140,14 +146,14 @@ void prismatic_line_generalized_forces(const prismatic_line_params *p, const dou
     out->forces[0] = t14;
 }
 
-void prismatic_line_tangent_matrices(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps)
+void prismatic_line_tangent_matrices(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     out->stiffness[0][0] = p->precomputed[2];
     out->damping[0][0] = p->precomputed[3];
 }
@@ -158,9 +164,9 @@ void prismatic_line_tangent_matrices(const prismatic_line_params *p, const doubl
 static const int mass_pattern[1][2] = {{0, 0}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    prismatic_line_evaluate((const prismatic_line_params *)p, q, qd, (const prismatic_line_inputs *)inputs, (prismatic_line_matrices *)m, table_clamps);
+    prismatic_line_evaluate((const prismatic_line_params *)p, q, qd, (const prismatic_line_inputs *)inputs, (prismatic_line_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -181,6 +187,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(prismatic_line_state *s)
@@ -192,6 +200,7 @@ static vdyn_state_ref state_ref(prismatic_line_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -202,6 +211,13 @@ prismatic_line_status prismatic_line_step(prismatic_line_state *state, const pri
     double work[VDYN_STEP_WORK(PRISMATIC_LINE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *prismatic_line_table(prismatic_line_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, double speed)

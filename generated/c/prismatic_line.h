@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   prismatic_line_status s = prismatic_line_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: PRISMATIC_LINE_CONVERGED 0, PRISMATIC_LINE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   PRISMATIC_LINE_NON_FINITE 2, PRISMATIC_LINE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   PRISMATIC_LINE_NON_FINITE 2, PRISMATIC_LINE_DIVERGED 3, PRISMATIC_LINE_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: prismatic_line_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (PRISMATIC_LINE_N_TABLES
+ *   tables, prismatic_line_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_PRISMATIC_LINE_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define PRISMATIC_LINE_NI 0
 #define PRISMATIC_LINE_NO 0
 #define PRISMATIC_LINE_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define PRISMATIC_LINE_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -56,6 +63,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define PRISMATIC_LINE_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define PRISMATIC_LINE_TABLE_RANGE 7
 
 /* The model's numbers; prismatic_line_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -80,8 +90,10 @@ typedef struct {
     double precomputed[4];
 } prismatic_line_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[PRISMATIC_LINE_NQ];
@@ -89,6 +101,7 @@ typedef struct {
     double qdd[PRISMATIC_LINE_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } prismatic_line_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -129,9 +142,15 @@ int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params
  * substeps (PRISMATIC_LINE_RECOVERED). outputs may be NULL. */
 prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *prismatic_line_coordinate_name(int k);
 const char *prismatic_line_input_name(int k);
+const char *prismatic_line_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *prismatic_line_table(prismatic_line_params *p, int k);
 
 /* The kernels. prismatic_line_default_params calls prismatic_line_precompute; prismatic_line_step calls
  * prismatic_line_evaluate and prismatic_line_tangent_solve. prismatic_line_mass_matrix, prismatic_line_generalized_forces and
@@ -142,19 +161,19 @@ const char *prismatic_line_input_name(int k);
 void prismatic_line_precompute(prismatic_line_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (8 floating-point operations) */
-void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
+void prismatic_line_evaluate(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (9 floating-point operations) */
 void prismatic_line_tangent_solve(const prismatic_line_matrices *m, double dt, const double rhs[PRISMATIC_LINE_NQ], double x[PRISMATIC_LINE_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void prismatic_line_mass_matrix(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
+void prismatic_line_mass_matrix(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (8 floating-point operations) */
-void prismatic_line_generalized_forces(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
+void prismatic_line_generalized_forces(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void prismatic_line_tangent_matrices(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_clamps);
+void prismatic_line_tangent_matrices(const prismatic_line_params *p, const double q[PRISMATIC_LINE_NQ], const double qd[PRISMATIC_LINE_NQ], const prismatic_line_inputs *inputs, prismatic_line_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

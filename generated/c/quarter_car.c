@@ -50,6 +50,12 @@ const char *quarter_car_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *quarter_car_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void quarter_car_precompute(quarter_car_params *p)
 {
     (void)p;
@@ -73,14 +79,14 @@ void quarter_car_precompute(quarter_car_params *p)
     p->precomputed[4] = t14;
 }
 
-void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | heave */
     const double t5 = p->joint_origin[0][2] + q[QUARTER_CAR_Q_Z_BODY];
     /* kinematics: joint map | suspension */
@@ -166,28 +172,28 @@ void quarter_car_tangent_solve(const quarter_car_matrices *m, double dt, const d
     x[0] = t39;
 }
 
-void quarter_car_mass_matrix(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+void quarter_car_mass_matrix(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     out->mass[0][0] = p->precomputed[1];
     out->mass[0][1] = p->mass[1];
     out->mass[1][0] = p->mass[1];
     out->mass[1][1] = p->mass[1];
 }
 
-void quarter_car_generalized_forces(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+void quarter_car_generalized_forces(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | heave */
     const double t4 = p->joint_origin[0][2] + q[QUARTER_CAR_Q_Z_BODY];
     /* kinematics: joint map | suspension */
@@ -221,14 +227,14 @@ void quarter_car_generalized_forces(const quarter_car_params *p, const double q[
     out->forces[1] = t33;
 }
 
-void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps)
+void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | heave */
     const double t4 = p->joint_origin[0][2] + q[QUARTER_CAR_Q_Z_BODY];
     /* kinematics: joint map | suspension */
@@ -261,9 +267,9 @@ void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QU
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    quarter_car_evaluate((const quarter_car_params *)p, q, qd, (const quarter_car_inputs *)inputs, (quarter_car_matrices *)m, table_clamps);
+    quarter_car_evaluate((const quarter_car_params *)p, q, qd, (const quarter_car_inputs *)inputs, (quarter_car_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -284,6 +290,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(quarter_car_state *s)
@@ -295,6 +303,7 @@ static vdyn_state_ref state_ref(quarter_car_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -305,6 +314,13 @@ quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_
     double work[VDYN_STEP_WORK(QUARTER_CAR_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *quarter_car_table(quarter_car_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, double speed)

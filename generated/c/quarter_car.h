@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   quarter_car_status s = quarter_car_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: QUARTER_CAR_CONVERGED 0, QUARTER_CAR_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   QUARTER_CAR_NON_FINITE 2, QUARTER_CAR_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   QUARTER_CAR_NON_FINITE 2, QUARTER_CAR_DIVERGED 3, QUARTER_CAR_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: quarter_car_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (QUARTER_CAR_N_TABLES
+ *   tables, quarter_car_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_QUARTER_CAR_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define QUARTER_CAR_NI 0
 #define QUARTER_CAR_NO 0
 #define QUARTER_CAR_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define QUARTER_CAR_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -57,6 +64,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define QUARTER_CAR_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define QUARTER_CAR_TABLE_RANGE 7
 
 /* The model's numbers; quarter_car_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -90,8 +100,10 @@ typedef struct {
     double precomputed[5];
 } quarter_car_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[QUARTER_CAR_NQ];
@@ -99,6 +111,7 @@ typedef struct {
     double qdd[QUARTER_CAR_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } quarter_car_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -139,9 +152,15 @@ int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, cons
  * substeps (QUARTER_CAR_RECOVERED). outputs may be NULL. */
 quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *quarter_car_coordinate_name(int k);
 const char *quarter_car_input_name(int k);
+const char *quarter_car_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *quarter_car_table(quarter_car_params *p, int k);
 
 /* The kernels. quarter_car_default_params calls quarter_car_precompute; quarter_car_step calls
  * quarter_car_evaluate and quarter_car_tangent_solve. quarter_car_mass_matrix, quarter_car_generalized_forces and
@@ -152,19 +171,19 @@ const char *quarter_car_input_name(int k);
 void quarter_car_precompute(quarter_car_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (23 floating-point operations) */
-void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
+void quarter_car_evaluate(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (27 floating-point operations) */
 void quarter_car_tangent_solve(const quarter_car_matrices *m, double dt, const double rhs[QUARTER_CAR_NQ], double x[QUARTER_CAR_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void quarter_car_mass_matrix(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
+void quarter_car_mass_matrix(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (20 floating-point operations) */
-void quarter_car_generalized_forces(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
+void quarter_car_generalized_forces(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (9 floating-point operations) */
-void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_clamps);
+void quarter_car_tangent_matrices(const quarter_car_params *p, const double q[QUARTER_CAR_NQ], const double qd[QUARTER_CAR_NQ], const quarter_car_inputs *inputs, quarter_car_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

@@ -71,6 +71,12 @@ const char *roll_bar_axle_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *roll_bar_axle_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void roll_bar_axle_precompute(roll_bar_axle_params *p)
 {
     (void)p;
@@ -129,14 +135,14 @@ void roll_bar_axle_precompute(roll_bar_axle_params *p)
     p->precomputed[12] = t49;
 }
 
-void roll_bar_axle_evaluate(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps)
+void roll_bar_axle_evaluate(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | roll */
     const double t9 = sin(q[ROLL_BAR_AXLE_Q_PHI]);
     const double t10 = cos(q[ROLL_BAR_AXLE_Q_PHI]);
@@ -474,14 +480,14 @@ void roll_bar_axle_tangent_solve(const roll_bar_axle_matrices *m, double dt, con
     x[0] = t76;
 }
 
-void roll_bar_axle_mass_matrix(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps)
+void roll_bar_axle_mass_matrix(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | roll */
     const double t5 = sin(q[ROLL_BAR_AXLE_Q_PHI]);
     const double t6 = cos(q[ROLL_BAR_AXLE_Q_PHI]);
@@ -568,14 +574,14 @@ void roll_bar_axle_mass_matrix(const roll_bar_axle_params *p, const double q[ROL
     out->mass[2][2] = t78;
 }
 
-void roll_bar_axle_generalized_forces(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps)
+void roll_bar_axle_generalized_forces(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | roll */
     const double t8 = sin(q[ROLL_BAR_AXLE_Q_PHI]);
     const double t9 = cos(q[ROLL_BAR_AXLE_Q_PHI]);
@@ -756,14 +762,14 @@ void roll_bar_axle_generalized_forces(const roll_bar_axle_params *p, const doubl
     out->forces[2] = t175;
 }
 
-void roll_bar_axle_tangent_matrices(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps)
+void roll_bar_axle_tangent_matrices(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | roll */
     const double t6 = sin(q[ROLL_BAR_AXLE_Q_PHI]);
     const double t7 = cos(q[ROLL_BAR_AXLE_Q_PHI]);
@@ -867,9 +873,9 @@ void roll_bar_axle_tangent_matrices(const roll_bar_axle_params *p, const double 
 static const int mass_pattern[7][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 0}, {1, 1}, {2, 0}, {2, 2}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    roll_bar_axle_evaluate((const roll_bar_axle_params *)p, q, qd, (const roll_bar_axle_inputs *)inputs, (roll_bar_axle_matrices *)m, table_clamps);
+    roll_bar_axle_evaluate((const roll_bar_axle_params *)p, q, qd, (const roll_bar_axle_inputs *)inputs, (roll_bar_axle_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -890,6 +896,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(roll_bar_axle_state *s)
@@ -901,6 +909,7 @@ static vdyn_state_ref state_ref(roll_bar_axle_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -911,6 +920,13 @@ roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_b
     double work[VDYN_STEP_WORK(ROLL_BAR_AXLE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *roll_bar_axle_table(roll_bar_axle_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int roll_bar_axle_init(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, double speed)

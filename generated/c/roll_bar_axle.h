@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   roll_bar_axle_status s = roll_bar_axle_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: ROLL_BAR_AXLE_CONVERGED 0, ROLL_BAR_AXLE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   ROLL_BAR_AXLE_NON_FINITE 2, ROLL_BAR_AXLE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   ROLL_BAR_AXLE_NON_FINITE 2, ROLL_BAR_AXLE_DIVERGED 3, ROLL_BAR_AXLE_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: roll_bar_axle_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (ROLL_BAR_AXLE_N_TABLES
+ *   tables, roll_bar_axle_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_ROLL_BAR_AXLE_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define ROLL_BAR_AXLE_NI 0
 #define ROLL_BAR_AXLE_NO 0
 #define ROLL_BAR_AXLE_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define ROLL_BAR_AXLE_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -58,6 +65,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define ROLL_BAR_AXLE_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define ROLL_BAR_AXLE_TABLE_RANGE 7
 
 /* The model's numbers; roll_bar_axle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -112,8 +122,10 @@ typedef struct {
     double precomputed[13];
 } roll_bar_axle_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[ROLL_BAR_AXLE_NQ];
@@ -121,6 +133,7 @@ typedef struct {
     double qdd[ROLL_BAR_AXLE_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } roll_bar_axle_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -161,9 +174,15 @@ int roll_bar_axle_init(roll_bar_axle_state *state, const roll_bar_axle_params *p
  * substeps (ROLL_BAR_AXLE_RECOVERED). outputs may be NULL. */
 roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, roll_bar_axle_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *roll_bar_axle_coordinate_name(int k);
 const char *roll_bar_axle_input_name(int k);
+const char *roll_bar_axle_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *roll_bar_axle_table(roll_bar_axle_params *p, int k);
 
 /* The kernels. roll_bar_axle_default_params calls roll_bar_axle_precompute; roll_bar_axle_step calls
  * roll_bar_axle_evaluate and roll_bar_axle_tangent_solve. roll_bar_axle_mass_matrix, roll_bar_axle_generalized_forces and
@@ -174,19 +193,19 @@ const char *roll_bar_axle_input_name(int k);
 void roll_bar_axle_precompute(roll_bar_axle_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (201 floating-point operations) */
-void roll_bar_axle_evaluate(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps);
+void roll_bar_axle_evaluate(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (59 floating-point operations) */
 void roll_bar_axle_tangent_solve(const roll_bar_axle_matrices *m, double dt, const double rhs[ROLL_BAR_AXLE_NQ], double x[ROLL_BAR_AXLE_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (65 floating-point operations) */
-void roll_bar_axle_mass_matrix(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps);
+void roll_bar_axle_mass_matrix(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (143 floating-point operations) */
-void roll_bar_axle_generalized_forces(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps);
+void roll_bar_axle_generalized_forces(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (63 floating-point operations) */
-void roll_bar_axle_tangent_matrices(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_clamps);
+void roll_bar_axle_tangent_matrices(const roll_bar_axle_params *p, const double q[ROLL_BAR_AXLE_NQ], const double qd[ROLL_BAR_AXLE_NQ], const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

@@ -41,6 +41,12 @@ const char *spring_pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *spring_pendulum_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 void spring_pendulum_precompute(spring_pendulum_params *p)
 {
     (void)p;
@@ -54,14 +60,14 @@ void spring_pendulum_precompute(spring_pendulum_params *p)
     p->precomputed[1] = t7;
 }
 
-void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | hinge */
     const double t5 = sin(q[SPRING_PENDULUM_Q_THETA]);
     const double t6 = cos(q[SPRING_PENDULUM_Q_THETA]);
@@ -189,14 +195,14 @@ void spring_pendulum_tangent_solve(const spring_pendulum_matrices *m, double dt,
     x[0] = t25;
 }
 
-void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | hinge */
     const double t3 = sin(q[SPRING_PENDULUM_Q_THETA]);
     const double t4 = cos(q[SPRING_PENDULUM_Q_THETA]);
@@ -243,14 +249,14 @@ void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q
     out->mass[1][1] = t40;
 }
 
-void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | hinge */
     const double t5 = sin(q[SPRING_PENDULUM_Q_THETA]);
     const double t6 = cos(q[SPRING_PENDULUM_Q_THETA]);
@@ -318,14 +324,14 @@ void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const d
     out->forces[1] = t58;
 }
 
-void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps)
+void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     out->stiffness[0][0] = p->precomputed[1];
     out->stiffness[1][1] = p->precomputed[0];
 }
@@ -336,9 +342,9 @@ void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const dou
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    spring_pendulum_evaluate((const spring_pendulum_params *)p, q, qd, (const spring_pendulum_inputs *)inputs, (spring_pendulum_matrices *)m, table_clamps);
+    spring_pendulum_evaluate((const spring_pendulum_params *)p, q, qd, (const spring_pendulum_inputs *)inputs, (spring_pendulum_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -359,6 +365,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(spring_pendulum_state *s)
@@ -370,6 +378,7 @@ static vdyn_state_ref state_ref(spring_pendulum_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -380,6 +389,13 @@ spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const 
     double work[VDYN_STEP_WORK(SPRING_PENDULUM_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *spring_pendulum_table(spring_pendulum_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, double speed)

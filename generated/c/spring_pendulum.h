@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   spring_pendulum_status s = spring_pendulum_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: SPRING_PENDULUM_CONVERGED 0, SPRING_PENDULUM_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   SPRING_PENDULUM_NON_FINITE 2, SPRING_PENDULUM_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   SPRING_PENDULUM_NON_FINITE 2, SPRING_PENDULUM_DIVERGED 3, SPRING_PENDULUM_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: spring_pendulum_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (SPRING_PENDULUM_N_TABLES
+ *   tables, spring_pendulum_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -20,6 +23,7 @@
 #define VDYN_GENERATED_SPRING_PENDULUM_H
 
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +34,9 @@ extern "C" {
 #define SPRING_PENDULUM_NI 0
 #define SPRING_PENDULUM_NO 0
 #define SPRING_PENDULUM_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define SPRING_PENDULUM_N_TABLES 0
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -57,6 +64,9 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define SPRING_PENDULUM_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define SPRING_PENDULUM_TABLE_RANGE 7
 
 /* The model's numbers; spring_pendulum_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -81,8 +91,10 @@ typedef struct {
     double precomputed[2];
 } spring_pendulum_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[SPRING_PENDULUM_NQ];
@@ -90,6 +102,7 @@ typedef struct {
     double qdd[SPRING_PENDULUM_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[1];
 } spring_pendulum_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -130,9 +143,15 @@ int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_par
  * substeps (SPRING_PENDULUM_RECOVERED). outputs may be NULL. */
 spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *spring_pendulum_coordinate_name(int k);
 const char *spring_pendulum_input_name(int k);
+const char *spring_pendulum_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *spring_pendulum_table(spring_pendulum_params *p, int k);
 
 /* The kernels. spring_pendulum_default_params calls spring_pendulum_precompute; spring_pendulum_step calls
  * spring_pendulum_evaluate and spring_pendulum_tangent_solve. spring_pendulum_mass_matrix, spring_pendulum_generalized_forces and
@@ -143,19 +162,19 @@ const char *spring_pendulum_input_name(int k);
 void spring_pendulum_precompute(spring_pendulum_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (74 floating-point operations) */
-void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
+void spring_pendulum_evaluate(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (18 floating-point operations) */
 void spring_pendulum_tangent_solve(const spring_pendulum_matrices *m, double dt, const double rhs[SPRING_PENDULUM_NQ], double x[SPRING_PENDULUM_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (32 floating-point operations) */
-void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
+void spring_pendulum_mass_matrix(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (51 floating-point operations) */
-void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
+void spring_pendulum_generalized_forces(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (0 floating-point operations) */
-void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_clamps);
+void spring_pendulum_tangent_matrices(const spring_pendulum_params *p, const double q[SPRING_PENDULUM_NQ], const double qd[SPRING_PENDULUM_NQ], const spring_pendulum_inputs *inputs, spring_pendulum_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

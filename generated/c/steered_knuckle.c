@@ -56,6 +56,12 @@ const char *steered_knuckle_input_name(int k)
     return k >= 0 && k < 2 ? names[k] : NULL;
 }
 
+const char *steered_knuckle_table_name(int k)
+{
+    static const char names[4][10] = {"susp_fl", "spring_fl", "damper_fl", "steer_fl"};
+    return k >= 0 && k < 4 ? names[k] : NULL;
+}
+
 void steered_knuckle_precompute(steered_knuckle_params *p)
 {
     (void)p;
@@ -76,18 +82,18 @@ void steered_knuckle_precompute(steered_knuckle_params *p)
     p->precomputed[4] = t10;
 }
 
-void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps)
+void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* signals | all */
     const double x8[1] = {inputs->value[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE]};
     vdyn_table_value t8[1];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->steer_fl_table, x8, t8);
+    table_exits[3] += (unsigned long)vdyn_table_eval(&p->steer_fl_table, x8, t8);
     const double t13 = t8[0].d[0] * inputs->rate[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE];
     const double t14 = t8[0].dd[0][0] * inputs->rate[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE];
     const double t15 = t14 * inputs->rate[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE];
@@ -98,7 +104,7 @@ void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[ST
     /* kinematics: joint map | susp_fl */
     const double x22[2] = {q[STEERED_KNUCKLE_Q_ZBAR], t8[0].value};
     vdyn_table_value t22[6];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->susp_fl_table, x22, t22);
+    table_exits[0] += (unsigned long)vdyn_table_eval(&p->susp_fl_table, x22, t22);
     const double t32 = t22[3].d[0] * qd[STEERED_KNUCKLE_Q_ZBAR];
     const double t33 = t22[4].d[0] * qd[STEERED_KNUCKLE_Q_ZBAR];
     const double t37 = t22[3].d[1] * t13;
@@ -941,7 +947,7 @@ void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[ST
     const double x900[1] = {t899};
     vdyn_table_value t900[1];
     static const unsigned char parts900[1] = {0x03};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x900, parts900, t900);
+    table_exits[1] += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x900, parts900, t900);
     const double t903 = p->spring_fl_motion_ratio * t900[0].value;
     const double t904 = t769 - t903;
     const double t906 = p->precomputed[3] * t900[0].d[0];
@@ -950,7 +956,7 @@ void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[ST
     const double x909[1] = {t908};
     vdyn_table_value t909[1];
     static const unsigned char parts909[1] = {0x03};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x909, parts909, t909);
+    table_exits[2] += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x909, parts909, t909);
     const double t912 = p->damper_fl_motion_ratio * t909[0].value;
     const double t913 = t904 - t912;
     const double t915 = p->precomputed[4] * t909[0].d[0];
@@ -1128,26 +1134,26 @@ void steered_knuckle_tangent_solve(const steered_knuckle_matrices *m, double dt,
     x[0] = t78;
 }
 
-void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps)
+void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* signals | all */
     const double x5[1] = {inputs->value[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE]};
     vdyn_table_value t5[1];
     static const unsigned char parts5[1] = {0x01};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->steer_fl_table, x5, parts5, t5);
+    table_exits[3] += (unsigned long)vdyn_table_eval_parts(&p->steer_fl_table, x5, parts5, t5);
     /* kinematics: joint map | heave */
     const double t9 = p->joint_origin[0][2] + q[STEERED_KNUCKLE_Q_Z];
     /* kinematics: joint map | susp_fl */
     const double x10[2] = {q[STEERED_KNUCKLE_Q_ZBAR], t5[0].value};
     vdyn_table_value t10[6];
     static const unsigned char parts10[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->susp_fl_table, x10, parts10, t10);
+    table_exits[0] += (unsigned long)vdyn_table_eval_parts(&p->susp_fl_table, x10, parts10, t10);
     const double t20 = sin(t10[3].value);
     const double t21 = cos(t10[3].value);
     const double t22 = sin(t10[4].value);
@@ -1528,18 +1534,18 @@ void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q
     out->mass[2][2] = t381;
 }
 
-void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps)
+void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* signals | all */
     const double x8[1] = {inputs->value[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE]};
     vdyn_table_value t8[1];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->steer_fl_table, x8, t8);
+    table_exits[3] += (unsigned long)vdyn_table_eval(&p->steer_fl_table, x8, t8);
     const double t13 = t8[0].d[0] * inputs->rate[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE];
     const double t14 = t8[0].dd[0][0] * inputs->rate[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE];
     const double t15 = t14 * inputs->rate[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE];
@@ -1550,7 +1556,7 @@ void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const d
     /* kinematics: joint map | susp_fl */
     const double x22[2] = {q[STEERED_KNUCKLE_Q_ZBAR], t8[0].value};
     vdyn_table_value t22[6];
-    *table_clamps += (unsigned long)vdyn_table_eval(&p->susp_fl_table, x22, t22);
+    table_exits[0] += (unsigned long)vdyn_table_eval(&p->susp_fl_table, x22, t22);
     const double t32 = t22[3].d[0] * qd[STEERED_KNUCKLE_Q_ZBAR];
     const double t33 = t22[4].d[0] * qd[STEERED_KNUCKLE_Q_ZBAR];
     const double t37 = t22[3].d[1] * t13;
@@ -2208,7 +2214,7 @@ void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const d
     const double x716[1] = {t715};
     vdyn_table_value t716[1];
     static const unsigned char parts716[1] = {0x01};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x716, parts716, t716);
+    table_exits[1] += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x716, parts716, t716);
     const double t718 = p->spring_fl_motion_ratio * t716[0].value;
     const double t719 = t702 - t718;
     /* force element Q | damper_fl */
@@ -2216,7 +2222,7 @@ void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const d
     const double x722[1] = {t721};
     vdyn_table_value t722[1];
     static const unsigned char parts722[1] = {0x01};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x722, parts722, t722);
+    table_exits[2] += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x722, parts722, t722);
     const double t724 = p->damper_fl_motion_ratio * t722[0].value;
     const double t725 = t719 - t724;
     /* force element Q | ground_spring */
@@ -2275,26 +2281,26 @@ void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const d
     out->forces[2] = t776;
 }
 
-void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps)
+void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* signals | all */
     const double x5[1] = {inputs->value[STEERED_KNUCKLE_INPUT_STEERING_WHEEL_ANGLE]};
     vdyn_table_value t5[1];
     static const unsigned char parts5[1] = {0x01};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->steer_fl_table, x5, parts5, t5);
+    table_exits[3] += (unsigned long)vdyn_table_eval_parts(&p->steer_fl_table, x5, parts5, t5);
     /* kinematics: joint map | heave */
     const double t8 = p->joint_origin[0][2] + q[STEERED_KNUCKLE_Q_Z];
     /* kinematics: joint map | susp_fl */
     const double x9[2] = {q[STEERED_KNUCKLE_Q_ZBAR], t5[0].value};
     vdyn_table_value t9[6];
     static const unsigned char parts9[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->susp_fl_table, x9, parts9, t9);
+    table_exits[0] += (unsigned long)vdyn_table_eval_parts(&p->susp_fl_table, x9, parts9, t9);
     const double t19 = sin(t9[3].value);
     const double t20 = cos(t9[3].value);
     const double t21 = sin(t9[4].value);
@@ -2355,14 +2361,14 @@ void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const dou
     const double x75[1] = {t74};
     vdyn_table_value t75[1];
     static const unsigned char parts75[1] = {0x02};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x75, parts75, t75);
+    table_exits[1] += (unsigned long)vdyn_table_eval_parts(&p->spring_fl_table, x75, parts75, t75);
     const double t78 = p->precomputed[3] * t75[0].d[0];
     /* force element Q | damper_fl */
     const double t80 = p->damper_fl_motion_ratio * qd[STEERED_KNUCKLE_Q_ZBAR];
     const double x81[1] = {t80};
     vdyn_table_value t81[1];
     static const unsigned char parts81[1] = {0x02};
-    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x81, parts81, t81);
+    table_exits[2] += (unsigned long)vdyn_table_eval_parts(&p->damper_fl_table, x81, parts81, t81);
     const double t84 = p->precomputed[4] * t81[0].d[0];
     /* force element Q | ground_spring */
     const double t88 = t9[1].value - p->ground_spring_a_y;
@@ -2444,15 +2450,18 @@ void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const dou
 static const int mass_pattern[9][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 0}, {1, 1}, {1, 2}, {2, 0}, {2, 1}, {2, 2}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    steered_knuckle_evaluate((const steered_knuckle_params *)p, q, qd, (const steered_knuckle_inputs *)inputs, (steered_knuckle_matrices *)m, table_clamps);
+    steered_knuckle_evaluate((const steered_knuckle_params *)p, q, qd, (const steered_knuckle_inputs *)inputs, (steered_knuckle_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
 {
     steered_knuckle_tangent_solve((const steered_knuckle_matrices *)m, dt, rhs, x);
 }
+
+/* The tables' places in steered_knuckle_params (plan order, as steered_knuckle_table_name). */
+static const size_t table_offsets[4] = {offsetof(steered_knuckle_params, susp_fl_table), offsetof(steered_knuckle_params, spring_fl_table), offsetof(steered_knuckle_params, damper_fl_table), offsetof(steered_knuckle_params, steer_fl_table)};
 
 static const vdyn_model_desc model_desc = {
     .nq = STEERED_KNUCKLE_NQ,
@@ -2467,6 +2476,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 4,
+    .table_offsets = table_offsets,
 };
 
 static vdyn_state_ref state_ref(steered_knuckle_state *s)
@@ -2478,6 +2489,7 @@ static vdyn_state_ref state_ref(steered_knuckle_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -2488,6 +2500,13 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
     double work[VDYN_STEP_WORK(STEERED_KNUCKLE_NQ)];
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *steered_knuckle_table(steered_knuckle_params *p, int k)
+{
+    return k >= 0 && k < 4
+               ? (vdyn_table *)(void *)((char *)p + table_offsets[k])
+               : NULL;
 }
 
 int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, double speed)

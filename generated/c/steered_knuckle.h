@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   steered_knuckle_status s = steered_knuckle_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: STEERED_KNUCKLE_CONVERGED 0, STEERED_KNUCKLE_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   STEERED_KNUCKLE_NON_FINITE 2, STEERED_KNUCKLE_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   STEERED_KNUCKLE_NON_FINITE 2, STEERED_KNUCKLE_DIVERGED 3, STEERED_KNUCKLE_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: steered_knuckle_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (STEERED_KNUCKLE_N_TABLES
+ *   tables, steered_knuckle_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -31,6 +34,9 @@ extern "C" {
 #define STEERED_KNUCKLE_NI 2
 #define STEERED_KNUCKLE_NO 0
 #define STEERED_KNUCKLE_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define STEERED_KNUCKLE_N_TABLES 4
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -61,6 +67,15 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define STEERED_KNUCKLE_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define STEERED_KNUCKLE_TABLE_RANGE 7
+
+/* Indices of the tables in state.table_exits and status.table, by element. */
+#define STEERED_KNUCKLE_TABLE_SUSP_FL 0
+#define STEERED_KNUCKLE_TABLE_SPRING_FL 1
+#define STEERED_KNUCKLE_TABLE_DAMPER_FL 2
+#define STEERED_KNUCKLE_TABLE_STEER_FL 3
 
 /* The model's numbers; steered_knuckle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -94,8 +109,10 @@ typedef struct {
     double precomputed[5];
 } steered_knuckle_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[STEERED_KNUCKLE_NQ];
@@ -103,6 +120,7 @@ typedef struct {
     double qdd[STEERED_KNUCKLE_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[4];
 } steered_knuckle_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -143,9 +161,15 @@ int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_par
  * substeps (STEERED_KNUCKLE_RECOVERED). outputs may be NULL. */
 steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *steered_knuckle_coordinate_name(int k);
 const char *steered_knuckle_input_name(int k);
+const char *steered_knuckle_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *steered_knuckle_table(steered_knuckle_params *p, int k);
 
 /* The kernels. steered_knuckle_default_params calls steered_knuckle_precompute; steered_knuckle_step calls
  * steered_knuckle_evaluate and steered_knuckle_tangent_solve. steered_knuckle_mass_matrix, steered_knuckle_generalized_forces and
@@ -156,19 +180,19 @@ const char *steered_knuckle_input_name(int k);
 void steered_knuckle_precompute(steered_knuckle_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (898 floating-point operations) */
-void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (60 floating-point operations) */
 void steered_knuckle_tangent_solve(const steered_knuckle_matrices *m, double dt, const double rhs[STEERED_KNUCKLE_NQ], double x[STEERED_KNUCKLE_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (358 floating-point operations) */
-void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (694 floating-point operations) */
-void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (106 floating-point operations) */
-void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

@@ -12,7 +12,10 @@
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   truck_status s = truck_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: TRUCK_CONVERGED 0, TRUCK_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   TRUCK_NON_FINITE 2, TRUCK_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   TRUCK_NON_FINITE 2, TRUCK_DIVERGED 3, TRUCK_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: truck_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (TRUCK_N_TABLES
+ *   tables, truck_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -31,6 +34,9 @@ extern "C" {
 #define TRUCK_NI 7
 #define TRUCK_NO 48
 #define TRUCK_NT 6
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define TRUCK_N_TABLES 16
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -127,6 +133,27 @@ extern "C" {
 /* The full step failed and was recovered by substeps (status.substeps); the state
  * advanced (step recovery, DESIGN §5). */
 #define TRUCK_RECOVERED 5
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.table names it); the state is unchanged (DESIGN §3). */
+#define TRUCK_TABLE_RANGE 7
+
+/* Indices of the tables in state.table_exits and status.table, by element. */
+#define TRUCK_TABLE_SUSP_FL 0
+#define TRUCK_TABLE_SUSP_FR 1
+#define TRUCK_TABLE_AXLE_R 2
+#define TRUCK_TABLE_SPRING_FL 3
+#define TRUCK_TABLE_SPRING_FR 4
+#define TRUCK_TABLE_BUMP_FL 5
+#define TRUCK_TABLE_BUMP_FR 6
+#define TRUCK_TABLE_DAMPER_FL 7
+#define TRUCK_TABLE_DAMPER_FR 8
+#define TRUCK_TABLE_SPRING_RA 9
+#define TRUCK_TABLE_BUMP_RA 10
+#define TRUCK_TABLE_BUMP_ROLL_RA 11
+#define TRUCK_TABLE_DAMPER_RA 12
+#define TRUCK_TABLE_DAMPER_ROLL_RA 13
+#define TRUCK_TABLE_STEER_FL 14
+#define TRUCK_TABLE_STEER_FR 15
 
 /* The model's numbers; truck_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -198,8 +225,10 @@ typedef struct {
     double precomputed[17];
 } truck_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[TRUCK_NQ];
@@ -207,6 +236,7 @@ typedef struct {
     double qdd[TRUCK_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[16];
 } truck_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -252,9 +282,15 @@ int truck_init(truck_state *state, const truck_params *p, const truck_inputs *in
  * substeps (TRUCK_RECOVERED). outputs may be NULL. */
 truck_status truck_step(truck_state *state, const truck_params *p, const truck_inputs *inputs, truck_outputs *outputs);
 
-/* The model file's name of coordinate k / input k (NULL out of range). */
+/* The model file's name of coordinate k / input k / the element of table k (NULL out
+ * of range). */
 const char *truck_coordinate_name(int k);
 const char *truck_input_name(int k);
+const char *truck_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *truck_table(truck_params *p, int k);
 
 /* The kernels. truck_default_params calls truck_precompute; truck_step calls
  * truck_evaluate and truck_tangent_solve. truck_mass_matrix, truck_generalized_forces and
@@ -265,22 +301,22 @@ const char *truck_input_name(int k);
 void truck_precompute(truck_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (7679 floating-point operations) */
-void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
+void truck_evaluate(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (1475 floating-point operations) */
 void truck_tangent_solve(const truck_matrices *m, double dt, const double rhs[TRUCK_NQ], double x[TRUCK_NQ]);
 
 /* The vehicle channels of `Plan::outputs` (the maneuver CSV's ISO 8855 signals, `vdyn_formulation::vehicle_outputs::vehicle_channels`) at `q, q̇, q̈` and the inputs: the CoG point `p.cog` in vehicle axes, chassis angles, steer angles, wheel speeds, tyre forces in the contact frame, suspension travel. (1107 floating-point operations) */
-void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_clamps);
+void truck_compute_outputs(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const double qdd[TRUCK_NQ], const truck_inputs *inputs, double y[TRUCK_NO], unsigned long *table_exits);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (2024 floating-point operations) */
-void truck_mass_matrix(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
+void truck_mass_matrix(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (3741 floating-point operations) */
-void truck_generalized_forces(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
+void truck_generalized_forces(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (3998 floating-point operations) */
-void truck_tangent_matrices(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_clamps);
+void truck_tangent_matrices(const truck_params *p, const double q[TRUCK_NQ], const double qd[TRUCK_NQ], const truck_inputs *inputs, truck_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

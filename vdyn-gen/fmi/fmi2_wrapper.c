@@ -611,8 +611,10 @@ fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoin
         } else if (status.code != 0 && status.code != 5) {
             /* 5: recovered by substeps, the step advanced (DESIGN §5) */
             s->mode = MODE_ERROR;
-            return fail(c, status.code == 2 ? "fmi2DoStep: the step is not finite"
-                                            : "fmi2DoStep: the Newton iteration diverged");
+            return fail(c, status.code == 2   ? "fmi2DoStep: the step is not finite"
+                           : status.code == 7 ? "fmi2DoStep: a table with `extrapolate: "
+                                                "error` was evaluated outside its range"
+                                              : "fmi2DoStep: the Newton iteration diverged");
         }
     }
     /* Derivatives hold for one step; the next communication point sets them anew. */

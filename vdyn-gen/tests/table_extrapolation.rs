@@ -1,7 +1,8 @@
 //! The model option `extrapolate:` of tables in the printed code (DESIGN §3): the generated
 //! Rust gives the table its mode and names it by its element in `for_each_table`; the C
-//! printer writes `clamp` into the table's initialiser and refuses `error` (the C step cannot
-//! stop on a table); the option is part of the plan fingerprint.
+//! printer writes `clamp` and `error` into the table's initialiser (the C step stops on an
+//! `error` table's exit with `<M>_TABLE_RANGE`, naming it by `<m>_table_name`: behaviour in
+//! tests/c_backend.rs) and compiles cleanly; the option is part of the plan fingerprint.
 
 mod common;
 
@@ -59,12 +60,28 @@ fn the_printed_code_carries_each_tables_extrapolation() {
         "{text}"
     );
     assert_ne!(fingerprint(&error).unwrap(), fingerprint(&linear).unwrap());
-    let refused = emit_c(&error, "models/macro_linear.yaml").expect_err("C with an error table");
-    let message = refused.to_string();
-    assert!(
-        message.contains("`line`") && message.contains("extrapolate: error"),
-        "{message}"
+    let c = emit_c(&error, "models/macro_linear.yaml").expect("C with an error table");
+    assert_eq!(
+        c.source.matches(".extrapolate = VDYN_TABLE_ERROR").count(),
+        1,
+        "{}",
+        c.source
     );
+    for wanted in [
+        "#define MACRO_LINEAR_TABLE_RANGE 7",
+        "#define MACRO_LINEAR_N_TABLES 1",
+        "#define MACRO_LINEAR_TABLE_LINE 0",
+        "unsigned long table_exits[1];",
+        "const char *macro_linear_table_name(int k);",
+    ] {
+        assert!(c.header.contains(wanted), "{wanted}: {}", c.header);
+    }
+    assert!(c.source.contains("{\"line\"}"), "the table's element name");
+    assert!(
+        c.source.contains("table_exits[0] += "),
+        "the kernels count per table"
+    );
+    compiles_strictly("macro_linear", &c);
 
     let clamped = steered_knuckle_with_clamped_spring();
     let text = emit_rust(&clamped, "models/steered_knuckle.yaml")
@@ -80,5 +97,47 @@ fn the_printed_code_carries_each_tables_extrapolation() {
     assert_eq!(
         c.source.matches(".extrapolate = VDYN_TABLE_CLAMP").count(),
         1
+    );
+}
+
+/// The emitted files compile with `cc -std=c99 -Wall -Wextra -Werror -pedantic -O2`.
+fn compiles_strictly(prefix: &str, c: &vdyn_gen::codegen::c_printer::CSources) {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let scratch = std::env::temp_dir().join(format!(
+        "vdyn-table-extrapolation-{}-{prefix}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&scratch).expect("scratch");
+    std::fs::write(scratch.join(format!("{prefix}.h")), &c.header).expect("header");
+    std::fs::write(scratch.join(format!("{prefix}.c")), &c.source).expect("source");
+    let mut files = vec![scratch.join(format!("{prefix}.c"))];
+    if let Some(data) = &c.data {
+        let path = scratch.join(format!("{prefix}_data.c"));
+        std::fs::write(&path, data).expect("data");
+        files.push(path);
+    }
+    let out = std::process::Command::new("cc")
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O2",
+            "-c",
+        ])
+        .arg("-I")
+        .arg(&scratch)
+        .arg("-I")
+        .arg(root.join("vdyn-runtime/c"))
+        .args(&files)
+        .current_dir(&scratch)
+        .output()
+        .expect("run cc");
+    let _ = std::fs::remove_dir_all(&scratch);
+    assert!(
+        out.status.success() && out.stderr.is_empty(),
+        "cc: {}",
+        String::from_utf8_lossy(&out.stderr)
     );
 }

@@ -43,6 +43,9 @@ int vdyn_init_vehicle(const vdyn_model_desc *model, const vdyn_vehicle_desc *veh
     const int passes = speed == 0.0 ? 1 : vehicle->rolling_passes;
     memset(matrices, 0, model->matrices_size);
     *state.t = 0.0;
+    for (i = 0; i < model->ntables; ++i) {
+        state.table_exits[i] = 0;
+    }
     *state.table_clamps = 0;
     if (state.recovered_steps != NULL) {
         *state.recovered_steps = 0;
@@ -60,7 +63,8 @@ int vdyn_init_vehicle(const vdyn_model_desc *model, const vdyn_vehicle_desc *veh
             state.qd[vehicle->wheel_spin[w]] = speed / radius[w];
         }
         if (vdyn_settle(model, &vehicle->settle, params, state.q, state.qd, inputs,
-                        state.table_clamps, matrices, work, iwork) != VDYN_CONVERGED) {
+                        state.table_exits, matrices, work, iwork) != VDYN_CONVERGED) {
+            *state.table_clamps = vdyn_table_exits_total(model, state.table_exits);
             return VDYN_SETTLE_FAILED;
         }
         if (speed == 0.0) {

@@ -29,6 +29,9 @@ extern "C" {
 #define VDYN_SETTLE_FAILED 4 /* init: the static settle of a vehicle did not converge */
 #define VDYN_RECOVERED 5     /* the full step failed, `substeps` substeps converged; the state
                               * advanced (step recovery, DESIGN §5) */
+#define VDYN_TABLE_RANGE 7   /* a table whose model option is `extrapolate: error` has been
+                              * evaluated outside its range (`table` of the status names it);
+                              * the state is unchanged (Rust SolverError::TableRange) */
 
 /* Step recovery halvings beyond this are not tried (vdyn_runtime::step_driver::
  * MAX_HALVINGS_LIMIT; the model reader refuses more). */
@@ -36,25 +39,29 @@ extern "C" {
 
 /* What a step did: code (above), Newton iterations used (of the accepted solve(s), summed over
  * the substeps), the last correction's max norm, the substeps the step was solved in (1, or
- * 2^h when h halvings recovered it). */
+ * 2^h when h halvings recovered it), and with VDYN_TABLE_RANGE the index of the table that
+ * stopped the step (the generated `<m>_table_name(k)` names its element; -1 otherwise). */
 typedef struct {
     int code;
     int iterations;
     double delta_norm;
     int substeps;
+    int table;
 } vdyn_status;
 
 /* The model's kernels behind the model-independent pointer types (the generated wrappers cast
  * to the model's structs): `params` a `<m>_params`, `inputs` a `<m>_inputs`, `matrices` a
- * `<m>_matrices`. */
+ * `<m>_matrices`. `table_exits`: one counter per table of the model (ntables of the
+ * descriptor, plan order), each incremented by the evaluations of its table outside its range
+ * (DESIGN §3; the twin of Rust `Table::range_exits`). */
 typedef void (*vdyn_evaluate_kernel)(const void *params, const double *q, const double *qd,
                                      const void *inputs, void *matrices,
-                                     unsigned long *table_clamps);
+                                     unsigned long *table_exits);
 typedef void (*vdyn_tangent_solve_kernel)(const void *matrices, double dt, const double *rhs,
                                           double *x);
 typedef void (*vdyn_outputs_kernel)(const void *params, const double *q, const double *qd,
                                     const double *qdd, const void *inputs, double *y,
-                                    unsigned long *table_clamps);
+                                    unsigned long *table_exits);
 
 /* One generated model: what the fixed algorithms need of it (static const in `<m>.c`). */
 typedef struct {
@@ -75,6 +82,11 @@ typedef struct {
     vdyn_tangent_solve_kernel tangent_solve;
     /* The output channels (NULL: the model has none). */
     vdyn_outputs_kernel outputs;
+    /* The model's tables (plan order, as `<m>_table_name`): how many, and where each
+     * vdyn_table is in a `<m>_params` (offsetof), so the step reads its `extrapolate` mode
+     * from the parameters it runs with. 0 and NULL without tables. */
+    int ntables;
+    const size_t *table_offsets;
 } vdyn_model_desc;
 
 /* The integrator settings (a `<m>_params`' dt, max_iterations, tolerance, max_halvings). */
@@ -89,9 +101,13 @@ typedef struct {
 typedef struct {
     double *t;
     double *q, *qd, *qdd; /* nq each */
-    unsigned long *table_clamps;
+    unsigned long *table_clamps; /* the sum of table_exits, kept up to date by every call */
     unsigned long *recovered_steps; /* steps recovered by substeps (NULL: not counted) */
+    unsigned long *table_exits; /* ntables: per table, its evaluations outside its range */
 } vdyn_state_ref;
+
+/* The sum of the model's per-table range exits (what state.table_clamps holds). */
+unsigned long vdyn_table_exits_total(const vdyn_model_desc *model, const unsigned long *exits);
 
 /* Doubles of workspace vdyn_step needs. */
 #define VDYN_STEP_WORK(nq) (12 * (nq))
@@ -105,8 +121,15 @@ typedef struct {
  * substeps, the inputs held at the step's; the first level whose substeps all converge is
  * accepted (RECOVERED, *recovered_steps incremented). Not recovered: the full step's code, as
  * without recovery (NOT_CONVERGED keeps its unconverged state). On NON_FINITE and DIVERGED
- * the state is unchanged. With `y` non-NULL (and outputs in the model) the channels
- * at the accepted state, qdd from M qdd = Q there, go to y (their table clamps not counted).
+ * the state is unchanged.
+ * Tables (DESIGN §3): every evaluation of a table outside its range in any solve of the step
+ * (and of the output channels) increments its counter in state.table_exits, accepted or not,
+ * as Rust's tables count theirs. Then, whatever Newton did, when a table whose `extrapolate`
+ * is VDYN_TABLE_ERROR has a non-zero counter (an exit in this step or an earlier call not
+ * yet reset by an init) the step stops: VDYN_TABLE_RANGE, status.table the first such table
+ * (plan order), the state unchanged (Rust `Simulation::step`'s SolverError::TableRange).
+ * With `y` non-NULL (and outputs in the model) the channels at the accepted state, qdd from
+ * M qdd = Q there, go to y.
  * `matrices`: a `<m>_matrices` (zeroed here); `work`: VDYN_STEP_WORK(nq) doubles. */
 vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *settings,
                       vdyn_state_ref state, const void *params, const void *inputs,
@@ -117,8 +140,9 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
 int vdyn_initial_acceleration(const vdyn_model_desc *model, vdyn_state_ref state,
                               const void *params, const void *inputs, void *matrices);
 
-/* t = 0, q = qd = 0, qdd from M qdd = Q, no clamps: the initial state of a model that is not
- * a vehicle. `matrices`: a `<m>_matrices` (zeroed here). */
+/* t = 0, q = qd = 0, qdd from M qdd = Q, the range counters reset (then counting this
+ * evaluation): the initial state of a model that is not a vehicle. `matrices`: a
+ * `<m>_matrices` (zeroed here). */
 int vdyn_init_at_rest(const vdyn_model_desc *model, vdyn_state_ref state, const void *params,
                       const void *inputs, void *matrices);
 
@@ -140,7 +164,7 @@ typedef struct {
  * or gives no descent. q is updated in place; on return `matrices` holds the evaluation at q.
  * VDYN_CONVERGED, or VDYN_SETTLE_FAILED. */
 int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, const void *params,
-                double *q, const double *qd, const void *inputs, unsigned long *table_clamps,
+                double *q, const double *qd, const void *inputs, unsigned long *table_exits,
                 void *matrices, double *work, int *iwork);
 
 /* The roles of a vehicle's coordinates and wheels, found at generation time
@@ -171,7 +195,8 @@ typedef struct {
 /* A vehicle settled at `speed` (m/s), as vdyn's maneuvers start (maneuver::settle_at_speed):
  * t = 0, q = 0, the forward rate `speed`, every wheel free rolling (spin rates by the fixed
  * point omega <- V_x / R, R = (V_x - V_sx) / omega, between static settles of the settled
- * coordinates), qdd from M qdd = Q. VDYN_CONVERGED, VDYN_NON_FINITE or VDYN_SETTLE_FAILED.
+ * coordinates), qdd from M qdd = Q; the range counters reset first. VDYN_CONVERGED,
+ * VDYN_NON_FINITE or VDYN_SETTLE_FAILED.
  * `matrices`: a `<m>_matrices` (zeroed here); work / iwork: VDYN_INIT_WORK / VDYN_INIT_IWORK. */
 int vdyn_init_vehicle(const vdyn_model_desc *model, const vdyn_vehicle_desc *vehicle,
                       vdyn_tyre_view tyres, vdyn_state_ref state, const void *params,

@@ -126,7 +126,7 @@ static void finite_difference_stiffness(const vdyn_model_desc *model,
 }
 
 int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, const void *params,
-                double *q, const double *qd, const void *inputs, unsigned long *table_clamps,
+                double *q, const double *qd, const void *inputs, unsigned long *table_exits,
                 void *matrices, double *work, int *iwork)
 {
     const int nq = model->nq;
@@ -137,7 +137,7 @@ int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, co
     const double *k_matrix = member(matrices, model->stiffness_offset);
     int *pivots = iwork;
     int iteration, a, b;
-    model->evaluate(params, q, qd, inputs, matrices, table_clamps);
+    model->evaluate(params, q, qd, inputs, matrices, table_exits);
     reduced_forces(model, settle, matrices, r);
     for (iteration = 0; iteration < settle->max_iterations; ++iteration) {
         const double merit = two_norm(r, nf);
@@ -154,7 +154,7 @@ int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, co
             double alpha = 1.0;
             int search;
             if (use_fd) {
-                finite_difference_stiffness(model, settle, params, q, qd, inputs, table_clamps,
+                finite_difference_stiffness(model, settle, params, q, qd, inputs, table_exits,
                                             matrices, jac, trial, plus, minus);
             } else {
                 memcpy(jac, stiffness, (size_t)(nf * nf) * sizeof *jac);
@@ -173,7 +173,7 @@ int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, co
                 for (a = 0; a < nf; ++a) {
                     trial[settle->settled[a]] += alpha * delta[a];
                 }
-                model->evaluate(params, trial, qd, inputs, matrices, table_clamps);
+                model->evaluate(params, trial, qd, inputs, matrices, table_exits);
                 if (vdyn_all_finite(forces, nq)) {
                     reduced_forces(model, settle, matrices, trial_r);
                     if (two_norm(trial_r, nf) < (1.0 - 1e-4 * alpha) * merit) {
@@ -187,7 +187,7 @@ int vdyn_settle(const vdyn_model_desc *model, const vdyn_settle_desc *settle, co
             }
         }
         if (!accepted) {
-            model->evaluate(params, q, qd, inputs, matrices, table_clamps);
+            model->evaluate(params, q, qd, inputs, matrices, table_exits);
             return VDYN_SETTLE_FAILED;
         }
     }

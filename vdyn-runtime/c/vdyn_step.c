@@ -2,6 +2,7 @@
  * initial acceleration: the algorithm of vdyn_runtime::step_driver::trapezoidal_step, with the
  * same floating-point operations in the same order (vdyn_model.h). */
 #include "vdyn_model.h"
+#include "vdyn_runtime.h"
 
 #include <math.h>
 #include <string.h>
@@ -38,10 +39,38 @@ static const double *member(const void *matrices, size_t offset)
     return (const double *)(const void *)((const char *)matrices + offset);
 }
 
+unsigned long vdyn_table_exits_total(const vdyn_model_desc *model, const unsigned long *exits)
+{
+    unsigned long total = 0;
+    int k;
+    for (k = 0; k < model->ntables; ++k) {
+        total += exits[k];
+    }
+    return total;
+}
+
+/* The first table (plan order) whose model option is `extrapolate: error` and that has been
+ * evaluated outside its range (Rust `table_range_error` over `for_each_table`), or -1. The
+ * mode is read from the parameters, as the tables' evaluation reads it. */
+static int stopping_table(const vdyn_model_desc *model, const void *params,
+                          const unsigned long *exits)
+{
+    int k;
+    for (k = 0; k < model->ntables; ++k) {
+        const vdyn_table *table =
+            (const vdyn_table *)(const void *)((const char *)params + model->table_offsets[k]);
+        if (table->extrapolate == VDYN_TABLE_ERROR && exits[k] > 0) {
+            return k;
+        }
+    }
+    return -1;
+}
+
 int vdyn_initial_acceleration(const vdyn_model_desc *model, vdyn_state_ref state,
                               const void *params, const void *inputs, void *matrices)
 {
-    model->evaluate(params, state.q, state.qd, inputs, matrices, state.table_clamps);
+    model->evaluate(params, state.q, state.qd, inputs, matrices, state.table_exits);
+    *state.table_clamps = vdyn_table_exits_total(model, state.table_exits);
     model->tangent_solve(matrices, 0.0, member(matrices, model->forces_offset), state.qdd);
     return vdyn_all_finite(state.qdd, model->nq) ? VDYN_CONVERGED : VDYN_NON_FINITE;
 }
@@ -52,6 +81,9 @@ int vdyn_init_at_rest(const vdyn_model_desc *model, vdyn_state_ref state, const 
     int i;
     memset(matrices, 0, model->matrices_size);
     *state.t = 0.0;
+    for (i = 0; i < model->ntables; ++i) {
+        state.table_exits[i] = 0;
+    }
     *state.table_clamps = 0;
     if (state.recovered_steps != NULL) {
         *state.recovered_steps = 0;
@@ -97,13 +129,13 @@ static void trapezoidal_rates(int nq, double dt, const double *q, const double *
 }
 
 /* One trapezoidal solve of dt from (t, q_n, qd_n, qdd_n) (vdyn_runtime::step_driver::
- * trapezoidal_step): the accepted state in q, qd, qdd of `work`; the step's table clamps added
- * to *clamps. Returns CONVERGED, NOT_CONVERGED (q, qd, qdd hold the last iterate's state),
+ * trapezoidal_step): the accepted state in q, qd, qdd of `work`; the step's range exits added
+ * to the per-table counters `exits`. Returns CONVERGED, NOT_CONVERGED (q, qd, qdd hold the last iterate's state),
  * NON_FINITE or DIVERGED; *iterations and *delta_norm as the status reports them. */
 static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterations,
                         double tolerance, double t, const double *q_n, const double *qd_n,
                         const double *qdd_n, const void *params, const void *inputs,
-                        void *matrices, double *work, unsigned long *clamps, int *iterations,
+                        void *matrices, double *work, unsigned long *exits, int *iterations,
                         double *delta_norm)
 {
     const int nq = model->nq;
@@ -127,7 +159,7 @@ static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterati
         if (!vdyn_all_finite(q, nq)) {
             return VDYN_NON_FINITE;
         }
-        model->evaluate(params, q, qd, inputs, matrices, clamps);
+        model->evaluate(params, q, qd, inputs, matrices, exits);
         if (!vdyn_all_finite(member(matrices, model->forces_offset), nq)) {
             return VDYN_NON_FINITE;
         }
@@ -170,7 +202,7 @@ static int newton_solve(const vdyn_model_desc *model, double dt, int max_iterati
  * state in q, qd, qdd of `work`, the summed iterations in *iterations), 0 when one failed. */
 static int substeps(const vdyn_model_desc *model, const vdyn_step_settings *settings,
                     int halvings, vdyn_state_ref state, const void *params, const void *inputs,
-                    void *matrices, double *work, unsigned long *clamps, int *iterations,
+                    void *matrices, double *work, unsigned long *exits, int *iterations,
                     double *delta_norm)
 {
     const int nq = model->nq;
@@ -188,7 +220,7 @@ static int substeps(const vdyn_model_desc *model, const vdyn_step_settings *sett
     for (k = 0; k < count; ++k) {
         const double t_k = *state.t + (double)k * h;
         if (newton_solve(model, h, settings->max_iterations, settings->tolerance, t_k, substep_q,
-                         substep_qd, substep_qdd, params, inputs, matrices, work, clamps, &used,
+                         substep_qd, substep_qdd, params, inputs, matrices, work, exits, &used,
                          delta_norm) != VDYN_CONVERGED) {
             return 0;
         }
@@ -207,9 +239,8 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
     const int nq = model->nq;
     const double *q = work + 2 * nq, *qd = work + 3 * nq, *qdd = work + 4 * nq;
     double *qdd_exact = work + 8 * nq;
-    /* the clamps of every solve the step made, counted when the step is accepted (the Rust
-     * tables count every evaluation) */
-    unsigned long clamps = *state.table_clamps;
+    /* every solve's range exits, accepted or not (the Rust tables count every evaluation) */
+    unsigned long *exits = state.table_exits;
     const int max_halvings = settings->max_halvings < VDYN_MAX_HALVINGS_LIMIT
                                  ? settings->max_halvings
                                  : VDYN_MAX_HALVINGS_LIMIT;
@@ -218,9 +249,10 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
     double full_delta_norm;
     memset(matrices, 0, model->matrices_size);
     status.substeps = 1;
+    status.table = -1;
     full = newton_solve(model, settings->dt, settings->max_iterations, settings->tolerance,
                         *state.t, state.q, state.qd, state.qdd, params, inputs, matrices, work,
-                        &clamps, &status.iterations, &status.delta_norm);
+                        exits, &status.iterations, &status.delta_norm);
     status.code = full;
     full_iterations = status.iterations;
     full_delta_norm = status.delta_norm;
@@ -228,7 +260,7 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
         /* Step recovery (DESIGN §5): 2, 4, ... 2^max_halvings substeps, the inputs held */
         for (halvings = 1; halvings <= max_halvings; ++halvings) {
             if (substeps(model, settings, halvings, state, params, inputs, matrices, work,
-                         &clamps, &status.iterations, &status.delta_norm)) {
+                         exits, &status.iterations, &status.delta_norm)) {
                 status.code = VDYN_RECOVERED;
                 status.substeps = 1 << halvings;
                 break;
@@ -239,13 +271,20 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
             status.code =
                 newton_solve(model, settings->dt, settings->max_iterations, settings->tolerance,
                              *state.t, state.q, state.qd, state.qdd, params, inputs, matrices,
-                             work, &clamps, &status.iterations, &status.delta_norm);
+                             work, exits, &status.iterations, &status.delta_norm);
         } else if (status.code != VDYN_RECOVERED) {
             /* not recovered: the full step's error (the state unchanged) */
             status.code = full;
             status.iterations = full_iterations;
             status.delta_norm = full_delta_norm;
         }
+    }
+    *state.table_clamps = vdyn_table_exits_total(model, exits);
+    /* A table asked to stop outside its range stops the step, whatever Newton did (DESIGN §3) */
+    status.table = stopping_table(model, params, exits);
+    if (status.table >= 0) {
+        status.code = VDYN_TABLE_RANGE;
+        return status;
     }
     if (status.code == VDYN_NON_FINITE || status.code == VDYN_DIVERGED) {
         return status;
@@ -254,17 +293,17 @@ vdyn_status vdyn_step(const vdyn_model_desc *model, const vdyn_step_settings *se
     memcpy(state.q, q, (size_t)nq * sizeof *q);
     memcpy(state.qd, qd, (size_t)nq * sizeof *qd);
     memcpy(state.qdd, qdd, (size_t)nq * sizeof *qdd);
-    *state.table_clamps = clamps;
     if (status.code == VDYN_RECOVERED && state.recovered_steps != NULL) {
         *state.recovered_steps += 1;
     }
     if (y != NULL && model->outputs != NULL) {
         /* the channels at the accepted state, q̈ from M q̈ = Q there (as the maneuver
-         * outputs); their table lookups are not the step's clamps */
-        unsigned long output_clamps = 0;
-        model->evaluate(params, state.q, state.qd, inputs, matrices, &output_clamps);
+         * outputs); their range exits count, as the Rust outputs' evaluations of the same
+         * tables do */
+        model->evaluate(params, state.q, state.qd, inputs, matrices, exits);
         model->tangent_solve(matrices, 0.0, member(matrices, model->forces_offset), qdd_exact);
-        model->outputs(params, state.q, state.qd, qdd_exact, inputs, y, &output_clamps);
+        model->outputs(params, state.q, state.qd, qdd_exact, inputs, y, exits);
+        *state.table_clamps = vdyn_table_exits_total(model, exits);
     }
     return status;
 }

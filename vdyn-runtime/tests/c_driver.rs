@@ -49,6 +49,8 @@ struct Status {
     iterations: c_int,
     delta_norm: f64,
     substeps: c_int,
+    /// The table that stopped the step (VDYN_TABLE_RANGE), else -1.
+    table: c_int,
 }
 
 const CONVERGED: c_int = 0;
@@ -559,6 +561,10 @@ fn the_c_step_recovers_as_the_rust_step_driver_bit_for_bit() {
         };
         assert_eq!(status.code, expected, "step {n}: {report:?}");
         assert_eq!(status.substeps as usize, report.substeps, "step {n}");
+        assert_eq!(
+            status.table, -1,
+            "step {n}: no table stops a model without tables"
+        );
         assert_eq!(status.iterations as usize, report.iterations, "step {n}");
         assert_eq!(status.delta_norm.to_bits(), report.delta_norm.to_bits());
         assert_eq!(

@@ -205,14 +205,14 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
         KernelKind::Evaluate | KernelKind::Stage(_) => (
             format!(
                 "void {}_{}(const {} *p, const double q[{nq}], const double qd[{nq}], \
-                 const {} *inputs, {} *out, unsigned long *table_clamps)",
+                 const {} *inputs, {} *out, unsigned long *table_exits)",
                 names.prefix,
                 kernel.name,
                 names.ty("params"),
                 names.ty("inputs"),
                 names.ty("matrices"),
             ),
-            &["p", "q", "qd", "inputs", "out", "table_clamps"],
+            &["p", "q", "qd", "inputs", "out", "table_exits"],
         ),
         KernelKind::TangentSolve => (
             format!(
@@ -228,14 +228,14 @@ fn kernel_signature(names: &Names, kernel: &Kernel) -> (String, &'static [&'stat
             format!(
                 "void {}_compute_{}(const {} *p, const double q[{nq}], const double qd[{nq}], \
                  const double qdd[{nq}], const {} *inputs, double y[{}], \
-                 unsigned long *table_clamps)",
+                 unsigned long *table_exits)",
                 names.prefix,
                 kernel.name,
                 names.ty("params"),
                 names.ty("inputs"),
                 names.macro_("NO"),
             ),
-            &["p", "q", "qd", "qdd", "inputs", "y", "table_clamps"],
+            &["p", "q", "qd", "qdd", "inputs", "y", "table_exits"],
         ),
     }
 }
@@ -281,12 +281,13 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
                     args.join(", ")
                 );
                 let _ = writeln!(s, "    vdyn_table_value t{i}[{}];", t.outputs.len());
-                // The caller's state counts the clamped evaluations (DESIGN §3). Only the
-                // parts the kernel reads (bit-identical to the full evaluation's).
+                // The caller's state counts each table's evaluations outside its range
+                // (DESIGN §3; index = plan order, `<m>_table_name`). Only the parts the
+                // kernel reads (bit-identical to the full evaluation's).
                 if table_parts::reads_everything(parts, t.outputs.len(), t.axes.len()) {
                     let _ = writeln!(
                         s,
-                        "    *table_clamps += (unsigned long)vdyn_table_eval(&p->{}, x{i}, t{i});",
+                        "    table_exits[{table}] += (unsigned long)vdyn_table_eval(&p->{}, x{i}, t{i});",
                         t.name
                     );
                 } else {
@@ -301,8 +302,8 @@ fn kernel_body(plan: &Plan, kernel: &Kernel) -> String {
                     );
                     let _ = writeln!(
                         s,
-                        "    *table_clamps += (unsigned long)vdyn_table_eval_parts(&p->{}, x{i}, \
-                         parts{i}, t{i});",
+                        "    table_exits[{table}] += (unsigned long)vdyn_table_eval_parts(&p->{}, \
+                         x{i}, parts{i}, t{i});",
                         t.name
                     );
                 }
@@ -417,7 +418,10 @@ fn header(plan: &Plan, names: &Names) -> String {
  *   every dt = params.dt: set inputs (value, rate, accel at t + dt), then
  *   {p}_status s = {p}_step(&state, &params, &inputs, &outputs_or_NULL);
  *   s.code: {up}_CONVERGED 0, {up}_NOT_CONVERGED 1 (max iterations; the state advanced),
- *   {up}_NON_FINITE 2, {up}_DIVERGED 3 (on 2 and 3 the state is unchanged).
+ *   {up}_NON_FINITE 2, {up}_DIVERGED 3, {up}_TABLE_RANGE 7 (on 2, 3 and 7 the state is
+ *   unchanged; on 7 s.table is the table that stopped the step: {p}_table_name(s.table)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range ({up}_N_TABLES
+ *   tables, {p}_table_name(k) its element), state.table_clamps their sum.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -429,15 +433,16 @@ fn header(plan: &Plan, names: &Names) -> String {
     );
     // the fixed algorithms (step, settle, initial state) are the runtime's, over a descriptor
     let _ = writeln!(h, "#include \"vdyn_model.h\"");
-    if !plan.tables.is_empty() || !plan.tyres.is_empty() {
-        let _ = writeln!(h, "#include \"vdyn_runtime.h\"");
-    }
+    // vdyn_table (`<m>_table`), the tyres' structs
+    let _ = writeln!(h, "#include \"vdyn_runtime.h\"");
     let _ = writeln!(h);
     let _ = write!(
         h,
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n\
          /* Number of generalised coordinates, inputs, outputs and tyre elements. */\n\
          #define {up}_NQ {}\n#define {up}_NI {}\n#define {up}_NO {}\n#define {up}_NT {nt}\n\n\
+         /* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */\n\
+         #define {up}_N_TABLES {ntables}\n\n\
          /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these\n \
          * files are made of), as the generated Rust module's FINGERPRINT. */\n\
          #define {up}_FINGERPRINT 0x{:016x}ULL\n\n\
@@ -452,6 +457,7 @@ fn header(plan: &Plan, names: &Names) -> String {
         plan.max_iterations,
         float(plan.tolerance),
         plan.max_halvings,
+        ntables = plan.tables.len(),
     );
     let _ = writeln!(
         h,
@@ -497,8 +503,25 @@ fn header(plan: &Plan, names: &Names) -> String {
          #define {up}_SETTLE_FAILED 4\n\
          /* The full step failed and was recovered by substeps (status.substeps); the state\n \
          * advanced (step recovery, DESIGN §5). */\n\
-         #define {up}_RECOVERED 5\n\n"
+         #define {up}_RECOVERED 5\n\
+         /* A table whose model option is `extrapolate: error` was evaluated outside its range\n \
+         * (status.table names it); the state is unchanged (DESIGN §3). */\n\
+         #define {up}_TABLE_RANGE 7\n\n"
     );
+    if !plan.tables.is_empty() {
+        let _ = writeln!(
+            h,
+            "/* Indices of the tables in state.table_exits and status.table, by element. */"
+        );
+        for (k, t) in plan.tables.iter().enumerate() {
+            let _ = writeln!(
+                h,
+                "#define {up}_TABLE_{} {k}",
+                super::parameters::identifier(&t.element).to_ascii_uppercase()
+            );
+        }
+        let _ = writeln!(h);
+    }
     let _ = writeln!(
         h,
         "/* The model's numbers; {p}_default_params fills them from the model file. Entries that\n \
@@ -546,11 +569,13 @@ fn header(plan: &Plan, names: &Names) -> String {
     let nq = format!("{up}_NQ");
     let _ = write!(
         h,
-        "/* The integrator state at time t; table_clamps counts clamped table evaluations,\n \
-         * recovered_steps the steps recovered by substeps. */\n\
+        "/* The integrator state at time t; table_exits[k] counts the evaluations of table k\n \
+         * outside its range (every solve's, as Rust's Table::range_exits; one unused entry\n \
+         * without tables), table_clamps their sum, recovered_steps the steps recovered by\n \
+         * substeps. */\n\
          typedef struct {{\n    double t;\n    double q[{nq}];\n    double qd[{nq}];\n    \
          double qdd[{nq}];\n    unsigned long table_clamps;\n    \
-         unsigned long recovered_steps;\n}} {p}_state;\n\n\
+         unsigned long recovered_steps;\n    unsigned long table_exits[{ntab}];\n}} {p}_state;\n\n\
          /* Input values and their first and second time derivatives (a model without inputs\n \
          * keeps one unused entry: C has no empty arrays). */\n\
          typedef struct {{\n    double value[{ni}];\n    double rate[{ni}];\n    \
@@ -561,6 +586,7 @@ fn header(plan: &Plan, names: &Names) -> String {
          typedef vdyn_status {p}_status;\n\n",
         ni = plan.ni.max(1),
         no = plan.outputs.len().max(1),
+        ntab = plan.tables.len().max(1),
     );
     let _ = write!(
         h,
@@ -609,8 +635,13 @@ fn header(plan: &Plan, names: &Names) -> String {
     );
     let _ = write!(
         h,
-        "/* The model file's name of coordinate k / input k (NULL out of range). */\n\
-         const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\n"
+        "/* The model file's name of coordinate k / input k / the element of table k (NULL out\n \
+         * of range). */\n\
+         const char *{p}_coordinate_name(int k);\nconst char *{p}_input_name(int k);\n\
+         const char *{p}_table_name(int k);\n\n\
+         /* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode\n \
+         * at run time: the step reads it there. */\n\
+         vdyn_table *{p}_table({p}_params *p, int k);\n\n"
     );
     let _ = writeln!(
         h,
@@ -694,7 +725,7 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
             match t.extrapolation {
                 vdyn_runtime::table::Extrapolation::Linear => "",
                 vdyn_runtime::table::Extrapolation::Clamp => ", .extrapolate = VDYN_TABLE_CLAMP",
-                // refused by `c_runtime_supports`; the code is there for the day it is not
+                // the step stops on its range exits (vdyn_step: VDYN_TABLE_RANGE)
                 vdyn_runtime::table::Extrapolation::Error => ", .extrapolate = VDYN_TABLE_ERROR",
             }
         );
@@ -781,13 +812,29 @@ fn model_descriptor(plan: &Plan, names: &Names) -> String {
     } else {
         format!("offsetof({p}_matrices, tyre_out)")
     };
+    // where the step reads each table's `extrapolate` mode (the parameters it runs with)
+    let table_offsets = if plan.tables.is_empty() {
+        String::new()
+    } else {
+        let offsets: Vec<String> = plan
+            .tables
+            .iter()
+            .map(|t| format!("offsetof({p}_params, {})", t.name))
+            .collect();
+        format!(
+            "\n/* The tables' places in {p}_params (plan order, as {p}_table_name). */\n\
+             static const size_t table_offsets[{}] = {{{}}};\n",
+            offsets.len(),
+            offsets.join(", ")
+        )
+    };
     let outputs_adapter = if has_outputs {
         format!(
             r#"
 static void outputs_kernel(const void *p, const double *q, const double *qd, const double *qdd,
-                           const void *inputs, double *y, unsigned long *table_clamps)
+                           const void *inputs, double *y, unsigned long *table_exits)
 {{
-    {p}_compute_outputs((const {p}_params *)p, q, qd, qdd, (const {p}_inputs *)inputs, y, table_clamps);
+    {p}_compute_outputs((const {p}_params *)p, q, qd, qdd, (const {p}_inputs *)inputs, y, table_exits);
 }}
 "#
         )
@@ -801,16 +848,16 @@ static void outputs_kernel(const void *p, const double *q, const double *qd, con
 static const int mass_pattern[{npattern}][2] = {{{pattern}}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {{
-    {p}_evaluate((const {p}_params *)p, q, qd, (const {p}_inputs *)inputs, ({p}_matrices *)m, table_clamps);
+    {p}_evaluate((const {p}_params *)p, q, qd, (const {p}_inputs *)inputs, ({p}_matrices *)m, table_exits);
 }}
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
 {{
     {p}_tangent_solve((const {p}_matrices *)m, dt, rhs, x);
 }}
-{outputs_adapter}
+{outputs_adapter}{table_offsets}
 static const vdyn_model_desc model_desc = {{
     .nq = {up}_NQ,
     .npattern = {npattern},
@@ -824,6 +871,8 @@ static const vdyn_model_desc model_desc = {{
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = {outputs},
+    .ntables = {ntables},
+    .table_offsets = {table_offsets_name},
 }};
 
 static vdyn_state_ref state_ref({p}_state *s)
@@ -835,6 +884,7 @@ static vdyn_state_ref state_ref({p}_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }}
 
@@ -854,6 +904,12 @@ static vdyn_state_ref state_ref({p}_state *s)
             "outputs_kernel"
         } else {
             "NULL"
+        },
+        ntables = plan.tables.len(),
+        table_offsets_name = if plan.tables.is_empty() {
+            "NULL"
+        } else {
+            "table_offsets"
         },
     )
 }
@@ -966,14 +1022,22 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
     )
 }
 
-/// `<m>_coordinate_name`, `<m>_input_name`: fixed-width character arrays (read-only data, no
+/// `<m>_coordinate_name`, `<m>_input_name`, `<m>_table_name` (the element of table k, plan
+/// order): fixed-width character arrays (read-only data, no
 /// pointer table).
 fn name_tables(plan: &Plan, names: &Names) -> String {
     let p = &names.prefix;
     let mut s = String::new();
-    for (what, list) in [("coordinate", &plan.coordinates), ("input", &plan.inputs)] {
-        let width = list.iter().map(|c| c.name.len() + 1).max().unwrap_or(1);
-        let entries: Vec<String> = list.iter().map(|c| format!("\"{}\"", c.name)).collect();
+    let tables: Vec<&str> = plan.tables.iter().map(|t| t.element.as_str()).collect();
+    let coordinates: Vec<&str> = plan.coordinates.iter().map(|c| c.name.as_str()).collect();
+    let inputs: Vec<&str> = plan.inputs.iter().map(|c| c.name.as_str()).collect();
+    for (what, list) in [
+        ("coordinate", &coordinates),
+        ("input", &inputs),
+        ("table", &tables),
+    ] {
+        let width = list.iter().map(|c| c.len() + 1).max().unwrap_or(1);
+        let entries: Vec<String> = list.iter().map(|c| format!("\"{c}\"")).collect();
         let _ = write!(
             s,
             "const char *{p}_{what}_name(int k)\n{{\n    static const char names[{}][{width}] = {{{}}};\n    \
@@ -984,6 +1048,20 @@ fn name_tables(plan: &Plan, names: &Names) -> String {
         );
     }
     s
+}
+
+/// `<m>_table`: table k of the parameters, through the descriptor's offsets.
+fn table_accessor(plan: &Plan, names: &Names) -> String {
+    let p = &names.prefix;
+    if plan.tables.is_empty() {
+        format!("vdyn_table *{p}_table({p}_params *p, int k)\n{{\n    (void)p;\n    (void)k;\n    return NULL;\n}}\n\n")
+    } else {
+        format!(
+            "vdyn_table *{p}_table({p}_params *p, int k)\n{{\n    return k >= 0 && k < {n}\n               \
+             ? (vdyn_table *)(void *)((char *)p + table_offsets[k])\n               : NULL;\n}}\n\n",
+            n = plan.tables.len()
+        )
+    }
 }
 
 fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
@@ -1010,6 +1088,7 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         let _ = writeln!(s, "}}\n");
     }
     s.push_str(&model_descriptor(plan, names));
+    s.push_str(&table_accessor(plan, names));
     match &plan.vehicle {
         Some(v) => s.push_str(&init_vehicle(plan, v, names)),
         None => s.push_str(&init_at_rest(names)),
@@ -1027,19 +1106,6 @@ fn c_runtime_supports(plan: &Plan) -> Result<(), CodegenError> {
              a flat road without friction regions (use the generated Rust)"
         )))
     };
-    // The C step has one counter of range exits for all tables and no per-table stop: a
-    // table that must stop the run outside its range is refused rather than run on.
-    if let Some(t) = plan
-        .tables
-        .iter()
-        .find(|t| t.extrapolation == vdyn_runtime::table::Extrapolation::Error)
-    {
-        return Err(CodegenError::Unsupported(format!(
-            "the table of `{}` has `extrapolate: error`: the C runtime counts range exits but \
-             cannot stop on them yet (use the generated Rust, or `linear`)",
-            t.element
-        )));
-    }
     for t in &plan.tyres {
         if t.relaxation.is_some() {
             return lacks(format!("tyre `{}` has slip relaxation", t.name));

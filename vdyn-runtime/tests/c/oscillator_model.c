@@ -116,6 +116,7 @@ vdyn_status oscillator_step(const oscillator_params *p, double dt, int max_itera
     s.qdd = &state[3];
     s.table_clamps = clamps;
     s.recovered_steps = NULL;
+    s.table_exits = NULL; /* no tables */
     return vdyn_step(use_runaway ? &runaway : &oscillator, &settings, s, p, NULL, &m, work, y);
 }
 
@@ -143,6 +144,7 @@ vdyn_status oscillator_step_recovering(const oscillator_params *p, double dt, in
     s.qdd = &state[3];
     s.table_clamps = &clamps;
     s.recovered_steps = recovered;
+    s.table_exits = NULL; /* no tables */
     return vdyn_step(use_runaway ? &runaway : &oscillator, &settings, s, p, NULL, &m, work, NULL);
 }
 
@@ -157,6 +159,7 @@ int oscillator_init_at_rest(const oscillator_params *p, double state[4], unsigne
     s.qdd = &state[3];
     s.table_clamps = clamps;
     s.recovered_steps = NULL;
+    s.table_exits = NULL; /* no tables */
     return vdyn_init_at_rest(&oscillator, s, p, NULL, &m);
 }
 
