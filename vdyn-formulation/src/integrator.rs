@@ -12,7 +12,9 @@ use crate::linear_solve::{lu_factor, lu_solve, lu_solve_slice};
 use crate::model::Model;
 use crate::signal::InputSample;
 pub use crate::step_driver::StepReport;
-use crate::step_driver::{recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem};
+use crate::step_driver::{
+    recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem, SolveFailure,
+};
 
 /// The integrator state at time `t`.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,9 +120,9 @@ impl NewtonSystem for GenericNewton<'_> {
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), SolverError> {
+    ) -> Result<(), SolveFailure> {
         evaluate(self.model, self.data, t, q, qd, self.inputs)
-            .map_err(|e| at_iteration(e, iteration))
+            .map_err(|e| SolveFailure::System(at_iteration(e, iteration)))
     }
 
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15), dense.

@@ -31,7 +31,7 @@ use crate::road::RoadSurface;
 use crate::sample::InputSample;
 use crate::step_driver::{
     recovering_step, residual_over_pattern, NewtonBuffers, NewtonSettings, NewtonSystem,
-    StepReport, NEWTON_BUFFERS,
+    SolveFailure, StepReport, NEWTON_BUFFERS,
 };
 use crate::table::Table;
 use crate::tyre_force::RelaxationState;
@@ -405,17 +405,24 @@ where
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), SolverError> {
+    ) -> Result<(), SolveFailure> {
         let (Ok(q), Ok(qd)) = (<&[f64; NQ]>::try_from(q), <&[f64; NQ]>::try_from(qd)) else {
-            return Err(SolverError::Dimension {
+            return Err(SolveFailure::System(SolverError::Dimension {
                 what: "state",
                 expected: NQ,
                 found: q.len(),
-            });
+            }));
         };
-        let names = &M::COORDINATE_NAMES;
+        // typed, named by `coordinate_label` only if the step fails (no allocation when step
+        // recovery discards it): "position of `coordinate::X`"
+        let non_finite = |what, column| SolveFailure::NonFinite {
+            what,
+            column,
+            t,
+            iteration,
+        };
         if let Some(k) = first_non_finite(q) {
-            return Err(non_finite(names, "position", k, t, Some(iteration)));
+            return Err(non_finite("position", k));
         }
         M::evaluate(
             self.parameters,
@@ -428,13 +435,7 @@ where
             Some(self.dt),
         );
         if let Some(k) = first_non_finite(&self.matrices.forces) {
-            return Err(non_finite(
-                names,
-                "generalised force",
-                k,
-                t,
-                Some(iteration),
-            ));
+            return Err(non_finite("generalised force", k));
         }
         Ok(())
     }

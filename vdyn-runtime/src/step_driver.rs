@@ -69,14 +69,16 @@ pub const DIVERGENCE_HUGE: f64 = 1.0e8;
 /// module (over its kernels).
 pub trait NewtonSystem {
     /// Evaluates `M`, `Q`, `K`, `C` at the trial `(t, q, q̇)` of Newton iteration `iteration`
-    /// (0-based); non-finite positions or forces are errors (named with `iteration`).
+    /// (0-based); non-finite positions or forces are errors (named with `iteration`), typed
+    /// ([`SolveFailure::NonFinite`]) where the system can, so that a failure step recovery
+    /// discards allocates nothing.
     fn evaluate(
         &mut self,
         t: f64,
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), SolverError>;
+    ) -> Result<(), SolveFailure>;
 
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15) of the last evaluation.
     fn residual(&self, dt: f64, qdd: &[f64], f: &mut [f64]);
@@ -232,8 +234,11 @@ fn trapezoidal_rates(w: &mut NewtonBuffers<'_>, dt: f64) {
 /// Why one trapezoidal solve failed, in typed fields: rendered into a [`SolverError`] (its
 /// message formatted, its coordinate named) only when the step fails, so an attempt that step
 /// recovery discards allocates nothing ([`recovering_step`]; no allocation on the step path).
+/// A [`NewtonSystem::evaluate`] that can say why it failed without allocating (a non-finite
+/// position or force of a coordinate) returns [`SolveFailure::NonFinite`]; any other error
+/// goes in [`SolveFailure::System`] (`?` converts a [`SolverError`]).
 #[derive(Debug, Clone, PartialEq)]
-enum SolveFailure {
+pub enum SolveFailure {
     /// The tangent has no usable pivot in `column`.
     Singular {
         t: f64,
@@ -250,8 +255,8 @@ enum SolveFailure {
         residual_norm: f64,
         column: usize,
     },
-    /// A non-finite `what` (`Newton correction`, `position`, `rate`, `acceleration`) of
-    /// coordinate `column`.
+    /// A non-finite `what` (`Newton correction`, `position`, `rate`, `acceleration`,
+    /// `generalised force`) of coordinate `column` at Newton iteration `iteration`.
     NonFinite {
         what: &'static str,
         column: usize,
@@ -262,9 +267,16 @@ enum SolveFailure {
     System(SolverError),
 }
 
+impl From<SolverError> for SolveFailure {
+    fn from(error: SolverError) -> Self {
+        SolveFailure::System(error)
+    }
+}
+
 impl SolveFailure {
-    /// The error the caller sees (the messages [`trapezoidal_step`] has always given).
-    fn render<S: NewtonSystem + ?Sized>(self, system: &S) -> SolverError {
+    /// The error the caller sees (the messages [`trapezoidal_step`] has always given), the
+    /// coordinate named by `system`'s [`NewtonSystem::coordinate_label`].
+    pub fn render<S: NewtonSystem + ?Sized>(self, system: &S) -> SolverError {
         match self {
             SolveFailure::Singular {
                 t,
@@ -382,9 +394,7 @@ fn solve<S: NewtonSystem + ?Sized>(
     let mut previous_delta = f64::INFINITY;
     while iterations < max_iterations {
         trapezoidal_rates(&mut work, dt);
-        system
-            .evaluate(t1, work.q, work.qd, iterations)
-            .map_err(SolveFailure::System)?;
+        system.evaluate(t1, work.q, work.qd, iterations)?;
         system.residual(dt, work.qdd, work.residual);
         residual_norm = inf_norm(work.residual);
         for (r, f) in work.rhs.iter_mut().zip(work.residual.iter()) {

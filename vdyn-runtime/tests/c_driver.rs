@@ -369,7 +369,7 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), vdyn_runtime::SolverError> {
+    ) -> Result<(), vdyn_runtime::step_driver::SolveFailure> {
         let p = &self.p;
         let (q, qd) = (q[0], qd[0]);
         if !q.is_finite() {
@@ -377,7 +377,8 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
                 what: "position".into(),
                 t,
                 iteration: Some(iteration),
-            });
+            }
+            .into());
         }
         self.mass[0][0] = p.mass;
         self.forces[0] = if q > p.nan_beyond {
@@ -391,7 +392,8 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
                 what: "force".into(),
                 t,
                 iteration: Some(iteration),
-            });
+            }
+            .into());
         }
         Ok(())
     }

@@ -9,7 +9,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use vdyn_runtime::step_driver::{
-    recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem, NEWTON_BUFFERS,
+    recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem, SolveFailure, NEWTON_BUFFERS,
 };
 use vdyn_runtime::SolverError;
 
@@ -70,7 +70,7 @@ impl NewtonSystem for Oscillator {
         q: &[f64],
         _qd: &[f64],
         _iteration: usize,
-    ) -> Result<(), SolverError> {
+    ) -> Result<(), SolveFailure> {
         self.mass = [[1.0]];
         self.forces = [-STIFFNESS * q[0]];
         Ok(())
@@ -198,5 +198,84 @@ fn unrecovered_failures_render_their_messages() {
             allocated > 0,
             "{failure:?}: the message is formatted on failure"
         );
+    }
+}
+
+/// The same through `compiled::Simulation` (what every generated module steps with): a model
+/// whose generalised force is NaN over a (sub)step longer than [`FAILS_ABOVE`]. The full step's
+/// "non-finite generalised force of `coordinate::X`" is discarded unformatted when its
+/// substeps recover it.
+mod compiled {
+    use super::*;
+    use vdyn_runtime::compiled::{CompiledKernels, CompiledModel, Matrices, Settings, Simulation};
+    use vdyn_runtime::tyre_force::RelaxationState;
+    use vdyn_runtime::InputSample;
+
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    struct NanAboveHalfStep;
+
+    impl CompiledModel for NanAboveHalfStep {
+        type Parameters = ();
+        type Precomputed = ();
+        const DT: f64 = 1e-3;
+        const MAX_ITERATIONS: usize = 8;
+        const TOLERANCE: f64 = 1e-12;
+        const MAX_HALVINGS: usize = 4;
+
+        fn precomputed(_: &()) {}
+    }
+
+    impl CompiledKernels<1, 0, 0> for NanAboveHalfStep {
+        const COORDINATE_NAMES: [&'static str; 1] = ["X"];
+        const MASS_PATTERN: &'static [(usize, usize)] = &[(0, 0)];
+
+        fn evaluate(
+            _: &(),
+            _: &(),
+            q: &[f64; 1],
+            _: &[f64; 1],
+            _: &[InputSample; 0],
+            out: &mut Matrices<1>,
+            _: &mut [RelaxationState; 0],
+            step_dt: Option<f64>,
+        ) {
+            out.mass[0][0] = 1.0;
+            out.stiffness[0][0] = STIFFNESS;
+            out.forces[0] = match step_dt {
+                Some(dt) if dt > FAILS_ABOVE => f64::NAN,
+                _ => -STIFFNESS * q[0],
+            };
+        }
+
+        fn tangent_solve(m: &Matrices<1>, dt: f64, rhs: &[f64; 1], x: &mut [f64; 1]) {
+            x[0] = rhs[0] / (m.mass[0][0] + dt * dt / 4.0 * m.stiffness[0][0]);
+        }
+    }
+
+    type Sim = Simulation<NanAboveHalfStep, 1, 0, 0>;
+
+    #[test]
+    fn a_compiled_step_recovered_from_a_non_finite_force_does_not_allocate() {
+        let mut sim = Sim::new((), Settings::default(), 0.0, [0.1], [0.0], &[]).expect("initial");
+        let before = allocations();
+        for n in 0..200 {
+            let report = sim.step(&[]).unwrap_or_else(|e| panic!("step {n}: {e}"));
+            assert_eq!(report.substeps, 2, "step {n}");
+        }
+        assert_eq!(allocations(), before, "a recovered compiled step allocated");
+        let exact = 0.1 * (10.0 * sim.state.t).cos();
+        assert!((sim.state.q[0] - exact).abs() < 1e-5);
+        // without recovery the failure is the error it always was
+        sim.settings.max_halvings = 0;
+        let state = sim.state;
+        let Err(SolverError::NonFinite {
+            what, iteration, ..
+        }) = sim.step(&[])
+        else {
+            panic!("the full step must fail without recovery");
+        };
+        assert_eq!(what, "generalised force of `coordinate::X`");
+        assert_eq!(iteration, Some(0));
+        assert_eq!(sim.state, state);
     }
 }
