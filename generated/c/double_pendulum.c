@@ -35,6 +35,12 @@ const char *double_pendulum_input_name(int k)
     return k >= 0 && k < 0 ? names[k] : NULL;
 }
 
+const char *double_pendulum_table_name(int k)
+{
+    static const char names[1][1] = {""};
+    return k >= 0 && k < 0 ? names[k] : NULL;
+}
+
 const char *double_pendulum_body_name(int k)
 {
     static const char names[2][6] = {"upper", "lower"};
@@ -48,14 +54,14 @@ void double_pendulum_precompute(double_pendulum_params *p)
     p->invalid_body = vdyn_first_body_defect(2, p->mass, &p->inertia[0][0], &p->body_defect);
 }
 
-void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_evaluate(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | shoulder */
     const double t5 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t6 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
@@ -188,14 +194,14 @@ void double_pendulum_tangent_solve(const double_pendulum_matrices *m, double dt,
     x[0] = t15;
 }
 
-void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | shoulder */
     const double t3 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t4 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
@@ -261,14 +267,14 @@ void double_pendulum_mass_matrix(const double_pendulum_params *p, const double q
     out->mass[1][1] = t59;
 }
 
-void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_generalized_forces(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
     /* kinematics: joint map | shoulder */
     const double t5 = sin(q[DOUBLE_PENDULUM_Q_THETA1]);
     const double t6 = cos(q[DOUBLE_PENDULUM_Q_THETA1]);
@@ -344,14 +350,14 @@ void double_pendulum_generalized_forces(const double_pendulum_params *p, const d
     out->forces[1] = t70;
 }
 
-void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_clamps)
+void double_pendulum_tangent_matrices(const double_pendulum_params *p, const double q[DOUBLE_PENDULUM_NQ], const double qd[DOUBLE_PENDULUM_NQ], const double_pendulum_inputs *inputs, double_pendulum_matrices *out, unsigned long *table_exits)
 {
     (void)p;
     (void)q;
     (void)qd;
     (void)inputs;
     (void)out;
-    (void)table_clamps;
+    (void)table_exits;
 }
 
 /* ---- The fixed algorithms (vdyn-runtime/c vdyn_model.h) over this model ---- */
@@ -360,9 +366,9 @@ void double_pendulum_tangent_matrices(const double_pendulum_params *p, const dou
 static const int mass_pattern[4][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
 
 static void evaluate_kernel(const void *p, const double *q, const double *qd, const void *inputs,
-                            void *m, unsigned long *table_clamps)
+                            void *m, unsigned long *table_exits)
 {
-    double_pendulum_evaluate((const double_pendulum_params *)p, q, qd, (const double_pendulum_inputs *)inputs, (double_pendulum_matrices *)m, table_clamps);
+    double_pendulum_evaluate((const double_pendulum_params *)p, q, qd, (const double_pendulum_inputs *)inputs, (double_pendulum_matrices *)m, table_exits);
 }
 
 static void tangent_solve_kernel(const void *m, double dt, const double *rhs, double *x)
@@ -383,6 +389,8 @@ static const vdyn_model_desc model_desc = {
     .evaluate = evaluate_kernel,
     .tangent_solve = tangent_solve_kernel,
     .outputs = NULL,
+    .ntables = 0,
+    .table_offsets = NULL,
 };
 
 static vdyn_state_ref state_ref(double_pendulum_state *s)
@@ -394,6 +402,7 @@ static vdyn_state_ref state_ref(double_pendulum_state *s)
     r.qdd = s->qdd;
     r.table_clamps = &s->table_clamps;
     r.recovered_steps = &s->recovered_steps;
+    r.table_exits = s->table_exits;
     return r;
 }
 
@@ -410,6 +419,13 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
     }
     return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
                      outputs != NULL ? outputs->y : NULL);
+}
+
+vdyn_table *double_pendulum_table(double_pendulum_params *p, int k)
+{
+    (void)p;
+    (void)k;
+    return NULL;
 }
 
 int double_pendulum_init(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double speed)

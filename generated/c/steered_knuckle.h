@@ -14,7 +14,11 @@
  *   s.code: STEERED_KNUCKLE_CONVERGED 0, STEERED_KNUCKLE_NOT_CONVERGED 1 (max iterations; the state advanced),
  *   STEERED_KNUCKLE_NON_FINITE 2, STEERED_KNUCKLE_DIVERGED 3 (on 2 and 3 the state is unchanged), STEERED_KNUCKLE_RECOVERED 5,
  *   STEERED_KNUCKLE_BAD_INPUT 6 (a non-finite input, s.index), STEERED_KNUCKLE_BAD_PARAMETER 7 (a body's mass or
- *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start.
+ *   inertia not physical, s.index; see invalid_body): on 6 and 7 the step did not start;
+ *   STEERED_KNUCKLE_TABLE_RANGE 8 (the state is unchanged; s.index is the table that stopped the step:
+ *   steered_knuckle_table_name(s.index)).
+ *   state.table_exits[k] counts the evaluations of table k outside its range (STEERED_KNUCKLE_N_TABLES
+ *   tables, steered_knuckle_table_name(k) its element), state.table_clamps their sum.
  *   After changing any member of params call steered_knuckle_precompute(&params): it also checks the
  *   bodies' masses and inertias (params.invalid_body, params.body_defect).
  *
@@ -35,6 +39,9 @@ extern "C" {
 #define STEERED_KNUCKLE_NI 2
 #define STEERED_KNUCKLE_NO 0
 #define STEERED_KNUCKLE_NT 0
+
+/* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
+#define STEERED_KNUCKLE_N_TABLES 4
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
@@ -70,6 +77,15 @@ extern "C" {
 /* A body's mass or inertia is not a rigid body's (status.index: which body; the
  * params' invalid_body, body_defect); the step did not start. */
 #define STEERED_KNUCKLE_BAD_PARAMETER 7
+/* A table whose model option is `extrapolate: error` was evaluated outside its range
+ * (status.index names it); the state is unchanged (DESIGN §3). */
+#define STEERED_KNUCKLE_TABLE_RANGE 8
+
+/* Indices of the tables in state.table_exits and status.index, by element. */
+#define STEERED_KNUCKLE_TABLE_SUSP_FL 0
+#define STEERED_KNUCKLE_TABLE_SPRING_FL 1
+#define STEERED_KNUCKLE_TABLE_DAMPER_FL 2
+#define STEERED_KNUCKLE_TABLE_STEER_FL 3
 
 /* The model's numbers; steered_knuckle_default_params fills them from the model file. Entries that
  * are exactly zero in the model file are structural (folded in the kernels). */
@@ -107,8 +123,10 @@ typedef struct {
     int body_defect; /* its VDYN_BODY_* (vdyn_model.h) */
 } steered_knuckle_params;
 
-/* The integrator state at time t; table_clamps counts clamped table evaluations,
- * recovered_steps the steps recovered by substeps. */
+/* The integrator state at time t; table_exits[k] counts the evaluations of table k
+ * outside its range (every solve's, as Rust's Table::range_exits; one unused entry
+ * without tables), table_clamps their sum, recovered_steps the steps recovered by
+ * substeps. */
 typedef struct {
     double t;
     double q[STEERED_KNUCKLE_NQ];
@@ -116,6 +134,7 @@ typedef struct {
     double qdd[STEERED_KNUCKLE_NQ];
     unsigned long table_clamps;
     unsigned long recovered_steps;
+    unsigned long table_exits[4];
 } steered_knuckle_state;
 
 /* Input values and their first and second time derivatives (a model without inputs
@@ -156,10 +175,16 @@ int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_par
  * substeps (STEERED_KNUCKLE_RECOVERED). outputs may be NULL. */
 steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs);
 
-/* The model file's name of coordinate k / input k / body k (NULL out of range). */
+/* The model file's name of coordinate k / input k / body k / the element of table k
+ * (NULL out of range). */
 const char *steered_knuckle_coordinate_name(int k);
 const char *steered_knuckle_input_name(int k);
 const char *steered_knuckle_body_name(int k);
+const char *steered_knuckle_table_name(int k);
+
+/* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
+ * at run time: the step reads it there. */
+vdyn_table *steered_knuckle_table(steered_knuckle_params *p, int k);
 
 /* The kernels. steered_knuckle_default_params calls steered_knuckle_precompute; steered_knuckle_step calls
  * steered_knuckle_evaluate and steered_knuckle_tangent_solve. steered_knuckle_mass_matrix, steered_knuckle_generalized_forces and
@@ -170,19 +195,19 @@ const char *steered_knuckle_body_name(int k);
 void steered_knuckle_precompute(steered_knuckle_params *p);
 
 /* `M`, `Q`, `K`, `C` at `q, q̇` and the inputs (the generic solver's `evaluate`): forward kinematics in a fixed body order, body mass matrices and forces, composites leaves-first, projection, force elements. Writes only the structural non-zeros. (898 floating-point operations) */
-void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_evaluate(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 /* Solves `(M + dt/2 C + dt²/4 K) x = b` by the static-pattern `LDLᵀ` (leaves-first elimination order, no pivoting, fill known at generation time). `dt = 0` solves `M x = b`. (60 floating-point operations) */
 void steered_knuckle_tangent_solve(const steered_knuckle_matrices *m, double dt, const double rhs[STEERED_KNUCKLE_NQ], double x[STEERED_KNUCKLE_NQ]);
 
 /* `M` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (358 floating-point operations) */
-void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_mass_matrix(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 /* `Q` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (694 floating-point operations) */
-void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_generalized_forces(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 /* `K` and `C` only: `evaluate` restricted to these entries by dead-code elimination (the same operations in the same order: bit-identical to its results); every other entry of `out` is left untouched. Not called by the step (per-kernel benchmarks). (106 floating-point operations) */
-void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_clamps);
+void steered_knuckle_tangent_matrices(const steered_knuckle_params *p, const double q[STEERED_KNUCKLE_NQ], const double qd[STEERED_KNUCKLE_NQ], const steered_knuckle_inputs *inputs, steered_knuckle_matrices *out, unsigned long *table_exits);
 
 #ifdef __cplusplus
 }

@@ -13,7 +13,9 @@ use crate::model::Model;
 use crate::physical::{definiteness_defect, first_non_finite_input, BodyDefect};
 use crate::signal::InputSample;
 pub use crate::step_driver::StepReport;
-use crate::step_driver::{recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem};
+use crate::step_driver::{
+    recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem, SolveFailure,
+};
 
 /// The integrator state at time `t`.
 #[derive(Debug, Clone, PartialEq)]
@@ -194,9 +196,9 @@ impl NewtonSystem for GenericNewton<'_> {
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), SolverError> {
+    ) -> Result<(), SolveFailure> {
         evaluate(self.model, self.data, t, q, qd, self.inputs)
-            .map_err(|e| at_iteration(e, iteration))
+            .map_err(|e| SolveFailure::System(at_iteration(e, iteration)))
     }
 
     /// `f = dt²/4 (M q̈ − Q)` (seed eq. 15), dense.

@@ -11,7 +11,8 @@
  *   vdyn_fmu_invalid_body(p, &defect) (after parameters_changed: -1, or the first body whose
  *   mass or inertia is not a rigid body's, its VDYN_BODY_* defect in `defect`),
  *   vdyn_fmu_parameter_name(k), vdyn_fmu_input_name(k), vdyn_fmu_body_name(k),
- *   vdyn_fmu_coordinate_name(k) (names for log messages, NULL out of range),
+ *   vdyn_fmu_coordinate_name(k), vdyn_fmu_table_name(k) (names for log messages, NULL out of
+ *   range),
  *   vdyn_fmu_status_index(&status) (the input, body or coordinate a step status names),
  *   VDYN_FMU_INITIAL_SPEED (start value of the initial-speed parameter).
  *
@@ -698,10 +699,13 @@ fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoin
                 status.code == 2   ? "a non-finite value of coordinate"
                 : status.code == 6 ? "a non-finite extrapolated input"
                 : status.code == 7 ? "an unphysical mass or inertia of body"
+                : status.code == 8 ? "a table with `extrapolate: error` was evaluated outside "
+                                     "its range: table of element"
                                    : "the Newton iteration diverged";
             const char *name = status.code == 2   ? vdyn_fmu_coordinate_name(index)
                                : status.code == 6 ? vdyn_fmu_input_name(index)
                                : status.code == 7 ? vdyn_fmu_body_name(index)
+                               : status.code == 8 ? vdyn_fmu_table_name(index)
                                                   : NULL;
             snprintf(message, sizeof message,
                      "fmi2DoStep: the step to t = %.9g failed (status %d): %s%s%s%s; the state "

@@ -712,6 +712,7 @@ pub fn binding_header(spec: &FmuSpec) -> String {
          static const char *vdyn_fmu_input_name(int k) {{ return {m}_input_name(k); }}\n\
          static const char *vdyn_fmu_body_name(int k) {{ return {m}_body_name(k); }}\n\
          static const char *vdyn_fmu_coordinate_name(int k) {{ return {m}_coordinate_name(k); }}\n\
+         static const char *vdyn_fmu_table_name(int k) {{ return {m}_table_name(k); }}\n\
          static int vdyn_fmu_status_index(const vdyn_fmu_status *s) {{ return s->index; }}\n\
          static int vdyn_fmu_invalid_body(const vdyn_fmu_params *p, int *defect)\n{{\n    \
          *defect = p->body_defect;\n    return p->invalid_body;\n}}\n"

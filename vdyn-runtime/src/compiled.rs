@@ -32,7 +32,7 @@ use crate::road::RoadSurface;
 use crate::sample::InputSample;
 use crate::step_driver::{
     recovering_step, residual_over_pattern, NewtonBuffers, NewtonSettings, NewtonSystem,
-    StepReport, NEWTON_BUFFERS,
+    SolveFailure, StepReport, NEWTON_BUFFERS,
 };
 use crate::table::Table;
 use crate::tyre_force::RelaxationState;
@@ -338,6 +338,38 @@ where
         })
     }
 
+    /// [`Simulation::new`] with the model file's parameters and settings from slices, boxed
+    /// as a [`Dynamics`] (the registry of `vdyn-generated`: one line per model); a slice of
+    /// the wrong length is a `Dimension` error.
+    pub fn from_slices(
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<Box<dyn Dynamics>, SolverError>
+    where
+        M: 'static,
+        M::Parameters: Default + 'static,
+        M::Precomputed: 'static,
+    {
+        let state = |what: &'static str, v: &[f64]| -> Result<[f64; NQ], SolverError> {
+            v.try_into().map_err(|_| SolverError::Dimension {
+                what,
+                expected: NQ,
+                found: v.len(),
+            })
+        };
+        let simulation = Self::new(
+            M::Parameters::default(),
+            Settings::default(),
+            t,
+            state("q", q)?,
+            state("qd", qd)?,
+            fixed_inputs::<NI>(inputs)?,
+        )?;
+        Ok(Box::new(simulation))
+    }
+
     /// The parameters the simulation runs with.
     pub fn parameters(&self) -> &M::Parameters {
         &self.parameters
@@ -453,23 +485,24 @@ where
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), SolverError> {
+    ) -> Result<(), SolveFailure> {
         let (Ok(q), Ok(qd)) = (<&[f64; NQ]>::try_from(q), <&[f64; NQ]>::try_from(qd)) else {
-            return Err(SolverError::Dimension {
+            return Err(SolveFailure::System(SolverError::Dimension {
                 what: "state",
                 expected: NQ,
                 found: q.len(),
-            });
+            }));
         };
-        let names = M::COORDINATE_NAMES;
+        // typed, the coordinate named only if the step fails (no allocation when step
+        // recovery discards it)
+        let non_finite = |quantity, column| SolveFailure::NonFinite {
+            quantity,
+            column,
+            t,
+            iteration,
+        };
         if let Some(k) = first_non_finite(q) {
-            return Err(non_finite(
-                names,
-                NonFiniteQuantity::Position,
-                k,
-                t,
-                Some(iteration),
-            ));
+            return Err(non_finite(NonFiniteQuantity::Position, k));
         }
         M::evaluate(
             self.parameters,
@@ -482,13 +515,7 @@ where
             Some(self.dt),
         );
         if let Some(k) = first_non_finite(&self.matrices.forces) {
-            return Err(non_finite(
-                names,
-                NonFiniteQuantity::GeneralisedForce,
-                k,
-                t,
-                Some(iteration),
-            ));
+            return Err(non_finite(NonFiniteQuantity::GeneralisedForce, k));
         }
         Ok(())
     }

@@ -49,7 +49,7 @@ struct Status {
     iterations: c_int,
     delta_norm: f64,
     substeps: c_int,
-    /// The input, body or coordinate the code names (-1: none).
+    /// The input, body, coordinate or table (VDYN_TABLE_RANGE) the code names (-1: none).
     index: c_int,
 }
 
@@ -369,7 +369,7 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
         q: &[f64],
         qd: &[f64],
         iteration: usize,
-    ) -> Result<(), vdyn_runtime::SolverError> {
+    ) -> Result<(), vdyn_runtime::step_driver::SolveFailure> {
         let p = &self.p;
         let (q, qd) = (q[0], qd[0]);
         if !q.is_finite() {
@@ -379,7 +379,8 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
                 element: None,
                 t,
                 iteration: Some(iteration),
-            });
+            }
+            .into());
         }
         self.mass[0][0] = p.mass;
         self.forces[0] = if q > p.nan_beyond {
@@ -395,7 +396,8 @@ impl vdyn_runtime::step_driver::NewtonSystem for RustOscillator {
                 element: None,
                 t,
                 iteration: Some(iteration),
-            });
+            }
+            .into());
         }
         Ok(())
     }
@@ -565,6 +567,10 @@ fn the_c_step_recovers_as_the_rust_step_driver_bit_for_bit() {
         };
         assert_eq!(status.code, expected, "step {n}: {report:?}");
         assert_eq!(status.substeps as usize, report.substeps, "step {n}");
+        assert_eq!(
+            status.index, -1,
+            "step {n}: no table stops a model without tables"
+        );
         assert_eq!(status.iterations as usize, report.iterations, "step {n}");
         assert_eq!(status.delta_norm.to_bits(), report.delta_norm.to_bits());
         assert_eq!(
