@@ -13,13 +13,14 @@
 //! (the cross terms `−k r_l r_r`, `−c r_l r_r` couple the sides). An equal lift of both sides
 //! (`r_l q_l = r_r q_r`) does not twist the bar; an opposite lift `±x` of a symmetric bar
 //! loads each side with `2 k r² x`; one side moved by `x`, the other held, gives `∓k r² x`.
+//! Its potential ([`potential`], the energy ledger's) is `½ k θ²`, so `−∂V/∂q` is the
+//! spring part of `Q` above.
 
-use super::{add, Accumulator, Dependencies, ElementConstant, Points, Tangent};
+use super::{add, Accumulator, Dependencies, ElementConstant, Points, Tangent, STIFFNESS};
 use crate::context::{Context, ForceConstant};
 use crate::model::{AntiRollBar, CoordinateId};
 use crate::scalar::Scalar;
 
-const STIFFNESS: ForceConstant = ForceConstant("stiffness");
 const DAMPING: ForceConstant = ForceConstant("damping");
 /// Lever arm length, left then right.
 const LEVER_ARM: [ForceConstant; 2] = [
@@ -84,16 +85,7 @@ pub fn anti_roll_bar<S: Scalar, C: Context<S>, A: Accumulator<S>>(
 ) {
     let k = ctx.force_constant(index, STIFFNESS);
     let c = ctx.force_constant(index, DAMPING);
-    // a = (r_l, −r_r): ∂θ/∂(q_l, q_r), r = m / L
-    let a: [S; 2] = std::array::from_fn(|s| {
-        let r =
-            ctx.force_constant(index, MOTION_RATIO[s]) / ctx.force_constant(index, LEVER_ARM[s]);
-        if s == 0 {
-            r
-        } else {
-            -r
-        }
-    });
+    let a = twist_gradient(ctx, index);
     let [l, r] = coordinates;
     let twist = a[0] * q[l] + a[1] * q[r];
     let twist_rate = a[0] * qd[l] + a[1] * qd[r];
@@ -109,4 +101,31 @@ pub fn anti_roll_bar<S: Scalar, C: Context<S>, A: Accumulator<S>>(
             add(acc, Tangent::Damping, i, j, c * aa);
         }
     }
+}
+
+/// `a = (r_l, −r_r) = ∂θ/∂(q_l, q_r)`, `r = m / L` (module comment).
+fn twist_gradient<S: Scalar, C: Context<S>>(ctx: &C, index: usize) -> [S; 2] {
+    std::array::from_fn(|s| {
+        let r =
+            ctx.force_constant(index, MOTION_RATIO[s]) / ctx.force_constant(index, LEVER_ARM[s]);
+        if s == 0 {
+            r
+        } else {
+            -r
+        }
+    })
+}
+
+/// The bar's potential `½ k θ²`, `θ = r_l q_l − r_r q_r` (module comment): the energy ledger's
+/// (`energy::potential_energy`).
+pub fn potential<S: Scalar, C: Context<S>>(
+    ctx: &C,
+    index: usize,
+    coordinates: [CoordinateId; 2],
+    q: &[S],
+) -> S {
+    let k = ctx.force_constant(index, STIFFNESS);
+    let a = twist_gradient(ctx, index);
+    let twist = a[0] * q[coordinates[0]] + a[1] * q[coordinates[1]];
+    k * twist * twist * 0.5
 }

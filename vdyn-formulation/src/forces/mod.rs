@@ -27,11 +27,11 @@ use crate::kinematics::{BodyKinematics, JointKinematics};
 use crate::model::{BodyId, CoordinateId, ForceKind, Law, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
-use crate::table::Table;
+use crate::table::{Extrapolation, Table};
 
 pub use aero::aero;
-pub use anti_roll_bar::anti_roll_bar;
-pub use point_spring_damper::point_spring_damper;
+pub use anti_roll_bar::{anti_roll_bar, potential as anti_roll_bar_potential};
+pub use point_spring_damper::{point_spring_damper, potential as point_spring_potential};
 pub use tyre::{project_tyre, TyreResult};
 
 /// Where force elements add to `Q`, `K`, `C`.
@@ -307,6 +307,73 @@ pub const MOTION_RATIO: ForceConstant = ForceConstant("motion_ratio");
 pub const SLOPE: ForceConstant = ForceConstant("slope");
 /// Offset of a linear law.
 pub const OFFSET: ForceConstant = ForceConstant("offset");
+/// The spring rate of the elements that have a spring and a damper (point spring-damper,
+/// anti-roll bar): their force is linear in it, so the element evaluated with it zero is
+/// its dissipative part (the energy ledger's split, `energy`).
+pub const STIFFNESS: ForceConstant = ForceConstant("stiffness");
+
+/// `V(x) = ∫₀ˣ F(ξ) dξ`, the potential of a coordinate spring's law `F` at deflection `x`
+/// (so that the spring's `Q_q = −mr F(mr q) = −∂V(mr q)/∂q`): `offset x + ½ slope x²` for a
+/// linear law, the exact integral of the table's piecewise cubic for a table
+/// ([`table_integral`]).
+pub fn law_potential(law: &Law, x: f64) -> f64 {
+    match law {
+        Law::Linear { slope, offset } => offset * x + 0.5 * slope * x * x,
+        Law::Table(t) => table_integral(t, 0, 0.0, x),
+    }
+}
+
+/// `∫ₐᵇ f(x) dx` of output `output` of a one-variable table, exact (no quadrature): each cell
+/// holds `f = Σ c_p u^p` in its local `u = (x − x_cell)/h` (`table` module), so a whole cell
+/// contributes `h Σ c_p/(p+1)` and a part up to `u` `h Σ c_p u^(p+1)/(p+1)`. Beyond the range
+/// the law continues as the table evaluates it (DESIGN §3): linearly from the edge value `f_e`
+/// and slope `f'_e` (`linear`, `error`), so the integral continues quadratically,
+/// `f_e d + ½ f'_e d²` at distance `d` past the edge; constant for `clamp` (`f'_e = 0`). NaN for
+/// a table of two variables or a non-finite bound. Does not allocate.
+pub fn table_integral(table: &Table, output: usize, a: f64, b: f64) -> f64 {
+    antiderivative(table, output, b) - antiderivative(table, output, a)
+}
+
+/// `G(x) = ∫_{x₀}^x f`, `x₀` the table's first grid point ([`table_integral`]).
+fn antiderivative(table: &Table, output: usize, x: f64) -> f64 {
+    let [axis] = table.axes() else {
+        return f64::NAN;
+    };
+    let n_outputs = table.outputs().len();
+    if output >= n_outputs || !x.is_finite() {
+        return f64::NAN;
+    }
+    let h = axis.step;
+    let cells = axis.len - 1;
+    let cell = |k: usize| -> &[f64] { &table.coefficients()[(k * n_outputs + output) * 4..][..4] };
+    // h ∫₀ᵘ Σ c_p v^p dv
+    let part = |c: &[f64], u: f64| h * u * (c[0] + u * (c[1] / 2.0 + u * (c[2] / 3.0 + u * c[3] / 4.0)));
+    let slope_beyond = |slope: f64| {
+        if table.extrapolation() == Extrapolation::Clamp {
+            0.0
+        } else {
+            slope
+        }
+    };
+    let s = (x - axis.start) / h;
+    if s < 0.0 {
+        // the edge value c₀ and slope c₁/h of the first cell at u = 0
+        let c = cell(0);
+        let d = x - axis.start;
+        return c[0] * d + 0.5 * slope_beyond(c[1] / h) * d * d;
+    }
+    let whole = |n: usize| (0..n).map(|k| part(cell(k), 1.0)).sum::<f64>();
+    if s > cells as f64 {
+        // the last cell's value Σ c_p and slope Σ p c_p / h at u = 1
+        let c = cell(cells - 1);
+        let d = x - axis.end();
+        let value = c[0] + c[1] + c[2] + c[3];
+        let slope = (c[1] + 2.0 * c[2] + 3.0 * c[3]) / h;
+        return whole(cells) + value * d + 0.5 * slope_beyond(slope) * d * d;
+    }
+    let k = (s.floor() as usize).min(cells - 1);
+    whole(k) + part(cell(k), s - k as f64)
+}
 
 /// `F(x)` and `F'(x)` of force element `index`'s scalar law (linear or a table).
 pub fn law_value<S: Scalar, C: Context<S>>(ctx: &C, law: &Law, index: usize, x: S) -> (S, S) {

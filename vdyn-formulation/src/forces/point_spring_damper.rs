@@ -1,11 +1,12 @@
 //! The linear spring-damper between two body points (seed eqs. 19–21): tension
 //! `F = k (s − s0) + c ṡ` along `u_AB`; `s_q = u_ABᵀ (J_B − J_A)` from the unit velocities of
 //! the points (seed eqs. 20–21), `Q −= s_qᵀ F`, `K += s_qᵀ k s_q` (second derivatives of `s`
-//! neglected, seed eq. 19), `C += s_qᵀ c s_q` (exact).
+//! neglected, seed eq. 19), `C += s_qᵀ c s_q` (exact). Its potential ([`potential`], the energy
+//! ledger's) is `½ k (s − s0)²`.
 
 use super::{
     add_symmetric, point_state, Accumulator, Dependencies, ElementConstant, ForceWork, Points,
-    Tangent,
+    Tangent, STIFFNESS,
 };
 use crate::context::{Context, ForceConstant};
 use crate::error::SolverError;
@@ -14,7 +15,6 @@ use crate::model::{BodyPoint, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 
-const STIFFNESS: ForceConstant = ForceConstant("stiffness");
 const DAMPING: ForceConstant = ForceConstant("damping");
 const FREE_LENGTH: ForceConstant = ForceConstant("free_length");
 /// The attachment points in their bodies' frames.
@@ -141,4 +141,23 @@ pub fn point_spring_damper<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         }
     }
     Ok(())
+}
+
+/// The spring's potential `½ k (s − s0)²` at the pose of `bodies` (the energy ledger's,
+/// `energy::potential_energy`; `−∂V/∂q = −s_qᵀ k (s − s0)`, the stiffness part of `Q`).
+pub fn potential<S: Scalar, C: Context<S>>(
+    ctx: &C,
+    index: usize,
+    a: &BodyPoint,
+    b: &BodyPoint,
+    bodies: &[BodyKinematics<S>],
+) -> S {
+    let k = ctx.force_constant(index, STIFFNESS);
+    let s0 = ctx.force_constant(index, FREE_LENGTH);
+    let la = Vec3(POINT_A.map(|key| ctx.force_constant(index, key)));
+    let lb = Vec3(POINT_B.map(|key| ctx.force_constant(index, key)));
+    let (r_a, _) = point_state(bodies, a.body, &la);
+    let (r_b, _) = point_state(bodies, b.body, &lb);
+    let stretch = r_b.sub(&r_a).norm() - s0;
+    k * stretch * stretch * 0.5
 }
