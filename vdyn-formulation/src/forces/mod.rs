@@ -347,7 +347,8 @@ fn antiderivative(table: &Table, output: usize, x: f64) -> f64 {
     let cells = axis.len - 1;
     let cell = |k: usize| -> &[f64] { &table.coefficients()[(k * n_outputs + output) * 4..][..4] };
     // h ∫₀ᵘ Σ c_p v^p dv
-    let part = |c: &[f64], u: f64| h * u * (c[0] + u * (c[1] / 2.0 + u * (c[2] / 3.0 + u * c[3] / 4.0)));
+    let part =
+        |c: &[f64], u: f64| h * u * (c[0] + u * (c[1] / 2.0 + u * (c[2] / 3.0 + u * c[3] / 4.0)));
     let slope_beyond = |slope: f64| {
         if table.extrapolation() == Extrapolation::Clamp {
             0.0
