@@ -219,6 +219,11 @@ impl OutputStage {
         self.qdd.as_slice()
     }
 
+    /// `q`, `q̇` of the last evaluated state.
+    pub fn state(&self) -> (&[f64], &[f64]) {
+        (self.q.as_slice(), self.qd.as_slice())
+    }
+
     /// The state of the last evaluation, as the channels read it.
     fn vehicle_state(&self) -> VehicleState<'_, f64> {
         VehicleState {

@@ -48,6 +48,7 @@ use crate::input_replay::ReplayError;
 use crate::metrics::MetricsError;
 use vdyn_formulation::data::Data;
 use vdyn_formulation::dynamics::{Dynamics, GenericSimulation};
+use vdyn_formulation::energy::{EnergyLedger, EnergySample, ENERGY_CHANNELS};
 use vdyn_formulation::error::SolverError;
 use vdyn_formulation::model::Model;
 use vdyn_formulation::signal::{signal_sample, InputSample};
@@ -223,6 +224,67 @@ pub struct ManeuverRun {
     pub table_clamps: u64,
     /// Per table, by its element's name: evaluations outside its range during the run.
     pub table_range_exits: Vec<(String, u64)>,
+    /// The energy ledger's summary, when [`RunOptions::energy`] asked for it.
+    pub energy: Option<EnergySummary>,
+}
+
+/// What a run records besides the vehicle channels.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RunOptions {
+    /// The energy ledger (`vdyn_formulation::energy`): its channels
+    /// (`energy::ENERGY_CHANNELS`) after the vehicle's in every row, and its summary in
+    /// [`ManeuverRun::energy`].
+    pub energy: bool,
+}
+
+/// The energy ledger at the end of a run (J, s): `E(t) − E(0) − W = residual`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EnergySummary {
+    pub t: f64,
+    #[serde(rename = "E0")]
+    pub initial: f64,
+    #[serde(rename = "E_kin")]
+    pub kinetic: f64,
+    #[serde(rename = "E_pot")]
+    pub potential: f64,
+    #[serde(rename = "W_dampers")]
+    pub dampers: f64,
+    #[serde(rename = "W_tyres")]
+    pub tyres: f64,
+    #[serde(rename = "W_aero")]
+    pub aero: f64,
+    #[serde(rename = "W_inputs")]
+    pub inputs: f64,
+    #[serde(rename = "W_actuators")]
+    pub actuators: f64,
+    pub residual: f64,
+    /// The largest `|residual|` over the run's accepted states.
+    pub max_abs_residual: f64,
+}
+
+impl EnergySummary {
+    fn of(ledger: &EnergyLedger) -> EnergySummary {
+        let EnergySample {
+            t,
+            kinetic,
+            potential,
+            work,
+            residual,
+        } = ledger.last();
+        EnergySummary {
+            t,
+            initial: ledger.initial_energy().unwrap_or(0.0),
+            kinetic,
+            potential,
+            dampers: work.dampers,
+            tyres: work.tyres,
+            aero: work.aero,
+            inputs: work.inputs,
+            actuators: work.actuators,
+            residual,
+            max_abs_residual: ledger.max_abs_residual(),
+        }
+    }
 }
 
 impl ManeuverRun {
@@ -279,7 +341,21 @@ pub fn run_streaming<F>(
 where
     F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
 {
-    match run_into(model, maneuver, make_solver, sink) {
+    run_streaming_with(model, maneuver, RunOptions::default(), make_solver, sink)
+}
+
+/// [`run_streaming`] with [`RunOptions`] (the energy ledger's channels).
+pub fn run_streaming_with<F>(
+    model: &Model,
+    maneuver: &Maneuver,
+    options: RunOptions,
+    make_solver: F,
+    sink: &mut dyn RowSink,
+) -> Result<ManeuverRun, ManeuverError>
+where
+    F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
+{
+    match run_into(model, maneuver, options, make_solver, sink) {
         Ok(run) => {
             sink.finish()?;
             Ok(run)
@@ -303,6 +379,7 @@ where
 fn run_into<F>(
     model: &Model,
     maneuver: &Maneuver,
+    options: RunOptions,
     make_solver: F,
     sink: &mut dyn RowSink,
 ) -> Result<ManeuverRun, ManeuverError>
@@ -376,6 +453,7 @@ where
         controller,
         program,
         inputs,
+        energy: options.energy,
     };
     let record = drive.run(solver.as_mut(), sink)?;
     let mass_eff = vehicle.mass
@@ -403,6 +481,7 @@ where
         recovered_steps: record.recovered_steps,
         table_clamps: settle_clamps + solver.table_clamps(),
         table_range_exits: solver.table_range_exits(),
+        energy: record.energy,
     })
 }
 
@@ -466,6 +545,8 @@ struct Drive<'a> {
     program: InputProgram<'a>,
     /// The inputs of the solver's current state.
     inputs: Vec<InputSample>,
+    /// Keep the energy ledger ([`RunOptions::energy`]).
+    energy: bool,
 }
 
 /// What [`Drive::run`] records.
@@ -477,6 +558,7 @@ struct Record {
     max_newton_iterations: usize,
     unconverged_steps: usize,
     recovered_steps: usize,
+    energy: Option<EnergySummary>,
 }
 
 impl Drive<'_> {
@@ -486,22 +568,38 @@ impl Drive<'_> {
         sink: &mut dyn RowSink,
     ) -> Result<Record, ManeuverError> {
         let (model, maneuver, vehicle) = (self.model, self.maneuver, self.vehicle);
-        let channels = channels(model, vehicle);
+        let mut channels = channels(model, vehicle);
+        let mut ledger = match self.energy {
+            true => Some(EnergyLedger::new(model)?),
+            false => None,
+        };
+        if ledger.is_some() {
+            channels.extend(ENERGY_CHANNELS.iter().map(|&(name, unit)| Channel {
+                name: name.into(),
+                unit: unit.into(),
+            }));
+        }
         let mut columns: Vec<Vec<f64>> = vec![Vec::new(); channels.len()];
         let mut row = Vec::with_capacity(channels.len());
         let mut stage = OutputStage::new(model)?;
         let t0 = solver.time();
         sink.begin(&channels)?;
+        // The energy ledger takes every accepted state, at the stage's evaluation there.
         let mut record_row = |stage: &OutputStage,
                               inputs: &[InputSample],
                               iterations: usize|
-         -> std::io::Result<()> {
+         -> Result<(), ManeuverError> {
             row.clear();
             stage.push_row(model, vehicle, &self.cog, inputs, iterations, &mut row);
+            if let Some(ledger) = ledger.as_mut() {
+                let (q, qd) = stage.state();
+                let sample = ledger.accept(model, stage.data(), q, qd, stage.qdd(), inputs)?;
+                row.extend_from_slice(&sample.values());
+            }
             for (c, v) in columns.iter_mut().zip(&row) {
                 c.push(*v);
             }
-            sink.row(&row)
+            Ok(sink.row(&row)?)
         };
         stage.evaluate(model, solver, &self.inputs)?;
         record_row(&stage, &self.inputs, 0)?;
@@ -582,6 +680,7 @@ impl Drive<'_> {
             max_newton_iterations,
             unconverged_steps,
             recovered_steps,
+            energy: ledger.as_ref().map(EnergySummary::of),
         })
     }
 }
