@@ -41,6 +41,11 @@ pub struct ManeuverFiles {
     /// Metrics JSON.
     #[arg(long, value_name = "OUT.json")]
     pub metrics: Option<PathBuf>,
+    /// Keep the energy ledger: channels `E_kin`, `E_pot`, `W_dampers`, `W_tyres`, `W_aero`,
+    /// `W_inputs`, `W_actuators`, `energy_residual` (J) after the others, and `"energy"` (the
+    /// final ledger and the largest |residual|) in the metrics.
+    #[arg(long)]
+    pub energy: bool,
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -218,9 +223,13 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
     // says why and when the run stopped.
     let mut sink = csv_sink(args.output.as_deref())?;
-    let run = match maneuver::run_streaming(
+    let options = maneuver::RunOptions {
+        energy: command.files().energy,
+    };
+    let run = match maneuver::run_streaming_with(
         &model,
         &maneuver,
+        options,
         |t, q, qd, inputs| solver.simulation(&model, t, q, qd, inputs),
         &mut sink,
     ) {
@@ -305,6 +314,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "mass_eff": run.mass_eff,
             "metrics": metrics,
             "comparison": comparison,
+            "energy": run.energy,
         });
         write_json(path, &json)?;
     }

@@ -388,39 +388,39 @@ impl EnergyLedger {
             f.fill(0.0);
         }
         let ctx = ModelValues::new(model, inputs);
+        // Along the coordinates: each element's Q (a spring-damper's damping part).
         for index in 0..model.forces.len() {
-            let kind = &model.forces[index].kind;
-            let role = Role::of(kind);
-            let channel = match role {
-                Role::Spring => continue,
-                Role::Damper | Role::SpringDamper => DAMPERS,
-                Role::Tyre => TYRES,
-                Role::Aero => AERO,
-                Role::Input => INPUTS,
+            let Some((channel, part)) = channel_of(&model.forces[index].kind) else {
+                continue;
             };
-            // Along the coordinates: the element's Q (its damping part for a spring-damper).
-            let part = if role == Role::SpringDamper {
-                Part::Damping
-            } else {
-                Part::Whole
-            };
-            self.element(model, data, &ctx, index, part, None, q, qd)?;
+            self.element(model, data, &ctx, index, part, false, q, qd)?;
             for (f, e) in self.forces[channel].iter_mut().zip(&self.element_force) {
                 *f += e;
             }
-            if !Role::acts_on_bodies(kind) {
-                continue;
+        }
+        // Along each rheonomic motion (its motion columns set once): the channel's part in
+        // the channel, the whole element (a spring part included) out of the actuator.
+        for r in 0..self.rheonomic.len() {
+            let (joint, _) = self.rheonomic[r];
+            for (m, k) in self.motion_columns.iter_mut().zip(&data.joint_kinematics) {
+                *m = *k;
+                m.b = [Vec6::zeros(); MAX_JOINT_DOFS];
             }
-            // Along each rheonomic motion: the channel's part in the channel, the whole
-            // element (a spring part included) out of the actuator.
-            for r in 0..self.rheonomic.len() {
-                let (joint, _) = self.rheonomic[r];
-                let c = model.joints[joint].first_coordinate;
-                self.element(model, data, &ctx, index, Part::Whole, Some(joint), q, qd)?;
+            self.motion_columns[joint].b[0] = data.joint_kinematics[joint].e;
+            let c = model.joints[joint].first_coordinate;
+            for index in 0..model.forces.len() {
+                let kind = &model.forces[index].kind;
+                let Some((channel, part)) = channel_of(kind) else {
+                    continue;
+                };
+                if !Role::acts_on_bodies(kind) {
+                    continue;
+                }
+                self.element(model, data, &ctx, index, Part::Whole, true, q, qd)?;
                 let whole = self.element_force[c];
                 self.forces[ACTUATORS][nq + r] -= whole;
                 if part == Part::Damping {
-                    self.element(model, data, &ctx, index, part, Some(joint), q, qd)?;
+                    self.element(model, data, &ctx, index, part, true, q, qd)?;
                     self.forces[channel][nq + r] += self.element_force[c];
                 } else {
                     self.forces[channel][nq + r] += whole;
@@ -443,21 +443,15 @@ impl EnergyLedger {
         ctx: &ModelValues<'_>,
         index: usize,
         part: Part,
-        along: Option<usize>,
+        along_motion: bool,
         q: &[f64],
         qd: &[f64],
     ) -> Result<(), SolverError> {
         self.element_force.fill(0.0);
-        let joints: &[JointKinematics<f64>] = match along {
-            None => &data.joint_kinematics,
-            Some(joint) => {
-                for (m, k) in self.motion_columns.iter_mut().zip(&data.joint_kinematics) {
-                    *m = *k;
-                    m.b = [Vec6::zeros(); MAX_JOINT_DOFS];
-                }
-                self.motion_columns[joint].b[0] = data.joint_kinematics[joint].e;
-                &self.motion_columns
-            }
+        let joints: &[JointKinematics<f64>] = if along_motion {
+            &self.motion_columns
+        } else {
+            &data.joint_kinematics
         };
         let mut acc = ForceOnly {
             forces: &mut self.element_force,
@@ -537,6 +531,19 @@ impl EnergyLedger {
             self.forces[ACTUATORS][nq + r] +=
                 data.joint_kinematics[j].e.dot(&self.body_residual[child]);
         }
+    }
+}
+
+/// The channel of a non-conservative element and the part of it that goes there (`None`: a
+/// spring, all in `V`).
+fn channel_of(kind: &ForceKind) -> Option<(usize, Part)> {
+    match Role::of(kind) {
+        Role::Spring => None,
+        Role::Damper => Some((DAMPERS, Part::Whole)),
+        Role::SpringDamper => Some((DAMPERS, Part::Damping)),
+        Role::Tyre => Some((TYRES, Part::Whole)),
+        Role::Aero => Some((AERO, Part::Whole)),
+        Role::Input => Some((INPUTS, Part::Whole)),
     }
 }
 

@@ -569,9 +569,10 @@ impl Drive<'_> {
     ) -> Result<Record, ManeuverError> {
         let (model, maneuver, vehicle) = (self.model, self.maneuver, self.vehicle);
         let mut channels = channels(model, vehicle);
-        let mut ledger = match self.energy {
-            true => Some(EnergyLedger::new(model)?),
-            false => None,
+        let mut ledger = if self.energy {
+            Some(EnergyLedger::new(model)?)
+        } else {
+            None
         };
         if ledger.is_some() {
             channels.extend(ENERGY_CHANNELS.iter().map(|&(name, unit)| Channel {
