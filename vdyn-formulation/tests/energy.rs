@@ -156,7 +156,7 @@ fn table_spring_potential_is_the_integral_of_its_law() {
         ] {
             // 2000 Simpson panels per 0.01 m: well below round-off for a cubic per cell,
             // and for the piecewise linear continuation beyond the range.
-            let n = (((b - a) as f64).abs() / 0.01 * 2000.0).ceil() as usize * 2;
+            let n = ((b - a).abs() / 0.01 * 2000.0).ceil() as usize * 2;
             let h = (b - a) / n as f64;
             let mut simpson = f(a) + f(b);
             for k in 1..n {
