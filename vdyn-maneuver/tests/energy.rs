@@ -112,9 +112,14 @@ fn steering_actuator_work_closes_the_balance_of_a_rheonomic_model() {
 }
 
 /// The truck's sine sweep (80 km/h, 20° at the wheel, 0.1 → 1.5 Hz over `sweep` s) with
-/// the energy ledger, generic solver.
-fn truck_sweep(sweep: f64) -> maneuver::ManeuverRun {
-    let model = model("truck");
+/// the energy ledger, generic solver, Newton to `tolerance` (`None`: the model's 1e-9 in at
+/// most 4 iterations).
+fn truck_sweep(sweep: f64, tolerance: Option<f64>) -> maneuver::ManeuverRun {
+    let mut model = model("truck");
+    if let Some(tolerance) = tolerance {
+        model.integrator.tolerance = tolerance;
+        model.integrator.max_iterations = 30;
+    }
     let sweep = Maneuver::SineSweep(
         SineSweep::new(80.0 / 3.6, 20f64.to_radians(), 0.1, 1.5, sweep).unwrap(),
     );
@@ -135,10 +140,10 @@ fn truck_sweep(sweep: f64) -> maneuver::ManeuverRun {
 fn truck_sine_sweep_energy_balance_is_bounded_without_drift() {
     // Every channel works: the drive torque feeds the tyres' slip losses and the aero drag,
     // the steering actuators and the dampers exchange energy with the body motion. The
-    // residual is the integrator's own error: bounded by 1e-7 of the largest work term (the
+    // residual is the step's own error (the Newton tolerance's, see below): bounded by 1e-7 of the largest work term (the
     // drive's 5e5 J) and, over the sweep, drifting no faster than 1e-3 J/s (measured: max
     // 1.6e-3 J, 3e-9 of it; slope about −1e-4 J/s).
-    let run = truck_sweep(20.0);
+    let run = truck_sweep(20.0, None);
     let e = run.energy.expect("energy asked for");
     let col = |name: &str| run.column(name).unwrap().to_vec();
     let (t, residual) = (col("t"), col("energy_residual"));
@@ -183,4 +188,40 @@ fn truck_sine_sweep_energy_balance_is_bounded_without_drift() {
     );
     assert!(max_residual < 1e-7 * largest, "residual {max_residual:e} J");
     assert!(slope.abs() < 1e-3, "residual drifts at {slope:e} J/s");
+}
+
+/// The least-squares slope (J/s) of the residual over a run's rows but the last (the sweep's
+/// last sample drops the steering to 0 in one step), and its largest |value| there.
+fn residual_drift(run: &maneuver::ManeuverRun) -> (f64, f64) {
+    let t = run.column("t").unwrap();
+    let r = run.column("energy_residual").unwrap();
+    let (t, r) = (&t[..t.len() - 1], &r[..r.len() - 1]);
+    let n = t.len() as f64;
+    let (mt, mr) = (t.iter().sum::<f64>() / n, r.iter().sum::<f64>() / n);
+    let slope = t
+        .iter()
+        .zip(r)
+        .map(|(t, r)| (t - mt) * (r - mr))
+        .sum::<f64>()
+        / t.iter().map(|t| (t - mt) * (t - mt)).sum::<f64>();
+    (slope, r.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
+}
+
+#[test]
+fn truck_residual_drift_is_the_newton_tolerance() {
+    // What sets the truck's residual: not the trapezoidal rule's O(dt²) energy error (halving
+    // dt changes the 12 s drift by a factor 1.2 only, measured) but the Newton tolerance: the
+    // step is accepted when the correction is below 1e-9, and what is left of it does work
+    // no force did. Newton to 1e-12 cuts the drift by more than 5 (measured: −1.4e-4 J/s at
+    // 1e-9, −9.6e-6 J/s at 1e-12).
+    let (default, default_max) = residual_drift(&truck_sweep(10.0, None));
+    let (tight, tight_max) = residual_drift(&truck_sweep(10.0, Some(1e-12)));
+    println!(
+        "truck sine sweep 12 s: residual drift, Newton 1e-9: {default:.3e} J/s (max |residual| {default_max:.3e} J); Newton 1e-12: {tight:.3e} J/s ({tight_max:.3e} J)"
+    );
+    assert!(
+        tight.abs() < 0.2 * default.abs(),
+        "{tight:e} vs {default:e}"
+    );
+    assert!(default_max < 1e-2);
 }
