@@ -148,7 +148,7 @@ fn table_spring_potential_is_the_integral_of_its_law() {
         let table = progressive_law().with_extrapolation(extrapolation);
         let f = |x: f64| table.eval_output(0, &[x]).value;
         for (a, b) in [
-            (0.0, 0.037),
+            (0.0_f64, 0.037_f64),
             (-0.083, 0.061),
             (0.0, 0.25),
             (-0.31, 0.0),
