@@ -41,6 +41,11 @@ pub struct ManeuverFiles {
     /// Metrics JSON.
     #[arg(long, value_name = "OUT.json")]
     pub metrics: Option<PathBuf>,
+    /// Keep the energy ledger: channels `E_kin`, `E_pot`, `W_dampers`, `W_tyres`, `W_aero`,
+    /// `W_inputs`, `W_actuators`, `energy_residual` (J) after the others, and `"energy"` (the
+    /// final ledger and the largest |residual|) in the metrics.
+    #[arg(long)]
+    pub energy: bool,
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -218,12 +223,16 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
     // says why and when the run stopped.
     let mut sink = csv_sink(args.output.as_deref())?;
-    let run = match maneuver::run_streaming_stopping(
+    let options = maneuver::RunOptions {
+        energy: command.files().energy,
+        stop_on: args.stop_on.unwrap_or_default(),
+    };
+    let run = match maneuver::run_streaming_with(
         &model,
         &maneuver,
+        options,
         |t, q, qd, inputs| solver.simulation(&model, t, q, qd, inputs),
         &mut sink,
-        args.stop_on.unwrap_or_default(),
     ) {
         Ok(run) => run,
         Err(e) => {
@@ -321,6 +330,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "metrics": metrics,
             "metrics_error": metrics_error,
             "comparison": comparison,
+            "energy": run.energy,
         });
         write_json(path, &json)?;
     }
