@@ -12,10 +12,10 @@ use crate::context::ModelValues;
 use crate::data::{spin_axis, Data};
 use crate::error::{Name, NonFiniteQuantity, SolverError};
 use crate::forces::{force_element, project_tyre, Accumulator, TyreResult};
-use crate::integrator::input_error;
 use crate::kinematics::forward_kinematics;
 use crate::mass_matrix::backward_pass_f64;
 use crate::model::{ForceKind, Model, TyreElement};
+use crate::physical::first_non_finite_input;
 use crate::signal::{signal, InputSample};
 use crate::spatial::Vec3;
 use crate::tyre_force::{evaluate_tyre, TyreContactOutput, TyreSetup, WheelKinematics};
@@ -368,4 +368,27 @@ fn add_tyre_element(
         &mut acc,
     );
     Ok(())
+}
+
+/// A step's inputs, checked before anything is evaluated: the first non-finite one, by name.
+pub fn input_error(model: &Model, inputs: &[InputSample], t: f64) -> Result<(), SolverError> {
+    match first_non_finite_input(inputs) {
+        None => Ok(()),
+        Some(index) => {
+            let s = inputs[index];
+            Err(SolverError::NonFiniteInput {
+                index,
+                name: Name::Owned(
+                    model
+                        .inputs
+                        .get(index)
+                        .map_or_else(|| "?".to_string(), |i| i.name.clone()),
+                ),
+                value: s.value,
+                rate: s.rate,
+                accel: s.accel,
+                t,
+            })
+        }
+    }
 }

@@ -7,10 +7,10 @@ use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 use crate::data::{Data, NewtonWork};
 use crate::error::{Name, NonFiniteQuantity, SolverError};
-use crate::evaluate::evaluate;
+use crate::evaluate::{evaluate, input_error};
 use crate::linear_solve::{lu_factor, lu_solve, lu_solve_slice};
 use crate::model::Model;
-use crate::physical::{definiteness_defect, first_non_finite_input, BodyDefect};
+use crate::physical::{definiteness_defect, BodyDefect};
 use crate::signal::InputSample;
 pub use crate::step_driver::StepReport;
 use crate::step_driver::{recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem};
@@ -150,29 +150,6 @@ pub fn check_body(
         }
     }
     Ok(())
-}
-
-/// A step's inputs, checked before anything is evaluated: the first non-finite one, by name.
-pub fn input_error(model: &Model, inputs: &[InputSample], t: f64) -> Result<(), SolverError> {
-    match first_non_finite_input(inputs) {
-        None => Ok(()),
-        Some(index) => {
-            let s = inputs[index];
-            Err(SolverError::NonFiniteInput {
-                index,
-                name: Name::Owned(
-                    model
-                        .inputs
-                        .get(index)
-                        .map_or_else(|| "?".to_string(), |i| i.name.clone()),
-                ),
-                value: s.value,
-                rate: s.rate,
-                accel: s.accel,
-                t,
-            })
-        }
-    }
 }
 
 /// The generic solver as the step driver sees it: dense `M`, `K`, `C` from
