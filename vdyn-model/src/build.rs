@@ -1321,7 +1321,7 @@ impl RoadFile {
 
 const ROAD_TYPES: &str = "flat, ramp, bump, cleat, sine, height_grid, mesh, crg";
 
-fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec> {
+pub(crate) fn road(builder: &Builder, file: &Option<Spanned<RoadFile>>) -> Result<RoadSpec> {
     use vdyn_formulation::road::{
         CrgNanFill, CrgPlacement, FrictionRegion, GridInterpolation, DEFAULT_TRIANGLE_SIZE,
         FLAT_TRIANGLE_SIZE,

@@ -12,6 +12,7 @@ mod topology;
 use std::path::Path;
 
 use vdyn_formulation::model::Model;
+use vdyn_formulation::road::RoadConfig;
 
 pub use error::{ModelFileError, Place};
 
@@ -45,6 +46,104 @@ pub fn load_model_str(
         base_dir,
     };
     build::build(&builder, file)
+}
+
+/// Reads a road file: the keys of a model's `road:` block at its top level (`type: mesh`,
+/// `file: curb.obj`, `regions: [...]`), checked as the model loader checks them, errors with
+/// file:line:column. Relative paths in it (a mesh, a height grid, an OpenCRG file) are
+/// relative to the road file's folder. `vdyn sim --road` runs a model on it: the road belongs
+/// to the test run, not to the vehicle.
+pub fn load_road(path: &Path) -> Result<RoadConfig, ModelFileError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        ModelFileError::new(
+            path,
+            Place::key_path(""),
+            format!("cannot read the road file: {e}"),
+        )
+        .with_cause(e)
+    })?;
+    let base_dir = path.parent().unwrap_or(Path::new("."));
+    load_road_str(&text, path, base_dir)
+}
+
+/// [`load_road`] from YAML text. `path_for_messages` names the file in errors; `base_dir` is
+/// where relative paths start.
+pub fn load_road_str(
+    text: &str,
+    path_for_messages: &Path,
+    base_dir: &Path,
+) -> Result<RoadConfig, ModelFileError> {
+    let options = serde_saphyr::options! { with_snippet: false };
+    let file: serde_saphyr::Spanned<schema::RoadFile> =
+        serde_saphyr::from_str_with_options(text, options)
+            .map_err(|e| ModelFileError::from_yaml(path_for_messages, &e))?;
+    let builder = build::Builder {
+        file: path_for_messages,
+        base_dir,
+    };
+    build::road(&builder, &Some(file))
+}
+
+#[cfg(test)]
+mod road_file_tests {
+    use super::*;
+
+    #[test]
+    fn a_road_file_is_a_road_block_with_paths_relative_to_it() {
+        let road = load_road_str(
+            "type: flat\nmu: 0.3\nregions:\n  - {y_min: 0, mu: 0.2}\n",
+            Path::new("split.yaml"),
+            Path::new("."),
+        )
+        .expect("a valid road");
+        let RoadConfig::Flat { mu, regions, .. } = road else {
+            panic!("not flat: {road:?}")
+        };
+        assert_eq!(mu, 0.3);
+        assert_eq!(regions.len(), 1);
+        assert_eq!((regions[0].y_min, regions[0].mu), (0.0, 0.2));
+
+        let dir = std::env::temp_dir().join(format!("vdyn-road-file-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("roads")).unwrap();
+        std::fs::write(
+            dir.join("roads/plane.obj"),
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )
+        .unwrap();
+        std::fs::write(dir.join("roads/mesh.yaml"), "type: mesh\nfile: plane.obj\n").unwrap();
+        let road = load_road(&dir.join("roads/mesh.yaml")).expect("a valid mesh road");
+        let RoadConfig::Mesh { obj, .. } = road else {
+            panic!("not a mesh: {road:?}")
+        };
+        assert_eq!(obj, dir.join("roads/plane.obj"));
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn road_file_errors_name_the_file_line_and_column() {
+        let e = load_road_str(
+            "type: bump\nx0: 1\nlength: -2\nheight: 0.1\n",
+            Path::new("bump.yaml"),
+            Path::new("."),
+        )
+        .expect_err("a negative length");
+        assert!(e.to_string().starts_with("bump.yaml:3:9: "), "{e}");
+        let e = load_road_str(
+            "type: flat\nslop: 0.1\n",
+            Path::new("f.yaml"),
+            Path::new("."),
+        )
+        .expect_err("an unknown key");
+        assert!(e.to_string().starts_with("f.yaml:2:"), "{e}");
+        let e = load_road_str(
+            "type: mesh\nfile: none.obj\n",
+            Path::new("m.yaml"),
+            Path::new("."),
+        )
+        .expect_err("no such file");
+        assert!(e.to_string().starts_with("m.yaml:2:7: "), "{e}");
+        assert!(e.to_string().contains("none.obj"), "{e}");
+    }
 }
 
 #[cfg(test)]
