@@ -24,10 +24,11 @@ pub mod steered_knuckle;
 pub mod truck;
 #[rustfmt::skip]
 pub mod tyre_rig;
-pub use registry::{fingerprint, simulation};
+pub use registry::{fingerprint, simulation, simulation_on_road};
 /// Generated models by module name.
 #[rustfmt::skip]
 mod registry {
+    use vdyn_runtime::road::RoadSurface;
     use vdyn_runtime::{Dynamics, InputSample, SolverError};
     /// The plan fingerprint a model's module was generated from (`FINGERPRINT`; `None`: not
     /// generated), for freshness checks.
@@ -373,6 +374,179 @@ mod registry {
                 Some(
                     g::Simulation::new(
                             g::Parameters::default(),
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            _ => None,
+        }
+    }
+    /// A generated model with its default parameters and settings on `road` instead of
+    /// its own (the road is run-time data, `Simulation::set_road`) at `t, q, q̇`
+    /// (`None`: no module of that name; an error: the module has no road).
+    pub fn simulation_on_road(
+        module: &str,
+        road: RoadSurface,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+        match module {
+            "double_pendulum" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `double_pendulum` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "driven_cart" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `driven_cart` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "floating_tree" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `floating_tree` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "macro_linear" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `macro_linear` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "pendulum" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `pendulum` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "prismatic_line" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `prismatic_line` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "quarter_car" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `quarter_car` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "roll_bar_axle" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `roll_bar_axle` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "spring_pendulum" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `spring_pendulum` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "steered_knuckle" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `steered_knuckle` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "truck" => {
+                use super::truck as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                let mut parameters = g::Parameters::default();
+                parameters.road = road;
+                Some(
+                    g::Simulation::new(
+                            parameters,
+                            g::Settings::default(),
+                            t,
+                            q,
+                            qd,
+                            inputs,
+                        )
+                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                )
+            }
+            "tyre_rig" => {
+                use super::tyre_rig as g;
+                let (Ok(q), Ok(qd), Ok(inputs)) = (
+                    q.try_into(),
+                    qd.try_into(),
+                    inputs.try_into(),
+                ) else {
+                    return Some(
+                        Err(SolverError::Dimension {
+                            what: "state or inputs",
+                            expected: g::NQ,
+                            found: q.len(),
+                        }),
+                    );
+                };
+                let mut parameters = g::Parameters::default();
+                parameters.road = road;
+                Some(
+                    g::Simulation::new(
+                            parameters,
                             g::Settings::default(),
                             t,
                             q,

@@ -45,7 +45,10 @@ fn generated_sources_are_fresh() {
                     }
                     expected_files.push(tables_name);
                 }
-                modules.push(module);
+                modules.push(vdyn_gen::codegen::rust_printer::LibModule::from_source(
+                    &module,
+                    &sources.module,
+                ));
             }
             Err(vdyn_gen::codegen::CodegenError::Unsupported(why)) => {
                 eprintln!("{file}: not compiled yet: {why}");
@@ -58,10 +61,15 @@ fn generated_sources_are_fresh() {
             Err(e) => panic!("{file}: {e}"),
         }
     }
-    modules.sort();
+    modules.sort_by(|a, b| a.name.cmp(&b.name));
     // every tyre feature and road kind reaches the generated Rust (enveloping contact, slip
     // relaxation, a cleat road)
-    assert!(modules.iter().any(|m| m == "tyre_rig"), "{modules:?}");
+    assert!(modules.iter().any(|m| m.name == "tyre_rig"), "{modules:?}");
+    // the registry runs the tyre models on another road
+    assert!(
+        modules.iter().any(|m| m.name == "truck" && m.has_road),
+        "{modules:?}"
+    );
     let lib = vdyn_gen::codegen::rust_printer::print_lib(&modules).expect("lib.rs");
     if std::fs::read_to_string(root.join("src/lib.rs")).unwrap_or_default() != lib {
         stale.push("generated/src/lib.rs".into());

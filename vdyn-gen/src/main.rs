@@ -85,12 +85,16 @@ fn refresh_lib(src: &Path) -> Result<(), String> {
         if path.extension().is_some_and(|e| e == "rs") {
             if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
                 if stem != "lib" {
-                    modules.push(stem.to_string());
+                    let source = std::fs::read_to_string(&path)
+                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                    modules.push(vdyn_gen::codegen::rust_printer::LibModule::from_source(
+                        stem, &source,
+                    ));
                 }
             }
         }
     }
-    modules.sort();
+    modules.sort_by(|a, b| a.name.cmp(&b.name));
     let text = vdyn_gen::codegen::rust_printer::print_lib(&modules).map_err(|e| e.to_string())?;
     let lib = src.join("lib.rs");
     std::fs::write(&lib, text).map_err(|e| format!("{}: {e}", lib.display()))

@@ -1221,10 +1221,32 @@ fn model_impls(plan: &Plan, table_names: &[Ident]) -> TokenStream {
     }
 }
 
-/// `generated/src/lib.rs` for the given module names (sorted by the caller).
-pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
+/// The text every module with a road carries (its `CompiledRoad` impl, printed above): how
+/// [`LibModule::from_source`] tells a checked-in module's road without its model.
+pub const ROAD_IMPL: &str = "impl vdyn_runtime::compiled::CompiledRoad for Model";
+
+/// A module of `generated/src/lib.rs`: its name and whether it has a road (tyres), so the
+/// registry can run it on another road.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LibModule {
+    pub name: String,
+    pub has_road: bool,
+}
+
+impl LibModule {
+    /// The module `name` whose printed text is `source`.
+    pub fn from_source(name: &str, source: &str) -> LibModule {
+        LibModule {
+            name: name.to_string(),
+            has_road: source.contains(ROAD_IMPL),
+        }
+    }
+}
+
+/// `generated/src/lib.rs` for the given modules (sorted by name by the caller).
+pub fn print_lib(modules: &[LibModule]) -> Result<String, CodegenError> {
     let items = modules.iter().map(|m| {
-        let name = format_ident!("{}", m);
+        let name = format_ident!("{}", m.name);
         // `cargo fmt` must not touch generated modules: the freshness test compares bytes.
         quote!(#[rustfmt::skip] pub mod #name;)
     });
@@ -1233,13 +1255,13 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
                models/X.yaml` rewrites `src/x.rs`, its table data file `src/x.tables.bin` \
                (when the model has tables) and this file.";
     let fingerprints = modules.iter().map(|m| {
-        let name = format_ident!("{}", m);
-        quote!(#m => Some(super::#name::FINGERPRINT),)
+        let (key, name) = (&m.name, format_ident!("{}", m.name));
+        quote!(#key => Some(super::#name::FINGERPRINT),)
     });
     let simulations = modules.iter().map(|m| {
-        let name = format_ident!("{}", m);
+        let (key, name) = (&m.name, format_ident!("{}", m.name));
         quote! {
-            #m => {
+            #key => {
                 use super::#name as g;
                 let (Ok(q), Ok(qd), Ok(inputs)) = (q.try_into(), qd.try_into(), inputs.try_into()) else {
                     return Some(Err(SolverError::Dimension { what: "state or inputs", expected: g::NQ, found: q.len() }));
@@ -1251,15 +1273,38 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
             }
         }
     });
+    let on_roads = modules.iter().map(|m| {
+        let (key, name) = (&m.name, format_ident!("{}", m.name));
+        if m.has_road {
+            quote! {
+                #key => {
+                    use super::#name as g;
+                    let (Ok(q), Ok(qd), Ok(inputs)) = (q.try_into(), qd.try_into(), inputs.try_into()) else {
+                        return Some(Err(SolverError::Dimension { what: "state or inputs", expected: g::NQ, found: q.len() }));
+                    };
+                    let mut parameters = g::Parameters::default();
+                    parameters.road = road;
+                    Some(
+                        g::Simulation::new(parameters, g::Settings::default(), t, q, qd, inputs)
+                            .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                    )
+                }
+            }
+        } else {
+            let why = format!("generated module `{}` has no road (no tyres) to replace", m.name);
+            quote!(#key => Some(Err(SolverError::InvalidModel(#why.into()))),)
+        }
+    });
     let tokens = quote! {
         #![doc = #doc]
         #(#items)*
 
-        pub use registry::{fingerprint, simulation};
+        pub use registry::{fingerprint, simulation, simulation_on_road};
 
         /// Generated models by module name.
         #[rustfmt::skip]
         mod registry {
+        use vdyn_runtime::road::RoadSurface;
         use vdyn_runtime::{Dynamics, InputSample, SolverError};
 
         /// The plan fingerprint a model's module was generated from (`FINGERPRINT`; `None`: not
@@ -1282,6 +1327,23 @@ pub fn print_lib(modules: &[String]) -> Result<String, CodegenError> {
         ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
             match module {
                 #(#simulations)*
+                _ => None,
+            }
+        }
+
+        /// A generated model with its default parameters and settings on `road` instead of
+        /// its own (the road is run-time data, `Simulation::set_road`) at `t, q, q̇`
+        /// (`None`: no module of that name; an error: the module has no road).
+        pub fn simulation_on_road(
+            module: &str,
+            road: RoadSurface,
+            t: f64,
+            q: &[f64],
+            qd: &[f64],
+            inputs: &[InputSample],
+        ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+            match module {
+                #(#on_roads)*
                 _ => None,
             }
         }
