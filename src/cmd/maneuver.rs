@@ -7,11 +7,12 @@ use std::path::{Path, PathBuf};
 
 use vdyn_maneuver::input_replay::InputReplay;
 use vdyn_maneuver::{
-    self as maneuver, ramp_steer, replay, sine_sweep, step_steer, CoastDown, Maneuver, ManeuverRun,
-    RampSteer, Replay, SineSweep, StepSteer,
+    self as maneuver, j_turn, ramp_steer, replay, sine_sweep, sine_with_dwell, step_steer, Brake,
+    CoastDown, JTurn, Maneuver, ManeuverRun, RampSteer, Replay, SineSweep, SineWithDwell,
+    StepSteer,
 };
 
-use super::sim::{choose_solver, write_json, SimArgs};
+use super::sim::{model_and_solver, output_rate, write_json, SimArgs};
 use super::CmdError;
 use crate::plot;
 
@@ -27,6 +28,14 @@ pub enum ManeuverCommand {
     RampSteer(RampSteerArgs),
     /// Steering-wheel sine sweep at constant speed (H1 gain and phase, -3 dB bandwidth).
     SineSweep(SineSweepArgs),
+    /// NHTSA J-turn: throttle released, steer at --rate to --swa and hold (peak ay, roll).
+    JTurn(JTurnArgs),
+    /// FMVSS 126 / ECE R13-H sine with dwell, throttle released (yaw-rate ratios at 1.0 s
+    /// and 1.75 s after the end of steer, lateral displacement).
+    SineWithDwell(SineWithDwellArgs),
+    /// Braking from --speed at --decel to 1 km/h, straight or in a turn (--swa, ISO 7975):
+    /// stopping distance, MFDD, yaw and lateral deviation.
+    Brake(BrakeArgs),
     /// Measured inputs replayed from settled straight running at --speed.
     Replay(ReplayArgs),
 }
@@ -61,8 +70,17 @@ pub struct StepSteerArgs {
     #[arg(long, value_name = "KM/H")]
     pub speed: f64,
     /// Steering-wheel angle of the step, deg (positive: left).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-    pub swa: f64,
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        required_unless_present = "full_lock"
+    )]
+    pub swa: Option<f64>,
+    /// Steer to the model's steering lock to the left (the end of its steering tables'
+    /// range) instead of --swa.
+    #[arg(long, conflicts_with = "swa")]
+    pub full_lock: bool,
     /// Steering-wheel rate of the step, deg/s.
     #[arg(long, value_name = "DEG/S", default_value_t = step_steer::DEFAULT_RATE_DEG_S)]
     pub rate: f64,
@@ -115,6 +133,67 @@ pub struct SineSweepArgs {
 }
 
 #[derive(Debug, Clone, clap::Args)]
+pub struct JTurnArgs {
+    /// Entry speed, km/h (held until the start of steer, then the throttle is released).
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Steering-wheel angle, deg (positive: left).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub swa: f64,
+    /// Steering-wheel rate, deg/s.
+    #[arg(long, value_name = "DEG/S", default_value_t = j_turn::DEFAULT_RATE_DEG_S)]
+    pub rate: f64,
+    /// Length of the run, s.
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct SineWithDwellArgs {
+    /// Entry speed, km/h (held until the beginning of steer, then the throttle is released).
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Steering-wheel amplitude, deg (positive: left first).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub amplitude: f64,
+    /// Sine frequency, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = sine_with_dwell::DEFAULT_FREQUENCY)]
+    pub frequency: f64,
+    /// Dwell at the second peak, s.
+    #[arg(long, value_name = "S", default_value_t = sine_with_dwell::DEFAULT_DWELL)]
+    pub dwell: f64,
+    /// Length of the run, s (default: 3 s after the completion of steer).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct BrakeArgs {
+    /// Initial speed, km/h (held until braking starts).
+    #[arg(long, value_name = "KM/H")]
+    pub speed: f64,
+    /// Deceleration demand, m/s².
+    #[arg(long, value_name = "M/S^2")]
+    pub decel: f64,
+    /// The front axle's share of the braking force, 0..1 (default: its static load share).
+    #[arg(long, value_name = "FRACTION")]
+    pub front_share: Option<f64>,
+    /// Brake in a turn (ISO 7975): the steering-wheel angle, deg (positive: left), reached
+    /// at 400 deg/s from 1 s and held; braking starts 2 s after (default: straight).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub swa: Option<f64>,
+    /// Longest run, s (default: until 1 km/h or the library's limit).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub files: ManeuverFiles,
+}
+
+#[derive(Debug, Clone, clap::Args)]
 pub struct ReplayArgs {
     /// The inputs: a CSV with a `t` column (s) and input names (SI; linear interpolation).
     /// The run lasts as long as the file.
@@ -140,6 +219,9 @@ impl ManeuverCommand {
             ManeuverCommand::StepSteer(a) => &a.files,
             ManeuverCommand::RampSteer(a) => &a.files,
             ManeuverCommand::SineSweep(a) => &a.files,
+            ManeuverCommand::JTurn(a) => &a.files,
+            ManeuverCommand::SineWithDwell(a) => &a.files,
+            ManeuverCommand::Brake(a) => &a.files,
             ManeuverCommand::Replay(a) => &a.files,
         }
     }
@@ -154,10 +236,11 @@ impl ManeuverCommand {
 }
 
 /// The maneuver the options describe, in SI units. `input_names` are the model's inputs
-/// (for replay).
+/// (for replay); `steering_lock` the model's (rad, for `--full-lock`).
 pub fn maneuver_from_args(
     command: &ManeuverCommand,
     input_names: &[&str],
+    steering_lock: Option<f64>,
 ) -> Result<Maneuver, CmdError> {
     let deg = std::f64::consts::PI / 180.0;
     let positive_duration = |d: f64| -> Result<f64, CmdError> {
@@ -176,7 +259,14 @@ pub fn maneuver_from_args(
             Maneuver::CoastDown(c)
         }
         ManeuverCommand::StepSteer(a) => {
-            let mut s = StepSteer::new(a.speed * KMH, a.swa * deg, a.rate * deg)?;
+            let swa = match (a.swa, a.full_lock) {
+                (_, true) => steering_lock.ok_or(
+                    "--full-lock: the model's steering has no lock (no steered knuckle with a steering table)",
+                )?,
+                (Some(swa), false) => swa * deg,
+                (None, false) => return Err("step-steer needs --swa or --full-lock".into()),
+            };
+            let mut s = StepSteer::new(a.speed * KMH, swa, a.rate * deg)?;
             if let Some(d) = a.duration {
                 s.duration = positive_duration(d)?;
             }
@@ -196,6 +286,30 @@ pub fn maneuver_from_args(
             a.f1,
             positive_duration(a.duration)?,
         )?),
+        ManeuverCommand::JTurn(a) => {
+            let mut j = JTurn::new(a.speed * KMH, a.swa * deg, a.rate * deg)?;
+            if let Some(d) = a.duration {
+                j.steer.duration = positive_duration(d)?;
+            }
+            Maneuver::JTurn(j)
+        }
+        ManeuverCommand::SineWithDwell(a) => {
+            let mut m = SineWithDwell::new(a.speed * KMH, a.amplitude * deg, a.frequency, a.dwell)?;
+            if let Some(d) = a.duration {
+                m.duration = positive_duration(d)?;
+            }
+            Maneuver::SineWithDwell(m)
+        }
+        ManeuverCommand::Brake(a) => {
+            let mut b = Brake::new(a.speed * KMH, a.decel, a.front_share)?;
+            if let Some(swa) = a.swa {
+                b = b.in_turn(swa * deg)?;
+            }
+            if let Some(d) = a.duration {
+                b.max_duration = positive_duration(d)?;
+            }
+            Maneuver::Brake(b)
+        }
         ManeuverCommand::Replay(a) => {
             if !(a.speed.is_finite() && a.speed >= 0.0) {
                 return Err(format!("--speed must be a speed in km/h ≥ 0, not {}", a.speed).into());
@@ -210,18 +324,24 @@ pub fn maneuver_from_args(
 }
 
 pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
-    let model = vdyn_model::load_model(&args.model)?;
+    let (model, solver, road) = model_and_solver(args)?;
+    let options = maneuver::RunOptions {
+        output_rate: output_rate(args)?,
+    };
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
-    let maneuver = maneuver_from_args(command, &names)?;
-    let solver = choose_solver(args.solver, &model)?;
+    let lock = maneuver::Vehicle::from_model(&model)
+        .ok()
+        .and_then(|v| v.steering_lock(&model));
+    let maneuver = maneuver_from_args(command, &names, lock)?;
     // The rows stream to the CSV as the run goes: a failure leaves them on disk, with the
     // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
     // says why and when the run stopped.
     let mut sink = csv_sink(args.output.as_deref())?;
-    let run = match maneuver::run_streaming(
+    let run = match maneuver::run_streaming_with(
         &model,
         &maneuver,
-        |t, q, qd, inputs| solver.simulation(&model, t, q, qd, inputs),
+        &options,
+        |t, q, qd, inputs| solver.simulation(&model, road.as_ref(), t, q, qd, inputs),
         &mut sink,
     ) {
         Ok(run) => run,
@@ -428,7 +548,7 @@ mod tests {
         let SimRun::Maneuver(command) = &cli.sim.run else {
             return Err("not a maneuver".into());
         };
-        maneuver_from_args(command, &["steering_wheel_angle"])
+        maneuver_from_args(command, &["steering_wheel_angle"], Some(12.5))
     }
 
     #[test]
@@ -485,6 +605,48 @@ mod tests {
         };
         assert_eq!(c.speed, 100.0 / 3.6);
         assert_eq!(c.stop_speed, 5.0 / 3.6);
+        // --full-lock is the model's steering lock (12.5 rad given to `parse`)
+        let Maneuver::StepSteer(l) =
+            parse(&["m.yaml", "step-steer", "--speed", "10", "--full-lock"]).unwrap()
+        else {
+            panic!()
+        };
+        assert_eq!((l.speed, l.swa), (10.0 / 3.6, 12.5));
+        let Maneuver::JTurn(j) =
+            parse(&["m.yaml", "j-turn", "--speed", "100", "--swa", "-250"]).unwrap()
+        else {
+            panic!()
+        };
+        assert_eq!((j.steer.swa, j.steer.rate), (-250.0 * deg, 1000.0 * deg));
+        let Maneuver::SineWithDwell(w) = parse(&[
+            "m.yaml",
+            "sine-with-dwell",
+            "--speed",
+            "80",
+            "--amplitude",
+            "270",
+        ])
+        .unwrap() else {
+            panic!()
+        };
+        assert_eq!((w.amplitude, w.frequency, w.dwell), (270.0 * deg, 0.7, 0.5));
+        let Maneuver::Brake(b) = parse(&[
+            "m.yaml",
+            "brake",
+            "--speed",
+            "80",
+            "--decel",
+            "6",
+            "--front-share",
+            "0.7",
+        ])
+        .unwrap() else {
+            panic!()
+        };
+        assert_eq!(
+            (b.speed, b.decel, b.front_share),
+            (80.0 / 3.6, 6.0, Some(0.7))
+        );
     }
 
     #[test]
@@ -566,6 +728,22 @@ mod tests {
                 "s.json"
             ]),
             Some(ErrorKind::UnknownArgument)
+        );
+        assert_eq!(
+            kind(&[
+                "m.yaml",
+                "step-steer",
+                "--speed",
+                "10",
+                "--swa",
+                "30",
+                "--full-lock"
+            ]),
+            Some(ErrorKind::ArgumentConflict)
+        );
+        assert_eq!(
+            kind(&["m.yaml", "brake", "--speed", "80"]),
+            Some(ErrorKind::MissingRequiredArgument)
         );
         // The old spelling is gone: a maneuver is named by its subcommand.
         assert!(parse_cli(&["m.yaml", "--maneuver", "coast-down", "--speed", "80"]).is_err());

@@ -6,8 +6,9 @@
 //! iterations of each step.
 //!
 //! `vdyn sim MODEL NAME [options] [-o out.csv] [--plot out.svg] [--metrics m.json]
-//! [--solver generated|generic]` runs the vehicle maneuver NAME (`coast-down`, `step-steer`,
-//! `ramp-steer`, `sine-sweep`, `replay`: `vdyn_maneuver`) from settled straight running
+//! [--solver generated|generic] [--road ROAD.yaml] [--output-rate HZ]` runs the vehicle
+//! maneuver NAME (`coast-down`, `step-steer`, `ramp-steer`, `sine-sweep`, `j-turn`,
+//! `sine-with-dwell`, `brake`, `replay`: `vdyn_maneuver`) from settled straight running
 //! (settled by the generic solver, then stepped by the chosen one) and writes the vehicle
 //! channels (`vdyn_formulation::outputs`). Options are in the units people type (`--speed` km/h,
 //! `--swa`/`--amplitude` deg, `--rate` deg/s, `--f0`/`--f1` Hz); files are SI. Each run mode is
@@ -19,6 +20,7 @@ use std::path::PathBuf;
 
 use vdyn_formulation::model::Model;
 use vdyn_formulation::outputs::coordinate_unit;
+use vdyn_formulation::road::RoadSurface;
 use vdyn_formulation::{Dynamics, GenericSimulation, InputSample, SolverError};
 use vdyn_maneuver::input_replay::InputReplay;
 use vdyn_maneuver::{CsvSink, RowSink};
@@ -39,6 +41,16 @@ pub struct SimArgs {
     /// `generic` (the reference solver); before or after RUN.
     #[arg(long, value_enum, global = true)]
     pub solver: Option<Solver>,
+    /// Run on this road instead of the model's: a YAML file with the keys of a model's
+    /// `road:` block (paths relative to it). Both solvers use it; the road is run-time data,
+    /// so the generated module stays valid. Before or after RUN.
+    #[arg(long, global = true, value_name = "ROAD.yaml")]
+    pub road: Option<PathBuf>,
+    /// Rows per simulated second in the CSV (and in what the metrics see): every step's
+    /// row by default; with a rate, the rows nearest each `1/HZ` and always the last one.
+    /// Before or after RUN.
+    #[arg(long, global = true, value_name = "HZ")]
+    pub output_rate: Option<f64>,
     /// What to run: a free run or a maneuver.
     #[command(subcommand)]
     pub run: SimRun,
@@ -109,23 +121,30 @@ impl SolverChoice {
         }
     }
 
-    /// The chosen solver of `model` at `t, q, q̇` with the inputs at `t`.
+    /// The chosen solver of `model` at `t, q, q̇` with the inputs at `t`. `road`: the road
+    /// of a `--road` override (`model.road` already is its configuration), which the
+    /// generated module takes as run-time data.
     pub(crate) fn simulation(
         &self,
         model: &Model,
+        road: Option<&RoadSurface>,
         t: f64,
         q: &[f64],
         qd: &[f64],
         inputs: &[InputSample],
     ) -> Result<Box<dyn Dynamics>, SolverError> {
         match self {
-            SolverChoice::Generated { module } => {
-                vdyn_generated::simulation(module, t, q, qd, inputs).unwrap_or_else(|| {
-                    Err(SolverError::InvalidModel(format!(
-                        "vdyn-generated has no module `{module}`"
-                    )))
-                })
+            SolverChoice::Generated { module } => match road {
+                None => vdyn_generated::simulation(module, t, q, qd, inputs),
+                Some(road) => {
+                    vdyn_generated::simulation_on_road(module, road.clone(), t, q, qd, inputs)
+                }
             }
+            .unwrap_or_else(|| {
+                Err(SolverError::InvalidModel(format!(
+                    "vdyn-generated has no module `{module}`"
+                )))
+            }),
             SolverChoice::Generic => GenericSimulation::new(model.clone(), t, q, qd, inputs)
                 .map(|s| Box::new(s) as Box<dyn Dynamics>),
         }
@@ -153,6 +172,38 @@ pub(crate) fn choose_solver(
     }
 }
 
+/// The model of a run and its solver: the model file, the solver chosen for it (the generated
+/// module's freshness is checked against the file as written, its own road included), then
+/// the `--road` override, if any, in place of the model's road. Returns the override's road
+/// surface for the generated solver.
+pub(crate) fn model_and_solver(
+    args: &SimArgs,
+) -> Result<(Model, SolverChoice, Option<RoadSurface>), CmdError> {
+    let mut model = vdyn_model::load_model(&args.model)?;
+    let choice = choose_solver(args.solver, &model)?;
+    let road = match &args.road {
+        Some(path) => {
+            model.road = vdyn_model::load_road(path)?;
+            let surface = vdyn_formulation::road::build(&model.road)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            Some(RoadSurface(std::sync::Arc::from(surface)))
+        }
+        None => None,
+    };
+    Ok((model, choice, road))
+}
+
+/// `--output-rate`: rows per simulated second, positive and finite.
+pub(crate) fn output_rate(args: &SimArgs) -> Result<Option<f64>, CmdError> {
+    match args.output_rate {
+        Some(hz) if !(hz.is_finite() && hz > 0.0) => Err(format!(
+            "--output-rate must be a positive number of rows per second, not {hz}"
+        )
+        .into()),
+        rate => Ok(rate),
+    }
+}
+
 pub fn run(args: &SimArgs) -> Result<(), CmdError> {
     match &args.run {
         SimRun::Free(free) => free_run(args, free),
@@ -168,7 +219,8 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
             format!("--duration must be a positive number of seconds, not {duration}").into(),
         );
     }
-    let model = vdyn_model::load_model(&args.model)?;
+    let (model, choice, road) = model_and_solver(args)?;
+    let rate = output_rate(args)?;
     let nq = model.nq();
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
     let replay = match &free.inputs {
@@ -206,8 +258,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
     };
 
     sample_inputs(t0, &mut samples);
-    let choice = choose_solver(args.solver, &model)?;
-    let mut solver = choice.simulation(&model, t0, &q0, &qd0, &samples)?;
+    let mut solver = choice.simulation(&model, road.as_ref(), t0, &q0, &qd0, &samples)?;
 
     let sink: Box<dyn Write> = match &args.output {
         Some(path) => {
@@ -240,12 +291,14 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         row.push(iterations.to_string());
         csv.record(&row)
     };
+    let dt = model.integrator.dt;
+    let mut schedule = vdyn_maneuver::OutputSchedule::new(t0, dt, rate);
+    schedule.due(t0);
     write_row(&mut csv, t0, solver.as_ref(), 0)?;
 
-    let dt = model.integrator.dt;
     let steps = (duration / dt - 1e-9).ceil() as usize;
     let (mut total_iterations, mut max_iterations, mut unconverged) = (0usize, 0usize, 0usize);
-    let mut recovered = 0usize;
+    let (mut recovered, mut last_iterations) = (0usize, 0usize);
     for n in 1..=steps {
         let t = t0 + n as f64 * dt;
         sample_inputs(t, &mut samples);
@@ -253,6 +306,11 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
             Ok(r) => r,
             Err(e) => {
                 let e = vdyn_maneuver::sink::with_model_coordinate(&model, e);
+                // The last accepted state's row, if the output rate left it out (the
+                // solver's state is unchanged by the failed step).
+                if schedule.last_pending() {
+                    write_row(&mut csv, solver.time(), solver.as_ref(), last_iterations)?;
+                }
                 // The rows before the failure are on disk, then the stop reason as a `#`
                 // comment line (vdyn_maneuver::sink).
                 let reason = format!("step {n}: {e}");
@@ -278,7 +336,18 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         max_iterations = max_iterations.max(report.iterations);
         unconverged += usize::from(!report.converged);
         recovered += usize::from(report.recovered());
-        write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
+        last_iterations = report.iterations;
+        if schedule.due(t) {
+            write_row(&mut csv, t, solver.as_ref(), report.iterations)?;
+        }
+    }
+    if schedule.last_pending() {
+        write_row(
+            &mut csv,
+            t0 + steps as f64 * dt,
+            solver.as_ref(),
+            last_iterations,
+        )?;
     }
     csv.finish()?;
     if let Some(path) = &free.metrics {

@@ -3,9 +3,12 @@
 //! - chassis: the child of the `free` joint on the ground (exactly one);
 //! - steering input: the input named [`STEERING_INPUT`] (optional: coast-down needs none);
 //! - drive inputs: inputs of `wheel_torque` elements whose name starts with [`DRIVE_PREFIX`];
+//! - brake inputs: likewise with [`BRAKE_PREFIX`] (signed hub torques; a braking maneuver
+//!   makes them oppose the wheel's rotation), each with its wheel;
 //! - wheels: the children of revolute spin joints of tyre or wheel-torque elements, in joint
 //!   order; their spin coordinate rates are the wheel speeds;
 //! - steered knuckles: children of macro-joints with a rheonomic signal, named by the signal;
+//!   the steering lock is where their signal tables end ([`Vehicle::steering_lock`]);
 //! - suspension: the coordinates of all macro-joints.
 
 use nalgebra::Vector3;
@@ -20,6 +23,7 @@ pub struct VehicleError(pub String);
 
 pub const STEERING_INPUT: &str = "steering_wheel_angle";
 pub const DRIVE_PREFIX: &str = "drive";
+pub const BRAKE_PREFIX: &str = "brake";
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Wheel {
@@ -50,6 +54,9 @@ pub struct Vehicle {
     pub wheels: Vec<Wheel>,
     /// Indices into `wheels` of the wheels the drive inputs act on.
     pub driven_wheels: Vec<usize>,
+    /// Brake inputs (names starting with [`BRAKE_PREFIX`]) with the index into `wheels` of
+    /// the wheel each acts on, in force order.
+    pub brake_inputs: Vec<(InputId, usize)>,
     pub steered: Vec<SteeredKnuckle>,
     pub suspension: Vec<CoordinateId>,
     /// Tyre elements (indices into `Model::forces`) in force order, as `Data::tyres`.
@@ -77,6 +84,7 @@ impl Vehicle {
         let mut drive_inputs = Vec::new();
         let mut tyres = Vec::new();
         let mut driven_bodies = Vec::new();
+        let mut braked_bodies = Vec::new();
         for (index, force) in model.forces.iter().enumerate() {
             let (joint, tyre) = match &force.kind {
                 ForceKind::Tyre(t) => {
@@ -91,6 +99,11 @@ impl Vehicle {
                     }
                     if model.inputs[*input].name.starts_with(DRIVE_PREFIX) {
                         driven_bodies.push(model.joints[*joint].child);
+                    }
+                    if model.inputs[*input].name.starts_with(BRAKE_PREFIX)
+                        && !braked_bodies.iter().any(|(i, _)| i == input)
+                    {
+                        braked_bodies.push((*input, model.joints[*joint].child));
                     }
                     (*joint, None)
                 }
@@ -117,6 +130,13 @@ impl Vehicle {
         let driven_wheels = (0..wheels.len())
             .filter(|&i| driven_bodies.contains(&wheels[i].body))
             .collect();
+        let brake_inputs = braked_bodies
+            .iter()
+            .filter_map(|&(input, body)| {
+                let wheel = wheels.iter().position(|w| w.body == body)?;
+                Some((input, wheel))
+            })
+            .collect();
         let mut steered = Vec::new();
         let mut suspension = Vec::new();
         for j in &model.joints {
@@ -138,6 +158,7 @@ impl Vehicle {
             drive_inputs,
             wheels,
             driven_wheels,
+            brake_inputs,
             steered,
             suspension,
             tyres,
@@ -152,6 +173,33 @@ impl Vehicle {
                 "{maneuver} needs a model input named `{STEERING_INPUT}`"
             ))
         })
+    }
+
+    /// The brake inputs with their wheels, or an error naming the maneuver that needs them.
+    pub fn require_brakes(&self, maneuver: &str) -> Result<&[(InputId, usize)], VehicleError> {
+        if self.brake_inputs.is_empty() {
+            return Err(VehicleError(format!(
+                "{maneuver} brakes with hub torque: the model needs `wheel_torque` elements on inputs named `{BRAKE_PREFIX}...`"
+            )));
+        }
+        Ok(&self.brake_inputs)
+    }
+
+    /// The steering lock: the largest steering-wheel angle (rad, positive) every steered
+    /// knuckle's signal table covers to the left and to the right, i.e. the smallest of
+    /// their range ends in magnitude (`None`: no steered knuckle has a table; a gain has no
+    /// lock).
+    pub fn steering_lock(&self, model: &Model) -> Option<f64> {
+        self.steered
+            .iter()
+            .filter_map(|k| match &model.signals[k.signal].map {
+                crate::model::SignalMap::Table(table) => {
+                    let (low, high) = table.range(0);
+                    Some(high.min(-low))
+                }
+                crate::model::SignalMap::Gain(_) => None,
+            })
+            .reduce(f64::min)
     }
 
     /// The drive inputs, or an error naming the maneuver that needs them.
@@ -258,6 +306,10 @@ mod tests {
             .collect();
         assert_eq!(bodies, vec![(1, 6), (2, 7)]);
         assert_eq!(v.driven_wheels, vec![1]);
+        // the brake on the right wheel (body 1, wheel 0), by its name's prefix
+        assert_eq!(v.brake_inputs, vec![(1, 0)]);
+        assert!(v.require_brakes("brake").is_ok());
+        assert_eq!(v.steering_lock(&model), None);
         assert!(v.tyres.is_empty() && v.steered.is_empty() && v.suspension.is_empty());
         assert_eq!(v.mass, 1040.0);
         let e = Vehicle::from_model(&toy(2).unwrap())

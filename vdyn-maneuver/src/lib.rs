@@ -14,15 +14,21 @@
 //! | step steer (ISO 7401) | [`step_steer`] | PI speed | after the hold |
 //! | ramp steer (ISO 4138) | [`ramp_steer`] | PI speed | adhesion limit |
 //! | sine sweep | [`sine_sweep`] | PI speed | end of sweep |
+//! | J-turn (NHTSA) | [`j_turn`] | PI speed, released at the steer | after the hold |
+//! | sine with dwell (FMVSS 126) | [`sine_with_dwell`] | PI speed, released at the steer | COS + 3 s |
+//! | braking, straight or in a turn | [`brake`] | PI speed, then brake torques | below 1 km/h |
 //! | replay | [`replay`] | recorded inputs | end of the file |
 
+pub mod brake;
 pub mod coast_down;
 pub mod input_replay;
+pub mod j_turn;
 pub mod metrics;
 pub mod profile;
 pub mod ramp_steer;
 pub mod replay;
 pub mod sine_sweep;
+pub mod sine_with_dwell;
 pub mod sink;
 pub mod speed_control;
 pub mod step_steer;
@@ -31,11 +37,14 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
+pub use brake::Brake;
 pub use coast_down::CoastDown;
+pub use j_turn::JTurn;
 pub use ramp_steer::{AdhesionLimit, RampSteer};
 pub use replay::Replay;
 pub use sine_sweep::SineSweep;
-pub use sink::{CsvSink, RowSink, StepDiagnostics};
+pub use sine_with_dwell::SineWithDwell;
+pub use sink::{CsvSink, OutputSchedule, RowSink, StepDiagnostics};
 pub use speed_control::SpeedController;
 pub use step_steer::StepSteer;
 // The runtime's parts a maneuver's caller handles: its initial state, output channels and the
@@ -144,6 +153,9 @@ pub enum Maneuver {
     StepSteer(StepSteer),
     RampSteer(RampSteer),
     SineSweep(SineSweep),
+    JTurn(JTurn),
+    SineWithDwell(SineWithDwell),
+    Brake(Brake),
     Replay(Replay),
 }
 
@@ -154,6 +166,9 @@ impl Maneuver {
             Maneuver::StepSteer(_) => "step-steer",
             Maneuver::RampSteer(_) => "ramp-steer",
             Maneuver::SineSweep(_) => "sine-sweep",
+            Maneuver::JTurn(_) => "j-turn",
+            Maneuver::SineWithDwell(_) => "sine-with-dwell",
+            Maneuver::Brake(_) => "brake",
             Maneuver::Replay(_) => "replay",
         }
     }
@@ -165,6 +180,9 @@ impl Maneuver {
             Maneuver::StepSteer(m) => m.speed,
             Maneuver::RampSteer(m) => m.speed,
             Maneuver::SineSweep(m) => m.speed,
+            Maneuver::JTurn(m) => m.steer.speed,
+            Maneuver::SineWithDwell(m) => m.speed,
+            Maneuver::Brake(m) => m.speed,
             Maneuver::Replay(m) => m.speed,
         }
     }
@@ -176,15 +194,30 @@ impl Maneuver {
             Maneuver::StepSteer(m) => m.duration,
             Maneuver::RampSteer(m) => m.max_duration,
             Maneuver::SineSweep(m) => m.duration(),
+            Maneuver::JTurn(m) => m.steer.duration,
+            Maneuver::SineWithDwell(m) => m.duration,
+            Maneuver::Brake(m) => m.max_duration,
             Maneuver::Replay(m) => m.duration(),
         }
     }
 
+    /// Until when the speed controller drives (s): the whole run for the constant-speed
+    /// maneuvers, up to the start of steer or braking (the throttle released) for J-turn,
+    /// sine with dwell and braking, `None` (no drive at all) for coast-down and replay.
+    pub fn speed_held_until(&self) -> Option<f64> {
+        match self {
+            Maneuver::StepSteer(_) | Maneuver::RampSteer(_) | Maneuver::SineSweep(_) => {
+                Some(f64::INFINITY)
+            }
+            Maneuver::JTurn(m) => Some(m.t_start()),
+            Maneuver::SineWithDwell(m) => Some(m.t_start),
+            Maneuver::Brake(m) => Some(m.t_start),
+            Maneuver::CoastDown(_) | Maneuver::Replay(_) => None,
+        }
+    }
+
     fn holds_speed(&self) -> bool {
-        matches!(
-            self,
-            Maneuver::StepSteer(_) | Maneuver::RampSteer(_) | Maneuver::SineSweep(_)
-        )
+        self.speed_held_until().is_some()
     }
 
     /// The programmed steering-wheel angle at `t` (none for coast-down and replay).
@@ -193,6 +226,9 @@ impl Maneuver {
             Maneuver::StepSteer(m) => Some(m.steering(t)),
             Maneuver::RampSteer(m) => Some(m.steering(t)),
             Maneuver::SineSweep(m) => Some(m.steering(t)),
+            Maneuver::JTurn(m) => Some(m.steer.steering(t)),
+            Maneuver::SineWithDwell(m) => Some(m.steering(t)),
+            Maneuver::Brake(m) => m.steering(t),
             Maneuver::CoastDown(_) | Maneuver::Replay(_) => None,
         }
     }
@@ -243,6 +279,9 @@ pub enum ManeuverMetrics {
     StepSteer(step_steer::StepSteerReport),
     RampSteer(ramp_steer::RampSteerReport),
     SineSweep(sine_sweep::SineSweepReport),
+    JTurn(j_turn::JTurnReport),
+    SineWithDwell(sine_with_dwell::SineWithDwellReport),
+    Brake(brake::BrakeReport),
     Replay(std::collections::BTreeMap<String, crate::metrics::Comparison>),
 }
 
@@ -266,10 +305,16 @@ where
     run_streaming(model, maneuver, make_solver, &mut sink::Discard)
 }
 
-/// Runs `maneuver` on `model`, pushing each row into `sink` as it is computed (and keeping
-/// it in [`ManeuverRun::columns`] for the metrics). On any failure the sink is told the
-/// reason and time ([`RowSink::stopped`]) after the rows of the states before it, then the
-/// error is returned: a failed run leaves its rows 0..N−1 in the sink.
+/// How a run records its rows.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunOptions {
+    /// Rows per simulated second ([`OutputSchedule`]): `None` keeps every step's row; with a
+    /// rate the rows nearest each `1/rate` and always the last are kept, in the sink and in
+    /// [`ManeuverRun::columns`] (an hour at 1 ms is 3.6 M rows otherwise).
+    pub output_rate: Option<f64>,
+}
+
+/// [`run_streaming_with`] with every row recorded.
 pub fn run_streaming<F>(
     model: &Model,
     maneuver: &Maneuver,
@@ -279,7 +324,27 @@ pub fn run_streaming<F>(
 where
     F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
 {
-    match run_into(model, maneuver, make_solver, sink) {
+    run_streaming_with(model, maneuver, &RunOptions::default(), make_solver, sink)
+}
+
+/// Runs `maneuver` on `model`, pushing each row (at the `options`' rate) into `sink` as it is
+/// computed (and keeping it in [`ManeuverRun::columns`] for the metrics). On any failure the
+/// sink is told the reason and time ([`RowSink::stopped`]) after the rows of the states
+/// before it, then the error is returned: a failed run leaves its rows 0..N−1 in the sink.
+pub fn run_streaming_with<F>(
+    model: &Model,
+    maneuver: &Maneuver,
+    options: &RunOptions,
+    make_solver: F,
+    sink: &mut dyn RowSink,
+) -> Result<ManeuverRun, ManeuverError>
+where
+    F: FnOnce(f64, &[f64], &[f64], &[InputSample]) -> Result<Box<dyn Dynamics>, SolverError>,
+{
+    if let Some(rate) = options.output_rate {
+        check_positive("output rate", rate)?;
+    }
+    match run_into(model, maneuver, options, make_solver, sink) {
         Ok(run) => {
             sink.finish()?;
             Ok(run)
@@ -303,6 +368,7 @@ where
 fn run_into<F>(
     model: &Model,
     maneuver: &Maneuver,
+    options: &RunOptions,
     make_solver: F,
     sink: &mut dyn RowSink,
 ) -> Result<ManeuverRun, ManeuverError>
@@ -316,6 +382,9 @@ where
     };
     if maneuver.holds_speed() {
         vehicle.require_drive(maneuver.name())?;
+    }
+    if matches!(maneuver, Maneuver::Brake(_)) {
+        vehicle.require_brakes(maneuver.name())?;
     }
     let mut data = Data::new(model)?;
     let mut inputs = vec![InputSample::default(); model.inputs.len()];
@@ -353,6 +422,7 @@ where
     program.set(
         t0,
         maneuver.holds_speed().then_some(feed_forward),
+        initial.qd.as_slice(),
         &mut inputs,
     );
     let mut solver = make_solver(t0, initial.q.as_slice(), initial.qd.as_slice(), &inputs)?;
@@ -368,6 +438,17 @@ where
     }
     let settle_clamps = data.table_clamps;
     let (steering_ratio, wheelbase) = steering_geometry(model, &vehicle, &initial, &mut data)?;
+    let mass_eff = vehicle.mass
+        + vehicle
+            .wheels
+            .iter()
+            .zip(&initial.rolling_radius)
+            .map(|(w, r)| spin_inertia(model, w) / (r * r))
+            .sum::<f64>();
+    if let Maneuver::Brake(b) = maneuver {
+        // `data` holds the evaluation at the initial state (steering_geometry).
+        program.brakes = wheel_brakes(model, &vehicle, &initial, &data, b, mass_eff)?;
+    }
     let mut drive = Drive {
         model,
         maneuver,
@@ -377,17 +458,7 @@ where
         program,
         inputs,
     };
-    let record = drive.run(solver.as_mut(), sink)?;
-    let mass_eff = vehicle.mass
-        + vehicle
-            .wheels
-            .iter()
-            .zip(&initial.rolling_radius)
-            .map(|(w, r)| {
-                let j = model.bodies[w.body].inertia;
-                (w.axis.transpose() * j * w.axis)[(0, 0)] / (r * r)
-            })
-            .sum::<f64>();
+    let record = drive.run(solver.as_mut(), options, sink)?;
     Ok(ManeuverRun {
         maneuver: maneuver.name(),
         channels: record.channels,
@@ -406,14 +477,86 @@ where
     })
 }
 
-/// The inputs a maneuver feeds at `t`: the recorded ones (replay), the programmed steering
-/// and the controller's drive torque, split evenly over the drive inputs.
+/// A wheel's spin inertia about its axis, kg m².
+fn spin_inertia(model: &Model, w: &vdyn_formulation::vehicle::Wheel) -> f64 {
+    let j = model.bodies[w.body].inertia;
+    (w.axis.transpose() * j * w.axis)[(0, 0)]
+}
+
+/// The brake inputs' torques at the full demand of `b` ([`brake`]): the braking force
+/// `m_eff · decel` split front/rear (`b.front_share` or the static axle loads from the wheel
+/// centres at the initial state, whose evaluation `data` holds), evenly over an axle's brake
+/// inputs, through each wheel's rolling radius.
+fn wheel_brakes(
+    model: &Model,
+    vehicle: &Vehicle,
+    initial: &InitialState,
+    data: &Data,
+    b: &Brake,
+    mass_eff: f64,
+) -> Result<Vec<brake::WheelBrake>, ManeuverError> {
+    let chassis = &data.bodies[vehicle.chassis];
+    let wheel_x: Vec<f64> = vehicle
+        .wheels
+        .iter()
+        .map(|w| {
+            (chassis.rotation.transpose() * (data.bodies[w.body].position - chassis.position)).x
+        })
+        .collect();
+    let cog_x = initial.cog_in_chassis.x;
+    let front_share = match b.front_share {
+        Some(f) => f,
+        None => brake::static_front_share(&wheel_x, cog_x)?,
+    };
+    let inputs = &vehicle.brake_inputs;
+    let count = |front: bool| {
+        inputs
+            .iter()
+            .filter(|(_, w)| (wheel_x[*w] > cog_x) == front)
+            .count()
+    };
+    let (n_front, n_rear) = (count(true), count(false));
+    let force = mass_eff * b.decel;
+    let dt = model.integrator.dt;
+    inputs
+        .iter()
+        .map(|&(input, w)| {
+            let front = wheel_x[w] > cog_x;
+            let (share, n) = if front {
+                (front_share, n_front)
+            } else {
+                (1.0 - front_share, n_rear)
+            };
+            let wheel = &vehicle.wheels[w];
+            let torque = share * force / n as f64 * initial.rolling_radius[w];
+            let inertia = spin_inertia(model, wheel);
+            if !(inertia > 0.0) {
+                return Err(ManeuverError::Vehicle(format!(
+                    "brake: wheel `{}` has no spin inertia",
+                    model.bodies[wheel.body].name
+                )));
+            }
+            Ok(brake::WheelBrake {
+                input,
+                spin_coordinate: wheel.spin_coordinate,
+                torque,
+                // A locked wheel's ω loses at most half of itself per step (module docs).
+                omega_lock: (2.0 * dt * torque / inertia).max(f64::MIN_POSITIVE),
+            })
+        })
+        .collect()
+}
+
+/// The inputs a maneuver feeds at `t`: the recorded ones (replay), the programmed steering,
+/// the controller's drive torque, split evenly over the drive inputs, and the brake torques.
 struct InputProgram<'a> {
     maneuver: &'a Maneuver,
     vehicle: &'a Vehicle,
     steering: Option<usize>,
     values: Vec<f64>,
     rates: Vec<f64>,
+    /// Braking maneuvers: each brake input's torque at the full demand.
+    brakes: Vec<brake::WheelBrake>,
 }
 
 impl<'a> InputProgram<'a> {
@@ -429,10 +572,13 @@ impl<'a> InputProgram<'a> {
             steering,
             values: vec![0.0; model.inputs.len()],
             rates: vec![0.0; model.inputs.len()],
+            brakes: Vec::new(),
         }
     }
 
-    fn set(&mut self, t: f64, drive: Option<f64>, inputs: &mut [InputSample]) {
+    /// The inputs at `t`; `qd`: the rates of the last accepted state (the brakes' wheel
+    /// speeds).
+    fn set(&mut self, t: f64, drive: Option<f64>, qd: &[f64], inputs: &mut [InputSample]) {
         if let Maneuver::Replay(r) = self.maneuver {
             r.inputs.sample(t, &mut self.values, &mut self.rates);
             for (s, (v, d)) in inputs.iter_mut().zip(self.values.iter().zip(&self.rates)) {
@@ -450,6 +596,13 @@ impl<'a> InputProgram<'a> {
             let each = torque / self.vehicle.drive_inputs.len() as f64;
             for &i in &self.vehicle.drive_inputs {
                 inputs[i] = InputSample::constant(each);
+            }
+        }
+        if let Maneuver::Brake(b) = self.maneuver {
+            let fraction = b.demand(t) / b.decel;
+            for w in &self.brakes {
+                inputs[w.input] =
+                    InputSample::constant(w.hub_torque(fraction, qd[w.spin_coordinate]));
             }
         }
     }
@@ -479,36 +632,97 @@ struct Record {
     recovered_steps: usize,
 }
 
+/// The rows of a run: computed at every accepted state, kept at the output rate
+/// ([`OutputSchedule`]) in the columns and the sink; the last row is always kept.
+struct Rows {
+    columns: Vec<Vec<f64>>,
+    row: Vec<f64>,
+    schedule: OutputSchedule,
+}
+
+impl Rows {
+    /// Computes the row of the stage's state and keeps it if it is due.
+    fn record(
+        &mut self,
+        drive: &Drive<'_>,
+        stage: &OutputStage,
+        iterations: usize,
+        sink: &mut dyn RowSink,
+    ) -> std::io::Result<()> {
+        self.row.clear();
+        stage.push_row(
+            drive.model,
+            drive.vehicle,
+            &drive.cog,
+            &drive.inputs,
+            iterations,
+            &mut self.row,
+        );
+        if self.schedule.due(self.row[0]) {
+            self.keep(sink)?;
+        }
+        Ok(())
+    }
+
+    fn keep(&mut self, sink: &mut dyn RowSink) -> std::io::Result<()> {
+        for (c, v) in self.columns.iter_mut().zip(&self.row) {
+            c.push(*v);
+        }
+        sink.row(&self.row)
+    }
+
+    /// Keeps the last computed row if the schedule left it out (at the end of a run, and
+    /// before a failure's stop comment).
+    fn keep_last(&mut self, sink: &mut dyn RowSink) -> std::io::Result<()> {
+        if self.schedule.last_pending() {
+            self.schedule = OutputSchedule::new(0.0, 0.0, None);
+            self.keep(sink)?;
+        }
+        Ok(())
+    }
+}
+
 impl Drive<'_> {
     fn run(
         &mut self,
         solver: &mut dyn Dynamics,
+        options: &RunOptions,
+        sink: &mut dyn RowSink,
+    ) -> Result<Record, ManeuverError> {
+        let channels = channels(self.model, self.vehicle);
+        let t0 = solver.time();
+        let mut rows = Rows {
+            columns: vec![Vec::new(); channels.len()],
+            row: Vec::with_capacity(channels.len()),
+            schedule: OutputSchedule::new(t0, self.model.integrator.dt, options.output_rate),
+        };
+        sink.begin(&channels)?;
+        let result = self.steps(solver, &mut rows, sink);
+        // The last state reached is on record whatever the outcome.
+        rows.keep_last(sink)?;
+        let mut record = result?;
+        record.channels = channels;
+        record.columns = rows.columns;
+        Ok(record)
+    }
+
+    /// The steps of the run, recording each accepted state into `rows`.
+    fn steps(
+        &mut self,
+        solver: &mut dyn Dynamics,
+        rows: &mut Rows,
         sink: &mut dyn RowSink,
     ) -> Result<Record, ManeuverError> {
         let (model, maneuver, vehicle) = (self.model, self.maneuver, self.vehicle);
-        let channels = channels(model, vehicle);
-        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); channels.len()];
-        let mut row = Vec::with_capacity(channels.len());
         let mut stage = OutputStage::new(model)?;
         let t0 = solver.time();
-        sink.begin(&channels)?;
-        let mut record_row = |stage: &OutputStage,
-                              inputs: &[InputSample],
-                              iterations: usize|
-         -> std::io::Result<()> {
-            row.clear();
-            stage.push_row(model, vehicle, &self.cog, inputs, iterations, &mut row);
-            for (c, v) in columns.iter_mut().zip(&row) {
-                c.push(*v);
-            }
-            sink.row(&row)
-        };
         stage.evaluate(model, solver, &self.inputs)?;
-        record_row(&stage, &self.inputs, 0)?;
+        rows.record(self, &stage, 0, sink)?;
 
         let dt = model.integrator.dt;
         let steps = (maneuver.duration() / dt - 1e-9).ceil() as usize;
         let limit = AdhesionLimit::default();
+        let held_until = maneuver.speed_held_until();
         let mut peak_ay: f64 = 0.0;
         let mut stop_reason = format!("end of the maneuver at {:.3} s", steps as f64 * dt);
         let (mut done, mut max_newton_iterations, mut unconverged_steps) = (0, 0, 0);
@@ -516,12 +730,13 @@ impl Drive<'_> {
         let mut motion = stage.motion(model, vehicle, &self.cog);
         for n in 1..=steps {
             let t = t0 + n as f64 * dt;
-            let drive = if maneuver.holds_speed() {
-                Some(self.controller.torque(motion.velocity.x, dt))
-            } else {
-                None
+            // The speed controller drives until its end; then the throttle is released.
+            let drive = match held_until {
+                Some(end) if t <= end => Some(self.controller.torque(motion.velocity.x, dt)),
+                Some(_) => Some(0.0),
+                None => None,
             };
-            self.program.set(t, drive, &mut self.inputs);
+            self.program.set(t, drive, solver.qd(), &mut self.inputs);
             let report = solver
                 .step(&self.inputs)
                 .map_err(|source| ManeuverError::Step {
@@ -540,12 +755,17 @@ impl Drive<'_> {
                     t,
                     source: sink::with_model_coordinate(model, source),
                 })?;
-            record_row(&stage, &self.inputs, report.iterations)?;
+            rows.record(self, &stage, report.iterations, sink)?;
             motion = stage.motion(model, vehicle, &self.cog);
             let m = &motion;
             let stop = match maneuver {
                 Maneuver::CoastDown(c) if m.velocity.x < c.stop_speed => {
                     Some(format!("speed below {:.3} m/s", c.stop_speed))
+                }
+                Maneuver::Brake(b)
+                    if t > b.t_start && m.velocity.x.hypot(m.velocity.y) < b.stop_speed =>
+                {
+                    Some(format!("speed below {:.3} m/s", b.stop_speed))
                 }
                 Maneuver::RampSteer(r) if t > r.t_start => {
                     let ay = m.acceleration.y.abs();
@@ -575,8 +795,8 @@ impl Drive<'_> {
             }
         }
         Ok(Record {
-            channels,
-            columns,
+            channels: Vec::new(),
+            columns: Vec::new(),
             stop_reason,
             steps: done,
             max_newton_iterations,
@@ -658,6 +878,11 @@ pub fn metrics(
             ManeuverMetrics::RampSteer(ramp_steer::metrics(run, m, ratio, wheelbase)?)
         }
         Maneuver::SineSweep(m) => ManeuverMetrics::SineSweep(sine_sweep::metrics(run, m)?),
+        Maneuver::JTurn(m) => ManeuverMetrics::JTurn(j_turn::metrics(run, m)?),
+        Maneuver::SineWithDwell(m) => {
+            ManeuverMetrics::SineWithDwell(sine_with_dwell::metrics(run, m)?)
+        }
+        Maneuver::Brake(m) => ManeuverMetrics::Brake(brake::metrics(run, m)?),
         Maneuver::Replay(_) => return Ok(None),
     }))
 }

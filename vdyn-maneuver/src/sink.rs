@@ -163,6 +163,52 @@ impl<W: Write> RowSink for CsvSink<W> {
     }
 }
 
+/// Which rows of a run are kept at an output rate (`vdyn sim --output-rate`): every row when
+/// there is no rate, else the first row at or after each multiple of `1/rate` from the start
+/// (within half a step) and always the last row, which the run's owner adds when
+/// [`OutputSchedule::due`] left it out ([`OutputSchedule::last_pending`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputSchedule {
+    period: Option<f64>,
+    t0: f64,
+    half_step: f64,
+    next: u64,
+    pending: bool,
+}
+
+impl OutputSchedule {
+    /// From `t0` with steps of `dt`, `rate` rows per second (`None`: every row).
+    pub fn new(t0: f64, dt: f64, rate: Option<f64>) -> OutputSchedule {
+        OutputSchedule {
+            period: rate.map(|r| 1.0 / r),
+            t0,
+            half_step: 0.5 * dt,
+            next: 0,
+            pending: false,
+        }
+    }
+
+    /// Whether the row at `t` is kept. Times come in increasing order.
+    pub fn due(&mut self, t: f64) -> bool {
+        let Some(period) = self.period else {
+            return true;
+        };
+        let due = t >= self.t0 + self.next as f64 * period - self.half_step;
+        if due {
+            // The next multiple after `t` (a rate above 1/dt keeps every row).
+            self.next = ((t - self.t0 + self.half_step) / period).floor() as u64 + 1;
+        }
+        self.pending = !due;
+        due
+    }
+
+    /// Whether the last row [`OutputSchedule::due`] was asked about was left out (the run's
+    /// owner writes it at the end, or before a stop comment).
+    pub fn last_pending(&self) -> bool {
+        self.pending
+    }
+}
+
 /// The writer went with a failed flush (reported then).
 fn lost() -> std::io::Error {
     std::io::Error::other("the CSV writer was lost in an earlier write error")
@@ -295,6 +341,28 @@ pub fn with_model_coordinate(model: &Model, error: SolverError) -> SolverError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_output_rate_keeps_one_row_per_period_and_flags_the_last() {
+        let dt = 1e-3;
+        let mut every = OutputSchedule::new(0.0, dt, None);
+        assert!((0..10).all(|n| every.due(n as f64 * dt)));
+        assert!(!every.last_pending());
+
+        // 100 Hz at 1 ms: rows 0, 10, 20, ... of 0..=1234; the last (1.234 s) is pending.
+        let mut s = OutputSchedule::new(0.0, dt, Some(100.0));
+        let kept: Vec<usize> = (0..=1234).filter(|&n| s.due(n as f64 * dt)).collect();
+        assert_eq!(kept.len(), 124);
+        assert!(
+            kept.iter().enumerate().all(|(k, &n)| n == 10 * k),
+            "{kept:?}"
+        );
+        assert!(s.last_pending());
+        assert!(s.due(1.240) && !s.last_pending());
+        // A rate above 1/dt keeps every row.
+        let mut fast = OutputSchedule::new(2.0, dt, Some(5000.0));
+        assert!((0..100).all(|n| fast.due(2.0 + n as f64 * dt)));
+    }
 
     #[test]
     fn a_failed_run_ends_with_one_comment_line_after_its_rows() {
