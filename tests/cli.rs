@@ -242,6 +242,56 @@ fn sim_writes_units_and_settles_the_quarter_car() {
     assert!(summary.contains("Newton iterations per step"), "{summary}");
 }
 
+/// `--output-rate` keeps the rows nearest each 1/rate and always the last: the free run's
+/// rows are the same numbers as every-step rows, one in ten at 100 Hz, plus the end at
+/// 1.2345 s (not a multiple of 10 ms); a rate that is not positive is refused.
+#[test]
+fn sim_output_rate_decimates_rows_and_keeps_the_last() {
+    let dir = scratch("output-rate");
+    let state = write(&dir, "s.json", r#"{"q": [0.05, 0.0], "qd": [0.0, 0.0]}"#);
+    let run = |extra: &[&str], name: &str| {
+        let csv = dir.join(name);
+        let mut args = vec![
+            "sim",
+            "models/quarter_car.yaml",
+            "free",
+            "--duration",
+            "1.2345",
+            "--state",
+            &state,
+            "-o",
+            csv.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = vdyn(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        read_csv(&csv).1
+    };
+    let every = run(&[], "every.csv");
+    let decimated = run(&["--output-rate", "100"], "decimated.csv");
+    assert_eq!(every.len(), 1236);
+    assert_eq!(decimated.len(), 125);
+    for (k, row) in decimated[..124].iter().enumerate() {
+        assert_eq!(row, &every[10 * k], "row {k}");
+    }
+    assert_eq!(decimated.last(), every.last());
+    let out = vdyn(&[
+        "sim",
+        "models/quarter_car.yaml",
+        "free",
+        "--duration",
+        "1",
+        "--output-rate",
+        "0",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--output-rate"));
+}
+
 #[test]
 fn sim_replays_inputs_into_a_wheel_torque() {
     // A wheel (Iyy = 2) on a revolute joint from the ground, driven by a replayed torque
@@ -418,6 +468,9 @@ fn every_maneuver_option_names_its_unit() {
         ("step-steer", &["km/h", "deg", "deg/s", "s"][..]),
         ("ramp-steer", &["km/h", "deg/s"][..]),
         ("sine-sweep", &["km/h", "deg", "Hz"][..]),
+        ("j-turn", &["km/h", "deg", "deg/s", "s"][..]),
+        ("sine-with-dwell", &["km/h", "deg", "Hz", "s"][..]),
+        ("brake", &["km/h", "m/s²", "deg", "s"][..]),
         ("replay", &["km/h"][..]),
         ("free", &["s"][..]),
     ] {
