@@ -513,8 +513,10 @@ mod registry {
                         }),
                     );
                 };
-                let mut parameters = g::Parameters::default();
-                parameters.road = road;
+                let parameters = g::Parameters {
+                    road,
+                    ..Default::default()
+                };
                 Some(
                     g::Simulation::new(
                             parameters,
@@ -542,8 +544,10 @@ mod registry {
                         }),
                     );
                 };
-                let mut parameters = g::Parameters::default();
-                parameters.road = road;
+                let parameters = g::Parameters {
+                    road,
+                    ..Default::default()
+                };
                 Some(
                     g::Simulation::new(
                             parameters,

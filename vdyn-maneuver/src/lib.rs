@@ -530,7 +530,8 @@ fn wheel_brakes(
             let wheel = &vehicle.wheels[w];
             let torque = share * force / n as f64 * initial.rolling_radius[w];
             let inertia = spin_inertia(model, wheel);
-            if !(inertia > 0.0) {
+            // NaN is refused too.
+            if inertia.is_nan() || inertia <= 0.0 {
                 return Err(ManeuverError::Vehicle(format!(
                     "brake: wheel `{}` has no spin inertia",
                     model.bodies[wheel.body].name

@@ -1282,8 +1282,7 @@ pub fn print_lib(modules: &[LibModule]) -> Result<String, CodegenError> {
                     let (Ok(q), Ok(qd), Ok(inputs)) = (q.try_into(), qd.try_into(), inputs.try_into()) else {
                         return Some(Err(SolverError::Dimension { what: "state or inputs", expected: g::NQ, found: q.len() }));
                     };
-                    let mut parameters = g::Parameters::default();
-                    parameters.road = road;
+                    let parameters = g::Parameters { road, ..Default::default() };
                     Some(
                         g::Simulation::new(parameters, g::Settings::default(), t, q, qd, inputs)
                             .map(|s| Box::new(s) as Box<dyn Dynamics>),
