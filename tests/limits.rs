@@ -554,7 +554,8 @@ fn one_hour_of_driving(solver: &str) {
     let t = column(&header, &rows, "t");
     // 20 rows per second from t = 0 to 3600 s, both ends included
     assert_eq!(t.len(), 72_001);
-    assert!((t[1] - 0.05).abs() < 1e-9 && (t.last().unwrap() - 3600.0).abs() < 1e-9);
+    // (the solvers' time is a sum of 3.6 M steps of 1 ms: 2.7e-7 s of round-off at the end)
+    assert!((t[1] - 0.05).abs() < 1e-9 && (t.last().unwrap() - 3600.0).abs() < 1e-6);
     let vx = column(&header, &rows, "vx");
     assert!(
         vx.iter().all(|v| (v - 80.0 / 3.6).abs() < 2.0),
