@@ -352,6 +352,23 @@ where
         M::Parameters: Default + 'static,
         M::Precomputed: 'static,
     {
+        Self::from_slices_with(M::Parameters::default(), t, q, qd, inputs)
+    }
+
+    /// [`Simulation::from_slices`] with the given parameters (the registry's run on a road
+    /// given at run time: the model file's parameters with another road).
+    pub fn from_slices_with(
+        parameters: M::Parameters,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<Box<dyn Dynamics>, SolverError>
+    where
+        M: 'static,
+        M::Parameters: 'static,
+        M::Precomputed: 'static,
+    {
         let state = |what: &'static str, v: &[f64]| -> Result<[f64; NQ], SolverError> {
             v.try_into().map_err(|_| SolverError::Dimension {
                 what,
@@ -360,7 +377,7 @@ where
             })
         };
         let simulation = Self::new(
-            M::Parameters::default(),
+            parameters,
             Settings::default(),
             t,
             state("q", q)?,

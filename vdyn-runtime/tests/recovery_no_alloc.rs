@@ -269,12 +269,19 @@ mod compiled {
         sim.settings.max_halvings = 0;
         let state = sim.state;
         let Err(SolverError::NonFinite {
-            what, iteration, ..
+            quantity,
+            coordinate,
+            iteration,
+            ..
         }) = sim.step(&[])
         else {
             panic!("the full step must fail without recovery");
         };
-        assert_eq!(what, "generalised force of `coordinate::X`");
+        assert_eq!(
+            quantity,
+            vdyn_runtime::error::NonFiniteQuantity::GeneralisedForce
+        );
+        assert_eq!(coordinate.as_deref(), Some("X"));
         assert_eq!(iteration, Some(0));
         assert_eq!(sim.state, state);
     }
