@@ -247,6 +247,16 @@ fn run_case(
     (json, header, rows, stderr)
 }
 
+/// The events of kind `kind` in a run's metrics JSON (`"events"`, issue 11 item 4).
+fn events_of<'a>(json: &'a serde_json::Value, kind: &str) -> Vec<&'a serde_json::Value> {
+    json["events"]
+        .as_array()
+        .expect("a vehicle's run reports its events")
+        .iter()
+        .filter(|e| e["kind"] == kind)
+        .collect()
+}
+
 /// The column `name` (header `name [unit]`).
 fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
     let k = header
@@ -417,6 +427,20 @@ fn mu_split_braking_80_kmh(solver: &str) {
     );
     assert!(at(&t, &yaw_rate, 1.8) < 0.0);
     assert!(m["yaw_deviation"].as_f64().unwrap() < -1.0, "{m}");
+    // The spin is reported as the spin-out event (|sideslip| > 30°), clockwise, and does not
+    // stop the run (the default stops at rollover only).
+    let spins = events_of(&json, "spin_out");
+    assert!(!spins.is_empty(), "{}", json["events"]);
+    assert!(
+        spins[0]["value"].as_f64().unwrap() < 0.0,
+        "{}",
+        json["events"]
+    );
+    assert!(
+        events_of(&json, "rollover").is_empty(),
+        "{}",
+        json["events"]
+    );
     // The left (low-µ) wheels run far slower than the right ones: they lock.
     let (left, right) = (
         column(&header, &rows, "wheel_fl_speed"),
@@ -548,6 +572,14 @@ fn spin_on_low_mu(solver: &str) {
         peak > std::f64::consts::FRAC_PI_2,
         "peak |sideslip| {peak} rad"
     );
+    // Reported as the spin-out event, after the brakes come on, and the run goes on.
+    let spins = events_of(&json, "spin_out");
+    assert!(!spins.is_empty(), "{}", json["events"]);
+    assert!(
+        spins[0]["t_start"].as_f64().unwrap() > 1.0,
+        "{}",
+        json["events"]
+    );
     let m = &json["metrics"];
     let max_yaw = m["max_yaw_deviation"].as_f64().unwrap();
     assert!(
@@ -616,8 +648,8 @@ fn sine_with_dwell_80_kmh_generic() {
 
 /// (f) One hour of simulated driving: a sine sweep of the steering wheel (0.1 → 4 Hz over the
 /// hour, ±30°) at 80 km/h, rows at 20 Hz (`--output-rate`, the last row always written): no
-/// failure, no NaN, the speed held. The energy balance of the run is checked where marked
-/// below, with the energy ledger's columns (vdyn-formulation/src/energy.rs).
+/// failure, no NaN, no event, the speed held. The energy balance over an hour is
+/// tests/energy_balance.rs.
 fn one_hour_of_driving(solver: &str) {
     let dir = scratch(&format!("hour-{solver}"));
     let (json, header, rows, _) = run_case(
@@ -648,8 +680,15 @@ fn one_hour_of_driving(solver: &str) {
     );
     let yaw_rate = column(&header, &rows, "yaw_rate");
     assert!(yaw_rate.iter().any(|r| r.abs() > 0.05));
-    // Energy balance over the hour (issue 11 item 7): the ledger's drift against the
-    // dampers' and tyres' dissipation is asserted here from the CSV's energy columns.
+    // No vehicle event in an hour of moderate driving.
+    assert_eq!(
+        json["events"].as_array().map(Vec::len),
+        Some(0),
+        "{}",
+        json["events"]
+    );
+    // The energy balance over an hour of sweeps is tests/energy_balance.rs (the ledger's
+    // residual against the dampers', tyres' and actuators' work, generated solver).
     let _ = std::fs::remove_dir_all(dir);
 }
 
