@@ -209,65 +209,31 @@ mod registry {
                 )
             }
             "truck" => {
-                use super::truck as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                let parameters = g::Parameters {
-                    road,
-                    ..Default::default()
-                };
                 Some(
-                    g::Simulation::new(
-                            parameters,
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                    super::truck::Simulation::from_slices_with(
+                        super::truck::Parameters {
+                            road,
+                            ..Default::default()
+                        },
+                        t,
+                        q,
+                        qd,
+                        inputs,
+                    ),
                 )
             }
             "tyre_rig" => {
-                use super::tyre_rig as g;
-                let (Ok(q), Ok(qd), Ok(inputs)) = (
-                    q.try_into(),
-                    qd.try_into(),
-                    inputs.try_into(),
-                ) else {
-                    return Some(
-                        Err(SolverError::Dimension {
-                            what: "state or inputs",
-                            expected: g::NQ,
-                            found: q.len(),
-                        }),
-                    );
-                };
-                let parameters = g::Parameters {
-                    road,
-                    ..Default::default()
-                };
                 Some(
-                    g::Simulation::new(
-                            parameters,
-                            g::Settings::default(),
-                            t,
-                            q,
-                            qd,
-                            inputs,
-                        )
-                        .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                    super::tyre_rig::Simulation::from_slices_with(
+                        super::tyre_rig::Parameters {
+                            road,
+                            ..Default::default()
+                        },
+                        t,
+                        q,
+                        qd,
+                        inputs,
+                    ),
                 )
             }
             _ => None,

@@ -42,7 +42,7 @@
 
 use crate::context::{Context, ForceConstant, ModelValues};
 use crate::data::Data;
-use crate::error::SolverError;
+use crate::error::{NonFiniteQuantity, SolverError};
 use crate::forces::{
     anti_roll_bar_potential, force_element, law_potential, point_spring_potential, project_tyre,
     Accumulator, ForceWork, STIFFNESS,
@@ -338,7 +338,9 @@ impl EnergyLedger {
         let residual = energy - e0 - self.work.total();
         if !residual.is_finite() {
             return Err(SolverError::NonFinite {
-                what: "energy balance".into(),
+                quantity: NonFiniteQuantity::EnergyBalance,
+                coordinate: None,
+                element: None,
                 t,
                 iteration: None,
             });

@@ -126,7 +126,10 @@ fn truck_sweep(sweep: f64, tolerance: Option<f64>) -> maneuver::ManeuverRun {
     maneuver::run_streaming_with(
         &model,
         &sweep,
-        RunOptions { energy: true },
+        &RunOptions {
+            energy: true,
+            ..RunOptions::default()
+        },
         |t, q, qd, inputs| {
             GenericSimulation::new(model.clone(), t, q, qd, inputs)
                 .map(|s| Box::new(s) as Box<dyn Dynamics>)

@@ -33,6 +33,8 @@ pub enum NonFiniteQuantity {
     NewtonCorrection,
     /// The forces and moments of a tyre element.
     TyreForce,
+    /// The energy ledger's balance (`vdyn_formulation::energy`).
+    EnergyBalance,
 }
 
 impl NonFiniteQuantity {
@@ -50,6 +52,7 @@ impl NonFiniteQuantity {
             NonFiniteQuantity::Damping => "entry of C",
             NonFiniteQuantity::NewtonCorrection => "Newton correction",
             NonFiniteQuantity::TyreForce => "tyre force",
+            NonFiniteQuantity::EnergyBalance => "energy balance",
         }
     }
 }
