@@ -427,12 +427,13 @@ fn mu_split_braking_80_kmh(solver: &str) {
     );
     assert!(at(&t, &yaw_rate, 1.8) < 0.0);
     assert!(m["yaw_deviation"].as_f64().unwrap() < -1.0, "{m}");
-    // The spin is reported as the spin-out event (|sideslip| > 30°), clockwise, and does not
-    // stop the run (the default stops at rollover only).
+    // The spin is reported as the spin-out event (|sideslip| > 30°) and does not stop the run
+    // (the default stops at rollover only). The body turns clockwise over a path that keeps
+    // its direction: the velocity points to the left of the heading, sideslip positive.
     let spins = events_of(&json, "spin_out");
     assert!(!spins.is_empty(), "{}", json["events"]);
     assert!(
-        spins[0]["value"].as_f64().unwrap() < 0.0,
+        spins[0]["value"].as_f64().unwrap() > 0.0,
         "{}",
         json["events"]
     );
