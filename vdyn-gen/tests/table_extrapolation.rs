@@ -68,7 +68,7 @@ fn the_printed_code_carries_each_tables_extrapolation() {
         c.source
     );
     for wanted in [
-        "#define MACRO_LINEAR_TABLE_RANGE 7",
+        "#define MACRO_LINEAR_TABLE_RANGE 8",
         "#define MACRO_LINEAR_N_TABLES 1",
         "#define MACRO_LINEAR_TABLE_LINE 0",
         "unsigned long table_exits[1];",

@@ -55,6 +55,7 @@ static const char *vdyn_fmu_parameter_name(int k)
 static const char *vdyn_fmu_input_name(int k) { return k == 0 ? "force" : NULL; }
 static const char *vdyn_fmu_body_name(int k) { return k == 0 ? "block" : NULL; }
 static const char *vdyn_fmu_coordinate_name(int k) { return k == 0 ? "x" : NULL; }
+static const char *vdyn_fmu_table_name(int k) { (void)k; return NULL; }
 static int vdyn_fmu_status_index(const vdyn_fmu_status *s) { return s->index; }
 
 static double *vdyn_fmu_parameter(vdyn_fmu_params *p, unsigned int k)
