@@ -570,25 +570,34 @@ fn generated_c_is_clean_under_strict_flags() {
     }
 }
 
-/// The C event detector (`vdyn_events_update`, vdyn-runtime/c/vdyn_events.c) against the Rust
-/// one (`vdyn_runtime::events::EventDetector`) on the generated C truck in a limit step steer
-/// (120 km/h, 270° at the wheel): both are fed the C step's outputs (roll, sideslip, speed,
-/// the tyres' Fz) and the chassis β at every step, and must give the same flags and the same
-/// lifted tyres at every step; the run must lift a wheel (the test is about something).
+/// The generated C truck's event wrapper (`truck_events_update`: the printed output indices,
+/// tyre sides and `events:` thresholds around `vdyn_events_update`, vdyn-runtime/c/vdyn_events.c)
+/// against the Rust detector (`vdyn_runtime::events::EventDetector`) in a limit step steer
+/// (120 km/h, 270° at the wheel). The Rust detector is wired here from the model (roll,
+/// sideslip, speed and each tyre's Fz found by channel name in the C step's outputs, the tyres'
+/// sides, the chassis β, `Model::events`), as `vdyn_maneuver`'s `EventMonitor` does; both must
+/// give the same flags and the same lifted tyres at every step, and the run must lift a wheel
+/// (the test is about something).
 #[test]
 fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
     use vdyn_formulation::events::{EventDetector, EventLimits, EVENT_WHEEL_LIFT};
     use vdyn_formulation::model::ForceKind;
     use vdyn_formulation::outputs::channels;
-    use vdyn_formulation::tyre_force::TyreSide;
 
+    /// `vdyn_events` (vdyn_runtime.h).
     #[repr(C)]
-    struct CEvents {
+    struct CDetector {
         unloaded_since: [f64; 32],
         unloaded: std::os::raw::c_ulong,
         lifted: std::os::raw::c_ulong,
         off_road: std::os::raw::c_ulong,
         flags: std::os::raw::c_uint,
+    }
+    /// `truck_events` (generated/c/truck.h).
+    #[repr(C)]
+    struct TruckEvents {
+        limits: EventLimits,
+        detector: CDetector,
     }
     extern "C" {
         fn truck_step(
@@ -597,20 +606,11 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
             i: *const truck::Inputs,
             o: *mut truck::Outputs,
         ) -> Status;
-        fn vdyn_events_init(e: *mut CEvents);
-        fn vdyn_event_limits_default(l: *mut EventLimits);
-        fn vdyn_events_update(
-            e: *mut CEvents,
-            l: *const EventLimits,
-            ntyres: std::os::raw::c_int,
-            left: *const std::os::raw::c_int,
-            t: f64,
-            roll: f64,
-            sideslip: f64,
-            speed: f64,
-            beta: f64,
-            fz: *const f64,
-            off_road: *const u8,
+        fn truck_events_init(e: *mut TruckEvents);
+        fn truck_events_update(
+            e: *mut TruckEvents,
+            s: *const truck::State,
+            y: *const truck::Outputs,
         ) -> std::os::raw::c_uint;
     }
 
@@ -619,13 +619,13 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
     // Output y[k] is channel k + 1 (the CSV's `t` is not an output).
     let chans = channels(&model, &vehicle);
     let y_of = |name: &str| chans.iter().position(|c| c.name == name).unwrap() - 1;
-    let (roll, vx, vy) = (y_of("roll"), y_of("vx"), y_of("vy"));
+    let (roll, sideslip, vx, vy) = (y_of("roll"), y_of("sideslip"), y_of("vx"), y_of("vy"));
     let fz: Vec<usize> = vehicle
         .tyres
         .iter()
         .map(|&f| y_of(&format!("{}_fz", model.forces[f].name)))
         .collect();
-    let sides: Vec<TyreSide> = vehicle
+    let sides: Vec<_> = vehicle
         .tyres
         .iter()
         .map(|&f| match &model.forces[f].kind {
@@ -633,20 +633,14 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
             _ => unreachable!(),
         })
         .collect();
-    let left: Vec<std::os::raw::c_int> = sides
-        .iter()
-        .map(|s| (*s == TyreSide::Left) as std::os::raw::c_int)
-        .collect();
     let beta = vehicle.chassis_coordinates[4];
     let steer = vehicle.steering_input.unwrap();
 
-    // SAFETY: plain structs of the declared layouts, live for the calls.
-    let mut limits: EventLimits = unsafe { std::mem::zeroed() };
-    unsafe { vdyn_event_limits_default(&mut limits) };
-    assert_eq!(limits, EventLimits::default(), "the C defaults are Rust's");
-    let mut c_events: CEvents = unsafe { std::mem::zeroed() };
-    unsafe { vdyn_events_init(&mut c_events) };
-    let mut rust = EventDetector::new(limits, &sides);
+    // SAFETY: a plain struct of the declared layout, live for the calls.
+    let mut c_events: TruckEvents = unsafe { std::mem::zeroed() };
+    unsafe { truck_events_init(&mut c_events) };
+    assert_eq!(c_events.limits, model.events, "the C thresholds are the model file's");
+    let mut rust = EventDetector::new(model.events, &sides);
 
     let mut c = truck::Model::new();
     let ni = model.inputs.len();
@@ -672,35 +666,24 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
             status.code <= 1 || status.code == 5,
             "C step {n}: {status:?}"
         );
-        let loads: Vec<f64> = fz.iter().map(|&k| y[k]).collect();
-        let sideslip = y[vy].atan2(y[vx]);
-        let speed = y[vx].hypot(y[vy]);
-        let q_beta = c.state.q[beta];
         let c_flags = unsafe {
-            vdyn_events_update(
-                &mut c_events,
-                &limits,
-                loads.len() as std::os::raw::c_int,
-                left.as_ptr(),
-                c.state.t,
-                y[roll],
-                sideslip,
-                speed,
-                q_beta,
-                loads.as_ptr(),
-                std::ptr::null(),
-            )
+            truck_events_update(&mut c_events, &c.state, y.as_ptr().cast::<truck::Outputs>())
         };
+        let loads: Vec<f64> = fz.iter().map(|&k| y[k]).collect();
         let sample = vdyn_formulation::events::VehicleSample {
             t: c.state.t,
             roll: y[roll],
-            sideslip,
-            speed,
-            cardan_beta: q_beta,
+            sideslip: y[sideslip],
+            speed: y[vx].hypot(y[vy]),
+            cardan_beta: c.state.q[beta],
         };
         let rust_flags = rust.update(&sample, &loads, &vec![false; loads.len()]);
         assert_eq!(c_flags, rust_flags, "flags at step {n} (t = {t})");
-        assert_eq!(c_events.lifted as u32, rust.lifted(), "lifted at step {n}");
+        assert_eq!(
+            c_events.detector.lifted as u32,
+            rust.lifted(),
+            "lifted at step {n}"
+        );
         steps = n;
         lifted_steps += usize::from(c_flags & EVENT_WHEEL_LIFT != 0);
         if c_flags & vdyn_formulation::events::EVENT_ROLLOVER != 0 {

@@ -21,6 +21,10 @@
  *   tables, truck_table_name(k) its element), state.table_clamps their sum.
  *   After changing any member of params call truck_precompute(&params): it also checks the
  *   bodies' masses and inertias (params.invalid_body, params.body_defect).
+ *   Vehicle events (DESIGN §5; vdyn_events.c): truck_events ev; truck_events_init(&ev);
+ *   after each step unsigned flags = truck_events_update(&ev, &state, &outputs);
+ *   flags: VDYN_EVENT_* bits (wheel lift, rollover, spin-out, Cardan singularity:
+ *   stop there); ev.detector.lifted: bit k, tyre k of truck_params lifted.
  *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
@@ -45,7 +49,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define TRUCK_FINGERPRINT 0x1543724399f1b4caULL
+#define TRUCK_FINGERPRINT 0xe47b3e359e494092ULL
 
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
@@ -295,6 +299,25 @@ int truck_init(truck_state *state, const truck_params *p, const truck_inputs *in
  * below p->tolerance); a step that fails is solved again in 2, 4, ... 2^p->max_halvings
  * substeps (TRUCK_RECOVERED). outputs may be NULL. */
 truck_status truck_step(truck_state *state, const truck_params *p, const truck_inputs *inputs, truck_outputs *outputs);
+
+/* Vehicle events (DESIGN §5, Rust `vdyn_runtime::events`): the thresholds of the model
+ * file's `events:` and the detector's state. Bit k of detector.lifted is tyre k:
+ * 0 tyre_fl, 1 tyre_fr, 2 tyre_rl_outer, 3 tyre_rl_inner, 4 tyre_rr_inner, 5 tyre_rr_outer. */
+typedef struct {
+    vdyn_event_limits limits;
+    vdyn_events detector;
+} truck_events;
+
+/* Sets the model file's thresholds and clears the detector (before the first update). */
+void truck_events_init(truck_events *e);
+
+/* vdyn_events_update on the state and outputs of the step just taken (both as truck_step
+ * left them): the outputs' roll, sideslip, ground speed hypot(vx, vy) and every tyre's Fz,
+ * the chassis' Cardan beta (state q), the tyres' sides. Returns the flags that hold now
+ * (VDYN_EVENT_*). VDYN_EVENT_OFF_ROAD is never set: the C tyre call returns zeros off the
+ * road as in the air, so a tyre off the road counts as unloaded (a wheel lift after
+ * limits.wheel_lift_time), where the Rust detector reports it off the road. */
+unsigned truck_events_update(truck_events *e, const truck_state *s, const truck_outputs *y);
 
 /* The model file's name of coordinate k / input k / body k / the element of table k
  * (NULL out of range). */

@@ -52,7 +52,7 @@ const HEADERS: [(&str, &str); 3] = [
 const HEADERS_LICENSE: &str = include_str!("../fmi/headers/LICENSE.txt");
 
 /// The C runtime (`vdyn-runtime/c`, COMMON interface 2), embedded likewise.
-pub const C_RUNTIME: [(&str, &str); 22] = [
+pub const C_RUNTIME: [(&str, &str); 23] = [
     (
         "vdyn_runtime.h",
         include_str!("../../vdyn-runtime/c/vdyn_runtime.h"),
@@ -72,6 +72,10 @@ pub const C_RUNTIME: [(&str, &str); 22] = [
     (
         "vdyn_contact.c",
         include_str!("../../vdyn-runtime/c/vdyn_contact.c"),
+    ),
+    (
+        "vdyn_events.c",
+        include_str!("../../vdyn-runtime/c/vdyn_events.c"),
     ),
     (
         "vdyn_init.c",

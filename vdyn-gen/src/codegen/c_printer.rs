@@ -17,8 +17,8 @@ use std::fmt::Write;
 use super::lower::operands;
 use super::parameters::identifier;
 use super::plan::{
-    Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, PlanVehicle, Store, ValueId,
-    TYRE_ARGUMENTS,
+    Kernel, KernelKind, Load, MatrixName, Op, ParameterField, Plan, PlanEvents, PlanVehicle, Store,
+    ValueId, TYRE_ARGUMENTS,
 };
 use super::table_parts;
 use super::CodegenError;
@@ -427,7 +427,7 @@ fn header(plan: &Plan, names: &Names) -> String {
  *   tables, {p}_table_name(k) its element), state.table_clamps their sum.
  *   After changing any member of params call {p}_precompute(&params): it also checks the
  *   bodies' masses and inertias (params.invalid_body, params.body_defect).
- *
+{events_use} *
  * Units SI, angles in radians, ISO 8855 axes (x forward, y left, z up).
  */
 #ifndef VDYN_GENERATED_{up}_H
@@ -435,6 +435,16 @@ fn header(plan: &Plan, names: &Names) -> String {
 
 "#,
         model = plan.model,
+        events_use = if events_wrapper(plan).is_some() {
+            format!(
+                " *   Vehicle events (DESIGN §5; vdyn_events.c): {p}_events ev; {p}_events_init(&ev);\n \
+                 *   after each step unsigned flags = {p}_events_update(&ev, &state, &outputs);\n \
+                 *   flags: VDYN_EVENT_* bits (wheel lift, rollover, spin-out, Cardan singularity:\n \
+                 *   stop there); ev.detector.lifted: bit k, tyre k of {p}_params lifted.\n"
+            )
+        } else {
+            String::new()
+        },
     );
     // the fixed algorithms (step, settle, initial state) are the runtime's, over a descriptor
     let _ = writeln!(h, "#include \"vdyn_model.h\"");
@@ -646,6 +656,9 @@ fn header(plan: &Plan, names: &Names) -> String {
          {p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, \
          {p}_outputs *outputs);\n\n"
     );
+    if let Some(events) = events_wrapper(plan) {
+        h.push_str(&events_declarations(plan, events, names));
+    }
     let _ = write!(
         h,
         "/* The model file's name of coordinate k / input k / body k / the element of table k\n \
@@ -1052,6 +1065,119 @@ int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, do
     )
 }
 
+/// The event wiring of a vehicle whose tyres fit the C detector's masks (`None`: no
+/// `<m>_events` wrapper; a vehicle of more than `VDYN_EVENTS_MAX_TYRES` tyres calls
+/// `vdyn_events_update` itself).
+fn events_wrapper(plan: &Plan) -> Option<&PlanEvents> {
+    plan.vehicle
+        .as_ref()
+        .map(|v| &v.events)
+        .filter(|e| e.tyres.len() <= vdyn_formulation::events::MAX_TYRES)
+}
+
+/// `<m>_events` and its two functions in the header.
+fn events_declarations(plan: &Plan, events: &PlanEvents, names: &Names) -> String {
+    let p = &names.prefix;
+    let order: Vec<String> = plan
+        .tyres
+        .iter()
+        .take(events.tyres.len())
+        .enumerate()
+        .map(|(k, t)| format!("{k} {}", t.name))
+        .collect();
+    // the tyre list wrapped at about 90 columns
+    let mut lines = vec![String::new()];
+    for item in order {
+        let line = lines.last_mut().expect("one line at least");
+        if !line.is_empty() && line.len() + item.len() > 86 {
+            lines.push(item);
+        } else {
+            if !line.is_empty() {
+                line.push_str(", ");
+            }
+            line.push_str(&item);
+        }
+    }
+    format!(
+        "/* Vehicle events (DESIGN §5, Rust `vdyn_runtime::events`): the thresholds of the model\n \
+         * file's `events:` and the detector's state. Bit k of detector.lifted is tyre k:\n \
+         * {order}. */\n\
+         typedef struct {{\n    vdyn_event_limits limits;\n    vdyn_events detector;\n}} {p}_events;\n\n\
+         /* Sets the model file's thresholds and clears the detector (before the first update). */\n\
+         void {p}_events_init({p}_events *e);\n\n\
+         /* vdyn_events_update on the state and outputs of the step just taken (both as {p}_step\n \
+         * left them): the outputs' roll, sideslip, ground speed hypot(vx, vy) and every tyre's Fz,\n \
+         * the chassis' Cardan beta (state q), the tyres' sides. Returns the flags that hold now\n \
+         * (VDYN_EVENT_*). VDYN_EVENT_OFF_ROAD is never set: the C tyre call returns zeros off the\n \
+         * road as in the air, so a tyre off the road counts as unloaded (a wheel lift after\n \
+         * limits.wheel_lift_time), where the Rust detector reports it off the road. */\n\
+         unsigned {p}_events_update({p}_events *e, const {p}_state *s, const {p}_outputs *y);\n\n",
+        order = comment(&lines.join(",\n * ")),
+    )
+}
+
+/// `<m>_events_init`, `<m>_events_update`: the model's thresholds, the output indices and the
+/// tyres' sides as constants around `vdyn_events_update` (as `vdyn_maneuver`'s `EventMonitor`
+/// feeds the Rust detector).
+fn events_definitions(plan: &Plan, events: &PlanEvents, names: &Names) -> String {
+    let p = &names.prefix;
+    let up = &names.upper;
+    let output = |k: usize| {
+        format!(
+            "y->y[{up}_OUTPUT_{}]",
+            identifier(&plan.outputs[k].name).to_ascii_uppercase()
+        )
+    };
+    let left: Vec<&str> = events
+        .tyres
+        .iter()
+        .map(|&(_, left)| if left { "1" } else { "0" })
+        .collect();
+    let mut loads = String::new();
+    for (k, &(fz, _)) in events.tyres.iter().enumerate() {
+        let _ = writeln!(loads, "    fz[{k}] = {};", output(fz));
+    }
+    let l = &events.limits;
+    format!(
+        r#"
+void {p}_events_init({p}_events *e)
+{{
+    /* the model file's `events:` (rad, rad, m/s, s, rad) */
+    e->limits.rollover_angle = {rollover};
+    e->limits.spin_out_angle = {spin_out};
+    e->limits.spin_out_min_speed = {min_speed};
+    e->limits.wheel_lift_time = {lift_time};
+    e->limits.cardan_limit = {cardan};
+    vdyn_events_init(&e->detector);
+}}
+
+unsigned {p}_events_update({p}_events *e, const {p}_state *s, const {p}_outputs *y)
+{{
+    /* 1: a left tyre (the tyre elements' `side`) */
+    static const int left[{up}_NT] = {{{left}}};
+    const double roll = {roll};
+    const double sideslip = {sideslip};
+    const double vx = {vx}, vy = {vy};
+    double fz[{up}_NT];
+{loads}    /* no off-road flags: the C tyre call does not tell off the road from in the air */
+    return vdyn_events_update(&e->detector, &e->limits, {up}_NT, left, s->t, roll, sideslip,
+                              hypot(vx, vy), s->q[{up}_Q_{beta}], fz, NULL);
+}}
+"#,
+        rollover = float(l.rollover_angle),
+        spin_out = float(l.spin_out_angle),
+        min_speed = float(l.spin_out_min_speed),
+        lift_time = float(l.wheel_lift_time),
+        cardan = float(l.cardan_limit),
+        left = left.join(", "),
+        vx = output(events.vx),
+        vy = output(events.vy),
+        roll = output(events.roll),
+        sideslip = output(events.sideslip),
+        beta = plan.coordinates[events.beta].name.to_ascii_uppercase(),
+    )
+}
+
 /// `<m>_coordinate_name`, `<m>_input_name`, `<m>_table_name` (the element of table k, plan
 /// order): fixed-width character arrays (read-only data, no
 /// pointer table).
@@ -1149,6 +1275,9 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     match &plan.vehicle {
         Some(v) => s.push_str(&init_vehicle(plan, v, names)),
         None => s.push_str(&init_at_rest(names)),
+    }
+    if let Some(events) = events_wrapper(plan) {
+        s.push_str(&events_definitions(plan, events, names));
     }
     Ok(s)
 }

@@ -18,7 +18,7 @@ use vdyn_formulation::model::Model;
 
 use crate::analysis::Analysis;
 use parameters::{identifier, Parameters};
-use plan::{IndexConstant, Plan, PlanVehicle, PlanWheel};
+use plan::{IndexConstant, Plan, PlanEvents, PlanVehicle, PlanWheel};
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CodegenError {
@@ -158,7 +158,46 @@ fn vehicle_roles(model: &Model) -> Result<Option<PlanVehicle>, CodegenError> {
         settled,
         wheels,
         weight: model.bodies.iter().map(|b| b.mass).sum::<f64>() * model.gravity.norm(),
+        events: vehicle_events(model, &vehicle)?,
     }))
+}
+
+/// Where the event detector's inputs are (the outputs kernel's channels, the chassis β).
+fn vehicle_events(
+    model: &Model,
+    vehicle: &vdyn_formulation::vehicle::Vehicle,
+) -> Result<PlanEvents, CodegenError> {
+    use vdyn_formulation::model::ForceKind;
+    use vdyn_formulation::tyre_force::TyreSide;
+    let channels = lower_outputs::channels(model, vehicle);
+    let output = |name: &str| {
+        channels.iter().position(|c| c.name == name).ok_or_else(|| {
+            CodegenError::Print(format!("the vehicle's outputs have no channel `{name}`"))
+        })
+    };
+    let tyres = vehicle
+        .tyres
+        .iter()
+        .map(|&f| {
+            let side = match &model.forces[f].kind {
+                ForceKind::Tyre(t) => t.side,
+                _ => unreachable!("Vehicle::tyres are tyre elements"),
+            };
+            Ok((
+                output(&format!("{}_fz", model.forces[f].name))?,
+                side == TyreSide::Left,
+            ))
+        })
+        .collect::<Result<_, CodegenError>>()?;
+    Ok(PlanEvents {
+        limits: model.events,
+        beta: vehicle.chassis_coordinates[4],
+        roll: output("roll")?,
+        sideslip: output("sideslip")?,
+        vx: output("vx")?,
+        vy: output("vy")?,
+        tyres,
+    })
 }
 
 /// The Rust module of `model` (`generated/src/<model>.rs` and its table data file; a road

@@ -393,6 +393,27 @@ pub struct PlanVehicle {
     pub wheels: Vec<PlanWheel>,
     /// `Σ m |g|` of the model file (N): the scale of the settle tolerance.
     pub weight: f64,
+    /// What `<m>_events_update` feeds the C event detector (`vdyn_events_update`).
+    pub events: PlanEvents,
+}
+
+/// The vehicle events' wiring (issue 11 item 4, DESIGN §5): the model file's thresholds and
+/// where the detector's inputs are in the state and the outputs, as `vdyn_maneuver`'s
+/// `EventMonitor` takes them from the output stage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanEvents {
+    /// The model's `events:` thresholds (`Model::events`).
+    pub limits: vdyn_formulation::events::EventLimits,
+    /// The chassis coordinate β (the middle Cardan angle, `Vehicle::chassis_coordinates[4]`).
+    pub beta: usize,
+    /// Indices into [`Plan::outputs`] of `roll`, `sideslip`, `vx`, `vy`.
+    pub roll: usize,
+    pub sideslip: usize,
+    pub vx: usize,
+    pub vy: usize,
+    /// Per tyre in [`Plan::tyres`] order (`Vehicle::tyres`): the output index of its `Fz`
+    /// and whether it is a left tyre.
+    pub tyres: Vec<(usize, bool)>,
 }
 
 /// One wheel of a [`PlanVehicle`].
