@@ -639,7 +639,10 @@ fn c_event_flags_equal_the_rust_detector_on_a_truck_limit_step_steer() {
     // SAFETY: a plain struct of the declared layout, live for the calls.
     let mut c_events: TruckEvents = unsafe { std::mem::zeroed() };
     unsafe { truck_events_init(&mut c_events) };
-    assert_eq!(c_events.limits, model.events, "the C thresholds are the model file's");
+    assert_eq!(
+        c_events.limits, model.events,
+        "the C thresholds are the model file's"
+    );
     let mut rust = EventDetector::new(model.events, &sides);
 
     let mut c = truck::Model::new();
