@@ -5,40 +5,14 @@
 //! not disturb each other; the system is a linear oscillator whose tangent fails by design
 //! above a step size.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::allocations;
 
 use vdyn_runtime::step_driver::{
     recovering_step, NewtonBuffers, NewtonSettings, NewtonSystem, SolveFailure, NEWTON_BUFFERS,
 };
 use vdyn_runtime::SolverError;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(|a| a.get())
-}
 
 /// How the oscillator's tangent solve fails at a (sub)step longer than `FAILS_ABOVE`.
 #[derive(Debug, Clone, Copy, PartialEq)]
