@@ -23,6 +23,33 @@ void double_pendulum_default_params(double_pendulum_params *p)
     double_pendulum_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[23] = {0, 1, 5, 6, 8, 9, 12, 13, 14, 16, 17, 18, 21, 22, 23, 25, 26, 27, 29, 30, 31, 32, 33};
+
+int double_pendulum_params_from_values(double_pendulum_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != DOUBLE_PENDULUM_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 23; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 2 * sizeof(double));
+    memcpy(&p->com[0][0], values + 5, 6 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 11, 18 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 29, 6 * sizeof(double));
+    double_pendulum_precompute(p);
+    return 0;
+}
+
 const char *double_pendulum_coordinate_name(int k)
 {
     static const char names[2][7] = {"theta1", "theta2"};

@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define DOUBLE_PENDULUM_FINGERPRINT 0xeaef159ce0f69bdcULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through double_pendulum_params_from_values. */
+#define DOUBLE_PENDULUM_STRUCTURE_FINGERPRINT 0x2ef91e8e6c269b47ULL
+
+/* Number of run-time parameter values (double_pendulum_params_from_values). */
+#define DOUBLE_PENDULUM_N_VALUES 35
+
 /* Integrator settings of the model file (the defaults of double_pendulum_params). */
 #define DOUBLE_PENDULUM_DT 0.001
 #define DOUBLE_PENDULUM_MAX_ITERATIONS 4
@@ -140,6 +148,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void double_pendulum_default_params(double_pendulum_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * DOUBLE_PENDULUM_STRUCTURE_FINGERPRINT): `values` holds DOUBLE_PENDULUM_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * double_pendulum_precompute. Returns 0; 1 (and *p untouched) when n is not DOUBLE_PENDULUM_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int double_pendulum_params_from_values(double_pendulum_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */

@@ -38,6 +38,48 @@ void driven_cart_default_params(driven_cart_params *p)
     driven_cart_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[22] = {0, 1, 6, 8, 9, 10, 12, 14, 16, 18, 21, 22, 23, 25, 26, 27, 29, 30, 33, 39, 47, 48};
+
+int driven_cart_params_from_values(driven_cart_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != DRIVEN_CART_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 22; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 2 * sizeof(double));
+    memcpy(&p->com[0][0], values + 5, 6 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 11, 18 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 29, 6 * sizeof(double));
+    memcpy(&p->drag_cd, values + 35, 1 * sizeof(double));
+    memcpy(&p->drag_area, values + 36, 1 * sizeof(double));
+    memcpy(&p->drag_air_density, values + 37, 1 * sizeof(double));
+    memcpy(&p->drag_point_x, values + 38, 1 * sizeof(double));
+    memcpy(&p->drag_point_y, values + 39, 1 * sizeof(double));
+    memcpy(&p->drag_point_z, values + 40, 1 * sizeof(double));
+    memcpy(&p->tether_stiffness, values + 41, 1 * sizeof(double));
+    memcpy(&p->tether_damping, values + 42, 1 * sizeof(double));
+    memcpy(&p->tether_free_length, values + 43, 1 * sizeof(double));
+    memcpy(&p->tether_a_x, values + 44, 1 * sizeof(double));
+    memcpy(&p->tether_a_y, values + 45, 1 * sizeof(double));
+    memcpy(&p->tether_a_z, values + 46, 1 * sizeof(double));
+    memcpy(&p->tether_b_x, values + 47, 1 * sizeof(double));
+    memcpy(&p->tether_b_y, values + 48, 1 * sizeof(double));
+    memcpy(&p->tether_b_z, values + 49, 1 * sizeof(double));
+    driven_cart_precompute(p);
+    return 0;
+}
+
 const char *driven_cart_coordinate_name(int k)
 {
     static const char names[2][4] = {"x", "phi"};

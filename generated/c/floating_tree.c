@@ -38,6 +38,48 @@ void floating_tree_default_params(floating_tree_params *p)
     floating_tree_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[24] = {0, 1, 11, 13, 14, 15, 16, 18, 30, 34, 38, 40, 42, 44, 48, 52, 55, 56, 57, 61, 70, 75, 78, 81};
+
+int floating_tree_params_from_values(floating_tree_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != FLOATING_TREE_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 24; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 4 * sizeof(double));
+    memcpy(&p->com[0][0], values + 7, 12 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 19, 36 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 55, 12 * sizeof(double));
+    memcpy(&p->link_stiffness, values + 67, 1 * sizeof(double));
+    memcpy(&p->link_damping, values + 68, 1 * sizeof(double));
+    memcpy(&p->link_free_length, values + 69, 1 * sizeof(double));
+    memcpy(&p->link_a_x, values + 70, 1 * sizeof(double));
+    memcpy(&p->link_a_y, values + 71, 1 * sizeof(double));
+    memcpy(&p->link_a_z, values + 72, 1 * sizeof(double));
+    memcpy(&p->link_b_x, values + 73, 1 * sizeof(double));
+    memcpy(&p->link_b_y, values + 74, 1 * sizeof(double));
+    memcpy(&p->link_b_z, values + 75, 1 * sizeof(double));
+    memcpy(&p->slide_spring_motion_ratio, values + 76, 1 * sizeof(double));
+    memcpy(&p->slide_spring_slope, values + 77, 1 * sizeof(double));
+    memcpy(&p->slide_spring_offset, values + 78, 1 * sizeof(double));
+    memcpy(&p->slide_damper_motion_ratio, values + 79, 1 * sizeof(double));
+    memcpy(&p->slide_damper_slope, values + 80, 1 * sizeof(double));
+    memcpy(&p->slide_damper_offset, values + 81, 1 * sizeof(double));
+    floating_tree_precompute(p);
+    return 0;
+}
+
 const char *floating_tree_coordinate_name(int k)
 {
     static const char names[9][6] = {"x", "y", "z", "alpha", "beta", "gamma", "s", "phi", "psi"};

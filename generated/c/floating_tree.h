@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define FLOATING_TREE_FINGERPRINT 0x2c0582b2d3bbcfdbULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through floating_tree_params_from_values. */
+#define FLOATING_TREE_STRUCTURE_FINGERPRINT 0xfd5ae0fa0a7a8bb5ULL
+
+/* Number of run-time parameter values (floating_tree_params_from_values). */
+#define FLOATING_TREE_N_VALUES 82
+
 /* Integrator settings of the model file (the defaults of floating_tree_params). */
 #define FLOATING_TREE_DT 0.001
 #define FLOATING_TREE_MAX_ITERATIONS 4
@@ -162,6 +170,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void floating_tree_default_params(floating_tree_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * FLOATING_TREE_STRUCTURE_FINGERPRINT): `values` holds FLOATING_TREE_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * floating_tree_precompute. Returns 0; 1 (and *p untouched) when n is not FLOATING_TREE_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int floating_tree_params_from_values(floating_tree_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */

@@ -33,6 +33,42 @@ void macro_linear_default_params(macro_linear_params *p)
     macro_linear_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[16] = {0, 1, 4, 5, 6, 8, 9, 10, 12, 13, 14, 16, 17, 18, 21, 24};
+
+int macro_linear_params_from_values(macro_linear_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != MACRO_LINEAR_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 16; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 1 * sizeof(double));
+    memcpy(&p->com[0][0], values + 4, 3 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 7, 9 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 16, 3 * sizeof(double));
+    memcpy(&p->spring_motion_ratio, values + 19, 1 * sizeof(double));
+    memcpy(&p->spring_slope, values + 20, 1 * sizeof(double));
+    memcpy(&p->spring_offset, values + 21, 1 * sizeof(double));
+    memcpy(&p->damper_motion_ratio, values + 22, 1 * sizeof(double));
+    memcpy(&p->damper_slope, values + 23, 1 * sizeof(double));
+    memcpy(&p->damper_offset, values + 24, 1 * sizeof(double));
+    p->line_table.start[0] = values[25];
+    p->line_table.step[0] = values[26];
+    p->line_table.coefficients = values + 27;
+    macro_linear_precompute(p);
+    return 0;
+}
+
 const char *macro_linear_coordinate_name(int k)
 {
     static const char names[1][2] = {"s"};

@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define MACRO_LINEAR_FINGERPRINT 0x3b0e2cf0b2839e80ULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through macro_linear_params_from_values. */
+#define MACRO_LINEAR_STRUCTURE_FINGERPRINT 0xf7c0a32138a29306ULL
+
+/* Number of run-time parameter values (macro_linear_params_from_values). */
+#define MACRO_LINEAR_N_VALUES 507
+
 /* Integrator settings of the model file (the defaults of macro_linear_params). */
 #define MACRO_LINEAR_DT 0.001
 #define MACRO_LINEAR_MAX_ITERATIONS 4
@@ -149,6 +157,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void macro_linear_default_params(macro_linear_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * MACRO_LINEAR_STRUCTURE_FINGERPRINT): `values` holds MACRO_LINEAR_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * macro_linear_precompute. Returns 0; 1 (and *p untouched) when n is not MACRO_LINEAR_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int macro_linear_params_from_values(macro_linear_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */

@@ -23,6 +23,33 @@ void pendulum_default_params(pendulum_params *p)
     pendulum_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[13] = {0, 1, 4, 5, 8, 9, 10, 12, 13, 14, 16, 17, 18};
+
+int pendulum_params_from_values(pendulum_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != PENDULUM_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 13; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 1 * sizeof(double));
+    memcpy(&p->com[0][0], values + 4, 3 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 7, 9 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 16, 3 * sizeof(double));
+    pendulum_precompute(p);
+    return 0;
+}
+
 const char *pendulum_coordinate_name(int k)
 {
     static const char names[1][6] = {"theta"};

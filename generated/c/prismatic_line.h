@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define PRISMATIC_LINE_FINGERPRINT 0xca6012d14efd91a7ULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through prismatic_line_params_from_values. */
+#define PRISMATIC_LINE_STRUCTURE_FINGERPRINT 0x468b94bb0c04aaf2ULL
+
+/* Number of run-time parameter values (prismatic_line_params_from_values). */
+#define PRISMATIC_LINE_N_VALUES 25
+
 /* Integrator settings of the model file (the defaults of prismatic_line_params). */
 #define PRISMATIC_LINE_DT 0.001
 #define PRISMATIC_LINE_MAX_ITERATIONS 4
@@ -145,6 +153,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void prismatic_line_default_params(prismatic_line_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * PRISMATIC_LINE_STRUCTURE_FINGERPRINT): `values` holds PRISMATIC_LINE_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * prismatic_line_precompute. Returns 0; 1 (and *p untouched) when n is not PRISMATIC_LINE_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int prismatic_line_params_from_values(prismatic_line_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */

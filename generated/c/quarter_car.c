@@ -38,6 +38,48 @@ void quarter_car_default_params(quarter_car_params *p)
     quarter_car_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[32] = {0, 1, 5, 6, 7, 8, 9, 10, 12, 13, 14, 16, 17, 18, 21, 22, 23, 25, 26, 27, 29, 30, 32, 33, 40, 42, 44, 45, 46, 47, 48, 49};
+
+int quarter_car_params_from_values(quarter_car_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != QUARTER_CAR_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 32; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 2 * sizeof(double));
+    memcpy(&p->com[0][0], values + 5, 6 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 11, 18 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 29, 6 * sizeof(double));
+    memcpy(&p->spring_motion_ratio, values + 35, 1 * sizeof(double));
+    memcpy(&p->spring_slope, values + 36, 1 * sizeof(double));
+    memcpy(&p->spring_offset, values + 37, 1 * sizeof(double));
+    memcpy(&p->damper_motion_ratio, values + 38, 1 * sizeof(double));
+    memcpy(&p->damper_slope, values + 39, 1 * sizeof(double));
+    memcpy(&p->damper_offset, values + 40, 1 * sizeof(double));
+    memcpy(&p->tyre_stiffness, values + 41, 1 * sizeof(double));
+    memcpy(&p->tyre_damping, values + 42, 1 * sizeof(double));
+    memcpy(&p->tyre_free_length, values + 43, 1 * sizeof(double));
+    memcpy(&p->tyre_a_x, values + 44, 1 * sizeof(double));
+    memcpy(&p->tyre_a_y, values + 45, 1 * sizeof(double));
+    memcpy(&p->tyre_a_z, values + 46, 1 * sizeof(double));
+    memcpy(&p->tyre_b_x, values + 47, 1 * sizeof(double));
+    memcpy(&p->tyre_b_y, values + 48, 1 * sizeof(double));
+    memcpy(&p->tyre_b_z, values + 49, 1 * sizeof(double));
+    quarter_car_precompute(p);
+    return 0;
+}
+
 const char *quarter_car_coordinate_name(int k)
 {
     static const char names[2][8] = {"z_body", "z_wheel"};

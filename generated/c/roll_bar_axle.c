@@ -59,6 +59,69 @@ void roll_bar_axle_default_params(roll_bar_axle_params *p)
     roll_bar_axle_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[49] = {0, 1, 6, 7, 8, 9, 10, 11, 12, 13, 14, 16, 17, 18, 20, 21, 22, 25, 26, 27, 29, 30, 31, 34, 35, 36, 38, 39, 40, 42, 43, 45, 48, 53, 56, 59, 62, 64, 66, 68, 69, 70, 71, 73, 75, 77, 78, 79, 80};
+
+int roll_bar_axle_params_from_values(roll_bar_axle_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != ROLL_BAR_AXLE_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 49; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 3 * sizeof(double));
+    memcpy(&p->com[0][0], values + 6, 9 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 15, 27 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 42, 9 * sizeof(double));
+    memcpy(&p->spring_l_motion_ratio, values + 51, 1 * sizeof(double));
+    memcpy(&p->spring_l_slope, values + 52, 1 * sizeof(double));
+    memcpy(&p->spring_l_offset, values + 53, 1 * sizeof(double));
+    memcpy(&p->spring_r_motion_ratio, values + 54, 1 * sizeof(double));
+    memcpy(&p->spring_r_slope, values + 55, 1 * sizeof(double));
+    memcpy(&p->spring_r_offset, values + 56, 1 * sizeof(double));
+    memcpy(&p->damper_l_motion_ratio, values + 57, 1 * sizeof(double));
+    memcpy(&p->damper_l_slope, values + 58, 1 * sizeof(double));
+    memcpy(&p->damper_l_offset, values + 59, 1 * sizeof(double));
+    memcpy(&p->damper_r_motion_ratio, values + 60, 1 * sizeof(double));
+    memcpy(&p->damper_r_slope, values + 61, 1 * sizeof(double));
+    memcpy(&p->damper_r_offset, values + 62, 1 * sizeof(double));
+    memcpy(&p->tyre_l_stiffness, values + 63, 1 * sizeof(double));
+    memcpy(&p->tyre_l_damping, values + 64, 1 * sizeof(double));
+    memcpy(&p->tyre_l_free_length, values + 65, 1 * sizeof(double));
+    memcpy(&p->tyre_l_a_x, values + 66, 1 * sizeof(double));
+    memcpy(&p->tyre_l_a_y, values + 67, 1 * sizeof(double));
+    memcpy(&p->tyre_l_a_z, values + 68, 1 * sizeof(double));
+    memcpy(&p->tyre_l_b_x, values + 69, 1 * sizeof(double));
+    memcpy(&p->tyre_l_b_y, values + 70, 1 * sizeof(double));
+    memcpy(&p->tyre_l_b_z, values + 71, 1 * sizeof(double));
+    memcpy(&p->tyre_r_stiffness, values + 72, 1 * sizeof(double));
+    memcpy(&p->tyre_r_damping, values + 73, 1 * sizeof(double));
+    memcpy(&p->tyre_r_free_length, values + 74, 1 * sizeof(double));
+    memcpy(&p->tyre_r_a_x, values + 75, 1 * sizeof(double));
+    memcpy(&p->tyre_r_a_y, values + 76, 1 * sizeof(double));
+    memcpy(&p->tyre_r_a_z, values + 77, 1 * sizeof(double));
+    memcpy(&p->tyre_r_b_x, values + 78, 1 * sizeof(double));
+    memcpy(&p->tyre_r_b_y, values + 79, 1 * sizeof(double));
+    memcpy(&p->tyre_r_b_z, values + 80, 1 * sizeof(double));
+    memcpy(&p->bar_stiffness, values + 81, 1 * sizeof(double));
+    memcpy(&p->bar_damping, values + 82, 1 * sizeof(double));
+    memcpy(&p->bar_lever_arm_left, values + 83, 1 * sizeof(double));
+    memcpy(&p->bar_lever_arm_right, values + 84, 1 * sizeof(double));
+    memcpy(&p->bar_motion_ratio_left, values + 85, 1 * sizeof(double));
+    memcpy(&p->bar_motion_ratio_right, values + 86, 1 * sizeof(double));
+    roll_bar_axle_precompute(p);
+    return 0;
+}
+
 const char *roll_bar_axle_coordinate_name(int k)
 {
     static const char names[3][4] = {"phi", "z_l", "z_r"};

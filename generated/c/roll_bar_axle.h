@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define ROLL_BAR_AXLE_FINGERPRINT 0x563044f85fefa7cfULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through roll_bar_axle_params_from_values. */
+#define ROLL_BAR_AXLE_STRUCTURE_FINGERPRINT 0x75d15f068ad779ccULL
+
+/* Number of run-time parameter values (roll_bar_axle_params_from_values). */
+#define ROLL_BAR_AXLE_N_VALUES 87
+
 /* Integrator settings of the model file (the defaults of roll_bar_axle_params). */
 #define ROLL_BAR_AXLE_DT 0.001
 #define ROLL_BAR_AXLE_MAX_ITERATIONS 4
@@ -177,6 +185,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void roll_bar_axle_default_params(roll_bar_axle_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * ROLL_BAR_AXLE_STRUCTURE_FINGERPRINT): `values` holds ROLL_BAR_AXLE_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * roll_bar_axle_precompute. Returns 0; 1 (and *p untouched) when n is not ROLL_BAR_AXLE_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int roll_bar_axle_params_from_values(roll_bar_axle_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */

@@ -29,6 +29,39 @@ void spring_pendulum_default_params(spring_pendulum_params *p)
     spring_pendulum_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[26] = {0, 1, 5, 6, 8, 9, 10, 12, 13, 14, 16, 17, 18, 21, 22, 23, 25, 26, 27, 29, 30, 31, 32, 33, 37, 40};
+
+int spring_pendulum_params_from_values(spring_pendulum_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != SPRING_PENDULUM_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 26; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 2 * sizeof(double));
+    memcpy(&p->com[0][0], values + 5, 6 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 11, 18 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 29, 6 * sizeof(double));
+    memcpy(&p->slide_spring_motion_ratio, values + 35, 1 * sizeof(double));
+    memcpy(&p->slide_spring_slope, values + 36, 1 * sizeof(double));
+    memcpy(&p->slide_spring_offset, values + 37, 1 * sizeof(double));
+    memcpy(&p->hinge_spring_motion_ratio, values + 38, 1 * sizeof(double));
+    memcpy(&p->hinge_spring_slope, values + 39, 1 * sizeof(double));
+    memcpy(&p->hinge_spring_offset, values + 40, 1 * sizeof(double));
+    spring_pendulum_precompute(p);
+    return 0;
+}
+
 const char *spring_pendulum_coordinate_name(int k)
 {
     static const char names[2][6] = {"theta", "r"};

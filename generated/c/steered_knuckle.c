@@ -44,6 +44,58 @@ void steered_knuckle_default_params(steered_knuckle_params *p)
     steered_knuckle_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[38] = {0, 1, 6, 7, 9, 11, 12, 13, 14, 16, 17, 18, 20, 21, 22, 26, 29, 30, 31, 34, 35, 36, 38, 39, 40, 42, 43, 45, 46, 47, 48, 49, 50, 56, 58, 59, 60, 61};
+
+int steered_knuckle_params_from_values(steered_knuckle_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != STEERED_KNUCKLE_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 38; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 3 * sizeof(double));
+    memcpy(&p->com[0][0], values + 6, 9 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 15, 27 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 42, 9 * sizeof(double));
+    memcpy(&p->spring_fl_motion_ratio, values + 51, 1 * sizeof(double));
+    memcpy(&p->damper_fl_motion_ratio, values + 52, 1 * sizeof(double));
+    memcpy(&p->ground_spring_stiffness, values + 53, 1 * sizeof(double));
+    memcpy(&p->ground_spring_damping, values + 54, 1 * sizeof(double));
+    memcpy(&p->ground_spring_free_length, values + 55, 1 * sizeof(double));
+    memcpy(&p->ground_spring_a_x, values + 56, 1 * sizeof(double));
+    memcpy(&p->ground_spring_a_y, values + 57, 1 * sizeof(double));
+    memcpy(&p->ground_spring_a_z, values + 58, 1 * sizeof(double));
+    memcpy(&p->ground_spring_b_x, values + 59, 1 * sizeof(double));
+    memcpy(&p->ground_spring_b_y, values + 60, 1 * sizeof(double));
+    memcpy(&p->ground_spring_b_z, values + 61, 1 * sizeof(double));
+    p->susp_fl_table.start[0] = values[62];
+    p->susp_fl_table.step[0] = values[63];
+    p->susp_fl_table.start[1] = values[64];
+    p->susp_fl_table.step[1] = values[65];
+    p->susp_fl_table.coefficients = values + 66;
+    p->spring_fl_table.start[0] = values[11586];
+    p->spring_fl_table.step[0] = values[11587];
+    p->spring_fl_table.coefficients = values + 11588;
+    p->damper_fl_table.start[0] = values[11748];
+    p->damper_fl_table.step[0] = values[11749];
+    p->damper_fl_table.coefficients = values + 11750;
+    p->steer_fl_table.start[0] = values[11910];
+    p->steer_fl_table.step[0] = values[11911];
+    p->steer_fl_table.coefficients = values + 11912;
+    steered_knuckle_precompute(p);
+    return 0;
+}
+
 const char *steered_knuckle_coordinate_name(int k)
 {
     static const char names[3][5] = {"z", "zbar", "phi"};

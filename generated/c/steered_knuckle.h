@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define STEERED_KNUCKLE_FINGERPRINT 0xadde2809678fad81ULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through steered_knuckle_params_from_values. */
+#define STEERED_KNUCKLE_STRUCTURE_FINGERPRINT 0x89927537f23990d3ULL
+
+/* Number of run-time parameter values (steered_knuckle_params_from_values). */
+#define STEERED_KNUCKLE_N_VALUES 12040
+
 /* Integrator settings of the model file (the defaults of steered_knuckle_params). */
 #define STEERED_KNUCKLE_DT 0.001
 #define STEERED_KNUCKLE_MAX_ITERATIONS 4
@@ -164,6 +172,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void steered_knuckle_default_params(steered_knuckle_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * STEERED_KNUCKLE_STRUCTURE_FINGERPRINT): `values` holds STEERED_KNUCKLE_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * steered_knuckle_precompute. Returns 0; 1 (and *p untouched) when n is not STEERED_KNUCKLE_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int steered_knuckle_params_from_values(steered_knuckle_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */

@@ -51,6 +51,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define TRUCK_FINGERPRINT 0xe47b3e359e494092ULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through truck_params_from_values. */
+#define TRUCK_STRUCTURE_FINGERPRINT 0x8d027bcc3091a94eULL
+
+/* Number of run-time parameter values (truck_params_from_values). */
+#define TRUCK_N_VALUES 213373
+
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
 #define TRUCK_MAX_ITERATIONS 6
@@ -287,6 +295,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void truck_default_params(truck_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * TRUCK_STRUCTURE_FINGERPRINT): `values` holds TRUCK_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * truck_precompute. Returns 0; 1 (and *p untouched) when n is not TRUCK_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int truck_params_from_values(truck_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: a vehicle settled at `speed` (m/s): chassis moving forward, every wheel
  * free rolling, chassis z, roll, pitch and suspension in static equilibrium (the inputs

@@ -24,12 +24,338 @@ pub mod steered_knuckle;
 pub mod truck;
 #[rustfmt::skip]
 pub mod tyre_rig;
-pub use registry::{fingerprint, simulation, simulation_on_road};
+pub use registry::{
+    fingerprint, simulation, simulation_from_values, simulation_on_road, structure_fingerprint,
+};
 /// Generated models by module name.
 #[rustfmt::skip]
 mod registry {
+    use vdyn_runtime::compiled::StepSettings;
+    use vdyn_runtime::parameter_values::ParameterValuesError;
     use vdyn_runtime::road::RoadSurface;
     use vdyn_runtime::{Dynamics, InputSample, SolverError};
+    /// The structure fingerprint of a model's module (`STRUCTURE_FINGERPRINT`; `None`: not
+    /// generated): a model whose plan has it runs on the module with its own numbers
+    /// ([`simulation_from_values`]).
+    pub fn structure_fingerprint(module: &str) -> Option<u64> {
+        match module {
+            "double_pendulum" => Some(super::double_pendulum::STRUCTURE_FINGERPRINT),
+            "driven_cart" => Some(super::driven_cart::STRUCTURE_FINGERPRINT),
+            "floating_tree" => Some(super::floating_tree::STRUCTURE_FINGERPRINT),
+            "macro_linear" => Some(super::macro_linear::STRUCTURE_FINGERPRINT),
+            "pendulum" => Some(super::pendulum::STRUCTURE_FINGERPRINT),
+            "prismatic_line" => Some(super::prismatic_line::STRUCTURE_FINGERPRINT),
+            "quarter_car" => Some(super::quarter_car::STRUCTURE_FINGERPRINT),
+            "roll_bar_axle" => Some(super::roll_bar_axle::STRUCTURE_FINGERPRINT),
+            "spring_pendulum" => Some(super::spring_pendulum::STRUCTURE_FINGERPRINT),
+            "steered_knuckle" => Some(super::steered_knuckle::STRUCTURE_FINGERPRINT),
+            "truck" => Some(super::truck::STRUCTURE_FINGERPRINT),
+            "tyre_rig" => Some(super::tyre_rig::STRUCTURE_FINGERPRINT),
+            _ => None,
+        }
+    }
+    /// A generated model at `t, q, q̇` with the numbers of a model file of its structure:
+    /// its parameter values (`Plan::parameter_values`, `Parameters::from_values`), its
+    /// road (`None`: the module's own; a module without tyres has none) and its
+    /// integrator settings (`None`: no module of that name).
+    #[allow(clippy::too_many_arguments)]
+    pub fn simulation_from_values(
+        module: &str,
+        values: &[f64],
+        road: Option<RoadSurface>,
+        settings: StepSettings,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+        match module {
+            "double_pendulum" => {
+                Some(
+                    super::double_pendulum::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("double_pendulum", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::double_pendulum::Simulation::from_slices_with_settings(
+                                p,
+                                super::double_pendulum::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "driven_cart" => {
+                Some(
+                    super::driven_cart::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("driven_cart", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::driven_cart::Simulation::from_slices_with_settings(
+                                p,
+                                super::driven_cart::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "floating_tree" => {
+                Some(
+                    super::floating_tree::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("floating_tree", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::floating_tree::Simulation::from_slices_with_settings(
+                                p,
+                                super::floating_tree::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "macro_linear" => {
+                Some(
+                    super::macro_linear::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("macro_linear", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::macro_linear::Simulation::from_slices_with_settings(
+                                p,
+                                super::macro_linear::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "pendulum" => {
+                Some(
+                    super::pendulum::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("pendulum", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::pendulum::Simulation::from_slices_with_settings(
+                                p,
+                                super::pendulum::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "prismatic_line" => {
+                Some(
+                    super::prismatic_line::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("prismatic_line", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::prismatic_line::Simulation::from_slices_with_settings(
+                                p,
+                                super::prismatic_line::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "quarter_car" => {
+                Some(
+                    super::quarter_car::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("quarter_car", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::quarter_car::Simulation::from_slices_with_settings(
+                                p,
+                                super::quarter_car::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "roll_bar_axle" => {
+                Some(
+                    super::roll_bar_axle::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("roll_bar_axle", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::roll_bar_axle::Simulation::from_slices_with_settings(
+                                p,
+                                super::roll_bar_axle::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "spring_pendulum" => {
+                Some(
+                    super::spring_pendulum::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("spring_pendulum", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::spring_pendulum::Simulation::from_slices_with_settings(
+                                p,
+                                super::spring_pendulum::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "steered_knuckle" => {
+                Some(
+                    super::steered_knuckle::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("steered_knuckle", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::steered_knuckle::Simulation::from_slices_with_settings(
+                                p,
+                                super::steered_knuckle::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "truck" => {
+                Some(
+                    super::truck::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("truck", e))
+                        .and_then(|p| {
+                            let p = match road {
+                                Some(road) => {
+                                    super::truck::Parameters {
+                                        road,
+                                        ..p
+                                    }
+                                }
+                                None => p,
+                            };
+                            super::truck::Simulation::from_slices_with_settings(
+                                p,
+                                super::truck::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "tyre_rig" => {
+                Some(
+                    super::tyre_rig::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("tyre_rig", e))
+                        .and_then(|p| {
+                            let p = match road {
+                                Some(road) => {
+                                    super::tyre_rig::Parameters {
+                                        road,
+                                        ..p
+                                    }
+                                }
+                                None => p,
+                            };
+                            super::tyre_rig::Simulation::from_slices_with_settings(
+                                p,
+                                super::tyre_rig::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            _ => None,
+        }
+    }
+    fn invalid_values(module: &str, e: ParameterValuesError) -> SolverError {
+        SolverError::InvalidModel(format!("generated module `{module}`: {e}"))
+    }
     /// The plan fingerprint a model's module was generated from (`FINGERPRINT`; `None`: not
     /// generated), for freshness checks.
     pub fn fingerprint(module: &str) -> Option<u64> {

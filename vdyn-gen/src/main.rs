@@ -107,7 +107,10 @@ fn run(cli: &Cli) -> Result<(), String> {
     if cli.report {
         let mut text = vdyn_gen::report::report(&model, &analysis);
         match &plan {
-            Ok(plan) => text += &vdyn_gen::report::kernel_report(plan),
+            Ok(plan) => {
+                text += &vdyn_gen::report::kernel_report(plan);
+                text += &vdyn_gen::report::structure_report(plan);
+            }
             Err(e) => text += &format!("\nkernels: {e}\n"),
         }
         if plan.is_ok() {

@@ -202,6 +202,55 @@ pub fn kernel_report(plan: &crate::codegen::plan::Plan) -> String {
     out
 }
 
+/// What of the model's numbers the generated code takes at run time and what it folded
+/// (DESIGN §5, structure versus numbers): the run-time parameter set's size
+/// (`Plan::parameter_layout`), the structure fingerprint, and the folded numbers (exact zeros
+/// of the model file no kernel reads: structure, changing one needs a regeneration).
+pub fn structure_report(plan: &crate::codegen::plan::Plan) -> String {
+    let layout = plan.parameter_layout();
+    let folded: Vec<&str> = layout
+        .iter()
+        .filter(|v| v.folded)
+        .map(|v| v.name.as_str())
+        .collect();
+    let mut out = format!(
+        "\nstructure fingerprint 0x{:016x}: {} run-time parameter values ({} parameter \
+         entries, {} table numbers, {} tyre numbers); the road and the integrator settings \
+         are run-time data of their own\n",
+        plan.structure_fingerprint(),
+        layout.len(),
+        plan.parameters
+            .iter()
+            .map(|f| f.values.len())
+            .sum::<usize>(),
+        plan.tables
+            .iter()
+            .map(|t| 2 * t.axes.len() + t.coefficients.len())
+            .sum::<usize>(),
+        layout.len()
+            - plan
+                .parameters
+                .iter()
+                .map(|f| f.values.len())
+                .sum::<usize>()
+            - plan
+                .tables
+                .iter()
+                .map(|t| 2 * t.axes.len() + t.coefficients.len())
+                .sum::<usize>(),
+    );
+    let _ = writeln!(
+        out,
+        "\nfolded numbers (structure: exactly zero in the model file, folded into the code; \
+         changing one needs a regeneration): {}",
+        folded.len()
+    );
+    for name in folded {
+        let _ = writeln!(out, "  {name}");
+    }
+    out
+}
+
 /// Operations of the generated Newton step at `max_iterations` iterations, counted as the
 /// driver is written (the printers share it): predictor 19 per coordinate; per iteration the
 /// trapezoidal rates (7 per coordinate), `evaluate`, the residual (3 per entry of `M`, 2 per

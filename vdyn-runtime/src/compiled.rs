@@ -209,6 +209,35 @@ impl<M: CompiledModel> Default for Settings<M> {
     }
 }
 
+impl<M: CompiledModel> Settings<M> {
+    /// The settings of a model file (`vdyn sim` runs a checked-in module with the settings of
+    /// the model it runs: they are numbers, not structure).
+    pub fn from_model_file(
+        dt: f64,
+        max_iterations: usize,
+        tolerance: f64,
+        max_halvings: usize,
+    ) -> Self {
+        Settings {
+            dt,
+            max_iterations,
+            tolerance,
+            max_halvings,
+            model: PhantomData,
+        }
+    }
+}
+
+/// The integrator settings of a model file, not tied to a module (the registry of
+/// `vdyn-generated` takes them with a parameter set).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSettings {
+    pub dt: f64,
+    pub max_iterations: usize,
+    pub tolerance: f64,
+    pub max_halvings: usize,
+}
+
 /// The integrator state at time `t`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State<const NQ: usize, const NR: usize> {
@@ -369,6 +398,24 @@ where
         M::Parameters: 'static,
         M::Precomputed: 'static,
     {
+        Self::from_slices_with_settings(parameters, Settings::default(), t, q, qd, inputs)
+    }
+
+    /// [`Simulation::from_slices_with`] with the given settings (a model file's numbers run
+    /// on a module of the same structure: `vdyn sim`).
+    pub fn from_slices_with_settings(
+        parameters: M::Parameters,
+        settings: Settings<M>,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<Box<dyn Dynamics>, SolverError>
+    where
+        M: 'static,
+        M::Parameters: 'static,
+        M::Precomputed: 'static,
+    {
         let state = |what: &'static str, v: &[f64]| -> Result<[f64; NQ], SolverError> {
             v.try_into().map_err(|_| SolverError::Dimension {
                 what,
@@ -378,7 +425,7 @@ where
         };
         let simulation = Self::new(
             parameters,
-            Settings::default(),
+            settings,
             t,
             state("q", q)?,
             state("qd", qd)?,

@@ -27,6 +27,7 @@ pub mod error;
 pub mod events;
 pub mod files;
 pub mod linear_solve;
+pub mod parameter_values;
 pub mod physical;
 pub mod road;
 pub mod sample;

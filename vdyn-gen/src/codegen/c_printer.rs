@@ -461,6 +461,12 @@ fn header(plan: &Plan, names: &Names) -> String {
          /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these\n \
          * files are made of), as the generated Rust module's FINGERPRINT. */\n\
          #define {up}_FINGERPRINT 0x{:016x}ULL\n\n\
+         /* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised\n \
+         * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this\n \
+         * structure runs on this code through {p}_params_from_values. */\n\
+         #define {up}_STRUCTURE_FINGERPRINT 0x{:016x}ULL\n\n\
+         /* Number of run-time parameter values ({p}_params_from_values). */\n\
+         #define {up}_N_VALUES {}\n\n\
          /* Integrator settings of the model file (the defaults of {p}_params). */\n\
          #define {up}_DT {}\n#define {up}_MAX_ITERATIONS {}\n#define {up}_TOLERANCE {}\n\
          #define {up}_MAX_HALVINGS {}\n\n",
@@ -468,6 +474,8 @@ fn header(plan: &Plan, names: &Names) -> String {
         plan.ni,
         plan.outputs.len(),
         plan.fingerprint(),
+        plan.structure_fingerprint(),
+        plan.parameter_layout().len(),
         float(plan.dt),
         plan.max_iterations,
         float(plan.tolerance),
@@ -647,6 +655,16 @@ fn header(plan: &Plan, names: &Names) -> String {
         h,
         "/* Fills *p with the numbers of the model file (and its precomputed values). */\n\
          void {p}_default_params({p}_params *p);\n\n\
+         /* Fills *p with the numbers of a model file of this structure (its\n \
+         * {up}_STRUCTURE_FINGERPRINT): `values` holds {up}_N_VALUES numbers in the layout of\n \
+         * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the\n \
+         * same): every parameter member row-major, per table its axes' start and step and its\n \
+         * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.\n \
+         * The settings (dt, ...) and the road are the model file's defaults: set them after.\n \
+         * The tables' coefficient pointers point into `values`: it must outlive *p. Calls\n \
+         * {p}_precompute. Returns 0; 1 (and *p untouched) when n is not {up}_N_VALUES or values\n \
+         * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */\n\
+         int {p}_params_from_values({p}_params *p, const double *values, size_t n);\n\n\
          /* The initial state at t = 0: {init_doc} */\n\
          int {p}_init({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, double speed);\n\n\
          /* One trapezoidal step of p->dt with the inputs at t + dt (seed eqs. 9-16: Newton on the\n \
@@ -797,6 +815,109 @@ fn default_params(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         s,
         "}};\n\nvoid {p}_default_params({p}_params *p)\n{{\n    *p = default_parameters;\n    {p}_precompute(p);\n}}\n"
     );
+    Ok(s)
+}
+
+/// `<m>_params_from_values`: the parameter struct from a model file's numbers in the layout
+/// of [`Plan::parameter_layout`] (the Rust module's `Parameters::from_values` reads the same).
+fn params_from_values(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
+    let p = &names.prefix;
+    let up = &names.upper;
+    let folded = plan.folded_values();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "/* Indices of the values this code folded (structural zeros; one unused entry when\n \
+         * none is). */\nstatic const size_t folded_values[{}] = {{{}}};\n",
+        folded.len().max(1),
+        if folded.is_empty() {
+            "0".to_string()
+        } else {
+            folded
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    );
+    if let Some(t) = plan.tyres.first() {
+        let mf = t
+            .magic_formula(&plan.tyre_files)
+            .map_err(CodegenError::Tyre)?;
+        let members: Vec<String> = mf
+            .c_fields()
+            .into_iter()
+            .skip(1)
+            .map(|(m, _)| format!("offsetof(vdyn_mf, {m})"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "/* The vdyn_mf members of the values, in order (MagicFormula::c_values). */\n\
+             static const size_t mf_members[{}] = {{\n    {}\n}};\n",
+            members.len(),
+            members.join(",\n    ")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "int {p}_params_from_values({p}_params *p, const double *values, size_t n)\n{{\n    \
+         size_t k;\n    (void)k;\n    \
+         if (p == NULL || values == NULL || n != {up}_N_VALUES) {{\n        return 1;\n    }}\n{check}    \
+         /* the structure: settings, table grids, tyre set-up kinds, the road */\n    \
+         *p = default_parameters;",
+        check = if folded.is_empty() {
+            "    (void)folded_values;\n".to_string()
+        } else {
+            format!(
+                "    for (k = 0; k < {}; ++k) {{\n        if (values[folded_values[k]] != 0.0) {{\n            \
+                 return 2;\n        }}\n    }}\n",
+                folded.len()
+            )
+        }
+    );
+    let mut at = 0usize;
+    for f in &plan.parameters {
+        let n = f.values.len();
+        let first = format!("&p->{}{}", f.name, "[0]".repeat(f.shape.len()));
+        let _ = writeln!(
+            s,
+            "    memcpy({first}, values + {at}, {n} * sizeof(double));"
+        );
+        at += n;
+    }
+    for t in &plan.tables {
+        for d in 0..t.axes.len() {
+            let _ = writeln!(
+                s,
+                "    p->{0}.start[{d}] = values[{1}];\n    p->{0}.step[{d}] = values[{2}];",
+                t.name,
+                at,
+                at + 1
+            );
+            at += 2;
+        }
+        let _ = writeln!(s, "    p->{}.coefficients = values + {at};", t.name);
+        at += t.coefficients.len();
+    }
+    for t in &plan.tyres {
+        let mf = t
+            .magic_formula(&plan.tyre_files)
+            .map_err(CodegenError::Tyre)?;
+        let n = mf.c_value_count();
+        let _ = writeln!(
+            s,
+            "    for (k = 0; k < {n}; ++k) {{\n        \
+             *(double *)((char *)&p->{0} + mf_members[k]) = values[{at} + k];\n    }}\n    \
+             memcpy(p->{0}_setup.offset, values + {1}, 3 * sizeof(double));\n    \
+             memcpy(p->{0}_setup.spin_axis, values + {2}, 3 * sizeof(double));",
+            t.name,
+            at + n,
+            at + n + 3
+        );
+        at += n + 6;
+    }
+    debug_assert_eq!(at, plan.parameter_layout().len());
+    let _ = writeln!(s, "    {p}_precompute(p);\n    return 0;\n}}\n");
     Ok(s)
 }
 
@@ -1243,6 +1364,7 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
         "#include \"{p}.h\"\n\n#include <math.h>\n#include <stddef.h>\n#include <string.h>\n"
     );
     s.push_str(&default_params(plan, names)?);
+    s.push_str(&params_from_values(plan, names)?);
     s.push_str(&name_tables(plan, names));
     for k in &plan.kernels {
         let (signature, arguments) = kernel_signature(names, k);

@@ -232,6 +232,21 @@ pub fn fingerprint(model: &Model) -> Result<u64, CodegenError> {
     Ok(plan(model, &analysis, "")?.fingerprint())
 }
 
+/// `model` lowered to its plan (no printing: ~0.1 s on the truck), for its
+/// [`Plan::structure_fingerprint`] and [`Plan::parameter_values`]: what `vdyn sim` needs to
+/// run the model's numbers on a checked-in module of the same structure.
+pub fn lowered(model: &Model) -> Result<Plan, CodegenError> {
+    let analysis = Analysis::new(model);
+    plan(model, &analysis, "")
+}
+
+/// The structure fingerprint [`Plan::structure_fingerprint`] of `model`'s plan, as the
+/// emitted module's `STRUCTURE_FINGERPRINT` constant (Rust) and
+/// `<MODEL>_STRUCTURE_FINGERPRINT` macro (C) hold it.
+pub fn structure_fingerprint(model: &Model) -> Result<u64, CodegenError> {
+    Ok(lowered(model)?.structure_fingerprint())
+}
+
 /// The `FINGERPRINT` constant in an emitted Rust module's text (`None`: no such line).
 pub fn module_fingerprint(module_text: &str) -> Option<u64> {
     module_text.lines().find_map(|line| {

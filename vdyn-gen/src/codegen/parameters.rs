@@ -3,7 +3,9 @@
 //! load from it, so a sweep over them needs no regeneration. What is *topology* is folded at
 //! generation time: the tree, joint kinds and axes, which force elements act where, and every
 //! parameter entry that is exactly zero in the model file (a zero offset or product of
-//! inertia is a structural zero; changing it in the struct has no effect: regenerate).
+//! inertia is a structural zero; changing it in the struct has no effect: regenerate). The
+//! plan's `structure_fingerprint` hashes what is folded, `parameter_layout` lists the numbers
+//! the generated code reads at run time (DESIGN §5, structure versus numbers).
 
 use super::plan::{Load, ParameterField, PlanRoad, PlanTable, PlanTyre, TyreFile};
 use super::tracer::Sym;

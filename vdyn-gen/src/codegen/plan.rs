@@ -442,7 +442,195 @@ pub struct IndexConstant {
     pub value: usize,
 }
 
+/// One number of a generated module's run-time parameter set ([`Plan::parameter_layout`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterValue {
+    /// The member it sets, as the Rust `Parameters` and the C `<m>_params` spell it
+    /// (`spring_slope`, `mass[1]`, `com[0][2]`, `susp_table.start[0]`, `tyre_fl.pdy1`,
+    /// `tyre_fl_setup.offset[2]`).
+    pub name: String,
+    /// Its value in the model file the plan was lowered from.
+    pub value: f64,
+    /// Exactly zero and read by no kernel: folded into the code (structure). A parameter set
+    /// with another value here does not fit the module.
+    pub folded: bool,
+}
+
+/// A parameter field entry's member name: `field`, `field[i]`, `field[i][j]`.
+fn entry_name(field: &ParameterField, flat: usize) -> String {
+    let mut name = field.name.clone();
+    let mut rest = flat;
+    for d in 0..field.shape.len() {
+        let stride: usize = field.shape[d + 1..].iter().product();
+        name.push_str(&format!("[{}]", rest / stride));
+        rest %= stride;
+    }
+    name
+}
+
+impl PlanTyre {
+    /// The Magic Formula of the tyre's embedded property file (parsed when the plan was made:
+    /// an error here is a bug of the plan).
+    pub fn magic_formula(
+        &self,
+        files: &[TyreFile],
+    ) -> Result<vdyn_formulation::tyre::MagicFormula, String> {
+        let file = &files[self.file];
+        vdyn_formulation::tyre::TyreParams::from_str(&file.text, std::path::Path::new(&file.name))
+            .map(vdyn_formulation::tyre::MagicFormula::new)
+            .map_err(|e| format!("{}: {e}", file.name))
+    }
+}
+
 impl Plan {
+    /// The run-time parameter set of the printed module, written once for both printers
+    /// (Rust `Parameters::from_values`, C `<m>_params_from_values`; DESIGN §5): in order,
+    /// 1. every entry of every parameter field (row-major; structural zeros included, marked
+    ///    [`ParameterValue::folded`]),
+    /// 2. per table its axes' `start` and `step` (per variable), then its coefficients
+    ///    (`Table::coefficients` layout),
+    /// 3. per tyre element the Magic Formula numbers (`MagicFormula::c_values`: the members
+    ///    of `vdyn_mf` after `fittyp`), then its set-up `offset` and `spin_axis`.
+    ///
+    /// The road (run-time data of its own: `Simulation::set_road`, C `p->road`) and the
+    /// integrator settings are not in it.
+    pub fn parameter_layout(&self) -> Vec<ParameterValue> {
+        let mut loaded = std::collections::BTreeSet::new();
+        for kernel in &self.kernels {
+            for op in &kernel.instructions {
+                if let Op::Load(Load::Parameter { field, flat }) = op {
+                    loaded.insert((*field, *flat));
+                }
+            }
+        }
+        let mut out = Vec::new();
+        for (k, f) in self.parameters.iter().enumerate() {
+            for (flat, &value) in f.values.iter().enumerate() {
+                out.push(ParameterValue {
+                    name: entry_name(f, flat),
+                    value,
+                    folded: value == 0.0 && !loaded.contains(&(k, flat)),
+                });
+            }
+        }
+        let mut push = |name: String, value: f64| {
+            out.push(ParameterValue {
+                name,
+                value,
+                folded: false,
+            })
+        };
+        for t in &self.tables {
+            for (d, (_, start, step, _)) in t.axes.iter().enumerate() {
+                push(format!("{}.start[{d}]", t.name), *start);
+                push(format!("{}.step[{d}]", t.name), *step);
+            }
+            for (i, &c) in t.coefficients.iter().enumerate() {
+                push(format!("{}.coefficients[{i}]", t.name), c);
+            }
+        }
+        for t in &self.tyres {
+            // the plan parsed every embedded file when it was made
+            if let Ok(mf) = t.magic_formula(&self.tyre_files) {
+                for (member, value) in mf.c_fields().into_iter().skip(1) {
+                    push(format!("{}.{member}", t.name), value);
+                }
+            }
+            for (k, v) in t.offset.iter().enumerate() {
+                push(format!("{}_setup.offset[{k}]", t.name), *v);
+            }
+            for (k, v) in t.spin_axis.iter().enumerate() {
+                push(format!("{}_setup.spin_axis[{k}]", t.name), *v);
+            }
+        }
+        out
+    }
+
+    /// The values of [`Plan::parameter_layout`]: what `Parameters::from_values` and
+    /// `<m>_params_from_values` take to run this plan's model file on a module of the same
+    /// [`Plan::structure_fingerprint`].
+    pub fn parameter_values(&self) -> Vec<f64> {
+        self.parameter_layout().iter().map(|v| v.value).collect()
+    }
+
+    /// Indices into [`Plan::parameter_layout`] of the folded entries (structural zeros).
+    pub fn folded_values(&self) -> Vec<usize> {
+        self.parameter_layout()
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.folded)
+            .map(|(k, _)| k)
+            .collect()
+    }
+
+    /// 64-bit FNV-1a hash of what the printed code is specialised on (DESIGN §5): vdyn-gen's
+    /// version, the kernels (topology, element kinds, joint axes and every constant folded
+    /// into them), the parameter fields' names and shapes and which entries are folded
+    /// (exactly zero and read by no kernel), the tables' names, grids (variables, lengths,
+    /// outputs) and extrapolation, the tyres' kinds (property-file version, use mode, contact,
+    /// side, relaxation), the vehicle's roles and the output channels. Not the numbers: the
+    /// non-zero parameter values, table axes' start and step and coefficients, tyre
+    /// property-file numbers and set-up geometry (the run-time parameter set,
+    /// [`Plan::parameter_layout`]), the road (run-time data) and the integrator settings,
+    /// nor the C initialiser's first guesses (settle tolerance scale, wheel design heights)
+    /// and the event thresholds. A module whose structure fingerprint equals a model's runs
+    /// that model from its parameter values (`vdyn sim`).
+    pub fn structure_fingerprint(&self) -> u64 {
+        let folded: std::collections::BTreeSet<usize> = self.folded_values().into_iter().collect();
+        let mut k = 0;
+        let mut structure = Plan {
+            source: String::new(),
+            road: None,
+            dt: 0.0,
+            max_iterations: 0,
+            tolerance: 0.0,
+            max_halvings: 0,
+            ..self.clone()
+        };
+        for f in &mut structure.parameters {
+            for v in &mut f.values {
+                // 0: folded; 1: a number read at run time
+                *v = if folded.contains(&k) { 0.0 } else { 1.0 };
+                k += 1;
+            }
+        }
+        for t in &mut structure.tables {
+            for axis in &mut t.axes {
+                axis.1 = 0.0;
+                axis.2 = 0.0;
+            }
+            let n = t.coefficients.len();
+            t.coefficients = vec![n as f64];
+        }
+        for t in &mut structure.tyres {
+            t.offset = [0.0; 3];
+            t.spin_axis = [0.0; 3];
+        }
+        for (file, original) in structure.tyre_files.iter_mut().zip(&self.tyre_files) {
+            // what of a property file is structure: its version (the equations), its text
+            // keys and table sections; its numbers are parameter values
+            let params = vdyn_formulation::tyre::TyreParams::from_str(
+                &original.text,
+                std::path::Path::new(&original.name),
+            );
+            file.text = match params {
+                Ok(p) => format!("{:?} {:?} {:?} {:?}", p.version, p.fittyp, p.text, p.tables),
+                Err(e) => format!("unreadable: {e}"),
+            };
+        }
+        if let Some(vehicle) = &mut structure.vehicle {
+            vehicle.weight = 0.0;
+            vehicle.events.limits = Default::default();
+            for w in &mut vehicle.wheels {
+                w.design_height = 0.0;
+            }
+        }
+        hash(&format!(
+            "vdyn-gen {} structure\n{structure:?}",
+            env!("CARGO_PKG_VERSION")
+        ))
+    }
+
     /// 64-bit FNV-1a hash of everything the printed module is made of: vdyn-gen's version
     /// and the whole plan (kernels, parameters, tables' coefficients, tyre file texts, road,
     /// settings) except [`Plan::source`], the path as given on the command line. Printed in
@@ -450,16 +638,6 @@ impl Plan {
     /// lowering the model (no printing: ~0.1 s on the truck instead of ~1 s); the freshness
     /// test still compares whole texts.
     pub fn fingerprint(&self) -> u64 {
-        struct Fnv(u64);
-        impl std::fmt::Write for Fnv {
-            fn write_str(&mut self, s: &str) -> std::fmt::Result {
-                for b in s.bytes() {
-                    self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-                }
-                Ok(())
-            }
-        }
-        let mut hash = Fnv(0xcbf2_9ce4_8422_2325);
         let mut unnamed = Plan {
             source: String::new(),
             ..self.clone()
@@ -469,12 +647,18 @@ impl Plan {
             file.path = std::path::PathBuf::new();
         }
         // `{:?}` prints every f64 so that it reads back exactly: equal text, equal plan.
-        let _ = std::fmt::Write::write_fmt(
-            &mut hash,
-            format_args!("vdyn-gen {}\n{unnamed:?}", env!("CARGO_PKG_VERSION")),
-        );
-        hash.0
+        hash(&format!(
+            "vdyn-gen {}\n{unnamed:?}",
+            env!("CARGO_PKG_VERSION")
+        ))
     }
+}
+
+/// 64-bit FNV-1a of `text`.
+fn hash(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// Everything a printer needs to write one model's module.

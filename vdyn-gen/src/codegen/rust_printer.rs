@@ -656,6 +656,89 @@ pub fn relative_path(dir: &Path, file: &Path) -> Result<String, CodegenError> {
     Ok(parts.join("/"))
 }
 
+/// `N_VALUES`, `FOLDED_VALUES` and `Parameters::from_values`: the parameters from a model
+/// file's numbers in the layout of [`Plan::parameter_layout`] (one layout for both printers).
+fn from_values(plan: &Plan) -> Result<TokenStream, CodegenError> {
+    let layout = plan.parameter_layout();
+    let n = Literal::usize_unsuffixed(layout.len());
+    let folded: Vec<Literal> = plan
+        .folded_values()
+        .into_iter()
+        .map(Literal::usize_unsuffixed)
+        .collect();
+    let nfolded = Literal::usize_unsuffixed(folded.len());
+    let mut reads = Vec::new();
+    for f in &plan.parameters {
+        let name = format_ident!("{}", f.name);
+        let read = match f.shape.len() {
+            0 => quote!(v.scalar()),
+            1 => quote!(v.array()),
+            2 => quote!(v.matrix()),
+            _ => {
+                return Err(CodegenError::Unsupported(format!(
+                    "parameter field `{}` has {} dimensions",
+                    f.name,
+                    f.shape.len()
+                )))
+            }
+        };
+        reads.push(quote!(p.#name = #read;));
+    }
+    for t in &plan.tables {
+        let name = format_ident!("{}", t.name);
+        let key = &t.name;
+        reads.push(quote!(p.#name = v.table(&p.#name, #key)?;));
+    }
+    for t in &plan.tyres {
+        let name = format_ident!("{}", t.name);
+        let setup = format_ident!("{}_setup", t.name);
+        let key = &t.name;
+        reads.push(quote! {
+            v.tyre(&mut p.#name, #key)?;
+            p.#setup.offset = v.vector();
+            p.#setup.spin_axis = v.vector();
+        });
+    }
+    let mutable = if reads.is_empty() {
+        quote!()
+    } else {
+        quote!(mut)
+    };
+    let reader = if reads.is_empty() {
+        quote!(let _ = v;)
+    } else {
+        quote!()
+    };
+    Ok(quote! {
+        /// Number of run-time parameter values ([`Parameters::from_values`]; the layout of
+        /// `Plan::parameter_layout`: parameter fields row-major, per table its axes' start and
+        /// step and its coefficients, per tyre its Magic Formula numbers, offset and spin axis).
+        pub const N_VALUES: usize = #n;
+        /// Indices of the values this module folded (exactly zero in the model file it was
+        /// generated from, read by no kernel): structure, zero in every parameter set it takes.
+        pub const FOLDED_VALUES: [usize; #nfolded] = [#(#folded),*];
+
+        impl Parameters {
+            /// The parameters of a model file of this structure from its numbers
+            /// (`Plan::parameter_values`, [`N_VALUES`] of them; the road stays the model
+            /// file's, `Simulation::set_road` swaps it). A length mismatch, a non-zero folded
+            /// entry or a table whose coefficients do not fit its grid is an error. Builds
+            /// tables and tyres (allocates): call it when a simulation is built, not per step.
+            pub fn from_values(
+                values: &[f64],
+            ) -> Result<Parameters, vdyn_runtime::parameter_values::ParameterValuesError> {
+                let #mutable v = vdyn_runtime::parameter_values::ValueReader::new(
+                    values, N_VALUES, &FOLDED_VALUES,
+                )?;
+                #reader
+                let #mutable p = Parameters::default();
+                #(#reads)*
+                Ok(p)
+            }
+        }
+    })
+}
+
 /// The module of one plan whose road (if any) has no file; see [`print_in`].
 pub fn print(plan: &Plan) -> Result<RustSources, CodegenError> {
     print_in(plan, None)
@@ -672,11 +755,18 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
     let fingerprint_doc = " The plan fingerprint (`Plan::fingerprint`: vdyn-gen's version and everything \
                            the module and its table data are made of): what `vdyn sim` compares with \
                            the model file's lowered now.";
+    let structure_fingerprint = syn::LitInt::new(
+        &format!("0x{:016x}", plan.structure_fingerprint()),
+        Span::call_site(),
+    );
+    let from_values = from_values(plan)?;
     let model_doc = format!(
         " The `{}` model, compiled by vdyn-gen (DESIGN §5): straight-line kernels over \
-         fixed-size arrays, no heap, no panics. Parameters are loads from [`Parameters`] \
-         (a sweep needs no regeneration); entries that are exactly zero in the model file are \
-         structural and folded.",
+         fixed-size arrays, no heap, no panics. The model's numbers are loads from \
+         [`Parameters`], built from a model file's values by [`Parameters::from_values`]: a \
+         model of the same [`STRUCTURE_FINGERPRINT`] runs on this module without \
+         regeneration; entries that are exactly zero in the model file are structural and \
+         folded ([`FOLDED_VALUES`]).",
         plan.model
     );
     let coordinates = index_module(
@@ -1006,6 +1096,11 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
 
         #[doc = #fingerprint_doc]
         pub const FINGERPRINT: u64 = #fingerprint;
+        /// The structure fingerprint (`Plan::structure_fingerprint`: what the code is
+        /// specialised on, not the numbers): `vdyn sim` runs a model file on this module when
+        /// its structure fingerprint is this one, with the file's numbers
+        /// ([`Parameters::from_values`]).
+        pub const STRUCTURE_FINGERPRINT: u64 = #structure_fingerprint;
         /// Number of generalised coordinates.
         pub const NQ: usize = #nq;
         /// Number of inputs.
@@ -1052,6 +1147,7 @@ pub fn print_in(plan: &Plan, module_dir: Option<&Path>) -> Result<RustSources, C
             }
         }
 
+        #from_values
         #table_helper
         #table_statics
         #tyre_helper
@@ -1279,6 +1375,42 @@ pub fn print_lib(modules: &[LibModule]) -> Result<String, CodegenError> {
         let (key, name) = (&m.name, format_ident!("{}", m.name));
         quote!(#key => Some(super::#name::Simulation::from_slices(t, q, qd, inputs)),)
     });
+    let structures = modules.iter().map(|m| {
+        let (key, name) = (&m.name, format_ident!("{}", m.name));
+        quote!(#key => Some(super::#name::STRUCTURE_FINGERPRINT),)
+    });
+    let from_values = modules.iter().map(|m| {
+        let (key, name) = (&m.name, format_ident!("{}", m.name));
+        let road = if m.has_road {
+            quote! {
+                let p = match road {
+                    Some(road) => super::#name::Parameters { road, ..p },
+                    None => p,
+                };
+            }
+        } else {
+            quote!(let _ = road;)
+        };
+        quote! {
+            #key => Some(
+                super::#name::Parameters::from_values(values)
+                    .map_err(|e| invalid_values(#key, e))
+                    .and_then(|p| {
+                        #road
+                        super::#name::Simulation::from_slices_with_settings(
+                            p,
+                            super::#name::Settings::from_model_file(
+                                settings.dt,
+                                settings.max_iterations,
+                                settings.tolerance,
+                                settings.max_halvings,
+                            ),
+                            t, q, qd, inputs,
+                        )
+                    }),
+            ),
+        }
+    });
     let on_roads = modules.iter().map(|m| {
         let (key, name) = (&m.name, format_ident!("{}", m.name));
         if m.has_road {
@@ -1300,13 +1432,53 @@ pub fn print_lib(modules: &[LibModule]) -> Result<String, CodegenError> {
         #![doc = #doc]
         #(#items)*
 
-        pub use registry::{fingerprint, simulation, simulation_on_road};
+        pub use registry::{
+            fingerprint, simulation, simulation_from_values, simulation_on_road,
+            structure_fingerprint,
+        };
 
         /// Generated models by module name.
         #[rustfmt::skip]
         mod registry {
+        use vdyn_runtime::compiled::StepSettings;
+        use vdyn_runtime::parameter_values::ParameterValuesError;
         use vdyn_runtime::road::RoadSurface;
         use vdyn_runtime::{Dynamics, InputSample, SolverError};
+
+        /// The structure fingerprint of a model's module (`STRUCTURE_FINGERPRINT`; `None`: not
+        /// generated): a model whose plan has it runs on the module with its own numbers
+        /// ([`simulation_from_values`]).
+        pub fn structure_fingerprint(module: &str) -> Option<u64> {
+            match module {
+                #(#structures)*
+                _ => None,
+            }
+        }
+
+        /// A generated model at `t, q, q̇` with the numbers of a model file of its structure:
+        /// its parameter values (`Plan::parameter_values`, `Parameters::from_values`), its
+        /// road (`None`: the module's own; a module without tyres has none) and its
+        /// integrator settings (`None`: no module of that name).
+        #[allow(clippy::too_many_arguments)]
+        pub fn simulation_from_values(
+            module: &str,
+            values: &[f64],
+            road: Option<RoadSurface>,
+            settings: StepSettings,
+            t: f64,
+            q: &[f64],
+            qd: &[f64],
+            inputs: &[InputSample],
+        ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
+            match module {
+                #(#from_values)*
+                _ => None,
+            }
+        }
+
+        fn invalid_values(module: &str, e: ParameterValuesError) -> SolverError {
+            SolverError::InvalidModel(format!("generated module `{module}`: {e}"))
+        }
 
         /// The plan fingerprint a model's module was generated from (`FINGERPRINT`; `None`: not
         /// generated), for freshness checks.

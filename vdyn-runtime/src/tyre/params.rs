@@ -44,6 +44,12 @@ macro_rules! parameter_group {
             pub fn map<T>(&self, coefficient: &mut impl FnMut(&'static str, f64) -> T) -> $name<T> {
                 $name { $( $field: coefficient($key, self.$field), )* }
             }
+            /// Sets every field from `values`, in [`fields`](Self::fields) order (the inverse
+            /// of `fields`; a generated module's parameter values). Fields left without a
+            /// value keep theirs.
+            pub fn set_fields(&mut self, values: &mut impl Iterator<Item = f64>) {
+                $( if let Some(v) = values.next() { self.$field = v; } )*
+            }
             fn slot(&mut self, key: &str) -> Option<&mut f64> {
                 match key {
                     $( $key => Some(&mut self.$field), )*
