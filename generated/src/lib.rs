@@ -24,9 +24,8 @@ pub mod steered_knuckle;
 pub mod truck;
 #[rustfmt::skip]
 pub mod tyre_rig;
-pub use registry::{
-    fingerprint, simulation, simulation_from_values, simulation_on_road, structure_fingerprint,
-};
+pub use registry::{fingerprint, simulation, simulation_on_road};
+pub use registry::{simulation_from_values, structure_fingerprint};
 /// Generated models by module name.
 #[rustfmt::skip]
 mod registry {

@@ -16,7 +16,7 @@ pub const FINGERPRINT: u64 = 0xabdcb0ff673a3b22;
 /// specialised on, not the numbers): `vdyn sim` runs a model file on this module when
 /// its structure fingerprint is this one, with the file's numbers
 /// ([`Parameters::from_values`]).
-pub const STRUCTURE_FINGERPRINT: u64 = 0xa216f4d4227e7ac0;
+pub const STRUCTURE_FINGERPRINT: u64 = 0x0679abefa7eeb2a1;
 /// Number of generalised coordinates.
 pub const NQ: usize = 3;
 /// Number of inputs.

@@ -179,35 +179,38 @@ fn changed_table_numbers_run_on_the_checked_in_module_as_the_generic_solver() {
     let text = std::fs::read_to_string(&source).expect("model");
     let dir = std::env::temp_dir().join(format!("vdyn-parameter-values-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("tables")).expect("scratch");
-    let mut rewritten = text.clone();
+    let mut names = std::collections::BTreeSet::new();
     for line in text.lines() {
         if let Some(start) = line.find("tables/") {
             let rest = &line[start..];
             let end = rest
-                .find(|c: char| c == ',' || c == '}' || c.is_whitespace())
+                .find(|c: char| matches!(c, ',' | '}' | ')') || c.is_whitespace())
                 .unwrap_or(rest.len());
-            let name = &rest[..end];
-            let csv = std::fs::read_to_string(models().join(name)).expect("table");
-            let mut scaled = String::new();
-            for (k, row) in csv.lines().enumerate() {
-                if k == 0 || row.starts_with('#') {
-                    scaled.push_str(row);
-                } else {
-                    let cells: Vec<String> = row
-                        .split(',')
-                        .enumerate()
-                        .map(|(c, v)| match (c, v.trim().parse::<f64>()) {
-                            (0, _) | (_, Err(_)) => v.to_string(),
-                            (_, Ok(x)) => format!("{:?}", 1.1 * x),
-                        })
-                        .collect();
-                    scaled.push_str(&cells.join(","));
-                }
-                scaled.push('\n');
-            }
-            std::fs::write(dir.join(name), scaled).expect("scaled table");
-            rewritten = rewritten.replace(name, &dir.join(name).display().to_string());
+            names.insert(rest[..end].to_string());
         }
+    }
+    let mut rewritten = text.clone();
+    for name in &names {
+        let csv = std::fs::read_to_string(models().join(name)).expect("table");
+        let mut scaled = String::new();
+        for (k, row) in csv.lines().enumerate() {
+            if k == 0 || row.starts_with('#') {
+                scaled.push_str(row);
+            } else {
+                let cells: Vec<String> = row
+                    .split(',')
+                    .enumerate()
+                    .map(|(c, v)| match (c, v.trim().parse::<f64>()) {
+                        (0, _) | (_, Err(_)) => v.to_string(),
+                        (_, Ok(x)) => format!("{:?}", 1.1 * x),
+                    })
+                    .collect();
+                scaled.push_str(&cells.join(","));
+            }
+            scaled.push('\n');
+        }
+        std::fs::write(dir.join(name), scaled).expect("scaled table");
+        rewritten = rewritten.replace(name.as_str(), &dir.join(name).display().to_string());
     }
     assert_ne!(rewritten, text, "macro_linear reads a table file");
     let changed = dir.join("macro_linear.yaml");
@@ -230,7 +233,7 @@ fn a_changed_tir_number_runs_on_the_checked_in_module_as_the_generic_solver() {
     let tir_text = std::fs::read_to_string(&tir).expect("tir");
     let dir = std::env::temp_dir().join(format!("vdyn-parameter-tir-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("scratch");
-    // the lateral friction and the vertical stiffness of the tyre
+    // the lateral friction and the vertical stiffness of the tyre; 0.4 s: over the cleat
     let changed_tir = tir_text
         .replace(
             "PDY1                     =    1.0085",
@@ -250,9 +253,9 @@ fn a_changed_tir_number_runs_on_the_checked_in_module_as_the_generic_solver() {
     let m = load(&path);
     let speed = 40.0 / 3.6;
     let (q0, qd0) = ([0.0; 3], [speed, 0.0, speed / 0.3361]);
-    let worst = generated_against_generic("tyre_rig", &m, &q0, &qd0, 1000);
+    let worst = generated_against_generic("tyre_rig", &m, &q0, &qd0, 400);
     assert!(worst <= 1e-9, "generated vs generic: {worst:e}");
-    let unchanged = default_run("tyre_rig", &q0, &qd0, 0, 1000);
+    let unchanged = default_run("tyre_rig", &q0, &qd0, 0, 400);
     let plan = vdyn_gen::codegen::lowered(&m).expect("plan");
     let mut sim = vdyn_generated::simulation_from_values(
         "tyre_rig",
@@ -266,7 +269,7 @@ fn a_changed_tir_number_runs_on_the_checked_in_module_as_the_generic_solver() {
     )
     .expect("a module")
     .expect("generated");
-    for _ in 0..1000 {
+    for _ in 0..400 {
         sim.step(&[]).expect("step");
     }
     assert!(

@@ -613,6 +613,8 @@ impl Plan {
                 &original.text,
                 std::path::Path::new(&original.name),
             );
+            // the name only names the file in errors
+            file.name = String::new();
             file.text = match params {
                 Ok(p) => format!("{:?} {:?} {:?} {:?}", p.version, p.fittyp, p.text, p.tables),
                 Err(e) => format!("unreadable: {e}"),

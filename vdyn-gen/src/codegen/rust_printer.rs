@@ -1432,10 +1432,8 @@ pub fn print_lib(modules: &[LibModule]) -> Result<String, CodegenError> {
         #![doc = #doc]
         #(#items)*
 
-        pub use registry::{
-            fingerprint, simulation, simulation_from_values, simulation_on_road,
-            structure_fingerprint,
-        };
+        pub use registry::{fingerprint, simulation, simulation_on_road};
+        pub use registry::{simulation_from_values, structure_fingerprint};
 
         /// Generated models by module name.
         #[rustfmt::skip]
