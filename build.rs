@@ -94,10 +94,16 @@ fn main() {
          \x20   fn table_clamps(&self) -> u64;\n\
          \x20   /// Sets the `extrapolate` mode of table `k` in the parameters (`<m>_table`); false: no such table.\n\
          \x20   fn set_extrapolate(&mut self, k: usize, mode: i32) -> bool;\n\
+         \x20   /// `<m>_params_from_values` with a copy of `values` the model keeps (the tables point into it):\n\
+         \x20   /// 0, or its error code (the parameters unchanged).\n\
+         \x20   fn set_values(&mut self, values: &[f64]) -> i32;\n\
+         \x20   /// The integrator settings of the parameter struct (`dt`, `max_iterations`, `tolerance`, `max_halvings`).\n\
+         \x20   fn set_settings(&mut self, dt: f64, max_iterations: usize, tolerance: f64, max_halvings: usize);\n\
          }\n\n",
     );
     let mut registry = String::new();
     let mut fingerprints = String::new();
+    let mut structures = String::new();
     let mut names = Vec::new();
     for header_path in sorted_files(&models_dir, "h") {
         let stem = header_path
@@ -126,7 +132,10 @@ fn main() {
              int *vdyn_c_{stem}_body_defect({stem}_params *p);\n\
              int *vdyn_c_{stem}_body_defect({stem}_params *p) {{ return &p->body_defect; }}\n\
              double *vdyn_c_{stem}_gravity({stem}_params *p);\n\
-             double *vdyn_c_{stem}_gravity({stem}_params *p) {{ return p->gravity; }}"
+             double *vdyn_c_{stem}_gravity({stem}_params *p) {{ return p->gravity; }}\n\
+             void vdyn_c_{stem}_set_settings({stem}_params *p, double dt, int it, double tol, int h);\n\
+             void vdyn_c_{stem}_set_settings({stem}_params *p, double dt, int it, double tol, int h) \
+             {{ p->dt = dt; p->max_iterations = it; p->tolerance = tol; p->max_halvings = h; }}"
         );
         let tyres = if nt > 0 {
             format!(
@@ -159,6 +168,7 @@ pub mod {stem} {{
     pub struct Matrices {{ pub mass: [[f64; NQ]; NQ], pub forces: [f64; NQ], pub stiffness: [[f64; NQ]; NQ], pub damping: [[f64; NQ]; NQ], {tyres} }}
     extern "C" {{
         fn {stem}_default_params(p: *mut u64);
+        fn {stem}_params_from_values(p: *mut u64, values: *const f64, n: usize) -> c_int;
         fn {stem}_init(s: *mut State, p: *const u64, i: *const Inputs, speed: f64) -> c_int;
         fn {stem}_step(s: *mut State, p: *const u64, i: *const Inputs, o: *mut Outputs) -> Status;
         fn {stem}_evaluate(p: *const u64, q: *const f64, qd: *const f64, i: *const Inputs, out: *mut Matrices, clamps: *mut c_ulong);
@@ -174,6 +184,7 @@ pub mod {stem} {{
         fn vdyn_c_{stem}_invalid_body(p: *mut u64) -> *mut c_int;
         fn vdyn_c_{stem}_body_defect(p: *mut u64) -> *mut c_int;
         fn vdyn_c_{stem}_gravity(p: *mut u64) -> *mut f64;
+        fn vdyn_c_{stem}_set_settings(p: *mut u64, dt: f64, max_iterations: c_int, tolerance: f64, max_halvings: c_int);
     }}
     /// The C parameter struct, filled by `<m>_default_params`, in an 8-byte aligned buffer.
     pub fn default_params() -> Vec<u64> {{
@@ -194,12 +205,12 @@ pub mod {stem} {{
         i
     }}
     /// The C model with its default parameters and a zero state.
-    pub struct Model {{ pub params: Vec<u64>, pub state: State }}
+    pub struct Model {{ pub params: Vec<u64>, pub state: State, values: Vec<f64> }}
     /// A kernel of `<m>_evaluate`'s signature (evaluate and the stage kernels).
     type Kernel = unsafe extern "C" fn(*const u64, *const f64, *const f64, *const Inputs, *mut Matrices, *mut c_ulong);
     impl Model {{
         pub fn new() -> Model {{
-            Model {{ params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0, recovered_steps: 0, table_exits: [0; {ntables1}] }} }}
+            Model {{ values: Vec::new(), params: default_params(), state: State {{ t: 0.0, q: [0.0; NQ], qd: [0.0; NQ], qdd: [0.0; NQ], table_clamps: 0, recovered_steps: 0, table_exits: [0; {ntables1}] }} }}
         }}
         /// `kernel` at (q, q̇, inputs) into zeroed matrices: M, Q, K, C row-major.
         fn run_kernel(&self, kernel: Kernel, q: &[f64], qd: &[f64], samples: &[InputSample]) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {{
@@ -282,6 +293,20 @@ pub mod {stem} {{
                 .collect()
         }}
         fn table_clamps(&self) -> u64 {{ self.state.table_clamps as u64 }}
+        fn set_settings(&mut self, dt: f64, max_iterations: usize, tolerance: f64, max_halvings: usize) {{
+            let to_int = |n: usize| c_int::try_from(n).unwrap_or(c_int::MAX);
+            // SAFETY: a live `<m>_params`.
+            unsafe {{ vdyn_c_{stem}_set_settings(self.params.as_mut_ptr(), dt, to_int(max_iterations), tolerance, to_int(max_halvings)) }}
+        }}
+        fn set_values(&mut self, values: &[f64]) -> i32 {{
+            let previous = std::mem::replace(&mut self.values, values.to_vec());
+            // SAFETY: a live `<m>_params` and `values.len()` doubles the model keeps alive.
+            let code = unsafe {{ {stem}_params_from_values(self.params.as_mut_ptr(), self.values.as_ptr(), self.values.len()) }};
+            if code != 0 {{
+                self.values = previous;
+            }}
+            code
+        }}
         fn set_extrapolate(&mut self, k: usize, mode: i32) -> bool {{
             // SAFETY: the parameter buffer is a live `<m>_params`; NULL out of range.
             let table = unsafe {{ {stem}_table(self.params.as_mut_ptr(), k as c_int) }};
@@ -308,6 +333,11 @@ pub mod {stem} {{
             "        \"{stem}\" => Some(0x{:016x}),",
             fingerprint(&header, &up)
         );
+        let _ = writeln!(
+            structures,
+            "        \"{stem}\" => Some(0x{:016x}),",
+            fingerprint(&header, &format!("{up}_STRUCTURE"))
+        );
         names.push(stem);
     }
     let _ = write!(
@@ -318,7 +348,10 @@ pub mod {stem} {{
          #[allow(dead_code)]\npub fn model(name: &str) -> Option<Box<dyn CModel>> {{\n    match name {{\n{registry}        _ => None,\n    }}\n}}\n\n\
          /// The plan fingerprint a model's C was generated from (`<MODEL>_FINGERPRINT`), for\n\
          /// freshness checks.\n\
-         #[allow(dead_code)]\npub fn fingerprint(name: &str) -> Option<u64> {{\n    match name {{\n{fingerprints}        _ => None,\n    }}\n}}\n",
+         #[allow(dead_code)]\npub fn fingerprint(name: &str) -> Option<u64> {{\n    match name {{\n{fingerprints}        _ => None,\n    }}\n}}\n\n\
+         /// The structure fingerprint of a model's C (`<MODEL>_STRUCTURE_FINGERPRINT`): a model of\n\
+         /// that structure runs on it with its numbers (`CModel::set_values`).\n\
+         #[allow(dead_code)]\npub fn structure_fingerprint(name: &str) -> Option<u64> {{\n    match name {{\n{structures}        _ => None,\n    }}\n}}\n",
         names
             .iter()
             .map(|n| format!("\"{n}\""))

@@ -181,21 +181,28 @@ fn round_sizes(steps: usize, rounds: usize) -> Vec<usize> {
         .collect()
 }
 
-/// The generated C of `model` linked into this binary, when it is what `vdyn-gen --emit c`
-/// makes of the model today (its `<MODEL>_FINGERPRINT` is the plan's as lowered now); else
-/// why not.
+/// The generated C of `model` linked into this binary, when it was generated for the model's
+/// structure (its `<MODEL>_STRUCTURE_FINGERPRINT` is the plan's as lowered now), with the
+/// model file's numbers (`<m>_params_from_values`) and integrator settings; else why not.
 fn c_model(model: &Model) -> Result<Box<dyn crate::c_models::CModel>, String> {
     let module = vdyn_gen::codegen::module_name(model);
-    let linked = crate::c_models::fingerprint(&module)
+    let linked = crate::c_models::structure_fingerprint(&module)
         .ok_or_else(|| format!("no generated C for `{module}` in this build"))?;
-    let fresh =
-        vdyn_gen::codegen::fingerprint(model).map_err(|e| format!("the model has no C: {e}"))?;
-    if linked != fresh {
+    let plan = vdyn_gen::codegen::lowered(model).map_err(|e| format!("the model has no C: {e}"))?;
+    if linked != plan.structure_fingerprint() {
         return Err(format!(
-            "generated/c/{module}.c is stale (run `vdyn-gen MODEL --emit c` and rebuild)"
+            "generated/c/{module}.c was generated for another structure of the model (run \
+             `vdyn-gen MODEL --emit c` and rebuild)"
         ));
     }
-    crate::c_models::model(&module).ok_or_else(|| format!("no C model `{module}`"))
+    let mut c = crate::c_models::model(&module).ok_or_else(|| format!("no C model `{module}`"))?;
+    match c.set_values(&plan.parameter_values()) {
+        0 => {}
+        code => return Err(format!("{module}_params_from_values returned {code}")),
+    }
+    let i = &model.integrator;
+    c.set_settings(i.dt, i.max_iterations, i.tolerance, i.max_halvings);
+    Ok(c)
 }
 
 /// The benchmark's initial state: `(t, q, q̇, description)`.
@@ -292,11 +299,20 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     let mut generic = GenericSimulation::new(model.clone(), t0, &q0, &qd0, &inputs)?;
     // Every solver starts from this state (q̈₀ from M q̈ = Q).
     let qdd0 = generic.qdd().to_vec();
+    // a checked-in module of the model's structure, run with the model file's numbers and road
     let mut generated = match generated_module(&model) {
-        Ok(module) => Some(
-            vdyn_generated::simulation(&module, t0, &q0, &qd0, &inputs)
-                .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??,
-        ),
+        Ok(module) => {
+            let road = if super::sim::has_tyres(&model) {
+                let surface = vdyn_formulation::road::build(&model.road)
+                    .map_err(|e| format!("{}: road: {e}", args.model.display()))?;
+                Some(vdyn_formulation::road::RoadSurface(std::sync::Arc::from(
+                    surface,
+                )))
+            } else {
+                None
+            };
+            Some(module.simulation(&model, road.as_ref(), t0, &q0, &qd0, &inputs)?)
+        }
         Err(why) => {
             eprintln!("note: generic solver only: {why}");
             None

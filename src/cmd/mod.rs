@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod eval;
 pub mod maneuver;
+pub mod params;
 pub mod sim;
 pub mod tyre;
 

@@ -1,7 +1,8 @@
 //! `vdyn sim MODEL free --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]
-//! [--solver generated|generic]`: integrates a model (trapezoidal rule + Newton, the model's
-//! `dt`) on its generated code when `vdyn-generated` holds an up-to-date module for it (the
-//! default), else on the generic solver,
+//! [--solver generated|generic] [--params PARAMS.yaml]`: integrates a model (trapezoidal
+//! rule + Newton, the model's `dt`) on its generated code when `vdyn-generated` holds a module
+//! of the model's structure (the default; it runs with the model file's numbers), else on the
+//! generic solver,
 //! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
 //! iterations of each step.
 //!
@@ -54,6 +55,15 @@ pub struct SimArgs {
     /// so the generated module stays valid. Before or after RUN.
     #[arg(long, global = true, value_name = "ROAD.yaml")]
     pub road: Option<PathBuf>,
+    /// Override numbers of the model file for this run: a YAML or JSON mapping from a key
+    /// path of the model file to a number or a list of numbers, e.g.
+    /// `{spring_fl.stiffness: 30000, chassis.mass: 5200, gravity: [0, 0, -9.80665]}` (a
+    /// path starts with a top-level key or the name of a body, joint, force, signal or
+    /// input; list items are named by their `name` or by their index). Both solvers run the
+    /// changed model; the generated module still fits when the change is in numbers only.
+    /// Before or after RUN.
+    #[arg(long, global = true, value_name = "PARAMS.yaml")]
+    pub params: Option<PathBuf>,
     /// Rows per simulated second in the CSV (and in what the metrics see): every step's
     /// row by default; with a rate, the rows nearest each `1/HZ` and always the last one.
     /// Before or after RUN.
@@ -100,28 +110,89 @@ pub enum Solver {
     Generic,
 }
 
-/// Whether `vdyn-generated` holds a module for `model` that is what vdyn-gen makes of the
-/// model file today: the module's `FINGERPRINT` equals that of the model's plan as lowered
-/// now (vdyn-gen's version, kernels, parameters, table coefficients, tyre files; no printing,
-/// so ~0.1 s on the truck). `Err` says why not.
-pub(crate) fn generated_module(model: &Model) -> Result<String, String> {
-    let module = vdyn_gen::codegen::module_name(model);
-    let Some(checked_in) = vdyn_generated::fingerprint(&module) else {
-        return Err(format!("vdyn-generated has no module `{module}`"));
-    };
-    let fresh = vdyn_gen::codegen::fingerprint(model).map_err(|e| e.to_string())?;
-    if checked_in != fresh {
-        return Err(format!(
-            "generated/src/{module}.rs is stale (regenerate with `cargo run -p vdyn-gen -- MODEL` and rebuild)"
-        ));
-    }
-    Ok(module)
+/// A checked-in generated module that runs a model: its name and the model file's numbers
+/// (`Plan::parameter_values`, the module's `Parameters::from_values` layout).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct GeneratedModule {
+    pub module: String,
+    pub values: Vec<f64>,
 }
 
-/// The solver a run uses: the generated module `module`, or the generic solver.
-#[derive(Debug, Clone, PartialEq, Eq)]
+impl GeneratedModule {
+    /// The module at `t, q, q̇` with the model file's numbers, integrator settings and road
+    /// (`road`: a `--road` override or the model's own, built at run time).
+    pub(crate) fn simulation(
+        &self,
+        model: &Model,
+        road: Option<&RoadSurface>,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        inputs: &[InputSample],
+    ) -> Result<Box<dyn Dynamics>, SolverError> {
+        let i = &model.integrator;
+        let settings = vdyn_runtime::compiled::StepSettings {
+            dt: i.dt,
+            max_iterations: i.max_iterations,
+            tolerance: i.tolerance,
+            max_halvings: i.max_halvings,
+        };
+        vdyn_generated::simulation_from_values(
+            &self.module,
+            &self.values,
+            road.cloned(),
+            settings,
+            t,
+            q,
+            qd,
+            inputs,
+        )
+        .unwrap_or_else(|| {
+            Err(SolverError::InvalidModel(format!(
+                "vdyn-generated has no module `{}`",
+                self.module
+            )))
+        })
+    }
+}
+
+/// The one place a run picks generated code for `model` (DESIGN §5, structure versus
+/// numbers): the module of `vdyn-generated` whose `STRUCTURE_FINGERPRINT` equals that of the
+/// model's plan as lowered now (vdyn-gen's version, kernels, folded zeros, table grids, tyre
+/// kinds; no printing, ~0.1 s on the truck), run with the model file's numbers. A model that
+/// differs from the checked-in one only in numbers (a spring rate, a mass, a table, a `.tir`
+/// value) reuses the module. `Err` says why no module fits and what to do.
+pub(crate) fn generated_module(model: &Model) -> Result<GeneratedModule, String> {
+    let module = vdyn_gen::codegen::module_name(model);
+    let Some(checked_in) = vdyn_generated::structure_fingerprint(&module) else {
+        return Err(format!(
+            "vdyn-generated has no module `{module}` (generate one with `vdyn-gen MODEL` into \
+             generated/ and rebuild, or run `--solver generic`)"
+        ));
+    };
+    let plan = vdyn_gen::codegen::lowered(model).map_err(|e| e.to_string())?;
+    let fresh = plan.structure_fingerprint();
+    if checked_in != fresh {
+        return Err(format!(
+            "generated/src/{module}.rs was generated for another structure of `{}` (structure \
+             fingerprint 0x{checked_in:016x}, the model's is 0x{fresh:016x}: a joint, an element \
+             or its kind, a table's grid, a tyre's kind or a number that is exactly zero \
+             changed; `vdyn-gen MODEL --report` lists the folded zeros): regenerate it \
+             (`vdyn-gen MODEL`) and rebuild vdyn, or run `--solver generic`",
+            model.name
+        ));
+    }
+    Ok(GeneratedModule {
+        module,
+        values: plan.parameter_values(),
+    })
+}
+
+/// The solver a run uses: a generated module with the model file's numbers, or the generic
+/// solver.
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) enum SolverChoice {
-    Generated { module: String },
+    Generated(GeneratedModule),
     Generic,
 }
 
@@ -134,8 +205,9 @@ impl SolverChoice {
     }
 
     /// The chosen solver of `model` at `t, q, q̇` with the inputs at `t`. `road`: the road
-    /// of a `--road` override (`model.road` already is its configuration), which the
-    /// generated module takes as run-time data.
+    /// the tyres run on when it is not the generated module's own (a `--road` override, or
+    /// the model's; `model.road` already is its configuration), which the generated module
+    /// takes as run-time data.
     pub(crate) fn simulation(
         &self,
         model: &Model,
@@ -146,17 +218,7 @@ impl SolverChoice {
         inputs: &[InputSample],
     ) -> Result<Box<dyn Dynamics>, SolverError> {
         match self {
-            SolverChoice::Generated { module } => match road {
-                None => vdyn_generated::simulation(module, t, q, qd, inputs),
-                Some(road) => {
-                    vdyn_generated::simulation_on_road(module, road.clone(), t, q, qd, inputs)
-                }
-            }
-            .unwrap_or_else(|| {
-                Err(SolverError::InvalidModel(format!(
-                    "vdyn-generated has no module `{module}`"
-                )))
-            }),
+            SolverChoice::Generated(module) => module.simulation(model, road, t, q, qd, inputs),
             SolverChoice::Generic => GenericSimulation::new(model.clone(), t, q, qd, inputs)
                 .map(|s| Box::new(s) as Box<dyn Dynamics>),
         }
@@ -175,7 +237,7 @@ pub(crate) fn choose_solver(
         return Ok(SolverChoice::Generic);
     }
     match (requested, generated_module(model)) {
-        (_, Ok(module)) => Ok(SolverChoice::Generated { module }),
+        (_, Ok(module)) => Ok(SolverChoice::Generated(module)),
         (Some(Solver::Generated), Err(why)) => Err(format!("--solver generated: {why}").into()),
         (_, Err(why)) => {
             eprintln!("note: using the generic solver: {why}");
@@ -184,14 +246,15 @@ pub(crate) fn choose_solver(
     }
 }
 
-/// The model of a run and its solver: the model file, the solver chosen for it (the generated
-/// module's freshness is checked against the file as written, its own road included), then
-/// the `--road` override, if any, in place of the model's road. Returns the override's road
-/// surface for the generated solver.
+/// The model of a run and its solver: the model file (with the `--params` numbers, if any),
+/// the solver chosen for it (the generated module's structure is checked against the model
+/// as run, its own road included), then the `--road` override, if any, in place of the
+/// model's road. Returns the road surface the generated solver runs on: the override's, or
+/// the model's own built at run time (the road is run-time data, not structure).
 pub(crate) fn model_and_solver(
     args: &SimArgs,
 ) -> Result<(Model, SolverChoice, Option<RoadSurface>), CmdError> {
-    let mut model = vdyn_model::load_model(&args.model)?;
+    let mut model = super::params::load_model(&args.model, args.params.as_deref())?;
     let choice = choose_solver(args.solver, &model)?;
     let road = match &args.road {
         Some(path) => {
@@ -200,9 +263,24 @@ pub(crate) fn model_and_solver(
                 .map_err(|e| format!("{}: {e}", path.display()))?;
             Some(RoadSurface(std::sync::Arc::from(surface)))
         }
-        None => None,
+        None => match &choice {
+            SolverChoice::Generated(_) if has_tyres(&model) => {
+                let surface = vdyn_formulation::road::build(&model.road)
+                    .map_err(|e| format!("{}: road: {e}", args.model.display()))?;
+                Some(RoadSurface(std::sync::Arc::from(surface)))
+            }
+            _ => None,
+        },
     };
     Ok((model, choice, road))
+}
+
+/// Whether the model has tyre elements (a road to run on).
+pub(crate) fn has_tyres(model: &Model) -> bool {
+    model
+        .forces
+        .iter()
+        .any(|f| matches!(f.kind, vdyn_formulation::model::ForceKind::Tyre(_)))
 }
 
 /// `--output-rate`: rows per simulated second, positive and finite.
