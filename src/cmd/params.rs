@@ -39,8 +39,11 @@ pub fn load_model(path: &Path, params: Option<&Path>) -> Result<Model, CmdError>
     let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
     let overrides = parse_overrides(&read(params)?)
         .map_err(|e| format!("--params {}: {e}", params.display()))?;
-    let mut document: Value =
-        serde_saphyr::from_str(&read(path)?).map_err(|e| format!("{}: {e}", path.display()))?;
+    // untyped, a YAML 1.1 `y` would read as `true` (the coordinate named `y`): only `true`
+    // and `false` are booleans here; the typed loader reads the rest as it reads the file
+    let options = serde_saphyr::options! { strict_booleans: true };
+    let mut document: Value = serde_saphyr::from_str_with_options(&read(path)?, options)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     for (key, value) in &overrides {
         apply(&mut document, key, value)
             .map_err(|e| format!("--params {}: `{key}`: {e}", params.display()))?;
@@ -203,6 +206,32 @@ mod tests {
         assert_eq!(d["forces"][0]["stiffness"], 30000.0);
         assert_eq!(d["bodies"][0]["com"][2], 0.1);
         assert_eq!(d["gravity"][2], -9.8);
+    }
+
+    #[test]
+    fn the_model_file_through_the_overrides_path_is_the_model_file() {
+        let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        let params = std::env::temp_dir().join(format!("vdyn-params-{}.yaml", std::process::id()));
+        std::fs::write(&params, "{}\n").unwrap();
+        for name in ["truck", "steered_knuckle", "tyre_rig"] {
+            let path = root.join(format!("models/{name}.yaml"));
+            let plain = format!("{:?}", load_model(&path, None).unwrap());
+            let through = format!("{:?}", load_model(&path, Some(&params)).unwrap());
+            let first = plain
+                .bytes()
+                .zip(through.bytes())
+                .position(|(a, b)| a != b)
+                .unwrap_or(plain.len().min(through.len()));
+            let around =
+                |s: &str| s[first.saturating_sub(200)..(first + 200).min(s.len())].to_string();
+            assert!(
+                plain == through,
+                "{name}: {}\n  vs\n{}",
+                around(&plain),
+                around(&through)
+            );
+        }
+        let _ = std::fs::remove_file(&params);
     }
 
     #[test]
