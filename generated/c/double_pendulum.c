@@ -406,10 +406,10 @@ static vdyn_state_ref state_ref(double_pendulum_state *s)
     return r;
 }
 
-double_pendulum_status double_pendulum_step(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double_pendulum_outputs *outputs)
+/* double_pendulum_step into the caller's matrices (the loader's step, double_pendulum_model_api). */
+static double_pendulum_status step_into(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double_pendulum_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    double_pendulum_matrices m;
     double work[VDYN_STEP_WORK(DOUBLE_PENDULUM_NQ)];
     double_pendulum_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -417,8 +417,13 @@ double_pendulum_status double_pendulum_step(double_pendulum_state *state, const 
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+double_pendulum_status double_pendulum_step(double_pendulum_state *state, const double_pendulum_params *p, const double_pendulum_inputs *inputs, double_pendulum_outputs *outputs)
+{
+    double_pendulum_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *double_pendulum_table(double_pendulum_params *p, int k)
@@ -438,4 +443,73 @@ int double_pendulum_init(double_pendulum_state *state, const double_pendulum_par
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    double_pendulum_default_params((double_pendulum_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    double_pendulum_precompute((double_pendulum_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(double_pendulum_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((double_pendulum_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((double_pendulum_state *)s, (const double_pendulum_params *)p, (const double_pendulum_inputs *)inputs,
+                     (double_pendulum_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "double_pendulum",
+    .fingerprint = DOUBLE_PENDULUM_FINGERPRINT,
+    .nq = DOUBLE_PENDULUM_NQ,
+    .ni = DOUBLE_PENDULUM_NI,
+    .no = DOUBLE_PENDULUM_NO,
+    .ntables = DOUBLE_PENDULUM_N_TABLES,
+    .nb = 2,
+    .params_size = sizeof(double_pendulum_params),
+    .state_size = sizeof(double_pendulum_state),
+    .inputs_size = sizeof(double_pendulum_inputs),
+    .matrices_size = sizeof(double_pendulum_matrices),
+    .state_t = offsetof(double_pendulum_state, t),
+    .state_q = offsetof(double_pendulum_state, q),
+    .state_qd = offsetof(double_pendulum_state, qd),
+    .state_qdd = offsetof(double_pendulum_state, qdd),
+    .state_table_clamps = offsetof(double_pendulum_state, table_clamps),
+    .state_recovered_steps = offsetof(double_pendulum_state, recovered_steps),
+    .state_table_exits = offsetof(double_pendulum_state, table_exits),
+    .inputs_value = offsetof(double_pendulum_inputs, value),
+    .inputs_rate = offsetof(double_pendulum_inputs, rate),
+    .inputs_accel = offsetof(double_pendulum_inputs, accel),
+    .mass_offset = offsetof(double_pendulum_matrices, mass),
+    .forces_offset = offsetof(double_pendulum_matrices, forces),
+    .stiffness_offset = offsetof(double_pendulum_matrices, stiffness),
+    .damping_offset = offsetof(double_pendulum_matrices, damping),
+    .params_invalid_body = offsetof(double_pendulum_params, invalid_body),
+    .params_body_defect = offsetof(double_pendulum_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = double_pendulum_coordinate_name,
+    .input_name = double_pendulum_input_name,
+    .body_name = double_pendulum_body_name,
+    .table_name = double_pendulum_table_name,
+};
+
+const vdyn_model_api *double_pendulum_model_api(void)
+{
+    return &model_api;
 }

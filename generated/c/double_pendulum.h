@@ -162,6 +162,10 @@ const char *double_pendulum_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *double_pendulum_table(double_pendulum_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *double_pendulum_model_api(void);
+
 /* The kernels. double_pendulum_default_params calls double_pendulum_precompute; double_pendulum_step calls
  * double_pendulum_evaluate and double_pendulum_tangent_solve. double_pendulum_mass_matrix, double_pendulum_generalized_forces and
  * double_pendulum_tangent_matrices each compute a part of double_pendulum_evaluate's entries (bit-identical),

@@ -511,10 +511,10 @@ static vdyn_state_ref state_ref(driven_cart_state *s)
     return r;
 }
 
-driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs)
+/* driven_cart_step into the caller's matrices (the loader's step, driven_cart_model_api). */
+static driven_cart_status step_into(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    driven_cart_matrices m;
     double work[VDYN_STEP_WORK(DRIVEN_CART_NQ)];
     driven_cart_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -522,8 +522,13 @@ driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+driven_cart_status driven_cart_step(driven_cart_state *state, const driven_cart_params *p, const driven_cart_inputs *inputs, driven_cart_outputs *outputs)
+{
+    driven_cart_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *driven_cart_table(driven_cart_params *p, int k)
@@ -543,4 +548,73 @@ int driven_cart_init(driven_cart_state *state, const driven_cart_params *p, cons
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    driven_cart_default_params((driven_cart_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    driven_cart_precompute((driven_cart_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(driven_cart_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((driven_cart_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((driven_cart_state *)s, (const driven_cart_params *)p, (const driven_cart_inputs *)inputs,
+                     (driven_cart_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "driven_cart",
+    .fingerprint = DRIVEN_CART_FINGERPRINT,
+    .nq = DRIVEN_CART_NQ,
+    .ni = DRIVEN_CART_NI,
+    .no = DRIVEN_CART_NO,
+    .ntables = DRIVEN_CART_N_TABLES,
+    .nb = 2,
+    .params_size = sizeof(driven_cart_params),
+    .state_size = sizeof(driven_cart_state),
+    .inputs_size = sizeof(driven_cart_inputs),
+    .matrices_size = sizeof(driven_cart_matrices),
+    .state_t = offsetof(driven_cart_state, t),
+    .state_q = offsetof(driven_cart_state, q),
+    .state_qd = offsetof(driven_cart_state, qd),
+    .state_qdd = offsetof(driven_cart_state, qdd),
+    .state_table_clamps = offsetof(driven_cart_state, table_clamps),
+    .state_recovered_steps = offsetof(driven_cart_state, recovered_steps),
+    .state_table_exits = offsetof(driven_cart_state, table_exits),
+    .inputs_value = offsetof(driven_cart_inputs, value),
+    .inputs_rate = offsetof(driven_cart_inputs, rate),
+    .inputs_accel = offsetof(driven_cart_inputs, accel),
+    .mass_offset = offsetof(driven_cart_matrices, mass),
+    .forces_offset = offsetof(driven_cart_matrices, forces),
+    .stiffness_offset = offsetof(driven_cart_matrices, stiffness),
+    .damping_offset = offsetof(driven_cart_matrices, damping),
+    .params_invalid_body = offsetof(driven_cart_params, invalid_body),
+    .params_body_defect = offsetof(driven_cart_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = driven_cart_coordinate_name,
+    .input_name = driven_cart_input_name,
+    .body_name = driven_cart_body_name,
+    .table_name = driven_cart_table_name,
+};
+
+const vdyn_model_api *driven_cart_model_api(void)
+{
+    return &model_api;
 }

@@ -178,6 +178,10 @@ const char *driven_cart_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *driven_cart_table(driven_cart_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *driven_cart_model_api(void);
+
 /* The kernels. driven_cart_default_params calls driven_cart_precompute; driven_cart_step calls
  * driven_cart_evaluate and driven_cart_tangent_solve. driven_cart_mass_matrix, driven_cart_generalized_forces and
  * driven_cart_tangent_matrices each compute a part of driven_cart_evaluate's entries (bit-identical),

@@ -5661,10 +5661,10 @@ static vdyn_state_ref state_ref(floating_tree_state *s)
     return r;
 }
 
-floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs)
+/* floating_tree_step into the caller's matrices (the loader's step, floating_tree_model_api). */
+static floating_tree_status step_into(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    floating_tree_matrices m;
     double work[VDYN_STEP_WORK(FLOATING_TREE_NQ)];
     floating_tree_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -5672,8 +5672,13 @@ floating_tree_status floating_tree_step(floating_tree_state *state, const floati
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+floating_tree_status floating_tree_step(floating_tree_state *state, const floating_tree_params *p, const floating_tree_inputs *inputs, floating_tree_outputs *outputs)
+{
+    floating_tree_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *floating_tree_table(floating_tree_params *p, int k)
@@ -5693,4 +5698,73 @@ int floating_tree_init(floating_tree_state *state, const floating_tree_params *p
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    floating_tree_default_params((floating_tree_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    floating_tree_precompute((floating_tree_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(floating_tree_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((floating_tree_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((floating_tree_state *)s, (const floating_tree_params *)p, (const floating_tree_inputs *)inputs,
+                     (floating_tree_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "floating_tree",
+    .fingerprint = FLOATING_TREE_FINGERPRINT,
+    .nq = FLOATING_TREE_NQ,
+    .ni = FLOATING_TREE_NI,
+    .no = FLOATING_TREE_NO,
+    .ntables = FLOATING_TREE_N_TABLES,
+    .nb = 4,
+    .params_size = sizeof(floating_tree_params),
+    .state_size = sizeof(floating_tree_state),
+    .inputs_size = sizeof(floating_tree_inputs),
+    .matrices_size = sizeof(floating_tree_matrices),
+    .state_t = offsetof(floating_tree_state, t),
+    .state_q = offsetof(floating_tree_state, q),
+    .state_qd = offsetof(floating_tree_state, qd),
+    .state_qdd = offsetof(floating_tree_state, qdd),
+    .state_table_clamps = offsetof(floating_tree_state, table_clamps),
+    .state_recovered_steps = offsetof(floating_tree_state, recovered_steps),
+    .state_table_exits = offsetof(floating_tree_state, table_exits),
+    .inputs_value = offsetof(floating_tree_inputs, value),
+    .inputs_rate = offsetof(floating_tree_inputs, rate),
+    .inputs_accel = offsetof(floating_tree_inputs, accel),
+    .mass_offset = offsetof(floating_tree_matrices, mass),
+    .forces_offset = offsetof(floating_tree_matrices, forces),
+    .stiffness_offset = offsetof(floating_tree_matrices, stiffness),
+    .damping_offset = offsetof(floating_tree_matrices, damping),
+    .params_invalid_body = offsetof(floating_tree_params, invalid_body),
+    .params_body_defect = offsetof(floating_tree_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = floating_tree_coordinate_name,
+    .input_name = floating_tree_input_name,
+    .body_name = floating_tree_body_name,
+    .table_name = floating_tree_table_name,
+};
+
+const vdyn_model_api *floating_tree_model_api(void)
+{
+    return &model_api;
 }

@@ -184,6 +184,10 @@ const char *floating_tree_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *floating_tree_table(floating_tree_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *floating_tree_model_api(void);
+
 /* The kernels. floating_tree_default_params calls floating_tree_precompute; floating_tree_step calls
  * floating_tree_evaluate and floating_tree_tangent_solve. floating_tree_mass_matrix, floating_tree_generalized_forces and
  * floating_tree_tangent_matrices each compute a part of floating_tree_evaluate's entries (bit-identical),

@@ -967,10 +967,10 @@ static vdyn_state_ref state_ref(macro_linear_state *s)
     return r;
 }
 
-macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs)
+/* macro_linear_step into the caller's matrices (the loader's step, macro_linear_model_api). */
+static macro_linear_status step_into(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    macro_linear_matrices m;
     double work[VDYN_STEP_WORK(MACRO_LINEAR_NQ)];
     macro_linear_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -978,8 +978,13 @@ macro_linear_status macro_linear_step(macro_linear_state *state, const macro_lin
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+macro_linear_status macro_linear_step(macro_linear_state *state, const macro_linear_params *p, const macro_linear_inputs *inputs, macro_linear_outputs *outputs)
+{
+    macro_linear_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *macro_linear_table(macro_linear_params *p, int k)
@@ -999,4 +1004,73 @@ int macro_linear_init(macro_linear_state *state, const macro_linear_params *p, c
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    macro_linear_default_params((macro_linear_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    macro_linear_precompute((macro_linear_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(macro_linear_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((macro_linear_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((macro_linear_state *)s, (const macro_linear_params *)p, (const macro_linear_inputs *)inputs,
+                     (macro_linear_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "macro_linear",
+    .fingerprint = MACRO_LINEAR_FINGERPRINT,
+    .nq = MACRO_LINEAR_NQ,
+    .ni = MACRO_LINEAR_NI,
+    .no = MACRO_LINEAR_NO,
+    .ntables = MACRO_LINEAR_N_TABLES,
+    .nb = 1,
+    .params_size = sizeof(macro_linear_params),
+    .state_size = sizeof(macro_linear_state),
+    .inputs_size = sizeof(macro_linear_inputs),
+    .matrices_size = sizeof(macro_linear_matrices),
+    .state_t = offsetof(macro_linear_state, t),
+    .state_q = offsetof(macro_linear_state, q),
+    .state_qd = offsetof(macro_linear_state, qd),
+    .state_qdd = offsetof(macro_linear_state, qdd),
+    .state_table_clamps = offsetof(macro_linear_state, table_clamps),
+    .state_recovered_steps = offsetof(macro_linear_state, recovered_steps),
+    .state_table_exits = offsetof(macro_linear_state, table_exits),
+    .inputs_value = offsetof(macro_linear_inputs, value),
+    .inputs_rate = offsetof(macro_linear_inputs, rate),
+    .inputs_accel = offsetof(macro_linear_inputs, accel),
+    .mass_offset = offsetof(macro_linear_matrices, mass),
+    .forces_offset = offsetof(macro_linear_matrices, forces),
+    .stiffness_offset = offsetof(macro_linear_matrices, stiffness),
+    .damping_offset = offsetof(macro_linear_matrices, damping),
+    .params_invalid_body = offsetof(macro_linear_params, invalid_body),
+    .params_body_defect = offsetof(macro_linear_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = macro_linear_coordinate_name,
+    .input_name = macro_linear_input_name,
+    .body_name = macro_linear_body_name,
+    .table_name = macro_linear_table_name,
+};
+
+const vdyn_model_api *macro_linear_model_api(void)
+{
+    return &model_api;
 }

@@ -171,6 +171,10 @@ const char *macro_linear_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *macro_linear_table(macro_linear_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *macro_linear_model_api(void);
+
 /* The kernels. macro_linear_default_params calls macro_linear_precompute; macro_linear_step calls
  * macro_linear_evaluate and macro_linear_tangent_solve. macro_linear_mass_matrix, macro_linear_generalized_forces and
  * macro_linear_tangent_matrices each compute a part of macro_linear_evaluate's entries (bit-identical),

@@ -215,10 +215,10 @@ static vdyn_state_ref state_ref(pendulum_state *s)
     return r;
 }
 
-pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs)
+/* pendulum_step into the caller's matrices (the loader's step, pendulum_model_api). */
+static pendulum_status step_into(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    pendulum_matrices m;
     double work[VDYN_STEP_WORK(PENDULUM_NQ)];
     pendulum_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -226,8 +226,13 @@ pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, c
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+pendulum_status pendulum_step(pendulum_state *state, const pendulum_params *p, const pendulum_inputs *inputs, pendulum_outputs *outputs)
+{
+    pendulum_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *pendulum_table(pendulum_params *p, int k)
@@ -247,4 +252,73 @@ int pendulum_init(pendulum_state *state, const pendulum_params *p, const pendulu
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    pendulum_default_params((pendulum_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    pendulum_precompute((pendulum_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(pendulum_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((pendulum_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((pendulum_state *)s, (const pendulum_params *)p, (const pendulum_inputs *)inputs,
+                     (pendulum_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "pendulum",
+    .fingerprint = PENDULUM_FINGERPRINT,
+    .nq = PENDULUM_NQ,
+    .ni = PENDULUM_NI,
+    .no = PENDULUM_NO,
+    .ntables = PENDULUM_N_TABLES,
+    .nb = 1,
+    .params_size = sizeof(pendulum_params),
+    .state_size = sizeof(pendulum_state),
+    .inputs_size = sizeof(pendulum_inputs),
+    .matrices_size = sizeof(pendulum_matrices),
+    .state_t = offsetof(pendulum_state, t),
+    .state_q = offsetof(pendulum_state, q),
+    .state_qd = offsetof(pendulum_state, qd),
+    .state_qdd = offsetof(pendulum_state, qdd),
+    .state_table_clamps = offsetof(pendulum_state, table_clamps),
+    .state_recovered_steps = offsetof(pendulum_state, recovered_steps),
+    .state_table_exits = offsetof(pendulum_state, table_exits),
+    .inputs_value = offsetof(pendulum_inputs, value),
+    .inputs_rate = offsetof(pendulum_inputs, rate),
+    .inputs_accel = offsetof(pendulum_inputs, accel),
+    .mass_offset = offsetof(pendulum_matrices, mass),
+    .forces_offset = offsetof(pendulum_matrices, forces),
+    .stiffness_offset = offsetof(pendulum_matrices, stiffness),
+    .damping_offset = offsetof(pendulum_matrices, damping),
+    .params_invalid_body = offsetof(pendulum_params, invalid_body),
+    .params_body_defect = offsetof(pendulum_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = pendulum_coordinate_name,
+    .input_name = pendulum_input_name,
+    .body_name = pendulum_body_name,
+    .table_name = pendulum_table_name,
+};
+
+const vdyn_model_api *pendulum_model_api(void)
+{
+    return &model_api;
 }

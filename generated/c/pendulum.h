@@ -161,6 +161,10 @@ const char *pendulum_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *pendulum_table(pendulum_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *pendulum_model_api(void);
+
 /* The kernels. pendulum_default_params calls pendulum_precompute; pendulum_step calls
  * pendulum_evaluate and pendulum_tangent_solve. pendulum_mass_matrix, pendulum_generalized_forces and
  * pendulum_tangent_matrices each compute a part of pendulum_evaluate's entries (bit-identical),

@@ -212,10 +212,10 @@ static vdyn_state_ref state_ref(prismatic_line_state *s)
     return r;
 }
 
-prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs)
+/* prismatic_line_step into the caller's matrices (the loader's step, prismatic_line_model_api). */
+static prismatic_line_status step_into(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    prismatic_line_matrices m;
     double work[VDYN_STEP_WORK(PRISMATIC_LINE_NQ)];
     prismatic_line_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -223,8 +223,13 @@ prismatic_line_status prismatic_line_step(prismatic_line_state *state, const pri
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+prismatic_line_status prismatic_line_step(prismatic_line_state *state, const prismatic_line_params *p, const prismatic_line_inputs *inputs, prismatic_line_outputs *outputs)
+{
+    prismatic_line_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *prismatic_line_table(prismatic_line_params *p, int k)
@@ -244,4 +249,73 @@ int prismatic_line_init(prismatic_line_state *state, const prismatic_line_params
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    prismatic_line_default_params((prismatic_line_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    prismatic_line_precompute((prismatic_line_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(prismatic_line_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((prismatic_line_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((prismatic_line_state *)s, (const prismatic_line_params *)p, (const prismatic_line_inputs *)inputs,
+                     (prismatic_line_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "prismatic_line",
+    .fingerprint = PRISMATIC_LINE_FINGERPRINT,
+    .nq = PRISMATIC_LINE_NQ,
+    .ni = PRISMATIC_LINE_NI,
+    .no = PRISMATIC_LINE_NO,
+    .ntables = PRISMATIC_LINE_N_TABLES,
+    .nb = 1,
+    .params_size = sizeof(prismatic_line_params),
+    .state_size = sizeof(prismatic_line_state),
+    .inputs_size = sizeof(prismatic_line_inputs),
+    .matrices_size = sizeof(prismatic_line_matrices),
+    .state_t = offsetof(prismatic_line_state, t),
+    .state_q = offsetof(prismatic_line_state, q),
+    .state_qd = offsetof(prismatic_line_state, qd),
+    .state_qdd = offsetof(prismatic_line_state, qdd),
+    .state_table_clamps = offsetof(prismatic_line_state, table_clamps),
+    .state_recovered_steps = offsetof(prismatic_line_state, recovered_steps),
+    .state_table_exits = offsetof(prismatic_line_state, table_exits),
+    .inputs_value = offsetof(prismatic_line_inputs, value),
+    .inputs_rate = offsetof(prismatic_line_inputs, rate),
+    .inputs_accel = offsetof(prismatic_line_inputs, accel),
+    .mass_offset = offsetof(prismatic_line_matrices, mass),
+    .forces_offset = offsetof(prismatic_line_matrices, forces),
+    .stiffness_offset = offsetof(prismatic_line_matrices, stiffness),
+    .damping_offset = offsetof(prismatic_line_matrices, damping),
+    .params_invalid_body = offsetof(prismatic_line_params, invalid_body),
+    .params_body_defect = offsetof(prismatic_line_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = prismatic_line_coordinate_name,
+    .input_name = prismatic_line_input_name,
+    .body_name = prismatic_line_body_name,
+    .table_name = prismatic_line_table_name,
+};
+
+const vdyn_model_api *prismatic_line_model_api(void)
+{
+    return &model_api;
 }

@@ -167,6 +167,10 @@ const char *prismatic_line_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *prismatic_line_table(prismatic_line_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *prismatic_line_model_api(void);
+
 /* The kernels. prismatic_line_default_params calls prismatic_line_precompute; prismatic_line_step calls
  * prismatic_line_evaluate and prismatic_line_tangent_solve. prismatic_line_mass_matrix, prismatic_line_generalized_forces and
  * prismatic_line_tangent_matrices each compute a part of prismatic_line_evaluate's entries (bit-identical),

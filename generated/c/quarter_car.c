@@ -315,10 +315,10 @@ static vdyn_state_ref state_ref(quarter_car_state *s)
     return r;
 }
 
-quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs)
+/* quarter_car_step into the caller's matrices (the loader's step, quarter_car_model_api). */
+static quarter_car_status step_into(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    quarter_car_matrices m;
     double work[VDYN_STEP_WORK(QUARTER_CAR_NQ)];
     quarter_car_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -326,8 +326,13 @@ quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+quarter_car_status quarter_car_step(quarter_car_state *state, const quarter_car_params *p, const quarter_car_inputs *inputs, quarter_car_outputs *outputs)
+{
+    quarter_car_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *quarter_car_table(quarter_car_params *p, int k)
@@ -347,4 +352,73 @@ int quarter_car_init(quarter_car_state *state, const quarter_car_params *p, cons
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    quarter_car_default_params((quarter_car_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    quarter_car_precompute((quarter_car_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(quarter_car_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((quarter_car_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((quarter_car_state *)s, (const quarter_car_params *)p, (const quarter_car_inputs *)inputs,
+                     (quarter_car_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "quarter_car",
+    .fingerprint = QUARTER_CAR_FINGERPRINT,
+    .nq = QUARTER_CAR_NQ,
+    .ni = QUARTER_CAR_NI,
+    .no = QUARTER_CAR_NO,
+    .ntables = QUARTER_CAR_N_TABLES,
+    .nb = 2,
+    .params_size = sizeof(quarter_car_params),
+    .state_size = sizeof(quarter_car_state),
+    .inputs_size = sizeof(quarter_car_inputs),
+    .matrices_size = sizeof(quarter_car_matrices),
+    .state_t = offsetof(quarter_car_state, t),
+    .state_q = offsetof(quarter_car_state, q),
+    .state_qd = offsetof(quarter_car_state, qd),
+    .state_qdd = offsetof(quarter_car_state, qdd),
+    .state_table_clamps = offsetof(quarter_car_state, table_clamps),
+    .state_recovered_steps = offsetof(quarter_car_state, recovered_steps),
+    .state_table_exits = offsetof(quarter_car_state, table_exits),
+    .inputs_value = offsetof(quarter_car_inputs, value),
+    .inputs_rate = offsetof(quarter_car_inputs, rate),
+    .inputs_accel = offsetof(quarter_car_inputs, accel),
+    .mass_offset = offsetof(quarter_car_matrices, mass),
+    .forces_offset = offsetof(quarter_car_matrices, forces),
+    .stiffness_offset = offsetof(quarter_car_matrices, stiffness),
+    .damping_offset = offsetof(quarter_car_matrices, damping),
+    .params_invalid_body = offsetof(quarter_car_params, invalid_body),
+    .params_body_defect = offsetof(quarter_car_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = quarter_car_coordinate_name,
+    .input_name = quarter_car_input_name,
+    .body_name = quarter_car_body_name,
+    .table_name = quarter_car_table_name,
+};
+
+const vdyn_model_api *quarter_car_model_api(void)
+{
+    return &model_api;
 }

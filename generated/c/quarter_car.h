@@ -177,6 +177,10 @@ const char *quarter_car_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *quarter_car_table(quarter_car_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *quarter_car_model_api(void);
+
 /* The kernels. quarter_car_default_params calls quarter_car_precompute; quarter_car_step calls
  * quarter_car_evaluate and quarter_car_tangent_solve. quarter_car_mass_matrix, quarter_car_generalized_forces and
  * quarter_car_tangent_matrices each compute a part of quarter_car_evaluate's entries (bit-identical),

@@ -921,10 +921,10 @@ static vdyn_state_ref state_ref(roll_bar_axle_state *s)
     return r;
 }
 
-roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, roll_bar_axle_outputs *outputs)
+/* roll_bar_axle_step into the caller's matrices (the loader's step, roll_bar_axle_model_api). */
+static roll_bar_axle_status step_into(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, roll_bar_axle_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    roll_bar_axle_matrices m;
     double work[VDYN_STEP_WORK(ROLL_BAR_AXLE_NQ)];
     roll_bar_axle_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -932,8 +932,13 @@ roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_b
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+roll_bar_axle_status roll_bar_axle_step(roll_bar_axle_state *state, const roll_bar_axle_params *p, const roll_bar_axle_inputs *inputs, roll_bar_axle_outputs *outputs)
+{
+    roll_bar_axle_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *roll_bar_axle_table(roll_bar_axle_params *p, int k)
@@ -953,4 +958,73 @@ int roll_bar_axle_init(roll_bar_axle_state *state, const roll_bar_axle_params *p
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    roll_bar_axle_default_params((roll_bar_axle_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    roll_bar_axle_precompute((roll_bar_axle_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(roll_bar_axle_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((roll_bar_axle_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((roll_bar_axle_state *)s, (const roll_bar_axle_params *)p, (const roll_bar_axle_inputs *)inputs,
+                     (roll_bar_axle_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "roll_bar_axle",
+    .fingerprint = ROLL_BAR_AXLE_FINGERPRINT,
+    .nq = ROLL_BAR_AXLE_NQ,
+    .ni = ROLL_BAR_AXLE_NI,
+    .no = ROLL_BAR_AXLE_NO,
+    .ntables = ROLL_BAR_AXLE_N_TABLES,
+    .nb = 3,
+    .params_size = sizeof(roll_bar_axle_params),
+    .state_size = sizeof(roll_bar_axle_state),
+    .inputs_size = sizeof(roll_bar_axle_inputs),
+    .matrices_size = sizeof(roll_bar_axle_matrices),
+    .state_t = offsetof(roll_bar_axle_state, t),
+    .state_q = offsetof(roll_bar_axle_state, q),
+    .state_qd = offsetof(roll_bar_axle_state, qd),
+    .state_qdd = offsetof(roll_bar_axle_state, qdd),
+    .state_table_clamps = offsetof(roll_bar_axle_state, table_clamps),
+    .state_recovered_steps = offsetof(roll_bar_axle_state, recovered_steps),
+    .state_table_exits = offsetof(roll_bar_axle_state, table_exits),
+    .inputs_value = offsetof(roll_bar_axle_inputs, value),
+    .inputs_rate = offsetof(roll_bar_axle_inputs, rate),
+    .inputs_accel = offsetof(roll_bar_axle_inputs, accel),
+    .mass_offset = offsetof(roll_bar_axle_matrices, mass),
+    .forces_offset = offsetof(roll_bar_axle_matrices, forces),
+    .stiffness_offset = offsetof(roll_bar_axle_matrices, stiffness),
+    .damping_offset = offsetof(roll_bar_axle_matrices, damping),
+    .params_invalid_body = offsetof(roll_bar_axle_params, invalid_body),
+    .params_body_defect = offsetof(roll_bar_axle_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = roll_bar_axle_coordinate_name,
+    .input_name = roll_bar_axle_input_name,
+    .body_name = roll_bar_axle_body_name,
+    .table_name = roll_bar_axle_table_name,
+};
+
+const vdyn_model_api *roll_bar_axle_model_api(void)
+{
+    return &model_api;
 }

@@ -199,6 +199,10 @@ const char *roll_bar_axle_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *roll_bar_axle_table(roll_bar_axle_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *roll_bar_axle_model_api(void);
+
 /* The kernels. roll_bar_axle_default_params calls roll_bar_axle_precompute; roll_bar_axle_step calls
  * roll_bar_axle_evaluate and roll_bar_axle_tangent_solve. roll_bar_axle_mass_matrix, roll_bar_axle_generalized_forces and
  * roll_bar_axle_tangent_matrices each compute a part of roll_bar_axle_evaluate's entries (bit-identical),

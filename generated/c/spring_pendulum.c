@@ -390,10 +390,10 @@ static vdyn_state_ref state_ref(spring_pendulum_state *s)
     return r;
 }
 
-spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs)
+/* spring_pendulum_step into the caller's matrices (the loader's step, spring_pendulum_model_api). */
+static spring_pendulum_status step_into(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    spring_pendulum_matrices m;
     double work[VDYN_STEP_WORK(SPRING_PENDULUM_NQ)];
     spring_pendulum_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -401,8 +401,13 @@ spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const 
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+spring_pendulum_status spring_pendulum_step(spring_pendulum_state *state, const spring_pendulum_params *p, const spring_pendulum_inputs *inputs, spring_pendulum_outputs *outputs)
+{
+    spring_pendulum_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *spring_pendulum_table(spring_pendulum_params *p, int k)
@@ -422,4 +427,73 @@ int spring_pendulum_init(spring_pendulum_state *state, const spring_pendulum_par
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    spring_pendulum_default_params((spring_pendulum_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    spring_pendulum_precompute((spring_pendulum_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(spring_pendulum_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((spring_pendulum_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((spring_pendulum_state *)s, (const spring_pendulum_params *)p, (const spring_pendulum_inputs *)inputs,
+                     (spring_pendulum_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "spring_pendulum",
+    .fingerprint = SPRING_PENDULUM_FINGERPRINT,
+    .nq = SPRING_PENDULUM_NQ,
+    .ni = SPRING_PENDULUM_NI,
+    .no = SPRING_PENDULUM_NO,
+    .ntables = SPRING_PENDULUM_N_TABLES,
+    .nb = 2,
+    .params_size = sizeof(spring_pendulum_params),
+    .state_size = sizeof(spring_pendulum_state),
+    .inputs_size = sizeof(spring_pendulum_inputs),
+    .matrices_size = sizeof(spring_pendulum_matrices),
+    .state_t = offsetof(spring_pendulum_state, t),
+    .state_q = offsetof(spring_pendulum_state, q),
+    .state_qd = offsetof(spring_pendulum_state, qd),
+    .state_qdd = offsetof(spring_pendulum_state, qdd),
+    .state_table_clamps = offsetof(spring_pendulum_state, table_clamps),
+    .state_recovered_steps = offsetof(spring_pendulum_state, recovered_steps),
+    .state_table_exits = offsetof(spring_pendulum_state, table_exits),
+    .inputs_value = offsetof(spring_pendulum_inputs, value),
+    .inputs_rate = offsetof(spring_pendulum_inputs, rate),
+    .inputs_accel = offsetof(spring_pendulum_inputs, accel),
+    .mass_offset = offsetof(spring_pendulum_matrices, mass),
+    .forces_offset = offsetof(spring_pendulum_matrices, forces),
+    .stiffness_offset = offsetof(spring_pendulum_matrices, stiffness),
+    .damping_offset = offsetof(spring_pendulum_matrices, damping),
+    .params_invalid_body = offsetof(spring_pendulum_params, invalid_body),
+    .params_body_defect = offsetof(spring_pendulum_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = spring_pendulum_coordinate_name,
+    .input_name = spring_pendulum_input_name,
+    .body_name = spring_pendulum_body_name,
+    .table_name = spring_pendulum_table_name,
+};
+
+const vdyn_model_api *spring_pendulum_model_api(void)
+{
+    return &model_api;
 }

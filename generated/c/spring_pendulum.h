@@ -168,6 +168,10 @@ const char *spring_pendulum_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *spring_pendulum_table(spring_pendulum_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *spring_pendulum_model_api(void);
+
 /* The kernels. spring_pendulum_default_params calls spring_pendulum_precompute; spring_pendulum_step calls
  * spring_pendulum_evaluate and spring_pendulum_tangent_solve. spring_pendulum_mass_matrix, spring_pendulum_generalized_forces and
  * spring_pendulum_tangent_matrices each compute a part of spring_pendulum_evaluate's entries (bit-identical),

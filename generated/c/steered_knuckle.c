@@ -2501,10 +2501,10 @@ static vdyn_state_ref state_ref(steered_knuckle_state *s)
     return r;
 }
 
-steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs)
+/* steered_knuckle_step into the caller's matrices (the loader's step, steered_knuckle_model_api). */
+static steered_knuckle_status step_into(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    steered_knuckle_matrices m;
     double work[VDYN_STEP_WORK(STEERED_KNUCKLE_NQ)];
     steered_knuckle_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -2512,8 +2512,13 @@ steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const 
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+steered_knuckle_status steered_knuckle_step(steered_knuckle_state *state, const steered_knuckle_params *p, const steered_knuckle_inputs *inputs, steered_knuckle_outputs *outputs)
+{
+    steered_knuckle_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *steered_knuckle_table(steered_knuckle_params *p, int k)
@@ -2533,4 +2538,73 @@ int steered_knuckle_init(steered_knuckle_state *state, const steered_knuckle_par
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    steered_knuckle_default_params((steered_knuckle_params *)p);
+}
+
+static void api_precompute(void *p)
+{
+    steered_knuckle_precompute((steered_knuckle_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(steered_knuckle_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((steered_knuckle_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((steered_knuckle_state *)s, (const steered_knuckle_params *)p, (const steered_knuckle_inputs *)inputs,
+                     (steered_knuckle_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "steered_knuckle",
+    .fingerprint = STEERED_KNUCKLE_FINGERPRINT,
+    .nq = STEERED_KNUCKLE_NQ,
+    .ni = STEERED_KNUCKLE_NI,
+    .no = STEERED_KNUCKLE_NO,
+    .ntables = STEERED_KNUCKLE_N_TABLES,
+    .nb = 3,
+    .params_size = sizeof(steered_knuckle_params),
+    .state_size = sizeof(steered_knuckle_state),
+    .inputs_size = sizeof(steered_knuckle_inputs),
+    .matrices_size = sizeof(steered_knuckle_matrices),
+    .state_t = offsetof(steered_knuckle_state, t),
+    .state_q = offsetof(steered_knuckle_state, q),
+    .state_qd = offsetof(steered_knuckle_state, qd),
+    .state_qdd = offsetof(steered_knuckle_state, qdd),
+    .state_table_clamps = offsetof(steered_knuckle_state, table_clamps),
+    .state_recovered_steps = offsetof(steered_knuckle_state, recovered_steps),
+    .state_table_exits = offsetof(steered_knuckle_state, table_exits),
+    .inputs_value = offsetof(steered_knuckle_inputs, value),
+    .inputs_rate = offsetof(steered_knuckle_inputs, rate),
+    .inputs_accel = offsetof(steered_knuckle_inputs, accel),
+    .mass_offset = offsetof(steered_knuckle_matrices, mass),
+    .forces_offset = offsetof(steered_knuckle_matrices, forces),
+    .stiffness_offset = offsetof(steered_knuckle_matrices, stiffness),
+    .damping_offset = offsetof(steered_knuckle_matrices, damping),
+    .params_invalid_body = offsetof(steered_knuckle_params, invalid_body),
+    .params_body_defect = offsetof(steered_knuckle_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = steered_knuckle_coordinate_name,
+    .input_name = steered_knuckle_input_name,
+    .body_name = steered_knuckle_body_name,
+    .table_name = steered_knuckle_table_name,
+};
+
+const vdyn_model_api *steered_knuckle_model_api(void)
+{
+    return &model_api;
 }

@@ -186,6 +186,10 @@ const char *steered_knuckle_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *steered_knuckle_table(steered_knuckle_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *steered_knuckle_model_api(void);
+
 /* The kernels. steered_knuckle_default_params calls steered_knuckle_precompute; steered_knuckle_step calls
  * steered_knuckle_evaluate and steered_knuckle_tangent_solve. steered_knuckle_mass_matrix, steered_knuckle_generalized_forces and
  * steered_knuckle_tangent_matrices each compute a part of steered_knuckle_evaluate's entries (bit-identical),

@@ -330,6 +330,10 @@ const char *truck_table_name(int k);
  * at run time: the step reads it there. */
 vdyn_table *truck_table(truck_params *p, int k);
 
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *truck_model_api(void);
+
 /* The kernels. truck_default_params calls truck_precompute; truck_step calls
  * truck_evaluate and truck_tangent_solve. truck_mass_matrix, truck_generalized_forces and
  * truck_tangent_matrices each compute a part of truck_evaluate's entries (bit-identical),

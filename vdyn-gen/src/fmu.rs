@@ -156,21 +156,29 @@ pub fn write_fmu(
     out_dir: &Path,
 ) -> Result<PathBuf, FmuError> {
     let spec = spec(model, plan, speed)?;
-    let c = crate::codegen::c_printer::print(plan).map_err(|e| FmuError::Model(e.to_string()))?;
+    let sources = model_c_sources(plan).map_err(|e| FmuError::Model(e.to_string()))?;
+    build(&spec, &sources, out_dir)
+}
+
+/// Every C file of a shared library of `plan` (name, text): the generated header, source and
+/// table data (`<model>.h`, `.c`, `_data.c`) and the C runtime.
+pub fn model_c_sources(plan: &Plan) -> Result<Vec<(String, String)>, crate::codegen::CodegenError> {
+    let c = crate::codegen::c_printer::print(plan)?;
+    let prefix = &identifier(&plan.model);
     let mut sources: Vec<(String, String)> = vec![
-        (format!("{}.h", spec.model), c.header),
-        (format!("{}.c", spec.model), c.source),
+        (format!("{prefix}.h"), c.header),
+        (format!("{prefix}.c"), c.source),
     ];
     if let Some(data) = c.data {
         // the tables' coefficients the kernels' file declares `extern`
-        sources.push((crate::codegen::c_printer::data_file(&spec.model), data));
+        sources.push((crate::codegen::c_printer::data_file(prefix), data));
     }
     sources.extend(
         C_RUNTIME
             .iter()
             .map(|(n, t)| (n.to_string(), t.to_string())),
     );
-    build(&spec, &sources, out_dir)
+    Ok(sources)
 }
 
 /// Value references of the wrapper (`fmi2_wrapper.c`).
@@ -197,8 +205,89 @@ pub enum FmuError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("--fmu: the C compiler failed ({command}):\n{output}")]
-    Compiler { command: String, output: String },
+    #[error("--fmu: {0}")]
+    Compile(#[from] CompileError),
+}
+
+/// What goes wrong building a shared library from C sources ([`compile_shared`]).
+#[derive(Debug, thiserror::Error)]
+pub enum CompileError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(
+        "cannot run the C compiler `{compiler}` ({source}): set $CC to a C99 compiler or \
+         install `cc`"
+    )]
+    NoCompiler {
+        compiler: String,
+        source: std::io::Error,
+    },
+    #[error("the C compiler failed ({command}):\n{output}")]
+    Failed { command: String, output: String },
+}
+
+/// The flags of every shared library vdyn builds from generated C (an FMU's binary, a
+/// compiled model of `vdyn sim --solver generated`): C99, optimised, position independent,
+/// and no contraction of `a * b + c` into a fused multiply-add, as Rust never contracts (the
+/// C then steps bit for bit as the generated Rust; vdyn_model.h).
+pub const C_FLAGS: [&str; 5] = ["-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared"];
+
+/// The system C compiler: `$CC`, else `cc`.
+pub fn c_compiler() -> String {
+    std::env::var("CC")
+        .ok()
+        .filter(|c| !c.trim().is_empty())
+        .unwrap_or_else(|| "cc".into())
+}
+
+/// Writes `files` (name, text) into `work` and compiles its `.c` files with [`c_compiler`]
+/// and [`C_FLAGS`] into the shared library `so` (linked with libm).
+pub fn compile_shared(
+    work: &Path,
+    files: &[(String, String)],
+    so: &Path,
+) -> Result<(), CompileError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| CompileError::Io { path, source }
+    };
+    for (name, text) in files {
+        let path = work.join(name);
+        std::fs::write(&path, text).map_err(io(&path))?;
+    }
+    let cc = c_compiler();
+    let mut cmd = Command::new(&cc);
+    cmd.current_dir(work)
+        .args(C_FLAGS)
+        .arg("-I.")
+        .args(
+            files
+                .iter()
+                .filter(|(n, _)| n.ends_with(".c"))
+                .map(|(n, _)| n.as_str()),
+        )
+        .arg("-o")
+        .arg(so)
+        .arg("-lm");
+    let command = format!("{cmd:?}");
+    let output = cmd.output().map_err(|source| CompileError::NoCompiler {
+        compiler: cc.clone(),
+        source,
+    })?;
+    if !output.status.success() {
+        return Err(CompileError::Failed {
+            command,
+            output: format!(
+                "{}{}",
+                String::from_utf8_lossy(&output.stdout),
+                String::from_utf8_lossy(&output.stderr)
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> FmuError + '_ {
@@ -779,39 +868,8 @@ pub fn build(
     for (name, text) in HEADERS {
         files.push((name.into(), text.into()));
     }
-    for (name, text) in &files {
-        let path = work.join(name);
-        std::fs::write(&path, text).map_err(io(&path))?;
-    }
     let so = work.join(format!("{}.so", spec.model));
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let mut cmd = Command::new(&cc);
-    cmd.current_dir(&work)
-        .args(["-std=c99", "-O2", "-fPIC", "-shared", "-I."])
-        .args(
-            files
-                .iter()
-                .filter(|(n, _)| n.ends_with(".c"))
-                .map(|(n, _)| n.as_str()),
-        )
-        .arg("-o")
-        .arg(&so)
-        .arg("-lm");
-    let command = format!("{cmd:?}");
-    let output = cmd.output().map_err(|e| FmuError::Compiler {
-        command: command.clone(),
-        output: format!("cannot run `{cc}`: {e}"),
-    })?;
-    if !output.status.success() {
-        return Err(FmuError::Compiler {
-            command,
-            output: format!(
-                "{}{}",
-                String::from_utf8_lossy(&output.stdout),
-                String::from_utf8_lossy(&output.stderr)
-            ),
-        });
-    }
+    compile_shared(&work, &files, &so)?;
     let binary = std::fs::read(&so).map_err(io(&so))?;
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
     let fmu = out_dir.join(format!("{}.fmu", spec.model));

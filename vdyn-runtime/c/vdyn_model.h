@@ -107,6 +107,49 @@ typedef struct {
     const size_t *table_offsets;
 } vdyn_model_desc;
 
+/* A generated model as a loaded shared library sees it (`<m>_model_api()`, DESIGN §5): what a
+ * loader needs to run the model without its header: its structs as sizes and member offsets
+ * (offsetof), its functions behind model-independent pointer types. `vdyn sim MODEL --solver
+ * generated` compiles a model vdyn has no generated module for, loads it and steps it through
+ * this (vdyn-cache). VDYN_MODEL_API_VERSION changes whenever this struct does. */
+#define VDYN_MODEL_API_VERSION 1
+typedef struct {
+    int version;                    /* VDYN_MODEL_API_VERSION */
+    const char *name;               /* the model's prefix (`truck`) */
+    unsigned long long fingerprint; /* <M>_FINGERPRINT */
+    int nq, ni, no, ntables, nb; /* coordinates, inputs, outputs, tables, bodies */
+    size_t params_size, state_size, inputs_size, matrices_size;
+    /* <m>_state: t, q, qd, qdd (nq each), table_clamps, recovered_steps, table_exits */
+    size_t state_t, state_q, state_qd, state_qdd;
+    size_t state_table_clamps, state_recovered_steps, state_table_exits;
+    /* <m>_inputs: value, rate, accel (max(ni, 1) doubles each) */
+    size_t inputs_value, inputs_rate, inputs_accel;
+    /* <m>_matrices: M, Q, K, C (M, K, C row-major nq x nq) */
+    size_t mass_offset, forces_offset, stiffness_offset, damping_offset;
+    /* <m>_params: invalid_body, body_defect (ints <m>_precompute sets) */
+    size_t params_invalid_body, params_body_defect;
+    /* <m>_default_params: the numbers of the model file */
+    void (*default_params)(void *params);
+    /* <m>_precompute: after changing any member of the params */
+    void (*precompute)(void *params);
+    /* qdd from M qdd = Q at the state's q, qd (the table counters count this evaluation):
+     * the start of a run from a given state. VDYN_CONVERGED, or VDYN_NON_FINITE.
+     * `matrices`: a <m>_matrices (zeroed here), left at the evaluation. */
+    int (*initial_acceleration)(void *state, const void *params, const void *inputs,
+                                void *matrices);
+    /* <m>_step into the caller's <m>_matrices (left at the last Newton iterate), the output
+     * channels into y (NULL: none) */
+    vdyn_status (*step)(void *state, const void *params, const void *inputs, void *matrices,
+                        double *y);
+    /* <m>_evaluate behind the descriptor's pointer type */
+    vdyn_evaluate_kernel evaluate;
+    /* <m>_coordinate_name, <m>_input_name, <m>_body_name, <m>_table_name */
+    const char *(*coordinate_name)(int k);
+    const char *(*input_name)(int k);
+    const char *(*body_name)(int k);
+    const char *(*table_name)(int k);
+} vdyn_model_api;
+
 /* The integrator settings (a `<m>_params`' dt, max_iterations, tolerance, max_halvings). */
 typedef struct {
     double dt;

@@ -667,7 +667,10 @@ fn header(plan: &Plan, names: &Names) -> String {
          const char *{p}_body_name(int k);\nconst char *{p}_table_name(int k);\n\n\
          /* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode\n \
          * at run time: the step reads it there. */\n\
-         vdyn_table *{p}_table({p}_params *p, int k);\n\n"
+         vdyn_table *{p}_table({p}_params *p, int k);\n\n\
+         /* The model for a loader without this header: sizes, offsets and functions\n \
+         * (vdyn_model_api, vdyn_model.h). */\n\
+         const vdyn_model_api *{p}_model_api(void);\n\n"
     );
     let _ = writeln!(
         h,
@@ -914,10 +917,10 @@ static vdyn_state_ref state_ref({p}_state *s)
     return r;
 }}
 
-{p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, {p}_outputs *outputs)
+/* {p}_step into the caller's matrices (the loader's step, {p}_model_api). */
+static {p}_status step_into({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, {p}_matrices *m, double *y)
 {{
     const vdyn_step_settings settings = {{p->dt, p->max_iterations, p->tolerance, p->max_halvings}};
-    {p}_matrices m;
     double work[VDYN_STEP_WORK({up}_NQ)];
     {p}_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -925,8 +928,13 @@ static vdyn_state_ref state_ref({p}_state *s)
                          &refused)) {{
         return refused;
     }}
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}}
+
+{p}_status {p}_step({p}_state *state, const {p}_params *p, const {p}_inputs *inputs, {p}_outputs *outputs)
+{{
+    {p}_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }}
 
 "#,
@@ -1279,7 +1287,88 @@ fn source(plan: &Plan, names: &Names) -> Result<String, CodegenError> {
     if let Some(events) = events_wrapper(plan) {
         s.push_str(&events_definitions(plan, events, names));
     }
+    s.push_str(&model_api(plan, names));
     Ok(s)
+}
+
+/// `<m>_model_api`: the model for a loader that has not its header (`vdyn_model_api`,
+/// vdyn_model.h): sizes, member offsets and adapters to model-independent pointer types.
+fn model_api(plan: &Plan, names: &Names) -> String {
+    let p = &names.prefix;
+    let up = &names.upper;
+    let nb = plan.bodies.len();
+    format!(
+        r#"
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{{
+    {p}_default_params(({p}_params *)p);
+}}
+
+static void api_precompute(void *p)
+{{
+    {p}_precompute(({p}_params *)p);
+}}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{{
+    memset(m, 0, sizeof({p}_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref(({p}_state *)s), p, inputs, m);
+}}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{{
+    return step_into(({p}_state *)s, (const {p}_params *)p, (const {p}_inputs *)inputs,
+                     ({p}_matrices *)m, y);
+}}
+
+static const vdyn_model_api model_api = {{
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "{p}",
+    .fingerprint = {up}_FINGERPRINT,
+    .nq = {up}_NQ,
+    .ni = {up}_NI,
+    .no = {up}_NO,
+    .ntables = {up}_N_TABLES,
+    .nb = {nb},
+    .params_size = sizeof({p}_params),
+    .state_size = sizeof({p}_state),
+    .inputs_size = sizeof({p}_inputs),
+    .matrices_size = sizeof({p}_matrices),
+    .state_t = offsetof({p}_state, t),
+    .state_q = offsetof({p}_state, q),
+    .state_qd = offsetof({p}_state, qd),
+    .state_qdd = offsetof({p}_state, qdd),
+    .state_table_clamps = offsetof({p}_state, table_clamps),
+    .state_recovered_steps = offsetof({p}_state, recovered_steps),
+    .state_table_exits = offsetof({p}_state, table_exits),
+    .inputs_value = offsetof({p}_inputs, value),
+    .inputs_rate = offsetof({p}_inputs, rate),
+    .inputs_accel = offsetof({p}_inputs, accel),
+    .mass_offset = offsetof({p}_matrices, mass),
+    .forces_offset = offsetof({p}_matrices, forces),
+    .stiffness_offset = offsetof({p}_matrices, stiffness),
+    .damping_offset = offsetof({p}_matrices, damping),
+    .params_invalid_body = offsetof({p}_params, invalid_body),
+    .params_body_defect = offsetof({p}_params, body_defect),
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = {p}_coordinate_name,
+    .input_name = {p}_input_name,
+    .body_name = {p}_body_name,
+    .table_name = {p}_table_name,
+}};
+
+const vdyn_model_api *{p}_model_api(void)
+{{
+    return &model_api;
+}}
+"#
+    )
 }
 
 /// What the C runtime (vdyn-runtime/c) lacks of the plan's tyres and road, refused by name
