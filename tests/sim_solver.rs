@@ -1,5 +1,6 @@
 //! `vdyn sim --solver generated|generic`: the generated code is the default when its module
-//! is up to date, agrees with the generic solver to 1e-9, and a stale module is never used.
+//! is up to date, agrees with the generic solver to 1e-9, and a stale module is never used
+//! (`--solver generated` compiles the model as it is now).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -89,10 +90,29 @@ fn generated_is_the_default_and_equals_generic() {
         err.contains("stale") && err.contains("(generic solver)"),
         "{err}"
     );
+    // `--solver generated` of a stale module: the model as it is now, compiled on demand
+    // (vdyn-cache), never the stale module: it equals the generic solver on the changed model.
+    let cache = dir.join("cache");
     let mut forced = args.to_vec();
-    forced.extend(["--solver", "generated"]);
+    forced.extend([
+        "--solver",
+        "generated",
+        "--cache-dir",
+        cache.to_str().unwrap(),
+    ]);
     let (ok, err) = sim(&stale, &forced, &dir.join("forced.csv"));
-    assert!(!ok);
-    assert!(err.contains("stale"), "{err}");
+    assert!(ok, "{err}");
+    assert!(err.contains("compiled steered_knuckle into"), "{err}");
+    let (ok, err) = sim(&stale, &args, &dir.join("stale.csv"));
+    assert!(ok, "{err}");
+    let (rf, rs) = (rows(&dir.join("forced.csv")), rows(&dir.join("stale.csv")));
+    assert_eq!(rf.len(), rs.len());
+    let mut worst = 0.0_f64;
+    for (x, y) in rf.iter().zip(&rs) {
+        for (u, v) in x.iter().zip(y) {
+            worst = worst.max((u - v).abs() / (1.0 + v.abs()));
+        }
+    }
+    assert!(worst <= 1e-9, "compiled vs generic: {worst:e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -45,6 +45,14 @@ pub struct BenchArgs {
     /// One line of JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// `generated`: a model without an up-to-date module in vdyn-generated is compiled to C
+    /// on demand (as `vdyn sim --solver generated`) and timed in the `compiled C` row in place
+    /// of the generated Rust's. Default: the checked-in generated code only.
+    #[arg(long, value_enum)]
+    pub solver: Option<super::sim::Solver>,
+    /// The compile cache of `--solver generated` (as `vdyn sim --cache-dir`).
+    #[arg(long, value_name = "DIR")]
+    pub cache_dir: Option<PathBuf>,
 }
 
 /// Timings of one solver over the timed steps.
@@ -292,11 +300,20 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     let mut generic = GenericSimulation::new(model.clone(), t0, &q0, &qd0, &inputs)?;
     // Every solver starts from this state (q̈₀ from M q̈ = Q).
     let qdd0 = generic.qdd().to_vec();
+    // the name of the generated row: the checked-in Rust, or the C compiled on demand
+    let mut generated_name = "generated";
     let mut generated = match generated_module(&model) {
         Ok(module) => Some(
             vdyn_generated::simulation(&module, t0, &q0, &qd0, &inputs)
                 .ok_or_else(|| format!("vdyn-generated has no module `{module}`"))??,
         ),
+        Err(_) if args.solver == Some(super::sim::Solver::Generated) => {
+            let library = super::sim::compiled_model(&model, args.cache_dir.as_deref())?;
+            generated_name = "compiled C";
+            Some(Box::new(vdyn_cache::CompiledSimulation::new(
+                library, t0, &q0, &qd0, &inputs,
+            )?) as Box<dyn Dynamics>)
+        }
         Err(why) => {
             eprintln!("note: generic solver only: {why}");
             None
@@ -420,7 +437,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
     };
     row(&mut out, "generic", &generic_times)?;
     match &generated_times {
-        Some(g) => row(&mut out, "generated", g)?,
+        Some(g) => row(&mut out, generated_name, g)?,
         None => writeln!(out, "{:<12} (no up-to-date generated module)", "generated")?,
     }
     match &c_times {
@@ -428,7 +445,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
         None => writeln!(out, "{:<12} (no up-to-date generated C)", "generated C")?,
     }
     if let Some(r) = ratio {
-        writeln!(out, "ratio generic/generated (median): {r:.2}")?;
+        writeln!(out, "ratio generic/{generated_name} (median): {r:.2}")?;
     }
     if let Some(r) = c_ratio {
         writeln!(out, "ratio generated Rust/generated C (median): {r:.2}")?;
@@ -437,7 +454,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CmdError> {
         out,
         "real-time factor ({} median, dt / step): {realtime_factor:.1}",
         if generated_times.is_some() {
-            "generated"
+            generated_name
         } else {
             "generic"
         }

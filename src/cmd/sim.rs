@@ -1,7 +1,8 @@
 //! `vdyn sim MODEL free --duration T [--inputs inputs.csv] [--state STATE.json] [-o out.csv]
 //! [--solver generated|generic]`: integrates a model (trapezoidal rule + Newton, the model's
 //! `dt`) on its generated code when `vdyn-generated` holds an up-to-date module for it (the
-//! default), else on the generic solver,
+//! default), else on the generic solver (or, with `--solver generated`, on the model's C
+//! compiled on demand into a cache: `vdyn_cache`, `--cache-dir`),
 //! replaying inputs from a CSV, and writes `t`, every coordinate and its rate, and the Newton
 //! iterations of each step.
 //!
@@ -16,7 +17,8 @@
 //! take (`--swa` with coast-down, `--inputs` with step-steer) with a usage message, exit 2.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use vdyn_formulation::model::Model;
 use vdyn_formulation::outputs::coordinate_unit;
@@ -41,6 +43,12 @@ pub struct SimArgs {
     /// `generic` (the reference solver); before or after RUN.
     #[arg(long, value_enum, global = true)]
     pub solver: Option<Solver>,
+    /// Where `--solver generated` keeps the models it compiles (a model without an
+    /// up-to-date module in vdyn-generated is compiled to C by `$CC` or `cc` once and loaded
+    /// from here after): default `$VDYN_CACHE`, else `$XDG_CACHE_HOME/vdyn` or
+    /// `~/.cache/vdyn`. Before or after RUN.
+    #[arg(long, global = true, value_name = "DIR")]
+    pub cache_dir: Option<PathBuf>,
     /// The vehicle events that end the run: a comma-separated list of `rollover`,
     /// `spin_out`, `wheel_lift`, `off_road`, or `none` (default: rollover). A run that ends at
     /// a requested event is a successful run that ended early: exit status 0, its rows up to
@@ -118,17 +126,23 @@ pub(crate) fn generated_module(model: &Model) -> Result<String, String> {
     Ok(module)
 }
 
-/// The solver a run uses: the generated module `module`, or the generic solver.
+/// The solver a run uses: the generated module `module`, the model's C compiled on demand
+/// (vdyn-cache), or the generic solver.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) enum SolverChoice {
-    Generated { module: String },
+    Generated {
+        module: String,
+    },
+    Compiled {
+        library: Arc<vdyn_cache::CompiledModel>,
+    },
     Generic,
 }
 
 impl SolverChoice {
     pub(crate) fn name(&self) -> &'static str {
         match self {
-            SolverChoice::Generated { .. } => "generated",
+            SolverChoice::Generated { .. } | SolverChoice::Compiled { .. } => "generated",
             SolverChoice::Generic => "generic",
         }
     }
@@ -157,17 +171,28 @@ impl SolverChoice {
                     "vdyn-generated has no module `{module}`"
                 )))
             }),
+            SolverChoice::Compiled { library } => match road {
+                None => vdyn_cache::CompiledSimulation::new(library.clone(), t, q, qd, inputs)
+                    .map(|s| Box::new(s) as Box<dyn Dynamics>),
+                Some(_) => Err(SolverError::InvalidModel(
+                    "--road: a model compiled on demand runs on its model file's road (the \
+                     C backend's flat road is compiled in); `--solver generic` runs on any road"
+                        .into(),
+                )),
+            },
             SolverChoice::Generic => GenericSimulation::new(model.clone(), t, q, qd, inputs)
                 .map(|s| Box::new(s) as Box<dyn Dynamics>),
         }
     }
 }
 
-/// `--solver`: `generated` (an error when the module is missing or stale), `generic`, or by
-/// default generated when the module is up to date (else generic, with a note on stderr).
+/// `--solver`: `generated` (the checked-in module when it is up to date, else the model's C
+/// compiled into the cache `cache_dir`, `compiled_model`), `generic`, or by default generated
+/// when the module is up to date (else generic, with a note on stderr).
 pub(crate) fn choose_solver(
     requested: Option<Solver>,
     model: &Model,
+    cache_dir: Option<&Path>,
 ) -> Result<SolverChoice, CmdError> {
     // The freshness check regenerates the module in memory (about 0.7 s for the truck): only
     // when the generated solver may be used.
@@ -176,12 +201,24 @@ pub(crate) fn choose_solver(
     }
     match (requested, generated_module(model)) {
         (_, Ok(module)) => Ok(SolverChoice::Generated { module }),
-        (Some(Solver::Generated), Err(why)) => Err(format!("--solver generated: {why}").into()),
+        (Some(Solver::Generated), Err(_)) => Ok(SolverChoice::Compiled {
+            library: compiled_model(model, cache_dir)?,
+        }),
         (_, Err(why)) => {
             eprintln!("note: using the generic solver: {why}");
             Ok(SolverChoice::Generic)
         }
     }
+}
+
+/// `model` compiled to C and loaded from the cache `cache_dir` (`--cache-dir`, else the
+/// default of `vdyn_cache::cache_dir`), compiled first on a miss.
+pub(crate) fn compiled_model(
+    model: &Model,
+    cache_dir: Option<&Path>,
+) -> Result<Arc<vdyn_cache::CompiledModel>, CmdError> {
+    let cache = vdyn_cache::cache_dir(cache_dir).map_err(|e| format!("--solver generated: {e}"))?;
+    vdyn_cache::compiled_model(model, &cache).map_err(|e| format!("--solver generated: {e}").into())
 }
 
 /// The model of a run and its solver: the model file, the solver chosen for it (the generated
@@ -192,7 +229,7 @@ pub(crate) fn model_and_solver(
     args: &SimArgs,
 ) -> Result<(Model, SolverChoice, Option<RoadSurface>), CmdError> {
     let mut model = vdyn_model::load_model(&args.model)?;
-    let choice = choose_solver(args.solver, &model)?;
+    let choice = choose_solver(args.solver, &model, args.cache_dir.as_deref())?;
     let road = match &args.road {
         Some(path) => {
             model.road = vdyn_model::load_road(path)?;
