@@ -38,9 +38,11 @@ forces:
   - {name: hinge_spring, type: coordinate_spring, coordinate: theta, stiffness: 5.0}
 ";
 
-/// `vdyn sim MODEL free` for 1.5 s from theta = 0.3 rad: success, stderr.
+/// `vdyn sim MODEL free` for 1.5 s from theta = 0.3 rad, run in the model's folder (relative
+/// paths in `extra` are from there): success, stderr.
 fn sim(model: &Path, state: &Path, extra: &[&str], out: &Path) -> (bool, String) {
     let output = Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .current_dir(model.parent().expect("folder"))
         .arg("sim")
         .arg(model)
         .args(["free", "--duration", "1.5", "--state"])
@@ -99,12 +101,8 @@ fn own_model_compiles_once_equals_generic_and_a_new_element_is_a_new_key() {
     std::fs::write(&model, ARM).expect("model");
     let state = dir.join("state.json");
     std::fs::write(&state, r#"{"t": 0.0, "q": [0.3, 0.0], "qd": [0.0, 0.0]}"#).expect("state");
-    let compiled = [
-        "--solver",
-        "generated",
-        "--cache-dir",
-        cache.to_str().unwrap(),
-    ];
+    // a cache folder relative to the working directory (the compiler runs elsewhere)
+    let compiled = ["--solver", "generated", "--cache-dir", "cache"];
 
     let (ok, err) = sim(&model, &state, &compiled, &dir.join("first.csv"));
     assert!(ok, "{err}");

@@ -300,6 +300,7 @@ impl CompiledModel {
 /// The compiled library of `model` from the cache `cache` ([`cache_dir`]), compiling it on a
 /// miss (one line on stderr: `compiled MODEL into DIR in X s`; nothing on a hit).
 pub fn compiled_model(model: &Model, cache: &Path) -> Result<Arc<CompiledModel>, CacheError> {
+    let cache = &std::path::absolute(cache).map_err(io(cache))?;
     let module = vdyn_gen::codegen::module_name(model);
     let unsupported = |reason: String| CacheError::Unsupported {
         model: model.name.clone(),

@@ -258,6 +258,8 @@ pub fn compile_shared(
         let path = work.join(name);
         std::fs::write(&path, text).map_err(io(&path))?;
     }
+    // the compiler runs in `work`: a relative output path is the caller's, made absolute
+    let so = std::path::absolute(so).map_err(io(so))?;
     let cc = c_compiler();
     let mut cmd = Command::new(&cc);
     cmd.current_dir(work)
@@ -270,7 +272,7 @@ pub fn compile_shared(
                 .map(|(n, _)| n.as_str()),
         )
         .arg("-o")
-        .arg(so)
+        .arg(&so)
         .arg("-lm");
     let command = format!("{cmd:?}");
     let output = cmd.output().map_err(|source| CompileError::NoCompiler {
