@@ -215,6 +215,13 @@ impl std::fmt::Debug for CompiledModel {
     }
 }
 
+// SAFETY: after loading nothing in a `CompiledModel` changes: the API struct is the
+// library's static const data, the library stays loaded while the value lives, and the
+// generated C and the C runtime are reentrant (no mutable globals: the `.data`/`.bss` check
+// of tests/c_backend.rs), every call working on the caller's own structs only.
+unsafe impl Send for CompiledModel {}
+unsafe impl Sync for CompiledModel {}
+
 impl PartialEq for CompiledModel {
     fn eq(&self, other: &Self) -> bool {
         self.path == other.path
@@ -550,8 +557,11 @@ impl CompiledSimulation {
         Ok(())
     }
 
-    fn table_exits(&self) -> &[c_ulong] {
+    /// The per-table range exits of the state (`c_ulong`, u64 on the LP64 targets the
+    /// cache builds for).
+    fn table_exits(&self) -> &[u64] {
         let n = self.model.tables.len();
+        const _: () = assert!(std::mem::size_of::<c_ulong>() == std::mem::size_of::<u64>());
         // SAFETY: ntables (at least one entry) unsigned longs of the library's `<m>_state`.
         unsafe {
             std::slice::from_raw_parts(
@@ -682,7 +692,7 @@ impl Dynamics for CompiledSimulation {
     }
 
     fn table_clamps(&self) -> u64 {
-        self.table_exits().iter().map(|&e| e as u64).sum()
+        self.table_exits().iter().sum()
     }
 
     fn table_range_exits(&self) -> Vec<(String, u64)> {
@@ -690,7 +700,7 @@ impl Dynamics for CompiledSimulation {
             .tables
             .iter()
             .cloned()
-            .zip(self.table_exits().iter().map(|&e| e as u64))
+            .zip(self.table_exits().iter().copied())
             .collect()
     }
 
