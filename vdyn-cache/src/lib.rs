@@ -28,7 +28,7 @@ use vdyn_runtime::physical::BodyDefect;
 use vdyn_runtime::{Dynamics, InputSample, SolverError, StepReport};
 
 /// `VDYN_MODEL_API_VERSION` of vdyn_model.h: the layout of [`ModelApi`].
-pub const MODEL_API_VERSION: c_int = 1;
+pub const MODEL_API_VERSION: c_int = 2;
 
 /// What goes wrong getting a compiled model.
 #[derive(Debug, thiserror::Error)]
@@ -91,13 +91,13 @@ fn fnv(parts: &[&[u8]]) -> u64 {
     h
 }
 
-/// The cache key of `plan`'s library: a hash of the plan's fingerprint (what the kernels and
-/// numbers are made of), the C compiler and its flags, vdyn's version, the C runtime's text
+/// The cache key of `plan`'s library: a hash of the plan's structure fingerprint (what the
+/// kernels are specialised on, not the numbers), the C compiler and its flags, vdyn's version, the C runtime's text
 /// and the loader's ABI version. The one place the key is made.
 pub fn cache_key(plan: &Plan) -> String {
-    // The numbers are compiled into the library until they are set at run time (then the
-    // structural fingerprint alone keys it, and a changed stiffness reuses the library).
-    let fingerprint = plan.fingerprint().to_le_bytes();
+    // The structure only (DESIGN §5): the numbers are set at run time
+    // (`<m>_params_from_values`), so a changed stiffness reuses the library.
+    let fingerprint = plan.structure_fingerprint().to_le_bytes();
     let compiler = c_compiler();
     let flags = C_FLAGS.join(" ");
     let runtime: Vec<&[u8]> = vdyn_gen::fmu::C_RUNTIME
@@ -143,6 +143,8 @@ struct ModelApi {
     version: c_int,
     name: *const c_char,
     fingerprint: u64,
+    structure_fingerprint: u64,
+    n_values: usize,
     nq: c_int,
     ni: c_int,
     no: c_int,
@@ -168,6 +170,12 @@ struct ModelApi {
     damping_offset: usize,
     params_invalid_body: usize,
     params_body_defect: usize,
+    params_dt: usize,
+    params_max_iterations: usize,
+    params_tolerance: usize,
+    params_max_halvings: usize,
+    params_road: usize,
+    params_from_values: unsafe extern "C" fn(params: *mut c_void, values: *const f64, n: usize) -> c_int,
     default_params: unsafe extern "C" fn(params: *mut c_void),
     precompute: unsafe extern "C" fn(params: *mut c_void),
     initial_acceleration: unsafe extern "C" fn(
@@ -198,6 +206,12 @@ pub struct CompiledModel {
     /// Whether this call compiled it (a cache miss).
     pub compiled: bool,
     api: &'static ModelApi,
+    /// The model file's numbers (`Plan::parameter_values`), its integrator settings and flat
+    /// road: what every simulation's params are set from. The tables' coefficients of the
+    /// params point into `values`, which lives as long as the library.
+    values: Vec<f64>,
+    settings: vdyn_formulation::model::IntegratorSettings,
+    road: Option<[f64; 4]>,
     coordinates: Vec<String>,
     inputs: Vec<String>,
     bodies: Vec<String>,
@@ -246,9 +260,16 @@ fn names(name: NameFn, n: c_int) -> Vec<String> {
 }
 
 impl CompiledModel {
-    /// Loads `path` and checks its `<module>_model_api()` against `fingerprint` and the
-    /// loader's ABI version.
-    fn load(path: &Path, module: &str, fingerprint: u64) -> Result<CompiledModel, CacheError> {
+    /// Loads `path` and checks its `<module>_model_api()` against the structure fingerprint
+    /// and the number of values of `plan` and the loader's ABI version.
+    fn load(
+        path: &Path,
+        module: &str,
+        plan: &Plan,
+        settings: &vdyn_formulation::model::IntegratorSettings,
+    ) -> Result<CompiledModel, CacheError> {
+        let fingerprint = plan.structure_fingerprint();
+        let values = plan.parameter_values();
         let fail = |reason: String| CacheError::Load {
             path: path.to_path_buf(),
             reason,
@@ -275,12 +296,25 @@ impl CompiledModel {
                 api.version
             )));
         }
-        if api.fingerprint != fingerprint {
+        if api.structure_fingerprint != fingerprint || api.n_values != values.len() {
             return Err(fail(format!(
-                "fingerprint {:#x}, the model's is {fingerprint:#x}",
-                api.fingerprint
+                "structure fingerprint {:#x} with {} values, the model's is {fingerprint:#x} \
+                 with {}",
+                api.structure_fingerprint,
+                api.n_values,
+                values.len()
             )));
         }
+        let road = match plan.road.as_ref().map(|r| &r.config) {
+            Some(vdyn_formulation::road::RoadConfig::Flat {
+                height0,
+                slope,
+                bank,
+                mu,
+                ..
+            }) => Some([*height0, *slope, *bank, *mu]),
+            _ => None,
+        };
         Ok(CompiledModel {
             path: path.to_path_buf(),
             compiled: false,
@@ -289,6 +323,9 @@ impl CompiledModel {
             bodies: names(api.body_name, api.nb),
             tables: names(api.table_name, api.ntables),
             api,
+            values,
+            settings: settings.clone(),
+            road,
             _library: library,
         })
     }
@@ -316,12 +353,14 @@ pub fn compiled_model(model: &Model, cache: &Path) -> Result<Arc<CompiledModel>,
     let analysis = vdyn_gen::analysis::Analysis::new(model);
     let plan = vdyn_gen::codegen::plan(model, &analysis, &model.name)
         .map_err(|e| unsupported(e.to_string()))?;
-    let fingerprint = plan.fingerprint();
+    // refused by name before any cache lookup: a cached library of the same structure would
+    // run a model the C backend cannot (its road is structure-free run-time data)
+    vdyn_gen::codegen::c_printer::c_runtime_supports(&plan).map_err(|e| unsupported(e.to_string()))?;
     let key = cache_key(&plan);
     let dir = cache.join(format!("{module}-{key}"));
     let library = dir.join(format!("lib{module}.so"));
     if library.exists() {
-        if let Ok(m) = CompiledModel::load(&library, &module, fingerprint) {
+        if let Ok(m) = CompiledModel::load(&library, &module, &plan, &model.integrator) {
             return Ok(Arc::new(m));
         }
     }
@@ -331,7 +370,7 @@ pub fn compiled_model(model: &Model, cache: &Path) -> Result<Arc<CompiledModel>,
     let lock = File::create(&lock_path).map_err(io(&lock_path))?;
     lock.lock().map_err(io(&lock_path))?;
     if library.exists() {
-        if let Ok(m) = CompiledModel::load(&library, &module, fingerprint) {
+        if let Ok(m) = CompiledModel::load(&library, &module, &plan, &model.integrator) {
             return Ok(Arc::new(m));
         }
         // a library that does not load (another vdyn's, a broken file): built again
@@ -362,7 +401,7 @@ pub fn compiled_model(model: &Model, cache: &Path) -> Result<Arc<CompiledModel>,
         dir.display(),
         start.elapsed().as_secs_f64()
     );
-    let mut m = CompiledModel::load(&library, &module, fingerprint)?;
+    let mut m = CompiledModel::load(&library, &module, &plan, &model.integrator)?;
     m.compiled = true;
     Ok(Arc::new(m))
 }
@@ -391,11 +430,29 @@ impl std::fmt::Debug for CompiledSimulation {
     }
 }
 
-/// Sets up the parameters struct `params` of `api`: the model file's numbers. The one place
-/// the numbers are set.
-fn set_up_parameters(api: &ModelApi, params: &mut [f64]) {
-    // SAFETY: `params` holds `params_size` bytes (`buffer`).
-    unsafe { (api.default_params)(params.as_mut_ptr().cast()) };
+/// Sets up the parameters struct `params` of `model`: the model file's numbers
+/// (`<m>_params_from_values` of its parameter values, which precomputes), its integrator
+/// settings and its flat road. The one place the numbers are set.
+fn set_up_parameters(model: &CompiledModel, params: &mut [f64]) {
+    let api = model.api;
+    let p: *mut u8 = params.as_mut_ptr().cast();
+    let s = &model.settings;
+    // SAFETY: `params` holds `params_size` bytes (`buffer`) and the offsets are the library's
+    // own `<m>_params` members; `values` has `n_values` entries (checked by `load`) and lives
+    // in `model`, as long as the params that point into it.
+    unsafe {
+        (api.default_params)(p.cast());
+        let code = (api.params_from_values)(p.cast(), model.values.as_ptr(), model.values.len());
+        debug_assert_eq!(code, 0, "n_values was checked by load");
+        *p.add(api.params_dt).cast::<f64>() = s.dt;
+        *p.add(api.params_max_iterations).cast::<c_int>() = s.max_iterations as c_int;
+        *p.add(api.params_tolerance).cast::<f64>() = s.tolerance;
+        *p.add(api.params_max_halvings).cast::<c_int>() = s.max_halvings as c_int;
+        if let (Some(road), true) = (model.road, api.params_road != usize::MAX) {
+            std::ptr::copy_nonoverlapping(road.as_ptr(), p.add(api.params_road).cast(), 4);
+        }
+        (api.precompute)(p.cast());
+    }
 }
 
 impl CompiledSimulation {
@@ -440,7 +497,7 @@ impl CompiledSimulation {
             });
         }
         let mut params = buffer(api.params_size);
-        set_up_parameters(api, &mut params);
+        set_up_parameters(&model, &mut params);
         let mut simulation = CompiledSimulation {
             params,
             state: buffer(api.state_size),

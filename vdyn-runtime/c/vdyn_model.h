@@ -112,11 +112,15 @@ typedef struct {
  * (offsetof), its functions behind model-independent pointer types. `vdyn sim MODEL --solver
  * generated` compiles a model vdyn has no generated module for, loads it and steps it through
  * this (vdyn-cache). VDYN_MODEL_API_VERSION changes whenever this struct does. */
-#define VDYN_MODEL_API_VERSION 1
+#define VDYN_MODEL_API_VERSION 2
 typedef struct {
     int version;                    /* VDYN_MODEL_API_VERSION */
     const char *name;               /* the model's prefix (`truck`) */
     unsigned long long fingerprint; /* <M>_FINGERPRINT */
+    /* <M>_STRUCTURE_FINGERPRINT: what the code is specialised on; a model file of this
+     * structure runs on this library through params_from_values (DESIGN §5) */
+    unsigned long long structure_fingerprint;
+    size_t n_values; /* <M>_N_VALUES */
     int nq, ni, no, ntables, nb; /* coordinates, inputs, outputs, tables, bodies */
     size_t params_size, state_size, inputs_size, matrices_size;
     /* <m>_state: t, q, qd, qdd (nq each), table_clamps, recovered_steps, table_exits */
@@ -128,8 +132,15 @@ typedef struct {
     size_t mass_offset, forces_offset, stiffness_offset, damping_offset;
     /* <m>_params: invalid_body, body_defect (ints <m>_precompute sets) */
     size_t params_invalid_body, params_body_defect;
+    /* <m>_params: the integrator settings dt, max_iterations, tolerance, max_halvings */
+    size_t params_dt, params_max_iterations, params_tolerance, params_max_halvings;
+    /* <m>_params: the flat road (a vdyn_flat_road; (size_t)-1 when the model has no tyres) */
+    size_t params_road;
     /* <m>_default_params: the numbers of the model file */
     void (*default_params)(void *params);
+    /* <m>_params_from_values: a model file's numbers (n_values of them, the layout of
+     * vdyn-gen's Plan::parameter_layout; values must outlive params). 0, or 1 on a wrong n. */
+    int (*params_from_values)(void *params, const double *values, size_t n);
     /* <m>_precompute: after changing any member of the params */
     void (*precompute)(void *params);
     /* qdd from M qdd = Q at the state's q, qd (the table counters count this evaluation):

@@ -1419,6 +1419,11 @@ fn model_api(plan: &Plan, names: &Names) -> String {
     let p = &names.prefix;
     let up = &names.upper;
     let nb = plan.bodies.len();
+    let road = if plan.road.is_some() {
+        format!("offsetof({p}_params, road)")
+    } else {
+        "(size_t)-1".to_string()
+    };
     format!(
         r#"
 /* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
@@ -1426,6 +1431,11 @@ fn model_api(plan: &Plan, names: &Names) -> String {
 static void api_default_params(void *p)
 {{
     {p}_default_params(({p}_params *)p);
+}}
+
+static int api_params_from_values(void *p, const double *values, size_t n)
+{{
+    return {p}_params_from_values(({p}_params *)p, values, n);
 }}
 
 static void api_precompute(void *p)
@@ -1449,6 +1459,8 @@ static const vdyn_model_api model_api = {{
     .version = VDYN_MODEL_API_VERSION,
     .name = "{p}",
     .fingerprint = {up}_FINGERPRINT,
+    .structure_fingerprint = {up}_STRUCTURE_FINGERPRINT,
+    .n_values = {up}_N_VALUES,
     .nq = {up}_NQ,
     .ni = {up}_NI,
     .no = {up}_NO,
@@ -1474,6 +1486,12 @@ static const vdyn_model_api model_api = {{
     .damping_offset = offsetof({p}_matrices, damping),
     .params_invalid_body = offsetof({p}_params, invalid_body),
     .params_body_defect = offsetof({p}_params, body_defect),
+    .params_dt = offsetof({p}_params, dt),
+    .params_max_iterations = offsetof({p}_params, max_iterations),
+    .params_tolerance = offsetof({p}_params, tolerance),
+    .params_max_halvings = offsetof({p}_params, max_halvings),
+    .params_road = {road},
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,
@@ -1496,7 +1514,7 @@ const vdyn_model_api *{p}_model_api(void)
 /// What the C runtime (vdyn-runtime/c) lacks of the plan's tyres and road, refused by name
 /// rather than emitted wrong: it has single-point contact without slip relaxation, and the
 /// printer emits the flat road (`vdyn_flat_road`) only.
-fn c_runtime_supports(plan: &Plan) -> Result<(), CodegenError> {
+pub fn c_runtime_supports(plan: &Plan) -> Result<(), CodegenError> {
     let lacks = |what: String| {
         Err(CodegenError::Unsupported(format!(
             "{what}: the C runtime has single-point tyre contact without slip relaxation on \
