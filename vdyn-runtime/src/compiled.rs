@@ -630,6 +630,14 @@ where
         exits
     }
 
+    fn table_excursions(&self) -> Vec<crate::table::TableExcursion> {
+        let mut out = Vec::new();
+        M::for_each_table(&self.parameters, &mut |name, table| {
+            out.extend(table.excursions(name));
+        });
+        out
+    }
+
     fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
         let inputs = fixed_inputs::<NI>(inputs)?;
         M::evaluate(

@@ -25,6 +25,12 @@ pub trait Dynamics {
     /// Per table, named by its element (macro-joint, force or signal; model order: joints,
     /// forces, signals), the evaluations outside its range so far. For reports, not the step.
     fn table_range_exits(&self) -> Vec<(String, u64)>;
+    /// Per table that was left, by element, the variable and the values it reached outside
+    /// the range (`Table::excursions`), for the `table_range` lint. For reports, not the step;
+    /// a solver that does not record them returns none.
+    fn table_excursions(&self) -> Vec<crate::table::TableExcursion> {
+        Vec::new()
+    }
     /// Evaluates `M`, `Q`, `K`, `C` (and the tyre outputs) at the current state with `inputs`
     /// sampled at [`Dynamics::time`]. A step does not leave its matrices at the accepted state
     /// (COMMON decided interface 1): call this before [`Dynamics::matrices`] when they are

@@ -151,6 +151,42 @@ pub struct Table {
     /// bits in `violation_value`.
     violation_variable: AtomicUsize,
     violation_value: AtomicU64,
+    /// Per variable, the lowest and highest value an evaluation outside the range reached
+    /// (f64 bits; NaN: none on that side), for the lint that names the range reached.
+    reached_low: [AtomicU64; 2],
+    reached_high: [AtomicU64; 2],
+}
+
+/// No value reached outside the range on that side: NaN's bits.
+const NONE_REACHED: u64 = 0x7ff8_0000_0000_0000;
+
+fn none_reached() -> [AtomicU64; 2] {
+    [AtomicU64::new(NONE_REACHED), AtomicU64::new(NONE_REACHED)]
+}
+
+fn copy_reached(from: &[AtomicU64; 2]) -> [AtomicU64; 2] {
+    [
+        AtomicU64::new(from[0].load(Ordering::Relaxed)),
+        AtomicU64::new(from[1].load(Ordering::Relaxed)),
+    ]
+}
+
+/// A table's evaluations outside its range during a run, for reports and lints: which
+/// variable left the range, how far, and how often.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableExcursion {
+    /// The element the table belongs to (macro-joint, force or signal).
+    pub table: String,
+    /// The variable that left the range (the axis name, the table's column header).
+    pub variable: String,
+    /// The table's range of that variable.
+    pub range: (f64, f64),
+    /// The lowest and highest values reached (the range's bound on a side not left).
+    pub reached: (f64, f64),
+    /// Evaluations outside the range.
+    pub exits: u64,
+    /// What the table did there (`linear`, `clamp`, `error`).
+    pub extrapolation: Extrapolation,
 }
 
 /// A clone starts with the original's counter and violation and counts on its own from then.
@@ -165,6 +201,8 @@ impl Clone for Table {
             clamped: AtomicU64::new(self.range_exits()),
             violation_variable: AtomicUsize::new(self.violation_variable.load(Ordering::Relaxed)),
             violation_value: AtomicU64::new(self.violation_value.load(Ordering::Relaxed)),
+            reached_low: copy_reached(&self.reached_low),
+            reached_high: copy_reached(&self.reached_high),
         }
     }
 }
@@ -312,6 +350,8 @@ impl Table {
             clamped: AtomicU64::new(0),
             violation_variable: AtomicUsize::new(0),
             violation_value: AtomicU64::new(0),
+            reached_low: none_reached(),
+            reached_high: none_reached(),
         })
     }
 
@@ -352,6 +392,8 @@ impl Table {
             clamped: AtomicU64::new(0),
             violation_variable: AtomicUsize::new(0),
             violation_value: AtomicU64::new(0),
+            reached_low: none_reached(),
+            reached_high: none_reached(),
         })
     }
 
@@ -410,6 +452,37 @@ impl Table {
     pub fn reset_clamp_count(&self) {
         self.clamped.store(0, Ordering::Relaxed);
         self.violation_variable.store(0, Ordering::Relaxed);
+        for r in self.reached_low.iter().chain(&self.reached_high) {
+            r.store(NONE_REACHED, Ordering::Relaxed);
+        }
+    }
+
+    /// The variables that left the range since load or the last [`Table::reset_clamp_count`],
+    /// with the values reached, for `element`'s table (the first variable outside of each
+    /// evaluation is recorded); empty when none did.
+    pub fn excursions(&self, element: &str) -> Vec<TableExcursion> {
+        let exits = self.range_exits();
+        let mut out = Vec::new();
+        for (k, axis) in self.axes.iter().enumerate().take(2) {
+            let low = f64::from_bits(self.reached_low[k].load(Ordering::Relaxed));
+            let high = f64::from_bits(self.reached_high[k].load(Ordering::Relaxed));
+            if low.is_nan() && high.is_nan() {
+                continue;
+            }
+            let (min, max) = (axis.start, axis.end());
+            out.push(TableExcursion {
+                table: element.to_string(),
+                variable: axis.name.clone(),
+                range: (min, max),
+                reached: (
+                    if low.is_nan() { min } else { low },
+                    if high.is_nan() { max } else { high },
+                ),
+                exits,
+                extrapolation: self.extrapolation,
+            });
+        }
+        out
     }
 
     /// With [`Extrapolation::Error`]: the first point outside the range since load or the last
@@ -445,6 +518,18 @@ impl Table {
     /// Counts an evaluation outside the range; in `Error` mode records the first such point.
     fn count_exit(&self, variable: usize, value: f64) {
         self.clamped.fetch_add(1, Ordering::Relaxed);
+        if let Some(axis) = self.axes.get(variable).filter(|_| variable < 2) {
+            // Below the range: the lowest value so far; above: the highest. NaN compares
+            // false, so the first value replaces the "none" marker.
+            let (slot, further): (&AtomicU64, fn(f64, f64) -> bool) = if value < axis.start {
+                (&self.reached_low[variable], |new, old| !(new >= old))
+            } else {
+                (&self.reached_high[variable], |new, old| !(new <= old))
+            };
+            let _ = slot.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |old| {
+                further(value, f64::from_bits(old)).then_some(value.to_bits())
+            });
+        }
         if self.extrapolation == Extrapolation::Error
             && self
                 .violation_variable

@@ -796,3 +796,31 @@ fn error_mode_extrapolates_and_records_the_first_point_outside() {
     t2.eval_output(0, &[1.0, 2.5]);
     assert_eq!(t2.range_violation().map(|v| v.variable), Some(1));
 }
+
+#[test]
+fn excursions_name_the_variable_and_the_values_reached_outside_the_range() {
+    let table = table_1d(-1.0, 0.5, 5, |x| x);
+    assert!(table.excursions("spring").is_empty());
+    for x in [0.5, 1.25, 3.0, 2.0, -1.5] {
+        table.eval_output(0, &[x]);
+    }
+    let e = table.excursions("spring");
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert_eq!(e[0].table, "spring");
+    assert_eq!(
+        (e[0].range, e[0].reached, e[0].exits),
+        ((-1.0, 1.0), (-1.5, 3.0), 4)
+    );
+    // A side never left reports the range's bound; a clone keeps what was reached.
+    let above = table_1d(-1.0, 0.5, 5, |x| x);
+    above.eval_output(0, &[1.5]);
+    assert_eq!(above.clone().excursions("s")[0].reached, (-1.0, 1.5));
+    above.reset_clamp_count();
+    assert!(above.excursions("s").is_empty());
+    // 2-D: the variable outside is named.
+    let t2 = table_2d((0.0, 1.0, 3), (0.0, 1.0, 3), |x, y| x + y);
+    t2.eval_output(0, &[1.0, -0.5]);
+    let e = t2.excursions("axle");
+    assert_eq!(e.len(), 1);
+    assert_eq!((e[0].reached, e[0].range), ((-0.5, 2.0), (0.0, 2.0)));
+}
