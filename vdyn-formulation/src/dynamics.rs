@@ -105,6 +105,13 @@ impl Dynamics for GenericSimulation {
         exits
     }
 
+    fn table_excursions(&self) -> Vec<crate::table::TableExcursion> {
+        let mut out = Vec::new();
+        self.model
+            .for_each_table(|name, table| out.extend(table.excursions(name)));
+        out
+    }
+
     fn evaluate(&mut self, inputs: &[InputSample]) -> Result<(), SolverError> {
         crate::evaluate::evaluate(
             &self.model,

@@ -36,6 +36,7 @@ pub mod initial_state;
 pub mod integrator;
 pub mod joint;
 pub mod kinematics;
+pub mod lint;
 pub mod mass_matrix;
 pub mod math;
 pub mod model;

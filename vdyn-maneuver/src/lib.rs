@@ -24,6 +24,7 @@ pub mod coast_down;
 pub mod events;
 pub mod input_replay;
 pub mod j_turn;
+pub mod lint;
 pub mod metrics;
 pub mod profile;
 pub mod ramp_steer;
@@ -262,6 +263,9 @@ pub struct ManeuverRun {
     pub table_clamps: u64,
     /// Per table, by its element's name: evaluations outside its range during the run.
     pub table_range_exits: Vec<(String, u64)>,
+    /// Per table left during the run: the variable and the values it reached
+    /// (`Dynamics::table_excursions`, for the `table_range` lint).
+    pub table_excursions: Vec<vdyn_formulation::table::TableExcursion>,
     /// The vehicle events of the run, in the order they started ([`events`]).
     pub events: Vec<EventReport>,
     /// The event that ended the run early (a successful run: `stop_reason` says which).
@@ -544,6 +548,7 @@ where
         recovered_steps: record.recovered_steps,
         table_clamps: settle_clamps + solver.table_clamps(),
         table_range_exits: solver.table_range_exits(),
+        table_excursions: solver.table_excursions(),
         events: record.events,
         event_stop: record.event_stop,
         energy: record.energy,

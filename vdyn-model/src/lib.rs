@@ -6,6 +6,7 @@
 pub mod build;
 pub mod error;
 pub mod inertia;
+pub mod lint;
 pub mod schema;
 mod topology;
 

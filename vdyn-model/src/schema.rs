@@ -12,7 +12,9 @@
 //!   (step recovery, at most 16; 0: off)}, `inputs?`
 //!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1,
 //!   `events?` {`rollover_angle_deg?` 45, `spin_out_angle_deg?` 30 (both in (0, 180)),
-//!   `wheel_lift_time?` 0.05 (s, > 0)} (the vehicle events' thresholds).
+//!   `wheel_lift_time?` 0.05 (s, > 0)} (the vehicle events' thresholds), `lint?` {`allow?`
+//!   [] (lint names silenced in the whole file)}; every body, joint, signal and force takes
+//!   `allow_lints?` [] (lint names silenced for that element, DESIGN §7a).
 //! - body: `name`, `mass` (> 0), `com?` [0, 0, 0], `inertia` [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]
 //!   (tensor entries about the COM, body axes).
 //! - joint: `name`, `type` (free | revolute | prismatic | macro), `parent` (a body or
@@ -73,7 +75,25 @@ pub struct ModelFile {
     pub forces: Vec<Spanned<ForceFile>>,
     pub road: Option<Spanned<RoadFile>>,
     pub events: Option<Spanned<EventsFile>>,
+    /// `lint: {allow: [angle_degrees, ...]}`: lints silenced for the whole file (DESIGN §7a;
+    /// names as `vdyn-gen --lint` prints them). Default: every lint on.
+    pub lint: Option<Spanned<LintFile>>,
 }
+
+/// `lint:` (the file-wide lint settings).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LintFile {
+    /// Lints silenced everywhere in the file: `angle_degrees`, `steering_ratio`,
+    /// `length_millimetres`, `stop_engaged`, `ride_height`, `tyre_load`, `table_range`,
+    /// `speed_not_held`. Default: none.
+    #[serde(default)]
+    pub allow: Vec<Spanned<String>>,
+}
+
+/// `allow_lints: [name, ...]` of a body, joint, signal or force: lints silenced for that
+/// element only (its keys and its table). Default: none.
+pub type AllowLints = Option<Spanned<Vec<Spanned<String>>>>;
 
 /// `events:` (the thresholds of the vehicle events, DESIGN §7).
 #[derive(Debug, Deserialize)]
@@ -108,6 +128,8 @@ pub struct BodyFile {
     pub com: Option<Vec3>,
     /// `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` about the COM, body axes.
     pub inertia: Spanned<[f64; 6]>,
+    /// Lints silenced for this body ([`AllowLints`]).
+    pub allow_lints: AllowLints,
 }
 
 #[derive(Debug, Deserialize)]
@@ -126,6 +148,8 @@ pub struct JointFile {
     /// macro-joint table: it would make the mass matrix singular).
     pub extrapolate: Option<Spanned<String>>,
     pub rheonomic: Option<Spanned<String>>,
+    /// Lints silenced for this joint and its table ([`AllowLints`]).
+    pub allow_lints: AllowLints,
 }
 
 #[derive(Debug, Deserialize)]
@@ -137,6 +161,8 @@ pub struct SignalFile {
     pub table: Option<Spanned<String>>,
     /// Outside the table's range: `linear` (default), `clamp` or `error`.
     pub extrapolate: Option<Spanned<String>>,
+    /// Lints silenced for this signal and its table ([`AllowLints`]).
+    pub allow_lints: AllowLints,
 }
 
 /// `force: {table: file.csv}` of a coordinate spring or damper.
@@ -196,6 +222,8 @@ pub struct ForceFile {
     pub relaxation: Option<Spanned<bool>>,
     pub left: Option<Spanned<BarSideFile>>,
     pub right: Option<Spanned<BarSideFile>>,
+    /// Lints silenced for this force element and its table ([`AllowLints`]).
+    pub allow_lints: AllowLints,
 }
 
 /// Every key of every road type; `build::road` checks which belong to the given `type`.
