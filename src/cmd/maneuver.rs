@@ -340,6 +340,22 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
         .ok()
         .and_then(|v| v.steering_lock(&model));
     let maneuver = maneuver_from_args(command, &names, lock)?;
+    // The lints before the run (DESIGN §7a), on standard error: the file's, then the settled
+    // state's (the maneuver's own settle, at its speed) with the ride heights and wheel loads.
+    let linter = vdyn_model::lint::Linter::read(&args.model)?;
+    let static_lints = linter.static_lints(&model);
+    for lint in &static_lints {
+        eprintln!("{lint}");
+    }
+    if maneuver::Vehicle::from_model(&model).is_ok() {
+        // A settle that fails here fails the run's own settle too: reported there.
+        if let Ok(settled) = vdyn_formulation::lint::settled_state(&model, maneuver.speed()) {
+            for lint in linter.place(&settled.findings) {
+                eprintln!("{lint}");
+            }
+            eprintln!("{}", settled.summary());
+        }
+    }
     // The rows stream to the CSV as the run goes: a failure leaves them on disk, with the
     // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
     // says why and when the run stopped.
@@ -370,6 +386,15 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
                 });
                 write_json(path, &json)?;
             }
+            // A settle that fails after lints fired: they are the likely cause.
+            if let maneuver::ManeuverError::Solver(
+                source @ vdyn_formulation::error::SolverError::SettleFailed { .. },
+            ) = &e
+            {
+                return Err(
+                    vdyn_model::lint::settle_failure(&source.to_string(), &static_lints).into(),
+                );
+            }
             return Err(e.into());
         }
     };
@@ -390,6 +415,11 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     );
     for e in &run.events {
         eprintln!("  {}", e.line());
+    }
+    // The run-time lints: tables left (named, with the range reached), speed not held, tyre
+    // loads outside the `.tir`'s range.
+    for lint in linter.place(&maneuver::lint::run_findings(&model, &maneuver, &run)) {
+        eprintln!("{lint}");
     }
     if let Some(stop) = &run.event_stop {
         eprintln!("stopped at the event: {}", stop.reason());

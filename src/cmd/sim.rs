@@ -232,6 +232,11 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
         );
     }
     let (model, choice, road) = model_and_solver(args)?;
+    // The file's lints before the run (DESIGN §7a; a free run has no settled state).
+    let linter = vdyn_model::lint::Linter::read(&args.model)?;
+    for lint in linter.static_lints(&model) {
+        eprintln!("{lint}");
+    }
     let rate = output_rate(args)?;
     let nq = model.nq();
     let names: Vec<&str> = model.inputs.iter().map(|i| i.name.as_str()).collect();
@@ -416,6 +421,11 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
     );
     for e in reports.iter().flatten() {
         eprintln!("  {}", e.line());
+    }
+    for lint in linter.place(&vdyn_maneuver::lint::table_findings(
+        &solver.table_excursions(),
+    )) {
+        eprintln!("{lint}");
     }
     if let Some((_, stop)) = &event_stop {
         eprintln!("stopped at the event: {}", stop.reason());

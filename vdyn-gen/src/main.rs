@@ -1,6 +1,7 @@
 //! `vdyn-gen MODEL [--report] [-o DIR] [--emit rust,c] [--fmu]` (DESIGN §7): writes
 //! `DIR/src/<model>.rs` (default `generated/`) and refreshes `DIR/src/lib.rs`, and/or
-//! `DIR/c/<model>.h` and `DIR/c/<model>.c`, and/or `DIR/<model>.fmu` (`vdyn_gen::fmu`).
+//! `DIR/c/<model>.h` and `DIR/c/<model>.c`, and/or `DIR/<model>.fmu` (`vdyn_gen::fmu`);
+//! `vdyn-gen MODEL --lint` checks the model for unit and sign mistakes (`vdyn_model::lint`).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -37,6 +38,15 @@ struct Cli {
     /// generated C, the C runtime and the FMI wrapper, compiled by `$CC` or `cc`).
     #[arg(long)]
     fmu: bool,
+    /// Check the model for unit and sign mistakes that load fine (DESIGN §7a): angles in
+    /// degrees, steering ratios written as gains, lengths in millimetres, and, for a vehicle
+    /// settled at rest, stops engaged, ride heights off design, tyre loads outside the
+    /// `.tir`'s range; prints each as `file:line:column: warning[name]: ...`, then the settled
+    /// ride heights and wheel loads. Silence a lint with `lint: {allow: [name]}` or an
+    /// element's `allow_lints: [name]`. Writes no code. Exit status 1 if the vehicle does not
+    /// settle.
+    #[arg(long)]
+    lint: bool,
 }
 
 /// Writes `text` to standard output through a handle (`print!` panics on a closed pipe). A
@@ -102,6 +112,15 @@ fn refresh_lib(src: &Path) -> Result<(), String> {
 
 fn run(cli: &Cli) -> Result<(), String> {
     let model = vdyn_gen::load_model(&cli.model).map_err(|e| e.to_string())?;
+    if cli.lint {
+        let linter = vdyn_model::lint::Linter::read(&cli.model).map_err(|e| e.to_string())?;
+        let report = vdyn_model::lint::lint_model(&linter, &model, 0.0);
+        write_stdout(&report.text())?;
+        return match report.settled {
+            Some(Err(e)) => Err(format!("the model does not settle: {e}")),
+            _ => Ok(()),
+        };
+    }
     let analysis = vdyn_gen::Analysis::new(&model);
     let plan = vdyn_gen::codegen::plan(&model, &analysis, &source_name(&cli.model));
     if cli.report {

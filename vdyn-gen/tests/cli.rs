@@ -212,3 +212,42 @@ fn report_into_a_closed_pipe_ends_quietly() {
     );
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+#[test]
+fn lint_prints_placed_warnings_and_the_settled_state_and_writes_no_code() {
+    let (code, out, err) = vdyn_gen(&[
+        common::models_dir().join("truck.yaml").to_str().unwrap(),
+        "--lint",
+        "-o",
+        "/nonexistent/never-written",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("settled ride heights") && out.contains("wheel_fl"),
+        "{out}"
+    );
+    assert!(
+        out.contains("settled wheel loads (N): tyre_fl 110"),
+        "{out}"
+    );
+    assert!(out.ends_with("0 lint(s)\n"), "{out}");
+
+    // A steering ratio as a gain: named at its line; the model still compiles.
+    let scratch = common::Scratch::new("cli-lint");
+    let text = "vdyn: 1\nname: knuckle\ninputs:\n  - {name: steering_wheel_angle, unit: rad}\n\
+                signals:\n  - {name: steer, from: steering_wheel_angle, gain: 20}\n\
+                bodies:\n  - {name: b, mass: 1.0, com: [0, 0, -1], inertia: [0.1, 0.1, 0.1, 0, 0, 0]}\n\
+                joints:\n  - {name: j, type: revolute, parent: ground, child: b, axis: [0, 1, 0], coordinates: [q]}\n";
+    let path = scratch.write("knuckle.yaml", text);
+    let (code, out, err) = vdyn_gen(&[path.to_str().unwrap(), "--lint"]);
+    assert_eq!(code, 0, "{err}");
+    let (line, column) = common::position_of(text, "20}");
+    assert!(
+        out.contains(&format!(
+            "{}:{line}:{column}: warning[steering_ratio]: ",
+            path.display()
+        )),
+        "{out}"
+    );
+    assert!(out.ends_with("1 lint(s)\n"), "{out}");
+}

@@ -86,21 +86,26 @@ impl Linter {
             Some(l) => check(&l.value.allow, "lint.allow")?,
             None => Vec::new(),
         };
-        let lists = file
-            .bodies
-            .iter()
-            .map(|b| (&b.value.allow_lints, "bodies"))
-            .chain(file.joints.iter().map(|j| (&j.value.allow_lints, "joints")))
+        let lists = (file.bodies.iter().map(|b| &b.value.allow_lints).enumerate())
+            .map(|(i, l)| (l, format!("bodies[{i}].allow_lints")))
             .chain(
-                file.signals
-                    .iter()
-                    .map(|s| (&s.value.allow_lints, "signals")),
+                (file.joints.iter().map(|j| &j.value.allow_lints).enumerate())
+                    .map(|(i, l)| (l, format!("joints[{i}].allow_lints"))),
             )
-            .chain(file.forces.iter().map(|f| (&f.value.allow_lints, "forces")));
-        for (list, what) in lists {
-            if let Some(list) = list {
-                check(&list.value, &format!("{what}[].allow_lints"))?;
-            }
+            .chain(
+                (file
+                    .signals
+                    .iter()
+                    .map(|s| &s.value.allow_lints)
+                    .enumerate())
+                .map(|(i, l)| (l, format!("signals[{i}].allow_lints"))),
+            )
+            .chain(
+                (file.forces.iter().map(|f| &f.value.allow_lints).enumerate())
+                    .map(|(i, l)| (l, format!("forces[{i}].allow_lints"))),
+            );
+        for (list, key) in lists.filter_map(|(l, key)| Some((l.as_ref()?, key))) {
+            check(&list.value, &key)?;
         }
         Ok(Linter {
             path: path.to_path_buf(),
@@ -314,11 +319,10 @@ fn angles_in_degrees(model: &Model, file: &ModelFile, out: &mut Vec<Finding>) {
             continue;
         };
         steer_signals.extend(m.rheonomic);
-        for (k, column) in MACRO_TABLE_OUTPUTS.iter().enumerate().skip(3) {
+        for column in &MACRO_TABLE_OUTPUTS[3..] {
             let Some(index) = m.table.output_index(column) else {
                 continue;
             };
-            let _ = k;
             let worst = max_abs_output(&m.table, index);
             if worst > TAU {
                 out.push(Finding {
