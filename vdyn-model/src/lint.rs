@@ -615,10 +615,7 @@ pub fn lint_model(linter: &Linter, model: &Model, speed: f64) -> LintReport {
         .is_ok_and(|v| !v.tyres.is_empty())
         .then(|| {
             vdyn_formulation::lint::settled_state(model, speed)
-                .map(|s| {
-                    lints.extend(linter.place(&s.findings));
-                    s
-                })
+                .inspect(|s| lints.extend(linter.place(&s.findings)))
                 .map_err(|e| settle_failure(&e.to_string(), &lints))
         });
     LintReport { lints, settled }

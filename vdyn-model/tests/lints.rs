@@ -66,7 +66,7 @@ fn names(report: &LintReport) -> Vec<LintName> {
     report.lints.iter().map(|l| l.name).collect()
 }
 
-fn fired<'r>(report: &'r LintReport, name: LintName) -> Vec<String> {
+fn fired(report: &LintReport, name: LintName) -> Vec<String> {
     report
         .lints
         .iter()

@@ -519,12 +519,16 @@ impl Table {
     fn count_exit(&self, variable: usize, value: f64) {
         self.clamped.fetch_add(1, Ordering::Relaxed);
         if let Some(axis) = self.axes.get(variable).filter(|_| variable < 2) {
-            // Below the range: the lowest value so far; above: the highest. NaN compares
-            // false, so the first value replaces the "none" marker.
+            // Below the range: the lowest value so far; above: the highest. The "none"
+            // marker is NaN, so the first value replaces it.
             let (slot, further): (&AtomicU64, fn(f64, f64) -> bool) = if value < axis.start {
-                (&self.reached_low[variable], |new, old| !(new >= old))
+                (&self.reached_low[variable], |new, old| {
+                    old.is_nan() || new < old
+                })
             } else {
-                (&self.reached_high[variable], |new, old| !(new <= old))
+                (&self.reached_high[variable], |new, old| {
+                    old.is_nan() || new > old
+                })
             };
             let _ = slot.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |old| {
                 further(value, f64::from_bits(old)).then_some(value.to_bits())
