@@ -479,6 +479,11 @@ static void api_default_params(void *p)
     double_pendulum_default_params((double_pendulum_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return double_pendulum_params_from_values((double_pendulum_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     double_pendulum_precompute((double_pendulum_params *)p);
@@ -500,6 +505,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "double_pendulum",
     .fingerprint = DOUBLE_PENDULUM_FINGERPRINT,
+    .structure_fingerprint = DOUBLE_PENDULUM_STRUCTURE_FINGERPRINT,
+    .n_values = DOUBLE_PENDULUM_N_VALUES,
     .nq = DOUBLE_PENDULUM_NQ,
     .ni = DOUBLE_PENDULUM_NI,
     .no = DOUBLE_PENDULUM_NO,
@@ -525,6 +532,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(double_pendulum_matrices, damping),
     .params_invalid_body = offsetof(double_pendulum_params, invalid_body),
     .params_body_defect = offsetof(double_pendulum_params, body_defect),
+    .params_dt = offsetof(double_pendulum_params, dt),
+    .params_max_iterations = offsetof(double_pendulum_params, max_iterations),
+    .params_tolerance = offsetof(double_pendulum_params, tolerance),
+    .params_max_halvings = offsetof(double_pendulum_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

@@ -599,6 +599,11 @@ static void api_default_params(void *p)
     driven_cart_default_params((driven_cart_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return driven_cart_params_from_values((driven_cart_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     driven_cart_precompute((driven_cart_params *)p);
@@ -620,6 +625,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "driven_cart",
     .fingerprint = DRIVEN_CART_FINGERPRINT,
+    .structure_fingerprint = DRIVEN_CART_STRUCTURE_FINGERPRINT,
+    .n_values = DRIVEN_CART_N_VALUES,
     .nq = DRIVEN_CART_NQ,
     .ni = DRIVEN_CART_NI,
     .no = DRIVEN_CART_NO,
@@ -645,6 +652,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(driven_cart_matrices, damping),
     .params_invalid_body = offsetof(driven_cart_params, invalid_body),
     .params_body_defect = offsetof(driven_cart_params, body_defect),
+    .params_dt = offsetof(driven_cart_params, dt),
+    .params_max_iterations = offsetof(driven_cart_params, max_iterations),
+    .params_tolerance = offsetof(driven_cart_params, tolerance),
+    .params_max_halvings = offsetof(driven_cart_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

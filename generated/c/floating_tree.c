@@ -5749,6 +5749,11 @@ static void api_default_params(void *p)
     floating_tree_default_params((floating_tree_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return floating_tree_params_from_values((floating_tree_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     floating_tree_precompute((floating_tree_params *)p);
@@ -5770,6 +5775,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "floating_tree",
     .fingerprint = FLOATING_TREE_FINGERPRINT,
+    .structure_fingerprint = FLOATING_TREE_STRUCTURE_FINGERPRINT,
+    .n_values = FLOATING_TREE_N_VALUES,
     .nq = FLOATING_TREE_NQ,
     .ni = FLOATING_TREE_NI,
     .no = FLOATING_TREE_NO,
@@ -5795,6 +5802,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(floating_tree_matrices, damping),
     .params_invalid_body = offsetof(floating_tree_params, invalid_body),
     .params_body_defect = offsetof(floating_tree_params, body_defect),
+    .params_dt = offsetof(floating_tree_params, dt),
+    .params_max_iterations = offsetof(floating_tree_params, max_iterations),
+    .params_tolerance = offsetof(floating_tree_params, tolerance),
+    .params_max_halvings = offsetof(floating_tree_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

@@ -1049,6 +1049,11 @@ static void api_default_params(void *p)
     macro_linear_default_params((macro_linear_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return macro_linear_params_from_values((macro_linear_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     macro_linear_precompute((macro_linear_params *)p);
@@ -1070,6 +1075,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "macro_linear",
     .fingerprint = MACRO_LINEAR_FINGERPRINT,
+    .structure_fingerprint = MACRO_LINEAR_STRUCTURE_FINGERPRINT,
+    .n_values = MACRO_LINEAR_N_VALUES,
     .nq = MACRO_LINEAR_NQ,
     .ni = MACRO_LINEAR_NI,
     .no = MACRO_LINEAR_NO,
@@ -1095,6 +1102,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(macro_linear_matrices, damping),
     .params_invalid_body = offsetof(macro_linear_params, invalid_body),
     .params_body_defect = offsetof(macro_linear_params, body_defect),
+    .params_dt = offsetof(macro_linear_params, dt),
+    .params_max_iterations = offsetof(macro_linear_params, max_iterations),
+    .params_tolerance = offsetof(macro_linear_params, tolerance),
+    .params_max_halvings = offsetof(macro_linear_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

@@ -288,6 +288,11 @@ static void api_default_params(void *p)
     pendulum_default_params((pendulum_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return pendulum_params_from_values((pendulum_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     pendulum_precompute((pendulum_params *)p);
@@ -309,6 +314,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "pendulum",
     .fingerprint = PENDULUM_FINGERPRINT,
+    .structure_fingerprint = PENDULUM_STRUCTURE_FINGERPRINT,
+    .n_values = PENDULUM_N_VALUES,
     .nq = PENDULUM_NQ,
     .ni = PENDULUM_NI,
     .no = PENDULUM_NO,
@@ -334,6 +341,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(pendulum_matrices, damping),
     .params_invalid_body = offsetof(pendulum_params, invalid_body),
     .params_body_defect = offsetof(pendulum_params, body_defect),
+    .params_dt = offsetof(pendulum_params, dt),
+    .params_max_iterations = offsetof(pendulum_params, max_iterations),
+    .params_tolerance = offsetof(pendulum_params, tolerance),
+    .params_max_halvings = offsetof(pendulum_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

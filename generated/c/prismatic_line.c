@@ -291,6 +291,11 @@ static void api_default_params(void *p)
     prismatic_line_default_params((prismatic_line_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return prismatic_line_params_from_values((prismatic_line_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     prismatic_line_precompute((prismatic_line_params *)p);
@@ -312,6 +317,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "prismatic_line",
     .fingerprint = PRISMATIC_LINE_FINGERPRINT,
+    .structure_fingerprint = PRISMATIC_LINE_STRUCTURE_FINGERPRINT,
+    .n_values = PRISMATIC_LINE_N_VALUES,
     .nq = PRISMATIC_LINE_NQ,
     .ni = PRISMATIC_LINE_NI,
     .no = PRISMATIC_LINE_NO,
@@ -337,6 +344,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(prismatic_line_matrices, damping),
     .params_invalid_body = offsetof(prismatic_line_params, invalid_body),
     .params_body_defect = offsetof(prismatic_line_params, body_defect),
+    .params_dt = offsetof(prismatic_line_params, dt),
+    .params_max_iterations = offsetof(prismatic_line_params, max_iterations),
+    .params_tolerance = offsetof(prismatic_line_params, tolerance),
+    .params_max_halvings = offsetof(prismatic_line_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

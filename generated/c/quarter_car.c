@@ -403,6 +403,11 @@ static void api_default_params(void *p)
     quarter_car_default_params((quarter_car_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return quarter_car_params_from_values((quarter_car_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     quarter_car_precompute((quarter_car_params *)p);
@@ -424,6 +429,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "quarter_car",
     .fingerprint = QUARTER_CAR_FINGERPRINT,
+    .structure_fingerprint = QUARTER_CAR_STRUCTURE_FINGERPRINT,
+    .n_values = QUARTER_CAR_N_VALUES,
     .nq = QUARTER_CAR_NQ,
     .ni = QUARTER_CAR_NI,
     .no = QUARTER_CAR_NO,
@@ -449,6 +456,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(quarter_car_matrices, damping),
     .params_invalid_body = offsetof(quarter_car_params, invalid_body),
     .params_body_defect = offsetof(quarter_car_params, body_defect),
+    .params_dt = offsetof(quarter_car_params, dt),
+    .params_max_iterations = offsetof(quarter_car_params, max_iterations),
+    .params_tolerance = offsetof(quarter_car_params, tolerance),
+    .params_max_halvings = offsetof(quarter_car_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

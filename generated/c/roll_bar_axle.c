@@ -1030,6 +1030,11 @@ static void api_default_params(void *p)
     roll_bar_axle_default_params((roll_bar_axle_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return roll_bar_axle_params_from_values((roll_bar_axle_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     roll_bar_axle_precompute((roll_bar_axle_params *)p);
@@ -1051,6 +1056,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "roll_bar_axle",
     .fingerprint = ROLL_BAR_AXLE_FINGERPRINT,
+    .structure_fingerprint = ROLL_BAR_AXLE_STRUCTURE_FINGERPRINT,
+    .n_values = ROLL_BAR_AXLE_N_VALUES,
     .nq = ROLL_BAR_AXLE_NQ,
     .ni = ROLL_BAR_AXLE_NI,
     .no = ROLL_BAR_AXLE_NO,
@@ -1076,6 +1083,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(roll_bar_axle_matrices, damping),
     .params_invalid_body = offsetof(roll_bar_axle_params, invalid_body),
     .params_body_defect = offsetof(roll_bar_axle_params, body_defect),
+    .params_dt = offsetof(roll_bar_axle_params, dt),
+    .params_max_iterations = offsetof(roll_bar_axle_params, max_iterations),
+    .params_tolerance = offsetof(roll_bar_axle_params, tolerance),
+    .params_max_halvings = offsetof(roll_bar_axle_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

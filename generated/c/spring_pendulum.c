@@ -469,6 +469,11 @@ static void api_default_params(void *p)
     spring_pendulum_default_params((spring_pendulum_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return spring_pendulum_params_from_values((spring_pendulum_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     spring_pendulum_precompute((spring_pendulum_params *)p);
@@ -490,6 +495,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "spring_pendulum",
     .fingerprint = SPRING_PENDULUM_FINGERPRINT,
+    .structure_fingerprint = SPRING_PENDULUM_STRUCTURE_FINGERPRINT,
+    .n_values = SPRING_PENDULUM_N_VALUES,
     .nq = SPRING_PENDULUM_NQ,
     .ni = SPRING_PENDULUM_NI,
     .no = SPRING_PENDULUM_NO,
@@ -515,6 +522,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(spring_pendulum_matrices, damping),
     .params_invalid_body = offsetof(spring_pendulum_params, invalid_body),
     .params_body_defect = offsetof(spring_pendulum_params, body_defect),
+    .params_dt = offsetof(spring_pendulum_params, dt),
+    .params_max_iterations = offsetof(spring_pendulum_params, max_iterations),
+    .params_tolerance = offsetof(spring_pendulum_params, tolerance),
+    .params_max_halvings = offsetof(spring_pendulum_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,

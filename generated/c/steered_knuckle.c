@@ -2599,6 +2599,11 @@ static void api_default_params(void *p)
     steered_knuckle_default_params((steered_knuckle_params *)p);
 }
 
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return steered_knuckle_params_from_values((steered_knuckle_params *)p, values, n);
+}
+
 static void api_precompute(void *p)
 {
     steered_knuckle_precompute((steered_knuckle_params *)p);
@@ -2620,6 +2625,8 @@ static const vdyn_model_api model_api = {
     .version = VDYN_MODEL_API_VERSION,
     .name = "steered_knuckle",
     .fingerprint = STEERED_KNUCKLE_FINGERPRINT,
+    .structure_fingerprint = STEERED_KNUCKLE_STRUCTURE_FINGERPRINT,
+    .n_values = STEERED_KNUCKLE_N_VALUES,
     .nq = STEERED_KNUCKLE_NQ,
     .ni = STEERED_KNUCKLE_NI,
     .no = STEERED_KNUCKLE_NO,
@@ -2645,6 +2652,12 @@ static const vdyn_model_api model_api = {
     .damping_offset = offsetof(steered_knuckle_matrices, damping),
     .params_invalid_body = offsetof(steered_knuckle_params, invalid_body),
     .params_body_defect = offsetof(steered_knuckle_params, body_defect),
+    .params_dt = offsetof(steered_knuckle_params, dt),
+    .params_max_iterations = offsetof(steered_knuckle_params, max_iterations),
+    .params_tolerance = offsetof(steered_knuckle_params, tolerance),
+    .params_max_halvings = offsetof(steered_knuckle_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
     .default_params = api_default_params,
     .precompute = api_precompute,
     .initial_acceleration = api_initial_acceleration,
