@@ -202,3 +202,19 @@ forces:
      air_density: 1.204}
 
 road: {type: flat, mu: 1.0}
+
+# The roles of the parts in a maneuver (DESIGN §2). These are the ones the naming convention
+# finds without the block (steering input `steering_wheel_angle`, inputs `drive...` and
+# `brake...`, the only free joint's child as chassis, every joint between chassis and wheels
+# as suspension), declared here so that nothing depends on the names.
+vehicle:
+  chassis: chassis
+  # the steering ratio (20:1 on centre) is read from the steer tables at centre
+  steering: {input: steering_wheel_angle, signals: [steer_fl, steer_fr]}
+  drive: [drive_torque_rl, drive_torque_rr]
+  brakes: {brake_torque_fl: wheel_fl, brake_torque_fr: wheel_fr,
+           brake_torque_rl: wheel_rl, brake_torque_rr: wheel_rr}
+  wheels: {wheel_fl: tyre_fl, wheel_fr: tyre_fr,
+           wheel_rl: [tyre_rl_outer, tyre_rl_inner], wheel_rr: [tyre_rr_inner, tyre_rr_outer]}
+  # independent front corners (z̄ each), the rigid rear axle in heave and roll
+  suspension: {fl: zbar_fl, fr: zbar_fr, rear: [zbar_ra, alpha_ra]}

@@ -93,6 +93,12 @@ const TRUCK_HEADER: &[&str] = &[
     "zbar_fr [m]",
     "zbar_ra [m]",
     "alpha_ra [rad]",
+    "drive_torque_rl [N m]",
+    "drive_torque_rr [N m]",
+    "brake_torque_fl [N m]",
+    "brake_torque_fr [N m]",
+    "brake_torque_rl [N m]",
+    "brake_torque_rr [N m]",
     "newton_iterations [-]",
 ];
 

@@ -241,10 +241,12 @@ impl ManeuverCommand {
 }
 
 /// The maneuver the options describe, in SI units. `input_names` are the model's inputs
-/// (for replay); `steering_lock` the model's (rad, for `--full-lock`).
+/// (for replay), `output_names` the channels a run of it writes (a replayed run's CSV has
+/// them too); `steering_lock` the model's (rad, for `--full-lock`).
 pub fn maneuver_from_args(
     command: &ManeuverCommand,
     input_names: &[&str],
+    output_names: &[&str],
     steering_lock: Option<f64>,
 ) -> Result<Maneuver, CmdError> {
     let deg = std::f64::consts::PI / 180.0;
@@ -321,7 +323,7 @@ pub fn maneuver_from_args(
             }
             Maneuver::Replay(Replay {
                 speed: a.speed * KMH,
-                inputs: InputReplay::from_csv(&a.inputs, input_names)?,
+                inputs: InputReplay::from_csv_with_outputs(&a.inputs, input_names, output_names)?,
             })
         }
     };
@@ -339,7 +341,9 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
     let lock = maneuver::Vehicle::from_model(&model)
         .ok()
         .and_then(|v| v.steering_lock(&model));
-    let maneuver = maneuver_from_args(command, &names, lock)?;
+    let outputs = maneuver::output_channel_names(&model);
+    let outputs: Vec<&str> = outputs.iter().map(String::as_str).collect();
+    let maneuver = maneuver_from_args(command, &names, &outputs, lock)?;
     // The rows stream to the CSV as the run goes: a failure leaves them on disk, with the
     // stop reason as a final `#` comment line (vdyn_maneuver::sink), and the metrics JSON
     // says why and when the run stopped.
@@ -571,7 +575,7 @@ mod tests {
         let SimRun::Maneuver(command) = &cli.sim.run else {
             return Err("not a maneuver".into());
         };
-        maneuver_from_args(command, &["steering_wheel_angle"], Some(12.5))
+        maneuver_from_args(command, &["steering_wheel_angle"], &[], Some(12.5))
     }
 
     #[test]

@@ -271,6 +271,10 @@ pub struct Model {
     pub road: RoadSpec,
     /// The thresholds of the vehicle events (`events:` in the model file, DESIGN §2, §7).
     pub events: vdyn_runtime::events::EventLimits,
+    /// The roles of the model's parts in a maneuver as the model file's `vehicle:` block
+    /// declares them (DESIGN §2); undeclared roles are found by the naming convention
+    /// (`crate::vehicle::Vehicle::from_model`, the one place roles are resolved).
+    pub roles: crate::vehicle::VehicleRoles,
     /// Joints in topological order (every parent's joint before its children's).
     pub order: Vec<JointId>,
     /// `parent_joint[b]`: the joint whose child is body `b`.
@@ -411,6 +415,7 @@ impl Model {
             forces,
             road,
             events: vdyn_runtime::events::EventLimits::default(),
+            roles: crate::vehicle::VehicleRoles::default(),
             order,
             parent_joint,
         })

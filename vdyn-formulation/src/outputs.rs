@@ -29,7 +29,8 @@
 //! | `<wheel>_speed` | rad/s | spin coordinate rates |
 //! | `<tyre>_fx, _fy, _fz` | N | tyre force on the wheel in its contact frame (ISO-W / TYDEX W: x along the wheel heading in the road plane, z the road normal up, y left) |
 //! | `<tyre>_mz` | N m | aligning moment on the wheel about the contact-frame z axis (ISO-W; the Magic Formula's Mz: positive turns the wheel left) |
-//! | macro-joint coordinates | m or rad | suspension travel per corner ([`coordinate_unit`]) |
+//! | suspension coordinates | m or rad | travel of every suspension coordinate (`vehicle.suspension`, or every joint below the chassis that is not a wheel spin: macro, prismatic, revolute), named by the coordinate ([`coordinate_unit`]) |
+//! | model inputs | the input's `unit` (`-` if none) | every model input by its name ([`Vehicle::recorded_inputs`]: all but a steering input named `steering_wheel_angle`, which is that channel already), as the step was driven with: drive and brake torques, pedals, so that `replay --inputs` of the CSV drives the run again |
 //! | `newton_iterations` | - | Newton iterations of the step that produced the row (0 for the initial row) |
 
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -112,6 +113,15 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<Channel> {
             model.coordinates[k].name.clone(),
             coordinate_unit(model, k),
         ));
+    }
+    for i in vehicle.recorded_inputs(model) {
+        let input = &model.inputs[i];
+        let unit = if input.unit.is_empty() {
+            "-"
+        } else {
+            input.unit.as_str()
+        };
+        c.push(Channel::new(input.name.clone(), unit));
     }
     c.push(Channel::new("newton_iterations", "-"));
     c

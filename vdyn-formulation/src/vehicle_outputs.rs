@@ -154,4 +154,7 @@ pub fn vehicle_channels<S: Scalar, C: Context<S>>(
     for &k in &vehicle.suspension {
         values.push(state.q[k]);
     }
+    for i in vehicle.recorded_inputs(model) {
+        values.push(ctx.input(i, 0));
+    }
 }

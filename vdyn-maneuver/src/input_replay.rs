@@ -1,6 +1,8 @@
 //! Replay of recorded inputs: a CSV with a `t` column and one column per model input,
 //! linearly interpolated (the seed's open-loop validation feeds measured steering-wheel angle
-//! and wheel torques this way, Fig. 4). Inputs the file does not name stay 0.
+//! and wheel torques this way, Fig. 4). Inputs the file does not name stay 0. The CSV a
+//! maneuver writes can be replayed as it is: it holds every model input as a channel
+//! (`outputs::channels`), and its other channels are passed over.
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +33,16 @@ impl InputReplay {
     /// Reads `path`; `input_names` are the model's inputs in order. A column that is neither
     /// `t` nor an input name is an error (a misspelt input would otherwise be silently 0).
     pub fn from_csv(path: &Path, input_names: &[&str]) -> Result<InputReplay, ReplayError> {
+        InputReplay::from_csv_with_outputs(path, input_names, &[])
+    }
+
+    /// As [`InputReplay::from_csv`], passing over the columns named in `outputs` that are not
+    /// inputs (the other output channels of a run's CSV, so that it replays as written).
+    pub fn from_csv_with_outputs(
+        path: &Path,
+        input_names: &[&str],
+        outputs: &[&str],
+    ) -> Result<InputReplay, ReplayError> {
         let format = |line: u64, message: String| ReplayError::Format {
             path: path.to_path_buf(),
             line,
@@ -62,6 +74,8 @@ impl InputReplay {
                 t_column = Some(k);
             } else if let Some(i) = input_names.iter().position(|n| *n == bare) {
                 columns.push((k, i));
+            } else if outputs.contains(&bare) {
+                // an output channel of a run's CSV: not an input, nothing to replay
             } else {
                 return Err(format(
                     header_line,
@@ -124,6 +138,12 @@ impl InputReplay {
 
     /// Writes value and rate of every replayed input at `t` (held constant outside the span,
     /// piecewise linear inside, so the rate is the segment's slope). Does not allocate.
+    ///
+    /// Within [`SNAP`] of a segment of a row, the value is the row's sample itself: the rows
+    /// of a run's CSV are stamped with the integrator's accumulated `t`, which differs from
+    /// the `n·dt` a replay samples at by rounding only (~1e-12 s after 1000 steps of 1 ms),
+    /// and replaying a run must feed back the inputs it was driven with, not an
+    /// interpolation a few ulps off them.
     pub fn sample(&self, t: f64, values: &mut [f64], rates: &mut [f64]) {
         let n = self.time.len();
         let (t0, t1) = self.span();
@@ -139,11 +159,22 @@ impl InputReplay {
         let h = self.time[k + 1] - self.time[k];
         let w = (tc - self.time[k]) / h;
         for (i, s) in &self.columns {
-            values[*i] = s[k] + w * (s[k + 1] - s[k]);
+            // at the rows exactly their samples (`a + 1·(b − a)` may round off b)
+            values[*i] = if w <= SNAP {
+                s[k]
+            } else if w >= 1.0 - SNAP {
+                s[k + 1]
+            } else {
+                s[k] + w * (s[k + 1] - s[k])
+            };
             rates[*i] = if outside { 0.0 } else { (s[k + 1] - s[k]) / h };
         }
     }
 }
+
+/// The fraction of a segment within which [`InputReplay::sample`] takes the row's sample:
+/// far above the rounding of accumulated time stamps, far below any real sub-step time.
+pub const SNAP: f64 = 1e-6;
 
 #[cfg(test)]
 mod tests {
@@ -182,6 +213,17 @@ mod tests {
         let p = write("stopped.csv", &text);
         let r = InputReplay::from_csv(&p, &["a"]).unwrap();
         assert_eq!(r.span(), (0.0, 1.0));
+    }
+
+    #[test]
+    fn the_other_channels_of_a_run_are_passed_over() {
+        let p = write("run.csv", "t [s],x [m],a [N m]\n0,5,1\n1,6,2\n");
+        let r = InputReplay::from_csv_with_outputs(&p, &["a"], &["x", "a"]).unwrap();
+        let (mut v, mut d) = ([0.0], [0.0]);
+        r.sample(1.0, &mut v, &mut d);
+        assert_eq!((v, d), ([2.0], [0.0]));
+        // without them named, `x` is a misspelt input
+        assert!(InputReplay::from_csv(&p, &["a"]).is_err());
     }
 
     #[test]

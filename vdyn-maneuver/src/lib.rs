@@ -133,7 +133,7 @@ impl ManeuverError {
 
 impl From<VehicleError> for ManeuverError {
     fn from(e: VehicleError) -> ManeuverError {
-        ManeuverError::Vehicle(e.0)
+        ManeuverError::Vehicle(e.message)
     }
 }
 
@@ -923,7 +923,9 @@ fn steering_geometry(
     initial: &InitialState,
     data: &mut Data,
 ) -> Result<(Option<f64>, Option<f64>), ManeuverError> {
-    let ratio = if vehicle.steered.is_empty() {
+    let ratio = if let Some(declared) = vehicle.steering_ratio {
+        Some(declared)
+    } else if vehicle.steered.is_empty() {
         None
     } else {
         let unit_rate = InputSample {
@@ -969,6 +971,20 @@ fn steering_geometry(
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let wheelbase = (!front.is_empty() && !rear.is_empty()).then(|| mean(&front) - mean(&rear));
     Ok((ratio, wheelbase))
+}
+
+/// The names of the channels a run of `model` writes (the vehicle's and the energy ledger's),
+/// for reading a run's CSV back ([`input_replay::InputReplay::from_csv_with_outputs`]); empty if `model`
+/// is not a vehicle.
+pub fn output_channel_names(model: &Model) -> Vec<String> {
+    let Ok(vehicle) = Vehicle::from_model(model) else {
+        return Vec::new();
+    };
+    channels(model, &vehicle)
+        .into_iter()
+        .map(|c| c.name)
+        .chain(ENERGY_CHANNELS.iter().map(|&(name, _)| name.to_string()))
+        .collect()
 }
 
 /// The metrics of `run` for `maneuver` (replay: none here, see [`replay::compare_with`]).

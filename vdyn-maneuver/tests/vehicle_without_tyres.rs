@@ -84,8 +84,11 @@ fn a_step_steer_on_a_vehicle_without_tyres_keeps_its_speed() {
         .map(|c| c.header())
         .collect();
     assert_eq!(header.last().unwrap(), "newton_iterations [-]");
-    // the 15 vehicle channels, no steer columns (no steered knuckles), two wheel speeds
-    assert_eq!(header.len(), 18);
+    // the 15 vehicle channels, no steer columns (no steered knuckles), two wheel speeds,
+    // the two inputs besides the steering (a channel already)
+    assert_eq!(header.len(), 20);
+    assert_eq!(header[17], "brake_torque_r [rad]");
+    assert_eq!(header[18], "drive_torque_l [rad]");
     assert_eq!(header[12], "steering_wheel_angle [rad]");
     assert_eq!(header[13], "ax_imu [m/s^2]");
     assert_eq!(header[14], "ay_imu [m/s^2]");

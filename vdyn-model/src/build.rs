@@ -15,12 +15,15 @@ use vdyn_formulation::model::{
 use vdyn_formulation::road::RoadConfig;
 use vdyn_formulation::table::{Extrapolation, Table};
 use vdyn_formulation::tyre::UseMode;
+use vdyn_formulation::vehicle::{
+    BrakeRole, SteeringRole, SuspensionCorner, Vehicle, VehicleRoles, WheelRole,
+};
 
 use super::error::{ModelFileError, Place};
 use super::inertia::{check_inertia, inertia_tensor, InertiaDefect};
 use super::schema::{
-    BarSideFile, BodyFile, BodyPointFile, ForceFile, JointFile, ModelFile, RoadFile, SignalFile,
-    Vec3,
+    BarSideFile, BodyFile, BodyPointFile, ForceFile, JointFile, ModelFile, NameList, RoadFile,
+    SignalFile, Vec3, VehicleFile,
 };
 use super::topology::check_tree;
 
@@ -357,7 +360,8 @@ pub(crate) fn build(builder: &Builder, file: ModelFile) -> Result<Model> {
     )?;
     let bodies = builder.names("body", "bodies", file.bodies.iter().map(|b| &b.value.name))?;
     builder.names("joint", "joints", file.joints.iter().map(|j| &j.value.name))?;
-    builder.names("force", "forces", file.forces.iter().map(|f| &f.value.name))?;
+    let force_names =
+        builder.names("force", "forces", file.forces.iter().map(|f| &f.value.name))?;
     if let Some(i) = bodies.get(GROUND) {
         return Err(builder.error(
             file.bodies[i].value.name.referenced,
@@ -448,7 +452,168 @@ pub(crate) fn build(builder: &Builder, file: ModelFile) -> Result<Model> {
             .with_cause(e)
     })?;
     model.events = events;
+    if let Some(vehicle) = &file.vehicle {
+        model.roles = vehicle_roles(builder, &scope, &force_names, vehicle)?;
+        // the declared roles must fit the model (a chassis on a free joint, tyres on their
+        // wheels, ...): `Vehicle::from_model` resolves them, its error points at the key
+        if let Err(e) = Vehicle::from_model(&model) {
+            let v = &vehicle.value;
+            let location = match e.role {
+                Some("chassis") => v.chassis.as_ref().map(|c| c.referenced),
+                Some("steering") => v.steering.as_ref().map(|c| c.referenced),
+                Some("drive") => v.drive.as_ref().map(|c| c.referenced),
+                Some("brakes") => v.brakes.as_ref().map(|c| c.referenced),
+                Some("wheels") => v.wheels.as_ref().map(|c| c.referenced),
+                Some("suspension") => v.suspension.as_ref().map(|c| c.referenced),
+                _ => None,
+            }
+            .unwrap_or(vehicle.referenced);
+            let key = e
+                .role
+                .map_or("vehicle".to_string(), |r| format!("vehicle.{r}"));
+            // `key: vehicle: message` as every other error of the loader
+            let message = e
+                .message
+                .strip_prefix(&format!("{key}: "))
+                .unwrap_or(&e.message);
+            return Err(builder.error(location, &key, format!("vehicle: {message}")));
+        }
+    }
     Ok(model)
+}
+
+/// `vehicle:`: the declared roles, names resolved to indices (`Vehicle::from_model` checks
+/// that they fit the model and finds the undeclared ones).
+fn vehicle_roles(
+    builder: &Builder,
+    scope: &Scope,
+    forces: &Names,
+    file: &Spanned<VehicleFile>,
+) -> Result<VehicleRoles> {
+    let v = &file.value;
+    // A name without a location of its own (a single name for a list) takes its key's.
+    let at = |name: &Spanned<String>, outer: Location| {
+        if name.referenced == Location::UNKNOWN {
+            outer
+        } else {
+            name.referenced
+        }
+    };
+    let lookup = |names: &Names,
+                  what: &str,
+                  name: &Spanned<String>,
+                  outer: Location,
+                  key: &str|
+     -> Result<usize> {
+        names.get(&name.value).ok_or_else(|| {
+            builder.error(
+                at(name, outer),
+                format!("vehicle.{key}"),
+                format!("vehicle: unknown {what} `{}` {}", name.value, names.hint()),
+            )
+        })
+    };
+    let list = |names: &Names, what: &str, l: &Spanned<NameList>, key: &str| {
+        l.value
+            .0
+            .iter()
+            .map(|n| lookup(names, what, n, l.referenced, key))
+            .collect::<Result<Vec<usize>>>()
+    };
+    let mut roles = VehicleRoles::default();
+    if let Some(c) = &v.chassis {
+        roles.chassis = Some(lookup(&scope.bodies, "body", c, c.referenced, "chassis")?);
+    }
+    if let Some(s) = &v.steering {
+        let st = &s.value;
+        let ratio = match &st.ratio {
+            Some(r) => Some(builder.positive(r, "vehicle.steering.ratio", "vehicle.steering")?),
+            None => None,
+        };
+        roles.steering = Some(SteeringRole {
+            input: lookup(
+                &scope.inputs,
+                "input",
+                &st.input,
+                s.referenced,
+                "steering.input",
+            )?,
+            ratio,
+            signals: match &st.signals {
+                Some(l) => Some(list(&scope.signals, "signal", l, "steering.signals")?),
+                None => None,
+            },
+        });
+    }
+    if let Some(d) = &v.drive {
+        roles.drive = Some(list(&scope.inputs, "input", d, "drive")?);
+    }
+    // One name per map entry (`input: wheel`), or none (a plain list).
+    let single =
+        |value: &Option<Spanned<NameList>>, key: &str| -> Result<Option<Spanned<String>>> {
+            let Some(l) = value else { return Ok(None) };
+            match l.value.0.as_slice() {
+                [one] => Ok(Some(Spanned::new(
+                    one.value.clone(),
+                    at(one, l.referenced),
+                    at(one, l.referenced),
+                ))),
+                _ => Err(builder.error(
+                    l.referenced,
+                    format!("vehicle.{key}"),
+                    format!("vehicle: one name, found {}", l.value.0.len()),
+                )),
+            }
+        };
+    if let Some(b) = &v.brakes {
+        let mut brakes = Vec::new();
+        for (input, wheel) in &b.value.0 {
+            let wheel = match single(wheel, "brakes")? {
+                Some(w) => Some(lookup(&scope.bodies, "body", &w, w.referenced, "brakes")?),
+                None => None,
+            };
+            brakes.push(BrakeRole {
+                input: lookup(&scope.inputs, "input", input, b.referenced, "brakes")?,
+                wheel,
+            });
+        }
+        roles.brakes = Some(brakes);
+    }
+    if let Some(w) = &v.wheels {
+        let mut wheels = Vec::new();
+        for (body, tyres) in &w.value.0 {
+            wheels.push(WheelRole {
+                body: lookup(&scope.bodies, "body", body, w.referenced, "wheels")?,
+                tyres: match tyres {
+                    Some(l) => Some(list(forces, "force", l, "wheels")?),
+                    None => None,
+                },
+            });
+        }
+        roles.wheels = Some(wheels);
+    }
+    if let Some(s) = &v.suspension {
+        let mut corners = Vec::new();
+        for (corner, coordinates) in &s.value.0 {
+            let corner_coordinates = match coordinates {
+                Some(l) => list(&scope.coordinates, "coordinate", l, "suspension")?,
+                // a plain list: each coordinate is its own corner
+                None => vec![lookup(
+                    &scope.coordinates,
+                    "coordinate",
+                    corner,
+                    s.referenced,
+                    "suspension",
+                )?],
+            };
+            corners.push(SuspensionCorner {
+                corner: corner.value.clone(),
+                coordinates: corner_coordinates,
+            });
+        }
+        roles.suspension = Some(corners);
+    }
+    Ok(roles)
 }
 
 /// `events:`: the thresholds of the vehicle events (angles in degrees in the file).

@@ -222,3 +222,6 @@ mod events_tests {
         assert!(e.to_string().starts_with("pendulum.yaml:3:"), "{e}");
     }
 }
+
+#[cfg(test)]
+mod vehicle_tests;

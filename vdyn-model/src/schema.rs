@@ -12,7 +12,9 @@
 //!   (step recovery, at most 16; 0: off)}, `inputs?`
 //!   [{`name`, `unit?` ""}], `bodies`, `joints`, `signals?`, `forces?`, `road?` flat, mu 1,
 //!   `events?` {`rollover_angle_deg?` 45, `spin_out_angle_deg?` 30 (both in (0, 180)),
-//!   `wheel_lift_time?` 0.05 (s, > 0)} (the vehicle events' thresholds).
+//!   `wheel_lift_time?` 0.05 (s, > 0)} (the vehicle events' thresholds), `vehicle?` (the
+//!   roles of the parts in a maneuver, [`VehicleFile`]: `chassis?`, `steering?` {`input`,
+//!   `ratio?`, `signals?`}, `drive?`, `brakes?`, `wheels?`, `suspension?`).
 //! - body: `name`, `mass` (> 0), `com?` [0, 0, 0], `inertia` [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]
 //!   (tensor entries about the COM, body axes).
 //! - joint: `name`, `type` (free | revolute | prismatic | macro), `parent` (a body or
@@ -73,6 +75,147 @@ pub struct ModelFile {
     pub forces: Vec<Spanned<ForceFile>>,
     pub road: Option<Spanned<RoadFile>>,
     pub events: Option<Spanned<EventsFile>>,
+    /// The roles of the model's parts in a maneuver (DESIGN §2). Optional: a role it leaves
+    /// out is found by the naming convention.
+    pub vehicle: Option<Spanned<VehicleFile>>,
+}
+
+/// `vehicle:`: what the maneuvers need to know about the model, by the names of its parts.
+/// Every key is optional; a role left out is found by the naming convention (given with each
+/// key), and a maneuver that needs a role neither gives says which key declares it.
+///
+/// ```yaml
+/// vehicle:
+///   chassis: chassis
+///   steering: {input: handwheel, ratio: 18.0}
+///   drive: [torque_rear_left, torque_rear_right]
+///   brakes: [bremse_fl, bremse_fr, bremse_rl, bremse_rr]
+///   wheels: [wheel_fl, wheel_fr, wheel_rl, wheel_rr]
+///   suspension: {fl: zbar_fl, fr: zbar_fr, rear: [zbar_ra, alpha_ra]}
+/// ```
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// The chassis: a body on a `free` joint from the ground; its coordinates are the
+    /// vehicle's position and attitude. Default: the child of the only `free` joint on the
+    /// ground.
+    pub chassis: Option<Spanned<String>>,
+    /// The steering-wheel input and what it steers. Default: the input named
+    /// `steering_wheel_angle`, steering every macro-joint with a `rheonomic` signal.
+    pub steering: Option<Spanned<SteeringFile>>,
+    /// The drive inputs: one input or a list, each the `input` of `wheel_torque` elements
+    /// (N m at the hub; a speed-holding maneuver splits its drive torque evenly over them).
+    /// Default: the inputs of `wheel_torque` elements whose names start with `drive`.
+    pub drive: Option<Spanned<NameList>>,
+    /// The brake inputs (signed hub torque, N m): a list of inputs, each with the wheel of
+    /// its `wheel_torque` element, or a map `input: wheel` naming each one's wheel. Default:
+    /// the inputs of `wheel_torque` elements whose names start with `brake`.
+    pub brakes: Option<Spanned<NameMap>>,
+    /// The wheels: a list of wheel bodies (each on a revolute spin joint, with the tyre
+    /// elements on it), or a map `wheel: [tyre, ...]` naming each one's tyres. Every tyre
+    /// and wheel torque must act on a listed wheel. Default: the bodies that tyre and
+    /// `wheel_torque` elements act on, in joint order.
+    pub wheels: Option<Spanned<NameMap>>,
+    /// The suspension coordinates per corner or axle: a map `corner: coordinate` or
+    /// `corner: [coordinate, ...]` (`{fl: zbar_fl, fr: zbar_fr, rear: [zbar_ra, alpha_ra]}`:
+    /// independent corners and a rigid axle's heave and roll), or a plain list of
+    /// coordinates (each its own corner). Coordinates of joints below the chassis, not wheel
+    /// spins, of any joint type (macro, prismatic: m; revolute: rad). They settle with the
+    /// chassis before a maneuver and are written as travel channels named by the
+    /// coordinate. Default: every coordinate of every joint below the chassis that is not a
+    /// wheel's spin joint, one corner per joint.
+    pub suspension: Option<Spanned<NameMap>>,
+}
+
+/// `vehicle.steering`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringFile {
+    /// The steering-wheel angle input (rad, positive steers left, ISO 8855): the input a
+    /// steering maneuver drives. Required.
+    pub input: Spanned<String>,
+    /// Overall steering ratio at centre: steering-wheel angle per road-wheel angle (-, e.g.
+    /// 16 to 20; > 0), for reports (ramp-steer's understeer gradient). Default: found from
+    /// the steered knuckles' signals at centre.
+    pub ratio: Option<Spanned<f64>>,
+    /// The signals the input drives, one or a list (each a `rheonomic` signal of a steered
+    /// macro-joint, `from` this input). Default: every macro-joint's rheonomic signal.
+    pub signals: Option<Spanned<NameList>>,
+}
+
+/// One name or a list of names (`zbar_fl`, `[zbar_ra, alpha_ra]`). A single name carries no
+/// location of its own; the loader uses the enclosing value's.
+#[derive(Debug)]
+pub struct NameList(pub Vec<Spanned<String>>);
+
+/// A list of names (`[a, b]`, each without a value) or a map of names to one name or a list
+/// (`{fl: zbar_fl, rear: [zbar_ra, alpha_ra]}`), in file order.
+#[derive(Debug)]
+pub struct NameMap(pub Vec<(Spanned<String>, Option<Spanned<NameList>>)>);
+
+impl<'de> Deserialize<'de> for NameList {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<NameList, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = NameList;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a name or a list of names")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<NameList, E> {
+                let unknown = serde_saphyr::Location::UNKNOWN;
+                Ok(NameList(vec![Spanned::new(
+                    v.to_string(),
+                    unknown,
+                    unknown,
+                )]))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<NameList, A::Error> {
+                let mut names = Vec::new();
+                while let Some(name) = seq.next_element::<Spanned<String>>()? {
+                    names.push(name);
+                }
+                Ok(NameList(names))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+impl<'de> Deserialize<'de> for NameMap {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<NameMap, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = NameMap;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a list of names or a map of names to a name or a list of names")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<NameMap, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(name) = seq.next_element::<Spanned<String>>()? {
+                    entries.push((name, None));
+                }
+                Ok(NameMap(entries))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<NameMap, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(key) = map.next_key::<Spanned<String>>()? {
+                    let value = map.next_value::<Spanned<NameList>>()?;
+                    entries.push((key, Some(value)));
+                }
+                Ok(NameMap(entries))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 /// `events:` (the thresholds of the vehicle events, DESIGN §7).
