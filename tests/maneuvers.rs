@@ -99,6 +99,8 @@ const TRUCK_HEADER: &[&str] = &[
     "brake_torque_fr [N m]",
     "brake_torque_rl [N m]",
     "brake_torque_rr [N m]",
+    "steering_wheel_angle_rate [rad/s]",
+    "steering_wheel_angle_accel [rad/s^2]",
     "newton_iterations [-]",
 ];
 
@@ -223,6 +225,8 @@ fn mirror_of(name: &str) -> (String, f64) {
         "roll",
         "sideslip",
         "steering_wheel_angle",
+        "steering_wheel_angle_rate",
+        "steering_wheel_angle_accel",
         "alpha_ra",
     ]
     .contains(&name)
@@ -506,6 +510,59 @@ fn replay_compares_with_a_measurement() {
         .position(|h| h.starts_with("yaw_rate"))
         .unwrap()];
     assert!(yaw_rate > 0.02, "{yaw_rate}");
+}
+
+/// `replay --inputs run.csv` of the CSV a brake run wrote reproduces the run on the generated
+/// solver: the CSV holds every input (drive and brake torques, steering) as the steps were
+/// driven with, the replay passes over the other channels, starts from the same settled state
+/// at the same speed and feeds back each row's inputs at its step, so the same arithmetic runs
+/// and the two files are the same bytes (vdyn-maneuver/tests/roles.rs: the generic solver).
+#[test]
+fn a_brake_runs_csv_replays_it_byte_for_byte() {
+    let dir = scratch("brake-replay");
+    let (run, replayed) = (dir.join("brake.csv"), dir.join("replayed.csv"));
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "brake",
+        "--speed",
+        "50",
+        "--decel",
+        "4",
+        "--duration",
+        "2",
+        "-o",
+        run.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("(generated solver)"), "{stderr}");
+    let out = vdyn(&[
+        "sim",
+        "models/truck.yaml",
+        "replay",
+        "--speed",
+        "50",
+        "--inputs",
+        run.to_str().unwrap(),
+        "-o",
+        replayed.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("(generated solver)"), "{stderr}");
+    let (header, rows) = read_csv(&run);
+    assert_eq!(header, TRUCK_HEADER);
+    assert_eq!(rows.len(), 2001);
+    let brake = header
+        .iter()
+        .position(|h| h == "brake_torque_fl [N m]")
+        .unwrap();
+    assert!(rows[2000][brake] < -100.0, "the front brakes act");
+    assert!(
+        std::fs::read(&run).unwrap() == std::fs::read(&replayed).unwrap(),
+        "the replay differs from the run"
+    );
 }
 
 #[test]

@@ -41,7 +41,7 @@ extern "C" {
 /* Number of generalised coordinates, inputs, outputs and tyre elements. */
 #define TRUCK_NQ 14
 #define TRUCK_NI 7
-#define TRUCK_NO 48
+#define TRUCK_NO 54
 #define TRUCK_NT 6
 
 /* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
@@ -49,7 +49,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define TRUCK_FINGERPRINT 0xe47b3e359e494092ULL
+#define TRUCK_FINGERPRINT 0x22313ceec1a2f782ULL
 
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
@@ -131,6 +131,12 @@ extern "C" {
 #define TRUCK_OUTPUT_ZBAR_FR 45 /* m */
 #define TRUCK_OUTPUT_ZBAR_RA 46 /* m */
 #define TRUCK_OUTPUT_ALPHA_RA 47 /* rad */
+#define TRUCK_OUTPUT_DRIVE_TORQUE_RL 48 /* N m */
+#define TRUCK_OUTPUT_DRIVE_TORQUE_RR 49 /* N m */
+#define TRUCK_OUTPUT_BRAKE_TORQUE_FL 50 /* N m */
+#define TRUCK_OUTPUT_BRAKE_TORQUE_FR 51 /* N m */
+#define TRUCK_OUTPUT_BRAKE_TORQUE_RL 52 /* N m */
+#define TRUCK_OUTPUT_BRAKE_TORQUE_RR 53 /* N m */
 
 /* Step status codes. */
 #define TRUCK_CONVERGED 0
@@ -267,7 +273,7 @@ typedef struct {
 
 /* Output channels (TRUCK_NO of them; one unused entry while there are none). */
 typedef struct {
-    double y[48];
+    double y[54];
 } truck_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */

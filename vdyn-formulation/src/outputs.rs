@@ -31,6 +31,7 @@
 //! | `<tyre>_mz` | N m | aligning moment on the wheel about the contact-frame z axis (ISO-W; the Magic Formula's Mz: positive turns the wheel left) |
 //! | suspension coordinates | m or rad | travel of every suspension coordinate (`vehicle.suspension`, or every joint below the chassis that is not a wheel spin: macro, prismatic, revolute), named by the coordinate ([`coordinate_unit`]) |
 //! | model inputs | the input's `unit` (`-` if none) | every model input by its name ([`Vehicle::recorded_inputs`]: all but a steering input named `steering_wheel_angle`, which is that channel already), as the step was driven with: drive and brake torques, pedals, so that `replay --inputs` of the CSV drives the run again |
+//! | `<input>_rate`, `<input>_accel` | the input's unit per s, per s² | rate and acceleration of each input that drives a signal ([`Vehicle::rate_recorded_inputs`]: the steering), which a rheonomic knuckle reads; the replay takes them from the file |
 //! | `newton_iterations` | - | Newton iterations of the step that produced the row (0 for the initial row) |
 
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -122,6 +123,22 @@ pub fn channels(model: &Model, vehicle: &Vehicle) -> Vec<Channel> {
             input.unit.as_str()
         };
         c.push(Channel::new(input.name.clone(), unit));
+    }
+    for i in vehicle.rate_recorded_inputs(model) {
+        let input = &model.inputs[i];
+        let unit = if input.unit.is_empty() {
+            "1"
+        } else {
+            input.unit.as_str()
+        };
+        c.push(Channel::new(
+            format!("{}_rate", input.name),
+            &format!("{unit}/s"),
+        ));
+        c.push(Channel::new(
+            format!("{}_accel", input.name),
+            &format!("{unit}/s^2"),
+        ));
     }
     c.push(Channel::new("newton_iterations", "-"));
     c

@@ -509,6 +509,16 @@ impl Vehicle {
         })
     }
 
+    /// The inputs whose rate and acceleration are channels too (`<input>_rate`,
+    /// `<input>_accel`): those that drive a signal, the only place a rate enters the model
+    /// (a rheonomic macro-joint's `δ̇`, `δ̈`). With them a steering run's CSV replays exactly.
+    pub fn rate_recorded_inputs<'a>(
+        &'a self,
+        model: &'a Model,
+    ) -> impl Iterator<Item = InputId> + 'a {
+        (0..model.inputs.len()).filter(move |&i| model.signals.iter().any(|s| s.input == i))
+    }
+
     /// The steering input, or an error naming the maneuver that needs it and the key that
     /// declares it.
     pub fn require_steering(&self, maneuver: &str) -> Result<InputId, VehicleError> {

@@ -157,4 +157,8 @@ pub fn vehicle_channels<S: Scalar, C: Context<S>>(
     for i in vehicle.recorded_inputs(model) {
         values.push(ctx.input(i, 0));
     }
+    for i in vehicle.rate_recorded_inputs(model) {
+        values.push(ctx.input(i, 1));
+        values.push(ctx.input(i, 2));
+    }
 }

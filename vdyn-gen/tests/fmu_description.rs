@@ -89,8 +89,10 @@ fn the_truck_model_description_lists_inputs_channels_and_tunable_parameters() {
     );
     assert_eq!(inputs[1].4.as_deref(), Some("N m"));
     let outputs = by("output");
-    // the kernel's channels less the steering-wheel angle, which is the input's name
-    assert_eq!(outputs.len(), plan.outputs.len() - 1);
+    // the kernel's channels less those named as inputs (the steering-wheel angle and the
+    // input channels: they are the FMU's inputs already)
+    assert_eq!(outputs.len(), plan.outputs.len() - 7);
+    assert!(!outputs.iter().any(|v| v.0 == "brake_torque_fl"));
     let ay = outputs.iter().find(|v| v.0 == "ay").unwrap();
     assert_eq!((ay.1, ay.4.as_deref()), (1006, Some("m/s^2")));
     assert!(outputs

@@ -27,6 +27,10 @@ pub struct InputReplay {
     time: Vec<f64>,
     /// `(model input index, samples)` per replayed column.
     columns: Vec<(usize, Vec<f64>)>,
+    /// `(model input index, order 1 or 2, samples)` of the `<input>_rate` and
+    /// `<input>_accel` columns of a run's CSV (`outputs::channels`): the rate and
+    /// acceleration the run was driven with, in place of the segments' slope and 0.
+    derivatives: Vec<(usize, u8, Vec<f64>)>,
 }
 
 impl InputReplay {
@@ -67,6 +71,15 @@ impl InputReplay {
             .count() as u64;
         let mut t_column = None;
         let mut columns = Vec::new();
+        let mut derivatives: Vec<(usize, usize, u8)> = Vec::new();
+        let derivative_of = |bare: &str| {
+            [("_rate", 1u8), ("_accel", 2)]
+                .iter()
+                .find_map(|(suffix, order)| {
+                    let input = bare.strip_suffix(suffix)?;
+                    Some((input_names.iter().position(|n| *n == input)?, *order))
+                })
+        };
         for (k, name) in header.iter().enumerate() {
             // A unit in brackets after the name is allowed: `steering_wheel_angle [rad]`.
             let bare = name.split('[').next().unwrap_or(name).trim();
@@ -74,6 +87,8 @@ impl InputReplay {
                 t_column = Some(k);
             } else if let Some(i) = input_names.iter().position(|n| *n == bare) {
                 columns.push((k, i));
+            } else if let Some((i, order)) = derivative_of(bare) {
+                derivatives.push((k, i, order));
             } else if outputs.contains(&bare) {
                 // an output channel of a run's CSV: not an input, nothing to replay
             } else {
@@ -89,6 +104,7 @@ impl InputReplay {
         let t_column = t_column.ok_or_else(|| format(header_line, "no `t` column".into()))?;
         let mut time = Vec::new();
         let mut samples: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+        let mut derivative_samples: Vec<Vec<f64>> = vec![Vec::new(); derivatives.len()];
         for record in reader.records() {
             let record = record.map_err(|e| {
                 let line = e.position().map_or(0, |p| p.line());
@@ -118,6 +134,9 @@ impl InputReplay {
             for (s, &(k, _)) in samples.iter_mut().zip(&columns) {
                 s.push(number(k)?);
             }
+            for (s, &(k, _, _)) in derivative_samples.iter_mut().zip(&derivatives) {
+                s.push(number(k)?);
+            }
         }
         if time.len() < 2 {
             return Err(format(
@@ -128,6 +147,11 @@ impl InputReplay {
         Ok(InputReplay {
             time,
             columns: columns.into_iter().map(|(_, i)| i).zip(samples).collect(),
+            derivatives: derivatives
+                .into_iter()
+                .zip(derivative_samples)
+                .map(|((_, i, order), s)| (i, order, s))
+                .collect(),
         })
     }
 
@@ -159,15 +183,60 @@ impl InputReplay {
         let h = self.time[k + 1] - self.time[k];
         let w = (tc - self.time[k]) / h;
         for (i, s) in &self.columns {
-            // at the rows exactly their samples (`a + 1·(b − a)` may round off b)
-            values[*i] = if w <= SNAP {
-                s[k]
-            } else if w >= 1.0 - SNAP {
-                s[k + 1]
-            } else {
-                s[k] + w * (s[k + 1] - s[k])
-            };
+            values[*i] = Self::at(s, k, w);
             rates[*i] = if outside { 0.0 } else { (s[k + 1] - s[k]) / h };
+        }
+        // the file's own rates, where it has them (a run's CSV): at a row and within the
+        // span; held values beyond it have none
+        let beyond = t < t0 - SNAP * h || t > t1 + SNAP * h;
+        for (i, order, s) in &self.derivatives {
+            if *order == 1 {
+                rates[*i] = if beyond { 0.0 } else { Self::at(s, k, w) };
+            }
+        }
+    }
+
+    /// [`InputReplay::sample`] with the accelerations: the file's `<input>_accel` columns
+    /// where it has them, else 0 (piecewise linear).
+    pub fn sample_with_accel(
+        &self,
+        t: f64,
+        values: &mut [f64],
+        rates: &mut [f64],
+        accels: &mut [f64],
+    ) {
+        self.sample(t, values, rates);
+        for (i, _) in &self.columns {
+            accels[*i] = 0.0;
+        }
+        let (t0, t1) = self.span();
+        let n = self.time.len();
+        let k = if t <= t0 {
+            0
+        } else if t >= t1 {
+            n - 2
+        } else {
+            self.time.partition_point(|&tk| tk <= t) - 1
+        };
+        let h = self.time[k + 1] - self.time[k];
+        let w = (t.clamp(t0, t1) - self.time[k]) / h;
+        let beyond = t < t0 - SNAP * h || t > t1 + SNAP * h;
+        for (i, order, s) in &self.derivatives {
+            if *order == 2 {
+                accels[*i] = if beyond { 0.0 } else { Self::at(s, k, w) };
+            }
+        }
+    }
+
+    /// Samples `s` at weight `w` into segment `k`: the row's sample within [`SNAP`] of it
+    /// (`a + 1·(b − a)` may round off b), else linear.
+    fn at(s: &[f64], k: usize, w: f64) -> f64 {
+        if w <= SNAP {
+            s[k]
+        } else if w >= 1.0 - SNAP {
+            s[k + 1]
+        } else {
+            s[k] + w * (s[k + 1] - s[k])
         }
     }
 }
@@ -213,6 +282,23 @@ mod tests {
         let p = write("stopped.csv", &text);
         let r = InputReplay::from_csv(&p, &["a"]).unwrap();
         assert_eq!(r.span(), (0.0, 1.0));
+    }
+
+    #[test]
+    fn a_runs_rate_and_acceleration_columns_replace_the_slopes() {
+        let p = write(
+            "rates.csv",
+            "t,a [rad],a_rate [rad/s],a_accel [rad/s^2]\n0,0,0.5,3\n1,1,1.5,-1\n",
+        );
+        let r = InputReplay::from_csv(&p, &["a"]).unwrap();
+        let (mut v, mut d, mut dd) = ([0.0], [0.0], [0.0]);
+        r.sample_with_accel(1.0, &mut v, &mut d, &mut dd);
+        assert_eq!((v, d, dd), ([1.0], [1.5], [-1.0]));
+        r.sample_with_accel(0.5, &mut v, &mut d, &mut dd);
+        assert_eq!((v, d, dd), ([0.5], [1.0], [1.0]));
+        // held beyond the end: no rate
+        r.sample_with_accel(2.0, &mut v, &mut d, &mut dd);
+        assert_eq!((v, d, dd), ([1.0], [0.0], [0.0]));
     }
 
     #[test]

@@ -629,6 +629,7 @@ struct InputProgram<'a> {
     steering: Option<usize>,
     values: Vec<f64>,
     rates: Vec<f64>,
+    accels: Vec<f64>,
     /// Braking maneuvers: each brake input's torque at the full demand.
     brakes: Vec<brake::WheelBrake>,
 }
@@ -646,6 +647,7 @@ impl<'a> InputProgram<'a> {
             steering,
             values: vec![0.0; model.inputs.len()],
             rates: vec![0.0; model.inputs.len()],
+            accels: vec![0.0; model.inputs.len()],
             brakes: Vec::new(),
         }
     }
@@ -654,12 +656,13 @@ impl<'a> InputProgram<'a> {
     /// speeds).
     fn set(&mut self, t: f64, drive: Option<f64>, qd: &[f64], inputs: &mut [InputSample]) {
         if let Maneuver::Replay(r) = self.maneuver {
-            r.inputs.sample(t, &mut self.values, &mut self.rates);
-            for (s, (v, d)) in inputs.iter_mut().zip(self.values.iter().zip(&self.rates)) {
+            r.inputs
+                .sample_with_accel(t, &mut self.values, &mut self.rates, &mut self.accels);
+            for (k, s) in inputs.iter_mut().enumerate() {
                 *s = InputSample {
-                    value: *v,
-                    rate: *d,
-                    accel: 0.0,
+                    value: self.values[k],
+                    rate: self.rates[k],
+                    accel: self.accels[k],
                 };
             }
         }

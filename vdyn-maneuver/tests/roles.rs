@@ -313,3 +313,40 @@ fn a_brake_runs_csv_replays_it_exactly() {
     assert_eq!(original.columns[0].len(), 2001);
     assert_same_run(&original, &replayed, str::to_string);
 }
+
+/// A steering run's CSV replays it exactly too: a rheonomic knuckle reads the steering rate
+/// and acceleration besides its value, and the CSV holds them (`steering_wheel_angle_rate`,
+/// `_accel`: the channels of every input that drives a signal), which the replay takes at
+/// the rows in place of the segments' slope and 0. Without them the replay is off by the
+/// slope's error (measured: 4e-3 of the peak yaw rate at 400 °/s).
+#[test]
+fn a_step_steers_csv_replays_it_exactly() {
+    let truck = load(&truck_text(), "truck.yaml").unwrap();
+    let speed = 60.0 / 3.6;
+    let mut step = StepSteer::new(speed, 40f64.to_radians(), 400f64.to_radians()).unwrap();
+    step.duration = 1.5;
+    let csv = scratch("step-replay").join("step.csv");
+    let mut sink = CsvSink::create(&csv).unwrap();
+    let original = run_streaming(
+        &truck,
+        &Maneuver::StepSteer(step),
+        |t, q, qd, inputs| {
+            GenericSimulation::new(truck.clone(), t, q, qd, inputs)
+                .map(|s| Box::new(s) as Box<dyn Dynamics>)
+        },
+        &mut sink,
+    )
+    .unwrap();
+    drop(sink);
+    let names: Vec<&str> = truck.inputs.iter().map(|i| i.name.as_str()).collect();
+    let outputs = output_channel_names(&truck);
+    let outputs: Vec<&str> = outputs.iter().map(String::as_str).collect();
+    let inputs = InputReplay::from_csv_with_outputs(&csv, &names, &outputs).unwrap();
+    let replayed = run(
+        &truck,
+        &Maneuver::Replay(vdyn_maneuver::Replay { speed, inputs }),
+    )
+    .unwrap();
+    assert!(original.column("steering_wheel_angle_accel").unwrap()[20] > 1.0);
+    assert_same_run(&original, &replayed, str::to_string);
+}
