@@ -41,7 +41,7 @@ extern "C" {
 /* Number of generalised coordinates, inputs, outputs and tyre elements. */
 #define TRUCK_NQ 14
 #define TRUCK_NI 7
-#define TRUCK_NO 54
+#define TRUCK_NO 56
 #define TRUCK_NT 6
 
 /* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
@@ -49,7 +49,7 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define TRUCK_FINGERPRINT 0x22313ceec1a2f782ULL
+#define TRUCK_FINGERPRINT 0x6c56ab056d8f7b7eULL
 
 /* Integrator settings of the model file (the defaults of truck_params). */
 #define TRUCK_DT 0.001
@@ -137,6 +137,8 @@ extern "C" {
 #define TRUCK_OUTPUT_BRAKE_TORQUE_FR 51 /* N m */
 #define TRUCK_OUTPUT_BRAKE_TORQUE_RL 52 /* N m */
 #define TRUCK_OUTPUT_BRAKE_TORQUE_RR 53 /* N m */
+#define TRUCK_OUTPUT_STEERING_WHEEL_ANGLE_RATE 54 /* rad/s */
+#define TRUCK_OUTPUT_STEERING_WHEEL_ANGLE_ACCEL 55 /* rad/s^2 */
 
 /* Step status codes. */
 #define TRUCK_CONVERGED 0
@@ -273,7 +275,7 @@ typedef struct {
 
 /* Output channels (TRUCK_NO of them; one unused entry while there are none). */
 typedef struct {
-    double y[54];
+    double y[56];
 } truck_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */

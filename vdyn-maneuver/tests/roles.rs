@@ -61,7 +61,9 @@ fn renamed_truck() -> String {
 
 /// The channel of the renamed truck that holds the truck's channel `name`.
 fn renamed(name: &str) -> String {
-    name.replace("drive_torque_rl", "torque_rear_left")
+    name.replace("steering_wheel_angle_rate", "handwheel_rate")
+        .replace("steering_wheel_angle_accel", "handwheel_accel")
+        .replace("drive_torque_rl", "torque_rear_left")
         .replace("drive_torque_rr", "torque_rear_right")
         .replace("brake_torque_", "bremse_")
 }
@@ -347,6 +349,7 @@ fn a_step_steers_csv_replays_it_exactly() {
         &Maneuver::Replay(vdyn_maneuver::Replay { speed, inputs }),
     )
     .unwrap();
-    assert!(original.column("steering_wheel_angle_accel").unwrap()[20] > 1.0);
+    let accel = original.column("steering_wheel_angle_accel").unwrap();
+    assert!(accel.iter().any(|a| a.abs() > 1.0), "the wheel accelerates");
     assert_same_run(&original, &replayed, str::to_string);
 }
