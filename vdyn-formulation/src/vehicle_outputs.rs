@@ -154,4 +154,11 @@ pub fn vehicle_channels<S: Scalar, C: Context<S>>(
     for &k in &vehicle.suspension {
         values.push(state.q[k]);
     }
+    for i in vehicle.recorded_inputs(model) {
+        values.push(ctx.input(i, 0));
+    }
+    for i in vehicle.rate_recorded_inputs(model) {
+        values.push(ctx.input(i, 1));
+        values.push(ctx.input(i, 2));
+    }
 }

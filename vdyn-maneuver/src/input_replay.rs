@@ -1,6 +1,8 @@
 //! Replay of recorded inputs: a CSV with a `t` column and one column per model input,
 //! linearly interpolated (the seed's open-loop validation feeds measured steering-wheel angle
-//! and wheel torques this way, Fig. 4). Inputs the file does not name stay 0.
+//! and wheel torques this way, Fig. 4). Inputs the file does not name stay 0. The CSV a
+//! maneuver writes can be replayed as it is: it holds every model input as a channel
+//! (`outputs::channels`), and its other channels are passed over.
 
 use std::path::{Path, PathBuf};
 
@@ -25,12 +27,26 @@ pub struct InputReplay {
     time: Vec<f64>,
     /// `(model input index, samples)` per replayed column.
     columns: Vec<(usize, Vec<f64>)>,
+    /// `(model input index, order 1 or 2, samples)` of the `<input>_rate` and
+    /// `<input>_accel` columns of a run's CSV (`outputs::channels`): the rate and
+    /// acceleration the run was driven with, in place of the segments' slope and 0.
+    derivatives: Vec<(usize, u8, Vec<f64>)>,
 }
 
 impl InputReplay {
     /// Reads `path`; `input_names` are the model's inputs in order. A column that is neither
     /// `t` nor an input name is an error (a misspelt input would otherwise be silently 0).
     pub fn from_csv(path: &Path, input_names: &[&str]) -> Result<InputReplay, ReplayError> {
+        InputReplay::from_csv_with_outputs(path, input_names, &[])
+    }
+
+    /// As [`InputReplay::from_csv`], passing over the columns named in `outputs` that are not
+    /// inputs (the other output channels of a run's CSV, so that it replays as written).
+    pub fn from_csv_with_outputs(
+        path: &Path,
+        input_names: &[&str],
+        outputs: &[&str],
+    ) -> Result<InputReplay, ReplayError> {
         let format = |line: u64, message: String| ReplayError::Format {
             path: path.to_path_buf(),
             line,
@@ -55,6 +71,15 @@ impl InputReplay {
             .count() as u64;
         let mut t_column = None;
         let mut columns = Vec::new();
+        let mut derivatives: Vec<(usize, usize, u8)> = Vec::new();
+        let derivative_of = |bare: &str| {
+            [("_rate", 1u8), ("_accel", 2)]
+                .iter()
+                .find_map(|(suffix, order)| {
+                    let input = bare.strip_suffix(suffix)?;
+                    Some((input_names.iter().position(|n| *n == input)?, *order))
+                })
+        };
         for (k, name) in header.iter().enumerate() {
             // A unit in brackets after the name is allowed: `steering_wheel_angle [rad]`.
             let bare = name.split('[').next().unwrap_or(name).trim();
@@ -62,6 +87,10 @@ impl InputReplay {
                 t_column = Some(k);
             } else if let Some(i) = input_names.iter().position(|n| *n == bare) {
                 columns.push((k, i));
+            } else if let Some((i, order)) = derivative_of(bare) {
+                derivatives.push((k, i, order));
+            } else if outputs.contains(&bare) {
+                // an output channel of a run's CSV: not an input, nothing to replay
             } else {
                 return Err(format(
                     header_line,
@@ -75,6 +104,7 @@ impl InputReplay {
         let t_column = t_column.ok_or_else(|| format(header_line, "no `t` column".into()))?;
         let mut time = Vec::new();
         let mut samples: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+        let mut derivative_samples: Vec<Vec<f64>> = vec![Vec::new(); derivatives.len()];
         for record in reader.records() {
             let record = record.map_err(|e| {
                 let line = e.position().map_or(0, |p| p.line());
@@ -104,6 +134,9 @@ impl InputReplay {
             for (s, &(k, _)) in samples.iter_mut().zip(&columns) {
                 s.push(number(k)?);
             }
+            for (s, &(k, _, _)) in derivative_samples.iter_mut().zip(&derivatives) {
+                s.push(number(k)?);
+            }
         }
         if time.len() < 2 {
             return Err(format(
@@ -114,6 +147,11 @@ impl InputReplay {
         Ok(InputReplay {
             time,
             columns: columns.into_iter().map(|(_, i)| i).zip(samples).collect(),
+            derivatives: derivatives
+                .into_iter()
+                .zip(derivative_samples)
+                .map(|((_, i, order), s)| (i, order, s))
+                .collect(),
         })
     }
 
@@ -124,6 +162,12 @@ impl InputReplay {
 
     /// Writes value and rate of every replayed input at `t` (held constant outside the span,
     /// piecewise linear inside, so the rate is the segment's slope). Does not allocate.
+    ///
+    /// Within [`SNAP`] of a segment of a row, the value is the row's sample itself: the rows
+    /// of a run's CSV are stamped with the integrator's accumulated `t`, which differs from
+    /// the `n·dt` a replay samples at by rounding only (~1e-12 s after 1000 steps of 1 ms),
+    /// and replaying a run must feed back the inputs it was driven with, not an
+    /// interpolation a few ulps off them.
     pub fn sample(&self, t: f64, values: &mut [f64], rates: &mut [f64]) {
         let n = self.time.len();
         let (t0, t1) = self.span();
@@ -139,11 +183,67 @@ impl InputReplay {
         let h = self.time[k + 1] - self.time[k];
         let w = (tc - self.time[k]) / h;
         for (i, s) in &self.columns {
-            values[*i] = s[k] + w * (s[k + 1] - s[k]);
+            values[*i] = Self::at(s, k, w);
             rates[*i] = if outside { 0.0 } else { (s[k + 1] - s[k]) / h };
+        }
+        // the file's own rates, where it has them (a run's CSV): at a row and within the
+        // span; held values beyond it have none
+        let beyond = t < t0 - SNAP * h || t > t1 + SNAP * h;
+        for (i, order, s) in &self.derivatives {
+            if *order == 1 {
+                rates[*i] = if beyond { 0.0 } else { Self::at(s, k, w) };
+            }
+        }
+    }
+
+    /// [`InputReplay::sample`] with the accelerations: the file's `<input>_accel` columns
+    /// where it has them, else 0 (piecewise linear).
+    pub fn sample_with_accel(
+        &self,
+        t: f64,
+        values: &mut [f64],
+        rates: &mut [f64],
+        accels: &mut [f64],
+    ) {
+        self.sample(t, values, rates);
+        for (i, _) in &self.columns {
+            accels[*i] = 0.0;
+        }
+        let (t0, t1) = self.span();
+        let n = self.time.len();
+        let k = if t <= t0 {
+            0
+        } else if t >= t1 {
+            n - 2
+        } else {
+            self.time.partition_point(|&tk| tk <= t) - 1
+        };
+        let h = self.time[k + 1] - self.time[k];
+        let w = (t.clamp(t0, t1) - self.time[k]) / h;
+        let beyond = t < t0 - SNAP * h || t > t1 + SNAP * h;
+        for (i, order, s) in &self.derivatives {
+            if *order == 2 {
+                accels[*i] = if beyond { 0.0 } else { Self::at(s, k, w) };
+            }
+        }
+    }
+
+    /// Samples `s` at weight `w` into segment `k`: the row's sample within [`SNAP`] of it
+    /// (`a + 1·(b − a)` may round off b), else linear.
+    fn at(s: &[f64], k: usize, w: f64) -> f64 {
+        if w <= SNAP {
+            s[k]
+        } else if w >= 1.0 - SNAP {
+            s[k + 1]
+        } else {
+            s[k] + w * (s[k + 1] - s[k])
         }
     }
 }
+
+/// The fraction of a segment within which [`InputReplay::sample`] takes the row's sample:
+/// far above the rounding of accumulated time stamps, far below any real sub-step time.
+pub const SNAP: f64 = 1e-6;
 
 #[cfg(test)]
 mod tests {
@@ -182,6 +282,34 @@ mod tests {
         let p = write("stopped.csv", &text);
         let r = InputReplay::from_csv(&p, &["a"]).unwrap();
         assert_eq!(r.span(), (0.0, 1.0));
+    }
+
+    #[test]
+    fn a_runs_rate_and_acceleration_columns_replace_the_slopes() {
+        let p = write(
+            "rates.csv",
+            "t,a [rad],a_rate [rad/s],a_accel [rad/s^2]\n0,0,0.5,3\n1,1,1.5,-1\n",
+        );
+        let r = InputReplay::from_csv(&p, &["a"]).unwrap();
+        let (mut v, mut d, mut dd) = ([0.0], [0.0], [0.0]);
+        r.sample_with_accel(1.0, &mut v, &mut d, &mut dd);
+        assert_eq!((v, d, dd), ([1.0], [1.5], [-1.0]));
+        r.sample_with_accel(0.5, &mut v, &mut d, &mut dd);
+        assert_eq!((v, d, dd), ([0.5], [1.0], [1.0]));
+        // held beyond the end: no rate
+        r.sample_with_accel(2.0, &mut v, &mut d, &mut dd);
+        assert_eq!((v, d, dd), ([1.0], [0.0], [0.0]));
+    }
+
+    #[test]
+    fn the_other_channels_of_a_run_are_passed_over() {
+        let p = write("run.csv", "t [s],x [m],a [N m]\n0,5,1\n1,6,2\n");
+        let r = InputReplay::from_csv_with_outputs(&p, &["a"], &["x", "a"]).unwrap();
+        let (mut v, mut d) = ([0.0], [0.0]);
+        r.sample(1.0, &mut v, &mut d);
+        assert_eq!((v, d), ([2.0], [0.0]));
+        // without them named, `x` is a misspelt input
+        assert!(InputReplay::from_csv(&p, &["a"]).is_err());
     }
 
     #[test]

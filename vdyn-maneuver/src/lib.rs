@@ -134,7 +134,7 @@ impl ManeuverError {
 
 impl From<VehicleError> for ManeuverError {
     fn from(e: VehicleError) -> ManeuverError {
-        ManeuverError::Vehicle(e.0)
+        ManeuverError::Vehicle(e.message)
     }
 }
 
@@ -634,6 +634,7 @@ struct InputProgram<'a> {
     steering: Option<usize>,
     values: Vec<f64>,
     rates: Vec<f64>,
+    accels: Vec<f64>,
     /// Braking maneuvers: each brake input's torque at the full demand.
     brakes: Vec<brake::WheelBrake>,
 }
@@ -651,6 +652,7 @@ impl<'a> InputProgram<'a> {
             steering,
             values: vec![0.0; model.inputs.len()],
             rates: vec![0.0; model.inputs.len()],
+            accels: vec![0.0; model.inputs.len()],
             brakes: Vec::new(),
         }
     }
@@ -659,12 +661,13 @@ impl<'a> InputProgram<'a> {
     /// speeds).
     fn set(&mut self, t: f64, drive: Option<f64>, qd: &[f64], inputs: &mut [InputSample]) {
         if let Maneuver::Replay(r) = self.maneuver {
-            r.inputs.sample(t, &mut self.values, &mut self.rates);
-            for (s, (v, d)) in inputs.iter_mut().zip(self.values.iter().zip(&self.rates)) {
+            r.inputs
+                .sample_with_accel(t, &mut self.values, &mut self.rates, &mut self.accels);
+            for (k, s) in inputs.iter_mut().enumerate() {
                 *s = InputSample {
-                    value: *v,
-                    rate: *d,
-                    accel: 0.0,
+                    value: self.values[k],
+                    rate: self.rates[k],
+                    accel: self.accels[k],
                 };
             }
         }
@@ -928,7 +931,9 @@ fn steering_geometry(
     initial: &InitialState,
     data: &mut Data,
 ) -> Result<(Option<f64>, Option<f64>), ManeuverError> {
-    let ratio = if vehicle.steered.is_empty() {
+    let ratio = if let Some(declared) = vehicle.steering_ratio {
+        Some(declared)
+    } else if vehicle.steered.is_empty() {
         None
     } else {
         let unit_rate = InputSample {
@@ -974,6 +979,20 @@ fn steering_geometry(
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let wheelbase = (!front.is_empty() && !rear.is_empty()).then(|| mean(&front) - mean(&rear));
     Ok((ratio, wheelbase))
+}
+
+/// The names of the channels a run of `model` writes (the vehicle's and the energy ledger's),
+/// for reading a run's CSV back ([`input_replay::InputReplay::from_csv_with_outputs`]); empty if `model`
+/// is not a vehicle.
+pub fn output_channel_names(model: &Model) -> Vec<String> {
+    let Ok(vehicle) = Vehicle::from_model(model) else {
+        return Vec::new();
+    };
+    channels(model, &vehicle)
+        .into_iter()
+        .map(|c| c.name)
+        .chain(ENERGY_CHANNELS.iter().map(|&(name, _)| name.to_string()))
+        .collect()
 }
 
 /// The metrics of `run` for `maneuver` (replay: none here, see [`replay::compare_with`]).

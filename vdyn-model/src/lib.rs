@@ -223,3 +223,6 @@ mod events_tests {
         assert!(e.to_string().starts_with("pendulum.yaml:3:"), "{e}");
     }
 }
+
+#[cfg(test)]
+mod vehicle_tests;
