@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Double pendulum: two uniform 1 m rods (1 kg each) hinged about y, the second at the tip of
 # the first. Gravity only, no springs or dampers: a conservative chaotic system.
 # Used for: a dense 2x2 mass matrix (ancestor coupling), Pinocchio cross-check, energy check.

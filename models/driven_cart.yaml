@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Driven cart: a cart on a prismatic rail sloping down along x with a wheel spinning about y,
 # a drive torque input on the wheel, aerodynamic drag on the cart and a tether (point
 # spring-damper) to the ground. Used for: generated == generic with inputs, the drag's |v| (sqrt) and standstill

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Floating tree: a free-floating base (6 coordinates) with two branches: a prismatic slider
 # (offset, oblique axis) carrying a spinning disc, and a hinged arm. Off-diagonal inertias
 # everywhere; a point spring-damper joins the two branches.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Macro-joint with a linear table: a 10 kg block translating along the fixed direction
 # (0.6, 0, 0.8) by its coordinate s (tables/macro_linear.csv), on a linear spring, in gravity.
 # It must behave exactly as its prismatic twin, prismatic_line.yaml (DESIGN §8).

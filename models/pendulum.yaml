@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Simple pendulum: one revolute joint about the y axis, a 1 kg bob 1 m below the hinge,
 # gravity only. Small-angle period 2π sqrt(I_O / (m g l)) with I_O = m l² + Iyy.
 # Used for: loader smoke test, analysis (nq = 1), Pinocchio cross-check, energy check.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Prismatic twin of macro_linear.yaml: the same 10 kg block on a prismatic joint along
 # (0.6, 0, 0.8) through the origin, the same spring and damper, in gravity.
 vdyn: 1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Quarter car: sprung mass (400 kg) on a vertical prismatic joint from the ground, unsprung
 # mass (40 kg) on a vertical prismatic joint below it (coordinate = suspension travel, relative
 # to the body), a linear suspension spring and damper on that travel, and the tyre as a linear

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Roll-bar axle: one axle of a vehicle seen from behind. The chassis (600 kg) rolls on a
 # revolute joint about the x axis through the ground point [0, 0, 0.6] (its COM on the roll
 # axis: gravity makes no roll moment); two unsprung masses (40 kg each) on vertical prismatic

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Spring pendulum: an arm hinged about y with a torsional spring, and a bob sliding along the
 # arm on a linear spring. Gravity and springs only, no dampers: a conservative system whose
 # total energy (kinetic + gravity + spring) the trapezoidal rule must conserve.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Steered knuckle: a heaving chassis carrying a knuckle on a two-variable macro-joint (wheel
 # travel zbar and a rheonomic steer signal from a steering-map table), a wheel spinning on it,
 # a progressive table spring and a digressive table damper on zbar, a drive torque.

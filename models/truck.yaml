@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # The seed's light truck (Parra et al., IEEE Access 2020, §II-A and Table 1), an Iveco Daily
 # 35C-class chassis with a double-wishbone front and a leaf-sprung rigid rear axle on dual
 # wheels. 14 degrees of freedom: the free chassis (6), the front knuckles' z̄ (2, steer is a

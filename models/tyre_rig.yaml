@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Tyre rig: the truck's tyre (models/tyres/truck_195_75R16C.tir, Magic Formula 6.1) with
 # enveloping contact and slip relaxation, rolling free over a cleat: the cleat test used to
 # check enveloping tyre models (a 20 mm x 50 mm cleat across the road, crossed at 40 km/h).

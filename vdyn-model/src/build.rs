@@ -1,8 +1,9 @@
 //! From the file as written ([`ModelFile`]) to the runtime [`Model`]: every name resolved,
 //! every number checked, every table loaded, every mistake reported with its place.
 
+use super::schema::Spanned;
 use nalgebra::Vector3;
-use serde_saphyr::{Location, Spanned};
+use serde_saphyr::Location;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 

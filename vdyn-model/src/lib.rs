@@ -6,6 +6,7 @@
 pub mod build;
 pub mod error;
 pub mod inertia;
+pub mod reference;
 pub mod schema;
 mod topology;
 
@@ -74,7 +75,7 @@ pub fn load_road_str(
     base_dir: &Path,
 ) -> Result<RoadConfig, ModelFileError> {
     let options = serde_saphyr::options! { with_snippet: false };
-    let file: serde_saphyr::Spanned<schema::RoadFile> =
+    let file: schema::Spanned<schema::RoadFile> =
         serde_saphyr::from_str_with_options(text, options)
             .map_err(|e| ModelFileError::from_yaml(path_for_messages, &e))?;
     let builder = build::Builder {

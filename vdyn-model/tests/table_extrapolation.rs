@@ -32,6 +32,13 @@ fn load(
 
 const TABLE_KEY: &str = "table: tables/macro_linear.csv}";
 
+/// The line of models/macro_linear.yaml the macro joint's `table:` key is on (1-based).
+fn table_key_line() -> u64 {
+    let text = std::fs::read_to_string(models_dir().join("macro_linear.yaml")).unwrap();
+    let line = text.lines().position(|l| l.contains(TABLE_KEY)).unwrap();
+    line as u64 + 1
+}
+
 /// The block pushed from s = 0.9 at 10 m/s along the line: it leaves the table's range [-1, 1]
 /// after about 10 ms, reaches s ≈ 1.3 and comes back on the spring after about 0.2 s. Steps until `t_end` or an
 /// error; the trajectory of s.
@@ -140,7 +147,7 @@ fn clamp_on_a_macro_joint_table_is_refused_with_its_place_and_reason() {
     .unwrap_err();
     let message = error.to_string();
     assert!(message.contains("macro_linear.yaml"), "{message}");
-    assert_eq!(error.line(), Some(15), "{message}");
+    assert_eq!(error.line(), Some(table_key_line()), "{message}");
     assert!(error.column().is_some(), "{message}");
     assert!(
         message.contains("extrapolate: clamp") && message.contains("singular"),
@@ -159,7 +166,7 @@ fn an_unknown_extrapolation_is_refused_with_its_place() {
     )
     .unwrap_err();
     let message = error.to_string();
-    assert_eq!(error.line(), Some(15), "{message}");
+    assert_eq!(error.line(), Some(table_key_line()), "{message}");
     assert!(
         message.contains("unknown extrapolation `cubic`")
             && message.contains("linear, clamp, error"),
