@@ -191,6 +191,10 @@ fn step_steer_end_to_end_writes_csv_metrics_and_plot() {
     );
     assert!((v["steering_ratio"].as_f64().unwrap() - 20.0).abs() < 1e-6);
     assert!((v["wheelbase"].as_f64().unwrap() - 3.725).abs() < 2e-3);
+    // Every number of the metrics JSON has its unit in the `units` object (docs/metrics.md).
+    assert_eq!(v["units"]["metrics.yaw_rate.gain"], "1/s");
+    let missing = vdyn_maneuver::units::numbers_without_unit(&v, &v["units"]);
+    assert!(missing.is_empty(), "numbers without a unit: {missing:?}");
     let plot = std::fs::read_to_string(&svg).unwrap();
     assert!(plot.starts_with("<svg") && plot.contains("yaw_rate"));
 }

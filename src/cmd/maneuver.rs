@@ -367,6 +367,7 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
                     },
                     "diagnostics": e.diagnostics(),
                     "metrics": null,
+                    "units": maneuver::units::units_object(None),
                 });
                 write_json(path, &json)?;
             }
@@ -448,6 +449,8 @@ pub fn run(args: &SimArgs, command: &ManeuverCommand) -> Result<(), CmdError> {
             "metrics_error": metrics_error,
             "comparison": comparison,
             "energy": run.energy,
+            // The unit of every number above, by key path (docs/metrics.md).
+            "units": maneuver::units::units_object(metrics.as_ref()),
         });
         write_json(path, &json)?;
     }

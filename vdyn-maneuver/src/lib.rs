@@ -33,6 +33,7 @@ pub mod sine_with_dwell;
 pub mod sink;
 pub mod speed_control;
 pub mod step_steer;
+pub mod units;
 
 use std::path::PathBuf;
 
