@@ -34,6 +34,7 @@ pub mod sine_with_dwell;
 pub mod sink;
 pub mod speed_control;
 pub mod step_steer;
+pub mod units;
 
 use std::path::PathBuf;
 
