@@ -1,4 +1,4 @@
-//! `vdyn`: run vehicle models. `vdyn eval` prints a model's matrices at a state, `vdyn sim`
+//! `vdyn`: run vehicle models. `vdyn init` writes a starting model, `vdyn eval` prints a model's matrices at a state, `vdyn sim`
 //! integrates it (a free run or a maneuver), `vdyn tyre` (alias `tire`) evaluates a tyre
 //! property file, `vdyn bench` times the generic and the generated step.
 //!
@@ -24,6 +24,8 @@ enum Command {
     Bench(cmd::bench::BenchArgs),
     /// Print M, Q, K and C of a model at a given state, as JSON.
     Eval(cmd::eval::EvalArgs),
+    /// Write a starting model (car, truck or quarter-car) with its tables and tyre into DIR.
+    Init(cmd::init::InitArgs),
     /// Simulate a model: a free run (its coordinates) or a maneuver (the vehicle channels).
     Sim(cmd::sim::SimArgs),
     /// Evaluate a tyre property file (.tir) on rows of slips and loads.
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Bench(args) => cmd::bench::run(args),
         Command::Eval(args) => cmd::eval::run(args),
+        Command::Init(args) => cmd::init::run(args),
         Command::Sim(args) => cmd::sim::run(args),
         Command::Tyre(args) => cmd::tyre::run(args),
     };

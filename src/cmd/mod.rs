@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod eval;
+pub mod init;
 pub mod maneuver;
 pub mod sim;
 pub mod tyre;
