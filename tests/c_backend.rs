@@ -57,14 +57,18 @@ fn rust_model(
         .unwrap_or_else(|e| panic!("{module}: {e}"))
 }
 
-/// The truck settled straight at `speed` by the Rust maneuver code.
-fn truck_settled(speed: f64) -> (Vec<f64>, Vec<f64>) {
-    let model = model_file("truck");
+/// A vehicle (`truck`, `car`) settled straight at `speed` by the Rust maneuver code.
+fn vehicle_settled(module: &str, speed: f64) -> (Vec<f64>, Vec<f64>) {
+    let model = model_file(module);
     let vehicle = Vehicle::from_model(&model).expect("vehicle");
     let mut data = Data::new(&model).expect("data");
     let inputs = vec![InputSample::default(); model.inputs.len()];
     let s = settle_at_speed(&model, &mut data, &vehicle, speed, &inputs).expect("settle");
     (s.q.as_slice().to_vec(), s.qd.as_slice().to_vec())
+}
+
+fn truck_settled(speed: f64) -> (Vec<f64>, Vec<f64>) {
+    vehicle_settled("truck", speed)
 }
 
 /// The truck settled at 80 km/h, computed once.
@@ -73,10 +77,21 @@ fn truck_at_80() -> &'static (Vec<f64>, Vec<f64>) {
     SETTLED.get_or_init(|| truck_settled(80.0 / 3.6))
 }
 
-/// A random state of `module` (the truck: around its settled 80 km/h state, in contact).
+/// The car settled at 80 km/h, computed once.
+fn car_at_80() -> &'static (Vec<f64>, Vec<f64>) {
+    static SETTLED: std::sync::OnceLock<(Vec<f64>, Vec<f64>)> = std::sync::OnceLock::new();
+    SETTLED.get_or_init(|| vehicle_settled("car", 80.0 / 3.6))
+}
+
+/// A random state of `module` (a vehicle: around its settled 80 km/h state, in contact).
 fn random_state(module: &str, nq: usize, rng: &mut Random) -> (Vec<f64>, Vec<f64>) {
-    if module == "truck" {
-        let (mut q, mut qd) = truck_at_80().clone();
+    let settled = match module {
+        "truck" => Some(truck_at_80()),
+        "car" => Some(car_at_80()),
+        _ => None,
+    };
+    if let Some(settled) = settled {
+        let (mut q, mut qd) = settled.clone();
         for k in 0..nq {
             q[k] += 2e-3 * rng.next();
             qd[k] += 0.05 * rng.next();
@@ -92,7 +107,13 @@ fn random_state(module: &str, nq: usize, rng: &mut Random) -> (Vec<f64>, Vec<f64
 
 #[test]
 fn every_generated_rust_module_has_its_c_twin() {
-    for module in ["pendulum", "floating_tree", "steered_knuckle", "truck"] {
+    for module in [
+        "pendulum",
+        "floating_tree",
+        "steered_knuckle",
+        "truck",
+        "car",
+    ] {
         assert!(MODELS.contains(&module), "no C for {module}: {MODELS:?}");
     }
 }

@@ -34,43 +34,50 @@ fn random_state<const NQ: usize, const NI: usize>(
     (q, qd, inputs)
 }
 
-/// A random state of the truck near the design pose (which sits on the tyres' static
-/// deflection) at 80 km/h ± 2 m/s, wheels rolling with some slip.
-fn truck_state(
-    random: &mut Random,
-) -> (
-    [f64; vdyn_generated::truck::NQ],
-    [f64; vdyn_generated::truck::NQ],
-    [InputSample; vdyn_generated::truck::NI],
-) {
-    use vdyn_generated::truck as g;
-    use vdyn_generated::truck::coordinate as c;
-    let mut q: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.01, 0.01));
-    q[c::X] = random.uniform(-5.0, 5.0);
-    q[c::Y] = random.uniform(-1.0, 1.0);
-    q[c::GAMMA] = random.uniform(-0.3, 0.3);
-    for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
-        q[k] = random.uniform(-3.0, 3.0);
-    }
-    let v = 22.22 + random.uniform(-2.0, 2.0);
-    let mut qd: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.1, 0.1));
-    // body-fixed forward speed in global axes (yaw γ), some side slip
-    qd[c::X] = v * q[c::GAMMA].cos() + random.uniform(-0.5, 0.5);
-    qd[c::Y] = v * q[c::GAMMA].sin() + random.uniform(-0.5, 0.5);
-    for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
-        qd[k] = v / 0.335 * (1.0 + random.uniform(-0.05, 0.05));
-    }
-    let inputs: [InputSample; g::NI] = std::array::from_fn(|i| InputSample {
-        value: if i == 0 {
-            random.uniform(-1.0, 1.0)
-        } else {
-            random.uniform(-200.0, 200.0)
-        },
-        rate: random.uniform(-1.0, 1.0),
-        accel: random.uniform(-1.0, 1.0),
-    });
-    (q, qd, inputs)
+/// A random state of a vehicle near its design pose (which sits on the tyres' static
+/// deflection) at 80 km/h ± 2 m/s, wheels (loaded radius `$radius`) rolling with some slip.
+macro_rules! vehicle_state {
+    ($name:ident, $module:ident, $radius:expr) => {
+        fn $name(
+            random: &mut Random,
+        ) -> (
+            [f64; vdyn_generated::$module::NQ],
+            [f64; vdyn_generated::$module::NQ],
+            [InputSample; vdyn_generated::$module::NI],
+        ) {
+            use vdyn_generated::$module as g;
+            use vdyn_generated::$module::coordinate as c;
+            let mut q: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.01, 0.01));
+            q[c::X] = random.uniform(-5.0, 5.0);
+            q[c::Y] = random.uniform(-1.0, 1.0);
+            q[c::GAMMA] = random.uniform(-0.3, 0.3);
+            for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
+                q[k] = random.uniform(-3.0, 3.0);
+            }
+            let v = 22.22 + random.uniform(-2.0, 2.0);
+            let mut qd: [f64; g::NQ] = std::array::from_fn(|_| random.uniform(-0.1, 0.1));
+            // body-fixed forward speed in global axes (yaw γ), some side slip
+            qd[c::X] = v * q[c::GAMMA].cos() + random.uniform(-0.5, 0.5);
+            qd[c::Y] = v * q[c::GAMMA].sin() + random.uniform(-0.5, 0.5);
+            for k in [c::PHI_FL, c::PHI_FR, c::PHI_RL, c::PHI_RR] {
+                qd[k] = v / $radius * (1.0 + random.uniform(-0.05, 0.05));
+            }
+            let inputs: [InputSample; g::NI] = std::array::from_fn(|i| InputSample {
+                value: if i == 0 {
+                    random.uniform(-1.0, 1.0)
+                } else {
+                    random.uniform(-200.0, 200.0)
+                },
+                rate: random.uniform(-1.0, 1.0),
+                accel: random.uniform(-1.0, 1.0),
+            });
+            (q, qd, inputs)
+        }
+    };
 }
+
+vehicle_state!(truck_state, truck, 0.335);
+vehicle_state!(car_state, car, 0.30);
 
 fn load(name: &str) -> Model {
     let path = format!("{}/../models/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
@@ -203,47 +210,69 @@ generated_equals_generic!(driven_cart_matrices_equal_generic, driven_cart);
 generated_equals_generic!(macro_linear_matrices_equal_generic, macro_linear);
 generated_equals_generic!(steered_knuckle_matrices_equal_generic, steered_knuckle);
 
-/// The truck with its six tyres in contact at [`truck_state`]s. The tyre elements are runtime calls (`tyre_force::tyre_call`) in the generated code, the same
-/// implementation as the generic element; the projection is traced.
-#[test]
-fn truck_with_tyres_matrices_equal_generic() {
-    use vdyn_generated::truck as g;
-    let model = load("truck");
-    let mut data = Data::new(&model).expect("a valid model");
-    let p = g::Parameters::default();
-    let mut random = Random(0x5DEE_CE66_D1CE_4E5B);
-    let mut worst = [0.0_f64; 4];
-    let mut contacts = 0;
-    for _ in 0..50 {
-        let (q, qd, inputs) = truck_state(&mut random);
-        evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
-        contacts += data.tyres.iter().filter(|t| t.output.in_contact).count();
-        let mut out = g::Matrices::default();
-        g::evaluate(&p, &g::precomputed(&p), &q, &qd, &inputs, &mut out);
-        let rows = |m: &[[f64; g::NQ]; g::NQ]| -> Vec<f64> {
-            (0..g::NQ)
-                .flat_map(|c| (0..g::NQ).map(move |r| m[r][c]))
-                .collect()
-        };
-        let errors = [
-            relative_error(&rows(&out.mass), data.mass.as_slice()),
-            relative_error(&out.forces, data.forces.as_slice()),
-            relative_error(&rows(&out.stiffness), data.stiffness.as_slice()),
-            relative_error(&rows(&out.damping), data.damping.as_slice()),
-        ];
-        for (w, e) in worst.iter_mut().zip(errors) {
-            *w = w.max(e);
+/// A vehicle with its tyres in contact at `$draw` states (the truck's six, the car's four).
+/// The tyre elements are runtime calls (`tyre_force::tyre_call`) in the generated code, the
+/// same implementation as the generic element; the projection is traced.
+macro_rules! vehicle_with_tyres_equals_generic {
+    ($test:ident, $module:ident, $draw:ident, $tyres:expr) => {
+        #[test]
+        fn $test() {
+            use vdyn_generated::$module as g;
+            let model = load(stringify!($module));
+            let mut data = Data::new(&model).expect("a valid model");
+            let p = g::Parameters::default();
+            let mut random = Random(0x5DEE_CE66_D1CE_4E5B);
+            let mut worst = [0.0_f64; 4];
+            let mut contacts = 0;
+            for _ in 0..50 {
+                let (q, qd, inputs) = $draw(&mut random);
+                evaluate(&model, &mut data, 0.0, &q, &qd, &inputs).expect("generic evaluation");
+                contacts += data.tyres.iter().filter(|t| t.output.in_contact).count();
+                let mut out = g::Matrices::default();
+                g::evaluate(&p, &g::precomputed(&p), &q, &qd, &inputs, &mut out);
+                let rows = |m: &[[f64; g::NQ]; g::NQ]| -> Vec<f64> {
+                    (0..g::NQ)
+                        .flat_map(|c| (0..g::NQ).map(move |r| m[r][c]))
+                        .collect()
+                };
+                let errors = [
+                    relative_error(&rows(&out.mass), data.mass.as_slice()),
+                    relative_error(&out.forces, data.forces.as_slice()),
+                    relative_error(&rows(&out.stiffness), data.stiffness.as_slice()),
+                    relative_error(&rows(&out.damping), data.damping.as_slice()),
+                ];
+                for (w, e) in worst.iter_mut().zip(errors) {
+                    *w = w.max(e);
+                }
+            }
+            let total = 50 * $tyres;
+            eprintln!(
+                "{} with tyres: {contacts} of {total} tyre contacts; max relative error M {:.2e}, \
+                 Q {:.2e}, K {:.2e}, C {:.2e}",
+                stringify!($module),
+                worst[0],
+                worst[1],
+                worst[2],
+                worst[3]
+            );
+            assert!(
+                3 * contacts >= 2 * total,
+                "most tyres must be in contact: {contacts}"
+            );
+            for (what, w) in ["M", "Q", "K", "C"].iter().zip(worst) {
+                assert!(w <= 1e-12, "{what}: relative error {w:e}");
+            }
         }
-    }
-    eprintln!(
-        "truck with tyres: {contacts} of 300 tyre contacts; max relative error M {:.2e}, Q {:.2e}, K {:.2e}, C {:.2e}",
-        worst[0], worst[1], worst[2], worst[3]
-    );
-    assert!(contacts >= 200, "most tyres must be in contact: {contacts}");
-    for (what, w) in ["M", "Q", "K", "C"].iter().zip(worst) {
-        assert!(w <= 1e-12, "{what}: relative error {w:e}");
-    }
+    };
 }
+
+vehicle_with_tyres_equals_generic!(
+    truck_with_tyres_matrices_equal_generic,
+    truck,
+    truck_state,
+    6
+);
+vehicle_with_tyres_equals_generic!(car_with_tyres_matrices_equal_generic, car, car_state, 4);
 
 /// Each stage kernel at 50 random states (`$draw`): the entries it owns are bit-identical to
 /// `evaluate`'s, every other entry of the matrices keeps what it held before the call.
@@ -358,3 +387,4 @@ stages_equal_evaluate!(
     random_state
 );
 stages_equal_evaluate!(truck_stages_equal_evaluate, truck, truck_state);
+stages_equal_evaluate!(car_stages_equal_evaluate, car, car_state);
