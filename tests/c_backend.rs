@@ -243,6 +243,7 @@ macro_rules! rust_stage {
 }
 
 rust_stage!(
+    car,
     double_pendulum,
     driven_cart,
     floating_tree,

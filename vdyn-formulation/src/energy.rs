@@ -90,6 +90,12 @@ pub fn potential_energy(model: &Model, data: &Data, q: &[f64]) -> f64 {
                 point_spring_potential(&ctx, index, a, b, &data.body_kinematics)
             }
             ForceKind::AntiRollBar(bar) => anti_roll_bar_potential(&ctx, index, bar.coordinates, q),
+            ForceKind::PointAntiRollBar(bar) => crate::forces::anti_roll_bar::point_potential(
+                &ctx,
+                index,
+                bar,
+                &data.body_kinematics,
+            ),
             ForceKind::CoordinateDamper { .. }
             | ForceKind::WheelTorque { .. }
             | ForceKind::Aero { .. }
@@ -119,7 +125,9 @@ impl Role {
         match kind {
             ForceKind::CoordinateSpring { .. } => Role::Spring,
             ForceKind::CoordinateDamper { .. } => Role::Damper,
-            ForceKind::PointSpringDamper { .. } | ForceKind::AntiRollBar(_) => Role::SpringDamper,
+            ForceKind::PointSpringDamper { .. }
+            | ForceKind::AntiRollBar(_)
+            | ForceKind::PointAntiRollBar(_) => Role::SpringDamper,
             ForceKind::Tyre(_) => Role::Tyre,
             ForceKind::Aero { .. } => Role::Aero,
             ForceKind::WheelTorque { .. } => Role::Input,

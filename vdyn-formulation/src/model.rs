@@ -188,6 +188,25 @@ pub enum ForceKind {
     Tyre(TyreElement),
     /// A torsion bar coupling two coordinates (`forces::anti_roll_bar`).
     AntiRollBar(AntiRollBar),
+    /// A torsion bar given by its drop-link points (`forces::anti_roll_bar`, the point form).
+    PointAntiRollBar(PointAntiRollBar),
+}
+
+/// An anti-roll bar mounted on body `mount` whose two drop links attach at points of two
+/// suspension bodies, left then right: each end lifts by the height of its point over the
+/// mount's x-y plane, `θ = d_l/L_l − d_r/L_r`, resisted with `k θ + c θ̇`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointAntiRollBar {
+    /// The body the bar is mounted on (the chassis): an ancestor of both drop-link bodies.
+    pub mount: BodyId,
+    /// The drop-link attachment points (bodies below `mount`), left then right.
+    pub ends: [BodyPoint; 2],
+    /// Torsional rate of the bar (N m/rad).
+    pub stiffness: f64,
+    /// Torsional damping of the bar (N m s/rad).
+    pub damping: f64,
+    /// Length of each side's lever arm (m), > 0.
+    pub lever_arms: [f64; 2],
 }
 
 /// An anti-roll bar between two coordinates, left then right: the bar twists by

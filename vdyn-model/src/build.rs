@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 use vdyn_formulation::events::EventLimits;
 use vdyn_formulation::model::{
     AntiRollBar, Body, BodyId, BodyPoint, ContactMethod, CoordinateId, Force, ForceKind, Input,
-    InputId, IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model, RoadSpec,
-    Signal, SignalId, SignalMap, TyreElement, TyreSide, MACRO_TABLE_OUTPUTS,
+    InputId, IntegratorSettings, Joint, JointId, JointKind, Law, MacroJoint, Model,
+    PointAntiRollBar, RoadSpec, Signal, SignalId, SignalMap, TyreElement, TyreSide,
+    MACRO_TABLE_OUTPUTS,
 };
 use vdyn_formulation::road::RoadConfig;
 use vdyn_formulation::table::{Extrapolation, Table};
@@ -1212,6 +1213,13 @@ fn force(
                 relaxation: file.relaxation.as_ref().is_some_and(|r| r.value),
             })
         }
+        "anti_roll_bar"
+            if [&file.left, &file.right]
+                .iter()
+                .any(|s| s.as_ref().is_some_and(|s| s.value.coordinate.is_none())) =>
+        {
+            point_anti_roll_bar(builder, scope, joints, parent_joint, spanned, &path, &owner)?
+        }
         "anti_roll_bar" => {
             allow(&["stiffness", "damping", "left", "right"])?;
             let side = |name: &str| -> Result<(CoordinateId, f64, f64, Location)> {
@@ -1226,7 +1234,19 @@ fn force(
                     &path,
                     &owner,
                 )?;
-                let c = &side.value.coordinate;
+                let Some(c) = &side.value.coordinate else {
+                    unreachable!("a side without `coordinate` is the point form, built above")
+                };
+                if let Some(b) = &side.value.body {
+                    return Err(builder.error(
+                        b.referenced,
+                        key(&format!("{name}.body")),
+                        format!(
+                            "{owner}: `{name}` gives both `coordinate` (the coordinate form) and \
+                             `body` (the point form); give one"
+                        ),
+                    ));
+                }
                 let id = scope.coordinates.get(&c.value).ok_or_else(|| {
                     builder.error(
                         c.referenced,
@@ -1305,10 +1325,134 @@ fn force(
     })
 }
 
+/// The point form of `anti_roll_bar` (`forces::anti_roll_bar`, "The point form"): the bar
+/// mounted on `body`, each side `{body, point, lever_arm}`, the drop-link body below the mount.
+fn point_anti_roll_bar(
+    builder: &Builder,
+    scope: &Scope,
+    joints: &[Joint],
+    parent_joint: &[Option<JointId>],
+    spanned: &Spanned<ForceFile>,
+    path: &str,
+    owner: &str,
+) -> Result<ForceKind> {
+    let file = &spanned.value;
+    let key = |k: &str| format!("{path}.{k}");
+    builder.allowed_keys(
+        &file.present_keys(),
+        &[
+            "name",
+            "type",
+            "body",
+            "stiffness",
+            "damping",
+            "left",
+            "right",
+        ],
+        path,
+        owner,
+    )?;
+    let mount_name = builder.required(&file.body, "body", spanned.referenced, path, owner)?;
+    let mount = scope
+        .body(builder, mount_name, &key("body"), owner, false)?
+        .unwrap_or_default();
+    let mut ends = Vec::new();
+    let mut lever_arms = [0.0; 2];
+    for (s, name) in ["left", "right"].into_iter().enumerate() {
+        let side = builder.required(
+            if s == 0 { &file.left } else { &file.right },
+            name,
+            spanned.referenced,
+            path,
+            owner,
+        )?;
+        let side_key = |k: &str| key(&format!("{name}.{k}"));
+        if let Some(c) = &side.value.coordinate {
+            return Err(builder.error(
+                c.referenced,
+                side_key("coordinate"),
+                format!(
+                    "{owner}: one side gives `body` and `point` (the point form), `{name}` a \
+                     `coordinate`: give both sides in the same form"
+                ),
+            ));
+        }
+        if let Some(mr) = &side.value.motion_ratio {
+            return Err(builder.error(
+                mr.referenced,
+                side_key("motion_ratio"),
+                format!(
+                    "{owner}: the point form takes its motion ratio from the geometry; \
+                     `motion_ratio` belongs to the coordinate form"
+                ),
+            ));
+        }
+        let body_name = builder.required(&side.value.body, "body", side.referenced, path, owner)?;
+        let point = builder.required(&side.value.point, "point", side.referenced, path, owner)?;
+        let body = scope
+            .body(builder, body_name, &side_key("body"), owner, false)?
+            .unwrap_or_default();
+        // the drop-link body must hang below the mount, or its lift over the mount is not
+        // the suspension's travel
+        let mut current = Some(body);
+        let mut below = false;
+        while let Some(b) = current {
+            if b == mount {
+                below = b != body;
+                break;
+            }
+            current = parent_joint[b].and_then(|j| joints[j].parent);
+        }
+        if !below {
+            return Err(builder.error(
+                body_name.referenced,
+                side_key("body"),
+                format!(
+                    "{owner}: `{}` is not below the bar's mount `{}` in the joint tree",
+                    body_name.value, mount_name.value
+                ),
+            ));
+        }
+        lever_arms[s] = builder.positive(&side.value.lever_arm, &side_key("lever_arm"), owner)?;
+        ends.push(BodyPoint {
+            body: Some(body),
+            point: builder.vec3(point, &side_key("point"), owner)?,
+        });
+    }
+    if ends[0].body == ends[1].body {
+        return Err(builder.error(
+            file.right
+                .as_ref()
+                .map(|r| r.referenced)
+                .unwrap_or(spanned.referenced),
+            key("right.body"),
+            format!("{owner}: both drop links are on the same body"),
+        ));
+    }
+    let stiffness = builder.required(
+        &file.stiffness,
+        "stiffness",
+        spanned.referenced,
+        path,
+        owner,
+    )?;
+    Ok(ForceKind::PointAntiRollBar(PointAntiRollBar {
+        mount,
+        ends: [ends[0].clone(), ends[1].clone()],
+        stiffness: builder.non_negative(stiffness, &key("stiffness"), owner)?,
+        damping: match &file.damping {
+            Some(c) => builder.non_negative(c, &key("damping"), owner)?,
+            None => 0.0,
+        },
+        lever_arms,
+    }))
+}
+
 /// The coordinate named by a bar side, as written.
 fn scope_name(side: &Option<Spanned<BarSideFile>>) -> &str {
     side.as_ref()
-        .map(|s| s.value.coordinate.value.as_str())
+        .and_then(|s| s.value.coordinate.as_ref())
+        .map(|c| c.value.as_str())
         .unwrap_or("")
 }
 

@@ -155,14 +155,25 @@ pub struct BodyPointFile {
     pub point: Vec3,
 }
 
-/// One side of an anti-roll bar: the coordinate its drop link follows, the lever arm
-/// length (m) and the bar-end travel per unit coordinate.
+/// One side of an anti-roll bar, in one of two forms: the coordinate form (`coordinate`,
+/// `lever_arm`, `motion_ratio`) or the point form (`body`, `point`, `lever_arm`; the bar's
+/// own `body` key names the body it is mounted on).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BarSideFile {
-    pub coordinate: Spanned<String>,
+    /// Coordinate form: the coordinate the side's drop link follows (e.g. a wheel travel).
+    pub coordinate: Option<Spanned<String>>,
+    /// Length of the side's lever arm (m, > 0): the bar end turns by its lift over it.
     pub lever_arm: Spanned<f64>,
+    /// Coordinate form: bar-end (drop-link) travel per unit of the coordinate (non-zero;
+    /// default 1).
     pub motion_ratio: Option<Spanned<f64>>,
+    /// Point form: the suspension body the drop link attaches to (below the mount).
+    pub body: Option<Spanned<String>>,
+    /// Point form: the drop-link attachment point in that body's frame (m). Its height over
+    /// the mount's x-y plane is the bar end's lift: the motion ratio comes from the
+    /// kinematics.
+    pub point: Option<Vec3>,
 }
 
 /// Every key of every force type; `build` checks which belong to the given `type`.

@@ -129,3 +129,179 @@ pub fn potential<S: Scalar, C: Context<S>>(
     let twist = a[0] * q[coordinates[0]] + a[1] * q[coordinates[1]];
     k * twist * twist * 0.5
 }
+
+// --- The point form -------------------------------------------------------------------------
+//
+// A bar given by its geometry: mounted on a body (the chassis), each drop link attached at a
+// point of a suspension body. Side `s` lifts its bar end by the height of its drop-link point
+// over the mount's x-y plane, `d_s = e·(p_s − o)` (`e` the mount's z axis, `o` its origin, in
+// global axes), turning the end by `d_s / L_s` on a lever arm `L_s`. The bar twists by
+//   `θ = d_l / L_l − d_r / L_r`
+// (untwisted when the two ends stand at the same height over the mount, lever-arm weighted:
+// a mirror-symmetric vehicle at any symmetric pose) and resists with `T = k θ + c θ̇`, so
+//   `Q_i = −T a_i`,  `a_i = ∂θ/∂q_i = (∂d_l/∂q_i)/L_l − (∂d_r/∂q_i)/L_r`,
+//   `K = k a aᵀ`, `C = c a aᵀ`
+// (the second derivatives of `d` neglected in `K`, as for the point spring, seed eq. 19).
+// `∂d/∂q_i` is the motion ratio the coordinate form is given: the drop-link point's vertical
+// travel relative to the mount per unit coordinate, here from the kinematics. It is
+// `e·(J_p,i − J_m,i)` (`J_m` the velocity of the mount's point at `p`): zero for every
+// coordinate at or above the mount (a rigid motion of both), `e·(b_top + b_bottom × p)` of the
+// joint column for a coordinate on the path from the mount down to the drop-link body. On a
+// coordinate with `d = d_0 + m q` (a prismatic travel, or a table linear in it) the two forms
+// are the same element: `θ = (m_l q_l)/L_l − (m_r q_r)/L_r`.
+
+use super::{add_symmetric, point_state, ForceWork};
+use crate::kinematics::{BodyKinematics, JointKinematics};
+use crate::model::{Model, PointAntiRollBar};
+use crate::spatial::Vec3;
+
+/// The drop-link points in their bodies' frames, left then right.
+const POINT: [[ForceConstant; 3]; 2] = [
+    [
+        ForceConstant("point_left_x"),
+        ForceConstant("point_left_y"),
+        ForceConstant("point_left_z"),
+    ],
+    [
+        ForceConstant("point_right_x"),
+        ForceConstant("point_right_y"),
+        ForceConstant("point_right_z"),
+    ],
+];
+
+/// Rate and damping (tunable), the lever arms, then the drop-link points.
+pub(super) fn point_constants(bar: &PointAntiRollBar, visit: &mut dyn FnMut(ElementConstant)) {
+    visit(
+        ElementConstant::fixed(
+            STIFFNESS,
+            bar.stiffness,
+            "Torsional rate of the bar (N m/rad).",
+        )
+        .tunable("Torsional rate of the anti-roll bar", "", "N.m/rad"),
+    );
+    visit(
+        ElementConstant::fixed(
+            DAMPING,
+            bar.damping,
+            "Torsional damping of the bar (N m s/rad).",
+        )
+        .tunable("Torsional damping of the anti-roll bar", "", "N.m.s/rad"),
+    );
+    for (key, value) in LEVER_ARM.into_iter().zip(bar.lever_arms) {
+        visit(ElementConstant::fixed(key, value, "Lever arm length (m)."));
+    }
+    for (keys, end) in POINT.iter().zip(&bar.ends) {
+        for (key, x) in keys.iter().zip(end.point.iter()) {
+            visit(ElementConstant::fixed(
+                *key,
+                *x,
+                "Drop-link point in its body's frame (m).",
+            ));
+        }
+    }
+}
+
+/// Reads the two drop-link points relative to the mount: the coordinates below the bodies'
+/// lowest common ancestor (the mount or below), both tangents.
+pub(super) fn point_dependencies(bar: &PointAntiRollBar) -> Dependencies {
+    Dependencies {
+        coordinates: Vec::new(),
+        coordinate_values: false,
+        points: Points::Between(bar.ends[0].body, bar.ends[1].body),
+        stiffness: true,
+        damping: true,
+    }
+}
+
+/// Height `d` of side `s`'s drop-link point over the mount's x-y plane and its rate
+/// (module comment).
+fn end_height<S: Scalar, C: Context<S>>(
+    ctx: &C,
+    index: usize,
+    bar: &PointAntiRollBar,
+    s: usize,
+    bodies: &[BodyKinematics<S>],
+) -> (Vec3<S>, Vec3<S>, S, S) {
+    let mount = &bodies[bar.mount];
+    let e = mount.rotation.column(2);
+    let local = Vec3(POINT[s].map(|key| ctx.force_constant(index, key)));
+    let (p, v) = point_state(bodies, bar.ends[s].body, &local);
+    let height = e.dot(&p.sub(&mount.position));
+    let rate = e.dot(&v.sub(&mount.velocity_at(&p)));
+    (e, p, height, rate)
+}
+
+/// Adds the point-form bar `index` (module comment, "The point form").
+pub fn point_anti_roll_bar<S: Scalar, C: Context<S>, A: Accumulator<S>>(
+    model: &Model,
+    ctx: &C,
+    index: usize,
+    bar: &PointAntiRollBar,
+    bodies: &[BodyKinematics<S>],
+    joints: &[JointKinematics<S>],
+    work: &mut ForceWork<S>,
+    acc: &mut A,
+) {
+    let k = ctx.force_constant(index, STIFFNESS);
+    let c = ctx.force_constant(index, DAMPING);
+    let a = &mut work.length_partials;
+    a.fill(S::zero());
+    let mut twist = S::zero();
+    let mut twist_rate = S::zero();
+    for s in 0..2 {
+        let sign = if s == 0 { S::one() } else { -S::one() };
+        let per_lever = sign / ctx.force_constant(index, LEVER_ARM[s]);
+        let (e, p, height, rate) = end_height(ctx, index, bar, s, bodies);
+        twist += height * per_lever;
+        twist_rate += rate * per_lever;
+        // ∂d/∂q on the path from the drop-link body up to the mount (module comment)
+        let mut current = bar.ends[s].body;
+        while let Some(b) = current {
+            if b == bar.mount {
+                break;
+            }
+            let j = model.parent_joint[b];
+            let joint = &model.joints[j];
+            for (kk, q) in joint.coordinates().enumerate() {
+                let col = joints[j].b[kk];
+                a[q] += e.dot(&col.top().add(&col.bottom().cross(&p))) * per_lever;
+            }
+            current = joint.parent;
+        }
+    }
+    let torque = k * twist + c * twist_rate;
+    let nq = model.nq();
+    for i in 0..nq {
+        let ai = a[i];
+        if ai.is_zero() {
+            continue;
+        }
+        let e = acc.force(i);
+        *e -= ai * torque;
+        for j in i..nq {
+            let aj = a[j];
+            if aj.is_zero() {
+                continue;
+            }
+            add_symmetric(acc, Tangent::Stiffness, i, j, ai * k * aj);
+            add_symmetric(acc, Tangent::Damping, i, j, ai * c * aj);
+        }
+    }
+}
+
+/// The point-form bar's potential `½ k θ²` (the energy ledger's).
+pub fn point_potential<S: Scalar, C: Context<S>>(
+    ctx: &C,
+    index: usize,
+    bar: &PointAntiRollBar,
+    bodies: &[BodyKinematics<S>],
+) -> S {
+    let k = ctx.force_constant(index, STIFFNESS);
+    let mut twist = S::zero();
+    for s in 0..2 {
+        let sign = if s == 0 { S::one() } else { -S::one() };
+        let (_, _, height, _) = end_height(ctx, index, bar, s, bodies);
+        twist += height * sign / ctx.force_constant(index, LEVER_ARM[s]);
+    }
+    k * twist * twist * 0.5
+}

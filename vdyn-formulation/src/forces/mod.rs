@@ -15,7 +15,7 @@
 //! loader entry, one file here (and its arms below), and tests.
 
 mod aero;
-mod anti_roll_bar;
+pub mod anti_roll_bar;
 mod point_spring_damper;
 mod tyre;
 
@@ -30,7 +30,7 @@ use crate::spatial::Vec3;
 use crate::table::{Extrapolation, Table};
 
 pub use aero::aero;
-pub use anti_roll_bar::{anti_roll_bar, potential as anti_roll_bar_potential};
+pub use anti_roll_bar::{anti_roll_bar, point_anti_roll_bar, potential as anti_roll_bar_potential};
 pub use point_spring_damper::{point_spring_damper, potential as point_spring_potential};
 pub use tyre::{project_tyre, TyreResult};
 
@@ -211,6 +211,7 @@ impl ForceKind {
                 ..
             } => aero::constants(point, *cd, *area, *air_density, visit),
             ForceKind::AntiRollBar(bar) => anti_roll_bar::constants(bar, visit),
+            ForceKind::PointAntiRollBar(bar) => anti_roll_bar::point_constants(bar, visit),
             ForceKind::WheelTorque { .. } | ForceKind::Tyre(_) => {}
         }
     }
@@ -268,6 +269,7 @@ impl ForceKind {
             ForceKind::Aero { body, point, .. } => aero::dependencies(*body, point),
             ForceKind::Tyre(t) => tyre::dependencies(t),
             ForceKind::AntiRollBar(bar) => anti_roll_bar::dependencies(bar),
+            ForceKind::PointAntiRollBar(bar) => anti_roll_bar::point_dependencies(bar),
         }
     }
 }
@@ -441,6 +443,9 @@ pub fn force_element<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         }
         ForceKind::Aero { body, .. } => aero(model, ctx, index, *body, bodies, joints, work, acc),
         ForceKind::AntiRollBar(bar) => anti_roll_bar(ctx, index, bar.coordinates, q, qd, acc),
+        ForceKind::PointAntiRollBar(bar) => {
+            point_anti_roll_bar(model, ctx, index, bar, bodies, joints, work, acc)
+        }
         ForceKind::Tyre(_) => {}
     }
     Ok(())
