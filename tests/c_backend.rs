@@ -252,6 +252,7 @@ rust_stage!(
     prismatic_line,
     quarter_car,
     roll_bar_axle,
+    roll_bar_point,
     spring_pendulum,
     steered_knuckle,
     truck

@@ -19,6 +19,8 @@ pub mod quarter_car;
 #[rustfmt::skip]
 pub mod roll_bar_axle;
 #[rustfmt::skip]
+pub mod roll_bar_point;
+#[rustfmt::skip]
 pub mod spring_pendulum;
 #[rustfmt::skip]
 pub mod steered_knuckle;
@@ -45,6 +47,7 @@ mod registry {
             "prismatic_line" => Some(super::prismatic_line::FINGERPRINT),
             "quarter_car" => Some(super::quarter_car::FINGERPRINT),
             "roll_bar_axle" => Some(super::roll_bar_axle::FINGERPRINT),
+            "roll_bar_point" => Some(super::roll_bar_point::FINGERPRINT),
             "spring_pendulum" => Some(super::spring_pendulum::FINGERPRINT),
             "steered_knuckle" => Some(super::steered_knuckle::FINGERPRINT),
             "truck" => Some(super::truck::FINGERPRINT),
@@ -86,6 +89,9 @@ mod registry {
             }
             "roll_bar_axle" => {
                 Some(super::roll_bar_axle::Simulation::from_slices(t, q, qd, inputs))
+            }
+            "roll_bar_point" => {
+                Some(super::roll_bar_point::Simulation::from_slices(t, q, qd, inputs))
             }
             "spring_pendulum" => {
                 Some(super::spring_pendulum::Simulation::from_slices(t, q, qd, inputs))
@@ -201,6 +207,16 @@ mod registry {
                     Err(
                         SolverError::InvalidModel(
                             "generated module `roll_bar_axle` has no road (no tyres) to replace"
+                                .into(),
+                        ),
+                    ),
+                )
+            }
+            "roll_bar_point" => {
+                Some(
+                    Err(
+                        SolverError::InvalidModel(
+                            "generated module `roll_bar_point` has no road (no tyres) to replace"
                                 .into(),
                         ),
                     ),

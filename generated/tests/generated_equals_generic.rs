@@ -150,6 +150,7 @@ generated_equals_generic!(prismatic_line_matrices_equal_generic, prismatic_line)
 generated_equals_generic!(spring_pendulum_matrices_equal_generic, spring_pendulum);
 generated_equals_generic!(quarter_car_matrices_equal_generic, quarter_car);
 generated_equals_generic!(roll_bar_axle_matrices_equal_generic, roll_bar_axle);
+generated_equals_generic!(roll_bar_point_matrices_equal_generic, roll_bar_point);
 
 /// A parameter changed in the struct changes the generated result like the model's does:
 /// a sweep needs no regeneration.
@@ -374,6 +375,11 @@ stages_equal_evaluate!(quarter_car_stages_equal_evaluate, quarter_car, random_st
 stages_equal_evaluate!(
     roll_bar_axle_stages_equal_evaluate,
     roll_bar_axle,
+    random_state
+);
+stages_equal_evaluate!(
+    roll_bar_point_stages_equal_evaluate,
+    roll_bar_point,
     random_state
 );
 stages_equal_evaluate!(
