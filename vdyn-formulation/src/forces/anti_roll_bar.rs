@@ -232,6 +232,7 @@ fn end_height<S: Scalar, C: Context<S>>(
 }
 
 /// Adds the point-form bar `index` (module comment, "The point form").
+#[allow(clippy::too_many_arguments)]
 pub fn point_anti_roll_bar<S: Scalar, C: Context<S>, A: Accumulator<S>>(
     model: &Model,
     ctx: &C,
@@ -248,9 +249,9 @@ pub fn point_anti_roll_bar<S: Scalar, C: Context<S>, A: Accumulator<S>>(
     a.fill(S::zero());
     let mut twist = S::zero();
     let mut twist_rate = S::zero();
-    for s in 0..2 {
+    for (s, lever) in LEVER_ARM.into_iter().enumerate() {
         let sign = if s == 0 { S::one() } else { -S::one() };
-        let per_lever = sign / ctx.force_constant(index, LEVER_ARM[s]);
+        let per_lever = sign / ctx.force_constant(index, lever);
         let (e, p, height, rate) = end_height(ctx, index, bar, s, bodies);
         twist += height * per_lever;
         twist_rate += rate * per_lever;
@@ -278,8 +279,7 @@ pub fn point_anti_roll_bar<S: Scalar, C: Context<S>, A: Accumulator<S>>(
         }
         let e = acc.force(i);
         *e -= ai * torque;
-        for j in i..nq {
-            let aj = a[j];
+        for (j, &aj) in a.iter().enumerate().skip(i) {
             if aj.is_zero() {
                 continue;
             }
@@ -298,10 +298,10 @@ pub fn point_potential<S: Scalar, C: Context<S>>(
 ) -> S {
     let k = ctx.force_constant(index, STIFFNESS);
     let mut twist = S::zero();
-    for s in 0..2 {
+    for (s, lever) in LEVER_ARM.into_iter().enumerate() {
         let sign = if s == 0 { S::one() } else { -S::one() };
         let (_, _, height, _) = end_height(ctx, index, bar, s, bodies);
-        twist += height * sign / ctx.force_constant(index, LEVER_ARM[s]);
+        twist += height * sign / ctx.force_constant(index, lever);
     }
     k * twist * twist * 0.5
 }
