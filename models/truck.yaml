@@ -139,8 +139,10 @@ forces:
      force: {table: tables/truck_front_damper.csv}}
   - {name: damper_fr, type: coordinate_damper, coordinate: zbar_fr, motion_ratio: 0.65,
      force: {table: tables/truck_front_damper.csv}}
-  # No front anti-roll bar element yet: it would couple z̄_fl and z̄_fr, which no element of
-  # the current schema does. Front roll stiffness comes from the springs (91 kN m/rad).
+  # No front anti-roll bar: Table 1 gives none (no rate, no geometry) and no published
+  # Daily 35C value is at hand (models/README.md "The truck's front bar"). Front roll
+  # stiffness comes from the springs (91 kN m/rad); with data, add `type: anti_roll_bar` on
+  # zbar_fl, zbar_fr.
 
   # --- Rear: the two leaf springs, stops and dampers as heave elements on z̄_ra and roll
   # elements on ᾱ_ra (exact for the linear parts, superposition for the nonlinear ones;
