@@ -206,10 +206,13 @@ pub const FORCE_KINDS: &[ElementKind] = &[
         name: "anti_roll_bar",
         doc: "A torsion bar coupling two coordinates, left then right: the bar twists by \
               `θ = r_l q_l − r_r q_r`, `r = motion_ratio / lever_arm`, and resists with \
-              `stiffness·θ + damping·θ̇`.",
+              `stiffness·θ + damping·θ̇`. Point form (bar geometry): `body` the body the bar \
+              is mounted on and, per side, the drop link's `body` and `point` instead of \
+              `coordinate` and `motion_ratio`: each bar end lifts by its drop-link point's \
+              height over the mount, so the motion ratio comes from the kinematics.",
         required: &["stiffness", "left", "right"],
         one_of: &[],
-        optional: &["damping"],
+        optional: &["damping", "body"],
     },
 ];
 
@@ -607,21 +610,31 @@ pub struct BodyPointFile {
     pub point: Vec3,
 }
 
-/// One side of an anti-roll bar: the coordinate its drop link follows, the lever arm
-/// length and the bar-end travel per unit coordinate.
+/// One side of an anti-roll bar, in one of two forms: the coordinate form (`coordinate`,
+/// `lever_arm`, `motion_ratio`) or the point form (`body`, `point`, `lever_arm`; the bar's
+/// own `body` key names the body it is mounted on).
 #[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BarSideFile {
-    /// The joint coordinate this side's drop link follows (a suspension travel).
+    /// Coordinate form: the joint coordinate this side's drop link follows (a suspension
+    /// travel). Not with `body`/`point`.
     /// Example: `zbar_fl`.
-    pub coordinate: Spanned<String>,
-    /// Length of this side's lever arm; > 0.
+    pub coordinate: Option<Spanned<String>>,
+    /// Length of this side's lever arm; > 0: the bar end turns by its lift over it.
     /// Unit: m.
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub lever_arm: Spanned<f64>,
-    /// Bar-end travel per unit of the coordinate; non-zero.
+    /// Coordinate form: bar-end (drop-link) travel per unit of the coordinate; non-zero.
     /// Unit: m per unit of the coordinate (m/m, m/rad). Default: 1.
     pub motion_ratio: Option<Spanned<f64>>,
+    /// Point form: the suspension body the drop link attaches to (below the mount).
+    /// Example: `knuckle_fl`.
+    pub body: Option<Spanned<String>>,
+    /// Point form: the drop-link attachment point in that body's frame. Its height over
+    /// the mount's x-y plane is the bar end's lift: the motion ratio comes from the
+    /// kinematics.
+    /// Unit: m.
+    pub point: Option<Vec3>,
 }
 
 /// One of `forces:`: a force element. Every key of every type is a field here; which
@@ -681,7 +694,8 @@ pub struct ForceFile {
     /// the wheel's coordinate positive.
     /// Unit: the input's value is read in N m. Example: `drive_torque_rl`.
     pub input: Option<Spanned<String>>,
-    /// (`aero`) The body the drag acts on (not `ground`).
+    /// (`aero`) The body the drag acts on (not `ground`); (`anti_roll_bar`, point form) the
+    /// body the bar is mounted on (the chassis).
     /// Example: `chassis`.
     pub body: Option<Spanned<String>>,
     /// (`aero`) The point of application in the body's frame (centre of pressure).
