@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # A ~1500 kg front-engined, front-wheel-drive C-segment hatchback (VW Golf VII / Ford Focus III
 # class): McPherson struts at the front (steered), a multi-link rear, coil springs, dampers and
 # bump stops at every corner, front and rear anti-roll bars, 205/60 R15 tyres. 14 degrees of

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/model.schema.json
 # Roll-bar axle, point form: models/roll_bar_axle.yaml with its anti-roll bar given by its
 # geometry (`type: anti_roll_bar` with `body: chassis` and drop-link points on the wheels)
 # instead of coordinates and motion ratios. The wheels travel on vertical prismatic joints,

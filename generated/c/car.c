@@ -1233,6 +1233,423 @@ void car_default_params(car_params *p)
     car_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[107] = {0, 1, 13, 15, 17, 18, 20, 21, 22, 23, 24, 25, 26, 27, 29, 30, 32, 33, 34, 35, 36, 37, 38, 40, 41, 42, 44, 45, 46, 49, 50, 51, 53, 54, 55, 58, 59, 60, 62, 63, 64, 67, 68, 69, 71, 72, 73, 76, 77, 78, 80, 81, 82, 85, 86, 87, 89, 90, 91, 94, 95, 96, 98, 99, 100, 103, 104, 105, 107, 108, 109, 112, 113, 114, 116, 117, 118, 120, 121, 122, 123, 124, 125, 126, 127, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142, 143, 144, 145, 146, 158, 174, 183};
+
+/* The vdyn_mf members of the values, in order (MagicFormula::c_values). */
+static const size_t mf_members[281] = {
+    offsetof(vdyn_mf, mu_road),
+    offsetof(vdyn_mf, longvl),
+    offsetof(vdyn_mf, vxlow),
+    offsetof(vdyn_mf, road_increment),
+    offsetof(vdyn_mf, road_direction),
+    offsetof(vdyn_mf, user_sub_id),
+    offsetof(vdyn_mf, n_tire_states),
+    offsetof(vdyn_mf, use_mode),
+    offsetof(vdyn_mf, hmax_local),
+    offsetof(vdyn_mf, time_switch_integ),
+    offsetof(vdyn_mf, switch_integ),
+    offsetof(vdyn_mf, file_version),
+    offsetof(vdyn_mf, unloaded_radius),
+    offsetof(vdyn_mf, width),
+    offsetof(vdyn_mf, aspect_ratio),
+    offsetof(vdyn_mf, rim_radius),
+    offsetof(vdyn_mf, rim_width),
+    offsetof(vdyn_mf, inflpres),
+    offsetof(vdyn_mf, nompres),
+    offsetof(vdyn_mf, mass),
+    offsetof(vdyn_mf, ixx),
+    offsetof(vdyn_mf, iyy),
+    offsetof(vdyn_mf, belt_mass),
+    offsetof(vdyn_mf, belt_ixx),
+    offsetof(vdyn_mf, belt_iyy),
+    offsetof(vdyn_mf, gravity),
+    offsetof(vdyn_mf, fnomin),
+    offsetof(vdyn_mf, vertical_stiffness),
+    offsetof(vdyn_mf, vertical_damping),
+    offsetof(vdyn_mf, mc_contour_a),
+    offsetof(vdyn_mf, mc_contour_b),
+    offsetof(vdyn_mf, breff),
+    offsetof(vdyn_mf, dreff),
+    offsetof(vdyn_mf, freff),
+    offsetof(vdyn_mf, q_re0),
+    offsetof(vdyn_mf, q_v1),
+    offsetof(vdyn_mf, q_v2),
+    offsetof(vdyn_mf, q_fz2),
+    offsetof(vdyn_mf, q_fz3),
+    offsetof(vdyn_mf, q_fcx),
+    offsetof(vdyn_mf, q_fcy),
+    offsetof(vdyn_mf, q_cam),
+    offsetof(vdyn_mf, pfz1),
+    offsetof(vdyn_mf, bottom_offst),
+    offsetof(vdyn_mf, bottom_stiff),
+    offsetof(vdyn_mf, q_fcy2),
+    offsetof(vdyn_mf, q_cam1),
+    offsetof(vdyn_mf, q_cam2),
+    offsetof(vdyn_mf, q_cam3),
+    offsetof(vdyn_mf, q_fys1),
+    offsetof(vdyn_mf, q_fys2),
+    offsetof(vdyn_mf, q_fys3),
+    offsetof(vdyn_mf, longitudinal_stiffness),
+    offsetof(vdyn_mf, lateral_stiffness),
+    offsetof(vdyn_mf, yaw_stiffness),
+    offsetof(vdyn_mf, freq_long),
+    offsetof(vdyn_mf, freq_lat),
+    offsetof(vdyn_mf, freq_yaw),
+    offsetof(vdyn_mf, freq_windup),
+    offsetof(vdyn_mf, damp_long),
+    offsetof(vdyn_mf, damp_lat),
+    offsetof(vdyn_mf, damp_yaw),
+    offsetof(vdyn_mf, damp_windup),
+    offsetof(vdyn_mf, damp_residual),
+    offsetof(vdyn_mf, damp_vlow),
+    offsetof(vdyn_mf, q_bvx),
+    offsetof(vdyn_mf, q_bvt),
+    offsetof(vdyn_mf, pcfx1),
+    offsetof(vdyn_mf, pcfx2),
+    offsetof(vdyn_mf, pcfx3),
+    offsetof(vdyn_mf, pcfy1),
+    offsetof(vdyn_mf, pcfy2),
+    offsetof(vdyn_mf, pcfy3),
+    offsetof(vdyn_mf, pcmz1),
+    offsetof(vdyn_mf, q_ra1),
+    offsetof(vdyn_mf, q_ra2),
+    offsetof(vdyn_mf, q_rb1),
+    offsetof(vdyn_mf, q_rb2),
+    offsetof(vdyn_mf, ellips_shift),
+    offsetof(vdyn_mf, ellips_length),
+    offsetof(vdyn_mf, ellips_height),
+    offsetof(vdyn_mf, ellips_order),
+    offsetof(vdyn_mf, ellips_max_step),
+    offsetof(vdyn_mf, ellips_nwidth),
+    offsetof(vdyn_mf, ellips_nlength),
+    offsetof(vdyn_mf, env_c1),
+    offsetof(vdyn_mf, env_c2),
+    offsetof(vdyn_mf, q_a1),
+    offsetof(vdyn_mf, q_a2),
+    offsetof(vdyn_mf, presmin),
+    offsetof(vdyn_mf, presmax),
+    offsetof(vdyn_mf, fzmin),
+    offsetof(vdyn_mf, fzmax),
+    offsetof(vdyn_mf, kpumin),
+    offsetof(vdyn_mf, kpumax),
+    offsetof(vdyn_mf, alpmin),
+    offsetof(vdyn_mf, alpmax),
+    offsetof(vdyn_mf, cammin),
+    offsetof(vdyn_mf, cammax),
+    offsetof(vdyn_mf, lfzo),
+    offsetof(vdyn_mf, lcx),
+    offsetof(vdyn_mf, lmux),
+    offsetof(vdyn_mf, lex),
+    offsetof(vdyn_mf, lkx),
+    offsetof(vdyn_mf, lhx),
+    offsetof(vdyn_mf, lvx),
+    offsetof(vdyn_mf, lcy),
+    offsetof(vdyn_mf, lmuy),
+    offsetof(vdyn_mf, ley),
+    offsetof(vdyn_mf, lky),
+    offsetof(vdyn_mf, lhy),
+    offsetof(vdyn_mf, lvy),
+    offsetof(vdyn_mf, ltr),
+    offsetof(vdyn_mf, lres),
+    offsetof(vdyn_mf, lxal),
+    offsetof(vdyn_mf, lyka),
+    offsetof(vdyn_mf, lvyka),
+    offsetof(vdyn_mf, ls),
+    offsetof(vdyn_mf, lkyc),
+    offsetof(vdyn_mf, lkzc),
+    offsetof(vdyn_mf, lvmx),
+    offsetof(vdyn_mf, lmx),
+    offsetof(vdyn_mf, lmy),
+    offsetof(vdyn_mf, lmp),
+    offsetof(vdyn_mf, lgax),
+    offsetof(vdyn_mf, lgay),
+    offsetof(vdyn_mf, lgaz),
+    offsetof(vdyn_mf, lgyr),
+    offsetof(vdyn_mf, lsgkp),
+    offsetof(vdyn_mf, lsgal),
+    offsetof(vdyn_mf, pcx1),
+    offsetof(vdyn_mf, pdx1),
+    offsetof(vdyn_mf, pdx2),
+    offsetof(vdyn_mf, pdx3),
+    offsetof(vdyn_mf, pex1),
+    offsetof(vdyn_mf, pex2),
+    offsetof(vdyn_mf, pex3),
+    offsetof(vdyn_mf, pex4),
+    offsetof(vdyn_mf, pkx1),
+    offsetof(vdyn_mf, pkx2),
+    offsetof(vdyn_mf, pkx3),
+    offsetof(vdyn_mf, phx1),
+    offsetof(vdyn_mf, phx2),
+    offsetof(vdyn_mf, pvx1),
+    offsetof(vdyn_mf, pvx2),
+    offsetof(vdyn_mf, ppx1),
+    offsetof(vdyn_mf, ppx2),
+    offsetof(vdyn_mf, ppx3),
+    offsetof(vdyn_mf, ppx4),
+    offsetof(vdyn_mf, rbx1),
+    offsetof(vdyn_mf, rbx2),
+    offsetof(vdyn_mf, rbx3),
+    offsetof(vdyn_mf, rcx1),
+    offsetof(vdyn_mf, rex1),
+    offsetof(vdyn_mf, rex2),
+    offsetof(vdyn_mf, rhx1),
+    offsetof(vdyn_mf, ptx1),
+    offsetof(vdyn_mf, ptx2),
+    offsetof(vdyn_mf, ptx3),
+    offsetof(vdyn_mf, qsx1),
+    offsetof(vdyn_mf, qsx2),
+    offsetof(vdyn_mf, qsx3),
+    offsetof(vdyn_mf, qsx4),
+    offsetof(vdyn_mf, qsx5),
+    offsetof(vdyn_mf, qsx6),
+    offsetof(vdyn_mf, qsx7),
+    offsetof(vdyn_mf, qsx8),
+    offsetof(vdyn_mf, qsx9),
+    offsetof(vdyn_mf, qsx10),
+    offsetof(vdyn_mf, qsx11),
+    offsetof(vdyn_mf, qsx12),
+    offsetof(vdyn_mf, qsx13),
+    offsetof(vdyn_mf, qsx14),
+    offsetof(vdyn_mf, ppmx1),
+    offsetof(vdyn_mf, pcy1),
+    offsetof(vdyn_mf, pdy1),
+    offsetof(vdyn_mf, pdy2),
+    offsetof(vdyn_mf, pdy3),
+    offsetof(vdyn_mf, pey1),
+    offsetof(vdyn_mf, pey2),
+    offsetof(vdyn_mf, pey3),
+    offsetof(vdyn_mf, pey4),
+    offsetof(vdyn_mf, pey5),
+    offsetof(vdyn_mf, pky1),
+    offsetof(vdyn_mf, pky2),
+    offsetof(vdyn_mf, pky3),
+    offsetof(vdyn_mf, pky4),
+    offsetof(vdyn_mf, pky5),
+    offsetof(vdyn_mf, pky6),
+    offsetof(vdyn_mf, pky7),
+    offsetof(vdyn_mf, phy1),
+    offsetof(vdyn_mf, phy2),
+    offsetof(vdyn_mf, phy3),
+    offsetof(vdyn_mf, pvy1),
+    offsetof(vdyn_mf, pvy2),
+    offsetof(vdyn_mf, pvy3),
+    offsetof(vdyn_mf, pvy4),
+    offsetof(vdyn_mf, ppy1),
+    offsetof(vdyn_mf, ppy2),
+    offsetof(vdyn_mf, ppy3),
+    offsetof(vdyn_mf, ppy4),
+    offsetof(vdyn_mf, ppy5),
+    offsetof(vdyn_mf, rby1),
+    offsetof(vdyn_mf, rby2),
+    offsetof(vdyn_mf, rby3),
+    offsetof(vdyn_mf, rby4),
+    offsetof(vdyn_mf, rcy1),
+    offsetof(vdyn_mf, rey1),
+    offsetof(vdyn_mf, rey2),
+    offsetof(vdyn_mf, rhy1),
+    offsetof(vdyn_mf, rhy2),
+    offsetof(vdyn_mf, rvy1),
+    offsetof(vdyn_mf, rvy2),
+    offsetof(vdyn_mf, rvy3),
+    offsetof(vdyn_mf, rvy4),
+    offsetof(vdyn_mf, rvy5),
+    offsetof(vdyn_mf, rvy6),
+    offsetof(vdyn_mf, pty1),
+    offsetof(vdyn_mf, pty2),
+    offsetof(vdyn_mf, qsy1),
+    offsetof(vdyn_mf, qsy2),
+    offsetof(vdyn_mf, qsy3),
+    offsetof(vdyn_mf, qsy4),
+    offsetof(vdyn_mf, qsy5),
+    offsetof(vdyn_mf, qsy6),
+    offsetof(vdyn_mf, qsy7),
+    offsetof(vdyn_mf, qsy8),
+    offsetof(vdyn_mf, qbz1),
+    offsetof(vdyn_mf, qbz2),
+    offsetof(vdyn_mf, qbz3),
+    offsetof(vdyn_mf, qbz4),
+    offsetof(vdyn_mf, qbz5),
+    offsetof(vdyn_mf, qbz9),
+    offsetof(vdyn_mf, qbz10),
+    offsetof(vdyn_mf, qcz1),
+    offsetof(vdyn_mf, qdz1),
+    offsetof(vdyn_mf, qdz2),
+    offsetof(vdyn_mf, qdz3),
+    offsetof(vdyn_mf, qdz4),
+    offsetof(vdyn_mf, qdz6),
+    offsetof(vdyn_mf, qdz7),
+    offsetof(vdyn_mf, qdz8),
+    offsetof(vdyn_mf, qdz9),
+    offsetof(vdyn_mf, qdz10),
+    offsetof(vdyn_mf, qdz11),
+    offsetof(vdyn_mf, qez1),
+    offsetof(vdyn_mf, qez2),
+    offsetof(vdyn_mf, qez3),
+    offsetof(vdyn_mf, qez4),
+    offsetof(vdyn_mf, qez5),
+    offsetof(vdyn_mf, qhz1),
+    offsetof(vdyn_mf, qhz2),
+    offsetof(vdyn_mf, qhz3),
+    offsetof(vdyn_mf, qhz4),
+    offsetof(vdyn_mf, ppz1),
+    offsetof(vdyn_mf, ppz2),
+    offsetof(vdyn_mf, ssz1),
+    offsetof(vdyn_mf, ssz2),
+    offsetof(vdyn_mf, ssz3),
+    offsetof(vdyn_mf, ssz4),
+    offsetof(vdyn_mf, qtz1),
+    offsetof(vdyn_mf, mbelt),
+    offsetof(vdyn_mf, pdxp1),
+    offsetof(vdyn_mf, pdxp2),
+    offsetof(vdyn_mf, pdxp3),
+    offsetof(vdyn_mf, pkyp1),
+    offsetof(vdyn_mf, pdyp1),
+    offsetof(vdyn_mf, pdyp2),
+    offsetof(vdyn_mf, pdyp3),
+    offsetof(vdyn_mf, pdyp4),
+    offsetof(vdyn_mf, phyp1),
+    offsetof(vdyn_mf, phyp2),
+    offsetof(vdyn_mf, phyp3),
+    offsetof(vdyn_mf, phyp4),
+    offsetof(vdyn_mf, pecp1),
+    offsetof(vdyn_mf, pecp2),
+    offsetof(vdyn_mf, qdtp1),
+    offsetof(vdyn_mf, qcrp1),
+    offsetof(vdyn_mf, qcrp2),
+    offsetof(vdyn_mf, qbrp1),
+    offsetof(vdyn_mf, qdrp1)
+};
+
+int car_params_from_values(car_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != CAR_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 107; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 9 * sizeof(double));
+    memcpy(&p->com[0][0], values + 12, 27 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 39, 81 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 120, 27 * sizeof(double));
+    memcpy(&p->spring_fl_motion_ratio, values + 147, 1 * sizeof(double));
+    memcpy(&p->spring_fl_slope, values + 148, 1 * sizeof(double));
+    memcpy(&p->spring_fl_offset, values + 149, 1 * sizeof(double));
+    memcpy(&p->spring_fr_motion_ratio, values + 150, 1 * sizeof(double));
+    memcpy(&p->spring_fr_slope, values + 151, 1 * sizeof(double));
+    memcpy(&p->spring_fr_offset, values + 152, 1 * sizeof(double));
+    memcpy(&p->bump_fl_motion_ratio, values + 153, 1 * sizeof(double));
+    memcpy(&p->bump_fr_motion_ratio, values + 154, 1 * sizeof(double));
+    memcpy(&p->damper_fl_motion_ratio, values + 155, 1 * sizeof(double));
+    memcpy(&p->damper_fr_motion_ratio, values + 156, 1 * sizeof(double));
+    memcpy(&p->bar_f_stiffness, values + 157, 1 * sizeof(double));
+    memcpy(&p->bar_f_damping, values + 158, 1 * sizeof(double));
+    memcpy(&p->bar_f_lever_arm_left, values + 159, 1 * sizeof(double));
+    memcpy(&p->bar_f_lever_arm_right, values + 160, 1 * sizeof(double));
+    memcpy(&p->bar_f_motion_ratio_left, values + 161, 1 * sizeof(double));
+    memcpy(&p->bar_f_motion_ratio_right, values + 162, 1 * sizeof(double));
+    memcpy(&p->spring_rl_motion_ratio, values + 163, 1 * sizeof(double));
+    memcpy(&p->spring_rl_slope, values + 164, 1 * sizeof(double));
+    memcpy(&p->spring_rl_offset, values + 165, 1 * sizeof(double));
+    memcpy(&p->spring_rr_motion_ratio, values + 166, 1 * sizeof(double));
+    memcpy(&p->spring_rr_slope, values + 167, 1 * sizeof(double));
+    memcpy(&p->spring_rr_offset, values + 168, 1 * sizeof(double));
+    memcpy(&p->bump_rl_motion_ratio, values + 169, 1 * sizeof(double));
+    memcpy(&p->bump_rr_motion_ratio, values + 170, 1 * sizeof(double));
+    memcpy(&p->damper_rl_motion_ratio, values + 171, 1 * sizeof(double));
+    memcpy(&p->damper_rr_motion_ratio, values + 172, 1 * sizeof(double));
+    memcpy(&p->bar_r_stiffness, values + 173, 1 * sizeof(double));
+    memcpy(&p->bar_r_damping, values + 174, 1 * sizeof(double));
+    memcpy(&p->bar_r_lever_arm_left, values + 175, 1 * sizeof(double));
+    memcpy(&p->bar_r_lever_arm_right, values + 176, 1 * sizeof(double));
+    memcpy(&p->bar_r_motion_ratio_left, values + 177, 1 * sizeof(double));
+    memcpy(&p->bar_r_motion_ratio_right, values + 178, 1 * sizeof(double));
+    memcpy(&p->aero_cd, values + 179, 1 * sizeof(double));
+    memcpy(&p->aero_area, values + 180, 1 * sizeof(double));
+    memcpy(&p->aero_air_density, values + 181, 1 * sizeof(double));
+    memcpy(&p->aero_point_x, values + 182, 1 * sizeof(double));
+    memcpy(&p->aero_point_y, values + 183, 1 * sizeof(double));
+    memcpy(&p->aero_point_z, values + 184, 1 * sizeof(double));
+    memcpy(&p->cog[0], values + 185, 3 * sizeof(double));
+    p->susp_fl_table.start[0] = values[188];
+    p->susp_fl_table.step[0] = values[189];
+    p->susp_fl_table.start[1] = values[190];
+    p->susp_fl_table.step[1] = values[191];
+    p->susp_fl_table.coefficients = values + 192;
+    p->susp_fr_table.start[0] = values[69312];
+    p->susp_fr_table.step[0] = values[69313];
+    p->susp_fr_table.start[1] = values[69314];
+    p->susp_fr_table.step[1] = values[69315];
+    p->susp_fr_table.coefficients = values + 69316;
+    p->susp_rl_table.start[0] = values[138436];
+    p->susp_rl_table.step[0] = values[138437];
+    p->susp_rl_table.coefficients = values + 138438;
+    p->susp_rr_table.start[0] = values[139014];
+    p->susp_rr_table.step[0] = values[139015];
+    p->susp_rr_table.coefficients = values + 139016;
+    p->bump_fl_table.start[0] = values[139592];
+    p->bump_fl_table.step[0] = values[139593];
+    p->bump_fl_table.coefficients = values + 139594;
+    p->bump_fr_table.start[0] = values[140594];
+    p->bump_fr_table.step[0] = values[140595];
+    p->bump_fr_table.coefficients = values + 140596;
+    p->damper_fl_table.start[0] = values[141596];
+    p->damper_fl_table.step[0] = values[141597];
+    p->damper_fl_table.coefficients = values + 141598;
+    p->damper_fr_table.start[0] = values[143598];
+    p->damper_fr_table.step[0] = values[143599];
+    p->damper_fr_table.coefficients = values + 143600;
+    p->bump_rl_table.start[0] = values[145600];
+    p->bump_rl_table.step[0] = values[145601];
+    p->bump_rl_table.coefficients = values + 145602;
+    p->bump_rr_table.start[0] = values[146602];
+    p->bump_rr_table.step[0] = values[146603];
+    p->bump_rr_table.coefficients = values + 146604;
+    p->damper_rl_table.start[0] = values[147604];
+    p->damper_rl_table.step[0] = values[147605];
+    p->damper_rl_table.coefficients = values + 147606;
+    p->damper_rr_table.start[0] = values[149606];
+    p->damper_rr_table.step[0] = values[149607];
+    p->damper_rr_table.coefficients = values + 149608;
+    p->steer_fl_table.start[0] = values[151608];
+    p->steer_fl_table.step[0] = values[151609];
+    p->steer_fl_table.coefficients = values + 151610;
+    p->steer_fr_table.start[0] = values[152890];
+    p->steer_fr_table.step[0] = values[152891];
+    p->steer_fr_table.coefficients = values + 152892;
+    for (k = 0; k < 281; ++k) {
+        *(double *)((char *)&p->tyre_fl + mf_members[k]) = values[154172 + k];
+    }
+    memcpy(p->tyre_fl_setup.offset, values + 154453, 3 * sizeof(double));
+    memcpy(p->tyre_fl_setup.spin_axis, values + 154456, 3 * sizeof(double));
+    for (k = 0; k < 281; ++k) {
+        *(double *)((char *)&p->tyre_fr + mf_members[k]) = values[154459 + k];
+    }
+    memcpy(p->tyre_fr_setup.offset, values + 154740, 3 * sizeof(double));
+    memcpy(p->tyre_fr_setup.spin_axis, values + 154743, 3 * sizeof(double));
+    for (k = 0; k < 281; ++k) {
+        *(double *)((char *)&p->tyre_rl + mf_members[k]) = values[154746 + k];
+    }
+    memcpy(p->tyre_rl_setup.offset, values + 155027, 3 * sizeof(double));
+    memcpy(p->tyre_rl_setup.spin_axis, values + 155030, 3 * sizeof(double));
+    for (k = 0; k < 281; ++k) {
+        *(double *)((char *)&p->tyre_rr + mf_members[k]) = values[155033 + k];
+    }
+    memcpy(p->tyre_rr_setup.offset, values + 155314, 3 * sizeof(double));
+    memcpy(p->tyre_rr_setup.spin_axis, values + 155317, 3 * sizeof(double));
+    car_precompute(p);
+    return 0;
+}
+
 const char *car_coordinate_name(int k)
 {
     static const char names[14][8] = {"x", "y", "z", "alpha", "beta", "gamma", "zbar_fl", "zbar_fr", "zbar_rl", "zbar_rr", "phi_fl", "phi_fr", "phi_rl", "phi_rr"};
@@ -9986,1220 +10403,1228 @@ void car_compute_outputs(const car_params *p, const double q[CAR_NQ], const doub
     static const unsigned char parts26[1] = {0x03};
     table_exits[12] += (unsigned long)vdyn_table_eval_parts(&p->steer_fl_table, x26, parts26, t26);
     const double t30 = t26[0].d[0] * inputs->rate[CAR_INPUT_STEERING_WHEEL_ANGLE];
-    const double x31[1] = {inputs->value[CAR_INPUT_STEERING_WHEEL_ANGLE]};
-    vdyn_table_value t31[1];
-    static const unsigned char parts31[1] = {0x03};
-    table_exits[13] += (unsigned long)vdyn_table_eval_parts(&p->steer_fr_table, x31, parts31, t31);
-    const double t34 = t31[0].d[0] * inputs->rate[CAR_INPUT_STEERING_WHEEL_ANGLE];
-    const double t35 = sin(q[CAR_Q_ALPHA]);
-    const double t36 = cos(q[CAR_Q_ALPHA]);
-    const double t37 = sin(q[CAR_Q_BETA]);
-    const double t38 = cos(q[CAR_Q_BETA]);
-    const double t39 = t35 * t37;
-    const double t40 = t35 * t38;
-    const double t41 = t36 * t37;
-    const double t42 = t36 * t38;
-    const double t43 = sin(q[CAR_Q_GAMMA]);
-    const double t44 = cos(q[CAR_Q_GAMMA]);
-    const double t45 = t38 * t44;
-    const double t46 = t38 * t43;
+    const double x32[1] = {inputs->value[CAR_INPUT_STEERING_WHEEL_ANGLE]};
+    vdyn_table_value t32[1];
+    static const unsigned char parts32[1] = {0x03};
+    table_exits[13] += (unsigned long)vdyn_table_eval_parts(&p->steer_fr_table, x32, parts32, t32);
+    const double t35 = t32[0].d[0] * inputs->rate[CAR_INPUT_STEERING_WHEEL_ANGLE];
+    const double t36 = sin(q[CAR_Q_ALPHA]);
+    const double t37 = cos(q[CAR_Q_ALPHA]);
+    const double t38 = sin(q[CAR_Q_BETA]);
+    const double t39 = cos(q[CAR_Q_BETA]);
+    const double t40 = t36 * t38;
+    const double t41 = t36 * t39;
+    const double t42 = t37 * t38;
+    const double t43 = t37 * t39;
+    const double t44 = sin(q[CAR_Q_GAMMA]);
+    const double t45 = cos(q[CAR_Q_GAMMA]);
+    const double t46 = t39 * t45;
     const double t47 = t39 * t44;
-    const double t48 = t36 * t43;
-    const double t49 = t47 + t48;
-    const double t50 = t39 * t43;
-    const double t51 = t36 * t44;
-    const double t52 = t51 - t50;
-    const double t53 = t41 * t44;
-    const double t54 = t35 * t43;
-    const double t55 = t54 - t53;
-    const double t56 = t41 * t43;
-    const double t57 = t35 * t44;
-    const double t58 = t56 + t57;
-    const double t59 = t38 * qd[CAR_Q_BETA];
-    const double t60 = t35 * qd[CAR_Q_ALPHA];
-    const double t61 = t42 * qd[CAR_Q_ALPHA];
-    const double t62 = t39 * qd[CAR_Q_BETA];
-    const double t63 = t62 - t61;
-    const double t64 = t36 * qd[CAR_Q_ALPHA];
-    const double t65 = t40 * qd[CAR_Q_ALPHA];
-    const double t66 = -t65;
-    const double t67 = t41 * qd[CAR_Q_BETA];
-    const double t68 = t66 - t67;
-    const double t69 = q[CAR_Q_Z] * qd[CAR_Q_ALPHA];
-    const double t70 = q[CAR_Q_Y] * qd[CAR_Q_ALPHA];
-    const double t71 = qd[CAR_Q_Y] + t69;
-    const double t72 = qd[CAR_Q_Z] - t70;
-    const double t73 = q[CAR_Q_Y] * t35;
-    const double t74 = q[CAR_Q_Z] * t36;
-    const double t75 = t73 - t74;
-    const double t76 = q[CAR_Q_X] * t35;
+    const double t48 = t40 * t45;
+    const double t49 = t37 * t44;
+    const double t50 = t48 + t49;
+    const double t51 = t40 * t44;
+    const double t52 = t37 * t45;
+    const double t53 = t52 - t51;
+    const double t54 = t42 * t45;
+    const double t55 = t36 * t44;
+    const double t56 = t55 - t54;
+    const double t57 = t42 * t44;
+    const double t58 = t36 * t45;
+    const double t59 = t57 + t58;
+    const double t60 = t39 * qd[CAR_Q_BETA];
+    const double t61 = t36 * qd[CAR_Q_ALPHA];
+    const double t62 = t43 * qd[CAR_Q_ALPHA];
+    const double t63 = t40 * qd[CAR_Q_BETA];
+    const double t64 = t63 - t62;
+    const double t65 = t37 * qd[CAR_Q_ALPHA];
+    const double t66 = t41 * qd[CAR_Q_ALPHA];
+    const double t67 = -t66;
+    const double t68 = t42 * qd[CAR_Q_BETA];
+    const double t69 = t67 - t68;
+    const double t70 = q[CAR_Q_Z] * qd[CAR_Q_ALPHA];
+    const double t71 = q[CAR_Q_Y] * qd[CAR_Q_ALPHA];
+    const double t72 = qd[CAR_Q_Y] + t70;
+    const double t73 = qd[CAR_Q_Z] - t71;
+    const double t74 = q[CAR_Q_Y] * t36;
+    const double t75 = q[CAR_Q_Z] * t37;
+    const double t76 = t74 - t75;
     const double t77 = q[CAR_Q_X] * t36;
-    const double t78 = t75 * qd[CAR_Q_BETA];
+    const double t78 = q[CAR_Q_X] * t37;
     const double t79 = t76 * qd[CAR_Q_BETA];
     const double t80 = t77 * qd[CAR_Q_BETA];
-    const double t81 = t36 * qd[CAR_Q_BETA];
-    const double t82 = t35 * qd[CAR_Q_BETA];
-    const double t83 = qd[CAR_Q_X] + t78;
-    const double t84 = t71 - t79;
-    const double t85 = t72 + t80;
-    const double t86 = q[CAR_Q_Y] * t42;
-    const double t87 = q[CAR_Q_Z] * t40;
-    const double t88 = t86 + t87;
-    const double t89 = q[CAR_Q_Z] * t37;
-    const double t90 = q[CAR_Q_X] * t42;
-    const double t91 = t89 - t90;
-    const double t92 = q[CAR_Q_X] * t40;
-    const double t93 = -t92;
-    const double t94 = q[CAR_Q_Y] * t37;
-    const double t95 = t93 - t94;
-    const double t96 = t88 * qd[CAR_Q_GAMMA];
-    const double t97 = t91 * qd[CAR_Q_GAMMA];
-    const double t98 = t95 * qd[CAR_Q_GAMMA];
-    const double t99 = t37 * qd[CAR_Q_GAMMA];
-    const double t100 = t40 * qd[CAR_Q_GAMMA];
-    const double t101 = t42 * qd[CAR_Q_GAMMA];
-    const double t102 = t83 + t96;
+    const double t81 = t78 * qd[CAR_Q_BETA];
+    const double t82 = t37 * qd[CAR_Q_BETA];
+    const double t83 = t36 * qd[CAR_Q_BETA];
+    const double t84 = qd[CAR_Q_X] + t79;
+    const double t85 = t72 - t80;
+    const double t86 = t73 + t81;
+    const double t87 = q[CAR_Q_Y] * t43;
+    const double t88 = q[CAR_Q_Z] * t41;
+    const double t89 = t87 + t88;
+    const double t90 = q[CAR_Q_Z] * t38;
+    const double t91 = q[CAR_Q_X] * t43;
+    const double t92 = t90 - t91;
+    const double t93 = q[CAR_Q_X] * t41;
+    const double t94 = -t93;
+    const double t95 = q[CAR_Q_Y] * t38;
+    const double t96 = t94 - t95;
+    const double t97 = t89 * qd[CAR_Q_GAMMA];
+    const double t98 = t92 * qd[CAR_Q_GAMMA];
+    const double t99 = t96 * qd[CAR_Q_GAMMA];
+    const double t100 = t38 * qd[CAR_Q_GAMMA];
+    const double t101 = t41 * qd[CAR_Q_GAMMA];
+    const double t102 = t43 * qd[CAR_Q_GAMMA];
     const double t103 = t84 + t97;
     const double t104 = t85 + t98;
-    const double t105 = qd[CAR_Q_ALPHA] + t99;
-    const double t106 = t81 - t100;
-    const double t107 = t82 + t101;
-    const double t108 = t106 * q[CAR_Q_Z];
-    const double t109 = t107 * q[CAR_Q_Y];
-    const double t110 = t108 - t109;
-    const double t111 = t107 * q[CAR_Q_X];
-    const double t112 = t105 * q[CAR_Q_Z];
-    const double t113 = t111 - t112;
-    const double t114 = t105 * q[CAR_Q_Y];
-    const double t115 = t106 * q[CAR_Q_X];
-    const double t116 = t114 - t115;
-    const double t117 = t102 + t110;
-    const double t118 = t103 + t113;
-    const double t119 = t104 + t116;
-    const double t120 = t60 * qd[CAR_Q_BETA];
-    const double t121 = t64 * qd[CAR_Q_BETA];
-    const double t122 = t59 * qd[CAR_Q_GAMMA];
-    const double t123 = t63 * qd[CAR_Q_GAMMA];
-    const double t124 = t68 * qd[CAR_Q_GAMMA];
-    const double t125 = t123 - t120;
-    const double t126 = t121 + t124;
-    const double t127 = t118 * t107;
-    const double t128 = t119 * t106;
-    const double t129 = t127 - t128;
-    const double t130 = t119 * t105;
-    const double t131 = t117 * t107;
-    const double t132 = t130 - t131;
-    const double t133 = t117 * t106;
-    const double t134 = t118 * t105;
-    const double t135 = t133 - t134;
-    const double t136 = q[CAR_Q_Y] * t126;
-    const double t137 = q[CAR_Q_Z] * t125;
-    const double t138 = t136 - t137;
-    const double t139 = q[CAR_Q_Z] * t122;
-    const double t140 = q[CAR_Q_X] * t126;
-    const double t141 = t139 - t140;
-    const double t142 = q[CAR_Q_X] * t125;
-    const double t143 = q[CAR_Q_Y] * t122;
-    const double t144 = t142 - t143;
-    const double t145 = t129 + t138;
-    const double t146 = t132 + t141;
-    const double t147 = t135 + t144;
-    const double x148[2] = {q[CAR_Q_ZBAR_FL], t26[0].value};
-    vdyn_table_value t148[6];
-    static const unsigned char parts148[6] = {0x07, 0x07, 0x07, 0x07, 0x07, 0x07};
-    table_exits[0] += (unsigned long)vdyn_table_eval_parts(&p->susp_fl_table, x148, parts148, t148);
-    const double t161 = sin(t148[3].value);
-    const double t162 = cos(t148[3].value);
-    const double t163 = sin(t148[4].value);
-    const double t164 = cos(t148[4].value);
-    const double t165 = t161 * t164;
-    const double t166 = t162 * t164;
-    const double t167 = t161 * t163;
-    const double t168 = t162 * t163;
-    const double t169 = sin(t148[5].value);
-    const double t170 = cos(t148[5].value);
-    const double t171 = t164 * t170;
-    const double t172 = t164 * t169;
-    const double t173 = t167 * t170;
-    const double t174 = t162 * t169;
-    const double t175 = t173 + t174;
-    const double t176 = t167 * t169;
-    const double t177 = t162 * t170;
-    const double t178 = t177 - t176;
-    const double t179 = t168 * t170;
-    const double t180 = t161 * t169;
-    const double t181 = t180 - t179;
-    const double t182 = t168 * t169;
-    const double t183 = t161 * t170;
-    const double t184 = t182 + t183;
-    const double t188 = t163 * t148[5].d[0];
-    const double t189 = t148[3].d[0] + t188;
-    const double t190 = t162 * t148[4].d[0];
-    const double t191 = t165 * t148[5].d[0];
-    const double t192 = t190 - t191;
-    const double t193 = t161 * t148[4].d[0];
-    const double t194 = t166 * t148[5].d[0];
-    const double t195 = t193 + t194;
-    const double t199 = t163 * t148[5].d[1];
-    const double t200 = t148[3].d[1] + t199;
-    const double t201 = t162 * t148[4].d[1];
-    const double t202 = t165 * t148[5].d[1];
-    const double t203 = t201 - t202;
-    const double t204 = t161 * t148[4].d[1];
-    const double t205 = t166 * t148[5].d[1];
-    const double t206 = t204 + t205;
-    const double t207 = t45 * t148[0].value;
-    const double t208 = t46 * t148[1].value;
-    const double t209 = t207 - t208;
-    const double t210 = t37 * t148[2].value;
-    const double t211 = t209 + t210;
-    const double t212 = t49 * t148[0].value;
-    const double t213 = t52 * t148[1].value;
-    const double t214 = t212 + t213;
-    const double t215 = t40 * t148[2].value;
-    const double t216 = t214 - t215;
-    const double t217 = t55 * t148[0].value;
-    const double t218 = t58 * t148[1].value;
-    const double t219 = t217 + t218;
-    const double t220 = t42 * t148[2].value;
-    const double t221 = t219 + t220;
-    const double t222 = q[CAR_Q_X] + t211;
-    const double t223 = q[CAR_Q_Y] + t216;
-    const double t224 = q[CAR_Q_Z] + t221;
-    const double t225 = t45 * t171;
-    const double t226 = t46 * t175;
-    const double t227 = t225 - t226;
-    const double t228 = t37 * t181;
-    const double t229 = t227 + t228;
-    const double t230 = t45 * t172;
-    const double t231 = -t230;
-    const double t232 = t46 * t178;
-    const double t233 = t231 - t232;
-    const double t234 = t37 * t184;
-    const double t235 = t233 + t234;
-    const double t236 = t45 * t163;
-    const double t237 = t46 * t165;
-    const double t238 = t236 + t237;
-    const double t239 = t37 * t166;
-    const double t240 = t238 + t239;
-    const double t241 = t49 * t171;
-    const double t242 = t52 * t175;
-    const double t243 = t241 + t242;
-    const double t244 = t40 * t181;
-    const double t245 = t243 - t244;
-    const double t246 = t49 * t172;
-    const double t247 = t52 * t178;
-    const double t248 = t247 - t246;
-    const double t249 = t40 * t184;
-    const double t250 = t248 - t249;
-    const double t251 = t49 * t163;
-    const double t252 = t52 * t165;
-    const double t253 = t251 - t252;
-    const double t254 = t40 * t166;
-    const double t255 = t253 - t254;
-    const double t256 = t55 * t171;
-    const double t257 = t58 * t175;
-    const double t258 = t256 + t257;
-    const double t259 = t42 * t181;
-    const double t260 = t258 + t259;
-    const double t261 = t55 * t172;
-    const double t262 = t58 * t178;
-    const double t263 = t262 - t261;
-    const double t264 = t42 * t184;
-    const double t265 = t263 + t264;
-    const double t266 = t55 * t163;
-    const double t267 = t58 * t165;
-    const double t268 = t266 - t267;
-    const double t269 = t42 * t166;
-    const double t270 = t268 + t269;
-    const double t271 = t45 * t148[0].d[0];
-    const double t272 = t46 * t148[1].d[0];
-    const double t273 = t271 - t272;
-    const double t274 = t37 * t148[2].d[0];
-    const double t275 = t273 + t274;
-    const double t276 = t49 * t148[0].d[0];
-    const double t277 = t52 * t148[1].d[0];
-    const double t278 = t276 + t277;
-    const double t279 = t40 * t148[2].d[0];
-    const double t280 = t278 - t279;
-    const double t281 = t55 * t148[0].d[0];
-    const double t282 = t58 * t148[1].d[0];
-    const double t283 = t281 + t282;
-    const double t284 = t42 * t148[2].d[0];
-    const double t285 = t283 + t284;
-    const double t286 = t45 * t189;
-    const double t287 = t46 * t192;
-    const double t288 = t286 - t287;
-    const double t289 = t37 * t195;
-    const double t290 = t288 + t289;
-    const double t291 = t49 * t189;
-    const double t292 = t52 * t192;
-    const double t293 = t291 + t292;
-    const double t294 = t40 * t195;
-    const double t295 = t293 - t294;
-    const double t296 = t55 * t189;
-    const double t297 = t58 * t192;
-    const double t298 = t296 + t297;
-    const double t299 = t42 * t195;
-    const double t300 = t298 + t299;
-    const double t301 = t223 * t300;
-    const double t302 = t224 * t295;
-    const double t303 = t301 - t302;
-    const double t304 = t224 * t290;
-    const double t305 = t222 * t300;
-    const double t306 = t304 - t305;
-    const double t307 = t222 * t295;
-    const double t308 = t223 * t290;
-    const double t309 = t307 - t308;
-    const double t310 = t275 + t303;
-    const double t311 = t280 + t306;
-    const double t312 = t285 + t309;
-    const double t313 = t310 * qd[CAR_Q_ZBAR_FL];
+    const double t105 = t86 + t99;
+    const double t106 = qd[CAR_Q_ALPHA] + t100;
+    const double t107 = t82 - t101;
+    const double t108 = t83 + t102;
+    const double t109 = t107 * q[CAR_Q_Z];
+    const double t110 = t108 * q[CAR_Q_Y];
+    const double t111 = t109 - t110;
+    const double t112 = t108 * q[CAR_Q_X];
+    const double t113 = t106 * q[CAR_Q_Z];
+    const double t114 = t112 - t113;
+    const double t115 = t106 * q[CAR_Q_Y];
+    const double t116 = t107 * q[CAR_Q_X];
+    const double t117 = t115 - t116;
+    const double t118 = t103 + t111;
+    const double t119 = t104 + t114;
+    const double t120 = t105 + t117;
+    const double t121 = t61 * qd[CAR_Q_BETA];
+    const double t122 = t65 * qd[CAR_Q_BETA];
+    const double t123 = t60 * qd[CAR_Q_GAMMA];
+    const double t124 = t64 * qd[CAR_Q_GAMMA];
+    const double t125 = t69 * qd[CAR_Q_GAMMA];
+    const double t126 = t124 - t121;
+    const double t127 = t122 + t125;
+    const double t128 = t119 * t108;
+    const double t129 = t120 * t107;
+    const double t130 = t128 - t129;
+    const double t131 = t120 * t106;
+    const double t132 = t118 * t108;
+    const double t133 = t131 - t132;
+    const double t134 = t118 * t107;
+    const double t135 = t119 * t106;
+    const double t136 = t134 - t135;
+    const double t137 = q[CAR_Q_Y] * t127;
+    const double t138 = q[CAR_Q_Z] * t126;
+    const double t139 = t137 - t138;
+    const double t140 = q[CAR_Q_Z] * t123;
+    const double t141 = q[CAR_Q_X] * t127;
+    const double t142 = t140 - t141;
+    const double t143 = q[CAR_Q_X] * t126;
+    const double t144 = q[CAR_Q_Y] * t123;
+    const double t145 = t143 - t144;
+    const double t146 = t130 + t139;
+    const double t147 = t133 + t142;
+    const double t148 = t136 + t145;
+    const double x149[2] = {q[CAR_Q_ZBAR_FL], t26[0].value};
+    vdyn_table_value t149[6];
+    static const unsigned char parts149[6] = {0x07, 0x07, 0x07, 0x07, 0x07, 0x07};
+    table_exits[0] += (unsigned long)vdyn_table_eval_parts(&p->susp_fl_table, x149, parts149, t149);
+    const double t162 = sin(t149[3].value);
+    const double t163 = cos(t149[3].value);
+    const double t164 = sin(t149[4].value);
+    const double t165 = cos(t149[4].value);
+    const double t166 = t162 * t165;
+    const double t167 = t163 * t165;
+    const double t168 = t162 * t164;
+    const double t169 = t163 * t164;
+    const double t170 = sin(t149[5].value);
+    const double t171 = cos(t149[5].value);
+    const double t172 = t165 * t171;
+    const double t173 = t165 * t170;
+    const double t174 = t168 * t171;
+    const double t175 = t163 * t170;
+    const double t176 = t174 + t175;
+    const double t177 = t168 * t170;
+    const double t178 = t163 * t171;
+    const double t179 = t178 - t177;
+    const double t180 = t169 * t171;
+    const double t181 = t162 * t170;
+    const double t182 = t181 - t180;
+    const double t183 = t169 * t170;
+    const double t184 = t162 * t171;
+    const double t185 = t183 + t184;
+    const double t189 = t164 * t149[5].d[0];
+    const double t190 = t149[3].d[0] + t189;
+    const double t191 = t163 * t149[4].d[0];
+    const double t192 = t166 * t149[5].d[0];
+    const double t193 = t191 - t192;
+    const double t194 = t162 * t149[4].d[0];
+    const double t195 = t167 * t149[5].d[0];
+    const double t196 = t194 + t195;
+    const double t200 = t164 * t149[5].d[1];
+    const double t201 = t149[3].d[1] + t200;
+    const double t202 = t163 * t149[4].d[1];
+    const double t203 = t166 * t149[5].d[1];
+    const double t204 = t202 - t203;
+    const double t205 = t162 * t149[4].d[1];
+    const double t206 = t167 * t149[5].d[1];
+    const double t207 = t205 + t206;
+    const double t208 = t46 * t149[0].value;
+    const double t209 = t47 * t149[1].value;
+    const double t210 = t208 - t209;
+    const double t211 = t38 * t149[2].value;
+    const double t212 = t210 + t211;
+    const double t213 = t50 * t149[0].value;
+    const double t214 = t53 * t149[1].value;
+    const double t215 = t213 + t214;
+    const double t216 = t41 * t149[2].value;
+    const double t217 = t215 - t216;
+    const double t218 = t56 * t149[0].value;
+    const double t219 = t59 * t149[1].value;
+    const double t220 = t218 + t219;
+    const double t221 = t43 * t149[2].value;
+    const double t222 = t220 + t221;
+    const double t223 = q[CAR_Q_X] + t212;
+    const double t224 = q[CAR_Q_Y] + t217;
+    const double t225 = q[CAR_Q_Z] + t222;
+    const double t226 = t46 * t172;
+    const double t227 = t47 * t176;
+    const double t228 = t226 - t227;
+    const double t229 = t38 * t182;
+    const double t230 = t228 + t229;
+    const double t231 = t46 * t173;
+    const double t232 = -t231;
+    const double t233 = t47 * t179;
+    const double t234 = t232 - t233;
+    const double t235 = t38 * t185;
+    const double t236 = t234 + t235;
+    const double t237 = t46 * t164;
+    const double t238 = t47 * t166;
+    const double t239 = t237 + t238;
+    const double t240 = t38 * t167;
+    const double t241 = t239 + t240;
+    const double t242 = t50 * t172;
+    const double t243 = t53 * t176;
+    const double t244 = t242 + t243;
+    const double t245 = t41 * t182;
+    const double t246 = t244 - t245;
+    const double t247 = t50 * t173;
+    const double t248 = t53 * t179;
+    const double t249 = t248 - t247;
+    const double t250 = t41 * t185;
+    const double t251 = t249 - t250;
+    const double t252 = t50 * t164;
+    const double t253 = t53 * t166;
+    const double t254 = t252 - t253;
+    const double t255 = t41 * t167;
+    const double t256 = t254 - t255;
+    const double t257 = t56 * t172;
+    const double t258 = t59 * t176;
+    const double t259 = t257 + t258;
+    const double t260 = t43 * t182;
+    const double t261 = t259 + t260;
+    const double t262 = t56 * t173;
+    const double t263 = t59 * t179;
+    const double t264 = t263 - t262;
+    const double t265 = t43 * t185;
+    const double t266 = t264 + t265;
+    const double t267 = t56 * t164;
+    const double t268 = t59 * t166;
+    const double t269 = t267 - t268;
+    const double t270 = t43 * t167;
+    const double t271 = t269 + t270;
+    const double t272 = t46 * t149[0].d[0];
+    const double t273 = t47 * t149[1].d[0];
+    const double t274 = t272 - t273;
+    const double t275 = t38 * t149[2].d[0];
+    const double t276 = t274 + t275;
+    const double t277 = t50 * t149[0].d[0];
+    const double t278 = t53 * t149[1].d[0];
+    const double t279 = t277 + t278;
+    const double t280 = t41 * t149[2].d[0];
+    const double t281 = t279 - t280;
+    const double t282 = t56 * t149[0].d[0];
+    const double t283 = t59 * t149[1].d[0];
+    const double t284 = t282 + t283;
+    const double t285 = t43 * t149[2].d[0];
+    const double t286 = t284 + t285;
+    const double t287 = t46 * t190;
+    const double t288 = t47 * t193;
+    const double t289 = t287 - t288;
+    const double t290 = t38 * t196;
+    const double t291 = t289 + t290;
+    const double t292 = t50 * t190;
+    const double t293 = t53 * t193;
+    const double t294 = t292 + t293;
+    const double t295 = t41 * t196;
+    const double t296 = t294 - t295;
+    const double t297 = t56 * t190;
+    const double t298 = t59 * t193;
+    const double t299 = t297 + t298;
+    const double t300 = t43 * t196;
+    const double t301 = t299 + t300;
+    const double t302 = t224 * t301;
+    const double t303 = t225 * t296;
+    const double t304 = t302 - t303;
+    const double t305 = t225 * t291;
+    const double t306 = t223 * t301;
+    const double t307 = t305 - t306;
+    const double t308 = t223 * t296;
+    const double t309 = t224 * t291;
+    const double t310 = t308 - t309;
+    const double t311 = t276 + t304;
+    const double t312 = t281 + t307;
+    const double t313 = t286 + t310;
     const double t314 = t311 * qd[CAR_Q_ZBAR_FL];
     const double t315 = t312 * qd[CAR_Q_ZBAR_FL];
-    const double t316 = t290 * qd[CAR_Q_ZBAR_FL];
-    const double t317 = t295 * qd[CAR_Q_ZBAR_FL];
-    const double t318 = t300 * qd[CAR_Q_ZBAR_FL];
-    const double t319 = t102 + t313;
+    const double t316 = t313 * qd[CAR_Q_ZBAR_FL];
+    const double t317 = t291 * qd[CAR_Q_ZBAR_FL];
+    const double t318 = t296 * qd[CAR_Q_ZBAR_FL];
+    const double t319 = t301 * qd[CAR_Q_ZBAR_FL];
     const double t320 = t103 + t314;
     const double t321 = t104 + t315;
     const double t322 = t105 + t316;
     const double t323 = t106 + t317;
     const double t324 = t107 + t318;
-    const double t325 = t45 * t148[0].d[1];
-    const double t326 = t46 * t148[1].d[1];
-    const double t327 = t325 - t326;
-    const double t328 = t37 * t148[2].d[1];
-    const double t329 = t327 + t328;
-    const double t330 = t49 * t148[0].d[1];
-    const double t331 = t52 * t148[1].d[1];
-    const double t332 = t330 + t331;
-    const double t333 = t40 * t148[2].d[1];
-    const double t334 = t332 - t333;
-    const double t335 = t55 * t148[0].d[1];
-    const double t336 = t58 * t148[1].d[1];
-    const double t337 = t335 + t336;
-    const double t338 = t42 * t148[2].d[1];
-    const double t339 = t337 + t338;
-    const double t340 = t45 * t200;
-    const double t341 = t46 * t203;
-    const double t342 = t340 - t341;
-    const double t343 = t37 * t206;
-    const double t344 = t342 + t343;
-    const double t345 = t49 * t200;
-    const double t346 = t52 * t203;
-    const double t347 = t345 + t346;
-    const double t348 = t40 * t206;
-    const double t349 = t347 - t348;
-    const double t350 = t55 * t200;
-    const double t351 = t58 * t203;
-    const double t352 = t350 + t351;
-    const double t353 = t42 * t206;
-    const double t354 = t352 + t353;
-    const double t355 = t223 * t354;
-    const double t356 = t224 * t349;
-    const double t357 = t355 - t356;
-    const double t358 = t224 * t344;
-    const double t359 = t222 * t354;
-    const double t360 = t358 - t359;
-    const double t361 = t222 * t349;
-    const double t362 = t223 * t344;
-    const double t363 = t361 - t362;
-    const double t364 = t329 + t357;
-    const double t365 = t334 + t360;
-    const double t366 = t339 + t363;
-    const double t367 = t364 * t30;
+    const double t325 = t108 + t319;
+    const double t326 = t46 * t149[0].d[1];
+    const double t327 = t47 * t149[1].d[1];
+    const double t328 = t326 - t327;
+    const double t329 = t38 * t149[2].d[1];
+    const double t330 = t328 + t329;
+    const double t331 = t50 * t149[0].d[1];
+    const double t332 = t53 * t149[1].d[1];
+    const double t333 = t331 + t332;
+    const double t334 = t41 * t149[2].d[1];
+    const double t335 = t333 - t334;
+    const double t336 = t56 * t149[0].d[1];
+    const double t337 = t59 * t149[1].d[1];
+    const double t338 = t336 + t337;
+    const double t339 = t43 * t149[2].d[1];
+    const double t340 = t338 + t339;
+    const double t341 = t46 * t201;
+    const double t342 = t47 * t204;
+    const double t343 = t341 - t342;
+    const double t344 = t38 * t207;
+    const double t345 = t343 + t344;
+    const double t346 = t50 * t201;
+    const double t347 = t53 * t204;
+    const double t348 = t346 + t347;
+    const double t349 = t41 * t207;
+    const double t350 = t348 - t349;
+    const double t351 = t56 * t201;
+    const double t352 = t59 * t204;
+    const double t353 = t351 + t352;
+    const double t354 = t43 * t207;
+    const double t355 = t353 + t354;
+    const double t356 = t224 * t355;
+    const double t357 = t225 * t350;
+    const double t358 = t356 - t357;
+    const double t359 = t225 * t345;
+    const double t360 = t223 * t355;
+    const double t361 = t359 - t360;
+    const double t362 = t223 * t350;
+    const double t363 = t224 * t345;
+    const double t364 = t362 - t363;
+    const double t365 = t330 + t358;
+    const double t366 = t335 + t361;
+    const double t367 = t340 + t364;
     const double t368 = t365 * t30;
     const double t369 = t366 * t30;
-    const double t370 = t344 * t30;
-    const double t371 = t349 * t30;
-    const double t372 = t354 * t30;
-    const double t373 = t319 + t367;
+    const double t370 = t367 * t30;
+    const double t371 = t345 * t30;
+    const double t372 = t350 * t30;
+    const double t373 = t355 * t30;
     const double t374 = t320 + t368;
     const double t375 = t321 + t369;
     const double t376 = t322 + t370;
     const double t377 = t323 + t371;
     const double t378 = t324 + t372;
-    const double x379[2] = {q[CAR_Q_ZBAR_FR], t31[0].value};
-    vdyn_table_value t379[6];
-    static const unsigned char parts379[6] = {0x07, 0x07, 0x07, 0x07, 0x07, 0x07};
-    table_exits[1] += (unsigned long)vdyn_table_eval_parts(&p->susp_fr_table, x379, parts379, t379);
-    const double t392 = sin(t379[3].value);
-    const double t393 = cos(t379[3].value);
-    const double t394 = sin(t379[4].value);
-    const double t395 = cos(t379[4].value);
-    const double t396 = t392 * t395;
-    const double t397 = t393 * t395;
-    const double t398 = t392 * t394;
-    const double t399 = t393 * t394;
-    const double t400 = sin(t379[5].value);
-    const double t401 = cos(t379[5].value);
-    const double t402 = t395 * t401;
-    const double t403 = t395 * t400;
-    const double t404 = t398 * t401;
-    const double t405 = t393 * t400;
-    const double t406 = t404 + t405;
-    const double t407 = t398 * t400;
-    const double t408 = t393 * t401;
-    const double t409 = t408 - t407;
-    const double t410 = t399 * t401;
-    const double t411 = t392 * t400;
-    const double t412 = t411 - t410;
-    const double t413 = t399 * t400;
-    const double t414 = t392 * t401;
-    const double t415 = t413 + t414;
-    const double t419 = t394 * t379[5].d[0];
-    const double t420 = t379[3].d[0] + t419;
-    const double t421 = t393 * t379[4].d[0];
-    const double t422 = t396 * t379[5].d[0];
-    const double t423 = t421 - t422;
-    const double t424 = t392 * t379[4].d[0];
-    const double t425 = t397 * t379[5].d[0];
-    const double t426 = t424 + t425;
-    const double t430 = t394 * t379[5].d[1];
-    const double t431 = t379[3].d[1] + t430;
-    const double t432 = t393 * t379[4].d[1];
-    const double t433 = t396 * t379[5].d[1];
-    const double t434 = t432 - t433;
-    const double t435 = t392 * t379[4].d[1];
-    const double t436 = t397 * t379[5].d[1];
-    const double t437 = t435 + t436;
-    const double t438 = t45 * t379[0].value;
-    const double t439 = t46 * t379[1].value;
-    const double t440 = t438 - t439;
-    const double t441 = t37 * t379[2].value;
-    const double t442 = t440 + t441;
-    const double t443 = t49 * t379[0].value;
-    const double t444 = t52 * t379[1].value;
-    const double t445 = t443 + t444;
-    const double t446 = t40 * t379[2].value;
-    const double t447 = t445 - t446;
-    const double t448 = t55 * t379[0].value;
-    const double t449 = t58 * t379[1].value;
-    const double t450 = t448 + t449;
-    const double t451 = t42 * t379[2].value;
-    const double t452 = t450 + t451;
-    const double t453 = q[CAR_Q_X] + t442;
-    const double t454 = q[CAR_Q_Y] + t447;
-    const double t455 = q[CAR_Q_Z] + t452;
-    const double t456 = t45 * t402;
-    const double t457 = t46 * t406;
-    const double t458 = t456 - t457;
-    const double t459 = t37 * t412;
-    const double t460 = t458 + t459;
-    const double t461 = t45 * t403;
-    const double t462 = -t461;
-    const double t463 = t46 * t409;
-    const double t464 = t462 - t463;
-    const double t465 = t37 * t415;
-    const double t466 = t464 + t465;
-    const double t467 = t45 * t394;
-    const double t468 = t46 * t396;
-    const double t469 = t467 + t468;
-    const double t470 = t37 * t397;
-    const double t471 = t469 + t470;
-    const double t472 = t49 * t402;
-    const double t473 = t52 * t406;
-    const double t474 = t472 + t473;
-    const double t475 = t40 * t412;
-    const double t476 = t474 - t475;
-    const double t477 = t49 * t403;
-    const double t478 = t52 * t409;
-    const double t479 = t478 - t477;
-    const double t480 = t40 * t415;
-    const double t481 = t479 - t480;
-    const double t482 = t49 * t394;
-    const double t483 = t52 * t396;
-    const double t484 = t482 - t483;
-    const double t485 = t40 * t397;
-    const double t486 = t484 - t485;
-    const double t487 = t55 * t402;
-    const double t488 = t58 * t406;
-    const double t489 = t487 + t488;
-    const double t490 = t42 * t412;
-    const double t491 = t489 + t490;
-    const double t492 = t55 * t403;
-    const double t493 = t58 * t409;
-    const double t494 = t493 - t492;
-    const double t495 = t42 * t415;
-    const double t496 = t494 + t495;
-    const double t497 = t55 * t394;
-    const double t498 = t58 * t396;
-    const double t499 = t497 - t498;
-    const double t500 = t42 * t397;
-    const double t501 = t499 + t500;
-    const double t502 = t45 * t379[0].d[0];
-    const double t503 = t46 * t379[1].d[0];
-    const double t504 = t502 - t503;
-    const double t505 = t37 * t379[2].d[0];
-    const double t506 = t504 + t505;
-    const double t507 = t49 * t379[0].d[0];
-    const double t508 = t52 * t379[1].d[0];
-    const double t509 = t507 + t508;
-    const double t510 = t40 * t379[2].d[0];
-    const double t511 = t509 - t510;
-    const double t512 = t55 * t379[0].d[0];
-    const double t513 = t58 * t379[1].d[0];
-    const double t514 = t512 + t513;
-    const double t515 = t42 * t379[2].d[0];
-    const double t516 = t514 + t515;
-    const double t517 = t45 * t420;
-    const double t518 = t46 * t423;
-    const double t519 = t517 - t518;
-    const double t520 = t37 * t426;
-    const double t521 = t519 + t520;
-    const double t522 = t49 * t420;
-    const double t523 = t52 * t423;
-    const double t524 = t522 + t523;
-    const double t525 = t40 * t426;
-    const double t526 = t524 - t525;
-    const double t527 = t55 * t420;
-    const double t528 = t58 * t423;
-    const double t529 = t527 + t528;
-    const double t530 = t42 * t426;
-    const double t531 = t529 + t530;
-    const double t532 = t454 * t531;
-    const double t533 = t455 * t526;
-    const double t534 = t532 - t533;
-    const double t535 = t455 * t521;
-    const double t536 = t453 * t531;
-    const double t537 = t535 - t536;
-    const double t538 = t453 * t526;
-    const double t539 = t454 * t521;
-    const double t540 = t538 - t539;
-    const double t541 = t506 + t534;
-    const double t542 = t511 + t537;
-    const double t543 = t516 + t540;
-    const double t544 = t541 * qd[CAR_Q_ZBAR_FR];
+    const double t379 = t325 + t373;
+    const double x380[2] = {q[CAR_Q_ZBAR_FR], t32[0].value};
+    vdyn_table_value t380[6];
+    static const unsigned char parts380[6] = {0x07, 0x07, 0x07, 0x07, 0x07, 0x07};
+    table_exits[1] += (unsigned long)vdyn_table_eval_parts(&p->susp_fr_table, x380, parts380, t380);
+    const double t393 = sin(t380[3].value);
+    const double t394 = cos(t380[3].value);
+    const double t395 = sin(t380[4].value);
+    const double t396 = cos(t380[4].value);
+    const double t397 = t393 * t396;
+    const double t398 = t394 * t396;
+    const double t399 = t393 * t395;
+    const double t400 = t394 * t395;
+    const double t401 = sin(t380[5].value);
+    const double t402 = cos(t380[5].value);
+    const double t403 = t396 * t402;
+    const double t404 = t396 * t401;
+    const double t405 = t399 * t402;
+    const double t406 = t394 * t401;
+    const double t407 = t405 + t406;
+    const double t408 = t399 * t401;
+    const double t409 = t394 * t402;
+    const double t410 = t409 - t408;
+    const double t411 = t400 * t402;
+    const double t412 = t393 * t401;
+    const double t413 = t412 - t411;
+    const double t414 = t400 * t401;
+    const double t415 = t393 * t402;
+    const double t416 = t414 + t415;
+    const double t420 = t395 * t380[5].d[0];
+    const double t421 = t380[3].d[0] + t420;
+    const double t422 = t394 * t380[4].d[0];
+    const double t423 = t397 * t380[5].d[0];
+    const double t424 = t422 - t423;
+    const double t425 = t393 * t380[4].d[0];
+    const double t426 = t398 * t380[5].d[0];
+    const double t427 = t425 + t426;
+    const double t431 = t395 * t380[5].d[1];
+    const double t432 = t380[3].d[1] + t431;
+    const double t433 = t394 * t380[4].d[1];
+    const double t434 = t397 * t380[5].d[1];
+    const double t435 = t433 - t434;
+    const double t436 = t393 * t380[4].d[1];
+    const double t437 = t398 * t380[5].d[1];
+    const double t438 = t436 + t437;
+    const double t439 = t46 * t380[0].value;
+    const double t440 = t47 * t380[1].value;
+    const double t441 = t439 - t440;
+    const double t442 = t38 * t380[2].value;
+    const double t443 = t441 + t442;
+    const double t444 = t50 * t380[0].value;
+    const double t445 = t53 * t380[1].value;
+    const double t446 = t444 + t445;
+    const double t447 = t41 * t380[2].value;
+    const double t448 = t446 - t447;
+    const double t449 = t56 * t380[0].value;
+    const double t450 = t59 * t380[1].value;
+    const double t451 = t449 + t450;
+    const double t452 = t43 * t380[2].value;
+    const double t453 = t451 + t452;
+    const double t454 = q[CAR_Q_X] + t443;
+    const double t455 = q[CAR_Q_Y] + t448;
+    const double t456 = q[CAR_Q_Z] + t453;
+    const double t457 = t46 * t403;
+    const double t458 = t47 * t407;
+    const double t459 = t457 - t458;
+    const double t460 = t38 * t413;
+    const double t461 = t459 + t460;
+    const double t462 = t46 * t404;
+    const double t463 = -t462;
+    const double t464 = t47 * t410;
+    const double t465 = t463 - t464;
+    const double t466 = t38 * t416;
+    const double t467 = t465 + t466;
+    const double t468 = t46 * t395;
+    const double t469 = t47 * t397;
+    const double t470 = t468 + t469;
+    const double t471 = t38 * t398;
+    const double t472 = t470 + t471;
+    const double t473 = t50 * t403;
+    const double t474 = t53 * t407;
+    const double t475 = t473 + t474;
+    const double t476 = t41 * t413;
+    const double t477 = t475 - t476;
+    const double t478 = t50 * t404;
+    const double t479 = t53 * t410;
+    const double t480 = t479 - t478;
+    const double t481 = t41 * t416;
+    const double t482 = t480 - t481;
+    const double t483 = t50 * t395;
+    const double t484 = t53 * t397;
+    const double t485 = t483 - t484;
+    const double t486 = t41 * t398;
+    const double t487 = t485 - t486;
+    const double t488 = t56 * t403;
+    const double t489 = t59 * t407;
+    const double t490 = t488 + t489;
+    const double t491 = t43 * t413;
+    const double t492 = t490 + t491;
+    const double t493 = t56 * t404;
+    const double t494 = t59 * t410;
+    const double t495 = t494 - t493;
+    const double t496 = t43 * t416;
+    const double t497 = t495 + t496;
+    const double t498 = t56 * t395;
+    const double t499 = t59 * t397;
+    const double t500 = t498 - t499;
+    const double t501 = t43 * t398;
+    const double t502 = t500 + t501;
+    const double t503 = t46 * t380[0].d[0];
+    const double t504 = t47 * t380[1].d[0];
+    const double t505 = t503 - t504;
+    const double t506 = t38 * t380[2].d[0];
+    const double t507 = t505 + t506;
+    const double t508 = t50 * t380[0].d[0];
+    const double t509 = t53 * t380[1].d[0];
+    const double t510 = t508 + t509;
+    const double t511 = t41 * t380[2].d[0];
+    const double t512 = t510 - t511;
+    const double t513 = t56 * t380[0].d[0];
+    const double t514 = t59 * t380[1].d[0];
+    const double t515 = t513 + t514;
+    const double t516 = t43 * t380[2].d[0];
+    const double t517 = t515 + t516;
+    const double t518 = t46 * t421;
+    const double t519 = t47 * t424;
+    const double t520 = t518 - t519;
+    const double t521 = t38 * t427;
+    const double t522 = t520 + t521;
+    const double t523 = t50 * t421;
+    const double t524 = t53 * t424;
+    const double t525 = t523 + t524;
+    const double t526 = t41 * t427;
+    const double t527 = t525 - t526;
+    const double t528 = t56 * t421;
+    const double t529 = t59 * t424;
+    const double t530 = t528 + t529;
+    const double t531 = t43 * t427;
+    const double t532 = t530 + t531;
+    const double t533 = t455 * t532;
+    const double t534 = t456 * t527;
+    const double t535 = t533 - t534;
+    const double t536 = t456 * t522;
+    const double t537 = t454 * t532;
+    const double t538 = t536 - t537;
+    const double t539 = t454 * t527;
+    const double t540 = t455 * t522;
+    const double t541 = t539 - t540;
+    const double t542 = t507 + t535;
+    const double t543 = t512 + t538;
+    const double t544 = t517 + t541;
     const double t545 = t542 * qd[CAR_Q_ZBAR_FR];
     const double t546 = t543 * qd[CAR_Q_ZBAR_FR];
-    const double t547 = t521 * qd[CAR_Q_ZBAR_FR];
-    const double t548 = t526 * qd[CAR_Q_ZBAR_FR];
-    const double t549 = t531 * qd[CAR_Q_ZBAR_FR];
-    const double t550 = t102 + t544;
+    const double t547 = t544 * qd[CAR_Q_ZBAR_FR];
+    const double t548 = t522 * qd[CAR_Q_ZBAR_FR];
+    const double t549 = t527 * qd[CAR_Q_ZBAR_FR];
+    const double t550 = t532 * qd[CAR_Q_ZBAR_FR];
     const double t551 = t103 + t545;
     const double t552 = t104 + t546;
     const double t553 = t105 + t547;
     const double t554 = t106 + t548;
     const double t555 = t107 + t549;
-    const double t556 = t45 * t379[0].d[1];
-    const double t557 = t46 * t379[1].d[1];
-    const double t558 = t556 - t557;
-    const double t559 = t37 * t379[2].d[1];
-    const double t560 = t558 + t559;
-    const double t561 = t49 * t379[0].d[1];
-    const double t562 = t52 * t379[1].d[1];
-    const double t563 = t561 + t562;
-    const double t564 = t40 * t379[2].d[1];
-    const double t565 = t563 - t564;
-    const double t566 = t55 * t379[0].d[1];
-    const double t567 = t58 * t379[1].d[1];
-    const double t568 = t566 + t567;
-    const double t569 = t42 * t379[2].d[1];
-    const double t570 = t568 + t569;
-    const double t571 = t45 * t431;
-    const double t572 = t46 * t434;
-    const double t573 = t571 - t572;
-    const double t574 = t37 * t437;
-    const double t575 = t573 + t574;
-    const double t576 = t49 * t431;
-    const double t577 = t52 * t434;
-    const double t578 = t576 + t577;
-    const double t579 = t40 * t437;
-    const double t580 = t578 - t579;
-    const double t581 = t55 * t431;
-    const double t582 = t58 * t434;
-    const double t583 = t581 + t582;
-    const double t584 = t42 * t437;
-    const double t585 = t583 + t584;
-    const double t586 = t454 * t585;
-    const double t587 = t455 * t580;
-    const double t588 = t586 - t587;
-    const double t589 = t455 * t575;
-    const double t590 = t453 * t585;
-    const double t591 = t589 - t590;
-    const double t592 = t453 * t580;
-    const double t593 = t454 * t575;
-    const double t594 = t592 - t593;
-    const double t595 = t560 + t588;
-    const double t596 = t565 + t591;
-    const double t597 = t570 + t594;
-    const double t598 = t595 * t34;
-    const double t599 = t596 * t34;
-    const double t600 = t597 * t34;
-    const double t601 = t575 * t34;
-    const double t602 = t580 * t34;
-    const double t603 = t585 * t34;
-    const double t604 = t550 + t598;
+    const double t556 = t108 + t550;
+    const double t557 = t46 * t380[0].d[1];
+    const double t558 = t47 * t380[1].d[1];
+    const double t559 = t557 - t558;
+    const double t560 = t38 * t380[2].d[1];
+    const double t561 = t559 + t560;
+    const double t562 = t50 * t380[0].d[1];
+    const double t563 = t53 * t380[1].d[1];
+    const double t564 = t562 + t563;
+    const double t565 = t41 * t380[2].d[1];
+    const double t566 = t564 - t565;
+    const double t567 = t56 * t380[0].d[1];
+    const double t568 = t59 * t380[1].d[1];
+    const double t569 = t567 + t568;
+    const double t570 = t43 * t380[2].d[1];
+    const double t571 = t569 + t570;
+    const double t572 = t46 * t432;
+    const double t573 = t47 * t435;
+    const double t574 = t572 - t573;
+    const double t575 = t38 * t438;
+    const double t576 = t574 + t575;
+    const double t577 = t50 * t432;
+    const double t578 = t53 * t435;
+    const double t579 = t577 + t578;
+    const double t580 = t41 * t438;
+    const double t581 = t579 - t580;
+    const double t582 = t56 * t432;
+    const double t583 = t59 * t435;
+    const double t584 = t582 + t583;
+    const double t585 = t43 * t438;
+    const double t586 = t584 + t585;
+    const double t587 = t455 * t586;
+    const double t588 = t456 * t581;
+    const double t589 = t587 - t588;
+    const double t590 = t456 * t576;
+    const double t591 = t454 * t586;
+    const double t592 = t590 - t591;
+    const double t593 = t454 * t581;
+    const double t594 = t455 * t576;
+    const double t595 = t593 - t594;
+    const double t596 = t561 + t589;
+    const double t597 = t566 + t592;
+    const double t598 = t571 + t595;
+    const double t599 = t596 * t35;
+    const double t600 = t597 * t35;
+    const double t601 = t598 * t35;
+    const double t602 = t576 * t35;
+    const double t603 = t581 * t35;
+    const double t604 = t586 * t35;
     const double t605 = t551 + t599;
     const double t606 = t552 + t600;
     const double t607 = t553 + t601;
     const double t608 = t554 + t602;
     const double t609 = t555 + t603;
-    const double x610[1] = {q[CAR_Q_ZBAR_RL]};
-    vdyn_table_value t610[6];
-    static const unsigned char parts610[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
-    table_exits[2] += (unsigned long)vdyn_table_eval_parts(&p->susp_rl_table, x610, parts610, t610);
-    const double t620 = sin(t610[3].value);
-    const double t621 = cos(t610[3].value);
-    const double t622 = sin(t610[4].value);
-    const double t623 = cos(t610[4].value);
-    const double t624 = t620 * t623;
-    const double t625 = t621 * t623;
-    const double t626 = t620 * t622;
-    const double t627 = t621 * t622;
-    const double t628 = sin(t610[5].value);
-    const double t629 = cos(t610[5].value);
-    const double t630 = t623 * t629;
-    const double t631 = t623 * t628;
-    const double t632 = t626 * t629;
-    const double t633 = t621 * t628;
-    const double t634 = t632 + t633;
-    const double t635 = t626 * t628;
-    const double t636 = t621 * t629;
-    const double t637 = t636 - t635;
-    const double t638 = t627 * t629;
-    const double t639 = t620 * t628;
-    const double t640 = t639 - t638;
-    const double t641 = t627 * t628;
-    const double t642 = t620 * t629;
-    const double t643 = t641 + t642;
-    const double t647 = t622 * t610[5].d[0];
-    const double t648 = t610[3].d[0] + t647;
-    const double t649 = t621 * t610[4].d[0];
-    const double t650 = t624 * t610[5].d[0];
-    const double t651 = t649 - t650;
-    const double t652 = t620 * t610[4].d[0];
-    const double t653 = t625 * t610[5].d[0];
-    const double t654 = t652 + t653;
-    const double t655 = t45 * t610[0].value;
-    const double t656 = t46 * t610[1].value;
-    const double t657 = t655 - t656;
-    const double t658 = t37 * t610[2].value;
-    const double t659 = t657 + t658;
-    const double t660 = t49 * t610[0].value;
-    const double t661 = t52 * t610[1].value;
-    const double t662 = t660 + t661;
-    const double t663 = t40 * t610[2].value;
-    const double t664 = t662 - t663;
-    const double t665 = t55 * t610[0].value;
-    const double t666 = t58 * t610[1].value;
-    const double t667 = t665 + t666;
-    const double t668 = t42 * t610[2].value;
-    const double t669 = t667 + t668;
-    const double t670 = q[CAR_Q_X] + t659;
-    const double t671 = q[CAR_Q_Y] + t664;
-    const double t672 = q[CAR_Q_Z] + t669;
-    const double t673 = t45 * t630;
-    const double t674 = t46 * t634;
-    const double t675 = t673 - t674;
-    const double t676 = t37 * t640;
-    const double t677 = t675 + t676;
-    const double t678 = t45 * t631;
-    const double t679 = -t678;
-    const double t680 = t46 * t637;
-    const double t681 = t679 - t680;
-    const double t682 = t37 * t643;
-    const double t683 = t681 + t682;
-    const double t684 = t45 * t622;
-    const double t685 = t46 * t624;
-    const double t686 = t684 + t685;
-    const double t687 = t37 * t625;
-    const double t688 = t686 + t687;
-    const double t689 = t49 * t630;
-    const double t690 = t52 * t634;
-    const double t691 = t689 + t690;
-    const double t692 = t40 * t640;
-    const double t693 = t691 - t692;
-    const double t694 = t49 * t631;
-    const double t695 = t52 * t637;
-    const double t696 = t695 - t694;
-    const double t697 = t40 * t643;
-    const double t698 = t696 - t697;
-    const double t699 = t49 * t622;
-    const double t700 = t52 * t624;
-    const double t701 = t699 - t700;
-    const double t702 = t40 * t625;
-    const double t703 = t701 - t702;
-    const double t704 = t55 * t630;
-    const double t705 = t58 * t634;
-    const double t706 = t704 + t705;
-    const double t707 = t42 * t640;
-    const double t708 = t706 + t707;
-    const double t709 = t55 * t631;
-    const double t710 = t58 * t637;
-    const double t711 = t710 - t709;
-    const double t712 = t42 * t643;
-    const double t713 = t711 + t712;
-    const double t714 = t55 * t622;
-    const double t715 = t58 * t624;
-    const double t716 = t714 - t715;
-    const double t717 = t42 * t625;
-    const double t718 = t716 + t717;
-    const double t719 = t45 * t610[0].d[0];
-    const double t720 = t46 * t610[1].d[0];
-    const double t721 = t719 - t720;
-    const double t722 = t37 * t610[2].d[0];
-    const double t723 = t721 + t722;
-    const double t724 = t49 * t610[0].d[0];
-    const double t725 = t52 * t610[1].d[0];
-    const double t726 = t724 + t725;
-    const double t727 = t40 * t610[2].d[0];
-    const double t728 = t726 - t727;
-    const double t729 = t55 * t610[0].d[0];
-    const double t730 = t58 * t610[1].d[0];
-    const double t731 = t729 + t730;
-    const double t732 = t42 * t610[2].d[0];
-    const double t733 = t731 + t732;
-    const double t734 = t45 * t648;
-    const double t735 = t46 * t651;
-    const double t736 = t734 - t735;
-    const double t737 = t37 * t654;
-    const double t738 = t736 + t737;
-    const double t739 = t49 * t648;
-    const double t740 = t52 * t651;
-    const double t741 = t739 + t740;
-    const double t742 = t40 * t654;
-    const double t743 = t741 - t742;
-    const double t744 = t55 * t648;
-    const double t745 = t58 * t651;
-    const double t746 = t744 + t745;
-    const double t747 = t42 * t654;
-    const double t748 = t746 + t747;
-    const double t749 = t671 * t748;
-    const double t750 = t672 * t743;
-    const double t751 = t749 - t750;
-    const double t752 = t672 * t738;
-    const double t753 = t670 * t748;
-    const double t754 = t752 - t753;
-    const double t755 = t670 * t743;
-    const double t756 = t671 * t738;
-    const double t757 = t755 - t756;
-    const double t758 = t723 + t751;
-    const double t759 = t728 + t754;
-    const double t760 = t733 + t757;
-    const double t761 = t758 * qd[CAR_Q_ZBAR_RL];
+    const double t610 = t556 + t604;
+    const double x611[1] = {q[CAR_Q_ZBAR_RL]};
+    vdyn_table_value t611[6];
+    static const unsigned char parts611[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
+    table_exits[2] += (unsigned long)vdyn_table_eval_parts(&p->susp_rl_table, x611, parts611, t611);
+    const double t621 = sin(t611[3].value);
+    const double t622 = cos(t611[3].value);
+    const double t623 = sin(t611[4].value);
+    const double t624 = cos(t611[4].value);
+    const double t625 = t621 * t624;
+    const double t626 = t622 * t624;
+    const double t627 = t621 * t623;
+    const double t628 = t622 * t623;
+    const double t629 = sin(t611[5].value);
+    const double t630 = cos(t611[5].value);
+    const double t631 = t624 * t630;
+    const double t632 = t624 * t629;
+    const double t633 = t627 * t630;
+    const double t634 = t622 * t629;
+    const double t635 = t633 + t634;
+    const double t636 = t627 * t629;
+    const double t637 = t622 * t630;
+    const double t638 = t637 - t636;
+    const double t639 = t628 * t630;
+    const double t640 = t621 * t629;
+    const double t641 = t640 - t639;
+    const double t642 = t628 * t629;
+    const double t643 = t621 * t630;
+    const double t644 = t642 + t643;
+    const double t648 = t623 * t611[5].d[0];
+    const double t649 = t611[3].d[0] + t648;
+    const double t650 = t622 * t611[4].d[0];
+    const double t651 = t625 * t611[5].d[0];
+    const double t652 = t650 - t651;
+    const double t653 = t621 * t611[4].d[0];
+    const double t654 = t626 * t611[5].d[0];
+    const double t655 = t653 + t654;
+    const double t656 = t46 * t611[0].value;
+    const double t657 = t47 * t611[1].value;
+    const double t658 = t656 - t657;
+    const double t659 = t38 * t611[2].value;
+    const double t660 = t658 + t659;
+    const double t661 = t50 * t611[0].value;
+    const double t662 = t53 * t611[1].value;
+    const double t663 = t661 + t662;
+    const double t664 = t41 * t611[2].value;
+    const double t665 = t663 - t664;
+    const double t666 = t56 * t611[0].value;
+    const double t667 = t59 * t611[1].value;
+    const double t668 = t666 + t667;
+    const double t669 = t43 * t611[2].value;
+    const double t670 = t668 + t669;
+    const double t671 = q[CAR_Q_X] + t660;
+    const double t672 = q[CAR_Q_Y] + t665;
+    const double t673 = q[CAR_Q_Z] + t670;
+    const double t674 = t46 * t631;
+    const double t675 = t47 * t635;
+    const double t676 = t674 - t675;
+    const double t677 = t38 * t641;
+    const double t678 = t676 + t677;
+    const double t679 = t46 * t632;
+    const double t680 = -t679;
+    const double t681 = t47 * t638;
+    const double t682 = t680 - t681;
+    const double t683 = t38 * t644;
+    const double t684 = t682 + t683;
+    const double t685 = t46 * t623;
+    const double t686 = t47 * t625;
+    const double t687 = t685 + t686;
+    const double t688 = t38 * t626;
+    const double t689 = t687 + t688;
+    const double t690 = t50 * t631;
+    const double t691 = t53 * t635;
+    const double t692 = t690 + t691;
+    const double t693 = t41 * t641;
+    const double t694 = t692 - t693;
+    const double t695 = t50 * t632;
+    const double t696 = t53 * t638;
+    const double t697 = t696 - t695;
+    const double t698 = t41 * t644;
+    const double t699 = t697 - t698;
+    const double t700 = t50 * t623;
+    const double t701 = t53 * t625;
+    const double t702 = t700 - t701;
+    const double t703 = t41 * t626;
+    const double t704 = t702 - t703;
+    const double t705 = t56 * t631;
+    const double t706 = t59 * t635;
+    const double t707 = t705 + t706;
+    const double t708 = t43 * t641;
+    const double t709 = t707 + t708;
+    const double t710 = t56 * t632;
+    const double t711 = t59 * t638;
+    const double t712 = t711 - t710;
+    const double t713 = t43 * t644;
+    const double t714 = t712 + t713;
+    const double t715 = t56 * t623;
+    const double t716 = t59 * t625;
+    const double t717 = t715 - t716;
+    const double t718 = t43 * t626;
+    const double t719 = t717 + t718;
+    const double t720 = t46 * t611[0].d[0];
+    const double t721 = t47 * t611[1].d[0];
+    const double t722 = t720 - t721;
+    const double t723 = t38 * t611[2].d[0];
+    const double t724 = t722 + t723;
+    const double t725 = t50 * t611[0].d[0];
+    const double t726 = t53 * t611[1].d[0];
+    const double t727 = t725 + t726;
+    const double t728 = t41 * t611[2].d[0];
+    const double t729 = t727 - t728;
+    const double t730 = t56 * t611[0].d[0];
+    const double t731 = t59 * t611[1].d[0];
+    const double t732 = t730 + t731;
+    const double t733 = t43 * t611[2].d[0];
+    const double t734 = t732 + t733;
+    const double t735 = t46 * t649;
+    const double t736 = t47 * t652;
+    const double t737 = t735 - t736;
+    const double t738 = t38 * t655;
+    const double t739 = t737 + t738;
+    const double t740 = t50 * t649;
+    const double t741 = t53 * t652;
+    const double t742 = t740 + t741;
+    const double t743 = t41 * t655;
+    const double t744 = t742 - t743;
+    const double t745 = t56 * t649;
+    const double t746 = t59 * t652;
+    const double t747 = t745 + t746;
+    const double t748 = t43 * t655;
+    const double t749 = t747 + t748;
+    const double t750 = t672 * t749;
+    const double t751 = t673 * t744;
+    const double t752 = t750 - t751;
+    const double t753 = t673 * t739;
+    const double t754 = t671 * t749;
+    const double t755 = t753 - t754;
+    const double t756 = t671 * t744;
+    const double t757 = t672 * t739;
+    const double t758 = t756 - t757;
+    const double t759 = t724 + t752;
+    const double t760 = t729 + t755;
+    const double t761 = t734 + t758;
     const double t762 = t759 * qd[CAR_Q_ZBAR_RL];
     const double t763 = t760 * qd[CAR_Q_ZBAR_RL];
-    const double t764 = t738 * qd[CAR_Q_ZBAR_RL];
-    const double t765 = t743 * qd[CAR_Q_ZBAR_RL];
-    const double t766 = t748 * qd[CAR_Q_ZBAR_RL];
-    const double t767 = t102 + t761;
+    const double t764 = t761 * qd[CAR_Q_ZBAR_RL];
+    const double t765 = t739 * qd[CAR_Q_ZBAR_RL];
+    const double t766 = t744 * qd[CAR_Q_ZBAR_RL];
+    const double t767 = t749 * qd[CAR_Q_ZBAR_RL];
     const double t768 = t103 + t762;
     const double t769 = t104 + t763;
     const double t770 = t105 + t764;
     const double t771 = t106 + t765;
     const double t772 = t107 + t766;
-    const double x773[1] = {q[CAR_Q_ZBAR_RR]};
-    vdyn_table_value t773[6];
-    static const unsigned char parts773[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
-    table_exits[3] += (unsigned long)vdyn_table_eval_parts(&p->susp_rr_table, x773, parts773, t773);
-    const double t783 = sin(t773[3].value);
-    const double t784 = cos(t773[3].value);
-    const double t785 = sin(t773[4].value);
-    const double t786 = cos(t773[4].value);
-    const double t787 = t783 * t786;
-    const double t788 = t784 * t786;
-    const double t789 = t783 * t785;
-    const double t790 = t784 * t785;
-    const double t791 = sin(t773[5].value);
-    const double t792 = cos(t773[5].value);
-    const double t793 = t786 * t792;
-    const double t794 = t786 * t791;
-    const double t795 = t789 * t792;
-    const double t796 = t784 * t791;
-    const double t797 = t795 + t796;
-    const double t798 = t789 * t791;
-    const double t799 = t784 * t792;
-    const double t800 = t799 - t798;
-    const double t801 = t790 * t792;
-    const double t802 = t783 * t791;
-    const double t803 = t802 - t801;
-    const double t804 = t790 * t791;
-    const double t805 = t783 * t792;
-    const double t806 = t804 + t805;
-    const double t810 = t785 * t773[5].d[0];
-    const double t811 = t773[3].d[0] + t810;
-    const double t812 = t784 * t773[4].d[0];
-    const double t813 = t787 * t773[5].d[0];
-    const double t814 = t812 - t813;
-    const double t815 = t783 * t773[4].d[0];
-    const double t816 = t788 * t773[5].d[0];
-    const double t817 = t815 + t816;
-    const double t818 = t45 * t773[0].value;
-    const double t819 = t46 * t773[1].value;
-    const double t820 = t818 - t819;
-    const double t821 = t37 * t773[2].value;
-    const double t822 = t820 + t821;
-    const double t823 = t49 * t773[0].value;
-    const double t824 = t52 * t773[1].value;
-    const double t825 = t823 + t824;
-    const double t826 = t40 * t773[2].value;
-    const double t827 = t825 - t826;
-    const double t828 = t55 * t773[0].value;
-    const double t829 = t58 * t773[1].value;
-    const double t830 = t828 + t829;
-    const double t831 = t42 * t773[2].value;
-    const double t832 = t830 + t831;
-    const double t833 = q[CAR_Q_X] + t822;
-    const double t834 = q[CAR_Q_Y] + t827;
-    const double t835 = q[CAR_Q_Z] + t832;
-    const double t836 = t45 * t793;
-    const double t837 = t46 * t797;
-    const double t838 = t836 - t837;
-    const double t839 = t37 * t803;
-    const double t840 = t838 + t839;
-    const double t841 = t45 * t794;
-    const double t842 = -t841;
-    const double t843 = t46 * t800;
-    const double t844 = t842 - t843;
-    const double t845 = t37 * t806;
-    const double t846 = t844 + t845;
-    const double t847 = t45 * t785;
-    const double t848 = t46 * t787;
-    const double t849 = t847 + t848;
-    const double t850 = t37 * t788;
-    const double t851 = t849 + t850;
-    const double t852 = t49 * t793;
-    const double t853 = t52 * t797;
-    const double t854 = t852 + t853;
-    const double t855 = t40 * t803;
-    const double t856 = t854 - t855;
-    const double t857 = t49 * t794;
-    const double t858 = t52 * t800;
-    const double t859 = t858 - t857;
-    const double t860 = t40 * t806;
-    const double t861 = t859 - t860;
-    const double t862 = t49 * t785;
-    const double t863 = t52 * t787;
-    const double t864 = t862 - t863;
-    const double t865 = t40 * t788;
-    const double t866 = t864 - t865;
-    const double t867 = t55 * t793;
-    const double t868 = t58 * t797;
-    const double t869 = t867 + t868;
-    const double t870 = t42 * t803;
-    const double t871 = t869 + t870;
-    const double t872 = t55 * t794;
-    const double t873 = t58 * t800;
-    const double t874 = t873 - t872;
-    const double t875 = t42 * t806;
-    const double t876 = t874 + t875;
-    const double t877 = t55 * t785;
-    const double t878 = t58 * t787;
-    const double t879 = t877 - t878;
-    const double t880 = t42 * t788;
-    const double t881 = t879 + t880;
-    const double t882 = t45 * t773[0].d[0];
-    const double t883 = t46 * t773[1].d[0];
-    const double t884 = t882 - t883;
-    const double t885 = t37 * t773[2].d[0];
-    const double t886 = t884 + t885;
-    const double t887 = t49 * t773[0].d[0];
-    const double t888 = t52 * t773[1].d[0];
-    const double t889 = t887 + t888;
-    const double t890 = t40 * t773[2].d[0];
-    const double t891 = t889 - t890;
-    const double t892 = t55 * t773[0].d[0];
-    const double t893 = t58 * t773[1].d[0];
-    const double t894 = t892 + t893;
-    const double t895 = t42 * t773[2].d[0];
-    const double t896 = t894 + t895;
-    const double t897 = t45 * t811;
-    const double t898 = t46 * t814;
-    const double t899 = t897 - t898;
-    const double t900 = t37 * t817;
-    const double t901 = t899 + t900;
-    const double t902 = t49 * t811;
-    const double t903 = t52 * t814;
-    const double t904 = t902 + t903;
-    const double t905 = t40 * t817;
-    const double t906 = t904 - t905;
-    const double t907 = t55 * t811;
-    const double t908 = t58 * t814;
-    const double t909 = t907 + t908;
-    const double t910 = t42 * t817;
-    const double t911 = t909 + t910;
-    const double t912 = t834 * t911;
-    const double t913 = t835 * t906;
-    const double t914 = t912 - t913;
-    const double t915 = t835 * t901;
-    const double t916 = t833 * t911;
-    const double t917 = t915 - t916;
-    const double t918 = t833 * t906;
-    const double t919 = t834 * t901;
-    const double t920 = t918 - t919;
-    const double t921 = t886 + t914;
-    const double t922 = t891 + t917;
-    const double t923 = t896 + t920;
-    const double t924 = t921 * qd[CAR_Q_ZBAR_RR];
+    const double t773 = t108 + t767;
+    const double x774[1] = {q[CAR_Q_ZBAR_RR]};
+    vdyn_table_value t774[6];
+    static const unsigned char parts774[6] = {0x03, 0x03, 0x03, 0x03, 0x03, 0x03};
+    table_exits[3] += (unsigned long)vdyn_table_eval_parts(&p->susp_rr_table, x774, parts774, t774);
+    const double t784 = sin(t774[3].value);
+    const double t785 = cos(t774[3].value);
+    const double t786 = sin(t774[4].value);
+    const double t787 = cos(t774[4].value);
+    const double t788 = t784 * t787;
+    const double t789 = t785 * t787;
+    const double t790 = t784 * t786;
+    const double t791 = t785 * t786;
+    const double t792 = sin(t774[5].value);
+    const double t793 = cos(t774[5].value);
+    const double t794 = t787 * t793;
+    const double t795 = t787 * t792;
+    const double t796 = t790 * t793;
+    const double t797 = t785 * t792;
+    const double t798 = t796 + t797;
+    const double t799 = t790 * t792;
+    const double t800 = t785 * t793;
+    const double t801 = t800 - t799;
+    const double t802 = t791 * t793;
+    const double t803 = t784 * t792;
+    const double t804 = t803 - t802;
+    const double t805 = t791 * t792;
+    const double t806 = t784 * t793;
+    const double t807 = t805 + t806;
+    const double t811 = t786 * t774[5].d[0];
+    const double t812 = t774[3].d[0] + t811;
+    const double t813 = t785 * t774[4].d[0];
+    const double t814 = t788 * t774[5].d[0];
+    const double t815 = t813 - t814;
+    const double t816 = t784 * t774[4].d[0];
+    const double t817 = t789 * t774[5].d[0];
+    const double t818 = t816 + t817;
+    const double t819 = t46 * t774[0].value;
+    const double t820 = t47 * t774[1].value;
+    const double t821 = t819 - t820;
+    const double t822 = t38 * t774[2].value;
+    const double t823 = t821 + t822;
+    const double t824 = t50 * t774[0].value;
+    const double t825 = t53 * t774[1].value;
+    const double t826 = t824 + t825;
+    const double t827 = t41 * t774[2].value;
+    const double t828 = t826 - t827;
+    const double t829 = t56 * t774[0].value;
+    const double t830 = t59 * t774[1].value;
+    const double t831 = t829 + t830;
+    const double t832 = t43 * t774[2].value;
+    const double t833 = t831 + t832;
+    const double t834 = q[CAR_Q_X] + t823;
+    const double t835 = q[CAR_Q_Y] + t828;
+    const double t836 = q[CAR_Q_Z] + t833;
+    const double t837 = t46 * t794;
+    const double t838 = t47 * t798;
+    const double t839 = t837 - t838;
+    const double t840 = t38 * t804;
+    const double t841 = t839 + t840;
+    const double t842 = t46 * t795;
+    const double t843 = -t842;
+    const double t844 = t47 * t801;
+    const double t845 = t843 - t844;
+    const double t846 = t38 * t807;
+    const double t847 = t845 + t846;
+    const double t848 = t46 * t786;
+    const double t849 = t47 * t788;
+    const double t850 = t848 + t849;
+    const double t851 = t38 * t789;
+    const double t852 = t850 + t851;
+    const double t853 = t50 * t794;
+    const double t854 = t53 * t798;
+    const double t855 = t853 + t854;
+    const double t856 = t41 * t804;
+    const double t857 = t855 - t856;
+    const double t858 = t50 * t795;
+    const double t859 = t53 * t801;
+    const double t860 = t859 - t858;
+    const double t861 = t41 * t807;
+    const double t862 = t860 - t861;
+    const double t863 = t50 * t786;
+    const double t864 = t53 * t788;
+    const double t865 = t863 - t864;
+    const double t866 = t41 * t789;
+    const double t867 = t865 - t866;
+    const double t868 = t56 * t794;
+    const double t869 = t59 * t798;
+    const double t870 = t868 + t869;
+    const double t871 = t43 * t804;
+    const double t872 = t870 + t871;
+    const double t873 = t56 * t795;
+    const double t874 = t59 * t801;
+    const double t875 = t874 - t873;
+    const double t876 = t43 * t807;
+    const double t877 = t875 + t876;
+    const double t878 = t56 * t786;
+    const double t879 = t59 * t788;
+    const double t880 = t878 - t879;
+    const double t881 = t43 * t789;
+    const double t882 = t880 + t881;
+    const double t883 = t46 * t774[0].d[0];
+    const double t884 = t47 * t774[1].d[0];
+    const double t885 = t883 - t884;
+    const double t886 = t38 * t774[2].d[0];
+    const double t887 = t885 + t886;
+    const double t888 = t50 * t774[0].d[0];
+    const double t889 = t53 * t774[1].d[0];
+    const double t890 = t888 + t889;
+    const double t891 = t41 * t774[2].d[0];
+    const double t892 = t890 - t891;
+    const double t893 = t56 * t774[0].d[0];
+    const double t894 = t59 * t774[1].d[0];
+    const double t895 = t893 + t894;
+    const double t896 = t43 * t774[2].d[0];
+    const double t897 = t895 + t896;
+    const double t898 = t46 * t812;
+    const double t899 = t47 * t815;
+    const double t900 = t898 - t899;
+    const double t901 = t38 * t818;
+    const double t902 = t900 + t901;
+    const double t903 = t50 * t812;
+    const double t904 = t53 * t815;
+    const double t905 = t903 + t904;
+    const double t906 = t41 * t818;
+    const double t907 = t905 - t906;
+    const double t908 = t56 * t812;
+    const double t909 = t59 * t815;
+    const double t910 = t908 + t909;
+    const double t911 = t43 * t818;
+    const double t912 = t910 + t911;
+    const double t913 = t835 * t912;
+    const double t914 = t836 * t907;
+    const double t915 = t913 - t914;
+    const double t916 = t836 * t902;
+    const double t917 = t834 * t912;
+    const double t918 = t916 - t917;
+    const double t919 = t834 * t907;
+    const double t920 = t835 * t902;
+    const double t921 = t919 - t920;
+    const double t922 = t887 + t915;
+    const double t923 = t892 + t918;
+    const double t924 = t897 + t921;
     const double t925 = t922 * qd[CAR_Q_ZBAR_RR];
     const double t926 = t923 * qd[CAR_Q_ZBAR_RR];
-    const double t927 = t901 * qd[CAR_Q_ZBAR_RR];
-    const double t928 = t906 * qd[CAR_Q_ZBAR_RR];
-    const double t929 = t911 * qd[CAR_Q_ZBAR_RR];
-    const double t930 = t102 + t924;
+    const double t927 = t924 * qd[CAR_Q_ZBAR_RR];
+    const double t928 = t902 * qd[CAR_Q_ZBAR_RR];
+    const double t929 = t907 * qd[CAR_Q_ZBAR_RR];
+    const double t930 = t912 * qd[CAR_Q_ZBAR_RR];
     const double t931 = t103 + t925;
     const double t932 = t104 + t926;
     const double t933 = t105 + t927;
     const double t934 = t106 + t928;
     const double t935 = t107 + t929;
-    const double t936 = t223 * t265;
-    const double t937 = t224 * t250;
-    const double t938 = t936 - t937;
-    const double t939 = t224 * t235;
-    const double t940 = t222 * t265;
-    const double t941 = t939 - t940;
-    const double t942 = t222 * t250;
-    const double t943 = t223 * t235;
-    const double t944 = t942 - t943;
-    const double t945 = t938 * qd[CAR_Q_PHI_FL];
-    const double t946 = t941 * qd[CAR_Q_PHI_FL];
-    const double t947 = t944 * qd[CAR_Q_PHI_FL];
-    const double t948 = t235 * qd[CAR_Q_PHI_FL];
-    const double t949 = t250 * qd[CAR_Q_PHI_FL];
-    const double t950 = t265 * qd[CAR_Q_PHI_FL];
-    const double t951 = t373 + t945;
+    const double t936 = t108 + t930;
+    const double t937 = t224 * t266;
+    const double t938 = t225 * t251;
+    const double t939 = t937 - t938;
+    const double t940 = t225 * t236;
+    const double t941 = t223 * t266;
+    const double t942 = t940 - t941;
+    const double t943 = t223 * t251;
+    const double t944 = t224 * t236;
+    const double t945 = t943 - t944;
+    const double t946 = t939 * qd[CAR_Q_PHI_FL];
+    const double t947 = t942 * qd[CAR_Q_PHI_FL];
+    const double t948 = t945 * qd[CAR_Q_PHI_FL];
+    const double t949 = t236 * qd[CAR_Q_PHI_FL];
+    const double t950 = t251 * qd[CAR_Q_PHI_FL];
+    const double t951 = t266 * qd[CAR_Q_PHI_FL];
     const double t952 = t374 + t946;
     const double t953 = t375 + t947;
     const double t954 = t376 + t948;
     const double t955 = t377 + t949;
     const double t956 = t378 + t950;
-    const double t957 = t454 * t496;
-    const double t958 = t455 * t481;
-    const double t959 = t957 - t958;
-    const double t960 = t455 * t466;
-    const double t961 = t453 * t496;
-    const double t962 = t960 - t961;
-    const double t963 = t453 * t481;
-    const double t964 = t454 * t466;
-    const double t965 = t963 - t964;
-    const double t966 = t959 * qd[CAR_Q_PHI_FR];
-    const double t967 = t962 * qd[CAR_Q_PHI_FR];
-    const double t968 = t965 * qd[CAR_Q_PHI_FR];
-    const double t969 = t466 * qd[CAR_Q_PHI_FR];
-    const double t970 = t481 * qd[CAR_Q_PHI_FR];
-    const double t971 = t496 * qd[CAR_Q_PHI_FR];
-    const double t972 = t604 + t966;
+    const double t957 = t379 + t951;
+    const double t958 = t455 * t497;
+    const double t959 = t456 * t482;
+    const double t960 = t958 - t959;
+    const double t961 = t456 * t467;
+    const double t962 = t454 * t497;
+    const double t963 = t961 - t962;
+    const double t964 = t454 * t482;
+    const double t965 = t455 * t467;
+    const double t966 = t964 - t965;
+    const double t967 = t960 * qd[CAR_Q_PHI_FR];
+    const double t968 = t963 * qd[CAR_Q_PHI_FR];
+    const double t969 = t966 * qd[CAR_Q_PHI_FR];
+    const double t970 = t467 * qd[CAR_Q_PHI_FR];
+    const double t971 = t482 * qd[CAR_Q_PHI_FR];
+    const double t972 = t497 * qd[CAR_Q_PHI_FR];
     const double t973 = t605 + t967;
     const double t974 = t606 + t968;
     const double t975 = t607 + t969;
     const double t976 = t608 + t970;
     const double t977 = t609 + t971;
-    const double t978 = t671 * t713;
-    const double t979 = t672 * t698;
-    const double t980 = t978 - t979;
-    const double t981 = t672 * t683;
-    const double t982 = t670 * t713;
-    const double t983 = t981 - t982;
-    const double t984 = t670 * t698;
-    const double t985 = t671 * t683;
-    const double t986 = t984 - t985;
-    const double t987 = t980 * qd[CAR_Q_PHI_RL];
-    const double t988 = t983 * qd[CAR_Q_PHI_RL];
-    const double t989 = t986 * qd[CAR_Q_PHI_RL];
-    const double t990 = t683 * qd[CAR_Q_PHI_RL];
-    const double t991 = t698 * qd[CAR_Q_PHI_RL];
-    const double t992 = t713 * qd[CAR_Q_PHI_RL];
-    const double t993 = t767 + t987;
+    const double t978 = t610 + t972;
+    const double t979 = t672 * t714;
+    const double t980 = t673 * t699;
+    const double t981 = t979 - t980;
+    const double t982 = t673 * t684;
+    const double t983 = t671 * t714;
+    const double t984 = t982 - t983;
+    const double t985 = t671 * t699;
+    const double t986 = t672 * t684;
+    const double t987 = t985 - t986;
+    const double t988 = t981 * qd[CAR_Q_PHI_RL];
+    const double t989 = t984 * qd[CAR_Q_PHI_RL];
+    const double t990 = t987 * qd[CAR_Q_PHI_RL];
+    const double t991 = t684 * qd[CAR_Q_PHI_RL];
+    const double t992 = t699 * qd[CAR_Q_PHI_RL];
+    const double t993 = t714 * qd[CAR_Q_PHI_RL];
     const double t994 = t768 + t988;
     const double t995 = t769 + t989;
     const double t996 = t770 + t990;
     const double t997 = t771 + t991;
     const double t998 = t772 + t992;
-    const double t999 = t834 * t876;
-    const double t1000 = t835 * t861;
-    const double t1001 = t999 - t1000;
-    const double t1002 = t835 * t846;
-    const double t1003 = t833 * t876;
-    const double t1004 = t1002 - t1003;
-    const double t1005 = t833 * t861;
-    const double t1006 = t834 * t846;
-    const double t1007 = t1005 - t1006;
-    const double t1008 = t1001 * qd[CAR_Q_PHI_RR];
-    const double t1009 = t1004 * qd[CAR_Q_PHI_RR];
-    const double t1010 = t1007 * qd[CAR_Q_PHI_RR];
-    const double t1011 = t846 * qd[CAR_Q_PHI_RR];
-    const double t1012 = t861 * qd[CAR_Q_PHI_RR];
-    const double t1013 = t876 * qd[CAR_Q_PHI_RR];
-    const double t1014 = t930 + t1008;
+    const double t999 = t773 + t993;
+    const double t1000 = t835 * t877;
+    const double t1001 = t836 * t862;
+    const double t1002 = t1000 - t1001;
+    const double t1003 = t836 * t847;
+    const double t1004 = t834 * t877;
+    const double t1005 = t1003 - t1004;
+    const double t1006 = t834 * t862;
+    const double t1007 = t835 * t847;
+    const double t1008 = t1006 - t1007;
+    const double t1009 = t1002 * qd[CAR_Q_PHI_RR];
+    const double t1010 = t1005 * qd[CAR_Q_PHI_RR];
+    const double t1011 = t1008 * qd[CAR_Q_PHI_RR];
+    const double t1012 = t847 * qd[CAR_Q_PHI_RR];
+    const double t1013 = t862 * qd[CAR_Q_PHI_RR];
+    const double t1014 = t877 * qd[CAR_Q_PHI_RR];
     const double t1015 = t931 + t1009;
     const double t1016 = t932 + t1010;
     const double t1017 = t933 + t1011;
     const double t1018 = t934 + t1012;
     const double t1019 = t935 + t1013;
-    const double t1029 = -t55;
-    const double t1030 = t58 * t58;
-    const double t1031 = t42 * t42;
-    const double t1032 = t1030 + t1031;
-    const double t1033 = sqrt(t1032);
-    const double t1034 = atan2(t1029, t1033);
-    const double t1035 = atan2(t58, t42);
-    const double t1036 = atan2(t49, t45);
-    const double t1037 = sin(t1036);
-    const double t1038 = cos(t1036);
-    const double t1039 = t45 * p->cog[0];
-    const double t1040 = t46 * p->cog[1];
-    const double t1041 = t1039 - t1040;
-    const double t1042 = t37 * p->cog[2];
-    const double t1043 = t1041 + t1042;
-    const double t1044 = t49 * p->cog[0];
-    const double t1045 = t52 * p->cog[1];
-    const double t1046 = t1044 + t1045;
-    const double t1047 = t40 * p->cog[2];
-    const double t1048 = t1046 - t1047;
-    const double t1049 = t55 * p->cog[0];
-    const double t1050 = t58 * p->cog[1];
-    const double t1051 = t1049 + t1050;
-    const double t1052 = t42 * p->cog[2];
-    const double t1053 = t1051 + t1052;
-    const double t1054 = q[CAR_Q_X] + t1043;
-    const double t1055 = q[CAR_Q_Y] + t1048;
-    const double t1056 = q[CAR_Q_Z] + t1053;
-    const double t1057 = t106 * t1056;
-    const double t1058 = t107 * t1055;
-    const double t1059 = t1057 - t1058;
-    const double t1060 = t107 * t1054;
-    const double t1061 = t105 * t1056;
-    const double t1062 = t1060 - t1061;
-    const double t1063 = t105 * t1055;
-    const double t1064 = t106 * t1054;
-    const double t1065 = t1063 - t1064;
-    const double t1066 = t102 + t1059;
-    const double t1067 = t103 + t1062;
-    const double t1068 = t104 + t1065;
-    const double t1069 = t1038 * t1066;
-    const double t1070 = t1037 * t1067;
-    const double t1071 = t1069 + t1070;
-    const double t1072 = t1037 * t1066;
+    const double t1020 = t936 + t1014;
+    const double t1030 = -t56;
+    const double t1031 = t59 * t59;
+    const double t1032 = t43 * t43;
+    const double t1033 = t1031 + t1032;
+    const double t1034 = sqrt(t1033);
+    const double t1035 = atan2(t1030, t1034);
+    const double t1036 = atan2(t59, t43);
+    const double t1037 = atan2(t50, t46);
+    const double t1038 = sin(t1037);
+    const double t1039 = cos(t1037);
+    const double t1040 = t46 * p->cog[0];
+    const double t1041 = t47 * p->cog[1];
+    const double t1042 = t1040 - t1041;
+    const double t1043 = t38 * p->cog[2];
+    const double t1044 = t1042 + t1043;
+    const double t1045 = t50 * p->cog[0];
+    const double t1046 = t53 * p->cog[1];
+    const double t1047 = t1045 + t1046;
+    const double t1048 = t41 * p->cog[2];
+    const double t1049 = t1047 - t1048;
+    const double t1050 = t56 * p->cog[0];
+    const double t1051 = t59 * p->cog[1];
+    const double t1052 = t1050 + t1051;
+    const double t1053 = t43 * p->cog[2];
+    const double t1054 = t1052 + t1053;
+    const double t1055 = q[CAR_Q_X] + t1044;
+    const double t1056 = q[CAR_Q_Y] + t1049;
+    const double t1057 = q[CAR_Q_Z] + t1054;
+    const double t1058 = t107 * t1057;
+    const double t1059 = t108 * t1056;
+    const double t1060 = t1058 - t1059;
+    const double t1061 = t108 * t1055;
+    const double t1062 = t106 * t1057;
+    const double t1063 = t1061 - t1062;
+    const double t1064 = t106 * t1056;
+    const double t1065 = t107 * t1055;
+    const double t1066 = t1064 - t1065;
+    const double t1067 = t103 + t1060;
+    const double t1068 = t104 + t1063;
+    const double t1069 = t105 + t1066;
+    const double t1070 = t1039 * t1067;
+    const double t1071 = t1038 * t1068;
+    const double t1072 = t1070 + t1071;
     const double t1073 = t1038 * t1067;
-    const double t1074 = t1073 - t1072;
-    const double t1075 = t145 + qdd[CAR_Q_X];
-    const double t1076 = t146 + qdd[CAR_Q_Y];
-    const double t1077 = t147 + qdd[CAR_Q_Z];
-    const double t1078 = q[CAR_Q_Z] * qdd[CAR_Q_ALPHA];
-    const double t1079 = q[CAR_Q_Y] * qdd[CAR_Q_ALPHA];
-    const double t1080 = t1076 + t1078;
-    const double t1081 = t1077 - t1079;
-    const double t1082 = t122 + qdd[CAR_Q_ALPHA];
-    const double t1083 = t75 * qdd[CAR_Q_BETA];
+    const double t1074 = t1039 * t1068;
+    const double t1075 = t1074 - t1073;
+    const double t1076 = t146 + qdd[CAR_Q_X];
+    const double t1077 = t147 + qdd[CAR_Q_Y];
+    const double t1078 = t148 + qdd[CAR_Q_Z];
+    const double t1079 = q[CAR_Q_Z] * qdd[CAR_Q_ALPHA];
+    const double t1080 = q[CAR_Q_Y] * qdd[CAR_Q_ALPHA];
+    const double t1081 = t1077 + t1079;
+    const double t1082 = t1078 - t1080;
+    const double t1083 = t123 + qdd[CAR_Q_ALPHA];
     const double t1084 = t76 * qdd[CAR_Q_BETA];
     const double t1085 = t77 * qdd[CAR_Q_BETA];
-    const double t1086 = t36 * qdd[CAR_Q_BETA];
-    const double t1087 = t35 * qdd[CAR_Q_BETA];
-    const double t1088 = t1075 + t1083;
-    const double t1089 = t1080 - t1084;
-    const double t1090 = t1081 + t1085;
-    const double t1091 = t125 + t1086;
+    const double t1086 = t78 * qdd[CAR_Q_BETA];
+    const double t1087 = t37 * qdd[CAR_Q_BETA];
+    const double t1088 = t36 * qdd[CAR_Q_BETA];
+    const double t1089 = t1076 + t1084;
+    const double t1090 = t1081 - t1085;
+    const double t1091 = t1082 + t1086;
     const double t1092 = t126 + t1087;
-    const double t1093 = t88 * qdd[CAR_Q_GAMMA];
-    const double t1094 = t91 * qdd[CAR_Q_GAMMA];
-    const double t1095 = t95 * qdd[CAR_Q_GAMMA];
-    const double t1096 = t37 * qdd[CAR_Q_GAMMA];
-    const double t1097 = t40 * qdd[CAR_Q_GAMMA];
-    const double t1098 = t42 * qdd[CAR_Q_GAMMA];
-    const double t1099 = t1088 + t1093;
+    const double t1093 = t127 + t1088;
+    const double t1094 = t89 * qdd[CAR_Q_GAMMA];
+    const double t1095 = t92 * qdd[CAR_Q_GAMMA];
+    const double t1096 = t96 * qdd[CAR_Q_GAMMA];
+    const double t1097 = t38 * qdd[CAR_Q_GAMMA];
+    const double t1098 = t41 * qdd[CAR_Q_GAMMA];
+    const double t1099 = t43 * qdd[CAR_Q_GAMMA];
     const double t1100 = t1089 + t1094;
     const double t1101 = t1090 + t1095;
-    const double t1102 = t1082 + t1096;
-    const double t1103 = t1091 - t1097;
-    const double t1104 = t1092 + t1098;
-    const double t1105 = t1103 * t1056;
-    const double t1106 = t1104 * t1055;
-    const double t1107 = t1105 - t1106;
-    const double t1108 = t1104 * t1054;
-    const double t1109 = t1102 * t1056;
-    const double t1110 = t1108 - t1109;
-    const double t1111 = t1102 * t1055;
-    const double t1112 = t1103 * t1054;
-    const double t1113 = t1111 - t1112;
-    const double t1114 = t1099 + t1107;
-    const double t1115 = t1100 + t1110;
-    const double t1116 = t1101 + t1113;
-    const double t1117 = t106 * t1068;
-    const double t1118 = t107 * t1067;
-    const double t1119 = t1117 - t1118;
-    const double t1120 = t107 * t1066;
-    const double t1121 = t105 * t1068;
-    const double t1122 = t1120 - t1121;
-    const double t1123 = t105 * t1067;
-    const double t1124 = t106 * t1066;
-    const double t1125 = t1123 - t1124;
-    const double t1126 = t1114 + t1119;
-    const double t1127 = t1115 + t1122;
-    const double t1128 = t1116 + t1125;
-    const double t1130 = t1038 * t1126;
-    const double t1131 = t1037 * t1127;
-    const double t1132 = t1130 + t1131;
-    const double t1133 = t1037 * t1126;
+    const double t1102 = t1091 + t1096;
+    const double t1103 = t1083 + t1097;
+    const double t1104 = t1092 - t1098;
+    const double t1105 = t1093 + t1099;
+    const double t1106 = t1104 * t1057;
+    const double t1107 = t1105 * t1056;
+    const double t1108 = t1106 - t1107;
+    const double t1109 = t1105 * t1055;
+    const double t1110 = t1103 * t1057;
+    const double t1111 = t1109 - t1110;
+    const double t1112 = t1103 * t1056;
+    const double t1113 = t1104 * t1055;
+    const double t1114 = t1112 - t1113;
+    const double t1115 = t1100 + t1108;
+    const double t1116 = t1101 + t1111;
+    const double t1117 = t1102 + t1114;
+    const double t1118 = t107 * t1069;
+    const double t1119 = t108 * t1068;
+    const double t1120 = t1118 - t1119;
+    const double t1121 = t108 * t1067;
+    const double t1122 = t106 * t1069;
+    const double t1123 = t1121 - t1122;
+    const double t1124 = t106 * t1068;
+    const double t1125 = t107 * t1067;
+    const double t1126 = t1124 - t1125;
+    const double t1127 = t1115 + t1120;
+    const double t1128 = t1116 + t1123;
+    const double t1129 = t1117 + t1126;
+    const double t1131 = t1039 * t1127;
+    const double t1132 = t1038 * t1128;
+    const double t1133 = t1131 + t1132;
     const double t1134 = t1038 * t1127;
-    const double t1135 = t1134 - t1133;
-    const double t1136 = t1128 - p->gravity[2];
-    const double t1137 = t45 * t1126;
-    const double t1138 = t49 * t1127;
-    const double t1139 = t1137 + t1138;
-    const double t1140 = t55 * t1136;
-    const double t1141 = t1139 + t1140;
-    const double t1142 = t46 * t1126;
-    const double t1143 = t52 * t1127;
-    const double t1144 = t1143 - t1142;
-    const double t1145 = t58 * t1136;
-    const double t1146 = t1144 + t1145;
-    const double t1147 = atan2(t1074, t1071);
-    const double t1148 = t45 * t229;
-    const double t1149 = t49 * t245;
-    const double t1150 = t1148 + t1149;
-    const double t1151 = t55 * t260;
-    const double t1152 = t1150 + t1151;
-    const double t1153 = t46 * t229;
-    const double t1154 = t52 * t245;
-    const double t1155 = t1154 - t1153;
-    const double t1156 = t58 * t260;
-    const double t1157 = t1155 + t1156;
-    const double t1158 = atan2(t1157, t1152);
-    const double t1159 = t45 * t460;
-    const double t1160 = t49 * t476;
-    const double t1161 = t1159 + t1160;
-    const double t1162 = t55 * t491;
-    const double t1163 = t1161 + t1162;
-    const double t1164 = t46 * t460;
-    const double t1165 = t52 * t476;
-    const double t1166 = t1165 - t1164;
-    const double t1167 = t58 * t491;
-    const double t1168 = t1166 + t1167;
-    const double t1169 = atan2(t1168, t1163);
-    const double w1170[19] = {t229, t235, t240, t245, t250, t255, t260, t265, t270, t222, t223, t224, t951, t952, t953, t954, t955, t956, qd[CAR_Q_PHI_FL]};
-    double t1170[22];
-    vdyn_tyre_call(&p->tyre_fl, &p->tyre_fl_setup, &p->road, w1170, t1170);
-    const double t1186 = t1170[0] * t1170[12];
-    const double t1187 = t1170[1] * t1170[13];
-    const double t1188 = t1186 + t1187;
-    const double t1189 = t1170[2] * t1170[14];
-    const double t1190 = t1188 + t1189;
-    const double t1191 = t1170[0] * t1170[15];
-    const double t1192 = t1170[1] * t1170[16];
-    const double t1193 = t1191 + t1192;
-    const double t1194 = t1170[2] * t1170[17];
-    const double t1195 = t1193 + t1194;
-    const double t1196 = t1170[0] * t1170[9];
-    const double t1197 = t1170[1] * t1170[10];
-    const double t1198 = t1196 + t1197;
-    const double t1199 = t1170[2] * t1170[11];
-    const double t1200 = t1198 + t1199;
-    const double t1201 = t1170[3] * t1170[9];
-    const double t1202 = t1170[4] * t1170[10];
-    const double t1203 = t1201 + t1202;
-    const double t1204 = t1170[5] * t1170[11];
-    const double t1205 = t1203 + t1204;
-    const double w1206[19] = {t460, t466, t471, t476, t481, t486, t491, t496, t501, t453, t454, t455, t972, t973, t974, t975, t976, t977, qd[CAR_Q_PHI_FR]};
-    double t1206[22];
-    vdyn_tyre_call(&p->tyre_fr, &p->tyre_fr_setup, &p->road, w1206, t1206);
-    const double t1222 = t1206[0] * t1206[12];
-    const double t1223 = t1206[1] * t1206[13];
-    const double t1224 = t1222 + t1223;
-    const double t1225 = t1206[2] * t1206[14];
-    const double t1226 = t1224 + t1225;
-    const double t1227 = t1206[0] * t1206[15];
-    const double t1228 = t1206[1] * t1206[16];
-    const double t1229 = t1227 + t1228;
-    const double t1230 = t1206[2] * t1206[17];
-    const double t1231 = t1229 + t1230;
-    const double t1232 = t1206[0] * t1206[9];
-    const double t1233 = t1206[1] * t1206[10];
-    const double t1234 = t1232 + t1233;
-    const double t1235 = t1206[2] * t1206[11];
-    const double t1236 = t1234 + t1235;
-    const double t1237 = t1206[3] * t1206[9];
-    const double t1238 = t1206[4] * t1206[10];
-    const double t1239 = t1237 + t1238;
-    const double t1240 = t1206[5] * t1206[11];
-    const double t1241 = t1239 + t1240;
-    const double w1242[19] = {t677, t683, t688, t693, t698, t703, t708, t713, t718, t670, t671, t672, t993, t994, t995, t996, t997, t998, qd[CAR_Q_PHI_RL]};
-    double t1242[22];
-    vdyn_tyre_call(&p->tyre_rl, &p->tyre_rl_setup, &p->road, w1242, t1242);
-    const double t1258 = t1242[0] * t1242[12];
-    const double t1259 = t1242[1] * t1242[13];
-    const double t1260 = t1258 + t1259;
-    const double t1261 = t1242[2] * t1242[14];
-    const double t1262 = t1260 + t1261;
-    const double t1263 = t1242[0] * t1242[15];
-    const double t1264 = t1242[1] * t1242[16];
-    const double t1265 = t1263 + t1264;
-    const double t1266 = t1242[2] * t1242[17];
-    const double t1267 = t1265 + t1266;
-    const double t1268 = t1242[0] * t1242[9];
-    const double t1269 = t1242[1] * t1242[10];
-    const double t1270 = t1268 + t1269;
-    const double t1271 = t1242[2] * t1242[11];
-    const double t1272 = t1270 + t1271;
-    const double t1273 = t1242[3] * t1242[9];
-    const double t1274 = t1242[4] * t1242[10];
-    const double t1275 = t1273 + t1274;
-    const double t1276 = t1242[5] * t1242[11];
-    const double t1277 = t1275 + t1276;
-    const double w1278[19] = {t840, t846, t851, t856, t861, t866, t871, t876, t881, t833, t834, t835, t1014, t1015, t1016, t1017, t1018, t1019, qd[CAR_Q_PHI_RR]};
-    double t1278[22];
-    vdyn_tyre_call(&p->tyre_rr, &p->tyre_rr_setup, &p->road, w1278, t1278);
-    const double t1294 = t1278[0] * t1278[12];
-    const double t1295 = t1278[1] * t1278[13];
-    const double t1296 = t1294 + t1295;
-    const double t1297 = t1278[2] * t1278[14];
-    const double t1298 = t1296 + t1297;
-    const double t1299 = t1278[0] * t1278[15];
-    const double t1300 = t1278[1] * t1278[16];
-    const double t1301 = t1299 + t1300;
-    const double t1302 = t1278[2] * t1278[17];
-    const double t1303 = t1301 + t1302;
-    const double t1304 = t1278[0] * t1278[9];
-    const double t1305 = t1278[1] * t1278[10];
-    const double t1306 = t1304 + t1305;
-    const double t1307 = t1278[2] * t1278[11];
-    const double t1308 = t1306 + t1307;
-    const double t1309 = t1278[3] * t1278[9];
-    const double t1310 = t1278[4] * t1278[10];
-    const double t1311 = t1309 + t1310;
-    const double t1312 = t1278[5] * t1278[11];
-    const double t1313 = t1311 + t1312;
-    y[0] = t1054;
-    y[1] = t1055;
-    y[2] = t1036;
-    y[3] = t1071;
-    y[4] = t1074;
-    y[5] = t1132;
-    y[6] = t1135;
-    y[7] = t107;
-    y[8] = t1035;
-    y[9] = t1034;
-    y[10] = t1147;
+    const double t1135 = t1039 * t1128;
+    const double t1136 = t1135 - t1134;
+    const double t1137 = t1129 - p->gravity[2];
+    const double t1138 = t46 * t1127;
+    const double t1139 = t50 * t1128;
+    const double t1140 = t1138 + t1139;
+    const double t1141 = t56 * t1137;
+    const double t1142 = t1140 + t1141;
+    const double t1143 = t47 * t1127;
+    const double t1144 = t53 * t1128;
+    const double t1145 = t1144 - t1143;
+    const double t1146 = t59 * t1137;
+    const double t1147 = t1145 + t1146;
+    const double t1148 = atan2(t1075, t1072);
+    const double t1149 = t46 * t230;
+    const double t1150 = t50 * t246;
+    const double t1151 = t1149 + t1150;
+    const double t1152 = t56 * t261;
+    const double t1153 = t1151 + t1152;
+    const double t1154 = t47 * t230;
+    const double t1155 = t53 * t246;
+    const double t1156 = t1155 - t1154;
+    const double t1157 = t59 * t261;
+    const double t1158 = t1156 + t1157;
+    const double t1159 = atan2(t1158, t1153);
+    const double t1160 = t46 * t461;
+    const double t1161 = t50 * t477;
+    const double t1162 = t1160 + t1161;
+    const double t1163 = t56 * t492;
+    const double t1164 = t1162 + t1163;
+    const double t1165 = t47 * t461;
+    const double t1166 = t53 * t477;
+    const double t1167 = t1166 - t1165;
+    const double t1168 = t59 * t492;
+    const double t1169 = t1167 + t1168;
+    const double t1170 = atan2(t1169, t1164);
+    const double w1171[19] = {t230, t236, t241, t246, t251, t256, t261, t266, t271, t223, t224, t225, t952, t953, t954, t955, t956, t957, qd[CAR_Q_PHI_FL]};
+    double t1171[22];
+    vdyn_tyre_call(&p->tyre_fl, &p->tyre_fl_setup, &p->road, w1171, t1171);
+    const double t1187 = t1171[0] * t1171[12];
+    const double t1188 = t1171[1] * t1171[13];
+    const double t1189 = t1187 + t1188;
+    const double t1190 = t1171[2] * t1171[14];
+    const double t1191 = t1189 + t1190;
+    const double t1192 = t1171[0] * t1171[15];
+    const double t1193 = t1171[1] * t1171[16];
+    const double t1194 = t1192 + t1193;
+    const double t1195 = t1171[2] * t1171[17];
+    const double t1196 = t1194 + t1195;
+    const double t1197 = t1171[0] * t1171[9];
+    const double t1198 = t1171[1] * t1171[10];
+    const double t1199 = t1197 + t1198;
+    const double t1200 = t1171[2] * t1171[11];
+    const double t1201 = t1199 + t1200;
+    const double t1202 = t1171[3] * t1171[9];
+    const double t1203 = t1171[4] * t1171[10];
+    const double t1204 = t1202 + t1203;
+    const double t1205 = t1171[5] * t1171[11];
+    const double t1206 = t1204 + t1205;
+    const double w1207[19] = {t461, t467, t472, t477, t482, t487, t492, t497, t502, t454, t455, t456, t973, t974, t975, t976, t977, t978, qd[CAR_Q_PHI_FR]};
+    double t1207[22];
+    vdyn_tyre_call(&p->tyre_fr, &p->tyre_fr_setup, &p->road, w1207, t1207);
+    const double t1223 = t1207[0] * t1207[12];
+    const double t1224 = t1207[1] * t1207[13];
+    const double t1225 = t1223 + t1224;
+    const double t1226 = t1207[2] * t1207[14];
+    const double t1227 = t1225 + t1226;
+    const double t1228 = t1207[0] * t1207[15];
+    const double t1229 = t1207[1] * t1207[16];
+    const double t1230 = t1228 + t1229;
+    const double t1231 = t1207[2] * t1207[17];
+    const double t1232 = t1230 + t1231;
+    const double t1233 = t1207[0] * t1207[9];
+    const double t1234 = t1207[1] * t1207[10];
+    const double t1235 = t1233 + t1234;
+    const double t1236 = t1207[2] * t1207[11];
+    const double t1237 = t1235 + t1236;
+    const double t1238 = t1207[3] * t1207[9];
+    const double t1239 = t1207[4] * t1207[10];
+    const double t1240 = t1238 + t1239;
+    const double t1241 = t1207[5] * t1207[11];
+    const double t1242 = t1240 + t1241;
+    const double w1243[19] = {t678, t684, t689, t694, t699, t704, t709, t714, t719, t671, t672, t673, t994, t995, t996, t997, t998, t999, qd[CAR_Q_PHI_RL]};
+    double t1243[22];
+    vdyn_tyre_call(&p->tyre_rl, &p->tyre_rl_setup, &p->road, w1243, t1243);
+    const double t1259 = t1243[0] * t1243[12];
+    const double t1260 = t1243[1] * t1243[13];
+    const double t1261 = t1259 + t1260;
+    const double t1262 = t1243[2] * t1243[14];
+    const double t1263 = t1261 + t1262;
+    const double t1264 = t1243[0] * t1243[15];
+    const double t1265 = t1243[1] * t1243[16];
+    const double t1266 = t1264 + t1265;
+    const double t1267 = t1243[2] * t1243[17];
+    const double t1268 = t1266 + t1267;
+    const double t1269 = t1243[0] * t1243[9];
+    const double t1270 = t1243[1] * t1243[10];
+    const double t1271 = t1269 + t1270;
+    const double t1272 = t1243[2] * t1243[11];
+    const double t1273 = t1271 + t1272;
+    const double t1274 = t1243[3] * t1243[9];
+    const double t1275 = t1243[4] * t1243[10];
+    const double t1276 = t1274 + t1275;
+    const double t1277 = t1243[5] * t1243[11];
+    const double t1278 = t1276 + t1277;
+    const double w1279[19] = {t841, t847, t852, t857, t862, t867, t872, t877, t882, t834, t835, t836, t1015, t1016, t1017, t1018, t1019, t1020, qd[CAR_Q_PHI_RR]};
+    double t1279[22];
+    vdyn_tyre_call(&p->tyre_rr, &p->tyre_rr_setup, &p->road, w1279, t1279);
+    const double t1295 = t1279[0] * t1279[12];
+    const double t1296 = t1279[1] * t1279[13];
+    const double t1297 = t1295 + t1296;
+    const double t1298 = t1279[2] * t1279[14];
+    const double t1299 = t1297 + t1298;
+    const double t1300 = t1279[0] * t1279[15];
+    const double t1301 = t1279[1] * t1279[16];
+    const double t1302 = t1300 + t1301;
+    const double t1303 = t1279[2] * t1279[17];
+    const double t1304 = t1302 + t1303;
+    const double t1305 = t1279[0] * t1279[9];
+    const double t1306 = t1279[1] * t1279[10];
+    const double t1307 = t1305 + t1306;
+    const double t1308 = t1279[2] * t1279[11];
+    const double t1309 = t1307 + t1308;
+    const double t1310 = t1279[3] * t1279[9];
+    const double t1311 = t1279[4] * t1279[10];
+    const double t1312 = t1310 + t1311;
+    const double t1313 = t1279[5] * t1279[11];
+    const double t1314 = t1312 + t1313;
+    y[0] = t1055;
+    y[1] = t1056;
+    y[2] = t1037;
+    y[3] = t1072;
+    y[4] = t1075;
+    y[5] = t1133;
+    y[6] = t1136;
+    y[7] = t108;
+    y[8] = t1036;
+    y[9] = t1035;
+    y[10] = t1148;
     y[11] = inputs->value[CAR_INPUT_STEERING_WHEEL_ANGLE];
-    y[12] = t1141;
-    y[13] = t1146;
-    y[14] = t1158;
-    y[15] = t1169;
+    y[12] = t1142;
+    y[13] = t1147;
+    y[14] = t1159;
+    y[15] = t1170;
     y[16] = qd[CAR_Q_PHI_FL];
     y[17] = qd[CAR_Q_PHI_FR];
     y[18] = qd[CAR_Q_PHI_RL];
     y[19] = qd[CAR_Q_PHI_RR];
-    y[20] = t1190;
-    y[21] = t1195;
-    y[22] = t1200;
-    y[23] = t1205;
-    y[24] = t1226;
-    y[25] = t1231;
-    y[26] = t1236;
-    y[27] = t1241;
-    y[28] = t1262;
-    y[29] = t1267;
-    y[30] = t1272;
-    y[31] = t1277;
-    y[32] = t1298;
-    y[33] = t1303;
-    y[34] = t1308;
-    y[35] = t1313;
+    y[20] = t1191;
+    y[21] = t1196;
+    y[22] = t1201;
+    y[23] = t1206;
+    y[24] = t1227;
+    y[25] = t1232;
+    y[26] = t1237;
+    y[27] = t1242;
+    y[28] = t1263;
+    y[29] = t1268;
+    y[30] = t1273;
+    y[31] = t1278;
+    y[32] = t1299;
+    y[33] = t1304;
+    y[34] = t1309;
+    y[35] = t1314;
     y[36] = q[CAR_Q_ZBAR_FL];
     y[37] = q[CAR_Q_ZBAR_FR];
     y[38] = q[CAR_Q_ZBAR_RL];
     y[39] = q[CAR_Q_ZBAR_RR];
+    y[40] = inputs->value[CAR_INPUT_DRIVE_TORQUE_FL];
+    y[41] = inputs->value[CAR_INPUT_DRIVE_TORQUE_FR];
+    y[42] = inputs->value[CAR_INPUT_BRAKE_TORQUE_FL];
+    y[43] = inputs->value[CAR_INPUT_BRAKE_TORQUE_FR];
+    y[44] = inputs->value[CAR_INPUT_BRAKE_TORQUE_RL];
+    y[45] = inputs->value[CAR_INPUT_BRAKE_TORQUE_RR];
+    y[46] = inputs->rate[CAR_INPUT_STEERING_WHEEL_ANGLE];
+    y[47] = inputs->accel[CAR_INPUT_STEERING_WHEEL_ANGLE];
 }
 
 void car_mass_matrix(const car_params *p, const double q[CAR_NQ], const double qd[CAR_NQ], const car_inputs *inputs, car_matrices *out, unsigned long *table_exits)
@@ -20725,10 +21150,10 @@ static vdyn_state_ref state_ref(car_state *s)
     return r;
 }
 
-car_status car_step(car_state *state, const car_params *p, const car_inputs *inputs, car_outputs *outputs)
+/* car_step into the caller's matrices (the loader's step, car_model_api). */
+static car_status step_into(car_state *state, const car_params *p, const car_inputs *inputs, car_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    car_matrices m;
     double work[VDYN_STEP_WORK(CAR_NQ)];
     car_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -20736,8 +21161,13 @@ car_status car_step(car_state *state, const car_params *p, const car_inputs *inp
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+car_status car_step(car_state *state, const car_params *p, const car_inputs *inputs, car_outputs *outputs)
+{
+    car_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *car_table(car_params *p, int k)
@@ -20816,4 +21246,86 @@ unsigned car_events_update(car_events *e, const car_state *s, const car_outputs 
     /* no off-road flags: the C tyre call does not tell off the road from in the air */
     return vdyn_events_update(&e->detector, &e->limits, CAR_NT, left, s->t, roll, sideslip,
                               hypot(vx, vy), s->q[CAR_Q_BETA], fz, NULL);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    car_default_params((car_params *)p);
+}
+
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return car_params_from_values((car_params *)p, values, n);
+}
+
+static void api_precompute(void *p)
+{
+    car_precompute((car_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(car_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((car_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((car_state *)s, (const car_params *)p, (const car_inputs *)inputs,
+                     (car_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "car",
+    .fingerprint = CAR_FINGERPRINT,
+    .structure_fingerprint = CAR_STRUCTURE_FINGERPRINT,
+    .n_values = CAR_N_VALUES,
+    .nq = CAR_NQ,
+    .ni = CAR_NI,
+    .no = CAR_NO,
+    .ntables = CAR_N_TABLES,
+    .nb = 9,
+    .params_size = sizeof(car_params),
+    .state_size = sizeof(car_state),
+    .inputs_size = sizeof(car_inputs),
+    .matrices_size = sizeof(car_matrices),
+    .state_t = offsetof(car_state, t),
+    .state_q = offsetof(car_state, q),
+    .state_qd = offsetof(car_state, qd),
+    .state_qdd = offsetof(car_state, qdd),
+    .state_table_clamps = offsetof(car_state, table_clamps),
+    .state_recovered_steps = offsetof(car_state, recovered_steps),
+    .state_table_exits = offsetof(car_state, table_exits),
+    .inputs_value = offsetof(car_inputs, value),
+    .inputs_rate = offsetof(car_inputs, rate),
+    .inputs_accel = offsetof(car_inputs, accel),
+    .mass_offset = offsetof(car_matrices, mass),
+    .forces_offset = offsetof(car_matrices, forces),
+    .stiffness_offset = offsetof(car_matrices, stiffness),
+    .damping_offset = offsetof(car_matrices, damping),
+    .params_invalid_body = offsetof(car_params, invalid_body),
+    .params_body_defect = offsetof(car_params, body_defect),
+    .params_dt = offsetof(car_params, dt),
+    .params_max_iterations = offsetof(car_params, max_iterations),
+    .params_tolerance = offsetof(car_params, tolerance),
+    .params_max_halvings = offsetof(car_params, max_halvings),
+    .params_road = offsetof(car_params, road),
+    .params_from_values = api_params_from_values,
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = car_coordinate_name,
+    .input_name = car_input_name,
+    .body_name = car_body_name,
+    .table_name = car_table_name,
+};
+
+const vdyn_model_api *car_model_api(void)
+{
+    return &model_api;
 }

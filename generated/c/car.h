@@ -41,7 +41,7 @@ extern "C" {
 /* Number of generalised coordinates, inputs, outputs and tyre elements. */
 #define CAR_NQ 14
 #define CAR_NI 7
-#define CAR_NO 40
+#define CAR_NO 48
 #define CAR_NT 4
 
 /* Number of tables (macro-joints, force laws, signal maps: state.table_exits). */
@@ -49,7 +49,15 @@ extern "C" {
 
 /* The plan fingerprint (Plan::fingerprint: vdyn-gen's version and everything these
  * files are made of), as the generated Rust module's FINGERPRINT. */
-#define CAR_FINGERPRINT 0x72958826ad2d0952ULL
+#define CAR_FINGERPRINT 0xc908df69555eda53ULL
+
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through car_params_from_values. */
+#define CAR_STRUCTURE_FINGERPRINT 0x6965a2832ecef6a9ULL
+
+/* Number of run-time parameter values (car_params_from_values). */
+#define CAR_N_VALUES 155320
 
 /* Integrator settings of the model file (the defaults of car_params). */
 #define CAR_DT 0.001
@@ -123,6 +131,14 @@ extern "C" {
 #define CAR_OUTPUT_ZBAR_FR 37 /* m */
 #define CAR_OUTPUT_ZBAR_RL 38 /* m */
 #define CAR_OUTPUT_ZBAR_RR 39 /* m */
+#define CAR_OUTPUT_DRIVE_TORQUE_FL 40 /* N m */
+#define CAR_OUTPUT_DRIVE_TORQUE_FR 41 /* N m */
+#define CAR_OUTPUT_BRAKE_TORQUE_FL 42 /* N m */
+#define CAR_OUTPUT_BRAKE_TORQUE_FR 43 /* N m */
+#define CAR_OUTPUT_BRAKE_TORQUE_RL 44 /* N m */
+#define CAR_OUTPUT_BRAKE_TORQUE_RR 45 /* N m */
+#define CAR_OUTPUT_STEERING_WHEEL_ANGLE_RATE 46 /* rad/s */
+#define CAR_OUTPUT_STEERING_WHEEL_ANGLE_ACCEL 47 /* rad/s^2 */
 
 /* Step status codes. */
 #define CAR_CONVERGED 0
@@ -266,7 +282,7 @@ typedef struct {
 
 /* Output channels (CAR_NO of them; one unused entry while there are none). */
 typedef struct {
-    double y[40];
+    double y[48];
 } car_outputs;
 
 /* What a step did: code (above), Newton iterations used, last correction max norm. */
@@ -286,6 +302,17 @@ typedef struct {
 
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void car_default_params(car_params *p);
+
+/* Fills *p with the numbers of a model file of this structure (its
+ * CAR_STRUCTURE_FINGERPRINT): `values` holds CAR_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * car_precompute. Returns 0; 1 (and *p untouched) when n is not CAR_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int car_params_from_values(car_params *p, const double *values, size_t n);
 
 /* The initial state at t = 0: a vehicle settled at `speed` (m/s): chassis moving forward, every wheel
  * free rolling, chassis z, roll, pitch and suspension in static equilibrium (the inputs
@@ -328,6 +355,10 @@ const char *car_table_name(int k);
 /* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
  * at run time: the step reads it there. */
 vdyn_table *car_table(car_params *p, int k);
+
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *car_model_api(void);
 
 /* The kernels. car_default_params calls car_precompute; car_step calls
  * car_evaluate and car_tangent_solve. car_mass_matrix, car_generalized_forces and

@@ -63,6 +63,73 @@ void roll_bar_point_default_params(roll_bar_point_params *p)
     roll_bar_point_precompute(p);
 }
 
+/* Indices of the values this code folded (structural zeros; one unused entry when
+ * none is). */
+static const size_t folded_values[49] = {0, 1, 6, 7, 8, 9, 10, 11, 12, 13, 14, 16, 17, 18, 20, 21, 22, 25, 26, 27, 29, 30, 31, 34, 35, 36, 38, 39, 40, 42, 43, 45, 48, 53, 56, 59, 62, 64, 66, 68, 69, 70, 71, 73, 75, 77, 78, 79, 80};
+
+int roll_bar_point_params_from_values(roll_bar_point_params *p, const double *values, size_t n)
+{
+    size_t k;
+    (void)k;
+    if (p == NULL || values == NULL || n != ROLL_BAR_POINT_N_VALUES) {
+        return 1;
+    }
+    for (k = 0; k < 49; ++k) {
+        if (values[folded_values[k]] != 0.0) {
+            return 2;
+        }
+    }
+    /* the structure: settings, table grids, tyre set-up kinds, the road */
+    *p = default_parameters;
+    memcpy(&p->gravity[0], values + 0, 3 * sizeof(double));
+    memcpy(&p->mass[0], values + 3, 3 * sizeof(double));
+    memcpy(&p->com[0][0], values + 6, 9 * sizeof(double));
+    memcpy(&p->inertia[0][0], values + 15, 27 * sizeof(double));
+    memcpy(&p->joint_origin[0][0], values + 42, 9 * sizeof(double));
+    memcpy(&p->spring_l_motion_ratio, values + 51, 1 * sizeof(double));
+    memcpy(&p->spring_l_slope, values + 52, 1 * sizeof(double));
+    memcpy(&p->spring_l_offset, values + 53, 1 * sizeof(double));
+    memcpy(&p->spring_r_motion_ratio, values + 54, 1 * sizeof(double));
+    memcpy(&p->spring_r_slope, values + 55, 1 * sizeof(double));
+    memcpy(&p->spring_r_offset, values + 56, 1 * sizeof(double));
+    memcpy(&p->damper_l_motion_ratio, values + 57, 1 * sizeof(double));
+    memcpy(&p->damper_l_slope, values + 58, 1 * sizeof(double));
+    memcpy(&p->damper_l_offset, values + 59, 1 * sizeof(double));
+    memcpy(&p->damper_r_motion_ratio, values + 60, 1 * sizeof(double));
+    memcpy(&p->damper_r_slope, values + 61, 1 * sizeof(double));
+    memcpy(&p->damper_r_offset, values + 62, 1 * sizeof(double));
+    memcpy(&p->tyre_l_stiffness, values + 63, 1 * sizeof(double));
+    memcpy(&p->tyre_l_damping, values + 64, 1 * sizeof(double));
+    memcpy(&p->tyre_l_free_length, values + 65, 1 * sizeof(double));
+    memcpy(&p->tyre_l_a_x, values + 66, 1 * sizeof(double));
+    memcpy(&p->tyre_l_a_y, values + 67, 1 * sizeof(double));
+    memcpy(&p->tyre_l_a_z, values + 68, 1 * sizeof(double));
+    memcpy(&p->tyre_l_b_x, values + 69, 1 * sizeof(double));
+    memcpy(&p->tyre_l_b_y, values + 70, 1 * sizeof(double));
+    memcpy(&p->tyre_l_b_z, values + 71, 1 * sizeof(double));
+    memcpy(&p->tyre_r_stiffness, values + 72, 1 * sizeof(double));
+    memcpy(&p->tyre_r_damping, values + 73, 1 * sizeof(double));
+    memcpy(&p->tyre_r_free_length, values + 74, 1 * sizeof(double));
+    memcpy(&p->tyre_r_a_x, values + 75, 1 * sizeof(double));
+    memcpy(&p->tyre_r_a_y, values + 76, 1 * sizeof(double));
+    memcpy(&p->tyre_r_a_z, values + 77, 1 * sizeof(double));
+    memcpy(&p->tyre_r_b_x, values + 78, 1 * sizeof(double));
+    memcpy(&p->tyre_r_b_y, values + 79, 1 * sizeof(double));
+    memcpy(&p->tyre_r_b_z, values + 80, 1 * sizeof(double));
+    memcpy(&p->bar_stiffness, values + 81, 1 * sizeof(double));
+    memcpy(&p->bar_damping, values + 82, 1 * sizeof(double));
+    memcpy(&p->bar_lever_arm_left, values + 83, 1 * sizeof(double));
+    memcpy(&p->bar_lever_arm_right, values + 84, 1 * sizeof(double));
+    memcpy(&p->bar_point_left_x, values + 85, 1 * sizeof(double));
+    memcpy(&p->bar_point_left_y, values + 86, 1 * sizeof(double));
+    memcpy(&p->bar_point_left_z, values + 87, 1 * sizeof(double));
+    memcpy(&p->bar_point_right_x, values + 88, 1 * sizeof(double));
+    memcpy(&p->bar_point_right_y, values + 89, 1 * sizeof(double));
+    memcpy(&p->bar_point_right_z, values + 90, 1 * sizeof(double));
+    roll_bar_point_precompute(p);
+    return 0;
+}
+
 const char *roll_bar_point_coordinate_name(int k)
 {
     static const char names[3][4] = {"phi", "z_l", "z_r"};
@@ -1035,10 +1102,10 @@ static vdyn_state_ref state_ref(roll_bar_point_state *s)
     return r;
 }
 
-roll_bar_point_status roll_bar_point_step(roll_bar_point_state *state, const roll_bar_point_params *p, const roll_bar_point_inputs *inputs, roll_bar_point_outputs *outputs)
+/* roll_bar_point_step into the caller's matrices (the loader's step, roll_bar_point_model_api). */
+static roll_bar_point_status step_into(roll_bar_point_state *state, const roll_bar_point_params *p, const roll_bar_point_inputs *inputs, roll_bar_point_matrices *m, double *y)
 {
     const vdyn_step_settings settings = {p->dt, p->max_iterations, p->tolerance, p->max_halvings};
-    roll_bar_point_matrices m;
     double work[VDYN_STEP_WORK(ROLL_BAR_POINT_NQ)];
     roll_bar_point_status refused;
     /* bad numbers at run time (DESIGN §5): refused before anything is evaluated */
@@ -1046,8 +1113,13 @@ roll_bar_point_status roll_bar_point_step(roll_bar_point_state *state, const rol
                          &refused)) {
         return refused;
     }
-    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, &m, work,
-                     outputs != NULL ? outputs->y : NULL);
+    return vdyn_step(&model_desc, &settings, state_ref(state), p, inputs, m, work, y);
+}
+
+roll_bar_point_status roll_bar_point_step(roll_bar_point_state *state, const roll_bar_point_params *p, const roll_bar_point_inputs *inputs, roll_bar_point_outputs *outputs)
+{
+    roll_bar_point_matrices m;
+    return step_into(state, p, inputs, &m, outputs != NULL ? outputs->y : NULL);
 }
 
 vdyn_table *roll_bar_point_table(roll_bar_point_params *p, int k)
@@ -1067,4 +1139,86 @@ int roll_bar_point_init(roll_bar_point_state *state, const roll_bar_point_params
         return refused.code;
     }
     return vdyn_init_at_rest(&model_desc, state_ref(state), p, inputs, &m);
+}
+
+/* ---- The model for a loader without this header (vdyn_model_api, vdyn_model.h) ---- */
+
+static void api_default_params(void *p)
+{
+    roll_bar_point_default_params((roll_bar_point_params *)p);
+}
+
+static int api_params_from_values(void *p, const double *values, size_t n)
+{
+    return roll_bar_point_params_from_values((roll_bar_point_params *)p, values, n);
+}
+
+static void api_precompute(void *p)
+{
+    roll_bar_point_precompute((roll_bar_point_params *)p);
+}
+
+static int api_initial_acceleration(void *s, const void *p, const void *inputs, void *m)
+{
+    memset(m, 0, sizeof(roll_bar_point_matrices));
+    return vdyn_initial_acceleration(&model_desc, state_ref((roll_bar_point_state *)s), p, inputs, m);
+}
+
+static vdyn_status api_step(void *s, const void *p, const void *inputs, void *m, double *y)
+{
+    return step_into((roll_bar_point_state *)s, (const roll_bar_point_params *)p, (const roll_bar_point_inputs *)inputs,
+                     (roll_bar_point_matrices *)m, y);
+}
+
+static const vdyn_model_api model_api = {
+    .version = VDYN_MODEL_API_VERSION,
+    .name = "roll_bar_point",
+    .fingerprint = ROLL_BAR_POINT_FINGERPRINT,
+    .structure_fingerprint = ROLL_BAR_POINT_STRUCTURE_FINGERPRINT,
+    .n_values = ROLL_BAR_POINT_N_VALUES,
+    .nq = ROLL_BAR_POINT_NQ,
+    .ni = ROLL_BAR_POINT_NI,
+    .no = ROLL_BAR_POINT_NO,
+    .ntables = ROLL_BAR_POINT_N_TABLES,
+    .nb = 3,
+    .params_size = sizeof(roll_bar_point_params),
+    .state_size = sizeof(roll_bar_point_state),
+    .inputs_size = sizeof(roll_bar_point_inputs),
+    .matrices_size = sizeof(roll_bar_point_matrices),
+    .state_t = offsetof(roll_bar_point_state, t),
+    .state_q = offsetof(roll_bar_point_state, q),
+    .state_qd = offsetof(roll_bar_point_state, qd),
+    .state_qdd = offsetof(roll_bar_point_state, qdd),
+    .state_table_clamps = offsetof(roll_bar_point_state, table_clamps),
+    .state_recovered_steps = offsetof(roll_bar_point_state, recovered_steps),
+    .state_table_exits = offsetof(roll_bar_point_state, table_exits),
+    .inputs_value = offsetof(roll_bar_point_inputs, value),
+    .inputs_rate = offsetof(roll_bar_point_inputs, rate),
+    .inputs_accel = offsetof(roll_bar_point_inputs, accel),
+    .mass_offset = offsetof(roll_bar_point_matrices, mass),
+    .forces_offset = offsetof(roll_bar_point_matrices, forces),
+    .stiffness_offset = offsetof(roll_bar_point_matrices, stiffness),
+    .damping_offset = offsetof(roll_bar_point_matrices, damping),
+    .params_invalid_body = offsetof(roll_bar_point_params, invalid_body),
+    .params_body_defect = offsetof(roll_bar_point_params, body_defect),
+    .params_dt = offsetof(roll_bar_point_params, dt),
+    .params_max_iterations = offsetof(roll_bar_point_params, max_iterations),
+    .params_tolerance = offsetof(roll_bar_point_params, tolerance),
+    .params_max_halvings = offsetof(roll_bar_point_params, max_halvings),
+    .params_road = (size_t)-1,
+    .params_from_values = api_params_from_values,
+    .default_params = api_default_params,
+    .precompute = api_precompute,
+    .initial_acceleration = api_initial_acceleration,
+    .step = api_step,
+    .evaluate = evaluate_kernel,
+    .coordinate_name = roll_bar_point_coordinate_name,
+    .input_name = roll_bar_point_input_name,
+    .body_name = roll_bar_point_body_name,
+    .table_name = roll_bar_point_table_name,
+};
+
+const vdyn_model_api *roll_bar_point_model_api(void)
+{
+    return &model_api;
 }

@@ -47,6 +47,14 @@ extern "C" {
  * files are made of), as the generated Rust module's FINGERPRINT. */
 #define ROLL_BAR_POINT_FINGERPRINT 0xbd7b5d180665d906ULL
 
+/* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
+ * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
+ * structure runs on this code through roll_bar_point_params_from_values. */
+#define ROLL_BAR_POINT_STRUCTURE_FINGERPRINT 0xf8ef95ed61b133b6ULL
+
+/* Number of run-time parameter values (roll_bar_point_params_from_values). */
+#define ROLL_BAR_POINT_N_VALUES 91
+
 /* Integrator settings of the model file (the defaults of roll_bar_point_params). */
 #define ROLL_BAR_POINT_DT 0.001
 #define ROLL_BAR_POINT_MAX_ITERATIONS 4
@@ -182,6 +190,17 @@ typedef struct {
 /* Fills *p with the numbers of the model file (and its precomputed values). */
 void roll_bar_point_default_params(roll_bar_point_params *p);
 
+/* Fills *p with the numbers of a model file of this structure (its
+ * ROLL_BAR_POINT_STRUCTURE_FINGERPRINT): `values` holds ROLL_BAR_POINT_N_VALUES numbers in the layout of
+ * vdyn-gen's Plan::parameter_layout (the Rust module's Parameters::from_values takes the
+ * same): every parameter member row-major, per table its axes' start and step and its
+ * coefficients, per tyre its vdyn_mf members after fittyp, its offset and spin axis.
+ * The settings (dt, ...) and the road are the model file's defaults: set them after.
+ * The tables' coefficient pointers point into `values`: it must outlive *p. Calls
+ * roll_bar_point_precompute. Returns 0; 1 (and *p untouched) when n is not ROLL_BAR_POINT_N_VALUES or values
+ * is NULL; 2 (untouched) when an entry this code folded (a structural zero) is not zero. */
+int roll_bar_point_params_from_values(roll_bar_point_params *p, const double *values, size_t n);
+
 /* The initial state at t = 0: the model at rest at q = 0 (speed is ignored), qdd from M qdd = Q.
  * Returns 0, or NON_FINITE. */
 int roll_bar_point_init(roll_bar_point_state *state, const roll_bar_point_params *p, const roll_bar_point_inputs *inputs, double speed);
@@ -202,6 +221,10 @@ const char *roll_bar_point_table_name(int k);
 /* Table k of the parameters (NULL out of range), e.g. to change its `extrapolate` mode
  * at run time: the step reads it there. */
 vdyn_table *roll_bar_point_table(roll_bar_point_params *p, int k);
+
+/* The model for a loader without this header: sizes, offsets and functions
+ * (vdyn_model_api, vdyn_model.h). */
+const vdyn_model_api *roll_bar_point_model_api(void);
 
 /* The kernels. roll_bar_point_default_params calls roll_bar_point_precompute; roll_bar_point_step calls
  * roll_bar_point_evaluate and roll_bar_point_tangent_solve. roll_bar_point_mass_matrix, roll_bar_point_generalized_forces and

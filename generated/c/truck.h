@@ -54,7 +54,7 @@ extern "C" {
 /* The structure fingerprint (Plan::structure_fingerprint: what the code is specialised
  * on, not the numbers), as the Rust module's STRUCTURE_FINGERPRINT: a model file of this
  * structure runs on this code through truck_params_from_values. */
-#define TRUCK_STRUCTURE_FINGERPRINT 0x73262c5080267e09ULL
+#define TRUCK_STRUCTURE_FINGERPRINT 0x62a398821a1b16d3ULL
 
 /* Number of run-time parameter values (truck_params_from_values). */
 #define TRUCK_N_VALUES 213373

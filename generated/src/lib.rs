@@ -42,6 +42,7 @@ mod registry {
     /// ([`simulation_from_values`]).
     pub fn structure_fingerprint(module: &str) -> Option<u64> {
         match module {
+            "car" => Some(super::car::STRUCTURE_FINGERPRINT),
             "double_pendulum" => Some(super::double_pendulum::STRUCTURE_FINGERPRINT),
             "driven_cart" => Some(super::driven_cart::STRUCTURE_FINGERPRINT),
             "floating_tree" => Some(super::floating_tree::STRUCTURE_FINGERPRINT),
@@ -50,6 +51,7 @@ mod registry {
             "prismatic_line" => Some(super::prismatic_line::STRUCTURE_FINGERPRINT),
             "quarter_car" => Some(super::quarter_car::STRUCTURE_FINGERPRINT),
             "roll_bar_axle" => Some(super::roll_bar_axle::STRUCTURE_FINGERPRINT),
+            "roll_bar_point" => Some(super::roll_bar_point::STRUCTURE_FINGERPRINT),
             "spring_pendulum" => Some(super::spring_pendulum::STRUCTURE_FINGERPRINT),
             "steered_knuckle" => Some(super::steered_knuckle::STRUCTURE_FINGERPRINT),
             "truck" => Some(super::truck::STRUCTURE_FINGERPRINT),
@@ -73,6 +75,36 @@ mod registry {
         inputs: &[InputSample],
     ) -> Option<Result<Box<dyn Dynamics>, SolverError>> {
         match module {
+            "car" => {
+                Some(
+                    super::car::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("car", e))
+                        .and_then(|p| {
+                            let p = match road {
+                                Some(road) => {
+                                    super::car::Parameters {
+                                        road,
+                                        ..p
+                                    }
+                                }
+                                None => p,
+                            };
+                            super::car::Simulation::from_slices_with_settings(
+                                p,
+                                super::car::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
             "double_pendulum" => {
                 Some(
                     super::double_pendulum::Parameters::from_values(values)
@@ -236,6 +268,28 @@ mod registry {
                             super::roll_bar_axle::Simulation::from_slices_with_settings(
                                 p,
                                 super::roll_bar_axle::Settings::from_model_file(
+                                    settings.dt,
+                                    settings.max_iterations,
+                                    settings.tolerance,
+                                    settings.max_halvings,
+                                ),
+                                t,
+                                q,
+                                qd,
+                                inputs,
+                            )
+                        }),
+                )
+            }
+            "roll_bar_point" => {
+                Some(
+                    super::roll_bar_point::Parameters::from_values(values)
+                        .map_err(|e| invalid_values("roll_bar_point", e))
+                        .and_then(|p| {
+                            let _ = road;
+                            super::roll_bar_point::Simulation::from_slices_with_settings(
+                                p,
+                                super::roll_bar_point::Settings::from_model_file(
                                     settings.dt,
                                     settings.max_iterations,
                                     settings.tolerance,

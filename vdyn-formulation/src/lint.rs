@@ -178,7 +178,7 @@ fn corner_heights(data: &Data, vehicle: &Vehicle) -> Vec<f64> {
 pub fn settled_state(model: &Model, speed: f64) -> Result<SettledState, SolverError> {
     // A copy: the lints' settle does not add to the tables' range-exit counts of the run.
     let model = &model.clone();
-    let vehicle = Vehicle::from_model(model).map_err(|e| SolverError::InvalidModel(e.0))?;
+    let vehicle = Vehicle::from_model(model).map_err(|e| SolverError::InvalidModel(e.message))?;
     let mut data = Data::new(model)?;
     let inputs = vec![InputSample::default(); model.inputs.len()];
     let zeros = vec![0.0; model.nq()];

@@ -9,13 +9,13 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
-use serde_saphyr::{Location, Spanned};
+use serde_saphyr::Location;
 use vdyn_formulation::lint::{Element, Finding, LintName, MILLIMETRE_LENGTH};
 use vdyn_formulation::model::{ForceKind, JointKind, Model, SignalMap, MACRO_TABLE_OUTPUTS};
 use vdyn_formulation::table::Table;
 
 use crate::error::{ModelFileError, Place};
-use crate::schema::{AllowLints, ModelFile};
+use crate::schema::{AllowLints, ModelFile, Spanned};
 
 /// A placed finding: `file:line:column: warning[name]: key.path: message`.
 #[derive(Debug, Clone, PartialEq)]
