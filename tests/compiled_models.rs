@@ -2,7 +2,8 @@
 //! model that vdyn-generated has no module for compiles the model's C into the cache, loads
 //! it and steps it through `Dynamics`. It equals the generic solver as the checked-in
 //! generated code does (tests/sim_solver.rs: 1e-9), a second run reuses the library (no
-//! compile line), a changed structure (one more force element) is a new key, and the truck's
+//! compile line), so does a run with a changed stiffness and mass (equal to the generic solver
+//! with them; `--params` gives the same run), a changed structure (one more force element) is a new key, and the truck's
 //! step-steer through the loaded C is bit for bit the checked-in generated Rust's.
 
 use std::path::{Path, PathBuf};
@@ -129,6 +130,49 @@ fn own_model_compiles_once_equals_generic_and_a_new_element_is_a_new_key() {
         std::fs::read_to_string(dir.join("second.csv")).unwrap()
     );
     assert_eq!(libraries(&cache).len(), 1);
+
+    // a changed stiffness and mass (numbers, not structure: DESIGN §5): the same library,
+    // nothing compiled, run with the new numbers, equal to the generic solver on them
+    let stiffer = ARM
+        .replace("stiffness: 200.0", "stiffness: 260.0")
+        .replace("mass: 1.0", "mass: 1.3");
+    assert_ne!(stiffer, ARM);
+    std::fs::write(&model, &stiffer).expect("model");
+    let (ok, err) = sim(&model, &state, &compiled, &dir.join("stiffer.csv"));
+    assert!(ok, "{err}");
+    assert!(
+        !err.contains("compiled"),
+        "a number needs no compile: {err}"
+    );
+    assert_eq!(libraries(&cache).len(), 1);
+    let (ok, err) = sim(
+        &model,
+        &state,
+        &["--solver", "generic"],
+        &dir.join("stiffer_generic.csv"),
+    );
+    assert!(ok, "{err}");
+    let w = worst(&dir.join("stiffer.csv"), &dir.join("stiffer_generic.csv"));
+    assert!(w <= 1e-9, "compiled vs generic, changed numbers: {w:e}");
+    // and the new numbers are the ones run
+    assert!(worst(&dir.join("stiffer.csv"), &dir.join("first.csv")) > 1e-3);
+    // the same numbers through --params on the original file: the same run
+    std::fs::write(&model, ARM).expect("model");
+    let params = dir.join("params.yaml");
+    std::fs::write(
+        &params,
+        "slide_spring.stiffness: 260\nbodies.bob.mass: 1.3\n",
+    )
+    .expect("params");
+    let mut with_params = compiled.to_vec();
+    with_params.extend(["--params", "params.yaml"]);
+    let (ok, err) = sim(&model, &state, &with_params, &dir.join("params.csv"));
+    assert!(ok, "{err}");
+    assert!(!err.contains("compiled"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("stiffer.csv")).unwrap(),
+        std::fs::read_to_string(dir.join("params.csv")).unwrap()
+    );
 
     // one more force element: another structure, another key, compiled again
     let extended = format!(

@@ -1,6 +1,6 @@
 //! `vdyn init`: every template writes a model that validates and runs with the generic solver
-//! (a step steer for the car and the truck, a free run for the quarter car) from its own
-//! folder, and existing files are kept unless `--force`.
+//! and the generated code, equal (a step steer for the car and the truck, a free run for the
+//! quarter car) from its own folder, with the format's JSON Schema beside it, and existing files are kept unless `--force`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -55,6 +55,47 @@ fn init_and_run(template: &str, model_file: &str, run: &[&str]) {
     assert!(report.contains("0 steps not converged"), "{report}");
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert!(rows > 100, "{template}: {rows} rows");
+    // the editor's schema beside the model, named by its first line
+    let text = std::fs::read_to_string(&model).unwrap();
+    assert!(
+        text.starts_with("# yaml-language-server: $schema=model.schema.json\n"),
+        "{text}"
+    );
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("model.schema.json")).unwrap())
+            .expect("the schema is JSON");
+    assert_eq!(schema["title"], "vdyn model file");
+    // The second command of the README: the same run on generated code (the checked-in
+    // module of the template's structure, with the file's numbers), equal to the generic run.
+    let generated = dir.join("run_generated.csv");
+    let mut args: Vec<&str> = vec!["sim", model.to_str().unwrap()];
+    args.extend_from_slice(run);
+    args.extend_from_slice(&["--solver", "generated", "-o", generated.to_str().unwrap()]);
+    let out = Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .args(&args)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    let report = ok(&out, &format!("{template}: vdyn sim --solver generated"));
+    assert!(report.contains("(generated solver)"), "{report}");
+    let read = |p: &Path| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (a, b) = (read(&csv), read(&generated));
+    assert_eq!(a.len(), b.len());
+    let mut worst = 0.0_f64;
+    for (x, y) in a.iter().zip(&b) {
+        for (u, v) in x.iter().zip(y) {
+            worst = worst.max((u - v).abs() / (1.0 + v.abs()));
+        }
+    }
+    assert!(worst <= 1e-6, "{template}: generated vs generic {worst:e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

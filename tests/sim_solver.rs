@@ -140,7 +140,10 @@ fn generated_is_the_default_and_equals_generic() {
     assert!(err.contains("compiled steered_knuckle into"), "{err}");
     let (ok, err) = sim(&restructured, &args, &dir.join("restructured.csv"));
     assert!(ok, "{err}");
-    let (rf, rs) = (rows(&dir.join("forced.csv")), rows(&dir.join("restructured.csv")));
+    let (rf, rs) = (
+        rows(&dir.join("forced.csv")),
+        rows(&dir.join("restructured.csv")),
+    );
     assert_eq!(rf.len(), rs.len());
     let mut worst = 0.0_f64;
     for (x, y) in rf.iter().zip(&rs) {

@@ -3,7 +3,9 @@
 //! that validates and runs and edits its numbers. The files are the project's own models
 //! (`models/`), embedded at build time, so the written model is what the tests run; the
 //! YAML's relative paths (`tables/...`, `tyres/...`) resolve against DIR as against
-//! `models/`. Existing files are never overwritten without `--force`.
+//! `models/`. The format's JSON Schema is written beside it (`model.schema.json`, named by
+//! the model's first line for a YAML language server). Existing files are never overwritten
+//! without `--force`.
 
 use std::path::{Path, PathBuf};
 
@@ -72,6 +74,13 @@ const TRUCK: &[(&str, &str)] = &[
 
 const QUARTER_CAR: &[(&str, &str)] = &[file!("quarter_car.yaml")];
 
+/// The JSON Schema of the model format (docs/model.schema.json), written beside the model
+/// for editors: the model's first line points a YAML language server at it.
+const SCHEMA: &str = include_str!("../../docs/model.schema.json");
+const SCHEMA_FILE: &str = "model.schema.json";
+/// The bundled models' first line (their schema is in the repository's docs/).
+const BUNDLED_MODELINE: &str = "# yaml-language-server: $schema=../docs/model.schema.json\n";
+
 impl Template {
     /// The files of the template, the model file first.
     pub fn files(self) -> &'static [(&'static str, &'static str)] {
@@ -87,7 +96,7 @@ impl Template {
         let model = model.display();
         match self {
             Template::QuarterCar => format!("vdyn sim {model} free --duration 2 --solver generic"),
-            _ => format!("vdyn sim {model} step-steer --speed 80 --swa 30 --solver generic"),
+            _ => format!("vdyn sim {model} step-steer --speed 80 --swa 30 --solver generated"),
         }
     }
 }
@@ -119,7 +128,8 @@ fn header(template: Template) -> String {
 
 pub fn run(args: &InitArgs) -> Result<(), CmdError> {
     let files = args.template.files();
-    let targets: Vec<PathBuf> = files.iter().map(|(p, _)| args.dir.join(p)).collect();
+    let mut targets: Vec<PathBuf> = files.iter().map(|(p, _)| args.dir.join(p)).collect();
+    targets.push(args.dir.join(SCHEMA_FILE));
     if !args.force {
         let existing: Vec<String> = targets
             .iter()
@@ -134,13 +144,21 @@ pub fn run(args: &InitArgs) -> Result<(), CmdError> {
             .into());
         }
     }
-    for (k, ((_, text), target)) in files.iter().zip(&targets).enumerate() {
+    let texts = files
+        .iter()
+        .map(|(_, text)| *text)
+        .chain(std::iter::once(SCHEMA));
+    for (k, (text, target)) in texts.zip(&targets).enumerate() {
         if let Some(parent) = target.parent() {
             std::fs::create_dir_all(parent)
                 .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
         }
         let written = if k == 0 {
-            format!("{}{text}", header(args.template))
+            let body = text.strip_prefix(BUNDLED_MODELINE).unwrap_or(text);
+            format!(
+                "# yaml-language-server: $schema={SCHEMA_FILE}\n{}{body}",
+                header(args.template)
+            )
         } else {
             text.to_string()
         };
@@ -149,7 +167,7 @@ pub fn run(args: &InitArgs) -> Result<(), CmdError> {
     }
     println!(
         "wrote {} files into {}; next: {}",
-        files.len(),
+        targets.len(),
         args.dir.display(),
         args.template.next_step(&targets[0])
     );

@@ -464,6 +464,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
                             "failed": true,
                             "steps": n - 1,
                             "diagnostics": vdyn_maneuver::StepDiagnostics::of(&e),
+                            "units": vdyn_maneuver::units::units_object(None),
                         }),
                     )?;
                 }
@@ -518,6 +519,7 @@ fn free_run(args: &SimArgs, free: &FreeArgs) -> Result<(), CmdError> {
                 "max_newton_iterations": max_iterations,
                 "unconverged_steps": unconverged,
                 "table_clamps": solver.table_clamps(),
+                "units": vdyn_maneuver::units::units_object(None),
             }),
         )?;
     }

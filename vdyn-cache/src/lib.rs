@@ -175,7 +175,8 @@ struct ModelApi {
     params_tolerance: usize,
     params_max_halvings: usize,
     params_road: usize,
-    params_from_values: unsafe extern "C" fn(params: *mut c_void, values: *const f64, n: usize) -> c_int,
+    params_from_values:
+        unsafe extern "C" fn(params: *mut c_void, values: *const f64, n: usize) -> c_int,
     default_params: unsafe extern "C" fn(params: *mut c_void),
     precompute: unsafe extern "C" fn(params: *mut c_void),
     initial_acceleration: unsafe extern "C" fn(
@@ -355,7 +356,8 @@ pub fn compiled_model(model: &Model, cache: &Path) -> Result<Arc<CompiledModel>,
         .map_err(|e| unsupported(e.to_string()))?;
     // refused by name before any cache lookup: a cached library of the same structure would
     // run a model the C backend cannot (its road is structure-free run-time data)
-    vdyn_gen::codegen::c_printer::c_runtime_supports(&plan).map_err(|e| unsupported(e.to_string()))?;
+    vdyn_gen::codegen::c_printer::c_runtime_supports(&plan)
+        .map_err(|e| unsupported(e.to_string()))?;
     let key = cache_key(&plan);
     let dir = cache.join(format!("{module}-{key}"));
     let library = dir.join(format!("lib{module}.so"));

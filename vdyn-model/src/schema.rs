@@ -103,7 +103,14 @@ impl ElementKind {
 }
 
 /// Keys every joint has.
-pub const JOINT_COMMON: &[&str] = &["name", "type", "parent", "child", "coordinates", "allow_lints"];
+pub const JOINT_COMMON: &[&str] = &[
+    "name",
+    "type",
+    "parent",
+    "child",
+    "coordinates",
+    "allow_lints",
+];
 
 /// The joint types (`joints[].type`) and their keys, as `build::joint` checks them.
 pub const JOINT_KINDS: &[ElementKind] = &[
