@@ -146,7 +146,9 @@ fn init_refuses_to_overwrite_without_force() {
     );
     let written = std::fs::read_to_string(&model).unwrap();
     assert!(
-        written.starts_with("# Written by `vdyn init quarter-car`"),
+        written.starts_with(
+            "# yaml-language-server: $schema=model.schema.json\n# Written by `vdyn init quarter-car`"
+        ),
         "{written}"
     );
     let _ = std::fs::remove_dir_all(Path::new(&dir));

@@ -175,9 +175,9 @@ struct ModelApi {
     params_tolerance: usize,
     params_max_halvings: usize,
     params_road: usize,
+    default_params: unsafe extern "C" fn(params: *mut c_void),
     params_from_values:
         unsafe extern "C" fn(params: *mut c_void, values: *const f64, n: usize) -> c_int,
-    default_params: unsafe extern "C" fn(params: *mut c_void),
     precompute: unsafe extern "C" fn(params: *mut c_void),
     initial_acceleration: unsafe extern "C" fn(
         state: *mut c_void,
@@ -435,7 +435,7 @@ impl std::fmt::Debug for CompiledSimulation {
 /// Sets up the parameters struct `params` of `model`: the model file's numbers
 /// (`<m>_params_from_values` of its parameter values, which precomputes), its integrator
 /// settings and its flat road. The one place the numbers are set.
-fn set_up_parameters(model: &CompiledModel, params: &mut [f64]) {
+fn set_up_parameters(model: &CompiledModel, params: &mut [f64]) -> Result<(), SolverError> {
     let api = model.api;
     let p: *mut u8 = params.as_mut_ptr().cast();
     let s = &model.settings;
@@ -445,7 +445,14 @@ fn set_up_parameters(model: &CompiledModel, params: &mut [f64]) {
     unsafe {
         (api.default_params)(p.cast());
         let code = (api.params_from_values)(p.cast(), model.values.as_ptr(), model.values.len());
-        debug_assert_eq!(code, 0, "n_values was checked by load");
+        if code != 0 {
+            // `load` checked the count; a non-zero code is a folded entry given non-zero,
+            // which the structure fingerprint rules out: refused rather than run wrong
+            return Err(SolverError::InvalidModel(format!(
+                "{}: the library refused the model file's numbers (code {code})",
+                model.path.display()
+            )));
+        }
         *p.add(api.params_dt).cast::<f64>() = s.dt;
         *p.add(api.params_max_iterations).cast::<c_int>() = s.max_iterations as c_int;
         *p.add(api.params_tolerance).cast::<f64>() = s.tolerance;
@@ -455,6 +462,7 @@ fn set_up_parameters(model: &CompiledModel, params: &mut [f64]) {
         }
         (api.precompute)(p.cast());
     }
+    Ok(())
 }
 
 impl CompiledSimulation {
@@ -499,7 +507,7 @@ impl CompiledSimulation {
             });
         }
         let mut params = buffer(api.params_size);
-        set_up_parameters(&model, &mut params);
+        set_up_parameters(&model, &mut params)?;
         let mut simulation = CompiledSimulation {
             params,
             state: buffer(api.state_size),

@@ -292,8 +292,8 @@ pub struct Model {
     pub events: vdyn_runtime::events::EventLimits,
     /// The roles of the model's parts in a maneuver as the model file's `vehicle:` block
     /// declares them (DESIGN §2); undeclared roles are found by the naming convention
-    /// (`crate::vehicle::Vehicle::from_model`, the one place roles are resolved).
-    pub roles: crate::vehicle::VehicleRoles,
+    /// (`Vehicle::from_model` of the vehicle module, the one place roles are resolved).
+    pub roles: VehicleRoles,
     /// Joints in topological order (every parent's joint before its children's).
     pub order: Vec<JointId>,
     /// `parent_joint[b]`: the joint whose child is body `b`.
@@ -434,7 +434,7 @@ impl Model {
             forces,
             road,
             events: vdyn_runtime::events::EventLimits::default(),
-            roles: crate::vehicle::VehicleRoles::default(),
+            roles: VehicleRoles::default(),
             order,
             parent_joint,
         })
@@ -498,4 +498,50 @@ impl Model {
     pub fn parent_body(&self, b: BodyId) -> Option<BodyId> {
         self.joints[self.parent_joint[b]].parent
     }
+}
+
+/// The roles the model file's `vehicle:` block declares, as indices into the model (`None`:
+/// found by the convention of the vehicle module's docs).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VehicleRoles {
+    pub chassis: Option<BodyId>,
+    pub steering: Option<SteeringRole>,
+    pub drive: Option<Vec<InputId>>,
+    pub brakes: Option<Vec<BrakeRole>>,
+    pub wheels: Option<Vec<WheelRole>>,
+    pub suspension: Option<Vec<SuspensionCorner>>,
+}
+
+/// `vehicle.steering`: the steering-wheel input and what it steers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeringRole {
+    pub input: InputId,
+    /// Overall steering ratio at centre, steering-wheel angle per road-wheel angle (-), for
+    /// reports (`None`: from the steered knuckles' signals).
+    pub ratio: Option<f64>,
+    /// The signals it drives, indices into `Model::signals` (`None`: every rheonomic
+    /// macro-joint's signal).
+    pub signals: Option<Vec<usize>>,
+}
+
+/// `vehicle.brakes`: a brake input and its wheel (`None`: the wheel of its `wheel_torque`
+/// element).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrakeRole {
+    pub input: InputId,
+    pub wheel: Option<BodyId>,
+}
+
+/// `vehicle.wheels`: a wheel body and its tyre elements (`None`: the tyre elements on it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelRole {
+    pub body: BodyId,
+    pub tyres: Option<Vec<usize>>,
+}
+
+/// The suspension coordinates of one corner (or axle): `fl`, `rear`, … and their ids.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuspensionCorner {
+    pub corner: String,
+    pub coordinates: Vec<CoordinateId>,
 }

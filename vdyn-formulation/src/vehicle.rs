@@ -50,51 +50,7 @@ pub const STEERING_INPUT: &str = "steering_wheel_angle";
 pub const DRIVE_PREFIX: &str = "drive";
 pub const BRAKE_PREFIX: &str = "brake";
 
-/// The roles the model file's `vehicle:` block declares, as indices into the model (`None`:
-/// found by the convention, module docs).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct VehicleRoles {
-    pub chassis: Option<BodyId>,
-    pub steering: Option<SteeringRole>,
-    pub drive: Option<Vec<InputId>>,
-    pub brakes: Option<Vec<BrakeRole>>,
-    pub wheels: Option<Vec<WheelRole>>,
-    pub suspension: Option<Vec<SuspensionCorner>>,
-}
-
-/// `vehicle.steering`: the steering-wheel input and what it steers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SteeringRole {
-    pub input: InputId,
-    /// Overall steering ratio at centre, steering-wheel angle per road-wheel angle (-), for
-    /// reports (`None`: from the steered knuckles' signals).
-    pub ratio: Option<f64>,
-    /// The signals it drives, indices into `Model::signals` (`None`: every rheonomic
-    /// macro-joint's signal).
-    pub signals: Option<Vec<usize>>,
-}
-
-/// `vehicle.brakes`: a brake input and its wheel (`None`: the wheel of its `wheel_torque`
-/// element).
-#[derive(Debug, Clone, PartialEq)]
-pub struct BrakeRole {
-    pub input: InputId,
-    pub wheel: Option<BodyId>,
-}
-
-/// `vehicle.wheels`: a wheel body and its tyre elements (`None`: the tyre elements on it).
-#[derive(Debug, Clone, PartialEq)]
-pub struct WheelRole {
-    pub body: BodyId,
-    pub tyres: Option<Vec<usize>>,
-}
-
-/// The suspension coordinates of one corner (or axle): `fl`, `rear`, … and their ids.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SuspensionCorner {
-    pub corner: String,
-    pub coordinates: Vec<CoordinateId>,
-}
+pub use crate::model::{BrakeRole, SteeringRole, SuspensionCorner, VehicleRoles, WheelRole};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Wheel {

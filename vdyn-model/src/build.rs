@@ -842,7 +842,14 @@ fn joint(
     let file = &spanned.value;
     let path = format!("joints[{j}]");
     let owner = format!("joint `{}`", file.name.value);
-    const COMMON: [&str; 5] = ["name", "type", "parent", "child", "coordinates"];
+    const COMMON: [&str; 6] = [
+        "name",
+        "type",
+        "parent",
+        "child",
+        "coordinates",
+        "allow_lints",
+    ];
     let keys = |extra: &[&'static str]| -> Vec<&'static str> {
         COMMON.iter().chain(extra).copied().collect()
     };
@@ -1061,7 +1068,11 @@ fn force(
     let owner = format!("force `{}`", file.name.value);
     let present = file.present_keys();
     let allow = |extra: &[&str]| {
-        let keys: Vec<&str> = ["name", "type"].iter().chain(extra).copied().collect();
+        let keys: Vec<&str> = ["name", "type", "allow_lints"]
+            .iter()
+            .chain(extra)
+            .copied()
+            .collect();
         builder.allowed_keys(&present, &keys, &path, &owner)
     };
     let missing = |key: &str| {
@@ -1387,7 +1398,20 @@ fn force(
             point_anti_roll_bar(builder, scope, joints, parent_joint, spanned, &path, &owner)?
         }
         "anti_roll_bar" => {
-            allow(&["stiffness", "damping", "left", "right"])?;
+            // `body` is a key of the type (the point form's mount), listed so the message
+            // names both forms' keys; with coordinate sides it is refused by its cause
+            allow(&["stiffness", "damping", "left", "right", "body"])?;
+            if let Some(b) = &file.body {
+                return Err(builder.error(
+                    b.referenced,
+                    key("body"),
+                    format!(
+                        "{owner}: `body` (the bar's mount) belongs to the point form: give each \
+                         side `body` and `point` in place of `coordinate` and `motion_ratio`, or \
+                         leave `body` out"
+                    ),
+                ));
+            }
             let side = |name: &str| -> Result<(CoordinateId, f64, f64, Location)> {
                 let side = builder.required(
                     if name == "left" {
@@ -1509,6 +1533,7 @@ fn point_anti_roll_bar(
         &[
             "name",
             "type",
+            "allow_lints",
             "body",
             "stiffness",
             "damping",

@@ -115,4 +115,8 @@ fn point_form_mistakes_name_their_cause() {
      right: {body: wheel_r, point: [0, 0, 0], lever_arm: 0.2}}";
     let e = with_bar(ratio).unwrap_err();
     assert!(e.contains("from the geometry"), "{e}");
+    // the mount with coordinate sides: the point form's key, named as such
+    let mount = COORDINATE_BAR.replace("damping: 40.0,", "damping: 40.0, body: chassis,");
+    let e = with_bar(&mount).unwrap_err();
+    assert!(e.contains("belongs to the point form"), "{e}");
 }
