@@ -325,7 +325,7 @@ impl CompiledModel {
             tables: names(api.table_name, api.ntables),
             api,
             values,
-            settings: settings.clone(),
+            settings: *settings,
             road,
             _library: library,
         })

@@ -33,27 +33,33 @@ const MOTION_RATIO: [ForceConstant; 2] = [
     ForceConstant("motion_ratio_right"),
 ];
 
-/// Rate and damping (tunable), then the lever arms and motion ratios of the two sides.
-pub(super) fn constants(bar: &AntiRollBar, visit: &mut dyn FnMut(ElementConstant)) {
+/// The constants both forms share: rate and damping (tunable), then the lever arms.
+fn bar_constants(
+    stiffness: f64,
+    damping: f64,
+    lever_arms: [f64; 2],
+    visit: &mut dyn FnMut(ElementConstant),
+) {
     visit(
-        ElementConstant::fixed(
-            STIFFNESS,
-            bar.stiffness,
-            "Torsional rate of the bar (N m/rad).",
-        )
-        .tunable("Torsional rate of the anti-roll bar", "", "N.m/rad"),
+        ElementConstant::fixed(STIFFNESS, stiffness, "Torsional rate of the bar (N m/rad).")
+            .tunable("Torsional rate of the anti-roll bar", "", "N.m/rad"),
     );
     visit(
         ElementConstant::fixed(
             DAMPING,
-            bar.damping,
+            damping,
             "Torsional damping of the bar (N m s/rad).",
         )
         .tunable("Torsional damping of the anti-roll bar", "", "N.m.s/rad"),
     );
-    for (key, value) in LEVER_ARM.into_iter().zip(bar.lever_arms) {
+    for (key, value) in LEVER_ARM.into_iter().zip(lever_arms) {
         visit(ElementConstant::fixed(key, value, "Lever arm length (m)."));
     }
+}
+
+/// Rate and damping (tunable), then the lever arms and motion ratios of the two sides.
+pub(super) fn constants(bar: &AntiRollBar, visit: &mut dyn FnMut(ElementConstant)) {
+    bar_constants(bar.stiffness, bar.damping, bar.lever_arms, visit);
     for (key, value) in MOTION_RATIO.into_iter().zip(bar.motion_ratios) {
         visit(ElementConstant::fixed(
             key,
@@ -171,25 +177,7 @@ const POINT: [[ForceConstant; 3]; 2] = [
 
 /// Rate and damping (tunable), the lever arms, then the drop-link points.
 pub(super) fn point_constants(bar: &PointAntiRollBar, visit: &mut dyn FnMut(ElementConstant)) {
-    visit(
-        ElementConstant::fixed(
-            STIFFNESS,
-            bar.stiffness,
-            "Torsional rate of the bar (N m/rad).",
-        )
-        .tunable("Torsional rate of the anti-roll bar", "", "N.m/rad"),
-    );
-    visit(
-        ElementConstant::fixed(
-            DAMPING,
-            bar.damping,
-            "Torsional damping of the bar (N m s/rad).",
-        )
-        .tunable("Torsional damping of the anti-roll bar", "", "N.m.s/rad"),
-    );
-    for (key, value) in LEVER_ARM.into_iter().zip(bar.lever_arms) {
-        visit(ElementConstant::fixed(key, value, "Lever arm length (m)."));
-    }
+    bar_constants(bar.stiffness, bar.damping, bar.lever_arms, visit);
     for (keys, end) in POINT.iter().zip(&bar.ends) {
         for (key, x) in keys.iter().zip(end.point.iter()) {
             visit(ElementConstant::fixed(
